@@ -1,0 +1,160 @@
+"""The TOML configuration of an arm (read with the standard library's ``tomllib``).
+
+Schema (SI units; see README.md "Config file")::
+
+    title = "optional text"
+    twist_deg = 60.0                  # optional, deg, angle between consecutive modules
+    [material]                        # optional; defaults are the paper's values
+    E = 2.11e11                       # Pa
+    S = 0.0013                        # m^2, leg cross-section
+    EI = 26502.0                      # N m^2, bending stiffness of the constraint legs
+    G = 80e9                          # Pa, shear modulus (finite-element check only)
+    J = 2.512e-7                      # m^4, polar moment (finite-element check only)
+    [load]                            # optional, at o_n in the base frame m_10
+    force = [fx, fy, fz]              # N
+    torque = [tx, ty, tz]             # N m
+    [[modules]]                       # one table per module, bottom to top
+    L = 1.1                           # m, base circumradius
+    l = 0.9                           # m, platform circumradius
+    legs = [1.1, 1.3, 1.4]            # m, (r1, r2, r3)
+    rates = [0.5, 0.5, 0.5]           # optional, m/s (default 0)
+    mode = 0                          # optional: index into the sorted real modes, or
+    pose_hint = [Z, beta, lambda]     # optional: the mode nearest this pose (m, rad)
+    material = { E = ... }            # optional per-module override of [material]
+"""
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+
+from .conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
+from .errors import ShrmError
+
+_TOP = {"title", "twist_deg", "material", "load", "modules"}
+_MODULE = {"L", "l", "legs", "rates", "mode", "pose_hint", "material"}
+_MATERIAL = set(MATERIAL_DEFAULT)
+_LOAD = {"force", "torque"}
+
+
+@dataclass(frozen=True)
+class ModuleConfig:
+    L: float
+    l: float
+    legs: tuple
+    rates: tuple = (0.0, 0.0, 0.0)
+    mode: int | None = None
+    pose_hint: tuple | None = None
+    material: dict = field(default_factory=lambda: dict(MATERIAL_DEFAULT))
+
+
+@dataclass(frozen=True)
+class ArmConfig:
+    modules: tuple
+    twist_deg: float = TWIST_DEG_DEFAULT
+    material: dict = field(default_factory=lambda: dict(MATERIAL_DEFAULT))
+    force: tuple = (0.0, 0.0, 0.0)
+    torque: tuple = (0.0, 0.0, 0.0)
+    title: str = ""
+
+    @property
+    def n(self):
+        return len(self.modules)
+
+    @property
+    def wrench(self):
+        return tuple(self.force) + tuple(self.torque)
+
+    def replace(self, **kw):
+        return replace(self, **kw)
+
+
+def _number(v, key, positive=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ShrmError(f"{key}: expected a number, got {v!r}")
+    v = float(v)
+    if not math.isfinite(v):
+        raise ShrmError(f"{key}: must be finite, got {v}")
+    if positive and v <= 0:
+        raise ShrmError(f"{key}: must be positive, got {v}")
+    return v
+
+
+def _vector(v, key, n=3, positive=False):
+    if not isinstance(v, list) or len(v) != n:
+        raise ShrmError(f"{key}: expected a list of {n} numbers, got {v!r}")
+    return tuple(_number(x, f"{key}[{i}]", positive) for i, x in enumerate(v))
+
+
+def _unknown(d, allowed, where):
+    extra = sorted(set(d) - allowed)
+    if extra:
+        raise ShrmError(f"{where}: unknown key {extra[0]!r} (allowed: {', '.join(sorted(allowed))})")
+
+
+def _material(d, base, where):
+    if not isinstance(d, dict):
+        raise ShrmError(f"{where}: expected a table")
+    _unknown(d, _MATERIAL, where)
+    out = dict(base)
+    for k, v in d.items():
+        out[k] = _number(v, f"{where}.{k}", positive=True)
+    return out
+
+
+def parse_config(data, source="config"):
+    """Validate a config mapping (as from ``tomllib``) and return an :class:`ArmConfig`."""
+    if not isinstance(data, dict):
+        raise ShrmError(f"{source}: expected a table at top level")
+    _unknown(data, _TOP, source)
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise ShrmError("title: expected a string")
+    twist = _number(data.get("twist_deg", TWIST_DEG_DEFAULT), "twist_deg")
+    material = _material(data.get("material", {}), MATERIAL_DEFAULT, "material")
+    load = data.get("load", {})
+    if not isinstance(load, dict):
+        raise ShrmError("load: expected a table")
+    _unknown(load, _LOAD, "load")
+    force = _vector(load.get("force", [0.0, 0.0, 0.0]), "load.force")
+    torque = _vector(load.get("torque", [0.0, 0.0, 0.0]), "load.torque")
+    if "modules" not in data:
+        raise ShrmError(f"{source}: missing key 'modules' (one [[modules]] table per module)")
+    mods = data["modules"]
+    if not isinstance(mods, list) or not mods or not all(isinstance(m, dict) for m in mods):
+        raise ShrmError("modules: expected one or more [[modules]] tables")
+    out = []
+    for i, m in enumerate(mods, start=1):
+        w = f"modules[{i}]"
+        _unknown(m, _MODULE, w)
+        for k in ("L", "l", "legs"):
+            if k not in m:
+                raise ShrmError(f"{w}: missing key {k!r}")
+        mode = m.get("mode")
+        if mode is not None and (isinstance(mode, bool) or not isinstance(mode, int) or mode < 0):
+            raise ShrmError(f"{w}.mode: expected a non-negative integer index, got {mode!r}")
+        if mode is not None and "pose_hint" in m:
+            raise ShrmError(f"{w}: give either 'mode' or 'pose_hint', not both")
+        out.append(ModuleConfig(
+            L=_number(m["L"], f"{w}.L", positive=True),
+            l=_number(m["l"], f"{w}.l", positive=True),
+            legs=_vector(m["legs"], f"{w}.legs", positive=True),
+            rates=_vector(m.get("rates", [0.0, 0.0, 0.0]), f"{w}.rates"),
+            mode=mode,
+            pose_hint=_vector(m["pose_hint"], f"{w}.pose_hint") if "pose_hint" in m else None,
+            material=_material(m.get("material", {}), material, f"{w}.material"),
+        ))
+    return ArmConfig(modules=tuple(out), twist_deg=twist, material=material, force=force,
+                     torque=torque, title=title)
+
+
+def load_config(path):
+    """Read and validate a TOML config file."""
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except FileNotFoundError:
+        raise ShrmError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ShrmError(f"{path}: invalid TOML: {e}") from None
+    except OSError as e:
+        raise ShrmError(f"{path}: cannot read: {e.strerror}") from None
+    return parse_config(data, str(path))

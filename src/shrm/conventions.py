@@ -1,0 +1,111 @@
+"""Conventions used everywhere in shrm: frames, units, orderings and signs.
+
+This is the one place that states them; every other module refers here.
+
+Units
+    SI throughout: metres, seconds, newtons, pascals, radians.  Degrees appear only in
+    human-readable tables (``shrm solve`` without ``--json``) and in the config key
+    ``twist_deg``.
+
+Module geometry (Hu et al. 2015, Sec. 2.1-2.2, Eqs. 2a-2b)
+    Module i has a base triangle with circumradius ``L`` and a platform triangle with
+    circumradius ``l``, vertex 2 on +Y in both::
+
+        A_1 = ( sqrt(3) L/2, -L/2, 0),  A_2 = (0, L, 0),  A_3 = (-sqrt(3) L/2, -L/2, 0)
+        B_1 = ( sqrt(3) l/2, -l/2, 0),  B_2 = (0, l, 0),  B_3 = (-sqrt(3) l/2, -l/2, 0)
+
+    A_j in the base frame m_i0 (origin O_i, the base centre), B_j in the platform frame m_i1
+    (origin o_i, the platform centre).  Legs 1 and 3 are UPS, leg 2 is RPS with its R axis
+    along X_i, the passive PS leg runs along Z_i with its S joint at o_i.
+
+Module pose
+    Three coordinates ``pose = (Z, beta, lambda)``: o_i = (0, 0, Z) in m_i0 and the platform
+    rotation ``R = Rx(beta) @ Ry(lambda)`` (paper Eq. 4d, alpha = 0).  Arrays of poses have
+    shape (..., 3) in that order.  Leg lengths ``legs = (r1, r2, r3)``, shape (..., 3), are the
+    distances |B_j - A_j| (Eq. 5).
+
+Arm
+    Module 1's base frame m_10 is the arm's base frame.  Module i >= 2 is fixed on module
+    i-1's platform with the same origin and rotated about z:  R(m_(i-1)1 <- m_i0) =
+    Rz(twist * (-1)**i), twist = 60 deg by default (Eq. 19).  A homogeneous transform
+    ``A2B`` (shape (..., 4, 4)) maps coordinates in frame A to frame B.
+
+Twists and wrenches
+    Twist  ``[v; omega]`` (6,): linear velocity of a named reference point first, then angular
+    velocity.  Module twists are of the platform relative to its base, v at o_i, both
+    expressed in m_i0.  End twists are of the terminal platform, v at o_n, in m_10.
+    Wrench ``[F; T]`` (6,): force first, then moment about the same reference point.  The
+    external load acts on the terminal platform at o_n, in m_10.
+    Small displacements (compliance, deformation) use the twist ordering [dp; dtheta].
+
+Leg and constraint forces (statics)
+    Active leg forces are tension-positive.  The three constraint forces of module i act
+    along X_i and Y_i through o_i (PS leg) and along X_i through B_i2 (RPS leg); each is
+    positive when the load pushes the constrained point toward +X_i, +Y_i, +X_i.  The paper's
+    Eq. (32b) uses the opposite sign (reactions on the platform).
+"""
+import numpy as np
+
+SQRT3 = np.sqrt(3.0)
+TWIST_DEG_DEFAULT = 60.0
+
+#: the paper's material (Sec. 5): Young's modulus, leg cross-section, bending stiffness,
+#: shear modulus and polar moment (the last two are used by the finite-element check only)
+MATERIAL_DEFAULT = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0, "G": 80e9, "J": 2.512e-7}
+
+#: order of the six per-module spring/force entries (paper Eq. 34)
+SPRING_NAMES = ("r1", "r2", "r3", "ps_x", "ps_y", "rps_x")
+
+
+def base_points(L):
+    """Base joint centres A_j in m_i0.  L: shape (...,) in m.  Returns shape (..., 3, 3) (j, xyz)."""
+    L = np.asarray(L, dtype=float)
+    unit = np.array([[SQRT3 / 2, -0.5, 0.0], [0.0, 1.0, 0.0], [-SQRT3 / 2, -0.5, 0.0]])
+    return L[..., None, None] * unit
+
+
+def platform_points(l):
+    """Platform joint centres B_j in m_i1.  l: shape (...,) in m.  Returns shape (..., 3, 3)."""
+    return base_points(l)
+
+
+def rot_x(a):
+    """Rotation about x by a (rad), shape (..., 3, 3)."""
+    a = np.asarray(a, dtype=float)
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2)
+
+
+def rot_y(a):
+    """Rotation about y by a (rad), shape (..., 3, 3)."""
+    a = np.asarray(a, dtype=float)
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+
+
+def rot_z(a):
+    """Rotation about z by a (rad), shape (..., 3, 3)."""
+    a = np.asarray(a, dtype=float)
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def platform_rotation(beta, lam):
+    """R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d), shape (..., 3, 3)."""
+    return rot_x(beta) @ rot_y(lam)
+
+
+def module_twist_angle(i, twist=np.deg2rad(TWIST_DEG_DEFAULT)):
+    """Angle (rad) of R(m_(i-1)1 <- m_i0) = Rz(angle) for module index i >= 2 (1-based, Eq. 19)."""
+    return twist * (-1.0) ** i
+
+
+def skew(v):
+    """Skew-symmetric matrix S(v) with S(v) @ c = v x c (paper Eq. 22).  v: (..., 3)."""
+    v = np.asarray(v, dtype=float)
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    o = np.zeros_like(x)
+    return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], -2)

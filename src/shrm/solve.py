@@ -1,0 +1,90 @@
+"""Solve a configured arm: every module's modes, the working modes, arm FK, velocity, statics.
+
+This is the engine behind ``shrm solve``; it returns plain arrays in an :class:`ArmSolution`
+that the report and the verification engines read.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .arm import arm_fk
+from .errors import ShrmError
+from .module_fk import module_modes
+from .stiffness import arm_statics
+from .velocity import arm_velocity
+from .working_mode import choose_mode, continuation
+
+
+@dataclass(frozen=True)
+class ModuleSolution:
+    index: int            # 1-based module number
+    roots: np.ndarray     # (24,) complex, m
+    modes: np.ndarray     # (m, 3) real assembly modes sorted by Z
+    residuals: np.ndarray  # (m,) m
+    working_index: int    # index into modes
+    how: str              # "continuation" | "pose_hint" | "index"
+    info: dict
+
+    @property
+    def working(self):
+        return self.modes[self.working_index]
+
+
+@dataclass(frozen=True)
+class ArmSolution:
+    config: object
+    modules: tuple
+    poses: np.ndarray        # (n, 3) working poses
+    frames: object           # ArmFrames
+    velocity: object         # ArmVelocity
+    statics: object          # ArmStatics
+
+    @property
+    def L(self):
+        return np.array([m.L for m in self.config.modules])
+
+    @property
+    def l(self):
+        return np.array([m.l for m in self.config.modules])
+
+    @property
+    def legs(self):
+        return np.array([m.legs for m in self.config.modules])
+
+
+def solve_module(m, index, tol=1e-10):
+    """Modes and working mode of one configured module (1-based ``index`` for messages)."""
+    where = f"module {index}"
+    roots, modes, resid = module_modes(m.L, m.l, m.legs, tol, where=where)
+    if m.mode is not None:
+        k, _ = choose_mode(modes, m.L, how="index", index=m.mode, where=where)
+        how, info = "index", {}
+    elif m.pose_hint is not None:
+        k, _ = choose_mode(modes, m.L, how="pose_hint", pose=m.pose_hint, where=where)
+        how, info = "pose_hint", {"pose_hint": list(m.pose_hint)}
+    else:
+        pose, info = continuation(m.L, m.l, m.legs, tol=tol, where=where)
+        k, _ = choose_mode(modes, m.L, how="continuation", pose=pose, where=where)
+        how = "continuation"
+    return ModuleSolution(index=index, roots=roots, modes=modes, residuals=resid, working_index=k,
+                          how=how, info=info)
+
+
+def solve_arm(cfg, tol=1e-10, progress=None):
+    """Solve every module and the whole arm for an :class:`~shrm.config.ArmConfig`."""
+    mods = []
+    for i, m in enumerate(cfg.modules, start=1):
+        mods.append(solve_module(m, i, tol))
+        if progress is not None:
+            progress(i, cfg.n)
+    poses = np.array([ms.working for ms in mods])
+    twist = np.deg2rad(cfg.twist_deg)
+    frames = arm_fk(poses, twist)
+    L = np.array([m.L for m in cfg.modules])
+    l = np.array([m.l for m in cfg.modules])
+    legs = np.array([m.legs for m in cfg.modules])
+    rates = np.array([m.rates for m in cfg.modules])
+    vel = arm_velocity(L, l, poses, rates, twist)
+    mat = {k: np.array([m.material[k] for m in cfg.modules]) for k in ("E", "S", "EI")}
+    st = arm_statics(L, l, legs, poses, np.array(cfg.wrench), twist, **mat)
+    return ArmSolution(config=cfg, modules=tuple(mods), poses=poses, frames=frames, velocity=vel, statics=st)
