@@ -1,0 +1,68 @@
+"""Command-line interface: ``shrm solve|verify|export-mjcf|plot|view CONFIG``.
+
+Errors print one line on stderr and exit with code 2 (no traceback).
+"""
+import argparse
+import importlib
+import json
+import sys
+
+from .errors import MissingExtraError, ShrmError
+
+#: modules that add sub-commands; each has ``add_subcommands(subparsers)`` and imports its
+#: heavy dependencies lazily, inside the handlers
+PLUGINS = ("shrm.verify.cli", "shrm.viz.cli")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"shrm: error: {message}\n")
+
+
+def _cmd_solve(args):
+    from .config import load_config
+    from .progress import Progress
+    from .report import solution_to_json, solution_to_text
+    from .solve import solve_arm
+
+    cfg = load_config(args.config)
+    bar = Progress("solve", enabled=None if not args.json else False)
+    sol = solve_arm(cfg, tol=args.tol, progress=bar if cfg.n > 50 else None)
+    bar.close()
+    if args.json:
+        json.dump(solution_to_json(sol), sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(solution_to_text(sol))
+    return 0
+
+
+def build_parser():
+    p = _Parser(prog="shrm", description="Kinematics and stiffness of n(2-UPS/PS+RPS) arms")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    s = sub.add_parser("solve", help="solve every module and the arm; print tables or --json")
+    s.add_argument("config", help="TOML config file")
+    s.add_argument("--json", action="store_true", help="print one JSON document")
+    s.add_argument("--tol", type=float, default=1e-10, help="leg residual bound for modes (m)")
+    s.set_defaults(func=_cmd_solve)
+    for name in PLUGINS:
+        try:
+            mod = importlib.import_module(name)
+        except ModuleNotFoundError as e:
+            if not name.startswith(str(e.name)):
+                raise
+            continue
+        mod.add_subcommands(sub)
+    return p
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ShrmError, MissingExtraError) as e:
+        print(f"shrm: error: {e}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        return 0

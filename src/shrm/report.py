@@ -1,0 +1,121 @@
+"""JSON document and human-readable tables of an :class:`~shrm.solve.ArmSolution`.
+
+JSON keys are a public interface (README.md): later versions add keys, never rename them.
+Angles are in radians in JSON; degrees appear only in the tables.
+"""
+import numpy as np
+
+SPRING_LABELS = ("r1", "r2", "r3", "PS-X", "PS-Y", "RPS-X")
+
+
+def _mode_dict(p, res=None):
+    d = {"Z": float(p[0]), "beta": float(p[1]), "lambda": float(p[2])}
+    if res is not None:
+        d["residual"] = float(res)
+    return d
+
+
+def solution_to_json(sol):
+    """The ``shrm solve --json`` document as a dict."""
+    cfg, st, vel = sol.config, sol.statics, sol.velocity
+    mods = []
+    for k, (mc, ms) in enumerate(zip(cfg.modules, sol.modules)):
+        working = _mode_dict(ms.working)
+        working["how"] = ms.how
+        working["index"] = int(ms.working_index)
+        working.update({key: v for key, v in ms.info.items()})
+        tw = vel.module_twists[k]
+        mods.append({
+            "index": ms.index, "L": mc.L, "l": mc.l, "legs": list(mc.legs), "rates": list(mc.rates),
+            "material": dict(mc.material),
+            "roots_Z": [[float(z.real), float(z.imag)] for z in ms.roots],
+            "assembly_modes": [_mode_dict(p, r) for p, r in zip(ms.modes, ms.residuals)],
+            "working": working,
+            "velocity": {"v": tw[:3].tolist(), "omega": tw[3:].tolist()},
+            "leg_forces": st.forces[k, :3].tolist(),
+            "constraint_forces": st.forces[k, 3:].tolist(),
+            "leg_deformations": st.deflections[k, :3].tolist(),
+            "constraint_deformations": st.deflections[k, 3:].tolist(),
+            "spring_stiffness": st.spring_stiffness[k].tolist(),
+            "jacobian_cond": float(st.cond[k]),
+        })
+    return {
+        "title": cfg.title,
+        "twist_deg": cfg.twist_deg,
+        "load": {"force": list(cfg.force), "torque": list(cfg.torque)},
+        "modules": mods,
+        "end": {
+            "position": sol.frames.end_position.tolist(),
+            "rotation": sol.frames.end_rotation.tolist(),
+            "velocity": vel.end_twist[:3].tolist(),
+            "angular_velocity": vel.end_twist[3:].tolist(),
+        },
+        "stiffness": st.stiffness.tolist(),
+        "compliance": st.compliance.tolist(),
+        "deformation": st.deformation.tolist(),
+        "units": "SI (m, s, N, Pa); angles in rad; twists [v; omega], wrenches [F; T] at o_n in the base frame",
+    }
+
+
+def _fmt_root(z):
+    if abs(z.imag) <= 1e-9 * max(1.0, abs(z)):
+        return f"{z.real: .6f}"
+    return f"{z.real: .6f}{z.imag:+.6f}i"
+
+
+def _table(headers, rows):
+    cols = [list(map(str, c)) for c in zip(headers, *rows)]
+    widths = [max(len(x) for x in c) for c in cols]
+    line = "  ".join(h.rjust(w) for h, w in zip(headers, widths))
+    out = [line, "  ".join("-" * w for w in widths)]
+    for r in rows:
+        out.append("  ".join(str(x).rjust(w) for x, w in zip(r, widths)))
+    return "\n".join(out)
+
+
+def solution_to_text(sol):
+    """Tables a person reads: roots, modes and working mode per module, then the arm."""
+    cfg, st, vel = sol.config, sol.statics, sol.velocity
+    out = []
+    if cfg.title:
+        out += [cfg.title, "=" * len(cfg.title), ""]
+    out.append(f"{cfg.n} modules, twist {cfg.twist_deg:g} deg; SI units, angles in deg in these tables")
+    for mc, ms in zip(cfg.modules, sol.modules):
+        out += ["", f"Module {ms.index}: L = {mc.L:g} m, l = {mc.l:g} m, legs = {list(mc.legs)} m",
+                "  24 roots Z (m) of the forward-kinematics polynomial:"]
+        roots = [_fmt_root(z) for z in ms.roots]
+        for i in range(0, 24, 4):
+            out.append("    " + "  ".join(f"{r:>22}" for r in roots[i:i + 4]))
+        rows = []
+        for j, (p, r) in enumerate(zip(ms.modes, ms.residuals)):
+            mark = "<- working" if j == ms.working_index else ""
+            rows.append((j, f"{p[0]:.6f}", f"{np.rad2deg(p[1]):.4f}", f"{np.rad2deg(p[2]):.4f}", f"{r:.1e}", mark))
+        out.append(f"  {len(ms.modes)} real assembly modes:")
+        out += ["    " + s for s in _table(("#", "Z (m)", "beta (deg)", "lambda (deg)", "residual (m)", ""), rows).splitlines()]
+        out.append(f"  working mode: #{ms.working_index} by {ms.how}")
+    p, R = sol.frames.end_position, sol.frames.end_rotation
+    out += ["", "Terminal platform (base frame m_10)",
+            f"  o_n = [{p[0]:.6f}, {p[1]:.6f}, {p[2]:.6f}] m",
+            "  R   = " + "\n        ".join("[" + ", ".join(f"{x: .6f}" for x in row) + "]" for row in R)]
+    v = vel.end_twist
+    out += ["", "Velocity (paper Sec. 3; leg rates from the config)",
+            f"  v_on  = [{v[0]:.6f}, {v[1]:.6f}, {v[2]:.6f}] m/s",
+            f"  omega = [{v[3]:.6f}, {v[4]:.6f}, {v[5]:.6f}] rad/s"]
+    rows = [(ms.index, *[f"{x:.6f}" for x in vel.module_twists[k]], f"{st.cond[k]:.3g}")
+            for k, ms in enumerate(sol.modules)]
+    out += ["  module twists (m_i0; m/s, rad/s):"]
+    out += ["    " + s for s in _table(("module", "vx", "vy", "vz", "wx", "wy", "wz", "cond J"), rows).splitlines()]
+    F = cfg.force + cfg.torque
+    out += ["", f"Statics under W = [{', '.join(f'{x:g}' for x in F)}] (N, N m) at o_n; tension positive (cf. Table III)"]
+    rows = [(ms.index, *[f"{x:.4f}" for x in st.forces[k]]) for k, ms in enumerate(sol.modules)]
+    out += ["    " + s for s in _table(("module", *(f"F {s} (N)" for s in SPRING_LABELS)), rows).splitlines()]
+    out += ["", "Spring deflections (cf. Table IV), m"]
+    rows = [(ms.index, *[f"{x:.4e}" for x in st.deflections[k]]) for k, ms in enumerate(sol.modules)]
+    out += ["    " + s for s in _table(("module", *(f"d {s}" for s in SPRING_LABELS)), rows).splitlines()]
+    d = st.deformation
+    out += ["", "End deformation C W (cf. Table V)",
+            f"  dp = [{d[0] * 1e3:.6f}, {d[1] * 1e3:.6f}, {d[2] * 1e3:.6f}] mm",
+            f"  dtheta = [{d[3]:.6e}, {d[4]:.6e}, {d[5]:.6e}] rad",
+            "", "Stiffness K at o_n, base frame ([translation; rotation]; N/m, N/rad, N m/m, N m/rad)"]
+    out += ["  " + " ".join(f"{x: .5e}" for x in row) for row in st.stiffness]
+    return "\n".join(out)
