@@ -10,7 +10,16 @@ class NoRealModeError(ShrmError):
 
 
 class SingularityError(ShrmError):
-    """A singular configuration was met where a regular one is needed."""
+    """A singular configuration was met where a regular one is needed.
+
+    ``fraction`` (0..1, where along a path) and ``sigma_min`` (smallest singular value met)
+    are set when known, else None.
+    """
+
+    def __init__(self, message, fraction=None, sigma_min=None):
+        super().__init__(message)
+        self.fraction = fraction
+        self.sigma_min = sigma_min
 
 
 class MissingExtraError(ImportError):

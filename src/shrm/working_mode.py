@@ -59,17 +59,15 @@ def continuation(L, l, legs, *, n_steps=64, tol=1e-10, sing_tol=1e-6, max_halvin
         smin, det = _sigma_min(L, l, xn) if ok else (0.0, 0.0)
         if ok and (smin < sing_tol or np.sign(det) != np.sign(det0)):
             ok = False
-            if ds < 1e-6:
-                raise SingularityError(
-                    f"{where}: the path from the home pose meets a singularity at "
-                    f"{100 * (s + ds):.4g}% of the way to legs {legs.tolist()} m (smallest singular "
-                    f"value {smin:.2g}); choose the mode with 'mode' or 'pose_hint'")
         if not ok:
             halvings += 1
             if halvings > max_halvings or ds < 1e-9:
+                s_here, _ = _sigma_min(L, l, x)
                 raise SingularityError(
-                    f"{where}: continuation from the home pose failed at {100 * s:.4g}% of the way "
-                    f"to legs {legs.tolist()} m (near-singular path); choose 'mode' or 'pose_hint'")
+                    f"{where}: the path from the home pose to legs {legs.tolist()} m meets a singularity "
+                    f"at {100 * s:.4g}% of the way (smallest singular value of the leg Jacobian "
+                    f"{s_here:.2g}); choose the mode with 'mode' or 'pose_hint'",
+                    fraction=s, sigma_min=float(s_here))
             ds *= 0.5
             continue
         x, s = xn, s + ds

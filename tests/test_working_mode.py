@@ -1,0 +1,63 @@
+"""Working mode: continuation from home, pose hint, index; singular paths are reported."""
+import numpy as np
+import pytest
+
+from conftest import EXAMPLES
+from shrm import load_config, module_ik, solve_arm
+from shrm.errors import ShrmError, SingularityError
+from shrm.module_fk import module_modes
+from shrm.working_mode import choose_mode, continuation, home_pose
+
+
+def test_home_pose_is_a_mode_and_continuation_stays_there():
+    L, l = 1.0, 0.8
+    x, legs = home_pose(L, l, [1.1, 1.2, 1.3])
+    np.testing.assert_allclose(module_ik(L, l, x), legs, atol=1e-14)
+    pose, info = continuation(L, l, legs)
+    np.testing.assert_allclose(pose, x, atol=1e-12)
+
+
+def test_continuation_follows_the_branch_through_a_pose_path():
+    # a path of poses from home; its leg lengths' straight segment ends on the same branch
+    L, l = 1.0, 0.8
+    target = np.array([1.05, 0.25, -0.3])
+    legs = module_ik(L, l, target)
+    pose, info = continuation(L, l, legs)
+    np.testing.assert_allclose(pose, target, atol=1e-9)
+    assert info["sigma_min"] > 0.1
+
+
+def test_paper_example_working_modes():
+    sol = solve_arm(load_config(EXAMPLES / "paper.toml"))
+    for ms in sol.modules:
+        assert ms.how == "continuation"
+        Z, b, lam = ms.working
+        assert Z > 0 and abs(b) < np.deg2rad(30) and abs(lam) < np.deg2rad(30)
+        # it is the mode reached from home: the largest-Z mode of these modules
+        assert ms.working_index == len(ms.modes) - 1
+
+
+def test_singular_path_is_reported():
+    # r_bar <= |L - l|: no home pose
+    with pytest.raises(ShrmError, match="home pose"):
+        continuation(1.0, 0.2, [0.5, 0.5, 0.5])
+    # legs found by a random search (seed 3, L = 1, l = 0.8) whose straight path from home
+    # folds: the home branch turns back at 73 % of the way, where the leg Jacobian is singular
+    L, l, legs = 1.0, 0.8, [1.6599155144732247, 0.5455190114937067, 1.5604476434834353]
+    with pytest.raises(SingularityError, match="module 2") as e:
+        continuation(L, l, legs, where="module 2")
+    assert 0.5 < e.value.fraction < 0.9 and e.value.sigma_min < 1e-3
+    # independent witness: the modes at these legs exist (4 of them), the path is the problem
+    _, modes, _ = module_modes(L, l, legs)
+    assert len(modes) == 4
+
+
+def test_hint_and_index():
+    L, l, legs = 1.1, 0.9, [1.1, 1.3, 1.4]
+    _, modes, _ = module_modes(L, l, legs)
+    k, m = choose_mode(modes, L, how="pose_hint", pose=modes[2] + 0.01)
+    assert k == 2
+    k, m = choose_mode(modes, L, how="index", index=0)
+    np.testing.assert_array_equal(m, modes[0])
+    with pytest.raises(ShrmError, match="out of range"):
+        choose_mode(modes, L, how="index", index=len(modes))
