@@ -66,7 +66,8 @@ def test_cli_solve_json_document():
     assert len(m["roots_Z"]) == 24 and all(len(z) == 2 for z in m["roots_Z"])
     zs = [a["Z"] for a in m["assembly_modes"]]
     assert zs == sorted(zs)
-    assert set(m["assembly_modes"][0]) == {"Z", "beta", "lambda", "residual"}
+    assert set(m["assembly_modes"][0]) >= {"Z", "beta", "lambda", "residual", "sigma_min"}
+    assert len(m["platform_frame"]) == 4 and len(m["base_frame"]) == 4
     assert m["working"]["how"] == "continuation"
     assert set(doc["end"]) >= {"position", "rotation", "velocity", "angular_velocity"}
     assert len(doc["stiffness"]) == 6 and len(doc["compliance"]) == 6 and len(doc["deformation"]) == 6

@@ -5,6 +5,8 @@ Angles are in radians in JSON; degrees appear only in the tables.
 """
 import numpy as np
 
+from .module_ik import leg_jacobian
+
 SPRING_LABELS = ("r1", "r2", "r3", "PS-X", "PS-Y", "RPS-X")
 
 
@@ -15,11 +17,22 @@ def _mode_dict(p, res=None):
     return d
 
 
+def mode_sigma_min(L, l, modes):
+    """Smallest singular value of the leg Jacobian d r / d(Z, beta, lambda) (lengths over L) of
+    each mode, shape (m,): near 0 means the mode is near a singularity (two branches meet)."""
+    modes = np.asarray(modes, float).reshape(-1, 3)
+    if len(modes) == 0:
+        return np.zeros(0)
+    J = leg_jacobian(L, l, modes) * np.array([1.0, 1.0 / L, 1.0 / L])
+    return np.linalg.svd(J, compute_uv=False)[..., -1]
+
+
 def solution_to_json(sol):
     """The ``shrm solve --json`` document as a dict."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
     mods = []
     for k, (mc, ms) in enumerate(zip(cfg.modules, sol.modules)):
+        smin = mode_sigma_min(mc.L, mc.l, ms.modes)
         working = _mode_dict(ms.working)
         working["how"] = ms.how
         working["index"] = int(ms.working_index)
@@ -29,7 +42,8 @@ def solution_to_json(sol):
             "index": ms.index, "L": mc.L, "l": mc.l, "legs": list(mc.legs), "rates": list(mc.rates),
             "material": dict(mc.material),
             "roots_Z": [[float(z.real), float(z.imag)] for z in ms.roots],
-            "assembly_modes": [_mode_dict(p, r) for p, r in zip(ms.modes, ms.residuals)],
+            "assembly_modes": [dict(_mode_dict(p, r), sigma_min=float(sv))
+                               for p, r, sv in zip(ms.modes, ms.residuals, smin)],
             "working": working,
             "velocity": {"v": tw[:3].tolist(), "omega": tw[3:].tolist()},
             "leg_forces": st.forces[k, :3].tolist(),
@@ -38,6 +52,8 @@ def solution_to_json(sol):
             "constraint_deformations": st.deflections[k, 3:].tolist(),
             "spring_stiffness": st.spring_stiffness[k].tolist(),
             "jacobian_cond": float(st.cond[k]),
+            "base_frame": sol.frames.base2world[k].tolist(),
+            "platform_frame": sol.frames.platform2world[k].tolist(),
         })
     return {
         "title": cfg.title,
@@ -87,11 +103,16 @@ def solution_to_text(sol):
         for i in range(0, 24, 4):
             out.append("    " + "  ".join(f"{r:>22}" for r in roots[i:i + 4]))
         rows = []
-        for j, (p, r) in enumerate(zip(ms.modes, ms.residuals)):
+        smin = mode_sigma_min(mc.L, mc.l, ms.modes)
+        for j, (p, r, sv) in enumerate(zip(ms.modes, ms.residuals, smin)):
             mark = "<- working" if j == ms.working_index else ""
-            rows.append((j, f"{p[0]:.6f}", f"{np.rad2deg(p[1]):.4f}", f"{np.rad2deg(p[2]):.4f}", f"{r:.1e}", mark))
+            if sv < 1e-6:
+                mark = (mark + " (near-singular)").strip()
+            rows.append((j, f"{p[0]:.6f}", f"{np.rad2deg(p[1]):.4f}", f"{np.rad2deg(p[2]):.4f}", f"{r:.1e}",
+                         f"{sv:.3g}", mark))
         out.append(f"  {len(ms.modes)} real assembly modes:")
-        out += ["    " + s for s in _table(("#", "Z (m)", "beta (deg)", "lambda (deg)", "residual (m)", ""), rows).splitlines()]
+        out += ["    " + s for s in _table(("#", "Z (m)", "beta (deg)", "lambda (deg)", "residual (m)",
+                                              "sigma_min", ""), rows).splitlines()]
         out.append(f"  working mode: #{ms.working_index} by {ms.how}")
     p, R = sol.frames.end_position, sol.frames.end_rotation
     out += ["", "Terminal platform (base frame m_10)",
