@@ -22,6 +22,13 @@ PAPER_TABLE_III = [
     [85.5020, -11.7935, -9.5606, 21.7679, 10.6394, -16.0225],
     [19.7716, 17.8153, 17.3832, 3.5481, 35.7170, 0.4395],
 ]
+# Table IV as printed: dr in 1e-7 m, dd_1 in 1e-5 m, dd_2 and dd_3 in 1e-3 m
+PAPER_TABLE_IV = [
+    [2.9725e-7, -2.8004e-7, 1.8826e-7, 29.9764e-5, 6.1837e-3, -23.4865e-3],
+    [1.1258e-7, 1.7276e-7, 3.1245e-7, 16.5672e-5, 0.4139e-3, -10.4139e-3],
+    [2.9013e-7, -0.4895e-7, -0.4327e-7, 3.2887e-5, 1.6074e-3, -2.6824e-3],
+    [0.5966e-7, 0.6722e-7, -0.7214e-7, 0.3978e-5, 4.0045e-3, 0.0553e-3],
+]
 PAPER_TABLE_V_FE_MM = [-4.12, 22.25, 2.93]
 PAPER_TABLE_V_ANALYTIC_MM = [-3.8, 25.9, 2.5]
 PAPER_DELTA_RHO = [-0.0038, 0.0259, 0.0025, 0.0033, -0.0008, 0.0169]  # printed "mm" and rad
@@ -85,6 +92,7 @@ def main():
     out.append("|---|---|---|---|---|---|---|")
     for k in range(cfg.n):
         out.append(f"| {k + 1} | " + " | ".join(f"{x:.4e}" for x in st.deflections[k]) + " |")
+        out.append(f"| paper {k + 1} | " + " | ".join(f"{x:.4e}" for x in PAPER_TABLE_IV[k]) + " |")
     d = st.deformation
     out.append("\n### Table V analogue: end deformation C W\n")
     out.append("| component | shrm | paper analytic | paper FE |")
@@ -93,6 +101,8 @@ def main():
         out.append(f"| {name} | {d[i] * 1e3:.4f} | {PAPER_TABLE_V_ANALYTIC_MM[i]} | {PAPER_TABLE_V_FE_MM[i]} |")
     for i, name in enumerate(("dtheta_x (rad)", "dtheta_y (rad)", "dtheta_z (rad)")):
         out.append(f"| {name} | {d[3 + i]:.4e} | {PAPER_DELTA_RHO[3 + i]} | - |")
+    out.append("\nThe paper's rotations are printed in rad; its translations as \"mm\" with values a thousandth "
+               "of Table V's.")
     K = st.stiffness
     out.append("\n### Stiffness K at o_4 (base frame; N/m, N/rad, N m/m, N m/rad)\n")
     out.append("```")

@@ -145,3 +145,22 @@ def test_tracking(rng):
     # a start far away on another branch is flagged, not silently accepted
     far = module_fk_track(L[:1], l[:1], legs[:1], -p[:1])
     assert not far.converged[0] or np.allclose(far.poses, -p[:1], atol=0.2)
+
+
+def test_double_root_at_a_singular_pose():
+    # a pose where det of the leg Jacobian vanishes (found by bracketing det along Z): two
+    # assembly modes merge, the polynomial has a double root there, and shrm reports it once
+    from scipy.optimize import brentq
+
+    L, l, b, lam = 1.0, 0.8, 0.3, 0.4
+    det = lambda Z: np.linalg.det(leg_jacobian(L, l, np.array([Z, b, lam])))
+    Z0 = brentq(det, 0.3, 0.7, xtol=1e-15)
+    p = np.array([Z0, b, lam])
+    legs = module_ik(L, l, p)
+    res = module_fk_all(L, l, legs)
+    near = np.abs(res.roots - Z0) < 1e-5
+    assert near.sum() == 2  # double root
+    modes, resid = res.modes()
+    d = _wrapdist(modes, p[None, :], L)
+    assert d.min() < 1e-7 and np.sort(d)[1] > 1e-3  # found, and only once
+    assert np.all(resid <= 1e-10)
