@@ -1,0 +1,23 @@
+"""Pictures of an arm: static figures (matplotlib) and an offline interactive viewer (plotly).
+
+The geometry (:mod:`.geometry`) and the leg-length path (:mod:`.path`) are plain numpy and
+import nothing optional.  The drawing modules import matplotlib or plotly inside their
+functions, so ``import shrm`` and ``import shrm.viz`` never load them; a missing package
+raises :class:`~shrm.errors.MissingExtraError` naming the ``plot`` extra.
+
+- :func:`.geometry.arm_geometry` -- joint centres of every module in the base frame m_10
+- :func:`.path.working_path` -- module poses along a leg-length path from the home pose
+- :func:`.ellipsoid.deflection_ellipsoid` -- the translational compliance ellipsoid at o_n
+- :func:`.arm_figure.plot_arm`, :func:`.arm_figure.plot_modes` -- 3D pictures (matplotlib)
+- :func:`.bars_figure.plot_bars` -- leg and constraint forces and deformations (matplotlib)
+- :func:`.viewer.viewer_figure`, :func:`.viewer.write_viewer` -- the HTML viewer (plotly)
+- :mod:`.browser` -- headless Chromium: screenshot and DOM of a viewer file
+
+Frames and units: :mod:`shrm.conventions` (SI; axes are labelled in m).
+"""
+from .ellipsoid import DeflectionEllipsoid, deflection_ellipsoid
+from .geometry import ArmGeometry, arm_geometry, module_geometry
+from .path import LegPath, working_path
+
+__all__ = ["ArmGeometry", "DeflectionEllipsoid", "LegPath", "arm_geometry", "deflection_ellipsoid",
+           "module_geometry", "working_path"]

@@ -1,0 +1,69 @@
+"""Bar charts of the statics (matplotlib): the paper's Tables III-IV as a picture.
+
+Per module: active leg forces F_r1..3 and constraint forces F_p1..3 (N, tension positive,
+signs as in :mod:`shrm.conventions`), and the spring deformations dr_1..3 and dd_1..3 (m), from
+:func:`shrm.stiffness.arm_statics` under the config's load at o_n.
+"""
+import numpy as np
+
+from ._deps import new_figure
+
+#: panel title, slice of the six spring entries (order of shrm.conventions.SPRING_NAMES), bar
+#: labels, y label, source field
+PANELS = (
+    ("active leg forces (tension +), cf. Table III", slice(0, 3), ("F_r1 (UPS)", "F_r2 (RPS)", "F_r3 (UPS)"),
+     "force (N)", "forces"),
+    ("constraint forces, cf. Table III", slice(3, 6), ("F_p1 (PS, X_i)", "F_p2 (PS, Y_i)", "F_p3 (RPS, X_i)"),
+     "force (N)", "forces"),
+    ("axial leg deformations, cf. Table IV", slice(0, 3), ("dr_1", "dr_2", "dr_3"), "deformation (m)",
+     "deflections"),
+    ("constraint-leg bending deflections, cf. Table IV", slice(3, 6), ("dd_1 (PS, X_i)", "dd_2 (PS, Y_i)",
+     "dd_3 (RPS, X_i)"), "deflection (m)", "deflections"),
+)
+BAR_COLORS = ("#1b9e77", "#d95f02", "#7570b3")
+
+
+def plot_bars(sol, *, figsize=None):
+    """Per-module forces and deformations of an :class:`~shrm.solve.ArmSolution`: four panels,
+    2 x 2 (up to 12 modules) or stacked (more modules); figsize (w, h) in inches overrides.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    cfg, st = sol.config, sol.statics
+    n = cfg.n
+    wide = n > 12  # one panel per row, so that many modules still fit
+    if figsize is None:
+        figsize = (min(16.0, max(8.0, 4.0 + 0.25 * n)), 11.0) if wide else (8.0, 7.0)
+    fig = new_figure(figsize=figsize)
+    axes = fig.subplots(4, 1) if wide else fig.subplots(2, 2)
+    x = np.arange(1, n + 1)
+    w = 0.8 / 3
+    for ax, (title, sl, labels, ylabel, field) in zip(axes.ravel(), PANELS):
+        vals = getattr(st, field)[:, sl]
+        for j in range(3):
+            ax.bar(x + (j - 1) * w, vals[:, j], width=w, color=BAR_COLORS[j], label=labels[j])
+        ax.axhline(0.0, color="black", lw=0.6)
+        lo, hi = min(0.0, float(vals.min())), max(0.0, float(vals.max()))
+        ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.3 * (hi - lo) + 1e-300)  # headroom for the legend
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel(ylabel, fontsize=8)
+        ax.set_xlabel("module i", fontsize=8)
+        step = max(1, n // 20)
+        ax.set_xticks(x[::step])
+        ax.tick_params(labelsize=7)
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3), useMathText=True)
+        ax.yaxis.get_offset_text().set_fontsize(7)
+        ax.legend(fontsize=7, ncol=3, loc="upper center", framealpha=0.8, columnspacing=0.8,
+                  handlelength=1.2, handletextpad=0.4)
+        ax.grid(axis="y", lw=0.3, alpha=0.6)
+    F = ", ".join(f"{v:g}" for v in cfg.force)
+    T = ", ".join(f"{v:g}" for v in cfg.torque)
+    fig.suptitle(f"{cfg.title or f'{n}-module arm'}\nstatics under F = [{F}] N, T = [{T}] N m at o_{n} "
+                 f"(base frame m_10)", fontsize=10)
+    if wide:
+        fig.subplots_adjust(left=0.07, right=0.98, bottom=0.05, top=0.91, hspace=0.5)
+    else:
+        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.07, top=0.88, wspace=0.25, hspace=0.4)
+    return fig

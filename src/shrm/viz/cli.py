@@ -1,0 +1,114 @@
+"""Sub-commands ``shrm plot`` and ``shrm view`` (plugin of :mod:`shrm.cli`).
+
+matplotlib and plotly are imported inside the handlers only; a missing one raises
+:class:`~shrm.errors.MissingExtraError` (exit 2 with one line naming ``pip install 'shrm[plot]'``).
+"""
+from pathlib import Path
+
+from ..errors import ShrmError
+
+IMAGE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def add_subcommands(subparsers):
+    p = subparsers.add_parser(
+        "plot", help="static figure: the arm in 3D, the modes of one module, or bar charts of the statics")
+    p.add_argument("config", help="TOML config file")
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .pdf or .svg)")
+    p.add_argument("--kind", choices=("arm", "bars"), default="arm",
+                   help="arm: 3D picture (default); bars: leg and constraint forces and deformations")
+    p.add_argument("--modes", type=int, metavar="MODULE",
+                   help="draw every real assembly mode of module MODULE (1-based) side by side")
+    p.add_argument("--ellipsoid", action="store_true",
+                   help="add the translational deflection ellipsoid at o_n under the config's load")
+    p.add_argument("--frames", action="store_true", help="draw the module frames m_i0 (and m_n1)")
+    p.add_argument("--dpi", type=float, default=100.0, help="resolution of raster images (default 100)")
+    p.add_argument("--tol", type=float, default=1e-10, help="leg residual bound for modes (m)")
+    p.set_defaults(func=cmd_plot)
+
+    v = subparsers.add_parser("view", help="offline interactive 3D viewer: one self-contained HTML file")
+    v.add_argument("config", help="TOML config file")
+    v.add_argument("-o", "--output", required=True, metavar="FILE.html", help="HTML file to write")
+    v.add_argument("--steps", type=int, default=40,
+                   help="intervals of the leg path from the home lengths to the config's (default 40; "
+                        "0: no slider)")
+    v.add_argument("--screenshot", metavar="PNG",
+                   help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
+    v.add_argument("--tol", type=float, default=1e-10, help="leg residual bound for modes (m)")
+    v.set_defaults(func=cmd_view)
+
+
+def _solve(args, label):
+    from ..config import load_config
+    from ..progress import Progress
+    from ..solve import solve_arm
+
+    cfg = load_config(args.config)
+    bar = Progress(label)
+    sol = solve_arm(cfg, tol=args.tol, progress=bar if cfg.n > 50 else None)
+    bar.close()
+    return sol
+
+
+def _check_parent(path):
+    parent = Path(path).resolve().parent
+    if not parent.is_dir():
+        raise ShrmError(f"{path}: directory {parent} does not exist")
+
+
+def cmd_plot(args):
+    suffix = Path(args.output).suffix.lower()
+    if suffix not in IMAGE_SUFFIXES:
+        raise ShrmError(f"{args.output}: unknown image type {suffix or '(none)'!r} "
+                        f"(use {', '.join(IMAGE_SUFFIXES)})")
+    if args.kind == "bars" and (args.modes is not None or args.ellipsoid or args.frames):
+        raise ShrmError("--kind bars takes none of --modes, --ellipsoid, --frames")
+    if args.modes is not None and args.ellipsoid:
+        raise ShrmError("--ellipsoid belongs to the arm picture, not to --modes")
+    if not args.dpi > 0:
+        raise ShrmError(f"--dpi must be positive, got {args.dpi:g}")
+    _check_parent(args.output)
+    # import the plotting package before solving: a missing extra is reported at once
+    from ._deps import require
+    require("matplotlib")
+    sol = _solve(args, "plot")
+    if args.kind == "bars":
+        from .bars_figure import plot_bars
+        fig = plot_bars(sol)
+    elif args.modes is not None:
+        from .arm_figure import plot_modes
+        fig = plot_modes(sol, args.modes, frames=args.frames)
+    else:
+        from .arm_figure import plot_arm
+        fig = plot_arm(sol, frames=args.frames, ellipsoid=args.ellipsoid)
+    try:
+        fig.savefig(args.output, dpi=args.dpi)
+    except OSError as e:
+        raise ShrmError(f"{args.output}: cannot write: {e.strerror}") from None
+    return 0
+
+
+def cmd_view(args):
+    from ..progress import Progress
+
+    suffix = Path(args.output).suffix.lower()
+    if suffix not in (".html", ".htm"):
+        raise ShrmError(f"{args.output}: the viewer is an HTML file (.html), got {suffix or '(none)'!r}")
+    if args.steps < 0:
+        raise ShrmError(f"--steps must be >= 0, got {args.steps}")
+    if args.screenshot and Path(args.screenshot).suffix.lower() != ".png":
+        raise ShrmError(f"--screenshot {args.screenshot}: must be a .png file")
+    _check_parent(args.output)
+    if args.screenshot:
+        _check_parent(args.screenshot)
+    from ._deps import require
+    require("plotly")
+    sol = _solve(args, "view")
+    from .viewer import write_viewer
+    bar = Progress("leg path")
+    write_viewer(sol, args.output, steps=args.steps, progress=bar)
+    bar.close()
+    if args.screenshot:
+        from .browser import screenshot
+        screenshot(args.output, args.screenshot)
+    return 0

@@ -1,0 +1,236 @@
+"""The offline interactive viewer: one self-contained HTML file (plotly, all JavaScript inlined).
+
+A rotatable 3D model of the arm in m_10 (m) with hover text on every module's platform centre
+o_i (its pose (Z, beta, lambda) and leg lengths) and on every leg, and a slider (with play and
+pause buttons) over the leg-length path of :func:`shrm.viz.path.working_path`, from the home
+lengths (s = 0) to the config's lengths (s = 1) along the working branch.
+
+The page carries two attributes on ``<html>`` for automated checks (tests/test_viz_browser.py):
+``data-shrm-errors`` (a JSON list of uncaught errors, rejected promises and console.error
+messages, recorded from the first script on) and ``data-shrm-status`` ("drawn" once plotly has
+drawn the plot, with the number of WebGL canvases in ``data-shrm-gl-canvases``).
+"""
+import html as _html
+import json
+
+import numpy as np
+
+from ..errors import ShrmError
+from ._deps import require
+from .geometry import LEG_TYPES, arm_geometry
+from .path import working_path
+from .style import BASE_COLOR, END_COLOR, LEG_STYLE, PLATFORM_COLOR
+
+DIV_ID = "shrm-viewer"
+
+#: first script of the page: record every JavaScript error into <html data-shrm-errors>
+ERROR_HOOK = """<script>
+(function () {
+  var errs = [];
+  function rec(msg) {
+    errs.push(String(msg));
+    document.documentElement.setAttribute("data-shrm-errors", JSON.stringify(errs));
+  }
+  document.documentElement.setAttribute("data-shrm-errors", "[]");
+  window.addEventListener("error", function (e) {
+    rec("error: " + e.message + " at " + (e.filename || "?") + ":" + (e.lineno || 0));
+  });
+  window.addEventListener("unhandledrejection", function (e) {
+    rec("unhandled rejection: " + (e.reason && e.reason.stack ? e.reason.stack : e.reason));
+  });
+  var ce = console.error;
+  console.error = function () {
+    rec("console.error: " + Array.prototype.join.call(arguments, " "));
+    return ce.apply(console, arguments);
+  };
+})();
+</script>"""
+
+#: run by plotly after the plot is drawn ({plot_id} is the div id, __NAMES__ the frame names);
+#: a URL fragment "#frame=K" first moves the slider to path position K (0 = home lengths)
+POST_SCRIPT = """
+var gd = document.getElementById("{plot_id}");
+var names = __NAMES__;
+function shrmDone() {
+  var n = 0;
+  gd.querySelectorAll("canvas").forEach(function (c) {
+    var ok = false;
+    try { ok = !!(c.getContext("webgl") || c.getContext("experimental-webgl") || c.getContext("webgl2")); } catch (e) {}
+    if (ok) { n += 1; }
+  });
+  document.documentElement.setAttribute("data-shrm-gl-canvases", String(n));
+  document.documentElement.setAttribute("data-shrm-status", "drawn");
+}
+var m = /frame=(\\d+)/.exec(window.location.hash);
+if (m && names.length > 1) {
+  var k = Math.min(parseInt(m[1], 10), names.length - 1);
+  Plotly.animate(gd, [names[k]], {mode: "immediate", frame: {duration: 0, redraw: true},
+                                 transition: {duration: 0}})
+    .then(function () { return Plotly.relayout(gd, {"sliders[0].active": k}); })
+    .then(function () { document.documentElement.setAttribute("data-shrm-frame", String(k)); shrmDone(); });
+} else {
+  document.documentElement.setAttribute("data-shrm-frame", String(names.length - 1));
+  shrmDone();
+}
+"""
+
+
+def _polylines(segments):
+    """(k, m, 3) polylines -> x, y, z lists with None between polylines (plotly gaps)."""
+    xs, ys, zs = [], [], []
+    for seg in segments:
+        for p in seg:
+            xs.append(float(p[0]))
+            ys.append(float(p[1]))
+            zs.append(float(p[2]))
+        xs.append(None)
+        ys.append(None)
+        zs.append(None)
+    return xs, ys, zs
+
+
+def _module_text(k, pose, legs, o):
+    Z, b, lam = pose
+    return (f"<b>module {k + 1}</b><br>Z = {Z:.4f} m<br>β = {b:.4f} rad ({np.rad2deg(b):.2f}°)"
+            f"<br>λ = {lam:.4f} rad ({np.rad2deg(lam):.2f}°)"
+            f"<br>legs r = ({legs[0]:.4f}, {legs[1]:.4f}, {legs[2]:.4f}) m"
+            f"<br>o_{k + 1} = ({o[0]:.4f}, {o[1]:.4f}, {o[2]:.4f}) m")
+
+
+def frame_traces(g, legs, poses):
+    """Plotly Scatter3d trace dicts of one arm state (no batch axes), in a fixed order.
+
+    g : ArmGeometry with n modules; legs (n, 3) m; poses (n, 3).
+    """
+    n = g.base_joints.shape[0]
+    traces = []
+    for name, tri, color in (("base triangles", g.base_joints, BASE_COLOR),
+                             ("platform triangles", g.platform_joints, PLATFORM_COLOR)):
+        x, y, z = _polylines(np.concatenate([tri, tri[:, :1]], axis=1))  # closed triangles
+        traces.append(dict(type="scatter3d", mode="lines", name=name, x=x, y=y, z=z,
+                           line=dict(color=color, width=4), hoverinfo="skip"))
+    for kind in ("UPS", "RPS"):
+        js = [j for j, t in enumerate(LEG_TYPES) if t == kind]
+        segs, text = [], []
+        for k in range(n):
+            for j in js:
+                segs.append(np.stack([g.base_joints[k, j], g.platform_joints[k, j]]))
+                t = f"module {k + 1}, leg {j + 1} ({kind}): r = {legs[k, j]:.4f} m"
+                text += [t, t, None]
+        x, y, z = _polylines(segs)
+        st = LEG_STYLE[kind]
+        traces.append(dict(type="scatter3d", mode="lines", name=st["label"], x=x, y=y, z=z, text=text,
+                           hovertemplate="%{text}<extra></extra>",
+                           line=dict(color=st["color"], width=7, dash=st["dash"])))
+    segs = np.stack([g.base_centers, g.platform_centers], axis=1)
+    plen = np.linalg.norm(g.platform_centers - g.base_centers, axis=-1)
+    text = []
+    for k in range(n):
+        t = f"module {k + 1}, PS leg: |O_{k + 1} o_{k + 1}| = {plen[k]:.4f} m"
+        text += [t, t, None]
+    x, y, z = _polylines(segs)
+    st = LEG_STYLE["PS"]
+    traces.append(dict(type="scatter3d", mode="lines", name=st["label"], x=x, y=y, z=z, text=text,
+                       hovertemplate="%{text}<extra></extra>",
+                       line=dict(color=st["color"], width=3, dash=st["dash"])))
+    o = g.platform_centers
+    traces.append(dict(type="scatter3d", mode="markers", name="platform centres o_i (hover: pose, legs)",
+                       x=o[:, 0].tolist(), y=o[:, 1].tolist(), z=o[:, 2].tolist(),
+                       text=[_module_text(k, poses[k], legs[k], o[k]) for k in range(n)],
+                       hovertemplate="%{text}<extra></extra>",
+                       marker=dict(size=5, color=PLATFORM_COLOR, line=dict(color="black", width=1))))
+    e = o[-1]
+    traces.append(dict(type="scatter3d", mode="markers", name=f"end point o_{n}", x=[float(e[0])],
+                       y=[float(e[1])], z=[float(e[2])],
+                       text=[f"o_{n} = ({e[0]:.4f}, {e[1]:.4f}, {e[2]:.4f}) m"],
+                       hovertemplate="%{text}<extra></extra>", marker=dict(size=7, color=END_COLOR)))
+    return traces
+
+
+def viewer_figure(sol, *, steps=40, progress=None):
+    """The viewer as a plotly Figure for an :class:`~shrm.solve.ArmSolution`.
+
+    steps : int   leg-path intervals (steps + 1 slider positions); 0 draws the working state
+                  only, without a slider
+    """
+    go = require("plotly.graph_objects")
+    cfg = sol.config
+    twist = np.deg2rad(cfg.twist_deg)
+    if isinstance(steps, bool) or int(steps) != steps or steps < 0:
+        raise ShrmError(f"--steps must be a non-negative integer, got {steps!r}")
+    if steps:
+        backward = np.array([m.how != "continuation" for m in sol.modules])
+        path = working_path(sol.L, sol.l, sol.legs, sol.poses, backward, steps=int(steps),
+                            progress=progress)
+        s, legs, poses = path.s, path.legs, path.poses
+    else:
+        s, legs, poses = np.ones(1), sol.legs[None], sol.poses[None]
+    g = arm_geometry(sol.L, sol.l, poses, twist)  # batch over path frames
+    F = len(s)
+    frames = []
+    for f in range(F):
+        gf = type(g)(*(getattr(g, name)[f] for name in g.__dataclass_fields__))
+        frames.append(frame_traces(gf, legs[f], poses[f]))
+    pts = g.points.reshape(-1, 3)
+    lo, hi = pts.min(0), pts.max(0)
+    pad = 0.05 * float((hi - lo).max())
+    lo, hi = lo - pad, hi + pad
+    span = hi - lo
+    ratio = span / span.max()
+    scene = dict(
+        xaxis=dict(title=dict(text="x (m)"), range=[lo[0], hi[0]], autorange=False),
+        yaxis=dict(title=dict(text="y (m)"), range=[lo[1], hi[1]], autorange=False),
+        zaxis=dict(title=dict(text="z (m)"), range=[lo[2], hi[2]], autorange=False),
+        aspectmode="manual", aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
+        camera=dict(eye=dict(x=1.05, y=-1.3, z=0.4)),
+        domain=dict(x=[0.0, 1.0], y=[0.13 if steps else 0.0, 1.0]))
+    title = cfg.title or f"{cfg.n}-module arm"
+    layout = dict(title=dict(text=f"{_html.escape(title)}<br><sub>base frame m_10; drag to rotate, "
+                                  f"hover for poses and leg lengths</sub>", x=0.02),
+                  scene=scene, margin=dict(l=0, r=0, t=70, b=0), legend=dict(x=0.01, y=0.92),
+                  uirevision="shrm")
+    if F > 1:
+        names = [f"s={v:.3f}" for v in s]
+        anim = dict(mode="immediate", frame=dict(duration=0, redraw=True), transition=dict(duration=0))
+        layout["sliders"] = [dict(
+            active=F - 1, x=0.12, len=0.87, y=0.0, yanchor="bottom", pad=dict(t=10, b=10),
+            currentvalue=dict(prefix="leg path s = ", suffix="  (0: home lengths, 1: config legs)"),
+            steps=[dict(method="animate", label=f"{v:.2f}", args=[[nm], anim]) for v, nm in zip(s, names)])]
+        layout["updatemenus"] = [dict(
+            type="buttons", direction="left", x=0.01, y=0.0, xanchor="left", yanchor="bottom",
+            pad=dict(t=10, b=30),
+            buttons=[dict(label="▶", method="animate",
+                          args=[None, dict(mode="immediate", fromcurrent=False, frame=dict(duration=80, redraw=True),
+                                           transition=dict(duration=0))]),
+                     dict(label="❚❚", method="animate", args=[[None], anim])])]
+        fr = [go.Frame(name=nm, data=d) for nm, d in zip(names, frames)]
+    else:
+        fr = []
+    return go.Figure(data=frames[-1], layout=layout, frames=fr)
+
+
+def viewer_html(fig):
+    """Self-contained HTML text of a viewer figure (plotly.js inlined, no network access)."""
+    names = [f.name for f in fig.frames]
+    post = POST_SCRIPT.replace("__NAMES__", json.dumps(names))
+    text = fig.to_html(full_html=True, include_plotlyjs=True, div_id=DIV_ID, post_script=post,
+                       auto_play=False, default_height="100vh", default_width="100%",
+                       config={"displaylogo": False, "responsive": True})
+    if "<head>" not in text:
+        raise ShrmError("viewer: unexpected plotly HTML (no <head>); cannot add the error hook")
+    title = (fig.layout.title.text or "shrm viewer").split("<br>")[0]
+    text = text.replace("<head>", f"<head>\n{ERROR_HOOK}\n<title>{title}</title>", 1)
+    text = text.replace("<body>", '<body style="margin:0">', 1)
+    return text
+
+
+def write_viewer(sol, path, *, steps=40, progress=None):
+    """Write the viewer of ``sol`` to ``path`` (HTML).  Returns the number of slider positions."""
+    fig = viewer_figure(sol, steps=steps, progress=progress)
+    text = viewer_html(fig)
+    try:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+    except OSError as e:
+        raise ShrmError(f"{path}: cannot write: {e.strerror}") from None
+    return max(1, len(fig.frames))

@@ -1,0 +1,93 @@
+"""The offline viewer in a real browser: headless Chromium (WebGL on SwiftShader).
+
+Chromium is a system package (Debian: ``apt-get install chromium``); CI installs it, so a
+missing browser FAILS these tests rather than skipping them.  Each check opens the file
+written by ``shrm view`` and reads back what the page recorded on <html> (see
+shrm.viz.viewer): uncaught errors, rejected promises and console.error calls in
+``data-shrm-errors``, ``data-shrm-status="drawn"`` once plotly has drawn, and the number of
+canvases with a live WebGL context.  The screenshot must show the leg colours inside the 3D
+scene (drawn only by WebGL), and the home-pose frame ("#frame=0") must differ from the
+working pose.
+"""
+import html
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shrm.cli import main
+from shrm.viz import browser
+from shrm.viz.style import LEG_STYLE
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "examples" / "paper.toml"
+SIZE = (1000, 800)
+#: rows, cols of the screenshot inside the 3D scene (the arm stands in the middle; the legend
+#: is left of col 300, the slider below row 560 of the ~660 px tall viewport)
+SCENE = (slice(120, 540), slice(300, 720))
+
+
+def _hex(c):
+    return np.array([int(c[i:i + 2], 16) for i in (1, 3, 5)])
+
+
+@pytest.fixture(scope="module")
+def chromium():
+    exe = browser.find_chromium()
+    if exe is None:
+        pytest.fail("chromium is not installed (looked for " + ", ".join(browser.CANDIDATES) + "); "
+                    "install it: apt-get update && apt-get install -y chromium", pytrace=False)
+    return exe
+
+
+@pytest.fixture(scope="module")
+def viewer(tmp_path_factory):
+    out = tmp_path_factory.mktemp("view") / "arm.html"
+    assert main(["view", str(PAPER), "-o", str(out), "--steps", "20"]) == 0
+    return out
+
+
+def _page_state(dom):
+    tag = re.search(r"<html[^>]*>", dom)
+    assert tag, "no <html> tag in the DOM"
+    attrs = {k: html.unescape(v) for k, v in re.findall(r'([\w-]+)="([^"]*)"', tag.group(0))}
+    body = re.sub(r"<script\b.*?</script>", "", dom, flags=re.S | re.I)  # text outside scripts
+    return attrs, body
+
+
+def _leg_pixels(png):
+    from PIL import Image
+
+    with Image.open(png) as im:
+        a = np.asarray(im.convert("RGB")).astype(int)
+    assert a.shape[:2] == (SIZE[1], SIZE[0])
+    region = a[SCENE]
+    counts = {k: int((np.abs(region - _hex(LEG_STYLE[k]["color"])) <= 40).all(-1).sum()) for k in ("UPS", "RPS")}
+    return region, counts
+
+
+@pytest.mark.parametrize("fragment", ["", "frame=0"], ids=["working", "home"])
+def test_page_draws_without_javascript_errors(chromium, viewer, fragment):
+    dom = browser.dump_dom(viewer, size=SIZE, fragment=fragment, browser=chromium)
+    attrs, body = _page_state(dom)
+    errors = json.loads(attrs.get("data-shrm-errors", "null"))
+    assert errors == [], f"JavaScript errors: {errors}"
+    assert attrs.get("data-shrm-status") == "drawn", f"plot not drawn: {attrs}"
+    assert int(attrs.get("data-shrm-gl-canvases", "0")) >= 1, "no WebGL canvas: the 3D scene was not drawn"
+    assert attrs.get("data-shrm-frame") == ("0" if fragment else "20")
+    assert "WebGL is not supported" not in body
+
+
+def test_screenshot_shows_the_arm(chromium, viewer, tmp_path):
+    work = browser.screenshot(viewer, tmp_path / "work.png", size=SIZE, browser=chromium)
+    home = browser.screenshot(viewer, tmp_path / "home.png", size=SIZE, fragment="frame=0", browser=chromium)
+    rw, cw = _leg_pixels(work)
+    rh, ch = _leg_pixels(home)
+    # the leg colours appear in the scene only when WebGL drew the traces (a page without
+    # WebGL shows a grey box with a message there: 0 such pixels)
+    for counts in (cw, ch):
+        assert counts["UPS"] > 500 and counts["RPS"] > 200, f"3D scene not drawn: {counts}"
+    changed = (np.abs(rw - rh).sum(-1) > 60).mean()
+    assert changed > 0.02, f"the home-pose frame looks like the working pose ({changed:.3%} pixels differ)"
