@@ -8,8 +8,8 @@ Schema (SI units; see README.md "Config file")::
     E = 2.11e11                       # Pa
     S = 0.0013                        # m^2, leg cross-section
     EI = 26502.0                      # N m^2, bending stiffness of the constraint legs
-    G = 80e9                          # Pa, shear modulus (finite-element check only)
-    J = 2.512e-7                      # m^4, polar moment (finite-element check only)
+    G = 80e9                          # Pa, shear modulus    } accepted; no leg carries torsion
+    J = 2.512e-7                      # m^4, polar moment    } (S joints), so they change nothing
     [load]                            # optional, at o_n in the base frame m_10
     force = [fx, fy, fz]              # N
     torque = [tx, ty, tz]             # N m

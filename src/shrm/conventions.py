@@ -50,7 +50,8 @@ SQRT3 = np.sqrt(3.0)
 TWIST_DEG_DEFAULT = 60.0
 
 #: the paper's material (Sec. 5): Young's modulus, leg cross-section, bending stiffness,
-#: shear modulus and polar moment (the last two are used by the finite-element check only)
+#: shear modulus and polar moment.  G and J are accepted and passed to the finite-element
+#: check, but they change nothing: every leg ends in an S joint, so no leg carries torsion.
 MATERIAL_DEFAULT = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0, "G": 80e9, "J": 2.512e-7}
 
 #: order of the six per-module spring/force entries (paper Eq. 34)

@@ -1,0 +1,33 @@
+"""Lazy imports of the verification engines (MuJoCo, OpenSeesPy).
+
+The core never imports these; every function in :mod:`shrm.verify` that needs an engine
+calls one of these first.  A missing engine raises
+:class:`~shrm.errors.MissingExtraError` naming the ``verify`` extra; there is no fallback.
+"""
+from ..errors import MissingExtraError, ShrmError
+
+
+def import_mujoco():
+    """Return the ``mujoco`` module or raise MissingExtraError("mujoco", "verify")."""
+    try:
+        import mujoco
+    except ImportError as e:
+        raise MissingExtraError("mujoco", "verify") from e
+    return mujoco
+
+
+def import_opensees():
+    """Return ``openseespy.opensees`` or raise MissingExtraError("openseespy", "verify").
+
+    OpenSeesPy's Linux wheel links the system BLAS; when the package is installed but that
+    library is missing it raises RuntimeError at import, reported here as a ShrmError that
+    names the system package.
+    """
+    try:
+        import openseespy.opensees as ops
+    except ImportError as e:
+        raise MissingExtraError("openseespy", "verify") from e
+    except RuntimeError as e:
+        raise ShrmError(f"openseespy is installed but cannot load ({e}); it needs the system "
+                        "BLAS library (Debian/Ubuntu: apt-get install libblas3)") from None
+    return ops

@@ -1,0 +1,101 @@
+"""``shrm verify`` and ``shrm export-mjcf`` from the command line, and verify_arm's interface."""
+import json
+import subprocess
+import sys
+
+import mujoco
+import pytest
+
+from conftest import EXAMPLES, ROOT
+from shrm import load_config
+from shrm.errors import ShrmError
+from shrm.verify import verify_arm
+
+PAPER = str(EXAMPLES / "paper.toml")
+
+
+def run(*args, code=None):
+    cmd = [sys.executable, "-m", "shrm", *args] if code is None else [sys.executable, "-c", code, *args]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+
+
+def test_verify_json_paper():
+    r = run("verify", PAPER, "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["ok"] is True
+    for key in ("pose_error_max", "twist_error_rel", "closure_residual", "initial_residual", "iterations"):
+        assert key in doc["mujoco"]
+    for key in ("stiffness_error_rel", "deformation_error_rel", "leg_force_error_rel",
+                "constraint_force_error_rel", "deformation_fe"):
+        assert key in doc["opensees"]
+    assert doc["bounds"] == {"pose": 1e-9, "twist": 1e-7, "stiffness": 1e-4, "deformation": 1e-4, "force": 1e-4}
+    assert all(c["ok"] for c in doc["checks"]) and len(doc["checks"]) == 8
+    assert r.stderr.replace("Process 0 Terminating", "").strip() == ""  # no progress bar off a TTY
+
+
+def test_verify_text_paper():
+    r = run("verify", PAPER)
+    assert r.returncode == 0, r.stderr
+    assert "stiffness K" in r.stdout and "result: ok" in r.stdout
+
+
+def test_verify_exits_1_when_a_bound_is_exceeded():
+    r = run("verify", PAPER, "--json", "--stiffness-tol", "1e-30")
+    assert r.returncode == 1
+    doc = json.loads(r.stdout)
+    assert doc["ok"] is False
+    assert [c["name"] for c in doc["checks"] if not c["ok"]] == ["stiffness_error_rel"]
+
+
+def test_verify_one_engine():
+    r = run("verify", PAPER, "--json", "--engine", "mujoco")
+    assert r.returncode == 0
+    doc = json.loads(r.stdout)
+    assert doc["opensees"] is None and doc["mujoco"]["pose_error_max"] < 1e-9
+
+
+def test_missing_file_exits_2():
+    r = run("verify", "no-such-file.toml")
+    assert r.returncode == 2 and "no such file" in r.stderr and "Traceback" not in r.stderr
+    r = run("export-mjcf", "no-such-file.toml", "-o", "x.xml")
+    assert r.returncode == 2 and "no such file" in r.stderr
+
+
+def test_bad_option_exits_2():
+    assert run("verify", PAPER, "--pose-tol", "-1").returncode == 2
+
+
+@pytest.mark.parametrize("engine", ["mujoco", "openseespy"])
+def test_missing_engine_names_the_extra(engine):
+    code = (f"import sys; sys.modules[{engine!r}] = None; sys.argv[0] = 'shrm'; "
+            "from shrm.cli import main; sys.exit(main(sys.argv[1:]))")
+    which = "mujoco" if engine == "mujoco" else "opensees"
+    r = run("verify", PAPER, "--engine", which, code=code)
+    assert r.returncode == 2
+    assert f"{engine} is not installed" in r.stderr and "pip install 'shrm[verify]'" in r.stderr
+
+
+def test_export_mjcf_writes_a_loadable_model(tmp_path):
+    out = tmp_path / "arm.xml"
+    r = run("export-mjcf", PAPER, "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    m = mujoco.MjModel.from_xml_path(str(out))
+    assert m.nq == 52 and m.nv == 48 and m.nkey == 1
+
+
+def test_export_mjcf_unwritable_exits_2(tmp_path):
+    r = run("export-mjcf", PAPER, "-o", str(tmp_path / "missing-dir" / "arm.xml"))
+    assert r.returncode == 2 and "cannot write" in r.stderr
+
+
+def test_verify_arm_interface():
+    cfg = load_config(PAPER)
+    with pytest.raises(TypeError):
+        verify_arm(cfg, pose_tolerance=1e-9)  # unknown keyword
+    with pytest.raises(ShrmError, match="unknown engine"):
+        verify_arm(cfg, engines=("ansys",))
+    with pytest.raises(ShrmError, match="expected an ArmConfig"):
+        verify_arm("paper.toml")
+    rep = verify_arm(cfg, pose_tol=1e-30)
+    assert not rep.ok and rep.to_json()["ok"] is False
