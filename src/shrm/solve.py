@@ -51,6 +51,11 @@ class ArmSolution:
     def legs(self):
         return np.array([m.legs for m in self.config.modules])
 
+    @property
+    def rates(self):
+        """Leg rates (n, 3), m/s, from the config (0 where not given)."""
+        return np.array([m.rates for m in self.config.modules])
+
 
 def solve_module(m, index, tol=1e-10):
     """Modes and working mode of one configured module (1-based ``index`` for messages)."""
