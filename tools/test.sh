@@ -2,8 +2,8 @@
 # Set up everything the tests need on a fresh machine, then run them.
 #   bash tools/test.sh            (extra pytest arguments are passed on)
 # Installs Debian packages (libblas3/liblapack3 for openseespy, chromium for the browser test)
-# when they are missing, a virtual environment in .venv, shrm with its test, verify and plot
-# extras, and runs pytest.
+# when they are missing, a virtual environment in .venv, shrm with its test, verify, plot and
+# fast extras, and runs pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,5 +20,5 @@ fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-.venv/bin/python -m pip install -q -e ".[test,verify,plot]"
+.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast]"
 exec .venv/bin/python -m pytest -q "$@"

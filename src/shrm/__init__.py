@@ -1,6 +1,7 @@
 """shrm: kinematics, velocity, statics and stiffness of n(2-UPS/PS+RPS) hyper-redundant arms.
 
-Core API (numpy and scipy only; frames and units in :mod:`shrm.conventions`):
+Core API (numpy and scipy only; numba, the ``fast`` extra, adds compiled kernels; frames and
+units in :mod:`shrm.conventions`):
 
 - :func:`module_ik`, :func:`module_fk_all`, :func:`module_fk_track` -- one module
 - :func:`arm_fk` -- the whole arm's frames

@@ -8,18 +8,37 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._engine import kernels
 from .conventions import TWIST_DEG_DEFAULT, platform_rotation, rot_z
 
 
-def _prefix_products(T):
-    """Inclusive prefix products T[0] @ T[1] @ ... @ T[k] along axis -3 (Hillis-Steele, log n)."""
-    out = np.array(T, copy=True)
-    n = out.shape[-3]
-    shift = 1
-    while shift < n:
-        out[..., shift:, :, :] = out[..., :-shift, :, :] @ out[..., shift:, :, :]
-        shift *= 2
-    return out
+def _prefix_products(T, block=64):
+    """Inclusive prefix products T[0] @ T[1] @ ... @ T[k] along axis -3, O(n) work.
+
+    Sequential products inside blocks of ``block`` (batched over the blocks), then a sequential
+    pass over the block totals: n + n/block matrix products in about block + n/block numpy calls.
+    """
+    T = np.asarray(T, dtype=float)
+    n = T.shape[-3]
+    lead = T.shape[:-3]
+    b = max(1, min(block, n))
+    m = -(-n // b)
+    pad = m * b - n
+    if pad:
+        eye = np.broadcast_to(np.eye(T.shape[-1]), lead + (pad,) + T.shape[-2:])
+        T = np.concatenate([T, eye], axis=-3)
+    Tb = T.reshape(lead + (m, b) + T.shape[-2:])
+    out = np.empty_like(Tb)
+    acc = Tb[..., :, 0, :, :]
+    out[..., :, 0, :, :] = acc
+    for k in range(1, b):
+        acc = acc @ Tb[..., :, k, :, :]
+        out[..., :, k, :, :] = acc
+    run = out[..., 0, -1, :, :]
+    for j in range(1, m):
+        out[..., j, :, :, :] = run[..., None, :, :] @ out[..., j, :, :, :]
+        run = out[..., j, -1, :, :]
+    return out.reshape(lead + (m * b,) + T.shape[-2:])[..., :n, :, :]
 
 
 def module_transforms(poses):
@@ -86,6 +105,15 @@ def arm_fk(poses, twist=np.deg2rad(TWIST_DEG_DEFAULT)):
     if poses.ndim < 2 or poses.shape[-1] != 3:
         raise ValueError(f"poses must have shape (..., n, 3), got {poses.shape}")
     n = poses.shape[-2]
+    kern = kernels()
+    if kern is not None:  # compiled sequential product (shrm._kernels.arm_frames), O(n)
+        ang = twist_angles(n, twist)
+        flat = np.ascontiguousarray(poses).reshape(-1, n, 3)
+        B = np.empty(flat.shape[:2] + (4, 4))
+        P = np.empty_like(B)
+        kern.arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
+        shape = poses.shape[:-1] + (4, 4)
+        return ArmFrames(base2world=B.reshape(shape), platform2world=P.reshape(shape))
     M = module_transforms(poses)  # m_i1 -> m_i0
     Tw = np.zeros((n, 4, 4))
     Tw[:, :3, :3] = rot_z(twist_angles(n, twist))

@@ -8,17 +8,25 @@ circle in (cos beta, sin beta)) and lambda from cos(lambda) = Q(Z) - cos(beta) a
 every candidate is then polished by Newton's method on the three raw leg equations (Eq. 5),
 and reported only when its residual max_j |r_j(pose) - r_j| is at most ``tol`` (m).
 
+Engines (:mod:`shrm._engine`): with numba installed (extra ``fast``) the same steps run in a
+compiled kernel (:mod:`shrm._kernels`: Aberth-Ehrlich roots in w instead of companion
+eigenvalues, one Newton polish per +/- root pair); ``engine="numpy"`` is this file's code.
+
 Frames and units: :mod:`shrm.conventions`.
 """
 from dataclasses import dataclass
 
 import numpy as np
 
+from ._engine import kernels
 from ._resultant_coeffs import resultant_coefficients_w
 from .errors import NoRealModeError, ShrmError
 from .module_ik import legs_squared, legs_squared_jacobian, module_ik
 
 N_ROOTS = 24
+
+#: roots with |Im Z| <= LOOSE_IMAG_TOL max(|Z|, L) are tried as well (clusters of real roots)
+LOOSE_IMAG_TOL = 1e-3
 
 
 def _wrap(a):
@@ -63,17 +71,23 @@ def polynomial_roots(L, l, legs):
     """
     L = np.asarray(L, dtype=float)
     c = polynomial_coefficients(L, l, legs)
-    shape = c.shape[:-1]
-    monic = c[..., :12] / c[..., 12:13]
-    comp = np.zeros(shape + (12, 12))
-    comp[..., 1:, :-1] = np.eye(11)
-    comp[..., :, -1] = -monic
-    w = np.linalg.eigvals(comp)
+    w = _companion_roots_w(c)
     z = np.sqrt(w.astype(complex))
     Zs = np.concatenate([z, -z], axis=-1) * L[..., None]
     # canonical sign of pure-imaginary/real zero parts for stable output
     Zs = np.where(np.abs(Zs.real) < 1e-300, 0.0 + 1j * Zs.imag, Zs)
     return _sort_roots(Zs, L)
+
+
+def _companion_roots_w(c):
+    """Roots in w (..., 12) of polynomials with ascending coefficients c (..., 13):
+    eigenvalues of the companion matrix."""
+    shape = c.shape[:-1]
+    monic = c[..., :12] / c[..., 12:13]
+    comp = np.zeros(shape + (12, 12))
+    comp[..., 1:, :-1] = np.eye(11)
+    comp[..., :, -1] = -monic
+    return np.linalg.eigvals(comp)
 
 
 def _sort_roots(Zs, L, imag_tol=1e-6):
@@ -124,7 +138,8 @@ def leg_residual(L, l, legs, poses):
 
 def _solve3(J, f, rcond=1e-13):
     """Solve J x = f for stacks of 3x3 systems; pseudo-inverse where J is (near) singular."""
-    det = np.linalg.det(J)
+    with np.errstate(invalid="ignore"):
+        det = np.linalg.det(J)
     scale = np.abs(J).max(axis=(-1, -2)) ** 3
     ok = np.abs(det) > rcond * np.maximum(scale, 1e-300)
     x = np.empty(f.shape)
@@ -132,8 +147,9 @@ def _solve3(J, f, rcond=1e-13):
         return np.linalg.solve(J, f[..., None])[..., 0]
     if np.any(ok):
         x[ok] = np.linalg.solve(J[ok], f[ok][..., None])[..., 0]
-    bad = ~ok
+    bad = ~ok & np.all(np.isfinite(J), axis=(-1, -2))
     x[bad] = np.einsum("...ij,...j->...i", np.linalg.pinv(J[bad], rcond=1e-12), f[bad])
+    x[~ok & ~bad] = np.nan  # non-finite J (e.g. a NaN start): no step, flagged by the caller
     return x
 
 
@@ -209,7 +225,7 @@ class ModuleFKResult:
         return p[v][order], r[v][order]
 
 
-def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_iter=30):
+def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_iter=30, engine="auto"):
     """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
 
     Parameters
@@ -222,11 +238,15 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_
         A mode is reported only when its leg residual max_j |r_j(pose) - r_j| <= tol (m).
     imag_tol : float
         Roots with |Im Z| <= imag_tol * max(|Z|, L) are tried as real (near-double roots are
-        perturbed off the real axis by rounding); Newton then decides.
+        perturbed off the real axis by rounding); Newton then decides.  One root of each
+        conjugate pair up to ``LOOSE_IMAG_TOL`` = 1e-3 is tried too (a tight cluster of real
+        roots can come out as complex pairs); a failure there is no alarm.
     dedupe_tol : float
         Candidates closer than this (Z/L and rad) are one mode.
     max_iter : int
         Newton iteration cap.
+    engine : {"auto", "numba", "numpy"}
+        Compiled kernel or numpy reference (:mod:`shrm._engine`); same modes either way.
 
     Returns
     -------
@@ -235,9 +255,47 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_
         ``residual`` (..., 24); unpacks as a tuple in that order.
     """
     L, l, legs = check_module_input(L, l, legs)
+    kern = kernels(engine)
+    if kern is not None:
+        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, dedupe_tol, max_iter)
+    return _module_fk_all_numpy(L, l, legs, tol, imag_tol, dedupe_tol, max_iter)
+
+
+def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, dedupe_tol, max_iter):
+    shape = L.shape
+    Lf = np.ascontiguousarray(L, dtype=float).reshape(-1)
+    lf = np.ascontiguousarray(l, dtype=float).reshape(-1)
+    legsf = np.ascontiguousarray(legs, dtype=float).reshape(-1, 3)
+    n = Lf.shape[0]
+    roots = np.empty((n, N_ROOTS), complex)
+    poses = np.empty((n, N_ROOTS, 3))
+    valid = np.empty((n, N_ROOTS), bool)
+    residual = np.empty((n, N_ROOTS))
+    status = np.empty(n, np.int64)
+    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(dedupe_tol), int(max_iter),
+                roots, poses, valid, residual, status)
+    bad = np.flatnonzero(status != kern.OK)
+    if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
+        c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
+        W = _companion_roots_w(c)
+        out = (roots[bad], poses[bad], valid[bad], residual[bad])
+        kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol),
+                           float(dedupe_tol), int(max_iter), *out)
+        roots[bad], poses[bad], valid[bad], residual[bad] = out
+    return ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
+                          valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
+
+
+def _module_fk_all_numpy(L, l, legs, tol, imag_tol, dedupe_tol, max_iter):
     shape = L.shape
     roots = polynomial_roots(L, l, legs)
-    near_real = np.abs(roots.imag) <= imag_tol * np.maximum(np.abs(roots), L[..., None])
+    scale = np.maximum(np.abs(roots), L[..., None])
+    near_real = np.abs(roots.imag) <= imag_tol * scale
+    # a cluster of real roots may come out as complex pairs with |Im Z| above imag_tol: one
+    # root of each conjugate pair (with its mirror) is tried too, and its failure is no alarm
+    loose = ~near_real & (np.abs(roots.imag) <= max(imag_tol, LOOSE_IMAG_TOL) * scale) & \
+        (roots.real * roots.imag >= 0)
+    tried = near_real | loose
     Zr = roots.real
     Lb = np.broadcast_to(L[..., None], Zr.shape)
     lb = np.broadcast_to(l[..., None], Zr.shape)
@@ -254,7 +312,7 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_
     residual = np.full(shape + (N_ROOTS,), np.nan)
     valid = np.zeros(shape + (N_ROOTS,), dtype=bool)
 
-    sel = near_real
+    sel = tried
     if np.any(sel):
         pp, rr = newton_polish(Lb[sel], lb[sel], legsb[sel], prim[sel], max_iter=max_iter)
         ok = rr <= tol
@@ -272,9 +330,9 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_
     flat_shape = (-1, N_ROOTS)
     P = poses.reshape(flat_shape + (3,))
     V = valid.reshape(flat_shape)
-    NR = near_real.reshape(flat_shape)
+    NR = tried.reshape(flat_shape)
     Lf = L.reshape(-1)
-    failed = (NR & ~V).any(-1)
+    failed = (near_real.reshape(flat_shape) & ~V).any(-1)
     d = _pose_distance(P[:, :, None, :], P[:, None, :, :], Lf[:, None, None])
     iu = np.triu_indices(N_ROOTS, 1)
     dup = (np.where(np.isfinite(d[:, iu[0], iu[1]]), d[:, iu[0], iu[1]], np.inf) < 1e3 * dedupe_tol).any(-1)
@@ -365,7 +423,8 @@ class ModuleTrackResult:
         return iter((self.poses, self.converged))
 
 
-def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, sing_tol=1e-8):
+def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, sing_tol=1e-8,
+                    engine="auto"):
     """Forward kinematics by Newton from a nearby pose (the controller's call).
 
     Parameters
@@ -379,6 +438,7 @@ def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, 
                                           may have jumped to another branch)
     sing_tol : float                      ``converged`` is False where the smallest singular
                                           value of the leg Jacobian (lengths over L) is below this
+    engine : {"auto", "numba", "numpy"}   compiled kernel or numpy reference (:mod:`shrm._engine`)
 
     Returns
     -------
@@ -386,12 +446,27 @@ def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, 
     """
     L, l, legs = check_module_input(L, l, legs)
     start = np.broadcast_to(np.asarray(start, dtype=float), legs.shape)
+    kern = kernels(engine)
+    if kern is not None:
+        shape = L.shape
+        n = int(np.prod(shape, dtype=int))
+        poses = np.empty((n, 3))
+        conv = np.empty(n, bool)
+        res = np.empty(n)
+        smin = np.empty(n)
+        kern.fk_track(np.ascontiguousarray(L).reshape(-1), np.ascontiguousarray(l).reshape(-1),
+                      np.ascontiguousarray(legs).reshape(-1, 3), np.ascontiguousarray(start).reshape(-1, 3),
+                      float(tol), int(max_iter), float(max_step), float(sing_tol), poses, conv, res, smin)
+        return ModuleTrackResult(poses=poses.reshape(shape + (3,)), converged=conv.reshape(shape),
+                                 residual=res.reshape(shape), sigma_min=smin.reshape(shape))
     poses, res = newton_polish(L, l, legs, start, max_iter=max_iter)
     from .module_ik import leg_jacobian
 
     J = leg_jacobian(L, l, poses)
     J = J * np.stack([np.ones_like(L), 1 / L, 1 / L], -1)[..., None, :]
-    smin = np.linalg.svd(J, compute_uv=False)[..., -1]
+    fin = np.all(np.isfinite(J), axis=(-1, -2))
+    smin = np.full(fin.shape, np.nan)
+    smin[fin] = np.linalg.svd(J[fin], compute_uv=False)[..., -1]
     jump = _pose_distance(poses, start, L) > max_step
     conv = (res <= tol) & (smin >= sing_tol) & ~jump & np.all(np.isfinite(poses), -1)
     return ModuleTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin)

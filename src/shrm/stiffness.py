@@ -19,7 +19,7 @@ import numpy as np
 from .arm import arm_fk
 from .conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from .errors import ShrmError, SingularityError
-from .velocity import COND_MAX_DEFAULT, jacobian_condition, module_jacobian, module_to_end
+from .velocity import COND_MAX_DEFAULT, _solve, jacobian_condition, module_jacobian, module_to_end
 
 
 def spring_stiffness(legs, poses, E=MATERIAL_DEFAULT["E"], S=MATERIAL_DEFAULT["S"], EI=MATERIAL_DEFAULT["EI"]):
@@ -74,7 +74,7 @@ def deflection_maps(L, l, poses, twist=np.deg2rad(TWIST_DEG_DEFAULT), *, cond_ma
                                f"{cond[tuple(k)]:.3g} > cond_max = {cond_max:.3g})")
     JR = module_to_end(arm_fk(poses, twist))
     # G = JR J^-1  <=>  G^T = J^-T JR^T
-    Gt = np.linalg.solve(np.swapaxes(J, -1, -2), np.swapaxes(JR, -1, -2))
+    Gt = _solve(np.swapaxes(J, -1, -2), np.swapaxes(JR, -1, -2))
     return np.swapaxes(Gt, -1, -2), cond
 
 
@@ -95,7 +95,12 @@ def arm_statics(L, l, legs, poses, wrench, twist=np.deg2rad(TWIST_DEG_DEFAULT), 
     W = np.asarray(wrench, float)
     forces = np.einsum("...nji,...j->...ni", G, W)
     defl = forces / kp
-    C = np.einsum("...nik,...nk,...njk->...ij", G, 1.0 / kp, G)
+    # C = sum_i G_i K_p,i^-1 G_i^T as one (6 x 6n) @ (6n x 6) product
+    A = np.moveaxis(G * (1.0 / kp)[..., None, :], -3, -2)
+    B = np.moveaxis(G, -3, -2)
+    A = A.reshape(A.shape[:-2] + (-1,))
+    B = B.reshape(B.shape[:-2] + (-1,))
+    C = A @ np.swapaxes(B, -1, -2)
     C = 0.5 * (C + np.swapaxes(C, -1, -2))
     K = np.linalg.inv(C)
     K = 0.5 * (K + np.swapaxes(K, -1, -2))

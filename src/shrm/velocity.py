@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._engine import kernels
 from .arm import arm_fk
 from .conventions import TWIST_DEG_DEFAULT
 from .errors import SingularityError
@@ -37,6 +38,16 @@ def module_jacobian(L, l, poses):
     -------
     J : ndarray, shape (..., 6, 6)
     """
+    kern = kernels()
+    if kern is not None:  # compiled, same formulas (shrm._kernels._module_jacobian)
+        poses = np.asarray(poses, dtype=float)
+        L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
+        shape = np.broadcast_shapes(L.shape, l.shape, poses.shape[:-1])
+        J = np.empty((int(np.prod(shape, dtype=int)), 6, 6))
+        kern.jacobians(np.ascontiguousarray(np.broadcast_to(L, shape)).reshape(-1),
+                       np.ascontiguousarray(np.broadcast_to(l, shape)).reshape(-1),
+                       np.ascontiguousarray(np.broadcast_to(poses, shape + (3,))).reshape(-1, 3), J)
+        return J.reshape(shape + (6, 6))
     A, B, o, _ = module_points(L, l, poses)
     d = B - A
     delta = d / np.linalg.norm(d, axis=-1, keepdims=True)
@@ -52,8 +63,31 @@ def module_jacobian(L, l, poses):
     return J
 
 
+def _solve(A, B):
+    """np.linalg.solve(A, B) for stacks of small systems A (..., k, k), B (..., k, r); compiled
+    (shrm._kernels.solve_small, partial pivoting) when numba is there."""
+    kern = kernels()
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    if kern is not None and A.size and B.ndim == A.ndim:
+        shape = np.broadcast_shapes(A.shape[:-2], B.shape[:-2])
+        Af = np.ascontiguousarray(np.broadcast_to(A, shape + A.shape[-2:])).reshape((-1,) + A.shape[-2:])
+        Bf = np.ascontiguousarray(np.broadcast_to(B, shape + B.shape[-2:])).reshape((-1,) + B.shape[-2:])
+        X = np.empty(Bf.shape)
+        if kern.solve_small(Af, Bf, X):
+            return X.reshape(shape + B.shape[-2:])
+    return np.linalg.solve(A, B)
+
+
 def jacobian_condition(J):
     """2-norm condition number of J, shape (...)."""
+    kern = kernels()
+    J = np.asarray(J, dtype=float)
+    if kern is not None and J.ndim >= 2 and J.shape[-1] == J.shape[-2] and J.size:
+        flat = np.ascontiguousarray(J).reshape((-1,) + J.shape[-2:])
+        out = np.empty(flat.shape[0])
+        kern.conds(flat, out)  # one-sided Jacobi SVD, compiled
+        return out.reshape(J.shape[:-2])
     return np.linalg.cond(J)
 
 
@@ -86,7 +120,7 @@ def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="mo
     cond = _check_cond(J, cond_max, where)
     rhs = np.zeros(J.shape[:-1])
     rhs[..., :3] = rates
-    return np.linalg.solve(J, rhs[..., None])[..., 0], cond
+    return _solve(J, rhs[..., None])[..., 0], cond
 
 
 def _suffix_sum(x, axis):

@@ -1,0 +1,1201 @@
+"""Compiled (numba) kernels for the hot paths; the numpy code beside each public function is
+the reference they are tested against (tests/test_batch_kernels.py).
+
+Imported only when numba is installed (extra ``fast``); :mod:`shrm._engine` decides.  Every
+kernel works on one module (or one arm) at a time inside a plain loop over the flattened
+batch, single-threaded; the math is the one of the numpy path, named at each function:
+
+- :func:`fk_all` -- all assembly modes (module_fk.py, docs/derivation.md): coefficients of the
+  degree-12 polynomial in w = (Z/L)**2 (generated, :mod:`shrm._kernels_coeffs`), its 12 roots
+  by the Aberth-Ehrlich iteration (Gauss-Seidel form, Newton-polygon start, the real
+  polynomial evaluated at complex points by Knuth's real recurrence), Z = +/- sqrt(w) L,
+  back-substitution (Eqs. 7a-7b) and Newton on the raw leg equations (Eq. 5) of one root of
+  each +/- pair (the other is its exact mirror (Z, beta, lambda) -> (-Z, -beta, -lambda)),
+  and the same careful path as the numpy code for degenerate data; modules whose Aberth
+  iteration does not converge get numpy's companion eigenvalues (:func:`fk_all_from_w`).
+- :func:`fk_track` -- Newton from a start pose, sigma_min of the scaled leg Jacobian.
+- :func:`jacobians`, :func:`conds` -- module Jacobians (Eq. 26 corrected) and 2-norm
+  condition numbers by one-sided Jacobi SVD.
+- :func:`arm_frames` -- whole-arm frames (Eqs. 19-21) by a sequential O(n) product.
+
+Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from ._kernels_coeffs import coefficients_w_scalar
+from .module_fk import LOOSE_IMAG_TOL
+
+SQRT3 = math.sqrt(3.0)
+PI = math.pi
+TWO_PI = 2.0 * math.pi
+EPS = 2.220446049250313e-16
+
+#: non-contracting Newton steps in a row after which an extra try is given up (_newton)
+PATIENCE = 4
+
+#: status codes of fk_all per module
+OK = 0
+ROOTS_FAILED = 1
+
+#: fused multiply-add contraction only (no other fast-math licence): rounding changes, IEEE
+#: semantics (NaN, inf) do not
+_FMA = {"contract"}
+
+_coeffs_scalar = njit(cache=True, fastmath=_FMA)(coefficients_w_scalar)
+
+
+# ----------------------------------------------------------------------------- leg equations
+@njit(cache=True)
+def _legs_sq(L, l, Z, cb, sb, cl, sl):
+    """r_j**2 (Eqs. 6-7), same operations as module_ik.legs_squared."""
+    Ll = L * l
+    base = L * L + l * l + Z * Z
+    common = base - 0.5 * Ll * cb - 1.5 * Ll * cl - Z * l * sb
+    odd = SQRT3 * (0.5 * Ll * sb * sl - Z * l * sl * cb)
+    return common + odd, base - 2.0 * Ll * cb + 2.0 * Z * l * sb, common - odd
+
+
+@njit(cache=True)
+def _residual_cs(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
+    """max_j |r_j(pose) - r_j| (m) from cos/sin of the angles; NaN if any term is NaN."""
+    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+    d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
+    d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
+    d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
+    if d1 != d1 or d2 != d2 or d3 != d3:
+        return np.nan
+    return max(d1, max(d2, d3))
+
+
+@njit(cache=True)
+def _residual(L, l, r1, r2, r3, Z, b, lam):
+    return _residual_cs(L, l, r1, r2, r3, Z, math.cos(b), math.sin(b), math.cos(lam), math.sin(lam))
+
+
+@njit(cache=True)
+def _wrap_in_range(a):
+    """Wrap to (-pi, pi]; angles already there are returned unchanged (bit for bit)."""
+    if a > PI or a <= -PI:
+        return PI - ((PI - a) % TWO_PI)
+    return a
+
+
+@njit(cache=True)
+def _wrap(a):
+    """numpy's module_fk._wrap: pi - mod(pi - a, 2 pi)."""
+    return PI - ((PI - a) % TWO_PI)
+
+
+@njit(cache=True)
+def _solve3(J, f, dx):
+    """J dx = f for a 3x3 J (row-major, 9 entries); pseudo-inverse where J is (near) singular,
+    with the criterion of module_fk._solve3 (|det| <= 1e-13 max|J|**3)."""
+    a00, a01, a02, a10, a11, a12, a20, a21, a22 = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
+    det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
+    sc = 0.0
+    for k in range(9):
+        sc = max(sc, abs(J[k]))
+    sc = sc * sc * sc
+    if abs(det) > 1e-13 * max(sc, 1e-300):
+        # Gaussian elimination with partial pivoting (scalars, no allocation)
+        f0, f1, f2 = f[0], f[1], f[2]
+        if abs(a10) > abs(a00) and abs(a10) >= abs(a20):
+            a00, a01, a02, f0, a10, a11, a12, f1 = a10, a11, a12, f1, a00, a01, a02, f0
+        elif abs(a20) > abs(a00):
+            a00, a01, a02, f0, a20, a21, a22, f2 = a20, a21, a22, f2, a00, a01, a02, f0
+        m1 = a10 / a00
+        a11 -= m1 * a01
+        a12 -= m1 * a02
+        f1 -= m1 * f0
+        m2 = a20 / a00
+        a21 -= m2 * a01
+        a22 -= m2 * a02
+        f2 -= m2 * f0
+        if abs(a21) > abs(a11):
+            a11, a12, f1, a21, a22, f2 = a21, a22, f2, a11, a12, f1
+        m3 = a21 / a11
+        a22 -= m3 * a12
+        f2 -= m3 * f1
+        x2 = f2 / a22
+        x1 = (f1 - a12 * x2) / a11
+        dx[2] = x2
+        dx[1] = x1
+        dx[0] = (f0 - a01 * x1 - a02 * x2) / a00
+    else:
+        M = np.empty((3, 3))
+        ok = True
+        for i in range(3):
+            for j in range(3):
+                M[i, j] = J[3 * i + j]
+                if not np.isfinite(M[i, j]):
+                    ok = False
+        if not ok:
+            dx[0] = np.nan
+            dx[1] = np.nan
+            dx[2] = np.nan
+            return
+        P = np.linalg.pinv(M, 1e-12)
+        for i in range(3):
+            dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
+
+
+@njit(cache=True)
+def _rotate(c, s, d):
+    """(cos(a - d), sin(a - d)) from c = cos a, s = sin a: Taylor terms of cos d, sin d for
+    |d| < 1e-2 (the first omitted terms are below 3e-21 there), math.cos/sin otherwise."""
+    if abs(d) < 1e-2:
+        d2 = d * d
+        cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+        sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    else:
+        cd = math.cos(d)
+        sd = math.sin(d)
+    return c * cd + s * sd, s * cd - c * sd
+
+
+@njit(cache=True)
+def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
+    """module_fk.newton_polish for one pose x (3,), in place; returns the residual (m).
+
+    ``cs`` (4,) holds (cos beta, sin beta, cos lambda, sin lambda) of x on entry and on exit;
+    it follows the Newton steps by angle addition, so an iteration costs no trigonometric
+    call once the steps are small.  The iteration stops, as newton_polish, after at most
+    ``max_iter`` steps or when a step is below ``step_tol`` (relative; that step is not
+    applied), when a step below 1e-11 (Z/L and rad) is not smaller than a quarter of the one
+    before (the rounding floor, where newton_polish would go on to ``max_iter``; not applied),
+    or right after a step below 1e-9 when the new residual is below 1e-12 max(L, 1) m (Newton's
+    quadratic convergence puts the next step at the rounding level).  The residual is always the one of the returned pose, which the callers
+    compare with their ``tol``.  With ``patience`` > 0 the iteration also gives up after that
+    many steps in a row above 1e-8 that are not 10% shorter than the one before (Newton is
+    then not in the basin of a solution; used for the extra tries of the careful path, whose
+    failures cost most of its time).  Angles are wrapped to (-pi, pi] at the end (unchanged
+    when already inside)."""
+    t1, t2, t3 = r1 * r1, r2 * r2, r3 * r3
+    zs = step_tol * max(L, 1.0)
+    as_ = step_tol * 10.0
+    cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
+    Ll = L * l
+    q1 = q2 = q3 = 0.0
+    prev = np.inf
+    grow = 0
+    for it in range(max_iter + 1):
+        Z = x[0]
+        q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+        if it == max_iter:
+            break
+        f[0] = q1 - t1
+        f[1] = q2 - t2
+        f[2] = q3 - t3
+        dc_dZ = 2 * Z - l * sb
+        dc_db = 0.5 * Ll * sb - Z * l * cb
+        dc_dl = 1.5 * Ll * sl
+        do_dZ = -SQRT3 * l * sl * cb
+        do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * l * sl * sb)
+        do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * l * cl * cb)
+        J[0] = dc_dZ + do_dZ
+        J[1] = dc_db + do_db
+        J[2] = dc_dl + do_dl
+        J[3] = 2 * Z + 2 * l * sb
+        J[4] = 2 * Ll * sb + 2 * Z * l * cb
+        J[5] = 0.0
+        J[6] = dc_dZ - do_dZ
+        J[7] = dc_db - do_db
+        J[8] = dc_dl - do_dl
+        _solve3(J, f, dx)
+        for k in range(3):
+            if not np.isfinite(dx[k]):
+                dx[k] = 0.0
+        lim = max(abs(dx[0]) / (0.5 * L), max(abs(dx[1]), abs(dx[2])) / 0.5)
+        if lim > 1.0:
+            dx[0] /= lim
+            dx[1] /= lim
+            dx[2] /= lim
+        if abs(dx[0]) <= zs and max(abs(dx[1]), abs(dx[2])) <= as_:
+            break
+        # rounding-noise floor: a tiny step that did not shrink cannot improve x
+        size = max(abs(dx[0]) / L, max(abs(dx[1]), abs(dx[2])))
+        if size <= 1e-11 and size >= 0.25 * prev:
+            break
+        if patience > 0:
+            grow = grow + 1 if (size > 1e-8 and size > 0.9 * prev) else 0
+            if grow >= patience:
+                break
+        prev = size
+        x[0] -= dx[0]
+        x[1] -= dx[1]
+        x[2] -= dx[2]
+        if abs(dx[1]) < 1e-2:
+            cb, sb = _rotate(cb, sb, dx[1])
+        else:
+            cb, sb = math.cos(x[1]), math.sin(x[1])
+        if abs(dx[2]) < 1e-2:
+            cl, sl = _rotate(cl, sl, dx[2])
+        else:
+            cl, sl = math.cos(x[2]), math.sin(x[2])
+        if size <= 1e-9:
+            # Newton converges quadratically: after a step this small the next one is at the
+            # rounding level; stop if the residual at the new pose confirms it
+            q1, q2, q3 = _legs_sq(L, l, x[0], cb, sb, cl, sl)
+            e1 = abs(math.sqrt(max(q1, 0.0)) - r1)
+            e2 = abs(math.sqrt(max(q2, 0.0)) - r2)
+            e3 = abs(math.sqrt(max(q3, 0.0)) - r3)
+            if max(e1, max(e2, e3)) <= 1e-12 * max(L, 1.0):
+                break
+    x[1] = _wrap_in_range(x[1])
+    x[2] = _wrap_in_range(x[2])
+    cs[0], cs[1], cs[2], cs[3] = cb, sb, cl, sl
+    d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
+    d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
+    d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
+    if d1 != d1 or d2 != d2 or d3 != d3:
+        return np.nan
+    return max(d1, max(d2, d3))
+
+
+# ----------------------------------------------------------------------------- roots in w
+@njit(cache=True)
+def _initial_guesses(a, zr, zi, lg, hull):
+    """Aberth start: circles whose radii come from the upper convex hull (Newton polygon) of
+    (i, log|a_i|) (Bini 1996), rotated so that no start is real."""
+    n = 12
+    for i in range(n + 1):
+        lg[i] = math.log(abs(a[i])) if a[i] != 0.0 else -np.inf
+    h = 0
+    for i in range(n + 1):
+        if lg[i] == -np.inf:
+            continue
+        while h >= 2:
+            i1 = hull[h - 2]
+            i2 = hull[h - 1]
+            if (lg[i2] - lg[i1]) * (i - i1) <= (lg[i] - lg[i1]) * (i2 - i1):
+                h -= 1
+            else:
+                break
+        hull[h] = i
+        h += 1
+    k = 0
+    for i in range(hull[0]):  # exact zero roots
+        zr[k] = 0.0
+        zi[k] = 0.0
+        k += 1
+    for s in range(h - 1):
+        i1 = hull[s]
+        i2 = hull[s + 1]
+        m = i2 - i1
+        r = math.exp((lg[i1] - lg[i2]) / m)
+        for j in range(m):
+            ang = TWO_PI * j / m + TWO_PI * i1 / n + 1.0
+            zr[k] = r * math.cos(ang)
+            zi[k] = r * math.sin(ang)
+            k += 1
+
+
+@njit(cache=True, fastmath=_FMA)
+def _aberth12(a, zr, zi, max_iter, wk, wki, wkb):
+    """All 12 roots of sum_i a_i w**i (a_12 != 0) into (zr, zi); returns False on no convergence.
+
+    A root is final when |p(z)| <= 8 eps sum_i |a_i| |z|**i (it cannot be improved in double
+    precision) or when its Aberth correction is below 1e-7 |z| (the iteration is cubically
+    convergent, so the corrected value is then exact to rounding)."""
+    n = 12
+    _initial_guesses(a, zr, zi, wk[0:13], wki[0:13])
+    absa = wk[16:29]
+    for i in range(n + 1):
+        absa[i] = abs(a[i])
+    da = wk[32:44]
+    for i in range(n):
+        da[i] = (i + 1) * a[i + 1]
+    done = wkb[0:12]
+    for i in range(n):
+        done[i] = False
+    eps2 = (8.0 * EPS) ** 2
+    early2 = 1e-14
+    ndone = 0
+    for _ in range(max_iter):
+        for k in range(n):
+            if done[k]:
+                continue
+            x = zr[k]
+            y = zi[k]
+            r = 2.0 * x
+            s = -(x * x + y * y)
+            az = math.sqrt(-s)
+            # Knuth: p(z) = z b_1 + (a_0 + s b_2) with b_k = a_k + r b_(k+1) + s b_(k+2)
+            b2 = a[12]
+            b1 = a[11] + r * b2
+            c2 = da[11]
+            c1 = da[10] + r * c2
+            e = absa[12] * az + absa[11]
+            for i in range(10, 0, -1):
+                t = a[i] + r * b1 + s * b2
+                b2 = b1
+                b1 = t
+                t = da[i - 1] + r * c1 + s * c2
+                c2 = c1
+                c1 = t
+                e = e * az + absa[i]
+            e = e * az + absa[0]
+            pr = x * b1 + a[0] + s * b2
+            pi = y * b1
+            # p' (degree 11): recurrence ran down to c_0, so p'(z) = c_0 - conj(z) c_1
+            dr = c1 - x * c2
+            di = y * c2
+            fin = False
+            if pr * pr + pi * pi <= eps2 * e * e:
+                fin = True
+            else:
+                inv = 1.0 / (dr * dr + di * di)
+                rr = (pr * dr + pi * di) * inv
+                ri = (pi * dr - pr * di) * inv
+                sr = 0.0
+                si = 0.0
+                for j in range(n):
+                    if j != k:
+                        ur = x - zr[j]
+                        ui = y - zi[j]
+                        iv = 1.0 / (ur * ur + ui * ui)
+                        sr += ur * iv
+                        si -= ui * iv
+                qr = 1.0 - (rr * sr - ri * si)
+                qi = -(rr * si + ri * sr)
+                iq = 1.0 / (qr * qr + qi * qi)
+                cr = (rr * qr + ri * qi) * iq
+                ci = (ri * qr - rr * qi) * iq
+                nzr = x - cr
+                nzi = y - ci
+                if not (np.isfinite(nzr) and np.isfinite(nzi)):
+                    return False
+                zr[k] = nzr
+                zi[k] = nzi
+                if cr * cr + ci * ci <= early2 * (nzr * nzr + nzi * nzi):
+                    fin = True
+            if fin:
+                done[k] = True
+                ndone += 1
+        if ndone == n:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _conjugate_pairs(wr, wi, paired):
+    """Make the roots of a real polynomial exactly conjugate-symmetric, as the companion
+    eigenvalues of the numpy path are: a root whose nearest partner to its conjugate is
+    nearer than the root is to its own conjugate forms a pair with it (mean real part,
+    +/- mean |imaginary part|); a root with no such partner is real."""
+    n = wr.shape[0]
+    for k in range(n):
+        paired[k] = False
+    for k in range(n):
+        if paired[k]:
+            continue
+        if wi[k] == 0.0:
+            paired[k] = True
+            continue
+        best = -1
+        bd = 4.0 * wi[k] * wi[k]
+        for j in range(n):
+            if j == k or paired[j]:
+                continue
+            d = (wr[j] - wr[k]) ** 2 + (wi[j] + wi[k]) ** 2
+            if d < bd:
+                bd = d
+                best = j
+        paired[k] = True
+        if best < 0:
+            wi[k] = 0.0
+        else:
+            paired[best] = True
+            xr = 0.5 * (wr[k] + wr[best])
+            yi = 0.5 * (abs(wi[k]) + abs(wi[best]))
+            wr[k] = xr
+            wr[best] = xr
+            wi[k] = yi
+            wi[best] = -yi
+
+
+@njit(cache=True)
+def _module_coeffs(L, l, r1, r2, r3, out):
+    """module_fk.polynomial_coefficients for one module."""
+    L2 = L * L
+    R1 = r1 * r1 / L2
+    R2 = r2 * r2 / L2
+    R3 = r3 * r3 / L2
+    _coeffs_scalar(l / L, R2, R1 + R2 + R3, (R3 - R1) ** 2, out)
+
+
+# ----------------------------------------------------------------------------- modes
+@njit(cache=True)
+def _candidates(L, l, r1, r2, r3, Z, out):
+    """module_fk._candidates for one real Z (m), in the same order (two beta from Eq. 7b,
+    each with lambda from Eq. 7a, +sqrt, -sqrt).  out (6, 5): (Z, cos beta, sin beta,
+    cos lambda, sin lambda), the cosines and sines of the angles atan2 would return."""
+    L2 = L * L
+    R1 = r1 * r1 / L2
+    R2 = r2 * r2 / L2
+    R3 = r3 * r3 / L2
+    lr = l / L
+    z = Z / L
+    P = R2 - z * z - 1 - lr * lr
+    n0 = -2 * lr
+    n1 = 2 * lr * z
+    nn = n0 * n0 + n1 * n1
+    p00 = n0 * (P / nn)
+    p01 = n1 * (P / nn)
+    h = math.sqrt(max(1 - P * P / nn, 0.0))
+    sq = math.sqrt(nn)
+    u0 = -n1 / sq
+    u1 = n0 / sq
+    Q = (3 * (z * z + 1 + lr * lr) - (R1 + R2 + R3)) / (3 * lr)
+    for bi in range(2):
+        sg = 1.0 if bi == 0 else -1.0
+        c = p00 + sg * h * u0
+        s = p01 + sg * h * u1
+        nm = math.sqrt(c * c + s * s)
+        c = c / nm
+        s = s / nm
+        cl = min(max(Q - c, -1.0), 1.0)
+        den = SQRT3 * lr * (2 * z * c - s)
+        sla = (R3 - R1) / den if den != 0.0 else np.nan
+        if np.isfinite(sla):
+            sla = min(max(sla, -1.0), 1.0)
+        else:
+            sla = 0.0
+        slb = math.sqrt(1 - cl * cl)
+        for j in range(3):
+            row = 3 * bi + j
+            sl = sla if j == 0 else (slb if j == 1 else -slb)
+            hl = math.sqrt(cl * cl + sl * sl)
+            out[row, 0] = Z
+            out[row, 1] = c
+            out[row, 2] = s
+            if hl > 0.0:
+                out[row, 3] = cl / hl
+                out[row, 4] = sl / hl
+            else:
+                out[row, 3] = 1.0
+                out[row, 4] = 0.0
+
+
+@njit(cache=True)
+def _angle_gap(d):
+    """|wrap(d)| (module_fk._wrap), without the modulo when |d| <= pi already."""
+    return abs(d) if abs(d) <= PI else abs(_wrap(d))
+
+
+@njit(cache=True)
+def _pose_distance(a0, a1, a2, b0, b1, b2, L):
+    """module_fk._pose_distance: max(|dZ|/L, wrapped angle differences)."""
+    dz = abs((a0 - b0) / L)
+    da = max(_angle_gap(a1 - b1), _angle_gap(a2 - b2))
+    return max(dz, da)
+
+
+@njit(cache=True)
+def _csqrt(a, b):
+    """Principal square root of a + ib (as cmath.sqrt, including the sign of zero imaginary
+    parts), by the cancellation-free half-angle formulas."""
+    r = math.sqrt(a * a + b * b)
+    if r == 0.0:
+        return 0.0, b
+    if a >= 0.0:
+        t = math.sqrt(0.5 * (r + a))
+        return t, b / (2.0 * t)
+    t = math.sqrt(0.5 * (r - a))
+    return abs(b) / (2.0 * t), math.copysign(t, b)
+
+
+@njit(cache=True)
+def _root_after(v, u, nonreal, Zr, Zi):
+    """True when root v sorts after root u: key (non-real, real part, imaginary part)."""
+    if nonreal[v] != nonreal[u]:
+        return nonreal[v]
+    if Zr[v] != Zr[u]:
+        return Zr[v] > Zr[u]
+    return Zi[v] > Zi[u]
+
+
+@njit(cache=True)
+def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, dedupe_tol, max_iter,
+                  roots, poses, valid, resid, wk, wki, wkb):
+    """Everything of module_fk_all after the roots in w, for one module."""
+    # Z = +/- sqrt(w) L, slot u and u + 12 are mirrors
+    Zr = wk[64:88]
+    Zi = wk[88:112]
+    for i in range(12):
+        zr, zi = _csqrt(wr[i], wi[i])
+        Zr[i] = zr * L
+        Zi[i] = zi * L
+        Zr[i + 12] = -Zr[i]
+        Zi[i + 12] = -Zi[i]
+    for u in range(24):
+        if abs(Zr[u]) < 1e-300:
+            Zr[u] = 0.0
+    # sort by (non-real, real, imag) as module_fk._sort_roots
+    nonreal = wkb[0:24]
+    L2 = L * L
+    for u in range(24):
+        nonreal[u] = Zi[u] * Zi[u] > 1e-12 * max(Zr[u] * Zr[u] + Zi[u] * Zi[u], L2)
+    # sort the 12 roots +z, their mirrors -z are then sorted in the reverse order (negation
+    # reverses the (real, imag) order); merge the two within the (non-real) key
+    A = wki[48:60]
+    for u in range(12):
+        A[u] = u
+    for a in range(1, 12):
+        u = A[a]
+        b = a - 1
+        while b >= 0 and _root_after(A[b], u, nonreal, Zr, Zi):
+            A[b + 1] = A[b]
+            b -= 1
+        A[b + 1] = u
+    nrl = 0  # the real-group entries of A come first
+    while nrl < 12 and not nonreal[A[nrl]]:
+        nrl += 1
+    B = wki[108:120]
+    for q in range(nrl):
+        B[q] = A[nrl - 1 - q] + 12
+    for q in range(nrl, 12):
+        B[q] = A[11 - (q - nrl)] + 12
+    order = wki[0:24]
+    ia = 0
+    ib = 0
+    for q in range(24):
+        if ib >= 12:
+            order[q] = A[ia]
+            ia += 1
+        elif ia >= 12:
+            order[q] = B[ib]
+            ib += 1
+        elif _root_after(A[ia], B[ib], nonreal, Zr, Zi):
+            order[q] = B[ib]
+            ib += 1
+        else:
+            order[q] = A[ia]
+            ia += 1
+    pos = wki[24:48]
+    for s in range(24):
+        pos[order[s]] = s
+        roots[s] = complex(Zr[order[s]], Zi[order[s]])
+    near = wkb[24:48]
+    loose = wkb[60:84]
+    it2 = imag_tol * imag_tol
+    lt2 = max(it2, LOOSE_IMAG_TOL ** 2)
+    for s in range(24):
+        zr_, zi_ = roots[s].real, roots[s].imag
+        a2 = max(zr_ * zr_ + zi_ * zi_, L2)
+        near[s] = zi_ * zi_ <= it2 * a2
+        # a cluster of real roots may come out of the root finder as complex pairs with
+        # |Im Z| above imag_tol: those (one of each pair) are tried too, a failure is no alarm
+        loose[s] = (not near[s]) and zi_ >= 0.0 and zi_ * zi_ <= lt2 * a2
+    for s in range(24):
+        valid[s] = False
+        resid[s] = np.nan
+        for k in range(3):
+            poses[s, k] = np.nan
+    cand = wk[0:30].reshape((6, 5))
+    x = wk[30:33]
+    cs = wk[33:37]
+    J = wk[37:46]
+    f = wk[46:49]
+    dx = wk[49:52]
+    failed = False
+    for i in range(12):
+        s = pos[i]
+        if not (near[s] or loose[s]):
+            continue
+        sm = pos[i + 12]
+        _candidates(L, l, r1, r2, r3, roots[s].real, cand)
+        best = 0
+        bres = np.inf
+        for c in range(6):
+            rc = _residual_cs(L, l, r1, r2, r3, cand[c, 0], cand[c, 1], cand[c, 2], cand[c, 3], cand[c, 4])
+            if rc < bres:
+                bres = rc
+                best = c
+        x[0] = cand[best, 0]
+        x[1] = math.atan2(cand[best, 2], cand[best, 1])
+        x[2] = math.atan2(cand[best, 4], cand[best, 3])
+        for k in range(4):
+            cs[k] = cand[best, k + 1]
+        # the mirror root's polish is exactly the mirror of this one (the leg equations,
+        # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda))
+        rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if near[s] else PATIENCE)
+        if rx <= tol:
+            valid[s] = True
+            resid[s] = rx
+            poses[s, 0] = x[0]
+            poses[s, 1] = x[1]
+            poses[s, 2] = x[2]
+            m1 = _wrap_in_range(-x[1])
+            m2 = _wrap_in_range(-x[2])
+            rm = rx
+            if m1 != -x[1] or m2 != -x[2]:
+                rm = _residual(L, l, r1, r2, r3, -x[0], m1, m2)
+            if rm <= tol:
+                valid[sm] = True
+                resid[sm] = rm
+                poses[sm, 0] = -x[0]
+                poses[sm, 1] = m1
+                poses[sm, 2] = m2
+            else:
+                failed = True
+        elif near[s]:
+            failed = True
+    # careful path triggers (module_fk_all): a near-real root that did not polish, two slots
+    # holding the same mode, two tried roots close together unless both are near-real and
+    # polished (to different modes).  The w-roots involved are "suspect": the careful path
+    # polishes all six candidates of each of them.
+    suspect = wkb[48:60]
+    for i in range(12):
+        suspect[i] = near[pos[i]] and not (valid[pos[i]] and valid[pos[i + 12]])
+    tried = wkb[84:108]  # the roots whose candidates are tried: near-real and loose (+ mirrors)
+    for s in range(24):
+        tried[s] = near[s] or loose[s] or loose[pos[(order[s] + 12) % 24]]
+    careful = failed
+    iv = wki[60:84]
+    inr = wki[84:108]
+    nv = 0
+    nnr = 0
+    for s in range(24):
+        if valid[s]:
+            iv[nv] = s
+            nv += 1
+        if tried[s]:
+            inr[nnr] = s
+            nnr += 1
+    lim2 = (1e3 * dedupe_tol * L) ** 2
+    for a in range(nv):
+        s = iv[a]
+        for b in range(a + 1, nv):
+            t = iv[b]
+            if (poses[s, 0] - poses[t, 0]) ** 2 < lim2:
+                if _pose_distance(poses[s, 0], poses[s, 1], poses[s, 2],
+                                  poses[t, 0], poses[t, 1], poses[t, 2], L) < 1e3 * dedupe_tol:
+                    careful = True
+                    # a loose try that met a near-real root's mode: only the loose root is
+                    # suspect (the near-real one has polished)
+                    if near[s] or not near[t]:
+                        suspect[order[t] % 12] = True
+                    if near[t] or not near[s]:
+                        suspect[order[s] % 12] = True
+    cl2 = (1e-3 * L) ** 2
+    for a in range(nnr):
+        s = inr[a]
+        for b in range(a + 1, nnr):
+            t = inr[b]
+            dr = roots[s].real - roots[t].real
+            di = roots[s].imag - roots[t].imag
+            # two close near-real roots that both polished, to different modes (no dup above),
+            # have given what a double root can give; anything else is suspect
+            if dr * dr + di * di < cl2 and not (near[s] and near[t] and valid[s] and valid[t]):
+                careful = True
+                suspect[order[s] % 12] = True
+                suspect[order[t] % 12] = True
+    if careful:
+        _careful(L, l, r1, r2, r3, roots, pos, order, tried, suspect, tol, dedupe_tol, max_iter,
+                 poses, valid, resid)
+
+
+@njit(cache=True)
+def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol, max_iter,
+             poses, valid, resid):
+    """module_fk._careful_modes + _assign_slots: every candidate of every suspect near-real
+    root (and its mirror) is polished, joined with the modes already polished from the other
+    roots, those within tol are kept, duplicates removed (best residual first), and each mode
+    gets the free root slot nearest its Z."""
+    nsus = 0
+    for i in range(12):
+        if suspect[i] and near[pos[i]]:
+            nsus += 1
+    nc = 24 + 12 * nsus
+    C = np.empty((nc, 3))
+    R = np.empty(nc)
+    k = 0
+    for s in range(24):
+        if valid[s] and not suspect[order[s] % 12]:
+            C[k, 0] = poses[s, 0]
+            C[k, 1] = poses[s, 1]
+            C[k, 2] = poses[s, 2]
+            R[k] = resid[s]
+            k += 1
+    cand = np.empty((6, 5))
+    x = np.empty(3)
+    cs = np.empty(4)
+    J = np.empty(9)
+    f = np.empty(3)
+    dx = np.empty(3)
+    for i in range(12):
+        s = pos[i]
+        if not (suspect[i] and near[s]):
+            continue
+        _candidates(L, l, r1, r2, r3, roots[s].real, cand)
+        for c in range(6):
+            x[0] = cand[c, 0]
+            x[1] = math.atan2(cand[c, 2], cand[c, 1])
+            x[2] = math.atan2(cand[c, 4], cand[c, 3])
+            for j in range(4):
+                cs[j] = cand[c, j + 1]
+            rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, PATIENCE)
+            C[k, 0] = x[0]
+            C[k, 1] = x[1]
+            C[k, 2] = x[2]
+            R[k] = rx
+            k += 1
+            m1 = _wrap_in_range(-x[1])
+            m2 = _wrap_in_range(-x[2])
+            C[k, 0] = -x[0]
+            C[k, 1] = m1
+            C[k, 2] = m2
+            R[k] = rx if (m1 == -x[1] and m2 == -x[2]) else _residual(L, l, r1, r2, r3, -x[0], m1, m2)
+            k += 1
+    nc = k
+    # candidates by residual, stable (insertion sort: nc is a few dozen; NaN last)
+    rank = np.empty(nc, np.int64)
+    for q in range(nc):
+        u = q
+        b = q - 1
+        while b >= 0 and (R[rank[b]] > R[u] or (R[rank[b]] != R[rank[b]] and R[u] == R[u])):
+            rank[b + 1] = rank[b]
+            b -= 1
+        rank[b + 1] = u
+    modes = np.empty((nc, 3))
+    mres = np.empty(nc)
+    m = 0
+    for q in range(nc):
+        k = rank[q]
+        if not (R[k] <= tol):
+            continue
+        new = True
+        for j in range(m):
+            if abs(C[k, 0] - modes[j, 0]) <= dedupe_tol * L and _pose_distance(
+                    C[k, 0], C[k, 1], C[k, 2], modes[j, 0], modes[j, 1], modes[j, 2], L) <= dedupe_tol:
+                new = False
+                break
+        if new:
+            modes[m, 0] = C[k, 0]
+            modes[m, 1] = C[k, 1]
+            modes[m, 2] = C[k, 2]
+            mres[m] = R[k]
+            m += 1
+    for s in range(24):
+        valid[s] = False
+        resid[s] = np.nan
+        for j in range(3):
+            poses[s, j] = np.nan
+    if m == 0:
+        return
+    # greedy: the (mode, slot) pair of smallest |root - Z| / L first, ties by mode then slot
+    # (the order of module_fk._assign_slots' sorted tuples)
+    dist = np.empty((m, 24))
+    for i in range(m):
+        for s in range(24):
+            dist[i, s] = abs(roots[s] - modes[i, 0]) / L
+    used_m = np.zeros(m, np.bool_)
+    for _ in range(min(m, 24)):
+        bi = -1
+        bs = -1
+        bd = np.inf
+        for i in range(m):
+            if used_m[i]:
+                continue
+            for s in range(24):
+                if not valid[s] and (dist[i, s] < bd or bi < 0):
+                    bd = dist[i, s]
+                    bi = i
+                    bs = s
+        if bi < 0:
+            break
+        used_m[bi] = True
+        valid[bs] = True
+        poses[bs, 0] = modes[bi, 0]
+        poses[bs, 1] = modes[bi, 1]
+        poses[bs, 2] = modes[bi, 2]
+        resid[bs] = mres[bi]
+
+
+@njit(cache=True)
+def fk_all(L, l, legs, tol, imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid, status):
+    """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,)."""
+    a = np.empty(13)
+    wr = np.empty(12)
+    wi = np.empty(12)
+    wk = np.empty(160)
+    wki = np.empty(128, np.int64)
+    wkb = np.empty(64, np.bool_)
+    for m in range(L.shape[0]):
+        r1, r2, r3 = legs[m, 0], legs[m, 1], legs[m, 2]
+        _module_coeffs(L[m], l[m], r1, r2, r3, a)
+        if not _aberth12(a, wr, wi, 200, wk, wki, wkb):
+            status[m] = ROOTS_FAILED
+            continue
+        _conjugate_pairs(wr, wi, wkb[0:12])
+        status[m] = OK
+        _modes_from_w(L[m], l[m], r1, r2, r3, wr, wi, tol, imag_tol, dedupe_tol, max_iter,
+                      roots[m], poses[m], valid[m], resid[m], wk, wki, wkb)
+
+
+@njit(cache=True)
+def fk_all_from_w(L, l, legs, W, tol, imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid):
+    """As fk_all, with the roots in w given (W (N, 12) complex), for the modules whose Aberth
+    iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
+    wr = np.empty(12)
+    wi = np.empty(12)
+    wk = np.empty(160)
+    wki = np.empty(128, np.int64)
+    wkb = np.empty(64, np.bool_)
+    for m in range(L.shape[0]):
+        for i in range(12):
+            wr[i] = W[m, i].real
+            wi[i] = W[m, i].imag
+        _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
+                      dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb)
+
+
+@njit(cache=True)
+def coefficients(L, l, legs, out):
+    """Coefficients (N, 13) of N modules (for the tests and the numpy fallback of roots)."""
+    a = np.empty(13)
+    for m in range(L.shape[0]):
+        _module_coeffs(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], a)
+        for i in range(13):
+            out[m, i] = a[i]
+
+
+# ----------------------------------------------------------------------------- tracking
+@njit(cache=True)
+def _sigma_min3(J):
+    """Smallest singular value of a 3x3 matrix (9 entries, row-major).
+
+    sigma_min**2 is the smallest root of det(lambda I - J^T J) = lambda**3 - t lambda**2 +
+    m lambda - det(J)**2, with t = |J|_F**2 and m the sum of the squared 2x2 minors of J
+    (Cauchy-Binet); the cubic is concave and increasing on [0, lambda_min], so Newton from 0
+    climbs to it monotonically.  All three invariants come from J itself, so a small
+    sigma_min keeps its absolute accuracy eps |J| (no squaring of the condition number)."""
+    a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    t = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
+    m = ((a * e - b * d) ** 2 + (a * f - c * d) ** 2 + (b * f - c * e) ** 2
+         + (a * h - b * g) ** 2 + (a * i - c * g) ** 2 + (b * i - c * h) ** 2
+         + (d * h - e * g) ** 2 + (d * i - f * g) ** 2 + (e * i - f * h) ** 2)
+    if not (np.isfinite(det) and np.isfinite(t) and np.isfinite(m)):
+        return np.nan
+    d2 = det * det
+    if d2 == 0.0:
+        return 0.0
+    lam = d2 / m  # the first Newton iterate from 0; a lower bound of lambda_min
+    for _ in range(200):
+        q = ((lam - t) * lam + m) * lam - d2
+        dq = (3.0 * lam - 2.0 * t) * lam + m
+        if q >= 0.0 or dq <= 0.0:
+            break
+        step = -q / dq
+        lam += step
+        if step <= 1e-16 * lam:
+            break
+    return math.sqrt(lam)
+
+
+@njit(cache=True)
+def fk_track(L, l, legs, start, tol, max_iter, max_step, sing_tol, poses, conv, resid, smin):
+    """module_fk_track for N modules (flattened)."""
+    x = np.empty(3)
+    cs = np.empty(4)
+    J = np.empty(9)
+    f = np.empty(3)
+    dx = np.empty(3)
+    Js = np.empty(9)
+    for m in range(L.shape[0]):
+        Lm, lm = L[m], l[m]
+        r1, r2, r3 = legs[m, 0], legs[m, 1], legs[m, 2]
+        x[0] = start[m, 0]
+        x[1] = start[m, 1]
+        x[2] = start[m, 2]
+        x_ok = np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])
+        cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+        res = _newton(Lm, lm, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx)
+        # leg Jacobian d r / d pose at the result, columns scaled by (1, 1/L, 1/L)
+        Z = x[0]
+        cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
+        q1, q2, q3 = _legs_sq(Lm, lm, Z, cb, sb, cl, sl)
+        Ll = Lm * lm
+        dc_dZ = 2 * Z - lm * sb
+        dc_db = 0.5 * Ll * sb - Z * lm * cb
+        dc_dl = 1.5 * Ll * sl
+        do_dZ = -SQRT3 * lm * sl * cb
+        do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * lm * sl * sb)
+        do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * lm * cl * cb)
+        i1 = 0.5 / math.sqrt(max(q1, 0.0))  # d r_j = d(r_j**2) / (2 r_j)
+        i2 = 0.5 / math.sqrt(max(q2, 0.0))
+        i3 = 0.5 / math.sqrt(max(q3, 0.0))
+        iL = 1.0 / Lm
+        Js[0] = (dc_dZ + do_dZ) * i1
+        Js[1] = (dc_db + do_db) * i1 * iL
+        Js[2] = (dc_dl + do_dl) * i1 * iL
+        Js[3] = (2 * Z + 2 * lm * sb) * i2
+        Js[4] = (2 * Ll * sb + 2 * Z * lm * cb) * i2 * iL
+        Js[5] = 0.0 * i2
+        Js[6] = (dc_dZ - do_dZ) * i3
+        Js[7] = (dc_db - do_db) * i3 * iL
+        Js[8] = (dc_dl - do_dl) * i3 * iL
+        sm = _sigma_min3(Js)
+        jump = _pose_distance(x[0], x[1], x[2], start[m, 0], start[m, 1], start[m, 2], Lm) > max_step
+        fin = np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])
+        poses[m, 0] = x[0]
+        poses[m, 1] = x[1]
+        poses[m, 2] = x[2]
+        resid[m] = res
+        smin[m] = sm
+        conv[m] = x_ok and fin and (res <= tol) and (sm >= sing_tol) and not jump
+
+
+# ----------------------------------------------------------------------------- Jacobians
+@njit(cache=True)
+def _module_jacobian(L, l, Z, b, lam, J):
+    """velocity.module_jacobian for one module into J (6, 6)."""
+    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+    # R = Rx(b) Ry(lam)
+    R00, R01, R02 = cl, 0.0, sl
+    R10, R11, R12 = sb * sl, cb, -sb * cl
+    R20, R21, R22 = -cb * sl, sb, cb * cl
+    for i in range(6):
+        for j in range(6):
+            J[i, j] = 0.0
+    h = SQRT3 / 2
+    for j in range(3):
+        if j == 0:
+            ux, uy = h, -0.5
+        elif j == 1:
+            ux, uy = 0.0, 1.0
+        else:
+            ux, uy = -h, -0.5
+        px, py = l * ux, l * uy
+        ex = R00 * px + R01 * py
+        ey = R10 * px + R11 * py
+        ez = R20 * px + R21 * py
+        dxv = ex - L * ux
+        dyv = ey - L * uy
+        dzv = ez + Z
+        nr = math.sqrt(dxv * dxv + dyv * dyv + dzv * dzv)
+        dxv /= nr
+        dyv /= nr
+        dzv /= nr
+        J[j, 0] = dxv
+        J[j, 1] = dyv
+        J[j, 2] = dzv
+        J[j, 3] = ey * dzv - ez * dyv
+        J[j, 4] = ez * dxv - ex * dzv
+        J[j, 5] = ex * dyv - ey * dxv
+        if j == 1:
+            # RPS constraint force along X through B_2: [X, e_2 x X]
+            J[5, 0] = 1.0
+            J[5, 3] = 0.0
+            J[5, 4] = ez
+            J[5, 5] = -ey
+    J[3, 0] = 1.0
+    J[4, 1] = 1.0
+
+
+@njit(cache=True)
+def _pair_order(n):
+    """All column pairs (p < q) of n columns, in rounds of disjoint pairs (circle method)."""
+    m = n + (n % 2)
+    P = np.empty((n * (n - 1) // 2, 2), np.int64)
+    k = 0
+    for r in range(m - 1):
+        # player 0 fixed, players 1..m-1 on a circle turned by r: x_j = 1 + (j + r) mod (m-1);
+        # pairs (0, x_0) and (x_i, x_(m-1-i)) for i = 1 .. m/2 - 1
+        for i in range(m // 2):
+            if i == 0:
+                a = 0
+                b = 1 + r % (m - 1)
+            else:
+                a = 1 + (i + r) % (m - 1)
+                b = 1 + (m - 1 - i + r) % (m - 1)
+            if a < n and b < n:
+                P[k, 0] = min(a, b)
+                P[k, 1] = max(a, b)
+                k += 1
+    return P[:k]
+
+
+@njit(cache=True)
+def _cond_jacobi(A, W, d, P):
+    """2-norm condition number of a square matrix by one-sided Jacobi SVD (Hestenes) on a
+    copy W: column pairs are rotated until orthogonal to rounding, the singular values are
+    then the column norms.  The squared norms d are carried through the rotations
+    (d_p - t g, d_q + t g) and recomputed at each sweep.  The pairs P come in round-robin
+    order (_pair_order): consecutive rotations touch disjoint columns, so the processor
+    overlaps their dependency chains.  inf when singular, NaN when not finite."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            W[i, j] = A[i, j]
+            if not np.isfinite(W[i, j]):
+                return np.nan
+    for _ in range(60):
+        for j in range(n):
+            s2 = 0.0
+            for i in range(n):
+                s2 += W[i, j] * W[i, j]
+            d[j] = s2
+        rot = False
+        for pq in range(P.shape[0]):
+            p = P[pq, 0]
+            q = P[pq, 1]
+            if True:
+                ga = 0.0
+                for i in range(n):
+                    ga += W[i, p] * W[i, q]
+                al = d[p]
+                be = d[q]
+                if ga * ga <= (EPS * EPS) * (al * be):
+                    continue
+                rot = True
+                zeta = (be - al) / (2.0 * ga)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(n):
+                    wp = W[i, p]
+                    wq = W[i, q]
+                    W[i, p] = c * wp - s * wq
+                    W[i, q] = s * wp + c * wq
+                d[p] = al - t * ga
+                d[q] = be + t * ga
+        if not rot:
+            break
+    smax = 0.0
+    smin = np.inf
+    for j in range(n):
+        s2 = 0.0
+        for i in range(n):
+            s2 += W[i, j] * W[i, j]
+        sv = math.sqrt(s2)
+        smax = max(smax, sv)
+        smin = min(smin, sv)
+    if smin == 0.0:
+        return np.inf
+    return smax / smin
+
+
+@njit(cache=True)
+def jacobians(L, l, poses, J):
+    """Module Jacobians of N modules: L, l (N,), poses (N, 3) -> J (N, 6, 6)."""
+    for m in range(L.shape[0]):
+        _module_jacobian(L[m], l[m], poses[m, 0], poses[m, 1], poses[m, 2], J[m])
+
+
+@njit(cache=True)
+def conds(J, out):
+    """2-norm condition numbers of N square matrices J (N, k, k)."""
+    W = np.empty((J.shape[1], J.shape[2]))
+    d = np.empty(J.shape[2])
+    P = _pair_order(J.shape[2])
+    for m in range(J.shape[0]):
+        out[m] = _cond_jacobi(J[m], W, d, P)
+
+
+# ----------------------------------------------------------------------------- arm frames
+@njit(cache=True)
+def arm_frames(poses, ctw, stw, B, P):
+    """arm.arm_fk for A arms of n modules: poses (A, n, 3), twist rotations Rz(angle_k) as
+    cos/sin (n,) -> base2world B and platform2world P (A, n, 4, 4), by the sequential
+    product P_k = P_(k-1) Rz(angle_k) M_k (Eqs. 19-21)."""
+    A = poses.shape[0]
+    n = poses.shape[1]
+    for a in range(A):
+        # running platform frame: rotation Q (3x3) and origin t
+        Q00, Q01, Q02 = 1.0, 0.0, 0.0
+        Q10, Q11, Q12 = 0.0, 1.0, 0.0
+        Q20, Q21, Q22 = 0.0, 0.0, 1.0
+        t0, t1, t2 = 0.0, 0.0, 0.0
+        for k in range(n):
+            c, s = ctw[k], stw[k]
+            # base frame: Q Rz
+            G00 = Q00 * c + Q01 * s
+            G01 = -Q00 * s + Q01 * c
+            G10 = Q10 * c + Q11 * s
+            G11 = -Q10 * s + Q11 * c
+            G20 = Q20 * c + Q21 * s
+            G21 = -Q20 * s + Q21 * c
+            G02, G12, G22 = Q02, Q12, Q22
+            Bk = B[a, k]
+            Bk[0, 0], Bk[0, 1], Bk[0, 2], Bk[0, 3] = G00, G01, G02, t0
+            Bk[1, 0], Bk[1, 1], Bk[1, 2], Bk[1, 3] = G10, G11, G12, t1
+            Bk[2, 0], Bk[2, 1], Bk[2, 2], Bk[2, 3] = G20, G21, G22, t2
+            Bk[3, 0], Bk[3, 1], Bk[3, 2], Bk[3, 3] = 0.0, 0.0, 0.0, 1.0
+            Z, b, lam = poses[a, k, 0], poses[a, k, 1], poses[a, k, 2]
+            cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+            R00, R01, R02 = cl, 0.0, sl
+            R10, R11, R12 = sb * sl, cb, -sb * cl
+            R20, R21, R22 = -cb * sl, sb, cb * cl
+            t0 = t0 + G02 * Z
+            t1 = t1 + G12 * Z
+            t2 = t2 + G22 * Z
+            Q00 = G00 * R00 + G01 * R10 + G02 * R20
+            Q01 = G00 * R01 + G01 * R11 + G02 * R21
+            Q02 = G00 * R02 + G01 * R12 + G02 * R22
+            Q10 = G10 * R00 + G11 * R10 + G12 * R20
+            Q11 = G10 * R01 + G11 * R11 + G12 * R21
+            Q12 = G10 * R02 + G11 * R12 + G12 * R22
+            Q20 = G20 * R00 + G21 * R10 + G22 * R20
+            Q21 = G20 * R01 + G21 * R11 + G22 * R21
+            Q22 = G20 * R02 + G21 * R12 + G22 * R22
+            Pk = P[a, k]
+            Pk[0, 0], Pk[0, 1], Pk[0, 2], Pk[0, 3] = Q00, Q01, Q02, t0
+            Pk[1, 0], Pk[1, 1], Pk[1, 2], Pk[1, 3] = Q10, Q11, Q12, t1
+            Pk[2, 0], Pk[2, 1], Pk[2, 2], Pk[2, 3] = Q20, Q21, Q22, t2
+            Pk[3, 0], Pk[3, 1], Pk[3, 2], Pk[3, 3] = 0.0, 0.0, 0.0, 1.0
+
+
+# ----------------------------------------------------------------------------- small solves
+@njit(cache=True)
+def solve_small(A, B, X):
+    """X = A^-1 B for N small systems: A (N, k, k), B (N, k, r) -> X (N, k, r), by Gaussian
+    elimination with partial pivoting (as LAPACK's gesv).  Returns False when a pivot is
+    exactly zero (the caller then lets numpy raise its LinAlgError)."""
+    k = A.shape[1]
+    r = B.shape[2]
+    M = np.empty((k, k))
+    for m in range(A.shape[0]):
+        for i in range(k):
+            for j in range(k):
+                M[i, j] = A[m, i, j]
+            for j in range(r):
+                X[m, i, j] = B[m, i, j]
+        for c in range(k):
+            p = c
+            big = abs(M[c, c])
+            for i in range(c + 1, k):
+                if abs(M[i, c]) > big:
+                    big = abs(M[i, c])
+                    p = i
+            if big == 0.0:
+                return False
+            if p != c:
+                for j in range(k):
+                    t = M[c, j]
+                    M[c, j] = M[p, j]
+                    M[p, j] = t
+                for j in range(r):
+                    t = X[m, c, j]
+                    X[m, c, j] = X[m, p, j]
+                    X[m, p, j] = t
+            inv = 1.0 / M[c, c]
+            for i in range(c + 1, k):
+                f = M[i, c] * inv
+                if f != 0.0:
+                    for j in range(c + 1, k):
+                        M[i, j] -= f * M[c, j]
+                    for j in range(r):
+                        X[m, i, j] -= f * X[m, c, j]
+        for i in range(k - 1, -1, -1):
+            for j in range(r):
+                s = X[m, i, j]
+                for q in range(i + 1, k):
+                    s -= M[i, q] * X[m, q, j]
+                X[m, i, j] = s / M[i, i]
+    return True
