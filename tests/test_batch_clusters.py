@@ -18,7 +18,7 @@ def _wrapdist(a, b, L):
 # modules where a tight cluster of real roots came out of the root finders as complex pairs
 # just beyond imag_tol (found by comparing both engines with the independent sweep on 35 000
 # random and degenerate modules; each engine missed 4 modes in some of them before
-# LOOSE_IMAG_TOL)
+# loose_imag_tol)
 CLUSTERS = [
     (0.5399844264215294, 0.10823138024755297, [1.0439636623885717, 1.2094133652236736, 1.0440450151827727]),
     (1.822733743704, 1.0118267783025072, [2.5673854228368507, 2.4480136601898863, 2.5673854228368507]),

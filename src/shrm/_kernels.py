@@ -26,7 +26,6 @@ import numpy as np
 from numba import njit
 
 from ._kernels_coeffs import coefficients_w_scalar
-from .module_fk import LOOSE_IMAG_TOL
 
 SQRT3 = math.sqrt(3.0)
 PI = math.pi
@@ -519,7 +518,7 @@ def _root_after(v, u, nonreal, Zr, Zi):
 
 
 @njit(cache=True)
-def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, dedupe_tol, max_iter,
+def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
                   roots, poses, valid, resid, wk, wki, wkb):
     """Everything of module_fk_all after the roots in w, for one module."""
     # Z = +/- sqrt(w) L, slot u and u + 12 are mirrors
@@ -582,7 +581,7 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, dedupe_tol, max_iter,
     near = wkb[24:48]
     loose = wkb[60:84]
     it2 = imag_tol * imag_tol
-    lt2 = max(it2, LOOSE_IMAG_TOL ** 2)
+    lt2 = max(it2, loose_imag_tol * loose_imag_tol)
     for s in range(24):
         zr_, zi_ = roots[s].real, roots[s].imag
         a2 = max(zr_ * zr_ + zi_ * zi_, L2)
@@ -817,7 +816,7 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
 
 
 @njit(cache=True)
-def fk_all(L, l, legs, tol, imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid, status):
+def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid, status):
     """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,)."""
     a = np.empty(13)
     wr = np.empty(12)
@@ -833,12 +832,12 @@ def fk_all(L, l, legs, tol, imag_tol, dedupe_tol, max_iter, roots, poses, valid,
             continue
         _conjugate_pairs(wr, wi, wkb[0:12])
         status[m] = OK
-        _modes_from_w(L[m], l[m], r1, r2, r3, wr, wi, tol, imag_tol, dedupe_tol, max_iter,
+        _modes_from_w(L[m], l[m], r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
                       roots[m], poses[m], valid[m], resid[m], wk, wki, wkb)
 
 
 @njit(cache=True)
-def fk_all_from_w(L, l, legs, W, tol, imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid):
+def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid):
     """As fk_all, with the roots in w given (W (N, 12) complex), for the modules whose Aberth
     iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
     wr = np.empty(12)
@@ -850,7 +849,7 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, dedupe_tol, max_iter, roots, pos
         for i in range(12):
             wr[i] = W[m, i].real
             wi[i] = W[m, i].imag
-        _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
+        _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol, loose_imag_tol,
                       dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb)
 
 

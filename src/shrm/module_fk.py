@@ -25,8 +25,6 @@ from .module_ik import legs_squared, legs_squared_jacobian, module_ik
 
 N_ROOTS = 24
 
-#: roots with |Im Z| <= LOOSE_IMAG_TOL max(|Z|, L) are tried as well (clusters of real roots)
-LOOSE_IMAG_TOL = 1e-3
 
 
 def _wrap(a):
@@ -225,7 +223,8 @@ class ModuleFKResult:
         return p[v][order], r[v][order]
 
 
-def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_iter=30, engine="auto"):
+def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, dedupe_tol=1e-7, max_iter=30,
+                  engine="auto"):
     """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
 
     Parameters
@@ -239,8 +238,10 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_
     imag_tol : float
         Roots with |Im Z| <= imag_tol * max(|Z|, L) are tried as real (near-double roots are
         perturbed off the real axis by rounding); Newton then decides.  One root of each
-        conjugate pair up to ``LOOSE_IMAG_TOL`` = 1e-3 is tried too (a tight cluster of real
+        conjugate pair up to ``loose_imag_tol`` is tried too (a tight cluster of real
         roots can come out as complex pairs); a failure there is no alarm.
+    loose_imag_tol : float
+        See ``imag_tol`` (relative, default 1e-3).
     dedupe_tol : float
         Candidates closer than this (Z/L and rad) are one mode.
     max_iter : int
@@ -257,11 +258,11 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, dedupe_tol=1e-7, max_
     L, l, legs = check_module_input(L, l, legs)
     kern = kernels(engine)
     if kern is not None:
-        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, dedupe_tol, max_iter)
-    return _module_fk_all_numpy(L, l, legs, tol, imag_tol, dedupe_tol, max_iter)
+        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
+    return _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
 
 
-def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, dedupe_tol, max_iter):
+def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
     shape = L.shape
     Lf = np.ascontiguousarray(L, dtype=float).reshape(-1)
     lf = np.ascontiguousarray(l, dtype=float).reshape(-1)
@@ -272,28 +273,28 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, dedupe_tol, max_iter)
     valid = np.empty((n, N_ROOTS), bool)
     residual = np.empty((n, N_ROOTS))
     status = np.empty(n, np.int64)
-    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(dedupe_tol), int(max_iter),
+    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(dedupe_tol), int(max_iter),
                 roots, poses, valid, residual, status)
     bad = np.flatnonzero(status != kern.OK)
     if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
         c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
         W = _companion_roots_w(c)
         out = (roots[bad], poses[bad], valid[bad], residual[bad])
-        kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol),
+        kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol), float(loose_imag_tol),
                            float(dedupe_tol), int(max_iter), *out)
         roots[bad], poses[bad], valid[bad], residual[bad] = out
     return ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
                           valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
 
 
-def _module_fk_all_numpy(L, l, legs, tol, imag_tol, dedupe_tol, max_iter):
+def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
     shape = L.shape
     roots = polynomial_roots(L, l, legs)
     scale = np.maximum(np.abs(roots), L[..., None])
     near_real = np.abs(roots.imag) <= imag_tol * scale
     # a cluster of real roots may come out as complex pairs with |Im Z| above imag_tol: one
     # root of each conjugate pair (with its mirror) is tried too, and its failure is no alarm
-    loose = ~near_real & (np.abs(roots.imag) <= max(imag_tol, LOOSE_IMAG_TOL) * scale) & \
+    loose = ~near_real & (np.abs(roots.imag) <= max(imag_tol, loose_imag_tol) * scale) & \
         (roots.real * roots.imag >= 0)
     tried = near_real | loose
     Zr = roots.real
