@@ -58,15 +58,21 @@ def _legs_sq(L, l, Z, cb, sb, cl, sl):
 
 
 @njit(cache=True)
-def _residual_cs(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
-    """max_j |r_j(pose) - r_j| (m) from cos/sin of the angles; NaN if any term is NaN."""
-    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+def _residual_sq(q1, q2, q3, r1, r2, r3):
+    """max_j |sqrt(q_j) - r_j| (m) from squared leg lengths q_j; NaN if any term is NaN."""
     d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
     d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
     d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
     if d1 != d1 or d2 != d2 or d3 != d3:
         return np.nan
     return max(d1, max(d2, d3))
+
+
+@njit(cache=True)
+def _residual_cs(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
+    """max_j |r_j(pose) - r_j| (m) from cos/sin of the angles; NaN if any term is NaN."""
+    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+    return _residual_sq(q1, q2, q3, r1, r2, r3)
 
 
 @njit(cache=True)
@@ -238,20 +244,12 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
             # Newton converges quadratically: after a step this small the next one is at the
             # rounding level; stop if the residual at the new pose confirms it
             q1, q2, q3 = _legs_sq(L, l, x[0], cb, sb, cl, sl)
-            e1 = abs(math.sqrt(max(q1, 0.0)) - r1)
-            e2 = abs(math.sqrt(max(q2, 0.0)) - r2)
-            e3 = abs(math.sqrt(max(q3, 0.0)) - r3)
-            if max(e1, max(e2, e3)) <= 1e-12 * max(L, 1.0):
+            if _residual_sq(q1, q2, q3, r1, r2, r3) <= 1e-12 * max(L, 1.0):
                 break
     x[1] = _wrap_in_range(x[1])
     x[2] = _wrap_in_range(x[2])
     cs[0], cs[1], cs[2], cs[3] = cb, sb, cl, sl
-    d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
-    d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
-    d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
-    if d1 != d1 or d2 != d2 or d3 != d3:
-        return np.nan
-    return max(d1, max(d2, d3))
+    return _residual_sq(q1, q2, q3, r1, r2, r3)
 
 
 # ----------------------------------------------------------------------------- roots in w
