@@ -3,16 +3,17 @@ the reference they are tested against (tests/test_batch_kernels.py).
 
 Imported only when numba is installed (extra ``fast``); :mod:`shrm._engine` decides.  Every
 kernel works on one module (or one arm) at a time inside a plain loop over the flattened
-batch, single-threaded; the math is the one of the numpy path, named at each function:
+batch, single-threaded (the roots in w excepted: lanes of modules, each computed as alone);
+the math is the one of the numpy path, named at each function:
 
 - :func:`fk_all` -- all assembly modes (module_fk.py, docs/derivation.md): coefficients of the
   degree-12 polynomial in w = (Z/L)**2 (generated, :mod:`shrm._kernels_coeffs`), its 12 roots
-  by the Aberth-Ehrlich iteration (Gauss-Seidel form, Newton-polygon start, the real
-  polynomial evaluated at complex points by Knuth's real recurrence), Z = +/- sqrt(w) L,
-  back-substitution (Eqs. 7a-7b) and Newton on the raw leg equations (Eq. 5) of one root of
-  each +/- pair (the other is its exact mirror (Z, beta, lambda) -> (-Z, -beta, -lambda)),
-  and the same careful path as the numpy code for degenerate data; modules whose Aberth
-  iteration does not converge get numpy's companion eigenvalues (:func:`fk_all_from_w`).
+  by the Aberth-Ehrlich iteration run on LANES modules side by side (SIMD,
+  :mod:`shrm._kernels_roots`), Z = +/- sqrt(w) L, back-substitution (Eqs. 7a-7b) and Newton
+  on the raw leg equations (Eq. 5) of one root of each +/- pair (the other is its exact
+  mirror (Z, beta, lambda) -> (-Z, -beta, -lambda)), and the same careful path as the numpy
+  code for degenerate data; modules whose Aberth iteration does not converge get numpy's
+  companion eigenvalues (:func:`fk_all_from_w`).
 - :func:`fk_track` -- Newton from a start pose, sigma_min of the scaled leg Jacobian.
 - :func:`jacobians`, :func:`conds` -- module Jacobians (Eq. 26 corrected) and 2-norm
   condition numbers by one-sided Jacobi SVD.
@@ -26,6 +27,7 @@ import numpy as np
 from numba import njit
 
 from ._kernels_coeffs import coefficients_w_scalar
+from ._kernels_roots import R_DONE, R_FAIL, R_ZI, R_ZR, ROWS, lane_finished, lane_load, lane_sweep
 
 SQRT3 = math.sqrt(3.0)
 PI = math.pi
@@ -38,6 +40,11 @@ PATIENCE = 4
 #: status codes of fk_all per module
 OK = 0
 ROOTS_FAILED = 1
+
+#: modules side by side in the lane Aberth iteration (a multiple of the SIMD width; 32 was
+#: the fastest of 16, 32, 64 in benchmarks/run.py) and its sweep limit per module
+LANES = 32
+MAX_SWEEPS = 200
 
 #: fused multiply-add contraction only (no other fast-math licence): rounding changes, IEEE
 #: semantics (NaN, inf) do not
@@ -254,130 +261,6 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
 
 # ----------------------------------------------------------------------------- roots in w
 @njit(cache=True)
-def _initial_guesses(a, zr, zi, lg, hull):
-    """Aberth start: circles whose radii come from the upper convex hull (Newton polygon) of
-    (i, log|a_i|) (Bini 1996), rotated so that no start is real."""
-    n = 12
-    for i in range(n + 1):
-        lg[i] = math.log(abs(a[i])) if a[i] != 0.0 else -np.inf
-    h = 0
-    for i in range(n + 1):
-        if lg[i] == -np.inf:
-            continue
-        while h >= 2:
-            i1 = hull[h - 2]
-            i2 = hull[h - 1]
-            if (lg[i2] - lg[i1]) * (i - i1) <= (lg[i] - lg[i1]) * (i2 - i1):
-                h -= 1
-            else:
-                break
-        hull[h] = i
-        h += 1
-    k = 0
-    for i in range(hull[0]):  # exact zero roots
-        zr[k] = 0.0
-        zi[k] = 0.0
-        k += 1
-    for s in range(h - 1):
-        i1 = hull[s]
-        i2 = hull[s + 1]
-        m = i2 - i1
-        r = math.exp((lg[i1] - lg[i2]) / m)
-        for j in range(m):
-            ang = TWO_PI * j / m + TWO_PI * i1 / n + 1.0
-            zr[k] = r * math.cos(ang)
-            zi[k] = r * math.sin(ang)
-            k += 1
-
-
-@njit(cache=True, fastmath=_FMA)
-def _aberth12(a, zr, zi, max_iter, wk, wki, wkb):
-    """All 12 roots of sum_i a_i w**i (a_12 != 0) into (zr, zi); returns False on no convergence.
-
-    A root is final when |p(z)| <= 8 eps sum_i |a_i| |z|**i (it cannot be improved in double
-    precision) or when its Aberth correction is below 1e-7 |z| (the iteration is cubically
-    convergent, so the corrected value is then exact to rounding)."""
-    n = 12
-    _initial_guesses(a, zr, zi, wk[0:13], wki[0:13])
-    absa = wk[16:29]
-    for i in range(n + 1):
-        absa[i] = abs(a[i])
-    da = wk[32:44]
-    for i in range(n):
-        da[i] = (i + 1) * a[i + 1]
-    done = wkb[0:12]
-    for i in range(n):
-        done[i] = False
-    eps2 = (8.0 * EPS) ** 2
-    early2 = 1e-14
-    ndone = 0
-    for _ in range(max_iter):
-        for k in range(n):
-            if done[k]:
-                continue
-            x = zr[k]
-            y = zi[k]
-            r = 2.0 * x
-            s = -(x * x + y * y)
-            az = math.sqrt(-s)
-            # Knuth: p(z) = z b_1 + (a_0 + s b_2) with b_k = a_k + r b_(k+1) + s b_(k+2)
-            b2 = a[12]
-            b1 = a[11] + r * b2
-            c2 = da[11]
-            c1 = da[10] + r * c2
-            e = absa[12] * az + absa[11]
-            for i in range(10, 0, -1):
-                t = a[i] + r * b1 + s * b2
-                b2 = b1
-                b1 = t
-                t = da[i - 1] + r * c1 + s * c2
-                c2 = c1
-                c1 = t
-                e = e * az + absa[i]
-            e = e * az + absa[0]
-            pr = x * b1 + a[0] + s * b2
-            pi = y * b1
-            # p' (degree 11): recurrence ran down to c_0, so p'(z) = c_0 - conj(z) c_1
-            dr = c1 - x * c2
-            di = y * c2
-            fin = False
-            if pr * pr + pi * pi <= eps2 * e * e:
-                fin = True
-            else:
-                inv = 1.0 / (dr * dr + di * di)
-                rr = (pr * dr + pi * di) * inv
-                ri = (pi * dr - pr * di) * inv
-                sr = 0.0
-                si = 0.0
-                for j in range(n):
-                    if j != k:
-                        ur = x - zr[j]
-                        ui = y - zi[j]
-                        iv = 1.0 / (ur * ur + ui * ui)
-                        sr += ur * iv
-                        si -= ui * iv
-                qr = 1.0 - (rr * sr - ri * si)
-                qi = -(rr * si + ri * sr)
-                iq = 1.0 / (qr * qr + qi * qi)
-                cr = (rr * qr + ri * qi) * iq
-                ci = (ri * qr - rr * qi) * iq
-                nzr = x - cr
-                nzi = y - ci
-                if not (np.isfinite(nzr) and np.isfinite(nzi)):
-                    return False
-                zr[k] = nzr
-                zi[k] = nzi
-                if cr * cr + ci * ci <= early2 * (nzr * nzr + nzi * nzi):
-                    fin = True
-            if fin:
-                done[k] = True
-                ndone += 1
-        if ndone == n:
-            return True
-    return False
-
-
-@njit(cache=True)
 def _conjugate_pairs(wr, wi, paired):
     """Make the roots of a real polynomial exactly conjugate-symmetric, as the companion
     eigenvalues of the numpy path are: a root whose nearest partner to its conjugate is
@@ -517,7 +400,7 @@ def _root_after(v, u, nonreal, Zr, Zi):
 
 @njit(cache=True)
 def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
-                  roots, poses, valid, resid, wk, wki, wkb):
+                  roots, poses, valid, resid, wk, wki, wkb, cw, ci):
     """Everything of module_fk_all after the roots in w, for one module."""
     # Z = +/- sqrt(w) L, slot u and u + 12 are mirrors
     Zr = wk[64:88]
@@ -599,27 +482,55 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedup
     f = wk[46:49]
     dx = wk[49:52]
     failed = False
+    # the two roots of a conjugate pair have the same real part, hence the same candidates
+    # and the same polish: the second one copies the first one's result (bit for bit)
+    done_re = wk[160:172]
+    done_x = wk[172:208].reshape((12, 3))
+    done_rx = wk[208:220]
+    done_near = wkb[108:120]
+    ndone = 0
     for i in range(12):
         s = pos[i]
         if not (near[s] or loose[s]):
             continue
         sm = pos[i + 12]
-        _candidates(L, l, r1, r2, r3, roots[s].real, cand)
-        best = 0
-        bres = np.inf
-        for c in range(6):
-            rc = _residual_cs(L, l, r1, r2, r3, cand[c, 0], cand[c, 1], cand[c, 2], cand[c, 3], cand[c, 4])
-            if rc < bres:
-                bres = rc
-                best = c
-        x[0] = cand[best, 0]
-        x[1] = math.atan2(cand[best, 2], cand[best, 1])
-        x[2] = math.atan2(cand[best, 4], cand[best, 3])
-        for k in range(4):
-            cs[k] = cand[best, k + 1]
-        # the mirror root's polish is exactly the mirror of this one (the leg equations,
-        # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda))
-        rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if near[s] else PATIENCE)
+        q = -1
+        for j in range(ndone):
+            if done_re[j] == roots[s].real and done_near[j] == near[s]:
+                q = j
+                break
+        if q >= 0:
+            x[0] = done_x[q, 0]
+            x[1] = done_x[q, 1]
+            x[2] = done_x[q, 2]
+            rx = done_rx[q]
+        else:
+            _candidates(L, l, r1, r2, r3, roots[s].real, cand)
+            best = 0
+            bres = np.inf
+            for c in range(6):
+                q1, q2, q3 = _legs_sq(L, l, cand[c, 0], cand[c, 1], cand[c, 2], cand[c, 3], cand[c, 4])
+                rc = _residual_sq(q1, q2, q3, r1, r2, r3)
+                if rc < bres:
+                    bres = rc
+                    best = c
+            x[0] = cand[best, 0]
+            x[1] = math.atan2(cand[best, 2], cand[best, 1])
+            x[2] = math.atan2(cand[best, 4], cand[best, 3])
+            for k in range(4):
+                cs[k] = cand[best, k + 1]
+            # the mirror root's polish is exactly the mirror of this one (the leg equations,
+            # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda)).
+            # Always at least one step: a tiny leg residual is no tiny pose error near a
+            # singularity (tests/test_module_fk.py, round trip)
+            rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if near[s] else PATIENCE)
+            done_re[ndone] = roots[s].real
+            done_near[ndone] = near[s]
+            done_x[ndone, 0] = x[0]
+            done_x[ndone, 1] = x[1]
+            done_x[ndone, 2] = x[2]
+            done_rx[ndone] = rx
+            ndone += 1
         if rx <= tol:
             valid[s] = True
             resid[s] = rx
@@ -693,23 +604,40 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedup
                 suspect[order[t] % 12] = True
     if careful:
         _careful(L, l, r1, r2, r3, roots, pos, order, tried, suspect, tol, dedupe_tol, max_iter,
-                 poses, valid, resid)
+                 poses, valid, resid, cw, ci)
+
+
+#: careful-path workspace sizes (_careful): up to 24 + 12 * 12 candidate poses
+_NC_MAX = 24 + 12 * 12
+CAREFUL_FLOATS = 8 * _NC_MAX + 64
+CAREFUL_INTS = 2 * _NC_MAX + 24
 
 
 @njit(cache=True)
 def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol, max_iter,
-             poses, valid, resid):
+             poses, valid, resid, cw, ci):
     """module_fk._careful_modes + _assign_slots: every candidate of every suspect near-real
     root (and its mirror) is polished, joined with the modes already polished from the other
     roots, those within tol are kept, duplicates removed (best residual first), and each mode
-    gets the free root slot nearest its Z."""
+    gets the free root slot nearest its Z.  cw (CAREFUL_FLOATS,), ci (CAREFUL_INTS,): work."""
     nsus = 0
     for i in range(12):
         if suspect[i] and near[pos[i]]:
             nsus += 1
     nc = 24 + 12 * nsus
-    C = np.empty((nc, 3))
-    R = np.empty(nc)
+    C = cw[0:3 * nc].reshape((nc, 3))
+    R = cw[3 * _NC_MAX:3 * _NC_MAX + nc]
+    modes = cw[4 * _NC_MAX:4 * _NC_MAX + 3 * nc].reshape((nc, 3))
+    mres = cw[7 * _NC_MAX:7 * _NC_MAX + nc]
+    o = 8 * _NC_MAX
+    cand = cw[o:o + 30].reshape((6, 5))
+    x = cw[o + 30:o + 33]
+    cs = cw[o + 33:o + 37]
+    J = cw[o + 37:o + 46]
+    f = cw[o + 46:o + 49]
+    dx = cw[o + 49:o + 52]
+    rank = ci[0:nc]
+    best = ci[_NC_MAX:_NC_MAX + nc]
     k = 0
     for s in range(24):
         if valid[s] and not suspect[order[s] % 12]:
@@ -718,16 +646,23 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             C[k, 2] = poses[s, 2]
             R[k] = resid[s]
             k += 1
-    cand = np.empty((6, 5))
-    x = np.empty(3)
-    cs = np.empty(4)
-    J = np.empty(9)
-    f = np.empty(3)
-    dx = np.empty(3)
+    seen = ci[2 * _NC_MAX:2 * _NC_MAX + 12]
+    nseen = 0
     for i in range(12):
         s = pos[i]
         if not (suspect[i] and near[s]):
             continue
+        # a root with the real part of one done already (the other root of a conjugate
+        # pair) would add the same candidates bit for bit, which the deduplication drops
+        again = False
+        for j in range(nseen):
+            if roots[seen[j]].real == roots[s].real:
+                again = True
+                break
+        if again:
+            continue
+        seen[nseen] = s
+        nseen += 1
         _candidates(L, l, r1, r2, r3, roots[s].real, cand)
         for c in range(6):
             x[0] = cand[c, 0]
@@ -750,7 +685,6 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             k += 1
     nc = k
     # candidates by residual, stable (insertion sort: nc is a few dozen; NaN last)
-    rank = np.empty(nc, np.int64)
     for q in range(nc):
         u = q
         b = q - 1
@@ -758,8 +692,6 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             rank[b + 1] = rank[b]
             b -= 1
         rank[b + 1] = u
-    modes = np.empty((nc, 3))
-    mres = np.empty(nc)
     m = 0
     for q in range(nc):
         k = rank[q]
@@ -782,56 +714,109 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
         resid[s] = np.nan
         for j in range(3):
             poses[s, j] = np.nan
-    if m == 0:
-        return
     # greedy: the (mode, slot) pair of smallest |root - Z| / L first, ties by mode then slot
-    # (the order of module_fk._assign_slots' sorted tuples)
-    dist = np.empty((m, 24))
+    # (the order of module_fk._assign_slots' sorted tuples).  Each unplaced mode keeps its
+    # nearest free slot (first in slot order among equals); the pair taken is the smallest
+    # of those (first in mode order among equals), and the modes whose slot it took look again
+    bd = R  # the candidates' residuals are no longer needed: nearest distances per mode
     for i in range(m):
-        for s in range(24):
-            dist[i, s] = abs(roots[s] - modes[i, 0]) / L
-    used_m = np.zeros(m, np.bool_)
-    for _ in range(min(m, 24)):
+        best[i] = -1
+    placed = 0
+    while placed < min(m, 24):
         bi = -1
-        bs = -1
-        bd = np.inf
         for i in range(m):
-            if used_m[i]:
+            if best[i] == -2:  # placed
                 continue
-            for s in range(24):
-                if not valid[s] and (dist[i, s] < bd or bi < 0):
-                    bd = dist[i, s]
-                    bi = i
-                    bs = s
-        if bi < 0:
-            break
-        used_m[bi] = True
+            if best[i] == -1:
+                bs = -1
+                d = np.inf
+                for s in range(24):
+                    if not valid[s]:
+                        ds = abs(roots[s] - modes[i, 0]) / L
+                        if ds < d or bs < 0:
+                            d = ds
+                            bs = s
+                best[i] = bs
+                bd[i] = d
+            if bi < 0 or bd[i] < bd[bi]:
+                bi = i
+        bs = best[bi]
+        best[bi] = -2
         valid[bs] = True
         poses[bs, 0] = modes[bi, 0]
         poses[bs, 1] = modes[bi, 1]
         poses[bs, 2] = modes[bi, 2]
         resid[bs] = mres[bi]
+        placed += 1
+        for i in range(m):
+            if best[i] == bs:
+                best[i] = -1
 
 
 @njit(cache=True)
 def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid, status):
-    """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,)."""
+    """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,).
+
+    The roots in w of up to LANES modules at a time come from the lane Aberth iteration
+    (:mod:`shrm._kernels_roots`); a module leaves its lane when its roots are final (or
+    failed, status ROOTS_FAILED, or still moving after MAX_SWEEPS sweeps) and the next
+    module takes the lane."""
+    n = L.shape[0]
+    B = min(n, LANES)
+    if B == 0:
+        return
+    S = np.zeros((ROWS, B))
+    C = np.empty(B, np.complex128)
+    lane_mod = np.empty(B, np.int64)
+    sweeps = np.zeros(B, np.int64)
     a = np.empty(13)
     wr = np.empty(12)
     wi = np.empty(12)
-    wk = np.empty(160)
+    lg = np.empty(13)
+    hull = np.empty(13, np.int64)
+    wk = np.empty(224)
     wki = np.empty(128, np.int64)
-    wkb = np.empty(64, np.bool_)
-    for m in range(L.shape[0]):
-        r1, r2, r3 = legs[m, 0], legs[m, 1], legs[m, 2]
-        _module_coeffs(L[m], l[m], r1, r2, r3, a)
-        if not _aberth12(a, wr, wi, 200, wk, wki, wkb):
-            status[m] = ROOTS_FAILED
-            continue
-        _conjugate_pairs(wr, wi, wkb[0:12])
-        status[m] = OK
-        _modes_from_w(L[m], l[m], r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
-                      roots[m], poses[m], valid[m], resid[m], wk, wki, wkb)
+    wkb = np.empty(128, np.bool_)
+    cw = np.empty(CAREFUL_FLOATS)
+    ci = np.empty(CAREFUL_INTS, np.int64)
+    for b in range(B):
+        _module_coeffs(L[b], l[b], legs[b, 0], legs[b, 1], legs[b, 2], a)
+        lane_load(S, b, a, lg, hull, wr, wi)
+        lane_mod[b] = b
+    nxt = B
+    active = B
+    while active > 0:
+        lane_sweep(S, C, B)
+        for b in range(B):
+            m = lane_mod[b]
+            if m < 0:
+                continue
+            sweeps[b] += 1
+            fin = lane_finished(S, b)
+            if not fin and sweeps[b] < MAX_SWEEPS:
+                continue
+            if fin and S[R_FAIL, b] == 0.0:
+                for i in range(12):
+                    wr[i] = S[R_ZR + i, b]
+                    wi[i] = S[R_ZI + i, b]
+                _conjugate_pairs(wr, wi, wkb[0:12])
+                status[m] = OK
+                _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
+                              loose_imag_tol, dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m],
+                              wk, wki, wkb, cw, ci)
+            else:
+                status[m] = ROOTS_FAILED
+            if nxt < n:
+                _module_coeffs(L[nxt], l[nxt], legs[nxt, 0], legs[nxt, 1], legs[nxt, 2], a)
+                lane_load(S, b, a, lg, hull, wr, wi)
+                lane_mod[b] = nxt
+                sweeps[b] = 0
+                nxt += 1
+            else:  # no module left: the lane idles (all its roots are final, nothing moves)
+                lane_mod[b] = -1
+                for k in range(12):
+                    S[R_DONE + k, b] = 1.0
+                active -= 1
 
 
 @njit(cache=True)
@@ -840,15 +825,17 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, dedupe_tol, max_
     iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
     wr = np.empty(12)
     wi = np.empty(12)
-    wk = np.empty(160)
+    wk = np.empty(224)
     wki = np.empty(128, np.int64)
-    wkb = np.empty(64, np.bool_)
+    wkb = np.empty(128, np.bool_)
+    cw = np.empty(CAREFUL_FLOATS)
+    ci = np.empty(CAREFUL_INTS, np.int64)
     for m in range(L.shape[0]):
         for i in range(12):
             wr[i] = W[m, i].real
             wi[i] = W[m, i].imag
         _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol, loose_imag_tol,
-                      dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb)
+                      dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb, cw, ci)
 
 
 @njit(cache=True)
