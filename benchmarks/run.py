@@ -231,26 +231,23 @@ def main(argv=None):
     # baselines on the first cases
     nc = min(a.cases, a.batch)
     ours = [res.modes(k)[0] for k in range(nc)]
-    t = time.perf_counter()
-    nb = [numpy_roots_modes(L[k], l[k], legs[k]) for k in range(nc)]
-    tb = (time.perf_counter() - t) / nc
-    mb = np.array([compare(ours[k], nb[k], L[k]) for k in range(nc)]).sum(0)
-    rows.append(("(b) numpy.roots, degree 24 in Z", tb, tb, nc, f"{tb / (tm / a.batch):.3g}",
-                 f"of {sum(map(len, ours))} modes: missed {mb[0]}, imprecise {mb[1]}, invented {mb[2]}"))
+    def baseline(name, solve, n, note=""):
+        """Time ``solve(k)`` on the first n cases and count its modes against ours."""
+        t = time.perf_counter()
+        theirs = [solve(k) for k in range(n)]
+        tb = (time.perf_counter() - t) / n
+        miss, imprecise, invented = np.array([compare(ours[k], theirs[k], L[k]) for k in range(n)]).sum(0)
+        rows.append((name, tb, tb, n, f"{tb / (tm / a.batch):.3g}",
+                     f"{note}of {sum(len(ours[k]) for k in range(n))} modes: missed {miss}, "
+                     f"imprecise {imprecise}, invented {invented}"))
+
+    baseline("(b) numpy.roots, degree 24 in Z", lambda k: numpy_roots_modes(L[k], l[k], legs[k]), nc)
     lrng = np.random.default_rng(1)
-    t = time.perf_counter()
-    nl = [least_squares_modes(L[k], l[k], legs[k], lrng, a.starts) for k in range(nc)]
-    tl = (time.perf_counter() - t) / nc
-    ml = np.array([compare(ours[k], nl[k], L[k]) for k in range(nc)]).sum(0)
-    rows.append((f"(c) scipy least_squares, {a.starts} starts", tl, tl, nc, f"{tl / (tm / a.batch):.3g}",
-                 f"of {sum(map(len, ours))} modes: missed {ml[0]}, imprecise {ml[1]}, invented {ml[2]}"))
+    baseline(f"(c) scipy least_squares, {a.starts} starts",
+             lambda k: least_squares_modes(L[k], l[k], legs[k], lrng, a.starts), nc)
     ns = min(a.sympy_cases, nc)
-    t = time.perf_counter()
-    sm = [sympy_modes(L[k], l[k], legs[k]) for k in range(ns)]
-    ts_ = (time.perf_counter() - t) / ns
-    mss = np.array([compare(ours[k], sm[k], L[k]) for k in range(ns)]).sum(0)
-    rows.append(("(a) sympy exact resultant (paper's route)", ts_, ts_, ns, f"{ts_ / (tm / a.batch):.3g}",
-                 f"{ns} cases, data as exact rationals; of {sum(len(ours[k]) for k in range(ns))} modes: missed {mss[0]}, imprecise {mss[1]}, invented {mss[2]}"))
+    baseline("(a) sympy exact resultant (paper's route)", lambda k: sympy_modes(L[k], l[k], legs[k]), ns,
+             f"{ns} cases, data as exact rationals; ")
 
     print("## Module forward kinematics (time per module)\n")
     print("| what | median | (min) | modules | × ours | notes |")

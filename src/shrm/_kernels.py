@@ -65,6 +65,28 @@ def _legs_sq(L, l, Z, cb, sb, cl, sl):
 
 
 @njit(cache=True)
+def _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J):
+    """d(r_j**2) / d(Z, beta, lambda) into J (9,), row-major (module_ik.legs_squared_jacobian's
+    common and odd parts: + for leg 1, - for leg 3)."""
+    Ll = L * l
+    dc_dZ = 2 * Z - l * sb
+    dc_db = 0.5 * Ll * sb - Z * l * cb
+    dc_dl = 1.5 * Ll * sl
+    do_dZ = -SQRT3 * l * sl * cb
+    do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * l * sl * sb)
+    do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * l * cl * cb)
+    J[0] = dc_dZ + do_dZ
+    J[1] = dc_db + do_db
+    J[2] = dc_dl + do_dl
+    J[3] = 2 * Z + 2 * l * sb
+    J[4] = 2 * Ll * sb + 2 * Z * l * cb
+    J[5] = 0.0
+    J[6] = dc_dZ - do_dZ
+    J[7] = dc_db - do_db
+    J[8] = dc_dl - do_dl
+
+
+@njit(cache=True)
 def _residual_sq(q1, q2, q3, r1, r2, r3):
     """max_j |sqrt(q_j) - r_j| (m) from squared leg lengths q_j; NaN if any term is NaN."""
     d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
@@ -189,7 +211,6 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
     zs = step_tol * max(L, 1.0)
     as_ = step_tol * 10.0
     cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
-    Ll = L * l
     q1 = q2 = q3 = 0.0
     prev = np.inf
     grow = 0
@@ -201,21 +222,7 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
         f[0] = q1 - t1
         f[1] = q2 - t2
         f[2] = q3 - t3
-        dc_dZ = 2 * Z - l * sb
-        dc_db = 0.5 * Ll * sb - Z * l * cb
-        dc_dl = 1.5 * Ll * sl
-        do_dZ = -SQRT3 * l * sl * cb
-        do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * l * sl * sb)
-        do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * l * cl * cb)
-        J[0] = dc_dZ + do_dZ
-        J[1] = dc_db + do_db
-        J[2] = dc_dl + do_dl
-        J[3] = 2 * Z + 2 * l * sb
-        J[4] = 2 * Ll * sb + 2 * Z * l * cb
-        J[5] = 0.0
-        J[6] = dc_dZ - do_dZ
-        J[7] = dc_db - do_db
-        J[8] = dc_dl - do_dl
+        _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J)
         _solve3(J, f, dx)
         for k in range(3):
             if not np.isfinite(dx[k]):
@@ -904,26 +911,13 @@ def fk_track(L, l, legs, start, tol, max_iter, max_step, sing_tol, poses, conv, 
         Z = x[0]
         cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
         q1, q2, q3 = _legs_sq(Lm, lm, Z, cb, sb, cl, sl)
-        Ll = Lm * lm
-        dc_dZ = 2 * Z - lm * sb
-        dc_db = 0.5 * Ll * sb - Z * lm * cb
-        dc_dl = 1.5 * Ll * sl
-        do_dZ = -SQRT3 * lm * sl * cb
-        do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * lm * sl * sb)
-        do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * lm * cl * cb)
-        i1 = 0.5 / math.sqrt(max(q1, 0.0))  # d r_j = d(r_j**2) / (2 r_j)
-        i2 = 0.5 / math.sqrt(max(q2, 0.0))
-        i3 = 0.5 / math.sqrt(max(q3, 0.0))
+        _legs_sq_jacobian(Lm, lm, Z, cb, sb, cl, sl, Js)
         iL = 1.0 / Lm
-        Js[0] = (dc_dZ + do_dZ) * i1
-        Js[1] = (dc_db + do_db) * i1 * iL
-        Js[2] = (dc_dl + do_dl) * i1 * iL
-        Js[3] = (2 * Z + 2 * lm * sb) * i2
-        Js[4] = (2 * Ll * sb + 2 * Z * lm * cb) * i2 * iL
-        Js[5] = 0.0 * i2
-        Js[6] = (dc_dZ - do_dZ) * i3
-        Js[7] = (dc_db - do_db) * i3 * iL
-        Js[8] = (dc_dl - do_dl) * i3 * iL
+        for j, q in enumerate((q1, q2, q3)):
+            ir = 0.5 / math.sqrt(max(q, 0.0))  # d r_j = d(r_j**2) / (2 r_j)
+            Js[3 * j] = Js[3 * j] * ir
+            Js[3 * j + 1] = Js[3 * j + 1] * ir * iL
+            Js[3 * j + 2] = Js[3 * j + 2] * ir * iL
         sm = _sigma_min3(Js)
         jump = _pose_distance(x[0], x[1], x[2], start[m, 0], start[m, 1], start[m, 2], Lm) > max_step
         fin = np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])
