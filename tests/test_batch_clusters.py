@@ -35,3 +35,26 @@ def test_root_clusters_lose_no_mode(L, l, legs, engine):
     for q in ref:
         assert np.min(_wrapdist(m, q[None, :], L)) < 1e-7
     assert np.all(r <= 1e-10)
+
+
+@pytest.mark.parametrize("engine,n", [("numpy", 400), pytest.param("numba", 4000, marks=ENGINES[1].marks)])
+def test_loose_reach_drops_only_other_roots_modes(rng, engine, n):
+    # from a genuinely complex loose root Newton reaches some other root's mode; dropping those
+    # (loose_reach, a shortcut past the careful path) must leave every mode set as it is
+    # without the rule (loose_reach = inf).  Near-symmetric modules (small lambda, r1 close to
+    # r3) have the most loose roots.  The careful path stays the backstop: even loose_reach = 0
+    # loses no mode here, so this guards the modes, and benchmarks/run.py measures the gain.
+    from conftest import random_modules
+    from shrm import module_ik
+
+    L, l, p = random_modules(rng, n)
+    p[:, 2] *= rng.uniform(0.0, 0.05, n)
+    legs = module_ik(L, l, p)
+    a = module_fk_all(L, l, legs, engine=engine)
+    b = module_fk_all(L, l, legs, engine=engine, loose_reach=np.inf)
+    for k in range(n):
+        ma, _ = a.modes(k)
+        mb, _ = b.modes(k)
+        assert len(ma) == len(mb), k
+        for q in mb:
+            assert np.min(_wrapdist(ma, q[None, :], L[k])) < 1e-9, k

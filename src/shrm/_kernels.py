@@ -406,7 +406,7 @@ def _root_after(v, u, nonreal, Zr, Zi):
 
 
 @njit(cache=True)
-def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
+def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter,
                   roots, poses, valid, resid, wk, wki, wkb, cw, ci):
     """Everything of module_fk_all after the roots in w, for one module."""
     # Z = +/- sqrt(w) L, slot u and u + 12 are mirrors
@@ -538,7 +538,8 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, dedup
             done_x[ndone, 2] = x[2]
             done_rx[ndone] = rx
             ndone += 1
-        if rx <= tol:
+        # a loose root's mode counts only near the root (module_fk_all, loose_reach)
+        if rx <= tol and (near[s] or abs(x[0] - roots[s].real) <= loose_reach * abs(roots[s].imag)):
             valid[s] = True
             resid[s] = rx
             poses[s, 0] = x[0]
@@ -761,7 +762,8 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
 
 
 @njit(cache=True)
-def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid, status):
+def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid, resid,
+           status):
     """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,).
 
     The roots in w of up to LANES modules at a time come from the lane Aberth iteration
@@ -809,7 +811,8 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, root
                 _conjugate_pairs(wr, wi, wkb[0:12])
                 status[m] = OK
                 _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
-                              loose_imag_tol, dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m],
+                              loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
+                              resid[m],
                               wk, wki, wkb, cw, ci)
             else:
                 status[m] = ROOTS_FAILED
@@ -827,7 +830,8 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, root
 
 
 @njit(cache=True)
-def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, roots, poses, valid, resid):
+def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid,
+                  resid):
     """As fk_all, with the roots in w given (W (N, 12) complex), for the modules whose Aberth
     iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
     wr = np.empty(12)
@@ -842,7 +846,7 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, dedupe_tol, max_
             wr[i] = W[m, i].real
             wi[i] = W[m, i].imag
         _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol, loose_imag_tol,
-                      dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb, cw, ci)
+                      loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb, cw, ci)
 
 
 @njit(cache=True)

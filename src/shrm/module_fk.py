@@ -223,8 +223,8 @@ class ModuleFKResult:
         return p[v][order], r[v][order]
 
 
-def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, dedupe_tol=1e-7, max_iter=30,
-                  engine="auto"):
+def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, loose_reach=10.0, dedupe_tol=1e-7,
+                  max_iter=30, engine="auto"):
     """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
 
     Parameters
@@ -242,6 +242,12 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, 
         roots can come out as complex pairs); a failure there is no alarm.
     loose_imag_tol : float
         See ``imag_tol`` (relative, default 1e-3).
+    loose_reach : float
+        The mode polished from such a root (beyond ``imag_tol``) counts only when its Z is
+        within loose_reach * |Im Z| of Re Z (default 10): a cluster's real modes lie that
+        close (0.01-0.7 |Im Z| in the cases of tests/test_batch_clusters.py), while from a
+        genuinely complex root Newton goes to some other root's mode, 0.1-1 max(|Z|, L) away
+        (docs/performance.md).
     dedupe_tol : float
         Candidates closer than this (Z/L and rad) are one mode.
     max_iter : int
@@ -258,11 +264,12 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, 
     L, l, legs = check_module_input(L, l, legs)
     kern = kernels(engine)
     if kern is not None:
-        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
-    return _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
+        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
+                                     max_iter)
+    return _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
 
 
-def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter):
     shape = L.shape
     Lf = np.ascontiguousarray(L, dtype=float).reshape(-1)
     lf = np.ascontiguousarray(l, dtype=float).reshape(-1)
@@ -273,21 +280,21 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, dedup
     valid = np.empty((n, N_ROOTS), bool)
     residual = np.empty((n, N_ROOTS))
     status = np.empty(n, np.int64)
-    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(dedupe_tol), int(max_iter),
-                roots, poses, valid, residual, status)
+    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach),
+                float(dedupe_tol), int(max_iter), roots, poses, valid, residual, status)
     bad = np.flatnonzero(status != kern.OK)
     if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
         c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
         W = _companion_roots_w(c)
         out = (roots[bad], poses[bad], valid[bad], residual[bad])
         kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol), float(loose_imag_tol),
-                           float(dedupe_tol), int(max_iter), *out)
+                           float(loose_reach), float(dedupe_tol), int(max_iter), *out)
         roots[bad], poses[bad], valid[bad], residual[bad] = out
     return ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
                           valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
 
 
-def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter):
     shape = L.shape
     roots = polynomial_roots(L, l, legs)
     scale = np.maximum(np.abs(roots), L[..., None])
@@ -317,6 +324,9 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, 
     if np.any(sel):
         pp, rr = newton_polish(Lb[sel], lb[sel], legsb[sel], prim[sel], max_iter=max_iter)
         ok = rr <= tol
+        # a loose root's mode counts only near the root (loose_reach)
+        lz = ~near_real[sel]
+        ok[lz] &= np.abs(pp[lz, 0] - Zr[sel][lz]) <= loose_reach * np.abs(roots.imag[sel][lz])
         tmp = np.full(sel.shape + (3,), np.nan)
         tmp[sel] = np.where(ok[:, None], pp, np.nan)
         poses = tmp
