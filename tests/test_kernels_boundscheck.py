@@ -35,7 +35,8 @@ SCRIPT = textwrap.dedent("""
     assert res.valid.sum() > 0
     n = len(p)
     tr = shrm.module_fk_track(L[:n], l[:n], legs[:n], p + 1e-3, engine="numba")
-    assert tr.converged.mean() > 0.9
+    assert tr.converged.mean() > 0.9  # a sanity check that tracking ran: from 1e-3 off the
+    # generating pose it fails only near singularities (benchmarks/run.py: converged 1.0000)
     J = shrm.module_jacobian(L[:50], l[:50], p[:50])
     fr = shrm.arm_fk(p[:40])
     print("ok", int(res.valid.sum()), J.shape, fr.platform2world.shape)
