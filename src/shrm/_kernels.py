@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from ._kernels_coeffs import coefficients_w_scalar
-from ._kernels_roots import R_DONE, R_FAIL, R_ZI, R_ZR, ROWS, lane_finished, lane_load, lane_sweep
+from ._kernels_roots import LANES, R_DONE, R_FAIL, R_ZI, R_ZR, ROWS, T_ROWS, lane_finished, lane_load, lane_sweep
 
 SQRT3 = math.sqrt(3.0)
 PI = math.pi
@@ -41,9 +41,8 @@ PATIENCE = 4
 OK = 0
 ROOTS_FAILED = 1
 
-#: modules side by side in the lane Aberth iteration (a multiple of the SIMD width; 32 was
-#: the fastest of 16, 32, 64 in benchmarks/run.py) and its sweep limit per module
-LANES = 32
+#: sweep limit per module of the lane Aberth iteration (LANES modules side by side,
+#: :mod:`shrm._kernels_roots`)
 MAX_SWEEPS = 200
 
 #: fused multiply-add contraction only (no other fast-math licence): rounding changes, IEEE
@@ -774,7 +773,8 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     B = min(n, LANES)
     if B == 0:
         return
-    S = np.zeros((ROWS, B))
+    S = np.zeros(ROWS * LANES)
+    T = np.empty(T_ROWS * LANES)
     C = np.empty(B, np.complex128)
     lane_mod = np.empty(B, np.int64)
     sweeps = np.zeros(B, np.int64)
@@ -795,7 +795,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     nxt = B
     active = B
     while active > 0:
-        lane_sweep(S, C, B)
+        lane_sweep(S, T, C, B)
         for b in range(B):
             m = lane_mod[b]
             if m < 0:
@@ -804,10 +804,10 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
             fin = lane_finished(S, b)
             if not fin and sweeps[b] < MAX_SWEEPS:
                 continue
-            if fin and S[R_FAIL, b] == 0.0:
+            if fin and S[R_FAIL * LANES + b] == 0.0:
                 for i in range(12):
-                    wr[i] = S[R_ZR + i, b]
-                    wi[i] = S[R_ZI + i, b]
+                    wr[i] = S[(R_ZR + i) * LANES + b]
+                    wi[i] = S[(R_ZI + i) * LANES + b]
                 _conjugate_pairs(wr, wi, wkb[0:12])
                 status[m] = OK
                 _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
@@ -825,7 +825,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
             else:  # no module left: the lane idles (all its roots are final, nothing moves)
                 lane_mod[b] = -1
                 for k in range(12):
-                    S[R_DONE + k, b] = 1.0
+                    S[(R_DONE + k) * LANES + b] = 1.0
                 active -= 1
 
 

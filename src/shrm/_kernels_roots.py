@@ -2,8 +2,8 @@
 
 The Aberth-Ehrlich iteration (Gauss-Seidel form: root k of a module is corrected with the
 latest values of its other roots) runs on ``B`` modules side by side, one module per *lane*:
-the state of the lanes is a (ROWS, B) array whose rows are coefficients, roots and flags, and
-the correction of root k is one loop over the lanes that the compiler turns into SIMD
+the state of the lanes is a flat array of ROWS rows of LANES (coefficients, roots, flags), and
+the correction of root k is four loops over the lanes that the compiler turns into SIMD
 instructions (this is what makes :func:`shrm._kernels.fk_all` fast; docs/performance.md).
 A lane whose module has converged is refilled with the next module at the end of a sweep,
 so no lane waits for the slowest module of a group.
@@ -24,7 +24,7 @@ from numba import njit
 EPS = 2.220446049250313e-16
 TWO_PI = 2.0 * math.pi
 
-#: rows of the lane state S (ROWS, B): coefficients a_0..a_12, derivative coefficients
+#: rows of the lane state S (ROWS * LANES,): coefficients a_0..a_12, derivative coefficients
 #: (i + 1) a_(i+1), |a_i|, real and imaginary parts of the 12 roots, done flags (1.0 when
 #: the root is final), failure flag (1.0 when an iterate became non-finite)
 R_A = 0
@@ -35,6 +35,23 @@ R_ZI = 50
 R_DONE = 62
 R_FAIL = 74
 ROWS = 75
+
+#: modules side by side (a multiple of the SIMD width; 32 was the fastest of 16, 32, 64 in
+#: benchmarks/run.py).  The lane state is flat, S[row * LANES + b]: constant offsets from one
+#: base address, and unsigned indices in the lane loops (no negative-index wraparound, which
+#: would make LLVM gather), are what let the loops vectorise without spilling row addresses
+LANES = 32
+
+#: rows of the work array T (T_ROWS * LANES,) of lane_corrections: p, p', the sum of
+#: reciprocals, the final-root flag
+T_PR = 0
+T_PI = 1
+T_DR = 2
+T_DI = 3
+T_SMALL = 4
+T_SR = 5
+T_SI = 6
+T_ROWS = 7
 
 #: final-root tests (module docstring)
 _SMALL2 = (8.0 * EPS) ** 2
@@ -56,6 +73,9 @@ def _unit_tables():
 
 
 _ROT, _OFF = _unit_tables()
+
+#: 1.0 on the diagonal: d_j + (1.0 if k == j else 0.0) is d_j for j != k and 1 for j = k (u_k = 0 there)
+ONE_AT = np.eye(12)
 
 
 @njit(cache=True)
@@ -114,82 +134,114 @@ def lane_load(S, b, a, lg, hull, zr, zi):
     """Put the polynomial a (13,) into lane b of S, with its Aberth start."""
     initial_guesses(a, zr, zi, lg, hull)
     for i in range(13):
-        S[R_A + i, b] = a[i]
-        S[R_ABS + i, b] = abs(a[i])
+        S[(R_A + i) * LANES + b] = a[i]
+        S[(R_ABS + i) * LANES + b] = abs(a[i])
     for i in range(12):
-        S[R_DA + i, b] = (i + 1) * a[i + 1]
-        S[R_ZR + i, b] = zr[i]
-        S[R_ZI + i, b] = zi[i]
-        S[R_DONE + i, b] = 0.0
-    S[R_FAIL, b] = 0.0
+        S[(R_DA + i) * LANES + b] = (i + 1) * a[i + 1]
+        S[(R_ZR + i) * LANES + b] = zr[i]
+        S[(R_ZI + i) * LANES + b] = zi[i]
+        S[(R_DONE + i) * LANES + b] = 0.0
+    S[(R_FAIL) * LANES + b] = 0.0
 
 
 @njit(**_LANE)
-def lane_corrections(S, C, k, B):
-    """Aberth correction c = p / (p' - p sum_(j != k) 1 / (z_k - z_j)) of root k in each of
-    the lanes 0..B-1 of S, into C (B,) complex; 0 where p(z_k) is at the rounding level.
-
-    The real polynomial is evaluated at the complex z by Knuth's recurrence (b_i = a_i +
-    2 Re z b_(i+1) - |z|**2 b_(i+2)); the sum of reciprocals takes one division per group
-    of four roots (1/d_0 = d_1 d_2 d_3 / (d_0 d_1 d_2 d_3), ...).  Reads S, writes only C,
-    so the loop over the lanes vectorises."""
-    for b in range(B):
-        x = S[R_ZR + k, b]
-        y = S[R_ZI + k, b]
+def _p_stage(S, T, k, B):
+    """p(z_k) and the final-root test of the lanes (T rows 0, 1, 4).  The real polynomial is
+    evaluated at the complex z by Knuth's recurrence (b_i = a_i + 2 Re z b_(i+1) - |z|**2
+    b_(i+2)): p(z) = z b_1 + (a_0 + s b_2)."""
+    for b in range(np.uint64(B)):
+        x = S[np.uint64((R_ZR + k) * LANES) + b]
+        y = S[np.uint64((R_ZI + k) * LANES) + b]
         r = 2.0 * x
         s = -(x * x + y * y)
         az = math.sqrt(-s)
-        # p(z) = z b_1 + (a_0 + s b_2); p'(z) (degree 11) = c_0 - conj(z) c_1
-        b2 = S[R_A + 12, b]
-        b1 = S[R_A + 11, b] + r * b2
-        c2 = S[R_DA + 11, b]
-        c1 = S[R_DA + 10, b] + r * c2
-        e = S[R_ABS + 12, b] * az + S[R_ABS + 11, b]
+        b2 = S[np.uint64((R_A + 12) * LANES) + b]
+        b1 = S[np.uint64((R_A + 11) * LANES) + b] + r * b2
+        e = S[np.uint64((R_ABS + 12) * LANES) + b] * az + S[np.uint64((R_ABS + 11) * LANES) + b]
         for i in range(10, 0, -1):
-            t = S[R_A + i, b] + r * b1 + s * b2
+            t = S[np.uint64((R_A + i) * LANES) + b] + r * b1 + s * b2
             b2 = b1
             b1 = t
-            t = S[R_DA + i - 1, b] + r * c1 + s * c2
+            e = e * az + S[np.uint64((R_ABS + i) * LANES) + b]
+        e = e * az + S[np.uint64(R_ABS * LANES) + b]
+        pr = x * b1 + S[np.uint64(R_A * LANES) + b] + s * b2
+        pi = y * b1
+        T[np.uint64(T_PR * LANES) + b] = pr
+        T[np.uint64(T_PI * LANES) + b] = pi
+        T[np.uint64(T_SMALL * LANES) + b] = 1.0 if pr * pr + pi * pi <= _SMALL2 * e * e else 0.0
+
+
+@njit(**_LANE)
+def _d_stage(S, T, k, B):
+    """p'(z_k) of the lanes (T rows 2, 3): degree 11, p'(z) = c_0 - conj(z) c_1."""
+    for b in range(np.uint64(B)):
+        x = S[np.uint64((R_ZR + k) * LANES) + b]
+        y = S[np.uint64((R_ZI + k) * LANES) + b]
+        r = 2.0 * x
+        s = -(x * x + y * y)
+        c2 = S[np.uint64((R_DA + 11) * LANES) + b]
+        c1 = S[np.uint64((R_DA + 10) * LANES) + b] + r * c2
+        for i in range(10, 0, -1):
+            t = S[np.uint64((R_DA + i - 1) * LANES) + b] + r * c1 + s * c2
             c2 = c1
             c1 = t
-            e = e * az + S[R_ABS + i, b]
-        e = e * az + S[R_ABS, b]
-        pr = x * b1 + S[R_A, b] + s * b2
-        pi = y * b1
-        dr = c1 - x * c2
-        di = y * c2
-        small = pr * pr + pi * pi <= _SMALL2 * e * e
+        T[np.uint64(T_DR * LANES) + b] = c1 - x * c2
+        T[np.uint64(T_DI * LANES) + b] = y * c2
+
+
+@njit(**_LANE)
+def _s_stage(S, T, k, B):
+    """sum_(j != k) 1 / (z_k - z_j) of the lanes (T rows 5, 6), one division per two roots
+    (1/d_0 = d_1 / (d_0 d_1)); the j = k term is 0 / 1 (u = 0 exactly, d + 1)."""
+    for b in range(np.uint64(B)):
+        x = S[np.uint64((R_ZR + k) * LANES) + b]
+        y = S[np.uint64((R_ZI + k) * LANES) + b]
         sr = 0.0
         si = 0.0
-        for g in range(3):
-            j = 4 * g
-            u0r = x - S[R_ZR + j, b]
-            u0i = y - S[R_ZI + j, b]
-            u1r = x - S[R_ZR + j + 1, b]
-            u1i = y - S[R_ZI + j + 1, b]
-            u2r = x - S[R_ZR + j + 2, b]
-            u2i = y - S[R_ZI + j + 2, b]
-            u3r = x - S[R_ZR + j + 3, b]
-            u3i = y - S[R_ZI + j + 3, b]
-            d0 = u0r * u0r + u0i * u0i if k != j else 1.0
-            d1 = u1r * u1r + u1i * u1i if k != j + 1 else 1.0
-            d2 = u2r * u2r + u2i * u2i if k != j + 2 else 1.0
-            d3 = u3r * u3r + u3i * u3i if k != j + 3 else 1.0
-            d01 = d0 * d1
-            d23 = d2 * d3
-            inv = 1.0 / (d01 * d23)
-            i0 = (d1 * d23) * inv
-            i1 = (d0 * d23) * inv
-            i2 = (d3 * d01) * inv
-            i3 = (d2 * d01) * inv
-            sr += ((u0r * i0 + u1r * i1) + (u2r * i2 + u3r * i3))
-            si -= ((u0i * i0 + u1i * i1) + (u2i * i2 + u3i * i3))
-        qr = dr - (pr * sr - pi * si)
-        qi = di - (pr * si + pi * sr)
+        for g in range(6):
+            j = 2 * g
+            u0r = x - S[np.uint64((R_ZR + j) * LANES) + b]
+            u0i = y - S[np.uint64((R_ZI + j) * LANES) + b]
+            u1r = x - S[np.uint64((R_ZR + j + 1) * LANES) + b]
+            u1i = y - S[np.uint64((R_ZI + j + 1) * LANES) + b]
+            d0 = (u0r * u0r + u0i * u0i) + (1.0 if k == j else 0.0)
+            d1 = (u1r * u1r + u1i * u1i) + (1.0 if k == j + 1 else 0.0)
+            inv = 1.0 / (d0 * d1)
+            i0 = d1 * inv
+            i1 = d0 * inv
+            sr += u0r * i0 + u1r * i1
+            si -= u0i * i0 + u1i * i1
+        T[np.uint64(T_SR * LANES) + b] = sr
+        T[np.uint64(T_SI * LANES) + b] = si
+
+
+@njit(**_LANE)
+def _c_stage(T, C, B):
+    """The Aberth corrections c = p / (p' - p s) of the lanes, into C; 0 where p is at the
+    rounding level."""
+    for b in range(np.uint64(B)):
+        pr = T[np.uint64(T_PR * LANES) + b]
+        pi = T[np.uint64(T_PI * LANES) + b]
+        sr = T[np.uint64(T_SR * LANES) + b]
+        si = T[np.uint64(T_SI * LANES) + b]
+        qr = T[np.uint64(T_DR * LANES) + b] - (pr * sr - pi * si)
+        qi = T[np.uint64(T_DI * LANES) + b] - (pr * si + pi * sr)
         iq = 1.0 / (qr * qr + qi * qi)
         cr = (pr * qr + pi * qi) * iq
         ci = (pi * qr - pr * qi) * iq
-        C[b] = complex(0.0, 0.0) if small else complex(cr, ci)
+        C[b] = complex(0.0, 0.0) if T[np.uint64(T_SMALL * LANES) + b] != 0.0 else complex(cr, ci)
+
+
+@njit(cache=True)
+def lane_corrections(S, T, C, k, B):
+    """Aberth correction c = p / (p' - p sum_(j != k) 1 / (z_k - z_j)) of root k in each of
+    the lanes 0..B-1 of S, into C (B,) complex; 0 where p(z_k) is at the rounding level.
+    T (T_ROWS * LANES,): work.  Four loops over the lanes, each of which vectorises (one
+    long loop body does too, but its latency then keeps iterations from overlapping)."""
+    _p_stage(S, T, k, B)
+    _d_stage(S, T, k, B)
+    _s_stage(S, T, k, B)
+    _c_stage(T, C, B)
 
 
 @njit(**_LANE)
@@ -213,18 +265,24 @@ def _apply(C, zr, zi, done, fail, B):
 
 
 @njit(cache=True)
+def _row(S, r):
+    """Row r of the lane state (a view)."""
+    return S[r * LANES:(r + 1) * LANES]
+
+
+@njit(cache=True)
 def lane_apply(S, C, k, B):
     """Apply the corrections C to root k of the lanes where it is not final; mark it final
     (module docstring), or the lane failed when the iterate would be non-finite (the root is
     then left as it was and marked final; the module's roots are not used)."""
-    _apply(C, S[R_ZR + k], S[R_ZI + k], S[R_DONE + k], S[R_FAIL], B)
+    _apply(C, _row(S, R_ZR + k), _row(S, R_ZI + k), _row(S, R_DONE + k), _row(S, R_FAIL), B)
 
 
 @njit(cache=True)
-def lane_sweep(S, C, B):
+def lane_sweep(S, T, C, B):
     """One Gauss-Seidel sweep over the 12 roots of every lane."""
     for k in range(12):
-        lane_corrections(S, C, k, B)
+        lane_corrections(S, T, C, k, B)
         lane_apply(S, C, k, B)
 
 
@@ -232,6 +290,6 @@ def lane_sweep(S, C, B):
 def lane_finished(S, b):
     """True when every root of lane b is final."""
     for k in range(12):
-        if S[R_DONE + k, b] == 0.0:
+        if S[(R_DONE + k) * LANES + b] == 0.0:
             return False
     return True
