@@ -18,9 +18,9 @@ def _wrapdist(a, b, L):
     return np.maximum(np.abs(a[..., 0] - b[..., 0]) / L, np.abs(_wrap(a[..., 1:] - b[..., 1:])).max(-1))
 
 
-def test_generated_scalar_coefficients_are_in_sync():
+def test_generated_lane_coefficients_are_in_sync():
     # _kernels_coeffs.py is generated from _resultant_coeffs.py by python -m shrm._kernels_gen
-    assert _kernels_gen.TARGET.read_text() == _kernels_gen.scalar_source()
+    assert _kernels_gen.TARGET.read_text() == _kernels_gen.source()
 
 
 def test_kernel_coefficients_equal_numpy(rng):

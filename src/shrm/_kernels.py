@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ._kernels_coeffs import coefficients_w_scalar
+from ._kernels_coeffs import CHUNK, coefficients_w_lanes
 from ._kernels_roots import LANES, R_DONE, R_FAIL, R_ZI, R_ZR, ROWS, T_ROWS, lane_finished, lane_load, lane_sweep
 
 SQRT3 = math.sqrt(3.0)
@@ -45,11 +45,11 @@ ROOTS_FAILED = 1
 #: :mod:`shrm._kernels_roots`)
 MAX_SWEEPS = 200
 
-#: fused multiply-add contraction only (no other fast-math licence): rounding changes, IEEE
-#: semantics (NaN, inf) do not
-_FMA = {"contract"}
-
-_coeffs_scalar = njit(cache=True, fastmath=_FMA)(coefficients_w_scalar)
+#: the generated coefficients, CHUNK modules per call, as SIMD code: IEEE arithmetic without
+#: contraction (so that the vector loop and its scalar remainder give the same bits and a
+#: module's coefficients do not depend on its place in the batch), division by zero gives
+#: inf instead of raising (which would keep the loop scalar)
+_coeffs_lanes = njit(cache=True, error_model="numpy")(coefficients_w_lanes)
 
 
 # ----------------------------------------------------------------------------- leg equations
@@ -304,13 +304,24 @@ def _conjugate_pairs(wr, wi, paired):
 
 
 @njit(cache=True)
-def _module_coeffs(L, l, r1, r2, r3, out):
-    """module_fk.polynomial_coefficients for one module."""
-    L2 = L * L
-    R1 = r1 * r1 / L2
-    R2 = r2 * r2 / L2
-    R3 = r3 * r3 / L2
-    _coeffs_scalar(l / L, R2, R1 + R2 + R3, (R3 - R1) ** 2, out)
+def _chunk_coeffs(L, l, legs, m0, n, wc, out):
+    """module_fk.polynomial_coefficients of modules m0 .. m0 + n - 1 (n <= CHUNK): coefficient
+    i of module m0 + j into out[i * CHUNK + j].  wc (4 * CHUNK,): work."""
+    lv = wc[0:CHUNK]
+    R2v = wc[CHUNK:2 * CHUNK]
+    Sv = wc[2 * CHUNK:3 * CHUNK]
+    dv = wc[3 * CHUNK:4 * CHUNK]
+    for j in range(n):
+        m = m0 + j
+        L2 = L[m] * L[m]
+        R1 = legs[m, 0] * legs[m, 0] / L2
+        R2 = legs[m, 1] * legs[m, 1] / L2
+        R3 = legs[m, 2] * legs[m, 2] / L2
+        lv[j] = l[m] / L[m]
+        R2v[j] = R2
+        Sv[j] = R1 + R2 + R3
+        dv[j] = (R3 - R1) ** 2
+    _coeffs_lanes(lv, R2v, Sv, dv, out, n)
 
 
 # ----------------------------------------------------------------------------- modes
@@ -788,8 +799,15 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     wkb = np.empty(128, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
+    wc = np.empty(4 * CHUNK)
+    cb = np.empty(13 * CHUNK)  # coefficients of modules c0 .. c0 + CHUNK - 1
+    c0 = -CHUNK
     for b in range(B):
-        _module_coeffs(L[b], l[b], legs[b, 0], legs[b, 1], legs[b, 2], a)
+        if b >= c0 + CHUNK:
+            c0 = b
+            _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
+        for i in range(13):
+            a[i] = cb[i * CHUNK + b - c0]
         lane_load(S, b, a, lg, hull, wr, wi)
         lane_mod[b] = b
     nxt = B
@@ -817,7 +835,11 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
             else:
                 status[m] = ROOTS_FAILED
             if nxt < n:
-                _module_coeffs(L[nxt], l[nxt], legs[nxt, 0], legs[nxt, 1], legs[nxt, 2], a)
+                if nxt >= c0 + CHUNK:
+                    c0 = nxt
+                    _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
+                for i in range(13):
+                    a[i] = cb[i * CHUNK + nxt - c0]
                 lane_load(S, b, a, lg, hull, wr, wi)
                 lane_mod[b] = nxt
                 sweeps[b] = 0
@@ -851,12 +873,15 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, ded
 
 @njit(cache=True)
 def coefficients(L, l, legs, out):
-    """Coefficients (N, 13) of N modules (for the tests and the numpy fallback of roots)."""
-    a = np.empty(13)
-    for m in range(L.shape[0]):
-        _module_coeffs(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], a)
-        for i in range(13):
-            out[m, i] = a[i]
+    """Coefficients (N, 13) of N modules, as fk_all computes them (for the tests)."""
+    wc = np.empty(4 * CHUNK)
+    cb = np.empty(13 * CHUNK)
+    for m0 in range(0, L.shape[0], CHUNK):
+        n = min(CHUNK, L.shape[0] - m0)
+        _chunk_coeffs(L, l, legs, m0, n, wc, cb)
+        for j in range(n):
+            for i in range(13):
+                out[m0 + j, i] = cb[i * CHUNK + j]
 
 
 # ----------------------------------------------------------------------------- tracking
