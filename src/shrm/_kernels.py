@@ -37,6 +37,17 @@ EPS = 2.220446049250313e-16
 #: non-contracting Newton steps in a row after which an extra try is given up (_newton)
 PATIENCE = 4
 
+#: candidates per module in _modes_from_w (6 for each of up to 12 jobs): row length of its
+#: candidate work rows
+CV = 72
+
+#: workspace sizes of _modes_from_w (floats, ints, booleans) and where its candidate rows start
+WK_CZ = 280
+WK_CV = WK_CZ + 72
+WK_FLOATS = WK_CV + 5 * 72
+WK_INTS = 132
+WK_BOOLS = 132
+
 #: status codes of fk_all per module
 OK = 0
 ROOTS_FAILED = 1
@@ -64,8 +75,8 @@ def _legs_sq(L, l, Z, cb, sb, cl, sl):
 
 
 @njit(cache=True)
-def _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J):
-    """d(r_j**2) / d(Z, beta, lambda) into J (9,), row-major (module_ik.legs_squared_jacobian's
+def _legs_sq_jac(L, l, Z, cb, sb, cl, sl):
+    """d(r_j**2) / d(Z, beta, lambda), the 9 entries row-major (module_ik.legs_squared_jacobian's
     common and odd parts: + for leg 1, - for leg 3)."""
     Ll = L * l
     dc_dZ = 2 * Z - l * sb
@@ -74,15 +85,15 @@ def _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J):
     do_dZ = -SQRT3 * l * sl * cb
     do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * l * sl * sb)
     do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * l * cl * cb)
-    J[0] = dc_dZ + do_dZ
-    J[1] = dc_db + do_db
-    J[2] = dc_dl + do_dl
-    J[3] = 2 * Z + 2 * l * sb
-    J[4] = 2 * Ll * sb + 2 * Z * l * cb
-    J[5] = 0.0
-    J[6] = dc_dZ - do_dZ
-    J[7] = dc_db - do_db
-    J[8] = dc_dl - do_dl
+    return (dc_dZ + do_dZ, dc_db + do_db, dc_dl + do_dl,
+            2 * Z + 2 * l * sb, 2 * Ll * sb + 2 * Z * l * cb, 0.0,
+            dc_dZ - do_dZ, dc_db - do_db, dc_dl - do_dl)
+
+
+@njit(cache=True)
+def _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J):
+    """_legs_sq_jac into J (9,)."""
+    J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8] = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
 
 
 @njit(cache=True)
@@ -123,56 +134,57 @@ def _wrap(a):
 
 
 @njit(cache=True)
+def _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22, f0, f1, f2):
+    """(True, x) with x solving the 3x3 system A x = f by Gaussian elimination with partial
+    pivoting when A is regular by the criterion of module_fk._solve3 (|det| > 1e-13
+    max|A|**3); (False, 0, 0, 0) otherwise."""
+    det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
+    sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
+             max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
+    sc = sc * sc * sc
+    if not abs(det) > 1e-13 * max(sc, 1e-300):
+        return False, 0.0, 0.0, 0.0
+    if abs(a10) > abs(a00) and abs(a10) >= abs(a20):
+        a00, a01, a02, f0, a10, a11, a12, f1 = a10, a11, a12, f1, a00, a01, a02, f0
+    elif abs(a20) > abs(a00):
+        a00, a01, a02, f0, a20, a21, a22, f2 = a20, a21, a22, f2, a00, a01, a02, f0
+    m1 = a10 / a00
+    a11 -= m1 * a01
+    a12 -= m1 * a02
+    f1 -= m1 * f0
+    m2 = a20 / a00
+    a21 -= m2 * a01
+    a22 -= m2 * a02
+    f2 -= m2 * f0
+    if abs(a21) > abs(a11):
+        a11, a12, f1, a21, a22, f2 = a21, a22, f2, a11, a12, f1
+    m3 = a21 / a11
+    a22 -= m3 * a12
+    f2 -= m3 * f1
+    x2 = f2 / a22
+    x1 = (f1 - a12 * x2) / a11
+    return True, (f0 - a01 * x1 - a02 * x2) / a00, x1, x2
+
+
+@njit(cache=True)
 def _solve3(J, f, dx):
     """J dx = f for a 3x3 J (row-major, 9 entries); pseudo-inverse where J is (near) singular,
     with the criterion of module_fk._solve3 (|det| <= 1e-13 max|J|**3)."""
-    a00, a01, a02, a10, a11, a12, a20, a21, a22 = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
-    det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
-    sc = 0.0
-    for k in range(9):
-        sc = max(sc, abs(J[k]))
-    sc = sc * sc * sc
-    if abs(det) > 1e-13 * max(sc, 1e-300):
-        # Gaussian elimination with partial pivoting (scalars, no allocation)
-        f0, f1, f2 = f[0], f[1], f[2]
-        if abs(a10) > abs(a00) and abs(a10) >= abs(a20):
-            a00, a01, a02, f0, a10, a11, a12, f1 = a10, a11, a12, f1, a00, a01, a02, f0
-        elif abs(a20) > abs(a00):
-            a00, a01, a02, f0, a20, a21, a22, f2 = a20, a21, a22, f2, a00, a01, a02, f0
-        m1 = a10 / a00
-        a11 -= m1 * a01
-        a12 -= m1 * a02
-        f1 -= m1 * f0
-        m2 = a20 / a00
-        a21 -= m2 * a01
-        a22 -= m2 * a02
-        f2 -= m2 * f0
-        if abs(a21) > abs(a11):
-            a11, a12, f1, a21, a22, f2 = a21, a22, f2, a11, a12, f1
-        m3 = a21 / a11
-        a22 -= m3 * a12
-        f2 -= m3 * f1
-        x2 = f2 / a22
-        x1 = (f1 - a12 * x2) / a11
-        dx[2] = x2
-        dx[1] = x1
-        dx[0] = (f0 - a01 * x1 - a02 * x2) / a00
-    else:
-        M = np.empty((3, 3))
-        ok = True
-        for i in range(3):
-            for j in range(3):
-                M[i, j] = J[3 * i + j]
-                if not np.isfinite(M[i, j]):
-                    ok = False
-        if not ok:
-            dx[0] = np.nan
-            dx[1] = np.nan
-            dx[2] = np.nan
-            return
-        P = np.linalg.pinv(M, 1e-12)
-        for i in range(3):
-            dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
+    ok, dx[0], dx[1], dx[2] = _solve3_regular(J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8], f[0], f[1], f[2])
+    if ok:
+        return
+    M = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            M[i, j] = J[3 * i + j]
+            if not np.isfinite(M[i, j]):
+                dx[0] = np.nan
+                dx[1] = np.nan
+                dx[2] = np.nan
+                return
+    P = np.linalg.pinv(M, 1e-12)
+    for i in range(3):
+        dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
 
 
 @njit(cache=True)
@@ -378,6 +390,175 @@ def _candidates(L, l, r1, r2, r3, Z, out):
 
 
 @njit(cache=True)
+def _job_candidates(L, l, r1, r2, r3, Z, q, cz, cv):
+    """The six candidates of _candidates for job q (real root Z), before the normalisation of
+    (cos lambda, sin lambda): candidate 6 q + k into cz[6 q + k] (Z) and cv[i * CV + 6 q + k]
+    (i = 0..3: cos beta, sin beta, the unnormalised cos lambda, sin lambda)."""
+    L2 = L * L
+    R1 = r1 * r1 / L2
+    R2 = r2 * r2 / L2
+    R3 = r3 * r3 / L2
+    lr = l / L
+    z = Z / L
+    P = R2 - z * z - 1 - lr * lr
+    n0 = -2 * lr
+    n1 = 2 * lr * z
+    nn = n0 * n0 + n1 * n1
+    p00 = n0 * (P / nn)
+    p01 = n1 * (P / nn)
+    h = math.sqrt(max(1 - P * P / nn, 0.0))
+    sq = math.sqrt(nn)
+    u0 = -n1 / sq
+    u1 = n0 / sq
+    Q = (3 * (z * z + 1 + lr * lr) - (R1 + R2 + R3)) / (3 * lr)
+    for bi in range(2):
+        sg = 1.0 if bi == 0 else -1.0
+        c = p00 + sg * h * u0
+        s = p01 + sg * h * u1
+        nm = math.sqrt(c * c + s * s)
+        c = c / nm
+        s = s / nm
+        cl = min(max(Q - c, -1.0), 1.0)
+        den = SQRT3 * lr * (2 * z * c - s)
+        sla = (R3 - R1) / den if den != 0.0 else np.nan
+        if np.isfinite(sla):
+            sla = min(max(sla, -1.0), 1.0)
+        else:
+            sla = 0.0
+        slb = math.sqrt(1 - cl * cl)
+        for j in range(3):
+            k = 6 * q + 3 * bi + j
+            cz[k] = Z
+            cv[k] = c
+            cv[CV + k] = s
+            cv[2 * CV + k] = cl
+            cv[3 * CV + k] = sla if j == 0 else (slb if j == 1 else -slb)
+
+
+@njit(cache=True, error_model="numpy")
+def _candidate_residuals(L, l, r1, r2, r3, cz, cv, nc):
+    """Normalise (cos lambda, sin lambda) of candidates 0 .. nc - 1 (as _candidates) and put
+    their leg residuals into cv[4 * CV + k]; one loop that vectorises (no branches, constant
+    row offsets, unsigned indices)."""
+    for k in range(np.uint64(nc)):
+        Z = cz[k]
+        c = cv[k]
+        s = cv[np.uint64(CV) + k]
+        cl = cv[np.uint64(2 * CV) + k]
+        sl = cv[np.uint64(3 * CV) + k]
+        hl = math.sqrt(cl * cl + sl * sl)
+        pos = hl > 0.0
+        ccl = cl / hl if pos else 1.0
+        csl = sl / hl if pos else 0.0
+        q1, q2, q3 = _legs_sq(L, l, Z, c, s, ccl, csl)
+        d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
+        d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
+        d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
+        nan = d1 != d1 or d2 != d2 or d3 != d3
+        cv[np.uint64(2 * CV) + k] = ccl
+        cv[np.uint64(3 * CV) + k] = csl
+        cv[np.uint64(4 * CV) + k] = np.nan if nan else max(d1, max(d2, d3))
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
+    """The first step of _newton for the jobs q < nj (start (Z, beta, lambda) in jx[:, q], cos
+    and sin in jc[:, q]), when that step ends the iteration: jdone[q] = True and jx[:, q],
+    jr[q] bit for bit what _newton returns then (angles not yet wrapped; patience plays no
+    part in a first step).  jdone[q] = False where _newton would go on, or would take a path
+    left out here (a (near) singular Jacobian, a non-finite or limited step): the caller then
+    runs _newton.  jdone: 1.0 (done) or 0.0.  Branch-free, so that the loop over the jobs
+    vectorises (call with max_iter >= 1 only)."""
+    t1 = r1 * r1
+    t2 = r2 * r2
+    t3 = r3 * r3
+    zs = step_tol * max(L, 1.0)
+    as_ = step_tol * 10.0
+    rtol = 1e-12 * max(L, 1.0)
+    for q in range(np.uint64(nj)):
+        Z = jx[q]
+        b = jx[np.uint64(12) + q]
+        lam = jx[np.uint64(24) + q]
+        cb = jc[q]
+        sb = jc[np.uint64(12) + q]
+        cl = jc[np.uint64(24) + q]
+        sl = jc[np.uint64(36) + q]
+        q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+        f0 = q1 - t1
+        f1 = q2 - t2
+        f2 = q3 - t3
+        a00, a01, a02, a10, a11, a12, a20, a21, a22 = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
+        # _solve3_regular with the pivoting as selections
+        det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
+        sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
+                 max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
+        sc = sc * sc * sc
+        regular = abs(det) > 1e-13 * max(sc, 1e-300)
+        s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))
+        s2 = (not s1) & (abs(a20) > abs(a00))
+        p00 = a10 if s1 else (a20 if s2 else a00)
+        p01 = a11 if s1 else (a21 if s2 else a01)
+        p02 = a12 if s1 else (a22 if s2 else a02)
+        g0 = f1 if s1 else (f2 if s2 else f0)
+        p10 = a00 if s1 else a10
+        p11 = a01 if s1 else a11
+        p12 = a02 if s1 else a12
+        g1 = f0 if s1 else f1
+        p20 = a00 if s2 else a20
+        p21 = a01 if s2 else a21
+        p22 = a02 if s2 else a22
+        g2 = f0 if s2 else f2
+        m1 = p10 / p00
+        p11 -= m1 * p01
+        p12 -= m1 * p02
+        g1 -= m1 * g0
+        m2 = p20 / p00
+        p21 -= m2 * p01
+        p22 -= m2 * p02
+        g2 -= m2 * g0
+        s3 = abs(p21) > abs(p11)
+        e11 = p21 if s3 else p11
+        e12 = p22 if s3 else p12
+        h1 = g2 if s3 else g1
+        e21 = p11 if s3 else p21
+        e22 = p12 if s3 else p22
+        h2 = g1 if s3 else g2
+        m3 = e21 / e11
+        e22 -= m3 * e12
+        h2 -= m3 * h1
+        d2 = h2 / e22
+        d1 = (h1 - e12 * d2) / e11
+        d0 = (g0 - p01 * d1 - p02 * d2) / p00
+        finite = (abs(d0) < np.inf) & (abs(d1) < np.inf) & (abs(d2) < np.inf)
+        unlimited = not (max(abs(d0) / (0.5 * L), max(abs(d1), abs(d2)) / 0.5) > 1.0)
+        tiny = (abs(d0) <= zs) & (max(abs(d1), abs(d2)) <= as_)
+        size = max(abs(d0) / L, max(abs(d1), abs(d2)))
+        # the step (the Taylor branch of _rotate: a step that can end the iteration is tiny)
+        Zn = Z - d0
+        bn = b - d1
+        ln = lam - d2
+        e2 = d1 * d1
+        ce = 1.0 - e2 * (0.5 - e2 * (1.0 / 24.0 - e2 * (1.0 / 720.0)))
+        se = d1 * (1.0 - e2 * (1.0 / 6.0 - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0))))
+        e2 = d2 * d2
+        cf = 1.0 - e2 * (0.5 - e2 * (1.0 / 24.0 - e2 * (1.0 / 720.0)))
+        sf = d2 * (1.0 - e2 * (1.0 / 6.0 - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0))))
+        n1, n2, n3 = _legs_sq(L, l, Zn, cb * ce + sb * se, sb * ce - cb * se, cl * cf + sl * sf, sl * cf - cl * sf)
+        u1 = q1 if tiny else n1
+        u2 = q2 if tiny else n2
+        u3 = q3 if tiny else n3
+        e1 = abs(math.sqrt(max(u1, 0.0)) - r1)
+        e2 = abs(math.sqrt(max(u2, 0.0)) - r2)
+        e3 = abs(math.sqrt(max(u3, 0.0)) - r3)
+        res = np.nan if ((e1 != e1) | (e2 != e2) | (e3 != e3)) else max(e1, max(e2, e3))
+        jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= 1e-9) & (res <= rtol)))) else 0.0
+        jx[q] = Z if tiny else Zn
+        jx[np.uint64(12) + q] = b if tiny else bn
+        jx[np.uint64(24) + q] = lam if tiny else ln
+        jr[q] = res
+
+
+@njit(cache=True)
 def _angle_gap(d):
     """|wrap(d)| (module_fk._wrap), without the modulo when |d| <= pi already."""
     return abs(d) if abs(d) <= PI else abs(_wrap(d))
@@ -492,78 +673,104 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         resid[s] = np.nan
         for k in range(3):
             poses[s, k] = np.nan
-    cand = wk[0:30].reshape((6, 5))
     x = wk[30:33]
     cs = wk[33:37]
     J = wk[37:46]
     f = wk[46:49]
     dx = wk[49:52]
     failed = False
-    # the two roots of a conjugate pair have the same real part, hence the same candidates
-    # and the same polish: the second one copies the first one's result (bit for bit)
-    done_re = wk[160:172]
-    done_x = wk[172:208].reshape((12, 3))
-    done_rx = wk[208:220]
-    done_near = wkb[108:120]
-    ndone = 0
+    # one polish job per tried root; the two roots of a conjugate pair have the same real
+    # part, hence the same candidates and the same polish: the second one shares the first
+    # one's job (bit for bit the same result)
+    jZ = wk[160:172]
+    jc = wk[172:220].reshape((4, 12))  # cos beta, sin beta, cos lambda, sin lambda
+    jx = wk[220:256].reshape((3, 12))
+    jr = wk[256:268]
+    jnear = wkb[108:120]
+    jobof = wki[120:132]
+    nj = 0
     for i in range(12):
+        jobof[i] = -1
         s = pos[i]
         if not (near[s] or loose[s]):
             continue
-        sm = pos[i + 12]
-        q = -1
-        for j in range(ndone):
-            if done_re[j] == roots[s].real and done_near[j] == near[s]:
-                q = j
+        for q in range(nj):
+            if jZ[q] == roots[s].real and jnear[q] == near[s]:
+                jobof[i] = q
                 break
-        if q >= 0:
-            x[0] = done_x[q, 0]
-            x[1] = done_x[q, 1]
-            x[2] = done_x[q, 2]
-            rx = done_rx[q]
-        else:
-            _candidates(L, l, r1, r2, r3, roots[s].real, cand)
-            best = 0
-            bres = np.inf
-            for c in range(6):
-                q1, q2, q3 = _legs_sq(L, l, cand[c, 0], cand[c, 1], cand[c, 2], cand[c, 3], cand[c, 4])
-                rc = _residual_sq(q1, q2, q3, r1, r2, r3)
-                if rc < bres:
-                    bres = rc
-                    best = c
-            x[0] = cand[best, 0]
-            x[1] = math.atan2(cand[best, 2], cand[best, 1])
-            x[2] = math.atan2(cand[best, 4], cand[best, 3])
-            for k in range(4):
-                cs[k] = cand[best, k + 1]
-            # the mirror root's polish is exactly the mirror of this one (the leg equations,
-            # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda)).
-            # Always at least one step: a tiny leg residual is no tiny pose error near a
-            # singularity (tests/test_module_fk.py, round trip)
-            rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if near[s] else PATIENCE)
-            done_re[ndone] = roots[s].real
-            done_near[ndone] = near[s]
-            done_x[ndone, 0] = x[0]
-            done_x[ndone, 1] = x[1]
-            done_x[ndone, 2] = x[2]
-            done_rx[ndone] = rx
-            ndone += 1
+        if jobof[i] < 0:
+            jZ[nj] = roots[s].real
+            jnear[nj] = near[s]
+            jobof[i] = nj
+            nj += 1
+    # the jobs stage by stage (short independent iterations, which the processor overlaps):
+    # the best of the six closed-form candidates, its angles, the first Newton step
+    cz = wk[WK_CZ:WK_CZ + CV]
+    cv = wk[WK_CV:WK_CV + 5 * CV]
+    for q in range(nj):
+        _job_candidates(L, l, r1, r2, r3, jZ[q], q, cz, cv)
+    _candidate_residuals(L, l, r1, r2, r3, cz, cv, 6 * nj)
+    for q in range(nj):
+        # the candidate with the smallest residual (the first of equals; the first one if
+        # every residual is NaN), as module_fk_all
+        best = 6 * q
+        bres = np.inf
+        for k in range(6 * q, 6 * q + 6):
+            if cv[4 * CV + k] < bres:
+                bres = cv[4 * CV + k]
+                best = k
+        for i in range(4):
+            jc[i, q] = cv[i * CV + best]
+    for q in range(nj):
+        jx[1, q] = math.atan2(jc[1, q], jc[0, q])
+        jx[2, q] = math.atan2(jc[3, q], jc[2, q])
+    jdone = wk[268:280]
+    for q in range(nj):
+        jx[0, q] = jZ[q]
+        jdone[q] = 0.0
+    if max_iter >= 1:
+        _newton_first(L, l, r1, r2, r3, wk[220:256], wk[172:220], jr, jdone, nj, 1e-15)
+    for q in range(nj):
+        if jdone[q] != 0.0:
+            jx[1, q] = _wrap_in_range(jx[1, q])
+            jx[2, q] = _wrap_in_range(jx[2, q])
+            continue
+        # the mirror root's polish is exactly the mirror of this one (the leg equations,
+        # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda)).
+        # Always at least one step: a tiny leg residual is no tiny pose error near a
+        # singularity (tests/test_module_fk.py, round trip)
+        x[0] = jZ[q]
+        x[1] = math.atan2(jc[1, q], jc[0, q])
+        x[2] = math.atan2(jc[3, q], jc[2, q])
+        for k in range(4):
+            cs[k] = jc[k, q]
+        jr[q] = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if jnear[q] else PATIENCE)
+        jx[0, q] = x[0]
+        jx[1, q] = x[1]
+        jx[2, q] = x[2]
+    for i in range(12):
+        q = jobof[i]
+        if q < 0:
+            continue
+        s = pos[i]
+        sm = pos[i + 12]
+        x0, x1, x2, rx = jx[0, q], jx[1, q], jx[2, q], jr[q]
         # a loose root's mode counts only near the root (module_fk_all, loose_reach)
-        if rx <= tol and (near[s] or abs(x[0] - roots[s].real) <= loose_reach * abs(roots[s].imag)):
+        if rx <= tol and (near[s] or abs(x0 - roots[s].real) <= loose_reach * abs(roots[s].imag)):
             valid[s] = True
             resid[s] = rx
-            poses[s, 0] = x[0]
-            poses[s, 1] = x[1]
-            poses[s, 2] = x[2]
-            m1 = _wrap_in_range(-x[1])
-            m2 = _wrap_in_range(-x[2])
+            poses[s, 0] = x0
+            poses[s, 1] = x1
+            poses[s, 2] = x2
+            m1 = _wrap_in_range(-x1)
+            m2 = _wrap_in_range(-x2)
             rm = rx
-            if m1 != -x[1] or m2 != -x[2]:
-                rm = _residual(L, l, r1, r2, r3, -x[0], m1, m2)
+            if m1 != -x1 or m2 != -x2:
+                rm = _residual(L, l, r1, r2, r3, -x0, m1, m2)
             if rm <= tol:
                 valid[sm] = True
                 resid[sm] = rm
-                poses[sm, 0] = -x[0]
+                poses[sm, 0] = -x0
                 poses[sm, 1] = m1
                 poses[sm, 2] = m2
             else:
@@ -794,9 +1001,9 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     wi = np.empty(12)
     lg = np.empty(13)
     hull = np.empty(13, np.int64)
-    wk = np.empty(224)
-    wki = np.empty(128, np.int64)
-    wkb = np.empty(128, np.bool_)
+    wk = np.empty(WK_FLOATS)
+    wki = np.empty(WK_INTS, np.int64)
+    wkb = np.empty(WK_BOOLS, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
     wc = np.empty(4 * CHUNK)
@@ -858,9 +1065,9 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, ded
     iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
     wr = np.empty(12)
     wi = np.empty(12)
-    wk = np.empty(224)
-    wki = np.empty(128, np.int64)
-    wkb = np.empty(128, np.bool_)
+    wk = np.empty(WK_FLOATS)
+    wki = np.empty(WK_INTS, np.int64)
+    wkb = np.empty(WK_BOOLS, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
     for m in range(L.shape[0]):
