@@ -205,6 +205,11 @@ def main(argv=None):
     res = shrm.module_fk_all(L, l, legs, engine=engine)
     assert np.all(res.residual[res.valid] <= 1e-10)
     rows.append(("all-modes FK, ours (" + engine + ")", tm / a.batch, tn / a.batch, a.batch, "1", "target ≤ 5 µs"))
+    # the same call writing into the arrays of the previous result (out=, a sweep in chunks):
+    # no fresh 112 MB of outputs to allocate and first touch per call
+    tmo, tno = timed(lambda: shrm.module_fk_all(L, l, legs, engine=engine, out=res), a.repeat)
+    rows.append(("all-modes FK, ours (" + engine + "), out= reused", tmo / a.batch, tno / a.batch, a.batch,
+                 f"{tmo / tm:.3g}", "outputs written into the arrays of an earlier call"))
     nref = min(a.batch, 2000)
     tm_np, tn_np = timed(lambda: shrm.module_fk_all(L[:nref], l[:nref], legs[:nref], engine="numpy"), 1)
     rows.append(("all-modes FK, ours (numpy engine)", tm_np / nref, tn_np / nref, nref, f"{tm_np / nref / (tm / a.batch):.3g}", ""))

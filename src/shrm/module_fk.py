@@ -224,7 +224,7 @@ class ModuleFKResult:
 
 
 def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, loose_reach=10.0, dedupe_tol=1e-7,
-                  max_iter=30, engine="auto"):
+                  max_iter=30, engine="auto", out=None):
     """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
 
     Parameters
@@ -254,31 +254,74 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, 
         Newton iteration cap.
     engine : {"auto", "numba", "numpy"}
         Compiled kernel or numpy reference (:mod:`shrm._engine`); same modes either way.
+    out : ModuleFKResult or tuple of 4 arrays, optional
+        Arrays to write the result into, e.g. the result of an earlier call on a batch of the
+        same shape (a sweep in chunks, a control loop): ``roots`` complex128 (..., 24),
+        ``poses`` float64 (..., 24, 3), ``valid`` bool (..., 24), ``residual`` float64
+        (..., 24), C-contiguous and writeable, with the batch shape of the inputs.  Every
+        entry is overwritten.  Saves allocating (and first touching) about 1.2 kB of output
+        per module.
 
     Returns
     -------
     ModuleFKResult
         ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
-        ``residual`` (..., 24); unpacks as a tuple in that order.
+        ``residual`` (..., 24); unpacks as a tuple in that order.  With ``out``, a result
+        holding those arrays.
     """
     L, l, legs = check_module_input(L, l, legs)
+    if out is not None:
+        out = _check_out(out, L.shape)
     kern = kernels(engine)
     if kern is not None:
         return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
-                                     max_iter)
-    return _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+                                     max_iter, out)
+    res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+    if out is None:
+        return res
+    for a, b in zip(out, res):
+        a[...] = b
+    return out
 
 
-def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter):
+def _check_out(out, shape):
+    """module_fk_all's ``out`` as a ModuleFKResult, or a ShrmError saying what is wrong."""
+    try:
+        arrays = tuple(out)
+    except TypeError:
+        arrays = ()
+    if len(arrays) != 4 or not all(isinstance(a, np.ndarray) for a in arrays):
+        raise ShrmError("out must be a ModuleFKResult or a tuple of 4 arrays (roots, poses, valid, residual)")
+    want = (("roots", np.complex128, shape + (N_ROOTS,)), ("poses", np.float64, shape + (N_ROOTS, 3)),
+            ("valid", np.bool_, shape + (N_ROOTS,)), ("residual", np.float64, shape + (N_ROOTS,)))
+    for a, (name, dtype, shp) in zip(arrays, want):
+        if a.dtype != dtype or a.shape != shp:
+            raise ShrmError(f"out.{name} must be {np.dtype(dtype).name} of shape {shp}, got {a.dtype.name} {a.shape}")
+        if not (a.flags.c_contiguous and a.flags.writeable):
+            raise ShrmError(f"out.{name} must be C-contiguous and writeable")
+    if len({id(a) for a in arrays}) != 4 or any(
+            np.shares_memory(a, b) for i, a in enumerate(arrays) for b in arrays[i + 1:]):
+        raise ShrmError("the arrays of out must not overlap")
+    return ModuleFKResult(*arrays)
+
+
+def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter,
+                          out=None):
     shape = L.shape
     Lf = np.ascontiguousarray(L, dtype=float).reshape(-1)
     lf = np.ascontiguousarray(l, dtype=float).reshape(-1)
     legsf = np.ascontiguousarray(legs, dtype=float).reshape(-1, 3)
     n = Lf.shape[0]
-    roots = np.empty((n, N_ROOTS), complex)
-    poses = np.empty((n, N_ROOTS, 3))
-    valid = np.empty((n, N_ROOTS), bool)
-    residual = np.empty((n, N_ROOTS))
+    if out is None:
+        roots = np.empty((n, N_ROOTS), complex)
+        poses = np.empty((n, N_ROOTS, 3))
+        valid = np.empty((n, N_ROOTS), bool)
+        residual = np.empty((n, N_ROOTS))
+    else:  # C-contiguous (_check_out): these are views
+        roots = out.roots.reshape(n, N_ROOTS)
+        poses = out.poses.reshape(n, N_ROOTS, 3)
+        valid = out.valid.reshape(n, N_ROOTS)
+        residual = out.residual.reshape(n, N_ROOTS)
     status = np.empty(n, np.int64)
     kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach),
                 float(dedupe_tol), int(max_iter), roots, poses, valid, residual, status)
@@ -286,10 +329,12 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose
     if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
         c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
         W = _companion_roots_w(c)
-        out = (roots[bad], poses[bad], valid[bad], residual[bad])
+        sub = (roots[bad], poses[bad], valid[bad], residual[bad])
         kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol), float(loose_imag_tol),
-                           float(loose_reach), float(dedupe_tol), int(max_iter), *out)
-        roots[bad], poses[bad], valid[bad], residual[bad] = out
+                           float(loose_reach), float(dedupe_tol), int(max_iter), *sub)
+        roots[bad], poses[bad], valid[bad], residual[bad] = sub
+    if out is not None:
+        return out
     return ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
                           valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
 
