@@ -338,62 +338,12 @@ def _chunk_coeffs(L, l, legs, m0, n, wc, out):
 
 # ----------------------------------------------------------------------------- modes
 @njit(cache=True)
-def _candidates(L, l, r1, r2, r3, Z, out):
-    """module_fk._candidates for one real Z (m), in the same order (two beta from Eq. 7b,
-    each with lambda from Eq. 7a, +sqrt, -sqrt).  out (6, 5): (Z, cos beta, sin beta,
-    cos lambda, sin lambda), the cosines and sines of the angles atan2 would return."""
-    L2 = L * L
-    R1 = r1 * r1 / L2
-    R2 = r2 * r2 / L2
-    R3 = r3 * r3 / L2
-    lr = l / L
-    z = Z / L
-    P = R2 - z * z - 1 - lr * lr
-    n0 = -2 * lr
-    n1 = 2 * lr * z
-    nn = n0 * n0 + n1 * n1
-    p00 = n0 * (P / nn)
-    p01 = n1 * (P / nn)
-    h = math.sqrt(max(1 - P * P / nn, 0.0))
-    sq = math.sqrt(nn)
-    u0 = -n1 / sq
-    u1 = n0 / sq
-    Q = (3 * (z * z + 1 + lr * lr) - (R1 + R2 + R3)) / (3 * lr)
-    for bi in range(2):
-        sg = 1.0 if bi == 0 else -1.0
-        c = p00 + sg * h * u0
-        s = p01 + sg * h * u1
-        nm = math.sqrt(c * c + s * s)
-        c = c / nm
-        s = s / nm
-        cl = min(max(Q - c, -1.0), 1.0)
-        den = SQRT3 * lr * (2 * z * c - s)
-        sla = (R3 - R1) / den if den != 0.0 else np.nan
-        if np.isfinite(sla):
-            sla = min(max(sla, -1.0), 1.0)
-        else:
-            sla = 0.0
-        slb = math.sqrt(1 - cl * cl)
-        for j in range(3):
-            row = 3 * bi + j
-            sl = sla if j == 0 else (slb if j == 1 else -slb)
-            hl = math.sqrt(cl * cl + sl * sl)
-            out[row, 0] = Z
-            out[row, 1] = c
-            out[row, 2] = s
-            if hl > 0.0:
-                out[row, 3] = cl / hl
-                out[row, 4] = sl / hl
-            else:
-                out[row, 3] = 1.0
-                out[row, 4] = 0.0
-
-
-@njit(cache=True)
 def _job_candidates(L, l, r1, r2, r3, Z, q, cz, cv):
-    """The six candidates of _candidates for job q (real root Z), before the normalisation of
-    (cos lambda, sin lambda): candidate 6 q + k into cz[6 q + k] (Z) and cv[i * CV + 6 q + k]
-    (i = 0..3: cos beta, sin beta, the unnormalised cos lambda, sin lambda)."""
+    """module_fk._candidates for job q (one real root Z, m), in the same order (two beta from
+    Eq. 7b, each with lambda from Eq. 7a, +sqrt, -sqrt), before the normalisation of (cos
+    lambda, sin lambda) (_candidate_residuals): candidate 6 q + k into cz[6 q + k] (Z) and
+    cv[i * CV + 6 q + k] (i = 0..3: cos beta, sin beta, the unnormalised cos lambda, sin
+    lambda)."""
     L2 = L * L
     R1 = r1 * r1 / L2
     R2 = r2 * r2 / L2
@@ -437,7 +387,7 @@ def _job_candidates(L, l, r1, r2, r3, Z, q, cz, cv):
 
 @njit(cache=True, error_model="numpy")
 def _candidate_residuals(L, l, r1, r2, r3, cz, cv, nc):
-    """Normalise (cos lambda, sin lambda) of candidates 0 .. nc - 1 (as _candidates) and put
+    """Normalise (cos lambda, sin lambda) of candidates 0 .. nc - 1 (as module_fk._candidates) and put
     their leg residuals into cv[4 * CV + k]; one loop that vectorises (no branches, constant
     row offsets, unsigned indices)."""
     for k in range(np.uint64(nc)):
@@ -834,7 +784,7 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
 
 #: careful-path workspace sizes (_careful): up to 24 + 12 * 12 candidate poses
 _NC_MAX = 24 + 12 * 12
-CAREFUL_FLOATS = 8 * _NC_MAX + 64
+CAREFUL_FLOATS = 8 * _NC_MAX + 64 + 6 * CV
 CAREFUL_INTS = 2 * _NC_MAX + 24
 
 
@@ -855,7 +805,8 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
     modes = cw[4 * _NC_MAX:4 * _NC_MAX + 3 * nc].reshape((nc, 3))
     mres = cw[7 * _NC_MAX:7 * _NC_MAX + nc]
     o = 8 * _NC_MAX
-    cand = cw[o:o + 30].reshape((6, 5))
+    cz = cw[o + 64:o + 64 + CV]
+    cv = cw[o + 64 + CV:o + 64 + 6 * CV]
     x = cw[o + 30:o + 33]
     cs = cw[o + 33:o + 37]
     J = cw[o + 37:o + 46]
@@ -888,13 +839,14 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             continue
         seen[nseen] = s
         nseen += 1
-        _candidates(L, l, r1, r2, r3, roots[s].real, cand)
+        _job_candidates(L, l, r1, r2, r3, roots[s].real, 0, cz, cv)
+        _candidate_residuals(L, l, r1, r2, r3, cz, cv, 6)
         for c in range(6):
-            x[0] = cand[c, 0]
-            x[1] = math.atan2(cand[c, 2], cand[c, 1])
-            x[2] = math.atan2(cand[c, 4], cand[c, 3])
+            x[0] = cz[c]
+            x[1] = math.atan2(cv[CV + c], cv[c])
+            x[2] = math.atan2(cv[3 * CV + c], cv[2 * CV + c])
             for j in range(4):
-                cs[j] = cand[c, j + 1]
+                cs[j] = cv[j * CV + c]
             rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, PATIENCE)
             C[k, 0] = x[0]
             C[k, 1] = x[1]
