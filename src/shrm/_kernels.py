@@ -522,18 +522,30 @@ def _pose_distance(a0, a1, a2, b0, b1, b2, L):
     return max(dz, da)
 
 
-@njit(cache=True)
-def _csqrt(a, b):
-    """Principal square root of a + ib (as cmath.sqrt, including the sign of zero imaginary
-    parts), by the cancellation-free half-angle formulas."""
-    r = math.sqrt(a * a + b * b)
-    if r == 0.0:
-        return 0.0, b
-    if a >= 0.0:
-        t = math.sqrt(0.5 * (r + a))
-        return t, b / (2.0 * t)
-    t = math.sqrt(0.5 * (r - a))
-    return abs(b) / (2.0 * t), math.copysign(t, b)
+@njit(cache=True, error_model="numpy")
+def _z_from_w(wr, wi, L, Zr, Zi):
+    """Z = +/- sqrt(w) L of the 12 roots w: Z_i into (Zr[i], Zi[i]), -Z_i into slot i + 12,
+    real parts below 1e-300 set to +0.  The principal square root (as cmath.sqrt, including
+    the sign of zero imaginary parts) by the cancellation-free half-angle formulas, t =
+    sqrt((r + |a|) / 2), then (t, b / 2t) for a >= 0 and (|b| / 2t, t sign b) otherwise; the
+    branches are selections, so that the loop vectorises."""
+    for i in range(np.uint64(12)):
+        a = wr[i]
+        b = wi[i]
+        r = math.sqrt(a * a + b * b)
+        t = math.sqrt(0.5 * (r + abs(a)))
+        up = a >= 0.0
+        v = (b if up else abs(b)) / (2.0 * t)
+        zr = t if up else v
+        zi = v if up else math.copysign(t, b)
+        zero = r == 0.0
+        zr = (0.0 if zero else zr) * L
+        zi = (b if zero else zi) * L
+        flush = abs(zr) < 1e-300
+        Zr[i] = 0.0 if flush else zr
+        Zi[i] = zi
+        Zr[np.uint64(12) + i] = 0.0 if flush else -zr
+        Zi[np.uint64(12) + i] = -zi
 
 
 @njit(cache=True)
@@ -553,15 +565,7 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     # Z = +/- sqrt(w) L, slot u and u + 12 are mirrors
     Zr = wk[64:88]
     Zi = wk[88:112]
-    for i in range(12):
-        zr, zi = _csqrt(wr[i], wi[i])
-        Zr[i] = zr * L
-        Zi[i] = zi * L
-        Zr[i + 12] = -Zr[i]
-        Zi[i + 12] = -Zi[i]
-    for u in range(24):
-        if abs(Zr[u]) < 1e-300:
-            Zr[u] = 0.0
+    _z_from_w(wr, wi, L, Zr, Zi)
     # sort by (non-real, real, imag) as module_fk._sort_roots
     nonreal = wkb[0:24]
     L2 = L * L
