@@ -96,15 +96,13 @@ def _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J):
     J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8] = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _residual_sq(q1, q2, q3, r1, r2, r3):
     """max_j |sqrt(q_j) - r_j| (m) from squared leg lengths q_j; NaN if any term is NaN."""
     d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
     d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
     d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
-    if d1 != d1 or d2 != d2 or d3 != d3:
-        return np.nan
-    return max(d1, max(d2, d3))
+    return np.nan if ((d1 != d1) | (d2 != d2) | (d3 != d3)) else max(d1, max(d2, d3))
 
 
 @njit(cache=True)
@@ -133,40 +131,55 @@ def _wrap(a):
     return PI - ((PI - a) % TWO_PI)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22, f0, f1, f2):
-    """(True, x) with x solving the 3x3 system A x = f by Gaussian elimination with partial
-    pivoting when A is regular by the criterion of module_fk._solve3 (|det| > 1e-13
-    max|A|**3); (False, 0, 0, 0) otherwise."""
+    """(regular, x): x solves the 3x3 system A x = f by Gaussian elimination with partial
+    pivoting, and regular says whether A is regular by the criterion of module_fk._solve3
+    (|det| > 1e-13 max|A|**3; x means nothing otherwise).  Branch-free (the pivoting as
+    selections), so that loops calling it vectorise."""
     det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
     sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
              max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
     sc = sc * sc * sc
-    if not abs(det) > 1e-13 * max(sc, 1e-300):
-        return False, 0.0, 0.0, 0.0
-    if abs(a10) > abs(a00) and abs(a10) >= abs(a20):
-        a00, a01, a02, f0, a10, a11, a12, f1 = a10, a11, a12, f1, a00, a01, a02, f0
-    elif abs(a20) > abs(a00):
-        a00, a01, a02, f0, a20, a21, a22, f2 = a20, a21, a22, f2, a00, a01, a02, f0
-    m1 = a10 / a00
-    a11 -= m1 * a01
-    a12 -= m1 * a02
-    f1 -= m1 * f0
-    m2 = a20 / a00
-    a21 -= m2 * a01
-    a22 -= m2 * a02
-    f2 -= m2 * f0
-    if abs(a21) > abs(a11):
-        a11, a12, f1, a21, a22, f2 = a21, a22, f2, a11, a12, f1
-    m3 = a21 / a11
-    a22 -= m3 * a12
-    f2 -= m3 * f1
-    x2 = f2 / a22
-    x1 = (f1 - a12 * x2) / a11
-    return True, (f0 - a01 * x1 - a02 * x2) / a00, x1, x2
+    regular = abs(det) > 1e-13 * max(sc, 1e-300)
+    s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))  # rows 0 and 1 swap
+    s2 = (not s1) & (abs(a20) > abs(a00))  # rows 0 and 2 swap
+    p00 = a10 if s1 else (a20 if s2 else a00)
+    p01 = a11 if s1 else (a21 if s2 else a01)
+    p02 = a12 if s1 else (a22 if s2 else a02)
+    g0 = f1 if s1 else (f2 if s2 else f0)
+    p10 = a00 if s1 else a10
+    p11 = a01 if s1 else a11
+    p12 = a02 if s1 else a12
+    g1 = f0 if s1 else f1
+    p20 = a00 if s2 else a20
+    p21 = a01 if s2 else a21
+    p22 = a02 if s2 else a22
+    g2 = f0 if s2 else f2
+    m1 = p10 / p00
+    p11 -= m1 * p01
+    p12 -= m1 * p02
+    g1 -= m1 * g0
+    m2 = p20 / p00
+    p21 -= m2 * p01
+    p22 -= m2 * p02
+    g2 -= m2 * g0
+    s3 = abs(p21) > abs(p11)  # rows 1 and 2 swap
+    e11 = p21 if s3 else p11
+    e12 = p22 if s3 else p12
+    h1 = g2 if s3 else g1
+    e21 = p11 if s3 else p21
+    e22 = p12 if s3 else p22
+    h2 = g1 if s3 else g2
+    m3 = e21 / e11
+    e22 -= m3 * e12
+    h2 -= m3 * h1
+    x2 = h2 / e22
+    x1 = (h1 - e12 * x2) / e11
+    return regular, (g0 - p01 * x1 - p02 * x2) / p00, x1, x2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve3(J, f, dx):
     """J dx = f for a 3x3 J (row-major, 9 entries); pseudo-inverse where J is (near) singular,
     with the criterion of module_fk._solve3 (|det| <= 1e-13 max|J|**3)."""
@@ -187,17 +200,24 @@ def _solve3(J, f, dx):
         dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
 
 
+@njit(cache=True, inline="always")
+def _rotate_small(c, s, d):
+    """_rotate's branch for |d| < 1e-2: Taylor terms of cos d, sin d (the first omitted
+    terms are below 3e-21 there)."""
+    d2 = d * d
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+    sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    return c * cd + s * sd, s * cd - c * sd
+
+
 @njit(cache=True)
 def _rotate(c, s, d):
-    """(cos(a - d), sin(a - d)) from c = cos a, s = sin a: Taylor terms of cos d, sin d for
-    |d| < 1e-2 (the first omitted terms are below 3e-21 there), math.cos/sin otherwise."""
+    """(cos(a - d), sin(a - d)) from c = cos a, s = sin a: _rotate_small for |d| < 1e-2,
+    math.cos/sin otherwise."""
     if abs(d) < 1e-2:
-        d2 = d * d
-        cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
-        sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
-    else:
-        cd = math.cos(d)
-        sd = math.sin(d)
+        return _rotate_small(c, s, d)
+    cd = math.cos(d)
+    sd = math.sin(d)
     return c * cd + s * sd, s * cd - c * sd
 
 
@@ -401,13 +421,21 @@ def _candidate_residuals(L, l, r1, r2, r3, cz, cv, nc):
         ccl = cl / hl if pos else 1.0
         csl = sl / hl if pos else 0.0
         q1, q2, q3 = _legs_sq(L, l, Z, c, s, ccl, csl)
-        d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
-        d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
-        d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
-        nan = d1 != d1 or d2 != d2 or d3 != d3
         cv[np.uint64(2 * CV) + k] = ccl
         cv[np.uint64(3 * CV) + k] = csl
-        cv[np.uint64(4 * CV) + k] = np.nan if nan else max(d1, max(d2, d3))
+        cv[np.uint64(4 * CV) + k] = _residual_sq(q1, q2, q3, r1, r2, r3)
+
+
+@njit(cache=True, inline="always")
+def _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
+    """The Newton step of _newton at one pose, branch-free (for the SIMD loops): squared legs
+    (q1, q2, q3) there, whether _solve3 takes its regular branch, and that branch's step
+    (d0, d1, d2), bit for bit."""
+    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+    a00, a01, a02, a10, a11, a12, a20, a21, a22 = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
+    regular, d0, d1, d2 = _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22,
+                                          q1 - r1 * r1, q2 - r2 * r2, q3 - r3 * r3)
+    return q1, q2, q3, regular, d0, d1, d2
 
 
 @njit(cache=True, error_model="numpy")
@@ -419,9 +447,6 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
     left out here (a (near) singular Jacobian, a non-finite or limited step): the caller then
     runs _newton.  jdone: 1.0 (done) or 0.0.  Branch-free, so that the loop over the jobs
     vectorises (call with max_iter >= 1 only)."""
-    t1 = r1 * r1
-    t2 = r2 * r2
-    t3 = r3 * r3
     zs = step_tol * max(L, 1.0)
     as_ = step_tol * 10.0
     rtol = 1e-12 * max(L, 1.0)
@@ -433,52 +458,7 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         sb = jc[np.uint64(12) + q]
         cl = jc[np.uint64(24) + q]
         sl = jc[np.uint64(36) + q]
-        q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
-        f0 = q1 - t1
-        f1 = q2 - t2
-        f2 = q3 - t3
-        a00, a01, a02, a10, a11, a12, a20, a21, a22 = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
-        # _solve3_regular with the pivoting as selections
-        det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
-        sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
-                 max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
-        sc = sc * sc * sc
-        regular = abs(det) > 1e-13 * max(sc, 1e-300)
-        s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))
-        s2 = (not s1) & (abs(a20) > abs(a00))
-        p00 = a10 if s1 else (a20 if s2 else a00)
-        p01 = a11 if s1 else (a21 if s2 else a01)
-        p02 = a12 if s1 else (a22 if s2 else a02)
-        g0 = f1 if s1 else (f2 if s2 else f0)
-        p10 = a00 if s1 else a10
-        p11 = a01 if s1 else a11
-        p12 = a02 if s1 else a12
-        g1 = f0 if s1 else f1
-        p20 = a00 if s2 else a20
-        p21 = a01 if s2 else a21
-        p22 = a02 if s2 else a22
-        g2 = f0 if s2 else f2
-        m1 = p10 / p00
-        p11 -= m1 * p01
-        p12 -= m1 * p02
-        g1 -= m1 * g0
-        m2 = p20 / p00
-        p21 -= m2 * p01
-        p22 -= m2 * p02
-        g2 -= m2 * g0
-        s3 = abs(p21) > abs(p11)
-        e11 = p21 if s3 else p11
-        e12 = p22 if s3 else p12
-        h1 = g2 if s3 else g1
-        e21 = p11 if s3 else p21
-        e22 = p12 if s3 else p22
-        h2 = g1 if s3 else g2
-        m3 = e21 / e11
-        e22 -= m3 * e12
-        h2 -= m3 * h1
-        d2 = h2 / e22
-        d1 = (h1 - e12 * d2) / e11
-        d0 = (g0 - p01 * d1 - p02 * d2) / p00
+        q1, q2, q3, regular, d0, d1, d2 = _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl)
         finite = (abs(d0) < np.inf) & (abs(d1) < np.inf) & (abs(d2) < np.inf)
         unlimited = not (max(abs(d0) / (0.5 * L), max(abs(d1), abs(d2)) / 0.5) > 1.0)
         tiny = (abs(d0) <= zs) & (max(abs(d1), abs(d2)) <= as_)
@@ -487,20 +467,10 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         Zn = Z - d0
         bn = b - d1
         ln = lam - d2
-        e2 = d1 * d1
-        ce = 1.0 - e2 * (0.5 - e2 * (1.0 / 24.0 - e2 * (1.0 / 720.0)))
-        se = d1 * (1.0 - e2 * (1.0 / 6.0 - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0))))
-        e2 = d2 * d2
-        cf = 1.0 - e2 * (0.5 - e2 * (1.0 / 24.0 - e2 * (1.0 / 720.0)))
-        sf = d2 * (1.0 - e2 * (1.0 / 6.0 - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0))))
-        n1, n2, n3 = _legs_sq(L, l, Zn, cb * ce + sb * se, sb * ce - cb * se, cl * cf + sl * sf, sl * cf - cl * sf)
-        u1 = q1 if tiny else n1
-        u2 = q2 if tiny else n2
-        u3 = q3 if tiny else n3
-        e1 = abs(math.sqrt(max(u1, 0.0)) - r1)
-        e2 = abs(math.sqrt(max(u2, 0.0)) - r2)
-        e3 = abs(math.sqrt(max(u3, 0.0)) - r3)
-        res = np.nan if ((e1 != e1) | (e2 != e2) | (e3 != e3)) else max(e1, max(e2, e3))
+        cbn, sbn = _rotate_small(cb, sb, d1)
+        cln, sln = _rotate_small(cl, sl, d2)
+        n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
+        res = _residual_sq(q1 if tiny else n1, q2 if tiny else n2, q3 if tiny else n3, r1, r2, r3)
         jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= 1e-9) & (res <= rtol)))) else 0.0
         jx[q] = Z if tiny else Zn
         jx[np.uint64(12) + q] = b if tiny else bn
@@ -1113,51 +1083,7 @@ def _track_iteration(T, nb, last):
         cl = T[np.uint64(_TCL) * W + b]
         sl = T[np.uint64(_TSL) * W + b]
         prev = T[np.uint64(_TPREV) * W + b]
-        q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
-        f0 = q1 - r1 * r1
-        f1 = q2 - r2 * r2
-        f2 = q3 - r3 * r3
-        a00, a01, a02, a10, a11, a12, a20, a21, a22 = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
-        det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
-        sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
-                 max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
-        sc = sc * sc * sc
-        regular = abs(det) > 1e-13 * max(sc, 1e-300)
-        s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))
-        s2 = (not s1) & (abs(a20) > abs(a00))
-        p00 = a10 if s1 else (a20 if s2 else a00)
-        p01 = a11 if s1 else (a21 if s2 else a01)
-        p02 = a12 if s1 else (a22 if s2 else a02)
-        g0 = f1 if s1 else (f2 if s2 else f0)
-        p10 = a00 if s1 else a10
-        p11 = a01 if s1 else a11
-        p12 = a02 if s1 else a12
-        g1 = f0 if s1 else f1
-        p20 = a00 if s2 else a20
-        p21 = a01 if s2 else a21
-        p22 = a02 if s2 else a22
-        g2 = f0 if s2 else f2
-        m1 = p10 / p00
-        p11 -= m1 * p01
-        p12 -= m1 * p02
-        g1 -= m1 * g0
-        m2 = p20 / p00
-        p21 -= m2 * p01
-        p22 -= m2 * p02
-        g2 -= m2 * g0
-        s3 = abs(p21) > abs(p11)
-        e11 = p21 if s3 else p11
-        e12 = p22 if s3 else p12
-        h1 = g2 if s3 else g1
-        e21 = p11 if s3 else p21
-        e22 = p12 if s3 else p22
-        h2 = g1 if s3 else g2
-        m3 = e21 / e11
-        e22 -= m3 * e12
-        h2 -= m3 * h1
-        d2 = h2 / e22
-        d1 = (h1 - e12 * d2) / e11
-        d0 = (g0 - p01 * d1 - p02 * d2) / p00
+        q1, q2, q3, regular, d0, d1, d2 = _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl)
         d0 = d0 if abs(d0) < np.inf else 0.0
         d1 = d1 if abs(d1) < np.inf else 0.0
         d2 = d2 if abs(d2) < np.inf else 0.0
@@ -1173,21 +1099,10 @@ def _track_iteration(T, nb, last):
         Zn = Z - d0
         bn = bb - d1
         ln = lam - d2
-        e2 = d1 * d1
-        ce = 1.0 - e2 * (0.5 - e2 * (1.0 / 24.0 - e2 * (1.0 / 720.0)))
-        se = d1 * (1.0 - e2 * (1.0 / 6.0 - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0))))
-        e2 = d2 * d2
-        cf = 1.0 - e2 * (0.5 - e2 * (1.0 / 24.0 - e2 * (1.0 / 720.0)))
-        sf = d2 * (1.0 - e2 * (1.0 / 6.0 - e2 * (1.0 / 120.0 - e2 * (1.0 / 5040.0))))
-        cbn = cb * ce + sb * se
-        sbn = sb * ce - cb * se
-        cln = cl * cf + sl * sf
-        sln = sl * cf - cl * sf
+        cbn, sbn = _rotate_small(cb, sb, d1)
+        cln, sln = _rotate_small(cl, sl, d2)
         n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
-        u1 = abs(math.sqrt(max(n1, 0.0)) - r1)
-        u2 = abs(math.sqrt(max(n2, 0.0)) - r2)
-        u3 = abs(math.sqrt(max(n3, 0.0)) - r3)
-        rn = np.nan if ((u1 != u1) | (u2 != u2) | (u3 != u3)) else max(u1, max(u2, u3))
+        rn = _residual_sq(n1, n2, n3, r1, r2, r3)
         fall = act & (not last) & (not regular)
         stop_here = act & (last | (regular & (tiny | floor)))  # stops before the step: q here
         moved = act & (not last) & regular & (not tiny) & (not floor)
