@@ -591,7 +591,7 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         near[s] = zi_ * zi_ <= it2 * a2
         # a cluster of real roots may come out of the root finder as complex pairs with
         # |Im Z| above imag_tol: those (one of each pair) are tried too, a failure is no alarm
-        loose[s] = (not near[s]) and zi_ >= 0.0 and zi_ * zi_ <= lt2 * a2
+        loose[s] = (not near[s]) & (zi_ >= 0.0) & (zi_ * zi_ <= lt2 * a2)
     for s in range(24):
         valid[s] = False
         resid[s] = np.nan
@@ -607,8 +607,8 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     # part, hence the same candidates and the same polish: the second one shares the first
     # one's job (bit for bit the same result)
     jZ = wk[160:172]
-    jc = wk[172:220].reshape((4, 12))  # cos beta, sin beta, cos lambda, sin lambda
-    jx = wk[220:256].reshape((3, 12))
+    jc = wk[172:220]  # rows of 12: cos beta, sin beta, cos lambda, sin lambda
+    jx = wk[220:256]  # rows of 12: Z, beta, lambda
     jr = wk[256:268]
     jnear = wkb[108:120]
     jobof = wki[120:132]
@@ -644,41 +644,41 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
                 bres = cv[4 * CV + k]
                 best = k
         for i in range(4):
-            jc[i, q] = cv[i * CV + best]
+            jc[i * 12 + q] = cv[i * CV + best]
     for q in range(nj):
-        jx[1, q] = math.atan2(jc[1, q], jc[0, q])
-        jx[2, q] = math.atan2(jc[3, q], jc[2, q])
+        jx[12 + q] = math.atan2(jc[12 + q], jc[q])
+        jx[24 + q] = math.atan2(jc[36 + q], jc[24 + q])
     jdone = wk[268:280]
     for q in range(nj):
-        jx[0, q] = jZ[q]
+        jx[q] = jZ[q]
         jdone[q] = 0.0
     if max_iter >= 1:
-        _newton_first(L, l, r1, r2, r3, wk[220:256], wk[172:220], jr, jdone, nj, 1e-15)
+        _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, 1e-15)
     for q in range(nj):
         if jdone[q] != 0.0:
-            jx[1, q] = _wrap_in_range(jx[1, q])
-            jx[2, q] = _wrap_in_range(jx[2, q])
+            jx[12 + q] = _wrap_in_range(jx[12 + q])
+            jx[24 + q] = _wrap_in_range(jx[24 + q])
             continue
         # the mirror root's polish is exactly the mirror of this one (the leg equations,
         # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda)).
         # Always at least one step: a tiny leg residual is no tiny pose error near a
         # singularity (tests/test_module_fk.py, round trip)
         x[0] = jZ[q]
-        x[1] = math.atan2(jc[1, q], jc[0, q])
-        x[2] = math.atan2(jc[3, q], jc[2, q])
+        x[1] = math.atan2(jc[12 + q], jc[q])
+        x[2] = math.atan2(jc[36 + q], jc[24 + q])
         for k in range(4):
-            cs[k] = jc[k, q]
+            cs[k] = jc[k * 12 + q]
         jr[q] = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if jnear[q] else PATIENCE)
-        jx[0, q] = x[0]
-        jx[1, q] = x[1]
-        jx[2, q] = x[2]
+        jx[q] = x[0]
+        jx[12 + q] = x[1]
+        jx[24 + q] = x[2]
     for i in range(12):
         q = jobof[i]
         if q < 0:
             continue
         s = pos[i]
         sm = pos[i + 12]
-        x0, x1, x2, rx = jx[0, q], jx[1, q], jx[2, q], jr[q]
+        x0, x1, x2, rx = jx[q], jx[12 + q], jx[24 + q], jr[q]
         # a loose root's mode counts only near the root (module_fk_all, loose_reach)
         if rx <= tol and (near[s] or abs(x0 - roots[s].real) <= loose_reach * abs(roots[s].imag)):
             valid[s] = True
@@ -707,22 +707,20 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     # polishes all six candidates of each of them.
     suspect = wkb[48:60]
     for i in range(12):
-        suspect[i] = near[pos[i]] and not (valid[pos[i]] and valid[pos[i + 12]])
+        suspect[i] = near[pos[i]] & (not (valid[pos[i]] & valid[pos[i + 12]]))
     tried = wkb[84:108]  # the roots whose candidates are tried: near-real and loose (+ mirrors)
     for s in range(24):
-        tried[s] = near[s] or loose[s] or loose[pos[(order[s] + 12) % 24]]
+        tried[s] = near[s] | loose[s] | loose[pos[(order[s] + 12) % 24]]
     careful = failed
     iv = wki[60:84]
     inr = wki[84:108]
     nv = 0
     nnr = 0
-    for s in range(24):
-        if valid[s]:
-            iv[nv] = s
-            nv += 1
-        if tried[s]:
-            inr[nnr] = s
-            nnr += 1
+    for s in range(24):  # the lists without branches (an entry past the end is overwritten)
+        iv[nv] = s
+        nv += 1 if valid[s] else 0
+        inr[nnr] = s
+        nnr += 1 if tried[s] else 0
     lim2 = (1e3 * dedupe_tol * L) ** 2
     for a in range(nv):
         s = iv[a]
