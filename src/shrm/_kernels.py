@@ -1,10 +1,12 @@
 """Compiled (numba) kernels for the hot paths; the numpy code beside each public function is
 the reference they are tested against (tests/test_batch_kernels.py).
 
-Imported only when numba is installed (extra ``fast``); :mod:`shrm._engine` decides.  Every
-kernel works on one module (or one arm) at a time inside a plain loop over the flattened
-batch, single-threaded (the roots in w excepted: lanes of modules, each computed as alone);
-the math is the one of the numpy path, named at each function:
+Imported only when numba is installed (extra ``fast``); :mod:`shrm._engine` decides.  The
+kernels loop over the flattened batch, single-threaded, one module (or one arm) at a time,
+except where SIMD pays: the roots in w and the tracking Newton iteration run on lanes of
+modules, the polish of a module's roots in loops over its roots; every lane computes what
+the module alone would (same operations, same bits).  The math is the one of the numpy
+path, named at each function (the leg equations are module_ik's own functions, compiled):
 
 - :func:`fk_all` -- all assembly modes (module_fk.py, docs/derivation.md): coefficients of the
   degree-12 polynomial in w = (Z/L)**2 (generated, :mod:`shrm._kernels_coeffs`), its 12 roots
@@ -14,7 +16,8 @@ the math is the one of the numpy path, named at each function:
   mirror (Z, beta, lambda) -> (-Z, -beta, -lambda)), and the same careful path as the numpy
   code for degenerate data; modules whose Aberth iteration does not converge get numpy's
   companion eigenvalues (:func:`fk_all_from_w`).
-- :func:`fk_track` -- Newton from a start pose, sigma_min of the scaled leg Jacobian.
+- :func:`fk_track` -- Newton from a start pose (TRACK_LANES modules side by side), sigma_min of
+  the scaled leg Jacobian.
 - :func:`jacobians`, :func:`conds` -- module Jacobians (Eq. 26 corrected) and 2-norm
   condition numbers by one-sided Jacobi SVD.
 - :func:`arm_frames` -- whole-arm frames (Eqs. 19-21) by a sequential O(n) product.
@@ -28,6 +31,7 @@ from numba import njit
 
 from ._kernels_coeffs import CHUNK, coefficients_w_lanes
 from ._kernels_roots import LANES, R_DONE, R_FAIL, R_ZI, R_ZR, ROWS, T_ROWS, lane_finished, lane_load, lane_sweep
+from .module_ik import legs_squared_cs, legs_squared_jacobian_cs
 
 SQRT3 = math.sqrt(3.0)
 PI = math.pi
@@ -64,30 +68,9 @@ _coeffs_lanes = njit(cache=True, error_model="numpy")(coefficients_w_lanes)
 
 
 # ----------------------------------------------------------------------------- leg equations
-@njit(cache=True)
-def _legs_sq(L, l, Z, cb, sb, cl, sl):
-    """r_j**2 (Eqs. 6-7), same operations as module_ik.legs_squared."""
-    Ll = L * l
-    base = L * L + l * l + Z * Z
-    common = base - 0.5 * Ll * cb - 1.5 * Ll * cl - Z * l * sb
-    odd = SQRT3 * (0.5 * Ll * sb * sl - Z * l * sl * cb)
-    return common + odd, base - 2.0 * Ll * cb + 2.0 * Z * l * sb, common - odd
-
-
-@njit(cache=True)
-def _legs_sq_jac(L, l, Z, cb, sb, cl, sl):
-    """d(r_j**2) / d(Z, beta, lambda), the 9 entries row-major (module_ik.legs_squared_jacobian's
-    common and odd parts: + for leg 1, - for leg 3)."""
-    Ll = L * l
-    dc_dZ = 2 * Z - l * sb
-    dc_db = 0.5 * Ll * sb - Z * l * cb
-    dc_dl = 1.5 * Ll * sl
-    do_dZ = -SQRT3 * l * sl * cb
-    do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * l * sl * sb)
-    do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * l * cl * cb)
-    return (dc_dZ + do_dZ, dc_db + do_db, dc_dl + do_dl,
-            2 * Z + 2 * l * sb, 2 * Ll * sb + 2 * Z * l * cb, 0.0,
-            dc_dZ - do_dZ, dc_db - do_db, dc_dl - do_dl)
+#: the leg equations and their Jacobian: module_ik's formulas, compiled for scalars
+_legs_sq = njit(cache=True)(legs_squared_cs)
+_legs_sq_jac = njit(cache=True)(legs_squared_jacobian_cs)
 
 
 @njit(cache=True)

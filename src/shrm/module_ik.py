@@ -30,15 +30,7 @@ def legs_squared(L, l, poses):
     L, l = _check_sizes(L, l)
     poses = np.asarray(poses, dtype=float)
     Z, b, lam = poses[..., 0], poses[..., 1], poses[..., 2]
-    cb, sb, cl, sl = np.cos(b), np.sin(b), np.cos(lam), np.sin(lam)
-    Ll = L * l
-    base = L * L + l * l + Z * Z
-    common = base - 0.5 * Ll * cb - 1.5 * Ll * cl - Z * l * sb
-    odd = SQRT3 * (0.5 * Ll * sb * sl - Z * l * sl * cb)
-    r1 = common + odd
-    r2 = base - 2.0 * Ll * cb + 2.0 * Z * l * sb
-    r3 = common - odd
-    return np.stack([r1, r2, r3], axis=-1)
+    return np.stack(legs_squared_cs(L, l, Z, np.cos(b), np.sin(b), np.cos(lam), np.sin(lam)), axis=-1)
 
 
 def legs_squared_jacobian(L, l, poses):
@@ -46,19 +38,38 @@ def legs_squared_jacobian(L, l, poses):
     L, l = _check_sizes(L, l)
     poses = np.asarray(poses, dtype=float)
     Z, b, lam = poses[..., 0], poses[..., 1], poses[..., 2]
-    cb, sb, cl, sl = np.cos(b), np.sin(b), np.cos(lam), np.sin(lam)
+    J = legs_squared_jacobian_cs(L, l, Z, np.cos(b), np.sin(b), np.cos(lam), np.sin(lam))
+    J = np.stack(np.broadcast_arrays(*J), axis=-1)
+    return J.reshape(J.shape[:-1] + (3, 3))
+
+
+# The two formulas below are written once, with arithmetic only, so that they serve the numpy
+# functions above (arrays, elementwise) and the compiled kernels (numba compiles the same
+# functions for scalars: shrm._kernels), operation for operation the same.
+def legs_squared_cs(L, l, Z, cb, sb, cl, sl):
+    """(r_1**2, r_2**2, r_3**2) (paper Eqs. 6-7, expanded from Eq. 5) from Z and the cosines
+    and sines of beta and lambda."""
     Ll = L * l
-    # common part of legs 1 and 3, and the odd part (+ for leg 1, - for leg 3)
+    base = L * L + l * l + Z * Z
+    common = base - 0.5 * Ll * cb - 1.5 * Ll * cl - Z * l * sb
+    odd = SQRT3 * (0.5 * Ll * sb * sl - Z * l * sl * cb)
+    return common + odd, base - 2.0 * Ll * cb + 2.0 * Z * l * sb, common - odd
+
+
+def legs_squared_jacobian_cs(L, l, Z, cb, sb, cl, sl):
+    """d(r_j**2)/d(Z, beta, lambda), the 9 entries row-major (row j = leg), from Z and the
+    cosines and sines of beta and lambda: the common part of legs 1 and 3, and the odd part
+    (+ for leg 1, - for leg 3)."""
+    Ll = L * l
     dc_dZ = 2 * Z - l * sb
     dc_db = 0.5 * Ll * sb - Z * l * cb
     dc_dl = 1.5 * Ll * sl
     do_dZ = -SQRT3 * l * sl * cb
     do_db = SQRT3 * (0.5 * Ll * cb * sl + Z * l * sl * sb)
     do_dl = SQRT3 * (0.5 * Ll * sb * cl - Z * l * cl * cb)
-    row1 = np.stack([dc_dZ + do_dZ, dc_db + do_db, dc_dl + do_dl], -1)
-    row2 = np.stack([2 * Z + 2 * l * sb, 2 * Ll * sb + 2 * Z * l * cb, np.zeros_like(Z * l)], -1)
-    row3 = np.stack([dc_dZ - do_dZ, dc_db - do_db, dc_dl - do_dl], -1)
-    return np.stack([row1, row2, row3], axis=-2)
+    return (dc_dZ + do_dZ, dc_db + do_db, dc_dl + do_dl,
+            2 * Z + 2 * l * sb, 2 * Ll * sb + 2 * Z * l * cb, 0.0 * l,
+            dc_dZ - do_dZ, dc_db - do_db, dc_dl - do_dl)
 
 
 def module_ik(L, l, poses):
