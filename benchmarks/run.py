@@ -42,7 +42,10 @@ import tracemalloc  # noqa: E402
 import numpy as np  # noqa: E402
 
 import shrm  # noqa: E402
-from shrm.module_fk import _candidates, _wrap, leg_residual, polynomial_coefficients  # noqa: E402
+from shrm.modules.ups_ps_rps.candidates import _candidates  # noqa: E402
+from shrm.modules.ups_ps_rps.polish import leg_residual  # noqa: E402
+from shrm.modules.ups_ps_rps.polynomial import polynomial_coefficients  # noqa: E402
+from shrm.numerics.angles import _wrap  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -189,7 +192,7 @@ def main(argv=None):
     if a.quick:
         a.batch, a.cases, a.sympy_cases, a.starts, a.repeat = 2000, 40, 1, 8, 2
     rng = np.random.default_rng(20261213)
-    engine = "numba" if shrm._engine.numba_available() else "numpy"
+    engine = "numba" if shrm.engine.numba_available() else "numpy"
     cpu, nproc, versions, env = machine()
     print(f"machine: {cpu}, nproc {nproc}; {versions}; 1 thread")
     if env:

@@ -9,7 +9,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 import shrm
-from shrm.module_ik import module_ik
+from shrm import module_ik
 
 PAPER_TABLE_II_REAL = {1: [1.0218, 1.2642], 2: [0.9610, 1.1638], 3: [0.89936, 1.0633], 4: [0.83682, 0.96242]}
 PAPER_TABLE_II_FIRST_ROW_COMPLEX = {1: "1.6275+0.1104i", 2: "1.4957+0.1112i", 3: "0.7703-0.5142i", 4: "0.7269-0.0336i"}

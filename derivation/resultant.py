@@ -19,7 +19,7 @@ with sin(lambda)**2 = 1 - cos(lambda)**2.  After t = tan(beta/2), (7b) is a quad
 and (7a)^2 an octic h3(t); their resultant in t is a polynomial of degree 24 in Z, even in Z,
 i.e. degree 12 in w = Z**2.
 
-Run:  python derivation/resultant.py        (writes src/shrm/_resultant_coeffs.py, ~4 min)
+Run:  python derivation/resultant.py        (writes src/shrm/modules/ups_ps_rps/_generated/resultant_coeffs.py, ~4 min)
 """
 import pathlib
 import sympy as sp
@@ -89,6 +89,6 @@ def write_module(coeffs, path):
 if __name__ == "__main__":
     res = resultant_in_Z()
     coeffs = coefficients_in_w(res)
-    out = pathlib.Path(__file__).resolve().parents[1] / "src" / "shrm" / "_resultant_coeffs.py"
+    out = pathlib.Path(__file__).resolve().parents[1] / "src" / "shrm" / "modules" / "ups_ps_rps" / "_generated" / "resultant_coeffs.py"
     write_module(coeffs, out)
     print("wrote", out)

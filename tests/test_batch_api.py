@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from conftest import random_modules
-from shrm._engine import numba_available
+from shrm.engine import numba_available
 from shrm import (arm_fk, arm_statics, arm_velocity, module_fk_all, module_fk_track, module_ik,
                   module_jacobian)
-from shrm.velocity import jacobian_condition
+from shrm.numerics.linalg import jacobian_condition
 
 ENGINES = ["numpy", pytest.param("numba", marks=pytest.mark.skipif(
     not numba_available(), reason="numba (extra 'fast') not installed"))]

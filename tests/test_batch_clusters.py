@@ -4,8 +4,8 @@ import pytest
 
 from independent_fk import sweep_modes
 from shrm import module_fk_all
-from shrm._engine import numba_available
-from shrm.module_fk import _wrap
+from shrm.engine import numba_available
+from shrm.numerics.angles import _wrap
 
 ENGINES = ["numpy", pytest.param("numba", marks=pytest.mark.skipif(
     not numba_available(), reason="numba (extra 'fast') not installed"))]

@@ -1,17 +1,24 @@
 """The compiled kernels (numba, extra 'fast') against the numpy reference path, and the
 engine switch.  Skipped only when numba is truly absent."""
+import pathlib
+import sys
+
 import numpy as np
 import pytest
 
 import shrm
 from conftest import random_modules
 from independent_fk import sweep_modes
-from shrm import _engine, module_fk_all, module_fk_track, module_ik
+from shrm import engine as _engine, module_fk_all, module_fk_track, module_ik
 from shrm.errors import MissingExtraError, ShrmError
-from shrm.module_fk import _wrap, polynomial_coefficients
+from shrm.numerics.angles import _wrap
+from shrm.modules.ups_ps_rps.polynomial import polynomial_coefficients
 
 numba = pytest.importorskip("numba")
-from shrm import _kernels, _kernels_gen  # noqa: E402
+from shrm.modules.ups_ps_rps import _kernels  # noqa: E402
+from shrm.numerics._kernels import linalg as _linalg_kernels  # noqa: E402
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "derivation"))
+import kernel_coeffs as _kernels_gen  # noqa: E402
 
 
 def _wrapdist(a, b, L):
@@ -19,7 +26,7 @@ def _wrapdist(a, b, L):
 
 
 def test_generated_lane_coefficients_are_in_sync():
-    # _kernels_coeffs.py is generated from _resultant_coeffs.py by python -m shrm._kernels_gen
+    # _generated/kernel_coeffs.py is generated from resultant_coeffs.py by derivation/kernel_coeffs.py
     assert _kernels_gen.TARGET.read_text() == _kernels_gen.source()
 
 
@@ -87,7 +94,7 @@ def test_kernel_root_fallback_path(rng):
     # modules whose Aberth iteration fails take the companion eigenvalues; exercise that path
     L, l, p = random_modules(rng, 40)
     legs = module_ik(L, l, p)
-    from shrm.module_fk import _companion_roots_w
+    from shrm.modules.ups_ps_rps.polynomial import _companion_roots_w
 
     W = _companion_roots_w(polynomial_coefficients(L, l, legs))
     out = (np.empty((40, 24), complex), np.empty((40, 24, 3)), np.empty((40, 24), bool), np.empty((40, 24)))
@@ -115,26 +122,28 @@ def test_kernel_tracking_equals_numpy(rng):
 def test_kernel_sigma_min_matches_svd(rng):
     J = rng.normal(size=(300, 3, 3))
     J[:100, 2] = J[:100, 0] + 1e-9 * rng.normal(size=(100, 3))  # nearly singular
-    got = np.array([_kernels._sigma_min3(Jk.reshape(-1)) for Jk in J])
+    got = np.array([_linalg_kernels._sigma_min3(Jk.reshape(-1)) for Jk in J])
     ref = np.linalg.svd(J, compute_uv=False)[:, -1]
     np.testing.assert_allclose(got, ref, rtol=1e-6, atol=1e-15 * np.abs(J).max())
 
 
 def test_kernel_jacobians_and_cond_equal_numpy(rng, monkeypatch):
-    from shrm import velocity
+    from shrm.modules.ups_ps_rps import jacobian
+    from shrm.numerics import linalg
 
     L, l, p = random_modules(rng, 400, 60, 60, (0.3, 1.8))
-    Jk = velocity.module_jacobian(L, l, p)
-    ck = velocity.jacobian_condition(Jk)
-    monkeypatch.setattr(velocity, "kernels", lambda *a, **k: None)
-    Jn = velocity.module_jacobian(L, l, p)
-    cn = velocity.jacobian_condition(Jn)
+    Jk = jacobian.module_jacobian(L, l, p)
+    ck = linalg.jacobian_condition(Jk)
+    monkeypatch.setattr(jacobian, "kernels", lambda *a, **k: None)
+    monkeypatch.setattr(linalg, "kernels", lambda *a, **k: None)
+    Jn = jacobian.module_jacobian(L, l, p)
+    cn = linalg.jacobian_condition(Jn)
     np.testing.assert_allclose(Jk, Jn, rtol=0, atol=1e-13)
     np.testing.assert_allclose(ck, cn, rtol=1e-9)
 
 
 def test_kernel_arm_frames_equal_numpy(rng, monkeypatch):
-    from shrm import arm
+    from shrm.arm import fk as arm
 
     _, _, p = random_modules(rng, 2 * 300, 40, 40, (0.5, 1.5))
     p = p.reshape(2, 300, 3)

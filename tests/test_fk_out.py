@@ -7,7 +7,7 @@ from shrm import module_fk_all, module_ik
 from shrm.errors import ShrmError
 
 ENGINES = ["numpy", pytest.param("numba", marks=pytest.mark.skipif(
-    not __import__("shrm")._engine.numba_available(), reason="numba not installed"))]
+    not __import__("shrm.engine").engine.numba_available(), reason="numba not installed"))]
 
 
 @pytest.mark.parametrize("engine", ENGINES)

@@ -13,7 +13,7 @@ import sys
 import numpy as np
 import pytest
 
-from shrm._engine import numba_available
+from shrm.engine import numba_available
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "golden"))

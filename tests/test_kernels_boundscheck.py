@@ -10,7 +10,7 @@ import textwrap
 
 import pytest
 
-from shrm._engine import numba_available
+from shrm.engine import numba_available
 
 pytestmark = pytest.mark.skipif(not numba_available(), reason="numba (extra 'fast') not installed")
 

@@ -6,8 +6,8 @@ from conftest import random_modules
 from independent_fk import sweep_modes
 from shrm import NoRealModeError, module_fk_all, module_fk_track, module_ik
 from shrm.errors import ShrmError
-from shrm.module_fk import module_modes
-from shrm.module_ik import leg_jacobian
+from shrm.modules.ups_ps_rps.fk_all import module_modes
+from shrm.modules.ups_ps_rps.ik import leg_jacobian
 
 
 def _wrapdist(a, b, L):

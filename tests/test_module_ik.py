@@ -3,7 +3,7 @@ import numpy as np
 
 from conftest import random_modules
 from shrm.conventions import base_points, platform_points, platform_rotation
-from shrm.module_ik import leg_jacobian, legs_squared, legs_squared_jacobian, module_ik
+from shrm.modules.ups_ps_rps.ik import leg_jacobian, legs_squared, legs_squared_jacobian, module_ik
 
 
 def _legs_from_points(L, l, poses):

@@ -12,8 +12,8 @@ import pytest
 import sympy as sp
 
 from conftest import ROOT, random_modules
-from shrm.module_fk import polynomial_coefficients, polynomial_roots
-from shrm.module_ik import module_ik
+from shrm.modules.ups_ps_rps.polynomial import polynomial_coefficients, polynomial_roots
+from shrm.modules.ups_ps_rps.ik import module_ik
 
 spec = importlib.util.spec_from_file_location("derivation_resultant", ROOT / "derivation" / "resultant.py")
 deriv = importlib.util.module_from_spec(spec)

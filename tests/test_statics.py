@@ -3,8 +3,8 @@ import numpy as np
 
 from conftest import fd4, random_modules, regular_modules
 from shrm import arm_fk, arm_statics, module_fk_track, module_ik
-from shrm.module_ik import module_points
-from shrm.stiffness import spring_stiffness
+from shrm.modules.ups_ps_rps.ik import module_points
+from shrm import spring_stiffness
 
 
 def _arm(rng, n):

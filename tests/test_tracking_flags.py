@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from conftest import random_modules
-from shrm._engine import numba_available
+from shrm.engine import numba_available
 from shrm import module_fk_all, module_fk_track, module_ik
-from shrm.module_fk import _wrap
-from shrm.module_ik import leg_jacobian
+from shrm.numerics.angles import _wrap
+from shrm.modules.ups_ps_rps.ik import leg_jacobian
 
 ENGINES = ["numpy", pytest.param("numba", marks=pytest.mark.skipif(
     not numba_available(), reason="numba (extra 'fast') not installed"))]

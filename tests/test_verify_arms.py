@@ -9,7 +9,7 @@ import numpy as np
 
 from shrm import parse_config, solve_arm
 from shrm.conventions import MATERIAL_DEFAULT
-from shrm.module_ik import module_ik
+from shrm.modules.ups_ps_rps.ik import module_ik
 
 #: the random arms of the acceptance: 24 arms, n = 1..6 four times each
 N_RANDOM_ARMS = 24

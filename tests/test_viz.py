@@ -12,7 +12,7 @@ import pytest
 
 import shrm
 from shrm.cli import main
-from shrm.module_ik import module_ik
+from shrm.modules.ups_ps_rps.ik import module_ik
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "examples" / "paper.toml"
@@ -175,7 +175,7 @@ def test_module_geometry_is_module_ik(sol):
 
 def test_path_from_home_to_working(sol):
     from shrm.viz import working_path
-    from shrm.working_mode import home_pose
+    from shrm.arm.working_mode import home_pose
 
     p = working_path(sol.L, sol.l, sol.legs, sol.poses, steps=10)
     assert p.poses.shape == (11, 4, 3) and p.legs.shape == (11, 4, 3)

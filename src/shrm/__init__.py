@@ -9,14 +9,19 @@ units in :mod:`shrm.conventions`):
 - :func:`arm_statics` -- forces, deflections, compliance and stiffness
 - :func:`load_config`, :func:`solve_arm` -- the config file and the ``shrm solve`` engine
 """
-from .arm import ArmFrames, arm_fk
-from .config import ArmConfig, ModuleConfig, load_config, parse_config
+from .arm.fk import ArmFrames, arm_fk
+from .arm.solve import ArmSolution, solve_arm
+from .arm.statics import ArmStatics, arm_statics, deflection_maps
+from .arm.velocity import arm_velocity, forward_velocity, inverse_velocity, module_to_end
 from .errors import MissingExtraError, NoRealModeError, ShrmError, SingularityError
-from .module_fk import ModuleFKResult, ModuleTrackResult, module_fk_all, module_fk_track, polynomial_roots
-from .module_ik import leg_jacobian, module_ik
-from .solve import ArmSolution, solve_arm
-from .stiffness import ArmStatics, arm_statics, deflection_maps, spring_stiffness
-from .velocity import arm_velocity, forward_velocity, inverse_velocity, module_jacobian, module_to_end
+from .io.config import ArmConfig, ModuleConfig, load_config, parse_config
+from .modules.ups_ps_rps.fk_all import module_fk_all
+from .modules.ups_ps_rps.ik import leg_jacobian, module_ik
+from .modules.ups_ps_rps.jacobian import module_jacobian
+from .modules.ups_ps_rps.polynomial import polynomial_roots
+from .modules.ups_ps_rps.result import ModuleFKResult, ModuleTrackResult
+from .modules.ups_ps_rps.springs import spring_stiffness
+from .modules.ups_ps_rps.track import module_fk_track
 
 __version__ = "0.1.0"
 

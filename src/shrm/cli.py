@@ -20,10 +20,10 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_solve(args):
-    from .config import load_config
+    from .io.config import load_config
     from .progress import Progress
-    from .report import solution_to_json, solution_to_text
-    from .solve import solve_arm
+    from .io.report import solution_to_json, solution_to_text
+    from .arm.solve import solve_arm
 
     cfg = load_config(args.config)
     bar = Progress("solve", enabled=None if not args.json else False)

@@ -109,6 +109,19 @@ def make_inputs():
     return dict(fk_L=fk_L, fk_l=fk_l, fk_legs=fk_legs, **tr, **arms)
 
 
+#: where the arm functions looked the kernels up before they took ``engine``
+_KERNEL_USERS = ("shrm.arm", "shrm.velocity", "shrm.arm.fk", "shrm.modules.ups_ps_rps.jacobian", "shrm.numerics.linalg")
+
+
+def _has(name):
+    import importlib
+
+    try:
+        return hasattr(importlib.import_module(name), "kernels")
+    except ImportError:
+        return False
+
+
 def _call(fn, *args, engine, **kw):
     """fn(*args, engine=engine, **kw); before the functions took ``engine`` (the arm's), the
     numpy path is chosen by switching the kernels off where they are looked up."""
@@ -116,7 +129,7 @@ def _call(fn, *args, engine, **kw):
         return fn(*args, engine=engine, **kw)
     import importlib
 
-    mods = [importlib.import_module(m) for m in ("shrm.arm", "shrm.velocity")]
+    mods = [importlib.import_module(m) for m in _KERNEL_USERS if _has(m)]
     saved = [m.kernels for m in mods]
     try:
         if engine == "numpy":

@@ -13,7 +13,7 @@ from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAUL
 
 
 def _cmd_verify(args):
-    from ..config import load_config
+    from ..io.config import load_config
     from ..progress import Progress
     from .run import ENGINES, verify_arm
 
@@ -33,9 +33,9 @@ def _cmd_verify(args):
 
 
 def _cmd_export_mjcf(args):
-    from ..config import load_config
+    from ..io.config import load_config
     from ..errors import ShrmError
-    from ..solve import solve_arm
+    from ..arm.solve import solve_arm
     from .mjcf import solution_mjcf
 
     sol = solve_arm(load_config(args.config))

@@ -31,7 +31,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..conventions import SQRT3, TWIST_DEG_DEFAULT, base_points, module_twist_angle, platform_points
-from ..module_ik import module_points
+from ..modules.ups_ps_rps.ik import module_points
 
 #: the ball joint's quaternion occupies 4 qpos entries (w, x, y, z)
 BALL = "ball"

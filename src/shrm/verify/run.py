@@ -1,7 +1,7 @@
 """``verify_arm``: solve an arm with shrm and check it with MuJoCo and OpenSees."""
-from ..config import ArmConfig
+from ..io.config import ArmConfig
 from ..errors import ShrmError
-from ..solve import ArmSolution, solve_arm
+from ..arm.solve import ArmSolution, solve_arm
 from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT, STIFFNESS_TOL_DEFAULT,
                      TWIST_TOL_DEFAULT, Bounds, VerifyReport)
 

@@ -39,9 +39,9 @@ def add_subcommands(subparsers):
 
 
 def _solve(args, label):
-    from ..config import load_config
+    from ..io.config import load_config
     from ..progress import Progress
-    from ..solve import solve_arm
+    from ..arm.solve import solve_arm
 
     cfg = load_config(args.config)
     bar = Progress(label)

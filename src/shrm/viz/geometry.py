@@ -9,9 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm import arm_fk
+from ..arm.fk import arm_fk
 from ..conventions import TWIST_DEG_DEFAULT
-from ..module_ik import module_points
+from ..modules.ups_ps_rps.ik import module_points
 
 #: leg index j (0-based) -> joint type; the PS leg is drawn separately (O_i -> o_i)
 LEG_TYPES = ("UPS", "RPS", "UPS")

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ShrmError
-from ..module_fk import _pose_distance, module_fk_track
-from ..working_mode import home_pose
+from ..modules.ups_ps_rps.pose import _pose_distance
+from ..modules.ups_ps_rps.track import module_fk_track
+from ..arm.working_mode import home_pose
 
 
 @dataclass(frozen=True)

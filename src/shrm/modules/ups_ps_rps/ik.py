@@ -4,7 +4,7 @@ Frames and units: see :mod:`shrm.conventions`.  All functions broadcast over lea
 """
 import numpy as np
 
-from .conventions import SQRT3, base_points, platform_points, platform_rotation
+from ...conventions import SQRT3, base_points, platform_points, platform_rotation
 
 
 def _check_sizes(L, l):
@@ -45,7 +45,7 @@ def legs_squared_jacobian(L, l, poses):
 
 # The two formulas below are written once, with arithmetic only, so that they serve the numpy
 # functions above (arrays, elementwise) and the compiled kernels (numba compiles the same
-# functions for scalars: shrm._kernels), operation for operation the same.
+# functions for scalars: shrm.modules.ups_ps_rps._kernels), operation for operation the same.
 def legs_squared_cs(L, l, Z, cb, sb, cl, sl):
     """(r_1**2, r_2**2, r_3**2) (paper Eqs. 6-7, expanded from Eq. 5) from Z and the cosines
     and sines of beta and lambda."""

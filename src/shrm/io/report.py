@@ -5,7 +5,7 @@ Angles are in radians in JSON; degrees appear only in the tables.
 """
 import numpy as np
 
-from .module_ik import leg_jacobian
+from ..modules.ups_ps_rps.ik import leg_jacobian
 
 SPRING_LABELS = ("r1", "r2", "r3", "PS-X", "PS-Y", "RPS-X")
 

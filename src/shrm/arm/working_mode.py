@@ -7,9 +7,10 @@ path meets a singularity of the 3x3 leg Jacobian (the branch is then ambiguous).
 """
 import numpy as np
 
-from .errors import ShrmError, SingularityError
-from .module_fk import _pose_distance, newton_polish
-from .module_ik import leg_jacobian
+from ..errors import ShrmError, SingularityError
+from ..modules.ups_ps_rps.ik import leg_jacobian
+from ..modules.ups_ps_rps.polish import newton_polish
+from ..modules.ups_ps_rps.pose import _pose_distance
 
 
 def home_pose(L, l, legs):

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._engine import kernels
-from .conventions import TWIST_DEG_DEFAULT, platform_rotation, rot_z
+from ..conventions import TWIST_DEG_DEFAULT, platform_rotation, rot_z
+from ..engine import kernels
 
 
 def _prefix_products(T, block=64):

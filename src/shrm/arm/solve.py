@@ -7,10 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .arm import arm_fk
-from .errors import ShrmError
-from .module_fk import module_modes
-from .stiffness import arm_statics
+from ..modules.ups_ps_rps.fk_all import module_modes
+from .fk import arm_fk
+from .statics import arm_statics
 from .velocity import arm_velocity
 from .working_mode import choose_mode, continuation
 

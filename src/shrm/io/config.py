@@ -26,8 +26,8 @@ import math
 import tomllib
 from dataclasses import dataclass, field, replace
 
-from .conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
-from .errors import ShrmError
+from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
+from ..errors import ShrmError
 
 _TOP = {"title", "twist_deg", "material", "load", "modules"}
 _MODULE = {"L", "l", "legs", "rates", "mode", "pose_hint", "material"}

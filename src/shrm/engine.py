@@ -25,7 +25,7 @@ def numba_available():
 
 
 def kernels(engine="auto"):
-    """The kernel module :mod:`shrm._kernels` for ``engine``, or None for the numpy path."""
+    """The kernel module :mod:`shrm.modules.ups_ps_rps._kernels` for ``engine``, or None for the numpy path."""
     if engine not in ENGINES:
         raise ShrmError(f"engine must be one of {ENGINES}, got {engine!r}")
     if engine == "numpy":
@@ -34,6 +34,6 @@ def kernels(engine="auto"):
         if engine == "numba":
             raise MissingExtraError("numba", "fast")
         return None
-    from . import _kernels
+    from .modules.ups_ps_rps import _kernels
 
     return _kernels

@@ -1,0 +1,31 @@
+"""Compiled (numba) kernels of the 2-UPS/PS+RPS module, one file per stage.
+
+Imported only when numba is installed (extra ``fast``); :mod:`shrm.engine` decides.  The
+kernels loop over the flattened batch, single-threaded, one module at a time, except where
+SIMD pays: the roots in w and the tracking Newton iteration run on lanes of modules, the
+polish of a module's roots in loops over its roots; every lane computes what the module
+alone would (same operations, same bits).  The stages:
+
+- :mod:`.coeffs` -- coefficients of the degree-12 polynomial in w = (Z/L)**2 (generated,
+  :mod:`.._generated.kernel_coeffs`), CHUNK modules at a time;
+- :mod:`.roots` -- its 12 roots by the Aberth-Ehrlich iteration on LANES modules side by side;
+- :mod:`.pairs` -- conjugate pairing, Z = +/- sqrt(w) L, the sort order of the roots;
+- :mod:`.candidates` -- back-substitution (Eqs. 7a-7b) of real roots to candidate poses;
+- :mod:`.polish` -- Newton on the raw leg equations (Eq. 5);
+- :mod:`.modes` -- everything of one module after its roots (jobs, polish, mirrors, triggers);
+- :mod:`.careful` -- the careful path for degenerate data;
+- :mod:`.fk_all` -- the batch driver (:func:`fk_all`, :func:`fk_all_from_w`);
+- :mod:`.track` -- tracking Newton in lanes (:func:`fk_track`);
+- :mod:`.jacobian` -- module Jacobians (Eq. 26 corrected).
+
+Frames and units: :mod:`shrm.conventions`.
+"""
+from ....arm._kernels import arm_frames
+from ....numerics._kernels.linalg import conds, solve_small
+from .coeffs import coefficients
+from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w
+from .jacobian import jacobians
+from .track import fk_track
+
+__all__ = ["OK", "ROOTS_FAILED", "arm_frames", "coefficients", "conds", "fk_all", "fk_all_from_w", "fk_track",
+           "jacobians", "solve_small"]

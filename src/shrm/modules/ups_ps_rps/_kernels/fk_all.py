@@ -1,0 +1,126 @@
+"""Compiled all-modes forward kinematics of a batch of modules: the lane driver.
+
+Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+"""
+
+import numpy as np
+from numba import njit
+
+from .._generated.kernel_coeffs import CHUNK
+from .careful import CAREFUL_FLOATS, CAREFUL_INTS
+from .coeffs import _chunk_coeffs
+from .modes import WK_BOOLS, WK_FLOATS, WK_INTS, _modes_from_w
+from .pairs import _conjugate_pairs
+from .roots import LANES, ROWS, R_DONE, R_FAIL, R_ZI, R_ZR, T_ROWS, lane_finished, lane_load, lane_sweep
+
+
+#: status codes of fk_all per module
+OK = 0
+
+
+ROOTS_FAILED = 1
+
+
+#: sweep limit per module of the lane Aberth iteration (LANES modules side by side,
+#: :mod:`shrm._kernels_roots`)
+MAX_SWEEPS = 200
+
+
+@njit(cache=True)
+def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid, resid,
+           status):
+    """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,).
+
+    The roots in w of up to LANES modules at a time come from the lane Aberth iteration
+    (:mod:`shrm._kernels_roots`); a module leaves its lane when its roots are final (or
+    failed, status ROOTS_FAILED, or still moving after MAX_SWEEPS sweeps) and the next
+    module takes the lane."""
+    n = L.shape[0]
+    B = min(n, LANES)
+    if B == 0:
+        return
+    S = np.zeros(ROWS * LANES)
+    T = np.empty(T_ROWS * LANES)
+    C = np.empty(B, np.complex128)
+    lane_mod = np.empty(B, np.int64)
+    sweeps = np.zeros(B, np.int64)
+    a = np.empty(13)
+    wr = np.empty(12)
+    wi = np.empty(12)
+    lg = np.empty(13)
+    hull = np.empty(13, np.int64)
+    wk = np.empty(WK_FLOATS)
+    wki = np.empty(WK_INTS, np.int64)
+    wkb = np.empty(WK_BOOLS, np.bool_)
+    cw = np.empty(CAREFUL_FLOATS)
+    ci = np.empty(CAREFUL_INTS, np.int64)
+    wc = np.empty(4 * CHUNK)
+    cb = np.empty(13 * CHUNK)  # coefficients of modules c0 .. c0 + CHUNK - 1
+    c0 = -CHUNK
+    for b in range(B):
+        if b >= c0 + CHUNK:
+            c0 = b
+            _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
+        for i in range(13):
+            a[i] = cb[i * CHUNK + b - c0]
+        lane_load(S, b, a, lg, hull, wr, wi)
+        lane_mod[b] = b
+    nxt = B
+    active = B
+    while active > 0:
+        lane_sweep(S, T, C, B)
+        for b in range(B):
+            m = lane_mod[b]
+            if m < 0:
+                continue
+            sweeps[b] += 1
+            fin = lane_finished(S, b)
+            if not fin and sweeps[b] < MAX_SWEEPS:
+                continue
+            if fin and S[R_FAIL * LANES + b] == 0.0:
+                for i in range(12):
+                    wr[i] = S[(R_ZR + i) * LANES + b]
+                    wi[i] = S[(R_ZI + i) * LANES + b]
+                _conjugate_pairs(wr, wi, wkb[0:12])
+                status[m] = OK
+                _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
+                              loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
+                              resid[m],
+                              wk, wki, wkb, cw, ci)
+            else:
+                status[m] = ROOTS_FAILED
+            if nxt < n:
+                if nxt >= c0 + CHUNK:
+                    c0 = nxt
+                    _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
+                for i in range(13):
+                    a[i] = cb[i * CHUNK + nxt - c0]
+                lane_load(S, b, a, lg, hull, wr, wi)
+                lane_mod[b] = nxt
+                sweeps[b] = 0
+                nxt += 1
+            else:  # no module left: the lane idles (all its roots are final, nothing moves)
+                lane_mod[b] = -1
+                for k in range(12):
+                    S[(R_DONE + k) * LANES + b] = 1.0
+                active -= 1
+
+
+@njit(cache=True)
+def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid,
+                  resid):
+    """As fk_all, with the roots in w given (W (N, 12) complex), for the modules whose Aberth
+    iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
+    wr = np.empty(12)
+    wi = np.empty(12)
+    wk = np.empty(WK_FLOATS)
+    wki = np.empty(WK_INTS, np.int64)
+    wkb = np.empty(WK_BOOLS, np.bool_)
+    cw = np.empty(CAREFUL_FLOATS)
+    ci = np.empty(CAREFUL_INTS, np.int64)
+    for m in range(L.shape[0]):
+        for i in range(12):
+            wr[i] = W[m, i].real
+            wi[i] = W[m, i].imag
+        _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol, loose_imag_tol,
+                      loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb, cw, ci)

@@ -1,0 +1,145 @@
+"""Compiled Newton on the raw leg equations (Eq. 5): the scalar solver, its branch-free step
+and its first step on a module's jobs at once.
+
+Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from .legs import _legs_sq, _legs_sq_jac, _legs_sq_jacobian, _residual_sq
+from ....numerics._kernels.angles import _rotate, _rotate_small, _wrap_in_range
+from ....numerics._kernels.linalg import _solve3, _solve3_regular
+
+
+#: non-contracting Newton steps in a row after which an extra try is given up (_newton)
+PATIENCE = 4
+
+
+@njit(cache=True)
+def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
+    """module_fk.newton_polish for one pose x (3,), in place; returns the residual (m).
+
+    ``cs`` (4,) holds (cos beta, sin beta, cos lambda, sin lambda) of x on entry and on exit;
+    it follows the Newton steps by angle addition, so an iteration costs no trigonometric
+    call once the steps are small.  The iteration stops, as newton_polish, after at most
+    ``max_iter`` steps or when a step is below ``step_tol`` (relative; that step is not
+    applied), when a step below 1e-11 (Z/L and rad) is not smaller than a quarter of the one
+    before (the rounding floor, where newton_polish would go on to ``max_iter``; not applied),
+    or right after a step below 1e-9 when the new residual is below 1e-12 max(L, 1) m (Newton's
+    quadratic convergence puts the next step at the rounding level).  The residual is always the one of the returned pose, which the callers
+    compare with their ``tol``.  With ``patience`` > 0 the iteration also gives up after that
+    many steps in a row above 1e-8 that are not 10% shorter than the one before (Newton is
+    then not in the basin of a solution; used for the extra tries of the careful path, whose
+    failures cost most of its time).  Angles are wrapped to (-pi, pi] at the end (unchanged
+    when already inside)."""
+    t1, t2, t3 = r1 * r1, r2 * r2, r3 * r3
+    zs = step_tol * max(L, 1.0)
+    as_ = step_tol * 10.0
+    cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
+    q1 = q2 = q3 = 0.0
+    prev = np.inf
+    grow = 0
+    for it in range(max_iter + 1):
+        Z = x[0]
+        q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+        if it == max_iter:
+            break
+        f[0] = q1 - t1
+        f[1] = q2 - t2
+        f[2] = q3 - t3
+        _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J)
+        _solve3(J, f, dx)
+        for k in range(3):
+            if not np.isfinite(dx[k]):
+                dx[k] = 0.0
+        lim = max(abs(dx[0]) / (0.5 * L), max(abs(dx[1]), abs(dx[2])) / 0.5)
+        if lim > 1.0:
+            dx[0] /= lim
+            dx[1] /= lim
+            dx[2] /= lim
+        if abs(dx[0]) <= zs and max(abs(dx[1]), abs(dx[2])) <= as_:
+            break
+        # rounding-noise floor: a tiny step that did not shrink cannot improve x
+        size = max(abs(dx[0]) / L, max(abs(dx[1]), abs(dx[2])))
+        if size <= 1e-11 and size >= 0.25 * prev:
+            break
+        if patience > 0:
+            grow = grow + 1 if (size > 1e-8 and size > 0.9 * prev) else 0
+            if grow >= patience:
+                break
+        prev = size
+        x[0] -= dx[0]
+        x[1] -= dx[1]
+        x[2] -= dx[2]
+        if abs(dx[1]) < 1e-2:
+            cb, sb = _rotate(cb, sb, dx[1])
+        else:
+            cb, sb = math.cos(x[1]), math.sin(x[1])
+        if abs(dx[2]) < 1e-2:
+            cl, sl = _rotate(cl, sl, dx[2])
+        else:
+            cl, sl = math.cos(x[2]), math.sin(x[2])
+        if size <= 1e-9:
+            # Newton converges quadratically: after a step this small the next one is at the
+            # rounding level; stop if the residual at the new pose confirms it
+            q1, q2, q3 = _legs_sq(L, l, x[0], cb, sb, cl, sl)
+            if _residual_sq(q1, q2, q3, r1, r2, r3) <= 1e-12 * max(L, 1.0):
+                break
+    x[1] = _wrap_in_range(x[1])
+    x[2] = _wrap_in_range(x[2])
+    cs[0], cs[1], cs[2], cs[3] = cb, sb, cl, sl
+    return _residual_sq(q1, q2, q3, r1, r2, r3)
+
+
+@njit(cache=True, inline="always")
+def _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
+    """The Newton step of _newton at one pose, branch-free (for the SIMD loops): squared legs
+    (q1, q2, q3) there, whether _solve3 takes its regular branch, and that branch's step
+    (d0, d1, d2), bit for bit."""
+    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+    a00, a01, a02, a10, a11, a12, a20, a21, a22 = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
+    regular, d0, d1, d2 = _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22,
+                                          q1 - r1 * r1, q2 - r2 * r2, q3 - r3 * r3)
+    return q1, q2, q3, regular, d0, d1, d2
+
+
+@njit(cache=True, error_model="numpy")
+def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
+    """The first step of _newton for the jobs q < nj (start (Z, beta, lambda) in jx[:, q], cos
+    and sin in jc[:, q]), when that step ends the iteration: jdone[q] = True and jx[:, q],
+    jr[q] bit for bit what _newton returns then (angles not yet wrapped; patience plays no
+    part in a first step).  jdone[q] = False where _newton would go on, or would take a path
+    left out here (a (near) singular Jacobian, a non-finite or limited step): the caller then
+    runs _newton.  jdone: 1.0 (done) or 0.0.  Branch-free, so that the loop over the jobs
+    vectorises (call with max_iter >= 1 only)."""
+    zs = step_tol * max(L, 1.0)
+    as_ = step_tol * 10.0
+    rtol = 1e-12 * max(L, 1.0)
+    for q in range(np.uint64(nj)):
+        Z = jx[q]
+        b = jx[np.uint64(12) + q]
+        lam = jx[np.uint64(24) + q]
+        cb = jc[q]
+        sb = jc[np.uint64(12) + q]
+        cl = jc[np.uint64(24) + q]
+        sl = jc[np.uint64(36) + q]
+        q1, q2, q3, regular, d0, d1, d2 = _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl)
+        finite = (abs(d0) < np.inf) & (abs(d1) < np.inf) & (abs(d2) < np.inf)
+        unlimited = not (max(abs(d0) / (0.5 * L), max(abs(d1), abs(d2)) / 0.5) > 1.0)
+        tiny = (abs(d0) <= zs) & (max(abs(d1), abs(d2)) <= as_)
+        size = max(abs(d0) / L, max(abs(d1), abs(d2)))
+        # the step (the Taylor branch of _rotate: a step that can end the iteration is tiny)
+        Zn = Z - d0
+        bn = b - d1
+        ln = lam - d2
+        cbn, sbn = _rotate_small(cb, sb, d1)
+        cln, sln = _rotate_small(cl, sl, d2)
+        n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
+        res = _residual_sq(q1 if tiny else n1, q2 if tiny else n2, q3 if tiny else n3, r1, r2, r3)
+        jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= 1e-9) & (res <= rtol)))) else 0.0
+        jx[q] = Z if tiny else Zn
+        jx[np.uint64(12) + q] = b if tiny else bn
+        jx[np.uint64(24) + q] = lam if tiny else ln
+        jr[q] = res

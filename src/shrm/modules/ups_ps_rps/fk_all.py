@@ -1,0 +1,154 @@
+"""Forward kinematics of one module: every assembly mode, and tracking from a previous pose.
+
+Method (docs/derivation.md, derivation/resultant.py): eliminate lambda and beta from the leg
+equations (paper Eqs. 7a-7c, corrected) to a univariate polynomial of degree 24 in Z, even
+in Z (degree 12 in w = Z**2).  Its 24 complex roots are found as eigenvalues of the companion
+matrix in w; for each (near-)real root, beta follows from Eq. (7b) (a line meeting the unit
+circle in (cos beta, sin beta)) and lambda from cos(lambda) = Q(Z) - cos(beta) and Eq. (7a);
+every candidate is then polished by Newton's method on the three raw leg equations (Eq. 5),
+and reported only when its residual max_j |r_j(pose) - r_j| is at most ``tol`` (m).
+
+Engines (:mod:`shrm.engine`): with numba installed (extra ``fast``) the same steps run in a
+compiled kernel (:mod:`._kernels`: Aberth-Ehrlich roots in w instead of companion
+eigenvalues, one Newton polish per +/- root pair); ``engine="numpy"`` is this file's code.
+
+Frames and units: :mod:`shrm.conventions`.
+"""
+import numpy as np
+
+from ...argcheck import check_module_input
+from ...engine import kernels
+from ...errors import NoRealModeError, ShrmError
+from .result import ModuleFKResult
+from .fk_numpy import _module_fk_all_numpy
+from .polynomial import N_ROOTS, _companion_roots_w, polynomial_coefficients
+
+
+def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, loose_reach=10.0, dedupe_tol=1e-7,
+                  max_iter=30, engine="auto", out=None):
+    """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
+
+    Parameters
+    ----------
+    L, l : array-like, shape (...,)
+        Base and platform circumradii (m).
+    legs : array-like, shape (..., 3)
+        Leg lengths (r1, r2, r3) in m.
+    tol : float
+        A mode is reported only when its leg residual max_j |r_j(pose) - r_j| <= tol (m).
+    imag_tol : float
+        Roots with |Im Z| <= imag_tol * max(|Z|, L) are tried as real (near-double roots are
+        perturbed off the real axis by rounding); Newton then decides.  One root of each
+        conjugate pair up to ``loose_imag_tol`` is tried too (a tight cluster of real
+        roots can come out as complex pairs); a failure there is no alarm.
+    loose_imag_tol : float
+        See ``imag_tol`` (relative, default 1e-3).
+    loose_reach : float
+        The mode polished from such a root (beyond ``imag_tol``) counts only when its Z is
+        within loose_reach * |Im Z| of Re Z (default 10): a cluster's real modes lie that
+        close (0.01-0.7 |Im Z| in the cases of tests/test_batch_clusters.py), while from a
+        genuinely complex root Newton goes to some other root's mode, 0.1-1 max(|Z|, L) away
+        (docs/performance.md).
+    dedupe_tol : float
+        Candidates closer than this (Z/L and rad) are one mode.
+    max_iter : int
+        Newton iteration cap.
+    engine : {"auto", "numba", "numpy"}
+        Compiled kernel or numpy reference (:mod:`shrm._engine`); same modes either way.
+    out : ModuleFKResult or tuple of 4 arrays, optional
+        Arrays to write the result into, e.g. the result of an earlier call on a batch of the
+        same shape (a sweep in chunks, a control loop): ``roots`` complex128 (..., 24),
+        ``poses`` float64 (..., 24, 3), ``valid`` bool (..., 24), ``residual`` float64
+        (..., 24), C-contiguous and writeable, with the batch shape of the inputs.  Every
+        entry is overwritten.  Saves allocating (and first touching) about 1.2 kB of output
+        per module.
+
+    Returns
+    -------
+    ModuleFKResult
+        ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
+        ``residual`` (..., 24); unpacks as a tuple in that order.  With ``out``, a result
+        holding those arrays.
+    """
+    L, l, legs = check_module_input(L, l, legs)
+    if out is not None:
+        out = _check_out(out, L.shape)
+    kern = kernels(engine)
+    if kern is not None:
+        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
+                                     max_iter, out)
+    res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+    if out is None:
+        return res
+    for a, b in zip(out, res):
+        a[...] = b
+    return out
+
+
+def _check_out(out, shape):
+    """module_fk_all's ``out`` as a ModuleFKResult, or a ShrmError saying what is wrong."""
+    try:
+        arrays = tuple(out)
+    except TypeError:
+        arrays = ()
+    if len(arrays) != 4 or not all(isinstance(a, np.ndarray) for a in arrays):
+        raise ShrmError("out must be a ModuleFKResult or a tuple of 4 arrays (roots, poses, valid, residual)")
+    want = (("roots", np.complex128, shape + (N_ROOTS,)), ("poses", np.float64, shape + (N_ROOTS, 3)),
+            ("valid", np.bool_, shape + (N_ROOTS,)), ("residual", np.float64, shape + (N_ROOTS,)))
+    for a, (name, dtype, shp) in zip(arrays, want):
+        if a.dtype != dtype or a.shape != shp:
+            raise ShrmError(f"out.{name} must be {np.dtype(dtype).name} of shape {shp}, got {a.dtype.name} {a.shape}")
+        if not (a.flags.c_contiguous and a.flags.writeable):
+            raise ShrmError(f"out.{name} must be C-contiguous and writeable")
+    if len({id(a) for a in arrays}) != 4 or any(
+            np.shares_memory(a, b) for i, a in enumerate(arrays) for b in arrays[i + 1:]):
+        raise ShrmError("the arrays of out must not overlap")
+    return ModuleFKResult(*arrays)
+
+
+def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter,
+                          out=None):
+    shape = L.shape
+    Lf = np.ascontiguousarray(L, dtype=float).reshape(-1)
+    lf = np.ascontiguousarray(l, dtype=float).reshape(-1)
+    legsf = np.ascontiguousarray(legs, dtype=float).reshape(-1, 3)
+    n = Lf.shape[0]
+    if out is None:
+        roots = np.empty((n, N_ROOTS), complex)
+        poses = np.empty((n, N_ROOTS, 3))
+        valid = np.empty((n, N_ROOTS), bool)
+        residual = np.empty((n, N_ROOTS))
+    else:  # C-contiguous (_check_out): these are views
+        roots = out.roots.reshape(n, N_ROOTS)
+        poses = out.poses.reshape(n, N_ROOTS, 3)
+        valid = out.valid.reshape(n, N_ROOTS)
+        residual = out.residual.reshape(n, N_ROOTS)
+    status = np.empty(n, np.int64)
+    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach),
+                float(dedupe_tol), int(max_iter), roots, poses, valid, residual, status)
+    bad = np.flatnonzero(status != kern.OK)
+    if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
+        c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
+        W = _companion_roots_w(c)
+        sub = (roots[bad], poses[bad], valid[bad], residual[bad])
+        kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol), float(loose_imag_tol),
+                           float(loose_reach), float(dedupe_tol), int(max_iter), *sub)
+        roots[bad], poses[bad], valid[bad], residual[bad] = sub
+    if out is not None:
+        return out
+    return ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
+                          valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
+
+
+def module_modes(L, l, legs, tol=1e-10, *, where="module", **kwargs):
+    """All real assembly modes of one module, sorted by Z.
+
+    Returns (roots (24,) complex, modes (m, 3), residuals (m,)).  Raises
+    :class:`NoRealModeError` naming ``where`` when there is none.
+    """
+    res = module_fk_all(L, l, legs, tol, **kwargs)
+    modes, resid = res.modes()
+    if len(modes) == 0:
+        raise NoRealModeError(f"{where}: leg lengths {np.asarray(legs).tolist()} m admit no real "
+                              f"assembly mode (L = {float(L)} m, l = {float(l)} m)")
+    return res.roots, modes, resid

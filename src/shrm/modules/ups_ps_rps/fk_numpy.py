@@ -1,0 +1,120 @@
+"""All assembly modes of modules, numpy engine: companion roots, candidates, Newton polish,
+and the careful path for degenerate data (see :mod:`.fk_all` for the method)."""
+import numpy as np
+
+from .candidates import _candidates
+from .polish import leg_residual, newton_polish
+from .polynomial import N_ROOTS, polynomial_roots
+from .pose import _pose_distance
+from .result import ModuleFKResult
+
+
+def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter):
+    shape = L.shape
+    roots = polynomial_roots(L, l, legs)
+    scale = np.maximum(np.abs(roots), L[..., None])
+    near_real = np.abs(roots.imag) <= imag_tol * scale
+    # a cluster of real roots may come out as complex pairs with |Im Z| above imag_tol: one
+    # root of each conjugate pair (with its mirror) is tried too, and its failure is no alarm
+    loose = ~near_real & (np.abs(roots.imag) <= max(imag_tol, loose_imag_tol) * scale) & \
+        (roots.real * roots.imag >= 0)
+    tried = near_real | loose
+    Zr = roots.real
+    Lb = np.broadcast_to(L[..., None], Zr.shape)
+    lb = np.broadcast_to(l[..., None], Zr.shape)
+    legsb = np.broadcast_to(legs[..., None, :], Zr.shape + (3,))
+    cand = _candidates(Lb, lb, legsb, Zr)  # (..., 24, 6, 3)
+    Lc = np.broadcast_to(Lb[..., None], cand.shape[:-1])
+    lc = np.broadcast_to(lb[..., None], cand.shape[:-1])
+    legsc = np.broadcast_to(legsb[..., None, :], cand.shape[:-1] + (3,))
+    res0 = leg_residual(Lc, lc, legsc, cand)
+    best = np.argmin(np.where(np.isfinite(res0), res0, np.inf), axis=-1)
+    prim = np.take_along_axis(cand, best[..., None, None], axis=-2)[..., 0, :]  # (..., 24, 3)
+
+    poses = np.full(shape + (N_ROOTS, 3), np.nan)
+    residual = np.full(shape + (N_ROOTS,), np.nan)
+    valid = np.zeros(shape + (N_ROOTS,), dtype=bool)
+
+    sel = tried
+    if np.any(sel):
+        pp, rr = newton_polish(Lb[sel], lb[sel], legsb[sel], prim[sel], max_iter=max_iter)
+        ok = rr <= tol
+        # a loose root's mode counts only near the root (loose_reach)
+        lz = ~near_real[sel]
+        ok[lz] &= np.abs(pp[lz, 0] - Zr[sel][lz]) <= loose_reach * np.abs(roots.imag[sel][lz])
+        tmp = np.full(sel.shape + (3,), np.nan)
+        tmp[sel] = np.where(ok[:, None], pp, np.nan)
+        poses = tmp
+        rtmp = np.full(sel.shape, np.nan)
+        rtmp[sel] = np.where(ok, rr, np.nan)
+        residual = rtmp
+        valid = np.zeros(sel.shape, dtype=bool)
+        valid[sel] = ok
+
+    # modules needing the careful path: a near-real root that did not polish, two slots
+    # holding the same mode, or two near-real roots close together (multiple roots)
+    flat_shape = (-1, N_ROOTS)
+    P = poses.reshape(flat_shape + (3,))
+    V = valid.reshape(flat_shape)
+    NR = tried.reshape(flat_shape)
+    Lf = L.reshape(-1)
+    failed = (near_real.reshape(flat_shape) & ~V).any(-1)
+    d = _pose_distance(P[:, :, None, :], P[:, None, :, :], Lf[:, None, None])
+    iu = np.triu_indices(N_ROOTS, 1)
+    dup = (np.where(np.isfinite(d[:, iu[0], iu[1]]), d[:, iu[0], iu[1]], np.inf) < 1e3 * dedupe_tol).any(-1)
+    Rf = roots.reshape(flat_shape)
+    rd = np.abs(Rf[:, :, None] - Rf[:, None, :])[:, iu[0], iu[1]] / Lf[:, None]
+    close = ((rd < 1e-3) & NR[:, iu[0]] & NR[:, iu[1]]).any(-1)
+    careful = np.flatnonzero(failed | dup | close)
+    if careful.size:
+        Rs = residual.reshape(flat_shape)
+        legsf = legs.reshape(-1, 3)
+        lf = l.reshape(-1)
+        candf = cand.reshape((-1, N_ROOTS, 6, 3))
+        for m in careful:
+            p_m, r_m = _careful_modes(Lf[m], lf[m], legsf[m], candf[m][NR[m]].reshape(-1, 3),
+                                      tol, dedupe_tol, max_iter)
+            P[m], V[m], Rs[m] = _assign_slots(p_m, r_m, Rf[m], Lf[m])
+        poses, valid, residual = P.reshape(poses.shape), V.reshape(valid.shape), Rs.reshape(residual.shape)
+    return ModuleFKResult(roots=roots, poses=poses, valid=valid, residual=residual)
+
+
+def _careful_modes(L, l, legs, cand, tol, dedupe_tol, max_iter):
+    """Polish every candidate of one module, keep those within tol, remove duplicates."""
+    if cand.size == 0:
+        return np.zeros((0, 3)), np.zeros(0)
+    n = cand.shape[0]
+    pp, rr = newton_polish(np.full(n, L), np.full(n, l), np.broadcast_to(legs, (n, 3)), cand,
+                           max_iter=max_iter)
+    keep = rr <= tol
+    pp, rr = pp[keep], rr[keep]
+    order = np.argsort(rr)
+    out_p, out_r = [], []
+    for k in order:
+        if all(_pose_distance(pp[k], q, L) > dedupe_tol for q in out_p):
+            out_p.append(pp[k])
+            out_r.append(rr[k])
+    if not out_p:
+        return np.zeros((0, 3)), np.zeros(0)
+    return np.array(out_p), np.array(out_r)
+
+
+def _assign_slots(modes, res, roots, L):
+    """Give each mode the free root slot nearest its Z (greedy by distance)."""
+    P = np.full((N_ROOTS, 3), np.nan)
+    V = np.zeros(N_ROOTS, dtype=bool)
+    R = np.full(N_ROOTS, np.nan)
+    if len(modes) == 0:
+        return P, V, R
+    dist = np.abs(roots[None, :] - modes[:, 0:1]) / L  # (m, 24)
+    pairs = sorted((dist[i, k], i, k) for i in range(len(modes)) for k in range(N_ROOTS))
+    used_m, used_k = set(), set()
+    for _, i, k in pairs:
+        if i in used_m or k in used_k:
+            continue
+        used_m.add(i)
+        used_k.add(k)
+        P[k], V[k], R[k] = modes[i], True, res[i]
+        if len(used_m) == len(modes):
+            break
+    return P, V, R

@@ -1,0 +1,50 @@
+"""Result types of module forward kinematics (all modes, tracking)."""
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ModuleFKResult:
+    """All assembly modes of modules (batched).
+
+    Attributes
+    ----------
+    roots : ndarray, complex, shape (..., 24)
+        Roots Z (m) of the FK polynomial, sorted (real first, increasing).
+    poses : ndarray, shape (..., 24, 3)
+        poses[..., k, :] is the assembly mode (Z, beta, lambda) belonging to root k, NaN where
+        root k gives no real mode.
+    valid : ndarray, bool, shape (..., 24)
+    residual : ndarray, shape (..., 24)
+        max_j |r_j(pose) - r_j| (m) of each mode, NaN where not valid.
+    """
+
+    roots: np.ndarray
+    poses: np.ndarray
+    valid: np.ndarray
+    residual: np.ndarray
+
+    def __iter__(self):
+        return iter((self.roots, self.poses, self.valid, self.residual))
+
+    def modes(self, index=()):
+        """Real modes of one module, sorted by Z: (poses (m, 3), residuals (m,))."""
+        p, v, r = self.poses[index], self.valid[index], self.residual[index]
+        order = np.argsort(p[v][:, 0], kind="stable")
+        return p[v][order], r[v][order]
+
+
+@dataclass(frozen=True)
+class ModuleTrackResult:
+    """Result of :func:`module_fk_track`: ``poses`` (..., 3), ``converged`` (...,) bool,
+    ``residual`` (...,) m, ``sigma_min`` (...,) smallest singular value of the 3x3 leg
+    Jacobian d r / d(Z, beta, lambda) at the result (dimensionless, lengths over L)."""
+
+    poses: np.ndarray
+    converged: np.ndarray
+    residual: np.ndarray
+    sigma_min: np.ndarray
+
+    def __iter__(self):
+        return iter((self.poses, self.converged))

@@ -1,0 +1,55 @@
+"""Compiled angle helpers: wrapping to (-pi, pi] and (cos, sin) updates by angle addition.
+
+Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+from numba import njit
+
+
+
+PI = math.pi
+
+
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def _wrap_in_range(a):
+    """Wrap to (-pi, pi]; angles already there are returned unchanged (bit for bit)."""
+    if a > PI or a <= -PI:
+        return PI - ((PI - a) % TWO_PI)
+    return a
+
+
+@njit(cache=True)
+def _wrap(a):
+    """numpy's module_fk._wrap: pi - mod(pi - a, 2 pi)."""
+    return PI - ((PI - a) % TWO_PI)
+
+
+@njit(cache=True, inline="always")
+def _rotate_small(c, s, d):
+    """_rotate's branch for |d| < 1e-2: Taylor terms of cos d, sin d (the first omitted
+    terms are below 3e-21 there)."""
+    d2 = d * d
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+    sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    return c * cd + s * sd, s * cd - c * sd
+
+
+@njit(cache=True)
+def _rotate(c, s, d):
+    """(cos(a - d), sin(a - d)) from c = cos a, s = sin a: _rotate_small for |d| < 1e-2,
+    math.cos/sin otherwise."""
+    if abs(d) < 1e-2:
+        return _rotate_small(c, s, d)
+    cd = math.cos(d)
+    sd = math.sin(d)
+    return c * cd + s * sd, s * cd - c * sd
+
+
+@njit(cache=True)
+def _angle_gap(d):
+    """|wrap(d)| (module_fk._wrap), without the modulo when |d| <= pi already."""
+    return abs(d) if abs(d) <= PI else abs(_wrap(d))

@@ -1,0 +1,257 @@
+"""Compiled small linear algebra: 3x3 solves with the regularity test, sigma_min of a 3x3
+matrix, 2-norm condition numbers by one-sided Jacobi SVD, small solves with partial pivoting.
+
+Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+
+
+EPS = 2.220446049250313e-16
+
+
+@njit(cache=True, inline="always")
+def _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22, f0, f1, f2):
+    """(regular, x): x solves the 3x3 system A x = f by Gaussian elimination with partial
+    pivoting, and regular says whether A is regular by the criterion of module_fk._solve3
+    (|det| > 1e-13 max|A|**3; x means nothing otherwise).  Branch-free (the pivoting as
+    selections), so that loops calling it vectorise."""
+    det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
+    sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
+             max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
+    sc = sc * sc * sc
+    regular = abs(det) > 1e-13 * max(sc, 1e-300)
+    s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))  # rows 0 and 1 swap
+    s2 = (not s1) & (abs(a20) > abs(a00))  # rows 0 and 2 swap
+    p00 = a10 if s1 else (a20 if s2 else a00)
+    p01 = a11 if s1 else (a21 if s2 else a01)
+    p02 = a12 if s1 else (a22 if s2 else a02)
+    g0 = f1 if s1 else (f2 if s2 else f0)
+    p10 = a00 if s1 else a10
+    p11 = a01 if s1 else a11
+    p12 = a02 if s1 else a12
+    g1 = f0 if s1 else f1
+    p20 = a00 if s2 else a20
+    p21 = a01 if s2 else a21
+    p22 = a02 if s2 else a22
+    g2 = f0 if s2 else f2
+    m1 = p10 / p00
+    p11 -= m1 * p01
+    p12 -= m1 * p02
+    g1 -= m1 * g0
+    m2 = p20 / p00
+    p21 -= m2 * p01
+    p22 -= m2 * p02
+    g2 -= m2 * g0
+    s3 = abs(p21) > abs(p11)  # rows 1 and 2 swap
+    e11 = p21 if s3 else p11
+    e12 = p22 if s3 else p12
+    h1 = g2 if s3 else g1
+    e21 = p11 if s3 else p21
+    e22 = p12 if s3 else p22
+    h2 = g1 if s3 else g2
+    m3 = e21 / e11
+    e22 -= m3 * e12
+    h2 -= m3 * h1
+    x2 = h2 / e22
+    x1 = (h1 - e12 * x2) / e11
+    return regular, (g0 - p01 * x1 - p02 * x2) / p00, x1, x2
+
+
+@njit(cache=True, error_model="numpy")
+def _solve3(J, f, dx):
+    """J dx = f for a 3x3 J (row-major, 9 entries); pseudo-inverse where J is (near) singular,
+    with the criterion of module_fk._solve3 (|det| <= 1e-13 max|J|**3)."""
+    ok, dx[0], dx[1], dx[2] = _solve3_regular(J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8], f[0], f[1], f[2])
+    if ok:
+        return
+    M = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            M[i, j] = J[3 * i + j]
+            if not np.isfinite(M[i, j]):
+                dx[0] = np.nan
+                dx[1] = np.nan
+                dx[2] = np.nan
+                return
+    P = np.linalg.pinv(M, 1e-12)
+    for i in range(3):
+        dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
+
+
+@njit(cache=True)
+def _sigma_min3(J):
+    """Smallest singular value of a 3x3 matrix (9 entries, row-major).
+
+    sigma_min**2 is the smallest root of det(lambda I - J^T J) = lambda**3 - t lambda**2 +
+    m lambda - det(J)**2, with t = |J|_F**2 and m the sum of the squared 2x2 minors of J
+    (Cauchy-Binet); the cubic is concave and increasing on [0, lambda_min], so Newton from 0
+    climbs to it monotonically.  All three invariants come from J itself, so a small
+    sigma_min keeps its absolute accuracy eps |J| (no squaring of the condition number)."""
+    a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    t = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
+    m = ((a * e - b * d) ** 2 + (a * f - c * d) ** 2 + (b * f - c * e) ** 2
+         + (a * h - b * g) ** 2 + (a * i - c * g) ** 2 + (b * i - c * h) ** 2
+         + (d * h - e * g) ** 2 + (d * i - f * g) ** 2 + (e * i - f * h) ** 2)
+    if not (np.isfinite(det) and np.isfinite(t) and np.isfinite(m)):
+        return np.nan
+    d2 = det * det
+    if d2 == 0.0:
+        return 0.0
+    lam = d2 / m  # the first Newton iterate from 0; a lower bound of lambda_min
+    for _ in range(200):
+        q = ((lam - t) * lam + m) * lam - d2
+        dq = (3.0 * lam - 2.0 * t) * lam + m
+        if q >= 0.0 or dq <= 0.0:
+            break
+        step = -q / dq
+        lam += step
+        if step <= 1e-16 * lam:
+            break
+    return math.sqrt(lam)
+
+
+@njit(cache=True)
+def _pair_order(n):
+    """All column pairs (p < q) of n columns, in rounds of disjoint pairs (circle method)."""
+    m = n + (n % 2)
+    P = np.empty((n * (n - 1) // 2, 2), np.int64)
+    k = 0
+    for r in range(m - 1):
+        # player 0 fixed, players 1..m-1 on a circle turned by r: x_j = 1 + (j + r) mod (m-1);
+        # pairs (0, x_0) and (x_i, x_(m-1-i)) for i = 1 .. m/2 - 1
+        for i in range(m // 2):
+            if i == 0:
+                a = 0
+                b = 1 + r % (m - 1)
+            else:
+                a = 1 + (i + r) % (m - 1)
+                b = 1 + (m - 1 - i + r) % (m - 1)
+            if a < n and b < n:
+                P[k, 0] = min(a, b)
+                P[k, 1] = max(a, b)
+                k += 1
+    return P[:k]
+
+
+@njit(cache=True)
+def _cond_jacobi(A, W, d, P):
+    """2-norm condition number of a square matrix by one-sided Jacobi SVD (Hestenes) on a
+    copy W: column pairs are rotated until orthogonal to rounding, the singular values are
+    then the column norms.  The squared norms d are carried through the rotations
+    (d_p - t g, d_q + t g) and recomputed at each sweep.  The pairs P come in round-robin
+    order (_pair_order): consecutive rotations touch disjoint columns, so the processor
+    overlaps their dependency chains.  inf when singular, NaN when not finite."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            W[i, j] = A[i, j]
+            if not np.isfinite(W[i, j]):
+                return np.nan
+    for _ in range(60):
+        for j in range(n):
+            s2 = 0.0
+            for i in range(n):
+                s2 += W[i, j] * W[i, j]
+            d[j] = s2
+        rot = False
+        for pq in range(P.shape[0]):
+            p = P[pq, 0]
+            q = P[pq, 1]
+            if True:
+                ga = 0.0
+                for i in range(n):
+                    ga += W[i, p] * W[i, q]
+                al = d[p]
+                be = d[q]
+                if ga * ga <= (EPS * EPS) * (al * be):
+                    continue
+                rot = True
+                zeta = (be - al) / (2.0 * ga)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(n):
+                    wp = W[i, p]
+                    wq = W[i, q]
+                    W[i, p] = c * wp - s * wq
+                    W[i, q] = s * wp + c * wq
+                d[p] = al - t * ga
+                d[q] = be + t * ga
+        if not rot:
+            break
+    smax = 0.0
+    smin = np.inf
+    for j in range(n):
+        s2 = 0.0
+        for i in range(n):
+            s2 += W[i, j] * W[i, j]
+        sv = math.sqrt(s2)
+        smax = max(smax, sv)
+        smin = min(smin, sv)
+    if smin == 0.0:
+        return np.inf
+    return smax / smin
+
+
+@njit(cache=True)
+def conds(J, out):
+    """2-norm condition numbers of N square matrices J (N, k, k)."""
+    W = np.empty((J.shape[1], J.shape[2]))
+    d = np.empty(J.shape[2])
+    P = _pair_order(J.shape[2])
+    for m in range(J.shape[0]):
+        out[m] = _cond_jacobi(J[m], W, d, P)
+
+
+@njit(cache=True)
+def solve_small(A, B, X):
+    """X = A^-1 B for N small systems: A (N, k, k), B (N, k, r) -> X (N, k, r), by Gaussian
+    elimination with partial pivoting (as LAPACK's gesv).  Returns False when a pivot is
+    exactly zero (the caller then lets numpy raise its LinAlgError)."""
+    k = A.shape[1]
+    r = B.shape[2]
+    M = np.empty((k, k))
+    for m in range(A.shape[0]):
+        for i in range(k):
+            for j in range(k):
+                M[i, j] = A[m, i, j]
+            for j in range(r):
+                X[m, i, j] = B[m, i, j]
+        for c in range(k):
+            p = c
+            big = abs(M[c, c])
+            for i in range(c + 1, k):
+                if abs(M[i, c]) > big:
+                    big = abs(M[i, c])
+                    p = i
+            if big == 0.0:
+                return False
+            if p != c:
+                for j in range(k):
+                    t = M[c, j]
+                    M[c, j] = M[p, j]
+                    M[p, j] = t
+                for j in range(r):
+                    t = X[m, c, j]
+                    X[m, c, j] = X[m, p, j]
+                    X[m, p, j] = t
+            inv = 1.0 / M[c, c]
+            for i in range(c + 1, k):
+                f = M[i, c] * inv
+                if f != 0.0:
+                    for j in range(c + 1, k):
+                        M[i, j] -= f * M[c, j]
+                    for j in range(r):
+                        X[m, i, j] -= f * X[m, c, j]
+        for i in range(k - 1, -1, -1):
+            for j in range(r):
+                s = X[m, i, j]
+                for q in range(i + 1, k):
+                    s -= M[i, q] * X[m, q, j]
+                X[m, i, j] = s / M[i, i]
+    return True

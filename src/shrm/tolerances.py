@@ -1,0 +1,130 @@
+"""Every threshold of shrm, named once, with its unit and the reason for its value.
+
+Both engines import these names (the compiled kernels freeze them as constants when they are
+compiled), so a threshold cannot differ between the numpy and the compiled path.  The ones a
+user may tune are also keyword arguments of the public functions, whose defaults are the
+``*_DEFAULT`` names here; the others are properties of the algorithms.
+
+Units: "m" is metres; "1" is a pure number; "Z/L and rad" is a pose distance whose Z part is
+divided by the module's base circumradius L (so it is a pure number) and whose angle parts
+are radians (see :func:`shrm.modules.ups_ps_rps.pose.pose_distance`).  Where a rule needs an
+absolute length, the module's size L is floored at LENGTH_FLOOR (a length, m), never
+compared with a pure number.
+"""
+
+# --------------------------------------------------------------------------- lengths
+#: m.  Some absolute stopping rules use max(L, LENGTH_FLOOR) as the module's length scale, so
+#: that tiny modules keep the stopping rule of a 1 m module (the rules were tuned on modules of
+#: 0.3-2 m).  A length, compared with lengths only.
+LENGTH_FLOOR = 1.0
+
+# --------------------------------------------------------------------------- all modes (module_fk_all)
+#: m.  A mode is reported only when its leg residual max_j |r_j(pose) - r_j| is at most this
+#: (``tol`` of module_fk_all, ``--tol`` of the CLI): about 1e4 times the rounding level of
+#: legs of 1 m, far below any physical tolerance.
+RESIDUAL_TOL_DEFAULT = 1e-10
+#: 1 (|Im Z| / max(|Z|, L)).  Roots this close to the real axis are tried as real: rounding
+#: moves near-double real roots off the axis by about sqrt(eps).
+IMAG_TOL_DEFAULT = 1e-4
+#: 1 (|Im Z| / max(|Z|, L)).  One root of each conjugate pair up to this is tried too: a tight
+#: cluster of real roots can come out of the root finder as complex pairs (tests/test_batch_clusters.py).
+LOOSE_IMAG_TOL_DEFAULT = 1e-3
+#: 1 (in units of |Im Z|).  The mode polished from such a loose root counts only when its Z lies
+#: within LOOSE_REACH |Im Z| of Re Z: a cluster's real modes lie 0.01-0.7 |Im Z| away, while
+#: Newton from a genuinely complex root goes to another root's mode 0.1-1 max(|Z|, L) away.
+LOOSE_REACH_DEFAULT = 10.0
+#: Z/L and rad.  Candidates closer than this are one mode.
+DEDUPE_TOL_DEFAULT = 1e-7
+#: 1.  Newton iteration cap of the polish.
+POLISH_MAX_ITER_DEFAULT = 30
+#: 1 (times the dedupe distance).  Two slots whose modes are closer than DUPLICATE_FACTOR times
+#: the dedupe distance send the module down the careful path (they may be one mode twice).
+DUPLICATE_FACTOR = 1e3
+#: 1 (|Z_a - Z_b| / L).  Two tried roots closer than this send the module down the careful path
+#: (a multiple root: its candidates may polish to fewer or more modes than roots).
+CLOSE_ROOTS = 1e-3
+#: 1 (|Im Z| / max(|Z|, L)).  The sort of the 24 roots puts those with |Im Z| above this after
+#: the real ones (display order only; which roots are tried is IMAG_TOL's business).
+SORT_IMAG_TOL = 1e-6
+#: m.  Root real parts below this are set to +0 (a canonical sign for pure-imaginary roots).
+ROOT_ZERO_FLUSH = 1e-300
+
+# --------------------------------------------------------------------------- Newton on the leg equations
+#: 1.  Newton stops when |dZ| <= STEP_TOL max(L, LENGTH_FLOOR) and every angle step is at most
+#: STEP_TOL * ANGLE_STEP_FACTOR rad: below that a step changes nothing in double precision.
+STEP_TOL = 1e-15
+#: rad per unit of STEP_TOL (see STEP_TOL).
+ANGLE_STEP_FACTOR = 10.0
+#: 1 (in L) and rad.  A Newton step is scaled down so that |dZ| <= STEP_CAP_Z L and every angle
+#: step is at most STEP_CAP_ANGLE rad: keeps Newton where the leg equations are near quadratic.
+STEP_CAP_Z = 0.5
+STEP_CAP_ANGLE = 0.5
+#: Z/L and rad, and 1.  A step below ROUNDING_FLOOR_STEP that is not smaller than
+#: ROUNDING_FLOOR_RATIO times the one before is rounding noise: Newton stops (not applied).
+ROUNDING_FLOOR_STEP = 1e-11
+ROUNDING_FLOOR_RATIO = 0.25
+#: Z/L and rad, and 1 (times max(L, LENGTH_FLOOR)).  Right after a step below
+#: QUADRATIC_STOP_STEP, Newton stops when the residual is below QUADRATIC_STOP_RESIDUAL
+#: max(L, LENGTH_FLOOR): quadratic convergence puts the next step at the rounding level.
+QUADRATIC_STOP_STEP = 1e-9
+QUADRATIC_STOP_RESIDUAL = 1e-12
+#: 1, Z/L and rad, 1.  The extra tries of the careful path give up after PATIENCE steps in a
+#: row above PATIENCE_MIN_STEP that are not shorter than PATIENCE_SHRINK times the one before
+#: (Newton is not in the basin of a solution; those failures cost most of the careful path).
+PATIENCE = 4
+PATIENCE_MIN_STEP = 1e-8
+PATIENCE_SHRINK = 0.9
+#: rad.  Angle steps below this update (cos, sin) by angle addition with Taylor terms (the
+#: first omitted terms are below 3e-21 there); larger ones call cos and sin.
+SMALL_ANGLE = 1e-2
+
+# --------------------------------------------------------------------------- small linear algebra
+#: 1.  A 3x3 system is solved directly when |det J| > SOLVE3_RCOND max|J_ij|**3, else by the
+#: pseudo-inverse (a near-singular Newton step).
+SOLVE3_RCOND = 1e-13
+#: 1.  Relative cut-off of the singular values in that pseudo-inverse.
+PINV_RCOND = 1e-12
+#: same unit as max|J_ij|**3.  Floor of the scale in the regularity test (keeps a zero matrix
+#: from passing it).
+SCALE_FLOOR = 1e-300
+
+# --------------------------------------------------------------------------- tracking (module_fk_track)
+#: m.  ``converged`` needs the leg residual at most this.
+TRACK_TOL_DEFAULT = 1e-10
+#: 1.  Newton iteration cap of the tracking call.
+TRACK_MAX_ITER_DEFAULT = 20
+#: Z/L and rad.  A converged pose farther than this from the start may have jumped branch: flagged.
+TRACK_MAX_STEP_DEFAULT = 0.2
+#: 1 (lengths over L).  ``converged`` needs sigma_min of the scaled leg Jacobian at least this.
+TRACK_SING_TOL_DEFAULT = 1e-8
+
+# --------------------------------------------------------------------------- working mode (continuation)
+#: 1.  Initial number of equal steps from the home pose to the configured legs.
+CONTINUATION_STEPS_DEFAULT = 64
+#: 1 (lengths over L).  sigma_min below this along the path is a singularity (branch ambiguous).
+CONTINUATION_SING_TOL_DEFAULT = 1e-6
+#: 1.  Step halvings allowed in a row before the path is declared singular.
+CONTINUATION_MAX_HALVINGS_DEFAULT = 20
+#: m.  The corrector's residual bound is max(tol, CONTINUATION_RESIDUAL_FLOOR).
+CONTINUATION_RESIDUAL_FLOOR = 1e-12
+#: Z/L and rad.  A corrector that moved the pose farther than this in one step may have jumped branch.
+CONTINUATION_MAX_JUMP = 0.25
+#: 1 (path fraction).  A step shorter than this means the path cannot go on.
+CONTINUATION_MIN_STEP = 1e-9
+#: 1 (path fraction).  The path is at its end within this of s = 1.
+CONTINUATION_END = 1e-15
+#: Z/L and rad.  The continued pose must lie this close to one of the modes found by module_fk_all.
+MODE_MATCH_TOL_DEFAULT = 1e-6
+#: 1.  Newton iterations of one corrector step.
+CONTINUATION_CORRECTOR_ITER = 12
+
+# --------------------------------------------------------------------------- velocity and statics
+#: 1.  A module Jacobian J_i with 2-norm condition number above this is singular (velocity and
+#: statics raise SingularityError): beyond it a solve loses more than 10 of 16 digits.
+COND_MAX_DEFAULT = 1e10
+
+# --------------------------------------------------------------------------- reporting
+#: 1 (lengths over L).  The tables mark modes whose sigma_min is below this as near-singular.
+NEAR_SINGULAR_SIGMA = 1e-6
+#: 1 (|Im Z| / max(1, |Z|/m)).  The tables print roots with |Im Z| below this as real.
+DISPLAY_REAL_TOL = 1e-9
