@@ -49,6 +49,19 @@ SORT_IMAG_TOL = 1e-6
 #: m.  Root real parts below this are set to +0 (a canonical sign for pure-imaginary roots).
 ROOT_ZERO_FLUSH = 1e-300
 
+# --------------------------------------------------------------------------- roots of the polynomial (compiled Aberth)
+#: 1.  Sweeps of the Aberth-Ehrlich iteration per module before the companion eigenvalues
+#: take over (about 8 sweeps is typical).
+ABERTH_MAX_SWEEPS = 200
+#: 1.  A root is final when |p(z)| <= ABERTH_RESIDUAL_FACTOR eps sum_i |a_i| |z|**i (it cannot
+#: be improved in double precision) ...
+ABERTH_RESIDUAL_FACTOR = 8.0
+#: 1 (a squared ratio).  ... or when its Aberth correction c satisfies |c|**2 <=
+#: ABERTH_FINAL_STEP2 |z|**2, i.e. |c| <= 1e-7 |z| (the iteration converges cubically near
+#: simple roots, so the corrected value is then exact to rounding).  Given as the square
+#: because the test compares squares, and (1e-7)**2 is not the double 1e-14.
+ABERTH_FINAL_STEP2 = 1e-14
+
 # --------------------------------------------------------------------------- Newton on the leg equations
 #: 1.  Newton stops when |dZ| <= STEP_TOL max(L, LENGTH_FLOOR) and every angle step is at most
 #: STEP_TOL * ANGLE_STEP_FACTOR rad: below that a step changes nothing in double precision.
@@ -87,6 +100,12 @@ PINV_RCOND = 1e-12
 #: same unit as max|J_ij|**3.  Floor of the scale in the regularity test (keeps a zero matrix
 #: from passing it).
 SCALE_FLOOR = 1e-300
+#: 1 and 1 (relative).  sigma_min of a 3x3 matrix: Newton on its characteristic cubic stops
+#: after SIGMA_MIN_MAX_ITER steps or a step below SIGMA_MIN_STEP_TOL times the iterate.
+SIGMA_MIN_MAX_ITER = 200
+SIGMA_MIN_STEP_TOL = 1e-16
+#: 1.  Sweeps of the one-sided Jacobi SVD (condition numbers); it converges in about 6-10.
+JACOBI_MAX_SWEEPS = 60
 
 # --------------------------------------------------------------------------- tracking (module_fk_track)
 #: m.  ``converged`` needs the leg residual at most this.

@@ -6,6 +6,10 @@ import math
 
 from numba import njit
 
+from .._numba_cache import guard
+
+guard()
+
 
 
 @njit(cache=True)

@@ -20,12 +20,16 @@ alone would (same operations, same bits).  The stages:
 
 Frames and units: :mod:`shrm.conventions`.
 """
-from ....arm._kernels import arm_frames
-from ....numerics._kernels.linalg import conds, solve_small
-from .coeffs import coefficients
-from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w
-from .jacobian import jacobians
-from .track import fk_track
+from ...._numba_cache import guard
+
+guard()
+
+from ....arm._kernels import arm_frames  # noqa: E402
+from ....numerics._kernels.linalg import conds, solve_small  # noqa: E402
+from .coeffs import coefficients  # noqa: E402
+from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w  # noqa: E402
+from .jacobian import jacobians  # noqa: E402
+from .track import fk_track  # noqa: E402
 
 __all__ = ["OK", "ROOTS_FAILED", "arm_frames", "coefficients", "conds", "fk_all", "fk_all_from_w", "fk_track",
            "jacobians", "solve_small"]

@@ -8,11 +8,9 @@ import numpy as np
 from numba import njit
 
 from .legs import SQRT3, _legs_sq, _residual_sq
+from .workspace import CV
 
 
-#: candidates per module in _modes_from_w (6 for each of up to 12 jobs): row length of its
-#: candidate work rows
-CV = 72
 
 
 @njit(cache=True)

@@ -1,5 +1,6 @@
 """Compiled careful path for degenerate data: polish every candidate of the suspect roots,
-remove duplicates, give each mode a root slot.
+remove duplicates, give each mode a root slot (the numpy engine's fk_numpy._careful_modes and
+_assign_slots).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
@@ -8,48 +9,26 @@ import math
 import numpy as np
 from numba import njit
 
-from .candidates import CV, _candidate_residuals, _job_candidates
-from .legs import _pose_distance, _residual
-from .polish import PATIENCE, _newton
 from ....numerics._kernels.angles import _wrap_in_range
-
-
-#: careful-path workspace sizes (_careful): up to 24 + 12 * 12 candidate poses
-_NC_MAX = 24 + 12 * 12
-
-
-CAREFUL_FLOATS = 8 * _NC_MAX + 64 + 6 * CV
-
-
-CAREFUL_INTS = 2 * _NC_MAX + 24
+from ....tolerances import PATIENCE, STEP_TOL
+from .candidates import _candidate_residuals, _job_candidates
+from .legs import _pose_distance, _residual
+from .polish import _newton
+from .workspace import (C_BEST, C_BEST_END, C_CAND, C_CAND_V, C_CAND_V_END, C_CAND_Z, C_CAND_Z_END, C_CS, C_CS_END,
+                        C_DX, C_DX_END, C_FX, C_FX_END, C_JAC, C_JAC_END, C_MODES, C_MRES, C_RANK, C_RES, C_SEEN,
+                        C_SEEN_END, C_X, C_X_END, CV)
 
 
 @njit(cache=True)
-def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol, max_iter,
-             poses, valid, resid, cw, ci):
-    """module_fk._careful_modes + _assign_slots: every candidate of every suspect near-real
-    root (and its mirror) is polished, joined with the modes already polished from the other
-    roots, those within tol are kept, duplicates removed (best residual first), and each mode
-    gets the free root slot nearest its Z.  cw (CAREFUL_FLOATS,), ci (CAREFUL_INTS,): work."""
-    nsus = 0
-    for i in range(12):
-        if suspect[i] and near[pos[i]]:
-            nsus += 1
-    nc = 24 + 12 * nsus
-    C = cw[0:3 * nc].reshape((nc, 3))
-    R = cw[3 * _NC_MAX:3 * _NC_MAX + nc]
-    modes = cw[4 * _NC_MAX:4 * _NC_MAX + 3 * nc].reshape((nc, 3))
-    mres = cw[7 * _NC_MAX:7 * _NC_MAX + nc]
-    o = 8 * _NC_MAX
-    cz = cw[o + 64:o + 64 + CV]
-    cv = cw[o + 64 + CV:o + 64 + 6 * CV]
-    x = cw[o + 30:o + 33]
-    cs = cw[o + 33:o + 37]
-    J = cw[o + 37:o + 46]
-    f = cw[o + 46:o + 49]
-    dx = cw[o + 49:o + 52]
-    rank = ci[0:nc]
-    best = ci[_NC_MAX:_NC_MAX + nc]
+def _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_iter, poses, valid, resid, C, R,
+                        cw, ci):
+    """The candidate poses C (nc, 3) and residuals R of the careful path: the modes already
+    polished from roots that are not suspect, and every candidate of every suspect near-real
+    root polished by Newton, with its mirror.  Returns their number."""
+    cz = cw[C_CAND_Z:C_CAND_Z_END]
+    cv = cw[C_CAND_V:C_CAND_V_END]
+    x = cw[C_X:C_X_END]
+    cs = cw[C_CS:C_CS_END]
     k = 0
     for s in range(24):
         if valid[s] and not suspect[order[s] % 12]:
@@ -58,7 +37,7 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             C[k, 2] = poses[s, 2]
             R[k] = resid[s]
             k += 1
-    seen = ci[2 * _NC_MAX:2 * _NC_MAX + 12]
+    seen = ci[C_SEEN:C_SEEN_END]
     nseen = 0
     for i in range(12):
         s = pos[i]
@@ -83,7 +62,8 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             x[2] = math.atan2(cv[3 * CV + c], cv[2 * CV + c])
             for j in range(4):
                 cs[j] = cv[j * CV + c]
-            rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, PATIENCE)
+            rx = _newton(L, l, r1, r2, r3, x, cs, max_iter, STEP_TOL, cw[C_JAC:C_JAC_END], cw[C_FX:C_FX_END],
+                         cw[C_DX:C_DX_END], PATIENCE)
             C[k, 0] = x[0]
             C[k, 1] = x[1]
             C[k, 2] = x[2]
@@ -96,7 +76,13 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             C[k, 2] = m2
             R[k] = rx if (m1 == -x[1] and m2 == -x[2]) else _residual(L, l, r1, r2, r3, -x[0], m1, m2)
             k += 1
-    nc = k
+    return k
+
+
+@njit(cache=True)
+def _distinct_modes(L, tol, dedupe_tol, C, R, nc, rank, modes, mres):
+    """The candidates within tol, best residual first, without duplicates (closer than
+    dedupe_tol): into modes (m, 3) and mres.  Returns m."""
     # candidates by residual, stable (insertion sort: nc is a few dozen; NaN last)
     for q in range(nc):
         u = q
@@ -122,6 +108,13 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
             modes[m, 2] = C[k, 2]
             mres[m] = R[k]
             m += 1
+    return m
+
+
+@njit(cache=True)
+def _assign_slots(L, roots, modes, mres, m, bd, best, poses, valid, resid):
+    """Give each mode the free root slot nearest its Z: poses, valid, resid (24[, 3]) are
+    rewritten.  bd (m,), best (m,): work."""
     for s in range(24):
         valid[s] = False
         resid[s] = np.nan
@@ -131,7 +124,6 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
     # (the order of module_fk._assign_slots' sorted tuples).  Each unplaced mode keeps its
     # nearest free slot (first in slot order among equals); the pair taken is the smallest
     # of those (first in mode order among equals), and the modes whose slot it took look again
-    bd = R  # the candidates' residuals are no longer needed: nearest distances per mode
     for i in range(m):
         best[i] = -1
     placed = 0
@@ -164,3 +156,26 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
         for i in range(m):
             if best[i] == bs:
                 best[i] = -1
+
+
+@njit(cache=True)
+def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol, max_iter,
+             poses, valid, resid, cw, ci):
+    """Every candidate of every suspect near-real root (and its mirror) is polished, joined
+    with the modes already polished from the other roots, those within tol are kept,
+    duplicates removed (best residual first), and each mode gets the free root slot nearest
+    its Z.  cw (CAREFUL_FLOATS,), ci (CAREFUL_INTS,): work (:mod:`.workspace`)."""
+    nsus = 0
+    for i in range(12):
+        if suspect[i] and near[pos[i]]:
+            nsus += 1
+    nc = 24 + 12 * nsus
+    C = cw[C_CAND:C_CAND + 3 * nc].reshape((nc, 3))
+    R = cw[C_RES:C_RES + nc]
+    modes = cw[C_MODES:C_MODES + 3 * nc].reshape((nc, 3))
+    mres = cw[C_MRES:C_MRES + nc]
+    nc = _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_iter, poses, valid, resid,
+                             C, R, cw, ci)
+    m = _distinct_modes(L, tol, dedupe_tol, C, R, nc, ci[C_RANK:C_RANK + nc], modes, mres)
+    # the candidates' residuals are no longer needed: R holds the nearest distances per mode
+    _assign_slots(L, roots, modes, mres, m, R, ci[C_BEST:C_BEST_END], poses, valid, resid)

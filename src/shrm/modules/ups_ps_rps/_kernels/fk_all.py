@@ -2,16 +2,16 @@
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
-
 import numpy as np
 from numba import njit
 
+from ....tolerances import ABERTH_MAX_SWEEPS
 from .._generated.kernel_coeffs import CHUNK
-from .careful import CAREFUL_FLOATS, CAREFUL_INTS
 from .coeffs import _chunk_coeffs
-from .modes import WK_BOOLS, WK_FLOATS, WK_INTS, _modes_from_w
+from .modes import _modes_from_w
 from .pairs import _conjugate_pairs
 from .roots import LANES, ROWS, R_DONE, R_FAIL, R_ZI, R_ZR, T_ROWS, lane_finished, lane_load, lane_sweep
+from .workspace import CAREFUL_FLOATS, CAREFUL_INTS, MODE_BOOLS, MODE_FLOATS, MODE_INTS, PAIRED, PAIRED_END
 
 
 #: status codes of fk_all per module
@@ -21,9 +21,8 @@ OK = 0
 ROOTS_FAILED = 1
 
 
-#: sweep limit per module of the lane Aberth iteration (LANES modules side by side,
-#: :mod:`shrm._kernels_roots`)
-MAX_SWEEPS = 200
+#: sweep limit per module of the lane Aberth iteration (:mod:`.roots`)
+MAX_SWEEPS = ABERTH_MAX_SWEEPS
 
 
 @njit(cache=True)
@@ -32,7 +31,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,).
 
     The roots in w of up to LANES modules at a time come from the lane Aberth iteration
-    (:mod:`shrm._kernels_roots`); a module leaves its lane when its roots are final (or
+    (:mod:`.roots`); a module leaves its lane when its roots are final (or
     failed, status ROOTS_FAILED, or still moving after MAX_SWEEPS sweeps) and the next
     module takes the lane."""
     n = L.shape[0]
@@ -49,9 +48,9 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     wi = np.empty(12)
     lg = np.empty(13)
     hull = np.empty(13, np.int64)
-    wk = np.empty(WK_FLOATS)
-    wki = np.empty(WK_INTS, np.int64)
-    wkb = np.empty(WK_BOOLS, np.bool_)
+    wk = np.empty(MODE_FLOATS)
+    wki = np.empty(MODE_INTS, np.int64)
+    wkb = np.empty(MODE_BOOLS, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
     wc = np.empty(4 * CHUNK)
@@ -81,7 +80,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
                 for i in range(12):
                     wr[i] = S[(R_ZR + i) * LANES + b]
                     wi[i] = S[(R_ZI + i) * LANES + b]
-                _conjugate_pairs(wr, wi, wkb[0:12])
+                _conjugate_pairs(wr, wi, wkb[PAIRED:PAIRED_END])
                 status[m] = OK
                 _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
                               loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
@@ -113,9 +112,9 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, ded
     iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
     wr = np.empty(12)
     wi = np.empty(12)
-    wk = np.empty(WK_FLOATS)
-    wki = np.empty(WK_INTS, np.int64)
-    wkb = np.empty(WK_BOOLS, np.bool_)
+    wk = np.empty(MODE_FLOATS)
+    wki = np.empty(MODE_INTS, np.int64)
+    wkb = np.empty(MODE_BOOLS, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
     for m in range(L.shape[0]):

@@ -1,53 +1,54 @@
-"""Compiled assembly modes of one module from its 12 roots in w (everything of module_fk_all
-after the root finder).
+"""Compiled assembly modes of one module from its 12 roots in w: everything of module_fk_all
+after the root finder, stage by stage.
 
-Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+1. :func:`_sort_roots` -- Z = +/- sqrt(w) L, sorted as the numpy engine sorts them;
+2. :func:`_root_flags` -- which roots are tried (near-real, loose);
+3. :func:`_make_jobs` -- one polish job per tried root, shared by the two roots of a conjugate pair;
+4. :func:`_polish_jobs` -- the best closed-form candidate of each job, then Newton;
+5. :func:`_place_modes` -- each job's mode and its mirror into their root slots;
+6. :func:`_careful_triggers` -- whether the module needs the careful path, and for which roots.
+
+Scratch space: :mod:`.workspace`.  Imported only when numba is installed (extra ``fast``).
+Frames and units: :mod:`shrm.conventions`.
 """
 import math
 
 import numpy as np
 from numba import njit
 
-from .candidates import CV, _candidate_residuals, _job_candidates
+from ....numerics._kernels.angles import _wrap_in_range
+from ....tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR, PATIENCE, SORT_IMAG_TOL, STEP_TOL
+from .candidates import _candidate_residuals, _job_candidates
 from .careful import _careful
 from .legs import _pose_distance, _residual
 from .pairs import _root_after, _z_from_w
-from .polish import PATIENCE, _newton, _newton_first
-from ....numerics._kernels.angles import _wrap_in_range
+from .polish import _newton, _newton_first
+from .workspace import (CAND_V, CAND_V_END, CAND_Z, CAND_Z_END, CS, CS_END, CV, DX, DX_END, FX, FX_END, JAC,
+                        JAC_END, JOB_CS, JOB_CS_END, JOB_DONE, JOB_DONE_END, JOB_NEAR, JOB_NEAR_END, JOB_OF,
+                        JOB_OF_END, JOB_RES, JOB_RES_END, JOB_X, JOB_X_END, JOB_Z, JOB_Z_END, LOOSE, LOOSE_END, NEAR,
+                        NEAR_END, NONREAL, NONREAL_END, ORDER, ORDER_END, POS, POS_END, SORT_A, SORT_A_END, SORT_B,
+                        SORT_B_END, SUSPECT, SUSPECT_END, TRIED, TRIED_END, TRIED_LIST, TRIED_LIST_END, VALID_LIST,
+                        VALID_LIST_END, X, X_END, ZI, ZI_END, ZR, ZR_END)
 
-
-#: workspace sizes of _modes_from_w (floats, ints, booleans) and where its candidate rows start
-WK_CZ = 280
-
-
-WK_CV = WK_CZ + 72
-
-
-WK_FLOATS = WK_CV + 5 * 72
-
-
-WK_INTS = 132
-
-
-WK_BOOLS = 132
+#: (SORT_IMAG_TOL)**2: the sort's real/non-real test on squares
+_SORT2 = SORT_IMAG_TOL * SORT_IMAG_TOL
 
 
 @njit(cache=True)
-def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter,
-                  roots, poses, valid, resid, wk, wki, wkb, cw, ci):
-    """Everything of module_fk_all after the roots in w, for one module."""
-    # Z = +/- sqrt(w) L, slot u and u + 12 are mirrors
-    Zr = wk[64:88]
-    Zi = wk[88:112]
+def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
+    """Z = +/- sqrt(w) L of the 12 roots w into roots (24,), sorted by (non-real, real part,
+    imaginary part) as polynomial._sort_roots; wki's ORDER (order[s]: the unsorted slot of
+    sorted root s; unsorted slot u and u + 12 are mirrors) and POS (its inverse)."""
+    Zr = wk[ZR:ZR_END]
+    Zi = wk[ZI:ZI_END]
     _z_from_w(wr, wi, L, Zr, Zi)
-    # sort by (non-real, real, imag) as module_fk._sort_roots
-    nonreal = wkb[0:24]
+    nonreal = wkb[NONREAL:NONREAL_END]
     L2 = L * L
     for u in range(24):
-        nonreal[u] = Zi[u] * Zi[u] > 1e-12 * max(Zr[u] * Zr[u] + Zi[u] * Zi[u], L2)
+        nonreal[u] = Zi[u] * Zi[u] > _SORT2 * max(Zr[u] * Zr[u] + Zi[u] * Zi[u], L2)
     # sort the 12 roots +z, their mirrors -z are then sorted in the reverse order (negation
     # reverses the (real, imag) order); merge the two within the (non-real) key
-    A = wki[48:60]
+    A = wki[SORT_A:SORT_A_END]
     for u in range(12):
         A[u] = u
     for a in range(1, 12):
@@ -60,12 +61,12 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     nrl = 0  # the real-group entries of A come first
     while nrl < 12 and not nonreal[A[nrl]]:
         nrl += 1
-    B = wki[108:120]
+    B = wki[SORT_B:SORT_B_END]
     for q in range(nrl):
         B[q] = A[nrl - 1 - q] + 12
     for q in range(nrl, 12):
         B[q] = A[11 - (q - nrl)] + 12
-    order = wki[0:24]
+    order = wki[ORDER:ORDER_END]
     ia = 0
     ib = 0
     for q in range(24):
@@ -81,12 +82,17 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         else:
             order[q] = A[ia]
             ia += 1
-    pos = wki[24:48]
+    pos = wki[POS:POS_END]
     for s in range(24):
         pos[order[s]] = s
         roots[s] = complex(Zr[order[s]], Zi[order[s]])
-    near = wkb[24:48]
-    loose = wkb[60:84]
+
+
+@njit(cache=True)
+def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose):
+    """near[s]: |Im Z| <= imag_tol max(|Z|, L); loose[s]: not near, Im Z >= 0 and |Im Z| <=
+    max(imag_tol, loose_imag_tol) max(|Z|, L) (module_fk_all)."""
+    L2 = L * L
     it2 = imag_tol * imag_tol
     lt2 = max(it2, loose_imag_tol * loose_imag_tol)
     for s in range(24):
@@ -96,26 +102,14 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         # a cluster of real roots may come out of the root finder as complex pairs with
         # |Im Z| above imag_tol: those (one of each pair) are tried too, a failure is no alarm
         loose[s] = (not near[s]) & (zi_ >= 0.0) & (zi_ * zi_ <= lt2 * a2)
-    for s in range(24):
-        valid[s] = False
-        resid[s] = np.nan
-        for k in range(3):
-            poses[s, k] = np.nan
-    x = wk[30:33]
-    cs = wk[33:37]
-    J = wk[37:46]
-    f = wk[46:49]
-    dx = wk[49:52]
-    failed = False
-    # one polish job per tried root; the two roots of a conjugate pair have the same real
-    # part, hence the same candidates and the same polish: the second one shares the first
-    # one's job (bit for bit the same result)
-    jZ = wk[160:172]
-    jc = wk[172:220]  # rows of 12: cos beta, sin beta, cos lambda, sin lambda
-    jx = wk[220:256]  # rows of 12: Z, beta, lambda
-    jr = wk[256:268]
-    jnear = wkb[108:120]
-    jobof = wki[120:132]
+
+
+@njit(cache=True)
+def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
+    """One polish job per tried root of the 12 in w (jobof[i], -1 if not tried); the two roots
+    of a conjugate pair have the same real part, hence the same candidates and the same
+    polish: the second one shares the first one's job (bit for bit the same result).
+    Returns the number of jobs."""
     nj = 0
     for i in range(12):
         jobof[i] = -1
@@ -131,10 +125,23 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
             jnear[nj] = near[s]
             jobof[i] = nj
             nj += 1
-    # the jobs stage by stage (short independent iterations, which the processor overlaps):
-    # the best of the six closed-form candidates, its angles, the first Newton step
-    cz = wk[WK_CZ:WK_CZ + CV]
-    cv = wk[WK_CV:WK_CV + 5 * CV]
+    return nj
+
+
+@njit(cache=True)
+def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb):
+    """The jobs stage by stage (short independent iterations, which the processor overlaps):
+    the best of each job's six closed-form candidates, its angles, the first Newton step of
+    all jobs at once, then _newton for the jobs it did not finish.  Results (Z, beta, lambda)
+    in wk's JOB_X rows, residuals in JOB_RES."""
+    jZ = wk[JOB_Z:JOB_Z_END]
+    jc = wk[JOB_CS:JOB_CS_END]
+    jx = wk[JOB_X:JOB_X_END]
+    jr = wk[JOB_RES:JOB_RES_END]
+    jdone = wk[JOB_DONE:JOB_DONE_END]
+    jnear = wkb[JOB_NEAR:JOB_NEAR_END]
+    cz = wk[CAND_Z:CAND_Z_END]
+    cv = wk[CAND_V:CAND_V_END]
     for q in range(nj):
         _job_candidates(L, l, r1, r2, r3, jZ[q], q, cz, cv)
     _candidate_residuals(L, l, r1, r2, r3, cz, cv, 6 * nj)
@@ -152,19 +159,18 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     for q in range(nj):
         jx[12 + q] = math.atan2(jc[12 + q], jc[q])
         jx[24 + q] = math.atan2(jc[36 + q], jc[24 + q])
-    jdone = wk[268:280]
     for q in range(nj):
         jx[q] = jZ[q]
         jdone[q] = 0.0
     if max_iter >= 1:
-        _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, 1e-15)
+        _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, STEP_TOL)
+    x = wk[X:X_END]
+    cs = wk[CS:CS_END]
     for q in range(nj):
         if jdone[q] != 0.0:
             jx[12 + q] = _wrap_in_range(jx[12 + q])
             jx[24 + q] = _wrap_in_range(jx[24 + q])
             continue
-        # the mirror root's polish is exactly the mirror of this one (the leg equations,
-        # the candidates and the Newton steps are odd-symmetric in (Z, beta, lambda)).
         # Always at least one step: a tiny leg residual is no tiny pose error near a
         # singularity (tests/test_module_fk.py, round trip)
         x[0] = jZ[q]
@@ -172,10 +178,25 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         x[2] = math.atan2(jc[36 + q], jc[24 + q])
         for k in range(4):
             cs[k] = jc[k * 12 + q]
-        jr[q] = _newton(L, l, r1, r2, r3, x, cs, max_iter, 1e-15, J, f, dx, 0 if jnear[q] else PATIENCE)
+        jr[q] = _newton(L, l, r1, r2, r3, x, cs, max_iter, STEP_TOL, wk[JAC:JAC_END], wk[FX:FX_END],
+                        wk[DX:DX_END], 0 if jnear[q] else PATIENCE)
         jx[q] = x[0]
         jx[12 + q] = x[1]
         jx[24 + q] = x[2]
+
+
+@njit(cache=True)
+def _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx, jr, poses, valid, resid):
+    """Each tried root's job result into its slot when within tol (a loose root's only when
+    within loose_reach |Im Z| of Re Z), and its exact mirror (-Z, -beta, -lambda) into the
+    mirror root's slot (the leg equations, the candidates and the Newton steps are odd in
+    the pose).  Returns True when a near-real root or a mirror did not give a mode."""
+    for s in range(24):
+        valid[s] = False
+        resid[s] = np.nan
+        for k in range(3):
+            poses[s, k] = np.nan
+    failed = False
     for i in range(12):
         q = jobof[i]
         if q < 0:
@@ -183,7 +204,6 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         s = pos[i]
         sm = pos[i + 12]
         x0, x1, x2, rx = jx[q], jx[12 + q], jx[24 + q], jr[q]
-        # a loose root's mode counts only near the root (module_fk_all, loose_reach)
         if rx <= tol and (near[s] or abs(x0 - roots[s].real) <= loose_reach * abs(roots[s].imag)):
             valid[s] = True
             resid[s] = rx
@@ -205,19 +225,25 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
                 failed = True
         elif near[s]:
             failed = True
-    # careful path triggers (module_fk_all): a near-real root that did not polish, two slots
-    # holding the same mode, two tried roots close together unless both are near-real and
-    # polished (to different modes).  The w-roots involved are "suspect": the careful path
-    # polishes all six candidates of each of them.
-    suspect = wkb[48:60]
+    return failed
+
+
+@njit(cache=True)
+def _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, wki, wkb):
+    """The careful-path triggers of module_fk_all besides a failed root: two slots holding the
+    same mode, two tried roots close together unless both are near-real and polished (to
+    different modes).  Marks the w-roots involved in wkb's SUSPECT (the careful path polishes
+    all six candidates of each of them; near-real roots that did not polish are suspect from
+    the start) and TRIED (the roots whose candidates are tried).  Returns True if triggered."""
+    suspect = wkb[SUSPECT:SUSPECT_END]
     for i in range(12):
         suspect[i] = near[pos[i]] & (not (valid[pos[i]] & valid[pos[i + 12]]))
-    tried = wkb[84:108]  # the roots whose candidates are tried: near-real and loose (+ mirrors)
+    tried = wkb[TRIED:TRIED_END]  # near-real and loose roots, and the mirrors of loose ones
     for s in range(24):
         tried[s] = near[s] | loose[s] | loose[pos[(order[s] + 12) % 24]]
-    careful = failed
-    iv = wki[60:84]
-    inr = wki[84:108]
+    careful = False
+    iv = wki[VALID_LIST:VALID_LIST_END]
+    inr = wki[TRIED_LIST:TRIED_LIST_END]
     nv = 0
     nnr = 0
     for s in range(24):  # the lists without branches (an entry past the end is overwritten)
@@ -225,14 +251,14 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
         nv += 1 if valid[s] else 0
         inr[nnr] = s
         nnr += 1 if tried[s] else 0
-    lim2 = (1e3 * dedupe_tol * L) ** 2
+    lim2 = (DUPLICATE_FACTOR * dedupe_tol * L) ** 2
     for a in range(nv):
         s = iv[a]
         for b in range(a + 1, nv):
             t = iv[b]
             if (poses[s, 0] - poses[t, 0]) ** 2 < lim2:
                 if _pose_distance(poses[s, 0], poses[s, 1], poses[s, 2],
-                                  poses[t, 0], poses[t, 1], poses[t, 2], L) < 1e3 * dedupe_tol:
+                                  poses[t, 0], poses[t, 1], poses[t, 2], L) < DUPLICATE_FACTOR * dedupe_tol:
                     careful = True
                     # a loose try that met a near-real root's mode: only the loose root is
                     # suspect (the near-real one has polished)
@@ -240,7 +266,7 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
                         suspect[order[t] % 12] = True
                     if near[t] or not near[s]:
                         suspect[order[s] % 12] = True
-    cl2 = (1e-3 * L) ** 2
+    cl2 = (CLOSE_ROOTS * L) ** 2
     for a in range(nnr):
         s = inr[a]
         for b in range(a + 1, nnr):
@@ -253,6 +279,27 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
                 careful = True
                 suspect[order[s] % 12] = True
                 suspect[order[t] % 12] = True
-    if careful:
-        _careful(L, l, r1, r2, r3, roots, pos, order, tried, suspect, tol, dedupe_tol, max_iter,
-                 poses, valid, resid, cw, ci)
+    return careful
+
+
+@njit(cache=True)
+def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter,
+                  roots, poses, valid, resid, wk, wki, wkb, cw, ci):
+    """Everything of module_fk_all after the roots in w, for one module: roots (24,), poses
+    (24, 3), valid (24,), resid (24,) are its outputs; wk, wki, wkb (MODE_FLOATS, MODE_INTS,
+    MODE_BOOLS) and cw, ci (CAREFUL_FLOATS, CAREFUL_INTS) its scratch space (:mod:`.workspace`)."""
+    _sort_roots(L, wr, wi, roots, wk, wki, wkb)
+    order = wki[ORDER:ORDER_END]
+    pos = wki[POS:POS_END]
+    near = wkb[NEAR:NEAR_END]
+    loose = wkb[LOOSE:LOOSE_END]
+    _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose)
+    jobof = wki[JOB_OF:JOB_OF_END]
+    nj = _make_jobs(roots, pos, near, loose, wk[JOB_Z:JOB_Z_END], wkb[JOB_NEAR:JOB_NEAR_END], jobof)
+    _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb)
+    failed = _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, wk[JOB_X:JOB_X_END],
+                          wk[JOB_RES:JOB_RES_END], poses, valid, resid)
+    careful = _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, wki, wkb)
+    if careful or failed:
+        _careful(L, l, r1, r2, r3, roots, pos, order, wkb[TRIED:TRIED_END], wkb[SUSPECT:SUSPECT_END], tol,
+                 dedupe_tol, max_iter, poses, valid, resid, cw, ci)

@@ -8,35 +8,37 @@ import math
 import numpy as np
 from numba import njit
 
-from .legs import _legs_sq, _legs_sq_jac, _legs_sq_jacobian, _residual_sq
 from ....numerics._kernels.angles import _rotate, _rotate_small, _wrap_in_range
 from ....numerics._kernels.linalg import _solve3, _solve3_regular
-
-
-#: non-contracting Newton steps in a row after which an extra try is given up (_newton)
-PATIENCE = 4
+from ....tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, PATIENCE_MIN_STEP, PATIENCE_SHRINK, QUADRATIC_STOP_RESIDUAL,
+                            QUADRATIC_STOP_STEP, ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE, STEP_CAP_ANGLE,
+                            STEP_CAP_Z)
+from .legs import _legs_sq, _legs_sq_jac, _legs_sq_jacobian, _residual_sq
 
 
 @njit(cache=True)
 def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
-    """module_fk.newton_polish for one pose x (3,), in place; returns the residual (m).
+    """Newton on the leg equations for one pose x (3,), in place; returns the residual (m).
 
     ``cs`` (4,) holds (cos beta, sin beta, cos lambda, sin lambda) of x on entry and on exit;
     it follows the Newton steps by angle addition, so an iteration costs no trigonometric
-    call once the steps are small.  The iteration stops, as newton_polish, after at most
-    ``max_iter`` steps or when a step is below ``step_tol`` (relative; that step is not
-    applied), when a step below 1e-11 (Z/L and rad) is not smaller than a quarter of the one
-    before (the rounding floor, where newton_polish would go on to ``max_iter``; not applied),
-    or right after a step below 1e-9 when the new residual is below 1e-12 max(L, 1) m (Newton's
-    quadratic convergence puts the next step at the rounding level).  The residual is always the one of the returned pose, which the callers
-    compare with their ``tol``.  With ``patience`` > 0 the iteration also gives up after that
-    many steps in a row above 1e-8 that are not 10% shorter than the one before (Newton is
-    then not in the basin of a solution; used for the extra tries of the careful path, whose
-    failures cost most of its time).  Angles are wrapped to (-pi, pi] at the end (unchanged
-    when already inside)."""
+    call once the steps are small (below SMALL_ANGLE).  Steps are capped (STEP_CAP_Z L,
+    STEP_CAP_ANGLE).  The iteration stops (names from :mod:`shrm.tolerances`):
+    after at most ``max_iter`` steps; when a step is below ``step_tol`` (|dZ| relative to
+    max(L, LENGTH_FLOOR), angles times ANGLE_STEP_FACTOR; that step is not applied); when a
+    step below ROUNDING_FLOOR_STEP (Z/L and rad) is not smaller than ROUNDING_FLOOR_RATIO
+    times the one before (the rounding floor; not applied); or right after a step below
+    QUADRATIC_STOP_STEP when the new residual is below QUADRATIC_STOP_RESIDUAL max(L,
+    LENGTH_FLOOR) (quadratic convergence puts the next step at the rounding level).  The
+    residual is always the one of the returned pose, which the callers compare with their
+    ``tol``.  With ``patience`` > 0 the iteration also gives up after that many steps in a
+    row above PATIENCE_MIN_STEP that are not shorter than PATIENCE_SHRINK times the one
+    before (Newton is then not in the basin of a solution; used for the extra tries of the
+    careful path, whose failures cost most of its time).  Angles are wrapped to (-pi, pi] at
+    the end (unchanged when already inside)."""
     t1, t2, t3 = r1 * r1, r2 * r2, r3 * r3
-    zs = step_tol * max(L, 1.0)
-    as_ = step_tol * 10.0
+    zs = step_tol * max(L, LENGTH_FLOOR)
+    as_ = step_tol * ANGLE_STEP_FACTOR
     cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
     q1 = q2 = q3 = 0.0
     prev = np.inf
@@ -54,7 +56,7 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
         for k in range(3):
             if not np.isfinite(dx[k]):
                 dx[k] = 0.0
-        lim = max(abs(dx[0]) / (0.5 * L), max(abs(dx[1]), abs(dx[2])) / 0.5)
+        lim = max(abs(dx[0]) / (STEP_CAP_Z * L), max(abs(dx[1]), abs(dx[2])) / STEP_CAP_ANGLE)
         if lim > 1.0:
             dx[0] /= lim
             dx[1] /= lim
@@ -63,29 +65,29 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
             break
         # rounding-noise floor: a tiny step that did not shrink cannot improve x
         size = max(abs(dx[0]) / L, max(abs(dx[1]), abs(dx[2])))
-        if size <= 1e-11 and size >= 0.25 * prev:
+        if size <= ROUNDING_FLOOR_STEP and size >= ROUNDING_FLOOR_RATIO * prev:
             break
         if patience > 0:
-            grow = grow + 1 if (size > 1e-8 and size > 0.9 * prev) else 0
+            grow = grow + 1 if (size > PATIENCE_MIN_STEP and size > PATIENCE_SHRINK * prev) else 0
             if grow >= patience:
                 break
         prev = size
         x[0] -= dx[0]
         x[1] -= dx[1]
         x[2] -= dx[2]
-        if abs(dx[1]) < 1e-2:
+        if abs(dx[1]) < SMALL_ANGLE:
             cb, sb = _rotate(cb, sb, dx[1])
         else:
             cb, sb = math.cos(x[1]), math.sin(x[1])
-        if abs(dx[2]) < 1e-2:
+        if abs(dx[2]) < SMALL_ANGLE:
             cl, sl = _rotate(cl, sl, dx[2])
         else:
             cl, sl = math.cos(x[2]), math.sin(x[2])
-        if size <= 1e-9:
+        if size <= QUADRATIC_STOP_STEP:
             # Newton converges quadratically: after a step this small the next one is at the
             # rounding level; stop if the residual at the new pose confirms it
             q1, q2, q3 = _legs_sq(L, l, x[0], cb, sb, cl, sl)
-            if _residual_sq(q1, q2, q3, r1, r2, r3) <= 1e-12 * max(L, 1.0):
+            if _residual_sq(q1, q2, q3, r1, r2, r3) <= QUADRATIC_STOP_RESIDUAL * max(L, LENGTH_FLOOR):
                 break
     x[1] = _wrap_in_range(x[1])
     x[2] = _wrap_in_range(x[2])
@@ -114,9 +116,9 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
     left out here (a (near) singular Jacobian, a non-finite or limited step): the caller then
     runs _newton.  jdone: 1.0 (done) or 0.0.  Branch-free, so that the loop over the jobs
     vectorises (call with max_iter >= 1 only)."""
-    zs = step_tol * max(L, 1.0)
-    as_ = step_tol * 10.0
-    rtol = 1e-12 * max(L, 1.0)
+    zs = step_tol * max(L, LENGTH_FLOOR)
+    as_ = step_tol * ANGLE_STEP_FACTOR
+    rtol = QUADRATIC_STOP_RESIDUAL * max(L, LENGTH_FLOOR)
     for q in range(np.uint64(nj)):
         Z = jx[q]
         b = jx[np.uint64(12) + q]
@@ -127,7 +129,7 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         sl = jc[np.uint64(36) + q]
         q1, q2, q3, regular, d0, d1, d2 = _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl)
         finite = (abs(d0) < np.inf) & (abs(d1) < np.inf) & (abs(d2) < np.inf)
-        unlimited = not (max(abs(d0) / (0.5 * L), max(abs(d1), abs(d2)) / 0.5) > 1.0)
+        unlimited = not (max(abs(d0) / (STEP_CAP_Z * L), max(abs(d1), abs(d2)) / STEP_CAP_ANGLE) > 1.0)
         tiny = (abs(d0) <= zs) & (max(abs(d1), abs(d2)) <= as_)
         size = max(abs(d0) / L, max(abs(d1), abs(d2)))
         # the step (the Taylor branch of _rotate: a step that can end the iteration is tiny)
@@ -138,7 +140,7 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         cln, sln = _rotate_small(cl, sl, d2)
         n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
         res = _residual_sq(q1 if tiny else n1, q2 if tiny else n2, q3 if tiny else n3, r1, r2, r3)
-        jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= 1e-9) & (res <= rtol)))) else 0.0
+        jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= QUADRATIC_STOP_STEP) & (res <= rtol)))) else 0.0
         jx[q] = Z if tiny else Zn
         jx[np.uint64(12) + q] = b if tiny else bn
         jx[np.uint64(24) + q] = lam if tiny else ln

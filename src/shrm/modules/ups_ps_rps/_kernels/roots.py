@@ -4,7 +4,7 @@ The Aberth-Ehrlich iteration (Gauss-Seidel form: root k of a module is corrected
 latest values of its other roots) runs on ``B`` modules side by side, one module per *lane*:
 the state of the lanes is a flat array of ROWS rows of LANES (coefficients, roots, flags), and
 the correction of root k is four loops over the lanes that the compiler turns into SIMD
-instructions (this is what makes :func:`shrm._kernels.fk_all` fast; docs/performance.md).
+instructions (this is what makes :func:`.fk_all.fk_all` fast; docs/performance.md).
 A lane whose module has converged is refilled with the next module at the end of a sweep,
 so no lane waits for the slowest module of a group.
 
@@ -21,20 +21,24 @@ import math
 import numpy as np
 from numba import njit
 
+from ....tolerances import ABERTH_FINAL_STEP2, ABERTH_RESIDUAL_FACTOR
+from .workspace import Layout
+
 EPS = 2.220446049250313e-16
 TWO_PI = 2.0 * math.pi
 
 #: rows of the lane state S (ROWS * LANES,): coefficients a_0..a_12, derivative coefficients
 #: (i + 1) a_(i+1), |a_i|, real and imaginary parts of the 12 roots, done flags (1.0 when
 #: the root is final), failure flag (1.0 when an iterate became non-finite)
-R_A = 0
-R_DA = 13
-R_ABS = 25
-R_ZR = 38
-R_ZI = 50
-R_DONE = 62
-R_FAIL = 74
-ROWS = 75
+_S = Layout()
+R_A, _ = _S.slot(13)     # a_0 .. a_12
+R_DA, _ = _S.slot(12)    # (i + 1) a_(i+1), i = 0 .. 11
+R_ABS, _ = _S.slot(13)   # |a_i|
+R_ZR, _ = _S.slot(12)    # Re of the 12 roots
+R_ZI, _ = _S.slot(12)    # Im of the 12 roots
+R_DONE, _ = _S.slot(12)  # 1.0 when the root is final
+R_FAIL, _ = _S.slot(1)   # 1.0 when an iterate became non-finite
+ROWS = _S.size
 
 #: modules side by side (a multiple of the SIMD width; 32 was the fastest of 16, 32, 64 in
 #: benchmarks/run.py).  The lane state is flat, S[row * LANES + b]: constant offsets from one
@@ -44,18 +48,19 @@ LANES = 32
 
 #: rows of the work array T (T_ROWS * LANES,) of lane_corrections: p, p', the sum of
 #: reciprocals, the final-root flag
-T_PR = 0
-T_PI = 1
-T_DR = 2
-T_DI = 3
-T_SMALL = 4
-T_SR = 5
-T_SI = 6
-T_ROWS = 7
+_T = Layout()
+T_PR, _ = _T.slot(1)     # Re p(z)
+T_PI, _ = _T.slot(1)     # Im p(z)
+T_DR, _ = _T.slot(1)     # Re p'(z)
+T_DI, _ = _T.slot(1)     # Im p'(z)
+T_SMALL, _ = _T.slot(1)  # 1.0 where |p(z)| is at the rounding level
+T_SR, _ = _T.slot(1)     # Re of the sum of reciprocals
+T_SI, _ = _T.slot(1)     # Im of the sum of reciprocals
+T_ROWS = _T.size
 
-#: final-root tests (module docstring)
-_SMALL2 = (8.0 * EPS) ** 2
-_EARLY2 = 1e-14
+#: final-root tests (module docstring; shrm.tolerances)
+_SMALL2 = (ABERTH_RESIDUAL_FACTOR * EPS) ** 2
+_EARLY2 = ABERTH_FINAL_STEP2
 
 #: IEEE arithmetic, and division by zero gives inf (no Python exception, which would keep
 #: the lane loop from becoming SIMD code); no fast-math flag, so no contraction either
@@ -74,8 +79,6 @@ def _unit_tables():
 
 _ROT, _OFF = _unit_tables()
 
-#: 1.0 on the diagonal: d_j + (1.0 if k == j else 0.0) is d_j for j != k and 1 for j = k (u_k = 0 there)
-ONE_AT = np.eye(12)
 
 
 @njit(cache=True)
