@@ -6,6 +6,8 @@ import math
 
 from numba import njit
 
+from ...tolerances import SMALL_ANGLE
+
 
 
 PI = math.pi
@@ -30,7 +32,7 @@ def _wrap(a):
 
 @njit(cache=True, inline="always")
 def _rotate_small(c, s, d):
-    """_rotate's branch for |d| < 1e-2: Taylor terms of cos d, sin d (the first omitted
+    """_rotate's branch for |d| < SMALL_ANGLE (1e-2 rad): Taylor terms of cos d, sin d (the first omitted
     terms are below 3e-21 there)."""
     d2 = d * d
     cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
@@ -40,9 +42,9 @@ def _rotate_small(c, s, d):
 
 @njit(cache=True)
 def _rotate(c, s, d):
-    """(cos(a - d), sin(a - d)) from c = cos a, s = sin a: _rotate_small for |d| < 1e-2,
+    """(cos(a - d), sin(a - d)) from c = cos a, s = sin a: _rotate_small for |d| < SMALL_ANGLE,
     math.cos/sin otherwise."""
-    if abs(d) < 1e-2:
+    if abs(d) < SMALL_ANGLE:
         return _rotate_small(c, s, d)
     cd = math.cos(d)
     sd = math.sin(d)

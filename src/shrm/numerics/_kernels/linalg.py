@@ -8,6 +8,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ...tolerances import JACOBI_MAX_SWEEPS, PINV_RCOND, SCALE_FLOOR, SIGMA_MIN_MAX_ITER, SIGMA_MIN_STEP_TOL, SOLVE3_RCOND
+
 
 
 EPS = 2.220446049250313e-16
@@ -16,14 +18,14 @@ EPS = 2.220446049250313e-16
 @njit(cache=True, inline="always")
 def _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22, f0, f1, f2):
     """(regular, x): x solves the 3x3 system A x = f by Gaussian elimination with partial
-    pivoting, and regular says whether A is regular by the criterion of module_fk._solve3
-    (|det| > 1e-13 max|A|**3; x means nothing otherwise).  Branch-free (the pivoting as
+    pivoting, and regular says whether A is regular by the criterion of numerics.linalg._solve3
+    (|det| > SOLVE3_RCOND max|A|**3; x means nothing otherwise).  Branch-free (the pivoting as
     selections), so that loops calling it vectorise."""
     det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
     sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
              max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
     sc = sc * sc * sc
-    regular = abs(det) > 1e-13 * max(sc, 1e-300)
+    regular = abs(det) > SOLVE3_RCOND * max(sc, SCALE_FLOOR)
     s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))  # rows 0 and 1 swap
     s2 = (not s1) & (abs(a20) > abs(a00))  # rows 0 and 2 swap
     p00 = a10 if s1 else (a20 if s2 else a00)
@@ -64,7 +66,7 @@ def _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22, f0, f1, f2):
 @njit(cache=True, error_model="numpy")
 def _solve3(J, f, dx):
     """J dx = f for a 3x3 J (row-major, 9 entries); pseudo-inverse where J is (near) singular,
-    with the criterion of module_fk._solve3 (|det| <= 1e-13 max|J|**3)."""
+    with the criterion of numerics.linalg._solve3 (|det| <= SOLVE3_RCOND max|J|**3)."""
     ok, dx[0], dx[1], dx[2] = _solve3_regular(J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8], f[0], f[1], f[2])
     if ok:
         return
@@ -77,7 +79,7 @@ def _solve3(J, f, dx):
                 dx[1] = np.nan
                 dx[2] = np.nan
                 return
-    P = np.linalg.pinv(M, 1e-12)
+    P = np.linalg.pinv(M, PINV_RCOND)
     for i in range(3):
         dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
 
@@ -103,14 +105,14 @@ def _sigma_min3(J):
     if d2 == 0.0:
         return 0.0
     lam = d2 / m  # the first Newton iterate from 0; a lower bound of lambda_min
-    for _ in range(200):
+    for _ in range(SIGMA_MIN_MAX_ITER):
         q = ((lam - t) * lam + m) * lam - d2
         dq = (3.0 * lam - 2.0 * t) * lam + m
         if q >= 0.0 or dq <= 0.0:
             break
         step = -q / dq
         lam += step
-        if step <= 1e-16 * lam:
+        if step <= SIGMA_MIN_STEP_TOL * lam:
             break
     return math.sqrt(lam)
 
@@ -152,7 +154,7 @@ def _cond_jacobi(A, W, d, P):
             W[i, j] = A[i, j]
             if not np.isfinite(W[i, j]):
                 return np.nan
-    for _ in range(60):
+    for _ in range(JACOBI_MAX_SWEEPS):
         for j in range(n):
             s2 = 0.0
             for i in range(n):
@@ -162,26 +164,25 @@ def _cond_jacobi(A, W, d, P):
         for pq in range(P.shape[0]):
             p = P[pq, 0]
             q = P[pq, 1]
-            if True:
-                ga = 0.0
-                for i in range(n):
-                    ga += W[i, p] * W[i, q]
-                al = d[p]
-                be = d[q]
-                if ga * ga <= (EPS * EPS) * (al * be):
-                    continue
-                rot = True
-                zeta = (be - al) / (2.0 * ga)
-                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(n):
-                    wp = W[i, p]
-                    wq = W[i, q]
-                    W[i, p] = c * wp - s * wq
-                    W[i, q] = s * wp + c * wq
-                d[p] = al - t * ga
-                d[q] = be + t * ga
+            ga = 0.0
+            for i in range(n):
+                ga += W[i, p] * W[i, q]
+            al = d[p]
+            be = d[q]
+            if ga * ga <= (EPS * EPS) * (al * be):
+                continue
+            rot = True
+            zeta = (be - al) / (2.0 * ga)
+            t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+            c = 1.0 / math.sqrt(1.0 + t * t)
+            s = c * t
+            for i in range(n):
+                wp = W[i, p]
+                wq = W[i, q]
+                W[i, p] = c * wp - s * wq
+                W[i, q] = s * wp + c * wq
+            d[p] = al - t * ga
+            d[q] = be + t * ga
         if not rot:
             break
     smax = 0.0

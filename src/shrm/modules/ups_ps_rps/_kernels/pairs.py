@@ -7,6 +7,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ....tolerances import ROOT_ZERO_FLUSH
+
 
 
 @njit(cache=True)
@@ -49,7 +51,7 @@ def _conjugate_pairs(wr, wi, paired):
 @njit(cache=True, error_model="numpy")
 def _z_from_w(wr, wi, L, Zr, Zi):
     """Z = +/- sqrt(w) L of the 12 roots w: Z_i into (Zr[i], Zi[i]), -Z_i into slot i + 12,
-    real parts below 1e-300 set to +0.  The principal square root (as cmath.sqrt, including
+    real parts below ROOT_ZERO_FLUSH set to +0.  The principal square root (as cmath.sqrt, including
     the sign of zero imaginary parts) by the cancellation-free half-angle formulas, t =
     sqrt((r + |a|) / 2), then (t, b / 2t) for a >= 0 and (|b| / 2t, t sign b) otherwise; the
     branches are selections, so that the loop vectorises."""
@@ -65,7 +67,7 @@ def _z_from_w(wr, wi, L, Zr, Zi):
         zero = r == 0.0
         zr = (0.0 if zero else zr) * L
         zi = (b if zero else zi) * L
-        flush = abs(zr) < 1e-300
+        flush = abs(zr) < ROOT_ZERO_FLUSH
         Zr[i] = 0.0 if flush else zr
         Zi[i] = zi
         Zr[np.uint64(12) + i] = 0.0 if flush else -zr
