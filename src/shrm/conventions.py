@@ -94,9 +94,19 @@ def rot_z(a):
     return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
 
 
+def platform_rotation_cs(cb, sb, cl, sl):
+    """The nine entries (row-major) of R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d) from
+    cb, sb = cos, sin beta and cl, sl = cos, sin lambda.  Written once for both engines
+    (:mod:`shrm.numerics.primitives`; the kernels compile it)."""
+    return cl, 0.0, sl, sb * sl, cb, -sb * cl, -cb * sl, sb, cb * cl
+
+
 def platform_rotation(beta, lam):
-    """R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d), shape (..., 3, 3)."""
-    return rot_x(beta) @ rot_y(lam)
+    """R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d), shape (..., 3, 3); beta, lam (...,) rad."""
+    beta = np.asarray(beta, dtype=float)
+    lam = np.asarray(lam, dtype=float)
+    R = np.broadcast_arrays(*platform_rotation_cs(np.cos(beta), np.sin(beta), np.cos(lam), np.sin(lam)))
+    return np.stack(R, -1).reshape(R[0].shape + (3, 3))
 
 
 def module_twist_angle(i, twist=np.deg2rad(TWIST_DEG_DEFAULT)):

@@ -10,6 +10,11 @@ from .._numba_cache import guard
 
 guard()
 
+from ..conventions import platform_rotation_cs  # noqa: E402
+from ..numerics._kernels.bind import compiled  # noqa: E402
+
+#: the shared rotation entries (conventions.py), compiled
+_platform_rotation = compiled(platform_rotation_cs, inline="always")
 
 
 @njit(cache=True)
@@ -41,10 +46,8 @@ def arm_frames(poses, ctw, stw, B, P):
             Bk[2, 0], Bk[2, 1], Bk[2, 2], Bk[2, 3] = G20, G21, G22, t2
             Bk[3, 0], Bk[3, 1], Bk[3, 2], Bk[3, 3] = 0.0, 0.0, 0.0, 1.0
             Z, b, lam = poses[a, k, 0], poses[a, k, 1], poses[a, k, 2]
-            cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
-            R00, R01, R02 = cl, 0.0, sl
-            R10, R11, R12 = sb * sl, cb, -sb * cl
-            R20, R21, R22 = -cb * sl, sb, cb * cl
+            R00, R01, R02, R10, R11, R12, R20, R21, R22 = _platform_rotation(math.cos(b), math.sin(b), math.cos(lam),
+                                                                             math.sin(lam))
             t0 = t0 + G02 * Z
             t1 = t1 + G12 * Z
             t2 = t2 + G22 * Z

@@ -2,9 +2,10 @@
 and the careful path for degenerate data (see :mod:`.fk_all` for the method)."""
 import numpy as np
 
-from .candidates import _candidates
-from .polish import leg_residual, newton_polish
-from .polynomial import N_ROOTS, polynomial_roots
+from ...tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR
+from .candidates import candidate_table
+from .polish import newton_polish
+from .polynomial import N_ROOTS, polynomial_roots, root_flags_cs
 from .pose import _pose_distance
 from .result import ModuleFKResult
 
@@ -12,22 +13,18 @@ from .result import ModuleFKResult
 def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter):
     shape = L.shape
     roots = polynomial_roots(L, l, legs)
-    scale = np.maximum(np.abs(roots), L[..., None])
-    near_real = np.abs(roots.imag) <= imag_tol * scale
-    # a cluster of real roots may come out as complex pairs with |Im Z| above imag_tol: one
-    # root of each conjugate pair (with its mirror) is tried too, and its failure is no alarm
-    loose = ~near_real & (np.abs(roots.imag) <= max(imag_tol, loose_imag_tol) * scale) & \
-        (roots.real * roots.imag >= 0)
+    near_real, loose = root_flags_cs(roots.real, roots.imag, L[..., None], imag_tol, loose_imag_tol)
+    # of a loose conjugate pair, the root with Re Z Im Z >= 0 and its mirror are tried (both
+    # polished here; the compiled engine polishes Im Z >= 0 and mirrors the result)
+    loose = loose & (roots.real * roots.imag >= 0)
     tried = near_real | loose
     Zr = roots.real
     Lb = np.broadcast_to(L[..., None], Zr.shape)
     lb = np.broadcast_to(l[..., None], Zr.shape)
     legsb = np.broadcast_to(legs[..., None, :], Zr.shape + (3,))
-    cand = _candidates(Lb, lb, legsb, Zr)  # (..., 24, 6, 3)
-    Lc = np.broadcast_to(Lb[..., None], cand.shape[:-1])
-    lc = np.broadcast_to(lb[..., None], cand.shape[:-1])
-    legsc = np.broadcast_to(legsb[..., None, :], cand.shape[:-1] + (3,))
-    res0 = leg_residual(Lc, lc, legsc, cand)
+    c, s, ccl, csl, res0 = candidate_table(Lb, lb, legsb, Zr)  # (..., 24, 6)
+    cand = np.stack([np.broadcast_to(Zr[..., None], c.shape), np.arctan2(s, c), np.arctan2(csl, ccl)], -1)
+    # the candidate with the smallest residual (the first of equals, the first if all are NaN)
     best = np.argmin(np.where(np.isfinite(res0), res0, np.inf), axis=-1)
     prim = np.take_along_axis(cand, best[..., None, None], axis=-2)[..., 0, :]  # (..., 24, 3)
 
@@ -61,10 +58,10 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
     failed = (near_real.reshape(flat_shape) & ~V).any(-1)
     d = _pose_distance(P[:, :, None, :], P[:, None, :, :], Lf[:, None, None])
     iu = np.triu_indices(N_ROOTS, 1)
-    dup = (np.where(np.isfinite(d[:, iu[0], iu[1]]), d[:, iu[0], iu[1]], np.inf) < 1e3 * dedupe_tol).any(-1)
+    dup = (np.where(np.isfinite(d[:, iu[0], iu[1]]), d[:, iu[0], iu[1]], np.inf) < DUPLICATE_FACTOR * dedupe_tol).any(-1)
     Rf = roots.reshape(flat_shape)
     rd = np.abs(Rf[:, :, None] - Rf[:, None, :])[:, iu[0], iu[1]] / Lf[:, None]
-    close = ((rd < 1e-3) & NR[:, iu[0]] & NR[:, iu[1]]).any(-1)
+    close = ((rd < CLOSE_ROOTS) & NR[:, iu[0]] & NR[:, iu[1]]).any(-1)
     careful = np.flatnonzero(failed | dup | close)
     if careful.size:
         Rs = residual.reshape(flat_shape)

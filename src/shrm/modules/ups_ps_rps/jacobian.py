@@ -1,8 +1,9 @@
 """The 6x6 module Jacobian with constraint wrenches (paper Eqs. 23-26, corrected)."""
 import numpy as np
 
+from ...conventions import SQRT3, platform_rotation_cs
 from ...engine import kernels
-from .ik import module_points
+from ...numerics.primitives import sqrt
 
 
 def module_jacobian(L, l, poses):
@@ -26,7 +27,7 @@ def module_jacobian(L, l, poses):
     J : ndarray, shape (..., 6, 6)
     """
     kern = kernels()
-    if kern is not None:  # compiled, same formulas (shrm._kernels._module_jacobian)
+    if kern is not None:  # compiled, same formulas (._kernels.jacobian)
         poses = np.asarray(poses, dtype=float)
         L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
         shape = np.broadcast_shapes(L.shape, l.shape, poses.shape[:-1])
@@ -35,16 +36,50 @@ def module_jacobian(L, l, poses):
                        np.ascontiguousarray(np.broadcast_to(l, shape)).reshape(-1),
                        np.ascontiguousarray(np.broadcast_to(poses, shape + (3,))).reshape(-1, 3), J)
         return J.reshape(shape + (6, 6))
-    A, B, o, _ = module_points(L, l, poses)
-    d = B - A
-    delta = d / np.linalg.norm(d, axis=-1, keepdims=True)
-    e = B - o[..., None, :]
-    J = np.zeros(delta.shape[:-2] + (6, 6))
-    J[..., :3, :3] = delta
-    J[..., :3, 3:] = np.cross(e, delta)
-    X = np.array([1.0, 0.0, 0.0])
+    return _module_jacobian_numpy(L, l, poses)
+
+
+def _module_jacobian_numpy(L, l, poses):
+    """module_jacobian by numpy, from the shared formulas (:func:`leg_row_cs`)."""
+    poses = np.asarray(poses, dtype=float)
+    L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
+    Z, b, lam = poses[..., 0], poses[..., 1], poses[..., 2]
+    R00, R01, _, R10, R11, _, R20, R21, _ = platform_rotation_cs(np.cos(b), np.sin(b), np.cos(lam), np.sin(lam))
+    shape = np.broadcast_shapes(L.shape, l.shape, Z.shape)
+    J = np.zeros(shape + (6, 6))
+    for j, (ux, uy) in enumerate(LEG_DIRECTIONS):
+        row = leg_row_cs(L, l, Z, R00, R01, R10, R11, R20, R21, ux, uy)
+        for k in range(6):
+            J[..., j, k] = row[k]
+        if j == 1:  # RPS constraint force along X through B_2: [X, e_2 x X]
+            J[..., 5, 0] = 1.0
+            J[..., 5, 4] = row[8]
+            J[..., 5, 5] = -row[7]
     J[..., 3, 0] = 1.0
     J[..., 4, 1] = 1.0
-    J[..., 5, :3] = X
-    J[..., 5, 3:] = np.cross(e[..., 1, :], X)
     return J
+
+
+#: (ux, uy) of leg j = 1, 2, 3: A_j = L (ux, uy, 0) in m_i0, B_j = l (ux, uy, 0) in m_i1 (conventions)
+LEG_DIRECTIONS = ((0.5 * SQRT3, -0.5), (0.0, 1.0), (-0.5 * SQRT3, -0.5))
+
+
+def leg_row_cs(L, l, Z, R00, R01, R10, R11, R20, R21, ux, uy):
+    """Row of an active leg in J_i (Eq. 23) and its lever: (delta, e x delta, e), nine values,
+    for the leg with A = L (ux, uy, 0) (m_i0) and B = o + R l (ux, uy, 0), o = (0, 0, Z) m, R
+    the platform rotation (entries R00 .. R21 of its first two columns): delta is the unit
+    vector A -> B, e = B - o (m, m_i0).  Written once for both engines
+    (:mod:`shrm.numerics.primitives`; the kernels compile it)."""
+    px = l * ux
+    py = l * uy
+    ex = R00 * px + R01 * py
+    ey = R10 * px + R11 * py
+    ez = R20 * px + R21 * py
+    dxv = ex - L * ux
+    dyv = ey - L * uy
+    dzv = ez + Z
+    nr = sqrt(dxv * dxv + dyv * dyv + dzv * dzv)
+    dxv = dxv / nr
+    dyv = dyv / nr
+    dzv = dzv / nr
+    return dxv, dyv, dzv, ey * dzv - ez * dyv, ez * dxv - ex * dzv, ex * dyv - ey * dxv, ex, ey, ez

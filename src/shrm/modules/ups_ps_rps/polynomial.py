@@ -5,7 +5,12 @@ as companion-matrix eigenvalues (the numpy engine; the compiled engine uses Aber
 :mod:`._kernels.roots`).  Frames and units: :mod:`shrm.conventions`."""
 import numpy as np
 
+from ...numerics.primitives import fmax, logical_not
+from ...tolerances import ROOT_ZERO_FLUSH, SORT_IMAG_TOL
 from ._generated.resultant_coeffs import resultant_coefficients_w
+
+#: SORT_IMAG_TOL**2 (the sort compares squares)
+_SORT2 = SORT_IMAG_TOL * SORT_IMAG_TOL
 
 
 N_ROOTS = 24
@@ -35,7 +40,7 @@ def polynomial_roots(L, l, legs):
     z = np.sqrt(w.astype(complex))
     Zs = np.concatenate([z, -z], axis=-1) * L[..., None]
     # canonical sign of pure-imaginary/real zero parts for stable output
-    Zs = np.where(np.abs(Zs.real) < 1e-300, 0.0 + 1j * Zs.imag, Zs)
+    Zs = np.where(np.abs(Zs.real) < ROOT_ZERO_FLUSH, 0.0 + 1j * Zs.imag, Zs)
     return _sort_roots(Zs, L)
 
 
@@ -50,7 +55,26 @@ def _companion_roots_w(c):
     return np.linalg.eigvals(comp)
 
 
-def _sort_roots(Zs, L, imag_tol=1e-6):
-    nonreal = np.abs(Zs.imag) > imag_tol * np.maximum(np.abs(Zs), L[..., None])
+def root_is_nonreal_cs(zr, zi, L):
+    """The sort key of a root Z = zr + i zi (m) of a module of size L (m): True where |Im Z| >
+    SORT_IMAG_TOL max(|Z|, L) (compared on squares).  Written once for both engines."""
+    return zi * zi > _SORT2 * fmax(zr * zr + zi * zi, L * L)
+
+
+def root_flags_cs(zr, zi, L, imag_tol, loose_imag_tol):
+    """Which roots Z = zr + i zi (m) are tried as real (module_fk_all): ``near`` where |Im Z| <=
+    imag_tol max(|Z|, L), and ``loose`` where not near but |Im Z| <= max(imag_tol,
+    loose_imag_tol) max(|Z|, L) (compared on squares; which root of a loose conjugate pair is
+    tried is the engine's choice).  Written once for both engines."""
+    a2 = fmax(zr * zr + zi * zi, L * L)
+    it2 = imag_tol * imag_tol
+    lt2 = fmax(it2, loose_imag_tol * loose_imag_tol)
+    near = zi * zi <= it2 * a2
+    return near, logical_not(near) & (zi * zi <= lt2 * a2)
+
+
+def _sort_roots(Zs, L):
+    """Roots Zs (..., 24) (m) sorted by (non-real, real part, imaginary part)."""
+    nonreal = root_is_nonreal_cs(Zs.real, Zs.imag, L[..., None])
     order = np.lexsort((Zs.imag, Zs.real, nonreal), axis=-1)
     return np.take_along_axis(Zs, order, axis=-1)

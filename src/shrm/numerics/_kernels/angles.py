@@ -7,27 +7,20 @@ import math
 from numba import njit
 
 from ...tolerances import SMALL_ANGLE
+from ..angles import PI, TWO_PI, angle_gap, wrap
+from .bind import compiled
 
-
-
-PI = math.pi
-
-
-TWO_PI = 2.0 * math.pi
+#: the shared formulas (shrm.numerics.angles), compiled
+_wrap = compiled(wrap)
+_angle_gap = compiled(angle_gap, wrap=_wrap)
 
 
 @njit(cache=True)
 def _wrap_in_range(a):
     """Wrap to (-pi, pi]; angles already there are returned unchanged (bit for bit)."""
     if a > PI or a <= -PI:
-        return PI - ((PI - a) % TWO_PI)
+        return _wrap(a)
     return a
-
-
-@njit(cache=True)
-def _wrap(a):
-    """numpy's module_fk._wrap: pi - mod(pi - a, 2 pi)."""
-    return PI - ((PI - a) % TWO_PI)
 
 
 @njit(cache=True, inline="always")
@@ -49,9 +42,3 @@ def _rotate(c, s, d):
     cd = math.cos(d)
     sd = math.sin(d)
     return c * cd + s * sd, s * cd - c * sd
-
-
-@njit(cache=True)
-def _angle_gap(d):
-    """|wrap(d)| (module_fk._wrap), without the modulo when |d| <= pi already."""
-    return abs(d) if abs(d) <= PI else abs(_wrap(d))

@@ -8,59 +8,17 @@ import math
 import numpy as np
 from numba import njit
 
-from ...tolerances import JACOBI_MAX_SWEEPS, PINV_RCOND, SCALE_FLOOR, SIGMA_MIN_MAX_ITER, SIGMA_MIN_STEP_TOL, SOLVE3_RCOND
+from ...tolerances import JACOBI_MAX_SWEEPS, PINV_RCOND, SIGMA_MIN_MAX_ITER, SIGMA_MIN_STEP_TOL
+from ..linalg import solve3_cs
+from .bind import compiled
+
+#: the shared 3x3 solve with its regularity test (shrm.numerics.linalg.solve3_cs), compiled;
+#: inlined, so that it takes the error model of the loop it is in
+_solve3_regular = compiled(solve3_cs, inline="always")
 
 
 
 EPS = 2.220446049250313e-16
-
-
-@njit(cache=True, inline="always")
-def _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22, f0, f1, f2):
-    """(regular, x): x solves the 3x3 system A x = f by Gaussian elimination with partial
-    pivoting, and regular says whether A is regular by the criterion of numerics.linalg._solve3
-    (|det| > SOLVE3_RCOND max|A|**3; x means nothing otherwise).  Branch-free (the pivoting as
-    selections), so that loops calling it vectorise."""
-    det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
-    sc = max(max(max(abs(a00), abs(a01)), max(abs(a02), abs(a10))),
-             max(max(abs(a11), abs(a12)), max(max(abs(a20), abs(a21)), abs(a22))))
-    sc = sc * sc * sc
-    regular = abs(det) > SOLVE3_RCOND * max(sc, SCALE_FLOOR)
-    s1 = (abs(a10) > abs(a00)) & (abs(a10) >= abs(a20))  # rows 0 and 1 swap
-    s2 = (not s1) & (abs(a20) > abs(a00))  # rows 0 and 2 swap
-    p00 = a10 if s1 else (a20 if s2 else a00)
-    p01 = a11 if s1 else (a21 if s2 else a01)
-    p02 = a12 if s1 else (a22 if s2 else a02)
-    g0 = f1 if s1 else (f2 if s2 else f0)
-    p10 = a00 if s1 else a10
-    p11 = a01 if s1 else a11
-    p12 = a02 if s1 else a12
-    g1 = f0 if s1 else f1
-    p20 = a00 if s2 else a20
-    p21 = a01 if s2 else a21
-    p22 = a02 if s2 else a22
-    g2 = f0 if s2 else f2
-    m1 = p10 / p00
-    p11 -= m1 * p01
-    p12 -= m1 * p02
-    g1 -= m1 * g0
-    m2 = p20 / p00
-    p21 -= m2 * p01
-    p22 -= m2 * p02
-    g2 -= m2 * g0
-    s3 = abs(p21) > abs(p11)  # rows 1 and 2 swap
-    e11 = p21 if s3 else p11
-    e12 = p22 if s3 else p12
-    h1 = g2 if s3 else g1
-    e21 = p11 if s3 else p21
-    e22 = p12 if s3 else p22
-    h2 = g1 if s3 else g2
-    m3 = e21 / e11
-    e22 -= m3 * e12
-    h2 -= m3 * h1
-    x2 = h2 / e22
-    x1 = (h1 - e12 * x2) / e11
-    return regular, (g0 - p01 * x1 - p02 * x2) / p00, x1, x2
 
 
 @njit(cache=True, error_model="numpy")

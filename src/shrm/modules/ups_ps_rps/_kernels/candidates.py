@@ -1,57 +1,38 @@
-"""Compiled back-substitution of a real root Z to its six candidate poses (Eqs. 7a-7b).
+"""Compiled back-substitution of a real root Z to its six candidate poses (Eqs. 7a-7b): the
+shared formulas of ``candidates.py``, compiled, and the loops of a module's jobs around them.
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
-import math
-
 import numpy as np
 from numba import njit
 
-from .legs import SQRT3, _legs_sq, _residual_sq
+from ....numerics._kernels.bind import compiled
+from ..candidates import _beta_branch_cs, candidate_residual_cs, candidates_cs
+from .legs import _legs_sq, _residual_sq
 from .workspace import CV
 
-
+#: both beta branches of a root (division by zero gives inf: Eq. 7a's denominator may vanish)
+_candidates = compiled(candidates_cs, error_model="numpy",
+                       _beta_branch_cs=compiled(_beta_branch_cs, inline="always", error_model="numpy"))
+#: a candidate's normalised (cos lambda, sin lambda) and its leg residual (inlined: SIMD loop)
+_candidate_residual = compiled(candidate_residual_cs, inline="always", legs_squared_cs=_legs_sq,
+                               residual_sq_cs=_residual_sq)
 
 
 @njit(cache=True)
 def _job_candidates(L, l, r1, r2, r3, Z, q, cz, cv):
-    """module_fk._candidates for job q (one real root Z, m), in the same order (two beta from
-    Eq. 7b, each with lambda from Eq. 7a, +sqrt, -sqrt), before the normalisation of (cos
-    lambda, sin lambda) (_candidate_residuals): candidate 6 q + k into cz[6 q + k] (Z) and
-    cv[i * CV + 6 q + k] (i = 0..3: cos beta, sin beta, the unnormalised cos lambda, sin
+    """The six candidates of job q (one real root Z, m), in the order of candidates.py (branch
+    +1 with lambda from Eq. 7a, +sqrt, -sqrt, then branch -1), before the normalisation of
+    (cos lambda, sin lambda) (_candidate_residuals): candidate 6 q + k into cz[6 q + k] (Z)
+    and cv[i * CV + 6 q + k] (i = 0..3: cos beta, sin beta, the unnormalised cos lambda, sin
     lambda)."""
-    L2 = L * L
-    R1 = r1 * r1 / L2
-    R2 = r2 * r2 / L2
-    R3 = r3 * r3 / L2
-    lr = l / L
-    z = Z / L
-    P = R2 - z * z - 1 - lr * lr
-    n0 = -2 * lr
-    n1 = 2 * lr * z
-    nn = n0 * n0 + n1 * n1
-    p00 = n0 * (P / nn)
-    p01 = n1 * (P / nn)
-    h = math.sqrt(max(1 - P * P / nn, 0.0))
-    sq = math.sqrt(nn)
-    u0 = -n1 / sq
-    u1 = n0 / sq
-    Q = (3 * (z * z + 1 + lr * lr) - (R1 + R2 + R3)) / (3 * lr)
+    cp, sp, clp, slap, slbp, cm, sm, clm, slam, slbm = _candidates(L, l, r1, r2, r3, Z)
     for bi in range(2):
-        sg = 1.0 if bi == 0 else -1.0
-        c = p00 + sg * h * u0
-        s = p01 + sg * h * u1
-        nm = math.sqrt(c * c + s * s)
-        c = c / nm
-        s = s / nm
-        cl = min(max(Q - c, -1.0), 1.0)
-        den = SQRT3 * lr * (2 * z * c - s)
-        sla = (R3 - R1) / den if den != 0.0 else np.nan
-        if np.isfinite(sla):
-            sla = min(max(sla, -1.0), 1.0)
-        else:
-            sla = 0.0
-        slb = math.sqrt(1 - cl * cl)
+        c = cp if bi == 0 else cm
+        s = sp if bi == 0 else sm
+        cl = clp if bi == 0 else clm
+        sla = slap if bi == 0 else slam
+        slb = slbp if bi == 0 else slbm
         for j in range(3):
             k = 6 * q + 3 * bi + j
             cz[k] = Z
@@ -63,20 +44,12 @@ def _job_candidates(L, l, r1, r2, r3, Z, q, cz, cv):
 
 @njit(cache=True, error_model="numpy")
 def _candidate_residuals(L, l, r1, r2, r3, cz, cv, nc):
-    """Normalise (cos lambda, sin lambda) of candidates 0 .. nc - 1 (as module_fk._candidates) and put
-    their leg residuals into cv[4 * CV + k]; one loop that vectorises (no branches, constant
-    row offsets, unsigned indices)."""
+    """Normalise (cos lambda, sin lambda) of candidates 0 .. nc - 1 and put their leg residuals
+    into cv[4 * CV + k]; one loop that vectorises (no branches, constant row offsets, unsigned
+    indices)."""
     for k in range(np.uint64(nc)):
-        Z = cz[k]
-        c = cv[k]
-        s = cv[np.uint64(CV) + k]
-        cl = cv[np.uint64(2 * CV) + k]
-        sl = cv[np.uint64(3 * CV) + k]
-        hl = math.sqrt(cl * cl + sl * sl)
-        pos = hl > 0.0
-        ccl = cl / hl if pos else 1.0
-        csl = sl / hl if pos else 0.0
-        q1, q2, q3 = _legs_sq(L, l, Z, c, s, ccl, csl)
+        ccl, csl, res = _candidate_residual(L, l, r1, r2, r3, cz[k], cv[k], cv[np.uint64(CV) + k],
+                                            cv[np.uint64(2 * CV) + k], cv[np.uint64(3 * CV) + k])
         cv[np.uint64(2 * CV) + k] = ccl
         cv[np.uint64(3 * CV) + k] = csl
-        cv[np.uint64(4 * CV) + k] = _residual_sq(q1, q2, q3, r1, r2, r3)
+        cv[np.uint64(4 * CV) + k] = res

@@ -6,45 +6,32 @@ import math
 
 from numba import njit
 
-from .legs import SQRT3
+from ....conventions import platform_rotation_cs
+from ....numerics._kernels.bind import compiled
+from ..jacobian import LEG_DIRECTIONS, leg_row_cs
+
+#: the shared rotation entries (conventions.py) and leg rows (jacobian.py), compiled
+_platform_rotation = compiled(platform_rotation_cs, inline="always")
+_leg_row = compiled(leg_row_cs, inline="always")
 
 
 @njit(cache=True)
 def _module_jacobian(L, l, Z, b, lam, J):
-    """velocity.module_jacobian for one module into J (6, 6)."""
-    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
-    # R = Rx(b) Ry(lam)
-    R00, R01, R02 = cl, 0.0, sl
-    R10, R11, R12 = sb * sl, cb, -sb * cl
-    R20, R21, R22 = -cb * sl, sb, cb * cl
+    """The 6x6 module Jacobian of one module (jacobian.module_jacobian) into J (6, 6)."""
+    R00, R01, R02, R10, R11, R12, R20, R21, R22 = _platform_rotation(math.cos(b), math.sin(b), math.cos(lam),
+                                                                     math.sin(lam))
     for i in range(6):
         for j in range(6):
             J[i, j] = 0.0
-    h = SQRT3 / 2
     for j in range(3):
-        if j == 0:
-            ux, uy = h, -0.5
-        elif j == 1:
-            ux, uy = 0.0, 1.0
-        else:
-            ux, uy = -h, -0.5
-        px, py = l * ux, l * uy
-        ex = R00 * px + R01 * py
-        ey = R10 * px + R11 * py
-        ez = R20 * px + R21 * py
-        dxv = ex - L * ux
-        dyv = ey - L * uy
-        dzv = ez + Z
-        nr = math.sqrt(dxv * dxv + dyv * dyv + dzv * dzv)
-        dxv /= nr
-        dyv /= nr
-        dzv /= nr
-        J[j, 0] = dxv
-        J[j, 1] = dyv
-        J[j, 2] = dzv
-        J[j, 3] = ey * dzv - ez * dyv
-        J[j, 4] = ez * dxv - ex * dzv
-        J[j, 5] = ex * dyv - ey * dxv
+        ux, uy = LEG_DIRECTIONS[j]
+        d0, d1, d2, m0, m1, m2, ex, ey, ez = _leg_row(L, l, Z, R00, R01, R10, R11, R20, R21, ux, uy)
+        J[j, 0] = d0
+        J[j, 1] = d1
+        J[j, 2] = d2
+        J[j, 3] = m0
+        J[j, 4] = m1
+        J[j, 5] = m2
         if j == 1:
             # RPS constraint force along X through B_2: [X, e_2 x X]
             J[5, 0] = 1.0

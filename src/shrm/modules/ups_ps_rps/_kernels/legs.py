@@ -1,39 +1,29 @@
-"""Compiled leg equations (ik.py's formulas compiled for scalars), leg residuals and the pose distance.
+"""Compiled leg equations, leg residuals and the pose distance (shared formulas, compiled).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
 import math
 
-import numpy as np
 from numba import njit
 
-from ..ik import legs_squared_cs, legs_squared_jacobian_cs
 from ....numerics._kernels.angles import _angle_gap
+from ....numerics._kernels.bind import compiled
+from ..ik import legs_squared_cs, legs_squared_jacobian_cs
+from ..polish import residual_sq_cs
+from ..pose import pose_distance_cs
 
-
-SQRT3 = math.sqrt(3.0)
-
-
-#: the leg equations and their Jacobian: module_ik's formulas, compiled for scalars
-_legs_sq = njit(cache=True)(legs_squared_cs)
-
-
-_legs_sq_jac = njit(cache=True)(legs_squared_jacobian_cs)
+#: the leg equations and their Jacobian (ik.py), the leg residual (polish.py) and the pose
+#: distance (pose.py): the shared formulas, compiled for scalars
+_legs_sq = compiled(legs_squared_cs)
+_legs_sq_jac = compiled(legs_squared_jacobian_cs)
+_residual_sq = compiled(residual_sq_cs, inline="always")
+_pose_distance = compiled(pose_distance_cs, angle_gap=_angle_gap)
 
 
 @njit(cache=True)
 def _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, J):
     """_legs_sq_jac into J (9,)."""
     J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8] = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
-
-
-@njit(cache=True, inline="always")
-def _residual_sq(q1, q2, q3, r1, r2, r3):
-    """max_j |sqrt(q_j) - r_j| (m) from squared leg lengths q_j; NaN if any term is NaN."""
-    d1 = abs(math.sqrt(max(q1, 0.0)) - r1)
-    d2 = abs(math.sqrt(max(q2, 0.0)) - r2)
-    d3 = abs(math.sqrt(max(q3, 0.0)) - r3)
-    return np.nan if ((d1 != d1) | (d2 != d2) | (d3 != d3)) else max(d1, max(d2, d3))
 
 
 @njit(cache=True)
@@ -45,12 +35,5 @@ def _residual_cs(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
 
 @njit(cache=True)
 def _residual(L, l, r1, r2, r3, Z, b, lam):
+    """max_j |r_j(pose) - r_j| (m) of the pose (Z, b, lam)."""
     return _residual_cs(L, l, r1, r2, r3, Z, math.cos(b), math.sin(b), math.cos(lam), math.sin(lam))
-
-
-@njit(cache=True)
-def _pose_distance(a0, a1, a2, b0, b1, b2, L):
-    """module_fk._pose_distance: max(|dZ|/L, wrapped angle differences)."""
-    dz = abs((a0 - b0) / L)
-    da = max(_angle_gap(a1 - b1), _angle_gap(a2 - b2))
-    return max(dz, da)

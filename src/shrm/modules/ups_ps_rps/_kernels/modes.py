@@ -17,7 +17,9 @@ import numpy as np
 from numba import njit
 
 from ....numerics._kernels.angles import _wrap_in_range
-from ....tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR, PATIENCE, SORT_IMAG_TOL, STEP_TOL
+from ....numerics._kernels.bind import compiled
+from ....tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR, PATIENCE, STEP_TOL
+from ..polynomial import root_flags_cs, root_is_nonreal_cs
 from .candidates import _candidate_residuals, _job_candidates
 from .careful import _careful
 from .legs import _pose_distance, _residual
@@ -30,8 +32,9 @@ from .workspace import (CAND_V, CAND_V_END, CAND_Z, CAND_Z_END, CS, CS_END, CV, 
                         SORT_B_END, SUSPECT, SUSPECT_END, TRIED, TRIED_END, TRIED_LIST, TRIED_LIST_END, VALID_LIST,
                         VALID_LIST_END, X, X_END, ZI, ZI_END, ZR, ZR_END)
 
-#: (SORT_IMAG_TOL)**2: the sort's real/non-real test on squares
-_SORT2 = SORT_IMAG_TOL * SORT_IMAG_TOL
+#: the shared root tests (polynomial.py), compiled
+_nonreal = compiled(root_is_nonreal_cs, inline="always")
+_flags = compiled(root_flags_cs, inline="always")
 
 
 @njit(cache=True)
@@ -43,9 +46,8 @@ def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
     Zi = wk[ZI:ZI_END]
     _z_from_w(wr, wi, L, Zr, Zi)
     nonreal = wkb[NONREAL:NONREAL_END]
-    L2 = L * L
     for u in range(24):
-        nonreal[u] = Zi[u] * Zi[u] > _SORT2 * max(Zr[u] * Zr[u] + Zi[u] * Zi[u], L2)
+        nonreal[u] = _nonreal(Zr[u], Zi[u], L)
     # sort the 12 roots +z, their mirrors -z are then sorted in the reverse order (negation
     # reverses the (real, imag) order); merge the two within the (non-real) key
     A = wki[SORT_A:SORT_A_END]
@@ -90,18 +92,14 @@ def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
 
 @njit(cache=True)
 def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose):
-    """near[s]: |Im Z| <= imag_tol max(|Z|, L); loose[s]: not near, Im Z >= 0 and |Im Z| <=
-    max(imag_tol, loose_imag_tol) max(|Z|, L) (module_fk_all)."""
-    L2 = L * L
-    it2 = imag_tol * imag_tol
-    lt2 = max(it2, loose_imag_tol * loose_imag_tol)
+    """near[s] and loose[s] of polynomial.root_flags_cs; of a loose conjugate pair the root with
+    Im Z >= 0 is tried (its mirror gets the mirrored result)."""
     for s in range(24):
         zr_, zi_ = roots[s].real, roots[s].imag
-        a2 = max(zr_ * zr_ + zi_ * zi_, L2)
-        near[s] = zi_ * zi_ <= it2 * a2
+        near[s], lo = _flags(zr_, zi_, L, imag_tol, loose_imag_tol)
         # a cluster of real roots may come out of the root finder as complex pairs with
         # |Im Z| above imag_tol: those (one of each pair) are tried too, a failure is no alarm
-        loose[s] = (not near[s]) & (zi_ >= 0.0) & (zi_ * zi_ <= lt2 * a2)
+        loose[s] = lo & (zi_ >= 0.0)
 
 
 @njit(cache=True)

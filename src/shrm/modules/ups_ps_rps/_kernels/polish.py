@@ -11,9 +11,16 @@ from numba import njit
 from ....numerics._kernels.angles import _rotate, _rotate_small, _wrap_in_range
 from ....numerics._kernels.linalg import _solve3, _solve3_regular
 from ....tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, PATIENCE_MIN_STEP, PATIENCE_SHRINK, QUADRATIC_STOP_RESIDUAL,
-                            QUADRATIC_STOP_STEP, ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE, STEP_CAP_ANGLE,
-                            STEP_CAP_Z)
+                            QUADRATIC_STOP_STEP, ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE)
+from ....numerics._kernels.bind import compiled
+from ..polish import newton_step_cs, step_scale_cs
 from .legs import _legs_sq, _legs_sq_jac, _legs_sq_jacobian, _residual_sq
+
+#: the shared Newton step with its regularity test, and the step cap (polish.py), compiled;
+#: inlined into the SIMD loops that call them (branch-free)
+_newton_step = compiled(newton_step_cs, inline="always", legs_squared_cs=_legs_sq,
+                        legs_squared_jacobian_cs=_legs_sq_jac, solve3_cs=_solve3_regular)
+_step_scale = compiled(step_scale_cs, inline="always")
 
 
 @njit(cache=True)
@@ -56,11 +63,10 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
         for k in range(3):
             if not np.isfinite(dx[k]):
                 dx[k] = 0.0
-        lim = max(abs(dx[0]) / (STEP_CAP_Z * L), max(abs(dx[1]), abs(dx[2])) / STEP_CAP_ANGLE)
-        if lim > 1.0:
-            dx[0] /= lim
-            dx[1] /= lim
-            dx[2] /= lim
+        dv = _step_scale(L, dx[0], dx[1], dx[2])
+        dx[0] /= dv
+        dx[1] /= dv
+        dx[2] /= dv
         if abs(dx[0]) <= zs and max(abs(dx[1]), abs(dx[2])) <= as_:
             break
         # rounding-noise floor: a tiny step that did not shrink cannot improve x
@@ -95,18 +101,6 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
     return _residual_sq(q1, q2, q3, r1, r2, r3)
 
 
-@njit(cache=True, inline="always")
-def _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl):
-    """The Newton step of _newton at one pose, branch-free (for the SIMD loops): squared legs
-    (q1, q2, q3) there, whether _solve3 takes its regular branch, and that branch's step
-    (d0, d1, d2), bit for bit."""
-    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
-    a00, a01, a02, a10, a11, a12, a20, a21, a22 = _legs_sq_jac(L, l, Z, cb, sb, cl, sl)
-    regular, d0, d1, d2 = _solve3_regular(a00, a01, a02, a10, a11, a12, a20, a21, a22,
-                                          q1 - r1 * r1, q2 - r2 * r2, q3 - r3 * r3)
-    return q1, q2, q3, regular, d0, d1, d2
-
-
 @njit(cache=True, error_model="numpy")
 def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
     """The first step of _newton for the jobs q < nj (start (Z, beta, lambda) in jx[:, q], cos
@@ -129,7 +123,7 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         sl = jc[np.uint64(36) + q]
         q1, q2, q3, regular, d0, d1, d2 = _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl)
         finite = (abs(d0) < np.inf) & (abs(d1) < np.inf) & (abs(d2) < np.inf)
-        unlimited = not (max(abs(d0) / (STEP_CAP_Z * L), max(abs(d1), abs(d2)) / STEP_CAP_ANGLE) > 1.0)
+        unlimited = _step_scale(L, d0, d1, d2) == 1.0
         tiny = (abs(d0) <= zs) & (max(abs(d1), abs(d2)) <= as_)
         size = max(abs(d0) / L, max(abs(d1), abs(d2)))
         # the step (the Taylor branch of _rotate: a step that can end the iteration is tiny)

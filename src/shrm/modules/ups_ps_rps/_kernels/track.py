@@ -10,10 +10,9 @@ from numba import njit
 from ....numerics._kernels.angles import _rotate_small, _wrap_in_range
 from ....numerics._kernels.linalg import _sigma_min3
 from ....tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, QUADRATIC_STOP_RESIDUAL, QUADRATIC_STOP_STEP,
-                            ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE, STEP_CAP_ANGLE, STEP_CAP_Z,
-                            STEP_TOL)
+                            ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE, STEP_TOL)
 from .legs import _legs_sq, _legs_sq_jacobian, _pose_distance, _residual_sq
-from .polish import _newton, _newton_step
+from .polish import _newton, _newton_step, _step_scale
 
 
 #: modules side by side in fk_track's Newton iteration, and the rows of its lane state
@@ -56,8 +55,7 @@ def _track_iteration(T, nb, last):
         d0 = d0 if abs(d0) < np.inf else 0.0
         d1 = d1 if abs(d1) < np.inf else 0.0
         d2 = d2 if abs(d2) < np.inf else 0.0
-        lim = max(abs(d0) / (STEP_CAP_Z * L), max(abs(d1), abs(d2)) / STEP_CAP_ANGLE)
-        dv = lim if lim > 1.0 else 1.0
+        dv = _step_scale(L, d0, d1, d2)
         d0 = d0 / dv
         d1 = d1 / dv
         d2 = d2 / dv
