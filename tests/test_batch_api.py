@@ -1,5 +1,6 @@
-"""Every core function takes leading batch axes: a batch call equals a loop of single calls
-(bit for bit, or to 1e-12 where the batch and the single call take different kernels)."""
+"""Every core function takes leading batch axes: a batch call equals a loop of single calls,
+bit for bit (every function is elementwise over the batch: each module, or each arm, is
+computed by the same operations whether it is alone or in a batch)."""
 import numpy as np
 import pytest
 
@@ -51,9 +52,10 @@ def test_module_fk_track_batch(rng, engine):
     for k in range(24):
         one = module_fk_track(L[k], l[k], legs[k], start[k], engine=engine)
         i, j = divmod(k, 6)
-        np.testing.assert_allclose(batch.poses[i, j], one.poses, rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(batch.poses[i, j], one.poses)
+        np.testing.assert_array_equal(batch.residual[i, j], one.residual)
         assert batch.converged[i, j] == one.converged
-        np.testing.assert_allclose(batch.sigma_min[i, j], one.sigma_min, rtol=1e-12, atol=1e-15)
+        np.testing.assert_array_equal(batch.sigma_min[i, j], one.sigma_min)
 
 
 def test_module_jacobian_and_condition_batch(rng):
@@ -65,9 +67,12 @@ def test_module_jacobian_and_condition_batch(rng):
         i, j = divmod(k, 4)
         Jk = module_jacobian(L[k], l[k], p[k])
         np.testing.assert_array_equal(J[i, j], Jk)
-        np.testing.assert_allclose(c[i, j], jacobian_condition(Jk), rtol=1e-12)
-    # one geometry, many poses
-    assert module_jacobian(1.0, 0.8, p).shape == (12, 6, 6)
+        np.testing.assert_array_equal(c[i, j], jacobian_condition(Jk))
+    # one geometry, many poses: L and l broadcast against the poses
+    Jb = module_jacobian(1.0, 0.8, p)
+    assert Jb.shape == (12, 6, 6)
+    for k in range(12):
+        np.testing.assert_array_equal(Jb[k], module_jacobian(1.0, 0.8, p[k]))
 
 
 def test_arm_fk_batch(rng):
@@ -76,8 +81,8 @@ def test_arm_fk_batch(rng):
     assert fr.platform2world.shape == (3, 7, 4, 4)
     for a in range(3):
         one = arm_fk(p[a])
-        np.testing.assert_allclose(fr.platform2world[a], one.platform2world, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(fr.base2world[a], one.base2world, rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(fr.platform2world[a], one.platform2world)
+        np.testing.assert_array_equal(fr.base2world[a], one.base2world)
 
 
 def test_arm_velocity_batch(rng):
@@ -87,9 +92,9 @@ def test_arm_velocity_batch(rng):
     assert v.end_twist.shape == (3, 6) and v.module_twists.shape == (3, 6, 6)
     for a in range(3):
         one = arm_velocity(L[a], l[a], p[a], rates[a])
-        np.testing.assert_allclose(v.end_twist[a], one.end_twist, rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(v.module_twists[a], one.module_twists, rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(v.cond[a], one.cond, rtol=1e-12)
+        np.testing.assert_array_equal(v.end_twist[a], one.end_twist)
+        np.testing.assert_array_equal(v.module_twists[a], one.module_twists)
+        np.testing.assert_array_equal(v.cond[a], one.cond)
 
 
 def test_arm_statics_batch(rng):
@@ -100,7 +105,6 @@ def test_arm_statics_batch(rng):
     assert st.stiffness.shape == (3, 6, 6) and st.forces.shape == (3, 5, 6)
     for a in range(3):
         one = arm_statics(L[a], l[a], legs[a], p[a], W[a])
-        np.testing.assert_allclose(st.compliance[a], one.compliance, rtol=1e-12, atol=1e-12 * np.abs(one.compliance).max())
-        np.testing.assert_allclose(st.stiffness[a], one.stiffness, rtol=1e-9, atol=1e-12 * np.abs(one.stiffness).max())
-        np.testing.assert_allclose(st.forces[a], one.forces, rtol=1e-12, atol=1e-12 * np.abs(one.forces).max())
-        np.testing.assert_allclose(st.deformation[a], one.deformation, rtol=1e-12, atol=1e-12 * np.abs(one.deformation).max())
+        for name in ("compliance", "stiffness", "forces", "deformation", "deflections", "G", "cond",
+                     "spring_stiffness"):
+            np.testing.assert_array_equal(getattr(st, name)[a], getattr(one, name), err_msg=name)

@@ -5,9 +5,14 @@ import pytest
 from conftest import random_modules
 from independent_fk import sweep_modes
 from shrm import NoRealModeError, module_fk_all, module_fk_track, module_ik
+from shrm.engine import numba_available
 from shrm.errors import ShrmError
 from shrm.modules.ups_ps_rps.fk_all import module_modes
 from shrm.modules.ups_ps_rps.ik import leg_jacobian
+from shrm.tolerances import TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
+
+ENGINES = ["numpy", pytest.param("numba", marks=pytest.mark.skipif(
+    not numba_available(), reason="numba (extra 'fast') not installed"))]
 
 
 def _wrapdist(a, b, L):
@@ -142,9 +147,31 @@ def test_tracking(rng):
     regular = good & (_sigma_min(L, l, p) > 0.05)
     assert regular.sum() > 300
     np.testing.assert_allclose(tr.poses[regular], p[regular], atol=1e-9)
-    # a start far away on another branch is flagged, not silently accepted
-    far = module_fk_track(L[:1], l[:1], legs[:1], -p[:1])
-    assert not far.converged[0] or np.allclose(far.poses, -p[:1], atol=0.2)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_tracking_jump_to_another_mode_is_flagged(engine):
+    # a start 0.11 (Z/L and rad) from assembly mode A, from which Newton converges onto
+    # another mode B, 0.39 from the start: a solution (tiny residual, regular Jacobian) on the
+    # wrong branch, which only the max_step test can flag
+    L, l, legs = 1.73, 1.22, np.array([1.24, 2.634, 1.206])
+    start = np.array([-1.35, -1.0, -0.001])
+    modes, _ = module_fk_all(L, l, legs, engine=engine).modes()
+    from_start = _wrapdist(modes, start, L)
+    a = from_start.argmin()
+    # the start is on A's branch: within max_step of A, and 3 times closer to A than to any other mode
+    assert from_start[a] < TRACK_MAX_STEP_DEFAULT and 3 * from_start[a] < np.sort(from_start)[1]
+    tr = module_fk_track(L, l, legs, start, engine=engine)
+    to_reached = _wrapdist(modes, tr.poses, L)
+    b = to_reached.argmin()
+    assert to_reached[b] < 1e-9 and b != a  # Newton converged, onto another assembly mode
+    assert _wrapdist(tr.poses, start, L) > TRACK_MAX_STEP_DEFAULT
+    assert tr.residual <= TRACK_TOL_DEFAULT and tr.sigma_min >= TRACK_SING_TOL_DEFAULT
+    assert not tr.converged
+    # the flag is max_step's: without it the same pose counts as converged
+    free = module_fk_track(L, l, legs, start, engine=engine, max_step=np.inf)
+    np.testing.assert_array_equal(free.poses, tr.poses)
+    assert free.converged
 
 
 def test_double_root_at_a_singular_pose():

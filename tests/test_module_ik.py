@@ -52,5 +52,7 @@ def test_ik_broadcasts_and_batch_equals_loop(rng):
     batch = module_ik(L.reshape(3, 4), l.reshape(3, 4), p.reshape(3, 4, 3))
     loop = np.array([module_ik(L[k], l[k], p[k]) for k in range(12)]).reshape(3, 4, 3)
     np.testing.assert_array_equal(batch, loop)
-    # one module geometry, many poses
-    assert module_ik(1.0, 0.8, p).shape == (12, 3)
+    # one module geometry, many poses: L and l broadcast against the poses
+    many = module_ik(1.0, 0.8, p)
+    assert many.shape == (12, 3)
+    np.testing.assert_array_equal(many, np.array([module_ik(1.0, 0.8, p[k]) for k in range(12)]))
