@@ -1,10 +1,14 @@
-"""Benchmark suite of shrm's hot paths against named baselines; prints a markdown table.
+"""Benchmark suite of shrm's hot paths against named baselines; prints one markdown table.
 
-    .venv/bin/python benchmarks/run.py            # full run (a few minutes)
+    .venv/bin/python benchmarks/run.py                                # full run (a few minutes)
+    .venv/bin/python benchmarks/run.py --write docs/performance.md    # and put the table there
     .venv/bin/python benchmarks/run.py --quick    # small sizes, a smoke test of this script
 
 Everything runs on one thread (OMP/OPENBLAS/MKL/NUMBA threads = 1, set before numpy is
-imported).  Times are medians of repeated runs (min in brackets), per module.  Random modules
+imported).  Times are medians of repeated runs after one warm-up run (min in brackets), per
+module or per call as the row says.  The table names the date, the commit, the machine and
+each target with whether this run meets it; ``--write DOC`` replaces the block between the
+marker lines BEGIN and END (defined below) of DOC with it.  Random modules
 as in issue 2: L in [0.3, 2] m, l in [0.2, 1.2] L, Z in [0.3, 2] L, |beta|, |lambda| <= 80 deg,
 legs from module_ik.  Baselines, on the same cases:
 
@@ -171,12 +175,47 @@ def machine():
     versions = [f"python {platform.python_version()}", f"numpy {np.__version__}", f"scipy {scipy.__version__}"]
     try:
         import numba
+        from llvmlite import binding
 
-        versions.append(f"numba {numba.__version__}")
+        versions.append(f"numba {numba.__version__} (LLVM target {binding.get_host_cpu_name()})")
     except ImportError:
         versions.append("numba not installed (numpy engine)")
     env = {k: os.environ.get(k) for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if os.environ.get(k)}
     return cpu, nproc, ", ".join(versions), env
+
+
+# ----------------------------------------------------------------------------- the table
+BEGIN = "<!-- benchmark table: written by benchmarks/run.py --write -->"
+END = "<!-- end of benchmark table -->"
+
+
+def _git(*args):
+    try:
+        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return ""
+
+
+def commit():
+    """Short commit hash of the timed code, noting uncommitted changes to src/ or benchmarks/."""
+    head = _git("rev-parse", "--short", "HEAD") or "unknown"
+    dirty = _git("status", "--porcelain", "--untracked-files=no", "--", "src", "benchmarks")
+    return head + (" with uncommitted changes to src/ or benchmarks/" if dirty else "")
+
+
+def target(value, bound, judge, name=None):
+    """Target cell: "≤ bound: yes" or "≤ bound: **no**" (value and bound in s), or "name: yes"
+    / "name: **no**" for a bound that is another row's; without a verdict unless ``judge``."""
+    cell = name or f"≤ {fmt_us(bound)}"
+    return f"{cell}: " + ("yes" if value <= bound else "**no**") if judge else cell
+
+
+def split_block(text, path):
+    """(head, tail) of a document around its benchmark table block (markers kept in head/tail)."""
+    i, j = text.find(BEGIN), text.find(END)
+    if i < 0 or j < i:
+        raise SystemExit(f"{path}: no benchmark table block; put the lines {BEGIN!r} and {END!r} where it goes")
+    return text[:i + len(BEGIN)] + "\n", text[j:]
 
 
 # ----------------------------------------------------------------------------- main
@@ -188,34 +227,55 @@ def main(argv=None):
     ap.add_argument("--sympy-cases", type=int, default=5)
     ap.add_argument("--starts", type=int, default=32, help="least-squares starts per module")
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--write", metavar="DOC", type=pathlib.Path,
+                    help="also replace the benchmark table block of DOC (e.g. docs/performance.md) "
+                         f"between the lines {BEGIN!r} and {END!r}")
     a = ap.parse_args(argv)
+    if a.write is not None:  # fail before the run, not after it
+        split_block(a.write.read_text(), a.write)
     if a.quick:
         a.batch, a.cases, a.sympy_cases, a.starts, a.repeat = 2000, 40, 1, 8, 2
+    judge = not a.quick  # a smoke run judges no target
     rng = np.random.default_rng(20261213)
     engine = "numba" if shrm.engine.numba_available() else "numpy"
     cpu, nproc, versions, env = machine()
-    print(f"machine: {cpu}, nproc {nproc}; {versions}; 1 thread")
+    out = []
+    date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    sizes = (f"batch {a.batch}, {a.repeat} repeats, baselines on {a.cases} cases ({a.sympy_cases} for sympy), "
+             f"{a.starts} least-squares starts")
+    if a.quick:
+        out.append(f"**Smoke run** (`benchmarks/run.py --quick`: {sizes}): it checks the script, it does not "
+                   f"measure the speed, and judges no target.  {date}, commit {commit()}.")
+    else:
+        out.append(f"Run of {date}, commit {commit()} (`benchmarks/run.py`: {sizes}).")
+    out.append("")
+    out.append(f"    machine: {cpu}, nproc {nproc}; {versions}; 1 thread")
     if env:
-        print(f"note: {env} set in this environment (see /work/.library/env/README.md)")
-    print(f"engine: {engine}\n")
+        out.append(f"    note: {env} set in this environment")
+    out.append(f"    engine: {engine}")
+    out.append("")
+    print("\n".join(out), flush=True)
 
     L, l, legs, P = random_modules(rng, a.batch)
-    rows = []
+    rows = []  # (what, n, median s, min s, target, ratio, notes)
 
     # ours: all modes, batch
     # (first call compiles or loads the cached kernels; timed() warms up first)
     tm, tn = timed(lambda: shrm.module_fk_all(L, l, legs, engine=engine), a.repeat)
     res = shrm.module_fk_all(L, l, legs, engine=engine)
     assert np.all(res.residual[res.valid] <= 1e-10)
-    rows.append(("all-modes FK, ours (" + engine + ")", tm / a.batch, tn / a.batch, a.batch, "1", "target ≤ 5 µs"))
+    t_all = tm / a.batch
+    rows.append((f"all-modes FK, ours ({engine}), per module", a.batch, t_all, tn / a.batch, target(t_all, 5e-6, judge), "1",
+                 f"every mode polished: max residual {res.residual[res.valid].max():.2g} m (≤ 1e-10 m)"))
     # the same call writing into the arrays of the previous result (out=, a sweep in chunks):
     # no fresh 112 MB of outputs to allocate and first touch per call
     tmo, tno = timed(lambda: shrm.module_fk_all(L, l, legs, engine=engine, out=res), a.repeat)
-    rows.append(("all-modes FK, ours (" + engine + "), out= reused", tmo / a.batch, tno / a.batch, a.batch,
+    rows.append((f"all-modes FK, ours ({engine}), out= reused, per module", a.batch, tmo / a.batch, tno / a.batch, "",
                  f"{tmo / tm:.3g}", "outputs written into the arrays of an earlier call"))
     nref = min(a.batch, 2000)
     tm_np, tn_np = timed(lambda: shrm.module_fk_all(L[:nref], l[:nref], legs[:nref], engine="numpy"), 1)
-    rows.append(("all-modes FK, ours (numpy engine)", tm_np / nref, tn_np / nref, nref, f"{tm_np / nref / (tm / a.batch):.3g}", ""))
+    rows.append(("all-modes FK, ours (numpy engine), per module", nref, tm_np / nref, tn_np / nref, "",
+                 f"{tm_np / nref / t_all:.3g}", ""))
 
     # peak memory of the batch
     tracemalloc.start()
@@ -230,22 +290,24 @@ def main(argv=None):
     tr = shrm.module_fk_track(L, l, legs, start, engine=engine)
     tt /= a.batch
     ttn /= a.batch
-    rows.append(("tracking FK, ours (" + engine + ")", tt, ttn, a.batch, "1",
-                 f"target ≤ 0.5 µs; converged {tr.converged.mean():.4f}"))
+    rows.append((f"tracking FK, ours ({engine}), per module", a.batch, tt, ttn, target(tt, 0.5e-6, judge), "1",
+                 f"start 1e-3 from the pose; converged {tr.converged.mean():.4f}"))
     nt = min(a.batch, 20000)
     tt_np, ttn_np = timed(lambda: shrm.module_fk_track(L[:nt], l[:nt], legs[:nt], start[:nt], engine="numpy"), 1)
-    rows.append(("tracking FK, ours (numpy engine)", tt_np / nt, ttn_np / nt, nt, f"{tt_np / nt / tt:.3g}", ""))
+    rows.append(("tracking FK, ours (numpy engine), per module", nt, tt_np / nt, ttn_np / nt, "",
+                 f"{tt_np / nt / tt:.3g}", "ratio to the tracking row above"))
 
     # baselines on the first cases
     nc = min(a.cases, a.batch)
     ours = [res.modes(k)[0] for k in range(nc)]
+
     def baseline(name, solve, n, note=""):
-        """Time ``solve(k)`` on the first n cases and count its modes against ours."""
+        """Time ``solve(k)`` on the first n cases (one run each) and count its modes against ours."""
         t = time.perf_counter()
         theirs = [solve(k) for k in range(n)]
         tb = (time.perf_counter() - t) / n
         miss, imprecise, invented = np.array([compare(ours[k], theirs[k], L[k]) for k in range(n)]).sum(0)
-        rows.append((name, tb, tb, n, f"{tb / (tm / a.batch):.3g}",
+        rows.append((name + ", per module", n, tb, None, "", f"{tb / t_all:.3g}",
                      f"{note}of {sum(len(ours[k]) for k in range(n))} modes: missed {miss}, "
                      f"imprecise {imprecise}, invented {invented}"))
 
@@ -255,22 +317,11 @@ def main(argv=None):
              lambda k: least_squares_modes(L[k], l[k], legs[k], lrng, a.starts), nc)
     ns = min(a.sympy_cases, nc)
     baseline("(a) sympy exact resultant (paper's route)", lambda k: sympy_modes(L[k], l[k], legs[k]), ns,
-             f"{ns} cases, data as exact rationals; ")
-
-    print("## Module forward kinematics (time per module)\n")
-    print("| what | median | (min) | modules | × ours | notes |")
-    print("|---|---|---|---|---|---|")
-    for name, med, mn, n, ratio, note in rows:
-        print(f"| {name} | {fmt_us(med)} | ({fmt_us(mn)}) | {n} | {ratio} | {note} |")
-    print(f"\npeak traced memory (tracemalloc) of one all-modes call on {a.batch} modules: "
-          f"{peak / 2**20:.1f} MiB (outputs: {(res.roots.nbytes + res.poses.nbytes + res.valid.nbytes + res.residual.nbytes) / 2**20:.1f} MiB); "
-          f"process max RSS so far {maxrss:.0f} MiB")
+             "data as exact rationals; ")
 
     # whole arm
-    print("\n## Whole arm (time per call; FK + velocity + stiffness target ≤ 100 ms at n = 10 000)\n")
-    print("| n | arm_fk | arm_velocity | arm_statics | sum | sum / n |")
-    print("|---|---|---|---|---|---|")
     wrench = np.array([10.0, -5.0, -50.0, 1.0, 2.0, 0.5])
+    per_module = {}
     for n in ((10, 100, 1000) if a.quick else (10, 100, 1000, 10_000)):
         La = rng.uniform(0.3, 2.0, n)
         la = La * rng.uniform(0.5, 1.0, n)
@@ -278,11 +329,35 @@ def main(argv=None):
         lg = shrm.module_ik(La, la, Pa)
         rates = rng.normal(scale=1e-2, size=(n, 3))
         rep = max(3, a.repeat)
-        t1 = timed(lambda: shrm.arm_fk(Pa), rep)[0]
-        t2 = timed(lambda: shrm.arm_velocity(La, la, Pa, rates), rep)[0]
-        t3 = timed(lambda: shrm.arm_statics(La, la, lg, Pa, wrench), rep)[0]
-        s = t1 + t2 + t3
-        print(f"| {n} | {fmt_us(t1)} | {fmt_us(t2)} | {fmt_us(t3)} | {fmt_us(s)} | {fmt_us(s / n)} |")
+        t1 = timed(lambda: shrm.arm_fk(Pa), rep)
+        t2 = timed(lambda: shrm.arm_velocity(La, la, Pa, rates), rep)
+        t3 = timed(lambda: shrm.arm_statics(La, la, lg, Pa, wrench), rep)
+        s, smin = t1[0] + t2[0] + t3[0], t1[1] + t2[1] + t3[1]
+        per_module[n] = s / n
+        tgt = target(s, 0.1, judge) if n == 10_000 else ""
+        ratio = ""
+        note = ", ".join(f"{name} {fmt_us(med)} ({fmt_us(mn)})"
+                         for name, (med, mn) in (("arm_fk", t1), ("arm_velocity", t2), ("arm_statics", t3)))
+        note += f"; {fmt_us(s / n)} per module"
+        if n > 100:  # linear growth: the time per module does not grow beyond that at n = 100
+            ratio = f"{per_module[n] / per_module[100]:.3g}"
+            tgt = (tgt + "; " if tgt else "") + target(per_module[n], per_module[100], judge, "linear")
+            note += " (ratio: to n = 100)"
+        rows.append(("whole arm, arm_fk + arm_velocity + arm_statics, per call", n, s, smin, tgt, ratio, note))
+
+    table = ["| what | n | median | (min) | target | ratio | notes |", "|---|---|---|---|---|---|---|"]
+    for name, n, med, mn, tgt, ratio, note in rows:
+        mins = "(one run)" if mn is None else f"({fmt_us(mn)})"
+        table.append(f"| {name} | {n} | {fmt_us(med)} | {mins} | {tgt} | {ratio} | {note} |")
+    table.append("")
+    table.append(f"Peak traced memory (tracemalloc) of one all-modes call on {a.batch} modules: {peak / 2**20:.1f} MiB "
+                 f"(outputs: {(res.roots.nbytes + res.poses.nbytes + res.valid.nbytes + res.residual.nbytes) / 2**20:.1f} MiB); "
+                 f"process max RSS {maxrss:.0f} MiB.")
+    print("\n".join(table))
+    if a.write is not None:
+        head, tail = split_block(a.write.read_text(), a.write)
+        a.write.write_text(head + "\n".join(out + table) + "\n" + tail)
+        print(f"\nwritten into {a.write}")
     return 0
 
 
