@@ -26,6 +26,21 @@ MAX_SWEEPS = ABERTH_MAX_SWEEPS
 
 
 @njit(cache=True)
+def _load_lane(L, l, legs, m, b, c0, wc, cb, S, a, lg, hull, wr, wi):
+    """Module m into lane b of the root finder's state S, its coefficients from the chunk cb of
+    modules c0 .. c0 + CHUNK - 1 (the next chunk is computed first when m is past it).
+    Returns the chunk's first module."""
+    n = L.shape[0]
+    if m >= c0 + CHUNK:
+        c0 = m
+        _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
+    for i in range(13):
+        a[i] = cb[i * CHUNK + m - c0]
+    lane_load(S, b, a, lg, hull, wr, wi)
+    return c0
+
+
+@njit(cache=True)
 def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid, resid,
            status):
     """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,).
@@ -57,12 +72,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     cb = np.empty(13 * CHUNK)  # coefficients of modules c0 .. c0 + CHUNK - 1
     c0 = -CHUNK
     for b in range(B):
-        if b >= c0 + CHUNK:
-            c0 = b
-            _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
-        for i in range(13):
-            a[i] = cb[i * CHUNK + b - c0]
-        lane_load(S, b, a, lg, hull, wr, wi)
+        c0 = _load_lane(L, l, legs, b, b, c0, wc, cb, S, a, lg, hull, wr, wi)
         lane_mod[b] = b
     nxt = B
     active = B
@@ -84,17 +94,11 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
                 status[m] = OK
                 _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
                               loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
-                              resid[m],
-                              wk, wki, wkb, cw, ci)
+                              resid[m], wk, wki, wkb, cw, ci)
             else:
                 status[m] = ROOTS_FAILED
             if nxt < n:
-                if nxt >= c0 + CHUNK:
-                    c0 = nxt
-                    _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
-                for i in range(13):
-                    a[i] = cb[i * CHUNK + nxt - c0]
-                lane_load(S, b, a, lg, hull, wr, wi)
+                c0 = _load_lane(L, l, legs, nxt, b, c0, wc, cb, S, a, lg, hull, wr, wi)
                 lane_mod[b] = nxt
                 sweeps[b] = 0
                 nxt += 1

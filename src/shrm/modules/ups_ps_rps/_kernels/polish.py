@@ -101,6 +101,17 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
     return _residual_sq(q1, q2, q3, r1, r2, r3)
 
 
+@njit(cache=True, inline="always")
+def _trial_step(L, l, Z, b, lam, cb, sb, cl, sl, d0, d1, d2):
+    """The pose after a small Newton step (d0 m, d1, d2 rad; cos and sin by the Taylor branch of
+    _rotate) and the squared legs there: (Z, beta, lambda, cb, sb, cl, sl, q1, q2, q3)."""
+    cbn, sbn = _rotate_small(cb, sb, d1)
+    cln, sln = _rotate_small(cl, sl, d2)
+    Zn = Z - d0
+    n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
+    return Zn, b - d1, lam - d2, cbn, sbn, cln, sln, n1, n2, n3
+
+
 @njit(cache=True, error_model="numpy")
 def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
     """The first step of _newton for the jobs q < nj (start (Z, beta, lambda) in jx[:, q], cos
@@ -127,12 +138,7 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         tiny = (abs(d0) <= zs) & (max(abs(d1), abs(d2)) <= as_)
         size = max(abs(d0) / L, max(abs(d1), abs(d2)))
         # the step (the Taylor branch of _rotate: a step that can end the iteration is tiny)
-        Zn = Z - d0
-        bn = b - d1
-        ln = lam - d2
-        cbn, sbn = _rotate_small(cb, sb, d1)
-        cln, sln = _rotate_small(cl, sl, d2)
-        n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
+        Zn, bn, ln, cbn, sbn, cln, sln, n1, n2, n3 = _trial_step(L, l, Z, b, lam, cb, sb, cl, sl, d0, d1, d2)
         res = _residual_sq(q1 if tiny else n1, q2 if tiny else n2, q3 if tiny else n3, r1, r2, r3)
         jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= QUADRATIC_STOP_STEP) & (res <= rtol)))) else 0.0
         jx[q] = Z if tiny else Zn

@@ -7,12 +7,12 @@ import math
 import numpy as np
 from numba import njit
 
-from ....numerics._kernels.angles import _rotate_small, _wrap_in_range
+from ....numerics._kernels.angles import _wrap_in_range
 from ....numerics._kernels.linalg import _sigma_min3
 from ....tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, QUADRATIC_STOP_RESIDUAL, QUADRATIC_STOP_STEP,
                             ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE, STEP_TOL)
 from .legs import _legs_sq, _legs_sq_jacobian, _pose_distance, _residual_sq
-from .polish import _newton, _newton_step, _step_scale
+from .polish import _newton, _newton_step, _step_scale, _trial_step
 
 
 #: modules side by side in fk_track's Newton iteration, and the rows of its lane state
@@ -63,12 +63,7 @@ def _track_iteration(T, nb, last):
         size = max(abs(d0) / L, max(abs(d1), abs(d2)))
         floor = (size <= ROUNDING_FLOOR_STEP) & (size >= ROUNDING_FLOOR_RATIO * prev)
         trig = (abs(d1) >= SMALL_ANGLE) | (abs(d2) >= SMALL_ANGLE)
-        Zn = Z - d0
-        bn = bb - d1
-        ln = lam - d2
-        cbn, sbn = _rotate_small(cb, sb, d1)
-        cln, sln = _rotate_small(cl, sl, d2)
-        n1, n2, n3 = _legs_sq(L, l, Zn, cbn, sbn, cln, sln)
+        Zn, bn, ln, cbn, sbn, cln, sln, n1, n2, n3 = _trial_step(L, l, Z, bb, lam, cb, sb, cl, sl, d0, d1, d2)
         rn = _residual_sq(n1, n2, n3, r1, r2, r3)
         fall = act & (not last) & (not regular)
         stop_here = act & (last | (regular & (tiny | floor)))  # stops before the step: q here
