@@ -54,8 +54,12 @@ TWIST_DEG_DEFAULT = 60.0
 #: check, but they change nothing: every leg ends in an S joint, so no leg carries torsion.
 MATERIAL_DEFAULT = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0, "G": 80e9, "J": 2.512e-7}
 
-#: order of the six per-module spring/force entries (paper Eq. 34)
-SPRING_NAMES = ("r1", "r2", "r3", "ps_x", "ps_y", "rps_x")
+#: the six per-module spring/force entries in their order (paper Eq. 34): (name, label in the
+#: tables).  The three active legs r1..r3, then the constraint springs: the PS leg's bending
+#: along X_i and Y_i and the RPS leg's along X_i.
+SPRINGS = (("r1", "r1"), ("r2", "r2"), ("r3", "r3"), ("ps_x", "PS-X"), ("ps_y", "PS-Y"), ("rps_x", "RPS-X"))
+SPRING_NAMES = tuple(name for name, _ in SPRINGS)
+SPRING_LABELS = tuple(label for _, label in SPRINGS)
 
 
 def base_points(L):

@@ -5,9 +5,9 @@ Angles are in radians in JSON; degrees appear only in the tables.
 """
 import numpy as np
 
-from ..modules.ups_ps_rps.ik import leg_jacobian
-
-SPRING_LABELS = ("r1", "r2", "r3", "PS-X", "PS-Y", "RPS-X")
+from ..conventions import SPRING_LABELS
+from ..modules.ups_ps_rps.singularity import leg_sigma_min
+from ..tolerances import DISPLAY_REAL_TOL, NEAR_SINGULAR_SIGMA
 
 
 def _mode_dict(p, res=None):
@@ -17,22 +17,12 @@ def _mode_dict(p, res=None):
     return d
 
 
-def mode_sigma_min(L, l, modes):
-    """Smallest singular value of the leg Jacobian d r / d(Z, beta, lambda) (lengths over L) of
-    each mode, shape (m,): near 0 means the mode is near a singularity (two branches meet)."""
-    modes = np.asarray(modes, float).reshape(-1, 3)
-    if len(modes) == 0:
-        return np.zeros(0)
-    J = leg_jacobian(L, l, modes) * np.array([1.0, 1.0 / L, 1.0 / L])
-    return np.linalg.svd(J, compute_uv=False)[..., -1]
-
-
 def solution_to_json(sol):
     """The ``shrm solve --json`` document as a dict."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
     mods = []
     for k, (mc, ms) in enumerate(zip(cfg.modules, sol.modules)):
-        smin = mode_sigma_min(mc.L, mc.l, ms.modes)
+        smin = leg_sigma_min(mc.L, mc.l, ms.modes)
         working = _mode_dict(ms.working)
         working["how"] = ms.how
         working["index"] = int(ms.working_index)
@@ -74,7 +64,7 @@ def solution_to_json(sol):
 
 
 def _fmt_root(z):
-    if abs(z.imag) <= 1e-9 * max(1.0, abs(z)):
+    if abs(z.imag) <= DISPLAY_REAL_TOL * max(1.0, abs(z)):
         return f"{z.real: .6f}"
     return f"{z.real: .6f}{z.imag:+.6f}i"
 
@@ -103,10 +93,10 @@ def solution_to_text(sol):
         for i in range(0, 24, 4):
             out.append("    " + "  ".join(f"{r:>22}" for r in roots[i:i + 4]))
         rows = []
-        smin = mode_sigma_min(mc.L, mc.l, ms.modes)
+        smin = leg_sigma_min(mc.L, mc.l, ms.modes)
         for j, (p, r, sv) in enumerate(zip(ms.modes, ms.residuals, smin)):
             mark = "<- working" if j == ms.working_index else ""
-            if sv < 1e-6:
+            if sv < NEAR_SINGULAR_SIGMA:
                 mark = (mark + " (near-singular)").strip()
             rows.append((j, f"{p[0]:.6f}", f"{np.rad2deg(p[1]):.4f}", f"{np.rad2deg(p[2]):.4f}", f"{r:.1e}",
                          f"{sv:.3g}", mark))

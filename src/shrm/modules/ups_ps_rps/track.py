@@ -3,10 +3,10 @@ import numpy as np
 
 from ...argcheck import check_module_input
 from ...engine import kernels
-from .ik import leg_jacobian
 from .polish import newton_polish
 from .pose import _pose_distance
 from .result import ModuleTrackResult
+from .singularity import leg_sigma_min
 
 
 def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, sing_tol=1e-8,
@@ -46,11 +46,7 @@ def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, 
         return ModuleTrackResult(poses=poses.reshape(shape + (3,)), converged=conv.reshape(shape),
                                  residual=res.reshape(shape), sigma_min=smin.reshape(shape))
     poses, res = newton_polish(L, l, legs, start, max_iter=max_iter)
-    J = leg_jacobian(L, l, poses)
-    J = J * np.stack([np.ones_like(L), 1 / L, 1 / L], -1)[..., None, :]
-    fin = np.all(np.isfinite(J), axis=(-1, -2))
-    smin = np.full(fin.shape, np.nan)
-    smin[fin] = np.linalg.svd(J[fin], compute_uv=False)[..., -1]
+    smin = leg_sigma_min(L, l, poses)
     jump = _pose_distance(poses, start, L) > max_step
     conv = (res <= tol) & (smin >= sing_tol) & ~jump & np.all(np.isfinite(poses), -1)
     return ModuleTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin)
