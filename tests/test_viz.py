@@ -205,6 +205,16 @@ def test_path_backward_from_configured_mode(sol):
     np.testing.assert_allclose(p.legs[0, 1], np.full(3, np.mean(s2.legs[1])), atol=1e-15)
 
 
+def test_path_meeting_a_singularity_names_the_module():
+    """The viewer follows the working mode's continuation: a leg path through a fold (the legs of
+    tests/test_working_mode.py) is refused, naming the module and the way out."""
+    from shrm.viz import working_path
+
+    legs = [[1.6599155144732247, 0.5455190114937067, 1.5604476434834353]]
+    with pytest.raises(shrm.SingularityError, match=r"module 1: the path from the home pose .*\(steps=0"):
+        working_path([1.0], [0.8], legs, [[1.0, 0.0, 0.0]], steps=4)
+
+
 def test_path_rejects_bad_steps(sol):
     from shrm.viz import working_path
 

@@ -17,6 +17,21 @@ def test_home_pose_is_a_mode_and_continuation_stays_there():
     np.testing.assert_allclose(pose, x, atol=1e-12)
 
 
+def test_home_pose_batch_and_its_error():
+    L, l = np.array([1.0, 1.2]), np.array([0.8, 0.7])
+    legs = np.array([[1.1, 1.2, 1.3], [0.9, 1.0, 1.4]])
+    x, r = home_pose(L, l, legs)
+    for k in range(2):
+        xk, rk = home_pose(L[k], l[k], legs[k])
+        np.testing.assert_array_equal(x[k], xk)
+        np.testing.assert_array_equal(r[k], rk)
+    np.testing.assert_allclose(r, np.repeat(legs.mean(-1, keepdims=True), 3, -1), rtol=1e-15)
+    np.testing.assert_allclose(module_ik(L, l, x), r, rtol=1e-14)
+    legs[1] = 0.3  # r_bar = 0.3 m <= |L - l| = 0.5 m
+    with pytest.raises(ShrmError, match="module 2: home pose does not exist"):
+        home_pose(L, l, legs, where=["module 1", "module 2"])
+
+
 def test_continuation_follows_the_branch_through_a_pose_path():
     # a path of poses from home; its leg lengths' straight segment ends on the same branch
     L, l = 1.0, 0.8

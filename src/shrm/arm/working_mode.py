@@ -1,85 +1,142 @@
 """Which assembly mode a module is in: continuation from home, nearest a hint, or by index.
 
-The default follows the arm from its home pose (all legs at their mean length r_bar,
+The default follows each module from its home pose (all legs at their mean length r_bar,
 beta = lambda = 0, Z = sqrt(r_bar**2 - (L - l)**2)) along the straight segment in leg space
-to the requested lengths, by predictor-corrector Newton, and stops with an error when the
-path meets a singularity of the 3x3 leg Jacobian (the branch is then ambiguous).
+to the requested lengths, by the predictor-corrector of :mod:`shrm.numerics.continuation`,
+and stops with an error when the path meets a singularity of the 3x3 leg Jacobian (the
+branch is then ambiguous).  :func:`follow_leg_path` is that continuation for 2-UPS/PS+RPS
+modules on any straight leg path (the viewer's leg path uses it too).
 """
 import numpy as np
 
-from ..errors import ShrmError, SingularityError
+from ..errors import ShrmError
 from ..modules.ups_ps_rps.ik import leg_jacobian
 from ..modules.ups_ps_rps.polish import newton_polish
 from ..modules.ups_ps_rps.pose import _pose_distance
+from ..modules.ups_ps_rps.singularity import leg_sigma_min
+from ..numerics.continuation import continuation as _continuation
+from ..tolerances import (CONTINUATION_CORRECTOR_ITER, CONTINUATION_MAX_HALVINGS_DEFAULT,
+                          CONTINUATION_SING_TOL_DEFAULT, CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT,
+                          RESIDUAL_TOL_DEFAULT)
+
+#: what the continuation's error asks for when the path from the home pose meets a singularity
+CHOOSE_MODE_ADVICE = "choose the mode with 'mode' or 'pose_hint'"
 
 
-def home_pose(L, l, legs):
-    """Home pose (Z, 0, 0) for the mean leg length; raises if r_bar <= |L - l|."""
-    rbar = float(np.mean(legs))
-    if rbar <= abs(L - l):
-        raise ShrmError(f"home pose does not exist: mean leg length {rbar} m <= |L - l| = {abs(L - l)} m")
-    return np.array([np.sqrt(rbar**2 - (L - l) ** 2), 0.0, 0.0]), np.full(3, rbar)
-
-
-def _sigma_min(L, l, pose):
-    J = leg_jacobian(L, l, pose) * np.array([1.0, 1 / L, 1 / L])
-    return np.linalg.svd(J, compute_uv=False)[-1], np.linalg.det(J)
-
-
-def continuation(L, l, legs, *, n_steps=64, tol=1e-10, sing_tol=1e-6, max_halvings=20, where="module"):
-    """Track the home pose to ``legs`` along the straight leg-space segment.
+def home_pose(L, l, legs, where="module"):
+    """Home pose of each module: all legs at their mean length r_bar.
 
     Parameters
     ----------
-    n_steps : int       initial number of equal steps (halved locally when Newton struggles)
-    sing_tol : float    smallest singular value (lengths over L) below which the path is
-                        declared to meet a singularity; a sign change of det J also counts
+    L, l : array-like, shape (...,)   circumradii (m)
+    legs : array-like, shape (..., 3) leg lengths (m); only their mean r_bar enters
+    where : str or sequence of str    module names for the error message (one per module)
 
     Returns
     -------
-    pose : ndarray (3,)
-    info : dict with ``sigma_min`` (smallest value met along the path) and ``steps``
+    pose : ndarray, shape (..., 3)    (sqrt(r_bar**2 - (L - l)**2) [m], 0, 0)
+    legs : ndarray, shape (..., 3)    (r_bar, r_bar, r_bar) (m)
+
+    Raises
+    ------
+    ShrmError
+        Where r_bar <= |L - l| (no home pose).
     """
-    legs = np.asarray(legs, float)
-    x, r0 = home_pose(L, l, legs)
-    smin0, det0 = _sigma_min(L, l, x)
-    s, ds = 0.0, 1.0 / n_steps
-    smin_path, steps = smin0, 0
-    halvings = 0
-    while s < 1.0 - 1e-15:
-        ds = min(ds, 1.0 - s)
-        r_new = r0 + (s + ds) * (legs - r0)
-        # predictor: x + J^-1 dr
-        J = leg_jacobian(L, l, x)
-        try:
-            pred = x + np.linalg.solve(J, r_new - (r0 + s * (legs - r0)))
-        except np.linalg.LinAlgError:
-            pred = x
-        xn, res = newton_polish(np.array(L), np.array(l), r_new, pred, max_iter=12)
-        ok = res <= max(tol, 1e-12) and _pose_distance(xn, x, L) < 0.25
-        smin, det = _sigma_min(L, l, xn) if ok else (0.0, 0.0)
-        if ok and (smin < sing_tol or np.sign(det) != np.sign(det0)):
-            ok = False
-        if not ok:
-            halvings += 1
-            if halvings > max_halvings or ds < 1e-9:
-                s_here, _ = _sigma_min(L, l, x)
-                raise SingularityError(
-                    f"{where}: the path from the home pose to legs {legs.tolist()} m meets a singularity "
-                    f"at {100 * s:.4g}% of the way (smallest singular value of the leg Jacobian "
-                    f"{s_here:.2g}); choose the mode with 'mode' or 'pose_hint'",
-                    fraction=s, sigma_min=float(s_here))
-            ds *= 0.5
-            continue
-        x, s = xn, s + ds
-        smin_path = min(smin_path, smin)
-        steps += 1
-        halvings = 0
-        ds = min(2 * ds, 1.0 / n_steps)
-    return x, {"sigma_min": float(smin_path), "steps": steps}
+    legs = np.asarray(legs, dtype=float)
+    L, l, rbar = np.broadcast_arrays(np.asarray(L, dtype=float), np.asarray(l, dtype=float), legs.mean(-1))
+    gap = np.abs(L - l)
+    if np.any(rbar <= gap):
+        i = int(np.flatnonzero(rbar <= gap)[0])
+        name = where if isinstance(where, str) else list(where)[i]
+        raise ShrmError(f"{name}: home pose does not exist: mean leg length {rbar.flat[i]} m <= "
+                        f"|L - l| = {gap.flat[i]} m")
+    Z = np.sqrt(rbar**2 - (L - l) ** 2)
+    pose = np.stack([Z, np.zeros_like(Z), np.zeros_like(Z)], -1)
+    return pose, np.broadcast_to(rbar[..., None], pose.shape).copy()
 
 
-def choose_mode(modes, L, *, how="continuation", pose=None, index=None, match_tol=1e-6, where="module"):
+def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEPS_DEFAULT,
+                    tol=RESIDUAL_TOL_DEFAULT, sing_tol=CONTINUATION_SING_TOL_DEFAULT,
+                    max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT, where=None, origin="the home pose",
+                    advice=CHOOSE_MODE_ADVICE):
+    """Poses of m modules along the straight leg paths r0 + s (r1 - r0), s = 0 .. 1.
+
+    :func:`shrm.numerics.continuation.continuation` with this module type's functions: the
+    leg Jacobian as predictor, Newton on the leg equations (CONTINUATION_CORRECTOR_ITER
+    iterations) as corrector, sigma_min and det of the scaled leg Jacobian
+    (:func:`~shrm.modules.ups_ps_rps.singularity.leg_sigma_min`), the pose distance |dZ|/L
+    and wrapped angles.
+
+    Parameters
+    ----------
+    L, l : array-like, shape (m,)       circumradii (m)
+    start : array-like, shape (m, 3)    poses (Z [m], beta [rad], lambda [rad]) at the legs r0
+    r0, r1 : array-like, shape (m, 3)   leg lengths (m) at s = 0 and s = 1
+    grid, n_steps, tol, sing_tol, max_halvings, where, origin, advice
+        As in :func:`shrm.numerics.continuation.continuation`.
+
+    Returns
+    -------
+    ContinuationResult
+    """
+    L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
+    return _continuation(
+        start, r0, r1, grid=grid, n_steps=n_steps, tol=tol, sing_tol=sing_tol, max_halvings=max_halvings,
+        where=where, origin=origin, advice=advice,
+        jacobian=lambda k, x: leg_jacobian(L[k], l[k], x),
+        corrector=lambda k, legs, x: newton_polish(L[k], l[k], legs, x, max_iter=CONTINUATION_CORRECTOR_ITER),
+        regularity=lambda k, x: leg_sigma_min(L[k], l[k], x, with_det=True),
+        distance=lambda k, a, b: _pose_distance(a, b, L[k]))
+
+
+def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL_TOL_DEFAULT,
+                 sing_tol=CONTINUATION_SING_TOL_DEFAULT, max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT,
+                 where=None):
+    """Track each module's home pose to ``legs`` along the straight leg-space segment.
+
+    Parameters
+    ----------
+    L, l : array-like, shape (...,)     circumradii (m)
+    legs : array-like, shape (..., 3)   leg lengths (m) to reach
+    n_steps : int       initial number of equal steps (halved locally when Newton struggles)
+    tol : float         leg residual bound (m) of every step
+    sing_tol : float    smallest singular value (lengths over L) below which the path is
+                        declared to meet a singularity; a sign change of det J also counts
+    max_halvings : int  step halvings allowed in a row
+    where : str or sequence of str, optional
+        Module names for the error messages (one per module, or one for all; default
+        "module" for one module, "module 1", ... for a batch).
+
+    Returns
+    -------
+    pose : ndarray, shape (..., 3)
+    info : dict with ``sigma_min`` (smallest value met along the path) and ``steps``;
+           a float and an int for one module, arrays of shape (...) for a batch
+
+    Raises
+    ------
+    SingularityError
+        When the path meets a singularity (the first such module in C order), naming it.
+    """
+    L, l, legs = np.asarray(L, dtype=float), np.asarray(l, dtype=float), np.asarray(legs, dtype=float)
+    shape = np.broadcast_shapes(L.shape, l.shape, legs.shape[:-1])
+    m = int(np.prod(shape, dtype=int))
+    L, l = np.broadcast_to(L, shape).reshape(m), np.broadcast_to(l, shape).reshape(m)
+    legs = np.broadcast_to(legs, shape + (3,)).reshape(m, 3)
+    if where is None:
+        where = "module" if shape == () else [f"module {k + 1}" for k in range(m)]
+    names = [where] * m if isinstance(where, str) else list(where)
+    x0, r0 = home_pose(L, l, legs, where=names)
+    res = follow_leg_path(L, l, x0, r0, legs, n_steps=n_steps, tol=tol, sing_tol=sing_tol,
+                          max_halvings=max_halvings, where=names)
+    if shape == ():
+        return res.poses[0], {"sigma_min": float(res.sigma_min[0]), "steps": int(res.steps[0])}
+    return res.poses.reshape(shape + (3,)), {"sigma_min": res.sigma_min.reshape(shape),
+                                             "steps": res.steps.reshape(shape)}
+
+
+def choose_mode(modes, L, *, how="continuation", pose=None, index=None, match_tol=MODE_MATCH_TOL_DEFAULT,
+                where="module"):
     """Pick the working mode among ``modes`` (m, 3) sorted by Z.
 
     how = "continuation": ``pose`` is the continued pose, matched to the nearest mode.
