@@ -63,8 +63,8 @@ def test_twist_angle_enters_the_model():
     L, l = np.array([1.0, 0.9]), np.array([0.7, 0.6])
     poses = np.array([[1.0, 0.1, -0.2], [0.9, -0.1, 0.15]])
     legs = np.ones((2, 3))
-    x0 = arm_mjcf(L, l, legs, poses, twist=np.deg2rad(60.0)).xml
-    x1 = arm_mjcf(L, l, legs, poses, twist=np.deg2rad(45.0)).xml
+    x0 = arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(60.0)).xml
+    x1 = arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(45.0)).xml
     assert x0 != x1 and 'name="m2_base" quat=' in x0
 
 

@@ -10,7 +10,8 @@ import pytest
 
 from conftest import EXAMPLES
 from shrm import arm_fk, arm_statics, load_config, solve_arm
-from shrm.verify.geometry import arm_geometry
+from shrm.arm.geometry import arm_geometry
+from shrm.verify.geometry import independent_arm_geometry
 from shrm.verify.opensees_check import check_opensees
 from test_verify_arms import random_arms
 
@@ -71,9 +72,12 @@ def test_geometric_stiffness_is_a_designed_difference(paper):
 
 
 def test_geometry_matches_arm_fk(paper):
-    g = arm_geometry(paper.L, paper.l, paper.poses, np.deg2rad(60.0))
+    g = independent_arm_geometry(paper.L, paper.l, paper.poses, np.deg2rad(60.0))
     F = arm_fk(paper.poses)
-    np.testing.assert_allclose(g.platform_origin, F.platform2world[:, :3, 3], atol=1e-14)
-    np.testing.assert_allclose(g.platform_rotation, F.platform2world[:, :3, :3], atol=1e-14)
-    np.testing.assert_allclose(g.base_rotation, F.base2world[:, :3, :3], atol=1e-14)
-    np.testing.assert_allclose(np.linalg.norm(g.B - g.A, axis=-1), paper.legs, atol=1e-12)
+    np.testing.assert_allclose(g.platform2world, F.platform2world, atol=1e-14)
+    np.testing.assert_allclose(g.base2world, F.base2world, atol=1e-14)
+    np.testing.assert_allclose(g.leg_lengths, paper.legs, atol=1e-12)
+    # the same class and fields as the drawing geometry built from arm_fk
+    ref = arm_geometry(paper.L, paper.l, paper.poses, np.deg2rad(60.0))
+    for f in dataclasses.fields(ref):
+        np.testing.assert_allclose(getattr(g, f.name), getattr(ref, f.name), atol=1e-14, err_msg=f.name)

@@ -2,66 +2,52 @@
 
 Built here module by module straight from the geometry of :mod:`shrm.conventions`
 (Eqs. 2, 4, 19), with a plain loop, so the engines' models do not share shrm's arm
-kinematics (:func:`shrm.arm_fk`, a prefix product) beyond the conventions themselves.
+kinematics (:func:`shrm.arm_fk`, a prefix product) beyond the conventions themselves.  The
+result is the same :class:`~shrm.arm.geometry.ArmGeometry` that
+:func:`shrm.arm.geometry.arm_geometry` builds from arm_fk.
 """
-from dataclasses import dataclass
-
 import numpy as np
 
+from ..arm.geometry import ArmGeometry
 from ..conventions import base_points, module_twist_angle, platform_points, platform_rotation, rot_z
 
 
-@dataclass(frozen=True)
-class ArmGeometry:
-    """Frames and joint centres of an n-module arm, all in m_10 (m).
-
-    base_rotation : (n, 3, 3)      R(m_10 <- m_i0)
-    base_origin : (n, 3)           O_i (equal to o_(i-1) for i >= 2)
-    platform_rotation : (n, 3, 3)  R(m_10 <- m_i1)
-    platform_origin : (n, 3)       o_i
-    A : (n, 3, 3)                  base joints A_ij (rows j = 1..3)
-    B : (n, 3, 3)                  platform joints B_ij
-    """
-
-    base_rotation: np.ndarray
-    base_origin: np.ndarray
-    platform_rotation: np.ndarray
-    platform_origin: np.ndarray
-    A: np.ndarray
-    B: np.ndarray
-
-    @property
-    def n(self):
-        return self.A.shape[0]
+def _transform(R, p):
+    """Homogeneous transform (4, 4) of rotation R (3, 3) and translation p (3,)."""
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T
 
 
-def arm_geometry(L, l, poses, twist):
-    """Chain the modules (Eq. 19) and place every joint centre in m_10.
+def independent_arm_geometry(L, l, poses, twist_angle):
+    """Chain the modules (Eq. 19) one by one and place every joint centre in m_10.
 
     Parameters
     ----------
     L, l : array-like, shape (n,)    circumradii (m)
-    poses : array-like, shape (n, 3) (Z, beta, lambda) of each module in its own base frame
-    twist : float                    angle (rad) between consecutive modules
+    poses : array-like, shape (n, 3) (Z [m], beta [rad], lambda [rad]) of each module in its
+                                     own base frame
+    twist_angle : float              angle (rad) between consecutive modules
 
     Returns
     -------
     ArmGeometry
+        Without batch axes.
     """
     L, l, poses = (np.asarray(x, float) for x in (L, l, poses))
     n = poses.shape[0]
-    R0, O = np.zeros((n, 3, 3)), np.zeros((n, 3))
-    R1, o = np.zeros((n, 3, 3)), np.zeros((n, 3))
+    T0, T1 = np.zeros((n, 4, 4)), np.zeros((n, 4, 4))
     A, B = np.zeros((n, 3, 3)), np.zeros((n, 3, 3))
     Rb, pb = np.eye(3), np.zeros(3)
     for k in range(n):
         if k > 0:
-            Rb = R1[k - 1] @ rot_z(module_twist_angle(k + 1, twist))
-            pb = o[k - 1]
+            Rb = T1[k - 1, :3, :3] @ rot_z(module_twist_angle(k + 1, twist_angle))
+            pb = T1[k - 1, :3, 3]
         Z, beta, lam = poses[k]
-        R0[k], O[k] = Rb, pb
-        R1[k] = Rb @ platform_rotation(beta, lam)
-        o[k] = pb + Rb @ np.array([0.0, 0.0, Z])
+        R1 = Rb @ platform_rotation(beta, lam)
+        o = pb + Rb @ np.array([0.0, 0.0, Z])
+        T0[k], T1[k] = _transform(Rb, pb), _transform(R1, o)
         A[k] = pb + base_points(L[k]) @ Rb.T
-        B[k] = o[k] + platform_points(l[k]) @ R1[k].T
-    return ArmGeometry(base_rotation=R0, base_origin=O, platform_rotation=R1, platform_origin=o, A=A, B=B)
+        B[k] = o + platform_points(l[k]) @ R1.T
+    return ArmGeometry(base_joints=A, platform_joints=B, base_centers=T0[:, :3, 3].copy(),
+                       platform_centers=T1[:, :3, 3].copy(), base2world=T0, platform2world=T1)

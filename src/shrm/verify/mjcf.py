@@ -7,7 +7,7 @@ Body tree of module i (frames in :mod:`shrm.conventions`; every body's frame bel
 in its parent's frame)::
 
     m{i}_base          m_i0; for i = 1 the world origin, for i >= 2 a child of
-                       m{i-1}_platform rotated Rz(twist (-1)**i) -- no joint: the rigid,
+                       m{i-1}_platform rotated Rz(twist_angle (-1)**i) -- no joint: the rigid,
                        twisted connection between modules (Eq. 19)
       m{i}_leg{j}      at A_ij, j = 1, 3: U joint = hinges m{i}_u{j}a about t_j = z x a_j
                        then m{i}_u{j}b about a_j (a_j = A_ij / |A_ij|, the radial axis)
@@ -128,7 +128,7 @@ def _triangle(P, rad, rgba):
     return out
 
 
-def arm_mjcf(L, l, legs, poses, twist=np.deg2rad(TWIST_DEG_DEFAULT), title="shrm arm"):
+def arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), title="shrm arm"):
     """Generate the MJCF model of the arm.
 
     Parameters
@@ -136,7 +136,7 @@ def arm_mjcf(L, l, legs, poses, twist=np.deg2rad(TWIST_DEG_DEFAULT), title="shrm
     L, l : array-like, shape (n,)      circumradii (m)
     legs : array-like, shape (n, 3)    locked leg lengths r_ij (m)
     poses : array-like, shape (n, 3)   working poses (Z, beta, lambda) for the keyframe
-    twist : float                      angle (rad) between consecutive modules (Eq. 19)
+    twist_angle : float                angle (rad) between consecutive modules (Eq. 19)
 
     Returns
     -------
@@ -168,7 +168,7 @@ def arm_mjcf(L, l, legs, poses, twist=np.deg2rad(TWIST_DEG_DEFAULT), title="shrm
         if k == 0:
             lines.append(f'{ind}<body name="m{i}_base">')
         else:
-            a = module_twist_angle(i, twist)
+            a = module_twist_angle(i, twist_angle)
             lines.append(f'{ind}<body name="m{i}_base" quat="{_v([np.cos(a / 2), 0, 0, np.sin(a / 2)])}">')
         b = ind + "  "
         lines += [b + g for g in _triangle(A, rad, "0.3 0.3 0.3 1")]
@@ -236,5 +236,5 @@ def arm_mjcf(L, l, legs, poses, twist=np.deg2rad(TWIST_DEG_DEFAULT), title="shrm
 def solution_mjcf(sol):
     """:func:`arm_mjcf` for an :class:`~shrm.solve.ArmSolution` (its working poses as keyframe)."""
     cfg = sol.config
-    return arm_mjcf(sol.L, sol.l, sol.legs, sol.poses, twist=np.deg2rad(cfg.twist_deg),
+    return arm_mjcf(sol.L, sol.l, sol.legs, sol.poses, twist_angle=np.deg2rad(cfg.twist_deg),
                     title=cfg.title or "shrm arm")

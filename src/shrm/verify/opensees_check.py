@@ -39,7 +39,7 @@ import numpy as np
 
 from ..errors import ShrmError
 from ._engines import import_opensees
-from .geometry import arm_geometry
+from .geometry import independent_arm_geometry
 
 
 @dataclass(frozen=True)
@@ -153,24 +153,24 @@ def build_model(ops, geom, materials, transformation="Linear"):
         return t
 
     legs, ps = np.zeros((n, 3), int), np.zeros(n, int)
-    base_master = node(geom.base_origin[0])
+    base_master = node(geom.base_centers[0])
     ops.fix(base_master, 1, 1, 1, 1, 1, 1)
     for k in range(n):
         mat = materials[k]
         E, S, I, G = mat["E"], mat["S"], mat["EI"] / mat["E"], mat["G"]
-        X = geom.base_rotation[k][:, 0]
-        A_nodes = [node(p) for p in geom.A[k]]
+        X = geom.base2world[k, :3, 0]
+        A_nodes = [node(p) for p in geom.base_joints[k]]
         for a in A_nodes:
             if k == 0:
                 ops.fix(a, 1, 1, 1, 1, 1, 1)
             else:
                 ops.rigidLink("beam", base_master, a)
-        plat = node(geom.platform_origin[k])
-        B_nodes = [node(p) for p in geom.B[k]]
+        plat = node(geom.platform_centers[k])
+        B_nodes = [node(p) for p in geom.platform_joints[k]]
         for b in B_nodes:
             ops.rigidLink("beam", plat, b)
         for j in range(3):
-            d = geom.B[k, j] - geom.A[k, j]
+            d = geom.platform_joints[k, j] - geom.base_joints[k, j]
             t = new("transf")
             if j == 1:
                 # RPS: local z = X_i; R joint releases Mz at A_i2, S releases My and Mz at B_i2
@@ -189,8 +189,8 @@ def build_model(ops, geom, materials, transformation="Linear"):
         ops.element("elasticBeamColumn", e, base_master, plat, 0.0, E, G, 0.0, I, I, t,
                     "-releasez", 2, "-releasey", 2)
         base_master = plat
-    return _FEModel(end_node=base_master, legs=legs, ps=ps, X=geom.base_rotation[:, :, 0],
-                    Y=geom.base_rotation[:, :, 1], n_nodes=counter["node"], n_elements=counter["ele"])
+    return _FEModel(end_node=base_master, legs=legs, ps=ps, X=geom.base2world[:, :3, 0],
+                    Y=geom.base2world[:, :3, 1], n_nodes=counter["node"], n_elements=counter["ele"])
 
 
 def _solve(ops, node, wrench, nonlinear=False, tol=1e-14, max_iter=50):
@@ -247,7 +247,7 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
     ops = import_opensees()
     nonlinear = transformation != "Linear"
     cfg = sol.config
-    geom = arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(cfg.twist_deg))
+    geom = independent_arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(cfg.twist_deg))
     try:
         if quiet:
             ops.logFile("/dev/null", "-noEcho")

@@ -5,7 +5,8 @@ import nothing optional.  The drawing modules import matplotlib or plotly inside
 functions, so ``import shrm`` and ``import shrm.viz`` never load them; a missing package
 raises :class:`~shrm.errors.MissingExtraError` naming the ``plot`` extra.
 
-- :func:`.geometry.arm_geometry` -- joint centres of every module in the base frame m_10
+- :func:`shrm.arm.geometry.arm_geometry` -- joint centres of every module in the base frame m_10
+- :func:`.geometry.module_geometry` -- the same for single modules in their own base frames
 - :func:`.path.working_path` -- module poses along a leg-length path from the home pose
 - :func:`.ellipsoid.deflection_ellipsoid` -- the translational compliance ellipsoid at o_n
 - :func:`.arm_figure.plot_arm`, :func:`.arm_figure.plot_modes` -- 3D pictures (matplotlib)
@@ -16,7 +17,8 @@ raises :class:`~shrm.errors.MissingExtraError` naming the ``plot`` extra.
 Frames and units: :mod:`shrm.conventions` (SI; axes are labelled in m).
 """
 from .ellipsoid import DeflectionEllipsoid, deflection_ellipsoid
-from .geometry import ArmGeometry, arm_geometry, module_geometry
+from ..arm.geometry import ArmGeometry, arm_geometry
+from .geometry import module_geometry
 from .path import LegPath, working_path
 
 __all__ = ["ArmGeometry", "DeflectionEllipsoid", "LegPath", "arm_geometry", "deflection_ellipsoid",

@@ -8,7 +8,8 @@ import numpy as np
 from ..errors import ShrmError
 from ._deps import new_figure
 from .ellipsoid import deflection_ellipsoid, nice_scale
-from .geometry import LEG_TYPES, arm_geometry, module_geometry
+from ..arm.geometry import arm_geometry
+from .geometry import LEG_TYPES, module_geometry
 from .style import (AXIS_COLORS, BASE_COLOR, ELLIPSOID_COLOR, END_COLOR, LEG_STYLE, LOAD_COLOR,
                     PLATFORM_COLOR)
 
@@ -22,7 +23,7 @@ def _draw_geometry(ax, g, *, frames=False, label_frames=True, lw=1.6):
     """Draw an ArmGeometry with n modules (no batch axes) into a 3D axes."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    n = g.base_joints.shape[0]
+    n = g.n
     for k in range(n):
         A, B = g.base_joints[k], g.platform_joints[k]
         for tri, color in ((A, BASE_COLOR), (B, PLATFORM_COLOR)):
@@ -220,8 +221,7 @@ def plot_modes(sol, module, *, cols=4, cell=(3.0, 3.4), frames=False, elev=18.0,
     pts = g.points.reshape(-1, 3)
     for k in range(m):
         ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
-        gk = type(g)(*(getattr(g, f)[k] for f in g.__dataclass_fields__))
-        _draw_geometry(ax, gk, frames=frames, lw=1.2)
+        _draw_geometry(ax, g[k], frames=frames, lw=1.2)
         _equal_axes(ax, pts, fontsize=7, nticks=4)
         ax.view_init(elev=elev, azim=azim)
         Z, b, lam = modes[k]

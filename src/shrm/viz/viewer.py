@@ -17,7 +17,8 @@ import numpy as np
 
 from ..errors import ShrmError
 from ._deps import require
-from .geometry import LEG_TYPES, arm_geometry
+from ..arm.geometry import arm_geometry
+from .geometry import LEG_TYPES
 from .path import working_path
 from .style import BASE_COLOR, END_COLOR, LEG_STYLE, PLATFORM_COLOR
 
@@ -102,7 +103,7 @@ def frame_traces(g, legs, poses):
 
     g : ArmGeometry with n modules; legs (n, 3) m; poses (n, 3).
     """
-    n = g.base_joints.shape[0]
+    n = g.n
     traces = []
     for name, tri, color in (("base triangles", g.base_joints, BASE_COLOR),
                              ("platform triangles", g.platform_joints, PLATFORM_COLOR)):
@@ -155,7 +156,7 @@ def viewer_figure(sol, *, steps=40, progress=None):
     """
     go = require("plotly.graph_objects")
     cfg = sol.config
-    twist = np.deg2rad(cfg.twist_deg)
+    twist_angle = np.deg2rad(cfg.twist_deg)
     if isinstance(steps, bool) or int(steps) != steps or steps < 0:
         raise ShrmError(f"--steps must be a non-negative integer, got {steps!r}")
     if steps:
@@ -165,12 +166,9 @@ def viewer_figure(sol, *, steps=40, progress=None):
         s, legs, poses = path.s, path.legs, path.poses
     else:
         s, legs, poses = np.ones(1), sol.legs[None], sol.poses[None]
-    g = arm_geometry(sol.L, sol.l, poses, twist)  # batch over path frames
+    g = arm_geometry(sol.L, sol.l, poses, twist_angle)  # batch over path frames
     F = len(s)
-    frames = []
-    for f in range(F):
-        gf = type(g)(*(getattr(g, name)[f] for name in g.__dataclass_fields__))
-        frames.append(frame_traces(gf, legs[f], poses[f]))
+    frames = [frame_traces(g[f], legs[f], poses[f]) for f in range(F)]
     pts = g.points.reshape(-1, 3)
     lo, hi = pts.min(0), pts.max(0)
     pad = 0.05 * float((hi - lo).max())
