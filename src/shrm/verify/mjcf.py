@@ -128,6 +128,37 @@ def _triangle(P, rad, rgba):
     return out
 
 
+def _leg_body(i, j, A, r, rad, b, u, r2, joints, key, leg_joints, eq):
+    """The MJCF lines of leg j (0-based) of module i (1-based) at base joint A, locked at length
+    r (m): its U (legs 1, 3) or R (leg 2) joint, the prismatic rod and its tip site; appends
+    its joints, keyframe values, locked joint and equality constraints to the lists given."""
+    lines = [f'{b}<body name="m{i}_leg{j + 1}" pos="{_v(A)}">']
+    if j == 1:
+        lines.append(f'{b}  <joint name="m{i}_r2" type="hinge" axis="1 0 0"/>')
+        joints.append((f"m{i}_r2", "hinge"))
+        key.append(r2)
+    else:
+        kk = 0 if j == 0 else 1
+        axes = u_joint_axes()
+        for s, q in (("a", 0), ("b", 1)):
+            lines.append(f'{b}  <joint name="m{i}_u{j + 1}{s}" type="hinge" axis="{_v(axes[kk, q])}"/>')
+            joints.append((f"m{i}_u{j + 1}{s}", "hinge"))
+            key.append(u[kk, q])
+    lines.append(f'{b}  {_leg_geoms(r, rad)}')
+    lines.append(f'{b}  <body name="m{i}_rod{j + 1}">')
+    lines.append(f'{b}    <joint name="m{i}_p{j + 1}" type="slide" axis="0 0 1"/>')
+    joints.append((f"m{i}_p{j + 1}", "slide"))
+    leg_joints.append(f"m{i}_p{j + 1}")
+    key.append(r)
+    lines.append(f'{b}    {_rod_geoms(r, rad)}')
+    lines.append(f'{b}    <site name="m{i}_tip{j + 1}" size="{_f(1.5 * rad)}"/>')
+    lines.append(f'{b}  </body>')
+    lines.append(f'{b}</body>')
+    eq.append(f'    <connect name="m{i}_s{j + 1}" site1="m{i}_tip{j + 1}" site2="m{i}_b{j + 1}"/>')
+    eq.append(f'    <joint name="m{i}_lock{j + 1}" joint1="m{i}_p{j + 1}" polycoef="{_f(r)} 0 0 0 0"/>')
+    return lines
+
+
 def arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), title="shrm arm"):
     """Generate the MJCF model of the arm.
 
@@ -164,7 +195,6 @@ def arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), title
         rad = 0.02 * Lk
         A, Bp = base_points(Lk), platform_points(lk)  # m_i0 and m_i1
         u, r2, _ = leg_angles(Lk, lk, poses[k])
-        axes = u_joint_axes()
         if k == 0:
             lines.append(f'{ind}<body name="m{i}_base">')
         else:
@@ -173,30 +203,7 @@ def arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), title
         b = ind + "  "
         lines += [b + g for g in _triangle(A, rad, "0.3 0.3 0.3 1")]
         for j in range(3):
-            r = legs[k, j]
-            lines.append(f'{b}<body name="m{i}_leg{j + 1}" pos="{_v(A[j])}">')
-            if j == 1:
-                lines.append(f'{b}  <joint name="m{i}_r2" type="hinge" axis="1 0 0"/>')
-                joints.append((f"m{i}_r2", "hinge"))
-                key.append(r2)
-            else:
-                kk = 0 if j == 0 else 1
-                for s, q in (("a", 0), ("b", 1)):
-                    lines.append(f'{b}  <joint name="m{i}_u{j + 1}{s}" type="hinge" axis="{_v(axes[kk, q])}"/>')
-                    joints.append((f"m{i}_u{j + 1}{s}", "hinge"))
-                    key.append(u[kk, q])
-            lines.append(f'{b}  {_leg_geoms(r, rad)}')
-            lines.append(f'{b}  <body name="m{i}_rod{j + 1}">')
-            lines.append(f'{b}    <joint name="m{i}_p{j + 1}" type="slide" axis="0 0 1"/>')
-            joints.append((f"m{i}_p{j + 1}", "slide"))
-            leg_joints.append(f"m{i}_p{j + 1}")
-            key.append(r)
-            lines.append(f'{b}    {_rod_geoms(r, rad)}')
-            lines.append(f'{b}    <site name="m{i}_tip{j + 1}" size="{_f(1.5 * rad)}"/>')
-            lines.append(f'{b}  </body>')
-            lines.append(f'{b}</body>')
-            eq.append(f'    <connect name="m{i}_s{j + 1}" site1="m{i}_tip{j + 1}" site2="m{i}_b{j + 1}"/>')
-            eq.append(f'    <joint name="m{i}_lock{j + 1}" joint1="m{i}_p{j + 1}" polycoef="{_f(r)} 0 0 0 0"/>')
+            lines += _leg_body(i, j, A[j], legs[k, j], rad, b, u, r2, joints, key, leg_joints, eq)
         Z = poses[k, 0]
         zvis = float(np.mean(legs[k]))  # ~ the home Z, for the picture only
         lines += [
@@ -221,14 +228,8 @@ def arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), title
         ind = p
     for b, p in reversed(close):
         lines += [f"{b}  </body>", f"{b}</body>", f"{b[:-2]}</body>"]
-    lines.append('  </worldbody>')
-    lines.append('  <equality>')
-    lines += eq
-    lines.append('  </equality>')
-    lines.append('  <keyframe>')
-    lines.append(f'    <key name="shrm" qpos="{_v(key)}"/>')
-    lines.append('  </keyframe>')
-    lines.append('</mujoco>')
+    lines += ['  </worldbody>', '  <equality>', *eq, '  </equality>', '  <keyframe>',
+              f'    <key name="shrm" qpos="{_v(key)}"/>', '  </keyframe>', '</mujoco>']
     return ArmMjcf(xml="\n".join(lines) + "\n", joints=tuple(joints), keyframe=np.array(key),
                    leg_joints=tuple(leg_joints))
 

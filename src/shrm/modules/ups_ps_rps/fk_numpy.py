@@ -1,5 +1,20 @@
-"""All assembly modes of modules, numpy engine: companion roots, candidates, Newton polish,
-and the careful path for degenerate data (see :mod:`.fk_all` for the method)."""
+"""All assembly modes of modules, numpy engine: the reference oracle (docs/architecture.md).
+
+The same mathematics as the compiled engine, with the same thresholds (the shared functions
+of candidates.py, polish.py, polynomial.py, pose.py and shrm.tolerances), and simpler
+control flow by design, so that it checks the kernels' shortcuts instead of repeating them:
+
+- roots: companion-matrix eigenvalues (polynomial.py), not the Aberth lanes;
+- polish set: every near-real root and, of each loose conjugate pair, the root with
+  Re Z Im Z >= 0 and its mirror, each polished on its own (the kernels polish one root of
+  each +/- pair and of each conjugate pair and mirror or copy the result);
+- Newton (polish.newton_polish): stops at ``max_iter`` or a step below ``step_tol`` only;
+- careful path: when a near-real root did not polish, two slots hold the same mode (closer
+  than DUPLICATE_FACTOR * dedupe_tol), or any two tried roots lie within CLOSE_ROOTS (the
+  kernels exempt two near-real roots that both polished); it then polishes every candidate of
+  every tried root (the kernels: of the suspect roots only) and gives each distinct mode the
+  free root slot nearest its Z, greedily (as the kernels).
+"""
 import numpy as np
 
 from ...tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR
