@@ -8,6 +8,7 @@ import json
 import sys
 
 from .errors import MissingExtraError, ShrmError
+from .tolerances import RESIDUAL_TOL_DEFAULT
 
 #: modules that add sub-commands; each has ``add_subcommands(subparsers)`` and imports its
 #: heavy dependencies lazily, inside the handlers
@@ -43,7 +44,7 @@ def build_parser():
     s = sub.add_parser("solve", help="solve every module and the arm; print tables or --json")
     s.add_argument("config", help="TOML config file")
     s.add_argument("--json", action="store_true", help="print one JSON document")
-    s.add_argument("--tol", type=float, default=1e-10, help="leg residual bound for modes (m)")
+    s.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
     s.set_defaults(func=_cmd_solve)
     for name in PLUGINS:
         try:

@@ -147,3 +147,27 @@ COND_MAX_DEFAULT = 1e10
 NEAR_SINGULAR_SIGMA = 1e-6
 #: 1 (|Im Z| / max(1, |Z|/m)).  The tables print roots with |Im Z| below this as real.
 DISPLAY_REAL_TOL = 1e-9
+
+# --------------------------------------------------------------------------- verification (shrm verify)
+#: m and rad.  MuJoCo's platform positions and rotations, and its loop-closure residual, may
+#: differ from shrm's by this much (both solve the same equations to ~1e-13).
+POSE_TOL_DEFAULT = 1e-9
+#: 1 (relative).  End and module twists, MuJoCo against shrm (finite differences of its poses).
+TWIST_TOL_DEFAULT = 1e-7
+#: 1 (relative).  OpenSees stiffness, deformation and leg/constraint forces against shrm (a
+#: frame model with stiff rigid links: its rigid parts are not exactly rigid).
+STIFFNESS_TOL_DEFAULT = 1e-4
+DEFORMATION_TOL_DEFAULT = 1e-4
+FORCE_TOL_DEFAULT = 1e-4
+#: m or rad per degree of freedom.  MuJoCo starts from shrm's pose perturbed by this, so that
+#: its own solver has to find the closed-loop pose.
+PERTURBATION_DEFAULT = 1e-3
+#: m.  MuJoCo's settle stops when the loop-closure residual is below this.
+CLOSURE_TOL_DEFAULT = 1e-13
+#: 1.  Iterations of MuJoCo's settle.
+SETTLE_MAX_ITER_DEFAULT = 50
+#: 1 (relative).  OpenSees' Newton convergence test (norm of the displacement increment).
+OPENSEES_TOL = 1e-14
+#: 1.  OpenSees' Newton iteration cap.
+OPENSEES_MAX_ITER = 50
+

@@ -8,6 +8,7 @@ import argparse
 import json
 import sys
 
+from ..tolerances import PERTURBATION_DEFAULT
 from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT, STIFFNESS_TOL_DEFAULT,
                      TWIST_TOL_DEFAULT)
 
@@ -77,7 +78,7 @@ def add_subcommands(subparsers):
                    help=f"bound on the relative error of C W (default {DEFORMATION_TOL_DEFAULT:g})")
     v.add_argument("--force-tol", type=_positive, default=FORCE_TOL_DEFAULT,
                    help=f"bound on relative leg/constraint force errors (default {FORCE_TOL_DEFAULT:g})")
-    v.add_argument("--perturbation", type=_positive, default=1e-3,
+    v.add_argument("--perturbation", type=_positive, default=PERTURBATION_DEFAULT,
                    help="MuJoCo seed perturbation per dof, m or rad (default 1e-3)")
     v.add_argument("--seed", type=int, default=0, help="random seed of that perturbation (default 0)")
     v.set_defaults(func=_cmd_verify)

@@ -22,13 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ShrmError
+from ..tolerances import CLOSURE_TOL_DEFAULT, PERTURBATION_DEFAULT, SETTLE_MAX_ITER_DEFAULT
 from ._engines import import_mujoco
 from .mjcf import solution_mjcf
 
-#: defaults of the settle (keyword arguments everywhere below)
-PERTURBATION_DEFAULT = 1e-3
-CLOSURE_TOL_DEFAULT = 1e-13
-MAX_ITER_DEFAULT = 50
+#: defaults of the settle (keyword arguments everywhere below): shrm.tolerances
+MAX_ITER_DEFAULT = SETTLE_MAX_ITER_DEFAULT
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ShrmError
+from ..tolerances import OPENSEES_MAX_ITER, OPENSEES_TOL
 from ._engines import import_opensees
 from .geometry import independent_arm_geometry
 
@@ -193,7 +194,7 @@ def build_model(ops, geom, materials, transformation="Linear"):
                     Y=geom.base2world[:, :3, 1], n_nodes=counter["node"], n_elements=counter["ele"])
 
 
-def _solve(ops, node, wrench, nonlinear=False, tol=1e-14, max_iter=50):
+def _solve(ops, node, wrench, nonlinear=False, tol=OPENSEES_TOL, max_iter=OPENSEES_MAX_ITER):
     """One static load case: ``wrench`` (6,) at ``node``; returns nodeDisp (6,).
 
     Linear: one step of the Linear algorithm.  nonlinear: Newton to a displacement increment

@@ -4,12 +4,9 @@ JSON keys are a public interface: later versions add keys, never rename them.
 """
 from dataclasses import dataclass
 
-#: default bounds (m or rad; relative errors are dimensionless)
-POSE_TOL_DEFAULT = 1e-9
-TWIST_TOL_DEFAULT = 1e-7
-STIFFNESS_TOL_DEFAULT = 1e-4
-DEFORMATION_TOL_DEFAULT = 1e-4
-FORCE_TOL_DEFAULT = 1e-4
+#: default bounds (m or rad; relative errors are dimensionless): shrm.tolerances
+from ..tolerances import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT,  # noqa: F401
+                          STIFFNESS_TOL_DEFAULT, TWIST_TOL_DEFAULT)
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,7 @@
 """``verify_arm``: solve an arm with shrm and check it with MuJoCo and OpenSees."""
 from ..io.config import ArmConfig
 from ..errors import ShrmError
+from ..tolerances import PERTURBATION_DEFAULT
 from ..arm.solve import ArmSolution, solve_arm
 from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT, STIFFNESS_TOL_DEFAULT,
                      TWIST_TOL_DEFAULT, Bounds, VerifyReport)
@@ -10,7 +11,7 @@ ENGINES = ("mujoco", "opensees")
 
 def verify_arm(arm, *, pose_tol=POSE_TOL_DEFAULT, twist_tol=TWIST_TOL_DEFAULT,
                stiffness_tol=STIFFNESS_TOL_DEFAULT, deformation_tol=DEFORMATION_TOL_DEFAULT,
-               force_tol=FORCE_TOL_DEFAULT, engines=ENGINES, perturbation=1e-3, seed=0,
+               force_tol=FORCE_TOL_DEFAULT, engines=ENGINES, perturbation=PERTURBATION_DEFAULT, seed=0,
                progress=None):
     """Check an arm's kinematics (MuJoCo) and stiffness (OpenSees) against shrm.
 

@@ -6,6 +6,7 @@ matplotlib and plotly are imported inside the handlers only; a missing one raise
 from pathlib import Path
 
 from ..errors import ShrmError
+from ..tolerances import RESIDUAL_TOL_DEFAULT
 
 IMAGE_SUFFIXES = (".png", ".pdf", ".svg")
 
@@ -23,7 +24,7 @@ def add_subcommands(subparsers):
                    help="add the translational deflection ellipsoid at o_n under the config's load")
     p.add_argument("--frames", action="store_true", help="draw the module frames m_i0 (and m_n1)")
     p.add_argument("--dpi", type=float, default=100.0, help="resolution of raster images (default 100)")
-    p.add_argument("--tol", type=float, default=1e-10, help="leg residual bound for modes (m)")
+    p.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
     p.set_defaults(func=cmd_plot)
 
     v = subparsers.add_parser("view", help="offline interactive 3D viewer: one self-contained HTML file")
@@ -34,7 +35,7 @@ def add_subcommands(subparsers):
                         "0: no slider)")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
-    v.add_argument("--tol", type=float, default=1e-10, help="leg residual bound for modes (m)")
+    v.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
     v.set_defaults(func=cmd_view)
 
 
