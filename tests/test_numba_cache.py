@@ -1,0 +1,67 @@
+"""The numba cache guard (shrm/_numba_cache.py): stale kernel caches are deleted when any source a
+kernel may depend on changes, and kept otherwise."""
+import pathlib
+
+from shrm import _numba_cache
+
+
+def _tree(tmp_path):
+    pkg = tmp_path / "pkg"
+    (pkg / "__pycache__").mkdir(parents=True)
+    (pkg / "sub" / "__pycache__").mkdir(parents=True)
+    (pkg / "viz").mkdir()
+    (pkg / "a.py").write_text("x = 1\n")
+    (pkg / "sub" / "b.py").write_text("y = 2\n")
+    (pkg / "viz" / "plot.py").write_text("z = 3\n")
+    return pkg
+
+
+def _cache_files(pkg):
+    return sorted(p.name for p in pkg.rglob("*.nb[ic]"))
+
+
+def _guard(monkeypatch, pkg):
+    monkeypatch.setattr(_numba_cache, "PACKAGE", pkg)
+    monkeypatch.setattr(_numba_cache, "_done", False)
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    _numba_cache.guard()
+
+
+def _touch_cache(pkg):
+    (pkg / "sub" / "__pycache__" / "b.k-1.py311.nbi").write_text("index")
+    (pkg / "sub" / "__pycache__" / "b.k-1.py311.1.nbc").write_text("code")
+
+
+def test_guard_deletes_caches_only_when_a_kernel_source_changed(tmp_path, monkeypatch):
+    pkg = _tree(tmp_path)
+    _touch_cache(pkg)
+    _guard(monkeypatch, pkg)  # no stamp yet: caches of unknown provenance are dropped
+    assert _cache_files(pkg) == []
+    stamp = pkg / "__pycache__" / "numba-sources.sha256"
+    assert stamp.read_text().strip() == _numba_cache.sources_digest()
+    _touch_cache(pkg)
+    _guard(monkeypatch, pkg)  # nothing changed: the caches stay
+    assert len(_cache_files(pkg)) == 2
+    (pkg / "viz" / "plot.py").write_text("z = 4\n")  # not a kernel source: the caches stay
+    _guard(monkeypatch, pkg)
+    assert len(_cache_files(pkg)) == 2
+    (pkg / "a.py").write_text("x = 2\n")  # another file than the kernel's own: dropped
+    _guard(monkeypatch, pkg)
+    assert _cache_files(pkg) == []
+
+
+def test_guard_runs_once_per_process(tmp_path, monkeypatch):
+    pkg = _tree(tmp_path)
+    _guard(monkeypatch, pkg)
+    _touch_cache(pkg)
+    (pkg / "a.py").write_text("x = 5\n")
+    _numba_cache.guard()  # already done in this process
+    assert len(_cache_files(pkg)) == 2
+
+
+def test_kernel_sources_are_the_packages_own():
+    names = {str(p.relative_to(_numba_cache.PACKAGE)) for p in _numba_cache.kernel_sources()}
+    assert "tolerances.py" in names and "modules/ups_ps_rps/ik.py" in names
+    assert "modules/ups_ps_rps/_kernels/modes.py" in names
+    assert not any(n.startswith(("viz/", "verify/", "io/")) for n in names)
+    assert all(pathlib.Path(_numba_cache.PACKAGE, n).is_file() for n in names)
