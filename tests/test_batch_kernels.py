@@ -127,43 +127,56 @@ def test_kernel_sigma_min_matches_svd(rng):
     np.testing.assert_allclose(got, ref, rtol=1e-6, atol=1e-15 * np.abs(J).max())
 
 
-def test_kernel_jacobians_and_cond_equal_numpy(rng, monkeypatch):
+def test_kernel_jacobians_and_cond_equal_numpy(rng):
     from shrm.modules.ups_ps_rps import jacobian
     from shrm.numerics import linalg
 
     L, l, p = random_modules(rng, 400, 60, 60, (0.3, 1.8))
-    Jk = jacobian.module_jacobian(L, l, p)
-    ck = linalg.jacobian_condition(Jk)
-    monkeypatch.setattr(jacobian, "kernels", lambda *a, **k: None)
-    monkeypatch.setattr(linalg, "kernels", lambda *a, **k: None)
-    Jn = jacobian.module_jacobian(L, l, p)
-    cn = linalg.jacobian_condition(Jn)
+    Jk = jacobian.module_jacobian(L, l, p, engine="numba")
+    ck = linalg.jacobian_condition(Jk, engine="numba")
+    Jn = jacobian.module_jacobian(L, l, p, engine="numpy")
+    cn = linalg.jacobian_condition(Jn, engine="numpy")
     np.testing.assert_allclose(Jk, Jn, rtol=0, atol=1e-13)
     np.testing.assert_allclose(ck, cn, rtol=1e-9)
+    with shrm.use_engine("numpy"):  # the context default reaches the dispatchers
+        np.testing.assert_array_equal(jacobian.module_jacobian(L, l, p), Jn)
+        np.testing.assert_array_equal(linalg.jacobian_condition(Jn), cn)
 
 
-def test_kernel_arm_frames_equal_numpy(rng, monkeypatch):
+def test_kernel_arm_frames_equal_numpy(rng):
     from shrm.arm import fk as arm
 
     _, _, p = random_modules(rng, 2 * 300, 40, 40, (0.5, 1.5))
     p = p.reshape(2, 300, 3)
-    fk = arm.arm_fk(p)
-    monkeypatch.setattr(arm, "kernels", lambda *a, **k: None)
-    fn = arm.arm_fk(p)
+    fk = arm.arm_fk(p, engine="numba")
+    fn = arm.arm_fk(p, engine="numpy")
+    assert (fk.engine, fn.engine) == ("numba", "numpy")
     np.testing.assert_allclose(fk.platform2world, fn.platform2world, rtol=0, atol=1e-11)
     np.testing.assert_allclose(fk.base2world, fn.base2world, rtol=0, atol=1e-11)
+    with shrm.use_engine("numpy"):
+        np.testing.assert_array_equal(arm.arm_fk(p).platform2world, fn.platform2world)
 
 
 def test_engine_switch(monkeypatch):
     assert _engine.kernels("numpy") is None
     assert _engine.kernels("auto") is _kernels
+    assert _engine.resolve() == _engine.resolve("auto") == _engine.resolve("numba") == "numba"
     with pytest.raises(ShrmError, match="engine"):
         _engine.kernels("fortran")
     with pytest.raises(ShrmError, match="engine"):
         module_fk_all(1.0, 0.8, [1.2, 1.2, 1.2], engine="fortran")
+    with shrm.use_engine("numpy"):
+        assert _engine.resolve() == "numpy" and _engine.kernels(None) is None
+        assert _engine.resolve("numba") == "numba"  # an explicit engine wins
+        assert shrm.module_fk_all(1.0, 0.8, [1.2, 1.2, 1.2]).engine == "numpy"
     monkeypatch.setattr(_engine, "numba_available", lambda: False)
-    assert _engine.kernels("auto") is None
+    assert _engine.kernels("auto") is None and _engine.resolve() == "numpy"
     with pytest.raises(MissingExtraError, match=r"shrm\[fast\]"):
         _engine.kernels("numba")
+    with pytest.raises(MissingExtraError, match=r"shrm\[fast\]"):
+        with shrm.use_engine("numba"):
+            pass
     # the public entry points still work on the numpy path
-    assert shrm.module_fk_all(1.0, 0.8, [1.2, 1.2, 1.2]).valid.any()
+    res = shrm.module_fk_all(1.0, 0.8, [1.2, 1.2, 1.2])
+    assert res.valid.any() and res.engine == "numpy"
+    assert shrm.arm_fk([[1.0, 0.1, 0.2]]).engine == "numpy"

@@ -1,22 +1,109 @@
 """Argument checks shared by the public functions: one place that validates and converts
-(spatialmath's argcheck habit), so every entry point checks its input the same way."""
+(spatialmath's argcheck habit), so every entry point checks its input the same way.
+
+Every check raises :class:`~shrm.errors.ShrmError` with one line naming the function (``where``),
+the argument and what is wrong.
+"""
+import math
+
 import numpy as np
 
 from .errors import ShrmError
 
 
+def _shape_text(tail):
+    return "(" + ", ".join(["..."] + [str(t) for t in tail]) + ")"
+
+
+def as_array(x, name, where, *, tail=(), finite=True, positive=False):
+    """``x`` as a float ndarray of shape (..., *tail), checked.
+
+    Parameters
+    ----------
+    x : array-like
+    name, where : str          the argument's name and the function, for messages
+    tail : tuple of int        required trailing shape
+    finite, positive : bool    require every entry finite / > 0
+
+    Returns
+    -------
+    ndarray, float64
+    """
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ShrmError(f"{where}: {name} must be an array of numbers") from None
+    if tail and (a.ndim < len(tail) or a.shape[a.ndim - len(tail):] != tail):
+        raise ShrmError(f"{where}: {name} must have shape {_shape_text(tail)}, got {a.shape}")
+    # (cheap on the small arrays of one call: a number by math, an array by two reductions; the
+    # sum is finite unless an entry is not, or it overflows: then look entry by entry)
+    if a.ndim == 0:
+        v = float(a)
+        bad_finite, bad_positive = not math.isfinite(v), not v > 0
+    else:
+        bad_finite = finite and not math.isfinite(a.sum()) and not np.isfinite(a).all()
+        bad_positive = positive and a.size and not a.min() > 0
+    if finite and bad_finite:
+        raise ShrmError(f"{where}: {name} must be finite")
+    if positive and bad_positive:
+        raise ShrmError(f"{where}: {name} must be positive")
+    return a
+
+
+def as_arm_array(x, name, where, width, *, finite=True, positive=False):
+    """``x`` as a float array of shape (..., n, width), n >= 1 modules, checked as :func:`as_array`."""
+    a = as_array(x, name, where, tail=(width,), finite=finite, positive=positive)
+    if a.ndim < 2:
+        raise ShrmError(f"{where}: {name} must have shape (..., n, {width}), got {a.shape}")
+    if a.shape[-2] == 0:
+        raise ShrmError(f"{where}: an arm needs at least one module ({name} has shape {a.shape})")
+    return a
+
+
+def as_scalar(x, name, where):
+    """``x`` as a finite float (a number or a 0-d array)."""
+    if isinstance(x, float) and math.isfinite(x):  # the common case, without numpy's overhead
+        return float(x)
+    a = as_array(x, name, where)
+    if a.ndim:
+        raise ShrmError(f"{where}: {name} must be a number, got shape {a.shape}")
+    return float(a)
+
+
+def batch_shape(where, **shapes):
+    """The broadcast (numpy's rule) of the named batch shapes, or a ShrmError naming them."""
+    out = []
+    for shape in shapes.values():
+        for k in range(1, len(shape) + 1):
+            s = shape[-k]
+            if k > len(out):
+                out.insert(0, s)
+            elif out[-k] == 1:
+                out[-k] = s
+            elif s != 1 and s != out[-k]:
+                got = ", ".join(f"{name} {v}" for name, v in shapes.items())
+                raise ShrmError(f"{where}: batch shapes do not broadcast: {got}")
+    return tuple(out)
+
+
+def check_sizes(L, l, where):
+    """Base and platform circumradii L, l (m) as positive finite float arrays."""
+    return as_array(L, "L", where, positive=True), as_array(l, "l", where, positive=True)
+
+
+def check_module_poses(L, l, poses, where, *, arm=False):
+    """Sizes L, l (positive, finite) and finite poses (..., 3), or (..., n, 3) with ``arm``,
+    whose batch shapes broadcast; returns float arrays (L, l, poses), not broadcast."""
+    L, l = check_sizes(L, l, where)
+    poses = as_arm_array(poses, "poses", where, 3) if arm else as_array(poses, "poses", where, tail=(3,))
+    batch_shape(where, L=L.shape, l=l.shape, poses=poses.shape[:-1])
+    return L, l, poses
+
+
 def check_module_input(L, l, legs, where="module"):
     """Validate sizes and leg lengths; return float arrays (L, l, legs) broadcast together."""
-    L = np.asarray(L, dtype=float)
-    l = np.asarray(l, dtype=float)
-    legs = np.asarray(legs, dtype=float)
-    if legs.shape[-1:] != (3,):
-        raise ShrmError(f"{where}: legs must have shape (..., 3), got {legs.shape}")
-    for name, x in (("L", L), ("l", l), ("legs", legs)):
-        if not np.all(np.isfinite(x)):
-            raise ShrmError(f"{where}: {name} must be finite")
-        if np.any(x <= 0):
-            raise ShrmError(f"{where}: {name} must be positive")
-    shape = np.broadcast_shapes(L.shape, l.shape, legs.shape[:-1])
+    L, l = check_sizes(L, l, where)
+    legs = as_array(legs, "legs", where, tail=(3,), positive=True)
+    shape = batch_shape(where, L=L.shape, l=l.shape, legs=legs.shape[:-1])
     return (np.broadcast_to(L, shape), np.broadcast_to(l, shape),
             np.broadcast_to(legs, shape + (3,)))

@@ -1,20 +1,35 @@
 """Which engine runs the hot paths: the compiled kernels (numba, extra ``fast``) or numpy.
 
-``engine="auto"`` (the default of the functions that take it) uses the kernels when numba is
-installed and numpy otherwise; both give the same modes, flags and shapes, and agree to
-rounding (tests/test_batch_kernels.py).  ``engine="numba"`` requires the kernels and raises
-:class:`~shrm.errors.MissingExtraError` naming the extra when numba is missing;
-``engine="numpy"`` is the reference implementation.  Timings: docs/performance.md.
+Every batched public function takes ``engine=None``, one of:
+
+- ``None`` -- the current default: ``"auto"``, unless a :func:`use_engine` block set another;
+- ``"auto"`` -- the kernels when numba is installed, numpy otherwise;
+- ``"numba"`` -- the kernels; raises :class:`~shrm.errors.MissingExtraError` naming the extra
+  when numba is missing;
+- ``"numpy"`` -- the reference implementation.
+
+Both give the same modes, flags and shapes, and agree to rounding
+(tests/test_batch_kernels.py).  Every result records the engine that made it (its
+``engine`` field, ``"numba"`` or ``"numpy"``: :func:`resolve`).  Timings: docs/performance.md.
 """
+import contextlib
+import contextvars
 import importlib.util
+import sys
 
 from .errors import MissingExtraError, ShrmError
 
 ENGINES = ("auto", "numba", "numpy")
 
+#: the engine that ``engine=None`` means; set only by :func:`use_engine` (per thread and
+#: per asyncio task, as context variables are)
+_DEFAULT = contextvars.ContextVar("shrm_engine", default="auto")
+
 
 def numba_available():
     """True when numba can be imported (the ``fast`` extra is installed and works)."""
+    if "numba" in sys.modules:  # imported before (a failed import leaves no entry)
+        return True
     if importlib.util.find_spec("numba") is None:
         return False
     try:
@@ -24,15 +39,70 @@ def numba_available():
     return True
 
 
-def kernels(engine="auto"):
-    """The kernel module :mod:`shrm.modules.ups_ps_rps._kernels` for ``engine``, or None for the numpy path."""
-    if engine not in ENGINES:
-        raise ShrmError(f"engine must be one of {ENGINES}, got {engine!r}")
+def resolve(engine=None):
+    """The engine that runs a call: ``"numba"`` or ``"numpy"``.
+
+    Parameters
+    ----------
+    engine : {None, "auto", "numba", "numpy"}
+        None is the current default (``"auto"`` unless inside :func:`use_engine`).
+
+    Returns
+    -------
+    str
+        ``"numba"`` or ``"numpy"``.
+
+    Raises
+    ------
+    ShrmError
+        ``engine`` is not one of :data:`ENGINES` (or None).
+    MissingExtraError
+        ``engine`` is ``"numba"`` and numba is not installed (extra ``fast``).
+    """
+    if engine is None:
+        engine = _DEFAULT.get()
+    if not isinstance(engine, str) or engine not in ENGINES:
+        raise ShrmError(f"engine must be one of {ENGINES} or None, got {engine!r}")
     if engine == "numpy":
-        return None
-    if not numba_available():
-        if engine == "numba":
-            raise MissingExtraError("numba", "fast")
+        return "numpy"
+    if numba_available():
+        return "numba"
+    if engine == "numba":
+        raise MissingExtraError("numba", "fast")
+    return "numpy"
+
+
+@contextlib.contextmanager
+def use_engine(name):
+    """Make ``name`` the engine of every call with ``engine=None`` inside the ``with`` block.
+
+    Blocks nest (the innermost wins) and end by restoring the previous default; an explicit
+    ``engine=`` argument still wins.  The default lives in a context variable, so threads and
+    asyncio tasks each have their own.
+
+    Parameters
+    ----------
+    name : {"auto", "numba", "numpy"}
+
+    Raises
+    ------
+    ShrmError, MissingExtraError
+        As :func:`resolve` (checked on entering the block).
+    """
+    if name is None:
+        raise ShrmError(f"use_engine: name must be one of {ENGINES}, got None")
+    resolve(name)
+    token = _DEFAULT.set(name)
+    try:
+        yield
+    finally:
+        _DEFAULT.reset(token)
+
+
+def kernels(engine):
+    """The kernel module :mod:`shrm.modules.ups_ps_rps._kernels` for ``engine`` (as
+    :func:`resolve` takes it), or None for the numpy path."""
+    if resolve(engine) == "numpy":
         return None
     from .modules.ups_ps_rps import _kernels
 

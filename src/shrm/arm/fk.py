@@ -3,13 +3,20 @@
 Frames and units: :mod:`shrm.conventions`.  Module k (0-based position along the arm,
 paper index i = k + 1) has base frame m_i0 and platform frame m_i1; every transform here
 is expressed in the arm's base frame m_10 and broadcasts over leading batch axes.
+
+Two entries, one product: :func:`arm_fk` (poses of 2-UPS/PS+RPS modules and the paper's
+alternating twist) and :func:`arm_fk_modules` (an :class:`~shrm.arm.model.Arm` of any module
+types and twist angles).
 """
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..conventions import TWIST_DEG_DEFAULT, platform_rotation, rot_z
-from ..engine import kernels
+from ..argcheck import as_arm_array, as_scalar
+from ..conventions import TWIST_DEG_DEFAULT, rot_z
+from ..engine import kernels, resolve
+from ..errors import ShrmError
+from ..modules.ups_ps_rps.transform import module_transforms
 
 
 def _prefix_products(T, block=64):
@@ -41,20 +48,26 @@ def _prefix_products(T, block=64):
     return out.reshape(lead + (m * b,) + T.shape[-2:])[..., :n, :, :]
 
 
-def module_transforms(poses):
-    """m_i1 -> m_i0 transforms of modules, shape (..., 4, 4), from poses (..., 3)."""
-    poses = np.asarray(poses, dtype=float)
-    T = np.zeros(poses.shape[:-1] + (4, 4))
-    T[..., :3, :3] = platform_rotation(poses[..., 1], poses[..., 2])
-    T[..., 2, 3] = poses[..., 0]
-    T[..., 3, 3] = 1.0
-    return T
+def twist_angles(n, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT)):
+    """Rz angles of m_i0 relative to m_(i-1)1 for i = 1..n of the paper's arm (Eq. 19).
 
+    Parameters
+    ----------
+    n : int
+        Number of modules, >= 1.
+    twist_angle : float
+        Angle (rad) between consecutive modules: module i >= 2 is turned twist_angle (-1)**i.
 
-def twist_angles(n, twist=np.deg2rad(TWIST_DEG_DEFAULT)):
-    """Rz angles (rad) of m_i0 relative to m_(i-1)1 for i = 1..n (Eq. 19); the first is 0."""
+    Returns
+    -------
+    ndarray, shape (n,)
+        Angles (rad); the first is 0.
+    """
+    twist_angle = as_scalar(twist_angle, "twist_angle", "twist_angles")
+    if n < 1:
+        raise ShrmError("twist_angles: an arm needs at least one module")
     i = np.arange(1, n + 1)
-    a = twist * (-1.0) ** i
+    a = twist_angle * (-1.0) ** i
     a[0] = 0.0
     return a
 
@@ -65,10 +78,12 @@ class ArmFrames:
 
     base2world : (..., n, 4, 4)      m_i0 -> m_10
     platform2world : (..., n, 4, 4)  m_i1 -> m_10
+    engine : str                     the engine that made them, "numba" or "numpy"
     """
 
     base2world: np.ndarray
     platform2world: np.ndarray
+    engine: str = "numpy"
 
     @property
     def end_position(self):
@@ -86,37 +101,76 @@ class ArmFrames:
         return self.platform2world[..., :3, 3]
 
 
-def arm_fk(poses, twist=np.deg2rad(TWIST_DEG_DEFAULT)):
-    """Forward kinematics of the whole arm from module poses (Eqs. 19-21).
+def arm_fk(poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, engine=None):
+    """Forward kinematics of an arm of 2-UPS/PS+RPS modules from their poses (Eqs. 19-21).
 
     Parameters
     ----------
     poses : array-like, shape (..., n, 3)
-        (Z, beta, lambda) of modules 1..n, each in its own base frame.
-    twist : float
-        Angle (rad) between consecutive modules; module i >= 2 is Rz(twist*(-1)**i) from
-        module i-1's platform.
+        (Z [m], beta [rad], lambda [rad]) of modules 1..n, each in its own base frame; n >= 1.
+    twist_angle : float
+        Angle (rad) between consecutive modules; module i >= 2 is Rz(twist_angle*(-1)**i) from
+        module i-1's platform.  Other twist angles, other module types: :func:`arm_fk_modules`.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine` (None: the current default).
 
     Returns
     -------
     ArmFrames
     """
-    poses = np.asarray(poses, dtype=float)
-    if poses.ndim < 2 or poses.shape[-1] != 3:
-        raise ValueError(f"poses must have shape (..., n, 3), got {poses.shape}")
+    poses = as_arm_array(poses, "poses", "arm_fk", 3, finite=False)
+    return _arm_fk(poses, twist_angles(poses.shape[-2], twist_angle), resolve(engine))
+
+
+def _arm_fk(poses, ang, eng):
+    """:func:`arm_fk` of checked poses (..., n, 3), twist angles (n,) and a resolved engine."""
+    if eng == "numba":
+        return _frames_compiled(poses, ang)
+    return _frames(module_transforms(poses), ang, eng)
+
+
+def arm_fk_modules(arm, poses, *, engine=None):
+    """Forward kinematics of an :class:`~shrm.arm.model.Arm` from its modules' poses.
+
+    Parameters
+    ----------
+    arm : Arm
+        Its modules' :meth:`~shrm.modules.base.ModuleType.transform` and its twist angles.
+    poses : array-like, shape (..., n, dof)
+        Module poses, each in its own base frame.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`; the compiled frames serve arms whose modules all have
+        ``compiled_transform``.
+
+    Returns
+    -------
+    ArmFrames
+    """
+    poses = arm.check_array(poses, "poses", "arm_fk_modules", finite=False)
+    ang = np.array(arm.twist_angles)
+    eng = resolve(engine)
+    if eng == "numba" and arm.compiled_transform:
+        return _frames_compiled(poses, ang)
+    return _frames(arm.transforms(poses), ang, eng)
+
+
+def _frames_compiled(poses, ang):
+    """ArmFrames by the compiled sequential product (shrm.arm._kernels.arm_frames), O(n), from
+    2-UPS/PS+RPS poses (..., n, 3) and twist angles (n,)."""
     n = poses.shape[-2]
-    kern = kernels()
-    if kern is not None:  # compiled sequential product (shrm._kernels.arm_frames), O(n)
-        ang = twist_angles(n, twist)
-        flat = np.ascontiguousarray(poses).reshape(-1, n, 3)
-        B = np.empty(flat.shape[:2] + (4, 4))
-        P = np.empty_like(B)
-        kern.arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
-        shape = poses.shape[:-1] + (4, 4)
-        return ArmFrames(base2world=B.reshape(shape), platform2world=P.reshape(shape))
-    M = module_transforms(poses)  # m_i1 -> m_i0
+    flat = np.ascontiguousarray(poses).reshape(-1, n, 3)
+    B = np.empty(flat.shape[:2] + (4, 4))
+    P = np.empty_like(B)
+    kernels("numba").arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
+    shape = poses.shape[:-1] + (4, 4)
+    return ArmFrames(base2world=B.reshape(shape), platform2world=P.reshape(shape), engine="numba")
+
+
+def _frames(M, ang, eng):
+    """ArmFrames from module transforms M (..., n, 4, 4) (m_i1 -> m_i0) and twist angles (n,)."""
+    n = M.shape[-3]
     Tw = np.zeros((n, 4, 4))
-    Tw[:, :3, :3] = rot_z(twist_angles(n, twist))
+    Tw[:, :3, :3] = rot_z(ang)
     Tw[:, 3, 3] = 1.0
     # step k: m_k0 -> m_(k-1)1 (twist) then m_k1 -> m_k0 (module)
     steps = Tw @ M
@@ -125,4 +179,4 @@ def arm_fk(poses, twist=np.deg2rad(TWIST_DEG_DEFAULT)):
     B = np.empty_like(P)
     B[..., 0, :, :] = Tw[0]
     B[..., 1:, :, :] = P[..., :-1, :, :] @ Tw[1:]
-    return ArmFrames(base2world=B, platform2world=P)
+    return ArmFrames(base2world=B, platform2world=P, engine=eng)

@@ -7,10 +7,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine import resolve
 from ..modules.ups_ps_rps.fk_all import module_modes
-from .fk import arm_fk
-from .statics import arm_statics
-from .velocity import arm_velocity
+from ..tolerances import RESIDUAL_TOL_DEFAULT
+from .fk import arm_fk_modules
+from .model import Arm
+from .statics import arm_statics_modules
+from .velocity import arm_velocity_modules
 from .working_mode import choose_mode, continuation
 
 
@@ -37,6 +40,12 @@ class ArmSolution:
     frames: object           # ArmFrames
     velocity: object         # ArmVelocity
     statics: object          # ArmStatics
+    arm: object = None       # the Arm built from the config
+
+    @property
+    def engine(self):
+        """The engine that made the solution, "numba" or "numpy" (:mod:`shrm.engine`)."""
+        return self.frames.engine
 
     @property
     def L(self):
@@ -56,10 +65,11 @@ class ArmSolution:
         return np.array([m.rates for m in self.config.modules])
 
 
-def solve_module(m, index, tol=1e-10):
-    """Modes and working mode of one configured module (1-based ``index`` for messages)."""
+def solve_module(m, index, tol=RESIDUAL_TOL_DEFAULT, *, engine=None):
+    """Modes and working mode of one configured 2-UPS/PS+RPS module (a
+    :class:`~shrm.io.config.ModuleConfig`; 1-based ``index`` for messages)."""
     where = f"module {index}"
-    roots, modes, resid = module_modes(m.L, m.l, m.legs, tol, where=where)
+    roots, modes, resid = module_modes(m.L, m.l, m.legs, tol, where=where, engine=engine)
     if m.mode is not None:
         k, _ = choose_mode(modes, m.L, how="index", index=m.mode, where=where)
         how, info = "index", {}
@@ -74,21 +84,37 @@ def solve_module(m, index, tol=1e-10):
                           how=how, info=info)
 
 
-def solve_arm(cfg, tol=1e-10, progress=None):
-    """Solve every module and the whole arm for an :class:`~shrm.config.ArmConfig`."""
+def solve_arm(cfg, tol=RESIDUAL_TOL_DEFAULT, progress=None, *, engine=None):
+    """Solve every module and the whole arm for an :class:`~shrm.io.config.ArmConfig`.
+
+    Parameters
+    ----------
+    cfg : ArmConfig
+    tol : float
+        Leg residual bound (m) of the modes.
+    progress : callable (i, n), optional
+        Called after each module.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`; one engine makes every part.
+
+    Returns
+    -------
+    ArmSolution
+        With ``arm``, the :class:`~shrm.arm.model.Arm` of the config (its module objects
+        make the frames, velocities and statics).
+    """
+    eng = resolve(engine)
+    arm = Arm.from_config(cfg)
     mods = []
     for i, m in enumerate(cfg.modules, start=1):
-        mods.append(solve_module(m, i, tol))
+        mods.append(solve_module(m, i, tol, engine=eng))
         if progress is not None:
             progress(i, cfg.n)
     poses = np.array([ms.working for ms in mods])
-    twist = np.deg2rad(cfg.twist_deg)
-    frames = arm_fk(poses, twist)
-    L = np.array([m.L for m in cfg.modules])
-    l = np.array([m.l for m in cfg.modules])
     legs = np.array([m.legs for m in cfg.modules])
     rates = np.array([m.rates for m in cfg.modules])
-    vel = arm_velocity(L, l, poses, rates, twist)
-    mat = {k: np.array([m.material[k] for m in cfg.modules]) for k in ("E", "S", "EI")}
-    st = arm_statics(L, l, legs, poses, np.array(cfg.wrench), twist, **mat)
-    return ArmSolution(config=cfg, modules=tuple(mods), poses=poses, frames=frames, velocity=vel, statics=st)
+    frames = arm_fk_modules(arm, poses, engine=eng)
+    vel = arm_velocity_modules(arm, poses, rates, engine=eng)
+    st = arm_statics_modules(arm, legs, poses, np.array(cfg.wrench), engine=eng)
+    return ArmSolution(config=cfg, modules=tuple(mods), poses=poses, frames=frames, velocity=vel, statics=st,
+                       arm=arm)

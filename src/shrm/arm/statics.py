@@ -16,13 +16,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
 from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
+from ..engine import resolve
 from ..errors import SingularityError
-from ..modules.ups_ps_rps.jacobian import module_jacobian
-from ..modules.ups_ps_rps.springs import spring_stiffness
+from ..modules.ups_ps_rps.jacobian import _module_jacobian
+from ..modules.ups_ps_rps.springs import _spring_stiffness
 from ..numerics.linalg import _solve, jacobian_condition
-from .fk import arm_fk
-from .velocity import COND_MAX_DEFAULT, module_to_end
+from ..tolerances import COND_MAX_DEFAULT
+from .fk import _arm_fk, arm_fk_modules, twist_angles
+from .velocity import module_to_end
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,7 @@ class ArmStatics:
     stiffness : (..., 6, 6)       K = C^-1
     deformation : (..., 6)        C W = [dp (m); dtheta (rad)]
     cond : (..., n)               cond(J_i)
+    engine : str                  the engine that made it, "numba" or "numpy"
     """
 
     G: np.ndarray
@@ -47,38 +51,138 @@ class ArmStatics:
     stiffness: np.ndarray
     deformation: np.ndarray
     cond: np.ndarray
+    engine: str = "numpy"
 
 
-def deflection_maps(L, l, poses, twist=np.deg2rad(TWIST_DEG_DEFAULT), *, cond_max=COND_MAX_DEFAULT):
-    """G_i = J_Ri J_i^-1, shape (..., n, 6, 6), and cond(J_i) (..., n)."""
-    J = module_jacobian(L, l, poses)
-    cond = jacobian_condition(J)
+def deflection_maps(L, l, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, cond_max=COND_MAX_DEFAULT,
+                    engine=None):
+    """G_i = J_Ri J_i^-1 of an arm of 2-UPS/PS+RPS modules (any arm: :func:`deflection_maps_modules`).
+
+    Parameters
+    ----------
+    L, l : array-like, shape (..., n)        circumradii (m)
+    poses : array-like, shape (..., n, 3)    module poses (Z [m], beta [rad], lambda [rad])
+    twist_angle : float                      angle (rad) between modules (:func:`shrm.arm_fk`)
+    cond_max : float                         bound on cond(J_i) (1)
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    G : ndarray, shape (..., n, 6, 6)        module spring deflections -> end displacement
+    cond : ndarray, shape (..., n)           cond(J_i)
+    """
+    L, l, poses = check_module_poses(L, l, poses, "deflection_maps", arm=True)
+    return _maps(L, l, poses, twist_angle, cond_max, resolve(engine))
+
+
+def _maps(L, l, poses, twist_angle, cond_max, eng):
+    """:func:`deflection_maps` of checked arrays and a resolved engine."""
+    ang = twist_angles(poses.shape[-2], twist_angle)
+    return _deflection_maps(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), cond_max, eng)
+
+
+def deflection_maps_modules(arm, poses, *, cond_max=COND_MAX_DEFAULT, engine=None):
+    """:func:`deflection_maps` of an :class:`~shrm.arm.model.Arm`, from its modules' Jacobians.
+
+    Parameters
+    ----------
+    arm : Arm
+    poses : array-like, shape (..., n, dof)  module poses
+    cond_max : float                         bound on cond(J_i) (1)
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    G : ndarray, shape (..., n, 6, 6)
+    cond : ndarray, shape (..., n)
+    """
+    poses = arm.check_array(poses, "poses", "deflection_maps_modules")
+    eng = resolve(engine)
+    return _deflection_maps(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), cond_max,
+                            eng)
+
+
+def _deflection_maps(J, frames, cond_max, eng):
+    """G_i and cond(J_i) from module Jacobians J (..., n, 6, 6) and the arm's frames."""
+    cond = jacobian_condition(J, engine=eng)
     bad = ~(cond <= cond_max)
     if np.any(bad):
         k = np.argwhere(bad)[0]
         raise SingularityError(f"module {k[-1] + 1}: Jacobian singular (condition number "
                                f"{cond[tuple(k)]:.3g} > cond_max = {cond_max:.3g})")
-    JR = module_to_end(arm_fk(poses, twist))
+    JR = module_to_end(frames)
     # G = JR J^-1  <=>  G^T = J^-T JR^T
-    Gt = _solve(np.swapaxes(J, -1, -2), np.swapaxes(JR, -1, -2))
+    Gt = _solve(np.swapaxes(J, -1, -2), np.swapaxes(JR, -1, -2), engine=eng)
     return np.swapaxes(Gt, -1, -2), cond
 
 
-def arm_statics(L, l, legs, poses, wrench, twist=np.deg2rad(TWIST_DEG_DEFAULT), *, E=MATERIAL_DEFAULT["E"],
-                S=MATERIAL_DEFAULT["S"], EI=MATERIAL_DEFAULT["EI"], cond_max=COND_MAX_DEFAULT):
-    """Spring forces, deflections, compliance and stiffness of the arm (Eqs. 31-37, corrected).
+def arm_statics(L, l, legs, poses, wrench, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, E=MATERIAL_DEFAULT["E"],
+                S=MATERIAL_DEFAULT["S"], EI=MATERIAL_DEFAULT["EI"], cond_max=COND_MAX_DEFAULT, engine=None):
+    """Spring forces, deflections, compliance and stiffness of an arm of 2-UPS/PS+RPS modules
+    (Eqs. 31-37, corrected; any arm: :func:`arm_statics_modules`).
 
     Parameters
     ----------
     L, l : array-like, shape (..., n)      circumradii (m)
     legs : array-like, shape (..., n, 3)   leg lengths (m)
-    poses : array-like, shape (..., n, 3)  module poses
+    poses : array-like, shape (..., n, 3)  module poses (Z [m], beta [rad], lambda [rad])
     wrench : array-like, shape (..., 6)    [F (N); T (N m)] at o_n in m_10
+    twist_angle : float                    angle (rad) between modules (:func:`shrm.arm_fk`)
     E, S, EI : array-like, shape (..., n)  per-module material (Pa, m^2, N m^2)
+    cond_max : float                       bound on cond(J_i) (1)
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    ArmStatics
+
+    Raises
+    ------
+    SingularityError
+        Some cond(J_i) > cond_max.
     """
-    G, cond = deflection_maps(L, l, poses, twist, cond_max=cond_max)
-    kp = spring_stiffness(legs, poses, E, S, EI)
-    W = np.asarray(wrench, float)
+    where = "arm_statics"
+    L, l, poses = check_module_poses(L, l, poses, where, arm=True)
+    legs = as_arm_array(legs, "legs", where, 3, positive=True)
+    wrench = as_array(wrench, "wrench", where, tail=(6,))
+    E, S, EI = (as_array(x, name, where, positive=True) for x, name in ((E, "E"), (S, "S"), (EI, "EI")))
+    batch_shape(where, poses=poses.shape[:-1], legs=legs.shape[:-1], wrench=wrench.shape[:-1] + (1,),
+                E=E.shape, S=S.shape, EI=EI.shape)
+    eng = resolve(engine)
+    G, cond = _maps(L, l, poses, twist_angle, cond_max, eng)
+    return _statics(G, cond, _spring_stiffness(legs, poses, E, S, EI), wrench, eng)
+
+
+def arm_statics_modules(arm, legs, poses, wrench, *, cond_max=COND_MAX_DEFAULT, engine=None):
+    """:func:`arm_statics` of an :class:`~shrm.arm.model.Arm`: its modules' Jacobians and
+    springs (:meth:`~shrm.modules.base.ModuleType.spring_stiffness`) with its materials.
+
+    Parameters
+    ----------
+    arm : Arm
+    legs : array-like, shape (..., n, dof)   leg lengths (m)
+    poses : array-like, shape (..., n, dof)  module poses
+    wrench : array-like, shape (..., 6)      [F (N); T (N m)] at o_n in m_10
+    cond_max : float                         bound on cond(J_i) (1)
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    ArmStatics
+    """
+    where = "arm_statics_modules"
+    legs = arm.check_array(legs, "legs", where, positive=True)
+    poses = arm.check_array(poses, "poses", where)
+    wrench = as_array(wrench, "wrench", where, tail=(6,))
+    batch_shape(where, poses=poses.shape[:-1], legs=legs.shape[:-1], wrench=wrench.shape[:-1] + (1,))
+    eng = resolve(engine)
+    G, cond = deflection_maps_modules(arm, poses, cond_max=cond_max, engine=eng)
+    return _statics(G, cond, arm.spring_stiffness(legs, poses), wrench, eng)
+
+
+def _statics(G, cond, kp, W, eng):
+    """ArmStatics from G (..., n, 6, 6), cond (..., n), spring stiffnesses kp (..., n, 6) and the
+    end wrench W (..., 6)."""
     forces = np.einsum("...nji,...j->...ni", G, W)
     defl = forces / kp
     # C = sum_i G_i K_p,i^-1 G_i^T as one (6 x 6n) @ (6n x 6) product
@@ -92,4 +196,4 @@ def arm_statics(L, l, legs, poses, wrench, twist=np.deg2rad(TWIST_DEG_DEFAULT), 
     K = 0.5 * (K + np.swapaxes(K, -1, -2))
     dev = np.einsum("...ij,...j->...i", C, W)
     return ArmStatics(G=G, spring_stiffness=kp, forces=forces, deflections=defl, compliance=C,
-                      stiffness=K, deformation=dev, cond=cond)
+                      stiffness=K, deformation=dev, cond=cond, engine=eng)

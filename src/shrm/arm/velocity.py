@@ -8,18 +8,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
 from ..conventions import TWIST_DEG_DEFAULT, skew
+from ..engine import resolve
 from ..errors import SingularityError
-from ..modules.ups_ps_rps.jacobian import module_jacobian
+from ..modules.ups_ps_rps.jacobian import _module_jacobian
 from ..numerics.linalg import _solve, jacobian_condition
-from .fk import arm_fk
-
-#: default bound on the condition number of J_i beyond which it is called singular
-COND_MAX_DEFAULT = 1e10
+from ..tolerances import COND_MAX_DEFAULT
+from .fk import _arm_fk, arm_fk_modules, twist_angles
 
 
-def _check_cond(J, cond_max, where):
-    cond = jacobian_condition(J)
+def _check_cond(J, cond_max, where, engine):
+    cond = jacobian_condition(J, engine=engine)
     bad = ~(cond <= cond_max)
     if np.any(bad):
         raise SingularityError(f"{where}: module Jacobian is singular (condition number "
@@ -27,27 +27,65 @@ def _check_cond(J, cond_max, where):
     return cond
 
 
-def inverse_velocity(L, l, poses, twists):
-    """Leg rates (..., 3) m/s from module twists (..., 6) [v_oi; omega_i] in m_i0 (Eq. 23).
+def inverse_velocity(L, l, poses, twists, *, engine=None):
+    """Leg rates from module twists (Eq. 23), and the twists' violation of the joint constraints.
 
-    The constraint rows of J_i give the twist's violation of the joint constraints; they are
-    returned as the second output (..., 3) and vanish for an admissible twist.
+    Parameters
+    ----------
+    L, l : array-like, shape (...,)       circumradii (m)
+    poses : array-like, shape (..., 3)    (Z [m], beta [rad], lambda [rad])
+    twists : array-like, shape (..., 6)   [v_oi (m/s); omega_i (rad/s)] in m_i0
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    rates : ndarray, shape (..., 3)       leg rates (m/s)
+    violation : ndarray, shape (..., 3)   the constraint rows of J_i times the twist (m/s);
+                                          zero for an admissible twist
     """
-    q = np.einsum("...ij,...j->...i", module_jacobian(L, l, poses), np.asarray(twists, float))
+    where = "inverse_velocity"
+    L, l, poses = check_module_poses(L, l, poses, where)
+    twists = as_array(twists, "twists", where, tail=(6,))
+    batch_shape(where, poses=poses.shape[:-1], twists=twists.shape[:-1])
+    q = np.einsum("...ij,...j->...i", _module_jacobian(L, l, poses, engine), twists)
     return q[..., :3], q[..., 3:]
 
 
-def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="module"):
-    """Module twists (..., 6) from leg rates (..., 3): J_i [v; omega] = [rates; 0] (Eq. 26).
+def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="module", engine=None):
+    """Module twists from leg rates: J_i [v; omega] = [rates; 0] (Eq. 26).
 
-    Raises :class:`~shrm.errors.SingularityError` when cond(J_i) > cond_max.
-    Returns (twists (..., 6), cond (...)).
+    Parameters
+    ----------
+    L, l : array-like, shape (...,)       circumradii (m)
+    poses : array-like, shape (..., 3)    (Z [m], beta [rad], lambda [rad])
+    rates : array-like, shape (..., 3)    leg rates (m/s)
+    cond_max : float                      bound on cond(J_i) (1)
+    where : str                           names the module in a SingularityError
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    twists : ndarray, shape (..., 6)      [v_oi (m/s); omega_i (rad/s)] in m_i0
+    cond : ndarray, shape (...)           cond(J_i)
+
+    Raises
+    ------
+    SingularityError
+        cond(J_i) > cond_max.
     """
-    J = module_jacobian(L, l, poses)
-    cond = _check_cond(J, cond_max, where)
-    rhs = np.zeros(J.shape[:-1])
-    rhs[..., :3] = rates
-    return _solve(J, rhs[..., None])[..., 0], cond
+    L, l, poses = check_module_poses(L, l, poses, "forward_velocity")
+    rates = as_array(rates, "rates", "forward_velocity", tail=(3,))
+    batch_shape("forward_velocity", poses=poses.shape[:-1], rates=rates.shape[:-1])
+    eng = resolve(engine)
+    return _twists(_module_jacobian(L, l, poses, eng), rates, cond_max, where, eng)
+
+
+def _twists(J, rates, cond_max, where, eng):
+    """Module twists (..., 6) and cond (...) from Jacobians J (..., 6, 6) and leg rates (..., dof)."""
+    cond = _check_cond(J, cond_max, where, eng)
+    rhs = np.zeros(batch_shape(where, J=J.shape[:-2], rates=rates.shape[:-1]) + J.shape[-1:])
+    rhs[..., :rates.shape[-1]] = rates
+    return _solve(J, rhs[..., None], engine=eng)[..., 0], cond
 
 
 def lever_arms(frames):
@@ -60,7 +98,16 @@ def module_to_end(frames):
     """J_Ri (Eq. 30, generalised): maps module i's twist (m_i0, at o_i) to the end twist.
 
     J_Ri = [[R_i0, -S(p_on - p_oi) R_i0], [0, R_i0]] with R_i0 = R(m_10 <- m_i0); the lever arm
-    is the suffix sum sum_(j>i) R_j0 o_j of Eq. (29).  Shape (..., n, 6, 6).
+    is the suffix sum sum_(j>i) R_j0 o_j of Eq. (29).
+
+    Parameters
+    ----------
+    frames : ArmFrames
+        Of an arm of n modules (:func:`shrm.arm_fk`).
+
+    Returns
+    -------
+    ndarray, shape (..., n, 6, 6)
     """
     R = frames.base2world[..., :3, :3]
     p = lever_arms(frames)
@@ -78,24 +125,73 @@ class ArmVelocity:
     module_twists : (..., n, 6)  [v_oi; omega_i] in m_i0 (m/s, rad/s)
     end_twist : (..., 6)         [v_on; omega_n] in m_10 (m/s, rad/s)
     cond : (..., n)              condition numbers of the J_i
+    engine : str                 the engine that made it, "numba" or "numpy"
     """
 
     module_twists: np.ndarray
     end_twist: np.ndarray
     cond: np.ndarray
+    engine: str = "numpy"
 
 
-def arm_velocity(L, l, poses, rates, twist=np.deg2rad(TWIST_DEG_DEFAULT), *, cond_max=COND_MAX_DEFAULT):
-    """End velocity of o_n and angular velocity of the terminal platform (Eqs. 27-30), O(n).
+def arm_velocity(L, l, poses, rates, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, cond_max=COND_MAX_DEFAULT,
+                 engine=None):
+    """End velocity of o_n and angular velocity of the terminal platform (Eqs. 27-30), O(n), of an
+    arm of 2-UPS/PS+RPS modules (any arm: :func:`arm_velocity_modules`).
 
     Parameters
     ----------
-    L, l : array-like, shape (..., n)
-    poses : array-like, shape (..., n, 3)
-    rates : array-like, shape (..., n, 3)  leg rates (m/s)
+    L, l : array-like, shape (..., n)        circumradii (m)
+    poses : array-like, shape (..., n, 3)    module poses (Z [m], beta [rad], lambda [rad])
+    rates : array-like, shape (..., n, 3)    leg rates (m/s)
+    twist_angle : float                      angle (rad) between modules (:func:`shrm.arm_fk`)
+    cond_max : float                         bound on cond(J_i) (1)
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    ArmVelocity
+
+    Raises
+    ------
+    SingularityError
+        Some cond(J_i) > cond_max.
     """
-    tw, cond = forward_velocity(L, l, poses, rates, cond_max=cond_max, where="arm")
-    frames = arm_fk(poses, twist)
-    JR = module_to_end(frames)
-    end = np.einsum("...nij,...nj->...i", JR, tw)
-    return ArmVelocity(module_twists=tw, end_twist=end, cond=cond)
+    where = "arm_velocity"
+    L, l, poses = check_module_poses(L, l, poses, where, arm=True)
+    rates = as_arm_array(rates, "rates", where, 3)
+    batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
+    ang = twist_angles(poses.shape[-2], twist_angle)
+    eng = resolve(engine)
+    return _arm_velocity(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), rates, cond_max, eng)
+
+
+def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine=None):
+    """:func:`arm_velocity` of an :class:`~shrm.arm.model.Arm`, from its modules' Jacobians.
+
+    Parameters
+    ----------
+    arm : Arm
+    poses : array-like, shape (..., n, dof)   module poses
+    rates : array-like, shape (..., n, dof)   leg rates (m/s)
+    cond_max : float                          bound on cond(J_i) (1)
+    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
+
+    Returns
+    -------
+    ArmVelocity
+    """
+    where = "arm_velocity_modules"
+    poses = arm.check_array(poses, "poses", where)
+    rates = arm.check_array(rates, "rates", where)
+    batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
+    eng = resolve(engine)
+    return _arm_velocity(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), rates, cond_max,
+                         eng)
+
+
+def _arm_velocity(J, frames, rates, cond_max, eng):
+    """ArmVelocity from module Jacobians (..., n, 6, 6), the arm's frames and leg rates."""
+    tw, cond = _twists(J, rates, cond_max, "arm", eng)
+    end = np.einsum("...nij,...nj->...i", module_to_end(frames), tw)
+    return ArmVelocity(module_twists=tw, end_twist=end, cond=cond, engine=eng)

@@ -3,6 +3,7 @@
 Schema (SI units; see README.md "Config file")::
 
     title = "optional text"
+    type = "2-UPS/PS+RPS"             # optional, the module type of every module (the default)
     twist_deg = 60.0                  # optional, deg, angle between consecutive modules
     [material]                        # optional; defaults are the paper's values
     E = 2.11e11                       # Pa
@@ -14,6 +15,7 @@ Schema (SI units; see README.md "Config file")::
     force = [fx, fy, fz]              # N
     torque = [tx, ty, tz]             # N m
     [[modules]]                       # one table per module, bottom to top
+    type = "2-UPS/PS+RPS"             # optional, this module's type (default: the top-level type)
     L = 1.1                           # m, base circumradius
     l = 0.9                           # m, platform circumradius
     legs = [1.1, 1.3, 1.4]            # m, (r1, r2, r3)
@@ -21,16 +23,22 @@ Schema (SI units; see README.md "Config file")::
     mode = 0                          # optional: index into the sorted real modes, or
     pose_hint = [Z, beta, lambda]     # optional: the mode nearest this pose (m, rad)
     material = { E = ... }            # optional per-module override of [material]
+
+Known module types: :data:`shrm.modules.MODULE_TYPES`.  From Python, :func:`parse_config` also
+takes tuples and 1-D numpy arrays for lists, and numpy scalars for numbers.
 """
 import math
 import tomllib
 from dataclasses import dataclass, field, replace
 
+import numpy as np
+
 from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..errors import ShrmError
+from ..modules import DEFAULT_MODULE_TYPE, module_type
 
-_TOP = {"title", "twist_deg", "material", "load", "modules"}
-_MODULE = {"L", "l", "legs", "rates", "mode", "pose_hint", "material"}
+_TOP = {"title", "type", "twist_deg", "material", "load", "modules"}
+_MODULE = {"type", "L", "l", "legs", "rates", "mode", "pose_hint", "material"}
 _MATERIAL = set(MATERIAL_DEFAULT)
 _LOAD = {"force", "torque"}
 
@@ -44,6 +52,7 @@ class ModuleConfig:
     mode: int | None = None
     pose_hint: tuple | None = None
     material: dict = field(default_factory=lambda: dict(MATERIAL_DEFAULT))
+    type: str = DEFAULT_MODULE_TYPE
 
 
 @dataclass(frozen=True)
@@ -54,6 +63,7 @@ class ArmConfig:
     force: tuple = (0.0, 0.0, 0.0)
     torque: tuple = (0.0, 0.0, 0.0)
     title: str = ""
+    type: str = DEFAULT_MODULE_TYPE  # the default of the modules' type
 
     @property
     def n(self):
@@ -68,7 +78,7 @@ class ArmConfig:
 
 
 def _number(v, key, positive=False):
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
         raise ShrmError(f"{key}: expected a number, got {v!r}")
     v = float(v)
     if not math.isfinite(v):
@@ -79,9 +89,15 @@ def _number(v, key, positive=False):
 
 
 def _vector(v, key, n=3, positive=False):
-    if not isinstance(v, list) or len(v) != n:
+    if not (isinstance(v, (list, tuple)) or isinstance(v, np.ndarray) and v.ndim == 1) or len(v) != n:
         raise ShrmError(f"{key}: expected a list of {n} numbers, got {v!r}")
     return tuple(_number(x, f"{key}[{i}]", positive) for i, x in enumerate(v))
+
+
+def _type(v, key):
+    if not isinstance(v, str):
+        raise ShrmError(f"{key}: expected a string, got {v!r}")
+    return module_type(v, key).type_name
 
 
 def _unknown(d, allowed, where):
@@ -108,6 +124,7 @@ def parse_config(data, source="config"):
     title = data.get("title", "")
     if not isinstance(title, str):
         raise ShrmError("title: expected a string")
+    arm_type = _type(data.get("type", DEFAULT_MODULE_TYPE), "type")
     twist = _number(data.get("twist_deg", TWIST_DEG_DEFAULT), "twist_deg")
     material = _material(data.get("material", {}), MATERIAL_DEFAULT, "material")
     load = data.get("load", {})
@@ -119,7 +136,7 @@ def parse_config(data, source="config"):
     if "modules" not in data:
         raise ShrmError(f"{source}: missing key 'modules' (one [[modules]] table per module)")
     mods = data["modules"]
-    if not isinstance(mods, list) or not mods or not all(isinstance(m, dict) for m in mods):
+    if not isinstance(mods, (list, tuple)) or not mods or not all(isinstance(m, dict) for m in mods):
         raise ShrmError("modules: expected one or more [[modules]] tables")
     out = []
     for i, m in enumerate(mods, start=1):
@@ -129,7 +146,7 @@ def parse_config(data, source="config"):
             if k not in m:
                 raise ShrmError(f"{w}: missing key {k!r}")
         mode = m.get("mode")
-        if mode is not None and (isinstance(mode, bool) or not isinstance(mode, int) or mode < 0):
+        if mode is not None and (isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or mode < 0):
             raise ShrmError(f"{w}.mode: expected a non-negative integer index, got {mode!r}")
         if mode is not None and "pose_hint" in m:
             raise ShrmError(f"{w}: give either 'mode' or 'pose_hint', not both")
@@ -138,12 +155,13 @@ def parse_config(data, source="config"):
             l=_number(m["l"], f"{w}.l", positive=True),
             legs=_vector(m["legs"], f"{w}.legs", positive=True),
             rates=_vector(m.get("rates", [0.0, 0.0, 0.0]), f"{w}.rates"),
-            mode=mode,
+            mode=None if mode is None else int(mode),
             pose_hint=_vector(m["pose_hint"], f"{w}.pose_hint") if "pose_hint" in m else None,
             material=_material(m.get("material", {}), material, f"{w}.material"),
+            type=_type(m.get("type", arm_type), f"{w}.type"),
         ))
     return ArmConfig(modules=tuple(out), twist_deg=twist, material=material, force=force,
-                     torque=torque, title=title)
+                     torque=torque, title=title, type=arm_type)
 
 
 def load_config(path):

@@ -22,10 +22,10 @@ def _solve3(J, f, rcond=1e-13):
     return x
 
 
-def _solve(A, B):
+def _solve(A, B, *, engine=None):
     """np.linalg.solve(A, B) for stacks of small systems A (..., k, k), B (..., k, r); compiled
-    (shrm._kernels.solve_small, partial pivoting) when numba is there."""
-    kern = kernels()
+    (shrm._kernels.solve_small, partial pivoting) under the numba engine (:mod:`shrm.engine`)."""
+    kern = kernels(engine)
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     if kern is not None and A.size and B.ndim == A.ndim:
@@ -38,9 +38,10 @@ def _solve(A, B):
     return np.linalg.solve(A, B)
 
 
-def jacobian_condition(J):
-    """2-norm condition number of J, shape (...)."""
-    kern = kernels()
+def jacobian_condition(J, *, engine=None):
+    """2-norm condition number of J (..., k, k), shape (...); compiled (one-sided Jacobi SVD)
+    under the numba engine (:mod:`shrm.engine`)."""
+    kern = kernels(engine)
     J = np.asarray(J, dtype=float)
     if kern is not None and J.ndim >= 2 and J.shape[-1] == J.shape[-2] and J.size:
         flat = np.ascontiguousarray(J).reshape((-1,) + J.shape[-2:])

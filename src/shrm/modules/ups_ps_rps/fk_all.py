@@ -17,15 +17,18 @@ Frames and units: :mod:`shrm.conventions`.
 import numpy as np
 
 from ...argcheck import check_module_input
-from ...engine import kernels
+from ...engine import kernels, resolve
 from ...errors import NoRealModeError, ShrmError
+from ...tolerances import (DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT, LOOSE_REACH_DEFAULT,
+                           POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)
 from .result import ModuleFKResult
 from .fk_numpy import _module_fk_all_numpy
 from .polynomial import N_ROOTS, _companion_roots_w, polynomial_coefficients
 
 
-def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, loose_reach=10.0, dedupe_tol=1e-7,
-                  max_iter=30, engine="auto", out=None):
+def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEFAULT,
+                  loose_imag_tol=LOOSE_IMAG_TOL_DEFAULT, loose_reach=LOOSE_REACH_DEFAULT,
+                  dedupe_tol=DEDUPE_TOL_DEFAULT, max_iter=POLISH_MAX_ITER_DEFAULT, engine=None, out=None):
     """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
 
     Parameters
@@ -53,8 +56,9 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, 
         Candidates closer than this (Z/L and rad) are one mode.
     max_iter : int
         Newton iteration cap.
-    engine : {"auto", "numba", "numpy"}
-        Compiled kernel or numpy reference (:mod:`shrm._engine`); same modes either way.
+    engine : {None, "auto", "numba", "numpy"}
+        Compiled kernel or numpy reference (:mod:`shrm.engine`; None: the current default,
+        see :func:`shrm.use_engine`); same modes either way.
     out : ModuleFKResult or tuple of 4 arrays, optional
         Arrays to write the result into, e.g. the result of an earlier call on a batch of the
         same shape (a sweep in chunks, a control loop): ``roots`` complex128 (..., 24),
@@ -68,21 +72,23 @@ def module_fk_all(L, l, legs, tol=1e-10, *, imag_tol=1e-4, loose_imag_tol=1e-3, 
     ModuleFKResult
         ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
         ``residual`` (..., 24); unpacks as a tuple in that order.  With ``out``, a result
-        holding those arrays.
+        holding those arrays.  ``engine`` says which engine made it.
     """
-    L, l, legs = check_module_input(L, l, legs)
+    L, l, legs = check_module_input(L, l, legs, where="module_fk_all")
     if out is not None:
         out = _check_out(out, L.shape)
-    kern = kernels(engine)
+    eng = resolve(engine)
+    kern = kernels(eng)
     if kern is not None:
-        return _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
-                                     max_iter, out)
+        res = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
+                                    max_iter, out)
+        return ModuleFKResult(*res, engine=eng)
     res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
     if out is None:
-        return res
+        return ModuleFKResult(*res, engine=eng)
     for a, b in zip(out, res):
         a[...] = b
-    return out
+    return ModuleFKResult(*out, engine=eng)
 
 
 def _check_out(out, shape):

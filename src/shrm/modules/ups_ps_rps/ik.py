@@ -4,6 +4,7 @@ Frames and units: see :mod:`shrm.conventions`.  All functions broadcast over lea
 """
 import numpy as np
 
+from ...argcheck import as_array, batch_shape, check_sizes
 from ...conventions import SQRT3, base_points, platform_points, platform_rotation
 
 
@@ -72,27 +73,43 @@ def legs_squared_jacobian_cs(L, l, Z, cb, sb, cl, sl):
             dc_dZ - do_dZ, dc_db - do_db, dc_dl - do_dl)
 
 
+def leg_lengths(L, l, poses):
+    """:func:`module_ik` without the argument checks, for the solvers' inner loops (NaN poses
+    give NaN legs)."""
+    return np.sqrt(np.maximum(legs_squared(L, l, poses), 0.0))
+
+
 def module_ik(L, l, poses):
     """Leg lengths of a module at given poses (closed form, paper Eq. 5).
 
     Parameters
     ----------
     L, l : array-like, shape (...,)
-        Base and platform circumradii (m).
+        Base and platform circumradii (m), positive and finite.
     poses : array-like, shape (..., 3)
-        (Z [m], beta [rad], lambda [rad]), see :mod:`shrm.conventions`.
+        (Z [m], beta [rad], lambda [rad]), see :mod:`shrm.conventions`.  A NaN pose (such as
+        the slots of :func:`shrm.module_fk_all` without a mode) gives NaN legs.
 
     Returns
     -------
     legs : ndarray, shape (..., 3)
         (r1, r2, r3) in m.
+
+    Raises
+    ------
+    ShrmError
+        L or l not positive and finite, poses not of shape (..., 3), or batch shapes that do
+        not broadcast.
     """
-    return np.sqrt(np.maximum(legs_squared(L, l, poses), 0.0))
+    L, l = check_sizes(L, l, "module_ik")
+    poses = as_array(poses, "poses", "module_ik", tail=(3,), finite=False)
+    batch_shape("module_ik", L=L.shape, l=l.shape, poses=poses.shape[:-1])
+    return leg_lengths(L, l, poses)
 
 
 def leg_jacobian(L, l, poses):
     """d(r_j)/d(Z, beta, lambda), shape (..., 3, 3) (m/m, m/rad).  Singular where FK branches meet."""
-    r = module_ik(L, l, poses)
+    r = leg_lengths(L, l, poses)
     return legs_squared_jacobian(L, l, poses) / (2.0 * r[..., :, None])
 
 

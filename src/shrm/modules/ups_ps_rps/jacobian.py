@@ -1,11 +1,14 @@
 """The 6x6 module Jacobian with constraint wrenches (paper Eqs. 23-26, corrected)."""
+import math
+
 import numpy as np
 
+from ...argcheck import batch_shape, check_module_poses
 from ...engine import kernels
 from .ik import module_points
 
 
-def module_jacobian(L, l, poses):
+def module_jacobian(L, l, poses, *, engine=None):
     """Module Jacobian J_i (6x6) of Eq. (26), corrected as in docs/paper-comparison.md.
 
     Rows 0-2: active legs j = 1..3, [delta_j^T, (e_j x delta_j)^T] with delta_j the unit vector
@@ -18,22 +21,27 @@ def module_jacobian(L, l, poses):
 
     Parameters
     ----------
-    L, l : array-like, shape (...,)    circumradii (m)
-    poses : array-like, shape (..., 3) (Z, beta, lambda)
+    L, l : array-like, shape (...,)    circumradii (m), positive
+    poses : array-like, shape (..., 3) (Z [m], beta [rad], lambda [rad]), finite
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine` (None: the current default)
 
     Returns
     -------
     J : ndarray, shape (..., 6, 6)
+        Rows [delta_j^T, (e_j x delta_j)^T] (1, m) and the constraint rows, in m_i0.
     """
-    kern = kernels()
+    L, l, poses = check_module_poses(L, l, poses, "module_jacobian")
+    return _module_jacobian(L, l, poses, engine)
+
+
+def _module_jacobian(L, l, poses, engine):
+    """:func:`module_jacobian` of checked float arrays (the arm functions check once)."""
+    kern = kernels(engine)
     if kern is not None:  # compiled, same formulas (shrm._kernels._module_jacobian)
-        poses = np.asarray(poses, dtype=float)
-        L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
-        shape = np.broadcast_shapes(L.shape, l.shape, poses.shape[:-1])
-        J = np.empty((int(np.prod(shape, dtype=int)), 6, 6))
-        kern.jacobians(np.ascontiguousarray(np.broadcast_to(L, shape)).reshape(-1),
-                       np.ascontiguousarray(np.broadcast_to(l, shape)).reshape(-1),
-                       np.ascontiguousarray(np.broadcast_to(poses, shape + (3,))).reshape(-1, 3), J)
+        shape = batch_shape("module_jacobian", L=L.shape, l=l.shape, poses=poses.shape[:-1])
+        J = np.empty((math.prod(shape), 6, 6))
+        kern.jacobians(_flat(L, shape), _flat(l, shape), _flat(poses, shape + (3,)).reshape(-1, 3), J)
         return J.reshape(shape + (6, 6))
     A, B, o, _ = module_points(L, l, poses)
     d = B - A
@@ -48,3 +56,10 @@ def module_jacobian(L, l, poses):
     J[..., 5, :3] = X
     J[..., 5, 3:] = np.cross(e[..., 1, :], X)
     return J
+
+
+def _flat(x, shape):
+    """x broadcast to ``shape``, C-contiguous, flattened (no copy where it already is)."""
+    if x.shape != shape:
+        x = np.broadcast_to(x, shape)
+    return np.ascontiguousarray(x).reshape(-1)

@@ -18,12 +18,16 @@ class ModuleFKResult:
     valid : ndarray, bool, shape (..., 24)
     residual : ndarray, shape (..., 24)
         max_j |r_j(pose) - r_j| (m) of each mode, NaN where not valid.
+    engine : str
+        The engine that made it, ``"numba"`` or ``"numpy"`` (:mod:`shrm.engine`); not part of
+        the tuple it unpacks as.
     """
 
     roots: np.ndarray
     poses: np.ndarray
     valid: np.ndarray
     residual: np.ndarray
+    engine: str = "numpy"
 
     def __iter__(self):
         return iter((self.roots, self.poses, self.valid, self.residual))
@@ -39,12 +43,14 @@ class ModuleFKResult:
 class ModuleTrackResult:
     """Result of :func:`module_fk_track`: ``poses`` (..., 3), ``converged`` (...,) bool,
     ``residual`` (...,) m, ``sigma_min`` (...,) smallest singular value of the 3x3 leg
-    Jacobian d r / d(Z, beta, lambda) at the result (dimensionless, lengths over L)."""
+    Jacobian d r / d(Z, beta, lambda) at the result (dimensionless, lengths over L), and
+    ``engine``, the engine that made it (``"numba"`` or ``"numpy"``, not unpacked)."""
 
     poses: np.ndarray
     converged: np.ndarray
     residual: np.ndarray
     sigma_min: np.ndarray
+    engine: str = "numpy"
 
     def __iter__(self):
         return iter((self.poses, self.converged))

@@ -1,16 +1,18 @@
 """Forward kinematics by Newton from a nearby pose (tracking), both engines."""
 import numpy as np
 
-from ...argcheck import check_module_input
-from ...engine import kernels
+from ...argcheck import as_array, check_module_input
+from ...engine import kernels, resolve
+from ...errors import ShrmError
+from ...tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
 from .ik import leg_jacobian
 from .polish import newton_polish
 from .pose import _pose_distance
 from .result import ModuleTrackResult
 
 
-def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, sing_tol=1e-8,
-                    engine="auto"):
+def module_fk_track(L, l, legs, start, *, tol=TRACK_TOL_DEFAULT, max_iter=TRACK_MAX_ITER_DEFAULT,
+                    max_step=TRACK_MAX_STEP_DEFAULT, sing_tol=TRACK_SING_TOL_DEFAULT, engine=None):
     """Forward kinematics by Newton from a nearby pose (the controller's call).
 
     Parameters
@@ -24,15 +26,24 @@ def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, 
                                           may have jumped to another branch)
     sing_tol : float                      ``converged`` is False where the smallest singular
                                           value of the leg Jacobian (lengths over L) is below this
-    engine : {"auto", "numba", "numpy"}   compiled kernel or numpy reference (:mod:`shrm._engine`)
+    engine : {None, "auto", "numba", "numpy"}
+                                          compiled kernel or numpy reference (:mod:`shrm.engine`;
+                                          None: the current default, :func:`shrm.use_engine`)
 
     Returns
     -------
-    ModuleTrackResult (unpacks as (poses, converged)).
+    ModuleTrackResult (unpacks as (poses, converged); ``engine`` says which engine made it).
+    A non-finite start gives ``converged`` False.
     """
-    L, l, legs = check_module_input(L, l, legs)
-    start = np.broadcast_to(np.asarray(start, dtype=float), legs.shape)
-    kern = kernels(engine)
+    L, l, legs = check_module_input(L, l, legs, where="module_fk_track")
+    start = as_array(start, "start", "module_fk_track", tail=(3,), finite=False)
+    try:
+        start = np.broadcast_to(start, legs.shape)
+    except ValueError:
+        raise ShrmError(f"module_fk_track: start of shape {start.shape} does not broadcast to the batch "
+                        f"{legs.shape[:-1]} of L, l, legs") from None
+    eng = resolve(engine)
+    kern = kernels(eng)
     if kern is not None:
         shape = L.shape
         n = int(np.prod(shape, dtype=int))
@@ -44,7 +55,7 @@ def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, 
                       np.ascontiguousarray(legs).reshape(-1, 3), np.ascontiguousarray(start).reshape(-1, 3),
                       float(tol), int(max_iter), float(max_step), float(sing_tol), poses, conv, res, smin)
         return ModuleTrackResult(poses=poses.reshape(shape + (3,)), converged=conv.reshape(shape),
-                                 residual=res.reshape(shape), sigma_min=smin.reshape(shape))
+                                 residual=res.reshape(shape), sigma_min=smin.reshape(shape), engine=eng)
     poses, res = newton_polish(L, l, legs, start, max_iter=max_iter)
     J = leg_jacobian(L, l, poses)
     J = J * np.stack([np.ones_like(L), 1 / L, 1 / L], -1)[..., None, :]
@@ -53,4 +64,4 @@ def module_fk_track(L, l, legs, start, *, tol=1e-10, max_iter=20, max_step=0.2, 
     smin[fin] = np.linalg.svd(J[fin], compute_uv=False)[..., -1]
     jump = _pose_distance(poses, start, L) > max_step
     conv = (res <= tol) & (smin >= sing_tol) & ~jump & np.all(np.isfinite(poses), -1)
-    return ModuleTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin)
+    return ModuleTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin, engine=eng)

@@ -1,0 +1,156 @@
+"""An arm: modules of any type in series, the twist angles between them, their materials.
+
+Module k (0-based, paper index i = k + 1) sits on module k-1's platform with the same origin,
+rotated about z: R(m_(i-1)1 <- m_i0) = Rz(twist_angles[k]); module 1's base frame m_10 is the
+arm's base frame, so twist_angles[0] = 0 (:mod:`shrm.conventions`).  The arm functions of
+this package take an :class:`Arm` (``arm_fk_modules``, ``arm_velocity_modules``,
+``arm_statics_modules``, ``deflection_maps_modules``) and use only the module interface
+(:class:`shrm.modules.base.ModuleType`).
+"""
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..argcheck import as_array
+from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
+from ..errors import ShrmError
+from ..modules import ModuleType, module_type
+from .fk import twist_angles as _alternating_angles
+
+
+def _material(mat, name):
+    """A module's material: the given entries (positive numbers) over the paper's defaults."""
+    if not isinstance(mat, dict) or not set(mat) <= set(MATERIAL_DEFAULT):
+        raise ShrmError(f"Arm: {name} must be a dict with keys from {sorted(MATERIAL_DEFAULT)}")
+    out = dict(MATERIAL_DEFAULT)
+    for key, v in mat.items():
+        a = as_array(v, f"{name}[{key!r}]", "Arm", positive=True)
+        if a.ndim:
+            raise ShrmError(f"Arm: {name}[{key!r}] must be a number, got shape {a.shape}")
+        out[key] = float(a)
+    return out
+
+
+@dataclass(frozen=True)
+class Arm:
+    """An arm of n modules.
+
+    Parameters
+    ----------
+    modules : sequence of ModuleType, length n >= 1
+        Bottom to top; every module the same ``dof``.
+    twist_angles : array-like, shape (n,)
+        Angle (rad) of R(m_(i-1)1 <- m_i0) = Rz(angle) for each module; the first is 0.
+    materials : sequence of n dicts, optional
+        Per-module material: E (Pa), S (m^2), EI (N m^2), positive (G, J accepted); default
+        the paper's (:data:`shrm.conventions.MATERIAL_DEFAULT`).
+    """
+
+    modules: tuple
+    twist_angles: tuple
+    materials: tuple = None
+
+    def __post_init__(self):
+        mods = tuple(self.modules)
+        if not mods:
+            raise ShrmError("Arm: an arm needs at least one module")
+        for k, m in enumerate(mods, start=1):
+            if not isinstance(m, ModuleType):
+                raise ShrmError(f"Arm: modules[{k}] must be a ModuleType (e.g. UpsPsRps), got {type(m).__name__}")
+        if len({m.dof for m in mods}) > 1:
+            raise ShrmError("Arm: every module must have the same dof (the poses are one array (..., n, dof))")
+        ang = as_array(self.twist_angles, "twist_angles", "Arm")
+        if ang.shape != (len(mods),):
+            raise ShrmError(f"Arm: twist_angles must have shape ({len(mods)},), one per module, got {ang.shape}")
+        if ang[0] != 0:
+            raise ShrmError("Arm: twist_angles[0] must be 0 (module 1's base frame is the arm's base frame m_10)")
+        mats = (MATERIAL_DEFAULT,) * len(mods) if self.materials is None else tuple(self.materials)
+        if len(mats) != len(mods):
+            raise ShrmError(f"Arm: materials must have one dict per module ({len(mods)}), got {len(mats)}")
+        checked = {}  # id of a given dict -> its checked copy (one dict shared by many modules)
+        for k, mat in enumerate(mats, start=1):
+            if id(mat) not in checked:
+                checked[id(mat)] = _material(mat, f"materials[{k}]")
+        object.__setattr__(self, "modules", mods)
+        object.__setattr__(self, "twist_angles", tuple(float(a) for a in ang))
+        object.__setattr__(self, "materials", tuple(checked[id(mat)] for mat in mats))
+
+    @classmethod
+    def alternating(cls, modules, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), materials=None):
+        """The paper's arm: module i >= 2 turned Rz(twist_angle (-1)**i) from module i-1 (Eq. 19)."""
+        modules = tuple(modules)
+        return cls(modules, _alternating_angles(len(modules), twist_angle), materials)
+
+    @classmethod
+    def from_config(cls, cfg):
+        """The arm of an :class:`~shrm.io.config.ArmConfig`: each module built by the class of
+        its ``type``, alternating twist angles of ``twist_deg``, per-module materials."""
+        where = [f"modules[{k}].type" for k in range(1, cfg.n + 1)]
+        mods = tuple(module_type(m.type, w).from_config(m) for m, w in zip(cfg.modules, where))
+        return cls.alternating(mods, np.deg2rad(cfg.twist_deg), tuple(m.material for m in cfg.modules))
+
+    @property
+    def n(self):
+        """Number of modules."""
+        return len(self.modules)
+
+    @property
+    def dof(self):
+        """Pose coordinates per module."""
+        return self.modules[0].dof
+
+    @cached_property
+    def groups(self):
+        """The modules by type: tuple of (stacked module (:meth:`ModuleType.stack`), their
+        positions (k,) int, their materials {name: (k,)}), in order of first appearance."""
+        by_type = {}
+        for k, m in enumerate(self.modules):
+            by_type.setdefault(type(m), []).append(k)
+        out = []
+        for cls, idx in by_type.items():
+            mat = {name: np.array([self.materials[k][name] for k in idx]) for name in MATERIAL_DEFAULT}
+            out.append((cls.stack([self.modules[k] for k in idx]), np.array(idx), mat))
+        return tuple(out)
+
+    def per_module(self, fn, *arrays, tail):
+        """Evaluate ``fn(stacked_module, materials, *parts)`` for each group of modules and put the
+        results in module order.
+
+        ``arrays`` have shape (..., n, x): each group gets its columns (..., k, x).  ``fn`` returns
+        (..., k) + ``tail``; the result has shape (..., n) + ``tail``.  With one type of module
+        ``fn`` is called once on the whole arrays (no copies).
+        """
+        if len(self.groups) == 1:
+            mod, _, mat = self.groups[0]
+            return fn(mod, mat, *arrays)
+        out = None
+        for mod, idx, mat in self.groups:
+            part = fn(mod, mat, *(a[..., idx, :] for a in arrays))
+            if out is None:
+                lead = part.shape[:part.ndim - len(tail) - 1]
+                out = np.empty(lead + (self.n,) + tuple(tail), part.dtype)
+            out[(..., idx) + (slice(None),) * len(tail)] = part
+        return out
+
+    def check_array(self, x, name, where, finite=True, positive=False):
+        """``x`` (poses, legs, rates) as a float array of shape (..., n, dof), or a ShrmError
+        naming ``name`` (:func:`shrm.argcheck.as_array`)."""
+        return as_array(x, name, where, tail=(self.n, self.dof), finite=finite, positive=positive)
+
+    def transforms(self, poses):
+        """m_i1 -> m_i0 transforms of every module, (..., n, 4, 4), at poses (..., n, dof)."""
+        return self.per_module(lambda m, _, p: m.transform(p), poses, tail=(4, 4))
+
+    def jacobians(self, poses, *, engine=None):
+        """Module Jacobians (..., n, 6, 6) at poses (..., n, dof) (:meth:`ModuleType.jacobian`)."""
+        return self.per_module(lambda m, _, p: m.jacobian(p, engine=engine), poses, tail=(6, 6))
+
+    def spring_stiffness(self, legs, poses):
+        """Spring stiffnesses (..., n, 6) (N/m) of every module with its material."""
+        return self.per_module(lambda m, mat, r, p: m.spring_stiffness(r, p, mat), legs, poses, tail=(6,))
+
+    @property
+    def compiled_transform(self):
+        """True when every module's transform is computed by the compiled arm frames."""
+        return all(m.compiled_transform for m in self.modules)

@@ -1,0 +1,77 @@
+"""The 2-UPS/PS+RPS module as a :class:`~shrm.modules.base.ModuleType`: thin calls to this
+folder's functions with the module's sizes L, l."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...argcheck import check_sizes
+from ...arm.working_mode import home_pose
+from ...errors import ShrmError
+from ..base import ModuleType
+from .fk_all import module_fk_all
+from .ik import module_ik
+from .jacobian import module_jacobian
+from .pose import _pose_distance
+from .springs import spring_stiffness
+from .track import module_fk_track
+from .transform import module_transforms
+
+
+@dataclass(frozen=True)
+class UpsPsRps(ModuleType):
+    """A 2-UPS/PS+RPS module (Hu et al. 2015): two UPS legs, one RPS leg, a passive PS leg.
+
+    Pose (Z [m], beta [rad], lambda [rad]), legs (r1, r2, r3) [m]: :mod:`shrm.conventions`.
+
+    Parameters
+    ----------
+    L, l : float, or array (k,) for k modules side by side (:meth:`ModuleType.stack`)
+        Base and platform circumradii (m), positive and finite.
+    """
+
+    L: float
+    l: float
+
+    type_name = "2-UPS/PS+RPS"
+    dof = 3
+    compiled_transform = True
+
+    def __post_init__(self):
+        L, l = check_sizes(self.L, self.l, self.type_name)
+        if L.ndim > 1 or L.shape != l.shape:
+            raise ShrmError(f"{self.type_name}: L and l must be numbers, or arrays (k,) of one length, "
+                            f"got shapes {L.shape} and {l.shape}")
+        # frozen: normalise once (a number stays a float, k modules hold read-only arrays)
+        for name, x in (("L", L), ("l", l)):
+            x = float(x) if x.ndim == 0 else x.copy()
+            if not isinstance(x, float):
+                x.flags.writeable = False
+            object.__setattr__(self, name, x)
+
+    @classmethod
+    def from_config(cls, module_config):
+        return cls(L=module_config.L, l=module_config.l)
+
+    def home_pose(self, legs):
+        return home_pose(self.L, self.l, legs)[0]
+
+    def ik(self, poses):
+        return module_ik(self.L, self.l, poses)
+
+    def fk_all(self, legs, **kw):
+        return module_fk_all(self.L, self.l, legs, **kw)
+
+    def fk_track(self, legs, start, **kw):
+        return module_fk_track(self.L, self.l, legs, start, **kw)
+
+    def transform(self, poses):
+        return module_transforms(poses)
+
+    def jacobian(self, poses, *, engine=None):
+        return module_jacobian(self.L, self.l, poses, engine=engine)
+
+    def spring_stiffness(self, legs, poses, material):
+        return spring_stiffness(legs, poses, material["E"], material["S"], material["EI"])
+
+    def pose_distance(self, a, b):
+        return _pose_distance(np.asarray(a, float), np.asarray(b, float), self.L)
