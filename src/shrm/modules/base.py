@@ -37,7 +37,7 @@ class ModuleType(abc.ABC):
     -----
     An instance whose parameters are arrays of shape (k,) stands for k modules of the type side
     by side (:meth:`stack`); its methods then take poses (..., k, dof) and legs (..., k, dof).
-    :meth:`transform` depends on the pose only, not on the parameters.
+    The arm calls each method once per type of module it holds, on such a stacked instance.
     """
 
     type_name: ClassVar[str]
