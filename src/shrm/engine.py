@@ -83,6 +83,12 @@ def use_engine(name):
     Parameters
     ----------
     name : {"auto", "numba", "numpy"}
+        The default engine inside the block.
+
+    Returns
+    -------
+    context manager
+        Restores the previous default on exit.
 
     Raises
     ------

@@ -171,3 +171,10 @@ OPENSEES_TOL = 1e-14
 #: 1.  OpenSees' Newton iteration cap.
 OPENSEES_MAX_ITER = 50
 
+# --------------------------------------------------------------------------- pictures
+#: m.  The smallest axis span of a 3-D picture (a degenerate point cloud still gets axes).
+PLOT_SPAN_FLOOR = 1e-9
+#: same unit as the bars.  Added to the top of a bar chart's range so that an all-zero chart
+#: still has a non-empty range.
+PLOT_RANGE_FLOOR = 1e-300
+

@@ -137,7 +137,7 @@ def arm_fk_modules(arm, poses, *, engine=None):
     arm : Arm
         Its modules' :meth:`~shrm.modules.base.ModuleType.transform` and its twist angles.
     poses : array-like, shape (..., n, dof)
-        Module poses, each in its own base frame.
+        Module poses (each module type's coordinates, SI: m, rad), each in its own base frame.
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`; the compiled frames serve arms whose modules all have
         ``compiled_transform``.

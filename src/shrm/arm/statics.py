@@ -87,7 +87,7 @@ def deflection_maps_modules(arm, poses, *, cond_max=COND_MAX_DEFAULT, engine=Non
     Parameters
     ----------
     arm : Arm
-    poses : array-like, shape (..., n, dof)  module poses
+    poses : array-like, shape (..., n, dof)  module poses (each module type's coordinates, SI: m, rad)
     cond_max : float                         bound on cond(J_i) (1)
     engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
 
@@ -161,7 +161,7 @@ def arm_statics_modules(arm, legs, poses, wrench, *, cond_max=COND_MAX_DEFAULT, 
     ----------
     arm : Arm
     legs : array-like, shape (..., n, dof)   leg lengths (m)
-    poses : array-like, shape (..., n, dof)  module poses
+    poses : array-like, shape (..., n, dof)  module poses (each module type's coordinates, SI: m, rad)
     wrench : array-like, shape (..., 6)      [F (N); T (N m)] at o_n in m_10
     cond_max : float                         bound on cond(J_i) (1)
     engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`

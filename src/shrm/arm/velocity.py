@@ -172,7 +172,7 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
     Parameters
     ----------
     arm : Arm
-    poses : array-like, shape (..., n, dof)   module poses
+    poses : array-like, shape (..., n, dof)   module poses (each module type's coordinates, SI: m, rad)
     rates : array-like, shape (..., n, dof)   leg rates (m/s)
     cond_max : float                          bound on cond(J_i) (1)
     engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`

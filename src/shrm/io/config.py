@@ -117,7 +117,25 @@ def _material(d, base, where):
 
 
 def parse_config(data, source="config"):
-    """Validate a config mapping (as from ``tomllib``) and return an :class:`ArmConfig`."""
+    """Validate a config mapping (as from ``tomllib``) and return an :class:`ArmConfig`.
+
+    Parameters
+    ----------
+    data : mapping
+        The config as nested dicts, lists and numbers (SI units, README "Config file"); Python
+        callers may also pass tuples, 1-D numpy vectors and numpy scalars.
+    source : str
+        Name of the source, for error messages.
+
+    Returns
+    -------
+    ArmConfig
+
+    Raises
+    ------
+    ShrmError
+        Naming the key that is unknown, missing or bad.
+    """
     if not isinstance(data, dict):
         raise ShrmError(f"{source}: expected a table at top level")
     _unknown(data, _TOP, source)
@@ -165,7 +183,22 @@ def parse_config(data, source="config"):
 
 
 def load_config(path):
-    """Read and validate a TOML config file."""
+    """Read and validate a TOML config file.
+
+    Parameters
+    ----------
+    path : str or path
+        The TOML file (README "Config file").
+
+    Returns
+    -------
+    ArmConfig
+
+    Raises
+    ------
+    ShrmError
+        When the file is missing, unreadable, not TOML, or a key is bad (named).
+    """
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)

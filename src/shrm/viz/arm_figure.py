@@ -6,6 +6,7 @@ inside the functions (the ``plot`` extra).  Frames and units: :mod:`shrm.convent
 import numpy as np
 
 from ..errors import ShrmError
+from ..tolerances import PLOT_SPAN_FLOOR
 from ._deps import new_figure
 from .ellipsoid import deflection_ellipsoid, nice_scale
 from ..arm.geometry import arm_geometry
@@ -70,7 +71,7 @@ def _equal_axes(ax, points, margin=0.06, labels=True, fontsize=9, nticks=None):
     from matplotlib.ticker import MaxNLocator
 
     lo, hi = points.min(0), points.max(0)
-    span = max(float((hi - lo).max()), 1e-9)
+    span = max(float((hi - lo).max()), PLOT_SPAN_FLOOR)
     lo, hi = lo - margin * span, hi + margin * span
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])

@@ -7,6 +7,7 @@ signs as in :mod:`shrm.conventions`), and the spring deformations dr_1..3 and dd
 import numpy as np
 
 from ._deps import new_figure
+from ..tolerances import PLOT_RANGE_FLOOR
 
 #: panel title, slice of the six spring entries (order of shrm.conventions.SPRING_NAMES), bar
 #: labels, y label, source field
@@ -46,7 +47,7 @@ def plot_bars(sol, *, figsize=None):
             ax.bar(x + (j - 1) * w, vals[:, j], width=w, color=BAR_COLORS[j], label=labels[j])
         ax.axhline(0.0, color="black", lw=0.6)
         lo, hi = min(0.0, float(vals.min())), max(0.0, float(vals.max()))
-        ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.3 * (hi - lo) + 1e-300)  # headroom for the legend
+        ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.3 * (hi - lo) + PLOT_RANGE_FLOOR)  # headroom for the legend
         ax.set_title(title, fontsize=9)
         ax.set_ylabel(ylabel, fontsize=8)
         ax.set_xlabel("module i", fontsize=8)

@@ -36,7 +36,7 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
     L, l : array-like, shape (...,)
         Base and platform circumradii (m).
     legs : array-like, shape (..., 3)
-        Leg lengths (r1, r2, r3) in m.
+        Leg lengths (r1, r2, r3) (m).
     tol : float
         A mode is reported only when its leg residual max_j |r_j(pose) - r_j| <= tol (m).
     imag_tol : float
@@ -146,7 +146,7 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose
                           valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
 
 
-def module_modes(L, l, legs, tol=1e-10, *, where="module", **kwargs):
+def module_modes(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwargs):
     """All real assembly modes of one module, sorted by Z.
 
     Returns (roots (24,) complex, modes (m, 3), residuals (m,)).  Raises

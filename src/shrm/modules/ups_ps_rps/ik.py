@@ -108,7 +108,20 @@ def module_ik(L, l, poses):
 
 
 def leg_jacobian(L, l, poses):
-    """d(r_j)/d(Z, beta, lambda), shape (..., 3, 3) (m/m, m/rad).  Singular where FK branches meet."""
+    """The 3x3 leg Jacobian d(r_j)/d(Z, beta, lambda); singular where FK branches meet.
+
+    Parameters
+    ----------
+    L, l : array-like, shape (...,)
+        Base and platform circumradii (m).
+    poses : array-like, shape (..., 3)
+        (Z [m], beta [rad], lambda [rad]).
+
+    Returns
+    -------
+    J : ndarray, shape (..., 3, 3)
+        Row j = leg, columns Z, beta, lambda (m/m, m/rad, m/rad).
+    """
     r = leg_lengths(L, l, poses)
     return legs_squared_jacobian(L, l, poses) / (2.0 * r[..., :, None])
 

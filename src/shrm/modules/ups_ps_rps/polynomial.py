@@ -29,10 +29,20 @@ def polynomial_coefficients(L, l, legs):
 
 
 def polynomial_roots(L, l, legs):
-    """All 24 complex roots Z (m) of the FK polynomial, shape (..., 24), sorted.
+    """All 24 complex roots Z (m) of the FK polynomial (numpy: companion-matrix eigenvalues).
 
-    Sorted by (is non-real, real part, imaginary part) so that real roots come first in
-    increasing order; mirror pairs Z, -Z are both present (the polynomial is even in Z).
+    Parameters
+    ----------
+    L, l : array-like, shape (...,)
+        Base and platform circumradii (m).
+    legs : array-like, shape (..., 3)
+        Leg lengths (r1, r2, r3) (m).
+
+    Returns
+    -------
+    roots : ndarray, complex, shape (..., 24)
+        Z (m), sorted by (is non-real, real part, imaginary part) so that real roots come first
+        in increasing order; mirror pairs Z, -Z are both present (the polynomial is even in Z).
     """
     L = np.asarray(L, dtype=float)
     c = polynomial_coefficients(L, l, legs)

@@ -19,8 +19,9 @@ def module_fk_track(L, l, legs, start, *, tol=TRACK_TOL_DEFAULT, max_iter=TRACK_
     ----------
     L, l : array-like, shape (...,)       circumradii (m)
     legs : array-like, shape (..., 3)     leg lengths (m)
-    start : array-like, shape (..., 3)    previous pose (Z, beta, lambda)
+    start : array-like, shape (..., 3)    previous pose (Z [m], beta [rad], lambda [rad])
     tol : float                           residual bound (m) for ``converged``
+    max_iter : int                        Newton iteration cap
     max_step : float                      a converged pose farther than this (Z/L, rad)
                                           from ``start`` is flagged as not converged (it
                                           may have jumped to another branch)
