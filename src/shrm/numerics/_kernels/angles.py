@@ -7,12 +7,20 @@ import math
 from numba import njit
 
 from ...tolerances import SMALL_ANGLE
-from ..angles import PI, TWO_PI, angle_gap, wrap
+from ..angles import PI, wrap
 from .bind import compiled
 
-#: the shared formulas (shrm.numerics.angles), compiled
-_wrap = compiled(wrap)
-_angle_gap = compiled(angle_gap, wrap=_wrap)
+#: the shared formula (shrm.numerics.angles), compiled
+_wrap = compiled(wrap, inline="always")
+
+
+@njit(cache=True)
+def _angle_gap(d):
+    """shrm.numerics.angles.angle_gap with its selection evaluated lazily: the modulo of wrap
+    only where |d| > pi.  The shared function's ``select`` evaluates both branches (cheap
+    everywhere else, but a modulo per call here, in the pose distance of every tracked module);
+    this twin gives the same values, bit for bit (tests/test_kernel_lanes.py checks it)."""
+    return abs(d) if abs(d) <= PI else abs(_wrap(d))
 
 
 @njit(cache=True)

@@ -19,7 +19,7 @@ from .workspace import (C_BEST, C_BEST_END, C_CAND, C_CAND_V, C_CAND_V_END, C_CA
                         C_SEEN_END, C_X, C_X_END, CV)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_iter, poses, valid, resid, C, R,
                         cw, ci):
     """The candidate poses C (nc, 3) and residuals R of the careful path: the modes already
@@ -79,7 +79,7 @@ def _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _distinct_modes(L, tol, dedupe_tol, C, R, nc, rank, modes, mres):
     """The candidates within tol, best residual first, without duplicates (closer than
     dedupe_tol): into modes (m, 3) and mres.  Returns m."""
@@ -111,7 +111,7 @@ def _distinct_modes(L, tol, dedupe_tol, C, R, nc, rank, modes, mres):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _assign_slots(L, roots, modes, mres, m, bd, best, poses, valid, resid):
     """Give each mode the free root slot nearest its Z: poses, valid, resid (24[, 3]) are
     rewritten.  bd (m,), best (m,): work."""

@@ -25,7 +25,7 @@ ROOTS_FAILED = 1
 MAX_SWEEPS = ABERTH_MAX_SWEEPS
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _load_lane(L, l, legs, m, b, c0, wc, cb, S, a, lg, hull, wr, wi):
     """Module m into lane b of the root finder's state S, its coefficients from the chunk cb of
     modules c0 .. c0 + CHUNK - 1 (the next chunk is computed first when m is past it).

@@ -37,7 +37,7 @@ _nonreal = compiled(root_is_nonreal_cs, inline="always")
 _flags = compiled(root_flags_cs, inline="always")
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
     """Z = +/- sqrt(w) L of the 12 roots w into roots (24,), sorted by (non-real, real part,
     imaginary part) as polynomial._sort_roots; wki's ORDER (order[s]: the unsorted slot of
@@ -90,7 +90,7 @@ def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
         roots[s] = complex(Zr[order[s]], Zi[order[s]])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose):
     """near[s] and loose[s] of polynomial.root_flags_cs; of a loose conjugate pair the root with
     Im Z >= 0 is tried (its mirror gets the mirrored result)."""
@@ -102,7 +102,7 @@ def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose):
         loose[s] = lo & (zi_ >= 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
     """One polish job per tried root of the 12 in w (jobof[i], -1 if not tried); the two roots
     of a conjugate pair have the same real part, hence the same candidates and the same
@@ -126,7 +126,7 @@ def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
     return nj
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb):
     """The jobs stage by stage (short independent iterations, which the processor overlaps):
     the best of each job's six closed-form candidates, its angles, the first Newton step of
@@ -183,7 +183,7 @@ def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb):
         jx[24 + q] = x[2]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx, jr, poses, valid, resid):
     """Each tried root's job result into its slot when within tol (a loose root's only when
     within loose_reach |Im Z| of Re Z), and its exact mirror (-Z, -beta, -lambda) into the
@@ -226,7 +226,7 @@ def _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx
     return failed
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, wki, wkb):
     """The careful-path triggers of module_fk_all besides a failed root: two slots holding the
     same mode, two tried roots close together unless both are near-real and polished (to

@@ -112,11 +112,10 @@ def _track_load(L, l, legs, start, m0, nb, T):
         T[_TQ3 * W + b] = 0.0
 
 
-@njit(cache=True)
-def _scaled_sigma_min(L, l, Z, cs, Js):
+@njit(cache=True, inline="always")
+def _scaled_sigma_min(L, l, Z, cb, sb, cl, sl, Js):
     """sigma_min of the leg Jacobian d r / d(Z, beta, lambda) at a pose (cos/sin of its angles
-    in cs), columns scaled by (1, 1/L, 1/L) (dimensionless).  Js (9,): work."""
-    cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
+    cb, sb, cl, sl), columns scaled by (1, 1/L, 1/L) (dimensionless).  Js (9,): work."""
     q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
     _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, Js)
     iL = 1.0 / L
@@ -126,37 +125,6 @@ def _scaled_sigma_min(L, l, Z, cs, Js):
         Js[3 * j + 1] = Js[3 * j + 1] * ir * iL
         Js[3 * j + 2] = Js[3 * j + 2] * ir * iL
     return _sigma_min3(Js)
-
-
-@njit(cache=True)
-def _track_finish(L, l, legs, start, tol, max_iter, max_step, sing_tol, m, b, T, x, cs, J, f, dx, Js, poses, conv,
-                  resid, smin):
-    """Outputs of module m from lane b: its pose and residual (from the lane, or from _newton
-    itself where the lane fell back), sigma_min there, and the converged flag."""
-    W = TRACK_LANES
-    r1, r2, r3 = legs[m, 0], legs[m, 1], legs[m, 2]
-    x_ok = np.isfinite(start[m, 0]) and np.isfinite(start[m, 1]) and np.isfinite(start[m, 2])
-    if T[_TFB * W + b] != 0.0:
-        x[0] = start[m, 0]
-        x[1] = start[m, 1]
-        x[2] = start[m, 2]
-        cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
-        res = _newton(L, l, r1, r2, r3, x, cs, max_iter, STEP_TOL, J, f, dx)
-    else:
-        x[0] = T[_TZ * W + b]
-        x[1] = _wrap_in_range(T[_TB * W + b])
-        x[2] = _wrap_in_range(T[_TL * W + b])
-        cs[0], cs[1], cs[2], cs[3] = T[_TCB * W + b], T[_TSB * W + b], T[_TCL * W + b], T[_TSL * W + b]
-        res = _residual_sq(T[_TQ1 * W + b], T[_TQ2 * W + b], T[_TQ3 * W + b], r1, r2, r3)
-    sm = _scaled_sigma_min(L, l, x[0], cs, Js)
-    jump = _pose_distance(x[0], x[1], x[2], start[m, 0], start[m, 1], start[m, 2], L) > max_step
-    fin = np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])
-    poses[m, 0] = x[0]
-    poses[m, 1] = x[1]
-    poses[m, 2] = x[2]
-    resid[m] = res
-    smin[m] = sm
-    conv[m] = x_ok and fin and (res <= tol) and (sm >= sing_tol) and not jump
 
 
 @njit(cache=True)
@@ -187,5 +155,27 @@ def fk_track(L, l, legs, start, tol, max_iter, max_step, sing_tol, poses, conv, 
                 break
         for b in range(nb):
             m = m0 + b
-            _track_finish(L[m], l[m], legs, start, tol, max_iter, max_step, sing_tol, m, b, T, x, cs, J, f, dx, Js,
-                          poses, conv, resid, smin)
+            Lm, lm = L[m], l[m]
+            r1, r2, r3 = legs[m, 0], legs[m, 1], legs[m, 2]
+            x_ok = np.isfinite(start[m, 0]) and np.isfinite(start[m, 1]) and np.isfinite(start[m, 2])
+            if T[_TFB * W + b] != 0.0:  # the lane fell back: _newton itself
+                x[0] = start[m, 0]
+                x[1] = start[m, 1]
+                x[2] = start[m, 2]
+                cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+                res = _newton(Lm, lm, r1, r2, r3, x, cs, max_iter, STEP_TOL, J, f, dx)
+            else:
+                x[0] = T[_TZ * W + b]
+                x[1] = _wrap_in_range(T[_TB * W + b])
+                x[2] = _wrap_in_range(T[_TL * W + b])
+                cs[0], cs[1], cs[2], cs[3] = T[_TCB * W + b], T[_TSB * W + b], T[_TCL * W + b], T[_TSL * W + b]
+                res = _residual_sq(T[_TQ1 * W + b], T[_TQ2 * W + b], T[_TQ3 * W + b], r1, r2, r3)
+            sm = _scaled_sigma_min(Lm, lm, x[0], cs[0], cs[1], cs[2], cs[3], Js)
+            jump = _pose_distance(x[0], x[1], x[2], start[m, 0], start[m, 1], start[m, 2], Lm) > max_step
+            fin = np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])
+            poses[m, 0] = x[0]
+            poses[m, 1] = x[1]
+            poses[m, 2] = x[2]
+            resid[m] = res
+            smin[m] = sm
+            conv[m] = x_ok and fin and (res <= tol) and (sm >= sing_tol) and not jump
