@@ -65,3 +65,23 @@ def test_kernel_sources_are_the_packages_own():
     assert "modules/ups_ps_rps/_kernels/modes.py" in names
     assert not any(n.startswith(("viz/", "verify/", "io/")) for n in names)
     assert all(pathlib.Path(_numba_cache.PACKAGE, n).is_file() for n in names)
+
+
+def test_guard_cleans_numba_cache_dir_too(tmp_path, monkeypatch):
+    pkg = _tree(tmp_path / "src")
+    cache = tmp_path / "cache"
+    sub = cache / _numba_cache.numba_cache_subdir(pkg / "sub")
+    sub.mkdir(parents=True)
+    (sub / "b.k-1.py311.nbi").write_text("index")
+    other = cache / "elsewhere_0123"  # another project's cache: untouched
+    other.mkdir()
+    (other / "x.f-1.py311.nbi").write_text("index")
+    monkeypatch.setattr(_numba_cache, "PACKAGE", pkg)
+    monkeypatch.setattr(_numba_cache, "_done", False)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(cache))
+    _numba_cache.guard()
+    assert not list(sub.glob("*.nbi")) and list(other.glob("*.nbi"))
+    (sub / "b.k-1.py311.nbi").write_text("index")
+    monkeypatch.setattr(_numba_cache, "_done", False)
+    _numba_cache.guard()  # unchanged sources: kept
+    assert list(sub.glob("*.nbi"))

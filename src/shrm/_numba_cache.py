@@ -12,7 +12,8 @@ first kernel package is imported (each ``_kernels`` package and ``arm/_kernels.p
 
 Where the package directory is not writable (a read-only install), nothing is deleted: the
 sources of such an install do not change.  With ``NUMBA_CACHE_DIR`` set, numba keeps its
-cache there instead; that directory is cleaned the same way (its files for this package).
+cache there instead, one folder per source folder (:func:`numba_cache_subdir`); those folders
+are cleaned the same way, with a stamp of their own.
 """
 import hashlib
 import os
@@ -24,6 +25,9 @@ PACKAGE = pathlib.Path(__file__).resolve().parent
 _NOT_KERNEL_SOURCES = ("viz", "verify", "io")
 
 _done = False
+
+#: name of the file that records the digest of the sources the caches were made from
+STAMP = "numba-sources.sha256"
 
 
 def kernel_sources():
@@ -48,13 +52,24 @@ def sources_digest():
     return h.hexdigest()
 
 
-def _cache_roots():
-    roots = [PACKAGE]
+def numba_cache_subdir(folder):
+    """The folder numba keeps the caches of ``folder``'s files in when NUMBA_CACHE_DIR is set
+    (numba.core.caching._CacheLocator.get_suitable_cache_subpath: the folder's name and the
+    SHA-1 of its absolute path)."""
+    folder = os.path.abspath(folder)
+    return f"{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}"
+
+
+def _cache_places():
+    """(stamp file, folders to clean) for each place numba may keep this package's caches."""
+    places = [(PACKAGE / "__pycache__" / STAMP, [PACKAGE])]
     env = os.environ.get("NUMBA_CACHE_DIR")
     if env:
-        # numba mirrors the source path below NUMBA_CACHE_DIR (drive/anchor dropped)
-        roots.append(pathlib.Path(env) / PACKAGE.relative_to(PACKAGE.anchor))
-    return roots
+        root = pathlib.Path(env)
+        folders = sorted({p.parent for p in kernel_sources()})
+        key = hashlib.sha1(str(PACKAGE).encode()).hexdigest()
+        places.append((root / f"shrm-{key}-{STAMP}", [root / numba_cache_subdir(f) for f in folders]))
+    return places
 
 
 def guard():
@@ -64,13 +79,14 @@ def guard():
         return
     _done = True
     digest = sources_digest()
-    for root in _cache_roots():
-        stamp = root / "__pycache__" / "numba-sources.sha256"
+    for stamp, folders in _cache_places():
         try:
             if stamp.exists() and stamp.read_text().strip() == digest:
                 continue
-            for p in root.rglob("*.nb[ic]"):
-                p.unlink()
+            for folder in folders:
+                if folder.is_dir():
+                    for p in folder.rglob("*.nb[ic]"):
+                        p.unlink()
             stamp.parent.mkdir(parents=True, exist_ok=True)
             stamp.write_text(digest + "\n")
         except OSError:  # read-only install or cache dir: its sources do not change

@@ -29,7 +29,7 @@ def _beta_branch_cs(p00, p01, h, u0, u1, Q, z, lr, R1, R3, sg):
     s = s / nm
     cl = fmin(fmax(Q - c, -1.0), 1.0)
     den = SQRT3 * lr * (2 * z * c - s)
-    sla = select(den != 0.0, (R3 - R1) / den, np.nan)
+    sla = select(den != 0.0, (R3 - R1) / select(den != 0.0, den, 1.0), np.nan)  # no division by zero
     sla = select(isfinite(sla), fmin(fmax(sla, -1.0), 1.0), 0.0)
     slb = sqrt(1 - cl * cl)
     return c, s, cl, sla, slb
@@ -67,8 +67,9 @@ def candidate_residual_cs(L, l, r1, r2, r3, Z, c, s, cl, sl):
     residual max_j |r_j(pose) - r_j| (m)."""
     hl = sqrt(cl * cl + sl * sl)
     pos = hl > 0.0
-    ccl = select(pos, cl / hl, 1.0)
-    csl = select(pos, sl / hl, 0.0)
+    hs = select(pos, hl, 1.0)  # no division by zero
+    ccl = select(pos, cl / hs, 1.0)
+    csl = select(pos, sl / hs, 0.0)
     q1, q2, q3 = legs_squared_cs(L, l, Z, c, s, ccl, csl)
     return ccl, csl, residual_sq_cs(q1, q2, q3, r1, r2, r3)
 

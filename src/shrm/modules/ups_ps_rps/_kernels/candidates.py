@@ -12,8 +12,8 @@ from .legs import _legs_sq, _residual_sq
 from .workspace import CV
 
 #: both beta branches of a root (division by zero gives inf: Eq. 7a's denominator may vanish)
-_candidates = compiled(candidates_cs, error_model="numpy",
-                       _beta_branch_cs=compiled(_beta_branch_cs, inline="always", error_model="numpy"))
+_candidates = compiled(candidates_cs, inline="always",
+                       _beta_branch_cs=compiled(_beta_branch_cs, inline="always"))
 #: a candidate's normalised (cos lambda, sin lambda) and its leg residual (inlined: SIMD loop)
 _candidate_residual = compiled(candidate_residual_cs, inline="always", legs_squared_cs=_legs_sq,
                                residual_sq_cs=_residual_sq)

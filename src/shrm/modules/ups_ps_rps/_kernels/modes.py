@@ -38,10 +38,10 @@ _flags = compiled(root_flags_cs, inline="always")
 
 
 @njit(cache=True, inline="always")
-def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
+def _sort_roots(L, wr, wi, roots, order, pos, wk, wki, wkb):
     """Z = +/- sqrt(w) L of the 12 roots w into roots (24,), sorted by (non-real, real part,
-    imaginary part) as polynomial._sort_roots; wki's ORDER (order[s]: the unsorted slot of
-    sorted root s; unsorted slot u and u + 12 are mirrors) and POS (its inverse)."""
+    imaginary part) as polynomial._sort_roots; order (order[s]: the unsorted slot of
+    sorted root s; unsorted slot u and u + 12 are mirrors) and pos (its inverse)."""
     Zr = wk[ZR:ZR_END]
     Zi = wk[ZI:ZI_END]
     _z_from_w(wr, wi, L, Zr, Zi)
@@ -68,7 +68,6 @@ def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
         B[q] = A[nrl - 1 - q] + 12
     for q in range(nrl, 12):
         B[q] = A[11 - (q - nrl)] + 12
-    order = wki[ORDER:ORDER_END]
     ia = 0
     ib = 0
     for q in range(24):
@@ -84,7 +83,6 @@ def _sort_roots(L, wr, wi, roots, wk, wki, wkb):
         else:
             order[q] = A[ia]
             ia += 1
-    pos = wki[POS:POS_END]
     for s in range(24):
         pos[order[s]] = s
         roots[s] = complex(Zr[order[s]], Zi[order[s]])
@@ -127,17 +125,13 @@ def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
 
 
 @njit(cache=True, inline="always")
-def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb):
+def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, jZ, jnear, jx, jr, wk):
     """The jobs stage by stage (short independent iterations, which the processor overlaps):
     the best of each job's six closed-form candidates, its angles, the first Newton step of
     all jobs at once, then _newton for the jobs it did not finish.  Results (Z, beta, lambda)
-    in wk's JOB_X rows, residuals in JOB_RES."""
-    jZ = wk[JOB_Z:JOB_Z_END]
+    in the rows of jx, residuals in jr."""
     jc = wk[JOB_CS:JOB_CS_END]
-    jx = wk[JOB_X:JOB_X_END]
-    jr = wk[JOB_RES:JOB_RES_END]
     jdone = wk[JOB_DONE:JOB_DONE_END]
-    jnear = wkb[JOB_NEAR:JOB_NEAR_END]
     cz = wk[CAND_Z:CAND_Z_END]
     cv = wk[CAND_V:CAND_V_END]
     for q in range(nj):
@@ -164,6 +158,9 @@ def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb):
         _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, STEP_TOL)
     x = wk[X:X_END]
     cs = wk[CS:CS_END]
+    J = wk[JAC:JAC_END]
+    f = wk[FX:FX_END]
+    dx = wk[DX:DX_END]
     for q in range(nj):
         if jdone[q] != 0.0:
             jx[12 + q] = _wrap_in_range(jx[12 + q])
@@ -176,8 +173,7 @@ def _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb):
         x[2] = math.atan2(jc[36 + q], jc[24 + q])
         for k in range(4):
             cs[k] = jc[k * 12 + q]
-        jr[q] = _newton(L, l, r1, r2, r3, x, cs, max_iter, STEP_TOL, wk[JAC:JAC_END], wk[FX:FX_END],
-                        wk[DX:DX_END], 0 if jnear[q] else PATIENCE)
+        jr[q] = _newton(L, l, r1, r2, r3, x, cs, max_iter, STEP_TOL, J, f, dx, 0 if jnear[q] else PATIENCE)
         jx[q] = x[0]
         jx[12 + q] = x[1]
         jx[24 + q] = x[2]
@@ -227,17 +223,15 @@ def _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx
 
 
 @njit(cache=True, inline="always")
-def _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, wki, wkb):
+def _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, suspect, tried, wki):
     """The careful-path triggers of module_fk_all besides a failed root: two slots holding the
     same mode, two tried roots close together unless both are near-real and polished (to
-    different modes).  Marks the w-roots involved in wkb's SUSPECT (the careful path polishes
+    different modes).  Marks the w-roots involved in ``suspect`` (the careful path polishes
     all six candidates of each of them; near-real roots that did not polish are suspect from
-    the start) and TRIED (the roots whose candidates are tried).  Returns True if triggered."""
-    suspect = wkb[SUSPECT:SUSPECT_END]
+    the start) and ``tried`` (the roots whose candidates are tried).  Returns True if triggered."""
     for i in range(12):
         suspect[i] = near[pos[i]] & (not (valid[pos[i]] & valid[pos[i + 12]]))
-    tried = wkb[TRIED:TRIED_END]  # near-real and loose roots, and the mirrors of loose ones
-    for s in range(24):
+    for s in range(24):  # tried: near-real and loose roots, and the mirrors of loose ones
         tried[s] = near[s] | loose[s] | loose[pos[(order[s] + 12) % 24]]
     careful = False
     iv = wki[VALID_LIST:VALID_LIST_END]
@@ -286,18 +280,23 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     """Everything of module_fk_all after the roots in w, for one module: roots (24,), poses
     (24, 3), valid (24,), resid (24,) are its outputs; wk, wki, wkb (MODE_FLOATS, MODE_INTS,
     MODE_BOOLS) and cw, ci (CAREFUL_FLOATS, CAREFUL_INTS) its scratch space (:mod:`.workspace`)."""
-    _sort_roots(L, wr, wi, roots, wk, wki, wkb)
     order = wki[ORDER:ORDER_END]
     pos = wki[POS:POS_END]
+    _sort_roots(L, wr, wi, roots, order, pos, wk, wki, wkb)
     near = wkb[NEAR:NEAR_END]
     loose = wkb[LOOSE:LOOSE_END]
     _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose)
     jobof = wki[JOB_OF:JOB_OF_END]
-    nj = _make_jobs(roots, pos, near, loose, wk[JOB_Z:JOB_Z_END], wkb[JOB_NEAR:JOB_NEAR_END], jobof)
-    _polish_jobs(L, l, r1, r2, r3, nj, max_iter, wk, wkb)
-    failed = _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, wk[JOB_X:JOB_X_END],
-                          wk[JOB_RES:JOB_RES_END], poses, valid, resid)
-    careful = _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, wki, wkb)
+    jZ = wk[JOB_Z:JOB_Z_END]
+    jnear = wkb[JOB_NEAR:JOB_NEAR_END]
+    jx = wk[JOB_X:JOB_X_END]
+    jr = wk[JOB_RES:JOB_RES_END]
+    nj = _make_jobs(roots, pos, near, loose, jZ, jnear, jobof)
+    _polish_jobs(L, l, r1, r2, r3, nj, max_iter, jZ, jnear, jx, jr, wk)
+    failed = _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx, jr, poses, valid, resid)
+    suspect = wkb[SUSPECT:SUSPECT_END]
+    tried = wkb[TRIED:TRIED_END]
+    careful = _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, suspect, tried, wki)
     if careful or failed:
-        _careful(L, l, r1, r2, r3, roots, pos, order, wkb[TRIED:TRIED_END], wkb[SUSPECT:SUSPECT_END], tol,
-                 dedupe_tol, max_iter, poses, valid, resid, cw, ci)
+        _careful(L, l, r1, r2, r3, roots, pos, order, tried, suspect, tol, dedupe_tol, max_iter, poses, valid, resid,
+                 cw, ci)
