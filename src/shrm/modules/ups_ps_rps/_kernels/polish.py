@@ -64,9 +64,10 @@ def _newton(L, l, r1, r2, r3, x, cs, max_iter, step_tol, J, f, dx, patience=0):
             if not np.isfinite(dx[k]):
                 dx[k] = 0.0
         dv = _step_scale(L, dx[0], dx[1], dx[2])
-        dx[0] /= dv
-        dx[1] /= dv
-        dx[2] /= dv
+        if dv != 1.0:  # (a division by 1 changes nothing, but costs its latency)
+            dx[0] /= dv
+            dx[1] /= dv
+            dx[2] /= dv
         if abs(dx[0]) <= zs and max(abs(dx[1]), abs(dx[2])) <= as_:
             break
         # rounding-noise floor: a tiny step that did not shrink cannot improve x
