@@ -130,7 +130,8 @@ CONTINUATION_RESIDUAL_FLOOR = 1e-12
 CONTINUATION_MAX_JUMP = 0.25
 #: 1 (path fraction).  A step shorter than this means the path cannot go on.
 CONTINUATION_MIN_STEP = 1e-9
-#: 1 (path fraction).  The path is at its end within this of s = 1.
+#: 1 (path fraction).  A step that would end within this of the next grid point (s = 1, or a
+#: frame of the viewer's path) ends on it exactly.
 CONTINUATION_END = 1e-15
 #: Z/L and rad.  The continued pose must lie this close to one of the modes found by module_fk_all.
 MODE_MATCH_TOL_DEFAULT = 1e-6
