@@ -6,10 +6,21 @@ Every batched public function takes ``engine=None``, one of:
 - ``"auto"`` -- the kernels when numba is installed, numpy otherwise;
 - ``"numba"`` -- the kernels; raises :class:`~shrm.errors.MissingExtraError` naming the extra
   when numba is missing;
-- ``"numpy"`` -- the reference implementation.
+- ``"numpy"`` -- the numpy engine.
+
+What the numpy engine is (decided; docs/architecture.md, "Two engines"): the *reference
+oracle*.  It runs the same formulas as the kernels -- the leg equations, candidates, root
+tests, Newton step with its regularity test and cap, pose distance, rotation, Jacobian rows
+are single functions both engines run (:mod:`shrm.numerics.primitives`,
+tests/test_shared_arithmetic.py) -- with the same thresholds (:mod:`shrm.tolerances`), and
+with deliberately simpler control flow of its own, documented in
+:mod:`shrm.modules.ups_ps_rps.fk_numpy`: companion-matrix roots instead of the Aberth lanes,
+every tried root polished on its own, Newton stopped only by ``max_iter`` or ``step_tol``, a
+careful path that fires on any two close tried roots.  The kernels' shortcuts (mirrored and
+shared polishes, early Newton stops, the narrower careful trigger) are what it checks.
 
 Both give the same modes, flags and shapes, and agree to rounding
-(tests/test_batch_kernels.py).  Every result records the engine that made it (its
+(tests/test_batch_kernels.py, tests/test_batch_clusters.py).  Every result records the engine that made it (its
 ``engine`` field, ``"numba"`` or ``"numpy"``: :func:`resolve`).  Timings: docs/performance.md.
 """
 import contextlib
