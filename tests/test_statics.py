@@ -1,5 +1,6 @@
 """Statics and stiffness (Sec. 4, corrected): virtual work, equilibrium of every cut, SPD K, round trip."""
 import numpy as np
+import pytest
 
 from conftest import fd4, random_modules, regular_modules
 from shrm import arm_fk, arm_statics, module_fk_track, module_ik
@@ -92,3 +93,22 @@ def test_spring_constants():
     kp = spring_stiffness([1.0, 2.0, 4.0], [0.5, 0, 0], 2.11e11, 0.0013, 26502.0)
     np.testing.assert_allclose(kp, [2.11e11 * 0.0013, 2.11e11 * 0.0013 / 2, 2.11e11 * 0.0013 / 4,
                                     3 * 26502 / 0.125, 3 * 26502 / 0.125, 3 * 26502 / 8])
+
+
+def test_singular_module_is_named_by_velocity_and_statics(rng):
+    # one singularity test for both: cond_max between the worst module's cond and the others'
+    # makes exactly that module singular, and both errors name it
+    from shrm import SingularityError, arm_statics, arm_velocity, module_ik, module_jacobian
+    from shrm.numerics.linalg import jacobian_condition
+    from conftest import random_modules
+
+    L, l, P = random_modules(rng, 5, 40, 40, (0.6, 1.6))
+    cond = jacobian_condition(module_jacobian(L, l, P))
+    k = int(np.argmax(cond))
+    cmax = 0.5 * (cond[k] + np.sort(cond)[-2])
+    legs = module_ik(L, l, P)
+    with pytest.raises(SingularityError, match=f"module {k + 1}: module Jacobian is singular"):
+        arm_velocity(L, l, P, np.zeros((5, 3)), cond_max=cmax)
+    with pytest.raises(SingularityError, match=f"module {k + 1}: module Jacobian is singular"):
+        arm_statics(L, l, legs, P, np.zeros(6), cond_max=cmax)
+    arm_statics(L, l, legs, P, np.zeros(6), cond_max=1.01 * cond[k])  # just above: no error

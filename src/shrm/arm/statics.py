@@ -19,13 +19,12 @@ import numpy as np
 from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
 from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..engine import resolve
-from ..errors import SingularityError
 from ..modules.ups_ps_rps.jacobian import _module_jacobian
 from ..modules.ups_ps_rps.springs import _spring_stiffness
-from ..numerics.linalg import _solve, jacobian_condition
+from ..numerics.linalg import _solve
 from ..tolerances import COND_MAX_DEFAULT
 from .fk import _arm_fk, arm_fk_modules, twist_angles
-from .velocity import module_to_end
+from .velocity import check_cond, module_to_end
 
 
 @dataclass(frozen=True)
@@ -104,12 +103,7 @@ def deflection_maps_modules(arm, poses, *, cond_max=COND_MAX_DEFAULT, engine=Non
 
 def _deflection_maps(J, frames, cond_max, eng):
     """G_i and cond(J_i) from module Jacobians J (..., n, 6, 6) and the arm's frames."""
-    cond = jacobian_condition(J, engine=eng)
-    bad = ~(cond <= cond_max)
-    if np.any(bad):
-        k = np.argwhere(bad)[0]
-        raise SingularityError(f"module {k[-1] + 1}: Jacobian singular (condition number "
-                               f"{cond[tuple(k)]:.3g} > cond_max = {cond_max:.3g})")
+    cond = check_cond(J, cond_max, "arm", eng, arm=True)
     JR = module_to_end(frames)
     # G = JR J^-1  <=>  G^T = J^-T JR^T
     Gt = _solve(np.swapaxes(J, -1, -2), np.swapaxes(JR, -1, -2), engine=eng)

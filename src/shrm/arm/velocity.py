@@ -18,12 +18,17 @@ from ..tolerances import COND_MAX_DEFAULT
 from .fk import _arm_fk, arm_fk_modules, twist_angles
 
 
-def _check_cond(J, cond_max, where, engine):
+def check_cond(J, cond_max, where, engine, *, arm=False):
+    """cond(J_i) (...,) of module Jacobians J (..., 6, 6), or a SingularityError where one exceeds
+    cond_max (1), naming ``where`` and, with ``arm`` (J of shape (..., n, 6, 6)), the first
+    singular module (1-based).  The one singularity test of velocity and statics."""
     cond = jacobian_condition(J, engine=engine)
     bad = ~(cond <= cond_max)
     if np.any(bad):
-        raise SingularityError(f"{where}: module Jacobian is singular (condition number "
-                               f"{np.max(np.where(bad, cond, 0)):.3g} > cond_max = {cond_max:.3g})")
+        k = tuple(np.argwhere(bad)[0])
+        who = f"{where}, module {k[-1] + 1}" if arm else where
+        raise SingularityError(f"{who}: module Jacobian is singular (condition number {cond[k]:.3g} > "
+                               f"cond_max = {cond_max:.3g})")
     return cond
 
 
@@ -80,9 +85,9 @@ def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="mo
     return _twists(_module_jacobian(L, l, poses, eng), rates, cond_max, where, eng)
 
 
-def _twists(J, rates, cond_max, where, eng):
+def _twists(J, rates, cond_max, where, eng, arm=False):
     """Module twists (..., 6) and cond (...) from Jacobians J (..., 6, 6) and leg rates (..., dof)."""
-    cond = _check_cond(J, cond_max, where, eng)
+    cond = check_cond(J, cond_max, where, eng, arm=arm)
     rhs = np.zeros(batch_shape(where, J=J.shape[:-2], rates=rates.shape[:-1]) + J.shape[-1:])
     rhs[..., :rates.shape[-1]] = rates
     return _solve(J, rhs[..., None], engine=eng)[..., 0], cond
@@ -192,6 +197,6 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
 
 def _arm_velocity(J, frames, rates, cond_max, eng):
     """ArmVelocity from module Jacobians (..., n, 6, 6), the arm's frames and leg rates."""
-    tw, cond = _twists(J, rates, cond_max, "arm", eng)
+    tw, cond = _twists(J, rates, cond_max, "arm", eng, arm=True)
     end = np.einsum("...nij,...nj->...i", module_to_end(frames), tw)
     return ArmVelocity(module_twists=tw, end_twist=end, cond=cond, engine=eng)
