@@ -7,7 +7,6 @@ made here from a fixed seed and stored beside the outputs, so the test (test_gol
 them from the file and never depends on this generator.  Regenerate only in a commit of its
 own that says why the bits changed.
 """
-import inspect
 import json
 import pathlib
 import subprocess
@@ -109,38 +108,6 @@ def make_inputs():
     return dict(fk_L=fk_L, fk_l=fk_l, fk_legs=fk_legs, **tr, **arms)
 
 
-#: where the arm functions looked the kernels up before they took ``engine``
-_KERNEL_USERS = ("shrm.arm", "shrm.velocity", "shrm.arm.fk", "shrm.modules.ups_ps_rps.jacobian", "shrm.numerics.linalg")
-
-
-def _has(name):
-    import importlib
-
-    try:
-        return hasattr(importlib.import_module(name), "kernels")
-    except ImportError:
-        return False
-
-
-def _call(fn, *args, engine, **kw):
-    """fn(*args, engine=engine, **kw); before the functions took ``engine`` (the arm's), the
-    numpy path is chosen by switching the kernels off where they are looked up."""
-    if "engine" in inspect.signature(fn).parameters:
-        return fn(*args, engine=engine, **kw)
-    import importlib
-
-    mods = [importlib.import_module(m) for m in _KERNEL_USERS if _has(m)]
-    saved = [m.kernels for m in mods]
-    try:
-        if engine == "numpy":
-            for m in mods:
-                m.kernels = lambda engine="auto": None
-        return fn(*args, **kw)
-    finally:
-        for m, k in zip(mods, saved):
-            m.kernels = k
-
-
 def compute(inp, engine):
     """Every golden output of ``engine`` ("numba" or "numpy") for the inputs ``inp``."""
     import shrm
@@ -158,11 +125,11 @@ def compute(inp, engine):
         g = {name: inp[f"arm{k}_{name}"] for name in ("L", "l", "poses", "legs", "rates", "wrench", "twist", "E",
                                                        "S", "EI")}
         tw = float(g["twist"])
-        fr = _call(shrm.arm_fk, g["poses"], tw, engine=engine)
-        vel = _call(shrm.arm_velocity, g["L"], g["l"], g["poses"], g["rates"], tw, engine=engine)
-        st = _call(shrm.arm_statics, g["L"], g["l"], g["legs"], g["poses"], g["wrench"], tw, E=g["E"], S=g["S"],
-                   EI=g["EI"], engine=engine)
-        J = _call(shrm.module_jacobian, g["L"], g["l"], g["poses"], engine=engine)
+        fr = shrm.arm_fk(g["poses"], tw, engine=engine)
+        vel = shrm.arm_velocity(g["L"], g["l"], g["poses"], g["rates"], tw, engine=engine)
+        st = shrm.arm_statics(g["L"], g["l"], g["legs"], g["poses"], g["wrench"], tw, E=g["E"], S=g["S"],
+                              EI=g["EI"], engine=engine)
+        J = shrm.module_jacobian(g["L"], g["l"], g["poses"], engine=engine)
         out.update({f"arm{k}_base2world": fr.base2world, f"arm{k}_platform2world": fr.platform2world,
                     f"arm{k}_module_twists": vel.module_twists, f"arm{k}_end_twist": vel.end_twist,
                     f"arm{k}_vcond": vel.cond, f"arm{k}_J": J})
