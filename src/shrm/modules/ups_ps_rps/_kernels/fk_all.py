@@ -21,23 +21,13 @@ OK = 0
 ROOTS_FAILED = 1
 
 
+#: lane_mod entries of a lane without a module: not yet filled, and idle (no module left)
+EMPTY = -2
+IDLE = -1
+
+
 #: sweep limit per module of the lane Aberth iteration (:mod:`.roots`)
 MAX_SWEEPS = ABERTH_MAX_SWEEPS
-
-
-@njit(cache=True, inline="always")
-def _load_lane(L, l, legs, m, b, c0, wc, cb, S, a, lg, hull, wr, wi):
-    """Module m into lane b of the root finder's state S, its coefficients from the chunk cb of
-    modules c0 .. c0 + CHUNK - 1 (the next chunk is computed first when m is past it).
-    Returns the chunk's first module."""
-    n = L.shape[0]
-    if m >= c0 + CHUNK:
-        c0 = m
-        _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
-    for i in range(13):
-        a[i] = cb[i * CHUNK + m - c0]
-    lane_load(S, b, a, lg, hull, wr, wi)
-    return c0
 
 
 @njit(cache=True)
@@ -72,41 +62,48 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     cb = np.empty(13 * CHUNK)  # coefficients of modules c0 .. c0 + CHUNK - 1
     c0 = -CHUNK
     for b in range(B):
-        c0 = _load_lane(L, l, legs, b, b, c0, wc, cb, S, a, lg, hull, wr, wi)
-        lane_mod[b] = b
-    nxt = B
+        lane_mod[b] = EMPTY
+    nxt = 0
     active = B
-    while active > 0:
-        lane_sweep(S, T, C, B)
+    while True:
         for b in range(B):
             m = lane_mod[b]
-            if m < 0:
+            if m == IDLE:
                 continue
-            sweeps[b] += 1
-            fin = lane_finished(S, b)
-            if not fin and sweeps[b] < MAX_SWEEPS:
-                continue
-            if fin and S[R_FAIL * LANES + b] == 0.0:
-                for i in range(12):
-                    wr[i] = S[(R_ZR + i) * LANES + b]
-                    wi[i] = S[(R_ZI + i) * LANES + b]
-                _conjugate_pairs(wr, wi, wkb[PAIRED:PAIRED_END])
-                status[m] = OK
-                _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
-                              loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
-                              resid[m], wk, wki, wkb, cw, ci)
-            else:
-                status[m] = ROOTS_FAILED
-            if nxt < n:
-                c0 = _load_lane(L, l, legs, nxt, b, c0, wc, cb, S, a, lg, hull, wr, wi)
+            if m != EMPTY:
+                sweeps[b] += 1
+                fin = lane_finished(S, b)
+                if not fin and sweeps[b] < MAX_SWEEPS:
+                    continue
+                if fin and S[R_FAIL * LANES + b] == 0.0:
+                    for i in range(12):
+                        wr[i] = S[(R_ZR + i) * LANES + b]
+                        wi[i] = S[(R_ZI + i) * LANES + b]
+                    _conjugate_pairs(wr, wi, wkb[PAIRED:PAIRED_END])
+                    status[m] = OK
+                    _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
+                                  loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
+                                  resid[m], wk, wki, wkb, cw, ci)
+                else:
+                    status[m] = ROOTS_FAILED
+            if nxt < n:  # the next module into the lane (its chunk of coefficients first)
+                if nxt >= c0 + CHUNK:
+                    c0 = nxt
+                    _chunk_coeffs(L, l, legs, c0, min(CHUNK, n - c0), wc, cb)
+                for i in range(13):
+                    a[i] = cb[i * CHUNK + nxt - c0]
+                lane_load(S, b, a, lg, hull, wr, wi)
                 lane_mod[b] = nxt
                 sweeps[b] = 0
                 nxt += 1
             else:  # no module left: the lane idles (all its roots are final, nothing moves)
-                lane_mod[b] = -1
+                lane_mod[b] = IDLE
                 for k in range(12):
                     S[(R_DONE + k) * LANES + b] = 1.0
                 active -= 1
+        if active == 0:
+            break
+        lane_sweep(S, T, C, B)
 
 
 @njit(cache=True)
