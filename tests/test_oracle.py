@@ -46,6 +46,7 @@ def test_known_pose_is_recovered_and_modes_are_symmetric():
         assert res.count % 2 == 0 and res.count == len(res.modes) <= 24
         _check_residuals(L[i], l[i], legs[i], res)
         _check_symmetric(res)
+        assert all(p["krawczyk"].startswith("unique root") for p in res.proof)
         if sigma_min(L[i], l[i], poses[i]) > 1e-3:   # legs rounded to 2^-30: pose moves < 1e-6
             assert min(_dist(m, poses[i]) for m in res.modes) < 1e-6
     assert statistics.median(times) < 0.06
@@ -85,6 +86,8 @@ def test_hand_case_z_zero_beta_pi():
     count is odd."""
     res = exact_modes(0.25, 0.25, 0.5, 0.5, 0.5)
     assert (0.0, math.pi, math.pi) in res.modes
+    k = res.modes.index((0.0, math.pi, math.pi))
+    assert res.proof[k]["krawczyk"].startswith("failed")   # det J = 0 there: algebraic only
     assert res.count % 2 == 1
     _check_residuals(0.25, 0.25, (0.5,) * 3, res)
     _check_symmetric(res)

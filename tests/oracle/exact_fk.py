@@ -62,6 +62,13 @@ real root Z0 of f every real (s, lambda) is enumerated, with exact decisions by 
 
 Each distinct real (Z, s, lambda) is one mode: distinct roots Z0, distinct roots s, +-lambda.
 
+Second, independent proof of each mode: a Krawczyk test in arb on the three *raw* leg equations
+|o + R B_j - A_j|^2 = r_j^2 in (Z, beta, lambda) (built from the joint positions, not from the
+eliminant), around the mode's high-precision midpoint: success proves a unique real solution
+in a box of the reported radius (it checks the derivation as well as the floats).  It fails,
+as it must, at exactly singular modes (det J = 0, e.g. a double root); those rest on the
+algebraic decision alone, and the record says so.
+
 Undecidable inputs: if P is identically zero (u = v = 0 in Q[Z]: C' divides Qk, a continuum of
 solutions), or L, l or r2 is not positive, ``exact_modes`` raises :class:`OracleUndecided`.
 No other case is left undecided (the precision loop raises its precision up to 2^16 bits and
@@ -94,7 +101,11 @@ class OracleResult:
     count : int                 exact number of distinct real solutions (Z, beta, lambda)
     modes : list of (Z, beta, lambda) floats (m, rad, rad), beta, lambda in (-pi, pi],
             sorted by (Z, beta, lambda)
-    proof : list of dict, one per mode, how it was decided (factor, branch, exact predicates)
+    proof : list of dict, one per mode, how it was decided: ``factor`` (index into the
+            factorisation), ``factor_degree``, ``multiplicity`` (of that factor in P), ``root``
+            (index among its real roots), ``Z_ball`` (FLINT's isolating ball), ``decisions``
+            (branch A/B and each exact predicate used), ``krawczyk`` (result of the
+            independent interval test on the leg equations)
     eliminant_degree : degree of P(Z) (before factoring)
     factors : list of (degree, multiplicity, number of real roots) of P's irreducible factors
     complex_im_min : smallest |Im Z| over the non-real roots of P's factors (inf if none),
@@ -190,7 +201,7 @@ def _system(L, l, r1, r2, r3):
     v = Rm[0]
     u = Rm[1] if len(Rm) > 1 else fmpq_poly(0)
     P = a * v * v - b * u * v + c0 * u * u
-    return dict(L=L, l=l, k=k, K=K, E=E, h=h, D=D, S=S, Cp=Cp, a=a, b=b, c0=c0, Mk=Mk, N=N,
+    return dict(R2=(R1, R2, R3), L=L, l=l, k=k, K=K, E=E, h=h, D=D, S=S, Cp=Cp, a=a, b=b, c0=c0, Mk=Mk, N=N,
                 u=u, v=v, P=P, disc=b * b - 4 * a * c0)
 
 
@@ -340,8 +351,58 @@ def _modes_at_root(sy, f, Z0, record):
             for x in (Z0, beta, lam):
                 if not _tight(x):
                     raise _NeedPrec
-            out.append(((float(Z0.mid()), float(beta.mid()), float(lam.mid())), notes))
+            out.append(((float(Z0.mid()), float(beta.mid()), float(lam.mid())), notes,
+                        (Z0, beta, lam)))
     return out, None
+
+
+def _leg_residuals_and_jacobian(sy, x):
+    """F_j = |o + R B_j - A_j|^2 - r_j^2 and dF_j/d(Z, beta, lambda) in arb at x = (Z, beta,
+    lambda) (arb balls), straight from the joint positions (not from the eliminant)."""
+    L, l = arb(sy["L"]), arb(sy["l"])
+    Z, b, lam = x
+    c, s, cl, sl = b.cos(), b.sin(), lam.cos(), lam.sin()
+    h3 = arb(3).sqrt() / 2
+    F, J = [], []
+    for (ax, ay), (bx, by), r2 in zip(((h3 * L, -L / 2), (arb(0), L), (-h3 * L, -L / 2)),
+                                      ((h3 * l, -l / 2), (arb(0), l), (-h3 * l, -l / 2)),
+                                      sy["R2"]):
+        p = (bx * cl - ax, by * c + bx * sl * s - ay, Z + by * s - bx * sl * c)
+        db = (arb(0), -by * s + bx * sl * c, by * c + bx * sl * s)
+        dl = (-bx * sl, bx * cl * s, -bx * cl * c)
+        F.append(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] - arb(r2))
+        J.append([2 * p[2], 2 * sum(pi * di for pi, di in zip(p, db)),
+                  2 * sum(pi * di for pi, di in zip(p, dl))])
+    return F, J
+
+
+def _krawczyk(sy, balls):
+    """Krawczyk test on the three leg equations in (Z, beta, lambda) around the mode's
+    high-precision midpoint: returns a string, "unique root in box radius rho" when
+    K(X) lies in the interior of X (existence and uniqueness of a real solution in X), or
+    "failed: ..." (expected at singular modes: the algebraic decision above stands alone)."""
+    m = [arb(x.mid()) for x in balls]
+    Fm, Jm = _leg_residuals_and_jacobian(sy, m)
+    try:
+        Y = flint.arb_mat([[arb(e.mid()) for e in row] for row in Jm]).inv()
+    except (ZeroDivisionError, ValueError):
+        return "failed: J(mid) not invertible"
+    Y = flint.arb_mat([[arb(Y[i, j].mid()) for j in range(3)] for i in range(3)])
+    YF = Y * flint.arb_mat([[f] for f in Fm])
+    delta = max(float(abs(YF[i, 0]).mid()) + float(YF[i, 0].rad()) for i in range(3))
+    for rho in (1e3 * delta + 2.0 ** -(flint.ctx.prec - 8), max(delta, 1e-300) ** 0.5, 1e-20):
+        X = [arb(mi, rho) for mi in m]
+        _, JX = _leg_residuals_and_jacobian(sy, X)
+        YJ = Y * flint.arb_mat(JX)
+        K = []
+        for i in range(3):
+            ki = m[i] - YF[i, 0]
+            for j in range(3):
+                ki += ((1 if i == j else 0) - YJ[i, j]) * (X[j] - m[j])
+            K.append(ki)
+        if all(X[i].contains_interior(K[i]) for i in range(3)):
+            return "unique root in box radius %.1e" % rho
+    return "failed: no contraction (near-singular Jacobian)"
 
 
 _PRECS = (128, 256, 512, 1024, 2048, 4096, 8192, 16384, 65536)
@@ -395,10 +456,12 @@ def exact_modes(L, l, r1, r2, r3):
                     for ri, r in enumerate(real):
                         Z0 = r.real
                         got, why = _modes_at_root(sy, f, Z0, None)
-                        for pose, notes in got:
+                        for pose, notes, balls in got:
                             modes.append(pose)
                             proof.append(dict(factor=fi, factor_degree=fz.degree(),
-                                              multiplicity=mult, root=ri, decisions=notes))
+                                              multiplicity=mult, root=ri, decisions=notes,
+                                              Z_ball=Z0.str(20, radius=True),
+                                              krawczyk=_krawczyk(sy, balls)))
                 break
             except _NeedPrec:
                 continue
