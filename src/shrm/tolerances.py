@@ -48,6 +48,16 @@ CLOSE_ROOTS = 1e-3
 SORT_IMAG_TOL = 1e-6
 #: m.  Root real parts below this are set to +0 (a canonical sign for pure-imaginary roots).
 ROOT_ZERO_FLUSH = 1e-300
+#: 1 (|Z_a - Z_b| / max(|Z_a|, L), and |Im Z| / max(|Z|, L)).  The count of real modes is
+#: *uncertain* (``count_certain`` False) when a root within COUNT_MARGIN of the real axis has
+#: another root within 2 COUNT_MARGIN (a near-double real root, or a near-real complex pair), or
+#: when a root farther from the axis still polished to a mode.
+#: There the real/complex decision rests on differences below what the float coefficients
+#: resolve (a double root moves by about sqrt(eps cond), and near-singular modules have
+#: near-double roots 1e-9 .. 1e-5 apart, tests/oracle/README.md), so a float solver may count
+#: two modes too many or too few; the modes of such roots are flagged ``near_singular``.
+#: Checked against the exact oracle on 950 modules (tests/test_count_certain.py).
+COUNT_MARGIN = 1e-4
 
 # --------------------------------------------------------------------------- roots of the polynomial (compiled Aberth)
 #: 1.  Sweeps of the Aberth-Ehrlich iteration per module before the companion eigenvalues

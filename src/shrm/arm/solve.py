@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine import resolve
-from ..modules.ups_ps_rps.fk_all import module_modes
+from ..modules.ups_ps_rps.fk_all import module_modes_result
 from ..tolerances import RESIDUAL_TOL_DEFAULT
 from .fk import arm_fk_modules
 from .model import Arm
@@ -26,6 +26,8 @@ class ModuleSolution:
     working_index: int    # index into modes
     how: str              # "continuation" | "pose_hint" | "index"
     info: dict
+    count_certain: bool = True       # False: the float count may be off (near-singular module)
+    near_singular: np.ndarray = None  # (m,) bool, per mode (shrm.modules.ups_ps_rps.count)
 
     @property
     def working(self):
@@ -69,7 +71,9 @@ def solve_module(m, index, tol=RESIDUAL_TOL_DEFAULT, *, engine=None):
     """Modes and working mode of one configured 2-UPS/PS+RPS module (a
     :class:`~shrm.io.config.ModuleConfig`; 1-based ``index`` for messages)."""
     where = f"module {index}"
-    roots, modes, resid = module_modes(m.L, m.l, m.legs, tol, where=where, engine=engine)
+    res = module_modes_result(m.L, m.l, m.legs, tol, where=where, engine=engine)
+    roots = res.roots
+    modes, resid = res.modes()
     if m.mode is not None:
         k, _ = choose_mode(modes, m.L, how="index", index=m.mode, where=where)
         how, info = "index", {}
@@ -81,7 +85,8 @@ def solve_module(m, index, tol=RESIDUAL_TOL_DEFAULT, *, engine=None):
         k, _ = choose_mode(modes, m.L, how="continuation", pose=pose, where=where)
         how = "continuation"
     return ModuleSolution(index=index, roots=roots, modes=modes, residuals=resid, working_index=k,
-                          how=how, info=info)
+                          how=how, info=info, count_certain=bool(res.count_certain),
+                          near_singular=res.mode_flags())
 
 
 def solve_arm(cfg, tol=RESIDUAL_TOL_DEFAULT, progress=None, *, engine=None):

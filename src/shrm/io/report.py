@@ -32,8 +32,9 @@ def solution_to_json(sol):
             "index": ms.index, "L": mc.L, "l": mc.l, "legs": list(mc.legs), "rates": list(mc.rates),
             "material": dict(mc.material),
             "roots_Z": [[float(z.real), float(z.imag)] for z in ms.roots],
-            "assembly_modes": [dict(_mode_dict(p, r), sigma_min=float(sv))
-                               for p, r, sv in zip(ms.modes, ms.residuals, smin)],
+            "assembly_modes": [dict(_mode_dict(p, r), sigma_min=float(sv), near_singular=bool(ns))
+                               for p, r, sv, ns in zip(ms.modes, ms.residuals, smin, ms.near_singular)],
+            "count_certain": ms.count_certain,
             "working": working,
             "velocity": {"v": tw[:3].tolist(), "omega": tw[3:].tolist()},
             "leg_forces": st.forces[k, :3].tolist(),
@@ -100,7 +101,9 @@ def solution_to_text(sol):
                 mark = (mark + " (near-singular)").strip()
             rows.append((j, f"{p[0]:.6f}", f"{np.rad2deg(p[1]):.4f}", f"{np.rad2deg(p[2]):.4f}", f"{r:.1e}",
                          f"{sv:.3g}", mark))
-        out.append(f"  {len(ms.modes)} real assembly modes:")
+        out.append(f"  {len(ms.modes)} real assembly modes:" if ms.count_certain else
+                   f"  {len(ms.modes)} real assembly modes (count uncertain: roots nearly meet at the real axis,"
+                   " a near-singular module; `shrm solve --certify` proves the count):")
         out += ["    " + s for s in _table(("#", "Z (m)", "beta (deg)", "lambda (deg)", "residual (m)",
                                               "sigma_min", ""), rows).splitlines()]
         out.append(f"  working mode: #{ms.working_index} by {ms.how}")

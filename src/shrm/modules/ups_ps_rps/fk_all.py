@@ -19,8 +19,9 @@ import numpy as np
 from ...argcheck import check_module_input
 from ...engine import kernels, resolve
 from ...errors import NoRealModeError, ShrmError
-from ...tolerances import (DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT, LOOSE_REACH_DEFAULT,
-                           POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)
+from ...tolerances import (COUNT_MARGIN, DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT,
+                           LOOSE_REACH_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)
+from .count import count_flags
 from .result import ModuleFKResult
 from .fk_numpy import _module_fk_all_numpy
 from .polynomial import N_ROOTS, _companion_roots_w, polynomial_coefficients
@@ -53,7 +54,8 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         genuinely complex root Newton goes to some other root's mode, 0.1-1 max(|Z|, L) away
         (docs/performance.md).
     dedupe_tol : float
-        Candidates closer than this (Z/L and rad) are one mode.
+        Candidates closer than this (Z/L and rad) are one mode; no two reported modes are
+        closer (of such a pair the one with the larger residual is dropped).
     max_iter : int
         Newton iteration cap.
     engine : {None, "auto", "numba", "numpy"}
@@ -71,7 +73,10 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
     -------
     ModuleFKResult
         ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
-        ``residual`` (..., 24); unpacks as a tuple in that order.  With ``out``, a result
+        ``residual`` (..., 24); unpacks as a tuple in that order.  ``count_certain`` (...)
+        is False where the count may be off by rounding (roots nearly meeting at the real
+        axis, ``shrm.tolerances.COUNT_MARGIN``; :mod:`shrm.modules.ups_ps_rps.count`), and
+        ``near_singular`` (..., 24) marks the modes of such roots.  With ``out``, a result
         holding those arrays.  ``engine`` says which engine made it.
     """
     L, l, legs = check_module_input(L, l, legs, where="module_fk_all")
@@ -82,13 +87,33 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
     if kern is not None:
         res = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
                                     max_iter, out)
-        return ModuleFKResult(*res, engine=eng)
-    res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
-    if out is None:
-        return ModuleFKResult(*res, engine=eng)
-    for a, b in zip(out, res):
-        a[...] = b
-    return ModuleFKResult(*out, engine=eng)
+    else:
+        res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+        if out is not None:
+            for a, b in zip(out, res):
+                a[...] = b
+            res = out
+    certain, near = _count_flags(kern, L, *res, dedupe_tol)
+    return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
+
+
+def _count_flags(kern, L, roots, poses, valid, residual, dedupe_tol):
+    """Duplicates dropped (in place) and (count_certain, near_singular) of :mod:`.count`, by the
+    compiled kernel or numpy."""
+    shape = np.shape(L)
+    n = int(np.prod(shape, dtype=np.int64))
+    Lf = np.ascontiguousarray(L, dtype=float).reshape(n)
+    flat = [a.reshape((n,) + a.shape[len(shape):]) for a in (roots, poses, valid, residual)]
+    if kern is not None:
+        certain = np.empty(n, bool)
+        near = np.empty((n, N_ROOTS), bool)
+        kern.count_flags(Lf, *flat, float(dedupe_tol), COUNT_MARGIN, certain, near)
+    else:
+        certain, near = count_flags(Lf, *flat, float(dedupe_tol))
+    for a, f in zip((roots, poses, valid, residual), flat):
+        if not np.shares_memory(a, f):
+            a[...] = f.reshape(a.shape)
+    return certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
 
 
 def _check_out(out, shape):
@@ -152,9 +177,16 @@ def module_modes(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwar
     Returns (roots (24,) complex, modes (m, 3), residuals (m,)).  Raises
     :class:`NoRealModeError` naming ``where`` when there is none.
     """
-    res = module_fk_all(L, l, legs, tol, **kwargs)
+    res = module_modes_result(L, l, legs, tol, where=where, **kwargs)
     modes, resid = res.modes()
-    if len(modes) == 0:
+    return res.roots, modes, resid
+
+
+def module_modes_result(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwargs):
+    """The :class:`ModuleFKResult` of one module (its flags too), or :class:`NoRealModeError`
+    naming ``where`` when it has no real mode."""
+    res = module_fk_all(L, l, legs, tol, **kwargs)
+    if not res.valid.any():
         raise NoRealModeError(f"{where}: leg lengths {np.asarray(legs).tolist()} m admit no real "
                               f"assembly mode (L = {float(L)} m, l = {float(l)} m)")
-    return res.roots, modes, resid
+    return res

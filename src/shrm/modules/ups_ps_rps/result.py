@@ -21,6 +21,12 @@ class ModuleFKResult:
     engine : str
         The engine that made it, ``"numba"`` or ``"numpy"`` (:mod:`shrm.engine`); not part of
         the tuple it unpacks as.
+    count_certain : ndarray, bool, shape (...)
+        False where the count of real modes may be off because roots nearly meet at the real
+        axis (a near-singular module; :mod:`shrm.modules.ups_ps_rps.count`, bound
+        ``shrm.tolerances.COUNT_MARGIN``); None when not computed.  Not unpacked.
+    near_singular : ndarray, bool, shape (..., 24)
+        The valid modes whose root is one of such a cluster; None when not computed.  Not unpacked.
     """
 
     roots: np.ndarray
@@ -28,6 +34,8 @@ class ModuleFKResult:
     valid: np.ndarray
     residual: np.ndarray
     engine: str = "numpy"
+    count_certain: np.ndarray = None
+    near_singular: np.ndarray = None
 
     def __iter__(self):
         return iter((self.roots, self.poses, self.valid, self.residual))
@@ -37,6 +45,12 @@ class ModuleFKResult:
         p, v, r = self.poses[index], self.valid[index], self.residual[index]
         order = np.argsort(p[v][:, 0], kind="stable")
         return p[v][order], r[v][order]
+
+    def mode_flags(self, index=()):
+        """near_singular of the real modes of one module, in the order of :meth:`modes` (m,) bool."""
+        p, v = self.poses[index], self.valid[index]
+        order = np.argsort(p[v][:, 0], kind="stable")
+        return np.asarray(self.near_singular[index])[v][order]
 
 
 @dataclass(frozen=True)

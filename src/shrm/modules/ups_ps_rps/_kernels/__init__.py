@@ -14,6 +14,7 @@ alone would (same operations, same bits).  The stages:
 - :mod:`.polish` -- Newton on the raw leg equations (Eq. 5);
 - :mod:`.modes` -- everything of one module after its roots (jobs, polish, mirrors, triggers);
 - :mod:`.careful` -- the careful path for degenerate data;
+- :mod:`.count` -- duplicates dropped, count_certain and near_singular (:mod:`..count`);
 - :mod:`.fk_all` -- the batch driver (:func:`fk_all`, :func:`fk_all_from_w`);
 - :mod:`.track` -- tracking Newton in lanes (:func:`fk_track`);
 - :mod:`.jacobian` -- module Jacobians (Eq. 26 corrected).
@@ -27,9 +28,10 @@ guard()
 from ....arm._kernels import arm_frames  # noqa: E402
 from ....numerics._kernels.linalg import conds, solve_small  # noqa: E402
 from .coeffs import coefficients  # noqa: E402
+from .count import count_flags  # noqa: E402
 from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w  # noqa: E402
 from .jacobian import jacobians  # noqa: E402
 from .track import fk_track  # noqa: E402
 
-__all__ = ["OK", "ROOTS_FAILED", "arm_frames", "coefficients", "conds", "fk_all", "fk_all_from_w", "fk_track",
+__all__ = ["OK", "ROOTS_FAILED", "arm_frames", "coefficients", "conds", "count_flags", "fk_all", "fk_all_from_w", "fk_track",
            "jacobians", "solve_small"]

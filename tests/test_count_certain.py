@@ -1,0 +1,97 @@
+"""The fast path's count flags against the independent exact oracle (tests/oracle/).
+
+On 300 near-singular modules (sigma_min of the generating pose 1e-10 .. 1e-3), 500 random, 100
+with r1 = r3 and 50 with L = l (tests/oracle/near_singular.py): with either engine, every module
+whose mode count differs from the oracle's has ``count_certain`` False (no unflagged wrong
+count), no module reports two modes closer than ``dedupe_tol``, and the flag does not cry wolf
+on ordinary modules.
+"""
+import numpy as np
+import pytest
+
+import shrm
+from shrm.modules.ups_ps_rps.pose import pose_distance
+from shrm.tolerances import DEDUPE_TOL_DEFAULT
+from oracle.exact_fk import exact_modes
+from oracle.near_singular import equal_outer_legs, equal_radii, near_singular_modules, random_modules
+
+CLASSES = {"near-singular": lambda: near_singular_modules(300, 0)[:3],
+           "random": lambda: random_modules(500, 1)[:3],
+           "r1 = r3": lambda: equal_outer_legs(100, 1)[:3],
+           "L = l": lambda: equal_radii(50, 1)[:3]}
+
+
+@pytest.fixture(scope="module")
+def oracle_counts():
+    out = {}
+    for name, make in CLASSES.items():
+        L, l, legs = make()
+        out[name] = (L, l, legs, np.array([exact_modes(L[i], l[i], *legs[i]).count for i in range(len(L))]))
+    return out
+
+
+@pytest.mark.parametrize("engine", ["numba", "numpy"])
+def test_no_unflagged_wrong_count(oracle_counts, engine):
+    for name, (L, l, legs, exact) in oracle_counts.items():
+        res = shrm.module_fk_all(L, l, legs, engine=engine)
+        count = res.valid.sum(-1)
+        wrong = count != exact
+        assert not np.any(wrong & res.count_certain), (name, np.flatnonzero(wrong & res.count_certain))
+        if name == "near-singular":  # the class is built to be hard: wrong counts do occur there
+            assert wrong.sum() > 0 and (~res.count_certain).sum() >= wrong.sum()
+        else:  # ordinary modules: right, and rarely flagged (r1 = r3 has exact double roots: flagged)
+            assert not wrong.any(), name
+            if name != "r1 = r3":
+                assert (~res.count_certain).mean() <= 0.03, (name, (~res.count_certain).mean())
+        assert np.all(res.near_singular <= res.valid)
+        assert np.all(res.near_singular.any(-1) <= ~res.count_certain)
+
+
+@pytest.mark.parametrize("engine", ["numba", "numpy"])
+def test_no_two_modes_closer_than_dedupe(oracle_counts, engine):
+    L, l, legs, _ = oracle_counts["near-singular"]
+    res = shrm.module_fk_all(L, l, legs, engine=engine)
+    for i in range(len(L)):
+        P = res.poses[i][res.valid[i]]
+        d = pose_distance(P[:, None], P[None, :], L[i])
+        np.fill_diagonal(d, np.inf)
+        assert d.min(initial=np.inf) > DEDUPE_TOL_DEFAULT, i
+
+
+def test_duplicate_rule_keeps_the_smaller_residual():
+    """Two copies of one mode 1e-9 apart in slots 0 and 1: the one with the larger residual goes,
+    in both engines' loops."""
+    from shrm.modules.ups_ps_rps.count import count_flags
+    L = np.array([1.0])
+    roots = np.zeros((1, 24), complex) + np.arange(24) * (1 + 1j)
+    poses = np.full((1, 24, 3), np.nan)
+    poses[0, 0] = [1.0, 0.1, 0.2]
+    poses[0, 1] = [1.0 + 1e-9, 0.1, 0.2]
+    poses[0, 2] = [-1.0, -0.1, -0.2]
+    valid = np.zeros((1, 24), bool)
+    valid[0, :3] = True
+    resid = np.full((1, 24), np.nan)
+    resid[0, :3] = [2e-12, 1e-12, 1e-12]
+    outs = []
+    for use_kernel in (False, True):
+        p, v, r = poses.copy(), valid.copy(), resid.copy()
+        if use_kernel:
+            pytest.importorskip("numba")
+            from shrm.modules.ups_ps_rps._kernels import count_flags as kflags
+            c, n = np.empty(1, bool), np.empty((1, 24), bool)
+            kflags(L, roots, p, v, r, DEDUPE_TOL_DEFAULT, 1e-4, c, n)
+        else:
+            count_flags(L, roots, p, v, r, DEDUPE_TOL_DEFAULT)
+        assert v[0, :3].tolist() == [False, True, True]
+        assert np.isnan(p[0, 0]).all() and np.isnan(r[0, 0])
+        outs.append((p, v, r))
+    np.testing.assert_array_equal(outs[0][0], outs[1][0])
+
+
+def test_cluster_flag_on_a_constructed_near_double_root():
+    """A module at a pose whose leg Jacobian is nearly singular has its count flagged, one far
+    from any singularity (the paper's module) not."""
+    L, l, legs, smin = near_singular_modules(5, 7)[:4]
+    res = shrm.module_fk_all(L, l, legs)
+    assert not res.count_certain[smin < 1e-6].any()
+    assert shrm.module_fk_all(1.0, 0.8, [1.1, 1.3, 1.4]).count_certain
