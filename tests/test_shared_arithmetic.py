@@ -14,11 +14,12 @@ from numba import njit  # noqa: E402
 from shrm.conventions import platform_rotation_cs  # noqa: E402
 from shrm.modules.ups_ps_rps import _kernels  # noqa: E402, F401  (runs the cache guard)
 from shrm.modules.ups_ps_rps._kernels import candidates as kc, jacobian as kj, legs as kl  # noqa: E402
-from shrm.modules.ups_ps_rps._kernels import modes as km, polish as kp  # noqa: E402
+from shrm.modules.ups_ps_rps._kernels import count as kn, modes as km, polish as kp  # noqa: E402
 from shrm.modules.ups_ps_rps.candidates import candidate_residual_cs, candidates_cs  # noqa: E402
 from shrm.modules.ups_ps_rps.jacobian import leg_row_cs  # noqa: E402
 from shrm.modules.ups_ps_rps.polish import newton_step_cs, residual_sq_cs, step_scale_cs  # noqa: E402
-from shrm.modules.ups_ps_rps.polynomial import root_flags_cs, root_is_nonreal_cs  # noqa: E402
+from shrm.modules.ups_ps_rps.count import near_axis_cs, roots_close_cs  # noqa: E402
+from shrm.modules.ups_ps_rps.polynomial import root_flags_cs, root_is_nonreal_cs, start_z_cs  # noqa: E402
 from shrm.modules.ups_ps_rps.pose import pose_distance_cs  # noqa: E402
 from shrm.numerics._kernels import angles as ka, linalg as kla  # noqa: E402
 from shrm.numerics.angles import angle_gap, wrap  # noqa: E402
@@ -108,6 +109,10 @@ def test_roots_rotation_and_leg_rows(r):
     _same(root_is_nonreal_cs, km._nonreal, [zr, zi, L], 1)
     imag, loose = np.full(N, 1e-4), np.full(N, 1e-3)
     _same(root_flags_cs, km._flags, [zr, zi, L, imag, loose], 2)
+    _same(start_z_cs, kc._start_z, [zr, zi, (r.uniform(size=N) < 0.5).astype(float)], 1)
+    margin = np.full(N, 1e-4)
+    _same(near_axis_cs, kn._near_axis, [zr, zi, L, margin], 1)
+    _same(roots_close_cs, kn._roots_close, [zr, zi, zr + r.normal(size=N) * 1e-4, zi, L, margin], 1)
     b, lam = r.uniform(-3, 3, (2, N))
     cs = [np.cos(b), np.sin(b), np.cos(lam), np.sin(lam)]
     _same(platform_rotation_cs, kj._platform_rotation, cs, 9)

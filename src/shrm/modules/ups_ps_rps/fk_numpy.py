@@ -5,9 +5,9 @@ of candidates.py, polish.py, polynomial.py, pose.py and shrm.tolerances), and si
 control flow by design, so that it checks the kernels' shortcuts instead of repeating them:
 
 - roots: companion-matrix eigenvalues (polynomial.py), not the Aberth lanes;
-- polish set: every near-real root and, of each loose conjugate pair, the root with
-  Re Z Im Z >= 0 and its mirror, each polished on its own (the kernels polish one root of
-  each +/- pair and of each conjugate pair and mirror or copy the result);
+- polish set: every near-real and every loose root, each polished on its own from
+  polynomial.start_z_cs (the kernels polish one root of each +/- pair and mirror the result,
+  and share the polish of roots with the same start);
 - Newton (polish.newton_polish): stops at ``max_iter`` or a step below ``step_tol`` only;
 - careful path: when a near-real root did not polish, two slots hold the same mode (closer
   than DUPLICATE_FACTOR * dedupe_tol), or any two tried roots lie within CLOSE_ROOTS (the
@@ -20,7 +20,7 @@ import numpy as np
 from ...tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR
 from .candidates import candidate_table
 from .polish import newton_polish
-from .polynomial import N_ROOTS, polynomial_roots, root_flags_cs
+from .polynomial import N_ROOTS, polynomial_roots, root_flags_cs, start_z_cs
 from .pose import _pose_distance
 from .result import ModuleFKResult
 
@@ -29,11 +29,8 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
     shape = L.shape
     roots = polynomial_roots(L, l, legs)
     near_real, loose = root_flags_cs(roots.real, roots.imag, L[..., None], imag_tol, loose_imag_tol)
-    # of a loose conjugate pair, the root with Re Z Im Z >= 0 and its mirror are tried (both
-    # polished here; the compiled engine polishes Im Z >= 0 and mirrors the result)
-    loose = loose & (roots.real * roots.imag >= 0)
     tried = near_real | loose
-    Zr = roots.real
+    Zr = start_z_cs(roots.real, roots.imag, near_real)
     Lb = np.broadcast_to(L[..., None], Zr.shape)
     lb = np.broadcast_to(l[..., None], Zr.shape)
     legsb = np.broadcast_to(legs[..., None, :], Zr.shape + (3,))
@@ -53,7 +50,7 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
         ok = rr <= tol
         # a loose root's mode counts only near the root (loose_reach)
         lz = ~near_real[sel]
-        ok[lz] &= np.abs(pp[lz, 0] - Zr[sel][lz]) <= loose_reach * np.abs(roots.imag[sel][lz])
+        ok[lz] &= np.abs(pp[lz, 0] - roots.real[sel][lz]) <= loose_reach * np.abs(roots.imag[sel][lz])
         tmp = np.full(sel.shape + (3,), np.nan)
         tmp[sel] = np.where(ok[:, None], pp, np.nan)
         poses = tmp

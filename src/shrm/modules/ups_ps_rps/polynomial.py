@@ -5,7 +5,7 @@ as companion-matrix eigenvalues (the numpy engine; the compiled engine uses Aber
 :mod:`._kernels.roots`).  Frames and units: :mod:`shrm.conventions`."""
 import numpy as np
 
-from ...numerics.primitives import fmax, logical_not
+from ...numerics.primitives import fmax, logical_not, select
 from ...tolerances import ROOT_ZERO_FLUSH, SORT_IMAG_TOL
 from ._generated.resultant_coeffs import resultant_coefficients_w
 
@@ -81,6 +81,15 @@ def root_flags_cs(zr, zi, L, imag_tol, loose_imag_tol):
     lt2 = fmax(it2, loose_imag_tol * loose_imag_tol)
     near = zi * zi <= it2 * a2
     return near, logical_not(near) & (zi * zi <= lt2 * a2)
+
+
+def start_z_cs(zr, zi, near):
+    """Z (m) from which a tried root Z = zr + i zi is polished: Re Z for a near-real root,
+    Re Z + Im Z for a loose one (:func:`root_flags_cs`), so that the two roots of a loose
+    conjugate pair (perhaps two close real roots pushed off the axis by rounding, whose modes
+    lie on either side of Re Z) start apart; odd in Z, like the leg equations (the mirror
+    -Z starts at the mirror).  Written once for both engines."""
+    return select(near, zr, zr + zi)
 
 
 def _sort_roots(Zs, L):

@@ -8,6 +8,7 @@ from numba import njit
 
 from ....numerics._kernels.bind import compiled
 from ..candidates import _beta_branch_cs, candidate_residual_cs, candidates_cs
+from ..polynomial import start_z_cs
 from .legs import _legs_sq, _residual_sq
 from .workspace import CV
 
@@ -17,6 +18,8 @@ _candidates = compiled(candidates_cs, inline="always",
 #: a candidate's normalised (cos lambda, sin lambda) and its leg residual (inlined: SIMD loop)
 _candidate_residual = compiled(candidate_residual_cs, inline="always", legs_squared_cs=_legs_sq,
                                residual_sq_cs=_residual_sq)
+#: the Z a tried root's candidates come from (polynomial.start_z_cs)
+_start_z = compiled(start_z_cs, inline="always")
 
 
 @njit(cache=True)

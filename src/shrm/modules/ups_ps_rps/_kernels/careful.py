@@ -11,7 +11,7 @@ from numba import njit
 
 from ....numerics._kernels.angles import _wrap_in_range
 from ....tolerances import PATIENCE, STEP_TOL
-from .candidates import _candidate_residuals, _job_candidates
+from .candidates import _candidate_residuals, _job_candidates, _start_z
 from .legs import _pose_distance, _residual
 from .polish import _newton
 from .workspace import (C_BEST, C_BEST_END, C_CAND, C_CAND_V, C_CAND_V_END, C_CAND_Z, C_CAND_Z_END, C_CS, C_CS_END,
@@ -20,11 +20,12 @@ from .workspace import (C_BEST, C_BEST_END, C_CAND, C_CAND_V, C_CAND_V_END, C_CA
 
 
 @njit(cache=True, inline="always")
-def _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_iter, poses, valid, resid, C, R,
-                        cw, ci):
+def _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, nearreal, suspect, max_iter, poses, valid, resid,
+                        C, R, cw, ci):
     """The candidate poses C (nc, 3) and residuals R of the careful path: the modes already
-    polished from roots that are not suspect, and every candidate of every suspect near-real
-    root polished by Newton, with its mirror.  Returns their number."""
+    polished from roots that are not suspect, and every candidate of every suspect tried root
+    (``near``; from polynomial.start_z_cs, ``nearreal`` the near-real roots) polished by
+    Newton, with its mirror.  Returns their number."""
     cz = cw[C_CAND_Z:C_CAND_Z_END]
     cv = cw[C_CAND_V:C_CAND_V_END]
     x = cw[C_X:C_X_END]
@@ -43,18 +44,19 @@ def _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_
         s = pos[i]
         if not (suspect[i] and near[s]):
             continue
-        # a root with the real part of one done already (the other root of a conjugate
+        # a root with the start of one done already (the other root of a near-real conjugate
         # pair) would add the same candidates bit for bit, which the deduplication drops
+        z0 = _start_z(roots[s].real, roots[s].imag, nearreal[s])
         again = False
         for j in range(nseen):
-            if roots[seen[j]].real == roots[s].real:
+            if _start_z(roots[seen[j]].real, roots[seen[j]].imag, nearreal[seen[j]]) == z0:
                 again = True
                 break
         if again:
             continue
         seen[nseen] = s
         nseen += 1
-        _job_candidates(L, l, r1, r2, r3, roots[s].real, 0, cz, cv)
+        _job_candidates(L, l, r1, r2, r3, z0, 0, cz, cv)
         _candidate_residuals(L, l, r1, r2, r3, cz, cv, 6)
         for c in range(6):
             x[0] = cz[c]
@@ -159,9 +161,10 @@ def _assign_slots(L, roots, modes, mres, m, bd, best, poses, valid, resid):
 
 
 @njit(cache=True)
-def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol, max_iter,
+def _careful(L, l, r1, r2, r3, roots, pos, order, near, nearreal, suspect, tol, dedupe_tol, max_iter,
              poses, valid, resid, cw, ci):
-    """Every candidate of every suspect near-real root (and its mirror) is polished, joined
+    """Every candidate of every suspect tried root (``near``; ``nearreal``: the near-real ones,
+    :func:`.modes._make_jobs`) and its mirror is polished, joined
     with the modes already polished from the other roots, those within tol are kept,
     duplicates removed (best residual first), and each mode gets the free root slot nearest
     its Z.  cw (CAREFUL_FLOATS,), ci (CAREFUL_INTS,): work (:mod:`.workspace`)."""
@@ -174,8 +177,8 @@ def _careful(L, l, r1, r2, r3, roots, pos, order, near, suspect, tol, dedupe_tol
     R = cw[C_RES:C_RES + nc]
     modes = cw[C_MODES:C_MODES + 3 * nc].reshape((nc, 3))
     mres = cw[C_MRES:C_MRES + nc]
-    nc = _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, suspect, max_iter, poses, valid, resid,
-                             C, R, cw, ci)
+    nc = _careful_candidates(L, l, r1, r2, r3, roots, pos, order, near, nearreal, suspect, max_iter, poses, valid,
+                             resid, C, R, cw, ci)
     m = _distinct_modes(L, tol, dedupe_tol, C, R, nc, ci[C_RANK:C_RANK + nc], modes, mres)
     # the candidates' residuals are no longer needed: R holds the nearest distances per mode
     _assign_slots(L, roots, modes, mres, m, R, ci[C_BEST:C_BEST_END], poses, valid, resid)

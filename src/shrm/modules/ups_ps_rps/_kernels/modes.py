@@ -20,7 +20,7 @@ from ....numerics._kernels.angles import _wrap_in_range
 from ....numerics._kernels.bind import compiled
 from ....tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR, PATIENCE, STEP_TOL
 from ..polynomial import root_flags_cs, root_is_nonreal_cs
-from .candidates import _candidate_residuals, _job_candidates
+from .candidates import _candidate_residuals, _job_candidates, _start_z
 from .careful import _careful
 from .legs import _pose_distance, _residual
 from .pairs import _root_after, _z_from_w
@@ -90,21 +90,21 @@ def _sort_roots(L, wr, wi, roots, order, pos, wk, wki, wkb):
 
 @njit(cache=True, inline="always")
 def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose):
-    """near[s] and loose[s] of polynomial.root_flags_cs; of a loose conjugate pair the root with
-    Im Z >= 0 is tried (its mirror gets the mirrored result)."""
+    """near[s] and loose[s] of polynomial.root_flags_cs (both roots of a loose conjugate pair
+    are tried, from different starts: :func:`_make_jobs`)."""
     for s in range(24):
         zr_, zi_ = roots[s].real, roots[s].imag
-        near[s], lo = _flags(zr_, zi_, L, imag_tol, loose_imag_tol)
         # a cluster of real roots may come out of the root finder as complex pairs with
-        # |Im Z| above imag_tol: those (one of each pair) are tried too, a failure is no alarm
-        loose[s] = lo & (zi_ >= 0.0)
+        # |Im Z| above imag_tol: those are tried too, a failure is no alarm
+        near[s], loose[s] = _flags(zr_, zi_, L, imag_tol, loose_imag_tol)
 
 
 @njit(cache=True, inline="always")
 def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
-    """One polish job per tried root of the 12 in w (jobof[i], -1 if not tried); the two roots
-    of a conjugate pair have the same real part, hence the same candidates and the same
-    polish: the second one shares the first one's job (bit for bit the same result).
+    """One polish job per tried root of the 12 in w (jobof[i], -1 if not tried), from Z =
+    polynomial.start_z_cs (Re Z for a near-real root; Re Z + Im Z for a loose one, so the two
+    roots of a loose conjugate pair -- perhaps a perturbed pair of close real roots -- start
+    on either side); roots with the same start share a job (bit for bit the same result).
     Returns the number of jobs."""
     nj = 0
     for i in range(12):
@@ -112,12 +112,13 @@ def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
         s = pos[i]
         if not (near[s] or loose[s]):
             continue
+        z0 = _start_z(roots[s].real, roots[s].imag, near[s])
         for q in range(nj):
-            if jZ[q] == roots[s].real and jnear[q] == near[s]:
+            if jZ[q] == z0 and jnear[q] == near[s]:
                 jobof[i] = q
                 break
         if jobof[i] < 0:
-            jZ[nj] = roots[s].real
+            jZ[nj] = z0
             jnear[nj] = near[s]
             jobof[i] = nj
             nj += 1
@@ -298,5 +299,5 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     tried = wkb[TRIED:TRIED_END]
     careful = _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, suspect, tried, wki)
     if careful or failed:
-        _careful(L, l, r1, r2, r3, roots, pos, order, tried, suspect, tol, dedupe_tol, max_iter, poses, valid, resid,
+        _careful(L, l, r1, r2, r3, roots, pos, order, tried, near, suspect, tol, dedupe_tol, max_iter, poses, valid, resid,
                  cw, ci)
