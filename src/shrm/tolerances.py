@@ -179,3 +179,18 @@ PLOT_SPAN_FLOOR = 1e-9
 #: still has a non-empty range.
 PLOT_RANGE_FLOOR = 1e-300
 
+
+# --------------------------------------------------------------------------- certified modes (certify=True)
+#: 1 (|Im w| / |w|).  A float root of the polynomial in w this close to the real axis is tested
+#: as real first (a box centred on the real axis); a heuristic only: a wrong guess fails the
+#: test and sends the module to flint's rigorous isolation, it never changes what is proven.
+CERTIFY_REAL_SEED = 1e-6
+#: 1 (times the Newton step bound |p(m)/p'(m)|).  Half-width of the Krawczyk box about a float
+#: root: K(X) lies about one step from m, so a few steps leave room for the contraction.
+CERTIFY_BOX_FACTOR = 4.0
+#: bits.  The working precision of the first attempt of every module (ball arithmetic); it is
+#: doubled until everything is decided.
+CERTIFY_PREC_START = 64
+#: bits.  The working precision at which the certified path gives up with a ShrmError (never
+#: reached for finite float input in the tests; a guard against an unforeseen degenerate case).
+CERTIFY_PREC_MAX = 4096

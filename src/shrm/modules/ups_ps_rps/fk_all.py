@@ -28,7 +28,8 @@ from .polynomial import N_ROOTS, _companion_roots_w, polynomial_coefficients
 
 def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEFAULT,
                   loose_imag_tol=LOOSE_IMAG_TOL_DEFAULT, loose_reach=LOOSE_REACH_DEFAULT,
-                  dedupe_tol=DEDUPE_TOL_DEFAULT, max_iter=POLISH_MAX_ITER_DEFAULT, engine=None, out=None):
+                  dedupe_tol=DEDUPE_TOL_DEFAULT, max_iter=POLISH_MAX_ITER_DEFAULT, engine=None, out=None,
+                  certify=False):
     """Every real assembly mode of 2-UPS/PS+RPS modules with given leg lengths.
 
     Parameters
@@ -66,15 +67,27 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         (..., 24), C-contiguous and writeable, with the batch shape of the inputs.  Every
         entry is overwritten.  Saves allocating (and first touching) about 1.2 kB of output
         per module.
+    certify : bool
+        False (default): the float path above.  True: every real mode proven instead
+        (docs/certification.md; needs python-flint, extra ``certify``): the exact polynomial
+        from the float inputs, proven enclosures of all its roots, the modes of the real ones
+        in ball arithmetic; ``tol``, the root and Newton settings, ``engine`` and ``out`` are
+        then not used.  About a millisecond per module.
 
     Returns
     -------
     ModuleFKResult
         ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
         ``residual`` (..., 24); unpacks as a tuple in that order.  With ``out``, a result
-        holding those arrays.  ``engine`` says which engine made it.
+        holding those arrays.  ``engine`` says which engine made it.  With ``certify=True`` a
+        :class:`~.certify.result.CertifiedFKResult` (``engine="certified"``), which adds
+        ``count`` (...,) (proven number of real modes), ``radius`` (..., 24) (enclosure
+        radius of each mode, Z/L and rad) and ``precision_bits`` (...,).
     """
     L, l, legs = check_module_input(L, l, legs, where="module_fk_all")
+    if certify:
+        from .certify.driver import certify_modules
+        return certify_modules(L, l, legs)
     if out is not None:
         out = _check_out(out, L.shape)
     eng = resolve(engine)
