@@ -11,7 +11,6 @@ import numpy as np
 
 from ....errors import ShrmError
 from ....tolerances import CERTIFY_PREC_MAX, CERTIFY_PREC_START
-from ..fk_numpy import _assign_slots
 from ..ik import legs_squared_cs
 from ..polish import residual_sq_cs
 from ..polynomial import N_ROOTS, _companion_roots_w, _sort_roots, polynomial_coefficients
@@ -44,8 +43,7 @@ def certify_modules(L, l, legs):
         z = np.sqrt(np.asarray(w_mids, complex)) * Lf[i]
         roots[i] = _sort_roots(np.concatenate([z, -z]), np.asarray(Lf[i]))
         count[i] = len(modes)
-        P, _, R = _assign_slots(np.asarray(modes).reshape(-1, 3), np.asarray(rads), roots[i], Lf[i])
-        poses[i], radius[i] = P, R
+        _assign(np.asarray(modes).reshape(-1, 3), np.asarray(rads), roots[i], poses[i], radius[i])
     valid = np.isfinite(poses[..., 0])
     with np.errstate(all="ignore"):
         p = poses
@@ -57,6 +55,19 @@ def certify_modules(L, l, legs):
                              valid=valid.reshape(shape + (N_ROOTS,)), residual=res.reshape(shape + (N_ROOTS,)),
                              count=count.reshape(shape), radius=radius.reshape(shape + (N_ROOTS,)),
                              precision_bits=bits.reshape(shape))
+
+
+def _assign(modes, rads, roots, poses, radius):
+    """Each mode to the free root slot nearest its Z, modes nearest their roots first (the
+    fast path's careful-path rule); poses (24, 3) and radius (24,) are written."""
+    if len(modes) == 0:
+        return
+    dist = np.abs(roots[None, :] - modes[:, 0:1])
+    free = np.ones(N_ROOTS, bool)
+    for i in np.argsort(dist.min(1), kind="stable"):
+        k = int(np.argmin(np.where(free, dist[i], np.inf)))
+        free[k] = False
+        poses[k], radius[k] = modes[i], rads[i]
 
 
 def certify_module(L, l, legs, seeds):

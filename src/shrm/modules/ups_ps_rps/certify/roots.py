@@ -43,14 +43,18 @@ def krawczyk(fl, p, dp, m, rad, real):
     return X if X.contains_interior(K) else None
 
 
-def _validate_one(fl, p, dp, z, gap, prec):
+def _validate_one(fl, p, dp, z, gap):
     """A proven box about the float root z (None if the test fails); gap: float distance to the
     nearest other float root."""
     real = abs(z.imag) <= CERTIFY_REAL_SEED * abs(z)
     m = fl.acb(z.real) if real else fl.acb(z.real, z.imag)
     d = dp(m)
+    if not d.contains(0):  # one Newton step from the float root (at most doubles its digits)
+        m = (m - p(m) / d).mid()
+        m = fl.acb(m.real) if real else m
+        d = dp(m)
     step = float((p(m) / d).abs_upper()) if not d.contains(0) else math.inf
-    floor = math.ldexp(max(abs(z), 1.0), -prec + 4)
+    floor = math.ldexp(max(abs(z), 1.0), -fl.ctx.prec + 4)
     rad = CERTIFY_BOX_FACTOR * max(step, floor)
     if not rad < gap / 2:
         return None
@@ -65,9 +69,13 @@ def validate_float_roots(p, zs, prec):
     n = p.degree()
     if len(zs) != n:
         return None
+    with fl.ctx.workprec(prec):
+        return _validate(fl, p, np.asarray(zs, dtype=complex), n)
+
+
+def _validate(fl, p, zs, n):
     ap = fl.acb_poly(p)
     dp = ap.derivative()
-    zs = np.asarray(zs, dtype=complex)
     dist = np.abs(zs[:, None] - zs[None, :]) + np.diag(np.full(n, np.inf))
     gap = dist.min(1)
     out, done = [], np.zeros(n, bool)
@@ -77,7 +85,7 @@ def validate_float_roots(p, zs, prec):
         z = zs[i]
         if z.imag < 0 and abs(z.imag) > CERTIFY_REAL_SEED * abs(z):
             continue  # its conjugate partner (imag > 0) is validated and mirrored
-        r = _validate_one(fl, ap, dp, z, gap[i], prec)
+        r = _validate_one(fl, ap, dp, z, gap[i])
         if r is None:
             return None
         done[i] = True
