@@ -30,11 +30,15 @@ def _cmd_solve(args):
     bar = Progress("solve", enabled=None if not args.json else False)
     sol = solve_arm(cfg, tol=args.tol, progress=bar if cfg.n > 50 else None)
     bar.close()
+    cert = None
+    if args.certify:
+        from .modules.ups_ps_rps.fk_all import module_fk_all
+        cert = module_fk_all(sol.L, sol.l, sol.legs, certify=True)
     if args.json:
-        json.dump(solution_to_json(sol), sys.stdout, indent=1)
+        json.dump(solution_to_json(sol, certified=cert), sys.stdout, indent=1)
         sys.stdout.write("\n")
     else:
-        print(solution_to_text(sol))
+        print(solution_to_text(sol, certified=cert))
     return 0
 
 
@@ -45,6 +49,8 @@ def build_parser():
     s.add_argument("config", help="TOML config file")
     s.add_argument("--json", action="store_true", help="print one JSON document")
     s.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
+    s.add_argument("--certify", action="store_true",
+                   help="also prove every real assembly mode (python-flint, extra 'certify'; docs/certification.md)")
     s.set_defaults(func=_cmd_solve)
     for name in PLUGINS:
         try:

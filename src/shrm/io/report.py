@@ -17,8 +17,19 @@ def _mode_dict(p, res=None):
     return d
 
 
-def solution_to_json(sol):
-    """The ``shrm solve --json`` document as a dict."""
+def certified_dict(cert, k):
+    """The ``certified`` entry of module k (0-based) of a CertifiedFKResult of the arm's
+    modules (batch shape (n,)): ``count``, ``modes`` [{"Z", "beta", "lambda", "radius"}]
+    sorted by Z (radius in Z/L and rad, docs/certification.md), ``precision_bits``."""
+    v = cert.valid[k]
+    order = np.argsort(cert.poses[k][v][:, 0], kind="stable")
+    modes = [dict(_mode_dict(p), radius=float(r)) for p, r in zip(cert.poses[k][v][order], cert.radius[k][v][order])]
+    return {"count": int(cert.count[k]), "modes": modes, "precision_bits": int(cert.precision_bits[k])}
+
+
+def solution_to_json(sol, certified=None):
+    """The ``shrm solve --json`` document as a dict; with ``certified`` (a CertifiedFKResult
+    of the modules, ``shrm solve --certify``) every module gains a ``certified`` entry."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
     mods = []
     for k, (mc, ms) in enumerate(zip(cfg.modules, sol.modules)):
@@ -45,6 +56,8 @@ def solution_to_json(sol):
             "base_frame": sol.frames.base2world[k].tolist(),
             "platform_frame": sol.frames.platform2world[k].tolist(),
         })
+        if certified is not None:
+            mods[-1]["certified"] = certified_dict(certified, k)
     return {
         "title": cfg.title,
         "twist_deg": cfg.twist_deg,
@@ -79,8 +92,9 @@ def _table(headers, rows):
     return "\n".join(out)
 
 
-def solution_to_text(sol):
-    """Tables a person reads: roots, modes and working mode per module, then the arm."""
+def solution_to_text(sol, certified=None):
+    """Tables a person reads: roots, modes and working mode per module, then the arm; with
+    ``certified`` (a CertifiedFKResult of the modules) the certified count of each module."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
     out = []
     if cfg.title:
@@ -104,6 +118,11 @@ def solution_to_text(sol):
         out += ["    " + s for s in _table(("#", "Z (m)", "beta (deg)", "lambda (deg)", "residual (m)",
                                               "sigma_min", ""), rows).splitlines()]
         out.append(f"  working mode: #{ms.working_index} by {ms.how}")
+        if certified is not None:
+            k = ms.index - 1
+            out.append(f"  certified: {int(certified.count[k])} real assembly modes, proven "
+                       f"(max enclosure radius {np.nanmax(certified.radius[k], initial=0.0):.1e}, "
+                       f"{int(certified.precision_bits[k])} bits)")
     p, R = sol.frames.end_position, sol.frames.end_rotation
     out += ["", "Terminal platform (base frame m_10)",
             f"  o_n = [{p[0]:.6f}, {p[1]:.6f}, {p[2]:.6f}] m",
