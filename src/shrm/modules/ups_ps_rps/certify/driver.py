@@ -105,6 +105,8 @@ def _attempt(em, p, seeds, prec, L):
     """Roots and modes at ``prec`` bits, or None if anything is undecided there."""
     roots = validate_float_roots(p, seeds, prec)
     if roots is None:
+        roots = validate_float_roots(p, seeds, 2 * prec)
+    if roots is None:
         roots = isolate_roots(p, prec)
     w_mids, modes, rads = [], [], []
     for r in roots:

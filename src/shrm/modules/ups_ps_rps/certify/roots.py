@@ -100,7 +100,13 @@ def _validate(fl, p, zs, n):
 
 
 def _disjoint(boxes):
-    return all(not boxes[i].overlaps(boxes[j]) for i in range(len(boxes)) for j in range(i + 1, len(boxes)))
+    """No two boxes overlap (flint's test, on the pairs whose float mids are not already
+    farther apart than twice the sum of their float half-widths)."""
+    mid = np.array([complex(b.mid()) for b in boxes])
+    rad = np.array([max(float(b.real.rad()), float(b.imag.rad())) for b in boxes])
+    near = np.abs(mid[:, None] - mid[None, :]) <= 2 * (rad[:, None] + rad[None, :]) * np.sqrt(2)
+    i, j = np.nonzero(np.triu(near, 1))
+    return all(not boxes[a].overlaps(boxes[b]) for a, b in zip(i, j))
 
 
 def isolate_roots(p, prec):
