@@ -74,6 +74,28 @@ def timed(f, repeat):
     return statistics.median(ts), min(ts)
 
 
+def certified_times(L, l, legs):
+    """Per-module wall times (s) of the certified path (``module_fk_all(..., certify=True)``'s
+    per-module proof, after the batched float seeds) and the certified mode counts; None
+    without python-flint (extra ``certify``)."""
+    try:
+        import flint  # noqa: F401
+    except ImportError:
+        return None
+    from shrm.modules.ups_ps_rps.certify.driver import certify_module
+    from shrm.modules.ups_ps_rps.polynomial import _companion_roots_w, polynomial_coefficients
+    seeds = _companion_roots_w(polynomial_coefficients(L, l, legs))
+    certify_module(float(L[0]), float(l[0]), legs[0], seeds[0])  # warm-up: builds the exact polynomial once
+    ts, counts, bits = [], [], []
+    for k in range(len(L)):
+        t = time.perf_counter()
+        _, modes, _, b = certify_module(float(L[k]), float(l[k]), legs[k], seeds[k])
+        ts.append(time.perf_counter() - t)
+        counts.append(len(modes))
+        bits.append(b)
+    return np.array(ts), np.array(counts), np.array(bits)
+
+
 def fmt_us(t):
     return f"{t * 1e6:.3g} µs" if t < 1e-3 else f"{t * 1e3:.3g} ms" if t < 1 else f"{t:.3g} s"
 
@@ -276,6 +298,20 @@ def main(argv=None):
     tm_np, tn_np = timed(lambda: shrm.module_fk_all(L[:nref], l[:nref], legs[:nref], engine="numpy"), 1)
     rows.append(("all-modes FK, ours (numpy engine), per module", nref, tm_np / nref, tn_np / nref, "",
                  f"{tm_np / nref / t_all:.3g}", ""))
+
+    # the certified path (every mode proven), per module: median and max of the per-module times
+    ncert = min(a.batch, 200 if a.quick else 2000)
+    ct = certified_times(L[:ncert], l[:ncert], legs[:ncert])
+    if ct is None:
+        rows.append(("all-modes FK, certified, per module", ncert, float("nan"), None, "", "", "python-flint missing"))
+    else:
+        ts, cnt, bits = ct
+        agree = np.mean(cnt == res.valid[:ncert].sum(-1))
+        raised = np.mean(bits > bits.min())
+        rows.append(("all-modes FK, certified (python-flint), per module", ncert, float(np.median(ts)), None,
+                     target(float(np.median(ts)), 1e-3, judge), f"{np.median(ts) / t_all:.3g}",
+                     f"max {fmt_us(ts.max())}; counts equal ours in {agree:.4f}; precision raised in {raised:.3f}"))
+    # Bertini (bertini2's Python API) per module: not timed (see docs/certification.md)
 
     # peak memory of the batch
     tracemalloc.start()
