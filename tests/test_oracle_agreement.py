@@ -1,10 +1,14 @@
-"""The fast path's count flags against the independent exact oracle (tests/oracle/).
+"""The certified path and the fast path's count flags against the independent exact oracle
+(tests/oracle/, which shares no code with shrm).
 
 On 300 near-singular modules (sigma_min of the generating pose 1e-10 .. 1e-3), 500 random, 100
-with r1 = r3 and 50 with L = l (tests/oracle/near_singular.py): with either engine, every module
-whose mode count differs from the oracle's has ``count_certain`` False (no unflagged wrong
-count), no module reports two modes closer than ``dedupe_tol``, and the flag does not cry wolf
-on ordinary modules.
+with r1 = r3 and 50 with L = l (tests/oracle/near_singular.py):
+
+- certified path: the count equals the oracle's on every module, and every oracle mode lies in
+  the enclosure of a certified mode (within its radius, plus the oracle's float rounding);
+- fast path, either engine: every module whose mode count differs from the oracle's has
+  ``count_certain`` False (no unflagged wrong count), no module reports two modes closer than
+  ``dedupe_tol``, and the flag does not cry wolf on ordinary modules.
 """
 import numpy as np
 import pytest
@@ -26,13 +30,37 @@ def oracle_counts():
     out = {}
     for name, make in CLASSES.items():
         L, l, legs = make()
-        out[name] = (L, l, legs, np.array([exact_modes(L[i], l[i], *legs[i]).count for i in range(len(L))]))
+        modes = [exact_modes(L[i], l[i], *legs[i]) for i in range(len(L))]
+        out[name] = (L, l, legs, np.array([m.count for m in modes]), [m.modes for m in modes])
     return out
+
+
+def _wrap(a):
+    return np.remainder(a + np.pi, 2 * np.pi) - np.pi
+
+
+def test_certified_counts_and_modes_are_the_oracle_s(oracle_counts):
+    pytest.importorskip("flint")
+    for name, (L, l, legs, exact, modes) in oracle_counts.items():
+        res = shrm.module_fk_all(L, l, legs, certify=True)
+        np.testing.assert_array_equal(res.count, exact, err_msg=name)
+        np.testing.assert_array_equal(res.valid.sum(-1), exact, err_msg=name)
+        assert res.count_certain.all()
+        for i in range(len(L)):
+            P, R = res.poses[i][res.valid[i]], res.radius[i][res.valid[i]]
+            used = set()
+            for m in modes[i]:
+                d = np.maximum(np.abs(P[:, 0] - m[0]) / L[i],
+                               np.maximum(np.abs(_wrap(P[:, 1] - m[1])), np.abs(_wrap(P[:, 2] - m[2]))))
+                k = int(np.argmin(d))
+                assert d[k] <= R[k] + 1e-14, (name, i, m, P[k], R[k])
+                used.add(k)
+            assert len(used) == len(P), (name, i)  # one certified mode per oracle mode
 
 
 @pytest.mark.parametrize("engine", ["numba", "numpy"])
 def test_no_unflagged_wrong_count(oracle_counts, engine):
-    for name, (L, l, legs, exact) in oracle_counts.items():
+    for name, (L, l, legs, exact, _) in oracle_counts.items():
         res = shrm.module_fk_all(L, l, legs, engine=engine)
         count = res.valid.sum(-1)
         wrong = count != exact
@@ -49,7 +77,7 @@ def test_no_unflagged_wrong_count(oracle_counts, engine):
 
 @pytest.mark.parametrize("engine", ["numba", "numpy"])
 def test_no_two_modes_closer_than_dedupe(oracle_counts, engine):
-    L, l, legs, _ = oracle_counts["near-singular"]
+    L, l, legs, _, _ = oracle_counts["near-singular"]
     res = shrm.module_fk_all(L, l, legs, engine=engine)
     for i in range(len(L)):
         P = res.poses[i][res.valid[i]]
