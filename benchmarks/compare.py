@@ -48,6 +48,8 @@ def main():
     p.add_argument("trees", nargs="+", help="src/shrm folders; the first is the reference")
     p.add_argument("--rounds", type=int, default=13)
     p.add_argument("--modules", type=int, default=50_000)
+    p.add_argument("--public", action="store_true",
+                   help="also time the public module_fk_all and module_fk_track (input checks, result assembly)")
     a = p.parse_args()
     os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="shrm-compare-")
     pkgs = [load(f"shrm_v{i}", os.path.abspath(t)) for i, t in enumerate(a.trees)]
@@ -66,6 +68,10 @@ def main():
         "all-modes FK (fk_all)": (lambda k: k.fk_all(L, l, legs, 1e-10, 1e-4, 1e-3, 10.0, 1e-7, 30, *fk_out), 2),
         "tracking FK (fk_track)": (lambda k: k.fk_track(L, l, legs, start, 1e-10, 20, 0.2, 1e-8, *track_out), 10),
     }
+    if a.public:  # the public functions, with their checks and (from 0.3) the count flags
+        cases["shrm.module_fk_all (public)"] = (lambda k: pkgs[kern.index(k)].module_fk_all(L, l, legs), 2)
+        cases["shrm.module_fk_track (public)"] = (
+            lambda k: pkgs[kern.index(k)].module_fk_track(L, l, legs, start), 10)
     for f, _ in cases.values():  # compile (or load) every tree first
         for k in kern:
             f(k)
