@@ -96,6 +96,23 @@ def certified_times(L, l, legs):
     return np.array(ts), np.array(counts), np.array(bits)
 
 
+def oracle_times(L, l, legs):
+    """Per-module wall times (s) and mode counts of the tests' exact oracle (tests/oracle:
+    sympy-free exact elimination over Q, FLINT real-root isolation); None without python-flint."""
+    try:
+        import flint  # noqa: F401
+    except ImportError:
+        return None
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+    from oracle.exact_fk import exact_modes
+    ts, cnt = [], []
+    for k in range(len(L)):
+        t = time.perf_counter()
+        cnt.append(exact_modes(float(L[k]), float(l[k]), *map(float, legs[k])).count)
+        ts.append(time.perf_counter() - t)
+    return np.array(ts), np.array(cnt)
+
+
 def fmt_us(t):
     return f"{t * 1e6:.3g} µs" if t < 1e-3 else f"{t * 1e3:.3g} ms" if t < 1 else f"{t:.3g} s"
 
@@ -311,7 +328,15 @@ def main(argv=None):
         rows.append(("all-modes FK, certified (python-flint), per module", ncert, float(np.median(ts)), None,
                      target(float(np.median(ts)), 1e-3, judge), f"{np.median(ts) / t_all:.3g}",
                      f"max {fmt_us(ts.max())}; counts equal ours in {agree:.4f}; precision raised in {raised:.3f}"))
-    # Bertini (bertini2's Python API) per module: not timed (see docs/certification.md)
+        # beside it: the exact oracle of the tests (tests/oracle, no shared code) on the same modules
+        no = min(ncert, 20 if a.quick else 200)
+        to = oracle_times(L[:no], l[:no], legs[:no])
+        if to is not None:
+            ts_o, cnt_o = to
+            rows.append(("all-modes FK, exact oracle of the tests (tests/oracle), per module", no,
+                         float(np.median(ts_o)), None, "", f"{np.median(ts_o) / np.median(ts):.3g}",
+                         f"ratio to the certified row; max {fmt_us(ts_o.max())}; counts equal the certified "
+                         f"in {np.mean(cnt_o == cnt[:no]):.4f}"))
 
     # peak memory of the batch
     tracemalloc.start()

@@ -97,10 +97,13 @@ def test_kernel_root_fallback_path(rng):
     from shrm.modules.ups_ps_rps.polynomial import _companion_roots_w
 
     W = _companion_roots_w(polynomial_coefficients(L, l, legs))
-    out = (np.empty((40, 24), complex), np.empty((40, 24, 3)), np.empty((40, 24), bool), np.empty((40, 24)))
-    _kernels.fk_all_from_w(L, l, legs, W, 1e-10, 1e-4, 1e-3, 10.0, 1e-7, 30, *out)
+    out = (np.empty((40, 24), complex), np.empty((40, 24, 3)), np.empty((40, 24), bool), np.empty((40, 24)),
+           np.empty(40, bool), np.empty((40, 24), bool))
+    _kernels.fk_all_from_w(L, l, legs, W, 1e-10, 1e-4, 1e-3, 10.0, 1e-7, 30, 1e-4, *out)
     ref = module_fk_all(L, l, legs, engine="numpy")
     np.testing.assert_array_equal(out[2], ref.valid)
+    np.testing.assert_array_equal(out[4], ref.count_certain)
+    np.testing.assert_array_equal(out[5], ref.near_singular)
     np.testing.assert_allclose(out[1][out[2]], ref.poses[ref.valid], rtol=0, atol=1e-9)
 
 

@@ -98,34 +98,28 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
     eng = resolve(engine)
     kern = kernels(eng)
     if kern is not None:
-        res = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol,
-                                    max_iter, out)
-    else:
-        res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
-        if out is not None:
-            for a, b in zip(out, res):
-                a[...] = b
-            res = out
-    certain, near = _count_flags(kern, L, *res, dedupe_tol)
+        res, certain, near = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
+                                                   dedupe_tol, max_iter, out)
+        return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
+    res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+    if out is not None:
+        for a, b in zip(out, res):
+            a[...] = b
+        res = out
+    certain, near = _count_flags(L, *res, dedupe_tol)
     return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
 
 
-def _count_flags(kern, L, roots, poses, valid, residual, dedupe_tol):
-    """Duplicates dropped (in place) and (count_certain, near_singular) of :mod:`.count`, by the
-    compiled kernel or numpy."""
+def _count_flags(L, roots, poses, valid, residual, dedupe_tol):
+    """Duplicates dropped (in place) and (count_certain, near_singular) of :mod:`.count`, numpy
+    engine (the kernels do it in :func:`fk_all`)."""
     shape = np.shape(L)
     n = int(np.prod(shape, dtype=np.int64))
     Lf = np.ascontiguousarray(L, dtype=float).reshape(n)
-    flat = [a.reshape((n,) + a.shape[len(shape):]) for a in (roots, poses, valid, residual)]
-    if kern is not None:
-        certain = np.empty(n, bool)
-        near = np.empty((n, N_ROOTS), bool)
-        kern.count_flags(Lf, *flat, float(dedupe_tol), COUNT_MARGIN, certain, near)
-    else:
-        certain, near = count_flags(Lf, *flat, float(dedupe_tol))
+    flat = [np.array(a).reshape((n,) + a.shape[len(shape):]) for a in (roots, poses, valid, residual)]
+    certain, near = count_flags(Lf, *flat, float(dedupe_tol))
     for a, f in zip((roots, poses, valid, residual), flat):
-        if not np.shares_memory(a, f):
-            a[...] = f.reshape(a.shape)
+        a[...] = f.reshape(a.shape)
     return certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
 
 
@@ -168,20 +162,24 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose
         valid = out.valid.reshape(n, N_ROOTS)
         residual = out.residual.reshape(n, N_ROOTS)
     status = np.empty(n, np.int64)
+    certain = np.empty(n, bool)
+    near = np.empty((n, N_ROOTS), bool)
     kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach),
-                float(dedupe_tol), int(max_iter), roots, poses, valid, residual, status)
+                float(dedupe_tol), int(max_iter), COUNT_MARGIN, roots, poses, valid, residual, certain, near, status)
     bad = np.flatnonzero(status != kern.OK)
     if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
         c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
         W = _companion_roots_w(c)
-        sub = (roots[bad], poses[bad], valid[bad], residual[bad])
+        sub = (roots[bad], poses[bad], valid[bad], residual[bad], certain[bad], near[bad])
         kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol), float(loose_imag_tol),
-                           float(loose_reach), float(dedupe_tol), int(max_iter), *sub)
-        roots[bad], poses[bad], valid[bad], residual[bad] = sub
+                           float(loose_reach), float(dedupe_tol), int(max_iter), COUNT_MARGIN, *sub)
+        roots[bad], poses[bad], valid[bad], residual[bad], certain[bad], near[bad] = sub
+    flags = certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
     if out is not None:
-        return out
-    return ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
-                          valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,)))
+        return (out, *flags)
+    return (ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
+                           valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,))),
+            *flags)
 
 
 def module_modes(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwargs):

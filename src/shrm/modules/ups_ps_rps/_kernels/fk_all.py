@@ -8,6 +8,7 @@ from numba import njit
 from ....tolerances import ABERTH_MAX_SWEEPS
 from .._generated.kernel_coeffs import CHUNK
 from .coeffs import _chunk_coeffs
+from .count import count_module
 from .modes import _modes_from_w
 from .pairs import _conjugate_pairs
 from .roots import LANES, ROWS, R_DONE, R_FAIL, R_ZI, R_ZR, T_ROWS, lane_finished, lane_load, lane_sweep
@@ -31,9 +32,10 @@ MAX_SWEEPS = ABERTH_MAX_SWEEPS
 
 
 @njit(cache=True)
-def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid, resid,
-           status):
-    """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]) and status (N,).
+def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, margin, roots, poses, valid,
+           resid, certain, near, status):
+    """All modes of N modules: L, l (N,), legs (N, 3) -> outputs (N, 24[, 3]), count flags
+    certain (N,) and near (N, 24) (:func:`.count.count_module`, ``margin``), and status (N,).
 
     The roots in w of up to LANES modules at a time come from the lane Aberth iteration
     (:mod:`.roots`); a module leaves its lane when its roots are final (or
@@ -58,6 +60,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     wkb = np.empty(MODE_BOOLS, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
+    cand = np.empty(24, np.int64)
     wc = np.empty(4 * CHUNK)
     cb = np.empty(13 * CHUNK)  # coefficients of modules c0 .. c0 + CHUNK - 1
     c0 = -CHUNK
@@ -84,6 +87,8 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
                     _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
                                   loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
                                   resid[m], wk, wki, wkb, cw, ci)
+                    certain[m] = count_module(L[m], dedupe_tol, margin, roots[m], poses[m], valid[m], resid[m],
+                                              near[m], cand)
                 else:
                     status[m] = ROOTS_FAILED
             if nxt < n:  # the next module into the lane (its chunk of coefficients first)
@@ -107,8 +112,8 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
 
 
 @njit(cache=True)
-def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots, poses, valid,
-                  resid):
+def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, margin, roots, poses,
+                  valid, resid, certain, near):
     """As fk_all, with the roots in w given (W (N, 12) complex), for the modules whose Aberth
     iteration did not converge (their roots then come from numpy's companion eigenvalues)."""
     wr = np.empty(12)
@@ -118,9 +123,11 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, ded
     wkb = np.empty(MODE_BOOLS, np.bool_)
     cw = np.empty(CAREFUL_FLOATS)
     ci = np.empty(CAREFUL_INTS, np.int64)
+    cand = np.empty(24, np.int64)
     for m in range(L.shape[0]):
         for i in range(12):
             wr[i] = W[m, i].real
             wi[i] = W[m, i].imag
         _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol, loose_imag_tol,
                       loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb, cw, ci)
+        certain[m] = count_module(L[m], dedupe_tol, margin, roots[m], poses[m], valid[m], resid[m], near[m], cand)
