@@ -86,34 +86,29 @@ def test_no_two_modes_closer_than_dedupe(oracle_counts, engine):
         assert d.min(initial=np.inf) > DEDUPE_TOL_DEFAULT, i
 
 
-def test_duplicate_rule_keeps_the_smaller_residual():
-    """Two copies of one mode 1e-9 apart in slots 0 and 1: the one with the larger residual goes,
-    in both engines' loops."""
+def test_count_flags_of_both_engines_agree_on_given_roots():
+    """The compiled count loop (roots sorted by real part, a scan) gives the flags of the plain
+    numpy test on the same roots, including constructed clusters at the margin."""
+    pytest.importorskip("numba")
+    from shrm.modules.ups_ps_rps._kernels import count_flags as kflags
     from shrm.modules.ups_ps_rps.count import count_flags
-    L = np.array([1.0])
-    roots = np.zeros((1, 24), complex) + np.arange(24) * (1 + 1j)
-    poses = np.full((1, 24, 3), np.nan)
-    poses[0, 0] = [1.0, 0.1, 0.2]
-    poses[0, 1] = [1.0 + 1e-9, 0.1, 0.2]
-    poses[0, 2] = [-1.0, -0.1, -0.2]
-    valid = np.zeros((1, 24), bool)
-    valid[0, :3] = True
-    resid = np.full((1, 24), np.nan)
-    resid[0, :3] = [2e-12, 1e-12, 1e-12]
-    outs = []
-    for use_kernel in (False, True):
-        p, v, r = poses.copy(), valid.copy(), resid.copy()
-        if use_kernel:
-            pytest.importorskip("numba")
-            from shrm.modules.ups_ps_rps._kernels import count_flags as kflags
-            c, n = np.empty(1, bool), np.empty((1, 24), bool)
-            kflags(L, roots, p, v, r, DEDUPE_TOL_DEFAULT, 1e-4, c, n)
-        else:
-            count_flags(L, roots, p, v, r, DEDUPE_TOL_DEFAULT)
-        assert v[0, :3].tolist() == [False, True, True]
-        assert np.isnan(p[0, 0]).all() and np.isnan(r[0, 0])
-        outs.append((p, v, r))
-    np.testing.assert_array_equal(outs[0][0], outs[1][0])
+    rng = np.random.default_rng(3)
+    n = 3000
+    L = rng.uniform(0.3, 2.0, n)
+    z = (rng.normal(size=(n, 12)) + 1j * rng.normal(size=(n, 12)) * np.where(rng.uniform(size=(n, 12)) < 0.5, 1e-3,
+                                                                                1.0)) * L[:, None]
+    z[:, 0] = z[:, 0].real  # a real root, and in half the modules a root near it
+    half = rng.uniform(size=n) < 0.5
+    z[half, 1] = z[half, 0] + (rng.uniform(0, 3e-4, half.sum()) * np.exp(2j * np.pi * rng.uniform(size=half.sum()))) * L[half]
+    roots = np.concatenate([z, -z], -1)
+    axis = np.abs(roots.imag) <= 1e-4 * np.maximum(np.abs(roots), L[:, None])
+    valid = (rng.uniform(size=(n, 24)) < 0.4) & (axis | (rng.uniform(size=(n, 24)) < 0.01))
+    c, near = np.empty(n, bool), np.empty((n, 24), bool)
+    kflags(L, roots, valid, 1e-4, c, near)
+    c2, near2 = count_flags(L, roots, valid)
+    np.testing.assert_array_equal(c, c2)
+    np.testing.assert_array_equal(near, near2)
+    assert 0.05 < (~c).mean() < 0.95  # both outcomes are exercised
 
 
 def test_cluster_flag_on_a_constructed_near_double_root():

@@ -3,27 +3,31 @@
 A real assembly mode belongs to a real root Z of the FK polynomial.  Where two roots nearly
 meet on (or next to) the real axis -- the module is near a singularity, where two modes merge
 -- rounding decides whether the solver sees two real roots or a complex pair, so a float count
-may be off by two there (tests/oracle/README.md measures it).  This stage, run after the modes
-of either engine:
+may be off by two (or more) there (tests/oracle/README.md measures it).  This stage, run after
+the modes of either engine:
 
-1. drops a mode that lies within ``dedupe_tol`` (pose distance, Z/L and rad) of a mode with a
-   smaller leg residual (the first of equals kept), so no two reported modes are closer;
-2. flags each root that lies within COUNT_MARGIN of the real axis and within 2 COUNT_MARGIN of
+1. flags each root that lies within COUNT_MARGIN of the real axis and within 2 COUNT_MARGIN of
    another root (relative to max(|Z|, L)), and each root farther from the axis that still
    gave a mode (a loose conjugate pair that polished to a real mode: a perturbed near-double
    real root, whose partner may be missing): a *cluster* root;
-3. ``count_certain`` (per module) is False where any root is a cluster root, and
+2. ``count_certain`` (per module) is False where any root is a cluster root, and
    ``near_singular`` (per slot) marks the valid modes of cluster roots.
 
-The tests are written once (:func:`near_axis_cs`, :func:`roots_close_cs`); the loops are the
-engine's (numpy here, :mod:`._kernels.count` compiled), with the same order of the duplicate
-rule.  Frames and units: :mod:`shrm.conventions`.
+No two reported modes are closer than ``dedupe_tol`` (pose distance, Z/L and rad) in either
+engine: two slots closer than DUPLICATE_FACTOR dedupe_tol send the module down the careful
+path, which keeps one mode of every group closer than dedupe_tol (tests/test_oracle_agreement.py
+checks it on the near-singular modules).  Copies of a mode further apart than that (near a
+singularity Newton can stall at several points ~1e-6 apart) are not merged, since two genuine
+modes can be as close (the oracle finds real pairs 3e-8 apart); their count is flagged instead.
+
+The tests are written once (:func:`near_axis_cs`, :func:`close_radius2_cs`,
+:func:`roots_close_cs`); the loops are the engine's (numpy here, :mod:`._kernels.count`
+compiled).  Frames and units: :mod:`shrm.conventions`.
 """
 import numpy as np
 
 from ...numerics.primitives import fmax
 from ...tolerances import COUNT_MARGIN
-from .pose import pose_distance_cs
 
 
 def near_axis_cs(zr, zi, L, margin):
@@ -31,11 +35,17 @@ def near_axis_cs(zr, zi, L, margin):
     return zi * zi <= margin * margin * fmax(zr * zr + zi * zi, L * L)
 
 
+def close_radius2_cs(zr, zi, L, margin):
+    """(2 ``margin`` max(|Z|, L))**2 (m**2): the squared radius around root Z = zr + i zi (m)
+    within which another root makes a cluster."""
+    return 4.0 * margin * margin * fmax(zr * zr + zi * zi, L * L)
+
+
 def roots_close_cs(zr, zi, yr, yi, L, margin):
     """Whether root Y = yr + i yi lies within 2 ``margin`` max(|Z|, L) of root Z = zr + i zi (m)."""
     dr = zr - yr
     di = zi - yi
-    return dr * dr + di * di <= 4.0 * margin * margin * fmax(zr * zr + zi * zi, L * L)
+    return dr * dr + di * di <= close_radius2_cs(zr, zi, L, margin)
 
 
 def cluster_roots(roots, valid, L, margin=COUNT_MARGIN):
@@ -51,28 +61,8 @@ def cluster_roots(roots, valid, L, margin=COUNT_MARGIN):
     return (axis & close.any(-1)) | (valid & ~axis)
 
 
-def drop_duplicates(L, poses, valid, residual, dedupe_tol):
-    """Drop (in place: valid False, pose and residual NaN) every mode within dedupe_tol of a
-    mode with a smaller residual, pairs (i < j) in slot order: of a close pair the one with
-    the larger residual goes (j on a tie).  Arrays (n, 24[, 3]), L (n,)."""
-    P = np.where(valid[..., None], poses, np.nan)
-    d = pose_distance_cs(P[:, :, None, 0], P[:, :, None, 1], P[:, :, None, 2],
-                         P[:, None, :, 0], P[:, None, :, 1], P[:, None, :, 2], L[:, None, None])
-    n = poses.shape[1]
-    close = (d <= dedupe_tol) & np.triu(np.ones((n, n), bool), 1)
-    for m in np.flatnonzero(close.any((1, 2))):
-        for i, j in zip(*np.nonzero(close[m])):
-            if not (valid[m, i] and valid[m, j]):
-                continue
-            k = i if residual[m, i] > residual[m, j] else j
-            valid[m, k] = False
-            residual[m, k] = np.nan
-            poses[m, k] = np.nan
-
-
-def count_flags(L, roots, poses, valid, residual, dedupe_tol, margin=COUNT_MARGIN):
-    """The stage of the module docstring on flattened results (n, 24[, 3]), L (n,): duplicates
-    dropped in place; returns (count_certain (n,) bool, near_singular (n, 24) bool)."""
-    drop_duplicates(L, poses, valid, residual, dedupe_tol)
+def count_flags(L, roots, valid, margin=COUNT_MARGIN):
+    """The flags of the module docstring for flattened results roots, valid (n, 24), L (n,):
+    (count_certain (n,) bool, near_singular (n, 24) bool)."""
     cl = cluster_roots(roots, valid, L, margin)
     return ~cl.any(-1), cl & valid

@@ -56,7 +56,7 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         (docs/performance.md).
     dedupe_tol : float
         Candidates closer than this (Z/L and rad) are one mode; no two reported modes are
-        closer (of such a pair the one with the larger residual is dropped).
+        closer (:mod:`shrm.modules.ups_ps_rps.count`).
     max_iter : int
         Newton iteration cap.
     engine : {None, "auto", "numba", "numpy"}
@@ -106,20 +106,17 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         for a, b in zip(out, res):
             a[...] = b
         res = out
-    certain, near = _count_flags(L, *res, dedupe_tol)
+    certain, near = _count_flags(L, res.roots, res.valid)
     return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
 
 
-def _count_flags(L, roots, poses, valid, residual, dedupe_tol):
-    """Duplicates dropped (in place) and (count_certain, near_singular) of :mod:`.count`, numpy
-    engine (the kernels do it in :func:`fk_all`)."""
+def _count_flags(L, roots, valid):
+    """(count_certain, near_singular) of :mod:`.count`, numpy engine (the kernels compute them
+    in :func:`fk_all`)."""
     shape = np.shape(L)
     n = int(np.prod(shape, dtype=np.int64))
-    Lf = np.ascontiguousarray(L, dtype=float).reshape(n)
-    flat = [np.array(a).reshape((n,) + a.shape[len(shape):]) for a in (roots, poses, valid, residual)]
-    certain, near = count_flags(Lf, *flat, float(dedupe_tol))
-    for a, f in zip((roots, poses, valid, residual), flat):
-        a[...] = f.reshape(a.shape)
+    certain, near = count_flags(np.asarray(L, dtype=float).reshape(n), np.reshape(roots, (n, N_ROOTS)),
+                                np.reshape(valid, (n, N_ROOTS)))
     return certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
 
 

@@ -5,9 +5,10 @@ of candidates.py, polish.py, polynomial.py, pose.py and shrm.tolerances), and si
 control flow by design, so that it checks the kernels' shortcuts instead of repeating them:
 
 - roots: companion-matrix eigenvalues (polynomial.py), not the Aberth lanes;
-- polish set: every near-real and every loose root, each polished on its own from
-  polynomial.start_z_cs (the kernels polish one root of each +/- pair and mirror the result,
-  and share the polish of roots with the same start);
+- polish set: every near-real root and, of each loose conjugate pair, the root with
+  Re Z Im Z >= 0 and its mirror, each polished on its own from polynomial.start_z_cs; then
+  the other root of each such pair whose first root gave a mode (the kernels polish one root
+  of each +/- pair and mirror the result, and share the polish of roots with one start);
 - Newton (polish.newton_polish): stops at ``max_iter`` or a step below ``step_tol`` only;
 - careful path: when a near-real root did not polish, two slots hold the same mode (closer
   than DUPLICATE_FACTOR * dedupe_tol), or any two tried roots lie within CLOSE_ROOTS (the
@@ -29,7 +30,7 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
     shape = L.shape
     roots = polynomial_roots(L, l, legs)
     near_real, loose = root_flags_cs(roots.real, roots.imag, L[..., None], imag_tol, loose_imag_tol)
-    tried = near_real | loose
+    first = loose & (roots.real * roots.imag >= 0)
     Zr = start_z_cs(roots.real, roots.imag, near_real)
     Lb = np.broadcast_to(L[..., None], Zr.shape)
     lb = np.broadcast_to(l[..., None], Zr.shape)
@@ -39,26 +40,12 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
     # the candidate with the smallest residual (the first of equals, the first if all are NaN)
     best = np.argmin(np.where(np.isfinite(res0), res0, np.inf), axis=-1)
     prim = np.take_along_axis(cand, best[..., None, None], axis=-2)[..., 0, :]  # (..., 24, 3)
-
-    poses = np.full(shape + (N_ROOTS, 3), np.nan)
-    residual = np.full(shape + (N_ROOTS,), np.nan)
-    valid = np.zeros(shape + (N_ROOTS,), dtype=bool)
-
-    sel = tried
-    if np.any(sel):
-        pp, rr = newton_polish(Lb[sel], lb[sel], legsb[sel], prim[sel], max_iter=max_iter)
-        ok = rr <= tol
-        # a loose root's mode counts only near the root (loose_reach)
-        lz = ~near_real[sel]
-        ok[lz] &= np.abs(pp[lz, 0] - roots.real[sel][lz]) <= loose_reach * np.abs(roots.imag[sel][lz])
-        tmp = np.full(sel.shape + (3,), np.nan)
-        tmp[sel] = np.where(ok[:, None], pp, np.nan)
-        poses = tmp
-        rtmp = np.full(sel.shape, np.nan)
-        rtmp[sel] = np.where(ok, rr, np.nan)
-        residual = rtmp
-        valid = np.zeros(sel.shape, dtype=bool)
-        valid[sel] = ok
+    args = (L, l, legs, roots, near_real, prim, tol, loose_reach, max_iter)
+    poses, valid, residual = _polish_roots(near_real | first, None, *args)
+    # the partners of the loose pairs whose first root gave a mode
+    partner = loose & ~first & _conjugate_valid(roots, valid & first)
+    poses, valid, residual = _polish_roots(partner, (poses, valid, residual), *args)
+    tried = near_real | first | partner
 
     # modules needing the careful path: a near-real root that did not polish, two slots
     # holding the same mode, or two near-real roots close together (multiple roots)
@@ -86,6 +73,37 @@ def _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
             P[m], V[m], Rs[m] = _assign_slots(p_m, r_m, Rf[m], Lf[m])
         poses, valid, residual = P.reshape(poses.shape), V.reshape(valid.shape), Rs.reshape(residual.shape)
     return ModuleFKResult(roots=roots, poses=poses, valid=valid, residual=residual)
+
+
+def _polish_roots(sel, prev, L, l, legs, roots, near_real, prim, tol, loose_reach, max_iter):
+    """Newton from the primary candidates ``prim`` (..., 24, 3) of the roots ``sel`` (..., 24):
+    (poses, valid, residual) with those roots' modes (a loose root's only within loose_reach
+    |Im Z| of Re Z) written over ``prev`` (or over empty slots)."""
+    shape = roots.shape
+    if prev is None:
+        prev = (np.full(shape + (3,), np.nan), np.zeros(shape, dtype=bool), np.full(shape, np.nan))
+    poses, valid, residual = (a.copy() for a in prev)
+    if not np.any(sel):
+        return poses, valid, residual
+    Lb = np.broadcast_to(L[..., None], shape)
+    lb = np.broadcast_to(l[..., None], shape)
+    legsb = np.broadcast_to(legs[..., None, :], shape + (3,))
+    pp, rr = newton_polish(Lb[sel], lb[sel], legsb[sel], prim[sel], max_iter=max_iter)
+    ok = rr <= tol
+    lz = ~near_real[sel]
+    ok[lz] &= np.abs(pp[lz, 0] - roots.real[sel][lz]) <= loose_reach * np.abs(roots.imag[sel][lz])
+    poses[sel] = np.where(ok[:, None], pp, np.nan)
+    residual[sel] = np.where(ok, rr, np.nan)
+    valid[sel] = ok
+    return poses, valid, residual
+
+
+def _conjugate_valid(roots, valid):
+    """(..., 24) bool: the conjugate of root k is a root whose slot is ``valid``."""
+    if not valid.any():
+        return np.zeros(roots.shape, bool)
+    conj = np.conj(roots)[..., :, None] == roots[..., None, :]  # (..., 24, 24)
+    return (conj & valid[..., None, :]).any(-1)
 
 
 def _careful_modes(L, l, legs, cand, tol, dedupe_tol, max_iter):

@@ -87,8 +87,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
                     _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol,
                                   loose_imag_tol, loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m],
                                   resid[m], wk, wki, wkb, cw, ci)
-                    certain[m] = count_module(L[m], dedupe_tol, margin, roots[m], poses[m], valid[m], resid[m],
-                                              near[m], cand)
+                    certain[m] = count_module(L[m], margin, roots[m], valid[m], near[m], cand)
                 else:
                     status[m] = ROOTS_FAILED
             if nxt < n:  # the next module into the lane (its chunk of coefficients first)
@@ -130,4 +129,4 @@ def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, ded
             wi[i] = W[m, i].imag
         _modes_from_w(L[m], l[m], legs[m, 0], legs[m, 1], legs[m, 2], wr, wi, tol, imag_tol, loose_imag_tol,
                       loose_reach, dedupe_tol, max_iter, roots[m], poses[m], valid[m], resid[m], wk, wki, wkb, cw, ci)
-        certain[m] = count_module(L[m], dedupe_tol, margin, roots[m], poses[m], valid[m], resid[m], near[m], cand)
+        certain[m] = count_module(L[m], margin, roots[m], valid[m], near[m], cand)

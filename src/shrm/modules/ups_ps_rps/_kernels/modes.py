@@ -28,6 +28,7 @@ from .polish import _newton, _newton_first
 from .workspace import (CAND_V, CAND_V_END, CAND_Z, CAND_Z_END, CS, CS_END, CV, DX, DX_END, FX, FX_END, JAC,
                         JAC_END, JOB_CS, JOB_CS_END, JOB_DONE, JOB_DONE_END, JOB_NEAR, JOB_NEAR_END, JOB_OF,
                         JOB_OF_END, JOB_RES, JOB_RES_END, JOB_X, JOB_X_END, JOB_Z, JOB_Z_END, LOOSE, LOOSE_END, NEAR,
+                        PARTNER, PARTNER_END,
                         NEAR_END, NONREAL, NONREAL_END, ORDER, ORDER_END, POS, POS_END, SORT_A, SORT_A_END, SORT_B,
                         SORT_B_END, SUSPECT, SUSPECT_END, TRIED, TRIED_END, TRIED_LIST, TRIED_LIST_END, VALID_LIST,
                         VALID_LIST_END, X, X_END, ZI, ZI_END, ZR, ZR_END)
@@ -89,23 +90,25 @@ def _sort_roots(L, wr, wi, roots, order, pos, wk, wki, wkb):
 
 
 @njit(cache=True, inline="always")
-def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose):
-    """near[s] and loose[s] of polynomial.root_flags_cs (both roots of a loose conjugate pair
-    are tried, from different starts: :func:`_make_jobs`)."""
+def _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose, partner):
+    """near[s] and loose[s] of polynomial.root_flags_cs: of a loose conjugate pair the root
+    with Im Z >= 0 is tried (loose), the other one (partner) only when the first gave a mode
+    (:func:`_partner_jobs`)."""
     for s in range(24):
         zr_, zi_ = roots[s].real, roots[s].imag
         # a cluster of real roots may come out of the root finder as complex pairs with
         # |Im Z| above imag_tol: those are tried too, a failure is no alarm
-        near[s], loose[s] = _flags(zr_, zi_, L, imag_tol, loose_imag_tol)
+        near[s], lo = _flags(zr_, zi_, L, imag_tol, loose_imag_tol)
+        loose[s] = lo & (zi_ >= 0.0)
+        partner[s] = lo & (zi_ < 0.0)
 
 
 @njit(cache=True, inline="always")
 def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
     """One polish job per tried root of the 12 in w (jobof[i], -1 if not tried), from Z =
-    polynomial.start_z_cs (Re Z for a near-real root; Re Z + Im Z for a loose one, so the two
-    roots of a loose conjugate pair -- perhaps a perturbed pair of close real roots -- start
-    on either side); roots with the same start share a job (bit for bit the same result).
-    Returns the number of jobs."""
+    polynomial.start_z_cs (Re Z for a near-real root; Re Z + Im Z for a loose one, so that a
+    loose pair's partner (:func:`_partner_jobs`) starts on the other side of Re Z); roots with
+    the same start share a job (bit for bit the same result).  Returns the number of jobs."""
     nj = 0
     for i in range(12):
         jobof[i] = -1
@@ -120,6 +123,38 @@ def _make_jobs(roots, pos, near, loose, jZ, jnear, jobof):
         if jobof[i] < 0:
             jZ[nj] = z0
             jnear[nj] = near[s]
+            jobof[i] = nj
+            nj += 1
+    return nj
+
+
+@njit(cache=True, inline="always")
+def _partner_jobs(roots, pos, loose, partner, valid, jZ, jnear, jobof):
+    """Jobs (as :func:`_make_jobs`) for the partner roots of the loose pairs whose first root
+    gave a mode: such a pair may be two close real roots pushed off the axis by rounding, whose
+    second mode lies on the other side of Re Z (from Re Z + Im Z, Im Z < 0).  A partner given a
+    job counts as loose (tried) from then on.  Returns the number of jobs."""
+    nj = 0
+    for i in range(12):
+        jobof[i] = -1
+        s = pos[i]
+        if not partner[s]:
+            continue
+        found = False
+        for t in range(24):
+            if loose[t] and valid[t] and roots[t].real == roots[s].real and roots[t].imag == -roots[s].imag:
+                found = True
+        if not found:
+            continue
+        loose[s] = True
+        z0 = _start_z(roots[s].real, roots[s].imag, False)
+        for q in range(nj):
+            if jZ[q] == z0:
+                jobof[i] = q
+                break
+        if jobof[i] < 0:
+            jZ[nj] = z0
+            jnear[nj] = False
             jobof[i] = nj
             nj += 1
     return nj
@@ -185,12 +220,8 @@ def _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx
     """Each tried root's job result into its slot when within tol (a loose root's only when
     within loose_reach |Im Z| of Re Z), and its exact mirror (-Z, -beta, -lambda) into the
     mirror root's slot (the leg equations, the candidates and the Newton steps are odd in
-    the pose).  Returns True when a near-real root or a mirror did not give a mode."""
-    for s in range(24):
-        valid[s] = False
-        resid[s] = np.nan
-        for k in range(3):
-            poses[s, k] = np.nan
+    the pose).  Slots of roots without a job are left as they are.  Returns True when a
+    near-real root or a mirror did not give a mode."""
     failed = False
     for i in range(12):
         q = jobof[i]
@@ -286,7 +317,13 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     _sort_roots(L, wr, wi, roots, order, pos, wk, wki, wkb)
     near = wkb[NEAR:NEAR_END]
     loose = wkb[LOOSE:LOOSE_END]
-    _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose)
+    partner = wkb[PARTNER:PARTNER_END]
+    _root_flags(L, roots, imag_tol, loose_imag_tol, near, loose, partner)
+    for s in range(24):
+        valid[s] = False
+        resid[s] = np.nan
+        for k in range(3):
+            poses[s, k] = np.nan
     jobof = wki[JOB_OF:JOB_OF_END]
     jZ = wk[JOB_Z:JOB_Z_END]
     jnear = wkb[JOB_NEAR:JOB_NEAR_END]
@@ -295,6 +332,10 @@ def _modes_from_w(L, l, r1, r2, r3, wr, wi, tol, imag_tol, loose_imag_tol, loose
     nj = _make_jobs(roots, pos, near, loose, jZ, jnear, jobof)
     _polish_jobs(L, l, r1, r2, r3, nj, max_iter, jZ, jnear, jx, jr, wk)
     failed = _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx, jr, poses, valid, resid)
+    nj = _partner_jobs(roots, pos, loose, partner, valid, jZ, jnear, jobof)
+    if nj > 0:
+        _polish_jobs(L, l, r1, r2, r3, nj, max_iter, jZ, jnear, jx, jr, wk)
+        _place_modes(L, l, r1, r2, r3, tol, loose_reach, roots, pos, near, jobof, jx, jr, poses, valid, resid)
     suspect = wkb[SUSPECT:SUSPECT_END]
     tried = wkb[TRIED:TRIED_END]
     careful = _careful_triggers(L, dedupe_tol, roots, order, pos, near, loose, poses, valid, suspect, tried, wki)

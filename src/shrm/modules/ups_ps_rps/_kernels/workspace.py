@@ -67,6 +67,7 @@ PAIRED, PAIRED_END = _B.slot(N_W)      # conjugate pairing of the roots in w
 NONREAL, NONREAL_END = _B.slot(N_Z)    # sort key: root counted as non-real
 NEAR, NEAR_END = _B.slot(N_Z)          # near-real root (tried, a failure is an alarm)
 LOOSE, LOOSE_END = _B.slot(N_Z)        # loose root (tried, a failure is no alarm)
+PARTNER, PARTNER_END = _B.slot(N_Z)    # the other root of a loose pair (tried if the first gave a mode)
 SUSPECT, SUSPECT_END = _B.slot(N_W)    # w-root whose candidates the careful path polishes
 TRIED, TRIED_END = _B.slot(N_Z)        # roots whose candidates were tried (near, loose, mirrors)
 JOB_NEAR, JOB_NEAR_END = _B.slot(N_W)  # the job's root is near-real
