@@ -181,6 +181,14 @@ SETTLE_MAX_ITER_DEFAULT = 50
 OPENSEES_TOL = 1e-14
 #: 1.  OpenSees' Newton iteration cap.
 OPENSEES_MAX_ITER = 50
+#: 1 (max_k |Im x_k| / max(1, max_k |x_k|), x = (Z/L, cos beta, sin beta, cos lambda, sin lambda),
+#: all pure numbers).  A finite Bertini solution of the leg system is a real assembly mode when
+#: its imaginary parts are at most this, relative to its size.  Bertini refines nonsingular
+#: endpoints to its final tolerance (1e-11), so real modes come out with |Im| of 1e-15 .. 2e-13
+#: (paper arm and random arms), while the complex solutions of regular modules lie 0.3 or more
+#: off the real axis: 1e-6 is far from both.  Only near-singular modules (two real modes nearly
+#: meeting, shrm's count_certain False) put solutions in between.
+BERTINI_IMAG_TOL = 1e-6
 
 # --------------------------------------------------------------------------- pictures
 #: m.  The smallest axis span of a 3-D picture (a degenerate point cloud still gets axes).

@@ -1,4 +1,4 @@
-"""Lazy imports of the verification engines (MuJoCo, OpenSeesPy).
+"""Lazy imports of the verification engines (MuJoCo, OpenSeesPy, Bertini 2).
 
 The core never imports these; every function in :mod:`shrm.verify` that needs an engine
 calls one of these first.  A missing engine raises
@@ -31,3 +31,12 @@ def import_opensees():
         raise ShrmError(f"openseespy is installed but cannot load ({e}); it needs the system "
                         "BLAS library (Debian/Ubuntu: apt-get install libblas3)") from None
     return ops
+
+
+def import_bertini():
+    """Return the ``bertini`` module (PyPI ``bertini2``) or raise MissingExtraError("bertini2", "verify")."""
+    try:
+        import bertini
+    except ImportError as e:
+        raise MissingExtraError("bertini2", "verify") from e
+    return bertini

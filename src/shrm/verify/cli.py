@@ -16,11 +16,11 @@ from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAUL
 def _cmd_verify(args):
     from ..io.config import load_config
     from ..progress import Progress
-    from .run import ENGINES, verify_arm
+    from .run import DEFAULT_ENGINES, verify_arm
 
     cfg = load_config(args.config)
     bar = Progress("verify", enabled=None if not args.json else False)
-    engines = ENGINES if args.engine == "all" else (args.engine,)
+    engines = DEFAULT_ENGINES if args.engine == "all" else (args.engine,)
     rep = verify_arm(cfg, pose_tol=args.pose_tol, twist_tol=args.twist_tol, stiffness_tol=args.stiffness_tol,
                      deformation_tol=args.deformation_tol, force_tol=args.force_tol, engines=engines,
                      perturbation=args.perturbation, seed=args.seed, progress=bar)
@@ -62,13 +62,15 @@ def _positive(s):
 
 def add_subcommands(subparsers):
     """Add ``verify`` and ``export-mjcf`` to the ``shrm`` parser's sub-parsers."""
-    v = subparsers.add_parser("verify", help="check kinematics with MuJoCo and stiffness with OpenSees")
+    v = subparsers.add_parser("verify", help="check kinematics with MuJoCo, stiffness with OpenSees, "
+                                             "assembly modes with Bertini")
     v.add_argument("config", help="TOML config file")
     v.add_argument("--json", action="store_true", help="print one JSON document")
-    v.add_argument("--engine", choices=("all", "mujoco", "opensees"), default="all",
-                   help="run both engines (default) or one")
+    v.add_argument("--engine", choices=("all", "mujoco", "opensees", "bertini"), default="all",
+                   help="all = MuJoCo and OpenSees (default), or one engine; bertini only by name")
     v.add_argument("--pose-tol", type=_positive, default=POSE_TOL_DEFAULT,
-                   help="bound on platform pose errors and the closure residual, m or rad "
+                   help="bound on platform pose errors, the closure residual and the distance "
+                        "of shrm's modes to Bertini's, m or rad "
                         f"(default {POSE_TOL_DEFAULT:g})")
     v.add_argument("--twist-tol", type=_positive, default=TWIST_TOL_DEFAULT,
                    help=f"bound on relative twist errors (default {TWIST_TOL_DEFAULT:g})")
@@ -80,7 +82,8 @@ def add_subcommands(subparsers):
                    help=f"bound on relative leg/constraint force errors (default {FORCE_TOL_DEFAULT:g})")
     v.add_argument("--perturbation", type=_positive, default=PERTURBATION_DEFAULT,
                    help="MuJoCo seed perturbation per dof, m or rad (default 1e-3)")
-    v.add_argument("--seed", type=int, default=0, help="random seed of that perturbation (default 0)")
+    v.add_argument("--seed", type=int, default=0,
+                   help="random seed of that perturbation and of Bertini's homotopy (default 0)")
     v.set_defaults(func=_cmd_verify)
     e = subparsers.add_parser("export-mjcf", help="write the arm's MuJoCo model (MJCF XML)")
     e.add_argument("config", help="TOML config file")

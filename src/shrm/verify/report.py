@@ -2,6 +2,7 @@
 
 JSON keys are a public interface: later versions add keys, never rename them.
 """
+import math
 from dataclasses import dataclass
 
 #: default bounds (m or rad; relative errors are dimensionless): shrm.tolerances
@@ -18,7 +19,13 @@ class Bounds:
     stiffness : relative (Frobenius), K (OpenSees)
     deformation : relative (2-norm), C W (OpenSees)
     force : relative (max-norm), leg and constraint forces (OpenSees)
+
+    ``pose`` also bounds the distance of shrm's assembly modes to Bertini's.  ``mode_count``
+    (a class constant, not a field: never tuned, not in the JSON bounds) is the number of
+    modules whose mode counts may differ between shrm and Bertini: none.
     """
+
+    mode_count = 0
 
     pose: float = POSE_TOL_DEFAULT
     twist: float = TWIST_TOL_DEFAULT
@@ -40,6 +47,8 @@ CHECKS = (
     ("opensees", "deformation_error_rel", "deformation", "deformation C W, relative error"),
     ("opensees", "leg_force_error_rel", "force", "active leg forces, relative error"),
     ("opensees", "constraint_force_error_rel", "force", "constraint forces, relative error"),
+    ("bertini", "mode_count_mismatch", "mode_count", "modules whose mode count differs from shrm's"),
+    ("bertini", "pose_error_max", "pose", "assembly modes, max distance to shrm's (m | rad)"),
 )
 
 
@@ -51,6 +60,7 @@ class VerifyReport:
     opensees : OpenseesCheck or None
     bounds : Bounds
     title : str; n : int              the arm's title and number of modules
+    bertini : BertiniCheck or None
     """
 
     mujoco: object
@@ -58,6 +68,7 @@ class VerifyReport:
     bounds: Bounds
     title: str
     n: int
+    bertini: object = None
 
     def checks(self):
         """List of (engine, name, value, bound, ok, label) for the engines that ran."""
@@ -82,8 +93,9 @@ class VerifyReport:
             "n": self.n,
             "mujoco": None if self.mujoco is None else self.mujoco.to_json(),
             "opensees": None if self.opensees is None else self.opensees.to_json(),
+            "bertini": None if self.bertini is None else self.bertini.to_json(),
             "bounds": self.bounds.to_json(),
-            "checks": [{"engine": e, "name": a, "value": v, "bound": b, "ok": ok}
+            "checks": [{"engine": e, "name": a, "value": v if math.isfinite(v) else None, "bound": b, "ok": ok}
                        for e, a, v, b, ok, _ in self.checks()],
             "ok": self.ok,
         }
@@ -109,6 +121,23 @@ class VerifyReport:
                       f"{'ry (mrad)':>11} {'rz (mrad)':>11}"]
             for name, dev in (("shrm", fe.deformation_shrm), ("OpenSees", fe.deformation_fe)):
                 lines.append(f"    {name:10} " + " ".join(f"{1e3 * x:11.6f}" for x in dev))
+        if self.bertini is not None:
+            lines += [""] + _bertini_lines(self.bertini)
         lines += ["", "result: " + ("ok, every discrepancy within its bound" if self.ok
                                     else "FAILED, a discrepancy exceeds its bound")]
         return "\n".join(lines)
+
+
+def _bertini_lines(bt):
+    """The Bertini part of :meth:`VerifyReport.to_text`: one row per module."""
+    lines = [f"  Bertini {bt.version}: total-degree homotopy ({int(bt.paths.max())} paths per module), "
+             f"a solution is real when |Im| <= {bt.imag_tol:g} of its size; seed {bt.seed}",
+             f"    {'module':>6} {'modes shrm':>10} {'modes Bertini':>13} {'finite':>6} {'failed':>6} "
+             f"{'max distance':>12} {'time (s)':>8}"]
+    for i in range(len(bt.count_shrm)):
+        flag = "" if bt.count_shrm[i] == bt.count_bertini[i] else "  COUNTS DIFFER"
+        if not bt.count_certain[i]:
+            flag += "  (shrm: count uncertain, near-singular)"
+        lines.append(f"    {i + 1:>6} {bt.count_shrm[i]:>10} {bt.count_bertini[i]:>13} {bt.finite[i]:>6} "
+                     f"{bt.failed[i]:>6} {bt.pose_error[i]:>12.2e} {bt.seconds[i]:>8.2f}{flag}")
+    return lines

@@ -1,4 +1,10 @@
-"""``verify_arm``: solve an arm with shrm and check it with MuJoCo and OpenSees."""
+"""``verify_arm``: solve an arm with shrm and check it with MuJoCo, OpenSees and Bertini 2.
+
+``ENGINES`` are all the engines; ``DEFAULT_ENGINES`` (MuJoCo and OpenSees) are what
+``engines=`` and ``shrm verify --engine all`` run by default.  Bertini is asked for by name:
+it is fast (about 0.3 s per module) but the paper arm's verify with MuJoCo and OpenSees
+already takes 30-40 s on a shared two-core machine, so ``all`` keeps its meaning.
+"""
 from ..io.config import ArmConfig
 from ..errors import ShrmError
 from ..tolerances import PERTURBATION_DEFAULT
@@ -6,26 +12,29 @@ from ..arm.solve import ArmSolution, solve_arm
 from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT, STIFFNESS_TOL_DEFAULT,
                      TWIST_TOL_DEFAULT, Bounds, VerifyReport)
 
-ENGINES = ("mujoco", "opensees")
+ENGINES = ("mujoco", "opensees", "bertini")
+#: what ``engines=`` and ``--engine all`` run
+DEFAULT_ENGINES = ("mujoco", "opensees")
 
 
 def verify_arm(arm, *, pose_tol=POSE_TOL_DEFAULT, twist_tol=TWIST_TOL_DEFAULT,
                stiffness_tol=STIFFNESS_TOL_DEFAULT, deformation_tol=DEFORMATION_TOL_DEFAULT,
-               force_tol=FORCE_TOL_DEFAULT, engines=ENGINES, perturbation=PERTURBATION_DEFAULT, seed=0,
+               force_tol=FORCE_TOL_DEFAULT, engines=DEFAULT_ENGINES, perturbation=PERTURBATION_DEFAULT, seed=0,
                progress=None):
-    """Check an arm's kinematics (MuJoCo) and stiffness (OpenSees) against shrm.
+    """Check an arm's kinematics (MuJoCo), stiffness (OpenSees) and assembly modes (Bertini) against shrm.
 
     Parameters
     ----------
     arm : ArmConfig or ArmSolution   solved with :func:`shrm.solve_arm` if a config
-    pose_tol : float        bound on platform pose errors and the closure residual (m, rad)
+    pose_tol : float        bound on platform pose errors, the closure residual and the
+                            distance of shrm's assembly modes to Bertini's (m, rad)
     twist_tol : float       bound on relative end/module twist errors
     stiffness_tol : float   bound on the relative Frobenius error of K
     deformation_tol : float bound on the relative error of C W
     force_tol : float       bound on the relative leg and constraint force errors
-    engines : sequence      any of "mujoco", "opensees"
+    engines : sequence      any of "mujoco", "opensees", "bertini" (default: the first two)
     perturbation : float    MuJoCo seed perturbation per dof (m or rad)
-    seed : int              seed of that perturbation
+    seed : int              seed of that perturbation, and Bertini's random seed
     progress : callable(done, total) or None
 
     Returns
@@ -42,7 +51,7 @@ def verify_arm(arm, *, pose_tol=POSE_TOL_DEFAULT, twist_tol=TWIST_TOL_DEFAULT,
         sol = arm
     else:
         raise ShrmError(f"verify: expected an ArmConfig or ArmSolution, got {type(arm).__name__}")
-    steps = {"mujoco": 2, "opensees": 7}
+    steps = {"mujoco": 2, "opensees": 7, "bertini": sol.config.n}
     total = sum(steps[e] for e in engines)
     done = 0
 
@@ -61,6 +70,13 @@ def verify_arm(arm, *, pose_tol=POSE_TOL_DEFAULT, twist_tol=TWIST_TOL_DEFAULT,
         from .opensees_check import check_opensees
 
         fe = check_opensees(sol, progress=sub(done))
+        done += steps["opensees"]
+    bt = None
+    if "bertini" in engines:
+        from .bertini_check import check_bertini
+
+        bt = check_bertini(sol, seed=seed, progress=sub(done))
     bounds = Bounds(pose=pose_tol, twist=twist_tol, stiffness=stiffness_tol, deformation=deformation_tol,
                     force=force_tol)
-    return VerifyReport(mujoco=mj, opensees=fe, bounds=bounds, title=sol.config.title, n=sol.config.n)
+    return VerifyReport(mujoco=mj, opensees=fe, bounds=bounds, title=sol.config.title, n=sol.config.n,
+                        bertini=bt)
