@@ -30,7 +30,8 @@ def test_verify_json_paper():
                 "constraint_force_error_rel", "deformation_fe"):
         assert key in doc["opensees"]
     assert doc["bounds"] == {"pose": 1e-9, "twist": 1e-7, "stiffness": 1e-4, "deformation": 1e-4, "force": 1e-4}
-    assert all(c["ok"] for c in doc["checks"]) and len(doc["checks"]) == 8
+    assert [m["count_bertini"] for m in doc["bertini"]["modules"]] == [8, 8, 8, 8]
+    assert all(c["ok"] for c in doc["checks"]) and len(doc["checks"]) == 10
     assert r.stderr.replace("Process 0 Terminating", "").strip() == ""  # no progress bar off a TTY
 
 
@@ -52,7 +53,7 @@ def test_verify_one_engine():
     r = run("verify", PAPER, "--json", "--engine", "mujoco")
     assert r.returncode == 0
     doc = json.loads(r.stdout)
-    assert doc["opensees"] is None and doc["mujoco"]["pose_error_max"] < 1e-9
+    assert doc["opensees"] is None and doc["bertini"] is None and doc["mujoco"]["pose_error_max"] < 1e-9
 
 
 def test_missing_file_exits_2():
@@ -66,14 +67,15 @@ def test_bad_option_exits_2():
     assert run("verify", PAPER, "--pose-tol", "-1").returncode == 2
 
 
-@pytest.mark.parametrize("engine", ["mujoco", "openseespy"])
-def test_missing_engine_names_the_extra(engine):
-    code = (f"import sys; sys.modules[{engine!r}] = None; sys.argv[0] = 'shrm'; "
+@pytest.mark.parametrize("engine,module,package", [("mujoco", "mujoco", "mujoco"),
+                                                    ("opensees", "openseespy", "openseespy"),
+                                                    ("bertini", "bertini", "bertini2")])
+def test_missing_engine_names_the_extra(engine, module, package):
+    code = (f"import sys; sys.modules[{module!r}] = None; sys.argv[0] = 'shrm'; "
             "from shrm.cli import main; sys.exit(main(sys.argv[1:]))")
-    which = "mujoco" if engine == "mujoco" else "opensees"
-    r = run("verify", PAPER, "--engine", which, code=code)
+    r = run("verify", PAPER, "--engine", engine, code=code)
     assert r.returncode == 2
-    assert f"{engine} is not installed" in r.stderr and "pip install 'shrm[verify]'" in r.stderr
+    assert f"{package} is not installed" in r.stderr and "pip install 'shrm[verify]'" in r.stderr
 
 
 def test_export_mjcf_writes_a_loadable_model(tmp_path):

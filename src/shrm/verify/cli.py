@@ -16,11 +16,11 @@ from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAUL
 def _cmd_verify(args):
     from ..io.config import load_config
     from ..progress import Progress
-    from .run import DEFAULT_ENGINES, verify_arm
+    from .run import ENGINES, verify_arm
 
     cfg = load_config(args.config)
     bar = Progress("verify", enabled=None if not args.json else False)
-    engines = DEFAULT_ENGINES if args.engine == "all" else (args.engine,)
+    engines = ENGINES if args.engine == "all" else (args.engine,)
     rep = verify_arm(cfg, pose_tol=args.pose_tol, twist_tol=args.twist_tol, stiffness_tol=args.stiffness_tol,
                      deformation_tol=args.deformation_tol, force_tol=args.force_tol, engines=engines,
                      perturbation=args.perturbation, seed=args.seed, progress=bar)
@@ -67,7 +67,7 @@ def add_subcommands(subparsers):
     v.add_argument("config", help="TOML config file")
     v.add_argument("--json", action="store_true", help="print one JSON document")
     v.add_argument("--engine", choices=("all", "mujoco", "opensees", "bertini"), default="all",
-                   help="all = MuJoCo and OpenSees (default), or one engine; bertini only by name")
+                   help="run all three engines (default) or one")
     v.add_argument("--pose-tol", type=_positive, default=POSE_TOL_DEFAULT,
                    help="bound on platform pose errors, the closure residual and the distance "
                         "of shrm's modes to Bertini's, m or rad "

@@ -1,9 +1,8 @@
 """``verify_arm``: solve an arm with shrm and check it with MuJoCo, OpenSees and Bertini 2.
 
-``ENGINES`` are all the engines; ``DEFAULT_ENGINES`` (MuJoCo and OpenSees) are what
-``engines=`` and ``shrm verify --engine all`` run by default.  Bertini is asked for by name:
-it is fast (about 0.3 s per module) but the paper arm's verify with MuJoCo and OpenSees
-already takes 30-40 s on a shared two-core machine, so ``all`` keeps its meaning.
+``ENGINES`` are what ``engines=`` and ``shrm verify --engine all`` run: all three.  Bertini
+belongs to ``all`` because it is fast: 0.4-0.7 s per module, about 2 s of the paper arm's
+3.5 s verify (MuJoCo and OpenSees 1.3 s, once the compiled kernels are cached).
 """
 from ..io.config import ArmConfig
 from ..errors import ShrmError
@@ -13,13 +12,11 @@ from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAUL
                      TWIST_TOL_DEFAULT, Bounds, VerifyReport)
 
 ENGINES = ("mujoco", "opensees", "bertini")
-#: what ``engines=`` and ``--engine all`` run
-DEFAULT_ENGINES = ("mujoco", "opensees")
 
 
 def verify_arm(arm, *, pose_tol=POSE_TOL_DEFAULT, twist_tol=TWIST_TOL_DEFAULT,
                stiffness_tol=STIFFNESS_TOL_DEFAULT, deformation_tol=DEFORMATION_TOL_DEFAULT,
-               force_tol=FORCE_TOL_DEFAULT, engines=DEFAULT_ENGINES, perturbation=PERTURBATION_DEFAULT, seed=0,
+               force_tol=FORCE_TOL_DEFAULT, engines=ENGINES, perturbation=PERTURBATION_DEFAULT, seed=0,
                progress=None):
     """Check an arm's kinematics (MuJoCo), stiffness (OpenSees) and assembly modes (Bertini) against shrm.
 
@@ -32,7 +29,7 @@ def verify_arm(arm, *, pose_tol=POSE_TOL_DEFAULT, twist_tol=TWIST_TOL_DEFAULT,
     stiffness_tol : float   bound on the relative Frobenius error of K
     deformation_tol : float bound on the relative error of C W
     force_tol : float       bound on the relative leg and constraint force errors
-    engines : sequence      any of "mujoco", "opensees", "bertini" (default: the first two)
+    engines : sequence      any of "mujoco", "opensees", "bertini" (default: all three)
     perturbation : float    MuJoCo seed perturbation per dof (m or rad)
     seed : int              seed of that perturbation, and Bertini's random seed
     progress : callable(done, total) or None
