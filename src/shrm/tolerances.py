@@ -184,9 +184,9 @@ OPENSEES_MAX_ITER = 50
 #: 1 (max_k |Im x_k| / max(1, max_k |x_k|), x = (Z/L, cos beta, sin beta, cos lambda, sin lambda),
 #: all pure numbers).  A finite Bertini solution of the leg system is a real assembly mode when
 #: its imaginary parts are at most this, relative to its size.  Bertini refines nonsingular
-#: endpoints to its final tolerance (1e-11), so real modes come out with |Im| of 1e-15 .. 2e-13
-#: (paper arm and random arms), while the complex solutions of regular modules lie 0.3 or more
-#: off the real axis: 1e-6 is far from both.  Only near-singular modules (two real modes nearly
+#: endpoints to its final tolerance (1e-11), so real modes come out with |Im| of 1e-15 .. 2e-13,
+#: while the complex solutions of regular modules lie 0.3 or more off the real axis (measured on
+#: the paper arm and the random n = 6 arms of tests/test_verify_arms.py): 1e-6 is far from both.  Only near-singular modules (two real modes nearly
 #: meeting, shrm's count_certain False) put solutions in between.
 BERTINI_IMAG_TOL = 1e-6
 

@@ -130,8 +130,9 @@ class VerifyReport:
 
 def _bertini_lines(bt):
     """The Bertini part of :meth:`VerifyReport.to_text`: one row per module."""
-    lines = [f"  Bertini {bt.version}: total-degree homotopy ({int(bt.paths.max())} paths per module), "
-             f"a solution is real when |Im| <= {bt.imag_tol:g} of its size; seed {bt.seed}",
+    lines = [f"  Bertini {bt.version}: total-degree homotopy, {int(bt.paths.max())} paths per module, seed {bt.seed}; "
+             f"a solution is real",
+             f"  when |Im| <= {bt.imag_tol:g} of its size; shrm's modes against the real solutions:",
              f"    {'module':>6} {'modes shrm':>10} {'modes Bertini':>13} {'finite':>6} {'failed':>6} "
              f"{'max distance':>12} {'time (s)':>8}"]
     for i in range(len(bt.count_shrm)):
