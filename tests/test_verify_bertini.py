@@ -21,7 +21,7 @@ from shrm.tolerances import POSE_TOL_DEFAULT
 from shrm.verify import verify_arm
 from shrm.verify._engines import import_bertini
 from shrm.verify.bertini_check import compare_modes, leg_polynomials, module_modes_bertini
-from test_verify_arms import random_arm
+from test_verify_arms import random_arm, random_arms
 
 bertini = pytest.importorskip("bertini")
 
@@ -101,6 +101,13 @@ def test_small_random_arm_passes_and_a_wrong_mode_set_fails(capfd, tmp_path, mon
     assert not rep_bad.ok and rep_bad.bertini.mode_count_mismatch == 1
     assert rep_bad.bertini.pose_error[1] > POSE_TOL_DEFAULT
     assert "COUNTS DIFFER" in rep_bad.to_text()
+
+
+def test_random_six_module_arm_passes():
+    cfg = next(cfg for cfg, _ in random_arms() if cfg.n == 6)      # the acceptance's n = 6 arm
+    bt = verify_arm(cfg, engines=("bertini",)).bertini
+    assert bt.mode_count_mismatch == 0 and bt.pose_error_max <= POSE_TOL_DEFAULT
+    assert bt.failed.sum() == 0 and list(bt.finite) == [24] * 6
 
 
 def test_missing_bertini_names_the_extra(monkeypatch):
