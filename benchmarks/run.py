@@ -75,8 +75,10 @@ def timed(f, repeat):
 
 
 def certified_times(L, l, legs):
-    """Per-module wall times (s) of the certified path (``module_fk_all(..., certify=True)``'s
-    per-module proof, after the batched float seeds) and the certified mode counts; None
+    """Per-module wall times (s) of the certified path's proof of each module (exact polynomial,
+    proven roots and modes: ``certify_module``, after the float seeds computed for the whole
+    batch), the certified counts and precisions, and the wall time (s) of the whole public
+    batch call ``module_fk_all(L, l, legs, certify=True)`` divided by the batch size; None
     without python-flint (extra ``certify``)."""
     try:
         import flint  # noqa: F401
@@ -93,7 +95,18 @@ def certified_times(L, l, legs):
         ts.append(time.perf_counter() - t)
         counts.append(len(modes))
         bits.append(b)
-    return np.array(ts), np.array(counts), np.array(bits)
+    t = time.perf_counter()
+    shrm.module_fk_all(L, l, legs, certify=True)
+    batch = (time.perf_counter() - t) / len(L)
+    return np.array(ts), np.array(counts), np.array(bits), batch
+
+
+def near_singular_inputs(n):
+    """n near-singular modules of the tests' generator (tests/oracle/near_singular.py: sigma_min
+    of the generating pose log-uniform in 1e-10 .. 1e-3)."""
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+    from oracle.near_singular import near_singular_modules
+    return near_singular_modules(n, 0)[:3]
 
 
 def oracle_times(L, l, legs):
@@ -109,6 +122,22 @@ def oracle_times(L, l, legs):
     for k in range(len(L)):
         t = time.perf_counter()
         cnt.append(exact_modes(float(L[k]), float(l[k]), *map(float, legs[k])).count)
+        ts.append(time.perf_counter() - t)
+    return np.array(ts), np.array(cnt)
+
+
+def bertini_times(L, l, legs):
+    """Per-module wall times (s) and real mode counts of Bertini 2 (shrm.verify.bertini_check,
+    the ``verify`` extra); None without bertini2."""
+    try:
+        import bertini  # noqa: F401
+    except ImportError:
+        return None
+    from shrm.verify.bertini_check import module_modes_bertini
+    ts, cnt = [], []
+    for k in range(len(L)):
+        t = time.perf_counter()
+        cnt.append(len(module_modes_bertini(float(L[k]), float(l[k]), legs[k]).poses))
         ts.append(time.perf_counter() - t)
     return np.array(ts), np.array(cnt)
 
@@ -322,12 +351,19 @@ def main(argv=None):
     if ct is None:
         rows.append(("all-modes FK, certified, per module", ncert, float("nan"), None, "", "", "python-flint missing"))
     else:
-        ts, cnt, bits = ct
+        ts, cnt, bits, batch = ct
         agree = np.mean(cnt == res.valid[:ncert].sum(-1))
         raised = np.mean(bits > bits.min())
         rows.append(("all-modes FK, certified (python-flint), per module", ncert, float(np.median(ts)), None,
                      target(float(np.median(ts)), 1e-3, judge), f"{np.median(ts) / t_all:.3g}",
-                     f"max {fmt_us(ts.max())}; counts equal ours in {agree:.4f}; precision raised in {raised:.3f}"))
+                     f"max {fmt_us(ts.max())}; the whole batch call {fmt_us(batch)} per module; counts equal "
+                     f"ours in {agree:.4f}; precision raised in {raised:.3f}"))
+        nsm = 30 if a.quick else 300
+        ct_ns = certified_times(*near_singular_inputs(nsm))
+        rows.append(("all-modes FK, certified, near-singular modules, per module", nsm, float(np.median(ct_ns[0])),
+                     None, "", f"{np.median(ct_ns[0]) / np.median(ts):.3g}",
+                     f"ratio to the row above; max {fmt_us(ct_ns[0].max())}; the whole batch call "
+                     f"{fmt_us(ct_ns[3])} per module; precision raised in {np.mean(ct_ns[2] > ct_ns[2].min()):.3f}"))
         # beside it: the exact oracle of the tests (tests/oracle, no shared code) on the same modules
         no = min(ncert, 20 if a.quick else 200)
         to = oracle_times(L[:no], l[:no], legs[:no])
@@ -337,6 +373,15 @@ def main(argv=None):
                          float(np.median(ts_o)), None, "", f"{np.median(ts_o) / np.median(ts):.3g}",
                          f"ratio to the certified row; max {fmt_us(ts_o.max())}; counts equal the certified "
                          f"in {np.mean(cnt_o == cnt[:no]):.4f}"))
+        # and Bertini 2 (homotopy continuation, uncertified) on a few of them
+        nb = min(ncert, 2 if a.quick else 10)
+        tb = bertini_times(L[:nb], l[:nb], legs[:nb])
+        if tb is not None:
+            ts_b, cnt_b = tb
+            rows.append(("all-modes FK, Bertini 2 (bertini2, 48 paths), per module", nb, float(np.median(ts_b)), None,
+                         "", f"{np.median(ts_b) / np.median(ts):.3g}",
+                         f"ratio to the certified row; max {fmt_us(ts_b.max())}; counts equal the certified "
+                         f"in {np.mean(cnt_b == cnt[:nb]):.4f}"))
 
     # peak memory of the batch
     tracemalloc.start()

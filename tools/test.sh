@@ -3,7 +3,7 @@
 #   bash tools/test.sh            (extra pytest arguments are passed on)
 # Installs Debian packages (libblas3/liblapack3 for openseespy, chromium for the browser test)
 # when they are missing, a virtual environment in .venv, shrm with its test, verify, plot and
-# fast extras, and runs pytest.
+# fast and certify extras (python-flint: the certified path and the exact oracle of the tests), and runs pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,5 +20,5 @@ fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast]"
+.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify]"
 exec .venv/bin/python -m pytest -q "$@"
