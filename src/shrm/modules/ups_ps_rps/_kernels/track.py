@@ -112,21 +112,6 @@ def _track_load(L, l, legs, start, m0, nb, T):
         T[_TQ3 * W + b] = 0.0
 
 
-@njit(cache=True, inline="always")
-def _scaled_sigma_min(L, l, Z, cb, sb, cl, sl, Js):
-    """sigma_min of the leg Jacobian d r / d(Z, beta, lambda) at a pose (cos/sin of its angles
-    cb, sb, cl, sl), columns scaled by (1, 1/L, 1/L) (dimensionless).  Js (9,): work."""
-    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
-    _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, Js)
-    iL = 1.0 / L
-    for j, q in enumerate((q1, q2, q3)):
-        ir = 0.5 / math.sqrt(max(q, 0.0))  # d r_j = d(r_j**2) / (2 r_j)
-        Js[3 * j] = Js[3 * j] * ir
-        Js[3 * j + 1] = Js[3 * j + 1] * ir * iL
-        Js[3 * j + 2] = Js[3 * j + 2] * ir * iL
-    return _sigma_min3(Js)
-
-
 @njit(cache=True)
 def fk_track(L, l, legs, start, tol, max_iter, max_step, sing_tol, poses, conv, resid, smin):
     """module_fk_track for N modules (flattened): _newton from the start pose, TRACK_LANES
@@ -170,7 +155,19 @@ def fk_track(L, l, legs, start, tol, max_iter, max_step, sing_tol, poses, conv, 
                 x[2] = _wrap_in_range(T[_TL * W + b])
                 cs[0], cs[1], cs[2], cs[3] = T[_TCB * W + b], T[_TSB * W + b], T[_TCL * W + b], T[_TSL * W + b]
                 res = _residual_sq(T[_TQ1 * W + b], T[_TQ2 * W + b], T[_TQ3 * W + b], r1, r2, r3)
-            sm = _scaled_sigma_min(Lm, lm, x[0], cs[0], cs[1], cs[2], cs[3], Js)
+            # sigma_min of the leg Jacobian d r / d pose at the result, columns scaled by (1, 1/L,
+            # 1/L) (dimensionless); written out here: as an inline="always" function it cost the
+            # kernel 3 % (benchmarks/compare.py)
+            cb, sb, cl, sl = cs[0], cs[1], cs[2], cs[3]
+            q1, q2, q3 = _legs_sq(Lm, lm, x[0], cb, sb, cl, sl)
+            _legs_sq_jacobian(Lm, lm, x[0], cb, sb, cl, sl, Js)
+            iL = 1.0 / Lm
+            for j, q in enumerate((q1, q2, q3)):
+                ir = 0.5 / math.sqrt(max(q, 0.0))  # d r_j = d(r_j**2) / (2 r_j)
+                Js[3 * j] = Js[3 * j] * ir
+                Js[3 * j + 1] = Js[3 * j + 1] * ir * iL
+                Js[3 * j + 2] = Js[3 * j + 2] * ir * iL
+            sm = _sigma_min3(Js)
             jump = _pose_distance(x[0], x[1], x[2], start[m, 0], start[m, 1], start[m, 2], Lm) > max_step
             fin = np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])
             poses[m, 0] = x[0]
