@@ -77,13 +77,13 @@ def test_no_unflagged_wrong_count(oracle_counts, engine):
 
 @pytest.mark.parametrize("engine", ["numba", "numpy"])
 def test_no_two_modes_closer_than_dedupe(oracle_counts, engine):
-    L, l, legs, _, _ = oracle_counts["near-singular"]
-    res = shrm.module_fk_all(L, l, legs, engine=engine)
-    for i in range(len(L)):
-        P = res.poses[i][res.valid[i]]
-        d = pose_distance(P[:, None], P[None, :], L[i])
-        np.fill_diagonal(d, np.inf)
-        assert d.min(initial=np.inf) > DEDUPE_TOL_DEFAULT, i
+    for name, (L, l, legs, _, _) in oracle_counts.items():
+        res = shrm.module_fk_all(L, l, legs, engine=engine)
+        for i in range(len(L)):
+            P = res.poses[i][res.valid[i]]
+            d = pose_distance(P[:, None], P[None, :], L[i])
+            np.fill_diagonal(d, np.inf)
+            assert d.min(initial=np.inf) > DEDUPE_TOL_DEFAULT, (name, i)
 
 
 def test_count_flags_of_both_engines_agree_on_given_roots():
