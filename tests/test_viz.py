@@ -93,13 +93,26 @@ def test_modes_out_of_range_exit_2(tmp_path):
     (["plot", "--modes", "0"], "module 0 out of range"),
     (["plot", "--kind", "bars", "--ellipsoid"], "--kind bars takes none"),
     (["plot", "--modes", "1", "--ellipsoid"], "--ellipsoid belongs to the arm picture"),
-    (["plot", "--dpi", "0"], "--dpi must be positive"),
-    (["view", "--steps", "-1"], "--steps must be >= 0"),
 ])
 def test_bad_options_exit_2(tmp_path, capsys, argv, message):
     out = tmp_path / ("x.html" if argv[0] == "view" else "x.png")
     assert main([argv[0], str(PAPER), "-o", str(out), *argv[1:]]) == 2
     assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["plot", "--dpi", "0"], "argument --dpi: must be a finite positive number"),
+    (["view", "--steps", "-1"], "argument --steps: must be between 0 and"),
+])
+def test_bad_numbers_exit_2(tmp_path, capsys, argv, message):
+    """Numeric options are checked by argparse (shrm.cliargs): one line, exit 2."""
+    out = tmp_path / ("x.html" if argv[0] == "view" else "x.png")
+    with pytest.raises(SystemExit) as e:
+        main([argv[0], str(PAPER), "-o", str(out), *argv[1:]])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
     assert not out.exists()
 
 

@@ -107,3 +107,25 @@ def check_module_input(L, l, legs, where="module"):
     shape = batch_shape(where, L=L.shape, l=l.shape, legs=legs.shape[:-1])
     return (np.broadcast_to(L, shape), np.broadcast_to(l, shape),
             np.broadcast_to(legs, shape + (3,)))
+
+
+def check_option(value, name, where, *, integer=False, minimum=None, positive=False, finite=True):
+    """A scalar keyword option (a tolerance, an iteration cap) as a float or int, checked:
+    not NaN, finite unless ``finite`` is False (+inf then allowed), > 0 when ``positive``,
+    >= ``minimum`` when given, integral when ``integer``; otherwise a ShrmError naming the
+    option and the function."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ShrmError(f"{where}: {name} must be a number, got {value!r}") from None
+    if math.isnan(v) or (finite and not math.isfinite(v)):
+        raise ShrmError(f"{where}: {name} must be finite, got {value!r}")
+    if integer:
+        if v != int(v):
+            raise ShrmError(f"{where}: {name} must be an integer, got {value!r}")
+        v = int(v)
+    if positive and not v > 0:
+        raise ShrmError(f"{where}: {name} must be positive, got {value!r}")
+    if minimum is not None and v < minimum:
+        raise ShrmError(f"{where}: {name} must be at least {minimum}, got {value!r}")
+    return v

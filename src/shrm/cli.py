@@ -7,6 +7,7 @@ import importlib
 import json
 import sys
 
+from .cliargs import positive_float
 from .errors import MissingExtraError, ShrmError
 from .tolerances import RESIDUAL_TOL_DEFAULT
 
@@ -48,7 +49,8 @@ def build_parser():
     s = sub.add_parser("solve", help="solve every module and the arm; print tables or --json")
     s.add_argument("config", help="TOML config file")
     s.add_argument("--json", action="store_true", help="print one JSON document")
-    s.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
+    s.add_argument("--tol", type=positive_float(), default=RESIDUAL_TOL_DEFAULT,
+                   help="leg residual bound for modes (m, finite, > 0)")
     s.add_argument("--certify", action="store_true",
                    help="also prove every real assembly mode (python-flint, extra 'certify'; docs/certification.md)")
     s.set_defaults(func=_cmd_solve)

@@ -182,6 +182,21 @@ def parse_config(data, source="config"):
                      torque=torque, title=title, type=arm_type)
 
 
+def _utf8_text(raw, path):
+    """The text of a config file's bytes: UTF-8 (TOML's encoding), a leading UTF-8 byte-order
+    mark dropped; anything else is a ShrmError that says where and what to do."""
+    if raw[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        raise ShrmError(f"{path}: the file is UTF-16 text; TOML files are UTF-8: save it as UTF-8")
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raw = raw[3:]
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = raw[:e.start].count(b"\n") + 1
+        raise ShrmError(f"{path}: not UTF-8 text (byte 0x{raw[e.start]:02x} at offset {e.start}, line {line}); "
+                        "TOML files are UTF-8: save it as UTF-8") from None
+
+
 def load_config(path):
     """Read and validate a TOML config file.
 
@@ -201,11 +216,15 @@ def load_config(path):
     """
     try:
         with open(path, "rb") as f:
-            data = tomllib.load(f)
+            raw = f.read()
     except FileNotFoundError:
         raise ShrmError(f"{path}: no such file") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ShrmError(f"{path}: invalid TOML: {e}") from None
+    except IsADirectoryError:
+        raise ShrmError(f"{path}: is a directory, not a TOML file") from None
     except OSError as e:
         raise ShrmError(f"{path}: cannot read: {e.strerror}") from None
+    try:
+        data = tomllib.loads(_utf8_text(raw, path))
+    except tomllib.TOMLDecodeError as e:
+        raise ShrmError(f"{path}: invalid TOML: {e}") from None
     return parse_config(data, str(path))

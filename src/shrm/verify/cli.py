@@ -4,10 +4,10 @@ Engines are imported inside the handlers only.  ``verify`` exits 0 when every di
 is within its bound and 1 otherwise; errors (bad config, missing engine) exit 2 through
 :func:`shrm.cli.main`.
 """
-import argparse
 import json
 import sys
 
+from ..cliargs import positive_float
 from ..tolerances import PERTURBATION_DEFAULT
 from .report import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT, STIFFNESS_TOL_DEFAULT,
                      TWIST_TOL_DEFAULT)
@@ -50,14 +50,8 @@ def _cmd_export_mjcf(args):
     return 0
 
 
-def _positive(s):
-    try:
-        v = float(s)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {s!r}") from None
-    if not v > 0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {s}")
-    return v
+#: bounds and perturbations: finite numbers > 0 (shrm.cliargs)
+_positive = positive_float()
 
 
 def add_subcommands(subparsers):

@@ -5,8 +5,14 @@ matplotlib and plotly are imported inside the handlers only; a missing one raise
 """
 from pathlib import Path
 
+from ..cliargs import int_range, positive_float
 from ..errors import ShrmError
 from ..tolerances import RESIDUAL_TOL_DEFAULT
+
+#: the largest --dpi of ``shrm plot`` (a 10 x 8 in figure at 1200 dpi is 12000 x 9600 pixels)
+DPI_MAX = 1200.0
+#: the most --steps of ``shrm view`` (frames of the leg path held in the HTML file)
+STEPS_MAX = 2000
 
 IMAGE_SUFFIXES = (".png", ".pdf", ".svg")
 
@@ -23,19 +29,22 @@ def add_subcommands(subparsers):
     p.add_argument("--ellipsoid", action="store_true",
                    help="add the translational deflection ellipsoid at o_n under the config's load")
     p.add_argument("--frames", action="store_true", help="draw the module frames m_i0 (and m_n1)")
-    p.add_argument("--dpi", type=float, default=100.0, help="resolution of raster images (default 100)")
-    p.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
+    p.add_argument("--dpi", type=positive_float(DPI_MAX), default=100.0,
+                   help=f"resolution of raster images (default 100, at most {DPI_MAX:g})")
+    p.add_argument("--tol", type=positive_float(), default=RESIDUAL_TOL_DEFAULT,
+                   help="leg residual bound for modes (m, finite, > 0)")
     p.set_defaults(func=cmd_plot)
 
     v = subparsers.add_parser("view", help="offline interactive 3D viewer: one self-contained HTML file")
     v.add_argument("config", help="TOML config file")
     v.add_argument("-o", "--output", required=True, metavar="FILE.html", help="HTML file to write")
-    v.add_argument("--steps", type=int, default=40,
+    v.add_argument("--steps", type=int_range(0, STEPS_MAX), default=40,
                    help="intervals of the leg path from the home lengths to the config's (default 40; "
-                        "0: no slider)")
+                        f"0: no slider; at most {STEPS_MAX})")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
-    v.add_argument("--tol", type=float, default=RESIDUAL_TOL_DEFAULT, help="leg residual bound for modes (m)")
+    v.add_argument("--tol", type=positive_float(), default=RESIDUAL_TOL_DEFAULT,
+                   help="leg residual bound for modes (m, finite, > 0)")
     v.set_defaults(func=cmd_view)
 
 
@@ -66,8 +75,6 @@ def cmd_plot(args):
         raise ShrmError("--kind bars takes none of --modes, --ellipsoid, --frames")
     if args.modes is not None and args.ellipsoid:
         raise ShrmError("--ellipsoid belongs to the arm picture, not to --modes")
-    if not args.dpi > 0:
-        raise ShrmError(f"--dpi must be positive, got {args.dpi:g}")
     _check_parent(args.output)
     # import the plotting package before solving: a missing extra is reported at once
     from ._deps import require
@@ -95,8 +102,6 @@ def cmd_view(args):
     suffix = Path(args.output).suffix.lower()
     if suffix not in (".html", ".htm"):
         raise ShrmError(f"{args.output}: the viewer is an HTML file (.html), got {suffix or '(none)'!r}")
-    if args.steps < 0:
-        raise ShrmError(f"--steps must be >= 0, got {args.steps}")
     if args.screenshot and Path(args.screenshot).suffix.lower() != ".png":
         raise ShrmError(f"--screenshot {args.screenshot}: must be a .png file")
     _check_parent(args.output)

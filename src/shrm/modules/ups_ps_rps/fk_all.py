@@ -16,7 +16,7 @@ Frames and units: :mod:`shrm.conventions`.
 """
 import numpy as np
 
-from ...argcheck import check_module_input
+from ...argcheck import check_module_input, check_option
 from ...engine import kernels, resolve
 from ...errors import NoRealModeError, ShrmError
 from ...tolerances import (COUNT_MARGIN, DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT,
@@ -90,6 +90,8 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         radius of each mode, Z/L and rad) and ``precision_bits`` (...,).
     """
     L, l, legs = check_module_input(L, l, legs, where="module_fk_all")
+    tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter = _check_options(
+        tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
     if certify:
         from .certify.driver import certify_modules
         return certify_modules(L, l, legs)
@@ -118,6 +120,17 @@ def _count_flags(L, roots, valid):
     certain, near = count_flags(np.asarray(L, dtype=float).reshape(n), np.reshape(roots, (n, N_ROOTS)),
                                 np.reshape(valid, (n, N_ROOTS)))
     return certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
+
+
+def _check_options(tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter):
+    """module_fk_all's keyword options checked (finite, loose_reach may be inf: no reach rule;
+    tolerances > 0 or >= 0; max_iter an integer >= 0), or a ShrmError naming the option."""
+    w = "module_fk_all"
+    return (check_option(tol, "tol", w, positive=True), check_option(imag_tol, "imag_tol", w, minimum=0.0),
+            check_option(loose_imag_tol, "loose_imag_tol", w, minimum=0.0),
+            check_option(loose_reach, "loose_reach", w, minimum=0.0, finite=False),
+            check_option(dedupe_tol, "dedupe_tol", w, minimum=0.0),
+            check_option(max_iter, "max_iter", w, integer=True, minimum=0))
 
 
 def _check_out(out, shape):

@@ -1,7 +1,7 @@
 """Forward kinematics by Newton from a nearby pose (tracking), both engines."""
 import numpy as np
 
-from ...argcheck import as_array, check_module_input
+from ...argcheck import as_array, check_module_input, check_option
 from ...engine import kernels, resolve
 from ...errors import ShrmError
 from ...tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
@@ -37,6 +37,11 @@ def module_fk_track(L, l, legs, start, *, tol=TRACK_TOL_DEFAULT, max_iter=TRACK_
     A non-finite start gives ``converged`` False.
     """
     L, l, legs = check_module_input(L, l, legs, where="module_fk_track")
+    w = "module_fk_track"
+    tol = check_option(tol, "tol", w, positive=True)
+    max_step = check_option(max_step, "max_step", w, positive=True, finite=False)  # inf: no jump test
+    sing_tol = check_option(sing_tol, "sing_tol", w, minimum=0.0)
+    max_iter = check_option(max_iter, "max_iter", w, integer=True, minimum=0)
     start = as_array(start, "start", "module_fk_track", tail=(3,), finite=False)
     try:
         start = np.broadcast_to(start, legs.shape)

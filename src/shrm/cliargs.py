@@ -1,0 +1,36 @@
+"""Checked types of the numeric command-line options (argparse ``type=``).
+
+A bad value is one line from argparse (``shrm: error: argument --tol: ...``) and exit 2, never
+a later NaN, overflow or misleading message.  Bounds a user may need to know are stated in the
+message and in the option's help.
+"""
+import argparse
+import math
+
+
+def positive_float(maximum=None):
+    """An argparse type: a finite number > 0 (and <= ``maximum`` when given)."""
+    def parse(s):
+        try:
+            v = float(s)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {s!r}") from None
+        if not (math.isfinite(v) and v > 0):
+            raise argparse.ArgumentTypeError(f"must be a finite positive number, got {s}")
+        if maximum is not None and v > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum:g}, got {s}")
+        return v
+    return parse
+
+
+def int_range(minimum, maximum):
+    """An argparse type: an integer in [minimum, maximum]."""
+    def parse(s):
+        try:
+            v = int(s)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {s!r}") from None
+        if not minimum <= v <= maximum:
+            raise argparse.ArgumentTypeError(f"must be between {minimum} and {maximum}, got {s}")
+        return v
+    return parse
