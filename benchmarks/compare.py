@@ -43,17 +43,13 @@ def kernels(name):
     raise SystemExit(f"{name}: no compiled kernels found")
 
 
-def _fk_all(k, L, l, legs, out):
+def _fk_all(k, L, l, legs, out, flags):
     """k.fk_all on the benchmark's modules with the default tolerances, in either signature
-    (from 0.3 the kernel also takes the count margin and writes the count flags)."""
+    (from 0.3 the kernel also takes the count margin and writes the count ``flags``)."""
     roots, poses, valid, resid, status = out
     if k.fk_all.py_func.__code__.co_argcount == 14:  # before the count flags
         return k.fk_all(L, l, legs, 1e-10, 1e-4, 1e-3, 10.0, 1e-7, 30, *out)
-    n = L.shape[0]
-    if not hasattr(k, "_bench_flags"):
-        k._bench_flags = (np.empty(n, bool), np.empty((n, 24), bool))
-    return k.fk_all(L, l, legs, 1e-10, 1e-4, 1e-3, 10.0, 1e-7, 30, 1e-4, roots, poses, valid, resid,
-                    *k._bench_flags, status)
+    return k.fk_all(L, l, legs, 1e-10, 1e-4, 1e-3, 10.0, 1e-7, 30, 1e-4, roots, poses, valid, resid, *flags, status)
 
 
 def main():
@@ -77,8 +73,9 @@ def main():
     track_out = (np.empty((n, 3)), np.empty(n, bool), np.empty(n), np.empty(n))
     fk_out = (np.empty((n, 24), complex), np.empty((n, 24, 3)), np.empty((n, 24), bool), np.empty((n, 24)),
               np.empty(n, np.int64))
+    fk_flags = (np.empty(n, bool), np.empty((n, 24), bool))
     cases = {
-        "all-modes FK (fk_all)": (lambda k: _fk_all(k, L, l, legs, fk_out), 2),
+        "all-modes FK (fk_all)": (lambda k: _fk_all(k, L, l, legs, fk_out, fk_flags), 2),
         "tracking FK (fk_track)": (lambda k: k.fk_track(L, l, legs, start, 1e-10, 20, 0.2, 1e-8, *track_out), 10),
     }
     if a.public:  # the public functions, with their checks and (from 0.3) the count flags

@@ -33,6 +33,7 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_
     os.environ[_v] = "1"
 
 import argparse  # noqa: E402
+import importlib  # noqa: E402
 import importlib.util  # noqa: E402
 import pathlib  # noqa: E402
 import platform  # noqa: E402
@@ -101,45 +102,44 @@ def certified_times(L, l, legs):
     return np.array(ts), np.array(counts), np.array(bits), batch
 
 
+def _tests_package(name):
+    """A module of the tests' support package (tests/oracle), which the benchmark borrows."""
+    tests = str(pathlib.Path(__file__).resolve().parents[1] / "tests")
+    if tests not in sys.path:
+        sys.path.insert(0, tests)
+    return importlib.import_module(name)
+
+
 def near_singular_inputs(n):
     """n near-singular modules of the tests' generator (tests/oracle/near_singular.py: sigma_min
     of the generating pose log-uniform in 1e-10 .. 1e-3)."""
-    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
-    from oracle.near_singular import near_singular_modules
-    return near_singular_modules(n, 0)[:3]
+    return _tests_package("oracle.near_singular").near_singular_modules(n, 0)[:3]
 
 
-def oracle_times(L, l, legs):
-    """Per-module wall times (s) and mode counts of the tests' exact oracle (tests/oracle:
-    sympy-free exact elimination over Q, FLINT real-root isolation); None without python-flint."""
-    try:
-        import flint  # noqa: F401
-    except ImportError:
-        return None
-    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
-    from oracle.exact_fk import exact_modes
+def counted_times(count, L, l, legs):
+    """Per-module wall times (s) and mode counts of ``count(L, l, (r1, r2, r3))`` on each
+    module, as arrays."""
     ts, cnt = [], []
     for k in range(len(L)):
         t = time.perf_counter()
-        cnt.append(exact_modes(float(L[k]), float(l[k]), *map(float, legs[k])).count)
+        cnt.append(count(float(L[k]), float(l[k]), tuple(map(float, legs[k]))))
         ts.append(time.perf_counter() - t)
     return np.array(ts), np.array(cnt)
 
 
-def bertini_times(L, l, legs):
-    """Per-module wall times (s) and real mode counts of Bertini 2 (shrm.verify.bertini_check,
-    the ``verify`` extra); None without bertini2."""
-    try:
-        import bertini  # noqa: F401
-    except ImportError:
-        return None
-    from shrm.verify.bertini_check import module_modes_bertini
-    ts, cnt = [], []
-    for k in range(len(L)):
-        t = time.perf_counter()
-        cnt.append(len(module_modes_bertini(float(L[k]), float(l[k]), legs[k]).poses))
-        ts.append(time.perf_counter() - t)
-    return np.array(ts), np.array(cnt)
+def other_solvers():
+    """The solvers timed beside the certified path: (row name, count function, modules in a
+    full run, in a quick run), each only when its package is installed: the tests' exact
+    oracle (tests/oracle, python-flint; no code shared with shrm) and Bertini 2 (homotopy
+    continuation, uncertified; shrm.verify.bertini_check, the ``verify`` extra)."""
+    out = []
+    if importlib.util.find_spec("flint") is not None:
+        exact_modes = _tests_package("oracle.exact_fk").exact_modes
+        out.append(("exact oracle of the tests (tests/oracle)", lambda L, l, r: exact_modes(L, l, *r).count, 200, 20))
+    if importlib.util.find_spec("bertini") is not None:
+        from shrm.verify.bertini_check import module_modes_bertini
+        out.append(("Bertini 2 (bertini2, 48 paths)", lambda L, l, r: len(module_modes_bertini(L, l, r).poses), 10, 2))
+    return out
 
 
 def fmt_us(t):
@@ -364,24 +364,14 @@ def main(argv=None):
                      None, "", f"{np.median(ct_ns[0]) / np.median(ts):.3g}",
                      f"ratio to the row above; max {fmt_us(ct_ns[0].max())}; the whole batch call "
                      f"{fmt_us(ct_ns[3])} per module; precision raised in {np.mean(ct_ns[2] > ct_ns[2].min()):.3f}"))
-        # beside it: the exact oracle of the tests (tests/oracle, no shared code) on the same modules
-        no = min(ncert, 20 if a.quick else 200)
-        to = oracle_times(L[:no], l[:no], legs[:no])
-        if to is not None:
-            ts_o, cnt_o = to
-            rows.append(("all-modes FK, exact oracle of the tests (tests/oracle), per module", no,
-                         float(np.median(ts_o)), None, "", f"{np.median(ts_o) / np.median(ts):.3g}",
+        # beside it, on the first of the same modules: the exact oracle and Bertini
+        for name, count, n_full, n_quick in other_solvers():
+            no = min(ncert, n_quick if a.quick else n_full)
+            ts_o, cnt_o = counted_times(count, L[:no], l[:no], legs[:no])
+            rows.append((f"all-modes FK, {name}, per module", no, float(np.median(ts_o)), None, "",
+                         f"{np.median(ts_o) / np.median(ts):.3g}",
                          f"ratio to the certified row; max {fmt_us(ts_o.max())}; counts equal the certified "
                          f"in {np.mean(cnt_o == cnt[:no]):.4f}"))
-        # and Bertini 2 (homotopy continuation, uncertified) on a few of them
-        nb = min(ncert, 2 if a.quick else 10)
-        tb = bertini_times(L[:nb], l[:nb], legs[:nb])
-        if tb is not None:
-            ts_b, cnt_b = tb
-            rows.append(("all-modes FK, Bertini 2 (bertini2, 48 paths), per module", nb, float(np.median(ts_b)), None,
-                         "", f"{np.median(ts_b) / np.median(ts):.3g}",
-                         f"ratio to the certified row; max {fmt_us(ts_b.max())}; counts equal the certified "
-                         f"in {np.mean(cnt_b == cnt[:nb]):.4f}"))
 
     # peak memory of the batch
     tracemalloc.start()

@@ -60,11 +60,11 @@ def as_arm_array(x, name, where, width, *, finite=True, positive=False):
     return a
 
 
-def as_scalar(x, name, where):
-    """``x`` as a finite float (a number or a 0-d array)."""
+def as_scalar(x, name, where, *, finite=True):
+    """``x`` as a float (a number or a 0-d array), finite unless ``finite`` is False."""
     if isinstance(x, float) and math.isfinite(x):  # the common case, without numpy's overhead
         return float(x)
-    a = as_array(x, name, where)
+    a = as_array(x, name, where, finite=finite)
     if a.ndim:
         raise ShrmError(f"{where}: {name} must be a number, got shape {a.shape}")
     return float(a)
@@ -110,15 +110,12 @@ def check_module_input(L, l, legs, where="module"):
 
 
 def check_option(value, name, where, *, integer=False, minimum=None, positive=False, finite=True):
-    """A scalar keyword option (a tolerance, an iteration cap) as a float or int, checked:
-    not NaN, finite unless ``finite`` is False (+inf then allowed), > 0 when ``positive``,
-    >= ``minimum`` when given, integral when ``integer``; otherwise a ShrmError naming the
-    option and the function."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ShrmError(f"{where}: {name} must be a number, got {value!r}") from None
-    if math.isnan(v) or (finite and not math.isfinite(v)):
+    """A scalar keyword option (a tolerance, an iteration cap) as a float or int, checked
+    (:func:`as_scalar`): not NaN, finite unless ``finite`` is False (+inf then allowed), > 0
+    when ``positive``, >= ``minimum`` when given, integral when ``integer``; otherwise a
+    ShrmError naming the option and the function."""
+    v = as_scalar(value, name, where, finite=finite)
+    if math.isnan(v):
         raise ShrmError(f"{where}: {name} must be finite, got {value!r}")
     if integer:
         if v != int(v):

@@ -56,7 +56,7 @@ ROOT_ZERO_FLUSH = 1e-300
 #: resolve (a double root moves by about sqrt(eps cond), and near-singular modules have
 #: near-double roots 1e-9 .. 1e-5 apart, tests/oracle/README.md), so a float solver may count
 #: two modes too many or too few; the modes of such roots are flagged ``near_singular``.
-#: Checked against the exact oracle on 950 modules (tests/test_count_certain.py).
+#: Checked against the exact oracle on 950 modules (tests/test_oracle_agreement.py).
 COUNT_MARGIN = 1e-4
 
 # --------------------------------------------------------------------------- roots of the polynomial (compiled Aberth)

@@ -42,15 +42,18 @@ class ModuleFKResult:
 
     def modes(self, index=()):
         """Real modes of one module, sorted by Z: (poses (m, 3), residuals (m,))."""
-        p, v, r = self.poses[index], self.valid[index], self.residual[index]
-        order = np.argsort(p[v][:, 0], kind="stable")
-        return p[v][order], r[v][order]
+        v, order = self._mode_order(index)
+        return self.poses[index][v][order], self.residual[index][v][order]
 
     def mode_flags(self, index=()):
         """near_singular of the real modes of one module, in the order of :meth:`modes` (m,) bool."""
-        p, v = self.poses[index], self.valid[index]
-        order = np.argsort(p[v][:, 0], kind="stable")
+        v, order = self._mode_order(index)
         return np.asarray(self.near_singular[index])[v][order]
+
+    def _mode_order(self, index):
+        """(valid slots, order of their modes by Z) of one module."""
+        v = self.valid[index]
+        return v, np.argsort(self.poses[index][v][:, 0], kind="stable")
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,7 @@ from ..count import close_radius2_cs, near_axis_cs, roots_close_cs
 
 _near_axis = compiled(near_axis_cs, inline="always")
 _close_radius2 = compiled(close_radius2_cs, inline="always")
-#: the shared closeness test, compiled (tests/test_shared_arithmetic.py pins _has_close's
-#: arithmetic to it: the same operations in the same order)
+#: the shared closeness test, compiled (tests/test_shared_arithmetic.py pins it to the shared one)
 _roots_close = compiled(roots_close_cs, inline="always", close_radius2_cs=_close_radius2)
 
 #: roots farther than SUPERSET x margin from the axis cannot be within 2 margin of a root within
@@ -36,9 +35,10 @@ def _sort_by_real(roots, cand, nc):
 
 
 @njit(cache=True, inline="always")
-def _has_close(roots, cand, nc, a, r2):
-    """Whether a root of cand[:nc] (sorted by Re Z) other than cand[a] lies within squared
-    distance r2 of root cand[a] (roots_close_cs; the scan stops where Re Z alone is too far)."""
+def _has_close(roots, cand, nc, a, r2, Lm, margin):
+    """Whether a root of cand[:nc] (sorted by Re Z) other than cand[a] is close to root cand[a]
+    by roots_close_cs (Lm m, ``margin``); the scan stops where Re Z alone is farther than the
+    radius, r2 = close_radius2_cs of root cand[a]."""
     zr, zi = roots[cand[a]].real, roots[cand[a]].imag
     for step in (1, -1):
         b = a + step
@@ -46,8 +46,7 @@ def _has_close(roots, cand, nc, a, r2):
             dr = zr - roots[cand[b]].real
             if dr * dr > r2:
                 break
-            di = zi - roots[cand[b]].imag
-            if dr * dr + di * di <= r2:
+            if _roots_close(zr, zi, roots[cand[b]].real, roots[cand[b]].imag, Lm, margin):
                 return True
             b += step
     return False
@@ -73,7 +72,7 @@ def count_module(Lm, margin, roots, valid, near, cand):
         axis = _near_axis(zr, zi, Lm, margin)
         cl = valid[k] and not axis
         if axis:
-            cl = _has_close(roots, cand, nc, a, _close_radius2(zr, zi, Lm, margin))
+            cl = _has_close(roots, cand, nc, a, _close_radius2(zr, zi, Lm, margin), Lm, margin)
         near[k] = cl and valid[k]
         ok = ok and not cl
     return ok
