@@ -36,8 +36,8 @@ def _cmd_solve(args):
         from .modules.ups_ps_rps.fk_all import module_fk_all
         cert = module_fk_all(sol.L, sol.l, sol.legs, certify=True)
     if args.json:
-        json.dump(solution_to_json(sol, certified=cert), sys.stdout, indent=1)
-        sys.stdout.write("\n")
+        from .io.jsontext import dumps
+        sys.stdout.write(dumps(solution_to_json(sol, certified=cert)) + "\n")
     else:
         print(solution_to_text(sol, certified=cert))
     return 0

@@ -12,14 +12,15 @@ class NoRealModeError(ShrmError):
 class SingularityError(ShrmError):
     """A singular configuration was met where a regular one is needed.
 
-    ``fraction`` (0..1, where along a path) and ``sigma_min`` (smallest singular value met)
-    are set when known, else None.
+    ``fraction`` (0..1, where along a path), ``sigma_min`` (smallest singular value met) and
+    ``index`` (which member of a batch, 0-based) are set when known, else None.
     """
 
-    def __init__(self, message, fraction=None, sigma_min=None):
+    def __init__(self, message, fraction=None, sigma_min=None, index=None):
         super().__init__(message)
         self.fraction = fraction
         self.sigma_min = sigma_min
+        self.index = index
 
 
 class MissingExtraError(ImportError):

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine import resolve
-from ..modules.ups_ps_rps.fk_all import module_modes_result
+from ..errors import SingularityError
+from ..modules.ups_ps_rps.fk_all import module_fk_all, no_real_mode_error
 from ..tolerances import RESIDUAL_TOL_DEFAULT
 from .fk import arm_fk_modules
 from .model import Arm
@@ -70,23 +71,86 @@ class ArmSolution:
 def solve_module(m, index, tol=RESIDUAL_TOL_DEFAULT, *, engine=None):
     """Modes and working mode of one configured 2-UPS/PS+RPS module (a
     :class:`~shrm.io.config.ModuleConfig`; 1-based ``index`` for messages)."""
-    where = f"module {index}"
-    res = module_modes_result(m.L, m.l, m.legs, tol, where=where, engine=engine)
-    roots = res.roots
-    modes, resid = res.modes()
-    if m.mode is not None:
-        k, _ = choose_mode(modes, m.L, how="index", index=m.mode, where=where)
-        how, info = "index", {}
-    elif m.pose_hint is not None:
-        k, _ = choose_mode(modes, m.L, how="pose_hint", pose=m.pose_hint, where=where)
-        how, info = "pose_hint", {"pose_hint": list(m.pose_hint)}
+    return solve_modules([m], tol, engine=engine, first_index=index)[0]
+
+
+def solve_modules(configs, tol=RESIDUAL_TOL_DEFAULT, *, engine=None, progress=None, first_index=1):
+    """Modes and working modes of configured 2-UPS/PS+RPS modules, batched.
+
+    All modes of every module come from one call of :func:`module_fk_all`, and the working
+    modes of the modules without ``mode`` or ``pose_hint`` from one batched continuation
+    (:func:`~shrm.arm.working_mode.continuation`); both give each module the bits it gets
+    alone.  Errors are those of a module-by-module loop: the first module (in order) that has
+    no real mode, a bad ``mode`` index, no home pose, or a path that meets a singularity.
+
+    Parameters
+    ----------
+    configs : sequence of ModuleConfig
+    tol : float             leg residual bound (m) of the modes
+    engine : {None, "auto", "numba", "numpy"}
+    progress : callable (i, n), optional   called after each module
+    first_index : int       the 1-based number of ``configs[0]`` in messages
+
+    Returns
+    -------
+    list of ModuleSolution
+    """
+    n = len(configs)
+    names = [f"module {first_index + k}" for k in range(n)]
+    L = np.array([m.L for m in configs], dtype=float)
+    l = np.array([m.l for m in configs], dtype=float)
+    legs = np.array([m.legs for m in configs], dtype=float).reshape(n, 3)
+    res = module_fk_all(L, l, legs, tol, engine=engine)
+    count = res.valid.sum(-1)
+    # the first module (in order) that fails before any continuation: no real mode, a mode
+    # index out of range, no home pose
+    follow = np.array([m.mode is None and m.pose_hint is None for m in configs], dtype=bool)
+    mode_index = np.array([-1 if m.mode is None else m.mode for m in configs])
+    rbar = legs.mean(-1) if n else np.zeros(0)
+    bad = (count == 0) | ((mode_index >= 0) & (mode_index >= count)) | (follow & (rbar <= np.abs(L - l)))
+    first_bad = int(np.flatnonzero(bad)[0]) if bad.any() else n
+    # one continuation for the modules before it that need one
+    cont = np.flatnonzero(follow[:first_bad])
+    cont_pose, cont_info, cont_error = {}, {}, None
+    if cont.size:
+        try:
+            poses, info = continuation(L[cont], l[cont], legs[cont], tol=tol, where=[names[k] for k in cont],
+                                       engine=engine)
+        except SingularityError as e:
+            cont_error, stop = e, int(cont[e.index])
+            cont = cont[:e.index]  # (the modules before it are not continued again)
+        else:
+            stop = n
+            for j, k in enumerate(cont):
+                cont_pose[k] = poses[j]
+                cont_info[k] = {"sigma_min": float(info["sigma_min"][j]), "steps": int(info["steps"][j])}
     else:
-        pose, info = continuation(m.L, m.l, m.legs, tol=tol, where=where)
-        k, _ = choose_mode(modes, m.L, how="continuation", pose=pose, where=where)
-        how = "continuation"
-    return ModuleSolution(index=index, roots=roots, modes=modes, residuals=resid, working_index=k,
-                          how=how, info=info, count_certain=bool(res.count_certain),
-                          near_singular=res.mode_flags())
+        stop = n
+    out = []
+    for k, m in enumerate(configs):
+        where = names[k]
+        if k == stop:
+            raise cont_error
+        if count[k] == 0:
+            raise no_real_mode_error(where, m.L, m.l, m.legs)
+        modes, resid = res.modes(k)
+        if m.mode is not None:
+            i, _ = choose_mode(modes, m.L, how="index", index=m.mode, where=where)
+            how, info = "index", {}
+        elif m.pose_hint is not None:
+            i, _ = choose_mode(modes, m.L, how="pose_hint", pose=m.pose_hint, where=where)
+            how, info = "pose_hint", {"pose_hint": list(m.pose_hint)}
+        else:
+            if k not in cont_pose:  # the first module that fails: its own error
+                continuation(m.L, m.l, m.legs, tol=tol, where=where, engine=engine)
+            i, _ = choose_mode(modes, m.L, how="continuation", pose=cont_pose[k], where=where)
+            how, info = "continuation", cont_info[k]
+        out.append(ModuleSolution(index=first_index + k, roots=res.roots[k], modes=modes, residuals=resid,
+                                  working_index=i, how=how, info=info, count_certain=bool(res.count_certain[k]),
+                                  near_singular=res.mode_flags(k)))
+        if progress is not None:
+            progress(k + 1, n)
+    return out
 
 
 def solve_arm(cfg, tol=RESIDUAL_TOL_DEFAULT, progress=None, *, engine=None):
@@ -110,11 +174,7 @@ def solve_arm(cfg, tol=RESIDUAL_TOL_DEFAULT, progress=None, *, engine=None):
     """
     eng = resolve(engine)
     arm = Arm.from_config(cfg)
-    mods = []
-    for i, m in enumerate(cfg.modules, start=1):
-        mods.append(solve_module(m, i, tol, engine=eng))
-        if progress is not None:
-            progress(i, cfg.n)
+    mods = solve_modules(cfg.modules, tol, engine=eng, progress=progress)
     poses = np.array([ms.working for ms in mods])
     legs = np.array([m.legs for m in cfg.modules])
     rates = np.array([m.rates for m in cfg.modules])

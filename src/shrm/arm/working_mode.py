@@ -9,6 +9,7 @@ modules on any straight leg path (the viewer's leg path uses it too).
 """
 import numpy as np
 
+from ..engine import kernels, resolve
 from ..errors import ShrmError
 from ..modules.ups_ps_rps.ik import leg_jacobian
 from ..modules.ups_ps_rps.polish import newton_polish
@@ -58,12 +59,15 @@ def home_pose(L, l, legs, where="module"):
 def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEPS_DEFAULT,
                     tol=RESIDUAL_TOL_DEFAULT, sing_tol=CONTINUATION_SING_TOL_DEFAULT,
                     max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT, where=None, origin="the home pose",
-                    advice=CHOOSE_MODE_ADVICE):
+                    advice=CHOOSE_MODE_ADVICE, engine=None):
     """Poses of m modules along the straight leg paths r0 + s (r1 - r0), s = 0 .. 1.
 
     :func:`shrm.numerics.continuation.continuation` with this module type's functions: the
     leg Jacobian as predictor, Newton on the leg equations (CONTINUATION_CORRECTOR_ITER
-    iterations) as corrector, sigma_min and det of the scaled leg Jacobian
+    iterations: the compiled tracking kernel of
+    :func:`~shrm.modules.ups_ps_rps.track.module_fk_track` with the compiled engine,
+    :func:`~shrm.modules.ups_ps_rps.polish.newton_polish` with numpy) as corrector, sigma_min
+    and det of the scaled leg Jacobian
     (:func:`~shrm.modules.ups_ps_rps.singularity.leg_sigma_min`), the pose distance |dZ|/L
     and wrapped angles.
 
@@ -74,24 +78,37 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
     r0, r1 : array-like, shape (m, 3)   leg lengths (m) at s = 0 and s = 1
     grid, n_steps, tol, sing_tol, max_halvings, where, origin, advice
         As in :func:`shrm.numerics.continuation.continuation`.
+    engine : {None, "auto", "numba", "numpy"}
+        The corrector's engine (:mod:`shrm.engine`).
 
     Returns
     -------
     ContinuationResult
     """
     L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
+    kern = kernels(resolve(engine))
+    if kern is None:
+        def corrector(k, legs, x):
+            return newton_polish(L[k], l[k], legs, x, max_iter=CONTINUATION_CORRECTOR_ITER)
+    else:
+        def corrector(k, legs, x):
+            n = len(k)
+            poses, conv, res, smin = np.empty((n, 3)), np.empty(n, bool), np.empty(n), np.empty(n)
+            kern.fk_track(L[k], l[k], np.ascontiguousarray(legs, dtype=float), np.ascontiguousarray(x, dtype=float),
+                          np.inf, CONTINUATION_CORRECTOR_ITER, np.inf, 0.0, poses, conv, res, smin)
+            return poses, res
     return _continuation(
         start, r0, r1, grid=grid, n_steps=n_steps, tol=tol, sing_tol=sing_tol, max_halvings=max_halvings,
         where=where, origin=origin, advice=advice,
         jacobian=lambda k, x: leg_jacobian(L[k], l[k], x),
-        corrector=lambda k, legs, x: newton_polish(L[k], l[k], legs, x, max_iter=CONTINUATION_CORRECTOR_ITER),
+        corrector=corrector,
         regularity=lambda k, x: leg_sigma_min(L[k], l[k], x, with_det=True),
         distance=lambda k, a, b: _pose_distance(a, b, L[k]))
 
 
 def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL_TOL_DEFAULT,
                  sing_tol=CONTINUATION_SING_TOL_DEFAULT, max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT,
-                 where=None):
+                 where=None, engine=None):
     """Track each module's home pose to ``legs`` along the straight leg-space segment.
 
     Parameters
@@ -106,6 +123,8 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL
     where : str or sequence of str, optional
         Module names for the error messages (one per module, or one for all; default
         "module" for one module, "module 1", ... for a batch).
+    engine : {None, "auto", "numba", "numpy"}
+        The corrector's engine (:func:`follow_leg_path`).
 
     Returns
     -------
@@ -128,7 +147,7 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL
     names = [where] * m if isinstance(where, str) else list(where)
     x0, r0 = home_pose(L, l, legs, where=names)
     res = follow_leg_path(L, l, x0, r0, legs, n_steps=n_steps, tol=tol, sing_tol=sing_tol,
-                          max_halvings=max_halvings, where=names)
+                          max_halvings=max_halvings, where=names, engine=engine)
     if shape == ():
         return res.poses[0], {"sigma_min": float(res.sigma_min[0]), "steps": int(res.steps[0])}
     return res.poses.reshape(shape + (3,)), {"sigma_min": res.sigma_min.reshape(shape),

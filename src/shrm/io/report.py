@@ -10,6 +10,19 @@ from ..modules.ups_ps_rps.singularity import leg_sigma_min
 from ..tolerances import DISPLAY_REAL_TOL, NEAR_SINGULAR_SIGMA
 
 
+def modes_sigma_min(sol):
+    """sigma_min (:func:`leg_sigma_min`) of every real mode of every module of a solution, in
+    one batched call: a list of (m_k,) arrays."""
+    cfg = sol.config
+    counts = [len(ms.modes) for ms in sol.modules]
+    if not sum(counts):
+        return [np.zeros(0) for _ in counts]
+    L = np.repeat([mc.L for mc in cfg.modules], counts)
+    l = np.repeat([mc.l for mc in cfg.modules], counts)
+    smin = leg_sigma_min(L, l, np.concatenate([ms.modes for ms in sol.modules]))
+    return np.split(smin, np.cumsum(counts)[:-1])
+
+
 def _mode_dict(p, res=None):
     d = {"Z": float(p[0]), "beta": float(p[1]), "lambda": float(p[2])}
     if res is not None:
@@ -32,8 +45,9 @@ def solution_to_json(sol, certified=None):
     of the modules, ``shrm solve --certify``) every module gains a ``certified`` entry."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
     mods = []
+    sigma = modes_sigma_min(sol)
     for k, (mc, ms) in enumerate(zip(cfg.modules, sol.modules)):
-        smin = leg_sigma_min(mc.L, mc.l, ms.modes)
+        smin = sigma[k]
         working = _mode_dict(ms.working)
         working["how"] = ms.how
         working["index"] = int(ms.working_index)
@@ -101,14 +115,14 @@ def solution_to_text(sol, certified=None):
     if cfg.title:
         out += [cfg.title, "=" * len(cfg.title), ""]
     out.append(f"{cfg.n} modules, twist {cfg.twist_deg:g} deg; SI units, angles in deg in these tables")
-    for mc, ms in zip(cfg.modules, sol.modules):
+    sigma = modes_sigma_min(sol)
+    for mc, ms, smin in zip(cfg.modules, sol.modules, sigma):
         out += ["", f"Module {ms.index}: L = {mc.L:g} m, l = {mc.l:g} m, legs = {list(mc.legs)} m",
                 "  24 roots Z (m) of the forward-kinematics polynomial:"]
         roots = [_fmt_root(z) for z in ms.roots]
         for i in range(0, 24, 4):
             out.append("    " + "  ".join(f"{r:>22}" for r in roots[i:i + 4]))
         rows = []
-        smin = leg_sigma_min(mc.L, mc.l, ms.modes)
         for j, (p, r, sv) in enumerate(zip(ms.modes, ms.residuals, smin)):
             mark = "<- working" if j == ms.working_index else ""
             if sv < NEAR_SINGULAR_SIGMA:

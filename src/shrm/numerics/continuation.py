@@ -122,7 +122,8 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
     ------
     SingularityError
         For the first module (in batch order) whose path meets a singularity, with
-        ``fraction`` (s reached) and ``sigma_min`` (at the last accepted pose).
+        ``fraction`` (s reached), ``sigma_min`` (at the last accepted pose) and ``index``
+        (its place in the batch).
     """
     x = np.array(start, dtype=float)
     r0, r1 = np.asarray(r0, dtype=float), np.asarray(r1, dtype=float)
@@ -181,5 +182,5 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
         raise SingularityError(
             f"{where[i]}: the path from {origin} to legs {r1[i].tolist()} m meets a singularity "
             f"at {100 * s[i]:.4g}% of the way (smallest singular value of the leg Jacobian "
-            f"{here:.2g}); {advice}", fraction=float(s[i]), sigma_min=here)
+            f"{here:.2g}); {advice}", fraction=float(s[i]), sigma_min=here, index=i)
     return ContinuationResult(poses=x, sigma_min=smin_path, steps=steps, grid_poses=grid_poses)

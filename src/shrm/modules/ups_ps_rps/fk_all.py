@@ -208,6 +208,11 @@ def module_modes_result(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module",
     naming ``where`` when it has no real mode."""
     res = module_fk_all(L, l, legs, tol, **kwargs)
     if not res.valid.any():
-        raise NoRealModeError(f"{where}: leg lengths {np.asarray(legs).tolist()} m admit no real "
-                              f"assembly mode (L = {float(L)} m, l = {float(l)} m)")
+        raise no_real_mode_error(where, L, l, legs)
     return res
+
+
+def no_real_mode_error(where, L, l, legs):
+    """The :class:`NoRealModeError` of a module ``where`` (sizes and legs in m) without a real mode."""
+    return NoRealModeError(f"{where}: leg lengths {np.asarray(legs, dtype=float).tolist()} m admit no real "
+                           f"assembly mode (L = {float(L)} m, l = {float(l)} m)")
