@@ -287,6 +287,58 @@ def split_block(text, path):
 
 
 # ----------------------------------------------------------------------------- main
+def _arm_toml(n):
+    """A config of n modules: the paper's four (examples/paper.toml) repeated."""
+    text = (ROOT / "examples" / "paper.toml").read_text()
+    head, mods = text.split("[[modules]]", 1)
+    return head + ("[[modules]]" + mods) * (n // 4)
+
+
+def _module_loop_time(cfg, k):
+    """Seconds per module of the module-by-module route shrm solve took before it was batched
+    (one module_fk_all call and one continuation with the numpy corrector per module, as in
+    CHANGELOG's 'shrm solve batched'), over the first k modules of ``cfg``."""
+    from shrm.arm.working_mode import choose_mode, continuation
+    from shrm.modules.ups_ps_rps.fk_all import module_modes_result
+
+    t = time.perf_counter()
+    for i, m in enumerate(cfg.modules[:k], start=1):
+        res = module_modes_result(m.L, m.l, m.legs, where=f"module {i}")
+        modes, _ = res.modes()
+        pose, _ = continuation(m.L, m.l, m.legs, where=f"module {i}", engine="numpy")
+        choose_mode(modes, m.L, how="continuation", pose=pose)
+    return (time.perf_counter() - t) / k
+
+
+def cli_solve_rows(quick, judge):
+    """``shrm solve`` end to end (a new process: start-up, config, solve, output to a file) on
+    arms of 2 000 and 10 000 modules, tables and --json, beside the module-by-module route."""
+    import tempfile
+
+    from shrm.io.config import load_config
+
+    rows = []
+    sizes = ((40, 2.0), (200, 10.0)) if quick else ((2000, 2.0), (10_000, 10.0))
+    with tempfile.TemporaryDirectory() as tmp:
+        for n, bound in sizes:
+            cfg_path = pathlib.Path(tmp) / f"arm{n}.toml"
+            cfg_path.write_text(_arm_toml(n))
+            k = 8 if quick else 40
+            before = _module_loop_time(load_config(cfg_path), k)
+            for extra in ([], ["--json"]):
+                def run():
+                    with open(pathlib.Path(tmp) / "out", "w") as f:
+                        subprocess.run([sys.executable, "-m", "shrm", "solve", str(cfg_path), *extra], stdout=f,
+                                       check=True, cwd=ROOT)
+                med, mn = timed(run, 1 if quick else 3)
+                rows.append((f"`shrm solve{' --json' if extra else ''}`, end to end, per call", n, med, mn,
+                             target(med, bound, judge), f"{med / (before * n):.3g}",
+                             f"the paper's 4 modules repeated; ratio: to the module-by-module route "
+                             f"({fmt_us(before)} per module, on {k} modules, x n; the issue measured "
+                             f"57-68 s at n = 2000)"))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes (smoke test of the script)")
@@ -440,6 +492,8 @@ def main(argv=None):
             tgt = (tgt + "; " if tgt else "") + target(per_module[n], per_module[100], judge, "linear")
             note += " (ratio: to n = 100)"
         rows.append(("whole arm, arm_fk + arm_velocity + arm_statics, per call", n, s, smin, tgt, ratio, note))
+
+    rows += cli_solve_rows(a.quick, judge)
 
     table = ["| what | n | median | (min) | target | ratio | notes |", "|---|---|---|---|---|---|---|"]
     for name, n, med, mn, tgt, ratio, note in rows:

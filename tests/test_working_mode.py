@@ -76,3 +76,52 @@ def test_hint_and_index():
     np.testing.assert_array_equal(m, modes[0])
     with pytest.raises(ShrmError, match="out of range"):
         choose_mode(modes, L, how="index", index=len(modes))
+
+
+def _module(L, l, legs, **kw):
+    from shrm.io.config import ModuleConfig
+    return ModuleConfig(L=L, l=l, legs=tuple(legs), **kw)
+
+
+FOLD = (1.0, 0.8, [1.6599155144732247, 0.5455190114937067, 1.5604476434834353])  # the path folds (above)
+NO_MODE = (1.0, 0.8, [0.05, 3.0, 0.05])  # admits no real mode
+
+
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_batched_solve_is_the_module_loop(engine):
+    """solve_modules (one fk call, one continuation) gives each module the bits it gets alone."""
+    from shrm.arm.solve import solve_modules
+    from shrm.engine import numba_available
+    if engine == "numba" and not numba_available():
+        pytest.skip("numba (extra 'fast') not installed")
+    cfg = load_config(EXAMPLES / "paper.toml")
+    mods = list(cfg.modules) + [_module(1.0, 0.8, [1.1, 1.2, 1.25], mode=0),
+                                _module(1.0, 0.8, [1.1, 1.2, 1.25], pose_hint=(1.0, 0.1, 0.0))]
+    batch = solve_modules(mods, engine=engine)
+    for k, m in enumerate(mods):
+        alone = solve_modules([m], engine=engine, first_index=k + 1)[0]
+        assert batch[k].index == alone.index == k + 1
+        assert batch[k].working_index == alone.working_index and batch[k].how == alone.how
+        assert batch[k].info == alone.info
+        for name in ("roots", "modes", "residuals", "near_singular"):
+            np.testing.assert_array_equal(getattr(batch[k], name), getattr(alone, name))
+
+
+@pytest.mark.parametrize("bad, message", [
+    ([FOLD, NO_MODE], "module 2: the path from the home pose"),
+    ([NO_MODE, FOLD], "module 2: leg lengths .* admit no real assembly mode"),
+    ([(1.0, 0.8, [1.1, 1.2, 1.25], 99), FOLD], "module 2: mode index 99 out of range"),
+    ([FOLD, (1.0, 0.8, [1.1, 1.2, 1.25], 99)], "module 2: the path from the home pose"),
+])
+def test_batched_solve_reports_the_first_failing_module(bad, message):
+    """Errors of the batched solve are those of a module-by-module loop: the first module in order."""
+    from shrm.arm.solve import solve_modules
+    def make(b):
+        return _module(*b[:3], mode=b[3]) if len(b) > 3 else _module(*b)
+
+    good = _module(1.0, 0.8, [1.1, 1.2, 1.25])
+    with pytest.raises(ShrmError, match=message):
+        solve_modules([good] + [make(b) for b in bad] + [good])
+    # with the first bad module replaced by a good one, the second one is reported
+    with pytest.raises(ShrmError, match="module 3"):
+        solve_modules([good, good, make(bad[1]), good])

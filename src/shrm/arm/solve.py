@@ -111,21 +111,18 @@ def solve_modules(configs, tol=RESIDUAL_TOL_DEFAULT, *, engine=None, progress=No
     first_bad = int(np.flatnonzero(bad)[0]) if bad.any() else n
     # one continuation for the modules before it that need one
     cont = np.flatnonzero(follow[:first_bad])
-    cont_pose, cont_info, cont_error = {}, {}, None
-    if cont.size:
+    cont_pose, cont_info, stop, cont_error = {}, {}, n, None
+    while cont.size:
         try:
             poses, info = continuation(L[cont], l[cont], legs[cont], tol=tol, where=[names[k] for k in cont],
                                        engine=engine)
-        except SingularityError as e:
-            cont_error, stop = e, int(cont[e.index])
-            cont = cont[:e.index]  # (the modules before it are not continued again)
-        else:
-            stop = n
-            for j, k in enumerate(cont):
-                cont_pose[k] = poses[j]
-                cont_info[k] = {"sigma_min": float(info["sigma_min"][j]), "steps": int(info["steps"][j])}
-    else:
-        stop = n
+        except SingularityError as e:  # again for the modules before it (their paths do not change)
+            cont_error, stop, cont = e, int(cont[e.index]), cont[:e.index]
+            continue
+        for j, k in enumerate(cont):
+            cont_pose[k] = poses[j]
+            cont_info[k] = {"sigma_min": float(info["sigma_min"][j]), "steps": int(info["steps"][j])}
+        break
     out = []
     for k, m in enumerate(configs):
         where = names[k]
