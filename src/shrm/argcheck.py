@@ -41,13 +41,24 @@ def as_array(x, name, where, *, tail=(), finite=True, positive=False):
         v = float(a)
         bad_finite, bad_positive = not math.isfinite(v), not v > 0
     else:
-        bad_finite = finite and not math.isfinite(a.sum()) and not np.isfinite(a).all()
+        with np.errstate(over="ignore", invalid="ignore"):
+            bad_finite = finite and not math.isfinite(a.sum()) and not np.isfinite(a).all()
         bad_positive = positive and a.size and not a.min() > 0
     if finite and bad_finite:
-        raise ShrmError(f"{where}: {name} must be finite")
+        raise ShrmError(f"{where}: {name} must be finite{_first_bad(a, ~np.isfinite(a), len(tail))}")
     if positive and bad_positive:
-        raise ShrmError(f"{where}: {name} must be positive")
+        raise ShrmError(f"{where}: {name} must be positive{_first_bad(a, ~(a > 0), len(tail))}")
     return a
+
+
+def _first_bad(a, bad, n_tail):
+    """" (row i holds x)" for the first bad entry of a batch array (row: the index on the
+    batch axes, without the ``n_tail`` trailing axes); "" for a number or a single row."""
+    if a.ndim <= n_tail:
+        return f" (got {float(a.ravel()[np.flatnonzero(bad.ravel())[0]])!r})"
+    idx = tuple(int(i) for i in np.argwhere(bad)[0])
+    row = idx[:a.ndim - n_tail]
+    return f" (row {row[0] if len(row) == 1 else row} holds {float(a[idx])!r})"
 
 
 def as_arm_array(x, name, where, width, *, finite=True, positive=False):

@@ -49,8 +49,9 @@ def build_parser():
     s = sub.add_parser("solve", help="solve every module and the arm; print tables or --json")
     s.add_argument("config", help="TOML config file")
     s.add_argument("--json", action="store_true", help="print one JSON document")
-    s.add_argument("--tol", type=positive_float(), default=RESIDUAL_TOL_DEFAULT,
-                   help="leg residual bound for modes (m, finite, > 0)")
+    s.add_argument("--tol", type=positive_float(), default=None,
+                   help=f"leg residual bound for modes (m, finite, > 0; default {RESIDUAL_TOL_DEFAULT:g} m for "
+                        "modules with L in [0.25, 2] m, scaled with the module otherwise)")
     s.add_argument("--certify", action="store_true",
                    help="also prove every real assembly mode (python-flint, extra 'certify'; docs/certification.md)")
     s.set_defaults(func=_cmd_solve)

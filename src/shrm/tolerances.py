@@ -18,10 +18,24 @@ compared with a pure number.
 #: 0.3-2 m).  A length, compared with lengths only.
 LENGTH_FLOOR = 1.0
 
+#: m.  Modules whose base circumradius L lies in [UNIT_BAND_LOW, UNIT_BAND_HIGH] are solved as
+#: given; any other module is solved as its copy scaled by a power of two 2**-k that puts L in
+#: [0.5, 1) m (exact in binary floating point), and its lengths are scaled back
+#: (:mod:`shrm.modules.ups_ps_rps.scale`).  The band is the range the numerical rules were
+#: tuned on (0.3-2 m), so that results do not depend on the unit of length.
+UNIT_BAND_LOW = 0.25
+UNIT_BAND_HIGH = 2.0
+#: 1.  The platform circumradius l and every leg length must lie within SIZE_RATIO_MAX**-1 ..
+#: SIZE_RATIO_MAX times L: the forward-kinematics polynomial holds powers of the lengths up to
+#: the 24th, which beyond that ratio leave the double range (and such a module is, to the
+#: rounding level, a point or a line).
+SIZE_RATIO_MAX = 1e6
+
 # --------------------------------------------------------------------------- all modes (module_fk_all)
 #: m.  A mode is reported only when its leg residual max_j |r_j(pose) - r_j| is at most this
 #: (``tol`` of module_fk_all, ``--tol`` of the CLI): about 1e4 times the rounding level of
-#: legs of 1 m, far below any physical tolerance.
+#: legs of 1 m, far below any physical tolerance.  The default for modules in the unit band;
+#: a module solved at the scale 2**-k (UNIT_BAND_LOW) gets RESIDUAL_TOL_DEFAULT * 2**k m.
 RESIDUAL_TOL_DEFAULT = 1e-10
 #: 1 (|Im Z| / max(|Z|, L)).  Roots this close to the real axis are tried as real: rounding
 #: moves near-double real roots off the axis by about sqrt(eps).
@@ -118,7 +132,7 @@ SIGMA_MIN_STEP_TOL = 1e-16
 JACOBI_MAX_SWEEPS = 60
 
 # --------------------------------------------------------------------------- tracking (module_fk_track)
-#: m.  ``converged`` needs the leg residual at most this.
+#: m.  ``converged`` needs the leg residual at most this (scaled like RESIDUAL_TOL_DEFAULT).
 TRACK_TOL_DEFAULT = 1e-10
 #: 1.  Newton iteration cap of the tracking call.
 TRACK_MAX_ITER_DEFAULT = 20
@@ -134,7 +148,8 @@ CONTINUATION_STEPS_DEFAULT = 64
 CONTINUATION_SING_TOL_DEFAULT = 1e-6
 #: 1.  Step halvings allowed in a row before the path is declared singular.
 CONTINUATION_MAX_HALVINGS_DEFAULT = 20
-#: m.  The corrector's residual bound is max(tol, CONTINUATION_RESIDUAL_FLOOR).
+#: m (in the module's own units, shrm.modules.ups_ps_rps.scale).  The corrector's residual bound is
+#: max(tol, CONTINUATION_RESIDUAL_FLOOR).
 CONTINUATION_RESIDUAL_FLOOR = 1e-12
 #: Z/L and rad.  A corrector that moved the pose farther than this in one step may have jumped branch.
 CONTINUATION_MAX_JUMP = 0.25

@@ -119,7 +119,20 @@ def arm_fk(poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, engine=None):
     ArmFrames
     """
     poses = as_arm_array(poses, "poses", "arm_fk", 3, finite=False)
-    return _arm_fk(poses, twist_angles(poses.shape[-2], twist_angle), resolve(engine))
+    twist_angle = as_scalar(twist_angle, "twist_angle", "arm_fk")
+    with np.errstate(over="ignore", invalid="ignore"):
+        frames = _arm_fk(poses, twist_angles(poses.shape[-2], twist_angle), resolve(engine))
+    check_frames(frames, poses, "arm_fk")
+    return frames
+
+
+def check_frames(frames, poses, where):
+    """A ShrmError unless the frames of arms whose poses (..., n, dof) are finite are finite
+    (the sum of the modules' offsets overflows near the double range)."""
+    fin = np.isfinite(poses).all((-1, -2))
+    ok = np.isfinite(frames.platform2world).all((-1, -2, -3))
+    if not np.all(ok | ~fin):
+        raise ShrmError(f"{where}: the frames overflow: the module offsets (Z) add up beyond the double range")
 
 
 def _arm_fk(poses, ang, eng):

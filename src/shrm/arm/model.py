@@ -133,6 +133,11 @@ class Arm:
             out[(..., idx) + (slice(None),) * len(tail)] = part
         return out
 
+    @cached_property
+    def sizes(self):
+        """(n,) length scale of every module (m), :attr:`ModuleType.size`."""
+        return np.array([float(m.size) for m in self.modules])
+
     def check_array(self, x, name, where, finite=True, positive=False):
         """``x`` (poses, legs, rates) as a float array of shape (..., n, dof), or a ShrmError
         naming ``name`` (:func:`shrm.argcheck.as_array`)."""

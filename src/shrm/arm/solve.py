@@ -10,7 +10,6 @@ import numpy as np
 from ..engine import resolve
 from ..errors import SingularityError
 from ..modules.ups_ps_rps.fk_all import module_fk_all, no_real_mode_error
-from ..tolerances import RESIDUAL_TOL_DEFAULT
 from .fk import arm_fk_modules
 from .model import Arm
 from .statics import arm_statics_modules
@@ -68,13 +67,13 @@ class ArmSolution:
         return np.array([m.rates for m in self.config.modules])
 
 
-def solve_module(m, index, tol=RESIDUAL_TOL_DEFAULT, *, engine=None):
+def solve_module(m, index, tol=None, *, engine=None):
     """Modes and working mode of one configured 2-UPS/PS+RPS module (a
     :class:`~shrm.io.config.ModuleConfig`; 1-based ``index`` for messages)."""
     return solve_modules([m], tol, engine=engine, first_index=index)[0]
 
 
-def solve_modules(configs, tol=RESIDUAL_TOL_DEFAULT, *, engine=None, progress=None, first_index=1):
+def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=1):
     """Modes and working modes of configured 2-UPS/PS+RPS modules, batched.
 
     All modes of every module come from one call of :func:`module_fk_all`, and the working
@@ -86,7 +85,7 @@ def solve_modules(configs, tol=RESIDUAL_TOL_DEFAULT, *, engine=None, progress=No
     Parameters
     ----------
     configs : sequence of ModuleConfig
-    tol : float             leg residual bound (m) of the modes
+    tol : float or None     leg residual bound (m) of the modes (None: module_fk_all's default)
     engine : {None, "auto", "numba", "numpy"}
     progress : callable (i, n), optional   called after each module
     first_index : int       the 1-based number of ``configs[0]`` in messages
@@ -150,14 +149,14 @@ def solve_modules(configs, tol=RESIDUAL_TOL_DEFAULT, *, engine=None, progress=No
     return out
 
 
-def solve_arm(cfg, tol=RESIDUAL_TOL_DEFAULT, progress=None, *, engine=None):
+def solve_arm(cfg, tol=None, progress=None, *, engine=None):
     """Solve every module and the whole arm for an :class:`~shrm.io.config.ArmConfig`.
 
     Parameters
     ----------
     cfg : ArmConfig
-    tol : float
-        Leg residual bound (m) of the modes.
+    tol : float or None
+        Leg residual bound (m) of the modes (None: :func:`module_fk_all`'s default).
     progress : callable (i, n), optional
         Called after each module.
     engine : {None, "auto", "numba", "numpy"}

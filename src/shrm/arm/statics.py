@@ -20,7 +20,8 @@ from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
 from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..engine import resolve
 from ..modules.ups_ps_rps.jacobian import _module_jacobian
-from ..modules.ups_ps_rps.springs import _spring_stiffness
+from ..errors import ShrmError
+from ..modules.ups_ps_rps.springs import _spring_stiffness, spring_problem
 from ..numerics.linalg import _solve
 from ..tolerances import COND_MAX_DEFAULT
 from .fk import _arm_fk, arm_fk_modules, twist_angles
@@ -77,7 +78,7 @@ def deflection_maps(L, l, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, c
 def _maps(L, l, poses, twist_angle, cond_max, eng):
     """:func:`deflection_maps` of checked arrays and a resolved engine."""
     ang = twist_angles(poses.shape[-2], twist_angle)
-    return _deflection_maps(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), cond_max, eng)
+    return _deflection_maps(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), cond_max, eng, L)
 
 
 def deflection_maps_modules(arm, poses, *, cond_max=COND_MAX_DEFAULT, engine=None):
@@ -98,12 +99,13 @@ def deflection_maps_modules(arm, poses, *, cond_max=COND_MAX_DEFAULT, engine=Non
     poses = arm.check_array(poses, "poses", "deflection_maps_modules")
     eng = resolve(engine)
     return _deflection_maps(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), cond_max,
-                            eng)
+                            eng, arm.sizes)
 
 
-def _deflection_maps(J, frames, cond_max, eng):
-    """G_i and cond(J_i) from module Jacobians J (..., n, 6, 6) and the arm's frames."""
-    cond = check_cond(J, cond_max, "arm", eng, arm=True)
+def _deflection_maps(J, frames, cond_max, eng, size):
+    """G_i and cond(J_i) from module Jacobians J (..., n, 6, 6), the arm's frames and the
+    modules' sizes (m, :func:`~shrm.arm.velocity.check_cond`)."""
+    cond = check_cond(J, cond_max, "arm", eng, arm=True, size=size)
     JR = module_to_end(frames)
     # G = JR J^-1  <=>  G^T = J^-T JR^T
     Gt = _solve(np.swapaxes(J, -1, -2), np.swapaxes(JR, -1, -2), engine=eng)
@@ -144,7 +146,7 @@ def arm_statics(L, l, legs, poses, wrench, twist_angle=np.deg2rad(TWIST_DEG_DEFA
                 E=E.shape, S=S.shape, EI=EI.shape)
     eng = resolve(engine)
     G, cond = _maps(L, l, poses, twist_angle, cond_max, eng)
-    return _statics(G, cond, _spring_stiffness(legs, poses, E, S, EI), wrench, eng)
+    return _statics(G, cond, _spring_stiffness(legs, poses, E, S, EI), wrench, eng, poses)
 
 
 def arm_statics_modules(arm, legs, poses, wrench, *, cond_max=COND_MAX_DEFAULT, engine=None):
@@ -171,23 +173,56 @@ def arm_statics_modules(arm, legs, poses, wrench, *, cond_max=COND_MAX_DEFAULT, 
     batch_shape(where, poses=poses.shape[:-1], legs=legs.shape[:-1], wrench=wrench.shape[:-1] + (1,))
     eng = resolve(engine)
     G, cond = deflection_maps_modules(arm, poses, cond_max=cond_max, engine=eng)
-    return _statics(G, cond, arm.spring_stiffness(legs, poses), wrench, eng)
+    return _statics(G, cond, arm.spring_stiffness(legs, poses), wrench, eng, poses)
 
 
-def _statics(G, cond, kp, W, eng):
-    """ArmStatics from G (..., n, 6, 6), cond (..., n), spring stiffnesses kp (..., n, 6) and the
-    end wrench W (..., 6)."""
-    forces = np.einsum("...nji,...j->...ni", G, W)
-    defl = forces / kp
-    # C = sum_i G_i K_p,i^-1 G_i^T as one (6 x 6n) @ (6n x 6) product
-    A = np.moveaxis(G * (1.0 / kp)[..., None, :], -3, -2)
-    B = np.moveaxis(G, -3, -2)
-    A = A.reshape(A.shape[:-2] + (-1,))
-    B = B.reshape(B.shape[:-2] + (-1,))
-    C = A @ np.swapaxes(B, -1, -2)
-    C = 0.5 * (C + np.swapaxes(C, -1, -2))
-    K = np.linalg.inv(C)
-    K = 0.5 * (K + np.swapaxes(K, -1, -2))
-    dev = np.einsum("...ij,...j->...i", C, W)
+def _check_finite(where, name, x, advice):
+    """A ShrmError "where: the <name> is not finite (...); <advice>" unless x is finite."""
+    if not np.isfinite(x).all():
+        raise ShrmError(f"{where}: the {name} is not finite (it overflows); {advice}")
+
+
+def _module_name(where, idx):
+    """"arm, module k" (1-based) of an index (..., n) into an arm batch, the batch index too."""
+    batch = f" (arm {idx[:-1][0] if len(idx) == 2 else idx[:-1]})" if len(idx) > 1 else ""
+    return f"{where}{batch}, module {idx[-1] + 1}"
+
+
+def _statics(G, cond, kp, W, eng, poses, where="arm"):
+    """ArmStatics from G (..., n, 6, 6), cond (..., n), spring stiffnesses kp (..., n, 6), the
+    end wrench W (..., 6) and the poses (..., n, dof) (for messages).  Every spring stiffness must be positive and finite, and so must the
+    results (C, K, forces, deflections): else a ShrmError naming the module or the quantity."""
+    bad = ~(np.isfinite(kp) & (kp > 0)).all(-1)
+    if bad.any():
+        idx = tuple(int(i) for i in np.argwhere(bad)[0])
+        Z = np.broadcast_to(poses[..., 0], bad.shape)[idx]
+        raise ShrmError(f"{_module_name(where, idx)}: {spring_problem(kp[idx], Z)}")
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        forces = np.einsum("...nji,...j->...ni", G, W)
+        defl = forces / kp
+        # C = sum_i G_i K_p,i^-1 G_i^T as one (6 x 6n) @ (6n x 6) product
+        A = np.moveaxis(G * (1.0 / kp)[..., None, :], -3, -2)
+        B = np.moveaxis(G, -3, -2)
+        A = A.reshape(A.shape[:-2] + (-1,))
+        B = B.reshape(B.shape[:-2] + (-1,))
+        C = A @ np.swapaxes(B, -1, -2)
+        C = 0.5 * (C + np.swapaxes(C, -1, -2))
+        _check_finite(where, "compliance C", C, "the springs are too soft or too stiff for double precision; "
+                      "check the material (E, S, EI) and the lengths")
+        try:
+            K = np.linalg.inv(C)
+        except np.linalg.LinAlgError:
+            raise ShrmError(f"{where}: the compliance C is singular: no stiffness matrix; check the material "
+                            "(E, S, EI)") from None
+        K = 0.5 * (K + np.swapaxes(K, -1, -2))
+        dev = np.einsum("...ij,...j->...i", C, W)
+    _check_finite(where, "stiffness K", K, "the compliance C is singular to double precision; check the "
+                  "material (E, S, EI)")
+    if not (np.diagonal(K, axis1=-2, axis2=-1) > 0).all():
+        raise ShrmError(f"{where}: the stiffness K has a diagonal entry <= 0 (not positive definite to double "
+                        "precision: the springs' stiffnesses span too many orders of magnitude); check the "
+                        "material (E, S, EI)")
+    for name, x in (("spring forces", forces), ("spring deflections", defl), ("end deformation C W", dev)):
+        _check_finite(where, name, x, "the load is too large for double precision; check [load]")
     return ArmStatics(G=G, spring_stiffness=kp, forces=forces, deflections=defl, compliance=C,
                       stiffness=K, deformation=dev, cond=cond, engine=eng)

@@ -11,17 +11,27 @@ import numpy as np
 from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
 from ..conventions import TWIST_DEG_DEFAULT, skew
 from ..engine import resolve
-from ..errors import SingularityError
+from ..errors import ShrmError, SingularityError
 from ..modules.ups_ps_rps.jacobian import _module_jacobian
+from ..modules.ups_ps_rps.scale import size_exponents
 from ..numerics.linalg import _solve, jacobian_condition
 from ..tolerances import COND_MAX_DEFAULT
 from .fk import _arm_fk, arm_fk_modules, twist_angles
 
 
-def check_cond(J, cond_max, where, engine, *, arm=False):
+def check_cond(J, cond_max, where, engine, *, arm=False, size=None):
     """cond(J_i) (...,) of module Jacobians J (..., 6, 6), or a SingularityError where one exceeds
     cond_max (1), naming ``where`` and, with ``arm`` (J of shape (..., n, 6, 6)), the first
-    singular module (1-based).  The one singularity test of velocity and statics."""
+    singular module (1-based).  The one singularity test of velocity and statics.
+
+    The columns of J have mixed units (1 and m), so its condition number depends on the unit
+    of length: a module of size (m, (...) or broadcasting) outside [0.25, 2] m is measured in
+    its own units (:mod:`shrm.modules.ups_ps_rps.scale`: the moment columns times 2**-k),
+    which makes the test the same at any scale; the others as they are."""
+    k = None if size is None else size_exponents(size)
+    if k is not None:
+        J = np.array(J, dtype=float, copy=True)
+        J[..., 3:] = np.ldexp(J[..., 3:], -np.broadcast_to(k, J.shape[:-2])[..., None, None])
     cond = jacobian_condition(J, engine=engine)
     bad = ~(cond <= cond_max)
     if np.any(bad):
@@ -82,15 +92,26 @@ def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="mo
     rates = as_array(rates, "rates", "forward_velocity", tail=(3,))
     batch_shape("forward_velocity", poses=poses.shape[:-1], rates=rates.shape[:-1])
     eng = resolve(engine)
-    return _twists(_module_jacobian(L, l, poses, eng), rates, cond_max, where, eng)
+    return _twists(_module_jacobian(L, l, poses, eng), rates, cond_max, where, eng, size=L)
 
 
-def _twists(J, rates, cond_max, where, eng, arm=False):
-    """Module twists (..., 6) and cond (...) from Jacobians J (..., 6, 6) and leg rates (..., dof)."""
-    cond = check_cond(J, cond_max, where, eng, arm=arm)
+def _twists(J, rates, cond_max, where, eng, arm=False, size=None):
+    """Module twists (..., 6) and cond (...) from Jacobians J (..., 6, 6) and leg rates (..., dof)
+    (``size``: the modules' sizes, m, for :func:`check_cond`)."""
+    cond = check_cond(J, cond_max, where, eng, arm=arm, size=size)
     rhs = np.zeros(batch_shape(where, J=J.shape[:-2], rates=rates.shape[:-1]) + J.shape[-1:])
     rhs[..., :rates.shape[-1]] = rates
-    return _solve(J, rhs[..., None], engine=eng)[..., 0], cond
+    with np.errstate(over="ignore", invalid="ignore"):
+        tw = _solve(J, rhs[..., None], engine=eng)[..., 0]
+    _check_twists(where, tw)
+    return tw, cond
+
+
+def _check_twists(where, tw):
+    """A ShrmError unless the twists are finite (leg rates near the double range overflow)."""
+    if not np.isfinite(tw).all():
+        raise ShrmError(f"{where}: the velocities are not finite (they overflow): the leg rates are too large "
+                        "for double precision; check the rates")
 
 
 def lever_arms(frames):
@@ -168,7 +189,7 @@ def arm_velocity(L, l, poses, rates, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), 
     batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
     ang = twist_angles(poses.shape[-2], twist_angle)
     eng = resolve(engine)
-    return _arm_velocity(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), rates, cond_max, eng)
+    return _arm_velocity(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), rates, cond_max, eng, L)
 
 
 def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine=None):
@@ -192,11 +213,14 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
     batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
     eng = resolve(engine)
     return _arm_velocity(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), rates, cond_max,
-                         eng)
+                         eng, arm.sizes)
 
 
-def _arm_velocity(J, frames, rates, cond_max, eng):
-    """ArmVelocity from module Jacobians (..., n, 6, 6), the arm's frames and leg rates."""
-    tw, cond = _twists(J, rates, cond_max, "arm", eng, arm=True)
-    end = np.einsum("...nij,...nj->...i", module_to_end(frames), tw)
+def _arm_velocity(J, frames, rates, cond_max, eng, size):
+    """ArmVelocity from module Jacobians (..., n, 6, 6), the arm's frames, leg rates and the
+    modules' sizes (m)."""
+    tw, cond = _twists(J, rates, cond_max, "arm", eng, arm=True, size=size)
+    with np.errstate(over="ignore", invalid="ignore"):
+        end = np.einsum("...nij,...nj->...i", module_to_end(frames), tw)
+    _check_twists("arm", end)
     return ArmVelocity(module_twists=tw, end_twist=end, cond=cond, engine=eng)

@@ -7,6 +7,8 @@ and stops with an error when the path meets a singularity of the 3x3 leg Jacobia
 branch is then ambiguous).  :func:`follow_leg_path` is that continuation for 2-UPS/PS+RPS
 modules on any straight leg path (the viewer's leg path uses it too).
 """
+from dataclasses import replace
+
 import numpy as np
 
 from ..engine import kernels, resolve
@@ -14,11 +16,13 @@ from ..errors import ShrmError
 from ..modules.ups_ps_rps.ik import leg_jacobian
 from ..modules.ups_ps_rps.polish import newton_polish
 from ..modules.ups_ps_rps.pose import _pose_distance
+from ..modules.ups_ps_rps.scale import scale_poses, scaled, size_exponents, unit_tolerance
 from ..modules.ups_ps_rps.singularity import leg_sigma_min
+from ..numerics.angles import angle_gap
 from ..numerics.continuation import continuation as _continuation
 from ..tolerances import (CONTINUATION_CORRECTOR_ITER, CONTINUATION_MAX_HALVINGS_DEFAULT,
                           CONTINUATION_SING_TOL_DEFAULT, CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT,
-                          RESIDUAL_TOL_DEFAULT)
+                          RESIDUAL_TOL_DEFAULT, SIZE_RATIO_MAX)
 
 #: what the continuation's error asks for when the path from the home pose meets a singularity
 CHOOSE_MODE_ADVICE = "choose the mode with 'mode' or 'pose_hint'"
@@ -50,7 +54,8 @@ def home_pose(L, l, legs, where="module"):
         i = int(np.flatnonzero(rbar <= gap)[0])
         name = where if isinstance(where, str) else list(where)[i]
         raise ShrmError(f"{name}: home pose does not exist: mean leg length {rbar.flat[i]} m <= "
-                        f"|L - l| = {gap.flat[i]} m")
+                        f"|L - l| = {gap.flat[i]} m, so the working mode cannot be followed from it; "
+                        f"{CHOOSE_MODE_ADVICE}")
     Z = np.sqrt(rbar**2 - (L - l) ** 2)
     pose = np.stack([Z, np.zeros_like(Z), np.zeros_like(Z)], -1)
     return pose, np.broadcast_to(rbar[..., None], pose.shape).copy()
@@ -106,7 +111,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
         distance=lambda k, a, b: _pose_distance(a, b, L[k]))
 
 
-def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL_TOL_DEFAULT,
+def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=None,
                  sing_tol=CONTINUATION_SING_TOL_DEFAULT, max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT,
                  where=None, engine=None):
     """Track each module's home pose to ``legs`` along the straight leg-space segment.
@@ -116,7 +121,9 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL
     L, l : array-like, shape (...,)     circumradii (m)
     legs : array-like, shape (..., 3)   leg lengths (m) to reach
     n_steps : int       initial number of equal steps (halved locally when Newton struggles)
-    tol : float         leg residual bound (m) of every step
+    tol : float or None leg residual bound (m) of every step; None: RESIDUAL_TOL_DEFAULT in
+                        the module's own units (as module_fk_all; modules with L outside
+                        [0.25, 2] m are followed as their copies scaled by a power of two)
     sing_tol : float    smallest singular value (lengths over L) below which the path is
                         declared to meet a singularity; a sign change of det J also counts
     max_halvings : int  step halvings allowed in a row
@@ -146,8 +153,17 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL
         where = "module" if shape == () else [f"module {k + 1}" for k in range(m)]
     names = [where] * m if isinstance(where, str) else list(where)
     x0, r0 = home_pose(L, l, legs, where=names)
-    res = follow_leg_path(L, l, x0, r0, legs, n_steps=n_steps, tol=tol, sing_tol=sing_tol,
+    k = size_exponents(L)
+    if k is None:
+        tol_u = RESIDUAL_TOL_DEFAULT if tol is None else tol
+    else:  # in the modules' own units (shrm.modules.ups_ps_rps.scale); the path is the same
+        L, l, legs, x0, r0 = (scaled(L, -k), scaled(l, -k), scaled(legs, -k), scale_poses(x0, -k),
+                              scaled(r0, -k))
+        tol_u = unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)
+    res = follow_leg_path(L, l, x0, r0, legs, n_steps=n_steps, tol=tol_u, sing_tol=sing_tol,
                           max_halvings=max_halvings, where=names, engine=engine)
+    if k is not None:
+        res = replace(res, poses=scale_poses(res.poses, k))
     if shape == ():
         return res.poses[0], {"sigma_min": float(res.sigma_min[0]), "steps": int(res.steps[0])}
     return res.poses.reshape(shape + (3,)), {"sigma_min": res.sigma_min.reshape(shape),
@@ -167,8 +183,17 @@ def choose_mode(modes, L, *, how="continuation", pose=None, index=None, match_to
         if not 0 <= index < len(modes):
             raise ShrmError(f"{where}: mode index {index} out of range (0..{len(modes) - 1} real modes)")
         return index, modes[index]
-    d = _pose_distance(modes, np.asarray(pose, float)[None, :], L)
-    k = int(np.argmin(d))
+    pose = np.asarray(pose, float)
+    if how == "pose_hint" and not abs(pose[0]) <= SIZE_RATIO_MAX * L:
+        raise ShrmError(f"{where}: pose_hint Z = {pose[0]:.6g} m is out of proportion with L = {L:.6g} m "
+                        f"(|Z| must be at most {SIZE_RATIO_MAX:g} L); give a pose near the wanted mode, or "
+                        "choose it with 'mode'")
+    d = _pose_distance(modes, pose[None, :], L)
+    # nearest in the max-distance; ties (equally far in the worst coordinate) go to the nearest
+    # in the sum of the three distances, then to the lower index
+    dz = np.abs(modes[:, 0] - pose[0]) / L
+    total = dz + angle_gap(modes[:, 1] - pose[1]) + angle_gap(modes[:, 2] - pose[2])
+    k = int(np.lexsort((total, d))[0])
     if how == "continuation" and d[k] > match_tol:
         raise ShrmError(f"{where}: continued pose {np.asarray(pose).tolist()} matches no assembly mode "
                         f"(nearest at distance {d[k]:.3g})")

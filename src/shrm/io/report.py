@@ -6,6 +6,7 @@ Angles are in radians in JSON; degrees appear only in the tables.
 import numpy as np
 
 from ..conventions import SPRING_LABELS
+from ..modules.ups_ps_rps.scale import size_exponents
 from ..modules.ups_ps_rps.singularity import leg_sigma_min
 from ..tolerances import DISPLAY_REAL_TOL, NEAR_SINGULAR_SIGMA
 
@@ -91,10 +92,26 @@ def solution_to_json(sol, certified=None):
     }
 
 
-def _fmt_root(z):
-    if abs(z.imag) <= DISPLAY_REAL_TOL * max(1.0, abs(z)):
-        return f"{z.real: .6f}"
-    return f"{z.real: .6f}{z.imag:+.6f}i"
+#: |x| from which the tables print a number as mantissa and exponent (fixed-point digits of
+#: larger numbers only make the columns unreadable)
+FIXED_MAX = 1e9
+
+
+def _num(x, digits, flag=""):
+    """x with ``digits`` decimals, fixed-point below FIXED_MAX and in exponent form from there on;
+    ``flag`` " " or "+" as in format()."""
+    x = float(x)
+    if abs(x) >= FIXED_MAX:
+        return f"{x:{flag}.{digits}e}"
+    return f"{x:{flag}.{digits}f}"
+
+
+def _fmt_root(z, unit=1.0):
+    """A root (m) for the tables: real when |Im z| <= DISPLAY_REAL_TOL max(unit, |z|), ``unit``
+    the module's unit of length (1 m, or 2**k m for a module solved at the scale 2**-k)."""
+    if abs(z.imag) <= DISPLAY_REAL_TOL * max(unit, abs(z)):
+        return _num(z.real, 6, " ")
+    return _num(z.real, 6, " ") + _num(z.imag, 6, "+") + "i"
 
 
 def _table(headers, rows):
@@ -119,7 +136,9 @@ def solution_to_text(sol, certified=None):
     for mc, ms, smin in zip(cfg.modules, sol.modules, sigma):
         out += ["", f"Module {ms.index}: L = {mc.L:g} m, l = {mc.l:g} m, legs = {list(mc.legs)} m",
                 "  24 roots Z (m) of the forward-kinematics polynomial:"]
-        roots = [_fmt_root(z) for z in ms.roots]
+        k = size_exponents(mc.L)
+        unit = 1.0 if k is None else float(np.ldexp(1.0, int(k)))
+        roots = [_fmt_root(z, unit) for z in ms.roots]
         for i in range(0, 24, 4):
             out.append("    " + "  ".join(f"{r:>22}" for r in roots[i:i + 4]))
         rows = []
@@ -127,7 +146,7 @@ def solution_to_text(sol, certified=None):
             mark = "<- working" if j == ms.working_index else ""
             if sv < NEAR_SINGULAR_SIGMA:
                 mark = (mark + " (near-singular)").strip()
-            rows.append((j, f"{p[0]:.6f}", f"{np.rad2deg(p[1]):.4f}", f"{np.rad2deg(p[2]):.4f}", f"{r:.1e}",
+            rows.append((j, _num(p[0], 6), _num(np.rad2deg(p[1]), 4), _num(np.rad2deg(p[2]), 4), f"{r:.1e}",
                          f"{sv:.3g}", mark))
         out.append(f"  {len(ms.modes)} real assembly modes:" if ms.count_certain else
                    f"  {len(ms.modes)} real assembly modes (count uncertain: roots nearly meet at the real axis,"
@@ -142,26 +161,26 @@ def solution_to_text(sol, certified=None):
                        f"{int(certified.precision_bits[k])} bits)")
     p, R = sol.frames.end_position, sol.frames.end_rotation
     out += ["", "Terminal platform (base frame m_10)",
-            f"  o_n = [{p[0]:.6f}, {p[1]:.6f}, {p[2]:.6f}] m",
-            "  R   = " + "\n        ".join("[" + ", ".join(f"{x: .6f}" for x in row) + "]" for row in R)]
+            f"  o_n = [{_num(p[0], 6)}, {_num(p[1], 6)}, {_num(p[2], 6)}] m",
+            "  R   = " + "\n        ".join("[" + ", ".join(_num(x, 6, " ") for x in row) + "]" for row in R)]
     v = vel.end_twist
     out += ["", "Velocity (paper Sec. 3; leg rates from the config)",
-            f"  v_on  = [{v[0]:.6f}, {v[1]:.6f}, {v[2]:.6f}] m/s",
-            f"  omega = [{v[3]:.6f}, {v[4]:.6f}, {v[5]:.6f}] rad/s"]
-    rows = [(ms.index, *[f"{x:.6f}" for x in vel.module_twists[k]], f"{st.cond[k]:.3g}")
+            f"  v_on  = [{_num(v[0], 6)}, {_num(v[1], 6)}, {_num(v[2], 6)}] m/s",
+            f"  omega = [{_num(v[3], 6)}, {_num(v[4], 6)}, {_num(v[5], 6)}] rad/s"]
+    rows = [(ms.index, *[_num(x, 6) for x in vel.module_twists[k]], f"{st.cond[k]:.3g}")
             for k, ms in enumerate(sol.modules)]
     out += ["  module twists (m_i0; m/s, rad/s):"]
     out += ["    " + s for s in _table(("module", "vx", "vy", "vz", "wx", "wy", "wz", "cond J"), rows).splitlines()]
     F = cfg.force + cfg.torque
     out += ["", f"Statics under W = [{', '.join(f'{x:g}' for x in F)}] (N, N m) at o_n; tension positive (cf. Table III)"]
-    rows = [(ms.index, *[f"{x:.4f}" for x in st.forces[k]]) for k, ms in enumerate(sol.modules)]
+    rows = [(ms.index, *[_num(x, 4) for x in st.forces[k]]) for k, ms in enumerate(sol.modules)]
     out += ["    " + s for s in _table(("module", *(f"F {s} (N)" for s in SPRING_LABELS)), rows).splitlines()]
     out += ["", "Spring deflections (cf. Table IV), m"]
     rows = [(ms.index, *[f"{x:.4e}" for x in st.deflections[k]]) for k, ms in enumerate(sol.modules)]
     out += ["    " + s for s in _table(("module", *(f"d {s}" for s in SPRING_LABELS)), rows).splitlines()]
     d = st.deformation
     out += ["", "End deformation C W (cf. Table V)",
-            f"  dp = [{d[0] * 1e3:.6f}, {d[1] * 1e3:.6f}, {d[2] * 1e3:.6f}] mm",
+            f"  dp = [{_num(d[0] * 1e3, 6)}, {_num(d[1] * 1e3, 6)}, {_num(d[2] * 1e3, 6)}] mm",
             f"  dtheta = [{d[3]:.6e}, {d[4]:.6e}, {d[5]:.6e}] rad",
             "", "Stiffness K at o_n, base frame ([translation; rotation]; N/m, N/rad, N m/m, N m/rad)"]
     out += ["  " + " ".join(f"{x: .5e}" for x in row) for row in st.stiffness]

@@ -86,7 +86,16 @@ class ModuleType(abc.ABC):
     @abc.abstractmethod
     def spring_stiffness(self, legs, poses, material):
         """Stiffness (..., 6) (N/m) of the six springs whose deflections the Jacobian's rows
-        measure; ``material`` maps names (E, S, EI, ...) to arrays broadcasting with (...)."""
+        measure; ``material`` maps names (E, S, EI, ...) to arrays broadcasting with (...).
+        Unchecked: inf, 0 or NaN where the model has no finite positive value (the arm's
+        statics rejects those, naming the module)."""
+
+    @property
+    @abc.abstractmethod
+    def size(self):
+        """The module's length scale (m), float or (k,): its pose distances and tolerances refer
+        to it, and a module far from 1 m is solved in its own units
+        (:mod:`shrm.modules.ups_ps_rps.scale`)."""
 
     @abc.abstractmethod
     def pose_distance(self, a, b):

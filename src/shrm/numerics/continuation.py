@@ -103,7 +103,7 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
         Increasing path fractions in [0, 1] that every module hits exactly.
     n_steps : int
         Initial number of equal steps (also the longest step, 1 / n_steps).
-    tol : float
+    tol : float or array-like, shape (m,)
         Leg residual bound (m) of the corrector, floored at CONTINUATION_RESIDUAL_FLOOR.
     sing_tol : float
         sigma_min (pure number) below which a pose counts as singular.
@@ -143,7 +143,7 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
     s, ds = np.zeros(m), np.full(m, 1.0 / n_steps)
     steps, halvings, nxt = np.zeros(m, int), np.zeros(m, int), np.zeros(m, int)
     active, failed = np.ones(m, bool), np.zeros(m, bool)
-    res_bound = max(tol, CONTINUATION_RESIDUAL_FLOOR)
+    res_bound = np.broadcast_to(np.maximum(tol, CONTINUATION_RESIDUAL_FLOOR), (m,))
     while np.any(active):
         k = np.flatnonzero(active)
         sk, g = s[k], stops[nxt[k]]
@@ -156,7 +156,7 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
         step, regular = _predictor_steps(jacobian(k, xk), r_new - (r0[k] + sk[:, None] * dr))
         pred = np.where(regular[:, None], xk + step, xk)
         xn, res = corrector(k, r_new, pred)
-        ok = (res <= res_bound) & (distance(k, xn, xk) < CONTINUATION_MAX_JUMP)
+        ok = (res <= res_bound[k]) & (distance(k, xn, xk) < CONTINUATION_MAX_JUMP)
         smin = np.zeros(len(k))
         if np.any(ok):
             smin[ok], det = regularity(k[ok], xn[ok])

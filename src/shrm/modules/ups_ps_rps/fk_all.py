@@ -23,11 +23,12 @@ from ...tolerances import (COUNT_MARGIN, DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, L
                            LOOSE_REACH_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)
 from .count import count_flags
 from .result import ModuleFKResult
+from .scale import check_proportions, groups, scale_poses, scale_roots, scaled, size_exponents, unit_tolerance
 from .fk_numpy import _module_fk_all_numpy
 from .polynomial import N_ROOTS, _companion_roots_w, polynomial_coefficients
 
 
-def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEFAULT,
+def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
                   loose_imag_tol=LOOSE_IMAG_TOL_DEFAULT, loose_reach=LOOSE_REACH_DEFAULT,
                   dedupe_tol=DEDUPE_TOL_DEFAULT, max_iter=POLISH_MAX_ITER_DEFAULT, engine=None, out=None,
                   certify=False):
@@ -39,8 +40,11 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         Base and platform circumradii (m).
     legs : array-like, shape (..., 3)
         Leg lengths (r1, r2, r3) (m).
-    tol : float
+    tol : float or None
         A mode is reported only when its leg residual max_j |r_j(pose) - r_j| <= tol (m).
+        None (default): ``shrm.tolerances.RESIDUAL_TOL_DEFAULT`` (1e-10 m) for modules with L
+        in [0.25, 2] m, and that bound scaled with the module (by the power of two 2**k near
+        L, :mod:`shrm.modules.ups_ps_rps.scale`) for others: the same modes at any scale.
     imag_tol : float
         Roots with |Im Z| <= imag_tol * max(|Z|, L) are tried as real (near-double roots are
         perturbed off the real axis by rounding); Newton then decides.  One root of each
@@ -90,6 +94,7 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
         radius of each mode, Z/L and rad) and ``precision_bits`` (...,).
     """
     L, l, legs = check_module_input(L, l, legs, where="module_fk_all")
+    check_proportions(L, l, legs, "module_fk_all")
     tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter = _check_options(
         tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
     if certify:
@@ -98,6 +103,38 @@ def module_fk_all(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, imag_tol=IMAG_TOL_DEF
     if out is not None:
         out = _check_out(out, L.shape)
     eng = resolve(engine)
+    options = (imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+    k = size_exponents(L)
+    if k is None:  # every module in the unit band: solved as given
+        return _fk_all_unit(eng, L, l, legs, RESIDUAL_TOL_DEFAULT if tol is None else tol, options, out)
+    # solved in units of 2**k (module docstring of .scale), one call per distinct tolerance
+    shape, n = L.shape, L.size
+    k = k.reshape(n)
+    Lu, lu = scaled(L.reshape(n), -k), scaled(l.reshape(n), -k)
+    legsu = scaled(legs.reshape(n, 3), -k)
+    roots, poses = np.empty((n, N_ROOTS), complex), np.empty((n, N_ROOTS, 3))
+    valid, residual = np.empty((n, N_ROOTS), bool), np.empty((n, N_ROOTS))
+    certain, near = np.empty(n, bool), np.empty((n, N_ROOTS), bool)
+    for t, rows in groups(unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)):
+        r = _fk_all_unit(eng, Lu[rows], lu[rows], legsu[rows], t, options, None)
+        kr = k[rows]
+        roots[rows], poses[rows] = scale_roots(r.roots, kr), scale_poses(r.poses, kr)
+        valid[rows], residual[rows] = r.valid, scaled(r.residual, kr)
+        certain[rows], near[rows] = r.count_certain, r.near_singular
+    arrays = (roots.reshape(shape + (N_ROOTS,)), poses.reshape(shape + (N_ROOTS, 3)),
+              valid.reshape(shape + (N_ROOTS,)), residual.reshape(shape + (N_ROOTS,)))
+    if out is not None:
+        for a, b in zip(out, arrays):
+            a[...] = b
+        arrays = tuple(out)
+    return ModuleFKResult(*arrays, engine=eng, count_certain=certain.reshape(shape),
+                          near_singular=near.reshape(shape + (N_ROOTS,)))
+
+
+def _fk_all_unit(eng, L, l, legs, tol, options, out):
+    """module_fk_all of checked modules, solved as given (tol in m, options the checked
+    keywords after it), by the engine ``eng``."""
+    imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter = options
     kern = kernels(eng)
     if kern is not None:
         res, certain, near = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
@@ -126,7 +163,8 @@ def _check_options(tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_i
     """module_fk_all's keyword options checked (finite, loose_reach may be inf: no reach rule;
     tolerances > 0 or >= 0; max_iter an integer >= 0), or a ShrmError naming the option."""
     w = "module_fk_all"
-    return (check_option(tol, "tol", w, positive=True), check_option(imag_tol, "imag_tol", w, minimum=0.0),
+    return (None if tol is None else check_option(tol, "tol", w, positive=True),
+            check_option(imag_tol, "imag_tol", w, minimum=0.0),
             check_option(loose_imag_tol, "loose_imag_tol", w, minimum=0.0),
             check_option(loose_reach, "loose_reach", w, minimum=0.0, finite=False),
             check_option(dedupe_tol, "dedupe_tol", w, minimum=0.0),
@@ -192,7 +230,7 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose
             *flags)
 
 
-def module_modes(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwargs):
+def module_modes(L, l, legs, tol=None, *, where="module", **kwargs):
     """All real assembly modes of one module, sorted by Z.
 
     Returns (roots (24,) complex, modes (m, 3), residuals (m,)).  Raises
@@ -203,7 +241,7 @@ def module_modes(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwar
     return res.roots, modes, resid
 
 
-def module_modes_result(L, l, legs, tol=RESIDUAL_TOL_DEFAULT, *, where="module", **kwargs):
+def module_modes_result(L, l, legs, tol=None, *, where="module", **kwargs):
     """The :class:`ModuleFKResult` of one module (its flags too), or :class:`NoRealModeError`
     naming ``where`` when it has no real mode."""
     res = module_fk_all(L, l, legs, tol, **kwargs)

@@ -6,6 +6,8 @@ import numpy as np
 
 from ...argcheck import as_array, batch_shape, check_sizes
 from ...conventions import SQRT3, base_points, platform_points, platform_rotation
+from ...errors import ShrmError
+from .scale import check_proportions, row_text, scale_poses, scaled, size_exponents
 
 
 def _check_sizes(L, l):
@@ -98,13 +100,30 @@ def module_ik(L, l, poses):
     Raises
     ------
     ShrmError
-        L or l not positive and finite, poses not of shape (..., 3), or batch shapes that do
-        not broadcast.
+        L or l not positive and finite, l out of proportion with L
+        (``shrm.tolerances.SIZE_RATIO_MAX``), poses not of shape (..., 3), batch shapes that
+        do not broadcast, or legs that overflow.  Modules with L outside [0.25, 2] m are
+        computed in their own units (:mod:`.scale`), so that squares never overflow.
     """
     L, l = check_sizes(L, l, "module_ik")
     poses = as_array(poses, "poses", "module_ik", tail=(3,), finite=False)
-    batch_shape("module_ik", L=L.shape, l=l.shape, poses=poses.shape[:-1])
-    return leg_lengths(L, l, poses)
+    shape = batch_shape("module_ik", L=L.shape, l=l.shape, poses=poses.shape[:-1])
+    L, l = np.broadcast_to(L, shape), np.broadcast_to(l, shape)
+    check_proportions(L, l, np.stack([L, L, L], -1), "module_ik")
+    k = size_exponents(L)
+    with np.errstate(over="ignore", invalid="ignore"):
+        if k is None:
+            legs = leg_lengths(L, l, poses)
+        else:  # in the module's own units (:mod:`.scale`): squares of lengths of 1e200 m overflow
+            legs = scaled(leg_lengths(scaled(L, -k), scaled(l, -k),
+                                      scale_poses(np.broadcast_to(poses, shape + (3,)), -k)), k)
+    bad = ~np.isfinite(legs).all(-1) & np.isfinite(poses).all(-1)
+    if bad.any():
+        i = int(np.flatnonzero(bad.ravel())[0])
+        Z = np.broadcast_to(poses, shape + (3,)).reshape(-1, 3)[i, 0]
+        raise ShrmError(f"module_ik{row_text(shape, i)}: the leg lengths overflow: Z = {Z:.6g} m is out of "
+                        f"proportion with L = {L.ravel()[i]:.6g} m")
+    return legs
 
 
 def leg_jacobian(L, l, poses):

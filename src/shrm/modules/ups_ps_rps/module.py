@@ -12,7 +12,7 @@ from .fk_all import module_fk_all
 from .ik import module_ik
 from .jacobian import module_jacobian
 from .pose import _pose_distance
-from .springs import spring_stiffness
+from .springs import _spring_stiffness
 from .track import module_fk_track
 from .transform import module_transforms
 
@@ -71,7 +71,13 @@ class UpsPsRps(ModuleType):
         return module_jacobian(self.L, self.l, poses, engine=engine)
 
     def spring_stiffness(self, legs, poses, material):
-        return spring_stiffness(legs, poses, material["E"], material["S"], material["EI"])
+        # unchecked (inf where Z = 0): the arm's statics names the module (shrm.arm.statics)
+        return _spring_stiffness(np.asarray(legs, dtype=float), np.asarray(poses, dtype=float),
+                                 *(np.asarray(material[k], dtype=float) for k in ("E", "S", "EI")))
+
+    @property
+    def size(self):
+        return self.L
 
     def pose_distance(self, a, b):
         return _pose_distance(np.asarray(a, float), np.asarray(b, float), self.L)
