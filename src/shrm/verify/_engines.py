@@ -5,6 +5,7 @@ calls one of these first.  A missing engine raises
 :class:`~shrm.errors.MissingExtraError` naming the ``verify`` extra; there is no fallback.
 """
 from ..errors import MissingExtraError, ShrmError
+from ._quiet import mute_exit_banner
 
 
 def import_mujoco():
@@ -21,7 +22,8 @@ def import_opensees():
 
     OpenSeesPy's Linux wheel links the system BLAS; when the package is installed but that
     library is missing it raises RuntimeError at import, reported here as a ShrmError that
-    names the system package.
+    names the system package.  Importing it registers :func:`~._quiet.mute_exit_banner`
+    (OpenSeesPy prints "Process 0 Terminating" on descriptor 2 at interpreter exit).
     """
     try:
         import openseespy.opensees as ops
@@ -30,6 +32,7 @@ def import_opensees():
     except RuntimeError as e:
         raise ShrmError(f"openseespy is installed but cannot load ({e}); it needs the system "
                         "BLAS library (Debian/Ubuntu: apt-get install libblas3)") from None
+    mute_exit_banner()
     return ops
 
 

@@ -22,10 +22,6 @@ shrm's FK solver is not used; only the geometry and, in the tests, its closed-fo
 Units: SI and radians (:mod:`shrm.conventions`).
 """
 import contextlib
-import io
-import os
-import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from fractions import Fraction
@@ -36,6 +32,7 @@ from ..conventions import SQRT3
 from ..numerics.angles import angle_gap
 from ..tolerances import BERTINI_IMAG_TOL
 from ._engines import import_bertini
+from ._quiet import engine_output
 
 #: Bertini's endgame codes of the paths that diverged (solutions at infinity), not failures
 DIVERGED = ("GoingToInfinity", "SecurityMaxNormReached")
@@ -115,25 +112,12 @@ def _quiet(bertini, log):
     """Run Bertini without its records directory and with stdout/stderr (the Python objects
     and file descriptors 1 and 2) captured; the captured text is appended to ``log`` (list)."""
     was = bertini.recording()
-    py_out, py_err = io.StringIO(), io.StringIO()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = (os.dup(1), os.dup(2))
-    with tempfile.TemporaryFile() as tmp:
-        os.dup2(tmp.fileno(), 1)
-        os.dup2(tmp.fileno(), 2)
+    with engine_output(log):
         bertini.recording(False)
         try:
-            with contextlib.redirect_stdout(py_out), contextlib.redirect_stderr(py_err):
-                yield
+            yield
         finally:
             bertini.recording(was)
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            for fd in saved:
-                os.close(fd)
-            tmp.seek(0)
-            log.append(tmp.read().decode(errors="replace") + py_out.getvalue() + py_err.getvalue())
 
 
 def _leg_system(bertini, L, l, legs):
