@@ -15,8 +15,15 @@ Method
        platform's twist from ``mj_jacBody`` (v at o_n and omega, m_10) and each module's
        twist relative to its base from ``mj_jac`` (v at o_i, in m_i0), and compare with shrm.
 
+MuJoCo's warnings go to a hook of ours (not to stderr, nor to ``MUJOCO_LOG.TXT`` in the
+working directory) and whatever it prints is captured (:mod:`._quiet`); both become the
+check's ``notes``, or part of the error message when the check fails.  A model MuJoCo
+cannot compile, and its fatal errors, are ShrmErrors.
+
 Frames, units and twist ordering: :mod:`shrm.conventions`.
 """
+import contextlib
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +31,7 @@ import numpy as np
 from ..errors import ShrmError
 from ..tolerances import CLOSURE_TOL_DEFAULT, PERTURBATION_DEFAULT, SETTLE_MAX_ITER_DEFAULT
 from ._engines import import_mujoco
+from ._quiet import engine_output, notes_of, with_notes
 from .mjcf import solution_mjcf
 
 #: defaults of the settle (keyword arguments everywhere below): shrm.tolerances
@@ -47,6 +55,7 @@ class MujocoCheck:
     module_twist_error_rel : float   the same, max over modules, for module twists (m_i0, o_i)
     velocity_residual : float  max |efc_J qvel - b| (m/s)
     nq, nv, n_constraints : int   sizes of the MuJoCo model (qpos, dofs, equality rows)
+    notes : tuple of str       MuJoCo's warnings and output during the check, "MuJoCo: ..."
     """
 
     position_error: np.ndarray
@@ -66,6 +75,7 @@ class MujocoCheck:
     nq: int
     nv: int
     n_constraints: int
+    notes: tuple = ()
 
     def to_json(self):
         """Plain-Python dict (the ``mujoco`` section of ``shrm verify --json``)."""
@@ -87,6 +97,7 @@ class MujocoCheck:
             "end_twist_mujoco": self.end_twist_mujoco.tolist(),
             "end_twist_shrm": self.end_twist_shrm.tolist(),
             "nq": self.nq, "nv": self.nv, "n_constraints": self.n_constraints,
+            "notes": list(self.notes),
         }
 
 
@@ -125,10 +136,15 @@ def settle(m, d, qpos, *, tol=CLOSURE_TOL_DEFAULT, max_iter=MAX_ITER_DEFAULT):
     r, J, _ = _equality_rows(mujoco, m, d)
     r0 = float(np.max(np.abs(r)))
     it = 0
-    while np.max(np.abs(r)) > tol:
+    while not np.max(np.abs(r)) <= tol:
+        if not np.all(np.isfinite(r)):
+            raise ShrmError(f"MuJoCo settle: the closure residual is not finite after {it} Gauss-Newton "
+                            "steps; the model overflows (check the modules' L, l and legs)")
         if it >= max_iter:
             raise ShrmError(f"MuJoCo settle: closure residual {np.max(np.abs(r)):.3g} m after "
-                            f"{max_iter} Gauss-Newton steps (tol {tol:.3g} m)")
+                            f"{max_iter} Gauss-Newton steps (tol {tol:.3g} m): the arm is near a singular "
+                            "pose, or too large for this absolute tolerance; verify it with --engine opensees "
+                            "or bertini")
         dq = -np.linalg.lstsq(J, r, rcond=None)[0]
         q = np.array(d.qpos)
         mujoco.mj_integratePos(m, q, dq, 1.0)
@@ -162,6 +178,62 @@ def _point_jacobian(mujoco, m, d, body, point):
     return np.vstack([jp, jr])
 
 
+#: said once after MuJoCo's inertia warnings: why they do not touch this check
+INERTIA_NOTE = ("MuJoCo: (the inertia warning concerns MuJoCo's mass matrix: the bodies' masses follow the "
+                "module sizes, and modules of very different sizes make it ill-conditioned; the settle and "
+                "the twists use the constraint rows only, no masses)")
+
+
+def _warning_text(msg):
+    """MuJoCo's warning text without its trailing simulation time (always 0 here)."""
+    return re.sub(r"\s*Time = [-+0-9.e]+\.?\s*$", "", str(msg))
+
+
+def _notes(log):
+    notes = notes_of(log, "MuJoCo")
+    if any("Inertia matrix" in t for t in notes):
+        notes += (INERTIA_NOTE,)
+    return notes
+
+
+@contextlib.contextmanager
+def _quiet_mujoco(mujoco, log):
+    """MuJoCo's warnings (through its user warning hook: neither printed nor written to
+    MUJOCO_LOG.TXT) and whatever it prints go to ``log``; its fatal errors and failed linear
+    algebra on its rows become ShrmErrors, and an error raised inside gets the notes."""
+    prev = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda msg: log.append(f"WARNING: {_warning_text(msg)}\n"))
+    try:
+        with engine_output(log):
+            yield
+    except mujoco.FatalError as e:
+        raise ShrmError(with_notes(f"MuJoCo: {' '.join(str(e).split())}", notes_of(log, "MuJoCo"))) from None
+    except np.linalg.LinAlgError as e:
+        raise ShrmError(with_notes(f"MuJoCo: the constraint rows cannot be solved ({e}); the arm is at or "
+                                   "near a singular configuration", notes_of(log, "MuJoCo"))) from None
+    except ShrmError as e:
+        if not notes_of(log, "MuJoCo"):
+            raise
+        raise ShrmError(with_notes(str(e), notes_of(log, "MuJoCo"))) from None
+    finally:
+        mujoco.set_mju_user_warning(prev)
+
+
+def load_model(mujoco, model):
+    """Compile an :class:`~.mjcf.ArmMjcf` (MjModel); a model MuJoCo rejects is a ShrmError
+    naming the body and its module."""
+    try:
+        return mujoco.MjModel.from_xml_string(model.xml)
+    except ValueError as e:
+        lines = [t.strip() for t in str(e).splitlines() if t.strip()]
+        what = lines[0].removeprefix("Error:").strip() if lines else "unknown error"
+        body = re.search(r"Element name '(m(\d+)_\w+)'", str(e))
+        where = f" (body {body.group(1)})" if body else ""
+        module = f"L, l and legs of module {body.group(2)}" if body else "the modules' L, l and legs"
+        raise ShrmError(f"MuJoCo cannot compile the arm's model: {what}{where}; its masses and inertias follow "
+                        f"the module sizes: check {module}, or verify with --engine opensees or bertini") from None
+
+
 def check_mujoco(sol, *, perturbation=PERTURBATION_DEFAULT, seed=0, tol=CLOSURE_TOL_DEFAULT,
                  max_iter=MAX_ITER_DEFAULT, progress=None):
     """Settle the arm's MuJoCo model from shrm's working pose and compare poses and twists.
@@ -176,25 +248,55 @@ def check_mujoco(sol, *, perturbation=PERTURBATION_DEFAULT, seed=0, tol=CLOSURE_
 
     Returns
     -------
-    MujocoCheck
+    MujocoCheck   (``notes``: MuJoCo's warnings and output, if any)
+
+    Raises
+    ------
+    ShrmError     the model does not compile or settle, or MuJoCo fails; the message ends
+                  with MuJoCo's warnings when it gave any
     """
     mujoco = import_mujoco()
     model = solution_mjcf(sol)
-    m = mujoco.MjModel.from_xml_string(model.xml)
+    log = []
+    with _quiet_mujoco(mujoco, log):
+        m, d, r0, r1, it = _settled(mujoco, model, sol, perturbation, seed, tol, max_iter)
+    if progress is not None:
+        progress(1, 2)
+    with _quiet_mujoco(mujoco, log):
+        pos_err, rot_err, end_mj, mod_err, vres = _compare(mujoco, m, d, model, sol)
+    if progress is not None:
+        progress(2, 2)
+    end_shrm = np.asarray(sol.velocity.end_twist)
+    return MujocoCheck(
+        position_error=pos_err, rotation_error=rot_err,
+        pose_error_max=float(max(pos_err.max(), rot_err.max())),
+        end_position_error=float(pos_err[-1]), end_rotation_error=float(rot_err[-1]),
+        initial_residual=r0, closure_residual=r1, iterations=it, perturbation=float(perturbation),
+        end_twist_mujoco=end_mj, end_twist_shrm=end_shrm, twist_error_rel=rel_error(end_mj, end_shrm),
+        module_twist_error_rel=float(mod_err), velocity_residual=vres, nq=int(m.nq), nv=int(m.nv),
+        n_constraints=int(d.nefc), notes=_notes(log))
+
+
+def _settled(mujoco, model, sol, perturbation, seed, tol, max_iter):
+    """Steps 1-3: (MjModel, MjData at the settled pose, initial residual, final residual, steps)."""
+    m = load_model(mujoco, model)
     if mujoco.mj_isSparse(m):
         raise ShrmError("MuJoCo model uses a sparse constraint Jacobian; the MJCF asks for dense")
     d = mujoco.MjData(m)
     names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
     if names != [nm for nm, _ in model.joints]:
         raise ShrmError("MJCF joint order differs from MuJoCo's qpos order")
-    n = sol.poses.shape[0]
     rng = np.random.default_rng(seed)
     q = np.array(m.key_qpos[0])
     mujoco.mj_integratePos(m, q, rng.uniform(-perturbation, perturbation, m.nv), 1.0)
     r0, r1, it = settle(m, d, q, tol=tol, max_iter=max_iter)
-    if progress is not None:
-        progress(1, 2)
+    return m, d, r0, r1, it
 
+
+def _compare(mujoco, m, d, model, sol):
+    """Steps 4-5: position and rotation errors (n,), MuJoCo's end twist (6,), the largest
+    relative module twist error and the velocity residual."""
+    n = sol.poses.shape[0]
     P = sol.frames.platform2world
     pos_err, rot_err = np.zeros(n), np.zeros(n)
     plat = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"m{k + 1}_platform") for k in range(n)]
@@ -207,7 +309,6 @@ def check_mujoco(sol, *, perturbation=PERTURBATION_DEFAULT, seed=0, tol=CLOSURE_
     qvel, vres = joint_rates(mujoco, m, d, dict(zip(model.leg_joints, rates.reshape(-1))))
     Jend = _point_jacobian(mujoco, m, d, plat[-1], d.xpos[plat[-1]])
     end_mj = Jend @ qvel
-    end_shrm = np.asarray(sol.velocity.end_twist)
     mod_err = 0.0
     for k in range(n):
         o = d.xpos[plat[k]]
@@ -216,13 +317,4 @@ def check_mujoco(sol, *, perturbation=PERTURBATION_DEFAULT, seed=0, tol=CLOSURE_
         tw = Jrel @ qvel
         tw = np.concatenate([R0.T @ tw[:3], R0.T @ tw[3:]])
         mod_err = max(mod_err, rel_error(tw, sol.velocity.module_twists[k]))
-    if progress is not None:
-        progress(2, 2)
-    return MujocoCheck(
-        position_error=pos_err, rotation_error=rot_err,
-        pose_error_max=float(max(pos_err.max(), rot_err.max())),
-        end_position_error=float(pos_err[-1]), end_rotation_error=float(rot_err[-1]),
-        initial_residual=r0, closure_residual=r1, iterations=it, perturbation=float(perturbation),
-        end_twist_mujoco=end_mj, end_twist_shrm=end_shrm, twist_error_rel=rel_error(end_mj, end_shrm),
-        module_twist_error_rel=float(mod_err), velocity_residual=vres, nq=int(m.nq), nv=int(m.nv),
-        n_constraints=int(d.nefc))
+    return pos_err, rot_err, end_mj, mod_err, vres
