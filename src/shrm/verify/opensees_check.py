@@ -31,8 +31,12 @@ deformation and every leg's axial force (tension positive) and the constraint fo
 (the PS leg's shear force at its tip along X_i and Y_i, the RPS leg's along X_i), each
 the force the platform exerts on the leg, with the signs of :mod:`shrm.conventions`.
 
-OpenSeesPy keeps one global model; every call here starts and ends with ``wipe()``.
+OpenSeesPy keeps one global model; every call here starts and ends with ``wipe()``.  What
+OpenSees prints is captured (:mod:`._quiet`): it becomes the check's ``notes``, or the end of
+the error message when a load case fails.
 """
+import contextlib
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +44,7 @@ import numpy as np
 from ..errors import ShrmError
 from ..tolerances import OPENSEES_MAX_ITER, OPENSEES_TOL
 from ._engines import import_opensees
+from ._quiet import engine_output, notes_of, with_notes
 from .geometry import independent_arm_geometry
 
 
@@ -58,6 +63,7 @@ class OpenseesCheck:
     leg_force_error_rel : float               max |dF| / max |F| over all active legs
     constraint_force_error_rel : float        the same for the constraint forces
     n_nodes, n_elements : int
+    notes : tuple of str                      what OpenSees printed during the check, "OpenSees: ..."
     """
 
     stiffness_fe: np.ndarray
@@ -75,6 +81,7 @@ class OpenseesCheck:
     constraint_force_error_rel: float
     n_nodes: int
     n_elements: int
+    notes: tuple = ()
 
     def to_json(self):
         """Plain-Python dict (the ``opensees`` section of ``shrm verify --json``)."""
@@ -91,6 +98,7 @@ class OpenseesCheck:
             "stiffness_fe": self.stiffness_fe.tolist(),
             "n_nodes": self.n_nodes,
             "n_elements": self.n_elements,
+            "notes": list(self.notes),
         }
 
 
@@ -215,7 +223,7 @@ def _solve(ops, node, wrench, nonlinear=False, tol=OPENSEES_TOL, max_iter=OPENSE
     ops.integrator("LoadControl", 1.0)
     ops.analysis("Static")
     if ops.analyze(1) != 0:
-        raise ShrmError("OpenSees: static analysis failed (singular frame model?)")
+        raise ShrmError("OpenSees: static analysis failed (singular frame model?); " + MATERIAL_ADVICE)
     u = np.array(ops.nodeDisp(node), float)
     return u
 
@@ -236,52 +244,111 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
                            (geometric stiffness of the legs under load, solved by Newton): a
                            by-design difference, for :mod:`docs/verification.md`
     progress : callable(done, total) or None   called after each of the 7 load cases
-    quiet : bool   send OpenSees' own messages to a null log (the log is process-wide in
-                   OpenSeesPy; its "Process 0 Terminating" at interpreter exit still shows)
+    quiet : bool   capture what OpenSees prints (descriptors 1 and 2, :mod:`._quiet`) into the
+                   check's ``notes``, or into the error message when the analysis fails;
+                   False lets it through.  Either way its "Process 0 Terminating" at
+                   interpreter exit is muted (:func:`~._quiet.mute_exit_banner`).
 
     Returns
     -------
     OpenseesCheck
+
+    Raises
+    ------
+    ShrmError   a load case fails, or a result of the frame model is not finite
     """
     if transformation not in ("Linear", "PDelta"):
         raise ShrmError(f"opensees: transformation must be 'Linear' or 'PDelta', got {transformation!r}")
     ops = import_opensees()
-    nonlinear = transformation != "Linear"
-    cfg = sol.config
+    cfg, st = sol.config, sol.statics
+    _require_finite(("shrm's stiffness K", st.stiffness), ("shrm's compliance C", st.compliance),
+                    ("shrm's deformation C W", st.deformation), ("shrm's spring forces", st.forces))
     geom = independent_arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(cfg.twist_deg))
+    log = []
     try:
-        if quiet:
-            ops.logFile("/dev/null", "-noEcho")
-        fe = build_model(ops, geom, [mc.material for mc in cfg.modules], transformation)
-        C = np.zeros((6, 6))
-        for c in range(6):
-            C[:, c] = _solve(ops, fe.end_node, np.eye(6)[c], nonlinear)
-            _clear(ops)
-            if progress is not None:
-                progress(c + 1, 7)
-        W = np.array(cfg.wrench, float)
-        dev = _solve(ops, fe.end_node, W, nonlinear)
-        legs = np.array([[ops.basicForce(int(e))[0] for e in row] for row in fe.legs])
-        cons = np.zeros((geom.n, 3))
-        for k in range(geom.n):
-            f_ps = np.array(ops.eleResponse(int(fe.ps[k]), "globalForce")[6:9])
-            f_rps = np.array(ops.eleResponse(int(fe.legs[k, 1]), "globalForce")[6:9])
-            cons[k] = [fe.X[k] @ f_ps, fe.Y[k] @ f_ps, fe.X[k] @ f_rps]
-        if progress is not None:
-            progress(7, 7)
-    finally:
-        ops.wipe()
+        fe, C, dev, legs, cons = _run_cases(ops, geom, cfg, transformation, progress, log, quiet)
+    except ShrmError as e:
+        raise ShrmError(with_notes(str(e), notes_of(log, "OpenSees"))) from None
+    notes = notes_of(log, "OpenSees")
+    if any(FAILED.search(t) for t in notes):
+        raise ShrmError(with_notes("OpenSees: its solver failed on the frame model (singular?); " + MATERIAL_ADVICE,
+                                   notes))
+    _require_finite(("the frame model's compliance at o_n", C), ("the frame model's deformation", dev),
+                    ("the frame model's leg forces", legs), ("the frame model's constraint forces", cons))
     C = 0.5 * (C + C.T)
-    K = np.linalg.inv(C)
+    try:
+        K = np.linalg.inv(C)
+    except np.linalg.LinAlgError:
+        raise ShrmError("OpenSees: the frame model's compliance at o_n is singular; "
+                        + MATERIAL_ADVICE) from None
+    _require_finite(("the frame model's stiffness at o_n", K))
     K = 0.5 * (K + K.T)
-    st = sol.statics
+    with np.errstate(all="ignore"):
+        errors = dict(stiffness_error_rel=_fro_rel(K, st.stiffness), compliance_error_rel=_fro_rel(C, st.compliance),
+                      deformation_error_rel=_norm_rel(dev, st.deformation),
+                      leg_force_error_rel=_max_rel(legs, st.forces[:, :3]),
+                      constraint_force_error_rel=_max_rel(cons, st.forces[:, 3:]))
     return OpenseesCheck(
         stiffness_fe=K, stiffness_shrm=np.array(st.stiffness), compliance_fe=C,
-        compliance_shrm=np.array(st.compliance),
-        stiffness_error_rel=_fro_rel(K, st.stiffness), compliance_error_rel=_fro_rel(C, st.compliance),
-        deformation_fe=dev, deformation_shrm=np.array(st.deformation),
-        deformation_error_rel=_norm_rel(dev, st.deformation),
-        leg_forces_fe=legs, constraint_forces_fe=cons,
-        leg_force_error_rel=_max_rel(legs, st.forces[:, :3]),
-        constraint_force_error_rel=_max_rel(cons, st.forces[:, 3:]),
-        n_nodes=fe.n_nodes, n_elements=fe.n_elements)
+        compliance_shrm=np.array(st.compliance), deformation_fe=dev, deformation_shrm=np.array(st.deformation),
+        leg_forces_fe=legs, constraint_forces_fe=cons, n_nodes=fe.n_nodes, n_elements=fe.n_elements,
+        notes=notes, **errors)
+
+
+#: a line of OpenSees' output that says its results are not to be trusted (it can print "matrix
+#: singular" and still report a successful analysis)
+FAILED = re.compile(r"singular|fail", re.IGNORECASE)
+#: what a non-finite or singular frame model asks for
+MATERIAL_ADVICE = "check [material] E, S and EI (and [load]) of the config"
+
+
+def _require_finite(*named):
+    """ShrmError naming the first of the (name, array) pairs that is not finite."""
+    for name, value in named:
+        a = np.asarray(value, float)
+        if not np.all(np.isfinite(a)):
+            k = int(np.sum(~np.isfinite(a)))
+            raise ShrmError(f"OpenSees check: {name} is not finite ({k} of {a.size} entries inf or nan); "
+                            + MATERIAL_ADVICE)
+
+
+def _run_cases(ops, geom, cfg, transformation, progress, log, quiet):
+    """Build the model and run the seven load cases (six unit wrenches, then the config's),
+    each inside the capture of OpenSees' output (when ``quiet``), progress outside it.
+    Returns (model, C (6, 6), deformation (6,), leg forces (n, 3), constraint forces (n, 3))."""
+    def capture():
+        return engine_output(log) if quiet else contextlib.nullcontext()
+
+    nonlinear = transformation != "Linear"
+    C = np.zeros((6, 6))
+    try:
+        with capture():
+            fe = build_model(ops, geom, [mc.material for mc in cfg.modules], transformation)
+        for c in range(6):
+            with capture():
+                C[:, c] = _solve(ops, fe.end_node, np.eye(6)[c], nonlinear)
+                _clear(ops)
+            if progress is not None:
+                progress(c + 1, 7)
+        with capture():
+            dev = _solve(ops, fe.end_node, np.array(cfg.wrench, float), nonlinear)
+            legs, cons = _member_forces(ops, fe, geom.n)
+        if progress is not None:
+            progress(7, 7)
+    except getattr(ops, "OpenSeesError", ShrmError) as e:
+        raise ShrmError(f"OpenSees: {' '.join(str(e).split())}; " + MATERIAL_ADVICE) from None
+    finally:
+        with capture():
+            ops.wipe()
+    return fe, C, dev, legs, cons
+
+
+def _member_forces(ops, fe, n):
+    """Axial forces of the active legs (n, 3) and the constraint forces (n, 3) of the solved case."""
+    legs = np.array([[ops.basicForce(int(e))[0] for e in row] for row in fe.legs])
+    cons = np.zeros((n, 3))
+    for k in range(n):
+        f_ps = np.array(ops.eleResponse(int(fe.ps[k]), "globalForce")[6:9])
+        f_rps = np.array(ops.eleResponse(int(fe.legs[k, 1]), "globalForce")[6:9])
+        cons[k] = [fe.X[k] @ f_ps, fe.Y[k] @ f_ps, fe.X[k] @ f_rps]
+    return legs, cons
