@@ -5,6 +5,8 @@ JSON keys are a public interface: later versions add keys, never rename them.
 import math
 from dataclasses import dataclass
 
+from ._quiet import notes_of
+
 #: default bounds (m or rad; relative errors are dimensionless): shrm.tolerances
 from ..tolerances import (DEFORMATION_TOL_DEFAULT, FORCE_TOL_DEFAULT, POSE_TOL_DEFAULT,  # noqa: F401
                           STIFFNESS_TOL_DEFAULT, TWIST_TOL_DEFAULT)
@@ -82,6 +84,17 @@ class VerifyReport:
         return out
 
     @property
+    def notes(self):
+        """What the engines said during the checks (warnings, messages), "<engine>: ..." each,
+        MuJoCo's and OpenSees' then Bertini's; empty when they said nothing."""
+        out = []
+        for res in (self.mujoco, self.opensees):
+            out += list(getattr(res, "notes", ()) or ())
+        if self.bertini is not None and self.bertini.log:
+            out += list(notes_of([self.bertini.log], "Bertini"))
+        return tuple(out)
+
+    @property
     def ok(self):
         """True when every discrepancy is within its bound."""
         return all(c[4] for c in self.checks())
@@ -98,6 +111,7 @@ class VerifyReport:
             "checks": [{"engine": e, "name": a, "value": v if math.isfinite(v) else None, "bound": b, "ok": ok}
                        for e, a, v, b, ok, _ in self.checks()],
             "ok": self.ok,
+            "notes": list(self.notes),
         }
 
     def to_text(self):
@@ -123,6 +137,8 @@ class VerifyReport:
                 lines.append(f"    {name:10} " + " ".join(f"{1e3 * x:11.6f}" for x in dev))
         if self.bertini is not None:
             lines += [""] + _bertini_lines(self.bertini)
+        if self.notes:
+            lines += ["", "  notes (what the engines said):"] + [f"    {t}" for t in self.notes]
         lines += ["", "result: " + ("ok, every discrepancy within its bound" if self.ok
                                     else "FAILED, a discrepancy exceeds its bound")]
         return "\n".join(lines)
