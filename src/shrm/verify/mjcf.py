@@ -25,6 +25,8 @@ every slide m{i}_p{j} at r_ij (polycoef; the slides have qpos0 = 0).  Per module
 (6 + 2 + 4) and 12 equality rows (9 + 3): the closed arm is rigid.  Gravity and contacts
 are off; the geoms only give the bodies mass and a picture.
 """
+import os
+import tempfile
 from dataclasses import dataclass
 from xml.sax.saxutils import quoteattr
 
@@ -54,9 +56,20 @@ class ArmMjcf:
     leg_joints: tuple
 
     def write(self, path):
-        """Write the XML to ``path``."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self.xml)
+        """Write the XML to ``path``, whole or not at all: to a temporary file in the same
+        directory, renamed to ``path`` when complete (deleted on error; OSError propagates)."""
+        real = os.path.realpath(path)
+        fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(real)}.", dir=os.path.dirname(real))
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(self.xml)
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(tmp, 0o666 & ~mask)
+            os.replace(tmp, real)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
 
 
 def _f(x):
