@@ -196,6 +196,10 @@ PLOT_SPAN_FLOOR = 1e-9
 #: same unit as the bars.  Added to the top of a bar chart's range so that an all-zero chart
 #: still has a non-empty range.
 PLOT_RANGE_FLOOR = 1e-300
+#: m, N or m/N (whatever a picture draws).  The largest magnitude a picture draws: matplotlib's
+#: 3-D projection squares coordinates (axis limits of about 1e154 and more come out infinite),
+#: and no arm, load or deflection is anywhere near this size.
+PLOT_VALUE_MAX = 1e100
 
 
 # --------------------------------------------------------------------------- certified modes (certify=True)

@@ -7,6 +7,7 @@ import numpy as np
 
 from ..errors import ShrmError
 from ..tolerances import PLOT_SPAN_FLOOR
+from ._checks import GEOMETRY_ADVICE, STATICS_ADVICE, require_drawable, require_finite
 from ._deps import new_figure
 from .ellipsoid import deflection_ellipsoid, nice_scale
 from ..arm.geometry import arm_geometry
@@ -107,7 +108,9 @@ def plot_arm(sol, *, frames=False, ellipsoid=False, figsize=(7.0, 7.5), elev=18.
 
     cfg = sol.config
     g = arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(cfg.twist_deg))
+    require_drawable("the arm's joint positions", g.points, GEOMETRY_ADVICE, "m")
     if ellipsoid:
+        _check_statics(sol)
         fig = new_figure(figsize=(figsize[0] + 4.5, figsize[1]))
         gs = fig.add_gridspec(2, 2, width_ratios=(figsize[0], 4.5), height_ratios=(2.0, 1.0))
         ax = fig.add_subplot(gs[:, 0], projection="3d")
@@ -138,6 +141,15 @@ def plot_arm(sol, *, frames=False, ellipsoid=False, figsize=(7.0, 7.5), elev=18.
     return fig
 
 
+def _check_statics(sol):
+    """The statics the ellipsoid panel is made of: finite, and the drawn ones drawable."""
+    st = sol.statics
+    require_finite("the spring stiffness", st.spring_stiffness, STATICS_ADVICE)
+    require_finite("the stiffness K", st.stiffness, STATICS_ADVICE)
+    require_finite("the compliance C", st.compliance, STATICS_ADVICE)
+    require_drawable("the deformation C W", st.deformation, STATICS_ADVICE)
+
+
 def _draw_ellipsoid(ax, zoom, sol, o_n, pts, elev, azim):
     """Magnified ellipsoid, deformation and load direction at o_n on the arm axes ``ax``, and
     the same at true size around o_n on ``zoom``.  Returns (points for limits, legend handles)."""
@@ -149,10 +161,12 @@ def _draw_ellipsoid(ax, zoom, sol, o_n, pts, elev, azim):
     Fn = float(np.linalg.norm(F))
     F_used = Fn if Fn > 0 else 1.0
     ell = deflection_ellipsoid(sol.statics.compliance, F_used)
+    require_drawable("the compliance ellipsoid (semi-axes |F| eig C_tt)", ell.semi_axes, STATICS_ADVICE, "m")
     a_max = float(ell.semi_axes.max())
     scale = nice_scale(a_max, 0.12 * extent)
     dp = sol.statics.deformation[:3]
     x, y, z = ell.surface(o_n, scale)
+    require_drawable(f"the compliance ellipsoid magnified x{scale:g}", np.stack([x, y, z]), STATICS_ADVICE, "m")
     ax.plot_wireframe(x, y, z, color=ELLIPSOID_COLOR, lw=0.5, alpha=0.7)
     e = o_n + scale * dp
     ax.plot([o_n[0], e[0]], [o_n[1], e[1]], [o_n[2], e[2]], color=END_COLOR, lw=2.4)
@@ -218,6 +232,7 @@ def plot_modes(sol, module, *, cols=4, cell=(3.0, 3.4), frames=False, elev=18.0,
     cols = max(1, min(cols, m))
     rows = -(-m // cols)
     g = module_geometry(np.full(m, mc.L), np.full(m, mc.l), modes)
+    require_drawable(f"the joint positions of module {module}'s modes", g.points, GEOMETRY_ADVICE, "m")
     fig = new_figure(figsize=(cell[0] * cols, cell[1] * rows + 0.9))
     pts = g.points.reshape(-1, 3)
     for k in range(m):

@@ -6,6 +6,7 @@ signs as in :mod:`shrm.conventions`), and the spring deformations dr_1..3 and dd
 """
 import numpy as np
 
+from ._checks import STATICS_ADVICE, require_drawable, require_finite
 from ._deps import new_figure
 from ..tolerances import PLOT_RANGE_FLOOR
 
@@ -33,6 +34,9 @@ def plot_bars(sol, *, figsize=None):
     matplotlib.figure.Figure
     """
     cfg, st = sol.config, sol.statics
+    require_finite("the spring stiffness", st.spring_stiffness, STATICS_ADVICE)
+    require_drawable("the spring forces", st.forces, STATICS_ADVICE, "N")
+    require_drawable("the spring deflections", st.deflections, STATICS_ADVICE, "m")
     n = cfg.n
     wide = n > 12  # one panel per row, so that many modules still fit
     if figsize is None:

@@ -8,6 +8,7 @@ from pathlib import Path
 from ..cliargs import int_range, positive_float
 from ..errors import ShrmError
 from ..tolerances import RESIDUAL_TOL_DEFAULT
+from ._output import output_file
 
 #: the largest --dpi of ``shrm plot`` (a 10 x 8 in figure at 1200 dpi is 12000 x 9600 pixels)
 DPI_MAX = 1200.0
@@ -89,11 +90,19 @@ def cmd_plot(args):
     else:
         from .arm_figure import plot_arm
         fig = plot_arm(sol, frames=args.frames, ellipsoid=args.ellipsoid)
-    try:
-        fig.savefig(args.output, dpi=args.dpi)
-    except OSError as e:
-        raise ShrmError(f"{args.output}: cannot write: {e.strerror}") from None
+    save_figure(fig, args.output, dpi=args.dpi)
     return 0
+
+
+def save_figure(fig, path, *, dpi):
+    """Write a matplotlib figure to ``path`` (its suffix names the format) whole or not at all
+    (:func:`._output.output_file`); matplotlib failing to draw it is a ShrmError."""
+    with output_file(path) as tmp:
+        try:
+            fig.savefig(tmp, dpi=dpi, format=Path(path).suffix.lower()[1:])
+        except (ValueError, OverflowError) as e:
+            raise ShrmError(f"{path}: matplotlib cannot draw the figure ({' '.join(str(e).split())}); "
+                            "check the config's numbers ([[modules]], [material], [load])") from None
 
 
 def cmd_view(args):
@@ -116,5 +125,6 @@ def cmd_view(args):
     bar.close()
     if args.screenshot:
         from .browser import screenshot
-        screenshot(args.output, args.screenshot)
+        with output_file(args.screenshot) as tmp:
+            screenshot(args.output, tmp)
     return 0

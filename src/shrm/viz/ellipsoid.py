@@ -61,10 +61,13 @@ def deflection_ellipsoid(compliance, force=1.0):
 
 
 def nice_scale(length, target):
-    """A magnification 1, 2 or 5 times a power of ten that brings ``length`` near ``target``."""
-    if length <= 0:
+    """A magnification 1, 2 or 5 times a power of ten that brings ``length`` near ``target``
+    (1 when there is none: ``length`` is 0, or so small that the magnification overflows)."""
+    if not length > 0:
         return 1.0
     raw = target / length
+    if not np.isfinite(raw) or not raw > 0:
+        return 1.0
     e = np.floor(np.log10(raw))
     m = raw / 10**e
     step = 1.0 if m < 2 else 2.0 if m < 5 else 5.0

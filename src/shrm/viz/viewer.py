@@ -16,7 +16,9 @@ import json
 import numpy as np
 
 from ..errors import ShrmError
+from ._checks import GEOMETRY_ADVICE, require_drawable
 from ._deps import require
+from ._output import output_file
 from ..arm.geometry import arm_geometry
 from .geometry import LEG_TYPES
 from .path import working_path
@@ -167,6 +169,7 @@ def viewer_figure(sol, *, steps=40, progress=None):
     else:
         s, legs, poses = np.ones(1), sol.legs[None], sol.poses[None]
     g = arm_geometry(sol.L, sol.l, poses, twist_angle)  # batch over path frames
+    require_drawable("the arm's joint positions", g.points, GEOMETRY_ADVICE, "m")
     F = len(s)
     frames = [frame_traces(g[f], legs[f], poses[f]) for f in range(F)]
     pts = g.points.reshape(-1, 3)
@@ -223,12 +226,11 @@ def viewer_html(fig):
 
 
 def write_viewer(sol, path, *, steps=40, progress=None):
-    """Write the viewer of ``sol`` to ``path`` (HTML).  Returns the number of slider positions."""
+    """Write the viewer of ``sol`` to ``path`` (HTML), whole or not at all.  Returns the number
+    of slider positions."""
     fig = viewer_figure(sol, steps=steps, progress=progress)
     text = viewer_html(fig)
-    try:
-        with open(path, "w", encoding="utf-8") as f:
+    with output_file(path) as tmp:
+        with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
-    except OSError as e:
-        raise ShrmError(f"{path}: cannot write: {e.strerror}") from None
     return max(1, len(fig.frames))
