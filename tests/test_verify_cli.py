@@ -32,13 +32,15 @@ def test_verify_json_paper():
     assert doc["bounds"] == {"pose": 1e-9, "twist": 1e-7, "stiffness": 1e-4, "deformation": 1e-4, "force": 1e-4}
     assert [m["count_bertini"] for m in doc["bertini"]["modules"]] == [8, 8, 8, 8]
     assert all(c["ok"] for c in doc["checks"]) and len(doc["checks"]) == 10
-    assert r.stderr.replace("Process 0 Terminating", "").strip() == ""  # no progress bar off a TTY
+    assert r.stderr == ""  # no progress bar off a TTY, no engine chatter (tests/test_quiet_engines.py)
+    assert doc["notes"] == []
 
 
 def test_verify_text_paper():
     r = run("verify", PAPER)
     assert r.returncode == 0, r.stderr
     assert "stiffness K" in r.stdout and "result: ok" in r.stdout
+    assert r.stderr == ""
 
 
 def test_verify_exits_1_when_a_bound_is_exceeded():

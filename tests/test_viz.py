@@ -310,3 +310,90 @@ def test_viz_functions_reject_unknown_kwargs(sol):
         plot_arm(sol, ellipse=True)
     with pytest.raises(TypeError):
         viewer_figure(sol, step=3)
+
+
+# -- extreme numbers: one error line, no picture of overflowed numbers, no file ------------------
+
+def _config_with(tmp_path, **replace):
+    """examples/paper.toml with whole lines replaced: key -> new line (e.g. force="force = [...]")."""
+    lines = PAPER.read_text().splitlines()
+    for key, line in replace.items():
+        lines = [line if ln.split("=")[0].strip() == key else ln for ln in lines]
+    path = tmp_path / "extreme.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _leftovers(directory, keep):
+    return sorted(p.name for p in Path(directory).iterdir() if p.name not in keep)
+
+
+@pytest.mark.parametrize("replace, extra", [
+    (dict(force="force = [-30.0, -30.0, 1e308]"), ["--ellipsoid"]),  # was: "Axis limits cannot be NaN or Inf"
+    (dict(force="force = [-30.0, -30.0, 1e308]"), ["--kind", "bars"]),  # was: "arange: cannot compute length"
+    pytest.param(dict(E="E = 1e308", S="S = 1e308"), ["--ellipsoid"],  # was: drawn from an infinite spring stiffness
+                 marks=pytest.mark.xfail(reason="numpy's overflow RuntimeWarnings from the spring stiffness "
+                                                "(modules/springs.py) reach stderr until the statics reject it")),
+], ids=["load-ellipsoid", "load-bars", "material-ellipsoid"])
+def test_plot_extreme_config_is_one_error_line_and_no_file(tmp_path, replace, extra):
+    cfg = _config_with(tmp_path, **replace)
+    out = tmp_path / "fig.png"
+    out.write_bytes(b"previous picture")  # an older picture stays as it was
+    r = subprocess.run([sys.executable, "-m", "shrm", "plot", str(cfg), "-o", str(out), "--dpi", "30", *extra],
+                       capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("shrm: error: ") and r.stderr.count("\n") == 1, r.stderr
+    assert "[material]" in r.stderr or "material" in r.stderr.lower()
+    assert out.read_bytes() == b"previous picture"
+    assert _leftovers(tmp_path, {"extreme.toml", "fig.png"}) == []
+
+
+def _doctored(sol, **statics):
+    return dataclasses.replace(sol, statics=dataclasses.replace(sol.statics, **statics))
+
+
+def test_figures_name_the_quantity_that_cannot_be_drawn(sol):
+    from shrm.errors import ShrmError
+    from shrm.viz.arm_figure import plot_arm
+    from shrm.viz.bars_figure import plot_bars
+
+    k = np.array(sol.statics.spring_stiffness)
+    k[:, :3] = np.inf  # E S overflowed
+    with pytest.raises(ShrmError, match=r"^the spring stiffness: not finite \(12 of 24 entries inf or nan\); "
+                                        r"check \[material\] \(E, S, EI\) and \[load\]"):
+        plot_bars(_doctored(sol, spring_stiffness=k))
+    with pytest.raises(ShrmError, match="^the spring stiffness: not finite"):
+        plot_arm(_doctored(sol, spring_stiffness=k), ellipsoid=True)
+    plot_arm(_doctored(sol, spring_stiffness=k))  # without the ellipsoid the statics are not drawn
+    with pytest.raises(ShrmError, match=r"^the compliance ellipsoid \(semi-axes \|F\| eig C_tt\): too large to draw"):
+        plot_arm(_doctored(sol, compliance=sol.statics.compliance * 1e120), ellipsoid=True)
+    with pytest.raises(ShrmError, match=r"^the spring forces: too large to draw \(largest magnitude 1e\+200 N"):
+        plot_bars(_doctored(sol, forces=np.full_like(sol.statics.forces, 1e200)))
+    with pytest.raises(ShrmError, match="^the deformation C W: not finite"):
+        plot_arm(_doctored(sol, deformation=np.full(6, np.nan)), ellipsoid=True)
+
+
+def test_tiny_load_still_draws_the_ellipsoid(tmp_path):
+    cfg = _config_with(tmp_path, force="force = [1e-320, 0.0, 0.0]")  # semi-axes underflow to ~0
+    out = tmp_path / "fig.png"
+    assert main(["plot", str(cfg), "-o", str(out), "--dpi", "40", "--ellipsoid"]) == 0
+    assert_png(out)
+
+
+def test_failed_write_leaves_no_file(tmp_path, sol):
+    from shrm.errors import ShrmError
+    from shrm.viz.cli import save_figure
+    from shrm.viz.viewer import write_viewer
+
+    class Failing:
+        def savefig(self, path, **kw):
+            Path(path).write_bytes(b"half a PNG")
+            raise OSError(28, "No space left on device")
+
+    out = tmp_path / "fig.png"
+    with pytest.raises(ShrmError, match=r"fig.png: cannot write: No space left on device$"):
+        save_figure(Failing(), out, dpi=50)
+    assert _leftovers(tmp_path, set()) == []
+    with pytest.raises(ShrmError, match="cannot write: it is a directory"):
+        write_viewer(sol, tmp_path, steps=0)
+    assert _leftovers(tmp_path, set()) == []
