@@ -331,9 +331,7 @@ def _leftovers(directory, keep):
 @pytest.mark.parametrize("replace, extra", [
     (dict(force="force = [-30.0, -30.0, 1e308]"), ["--ellipsoid"]),  # was: "Axis limits cannot be NaN or Inf"
     (dict(force="force = [-30.0, -30.0, 1e308]"), ["--kind", "bars"]),  # was: "arange: cannot compute length"
-    pytest.param(dict(E="E = 1e308", S="S = 1e308"), ["--ellipsoid"],  # was: drawn from an infinite spring stiffness
-                 marks=pytest.mark.xfail(reason="numpy's overflow RuntimeWarnings from the spring stiffness "
-                                                "(modules/springs.py) reach stderr until the statics reject it")),
+    (dict(E="E = 1e308", S="S = 1e308"), ["--ellipsoid"]),  # was: drawn from an infinite spring stiffness
 ], ids=["load-ellipsoid", "load-bars", "material-ellipsoid"])
 def test_plot_extreme_config_is_one_error_line_and_no_file(tmp_path, replace, extra):
     cfg = _config_with(tmp_path, **replace)

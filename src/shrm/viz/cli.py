@@ -7,7 +7,6 @@ from pathlib import Path
 
 from ..cliargs import int_range, positive_float
 from ..errors import ShrmError
-from ..tolerances import RESIDUAL_TOL_DEFAULT
 from ._output import output_file
 
 #: the largest --dpi of ``shrm plot`` (a 10 x 8 in figure at 1200 dpi is 12000 x 9600 pixels)
@@ -32,7 +31,7 @@ def add_subcommands(subparsers):
     p.add_argument("--frames", action="store_true", help="draw the module frames m_i0 (and m_n1)")
     p.add_argument("--dpi", type=positive_float(DPI_MAX), default=100.0,
                    help=f"resolution of raster images (default 100, at most {DPI_MAX:g})")
-    p.add_argument("--tol", type=positive_float(), default=RESIDUAL_TOL_DEFAULT,
+    p.add_argument("--tol", type=positive_float(), default=None,
                    help="leg residual bound for modes (m, finite, > 0)")
     p.set_defaults(func=cmd_plot)
 
@@ -44,7 +43,7 @@ def add_subcommands(subparsers):
                         f"0: no slider; at most {STEPS_MAX})")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
-    v.add_argument("--tol", type=positive_float(), default=RESIDUAL_TOL_DEFAULT,
+    v.add_argument("--tol", type=positive_float(), default=None,
                    help="leg residual bound for modes (m, finite, > 0)")
     v.set_defaults(func=cmd_view)
 

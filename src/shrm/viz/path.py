@@ -20,6 +20,7 @@ import numpy as np
 from ..arm.working_mode import follow_leg_path, home_pose
 from ..errors import ShrmError
 from ..modules.ups_ps_rps.pose import _pose_distance
+from ..modules.ups_ps_rps.scale import scale_poses, scaled, size_exponents, unit_tolerance
 from ..tolerances import CONTINUATION_MAX_HALVINGS_DEFAULT, MODE_MATCH_TOL_DEFAULT, RESIDUAL_TOL_DEFAULT
 
 #: what the path's error asks for
@@ -42,7 +43,14 @@ class LegPath:
     backward: np.ndarray
 
 
-def working_path(L, l, legs, working, backward=None, *, steps=40, tol=RESIDUAL_TOL_DEFAULT,
+def _grid_scaled(grid_poses, k):
+    """Grid poses (G, m, 3) with Z times 2**k (k (m,): one per module)."""
+    out = np.array(grid_poses, dtype=float, copy=True)
+    out[..., 0] = np.ldexp(out[..., 0], k)
+    return out
+
+
+def working_path(L, l, legs, working, backward=None, *, steps=40, tol=None,
                  max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT, progress=None):
     """Poses of every module along the leg path from the home lengths to ``legs``.
 
@@ -56,7 +64,9 @@ def working_path(L, l, legs, working, backward=None, *, steps=40, tol=RESIDUAL_T
         Modules to track from ``working`` back to the home lengths (their working mode was
         chosen by index or pose hint); the others start at the home pose.  Default: none.
     steps : int                         number of equal path intervals (F = steps + 1 frames)
-    tol : float                         leg residual bound (m) of every continuation step
+    tol : float or None                 leg residual bound (m) of every continuation step (None:
+                                        RESIDUAL_TOL_DEFAULT in the modules' own units, as
+                                        :func:`shrm.module_fk_all`)
     max_halvings : int                  step halvings allowed in a row before giving up
     progress : callable(done, total), optional
 
@@ -83,11 +93,17 @@ def working_path(L, l, legs, working, backward=None, *, steps=40, tol=RESIDUAL_T
     where = np.array([f"module {k + 1}" for k in range(n)])
     fw = np.flatnonzero(~backward)
     bw = np.flatnonzero(backward)
-    opts = dict(tol=tol, max_halvings=max_halvings, advice=NO_PATH_ADVICE)
+    opts = dict(max_halvings=max_halvings, advice=NO_PATH_ADVICE)
+    # followed in the modules' own units (shrm.modules.ups_ps_rps.scale), poses scaled back
+    k = size_exponents(L)
+    k = np.zeros(n, int) if k is None else k
+    Lu, lu, legsu, r0u = scaled(L, -k), scaled(l, -k), scaled(legs, -k), scaled(r0, -k)
+    tol_u = unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k) if tol is None or k.any() else np.full(n, float(tol))
     if fw.size:
-        home, _ = home_pose(L[fw], l[fw], legs[fw], where=where[fw])
-        poses[:, fw] = follow_leg_path(L[fw], l[fw], home, r0[fw], legs[fw], grid=s, where=where[fw],
-                                       origin="the home pose", **opts).grid_poses
+        home, _ = home_pose(Lu[fw], lu[fw], legsu[fw], where=where[fw])
+        poses[:, fw] = _grid_scaled(follow_leg_path(Lu[fw], lu[fw], home, r0u[fw], legsu[fw], grid=s, where=where[fw],
+                                                   origin="the home pose", tol=tol_u[fw], **opts).grid_poses,
+                                   k[fw])
         d = _pose_distance(poses[-1, fw], working[fw], L[fw])
         if np.any(d > MODE_MATCH_TOL_DEFAULT):
             k = int(fw[np.argmax(d)])
@@ -97,8 +113,9 @@ def working_path(L, l, legs, working, backward=None, *, steps=40, tol=RESIDUAL_T
         progress(1, 2)
     if bw.size:
         # backwards: from the working mode at the config legs (t = 1 - s = 0) to the home lengths
-        poses[::-1, bw] = follow_leg_path(L[bw], l[bw], working[bw], legs[bw], r0[bw], grid=1.0 - s[::-1],
-                                          where=where[bw], origin="the working mode", **opts).grid_poses
+        poses[::-1, bw] = _grid_scaled(
+            follow_leg_path(Lu[bw], lu[bw], scale_poses(working[bw], -k[bw]), legsu[bw], r0u[bw], grid=1.0 - s[::-1],
+                            where=where[bw], origin="the working mode", tol=tol_u[bw], **opts).grid_poses, k[bw])
     if progress is not None:
         progress(2, 2)
     path_legs = r0[None] + s[:, None, None] * (legs - r0)[None]
