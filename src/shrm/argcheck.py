@@ -10,6 +10,9 @@ import numpy as np
 
 from .errors import ShrmError
 
+#: the largest integer option (an iteration cap): far beyond any useful value, inside int64
+INT_OPTION_MAX = 10**9
+
 
 def _shape_text(tail):
     return "(" + ", ".join(["..."] + [str(t) for t in tail]) + ")"
@@ -29,10 +32,15 @@ def as_array(x, name, where, *, tail=(), finite=True, positive=False):
     -------
     ndarray, float64
     """
+    if not isinstance(x, np.ndarray) or x.dtype.kind != "f":
+        kind = "b" if isinstance(x, bool) else "f" if isinstance(x, (int, float)) else np.asarray(x).dtype.kind
+        if kind in "bUSVcmM":  # bools, text, bytes, complex, dates: not silently converted
+            what = {"b": "booleans", "c": "complex numbers"}.get(kind, "text or other non-numbers")
+            raise ShrmError(f"{where}: {name} must be real numbers, got {what}")
     try:
         a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise ShrmError(f"{where}: {name} must be an array of numbers") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ShrmError(f"{where}: {name} must be an array of real numbers (in the double range)") from None
     if tail and (a.ndim < len(tail) or a.shape[a.ndim - len(tail):] != tail):
         raise ShrmError(f"{where}: {name} must have shape {_shape_text(tail)}, got {a.shape}")
     # (cheap on the small arrays of one call: a number by math, an array by two reductions; the
@@ -107,7 +115,10 @@ def check_module_poses(L, l, poses, where, *, arm=False):
     whose batch shapes broadcast; returns float arrays (L, l, poses), not broadcast."""
     L, l = check_sizes(L, l, where)
     poses = as_arm_array(poses, "poses", where, 3) if arm else as_array(poses, "poses", where, tail=(3,))
-    batch_shape(where, L=L.shape, l=l.shape, poses=poses.shape[:-1])
+    shape = batch_shape(where, L=L.shape, l=l.shape, poses=poses.shape[:-1])
+    from .modules.ups_ps_rps.scale import check_pose_proportions
+    check_pose_proportions(np.broadcast_to(L, shape), np.broadcast_to(l, shape), np.broadcast_to(poses, shape + (3,)),
+                           where, arm=arm)
     return L, l, poses
 
 
@@ -131,6 +142,8 @@ def check_option(value, name, where, *, integer=False, minimum=None, positive=Fa
     if integer:
         if v != int(v):
             raise ShrmError(f"{where}: {name} must be an integer, got {value!r}")
+        if abs(v) > INT_OPTION_MAX:
+            raise ShrmError(f"{where}: {name} must be at most {INT_OPTION_MAX}, got {value!r}")
         v = int(v)
     if positive and not v > 0:
         raise ShrmError(f"{where}: {name} must be positive, got {value!r}")

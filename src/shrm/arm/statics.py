@@ -25,7 +25,7 @@ from ..modules.ups_ps_rps.springs import _spring_stiffness, spring_problem
 from ..numerics.linalg import _solve
 from ..tolerances import COND_MAX_DEFAULT
 from .fk import _arm_fk, arm_fk_modules, twist_angles
-from .velocity import check_cond, module_to_end
+from .velocity import check_arm_options, check_cond, module_to_end
 
 
 @dataclass(frozen=True)
@@ -72,6 +72,7 @@ def deflection_maps(L, l, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, c
     cond : ndarray, shape (..., n)           cond(J_i)
     """
     L, l, poses = check_module_poses(L, l, poses, "deflection_maps", arm=True)
+    cond_max, twist_angle = check_arm_options("deflection_maps", cond_max, twist_angle)
     return _maps(L, l, poses, twist_angle, cond_max, resolve(engine))
 
 
@@ -97,6 +98,7 @@ def deflection_maps_modules(arm, poses, *, cond_max=COND_MAX_DEFAULT, engine=Non
     cond : ndarray, shape (..., n)
     """
     poses = arm.check_array(poses, "poses", "deflection_maps_modules")
+    cond_max = check_arm_options("deflection_maps_modules", cond_max)
     eng = resolve(engine)
     return _deflection_maps(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), cond_max,
                             eng, arm.sizes)
@@ -138,12 +140,15 @@ def arm_statics(L, l, legs, poses, wrench, twist_angle=np.deg2rad(TWIST_DEG_DEFA
         Some cond(J_i) > cond_max.
     """
     where = "arm_statics"
+    cond_max, twist_angle = check_arm_options(where, cond_max, twist_angle)
     L, l, poses = check_module_poses(L, l, poses, where, arm=True)
     legs = as_arm_array(legs, "legs", where, 3, positive=True)
     wrench = as_array(wrench, "wrench", where, tail=(6,))
     E, S, EI = (as_array(x, name, where, positive=True) for x, name in ((E, "E"), (S, "S"), (EI, "EI")))
-    batch_shape(where, poses=poses.shape[:-1], legs=legs.shape[:-1], wrench=wrench.shape[:-1] + (1,),
-                E=E.shape, S=S.shape, EI=EI.shape)
+    arm_shape = batch_shape(where, poses=poses.shape[:-1], legs=legs.shape[:-1], wrench=wrench.shape[:-1] + (1,))
+    for name, x in (("E", E), ("S", S), ("EI", EI)):  # one value, one per module, or per arm and module
+        if batch_shape(where, **{name: x.shape, "the arm": arm_shape}) != arm_shape:
+            raise ShrmError(f"{where}: {name} of shape {x.shape} does not fit the arm's modules {arm_shape}")
     eng = resolve(engine)
     G, cond = _maps(L, l, poses, twist_angle, cond_max, eng)
     return _statics(G, cond, _spring_stiffness(legs, poses, E, S, EI), wrench, eng, poses)
@@ -167,6 +172,7 @@ def arm_statics_modules(arm, legs, poses, wrench, *, cond_max=COND_MAX_DEFAULT, 
     ArmStatics
     """
     where = "arm_statics_modules"
+    cond_max = check_arm_options(where, cond_max)
     legs = arm.check_array(legs, "legs", where, positive=True)
     poses = arm.check_array(poses, "poses", where)
     wrench = as_array(wrench, "wrench", where, tail=(6,))
@@ -203,8 +209,8 @@ def _statics(G, cond, kp, W, eng, poses, where="arm"):
         # C = sum_i G_i K_p,i^-1 G_i^T as one (6 x 6n) @ (6n x 6) product
         A = np.moveaxis(G * (1.0 / kp)[..., None, :], -3, -2)
         B = np.moveaxis(G, -3, -2)
-        A = A.reshape(A.shape[:-2] + (-1,))
-        B = B.reshape(B.shape[:-2] + (-1,))
+        A = A.reshape(A.shape[:-2] + (A.shape[-2] * A.shape[-1],))
+        B = B.reshape(B.shape[:-2] + (B.shape[-2] * B.shape[-1],))
         C = A @ np.swapaxes(B, -1, -2)
         C = 0.5 * (C + np.swapaxes(C, -1, -2))
         _check_finite(where, "compliance C", C, "the springs are too soft or too stiff for double precision; "

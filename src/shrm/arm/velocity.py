@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
+from ..argcheck import as_arm_array, as_array, as_scalar, batch_shape, check_module_poses, check_option
 from ..conventions import TWIST_DEG_DEFAULT, skew
 from ..engine import resolve
 from ..errors import ShrmError, SingularityError
@@ -40,6 +40,15 @@ def check_cond(J, cond_max, where, engine, *, arm=False, size=None):
         raise SingularityError(f"{who}: module Jacobian is singular (condition number {cond[k]:.3g} > "
                                f"cond_max = {cond_max:.3g})")
     return cond
+
+
+def check_arm_options(where, cond_max, twist_angle=None):
+    """cond_max (> 0, +inf allowed: no test) and twist_angle (finite, rad) of the arm
+    functions, checked: a ShrmError naming ``where`` and the option."""
+    cond_max = check_option(cond_max, "cond_max", where, positive=True, finite=False)
+    if twist_angle is None:
+        return cond_max
+    return cond_max, as_scalar(twist_angle, "twist_angle", where)
 
 
 def inverse_velocity(L, l, poses, twists, *, engine=None):
@@ -89,6 +98,7 @@ def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="mo
         cond(J_i) > cond_max.
     """
     L, l, poses = check_module_poses(L, l, poses, "forward_velocity")
+    cond_max = check_arm_options("forward_velocity", cond_max)
     rates = as_array(rates, "rates", "forward_velocity", tail=(3,))
     batch_shape("forward_velocity", poses=poses.shape[:-1], rates=rates.shape[:-1])
     eng = resolve(engine)
@@ -184,6 +194,7 @@ def arm_velocity(L, l, poses, rates, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), 
         Some cond(J_i) > cond_max.
     """
     where = "arm_velocity"
+    cond_max, twist_angle = check_arm_options(where, cond_max, twist_angle)
     L, l, poses = check_module_poses(L, l, poses, where, arm=True)
     rates = as_arm_array(rates, "rates", where, 3)
     batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
@@ -208,6 +219,7 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
     ArmVelocity
     """
     where = "arm_velocity_modules"
+    cond_max = check_arm_options(where, cond_max)
     poses = arm.check_array(poses, "poses", where)
     rates = arm.check_array(rates, "rates", where)
     batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])

@@ -7,6 +7,7 @@ from ...argcheck import batch_shape, check_module_poses
 from ...conventions import SQRT3, platform_rotation_cs
 from ...engine import kernels
 from ...numerics.primitives import sqrt
+from .scale import scale_poses, scaled, size_exponents
 
 
 def module_jacobian(L, l, poses, *, engine=None):
@@ -37,7 +38,22 @@ def module_jacobian(L, l, poses, *, engine=None):
 
 
 def _module_jacobian(L, l, poses, engine):
-    """:func:`module_jacobian` of checked float arrays (the arm functions check once)."""
+    """:func:`module_jacobian` of checked float arrays (the arm functions check once).  Modules
+    outside the unit band are computed in their own units (:mod:`.scale`: the unit vectors do
+    not change, the moment columns scale with the lengths), exactly."""
+    k = size_exponents(L)
+    if k is None:
+        return _module_jacobian_unit(L, l, poses, engine)
+    shape = batch_shape("module_jacobian", L=L.shape, l=l.shape, poses=poses.shape[:-1])
+    k = np.broadcast_to(k, shape)
+    J = _module_jacobian_unit(scaled(np.broadcast_to(L, shape), -k), scaled(np.broadcast_to(l, shape), -k),
+                              scale_poses(np.broadcast_to(poses, shape + (3,)), -k), engine)
+    J[..., 3:] = np.ldexp(J[..., 3:], k[..., None, None])
+    return J
+
+
+def _module_jacobian_unit(L, l, poses, engine):
+    """:func:`_module_jacobian` of modules solved as given."""
     kern = kernels(engine)
     if kern is not None:  # compiled, same formulas (._kernels.jacobian)
         shape = batch_shape("module_jacobian", L=L.shape, l=l.shape, poses=poses.shape[:-1])

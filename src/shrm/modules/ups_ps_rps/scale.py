@@ -107,3 +107,28 @@ def check_proportions(L, l, legs, where):
     what = f"l = {li:.6g} m" if bad_l.ravel()[i] else f"legs = [{', '.join(f'{r:.6g}' for r in ri)}] m"
     raise ShrmError(f"{where}{row}: {what} against L = {Li:.6g} m is out of proportion: l and every leg "
                     f"must lie within {lo:g} .. {SIZE_RATIO_MAX:g} times L")
+
+
+def check_pose_proportions(L, l, poses, where, *, arm=False):
+    """A ShrmError naming the first row whose l or pose Z is out of proportion with L (l within
+    SIZE_RATIO_MAX**-1 .. SIZE_RATIO_MAX L, |Z| at most SIZE_RATIO_MAX L); arrays broadcast
+    together, poses (..., 3)."""
+    if L.size == 0:
+        return
+    lo = 1.0 / SIZE_RATIO_MAX
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        rl = l / L
+        rz = np.abs(poses[..., 0]) / L
+    bad = ~((rl >= lo) & (rl <= SIZE_RATIO_MAX) & (rz <= SIZE_RATIO_MAX))
+    if not bad.any():
+        return
+    i = int(np.flatnonzero(bad.ravel())[0])
+    Li, li, Zi = L.ravel()[i], l.ravel()[i], poses.reshape(-1, 3)[i, 0]
+    what = f"l = {li:.6g} m" if not (lo <= rl.ravel()[i] <= SIZE_RATIO_MAX) else f"Z = {Zi:.6g} m"
+    if arm:  # the last batch axis is the arm's modules
+        idx = np.unravel_index(i, L.shape)
+        place = (f" (arm {tuple(int(j) for j in idx[:-1])})" if len(idx) > 1 else "") + f", module {int(idx[-1]) + 1}"
+    else:
+        place = row_text(L.shape, i)
+    raise ShrmError(f"{where}{place}: {what} against L = {Li:.6g} m is out of proportion: l "
+                    f"must lie within {lo:g} .. {SIZE_RATIO_MAX:g} times L and |Z| at most {SIZE_RATIO_MAX:g} L")
