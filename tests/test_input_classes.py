@@ -2,7 +2,10 @@
 config files that are not UTF-8, numeric CLI options out of range, keyword options of the
 FK functions.  Each gets one line ``shrm: error: ...`` naming the file, option or function,
 exit 2, no traceback; valid input (a UTF-8 byte-order mark) the right answer."""
+import decimal
+import fractions
 import pathlib
+import types
 
 import numpy as np
 import pytest
@@ -85,3 +88,95 @@ def test_valid_options_still_give_the_modes():
     b = shrm.module_fk_all(1.0, 0.8, [1.1, 1.3, 1.4], tol=np.float32(1e-10), max_iter=np.int64(30))
     np.testing.assert_array_equal(a.valid, b.valid)
     np.testing.assert_array_equal(a.poses, b.poses)
+
+
+# --------------------------------------------------------------------------- config values from Python
+_M = {"L": 1.0, "l": 0.8, "legs": [1.0, 1.1, 1.2]}
+
+
+@pytest.mark.parametrize("key, value, want", [
+    ("legs", np.array([1.0, 1.1, 1.2]), (1.0, 1.1, 1.2)),
+    ("legs", np.array([1, 2, 3]), (1.0, 2.0, 3.0)),
+    ("legs", np.array([1.0, 1.5, 2.0], dtype=np.float32), (1.0, 1.5, 2.0)),
+    ("legs", (1, 2, 3), (1.0, 2.0, 3.0)),
+    ("legs", range(1, 4), (1.0, 2.0, 3.0)),
+    ("legs", [np.int64(1), np.float32(1.5), np.float64(2.0)], (1.0, 1.5, 2.0)),
+    ("rates", np.zeros(3, dtype=np.int32), (0.0, 0.0, 0.0)),
+    ("L", np.float64(1.25), 1.25), ("L", np.float32(1.25), 1.25), ("L", np.int64(2), 2.0), ("L", 2, 2.0),
+    ("L", np.uint8(2), 2.0), ("L", np.array(1.25), 1.25), ("l", fractions.Fraction(1, 2), 0.5),
+    ("l", decimal.Decimal("0.75"), 0.75),
+    ("mode", np.int64(0), 0), ("mode", np.uint16(0), 0), ("mode", np.array(0), 0),
+    ("pose_hint", np.array([1.0, 0.0, 0.0]), (1.0, 0.0, 0.0)),
+])
+def test_config_takes_python_and_numpy_types(key, value, want):
+    m = shrm.parse_config({"modules": [dict(_M, **{key: value})]}).modules[0]
+    got = getattr(m, key)
+    assert got == want
+    assert type(got) is type(want)  # plain Python floats, tuples and ints, not numpy's
+    assert all(type(x) is float for x in (got if isinstance(got, tuple) else ()))
+
+
+def test_config_takes_mappings_and_sequences_of_tables():
+    data = types.MappingProxyType({"modules": (types.MappingProxyType(_M), dict(_M, L=np.float32(0.9))),
+                                   "material": types.MappingProxyType({"E": np.int64(2 * 10**11)}),
+                                   "load": {"force": np.array([1, 2, 3]), "torque": range(3)},
+                                   "twist_deg": np.float32(30.0)})
+    cfg = shrm.parse_config(data)
+    assert cfg.n == 2 and cfg.modules[1].L == pytest.approx(0.9) and cfg.material["E"] == 2e11
+    assert cfg.modules[0].material["E"] == 2e11 and cfg.wrench == (1.0, 2.0, 3.0, 0.0, 1.0, 2.0)
+    assert cfg.twist_deg == 30.0 and type(cfg.twist_deg) is float
+    assert shrm.parse_config({"modules": np.array([_M], dtype=object)}).n == 1
+
+
+@pytest.mark.parametrize("key, value, match", [
+    ("L", True, r"^modules\[1\]\.L: expected a number, got True$"),
+    ("L", np.bool_(True), r"^modules\[1\]\.L: expected a number"),
+    ("L", "1.0", r"^modules\[1\]\.L: expected a number, got '1.0'$"),
+    ("L", 1 + 0j, r"^modules\[1\]\.L: expected a number"),
+    ("L", np.complex128(1.0), r"^modules\[1\]\.L: expected a number"),
+    ("L", np.float64("nan"), r"^modules\[1\]\.L: must be finite"),
+    ("L", np.float32("inf"), r"^modules\[1\]\.L: must be finite"),
+    ("L", 10**400, r"^modules\[1\]\.L: must be finite"),
+    ("L", decimal.Decimal("sNaN"), r"^modules\[1\]\.L: must be finite"),
+    ("L", decimal.Decimal("1e400"), r"^modules\[1\]\.L: must be finite"),
+    ("L", np.array([1.0]), r"^modules\[1\]\.L: expected a number"),
+    ("L", None, r"^modules\[1\]\.L: expected a number, got None$"),
+    ("legs", np.array([1.0, 1.0]), r"^modules\[1\]\.legs: expected a list of 3 numbers"),
+    ("legs", np.ones((3, 3)), r"^modules\[1\]\.legs: expected a list of 3 numbers, got an array of shape \(3, 3\)$"),
+    ("legs", np.ones((1, 3)), r"^modules\[1\]\.legs: expected a list of 3 numbers"),
+    ("legs", np.array(1.0), r"^modules\[1\]\.legs: expected a list of 3 numbers"),
+    ("legs", "abc", r"^modules\[1\]\.legs: expected a list of 3 numbers"),
+    ("legs", b"abc", r"^modules\[1\]\.legs: expected a list of 3 numbers"),
+    ("legs", {1: 1, 2: 2, 3: 3}, r"^modules\[1\]\.legs: expected a list of 3 numbers"),
+    ("legs", np.array([True, True, True]), r"^modules\[1\]\.legs\[0\]: expected a number"),
+    ("legs", np.array(["1", "1", "1"]), r"^modules\[1\]\.legs\[0\]: expected a number"),
+    ("legs", [1.0, np.nan, 1.0], r"^modules\[1\]\.legs\[1\]: must be finite"),
+    ("legs", np.arange(1000.0), r"^modules\[1\]\.legs: expected a list of 3 numbers, got .{0,60}$"),
+    ("mode", np.float64(0.0), r"^modules\[1\]\.mode: expected a non-negative integer index"),
+    ("mode", np.bool_(False), r"^modules\[1\]\.mode: expected a non-negative integer index"),
+    ("mode", np.int64(-1), r"^modules\[1\]\.mode: expected a non-negative integer index"),
+    ("type", np.int64(3), r"^modules\[1\]\.type: expected a string"),
+])
+def test_config_rejects_bad_python_values_naming_the_key(key, value, match):
+    with pytest.raises(ShrmError, match=match) as e:
+        shrm.parse_config({"modules": [{**_M, "rates": [0, 0, 0], key: value}]})
+    assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("data, match", [
+    ({"modules": [_M, _M, 5]}, r"^modules\[3\]: expected a table, got 5$"),
+    ({"modules": [_M, _M, _M, dict(_M, legs=np.array([1.0, 1.0]))]}, r"^modules\[4\]\.legs: expected a list of 3"),
+    ({"modules": np.array([1.0, 2.0])}, r"^modules\[1\]: expected a table"),
+    ({"modules": "abc"}, r"^modules: expected one or more \[\[modules\]\] tables"),
+    ({"modules": ()}, r"^modules: expected one or more \[\[modules\]\] tables"),
+    ({"modules": [_M], 1: 2}, r"^config: unknown key 1 \(allowed: "),
+    ({"modules": [dict(_M, **{"x": 1}), _M], "load": {(1, 2): 0}}, r"^load: unknown key \(1, 2\)"),
+    ({"modules": [_M], "load": [1, 2, 3]}, r"^load: expected a table, got \[1, 2, 3\]$"),
+    ({"modules": [_M], "material": np.ones(3)}, r"^material: expected a table"),
+    ({"modules": [_M], "title": np.float64(1.0)}, r"^title: expected a string"),
+    ([("modules", [_M])], r"^config: expected a table at top level"),
+])
+def test_config_rejects_bad_python_structures_naming_the_key(data, match):
+    with pytest.raises(ShrmError, match=match) as e:
+        shrm.parse_config(data)
+    assert "\n" not in str(e.value)

@@ -25,10 +25,15 @@ Schema (SI units; see README.md "Config file")::
     material = { E = ... }            # optional per-module override of [material]
 
 Known module types: :data:`shrm.modules.MODULE_TYPES`.  From Python, :func:`parse_config` also
-takes tuples and 1-D numpy arrays for lists, and numpy scalars for numbers.
+takes any mapping for a table; tuples, ranges, other sequences and 1-D numpy arrays for lists;
+numpy integer and floating scalars (and 0-d arrays), fractions and decimals for numbers.  Bools,
+complex numbers, text, NaN and infinities are rejected, each naming its key.
 """
+import decimal
 import math
+import numbers
 import tomllib
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -77,39 +82,79 @@ class ArmConfig:
         return replace(self, **kw)
 
 
+#: types that are sequences but not lists of numbers or tables
+_NOT_A_LIST = (str, bytes, bytearray, memoryview)
+
+
+def _show(v, limit=60):
+    """A bad value in one short line, for a message (an array by its shape, long text cut)."""
+    if isinstance(v, np.ndarray) and v.ndim != 1:
+        return f"an array of shape {v.shape}"
+    text = " ".join(line.strip() for line in repr(v).splitlines())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 def _number(v, key, positive=False):
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-        raise ShrmError(f"{key}: expected a number, got {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise ShrmError(f"{key}: must be finite, got {v}")
-    if positive and v <= 0:
-        raise ShrmError(f"{key}: must be positive, got {v}")
-    return v
+    """A real number as a float: int, float, numpy integer or floating scalar (or 0-d array),
+    Fraction, Decimal; not a bool, complex, string, NaN or infinity."""
+    if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf":
+        v = v[()]
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, decimal.Decimal)):
+        raise ShrmError(f"{key}: expected a number, got {_show(v)}")
+    try:
+        x = float(v)
+    except (OverflowError, ValueError):  # an int beyond the float range, Decimal('sNaN')
+        raise ShrmError(f"{key}: must be finite (|x| < 1.8e308), got {_show(v)}") from None
+    if not math.isfinite(x):
+        raise ShrmError(f"{key}: must be finite, got {x}")
+    if positive and x <= 0:
+        raise ShrmError(f"{key}: must be positive, got {x}")
+    return x
+
+
+def _is_list(v):
+    """Whether ``v`` is a list as a config holds one: a list, tuple, other sequence (not text or
+    bytes) or a 1-D numpy array."""
+    if isinstance(v, np.ndarray):
+        return v.ndim == 1
+    return isinstance(v, Sequence) and not isinstance(v, _NOT_A_LIST)
 
 
 def _vector(v, key, n=3, positive=False):
-    if not (isinstance(v, (list, tuple)) or isinstance(v, np.ndarray) and v.ndim == 1) or len(v) != n:
-        raise ShrmError(f"{key}: expected a list of {n} numbers, got {v!r}")
+    if not _is_list(v) or len(v) != n:
+        raise ShrmError(f"{key}: expected a list of {n} numbers, got {_show(v)}")
     return tuple(_number(x, f"{key}[{i}]", positive) for i, x in enumerate(v))
+
+
+def _index(v, key):
+    """A non-negative integer (int, numpy integer or 0-d integer array; not a bool or float)."""
+    if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iu":
+        v = v[()]
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, numbers.Integral) or v < 0:
+        raise ShrmError(f"{key}: expected a non-negative integer index, got {_show(v)}")
+    return int(v)
 
 
 def _type(v, key):
     if not isinstance(v, str):
-        raise ShrmError(f"{key}: expected a string, got {v!r}")
+        raise ShrmError(f"{key}: expected a string, got {_show(v)}")
     return module_type(v, key).type_name
 
 
+def _table(v, where):
+    if not isinstance(v, Mapping):
+        raise ShrmError(f"{where}: expected a table, got {_show(v)}")
+    return v
+
+
 def _unknown(d, allowed, where):
-    extra = sorted(set(d) - allowed)
+    extra = sorted(set(d) - allowed, key=lambda k: (not isinstance(k, str), str(k)))
     if extra:
-        raise ShrmError(f"{where}: unknown key {extra[0]!r} (allowed: {', '.join(sorted(allowed))})")
+        raise ShrmError(f"{where}: unknown key {_show(extra[0])} (allowed: {', '.join(sorted(allowed))})")
 
 
 def _material(d, base, where):
-    if not isinstance(d, dict):
-        raise ShrmError(f"{where}: expected a table")
-    _unknown(d, _MATERIAL, where)
+    _unknown(_table(d, where), _MATERIAL, where)
     out = dict(base)
     for k, v in d.items():
         out[k] = _number(v, f"{where}.{k}", positive=True)
@@ -123,7 +168,8 @@ def parse_config(data, source="config"):
     ----------
     data : mapping
         The config as nested dicts, lists and numbers (SI units, README "Config file"); Python
-        callers may also pass tuples, 1-D numpy vectors and numpy scalars.
+        callers may also pass other mappings, tuples and other sequences, 1-D numpy vectors,
+        numpy scalars, fractions and decimals (module docstring).
     source : str
         Name of the source, for error messages.
 
@@ -136,36 +182,33 @@ def parse_config(data, source="config"):
     ShrmError
         Naming the key that is unknown, missing or bad.
     """
-    if not isinstance(data, dict):
-        raise ShrmError(f"{source}: expected a table at top level")
+    if not isinstance(data, Mapping):
+        raise ShrmError(f"{source}: expected a table at top level, got {_show(data)}")
     _unknown(data, _TOP, source)
     title = data.get("title", "")
     if not isinstance(title, str):
-        raise ShrmError("title: expected a string")
+        raise ShrmError(f"title: expected a string, got {_show(title)}")
     arm_type = _type(data.get("type", DEFAULT_MODULE_TYPE), "type")
     twist = _number(data.get("twist_deg", TWIST_DEG_DEFAULT), "twist_deg")
     material = _material(data.get("material", {}), MATERIAL_DEFAULT, "material")
-    load = data.get("load", {})
-    if not isinstance(load, dict):
-        raise ShrmError("load: expected a table")
+    load = _table(data.get("load", {}), "load")
     _unknown(load, _LOAD, "load")
     force = _vector(load.get("force", [0.0, 0.0, 0.0]), "load.force")
     torque = _vector(load.get("torque", [0.0, 0.0, 0.0]), "load.torque")
     if "modules" not in data:
         raise ShrmError(f"{source}: missing key 'modules' (one [[modules]] table per module)")
     mods = data["modules"]
-    if not isinstance(mods, (list, tuple)) or not mods or not all(isinstance(m, dict) for m in mods):
-        raise ShrmError("modules: expected one or more [[modules]] tables")
+    if not _is_list(mods) or not len(mods):
+        raise ShrmError(f"modules: expected one or more [[modules]] tables, got {_show(mods)}")
     out = []
     for i, m in enumerate(mods, start=1):
         w = f"modules[{i}]"
-        _unknown(m, _MODULE, w)
+        _unknown(_table(m, w), _MODULE, w)
         for k in ("L", "l", "legs"):
             if k not in m:
                 raise ShrmError(f"{w}: missing key {k!r}")
         mode = m.get("mode")
-        if mode is not None and (isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or mode < 0):
-            raise ShrmError(f"{w}.mode: expected a non-negative integer index, got {mode!r}")
+        mode = None if mode is None else _index(mode, f"{w}.mode")
         if mode is not None and "pose_hint" in m:
             raise ShrmError(f"{w}: give either 'mode' or 'pose_hint', not both")
         out.append(ModuleConfig(
@@ -173,7 +216,7 @@ def parse_config(data, source="config"):
             l=_number(m["l"], f"{w}.l", positive=True),
             legs=_vector(m["legs"], f"{w}.legs", positive=True),
             rates=_vector(m.get("rates", [0.0, 0.0, 0.0]), f"{w}.rates"),
-            mode=None if mode is None else int(mode),
+            mode=mode,
             pose_hint=_vector(m["pose_hint"], f"{w}.pose_hint") if "pose_hint" in m else None,
             material=_material(m.get("material", {}), material, f"{w}.material"),
             type=_type(m.get("type", arm_type), f"{w}.type"),
