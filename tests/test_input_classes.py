@@ -180,3 +180,28 @@ def test_config_rejects_bad_python_structures_naming_the_key(data, match):
     with pytest.raises(ShrmError, match=match) as e:
         shrm.parse_config(data)
     assert "\n" not in str(e.value)
+
+
+# --------------------------------------------------------------------------- CLI: a bug is one line too
+def test_cli_reports_an_internal_error_in_one_line(capsys, monkeypatch):
+    import shrm.arm.solve
+
+    def broken(*args, **kw):
+        return 1 / 0
+
+    monkeypatch.setattr(shrm.arm.solve, "solve_arm", broken)
+    code, out, err = _run(capsys, "solve", PAPER, "--json")
+    assert code == 2 and out == ""
+    assert err.startswith("shrm: error: internal error (ZeroDivisionError at cli.py:") and "division by zero" in err
+    assert "please report it" in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_cli_error_message_with_a_line_break_is_one_line(capsys, monkeypatch):
+    import shrm.io.config
+
+    def two_lines(path):
+        raise ShrmError("first\nsecond")
+
+    monkeypatch.setattr(shrm.io.config, "load_config", two_lines)
+    code, out, err = _run(capsys, "solve", PAPER)
+    assert (code, out, err) == (2, "", "shrm: error: first second\n")

@@ -1,11 +1,14 @@
 """Command-line interface: ``shrm solve|verify|export-mjcf|plot|view CONFIG``.
 
-Errors print one line on stderr and exit with code 2 (no traceback).
+Errors print one line on stderr and exit with code 2 (no traceback); so does an exception that
+is a bug of shrm rather than of the input (``internal error``, with its type and place).
 """
 import argparse
 import importlib
 import json
+import pathlib
 import sys
+import traceback
 
 from .cliargs import positive_float
 from .errors import MissingExtraError, ShrmError
@@ -65,13 +68,32 @@ def build_parser():
     return p
 
 
+def _one_line(text, limit=None):
+    """``text`` on one line (line breaks as spaces), cut at ``limit`` characters when given."""
+    text = " ".join(str(text).splitlines())
+    return text if limit is None or len(text) <= limit else text[:limit - 3] + "..."
+
+
+def internal_error(e):
+    """The one-line message of an unexpected exception: its type, where it was raised, what it
+    says, and that it is to be reported."""
+    tb = traceback.extract_tb(e.__traceback__)
+    ours = [f for f in tb if "shrm" in pathlib.Path(f.filename).parts] or tb  # the innermost frame of shrm
+    where = f" at {pathlib.Path(ours[-1].filename).name}:{ours[-1].lineno}" if ours else ""
+    return (f"internal error ({type(e).__name__}{where}: {_one_line(e, 200)}); "
+            "please report it with the command and the config file")
+
+
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return args.func(args)
     except (ShrmError, MissingExtraError) as e:
-        print(f"shrm: error: {e}", file=sys.stderr)
+        print(f"shrm: error: {_one_line(e)}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0
+    except Exception as e:  # a bug of shrm: still one line and exit 2, never a traceback
+        print(f"shrm: error: {internal_error(e)}", file=sys.stderr)
+        return 2
