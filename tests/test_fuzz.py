@@ -40,7 +40,9 @@ def fuzz_settings(ci_examples):
     """Settings of one fuzz test: ``ci_examples`` examples, or ``SHRM_FUZZ_EXAMPLES``; a failing
     example is shrunk only with ``SHRM_FUZZ_SHRINK=1`` (shrinking can take minutes)."""
     n = int(os.environ.get("SHRM_FUZZ_EXAMPLES") or ci_examples)
-    phases = [Phase.explicit, Phase.reuse, Phase.generate] + [Phase.shrink] * (os.environ.get("SHRM_FUZZ_SHRINK") == "1")
+    phases = [Phase.explicit, Phase.reuse, Phase.generate]
+    if os.environ.get("SHRM_FUZZ_SHRINK") == "1":
+        phases.append(Phase.shrink)
     return settings(max_examples=n, deadline=None, derandomize=True, database=None, phases=phases,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                            HealthCheck.filter_too_much])
@@ -282,7 +284,7 @@ def test_fuzz_load_config(workdir, raw):
 
 
 def _pythonize(v, draw):
-    """``v`` with lists as tuples, ranges or numpy arrays and numbers as numpy scalars, at random."""
+    """``v`` with lists as tuples or numpy arrays and numbers as numpy scalars or 0-d arrays, at random."""
     if isinstance(v, dict):
         return {k: _pythonize(x, draw) for k, x in v.items()}
     if isinstance(v, list):
