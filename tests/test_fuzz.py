@@ -48,10 +48,6 @@ def fuzz_settings(ci_examples):
                                            HealthCheck.filter_too_much])
 
 
-#: the tests that still find failures of the core (not of the config or CLI code)
-KNOWN_CORE_FAILURES = pytest.mark.xfail(strict=False, reason="see findings")
-
-
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     return tmp_path_factory.mktemp("fuzz")
@@ -360,7 +356,7 @@ def check_cli(how, code, out, err, *, json_doc, config=None):
 cli_documents = st.one_of(paper_mutations(max_ops=2), paper_mutations(max_ops=1), schema_documents)
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(60)
 @given(raw=config_bytes(cli_documents), json_doc=st.booleans(), certify=st.integers(0, 9))
 def test_fuzz_cli_solve(workdir, raw, json_doc, certify):
@@ -512,13 +508,13 @@ def call(f, *args, **kw):
 
 
 def all_finite(*arrays):
-    return all(np.isfinite(np.asarray(a, dtype=float)).all() for a in arrays)
+    return all(np.isfinite(np.asarray(a)).all() for a in arrays)  # (complex roots: both parts)
 
 
 ENGINES = st.sampled_from([None, None, "numpy", "numba", "auto", "bogus", 3])
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(150)
 @given(data=st.data(), scale=scales(), batch=batch_shapes, engine=ENGINES,
        kw=options(tol=1e-10, imag_tol=1e-4, dedupe_tol=1e-7, max_iter=30))
@@ -536,7 +532,7 @@ def test_fuzz_module_fk_all(data, scale, batch, engine, kw):
     assert all_finite(r.roots), "non-finite roots"
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(150)
 @given(data=st.data(), scale=scales(), batch=batch_shapes, engine=ENGINES,
        kw=options(tol=1e-10, max_iter=20, max_step=0.2, sing_tol=1e-8))
@@ -555,7 +551,7 @@ def test_fuzz_module_fk_track(data, scale, batch, engine, kw):
     assert not c[~start_finite].any()
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(150)
 @given(data=st.data(), scale=scales(), batch=batch_shapes)
 def test_fuzz_module_ik(data, scale, batch):
@@ -595,7 +591,7 @@ def arms(draw, scale):
     return batch, n, L, l, legs, poses
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(150)
 @given(data=st.data(), scale=scales(), twist=TWISTS, engine=ENGINES)
 def test_fuzz_arm_fk(data, scale, twist, engine):
@@ -607,7 +603,7 @@ def test_fuzz_arm_fk(data, scale, twist, engine):
     assert all_finite(r.base2world, r.platform2world), "non-finite frames"
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(150)
 @given(data=st.data(), scale=scales(), twist=TWISTS, engine=ENGINES, kw=options(cond_max=1e10))
 def test_fuzz_arm_velocity(data, scale, twist, engine, kw):
@@ -619,7 +615,7 @@ def test_fuzz_arm_velocity(data, scale, twist, engine, kw):
     assert all_finite(r.module_twists, r.end_twist, r.cond), "non-finite velocities"
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(150)
 @given(data=st.data(), scale=scales(), twist=TWISTS, engine=ENGINES, kw=options(cond_max=1e10),
        load=st.sampled_from([0, 0, 0, 3, -3, 150, 300]))
@@ -648,7 +644,7 @@ def regular_modules(draw):
     return L, l, shrm.module_ik(L, l, [Z, rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7)]).tolist()
 
 
-@KNOWN_CORE_FAILURES
+
 @fuzz_settings(100)
 @given(module=regular_modules(), k=st.integers(-300, 300), engine=st.sampled_from(["numba", "numpy"]))
 def test_fuzz_modes_do_not_depend_on_the_unit_of_length(module, k, engine):

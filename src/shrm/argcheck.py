@@ -33,7 +33,10 @@ def as_array(x, name, where, *, tail=(), finite=True, positive=False):
     ndarray, float64
     """
     if not isinstance(x, np.ndarray) or x.dtype.kind != "f":
-        kind = "b" if isinstance(x, bool) else "f" if isinstance(x, (int, float)) else np.asarray(x).dtype.kind
+        try:
+            kind = "b" if isinstance(x, bool) else "f" if isinstance(x, (int, float)) else np.asarray(x).dtype.kind
+        except (TypeError, ValueError, OverflowError):  # ragged nesting and the like
+            raise ShrmError(f"{where}: {name} must be an array of real numbers") from None
         if kind in "bUSVcmM":  # bools, text, bytes, complex, dates: not silently converted
             what = {"b": "booleans", "c": "complex numbers"}.get(kind, "text or other non-numbers")
             raise ShrmError(f"{where}: {name} must be real numbers, got {what}")

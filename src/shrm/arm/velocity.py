@@ -42,11 +42,14 @@ def check_cond(J, cond_max, where, engine, *, arm=False, size=None):
     return cond
 
 
-def check_arm_options(where, cond_max, twist_angle=None):
-    """cond_max (> 0, +inf allowed: no test) and twist_angle (finite, rad) of the arm
-    functions, checked: a ShrmError naming ``where`` and the option."""
+_NO_TWIST = object()
+
+
+def check_arm_options(where, cond_max, twist_angle=_NO_TWIST):
+    """cond_max (> 0, +inf allowed: no test) and twist_angle (finite, rad; when given) of the
+    arm functions, checked: a ShrmError naming ``where`` and the option."""
     cond_max = check_option(cond_max, "cond_max", where, positive=True, finite=False)
-    if twist_angle is None:
+    if twist_angle is _NO_TWIST:
         return cond_max
     return cond_max, as_scalar(twist_angle, "twist_angle", where)
 
