@@ -600,7 +600,10 @@ def test_fuzz_arm_fk(data, scale, twist, engine):
     r = call(shrm.arm_fk, poses, twist, engine=engine)
     if r is None:
         return
-    assert all_finite(r.base2world, r.platform2world), "non-finite frames"
+    # NaN is a missing pose (documented: NaN frames); arms of finite poses have finite frames
+    p = np.asarray(poses.value if isinstance(poses, Arg) else poses, dtype=float)
+    fin = np.isfinite(p).all((-1, -2))
+    assert np.isfinite(r.platform2world[fin]).all() and np.isfinite(r.base2world[fin]).all(), "non-finite frames"
 
 
 

@@ -108,6 +108,7 @@ def arm_fk(poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, engine=None):
     ----------
     poses : array-like, shape (..., n, 3)
         (Z [m], beta [rad], lambda [rad]) of modules 1..n, each in its own base frame; n >= 1.
+        Finite, or NaN for a missing pose (its frames and those after it are NaN).
     twist_angle : float
         Angle (rad) between consecutive modules; module i >= 2 is Rz(twist_angle*(-1)**i) from
         module i-1's platform.  Other twist angles, other module types: :func:`arm_fk_modules`.
@@ -119,6 +120,9 @@ def arm_fk(poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, engine=None):
     ArmFrames
     """
     poses = as_arm_array(poses, "poses", "arm_fk", 3, finite=False)
+    if np.isinf(poses).any():
+        raise ShrmError(f"arm_fk: poses must be finite (or NaN: no pose, NaN frames); "
+                        f"row {tuple(int(i) for i in np.argwhere(np.isinf(poses))[0][:-1])} holds an infinity")
     twist_angle = as_scalar(twist_angle, "twist_angle", "arm_fk")
     with np.errstate(over="ignore", invalid="ignore"):
         frames = _arm_fk(poses, twist_angles(poses.shape[-2], twist_angle), resolve(engine))

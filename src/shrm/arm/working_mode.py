@@ -28,7 +28,7 @@ from ..tolerances import (CONTINUATION_CORRECTOR_ITER, CONTINUATION_MAX_HALVINGS
 CHOOSE_MODE_ADVICE = "choose the mode with 'mode' or 'pose_hint'"
 
 
-def home_pose(L, l, legs, where="module"):
+def home_pose(L, l, legs, where="module", unit=None):
     """Home pose of each module: all legs at their mean length r_bar.
 
     Parameters
@@ -36,6 +36,8 @@ def home_pose(L, l, legs, where="module"):
     L, l : array-like, shape (...,)   circumradii (m)
     legs : array-like, shape (..., 3) leg lengths (m); only their mean r_bar enters
     where : str or sequence of str    module names for the error message (one per module)
+    unit : array-like, optional       the modules' unit of length (m) when L, l, legs are
+                                      given in it (the message then states metres)
 
     Returns
     -------
@@ -53,8 +55,9 @@ def home_pose(L, l, legs, where="module"):
     if np.any(rbar <= gap):
         i = int(np.flatnonzero(rbar <= gap)[0])
         name = where if isinstance(where, str) else list(where)[i]
-        raise ShrmError(f"{name}: home pose does not exist: mean leg length {rbar.flat[i]} m <= "
-                        f"|L - l| = {gap.flat[i]} m, so the working mode cannot be followed from it; "
+        u = 1.0 if unit is None else float(np.broadcast_to(unit, rbar.shape).flat[i])
+        raise ShrmError(f"{name}: home pose does not exist: mean leg length {rbar.flat[i] * u} m <= "
+                        f"|L - l| = {gap.flat[i] * u} m, so the working mode cannot be followed from it; "
                         f"{CHOOSE_MODE_ADVICE}")
     Z = np.sqrt(rbar**2 - (L - l) ** 2)
     pose = np.stack([Z, np.zeros_like(Z), np.zeros_like(Z)], -1)
@@ -152,14 +155,13 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=None,
     if where is None:
         where = "module" if shape == () else [f"module {k + 1}" for k in range(m)]
     names = [where] * m if isinstance(where, str) else list(where)
-    x0, r0 = home_pose(L, l, legs, where=names)
     k = size_exponents(L)
     if k is None:
         tol_u = RESIDUAL_TOL_DEFAULT if tol is None else tol
     else:  # in the modules' own units (shrm.modules.ups_ps_rps.scale); the path is the same
-        L, l, legs, x0, r0 = (scaled(L, -k), scaled(l, -k), scaled(legs, -k), scale_poses(x0, -k),
-                              scaled(r0, -k))
+        L, l, legs = scaled(L, -k), scaled(l, -k), scaled(legs, -k)
         tol_u = unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)
+    x0, r0 = home_pose(L, l, legs, where=names, unit=None if k is None else np.ldexp(1.0, k))
     res = follow_leg_path(L, l, x0, r0, legs, n_steps=n_steps, tol=tol_u, sing_tol=sing_tol,
                           max_halvings=max_halvings, where=names, engine=engine)
     if k is not None:
