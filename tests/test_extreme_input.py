@@ -143,3 +143,38 @@ def test_batch_rows_are_named():
     legs[1, 2, 1] = -1.0
     with pytest.raises(ShrmError, match=r"legs must be positive \(row \(1, 2\) holds -1.0\)"):
         shrm.module_fk_all(1.0, 0.8, legs)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: shrm.module_ik(1.0, 0.8, [1.0, 0.0, 0.0, 0.0]), r"module_ik: poses must have shape \(\.\.\., 3\), got \(4,\)"),
+    (lambda: shrm.module_ik(-1.0, 0.8, [1.0, 0.0, 0.0]), "module_ik: L must be positive"),
+    (lambda: shrm.module_ik(1.0, 0.8, 1.0), r"module_ik: poses must have shape \(\.\.\., 3\), got \(\)"),
+    (lambda: shrm.module_ik(1.0, 0.8, [1.0, 0.0]), r"got \(2,\)"),
+    (lambda: shrm.module_ik(1.0, 0.8, [1e200, 0.0, 0.0]), "module_ik: the leg lengths overflow"),
+    (lambda: shrm.arm_fk(np.zeros((0, 3))), "arm_fk: an arm needs at least one module"),
+    (lambda: shrm.arm_fk([[1.0, np.inf, 0.0]]), "arm_fk: poses must be finite"),
+    (lambda: shrm.arm_fk([[1e308, 0.0, 0.0], [1e308, 0.0, 0.0]]), "arm_fk: the frames overflow"),
+    (lambda: shrm.module_fk_all(1.0, 0.8, [1.1, 1.3, 1.4], tol=float("nan")), "module_fk_all: tol must be finite"),
+    (lambda: shrm.module_fk_all(1.0, 0.8, [1.1, 1.3, 1.4], tol=-1), "module_fk_all: tol must be positive"),
+    (lambda: shrm.module_fk_all(1.0, 0.8, [1.1, 1.3, 1.4], max_iter=-5), "module_fk_all: max_iter must be at least 0"),
+    (lambda: shrm.module_fk_all(1.0, 0.8, [1.1, 1.3, 1.4], max_iter=1e300), "max_iter must be at most"),
+    (lambda: shrm.module_ik(np.array([1.0 + 1j]), 0.8, [1.0, 0.0, 0.0]), "L must be real numbers, got complex"),
+    (lambda: shrm.module_ik(True, 0.8, [1.0, 0.0, 0.0]), "L must be real numbers, got booleans"),
+    (lambda: shrm.module_ik([10**400], 1.0, [1.0, 0.0, 0.0]), "L must be an array of real numbers"),
+    (lambda: shrm.arm_velocity(1.0, 0.8, [[1.0, 0.1, 0.1]], [[0, 0, 0]], cond_max="1"), "arm_velocity: cond_max"),
+    (lambda: shrm.arm_velocity(1.0, 0.8, [[1.0, 0.1, 0.1]], [[0, 0, 0]], np.inf), "arm_velocity: twist_angle must be finite"),
+    (lambda: shrm.arm_velocity(1.0, 0.8, [[1.0, 0.1, 0.1]] * 2, [[1e308] * 3] * 2), "velocities are not finite"),
+    (lambda: shrm.arm_statics([1.0], [0.8], [[1.1, 1.3, 1.4]], [[1.0, 0.1, 0.1]], np.zeros(6), E=[1.0, 2.0]),
+     r"arm_statics: E of shape \(2,\) does not fit"),
+    (lambda: shrm.arm_statics([1.0], [0.8], [[1.1, 1.3, 1.4]], [[1.0, 0.1, 0.1]], np.zeros(6), E=1e-308),
+     "compliance C is not finite"),
+])
+def test_api_shapes_and_values_checked(call, message):
+    with pytest.raises(ShrmError, match=message):
+        call()
+
+
+def test_empty_batches_are_empty_answers():
+    st = shrm.arm_statics(np.ones((0, 1)), np.ones((0, 1)), np.ones((0, 1, 3)), np.ones((0, 1, 3)), np.ones((0, 6)))
+    assert st.stiffness.shape == (0, 6, 6)
+    assert shrm.module_fk_all(np.ones(0), np.ones(0), np.ones((0, 3))).poses.shape == (0, 24, 3)

@@ -300,6 +300,7 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=16)
     ap.add_argument("--files", nargs="*", help="files or folders under src/shrm (default: all)")
     ap.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant")
+    ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (each in its own scratch copy)")
     ap.add_argument("--list", action="store_true", help="print the sampled mutants and stop")
     ap.add_argument("--coverage-tests", nargs="*", default=(),
                     help="run only these tests for the coverage map (a quick trial; default: the suite)")
@@ -331,15 +332,37 @@ def main(argv=None):
     lines, durations = coverage_map(scratch, warm, a.coverage_tests)
     kernel_tests = kernel_callers(lines)
     print(f"coverage map in {time.time() - t0:.0f} s; {len(chosen)} mutants of {len(cands)} candidates", flush=True)
-    results = []
-    for i, m in enumerate(chosen, 1):
-        tests = select(m, lines, kernel_tests, durations)
-        status, secs, first = run_mutant(m, scratch, warm, tests, a.timeout)
-        results.append(dict(m, status=status, seconds=round(secs, 1), tests=len(tests), first_failure=first))
-        print(f"[{i}/{len(chosen)}] {status:16s} {m['file']}:{m['line']} {m['old']!r}->{m['new']!r} "
-              f"({len(tests)} tests, {secs:.0f} s)", flush=True)
+    # one scratch copy per job (a mutant is applied in place), each with its own warm cache
+    scratches = [scratch] + [pathlib.Path(tempfile.mkdtemp(prefix="shrm-mutate-")) for _ in range(a.jobs - 1)]
+    for extra in scratches[1:]:
+        copy_tree(extra)
+    import queue
+    import threading
+    free = queue.Queue()
+    for sc in scratches:
+        free.put(sc)
+    results, lock, counter = [], threading.Lock(), [0]
+
+    def work(m):
+        sc = free.get()
+        try:
+            tests = select(m, lines, kernel_tests, durations)
+            status, secs, first = run_mutant(m, sc, sc / ".numba-warm", tests, a.timeout)
+        finally:
+            free.put(sc)
+        with lock:
+            counter[0] += 1
+            results.append(dict(m, status=status, seconds=round(secs, 1), tests=len(tests), first_failure=first))
+            print(f"[{counter[0]}/{len(chosen)}] {status:16s} {m['file']}:{m['line']} {m['old']!r}->{m['new']!r} "
+                  f"({len(tests)} tests, {secs:.0f} s)", flush=True)
+
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(a.jobs) as ex:
+        list(ex.map(work, chosen))
+    results.sort(key=lambda r: (r["file"], r["line"], r["start"]))
     write_report(a.out, kept + results, len(cands), time.time() - t0, a)
-    shutil.rmtree(scratch, ignore_errors=True)
+    for sc in scratches:
+        shutil.rmtree(sc, ignore_errors=True)
     return 0
 
 
