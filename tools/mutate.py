@@ -227,7 +227,10 @@ def coverage_map(scratch, cache, tests=()):
         except ValueError:
             continue
         per = data.contexts_by_lineno(fname)
-        lines[rel] = {int(k): sorted({_nodeid(c) for c in v if c}) for k, v in per.items()}
+        # (contexts that are not test functions of the suite, such as hypothesis's own
+        # ConjectureRunner.test_function, are dropped: pytest cannot run them)
+        lines[rel] = {int(k): sorted({n for n in map(_nodeid, v) if n and (scratch / n.split("::")[0]).exists()})
+                      for k, v in per.items()}
     import xml.etree.ElementTree as ET
     durations = {}
     for tc in ET.parse(junit).getroot().iter("testcase"):
@@ -237,7 +240,9 @@ def coverage_map(scratch, cache, tests=()):
 
 
 def _nodeid(context):
-    """A coverage test_function context ("tests.test_x.test_y") as a pytest node id."""
+    """A coverage test_function context ("tests.test_x.test_y") as a pytest node id ("" for none)."""
+    if not context:
+        return ""
     mod, _, func = context.rpartition(".")
     path = mod.replace(".", "/")
     if not path.startswith("tests/"):  # (the tests folder is not a package: the bare module name)
@@ -301,6 +306,8 @@ def main(argv=None):
     ap.add_argument("--files", nargs="*", help="files or folders under src/shrm (default: all)")
     ap.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant")
     ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (each in its own scratch copy)")
+    ap.add_argument("--coverage-map", type=pathlib.Path, metavar="MAP.json",
+                    help="reuse the coverage map an earlier run saved (same sources); default: make one")
     ap.add_argument("--list", action="store_true", help="print the sampled mutants and stop")
     ap.add_argument("--coverage-tests", nargs="*", default=(),
                     help="run only these tests for the coverage map (a quick trial; default: the suite)")
@@ -329,7 +336,14 @@ def main(argv=None):
     warm = scratch / ".numba-warm"
     t0 = time.time()
     print(f"scratch copy {scratch}; coverage run of the suite ...", flush=True)
-    lines, durations = coverage_map(scratch, warm, a.coverage_tests)
+    if a.coverage_map is not None and a.coverage_map.exists():
+        saved = json.loads(a.coverage_map.read_text())
+        lines = {f: {int(k): v for k, v in per.items()} for f, per in saved["lines"].items()}
+        durations = saved["durations"]
+    else:
+        lines, durations = coverage_map(scratch, warm, a.coverage_tests)
+        out_map = a.coverage_map or a.out.with_suffix(".coverage.json")
+        out_map.write_text(json.dumps({"lines": lines, "durations": durations}))
     kernel_tests = kernel_callers(lines)
     print(f"coverage map in {time.time() - t0:.0f} s; {len(chosen)} mutants of {len(cands)} candidates", flush=True)
     # one scratch copy per job (a mutant is applied in place), each with its own warm cache
