@@ -284,8 +284,9 @@ def run_mutant(m, scratch, warm_cache, tests, timeout):
             return "killed (timeout)", time.time() - t0, ""
         failed = [line for line in p.stdout.splitlines() if line.startswith(("FAILED", "ERROR"))]
         text = p.stdout + p.stderr
-        if p.returncode in (2, 4) and ("while loading conftest" in text or "during collection" in text):
-            return "killed (import)", time.time() - t0, ""  # the mutant breaks the package's import
+        if p.returncode in (2, 4) and "ERROR: not found:" not in text:
+            # a test module or the package fails to import or collect: the mutant breaks it
+            return "killed (collection)", time.time() - t0, ""
         if p.returncode not in (0, 1):  # interrupted, internal or usage error, no tests: the tool's problem
             return f"error (pytest exit {p.returncode})", time.time() - t0, text[-300:]
         return ("killed" if p.returncode == 1 else "survived"), time.time() - t0, (failed[0] if failed else "")
