@@ -258,11 +258,28 @@ def kernel_callers(lines):
     return sorted(tests)
 
 
-def select(m, lines, kernel_tests, durations):
+def cli_test_files(root):
+    """Test files that run shrm in a subprocess (``-m shrm``): coverage does not see the lines
+    those runs execute, so their tests join the selection of every mutant (``--cli-tests``)."""
+    out = []
+    for p in sorted((root / "tests").glob("test_*.py")):
+        text = p.read_text()
+        if '"-m", "shrm"' in text or "'-m', 'shrm'" in text:
+            out.append(str(p.relative_to(root)))
+    return out
+
+
+def select(m, lines, kernel_tests, durations, extra=()):
     if m["kernel"]:
         tests = kernel_tests
     else:
-        tests = lines.get(m["file"], {}).get(m["line"], [])
+        per = lines.get(m["file"], {})
+        tests = per.get(m["line"], [])
+        if not tests and m["line"] in per:
+            # run only at import (a default value, a constant, a decorator): no test context;
+            # every test that runs code of the file
+            tests = sorted({t for v in per.values() for t in v})
+    tests = list(tests) + list(extra)
     # pytest takes test functions; parametrized ids are run whole
     tests = sorted(set(t.split("[")[0] for t in tests), key=lambda t: durations.get(t, 1.0))
     return tests
@@ -307,6 +324,9 @@ def main(argv=None):
     ap.add_argument("--files", nargs="*", help="files or folders under src/shrm (default: all)")
     ap.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant")
     ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (each in its own scratch copy)")
+    ap.add_argument("--cli-tests", action="store_true",
+                    help="add the test files that run shrm in a subprocess to every mutant's selection "
+                         "(coverage cannot attribute those runs to tests; slower, fewer false survivors)")
     ap.add_argument("--coverage-map", type=pathlib.Path, metavar="MAP.json",
                     help="reuse the coverage map an earlier run saved (same sources); default: make one")
     ap.add_argument("--list", action="store_true", help="print the sampled mutants and stop")
@@ -346,6 +366,7 @@ def main(argv=None):
         out_map = a.coverage_map or a.out.with_suffix(".coverage.json")
         out_map.write_text(json.dumps({"lines": lines, "durations": durations}))
     kernel_tests = kernel_callers(lines)
+    cli_tests = cli_test_files(scratch) if a.cli_tests else []
     print(f"coverage map in {time.time() - t0:.0f} s; {len(chosen)} mutants of {len(cands)} candidates", flush=True)
     # one scratch copy per job (a mutant is applied in place), each with its own warm cache
     scratches = [scratch] + [pathlib.Path(tempfile.mkdtemp(prefix="shrm-mutate-")) for _ in range(a.jobs - 1)]
@@ -361,7 +382,7 @@ def main(argv=None):
     def work(m):
         sc = free.get()
         try:
-            tests = select(m, lines, kernel_tests, durations)
+            tests = select(m, lines, kernel_tests, durations, cli_tests)
             status, secs, first = run_mutant(m, sc, sc / ".numba-warm", tests, a.timeout)
         finally:
             free.put(sc)

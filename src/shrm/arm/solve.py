@@ -67,12 +67,6 @@ class ArmSolution:
         return np.array([m.rates for m in self.config.modules])
 
 
-def solve_module(m, index, tol=None, *, engine=None):
-    """Modes and working mode of one configured 2-UPS/PS+RPS module (a
-    :class:`~shrm.io.config.ModuleConfig`; 1-based ``index`` for messages)."""
-    return solve_modules([m], tol, engine=engine, first_index=index)[0]
-
-
 def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=1):
     """Modes and working modes of configured 2-UPS/PS+RPS modules, batched.
 

@@ -1,0 +1,88 @@
+"""Guards of the CLI and the arm functions that mutation testing found untested
+(tools/mutate.py): each test fails when its guard is changed."""
+import argparse
+import sys
+
+import numpy as np
+import pytest
+
+import shrm
+from shrm import cli
+from shrm.cliargs import int_range, positive_float
+from shrm.errors import ShrmError
+
+
+def test_positive_float_bounds():
+    parse = positive_float(10.0)
+    assert parse("1e-300") == 1e-300 and parse("0.5") == 0.5 and parse("10") == 10.0
+    for bad in ("0", "-1e-9", "nan", "inf", "10.000001"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            parse(bad)
+
+
+def test_int_range_is_inclusive():
+    parse = int_range(0, 2000)
+    assert parse("0") == 0 and parse("2000") == 2000
+    for bad in ("-1", "2001", "1.5"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            parse(bad)
+
+
+def test_internal_error_names_the_innermost_shrm_frame(monkeypatch, capsys, tmp_path):
+    """A bug inside shrm (here: module_fk_all made to return None) is one line naming the file
+    and line of shrm where it was raised, exit 2."""
+    import inspect
+    import shrm.arm.solve as solve
+    monkeypatch.setattr(solve, "module_fk_all", lambda *a, **k: None)
+    cfg = tmp_path / "arm.toml"
+    cfg.write_text("[[modules]]\nL = 1.0\nl = 0.8\nlegs = [1.1, 1.2, 1.25]\n")
+    code = cli.main(["solve", str(cfg)])
+    err = capsys.readouterr().err
+    src, first = inspect.getsourcelines(solve.solve_modules)
+    line = first + next(i for i, t in enumerate(src) if "count = res.valid.sum(-1)" in t)
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith(f"shrm: error: internal error (AttributeError at solve.py:{line}: "), err
+    assert err.rstrip().endswith("please report it with the command and the config file")
+
+
+def test_broken_pipe_is_exit_0(monkeypatch):
+    import shrm.io.config as config
+
+    def pipe(path):
+        raise BrokenPipeError
+    monkeypatch.setattr(config, "load_config", pipe)
+    assert cli.main(["solve", "x.toml"]) == 0
+
+
+def test_home_pose_needs_mean_leg_above_the_gap():
+    from shrm.arm.working_mode import home_pose
+    with pytest.raises(ShrmError, match="home pose does not exist"):
+        home_pose(1.0, 0.5, [0.5, 0.5, 0.5])  # r_bar = |L - l| exactly: Z would be 0
+    pose, _ = home_pose(1.0, 0.5, [0.5, 0.5, 0.5 + 3e-9])
+    assert pose[0] > 0
+
+
+def test_forward_velocity_checks_batch_shapes():
+    from shrm.arm.velocity import forward_velocity
+    poses = np.array([[1.0, 0.1, 0.1], [1.1, 0.0, 0.2]])
+    with pytest.raises(ShrmError, match="batch shapes do not broadcast"):
+        forward_velocity(1.0, 0.8, poses, np.zeros((3, 3)))
+    tw, cond = forward_velocity(1.0, 0.8, poses, np.zeros((2, 3)))
+    assert tw.shape == (2, 6) and cond.shape == (2,)
+
+
+def test_statics_error_names_the_module_of_a_batched_arm():
+    L, l = np.ones((2, 3)), np.full((2, 3), 0.8)
+    poses = np.tile([1.0, 0.1, 0.1], (2, 3, 1))
+    poses[1, 2, 0] = 0.0  # arm 1, module 3: Z = 0
+    legs = shrm.module_ik(L, l, poses)
+    with pytest.raises(ShrmError, match=r"\(arm 1\), module 3: Z = 0"):
+        shrm.arm_statics(L, l, legs, poses, np.ones((2, 6)))
+
+
+def test_numba_available_is_false_when_numba_cannot_be_imported(monkeypatch):
+    from shrm import engine
+    import importlib.util
+    monkeypatch.delitem(sys.modules, "numba", raising=False)
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name: None)
+    assert engine.numba_available() is False
