@@ -41,7 +41,7 @@ class ModuleType(abc.ABC):
     """
 
     type_name: ClassVar[str]
-    dof: ClassVar[int] = 3
+    dof: ClassVar[int]
     stroke_limits: ClassVar[tuple | None] = None
     compiled_transform: ClassVar[bool] = False
 
