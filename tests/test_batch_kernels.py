@@ -33,7 +33,7 @@ def test_generated_lane_coefficients_are_in_sync():
 def test_kernel_coefficients_equal_numpy(rng):
     L, l, p = random_modules(rng, 500)
     legs = module_ik(L, l, p)
-    out = np.empty((500, 13))
+    out = np.full((500, 13), np.nan)  # (not np.empty: its memory may hold the right numbers already)
     _kernels.coefficients(L, l, legs, out)
     ref = polynomial_coefficients(L, l, legs)
     # same expressions; powers (l**12, ...) are evaluated differently, and the sums cancel
