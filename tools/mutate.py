@@ -389,6 +389,8 @@ def main(argv=None):
         with lock:
             counter[0] += 1
             results.append(dict(m, status=status, seconds=round(secs, 1), tests=len(tests), first_failure=first))
+            with open(a.out.with_suffix(".partial.jsonl"), "a") as f:  # every result at once (a long run may be cut)
+                f.write(json.dumps(results[-1]) + "\n")
             print(f"[{counter[0]}/{len(chosen)}] {status:16s} {m['file']}:{m['line']} {m['old']!r}->{m['new']!r} "
                   f"({len(tests)} tests, {secs:.0f} s)", flush=True)
 
