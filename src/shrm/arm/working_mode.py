@@ -67,7 +67,7 @@ def home_pose(L, l, legs, where="module", unit=None):
 def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEPS_DEFAULT,
                     tol=RESIDUAL_TOL_DEFAULT, sing_tol=CONTINUATION_SING_TOL_DEFAULT,
                     max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT, where=None, origin="the home pose",
-                    advice=CHOOSE_MODE_ADVICE, engine=None):
+                    advice=CHOOSE_MODE_ADVICE, engine=None, on_failure="raise"):
     """Poses of m modules along the straight leg paths r0 + s (r1 - r0), s = 0 .. 1.
 
     :func:`shrm.numerics.continuation.continuation` with this module type's functions: the
@@ -84,7 +84,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
     L, l : array-like, shape (m,)       circumradii (m)
     start : array-like, shape (m, 3)    poses (Z [m], beta [rad], lambda [rad]) at the legs r0
     r0, r1 : array-like, shape (m, 3)   leg lengths (m) at s = 0 and s = 1
-    grid, n_steps, tol, sing_tol, max_halvings, where, origin, advice
+    grid, n_steps, tol, sing_tol, max_halvings, where, origin, advice, on_failure
         As in :func:`shrm.numerics.continuation.continuation`.
     engine : {None, "auto", "numba", "numpy"}
         The corrector's engine (:mod:`shrm.engine`).
@@ -92,6 +92,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
     Returns
     -------
     ContinuationResult
+        With ``failed`` (m,) bool when on_failure="flag".
     """
     L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
     kern = kernels(resolve(engine))
@@ -107,7 +108,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
             return poses, res
     return _continuation(
         start, r0, r1, grid=grid, n_steps=n_steps, tol=tol, sing_tol=sing_tol, max_halvings=max_halvings,
-        where=where, origin=origin, advice=advice,
+        where=where, origin=origin, advice=advice, on_failure=on_failure,
         jacobian=lambda k, x: leg_jacobian(L[k], l[k], x),
         corrector=corrector,
         regularity=lambda k, x: leg_sigma_min(L[k], l[k], x, with_det=True),
@@ -116,7 +117,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
 
 def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=None,
                  sing_tol=CONTINUATION_SING_TOL_DEFAULT, max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT,
-                 where=None, engine=None):
+                 where=None, engine=None, on_failure="raise"):
     """Track each module's home pose to ``legs`` along the straight leg-space segment.
 
     Parameters
@@ -135,17 +136,23 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=None,
         "module" for one module, "module 1", ... for a batch).
     engine : {None, "auto", "numba", "numpy"}
         The corrector's engine (:func:`follow_leg_path`).
+    on_failure : {"raise", "flag"}
+        "raise": a SingularityError for a path that meets a singularity (below); "flag":
+        such modules get NaN poses and True in ``info["failed"]``, the others the same bits.
+        A module without a home pose raises ShrmError either way.
 
     Returns
     -------
     pose : ndarray, shape (..., 3)
     info : dict with ``sigma_min`` (smallest value met along the path) and ``steps``;
-           a float and an int for one module, arrays of shape (...) for a batch
+           a float and an int for one module, arrays of shape (...) for a batch; with
+           on_failure="flag" also ``failed`` (a bool, or a bool array of shape (...))
 
     Raises
     ------
     SingularityError
-        When the path meets a singularity (the first such module in C order), naming it.
+        With on_failure="raise", when the path meets a singularity (the first such module in
+        C order), naming it.
     """
     L, l, legs = np.asarray(L, dtype=float), np.asarray(l, dtype=float), np.asarray(legs, dtype=float)
     shape = np.broadcast_shapes(L.shape, l.shape, legs.shape[:-1])
@@ -163,13 +170,18 @@ def continuation(L, l, legs, *, n_steps=CONTINUATION_STEPS_DEFAULT, tol=None,
         tol_u = unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)
     x0, r0 = home_pose(L, l, legs, where=names, unit=None if k is None else np.ldexp(1.0, k))
     res = follow_leg_path(L, l, x0, r0, legs, n_steps=n_steps, tol=tol_u, sing_tol=sing_tol,
-                          max_halvings=max_halvings, where=names, engine=engine)
+                          max_halvings=max_halvings, where=names, engine=engine, on_failure=on_failure)
     if k is not None:
         res = replace(res, poses=scale_poses(res.poses, k))
     if shape == ():
-        return res.poses[0], {"sigma_min": float(res.sigma_min[0]), "steps": int(res.steps[0])}
-    return res.poses.reshape(shape + (3,)), {"sigma_min": res.sigma_min.reshape(shape),
-                                             "steps": res.steps.reshape(shape)}
+        info = {"sigma_min": float(res.sigma_min[0]), "steps": int(res.steps[0])}
+        if res.failed is not None:
+            info["failed"] = bool(res.failed[0])
+        return res.poses[0], info
+    info = {"sigma_min": res.sigma_min.reshape(shape), "steps": res.steps.reshape(shape)}
+    if res.failed is not None:
+        info["failed"] = res.failed.reshape(shape)
+    return res.poses.reshape(shape + (3,)), info
 
 
 def choose_mode(modes, L, *, how="continuation", pose=None, index=None, match_tol=MODE_MATCH_TOL_DEFAULT,

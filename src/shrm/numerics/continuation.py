@@ -17,7 +17,9 @@ One step s -> s + ds of a module at its last accepted pose x:
   ``sing_tol`` and det J keeps the sign it has at x0 (no singularity met or crossed);
 - accepted: ds = min(2 ds, 1 / n_steps); rejected: ds = ds / 2.  A rejection after
   ``max_halvings`` rejections in a row, or of a step shorter than CONTINUATION_MIN_STEP, means
-  the path meets a singularity: :class:`~shrm.errors.SingularityError` naming the module.
+  the path meets a singularity: :class:`~shrm.errors.SingularityError` naming the module
+  (``on_failure="raise"``), or that module flagged ``failed`` with NaN poses
+  (``on_failure="flag"``; the other modules' paths are the same bits either way).
 
 A step never passes the next grid point (s = 1 is always one); a step that would end within
 CONTINUATION_END of it ends on it exactly, so that every module has a pose at every grid point
@@ -41,12 +43,15 @@ class ContinuationResult:
     sigma_min : (m,)           smallest sigma_min met along the path (start included)
     steps : (m,) int           accepted steps
     grid_poses : (G, m, d) or None   pose at each of the G grid points (when a grid was given)
+    failed : (m,) bool or None       with on_failure="flag": the modules whose path met a
+                                     singularity (their poses and grid_poses NaN); else None
     """
 
     poses: np.ndarray
     sigma_min: np.ndarray
     steps: np.ndarray
     grid_poses: np.ndarray
+    failed: np.ndarray = None
 
 
 def _predictor_steps(J, dr):
@@ -81,7 +86,7 @@ def _stops(grid):
 def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, grid=None,
                  n_steps=CONTINUATION_STEPS_DEFAULT, tol=RESIDUAL_TOL_DEFAULT,
                  sing_tol=CONTINUATION_SING_TOL_DEFAULT, max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT,
-                 where=None, origin="the start", advice="choose another start"):
+                 where=None, origin="the start", advice="choose another start", on_failure="raise"):
     """Follow a batch of m modules along their straight leg-space segments (rules: module docstring).
 
     Parameters
@@ -113,22 +118,28 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
         Names of the modules for the error message (default "module 1", ...).
     origin, advice : str
         What the start is ("the home pose") and what to do, for the error message.
+    on_failure : {"raise", "flag"}
+        What a path that meets a singularity gives: "raise" a SingularityError (below), or
+        "flag" it in ``failed`` with NaN poses (and NaN grid_poses), the others unchanged.
 
     Returns
     -------
     ContinuationResult
+        ``failed`` is None with on_failure="raise", a (m,) bool array with "flag".
 
     Raises
     ------
     SingularityError
-        For the first module (in batch order) whose path meets a singularity, with
-        ``fraction`` (s reached), ``sigma_min`` (at the last accepted pose) and ``index``
-        (its place in the batch).
+        With on_failure="raise", for the first module (in batch order) whose path meets a
+        singularity, with ``fraction`` (s reached), ``sigma_min`` (at the last accepted pose)
+        and ``index`` (its place in the batch).
     """
     x = np.array(start, dtype=float)
     r0, r1 = np.asarray(r0, dtype=float), np.asarray(r1, dtype=float)
     if isinstance(n_steps, bool) or int(n_steps) != n_steps or n_steps < 1:
         raise ShrmError(f"continuation: n_steps must be a positive integer, got {n_steps!r}")
+    if on_failure not in ("raise", "flag"):
+        raise ShrmError(f"continuation: on_failure must be 'raise' or 'flag', got {on_failure!r}")
     m = len(x)
     where = [f"module {k + 1}" for k in range(m)] if where is None else list(where)
     stops, stop_in_grid = _stops(grid)
@@ -176,11 +187,36 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
         stuck = (halvings[b] > max_halvings) | (dsb < CONTINUATION_MIN_STEP)
         failed[b[stuck]], active[b[stuck]] = True, False
         ds[b[~stuck]] = dsb[~stuck] * 0.5
+    if on_failure == "flag":
+        x[failed] = np.nan
+        if grid_poses is not None:
+            grid_poses[:, failed] = np.nan
+        return ContinuationResult(poses=x, sigma_min=smin_path, steps=steps, grid_poses=grid_poses, failed=failed)
     if np.any(failed):
-        i = int(np.flatnonzero(failed)[0])
-        here = float(regularity(np.array([i]), x[i:i + 1])[0][0])
-        raise SingularityError(
-            f"{where[i]}: the path from {origin} to legs {r1[i].tolist()} m meets a singularity "
-            f"at {100 * s[i]:.4g}% of the way (smallest singular value of the leg Jacobian "
-            f"{here:.2g}); {advice}", fraction=float(s[i]), sigma_min=here, index=i)
+        _raise_first(failed, regularity, x, s, r1, where, origin, advice)
     return ContinuationResult(poses=x, sigma_min=smin_path, steps=steps, grid_poses=grid_poses)
+
+
+def _raise_first(failed, regularity, x, s, r1, where, origin, advice):
+    """Raise the SingularityError of the first failed module (rules: :func:`continuation`).
+
+    Parameters
+    ----------
+    failed : (m,) bool     modules whose path met a singularity (at least one)
+    regularity : callable  as in :func:`continuation`
+    x : (m, d)             last accepted poses
+    s : (m,)               path fractions reached
+    r1 : (m, d)            leg lengths (m) at s = 1
+    where : list of m str  module names
+    origin, advice : str   as in :func:`continuation`
+
+    Returns
+    -------
+    None: it always raises SingularityError.
+    """
+    i = int(np.flatnonzero(failed)[0])
+    here = float(regularity(np.array([i]), x[i:i + 1])[0][0])
+    raise SingularityError(
+        f"{where[i]}: the path from {origin} to legs {r1[i].tolist()} m meets a singularity "
+        f"at {100 * s[i]:.4g}% of the way (smallest singular value of the leg Jacobian "
+        f"{here:.2g}); {advice}", fraction=float(s[i]), sigma_min=here, index=i)
