@@ -2,6 +2,7 @@
 samples whose path from home meets a singularity without touching the others; and the
 continuation's on_failure="flag"."""
 import dataclasses
+import importlib
 
 import numpy as np
 import pytest
@@ -152,3 +153,19 @@ def test_numpy_engine_agrees(paper):
     assert r_np.engine == "numpy" and (r_np.status == OK).all()
     for name in ("poses", "end_position", "k_trans_min", "k_rot_min", "deformation", "cond"):
         _close(getattr(r_np, name), getattr(r, name)[:N_CHECKED], 1e-8)
+
+
+def test_singular_jacobian_keeps_the_poses_and_drops_the_stiffness(paper, monkeypatch):
+    ev = importlib.import_module("shrm.sweep.evaluate")  # the module (shrm.sweep.evaluate is the function)
+    cfg, arm, legs, r = paper
+    bound = float(np.median(r.cond[:N_CHECKED]))
+    monkeypatch.setattr(ev, "COND_MAX_DEFAULT", bound)  # a bound half of the samples exceed
+    s = evaluate(arm, legs[:N_CHECKED], cfg.wrench)
+    bad = r.cond[:N_CHECKED] > bound
+    assert bad.any() and (~bad).any()
+    np.testing.assert_array_equal(s.status, np.where(bad, ev.SINGULAR_JACOBIAN, OK))
+    np.testing.assert_array_equal(s.poses, r.poses[:N_CHECKED])
+    np.testing.assert_array_equal(s.end_position, r.end_position[:N_CHECKED])
+    np.testing.assert_array_equal(s.cond, r.cond[:N_CHECKED])
+    assert np.isnan(s.k_trans_min[bad]).all() and np.isnan(s.deformation[bad]).all()
+    np.testing.assert_array_equal(s.k_rot_min[~bad], r.k_rot_min[:N_CHECKED][~bad])
