@@ -156,7 +156,7 @@ def test_numpy_engine_agrees(paper):
 
 
 def test_singular_jacobian_keeps_the_poses_and_drops_the_stiffness(paper, monkeypatch):
-    ev = importlib.import_module("shrm.sweep.evaluate")  # the module (shrm.sweep.evaluate is the function)
+    ev = importlib.import_module("shrm.sweep.evaluator")
     cfg, arm, legs, r = paper
     bound = float(np.median(r.cond[:N_CHECKED]))
     monkeypatch.setattr(ev, "COND_MAX_DEFAULT", bound)  # a bound half of the samples exceed

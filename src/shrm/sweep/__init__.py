@@ -3,7 +3,7 @@ workspace and stiffness maps).  Not part of the top-level API (``shrm``): import
 
 - :mod:`.evaluate`: :func:`~.evaluate.evaluate`, one arm at N leg samples, no loop over samples.
 """
-from .evaluate import (NO_HOME, OK, SINGULAR_JACOBIAN, SINGULAR_PATH, STATUS_NAMES, ArmSamples,
+from .evaluator import (NO_HOME, OK, SINGULAR_JACOBIAN, SINGULAR_PATH, STATUS_NAMES, ArmSamples,
                        evaluate)
 
 __all__ = ["ArmSamples", "evaluate", "OK", "SINGULAR_PATH", "NO_HOME", "SINGULAR_JACOBIAN", "STATUS_NAMES"]
