@@ -250,11 +250,15 @@ def _nodeid(context):
     return f"{path}.py::{func}"
 
 
-def kernel_callers(lines):
-    """Tests that run the compiled kernels: those executing the lines of shrm/engine.py."""
+def kernel_callers(lines, root):
+    """Tests that run the compiled kernels: those executing the lines of shrm/engine.py, and
+    the test files that call kernels directly (they import a ``_kernels`` package)."""
     tests = set()
     for v in lines.get("engine.py", {}).values():
         tests.update(v)
+    for p in sorted((root / "tests").glob("test_*.py")):
+        if "_kernels" in p.read_text():
+            tests.add(str(p.relative_to(root)))
     return sorted(tests)
 
 
@@ -365,7 +369,7 @@ def main(argv=None):
         lines, durations = coverage_map(scratch, warm, a.coverage_tests)
         out_map = a.coverage_map or a.out.with_suffix(".coverage.json")
         out_map.write_text(json.dumps({"lines": lines, "durations": durations}))
-    kernel_tests = kernel_callers(lines)
+    kernel_tests = kernel_callers(lines, scratch)
     cli_tests = cli_test_files(scratch) if a.cli_tests else []
     print(f"coverage map in {time.time() - t0:.0f} s; {len(chosen)} mutants of {len(cands)} candidates", flush=True)
     # one scratch copy per job (a mutant is applied in place), each with its own warm cache
