@@ -86,3 +86,19 @@ def test_numba_available_is_false_when_numba_cannot_be_imported(monkeypatch):
     monkeypatch.delitem(sys.modules, "numba", raising=False)
     monkeypatch.setattr(importlib.util, "find_spec", lambda name: None)
     assert engine.numba_available() is False
+
+
+def test_numba_available_is_false_when_numba_is_installed_but_broken(monkeypatch):
+    import builtins
+    import importlib.util
+    from shrm import engine
+    monkeypatch.delitem(sys.modules, "numba", raising=False)
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name: object())
+    real_import = builtins.__import__
+
+    def broken(name, *args, **kwargs):
+        if name == "numba":
+            raise ImportError("numba built for another numpy")
+        return real_import(name, *args, **kwargs)
+    monkeypatch.setattr(builtins, "__import__", broken)
+    assert engine.numba_available() is False

@@ -74,10 +74,12 @@ def _docstring_nodes(tree):
     return out
 
 
-def _op_token(tokens, after, text):
-    """(start, end) (line, col) of the first OP token ``text`` at or after position ``after``."""
+def _op_token(tokens, after, text, before):
+    """(start, end) (line, col) of the first OP token ``text`` at or after position ``after`` and
+    before ``before`` (the end of its node); None when there is none, e.g. inside an f-string,
+    which the tokenizer of Python 3.11 keeps as one string."""
     for t in tokens:
-        if t.type == tokenize.OP and t.string == text and (t.start[0], t.start[1]) >= after:
+        if t.type == tokenize.OP and t.string == text and after <= (t.start[0], t.start[1]) < before:
             return t.start, t.end
     return None
 
@@ -123,20 +125,24 @@ def candidates(path, rel):
             prev = node.left
             for op, right in zip(node.ops, node.comparators):
                 if type(op) in CMP_SWAP:
-                    pos = _op_token(tokens, (prev.end_lineno, prev.end_col_offset), CMP_TEXT[type(op)])
+                    pos = _op_token(tokens, (prev.end_lineno, prev.end_col_offset), CMP_TEXT[type(op)],
+                                    (right.lineno, right.col_offset))
                     if pos:
                         add(node.lineno, *pos, CMP_TEXT[type(op)], CMP_SWAP[type(op)], "comparison")
                 prev = right
         elif isinstance(node, ast.BinOp) and type(node.op) in BIN_SWAP:
             old, new = BIN_SWAP[type(node.op)]
-            pos = _op_token(tokens, (node.left.end_lineno, node.left.end_col_offset), old)
+            pos = _op_token(tokens, (node.left.end_lineno, node.left.end_col_offset), old,
+                            (node.right.lineno, node.right.col_offset))
             if pos:
                 add(node.lineno, *pos, old, new, "arithmetic")
         elif isinstance(node, ast.BoolOp):
             old, new = ("and", "or") if isinstance(node.op, ast.And) else ("or", "and")
             first = node.values[0]
+            second = node.values[1]
             for t in tokens:
-                if t.type == tokenize.NAME and t.string == old and t.start >= (first.end_lineno, first.end_col_offset):
+                if (t.type == tokenize.NAME and t.string == old
+                        and (first.end_lineno, first.end_col_offset) <= t.start < (second.lineno, second.col_offset)):
                     add(node.lineno, t.start, t.end, old, new, "boolean")
                     break
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.Not, ast.USub)):
