@@ -65,7 +65,8 @@ def test_home_pose_needs_mean_leg_above_the_gap():
 def test_forward_velocity_checks_batch_shapes():
     from shrm.arm.velocity import forward_velocity
     poses = np.array([[1.0, 0.1, 0.1], [1.1, 0.0, 0.2]])
-    with pytest.raises(ShrmError, match="batch shapes do not broadcast"):
+    # (named by the poses and rates the caller gave, not by arrays made from them)
+    with pytest.raises(ShrmError, match=r"forward_velocity: batch shapes do not broadcast: poses \(2,\), rates \(3,\)"):
         forward_velocity(1.0, 0.8, poses, np.zeros((3, 3)))
     tw, cond = forward_velocity(1.0, 0.8, poses, np.zeros((2, 3)))
     assert tw.shape == (2, 6) and cond.shape == (2,)
