@@ -1,0 +1,23 @@
+"""Corners of the certified path that mutation testing found unexercised (tools/mutate.py):
+a mode at Z = 0 exactly. Independent witness: the exact oracle of tests/oracle (no shrm code)."""
+import numpy as np
+import pytest
+
+import shrm
+
+pytest.importorskip("flint")
+from oracle.exact_fk import exact_modes  # noqa: E402
+
+
+@pytest.mark.parametrize("L, l", [(1.0, 0.5), (1.0, 0.25), (2.0, 0.5), (0.75, 1.5)])
+def test_flat_concentric_mode_at_z_zero_is_certified(L, l):
+    """Legs of length |L - l| exactly: the platform lies in the base plane, concentric (Z = 0,
+    beta = lambda = 0), a root w = 0 of the polynomial with r1 = r3 (the degenerate branches)."""
+    legs = [abs(L - l)] * 3
+    oracle = exact_modes(L, l, *legs)
+    cert = shrm.module_fk_all(L, l, legs, certify=True)
+    modes = cert.poses[cert.valid]
+    assert int(cert.count) == len(oracle.modes) >= 1
+    ref = np.array(sorted(oracle.modes))
+    np.testing.assert_allclose(np.array(sorted(map(tuple, modes))), ref, atol=1e-12)
+    assert any(np.all(np.abs(m) <= 1e-15) for m in modes)  # the Z = 0 mode itself
