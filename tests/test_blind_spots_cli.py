@@ -103,3 +103,13 @@ def test_numba_available_is_false_when_numba_is_installed_but_broken(monkeypatch
         return real_import(name, *args, **kwargs)
     monkeypatch.setattr(builtins, "__import__", broken)
     assert engine.numba_available() is False
+
+
+def test_module_objects_are_frozen():
+    """A module object's sizes are part of the arm's identity: they cannot be changed in place."""
+    import dataclasses
+    from shrm.modules.ups_ps_rps.module import UpsPsRps
+    m = UpsPsRps(L=1.0, l=0.8)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        m.L = 2.0
+    assert m.dof == 3 and m.size == 1.0
