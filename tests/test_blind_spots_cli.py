@@ -113,3 +113,12 @@ def test_module_objects_are_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
         m.L = 2.0
     assert m.dof == 3 and m.size == 1.0
+
+
+def test_results_are_frozen():
+    import dataclasses
+    fk = shrm.module_fk_all(1.0, 0.8, [1.1, 1.2, 1.25])
+    tr = shrm.module_fk_track(1.0, 0.8, [1.1, 1.2, 1.25], fk.modes()[0][-1])
+    for res, name in ((fk, "poses"), (tr, "poses")):
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(res, name, None)
