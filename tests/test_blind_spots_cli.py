@@ -122,3 +122,11 @@ def test_results_are_frozen():
     for res, name in ((fk, "poses"), (tr, "poses")):
         with pytest.raises(dataclasses.FrozenInstanceError):
             setattr(res, name, None)
+
+
+def test_spring_stiffness_rejects_an_underflow_to_zero():
+    from shrm.modules.ups_ps_rps.springs import spring_stiffness
+    legs, poses = [1.1, 1.2, 1.3], [1.0, 0.1, 0.1]
+    assert np.all(spring_stiffness(legs, poses) > 0)
+    with pytest.raises(ShrmError, match="spring r1 is 0 N/m, not a positive finite number"):
+        spring_stiffness(legs, poses, E=1e-300, S=1e-300)  # E S underflows to 0
