@@ -21,3 +21,24 @@ def test_flat_concentric_mode_at_z_zero_is_certified(L, l):
     ref = np.array(sorted(oracle.modes))
     np.testing.assert_allclose(np.array(sorted(map(tuple, modes))), ref, atol=1e-12)
     assert any(np.all(np.abs(m) <= 1e-15) for m in modes)  # the Z = 0 mode itself
+
+
+def test_modes_at_beta_pi_have_tight_wrapped_enclosures():
+    """Modes with beta = +-pi: the balls' mid-points straddle the branch cut, the reported angle
+    is wrapped into (-pi, pi] and its radius must still be the ball's (not a turn of 2 pi)."""
+    rng = np.random.default_rng(1)
+    n = 20
+    L = rng.uniform(0.5, 1.5, n)
+    l = L * rng.uniform(0.5, 1.0, n)
+    P = np.stack([L * rng.uniform(0.5, 1.5, n), np.full(n, np.pi), rng.uniform(-1, 1, n)], -1)
+    legs = shrm.module_ik(L, l, P)
+    cert = shrm.module_fk_all(L, l, legs, certify=True)
+    r = cert.radius[cert.valid]
+    assert r.size and np.all(r < 1e-6), r.max()
+    ang = cert.poses[cert.valid][:, 1:]
+    assert np.all((ang > -np.pi) & (ang <= np.pi))
+    # the generating pose is among the certified modes (beta = pi is -pi wrapped)
+    for i in range(n):
+        m = cert.poses[i][cert.valid[i]]
+        d = np.abs(np.angle(np.exp(1j * (m[:, 1] - np.pi)))) + np.abs(m[:, 0] - P[i, 0]) / L[i] + np.abs(m[:, 2] - P[i, 2])
+        assert d.min() < 1e-8
