@@ -130,3 +130,24 @@ def test_spring_stiffness_rejects_an_underflow_to_zero():
     assert np.all(spring_stiffness(legs, poses) > 0)
     with pytest.raises(ShrmError, match="spring r1 is 0 N/m, not a positive finite number"):
         spring_stiffness(legs, poses, E=1e-300, S=1e-300)  # E S underflows to 0
+
+
+def test_export_mjcf_needs_its_output(capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["export-mjcf", "examples/paper.toml"])
+    assert e.value.code == 2
+    assert "the following arguments are required: -o/--output" in capsys.readouterr().err
+
+
+def test_progress_bar_of_an_empty_job_is_full():
+    import io
+    from shrm.progress import Progress
+
+    class TTY(io.StringIO):
+        def isatty(self):
+            return True
+    out = TTY()
+    bar = Progress("work", stream=out)
+    bar.update(0, 0)
+    bar.close()
+    assert "[" + "#" * 30 + "]" in out.getvalue() and "#" * 31 not in out.getvalue()
