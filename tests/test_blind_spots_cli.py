@@ -151,3 +151,19 @@ def test_progress_bar_of_an_empty_job_is_full():
     bar.update(0, 0)
     bar.close()
     assert "[" + "#" * 30 + "]" in out.getvalue() and "#" * 31 not in out.getvalue()
+
+
+def test_missing_plot_package_names_the_package_and_the_extra(monkeypatch):
+    import importlib
+    from shrm.errors import MissingExtraError
+    from shrm.viz import _deps
+    real = importlib.import_module
+
+    def missing(name, *args):
+        if name.startswith("matplotlib"):
+            raise ModuleNotFoundError("No module named 'matplotlib'", name=None)
+        return real(name, *args)
+    monkeypatch.setattr(importlib, "import_module", missing)
+    with pytest.raises(MissingExtraError) as e:
+        _deps.require("matplotlib.pyplot")
+    assert e.value.package == "matplotlib" and e.value.extra == "plot"
