@@ -32,11 +32,17 @@ def as_array(x, name, where, *, tail=(), finite=True, positive=False):
     -------
     ndarray, float64
     """
-    if not isinstance(x, np.ndarray) or x.dtype.kind != "f":
+    if isinstance(x, bool):
+        kind = "b"
+    elif isinstance(x, (int, float)) or (isinstance(x, np.ndarray) and x.dtype.kind == "f"):
+        kind = "f"
+    else:  # (converted once here; the float cast below is then an array cast)
         try:
-            kind = "b" if isinstance(x, bool) else "f" if isinstance(x, (int, float)) else np.asarray(x).dtype.kind
+            x = np.asarray(x)
         except (TypeError, ValueError, OverflowError):  # ragged nesting and the like
             raise ShrmError(f"{where}: {name} must be an array of real numbers") from None
+        kind = x.dtype.kind
+    if kind != "f":
         if kind in "bUSVcmM":  # bools, text, bytes, complex, dates: not silently converted
             what = {"b": "booleans", "c": "complex numbers"}.get(kind, "text or other non-numbers")
             raise ShrmError(f"{where}: {name} must be real numbers, got {what}")
