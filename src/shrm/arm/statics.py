@@ -21,6 +21,7 @@ from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..engine import resolve
 from ..modules.ups_ps_rps.jacobian import _module_jacobian
 from ..errors import ShrmError
+from ..modules.ups_ps_rps.scale import place_text
 from ..modules.ups_ps_rps.springs import _spring_stiffness, spring_problem
 from ..numerics.linalg import _solve
 from ..tolerances import COND_MAX_DEFAULT
@@ -188,12 +189,6 @@ def _check_finite(where, name, x, advice):
         raise ShrmError(f"{where}: the {name} is not finite (it overflows); {advice}")
 
 
-def _module_name(where, idx):
-    """"arm, module k" (1-based) of an index (..., n) into an arm batch, the batch index too."""
-    batch = f" (arm {idx[:-1][0] if len(idx) == 2 else idx[:-1]})" if len(idx) > 1 else ""
-    return f"{where}{batch}, module {idx[-1] + 1}"
-
-
 def _statics(G, cond, kp, W, eng, poses, where="arm"):
     """ArmStatics from G (..., n, 6, 6), cond (..., n), spring stiffnesses kp (..., n, 6), the
     end wrench W (..., 6) and the poses (..., n, dof) (for messages).  Every spring stiffness must be positive and finite, and so must the
@@ -202,7 +197,7 @@ def _statics(G, cond, kp, W, eng, poses, where="arm"):
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0])
         Z = np.broadcast_to(poses[..., 0], bad.shape)[idx]
-        raise ShrmError(f"{_module_name(where, idx)}: {spring_problem(kp[idx], Z)}")
+        raise ShrmError(f"{where}{place_text(idx, arm=True)}: {spring_problem(kp[idx], Z)}")
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         forces = np.einsum("...nji,...j->...ni", G, W)
         defl = forces / kp

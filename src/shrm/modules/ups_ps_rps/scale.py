@@ -73,12 +73,23 @@ def scale_poses(poses, k):
     return out
 
 
-def row_text(shape, flat_index):
-    """" (row i)" of a flat index in a batch of ``shape`` ("" for one module)."""
-    if shape == ():
+def place_text(idx, *, arm=False):
+    """Where an index tuple points in a batch, for a message: " (row i)" ("" for one module);
+    with ``arm`` (the last axis is an arm's modules) ", module k" (1-based), after " (arm j)"
+    for a batch of arms."""
+    idx = tuple(int(i) for i in idx)
+    if arm:
+        batch = idx[:-1]
+        head = "" if not batch else f" (arm {batch[0] if len(batch) == 1 else batch})"
+        return f"{head}, module {idx[-1] + 1}"
+    if not idx:
         return ""
-    idx = tuple(int(i) for i in np.unravel_index(flat_index, shape))
     return f" (row {idx[0] if len(idx) == 1 else idx})"
+
+
+def row_text(shape, flat_index):
+    """:func:`place_text` of a flat index into a batch of ``shape``."""
+    return place_text(np.unravel_index(flat_index, shape)) if shape != () else ""
 
 
 def check_proportions(L, l, legs, where):
@@ -125,10 +136,6 @@ def check_pose_proportions(L, l, poses, where, *, arm=False):
     i = int(np.flatnonzero(bad.ravel())[0])
     Li, li, Zi = L.ravel()[i], l.ravel()[i], poses.reshape(-1, 3)[i, 0]
     what = f"l = {li:.6g} m" if not (lo <= rl.ravel()[i] <= SIZE_RATIO_MAX) else f"Z = {Zi:.6g} m"
-    if arm:  # the last batch axis is the arm's modules
-        idx = np.unravel_index(i, L.shape)
-        place = (f" (arm {tuple(int(j) for j in idx[:-1])})" if len(idx) > 1 else "") + f", module {int(idx[-1]) + 1}"
-    else:
-        place = row_text(L.shape, i)
+    place = place_text(np.unravel_index(i, L.shape), arm=arm)
     raise ShrmError(f"{where}{place}: {what} against L = {Li:.6g} m is out of proportion: l "
                     f"must lie within {lo:g} .. {SIZE_RATIO_MAX:g} times L and |Z| at most {SIZE_RATIO_MAX:g} L")
