@@ -167,3 +167,35 @@ def test_missing_plot_package_names_the_package_and_the_extra(monkeypatch):
     with pytest.raises(MissingExtraError) as e:
         _deps.require("matplotlib.pyplot")
     assert e.value.package == "matplotlib" and e.value.extra == "plot"
+
+
+def test_long_internal_error_text_is_cut_to_its_limit():
+    """An exception text longer than the limit is cut to exactly ``limit`` characters, ending
+    in "..."; a shorter one is kept whole (on one line)."""
+    long = "x" * 300
+    cut = cli._one_line(long, 200)
+    assert len(cut) == 200 and cut == "x" * 197 + "..."
+    assert cli._one_line("a\nb", 200) == "a b"
+    assert cli._one_line("y" * 200, 200) == "y" * 200
+
+
+def test_solve_reports_progress_module_by_module():
+    """solve_arm's progress callback gets (k, n) for k = 1 .. n, the last call (n, n)."""
+    from shrm.arm.solve import solve_arm
+    from shrm.io.config import load_config
+    cfg = load_config("examples/paper.toml")
+    calls = []
+    solve_arm(cfg, progress=lambda i, n: calls.append((i, n)))
+    n = cfg.n
+    assert calls[-n:] == [(k, n) for k in range(1, n + 1)]
+
+
+def test_arm_config_default_load_is_the_config_files_default():
+    """An ArmConfig made in Python without a load carries none, as a config file without a
+    [load] table: force and torque zero."""
+    from shrm.io.config import ArmConfig, parse_config
+    from_file = parse_config({"modules": [{"L": 1.0, "l": 0.8, "legs": [1.1, 1.2, 1.25]}]})
+    made = ArmConfig(modules=from_file.modules)
+    assert made.force == from_file.force == (0.0, 0.0, 0.0)
+    assert made.torque == from_file.torque == (0.0, 0.0, 0.0)
+    assert made.wrench == (0.0,) * 6
