@@ -199,3 +199,12 @@ def test_arm_config_default_load_is_the_config_files_default():
     assert made.force == from_file.force == (0.0, 0.0, 0.0)
     assert made.torque == from_file.torque == (0.0, 0.0, 0.0)
     assert made.wrench == (0.0,) * 6
+
+
+def test_a_bad_config_value_is_shown_whole_up_to_its_limit():
+    """A bad value of up to 60 characters appears whole in the message; a longer one is cut to
+    60, ending in "..."."""
+    from shrm.io.config import _show
+    assert _show("x" * 58) == repr("x" * 58)  # 60 characters with the quotes
+    cut = _show("x" * 59)
+    assert len(cut) == 60 and cut.endswith("...")
