@@ -23,6 +23,11 @@ Schema (SI units; see README.md "Config file")::
     mode = 0                          # optional: index into the sorted real modes, or
     pose_hint = [Z, beta, lambda]     # optional: the mode nearest this pose (m, rad)
     material = { E = ... }            # optional per-module override of [material]
+    [sweep]                           # optional, read by ``shrm sweep`` only (docs/maps.md)
+    leg_min = 0.9                     # m: one number, one per module, or [r1, r2, r3] per module
+    leg_max = 1.5                     # m: the same forms (default: each config leg -/+ 20 %)
+    method = "sobol"                  # "uniform" (default), "sobol" or "grid"
+    seed = 0                          # non-negative integer (default 0)
 
 Known module types: :data:`shrm.modules.MODULE_TYPES`.  From Python, :func:`parse_config` also
 takes any mapping for a table; tuples, ranges, other sequences and 1-D numpy arrays for lists;
@@ -42,10 +47,11 @@ from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..errors import ShrmError
 from ..modules import DEFAULT_MODULE_TYPE, module_type
 
-_TOP = {"title", "type", "twist_deg", "material", "load", "modules"}
+_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep"}
 _MODULE = {"type", "L", "l", "legs", "rates", "mode", "pose_hint", "material"}
 _MATERIAL = set(MATERIAL_DEFAULT)
 _LOAD = {"force", "torque"}
+_SWEEP = {"leg_min", "leg_max", "method", "seed"}
 
 
 @dataclass(frozen=True)
@@ -69,6 +75,9 @@ class ArmConfig:
     torque: tuple = (0.0, 0.0, 0.0)
     title: str = ""
     type: str = DEFAULT_MODULE_TYPE  # the default of the modules' type
+    #: the optional [sweep] table, checked (leg limits (m) as a number, one per module or
+    #: (r1, r2, r3) per module; method; seed); shrm.sweep.settings resolves it
+    sweep: dict = field(default_factory=dict)
 
     @property
     def n(self):
@@ -161,6 +170,31 @@ def _material(d, base, where):
     return out
 
 
+def _limit(v, key, n):
+    """A [sweep] leg limit (m): one positive number, a list of n (one per module), or a list of
+    n lists of 3 (one per leg); returned as a float or (nested) tuples of floats."""
+    if not _is_list(v):
+        return _number(v, key, positive=True)
+    if len(v) != n:
+        raise ShrmError(f"{key}: expected one number, or a list of {n} (one per module), got {_show(v)}")
+    return tuple(_vector(x, f"{key}[{i}]", positive=True) if _is_list(x) else _number(x, f"{key}[{i}]", positive=True)
+                 for i, x in enumerate(v))
+
+
+def _sweep(d, n):
+    """The checked [sweep] table of an arm of n modules (its keys' forms; the sweep checks
+    the rest: leg_min < leg_max, the method's name)."""
+    _unknown(_table(d, "sweep"), _SWEEP, "sweep")
+    out = {k: _limit(d[k], f"sweep.{k}", n) for k in ("leg_min", "leg_max") if k in d}
+    if "method" in d:
+        if not isinstance(d["method"], str):
+            raise ShrmError(f"sweep.method: expected a string, got {_show(d['method'])}")
+        out["method"] = d["method"]
+    if "seed" in d:
+        out["seed"] = _index(d["seed"], "sweep.seed")
+    return out
+
+
 def parse_config(data, source="config"):
     """Validate a config mapping (as from ``tomllib``) and return an :class:`ArmConfig`.
 
@@ -222,7 +256,7 @@ def parse_config(data, source="config"):
             type=_type(m.get("type", arm_type), f"{w}.type"),
         ))
     return ArmConfig(modules=tuple(out), twist_deg=twist, material=material, force=force,
-                     torque=torque, title=title, type=arm_type)
+                     torque=torque, title=title, type=arm_type, sweep=_sweep(data.get("sweep", {}), len(out)))
 
 
 def _utf8_text(raw, path):

@@ -1,0 +1,89 @@
+"""The settings of a sweep: stroke limits, method and seed, from the config's [sweep] table and
+the caller's overrides (an override wins), with documented defaults (docs/maps.md).
+
+Defaults: without ``leg_min`` / ``leg_max`` every leg sweeps its config length
+-/+ :data:`STROKE_FRACTION_DEFAULT` of it; the method is ``uniform`` and the seed 0.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ShrmError
+from .sampling import METHODS
+
+#: the default stroke of a leg: its config length times 1 -/+ this fraction (pure number)
+STROKE_FRACTION_DEFAULT = 0.2
+#: the default seed of ``uniform`` and ``sobol``
+SEED_DEFAULT = 0
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """What a sweep samples.
+
+    leg_min, leg_max : (n, 3)   stroke limits of every leg (m), module order, legs r1, r2, r3
+    method : str                one of :data:`~shrm.sweep.sampling.METHODS`
+    seed : int                  seed of ``uniform`` and ``sobol`` (>= 0)
+    """
+
+    leg_min: np.ndarray
+    leg_max: np.ndarray
+    method: str
+    seed: int
+
+
+def _limits(value, name, n):
+    """A leg limit (m) as given (a number; n entries, each a number or 3 numbers; n x 3)
+    broadcast to (n, 3)."""
+    shape_error = ShrmError(f"sweep.{name}: expected one number, {n} (one per module, each a number "
+                            f"or 3 numbers) or an {n} x 3 array (m)")
+    try:
+        if isinstance(value, (list, tuple)) or np.ndim(value) > 0:
+            if len(value) != n:
+                raise shape_error
+            a = np.array([np.broadcast_to(np.asarray(row, dtype=float), (3,)) for row in value])
+        else:
+            a = np.full((n, 3), float(value))
+    except (TypeError, ValueError):
+        raise shape_error from None
+    if not (np.isfinite(a).all() and (a > 0).all()):
+        raise ShrmError(f"sweep.{name}: leg limits must be finite and positive (m)")
+    return a
+
+
+def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
+    """The settings of a sweep of ``cfg``: the overrides, else its [sweep] table, else defaults.
+
+    Parameters
+    ----------
+    cfg : ArmConfig
+        The arm; ``cfg.sweep`` its checked [sweep] table (maybe empty).
+    leg_min, leg_max : float or array-like, shape (n,) or (n, 3), optional
+        Stroke limits (m) that replace the config's.
+    method : {None, "uniform", "sobol", "grid"}
+        The sampling method that replaces the config's.
+    seed : int, optional
+        The seed (>= 0) that replaces the config's.
+
+    Returns
+    -------
+    SweepSettings
+        Checked: 0 < leg_min < leg_max, finite, for every leg; a known method.
+    """
+    table = cfg.sweep
+    base = np.array([m.legs for m in cfg.modules], dtype=float)
+    lo = leg_min if leg_min is not None else table.get("leg_min", base * (1 - STROKE_FRACTION_DEFAULT))
+    hi = leg_max if leg_max is not None else table.get("leg_max", base * (1 + STROKE_FRACTION_DEFAULT))
+    lo, hi = _limits(lo, "leg_min", cfg.n), _limits(hi, "leg_max", cfg.n)
+    bad = np.argwhere(~(lo < hi))
+    if bad.size:
+        i, j = bad[0]
+        raise ShrmError(f"sweep: leg_min must be below leg_max; module {i + 1} leg r{j + 1} has "
+                        f"{lo[i, j]:g} m >= {hi[i, j]:g} m")
+    method = method if method is not None else table.get("method", METHODS[0])
+    if method not in METHODS:
+        raise ShrmError(f"sweep.method: unknown method {method!r} (use {', '.join(METHODS)})")
+    seed = seed if seed is not None else table.get("seed", SEED_DEFAULT)
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ShrmError(f"sweep.seed: expected a non-negative integer, got {seed!r}")
+    return SweepSettings(leg_min=lo, leg_max=hi, method=str(method), seed=int(seed))
