@@ -1,0 +1,234 @@
+"""A sweep on Dask: one task per chunk (:func:`~.task.run_chunk`), on a ``LocalCluster`` of
+worker processes (one thread each) or on an existing cluster (``scheduler="tcp://HOST:PORT"``).
+
+Fault semantics (docs/maps.md): a task is pure and writes whole chunks, its ``done`` flag
+last, so a killed worker costs only the chunks it was running (Dask reschedules them on the
+other workers), and an interrupted sweep is continued with ``resume=True``, which computes
+exactly the chunks not done.  The client and a cluster it started are closed at the end, on
+an error and on Ctrl-C.
+
+dask and zarr are imported inside the functions; without them a MissingExtraError names the
+``sweep`` extra.
+"""
+import contextlib
+import dataclasses
+import hashlib
+import json
+import logging
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..engine import resolve
+from ..errors import MissingExtraError, ShrmError
+from .sampling import METHODS, grid_points_per_leg, n_chunks
+from .settings import sweep_settings
+from .store import check_output, chunks_to_do, create_store, status_counts
+from .task import SweepJob, run_chunk
+
+#: seconds to wait for an existing Dask scheduler before giving up
+CONNECT_TIMEOUT_S = 5.0
+#: samples per chunk when none is given
+CHUNK_DEFAULT = 100_000
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """What a sweep did.
+
+    path : str            the store
+    n_samples : int       N
+    n_chunks : int        chunks of the store
+    computed : int        chunks computed by this run (the others were done before: resume)
+    status : dict         {status name: samples} over the whole store
+    wall_s : float        wall time of this run (s)
+    engine : str          the engine of every chunk
+    workers : str         where it ran ("in process", "LocalCluster of K", or the scheduler)
+    """
+
+    path: str
+    n_samples: int
+    n_chunks: int
+    computed: int
+    status: dict
+    wall_s: float
+    engine: str
+    workers: str
+
+
+def _distributed():
+    try:
+        import distributed
+    except ImportError:
+        raise MissingExtraError("dask.distributed", "sweep") from None
+    return distributed
+
+
+def default_workers():
+    """The cores this process may use (the default number of LocalCluster workers).
+
+    Returns
+    -------
+    int
+        ``len(os.sched_getaffinity(0))`` where known, else ``os.cpu_count()``.
+    """
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+@contextlib.contextmanager
+def _client(workers, scheduler):
+    """A dask.distributed Client (and the LocalCluster it owns), closed on leaving."""
+    distributed = _distributed()
+    cluster = None
+    try:
+        if scheduler is not None:
+            try:
+                client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
+            except (OSError, TimeoutError, ValueError) as e:
+                raise ShrmError(f"cannot reach the Dask scheduler {scheduler} within {CONNECT_TIMEOUT_S:g} s: "
+                                f"{' '.join(str(e).split())[:160]}") from None
+        else:
+            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                               dashboard_address=None, silence_logs=logging.ERROR)
+            client = distributed.Client(cluster, set_as_default=False)
+        try:
+            yield client
+        finally:
+            client.close()
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+def _token(attrs, path):
+    return hashlib.sha1(json.dumps([attrs, str(path)], sort_keys=True).encode()).hexdigest()[:12]
+
+
+def _run_on(client, job, todo, progress, token):
+    """Run the chunks ``todo`` on ``client`` (or in this process when None), reporting each."""
+    if client is None:
+        for i, c in enumerate(todo, 1):
+            run_chunk(job, int(c))
+            progress(i, len(todo))
+        return
+    distributed = _distributed()
+    keys = [f"shrm-sweep-{token}-chunk-{c}" for c in todo]
+    futures = client.map(run_chunk, [job] * len(todo), [int(c) for c in todo], key=keys, pure=False)
+    try:
+        for i, fut in enumerate(distributed.as_completed(futures, loop=client.loop), 1):
+            try:
+                fut.result()
+            except ModuleNotFoundError as e:
+                if not str(e.name).startswith("shrm"):
+                    raise
+                raise ShrmError(f"the Dask workers cannot import shrm ({e}); install shrm where they run") from None
+            progress(i, len(todo))
+    finally:
+        client.cancel(futures)
+
+
+def _config(config):
+    """(ArmConfig, its TOML text or "") of a path or an ArmConfig."""
+    from ..io.config import ArmConfig, load_config
+
+    if isinstance(config, ArmConfig):
+        return config, ""
+    cfg = load_config(config)
+    with open(config, "rb") as f:
+        return cfg, f.read().decode("utf-8-sig")
+
+
+def _attrs(cfg, text, settings, n_samples, chunk, engine):
+    """The store's attributes (JSON values); :data:`~.store.IDENTITY` among them."""
+    from .. import __version__
+
+    canonical = {k: v for k, v in dataclasses.asdict(cfg).items() if k != "sweep"}
+    return {
+        "config": json.dumps(canonical, sort_keys=True), "config_text": text,
+        "n_samples": n_samples, "chunk_size": chunk, "method": settings.method, "seed": settings.seed,
+        "leg_min": settings.leg_min.tolist(), "leg_max": settings.leg_max.tolist(), "engine": engine,
+        "n_modules": cfg.n, "wrench": list(cfg.wrench), "shrm_version": __version__,
+        "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "units": {"leg_min": "m", "leg_max": "m", "wrench": "N, N, N, N m, N m, N m (at o_n in m_10)"},
+    }
+
+
+def _check_counts(n_samples, chunk, workers):
+    for name, v in (("samples", n_samples), ("chunk", chunk)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v <= 0:
+            raise ShrmError(f"sweep: {name} must be a positive integer, got {v!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
+                                or workers < 0):
+        raise ShrmError(f"sweep: workers must be a non-negative integer, got {workers!r}")
+
+
+def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, scheduler=None, resume=False,
+              method=None, seed=None, leg_min=None, leg_max=None, engine=None, progress=None):
+    """Evaluate an arm at N sampled leg lengths, chunk by chunk on Dask, into a Zarr store.
+
+    Parameters
+    ----------
+    config : path or ArmConfig
+        The TOML config (its text is kept in the store) or a parsed config.
+    n_samples : int
+        N (> 0; ``grid``: k^(3n)).
+    out : path
+        The store's directory; must not exist unless ``resume``.
+    chunk : int
+        M, samples per chunk and per task (> 0).
+    workers : int, optional
+        Worker processes of the LocalCluster (default: this machine's cores); 0 runs the chunks
+        one after another in this process, without Dask.  Ignored with ``scheduler``.
+    scheduler : str, optional
+        Address of an existing Dask scheduler (``tcp://HOST:PORT``), reached within
+        :data:`CONNECT_TIMEOUT_S`; its workers must import shrm and see ``out``.
+    resume : bool
+        Continue the store at ``out`` (made by the same sweep): compute the chunks not done.
+    method : {None, "uniform", "sobol", "grid"}
+        Sampling method (default: the config's [sweep] method, else uniform).
+    seed : int, optional
+        Seed (default: the config's, else 0).
+    leg_min, leg_max : float or array-like, shape (n,) or (n, 3), optional
+        Stroke limits (m) (default: the config's, else the config legs -/+ 20 %).
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`, resolved here; every task uses it.
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk of this run.
+
+    Returns
+    -------
+    SweepReport
+        The store, its chunks, those computed now, the status counts and the wall time (s).
+    """
+    t0 = time.monotonic()
+    _check_counts(n_samples, chunk, workers)
+    n_samples, chunk = int(n_samples), int(chunk)
+    cfg, text = _config(config)
+    settings = sweep_settings(cfg, leg_min=leg_min, leg_max=leg_max, method=method, seed=seed)
+    if settings.method == "grid":
+        grid_points_per_leg(n_samples, 3 * cfg.n)
+    eng = resolve(engine)
+    attrs = _attrs(cfg, text, settings, n_samples, chunk, eng)
+    resuming = check_output(out, resume)
+    todo = chunks_to_do(out, attrs) if resuming else np.arange(n_chunks(n_samples, chunk))
+    workers = default_workers() if workers is None else int(workers)
+    job = SweepJob(cfg=cfg, settings=settings, n_samples=n_samples, chunk_size=chunk, engine=eng,
+                   path=str(Path(out).absolute()))
+    local = scheduler is None and workers == 0
+    where = "in process" if local else scheduler or f"LocalCluster of {workers}"
+    with contextlib.nullcontext() if local or not len(todo) else _client(workers, scheduler) as client:
+        if not resuming:
+            create_store(out, attrs, cfg.n)
+        _run_on(client, job, todo, progress or (lambda done, total: None), _token(attrs, job.path))
+    return SweepReport(path=str(out), n_samples=n_samples, n_chunks=n_chunks(n_samples, chunk),
+                       computed=len(todo), status=status_counts(out), wall_s=time.monotonic() - t0,
+                       engine=eng, workers=where)
+
+
+__all__ = ["run_sweep", "SweepReport", "CONNECT_TIMEOUT_S", "CHUNK_DEFAULT", "METHODS"]

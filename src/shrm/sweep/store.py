@@ -1,0 +1,204 @@
+"""The Zarr v3 store of a sweep (a directory): one array per :class:`~.evaluator.ArmSamples`
+field plus the legs, chunked along the samples exactly by the sweep's chunk size, and the
+``done`` flags of the chunks (docs/maps.md "Store layout").
+
+A task writes whole chunks of every array (no two tasks share a chunk file, so no locks; each
+file is written to a temporary name and renamed, zarr's LocalStore), then sets its chunk's
+``done`` flag, last: a chunk whose flag is not set may be half written and is recomputed by a
+resumed sweep.  Writing a chunk again writes the same bytes (the tasks are pure), so a task
+that Dask runs twice (a killed worker, a retry) leaves the same store.
+
+zarr is imported inside the functions; without it they raise a MissingExtraError naming the
+``sweep`` extra.
+"""
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MissingExtraError, ShrmError
+from .evaluator import STATUS_NAMES
+
+#: the value of the store's ``format`` attribute
+FORMAT = "shrm-map/1"
+#: status of a sample not computed yet (the fill value of ``status``)
+NOT_COMPUTED = -1
+#: the flags of the chunks: 1 once every array of the chunk is written
+DONE = "done"
+#: the arrays of a map: name -> (dtype, trailing shape (for n modules), unit, meaning and frame)
+FIELDS = {
+    "legs": ("float64", lambda n: (n, 3), "m", "leg lengths (r1, r2, r3) of every module"),
+    "poses": ("float64", lambda n: (n, 3), "m, rad, rad",
+              "working pose (Z, beta, lambda) of every module, each in its own base frame m_i0"),
+    "status": ("int8", lambda n: (), "code",
+               ", ".join(f"{k} {v}" for k, v in STATUS_NAMES.items()) + f", {NOT_COMPUTED} not computed"),
+    "end_position": ("float64", lambda n: (3,), "m", "o_n in the arm's base frame m_10"),
+    "end_rotation": ("float64", lambda n: (3, 3), "1", "R(m_10 <- m_n1)"),
+    "sigma_min": ("float64", lambda n: (n,), "1",
+                  "smallest singular value of each module's scaled leg Jacobian"),
+    "cond": ("float64", lambda n: (), "1", "2-norm condition number of the 6 x 3n leg-to-end Jacobian"),
+    "k_trans_min": ("float64", lambda n: (), "N/m", "smallest eigenvalue of K[:3, :3], K the end stiffness at o_n in m_10"),
+    "k_rot_min": ("float64", lambda n: (), "N m/rad", "smallest eigenvalue of K[3:, 3:]"),
+    "deformation": ("float64", lambda n: (6,), "m, m, m, rad, rad, rad",
+                    "C W = [dp; dtheta] in m_10 under the config's load"),
+}
+#: attributes that say what a store holds: a resumed sweep must agree on every one
+IDENTITY = ("config", "n_samples", "chunk_size", "method", "seed", "leg_min", "leg_max", "engine")
+
+
+def _zarr():
+    try:
+        import zarr
+    except ImportError:
+        raise MissingExtraError("zarr", "sweep") from None
+    return zarr
+
+
+def check_output(path, resume):
+    """Whether a sweep may write ``path``: True when it resumes an existing store.
+
+    Parameters
+    ----------
+    path : path
+        The store's directory.
+    resume : bool
+        Whether an existing store is to be continued (a missing one is then made).
+
+    Returns
+    -------
+    bool
+        True: ``path`` is a store to resume; False: a new store is to be made.
+    """
+    p = Path(path)
+    if p.exists():
+        if not resume:
+            raise ShrmError(f"{path}: already exists (use --resume to continue that sweep, or remove it)")
+        if not (p / "zarr.json").is_file():
+            raise ShrmError(f"{path}: exists and is not a shrm map (no zarr.json)")
+        return True
+    parent = p.absolute().parent
+    if not parent.is_dir():
+        raise ShrmError(f"{path}: directory {parent} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ShrmError(f"{path}: directory {parent} is not writable")
+    return False
+
+
+def create_store(path, attrs, n_modules):
+    """Make the store of a sweep: every array full of its fill value, no chunk done.
+
+    Parameters
+    ----------
+    path : path
+        The new store's directory (must not exist).
+    attrs : dict
+        The sweep's attributes (JSON values), with at least ``n_samples`` and ``chunk_size``.
+    n_modules : int
+        n, the arm's modules.
+
+    Returns
+    -------
+    None
+    """
+    zarr = _zarr()
+    N, M = int(attrs["n_samples"]), int(attrs["chunk_size"])
+    try:
+        group = zarr.open_group(str(path), mode="w-", zarr_format=3)
+    except (OSError, FileExistsError) as e:
+        raise ShrmError(f"{path}: cannot create the store: {e}") from None
+    for name, (dtype, tail, unit, meaning) in FIELDS.items():
+        shape = tail(n_modules)
+        fill = NOT_COMPUTED if dtype == "int8" else np.nan
+        a = group.create_array(name, shape=(N,) + shape, chunks=(min(M, N),) + shape, dtype=dtype, fill_value=fill)
+        a.attrs.update({"unit": unit, "meaning": meaning})
+    n_chunks = -(-N // M)
+    d = group.create_array(DONE, shape=(n_chunks,), chunks=(1,), dtype="uint8", fill_value=0)
+    d.attrs.update({"unit": "flag", "meaning": "1 once every array of chunk c (samples c M ..) is written"})
+    group.attrs.update({"format": FORMAT, "n_chunks": n_chunks, **attrs})
+
+
+def _differs(a, b):
+    return json.dumps(a, sort_keys=True) != json.dumps(b, sort_keys=True)
+
+
+def chunks_to_do(path, attrs):
+    """The chunks of an existing store that are not done, after checking that it was made by
+    the same sweep.
+
+    Parameters
+    ----------
+    path : path
+        The store's directory.
+    attrs : dict
+        The attributes the sweep would write (:data:`IDENTITY` compared).
+
+    Returns
+    -------
+    ndarray of int, shape (k,)
+        The indices of the chunks whose ``done`` flag is not set, ascending.
+    """
+    zarr = _zarr()
+    try:
+        group = zarr.open_group(str(path), mode="r")
+        old = dict(group.attrs)
+        done = group[DONE][:]
+    except Exception as e:  # a broken or foreign store: whatever zarr raises
+        raise ShrmError(f"{path}: cannot read it as a shrm map: {type(e).__name__}: {e}") from None
+    if old.get("format") != FORMAT:
+        raise ShrmError(f"{path}: not a shrm map (format {old.get('format')!r}, expected {FORMAT!r})")
+    for key in IDENTITY:
+        if _differs(old.get(key), attrs[key]):
+            raise ShrmError(f"{path}: made with another {key} ({_short(old.get(key))}, now {_short(attrs[key])}); "
+                            "--resume needs the same config, samples, chunk, method, seed, leg limits and engine")
+    return np.flatnonzero(done == 0)
+
+
+def _short(v, limit=40):
+    text = json.dumps(v)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def write_chunk(path, chunk_index, start, legs, samples):
+    """Write chunk ``chunk_index`` of every array, then set its ``done`` flag.
+
+    Parameters
+    ----------
+    path : path
+        The store's directory.
+    chunk_index : int
+        c, 0-based.
+    start : int
+        c M, the chunk's first sample.
+    legs : ndarray, shape (m, n, 3)
+        The chunk's leg lengths (m).
+    samples : ArmSamples
+        Their evaluation (m samples).
+
+    Returns
+    -------
+    None
+    """
+    group = _zarr().open_group(str(path), mode="r+")
+    stop = start + legs.shape[0]
+    for name in FIELDS:
+        group[name][start:stop] = legs if name == "legs" else getattr(samples, name)
+    group[DONE][chunk_index] = 1
+
+
+def status_counts(path):
+    """How many samples of a store have each status.
+
+    Parameters
+    ----------
+    path : path
+        The store's directory.
+
+    Returns
+    -------
+    dict
+        {status name: count}, with ``"not computed"`` for the samples of chunks not done.
+    """
+    status = _zarr().open_group(str(path), mode="r")["status"][:]
+    names = {**STATUS_NAMES, NOT_COMPUTED: "not computed"}
+    return {names[k]: int(np.count_nonzero(status == k)) for k in names if np.any(status == k)}
