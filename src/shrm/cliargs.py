@@ -34,3 +34,18 @@ def int_range(minimum, maximum):
             raise argparse.ArgumentTypeError(f"must be between {minimum} and {maximum}, got {s}")
         return v
     return parse
+
+
+def positive_int(maximum=None):
+    """An argparse type: an integer >= 1 (and <= ``maximum`` when given)."""
+    def parse(s):
+        try:
+            v = int(s)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {s!r}") from None
+        if v < 1:
+            raise argparse.ArgumentTypeError(f"must be a positive integer, got {s}")
+        if maximum is not None and v > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum}, got {s}")
+        return v
+    return parse
