@@ -78,8 +78,10 @@ def check_output(path, resume):
             raise ShrmError(f"{path}: exists and is not a shrm map (no zarr.json)")
         return True
     parent = p.absolute().parent
-    if not parent.is_dir():
+    if not parent.exists():
         raise ShrmError(f"{path}: directory {parent} does not exist")
+    if not parent.is_dir():
+        raise ShrmError(f"{path}: {parent} is not a directory")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise ShrmError(f"{path}: directory {parent} is not writable")
     return False
