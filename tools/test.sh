@@ -3,7 +3,8 @@
 #   bash tools/test.sh            (extra pytest arguments are passed on)
 # Installs Debian packages (libblas3/liblapack3 for openseespy, chromium for the browser test)
 # when they are missing, a virtual environment in .venv, shrm with its test, verify, plot and
-# fast and certify extras (python-flint: the certified path and the exact oracle of the tests), and runs pytest.
+# fast, certify and sweep extras (python-flint: the certified path and the exact oracle of the tests;
+# dask and zarr: the sweeps of tests/test_sweep_*.py), and runs pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,5 +21,5 @@ fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify]"
+.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep]"
 exec .venv/bin/python -m pytest -q "$@"
