@@ -49,6 +49,7 @@ def test_a_sweep_prints_its_summary(made):
     (["--samples", 10, "--method", "halton"], "argument --method: invalid choice: 'halton'"),
     (["--samples", 10, "--leg-min", 1.5, "--leg-max", 1.2], "leg_min must be below leg_max"),
     (["--samples", 10, "--method", "grid"], "needs N = k^12 samples"),
+    (["--samples", 10, "--scheduler", "http://host:1"], "--scheduler: expected an address tcp://HOST:PORT"),
 ])
 def test_bad_numbers_are_one_line_and_exit_2(made, args, match):
     tmp, cfg, _, _ = made

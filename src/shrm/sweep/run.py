@@ -16,6 +16,7 @@ import hashlib
 import json
 import logging
 import os
+import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +32,8 @@ from .task import SweepJob, run_chunk
 
 #: seconds to wait for an existing Dask scheduler before giving up
 CONNECT_TIMEOUT_S = 5.0
+#: the form of a scheduler's address: [tcp:// or tls://]HOST:PORT (HOST a name, IPv4 or [IPv6])
+SCHEDULER_ADDRESS = re.compile(r"(?:(?:tcp|tls)://)?(?:[\w.\-]+|\[[0-9a-fA-F:.]+\]):\d{1,5}")
 #: samples per chunk when none is given
 CHUNK_DEFAULT = 100_000
 
@@ -86,6 +89,8 @@ def _client(workers, scheduler):
     """A dask.distributed Client (and the LocalCluster it owns), closed on leaving."""
     distributed = _distributed()
     cluster = None
+    if scheduler is not None and not SCHEDULER_ADDRESS.fullmatch(scheduler):
+        raise ShrmError(f"--scheduler: expected an address tcp://HOST:PORT, got {scheduler!r}")
     try:
         if scheduler is not None:
             try:
