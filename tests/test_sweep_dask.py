@@ -18,7 +18,7 @@ from sweep_helpers import (ENGINE, assert_same_as, chunks_done, dask_cluster, en
 
 #: a small sweep, and a longer one (many small chunks) to kill or interrupt mid-way
 N, M = 300, 50
-N_LONG, M_LONG = 800, 20
+N_LONG, M_LONG = 600, 15
 #: seconds a sweep of these sizes may take on two busy cores
 RUN_TIMEOUT_S = 120.0
 

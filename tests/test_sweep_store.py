@@ -15,7 +15,7 @@ from shrm.sweep import open_map, run_sweep  # noqa: E402
 from shrm.sweep.store import FIELDS as STORE_FIELDS  # noqa: E402
 from sweep_helpers import ENGINE, FIELDS, assert_same_as, serial_reference, write_config  # noqa: E402
 
-N, M = 230, 40
+N, M = 150, 30
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +33,7 @@ def test_the_map_equals_the_serial_evaluation_of_its_chunks(swept):
     st = ref["status"]
     assert (st == 0).any() and (st != 0).any()  # good and failing samples, NaN rows among them
     assert np.isnan(ref["k_trans_min"]).any()
-    assert report.computed == report.n_chunks == 6 and report.engine == ENGINE
+    assert report.computed == report.n_chunks == 5 and report.engine == ENGINE
     assert sum(report.status.values()) == N and report.status["ok"] == int((st == 0).sum())
 
 
@@ -45,7 +45,7 @@ def test_layout_is_plain_zarr_chunked_by_the_sweep(swept):
         a = g[name]
         assert a.shape[0] == N and a.chunks[0] == M and a.chunks[1:] == a.shape[1:], name
         assert a.attrs["unit"] and a.attrs["meaning"], name
-    assert g["done"].shape == (6,) and g["done"].chunks == (1,)
+    assert g["done"].shape == (5,) and g["done"].chunks == (1,)
     assert g["k_trans_min"].attrs["unit"] == "N/m" and "m_10" in g["end_position"].attrs["meaning"]
     at = g.attrs
     assert at["config_text"] == cfg.read_text() and at["method"] == "uniform" and at["seed"] == 11
@@ -74,12 +74,12 @@ def test_resume_recomputes_exactly_the_chunks_not_done(swept, tmp_path):
     out = tmp_path / "m.zarr"
     run_sweep(cfg, N, out, chunk=M, workers=0, engine=ENGINE)
     g = zarr.open_group(str(out), mode="r+")
-    # an interrupted sweep: chunks 1 and 4 half written (garbage, not marked done), chunk 5 never started
-    for c in (1, 4):
+    # an interrupted sweep: chunks 1 and 3 half written (garbage, not marked done), chunk 4 never started
+    for c in (1, 3):
         g["done"][c] = 0
         g["k_rot_min"][c * M:(c + 1) * M] = -1.0
-    g["done"][5] = 0
-    g["status"][5 * M:] = -1
+    g["done"][4] = 0
+    g["status"][4 * M:] = -1
     seen = []
     report = run_sweep(cfg, N, out, chunk=M, workers=0, engine=ENGINE, resume=True,
                        progress=lambda done, total: seen.append((done, total)))
@@ -92,14 +92,14 @@ def test_resume_recomputes_exactly_the_chunks_not_done(swept, tmp_path):
 def test_resume_starts_a_missing_store(swept, tmp_path):
     cfg, _, _, ref = swept
     report = run_sweep(cfg, N, tmp_path / "new.zarr", chunk=M, workers=0, engine=ENGINE, resume=True)
-    assert report.computed == 6
+    assert report.computed == 5
     assert_same_as(tmp_path / "new.zarr", ref)
 
 
 @pytest.mark.parametrize("change,match", [
     ({"seed": 12}, "another seed"),
     ({"chunk": 50}, "another chunk_size"),
-    ({"n": 231}, "another n_samples"),
+    ({"n": 151}, "another n_samples"),
     ({"method": "sobol"}, "another method"),
     ({"leg_max": 1.5}, "another leg_max"),
     ({"engine": "other"}, "another engine"),

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..engine import resolve
 from ..errors import MissingExtraError, ShrmError
-from .sampling import METHODS, grid_points_per_leg, n_chunks
+from .sampling import grid_points_per_leg, n_chunks
 from .settings import sweep_settings
 from .store import check_output, chunks_to_do, create_store, status_counts
 from .task import SweepJob, run_chunk
@@ -236,4 +236,4 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
                        engine=eng, workers=where)
 
 
-__all__ = ["run_sweep", "SweepReport", "CONNECT_TIMEOUT_S", "CHUNK_DEFAULT", "METHODS"]
+__all__ = ["run_sweep", "SweepReport", "CONNECT_TIMEOUT_S", "CHUNK_DEFAULT"]
