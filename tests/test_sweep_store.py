@@ -143,3 +143,14 @@ def test_an_existing_path_is_refused_without_resume(swept, tmp_path):
         with pytest.raises(ShrmError, match="must be a"):
             run_sweep(cfg, kw.pop("n_samples"), tmp_path / "x.zarr", engine=ENGINE, **kw)
     assert not (tmp_path / "x.zarr").exists()
+
+
+@pytest.mark.parametrize("module,workers", [("zarr", 0), ("distributed", 2)])
+def test_a_missing_package_names_the_sweep_extra(swept, tmp_path, monkeypatch, module, workers):
+    from shrm.errors import MissingExtraError
+
+    cfg, _, _, _ = swept
+    monkeypatch.setitem(__import__("sys").modules, module, None)  # import fails
+    with pytest.raises(MissingExtraError, match=r"pip install 'shrm\[sweep\]'"):
+        run_sweep(cfg, N, tmp_path / "m.zarr", chunk=M, workers=workers, engine=ENGINE)
+    assert not (tmp_path / "m.zarr").exists()
