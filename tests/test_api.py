@@ -349,7 +349,7 @@ PUBLIC = [
     "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_statics", "arm_statics_modules", "arm_velocity",
     "arm_velocity_modules", "deflection_maps", "deflection_maps_modules", "forward_velocity", "inverse_velocity",
     "leg_jacobian", "load_config", "module_fk_all", "module_fk_track", "module_ik", "module_jacobian",
-    "module_to_end", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness", "use_engine",
+    "module_to_end", "open_map", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness", "use_engine",
 ]
 
 

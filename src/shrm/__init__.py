@@ -12,6 +12,7 @@ units in :mod:`shrm.conventions`):
   :func:`deflection_maps_modules`
 - :func:`use_engine` -- the engine of every call without ``engine=`` (:mod:`shrm.engine`)
 - :func:`load_config`, :func:`solve_arm` -- the config file and the ``shrm solve`` engine
+- :func:`open_map` -- a workspace / stiffness map written by ``shrm sweep`` (extra ``sweep``, docs/maps.md)
 """
 from .arm.fk import ArmFrames, arm_fk, arm_fk_modules
 from .arm.model import Arm
@@ -31,6 +32,7 @@ from .modules.ups_ps_rps.polynomial import polynomial_roots
 from .modules.ups_ps_rps.result import ModuleFKResult, ModuleTrackResult
 from .modules.ups_ps_rps.springs import spring_stiffness
 from .modules.ups_ps_rps.track import module_fk_track
+from .sweep.map import open_map
 
 __version__ = "0.1.0"
 
@@ -40,5 +42,5 @@ __all__ = [
     "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_statics", "arm_statics_modules", "arm_velocity",
     "arm_velocity_modules", "deflection_maps", "deflection_maps_modules", "forward_velocity", "inverse_velocity",
     "leg_jacobian", "load_config", "module_fk_all", "module_fk_track", "module_ik", "module_jacobian",
-    "module_to_end", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness", "use_engine",
+    "module_to_end", "open_map", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness", "use_engine",
 ]
