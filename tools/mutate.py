@@ -116,7 +116,8 @@ def candidates(path, rel):
         b = off[end[0]] + end[1]
         assert source[a:b] == old, (rel, node_line, source[a:b], old)
         out.append(dict(file=rel, line=node_line, start=a, end=b, old=old, new=new, what=what,
-                        kernel=node_line in kernel_lines or "_kernels" in rel))
+                        kernel=node_line in kernel_lines or "_kernels" in rel,
+                        line_text=source[off[start[0]]:off[start[0] + 1]], col=start[1]))
 
     for node in ast.walk(tree):
         if id(node) in annotations:
@@ -195,6 +196,36 @@ def sample(cands, n, per_file, seed):
     rng.shuffle(rest)
     chosen += rest[:max(0, n - len(chosen))]
     return sorted(chosen, key=lambda c: (c["file"], c["line"], c["start"]))
+
+
+def relocate(records, cands, commit=None):
+    """The mutants of ``records`` (an earlier run's) among the current candidates ``cands``:
+    each found by the text of its line (the line nearest its old number, where the text occurs
+    more than once), its column and its mutation.  Returns (found, not found)."""
+    by_key = {(c["file"], c["start"], c["new"]): c for c in cands}
+    texts = {}
+    found, gone = [], []
+    for r in records:
+        text, col = r.get("line_text"), r.get("col")
+        if text is None:  # a run before line texts were recorded: its sources from git
+            if commit is None:
+                raise SystemExit("--rerun: this run's JSON has no line texts; give --rerun-commit")
+            old = subprocess.run(["git", "show", f"{commit}:{PKG / r['file']}"], cwd=ROOT, capture_output=True,
+                                 text=True, check=True).stdout
+            line_start = old.rfind("\n", 0, r["start"]) + 1
+            text, col = old[line_start:old.find("\n", r["start"]) + 1], r["start"] - line_start
+        if r["file"] not in texts:
+            path = ROOT / PKG / r["file"]
+            texts[r["file"]] = path.read_text().splitlines(keepends=True) if path.exists() else []
+        lines = texts[r["file"]]
+        starts = [0]
+        for t in lines:
+            starts.append(starts[-1] + len(t))
+        hits = sorted((abs(i + 1 - r["line"]), i) for i, t in enumerate(lines) if t == text)
+        c = next((by_key.get((r["file"], starts[i] + col, r["new"])) for _, i in hits
+                  if (r["file"], starts[i] + col, r["new"]) in by_key), None)
+        (found if c is not None else gone).append(c if c is not None else r)
+    return sorted(found, key=lambda c: (c["file"], c["line"], c["start"])), gone
 
 
 def copy_tree(dst):
@@ -344,16 +375,23 @@ def main(argv=None):
                     help="run only these tests for the coverage map (a quick trial; default: the suite)")
     ap.add_argument("--out", type=pathlib.Path, default=ROOT / "docs" / "mutation-run.md")
     ap.add_argument("--rerun", type=pathlib.Path, metavar="RUN.json",
-                    help="run again only the survivors of an earlier run (its JSON), keeping its kills")
+                    help="run again only the survivors of an earlier run (its JSON), keeping its kills; each "
+                         "survivor is found again in the current sources by its line's text (lines may have moved)")
+    ap.add_argument("--rerun-commit", metavar="SHA",
+                    help="with --rerun, for a JSON without line texts: the commit whose sources the run mutated")
     a = ap.parse_args(argv)
     cands = all_candidates(a.files)
-    chosen = sample(cands, a.mutants, a.per_file, a.seed)
     kept = []
-    if a.rerun is not None:  # the same sample (same arguments), earlier kills kept
-        earlier = {(r["file"], r["start"], r["new"]): r for r in json.loads(a.rerun.read_text())}
-        kept = [earlier[k] for k in earlier if earlier[k]["status"].startswith("killed")]
-        done = {(r["file"], r["start"], r["new"]) for r in kept}
-        chosen = [m for m in chosen if (m["file"], m["start"], m["new"]) not in done]
+    if a.rerun is not None:  # the earlier run's sample: its kills kept, its survivors found again and run
+        earlier = json.loads(a.rerun.read_text())
+        kept = [r for r in earlier if r["status"].startswith("killed")]
+        chosen, gone = relocate([r for r in earlier if not r["status"].startswith("killed")], cands, a.rerun_commit)
+        for r in gone:
+            print(f"not found in the current sources (its line changed): {r['file']}:{r['line']} "
+                  f"{r['old']!r}->{r['new']!r}", flush=True)
+        kept += [dict(r, status="not found (line changed)") for r in gone]
+    else:
+        chosen = sample(cands, a.mutants, a.per_file, a.seed)
     if a.list:
         for m in chosen:
             print(f"{m['file']}:{m['line']}  {m['what']}: {m['old']!r} -> {m['new']!r}")
