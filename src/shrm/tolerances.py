@@ -231,3 +231,12 @@ CERTIFY_PREC_START = 64
 #: bits.  The working precision at which the certified path gives up with a ShrmError (never
 #: reached for finite float input in the tests; a guard against an unforeseen degenerate case).
 CERTIFY_PREC_MAX = 4096
+
+# --------------------------------------------------------------------------- workspace volume
+#: m.  Default voxel edge of the workspace volume (``shrm plot-map --voxel``,
+#: :mod:`shrm.sweep.volume`): 10 cm, about 1/40 of the paper arm's reach (~4 m); at this edge
+#: a sweep of 10^4 - 10^5 samples of that arm occupies thousands of voxels (docs/maps.md).
+VOXEL_DEFAULT = 0.1
+#: 1.  The largest |coordinate / voxel| of a workspace point: voxel indices are int64, and
+#: floor(x / voxel) is an exact integer of a double only below 2**53.
+VOXEL_INDEX_MAX = 2.0**52
