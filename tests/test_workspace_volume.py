@@ -51,7 +51,8 @@ def test_convergence_is_the_volume_of_each_prefix_and_non_decreasing():
     rng = np.random.default_rng(3)
     p = rng.uniform(-1, 1, (5000, 3))
     sizes = doubling_sizes(len(p), 100)
-    assert sizes.tolist() == [100, 200, 400, 800, 1600, 3200, 5000]
+    assert sizes.tolist() == [156, 312, 625, 1250, 2500, 5000]
+    assert doubling_sizes(150, 100).tolist() == [150] and doubling_sizes(8, 1).tolist() == [1, 2, 4, 8]
     c = volume_convergence(p, 0.2, sizes)
     assert np.all(np.diff(c.counts) >= 0)
     assert c.counts.tolist() == [workspace_volume(p[:n], 0.2).count for n in sizes]

@@ -240,3 +240,9 @@ VOXEL_DEFAULT = 0.1
 #: 1.  The largest |coordinate / voxel| of a workspace point: voxel indices are int64, and
 #: floor(x / voxel) is an exact integer of a double only below 2**53.
 VOXEL_INDEX_MAX = 2.0**52
+#: 1.  Thickness of a slab of ``shrm plot-map`` as a fraction of the cloud's extent along the
+#: slab's normal: 5 %, thin enough to read as a section, thick enough to hold a few % of the points.
+PLOT_SLAB_FRACTION = 0.05
+#: 1.  A positive field whose largest / smallest value exceeds this is coloured and binned on a
+#: log scale (stiffnesses and condition numbers span decades).
+PLOT_LOG_RATIO = 20.0

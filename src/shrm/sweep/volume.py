@@ -126,28 +126,27 @@ def volume_convergence(points, voxel, sizes):
 
 
 def doubling_sizes(n, smallest=1000):
-    """N_k = smallest, 2 smallest, 4 smallest, ... below n, then n itself.
+    """N_k = n // 2^j for j = J, ..., 1, 0: each twice the one before (to rounding), ending at n,
+    the first the smallest one >= ``smallest`` (just n when n < 2 smallest).
 
     Parameters
     ----------
     n : int
         The largest size (> 0).
     smallest : int
-        The first size (> 0).
+        The least first size (> 0).
 
     Returns
     -------
     ndarray of int, shape (K,)
+        Increasing sizes.
     """
     if n < 1 or smallest < 1:
         raise ShrmError(f"doubling_sizes: n and smallest must be positive, got {n}, {smallest}")
-    out = []
-    s = int(smallest)
-    while s < n:
-        out.append(s)
-        s *= 2
-    out.append(int(n))
-    return np.array(out, np.int64)
+    out = [int(n)]
+    while out[-1] // 2 >= smallest:
+        out.append(out[-1] // 2)
+    return np.array(out[::-1], np.int64)
 
 
 __all__ = ["WorkspaceVolume", "VolumeConvergence", "workspace_volume", "volume_convergence", "doubling_sizes"]

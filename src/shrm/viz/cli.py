@@ -1,4 +1,4 @@
-"""Sub-commands ``shrm plot`` and ``shrm view`` (plugin of :mod:`shrm.cli`).
+"""Sub-commands ``shrm plot``, ``shrm plot-map`` and ``shrm view`` (plugin of :mod:`shrm.cli`).
 
 matplotlib and plotly are imported inside the handlers only; a missing one raises
 :class:`~shrm.errors.MissingExtraError` (exit 2 with one line naming ``pip install 'shrm[plot]'``).
@@ -7,6 +7,8 @@ from pathlib import Path
 
 from ..cliargs import int_range, positive_float
 from ..errors import ShrmError
+from ..sweep.fields import FIELD_DEFAULT, FIELDS
+from ..tolerances import VOXEL_DEFAULT
 from ._output import output_file
 
 #: the largest --dpi of ``shrm plot`` (a 10 x 8 in figure at 1200 dpi is 12000 x 9600 pixels)
@@ -35,6 +37,8 @@ def add_subcommands(subparsers):
                    help="leg residual bound for modes (m, finite, > 0)")
     p.set_defaults(func=cmd_plot)
 
+    add_plot_map(subparsers)
+
     v = subparsers.add_parser("view", help="offline interactive 3D viewer: one self-contained HTML file")
     v.add_argument("config", help="TOML config file")
     v.add_argument("-o", "--output", required=True, metavar="FILE.html", help="HTML file to write")
@@ -43,9 +47,73 @@ def add_subcommands(subparsers):
                         f"0: no slider; at most {STEPS_MAX})")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
+    v.add_argument("--map", metavar="MAP.zarr",
+                   help="add the ok end positions of a sweep of this arm (shrm sweep) as a point cloud")
+    v.add_argument("--field", choices=tuple(FIELDS), default=None,
+                   help=f"colour of the --map cloud (default {FIELD_DEFAULT})")
     v.add_argument("--tol", type=positive_float(), default=None,
                    help="leg residual bound for modes (m, finite, > 0)")
     v.set_defaults(func=cmd_view)
+
+
+def add_plot_map(subparsers):
+    p = subparsers.add_parser(
+        "plot-map", help="static figure of a sweep's map: the reachable cloud coloured by a field, slabs, "
+                         "histograms, the workspace volume")
+    p.add_argument("map", metavar="MAP.zarr", help="the store written by shrm sweep")
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .pdf or .svg)")
+    p.add_argument("--field", choices=tuple(FIELDS), default=FIELD_DEFAULT,
+                   help=f"colour of the cloud (default {FIELD_DEFAULT}; sigma_min: the smallest over the "
+                        "modules; deformation: |dp|, m)")
+    p.add_argument("--voxel", type=positive_float(), default=VOXEL_DEFAULT,
+                   help=f"voxel edge of the workspace volume (m, default {VOXEL_DEFAULT:g})")
+    p.add_argument("--convergence", action="store_true",
+                   help="instead: the workspace volume of the first N samples against N (voxels v, 2v, 4v)")
+    p.add_argument("--dpi", type=positive_float(DPI_MAX), default=100.0,
+                   help=f"resolution of raster images (default 100, at most {DPI_MAX:g})")
+    p.set_defaults(func=cmd_plot_map)
+
+
+def _image_suffix(path):
+    suffix = Path(path).suffix.lower()
+    if suffix not in IMAGE_SUFFIXES:
+        raise ShrmError(f"{path}: unknown image type {suffix or '(none)'!r} "
+                        f"(use {', '.join(IMAGE_SUFFIXES)})")
+
+
+def _map_field(path, field):
+    from ..sweep.fields import map_field
+    from ..sweep.map import open_map
+
+    if not Path(path).is_dir():
+        raise ShrmError(f"{path}: no such map (a directory written by shrm sweep)")
+    m = open_map(path)
+    return m, map_field(m, field)
+
+
+def cmd_plot_map(args):
+    _image_suffix(args.output)
+    _check_parent(args.output)
+    from ._deps import require
+    require("matplotlib")
+    m, f = _map_field(args.map, args.field)
+    from . import map_figure
+
+    n = int(m.attrs.get("n_samples", f.status.size))
+    title = f"{Path(args.map).name}: {n} samples ({m.attrs.get('method')}), {len(f.values)} ok"
+    if args.convergence:
+        fig = map_figure.plot_volume_convergence(f, voxel=args.voxel, n_samples=n, title=title)
+        sizes, convs = map_figure.convergence_table(f, (args.voxel, 2 * args.voxel, 4 * args.voxel), n)
+        for c in convs:
+            print(f"voxel {c.voxel:g} m: " + ", ".join(f"N={s}: {v:.4g} m^3" for s, v in zip(sizes, c.volumes)))
+    else:
+        fig = map_figure.plot_map(f, voxel=args.voxel, title=title)
+        from ..sweep.volume import workspace_volume
+        vol = workspace_volume(f.positions, args.voxel)
+        print(f"workspace volume {vol.volume:.6g} m^3 at voxel {vol.voxel:g} m "
+              f"({vol.count} voxels, {vol.points} ok samples of {f.status.size})")
+    save_figure(fig, args.output, dpi=args.dpi)
+    return 0
 
 
 def _solve(args, label):
@@ -67,10 +135,7 @@ def _check_parent(path):
 
 
 def cmd_plot(args):
-    suffix = Path(args.output).suffix.lower()
-    if suffix not in IMAGE_SUFFIXES:
-        raise ShrmError(f"{args.output}: unknown image type {suffix or '(none)'!r} "
-                        f"(use {', '.join(IMAGE_SUFFIXES)})")
+    _image_suffix(args.output)
     if args.kind == "bars" and (args.modes is not None or args.ellipsoid or args.frames):
         raise ShrmError("--kind bars takes none of --modes, --ellipsoid, --frames")
     if args.modes is not None and args.ellipsoid:
@@ -115,12 +180,21 @@ def cmd_view(args):
     _check_parent(args.output)
     if args.screenshot:
         _check_parent(args.screenshot)
+    if args.field is not None and args.map is None:
+        raise ShrmError("--field colours the --map cloud; give --map MAP.zarr")
     from ._deps import require
     require("plotly")
+    layers = ()
+    if args.map is not None:
+        from ..io.config import load_config
+        from .map_layer import check_same_arm, map_trace
+        m, f = _map_field(args.map, args.field or FIELD_DEFAULT)
+        check_same_arm(load_config(args.config), m)
+        layers = (map_trace(f),)
     sol = _solve(args, "view")
     from .viewer import write_viewer
     bar = Progress("leg path")
-    write_viewer(sol, args.output, steps=args.steps, progress=bar)
+    write_viewer(sol, args.output, steps=args.steps, progress=bar, layers=layers)
     bar.close()
     if args.screenshot:
         from .browser import screenshot

@@ -8,7 +8,8 @@ lengths (s = 0) to the config's lengths (s = 1) along the working branch.
 The page carries two attributes on ``<html>`` for automated checks (tests/test_viz_browser.py):
 ``data-shrm-errors`` (a JSON list of uncaught errors, rejected promises and console.error
 messages, recorded from the first script on) and ``data-shrm-status`` ("drawn" once plotly has
-drawn the plot, with the number of WebGL canvases in ``data-shrm-gl-canvases``).
+drawn the plot, with the number of WebGL canvases in ``data-shrm-gl-canvases`` and the
+[name, number of points] of every trace in ``data-shrm-traces``, JSON).
 """
 import html as _html
 import json
@@ -62,6 +63,9 @@ function shrmDone() {
     if (ok) { n += 1; }
   });
   document.documentElement.setAttribute("data-shrm-gl-canvases", String(n));
+  document.documentElement.setAttribute("data-shrm-traces", JSON.stringify(gd.data.map(function (t) {
+    return [t.name || "", t.x ? t.x.length : 0];
+  })));
   document.documentElement.setAttribute("data-shrm-status", "drawn");
 }
 var m = /frame=(\\d+)/.exec(window.location.hash);
@@ -150,11 +154,14 @@ def frame_traces(g, legs, poses):
     return traces
 
 
-def viewer_figure(sol, *, steps=40, progress=None):
+def viewer_figure(sol, *, steps=40, progress=None, layers=()):
     """The viewer as a plotly Figure for an :class:`~shrm.solve.ArmSolution`.
 
-    steps : int   leg-path intervals (steps + 1 slider positions); 0 draws the working state
-                  only, without a slider
+    steps : int      leg-path intervals (steps + 1 slider positions); 0 draws the working state
+                     only, without a slider
+    layers : tuple   extra scatter3d trace dicts in m_10 (m), drawn after the arm's traces and
+                     kept through the slider (e.g. a map's cloud, :mod:`.map_layer`); the axes
+                     hold their points too
     """
     go = require("plotly.graph_objects")
     cfg = sol.config
@@ -173,6 +180,8 @@ def viewer_figure(sol, *, steps=40, progress=None):
     F = len(s)
     frames = [frame_traces(g[f], legs[f], poses[f]) for f in range(F)]
     pts = g.points.reshape(-1, 3)
+    for t in layers:
+        pts = np.concatenate([pts, np.column_stack([t["x"], t["y"], t["z"]]).astype(float)])
     lo, hi = pts.min(0), pts.max(0)
     pad = 0.05 * float((hi - lo).max())
     lo, hi = lo - pad, hi + pad
@@ -207,7 +216,8 @@ def viewer_figure(sol, *, steps=40, progress=None):
         fr = [go.Frame(name=nm, data=d) for nm, d in zip(names, frames)]
     else:
         fr = []
-    return go.Figure(data=frames[-1], layout=layout, frames=fr)
+    # a frame updates the arm's traces (the first len(frames[-1])) only: the layers stay
+    return go.Figure(data=frames[-1] + list(layers), layout=layout, frames=fr)
 
 
 def viewer_html(fig):
@@ -225,10 +235,10 @@ def viewer_html(fig):
     return text
 
 
-def write_viewer(sol, path, *, steps=40, progress=None):
-    """Write the viewer of ``sol`` to ``path`` (HTML), whole or not at all.  Returns the number
-    of slider positions."""
-    fig = viewer_figure(sol, steps=steps, progress=progress)
+def write_viewer(sol, path, *, steps=40, progress=None, layers=()):
+    """Write the viewer of ``sol`` (with ``layers``, :func:`viewer_figure`) to ``path`` (HTML),
+    whole or not at all.  Returns the number of slider positions."""
+    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers)
     text = viewer_html(fig)
     with output_file(path) as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
