@@ -91,3 +91,46 @@ def test_screenshot_shows_the_arm(chromium, viewer, tmp_path):
         assert counts["UPS"] > 500 and counts["RPS"] > 200, f"3D scene not drawn: {counts}"
     changed = (np.abs(rw - rh).sum(-1) > 60).mean()
     assert changed > 0.02, f"the home-pose frame looks like the working pose ({changed:.3%} pixels differ)"
+
+
+@pytest.fixture(scope="module")
+def map_viewer(tmp_path_factory):
+    from shrm.sweep.run import run_sweep
+
+    d = tmp_path_factory.mktemp("view-map")
+    run_sweep(PAPER, MAP_SAMPLES, d / "paper.zarr", workers=0, engine="numpy", method="sobol")
+    out = d / "arm.html"
+    assert main(["view", str(PAPER), "-o", str(out), "--steps", "20", "--map", str(d / "paper.zarr"),
+                 "--field", "sigma_min"]) == 0
+    return out
+
+
+#: samples of the map drawn as a layer (tests/test_plot_map.py checks what the trace holds)
+MAP_SAMPLES = 2000
+
+
+def _viridis_pixels(png, opacity=0.6):
+    """Pixels of the scene within 12 of a viridis colour blended at ``opacity`` over white."""
+    from matplotlib import colormaps
+    from PIL import Image
+
+    pal = colormaps["viridis"](np.linspace(0, 1, 64))[:, :3] * 255 * opacity + 255 * (1 - opacity)
+    with Image.open(png) as im:
+        a = np.asarray(im.convert("RGB")).astype(float)[SCENE].reshape(-1, 3)
+    d = np.min(np.linalg.norm(a[:, None, :] - pal[None], axis=-1), axis=1)
+    return int((d <= 12).sum())
+
+
+def test_the_map_layer_is_drawn_in_the_browser(chromium, viewer, map_viewer, tmp_path):
+    dom = browser.dump_dom(map_viewer, size=SIZE, browser=chromium)
+    attrs, body = _page_state(dom)
+    assert json.loads(attrs.get("data-shrm-errors", "null")) == []
+    assert attrs.get("data-shrm-status") == "drawn" and int(attrs.get("data-shrm-gl-canvases", "0")) >= 1
+    traces = json.loads(attrs["data-shrm-traces"])
+    plain = json.loads(_page_state(browser.dump_dom(viewer, size=SIZE, browser=chromium))[0]["data-shrm-traces"])
+    assert traces[:-1] == plain  # the arm's traces, then the cloud
+    name, points = traces[-1]
+    assert name.startswith("sweep map: ") and "sigma_min" in name and 0.9 * MAP_SAMPLES < points <= MAP_SAMPLES
+    with_map = _viridis_pixels(browser.screenshot(map_viewer, tmp_path / "map.png", size=SIZE, browser=chromium))
+    without = _viridis_pixels(browser.screenshot(viewer, tmp_path / "plain.png", size=SIZE, browser=chromium))
+    assert with_map > without + 1000, f"the cloud is not drawn: {with_map} vs {without} viridis pixels"
