@@ -106,19 +106,25 @@ def map_viewer(tmp_path_factory):
 
 
 #: samples of the map drawn as a layer (tests/test_plot_map.py checks what the trace holds)
-MAP_SAMPLES = 2000
+MAP_SAMPLES = 3000
+
+
+#: plotly's default 3D scene background (#E5ECF6), behind the cloud's translucent markers
+SCENE_BACKGROUND = np.array([229.0, 236.0, 246.0])
 
 
 def _viridis_pixels(png, opacity=0.6):
-    """Pixels of the scene within 12 of a viridis colour blended at ``opacity`` over white."""
+    """Pixels of the scene within 8 of a viridis colour drawn 1, 2 or 3 times at ``opacity``
+    over the scene background (the cloud's markers, :mod:`shrm.viz.map_layer`)."""
     from matplotlib import colormaps
     from PIL import Image
 
-    pal = colormaps["viridis"](np.linspace(0, 1, 64))[:, :3] * 255 * opacity + 255 * (1 - opacity)
+    ramp = colormaps["viridis"](np.linspace(0, 1, 64))[:, :3] * 255
+    pal = np.concatenate([ramp * a + SCENE_BACKGROUND * (1 - a) for a in (1 - (1 - opacity) ** np.arange(1, 4))])
     with Image.open(png) as im:
-        a = np.asarray(im.convert("RGB")).astype(float)[SCENE].reshape(-1, 3)
-    d = np.min(np.linalg.norm(a[:, None, :] - pal[None], axis=-1), axis=1)
-    return int((d <= 12).sum())
+        px = np.asarray(im.convert("RGB")).astype(float)[SCENE].reshape(-1, 3)
+    d = np.min(np.linalg.norm(px[:, None, :] - pal[None], axis=-1), axis=1)
+    return int((d <= 8).sum())
 
 
 def test_the_map_layer_is_drawn_in_the_browser(chromium, viewer, map_viewer, tmp_path):
@@ -133,4 +139,5 @@ def test_the_map_layer_is_drawn_in_the_browser(chromium, viewer, map_viewer, tmp
     assert name.startswith("sweep map: ") and "sigma_min" in name and 0.9 * MAP_SAMPLES < points <= MAP_SAMPLES
     with_map = _viridis_pixels(browser.screenshot(map_viewer, tmp_path / "map.png", size=SIZE, browser=chromium))
     without = _viridis_pixels(browser.screenshot(viewer, tmp_path / "plain.png", size=SIZE, browser=chromium))
-    assert with_map > without + 1000, f"the cloud is not drawn: {with_map} vs {without} viridis pixels"
+    print(f"viridis pixels in the scene: {with_map} with the map, {without} without")
+    assert with_map > 5 * without + 300, f"the cloud is not drawn: {with_map} vs {without} viridis pixels"

@@ -187,12 +187,13 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=()):
     lo, hi = lo - pad, hi + pad
     span = hi - lo
     ratio = span / span.max()
+    zoom = 1.35 if layers else 1.0  # a cloud around the arm's end needs a camera further away
     scene = dict(
         xaxis=dict(title=dict(text="x (m)"), range=[lo[0], hi[0]], autorange=False),
         yaxis=dict(title=dict(text="y (m)"), range=[lo[1], hi[1]], autorange=False),
         zaxis=dict(title=dict(text="z (m)"), range=[lo[2], hi[2]], autorange=False),
         aspectmode="manual", aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
-        camera=dict(eye=dict(x=1.05, y=-1.3, z=0.4)),
+        camera=dict(eye=dict(x=1.05 * zoom, y=-1.3 * zoom, z=0.4 * zoom)),
         domain=dict(x=[0.0, 1.0], y=[0.13 if steps else 0.0, 1.0]))
     title = cfg.title or f"{cfg.n}-module arm"
     layout = dict(title=dict(text=f"{_html.escape(title)}<br><sub>base frame m_10; drag to rotate, "
