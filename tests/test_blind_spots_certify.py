@@ -42,3 +42,26 @@ def test_modes_at_beta_pi_have_tight_wrapped_enclosures():
         m = cert.poses[i][cert.valid[i]]
         d = np.abs(np.angle(np.exp(1j * (m[:, 1] - np.pi)))) + np.abs(m[:, 0] - P[i, 0]) / L[i] + np.abs(m[:, 2] - P[i, 2])
         assert d.min() < 1e-8
+
+
+def test_modes_at_z_zero_with_unequal_side_legs_are_certified():
+    """w = 0 a simple root with r1 != r3 (d > 0, certify.modes.zero_root_modes): L = 1, l = 1.25,
+    legs (0.5, 1.25, 1.25), found by an exact search over legs in steps of 1/32 (their squares
+    are exact rationals: the constant term of the exact polynomial vanishes and the rational test
+    g3 = 0 at z = 0 holds).  Two mirror modes lie at Z = 0 exactly, among 8; every certified mode
+    gives the legs back and the float engine finds the same modes."""
+    from shrm import module_fk_all, module_ik
+    legs = [0.5, 1.25, 1.25]
+    r = module_fk_all(1.0, 1.25, legs, certify=True)
+    assert int(r.count) == 8
+    P = r.poses[r.valid]
+    zero = P[:, 0] == 0.0
+    assert zero.sum() == 2
+    np.testing.assert_allclose(module_ik(1.0, 1.25, P), np.tile(legs, (8, 1)), rtol=0, atol=1e-12)
+    a, b = P[zero]
+    np.testing.assert_allclose(a[1:], -b[1:], rtol=0, atol=1e-15)  # (beta, lambda) -> (-beta, -lambda)
+    f = module_fk_all(1.0, 1.25, legs)
+    F = f.poses[f.valid]
+    assert len(F) == 8
+    key = lambda p: (round(abs(p[0]), 9), round(p[1], 9))
+    assert sorted(map(key, F)) == sorted(map(key, P))
