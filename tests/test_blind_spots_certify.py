@@ -65,3 +65,23 @@ def test_modes_at_z_zero_with_unequal_side_legs_are_certified():
     assert len(F) == 8
     key = lambda p: (round(abs(p[0]), 9), round(p[1], 9))
     assert sorted(map(key, F)) == sorted(map(key, P))
+
+
+def test_a_box_is_tried_only_below_half_the_gap_to_the_next_root():
+    """certify.roots: the Krawczyk box about a float root (half-width rad) is tried only when
+    rad < gap / 2, gap the distance to the nearest other float root, so that two proven boxes
+    cannot overlap.  On x**2 - 2 at sqrt(2): with gap = 3 rad the box is proven, with gap =
+    1.5 rad it is not tried."""
+    import math
+    flint = pytest.importorskip("flint")
+    from shrm.modules.ups_ps_rps.certify.roots import _validate_one
+    p = flint.acb_poly(flint.fmpz_poly([-2, 0, 1]))
+    dp = p.derivative()
+    z = complex(math.sqrt(2.0))
+    with flint.ctx.workprec(53):
+        free = _validate_one(flint, p, dp, z, math.inf)
+        assert free is not None and free.box.contains(flint.arb(2).sqrt())
+        rad = float(free.box.real.rad())
+        assert rad > 0
+        assert _validate_one(flint, p, dp, z, 3.0 * rad) is not None
+        assert _validate_one(flint, p, dp, z, 1.5 * rad) is None
