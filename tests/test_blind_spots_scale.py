@@ -111,3 +111,23 @@ def test_stiffness_blocks_with_uniformly_scaled_springs(ref, s):
     dev = sol.statics.deformation
     _close(dev[:3], ref.statics.deformation[:3] * s, rtol=1e-8, what="dp")
     _close(dev[3:], ref.statics.deformation[3:], rtol=1e-8, what="dtheta")
+
+
+def test_pose_proportions_hold_at_their_bounds():
+    """check_pose_proportions: l = SIZE_RATIO_MAX L, l = L / SIZE_RATIO_MAX and |Z| = SIZE_RATIO_MAX L
+    are in proportion (the bounds are inclusive); the next float beyond each is not."""
+    from shrm.errors import ShrmError
+    from shrm.modules.ups_ps_rps.scale import SIZE_RATIO_MAX, check_pose_proportions
+    L = np.array([1.0])
+    pose = np.array([[1.0, 0.0, 0.0]])
+    for l in (SIZE_RATIO_MAX, 1.0 / SIZE_RATIO_MAX):
+        check_pose_proportions(L, np.array([l]), pose, "t")
+    check_pose_proportions(L, np.array([1.0]), np.array([[-SIZE_RATIO_MAX, 0.0, 0.0]]), "t")
+    for l, Z in ((np.nextafter(SIZE_RATIO_MAX, np.inf), 1.0), (np.nextafter(1.0 / SIZE_RATIO_MAX, 0.0), 1.0),
+                 (1.0, np.nextafter(SIZE_RATIO_MAX, np.inf))):
+        with pytest.raises(ShrmError, match="out of proportion"):
+            check_pose_proportions(L, np.array([l]), np.array([[Z, 0.0, 0.0]]), "t")
+    # the message names what is out of proportion: Z, where l is at a bound
+    for l in (SIZE_RATIO_MAX, 1.0 / SIZE_RATIO_MAX):
+        with pytest.raises(ShrmError, match=r"^t \(row 0\): Z = "):
+            check_pose_proportions(L, np.array([l]), np.array([[2 * SIZE_RATIO_MAX, 0.0, 0.0]]), "t")
