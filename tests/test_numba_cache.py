@@ -85,3 +85,27 @@ def test_guard_cleans_numba_cache_dir_too(tmp_path, monkeypatch):
     monkeypatch.setattr(_numba_cache, "_done", False)
     _numba_cache.guard()  # unchanged sources: kept
     assert list(sub.glob("*.nbi"))
+
+
+def test_every_compiled_function_is_cached_on_disk():
+    """Every numba function in shrm's kernel modules (the shared arithmetic compiled by
+    numerics/_kernels/bind.py included) has numba's disk cache: a new process loads the machine
+    code instead of compiling it again (about a minute for the whole set)."""
+    import importlib
+    import pkgutil
+
+    import pytest
+    pytest.importorskip("numba")
+    from numba.core.dispatcher import Dispatcher
+    import shrm
+    found = {}
+    for info in pkgutil.walk_packages(shrm.__path__, "shrm."):
+        if "_kernels" not in info.name:
+            continue
+        mod = importlib.import_module(info.name)
+        for name, obj in vars(mod).items():
+            if isinstance(obj, Dispatcher):
+                found[id(obj)] = (f"{info.name}.{name}", type(obj._cache).__name__)
+    assert len(found) > 50
+    uncached = sorted(n for n, kind in found.values() if kind != "FunctionCache")
+    assert not uncached, uncached
