@@ -274,3 +274,20 @@ def test_numpy_careful_path_runs_only_where_roots_are_close(monkeypatch):
     Ps, v = _fold_pose()
     module_fk_all(1.0, 0.8, module_ik(1.0, 0.8, Ps + 2e-6 * v), engine="numpy")
     assert calls == [1.0]
+
+
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_continuation_singularity_bound_is_inclusive(engine):
+    """The continuation accepts a pose whose sigma_min is at least sing_tol (numerics.continuation):
+    on a path that stays at the home pose (equal legs), sing_tol = sigma_min there exactly passes
+    and the next float above it is a singularity."""
+    from shrm.arm.working_mode import continuation, home_pose
+    from shrm.errors import SingularityError
+    from shrm.modules.ups_ps_rps.singularity import leg_sigma_min
+    legs = np.array([1.2, 1.2, 1.2])
+    home, _ = home_pose(1.0, 0.8, legs)
+    s = float(leg_sigma_min(1.0, 0.8, home))
+    pose, info = continuation(1.0, 0.8, legs, sing_tol=s, engine=engine)
+    assert np.array_equal(pose, home) and info["sigma_min"] == s
+    with pytest.raises(SingularityError, match="meets a singularity"):
+        continuation(1.0, 0.8, legs, sing_tol=float(np.nextafter(s, 1.0)), engine=engine)
