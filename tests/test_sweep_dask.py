@@ -16,9 +16,11 @@ from shrm.sweep import run_sweep  # noqa: E402
 from sweep_helpers import (ENGINE, assert_same_as, chunks_done, dask_cluster, env, serial_reference,  # noqa: E402
                            shrm_cmd, stop, wait_for, write_config)
 
-#: a small sweep, and a longer one (many small chunks) to kill or interrupt mid-way
+#: a small sweep, and a longer one to kill a worker of or interrupt mid-way: 200 chunks of 3
+#: samples, so that it cannot end between its first chunks and the kill or interrupt (with 40
+#: chunks of 15 a sweep once finished first)
 N, M = 300, 50
-N_LONG, M_LONG = 600, 15
+N_INT, M_INT = 600, 3
 #: seconds a sweep of these sizes may take on two busy cores
 RUN_TIMEOUT_S = 120.0
 
@@ -26,7 +28,12 @@ RUN_TIMEOUT_S = 120.0
 @pytest.fixture(scope="module")
 def config(tmp_path_factory):
     cfg = write_config(tmp_path_factory.mktemp("dask"))
-    return cfg, serial_reference(cfg, N, M), serial_reference(cfg, N_LONG, M_LONG)
+    return cfg, serial_reference(cfg, N, M)
+
+
+@pytest.fixture(scope="module")
+def interrupt_reference(config):
+    return serial_reference(config[0], N_INT, M_INT)
 
 
 def _children(pid=None):
@@ -54,7 +61,7 @@ def _alive(procs):
 
 
 def test_local_cluster_of_two_processes_equals_serial_and_is_closed(config, tmp_path):
-    cfg, ref, _ = config
+    cfg, ref = config
     before = {p.pid for p in _children()}
     report = run_sweep(cfg, N, tmp_path / "m.zarr", chunk=M, workers=2, engine=ENGINE)
     assert report.workers == "LocalCluster of 2" and report.computed == 6
@@ -68,7 +75,7 @@ def test_local_cluster_of_two_processes_equals_serial_and_is_closed(config, tmp_
 
 
 def test_cli_on_an_existing_scheduler_equals_serial(config, tmp_path):
-    cfg, ref, _ = config
+    cfg, ref = config
     out = tmp_path / "m.zarr"
     with dask_cluster(tmp_path) as (address, _):
         p = subprocess.run(shrm_cmd("sweep", cfg, "--samples", N, "-o", out, "--chunk", M, "--scheduler", address,
@@ -80,12 +87,12 @@ def test_cli_on_an_existing_scheduler_equals_serial(config, tmp_path):
     assert_same_as(out, ref)
 
 
-def test_a_worker_killed_mid_sweep_costs_only_its_chunks(config, tmp_path):
-    cfg, _, ref = config
+def test_a_worker_killed_mid_sweep_costs_only_its_chunks(config, interrupt_reference, tmp_path):
+    cfg, ref = config[0], interrupt_reference
     out = tmp_path / "m.zarr"
-    total = -(-N_LONG // M_LONG)
+    total = -(-N_INT // M_INT)
     with dask_cluster(tmp_path) as (address, workers):
-        sweep = subprocess.Popen(shrm_cmd("sweep", cfg, "-n", N_LONG, "-o", out, "--chunk", M_LONG,
+        sweep = subprocess.Popen(shrm_cmd("sweep", cfg, "-n", N_INT, "-o", out, "--chunk", M_INT,
                                           "--scheduler", address, "--engine", ENGINE),
                                  env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
@@ -102,11 +109,11 @@ def test_a_worker_killed_mid_sweep_costs_only_its_chunks(config, tmp_path):
     assert_same_as(out, ref)
 
 
-def test_an_interrupted_sweep_is_finished_by_resume(config, tmp_path):
-    cfg, _, ref = config
+def test_an_interrupted_sweep_is_finished_by_resume(config, interrupt_reference, tmp_path):
+    cfg, ref = config[0], interrupt_reference
     out = tmp_path / "m.zarr"
-    total = -(-N_LONG // M_LONG)
-    args = ("sweep", cfg, "-n", N_LONG, "-o", out, "--chunk", M_LONG, "--engine", ENGINE)
+    total = -(-N_INT // M_INT)
+    args = ("sweep", cfg, "-n", N_INT, "-o", out, "--chunk", M_INT, "--engine", ENGINE)
     sweep = subprocess.Popen(shrm_cmd(*args, "--workers", 2), env=env(), stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     cluster = []
