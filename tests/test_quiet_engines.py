@@ -152,3 +152,18 @@ def test_notes_drop_banners_and_count_repeats():
     assert notes_of(log, "OpenSees") == ("OpenSees: WARNING a (2 times)", "OpenSees: WARNING b")
     assert with_notes("failed", ()) == "failed"
     assert with_notes("failed", ("X: a", "X: b")) == "failed [X: a; X: b]"
+
+
+def test_python_stderr_still_writes_after_the_exit_mute():
+    """verify._quiet._mute_fd2 sends descriptor 2 to the null device (the engines' C exit
+    banners) but moves sys.stderr, which wrote to descriptor 2, to a copy of it: a Python
+    message written after the mute still arrives, the C-level write does not."""
+    code = ("import os, sys\n"
+            "from shrm.verify._quiet import _mute_fd2\n"
+            "_mute_fd2()\n"
+            "os.write(2, b'c-level banner\\n')\n"
+            "print('python message', file=sys.stderr)\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                       env=dict(os.environ, PYTHONPATH=str(ROOT / "src")))
+    assert p.returncode == 0, p.stderr
+    assert p.stderr == "python message\n"
