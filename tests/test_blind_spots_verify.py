@@ -160,3 +160,13 @@ def test_bertini_real_modes_use_the_relative_imaginary_part():
     assert poses.shape == (1, 3)
     np.testing.assert_allclose(poses[0], [6.0, 0.3, 0.3], rtol=1e-15)
     np.testing.assert_allclose(imag, [1e-9 / 3.0], rtol=1e-15)
+
+
+def test_opensees_check_reports_progress_case_by_case():
+    """check_opensees calls progress(k, 7) for its six unit wrenches and the load case, in order."""
+    pytest.importorskip("openseespy")
+    from shrm.verify.opensees_check import check_opensees
+    sol = solve_arm(load_config(EXAMPLES / "paper.toml"))
+    calls = []
+    check_opensees(sol, progress=lambda k, n: calls.append((k, n)))
+    assert calls == [(k, 7) for k in range(1, 8)]
