@@ -208,3 +208,16 @@ def test_a_bad_config_value_is_shown_whole_up_to_its_limit():
     assert _show("x" * 58) == repr("x" * 58)  # 60 characters with the quotes
     cut = _show("x" * 59)
     assert len(cut) == 60 and cut.endswith("...")
+
+
+def test_output_file_replaces_an_existing_writable_file(tmp_path):
+    """viz._output.output_file writes over an existing file that may be written (a picture made
+    again), atomically, with a new file's permissions."""
+    from shrm.viz._output import output_file
+    target = tmp_path / "arm.png"
+    target.write_bytes(b"old")
+    with output_file(target) as tmp:
+        with open(tmp, "wb") as f:
+            f.write(b"new")
+    assert target.read_bytes() == b"new"
+    assert [p.name for p in tmp_path.iterdir()] == ["arm.png"]  # no temporary file left
