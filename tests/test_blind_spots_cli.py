@@ -221,3 +221,27 @@ def test_output_file_replaces_an_existing_writable_file(tmp_path):
             f.write(b"new")
     assert target.read_bytes() == b"new"
     assert [p.name for p in tmp_path.iterdir()] == ["arm.png"]  # no temporary file left
+
+
+@pytest.mark.parametrize("command", ["plot", "view"])
+def test_pictures_need_their_output_file(command, capsys):
+    """``shrm plot`` and ``shrm view`` without -o: argparse's one line naming the option, exit 2."""
+    with pytest.raises(SystemExit) as e:
+        cli.main([command, "examples/paper.toml"])
+    assert e.value.code == 2
+    assert "the following arguments are required: -o/--output" in capsys.readouterr().err
+
+
+def test_deflection_ellipsoids_of_a_batch_equal_each_alone():
+    """viz.ellipsoid.deflection_ellipsoid takes compliances (..., 6, 6): a batch of two gives
+    each one's semi-axes (the eigenvalues of the translational block times the force)."""
+    from shrm.viz.ellipsoid import deflection_ellipsoid
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(2, 6, 6))
+    C = A @ np.swapaxes(A, -1, -2) * 1e-6  # symmetric positive definite, m/N
+    both = deflection_ellipsoid(C, 2.0)
+    for k in range(2):
+        one = deflection_ellipsoid(C[k], 2.0)
+        np.testing.assert_allclose(both.semi_axes[k], one.semi_axes, rtol=1e-12)
+        np.testing.assert_allclose(np.sort(one.semi_axes), np.sort(2.0 * np.linalg.eigvalsh(C[k, :3, :3])),
+                                   rtol=1e-12)

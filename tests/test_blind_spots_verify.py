@@ -170,3 +170,15 @@ def test_opensees_check_reports_progress_case_by_case():
     calls = []
     check_opensees(sol, progress=lambda k, n: calls.append((k, n)))
     assert calls == [(k, 7) for k in range(1, 8)]
+
+
+def test_verify_reports_progress_and_names_its_module_count(paper):
+    """verify_arm's progress runs over MuJoCo's 2 steps and OpenSees' 7 to (9, 9); the text
+    report names its arm's module count, singular for one."""
+    calls = []
+    r = verify_arm(paper, engines=("mujoco", "opensees"), progress=lambda k, n: calls.append((k, n)))
+    assert calls[-1] == (9, 9) and {n for _, n in calls} == {9}
+    assert [k for k, _ in calls] == sorted(k for k, _ in calls)
+    assert r.to_text().splitlines()[0].endswith("(4 modules)")
+    for n, text in ((1, "(1 module)"), (2, "(2 modules)")):
+        assert dataclasses.replace(r, n=n).to_text().splitlines()[0].endswith(text)
