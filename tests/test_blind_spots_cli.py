@@ -245,3 +245,31 @@ def test_deflection_ellipsoids_of_a_batch_equal_each_alone():
         np.testing.assert_allclose(both.semi_axes[k], one.semi_axes, rtol=1e-12)
         np.testing.assert_allclose(np.sort(one.semi_axes), np.sort(2.0 * np.linalg.eigvalsh(C[k, :3, :3])),
                                    rtol=1e-12)
+
+
+def test_viewer_path_names_the_module_that_misses_its_working_mode():
+    """viz.path.working_path: a forward path that does not end at the given working pose is an
+    error naming that module (1-based)."""
+    from shrm.arm.working_mode import continuation
+    from shrm.viz.path import working_path
+    L, l = np.array([1.0, 1.0, 1.0]), np.array([0.8, 0.8, 0.8])
+    legs = np.array([[1.1, 1.2, 1.25]] * 3)
+    working, _ = continuation(L, l, legs)
+    modes = shrm.module_fk_all(1.0, 0.8, legs[0])
+    other = next(p for p in modes.poses[modes.valid] if np.abs(p - working[0]).max() > 0.1)
+    working[1] = other
+    with pytest.raises(ShrmError, match=r"^module 2: the path from the home pose ends at"):
+        working_path(L, l, legs, working, steps=5)
+
+
+def test_module_geometry_keeps_the_batch_shape():
+    """viz.geometry.module_geometry of one pose (3,) has no batch axes; of poses (2, 4, 3),
+    batch axes (2, 4); either way one module (n = 1) with its platform centre at the pose's o."""
+    from shrm.viz.geometry import module_geometry
+    one = module_geometry(1.0, 0.8, np.array([1.1, 0.1, 0.2]))
+    assert one.base2world.shape == (1, 4, 4) and one.platform_centers.shape == (1, 3)
+    np.testing.assert_array_equal(one.base2world[0], np.eye(4))
+    poses = np.tile([1.1, 0.1, 0.2], (2, 4, 1))
+    many = module_geometry(np.ones((2, 4)), np.full((2, 4), 0.8), poses)
+    assert many.base2world.shape == (2, 4, 1, 4, 4) and many.platform_centers.shape == (2, 4, 1, 3)
+    np.testing.assert_array_equal(many.platform_centers[1, 3], one.platform_centers)
