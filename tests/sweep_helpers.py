@@ -72,6 +72,17 @@ def shrm_cmd(*args):
     return [sys.executable, "-m", "shrm", *map(str, args)]
 
 
+#: ``python -m shrm`` with Ctrl-C handled as in a terminal even when this test run ignores SIGINT
+#: (a background job of a non-interactive shell does, and Python then keeps it ignored)
+_INTERRUPTIBLE = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+                  "from shrm.cli import main; sys.exit(main())")
+
+
+def interruptible_shrm_cmd(*args):
+    """shrm_cmd whose process takes SIGINT as a KeyboardInterrupt whatever this process inherited."""
+    return [sys.executable, "-c", _INTERRUPTIBLE, *map(str, args)]
+
+
 def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -13,8 +13,8 @@ pytest.importorskip("distributed", reason="dask.distributed (extra 'sweep') not 
 psutil = pytest.importorskip("psutil")
 
 from shrm.sweep import run_sweep  # noqa: E402
-from sweep_helpers import (ENGINE, assert_same_as, chunks_done, dask_cluster, env, serial_reference,  # noqa: E402
-                           shrm_cmd, stop, wait_for, write_config)
+from sweep_helpers import (ENGINE, assert_same_as, chunks_done, dask_cluster, env, interruptible_shrm_cmd,  # noqa: E402
+                           serial_reference, shrm_cmd, stop, wait_for, write_config)
 
 #: a small sweep, and a longer one to kill a worker of or interrupt mid-way: 200 chunks of 3
 #: samples, so that it cannot end between its first chunks and the kill or interrupt (with 40
@@ -114,7 +114,7 @@ def test_an_interrupted_sweep_is_finished_by_resume(config, interrupt_reference,
     out = tmp_path / "m.zarr"
     total = -(-N_INT // M_INT)
     args = ("sweep", cfg, "-n", N_INT, "-o", out, "--chunk", M_INT, "--engine", ENGINE)
-    sweep = subprocess.Popen(shrm_cmd(*args, "--workers", 2), env=env(), stdout=subprocess.PIPE,
+    sweep = subprocess.Popen(interruptible_shrm_cmd(*args, "--workers", 2), env=env(), stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     cluster = []
     try:
