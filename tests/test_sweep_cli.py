@@ -89,3 +89,14 @@ def test_a_bad_config_is_one_line(made):
     bad = tmp / "bad.toml"
     bad.write_text('[[modules]]\nL = 1.0\nl = 0.8\nlegs = [1.0, 1.1, 1.2]\n[sweep]\nmethod = "halton"\n')
     _one_line_error(_run(bad, "-n", 10, "-o", tmp / "b.zarr"), "sweep.method: unknown method 'halton'")
+
+
+def test_the_seed_range_is_inclusive(made):
+    """--seed takes 0 .. 2**63 - 1 (SEED_MAX, inclusive); 2**63 is one line, exit 2."""
+    tmp, cfg, _, _ = made
+    p = _run(cfg, "-o", tmp / "seed-max.zarr", "--samples", 3, "--workers", 0, "--engine", ENGINE,
+             "--seed", 2 ** 63 - 1)
+    assert p.returncode == 0, p.stderr
+    p = _run(cfg, "-o", tmp / "seed-over.zarr", "--samples", 3, "--seed", 2 ** 63)
+    _one_line_error(p, "argument --seed: must be between 0 and 9223372036854775807, got 9223372036854775808")
+    assert not (tmp / "seed-over.zarr").exists()
