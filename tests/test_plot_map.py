@@ -144,7 +144,7 @@ def test_bad_input_is_one_line_and_exit_2(sweep, tmp_path, capsys, case):
     argv, match = {
         "missing": ([str(tmp_path / "nothing.zarr"), "-o", str(out)], "no such map"),
         "not-a-map": ([str(tmp_path / "empty.zarr"), "-o", str(out)], "empty.zarr"),
-        "no-ok": ([str(sweep / "none.zarr"), "-o", str(out)], "no sample with status ok"),
+        "no-ok": ([str(sweep / "none.zarr"), "-o", str(out)], "no sample with status ok (of 5, 5 computed)"),
         "field": ([good, "-o", str(out), "--field", "legs"], "invalid choice: 'legs'"),
         "suffix": ([good, "-o", str(tmp_path / "map.gif")], "unknown image type"),
         "voxel": ([good, "-o", str(out), "--voxel", "0"], "must be a finite positive number"),

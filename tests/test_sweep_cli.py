@@ -34,6 +34,7 @@ def made(tmp_path_factory):
 
 def test_a_sweep_prints_its_summary(made):
     _, _, out, p = made
+    assert p.returncode == 0, p.stderr
     assert p.stdout.splitlines()[0] == f"{out}: 40 samples in 3 chunks (3 computed now, 0 done before); " \
                                        f"engine {ENGINE}, in process"
     assert p.stdout.splitlines()[1].startswith("status: ") and "wall time" in p.stdout
