@@ -149,3 +149,11 @@ def test_bad_overrides_are_errors():
         sweep_settings(cfg, leg_min=float("inf"))
     with pytest.raises(ShrmError, match="sweep.seed"):
         sweep_settings(cfg, seed=True)
+
+
+def test_sweep_settings_are_frozen():
+    """A sweep's settings cannot change after they are made (a running sweep's tasks share them)."""
+    import dataclasses
+    s = sweep_settings(load_config(EXAMPLES / "paper.toml"))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.seed = 1
