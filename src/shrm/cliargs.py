@@ -23,13 +23,18 @@ def positive_float(maximum=None):
     return parse
 
 
+def _integer(s):
+    """The integer of an option's text, or argparse's one-line error."""
+    try:
+        return int(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {s!r}") from None
+
+
 def int_range(minimum, maximum):
     """An argparse type: an integer in [minimum, maximum]."""
     def parse(s):
-        try:
-            v = int(s)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {s!r}") from None
+        v = _integer(s)
         if not minimum <= v <= maximum:
             raise argparse.ArgumentTypeError(f"must be between {minimum} and {maximum}, got {s}")
         return v
@@ -39,10 +44,7 @@ def int_range(minimum, maximum):
 def positive_int(maximum=None):
     """An argparse type: an integer >= 1 (and <= ``maximum`` when given)."""
     def parse(s):
-        try:
-            v = int(s)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {s!r}") from None
+        v = _integer(s)
         if v < 1:
             raise argparse.ArgumentTypeError(f"must be a positive integer, got {s}")
         if maximum is not None and v > maximum:
