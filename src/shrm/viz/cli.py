@@ -101,15 +101,16 @@ def cmd_plot_map(args):
 
     n = int(m.attrs.get("n_samples", f.status.size))
     title = f"{Path(args.map).name}: {n} samples ({m.attrs.get('method')}), {len(f.values)} ok"
-    if args.convergence:
-        fig = map_figure.plot_volume_convergence(f, voxel=args.voxel, n_samples=n, title=title)
-        sizes, convs = map_figure.convergence_table(f, (args.voxel, 2 * args.voxel, 4 * args.voxel), n)
+    if args.convergence:  # (the volumes computed once, for the figure and the table printed)
+        table = map_figure.convergence_table(f, (args.voxel, 2 * args.voxel, 4 * args.voxel), n)
+        fig = map_figure.plot_volume_convergence(f, voxel=args.voxel, n_samples=n, title=title, table=table)
+        sizes, convs = table
         for c in convs:
             print(f"voxel {c.voxel:g} m: " + ", ".join(f"N={s}: {v:.4g} m^3" for s, v in zip(sizes, c.volumes)))
     else:
-        fig = map_figure.plot_map(f, voxel=args.voxel, title=title)
         from ..sweep.volume import workspace_volume
         vol = workspace_volume(f.positions, args.voxel)
+        fig = map_figure.plot_map(f, voxel=args.voxel, title=title, volume=vol)
         print(f"workspace volume {vol.volume:.6g} m^3 at voxel {vol.voxel:g} m "
               f"({vol.count} voxels, {vol.points} ok samples of {f.status.size})")
     save_figure(fig, args.output, dpi=args.dpi)

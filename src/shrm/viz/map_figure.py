@@ -94,7 +94,7 @@ def _histograms(ax_f, ax_s, f):
         ax_s.annotate(str(n), (n, yi), xytext=(3, 0), textcoords="offset points", va="center", fontsize=7)
 
 
-def plot_map(f, *, voxel, title="", figsize=(16.0, 9.0)):
+def plot_map(f, *, voxel, title="", figsize=(16.0, 9.0), volume=None):
     """One figure of a map's field (a MapField, :func:`shrm.sweep.fields.map_field`).
 
     Parameters
@@ -107,13 +107,15 @@ def plot_map(f, *, voxel, title="", figsize=(16.0, 9.0)):
         First line of the title (the map).
     figsize : tuple of float
         (w, h) in inches.
+    volume : WorkspaceVolume, optional
+        ``workspace_volume(f.positions, voxel)`` when the caller has it already.
 
     Returns
     -------
     matplotlib.figure.Figure
         Axes: the 3D cloud, three slabs, the field histogram, the status histogram, the colourbar.
     """
-    vol = workspace_volume(f.positions, voxel)
+    vol = workspace_volume(f.positions, voxel) if volume is None else volume
     fig = new_figure(figsize=figsize)
     gs = fig.add_gridspec(2, 5, width_ratios=(1.2, 1.2, 1, 1, 1), hspace=0.45, wspace=0.45,
                           left=0.02, right=0.9, top=0.86, bottom=0.09)
@@ -139,7 +141,7 @@ def convergence_table(f, voxels, n_samples):
     return sizes, [volume_convergence(f.positions, v, ok_before) for v in voxels]
 
 
-def plot_volume_convergence(f, *, voxel, n_samples, title="", figsize=(8.0, 5.5)):
+def plot_volume_convergence(f, *, voxel, n_samples, title="", figsize=(8.0, 5.5), table=None):
     """The workspace volume of the first N samples against N at voxel edges v, 2 v, 4 v.
 
     Parameters
@@ -154,13 +156,15 @@ def plot_volume_convergence(f, *, voxel, n_samples, title="", figsize=(8.0, 5.5)
         First line of the title.
     figsize : tuple of float
         (w, h) in inches.
+    table : tuple, optional
+        ``convergence_table(f, (v, 2 v, 4 v), n_samples)`` when the caller has it already.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     voxels = (voxel, 2 * voxel, 4 * voxel)
-    sizes, convs = convergence_table(f, voxels, n_samples)
+    sizes, convs = convergence_table(f, voxels, n_samples) if table is None else table
     fig = new_figure(figsize=figsize)
     ax = fig.add_subplot()
     for v, c in zip(voxels, convs):
