@@ -163,6 +163,29 @@ MODE_MATCH_TOL_DEFAULT = 1e-6
 #: 1.  Newton iterations of one corrector step.
 CONTINUATION_CORRECTOR_ITER = 12
 
+# --------------------------------------------------------------------------- whole-arm inverse kinematics (arm_ik)
+#: m per m of module size.  arm_ik's default position tolerance: the end point within this
+#: times the arm's mean module size L_mean (so 1e-10 m for modules of about 1 m, and the same
+#: relative accuracy at any scale); ``tol_position`` (m) overrides it.
+IK_POSITION_TOL_DEFAULT = 1e-10
+#: rad.  arm_ik's default orientation tolerance (the angle of R_target R_end^T).
+IK_ORIENTATION_TOL_DEFAULT = 1e-9
+#: 1.  Iteration cap of arm_ik (accepted steps); Gauss-Newton needs 3-10 on reachable targets.
+IK_MAX_ITER_DEFAULT = 100
+#: 1 (leg change over the module's L).  No leg changes by more than this times its module's L in
+#: one iteration, so that tracking each module from its previous pose stays on its branch.
+IK_LEG_STEP_MAX = 0.1
+#: 1 (lengths over L).  arm_ik refuses a step that would put a module's sigma_min below this
+#: (the continuation's threshold: beyond it the working branch is ambiguous).
+IK_SING_TOL_DEFAULT = CONTINUATION_SING_TOL_DEFAULT
+#: 1.  Step halvings of arm_ik's line search before the iteration stops.
+IK_MAX_HALVINGS = 30
+#: 1 (relative to the mean diagonal of J W^-1 J^T).  Levenberg damping of the step: only a
+#: regulariser (the step stays Gauss-Newton's minimum-norm step where J has full row rank).
+IK_DAMPING = 1e-12
+#: 1.  Passes of arm_ik's active-set loop (legs held at a stroke limit leave the step).
+IK_ACTIVE_SET_PASSES = 12
+
 # --------------------------------------------------------------------------- velocity and statics
 #: 1.  A module Jacobian J_i with 2-norm condition number above this is singular (velocity and
 #: statics raise SingularityError): beyond it a solve loses more than 10 of 16 digits.

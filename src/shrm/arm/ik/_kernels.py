@@ -1,0 +1,340 @@
+"""Compiled whole-arm inverse kinematics of arms of 2-UPS/PS+RPS modules (:func:`ik_batch`).
+
+The algorithm is the one of :mod:`shrm.arm.ik.reference` (docs/ik.md), one target at a time:
+projected Gauss-Newton steps of minimum weighted leg change on the 6 x 3n leg-to-end
+Jacobian (built in O(n) from each module's 3x3 leg Jacobian), legs held at their stroke limits
+by an active set, every module tracked by Newton from its previous pose (so each stays on its
+branch and the loop closures hold exactly), a line search on the squared task error.
+
+Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from ..._numba_cache import guard
+
+guard()
+
+from ...modules.ups_ps_rps._kernels.legs import _legs_sq_jacobian, _pose_distance  # noqa: E402
+from ...modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
+from ...numerics._kernels.bind import compiled  # noqa: E402
+from ...numerics._kernels.linalg import _sigma_min3, _solve3_regular  # noqa: E402
+from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_MAX_HALVINGS, STEP_TOL,  # noqa: E402
+                           TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT)
+from .._kernels import arm_frames  # noqa: E402
+from .formulas import leg_end_column_cs, rotation_vector_cs  # noqa: E402
+from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE  # noqa: E402
+
+_rotation_vector = compiled(rotation_vector_cs, inline="always")
+_leg_end_column = compiled(leg_end_column_cs, inline="always")
+
+
+@njit(cache=True)
+def _track(L, l, r, start, prev, x, cs, W, track_tol, sing_tol):
+    """Newton from pose ``start`` (3,) to legs r (3,) of one module: the pose into x (3,) and its
+    cos/sin into cs (4,); returns (tracked, sigma_min).  Tracked: residual <= track_tol (m),
+    sigma_min of the scaled leg Jacobian >= sing_tol, within TRACK_MAX_STEP_DEFAULT of the
+    previous pose ``prev`` (3,).  W: scratch (>= 36,)."""
+    x[0], x[1], x[2] = start[0], start[1], start[2]
+    cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+    res = _newton(L, l, r[0], r[1], r[2], x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[0:9], W[9:12], W[12:15])
+    sm = _leg_jacobian(L, l, r, x, cs, W[15:24], W[24:33])
+    jump = _pose_distance(x[0], x[1], x[2], prev[0], prev[1], prev[2], L)
+    ok = (res <= track_tol) and (sm >= sing_tol) and (jump <= TRACK_MAX_STEP_DEFAULT)
+    return ok, sm
+
+
+@njit(cache=True)
+def _leg_jacobian(L, l, r, x, cs, Jr, Js):
+    """d r / d(Z, beta, lambda) (9,) row-major into Jr at pose x (cos/sin cs) for legs r, and
+    sigma_min of its columns scaled by (1, 1/L, 1/L) (pure number; Js scratch (9,))."""
+    _legs_sq_jacobian(L, l, x[0], cs[0], cs[1], cs[2], cs[3], Jr)
+    iL = 1.0 / L
+    for j in range(3):
+        ir = 0.5 / r[j]  # d r_j = d(r_j**2) / (2 r_j)
+        Jr[3 * j] *= ir
+        Jr[3 * j + 1] *= ir
+        Jr[3 * j + 2] *= ir
+        Js[3 * j] = Jr[3 * j]
+        Js[3 * j + 1] = Jr[3 * j + 1] * iL
+        Js[3 * j + 2] = Jr[3 * j + 2] * iL
+    return _sigma_min3(Js)
+
+
+@njit(cache=True)
+def _columns(L, l, legs, poses, cs, B, P, rho, C, D, W):
+    """The leg-to-end Jacobian C (n, 3, 6): C[k, j] the end twist (m_10, v at o_n; the omega rows
+    times rho, m/rad) per unit rate of leg j of module k, from the frames B, P (1, n, 4, 4); and
+    D (n, 3, 3): D[k, j] the pose rate (dZ, dbeta, dlambda) of module k per unit rate of its leg j."""
+    n = L.shape[0]
+    e0, e1, e2 = P[0, n - 1, 0, 3], P[0, n - 1, 1, 3], P[0, n - 1, 2, 3]
+    Jr = W[0:9]
+    for k in range(n):
+        _leg_jacobian(L[k], l[k], legs[k], poses[k], cs[k], Jr, W[9:18])
+        G = B[0, k]
+        d0, d1, d2 = e0 - P[0, k, 0, 3], e1 - P[0, k, 1, 3], e2 - P[0, k, 2, 3]
+        for j in range(3):
+            _, dZ, db, dl = _solve3_regular(Jr[0], Jr[1], Jr[2], Jr[3], Jr[4], Jr[5], Jr[6], Jr[7], Jr[8],
+                                            1.0 if j == 0 else 0.0, 1.0 if j == 1 else 0.0, 1.0 if j == 2 else 0.0)
+            D[k, j, 0], D[k, j, 1], D[k, j, 2] = dZ, db, dl
+            c = _leg_end_column(dZ, db, dl, cs[k, 0], cs[k, 1], G[0, 0], G[0, 1], G[0, 2], G[1, 0], G[1, 1], G[1, 2],
+                                G[2, 0], G[2, 1], G[2, 2], d0, d1, d2)
+            for q in range(3):
+                C[k, j, q] = c[q]
+                C[k, j, q + 3] = c[q + 3] * rho
+
+
+@njit(cache=True, inline="always")
+def _rt(T, E, i, j):
+    """Entry (i, j) of R_T R_E^T (rotation parts of 4x4 transforms)."""
+    return T[i, 0] * E[j, 0] + T[i, 1] * E[j, 1] + T[i, 2] * E[j, 2]
+
+
+@njit(cache=True)
+def _error(P, target, full, rho, e):
+    """The task error e (6,) = [p_t - p_n (m); rho rotvec(R_t R_n^T)] (only e[:3] when not
+    ``full``) from the frames P (1, n, 4, 4); returns (|position error| m, angle rad, merit
+    |e|**2)."""
+    n = P.shape[1]
+    E = P[0, n - 1]
+    for q in range(3):
+        e[q] = target[q, 3] - E[q, 3]
+    perr = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+    if not full:
+        e[3] = e[4] = e[5] = 0.0
+        return perr, 0.0, perr * perr
+    v0, v1, v2 = _rotation_vector(_rt(target, E, 0, 0), _rt(target, E, 0, 1), _rt(target, E, 0, 2),
+                                  _rt(target, E, 1, 0), _rt(target, E, 1, 1), _rt(target, E, 1, 2),
+                                  _rt(target, E, 2, 0), _rt(target, E, 2, 1), _rt(target, E, 2, 2))
+    e[3], e[4], e[5] = rho * v0, rho * v1, rho * v2
+    oerr = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+    return perr, oerr, perr * perr + (rho * oerr) ** 2
+
+
+@njit(cache=True)
+def _min_norm_step(C, w, free, e, m, A, y, dr):
+    """dr (n, 3) minimising sum_k w_k |dr_k|**2 subject to C dr = e (m rows of C used) over the
+    free legs (0 elsewhere): dr = W^-1 C^T y with (C W^-1 C^T + mu I) y = e, by Cholesky, mu
+    = IK_DAMPING times the mean diagonal.  Returns False when the normal matrix is singular."""
+    n = C.shape[0]
+    for a in range(m):
+        for b in range(m):
+            A[a, b] = 0.0
+    for k in range(n):
+        iw = 1.0 / w[k]
+        for j in range(3):
+            if free[k, j]:
+                c = C[k, j]
+                for a in range(m):
+                    ca = c[a] * iw
+                    for b in range(a + 1):
+                        A[a, b] += ca * c[b]
+    tr = 0.0
+    for a in range(m):
+        tr += A[a, a]
+    mu = IK_DAMPING * tr / m
+    for a in range(m):  # Cholesky A = G G^T in the lower triangle, then y
+        for b in range(a + 1):
+            s = A[a, b] + (mu if a == b else 0.0)
+            for q in range(b):
+                s -= A[a, q] * A[b, q]
+            if a == b:
+                if not s > 0.0:
+                    return False
+                A[a, a] = math.sqrt(s)
+            else:
+                A[a, b] = s / A[b, b]
+    for a in range(m):
+        s = e[a]
+        for q in range(a):
+            s -= A[a, q] * y[q]
+        y[a] = s / A[a, a]
+    for a in range(m - 1, -1, -1):
+        s = y[a]
+        for q in range(a + 1, m):
+            s -= A[q, a] * y[q]
+        y[a] = s / A[a, a]
+    for k in range(n):
+        iw = 1.0 / w[k]
+        for j in range(3):
+            s = 0.0
+            if free[k, j]:
+                for a in range(m):
+                    s += C[k, j, a] * y[a]
+            dr[k, j] = s * iw
+    return True
+
+
+@njit(cache=True)
+def _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
+    """The minimum-norm step with the legs at a stroke limit that it would push outwards held
+    fixed (an active set, at most IK_ACTIVE_SET_PASSES passes).  Returns False when no step
+    exists (every leg held, or a singular normal matrix)."""
+    n = C.shape[0]
+    for k in range(n):
+        for j in range(3):
+            free[k, j] = True
+    for _ in range(IK_ACTIVE_SET_PASSES):
+        if not _min_norm_step(C, w, free, e, m, A, y, dr):
+            return False
+        changed = False
+        for k in range(n):
+            for j in range(3):
+                if free[k, j] and ((legs[k, j] <= lo[k, j] and dr[k, j] < 0.0)
+                                   or (legs[k, j] >= hi[k, j] and dr[k, j] > 0.0)):
+                    free[k, j] = False
+                    changed = True
+        if not changed:
+            return True
+    return True
+
+
+@njit(cache=True)
+def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, sig, W):
+    """Legs clip(legs + alpha cap dr, lo, hi) into nlegs and every module tracked to them into
+    nposes, ncs, sig (sigma_min): Newton from the first-order prediction poses + D (nlegs -
+    legs) (the predictor of a continuation).  Returns (-1, 0) when every module tracked, else
+    (the first module that did not, its sigma_min)."""
+    n = L.shape[0]
+    x0 = W[36:39]
+    for k in range(n):
+        x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
+        for j in range(3):
+            nlegs[k, j] = min(max(legs[k, j] + alpha * cap * dr[k, j], lo[k, j]), hi[k, j])
+            d = nlegs[k, j] - legs[k, j]
+            x0[0] += D[k, j, 0] * d
+            x0[1] += D[k, j, 1] * d
+            x0[2] += D[k, j, 2] * d
+        ok, sm = _track(L[k], l[k], nlegs[k], x0, poses[k], nposes[k], ncs[k], W, track_tol, sing_tol)
+        sig[k] = sm
+        if not ok:
+            return k, sm
+    return -1, 0.0
+
+
+@njit(cache=True)
+def _step_cap(L, dr, leg_step):
+    """The factor (<= 1) that keeps every leg change within leg_step times its module's L."""
+    cap = 1.0
+    for k in range(dr.shape[0]):
+        for j in range(3):
+            a = abs(dr[k, j])
+            if a * cap > leg_step * L[k]:
+                cap = leg_step * L[k] / a
+    return cap
+
+
+@njit(cache=True)
+def _blocking(C, e, m, legs, lo, hi, out):
+    """Legs at a stroke limit that the descent direction C^T e pushes outwards, into out (n, 3);
+    returns whether there is one."""
+    any_ = False
+    for k in range(C.shape[0]):
+        for j in range(3):
+            g = 0.0
+            for a in range(m):
+                g += C[k, j, a] * e[a]
+            out[k, j] = (legs[k, j] <= lo[k, j] and g < 0.0) or (legs[k, j] >= hi[k, j] and g > 0.0)
+            any_ = any_ or out[k, j]
+    return any_
+
+
+@njit(cache=True)
+def _cos_sin(poses, cs):
+    """cos/sin (n, 4) of every module's beta and lambda."""
+    for k in range(poses.shape[0]):
+        cs[k, 0], cs[k, 1] = math.cos(poses[k, 1]), math.sin(poses[k, 1])
+        cs[k, 2], cs[k, 3] = math.cos(poses[k, 2]), math.sin(poses[k, 2])
+
+
+@njit(cache=True)
+def _start(L, l, legs, poses, cs, sig, track_tol, W):
+    """Every module tracked from its given pose to its start legs, in place (poses, cs, sig);
+    returns -1, or the first module that does not track (its poses are not of its legs)."""
+    x0 = W[36:39]
+    for k in range(L.shape[0]):
+        x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
+        ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, poses[k], cs[k], W, track_tol, 0.0)
+        if not ok:
+            return k
+    return -1
+
+
+@njit(cache=True)
+def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_iter, sing_tol, leg_step, track_tol,
+               legs, poses, end, sig, S, Sb, info):
+    """arm_ik of one target, in place on legs, poses (n, 3) (the start on entry); the end pose
+    (4, 4) and each module's sigma_min (n,) at the result into end, sig.  S: float scratch
+    arrays, Sb: bool (n, 3) x 2; info (6,) out: status (START_FAILED: the start poses do not
+    track, info[4] the module), iterations, perr, oerr, singular module (-1), its sigma_min."""
+    n = L.shape[0]
+    cs, nlegs, nposes, ncs, dr, C, B, P, nB, nP, A, y, e, ne, W, D, nsig = S
+    free, blk = Sb
+    m = 6 if full else 3
+    bad = _start(L, l, legs, poses, cs, sig, track_tol, W)
+    if bad >= 0:
+        info[0], info[1], info[4] = START_FAILED, 0, bad
+        return
+    arm_frames(poses.reshape(1, n, 3), ctw, stw, B, P)
+    perr, oerr, merit = _error(P, target, full, rho, e)
+    status, it, smod, ssig = MAX_ITER, 0, -1, 0.0
+    while True:
+        if perr <= tol_p and oerr <= tol_o:
+            status = OK
+            break
+        if it >= max_iter:
+            break
+        _columns(L, l, legs, poses, cs, B, P, rho, C, D, W)
+        if not _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
+            status = AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE
+            break
+        cap = _step_cap(L, dr, leg_step)
+        alpha, accepted, smod, ssig = 1.0, False, -1, 0.0
+        for _ in range(IK_MAX_HALVINGS):
+            k, sm = _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nsig,
+                           W)
+            if k < 0:
+                arm_frames(nposes.reshape(1, n, 3), ctw, stw, nB, nP)
+                np_, no_, nm = _error(nP, target, full, rho, ne)
+                if nm < merit:
+                    accepted = True
+                    break
+            elif smod < 0 or sm < ssig:
+                smod, ssig = k, sm
+            alpha *= 0.5
+        if not accepted:
+            status = SINGULAR if smod >= 0 else (AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE)
+            break
+        legs[:] = nlegs
+        poses[:] = nposes
+        cs[:] = ncs
+        sig[:] = nsig
+        B[:] = nB
+        P[:] = nP
+        e[:] = ne
+        perr, oerr, merit = np_, no_, nm
+        it += 1
+        smod = -1
+    end[:] = P[0, n - 1]
+    info[0], info[1], info[2], info[3], info[4], info[5] = status, it, perr, oerr, smod, ssig
+
+
+@njit(cache=True)
+def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_iter, sing_tol, leg_step, track_tol,
+             legs, poses, end, sig, info):
+    """arm_ik of T targets (T, 4, 4) (position targets: the last column only, ``full`` False) of
+    one arm of n modules (L, l, twist cos/sin ctw, stw, (n,); bounds lo, hi (n, 3) m; weights w
+    (n,); rho m/rad), in place on legs, poses (T, n, 3) (the starts on entry); out: end poses
+    end (T, 4, 4), sigma_min sig (T, n), info (T, 6): status, iterations, position error (m),
+    orientation error (rad), singular module, its sigma_min (_solve_one)."""
+    n = L.shape[0]
+    S = (np.empty((n, 4)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4)), np.empty((n, 3)),
+         np.empty((n, 3, 6)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)),
+         np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty(40),
+         np.empty((n, 3, 3)), np.empty(n))
+    Sb = (np.empty((n, 3), np.bool_), np.empty((n, 3), np.bool_))
+    for t in range(targets.shape[0]):
+        _solve_one(L, l, ctw, stw, lo, hi, w, rho, targets[t], full, tol_p, tol_o, max_iter, sing_tol, leg_step,
+                   track_tol, legs[t], poses[t], end[t], sig[t], S, Sb, info[t])

@@ -1,0 +1,173 @@
+"""The numpy engine of arm_ik: the reference, for any module type, batched over targets.
+
+The algorithm (docs/ik.md), each rule a name of :mod:`shrm.tolerances` shared with the
+compiled solver (:mod:`._kernels`):
+
+1. At legs r and poses p, the task error e = [p_t - o_n (m); rho rotvec(R_t R_n^T)] (only the
+   first three rows for a position target).  Done when |p_t - o_n| <= tol_position and the
+   angle <= tol_orientation.
+2. The leg-to-end Jacobian C (m x n dof): the end twist per unit leg rate, from each module's
+   Jacobian (its leg-rate-to-twist columns J_i^-1 [:, :dof], moved to o_n in m_10 by
+   :func:`shrm.arm.velocity.module_to_end`).  Here from the module interface's 6x6 Jacobians;
+   the compiled solver builds the same columns from the 3x3 leg Jacobian.
+3. The step: the minimum of sum_k w_k |dr_k|**2 subject to C dr = e over the free legs
+   (Gauss-Newton's minimum-norm step, Levenberg-damped by IK_DAMPING only as a regulariser);
+   a leg at a stroke limit that the step pushes outwards is held (active set,
+   IK_ACTIVE_SET_PASSES); the step is scaled so that no leg moves more than IK_LEG_STEP_MAX
+   times its module's size.
+4. Line search: alpha = 1, 1/2, ... (IK_MAX_HALVINGS): legs clip(r + alpha dr) to the strokes,
+   every module tracked from its pose (Newton; refused when it does not converge, falls
+   below sing_tol, or jumps more than TRACK_MAX_STEP_DEFAULT); accepted at the first alpha
+   whose squared error is smaller.
+5. No accepted alpha: SINGULAR when a refused step was a module's tracking, else AT_LIMIT when
+   legs at a limit block the descent direction C^T e, else UNREACHABLE; MAX_ITER at the cap.
+"""
+import numpy as np
+
+from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LEG_STEP_MAX, IK_MAX_HALVINGS, TRACK_MAX_STEP_DEFAULT)
+from ..fk import arm_fk_modules
+from ..velocity import module_to_end
+from .formulas import rotation_vector
+from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, UNREACHABLE
+
+
+def _error(frames, targets, full, rho):
+    """Task errors e (T, 6), |position error| (T,) m, angle (T,) rad, merit |e|**2 (T,)."""
+    E = frames.platform2world[..., -1, :, :]
+    e = np.zeros((targets.shape[0], 6))
+    e[:, :3] = targets[:, :3, 3] - E[:, :3, 3]
+    perr = np.sqrt(np.sum(e[:, :3] ** 2, -1))
+    if not full:
+        return e, perr, np.zeros_like(perr), perr * perr
+    v = rotation_vector(targets[:, :3, :3] @ np.swapaxes(E[:, :3, :3], -1, -2))
+    e[:, 3:] = rho * v
+    oerr = np.sqrt(np.sum(v * v, -1))
+    return e, perr, oerr, perr * perr + (rho * oerr) ** 2
+
+
+def _columns(arm, poses, frames, rho, eng):
+    """C (T, n, dof, 6): the end twist (m_10, v at o_n; omega rows times rho) per unit leg rate."""
+    J = arm.jacobians(poses, engine=eng)
+    rhs = np.broadcast_to(np.eye(6)[:, :arm.dof], J.shape[:-1] + (arm.dof,))
+    M = np.linalg.solve(J, rhs)  # leg rates -> module twists (m_i0, v at o_i)
+    C = np.swapaxes(module_to_end(frames) @ M, -1, -2)
+    C[..., 3:] *= rho
+    return C
+
+
+def _min_norm_step(C, w, free, e, m):
+    """dr (T, n, dof) and ok (T,): the minimum weighted-norm solution of C dr = e[:, :m] over the
+    free legs (0 elsewhere); ok False where the damped normal matrix is not positive definite."""
+    Cf = C[..., :m] * free[..., None]
+    Cw = Cf / w[None, :, None, None]
+    A = np.einsum("tkjq,tkjr->tqr", Cw, Cf)
+    mu = IK_DAMPING * np.trace(A, axis1=-2, axis2=-1) / m
+    A = A + mu[:, None, None] * np.eye(m)
+    ok = np.ones(C.shape[0], bool)
+    y = np.zeros((C.shape[0], m))
+    for t in range(C.shape[0]):
+        try:
+            G = np.linalg.cholesky(A[t])
+        except np.linalg.LinAlgError:
+            ok[t] = False
+            continue
+        y[t] = np.linalg.solve(G.T, np.linalg.solve(G, e[t, :m]))
+    return np.einsum("tkjq,tq->tkj", Cw, y), ok
+
+
+def _bounded_step(C, w, lo, hi, legs, e, m):
+    """The minimum-norm step with the legs at a stroke limit it pushes outwards held; ok (T,)."""
+    free = np.ones(legs.shape, bool)
+    for _ in range(IK_ACTIVE_SET_PASSES):
+        dr, ok = _min_norm_step(C, w, free, e, m)
+        fix = free & (((legs <= lo) & (dr < 0)) | ((legs >= hi) & (dr > 0)))
+        if not fix.any():
+            break
+        free &= ~fix
+    return dr, ok
+
+
+def _blocking(C, e, m, legs, lo, hi):
+    """(T,) bool: some leg at a stroke limit is pushed outwards by the descent direction C^T e."""
+    g = np.einsum("tkjq,tq->tkj", C[..., :m], e[:, :m])
+    return (((legs <= lo) & (g < 0)) | ((legs >= hi) & (g > 0))).any(axis=(-1, -2))
+
+
+def _track(arm, legs, poses, sing_tol, eng):
+    """Every module tracked from poses to legs (T, n, dof): new poses, tracked (T,) (all modules),
+    the first module that did not (T,) int (-1) and its sigma_min (T,)."""
+    new = np.empty_like(poses)
+    bad = np.zeros(legs.shape[:-1], bool)
+    sig = np.full(legs.shape[:-1], np.nan)
+    for mod, idx, _ in arm.groups:
+        r = mod.fk_track(legs[:, idx], poses[:, idx], max_step=TRACK_MAX_STEP_DEFAULT, sing_tol=sing_tol, engine=eng)
+        new[:, idx] = r.poses
+        bad[:, idx] = ~np.asarray(r.converged)
+        if getattr(r, "sigma_min", None) is not None:
+            sig[:, idx] = r.sigma_min
+    first = np.where(bad.any(-1), np.argmax(bad, -1), -1)
+    return new, first < 0, first, np.where(first >= 0, sig[np.arange(len(first)), np.maximum(first, 0)], np.nan)
+
+
+def solve_reference(arm, poses, targets, legs, lo, hi, opts, eng):
+    """arm_ik of T targets (T, 4, 4) from start legs and poses (T, n, dof): (legs, poses, info
+    (T, 6): status, iterations, position error m, angle rad, singular module, its sigma_min)."""
+    w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
+    m = 6 if full else 3
+    legs, poses = legs.copy(), poses.copy()
+    T = targets.shape[0]
+    info = np.zeros((T, 6))
+    info[:, 0], info[:, 4] = MAX_ITER, -1
+    frames = arm_fk_modules(arm, poses, engine=eng)
+    e, perr, oerr, merit = _error(frames, targets, full, rho)
+    active = np.ones(T, bool)
+    size = arm.sizes
+    for it in range(max_iter + 1):
+        done = active & (perr <= tol_p) & (oerr <= tol_o)
+        info[done, 0] = OK
+        active &= ~done
+        if it == max_iter or not active.any():
+            break
+        a = np.flatnonzero(active)
+        fa = arm_fk_modules(arm, poses[a], engine=eng)
+        C = _columns(arm, poses[a], fa, rho, eng)
+        dr, ok = _bounded_step(C, w, lo, hi, legs[a], e[a], m)
+        cap = np.min(np.where(np.abs(dr) > 0, IK_LEG_STEP_MAX * size[None, :, None] / np.abs(dr), np.inf), (-1, -2))
+        cap = np.minimum(cap, 1.0)
+        alpha = np.where(ok, 1.0, 0.0)
+        accepted = np.zeros(a.size, bool)
+        smod, ssig = np.full(a.size, -1), np.full(a.size, np.nan)
+        pend = ok.copy()
+        new_legs, new_poses = legs[a].copy(), poses[a].copy()
+        new_e, new_p, new_o, new_m = e[a].copy(), perr[a].copy(), oerr[a].copy(), merit[a].copy()
+        for _ in range(IK_MAX_HALVINGS):
+            q = np.flatnonzero(pend)
+            if q.size == 0:
+                break
+            tl = np.clip(legs[a[q]] + (alpha[q] * cap[q])[:, None, None] * dr[q], lo, hi)
+            tp, tracked, first, sig = _track(arm, tl, poses[a[q]], sing_tol, eng)
+            worse = ~tracked & ((smod[q] < 0) | (sig < ssig[q]) | np.isnan(ssig[q]))
+            smod[q[worse]], ssig[q[worse]] = first[worse], sig[worse]
+            g = np.flatnonzero(tracked)
+            if g.size:
+                te, tpe, toe, tm = _error(arm_fk_modules(arm, tp[g], engine=eng), targets[a[q[g]]], full, rho)
+                better = tm < merit[a[q[g]]]
+                h = q[g[better]]
+                accepted[h] = True
+                new_legs[h], new_poses[h] = tl[g[better]], tp[g[better]]
+                new_e[h], new_p[h], new_o[h], new_m[h] = te[better], tpe[better], toe[better], tm[better]
+            pend[q] = ~accepted[q]
+            alpha[q] *= 0.5
+        legs[a], poses[a] = new_legs, new_poses
+        e[a], perr[a], oerr[a], merit[a] = new_e, new_p, new_o, new_m
+        info[a[accepted], 1] += 1
+        stuck = ~accepted
+        if stuck.any():
+            blk = _blocking(C[stuck], e[a[stuck]], m, legs[a[stuck]], lo, hi)
+            code = np.where(smod[stuck] >= 0, SINGULAR, np.where(blk, AT_LIMIT, UNREACHABLE))
+            info[a[stuck], 0] = code
+            info[a[stuck], 4] = np.where(code == SINGULAR, smod[stuck], -1)
+            info[a[stuck], 5] = np.where(code == SINGULAR, ssig[stuck], np.nan)
+            active[a[stuck]] = False
+    info[:, 2], info[:, 3] = perr, oerr
+    return legs, poses, info

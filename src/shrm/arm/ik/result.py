@@ -1,0 +1,85 @@
+"""The result of whole-arm inverse kinematics (:func:`shrm.arm_ik`) and its status codes."""
+from dataclasses import dataclass
+
+import numpy as np
+
+#: the target is reached within both tolerances
+OK = 0
+#: the error stopped decreasing with no leg held at a stroke limit: the target lies beyond what
+#: the modules reach from this start (the result is the closest pose found; its distance is
+#: ``position_error`` / ``orientation_error``)
+UNREACHABLE = 1
+#: the error stopped decreasing because legs held at their stroke limits block it (``at_limit``
+#: says which legs are at a limit); the result is the closest pose found within the strokes
+AT_LIMIT = 2
+#: every step that would reduce the error takes a module below the singularity threshold
+#: (``singular_module``, and ``sigma_min`` of the step that was refused)
+SINGULAR = 3
+#: the iteration cap was reached while the error was still decreasing
+MAX_ITER = 4
+#: internal: the start poses given do not track to the start legs (arm_ik raises a ShrmError)
+START_FAILED = -1
+#: name of each status code
+STATUS_NAMES = {OK: "ok", UNREACHABLE: "unreachable", AT_LIMIT: "at_limit", SINGULAR: "singular",
+                MAX_ITER: "max_iter"}
+
+
+@dataclass(frozen=True)
+class ArmIK:
+    """Inverse kinematics of an arm of n modules for targets of batch shape (...).
+
+    Attributes
+    ----------
+    legs : ndarray, shape (..., n, dof)
+        Leg lengths (m), within the strokes (:attr:`shrm.Arm.leg_bounds`).
+    poses : ndarray, shape (..., n, dof)
+        Each module's pose at those legs, on the branch it started on (each module in its base
+        frame m_i0; for 2-UPS/PS+RPS (Z [m], beta [rad], lambda [rad])).
+    end_pose : ndarray, shape (..., 4, 4)
+        m_n1 -> m_10 at those poses (arm FK): rotation R(m_10 <- m_n1), end point o_n (m).
+    position_error : ndarray, shape (...)
+        |p_target - o_n| (m).
+    orientation_error : ndarray, shape (...)
+        Angle of R_target R_end^T (rad); 0 for position targets.
+    iterations : ndarray, int, shape (...)
+        Accepted Gauss-Newton steps.
+    status : ndarray, int8, shape (...)
+        :data:`OK`, :data:`UNREACHABLE`, :data:`AT_LIMIT`, :data:`SINGULAR` or :data:`MAX_ITER`
+        (:data:`STATUS_NAMES`).
+    at_limit : ndarray, bool, shape (..., n, dof)
+        Legs at a stroke limit in the result.
+    singular_module : ndarray, int, shape (...)
+        With SINGULAR: the module (0-based) that a refused step took below the threshold; -1
+        otherwise.
+    sigma_min : ndarray, shape (..., n)
+        Each module's sigma_min (pure number, :func:`~shrm.modules.ups_ps_rps.singularity.leg_sigma_min`)
+        at the result.
+    refused_sigma_min : ndarray, shape (...)
+        With SINGULAR: the sigma_min the refused step would have given singular_module; NaN
+        otherwise.
+    engine : str
+        The engine that made it, ``"numba"`` or ``"numpy"``.
+    """
+
+    legs: np.ndarray
+    poses: np.ndarray
+    end_pose: np.ndarray
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+    iterations: np.ndarray
+    status: np.ndarray
+    at_limit: np.ndarray
+    singular_module: np.ndarray
+    sigma_min: np.ndarray
+    refused_sigma_min: np.ndarray
+    engine: str = "numpy"
+
+    @property
+    def ok(self):
+        """(...) bool: the targets reached (status OK)."""
+        return self.status == OK
+
+    def status_names(self):
+        """The status of every target as its name, an array of str of shape (...)."""
+        names = np.array([STATUS_NAMES[k] for k in sorted(STATUS_NAMES)])
+        return names[self.status]

@@ -1,0 +1,234 @@
+"""Whole-arm inverse kinematics: an end pose (or point) in, leg lengths within the strokes out.
+
+The method, the redundancy criterion and the statuses: docs/ik.md.  Frames and units:
+:mod:`shrm.conventions` (targets are the top platform frame m_n1 in the arm's base frame m_10).
+"""
+import weakref
+
+import numpy as np
+
+from ...argcheck import as_array, check_option
+from ...engine import resolve
+from ...errors import ShrmError
+from ...modules.ups_ps_rps.module import UpsPsRps
+from ...modules.ups_ps_rps.scale import size_exponents
+from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
+                           IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+from ..model import Arm
+from .reference import solve_reference
+from .result import START_FAILED, ArmIK
+from .start import start_poses_of, tracked
+
+WHERE = "arm_ik"
+#: |R^T R - I| and |det R - 1| above this: a target rotation is not a rotation (1)
+ROTATION_CHECK_TOL = 1e-9
+
+
+def _targets(target):
+    """(targets (T, 4, 4), batch shape, full): a position target (..., 3) gets the identity
+    rotation and full False; a pose (..., 4, 4) is checked to be a rigid transform."""
+    t = as_array(target, "target", WHERE)
+    if t.ndim >= 1 and t.shape[-1] == 3:
+        shape = t.shape[:-1]
+        T = np.zeros(shape + (4, 4))
+        T[..., :3, :3] = np.eye(3)
+        T[..., :3, 3] = t
+        T[..., 3, 3] = 1.0
+        return T.reshape(-1, 4, 4), shape, False
+    if t.ndim < 2 or t.shape[-2:] != (4, 4):
+        raise ShrmError(f"{WHERE}: target must be a position (..., 3) or a pose (..., 4, 4) (m), got shape {t.shape}")
+    R = t[..., :3, :3]
+    dev = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
+    bad = (dev > ROTATION_CHECK_TOL) | (np.abs(np.linalg.det(R) - 1.0) > ROTATION_CHECK_TOL)
+    bad |= np.abs(t[..., 3, :] - (0.0, 0.0, 0.0, 1.0)).max(axis=-1) > 0
+    if bad.any():
+        k = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise ShrmError(f"{WHERE}: target{list(k) if k else ''} is not a rigid transform (its rotation part "
+                        f"must be orthonormal with det 1, its last row (0, 0, 0, 1))")
+    return t.reshape(-1, 4, 4), t.shape[:-2], True
+
+
+def _start_legs(arm, start, shape, lo, hi):
+    """Start legs (T, n, dof) (m) for T targets of batch shape ``shape``, checked inside the strokes."""
+    if start is None:
+        start = getattr(arm, "legs", None)
+        if start is None:
+            raise ShrmError(f"{WHERE}: give start legs (n, {arm.dof}): the arm has no nominal legs")
+    s = arm.check_array(start, "start", WHERE, positive=True)
+    try:
+        s = np.broadcast_to(s, shape + (arm.n, arm.dof))
+    except ValueError:
+        raise ShrmError(f"{WHERE}: start of shape {s.shape} does not broadcast to the targets' batch {shape}") from None
+    out = (s < lo) | (s > hi)
+    if out.any():
+        k = np.argwhere(out)[0]
+        raise ShrmError(f"{WHERE}: start leg r{k[-1] + 1} of module {k[-2] + 1} = {s[tuple(k)]:.6g} m lies outside "
+                        f"its stroke [{lo[k[-2], k[-1]]:.6g}, {hi[k[-2], k[-1]]:.6g}] m")
+    return np.ascontiguousarray(s.reshape(-1, arm.n, arm.dof), dtype=float)
+
+
+def _bounds(arm):
+    """Stroke limits lo, hi (n, dof) (m): the arm's strokes, or (0, inf)."""
+    b = getattr(arm, "leg_bounds", None)
+    if b is None:
+        return np.zeros((arm.n, arm.dof)), np.full((arm.n, arm.dof), np.inf)
+    b = np.asarray(b, dtype=float)
+    return np.ascontiguousarray(b[..., 0]), np.ascontiguousarray(b[..., 1])
+
+
+def _weights(arm, weights):
+    """Per-module weights (n,) of the leg change (1, positive; default 1)."""
+    if weights is None:
+        return np.ones(arm.n)
+    w = as_array(weights, "weights", WHERE, positive=True)
+    if w.shape != (arm.n,):
+        raise ShrmError(f"{WHERE}: weights must have shape ({arm.n},), one per module, got {w.shape}")
+    return np.ascontiguousarray(w)
+
+
+def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientation_weight=None, tol_position=None,
+           tol_orientation=IK_ORIENTATION_TOL_DEFAULT, max_iter=IK_MAX_ITER_DEFAULT, sing_tol=IK_SING_TOL_DEFAULT,
+           engine=None):
+    """Leg lengths that put the arm's end at ``target``, every module on its working branch.
+
+    Parameters
+    ----------
+    arm : Arm
+        :class:`shrm.Arm`; its strokes (``leg_bounds``) bound the legs.
+    target : array-like, shape (..., 3) or (..., 4, 4)
+        End point o_n (m) or end pose (the transform m_n1 -> m_10: rotation R(m_10 <- m_n1),
+        translation o_n in m) in the arm's base frame m_10, for a batch of targets.
+    start : array-like, shape (n, dof) or (..., n, dof), optional
+        Start legs (m), inside the strokes; default the arm's nominal legs (``arm.legs``).
+    start_poses : array-like, shape (n, dof) or (..., n, dof), optional
+        The modules' poses at the start legs (each module's coordinates, m and rad): the
+        branches the solution stays on.  Default: the working modes (the continuation from
+        each module's home pose, :func:`shrm.arm.working_mode.continuation`).
+    weights : array-like, shape (n,), optional
+        Weight (1, positive) of each module's leg change in the minimised norm; default 1.
+    orientation_weight : float, optional
+        rho (m/rad): the orientation error counts as rho times its angle in the step; default
+        the mean module size.  It shapes the iterations, not the solution.
+    tol_position : float, optional
+        m; default IK_POSITION_TOL_DEFAULT times the mean module size (1e-10 m for 1 m modules).
+    tol_orientation : float
+        rad (pose targets).
+    max_iter : int
+        Cap on accepted steps.
+    sing_tol : float
+        A step that would put a module's sigma_min (pure number) below this is refused.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`: the compiled solver serves arms of 2-UPS/PS+RPS modules; the numpy
+        reference (:mod:`.reference`) any module type.
+
+    Returns
+    -------
+    ArmIK
+        Legs (..., n, dof) m, poses, end pose (..., 4, 4), errors (m, rad), iterations, status.
+    """
+    if not isinstance(arm, Arm):
+        raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
+    targets, shape, full = _targets(target)
+    lo, hi = _bounds(arm)
+    legs = _start_legs(arm, start, shape, lo, hi)
+    w = _weights(arm, weights)
+    size = float(np.mean(arm.sizes))
+    rho = size if orientation_weight is None else check_option(orientation_weight, "orientation_weight", WHERE,
+                                                               positive=True)
+    tol_p = IK_POSITION_TOL_DEFAULT * size if tol_position is None else check_option(
+        tol_position, "tol_position", WHERE, positive=True)
+    tol_o = check_option(tol_orientation, "tol_orientation", WHERE, positive=True)
+    max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
+    sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
+    poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
+    eng = resolve(engine)
+    opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
+    out = None
+    if eng == "numba" and all(isinstance(m, UpsPsRps) for m in arm.modules):
+        out = _solve_compiled(arm, targets, legs, poses, lo, hi, opts)
+    if out is None:
+        legs, poses, info = solve_reference(arm, tracked(arm, legs, poses, WHERE), targets, legs, lo, hi, opts, eng)
+        from ..fk import arm_fk_modules
+
+        out = legs, poses, arm_fk_modules(arm, poses, engine=eng).platform2world[:, -1], _sigma_min(arm, poses), info
+    return _result(arm, out, shape, lo, hi, eng)
+
+
+def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
+    """The compiled solver (:mod:`._kernels`) on arms whose modules share one scale 2**k
+    (:mod:`shrm.modules.ups_ps_rps.scale`); None for other arms (the reference solves them)."""
+    w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
+    L, l, ctw, stw, k = _compiled_arm(arm)
+    if k is None:
+        return None
+    from . import _kernels
+
+    sc = np.ldexp(1.0, -k)  # a power of two: exact
+    legs, poses = legs * sc, poses.copy()
+    poses[..., 0] *= sc
+    tg = targets.copy()
+    tg[:, :3, 3] *= sc
+    T = targets.shape[0]
+    end, sig, info = np.empty((T, 4, 4)), np.empty((T, arm.n)), np.empty((T, 6))
+    _kernels.ik_batch(L * sc, l * sc, ctw, stw, lo * sc, hi * sc, w, rho * sc, tg, full, tol_p * sc, tol_o, max_iter,
+                      sing_tol, IK_LEG_STEP_MAX, TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
+    bad = info[:, 0] == START_FAILED
+    if bad.any():
+        t = int(np.argmax(bad))
+        raise ShrmError(f"{WHERE}: start_poses[{t}] of module {int(info[t, 4]) + 1} is not a pose of its start legs "
+                        "(tracking from it does not converge)")
+    legs /= sc
+    poses[..., 0] /= sc
+    end[:, :3, 3] /= sc
+    info[:, 2] /= sc
+    return legs, poses, end, sig, info
+
+
+_ARM_CACHE = {}
+
+
+def _compiled_arm(arm):
+    """(L, l, cos, sin of the twist angles (n,), the common scale exponent k or None) of an arm
+    of 2-UPS/PS+RPS modules, kept for the arms of the last calls (a solve in a control loop
+    pays for it once)."""
+    hit = _ARM_CACHE.get(id(arm))
+    if hit is not None and hit[0]() is arm:
+        return hit[1]
+    L = np.array([float(m.L) for m in arm.modules])
+    l = np.array([float(m.l) for m in arm.modules])
+    k = size_exponents(L)
+    k = np.zeros(1, int) if k is None else np.ravel(k)
+    ang = np.array(arm.twist_angles)
+    val = (L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None)
+    if len(_ARM_CACHE) > 16:
+        _ARM_CACHE.clear()
+    _ARM_CACHE[id(arm)] = (weakref.ref(arm), val)
+    return val
+
+
+def _result(arm, out, shape, lo, hi, eng):
+    """ArmIK of batch shape ``shape`` from the solver's legs, poses (T, n, dof), end poses
+    (T, 4, 4), sigma_min (T, n) and info (T, 6)."""
+    legs, poses, end, sigma, info = out
+    n, dof = arm.n, arm.dof
+    status = info[:, 0].astype(np.int8)
+    smod = info[:, 4].astype(int)
+    refused = np.where(smod >= 0, info[:, 5], np.nan)
+    return ArmIK(legs=legs.reshape(shape + (n, dof)), poses=poses.reshape(shape + (n, dof)),
+                 end_pose=end.reshape(shape + (4, 4)),
+                 position_error=info[:, 2].reshape(shape), orientation_error=info[:, 3].reshape(shape),
+                 iterations=info[:, 1].astype(int).reshape(shape), status=status.reshape(shape),
+                 at_limit=((legs <= lo) | (legs >= hi)).reshape(shape + (n, dof)),
+                 singular_module=smod.reshape(shape), sigma_min=sigma.reshape(shape + (n,)),
+                 refused_sigma_min=refused.reshape(shape), engine=eng)
+
+
+def _sigma_min(arm, poses):
+    """sigma_min (T, n) of every module at poses (T, n, dof); NaN for types without one."""
+    from ...modules.ups_ps_rps.singularity import leg_sigma_min
+
+    out = np.full(poses.shape[:-1], np.nan)
+    for mod, idx, _ in arm.groups:
+        if isinstance(mod, UpsPsRps):
+            out[:, idx] = leg_sigma_min(mod.L, mod.l, poses[:, idx])
+    return out

@@ -1,0 +1,82 @@
+"""The modules' poses at arm_ik's start legs: the branches the solution stays on."""
+import numpy as np
+
+from ...errors import ShrmError
+from ...modules.ups_ps_rps.module import UpsPsRps
+from ...tolerances import CONTINUATION_STEPS_DEFAULT
+
+
+def start_poses_of(arm, legs, start_poses, shape, where):
+    """Poses (T, n, dof) of the modules at start legs (T, n, dof) (m).
+
+    Given ``start_poses`` ((n, dof) or (..., n, dof), broadcast to the batch ``shape``): those
+    (the solvers track each module from them to its start legs first, :func:`tracked`).  Not
+    given: the working modes, by the continuation from each module's home pose, computed once
+    per distinct start."""
+    if start_poses is not None:
+        p = arm.check_array(start_poses, "start_poses", where)
+        try:
+            p = np.broadcast_to(p, shape + (arm.n, arm.dof)).reshape(legs.shape)
+        except ValueError:
+            raise ShrmError(f"{where}: start_poses of shape {p.shape} does not broadcast to the targets' batch "
+                            f"{shape}") from None
+        return np.ascontiguousarray(p, dtype=float)
+    uniq, inv = np.unique(legs.reshape(legs.shape[0], -1), axis=0, return_inverse=True)
+    poses = _working_modes(arm, uniq.reshape(-1, arm.n, arm.dof), where)
+    return np.ascontiguousarray(poses[np.ravel(inv)])
+
+
+def tracked(arm, legs, poses, where):
+    """Each module tracked from ``poses`` to ``legs`` (T, n, dof); a ShrmError naming the first
+    module where that does not converge."""
+    out = np.empty_like(legs)
+    for mod, idx, _ in arm.groups:
+        r = mod.fk_track(legs[:, idx], poses[:, idx])
+        bad = ~np.asarray(r.converged)
+        if bad.any():
+            t, k = np.argwhere(bad)[0]
+            raise ShrmError(f"{where}: start_poses[{t}] of module {idx[k] + 1} is not a pose of its start legs "
+                            "(tracking from it does not converge)")
+        out[:, idx] = r.poses
+    return out
+
+
+def _working_modes(arm, legs, where):
+    """Working modes (U, n, dof) of the modules at legs (U, n, dof): the continuation from home
+    (:func:`shrm.arm.working_mode.continuation`) for 2-UPS/PS+RPS modules, equal steps of
+    the module's own tracking from its home pose for other types."""
+    from ..working_mode import continuation
+
+    out = np.empty_like(legs)
+    for mod, idx, _ in arm.groups:
+        r = legs[:, idx]
+        names = [f"{where}: module {k + 1}" for k in idx] * r.shape[0]
+        if isinstance(mod, UpsPsRps):
+            out[:, idx] = continuation(np.broadcast_to(mod.L, r.shape[:-1]), np.broadcast_to(mod.l, r.shape[:-1]),
+                                       r, where=names)[0]
+        else:
+            out[:, idx] = _stepped(mod, r, idx, where)
+    return out
+
+
+def _stepped(mod, legs, idx, where):
+    """Poses (U, k, dof) of a stacked module at legs (U, k, dof) by CONTINUATION_STEPS_DEFAULT
+    equal steps of its fk_track from its home pose."""
+    x = np.empty_like(legs)
+    for u in range(legs.shape[0]):
+        for k in range(legs.shape[1]):
+            x[u, k] = _one(mod, k, legs[u, k], f"{where}: module {idx[k] + 1}")
+    return x
+
+
+def _one(mod, k, legs, where):
+    """The pose of module k of the stacked ``mod`` at legs (dof,), from its home pose."""
+    single = type(mod)(**{f: np.ravel(getattr(mod, f))[k] for f in mod.__dataclass_fields__})
+    pose = np.asarray(single.home_pose(legs), dtype=float)
+    r0 = np.asarray(single.ik(pose), dtype=float)
+    for s in np.linspace(0.0, 1.0, CONTINUATION_STEPS_DEFAULT + 1)[1:]:
+        r = single.fk_track(r0 + s * (legs - r0), pose)
+        if not bool(np.all(r.converged)):
+            raise ShrmError(f"{where}: tracking from the home pose to the start legs fails at {s:.3g} of the way")
+        pose = np.asarray(r.poses, dtype=float)
+    return pose
