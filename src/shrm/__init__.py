@@ -4,7 +4,7 @@ Core API (numpy and scipy only; numba, the ``fast`` extra, adds compiled kernels
 units in :mod:`shrm.conventions`):
 
 - :func:`module_ik`, :func:`module_fk_all`, :func:`module_fk_track` -- one module
-- :func:`arm_fk` -- the whole arm's frames
+- :func:`arm_fk` -- the whole arm's frames; :func:`arm_ik` -- leg lengths for an end pose (docs/ik.md)
 - :func:`module_jacobian`, :func:`arm_velocity` -- velocities
 - :func:`arm_statics` -- forces, deflections, compliance and stiffness
 - :class:`Arm` of module objects (:class:`UpsPsRps`, any :class:`ModuleType`) and twist angles:
@@ -15,6 +15,7 @@ units in :mod:`shrm.conventions`):
 - :func:`open_map` -- a workspace / stiffness map written by ``shrm sweep`` (extra ``sweep``, docs/maps.md)
 """
 from .arm.fk import ArmFrames, arm_fk, arm_fk_modules
+from .arm.ik import ArmIK, arm_ik
 from .arm.model import Arm
 from .arm.solve import ArmSolution, solve_arm
 from .arm.statics import ArmStatics, arm_statics, arm_statics_modules, deflection_maps, deflection_maps_modules
@@ -37,9 +38,9 @@ from .sweep.map import open_map
 __version__ = "0.1.0"
 
 __all__ = [
-    "Arm", "ArmConfig", "ArmFrames", "ArmSolution", "ArmStatics", "ArmVelocity", "MissingExtraError", "ModuleConfig",
+    "Arm", "ArmConfig", "ArmFrames", "ArmIK", "ArmSolution", "ArmStatics", "ArmVelocity", "MissingExtraError", "ModuleConfig",
     "ModuleFKResult", "ModuleTrackResult", "ModuleType", "NoRealModeError", "ShrmError", "SingularityError",
-    "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_statics", "arm_statics_modules", "arm_velocity",
+    "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_ik", "arm_statics", "arm_statics_modules", "arm_velocity",
     "arm_velocity_modules", "deflection_maps", "deflection_maps_modules", "forward_velocity", "inverse_velocity",
     "leg_jacobian", "load_config", "module_fk_all", "module_fk_track", "module_ik", "module_jacobian",
     "module_to_end", "open_map", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness", "use_engine",

@@ -28,6 +28,11 @@ from .formulas import leg_end_column_cs, rotation_vector_cs  # noqa: E402
 from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE  # noqa: E402
 
 _rotation_vector = compiled(rotation_vector_cs, inline="always")
+
+#: rows of the (_SCRATCH_ROWS, 9) scratch W: Newton's Jacobian, residual and step, the leg
+#: Jacobian and its scaled copy, a start pose
+_J, _F, _DX, _JR, _JS, _X0 = range(6)
+_SCRATCH_ROWS = 6
 _leg_end_column = compiled(leg_end_column_cs, inline="always")
 
 
@@ -36,11 +41,11 @@ def _track(L, l, r, start, prev, x, cs, W, track_tol, sing_tol):
     """Newton from pose ``start`` (3,) to legs r (3,) of one module: the pose into x (3,) and its
     cos/sin into cs (4,); returns (tracked, sigma_min).  Tracked: residual <= track_tol (m),
     sigma_min of the scaled leg Jacobian >= sing_tol, within TRACK_MAX_STEP_DEFAULT of the
-    previous pose ``prev`` (3,).  W: scratch (>= 36,)."""
+    previous pose ``prev`` (3,).  W: scratch (_SCRATCH_ROWS, 9)."""
     x[0], x[1], x[2] = start[0], start[1], start[2]
     cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
-    res = _newton(L, l, r[0], r[1], r[2], x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[0:9], W[9:12], W[12:15])
-    sm = _leg_jacobian(L, l, r, x, cs, W[15:24], W[24:33])
+    res = _newton(L, l, r[0], r[1], r[2], x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[_J], W[_F], W[_DX])
+    sm = _leg_jacobian(L, l, r, x, cs, W[_JR], W[_JS])
     jump = _pose_distance(x[0], x[1], x[2], prev[0], prev[1], prev[2], L)
     ok = (res <= track_tol) and (sm >= sing_tol) and (jump <= TRACK_MAX_STEP_DEFAULT)
     return ok, sm
@@ -70,9 +75,9 @@ def _columns(L, l, legs, poses, cs, B, P, rho, C, D, W):
     D (n, 3, 3): D[k, j] the pose rate (dZ, dbeta, dlambda) of module k per unit rate of its leg j."""
     n = L.shape[0]
     e0, e1, e2 = P[0, n - 1, 0, 3], P[0, n - 1, 1, 3], P[0, n - 1, 2, 3]
-    Jr = W[0:9]
+    Jr = W[_JR]
     for k in range(n):
-        _leg_jacobian(L[k], l[k], legs[k], poses[k], cs[k], Jr, W[9:18])
+        _leg_jacobian(L[k], l[k], legs[k], poses[k], cs[k], Jr, W[_JS])
         G = B[0, k]
         d0, d1, d2 = e0 - P[0, k, 0, 3], e1 - P[0, k, 1, 3], e2 - P[0, k, 2, 3]
         for j in range(3):
@@ -198,7 +203,7 @@ def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nl
     legs) (the predictor of a continuation).  Returns (-1, 0) when every module tracked, else
     (the first module that did not, its sigma_min)."""
     n = L.shape[0]
-    x0 = W[36:39]
+    x0 = W[_X0]
     for k in range(n):
         x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
         for j in range(3):
@@ -253,7 +258,7 @@ def _cos_sin(poses, cs):
 def _start(L, l, legs, poses, cs, sig, track_tol, W):
     """Every module tracked from its given pose to its start legs, in place (poses, cs, sig);
     returns -1, or the first module that does not track (its poses are not of its legs)."""
-    x0 = W[36:39]
+    x0 = W[_X0]
     for k in range(L.shape[0]):
         x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
         ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, poses[k], cs[k], W, track_tol, 0.0)
@@ -332,7 +337,7 @@ def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_it
     n = L.shape[0]
     S = (np.empty((n, 4)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4)), np.empty((n, 3)),
          np.empty((n, 3, 6)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)),
-         np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty(40),
+         np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty((_SCRATCH_ROWS, 9)),
          np.empty((n, 3, 3)), np.empty(n))
     Sb = (np.empty((n, 3), np.bool_), np.empty((n, 3), np.bool_))
     for t in range(targets.shape[0]):

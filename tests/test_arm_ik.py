@@ -1,0 +1,194 @@
+"""Whole-arm inverse kinematics (shrm.arm_ik): targets made by exact FK are reached, the legs
+reproduce them through module FK, each module stays on its working branch, the statuses say
+why a target is not reached, and bad input is one clear error."""
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import shrm
+from shrm.arm.ik import AT_LIMIT, OK, SINGULAR, UNREACHABLE, arm_ik
+from shrm.arm.ik.formulas import leg_end_column_cs, rotation_vector
+from shrm.arm.working_mode import continuation
+from shrm.engine import numba_available
+from shrm.errors import ShrmError
+
+from conftest import EXAMPLES
+
+ENGINES = ["numpy"] + (["numba"] if numba_available() else [])
+
+
+def _paper(n=4):
+    """An arm of n modules cycling through the paper's four (Table I), its nominal legs, L, l."""
+    cfg = shrm.load_config(EXAMPLES / "paper.toml")
+    mods = [cfg.modules[k % 4] for k in range(n)]
+    arm = shrm.Arm.alternating([shrm.UpsPsRps(m.L, m.l) for m in mods])
+    nominal = np.array([m.legs for m in mods])
+    return arm, nominal, np.array([m.L for m in mods]), np.array([m.l for m in mods])
+
+
+def _working_poses(L, l, legs):
+    """Working modes (N, n, 3) of legs (N, n, 3): the continuation from each module's home pose."""
+    N, n = legs.shape[:2]
+    return continuation(np.broadcast_to(L, (N, n)), np.broadcast_to(l, (N, n)), legs)[0]
+
+
+def _targets(arm, nominal, L, l, N, seed, spread=0.15):
+    """Reachable end poses (N, 4, 4): exact FK of legs within +-spread of the nominal legs."""
+    legs = nominal * np.random.default_rng(seed).uniform(1 - spread, 1 + spread, (N,) + nominal.shape)
+    return shrm.arm_fk_modules(arm, _working_poses(L, l, legs)).platform2world[:, -1], legs
+
+
+def _fk_end(arm, L, l, legs):
+    """End poses (N, 4, 4) of legs (N, n, 3) by exact FK on the working branch (no arm_ik code)."""
+    return shrm.arm_fk_modules(arm, _working_poses(L, l, legs)).platform2world[:, -1]
+
+
+def _angle(Ra, Rb):
+    return np.linalg.norm(Rotation.from_matrix(Ra @ np.swapaxes(Rb, -1, -2)).as_rotvec(), axis=-1)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("n", [4, 10])
+def test_reachable_poses_are_reached_and_the_legs_reproduce_them(engine, n):
+    arm, nominal, L, l = _paper(n)
+    N = 120 if engine == "numba" else 30
+    T, _ = _targets(arm, nominal, L, l, N, seed=n)
+    r = arm_ik(arm, T, start=nominal, engine=engine)
+    assert r.engine == engine and r.legs.shape == (N, n, 3) and r.status.shape == (N,)
+    assert np.all(r.status == OK), np.bincount(r.status)
+    assert r.position_error.max() <= 1e-10 and r.orientation_error.max() <= 1e-9
+    # independent check: the returned legs through exact FK (continuation from home: the working branch)
+    E = _fk_end(arm, L, l, r.legs)
+    assert np.abs(E[:, :3, 3] - T[:, :3, 3]).max() <= 1e-10
+    assert _angle(E[:, :3, :3], T[:, :3, :3]).max() <= 1e-9
+    # and the reported poses are the working modes of those legs
+    assert np.abs(_working_poses(L, l, r.legs) - r.poses).max() <= 1e-9
+    assert np.abs(r.end_pose - E).max() <= 1e-10
+    assert not r.at_limit.any() and np.all(r.legs > 0)
+
+
+def test_the_engines_agree():
+    if not numba_available():
+        pytest.skip("numba (extra fast) is not installed")
+    arm, nominal, L, l = _paper(4)
+    T, _ = _targets(arm, nominal, L, l, 25, seed=3)
+    a = arm_ik(arm, T, start=nominal, engine="numpy")
+    b = arm_ik(arm, T, start=nominal, engine="numba")
+    assert np.array_equal(a.status, b.status) and np.array_equal(a.iterations, b.iterations)
+    assert np.abs(a.legs - b.legs).max() <= 1e-9
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_position_targets(engine):
+    arm, nominal, L, l = _paper(4)
+    T, _ = _targets(arm, nominal, L, l, 20, seed=5)
+    p = T[:, :3, 3]
+    r = arm_ik(arm, p, start=nominal, engine=engine)
+    assert np.all(r.ok) and np.all(r.orientation_error == 0)
+    assert np.abs(_fk_end(arm, L, l, r.legs)[:, :3, 3] - p).max() <= 1e-10
+    # fewer constraints than a pose: the minimum-norm change from the start is no larger
+    full = arm_ik(arm, T, start=nominal, engine=engine)
+    d_pos = np.linalg.norm((r.legs - nominal).reshape(20, -1), axis=1)
+    d_full = np.linalg.norm((full.legs - nominal).reshape(20, -1), axis=1)
+    assert np.all(d_pos <= d_full * (1 + 1e-6))
+
+
+def test_a_single_target_and_batch_shapes():
+    arm, nominal, L, l = _paper(4)
+    T, _ = _targets(arm, nominal, L, l, 6, seed=7)
+    one = arm_ik(arm, T[2], start=nominal)
+    assert one.legs.shape == (4, 3) and one.status.shape == () and one.end_pose.shape == (4, 4)
+    grid = arm_ik(arm, T.reshape(2, 3, 4, 4), start=nominal)
+    assert grid.legs.shape == (2, 3, 4, 3) and grid.sigma_min.shape == (2, 3, 4)
+    assert np.array_equal(grid.legs.reshape(6, 4, 3)[2], one.legs)  # a target's result does not depend on its batch
+
+
+def test_the_leg_columns_are_the_derivative_of_the_end_pose():
+    """leg_end_column_cs (the compiled solver's Jacobian) against central differences of exact FK
+    over each leg, and against the 6x6 route (module Jacobian inverse, module_to_end)."""
+    arm, nominal, L, l = _paper(4)
+    poses = _working_poses(L, l, nominal[None])[0]
+    fr = shrm.arm_fk_modules(arm, poses)
+    B, P = fr.base2world, fr.platform2world
+    h = 1e-6
+    J6 = shrm.module_jacobian(L, l, poses)
+    route = shrm.module_to_end(fr) @ np.linalg.solve(J6, np.eye(6)[:, :3])  # (n, 6, 3)
+    for k in range(4):
+        Jr = shrm.leg_jacobian(L[k], l[k], poses[k])  # d r / d pose
+        dpose = np.linalg.inv(Jr)
+        for j in range(3):
+            col = leg_end_column_cs(*dpose[:, j], np.cos(poses[k, 1]), np.sin(poses[k, 1]), *B[k, :3, :3].ravel(),
+                                    *(P[-1, :3, 3] - P[k, :3, 3]))
+            col = np.array(col)
+            Ep, Em = (_fk_end(arm, L, l, (nominal + s * h * np.eye(12)[3 * k + j].reshape(4, 3))[None])[0]
+                      for s in (1, -1))
+            v = (Ep[:3, 3] - Em[:3, 3]) / (2 * h)
+            w = Rotation.from_matrix(Ep[:3, :3] @ Em[:3, :3].T).as_rotvec() / (2 * h)
+            assert np.abs(col - np.r_[v, w]).max() <= 1e-7 * max(1.0, np.abs(col).max())
+            assert np.abs(col - route[k, :, j]).max() <= 1e-10 * max(1.0, np.abs(col).max())
+
+
+def test_rotation_vector_against_scipy_including_near_pi(rng):
+    v = rng.normal(size=(500, 3))
+    ang = np.r_[rng.uniform(0, np.pi, 400), np.pi - 10.0 ** rng.uniform(-12, -2, 90), np.zeros(5), np.full(5, 1e-9)]
+    v = v / np.linalg.norm(v, axis=1, keepdims=True) * ang[:, None]
+    R = Rotation.from_rotvec(v).as_matrix()
+    got = rotation_vector(R)
+    ref = Rotation.from_matrix(R).as_rotvec()
+    # at theta = pi, v and -v are the same rotation
+    d = np.minimum(np.linalg.norm(got - ref, axis=1), np.linalg.norm(got + ref, axis=1))
+    assert d.max() <= 1e-7
+    assert np.abs(np.linalg.norm(got, axis=1) - ang).max() <= 1e-7
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_step_into_a_singularity_is_refused(engine):
+    """With sing_tol above the modules' sigma_min every step is refused: status SINGULAR, with
+    the module and the sigma_min the refused step would have given, below sing_tol."""
+    arm, nominal, L, l = _paper(4)
+    T, _ = _targets(arm, nominal, L, l, 3, seed=9)
+    r = arm_ik(arm, T, start=nominal, sing_tol=10.0, engine=engine)
+    assert np.all(r.status == SINGULAR)
+    assert np.all((r.singular_module >= 0) & (r.singular_module < 4))
+    assert np.all(r.refused_sigma_min < 10.0) and np.all(r.iterations == 0)
+    assert np.array_equal(r.legs, np.broadcast_to(nominal, r.legs.shape))  # nothing was taken
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_target_out_of_reach_is_reported_not_reached(engine):
+    """A point 100 m away with legs of at most 3 m: stopped at the stroke limits, the closest
+    point found reported with its distance (which exact FK of the returned legs confirms)."""
+    arm, nominal, L, l = _paper(4)
+    if getattr(arm, "leg_bounds", None) is None:
+        pytest.skip("needs Arm strokes")
+    arm = shrm.Arm.alternating(arm.modules, strokes=np.stack([nominal * 0.8, nominal * 1.2], -1))
+    r = arm_ik(arm, np.array([100.0, 0.0, 0.0]), start=nominal, engine=engine)
+    assert r.status in (AT_LIMIT, UNREACHABLE) and r.status == AT_LIMIT and r.at_limit.any()
+    E = _fk_end(arm, L, l, r.legs[None])[0]
+    assert abs(np.linalg.norm(E[:3, 3] - [100.0, 0, 0]) - r.position_error) <= 1e-9
+    assert r.position_error > 90
+
+
+def test_bad_input_is_one_clear_error():
+    arm, nominal, L, l = _paper(4)
+    T, _ = _targets(arm, nominal, L, l, 1, seed=1)
+    bad = T[0].copy()
+    bad[0, 0] = 2.0
+    cases = [
+        (lambda: arm_ik(arm, bad, start=nominal), "not a rigid transform"),
+        (lambda: arm_ik(arm, np.zeros((4, 5)), start=nominal), "position (..., 3) or a pose"),
+        (lambda: arm_ik(arm, [np.nan, 0, 1], start=nominal), "target"),
+        (lambda: arm_ik(arm, T[0], start=nominal[:3]), "start"),
+        (lambda: arm_ik(arm, T[0], start=-nominal), "start"),
+        (lambda: arm_ik(arm, T[0], start=nominal, weights=[1, 2]), "weights"),
+        (lambda: arm_ik(arm, T[0], start=nominal, weights=[1, 1, 0, 1]), "weights"),
+        (lambda: arm_ik(arm, T[0], start=nominal, tol_position=0), "tol_position"),
+        (lambda: arm_ik(arm, T[0], start=nominal, max_iter=-1), "max_iter"),
+        (lambda: arm_ik(arm, T[0], start=nominal, start_poses=np.zeros((4, 3)) + [1, 0, 0]), "start_poses"),
+        (lambda: arm_ik("arm", T[0], start=nominal), "Arm"),
+    ]
+    for call, text in cases:
+        with pytest.raises(ShrmError, match=None) as err:
+            call()
+        msg = str(err.value)
+        assert "\n" not in msg and msg.startswith("arm_ik") and text in msg, msg
