@@ -183,6 +183,9 @@ IK_MAX_HALVINGS = 30
 #: 1 (relative to the mean diagonal of J W^-1 J^T).  Levenberg damping of the step: only a
 #: regulariser (the step stays Gauss-Newton's minimum-norm step where J has full row rank).
 IK_DAMPING = 1e-12
+#: 1.  A target's rotation part R must satisfy |R^T R - I| <= this and |det R - 1| <= this (a
+#: rotation written with 10 or more digits passes; a non-rotation is refused, not projected).
+IK_ROTATION_CHECK_TOL = 1e-9
 #: 1.  Passes of arm_ik's active-set loop (legs held at a stroke limit leave the step).
 IK_ACTIVE_SET_PASSES = 12
 

@@ -13,15 +13,13 @@ from ...errors import ShrmError
 from ...modules.ups_ps_rps.module import UpsPsRps
 from ...modules.ups_ps_rps.scale import size_exponents
 from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
-                           IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+                           IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
 from .result import START_FAILED, ArmIK
 from .start import start_poses_of, tracked
 
 WHERE = "arm_ik"
-#: |R^T R - I| and |det R - 1| above this: a target rotation is not a rotation (1)
-ROTATION_CHECK_TOL = 1e-9
 
 
 def _targets(target):
@@ -39,7 +37,7 @@ def _targets(target):
         raise ShrmError(f"{WHERE}: target must be a position (..., 3) or a pose (..., 4, 4) (m), got shape {t.shape}")
     R = t[..., :3, :3]
     dev = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
-    bad = (dev > ROTATION_CHECK_TOL) | (np.abs(np.linalg.det(R) - 1.0) > ROTATION_CHECK_TOL)
+    bad = (dev > IK_ROTATION_CHECK_TOL) | (np.abs(np.linalg.det(R) - 1.0) > IK_ROTATION_CHECK_TOL)
     bad |= np.abs(t[..., 3, :] - (0.0, 0.0, 0.0, 1.0)).max(axis=-1) > 0
     if bad.any():
         k = tuple(int(i) for i in np.argwhere(bad)[0])
