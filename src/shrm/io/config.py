@@ -5,6 +5,10 @@ Schema (SI units; see README.md "Config file")::
     title = "optional text"
     type = "2-UPS/PS+RPS"             # optional, the module type of every module (the default)
     twist_deg = 60.0                  # optional, deg, angle between consecutive modules
+    stroke = [0.8, 1.6]               # optional, m, [r_min, r_max] of every leg (the default of
+                                      #   every module), or [[min1, max1], [min2, max2], [min3, max3]]
+    rate_max = 0.6                    # optional, m/s, |rate| limit of every leg (the default of
+                                      #   every module), or 3 numbers, one per leg r1, r2, r3
     [material]                        # optional; defaults are the paper's values
     E = 2.11e11                       # Pa
     S = 0.0013                        # m^2, leg cross-section
@@ -20,14 +24,25 @@ Schema (SI units; see README.md "Config file")::
     l = 0.9                           # m, platform circumradius
     legs = [1.1, 1.3, 1.4]            # m, (r1, r2, r3)
     rates = [0.5, 0.5, 0.5]           # optional, m/s (default 0)
+    stroke = [[0.9, 1.3], [1.0, 1.5], [1.0, 1.5]]   # optional, m: this module's strokes, one
+                                      #   [r_min, r_max] for its 3 legs or one per leg r1, r2, r3
+    rate_max = [0.6, 0.6, 0.8]        # optional, m/s: this module's limits, one number or 3
     mode = 0                          # optional: index into the sorted real modes, or
     pose_hint = [Z, beta, lambda]     # optional: the mode nearest this pose (m, rad)
     material = { E = ... }            # optional per-module override of [material]
     [sweep]                           # optional, read by ``shrm sweep`` only (docs/maps.md)
     leg_min = 0.9                     # m: one number, one per module, or [r1, r2, r3] per module
-    leg_max = 1.5                     # m: the same forms (default: each config leg -/+ 20 %)
+    leg_max = 1.5                     # m: the same forms (default: the strokes, else each config
+                                      #   leg -/+ 20 %)
     method = "sobol"                  # "uniform" (default), "sobol" or "grid"
     seed = 0                          # non-negative integer (default 0)
+
+A module's ``stroke`` and ``rate_max`` replace the top-level ones (each key on its own); with
+neither given the module has none (``None`` in :class:`ModuleConfig`).  Either every module has
+a stroke or none has (the same for ``rate_max``): an arm holds its limits as one array
+(:class:`shrm.arm.model.Arm`).  Checked: finite, 0 < r_min < r_max, rate_max > 0; the
+module's ``legs`` inside its strokes (r_min <= r_j <= r_max) and its ``rates`` within its
+limits (|rate_j| <= rate_max_j), the bounds included.
 
 Known module types: :data:`shrm.modules.MODULE_TYPES`.  From Python, :func:`parse_config` also
 takes any mapping for a table; tuples, ranges, other sequences and 1-D numpy arrays for lists;
@@ -47,8 +62,8 @@ from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..errors import ShrmError
 from ..modules import DEFAULT_MODULE_TYPE, module_type
 
-_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep"}
-_MODULE = {"type", "L", "l", "legs", "rates", "mode", "pose_hint", "material"}
+_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep", "stroke", "rate_max"}
+_MODULE = {"type", "L", "l", "legs", "rates", "mode", "pose_hint", "material", "stroke", "rate_max"}
 _MATERIAL = set(MATERIAL_DEFAULT)
 _LOAD = {"force", "torque"}
 _SWEEP = {"leg_min", "leg_max", "method", "seed"}
@@ -56,6 +71,19 @@ _SWEEP = {"leg_min", "leg_max", "method", "seed"}
 
 @dataclass(frozen=True)
 class ModuleConfig:
+    """One checked ``[[modules]]`` table (SI units).
+
+    L, l : float                    base and platform circumradii (m)
+    legs : (3,) tuple of float      leg lengths r1, r2, r3 (m)
+    rates : (3,) tuple of float     leg rates (m/s)
+    mode : int or None              index into the sorted real assembly modes
+    pose_hint : (3,) tuple or None  (Z m, beta rad, lambda rad): the mode nearest it
+    material : dict                 E (Pa), S (m^2), EI (N m^2), G (Pa), J (m^4)
+    type : str                      the module type's name
+    stroke : (3, 2) tuple or None   ((r_min, r_max) of r1, r2, r3) (m); None: no stroke limits
+    rate_max : (3,) tuple or None   |rate| limit of r1, r2, r3 (m/s); None: no rate limits
+    """
+
     L: float
     l: float
     legs: tuple
@@ -64,6 +92,8 @@ class ModuleConfig:
     pose_hint: tuple | None = None
     material: dict = field(default_factory=lambda: dict(MATERIAL_DEFAULT))
     type: str = DEFAULT_MODULE_TYPE
+    stroke: tuple | None = None
+    rate_max: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -181,6 +211,82 @@ def _limit(v, key, n):
                  for i, x in enumerate(v))
 
 
+def _pair(v, key, leg=""):
+    """One stroke [r_min, r_max] (m) as a (float, float) tuple, 0 < r_min < r_max."""
+    lo, hi = _vector(v, key, n=2, positive=True)
+    if not lo < hi:
+        raise ShrmError(f"{key}: r_min must be below r_max{leg}, got [{lo}, {hi}] m")
+    return lo, hi
+
+
+def _stroke(v, key):
+    """A stroke (m): [r_min, r_max] for all 3 legs, or [[min1, max1], [min2, max2], [min3,
+    max3]] one per leg r1, r2, r3; returned as a (3, 2) tuple of tuples of floats."""
+    if _is_list(v) and len(v) == 2 and not any(_is_list(x) for x in v):
+        return (_pair(v, key),) * 3
+    if _is_list(v) and len(v) == 3 and all(_is_list(x) for x in v):
+        return tuple(_pair(x, f"{key}[{j}]", f" (leg r{j + 1})") for j, x in enumerate(v))
+    raise ShrmError(f"{key}: expected [r_min, r_max] or one per leg, [[min1, max1], [min2, max2], "
+                    f"[min3, max3]] (m), got {_show(v)}")
+
+
+def _rate_max(v, key):
+    """A leg rate limit (m/s): one positive number for the 3 legs, or 3; a (3,) tuple of floats."""
+    if _is_list(v):
+        return _vector(v, key, positive=True)
+    return (_number(v, key, positive=True),) * 3
+
+
+def _check_limits(w, cfg, stroke_key, rate_key):
+    """ShrmError unless module ``w``'s legs lie in its strokes and its rates within its limits
+    (the bounds included); ``stroke_key``, ``rate_key``: where the limits were given."""
+    stroke, rate_max = cfg.stroke, cfg.rate_max
+    for j, r in enumerate(cfg.legs if stroke is not None else ()):
+        lo, hi = stroke[j]
+        if not lo <= r <= hi:
+            raise ShrmError(f"{w}.legs: leg r{j + 1} = {r} m is outside its stroke [{lo}, {hi}] m ({stroke_key})")
+    for j, q in enumerate(cfg.rates if rate_max is not None else ()):
+        if not abs(q) <= rate_max[j]:
+            raise ShrmError(f"{w}.rates: leg r{j + 1} rate {q} m/s exceeds its rate_max {rate_max[j]} m/s "
+                            f"(|rate| <= rate_max; {rate_key})")
+
+
+def _module(m, w, material, arm_type, limits):
+    """The :class:`ModuleConfig` of the ``[[modules]]`` table ``m`` named ``w``; ``limits``: the
+    top-level (stroke, rate_max), each None when not given."""
+    _unknown(_table(m, w), _MODULE, w)
+    for k in ("L", "l", "legs"):
+        if k not in m:
+            raise ShrmError(f"{w}: missing key {k!r}")
+    mode = m.get("mode")
+    mode = None if mode is None else _index(mode, f"{w}.mode")
+    if mode is not None and "pose_hint" in m:
+        raise ShrmError(f"{w}: give either 'mode' or 'pose_hint', not both")
+    cfg = ModuleConfig(
+        L=_number(m["L"], f"{w}.L", positive=True),
+        l=_number(m["l"], f"{w}.l", positive=True),
+        legs=_vector(m["legs"], f"{w}.legs", positive=True),
+        rates=_vector(m.get("rates", [0.0, 0.0, 0.0]), f"{w}.rates"),
+        mode=mode,
+        pose_hint=_vector(m["pose_hint"], f"{w}.pose_hint") if "pose_hint" in m else None,
+        material=_material(m.get("material", {}), material, f"{w}.material"),
+        type=_type(m.get("type", arm_type), f"{w}.type"),
+        stroke=_stroke(m["stroke"], f"{w}.stroke") if "stroke" in m else limits[0],
+        rate_max=_rate_max(m["rate_max"], f"{w}.rate_max") if "rate_max" in m else limits[1],
+    )
+    _check_limits(w, cfg, f"{w}.stroke" if "stroke" in m else "the top-level stroke",
+                  f"{w}.rate_max" if "rate_max" in m else "the top-level rate_max")
+    return cfg
+
+
+def _all_or_none(mods, key):
+    """ShrmError when some modules have ``key`` (stroke, rate_max) and others not."""
+    has = [getattr(m, key) is not None for m in mods]
+    if any(has) and not all(has):
+        raise ShrmError(f"modules[{has.index(False) + 1}]: no {key}, while modules[{has.index(True) + 1}] has one; "
+                        f"give every module a {key}, or one at top level (the default of every module)")
+
+
 def _sweep(d, n):
     """The checked [sweep] table of an arm of n modules (its keys' forms; the sweep checks
     the rest: leg_min < leg_max, the method's name)."""
@@ -229,32 +335,16 @@ def parse_config(data, source="config"):
     _unknown(load, _LOAD, "load")
     force = _vector(load.get("force", [0.0, 0.0, 0.0]), "load.force")
     torque = _vector(load.get("torque", [0.0, 0.0, 0.0]), "load.torque")
+    limits = (_stroke(data["stroke"], "stroke") if "stroke" in data else None,
+              _rate_max(data["rate_max"], "rate_max") if "rate_max" in data else None)
     if "modules" not in data:
         raise ShrmError(f"{source}: missing key 'modules' (one [[modules]] table per module)")
     mods = data["modules"]
     if not _is_list(mods) or not len(mods):
         raise ShrmError(f"modules: expected one or more [[modules]] tables, got {_show(mods)}")
-    out = []
-    for i, m in enumerate(mods, start=1):
-        w = f"modules[{i}]"
-        _unknown(_table(m, w), _MODULE, w)
-        for k in ("L", "l", "legs"):
-            if k not in m:
-                raise ShrmError(f"{w}: missing key {k!r}")
-        mode = m.get("mode")
-        mode = None if mode is None else _index(mode, f"{w}.mode")
-        if mode is not None and "pose_hint" in m:
-            raise ShrmError(f"{w}: give either 'mode' or 'pose_hint', not both")
-        out.append(ModuleConfig(
-            L=_number(m["L"], f"{w}.L", positive=True),
-            l=_number(m["l"], f"{w}.l", positive=True),
-            legs=_vector(m["legs"], f"{w}.legs", positive=True),
-            rates=_vector(m.get("rates", [0.0, 0.0, 0.0]), f"{w}.rates"),
-            mode=mode,
-            pose_hint=_vector(m["pose_hint"], f"{w}.pose_hint") if "pose_hint" in m else None,
-            material=_material(m.get("material", {}), material, f"{w}.material"),
-            type=_type(m.get("type", arm_type), f"{w}.type"),
-        ))
+    out = [_module(m, f"modules[{i}]", material, arm_type, limits) for i, m in enumerate(mods, start=1)]
+    _all_or_none(out, "stroke")
+    _all_or_none(out, "rate_max")
     return ArmConfig(modules=tuple(out), twist_deg=twist, material=material, force=force,
                      torque=torque, title=title, type=arm_type, sweep=_sweep(data.get("sweep", {}), len(out)))
 

@@ -149,11 +149,21 @@ def _config(config):
         return cfg, f.read().decode("utf-8-sig")
 
 
+def _canonical(cfg):
+    """The config as a store keeps it (part of its identity): the parsed config without its
+    [sweep] table, a module's ``stroke`` and ``rate_max`` only where given (so a store made
+    before those keys existed resumes)."""
+    out = {k: v for k, v in dataclasses.asdict(cfg).items() if k != "sweep"}
+    out["modules"] = [{k: v for k, v in m.items() if not (k in ("stroke", "rate_max") and v is None)}
+                      for m in out["modules"]]
+    return out
+
+
 def _attrs(cfg, text, settings, n_samples, chunk, engine):
     """The store's attributes (JSON values); :data:`~.store.IDENTITY` among them."""
     from .. import __version__
 
-    canonical = {k: v for k, v in dataclasses.asdict(cfg).items() if k != "sweep"}
+    canonical = _canonical(cfg)
     return {
         "config": json.dumps(canonical, sort_keys=True), "config_text": text,
         "n_samples": n_samples, "chunk_size": chunk, "method": settings.method, "seed": settings.seed,
