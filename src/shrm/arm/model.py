@@ -5,7 +5,8 @@ rotated about z: R(m_(i-1)1 <- m_i0) = Rz(twist_angles[k]); module 1's base fram
 arm's base frame, so twist_angles[0] = 0 (:mod:`shrm.conventions`).  The arm functions of
 this package take an :class:`Arm` (``arm_fk_modules``, ``arm_velocity_modules``,
 ``arm_statics_modules``, ``deflection_maps_modules``) and use only the module interface
-(:class:`shrm.modules.base.ModuleType`).
+(:class:`shrm.modules.base.ModuleType`).  An arm may also carry its legs' stroke and rate
+limits and nominal lengths (checked in :mod:`shrm.arm.limits`).
 """
 from dataclasses import dataclass
 from functools import cached_property
@@ -17,6 +18,7 @@ from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..errors import ShrmError
 from ..modules import ModuleType, module_type
 from .fk import twist_angles as _alternating_angles
+from .limits import check_legs_in_strokes, check_per_leg, check_strokes, leg_bounds
 
 
 def _material(mat, name):
@@ -32,6 +34,17 @@ def _material(mat, name):
     return out
 
 
+def _every_module(cfg, key):
+    """The modules' ``key`` (``stroke`` or ``rate_max``) as a list, or None when no module has it."""
+    values = [getattr(m, key) for m in cfg.modules]
+    if all(v is None for v in values):
+        return None
+    if any(v is None for v in values):
+        k = next(k for k, v in enumerate(values, start=1) if v is None)
+        raise ShrmError(f"Arm.from_config: modules[{k}] has no {key} while others have; give every module one")
+    return values
+
+
 @dataclass(frozen=True)
 class Arm:
     """An arm of n modules.
@@ -45,11 +58,25 @@ class Arm:
     materials : sequence of n dicts, optional
         Per-module material: E (Pa), S (m^2), EI (N m^2), positive (G, J accepted); default
         the paper's (:data:`shrm.conventions.MATERIAL_DEFAULT`).
+    strokes : array-like, shape (n, dof, 2), optional
+        Stroke limits [r_min, r_max] (m) of leg j of module k, finite, 0 < r_min < r_max;
+        None (default): no stroke limits.
+    rate_limits : array-like, shape (n, dof), optional
+        Limits of |leg rate| (m/s), finite, positive; None (default): no rate limits.
+    legs : array-like, shape (n, dof), optional
+        The nominal leg lengths (m), finite, positive, inside the strokes (the bounds
+        included) when both are given; None (default): not given.
+
+    ``strokes``, ``rate_limits`` and ``legs`` are kept as read-only float arrays (or None);
+    :attr:`leg_bounds` gives the strokes with (0, inf) where none are given.
     """
 
     modules: tuple
     twist_angles: tuple
     materials: tuple = None
+    strokes: np.ndarray = None
+    rate_limits: np.ndarray = None
+    legs: np.ndarray = None
 
     def __post_init__(self):
         mods = tuple(self.modules)
@@ -75,20 +102,50 @@ class Arm:
         object.__setattr__(self, "modules", mods)
         object.__setattr__(self, "twist_angles", tuple(float(a) for a in ang))
         object.__setattr__(self, "materials", tuple(checked[id(mat)] for mat in mats))
+        n, dof = len(mods), mods[0].dof
+        strokes = check_strokes(self.strokes, n, dof)
+        legs = check_per_leg(self.legs, "legs", "m", n, dof)
+        check_legs_in_strokes(legs, strokes)
+        object.__setattr__(self, "strokes", strokes)
+        object.__setattr__(self, "rate_limits", check_per_leg(self.rate_limits, "rate_limits", "m/s", n, dof))
+        object.__setattr__(self, "legs", legs)
+
+    def __eq__(self, other):
+        """Equal arms: the same modules, twist angles, materials and leg limits (arrays by value)."""
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        same = (lambda a, b: a is b if a is None or b is None else np.array_equal(a, b))
+        return (self.modules == other.modules and self.twist_angles == other.twist_angles
+                and self.materials == other.materials
+                and all(same(getattr(self, k), getattr(other, k)) for k in ("strokes", "rate_limits", "legs")))
 
     @classmethod
-    def alternating(cls, modules, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), materials=None):
-        """The paper's arm: module i >= 2 turned Rz(twist_angle (-1)**i) from module i-1 (Eq. 19)."""
+    def alternating(cls, modules, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), materials=None, *,
+                    strokes=None, rate_limits=None, legs=None):
+        """The paper's arm: module i >= 2 turned Rz(twist_angle (-1)**i) from module i-1 (Eq. 19);
+        ``materials``, ``strokes`` (n, dof, 2) (m), ``rate_limits`` (n, dof) (m/s) and ``legs``
+        (n, dof) (m) as in :class:`Arm`."""
         modules = tuple(modules)
-        return cls(modules, _alternating_angles(len(modules), twist_angle), materials)
+        return cls(modules, _alternating_angles(len(modules), twist_angle), materials,
+                   strokes=strokes, rate_limits=rate_limits, legs=legs)
 
     @classmethod
     def from_config(cls, cfg):
         """The arm of an :class:`~shrm.io.config.ArmConfig`: each module built by the class of
-        its ``type``, alternating twist angles of ``twist_deg``, per-module materials."""
+        its ``type``, alternating twist angles of ``twist_deg``, per-module materials, the
+        config's legs, and its strokes and rate limits when every module has them (None when
+        no module has; a config with some is a ShrmError naming the first module without)."""
         where = [f"modules[{k}].type" for k in range(1, cfg.n + 1)]
         mods = tuple(module_type(m.type, w).from_config(m) for m, w in zip(cfg.modules, where))
-        return cls.alternating(mods, np.deg2rad(cfg.twist_deg), tuple(m.material for m in cfg.modules))
+        return cls.alternating(mods, np.deg2rad(cfg.twist_deg), tuple(m.material for m in cfg.modules),
+                               strokes=_every_module(cfg, "stroke"), rate_limits=_every_module(cfg, "rate_max"),
+                               legs=[m.legs for m in cfg.modules])
+
+    @cached_property
+    def leg_bounds(self):
+        """(n, dof, 2) read-only [lower, upper] of every leg (m): :attr:`strokes`, or (0, inf)
+        when the arm has none."""
+        return leg_bounds(self.strokes, self.n, self.dof)
 
     @property
     def n(self):
