@@ -38,9 +38,11 @@ def add_subcommands(subparsers):
     p.add_argument("--method", choices=METHODS, default=None, help="sampling method (default: config's, else uniform)")
     p.add_argument("--seed", type=int_range(0, SEED_MAX), default=None, help="seed (default: config's, else 0)")
     p.add_argument("--leg-min", type=positive_float(), default=None, metavar="M",
-                   help="lower stroke limit of every leg (m; default: config's, else each config leg - 20 %%)")
+                   help="lower stroke limit of every leg (m; default: config's [sweep], else its strokes, "
+                        "else each config leg - 20 %%)")
     p.add_argument("--leg-max", type=positive_float(), default=None, metavar="M",
-                   help="upper stroke limit of every leg (m; default: config's, else each config leg + 20 %%)")
+                   help="upper stroke limit of every leg (m; default: config's [sweep], else its strokes, "
+                        "else each config leg + 20 %%)")
     p.add_argument("--engine", choices=ENGINES, default=None, help="engine of every task (default auto)")
     p.set_defaults(func=cmd_sweep)
 

@@ -1,7 +1,8 @@
 """The settings of a sweep: stroke limits, method and seed, from the config's [sweep] table and
 the caller's overrides (an override wins), with documented defaults (docs/maps.md).
 
-Defaults: without ``leg_min`` / ``leg_max`` every leg sweeps its config length
+Defaults: without ``leg_min`` / ``leg_max`` (each on its own) every leg sweeps its module's
+``stroke`` from the config, and a module without one its config length
 -/+ :data:`STROKE_FRACTION_DEFAULT` of it; the method is ``uniform`` and the seed 0.
 """
 from dataclasses import dataclass
@@ -51,6 +52,14 @@ def _limits(value, name, n):
     return a
 
 
+def _default_limits(cfg):
+    """(n, 3, 2) default [leg_min, leg_max] (m): each module's stroke, else its config legs
+    times 1 -/+ :data:`STROKE_FRACTION_DEFAULT`."""
+    f = STROKE_FRACTION_DEFAULT
+    return np.array([m.stroke if m.stroke is not None else [(r * (1 - f), r * (1 + f)) for r in m.legs]
+                     for m in cfg.modules], dtype=float)
+
+
 def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
     """The settings of a sweep of ``cfg``: the overrides, else its [sweep] table, else defaults.
 
@@ -59,7 +68,8 @@ def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
     cfg : ArmConfig
         The arm; ``cfg.sweep`` its checked [sweep] table (maybe empty).
     leg_min, leg_max : float or array-like, shape (n,) or (n, 3), optional
-        Stroke limits (m) that replace the config's.
+        Sweep limits (m) that replace the config's [sweep] table (default: the config's
+        strokes, else each config leg -/+ 20 %).
     method : {None, "uniform", "sobol", "grid"}
         The sampling method that replaces the config's.
     seed : int, optional
@@ -71,9 +81,9 @@ def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
         Checked: 0 < leg_min < leg_max, finite, for every leg; a known method.
     """
     table = cfg.sweep
-    base = np.array([m.legs for m in cfg.modules], dtype=float)
-    lo = leg_min if leg_min is not None else table.get("leg_min", base * (1 - STROKE_FRACTION_DEFAULT))
-    hi = leg_max if leg_max is not None else table.get("leg_max", base * (1 + STROKE_FRACTION_DEFAULT))
+    default = _default_limits(cfg)
+    lo = leg_min if leg_min is not None else table.get("leg_min", default[..., 0])
+    hi = leg_max if leg_max is not None else table.get("leg_max", default[..., 1])
     lo, hi = _limits(lo, "leg_min", cfg.n), _limits(hi, "leg_max", cfg.n)
     bad = np.argwhere(~(lo < hi))
     if bad.size:
