@@ -15,11 +15,15 @@ imported).  Solvers:
   n = 100 takes seconds) and not run above n = MINK_MAX_N (its dense QP has 12 n variables);
 - scipy.optimize.least_squares(method="dogbox") on shrm's FK with the analytic Jacobian
   (benchmarks/ik_lsq.py);
-- shrm.arm_ik one target at a time, and all targets in one call (when this shrm has it).
+- shrm's arm_ik (when this shrm has it) one target at a time, given the nominal working poses
+  as start_poses (computed once, like the baselines' start mechanisms) and with the default
+  start_poses (a continuation from home in every call), and all targets in one call.
 
 Success is judged for every solver the same way, by shrm's exact FK of the returned legs
 (ik_sets.check_legs: within 1e-10 m and 1e-9 rad); "claimed" counts the solves the solver
-itself reports as within its stop rule.  "× shrm" is the row's median over shrm.arm_ik's.
+itself reports as within its stop rule.  "× shrm" is the row's median over that of arm_ik with
+start_poses given.  The bench arms have no strokes: arm_ik and mink run unbounded, least_squares
+within nominal * (1 -/+ 20 %) (ik_lsq.stroke_bounds); the targets' legs lie within 15 %.
 """
 import os
 
@@ -46,6 +50,18 @@ MINK_STOPS = ((POSITION_TOL, ORIENTATION_TOL), (1e-6, 1e-6))
 MINK_MAX_N = 100
 #: from this n on mink solves at most --mink-targets targets (seconds per solve)
 MINK_LARGE_N = 100
+
+
+def find_arm_ik():
+    """(arm_ik, its name): shrm.arm_ik, or shrm.arm.ik.arm_ik where the top level does not export
+    it yet; (None, None) in a shrm without it."""
+    if hasattr(shrm, "arm_ik"):
+        return shrm.arm_ik, "shrm.arm_ik"
+    try:
+        from shrm.arm.ik import arm_ik
+    except ImportError:
+        return None, None
+    return arm_ik, "shrm.arm.ik.arm_ik"
 
 
 @dataclass
@@ -130,21 +146,39 @@ def lsq_row(arm, nominal, ts, P):
                check_legs(arm, legs, ts.targets, P).ok, claimed)
 
 
-def shrm_rows(arm, nominal, ts, P):
-    """Rows of shrm.arm_ik: one target per call, then all targets in one call."""
-    def solve(T):
-        r = shrm.arm_ik(arm, T, start=nominal)
-        return r.legs, int(np.max(r.iterations)), bool(np.all(r.status == 0))
+def shrm_stop(arm):
+    """arm_ik's default stop rule, as a table cell (shrm.tolerances)."""
+    try:
+        from shrm.tolerances import IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT
+    except ImportError:
+        return "defaults"
+    tol_p = IK_POSITION_TOL_DEFAULT * float(np.mean(arm.sizes))
+    return f"{tol_p:.2g} m & {fmt_tol(IK_ORIENTATION_TOL_DEFAULT)} rad (defaults)"
 
-    legs, times, its, claimed = timed_solves(solve, ts.targets)
-    single = Row(arm.n, "shrm.arm_ik", "defaults", times, its, check_legs(arm, legs, ts.targets, P).ok, claimed)
+
+def shrm_rows(arm_ik, arm, nominal, ts, P):
+    """Rows of shrm's arm_ik: one target per call with the start poses given (the nominal working
+    poses P, computed once, as the baselines' start mechanisms are), then with the default
+    start poses (the continuation from home, in every call), then all targets in one call."""
+    stop = shrm_stop(arm)
+    rows = []
+    for label, kw in (("start_poses given", {"start_poses": P}), ("default start_poses", {})):
+        def solve(T, kw=kw):
+            r = arm_ik(arm, T, start=nominal, **kw)
+            return r.legs, int(np.max(r.iterations)), bool(np.all(r.status == 0))
+
+        legs, times, its, claimed = timed_solves(solve, ts.targets)
+        rows.append(Row(arm.n, f"shrm arm_ik, {label}", stop, times, its, check_legs(arm, legs, ts.targets, P).ok,
+                        claimed))
+    arm_ik(arm, ts.targets[:2], start=nominal, start_poses=P)  # warm-up of the batched route
     t = time.perf_counter()
-    r = shrm.arm_ik(arm, ts.targets, start=nominal)
+    r = arm_ik(arm, ts.targets, start=nominal, start_poses=P)
     dt = time.perf_counter() - t
     N = len(ts.targets)
-    batch = Row(arm.n, f"shrm.arm_ik, {N} targets in one call", "defaults", [dt / N], list(np.ravel(r.iterations)),
-                check_legs(arm, r.legs, ts.targets, P).ok, np.asarray(r.status) == 0, batch_time=dt)
-    return [single, batch]
+    rows.append(Row(arm.n, f"shrm arm_ik, start_poses given, {N} targets in one call", stop, [dt / N],
+                    list(np.ravel(r.iterations)), check_legs(arm, r.legs, ts.targets, P).ok,
+                    np.asarray(r.status) == 0, batch_time=dt))
+    return rows
 
 
 def fmt_tol(x):
@@ -205,7 +239,8 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0, help="seed of the targets")
     ap.add_argument("--only", choices=("all", "baselines", "shrm"), default="all", help="which solvers")
     args = ap.parse_args(argv)
-    has_ik = hasattr(shrm, "arm_ik")
+    arm_ik, ik_name = find_arm_ik()
+    has_ik = arm_ik is not None
     if args.only == "shrm" and not has_ik:
         raise SystemExit("benchmarks/ik.py: this shrm has no arm_ik (merge main); --only baselines runs without it")
     rows, shrm_median = [], {}
@@ -214,13 +249,14 @@ def main(argv=None):
         P = working_poses(arm, nominal)
         ts = easy_targets(arm, nominal, args.targets, args.seed)
         if args.only in ("all", "shrm") and has_ik:
-            got = shrm_rows(arm, nominal, ts, P)
+            got = shrm_rows(arm_ik, arm, nominal, ts, P)
             shrm_median[n] = statistics.median(got[0].times)
             rows += got
         if args.only in ("all", "baselines"):
             rows += mink_rows(arm, nominal, ts, P, args.targets if n < MINK_LARGE_N else args.mink_targets)
             rows.append(lsq_row(arm, nominal, ts, P))
-    lines = header(args) + [table(rows, shrm_median)]
+    lines = header(args) + ([f"shrm's solver: {ik_name} (default options)", ""] if has_ik else []) \
+        + [table(rows, shrm_median)]
     if args.only == "all" and not has_ik:
         lines.append("\nshrm.arm_ik: not in this shrm (no shrm rows, no ratios)")
     print("\n".join(lines))

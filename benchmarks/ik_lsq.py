@@ -1,7 +1,7 @@
 """Baseline B of benchmarks/ik.py: scipy.optimize.least_squares(method="dogbox") on shrm's arm FK.
 
-Unknowns: the 3n legs x (m), bounded by the strokes (the arm's ``stroke_limits`` when its
-modules have them, else nominal * (1 -/+ STROKE_FRACTION_DEFAULT), the sweep's default).
+Unknowns: the 3n legs x (m), bounded by the strokes (:func:`stroke_bounds`: the arm's or its
+modules' when it has them, else nominal * (1 -/+ STROKE_FRACTION_DEFAULT), the sweep's default).
 Residual (6,): [p(x) - p_target (m); phi (rad)], phi the rotation vector of
 E = R_target R(x)^T; legs -> module poses by :func:`shrm.module_fk_track` from the poses of the
 previous evaluation (the working branch; the first from the nominal poses), -> end pose by
@@ -41,8 +41,13 @@ def inverse_left_jacobian(phi):
 
 
 def stroke_bounds(arm, nominal_legs):
-    """(lower, upper) (3n,) (m) of the legs: the modules' stroke_limits, else the sweep's default."""
+    """(lower, upper) (3n,) (m) of the legs: the arm's ``leg_bounds`` (n, 3, 2) where it has them
+    (as arm_ik reads them), else the modules' stroke_limits, else the sweep's default."""
     nominal = np.asarray(nominal_legs, dtype=float)
+    b = getattr(arm, "leg_bounds", None)
+    if b is not None:
+        b = np.asarray(b, dtype=float)
+        return b[..., 0].ravel(), b[..., 1].ravel()
     lim = [m.stroke_limits for m in arm.modules]
     if all(x is not None for x in lim):
         lo = np.repeat([x[0] for x in lim], 3)
