@@ -132,7 +132,8 @@ def solve_reference(arm, poses, targets, legs, lo, hi, opts, eng):
         fa = arm_fk_modules(arm, poses[a], engine=eng)
         C = _columns(arm, poses[a], fa, rho, eng)
         dr, ok = _bounded_step(C, w, lo, hi, legs[a], e[a], m)
-        cap = np.min(np.where(np.abs(dr) > 0, IK_LEG_STEP_MAX * size[None, :, None] / np.abs(dr), np.inf), (-1, -2))
+        with np.errstate(divide="ignore"):
+            cap = np.min(IK_LEG_STEP_MAX * size[None, :, None] / np.abs(dr), (-1, -2))
         cap = np.minimum(cap, 1.0)
         alpha = np.where(ok, 1.0, 0.0)
         accepted = np.zeros(a.size, bool)

@@ -57,6 +57,8 @@ class ArmIK:
     refused_sigma_min : ndarray, shape (...)
         With SINGULAR: the sigma_min the refused step would have given singular_module; NaN
         otherwise.
+    restarted : ndarray, bool, shape (...)
+        The targets reached by the second solve from the middle of the strokes (``restart``).
     engine : str
         The engine that made it, ``"numba"`` or ``"numpy"``.
     """
@@ -72,6 +74,7 @@ class ArmIK:
     singular_module: np.ndarray
     sigma_min: np.ndarray
     refused_sigma_min: np.ndarray
+    restarted: np.ndarray
     engine: str = "numpy"
 
     @property

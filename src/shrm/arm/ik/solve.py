@@ -16,7 +16,7 @@ from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_
                            IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
-from .result import START_FAILED, ArmIK
+from .result import AT_LIMIT, MAX_ITER, OK, START_FAILED, UNREACHABLE, ArmIK
 from .start import start_poses_of, tracked
 
 WHERE = "arm_ik"
@@ -86,7 +86,7 @@ def _weights(arm, weights):
 
 def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientation_weight=None, tol_position=None,
            tol_orientation=IK_ORIENTATION_TOL_DEFAULT, max_iter=IK_MAX_ITER_DEFAULT, sing_tol=IK_SING_TOL_DEFAULT,
-           engine=None):
+           restart=True, engine=None):
     """Leg lengths that put the arm's end at ``target``, every module on its working branch.
 
     Parameters
@@ -115,6 +115,11 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
         Cap on accepted steps.
     sing_tol : float
         A step that would put a module's sigma_min (pure number) below this is refused.
+    restart : bool
+        Where the solve from ``start`` stops UNREACHABLE, AT_LIMIT or MAX_ITER (a local minimum
+        of the error within the strokes), solve once more from the middle of the strokes (the
+        nominal legs when the arm has no strokes) and keep that result if it reaches the target
+        (``restarted`` says where).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`: the compiled solver serves arms of 2-UPS/PS+RPS modules; the numpy
         reference (:mod:`.reference`) any module type.
@@ -141,6 +146,20 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
     eng = resolve(engine)
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
+    out = _solve(arm, targets, legs, poses, lo, hi, opts, eng)
+    restarted = np.zeros(targets.shape[0], bool)
+    if restart:
+        out, restarted = _restart(arm, targets, legs, out, lo, hi, opts, eng)
+    return _result(arm, out, restarted, shape, lo, hi, eng)
+
+
+#: the statuses after which arm_ik tries once more from the restart legs
+RESTARTED = (UNREACHABLE, AT_LIMIT, MAX_ITER)
+
+
+def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
+    """(legs, poses, end poses, sigma_min, info) of the targets from start legs and poses, by
+    the compiled solver where it serves the arm, else the reference."""
     out = None
     if eng == "numba" and all(isinstance(m, UpsPsRps) for m in arm.modules):
         out = _solve_compiled(arm, targets, legs, poses, lo, hi, opts)
@@ -149,7 +168,33 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
         from ..fk import arm_fk_modules
 
         out = legs, poses, arm_fk_modules(arm, poses, engine=eng).platform2world[:, -1], _sigma_min(arm, poses), info
-    return _result(arm, out, shape, lo, hi, eng)
+    return out
+
+
+def _restart_legs(arm, lo, hi):
+    """The legs (n, dof) of a restart: the middle of the strokes, else the nominal legs, else None."""
+    if np.all(np.isfinite(hi)):
+        return 0.5 * (lo + hi)
+    return getattr(arm, "legs", None)
+
+
+def _restart(arm, targets, legs, out, lo, hi, opts, eng):
+    """Targets that stopped UNREACHABLE, AT_LIMIT or MAX_ITER solved once more from the restart
+    legs (:func:`_restart_legs`) with their working modes; a restart's result replaces the
+    first only where it reaches the target.  Returns (out, restarted (T,) bool)."""
+    restarted = np.zeros(targets.shape[0], bool)
+    again = np.flatnonzero(np.isin(out[4][:, 0], RESTARTED))
+    mid = _restart_legs(arm, lo, hi)
+    if again.size == 0 or mid is None:
+        return out, restarted
+    mid = np.broadcast_to(mid, (again.size, arm.n, arm.dof))
+    second = _solve(arm, targets[again], np.ascontiguousarray(mid),
+                    start_poses_of(arm, np.ascontiguousarray(mid), None, (again.size,), WHERE), lo, hi, opts, eng)
+    won = second[4][:, 0] == OK
+    for a, b in zip(out, second):
+        a[again[won]] = b[won]
+    restarted[again[won]] = True
+    return out, restarted
 
 
 def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
@@ -204,7 +249,7 @@ def _compiled_arm(arm):
     return val
 
 
-def _result(arm, out, shape, lo, hi, eng):
+def _result(arm, out, restarted, shape, lo, hi, eng):
     """ArmIK of batch shape ``shape`` from the solver's legs, poses (T, n, dof), end poses
     (T, 4, 4), sigma_min (T, n) and info (T, 6)."""
     legs, poses, end, sigma, info = out
@@ -218,7 +263,7 @@ def _result(arm, out, shape, lo, hi, eng):
                  iterations=info[:, 1].astype(int).reshape(shape), status=status.reshape(shape),
                  at_limit=((legs <= lo) | (legs >= hi)).reshape(shape + (n, dof)),
                  singular_module=smod.reshape(shape), sigma_min=sigma.reshape(shape + (n,)),
-                 refused_sigma_min=refused.reshape(shape), engine=eng)
+                 refused_sigma_min=refused.reshape(shape), restarted=restarted.reshape(shape), engine=eng)
 
 
 def _sigma_min(arm, poses):

@@ -1,4 +1,6 @@
 """The modules' poses at arm_ik's start legs: the branches the solution stays on."""
+import weakref
+
 import numpy as np
 
 from ...errors import ShrmError
@@ -21,9 +23,31 @@ def start_poses_of(arm, legs, start_poses, shape, where):
             raise ShrmError(f"{where}: start_poses of shape {p.shape} does not broadcast to the targets' batch "
                             f"{shape}") from None
         return np.ascontiguousarray(p, dtype=float)
+    if legs.shape[0] == 1 or not np.any(legs != legs[:1]):  # one start for all (the usual case)
+        return np.ascontiguousarray(np.broadcast_to(_cached_modes(arm, legs[0], where), legs.shape))
     uniq, inv = np.unique(legs.reshape(legs.shape[0], -1), axis=0, return_inverse=True)
     poses = _working_modes(arm, uniq.reshape(-1, arm.n, arm.dof), where)
     return np.ascontiguousarray(poses[np.ravel(inv)])
+
+
+#: working modes of the last starts: {(id(arm), legs bytes): (weakref to the arm, poses (n, dof))}
+_MODES = {}
+_MODES_KEPT = 32
+
+
+def _cached_modes(arm, legs, where):
+    """The working modes (n, dof) at one start legs (n, dof), computed once per arm and start
+    (a solve from the nominal legs in a loop pays for the continuation once)."""
+    key = (id(arm), legs.tobytes())
+    hit = _MODES.get(key)
+    if hit is not None and hit[0]() is arm:
+        return hit[1]
+    poses = _working_modes(arm, legs[None], where)[0]
+    poses.flags.writeable = False
+    if len(_MODES) >= _MODES_KEPT:
+        _MODES.clear()
+    _MODES[key] = (weakref.ref(arm), poses)
+    return poses
 
 
 def tracked(arm, legs, poses, where):
