@@ -192,3 +192,35 @@ def test_bad_input_is_one_clear_error():
             call()
         msg = str(err.value)
         assert "\n" not in msg and msg.startswith("arm_ik") and text in msg, msg
+
+
+def test_the_hard_set_is_solved_and_every_failure_says_why():
+    """Targets and random starts over the full strokes (a tenth of the legs within 0.1 % of a
+    limit): nearly all solved; each failure's status agrees with its fields, and its reported
+    distance is the exact FK distance of the legs it returns."""
+    import sys
+
+    sys.path.insert(0, str(EXAMPLES.parent / "benchmarks"))
+    from ik_accuracy import NEAR_FRACTION, accuracy_arm, draw, exact_errors, working
+
+    arm, L, l = accuracy_arm(4)
+    rng = np.random.default_rng(11)
+    N = 400
+    tl, sl = draw(rng, arm, N, NEAR_FRACTION), draw(rng, arm, N, NEAR_FRACTION)
+    (pt, okt), (ps, oks) = working(L, l, tl), working(L, l, sl)
+    keep = okt & oks
+    T = shrm.arm_fk_modules(arm, pt[keep]).platform2world[:, -1]
+    r = arm_ik(arm, T, start=sl[keep], start_poses=ps[keep])
+    dp, dr = exact_errors(arm, L, l, r.legs, T)
+    assert r.ok.mean() >= 0.99, np.bincount(r.status)
+    assert np.all(dp[r.ok] <= 1e-10) and np.all(dr[r.ok] <= 1e-9)
+    lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
+    assert np.all((r.legs >= lo) & (r.legs <= hi))
+    for k in np.flatnonzero(~r.ok):
+        assert r.status[k] in (UNREACHABLE, AT_LIMIT, SINGULAR, shrm.arm.ik.MAX_ITER)
+        assert abs(dp[k] - r.position_error[k]) <= 1e-9 and (dp[k] > 1e-10 or dr[k] > 1e-9)
+        if r.status[k] == AT_LIMIT:
+            assert r.at_limit[k].any()
+        if r.status[k] == SINGULAR:
+            assert r.singular_module[k] >= 0 and r.refused_sigma_min[k] < 1e-6
+    assert r.restarted.any()  # the restart is what reaches some of them
