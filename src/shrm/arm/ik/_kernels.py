@@ -29,29 +29,30 @@ from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE 
 
 _rotation_vector = compiled(rotation_vector_cs, inline="always")
 
-#: rows of the (_SCRATCH_ROWS, 9) scratch W: Newton's Jacobian, residual and step, the leg
-#: Jacobian and its scaled copy, a start pose
-_J, _F, _DX, _JR, _JS, _X0 = range(6)
-_SCRATCH_ROWS = 6
+#: rows of the (_SCRATCH_ROWS, 9) scratch W: Newton's Jacobian, residual and step, the scaled
+#: leg Jacobian, a start pose
+_J, _F, _DX, _JS, _X0 = range(5)
+_SCRATCH_ROWS = 5
 _leg_end_column = compiled(leg_end_column_cs, inline="always")
 
 
-@njit(cache=True)
-def _track(L, l, r, start, prev, x, cs, W, track_tol, sing_tol):
+@njit(cache=True, error_model="numpy")
+def _track(L, l, r, start, prev, x, cs, Jr, W, track_tol, sing_tol):
     """Newton from pose ``start`` (3,) to legs r (3,) of one module: the pose into x (3,) and its
     cos/sin into cs (4,); returns (tracked, sigma_min).  Tracked: residual <= track_tol (m),
     sigma_min of the scaled leg Jacobian >= sing_tol, within TRACK_MAX_STEP_DEFAULT of the
-    previous pose ``prev`` (3,).  W: scratch (_SCRATCH_ROWS, 9)."""
+    previous pose ``prev`` (3,).  The leg Jacobian d r / d pose at x into Jr (9,).  W: scratch
+    (_SCRATCH_ROWS, 9)."""
     x[0], x[1], x[2] = start[0], start[1], start[2]
     cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
     res = _newton(L, l, r[0], r[1], r[2], x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[_J], W[_F], W[_DX])
-    sm = _leg_jacobian(L, l, r, x, cs, W[_JR], W[_JS])
+    sm = _leg_jacobian(L, l, r, x, cs, Jr, W[_JS])
     jump = _pose_distance(x[0], x[1], x[2], prev[0], prev[1], prev[2], L)
     ok = (res <= track_tol) and (sm >= sing_tol) and (jump <= TRACK_MAX_STEP_DEFAULT)
     return ok, sm
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _leg_jacobian(L, l, r, x, cs, Jr, Js):
     """d r / d(Z, beta, lambda) (9,) row-major into Jr at pose x (cos/sin cs) for legs r, and
     sigma_min of its columns scaled by (1, 1/L, 1/L) (pure number; Js scratch (9,))."""
@@ -68,16 +69,16 @@ def _leg_jacobian(L, l, r, x, cs, Jr, Js):
     return _sigma_min3(Js)
 
 
-@njit(cache=True)
-def _columns(L, l, legs, poses, cs, B, P, rho, C, D, W):
+@njit(cache=True, error_model="numpy")
+def _columns(JR, legs, cs, B, P, rho, C, D):
     """The leg-to-end Jacobian C (n, 3, 6): C[k, j] the end twist (m_10, v at o_n; the omega rows
-    times rho, m/rad) per unit rate of leg j of module k, from the frames B, P (1, n, 4, 4); and
-    D (n, 3, 3): D[k, j] the pose rate (dZ, dbeta, dlambda) of module k per unit rate of its leg j."""
-    n = L.shape[0]
+    times rho, m/rad) per unit rate of leg j of module k, from the modules' leg Jacobians JR
+    (n, 9) and the frames B, P (1, n, 4, 4); and D (n, 3, 3): D[k, j] the pose rate (dZ, dbeta,
+    dlambda) of module k per unit rate of its leg j."""
+    n = legs.shape[0]
     e0, e1, e2 = P[0, n - 1, 0, 3], P[0, n - 1, 1, 3], P[0, n - 1, 2, 3]
-    Jr = W[_JR]
     for k in range(n):
-        _leg_jacobian(L[k], l[k], legs[k], poses[k], cs[k], Jr, W[_JS])
+        Jr = JR[k]
         G = B[0, k]
         d0, d1, d2 = e0 - P[0, k, 0, 3], e1 - P[0, k, 1, 3], e2 - P[0, k, 2, 3]
         for j in range(3):
@@ -97,7 +98,7 @@ def _rt(T, E, i, j):
     return T[i, 0] * E[j, 0] + T[i, 1] * E[j, 1] + T[i, 2] * E[j, 2]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _error(P, target, full, rho, e):
     """The task error e (6,) = [p_t - p_n (m); rho rotvec(R_t R_n^T)] (only e[:3] when not
     ``full``) from the frames P (1, n, 4, 4); returns (|position error| m, angle rad, merit
@@ -118,7 +119,7 @@ def _error(P, target, full, rho, e):
     return perr, oerr, perr * perr + (rho * oerr) ** 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _min_norm_step(C, w, free, e, m, A, y, dr):
     """dr (n, 3) minimising sum_k w_k |dr_k|**2 subject to C dr = e (m rows of C used) over the
     free legs (0 elsewhere): dr = W^-1 C^T y with (C W^-1 C^T + mu I) y = e, by Cholesky, mu
@@ -172,7 +173,7 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
     """The minimum-norm step with the legs at a stroke limit that it would push outwards held
     fixed (an active set, at most IK_ACTIVE_SET_PASSES passes).  Returns False when no step
@@ -196,10 +197,10 @@ def _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
     return True
 
 
-@njit(cache=True)
-def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, sig, W):
+@njit(cache=True, error_model="numpy")
+def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nJR, sig, W):
     """Legs clip(legs + alpha cap dr, lo, hi) into nlegs and every module tracked to them into
-    nposes, ncs, sig (sigma_min): Newton from the first-order prediction poses + D (nlegs -
+    nposes, ncs, nJR (leg Jacobians), sig (sigma_min): Newton from the first-order prediction poses + D (nlegs -
     legs) (the predictor of a continuation).  Returns (-1, 0) when every module tracked, else
     (the first module that did not, its sigma_min)."""
     n = L.shape[0]
@@ -212,14 +213,14 @@ def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nl
             x0[0] += D[k, j, 0] * d
             x0[1] += D[k, j, 1] * d
             x0[2] += D[k, j, 2] * d
-        ok, sm = _track(L[k], l[k], nlegs[k], x0, poses[k], nposes[k], ncs[k], W, track_tol, sing_tol)
+        ok, sm = _track(L[k], l[k], nlegs[k], x0, poses[k], nposes[k], ncs[k], nJR[k], W, track_tol, sing_tol)
         sig[k] = sm
         if not ok:
             return k, sm
     return -1, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _step_cap(L, dr, leg_step):
     """The factor (<= 1) that keeps every leg change within leg_step times its module's L."""
     cap = 1.0
@@ -231,7 +232,7 @@ def _step_cap(L, dr, leg_step):
     return cap
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _blocking(C, e, m, legs, lo, hi, out):
     """Legs at a stroke limit that the descent direction C^T e pushes outwards, into out (n, 3);
     returns whether there is one."""
@@ -246,7 +247,7 @@ def _blocking(C, e, m, legs, lo, hi, out):
     return any_
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cos_sin(poses, cs):
     """cos/sin (n, 4) of every module's beta and lambda."""
     for k in range(poses.shape[0]):
@@ -254,20 +255,20 @@ def _cos_sin(poses, cs):
         cs[k, 2], cs[k, 3] = math.cos(poses[k, 2]), math.sin(poses[k, 2])
 
 
-@njit(cache=True)
-def _start(L, l, legs, poses, cs, sig, track_tol, W):
+@njit(cache=True, error_model="numpy")
+def _start(L, l, legs, poses, cs, JR, sig, track_tol, W):
     """Every module tracked from its given pose to its start legs, in place (poses, cs, sig);
     returns -1, or the first module that does not track (its poses are not of its legs)."""
     x0 = W[_X0]
     for k in range(L.shape[0]):
         x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
-        ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, poses[k], cs[k], W, track_tol, 0.0)
+        ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, poses[k], cs[k], JR[k], W, track_tol, 0.0)
         if not ok:
             return k
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_iter, sing_tol, leg_step, track_tol,
                legs, poses, end, sig, S, Sb, info):
     """arm_ik of one target, in place on legs, poses (n, 3) (the start on entry); the end pose
@@ -275,10 +276,10 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
     arrays, Sb: bool (n, 3) x 2; info (6,) out: status (START_FAILED: the start poses do not
     track, info[4] the module), iterations, perr, oerr, singular module (-1), its sigma_min."""
     n = L.shape[0]
-    cs, nlegs, nposes, ncs, dr, C, B, P, nB, nP, A, y, e, ne, W, D, nsig = S
+    cs, nlegs, nposes, ncs, dr, C, B, P, nB, nP, A, y, e, ne, W, D, nsig, JR, nJR = S
     free, blk = Sb
     m = 6 if full else 3
-    bad = _start(L, l, legs, poses, cs, sig, track_tol, W)
+    bad = _start(L, l, legs, poses, cs, JR, sig, track_tol, W)
     if bad >= 0:
         info[0], info[1], info[4] = START_FAILED, 0, bad
         return
@@ -291,15 +292,15 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
             break
         if it >= max_iter:
             break
-        _columns(L, l, legs, poses, cs, B, P, rho, C, D, W)
+        _columns(JR, legs, cs, B, P, rho, C, D)
         if not _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
             status = AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE
             break
         cap = _step_cap(L, dr, leg_step)
         alpha, accepted, smod, ssig = 1.0, False, -1, 0.0
         for _ in range(IK_MAX_HALVINGS):
-            k, sm = _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nsig,
-                           W)
+            k, sm = _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nJR,
+                           nsig, W)
             if k < 0:
                 arm_frames(nposes.reshape(1, n, 3), ctw, stw, nB, nP)
                 np_, no_, nm = _error(nP, target, full, rho, ne)
@@ -316,6 +317,7 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
         poses[:] = nposes
         cs[:] = ncs
         sig[:] = nsig
+        JR[:] = nJR
         B[:] = nB
         P[:] = nP
         e[:] = ne
@@ -326,7 +328,7 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
     info[0], info[1], info[2], info[3], info[4], info[5] = status, it, perr, oerr, smod, ssig
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_iter, sing_tol, leg_step, track_tol,
              legs, poses, end, sig, info):
     """arm_ik of T targets (T, 4, 4) (position targets: the last column only, ``full`` False) of
@@ -338,7 +340,7 @@ def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_it
     S = (np.empty((n, 4)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4)), np.empty((n, 3)),
          np.empty((n, 3, 6)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)),
          np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty((_SCRATCH_ROWS, 9)),
-         np.empty((n, 3, 3)), np.empty(n))
+         np.empty((n, 3, 3)), np.empty(n), np.empty((n, 9)), np.empty((n, 9)))
     Sb = (np.empty((n, 3), np.bool_), np.empty((n, 3), np.bool_))
     for t in range(targets.shape[0]):
         _solve_one(L, l, ctw, stw, lo, hi, w, rho, targets[t], full, tol_p, tol_o, max_iter, sing_tol, leg_step,
