@@ -183,6 +183,19 @@ IK_MAX_HALVINGS = 30
 #: 1 (relative to the mean diagonal of J W^-1 J^T).  Levenberg damping of the step: only a
 #: regulariser (the step stays Gauss-Newton's minimum-norm step where J has full row rank).
 IK_DAMPING = 1e-12
+#: 1 (of the half stroke).  While the task error is large, legs farther than this from the middle
+#: of their stroke are pulled back in the null space of the task (arm_ik's secondary objective:
+#: a solve that runs legs onto their limits can stop at a local minimum there).
+IK_LIMIT_MARGIN = 0.5
+#: 1.  The pull per iteration, as a fraction of a leg's excess beyond IK_LIMIT_MARGIN.
+IK_LIMIT_GAIN = 0.5
+#: m per m of mean module size, and rad.  The secondary objective acts only while the position
+#: error exceeds this times the mean module size or the angle exceeds this: the last
+#: iterations are pure Gauss-Newton, so that the error still falls to the rounding level.
+IK_SECONDARY_ERROR = 1e-3
+#: 1.  Starts arm_ik tries after a solve from the given start stops at a local minimum: the middle
+#: of the strokes, then IK_RESTARTS - 1 fixed Halton points over the strokes.
+IK_RESTARTS = 4
 #: 1.  A target's rotation part R must satisfy |R^T R - I| <= this and |det R - 1| <= this (a
 #: rotation written with 10 or more digits passes; a non-rotation is refused, not projected).
 IK_ROTATION_CHECK_TOL = 1e-9

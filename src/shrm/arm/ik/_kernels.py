@@ -21,7 +21,8 @@ from ...modules.ups_ps_rps._kernels.legs import _legs_sq_jacobian, _pose_distanc
 from ...modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
 from ...numerics._kernels.bind import compiled  # noqa: E402
 from ...numerics._kernels.linalg import _sigma_min3, _solve3_regular  # noqa: E402
-from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_MAX_HALVINGS, STEP_TOL,  # noqa: E402
+from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LIMIT_GAIN, IK_LIMIT_MARGIN, IK_MAX_HALVINGS,  # noqa: E402
+                           IK_SECONDARY_ERROR, STEP_TOL,
                            TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT)
 from .._kernels import arm_frames  # noqa: E402
 from .formulas import leg_end_column_cs, rotation_vector_cs  # noqa: E402
@@ -120,10 +121,10 @@ def _error(P, target, full, rho, e):
 
 
 @njit(cache=True, error_model="numpy")
-def _min_norm_step(C, w, free, e, m, A, y, dr):
-    """dr (n, 3) minimising sum_k w_k |dr_k|**2 subject to C dr = e (m rows of C used) over the
-    free legs (0 elsewhere): dr = W^-1 C^T y with (C W^-1 C^T + mu I) y = e, by Cholesky, mu
-    = IK_DAMPING times the mean diagonal.  Returns False when the normal matrix is singular."""
+def _factor(C, w, free, m, A):
+    """The Cholesky factor (lower triangle of A (6, 6)) of C W^-1 C^T + mu I over the free legs
+    (m rows of C), mu = IK_DAMPING times the mean diagonal.  False when it is not positive
+    definite (no step exists)."""
     n = C.shape[0]
     for a in range(m):
         for b in range(m):
@@ -132,16 +133,15 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
         iw = 1.0 / w[k]
         for j in range(3):
             if free[k, j]:
-                c = C[k, j]
                 for a in range(m):
-                    ca = c[a] * iw
+                    ca = C[k, j, a] * iw
                     for b in range(a + 1):
-                        A[a, b] += ca * c[b]
+                        A[a, b] += ca * C[k, j, b]
     tr = 0.0
     for a in range(m):
         tr += A[a, a]
     mu = IK_DAMPING * tr / m
-    for a in range(m):  # Cholesky A = G G^T in the lower triangle, then y
+    for a in range(m):
         for b in range(a + 1):
             s = A[a, b] + (mu if a == b else 0.0)
             for q in range(b):
@@ -152,8 +152,14 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
                 A[a, a] = math.sqrt(s)
             else:
                 A[a, b] = s / A[b, b]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _chol_solve(A, m, rhs, y):
+    """y = (G G^T)^-1 rhs for the factor G in A's lower triangle (m x m)."""
     for a in range(m):
-        s = e[a]
+        s = rhs[a]
         for q in range(a):
             s -= A[a, q] * y[q]
         y[a] = s / A[a, a]
@@ -162,7 +168,17 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
         for q in range(a + 1, m):
             s -= A[q, a] * y[q]
         y[a] = s / A[a, a]
-    for k in range(n):
+
+
+@njit(cache=True, error_model="numpy")
+def _min_norm_step(C, w, free, e, m, A, y, dr):
+    """dr (n, 3) minimising sum_k w_k |dr_k|**2 subject to C dr = e (m rows of C used) over the
+    free legs (0 elsewhere): dr = W^-1 C^T y with (C W^-1 C^T + mu I) y = e.  Returns False
+    when the normal matrix is singular."""
+    if not _factor(C, w, free, m, A):
+        return False
+    _chol_solve(A, m, e, y)
+    for k in range(C.shape[0]):
         iw = 1.0 / w[k]
         for j in range(3):
             s = 0.0
@@ -170,6 +186,45 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
                 for a in range(m):
                     s += C[k, j, a] * y[a]
             dr[k, j] = s * iw
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _limit_avoidance(C, w, free, m, A, lo, hi, legs, z, s, u, dr):
+    """Add to dr the secondary motion: each free leg farther than IK_LIMIT_MARGIN (of its half
+    stroke) from the middle of its stroke pulled back by IK_LIMIT_GAIN of the excess, projected
+    onto the null space of the task (weighted: z - W^-1 C^T (C W^-1 C^T)^-1 C z, with the
+    factor in A), so that to first order it does not change the end pose.  Returns whether it
+    added anything."""
+    n = C.shape[0]
+    anyz = False
+    for k in range(n):
+        for j in range(3):
+            z[k, j] = 0.0
+            half = 0.5 * (hi[k, j] - lo[k, j])
+            if free[k, j] and half < np.inf:
+                v = (legs[k, j] - 0.5 * (lo[k, j] + hi[k, j])) / half
+                x = abs(v) - IK_LIMIT_MARGIN
+                if x > 0.0:
+                    z[k, j] = -IK_LIMIT_GAIN * x * half * (1.0 if v > 0 else -1.0)
+                    anyz = True
+    if not anyz:
+        return False
+    for a in range(m):
+        t = 0.0
+        for k in range(n):
+            for j in range(3):
+                t += C[k, j, a] * z[k, j]
+        s[a] = t
+    _chol_solve(A, m, s, u)
+    for k in range(n):
+        iw = 1.0 / w[k]
+        for j in range(3):
+            if free[k, j]:
+                t = 0.0
+                for a in range(m):
+                    t += C[k, j, a] * u[a]
+                dr[k, j] += z[k, j] - t * iw
     return True
 
 
@@ -256,6 +311,29 @@ def _cos_sin(poses, cs):
 
 
 @njit(cache=True, error_model="numpy")
+def _line_search(L, l, ctw, stw, target, full, rho, legs, poses, D, dr, lo, hi, cap, track_tol, sing_tol, merit,
+                 nlegs, nposes, ncs, nJR, nsig, nB, nP, ne, W):
+    """alpha = 1, 1/2, ... (IK_MAX_HALVINGS): the first trial (:func:`_trial`) whose every module
+    tracks and whose squared error is below ``merit``, into the n* arrays.  Returns (accepted,
+    the module of the worst refused trial (-1: none) and its sigma_min, the trial's position
+    error, angle and squared error)."""
+    n = L.shape[0]
+    alpha, smod, ssig = 1.0, -1, 0.0
+    for _ in range(IK_MAX_HALVINGS):
+        k, sm = _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nJR,
+                       nsig, W)
+        if k < 0:
+            arm_frames(nposes.reshape(1, n, 3), ctw, stw, nB, nP)
+            np_, no_, nm = _error(nP, target, full, rho, ne)
+            if nm < merit:
+                return True, smod, ssig, np_, no_, nm
+        elif smod < 0 or sm < ssig:
+            smod, ssig = k, sm
+        alpha *= 0.5
+    return False, smod, ssig, 0.0, 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
 def _start(L, l, legs, poses, cs, JR, sig, track_tol, W):
     """Every module tracked from its given pose to its start legs, in place (poses, cs, sig);
     returns -1, or the first module that does not track (its poses are not of its legs)."""
@@ -276,7 +354,10 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
     arrays, Sb: bool (n, 3) x 2; info (6,) out: status (START_FAILED: the start poses do not
     track, info[4] the module), iterations, perr, oerr, singular module (-1), its sigma_min."""
     n = L.shape[0]
-    cs, nlegs, nposes, ncs, dr, C, B, P, nB, nP, A, y, e, ne, W, D, nsig, JR, nJR = S
+    cs, nlegs, nposes, ncs, dr, C, B, P, nB, nP, A, y, e, ne, W, D, nsig, JR, nJR, Z, y2, u2, dr0 = S
+    size = 0.0
+    for k in range(n):
+        size += L[k] / n
     free, blk = Sb
     m = 6 if full else 3
     bad = _start(L, l, legs, poses, cs, JR, sig, track_tol, W)
@@ -296,20 +377,19 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
         if not _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
             status = AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE
             break
-        cap = _step_cap(L, dr, leg_step)
-        alpha, accepted, smod, ssig = 1.0, False, -1, 0.0
-        for _ in range(IK_MAX_HALVINGS):
-            k, sm = _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nJR,
-                           nsig, W)
-            if k < 0:
-                arm_frames(nposes.reshape(1, n, 3), ctw, stw, nB, nP)
-                np_, no_, nm = _error(nP, target, full, rho, ne)
-                if nm < merit:
-                    accepted = True
-                    break
-            elif smod < 0 or sm < ssig:
-                smod, ssig = k, sm
-            alpha *= 0.5
+        plain = True
+        if perr > IK_SECONDARY_ERROR * size or oerr > IK_SECONDARY_ERROR:
+            dr0[:] = dr
+            plain = not _limit_avoidance(C, w, free, m, A, lo, hi, legs, Z, y2, u2, dr)
+        while True:
+            cap = _step_cap(L, dr, leg_step)
+            accepted, smod, ssig, np_, no_, nm = _line_search(
+                L, l, ctw, stw, target, full, rho, legs, poses, D, dr, lo, hi, cap, track_tol, sing_tol, merit,
+                nlegs, nposes, ncs, nJR, nsig, nB, nP, ne, W)
+            if accepted or plain:
+                break
+            dr[:] = dr0  # the step with the secondary motion failed: the plain step
+            plain = True
         if not accepted:
             status = SINGULAR if smod >= 0 else (AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE)
             break
@@ -340,7 +420,8 @@ def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_it
     S = (np.empty((n, 4)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4)), np.empty((n, 3)),
          np.empty((n, 3, 6)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)),
          np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty((_SCRATCH_ROWS, 9)),
-         np.empty((n, 3, 3)), np.empty(n), np.empty((n, 9)), np.empty((n, 9)))
+         np.empty((n, 3, 3)), np.empty(n), np.empty((n, 9)), np.empty((n, 9)), np.empty((n, 3)), np.empty(6),
+         np.empty(6), np.empty((n, 3)))
     Sb = (np.empty((n, 3), np.bool_), np.empty((n, 3), np.bool_))
     for t in range(targets.shape[0]):
         _solve_one(L, l, ctw, stw, lo, hi, w, rho, targets[t], full, tol_p, tol_o, max_iter, sing_tol, leg_step,

@@ -24,7 +24,8 @@ compiled solver (:mod:`._kernels`):
 """
 import numpy as np
 
-from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LEG_STEP_MAX, IK_MAX_HALVINGS, TRACK_MAX_STEP_DEFAULT)
+from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LEG_STEP_MAX, IK_LIMIT_GAIN, IK_LIMIT_MARGIN,
+                           IK_MAX_HALVINGS, IK_SECONDARY_ERROR, TRACK_MAX_STEP_DEFAULT)
 from ..fk import arm_fk_modules
 from ..velocity import module_to_end
 from .formulas import rotation_vector
@@ -76,7 +77,8 @@ def _min_norm_step(C, w, free, e, m):
 
 
 def _bounded_step(C, w, lo, hi, legs, e, m):
-    """The minimum-norm step with the legs at a stroke limit it pushes outwards held; ok (T,)."""
+    """The minimum-norm step with the legs at a stroke limit it pushes outwards held; ok (T,)
+    and the free legs (T, n, dof)."""
     free = np.ones(legs.shape, bool)
     for _ in range(IK_ACTIVE_SET_PASSES):
         dr, ok = _min_norm_step(C, w, free, e, m)
@@ -84,7 +86,27 @@ def _bounded_step(C, w, lo, hi, legs, e, m):
         if not fix.any():
             break
         free &= ~fix
-    return dr, ok
+    return dr, ok, free
+
+
+def _limit_avoidance(C, w, free, m, lo, hi, legs):
+    """The secondary motion (T, n, dof) and where it is not zero (T,): each free leg farther than
+    IK_LIMIT_MARGIN of its half stroke from the middle pulled back by IK_LIMIT_GAIN of the excess,
+    projected onto the task's weighted null space z - W^-1 C^T (C W^-1 C^T + mu I)^-1 C z."""
+    half = 0.5 * (hi - lo)
+    with np.errstate(invalid="ignore"):
+        v = (legs - 0.5 * (lo + hi)) / half
+    x = np.where(np.isfinite(half) & free, np.abs(v) - IK_LIMIT_MARGIN, 0.0)
+    z = np.where(x > 0, -IK_LIMIT_GAIN * x * np.where(np.isfinite(half), half, 0.0) * np.sign(v), 0.0)
+    used = (z != 0).any(axis=(-1, -2))
+    Cf = C[..., :m] * free[..., None]
+    Cw = Cf / w[None, :, None, None]
+    A = np.einsum("tkjq,tkjr->tqr", Cw, Cf)
+    A = A + (IK_DAMPING * np.trace(A, axis1=-2, axis2=-1) / m)[:, None, None] * np.eye(m)
+    u = np.linalg.solve(A[used], np.einsum("tkjq,tkj->tq", Cf[used], z[used])[..., None])[..., 0]
+    dz = np.zeros_like(z)
+    dz[used] = z[used] - np.einsum("tkjq,tq->tkj", Cw[used], u)
+    return dz, used
 
 
 def _blocking(C, e, m, legs, lo, hi):
@@ -109,6 +131,41 @@ def _track(arm, legs, poses, sing_tol, eng):
     return new, first < 0, first, np.where(first >= 0, sig[np.arange(len(first)), np.maximum(first, 0)], np.nan)
 
 
+def _line_search(arm, targets, legs, poses, dr, ok, merit, e, perr, oerr, lo, hi, full, rho, sing_tol, eng):
+    """For alpha = 1, 1/2, ... (IK_MAX_HALVINGS) per target: the first trial legs clip(legs +
+    alpha cap dr) whose modules all track and whose squared error is below ``merit``.  Returns
+    (accepted (T,), legs, poses, e, perr, oerr, merit of the accepted trials (the old ones
+    elsewhere), the module of the worst refused trial (-1: none), its sigma_min)."""
+    size = arm.sizes
+    with np.errstate(divide="ignore"):
+        cap = np.minimum(np.min(IK_LEG_STEP_MAX * size[None, :, None] / np.abs(dr), (-1, -2)), 1.0)
+    k = len(targets)
+    alpha = np.where(ok, 1.0, 0.0)
+    accepted = np.zeros(k, bool)
+    smod, ssig = np.full(k, -1), np.full(k, np.nan)
+    pend = ok.copy()
+    out = [legs.copy(), poses.copy(), e.copy(), perr.copy(), oerr.copy(), merit.copy()]
+    for _ in range(IK_MAX_HALVINGS):
+        q = np.flatnonzero(pend)
+        if q.size == 0:
+            break
+        tl = np.clip(legs[q] + (alpha[q] * cap[q])[:, None, None] * dr[q], lo, hi)
+        tp, tracked, first, sig = _track(arm, tl, poses[q], sing_tol, eng)
+        worse = ~tracked & ((smod[q] < 0) | (sig < ssig[q]) | np.isnan(ssig[q]))
+        smod[q[worse]], ssig[q[worse]] = first[worse], sig[worse]
+        g = np.flatnonzero(tracked)
+        if g.size:
+            te, tpe, toe, tm = _error(arm_fk_modules(arm, tp[g], engine=eng), targets[q[g]], full, rho)
+            better = tm < merit[q[g]]
+            h = q[g[better]]
+            accepted[h] = True
+            for x, y in zip(out, (tl[g[better]], tp[g[better]], te[better], tpe[better], toe[better], tm[better])):
+                x[h] = y
+        pend[q] = ~accepted[q]
+        alpha[q] *= 0.5
+    return [accepted] + out + [smod, ssig]
+
+
 def solve_reference(arm, poses, targets, legs, lo, hi, opts, eng):
     """arm_ik of T targets (T, 4, 4) from start legs and poses (T, n, dof): (legs, poses, info
     (T, 6): status, iterations, position error m, angle rad, singular module, its sigma_min)."""
@@ -131,34 +188,21 @@ def solve_reference(arm, poses, targets, legs, lo, hi, opts, eng):
         a = np.flatnonzero(active)
         fa = arm_fk_modules(arm, poses[a], engine=eng)
         C = _columns(arm, poses[a], fa, rho, eng)
-        dr, ok = _bounded_step(C, w, lo, hi, legs[a], e[a], m)
-        with np.errstate(divide="ignore"):
-            cap = np.min(IK_LEG_STEP_MAX * size[None, :, None] / np.abs(dr), (-1, -2))
-        cap = np.minimum(cap, 1.0)
-        alpha = np.where(ok, 1.0, 0.0)
-        accepted = np.zeros(a.size, bool)
-        smod, ssig = np.full(a.size, -1), np.full(a.size, np.nan)
-        pend = ok.copy()
-        new_legs, new_poses = legs[a].copy(), poses[a].copy()
-        new_e, new_p, new_o, new_m = e[a].copy(), perr[a].copy(), oerr[a].copy(), merit[a].copy()
-        for _ in range(IK_MAX_HALVINGS):
-            q = np.flatnonzero(pend)
-            if q.size == 0:
-                break
-            tl = np.clip(legs[a[q]] + (alpha[q] * cap[q])[:, None, None] * dr[q], lo, hi)
-            tp, tracked, first, sig = _track(arm, tl, poses[a[q]], sing_tol, eng)
-            worse = ~tracked & ((smod[q] < 0) | (sig < ssig[q]) | np.isnan(ssig[q]))
-            smod[q[worse]], ssig[q[worse]] = first[worse], sig[worse]
-            g = np.flatnonzero(tracked)
-            if g.size:
-                te, tpe, toe, tm = _error(arm_fk_modules(arm, tp[g], engine=eng), targets[a[q[g]]], full, rho)
-                better = tm < merit[a[q[g]]]
-                h = q[g[better]]
-                accepted[h] = True
-                new_legs[h], new_poses[h] = tl[g[better]], tp[g[better]]
-                new_e[h], new_p[h], new_o[h], new_m[h] = te[better], tpe[better], toe[better], tm[better]
-            pend[q] = ~accepted[q]
-            alpha[q] *= 0.5
+        dr, ok, free = _bounded_step(C, w, lo, hi, legs[a], e[a], m)
+        big = (perr[a] > IK_SECONDARY_ERROR * np.mean(size)) | (oerr[a] > IK_SECONDARY_ERROR)
+        dz, used = _limit_avoidance(C, w, free, m, lo, hi, legs[a])
+        used &= big & ok
+        trial = dr + np.where(used[:, None, None], dz, 0.0)
+        res = _line_search(arm, targets[a], legs[a], poses[a], trial, ok, merit[a], e[a], perr[a], oerr[a], lo, hi,
+                           full, rho, sing_tol, eng)
+        again = np.flatnonzero(used & ~res[0])  # the step with the secondary motion failed: the plain step
+        if again.size:
+            res2 = _line_search(arm, targets[a[again]], legs[a[again]], poses[a[again]], dr[again], ok[again],
+                                merit[a[again]], e[a[again]], perr[a[again]], oerr[a[again]], lo, hi, full, rho,
+                                sing_tol, eng)
+            for x, y in zip(res, res2):
+                x[again] = y
+        accepted, new_legs, new_poses, new_e, new_p, new_o, new_m, smod, ssig = res
         legs[a], poses[a] = new_legs, new_poses
         e[a], perr[a], oerr[a], merit[a] = new_e, new_p, new_o, new_m
         info[a[accepted], 1] += 1

@@ -13,7 +13,7 @@ from ...errors import ShrmError
 from ...modules.ups_ps_rps.module import UpsPsRps
 from ...modules.ups_ps_rps.scale import size_exponents
 from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
-                           IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+                           IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
 from .result import AT_LIMIT, MAX_ITER, OK, START_FAILED, UNREACHABLE, ArmIK
@@ -117,8 +117,9 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
         A step that would put a module's sigma_min (pure number) below this is refused.
     restart : bool
         Where the solve from ``start`` stops UNREACHABLE, AT_LIMIT or MAX_ITER (a local minimum
-        of the error within the strokes), solve once more from the middle of the strokes (the
-        nominal legs when the arm has no strokes) and keep that result if it reaches the target
+        of the error within the strokes), solve again from the middle of the strokes and then
+        from fixed quasi-random legs within them (IK_RESTARTS starts in all; the nominal legs
+        when the arm has no strokes), keeping the first result that reaches the target
         (``restarted`` says where).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`: the compiled solver serves arms of 2-UPS/PS+RPS modules; the numpy
@@ -149,7 +150,7 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     out = _solve(arm, targets, legs, poses, lo, hi, opts, eng)
     restarted = np.zeros(targets.shape[0], bool)
     if restart:
-        out, restarted = _restart(arm, targets, legs, out, lo, hi, opts, eng)
+        out, restarted = _restart(arm, targets, out, lo, hi, opts, eng)
     return _result(arm, out, restarted, shape, lo, hi, eng)
 
 
@@ -171,29 +172,42 @@ def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
     return out
 
 
-def _restart_legs(arm, lo, hi):
-    """The legs (n, dof) of a restart: the middle of the strokes, else the nominal legs, else None."""
-    if np.all(np.isfinite(hi)):
-        return 0.5 * (lo + hi)
-    return getattr(arm, "legs", None)
+def _restart_points(arm, lo, hi):
+    """Start legs (n, dof) of the restarts, in order: the middle of the strokes, then
+    IK_RESTARTS - 1 points of a fixed (unscrambled) Halton sequence over the strokes; for an
+    arm without finite strokes only its nominal legs (when it has them)."""
+    if not np.all(np.isfinite(hi)):
+        legs = getattr(arm, "legs", None)
+        return [] if legs is None else [np.asarray(legs, dtype=float)]
+    from scipy.stats import qmc
+
+    h = qmc.Halton(d=lo.size, scramble=False).random(IK_RESTARTS)[1:]  # (the first point is 0)
+    return [0.5 * (lo + hi)] + [lo + u.reshape(lo.shape) * (hi - lo) for u in h]
 
 
-def _restart(arm, targets, legs, out, lo, hi, opts, eng):
-    """Targets that stopped UNREACHABLE, AT_LIMIT or MAX_ITER solved once more from the restart
-    legs (:func:`_restart_legs`) with their working modes; a restart's result replaces the
-    first only where it reaches the target.  Returns (out, restarted (T,) bool)."""
+def _restart(arm, targets, out, lo, hi, opts, eng):
+    """Targets that stopped UNREACHABLE, AT_LIMIT or MAX_ITER solved again from each restart
+    point (:func:`_restart_points`) in turn, with its working modes, until one reaches them; a
+    restart's result replaces the first only where it reaches the target.  Returns (out,
+    restarted (T,) bool)."""
+    from ...errors import SingularityError
+
     restarted = np.zeros(targets.shape[0], bool)
-    again = np.flatnonzero(np.isin(out[4][:, 0], RESTARTED))
-    mid = _restart_legs(arm, lo, hi)
-    if again.size == 0 or mid is None:
-        return out, restarted
-    mid = np.broadcast_to(mid, (again.size, arm.n, arm.dof))
-    second = _solve(arm, targets[again], np.ascontiguousarray(mid),
-                    start_poses_of(arm, np.ascontiguousarray(mid), None, (again.size,), WHERE), lo, hi, opts, eng)
-    won = second[4][:, 0] == OK
-    for a, b in zip(out, second):
-        a[again[won]] = b[won]
-    restarted[again[won]] = True
+    for legs in _restart_points(arm, lo, hi):
+        again = np.flatnonzero(np.isin(out[4][:, 0], RESTARTED))
+        if again.size == 0:
+            break
+        try:
+            poses = start_poses_of(arm, legs[None], None, (1,), WHERE)
+        except SingularityError:  # a point whose working modes are not defined: skip it
+            continue
+        k = again.size
+        second = _solve(arm, targets[again], np.ascontiguousarray(np.broadcast_to(legs, (k,) + legs.shape)),
+                        np.ascontiguousarray(np.broadcast_to(poses[0], (k,) + legs.shape)), lo, hi, opts, eng)
+        won = second[4][:, 0] == OK
+        for a, b in zip(out, second):
+            a[again[won]] = b[won]
+        restarted[again[won]] = True
     return out, restarted
 
 
