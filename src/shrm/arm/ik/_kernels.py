@@ -17,7 +17,7 @@ from ..._numba_cache import guard
 
 guard()
 
-from ...modules.ups_ps_rps._kernels.legs import _legs_sq_jacobian, _pose_distance  # noqa: E402
+from ...modules.ups_ps_rps._kernels.legs import _legs_sq_jacobian, _pose_distance, _residual_cs  # noqa: E402
 from ...modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
 from ...numerics._kernels.bind import compiled  # noqa: E402
 from ...numerics._kernels.linalg import _sigma_min3, _solve3_regular  # noqa: E402
@@ -40,23 +40,25 @@ _leg_end_column = compiled(leg_end_column_cs, inline="always")
 @njit(cache=True, error_model="numpy")
 def _track(L, l, r, start, prev, x, cs, Jr, W, track_tol, sing_tol):
     """Newton from pose ``start`` (3,) to legs r (3,) of one module: the pose into x (3,) and its
-    cos/sin into cs (4,); returns (tracked, sigma_min).  Tracked: residual <= track_tol (m),
-    sigma_min of the scaled leg Jacobian >= sing_tol, within TRACK_MAX_STEP_DEFAULT of the
-    previous pose ``prev`` (3,).  The leg Jacobian d r / d pose at x into Jr (9,).  W: scratch
-    (_SCRATCH_ROWS, 9)."""
+    cos/sin into cs (4,); returns (tracked, sigma_min or a lower bound of it that is >=
+    sing_tol).  Tracked: residual <= track_tol (m), sigma_min of the scaled leg Jacobian >=
+    sing_tol, within TRACK_MAX_STEP_DEFAULT of the previous pose ``prev`` (3,).  The leg Jacobian
+    d r / d pose at x into Jr (9,).  W: scratch (_SCRATCH_ROWS, 9)."""
     x[0], x[1], x[2] = start[0], start[1], start[2]
     cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
     res = _newton(L, l, r[0], r[1], r[2], x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[_J], W[_F], W[_DX])
-    sm = _leg_jacobian(L, l, r, x, cs, Jr, W[_JS])
+    sm = _leg_jacobian(L, l, r, x, cs, Jr, W[_JS], sing_tol)
     jump = _pose_distance(x[0], x[1], x[2], prev[0], prev[1], prev[2], L)
     ok = (res <= track_tol) and (sm >= sing_tol) and (jump <= TRACK_MAX_STEP_DEFAULT)
     return ok, sm
 
 
 @njit(cache=True, error_model="numpy")
-def _leg_jacobian(L, l, r, x, cs, Jr, Js):
+def _leg_jacobian(L, l, r, x, cs, Jr, Js, sing_tol):
     """d r / d(Z, beta, lambda) (9,) row-major into Jr at pose x (cos/sin cs) for legs r, and
-    sigma_min of its columns scaled by (1, 1/L, 1/L) (pure number; Js scratch (9,))."""
+    sigma_min of its columns scaled by (1, 1/L, 1/L) (pure number; Js scratch (9,)) -- or, where
+    the cheap bound sigma_min >= |det Js| / |Js|_F**2 already shows sigma_min >= sing_tol, that
+    bound (the exact value costs a Newton iteration on a cubic, :func:`_scaled_sigma`)."""
     _legs_sq_jacobian(L, l, x[0], cs[0], cs[1], cs[2], cs[3], Jr)
     iL = 1.0 / L
     for j in range(3):
@@ -67,7 +69,24 @@ def _leg_jacobian(L, l, r, x, cs, Jr, Js):
         Js[3 * j] = Jr[3 * j]
         Js[3 * j + 1] = Jr[3 * j + 1] * iL
         Js[3 * j + 2] = Jr[3 * j + 2] * iL
-    return _sigma_min3(Js)
+    a, b, c, d, e, f, g, h, i = Js[0], Js[1], Js[2], Js[3], Js[4], Js[5], Js[6], Js[7], Js[8]
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    fro = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
+    bound = abs(det) / fro  # sigma_1 sigma_2 <= |J|_F**2 / 2
+    return bound if bound >= sing_tol else _sigma_min3(Js)
+
+
+@njit(cache=True, error_model="numpy")
+def _scaled_sigma(L, JR, sig, Js):
+    """The exact sigma_min (n,) of every module's leg Jacobian JR (n, 9), columns scaled by
+    (1, 1/L, 1/L), into sig."""
+    for k in range(L.shape[0]):
+        iL = 1.0 / L[k]
+        for j in range(3):
+            Js[3 * j] = JR[k, 3 * j]
+            Js[3 * j + 1] = JR[k, 3 * j + 1] * iL
+            Js[3 * j + 2] = JR[k, 3 * j + 2] * iL
+        sig[k] = _sigma_min3(Js)
 
 
 @njit(cache=True, error_model="numpy")
@@ -303,14 +322,6 @@ def _blocking(C, e, m, legs, lo, hi, out):
 
 
 @njit(cache=True, error_model="numpy")
-def _cos_sin(poses, cs):
-    """cos/sin (n, 4) of every module's beta and lambda."""
-    for k in range(poses.shape[0]):
-        cs[k, 0], cs[k, 1] = math.cos(poses[k, 1]), math.sin(poses[k, 1])
-        cs[k, 2], cs[k, 3] = math.cos(poses[k, 2]), math.sin(poses[k, 2])
-
-
-@njit(cache=True, error_model="numpy")
 def _line_search(L, l, ctw, stw, target, full, rho, legs, poses, D, dr, lo, hi, cap, track_tol, sing_tol, merit,
                  nlegs, nposes, ncs, nJR, nsig, nB, nP, ne, W):
     """alpha = 1, 1/2, ... (IK_MAX_HALVINGS): the first trial (:func:`_trial`) whose every module
@@ -335,12 +346,19 @@ def _line_search(L, l, ctw, stw, target, full, rho, legs, poses, D, dr, lo, hi, 
 
 @njit(cache=True, error_model="numpy")
 def _start(L, l, legs, poses, cs, JR, sig, track_tol, W):
-    """Every module tracked from its given pose to its start legs, in place (poses, cs, sig);
-    returns -1, or the first module that does not track (its poses are not of its legs)."""
+    """Every module checked at its given pose and start legs, in place (poses, cs, JR, sig): a
+    pose within track_tol (m) of its legs is kept, any other tracked by Newton.  Returns -1, or
+    the first module that does not track (its pose is not one of its legs)."""
     x0 = W[_X0]
     for k in range(L.shape[0]):
-        x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
-        ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, poses[k], cs[k], JR[k], W, track_tol, 0.0)
+        p = poses[k]
+        cs[k, 0], cs[k, 1], cs[k, 2], cs[k, 3] = math.cos(p[1]), math.sin(p[1]), math.cos(p[2]), math.sin(p[2])
+        if _residual_cs(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], p[0], cs[k, 0], cs[k, 1], cs[k, 2],
+                        cs[k, 3]) <= track_tol:
+            sig[k] = _leg_jacobian(L[k], l[k], legs[k], p, cs[k], JR[k], W[_JS], 0.0)
+            continue
+        x0[0], x0[1], x0[2] = p[0], p[1], p[2]
+        ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, p, cs[k], JR[k], W, track_tol, 0.0)
         if not ok:
             return k
     return -1
@@ -405,6 +423,7 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
         it += 1
         smod = -1
     end[:] = P[0, n - 1]
+    _scaled_sigma(L, JR, sig, W[_JS])
     info[0], info[1], info[2], info[3], info[4], info[5] = status, it, perr, oerr, smod, ssig
 
 
