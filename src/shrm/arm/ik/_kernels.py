@@ -445,3 +445,22 @@ def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_it
     for t in range(targets.shape[0]):
         _solve_one(L, l, ctw, stw, lo, hi, w, rho, targets[t], full, tol_p, tol_o, max_iter, sing_tol, leg_step,
                    track_tol, legs[t], poses[t], end[t], sig[t], S, Sb, info[t])
+
+
+@njit(cache=True, error_model="numpy")
+def first_bad_target(T, tol):
+    """The first of T (N, 4, 4) that is not a rigid transform -- |R^T R - I| > tol, |det R - 1| >
+    tol, or a last row other than (0, 0, 0, 1) -- or -1 (arm_ik's check, numpy's in solve.py)."""
+    for t in range(T.shape[0]):
+        M = T[t]
+        dev = 0.0
+        for i in range(3):
+            for j in range(3):
+                g = M[0, i] * M[0, j] + M[1, i] * M[1, j] + M[2, i] * M[2, j] - (1.0 if i == j else 0.0)
+                dev = max(dev, abs(g))
+        det = (M[0, 0] * (M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]) - M[0, 1] * (M[1, 0] * M[2, 2] - M[1, 2] * M[2, 0])
+               + M[0, 2] * (M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0]))
+        last = M[3, 0] != 0.0 or M[3, 1] != 0.0 or M[3, 2] != 0.0 or M[3, 3] != 1.0
+        if not (dev <= tol and abs(det - 1.0) <= tol) or last:
+            return t
+    return -1

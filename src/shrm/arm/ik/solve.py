@@ -22,28 +22,35 @@ from .start import start_poses_of, tracked
 WHERE = "arm_ik"
 
 
-def _targets(target):
+def _targets(target, compiled):
     """(targets (T, 4, 4), batch shape, full): a position target (..., 3) gets the identity
-    rotation and full False; a pose (..., 4, 4) is checked to be a rigid transform."""
+    rotation and full False; a pose (..., 4, 4) is checked to be a rigid transform (by the
+    kernel's :func:`~._kernels.first_bad_target` when ``compiled``)."""
     t = as_array(target, "target", WHERE)
     if t.ndim >= 1 and t.shape[-1] == 3:
         shape = t.shape[:-1]
         T = np.zeros(shape + (4, 4))
-        T[..., :3, :3] = np.eye(3)
+        T[..., 0, 0] = T[..., 1, 1] = T[..., 2, 2] = T[..., 3, 3] = 1.0
         T[..., :3, 3] = t
-        T[..., 3, 3] = 1.0
         return T.reshape(-1, 4, 4), shape, False
     if t.ndim < 2 or t.shape[-2:] != (4, 4):
         raise ShrmError(f"{WHERE}: target must be a position (..., 3) or a pose (..., 4, 4) (m), got shape {t.shape}")
-    R = t[..., :3, :3]
-    dev = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
-    bad = (dev > IK_ROTATION_CHECK_TOL) | (np.abs(np.linalg.det(R) - 1.0) > IK_ROTATION_CHECK_TOL)
-    bad |= np.abs(t[..., 3, :] - (0.0, 0.0, 0.0, 1.0)).max(axis=-1) > 0
-    if bad.any():
-        k = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise ShrmError(f"{WHERE}: target{list(k) if k else ''} is not a rigid transform (its rotation part "
-                        f"must be orthonormal with det 1, its last row (0, 0, 0, 1))")
-    return t.reshape(-1, 4, 4), t.shape[:-2], True
+    flat = np.ascontiguousarray(t.reshape(-1, 4, 4))
+    if compiled:
+        from . import _kernels
+
+        bad = _kernels.first_bad_target(flat, IK_ROTATION_CHECK_TOL)
+    else:
+        R = flat[:, :3, :3]
+        dev = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
+        wrong = (dev > IK_ROTATION_CHECK_TOL) | (np.abs(np.linalg.det(R) - 1.0) > IK_ROTATION_CHECK_TOL)
+        wrong |= np.abs(flat[:, 3, :] - (0.0, 0.0, 0.0, 1.0)).max(axis=-1) > 0
+        bad = int(np.argmax(wrong)) if wrong.any() else -1
+    if bad >= 0:
+        k = np.unravel_index(bad, t.shape[:-2])
+        raise ShrmError(f"{WHERE}: target{list(int(i) for i in k) if k else ''} is not a rigid transform (its "
+                        "rotation part must be orthonormal with det 1, its last row (0, 0, 0, 1))")
+    return flat, t.shape[:-2], True
 
 
 def _start_legs(arm, start, shape, lo, hi):
@@ -57,9 +64,8 @@ def _start_legs(arm, start, shape, lo, hi):
         s = np.broadcast_to(s, shape + (arm.n, arm.dof))
     except ValueError:
         raise ShrmError(f"{WHERE}: start of shape {s.shape} does not broadcast to the targets' batch {shape}") from None
-    out = (s < lo) | (s > hi)
-    if out.any():
-        k = np.argwhere(out)[0]
+    if np.any(s < lo) or np.any(s > hi):
+        k = np.argwhere((s < lo) | (s > hi))[0]
         raise ShrmError(f"{WHERE}: start leg r{k[-1] + 1} of module {k[-2] + 1} = {s[tuple(k)]:.6g} m lies outside "
                         f"its stroke [{lo[k[-2], k[-1]]:.6g}, {hi[k[-2], k[-1]]:.6g}] m")
     return np.ascontiguousarray(s.reshape(-1, arm.n, arm.dof), dtype=float)
@@ -132,11 +138,13 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     """
     if not isinstance(arm, Arm):
         raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
-    targets, shape, full = _targets(target)
+    eng = resolve(engine)
+    compiled = eng == "numba" and all(isinstance(m, UpsPsRps) for m in arm.modules)
+    targets, shape, full = _targets(target, compiled)
     lo, hi = _bounds(arm)
     legs = _start_legs(arm, start, shape, lo, hi)
     w = _weights(arm, weights)
-    size = float(np.mean(arm.sizes))
+    size = _mean_size(arm)
     rho = size if orientation_weight is None else check_option(orientation_weight, "orientation_weight", WHERE,
                                                                positive=True)
     tol_p = IK_POSITION_TOL_DEFAULT * size if tol_position is None else check_option(
@@ -145,7 +153,6 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
     sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
     poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
-    eng = resolve(engine)
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
     out = _solve(arm, targets, legs, poses, lo, hi, opts, eng)
     restarted = np.zeros(targets.shape[0], bool)
@@ -162,7 +169,7 @@ def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
     """(legs, poses, end poses, sigma_min, info) of the targets from start legs and poses, by
     the compiled solver where it serves the arm, else the reference."""
     out = None
-    if eng == "numba" and all(isinstance(m, UpsPsRps) for m in arm.modules):
+    if eng == "numba" and _compiled_arm(arm)[4] is not None:
         out = _solve_compiled(arm, targets, legs, poses, lo, hi, opts)
     if out is None:
         legs, poses, info = solve_reference(arm, tracked(arm, legs, poses, WHERE), targets, legs, lo, hi, opts, eng)
@@ -194,7 +201,8 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
 
     restarted = np.zeros(targets.shape[0], bool)
     for legs in _restart_points(arm, lo, hi):
-        again = np.flatnonzero(np.isin(out[4][:, 0], RESTARTED))
+        st = out[4][:, 0]
+        again = np.flatnonzero((st == RESTARTED[0]) | (st == RESTARTED[1]) | (st == RESTARTED[2]))
         if again.size == 0:
             break
         try:
@@ -215,38 +223,46 @@ def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
     """The compiled solver (:mod:`._kernels`) on arms whose modules share one scale 2**k
     (:mod:`shrm.modules.ups_ps_rps.scale`); None for other arms (the reference solves them)."""
     w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
-    L, l, ctw, stw, k = _compiled_arm(arm)
-    if k is None:
-        return None
+    L, l, ctw, stw, k, _ = _compiled_arm(arm)
     from . import _kernels
 
     sc = np.ldexp(1.0, -k)  # a power of two: exact
-    legs, poses = legs * sc, poses.copy()
-    poses[..., 0] *= sc
-    tg = targets.copy()
-    tg[:, :3, 3] *= sc
+    legs, poses, tg = legs * sc, poses.copy(), targets
+    if k != 0:
+        poses[..., 0] *= sc
+        tg = targets.copy()
+        tg[:, :3, 3] *= sc
+        L, l, lo, hi, rho, tol_p = L * sc, l * sc, lo * sc, hi * sc, rho * sc, tol_p * sc
     T = targets.shape[0]
     end, sig, info = np.empty((T, 4, 4)), np.empty((T, arm.n)), np.empty((T, 6))
-    _kernels.ik_batch(L * sc, l * sc, ctw, stw, lo * sc, hi * sc, w, rho * sc, tg, full, tol_p * sc, tol_o, max_iter,
-                      sing_tol, IK_LEG_STEP_MAX, TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
+    _kernels.ik_batch(L, l, ctw, stw, lo, hi, w, rho, tg, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
+                      TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
     bad = info[:, 0] == START_FAILED
     if bad.any():
         t = int(np.argmax(bad))
         raise ShrmError(f"{WHERE}: start_poses[{t}] of module {int(info[t, 4]) + 1} is not a pose of its start legs "
                         "(tracking from it does not converge)")
-    legs /= sc
-    poses[..., 0] /= sc
-    end[:, :3, 3] /= sc
-    info[:, 2] /= sc
+    if k != 0:
+        legs /= sc
+        poses[..., 0] /= sc
+        end[:, :3, 3] /= sc
+        info[:, 2] /= sc
     return legs, poses, end, sig, info
 
 
 _ARM_CACHE = {}
 
 
+def _mean_size(arm):
+    """The arm's mean module size (m), kept with the arm's other constants."""
+    if all(isinstance(m, UpsPsRps) for m in arm.modules):
+        return _compiled_arm(arm)[5]
+    return float(np.mean(arm.sizes))
+
+
 def _compiled_arm(arm):
-    """(L, l, cos, sin of the twist angles (n,), the common scale exponent k or None) of an arm
-    of 2-UPS/PS+RPS modules, kept for the arms of the last calls (a solve in a control loop
+    """(L, l, cos, sin of the twist angles (n,), the common scale exponent k or None, the mean
+    size (m)) of an arm of 2-UPS/PS+RPS modules, kept for the arms of the last calls (a solve in a control loop
     pays for it once)."""
     hit = _ARM_CACHE.get(id(arm))
     if hit is not None and hit[0]() is arm:
@@ -256,7 +272,7 @@ def _compiled_arm(arm):
     k = size_exponents(L)
     k = np.zeros(1, int) if k is None else np.ravel(k)
     ang = np.array(arm.twist_angles)
-    val = (L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None)
+    val = (L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None, float(np.mean(L)))
     if len(_ARM_CACHE) > 16:
         _ARM_CACHE.clear()
     _ARM_CACHE[id(arm)] = (weakref.ref(arm), val)
