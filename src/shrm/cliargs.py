@@ -23,6 +23,17 @@ def positive_float(maximum=None):
     return parse
 
 
+def finite_float(s):
+    """An argparse type: a finite number (a coordinate, an angle)."""
+    try:
+        v = float(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {s!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {s}")
+    return v
+
+
 def _integer(s):
     """The integer of an option's text, or argparse's one-line error."""
     try:

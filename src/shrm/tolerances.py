@@ -168,6 +168,28 @@ CONTINUATION_CORRECTOR_ITER = 12
 #: statics raise SingularityError): beyond it a solve loses more than 10 of 16 digits.
 COND_MAX_DEFAULT = 1e10
 
+# --------------------------------------------------------------------------- paths (shrm.arm.path)
+#: 1.  A target's rotation R counts as a rotation when max |R^T R - I| and |det R - 1| are at
+#: most this, and a 4x4 target pose when its last row is (0, 0, 0, 1) within it: rotations
+#: written with 16 digits (a CSV, a JSON file) are orthonormal to ~1e-15; 1e-9 also admits
+#: ones computed in single steps of float arithmetic, and rejects any real typo.
+TARGET_ROTATION_TOL = 1e-9
+#: Z/L and rad.  A path's module is on the same branch at consecutive samples when its pose
+#: tracked (module_fk_track) from the previous sample's pose at the new legs lies this close to
+#: the IK's pose: both are the same Newton solution to ~1e-12, another branch is 1e-3 or more away.
+PATH_BRANCH_TOL = 1e-6
+#: 1 (relative).  A leg rate |dr/dt| within rate_max (1 + PATH_RATE_TOL) is within its limit:
+#: the fastest time scaling puts one leg of every segment exactly at its limit, up to rounding.
+PATH_RATE_TOL = 1e-9
+#: s.  The duration of a path of an arm without rate limits when none is given: its leg rates
+#: are then the legs' derivatives per unit of the path parameter (samples equally spaced in time).
+PATH_DURATION_DEFAULT = 1.0
+#: m.  The viewer draws a path file on a config's arm only when the module IK of the file's poses
+#: gives its legs within this: a path's poses solve its legs to the tracking tolerance (1e-10 m)
+#: and the file holds both to 17 digits, while a path of an arm of other sizes L, l is off by
+#: millimetres or more.
+PATH_FILE_LEG_TOL = 1e-6
+
 # --------------------------------------------------------------------------- reporting
 #: 1 (lengths over L).  The tables mark modes whose sigma_min is below this as near-singular.
 NEAR_SINGULAR_SIGMA = 1e-6

@@ -42,9 +42,11 @@ def add_subcommands(subparsers):
     v = subparsers.add_parser("view", help="offline interactive 3D viewer: one self-contained HTML file")
     v.add_argument("config", help="TOML config file")
     v.add_argument("-o", "--output", required=True, metavar="FILE.html", help="HTML file to write")
-    v.add_argument("--steps", type=int_range(0, STEPS_MAX), default=40,
+    v.add_argument("--steps", type=int_range(0, STEPS_MAX), default=None,
                    help="intervals of the leg path from the home lengths to the config's (default 40; "
                         f"0: no slider; at most {STEPS_MAX})")
+    v.add_argument("--path", metavar="PATH.csv",
+                   help="animate this path of the arm (shrm path -o, .csv or .json) instead of the leg path")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
     v.add_argument("--map", metavar="MAP.zarr",
@@ -183,6 +185,12 @@ def cmd_view(args):
         _check_parent(args.screenshot)
     if args.field is not None and args.map is None:
         raise ShrmError("--field colours the --map cloud; give --map MAP.zarr")
+    if args.path is not None and args.steps is not None:
+        raise ShrmError("--steps sets the leg path from the home lengths; --path animates a path instead: give one")
+    arm_path = None
+    if args.path is not None:
+        from ..arm.path.io import read_path
+        arm_path = read_path(args.path)
     from ._deps import require
     require("plotly")
     layers = ()
@@ -195,7 +203,8 @@ def cmd_view(args):
     sol = _solve(args, "view")
     from .viewer import write_viewer
     bar = Progress("leg path")
-    write_viewer(sol, args.output, steps=args.steps, progress=bar, layers=layers)
+    write_viewer(sol, args.output, steps=40 if args.steps is None else args.steps, progress=bar, layers=layers,
+                 arm_path=arm_path)
     bar.close()
     if args.screenshot:
         from .browser import screenshot

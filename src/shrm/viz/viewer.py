@@ -42,6 +42,14 @@ ERROR_HOOK = """<script>
   window.addEventListener("unhandledrejection", function (e) {
     rec("unhandled rejection: " + (e.reason && e.reason.stack ? e.reason.stack : e.reason));
   });
+  if (/play/.test(window.location.hash)) {
+    // "#play" (an automated check): headless Chromium under a virtual time budget runs only 2-4
+    // animation-frame callbacks per page, so plotly's frames are driven by timers instead
+    window.requestAnimationFrame = function (cb) {
+      return setTimeout(function () { cb(performance.now()); }, 16);
+    };
+    window.cancelAnimationFrame = function (id) { clearTimeout(id); };
+  }
   var ce = console.error;
   console.error = function () {
     rec("console.error: " + Array.prototype.join.call(arguments, " "));
@@ -50,8 +58,11 @@ ERROR_HOOK = """<script>
 })();
 </script>"""
 
-#: run by plotly after the plot is drawn ({plot_id} is the div id, __NAMES__ the frame names);
-#: a URL fragment "#frame=K" first moves the slider to path position K (0 = home lengths)
+#: run by plotly after the plot is drawn ({plot_id} is the div id, __NAMES__ the frame names,
+#: __FRAME_MS__ the play button's frame duration); a URL fragment "#frame=K" first moves the
+#: slider to path position K (0 = home lengths, or the path's first sample), "#play" plays every
+#: frame once (counted in ``data-shrm-played``, the frame shown in ``data-shrm-frame``,
+#: ``data-shrm-play="done"`` at the end)
 POST_SCRIPT = """
 var gd = document.getElementById("{plot_id}");
 var names = __NAMES__;
@@ -69,7 +80,19 @@ function shrmDone() {
   document.documentElement.setAttribute("data-shrm-status", "drawn");
 }
 var m = /frame=(\\d+)/.exec(window.location.hash);
-if (m && names.length > 1) {
+if (/play/.test(window.location.hash) && names.length > 1) {
+  // what the play button does (its frame duration), every frame counted as plotly shows it
+  var played = 0;
+  gd.on("plotly_animatingframe", function (e) {
+    played += 1;
+    document.documentElement.setAttribute("data-shrm-played", String(played));
+    document.documentElement.setAttribute("data-shrm-frame", String(names.indexOf(e.name)));
+  });
+  shrmDone();
+  Plotly.animate(gd, null, {mode: "immediate", fromcurrent: false, frame: {duration: __FRAME_MS__, redraw: true},
+                            transition: {duration: 0}})
+    .then(function () { document.documentElement.setAttribute("data-shrm-play", "done"); });
+} else if (m && names.length > 1) {
   var k = Math.min(parseInt(m[1], 10), names.length - 1);
   Plotly.animate(gd, [names[k]], {mode: "immediate", frame: {duration: 0, redraw: true},
                                  transition: {duration: 0}})
@@ -154,7 +177,46 @@ def frame_traces(g, legs, poses):
     return traces
 
 
-def viewer_figure(sol, *, steps=40, progress=None, layers=()):
+def _states(sol, steps, progress, path):
+    """What the slider runs over: (frame names, slider labels, legs (F, n, 3), poses (F, n, 3),
+    the slider's current-value prefix and suffix, the play button's frame duration (ms))."""
+    if path is not None:
+        from .path_layer import check_path_arm, frame_ms, path_frames
+        check_path_arm(sol, path)
+        idx = path_frames(path)
+        t = path.times[idx]
+        return ([f"k={k}" for k in idx], [f"{v:.2f}" for v in t], path.legs[idx], path.poses[idx], "path t = ",
+                f" s  (of {path.duration:.4g} s, {path.n_samples} samples)", frame_ms(path, idx))
+    if isinstance(steps, bool) or int(steps) != steps or steps < 0:
+        raise ShrmError(f"--steps must be a non-negative integer, got {steps!r}")
+    if steps:
+        backward = np.array([m.how != "continuation" for m in sol.modules])
+        lp = working_path(sol.L, sol.l, sol.legs, sol.poses, backward, steps=int(steps), progress=progress)
+        s, legs, poses = lp.s, lp.legs, lp.poses
+    else:
+        s, legs, poses = np.ones(1), sol.legs[None], sol.poses[None]
+    return ([f"s={v:.3f}" for v in s], [f"{v:.2f}" for v in s], legs, poses, "leg path s = ",
+            "  (0: home lengths, 1: config legs)", 80.0)
+
+
+def _animation(names, labels, prefix, suffix, ms):
+    """The layout's slider and play/pause buttons over the frames ``names``."""
+    anim = dict(mode="immediate", frame=dict(duration=0, redraw=True), transition=dict(duration=0))
+    sliders = [dict(
+        active=len(names) - 1, x=0.12, len=0.87, y=0.0, yanchor="bottom", pad=dict(t=10, b=10),
+        currentvalue=dict(prefix=prefix, suffix=suffix),
+        steps=[dict(method="animate", label=lb, args=[[nm], anim]) for lb, nm in zip(labels, names)])]
+    menus = [dict(
+        type="buttons", direction="left", x=0.01, y=0.0, xanchor="left", yanchor="bottom",
+        pad=dict(t=10, b=30),
+        buttons=[dict(label="▶", method="animate",
+                      args=[None, dict(mode="immediate", fromcurrent=False, frame=dict(duration=ms, redraw=True),
+                                       transition=dict(duration=0))]),
+                 dict(label="❚❚", method="animate", args=[[None], anim])])]
+    return sliders, menus
+
+
+def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
     """The viewer as a plotly Figure for an :class:`~shrm.solve.ArmSolution`.
 
     steps : int      leg-path intervals (steps + 1 slider positions); 0 draws the working state
@@ -162,22 +224,20 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=()):
     layers : tuple   extra scatter3d trace dicts in m_10 (m), drawn after the arm's traces and
                      kept through the slider (e.g. a map's cloud, :mod:`.map_layer`); the axes
                      hold their points too
+    path : ArmPath   instead of the leg path: the slider and play button run over its samples
+                     (at most :data:`.path_layer.PATH_FRAMES_MAX`), its targets drawn as a curve
+                     (:mod:`.path_layer`); ``steps`` is then unused
     """
     go = require("plotly.graph_objects")
     cfg = sol.config
     twist_angle = np.deg2rad(cfg.twist_deg)
-    if isinstance(steps, bool) or int(steps) != steps or steps < 0:
-        raise ShrmError(f"--steps must be a non-negative integer, got {steps!r}")
-    if steps:
-        backward = np.array([m.how != "continuation" for m in sol.modules])
-        path = working_path(sol.L, sol.l, sol.legs, sol.poses, backward, steps=int(steps),
-                            progress=progress)
-        s, legs, poses = path.s, path.legs, path.poses
-    else:
-        s, legs, poses = np.ones(1), sol.legs[None], sol.poses[None]
+    names, labels, legs, poses, prefix, suffix, ms = _states(sol, steps, progress, path)
+    if path is not None:
+        from .path_layer import target_trace
+        layers = (target_trace(path),) + tuple(layers)
     g = arm_geometry(sol.L, sol.l, poses, twist_angle)  # batch over path frames
     require_drawable("the arm's joint positions", g.points, GEOMETRY_ADVICE, "m")
-    F = len(s)
+    F = len(names)
     frames = [frame_traces(g[f], legs[f], poses[f]) for f in range(F)]
     pts = g.points.reshape(-1, 3)
     for t in layers:
@@ -187,36 +247,23 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=()):
     lo, hi = lo - pad, hi + pad
     span = hi - lo
     ratio = span / span.max()
-    zoom = 1.35 if layers else 1.0  # a cloud around the arm's end needs a camera further away
+    zoom = 1.35 if layers and path is None else 1.0  # a cloud around the arm's end needs a camera further away
     scene = dict(
         xaxis=dict(title=dict(text="x (m)"), range=[lo[0], hi[0]], autorange=False),
         yaxis=dict(title=dict(text="y (m)"), range=[lo[1], hi[1]], autorange=False),
         zaxis=dict(title=dict(text="z (m)"), range=[lo[2], hi[2]], autorange=False),
         aspectmode="manual", aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
         camera=dict(eye=dict(x=1.05 * zoom, y=-1.3 * zoom, z=0.4 * zoom)),
-        domain=dict(x=[0.0, 1.0], y=[0.13 if steps else 0.0, 1.0]))
+        domain=dict(x=[0.0, 1.0], y=[0.13 if F > 1 else 0.0, 1.0]))
     title = cfg.title or f"{cfg.n}-module arm"
     layout = dict(title=dict(text=f"{_html.escape(title)}<br><sub>base frame m_10; drag to rotate, "
                                   f"hover for poses and leg lengths</sub>", x=0.02),
                   scene=scene, margin=dict(l=0, r=0, t=70, b=0), legend=dict(x=0.01, y=0.92),
                   uirevision="shrm")
+    fr = []
     if F > 1:
-        names = [f"s={v:.3f}" for v in s]
-        anim = dict(mode="immediate", frame=dict(duration=0, redraw=True), transition=dict(duration=0))
-        layout["sliders"] = [dict(
-            active=F - 1, x=0.12, len=0.87, y=0.0, yanchor="bottom", pad=dict(t=10, b=10),
-            currentvalue=dict(prefix="leg path s = ", suffix="  (0: home lengths, 1: config legs)"),
-            steps=[dict(method="animate", label=f"{v:.2f}", args=[[nm], anim]) for v, nm in zip(s, names)])]
-        layout["updatemenus"] = [dict(
-            type="buttons", direction="left", x=0.01, y=0.0, xanchor="left", yanchor="bottom",
-            pad=dict(t=10, b=30),
-            buttons=[dict(label="▶", method="animate",
-                          args=[None, dict(mode="immediate", fromcurrent=False, frame=dict(duration=80, redraw=True),
-                                           transition=dict(duration=0))]),
-                     dict(label="❚❚", method="animate", args=[[None], anim])])]
+        layout["sliders"], layout["updatemenus"] = _animation(names, labels, prefix, suffix, ms)
         fr = [go.Frame(name=nm, data=d) for nm, d in zip(names, frames)]
-    else:
-        fr = []
     # a frame updates the arm's traces (the first len(frames[-1])) only: the layers stay
     return go.Figure(data=frames[-1] + list(layers), layout=layout, frames=fr)
 
@@ -224,7 +271,10 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=()):
 def viewer_html(fig):
     """Self-contained HTML text of a viewer figure (plotly.js inlined, no network access)."""
     names = [f.name for f in fig.frames]
-    post = POST_SCRIPT.replace("__NAMES__", json.dumps(names))
+    ms = 80.0
+    if fig.layout.updatemenus:
+        ms = fig.layout.updatemenus[0].buttons[0].args[1]["frame"]["duration"]
+    post = POST_SCRIPT.replace("__NAMES__", json.dumps(names)).replace("__FRAME_MS__", json.dumps(float(ms)))
     text = fig.to_html(full_html=True, include_plotlyjs=True, div_id=DIV_ID, post_script=post,
                        auto_play=False, default_height="100vh", default_width="100%",
                        config={"displaylogo": False, "responsive": True})
@@ -236,10 +286,11 @@ def viewer_html(fig):
     return text
 
 
-def write_viewer(sol, path, *, steps=40, progress=None, layers=()):
-    """Write the viewer of ``sol`` (with ``layers``, :func:`viewer_figure`) to ``path`` (HTML),
-    whole or not at all.  Returns the number of slider positions."""
-    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers)
+def write_viewer(sol, path, *, steps=40, progress=None, layers=(), arm_path=None):
+    """Write the viewer of ``sol`` (with ``layers``, and the animation of ``arm_path``, an
+    ArmPath: :func:`viewer_figure`'s ``path``) to ``path`` (HTML), whole or not at all.
+    Returns the number of slider positions."""
+    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers, path=arm_path)
     text = viewer_html(fig)
     with output_file(path) as tmp:
         with open(tmp, "w", encoding="utf-8") as f:

@@ -1,0 +1,144 @@
+"""Sub-command ``shrm ik CONFIG --target X Y Z [--rpy R P Y] [--json]`` (plugin of :mod:`shrm.cli`).
+
+The arm's inverse kinematics (:func:`shrm.arm.ik.arm_ik`) for one end target in the base frame
+m_10, from the config's legs and working modes.  ``--target`` is o_n (m); ``--rpy`` adds the
+end rotation R(m_10 <- m_n1) = Rz(yaw) Ry(pitch) Rx(roll) (degrees, fixed axes x, y, z of
+m_10; :func:`shrm.arm.path.targets.rpy_rotation`); without it the target is a position only.
+
+Exit codes: 0 solved (status ok); 1 not solved (unreachable, at a stroke limit, singular, or
+out of iterations: the closest pose found and its status are printed as for a solution, and
+one line on stderr says why); 2 bad input (config, option), one line on stderr.
+"""
+import sys
+
+import numpy as np
+
+from ..cliargs import finite_float, positive_float, positive_int
+from ..engine import ENGINES
+
+#: exit code of a target the IK did not reach (its result is still printed)
+EXIT_NOT_SOLVED = 1
+#: the largest --max-iter
+MAX_ITER_MAX = 10**6
+
+
+def add_ik_options(p):
+    """The options passed to every arm_ik call (``shrm ik``, ``shrm path``)."""
+    p.add_argument("--tol-position", type=positive_float(), default=None, metavar="M",
+                   help="position tolerance (m; default: arm_ik's)")
+    p.add_argument("--tol-orientation", type=positive_float(), default=None, metavar="RAD",
+                   help="orientation tolerance (rad; default: arm_ik's)")
+    p.add_argument("--max-iter", type=positive_int(MAX_ITER_MAX), default=None, metavar="N",
+                   help="iteration cap of every IK solve (default: arm_ik's)")
+    p.add_argument("--engine", choices=ENGINES, default=None, help="engine (default auto)")
+
+
+def ik_options(args):
+    """The arm_ik keywords of the parsed options of :func:`add_ik_options`."""
+    return dict(tol_position=args.tol_position, tol_orientation=args.tol_orientation, max_iter=args.max_iter,
+                engine=args.engine)
+
+
+def add_subcommands(subparsers):
+    p = subparsers.add_parser("ik", help="inverse kinematics of the arm for one end position or pose (m_10)")
+    p.add_argument("config", help="TOML config file (start: its legs and working modes)")
+    p.add_argument("--target", type=finite_float, nargs=3, required=True, metavar=("X", "Y", "Z"),
+                   help="end position o_n in the base frame m_10 (m)")
+    p.add_argument("--rpy", type=finite_float, nargs=3, metavar=("R", "P", "Y"),
+                   help="end rotation Rz(yaw) Ry(pitch) Rx(roll) in m_10 (degrees; default: position only)")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    add_ik_options(p)
+    p.set_defaults(func=cmd_ik)
+
+
+def nominal(config, engine=None):
+    """The solved config (:func:`shrm.solve_arm`): its Arm, legs (n, 3) m, working poses (n, 3)
+    and end pose (4, 4) at the config's legs."""
+    from ..io.config import load_config
+    from .solve import solve_arm
+
+    sol = solve_arm(load_config(config), engine=engine)
+    return sol.arm, sol.legs, sol.poses, sol.frames.platform2world[-1]
+
+
+def _target(args):
+    from .path.targets import pose_matrix, rpy_rotation
+
+    p = np.array(args.target, float)
+    if args.rpy is None:
+        return p
+    return pose_matrix(p, rpy_rotation(np.deg2rad(args.rpy)))
+
+
+def ik_json(res, target):
+    """The JSON document of an ArmIK of one target (legs, poses, end pose, status, errors)."""
+    from .ik import OK, STATUS_NAMES
+
+    R = res.end_pose[:3, :3]
+    pose = target.ndim == 2
+    return {"status": STATUS_NAMES[int(res.status)], "ok": bool(int(res.status) == OK),
+            "target": {"position": (target[:3, 3] if pose else target).tolist(),
+                       "rotation": target[:3, :3].tolist() if pose else None},
+            "position_error": float(res.position_error), "orientation_error": float(res.orientation_error),
+            "iterations": int(res.iterations), "engine": res.engine,
+            "singular_module": None if int(res.singular_module) < 0 else int(res.singular_module) + 1,
+            "end": {"position": res.end_pose[:3, 3].tolist(), "rotation": R.tolist()},
+            "modules": [{"index": k + 1, "legs": res.legs[k].tolist(), "at_limit": res.at_limit[k].tolist(),
+                         "pose": dict(zip(("Z", "beta", "lambda"), res.poses[k].tolist())),
+                         "sigma_min": float(res.sigma_min[k])} for k in range(res.legs.shape[0])]}
+
+
+def ik_text(res, target):
+    """The tables of ``shrm ik`` (text)."""
+    from .ik import STATUS_NAMES
+
+    kind = "pose" if target.ndim == 2 else "position"
+    p = target[:3, 3] if target.ndim == 2 else target
+    e = res.end_pose[:3, 3]
+    lines = [f"target {kind}: o_n = ({p[0]:.6f}, {p[1]:.6f}, {p[2]:.6f}) m in m_10",
+             f"status: {STATUS_NAMES[int(res.status)]} after {int(res.iterations)} iterations (engine {res.engine})",
+             f"position error {float(res.position_error):.3e} m, orientation error "
+             f"{float(res.orientation_error):.3e} rad",
+             f"end o_n = ({e[0]:.6f}, {e[1]:.6f}, {e[2]:.6f}) m",
+             "module     r1 (m)     r2 (m)     r3 (m)      Z (m)  beta (deg) lambda (deg)  sigma_min  at limit"]
+    for k in range(res.legs.shape[0]):
+        r, (Z, b, lam) = res.legs[k], res.poses[k]
+        lim = ",".join(f"r{j + 1}" for j in np.flatnonzero(res.at_limit[k])) or "-"
+        lines.append(f"{k + 1:6d} {r[0]:10.6f} {r[1]:10.6f} {r[2]:10.6f} {Z:10.6f} {np.rad2deg(b):11.4f} "
+                     f"{np.rad2deg(lam):12.4f} {float(res.sigma_min[k]):10.3e}  {lim}")
+    return "\n".join(lines)
+
+
+def why_not(res):
+    """One line: why an ArmIK of one target is not a solution."""
+    from .ik import AT_LIMIT, MAX_ITER, SINGULAR, STATUS_NAMES, UNREACHABLE
+
+    s = int(res.status)
+    if s == UNREACHABLE:
+        return f"the target is unreachable: the closest pose found is {float(res.position_error):.4g} m from it"
+    if s == AT_LIMIT:
+        held = [f"module {k + 1} r{j + 1}" for k, j in np.argwhere(res.at_limit)]
+        return f"legs held at their stroke limits block the target ({', '.join(held) or 'none named'})"
+    if s == SINGULAR:
+        k = int(res.singular_module)
+        return f"a step would take module {k + 1} through a singularity (sigma_min {float(res.sigma_min[k]):.3g})"
+    if s == MAX_ITER:
+        return f"no convergence within {int(res.iterations)} iterations ({float(res.position_error):.4g} m off)"
+    return f"status {STATUS_NAMES[s]}"
+
+
+def cmd_ik(args):
+    from .ik import OK, arm_ik
+
+    target = _target(args)
+    arm, legs, poses, _ = nominal(args.config, args.engine)
+    res = arm_ik(arm, target, legs, start_poses=poses, **ik_options(args))
+    if args.json:
+        from ..io.jsontext import dumps
+        sys.stdout.write(dumps(ik_json(res, target)) + "\n")
+    else:
+        print(ik_text(res, target))
+    if int(res.status) != OK:
+        print(f"shrm: ik: {why_not(res)}", file=sys.stderr)
+        return EXIT_NOT_SOLVED
+    return 0

@@ -1,0 +1,139 @@
+"""Sub-command ``shrm path CONFIG (--line X Y Z --to X Y Z | --circle CX CY CZ --radius R) --steps N``
+(plugin of :mod:`shrm.cli`).
+
+A straight line or a full circle of the end point o_n in the base frame m_10 (m), in ``--steps``
+equal intervals (steps + 1 samples), solved sample by sample by :func:`.path.arm_path` from the
+config's legs and working modes.  The end rotation is held at the arm's nominal one (at the
+config's legs) unless ``--position-only``.  Prints a summary (statuses, duration, largest leg
+rate against its limit, continuity); ``-o path.csv|path.json`` writes the path (:mod:`.io`).
+
+Exit codes: 0 every sample solved and the path continuous; 1 not (the summary and the file are
+still written; one line on stderr names the first bad sample); 2 bad input, one line on stderr.
+"""
+import sys
+
+import numpy as np
+
+from ...cliargs import finite_float, positive_float, positive_int
+from ..ik_cli import EXIT_NOT_SOLVED, add_ik_options, ik_options, nominal
+from .targets import STEPS_MAX
+
+
+def add_subcommands(subparsers):
+    p = subparsers.add_parser("path", help="a line or circle of the end point, solved sample by sample by the IK")
+    p.add_argument("config", help="TOML config file (start: its legs and working modes; rate_max: the time scaling)")
+    shape = p.add_mutually_exclusive_group(required=True)
+    shape.add_argument("--line", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
+                       help="a straight line from this end position (m, m_10) to --to")
+    shape.add_argument("--circle", type=finite_float, nargs=3, metavar=("CX", "CY", "CZ"),
+                       help="a full circle about this centre (m, m_10) of --radius, in the plane of --normal")
+    p.add_argument("--to", type=finite_float, nargs=3, metavar=("X", "Y", "Z"), help="the line's end (m, m_10)")
+    p.add_argument("--radius", type=positive_float(), metavar="R", help="the circle's radius (m)")
+    p.add_argument("--normal", type=finite_float, nargs=3, metavar=("NX", "NY", "NZ"), default=None,
+                   help="the circle plane's normal in m_10 (any length; default 0 0 1)")
+    p.add_argument("--steps", type=positive_int(STEPS_MAX), required=True, metavar="N",
+                   help="equal intervals of the path (N + 1 samples; a circle needs N >= 3)")
+    p.add_argument("--position-only", action="store_true",
+                   help="position targets (default: the end rotation held at the nominal one)")
+    p.add_argument("--duration", type=positive_float(), default=None, metavar="S",
+                   help="total time (s; default: the fastest under the config's rate_max, else 1 s)")
+    p.add_argument("-o", "--output", metavar="FILE", help="write the path (.csv or .json)")
+    add_ik_options(p)
+    p.set_defaults(func=cmd_path)
+
+
+def _check(args):
+    from ...errors import ShrmError
+
+    if args.line is not None:
+        if args.to is None:
+            raise ShrmError("--line needs --to X Y Z (the line's end)")
+        if args.radius is not None or args.normal is not None:
+            raise ShrmError("--radius and --normal belong to --circle, not to --line")
+    else:
+        if args.radius is None:
+            raise ShrmError("--circle needs --radius R")
+        if args.to is not None:
+            raise ShrmError("--to belongs to --line, not to --circle")
+        if args.steps < 3:
+            raise ShrmError(f"--steps must be at least 3 for a circle, got {args.steps}")
+    if args.output is not None:
+        from .io import check_suffix
+        check_suffix(args.output)
+
+
+def path_targets(args, end_pose):
+    """The targets of the parsed options: (N, 3) positions or (N, 4, 4) poses at the rotation
+    of ``end_pose`` (4, 4), the arm's nominal end pose."""
+    from .targets import circle_poses, line_poses, pose_matrix
+
+    R = None if args.position_only else end_pose[:3, :3]
+    if args.line is not None:
+        a, b = np.array(args.line, float), np.array(args.to, float)
+        if R is not None:
+            a, b = pose_matrix(a, R), pose_matrix(b, R)
+        return line_poses(a, b, args.steps)
+    normal = (0.0, 0.0, 1.0) if args.normal is None else args.normal
+    return circle_poses(np.array(args.circle, float), args.radius, np.array(normal, float), args.steps, rotation=R)
+
+
+def summary(p, shape):
+    """The lines ``shrm path`` prints about an ArmPath."""
+    counts = ", ".join(f"{k} {v}" for k, v in p.status_counts().items())
+    cont = p.continuous
+    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s "
+             f"({'fastest timing under rate_max' if p.rate_limits is not None else 'equally spaced in time'}; "
+             f"engine {p.engine})",
+             f"status: {counts}",
+             f"continuity: {int(cont.sum())} of {p.n_samples} samples continuous "
+             f"(branch changes {int((~p.branch_ok).sum())}, rate violations {int((~p.rate_ok).sum())})"]
+    if p.rate_limits is not None:
+        ratio = np.abs(p.rates) / p.rate_limits
+        k, i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+        lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s = {float(ratio[k, i, j]):.6f} of its "
+                     f"limit {float(p.rate_limits[i, j]):.6g} m/s (module {i + 1}, r{j + 1}, sample {k})")
+    else:
+        k, i, j = np.unravel_index(int(np.argmax(np.abs(p.rates))), p.rates.shape)
+        lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s (module {i + 1}, r{j + 1}, sample {k}; no rate_max)")
+    lines.append(f"largest errors: position {float(np.nanmax(p.position_error)):.3e} m, "
+                 f"orientation {float(np.nanmax(p.orientation_error)):.3e} rad")
+    return lines
+
+
+def first_problem(p):
+    """One line about the first sample not solved or not continuous, or None."""
+    from ..ik import OK, STATUS_NAMES
+
+    bad = np.flatnonzero((p.status != OK) | ~p.continuous)
+    if not bad.size:
+        return None
+    k = int(bad[0])
+    total = f"{bad.size} of {p.n_samples} samples not solved or not continuous; first: sample {k}"
+    if int(p.status[k]) != OK:
+        return f"{total}, {STATUS_NAMES[int(p.status[k])]} ({float(p.position_error[k]):.4g} m from its target)"
+    if not p.branch_ok[k].all():
+        return f"{total}, module {int(np.flatnonzero(~p.branch_ok[k])[0]) + 1} changed branch"
+    return f"{total}, a leg faster than its rate limit"
+
+
+def cmd_path(args):
+    from ...progress import Progress
+    from .path import arm_path
+
+    _check(args)
+    arm, legs, poses, end = nominal(args.config, args.engine)
+    targets = path_targets(args, end)
+    bar = Progress("path")
+    p = arm_path(arm, targets, legs, start_poses=poses, duration=args.duration, progress=bar, **ik_options(args))
+    bar.close()
+    shape = "line" if args.line is not None else "circle"
+    print("\n".join(summary(p, shape)))
+    if args.output is not None:
+        from .io import write_path
+        write_path(args.output, p)
+        print(f"wrote {args.output}")
+    problem = first_problem(p)
+    if problem is not None:
+        print(f"shrm: path: {problem}", file=sys.stderr)
+        return EXIT_NOT_SOLVED
+    return 0
