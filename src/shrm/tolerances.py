@@ -195,15 +195,14 @@ IK_ACTIVE_SET_PASSES = 12
 COND_MAX_DEFAULT = 1e10
 
 # --------------------------------------------------------------------------- paths (shrm.arm.path)
-#: 1.  A target's rotation R counts as a rotation when max |R^T R - I| and |det R - 1| are at
-#: most this, and a 4x4 target pose when its last row is (0, 0, 0, 1) within it: rotations
-#: written with 16 digits (a CSV, a JSON file) are orthonormal to ~1e-15; 1e-9 also admits
-#: ones computed in single steps of float arithmetic, and rejects any real typo.
-TARGET_ROTATION_TOL = 1e-9
 #: Z/L and rad.  A path's module is on the same branch at consecutive samples when its pose
 #: tracked (module_fk_track) from the previous sample's pose at the new legs lies this close to
 #: the IK's pose: both are the same Newton solution to ~1e-12, another branch is 1e-3 or more away.
 PATH_BRANCH_TOL = 1e-6
+#: 1.  Where one Newton step from the previous sample's pose does not land on the path's pose,
+#: the legs' straight segment between the samples (the motion the timing executes) is followed
+#: in 2, 4, ... up to this many equal sub-steps before the module is declared to change branch.
+PATH_BRANCH_SUBSTEPS_MAX = 64
 #: 1 (relative).  A leg rate |dr/dt| within rate_max (1 + PATH_RATE_TOL) is within its limit:
 #: the fastest time scaling puts one leg of every segment exactly at its limit, up to rounding.
 PATH_RATE_TOL = 1e-9

@@ -35,8 +35,8 @@ def add_ik_options(p):
 
 def ik_options(args):
     """The arm_ik keywords of the parsed options of :func:`add_ik_options`."""
-    return dict(tol_position=args.tol_position, tol_orientation=args.tol_orientation, max_iter=args.max_iter,
-                engine=args.engine)
+    given = dict(tol_position=args.tol_position, tol_orientation=args.tol_orientation, max_iter=args.max_iter)
+    return dict({k: v for k, v in given.items() if v is not None}, engine=args.engine)  # None: arm_ik's default
 
 
 def add_subcommands(subparsers):
@@ -121,7 +121,7 @@ def why_not(res):
         return f"legs held at their stroke limits block the target ({', '.join(held) or 'none named'})"
     if s == SINGULAR:
         k = int(res.singular_module)
-        return f"a step would take module {k + 1} through a singularity (sigma_min {float(res.sigma_min[k]):.3g})"
+        return f"a step would take module {k + 1} through a singularity (sigma_min {float(res.refused_sigma_min):.3g})"
     if s == MAX_ITER:
         return f"no convergence within {int(res.iterations)} iterations ({float(res.position_error):.4g} m off)"
     return f"status {STATUS_NAMES[s]}"

@@ -234,10 +234,10 @@ def read_path(path):
 def _status_codes(names, path):
     from ..ik import STATUS_NAMES
 
-    code = {s: k for k, s in enumerate(STATUS_NAMES)}
+    code = {name: k for k, name in STATUS_NAMES.items()}
     bad = [s for s in names if s not in code]
     if bad:
-        raise ShrmError(f"{path}: unknown status {bad[0]!r} (known: {', '.join(STATUS_NAMES)})")
+        raise ShrmError(f"{path}: unknown status {bad[0]!r} (known: {', '.join(code)})")
     return np.array([code[s] for s in names], np.int8)
 
 

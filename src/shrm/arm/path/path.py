@@ -107,7 +107,7 @@ def _finite(x):
 
 
 def arm_path(arm, targets, start=None, *, start_poses=None, duration=None, weights=None, orientation_weight=None,
-             tol_position=None, tol_orientation=None, max_iter=None, engine=None, progress=None):
+             tol_position=None, tol_orientation=None, max_iter=None, sing_tol=None, engine=None, progress=None):
     """Solve a target path sample by sample from the previous sample (module docstring).
 
     Parameters
@@ -122,9 +122,10 @@ def arm_path(arm, targets, start=None, *, start_poses=None, duration=None, weigh
         The modules' poses at ``start`` (m, rad); None: arm_ik's default (the continuation from home).
     duration : float, optional
         Total time (s, > 0) (:func:`.timing.time_scaling`).
-    weights, orientation_weight, tol_position, tol_orientation, max_iter : optional
-        Passed to every :func:`shrm.arm.ik.arm_ik` call (its units: tolerances in m and rad,
-        max_iter an int; None: its defaults).
+    weights, orientation_weight, tol_position, tol_orientation, max_iter, sing_tol : optional
+        Passed to every :func:`shrm.arm.ik.arm_ik` call (its units: weights (n,) and sing_tol
+        pure numbers, orientation_weight m/rad, tolerances (m) and rad, max_iter an int; None:
+        its defaults).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`.
     progress : callable(done, total), optional
@@ -138,7 +139,8 @@ def arm_path(arm, targets, start=None, *, start_poses=None, duration=None, weigh
 
     t = _targets(arm, targets)
     opts = dict(weights=weights, orientation_weight=orientation_weight, tol_position=tol_position,
-                tol_orientation=tol_orientation, max_iter=max_iter, engine=engine)
+                tol_orientation=tol_orientation, max_iter=max_iter, sing_tol=sing_tol)
+    opts = dict({k: v for k, v in opts.items() if v is not None}, engine=engine)  # None: arm_ik's default
     results = []
     legs, poses = start, start_poses
     for k in range(t.shape[0]):
@@ -193,14 +195,9 @@ def leg_path(arm, legs, poses, *, duration=None, engine=None):
     return _assemble(arm, end, field, duration, engine, frames.engine)
 
 
-def _rate_limits(arm):
-    lim = getattr(arm, "rate_limits", None)
-    return None if lim is None else np.asarray(lim, float)
-
-
 def _assemble(arm, targets, field, duration, engine, made_by):
     """The ArmPath of solved samples ``field`` (arrays (N, ...)): times, rates, continuity."""
-    lim = _rate_limits(arm)
+    lim = arm.rate_limits
     times = time_scaling(field["legs"], lim, duration)
     rates = time_derivative(times, field["legs"])
     branch_ok, _ = branch_continuity(arm, field["legs"], field["poses"], engine=engine)

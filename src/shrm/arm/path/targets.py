@@ -11,7 +11,7 @@ import numpy as np
 from ...argcheck import as_array, batch_shape
 from ...conventions import rot_x, rot_y, rot_z
 from ...errors import ShrmError
-from ...tolerances import TARGET_ROTATION_TOL
+from ...tolerances import IK_ROTATION_CHECK_TOL
 
 #: the most intervals of one path (a path of 10**7 samples of a 100-module arm is 24 GB of legs)
 STEPS_MAX = 10**7
@@ -42,7 +42,7 @@ def pose_matrix(position, rotation):
     position : array-like, shape (..., 3)
         o_n in m_10 (m).
     rotation : array-like, shape (..., 3, 3)
-        R(m_10 <- m_n1), a rotation (checked: orthonormal, det +1, within TARGET_ROTATION_TOL).
+        R(m_10 <- m_n1), a rotation (checked: orthonormal, det +1, within IK_ROTATION_CHECK_TOL).
 
     Returns
     -------
@@ -65,7 +65,7 @@ def check_rotation(R, name, where):
     with np.errstate(over="ignore", invalid="ignore"):
         off = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max((-1, -2), initial=0.0)
         det = np.abs(np.linalg.det(R) - 1.0) if R.size else np.zeros(R.shape[:-2])
-    bad = ~((off <= TARGET_ROTATION_TOL) & (det <= TARGET_ROTATION_TOL))
+    bad = ~((off <= IK_ROTATION_CHECK_TOL) & (det <= IK_ROTATION_CHECK_TOL))
     if np.any(bad):
         row = tuple(int(i) for i in np.argwhere(bad)[0])
         at = f" (row {row[0] if len(row) == 1 else row})" if row else ""
@@ -75,11 +75,12 @@ def check_rotation(R, name, where):
 
 def check_target(target, name, where):
     """A target as a float array: positions (..., 3) or poses (..., 4, 4) (m_n1 -> m_10, whose
-    rotation is checked and whose last row is (0, 0, 0, 1)); returns (array, is_pose)."""
+    rotation is checked (IK_ROTATION_CHECK_TOL, as arm_ik) and whose last row is exactly
+    (0, 0, 0, 1)); returns (array, is_pose)."""
     a = as_array(target, name, where)
     if a.ndim >= 2 and a.shape[-2:] == (4, 4):
         last = np.abs(a[..., 3, :] - [0.0, 0.0, 0.0, 1.0]).max(-1, initial=0.0)
-        if np.any(last > TARGET_ROTATION_TOL):
+        if np.any(last > 0):  # exactly, as arm_ik takes it
             raise ShrmError(f"{where}: {name} is a pose (4, 4) whose last row is not (0, 0, 0, 1)")
         check_rotation(a[..., :3, :3], f"{name}'s rotation", where)
         return a, True
