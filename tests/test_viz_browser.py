@@ -141,3 +141,47 @@ def test_the_map_layer_is_drawn_in_the_browser(chromium, viewer, map_viewer, tmp
     without = _viridis_pixels(browser.screenshot(viewer, tmp_path / "plain.png", size=SIZE, browser=chromium))
     print(f"viridis pixels in the scene: {with_map} with the map, {without} without")
     assert with_map > 5 * without + 300, f"the cloud is not drawn: {with_map} vs {without} viridis pixels"
+
+
+# -- an arm path animated (shrm view CONFIG --path path.csv) -------------------------------------
+
+#: samples of the animated path: swept in leg space (no IK), poses tracked by module_fk_track
+PATH_SAMPLES = 16
+
+
+@pytest.fixture(scope="module")
+def path_viewer(tmp_path_factory):
+    import shrm
+    from shrm.arm.path import leg_path
+    from shrm.arm.path.io import write_path
+
+    sol = shrm.solve_arm(shrm.load_config(PAPER))
+    s = np.linspace(0.0, 1.0, PATH_SAMPLES)[:, None, None]
+    legs = sol.legs * (1.0 - 0.2 * s) + 0.2 * s * sol.legs[:, ::-1]  # every module bends the other way
+    poses, p = np.empty_like(legs), sol.poses
+    for k in range(PATH_SAMPLES):
+        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        poses[k] = p
+    d = tmp_path_factory.mktemp("view-path")
+    write_path(d / "path.csv", leg_path(sol.arm, legs, poses))
+    out = d / "path.html"
+    assert main(["view", str(PAPER), "-o", str(out), "--path", str(d / "path.csv")]) == 0
+    return out
+
+
+def test_the_path_animation_plays_in_the_browser(chromium, path_viewer, tmp_path):
+    attrs, body = _page_state(browser.dump_dom(path_viewer, size=SIZE, fragment="play", browser=chromium))
+    assert json.loads(attrs.get("data-shrm-errors", "null")) == [], attrs.get("data-shrm-errors")
+    assert attrs.get("data-shrm-status") == "drawn" and int(attrs.get("data-shrm-gl-canvases", "0")) >= 1
+    # every frame shown once, in order, to the last
+    assert attrs.get("data-shrm-play") == "done", f"the animation did not finish: {attrs}"
+    assert attrs.get("data-shrm-played") == str(PATH_SAMPLES) and attrs.get("data-shrm-frame") == str(PATH_SAMPLES - 1)
+    traces = json.loads(attrs["data-shrm-traces"])
+    assert traces[-1] == [f"target path ({PATH_SAMPLES} samples)", PATH_SAMPLES]
+    first = browser.screenshot(path_viewer, tmp_path / "first.png", size=SIZE, fragment="frame=0", browser=chromium)
+    last = browser.screenshot(path_viewer, tmp_path / "last.png", size=SIZE, browser=chromium)
+    (r0, c0), (r1, c1) = _leg_pixels(first), _leg_pixels(last)
+    for counts in (c0, c1):
+        assert counts["UPS"] > 500 and counts["RPS"] > 200, f"3D scene not drawn: {counts}"
+    changed = (np.abs(r0 - r1).sum(-1) > 60).mean()
+    assert changed > 0.02, f"the path's first frame looks like its last ({changed:.3%} pixels differ)"

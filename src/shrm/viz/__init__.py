@@ -12,6 +12,7 @@ raises :class:`~shrm.errors.MissingExtraError` naming the ``plot`` extra.
 - :func:`.arm_figure.plot_arm`, :func:`.arm_figure.plot_modes` -- 3D pictures (matplotlib)
 - :func:`.bars_figure.plot_bars` -- leg and constraint forces and deformations (matplotlib)
 - :func:`.viewer.viewer_figure`, :func:`.viewer.write_viewer` -- the HTML viewer (plotly)
+- :mod:`.path_layer` -- an arm path (:mod:`shrm.arm.path`) as the viewer's animation
 - :mod:`.browser` -- headless Chromium: screenshot and DOM of a viewer file
 
 Frames and units: :mod:`shrm.conventions` (SI; axes are labelled in m).

@@ -4,7 +4,8 @@
 of sample k - 1 (``start``, ``start_poses``), so the arm follows one branch of its inverse
 kinematics continuously; the first sample starts from ``start`` (default the arm's nominal
 legs).  A sample the IK does not solve (status not ok) keeps its closest pose, and the next
-sample starts from it (from the last finite one, where it has NaN).  The legs are then timed
+sample starts from the last solved sample (a closest pose may sit next to a singularity or a
+stroke limit, where a new start would stick).  The legs are then timed
 (:mod:`.timing`), differentiated into leg rates, and checked for continuity
 (:mod:`.continuity`).  :func:`leg_path` does the same for legs and poses given directly
 (no IK: a path swept in leg space).
@@ -102,10 +103,6 @@ def _targets(arm, targets):
     return t
 
 
-def _finite(x):
-    return bool(np.isfinite(x).all())
-
-
 def arm_path(arm, targets, start=None, *, start_poses=None, duration=None, weights=None, orientation_weight=None,
              tol_position=None, tol_orientation=None, max_iter=None, sing_tol=None, engine=None, progress=None):
     """Solve a target path sample by sample from the previous sample (module docstring).
@@ -135,7 +132,7 @@ def arm_path(arm, targets, start=None, *, start_poses=None, duration=None, weigh
     -------
     ArmPath
     """
-    from ..ik import arm_ik
+    from ..ik import OK, arm_ik
 
     t = _targets(arm, targets)
     opts = dict(weights=weights, orientation_weight=orientation_weight, tol_position=tol_position,
@@ -148,7 +145,7 @@ def arm_path(arm, targets, start=None, *, start_poses=None, duration=None, weigh
         results.append(r)
         if progress is not None:
             progress(k + 1, t.shape[0])
-        if _finite(r.legs) and _finite(r.poses):
+        if int(r.status) == OK:
             legs, poses = r.legs, r.poses
     field = {name: np.stack([np.asarray(getattr(r, name)) for r in results])
              for name in ("legs", "poses", "end_pose", "status", "position_error", "orientation_error", "iterations",
