@@ -207,6 +207,27 @@ IK_ACTIVE_SET_PASSES = 12
 #: statics raise SingularityError): beyond it a solve loses more than 10 of 16 digits.
 COND_MAX_DEFAULT = 1e10
 
+# --------------------------------------------------------------------------- paths (shrm.arm.path)
+#: Z/L and rad.  A path's module is on the same branch at consecutive samples when its pose
+#: tracked (module_fk_track) from the previous sample's pose at the new legs lies this close to
+#: the IK's pose: both are the same Newton solution to ~1e-12, another branch is 1e-3 or more away.
+PATH_BRANCH_TOL = 1e-6
+#: 1.  Where one Newton step from the previous sample's pose does not land on the path's pose,
+#: the legs' straight segment between the samples (the motion the timing executes) is followed
+#: in 2, 4, ... up to this many equal sub-steps before the module is declared to change branch.
+PATH_BRANCH_SUBSTEPS_MAX = 64
+#: 1 (relative).  A leg rate |dr/dt| within rate_max (1 + PATH_RATE_TOL) is within its limit:
+#: the fastest time scaling puts one leg of every segment exactly at its limit, up to rounding.
+PATH_RATE_TOL = 1e-9
+#: s.  The duration of a path of an arm without rate limits when none is given: its leg rates
+#: are then the legs' derivatives per unit of the path parameter (samples equally spaced in time).
+PATH_DURATION_DEFAULT = 1.0
+#: m.  The viewer draws a path file on a config's arm only when the module IK of the file's poses
+#: gives its legs within this: a path's poses solve its legs to the tracking tolerance (1e-10 m)
+#: and the file holds both to 17 digits, while a path of an arm of other sizes L, l is off by
+#: millimetres or more.
+PATH_FILE_LEG_TOL = 1e-6
+
 # --------------------------------------------------------------------------- reporting
 #: 1 (lengths over L).  The tables mark modes whose sigma_min is below this as near-singular.
 NEAR_SINGULAR_SIGMA = 1e-6
