@@ -389,9 +389,11 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
         if perr <= tol_p and oerr <= tol_o:
             status = OK
             break
-        if it >= max_iter:
-            break
         _columns(JR, legs, cs, B, P, rho, C, D)
+        if it >= max_iter:  # at the cap with legs at limits blocking: AT_LIMIT, not MAX_ITER
+            if _blocking(C, e, m, legs, lo, hi, blk):
+                status = AT_LIMIT
+            break
         if not _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
             status = AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE
             break

@@ -20,7 +20,8 @@ compiled solver (:mod:`._kernels`):
    below sing_tol, or jumps more than TRACK_MAX_STEP_DEFAULT); accepted at the first alpha
    whose squared error is smaller.
 5. No accepted alpha: SINGULAR when a refused step was a module's tracking, else AT_LIMIT when
-   legs at a limit block the descent direction C^T e, else UNREACHABLE; MAX_ITER at the cap.
+   legs at a limit block the descent direction C^T e, else UNREACHABLE.  At the cap: AT_LIMIT
+   when legs at a limit block it, else MAX_ITER.
 """
 import numpy as np
 
@@ -183,11 +184,14 @@ def solve_reference(arm, poses, targets, legs, lo, hi, opts, eng):
         done = active & (perr <= tol_p) & (oerr <= tol_o)
         info[done, 0] = OK
         active &= ~done
-        if it == max_iter or not active.any():
+        if not active.any():
             break
         a = np.flatnonzero(active)
         fa = arm_fk_modules(arm, poses[a], engine=eng)
         C = _columns(arm, poses[a], fa, rho, eng)
+        if it == max_iter:  # at the cap with legs at limits blocking: AT_LIMIT, not MAX_ITER
+            info[a[_blocking(C, e[a], m, legs[a], lo, hi)], 0] = AT_LIMIT
+            break
         dr, ok, free = _bounded_step(C, w, lo, hi, legs[a], e[a], m)
         big = (perr[a] > IK_SECONDARY_ERROR * np.mean(size)) | (oerr[a] > IK_SECONDARY_ERROR)
         dz, used = _limit_avoidance(C, w, free, m, lo, hi, legs[a])

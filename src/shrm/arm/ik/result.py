@@ -9,13 +9,14 @@ OK = 0
 #: the modules reach from this start (the result is the closest pose found; its distance is
 #: ``position_error`` / ``orientation_error``)
 UNREACHABLE = 1
-#: the error stopped decreasing because legs held at their stroke limits block it (``at_limit``
-#: says which legs are at a limit); the result is the closest pose found within the strokes
+#: the error stopped decreasing (or still crept down at the iteration cap) because legs held at
+#: their stroke limits block it (``at_limit`` says which legs are at a limit); the result is the
+#: closest pose found within the strokes
 AT_LIMIT = 2
 #: every step that would reduce the error takes a module below the singularity threshold
 #: (``singular_module``, and ``sigma_min`` of the step that was refused)
 SINGULAR = 3
-#: the iteration cap was reached while the error was still decreasing
+#: the iteration cap was reached while the error was still decreasing, no leg at a limit blocking it
 MAX_ITER = 4
 #: internal: the start poses given do not track to the start legs (arm_ik raises a ShrmError)
 START_FAILED = -1
