@@ -61,7 +61,8 @@ def _start_legs(arm, start, shape, lo, hi):
             raise ShrmError(f"{WHERE}: give start legs (n, {arm.dof}): the arm has no nominal legs")
     s = arm.check_array(start, "start", WHERE, positive=True)
     try:
-        s = np.broadcast_to(s, shape + (arm.n, arm.dof))
+        if s.shape != shape + (arm.n, arm.dof):
+            s = np.broadcast_to(s, shape + (arm.n, arm.dof))
     except ValueError:
         raise ShrmError(f"{WHERE}: start of shape {s.shape} does not broadcast to the targets' batch {shape}") from None
     if np.any(s < lo) or np.any(s > hi):
@@ -200,6 +201,8 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
     from ...errors import SingularityError
 
     restarted = np.zeros(targets.shape[0], bool)
+    if not np.any(out[4][:, 0] > OK):  # (every status but OK is positive here)
+        return out, restarted
     for legs in _restart_points(arm, lo, hi):
         st = out[4][:, 0]
         again = np.flatnonzero((st == RESTARTED[0]) | (st == RESTARTED[1]) | (st == RESTARTED[2]))

@@ -18,7 +18,9 @@ def start_poses_of(arm, legs, start_poses, shape, where):
     if start_poses is not None:
         p = arm.check_array(start_poses, "start_poses", where)
         try:
-            p = np.broadcast_to(p, shape + (arm.n, arm.dof)).reshape(legs.shape)
+            if p.shape != shape + (arm.n, arm.dof):
+                p = np.broadcast_to(p, shape + (arm.n, arm.dof))
+            p = p.reshape(legs.shape)
         except ValueError:
             raise ShrmError(f"{where}: start_poses of shape {p.shape} does not broadcast to the targets' batch "
                             f"{shape}") from None
