@@ -193,6 +193,12 @@ IK_LIMIT_GAIN = 0.5
 #: error exceeds this times the mean module size or the angle exceeds this: the last
 #: iterations are pure Gauss-Newton, so that the error still falls to the rounding level.
 IK_SECONDARY_ERROR = 1e-3
+#: 1.  A tracked module's Newton correction (pose distance from the first-order prediction) must be
+#: at most this times the predicted move plus IK_CORRECTOR_FLOOR, or the step is refused (halved):
+#: a larger correction means the prediction was poor and Newton may have reached another branch.
+IK_CORRECTOR_RATIO = 0.5
+#: Z/L and rad.  The corrections always allowed (rounding and Newton's own tolerance).
+IK_CORRECTOR_FLOOR = 1e-9
 #: 1.  Starts arm_ik tries after a solve from the given start stops at a local minimum: the middle
 #: of the strokes, then IK_RESTARTS - 1 fixed Halton points over the strokes.
 IK_RESTARTS = 4

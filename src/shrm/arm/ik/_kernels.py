@@ -22,7 +22,7 @@ from ...modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
 from ...numerics._kernels.bind import compiled  # noqa: E402
 from ...numerics._kernels.linalg import _sigma_min3, _solve3_regular  # noqa: E402
 from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LIMIT_GAIN, IK_LIMIT_MARGIN, IK_MAX_HALVINGS,  # noqa: E402
-                           IK_SECONDARY_ERROR, STEP_TOL,
+                           IK_SECONDARY_ERROR, IK_CORRECTOR_RATIO, IK_CORRECTOR_FLOOR, STEP_TOL,
                            TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT)
 from .._kernels import arm_frames  # noqa: E402
 from .formulas import leg_end_column_cs, rotation_vector_cs  # noqa: E402
@@ -291,6 +291,12 @@ def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nl
         sig[k] = sm
         if not ok:
             return k, sm
+        # the corrector must stay small beside the predicted move (a continuation's branch test)
+        q = nposes[k]
+        pred = _pose_distance(x0[0], x0[1], x0[2], poses[k, 0], poses[k, 1], poses[k, 2], L[k])
+        corr = _pose_distance(q[0], q[1], q[2], x0[0], x0[1], x0[2], L[k])
+        if corr > IK_CORRECTOR_RATIO * pred + IK_CORRECTOR_FLOOR:
+            return k, np.inf
     return -1, 0.0
 
 

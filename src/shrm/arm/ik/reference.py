@@ -16,8 +16,9 @@ compiled solver (:mod:`._kernels`):
    IK_ACTIVE_SET_PASSES); the step is scaled so that no leg moves more than IK_LEG_STEP_MAX
    times its module's size.
 4. Line search: alpha = 1, 1/2, ... (IK_MAX_HALVINGS): legs clip(r + alpha dr) to the strokes,
-   every module tracked from its pose (Newton; refused when it does not converge, falls
-   below sing_tol, or jumps more than TRACK_MAX_STEP_DEFAULT); accepted at the first alpha
+   every module tracked by Newton from the first-order prediction of its pose (refused when it
+   does not converge, falls below sing_tol, moves more than TRACK_MAX_STEP_DEFAULT, or needs a
+   correction above IK_CORRECTOR_RATIO times the predicted move); accepted at the first alpha
    whose squared error is smaller.
 5. No accepted alpha: SINGULAR when a refused step was a module's tracking, else AT_LIMIT when
    legs at a limit block the descent direction C^T e, else UNREACHABLE.  At the cap: AT_LIMIT
@@ -25,7 +26,7 @@ compiled solver (:mod:`._kernels`):
 """
 import numpy as np
 
-from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LEG_STEP_MAX, IK_LIMIT_GAIN, IK_LIMIT_MARGIN,
+from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_CORRECTOR_FLOOR, IK_CORRECTOR_RATIO, IK_DAMPING, IK_LEG_STEP_MAX, IK_LIMIT_GAIN, IK_LIMIT_MARGIN,
                            IK_MAX_HALVINGS, IK_SECONDARY_ERROR, TRACK_MAX_STEP_DEFAULT)
 from ..fk import arm_fk_modules
 from ..velocity import module_to_end
@@ -116,18 +117,42 @@ def _blocking(C, e, m, legs, lo, hi):
     return (((legs <= lo) & (g < 0)) | ((legs >= hi) & (g > 0))).any(axis=(-1, -2))
 
 
-def _track(arm, legs, poses, sing_tol, eng):
-    """Every module tracked from poses to legs (T, n, dof): new poses, tracked (T,) (all modules),
-    the first module that did not (T,) int (-1) and its sigma_min (T,)."""
+def _pose_rates(mod, poses):
+    """d pose / d legs (..., dof, dof) of a stacked module at poses (..., k, dof): the inverse of
+    d legs / d pose, by central differences of the module's own IK (:meth:`ModuleType.ik`; step
+    1e-6 of the module's size for lengths-like coordinates, 1e-6 rad otherwise is the same
+    number: the prediction only starts Newton and scales the branch test)."""
+    h = 1e-6
+    dof = poses.shape[-1]
+    J = np.empty(poses.shape + (dof,))
+    for c in range(dof):
+        dp = np.zeros(dof)
+        dp[c] = h
+        J[..., c] = (np.asarray(mod.ik(poses + dp)) - np.asarray(mod.ik(poses - dp))) / (2 * h)
+    return np.linalg.inv(J)
+
+
+def _track(arm, legs, poses, old_legs, sing_tol, eng):
+    """Every module tracked to legs (T, n, dof) from the first-order prediction poses + (d pose /
+    d legs)(legs - old_legs), refused (as the kernel's) where it does not converge, falls below
+    sing_tol, moves more than TRACK_MAX_STEP_DEFAULT from ``poses``, or its Newton correction
+    exceeds IK_CORRECTOR_RATIO times the predicted move plus IK_CORRECTOR_FLOOR.  Returns new
+    poses, tracked (T,) (all modules), the first module that did not (T,) int (-1) and its
+    sigma_min (T,) (inf for a refused correction)."""
     new = np.empty_like(poses)
     bad = np.zeros(legs.shape[:-1], bool)
     sig = np.full(legs.shape[:-1], np.nan)
     for mod, idx, _ in arm.groups:
-        r = mod.fk_track(legs[:, idx], poses[:, idx], max_step=TRACK_MAX_STEP_DEFAULT, sing_tol=sing_tol, engine=eng)
-        new[:, idx] = r.poses
-        bad[:, idx] = ~np.asarray(r.converged)
+        p = poses[:, idx]
+        pred = p + np.einsum("tkij,tkj->tki", _pose_rates(mod, p), legs[:, idx] - old_legs[:, idx])
+        r = mod.fk_track(legs[:, idx], pred, max_step=np.inf, sing_tol=sing_tol, engine=eng)
+        q = np.asarray(r.poses)
+        new[:, idx] = q
+        far = mod.pose_distance(q, p) > TRACK_MAX_STEP_DEFAULT
+        big = mod.pose_distance(q, pred) > IK_CORRECTOR_RATIO * mod.pose_distance(pred, p) + IK_CORRECTOR_FLOOR
+        bad[:, idx] = ~np.asarray(r.converged) | far | big
         if getattr(r, "sigma_min", None) is not None:
-            sig[:, idx] = r.sigma_min
+            sig[:, idx] = np.where(np.asarray(r.converged) & ~far & big, np.inf, r.sigma_min)
     first = np.where(bad.any(-1), np.argmax(bad, -1), -1)
     return new, first < 0, first, np.where(first >= 0, sig[np.arange(len(first)), np.maximum(first, 0)], np.nan)
 
@@ -151,7 +176,7 @@ def _line_search(arm, targets, legs, poses, dr, ok, merit, e, perr, oerr, lo, hi
         if q.size == 0:
             break
         tl = np.clip(legs[q] + (alpha[q] * cap[q])[:, None, None] * dr[q], lo, hi)
-        tp, tracked, first, sig = _track(arm, tl, poses[q], sing_tol, eng)
+        tp, tracked, first, sig = _track(arm, tl, poses[q], legs[q], sing_tol, eng)
         worse = ~tracked & ((smod[q] < 0) | (sig < ssig[q]) | np.isnan(ssig[q]))
         smod[q[worse]], ssig[q[worse]] = first[worse], sig[worse]
         g = np.flatnonzero(tracked)

@@ -16,7 +16,7 @@ from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_
                            IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
-from .result import AT_LIMIT, MAX_ITER, OK, START_FAILED, UNREACHABLE, ArmIK
+from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
 from .start import start_poses_of, tracked
 
 WHERE = "arm_ik"
@@ -123,8 +123,8 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     sing_tol : float
         A step that would put a module's sigma_min (pure number) below this is refused.
     restart : bool
-        Where the solve from ``start`` stops UNREACHABLE, AT_LIMIT or MAX_ITER (a local minimum
-        of the error within the strokes), solve again from the middle of the strokes and then
+        Where the solve from ``start`` stops UNREACHABLE, AT_LIMIT, SINGULAR or MAX_ITER (a local
+        minimum of the error within the strokes, or a singularity on the way), solve again from the middle of the strokes and then
         from fixed quasi-random legs within them (IK_RESTARTS starts in all; the nominal legs
         when the arm has no strokes), keeping the first result that reaches the target
         (``restarted`` says where).
@@ -162,8 +162,8 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     return _result(arm, out, restarted, shape, lo, hi, eng)
 
 
-#: the statuses after which arm_ik tries once more from the restart legs
-RESTARTED = (UNREACHABLE, AT_LIMIT, MAX_ITER)
+#: the statuses after which arm_ik tries again from the restart legs
+RESTARTED = (UNREACHABLE, AT_LIMIT, SINGULAR, MAX_ITER)
 
 
 def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
@@ -194,7 +194,7 @@ def _restart_points(arm, lo, hi):
 
 
 def _restart(arm, targets, out, lo, hi, opts, eng):
-    """Targets that stopped UNREACHABLE, AT_LIMIT or MAX_ITER solved again from each restart
+    """Targets that stopped UNREACHABLE, AT_LIMIT, SINGULAR or MAX_ITER solved again from each restart
     point (:func:`_restart_points`) in turn, with its working modes, until one reaches them; a
     restart's result replaces the first only where it reaches the target.  Returns (out,
     restarted (T,) bool)."""
@@ -205,7 +205,7 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
         return out, restarted
     for legs in _restart_points(arm, lo, hi):
         st = out[4][:, 0]
-        again = np.flatnonzero((st == RESTARTED[0]) | (st == RESTARTED[1]) | (st == RESTARTED[2]))
+        again = np.flatnonzero(np.isin(st, RESTARTED))
         if again.size == 0:
             break
         try:
