@@ -224,3 +224,26 @@ def test_the_hard_set_is_solved_and_every_failure_says_why():
         if r.status[k] == SINGULAR:
             assert r.singular_module[k] >= 0 and r.refused_sigma_min[k] < 1e-6
     assert r.restarted.any()  # the restart is what reaches some of them
+
+
+def test_the_engines_agree_on_hard_targets_with_strokes():
+    """Random starts and targets over the full strokes (limit avoidance, active set, restarts):
+    the numpy reference and the compiled solver take the same steps."""
+    if not numba_available():
+        pytest.skip("numba (extra fast) is not installed")
+    import sys
+
+    sys.path.insert(0, str(EXAMPLES.parent / "benchmarks"))
+    from ik_accuracy import NEAR_FRACTION, accuracy_arm, draw, working
+
+    arm, L, l = accuracy_arm(4)
+    rng = np.random.default_rng(12)
+    tl, sl = draw(rng, arm, 12, NEAR_FRACTION), draw(rng, arm, 12, NEAR_FRACTION)
+    (pt, okt), (ps, oks) = working(L, l, tl), working(L, l, sl)
+    keep = okt & oks
+    T = shrm.arm_fk_modules(arm, pt[keep]).platform2world[:, -1]
+    a = arm_ik(arm, T, start=sl[keep], start_poses=ps[keep], engine="numpy")
+    b = arm_ik(arm, T, start=sl[keep], start_poses=ps[keep], engine="numba")
+    assert np.array_equal(a.status, b.status) and np.array_equal(a.restarted, b.restarted)
+    assert np.abs(a.iterations - b.iterations).max() <= 1
+    assert np.abs(a.legs - b.legs).max() <= 1e-8
