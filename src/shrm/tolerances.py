@@ -163,6 +163,35 @@ MODE_MATCH_TOL_DEFAULT = 1e-6
 #: 1.  Newton iterations of one corrector step.
 CONTINUATION_CORRECTOR_ITER = 12
 
+# --------------------------------------------------------------------------- sweep: the table of working modes (shrm.sweep.table)
+#: 1.  Nodes per leg of a module's table of working modes over its sweep box (nodes^3 continuations
+#: from home per distinct module, once per sweep and process: about 1 s per module on one core).
+#: The prediction of a sample's pose from its cell (a cubic-accurate blend of the corners' poses
+#: and slopes) is then within 1e-5 (Z/L and rad) of the working mode over the paper arm's default
+#: box (legs -/+ 20 %), so Newton needs two steps; what a finer table buys is a thinner band of
+#: untrusted cells along the singularity surfaces, whose samples are continued from home (the
+#: paper arm's default box: 0.15 % of its modules at 9 nodes, 0.08 % at 13, 0.05 % at 17).
+SWEEP_TABLE_NODES = 13
+#: 1 (lengths over L).  A cell of the table is trusted only when the continuation path of each of
+#: its 8 nodes stays at sigma_min >= this (and all 8 end on the same side of the singularity
+#: surface, one sign of det J), and a sample is taken from its cell only when sigma_min >= this
+#: at its own pose.  Near a fold sigma_min falls like the square root of the distance in leg space
+#: (a fold's cell has failing nodes); 0.05 = 5e4 times CONTINUATION_SING_TOL_DEFAULT keeps the
+#: table away from where neighbouring paths may part.  Any other sample is continued from home.
+SWEEP_TABLE_SIGMA_MIN = 0.05
+#: Z/L and rad.  Newton from the cell's prediction must end this close to it (no branch jump): the
+#: prediction is within about 1e-4 of the mode, another branch of the same legs lies about
+#: 2 sigma_min >= 0.1 away.
+SWEEP_TABLE_MAX_JUMP = 1e-2
+#: 1.  Newton iteration cap from the prediction (the continuation's corrector budget).
+SWEEP_TABLE_NEWTON_ITER = CONTINUATION_CORRECTOR_ITER
+#: 1 (times machine epsilon).  The cyclic Jacobi iteration for the eigenvalues of a symmetric 3x3
+#: block of the end stiffness skips a rotation whose off-diagonal entry is below this times
+#: sqrt(|a_pp a_qq|) eps (it changes no eigenvalue in double precision), and stops after
+#: SWEEP_EIG3_MAX_SWEEPS sweeps (it converges quadratically in 3-5).
+SWEEP_EIG3_SKIP = 1.0
+SWEEP_EIG3_MAX_SWEEPS = 30
+
 # --------------------------------------------------------------------------- whole-arm inverse kinematics (arm_ik)
 #: m per m of module size.  arm_ik's default position tolerance: the end point within this
 #: times the arm's mean module size L_mean (so 1e-10 m for modules of about 1 m, and the same

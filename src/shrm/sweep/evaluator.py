@@ -7,6 +7,14 @@ end stiffness (its smallest translational and rotational eigenvalues) with the e
 C W under a wrench.  A sample that fails gets a status code and NaN in what it cannot have;
 the other samples of the batch get the bits they get alone.
 
+Two routes to the working modes, one definition (docs/maps.md "How it is fast"): without a
+``box``, or with the numpy engine, every module is continued from home; with the compiled engine
+and the sweep's ``box`` (its leg_min, leg_max), each module's pose is Newton from the
+prediction of a table of working modes over that box (:mod:`.table`), accepted only where the
+table's rules say it is the continuation's pose, and continued from home otherwise.  A sample's
+bits then depend on the box and its own legs, not on the other samples of the batch.  The
+compiled route computes the rest in one kernel per sample (:mod:`._kernels`).
+
 Frames and units: the end pose is o_n and R(m_10 <- m_n1) in the arm's base frame m_10 (m);
 the wrench [F (N); T (N m)] acts at o_n in m_10; stiffness eigenvalues in N/m (translation)
 and N m/rad (rotation); deflections [dp (m); dtheta (rad)] in m_10.
@@ -22,8 +30,10 @@ from ..arm.fk import arm_fk_modules
 from ..arm.statics import arm_statics_modules, deflection_maps_modules
 from ..arm.working_mode import continuation
 from ..modules.ups_ps_rps.module import UpsPsRps
+from ..modules.ups_ps_rps.scale import size_exponents
 from ..modules.ups_ps_rps.singularity import leg_sigma_min
 from ..tolerances import COND_MAX_DEFAULT
+from .table import arm_tables
 
 #: status codes of a sample (ArmSamples.status)
 OK = 0
@@ -61,6 +71,9 @@ class ArmSamples:
     k_rot_min : (N,)            smallest eigenvalue of K[3:, 3:] (N m/rad)
     deformation : (N, 6)        C W = [dp (m); dtheta (rad)] in m_10 under the wrench
     engine : str                the engine that made it, "numba" or "numpy"
+    route : str                 how the working modes were found: "continuation" (every module
+                                from home) or "table" (the tables of :mod:`.table` over the box,
+                                the others from home)
     """
 
     poses: np.ndarray
@@ -73,6 +86,7 @@ class ArmSamples:
     k_rot_min: np.ndarray
     deformation: np.ndarray
     engine: str = "numpy"
+    route: str = "continuation"
 
     @property
     def ok(self):
@@ -96,6 +110,25 @@ def _check(arm, legs, wrench):
     return legs, wrench, L, l
 
 
+def _module_modes(L, l, legs, eng):
+    """Poses (m, 3) and codes (m,) int8 (OK, SINGULAR_PATH or NO_HOME; NaN poses where not OK)
+    of m modules L, l (m,) (m) at legs (m, 3) (m), by the continuation from home."""
+    home = legs.mean(-1) > np.abs(L - l)
+    code = np.where(home, OK, NO_HOME).astype(np.int8)
+    poses = np.full((len(L), 3), np.nan)
+    if home.any():
+        p, info = continuation(L[home], l[home], legs[home], where="module", engine=eng, on_failure="flag")
+        poses[home] = p
+        code[np.flatnonzero(home)[info["failed"]]] = SINGULAR_PATH
+    return poses, code
+
+
+def _first_failure(code):
+    """status (N,) int8: the code of each sample's first module (N, n) that is not OK, else OK."""
+    first = np.argmax(code != OK, axis=1)
+    return code[np.arange(len(code)), first]
+
+
 def _working_modes(L, l, legs, eng):
     """Poses (N, n, 3) and status (N,) int8 of the continuation from home of every module.
 
@@ -111,18 +144,8 @@ def _working_modes(L, l, legs, eng):
     status : (N,) int8   OK, SINGULAR_PATH or NO_HOME (the first failing module's reason)
     """
     N, n = legs.shape[:2]
-    Lf, lf = np.tile(L, N), np.tile(l, N)
-    flat = legs.reshape(N * n, 3)
-    home = flat.mean(-1) > np.abs(Lf - lf)
-    code = np.where(home, OK, NO_HOME).astype(np.int8)
-    poses = np.full((N * n, 3), np.nan)
-    if home.any():
-        p, info = continuation(Lf[home], lf[home], flat[home], where="module", engine=eng, on_failure="flag")
-        poses[home] = p
-        code[np.flatnonzero(home)[info["failed"]]] = SINGULAR_PATH
-    code = code.reshape(N, n)
-    first = np.argmax(code != OK, axis=1)
-    status = code[np.arange(N), first]
+    poses, code = _module_modes(np.tile(L, N), np.tile(l, N), legs.reshape(N * n, 3), eng)
+    status = _first_failure(code.reshape(N, n))
     poses = poses.reshape(N, n, 3)
     poses[status != OK] = np.nan
     return poses, status
@@ -151,12 +174,28 @@ def _leg_cond(G):
     return cond
 
 
-def evaluate(arm, legs, wrench=None, *, engine=None):
+def _check_box(arm, box, where="sweep.evaluate"):
+    """The box (leg_min, leg_max) as two float arrays (n, 3) (m), 0 < leg_min < leg_max, or None."""
+    if box is None:
+        return None
+    try:
+        lo, hi = (np.asarray(b, dtype=float) for b in box)
+    except (TypeError, ValueError):
+        raise ShrmError(f"{where}: box must be a pair (leg_min, leg_max) of arrays ({arm.n}, 3) (m)") from None
+    if lo.shape != (arm.n, 3) or hi.shape != (arm.n, 3) or not (np.isfinite(lo).all() and np.isfinite(hi).all()):
+        raise ShrmError(f"{where}: box must be a pair (leg_min, leg_max) of finite arrays ({arm.n}, 3) (m)")
+    if not ((lo > 0) & (lo < hi)).all():
+        raise ShrmError(f"{where}: the box needs 0 < leg_min < leg_max for every leg (m)")
+    return lo, hi
+
+
+def evaluate(arm, legs, wrench=None, *, engine=None, box=None, stiffness=True):
     """Working modes, end pose, singularity measures and end stiffness of an arm at N leg samples.
 
     All modules of all samples go through each step as one batch (the continuation from home,
-    arm FK, deflection maps, statics); samples that fail a step are left out of the next ones,
-    so a sample's results do not depend on the other samples in its batch.
+    arm FK, deflection maps, statics; or, with ``box`` and the compiled engine, the tables of
+    working modes and one compiled kernel per sample); samples that fail a step are left out of
+    the next ones, so a sample's results do not depend on the other samples in its batch.
 
     Parameters
     ----------
@@ -169,34 +208,58 @@ def evaluate(arm, legs, wrench=None, *, engine=None):
         (the Arm holds no load: pass the config's ``wrench`` for its load).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`; one engine makes every part.
+    box : pair of array-like, shape (n, 3), optional
+        (leg_min, leg_max) (m): the sweep's box, over which the compiled engine builds the tables
+        of working modes (:mod:`.table`; the same box gives the same bits in every batch).  Used
+        with the compiled engine for arms whose modules all have L in the unit band
+        [UNIT_BAND_LOW, UNIT_BAND_HIGH]; otherwise (and without it) every module is continued
+        from home.
+    stiffness : bool
+        False: only the working modes, end pose and sigma_min (cond, stiffness and deformation
+        NaN, no SINGULAR_JACOBIAN status).
 
     Returns
     -------
     ArmSamples
         End pose in the arm's base frame m_10 (m); stiffness eigenvalues in N/m and N m/rad;
-        NaN where a sample failed (``status``).
+        NaN where a sample failed (``status``); ``route`` says how the modes were found.
     """
     legs, wrench, L, l = _check(arm, legs, wrench)
+    box = _check_box(arm, box)
     eng = resolve(engine)
+    if box is not None and eng == "numba" and size_exponents(L) is None:
+        from .fast import evaluate_table
+
+        return evaluate_table(arm, legs, wrench, L, l, box, bool(stiffness), COND_MAX_DEFAULT)
     N, n = legs.shape[:2]
     poses, status = _working_modes(L, l, legs, eng)
     end_p, end_R = np.full((N, 3), np.nan), np.full((N, 3, 3), np.nan)
-    cond, kt, kr, defo = np.full(N, np.nan), np.full(N, np.nan), np.full(N, np.nan), np.full((N, 6), np.nan)
     sigma = leg_sigma_min(np.broadcast_to(L, (N, n)), np.broadcast_to(l, (N, n)), poses)
     ok = np.flatnonzero(status == OK)
+    out = dict(cond=np.full(N, np.nan), k_trans_min=np.full(N, np.nan), k_rot_min=np.full(N, np.nan),
+               deformation=np.full((N, 6), np.nan))
     if ok.size:
         frames = arm_fk_modules(arm, poses[ok], engine=eng)
         end_p[ok], end_R[ok] = frames.end_position, frames.end_rotation
-        G, module_cond = deflection_maps_modules(arm, poses[ok], cond_max=np.inf, engine=eng)
-        cond[ok] = _leg_cond(G)
-        singular = ~(module_cond <= COND_MAX_DEFAULT).all(-1) | ~(cond[ok] <= COND_MAX_DEFAULT)
-        status[ok[singular]] = SINGULAR_JACOBIAN
-        good = ok[~singular]
-        if good.size:
-            st = arm_statics_modules(arm, legs[good], poses[good], wrench, cond_max=np.inf, engine=eng)
-            K = st.stiffness
-            kt[good] = np.linalg.eigvalsh(K[:, :3, :3])[:, 0]
-            kr[good] = np.linalg.eigvalsh(K[:, 3:, 3:])[:, 0]
-            defo[good] = st.deformation
+        if stiffness:
+            reference_statics(arm, legs, poses, wrench, ok, status, out, eng)
     return ArmSamples(poses=poses, status=status, end_position=end_p, end_rotation=end_R, sigma_min=sigma,
-                      cond=cond, k_trans_min=kt, k_rot_min=kr, deformation=defo, engine=eng)
+                      engine=eng, **out)
+
+
+def reference_statics(arm, legs, poses, wrench, ok, status, out, eng):
+    """cond, SINGULAR_JACOBIAN and the stiffness of the samples ``ok`` (indices) by the arm
+    functions (:func:`~shrm.arm.statics.deflection_maps_modules`, :func:`~shrm.arm.statics.arm_statics_modules`),
+    into ``status`` (N,) and the arrays of ``out`` (cond, k_trans_min, k_rot_min, deformation),
+    in place; a ShrmError where the statics of a sample cannot be computed (its message)."""
+    G, module_cond = deflection_maps_modules(arm, poses[ok], cond_max=np.inf, engine=eng)
+    out["cond"][ok] = _leg_cond(G)
+    singular = ~(module_cond <= COND_MAX_DEFAULT).all(-1) | ~(out["cond"][ok] <= COND_MAX_DEFAULT)
+    status[ok[singular]] = SINGULAR_JACOBIAN
+    good = ok[~singular]
+    if good.size:
+        st = arm_statics_modules(arm, legs[good], poses[good], wrench, cond_max=np.inf, engine=eng)
+        K = st.stiffness
+        out["k_trans_min"][good] = np.linalg.eigvalsh(K[:, :3, :3])[:, 0]
+        out["k_rot_min"][good] = np.linalg.eigvalsh(K[:, 3:, 3:])[:, 0]
+        out["deformation"][good] = st.deformation

@@ -169,9 +169,20 @@ def _attrs(cfg, text, settings, n_samples, chunk, engine):
         "n_samples": n_samples, "chunk_size": chunk, "method": settings.method, "seed": settings.seed,
         "leg_min": settings.leg_min.tolist(), "leg_max": settings.leg_max.tolist(), "engine": engine,
         "n_modules": cfg.n, "wrench": list(cfg.wrench), "shrm_version": __version__,
+        "working_mode": _working_mode_route(engine),
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         "units": {"leg_min": "m", "leg_max": "m", "wrench": "N, N, N, N m, N m, N m (at o_n in m_10)"},
     }
+
+
+def _working_mode_route(engine):
+    """How the sweep finds the working modes (docs/maps.md "How it is fast"), for the store."""
+    from ..tolerances import SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
+
+    if engine != "numba":
+        return {"route": "continuation from home"}
+    return {"route": "table over the sweep box, else continuation from home", "table_nodes": SWEEP_TABLE_NODES,
+            "table_sigma_min": SWEEP_TABLE_SIGMA_MIN, "table_max_jump": SWEEP_TABLE_MAX_JUMP}
 
 
 def _check_counts(n_samples, chunk, workers):

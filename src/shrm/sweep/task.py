@@ -47,11 +47,13 @@ def compute_chunk(job, chunk_index):
     legs : ndarray, shape (m, n, 3)
         The chunk's leg lengths (m).
     samples : ArmSamples
-        :func:`~.evaluator.evaluate` of them under the config's load.
+        :func:`~.evaluator.evaluate` of them under the config's load, with the sweep's box (the
+        compiled engine's tables of working modes depend on it, not on the chunk).
     """
     s = job.settings
     legs = sample_chunk(s.leg_min, s.leg_max, s.method, s.seed, chunk_index, job.chunk_size, job.n_samples)
-    return legs, evaluate(Arm.from_config(job.cfg), legs, job.cfg.wrench, engine=job.engine)
+    return legs, evaluate(Arm.from_config(job.cfg), legs, job.cfg.wrench, engine=job.engine,
+                          box=(s.leg_min, s.leg_max))
 
 
 def run_chunk(job, chunk_index):
