@@ -33,7 +33,6 @@ from ..modules.ups_ps_rps.module import UpsPsRps
 from ..modules.ups_ps_rps.scale import size_exponents
 from ..modules.ups_ps_rps.singularity import leg_sigma_min
 from ..tolerances import COND_MAX_DEFAULT
-from .table import arm_tables
 
 #: status codes of a sample (ArmSamples.status)
 OK = 0
