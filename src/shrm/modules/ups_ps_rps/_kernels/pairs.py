@@ -8,7 +8,7 @@ import numpy as np
 from numba import njit
 
 from ....tolerances import ROOT_ZERO_FLUSH
-
+from .workspace import ZI, ZR
 
 
 @njit(cache=True)
@@ -49,12 +49,15 @@ def _conjugate_pairs(wr, wi, paired):
 
 
 @njit(cache=True, error_model="numpy")
-def _z_from_w(wr, wi, L, Zr, Zi):
-    """Z = +/- sqrt(w) L of the 12 roots w: Z_i into (Zr[i], Zi[i]), -Z_i into slot i + 12,
+def _z_from_w(wr, wi, L, wk):
+    """Z = +/- sqrt(w) L of the 12 roots w into the slots ZR, ZI of wk (:mod:`.workspace`): Z_i
+    into entry i, -Z_i into entry i + 12,
     real parts below ROOT_ZERO_FLUSH set to +0.  The principal square root (as cmath.sqrt, including
     the sign of zero imaginary parts) by the cancellation-free half-angle formulas, t =
     sqrt((r + |a|) / 2), then (t, b / 2t) for a >= 0 and (|b| / 2t, t sign b) otherwise; the
     branches are selections, so that the loop vectorises."""
+    zr0 = np.uint64(ZR)
+    zi0 = np.uint64(ZI)
     for i in range(np.uint64(12)):
         a = wr[i]
         b = wi[i]
@@ -68,17 +71,19 @@ def _z_from_w(wr, wi, L, Zr, Zi):
         zr = (0.0 if zero else zr) * L
         zi = (b if zero else zi) * L
         flush = abs(zr) < ROOT_ZERO_FLUSH
-        Zr[i] = 0.0 if flush else zr
-        Zi[i] = zi
-        Zr[np.uint64(12) + i] = 0.0 if flush else -zr
-        Zi[np.uint64(12) + i] = -zi
+        wk[zr0 + i] = 0.0 if flush else zr
+        wk[zi0 + i] = zi
+        wk[zr0 + np.uint64(12) + i] = 0.0 if flush else -zr
+        wk[zi0 + np.uint64(12) + i] = -zi
 
 
 @njit(cache=True)
-def _root_after(v, u, nonreal, Zr, Zi):
-    """True when root v sorts after root u: key (non-real, real part, imaginary part)."""
-    if nonreal[v] != nonreal[u]:
-        return nonreal[v]
-    if Zr[v] != Zr[u]:
-        return Zr[v] > Zr[u]
-    return Zi[v] > Zi[u]
+def _root_after(nv, zrv, ziv, nu, zru, ziu):
+    """True when root v (non-real sort key nv, Z = zrv + i ziv) sorts after root u: key (non-real,
+    real part, imaginary part).  Scalars only: a call with arrays in the sort's loops would cost
+    reference counting."""
+    if nv != nu:
+        return nv
+    if zrv != zru:
+        return zrv > zru
+    return ziv > ziu

@@ -114,25 +114,27 @@ def _trial_step(L, l, Z, b, lam, cb, sb, cl, sl, d0, d1, d2):
 
 
 @njit(cache=True, error_model="numpy")
-def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
+def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol, ox=0, oc=0, orr=0, od=0):
     """The first step of _newton for the jobs q < nj (start (Z, beta, lambda) in jx[:, q], cos
     and sin in jc[:, q]), when that step ends the iteration: jdone[q] = True and jx[:, q],
     jr[q] bit for bit what _newton returns then (angles not yet wrapped; patience plays no
     part in a first step).  jdone[q] = False where _newton would go on, or would take a path
     left out here (a (near) singular Jacobian, a non-finite or limited step): the caller then
     runs _newton.  jdone: 1.0 (done) or 0.0.  Branch-free, so that the loop over the jobs
-    vectorises (call with max_iter >= 1 only)."""
+    vectorises (call with max_iter >= 1 only).  Entry i of jx, jc, jr, jdone is at ox + i, oc + i,
+    orr + i, od + i: the four may be slots of one workspace array (no view is made)."""
     zs = step_tol * max(L, LENGTH_FLOOR)
     as_ = step_tol * ANGLE_STEP_FACTOR
     rtol = QUADRATIC_STOP_RESIDUAL * max(L, LENGTH_FLOOR)
+    ux, uc, ur, ud = np.uint64(ox), np.uint64(oc), np.uint64(orr), np.uint64(od)
     for q in range(np.uint64(nj)):
-        Z = jx[q]
-        b = jx[np.uint64(12) + q]
-        lam = jx[np.uint64(24) + q]
-        cb = jc[q]
-        sb = jc[np.uint64(12) + q]
-        cl = jc[np.uint64(24) + q]
-        sl = jc[np.uint64(36) + q]
+        Z = jx[ux + q]
+        b = jx[ux + np.uint64(12) + q]
+        lam = jx[ux + np.uint64(24) + q]
+        cb = jc[uc + q]
+        sb = jc[uc + np.uint64(12) + q]
+        cl = jc[uc + np.uint64(24) + q]
+        sl = jc[uc + np.uint64(36) + q]
         q1, q2, q3, regular, d0, d1, d2 = _newton_step(L, l, r1, r2, r3, Z, cb, sb, cl, sl)
         finite = (abs(d0) < np.inf) & (abs(d1) < np.inf) & (abs(d2) < np.inf)
         unlimited = _step_scale(L, d0, d1, d2) == 1.0
@@ -141,8 +143,8 @@ def _newton_first(L, l, r1, r2, r3, jx, jc, jr, jdone, nj, step_tol):
         # the step (the Taylor branch of _rotate: a step that can end the iteration is tiny)
         Zn, bn, ln, cbn, sbn, cln, sln, n1, n2, n3 = _trial_step(L, l, Z, b, lam, cb, sb, cl, sl, d0, d1, d2)
         res = _residual_sq(q1 if tiny else n1, q2 if tiny else n2, q3 if tiny else n3, r1, r2, r3)
-        jdone[q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= QUADRATIC_STOP_STEP) & (res <= rtol)))) else 0.0
-        jx[q] = Z if tiny else Zn
-        jx[np.uint64(12) + q] = b if tiny else bn
-        jx[np.uint64(24) + q] = lam if tiny else ln
-        jr[q] = res
+        jdone[ud + q] = 1.0 if (regular & finite & unlimited & (tiny | ((size <= QUADRATIC_STOP_STEP) & (res <= rtol)))) else 0.0
+        jx[ux + q] = Z if tiny else Zn
+        jx[ux + np.uint64(12) + q] = b if tiny else bn
+        jx[ux + np.uint64(24) + q] = lam if tiny else ln
+        jr[ur + q] = res
