@@ -228,6 +228,11 @@ IK_SECONDARY_ERROR = 1e-3
 IK_CORRECTOR_RATIO = 0.5
 #: Z/L and rad.  The corrections always allowed (rounding and Newton's own tolerance).
 IK_CORRECTOR_FLOOR = 1e-9
+#: m or rad (each pose coordinate in its own unit).  The numpy reference of arm_ik predicts a
+#: module's pose from d pose / d legs by central differences of the module type's own IK with
+#: this step (the prediction only starts Newton and scales the corrector test; the compiled
+#: solver has the analytic 3x3 inverse).
+IK_PREDICTOR_FD_STEP = 1e-6
 #: 1.  Starts arm_ik tries after a solve from the given start stops at a local minimum: the middle
 #: of the strokes, then IK_RESTARTS - 1 fixed Halton points over the strokes.
 IK_RESTARTS = 4

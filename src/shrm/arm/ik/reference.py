@@ -27,7 +27,7 @@ compiled solver (:mod:`._kernels`):
 import numpy as np
 
 from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_CORRECTOR_FLOOR, IK_CORRECTOR_RATIO, IK_DAMPING, IK_LEG_STEP_MAX, IK_LIMIT_GAIN, IK_LIMIT_MARGIN,
-                           IK_MAX_HALVINGS, IK_SECONDARY_ERROR, TRACK_MAX_STEP_DEFAULT)
+                           IK_MAX_HALVINGS, IK_PREDICTOR_FD_STEP, IK_SECONDARY_ERROR, TRACK_MAX_STEP_DEFAULT)
 from ..fk import arm_fk_modules
 from ..velocity import module_to_end
 from .formulas import rotation_vector
@@ -119,10 +119,9 @@ def _blocking(C, e, m, legs, lo, hi):
 
 def _pose_rates(mod, poses):
     """d pose / d legs (..., dof, dof) of a stacked module at poses (..., k, dof): the inverse of
-    d legs / d pose, by central differences of the module's own IK (:meth:`ModuleType.ik`; step
-    1e-6 of the module's size for lengths-like coordinates, 1e-6 rad otherwise is the same
-    number: the prediction only starts Newton and scales the branch test)."""
-    h = 1e-6
+    d legs / d pose, by central differences of the module's own IK (:meth:`ModuleType.ik`, step
+    IK_PREDICTOR_FD_STEP)."""
+    h = IK_PREDICTOR_FD_STEP
     dof = poses.shape[-1]
     J = np.empty(poses.shape + (dof,))
     for c in range(dof):
