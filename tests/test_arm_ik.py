@@ -247,3 +247,31 @@ def test_the_engines_agree_on_hard_targets_with_strokes():
     assert np.array_equal(a.status, b.status) and np.array_equal(a.restarted, b.restarted)
     assert np.abs(a.iterations - b.iterations).max() <= 1
     assert np.abs(a.legs - b.legs).max() <= 1e-8
+
+
+def test_an_arm_without_strokes_restarts_near_its_nominal_legs():
+    """The paper arm has no strokes: its restarts are the middle and Halton points of the box
+    r (1 -/+ IK_RESTART_SPAN) around the nominal legs r, and they reach a pose target (near the
+    nominal end point, rotated far from the nominal end) at which the solve from the nominal
+    legs stops singular with numpy 2.4 (before the restarts had this box, the arm failed it)."""
+    from scipy.spatial.transform import Rotation
+
+    from shrm.arm.ik.solve import _restart_points
+    from shrm.tolerances import IK_RESTART_SPAN, IK_RESTARTS
+
+    sol = shrm.solve_arm(shrm.load_config(EXAMPLES / "paper.toml"))
+    lo, hi = sol.arm.leg_bounds[..., 0], sol.arm.leg_bounds[..., 1]
+    assert not np.isfinite(hi).any()
+    pts = _restart_points(sol.arm, lo, hi)
+    r = np.asarray(sol.legs)
+    assert len(pts) == IK_RESTARTS and np.allclose(pts[0], r)
+    for p in pts:
+        assert np.all(np.abs(p / r - 1) <= IK_RESTART_SPAN + 1e-15)
+    assert len({p.tobytes() for p in pts}) == IK_RESTARTS
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler("xyz", [10.0, -5.0, 20.0], degrees=True).as_matrix()
+    T[:3, 3] = [1.0, 0.2, 4.0]
+    res = arm_ik(sol.arm, T, sol.legs, start_poses=sol.poses)
+    assert res.ok, res.status
+    if res.restarted:
+        assert not arm_ik(sol.arm, T, sol.legs, start_poses=sol.poses, restart=False).ok

@@ -1,5 +1,6 @@
 """``shrm ik`` and ``shrm path``: what they print and write, their exit codes (0 solved, 1 not
 solved or not continuous, 2 bad input, one line, no traceback)."""
+import dataclasses
 import json
 
 import numpy as np
@@ -44,9 +45,23 @@ def test_ik_position_target(capsys):
     assert f"{r.legs[3, 2]:10.6f}" in out.splitlines()[-1]  # module 4's r3 in its row
 
 
+def _reachable_pose():
+    """End position (m) and rotation of the paper arm at its legs changed by a few percent (the
+    target is reachable by construction, and near the start)."""
+    cfg = shrm.load_config(PAPER)
+    legs = np.asarray(shrm.solve_arm(cfg).legs) * (1 + 0.04 * np.array([[1, -1, 0.5], [0, 1, -1], [-0.5, 0, 1],
+                                                                         [1, 0.5, -1]]))
+    moved = cfg.replace(modules=tuple(dataclasses.replace(m, legs=tuple(float(x) for x in r))
+                                      for m, r in zip(cfg.modules, legs)))
+    T = shrm.solve_arm(moved).frames.platform2world[-1]
+    return T[:3, 3], T[:3, :3]
+
+
 def test_ik_rpy_is_rz_ry_rx_in_degrees(capsys):
-    rpy = [10.0, -5.0, 20.0]
-    doc = _json(capsys, ["ik", str(PAPER), "--target", *TARGET, "--rpy", *map(str, rpy), "--json"])
+    p, R_end = _reachable_pose()
+    rpy = Rotation.from_matrix(R_end).as_euler("xyz", degrees=True)
+    doc = _json(capsys, ["ik", str(PAPER), "--target", *map(repr, p.tolist()), "--rpy", *map(repr, rpy.tolist()),
+                         "--json"])
     R = Rotation.from_euler("xyz", rpy, degrees=True).as_matrix()  # fixed axes: Rz(y) Ry(p) Rx(r)
     np.testing.assert_allclose(doc["target"]["rotation"], R, atol=1e-15)
     assert doc["status"] == "ok"

@@ -55,3 +55,70 @@ def test_broadcast_and_non_finite(rng):
     one = leg_sigma_min(L[0], l[0], P[0])
     np.testing.assert_array_equal(one, [leg_sigma_min(L[0], l[0], p) for p in P[0]])
     assert leg_sigma_min(L[0], l[0], np.zeros((0, 3))).shape == (0,)
+
+
+def _compiled():
+    import pytest
+
+    pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
+    from shrm.modules.ups_ps_rps import _kernels
+    from shrm.numerics._kernels import linalg
+
+    return _kernels, linalg
+
+
+def test_compiled_leg_jacobians_are_the_numpy_ones_bit_for_bit(rng):
+    # the continuation's predictor with the compiled engine: the same operations
+    kern, _ = _compiled()
+    L, l, P = random_modules(rng, 2000, 175, 175, (0.02, 2.0))
+    J = np.empty((2000, 3, 3))
+    kern.leg_jacobians(L, l, P, J)
+    np.testing.assert_array_equal(J, leg_jacobian(L, l, P))
+
+
+def test_compiled_regularity_against_svd(rng):
+    kern, _ = _compiled()
+    L, l, P = random_modules(rng, 2000)
+    s, d = np.empty(2000), np.empty(2000)
+    kern.leg_regularity(L, l, P, s, d)
+    ref, det = leg_sigma_min(L, l, P, with_det=True)
+    np.testing.assert_allclose(s, ref, rtol=1e-9, atol=1e-13)
+    np.testing.assert_allclose(d, det, rtol=1e-12, atol=1e-15)
+    P[:3] = np.nan
+    P[3, 0] = np.inf
+    kern.leg_regularity(L, l, P, s, d)
+    assert np.isnan(s[:4]).all() and np.isnan(d[:4]).all() and np.isfinite(s[4:]).all()
+
+
+def test_sigma_min_from_a_guess_is_the_same_root(rng):
+    """_sigma_min3_near with any guess (below, above, far above the root, past the cubic's
+    inflection, NaN) returns sigma_min as from no guess to the cubic's rounding (1e-14
+    relative), and the SVD's, where the two smallest singular values are apart (where they
+    cluster, the cubic's nearly double root costs both starts the same digits)."""
+    _, la = _compiled()
+    from numba import njit
+
+    @njit
+    def run(Js, guesses, out):
+        for k in range(Js.shape[0]):
+            for g in range(guesses.shape[1]):
+                out[k, g] = la._sigma_min3_near(Js[k], guesses[k, g])
+
+    M = 3000
+    Q1 = np.linalg.qr(rng.normal(size=(M, 3, 3)))[0]
+    Q2 = np.linalg.qr(rng.normal(size=(M, 3, 3)))[0]
+    sv = np.sort(rng.uniform(0.05, 1.0, (M, 3)), -1)
+    sv[: M // 4, 0] = 10.0 ** rng.uniform(-9, -2, M // 4)  # near singular
+    J = Q1 @ (sv[:, :, None] * Q2)
+    ref = np.linalg.svd(J, compute_uv=False)[:, -1]
+    lam = ref ** 2
+    guesses = np.stack([np.zeros(M), lam * 0.999, lam * 1.001, lam * 1.3, lam * 4.0, np.full(M, 10.0),
+                        np.full(M, np.nan)], -1)
+    out = np.empty(guesses.shape)
+    run(np.ascontiguousarray(J.reshape(M, 9)), guesses, out)
+    scale = np.linalg.norm(J.reshape(M, 9), axis=1)
+    apart = sv[:, 1] - sv[:, 0] > 0.05
+    for g in range(guesses.shape[1]):
+        d = np.abs(out[:, g] - out[:, 0])
+        assert np.all(d[apart] <= 1e-14 * out[apart, 0]) and np.all(d <= 1e-11 * scale), g
+        assert np.all(np.abs(out[apart, g] - ref[apart]) <= 1e-13 * scale[apart]), g

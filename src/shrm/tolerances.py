@@ -236,6 +236,10 @@ IK_PREDICTOR_FD_STEP = 1e-6
 #: 1.  Starts arm_ik tries after a solve from the given start stops at a local minimum: the middle
 #: of the strokes, then IK_RESTARTS - 1 fixed Halton points over the strokes.
 IK_RESTARTS = 4
+#: 1 (a fraction of each nominal leg).  An arm without finite strokes restarts from points of
+#: the box r (1 -/+ IK_RESTART_SPAN) around its nominal legs r (the paper's modules stay
+#: assembled and regular over +/- 15 %: the sweep box of docs/maps.md is +/- 20 %).
+IK_RESTART_SPAN = 0.15
 #: 1.  A target's rotation part R must satisfy |R^T R - I| <= this and |det R - 1| <= this (a
 #: rotation written with 10 or more digits passes; a non-rotation is refused, not projected).
 IK_ROTATION_CHECK_TOL = 1e-9

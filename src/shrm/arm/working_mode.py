@@ -77,7 +77,9 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
     :func:`~shrm.modules.ups_ps_rps.polish.newton_polish` with numpy) as corrector, sigma_min
     and det of the scaled leg Jacobian
     (:func:`~shrm.modules.ups_ps_rps.singularity.leg_sigma_min`), the pose distance |dZ|/L
-    and wrapped angles.
+    and wrapped angles.  With the compiled engine the leg Jacobian is the compiled
+    ``leg_jacobians`` (the same operations) and sigma_min and det come from ``leg_regularity``
+    (the tracking kernel's sigma_min, equal to the SVD's to rounding).
 
     Parameters
     ----------
@@ -99,6 +101,12 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
     if kern is None:
         def corrector(k, legs, x):
             return newton_polish(L[k], l[k], legs, x, max_iter=CONTINUATION_CORRECTOR_ITER)
+
+        def regularity(k, x):
+            return leg_sigma_min(L[k], l[k], x, with_det=True)
+
+        def jacobian(k, x):
+            return leg_jacobian(L[k], l[k], x)
     else:
         def corrector(k, legs, x):
             n = len(k)
@@ -106,12 +114,22 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
             kern.fk_track(L[k], l[k], np.ascontiguousarray(legs, dtype=float), np.ascontiguousarray(x, dtype=float),
                           np.inf, CONTINUATION_CORRECTOR_ITER, np.inf, 0.0, poses, conv, res, smin)
             return poses, res
+
+        def regularity(k, x):
+            sigma, det = np.empty(len(k)), np.empty(len(k))
+            kern.leg_regularity(L[k], l[k], np.ascontiguousarray(x, dtype=float), sigma, det)
+            return sigma, det
+
+        def jacobian(k, x):
+            J = np.empty((len(k), 3, 3))
+            kern.leg_jacobians(L[k], l[k], np.ascontiguousarray(x, dtype=float), J)
+            return J
     return _continuation(
         start, r0, r1, grid=grid, n_steps=n_steps, tol=tol, sing_tol=sing_tol, max_halvings=max_halvings,
         where=where, origin=origin, advice=advice, on_failure=on_failure,
-        jacobian=lambda k, x: leg_jacobian(L[k], l[k], x),
+        jacobian=jacobian,
         corrector=corrector,
-        regularity=lambda k, x: leg_sigma_min(L[k], l[k], x, with_det=True),
+        regularity=regularity,
         distance=lambda k, a, b: _pose_distance(a, b, L[k]))
 
 

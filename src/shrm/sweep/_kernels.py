@@ -21,22 +21,25 @@ guard()
 
 from ..arm._kernels import _platform_frame, _twisted  # noqa: E402
 from ..modules.ups_ps_rps._kernels.jacobian import _module_jacobian  # noqa: E402
-from ..modules.ups_ps_rps._kernels.legs import _legs_sq, _legs_sq_jacobian, _pose_distance  # noqa: E402
+from ..modules.ups_ps_rps._kernels.legs import _pose_distance  # noqa: E402
 from ..modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
-from ..numerics._kernels.linalg import EPS, _cond_jacobi, _pair_order, _sigma_min3  # noqa: E402
+from ..modules.ups_ps_rps._kernels.singularity import _regularity  # noqa: E402
+from ..numerics._kernels.linalg import EPS, _cond_jacobi, _pair_order  # noqa: E402
 from ..tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
                           SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN)
-from .table import NODE_POSE, NODE_SLOPE  # noqa: E402
+from .table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
 
 
 @njit(cache=True, inline="always")
 def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2):
     """The pose predicted in cell (j0, j1, j2) of a table D (k**3, NODE_WIDTH) at fractions t (of
     the cell) and offsets e = r - (lower corner) (m): sum_c w_c (x_c + S_c (r - r_c)) over the 8
-    corners c, w_c the trilinear weights, S_c half the corner's slope (table.py)."""
+    corners c, w_c the trilinear weights, S_c half the corner's slope (table.py); and the
+    trilinear blend of the corners' sigma_min**2 (a start of the sample's, not a value)."""
     x0 = 0.0
     x1 = 0.0
     x2 = 0.0
+    g = 0.0
     for c in range(8):
         o0 = (c >> 2) & 1
         o1 = (c >> 1) & 1
@@ -50,25 +53,8 @@ def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2):
         x0 += w * (row[NODE_POSE] + row[s] * d0 + row[s + 1] * d1 + row[s + 2] * d2)
         x1 += w * (row[NODE_POSE + 1] + row[s + 3] * d0 + row[s + 4] * d1 + row[s + 5] * d2)
         x2 += w * (row[NODE_POSE + 2] + row[s + 6] * d0 + row[s + 7] * d1 + row[s + 8] * d2)
-    return x0, x1, x2
-
-
-@njit(cache=True)
-def _regularity(L, l, Z, cb, sb, cl, sl, Js):
-    """(sigma_min, det) of the leg Jacobian d r / d pose scaled by (1, 1/L, 1/L) (pure numbers,
-    shrm.modules.ups_ps_rps.singularity) at a pose given by Z (m) and the cos/sin of its angles;
-    Js (9,) scratch.  The rows are those of d(r**2)/d pose over 2 r (as the tracking kernel)."""
-    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
-    _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, Js)
-    iL = 1.0 / L
-    for j, q in enumerate((q1, q2, q3)):
-        ir = 0.5 / math.sqrt(max(q, 0.0))
-        Js[3 * j] = Js[3 * j] * ir
-        Js[3 * j + 1] = Js[3 * j + 1] * ir * iL
-        Js[3 * j + 2] = Js[3 * j + 2] * ir * iL
-    a, b, c, d, e, f, g, h, i = Js[0], Js[1], Js[2], Js[3], Js[4], Js[5], Js[6], Js[7], Js[8]
-    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-    return _sigma_min3(Js), det
+        g += w * row[NODE_SIGMA2]
+    return x0, x1, x2, g
 
 
 @njit(cache=True)
@@ -101,13 +87,13 @@ def table_poses(L, l, legs, tix, lo, hi, step, k, D, sign, poses, cs, sigma, ok)
             sg = sign[T, (j0 * (k - 1) + j1) * (k - 1) + j2]
             if sg == 0:
                 continue
-            p0, p1, p2 = _predict(D[T], k, j0, j1, j2, u0 - j0, u1 - j1, u2 - j2, r0 - (lo[T, 0] + j0 * step[T, 0]),
+            p0, p1, p2, g = _predict(D[T], k, j0, j1, j2, u0 - j0, u1 - j1, u2 - j2, r0 - (lo[T, 0] + j0 * step[T, 0]),
                                   r1 - (lo[T, 1] + j1 * step[T, 1]), r2 - (lo[T, 2] + j2 * step[T, 2]),
                                   step[T, 0], step[T, 1], step[T, 2])
             x[0], x[1], x[2] = p0, p1, p2
             c4[0], c4[1], c4[2], c4[3] = math.cos(p1), math.sin(p1), math.cos(p2), math.sin(p2)
             res = _newton(L[i], l[i], r0, r1, r2, x, c4, SWEEP_TABLE_NEWTON_ITER, STEP_TOL, J, f, dx)
-            sm, det = _regularity(L[i], l[i], x[0], c4[0], c4[1], c4[2], c4[3], Js)
+            sm, det = _regularity(L[i], l[i], x[0], c4[0], c4[1], c4[2], c4[3], Js, g)
             jump = _pose_distance(x[0], x[1], x[2], p0, p1, p2, L[i])
             for a in range(3):
                 poses[s, i, a] = x[a]

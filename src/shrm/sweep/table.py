@@ -32,10 +32,12 @@ from ..modules.ups_ps_rps.singularity import leg_sigma_min
 from ..tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
 
 #: the columns of a node's row in ModeTable.data: its pose (3), then half its slope J^-1 / 2
-#: (3 x 3, row-major: d pose_a / d r_b at [NODE_SLOPE + 3 a + b])
+#: (3 x 3, row-major: d pose_a / d r_b at [NODE_SLOPE + 3 a + b]), then sigma_min**2 there
+#: (the blend of a cell's corners starts the sample's sigma_min iteration)
 NODE_POSE = 0
 NODE_SLOPE = 3
-NODE_WIDTH = 12
+NODE_SIGMA2 = 12
+NODE_WIDTH = 13
 #: the tables a process keeps (one per distinct module and box)
 TABLES_KEPT = 64
 #: the corners' angles of a trusted cell lie within this of each other (rad; a cell that
@@ -51,8 +53,9 @@ class ModeTable:
     lo, hi : (3,)                the box [leg_min, leg_max] of legs r1, r2, r3 (m)
     step : (3,)                  node spacing (hi - lo) / (k - 1) (m); node j of leg b at lo_b + j step_b
     nodes : int                  k
-    data : (k**3, NODE_WIDTH)    per node (C order of the three leg indices): pose and half slope;
-                                 NaN where the node's path fails
+    data : (k**3, NODE_WIDTH)    per node (C order of the three leg indices): pose, half slope and
+                                 sigma_min**2 of the scaled leg Jacobian; NaN where the node's
+                                 path fails
     path_sigma : (k**3,)         smallest sigma_min along each node's path (NaN: failed, or no home)
     cell_sign : ((k-1)**3,) int8 per cell (C order of its lower corner): the sign of det J of its
                                  nodes where the cell is trusted, 0 where it is not
@@ -128,6 +131,7 @@ def mode_table(L, l, lo, hi, *, nodes=SWEEP_TABLE_NODES, sigma_min=SWEEP_TABLE_S
     J = leg_jacobian(L, l, poses)
     fin = np.isfinite(sigma) & np.isfinite(J).all((-1, -2))
     data[fin, NODE_SLOPE:NODE_SLOPE + 9] = 0.5 * np.linalg.inv(J[fin]).reshape(-1, 9)
+    data[fin, NODE_SIGMA2] = leg_sigma_min(L, l, poses[fin]) ** 2
     return ModeTable(L=float(L), l=float(l), lo=lo, hi=hi, step=step, nodes=k, data=data, path_sigma=sigma,
                      cell_sign=_cell_signs(poses, sigma, sign, k, sigma_min))
 

@@ -13,7 +13,7 @@ from ...errors import ShrmError
 from ...modules.ups_ps_rps.module import UpsPsRps
 from ...modules.ups_ps_rps.scale import size_exponents
 from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
-                           IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+                           IK_RESTART_SPAN, IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
 from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
@@ -125,8 +125,8 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     restart : bool
         Where the solve from ``start`` stops UNREACHABLE, AT_LIMIT, SINGULAR or MAX_ITER (a local
         minimum of the error within the strokes, or a singularity on the way), solve again from the middle of the strokes and then
-        from fixed quasi-random legs within them (IK_RESTARTS starts in all; the nominal legs
-        when the arm has no strokes), keeping the first result that reaches the target
+        from fixed quasi-random legs within them (IK_RESTARTS starts in all; an arm without
+        finite strokes: the same points within IK_RESTART_SPAN of its nominal legs), keeping the first result that reaches the target
         (``restarted`` says where).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`: the compiled solver serves arms of 2-UPS/PS+RPS modules; the numpy
@@ -182,13 +182,17 @@ def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
 
 def _restart_points(arm, lo, hi):
     """Start legs (n, dof) of the restarts, in order: the middle of the strokes, then
-    IK_RESTARTS - 1 points of a fixed (unscrambled) Halton sequence over the strokes; for an
-    arm without finite strokes only its nominal legs (when it has them)."""
-    if not np.all(np.isfinite(hi)):
-        legs = getattr(arm, "legs", None)
-        return [] if legs is None else [np.asarray(legs, dtype=float)]
+    IK_RESTARTS - 1 points of a fixed (unscrambled) Halton sequence over the strokes.  An arm
+    without finite strokes has for strokes here its nominal legs r times (1 -/+
+    IK_RESTART_SPAN) (clipped to its bounds); without nominal legs it has no restarts."""
     from scipy.stats import qmc
 
+    if not np.all(np.isfinite(hi)):
+        legs = getattr(arm, "legs", None)
+        if legs is None:
+            return []
+        legs = np.asarray(legs, dtype=float)
+        lo, hi = np.maximum(lo, legs * (1 - IK_RESTART_SPAN)), np.minimum(hi, legs * (1 + IK_RESTART_SPAN))
     h = qmc.Halton(d=lo.size, scramble=False).random(IK_RESTARTS)[1:]  # (the first point is 0)
     return [0.5 * (lo + hi)] + [lo + u.reshape(lo.shape) * (hi - lo) for u in h]
 

@@ -42,15 +42,22 @@ def _solve3(J, f, dx):
         dx[i] = P[i, 0] * f[0] + P[i, 1] * f[1] + P[i, 2] * f[2]
 
 
-@njit(cache=True)
-def _sigma_min3(J):
-    """Smallest singular value of a 3x3 matrix (9 entries, row-major).
+@njit(cache=True, inline="always")
+def _sigma_min3_near(J, guess):
+    """Smallest singular value of a 3x3 matrix (9 entries, row-major), Newton started near a
+    guess of sigma_min**2 (pure number; 0 or NaN: no guess).
 
     sigma_min**2 is the smallest root of det(lambda I - J^T J) = lambda**3 - t lambda**2 +
     m lambda - det(J)**2, with t = |J|_F**2 and m the sum of the squared 2x2 minors of J
-    (Cauchy-Binet); the cubic is concave and increasing on [0, lambda_min], so Newton from 0
-    climbs to it monotonically.  All three invariants come from J itself, so a small
-    sigma_min keeps its absolute accuracy eps |J| (no squaring of the condition number)."""
+    (Cauchy-Binet); the cubic is concave and increasing on [0, lambda_min], so Newton from
+    any point of that interval climbs to it monotonically.  The start is d2 / m (the first
+    Newton iterate from 0, a lower bound), or the guess where it is larger, below the cubic's
+    inflection t / 3 and on its rising part: from a guess above the root one Newton step
+    lands below it (the tangent of a concave function lies above it), and the climb goes on
+    from there (from d2 / m should the step land below that).  A guess changes the number of
+    steps (about 8 from d2 / m for the leg Jacobians of the sweeps, fewer from a guess close to
+    the root), not the root beyond the cubic's rounding (tests/test_singularity.py).  All three invariants come from J itself, so a small sigma_min keeps its absolute
+    accuracy eps |J| (no squaring of the condition number)."""
     a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
     det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
     t = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
@@ -63,6 +70,11 @@ def _sigma_min3(J):
     if d2 == 0.0:
         return 0.0
     lam = d2 / m  # the first Newton iterate from 0; a lower bound of lambda_min
+    if guess > lam and 3.0 * guess < t:
+        q = ((guess - t) * guess + m) * guess - d2
+        dq = (3.0 * guess - 2.0 * t) * guess + m
+        if dq > 0.0:
+            lam = max(lam, guess - q / dq) if q > 0.0 else guess
     for _ in range(SIGMA_MIN_MAX_ITER):
         q = ((lam - t) * lam + m) * lam - d2
         dq = (3.0 * lam - 2.0 * t) * lam + m
@@ -73,6 +85,13 @@ def _sigma_min3(J):
         if step <= SIGMA_MIN_STEP_TOL * lam:
             break
     return math.sqrt(lam)
+
+
+@njit(cache=True)
+def _sigma_min3(J):
+    """Smallest singular value of a 3x3 matrix (9 entries, row-major): :func:`_sigma_min3_near`
+    without a guess (Newton from d2 / m)."""
+    return _sigma_min3_near(J, 0.0)
 
 
 @njit(cache=True)

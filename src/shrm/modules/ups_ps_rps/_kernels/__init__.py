@@ -17,7 +17,9 @@ alone would (same operations, same bits).  The stages:
 - :mod:`.count` -- duplicates dropped, count_certain and near_singular (:mod:`..count`);
 - :mod:`.fk_all` -- the batch driver (:func:`fk_all`, :func:`fk_all_from_w`);
 - :mod:`.track` -- tracking Newton in lanes (:func:`fk_track`);
-- :mod:`.jacobian` -- module Jacobians (Eq. 26 corrected).
+- :mod:`.jacobian` -- module Jacobians (Eq. 26 corrected);
+- :mod:`.singularity` -- leg Jacobians and the sigma_min and det of the scaled ones
+  (:func:`leg_jacobians`, :func:`leg_regularity`).
 
 Frames and units: :mod:`shrm.conventions`.
 """
@@ -31,7 +33,8 @@ from .coeffs import coefficients  # noqa: E402
 from .count import count_flags  # noqa: E402
 from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w  # noqa: E402
 from .jacobian import jacobians  # noqa: E402
+from .singularity import leg_jacobians, leg_regularity  # noqa: E402
 from .track import fk_track  # noqa: E402
 
 __all__ = ["OK", "ROOTS_FAILED", "arm_frames", "coefficients", "conds", "count_flags", "fk_all", "fk_all_from_w", "fk_track",
-           "jacobians", "solve_small"]
+           "jacobians", "leg_jacobians", "leg_regularity", "solve_small"]

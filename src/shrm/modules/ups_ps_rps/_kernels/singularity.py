@@ -1,0 +1,68 @@
+"""Compiled leg Jacobians d r / d pose (:func:`..ik.leg_jacobian`) and the distance from a
+singularity: sigma_min and det of the scaled leg Jacobian (:mod:`..singularity`), for the
+continuation of the working modes with the compiled engine.
+
+Imported only when numba is installed (extra ``fast``).  The rows are those of the shared
+d(r**2)/d pose (:mod:`.legs`) over 2 r; sigma_min by the compiled cubic of
+``shrm.numerics._kernels.linalg._sigma_min3_near`` (the tracking kernel's), det by the rule of Sarrus.
+Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from ....numerics._kernels.linalg import _sigma_min3_near
+from .legs import _legs_sq, _legs_sq_jacobian
+
+
+@njit(cache=True)
+def _regularity(L, l, Z, cb, sb, cl, sl, Js, guess=0.0):
+    """(sigma_min, det) of the leg Jacobian d r / d pose scaled by (1, 1/L, 1/L) (pure numbers,
+    shrm.modules.ups_ps_rps.singularity) at a pose given by Z (m) and the cos/sin of its angles;
+    Js (9,) scratch; guess: of sigma_min**2, where to start its iteration (0: none).  The rows
+    are those of d(r**2)/d pose over 2 r (as the tracking kernel).  A leg of length 0 or a pose
+    that is not finite gives NaN for both."""
+    q1, q2, q3 = _legs_sq(L, l, Z, cb, sb, cl, sl)
+    _legs_sq_jacobian(L, l, Z, cb, sb, cl, sl, Js)
+    iL = 1.0 / L
+    for j, q in enumerate((q1, q2, q3)):
+        ir = 0.5 / math.sqrt(max(q, 0.0))
+        Js[3 * j] = Js[3 * j] * ir
+        Js[3 * j + 1] = Js[3 * j + 1] * ir * iL
+        Js[3 * j + 2] = Js[3 * j + 2] * ir * iL
+    a, b, c, d, e, f, g, h, i = Js[0], Js[1], Js[2], Js[3], Js[4], Js[5], Js[6], Js[7], Js[8]
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    sm = _sigma_min3_near(Js, guess)
+    if not (abs(det) < np.inf) or math.isnan(sm):
+        return np.nan, np.nan
+    return sm, det
+
+
+@njit(cache=True)
+def leg_regularity(L, l, poses, sigma, det):
+    """sigma_min (m,) and det (m,) of the scaled leg Jacobians of m modules L, l (m,) (m) at
+    poses (m, 3) (Z m, beta, lambda rad), into the given arrays (NaN where not finite)."""
+    Js = np.empty(9)
+    for m in range(poses.shape[0]):
+        b, lam = poses[m, 1], poses[m, 2]
+        sigma[m], det[m] = _regularity(L[m], l[m], poses[m, 0], math.cos(b), math.sin(b), math.cos(lam),
+                                       math.sin(lam), Js)
+
+
+@njit(cache=True)
+def leg_jacobians(L, l, poses, J):
+    """J (m, 3, 3) = d r / d(Z, beta, lambda) of m modules L, l (m,) (m) at poses (m, 3): the
+    shared d(r**2)/d pose (:mod:`.legs`) over 2 r, operation for operation as
+    :func:`shrm.modules.ups_ps_rps.ik.leg_jacobian` (row j = leg; m/m, m/rad, m/rad)."""
+    Js = np.empty(9)
+    for m in range(poses.shape[0]):
+        Z, b, lam = poses[m, 0], poses[m, 1], poses[m, 2]
+        cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+        q1, q2, q3 = _legs_sq(L[m], l[m], Z, cb, sb, cl, sl)
+        _legs_sq_jacobian(L[m], l[m], Z, cb, sb, cl, sl, Js)
+        r1, r2, r3 = math.sqrt(max(q1, 0.0)), math.sqrt(max(q2, 0.0)), math.sqrt(max(q3, 0.0))
+        for c in range(3):
+            J[m, 0, c] = Js[c] / (2.0 * r1)
+            J[m, 1, c] = Js[3 + c] / (2.0 * r2)
+            J[m, 2, c] = Js[6 + c] / (2.0 * r3)
