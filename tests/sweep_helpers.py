@@ -32,7 +32,7 @@ def write_config(tmp_path, name="arm.toml"):
     return p
 
 
-def serial_reference(config_path, n_samples, chunk, **overrides):
+def serial_reference(config_path, n_samples, chunk, engine=ENGINE, **overrides):
     """{field: array} of a sweep computed chunk by chunk in this process (no store, no Dask)."""
     from shrm import load_config
     from shrm.sweep import sweep_settings
@@ -41,7 +41,7 @@ def serial_reference(config_path, n_samples, chunk, **overrides):
 
     cfg = load_config(config_path)
     job = SweepJob(cfg=cfg, settings=sweep_settings(cfg, **overrides), n_samples=n_samples, chunk_size=chunk,
-                   engine=ENGINE, path="")
+                   engine=engine, path="")
     parts = [compute_chunk(job, c) for c in range(n_chunks(n_samples, chunk))]
     out = {"legs": np.concatenate([legs for legs, _ in parts])}
     for f in FIELDS[1:]:

@@ -280,13 +280,23 @@ def test_numpy_careful_path_runs_only_where_roots_are_close(monkeypatch):
 def test_continuation_singularity_bound_is_inclusive(engine):
     """The continuation accepts a pose whose sigma_min is at least sing_tol (numerics.continuation):
     on a path that stays at the home pose (equal legs), sing_tol = sigma_min there exactly passes
-    and the next float above it is a singularity."""
+    and the next float above it is a singularity.  sigma_min is the engine's own: the SVD's with
+    numpy, the compiled cubic's with numba (at the home pose the two smallest singular values
+    are equal by symmetry, and the cubic's double root holds only about half the digits)."""
     from shrm.arm.working_mode import continuation, home_pose
     from shrm.errors import SingularityError
     from shrm.modules.ups_ps_rps.singularity import leg_sigma_min
     legs = np.array([1.2, 1.2, 1.2])
     home, _ = home_pose(1.0, 0.8, legs)
-    s = float(leg_sigma_min(1.0, 0.8, home))
+    if engine == "numba":
+        pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
+        from shrm.modules.ups_ps_rps._kernels import leg_regularity
+        sig, det = np.empty(1), np.empty(1)
+        leg_regularity(np.array([1.0]), np.array([0.8]), np.ascontiguousarray(home.reshape(1, 3)), sig, det)
+        s = float(sig[0])
+        assert abs(s - float(leg_sigma_min(1.0, 0.8, home))) <= 1e-7 * s
+    else:
+        s = float(leg_sigma_min(1.0, 0.8, home))
     pose, info = continuation(1.0, 0.8, legs, sing_tol=s, engine=engine)
     assert np.array_equal(pose, home) and info["sigma_min"] == s
     with pytest.raises(SingularityError, match="meets a singularity"):

@@ -74,6 +74,17 @@ def test_local_cluster_of_two_processes_equals_serial_and_is_closed(config, tmp_
             p.kill()
 
 
+def test_the_compiled_route_on_two_worker_processes_equals_serial(config, tmp_path):
+    """The tables of working modes are built in each worker process: the maps still equal the
+    serial ones bit for bit (the compiled route, numba caches loaded by the workers)."""
+    pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
+    cfg = config[0]
+    ref = serial_reference(cfg, N, M, engine="numba")
+    report = run_sweep(cfg, N, tmp_path / "m.zarr", chunk=M, workers=2, engine="numba")
+    assert report.engine == "numba" and report.computed == 6
+    assert_same_as(tmp_path / "m.zarr", ref)
+
+
 def test_cli_on_an_existing_scheduler_equals_serial(config, tmp_path):
     cfg, ref = config
     out = tmp_path / "m.zarr"

@@ -79,7 +79,8 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
     (:func:`~shrm.modules.ups_ps_rps.singularity.leg_sigma_min`), the pose distance |dZ|/L
     and wrapped angles.  With the compiled engine the leg Jacobian is the compiled
     ``leg_jacobians`` (the same operations) and sigma_min and det come from ``leg_regularity``
-    (the tracking kernel's sigma_min, equal to the SVD's to rounding).
+    (the tracking kernel's sigma_min: the SVD's to rounding where the two smallest singular
+    values are apart, to about 1e-8 relative where they coincide, as at the home pose).
 
     Parameters
     ----------

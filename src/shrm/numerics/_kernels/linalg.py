@@ -55,8 +55,8 @@ def _sigma_min3_near(J, guess):
     inflection t / 3 and on its rising part: from a guess above the root one Newton step
     lands below it (the tangent of a concave function lies above it), and the climb goes on
     from there (from d2 / m should the step land below that).  A guess changes the number of
-    steps (about 8 from d2 / m for the leg Jacobians of the sweeps, fewer from a guess close to
-    the root), not the root beyond the cubic's rounding (tests/test_singularity.py).  All three invariants come from J itself, so a small sigma_min keeps its absolute
+    steps (9 on average from d2 / m for the leg Jacobians of a sweep of the paper arm, 4.5 from
+    guesses 0.1 % off), not the root beyond the cubic's rounding (tests/test_singularity.py).  All three invariants come from J itself, so a small sigma_min keeps its absolute
     accuracy eps |J| (no squaring of the condition number)."""
     a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
     det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
