@@ -54,17 +54,16 @@ def arm_frames(poses, ctw, stw, B, P):
         for k in range(n):
             G00, G01, G02, G10, G11, G12, G20, G21, G22 = _twisted(Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22,
                                                                    ctw[k], stw[k])
-            Bk = B[a, k]
-            Bk[0, 0], Bk[0, 1], Bk[0, 2], Bk[0, 3] = G00, G01, G02, t0
-            Bk[1, 0], Bk[1, 1], Bk[1, 2], Bk[1, 3] = G10, G11, G12, t1
-            Bk[2, 0], Bk[2, 1], Bk[2, 2], Bk[2, 3] = G20, G21, G22, t2
-            Bk[3, 0], Bk[3, 1], Bk[3, 2], Bk[3, 3] = 0.0, 0.0, 0.0, 1.0
+            # (entries by index: a view per module costs its reference counts)
+            B[a, k, 0, 0], B[a, k, 0, 1], B[a, k, 0, 2], B[a, k, 0, 3] = G00, G01, G02, t0
+            B[a, k, 1, 0], B[a, k, 1, 1], B[a, k, 1, 2], B[a, k, 1, 3] = G10, G11, G12, t1
+            B[a, k, 2, 0], B[a, k, 2, 1], B[a, k, 2, 2], B[a, k, 2, 3] = G20, G21, G22, t2
+            B[a, k, 3, 0], B[a, k, 3, 1], B[a, k, 3, 2], B[a, k, 3, 3] = 0.0, 0.0, 0.0, 1.0
             b, lam = poses[a, k, 1], poses[a, k, 2]
             t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = _platform_frame(
                 G00, G01, G02, G10, G11, G12, G20, G21, G22, t0, t1, t2, poses[a, k, 0],
                 math.cos(b), math.sin(b), math.cos(lam), math.sin(lam))
-            Pk = P[a, k]
-            Pk[0, 0], Pk[0, 1], Pk[0, 2], Pk[0, 3] = Q00, Q01, Q02, t0
-            Pk[1, 0], Pk[1, 1], Pk[1, 2], Pk[1, 3] = Q10, Q11, Q12, t1
-            Pk[2, 0], Pk[2, 1], Pk[2, 2], Pk[2, 3] = Q20, Q21, Q22, t2
-            Pk[3, 0], Pk[3, 1], Pk[3, 2], Pk[3, 3] = 0.0, 0.0, 0.0, 1.0
+            P[a, k, 0, 0], P[a, k, 0, 1], P[a, k, 0, 2], P[a, k, 0, 3] = Q00, Q01, Q02, t0
+            P[a, k, 1, 0], P[a, k, 1, 1], P[a, k, 1, 2], P[a, k, 1, 3] = Q10, Q11, Q12, t1
+            P[a, k, 2, 0], P[a, k, 2, 1], P[a, k, 2, 2], P[a, k, 2, 3] = Q20, Q21, Q22, t2
+            P[a, k, 3, 0], P[a, k, 3, 1], P[a, k, 3, 2], P[a, k, 3, 3] = 0.0, 0.0, 0.0, 1.0

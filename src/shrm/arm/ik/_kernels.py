@@ -30,39 +30,61 @@ from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE 
 
 _rotation_vector = compiled(rotation_vector_cs, inline="always")
 
-#: rows of the (_SCRATCH_ROWS, 9) scratch W: Newton's Jacobian, residual and step, the scaled
-#: leg Jacobian, a start pose
-_J, _F, _DX, _JS, _X0 = range(5)
-_SCRATCH_ROWS = 5
+#: the scratch W of the tracking: a tuple of 1-D arrays (the loops make no views: their
+#: reference counts cost as much as a part of a module's Newton step), Newton's Jacobian (9,),
+#: residual and step (3,), the scaled leg Jacobian (9,), and one module's tracked pose (3,),
+#: its cos/sin (4,) and leg Jacobian (9,) before they go into their rows
+_J, _F, _DX, _JS, _X, _CS, _JR = range(7)
+
+
+@njit(cache=True)
+def _scratch():
+    """A new tracking scratch W (see above)."""
+    return (np.empty(9), np.empty(3), np.empty(3), np.empty(9), np.empty(3), np.empty(4), np.empty(9))
 _leg_end_column = compiled(leg_end_column_cs, inline="always")
 
 
 @njit(cache=True, error_model="numpy")
-def _track(L, l, r, start, prev, x, cs, Jr, W, track_tol, sing_tol):
-    """Newton from pose ``start`` (3,) to legs r (3,) of one module: the pose into x (3,) and its
-    cos/sin into cs (4,); returns (tracked, sigma_min or a lower bound of it that is >=
-    sing_tol).  Tracked: residual <= track_tol (m), sigma_min of the scaled leg Jacobian >=
-    sing_tol, within TRACK_MAX_STEP_DEFAULT of the previous pose ``prev`` (3,).  The leg Jacobian
-    d r / d pose at x into Jr (9,).  W: scratch (_SCRATCH_ROWS, 9)."""
-    x[0], x[1], x[2] = start[0], start[1], start[2]
-    cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
-    res = _newton(L, l, r[0], r[1], r[2], x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[_J], W[_F], W[_DX])
-    sm = _leg_jacobian(L, l, r, x, cs, Jr, W[_JS], sing_tol)
-    jump = _pose_distance(x[0], x[1], x[2], prev[0], prev[1], prev[2], L)
+def _track(L, l, r0, r1, r2, s0, s1, s2, p0, p1, p2, W, track_tol, sing_tol):
+    """Newton from pose (s0, s1, s2) to legs (r0, r1, r2) (m) of one module: the pose into
+    W[_X] (3,), its cos/sin into W[_CS] (4,), the leg Jacobian d r / d pose there into W[_JR]
+    (9,); returns (tracked, sigma_min or a lower bound of it that is >= sing_tol).  Tracked:
+    residual <= track_tol (m), sigma_min of the scaled leg Jacobian >= sing_tol, within
+    TRACK_MAX_STEP_DEFAULT of the previous pose (p0, p1, p2)."""
+    x, cs = W[_X], W[_CS]
+    x[0], x[1], x[2] = s0, s1, s2
+    cs[0], cs[1], cs[2], cs[3] = math.cos(s1), math.sin(s1), math.cos(s2), math.sin(s2)
+    res = _newton(L, l, r0, r1, r2, x, cs, TRACK_MAX_ITER_DEFAULT, STEP_TOL, W[_J], W[_F], W[_DX])
+    sm = _leg_jacobian(L, l, r0, r1, r2, x[0], cs, W[_JR], W[_JS], sing_tol)
+    jump = _pose_distance(x[0], x[1], x[2], p0, p1, p2, L)
     ok = (res <= track_tol) and (sm >= sing_tol) and (jump <= TRACK_MAX_STEP_DEFAULT)
     return ok, sm
 
 
+@njit(cache=True, inline="always")
+def _keep(W, k, X, CS, JR):
+    """The module's tracked pose, cos/sin and leg Jacobian (W[_X], W[_CS], W[_JR]) into row k of
+    X (n, 3), CS (n, 4), JR (n, 9)."""
+    x, cs, jr = W[_X], W[_CS], W[_JR]
+    for a in range(3):
+        X[k, a] = x[a]
+    for a in range(4):
+        CS[k, a] = cs[a]
+    for a in range(9):
+        JR[k, a] = jr[a]
+
+
 @njit(cache=True, error_model="numpy")
-def _leg_jacobian(L, l, r, x, cs, Jr, Js, sing_tol):
-    """d r / d(Z, beta, lambda) (9,) row-major into Jr at pose x (cos/sin cs) for legs r, and
+def _leg_jacobian(L, l, r0, r1, r2, Z, cs, Jr, Js, sing_tol):
+    """d r / d(Z, beta, lambda) (9,) row-major into Jr at the pose Z (m), cos/sin cs (4,) of legs
+    (r0, r1, r2) (m), and
     sigma_min of its columns scaled by (1, 1/L, 1/L) (pure number; Js scratch (9,)) -- or, where
     the cheap bound sigma_min >= |det Js| / |Js|_F**2 already shows sigma_min >= sing_tol, that
     bound (the exact value costs a Newton iteration on a cubic, :func:`_scaled_sigma`)."""
-    _legs_sq_jacobian(L, l, x[0], cs[0], cs[1], cs[2], cs[3], Jr)
+    _legs_sq_jacobian(L, l, Z, cs[0], cs[1], cs[2], cs[3], Jr)
     iL = 1.0 / L
-    for j in range(3):
-        ir = 0.5 / r[j]  # d r_j = d(r_j**2) / (2 r_j)
+    for j, r in enumerate((r0, r1, r2)):
+        ir = 0.5 / r  # d r_j = d(r_j**2) / (2 r_j)
         Jr[3 * j] *= ir
         Jr[3 * j + 1] *= ir
         Jr[3 * j + 2] *= ir
@@ -97,16 +119,16 @@ def _columns(JR, legs, cs, B, P, rho, C, D):
     dlambda) of module k per unit rate of its leg j."""
     n = legs.shape[0]
     e0, e1, e2 = P[0, n - 1, 0, 3], P[0, n - 1, 1, 3], P[0, n - 1, 2, 3]
-    for k in range(n):
-        Jr = JR[k]
-        G = B[0, k]
+    for k in range(n):  # (entries by index: a row view per module costs its reference counts)
         d0, d1, d2 = e0 - P[0, k, 0, 3], e1 - P[0, k, 1, 3], e2 - P[0, k, 2, 3]
         for j in range(3):
-            _, dZ, db, dl = _solve3_regular(Jr[0], Jr[1], Jr[2], Jr[3], Jr[4], Jr[5], Jr[6], Jr[7], Jr[8],
-                                            1.0 if j == 0 else 0.0, 1.0 if j == 1 else 0.0, 1.0 if j == 2 else 0.0)
+            _, dZ, db, dl = _solve3_regular(JR[k, 0], JR[k, 1], JR[k, 2], JR[k, 3], JR[k, 4], JR[k, 5], JR[k, 6],
+                                            JR[k, 7], JR[k, 8], 1.0 if j == 0 else 0.0, 1.0 if j == 1 else 0.0,
+                                            1.0 if j == 2 else 0.0)
             D[k, j, 0], D[k, j, 1], D[k, j, 2] = dZ, db, dl
-            c = _leg_end_column(dZ, db, dl, cs[k, 0], cs[k, 1], G[0, 0], G[0, 1], G[0, 2], G[1, 0], G[1, 1], G[1, 2],
-                                G[2, 0], G[2, 1], G[2, 2], d0, d1, d2)
+            c = _leg_end_column(dZ, db, dl, cs[k, 0], cs[k, 1], B[0, k, 0, 0], B[0, k, 0, 1], B[0, k, 0, 2],
+                                B[0, k, 1, 0], B[0, k, 1, 1], B[0, k, 1, 2], B[0, k, 2, 0], B[0, k, 2, 1],
+                                B[0, k, 2, 2], d0, d1, d2)
             for q in range(3):
                 C[k, j, q] = c[q]
                 C[k, j, q + 3] = c[q + 3] * rho
@@ -278,23 +300,23 @@ def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nl
     legs) (the predictor of a continuation).  Returns (-1, 0) when every module tracked, else
     (the first module that did not, its sigma_min)."""
     n = L.shape[0]
-    x0 = W[_X0]
     for k in range(n):
-        x0[0], x0[1], x0[2] = poses[k, 0], poses[k, 1], poses[k, 2]
+        x0, x1, x2 = poses[k, 0], poses[k, 1], poses[k, 2]
         for j in range(3):
             nlegs[k, j] = min(max(legs[k, j] + alpha * cap * dr[k, j], lo[k, j]), hi[k, j])
             d = nlegs[k, j] - legs[k, j]
-            x0[0] += D[k, j, 0] * d
-            x0[1] += D[k, j, 1] * d
-            x0[2] += D[k, j, 2] * d
-        ok, sm = _track(L[k], l[k], nlegs[k], x0, poses[k], nposes[k], ncs[k], nJR[k], W, track_tol, sing_tol)
+            x0 += D[k, j, 0] * d
+            x1 += D[k, j, 1] * d
+            x2 += D[k, j, 2] * d
+        ok, sm = _track(L[k], l[k], nlegs[k, 0], nlegs[k, 1], nlegs[k, 2], x0, x1, x2, poses[k, 0], poses[k, 1],
+                        poses[k, 2], W, track_tol, sing_tol)
+        _keep(W, k, nposes, ncs, nJR)
         sig[k] = sm
         if not ok:
             return k, sm
         # the corrector must stay small beside the predicted move (a continuation's branch test)
-        q = nposes[k]
-        pred = _pose_distance(x0[0], x0[1], x0[2], poses[k, 0], poses[k, 1], poses[k, 2], L[k])
-        corr = _pose_distance(q[0], q[1], q[2], x0[0], x0[1], x0[2], L[k])
+        pred = _pose_distance(x0, x1, x2, poses[k, 0], poses[k, 1], poses[k, 2], L[k])
+        corr = _pose_distance(nposes[k, 0], nposes[k, 1], nposes[k, 2], x0, x1, x2, L[k])
         if corr > IK_CORRECTOR_RATIO * pred + IK_CORRECTOR_FLOOR:
             return k, np.inf
     return -1, 0.0
@@ -355,18 +377,19 @@ def _start(L, l, legs, poses, cs, JR, sig, track_tol, W):
     """Every module checked at its given pose and start legs, in place (poses, cs, JR, sig): a
     pose within track_tol (m) of its legs is kept, any other tracked by Newton.  Returns -1, or
     the first module that does not track (its pose is not one of its legs)."""
-    x0 = W[_X0]
+    c, jr = W[_CS], W[_JR]
     for k in range(L.shape[0]):
-        p = poses[k]
-        cs[k, 0], cs[k, 1], cs[k, 2], cs[k, 3] = math.cos(p[1]), math.sin(p[1]), math.cos(p[2]), math.sin(p[2])
-        if _residual_cs(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], p[0], cs[k, 0], cs[k, 1], cs[k, 2],
-                        cs[k, 3]) <= track_tol:
-            sig[k] = _leg_jacobian(L[k], l[k], legs[k], p, cs[k], JR[k], W[_JS], 0.0)
-            continue
-        x0[0], x0[1], x0[2] = p[0], p[1], p[2]
-        ok, sig[k] = _track(L[k], l[k], legs[k], x0, x0, p, cs[k], JR[k], W, track_tol, 0.0)
-        if not ok:
-            return k
+        Z, b, lam = poses[k, 0], poses[k, 1], poses[k, 2]
+        c[0], c[1], c[2], c[3] = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+        if _residual_cs(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], Z, c[0], c[1], c[2], c[3]) <= track_tol:
+            sig[k] = _leg_jacobian(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], Z, c, jr, W[_JS], 0.0)
+            W[_X][0], W[_X][1], W[_X][2] = Z, b, lam
+        else:
+            ok, sig[k] = _track(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], Z, b, lam, Z, b, lam, W, track_tol,
+                                0.0)
+            if not ok:
+                return k
+        _keep(W, k, poses, cs, JR)
     return -1
 
 
@@ -446,7 +469,7 @@ def ik_batch(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_it
     n = L.shape[0]
     S = (np.empty((n, 4)), np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4)), np.empty((n, 3)),
          np.empty((n, 3, 6)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4)),
-         np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), np.empty((_SCRATCH_ROWS, 9)),
+         np.empty((1, n, 4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty(6), _scratch(),
          np.empty((n, 3, 3)), np.empty(n), np.empty((n, 9)), np.empty((n, 9)), np.empty((n, 3)), np.empty(6),
          np.empty(6), np.empty((n, 3)))
     Sb = (np.empty((n, 3), np.bool_), np.empty((n, 3), np.bool_))
