@@ -17,7 +17,8 @@ imported).  Solvers:
   (benchmarks/ik_lsq.py);
 - shrm's arm_ik (when this shrm has it) one target at a time, given the nominal working poses
   as start_poses (computed once, like the baselines' start mechanisms) and with the default
-  start_poses (a continuation from home in every call), and all targets in one call.
+  start_poses (a continuation from home in every call), and all targets in one call (median of
+  BATCH_REPEATS calls).
 
 Success is judged for every solver the same way, by shrm's exact FK of the returned legs
 (ik_sets.check_legs: within 1e-10 m and 1e-9 rad); "claimed" counts the solves the solver
@@ -50,6 +51,8 @@ MINK_STOPS = ((POSITION_TOL, ORIENTATION_TOL), (1e-6, 1e-6))
 MINK_MAX_N = 100
 #: from this n on mink solves at most --mink-targets targets (seconds per solve)
 MINK_LARGE_N = 100
+#: calls of the batched row (all targets in one call); the row gives their median
+BATCH_REPEATS = 21
 
 
 def find_arm_ik():
@@ -159,7 +162,8 @@ def shrm_stop(arm):
 def shrm_rows(arm_ik, arm, nominal, ts, P):
     """Rows of shrm's arm_ik: one target per call with the start poses given (the nominal working
     poses P, computed once, as the baselines' start mechanisms are), then with the default
-    start poses (the continuation from home, in every call), then all targets in one call."""
+    start poses (the continuation from home, in every call), then all targets in one call (the
+    median of BATCH_REPEATS such calls)."""
     stop = shrm_stop(arm)
     rows = []
     for label, kw in (("start_poses given", {"start_poses": P}), ("default start_poses", {})):
@@ -171,9 +175,12 @@ def shrm_rows(arm_ik, arm, nominal, ts, P):
         rows.append(Row(arm.n, f"shrm arm_ik, {label}", stop, times, its, check_legs(arm, legs, ts.targets, P).ok,
                         claimed))
     arm_ik(arm, ts.targets[:2], start=nominal, start_poses=P)  # warm-up of the batched route
-    t = time.perf_counter()
-    r = arm_ik(arm, ts.targets, start=nominal, start_poses=P)
-    dt = time.perf_counter() - t
+    calls = []
+    for _ in range(BATCH_REPEATS):  # one call takes milliseconds: a single timing is mostly noise
+        t = time.perf_counter()
+        r = arm_ik(arm, ts.targets, start=nominal, start_poses=P)
+        calls.append(time.perf_counter() - t)
+    dt = statistics.median(calls)
     N = len(ts.targets)
     rows.append(Row(arm.n, f"shrm arm_ik, start_poses given, {N} targets in one call", stop, [dt / N],
                     list(np.ravel(r.iterations)), check_legs(arm, r.legs, ts.targets, P).ok,
