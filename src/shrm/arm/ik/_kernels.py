@@ -41,6 +41,8 @@ _J, _F, _DX, _JS, _X, _CS, _JR = range(7)
 def _scratch():
     """A new tracking scratch W (see above)."""
     return (np.empty(9), np.empty(3), np.empty(3), np.empty(9), np.empty(3), np.empty(4), np.empty(9))
+
+
 _leg_end_column = compiled(leg_end_column_cs, inline="always")
 
 
