@@ -4,9 +4,10 @@ after the other (no Python loop over samples).
 
 Imported only when numba is installed (extra ``fast``).  The arithmetic is the shared one: the
 leg equations, Newton (``_newton``), sigma_min of the scaled leg Jacobian, the module Jacobian,
-the arm's frames (``shrm.arm._kernels``) and the one-sided Jacobi condition number are the
+the arm's frames (``shrm.arm._kernels``), the one-sided Jacobi condition number and the 6x6
+inverses (``_gesv``: the elimination of numpy's solve under the compiled engine) are the
 compiled functions the other kernels use; what is new here is linear algebra of the statics
-(a 6x6 inverse, a Householder QR, a Cholesky inverse, the eigenvalues of 3x3 blocks).  The
+(a Householder QR and the eigenvalues of 3x3 blocks).  The
 scratch arrays of each kernel are allocated once per call, one named array each.  Frames and
 units: :mod:`shrm.conventions`, :mod:`shrm.arm.statics`.
 """
@@ -24,7 +25,7 @@ from ..modules.ups_ps_rps._kernels.jacobian import _module_jacobian  # noqa: E40
 from ..modules.ups_ps_rps._kernels.legs import _pose_distance  # noqa: E402
 from ..modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
 from ..modules.ups_ps_rps._kernels.singularity import _regularity  # noqa: E402
-from ..numerics._kernels.linalg import EPS, _cond_jacobi, _pair_order  # noqa: E402
+from ..numerics._kernels.linalg import EPS, _cond_jacobi, _gesv, _pair_order  # noqa: E402
 from ..tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
                           SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN)
 from .table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
@@ -149,34 +150,22 @@ def arm_kinematics(poses, cs, ok, ctw, stw, end_p, end_R):
 
 
 @njit(cache=True)
-def _inverse(A, X, M):
-    """X = A^-1 of a small square A by Gauss-Jordan elimination with partial pivoting (M scratch
-    of A's shape); False when a pivot is zero or not finite."""
-    k = A.shape[0]
+def _inverse(A, I, X, M):
+    """X[0] = A[0]^-1 of a small square matrix (A, X (1, k, k); I (1, k, k) the identity; M (k,
+    k) scratch) by the project's Gaussian elimination with partial pivoting (``_gesv``, as
+    numpy's solve under the compiled engine); False when A or its inverse is not finite or a
+    pivot is zero."""
+    k = A.shape[1]
     for i in range(k):
         for j in range(k):
-            M[i, j] = A[i, j]
-            X[i, j] = 1.0 if i == j else 0.0
-    for c in range(k):
-        p = c
-        for i in range(c + 1, k):
-            if abs(M[i, c]) > abs(M[p, c]):
-                p = i
-        if not (abs(M[p, c]) > 0.0 and abs(M[p, c]) < np.inf):
-            return False
+            if not abs(A[0, i, j]) < np.inf:
+                return False
+    if not _gesv(A, I, X, 0, M):
+        return False
+    for i in range(k):
         for j in range(k):
-            M[c, j], M[p, j] = M[p, j], M[c, j]
-            X[c, j], X[p, j] = X[p, j], X[c, j]
-        inv = 1.0 / M[c, c]
-        for j in range(k):
-            M[c, j] *= inv
-            X[c, j] *= inv
-        for i in range(k):
-            if i != c and M[i, c] != 0.0:
-                f = M[i, c]
-                for j in range(k):
-                    M[i, j] -= f * M[c, j]
-                    X[i, j] -= f * X[c, j]
+            if not abs(X[0, i, j]) < np.inf:
+                return False
     return True
 
 
@@ -296,16 +285,17 @@ STATICS_REFER = 2
 
 
 @njit(cache=True)
-def _module_maps(poses, s, L, l, cond_max, Rb, o, Jm, Ji, M6, W6, d6, P6, G):
+def _module_maps(poses, s, L, l, cond_max, Rb, o, Jm3, Ji3, I6, M6, W6, d6, P6, G):
     """The deflection maps G (n, 6, 6) of sample s from its frames (Rb, o).  Returns 0, or 1 where
     a module Jacobian has cond > cond_max (2-norm; first bounded by |J|_F |J^-1|_F, then
     _cond_jacobi, the function of shrm.numerics.linalg.jacobian_condition), or 2 where one cannot
-    be inverted (G is then incomplete)."""
+    be inverted (G is then incomplete).  Jm3, Ji3 (1, 6, 6): the Jacobian and its inverse."""
     n = poses.shape[1]
     singular = 0
+    Jm, Ji = Jm3[0], Ji3[0]
     for k in range(n):
         _module_jacobian(L[k], l[k], poses[s, k, 0], poses[s, k, 1], poses[s, k, 2], Jm)
-        if not _inverse(Jm, Ji, M6):
+        if not _inverse(Jm3, I6, Ji3, M6):
             return 2
         if not (_frobenius(Jm) * _frobenius(Ji) <= cond_max) and not (_cond_jacobi(Jm, W6, d6, P6) <= cond_max):
             singular = 1
@@ -314,11 +304,13 @@ def _module_maps(poses, s, L, l, cond_max, Rb, o, Jm, Ji, M6, W6, d6, P6, G):
 
 
 @njit(cache=True)
-def _statics(G, legs, poses, s, ES, EI, wrench, kp, C, K, M6, B3, defo):
+def _statics(G, legs, poses, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     """Compliance C = sum_i G_i K_p,i^-1 G_i^T (6, 6), stiffness K = C^-1 and the deflection C W
-    (defo (6,)) of sample s (shrm.arm.statics, Eqs. 34-37 corrected); returns (code, smallest
-    eigenvalue of K[:3, :3] (N/m), of K[3:, 3:] (N m/rad))."""
+    (defo (6,)) of sample s (shrm.arm.statics, Eqs. 34-37 corrected), C3, K3 (1, 6, 6); returns
+    (code, smallest eigenvalue of K[:3, :3] (N/m), of K[3:, 3:] (N m/rad)).  kp (n, 6) holds
+    the springs' compliances 1 / k (each division once, not once per entry of C)."""
     n = G.shape[0]
+    C, K = C3[0], K3[0]
     for k in range(n):
         for j in range(3):
             kp[k, j] = ES[k] / legs[s, k, j]
@@ -329,12 +321,13 @@ def _statics(G, legs, poses, s, ES, EI, wrench, kp, C, K, M6, B3, defo):
         for j in range(6):
             if not (kp[k, j] > 0.0 and kp[k, j] < np.inf):
                 return STATICS_REFER, np.nan, np.nan
+            kp[k, j] = 1.0 / kp[k, j]
     for a in range(6):
         for b in range(a, 6):
             acc = 0.0
             for k in range(n):
                 for q in range(6):
-                    acc += G[k, a, q] * (1.0 / kp[k, q]) * G[k, b, q]
+                    acc += G[k, a, q] * kp[k, q] * G[k, b, q]
             C[a, b] = acc
             C[b, a] = acc
     for a in range(6):
@@ -344,7 +337,7 @@ def _statics(G, legs, poses, s, ES, EI, wrench, kp, C, K, M6, B3, defo):
                 return STATICS_REFER, np.nan, np.nan
             acc += C[a, b] * wrench[b]
         defo[a] = acc
-    if not _inverse(C, K, M6):
+    if not _inverse(C3, I6, K3, M6):
         return STATICS_REFER, np.nan, np.nan
     for a in range(6):
         if not (K[a, a] > 0.0 and K[a, a] < np.inf):
@@ -367,8 +360,8 @@ def arm_stiffness(poses, cs, legs, ok, L, l, ctw, stw, ES, EI, wrench, cond_max,
     module; wrench (6,) [F N; T N m] at o_n in m_10; cond_max (1)."""
     N, n = poses.shape[0], poses.shape[1]
     Rb, o, G, kp = np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 6, 6)), np.empty((n, 6))
-    Jm, Ji, M6, W6, C, K = np.empty((6, 6)), np.empty((6, 6)), np.empty((6, 6)), np.empty((6, 6)), \
-        np.empty((6, 6)), np.empty((6, 6))
+    Jm3, Ji3, C3, K3 = np.empty((1, 6, 6)), np.empty((1, 6, 6)), np.empty((1, 6, 6)), np.empty((1, 6, 6))
+    I6, M6, W6 = np.eye(6).reshape(1, 6, 6), np.empty((6, 6)), np.empty((6, 6))
     d6, P6 = np.empty(6), _pair_order(6)
     c, m = min(6, 3 * n), max(6, 3 * n)
     A, R, Rt, Wc, dc, Pc = np.empty((m, m)), np.empty((c, c)), np.empty((c, c)), np.empty((c, c)), np.empty(c), \
@@ -379,9 +372,9 @@ def arm_stiffness(poses, cs, legs, ok, L, l, ctw, stw, ES, EI, wrench, cond_max,
             continue
         _chain(poses, cs, s, ctw, stw, Rb, o, end_R[s])
         end_p[s, 0], end_p[s, 1], end_p[s, 2] = o[n - 1, 0], o[n - 1, 1], o[n - 1, 2]
-        maps = _module_maps(poses, s, L, l, cond_max, Rb, o, Jm, Ji, M6, W6, d6, P6, G)
+        maps = _module_maps(poses, s, L, l, cond_max, Rb, o, Jm3, Ji3, I6, M6, W6, d6, P6, G)
         cond[s] = np.inf if maps == 2 else _leg_cond(G, n, A, R, Rt, Wc, dc, Pc)
         if maps != 0 or not (cond[s] <= cond_max):
             code[s] = STATICS_SINGULAR
             continue
-        code[s], kt[s], kr[s] = _statics(G, legs, poses, s, ES, EI, wrench, kp, C, K, M6, B3, defo[s])
+        code[s], kt[s], kr[s] = _statics(G, legs, poses, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo[s])

@@ -186,50 +186,60 @@ def conds(J, out):
         out[m] = _cond_jacobi(J[m], W, d, P)
 
 
+@njit(cache=True, inline="always")
+def _gesv(A, B, X, m, M):
+    """X[m] = A[m]^-1 B[m] for one small system of stacks A (N, k, k), B (N, k, r), X (N, k, r),
+    by Gaussian elimination with partial pivoting (as LAPACK's gesv); M (k, k) scratch.
+    Returns False when a pivot is exactly zero."""
+    k = A.shape[1]
+    r = B.shape[2]
+    for i in range(k):
+        for j in range(k):
+            M[i, j] = A[m, i, j]
+        for j in range(r):
+            X[m, i, j] = B[m, i, j]
+    for c in range(k):
+        p = c
+        big = abs(M[c, c])
+        for i in range(c + 1, k):
+            if abs(M[i, c]) > big:
+                big = abs(M[i, c])
+                p = i
+        if big == 0.0:
+            return False
+        if p != c:
+            for j in range(k):
+                t = M[c, j]
+                M[c, j] = M[p, j]
+                M[p, j] = t
+            for j in range(r):
+                t = X[m, c, j]
+                X[m, c, j] = X[m, p, j]
+                X[m, p, j] = t
+        inv = 1.0 / M[c, c]
+        for i in range(c + 1, k):
+            f = M[i, c] * inv
+            if f != 0.0:
+                for j in range(c + 1, k):
+                    M[i, j] -= f * M[c, j]
+                for j in range(r):
+                    X[m, i, j] -= f * X[m, c, j]
+    for i in range(k - 1, -1, -1):
+        for j in range(r):
+            s = X[m, i, j]
+            for q in range(i + 1, k):
+                s -= M[i, q] * X[m, q, j]
+            X[m, i, j] = s / M[i, i]
+    return True
+
+
 @njit(cache=True)
 def solve_small(A, B, X):
     """X = A^-1 B for N small systems: A (N, k, k), B (N, k, r) -> X (N, k, r), by Gaussian
-    elimination with partial pivoting (as LAPACK's gesv).  Returns False when a pivot is
-    exactly zero (the caller then lets numpy raise its LinAlgError)."""
-    k = A.shape[1]
-    r = B.shape[2]
-    M = np.empty((k, k))
+    elimination with partial pivoting (:func:`_gesv`).  Returns False when a pivot is exactly
+    zero (the caller then lets numpy raise its LinAlgError)."""
+    M = np.empty((A.shape[1], A.shape[1]))
     for m in range(A.shape[0]):
-        for i in range(k):
-            for j in range(k):
-                M[i, j] = A[m, i, j]
-            for j in range(r):
-                X[m, i, j] = B[m, i, j]
-        for c in range(k):
-            p = c
-            big = abs(M[c, c])
-            for i in range(c + 1, k):
-                if abs(M[i, c]) > big:
-                    big = abs(M[i, c])
-                    p = i
-            if big == 0.0:
-                return False
-            if p != c:
-                for j in range(k):
-                    t = M[c, j]
-                    M[c, j] = M[p, j]
-                    M[p, j] = t
-                for j in range(r):
-                    t = X[m, c, j]
-                    X[m, c, j] = X[m, p, j]
-                    X[m, p, j] = t
-            inv = 1.0 / M[c, c]
-            for i in range(c + 1, k):
-                f = M[i, c] * inv
-                if f != 0.0:
-                    for j in range(c + 1, k):
-                        M[i, j] -= f * M[c, j]
-                    for j in range(r):
-                        X[m, i, j] -= f * X[m, c, j]
-        for i in range(k - 1, -1, -1):
-            for j in range(r):
-                s = X[m, i, j]
-                for q in range(i + 1, k):
-                    s -= M[i, q] * X[m, q, j]
-                X[m, i, j] = s / M[i, i]
+        if not _gesv(A, B, X, m, M):
+            return False
     return True
