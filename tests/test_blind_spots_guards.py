@@ -292,7 +292,8 @@ def test_continuation_singularity_bound_is_inclusive(engine):
         pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
         from shrm.modules.ups_ps_rps._kernels import leg_regularity
         sig, det = np.empty(1), np.empty(1)
-        leg_regularity(np.array([1.0]), np.array([0.8]), np.ascontiguousarray(home.reshape(1, 3)), sig, det)
+        leg_regularity(np.array([1.0]), np.array([0.8]), np.ascontiguousarray(home.reshape(1, 3)), sig, det,
+                       np.empty((1, 4)))
         s = float(sig[0])
         assert abs(s - float(leg_sigma_min(1.0, 0.8, home))) <= 1e-7 * s
     else:

@@ -79,14 +79,16 @@ def test_compiled_leg_jacobians_are_the_numpy_ones_bit_for_bit(rng):
 def test_compiled_regularity_against_svd(rng):
     kern, _ = _compiled()
     L, l, P = random_modules(rng, 2000)
-    s, d = np.empty(2000), np.empty(2000)
-    kern.leg_regularity(L, l, P, s, d)
+    s, d, c4 = np.empty(2000), np.empty(2000), np.empty((2000, 4))
+    kern.leg_regularity(L, l, P, s, d, c4)
     ref, det = leg_sigma_min(L, l, P, with_det=True)
     np.testing.assert_allclose(s, ref, rtol=1e-9, atol=1e-13)
     np.testing.assert_allclose(d, det, rtol=1e-12, atol=1e-15)
+    np.testing.assert_array_equal(c4, np.stack([np.cos(P[:, 1]), np.sin(P[:, 1]), np.cos(P[:, 2]),
+                                                np.sin(P[:, 2])], -1))
     P[:3] = np.nan
     P[3, 0] = np.inf
-    kern.leg_regularity(L, l, P, s, d)
+    kern.leg_regularity(L, l, P, s, d, c4)
     assert np.isnan(s[:4]).all() and np.isnan(d[:4]).all() and np.isfinite(s[4:]).all()
 
 

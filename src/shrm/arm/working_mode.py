@@ -118,7 +118,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
 
         def regularity(k, x):
             sigma, det = np.empty(len(k)), np.empty(len(k))
-            kern.leg_regularity(L[k], l[k], np.ascontiguousarray(x, dtype=float), sigma, det)
+            kern.leg_regularity(L[k], l[k], np.ascontiguousarray(x, dtype=float), sigma, det, np.empty((len(k), 4)))
             return sigma, det
 
         def jacobian(k, x):

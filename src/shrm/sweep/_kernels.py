@@ -106,16 +106,6 @@ def table_poses(L, l, legs, tix, lo, hi, step, k, D, sign, poses, cs, sigma, ok)
 
 
 @njit(cache=True)
-def module_regularity(L, l, poses, cs, sigma):
-    """cs (m, 4) and sigma_min (m,) of m modules L, l (m,) m at poses (m, 3) (NaN poses: NaN)."""
-    Js = np.empty(9)
-    for m in range(poses.shape[0]):
-        cb, sb, cl, sl = math.cos(poses[m, 1]), math.sin(poses[m, 1]), math.cos(poses[m, 2]), math.sin(poses[m, 2])
-        cs[m, 0], cs[m, 1], cs[m, 2], cs[m, 3] = cb, sb, cl, sl
-        sigma[m] = _regularity(L[m], l[m], poses[m, 0], cb, sb, cl, sl, Js)[0]
-
-
-@njit(cache=True)
 def _chain(poses, cs, s, ctw, stw, Rb, o, Re):
     """The frames of sample s (Eqs. 19-21, shrm.arm._kernels): base rotations Rb (n, 3, 3) =
     R(m_10 <- m_i0), platform centres o (n, 3) in m_10 (m), and the end rotation Re (3, 3)."""

@@ -8,6 +8,7 @@ Imported only with the compiled engine (extra ``fast``).  Frames and units: :mod
 """
 import numpy as np
 
+from ..modules.ups_ps_rps import _kernels as mod_kern
 from . import _kernels as kern
 from .evaluator import OK, SINGULAR_JACOBIAN, ArmSamples, _first_failure, _module_modes, reference_statics
 from .table import arm_tables
@@ -57,7 +58,7 @@ def table_modes(arm, legs, L, l, box):
     if s.size:
         p, code[s, i] = _module_modes(L[i], l[i], legs[s, i], "numba")
         c4, sg = np.empty((len(s), 4)), np.empty(len(s))
-        kern.module_regularity(L[i], l[i], np.ascontiguousarray(p), c4, sg)
+        mod_kern.leg_regularity(L[i], l[i], np.ascontiguousarray(p), sg, np.empty(len(s)), c4)
         poses[s, i], cs[s, i], sigma[s, i] = p, c4, sg
     status = _first_failure(code)
     bad = status != OK

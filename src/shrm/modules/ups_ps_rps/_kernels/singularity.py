@@ -40,14 +40,16 @@ def _regularity(L, l, Z, cb, sb, cl, sl, Js, guess=0.0):
 
 
 @njit(cache=True)
-def leg_regularity(L, l, poses, sigma, det):
+def leg_regularity(L, l, poses, sigma, det, cs):
     """sigma_min (m,) and det (m,) of the scaled leg Jacobians of m modules L, l (m,) (m) at
-    poses (m, 3) (Z m, beta, lambda rad), into the given arrays (NaN where not finite)."""
+    poses (m, 3) (Z m, beta, lambda rad), into the given arrays (NaN where not finite), and the
+    poses' (cos beta, sin beta, cos lambda, sin lambda) into cs (m, 4)."""
     Js = np.empty(9)
     for m in range(poses.shape[0]):
         b, lam = poses[m, 1], poses[m, 2]
-        sigma[m], det[m] = _regularity(L[m], l[m], poses[m, 0], math.cos(b), math.sin(b), math.cos(lam),
-                                       math.sin(lam), Js)
+        cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+        cs[m, 0], cs[m, 1], cs[m, 2], cs[m, 3] = cb, sb, cl, sl
+        sigma[m], det[m] = _regularity(L[m], l[m], poses[m, 0], cb, sb, cl, sl, Js)
 
 
 @njit(cache=True)
