@@ -250,10 +250,11 @@ def test_the_engines_agree_on_hard_targets_with_strokes():
 
 
 def test_an_arm_without_strokes_restarts_near_its_nominal_legs():
-    """The paper arm has no strokes: its restarts are the middle and Halton points of the box
-    r (1 -/+ IK_RESTART_SPAN) around the nominal legs r, and they reach a pose target (near the
-    nominal end point, rotated far from the nominal end) at which the solve from the nominal
-    legs stops singular with numpy 2.4 (before the restarts had this box, the arm failed it)."""
+    """The paper arm has no strokes: its restarts are Halton points of the box r (1 -/+
+    IK_RESTART_SPAN) around the nominal legs r (not r itself, the default start), and they
+    reach a pose target (near the nominal end point, rotated far from the nominal end) at which
+    the solve from the nominal legs stops singular with numpy 2.4 (before the restarts had
+    this box, the arm failed it)."""
     from scipy.spatial.transform import Rotation
 
     from shrm.arm.ik.solve import _restart_points
@@ -264,9 +265,9 @@ def test_an_arm_without_strokes_restarts_near_its_nominal_legs():
     assert not np.isfinite(hi).any()
     pts = _restart_points(sol.arm, lo, hi)
     r = np.asarray(sol.legs)
-    assert len(pts) == IK_RESTARTS and np.allclose(pts[0], r)
+    assert len(pts) == IK_RESTARTS
     for p in pts:
-        assert np.all(np.abs(p / r - 1) <= IK_RESTART_SPAN + 1e-15)
+        assert np.all(np.abs(p / r - 1) <= IK_RESTART_SPAN + 1e-15) and np.max(np.abs(p / r - 1)) > 1e-3
     assert len({p.tobytes() for p in pts}) == IK_RESTARTS
     T = np.eye(4)
     T[:3, :3] = Rotation.from_euler("xyz", [10.0, -5.0, 20.0], degrees=True).as_matrix()

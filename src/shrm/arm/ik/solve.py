@@ -184,17 +184,20 @@ def _restart_points(arm, lo, hi):
     """Start legs (n, dof) of the restarts, in order: the middle of the strokes, then
     IK_RESTARTS - 1 points of a fixed (unscrambled) Halton sequence over the strokes.  An arm
     without finite strokes has for strokes here its nominal legs r times (1 -/+
-    IK_RESTART_SPAN) (clipped to its bounds); without nominal legs it has no restarts."""
+    IK_RESTART_SPAN) (clipped to its bounds), and IK_RESTARTS Halton points (the middle would
+    be r itself, the default start); without nominal legs it has no restarts."""
     from scipy.stats import qmc
 
+    middle = True
     if not np.all(np.isfinite(hi)):
         legs = getattr(arm, "legs", None)
         if legs is None:
             return []
         legs = np.asarray(legs, dtype=float)
         lo, hi = np.maximum(lo, legs * (1 - IK_RESTART_SPAN)), np.minimum(hi, legs * (1 + IK_RESTART_SPAN))
-    h = qmc.Halton(d=lo.size, scramble=False).random(IK_RESTARTS)[1:]  # (the first point is 0)
-    return [0.5 * (lo + hi)] + [lo + u.reshape(lo.shape) * (hi - lo) for u in h]
+        middle = False
+    h = qmc.Halton(d=lo.size, scramble=False).random(IK_RESTARTS + 1 - middle)[1:]  # (the first point is 0)
+    return [0.5 * (lo + hi)] * middle + [lo + u.reshape(lo.shape) * (hi - lo) for u in h]
 
 
 def _restart(arm, targets, out, lo, hi, opts, eng):
