@@ -5,6 +5,11 @@ tracking from perturbed starts with max_iter 20, 1 and 0, frames, velocities, Ja
 statics of 300 random arms at six twist angles, and ``shrm solve --json`` / tables of the
 paper's arm).  It was written by tests/golden/record.py; a change of bits needs a new file
 in a commit of its own that says why.
+
+The bits of the same code depend on the CPU (numpy's SIMD loops, OpenBLAS's kernels):
+tests/golden/golden-<platform>.npz hold the outputs, for the same inputs, of the same code
+on other platforms (record.py --platform).  An engine's outputs pass when they equal those of
+one record in every entry, bit for bit.
 """
 import pathlib
 import subprocess
@@ -29,6 +34,22 @@ def golden():
         return {k: z[k] for k in z.files}
 
 
+@pytest.fixture(scope="module")
+def records(golden):
+    """{name: outputs} of golden.npz and of every platform record beside it."""
+    out = {record.TARGET.name: golden}
+    for path in sorted(record.HERE.glob("golden-*.npz")):
+        with np.load(path) as z:
+            out[path.name] = {k: z[k] for k in z.files}
+    return out
+
+
+def _mismatch(new, rec, keys):
+    """{key: entries whose bits differ} of new against one record (-1: missing or other shape)."""
+    bad = {k: (_same_bits(new[k], rec[k]) if k in rec else -1) for k in keys}
+    return {k: v for k, v in bad.items() if v}
+
+
 def _same_bits(a, b):
     """Number of entries whose bytes differ (NaN payloads and signs of zero included)."""
     a, b = np.ascontiguousarray(a), np.ascontiguousarray(b)
@@ -42,14 +63,23 @@ def _same_bits(a, b):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_engine_outputs_are_golden(golden, engine):
+def test_engine_outputs_are_golden(golden, records, engine):
     inp = {k[3:]: v for k, v in golden.items() if k.startswith("in/")}
     new = record.compute(inp, engine)
     keys = sorted(k for k in golden if k.startswith(engine + "/"))
     assert sorted(new) == keys
-    bad = {k: _same_bits(new[k], golden[k]) for k in keys}
-    bad = {k: v for k, v in bad.items() if v}
-    assert not bad, f"entries whose bits differ from the golden file: {bad}"
+    bad = {name: _mismatch(new, rec, keys) for name, rec in records.items()}
+    assert any(not b for b in bad.values()), (
+        f"on {record.platform()}, entries whose bits differ from each golden record: {bad}")
+
+
+def test_every_platform_record_holds_every_output(golden, records):
+    # a platform record is complete: the same keys as golden.npz (inputs aside), and says its platform
+    keys = sorted(k for k in golden if not k.startswith("in/"))
+    for name, rec in records.items():
+        if name != record.TARGET.name:
+            assert sorted(k for k in rec if k != "platform") == keys, name
+            assert name == f"golden-{rec['platform']}.npz"
 
 
 def test_golden_check_can_fail(golden):
@@ -63,9 +93,12 @@ def test_golden_check_can_fail(golden):
 
 
 @pytest.mark.skipif(not numba_available(), reason="numba (extra 'fast') not installed")
-def test_cli_outputs_are_golden(golden):
+def test_cli_outputs_are_golden(records):
     root = HERE.parent
+    out = {}
     for key, extra in (("cli_json", ["--json"]), ("cli_text", [])):
         p = subprocess.run([sys.executable, "-m", "shrm", "solve", str(root / "examples" / "paper.toml"), *extra],
                            capture_output=True, text=True, check=True, cwd=root)
-        assert p.stdout == str(golden[key]), key
+        out[key] = p.stdout
+    same = [name for name, rec in records.items() if all(out[k] == str(rec[k]) for k in out)]
+    assert same, f"on {record.platform()}, the CLI's output differs from every golden record"

@@ -1,11 +1,19 @@
 """Record the golden outputs of both engines (tests/golden/golden.npz) for the bit-for-bit test.
 
     .venv/bin/python tests/golden/record.py            # writes tests/golden/golden.npz
+    .venv/bin/python tests/golden/record.py --platform # writes tests/golden/golden-<platform>.npz
 
 The inputs (about 10 000 modules, tracking starts, random arms at several twist angles) are
 made here from a fixed seed and stored beside the outputs, so the test (test_golden.py) reads
 them from the file and never depends on this generator.  Regenerate only in a commit of its
 own that says why the bits changed.
+
+The same code gives other bits on another CPU: numpy picks its SIMD loops (sin, cos, ...) by
+the instruction sets it finds, and OpenBLAS its kernels by the core.  ``--platform`` records
+the outputs of this machine (:func:`platform`) for the inputs already in golden.npz, outputs
+only, into a file of its own; test_golden.py accepts the outputs of an engine when they equal,
+bit for bit, those of one of the records.  Record a platform only from code whose bits the
+existing records already pin (a landed commit, unchanged), in a commit of its own.
 """
 import json
 import pathlib
@@ -151,7 +159,46 @@ def cli_outputs():
     return res
 
 
+def platform():
+    """What the bits depend on beyond the code: numpy's highest x86 SIMD level (X86_V2, V3, V4;
+    else the machine) and OpenBLAS's core, e.g. "X86_V3-Haswell"."""
+    import platform as _platform
+
+    from numpy._core._multiarray_umath import __cpu_features__
+
+    levels = sorted(k for k, v in __cpu_features__.items() if v and k.startswith("X86_V"))
+    simd = levels[-1] if levels else _platform.machine()
+    try:
+        import threadpoolctl
+    except ImportError:
+        return simd
+    cores = [i.get("architecture") or i.get("internal_api") for i in threadpoolctl.threadpool_info()
+             if i.get("user_api") == "blas"]
+    return "-".join([simd] + sorted(set(cores)))
+
+
+def platform_target():
+    """The record of this platform: tests/golden/golden-<platform>.npz."""
+    return HERE / f"golden-{platform()}.npz"
+
+
+def record_platform():
+    """This machine's outputs of the inputs in golden.npz into :func:`platform_target`."""
+    with np.load(TARGET) as z:
+        inp = {k[3:]: z[k] for k in z.files if k.startswith("in/")}
+    data = {"platform": np.array(platform())}
+    for engine in ("numba", "numpy"):
+        data.update(compute(inp, engine))
+    data.update(cli_outputs())
+    out = platform_target()
+    np.savez_compressed(out, **data)
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, {len(data)} arrays)")
+
+
 def main():
+    if "--platform" in sys.argv[1:]:
+        record_platform()
+        return
     inp = make_inputs()
     data = {f"in/{k}": v for k, v in inp.items()}
     for engine in ("numba", "numpy"):
