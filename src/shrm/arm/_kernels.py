@@ -38,32 +38,49 @@ def _platform_frame(G00, G01, G02, G10, G11, G12, G20, G21, G22, t0, t1, t2, Z, 
             G20 * R00 + G21 * R10 + G22 * R20, G20 * R01 + G21 * R11 + G22 * R21, G20 * R02 + G21 * R12 + G22 * R22)
 
 
+@njit(cache=True, inline="always")
+def _chain_step(B, P, a, k, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22, t0, t1, t2, c, s, Z, cb, sb, cl, sl):
+    """Module k of arm a on the running platform frame (rotation Q, origin t): its base frame
+    (twist cos/sin c, s) into B[a, k], its platform frame (pose Z, cos/sin of beta and lambda)
+    into P[a, k] (entries by index: a view per module costs its reference counts); returns the
+    new running frame (origin, then rotation row-major)."""
+    G00, G01, G02, G10, G11, G12, G20, G21, G22 = _twisted(Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22, c, s)
+    B[a, k, 0, 0], B[a, k, 0, 1], B[a, k, 0, 2], B[a, k, 0, 3] = G00, G01, G02, t0
+    B[a, k, 1, 0], B[a, k, 1, 1], B[a, k, 1, 2], B[a, k, 1, 3] = G10, G11, G12, t1
+    B[a, k, 2, 0], B[a, k, 2, 1], B[a, k, 2, 2], B[a, k, 2, 3] = G20, G21, G22, t2
+    B[a, k, 3, 0], B[a, k, 3, 1], B[a, k, 3, 2], B[a, k, 3, 3] = 0.0, 0.0, 0.0, 1.0
+    t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = _platform_frame(
+        G00, G01, G02, G10, G11, G12, G20, G21, G22, t0, t1, t2, Z, cb, sb, cl, sl)
+    P[a, k, 0, 0], P[a, k, 0, 1], P[a, k, 0, 2], P[a, k, 0, 3] = Q00, Q01, Q02, t0
+    P[a, k, 1, 0], P[a, k, 1, 1], P[a, k, 1, 2], P[a, k, 1, 3] = Q10, Q11, Q12, t1
+    P[a, k, 2, 0], P[a, k, 2, 1], P[a, k, 2, 2], P[a, k, 2, 3] = Q20, Q21, Q22, t2
+    P[a, k, 3, 0], P[a, k, 3, 1], P[a, k, 3, 2], P[a, k, 3, 3] = 0.0, 0.0, 0.0, 1.0
+    return t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22
+
+
 @njit(cache=True)
 def arm_frames(poses, ctw, stw, B, P):
     """arm.arm_fk for A arms of n modules: poses (A, n, 3), twist rotations Rz(angle_k) as
     cos/sin (n,) -> base2world B and platform2world P (A, n, 4, 4), by the sequential
     product P_k = P_(k-1) Rz(angle_k) M_k (Eqs. 19-21)."""
-    A = poses.shape[0]
-    n = poses.shape[1]
-    for a in range(A):
+    for a in range(poses.shape[0]):
         # running platform frame: rotation Q (3x3) and origin t
-        Q00, Q01, Q02 = 1.0, 0.0, 0.0
-        Q10, Q11, Q12 = 0.0, 1.0, 0.0
-        Q20, Q21, Q22 = 0.0, 0.0, 1.0
         t0, t1, t2 = 0.0, 0.0, 0.0
-        for k in range(n):
-            G00, G01, G02, G10, G11, G12, G20, G21, G22 = _twisted(Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22,
-                                                                   ctw[k], stw[k])
-            # (entries by index: a view per module costs its reference counts)
-            B[a, k, 0, 0], B[a, k, 0, 1], B[a, k, 0, 2], B[a, k, 0, 3] = G00, G01, G02, t0
-            B[a, k, 1, 0], B[a, k, 1, 1], B[a, k, 1, 2], B[a, k, 1, 3] = G10, G11, G12, t1
-            B[a, k, 2, 0], B[a, k, 2, 1], B[a, k, 2, 2], B[a, k, 2, 3] = G20, G21, G22, t2
-            B[a, k, 3, 0], B[a, k, 3, 1], B[a, k, 3, 2], B[a, k, 3, 3] = 0.0, 0.0, 0.0, 1.0
+        Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+        for k in range(poses.shape[1]):
             b, lam = poses[a, k, 1], poses[a, k, 2]
-            t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = _platform_frame(
-                G00, G01, G02, G10, G11, G12, G20, G21, G22, t0, t1, t2, poses[a, k, 0],
+            t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = _chain_step(
+                B, P, a, k, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22, t0, t1, t2, ctw[k], stw[k], poses[a, k, 0],
                 math.cos(b), math.sin(b), math.cos(lam), math.sin(lam))
-            P[a, k, 0, 0], P[a, k, 0, 1], P[a, k, 0, 2], P[a, k, 0, 3] = Q00, Q01, Q02, t0
-            P[a, k, 1, 0], P[a, k, 1, 1], P[a, k, 1, 2], P[a, k, 1, 3] = Q10, Q11, Q12, t1
-            P[a, k, 2, 0], P[a, k, 2, 1], P[a, k, 2, 2], P[a, k, 2, 3] = Q20, Q21, Q22, t2
-            P[a, k, 3, 0], P[a, k, 3, 1], P[a, k, 3, 2], P[a, k, 3, 3] = 0.0, 0.0, 0.0, 1.0
+
+
+@njit(cache=True)
+def arm_frames_cs(poses, cs, ctw, stw, B, P):
+    """arm_frames of one arm (B, P (1, n, 4, 4)) from its poses (n, 3) and their cos/sin cs (n,
+    4): (cos beta, sin beta, cos lambda, sin lambda), as the callers already have them."""
+    t0, t1, t2 = 0.0, 0.0, 0.0
+    Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+    for k in range(poses.shape[0]):
+        t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = _chain_step(
+            B, P, 0, k, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22, t0, t1, t2, ctw[k], stw[k], poses[k, 0],
+            cs[k, 0], cs[k, 1], cs[k, 2], cs[k, 3])
