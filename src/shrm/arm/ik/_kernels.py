@@ -3,8 +3,12 @@
 The algorithm is the one of :mod:`shrm.arm.ik.reference` (docs/ik.md), one target at a time:
 projected Gauss-Newton steps of minimum weighted leg change on the 6 x 3n leg-to-end
 Jacobian (built in O(n) from each module's 3x3 leg Jacobian), legs held at their stroke limits
-by an active set, every module tracked by Newton from its previous pose (so each stays on its
-branch and the loop closures hold exactly), a line search on the squared task error.
+by an active set, a line search on the squared task error.  A trial moves each module to the
+first-order prediction of its pose and takes that pose's own legs (exact IK: the loop closures
+hold by construction) where they lie within the strokes and no leg is held at a limit; any
+other module is tracked by Newton to the clipped legs.  Either way a trial is refused where a
+module's sigma_min falls below sing_tol or its correction is large beside its predicted move
+(so each stays on its branch).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
@@ -17,14 +21,15 @@ from ..._numba_cache import guard
 
 guard()
 
-from ...modules.ups_ps_rps._kernels.legs import _legs_sq_jacobian, _pose_distance, _residual_cs  # noqa: E402
+from ...modules.ups_ps_rps._kernels.legs import _legs_sq, _legs_sq_jacobian, _pose_distance, _residual_cs  # noqa: E402
 from ...modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
+from ...numerics._kernels.angles import _wrap_in_range  # noqa: E402
 from ...numerics._kernels.bind import compiled  # noqa: E402
-from ...numerics._kernels.linalg import _sigma_min3, _solve3_regular  # noqa: E402
+from ...numerics._kernels.linalg import _sigma_min3  # noqa: E402
 from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LIMIT_GAIN, IK_LIMIT_MARGIN, IK_MAX_HALVINGS,  # noqa: E402
                            IK_SECONDARY_ERROR, IK_CORRECTOR_RATIO, IK_CORRECTOR_FLOOR, STEP_TOL,
                            TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT)
-from .._kernels import arm_frames  # noqa: E402
+from .._kernels import arm_frames, arm_frames_cs  # noqa: E402
 from .formulas import leg_end_column_cs, rotation_vector_cs  # noqa: E402
 from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE  # noqa: E402
 
@@ -123,11 +128,17 @@ def _columns(JR, legs, cs, B, P, rho, C, D):
     e0, e1, e2 = P[0, n - 1, 0, 3], P[0, n - 1, 1, 3], P[0, n - 1, 2, 3]
     for k in range(n):  # (entries by index: a row view per module costs its reference counts)
         d0, d1, d2 = e0 - P[0, k, 0, 3], e1 - P[0, k, 1, 3], e2 - P[0, k, 2, 3]
+        a, b, c = JR[k, 0], JR[k, 1], JR[k, 2]
+        d, f, g = JR[k, 3], JR[k, 4], JR[k, 5]
+        h, i, q = JR[k, 6], JR[k, 7], JR[k, 8]
+        A0, A1, A2 = f * q - g * i, g * h - d * q, d * i - f * h  # cofactors of the first row
+        idet = 1.0 / (a * A0 + b * A1 + c * A2)  # (the module is regular: its sigma_min >= sing_tol)
+        # the inverse (adjugate / det): its column j is the pose rate per unit rate of leg j
+        D[k, 0, 0], D[k, 0, 1], D[k, 0, 2] = A0 * idet, A1 * idet, A2 * idet
+        D[k, 1, 0], D[k, 1, 1], D[k, 1, 2] = (c * i - b * q) * idet, (a * q - c * h) * idet, (b * h - a * i) * idet
+        D[k, 2, 0], D[k, 2, 1], D[k, 2, 2] = (b * g - c * f) * idet, (c * d - a * g) * idet, (a * f - b * d) * idet
         for j in range(3):
-            _, dZ, db, dl = _solve3_regular(JR[k, 0], JR[k, 1], JR[k, 2], JR[k, 3], JR[k, 4], JR[k, 5], JR[k, 6],
-                                            JR[k, 7], JR[k, 8], 1.0 if j == 0 else 0.0, 1.0 if j == 1 else 0.0,
-                                            1.0 if j == 2 else 0.0)
-            D[k, j, 0], D[k, j, 1], D[k, j, 2] = dZ, db, dl
+            dZ, db, dl = D[k, j, 0], D[k, j, 1], D[k, j, 2]
             c = _leg_end_column(dZ, db, dl, cs[k, 0], cs[k, 1], B[0, k, 0, 0], B[0, k, 0, 1], B[0, k, 0, 2],
                                 B[0, k, 1, 0], B[0, k, 1, 1], B[0, k, 1, 2], B[0, k, 2, 0], B[0, k, 2, 1],
                                 B[0, k, 2, 2], d0, d1, d2)
@@ -164,22 +175,53 @@ def _error(P, target, full, rho, e):
 
 
 @njit(cache=True, error_model="numpy")
+def _gram(C, w, free, A):
+    """The lower triangle of C W^-1 C^T (6 x 6) over the free legs into A, summed in registers (a
+    sum into A itself goes through memory: A might alias C).  The first m rows and columns are
+    those of the m task rows."""
+    g00 = g10 = g11 = g20 = g21 = g22 = g30 = g31 = g32 = g33 = g40 = g41 = g42 = g43 = g44 = 0.0
+    g50 = g51 = g52 = g53 = g54 = g55 = 0.0
+    for k in range(C.shape[0]):
+        iw = 1.0 / w[k]
+        for j in range(3):
+            if free[k, j]:
+                c0, c1, c2, c3, c4, c5 = C[k, j, 0], C[k, j, 1], C[k, j, 2], C[k, j, 3], C[k, j, 4], C[k, j, 5]
+                d0, d1, d2, d3, d4, d5 = c0 * iw, c1 * iw, c2 * iw, c3 * iw, c4 * iw, c5 * iw
+                g00 += d0 * c0
+                g10 += d1 * c0
+                g11 += d1 * c1
+                g20 += d2 * c0
+                g21 += d2 * c1
+                g22 += d2 * c2
+                g30 += d3 * c0
+                g31 += d3 * c1
+                g32 += d3 * c2
+                g33 += d3 * c3
+                g40 += d4 * c0
+                g41 += d4 * c1
+                g42 += d4 * c2
+                g43 += d4 * c3
+                g44 += d4 * c4
+                g50 += d5 * c0
+                g51 += d5 * c1
+                g52 += d5 * c2
+                g53 += d5 * c3
+                g54 += d5 * c4
+                g55 += d5 * c5
+    A[0, 0] = g00
+    A[1, 0], A[1, 1] = g10, g11
+    A[2, 0], A[2, 1], A[2, 2] = g20, g21, g22
+    A[3, 0], A[3, 1], A[3, 2], A[3, 3] = g30, g31, g32, g33
+    A[4, 0], A[4, 1], A[4, 2], A[4, 3], A[4, 4] = g40, g41, g42, g43, g44
+    A[5, 0], A[5, 1], A[5, 2], A[5, 3], A[5, 4], A[5, 5] = g50, g51, g52, g53, g54, g55
+
+
+@njit(cache=True, error_model="numpy")
 def _factor(C, w, free, m, A):
     """The Cholesky factor (lower triangle of A (6, 6)) of C W^-1 C^T + mu I over the free legs
     (m rows of C), mu = IK_DAMPING times the mean diagonal.  False when it is not positive
     definite (no step exists)."""
-    n = C.shape[0]
-    for a in range(m):
-        for b in range(m):
-            A[a, b] = 0.0
-    for k in range(n):
-        iw = 1.0 / w[k]
-        for j in range(3):
-            if free[k, j]:
-                for a in range(m):
-                    ca = C[k, j, a] * iw
-                    for b in range(a + 1):
-                        A[a, b] += ca * C[k, j, b]
+    _gram(C, w, free, A)
     tr = 0.0
     for a in range(m):
         tr += A[a, a]
@@ -221,13 +263,16 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
     if not _factor(C, w, free, m, A):
         return False
     _chol_solve(A, m, e, y)
+    y0, y1, y2 = y[0], y[1], y[2]  # (in registers: dr might alias y)
+    y3, y4, y5 = (y[3], y[4], y[5]) if m == 6 else (0.0, 0.0, 0.0)
     for k in range(C.shape[0]):
         iw = 1.0 / w[k]
         for j in range(3):
             s = 0.0
             if free[k, j]:
-                for a in range(m):
-                    s += C[k, j, a] * y[a]
+                s = C[k, j, 0] * y0 + C[k, j, 1] * y1 + C[k, j, 2] * y2
+                if m == 6:
+                    s = s + C[k, j, 3] * y3 + C[k, j, 4] * y4 + C[k, j, 5] * y5
             dr[k, j] = s * iw
     return True
 
@@ -296,20 +341,63 @@ def _bounded_step(C, w, lo, hi, legs, e, m, free, A, y, dr):
 
 
 @njit(cache=True, error_model="numpy")
+def _pose_step(L, l, lo, hi, k, x0, x1, x2, W):
+    """Whether the legs of the pose (x0, x1, x2) of module k (its exact IK) lie within the
+    strokes lo, hi (n, 3): then the pose, angles wrapped to (-pi, pi], into W[_X], its cos/sin
+    into W[_CS] and its legs (m) into W[_F]."""
+    x, cs, r = W[_X], W[_CS], W[_F]
+    cs[0], cs[1], cs[2], cs[3] = math.cos(x1), math.sin(x1), math.cos(x2), math.sin(x2)
+    q1, q2, q3 = _legs_sq(L, l, x0, cs[0], cs[1], cs[2], cs[3])
+    r[0], r[1], r[2] = math.sqrt(q1), math.sqrt(q2), math.sqrt(q3)
+    for j in range(3):
+        if not (lo[k, j] <= r[j] <= hi[k, j]):
+            return False
+    x[0], x[1], x[2] = x0, _wrap_in_range(x1), _wrap_in_range(x2)
+    return True
+
+
+@njit(cache=True, error_model="numpy")
 def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nJR, sig, W):
-    """Legs clip(legs + alpha cap dr, lo, hi) into nlegs and every module tracked to them into
-    nposes, ncs, nJR (leg Jacobians), sig (sigma_min): Newton from the first-order prediction poses + D (nlegs -
-    legs) (the predictor of a continuation).  Returns (-1, 0) when every module tracked, else
-    (the first module that did not, its sigma_min)."""
+    """The trial of step alpha cap dr: each module at the first-order prediction x = poses + D
+    (clip(legs + alpha cap dr, lo, hi) - legs) of its pose (a continuation's predictor).  Where
+    no leg of the module is clipped to a limit and the legs of x (its exact IK) lie within the
+    strokes, x and those legs (the pose step: no Newton); elsewhere Newton from x to the clipped
+    legs.  Legs into nlegs, poses into nposes, ncs, nJR (cos/sin, leg Jacobians), sig
+    (sigma_min).  Refused where a module's sigma_min falls below sing_tol, it moves more than
+    TRACK_MAX_STEP_DEFAULT, Newton does not converge, or the correction (Newton's, or after a
+    pose step the first-order one D (clipped legs - legs of x) that Newton would make) exceeds
+    IK_CORRECTOR_RATIO times the predicted move plus IK_CORRECTOR_FLOOR.  Returns (-1, 0) when
+    every module is accepted, else (the first module that is not, its sigma_min; inf for a
+    refused correction)."""
     n = L.shape[0]
     for k in range(n):
         x0, x1, x2 = poses[k, 0], poses[k, 1], poses[k, 2]
+        held = False
         for j in range(3):
             nlegs[k, j] = min(max(legs[k, j] + alpha * cap * dr[k, j], lo[k, j]), hi[k, j])
+            held = held or nlegs[k, j] == lo[k, j] or nlegs[k, j] == hi[k, j]
             d = nlegs[k, j] - legs[k, j]
             x0 += D[k, j, 0] * d
             x1 += D[k, j, 1] * d
             x2 += D[k, j, 2] * d
+        if not held and _pose_step(L[k], l[k], lo, hi, k, x0, x1, x2, W):  # the prediction's own legs: in strokes
+            r = W[_F]
+            # the correction Newton would make towards the step's legs, to first order: D (legs - r)
+            g0, g1, g2 = nlegs[k, 0] - r[0], nlegs[k, 1] - r[1], nlegs[k, 2] - r[2]
+            corr = _pose_distance(x0 + D[k, 0, 0] * g0 + D[k, 1, 0] * g1 + D[k, 2, 0] * g2,
+                                  x1 + D[k, 0, 1] * g0 + D[k, 1, 1] * g1 + D[k, 2, 1] * g2,
+                                  x2 + D[k, 0, 2] * g0 + D[k, 1, 2] * g1 + D[k, 2, 2] * g2, x0, x1, x2, L[k])
+            nlegs[k, 0], nlegs[k, 1], nlegs[k, 2] = r[0], r[1], r[2]
+            sm = _leg_jacobian(L[k], l[k], r[0], r[1], r[2], x0, W[_CS], W[_JR], W[_JS], sing_tol)
+            _keep(W, k, nposes, ncs, nJR)
+            sig[k] = sm
+            if sm < sing_tol or _pose_distance(nposes[k, 0], nposes[k, 1], nposes[k, 2], poses[k, 0], poses[k, 1],
+                                               poses[k, 2], L[k]) > TRACK_MAX_STEP_DEFAULT:
+                return k, sm
+            pred = _pose_distance(x0, x1, x2, poses[k, 0], poses[k, 1], poses[k, 2], L[k])
+            if corr > IK_CORRECTOR_RATIO * pred + IK_CORRECTOR_FLOOR:
+                return k, np.inf
+            continue
         ok, sm = _track(L[k], l[k], nlegs[k, 0], nlegs[k, 1], nlegs[k, 2], x0, x1, x2, poses[k, 0], poses[k, 1],
                         poses[k, 2], W, track_tol, sing_tol)
         _keep(W, k, nposes, ncs, nJR)
@@ -364,7 +452,7 @@ def _line_search(L, l, ctw, stw, target, full, rho, legs, poses, D, dr, lo, hi, 
         k, sm = _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nlegs, nposes, ncs, nJR,
                        nsig, W)
         if k < 0:
-            arm_frames(nposes.reshape(1, n, 3), ctw, stw, nB, nP)
+            arm_frames_cs(nposes, ncs, ctw, stw, nB, nP)
             np_, no_, nm = _error(nP, target, full, rho, ne)
             if nm < merit:
                 return True, smod, ssig, np_, no_, nm
@@ -444,17 +532,16 @@ def _solve_one(L, l, ctw, stw, lo, hi, w, rho, target, full, tol_p, tol_o, max_i
         if not accepted:
             status = SINGULAR if smod >= 0 else (AT_LIMIT if _blocking(C, e, m, legs, lo, hi, blk) else UNREACHABLE)
             break
-        legs[:] = nlegs
-        poses[:] = nposes
-        cs[:] = ncs
-        sig[:] = nsig
-        JR[:] = nJR
-        B[:] = nB
-        P[:] = nP
-        e[:] = ne
+        # the trial's arrays become the current ones (swapped, not copied)
+        legs, nlegs, poses, nposes, cs, ncs, sig, nsig = nlegs, legs, nposes, poses, ncs, cs, nsig, sig
+        JR, nJR, B, nB, P, nP, e, ne = nJR, JR, nB, B, nP, P, ne, e
         perr, oerr, merit = np_, no_, nm
         it += 1
         smod = -1
+    if it % 2:  # the result is in the scratch: into the caller's arrays
+        nlegs[:] = legs
+        nposes[:] = poses
+        sig = nsig
     end[:] = P[0, n - 1]
     _scaled_sigma(L, JR, sig, W[_JS])
     info[0], info[1], info[2], info[3], info[4], info[5] = status, it, perr, oerr, smod, ssig

@@ -16,10 +16,13 @@ compiled solver (:mod:`._kernels`):
    IK_ACTIVE_SET_PASSES); the step is scaled so that no leg moves more than IK_LEG_STEP_MAX
    times its module's size.
 4. Line search: alpha = 1, 1/2, ... (IK_MAX_HALVINGS): legs clip(r + alpha dr) to the strokes,
-   every module tracked by Newton from the first-order prediction of its pose (refused when it
-   does not converge, falls below sing_tol, moves more than TRACK_MAX_STEP_DEFAULT, or needs a
-   correction above IK_CORRECTOR_RATIO times the predicted move); accepted at the first alpha
-   whose squared error is smaller.
+   every module moved to the first-order prediction of its pose.  Where the prediction's own
+   legs (the module's exact IK) lie within the strokes and no leg is clipped to a limit, the
+   module takes that pose and those legs (a step in pose space); elsewhere it is tracked by
+   Newton from the prediction to the clipped legs.  Refused when Newton does not converge, a
+   module falls below sing_tol, moves more than TRACK_MAX_STEP_DEFAULT, or needs a correction
+   (Newton's; after a pose step its first-order estimate) above IK_CORRECTOR_RATIO times the
+   predicted move; accepted at the first alpha whose squared error is smaller.
 5. No accepted alpha: SINGULAR when a refused step was a module's tracking, else AT_LIMIT when
    legs at a limit block the descent direction C^T e, else UNREACHABLE.  At the cap: AT_LIMIT
    when legs at a limit block it, else MAX_ITER.
@@ -131,29 +134,43 @@ def _pose_rates(mod, poses):
     return np.linalg.inv(J)
 
 
-def _track(arm, legs, poses, old_legs, sing_tol, eng):
-    """Every module tracked to legs (T, n, dof) from the first-order prediction poses + (d pose /
-    d legs)(legs - old_legs), refused (as the kernel's) where it does not converge, falls below
-    sing_tol, moves more than TRACK_MAX_STEP_DEFAULT from ``poses``, or its Newton correction
-    exceeds IK_CORRECTOR_RATIO times the predicted move plus IK_CORRECTOR_FLOOR.  Returns new
-    poses, tracked (T,) (all modules), the first module that did not (T,) int (-1) and its
-    sigma_min (T,) (inf for a refused correction)."""
+def _track(arm, legs, poses, old_legs, lo, hi, sing_tol, eng):
+    """Every module moved to the first-order prediction of its pose at legs (T, n, dof), poses +
+    (d pose / d legs)(legs - old_legs): where the prediction's own legs (its exact IK) lie within
+    the strokes lo, hi, those legs and that pose (the step in pose space: the loop closures hold
+    by construction); elsewhere tracked by Newton from the prediction to ``legs``.  Refused (as
+    the kernel's) where it does not converge, falls below sing_tol, moves more than
+    TRACK_MAX_STEP_DEFAULT from ``poses``, or its correction (Newton's; after a pose step, the
+    first-order one towards ``legs``, (d pose / d legs)(legs - own legs)) exceeds
+    IK_CORRECTOR_RATIO times the predicted move plus IK_CORRECTOR_FLOOR.  Returns new legs and poses, tracked (T,)
+    (all modules), the first module that did not (T,) int (-1) and its sigma_min (T,) (inf for
+    a refused correction)."""
     new = np.empty_like(poses)
+    legs = legs.copy()
     bad = np.zeros(legs.shape[:-1], bool)
     sig = np.full(legs.shape[:-1], np.nan)
     for mod, idx, _ in arm.groups:
         p = poses[:, idx]
-        pred = p + np.einsum("tkij,tkj->tki", _pose_rates(mod, p), legs[:, idx] - old_legs[:, idx])
+        rates = _pose_rates(mod, p)
+        step = legs[:, idx]
+        pred = p + np.einsum("tkij,tkj->tki", rates, step - old_legs[:, idx])
+        own = np.asarray(mod.ik(pred))
+        free = np.all((step != lo[idx]) & (step != hi[idx]), -1)  # no leg held at a limit
+        inside = free & np.all((own >= lo[idx]) & (own <= hi[idx]), -1)
+        legs[:, idx] = np.where(inside[..., None], own, step)
         r = mod.fk_track(legs[:, idx], pred, max_step=np.inf, sing_tol=sing_tol, engine=eng)
         q = np.asarray(r.poses)
         new[:, idx] = q
         far = mod.pose_distance(q, p) > TRACK_MAX_STEP_DEFAULT
-        big = mod.pose_distance(q, pred) > IK_CORRECTOR_RATIO * mod.pose_distance(pred, p) + IK_CORRECTOR_FLOOR
+        # the correction: Newton's from the prediction, or where the pose step was taken the one it
+        # would make towards the step's legs, to first order
+        corr = np.where(inside[..., None], pred + np.einsum("tkij,tkj->tki", rates, step - own), q)
+        big = mod.pose_distance(corr, pred) > IK_CORRECTOR_RATIO * mod.pose_distance(pred, p) + IK_CORRECTOR_FLOOR
         bad[:, idx] = ~np.asarray(r.converged) | far | big
         if getattr(r, "sigma_min", None) is not None:
             sig[:, idx] = np.where(np.asarray(r.converged) & ~far & big, np.inf, r.sigma_min)
     first = np.where(bad.any(-1), np.argmax(bad, -1), -1)
-    return new, first < 0, first, np.where(first >= 0, sig[np.arange(len(first)), np.maximum(first, 0)], np.nan)
+    return legs, new, first < 0, first, np.where(first >= 0, sig[np.arange(len(first)), np.maximum(first, 0)], np.nan)
 
 
 def _line_search(arm, targets, legs, poses, dr, ok, merit, e, perr, oerr, lo, hi, full, rho, sing_tol, eng):
@@ -175,7 +192,7 @@ def _line_search(arm, targets, legs, poses, dr, ok, merit, e, perr, oerr, lo, hi
         if q.size == 0:
             break
         tl = np.clip(legs[q] + (alpha[q] * cap[q])[:, None, None] * dr[q], lo, hi)
-        tp, tracked, first, sig = _track(arm, tl, poses[q], legs[q], sing_tol, eng)
+        tl, tp, tracked, first, sig = _track(arm, tl, poses[q], legs[q], lo, hi, sing_tol, eng)
         worse = ~tracked & ((smod[q] < 0) | (sig < ssig[q]) | np.isnan(ssig[q]))
         smod[q[worse]], ssig[q[worse]] = first[worse], sig[worse]
         g = np.flatnonzero(tracked)
