@@ -128,6 +128,75 @@ def test_the_leg_columns_are_the_derivative_of_the_end_pose():
             assert np.abs(col - route[k, :, j]).max() <= 1e-10 * max(1.0, np.abs(col).max())
 
 
+def _trial_setup(n=4, seed=5):
+    """The compiled solver's state at the nominal legs of the paper arm: its kernels, the arm's
+    sizes, legs, poses, and the kernel's leg Jacobians D (n, 3, 3) and columns C (n, 3, 6)."""
+    from shrm.arm.ik import _kernels as K
+
+    arm, nominal, L, l = _paper(n)
+    legs, poses = nominal.copy(), _working_poses(L, l, nominal[None])[0].copy()
+    cs, JR, sig, W = np.empty((n, 4)), np.empty((n, 9)), np.empty(n), K._scratch()
+    assert K._start(L, l, legs, poses, cs, JR, sig, 1e-12, W) == -1
+    from shrm.arm.ik.solve import _compiled_arm
+
+    ctw, stw = _compiled_arm(arm)[2:4]  # the twists' cos/sin
+    B, P = np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4))
+    K.arm_frames(poses.reshape(1, n, 3), ctw, stw, B, P)
+    C, D = np.empty((n, 3, 6)), np.empty((n, 3, 3))
+    K._columns(JR, legs, cs, B, P, 1.0, C, D)
+    return K, arm, L, l, legs, poses, D, C, W
+
+
+def _trial(K, L, l, legs, poses, D, dr, lo, hi, W):
+    n = len(L)
+    out = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4)), np.empty((n, 9)), np.empty(n)
+    k, sm = K._trial(L, l, legs, poses, D, dr, 1.0, lo, hi, 1.0, 1e-10, 1e-6, *out, W)
+    return k, sm, out[0], out[1]
+
+
+def test_the_compiled_columns_and_pose_rates_are_the_inverse_leg_jacobian_route():
+    if not numba_available():
+        pytest.skip("numba (extra fast) is not installed")
+    K, arm, L, l, legs, poses, D, C, W = _trial_setup()
+    fr = shrm.arm_fk_modules(arm, poses)
+    route = shrm.module_to_end(fr) @ np.linalg.solve(shrm.module_jacobian(L, l, poses), np.eye(6)[:, :3])
+    for k in range(4):
+        inv = np.linalg.inv(shrm.leg_jacobian(L[k], l[k], poses[k]))  # d pose / d r (numpy's LAPACK)
+        assert np.abs(np.swapaxes(D[k], 0, 1) - inv).max() <= 1e-12 * np.abs(inv).max()
+        assert np.abs(C[k].T - route[k]).max() <= 1e-10 * np.abs(route[k]).max()
+
+
+def test_the_pose_step_closes_the_loops_holds_clipped_legs_and_refuses_a_poor_prediction():
+    """The compiled trial: a module with no leg clipped takes its predicted pose and that pose's
+    own legs (its exact IK, second order away from the linear step); a module with a leg
+    clipped to its limit is tracked by Newton, the leg exactly at the limit; a prediction whose
+    first-order correction is large beside its move is refused (sigma inf: the branch test)."""
+    if not numba_available():
+        pytest.skip("numba (extra fast) is not installed")
+    K, arm, L, l, legs, poses, D, C, W = _trial_setup()
+    rng = np.random.default_rng(8)
+    lo, hi = np.zeros((4, 3)), np.full((4, 3), np.inf)
+    dr = rng.uniform(-1, 1, (4, 3)) * 1e-3 * L[:, None]
+    k, sm, nlegs, nposes = _trial(K, L, l, legs, poses, D, dr, lo, hi, W)
+    assert k == -1
+    assert np.abs(shrm.module_ik(L, l, nposes) - nlegs).max() <= 1e-14  # the loops: closed to rounding
+    off = np.abs(nlegs - (legs + dr)).max()
+    assert 0.0 < off <= 1e-3 * np.abs(dr).max()  # second order: the pose step, not a track to legs + dr
+    # module 2 with leg 1 clipped to its lower limit: tracked to the clipped legs
+    lo[1, 0], dr[1, 0] = legs[1, 0], -abs(dr[1, 0])
+    k, sm, nlegs, nposes = _trial(K, L, l, legs, poses, D, dr, lo, hi, W)
+    assert k == -1 and nlegs[1, 0] == lo[1, 0]
+    assert np.array_equal(nlegs[1], legs[1] + np.maximum(dr[1], lo[1] - legs[1]))
+    assert np.abs(shrm.module_ik(L[1], l[1], nposes[1]) - nlegs[1]).max() <= 1e-10
+    # a poor predictor (three times the pose rates): its own legs overshoot the step by 2 dr, and
+    # the correction back (2/3 of the predicted move) exceeds IK_CORRECTOR_RATIO = 0.5 of it
+    lo[1, 0] = 0.0
+    dr = rng.uniform(-1, 1, (4, 3)) * 3e-2 * L[:, None]
+    assert _trial(K, L, l, legs, poses, D, dr, lo, hi, W)[0] == -1
+    k, sm, _, _ = _trial(K, L, l, legs, poses, 3.0 * D, dr, lo, hi, W)
+    assert k == 0 and sm == np.inf
+
+
 def test_rotation_vector_against_scipy_including_near_pi(rng):
     v = rng.normal(size=(500, 3))
     ang = np.r_[rng.uniform(0, np.pi, 400), np.pi - 10.0 ** rng.uniform(-12, -2, 90), np.zeros(5), np.full(5, 1e-9)]

@@ -12,6 +12,9 @@ from .errors import ShrmError
 
 #: the largest integer option (an iteration cap): far beyond any useful value, inside int64
 INT_OPTION_MAX = 10**9
+#: arrays of at most this many entries are checked for finite entries by np.isfinite (a
+#: temporary of their size); larger ones by their sum first
+SMALL_ARRAY = 4096
 
 
 def _shape_text(tail):
@@ -52,14 +55,20 @@ def as_array(x, name, where, *, tail=(), finite=True, positive=False):
         raise ShrmError(f"{where}: {name} must be an array of real numbers (in the double range)") from None
     if tail and (a.ndim < len(tail) or a.shape[a.ndim - len(tail):] != tail):
         raise ShrmError(f"{where}: {name} must have shape {_shape_text(tail)}, got {a.shape}")
-    # (cheap on the small arrays of one call: a number by math, an array by two reductions; the
-    # sum is finite unless an entry is not, or it overflows: then look entry by entry)
+    # (cheap on the small arrays of one call: a number by math, a small array by one isfinite
+    # pass (an errstate block costs more than that); a large one by its sum, finite unless an
+    # entry is not or it overflows, then entry by entry, with no temporary of its size)
     if a.ndim == 0:
         v = float(a)
         bad_finite, bad_positive = not math.isfinite(v), not v > 0
     else:
-        with np.errstate(over="ignore", invalid="ignore"):
-            bad_finite = finite and not math.isfinite(a.sum()) and not np.isfinite(a).all()
+        if not finite:
+            bad_finite = False
+        elif a.size <= SMALL_ARRAY:
+            bad_finite = not np.isfinite(a).all()
+        else:
+            with np.errstate(over="ignore", invalid="ignore"):
+                bad_finite = not math.isfinite(a.sum()) and not np.isfinite(a).all()
         bad_positive = positive and a.size and not a.min() > 0
     if finite and bad_finite:
         raise ShrmError(f"{where}: {name} must be finite{_first_bad(a, ~np.isfinite(a), len(tail))}")
@@ -90,7 +99,9 @@ def as_arm_array(x, name, where, width, *, finite=True, positive=False):
 
 def as_scalar(x, name, where, *, finite=True):
     """``x`` as a float (a number or a 0-d array), finite unless ``finite`` is False."""
-    if isinstance(x, float) and math.isfinite(x):  # the common case, without numpy's overhead
+    if isinstance(x, float) and math.isfinite(x):  # the common cases, without numpy's overhead
+        return float(x)
+    if type(x) is int and abs(x) <= 2**53:  # (exactly a float; not a bool)
         return float(x)
     a = as_array(x, name, where, finite=finite)
     if a.ndim:

@@ -9,7 +9,7 @@ import numpy as np
 
 from ...argcheck import as_array, check_option
 from ...engine import resolve
-from ...errors import ShrmError
+from ...errors import ShrmError, SingularityError
 from ...modules.ups_ps_rps.module import UpsPsRps
 from ...modules.ups_ps_rps.scale import size_exponents
 from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
@@ -20,6 +20,17 @@ from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE,
 from .start import start_poses_of, tracked
 
 WHERE = "arm_ik"
+_KERNELS = []
+
+
+def _kernels():
+    """The compiled solver (:mod:`._kernels`, extra ``fast``), imported on first use (a
+    function-level import costs microseconds on every call)."""
+    if not _KERNELS:
+        from . import _kernels as k
+
+        _KERNELS.append(k)
+    return _KERNELS[0]
 
 
 def _targets(target, compiled):
@@ -37,9 +48,7 @@ def _targets(target, compiled):
         raise ShrmError(f"{WHERE}: target must be a position (..., 3) or a pose (..., 4, 4) (m), got shape {t.shape}")
     flat = np.ascontiguousarray(t.reshape(-1, 4, 4))
     if compiled:
-        from . import _kernels
-
-        bad = _kernels.first_bad_target(flat, IK_ROTATION_CHECK_TOL)
+        bad = _kernels().first_bad_target(flat, IK_ROTATION_CHECK_TOL)
     else:
         R = flat[:, :3, :3]
         dev = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
@@ -65,7 +74,7 @@ def _start_legs(arm, start, shape, lo, hi):
             s = np.broadcast_to(s, shape + (arm.n, arm.dof))
     except ValueError:
         raise ShrmError(f"{WHERE}: start of shape {s.shape} does not broadcast to the targets' batch {shape}") from None
-    if np.any(s < lo) or np.any(s > hi):
+    if (s < lo).any() or (s > hi).any():
         k = np.argwhere((s < lo) | (s > hi))[0]
         raise ShrmError(f"{WHERE}: start leg r{k[-1] + 1} of module {k[-2] + 1} = {s[tuple(k)]:.6g} m lies outside "
                         f"its stroke [{lo[k[-2], k[-1]]:.6g}, {hi[k[-2], k[-1]]:.6g}] m")
@@ -205,10 +214,8 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
     point (:func:`_restart_points`) in turn, with its working modes, until one reaches them; a
     restart's result replaces the first only where it reaches the target.  Returns (out,
     restarted (T,) bool)."""
-    from ...errors import SingularityError
-
     restarted = np.zeros(targets.shape[0], bool)
-    if not np.any(out[4][:, 0] > OK):  # (every status but OK is positive here)
+    if not (out[4][:, 0] > OK).any():  # (every status but OK is positive here)
         return out, restarted
     for legs in _restart_points(arm, lo, hi):
         st = out[4][:, 0]
@@ -234,8 +241,6 @@ def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
     (:mod:`shrm.modules.ups_ps_rps.scale`); None for other arms (the reference solves them)."""
     w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
     L, l, ctw, stw, k, _ = _compiled_arm(arm)
-    from . import _kernels
-
     sc = np.ldexp(1.0, -k)  # a power of two: exact
     legs, poses, tg = legs * sc, poses.copy(), targets
     if k != 0:
@@ -245,7 +250,7 @@ def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
         L, l, lo, hi, rho, tol_p = L * sc, l * sc, lo * sc, hi * sc, rho * sc, tol_p * sc
     T = targets.shape[0]
     end, sig, info = np.empty((T, 4, 4)), np.empty((T, arm.n)), np.empty((T, 6))
-    _kernels.ik_batch(L, l, ctw, stw, lo, hi, w, rho, tg, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
+    _kernels().ik_batch(L, l, ctw, stw, lo, hi, w, rho, tg, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
                       TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
     bad = info[:, 0] == START_FAILED
     if bad.any():
