@@ -345,3 +345,48 @@ def test_an_arm_without_strokes_restarts_near_its_nominal_legs():
     assert res.ok, res.status
     if res.restarted:
         assert not arm_ik(sol.arm, T, sol.legs, start_poses=sol.poses, restart=False).ok
+
+
+def test_the_one_call_route_gives_the_checking_routes_bits():
+    """arm_ik's one-call route (solve._fast: float64 arrays, one compiled call) against the checking
+    route (the same call with lists, which only that route takes): every field bit for bit, for
+    pose and point targets, one start and one per target; and inputs the kernel's checks refuse
+    go to the checking route, which names them."""
+    if not numba_available():
+        pytest.skip("numba (extra fast) is not installed")
+    from shrm.arm.ik import solve
+
+    arm, nominal, L, l = _paper(4)
+    arm = shrm.Arm.alternating(arm.modules, legs=nominal)  # (a default start: its nominal legs)
+    T, _ = _targets(arm, nominal, L, l, 12, seed=21)
+    P = _working_poses(L, l, nominal[None])[0]
+    starts = nominal * np.random.default_rng(4).uniform(0.97, 1.03, (12, 4, 3))  # one start per target
+    start_poses = _working_poses(L, l, starts)
+    points = T[:, :3, 3].copy()
+    cases = ((T, {}), (points, {}), (T[3], {}), (T, {"start": starts, "start_poses": start_poses}),
+             (T, {"start_poses": P}), (points, {"start": nominal, "start_poses": P}))
+    for target, kw in cases:
+        arm_ik(arm, target, engine="numba", **kw)  # (the first call keeps the working modes of the start)
+        opts = (np.ones(4), 1.0, None, 1e-10, 1e-9, 100, 1e-6)
+        fast = solve._fast(arm, target, kw.get("start"), kw.get("start_poses"), opts, True)
+        assert fast is not None, (target.shape, list(kw))
+        a = arm_ik(arm, target, engine="numba", **kw)
+        b = arm_ik(arm, target.tolist(), engine="numba", **{k: v.tolist() for k, v in kw.items()})
+        for field in ("legs", "poses", "end_pose", "position_error", "orientation_error", "iterations", "status",
+                      "at_limit", "singular_module", "sigma_min", "refused_sigma_min", "restarted"):
+            x, y = getattr(a, field), getattr(b, field)
+            assert x.dtype == y.dtype and x.shape == y.shape, field
+            assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), field
+    bad = T.copy()
+    bad[2, 0, 3] = np.nan
+    with pytest.raises(ShrmError, match="target must be finite"):
+        arm_ik(arm, bad, engine="numba")
+    bad = T.copy()
+    bad[1, :3, :3] *= 1.01
+    with pytest.raises(ShrmError, match="not a rigid transform"):
+        arm_ik(arm, bad, engine="numba")
+    with pytest.raises(ShrmError, match="outside"):
+        arm_ik(shrm.Arm.alternating(arm.modules, strokes=np.stack([nominal * 0.9, nominal * 1.1], -1), legs=nominal),
+               T, start=nominal * 1.2, engine="numba")
+    with pytest.raises(ShrmError, match="start_poses must be finite"):
+        arm_ik(arm, T, start_poses=np.full((4, 3), np.nan), engine="numba")

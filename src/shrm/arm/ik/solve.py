@@ -17,7 +17,7 @@ from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_
 from ..model import Arm
 from .reference import solve_reference
 from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
-from .start import start_poses_of, tracked
+from .start import known_modes, start_poses_of, tracked
 
 WHERE = "arm_ik"
 _KERNELS = []
@@ -79,6 +79,23 @@ def _start_legs(arm, start, shape, lo, hi):
         raise ShrmError(f"{WHERE}: start leg r{k[-1] + 1} of module {k[-2] + 1} = {s[tuple(k)]:.6g} m lies outside "
                         f"its stroke [{lo[k[-2], k[-1]]:.6g}, {hi[k[-2], k[-1]]:.6g}] m")
     return np.ascontiguousarray(s.reshape(-1, arm.n, arm.dof), dtype=float)
+
+
+_CONSTANTS = {}
+
+
+def _arm_constants(arm):
+    """(lo, hi (n, dof) m (:func:`_bounds`), unit weights (n,), whether every module is a
+    2-UPS/PS+RPS, the mean module size (m)) of an arm (frozen), kept for the arms of the last
+    calls: a solve in a control loop pays for them once.  The solvers only read them."""
+    hit = _CONSTANTS.get(id(arm))
+    if hit is not None and hit[0]() is arm:
+        return hit[1]
+    val = _bounds(arm) + (np.ones(arm.n), all(isinstance(m, UpsPsRps) for m in arm.modules), _mean_size(arm))
+    if len(_CONSTANTS) > 16:
+        _CONSTANTS.clear()
+    _CONSTANTS[id(arm)] = (weakref.ref(arm), val)
+    return val
 
 
 def _bounds(arm):
@@ -149,12 +166,9 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     if not isinstance(arm, Arm):
         raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
     eng = resolve(engine)
-    compiled = eng == "numba" and all(isinstance(m, UpsPsRps) for m in arm.modules)
-    targets, shape, full = _targets(target, compiled)
-    lo, hi = _bounds(arm)
-    legs = _start_legs(arm, start, shape, lo, hi)
-    w = _weights(arm, weights)
-    size = _mean_size(arm)
+    lo, hi, ones, ups, size = _arm_constants(arm)
+    compiled = eng == "numba" and ups
+    w = ones if weights is None else _weights(arm, weights)
     rho = size if orientation_weight is None else check_option(orientation_weight, "orientation_weight", WHERE,
                                                                positive=True)
     tol_p = IK_POSITION_TOL_DEFAULT * size if tol_position is None else check_option(
@@ -162,6 +176,12 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     tol_o = check_option(tol_orientation, "tol_orientation", WHERE, positive=True)
     max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
     sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
+    if compiled:
+        fast = _fast(arm, target, start, start_poses, (w, rho, None, tol_p, tol_o, max_iter, sing_tol), restart)
+        if fast is not None:
+            return fast
+    targets, shape, full = _targets(target, compiled)
+    legs = _start_legs(arm, start, shape, lo, hi)
     poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
     out = _solve(arm, targets, legs, poses, lo, hi, opts, eng)
@@ -169,6 +189,74 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     if restart:
         out, restarted = _restart(arm, targets, out, lo, hi, opts, eng)
     return _result(arm, out, restarted, shape, lo, hi, eng)
+
+
+def _start_array(x, shape, nd):
+    """x (nd = (n, dof), or the targets' batch ``shape`` + nd) as (1 or T, n, dof) for
+    :func:`_fast`, or None where only the checking route takes it (not a C-contiguous float64
+    array of one of those shapes)."""
+    if type(x) is not np.ndarray or x.dtype != np.float64 or not x.flags.c_contiguous:
+        return None
+    if x.shape == nd:
+        return x.reshape((1,) + nd)
+    if x.shape == shape + nd:
+        return x.reshape((-1,) + nd)
+    return None
+
+
+def _fast(arm, target, start, start_poses, opts, restart):
+    """arm_ik in one compiled call (:func:`._kernels.ik_checked`: the input checks, the solve
+    and the result's fields) for the usual call of a control loop: targets (..., 4, 4) or (..., 3), start
+    legs and start poses (given, or the working modes of an earlier call) as float64 arrays,
+    an arm of 2-UPS/PS+RPS modules at scale 1 (:func:`_compiled_arm`).  The same kernel and
+    inputs as the checking route, so the same bits.  None where the call needs that route:
+    other input types or shapes, and every input the kernel's checks refuse (the route then
+    says which and why)."""
+    ca = _compiled_arm(arm)
+    if ca[4] != 0 or type(target) is not np.ndarray or target.dtype != np.float64 or target.ndim < 1:
+        return None
+    full = target.shape[-2:] == (4, 4)
+    if not full and target.shape[-1] != 3:
+        return None
+    shape, nd = target.shape[:-2] if full else target.shape[:-1], (arm.n, arm.dof)
+    legs0 = _start_array(arm.legs if start is None else start, shape, nd)
+    if legs0 is None:
+        return None
+    if start_poses is None:
+        p0 = known_modes(arm, legs0[0]) if legs0.shape[0] == 1 else None
+        poses0 = None if p0 is None else np.array(p0).reshape((1,) + nd)  # (a writeable copy: one kernel type)
+    else:
+        poses0 = _start_array(start_poses, shape, nd)
+    if poses0 is None:
+        return None
+    if full:
+        targets = np.ascontiguousarray(target.reshape(-1, 4, 4))
+    else:  # a point: the identity rotation, not used (as _targets)
+        targets = np.zeros(shape + (4, 4))
+        targets[..., 0, 0] = targets[..., 1, 1] = targets[..., 2, 2] = targets[..., 3, 3] = 1.0
+        targets[..., :3, 3] = target
+        targets = targets.reshape(-1, 4, 4)
+    T = targets.shape[0]
+    lo, hi = _arm_constants(arm)[:2]
+    L, l, ctw, stw = ca[:4]
+    w, rho, _, tol_p, tol_o, max_iter, sing_tol = opts
+    opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
+    legs, poses, end, sig, info = (np.empty((T,) + nd), np.empty((T,) + nd), np.empty((T, 4, 4)), np.empty((T, arm.n)),
+                                   np.empty((T, 6)))
+    status, iters, smod, refused = np.empty(T, np.int8), np.empty(T, int), np.empty(T, int), np.empty(T)
+    at_limit = np.empty((T,) + nd, bool)
+    if _kernels().ik_checked(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_iter, sing_tol,
+                             IK_LEG_STEP_MAX, TRACK_TOL_DEFAULT, IK_ROTATION_CHECK_TOL, legs0, poses0, legs, poses,
+                             end, sig, info, status, iters, smod, refused, at_limit) or status.min() < OK:
+        return None  # (a refused input, or start poses that do not track: the checking route says which)
+    if restart and status.max() > OK:
+        out, restarted = _restart(arm, targets, (legs, poses, end, sig, info), lo, hi, opts, "numba")
+        return _result(arm, out, restarted, shape, lo, hi, "numba")
+    return ArmIK(legs=legs.reshape(shape + nd), poses=poses.reshape(shape + nd), end_pose=end.reshape(shape + (4, 4)),
+                 position_error=info[:, 2].reshape(shape), orientation_error=info[:, 3].reshape(shape),
+                 iterations=iters.reshape(shape), status=status.reshape(shape), at_limit=at_limit.reshape(shape + nd),
+                 singular_module=smod.reshape(shape), sigma_min=sig.reshape(shape + (arm.n,)),
+                 refused_sigma_min=refused.reshape(shape), restarted=np.zeros(shape, bool), engine="numba")
 
 
 #: the statuses after which arm_ik tries again from the restart legs
@@ -215,7 +303,7 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
     restart's result replaces the first only where it reaches the target.  Returns (out,
     restarted (T,) bool)."""
     restarted = np.zeros(targets.shape[0], bool)
-    if not (out[4][:, 0] > OK).any():  # (every status but OK is positive here)
+    if not out[4][:, 0].max() > OK:  # (every status but OK is positive here)
         return out, restarted
     for legs in _restart_points(arm, lo, hi):
         st = out[4][:, 0]
@@ -252,9 +340,8 @@ def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
     end, sig, info = np.empty((T, 4, 4)), np.empty((T, arm.n)), np.empty((T, 6))
     _kernels().ik_batch(L, l, ctw, stw, lo, hi, w, rho, tg, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
                       TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
-    bad = info[:, 0] == START_FAILED
-    if bad.any():
-        t = int(np.argmax(bad))
+    if info[:, 0].min() == START_FAILED:  # (the one negative status)
+        t = int(np.argmax(info[:, 0] == START_FAILED))
         raise ShrmError(f"{WHERE}: start_poses[{t}] of module {int(info[t, 4]) + 1} is not a pose of its start legs "
                         "(tracking from it does not converge)")
     if k != 0:

@@ -52,6 +52,13 @@ def _cached_modes(arm, legs, where):
     return poses
 
 
+def known_modes(arm, legs):
+    """The working modes (n, dof) at one start legs (n, dof) when :func:`_cached_modes` already
+    holds them (computed and checked by an earlier call), else None."""
+    hit = _MODES.get((id(arm), legs.tobytes()))
+    return hit[1] if hit is not None and hit[0]() is arm else None
+
+
 def tracked(arm, legs, poses, where):
     """Each module tracked from ``poses`` to ``legs`` (T, n, dof); a ShrmError naming the first
     module where that does not converge."""
