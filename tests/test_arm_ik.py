@@ -390,3 +390,12 @@ def test_the_one_call_route_gives_the_checking_routes_bits():
                T, start=nominal * 1.2, engine="numba")
     with pytest.raises(ShrmError, match="start_poses must be finite"):
         arm_ik(arm, T, start_poses=np.full((4, 3), np.nan), engine="numba")
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_an_empty_batch_gives_empty_results(engine):
+    # no targets: empty fields of the batch shape (the start-pose lookup once indexed the first target)
+    arm = shrm.Arm.from_config(shrm.load_config(EXAMPLES / "paper.toml"))
+    for target, shape in ((np.empty((0, 4, 4)), (0,)), (np.empty((0, 3)), (0,)), (np.empty((2, 0, 4, 4)), (2, 0))):
+        r = arm_ik(arm, target, engine=engine)
+        assert r.legs.shape == shape + (4, 3) and r.status.shape == shape and r.end_pose.shape == shape + (4, 4)

@@ -247,9 +247,9 @@ def _fast(arm, target, start, start_poses, opts, restart):
     at_limit = np.empty((T,) + nd, bool)
     if _kernels().ik_checked(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_iter, sing_tol,
                              IK_LEG_STEP_MAX, TRACK_TOL_DEFAULT, IK_ROTATION_CHECK_TOL, legs0, poses0, legs, poses,
-                             end, sig, info, status, iters, smod, refused, at_limit) or status.min() < OK:
+                             end, sig, info, status, iters, smod, refused, at_limit) or (T and status.min() < OK):
         return None  # (a refused input, or start poses that do not track: the checking route says which)
-    if restart and status.max() > OK:
+    if restart and T and status.max() > OK:
         out, restarted = _restart(arm, targets, (legs, poses, end, sig, info), lo, hi, opts, "numba")
         return _result(arm, out, restarted, shape, lo, hi, "numba")
     return ArmIK(legs=legs.reshape(shape + nd), poses=poses.reshape(shape + nd), end_pose=end.reshape(shape + (4, 4)),
@@ -303,7 +303,7 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
     restart's result replaces the first only where it reaches the target.  Returns (out,
     restarted (T,) bool)."""
     restarted = np.zeros(targets.shape[0], bool)
-    if not out[4][:, 0].max() > OK:  # (every status but OK is positive here)
+    if not (len(targets) and out[4][:, 0].max() > OK):  # (every status but OK is positive here)
         return out, restarted
     for legs in _restart_points(arm, lo, hi):
         st = out[4][:, 0]
@@ -340,7 +340,7 @@ def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
     end, sig, info = np.empty((T, 4, 4)), np.empty((T, arm.n)), np.empty((T, 6))
     _kernels().ik_batch(L, l, ctw, stw, lo, hi, w, rho, tg, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
                       TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
-    if info[:, 0].min() == START_FAILED:  # (the one negative status)
+    if T and info[:, 0].min() == START_FAILED:  # (the one negative status)
         t = int(np.argmax(info[:, 0] == START_FAILED))
         raise ShrmError(f"{WHERE}: start_poses[{t}] of module {int(info[t, 4]) + 1} is not a pose of its start legs "
                         "(tracking from it does not converge)")

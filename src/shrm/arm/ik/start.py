@@ -25,6 +25,8 @@ def start_poses_of(arm, legs, start_poses, shape, where):
             raise ShrmError(f"{where}: start_poses of shape {p.shape} does not broadcast to the targets' batch "
                             f"{shape}") from None
         return np.ascontiguousarray(p, dtype=float)
+    if legs.shape[0] == 0:  # an empty batch of targets
+        return np.empty(legs.shape)
     if legs.shape[0] == 1 or not np.any(legs != legs[:1]):  # one start for all (the usual case)
         return np.ascontiguousarray(np.broadcast_to(_cached_modes(arm, legs[0], where), legs.shape))
     uniq, inv = np.unique(legs.reshape(legs.shape[0], -1), axis=0, return_inverse=True)
