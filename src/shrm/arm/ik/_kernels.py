@@ -391,10 +391,9 @@ def _trial(L, l, legs, poses, D, dr, alpha, lo, hi, cap, track_tol, sing_tol, nl
             sm = _leg_jacobian(L[k], l[k], r[0], r[1], r[2], x0, W[_CS], W[_JR], W[_JS], sing_tol)
             _keep(W, k, nposes, ncs, nJR)
             sig[k] = sm
-            if sm < sing_tol or _pose_distance(nposes[k, 0], nposes[k, 1], nposes[k, 2], poses[k, 0], poses[k, 1],
-                                               poses[k, 2], L[k]) > TRACK_MAX_STEP_DEFAULT:
+            pred = _pose_distance(x0, x1, x2, poses[k, 0], poses[k, 1], poses[k, 2], L[k])  # (the move: x is the pose)
+            if sm < sing_tol or pred > TRACK_MAX_STEP_DEFAULT:
                 return k, sm
-            pred = _pose_distance(x0, x1, x2, poses[k, 0], poses[k, 1], poses[k, 2], L[k])
             if corr > IK_CORRECTOR_RATIO * pred + IK_CORRECTOR_FLOOR:
                 return k, np.inf
             continue
@@ -578,11 +577,6 @@ def ik_checked(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_
     S = 1 (one start for every target) or T; out: ik_batch's legs, poses (T, n, 3), end, sig,
     info, and status (T,) int8, iters, smod (T,) int, refused (T,) (NaN unless SINGULAR),
     at_limit (T, n, 3) bool."""
-    for t in range(targets.shape[0]):
-        for a in range(4):
-            for b in range(4):
-                if not np.isfinite(targets[t, a, b]):
-                    return 1
     if first_bad_target(targets, rot_tol) >= 0:
         return 1
     S, n = legs0.shape[0], legs0.shape[1]
@@ -613,10 +607,14 @@ def ik_checked(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_
 
 @njit(cache=True, error_model="numpy")
 def first_bad_target(T, tol):
-    """The first of T (N, 4, 4) that is not a rigid transform -- |R^T R - I| > tol, |det R - 1| >
-    tol, or a last row other than (0, 0, 0, 1) -- or -1 (arm_ik's check, numpy's in solve.py)."""
+    """The first of T (N, 4, 4) that is not finite or not a rigid transform -- |R^T R - I| > tol,
+    |det R - 1| > tol, or a last row other than (0, 0, 0, 1) -- or -1 (arm_ik's check, numpy's
+    in solve.py, where as_array has checked the entries finite before)."""
     for t in range(T.shape[0]):
         M = T[t]
+        for a in range(3):
+            if not np.isfinite(M[a, 3]):  # (a NaN rotation or last row fails the tests below)
+                return t
         dev = 0.0
         for i in range(3):
             for j in range(3):

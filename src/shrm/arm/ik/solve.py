@@ -81,21 +81,30 @@ def _start_legs(arm, start, shape, lo, hi):
     return np.ascontiguousarray(s.reshape(-1, arm.n, arm.dof), dtype=float)
 
 
-_CONSTANTS = {}
+#: per-arm values kept for the arms of the last calls: {(kind, id(arm)): (weakref to the arm, value)}
+_KEPT = {}
+_KEPT_ARMS = 32
+
+
+def _kept(kind, arm, make):
+    """make(arm), computed once per arm (frozen) and kind and then kept: a solve in a control
+    loop pays for it once.  The callers only read the values."""
+    key = (kind, id(arm))
+    hit = _KEPT.get(key)
+    if hit is not None and hit[0]() is arm:
+        return hit[1]
+    val = make(arm)
+    if len(_KEPT) >= _KEPT_ARMS:
+        _KEPT.clear()
+    _KEPT[key] = (weakref.ref(arm), val)
+    return val
 
 
 def _arm_constants(arm):
     """(lo, hi (n, dof) m (:func:`_bounds`), unit weights (n,), whether every module is a
-    2-UPS/PS+RPS, the mean module size (m)) of an arm (frozen), kept for the arms of the last
-    calls: a solve in a control loop pays for them once.  The solvers only read them."""
-    hit = _CONSTANTS.get(id(arm))
-    if hit is not None and hit[0]() is arm:
-        return hit[1]
-    val = _bounds(arm) + (np.ones(arm.n), all(isinstance(m, UpsPsRps) for m in arm.modules), _mean_size(arm))
-    if len(_CONSTANTS) > 16:
-        _CONSTANTS.clear()
-    _CONSTANTS[id(arm)] = (weakref.ref(arm), val)
-    return val
+    2-UPS/PS+RPS, the mean module size (m)) of an arm, kept (:func:`_kept`)."""
+    return _kept("constants", arm, lambda a: _bounds(a) + (
+        np.ones(a.n), all(isinstance(m, UpsPsRps) for m in a.modules), _mean_size(a)))
 
 
 def _bounds(arm):
@@ -177,7 +186,7 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
     sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
     if compiled:
-        fast = _fast(arm, target, start, start_poses, (w, rho, None, tol_p, tol_o, max_iter, sing_tol), restart)
+        fast = _fast(arm, target, start, start_poses, lo, hi, (w, rho, tol_p, tol_o, max_iter, sing_tol), restart)
         if fast is not None:
             return fast
     targets, shape, full = _targets(target, compiled)
@@ -204,7 +213,7 @@ def _start_array(x, shape, nd):
     return None
 
 
-def _fast(arm, target, start, start_poses, opts, restart):
+def _fast(arm, target, start, start_poses, lo, hi, opts, restart):
     """arm_ik in one compiled call (:func:`._kernels.ik_checked`: the input checks, the solve
     and the result's fields) for the usual call of a control loop: targets (..., 4, 4) or (..., 3), start
     legs and start poses (given, or the working modes of an earlier call) as float64 arrays,
@@ -237,10 +246,9 @@ def _fast(arm, target, start, start_poses, opts, restart):
         targets[..., :3, 3] = target
         targets = targets.reshape(-1, 4, 4)
     T = targets.shape[0]
-    lo, hi = _arm_constants(arm)[:2]
     L, l, ctw, stw = ca[:4]
-    w, rho, _, tol_p, tol_o, max_iter, sing_tol = opts
-    opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
+    w, rho, tol_p, tol_o, max_iter, sing_tol = opts
+    opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)  # (as _solve's)
     legs, poses, end, sig, info = (np.empty((T,) + nd), np.empty((T,) + nd), np.empty((T, 4, 4)), np.empty((T, arm.n)),
                                    np.empty((T, 6)))
     status, iters, smod, refused = np.empty(T, np.int8), np.empty(T, int), np.empty(T, int), np.empty(T)
@@ -352,9 +360,6 @@ def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
     return legs, poses, end, sig, info
 
 
-_ARM_CACHE = {}
-
-
 def _mean_size(arm):
     """The arm's mean module size (m), kept with the arm's other constants."""
     if all(isinstance(m, UpsPsRps) for m in arm.modules):
@@ -364,21 +369,18 @@ def _mean_size(arm):
 
 def _compiled_arm(arm):
     """(L, l, cos, sin of the twist angles (n,), the common scale exponent k or None, the mean
-    size (m)) of an arm of 2-UPS/PS+RPS modules, kept for the arms of the last calls (a solve in a control loop
-    pays for it once)."""
-    hit = _ARM_CACHE.get(id(arm))
-    if hit is not None and hit[0]() is arm:
-        return hit[1]
+    size (m)) of an arm of 2-UPS/PS+RPS modules, kept (:func:`_kept`)."""
+    return _kept("compiled", arm, _compiled_constants)
+
+
+def _compiled_constants(arm):
+    """:func:`_compiled_arm`, computed."""
     L = np.array([float(m.L) for m in arm.modules])
     l = np.array([float(m.l) for m in arm.modules])
     k = size_exponents(L)
     k = np.zeros(1, int) if k is None else np.ravel(k)
     ang = np.array(arm.twist_angles)
-    val = (L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None, float(np.mean(L)))
-    if len(_ARM_CACHE) > 16:
-        _ARM_CACHE.clear()
-    _ARM_CACHE[id(arm)] = (weakref.ref(arm), val)
-    return val
+    return L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None, float(np.mean(L))
 
 
 def _result(arm, out, restarted, shape, lo, hi, eng):
