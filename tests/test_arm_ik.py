@@ -369,12 +369,13 @@ def test_the_one_call_route_gives_the_checking_routes_bits():
         arm_ik(arm, target, engine="numba", **kw)  # (the first call keeps the working modes of the start)
         lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
         opts = (np.ones(4), 1.0, 1e-10, 1e-9, 100, 1e-6)
-        fast = solve._fast(arm, target, kw.get("start"), kw.get("start_poses"), lo, hi, opts, True)
+        fast = solve._fast(arm, target, kw.get("start"), kw.get("start_poses"), lo, hi, opts, True,
+                           "start_poses" not in kw)
         assert fast is not None, (target.shape, list(kw))
         a = arm_ik(arm, target, engine="numba", **kw)
         b = arm_ik(arm, target.tolist(), engine="numba", **{k: v.tolist() for k, v in kw.items()})
         for field in ("legs", "poses", "end_pose", "position_error", "orientation_error", "iterations", "status",
-                      "at_limit", "singular_module", "sigma_min", "refused_sigma_min", "restarted"):
+                      "at_limit", "singular_module", "sigma_min", "refused_sigma_min", "restarted", "other_branch"):
             x, y = getattr(a, field), getattr(b, field)
             assert x.dtype == y.dtype and x.shape == y.shape, field
             assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), field

@@ -252,14 +252,14 @@ IK_ACTIVE_SET_PASSES = 12
 COND_MAX_DEFAULT = 1e10
 
 # --------------------------------------------------------------------------- paths (shrm.arm.path)
-#: Z/L and rad.  A path's module is on the same branch at consecutive samples when its pose
-#: tracked (module_fk_track) from the previous sample's pose at the new legs lies this close to
-#: the IK's pose: both are the same Newton solution to ~1e-12, another branch is 1e-3 or more away.
+#: Z/L and rad.  A path's module is on the same branch at consecutive samples when its pose,
+#: followed (the module type's continuation) from the previous sample's pose along the legs'
+#: straight segment to the new legs, lies this close to the IK's pose: both are the same
+#: Newton solution to ~1e-12, another branch is 1e-3 or more away.
 PATH_BRANCH_TOL = 1e-6
-#: 1.  Where one Newton step from the previous sample's pose does not land on the path's pose,
-#: the legs' straight segment between the samples (the motion the timing executes) is followed
-#: in 2, 4, ... up to this many equal sub-steps before the module is declared to change branch.
-PATH_BRANCH_SUBSTEPS_MAX = 64
+#: m per m of module size.  leg_path's poses must be poses of its legs: each module's legs at
+#: its pose (module IK) within this of the legs given (a pose tracked to 1e-10 m passes).
+PATH_POSE_RESIDUAL_TOL = 1e-9
 #: 1 (relative).  A leg rate |dr/dt| within rate_max (1 + PATH_RATE_TOL) is within its limit:
 #: the fastest time scaling puts one leg of every segment exactly at its limit, up to rounding.
 PATH_RATE_TOL = 1e-9

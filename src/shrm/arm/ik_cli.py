@@ -70,13 +70,36 @@ def _target(args):
     return pose_matrix(p, rpy_rotation(np.deg2rad(args.rpy)))
 
 
+def restart_note(res):
+    """One line when the result comes from a restart (its legs are not near the config's), else None."""
+    if not bool(res.restarted):
+        return None
+    return ("the solve from the config's legs did not reach the target; this result comes from a restart "
+            "(another start within the strokes), every module checked against its working mode"
+            if res.branch == "working" else
+            "the solve from the config's legs did not reach the target; this result comes from a restart "
+            "(another start within the strokes)")
+
+
+def _pose_hint(res, k):
+    """Module k's pose as a config ``pose_hint`` [Z m, beta rad, lambda rad]."""
+    return [float(x) for x in res.poses[k]]
+
+
 def ik_json(res, target):
-    """The JSON document of an ArmIK of one target (legs, poses, end pose, status, errors)."""
+    """The JSON document of an ArmIK of one target (legs, poses, end pose, status, errors, branch).
+
+    Every module carries ``pose_hint`` (its pose, the config key that makes ``shrm solve`` put
+    it in this mode) and ``working_branch`` (False: not its configured working mode at these
+    legs); ``other_branch_modules`` lists those (1-based)."""
     from .ik import OK, STATUS_NAMES
 
     R = res.end_pose[:3, :3]
     pose = target.ndim == 2
+    other = np.asarray(res.other_branch, bool)
     return {"status": STATUS_NAMES[int(res.status)], "ok": bool(int(res.status) == OK),
+            "branch": res.branch, "restarted": bool(res.restarted), "restart_note": restart_note(res),
+            "other_branch_modules": [int(k) + 1 for k in np.flatnonzero(other)],
             "target": {"position": (target[:3, 3] if pose else target).tolist(),
                        "rotation": target[:3, :3].tolist() if pose else None},
             "position_error": float(res.position_error), "orientation_error": float(res.orientation_error),
@@ -85,6 +108,7 @@ def ik_json(res, target):
             "end": {"position": res.end_pose[:3, 3].tolist(), "rotation": R.tolist()},
             "modules": [{"index": k + 1, "legs": res.legs[k].tolist(), "at_limit": res.at_limit[k].tolist(),
                          "pose": dict(zip(("Z", "beta", "lambda"), res.poses[k].tolist())),
+                         "pose_hint": _pose_hint(res, k), "working_branch": not bool(other[k]),
                          "sigma_min": float(res.sigma_min[k])} for k in range(res.legs.shape[0])]}
 
 
@@ -96,26 +120,49 @@ def ik_text(res, target):
     p = target[:3, 3] if target.ndim == 2 else target
     e = res.end_pose[:3, 3]
     lines = [f"target {kind}: o_n = ({p[0]:.6f}, {p[1]:.6f}, {p[2]:.6f}) m in m_10",
-             f"status: {STATUS_NAMES[int(res.status)]} after {int(res.iterations)} iterations (engine {res.engine})",
+             f"status: {STATUS_NAMES[int(res.status)]} after {int(res.iterations)} iterations (engine {res.engine})"
+             + (", restarted" if bool(res.restarted) else ""),
              f"position error {float(res.position_error):.3e} m, orientation error "
              f"{float(res.orientation_error):.3e} rad",
              f"end o_n = ({e[0]:.6f}, {e[1]:.6f}, {e[2]:.6f}) m",
-             "module     r1 (m)     r2 (m)     r3 (m)      Z (m)  beta (deg) lambda (deg)  sigma_min  at limit"]
+             "module     r1 (m)     r2 (m)     r3 (m)      Z (m)  beta (deg) lambda (deg)  sigma_min  branch   at limit"]
     for k in range(res.legs.shape[0]):
         r, (Z, b, lam) = res.legs[k], res.poses[k]
         lim = ",".join(f"r{j + 1}" for j in np.flatnonzero(res.at_limit[k])) or "-"
+        br = "other" if bool(res.other_branch[k]) else ("working" if res.branch == "working" else "tracked")
         lines.append(f"{k + 1:6d} {r[0]:10.6f} {r[1]:10.6f} {r[2]:10.6f} {Z:10.6f} {np.rad2deg(b):11.4f} "
-                     f"{np.rad2deg(lam):12.4f} {float(res.sigma_min[k]):10.3e}  {lim}")
+                     f"{np.rad2deg(lam):12.4f} {float(res.sigma_min[k]):10.3e}  {br:8s} {lim}")
+    note = restart_note(res)
+    if note:
+        lines.append(f"note: {note}")
+    if np.any(res.other_branch):
+        mods = [int(k) + 1 for k in np.flatnonzero(res.other_branch)]
+        lines.append(f"note: module(s) {', '.join(map(str, mods))} are not in their configured working mode at these "
+                     "legs; with these legs, the pose_hint [Z, beta, lambda] (m, rad) below makes 'shrm solve' give "
+                     "this pose:")
+        lines += [f"  module {k}: pose_hint = {_pose_hint(res, k - 1)}" for k in mods]
     return "\n".join(lines)
+
+
+def _miss(res):
+    """The closest pose's distance from the target: position, and orientation where it counts."""
+    text = f"{float(res.position_error):.4g} m"
+    if float(res.orientation_error) > 0:
+        text += f" and {float(res.orientation_error):.4g} rad"
+    return text
 
 
 def why_not(res):
     """One line: why an ArmIK of one target is not a solution."""
-    from .ik import AT_LIMIT, MAX_ITER, SINGULAR, STATUS_NAMES, UNREACHABLE
+    from .ik import AT_LIMIT, MAX_ITER, OTHER_BRANCH, SINGULAR, STATUS_NAMES, UNREACHABLE
 
     s = int(res.status)
     if s == UNREACHABLE:
-        return f"the target is unreachable: the closest pose found is {float(res.position_error):.4g} m from it"
+        return f"the target is unreachable: the closest pose found is {_miss(res)} from it"
+    if s == OTHER_BRANCH:
+        mods = ", ".join(str(int(k) + 1) for k in np.flatnonzero(res.other_branch))
+        return (f"the target is reached only with module(s) {mods} outside their configured working mode (no start "
+                "tried reached it on the working branch); the pose hints printed reproduce this pose")
     if s == AT_LIMIT:
         held = [f"module {k + 1} r{j + 1}" for k, j in np.argwhere(res.at_limit)]
         return f"legs held at their stroke limits block the target ({', '.join(held) or 'none named'})"
@@ -123,7 +170,7 @@ def why_not(res):
         k = int(res.singular_module)
         return f"a step would take module {k + 1} through a singularity (sigma_min {float(res.refused_sigma_min):.3g})"
     if s == MAX_ITER:
-        return f"no convergence within {int(res.iterations)} iterations ({float(res.position_error):.4g} m off)"
+        return f"no convergence within {int(res.iterations)} iterations ({_miss(res)} off)"
     return f"status {STATUS_NAMES[s]}"
 
 
@@ -132,7 +179,7 @@ def cmd_ik(args):
 
     target = _target(args)
     arm, legs, poses, _ = nominal(args.config, args.engine)
-    res = arm_ik(arm, target, legs, start_poses=poses, **ik_options(args))
+    res = arm_ik(arm, target, legs, start_poses=poses, branch="working", **ik_options(args))
     if args.json:
         from ..io.jsontext import dumps
         sys.stdout.write(dumps(ik_json(res, target)) + "\n")

@@ -45,6 +45,29 @@ def _every_module(cfg, key):
     return values
 
 
+def _working_modes(spec, n, dof):
+    """The arm's working modes (:class:`Arm`) as a tuple of n entries: None, an int >= 0, or a
+    tuple of dof finite floats."""
+    if spec is None:
+        return (None,) * n
+    spec = tuple(spec)
+    if len(spec) != n:
+        raise ShrmError(f"Arm: working_modes must have one entry per module ({n}), got {len(spec)}")
+    out = []
+    for k, w in enumerate(spec, start=1):
+        if w is None or (isinstance(w, (int, np.integer)) and not isinstance(w, bool) and w >= 0):
+            out.append(None if w is None else int(w))
+            continue
+        if isinstance(w, (bool, int, np.integer, float, str)):
+            raise ShrmError(f"Arm: working_modes[{k}] must be None, a mode index >= 0 or a pose hint of {dof} "
+                            f"numbers, got {w!r}")
+        a = as_array(w, f"working_modes[{k}]", "Arm")
+        if a.shape != (dof,):
+            raise ShrmError(f"Arm: working_modes[{k}] as a pose hint must have {dof} numbers, got shape {a.shape}")
+        out.append(tuple(float(x) for x in a))
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class Arm:
     """An arm of n modules.
@@ -66,6 +89,12 @@ class Arm:
     legs : array-like, shape (n, dof), optional
         The nominal leg lengths (m), finite, positive, inside the strokes (the bounds
         included) when both are given; None (default): not given.
+    working_modes : sequence of n entries, optional
+        Each module's working mode, as a config's ``mode`` / ``pose_hint`` define it (the
+        meaning :func:`shrm.solve_arm` gives them): None (follow the continuation from the home
+        pose), an int k >= 0 (the k-th real mode in the sorted order of ``assembly_modes``) or
+        a pose hint of dof numbers (the real mode nearest it; m and rad).  Default: None for
+        every module.  :func:`shrm.arm_ik` keeps its results on these (:mod:`shrm.arm.branch`).
 
     ``strokes``, ``rate_limits`` and ``legs`` are kept as read-only float arrays (or None);
     :attr:`leg_bounds` gives the strokes with (0, inf) where none are given.
@@ -77,6 +106,7 @@ class Arm:
     strokes: np.ndarray = None
     rate_limits: np.ndarray = None
     legs: np.ndarray = None
+    working_modes: tuple = None
 
     def __post_init__(self):
         mods = tuple(self.modules)
@@ -109,6 +139,7 @@ class Arm:
         object.__setattr__(self, "strokes", strokes)
         object.__setattr__(self, "rate_limits", check_per_leg(self.rate_limits, "rate_limits", "m/s", n, dof))
         object.__setattr__(self, "legs", legs)
+        object.__setattr__(self, "working_modes", _working_modes(self.working_modes, n, dof))
 
     def __eq__(self, other):
         """Equal arms: the same modules, twist angles, materials and leg limits (arrays by value)."""
@@ -116,30 +147,31 @@ class Arm:
             return NotImplemented
         same = (lambda a, b: a is b if a is None or b is None else np.array_equal(a, b))
         return (self.modules == other.modules and self.twist_angles == other.twist_angles
-                and self.materials == other.materials
+                and self.materials == other.materials and self.working_modes == other.working_modes
                 and all(same(getattr(self, k), getattr(other, k)) for k in ("strokes", "rate_limits", "legs")))
 
     @classmethod
     def alternating(cls, modules, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), materials=None, *,
-                    strokes=None, rate_limits=None, legs=None):
+                    strokes=None, rate_limits=None, legs=None, working_modes=None):
         """The paper's arm: module i >= 2 turned Rz(twist_angle (-1)**i) from module i-1 (Eq. 19);
         ``materials``, ``strokes`` (n, dof, 2) (m), ``rate_limits`` (n, dof) (m/s) and ``legs``
-        (n, dof) (m) as in :class:`Arm`."""
+        (n, dof) (m) and ``working_modes`` as in :class:`Arm`."""
         modules = tuple(modules)
         return cls(modules, _alternating_angles(len(modules), twist_angle), materials,
-                   strokes=strokes, rate_limits=rate_limits, legs=legs)
+                   strokes=strokes, rate_limits=rate_limits, legs=legs, working_modes=working_modes)
 
     @classmethod
     def from_config(cls, cfg):
         """The arm of an :class:`~shrm.io.config.ArmConfig`: each module built by the class of
         its ``type``, alternating twist angles of ``twist_deg``, per-module materials, the
-        config's legs, and its strokes and rate limits when every module has them (None when
+        config's legs, its working modes (``mode`` / ``pose_hint``), and its strokes and rate limits when every module has them (None when
         no module has; a config with some is a ShrmError naming the first module without)."""
         where = [f"modules[{k}].type" for k in range(1, cfg.n + 1)]
         mods = tuple(module_type(m.type, w).from_config(m) for m, w in zip(cfg.modules, where))
         return cls.alternating(mods, np.deg2rad(cfg.twist_deg), tuple(m.material for m in cfg.modules),
                                strokes=_every_module(cfg, "stroke"), rate_limits=_every_module(cfg, "rate_max"),
-                               legs=[m.legs for m in cfg.modules])
+                               legs=[m.legs for m in cfg.modules],
+                               working_modes=[m.mode if m.mode is not None else m.pose_hint for m in cfg.modules])
 
     @cached_property
     def leg_bounds(self):

@@ -97,6 +97,20 @@ class ModuleType(abc.ABC):
         to it, and a module far from 1 m is solved in its own units
         (:mod:`shrm.modules.ups_ps_rps.scale`)."""
 
+    def follow(self, r0, r1, start, *, engine=None):
+        """Poses (..., dof) reached by following the modules from ``start`` (..., dof), a pose
+        at legs r0, along the straight leg segments r0 -> r1 (..., dof) (m), and (...) bool:
+        True where every step converged.  This default: CONTINUATION_STEPS_DEFAULT equal steps
+        of :meth:`fk_track` (a type with a continuation of its own overrides it)."""
+        from ..tolerances import CONTINUATION_STEPS_DEFAULT
+
+        r0, r1, p = np.asarray(r0, float), np.asarray(r1, float), np.asarray(start, float)
+        ok = np.ones(p.shape[:-1], bool)
+        for j in range(1, CONTINUATION_STEPS_DEFAULT + 1):
+            res = self.fk_track(r0 + (j / CONTINUATION_STEPS_DEFAULT) * (r1 - r0), p, engine=engine)
+            p, ok = np.asarray(res.poses, float), ok & np.asarray(res.converged, bool)
+        return p, ok
+
     @abc.abstractmethod
     def pose_distance(self, a, b):
         """Distance (...) between poses a, b (..., dof): a pure number (lengths over the

@@ -18,11 +18,16 @@ AT_LIMIT = 2
 SINGULAR = 3
 #: the iteration cap was reached while the error was still decreasing, no leg at a limit blocking it
 MAX_ITER = 4
+#: the target is reached within both tolerances, but some module's pose is not its working mode
+#: at the result's legs (the mode ``shrm solve`` gives there: :mod:`shrm.arm.branch`), or that
+#: mode is not defined there; ``other_branch`` names the modules, and their poses as pose hints
+#: reproduce the result (docs/ik.md, "Working branch")
+OTHER_BRANCH = 5
 #: internal: the start poses given do not track to the start legs (arm_ik raises a ShrmError)
 START_FAILED = -1
 #: name of each status code
 STATUS_NAMES = {OK: "ok", UNREACHABLE: "unreachable", AT_LIMIT: "at_limit", SINGULAR: "singular",
-                MAX_ITER: "max_iter"}
+                MAX_ITER: "max_iter", OTHER_BRANCH: "other_branch"}
 
 
 @dataclass(frozen=True)
@@ -45,8 +50,8 @@ class ArmIK:
     iterations : ndarray, int, shape (...)
         Accepted Gauss-Newton steps.
     status : ndarray, int8, shape (...)
-        :data:`OK`, :data:`UNREACHABLE`, :data:`AT_LIMIT`, :data:`SINGULAR` or :data:`MAX_ITER`
-        (:data:`STATUS_NAMES`).
+        :data:`OK`, :data:`UNREACHABLE`, :data:`AT_LIMIT`, :data:`SINGULAR`, :data:`MAX_ITER` or
+        :data:`OTHER_BRANCH` (:data:`STATUS_NAMES`).
     at_limit : ndarray, bool, shape (..., n, dof)
         Legs at a stroke limit in the result.
     singular_module : ndarray, int, shape (...)
@@ -59,9 +64,16 @@ class ArmIK:
         With SINGULAR: the sigma_min the refused step would have given singular_module; NaN
         otherwise.
     restarted : ndarray, bool, shape (...)
-        The targets reached by the second solve from the middle of the strokes (``restart``).
+        The targets whose result comes from a restart (``restart``: a solve from the middle of
+        the strokes or from a quasi-random start), not from the start legs given.
     engine : str
         The engine that made it, ``"numba"`` or ``"numpy"``.
+    other_branch : ndarray, bool, shape (..., n)
+        With ``branch="working"``: the modules of a reached target (status OK or OTHER_BRANCH)
+        whose pose is not their working mode at the result's legs; all False otherwise.
+    branch : str
+        ``"working"`` (OK means every module in its working mode) or ``"tracked"`` (OK means
+        the target is reached on the branches tracked from the start poses).
     """
 
     legs: np.ndarray
@@ -77,6 +89,8 @@ class ArmIK:
     refused_sigma_min: np.ndarray
     restarted: np.ndarray
     engine: str = "numpy"
+    other_branch: np.ndarray = None
+    branch: str = "working"
 
     @property
     def ok(self):

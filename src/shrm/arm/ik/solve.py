@@ -9,14 +9,14 @@ import numpy as np
 
 from ...argcheck import as_array, check_option
 from ...engine import resolve
-from ...errors import ShrmError, SingularityError
+from ...errors import ShrmError
 from ...modules.ups_ps_rps.module import UpsPsRps
 from ...modules.ups_ps_rps.scale import size_exponents
 from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
                            IK_RESTART_SPAN, IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
-from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
+from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
 from .start import known_modes, start_poses_of, tracked
 
 WHERE = "arm_ik"
@@ -128,7 +128,7 @@ def _weights(arm, weights):
 
 def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientation_weight=None, tol_position=None,
            tol_orientation=IK_ORIENTATION_TOL_DEFAULT, max_iter=IK_MAX_ITER_DEFAULT, sing_tol=IK_SING_TOL_DEFAULT,
-           restart=True, engine=None):
+           restart=True, branch=None, engine=None):
     """Leg lengths that put the arm's end at ``target``, every module on its working branch.
 
     Parameters
@@ -162,7 +162,15 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
         minimum of the error within the strokes, or a singularity on the way), solve again from the middle of the strokes and then
         from fixed quasi-random legs within them (IK_RESTARTS starts in all; an arm without
         finite strokes: the same points within IK_RESTART_SPAN of its nominal legs), keeping the first result that reaches the target
-        (``restarted`` says where).
+        (``restarted`` says where).  A restart starts from the working modes at its legs.
+    branch : {None, "working", "tracked"}
+        What an OK result promises (docs/ik.md, "Working branch").  "working": every module's
+        pose is its working mode at the result's legs (:attr:`shrm.Arm.working_modes`, the mode
+        ``shrm solve`` gives there, :mod:`shrm.arm.branch`); a reached target whose poses are
+        not gets OTHER_BRANCH (``other_branch`` names the modules) after the restarts.
+        "tracked": the target is reached on the branches tracked from the start poses (the
+        motion's branch: what a path from sample to sample needs).  None: "working" when
+        ``start_poses`` is not given, else "tracked".
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`: the compiled solver serves arms of 2-UPS/PS+RPS modules; the numpy
         reference (:mod:`.reference`) any module type.
@@ -185,8 +193,14 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     tol_o = check_option(tol_orientation, "tol_orientation", WHERE, positive=True)
     max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
     sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
+    if not isinstance(restart, (bool, np.bool_)):
+        raise ShrmError(f"{WHERE}: restart must be True or False, got {restart!r}")
+    if branch not in (None, "working", "tracked"):
+        raise ShrmError(f"{WHERE}: branch must be 'working', 'tracked' or None, got {branch!r}")
+    working = (start_poses is None) if branch is None else branch == "working"
     if compiled:
-        fast = _fast(arm, target, start, start_poses, lo, hi, (w, rho, tol_p, tol_o, max_iter, sing_tol), restart)
+        fast = _fast(arm, target, start, start_poses, lo, hi, (w, rho, tol_p, tol_o, max_iter, sing_tol), restart,
+                     working)
         if fast is not None:
             return fast
     targets, shape, full = _targets(target, compiled)
@@ -194,10 +208,24 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
     out = _solve(arm, targets, legs, poses, lo, hi, opts, eng)
+    other = _check_branch(arm, out, eng) if working else np.zeros(legs.shape[:2], bool)
     restarted = np.zeros(targets.shape[0], bool)
     if restart:
-        out, restarted = _restart(arm, targets, out, lo, hi, opts, eng)
-    return _result(arm, out, restarted, shape, lo, hi, eng)
+        out, other, restarted = _restart(arm, targets, out, other, lo, hi, opts, eng, working)
+    return _result(arm, out, other, restarted, shape, lo, hi, eng, working)
+
+
+def _check_branch(arm, out, eng):
+    """The reached targets (status OK) of a solver output whose modules are not in their
+    working modes (:func:`shrm.arm.branch.off_working_branch`) set to OTHER_BRANCH, in place;
+    returns those modules, (T, n) bool."""
+    from ..branch import off_working_branch
+
+    legs, poses, info = out[0], out[1], out[4]
+    reached = info[:, 0] == OK
+    other = off_working_branch(arm, legs, poses, reached, engine=eng) != 0
+    info[reached & other.any(-1), 0] = OTHER_BRANCH
+    return other
 
 
 def _start_array(x, shape, nd):
@@ -213,7 +241,7 @@ def _start_array(x, shape, nd):
     return None
 
 
-def _fast(arm, target, start, start_poses, lo, hi, opts, restart):
+def _fast(arm, target, start, start_poses, lo, hi, opts, restart, working):
     """arm_ik in one compiled call (:func:`._kernels.ik_checked`: the input checks, the solve
     and the result's fields) for the usual call of a control loop: targets (..., 4, 4) or (..., 3), start
     legs and start poses (given, or the working modes of an earlier call) as float64 arrays,
@@ -257,18 +285,24 @@ def _fast(arm, target, start, start_poses, lo, hi, opts, restart):
                              IK_LEG_STEP_MAX, TRACK_TOL_DEFAULT, IK_ROTATION_CHECK_TOL, legs0, poses0, legs, poses,
                              end, sig, info, status, iters, smod, refused, at_limit) or (T and status.min() < OK):
         return None  # (a refused input, or start poses that do not track: the checking route says which)
+    other = np.zeros((T, arm.n), bool)
+    if working and T:
+        other = _check_branch(arm, (legs, poses, end, sig, info), "numba")
+        status[:] = info[:, 0]
     if restart and T and status.max() > OK:
-        out, restarted = _restart(arm, targets, (legs, poses, end, sig, info), lo, hi, opts, "numba")
-        return _result(arm, out, restarted, shape, lo, hi, "numba")
+        out, other, restarted = _restart(arm, targets, (legs, poses, end, sig, info), other, lo, hi, opts, "numba",
+                                         working)
+        return _result(arm, out, other, restarted, shape, lo, hi, "numba", working)
     return ArmIK(legs=legs.reshape(shape + nd), poses=poses.reshape(shape + nd), end_pose=end.reshape(shape + (4, 4)),
                  position_error=info[:, 2].reshape(shape), orientation_error=info[:, 3].reshape(shape),
                  iterations=iters.reshape(shape), status=status.reshape(shape), at_limit=at_limit.reshape(shape + nd),
                  singular_module=smod.reshape(shape), sigma_min=sig.reshape(shape + (arm.n,)),
-                 refused_sigma_min=refused.reshape(shape), restarted=np.zeros(shape, bool), engine="numba")
+                 refused_sigma_min=refused.reshape(shape), restarted=np.zeros(shape, bool), engine="numba",
+                 other_branch=other.reshape(shape + (arm.n,)), branch="working" if working else "tracked")
 
 
 #: the statuses after which arm_ik tries again from the restart legs
-RESTARTED = (UNREACHABLE, AT_LIMIT, SINGULAR, MAX_ITER)
+RESTARTED = (UNREACHABLE, AT_LIMIT, SINGULAR, MAX_ITER, OTHER_BRANCH)
 
 
 def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
@@ -305,14 +339,15 @@ def _restart_points(arm, lo, hi):
     return [0.5 * (lo + hi)] * middle + [lo + u.reshape(lo.shape) * (hi - lo) for u in h]
 
 
-def _restart(arm, targets, out, lo, hi, opts, eng):
-    """Targets that stopped UNREACHABLE, AT_LIMIT, SINGULAR or MAX_ITER solved again from each restart
-    point (:func:`_restart_points`) in turn, with its working modes, until one reaches them; a
-    restart's result replaces the first only where it reaches the target.  Returns (out,
-    restarted (T,) bool)."""
+def _restart(arm, targets, out, other, lo, hi, opts, eng, working):
+    """Targets that stopped UNREACHABLE, AT_LIMIT, SINGULAR, MAX_ITER or OTHER_BRANCH solved
+    again from each restart point (:func:`_restart_points`) in turn, with its working modes,
+    until one reaches them; a restart's result replaces the first where it is OK, or where it
+    reaches the target on another branch (OTHER_BRANCH) and the first did not reach it.
+    Returns (out, other (T, n) bool, restarted (T,) bool)."""
     restarted = np.zeros(targets.shape[0], bool)
     if not (len(targets) and out[4][:, 0].max() > OK):  # (every status but OK is positive here)
-        return out, restarted
+        return out, other, restarted
     for legs in _restart_points(arm, lo, hi):
         st = out[4][:, 0]
         again = np.flatnonzero(np.isin(st, RESTARTED))
@@ -320,16 +355,19 @@ def _restart(arm, targets, out, lo, hi, opts, eng):
             break
         try:
             poses = start_poses_of(arm, legs[None], None, (1,), WHERE)
-        except SingularityError:  # a point whose working modes are not defined: skip it
+        except ShrmError:  # a point whose working modes are not defined: skip it
             continue
         k = again.size
         second = _solve(arm, targets[again], np.ascontiguousarray(np.broadcast_to(legs, (k,) + legs.shape)),
                         np.ascontiguousarray(np.broadcast_to(poses[0], (k,) + legs.shape)), lo, hi, opts, eng)
-        won = second[4][:, 0] == OK
+        o2 = _check_branch(arm, second, eng) if working else np.zeros((k, arm.n), bool)
+        s2 = second[4][:, 0]
+        won = (s2 == OK) | ((s2 == OTHER_BRANCH) & (st[again] != OTHER_BRANCH))
         for a, b in zip(out, second):
             a[again[won]] = b[won]
+        other[again[won]] = o2[won]
         restarted[again[won]] = True
-    return out, restarted
+    return out, other, restarted
 
 
 def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
@@ -383,7 +421,7 @@ def _compiled_constants(arm):
     return L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None, float(np.mean(L))
 
 
-def _result(arm, out, restarted, shape, lo, hi, eng):
+def _result(arm, out, other, restarted, shape, lo, hi, eng, working):
     """ArmIK of batch shape ``shape`` from the solver's legs, poses (T, n, dof), end poses
     (T, 4, 4), sigma_min (T, n) and info (T, 6)."""
     legs, poses, end, sigma, info = out
@@ -397,7 +435,8 @@ def _result(arm, out, restarted, shape, lo, hi, eng):
                  iterations=info[:, 1].astype(int).reshape(shape), status=status.reshape(shape),
                  at_limit=((legs <= lo) | (legs >= hi)).reshape(shape + (n, dof)),
                  singular_module=smod.reshape(shape), sigma_min=sigma.reshape(shape + (n,)),
-                 refused_sigma_min=refused.reshape(shape), restarted=restarted.reshape(shape), engine=eng)
+                 refused_sigma_min=refused.reshape(shape), restarted=restarted.reshape(shape), engine=eng,
+                 other_branch=other.reshape(shape + (n,)), branch="working" if working else "tracked")
 
 
 def _sigma_min(arm, poses):

@@ -77,13 +77,21 @@ def tracked(arm, legs, poses, where):
 
 
 def _working_modes(arm, legs, where):
-    """Working modes (U, n, dof) of the modules at legs (U, n, dof): the continuation from home
-    (:func:`shrm.arm.working_mode.continuation`) for 2-UPS/PS+RPS modules, equal steps of
-    the module's own tracking from its home pose for other types."""
+    """Working modes (U, n, dof) of the modules at legs (U, n, dof), as :attr:`shrm.Arm.working_modes`
+    defines them (:mod:`shrm.arm.branch`): a module with a mode index or a pose hint gets that
+    mode; the others the continuation from home (:func:`shrm.arm.working_mode.continuation`)
+    for 2-UPS/PS+RPS modules, equal steps of the module's own tracking from its home pose for
+    other types."""
     from ..working_mode import continuation
 
     out = np.empty_like(legs)
+    _chosen_modes(arm, legs, out, where)
     for mod, idx, _ in arm.groups:
+        keep = np.array([arm.working_modes[i] is None for i in idx])
+        if not keep.all():
+            if not keep.any():
+                continue
+            mod, idx = type(mod).stack([arm.modules[i] for i in idx[keep]]), idx[keep]
         r = legs[:, idx]
         names = [f"{where}: module {k + 1}" for k in idx] * r.shape[0]
         if isinstance(mod, UpsPsRps):
@@ -92,6 +100,22 @@ def _working_modes(arm, legs, where):
         else:
             out[:, idx] = _stepped(mod, r, idx, where)
     return out
+
+
+def _chosen_modes(arm, legs, out, where):
+    """The modules with a mode index or a pose hint: their modes at legs (U, n, dof) into out."""
+    from ..branch import chosen_poses
+
+    for i, how in enumerate(arm.working_modes):
+        if how is None:
+            continue
+        p = chosen_poses(arm.modules[i], how, legs[:, i])
+        if np.isnan(p).any():
+            u = int(np.argwhere(np.isnan(p).any(-1))[0, 0])
+            what = f"mode {how}" if isinstance(how, int) else f"a mode near pose_hint {list(how)}"
+            raise ShrmError(f"{where}: module {i + 1} has no {what} at legs {legs[u, i].tolist()} m "
+                            f"({'too few real modes' if isinstance(how, int) else 'no real mode'})")
+        out[:, i] = p
 
 
 def _stepped(mod, legs, idx, where):

@@ -2,16 +2,16 @@
 
 Between samples k - 1 and k (k >= 1):
 
-- branch: module i stays on its branch when its pose, tracked by Newton
-  (:meth:`~shrm.modules.base.ModuleType.fk_track`, :func:`shrm.module_fk_track` for the
-  2-UPS/PS+RPS module) from its pose at sample k - 1 along the straight leg segment to the
-  legs of sample k (the motion the time scaling executes: the legs move linearly between
-  samples), converges at every step (residual, regularity, no jump beyond
-  TRACK_MAX_STEP_DEFAULT) and ends within :data:`shrm.tolerances.PATH_BRANCH_TOL` (Z/L and rad)
-  of the path's pose at sample k.  The segment is tracked in one step, and where that fails in
-  2, 4, ... up to PATH_BRANCH_SUBSTEPS_MAX equal sub-steps (near a singularity two branches lie
-  close, and the IK may have reached the new legs along another route in leg space: the
-  module then sits on a branch the executed motion does not reach);
+- branch: module i stays on its branch when its pose, followed from its pose at sample k - 1
+  along the straight leg segment to the legs of sample k (the motion the time scaling
+  executes: the legs move linearly between samples) by the module type's continuation
+  (:meth:`~shrm.modules.base.ModuleType.follow`: for the 2-UPS/PS+RPS module the
+  predictor-corrector of :func:`shrm.arm.working_mode.follow_leg_path`, with step halving, no
+  jump beyond CONTINUATION_MAX_JUMP, no singularity met or crossed), ends within
+  :data:`shrm.tolerances.PATH_BRANCH_TOL` (Z/L and rad) of the path's pose at sample k.  A
+  single Newton solve of the whole segment is not enough: it can land on the old branch
+  where the executed motion carries the module to another (or the reverse); where the
+  segment meets a singularity the module is not continuous there (two branches meet);
 - rate: every leg's step |r_k - r_(k-1)| is at most rate_max (t_k - t_(k-1)) (1 + PATH_RATE_TOL)
   (always true without rate limits).
 
@@ -19,7 +19,7 @@ Sample 0 has no predecessor: both checks are True there.
 """
 import numpy as np
 
-from ...tolerances import PATH_BRANCH_SUBSTEPS_MAX, PATH_BRANCH_TOL, PATH_RATE_TOL
+from ...tolerances import PATH_BRANCH_TOL, PATH_RATE_TOL
 
 
 def branch_continuity(arm, legs, poses, *, engine=None):
@@ -45,29 +45,13 @@ def branch_continuity(arm, legs, poses, *, engine=None):
     N = legs.shape[0]
     dist = np.zeros(legs.shape[:2])
     if N > 1:
-        def track(mod, _, r0, r1, start, target):
-            return _follow(mod, r0, r1, start, target, 1, engine)[..., None]
+        def follow(mod, _, r0, r1, start, target):
+            p, ok = mod.follow(r0, r1, start, engine=engine)
+            d = mod.pose_distance(p, target)
+            return np.where(ok & np.isfinite(d), d, np.inf)[..., None]
 
-        dist[1:] = arm.per_module(track, legs[:-1], legs[1:], poses[:-1], poses[1:], tail=(1,))[..., 0]
-        steps = 2
-        while steps <= PATH_BRANCH_SUBSTEPS_MAX and np.any(dist > PATH_BRANCH_TOL):
-            for i in np.unique(np.argwhere(dist > PATH_BRANCH_TOL)[:, 1]):
-                k = np.flatnonzero(dist[:, i] > PATH_BRANCH_TOL)
-                dist[k, i] = _follow(arm.modules[i], legs[k - 1, i], legs[k, i], poses[k - 1, i], poses[k, i], steps,
-                                     engine)
-            steps *= 2
+        dist[1:] = arm.per_module(follow, legs[:-1], legs[1:], poses[:-1], poses[1:], tail=(1,))[..., 0]
     return dist <= PATH_BRANCH_TOL, dist
-
-
-def _follow(mod, r0, r1, start, target, steps, engine):
-    """Distance (...) of the pose tracked from ``start`` along r0 -> r1 (..., dof) in ``steps``
-    equal sub-steps from ``target``; inf where a step does not converge."""
-    p, conv = start, True
-    for j in range(1, steps + 1):
-        res = mod.fk_track(r0 + (j / steps) * (r1 - r0), p, engine=engine)
-        p, conv = res.poses, conv & res.converged
-    d = mod.pose_distance(p, target)
-    return np.where(conv & np.isfinite(d), d, np.inf)
 
 
 def rate_continuity(legs, times, rate_limits):

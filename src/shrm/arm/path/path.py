@@ -162,9 +162,11 @@ def leg_path(arm, legs, poses, *, duration=None, engine=None):
     ----------
     arm : Arm
     legs : array-like, shape (N, n, dof)
-        Leg lengths (m), N >= 1.
+        Leg lengths (m), N >= 1, within the arm's strokes (the bounds included).
     poses : array-like, shape (N, n, dof)
-        The modules' poses at them (m, rad), e.g. tracked by :func:`shrm.module_fk_track`.
+        The modules' poses at them (m, rad), e.g. tracked by :func:`shrm.module_fk_track`:
+        every module's legs at its pose (module IK) within PATH_POSE_RESIDUAL_TOL times its
+        size of the legs given (a ShrmError names the first sample and module that is not).
     duration : float, optional
         Total time (s, > 0) (:func:`.timing.time_scaling`).
     engine : {None, "auto", "numba", "numpy"}
@@ -183,6 +185,7 @@ def leg_path(arm, legs, poses, *, duration=None, engine=None):
     if legs.ndim != 3 or poses.shape != legs.shape:
         raise ShrmError(f"{where}: legs and poses must have one shape (N, {arm.n}, {arm.dof}), "
                         f"got {legs.shape} and {poses.shape}")
+    _check_leg_path(arm, legs, poses, where)
     frames = arm_fk_modules(arm, poses, engine=engine)
     N = legs.shape[0]
     end = frames.platform2world[:, -1]
@@ -190,6 +193,26 @@ def leg_path(arm, legs, poses, *, duration=None, engine=None):
                  orientation_error=np.zeros(N), iterations=np.zeros(N, int), at_limit=np.zeros(legs.shape, bool),
                  singular_module=np.full(N, -1))
     return _assemble(arm, end, field, duration, engine, frames.engine)
+
+
+def _check_leg_path(arm, legs, poses, where):
+    """A ShrmError for the first leg outside its stroke, or the first pose that is not a pose of
+    its legs (PATH_POSE_RESIDUAL_TOL)."""
+    from ...tolerances import PATH_POSE_RESIDUAL_TOL
+
+    lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
+    out = (legs < lo) | (legs > hi)
+    if out.any():
+        k, i, j = np.argwhere(out)[0]
+        raise ShrmError(f"{where}: legs[{k}] r{j + 1} of module {i + 1} = {legs[k, i, j]:.6g} m lies outside its "
+                        f"stroke [{lo[i, j]:.6g}, {hi[i, j]:.6g}] m")
+    with np.errstate(all="ignore"):
+        r = arm.per_module(lambda m, _, p: np.asarray(m.ik(p), float), poses, tail=(arm.dof,))
+        bad = ~(np.abs(r - legs).max(-1) <= PATH_POSE_RESIDUAL_TOL * arm.sizes)
+    if bad.any():
+        k, i = np.argwhere(bad)[0]
+        raise ShrmError(f"{where}: poses[{k}] of module {i + 1} is not a pose of its legs: its legs would be "
+                        f"{np.round(r[k, i], 9).tolist()} m, legs[{k}] gives {legs[k, i].tolist()} m")
 
 
 def _assemble(arm, targets, field, duration, engine, made_by):

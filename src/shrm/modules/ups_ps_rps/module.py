@@ -75,6 +75,22 @@ class UpsPsRps(ModuleType):
         return _spring_stiffness(np.asarray(legs, dtype=float), np.asarray(poses, dtype=float),
                                  *(np.asarray(material[k], dtype=float) for k in ("E", "S", "EI")))
 
+    def follow(self, r0, r1, start, *, engine=None):
+        """The continuation of :func:`shrm.arm.working_mode.follow_leg_path` (predictor-corrector
+        with step halving; a path that meets a singularity is not followed: False)."""
+        from ...arm.working_mode import follow_leg_path
+
+        r0, r1, x = (np.asarray(a, float) for a in (r0, r1, start))
+        shape = np.broadcast_shapes(r0.shape, r1.shape, x.shape)
+        m = int(np.prod(shape[:-1], dtype=int))
+        flat = [np.ascontiguousarray(np.broadcast_to(a, shape).reshape(m, 3)) for a in (r0, r1, x)]
+        L = np.broadcast_to(np.asarray(self.L, float), shape[:-1]).reshape(m)
+        l = np.broadcast_to(np.asarray(self.l, float), shape[:-1]).reshape(m)
+        if m == 0:
+            return np.empty(shape), np.ones(shape[:-1], bool)
+        res = follow_leg_path(L, l, flat[2], flat[0], flat[1], engine=engine, on_failure="flag")
+        return res.poses.reshape(shape), ~res.failed.reshape(shape[:-1])
+
     @property
     def size(self):
         return self.L

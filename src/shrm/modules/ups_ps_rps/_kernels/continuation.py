@@ -1,0 +1,117 @@
+"""Compiled working-mode check: each module's continuation from its home pose, compared with a pose.
+
+Imported only when numba is installed (extra ``fast``).  :func:`off_working_branch` follows
+every module from its home pose (all legs at their mean r_bar, beta = lambda = 0) along the
+straight leg segment to its legs, with the rules of :mod:`shrm.numerics.continuation` (the
+same predictor, corrector, acceptance tests, step doubling and halving, the same thresholds),
+and compares the pose it reaches with the given one.  It is the check of
+:func:`shrm.arm.branch.off_working_branch` (whole-arm IK results: is the pose the one
+``shrm solve`` gives at those legs?), not a replacement of the continuation: its 3x3 solves
+are the kernels' own, so its poses agree with :func:`shrm.arm.working_mode.continuation` to
+rounding, not bit for bit.  Frames and units: :mod:`shrm.conventions` (L, l, legs in the
+module's units).
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from ....numerics._kernels.linalg import _solve3
+from ....tolerances import (CONTINUATION_CORRECTOR_ITER, CONTINUATION_END, CONTINUATION_MAX_JUMP,
+                            CONTINUATION_MIN_STEP, CONTINUATION_RESIDUAL_FLOOR, STEP_TOL)
+from .legs import _legs_sq, _legs_sq_jacobian, _pose_distance
+from .polish import _newton
+from .singularity import _regularity
+
+#: codes of off_working_branch
+ON_BRANCH, OTHER_BRANCH, NO_WORKING_MODE = 0, 1, 2
+
+
+@njit(cache=True)
+def _leg_jacobian(L, l, x, Js, J):
+    """J (9,) = d r / d(Z, beta, lambda) at pose x (3,) (rows: legs), from d(r**2)/d pose over 2 r."""
+    cb, sb, cl, sl = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+    q1, q2, q3 = _legs_sq(L, l, x[0], cb, sb, cl, sl)
+    _legs_sq_jacobian(L, l, x[0], cb, sb, cl, sl, Js)
+    r = (math.sqrt(max(q1, 0.0)), math.sqrt(max(q2, 0.0)), math.sqrt(max(q3, 0.0)))
+    for j in range(3):
+        for c in range(3):
+            J[3 * j + c] = Js[3 * j + c] / (2.0 * r[j])
+
+
+@njit(cache=True)
+def _regular(L, l, x, Js):
+    """(sigma_min, det) of the scaled leg Jacobian at x (3,) (:func:`.singularity._regularity`)."""
+    return _regularity(L, l, x[0], math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2]), Js)
+
+
+@njit(cache=True)
+def _step(L, l, x, r0, r1, s, s_new, res_bound, sing_tol, sign0, w):
+    """One continuation step s -> s_new from pose x (3,): the predictor, the corrector and the
+    acceptance tests of :mod:`shrm.numerics.continuation`.  The new pose in w[0:3] (scratch
+    w (40,)); True when the step is accepted."""
+    Js, J, f, dx, xn, cs = w[3:12], w[12:21], w[21:24], w[24:27], w[0:3], w[27:31]
+    _leg_jacobian(L, l, x, Js, J)
+    for j in range(3):
+        f[j] = (r0[j] + s_new * (r1[j] - r0[j])) - (r0[j] + s * (r1[j] - r0[j]))
+    _solve3(J, f, dx)
+    for j in range(3):
+        xn[j] = x[j] + dx[j] if np.isfinite(dx[j]) else x[j]
+    cs[0], cs[1], cs[2], cs[3] = math.cos(xn[1]), math.sin(xn[1]), math.cos(xn[2]), math.sin(xn[2])
+    rn = w[31:34]
+    for j in range(3):
+        rn[j] = r0[j] + s_new * (r1[j] - r0[j])
+    res = _newton(L, l, rn[0], rn[1], rn[2], xn, cs, CONTINUATION_CORRECTOR_ITER, STEP_TOL, J, f, dx)
+    if not (res <= res_bound) or not (_pose_distance(xn[0], xn[1], xn[2], x[0], x[1], x[2], L)
+                                      < CONTINUATION_MAX_JUMP):
+        return False
+    sm, det = _regular(L, l, xn, Js)
+    return sm >= sing_tol and np.sign(det) == sign0
+
+
+@njit(cache=True)
+def home_continuation(L, l, legs, n_steps, tol, sing_tol, max_halvings, x, w):
+    """The pose x (3,) (in place) of one module reached from its home pose at legs (3,) (m);
+    False where there is no home pose (r_bar <= |L - l|) or the path meets a singularity."""
+    rbar = (legs[0] + legs[1] + legs[2]) / 3.0
+    if not rbar > abs(L - l):
+        return False
+    r0 = np.full(3, rbar)
+    x[0], x[1], x[2] = math.sqrt(rbar * rbar - (L - l) ** 2), 0.0, 0.0
+    sm0, det0 = _regular(L, l, x, w[3:12])
+    sign0 = np.sign(det0)
+    res_bound = max(tol, CONTINUATION_RESIDUAL_FLOOR)
+    s, ds, halvings = 0.0, 1.0 / n_steps, 0
+    while True:
+        hit = ds >= 1.0 - s - CONTINUATION_END
+        dsk = 1.0 - s if hit else ds
+        s_new = 1.0 if hit else s + dsk
+        if _step(L, l, x, r0, legs, s, s_new, res_bound, sing_tol, sign0, w):
+            x[0], x[1], x[2] = w[0], w[1], w[2]
+            s, halvings = s_new, 0
+            ds = min(2.0 * dsk, 1.0 / n_steps)
+            if hit:
+                return True
+        else:
+            halvings += 1
+            if halvings > max_halvings or dsk < CONTINUATION_MIN_STEP:
+                return False
+            ds = dsk * 0.5
+
+
+@njit(cache=True)
+def off_working_branch(L, l, legs, poses, check, n_steps, tol, sing_tol, max_halvings, match_tol, out):
+    """For m modules (flattened: L, l, tol (m,), legs, poses (m, 3)) where check[i]: ON_BRANCH
+    when the continuation from the home pose to legs[i] ends within match_tol (Z/L and rad) of
+    poses[i], OTHER_BRANCH when it ends elsewhere, NO_WORKING_MODE when it fails (no home pose,
+    or a singularity on the way); into out (m,) int8 (ON_BRANCH where not check[i])."""
+    x = np.empty(3)
+    w = np.empty(40)
+    for i in range(L.shape[0]):
+        out[i] = ON_BRANCH
+        if not check[i]:
+            continue
+        if not home_continuation(L[i], l[i], legs[i], n_steps, tol[i], sing_tol, max_halvings, x, w):
+            out[i] = NO_WORKING_MODE
+        elif not (_pose_distance(x[0], x[1], x[2], poses[i, 0], poses[i, 1], poses[i, 2], L[i]) <= match_tol):
+            out[i] = OTHER_BRANCH
