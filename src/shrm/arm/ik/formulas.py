@@ -10,6 +10,17 @@ from ...numerics.primitives import atan2, fmax, logical_not, select, sqrt
 from ...tolerances import SCALE_FLOOR
 
 
+def norm3_cs(x, y, z):
+    """|(x, y, z)| without overflow: sqrt(x**2 + y**2 + z**2) where that sum is finite (its
+    bits), else the largest magnitude m times |(x, y, z) / m| (finite wherever the vector is,
+    e.g. a position error of 1e200 m)."""
+    s = x * x + y * y + z * z
+    m = fmax(fmax(fmax(x, -x), fmax(y, -y)), fmax(z, -z))
+    mm = select(m > 0.0, m, 1.0)
+    a, b, c = x / mm, y / mm, z / mm
+    return select(s < np.inf, sqrt(s), mm * sqrt(a * a + b * b + c * c))
+
+
 def rotation_vector_cs(R00, R01, R02, R10, R11, R12, R20, R21, R22):
     """The rotation vector (rad) of a rotation matrix R (nine entries, row-major): theta u with
     R = exp(theta [u]x), theta in [0, pi].

@@ -33,7 +33,7 @@ from ...tolerances import (IK_ACTIVE_SET_PASSES, IK_CORRECTOR_FLOOR, IK_CORRECTO
                            IK_MAX_HALVINGS, IK_PREDICTOR_FD_STEP, IK_SECONDARY_ERROR, TRACK_MAX_STEP_DEFAULT)
 from ..fk import arm_fk_modules
 from ..velocity import module_to_end
-from .formulas import rotation_vector
+from .formulas import norm3_cs, rotation_vector
 from .result import AT_LIMIT, MAX_ITER, OK, SINGULAR, UNREACHABLE
 
 
@@ -42,7 +42,8 @@ def _error(frames, targets, full, rho):
     E = frames.platform2world[..., -1, :, :]
     e = np.zeros((targets.shape[0], 6))
     e[:, :3] = targets[:, :3, 3] - E[:, :3, 3]
-    perr = np.sqrt(np.sum(e[:, :3] ** 2, -1))
+    with np.errstate(over="ignore", invalid="ignore"):
+        perr = norm3_cs(e[:, 0], e[:, 1], e[:, 2])
     if not full:
         return e, perr, np.zeros_like(perr), perr * perr
     v = rotation_vector(targets[:, :3, :3] @ np.swapaxes(E[:, :3, :3], -1, -2))

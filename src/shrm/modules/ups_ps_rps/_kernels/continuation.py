@@ -46,11 +46,10 @@ def _regular(L, l, x, Js):
 
 
 @njit(cache=True)
-def _step(L, l, x, r0, r1, s, s_new, res_bound, sing_tol, sign0, w):
+def _step(L, l, x, r0, r1, s, s_new, res_bound, sing_tol, sign0, xn, Js, J, f, dx, cs, rn):
     """One continuation step s -> s_new from pose x (3,): the predictor, the corrector and the
-    acceptance tests of :mod:`shrm.numerics.continuation`.  The new pose in w[0:3] (scratch
-    w (40,)); True when the step is accepted."""
-    Js, J, f, dx, xn, cs = w[3:12], w[12:21], w[21:24], w[24:27], w[0:3], w[27:31]
+    acceptance tests of :mod:`shrm.numerics.continuation`.  The new pose in xn (3,) (scratch:
+    Js, J (9,), f, dx, rn (3,), cs (4,)); True when the step is accepted."""
     _leg_jacobian(L, l, x, Js, J)
     for j in range(3):
         f[j] = (r0[j] + s_new * (r1[j] - r0[j])) - (r0[j] + s * (r1[j] - r0[j]))
@@ -58,7 +57,6 @@ def _step(L, l, x, r0, r1, s, s_new, res_bound, sing_tol, sign0, w):
     for j in range(3):
         xn[j] = x[j] + dx[j] if np.isfinite(dx[j]) else x[j]
     cs[0], cs[1], cs[2], cs[3] = math.cos(xn[1]), math.sin(xn[1]), math.cos(xn[2]), math.sin(xn[2])
-    rn = w[31:34]
     for j in range(3):
         rn[j] = r0[j] + s_new * (r1[j] - r0[j])
     res = _newton(L, l, rn[0], rn[1], rn[2], xn, cs, CONTINUATION_CORRECTOR_ITER, STEP_TOL, J, f, dx)
@@ -70,15 +68,16 @@ def _step(L, l, x, r0, r1, s, s_new, res_bound, sing_tol, sign0, w):
 
 
 @njit(cache=True)
-def home_continuation(L, l, legs, n_steps, tol, sing_tol, max_halvings, x, w):
+def home_continuation(L, l, legs, n_steps, tol, sing_tol, max_halvings, x):
     """The pose x (3,) (in place) of one module reached from its home pose at legs (3,) (m);
     False where there is no home pose (r_bar <= |L - l|) or the path meets a singularity."""
+    xn, Js, J, f, dx, cs, rn = np.empty(3), np.empty(9), np.empty(9), np.empty(3), np.empty(3), np.empty(4), np.empty(3)
     rbar = (legs[0] + legs[1] + legs[2]) / 3.0
     if not rbar > abs(L - l):
         return False
     r0 = np.full(3, rbar)
     x[0], x[1], x[2] = math.sqrt(rbar * rbar - (L - l) ** 2), 0.0, 0.0
-    sm0, det0 = _regular(L, l, x, w[3:12])
+    sm0, det0 = _regular(L, l, x, Js)
     sign0 = np.sign(det0)
     res_bound = max(tol, CONTINUATION_RESIDUAL_FLOOR)
     s, ds, halvings = 0.0, 1.0 / n_steps, 0
@@ -86,8 +85,8 @@ def home_continuation(L, l, legs, n_steps, tol, sing_tol, max_halvings, x, w):
         hit = ds >= 1.0 - s - CONTINUATION_END
         dsk = 1.0 - s if hit else ds
         s_new = 1.0 if hit else s + dsk
-        if _step(L, l, x, r0, legs, s, s_new, res_bound, sing_tol, sign0, w):
-            x[0], x[1], x[2] = w[0], w[1], w[2]
+        if _step(L, l, x, r0, legs, s, s_new, res_bound, sing_tol, sign0, xn, Js, J, f, dx, cs, rn):
+            x[0], x[1], x[2] = xn[0], xn[1], xn[2]
             s, halvings = s_new, 0
             ds = min(2.0 * dsk, 1.0 / n_steps)
             if hit:
@@ -106,12 +105,11 @@ def off_working_branch(L, l, legs, poses, check, n_steps, tol, sing_tol, max_hal
     poses[i], OTHER_BRANCH when it ends elsewhere, NO_WORKING_MODE when it fails (no home pose,
     or a singularity on the way); into out (m,) int8 (ON_BRANCH where not check[i])."""
     x = np.empty(3)
-    w = np.empty(40)
     for i in range(L.shape[0]):
         out[i] = ON_BRANCH
         if not check[i]:
             continue
-        if not home_continuation(L[i], l[i], legs[i], n_steps, tol[i], sing_tol, max_halvings, x, w):
+        if not home_continuation(L[i], l[i], legs[i], n_steps, tol[i], sing_tol, max_halvings, x):
             out[i] = NO_WORKING_MODE
         elif not (_pose_distance(x[0], x[1], x[2], poses[i, 0], poses[i, 1], poses[i, 2], L[i]) <= match_tol):
             out[i] = OTHER_BRANCH
