@@ -4,7 +4,9 @@ on both engines, every option, reachable and unreachable targets.  Each case giv
 
 Recorded once from the code before the split of ``arm/ik/_kernels`` and
 ``numerics/continuation`` (``python tests/golden/split_cases.py``, from the repository root with
-``PYTHONPATH=src``) into ``split.npz``; the test recomputes every case and compares bit for bit.
+``PYTHONPATH=src``) into ``split.npz``, with the platform it was recorded on (the bits of numpy's
+sin, cos and OpenBLAS depend on the CPU: tests/golden/record.py); the test recomputes every case
+and compares bit for bit on that platform.
 """
 import dataclasses
 import pathlib
@@ -36,6 +38,13 @@ def _paper(n, strokes=None, rates=False):
 def _working(L, l, legs):
     N, n = legs.shape[:2]
     return continuation(np.broadcast_to(L, (N, n)), np.broadcast_to(l, (N, n)), legs)[0]
+
+
+def _sigma_floor(arm, nom):
+    """The smallest module sigma_min at the nominal legs (a sing_tol just below it makes
+    steps refused: SINGULAR)."""
+    return float(shrm.arm_ik(arm, shrm.arm_fk_modules(arm, _working(*_paper(arm.n)[2:], nom[None])).platform2world[:, -1],
+                             start=nom, max_iter=0, engine="numpy").sigma_min.min())
 
 
 def _fields(obj):
@@ -71,7 +80,7 @@ def _ik_cases(eng):
     legs = nom * rng.uniform(0.85, 1.15, (N,) + nom.shape)
     T = shrm.arm_fk_modules(arm, _working(L, l, legs)).platform2world[:, -1]
     far = T.copy()
-    far[:, :3, 3] *= 3.0  # unreachable
+    far[:, :3, 3] *= 10.0  # unreachable
     mix = np.concatenate([T[: N // 2], far[N // 2:]])
     starts = nom * rng.uniform(0.95, 1.05, (N,) + nom.shape)
     sposes = _working(L, l, starts)
@@ -96,6 +105,7 @@ def _ik_cases(eng):
                                        tol_orientation=1e-6, max_iter=3, sing_tol=0.05, engine=eng),
         "max_iter0": lambda: shrm.arm_ik(arm, T, start=nom, max_iter=0, engine=eng),
         "singtol_high": lambda: shrm.arm_ik(arm, T, start=nom, sing_tol=0.5, engine=eng),
+        "singtol_near": lambda: shrm.arm_ik(arm, mix, start=nom, sing_tol=0.9 * _sigma_floor(arm, nom), engine=eng),
         "strokes": lambda: shrm.arm_ik(sarm, sT, engine=eng),
         "strokes_points": lambda: shrm.arm_ik(sarm, sT[:, :3, 3], restart=False, engine=eng),
         "strokes_weights": lambda: shrm.arm_ik(sarm, sT, weights=w, orientation_weight=2.0, engine=eng),
@@ -135,7 +145,7 @@ def _continuation_cases(eng):
     L = np.array([m.L for m in cfg.modules] * 5)
     l = np.array([m.l for m in cfg.modules] * 5)
     nom = np.array([m.legs for m in cfg.modules] * 5)
-    legs = nom * rng.uniform(0.6, 1.4, nom.shape)
+    legs = nom * rng.uniform(0.9, 1.1, nom.shape)
     wild = nom * rng.uniform(0.2, 2.5, nom.shape)  # some meet singularities or have no home pose
     x0, r0 = home_pose(L, l, legs)
     grid = np.linspace(0, 1, 7)
@@ -178,7 +188,15 @@ def compute():
     return out
 
 
+def platform():
+    """The platform the bits depend on (:func:`record.platform`: numpy's SIMD level, OpenBLAS's core)."""
+    import record
+
+    return record.platform()
+
+
 if __name__ == "__main__":
     data = compute()
+    data["platform"] = np.array(platform())
     np.savez_compressed(GOLDEN, **data)
     print(f"{len(cases())} cases, {len(data)} fields -> {GOLDEN}")
