@@ -4,7 +4,7 @@ Module k of a batch moves its legs along r_k(s) = r0_k + s (r1_k - r0_k), s from
 a pose x0_k that solves r_k(0).  Every module has its own path fraction s and its own step ds;
 the modules only share the numpy calls, so a module's path does not depend on the others in
 its batch (bit for bit).  The module type enters through four functions (:func:`continuation`);
-the rules are these, written once:
+the rules are these, written once (the stages of a step: :mod:`.continuation_steps`):
 
 One step s -> s + ds of a module at its last accepted pose x:
 
@@ -30,9 +30,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ShrmError, SingularityError
-from ..tolerances import (CONTINUATION_END, CONTINUATION_MAX_HALVINGS_DEFAULT, CONTINUATION_MAX_JUMP,
-                          CONTINUATION_MIN_STEP, CONTINUATION_RESIDUAL_FLOOR, CONTINUATION_SING_TOL_DEFAULT,
+from ..tolerances import (CONTINUATION_MAX_HALVINGS_DEFAULT, CONTINUATION_RESIDUAL_FLOOR, CONTINUATION_SING_TOL_DEFAULT,
                           CONTINUATION_STEPS_DEFAULT, RESIDUAL_TOL_DEFAULT)
+from .continuation_steps import _accept, _predict_correct, _reject, _singularity_bound, _start_paths
 
 
 @dataclass(frozen=True)
@@ -52,21 +52,6 @@ class ContinuationResult:
     steps: np.ndarray
     grid_poses: np.ndarray
     failed: np.ndarray = None
-
-
-def _predictor_steps(J, dr):
-    """J^-1 dr for stacks J (m, d, d), dr (m, d), and a mask (m,) of the J that LAPACK could
-    factor (exactly singular ones give a zero step)."""
-    try:
-        return np.linalg.solve(J, dr[..., None])[..., 0], np.ones(len(J), bool)
-    except np.linalg.LinAlgError:
-        step, regular = np.zeros(dr.shape), np.ones(len(J), bool)
-        for i in range(len(J)):
-            try:
-                step[i] = np.linalg.solve(J[i], dr[i])
-            except np.linalg.LinAlgError:
-                regular[i] = False
-        return step, regular
 
 
 def _stops(grid):
@@ -136,65 +121,41 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
     """
     x = np.array(start, dtype=float)
     r0, r1 = np.asarray(r0, dtype=float), np.asarray(r1, dtype=float)
+    _check_options(n_steps, on_failure)
+    m = len(x)
+    where = [f"module {k + 1}" for k in range(m)] if where is None else list(where)
+    stops, stop_in_grid = _stops(grid)
+    p = _start_paths(x, grid, n_steps, regularity)
+    res_bound = np.broadcast_to(np.maximum(tol, CONTINUATION_RESIDUAL_FLOOR), (m,))
+    while np.any(p.active):
+        k = np.flatnonzero(p.active)
+        xn, ok, hit, dsk, s_new = _predict_correct(p, k, stops, r0, r1, jacobian, corrector, distance, res_bound)
+        smin = _singularity_bound(k, xn, ok, regularity, sing_tol, p.sign0)
+        _accept(p, k, ok, xn, smin, hit, dsk, s_new, stops, stop_in_grid, n_steps)
+        _reject(p, k, ok, dsk, max_halvings)
+    return _finish(p, on_failure, regularity, r1, where, origin, advice)
+
+
+def _check_options(n_steps, on_failure):
+    """ShrmError for an ``n_steps`` that is not a positive integer or an unknown ``on_failure``."""
     if isinstance(n_steps, bool) or int(n_steps) != n_steps or n_steps < 1:
         raise ShrmError(f"continuation: n_steps must be a positive integer, got {n_steps!r}")
     if on_failure not in ("raise", "flag"):
         raise ShrmError(f"continuation: on_failure must be 'raise' or 'flag', got {on_failure!r}")
-    m = len(x)
-    where = [f"module {k + 1}" for k in range(m)] if where is None else list(where)
-    stops, stop_in_grid = _stops(grid)
-    grid_poses = None
-    if grid is not None:
-        grid = np.asarray(grid, dtype=float)
-        grid_poses = np.empty((len(grid), m) + x.shape[1:])
-        grid_poses[grid == 0] = x
-    smin_path, det0 = regularity(np.arange(m), x)
-    smin_path = np.array(smin_path, dtype=float)
-    sign0 = np.sign(det0)
-    s, ds = np.zeros(m), np.full(m, 1.0 / n_steps)
-    steps, halvings, nxt = np.zeros(m, int), np.zeros(m, int), np.zeros(m, int)
-    active, failed = np.ones(m, bool), np.zeros(m, bool)
-    res_bound = np.broadcast_to(np.maximum(tol, CONTINUATION_RESIDUAL_FLOOR), (m,))
-    while np.any(active):
-        k = np.flatnonzero(active)
-        sk, g = s[k], stops[nxt[k]]
-        hit = ds[k] >= g - sk - CONTINUATION_END
-        dsk = np.where(hit, g - sk, ds[k])
-        s_new = np.where(hit, g, sk + dsk)
-        dr = r1[k] - r0[k]
-        r_new = r0[k] + s_new[:, None] * dr
-        xk = x[k]
-        step, regular = _predictor_steps(jacobian(k, xk), r_new - (r0[k] + sk[:, None] * dr))
-        pred = np.where(regular[:, None], xk + step, xk)
-        xn, res = corrector(k, r_new, pred)
-        ok = (res <= res_bound[k]) & (distance(k, xn, xk) < CONTINUATION_MAX_JUMP)
-        smin = np.zeros(len(k))
-        if np.any(ok):
-            smin[ok], det = regularity(k[ok], xn[ok])
-            ok[ok] = (smin[ok] >= sing_tol) & (np.sign(det) == sign0[k[ok]])
-        a = k[ok]
-        x[a], s[a], steps[a], halvings[a] = xn[ok], s_new[ok], steps[a] + 1, 0
-        smin_path[a] = np.where(smin[ok] < smin_path[a], smin[ok], smin_path[a])
-        ds[a] = np.minimum(2 * dsk[ok], 1.0 / n_steps)
-        arrived = a[hit[ok]]
-        if grid_poses is not None:
-            gi = stop_in_grid[nxt[arrived]]
-            grid_poses[gi[gi >= 0], arrived[gi >= 0]] = x[arrived[gi >= 0]]
-        nxt[arrived] += 1
-        active[arrived[nxt[arrived] == len(stops)]] = False
-        b, dsb = k[~ok], dsk[~ok]
-        halvings[b] += 1
-        stuck = (halvings[b] > max_halvings) | (dsb < CONTINUATION_MIN_STEP)
-        failed[b[stuck]], active[b[stuck]] = True, False
-        ds[b[~stuck]] = dsb[~stuck] * 0.5
+
+
+def _finish(p, on_failure, regularity, r1, where, origin, advice):
+    """The ContinuationResult of the paths: failed ones NaN and flagged (on_failure="flag"), or
+    the SingularityError of the first failed one (on_failure="raise")."""
+    x, grid_poses, failed = p.x, p.grid_poses, p.failed
     if on_failure == "flag":
         x[failed] = np.nan
         if grid_poses is not None:
             grid_poses[:, failed] = np.nan
-        return ContinuationResult(poses=x, sigma_min=smin_path, steps=steps, grid_poses=grid_poses, failed=failed)
+        return ContinuationResult(poses=x, sigma_min=p.smin_path, steps=p.steps, grid_poses=grid_poses, failed=failed)
     if np.any(failed):
-        _raise_first(failed, regularity, x, s, r1, where, origin, advice)
-    return ContinuationResult(poses=x, sigma_min=smin_path, steps=steps, grid_poses=grid_poses)
+        _raise_first(failed, regularity, x, p.s, r1, where, origin, advice)
+    return ContinuationResult(poses=x, sigma_min=p.smin_path, steps=p.steps, grid_poses=grid_poses)
 
 
 def _raise_first(failed, regularity, x, s, r1, where, origin, advice):
