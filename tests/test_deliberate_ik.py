@@ -142,15 +142,17 @@ def test_both_engines_take_max_iter_steps_at_the_cap(sol, max_iter):
 @pytest.mark.parametrize("where", [(1, 2, 1e-3), (3, 0, -1e-3)])
 def test_start_legs_outside_the_strokes_are_refused_by_every_route(sol, engine, where):
     """A start leg 1 mm beyond its stroke is bad input on the one-call route (float64 arrays,
-    start poses given) as on the checking route (lists): one clear error naming the stroke."""
+    start poses given: the working modes of those legs, so that nothing else is wrong with the
+    start) as on the checking route (lists): one clear error naming the stroke."""
     k, j, out = where
     lo, hi = sol.arm.leg_bounds[..., 0], sol.arm.leg_bounds[..., 1]
     start = sol.legs.copy()
     start[k, j] = (hi if out > 0 else lo)[k, j] + out
+    poses = continuation(sol.L, sol.l, start)[0]
     T = np.array(sol.frames.platform2world[-1])
     for s, t in ((start, T), (start.tolist(), T.tolist()), (start, T[:3, 3].copy())):
         with pytest.raises(ShrmError, match="outside its stroke") as err:
-            arm_ik(sol.arm, t, s, start_poses=np.array(sol.poses), engine=engine)
+            arm_ik(sol.arm, t, s, start_poses=poses, engine=engine)
         assert "\n" not in str(err.value)
 
 
@@ -165,15 +167,15 @@ def _reflected(sol):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_reflection_is_not_a_target_rotation(sol, engine):
     """A rotation part with det -1 is not a rigid transform: refused by arm_ik on every route
-    (one target, a batch, a list) and by arm_path, with one clear line."""
+    (one target, a batch, a list) and by arm_path's own check of its targets, with one clear line."""
     T = _reflected(sol)
     good = np.array(sol.frames.platform2world[-1])
     for target in (T, np.stack([good, T]), T.tolist()):
         with pytest.raises(ShrmError, match="rigid transform") as err:
             arm_ik(sol.arm, target, sol.legs, start_poses=np.array(sol.poses), engine=engine)
         assert "\n" not in str(err.value)
-    with pytest.raises(ShrmError, match="rotation"):
-        arm_path(sol.arm, np.stack([good, T]), engine=engine)
+    with pytest.raises(ShrmError, match=r"^arm_path: .*rotation matrix \(orthonormal, det \+1\)"):
+        arm_path(sol.arm, np.stack([good, T]), engine=engine)  # (refused before any sample is solved)
 
 
 # --------------------------------------------------------------------------- the refused sigma_min
