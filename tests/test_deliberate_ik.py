@@ -71,7 +71,8 @@ def _pose_rates(L, l, poses, h=1e-6):
     for c in range(3):
         e = np.zeros(3)
         e[c] = h
-        J[..., c] = (np.asarray(shrm.module_ik(L, l, poses + e)) - np.asarray(shrm.module_ik(L, l, poses - e))) / (2 * h)
+        up, down = np.asarray(shrm.module_ik(L, l, poses + e)), np.asarray(shrm.module_ik(L, l, poses - e))
+        J[..., c] = (up - down) / (2 * h)
     return np.linalg.inv(J)
 
 
