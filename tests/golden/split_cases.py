@@ -9,6 +9,7 @@ sin, cos and OpenBLAS depend on the CPU: tests/golden/record.py); the test recom
 and compares bit for bit on that platform.
 """
 import dataclasses
+import inspect
 import pathlib
 
 import numpy as np
@@ -47,10 +48,19 @@ def _sigma_floor(arm, nom):
                              start=nom, max_iter=0, engine="numpy").sigma_min.min())
 
 
+#: arm_ik's branch rule of the recorded code: "tracked" (the branch tracked from the start).
+#: The recordings were made before ``branch`` existed; with it, "tracked" must give their bits
+#: (the "working" rule is checked against shrm solve in tests/test_ik_branch.py).
+TRACKED = {"branch": "tracked"} if "branch" in inspect.signature(shrm.arm_ik).parameters else {}
+#: ArmIK fields added after the recording (tests/test_ik_branch.py checks them)
+NEW_FIELDS = ("other_branch", "branch")
+
+
 def _fields(obj):
     """Every field of a result (dataclass, tuple, dict) as {name: ndarray}."""
     if dataclasses.is_dataclass(obj):
-        obj = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+        obj = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)
+               if not (type(obj).__name__ == "ArmIK" and f.name in NEW_FIELDS)}
     elif isinstance(obj, tuple):
         obj = {str(i): v for i, v in enumerate(obj)}
     out = {}
@@ -92,29 +102,29 @@ def _ik_cases(eng):
     legs6 = nom6 * rng.uniform(0.8, 1.2, (N // 2,) + nom6.shape)
     T6 = shrm.arm_fk_modules(arm6, _working(L6, l6, legs6)).platform2world[:, -1]
     c = {
-        "poses": lambda: shrm.arm_ik(arm, T, start=nom, engine=eng),
-        "default_start": lambda: shrm.arm_ik(arm, T, engine=eng),
-        "mixed": lambda: shrm.arm_ik(arm, mix, start=nom, engine=eng),
-        "mixed_norestart": lambda: shrm.arm_ik(arm, mix, start=nom, restart=False, engine=eng),
-        "points": lambda: shrm.arm_ik(arm, mix[:, :3, 3], start=nom, engine=eng),
-        "points_far": lambda: shrm.arm_ik(arm, far[:, :3, 3] * 0.4, engine=eng),
-        "start_poses": lambda: shrm.arm_ik(arm, T, start=starts, start_poses=sposes, engine=eng),
-        "start_each": lambda: shrm.arm_ik(arm, mix, start=starts, engine=eng),
-        "weights": lambda: shrm.arm_ik(arm, mix, start=nom, weights=w, engine=eng),
+        "poses": lambda: shrm.arm_ik(arm, T, start=nom, engine=eng, **TRACKED),
+        "default_start": lambda: shrm.arm_ik(arm, T, engine=eng, **TRACKED),
+        "mixed": lambda: shrm.arm_ik(arm, mix, start=nom, engine=eng, **TRACKED),
+        "mixed_norestart": lambda: shrm.arm_ik(arm, mix, start=nom, restart=False, engine=eng, **TRACKED),
+        "points": lambda: shrm.arm_ik(arm, mix[:, :3, 3], start=nom, engine=eng, **TRACKED),
+        "points_far": lambda: shrm.arm_ik(arm, far[:, :3, 3] * 0.4, engine=eng, **TRACKED),
+        "start_poses": lambda: shrm.arm_ik(arm, T, start=starts, start_poses=sposes, engine=eng, **TRACKED),
+        "start_each": lambda: shrm.arm_ik(arm, mix, start=starts, engine=eng, **TRACKED),
+        "weights": lambda: shrm.arm_ik(arm, mix, start=nom, weights=w, engine=eng, **TRACKED),
         "options": lambda: shrm.arm_ik(arm, mix, start=nom, orientation_weight=0.3, tol_position=1e-8,
-                                       tol_orientation=1e-6, max_iter=3, sing_tol=0.05, engine=eng),
-        "max_iter0": lambda: shrm.arm_ik(arm, T, start=nom, max_iter=0, engine=eng),
-        "singtol_high": lambda: shrm.arm_ik(arm, T, start=nom, sing_tol=0.5, engine=eng),
-        "singtol_near": lambda: shrm.arm_ik(arm, mix, start=nom, sing_tol=0.9 * _sigma_floor(arm, nom), engine=eng),
-        "strokes": lambda: shrm.arm_ik(sarm, sT, engine=eng),
-        "strokes_points": lambda: shrm.arm_ik(sarm, sT[:, :3, 3], restart=False, engine=eng),
-        "strokes_weights": lambda: shrm.arm_ik(sarm, sT, weights=w, orientation_weight=2.0, engine=eng),
-        "n6": lambda: shrm.arm_ik(arm6, T6, engine=eng),
-        "one": lambda: shrm.arm_ik(arm, T[0], start=nom, engine=eng),
-        "batch2d": lambda: shrm.arm_ik(arm, T[:4].reshape(2, 2, 4, 4), start=nom, engine=eng),
-        "empty": lambda: shrm.arm_ik(arm, T[:0], start=nom, engine=eng),
-        "bad_target": lambda: shrm.arm_ik(arm, T * 1.5, start=nom, engine=eng),
-        "bad_start": lambda: shrm.arm_ik(sarm, sT, start=snom * 2, engine=eng),
+                                       tol_orientation=1e-6, max_iter=3, sing_tol=0.05, engine=eng, **TRACKED),
+        "max_iter0": lambda: shrm.arm_ik(arm, T, start=nom, max_iter=0, engine=eng, **TRACKED),
+        "singtol_high": lambda: shrm.arm_ik(arm, T, start=nom, sing_tol=0.5, engine=eng, **TRACKED),
+        "singtol_near": lambda: shrm.arm_ik(arm, mix, start=nom, sing_tol=0.9 * _sigma_floor(arm, nom), engine=eng, **TRACKED),
+        "strokes": lambda: shrm.arm_ik(sarm, sT, engine=eng, **TRACKED),
+        "strokes_points": lambda: shrm.arm_ik(sarm, sT[:, :3, 3], restart=False, engine=eng, **TRACKED),
+        "strokes_weights": lambda: shrm.arm_ik(sarm, sT, weights=w, orientation_weight=2.0, engine=eng, **TRACKED),
+        "n6": lambda: shrm.arm_ik(arm6, T6, engine=eng, **TRACKED),
+        "one": lambda: shrm.arm_ik(arm, T[0], start=nom, engine=eng, **TRACKED),
+        "batch2d": lambda: shrm.arm_ik(arm, T[:4].reshape(2, 2, 4, 4), start=nom, engine=eng, **TRACKED),
+        "empty": lambda: shrm.arm_ik(arm, T[:0], start=nom, engine=eng, **TRACKED),
+        "bad_target": lambda: shrm.arm_ik(arm, T * 1.5, start=nom, engine=eng, **TRACKED),
+        "bad_start": lambda: shrm.arm_ik(sarm, sT, start=snom * 2, engine=eng, **TRACKED),
     }
     return [(f"ik/{eng}/{k}", f) for k, f in c.items()]
 

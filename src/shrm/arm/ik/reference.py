@@ -42,14 +42,16 @@ def _error(frames, targets, full, rho):
     E = frames.platform2world[..., -1, :, :]
     e = np.zeros((targets.shape[0], 6))
     e[:, :3] = targets[:, :3, 3] - E[:, :3, 3]
-    with np.errstate(over="ignore", invalid="ignore"):
+    with np.errstate(over="ignore", invalid="ignore"):  # (a far target: the merit is inf, its error finite)
         perr = norm3_cs(e[:, 0], e[:, 1], e[:, 2])
+        merit = perr * perr
     if not full:
-        return e, perr, np.zeros_like(perr), perr * perr
+        return e, perr, np.zeros_like(perr), merit
     v = rotation_vector(targets[:, :3, :3] @ np.swapaxes(E[:, :3, :3], -1, -2))
     e[:, 3:] = rho * v
     oerr = np.sqrt(np.sum(v * v, -1))
-    return e, perr, oerr, perr * perr + (rho * oerr) ** 2
+    with np.errstate(over="ignore"):
+        return e, perr, oerr, merit + (rho * oerr) ** 2
 
 
 def _columns(arm, poses, frames, rho, eng):

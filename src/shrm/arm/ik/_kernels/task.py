@@ -8,9 +8,10 @@ import math
 from numba import njit
 
 from ....numerics._kernels.bind import compiled
-from ..formulas import leg_end_column_cs, rotation_vector_cs
+from ..formulas import leg_end_column_cs, norm3_cs, rotation_vector_cs
 
 _rotation_vector = compiled(rotation_vector_cs, inline="always")
+_norm3 = compiled(norm3_cs, inline="always")
 _leg_end_column = compiled(leg_end_column_cs, inline="always")
 
 
@@ -58,7 +59,7 @@ def _error(P, target, full, rho, e):
     E = P[0, n - 1]
     for q in range(3):
         e[q] = target[q, 3] - E[q, 3]
-    perr = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+    perr = _norm3(e[0], e[1], e[2])
     if not full:
         e[3] = e[4] = e[5] = 0.0
         return perr, 0.0, perr * perr
