@@ -32,12 +32,9 @@ def _cmd_solve(args):
 
     cfg = load_config(args.config)
     bar = Progress("solve", enabled=None if not args.json else False)
-    sol = solve_arm(cfg, tol=args.tol, progress=bar if cfg.n > 50 else None)
+    sol = solve_arm(cfg, tol=args.tol, progress=bar if cfg.n > 50 else None, certify=args.certify)
     bar.close()
-    cert = None
-    if args.certify:
-        from .modules.ups_ps_rps.fk_all import module_fk_all
-        cert = module_fk_all(sol.L, sol.l, sol.legs, certify=True)
+    cert = sol.certified
     if args.json:
         from .io.jsontext import dumps
         sys.stdout.write(dumps(solution_to_json(sol, certified=cert)) + "\n")
@@ -56,7 +53,9 @@ def build_parser():
                    help=f"leg residual bound for modes (m, finite, > 0; default {RESIDUAL_TOL_DEFAULT:g} m for "
                         "modules with L in [0.25, 2] m, scaled with the module otherwise)")
     s.add_argument("--certify", action="store_true",
-                   help="also prove every real assembly mode (python-flint, extra 'certify'; docs/certification.md)")
+                   help="the modes are the certified ones: every real assembly mode proven (count, enclosures) and "
+                        "the tables, JSON and working modes made of them (python-flint, extra 'certify'; "
+                        "docs/certification.md)")
     s.set_defaults(func=_cmd_solve)
     for name in PLUGINS:
         try:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine import resolve
-from ..errors import SingularityError
+from ..errors import ShrmError, SingularityError
 from ..modules.ups_ps_rps.fk_all import module_fk_all, no_real_mode_error
 from .fk import arm_fk_modules
 from .model import Arm
@@ -43,6 +43,7 @@ class ArmSolution:
     velocity: object         # ArmVelocity
     statics: object          # ArmStatics
     arm: object = None       # the Arm built from the config
+    certified: object = None  # CertifiedFKResult (n,) of the modules with certify=True: their modes are the modes
 
     @property
     def engine(self):
@@ -67,7 +68,7 @@ class ArmSolution:
         return np.array([m.rates for m in self.config.modules])
 
 
-def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=1):
+def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=1, certify=False, fk=None):
     """Modes and working modes of configured 2-UPS/PS+RPS modules, batched.
 
     All modes of every module come from one call of :func:`module_fk_all`, and the working
@@ -83,6 +84,13 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
     engine : {None, "auto", "numba", "numpy"}
     progress : callable (i, n), optional   called after each module
     first_index : int       the 1-based number of ``configs[0]`` in messages
+    certify : bool
+        True: the modes are the certified ones (``module_fk_all(..., certify=True)``,
+        docs/certification.md): the modes, roots and residuals of every module, and the working
+        mode chosen among them (continuation, pose_hint or index); a configured working mode
+        that is not among them is an error that says so.
+    fk : ModuleFKResult, optional
+        The all-modes result of these modules when already computed (e.g. the certified one).
 
     Returns
     -------
@@ -93,7 +101,7 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
     L = np.array([m.L for m in configs], dtype=float)
     l = np.array([m.l for m in configs], dtype=float)
     legs = np.array([m.legs for m in configs], dtype=float).reshape(n, 3)
-    res = module_fk_all(L, l, legs, tol, engine=engine)
+    res = module_fk_all(L, l, legs, tol, engine=engine, certify=certify) if fk is None else fk
     count = res.valid.sum(-1)
     # the first module (in order) that fails before any continuation: no real mode, a mode
     # index out of range, no home pose
@@ -122,19 +130,9 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
         if k == stop:
             raise cont_error
         if count[k] == 0:
-            raise no_real_mode_error(where, m.L, m.l, m.legs)
+            raise _certified_error(no_real_mode_error(where, m.L, m.l, m.legs), certify, 0, "none is proven")
         modes, resid = res.modes(k)
-        if m.mode is not None:
-            i, _ = choose_mode(modes, m.L, how="index", index=m.mode, where=where)
-            how, info = "index", {}
-        elif m.pose_hint is not None:
-            i, _ = choose_mode(modes, m.L, how="pose_hint", pose=m.pose_hint, where=where)
-            how, info = "pose_hint", {"pose_hint": list(m.pose_hint)}
-        else:
-            if k not in cont_pose:  # the first module that fails: its own error
-                continuation(m.L, m.l, m.legs, tol=tol, where=where, engine=engine)
-            i, _ = choose_mode(modes, m.L, how="continuation", pose=cont_pose[k], where=where)
-            how, info = "continuation", cont_info[k]
+        i, how, info = _working(m, modes, where, cont_pose.get(k), cont_info.get(k), tol, engine, certify)
         out.append(ModuleSolution(index=first_index + k, roots=res.roots[k], modes=modes, residuals=resid,
                                   working_index=i, how=how, info=info, count_certain=bool(res.count_certain[k]),
                                   near_singular=res.mode_flags(k)))
@@ -143,7 +141,41 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
     return out
 
 
-def solve_arm(cfg, tol=None, progress=None, *, engine=None):
+def _working(m, modes, where, cont_pose, cont_info, tol, engine, certify):
+    """(index, how, info) of the working mode of module config ``m`` among ``modes`` (m, 3):
+    its ``mode`` index, the mode nearest its ``pose_hint``, or the one its continued pose
+    ``cont_pose`` matches (None: the module's own continuation, which raises its error).
+    With ``certify`` a choice that fails says that the modes are the certified ones."""
+    if m.pose_hint is None and m.mode is None and cont_pose is None:  # the first module that fails
+        continuation(m.L, m.l, m.legs, tol=tol, where=where, engine=engine)
+    if m.mode is not None:
+        how, kw, info = "index", {"index": m.mode}, {}
+    elif m.pose_hint is not None:
+        how, kw, info = "pose_hint", {"pose": m.pose_hint}, {"pose_hint": list(m.pose_hint)}
+    else:
+        how, kw, info = "continuation", {"pose": cont_pose}, cont_info
+    try:
+        i, _ = choose_mode(modes, m.L, how=how, where=where, **kw)
+    except ShrmError as e:
+        raise _certified_error(e, certify, len(modes), _WHAT[how]) from None
+    return i, how, info
+
+
+#: what a failed choice of the working mode means when the modes are the certified ones
+_WHAT = {"index": "the configured working mode (its index) is not among them",
+         "pose_hint": "the configured pose_hint is not near one of them",
+         "continuation": "the working mode that continuation reaches is not among them"}
+
+
+def _certified_error(e, certify, count, what):
+    """``e`` itself, or with certify an error of its type that adds that the modes are the
+    ``count`` certified ones and ``what`` that means for the working mode."""
+    if not certify:
+        return e
+    return type(e)(f"{e} (certify: the modes are the {count} proven real assembly modes; {what})")
+
+
+def solve_arm(cfg, tol=None, progress=None, *, engine=None, certify=False):
     """Solve every module and the whole arm for an :class:`~shrm.io.config.ArmConfig`.
 
     Parameters
@@ -155,6 +187,9 @@ def solve_arm(cfg, tol=None, progress=None, *, engine=None):
         Called after each module.
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`; one engine makes every part.
+    certify : bool
+        True (``shrm solve --certify``): the certified modes are the modes (see
+        :func:`solve_modules`); the solution's ``certified`` holds their CertifiedFKResult.
 
     Returns
     -------
@@ -164,7 +199,15 @@ def solve_arm(cfg, tol=None, progress=None, *, engine=None):
     """
     eng = resolve(engine)
     arm = Arm.from_config(cfg)
-    mods = solve_modules(cfg.modules, tol, engine=eng, progress=progress)
+    if not isinstance(certify, (bool, np.bool_)):
+        raise ShrmError(f"solve_arm: certify must be True or False, got {certify!r}")
+    cert = None
+    if certify:
+        n = len(cfg.modules)
+        L, l = (np.array([getattr(m, a) for m in cfg.modules], dtype=float) for a in ("L", "l"))
+        legs = np.array([m.legs for m in cfg.modules], dtype=float).reshape(n, 3)
+        cert = module_fk_all(L, l, legs, tol, engine=eng, certify=True)
+    mods = solve_modules(cfg.modules, tol, engine=eng, progress=progress, certify=bool(certify), fk=cert)
     poses = np.array([ms.working for ms in mods])
     legs = np.array([m.legs for m in cfg.modules])
     rates = np.array([m.rates for m in cfg.modules])
@@ -172,4 +215,4 @@ def solve_arm(cfg, tol=None, progress=None, *, engine=None):
     vel = arm_velocity_modules(arm, poses, rates, engine=eng)
     st = arm_statics_modules(arm, legs, poses, np.array(cfg.wrench), engine=eng)
     return ArmSolution(config=cfg, modules=tuple(mods), poses=poses, frames=frames, velocity=vel, statics=st,
-                       arm=arm)
+                       arm=arm, certified=cert)

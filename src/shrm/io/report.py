@@ -45,6 +45,7 @@ def solution_to_json(sol, certified=None):
     """The ``shrm solve --json`` document as a dict; with ``certified`` (a CertifiedFKResult
     of the modules, ``shrm solve --certify``) every module gains a ``certified`` entry."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
+    certified = getattr(sol, "certified", None) if certified is None else certified
     mods = []
     sigma = modes_sigma_min(sol)
     for k, (mc, ms) in enumerate(zip(cfg.modules, sol.modules)):
@@ -128,6 +129,7 @@ def solution_to_text(sol, certified=None):
     """Tables a person reads: roots, modes and working mode per module, then the arm; with
     ``certified`` (a CertifiedFKResult of the modules) the certified count of each module."""
     cfg, st, vel = sol.config, sol.statics, sol.velocity
+    certified = getattr(sol, "certified", None) if certified is None else certified
     out = []
     if cfg.title:
         out += [cfg.title, "=" * len(cfg.title), ""]
@@ -148,9 +150,14 @@ def solution_to_text(sol, certified=None):
                 mark = (mark + " (near-singular)").strip()
             rows.append((j, _num(p[0], 6), _num(np.rad2deg(p[1]), 4), _num(np.rad2deg(p[2]), 4), f"{r:.1e}",
                          f"{sv:.3g}", mark))
-        out.append(f"  {len(ms.modes)} real assembly modes:" if ms.count_certain else
-                   f"  {len(ms.modes)} real assembly modes (count uncertain: roots nearly meet at the real axis,"
-                   " a near-singular module; `shrm solve --certify` proves the count):")
+        if certified is not None:
+            out.append(f"  {len(ms.modes)} real assembly modes, certified (each proven; the count is exact):")
+        elif ms.count_certain:
+            out.append(f"  {len(ms.modes)} real assembly modes:")
+        else:
+            out.append(
+                f"  {len(ms.modes)} real assembly modes (count uncertain: roots nearly meet at the real axis,"
+                " a near-singular module; `shrm solve --certify` proves the count):")
         out += ["    " + s for s in _table(("#", "Z (m)", "beta (deg)", "lambda (deg)", "residual (m)",
                                               "sigma_min", ""), rows).splitlines()]
         out.append(f"  working mode: #{ms.working_index} by {ms.how}")

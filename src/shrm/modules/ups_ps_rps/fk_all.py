@@ -77,8 +77,10 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
         False (default): the float path above.  True: every real mode proven instead
         (docs/certification.md; needs python-flint, extra ``certify``): the exact polynomial
         from the float inputs, proven enclosures of all its roots, the modes of the real ones
-        in ball arithmetic; ``tol``, the root and Newton settings, ``engine`` and ``out`` are
-        then not used.  About a millisecond per module.
+        in ball arithmetic, at any scale (a module outside the unit band is certified as its
+        copy scaled by a power of two, exactly, and the answer scaled back).  ``tol`` and the
+        root and Newton settings are checked but not used; ``engine`` must still be a valid
+        name (not used); ``out`` is refused.  About a millisecond per module.  Only a bool.
 
     Returns
     -------
@@ -95,32 +97,58 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
     """
     L, l, legs = check_module_input(L, l, legs, where="module_fk_all")
     check_proportions(L, l, legs, "module_fk_all")
-    tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter = _check_options(
-        tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
-    if certify:
-        from .certify.driver import certify_modules
-        return certify_modules(L, l, legs)
+    tol, *options = _check_options(tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+    if _check_certify(certify):
+        from .certify.driver import certified_fk_all
+        return certified_fk_all(L, l, legs, engine=engine, out=out)
     if out is not None:
         out = _check_out(out, L.shape)
     eng = resolve(engine)
-    options = (imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
     k = size_exponents(L)
     if k is None:  # every module in the unit band: solved as given
-        return _fk_all_unit(eng, L, l, legs, RESIDUAL_TOL_DEFAULT if tol is None else tol, options, out)
-    # solved in units of 2**k (module docstring of .scale), one call per distinct tolerance
+        return _fk_all_unit(eng, L, l, legs, RESIDUAL_TOL_DEFAULT if tol is None else tol, tuple(options), out)
+    return _fk_all_scaled(eng, L, l, legs, tol, tuple(options), k, out)
+
+
+def _check_certify(certify):
+    """module_fk_all's ``certify`` as a bool (a Python or numpy bool only), or a ShrmError."""
+    if not isinstance(certify, (bool, np.bool_)):
+        raise ShrmError(f"module_fk_all: certify must be True or False, got {certify!r}")
+    return bool(certify)
+
+
+def _fk_all_scaled(eng, L, l, legs, tol, options, k, out):
+    """module_fk_all of checked modules some of which lie outside the unit band (k from
+    :func:`.scale.size_exponents`): solved in units of 2**k (module docstring of .scale), one
+    call of :func:`_fk_all_unit` per distinct tolerance, the answers scaled back."""
     shape, n = L.shape, L.size
     k = k.reshape(n)
     Lu, lu = scaled(L.reshape(n), -k), scaled(l.reshape(n), -k)
     legsu = scaled(legs.reshape(n, 3), -k)
-    roots, poses = np.empty((n, N_ROOTS), complex), np.empty((n, N_ROOTS, 3))
-    valid, residual = np.empty((n, N_ROOTS), bool), np.empty((n, N_ROOTS))
-    certain, near = np.empty(n, bool), np.empty((n, N_ROOTS), bool)
+    parts = _empty_parts(n)
     for t, rows in groups(unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)):
         r = _fk_all_unit(eng, Lu[rows], lu[rows], legsu[rows], t, options, None)
-        kr = k[rows]
-        roots[rows], poses[rows] = scale_roots(r.roots, kr), scale_poses(r.poses, kr)
-        valid[rows], residual[rows] = r.valid, scaled(r.residual, kr)
-        certain[rows], near[rows] = r.count_certain, r.near_singular
+        _scale_back_into(parts, rows, r, k[rows])
+    return _scaled_result(parts, shape, eng, out)
+
+
+def _empty_parts(n):
+    """The flat arrays a scaled solve fills: roots, poses, valid, residual, count_certain, near_singular."""
+    return (np.empty((n, N_ROOTS), complex), np.empty((n, N_ROOTS, 3)), np.empty((n, N_ROOTS), bool),
+            np.empty((n, N_ROOTS)), np.empty(n, bool), np.empty((n, N_ROOTS), bool))
+
+
+def _scale_back_into(parts, rows, r, kr):
+    """The unit-scale result ``r`` of the flat ``rows`` written into ``parts``, lengths times 2**kr."""
+    roots, poses, valid, residual, certain, near = parts
+    roots[rows], poses[rows] = scale_roots(r.roots, kr), scale_poses(r.poses, kr)
+    valid[rows], residual[rows] = r.valid, scaled(r.residual, kr)
+    certain[rows], near[rows] = r.count_certain, r.near_singular
+
+
+def _scaled_result(parts, shape, eng, out):
+    """The ModuleFKResult of the filled ``parts`` in the batch ``shape`` (written into ``out`` when given)."""
+    roots, poses, valid, residual, certain, near = parts
     arrays = (roots.reshape(shape + (N_ROOTS,)), poses.reshape(shape + (N_ROOTS, 3)),
               valid.reshape(shape + (N_ROOTS,)), residual.reshape(shape + (N_ROOTS,)))
     if out is not None:

@@ -5,10 +5,12 @@ whatever is undecided (a failed root validation, a root whose sign or mode branc
 cannot tell) is redone at twice the precision, up to CERTIFY_PREC_MAX bits, where a
 ShrmError says so.  The result records the highest precision each module needed.
 """
+import dataclasses
 import math
 
 import numpy as np
 
+from ....engine import ENGINES
 from ....errors import ShrmError
 from ....tolerances import CERTIFY_PREC_MAX, CERTIFY_PREC_START
 from ..count import cluster_roots
@@ -21,9 +23,29 @@ from .exact import exact_module, w_polynomial
 from .modes import mode_of_root, wrap_mid, zero_mode_balls, zero_root_modes
 from .result import CertifiedFKResult
 from .roots import isolate_roots, refine_real_root, validate_float_roots
+from ..scale import scale_poses, scale_roots, scaled, size_exponents
 
 #: a reported float is an enclosure's rounded mid; its radius is bumped by this many ulps
 _ULPS = 2
+
+
+def certified_fk_all(L, l, legs, *, engine=None, out=None):
+    """module_fk_all(..., certify=True) of checked inputs L, l (...,), legs (..., 3) (m), at
+    any scale: modules outside the unit band are certified as their copies scaled by 2**-k
+    (:mod:`..scale`; exact, so the same exact polynomial in w = (Z/L)**2 and the same proof),
+    Z, the roots and the residuals scaled back by 2**k exactly (radius is in Z/L: unchanged).
+    ``engine`` must be a valid name (not used); ``out`` is refused (a ShrmError)."""
+    if engine is not None and (not isinstance(engine, str) or engine not in ENGINES):
+        raise ShrmError(f"module_fk_all: engine must be one of {ENGINES} or None, got {engine!r}")
+    if out is not None:
+        raise ShrmError("module_fk_all: out is not supported with certify=True (the certified path "
+                        "returns a CertifiedFKResult of its own)")
+    k = size_exponents(L)
+    if k is None:
+        return certify_modules(L, l, legs)
+    r = certify_modules(scaled(L, -k), scaled(l, -k), scaled(legs, -k))
+    return dataclasses.replace(r, roots=scale_roots(r.roots, k), poses=scale_poses(r.poses, k),
+                               residual=scaled(r.residual, k))
 
 
 def certify_modules(L, l, legs):
