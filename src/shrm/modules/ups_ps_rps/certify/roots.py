@@ -119,7 +119,8 @@ def isolate_roots(p, prec):
 
 def refine_real_root(p, root, prec):
     """The real simple root ``root`` of p enclosed in a box of relative width about 2**-prec
-    (Newton at ``prec`` bits, then a Krawczyk proof inside the old box); None on failure."""
+    (Newton at ``prec`` bits, then a Krawczyk proof with its real interval inside the old box's);
+    None on failure."""
     fl = flint_module()
     with fl.ctx.workprec(prec):
         ap = fl.arb_poly(p)
@@ -133,6 +134,9 @@ def refine_real_root(p, root, prec):
         step = float((ap(x) / dp(x)).abs_upper())
         rad = CERTIFY_BOX_FACTOR * max(step, math.ldexp(max(abs(float(x.mid())), 1.0), -prec + 4))
         X = krawczyk(fl, fl.acb_poly(p), fl.acb_poly(p).derivative(), fl.acb(x), rad, True)
-    if X is None or not root.box.contains(X):
+    # X (centred on the real axis) holds exactly one root, real by symmetry; inside the old
+    # box's real interval it is that box's root (an isolated root's box is exactly real: its
+    # imaginary part is 0, so the real parts are compared)
+    if X is None or not root.box.real.contains(X.real):
         return None
     return Root(X, 1, True)
