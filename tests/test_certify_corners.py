@@ -85,3 +85,38 @@ def test_certified_result_is_frozen():
     r = shrm.module_fk_all(1.0, 0.7, [1.1, 1.3, 1.4], certify=True)
     with pytest.raises(dataclasses.FrozenInstanceError):
         r.count = 3
+
+
+def _same_as_oracle(L, l, legs):
+    oracle = exact_modes(L, l, *legs)
+    cert = shrm.module_fk_all(L, l, legs, certify=True)
+    got = cert.modes()[0]
+    assert int(cert.count) == len(oracle.modes) == len(got)
+    ref = np.array(sorted(oracle.modes))
+    key = np.lexsort(got.T[::-1])
+    d = np.abs(got[key] - ref)
+    d[:, 1:] = np.abs(np.angle(np.exp(1j * (got[key][:, 1:] - ref[:, 1:]))))
+    assert np.all(d <= 1e-9), d.max()
+    np.testing.assert_allclose(shrm.module_ik(L, l, got), np.tile(legs, (len(got), 1)), rtol=0, atol=1e-12)
+    return got
+
+
+@pytest.mark.parametrize("scale", [1.0, 2.0, 0.5])
+def test_a_triple_root_at_w_zero_of_branch_s(scale):
+    """L = 1, l = 1/8, every leg 9/8 = L + l: F_-1(w) = -4 w**3 exactly (c0 = -1, P0 = 1/4; the
+    only l for which the cubic has a triple root at 0).  _strip takes w out three times, down
+    to a constant; the flat mode (0, pi, pi) among the oracle's 9."""
+    got = _same_as_oracle(1.0 * scale, 0.125 * scale, [1.125 * scale] * 3)
+    assert len(got) == 9 and np.any(np.all(np.abs(got - [0.0, np.pi, np.pi]) < 1e-12, -1))
+
+
+def test_a_point_of_branch_t_with_kappa_minus_one():
+    """L = 1, l = 1/2, every leg 3/2: G and N_-1 share the root w = 3/4 (found by an exact
+    search of legs in steps of 1/32), a point of T with kappa = -1 that is a mode of S_-1; it
+    is taken out of T by the gcd (counted once, not undecided)."""
+    from shrm.modules.ups_ps_rps.certify import degenerate
+    from shrm.modules.ups_ps_rps.certify.exact import exact_module
+    em = exact_module(1.0, 0.5, [1.5, 1.5, 1.5])
+    _, _, _, G, N = degenerate._polys(flint, em)
+    assert G.gcd(N[-1])(flint.fmpq(3, 4)) == 0  # the premise
+    _same_as_oracle(1.0, 0.5, [1.5, 1.5, 1.5])
