@@ -120,3 +120,21 @@ def test_a_point_of_branch_t_with_kappa_minus_one():
     _, _, _, G, N = degenerate._polys(flint, em)
     assert G.gcd(N[-1])(flint.fmpq(3, 4)) == 0  # the premise
     _same_as_oracle(1.0, 0.5, [1.5, 1.5, 1.5])
+
+
+def test_a_mode_where_the_line_touches_the_circle():
+    """modes.mode_of_root where Eq. (7b)'s line touches the unit circle: both of its points are
+    one, (c, s) = (-4/5, 3/5), both hold g3 = 0, and the mode is their union.  Exact data in
+    units of L (no float legs reach a tangent exactly): l = 1/2, w = 9/16 (z = 3/4), R2 =
+    49/16 (P = 5/4, |n|**2 = 25/16 = P**2: h = 0 exactly), cos lambda = Q - c = 0 (S =
+    531/80), d = 3 l**2 (2 z c - s)**2 = 243/100, R1 + R3 = 143/40."""
+    from shrm.modules.ups_ps_rps.certify.exact import ExactModule
+    q = flint.fmpq
+    dR = q(*(np.sqrt(243.0) / 10).as_integer_ratio())  # R3 - R1 (a float near sqrt(d); sl is near -1)
+    R1 = (q(143, 40) - dR) / 2
+    em = ExactModule(l=q(1, 2), R=(R1, q(49, 16), R1 + dR), S=q(531, 80), d=q(243, 100), ints=None)
+    z, beta, lam = cmodes.mode_of_root(em, flint.arb(q(9, 16)), 64)
+    with flint.ctx.workprec(64):
+        assert z.overlaps(flint.arb(0.75)) and float(z.rad()) < 1e-15
+        assert beta.overlaps(flint.arb.atan2(flint.arb(3) / 5, flint.arb(-4) / 5)) and float(beta.rad()) < 1e-6
+        assert lam.overlaps(-flint.arb.pi() / 2) and float(lam.rad()) < 1e-6
