@@ -13,35 +13,52 @@ units in :mod:`shrm.conventions`):
 - :func:`use_engine` -- the engine of every call without ``engine=`` (:mod:`shrm.engine`)
 - :func:`load_config`, :func:`solve_arm` -- the config file and the ``shrm solve`` engine
 - :func:`open_map` -- a workspace / stiffness map written by ``shrm sweep`` (extra ``sweep``, docs/maps.md)
+
+``import shrm`` imports nothing else: each public name is imported from its module on first use
+(PEP 562 ``__getattr__``), so the command line starts at once and ``shrm.<name>`` still works for
+every name of ``__all__``.
 """
-from .arm.fk import ArmFrames, arm_fk, arm_fk_modules
-from .arm.ik import ArmIK, arm_ik
-from .arm.model import Arm
-from .arm.solve import ArmSolution, solve_arm
-from .arm.statics import ArmStatics, arm_statics, arm_statics_modules, deflection_maps, deflection_maps_modules
-from .arm.velocity import (ArmVelocity, arm_velocity, arm_velocity_modules, forward_velocity, inverse_velocity,
-                           module_to_end)
-from .engine import use_engine
-from .errors import MissingExtraError, NoRealModeError, ShrmError, SingularityError
-from .io.config import ArmConfig, ModuleConfig, load_config, parse_config
-from .modules.base import ModuleType
-from .modules.ups_ps_rps.fk_all import module_fk_all
-from .modules.ups_ps_rps.ik import leg_jacobian, module_ik
-from .modules.ups_ps_rps.jacobian import module_jacobian
-from .modules.ups_ps_rps.module import UpsPsRps
-from .modules.ups_ps_rps.polynomial import polynomial_roots
-from .modules.ups_ps_rps.result import ModuleFKResult, ModuleTrackResult
-from .modules.ups_ps_rps.springs import spring_stiffness
-from .modules.ups_ps_rps.track import module_fk_track
-from .sweep.map import open_map
+from importlib import import_module as _import_module
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "Arm", "ArmConfig", "ArmFrames", "ArmIK", "ArmSolution", "ArmStatics", "ArmVelocity", "MissingExtraError", "ModuleConfig",
-    "ModuleFKResult", "ModuleTrackResult", "ModuleType", "NoRealModeError", "ShrmError", "SingularityError",
-    "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_ik", "arm_statics", "arm_statics_modules", "arm_velocity",
-    "arm_velocity_modules", "deflection_maps", "deflection_maps_modules", "forward_velocity", "inverse_velocity",
-    "leg_jacobian", "load_config", "module_fk_all", "module_fk_track", "module_ik", "module_jacobian",
-    "module_to_end", "open_map", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness", "use_engine",
-]
+#: the module of each public name (imported on first use)
+_PUBLIC = {
+    ".arm.fk": ("ArmFrames", "arm_fk", "arm_fk_modules"),
+    ".arm.ik": ("ArmIK", "arm_ik"),
+    ".arm.model": ("Arm",),
+    ".arm.solve": ("ArmSolution", "solve_arm"),
+    ".arm.statics": ("ArmStatics", "arm_statics", "arm_statics_modules", "deflection_maps", "deflection_maps_modules"),
+    ".arm.velocity": ("ArmVelocity", "arm_velocity", "arm_velocity_modules", "forward_velocity", "inverse_velocity",
+                      "module_to_end"),
+    ".engine": ("use_engine",),
+    ".errors": ("MissingExtraError", "NoRealModeError", "ShrmError", "SingularityError"),
+    ".io.config": ("ArmConfig", "ModuleConfig", "load_config", "parse_config"),
+    ".modules.base": ("ModuleType",),
+    ".modules.ups_ps_rps.fk_all": ("module_fk_all",),
+    ".modules.ups_ps_rps.ik": ("leg_jacobian", "module_ik"),
+    ".modules.ups_ps_rps.jacobian": ("module_jacobian",),
+    ".modules.ups_ps_rps.module": ("UpsPsRps",),
+    ".modules.ups_ps_rps.polynomial": ("polynomial_roots",),
+    ".modules.ups_ps_rps.result": ("ModuleFKResult", "ModuleTrackResult"),
+    ".modules.ups_ps_rps.springs": ("spring_stiffness",),
+    ".modules.ups_ps_rps.track": ("module_fk_track",),
+    ".sweep.map": ("open_map",),
+}
+_MODULE_OF = {name: module for module, names in _PUBLIC.items() for name in names}
+
+__all__ = sorted(_MODULE_OF)
+
+
+def __getattr__(name):
+    """A public name, imported from its module on first use (then kept in this module)."""
+    module = _MODULE_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module 'shrm' has no attribute {name!r}")
+    value = getattr(_import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

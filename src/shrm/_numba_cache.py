@@ -10,21 +10,38 @@ package's cache files (``*.nbi``, ``*.nbc``) before anything is compiled or load
 kernels are compiled afresh from the current sources.  It runs once per process, when the
 first kernel package is imported (each ``_kernels`` package and ``arm/_kernels.py`` call it).
 
+Compiling every kernel takes about a minute; :func:`watch_compilation` tells a caller when
+numba starts compiling one (numba's ``numba:compile`` event, raised on a cache miss only), so
+the command line says so before it waits (:data:`COMPILE_NOTICE`) and ``shrm warmup``
+(:mod:`shrm.warmup`) shows its progress.
+
 Where the package directory is not writable (a read-only install), nothing is deleted: the
 sources of such an install do not change.  With ``NUMBA_CACHE_DIR`` set, numba keeps its
 cache there instead, one folder per source folder (:func:`numba_cache_subdir`); those folders
 are cleaned the same way, with a stamp of their own.
 """
+import contextlib
 import hashlib
 import os
 import pathlib
+import sys
 
 PACKAGE = pathlib.Path(__file__).resolve().parent
 
 #: sub-folders whose files no kernel can depend on (plotting, engines, file formats, CLI)
 _NOT_KERNEL_SOURCES = ("viz", "verify", "io")
 
+#: files of the package's root that no kernel can depend on
+_NOT_KERNEL_FILES = ("cli.py", "__main__.py", "_entry.py", "progress.py", "warmup.py")
+
+#: the line the command line prints on stderr before numba compiles the first kernel of a run
+COMPILE_NOTICE = ("shrm: compiling the kernels once, about a minute (numba keeps them for later runs; "
+                  "'shrm warmup' compiles them all ahead)")
+
 _done = False
+#: callbacks ``(kernel name, starting)`` of :func:`watch_compilation`, and numba's listener
+_watchers = []
+_listener = []
 
 #: name of the file that records the digest of the sources the caches were made from
 STAMP = "numba-sources.sha256"
@@ -35,7 +52,7 @@ def kernel_sources():
     out = []
     for p in sorted(PACKAGE.rglob("*.py")):
         rel = p.relative_to(PACKAGE)
-        if rel.parts[0] in _NOT_KERNEL_SOURCES or rel.name in ("cli.py", "__main__.py", "progress.py"):
+        if rel.parts[0] in _NOT_KERNEL_SOURCES or rel.name in _NOT_KERNEL_FILES:
             continue
         out.append(p)
     return out
@@ -91,3 +108,55 @@ def guard():
             stamp.write_text(digest + "\n")
         except OSError:  # read-only install or cache dir: its sources do not change
             continue
+    _listen()
+
+
+def _listen():
+    """Register (once) the numba listener that passes compile events on to the watchers."""
+    if _listener:
+        return
+    from numba.core import event
+
+    class _Compiles(event.Listener):
+        def on_start(self, ev):
+            _tell(ev, True)
+
+        def on_end(self, ev):
+            _tell(ev, False)
+
+    _listener.append(_Compiles())
+    event.register("numba:compile", _listener[0])
+
+
+def _tell(ev, starting):
+    func = getattr((ev.data or {}).get("dispatcher"), "py_func", None)
+    name = getattr(func, "__qualname__", "a kernel")
+    for callback in tuple(_watchers):
+        callback(name, starting)
+
+
+@contextlib.contextmanager
+def watch_compilation(callback):
+    """Within the block, call ``callback(name, starting)`` when numba starts (``starting`` True)
+    and ends compiling a kernel of this process (``name``: its function's qualified name).
+    numba raises no event for a kernel loaded from its cache."""
+    _watchers.append(callback)
+    if _done:  # a kernel package is imported: numba is
+        _listen()
+    try:
+        yield callback
+    finally:
+        _watchers.remove(callback)
+
+
+def compile_notice(stream=None):
+    """A :func:`watch_compilation` callback that prints :data:`COMPILE_NOTICE` on ``stream``
+    (default stderr at the time) once, when the first compilation starts."""
+    said = []
+
+    def notice(name, starting):
+        if starting and not said:
+            said.append(name)
+            print(COMPILE_NOTICE, file=stream or sys.stderr, flush=True)
+
+    return notice

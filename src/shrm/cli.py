@@ -1,7 +1,10 @@
-"""Command-line interface: ``shrm solve|verify|export-mjcf|plot|view|sweep|ik|path CONFIG``.
+"""Command-line interface: ``shrm solve|verify|export-mjcf|plot|view|sweep|ik|path CONFIG``, ``shrm warmup``.
 
 Errors print one line on stderr and exit with code 2 (no traceback); so does an exception that
 is a bug of shrm rather than of the input (``internal error``, with its type and place).
+Ctrl-C is one line and exit code 130 (:mod:`shrm._entry`, the console entry point).  Before
+numba compiles the first kernel of a command, one line on stderr says so
+(:data:`shrm._numba_cache.COMPILE_NOTICE`); ``shrm warmup`` compiles them all ahead.
 """
 import argparse
 import importlib
@@ -17,6 +20,10 @@ from .tolerances import RESIDUAL_TOL_DEFAULT
 #: modules that add sub-commands; each has ``add_subcommands(subparsers)`` and imports its
 #: heavy dependencies lazily, inside the handlers
 PLUGINS = ("shrm.verify.cli", "shrm.viz.cli", "shrm.sweep.cli", "shrm.arm.ik_cli", "shrm.arm.path.cli")
+
+
+#: the line ``shrm warmup`` prints on stderr before it starts
+WARMUP_NOTICE = "shrm warmup: compiling the kernels once, about a minute (numba keeps them for later runs)"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -46,6 +53,25 @@ def _cmd_solve(args):
     return 0
 
 
+def _cmd_warmup(args):
+    from .engine import numba_available
+    from .progress import Progress
+    from .warmup import warm_up
+
+    if not numba_available():
+        print("shrm warmup: numba is not installed (extra 'fast'): the numpy engine has nothing to compile")
+        return 0
+    print(WARMUP_NOTICE, file=sys.stderr, flush=True)
+    bar = Progress("compiling")
+    try:
+        report = warm_up(progress=bar)
+    finally:
+        bar.close()
+    done = (f"{report.compiled} kernels compiled" if report.compiled else "every kernel was in numba's cache")
+    print(f"shrm warmup: the kernels of {', '.join(report.steps)} are ready ({done}, {report.seconds:.1f} s)")
+    return 0
+
+
 def build_parser():
     p = _Parser(prog="shrm", description="Kinematics and stiffness of n(2-UPS/PS+RPS) arms")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -58,6 +84,8 @@ def build_parser():
     s.add_argument("--certify", action="store_true",
                    help="also prove every real assembly mode (python-flint, extra 'certify'; docs/certification.md)")
     s.set_defaults(func=_cmd_solve)
+    w = sub.add_parser("warmup", help="compile every numba kernel once, ahead (about a minute; later runs load them)")
+    w.set_defaults(func=_cmd_warmup)
     for name in PLUGINS:
         try:
             mod = importlib.import_module(name)
@@ -86,10 +114,15 @@ def internal_error(e):
 
 
 def main(argv=None):
+    from ._numba_cache import compile_notice, watch_compilation
+
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return args.func(args)
+        if args.func is _cmd_warmup:  # says so itself, with its progress
+            return args.func(args)
+        with watch_compilation(compile_notice()):
+            return args.func(args)
     except (ShrmError, MissingExtraError) as e:
         print(f"shrm: error: {_one_line(e)}", file=sys.stderr)
         return 2

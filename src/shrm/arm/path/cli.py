@@ -36,8 +36,10 @@ def add_subcommands(subparsers):
     p.add_argument("--position-only", action="store_true",
                    help="position targets (default: the end rotation held at the nominal one)")
     p.add_argument("--duration", type=positive_float(), default=None, metavar="S",
-                   help="total time (s; default: the fastest under the config's rate_max, else 1 s)")
-    p.add_argument("-o", "--output", metavar="FILE", help="write the path (.csv or .json)")
+                   help="total time (s; the fastest timing under the config's rate_max scaled to it; "
+                        "default: that fastest timing, else 1 s equally spaced)")
+    p.add_argument("-o", "--output", metavar="FILE",
+                   help="write the path (.csv or .json; an existing file there must be a path file of shrm)")
     add_ik_options(p)
     p.set_defaults(func=cmd_path)
 
@@ -57,9 +59,9 @@ def _check(args):
             raise ShrmError("--to belongs to --line, not to --circle")
         if args.steps < 3:
             raise ShrmError(f"--steps must be at least 3 for a circle, got {args.steps}")
-    if args.output is not None:
-        from .io import check_suffix
-        check_suffix(args.output)
+    if args.output is not None:  # before solving: a bad name or a file of another kind costs nothing
+        from .io import check_output
+        check_output(args.output)
 
 
 def path_targets(args, end_pose):
@@ -77,12 +79,26 @@ def path_targets(args, end_pose):
     return circle_poses(np.array(args.circle, float), args.radius, np.array(normal, float), args.steps, rotation=R)
 
 
-def summary(p, shape):
-    """The lines ``shrm path`` prints about an ArmPath."""
+def timing_text(p, duration=None):
+    """How the samples of an ArmPath were timed (``duration``: the --duration given, s, or None)."""
+    if p.rate_limits is None:
+        return "equally spaced in time (no rate_max)"
+    if duration is None:
+        return "the fastest timing under rate_max"
+    from .timing import time_scaling
+
+    fastest = float(time_scaling(p.legs, p.rate_limits)[-1])
+    if not fastest > 0:
+        return "--duration, equally spaced (the legs do not move)"
+    return (f"--duration: the fastest timing under rate_max, {fastest:.6g} s, scaled by {duration / fastest:.4g}"
+            + ("; faster than rate_max allows" if duration < fastest else ""))
+
+
+def summary(p, shape, duration=None):
+    """The lines ``shrm path`` prints about an ArmPath (``duration``: the --duration given, s)."""
     counts = ", ".join(f"{k} {v}" for k, v in p.status_counts().items())
     cont = p.continuous
-    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s "
-             f"({'fastest timing under rate_max' if p.rate_limits is not None else 'equally spaced in time'}; "
+    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s ({timing_text(p, duration)}; "
              f"engine {p.engine})",
              f"status: {counts}",
              f"continuity: {int(cont.sum())} of {p.n_samples} samples continuous "
@@ -127,7 +143,7 @@ def cmd_path(args):
     p = arm_path(arm, targets, legs, start_poses=poses, duration=args.duration, progress=bar, **ik_options(args))
     bar.close()
     shape = "line" if args.line is not None else "circle"
-    print("\n".join(summary(p, shape)))
+    print("\n".join(summary(p, shape, args.duration)))
     if args.output is not None:
         from .io import write_path
         write_path(args.output, p)

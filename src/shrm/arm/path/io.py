@@ -180,7 +180,8 @@ def write_path(path, p):
     Parameters
     ----------
     path : str or Path
-        The file (its directory must exist).
+        The file (its directory must exist; an existing file must be a path file of shrm,
+        :func:`check_output`).
     p : ArmPath
 
     Returns
@@ -190,15 +191,40 @@ def write_path(path, p):
     from ...io.jsontext import dumps
     from ...viz._output import output_file
 
-    kind = check_suffix(path)
-    parent = Path(path).resolve().parent
-    if not parent.is_dir():
-        raise ShrmError(f"{path}: directory {parent} does not exist")
+    kind = check_output(path)
     text = path_csv(p) if kind == "csv" else dumps(path_json(p)) + "\n"
     with output_file(path) as tmp:
         with open(tmp, "w", encoding="utf-8", newline="") as f:
             f.write(text)
     return Path(path)
+
+
+#: bytes read of an existing file to tell whether it is a path file of shrm (its format line)
+HEAD_BYTES = 512
+
+
+def check_output(path):
+    """The kind ("csv" or "json") of a path file to be written at ``path``; a ShrmError unless
+    its suffix is one of them, its directory exists, and a file already there is empty or a
+    path file of shrm (its format line), never another file that writing would destroy."""
+    kind = check_suffix(path)
+    target = Path(path)
+    parent = target.resolve().parent
+    if not parent.is_dir():
+        raise ShrmError(f"{path}: directory {parent} does not exist")
+    if target.is_dir():
+        raise ShrmError(f"{path}: is a directory, not a file")
+    if target.exists():
+        try:
+            with open(target, "rb") as f:
+                head = f.read(HEAD_BYTES).decode("utf-8", "replace")
+        except OSError as e:
+            raise ShrmError(f"{path}: cannot read the file there: {e.strerror or e}") from None
+        mark = f"# format: {json.dumps(FORMAT)}" if kind == "csv" else f'"format": {json.dumps(FORMAT)}'
+        if head.strip() and mark not in head:
+            raise ShrmError(f"{path}: exists and is not a path file of shrm; not overwritten "
+                            "(remove it or choose another name)")
+    return kind
 
 
 def check_suffix(path):
@@ -228,7 +254,25 @@ def read_path(path):
         raise ShrmError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError) as e:
         raise ShrmError(f"{path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
-    return _from_csv(text, path) if kind == "csv" else _from_json(text, path)
+    return check_values(_from_csv(text, path) if kind == "csv" else _from_json(text, path), path)
+
+
+def check_values(p, path):
+    """``p`` read from ``path``, or a ShrmError naming the first sample whose time, target, legs,
+    poses or end pose is not finite, or whose time is before the previous sample's."""
+    t = np.asarray(p.times, float)
+    for name, a in (("t_s", t), ("target", p.targets), ("legs", p.legs), ("poses", p.poses),
+                    ("end pose", p.end_pose)):
+        a = np.asarray(a, float)
+        bad = ~np.isfinite(a.reshape(a.shape[0], -1)).all(-1)
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise ShrmError(f"{path}: sample {k} has a {name} that is not finite (inf or NaN)")
+    back = np.flatnonzero(np.diff(t) < 0)
+    if back.size:
+        k = int(back[0]) + 1
+        raise ShrmError(f"{path}: the times decrease at sample {k} ({t[k]:.6g} s after {t[k - 1]:.6g} s)")
+    return p
 
 
 def _status_codes(names, path):

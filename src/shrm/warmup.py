@@ -1,0 +1,145 @@
+"""``shrm warmup``: compile the numba kernels of every command once, ahead of time.
+
+numba compiles a kernel on its first call and keeps the machine code in its on-disk cache
+(:mod:`shrm._numba_cache`), so the first ``shrm solve`` after an install would spend about a
+minute compiling in silence.  :func:`warm_up` runs what the commands run -- the solve of an arm
+(``solve``, ``plot``, ``view``, ``verify``), the viewer's leg path, the inverse kinematics of a
+pose and of a point (``ik``), a timed path of each (``path``) and the fast sweep evaluator
+(``sweep``) -- on a small built-in arm (the paper's example with strokes and rate limits), so
+every later command loads its kernels from the cache.  Without numba (no extra ``fast``) there
+is nothing to compile.
+"""
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+#: the arm of the warm-up: the paper's example (examples/paper.toml) with strokes and rate limits
+WARMUP_CONFIG = {
+    "title": "warm-up arm", "twist_deg": 60.0, "stroke": [0.7, 1.6], "rate_max": 0.6,
+    "load": {"force": [-30.0, -30.0, -50.0], "torque": [0.0, 0.0, 0.0]},
+    "modules": [{"L": L, "l": L - 0.2, "legs": [L, L + 0.2, L + 0.3], "rates": [0.5, 0.5, 0.5]}
+                for L in (1.1, 1.0, 0.9, 0.8)],
+}
+#: how far the warm-up's IK target and path move the end from its nominal position (m)
+WARMUP_MOVE_M = 0.02
+#: samples of the warm-up's sweep
+WARMUP_SWEEP_SAMPLES = 8
+
+
+@dataclass(frozen=True)
+class WarmupReport:
+    """What :func:`warm_up` did.
+
+    compiled : int        kernels (signatures) compiled now; 0 when the cache held them all
+    seconds : float       wall time (s)
+    steps : tuple of str  the commands' workloads run, in order
+    """
+
+    compiled: int
+    seconds: float
+    steps: tuple
+
+
+def _solve(state):
+    from .arm.solve import solve_arm
+    from .io.config import parse_config
+
+    cfg = parse_config(WARMUP_CONFIG, source="warm-up arm")
+    state["cfg"], state["sol"] = cfg, solve_arm(cfg, engine="numba")
+
+
+def _view(state):
+    from .viz.path import working_path
+
+    sol = state["sol"]
+    working_path(sol.L, sol.l, sol.legs, sol.poses, steps=4)
+
+
+def _targets(state, steps=None):
+    """The pose and the point targets near the nominal end (one, or a line of ``steps``)."""
+    from .arm.path.targets import line_poses, pose_matrix
+
+    end = state["sol"].frames.platform2world[-1]
+    a, b = end[:3, 3], end[:3, 3] + WARMUP_MOVE_M
+    if steps is None:
+        return pose_matrix(b, end[:3, :3]), np.array(b)
+    return line_poses(pose_matrix(a, end[:3, :3]), pose_matrix(b, end[:3, :3]), steps), line_poses(a, b, steps)
+
+
+def _ik(state):
+    from .arm.ik import arm_ik
+
+    sol = state["sol"]
+    for target in _targets(state):
+        arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, engine="numba")
+
+
+def _path(state):
+    from .arm.path.path import arm_path
+
+    sol = state["sol"]
+    for targets in _targets(state, steps=3):
+        arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
+
+
+def _sweep(state):
+    from .arm.model import Arm
+    from .sweep.evaluator import evaluate
+    from .sweep.sampling import sample_chunk
+    from .sweep.settings import sweep_settings
+
+    cfg = state["cfg"]
+    s = sweep_settings(cfg)
+    n = WARMUP_SWEEP_SAMPLES
+    legs = sample_chunk(s.leg_min, s.leg_max, s.method, s.seed, 0, n, n)
+    evaluate(Arm.from_config(cfg), legs, cfg.wrench, engine="numba", box=(s.leg_min, s.leg_max))
+
+
+#: (name, workload) in the order run; each takes the state the earlier ones filled
+STEPS = (("solve", _solve), ("view", _view), ("ik", _ik), ("path", _path), ("sweep", _sweep))
+
+
+def warm_up(progress=None):
+    """Compile (or load from numba's cache) every kernel the commands use.
+
+    Parameters
+    ----------
+    progress : callable(done, total, note), optional
+        Called before and after each step and at each kernel numba starts compiling (``note``:
+        the step and the kernel).
+
+    Returns
+    -------
+    WarmupReport
+
+    Raises
+    ------
+    MissingExtraError
+        numba is not installed (extra ``fast``).
+    """
+    from .engine import resolve
+
+    resolve("numba")
+    from ._numba_cache import watch_compilation
+
+    t0 = time.monotonic()
+    state, count, where = {}, [0], [""]
+
+    def on_compile(name, starting):
+        if starting:
+            count[0] += 1
+            if progress is not None:
+                progress(done[0], len(STEPS), f"{where[0]}: {name}")
+
+    done = [0]
+    with watch_compilation(on_compile):
+        for name, step in STEPS:
+            where[0] = name
+            if progress is not None:
+                progress(done[0], len(STEPS), name)
+            step(state)
+            done[0] += 1
+        if progress is not None:
+            progress(done[0], len(STEPS), "done")
+    return WarmupReport(compiled=count[0], seconds=time.monotonic() - t0, steps=tuple(n for n, _ in STEPS))
