@@ -109,3 +109,22 @@ def test_every_compiled_function_is_cached_on_disk():
     assert len(found) > 50
     uncached = sorted(n for n, kind in found.values() if kind != "FunctionCache")
     assert not uncached, uncached
+
+
+def test_files_no_kernel_depends_on_are_left_out_of_the_digest():
+    """Editing the command line, the path files, the warm-up or this guard keeps the compiled
+    kernels (a developer's edit there would otherwise cost a full recompilation); no file left
+    out compiles anything, nor is imported by name by a file that uses numba."""
+    sources = set(_numba_cache.kernel_sources())
+    left_out = sorted(set(_numba_cache.PACKAGE.rglob("*.py")) - sources)
+    rel = {str(p.relative_to(_numba_cache.PACKAGE)) for p in left_out}
+    assert {"cli.py", "arm/ik_cli.py", "arm/path/io.py", "arm/path/cli.py", "cliargs.py", "warmup.py", "_entry.py",
+            "_numba_cache.py"} <= rel
+    assert "arm/_kernels.py" not in rel and "arm/ik/_kernels.py" not in rel and "tolerances.py" not in rel
+    kernels = [p for p in sources if "numba" in p.read_text()]
+    for p in left_out:
+        text = p.read_text()
+        assert not any(w in text for w in ("njit", "@jit", "vectorize", "cfunc")), p  # compiles nothing
+        module = ".".join(p.relative_to(_numba_cache.PACKAGE).with_suffix("").parts)
+        for k in kernels:
+            assert f"shrm.{module} import" not in k.read_text(), (k, module)

@@ -4,7 +4,7 @@
 # Installs Debian packages (libblas3/liblapack3 for openseespy, chromium for the browser test)
 # when they are missing, a virtual environment in .venv, shrm with its test, verify, plot and
 # fast, certify and sweep extras (python-flint: the certified path and the exact oracle of the tests;
-# dask and zarr: the sweeps of tests/test_sweep_*.py), and runs pytest.
+# dask and zarr: the sweeps of tests/test_sweep_*.py), compiles the kernels (shrm warmup) and runs pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,4 +22,6 @@ fi
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 .venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep]"
+# compile every numba kernel once here (about a minute, said on stderr), not in the first tests
+.venv/bin/python -m shrm warmup
 exec .venv/bin/python -m pytest -q "$@"

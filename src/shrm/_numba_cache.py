@@ -28,11 +28,13 @@ import sys
 
 PACKAGE = pathlib.Path(__file__).resolve().parent
 
-#: sub-folders whose files no kernel can depend on (plotting, engines, file formats, CLI)
-_NOT_KERNEL_SOURCES = ("viz", "verify", "io")
+#: sub-folders whose files no kernel can depend on (plotting, engines, file formats, the paths
+#: of arm_ik calls)
+_NOT_KERNEL_SOURCES = (("viz",), ("verify",), ("io",), ("arm", "path"))
 
-#: files of the package's root that no kernel can depend on
-_NOT_KERNEL_FILES = ("cli.py", "__main__.py", "_entry.py", "progress.py", "warmup.py")
+#: files that no kernel can depend on (the command line, the warm-up, this guard)
+_NOT_KERNEL_FILES = ("cli.py", "ik_cli.py", "cliargs.py", "__main__.py", "_entry.py", "progress.py", "warmup.py",
+                     "_numba_cache.py")
 
 #: the line the command line prints on stderr before numba compiles the first kernel of a run
 COMPILE_NOTICE = ("shrm: compiling the kernels once, about a minute (numba keeps them for later runs; "
@@ -52,7 +54,7 @@ def kernel_sources():
     out = []
     for p in sorted(PACKAGE.rglob("*.py")):
         rel = p.relative_to(PACKAGE)
-        if rel.parts[0] in _NOT_KERNEL_SOURCES or rel.name in _NOT_KERNEL_FILES:
+        if any(rel.parts[:len(f)] == f for f in _NOT_KERNEL_SOURCES) or rel.name in _NOT_KERNEL_FILES:
             continue
         out.append(p)
     return out

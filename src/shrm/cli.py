@@ -10,6 +10,7 @@ import argparse
 import importlib
 import json
 import pathlib
+import re
 import sys
 import traceback
 
@@ -22,11 +23,20 @@ from .tolerances import RESIDUAL_TOL_DEFAULT
 PLUGINS = ("shrm.verify.cli", "shrm.viz.cli", "shrm.sweep.cli", "shrm.arm.ik_cli", "shrm.arm.path.cli")
 
 
+#: an argument that is a negative number, in any float form (argparse's own misses exponents)
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 #: the line ``shrm warmup`` prints on stderr before it starts
 WARMUP_NOTICE = "shrm warmup: compiling the kernels once, about a minute (numba keeps them for later runs)"
 
 
 class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit 2), and negative numbers in exponent form (``-1e-3``)
+    read as values, not as unknown options (argparse knows only ``-1`` and ``-1.5``)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
     def error(self, message):
         self.exit(2, f"shrm: error: {message}\n")
 

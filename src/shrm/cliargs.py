@@ -34,6 +34,16 @@ def finite_float(s):
     return v
 
 
+def bounded_float(maximum, unit):
+    """An argparse type: a finite number of magnitude at most ``maximum`` (in ``unit``)."""
+    def parse(s):
+        v = finite_float(s)
+        if abs(v) > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum:g} {unit} in magnitude, got {s}")
+        return v
+    return parse
+
+
 def _integer(s):
     """The integer of an option's text, or argparse's one-line error."""
     try:

@@ -23,6 +23,8 @@ WARMUP_CONFIG = {
 }
 #: how far the warm-up's IK target and path move the end from its nominal position (m)
 WARMUP_MOVE_M = 0.02
+#: how far beyond the end an unreachable IK target of the warm-up lies (m)
+WARMUP_FAR_M = 100.0
 #: samples of the warm-up's sweep
 WARMUP_SWEEP_SAMPLES = 8
 
@@ -71,16 +73,21 @@ def _ik(state):
     from .arm.ik import arm_ik
 
     sol = state["sol"]
-    for target in _targets(state):
+    pose, point = _targets(state)
+    for target in (pose, point, point + WARMUP_FAR_M):  # the last unreachable: arm_ik's restart
         arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, engine="numba")
 
 
 def _path(state):
+    from .arm.path.continuity import branch_continuity
     from .arm.path.path import arm_path
 
     sol = state["sol"]
     for targets in _targets(state, steps=3):
-        arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
+        p = arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
+    off = p.poses.copy()
+    off[1:, :, 0] += WARMUP_MOVE_M  # poses off the tracked branch: the continuity check's finer steps
+    branch_continuity(sol.arm, p.legs, off, engine="numba")
 
 
 def _sweep(state):

@@ -133,6 +133,26 @@ def _show(v, limit=60):
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
+#: the largest length of a config (m): 2**1020, 1.1e307, leaves room for the sums and differences
+#: of a module's lengths (the mean of its three legs, the distance of two poses), which overflow
+#: past about 6e307 m -- numpy's RuntimeWarnings before a later error, instead of one line
+LENGTH_MAX_M = 2.0 ** 1020
+
+
+def _length(v, key):
+    """A length (m): a positive number, at most LENGTH_MAX_M."""
+    x = _number(v, key, positive=True)
+    if x > LENGTH_MAX_M:
+        raise ShrmError(f"{key}: a length must be at most {LENGTH_MAX_M:.3g} m (beyond, sums of the module's "
+                        f"lengths overflow), got {x:g} m")
+    return x
+
+
+def _lengths(v, key, n=3):
+    """A list of ``n`` lengths (m), each as :func:`_length`."""
+    return tuple(_length(x, f"{key}[{i}]") for i, x in enumerate(_vector(v, key, n, positive=True)))
+
+
 def _number(v, key, positive=False):
     """A real number as a float: int, float, numpy integer or floating scalar (or 0-d array),
     Fraction, Decimal; not a bool, complex, string, NaN or infinity."""
@@ -204,16 +224,15 @@ def _limit(v, key, n):
     """A [sweep] leg limit (m): one positive number, a list of n (one per module), or a list of
     n lists of 3 (one per leg); returned as a float or (nested) tuples of floats."""
     if not _is_list(v):
-        return _number(v, key, positive=True)
+        return _length(v, key)
     if len(v) != n:
         raise ShrmError(f"{key}: expected one number, or a list of {n} (one per module), got {_show(v)}")
-    return tuple(_vector(x, f"{key}[{i}]", positive=True) if _is_list(x) else _number(x, f"{key}[{i}]", positive=True)
-                 for i, x in enumerate(v))
+    return tuple(_lengths(x, f"{key}[{i}]") if _is_list(x) else _length(x, f"{key}[{i}]") for i, x in enumerate(v))
 
 
 def _pair(v, key, leg=""):
     """One stroke [r_min, r_max] (m) as a (float, float) tuple, 0 < r_min < r_max."""
-    lo, hi = _vector(v, key, n=2, positive=True)
+    lo, hi = _lengths(v, key, n=2)
     if not lo < hi:
         raise ShrmError(f"{key}: r_min must be below r_max{leg}, got [{lo}, {hi}] m")
     return lo, hi
@@ -263,9 +282,9 @@ def _module(m, w, material, arm_type, limits):
     if mode is not None and "pose_hint" in m:
         raise ShrmError(f"{w}: give either 'mode' or 'pose_hint', not both")
     cfg = ModuleConfig(
-        L=_number(m["L"], f"{w}.L", positive=True),
-        l=_number(m["l"], f"{w}.l", positive=True),
-        legs=_vector(m["legs"], f"{w}.legs", positive=True),
+        L=_length(m["L"], f"{w}.L"),
+        l=_length(m["l"], f"{w}.l"),
+        legs=_lengths(m["legs"], f"{w}.legs"),
         rates=_vector(m.get("rates", [0.0, 0.0, 0.0]), f"{w}.rates"),
         mode=mode,
         pose_hint=_vector(m["pose_hint"], f"{w}.pose_hint") if "pose_hint" in m else None,

@@ -40,12 +40,22 @@ def chromium_flags(user_data_dir):
             "--mute-audio", f"--user-data-dir={user_data_dir}"]
 
 
+def _kill(proc):
+    """Kill the browser's process group and reap it."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:  # already gone
+        pass
+    proc.communicate()
+
+
 def run_chromium(html_path, extra, *, fragment="", browser=None, timeout=90.0):
     """Run headless Chromium on ``html_path`` (a local file, ``#fragment`` appended to its URL)
     with ``extra`` flags.
 
     Returns the CompletedProcess (stdout, stderr as text).  The browser's process group is
-    killed when it outlives ``timeout`` (s), and a ShrmError is raised.
+    killed when it outlives ``timeout`` (s), and a ShrmError is raised; and on Ctrl-C (the
+    KeyboardInterrupt goes on).
     """
     exe = _require_chromium(browser)
     url = Path(html_path).resolve().as_uri() + (f"#{fragment}" if fragment else "")
@@ -56,9 +66,11 @@ def run_chromium(html_path, extra, *, fragment="", browser=None, timeout=90.0):
         try:
             out, err = proc.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
+            _kill(proc)
             raise ShrmError(f"chromium did not finish within {timeout:g} s on {html_path}") from None
+        except BaseException:  # Ctrl-C (KeyboardInterrupt): the browser, in a session of its own, goes too
+            _kill(proc)
+            raise
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 

@@ -8,8 +8,14 @@ lengths (s = 0) to the config's lengths (s = 1) along the working branch.
 The page carries two attributes on ``<html>`` for automated checks (tests/test_viz_browser.py):
 ``data-shrm-errors`` (a JSON list of uncaught errors, rejected promises and console.error
 messages, recorded from the first script on) and ``data-shrm-status`` ("drawn" once plotly has
-drawn the plot, with the number of WebGL canvases in ``data-shrm-gl-canvases`` and the
-[name, number of points] of every trace in ``data-shrm-traces``, JSON).
+drawn the plot, with the number of WebGL canvases in ``data-shrm-gl-canvases``, the
+[name, number of points] of every trace in ``data-shrm-traces``, JSON, and the boxes [left,
+top, right, bottom] (CSS px) of the scene, the legend and the controls in ``data-shrm-boxes``).
+The URL fragment ``#bare`` hides the legend and the controls (the layout unchanged).
+
+Layout: the legend stands right of the 3D scene and the slider and its buttons below it, in
+margins plotly widens to hold them, so at any window size neither covers the arm
+(tests/test_viz_layout.py checks it in Chromium).
 """
 import html as _html
 import json
@@ -50,6 +56,13 @@ ERROR_HOOK = """<script>
     };
     window.cancelAnimationFrame = function (id) { clearTimeout(id); };
   }
+  if (/bare/.test(window.location.hash)) {
+    // "#bare" (an automated check): the arm alone, legend and controls hidden (not removed:
+    // the layout is the same), so that a screenshot shows where the arm is drawn
+    var st = document.createElement("style");
+    st.textContent = ".legend, .slider-container, .updatemenu-container, .modebar {visibility: hidden !important}";
+    document.head.appendChild(st);
+  }
   var ce = console.error;
   console.error = function () {
     rec("console.error: " + Array.prototype.join.call(arguments, " "));
@@ -77,7 +90,18 @@ function shrmDone() {
   document.documentElement.setAttribute("data-shrm-traces", JSON.stringify(gd.data.map(function (t) {
     return [t.name || "", t.x ? t.x.length : 0];
   })));
+  document.documentElement.setAttribute("data-shrm-boxes", JSON.stringify(shrmBoxes()));
   document.documentElement.setAttribute("data-shrm-status", "drawn");
+}
+function shrmBoxes() {
+  // [left, top, right, bottom] (CSS px) of the 3D scene, the legend and the controls
+  var out = {};
+  [["scene", "#scene"], ["legend", ".legend"], ["slider", ".slider-container"], ["buttons", ".updatemenu-container"],
+   ["modebar", ".modebar"]].forEach(function (kv) {
+    var e = gd.querySelector(kv[1]);
+    if (e) { var r = e.getBoundingClientRect(); out[kv[0]] = [r.left, r.top, r.right, r.bottom]; }
+  });
+  return out;
 }
 var m = /frame=(\\d+)/.exec(window.location.hash);
 if (/play/.test(window.location.hash) && names.length > 1) {
@@ -203,12 +227,12 @@ def _animation(names, labels, prefix, suffix, ms):
     """The layout's slider and play/pause buttons over the frames ``names``."""
     anim = dict(mode="immediate", frame=dict(duration=0, redraw=True), transition=dict(duration=0))
     sliders = [dict(
-        active=len(names) - 1, x=0.12, len=0.87, y=0.0, yanchor="bottom", pad=dict(t=10, b=10),
+        active=len(names) - 1, x=0.12, len=0.87, y=0.0, yanchor="top", pad=dict(t=10, b=10),
         currentvalue=dict(prefix=prefix, suffix=suffix),
         steps=[dict(method="animate", label=lb, args=[[nm], anim]) for lb, nm in zip(labels, names)])]
     menus = [dict(
-        type="buttons", direction="left", x=0.01, y=0.0, xanchor="left", yanchor="bottom",
-        pad=dict(t=10, b=30),
+        type="buttons", direction="left", x=0.01, y=0.0, xanchor="left", yanchor="top",
+        pad=dict(t=30, b=10),
         buttons=[dict(label="▶", method="animate",
                       args=[None, dict(mode="immediate", fromcurrent=False, frame=dict(duration=ms, redraw=True),
                                        transition=dict(duration=0))]),
@@ -254,11 +278,12 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
         zaxis=dict(title=dict(text="z (m)"), range=[lo[2], hi[2]], autorange=False),
         aspectmode="manual", aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
         camera=dict(eye=dict(x=1.05 * zoom, y=-1.3 * zoom, z=0.4 * zoom)),
-        domain=dict(x=[0.0, 1.0], y=[0.13 if F > 1 else 0.0, 1.0]))
+        domain=dict(x=[0.0, 1.0], y=[0.0, 1.0]))
     title = cfg.title or f"{cfg.n}-module arm"
     layout = dict(title=dict(text=f"{_html.escape(title)}<br><sub>base frame m_10; drag to rotate, "
                                   f"hover for poses and leg lengths</sub>", x=0.02),
-                  scene=scene, margin=dict(l=0, r=0, t=70, b=0), legend=dict(x=0.01, y=0.92),
+                  scene=scene, margin=dict(l=0, r=0, t=70, b=0, autoexpand=True),
+                  legend=dict(x=1.0, xanchor="left", y=1.0, yanchor="top"),
                   uirevision="shrm")
     fr = []
     if F > 1:

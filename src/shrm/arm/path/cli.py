@@ -14,28 +14,37 @@ import sys
 
 import numpy as np
 
-from ...cliargs import finite_float, positive_float, positive_int
+from ...cliargs import bounded_float, finite_float, positive_float, positive_int
 from ..ik_cli import EXIT_NOT_SOLVED, add_ik_options, ik_options, nominal
 from .targets import STEPS_MAX
+
+#: the largest |coordinate| and radius of a path (m): squares of distances between targets and
+#: the arm stay within the double range (beyond, the IK's arithmetic overflows)
+COORDINATE_MAX_M = 1e150
+#: rate ratios up to this are printed with 6 decimals, larger ones with 6 significant digits
+RATIO_FIXED_MAX = 1e6
+#: the longest --duration (s), about 31 700 years: the sample times and leg rates stay finite
+DURATION_MAX_S = 1e12
 
 
 def add_subcommands(subparsers):
     p = subparsers.add_parser("path", help="a line or circle of the end point, solved sample by sample by the IK")
     p.add_argument("config", help="TOML config file (start: its legs and working modes; rate_max: the time scaling)")
     shape = p.add_mutually_exclusive_group(required=True)
-    shape.add_argument("--line", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
+    coord = bounded_float(COORDINATE_MAX_M, "m")
+    shape.add_argument("--line", type=coord, nargs=3, metavar=("X", "Y", "Z"),
                        help="a straight line from this end position (m, m_10) to --to")
-    shape.add_argument("--circle", type=finite_float, nargs=3, metavar=("CX", "CY", "CZ"),
+    shape.add_argument("--circle", type=coord, nargs=3, metavar=("CX", "CY", "CZ"),
                        help="a full circle about this centre (m, m_10) of --radius, in the plane of --normal")
-    p.add_argument("--to", type=finite_float, nargs=3, metavar=("X", "Y", "Z"), help="the line's end (m, m_10)")
-    p.add_argument("--radius", type=positive_float(), metavar="R", help="the circle's radius (m)")
+    p.add_argument("--to", type=coord, nargs=3, metavar=("X", "Y", "Z"), help="the line's end (m, m_10)")
+    p.add_argument("--radius", type=positive_float(COORDINATE_MAX_M), metavar="R", help="the circle's radius (m)")
     p.add_argument("--normal", type=finite_float, nargs=3, metavar=("NX", "NY", "NZ"), default=None,
                    help="the circle plane's normal in m_10 (any length; default 0 0 1)")
     p.add_argument("--steps", type=positive_int(STEPS_MAX), required=True, metavar="N",
                    help="equal intervals of the path (N + 1 samples; a circle needs N >= 3)")
     p.add_argument("--position-only", action="store_true",
                    help="position targets (default: the end rotation held at the nominal one)")
-    p.add_argument("--duration", type=positive_float(), default=None, metavar="S",
+    p.add_argument("--duration", type=positive_float(DURATION_MAX_S), default=None, metavar="S",
                    help="total time (s; the fastest timing under the config's rate_max scaled to it; "
                         "default: that fastest timing, else 1 s equally spaced)")
     p.add_argument("-o", "--output", metavar="FILE",
@@ -106,7 +115,9 @@ def summary(p, shape, duration=None):
     if p.rate_limits is not None:
         ratio = np.abs(p.rates) / p.rate_limits
         k, i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-        lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s = {float(ratio[k, i, j]):.6f} of its "
+        r = float(ratio[k, i, j])
+        share = f"{r:.6f}" if r < RATIO_FIXED_MAX else f"{r:.6g}"  # never hundreds of digits
+        lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s = {share} of its "
                      f"limit {float(p.rate_limits[i, j]):.6g} m/s (module {i + 1}, r{j + 1}, sample {k})")
     else:
         k, i, j = np.unravel_index(int(np.argmax(np.abs(p.rates))), p.rates.shape)

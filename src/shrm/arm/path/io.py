@@ -180,8 +180,7 @@ def write_path(path, p):
     Parameters
     ----------
     path : str or Path
-        The file (its directory must exist; an existing file must be a path file of shrm,
-        :func:`check_output`).
+        The file (its directory must exist; a file there must be a path file: :func:`check_output`).
     p : ArmPath
 
     Returns
@@ -261,13 +260,13 @@ def check_values(p, path):
     """``p`` read from ``path``, or a ShrmError naming the first sample whose time, target, legs,
     poses or end pose is not finite, or whose time is before the previous sample's."""
     t = np.asarray(p.times, float)
-    for name, a in (("t_s", t), ("target", p.targets), ("legs", p.legs), ("poses", p.poses),
-                    ("end pose", p.end_pose)):
+    for name, a in (("a time t_s", t), ("a target", p.targets), ("a leg length", p.legs), ("a pose", p.poses),
+                    ("an end pose", p.end_pose)):
         a = np.asarray(a, float)
         bad = ~np.isfinite(a.reshape(a.shape[0], -1)).all(-1)
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
-            raise ShrmError(f"{path}: sample {k} has a {name} that is not finite (inf or NaN)")
+            raise ShrmError(f"{path}: sample {k} has {name} that is not finite (inf or NaN)")
     back = np.flatnonzero(np.diff(t) < 0)
     if back.size:
         k = int(back[0]) + 1

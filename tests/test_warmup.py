@@ -1,0 +1,123 @@
+"""``shrm warmup`` and the compile notice: no command is silent for a minute.
+
+numba compiles a kernel on its first call (about a minute for all of them); after ``shrm warmup``
+no command compiles anything (each runs in a fresh process and would print the notice), and a
+command that is about to compile says so on stderr before it waits.
+"""
+import io
+import os
+import subprocess
+import sys
+
+import pytest
+
+from shrm import _numba_cache
+from shrm._numba_cache import COMPILE_NOTICE, compile_notice, watch_compilation
+from shrm.cli import main
+
+from conftest import EXAMPLES, ROOT
+
+pytest.importorskip("numba")
+
+PAPER = str(EXAMPLES / "paper.toml")
+LIMITS = str(EXAMPLES / "paper_limits.toml")
+
+
+def _run(*argv):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    return subprocess.run([sys.executable, "-m", "shrm", *argv], capture_output=True, text=True, timeout=1800,
+                          env=env, cwd=str(ROOT))
+
+
+def _fresh_kernel():
+    """A numba function never compiled before in this process (no disk cache)."""
+    from numba import njit
+
+    return njit(cache=False)(lambda x: x + 1.0)
+
+
+def test_the_notice_comes_once_before_the_first_compilation():
+    import shrm.modules.ups_ps_rps._kernels  # noqa: F401  (the guard registers the listener)
+
+    seen, out = [], io.StringIO()
+    notice = compile_notice(out)
+
+    def record(name, starting):
+        seen.append((name, starting, out.getvalue()))
+
+    with watch_compilation(notice), watch_compilation(record):
+        _fresh_kernel()(1.0)
+        _fresh_kernel()(2.0)
+    assert out.getvalue() == COMPILE_NOTICE + "\n"
+    assert seen[0][1] and seen[0][2] == COMPILE_NOTICE + "\n"  # said before the first compilation
+    assert sum(s for _, s, _ in seen) == 2
+    assert not _numba_cache._watchers
+    _fresh_kernel()(3.0)  # outside the block: nothing more
+    assert out.getvalue() == COMPILE_NOTICE + "\n"
+
+
+def test_a_command_that_compiles_says_so_on_stderr_first(tmp_path):
+    code = ("import shrm.arm.solve as s\nfrom numba import njit\nsolve = s.solve_arm\n"
+            "def first(*a, **k):\n    njit(cache=False)(lambda x: x * 2.0)(1.0)\n    return solve(*a, **k)\n"
+            "s.solve_arm = first\nfrom shrm._entry import main\n"
+            f"raise SystemExit(main(['solve', {PAPER!r}]))\n")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=1800, env=env)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.splitlines()[0] == COMPILE_NOTICE
+    assert "Table I" in r.stdout
+
+
+#: every command that runs kernels, as a user first runs it
+COMMANDS = [
+    ["solve", PAPER],
+    ["ik", LIMITS, "--target", "0.5", "0.5", "3.5"],
+    ["ik", LIMITS, "--target", "0.5", "0.5", "3.5", "--rpy", "0", "10", "0"],
+    ["path", LIMITS, "--line", "0.5", "0.5", "3.5", "--to", "0.6", "0.5", "3.4", "--steps", "10"],
+    ["path", LIMITS, "--circle", "0.5", "0.5", "3.5", "--radius", "0.05", "--steps", "10", "--position-only"],
+    ["view", PAPER, "-o", "{tmp}/v.html"],
+    ["plot", PAPER, "-o", "{tmp}/a.png"],
+    ["sweep", LIMITS, "-n", "50", "-o", "{tmp}/m.zarr", "--workers", "0"],
+]
+
+
+@pytest.fixture(scope="module")
+def warmed():
+    r = _run("warmup")
+    assert r.returncode == 0, r.stderr
+    assert "the kernels of solve, view, ik, path, sweep are ready" in r.stdout
+    return r
+
+
+@pytest.mark.parametrize("argv", COMMANDS, ids=[" ".join(a[:1] + a[2:3]) for a in COMMANDS])
+def test_after_warmup_no_command_compiles(warmed, argv, tmp_path):
+    r = _run(*[a.replace("{tmp}", str(tmp_path)) for a in argv])
+    assert r.returncode in (0, 1), r.stderr
+    assert COMPILE_NOTICE not in r.stderr, f"shrm {argv[0]} compiled after shrm warmup"
+
+
+def test_warmup_without_numba_says_there_is_nothing_to_compile(monkeypatch, capsys):
+    import shrm.engine
+
+    monkeypatch.setattr(shrm.engine, "numba_available", lambda: False)
+    assert main(["warmup"]) == 0
+    assert "numba is not installed" in capsys.readouterr().out
+
+
+def test_warmup_shows_its_progress_on_a_terminal(monkeypatch):
+    """The bar names the step and the kernel numba is compiling (a fake warm-up of two steps)."""
+    import shrm.warmup as w
+    from shrm.progress import Progress
+
+    class TTY(io.StringIO):
+        def isatty(self):
+            return True
+
+    tty = TTY()
+    monkeypatch.setattr(w, "STEPS", (("solve", lambda state: _fresh_kernel()(1.0)), ("ik", lambda state: None)))
+    report = w.warm_up(progress=Progress("compiling", stream=tty))
+    assert report.compiled == 1 and report.steps == ("solve", "ik")
+    text = tty.getvalue()
+    assert "compiling [" in text and "solve: <lambda>" in text and "2/2" in text
