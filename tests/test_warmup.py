@@ -120,4 +120,4 @@ def test_warmup_shows_its_progress_on_a_terminal(monkeypatch):
     report = w.warm_up(progress=Progress("compiling", stream=tty))
     assert report.compiled == 1 and report.steps == ("solve", "ik")
     text = tty.getvalue()
-    assert "compiling [" in text and "solve: <lambda>" in text and "2/2" in text
+    assert "compiling [" in text and "solve: _fresh_kernel" in text and "2/2" in text, text

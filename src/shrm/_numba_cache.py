@@ -143,7 +143,7 @@ def watch_compilation(callback):
     and ends compiling a kernel of this process (``name``: its function's qualified name).
     numba raises no event for a kernel loaded from its cache."""
     _watchers.append(callback)
-    if _done:  # a kernel package is imported: numba is
+    if _done or "numba" in sys.modules:  # else the guard registers it, before the first kernel is made
         _listen()
     try:
         yield callback
