@@ -24,8 +24,9 @@ from shrm.viz.style import LEG_STYLE
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "examples" / "paper.toml"
 SIZE = (1000, 800)
-#: rows, cols of the screenshot inside the 3D scene (the arm stands in the middle; the legend
-#: is left of col 300, the slider below row 560 of the ~660 px tall viewport)
+#: rows, cols of the screenshot inside the 3D scene (the arm stands in its middle; the legend
+#: is right of the scene, past col 740, the slider below it, past row 570 of the ~660 px tall
+#: viewport: tests/test_viz_layout.py)
 SCENE = (slice(120, 540), slice(300, 720))
 
 

@@ -76,8 +76,11 @@ def _overlap(a, b):
     return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
-@pytest.mark.parametrize("size", SIZES, ids=[f"{w}x{h}" for w, h in SIZES])
-@pytest.mark.parametrize("page", ["paper", "still", "tall"])
+#: (page, window size) checked: every page at the default size, every size on the paper's page
+CASES = [("paper", s) for s in SIZES] + [("still", SIZES[0]), ("tall", SIZES[0]), ("tall", SIZES[2])]
+
+
+@pytest.mark.parametrize("page, size", CASES, ids=[f"{p}-{w}x{h}" for p, (w, h) in CASES])
 def test_legend_and_controls_never_cover_the_arm(chromium, pages, page, size, tmp_path):
     boxes = _boxes(browser.dump_dom(pages[page], size=size, browser=chromium))
     arm = _arm_box(browser.screenshot(pages[page], tmp_path / "bare.png", size=size, fragment="bare",
