@@ -59,7 +59,10 @@ def _assert_interrupted(proc):
     out, err = proc.communicate(timeout=STOP_S)
     assert "Traceback" not in err, err
     assert proc.returncode == EXIT_INTERRUPTED, (proc.returncode, err)
-    assert err.strip() == INTERRUPTED, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("shrm: interrupted"), err  # sweep's adds where its store is
+    if "--resume" not in lines[0]:
+        assert lines[0] == INTERRUPTED
     return out
 
 

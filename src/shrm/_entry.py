@@ -19,14 +19,30 @@ def main(argv=None):
     """Run the command line (:func:`shrm.cli.main`) of ``argv`` (default ``sys.argv[1:]``);
     return its exit code, or :data:`EXIT_INTERRUPTED` after Ctrl-C."""
     try:
+        import warnings
+
+        # zarr's coroutines that Ctrl-C leaves unawaited (shrm sweep) say so at exit: noise
+        warnings.filterwarnings("ignore", message="coroutine .* was never awaited", category=RuntimeWarning)
         from .cli import main as cli_main
 
-        return cli_main(argv)
+        code = cli_main(argv)
     except KeyboardInterrupt:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while exiting: still one line
+        _quiet_exit()
         try:
             sys.stdout.flush()
         except (OSError, ValueError):  # a closed or broken stdout: nothing more to say there
             pass
         print(INTERRUPTED, file=sys.stderr)
         return EXIT_INTERRUPTED
+    if code == EXIT_INTERRUPTED:  # a command that caught Ctrl-C itself (shrm sweep) and said so
+        _quiet_exit()
+    return code
+
+
+def _quiet_exit():
+    """After Ctrl-C: a second one is ignored, and asyncio's reports of the tasks the interrupt
+    left pending (zarr's, with their tracebacks, at exit) are not printed."""
+    import logging
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    logging.getLogger("asyncio").setLevel(logging.CRITICAL + 1)

@@ -5,8 +5,8 @@ numba compiles a kernel on its first call and keeps the machine code in its on-d
 minute compiling in silence.  :func:`warm_up` runs what the commands run -- the solve of an arm
 (``solve``, ``plot``, ``view``, ``verify``), the viewer's leg path, the inverse kinematics of a
 pose and of a point (``ik``), a timed path of each (``path``) and the fast sweep evaluator
-(``sweep``) -- on a small built-in arm (the paper's example with strokes and rate limits), so
-every later command loads its kernels from the cache.  Without numba (no extra ``fast``) there
+(``sweep``) -- on a small built-in arm (the paper's example with strokes and rate limits, as
+given and scaled down), so every later command loads its kernels from the cache.  Without numba (no extra ``fast``) there
 is nothing to compile.
 """
 import time
@@ -21,6 +21,9 @@ WARMUP_CONFIG = {
     "modules": [{"L": L, "l": L - 0.2, "legs": [L, L + 0.2, L + 0.3], "rates": [0.5, 0.5, 0.5]}
                 for L in (1.1, 1.0, 0.9, 0.8)],
 }
+#: the warm-up arm's length scales: as given (L in [0.25, 2] m: the kernels' unit routes) and
+#: scaled (modules far from 1 m are solved in their own units: other kernels and signatures)
+WARMUP_SCALES = (1.0, 1e-6)
 #: how far the warm-up's IK target and path move the end from its nominal position (m)
 WARMUP_MOVE_M = 0.02
 #: how far beyond the end an unreachable IK target of the warm-up lies (m)
@@ -43,27 +46,37 @@ class WarmupReport:
     steps: tuple
 
 
+def _scaled(config, s):
+    """The warm-up config with every length times ``s``."""
+    mods = [dict(m, L=m["L"] * s, l=m["l"] * s, legs=[r * s for r in m["legs"]], rates=[v * s for v in m["rates"]])
+            for m in config["modules"]]
+    return dict(config, stroke=[r * s for r in config["stroke"]], rate_max=config["rate_max"] * s, modules=mods)
+
+
 def _solve(state):
     from .arm.solve import solve_arm
     from .io.config import parse_config
 
-    cfg = parse_config(WARMUP_CONFIG, source="warm-up arm")
-    state["cfg"], state["sol"] = cfg, solve_arm(cfg, engine="numba")
+    state["arms"] = []
+    for s in WARMUP_SCALES:
+        cfg = parse_config(_scaled(WARMUP_CONFIG, s), source=f"warm-up arm (lengths x {s:g})")
+        state["arms"].append((cfg, solve_arm(cfg, engine="numba"), s))
 
 
 def _view(state):
     from .viz.path import working_path
 
-    sol = state["sol"]
-    working_path(sol.L, sol.l, sol.legs, sol.poses, steps=4)
+    for _, sol, _ in state["arms"]:
+        working_path(sol.L, sol.l, sol.legs, sol.poses, steps=4)
 
 
-def _targets(state, steps=None):
-    """The pose and the point targets near the nominal end (one, or a line of ``steps``)."""
+def _targets(sol, s, steps=None):
+    """The pose and the point targets near the nominal end of ``sol`` (lengths times ``s``): one
+    each, or a line of ``steps``."""
     from .arm.path.targets import line_poses, pose_matrix
 
-    end = state["sol"].frames.platform2world[-1]
-    a, b = end[:3, 3], end[:3, 3] + WARMUP_MOVE_M
+    end = sol.frames.platform2world[-1]
+    a, b = end[:3, 3], end[:3, 3] + WARMUP_MOVE_M * s
     if steps is None:
         return pose_matrix(b, end[:3, :3]), np.array(b)
     return line_poses(pose_matrix(a, end[:3, :3]), pose_matrix(b, end[:3, :3]), steps), line_poses(a, b, steps)
@@ -72,22 +85,22 @@ def _targets(state, steps=None):
 def _ik(state):
     from .arm.ik import arm_ik
 
-    sol = state["sol"]
-    pose, point = _targets(state)
-    for target in (pose, point, point + WARMUP_FAR_M):  # the last unreachable: arm_ik's restart
-        arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, engine="numba")
+    for _, sol, s in state["arms"]:
+        pose, point = _targets(sol, s)
+        for target in (pose, point, point + WARMUP_FAR_M * s):  # the last unreachable: arm_ik's restart
+            arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, engine="numba")
 
 
 def _path(state):
     from .arm.path.continuity import branch_continuity
     from .arm.path.path import arm_path
 
-    sol = state["sol"]
-    for targets in _targets(state, steps=3):
-        p = arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
-    off = p.poses.copy()
-    off[1:, :, 0] += WARMUP_MOVE_M  # poses off the tracked branch: the continuity check's finer steps
-    branch_continuity(sol.arm, p.legs, off, engine="numba")
+    for _, sol, s in state["arms"]:
+        for targets in _targets(sol, s, steps=3):
+            p = arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
+        off = p.poses.copy()
+        off[1:, :, 0] += WARMUP_MOVE_M * s  # poses off the tracked branch: the continuity check's finer steps
+        branch_continuity(sol.arm, p.legs, off, engine="numba")
 
 
 def _sweep(state):
@@ -96,11 +109,11 @@ def _sweep(state):
     from .sweep.sampling import sample_chunk
     from .sweep.settings import sweep_settings
 
-    cfg = state["cfg"]
-    s = sweep_settings(cfg)
     n = WARMUP_SWEEP_SAMPLES
-    legs = sample_chunk(s.leg_min, s.leg_max, s.method, s.seed, 0, n, n)
-    evaluate(Arm.from_config(cfg), legs, cfg.wrench, engine="numba", box=(s.leg_min, s.leg_max))
+    for cfg, _, _ in state["arms"]:
+        st = sweep_settings(cfg)
+        legs = sample_chunk(st.leg_min, st.leg_max, st.method, st.seed, 0, n, n)
+        evaluate(Arm.from_config(cfg), legs, cfg.wrench, engine="numba", box=(st.leg_min, st.leg_max))
 
 
 #: (name, workload) in the order run; each takes the state the earlier ones filled
