@@ -23,7 +23,7 @@ WARMUP_CONFIG = {
 }
 #: the warm-up arm's length scales: as given (L in [0.25, 2] m: the kernels' unit routes) and
 #: scaled (modules far from 1 m are solved in their own units: other kernels and signatures)
-WARMUP_SCALES = (1.0, 1e-6)
+WARMUP_SCALES = (1.0, 2.0 ** -20)
 #: how far the warm-up's IK target and path move the end from its nominal position (m)
 WARMUP_MOVE_M = 0.02
 #: how far beyond the end an unreachable IK target of the warm-up lies (m)
