@@ -154,3 +154,30 @@ def test_every_length_of_a_config_is_bounded(edit, key):
         shrm.parse_config(tomllib.loads(text))
     ok = tomllib.loads(PAPER.read_text().replace("L = 1.10", f"L = {LENGTH_MAX_M!r}"))
     assert shrm.parse_config(ok).modules[0].L == LENGTH_MAX_M
+
+
+def test_negative_numbers_in_exponent_form_are_values(capsys):
+    """``--to -1e-1 ...`` (was: "expected 3 arguments": argparse took -1e-1 for an option)."""
+    assert main(["path", str(LIMITS), "--line", "0.5", "0.5", "3.5", "--to", "-1e-1", "0.5", "3.4", "--steps", "3"]) == 0
+    assert "path: line, 4 samples" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--circle", "0.5", "0.5", "3.5", "--radius", "1e151", "--steps", "4"], "--radius: must be at most 1e+150"),
+    (["--line", "1e151", "0", "0", "--to", "0", "0", "1", "--steps", "3"], "--line: must be at most 1e+150 m"),
+    ([*LINE, "--duration", "1e13"], "--duration: must be at most 1e+12"),
+], ids=["radius", "line", "duration"])
+def test_path_options_beyond_the_arithmetic_are_one_line(capsys, argv, match):
+    """(was: RuntimeWarnings then "module_fk_track: legs must be finite"; "time_derivative: times
+    must be finite")"""
+    with pytest.raises(SystemExit) as e:
+        main(["path", str(LIMITS), *argv])
+    assert e.value.code == 2
+    _one_line(capsys, match)
+
+
+def test_a_huge_rate_ratio_is_printed_in_a_few_digits(capsys):
+    """(was: the ratio of a 1e-300 s path in 300 digits)"""
+    assert main(["path", str(LIMITS), *LINE, "--duration", "1e-300"]) == 1
+    line = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("largest leg rate")][0]
+    assert len(line) < 160 and "e+29" in line, line
