@@ -98,9 +98,12 @@ def _path(state):
     for _, sol, s in state["arms"]:
         for targets in _targets(sol, s, steps=3):
             p = arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
-        off = p.poses.copy()
-        off[1:, :, 0] += WARMUP_MOVE_M * s  # poses off the tracked branch: the continuity check's finer steps
-        branch_continuity(sol.arm, p.legs, off, engine="numba")
+        # poses off the tracked branch: the continuity check's finer steps, over several samples and
+        # over one (its arrays of one sample are read-only broadcasts: another signature)
+        for bad in (slice(1, None), slice(1, 2)):
+            off = p.poses.copy()
+            off[bad, :, 0] += WARMUP_MOVE_M * s
+            branch_continuity(sol.arm, p.legs, off, engine="numba")
 
 
 def _sweep(state):
