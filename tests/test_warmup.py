@@ -76,6 +76,8 @@ COMMANDS = [
     ["ik", LIMITS, "--target", "0.5", "0.5", "3.5"],
     ["ik", LIMITS, "--target", "0.5", "0.5", "3.5", "--rpy", "0", "10", "0"],
     ["path", LIMITS, "--line", "0.5", "0.5", "3.5", "--to", "0.6", "0.5", "3.4", "--steps", "10"],
+    # a module changes branch at one sample: the continuity check's finer steps on one sample
+    ["path", LIMITS, "--line", "0.5", "0.5", "3.5", "--to", "0.6", "0.5", "3.4", "--steps", "50"],
     ["path", LIMITS, "--circle", "0.5", "0.5", "3.5", "--radius", "0.05", "--steps", "10", "--position-only"],
     ["view", PAPER, "-o", "{tmp}/v.html"],
     ["plot", PAPER, "-o", "{tmp}/a.png"],
@@ -91,7 +93,7 @@ def warmed():
     return r
 
 
-@pytest.mark.parametrize("argv", COMMANDS, ids=[" ".join(a[:1] + a[2:3]) for a in COMMANDS])
+@pytest.mark.parametrize("argv", COMMANDS, ids=[f"{k}-{a[0]}" for k, a in enumerate(COMMANDS)])
 def test_after_warmup_no_command_compiles(warmed, argv, tmp_path):
     r = _run(*[a.replace("{tmp}", str(tmp_path)) for a in argv])
     assert r.returncode in (0, 1), r.stderr
