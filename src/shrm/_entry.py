@@ -2,7 +2,8 @@
 
 Ctrl-C anywhere -- while the command's modules are imported, while numba compiles, while a
 command solves, writes or waits for Chromium -- ends the command with one line on stderr
-(:data:`INTERRUPTED`) and exit code :data:`EXIT_INTERRUPTED`, never a traceback.  This module
+(:data:`INTERRUPTED`) and exit code :data:`EXIT_INTERRUPTED`, never a traceback; the process
+then ends at once (the command's ``finally`` blocks and ``with`` exits have run by then).  This module
 imports nothing of shrm before the ``try`` (``import shrm`` itself imports nothing:
 :mod:`shrm`'s PEP 562 ``__getattr__``), so the handler is in place before any heavy import.
 """
@@ -17,7 +18,7 @@ INTERRUPTED = "shrm: interrupted (Ctrl-C)"
 
 def main(argv=None):
     """Run the command line (:func:`shrm.cli.main`) of ``argv`` (default ``sys.argv[1:]``);
-    return its exit code, or :data:`EXIT_INTERRUPTED` after Ctrl-C."""
+    return its exit code; after Ctrl-C, end the process with :data:`EXIT_INTERRUPTED`."""
     try:
         import warnings
 
@@ -27,22 +28,24 @@ def main(argv=None):
 
         code = cli_main(argv)
     except KeyboardInterrupt:
-        _quiet_exit()
-        try:
-            sys.stdout.flush()
-        except (OSError, ValueError):  # a closed or broken stdout: nothing more to say there
-            pass
-        print(INTERRUPTED, file=sys.stderr)
-        return EXIT_INTERRUPTED
+        _quiet_exit(INTERRUPTED)
     if code == EXIT_INTERRUPTED:  # a command that caught Ctrl-C itself (shrm sweep) and said so
-        _quiet_exit()
+        _quiet_exit(None)
     return code
 
 
-def _quiet_exit():
-    """After Ctrl-C: a second one is ignored, and asyncio's reports of the tasks the interrupt
-    left pending (zarr's, with their tracebacks, at exit) are not printed."""
-    import logging
+def _quiet_exit(line):
+    """After Ctrl-C: print ``line`` (if any) on stderr and end the process at once, with
+    :data:`EXIT_INTERRUPTED`: a second Ctrl-C is ignored, and no thread or task the interrupt
+    left behind (zarr's I/O loop, with its reports of pending tasks) can hold the exit or print."""
+    import os
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    logging.getLogger("asyncio").setLevel(logging.CRITICAL + 1)
+    for stream, text in ((sys.stdout, None), (sys.stderr, line)):
+        try:
+            if text is not None:
+                print(text, file=stream)
+            stream.flush()
+        except (OSError, ValueError):  # a closed or broken stream: nothing more to say there
+            pass
+    os._exit(EXIT_INTERRUPTED)
