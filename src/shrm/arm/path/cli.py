@@ -14,30 +14,41 @@ import sys
 
 import numpy as np
 
-from ...cliargs import finite_float, positive_float, positive_int
+from ...cliargs import bounded_float, finite_float, positive_float, positive_int
 from ..ik_cli import EXIT_NOT_SOLVED, add_ik_options, ik_options, nominal
 from .targets import STEPS_MAX
+
+#: the largest |coordinate| and radius of a path (m): squares of distances between targets and
+#: the arm stay within the double range (beyond, the IK's arithmetic overflows)
+COORDINATE_MAX_M = 1e150
+#: rate ratios up to this are printed with 6 decimals, larger ones with 6 significant digits
+RATIO_FIXED_MAX = 1e6
+#: the longest --duration (s), about 31 700 years: the sample times and leg rates stay finite
+DURATION_MAX_S = 1e12
 
 
 def add_subcommands(subparsers):
     p = subparsers.add_parser("path", help="a line or circle of the end point, solved sample by sample by the IK")
     p.add_argument("config", help="TOML config file (start: its legs and working modes; rate_max: the time scaling)")
     shape = p.add_mutually_exclusive_group(required=True)
-    shape.add_argument("--line", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
+    coord = bounded_float(COORDINATE_MAX_M, "m")
+    shape.add_argument("--line", type=coord, nargs=3, metavar=("X", "Y", "Z"),
                        help="a straight line from this end position (m, m_10) to --to")
-    shape.add_argument("--circle", type=finite_float, nargs=3, metavar=("CX", "CY", "CZ"),
+    shape.add_argument("--circle", type=coord, nargs=3, metavar=("CX", "CY", "CZ"),
                        help="a full circle about this centre (m, m_10) of --radius, in the plane of --normal")
-    p.add_argument("--to", type=finite_float, nargs=3, metavar=("X", "Y", "Z"), help="the line's end (m, m_10)")
-    p.add_argument("--radius", type=positive_float(), metavar="R", help="the circle's radius (m)")
+    p.add_argument("--to", type=coord, nargs=3, metavar=("X", "Y", "Z"), help="the line's end (m, m_10)")
+    p.add_argument("--radius", type=positive_float(COORDINATE_MAX_M), metavar="R", help="the circle's radius (m)")
     p.add_argument("--normal", type=finite_float, nargs=3, metavar=("NX", "NY", "NZ"), default=None,
                    help="the circle plane's normal in m_10 (any length; default 0 0 1)")
     p.add_argument("--steps", type=positive_int(STEPS_MAX), required=True, metavar="N",
                    help="equal intervals of the path (N + 1 samples; a circle needs N >= 3)")
     p.add_argument("--position-only", action="store_true",
                    help="position targets (default: the end rotation held at the nominal one)")
-    p.add_argument("--duration", type=positive_float(), default=None, metavar="S",
-                   help="total time (s; default: the fastest under the config's rate_max, else 1 s)")
-    p.add_argument("-o", "--output", metavar="FILE", help="write the path (.csv or .json)")
+    p.add_argument("--duration", type=positive_float(DURATION_MAX_S), default=None, metavar="S",
+                   help="total time (s; the fastest timing under the config's rate_max scaled to it; "
+                        "default: that fastest timing, else 1 s equally spaced)")
+    p.add_argument("-o", "--output", metavar="FILE",
+                   help="write the path (.csv or .json; an existing file there must be a path file of shrm)")
     add_ik_options(p)
     p.set_defaults(func=cmd_path)
 
@@ -57,9 +68,9 @@ def _check(args):
             raise ShrmError("--to belongs to --line, not to --circle")
         if args.steps < 3:
             raise ShrmError(f"--steps must be at least 3 for a circle, got {args.steps}")
-    if args.output is not None:
-        from .io import check_suffix
-        check_suffix(args.output)
+    if args.output is not None:  # before solving: a bad name or a file of another kind costs nothing
+        from .io import check_output
+        check_output(args.output)
 
 
 def path_targets(args, end_pose):
@@ -77,12 +88,26 @@ def path_targets(args, end_pose):
     return circle_poses(np.array(args.circle, float), args.radius, np.array(normal, float), args.steps, rotation=R)
 
 
-def summary(p, shape):
-    """The lines ``shrm path`` prints about an ArmPath."""
+def timing_text(p, duration=None):
+    """How the samples of an ArmPath were timed (``duration``: the --duration given, s, or None)."""
+    if p.rate_limits is None:
+        return "equally spaced in time (no rate_max)"
+    if duration is None:
+        return "the fastest timing under rate_max"
+    from .timing import time_scaling
+
+    fastest = float(time_scaling(p.legs, p.rate_limits)[-1])
+    if not fastest > 0:
+        return "--duration, equally spaced (the legs do not move)"
+    return (f"--duration: the fastest timing under rate_max, {fastest:.6g} s, scaled by {duration / fastest:.4g}"
+            + ("; faster than rate_max allows" if duration < fastest else ""))
+
+
+def summary(p, shape, duration=None):
+    """The lines ``shrm path`` prints about an ArmPath (``duration``: the --duration given, s)."""
     counts = ", ".join(f"{k} {v}" for k, v in p.status_counts().items())
     cont = p.continuous
-    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s "
-             f"({'fastest timing under rate_max' if p.rate_limits is not None else 'equally spaced in time'}; "
+    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s ({timing_text(p, duration)}; "
              f"engine {p.engine})",
              f"status: {counts}",
              f"continuity: {int(cont.sum())} of {p.n_samples} samples continuous "
@@ -90,7 +115,9 @@ def summary(p, shape):
     if p.rate_limits is not None:
         ratio = np.abs(p.rates) / p.rate_limits
         k, i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-        lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s = {float(ratio[k, i, j]):.6f} of its "
+        r = float(ratio[k, i, j])
+        share = f"{r:.6f}" if r < RATIO_FIXED_MAX else f"{r:.6g}"  # never hundreds of digits
+        lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s = {share} of its "
                      f"limit {float(p.rate_limits[i, j]):.6g} m/s (module {i + 1}, r{j + 1}, sample {k})")
     else:
         k, i, j = np.unravel_index(int(np.argmax(np.abs(p.rates))), p.rates.shape)
@@ -127,7 +154,7 @@ def cmd_path(args):
     p = arm_path(arm, targets, legs, start_poses=poses, duration=args.duration, progress=bar, **ik_options(args))
     bar.close()
     shape = "line" if args.line is not None else "circle"
-    print("\n".join(summary(p, shape)))
+    print("\n".join(summary(p, shape, args.duration)))
     if args.output is not None:
         from .io import write_path
         write_path(args.output, p)
