@@ -88,7 +88,9 @@ def _ik(state):
     for _, sol, s in state["arms"]:
         pose, point = _targets(sol, s)
         for target in (pose, point, point + WARMUP_FAR_M * s):  # the last unreachable: arm_ik's restart
-            arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, engine="numba")
+            # (shrm ik's call: branch "working", whose check runs the compiled continuation from home)
+            arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, branch="working", engine="numba")
+        arm_ik(sol.arm, pose, engine="numba")  # (the default start poses: the one-call route with the check)
 
 
 def _path(state):
