@@ -64,3 +64,18 @@ def test_the_unreachable_message_names_the_orientation_miss(paper):
     assert int(res.status) in (UNREACHABLE, MAX_ITER) and float(res.orientation_error) > 0
     line = why_not(res)
     assert " m and " in line and ("rad from it" in line if int(res.status) == UNREACHABLE else "rad off" in line)
+
+
+def test_a_tolerance_below_the_rounding_is_refused(paper):
+    """tol_position 1e-300 m used to end "unreachable" 7e-16 m from the target: a tolerance no
+    pose can meet is refused in one line, naming the floor (IK_TOL_FLOOR n size)."""
+    from shrm.errors import ShrmError
+
+    with pytest.raises(ShrmError, match=r"tol_position = 1e-300 m is below the rounding of this arm's end position"):
+        shrm.arm_ik(paper.arm, np.array([0.1, 0.0, 4.0]), paper.legs, tol_position=1e-300)
+    with pytest.raises(ShrmError, match=r"tol_orientation = 1e-20 rad is below the rounding"):
+        shrm.arm_ik(paper.arm, np.eye(4), paper.legs, tol_orientation=1e-20)
+    from shrm.tolerances import IK_TOL_FLOOR
+
+    size = float(np.mean([m.L for m in paper.arm.modules]))
+    shrm.arm_ik(paper.arm, np.array([0.1, 0.0, 4.0]), paper.legs, tol_position=IK_TOL_FLOOR * 4 * size)

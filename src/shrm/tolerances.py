@@ -197,6 +197,11 @@ SWEEP_EIG3_MAX_SWEEPS = 30
 #: times the arm's mean module size L_mean (so 1e-10 m for modules of about 1 m, and the same
 #: relative accuracy at any scale); ``tol_position`` (m) overrides it.
 IK_POSITION_TOL_DEFAULT = 1e-10
+#: 1 (relative).  arm_ik refuses a tol_position below IK_TOL_FLOOR n size (m: n modules of mean
+#: size) and a tol_orientation below IK_TOL_FLOOR n (rad): the end pose's rounding grows with
+#: the chain (about one ulp per module), and a tolerance below it could never be met (the
+#: result would say "unreachable" at a pose that is on the target to rounding).
+IK_TOL_FLOOR = 4.4e-16
 #: rad.  arm_ik's default orientation tolerance (the angle of R_target R_end^T).
 IK_ORIENTATION_TOL_DEFAULT = 1e-9
 #: 1.  Iteration cap of arm_ik (accepted steps); Gauss-Newton needs 3-10 on reachable targets.

@@ -13,7 +13,7 @@ from ...errors import ShrmError
 from ...modules.ups_ps_rps.module import UpsPsRps
 from ...modules.ups_ps_rps.scale import size_exponents
 from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
-                           IK_RESTART_SPAN, IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+                           IK_RESTART_SPAN, IK_RESTARTS, IK_TOL_FLOOR, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ..model import Arm
 from .reference import solve_reference
 from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
@@ -191,6 +191,7 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     tol_p = IK_POSITION_TOL_DEFAULT * size if tol_position is None else check_option(
         tol_position, "tol_position", WHERE, positive=True)
     tol_o = check_option(tol_orientation, "tol_orientation", WHERE, positive=True)
+    _check_tolerances(arm, tol_p, tol_o, size)
     max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
     sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
     if not isinstance(restart, (bool, np.bool_)):
@@ -213,6 +214,17 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     if restart:
         out, other, restarted = _restart(arm, targets, out, other, lo, hi, opts, eng, working)
     return _result(arm, out, other, restarted, shape, lo, hi, eng, working)
+
+
+def _check_tolerances(arm, tol_p, tol_o, size):
+    """A ShrmError for tolerances below the rounding of the end pose (IK_TOL_FLOOR)."""
+    floor_p, floor_o = IK_TOL_FLOOR * arm.n * size, IK_TOL_FLOOR * arm.n
+    if tol_p < floor_p:
+        raise ShrmError(f"{WHERE}: tol_position = {tol_p:.3g} m is below the rounding of this arm's end position "
+                        f"({floor_p:.3g} m for {arm.n} modules of mean size {size:.3g} m); give at least that")
+    if tol_o < floor_o:
+        raise ShrmError(f"{WHERE}: tol_orientation = {tol_o:.3g} rad is below the rounding of this arm's end rotation "
+                        f"({floor_o:.3g} rad for {arm.n} modules); give at least that")
 
 
 def _check_branch(arm, out, eng):
