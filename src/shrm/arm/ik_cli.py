@@ -81,6 +81,14 @@ def restart_note(res):
             "(another start within the strokes)")
 
 
+def _checked(res):
+    """True when the result's modules were checked against their working modes (a reached
+    target under branch "working")."""
+    from .ik import OK, OTHER_BRANCH
+
+    return res.branch == "working" and int(res.status) in (OK, OTHER_BRANCH)
+
+
 def _pose_hint(res, k):
     """Module k's pose as a config ``pose_hint`` [Z m, beta rad, lambda rad]."""
     return [float(x) for x in res.poses[k]]
@@ -91,7 +99,8 @@ def ik_json(res, target):
 
     Every module carries ``pose_hint`` (its pose, the config key that makes ``shrm solve`` put
     it in this mode) and ``working_branch`` (False: not its configured working mode at these
-    legs); ``other_branch_modules`` lists those (1-based)."""
+    legs; None where not checked: a target not reached, or branch "tracked");
+    ``other_branch_modules`` lists the False ones (1-based)."""
     from .ik import OK, STATUS_NAMES
 
     R = res.end_pose[:3, :3]
@@ -108,7 +117,8 @@ def ik_json(res, target):
             "end": {"position": res.end_pose[:3, 3].tolist(), "rotation": R.tolist()},
             "modules": [{"index": k + 1, "legs": res.legs[k].tolist(), "at_limit": res.at_limit[k].tolist(),
                          "pose": dict(zip(("Z", "beta", "lambda"), res.poses[k].tolist())),
-                         "pose_hint": _pose_hint(res, k), "working_branch": not bool(other[k]),
+                         "pose_hint": _pose_hint(res, k),
+                         "working_branch": (not bool(other[k])) if _checked(res) else None,
                          "sigma_min": float(res.sigma_min[k])} for k in range(res.legs.shape[0])]}
 
 
@@ -129,7 +139,8 @@ def ik_text(res, target):
     for k in range(res.legs.shape[0]):
         r, (Z, b, lam) = res.legs[k], res.poses[k]
         lim = ",".join(f"r{j + 1}" for j in np.flatnonzero(res.at_limit[k])) or "-"
-        br = "other" if bool(res.other_branch[k]) else ("working" if res.branch == "working" else "tracked")
+        br = "other" if bool(res.other_branch[k]) else ("working" if _checked(res) else
+                                                        ("tracked" if res.branch == "tracked" else "-"))
         lines.append(f"{k + 1:6d} {r[0]:10.6f} {r[1]:10.6f} {r[2]:10.6f} {Z:10.6f} {np.rad2deg(b):11.4f} "
                      f"{np.rad2deg(lam):12.4f} {float(res.sigma_min[k]):10.3e}  {br:8s} {lim}")
     note = restart_note(res)
