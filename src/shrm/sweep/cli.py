@@ -8,11 +8,9 @@ import sys
 
 from ..cliargs import int_range, positive_float, positive_int
 from ..engine import ENGINES
-from .run import CHUNK_DEFAULT
+from .run import CHUNK_DEFAULT, CHUNK_MAX, CLUSTER_MIN_SAMPLES, SAMPLES_MAX
 from .sampling import METHODS
 
-#: the most samples of one sweep (2^40, about 1.1e12)
-SAMPLES_MAX = 2 ** 40
 #: the largest --seed (numpy's SeedSequence takes any non-negative integer; 2^63 - 1 is plenty)
 SEED_MAX = 2 ** 63 - 1
 #: the most --workers of a local cluster
@@ -28,13 +26,15 @@ def add_subcommands(subparsers):
     p.add_argument("--samples", "-n", type=positive_int(SAMPLES_MAX), required=True, metavar="N",
                    help="number of samples (grid: k^(3n))")
     p.add_argument("-o", "--output", required=True, metavar="MAP.zarr", help="the store's directory (new unless --resume)")
-    p.add_argument("--chunk", type=positive_int(SAMPLES_MAX), default=CHUNK_DEFAULT, metavar="M",
-                   help=f"samples per chunk and per task (default {CHUNK_DEFAULT})")
+    p.add_argument("--chunk", type=positive_int(CHUNK_MAX), default=CHUNK_DEFAULT, metavar="M",
+                   help=f"samples per chunk and per task (default {CHUNK_DEFAULT}, at most {CHUNK_MAX})")
     p.add_argument("--workers", type=int_range(0, WORKERS_MAX), default=None, metavar="K",
-                   help="worker processes of the local cluster (default: this machine's cores; "
-                        "0: no cluster, in this process)")
+                   help=f"run on a local cluster of K worker processes (0: in this process; default: in this "
+                        f"process below {CLUSTER_MIN_SAMPLES:g} samples to compute, else a cluster of this "
+                        "machine's cores; docs/maps.md)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="use this running Dask scheduler instead")
-    p.add_argument("--resume", action="store_true", help="continue the store: compute the chunks not done")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the store: compute the chunks not done, and the done ones whose data are damaged")
     p.add_argument("--method", choices=METHODS, default=None, help="sampling method (default: config's, else uniform)")
     p.add_argument("--seed", type=int_range(0, SEED_MAX), default=None, help="seed (default: config's, else 0)")
     p.add_argument("--leg-min", type=positive_float(), default=None, metavar="M",
@@ -49,8 +49,10 @@ def add_subcommands(subparsers):
 
 def _summary(report):
     status = ", ".join(f"{k} {v}" for k, v in report.status.items())
+    damaged = (f" ({report.recomputed} of them done before but damaged: data missing or unreadable)"
+               if report.recomputed else "")
     return (f"{report.path}: {report.n_samples} samples in {report.n_chunks} chunks "
-            f"({report.computed} computed now, {report.n_chunks - report.computed} done before); "
+            f"({report.computed} computed now{damaged}, {report.n_chunks - report.computed} done before); "
             f"engine {report.engine}, {report.workers}\n"
             f"status: {status}\n"
             f"wall time {report.wall_s:.1f} s")
@@ -58,10 +60,11 @@ def _summary(report):
 
 def cmd_sweep(args):
     from ..progress import Progress
-    from .run import run_sweep
 
     bar = Progress("sweep")
     try:
+        from .run import run_sweep
+
         report = run_sweep(args.config, args.samples, args.output,
                            chunk=args.chunk, workers=args.workers,
                            scheduler=args.scheduler, resume=args.resume, method=args.method, seed=args.seed,

@@ -17,6 +17,7 @@ import json
 import logging
 import os
 import re
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,9 +26,9 @@ import numpy as np
 
 from ..engine import resolve
 from ..errors import MissingExtraError, ShrmError
-from .sampling import grid_points_per_leg, n_chunks
+from .sampling import check_method, n_chunks
 from .settings import sweep_settings
-from .store import check_output, chunks_to_do, create_store, status_counts
+from .store import check_output, chunks_to_do, clear_done, create_store, status_counts
 from .task import SweepJob, run_chunk
 
 #: seconds to wait for an existing Dask scheduler before giving up
@@ -36,6 +37,17 @@ CONNECT_TIMEOUT_S = 5.0
 SCHEDULER_ADDRESS = re.compile(r"(?:(?:tcp|tls)://)?(?:[\w.\-]+|\[[0-9a-fA-F:.]+\]):\d{1,5}")
 #: samples per chunk when none is given
 CHUNK_DEFAULT = 100_000
+#: the most samples of one chunk: a task holds its chunk's evaluation in memory (a few kB per
+#: sample with its temporaries), so 2^20 samples are about a few GB
+CHUNK_MAX = 2 ** 20
+#: the most chunks of one sweep (each a task, a ``done`` flag file, a file per array)
+CHUNKS_MAX = 2 ** 20
+#: the most samples of one sweep (CHUNK_MAX x CHUNKS_MAX, about 1.1e12)
+SAMPLES_MAX = CHUNK_MAX * CHUNKS_MAX
+#: below this many samples to compute, a sweep without --workers runs in this process: a
+#: LocalCluster costs its start (processes, imports, the kernels and tables loaded in each
+#: worker) and pays off only above it (measured, docs/maps.md "In process or on a cluster")
+CLUSTER_MIN_SAMPLES = 2_000_000
 
 
 @dataclass(frozen=True)
@@ -50,6 +62,8 @@ class SweepReport:
     wall_s : float        wall time of this run (s)
     engine : str          the engine of every chunk
     workers : str         where it ran ("in process", "LocalCluster of K", or the scheduler)
+    recomputed : int      chunks among ``computed`` whose done flag was set but whose data were
+                          missing or unreadable (resume; docs/maps.md "Damaged stores")
     """
 
     path: str
@@ -60,6 +74,7 @@ class SweepReport:
     wall_s: float
     engine: str
     workers: str
+    recomputed: int = 0
 
 
 def _distributed():
@@ -85,6 +100,24 @@ def default_workers():
 
 
 @contextlib.contextmanager
+def _quiet_children():
+    """stdout and stderr on /dev/null while the worker processes are started, so that they
+    inherit it: a Ctrl-C (sent to the whole process group) or a dying worker prints nothing of
+    theirs; this process's own streams are restored on leaving."""
+    saved = []
+    try:
+        with open(os.devnull, "wb") as null:
+            for fd in (1, 2):
+                saved.append((fd, os.dup(fd)))
+                os.dup2(null.fileno(), fd)
+        yield
+    finally:
+        for fd, copy in saved:
+            os.dup2(copy, fd)
+            os.close(copy)
+
+
+@contextlib.contextmanager
 def _client(workers, scheduler):
     """A dask.distributed Client (and the LocalCluster it owns), closed on leaving."""
     distributed = _distributed()
@@ -99,8 +132,9 @@ def _client(workers, scheduler):
                 raise ShrmError(f"cannot reach the Dask scheduler {scheduler} within {CONNECT_TIMEOUT_S:g} s: "
                                 f"{' '.join(str(e).split())[:160]}") from None
         else:
-            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                               dashboard_address=None, silence_logs=logging.ERROR)
+            with _quiet_children():
+                cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                                   dashboard_address=None, silence_logs=logging.ERROR)
             client = distributed.Client(cluster, set_as_default=False)
         try:
             yield client
@@ -192,6 +226,33 @@ def _check_counts(n_samples, chunk, workers):
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
                                 or workers < 0):
         raise ShrmError(f"sweep: workers must be a non-negative integer, got {workers!r}")
+    if n_samples > SAMPLES_MAX:
+        raise ShrmError(f"sweep: at most {SAMPLES_MAX} samples (2^40), got {n_samples}")
+    if chunk > CHUNK_MAX:
+        raise ShrmError(f"sweep: at most {CHUNK_MAX} samples per chunk (2^20: a task holds its chunk in memory), "
+                        f"got {chunk}")
+    if n_chunks(n_samples, chunk) > CHUNKS_MAX:
+        raise ShrmError(f"sweep: {n_samples} samples in chunks of {chunk} are {n_chunks(n_samples, chunk)} chunks, "
+                        f"more than {CHUNKS_MAX} (2^20): use a larger chunk")
+
+
+def _where(n_todo, workers, scheduler):
+    """(workers of the LocalCluster, 0 in this process) and the report's words for it."""
+    if scheduler is not None:
+        return workers, scheduler
+    if workers is None:
+        workers = default_workers() if n_todo >= CLUSTER_MIN_SAMPLES else 0
+        workers = 0 if workers == 1 else workers
+    return workers, "in process" if workers == 0 else f"LocalCluster of {workers}"
+
+
+def _plan(out, resume, attrs, n_samples, chunk):
+    """(resuming, chunks to compute, damaged chunks among them) of a sweep into ``out``."""
+    resuming = check_output(out, resume)
+    if not resuming:
+        return False, np.arange(n_chunks(n_samples, chunk)), np.zeros(0, np.int64)
+    todo, damaged = chunks_to_do(out, attrs)
+    return True, todo, damaged
 
 
 def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, scheduler=None, resume=False,
@@ -209,13 +270,16 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
     chunk : int
         M, samples per chunk and per task (> 0).
     workers : int, optional
-        Worker processes of the LocalCluster (default: this machine's cores); 0 runs the chunks
-        one after another in this process, without Dask.  Ignored with ``scheduler``.
+        Worker processes of a LocalCluster; 0 runs the chunks one after another in this process,
+        without Dask.  Default: in this process below :data:`CLUSTER_MIN_SAMPLES` samples to
+        compute (or on one core), else a LocalCluster of this machine's cores.  Ignored with
+        ``scheduler``.
     scheduler : str, optional
         Address of an existing Dask scheduler (``tcp://HOST:PORT``), reached within
         :data:`CONNECT_TIMEOUT_S`; its workers must import shrm and see ``out``.
     resume : bool
-        Continue the store at ``out`` (made by the same sweep): compute the chunks not done.
+        Continue the store at ``out`` (made by the same sweep): compute the chunks not done and
+        the done ones whose data are missing or unreadable (``recomputed`` in the report).
     method : {None, "uniform", "sobol", "grid"}
         Sampling method (default: the config's [sweep] method, else uniform).
     seed : int, optional
@@ -231,30 +295,38 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
     -------
     SweepReport
         The store, its chunks, those computed now, the status counts and the wall time (s).
+        A sweep refused while it runs (a ShrmError: a material that overflows ...) removes the
+        store it made; an interrupted one (Ctrl-C) keeps its chunks done for ``resume``.
     """
     t0 = time.monotonic()
     _check_counts(n_samples, chunk, workers)
     n_samples, chunk = int(n_samples), int(chunk)
     cfg, text = _config(config)
     settings = sweep_settings(cfg, leg_min=leg_min, leg_max=leg_max, method=method, seed=seed)
-    if settings.method == "grid":
-        grid_points_per_leg(n_samples, 3 * cfg.n)
+    check_method(settings.method, n_samples, 3 * cfg.n)
     eng = resolve(engine)
     attrs = _attrs(cfg, text, settings, n_samples, chunk, eng)
-    resuming = check_output(out, resume)
-    todo = chunks_to_do(out, attrs) if resuming else np.arange(n_chunks(n_samples, chunk))
-    workers = default_workers() if workers is None else int(workers)
+    resuming, todo, damaged = _plan(out, resume, attrs, n_samples, chunk)
+    workers, where = _where(len(todo) * chunk, workers, scheduler)
     job = SweepJob(cfg=cfg, settings=settings, n_samples=n_samples, chunk_size=chunk, engine=eng,
                    path=str(Path(out).absolute()))
     local = scheduler is None and workers == 0
-    where = "in process" if local else scheduler or f"LocalCluster of {workers}"
-    with contextlib.nullcontext() if local or not len(todo) else _client(workers, scheduler) as client:
-        if not resuming:
-            create_store(out, attrs, cfg.n)
-        _run_on(client, job, todo, progress or (lambda done, total: None), _token(attrs, job.path))
+    created = False
+    try:
+        with contextlib.nullcontext() if local or not len(todo) else _client(workers, scheduler) as client:
+            if not resuming:
+                create_store(out, attrs, cfg.n)
+                created = True
+            clear_done(out, damaged)
+            _run_on(client, job, todo, progress or (lambda done, total: None), _token(attrs, job.path))
+    except (ShrmError, MissingExtraError):  # a refused sweep leaves no store of its own behind
+        if created:
+            shutil.rmtree(out, ignore_errors=True)
+        raise
     return SweepReport(path=str(out), n_samples=n_samples, n_chunks=n_chunks(n_samples, chunk),
                        computed=len(todo), status=status_counts(out), wall_s=time.monotonic() - t0,
-                       engine=eng, workers=where)
+                       engine=eng, workers=where, recomputed=len(damaged))
 
 
-__all__ = ["run_sweep", "SweepReport", "CONNECT_TIMEOUT_S", "CHUNK_DEFAULT"]
+__all__ = ["run_sweep", "SweepReport", "CONNECT_TIMEOUT_S", "CHUNK_DEFAULT", "CHUNK_MAX", "CHUNKS_MAX", "SAMPLES_MAX",
+           "CLUSTER_MIN_SAMPLES"]

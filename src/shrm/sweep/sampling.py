@@ -95,6 +95,15 @@ def grid_points_per_leg(n_samples, n_legs):
                     f"got {n_samples}, nearest {near}")
 
 
+def check_method(method, n_samples, n_legs):
+    """ShrmError unless ``method`` can draw ``n_samples`` samples over ``n_legs`` legs (sobol: at
+    most 2^SOBOL_BITS; grid: k^(n_legs)); checked before a sweep makes its store."""
+    if method == "sobol" and n_samples > 2 ** SOBOL_BITS:
+        raise ShrmError(f"sweep: sobol takes at most 2^{SOBOL_BITS} samples, got {n_samples}")
+    if method == "grid":
+        grid_points_per_leg(n_samples, n_legs)
+
+
 def _unit_uniform(seed, chunk_index, m, d):
     rng = np.random.default_rng(np.random.SeedSequence([seed, chunk_index]))
     return rng.random((m, d))
@@ -152,8 +161,7 @@ def sample_chunk(leg_min, leg_max, method, seed, chunk_index, chunk_size, n_samp
         raise ShrmError(f"sweep: leg_min and leg_max must have shape (n, 3), got {lo.shape} and {hi.shape}")
     if method not in METHODS:
         raise ShrmError(f"sweep: unknown method {method!r} (use {', '.join(METHODS)})")
-    if method == "sobol" and n_samples > 2 ** SOBOL_BITS:
-        raise ShrmError(f"sweep: sobol takes at most 2^{SOBOL_BITS} samples, got {n_samples}")
+    check_method(method, n_samples, lo.size)
     start, stop = chunk_bounds(chunk_index, chunk_size, n_samples)
     n, d = lo.shape[0], lo.size
     if method == "uniform":

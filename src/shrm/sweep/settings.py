@@ -60,6 +60,21 @@ def _default_limits(cfg):
                      for m in cfg.modules], dtype=float)
 
 
+def _check_scale(cfg, lo, hi):
+    """ShrmError unless every leg limit (m) of module i lies within L_i / SIZE_RATIO_MAX ..
+    L_i SIZE_RATIO_MAX (the lengths the module's arithmetic holds in the double range)."""
+    from ..tolerances import SIZE_RATIO_MAX
+
+    L = np.array([float(m.L) for m in cfg.modules])[:, None]
+    for name, a in (("leg_min", lo), ("leg_max", hi)):
+        bad = np.argwhere(~((a >= L / SIZE_RATIO_MAX) & (a <= L * SIZE_RATIO_MAX)))
+        if bad.size:
+            i, j = bad[0]
+            raise ShrmError(f"sweep: {name} {a[i, j]:g} m of module {i + 1} leg r{j + 1} is out of scale: leg "
+                            f"lengths must lie within L / {SIZE_RATIO_MAX:g} .. L x {SIZE_RATIO_MAX:g} "
+                            f"(L = {L[i, 0]:g} m)")
+
+
 def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
     """The settings of a sweep of ``cfg``: the overrides, else its [sweep] table, else defaults.
 
@@ -90,6 +105,7 @@ def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
         i, j = bad[0]
         raise ShrmError(f"sweep: leg_min must be below leg_max; module {i + 1} leg r{j + 1} has "
                         f"{lo[i, j]:g} m >= {hi[i, j]:g} m")
+    _check_scale(cfg, lo, hi)
     method = method if method is not None else table.get("method", METHODS[0])
     if method not in METHODS:
         raise ShrmError(f"sweep.method: unknown method {method!r} (use {', '.join(METHODS)})")

@@ -90,6 +90,10 @@ def check_output(path, resume):
 def create_store(path, attrs, n_modules):
     """Make the store of a sweep: every array full of its fill value, no chunk done.
 
+    The store is made in a hidden sibling directory and renamed to ``path`` when whole, so an
+    interruption (Ctrl-C, a kill) never leaves a half-made store at ``path``; every chunk is
+    zstd with a checksum of its content (a damaged chunk is seen, docs/maps.md).
+
     Parameters
     ----------
     path : path
@@ -103,16 +107,33 @@ def create_store(path, attrs, n_modules):
     -------
     None
     """
-    zarr = _zarr()
-    N, M = int(attrs["n_samples"]), int(attrs["chunk_size"])
+    import shutil
+
+    p = Path(path)
+    tmp = p.with_name(f".{p.name}.making-{os.getpid()}")
     try:
-        group = zarr.open_group(str(path), mode="w-", zarr_format=3)
-    except (OSError, FileExistsError) as e:
+        _make(tmp, attrs, n_modules)
+        os.rename(tmp, p)
+    except OSError as e:
+        shutil.rmtree(tmp, ignore_errors=True)
         raise ShrmError(f"{path}: cannot create the store: {e}") from None
+    except BaseException:  # Ctrl-C, a bug: nothing half made is left
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _make(path, attrs, n_modules):
+    zarr = _zarr()
+    from zarr.codecs import ZstdCodec
+
+    N, M = int(attrs["n_samples"]), int(attrs["chunk_size"])
+    group = zarr.open_group(str(path), mode="w-", zarr_format=3)
+    codec = ZstdCodec(level=0, checksum=True)
     for name, (dtype, tail, unit, meaning) in FIELDS.items():
         shape = tail(n_modules)
         fill = NOT_COMPUTED if dtype == "int8" else np.nan
-        a = group.create_array(name, shape=(N,) + shape, chunks=(min(M, N),) + shape, dtype=dtype, fill_value=fill)
+        a = group.create_array(name, shape=(N,) + shape, chunks=(min(M, N),) + shape, dtype=dtype,
+                               fill_value=fill, compressors=codec)
         a.attrs.update({"unit": unit, "meaning": meaning})
     n_chunks = -(-N // M)
     d = group.create_array(DONE, shape=(n_chunks,), chunks=(1,), dtype="uint8", fill_value=0)
@@ -125,8 +146,8 @@ def _differs(a, b):
 
 
 def chunks_to_do(path, attrs):
-    """The chunks of an existing store that are not done, after checking that it was made by
-    the same sweep.
+    """The chunks of an existing store to compute, after checking that it was made by the same
+    sweep: those not done, and those done whose data are damaged (:mod:`.integrity`).
 
     Parameters
     ----------
@@ -137,14 +158,17 @@ def chunks_to_do(path, attrs):
 
     Returns
     -------
-    ndarray of int, shape (k,)
-        The indices of the chunks whose ``done`` flag is not set, ascending.
+    todo : ndarray of int, shape (k,)
+        The chunks to compute, ascending.
+    damaged : ndarray of int, shape (j,)
+        Those of them whose ``done`` flag was set but whose data are missing or unreadable.
     """
+    from .integrity import check_layout, damaged_chunks, done_flags
+
     zarr = _zarr()
     try:
         group = zarr.open_group(str(path), mode="r")
         old = dict(group.attrs)
-        done = group[DONE][:]
     except Exception as e:  # a broken or foreign store: whatever zarr raises
         raise ShrmError(f"{path}: cannot read it as a shrm map: {type(e).__name__}: {e}") from None
     if old.get("format") != FORMAT:
@@ -153,7 +177,17 @@ def chunks_to_do(path, attrs):
         if _differs(old.get(key), attrs[key]):
             raise ShrmError(f"{path}: made with another {key} ({_short(old.get(key))}, now {_short(attrs[key])}); "
                             "--resume needs the same config, samples, chunk, method, seed, leg limits and engine")
-    return np.flatnonzero(done == 0)
+    N, M, C = check_layout(group, path, FIELDS, old)
+    flags = done_flags(path, C)
+    damaged = damaged_chunks(path, group, np.flatnonzero(flags), M, N, tuple(FIELDS))
+    flags[damaged] = False
+    return np.flatnonzero(~flags), damaged
+
+
+def clear_done(path, chunks):
+    """Unset the ``done`` flags of ``chunks`` (damaged chunks, before they are recomputed)."""
+    if len(chunks):
+        _zarr().open_group(str(path), mode="r+")[DONE].oindex[np.asarray(chunks, np.int64)] = 0
 
 
 def _short(v, limit=40):
@@ -181,11 +215,13 @@ def write_chunk(path, chunk_index, start, legs, samples):
     -------
     None
     """
-    group = _zarr().open_group(str(path), mode="r+")
+    zarr = _zarr()
     stop = start + legs.shape[0]
-    for name in FIELDS:
-        group[name][start:stop] = legs if name == "legs" else getattr(samples, name)
-    group[DONE][chunk_index] = 1
+    with zarr.config.set({"array.write_empty_chunks": True}):  # a chunk of NaN has its file too
+        group = zarr.open_group(str(path), mode="r+")
+        for name in FIELDS:
+            group[name][start:stop] = legs if name == "legs" else getattr(samples, name)
+        group[DONE][chunk_index] = 1
 
 
 def status_counts(path):
