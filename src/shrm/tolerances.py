@@ -344,6 +344,13 @@ VOXEL_DEFAULT = 0.1
 #: 1.  The largest |coordinate / voxel| of a workspace point: voxel indices are int64, and
 #: floor(x / voxel) is an exact integer of a double only below 2**53.
 VOXEL_INDEX_MAX = 2.0**52
+#: m.  The largest voxel edge: 4 VOXEL_MAX (the coarsest voxel of ``plot-map --convergence``)
+#: cubed, times any count of voxels, stays in the double range (1e300 cubed does not).
+VOXEL_MAX = 1e100
+#: 1.  A field of ``shrm plot-map`` whose values span at most this times their magnitude is
+#: drawn as one value: its histogram gets the range value (1 -/+ this) (numpy cannot cut a
+#: span of a few ulps into 40 bins).
+PLOT_FIELD_SPAN_REL = 1e-9
 #: 1.  Thickness of a slab of ``shrm plot-map`` as a fraction of the cloud's extent along the
 #: slab's normal: 5 %, thin enough to read as a section, thick enough to hold a few % of the points.
 PLOT_SLAB_FRACTION = 0.05

@@ -6,6 +6,7 @@ The store is plain Zarr v3: ``zarr.open_group(path, mode="r")`` reads it as well
 import numpy as np
 
 from ..errors import ShrmError
+from .integrity import check_layout, done_flags
 from .store import DONE, FIELDS, FORMAT, _zarr
 
 
@@ -27,6 +28,7 @@ class SweepMap:
         self.path = str(path)
         self.attrs = dict(group.attrs)
         self.names = tuple(FIELDS) + (DONE,)
+        self._n_chunks = check_layout(group, path, FIELDS, self.attrs)[2]
         self.units = {k: group[k].attrs.get("unit", "") for k in self.names}
         self.meanings = {k: group[k].attrs.get("meaning", "") for k in self.names}
 
@@ -34,10 +36,23 @@ class SweepMap:
         if name not in self.names:
             raise KeyError(f"{name!r}: not an array of the map (arrays: {', '.join(self.names)})")
         if name not in self._cache:
-            a = np.asarray(self._group[name][...])
+            a = self.done_flags().astype(np.uint8) if name == DONE else self._read(name)
             a.flags.writeable = False
             self._cache[name] = a
         return self._cache[name]
+
+    def _read(self, name):
+        try:
+            return np.asarray(self._group[name][...])
+        except Exception as e:  # a truncated or corrupt chunk: whatever zarr or its codec raises
+            raise ShrmError(f"{self.path}: array {name!r} cannot be read, a chunk is damaged "
+                            f"({type(e).__name__}: {' '.join(str(e).split())[:120]}); "
+                            "shrm sweep ... --resume recomputes it") from None
+
+    def done_flags(self):
+        """(n_chunks,) bool: the chunks done, reading only the flag files that exist (quick on
+        any store, :func:`~.integrity.done_flags`)."""
+        return done_flags(self.path, self._n_chunks)
 
     def __contains__(self, name):
         return name in self.names
@@ -48,12 +63,12 @@ class SweepMap:
 
     @property
     def complete(self):
-        """bool: every chunk is done."""
-        return bool(np.all(self[DONE] == 1))
+        """bool: every chunk is done (its flag set; ``--resume`` checks their data)."""
+        return bool(self.done_flags().all())
 
     def __repr__(self):
         return (f"SweepMap({self.path!r}, N={self.attrs.get('n_samples')}, method={self.attrs.get('method')!r}, "
-                f"chunks done {int(np.sum(self[DONE]))}/{self.attrs.get('n_chunks')})")
+                f"chunks done {int(np.sum(self.done_flags()))}/{self._n_chunks})")
 
 
 def open_map(path):
@@ -74,6 +89,6 @@ def open_map(path):
         group = zarr.open_group(str(path), mode="r")
     except Exception as e:  # missing, or not zarr: whatever zarr raises
         raise ShrmError(f"{path}: cannot open it as a shrm map: {type(e).__name__}: {e}") from None
-    if group.attrs.get("format") != FORMAT:
+    if dict(group.attrs).get("format") != FORMAT:
         raise ShrmError(f"{path}: not a shrm map (format {group.attrs.get('format')!r}, expected {FORMAT!r})")
     return SweepMap(group, path)

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..argcheck import as_array
 from ..errors import ShrmError
-from ..tolerances import VOXEL_INDEX_MAX
+from ..tolerances import VOXEL_INDEX_MAX, VOXEL_MAX
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,9 @@ def _voxel(voxel, where):
     v = as_array(voxel, "voxel", where, positive=True)
     if v.ndim != 0:
         raise ShrmError(f"{where}: voxel must be one number (m), got shape {v.shape}")
+    if not float(v) <= VOXEL_MAX:
+        raise ShrmError(f"{where}: voxel {float(v):g} m is too large (at most {VOXEL_MAX:g} m: its cube must be "
+                        "a finite volume)")
     return float(v)
 
 

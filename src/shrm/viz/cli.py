@@ -8,7 +8,7 @@ from pathlib import Path
 from ..cliargs import int_range, positive_float
 from ..errors import ShrmError
 from ..sweep.fields import FIELD_DEFAULT, FIELDS
-from ..tolerances import VOXEL_DEFAULT
+from ..tolerances import VOXEL_DEFAULT, VOXEL_MAX
 from ._output import output_file
 
 #: the largest --dpi of ``shrm plot`` (a 10 x 8 in figure at 1200 dpi is 12000 x 9600 pixels)
@@ -67,8 +67,8 @@ def add_plot_map(subparsers):
     p.add_argument("--field", choices=tuple(FIELDS), default=FIELD_DEFAULT,
                    help=f"colour of the cloud (default {FIELD_DEFAULT}; sigma_min: the smallest over the "
                         "modules; deformation: |dp|, m)")
-    p.add_argument("--voxel", type=positive_float(), default=VOXEL_DEFAULT,
-                   help=f"voxel edge of the workspace volume (m, default {VOXEL_DEFAULT:g})")
+    p.add_argument("--voxel", type=positive_float(VOXEL_MAX), default=VOXEL_DEFAULT,
+                   help=f"voxel edge of the workspace volume (m, default {VOXEL_DEFAULT:g}, at most {VOXEL_MAX:g})")
     p.add_argument("--convergence", action="store_true",
                    help="instead: the workspace volume of the first N samples against N (voxels v, 2v, 4v)")
     p.add_argument("--dpi", type=positive_float(DPI_MAX), default=100.0,

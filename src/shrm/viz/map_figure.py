@@ -14,7 +14,7 @@ import numpy as np
 
 from ..sweep.evaluator import STATUS_NAMES
 from ..sweep.volume import doubling_sizes, volume_convergence, workspace_volume
-from ..tolerances import PLOT_LOG_RATIO, PLOT_SLAB_FRACTION, PLOT_SPAN_FLOOR
+from ..tolerances import PLOT_FIELD_SPAN_REL, PLOT_LOG_RATIO, PLOT_RANGE_FLOOR, PLOT_SLAB_FRACTION, PLOT_SPAN_FLOOR
 from ._deps import new_figure, require
 
 #: status codes drawn in the status histogram, with -1 (not computed)
@@ -43,7 +43,7 @@ def slab(positions, normal):
 
 def _norm(values):
     colors = require("matplotlib.colors")
-    lo, hi = float(np.min(values)), float(np.max(values))
+    lo, hi = field_range(values) if not uses_log(values) else (float(np.min(values)), float(np.max(values)))
     return colors.LogNorm(lo, hi) if uses_log(values) else colors.Normalize(lo, hi)
 
 
@@ -71,9 +71,20 @@ def _slab_panel(ax, f, norm, normal, u, w):
     ax.set_title(f"(b) slab |{AXIS[normal]} - {c:.3f} m| <= {h:.3f} m\n{int(inside.sum())} points", fontsize=8)
 
 
+def field_range(values):
+    """(lo, hi) of a field's histogram: its min and max, or value (1 -/+ PLOT_FIELD_SPAN_REL)
+    where they are closer than that (a constant field up to rounding)."""
+    lo, hi = float(np.min(values)), float(np.max(values))
+    if hi - lo > PLOT_FIELD_SPAN_REL * max(abs(lo), abs(hi)):
+        return lo, hi
+    c = 0.5 * (lo + hi)
+    d = max(PLOT_FIELD_SPAN_REL * abs(c), PLOT_RANGE_FLOOR)
+    return c - d, c + d
+
+
 def _histograms(ax_f, ax_s, f):
     v = f.values
-    bins = np.geomspace(v.min(), v.max(), 41) if uses_log(v) else 40
+    bins = np.geomspace(v.min(), v.max(), 41) if uses_log(v) else np.linspace(*field_range(v), 41)
     ax_f.hist(v, bins=bins, color="#3b528b")
     if uses_log(v):
         ax_f.set_xscale("log")
