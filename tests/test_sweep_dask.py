@@ -2,6 +2,7 @@
 worker processes; ``shrm sweep --scheduler`` on a ``dask scheduler`` and two ``dask worker``
 processes; the same with a worker killed (SIGKILL) mid-sweep; and a sweep interrupted with
 Ctrl-C (SIGINT) then finished with ``--resume``.  Every process a test starts is stopped by it."""
+import os
 import signal
 import subprocess
 
@@ -126,12 +127,12 @@ def test_an_interrupted_sweep_is_finished_by_resume(config, interrupt_reference,
     total = -(-N_INT // M_INT)
     args = ("sweep", cfg, "-n", N_INT, "-o", out, "--chunk", M_INT, "--engine", ENGINE)
     sweep = subprocess.Popen(interruptible_shrm_cmd(*args, "--workers", 2), env=env(), stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
+                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     cluster = []
     try:
         wait_for(lambda: chunks_done(out) >= 2 or sweep.poll() is not None, RUN_TIMEOUT_S, "two chunks done")
         cluster = _children(sweep.pid)
-        sweep.send_signal(signal.SIGINT)
+        os.killpg(sweep.pid, signal.SIGINT)  # the whole group, workers too, as a terminal's Ctrl-C
         stdout, stderr = sweep.communicate(timeout=RUN_TIMEOUT_S)
         wait_for(lambda: not _alive(cluster), 30, "the cluster's processes to end")
     finally:
@@ -139,7 +140,7 @@ def test_an_interrupted_sweep_is_finished_by_resume(config, interrupt_reference,
         for p in _alive(cluster):
             p.kill()
     assert sweep.returncode == 130, stderr
-    assert stderr.strip().splitlines()[-1].startswith("shrm: interrupted") and "--resume" in stderr
+    assert stderr.count("\n") == 1 and stderr.startswith("shrm: interrupted") and "--resume" in stderr, stderr
     assert len(cluster) >= 2, "no worker processes seen"
     done = chunks_done(out)
     assert 2 <= done < total, "not interrupted mid-sweep"

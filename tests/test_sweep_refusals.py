@@ -52,7 +52,7 @@ def test_a_material_that_overflows_leaves_no_store(tmp_path):
 
 @pytest.mark.parametrize("kw,match", [
     (dict(n_samples=2 ** 41), "at most 1099511627776 samples"),
-    (dict(n_samples=2 ** 30 + 1, method="sobol"), "sobol takes at most 2"),
+    (dict(n_samples=2 ** 30 + 1, chunk=2 ** 20, method="sobol"), "sobol takes at most 2"),
     (dict(n_samples=2 ** 22, chunk=2), "more than 1048576 .* use a larger chunk"),
     (dict(n_samples=10, chunk=2 ** 21), "at most 1048576 samples per chunk"),
     (dict(n_samples=10, leg_max=1e300), "out of scale"),
@@ -153,11 +153,11 @@ def test_a_damaged_map_is_one_line_and_exit_2(small_map, tmp_path, capsys, how, 
 
 def test_a_huge_voxel_is_refused_in_one_line(small_map, tmp_path, capsys):
     assert _run(["plot-map", small_map, "-o", tmp_path / "m.png", "--voxel", "1e300"]) == 2
-    assert "must be at most 1e+100" in _one_line(capsys)
+    assert "must be at most 2.5e+99" in _one_line(capsys)
     with pytest.raises(ShrmError, match="voxel 1e.300 m is too large"):
         workspace_volume(np.zeros((3, 3)), 1e300)
     assert workspace_volume(np.zeros((3, 3)), 1e100).count == 1  # the largest voxel: a finite volume
-    assert _run(["plot-map", small_map, "-o", tmp_path / "c.png", "--voxel", "1e100", "--convergence"]) == 0
+    assert _run(["plot-map", small_map, "-o", tmp_path / "c.png", "--voxel", "2.5e99", "--convergence"]) == 0
 
 
 def test_a_field_constant_to_rounding_is_drawn(small_map, tmp_path, capsys):

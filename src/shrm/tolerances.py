@@ -344,8 +344,9 @@ VOXEL_DEFAULT = 0.1
 #: 1.  The largest |coordinate / voxel| of a workspace point: voxel indices are int64, and
 #: floor(x / voxel) is an exact integer of a double only below 2**53.
 VOXEL_INDEX_MAX = 2.0**52
-#: m.  The largest voxel edge: 4 VOXEL_MAX (the coarsest voxel of ``plot-map --convergence``)
-#: cubed, times any count of voxels, stays in the double range (1e300 cubed does not).
+#: m.  The largest voxel edge: its cube times any count of voxels stays in the double range
+#: (1e300 cubed does not); ``plot-map --voxel`` takes at most a quarter of it (--convergence
+#: draws 4 voxel too).
 VOXEL_MAX = 1e100
 #: 1.  A field of ``shrm plot-map`` whose values span at most this times their magnitude is
 #: drawn as one value: its histogram gets the range value (1 -/+ this) (numpy cannot cut a

@@ -67,8 +67,8 @@ def add_plot_map(subparsers):
     p.add_argument("--field", choices=tuple(FIELDS), default=FIELD_DEFAULT,
                    help=f"colour of the cloud (default {FIELD_DEFAULT}; sigma_min: the smallest over the "
                         "modules; deformation: |dp|, m)")
-    p.add_argument("--voxel", type=positive_float(VOXEL_MAX), default=VOXEL_DEFAULT,
-                   help=f"voxel edge of the workspace volume (m, default {VOXEL_DEFAULT:g}, at most {VOXEL_MAX:g})")
+    p.add_argument("--voxel", type=positive_float(VOXEL_MAX / 4), default=VOXEL_DEFAULT,
+                   help=f"voxel edge of the workspace volume (m, default {VOXEL_DEFAULT:g}, at most {VOXEL_MAX / 4:g})")
     p.add_argument("--convergence", action="store_true",
                    help="instead: the workspace volume of the first N samples against N (voxels v, 2v, 4v)")
     p.add_argument("--dpi", type=positive_float(DPI_MAX), default=100.0,
@@ -94,6 +94,15 @@ def _map_field(path, field):
 
 
 def cmd_plot_map(args):
+    try:
+        return _plot_map(args)
+    except KeyboardInterrupt:
+        import sys
+        print(f"shrm: interrupted; {args.output} not written", file=sys.stderr)
+        return 130
+
+
+def _plot_map(args):
     _image_suffix(args.output)
     _check_parent(args.output)
     from ._deps import require
