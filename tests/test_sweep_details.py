@@ -113,3 +113,14 @@ def test_a_mean_leg_equal_to_the_radii_difference_has_no_home_pose():
     legs = np.array([[[0.5, 0.5, 0.5]], [[0.5, 0.5, 0.5 + 3e-16]]])
     s = evaluate(arm, legs, cfg.wrench, engine="numpy")
     assert s.status[0] == NO_HOME and s.status[1] != NO_HOME
+
+
+def test_the_table_route_is_taken_with_a_box_and_the_compiled_engine_only():
+    pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
+    cfg = load_config(PAPER)
+    arm, s = Arm.from_config(cfg), sweep_settings(cfg)
+    box = (s.leg_min, s.leg_max)
+    legs = np.broadcast_to(np.array([m.legs for m in cfg.modules]), (2, cfg.n, 3))
+    assert evaluate(arm, legs, cfg.wrench, engine="numba", box=box).route == "table"
+    assert evaluate(arm, legs, cfg.wrench, engine="numba").route == "continuation"
+    assert evaluate(arm, legs, cfg.wrench, engine="numpy", box=box).route == "continuation"
