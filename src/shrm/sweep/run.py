@@ -134,12 +134,17 @@ def _client(workers, scheduler):
         else:
             with _quiet_children():
                 cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                                   dashboard_address=None, silence_logs=logging.CRITICAL)
             client = distributed.Client(cluster, set_as_default=False)
         try:
             yield client
         finally:
             client.close()
+    except KeyboardInterrupt:
+        # (the cluster's shutdown after Ctrl-C logs cancelled tasks at ERROR: the one line the
+        # CLI prints is the whole story)
+        logging.disable(logging.CRITICAL)
+        raise
     finally:
         if cluster is not None:
             cluster.close()
