@@ -50,3 +50,62 @@ def test_the_first_problem_names_the_first_bad_sample():
     status[[2, 4]] = 1
     line = first_problem(dataclasses.replace(p, status=status))
     assert "2 of 5 samples" in line and "first: sample 2" in line
+
+
+def test_a_type_without_its_own_continuation_reaches_the_legs_from_home():
+    """The working modes of a module type with only fk_track (start._working_modes, equal
+    tracking steps from the home pose): poses whose legs are the legs asked for; the default
+    ModuleType.follow likewise ends at the segment's end."""
+    from shrm.arm.ik.start import _working_modes
+    from shrm.arm.model import Arm
+    from shrm.modules.base import ModuleType
+    from shrm.modules.ups_ps_rps.result import ModuleTrackResult
+
+    @dataclasses.dataclass(frozen=True)
+    class Stage(ModuleType):
+        """Three orthogonal prismatic legs: the pose (x, y, z) (m) equals the legs."""
+        reach: float = 1.0
+        type_name = "stage (test)"
+        dof = 3
+
+        @classmethod
+        def from_config(cls, module_config):
+            raise NotImplementedError
+
+        def home_pose(self, legs):
+            return np.full(3, np.mean(legs))
+
+        def ik(self, poses):
+            return np.asarray(poses, float)
+
+        def fk_all(self, legs, **kw):
+            raise NotImplementedError
+
+        def fk_track(self, legs, start, **kw):
+            legs = np.asarray(legs, float)
+            return ModuleTrackResult(poses=legs.copy(), converged=np.ones(legs.shape[:-1], bool),
+                                     residual=np.zeros(legs.shape[:-1]), sigma_min=np.ones(legs.shape[:-1]))
+
+        def transform(self, poses):
+            T = np.broadcast_to(np.eye(4), np.shape(poses)[:-1] + (4, 4)).copy()
+            T[..., :3, 3] = poses
+            return T
+
+        def jacobian(self, poses, *, engine=None):
+            raise NotImplementedError
+
+        def spring_stiffness(self, legs, poses, material):
+            raise NotImplementedError
+
+        @property
+        def size(self):
+            return self.reach
+
+        def pose_distance(self, a, b):
+            return np.max(np.abs(np.asarray(a) - np.asarray(b)), -1) / self.reach
+
+    arm = Arm((Stage(), Stage()), (0.0, 0.0))
+    legs = np.array([[[0.5, 1.0, 2.0], [1.5, 0.7, 0.9]]])
+    assert np.allclose(_working_modes(arm, legs, "test"), legs, rtol=0, atol=1e-12)
+    p, ok = Stage().follow(legs[0, 0], legs[0, 1], legs[0, 0])
+    assert bool(ok) and np.allclose(p, legs[0, 1], rtol=0, atol=1e-12)
