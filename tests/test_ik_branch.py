@@ -90,7 +90,8 @@ def test_the_reported_target_says_other_branch_and_its_hints_reproduce_it(limits
     doc = json.loads(out.stdout)
     assert doc["status"] == "other_branch" and not doc["ok"] and doc["branch"] == "working"
     assert doc["other_branch_modules"]
-    assert "outside their configured working mode" in out.stderr and out.stderr.count("\n") == 1
+    lines = [x for x in out.stderr.splitlines() if not x.startswith("shrm: compiling")]  # (a cold cache's notice)
+    assert len(lines) == 1 and "outside their configured working mode" in lines[0], out.stderr
     legs = np.array([m["legs"] for m in doc["modules"]])
     hints = {m["index"] - 1: m["pose_hint"] for m in doc["modules"] if not m["working_branch"]}
     assert sorted(k + 1 for k in hints) == doc["other_branch_modules"]
