@@ -109,3 +109,20 @@ def test_a_type_without_its_own_continuation_reaches_the_legs_from_home():
     assert np.allclose(_working_modes(arm, legs, "test"), legs, rtol=0, atol=1e-12)
     p, ok = Stage().follow(legs[0, 0], legs[0, 1], legs[0, 0])
     assert bool(ok) and np.allclose(p, legs[0, 1], rtol=0, atol=1e-12)
+
+
+def test_the_smallest_step_counts_are_accepted_and_a_one_sample_path_solves():
+    """line_poses takes steps = 1 (its minimum: both ends), circle_poses steps = 3; a path of
+    one target is solved and names its engine."""
+    from shrm.arm.path import arm_path, circle_poses, line_poses
+    from shrm.errors import ShrmError
+
+    assert line_poses([0.0, 0.0, 4.0], [0.1, 0.0, 4.0], 1).shape == (2, 3)
+    assert circle_poses([0.0, 0.0, 4.0], 0.1, [0.0, 0.0, 1.0], 3).shape == (4, 3)
+    with pytest.raises(ShrmError, match="steps must be between 1"):
+        line_poses([0.0, 0.0, 4.0], [0.1, 0.0, 4.0], 0)
+    with pytest.raises(ShrmError, match="steps must be between 3"):
+        circle_poses([0.0, 0.0, 4.0], 0.1, [0.0, 0.0, 1.0], 2)
+    sol = shrm.solve_arm(shrm.load_config(EXAMPLES / "paper.toml"))
+    p = arm_path(sol.arm, sol.frames.platform2world[-1][None], sol.legs, start_poses=sol.poses)
+    assert p.n_samples == 1 and p.ok and p.engine in ("numba", "numpy")
