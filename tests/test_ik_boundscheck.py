@@ -3,12 +3,11 @@ checking route, pose and point targets, targets beyond the strokes so that the a
 legs, restarts), its working-branch check (the compiled continuation from home) and arm_path,
 run with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process with
 its own compile cache.  tests/test_kernels_boundscheck.py does the same for the module kernels."""
-import os
-import subprocess
-import sys
 import textwrap
 
 import pytest
+
+from boundscheck import run_with_boundscheck
 
 from shrm.engine import numba_available
 
@@ -38,9 +37,4 @@ SCRIPT = textwrap.dedent("""
 
 
 def test_the_ik_kernels_never_index_out_of_bounds(tmp_path):
-    env = dict(os.environ, NUMBA_BOUNDSCHECK="1", NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    tests_dir = os.path.dirname(os.path.abspath(__file__))
-    env["PYTHONPATH"] = tests_dir + os.pathsep + env.get("PYTHONPATH", "")
-    run = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=1500)
-    assert run.returncode == 0, run.stderr[-3000:]
-    assert run.stdout.startswith("ok"), run.stdout
+    run_with_boundscheck(SCRIPT, tmp_path, timeout=1500)

@@ -3,12 +3,11 @@ so an index past a work array's end would write into memory silently.  This runs
 with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process with
 its own compile cache, on random modules, on modules that take the careful path (root
 clusters, r1 = r3, no real mode), and through tracking, Jacobians and whole-arm frames."""
-import os
-import subprocess
-import sys
 import textwrap
 
 import pytest
+
+from boundscheck import run_with_boundscheck
 
 from shrm.engine import numba_available
 
@@ -44,9 +43,4 @@ SCRIPT = textwrap.dedent("""
 
 
 def test_kernels_never_index_out_of_bounds(tmp_path):
-    env = dict(os.environ, NUMBA_BOUNDSCHECK="1", NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    tests_dir = os.path.dirname(os.path.abspath(__file__))
-    env["PYTHONPATH"] = tests_dir + os.pathsep + env.get("PYTHONPATH", "")
-    run = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=900)
-    assert run.returncode == 0, run.stderr[-3000:]
-    assert run.stdout.startswith("ok"), run.stdout
+    run_with_boundscheck(SCRIPT, tmp_path, timeout=900)

@@ -11,13 +11,12 @@ itself: the arm functions (shrm.sweep.fast's fallback) get only the samples it r
 stiffness, C or K not finite or not positive), none of the paper's.  Both were written against
 mutants of _kernels.py that the other sweep tests let through or killed by chance (docs/testing.md,
 "sweep/ (issue 24)")."""
-import os
-import subprocess
-import sys
 import textwrap
 
 import numpy as np
 import pytest
+
+from boundscheck import run_with_boundscheck
 
 from conftest import EXAMPLES
 from shrm import load_config
@@ -53,12 +52,7 @@ SCRIPT = textwrap.dedent("""
 
 
 def test_sweep_kernels_never_index_out_of_bounds(tmp_path):
-    env = dict(os.environ, NUMBA_BOUNDSCHECK="1", NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    tests_dir = os.path.dirname(os.path.abspath(__file__))
-    env["PYTHONPATH"] = tests_dir + os.pathsep + env.get("PYTHONPATH", "")
-    run = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=1200)
-    assert run.returncode == 0, run.stderr[-3000:]
-    assert run.stdout.startswith("ok"), run.stdout
+    run_with_boundscheck(SCRIPT, tmp_path, timeout=1200)
 
 
 def test_the_kernel_finishes_the_statics_of_regular_samples(monkeypatch):
