@@ -170,3 +170,13 @@ def check_option(value, name, where, *, integer=False, minimum=None, positive=Fa
     if minimum is not None and v < minimum:
         raise ShrmError(f"{where}: {name} must be at least {minimum}, got {value!r}")
     return v
+
+
+def config_length(table, key, where):
+    """A config table's ``key``: a positive finite length (m) up to the config's largest
+    (:data:`shrm.io.config.LENGTH_MAX_M`), or a ShrmError naming ``where.key``."""
+    from .io.config import _length
+
+    if key not in table:
+        raise ShrmError(f"{where}: missing key {key!r}")
+    return _length(table[key], f"{where}.{key}")

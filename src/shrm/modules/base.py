@@ -11,10 +11,33 @@ Frames, units and orderings: :mod:`shrm.conventions`.  A module's pose has ``dof
 coordinates; its platform frame is m_i1, its base frame m_i0.
 """
 import abc
-from dataclasses import fields
+from dataclasses import dataclass, fields
 from typing import ClassVar
 
 import numpy as np
+
+
+@dataclass(frozen=True)
+class LegLayout:
+    """One leg of a module type, for pictures, MuJoCo and OpenSees models (no kinematics).
+
+    name : str             the leg's name, e.g. ``"r1"`` (an actuated leg's name is its entry
+                           of :attr:`ModuleType.leg_names`) or ``"ps"`` for a passive leg
+    joints : str           the joints from base to platform, e.g. ``"UPS"``, ``"RPS"``, ``"PS"``
+                           (U universal, R revolute, P prismatic, S spherical)
+    actuated : bool        True when its P joint is driven (its length is a leg coordinate)
+    base : ndarray (3,) or (k, 3)      the base joint's centre in m_i0 (m)
+    platform : ndarray (3,) or (k, 3)  the platform joint's centre in m_i1 (m)
+    axis : ndarray (3,) or None        an R joint's axis (unit, m_i0) at the base; a U joint's
+                                       first (base-fixed) axis; None for an S or a fixed base
+    """
+
+    name: str
+    joints: str
+    actuated: bool
+    base: np.ndarray
+    platform: np.ndarray
+    axis: np.ndarray = None
 
 
 class ModuleType(abc.ABC):
@@ -44,6 +67,44 @@ class ModuleType(abc.ABC):
     dof: ClassVar[int]
     stroke_limits: ClassVar[tuple | None] = None
     compiled_transform: ClassVar[bool] = False
+    #: the pose coordinates' names (dof,), e.g. ("Z", "beta", "lambda"), and units ("m" or "rad")
+    pose_names: ClassVar[tuple]
+    pose_units: ClassVar[tuple]
+    #: the actuated legs' names (dof,), e.g. ("r1", "r2", "r3")
+    leg_names: ClassVar[tuple]
+    #: the six springs of :meth:`spring_stiffness` (the Jacobian's rows): names and table labels
+    spring_names: ClassVar[tuple]
+    spring_labels: ClassVar[tuple]
+    #: the material keys the springs use (required, with :attr:`material_default`'s values as
+    #: defaults) and the type's default material {key: value} (SI units)
+    material_keys: ClassVar[tuple]
+    material_default: ClassVar[dict]
+    #: the most assembly modes a module of the type can have (complex solutions of its forward
+    #: kinematics counted with the branches a pose makes): the width of the result arrays
+    max_modes: ClassVar[int]
+    #: the type's own keys of a config's ``[[modules]]`` table (its size parameters) with their
+    #: units, e.g. (("L", "m"), ("l", "m")); :meth:`from_table` reads them
+    config_keys: ClassVar[tuple]
+
+    @property
+    def pose_is_length(self):
+        """(dof,) bool: True where a pose coordinate is a length (m)."""
+        return np.array([u == "m" for u in self.pose_units])
+
+    @classmethod
+    def from_table(cls, table, where):
+        """The module of a config's ``[[modules]]`` table (a mapping; ``where`` names it in
+        messages, e.g. ``"modules[2]"``): its :attr:`config_keys`, each a positive finite length
+        in this default (a type with other parameters overrides it).  Other keys of the table
+        (legs, mode, material, ...) are the config's; a missing or bad own key is a ShrmError
+        naming ``where.key``."""
+        from ..argcheck import config_length
+
+        return cls(**{k: config_length(table, k, where) for k, _ in cls.config_keys})
+
+    def to_table(self):
+        """The module's parameters as a config table's entries {key: float} (:attr:`config_keys`)."""
+        return {k: float(getattr(self, k)) for k, _ in self.config_keys}
 
     @classmethod
     @abc.abstractmethod
@@ -110,6 +171,27 @@ class ModuleType(abc.ABC):
             res = self.fk_track(r0 + (j / CONTINUATION_STEPS_DEFAULT) * (r1 - r0), p, engine=engine)
             p, ok = np.asarray(res.poses, float), ok & np.asarray(res.converged, bool)
         return p, ok
+
+    def sigma_min(self, poses):
+        """(...) the regularity of poses (..., dof): the smallest singular value of the leg
+        Jacobian made a pure number by the type's scaling (0 where two assembly modes meet)."""
+        raise NotImplementedError(f"{self.type_name}: no sigma_min")
+
+    def legs_layout(self):
+        """The module's legs, actuated and passive (tuple of :class:`LegLayout`), in a fixed order
+        that starts with the actuated legs in :attr:`leg_names` order."""
+        raise NotImplementedError(f"{self.type_name}: no legs_layout")
+
+    def polynomial_system(self, legs):
+        """The forward kinematics as a polynomial system for a homotopy solver (Bertini), for
+        one module's legs (dof,): (variable names, equations as text in them, a function from a
+        solution (complex array (len(variables),)) to the pose (dof,) and a bool "real")."""
+        raise NotImplementedError(f"{self.type_name}: no polynomial system")
+
+    def kernels(self):
+        """The type's compiled kernels (a module) for the numba engine, or None: the generic
+        numpy routes then run (:mod:`shrm.engine`)."""
+        return None
 
     @abc.abstractmethod
     def pose_distance(self, a, b):

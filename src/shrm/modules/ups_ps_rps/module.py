@@ -5,9 +5,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...argcheck import check_sizes
+from ...conventions import MATERIAL_DEFAULT, SPRING_LABELS, SPRING_NAMES, base_points, platform_points
 from ...arm.working_mode import home_pose
 from ...errors import ShrmError
-from ..base import ModuleType
+from ..base import LegLayout, ModuleType
 from .fk_all import module_fk_all
 from .ik import module_ik
 from .jacobian import module_jacobian
@@ -35,6 +36,15 @@ class UpsPsRps(ModuleType):
     type_name = "2-UPS/PS+RPS"
     dof = 3
     compiled_transform = True
+    pose_names = ("Z", "beta", "lambda")
+    pose_units = ("m", "rad", "rad")
+    leg_names = ("r1", "r2", "r3")
+    spring_names = SPRING_NAMES
+    spring_labels = SPRING_LABELS
+    material_keys = ("E", "S", "EI")
+    material_default = MATERIAL_DEFAULT
+    max_modes = 24
+    config_keys = (("L", "m"), ("l", "m"))
 
     def __post_init__(self):
         L, l = check_sizes(self.L, self.l, self.type_name)
@@ -97,3 +107,20 @@ class UpsPsRps(ModuleType):
 
     def pose_distance(self, a, b):
         return _pose_distance(np.asarray(a, float), np.asarray(b, float), self.L)
+
+    def sigma_min(self, poses):
+        from .singularity import leg_sigma_min
+
+        return leg_sigma_min(self.L, self.l, np.asarray(poses, float))
+
+    def legs_layout(self):
+        """Legs 1 and 3 UPS, leg 2 RPS with its R axis along X_i, the passive PS leg from O_i
+        (its P along Z_i) to its S joint at o_i (:mod:`shrm.conventions`)."""
+        A = np.moveaxis(base_points(np.asarray(self.L, float)), -2, 0)   # (3, [k,] 3)
+        B = np.moveaxis(platform_points(np.asarray(self.l, float)), -2, 0)
+        x = np.array([1.0, 0.0, 0.0])
+        zero = np.zeros(np.shape(A[0]))
+        return (LegLayout("r1", "UPS", True, A[0], B[0]),
+                LegLayout("r2", "RPS", True, A[1], B[1], x),
+                LegLayout("r3", "UPS", True, A[2], B[2]),
+                LegLayout("ps", "PS", False, zero, zero.copy()))
