@@ -40,6 +40,34 @@ class LegLayout:
     axis: np.ndarray = None
 
 
+@dataclass(frozen=True)
+class LegBeam:
+    """A leg of :meth:`ModuleType.legs_layout` as the elastic beam of a frame model (OpenSees)
+    whose stiffness gives the type's springs (:meth:`ModuleType.spring_stiffness`).
+
+    E : float          Young's modulus (Pa)
+    A : float          cross-section (m^2); 0 where the leg's P joint is free (a passive leg:
+                       no axial force)
+    I : float          second moment of area about both section axes (m^4)
+    G : float          shear modulus (Pa); every leg ends in an S joint, so none carries torsion
+                       (its torsion constant is 0) and G enters nothing
+    z_axis : ndarray (3,) or None   the section's local z (unit, m_i0, normal to the leg): an
+                       R joint's axis, the one bending moment it releases; None: any normal
+    springs : tuple of (int, ndarray (3,))   the constraint springs this leg's bending makes:
+                       (index into :attr:`ModuleType.spring_names`, >= dof; the direction
+                       (unit, m_i0) along which the leg's shear force at its platform joint
+                       measures it).  An actuated leg's axial spring is its index in
+                       :attr:`ModuleType.leg_names`.
+    """
+
+    E: float
+    A: float
+    I: float
+    G: float
+    z_axis: np.ndarray = None
+    springs: tuple = ()
+
+
 class ModuleType(abc.ABC):
     """The interface of a parallel module type (the pattern of mink's Task, scikit-fem's Element).
 
@@ -185,8 +213,29 @@ class ModuleType(abc.ABC):
     def polynomial_system(self, legs):
         """The forward kinematics as a polynomial system for a homotopy solver (Bertini), for
         one module's legs (dof,): (variable names, equations as text in them, a function from a
-        solution (complex array (len(variables),)) to the pose (dof,) and a bool "real")."""
+        solution (complex array (len(variables),)) and a relative imaginary bound (pure number)
+        to the pose (dof,) and a bool "real").
+
+        The text of an equation is a Python-syntax expression of the variables, integers,
+        ``+``, ``-``, ``*``, ``**`` (a non-negative integer power), ``q(p, r)`` (the exact
+        rational p/r) and ``sqrt(x)``, evaluated left to right as written (so the solver's
+        expression is the same, operation for operation, every time)."""
         raise NotImplementedError(f"{self.type_name}: no polynomial system")
+
+    def rotation_quaternion(self, poses):
+        """Unit quaternions (..., 4), (w, x, y, z), of the rotation R(m_i0 <- m_i1) of
+        :meth:`transform` at poses (..., dof) (e.g. a MuJoCo ball joint's qpos).  This default:
+        from the matrix (:func:`shrm.numerics.quaternion.matrix_quaternion`); a type with a
+        closed form overrides it."""
+        from ..numerics.quaternion import matrix_quaternion
+
+        return matrix_quaternion(np.asarray(self.transform(poses), float)[..., :3, :3])
+
+    def leg_beams(self, material):
+        """The legs of :meth:`legs_layout` as the beams of a frame model (tuple of
+        :class:`LegBeam`, the same order), for a module's material {key: float} (SI units; the
+        keys :attr:`material_keys`, and others the config gives)."""
+        raise NotImplementedError(f"{self.type_name}: no frame model of its legs")
 
     def kernels(self):
         """The type's compiled kernels (a module) for the numba engine, or None: the generic

@@ -114,13 +114,34 @@ class UpsPsRps(ModuleType):
         return leg_sigma_min(self.L, self.l, np.asarray(poses, float))
 
     def legs_layout(self):
-        """Legs 1 and 3 UPS, leg 2 RPS with its R axis along X_i, the passive PS leg from O_i
-        (its P along Z_i) to its S joint at o_i (:mod:`shrm.conventions`)."""
+        """Legs 1 and 3 UPS, their U joints' first axis the tangent t_j = z x a_j (a_j the unit
+        radial direction of A_ij), leg 2 RPS with its R axis along X_i, the passive PS leg from
+        O_i (its P along Z_i) to its S joint at o_i (:mod:`shrm.conventions`)."""
         A = np.moveaxis(base_points(np.asarray(self.L, float)), -2, 0)   # (3, [k,] 3)
         B = np.moveaxis(platform_points(np.asarray(self.l, float)), -2, 0)
         x = np.array([1.0, 0.0, 0.0])
+        t = np.cross([0.0, 0.0, 1.0], base_points(1.0)[[0, 2]])  # z x a_j, legs 1 and 3
         zero = np.zeros(np.shape(A[0]))
-        return (LegLayout("r1", "UPS", True, A[0], B[0]),
+        return (LegLayout("r1", "UPS", True, A[0], B[0], t[0]),
                 LegLayout("r2", "RPS", True, A[1], B[1], x),
-                LegLayout("r3", "UPS", True, A[2], B[2]),
+                LegLayout("r3", "UPS", True, A[2], B[2], t[1]),
                 LegLayout("ps", "PS", False, zero, zero.copy()))
+
+    def rotation_quaternion(self, poses):
+        """The closed form of R = Rx(beta) Ry(lambda) (Eq. 4d) in half angles."""
+        from .quaternion import platform_quaternion
+
+        poses = np.asarray(poses, float)
+        return platform_quaternion(poses[..., 1], poses[..., 2])
+
+    def leg_beams(self, material):
+        """The frame model of :mod:`shrm.modules.ups_ps_rps.frame_model`."""
+        from .frame_model import leg_beams
+
+        return leg_beams(material)
+
+    def polynomial_system(self, legs):
+        """Eqs. 6-7 in (z, cb, sb, cl, sl): :mod:`shrm.modules.ups_ps_rps.homotopy`."""
+        from .homotopy import polynomial_system
+
+        return polynomial_system(self.L, self.l, legs)
