@@ -153,10 +153,12 @@ def test_bertini_real_modes_use_the_relative_imaginary_part():
     """bertini_check._real_modes keeps a solution when max_k |Im x_k| / max(1, max_k |x_k|) is
     at most imag_tol (shrm.tolerances.BERTINI_IMAG_TOL's measure): Im 1e-9 passes a bound of
     6e-10 at max |x| = 3 (1e-9 / 3) and fails it at max |x| = 1.5 (1e-9 / 1.5)."""
+    from shrm.modules import UpsPsRps
     from shrm.verify.bertini_check import _real_modes
     c, s = np.cos(0.3), np.sin(0.3)
     X = np.array([[1.5 + 1e-9j, c, s, c, s], [3.0 + 1e-9j, c, s, c, s]])
-    poses, imag = _real_modes(X, 2.0, 6e-10)
+    to_pose = UpsPsRps(2.0, 1.0).polynomial_system([1.0, 1.0, 1.0])[2]  # Z = L z with L = 2 m
+    poses, imag = _real_modes(X, to_pose, 6e-10, 5)
     assert poses.shape == (1, 3)
     np.testing.assert_allclose(poses[0], [6.0, 0.3, 0.3], rtol=1e-15)
     np.testing.assert_allclose(imag, [1e-9 / 3.0], rtol=1e-15)

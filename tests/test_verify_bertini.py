@@ -20,7 +20,9 @@ from shrm.errors import MissingExtraError
 from shrm.tolerances import POSE_TOL_DEFAULT
 from shrm.verify import verify_arm
 from shrm.verify._engines import import_bertini
-from shrm.verify.bertini_check import compare_modes, leg_polynomials, module_modes_bertini
+from shrm.modules import UpsPsRps
+from shrm.modules.ups_ps_rps.homotopy import leg_polynomials
+from shrm.verify.bertini_check import compare_modes, module_modes_bertini
 from test_verify_arms import random_arm, random_arms
 
 bertini = pytest.importorskip("bertini")
@@ -50,7 +52,7 @@ def test_leg_polynomials_vanish_at_poses_built_from_the_geometry(rng):
 def test_paper_module_1_matches_module_fk_all():
     m = load_config(PAPER).modules[0]
     shrm_modes, _ = module_fk_all(m.L, m.l, m.legs).modes()
-    bm = module_modes_bertini(m.L, m.l, m.legs)
+    bm = module_modes_bertini(UpsPsRps(m.L, m.l), m.legs)
     assert (bm.paths, bm.finite, bm.failed) == (48, 24, 0)
     count_a, count_b, dist = compare_modes(shrm_modes, bm.poses)
     assert count_a == count_b == 8

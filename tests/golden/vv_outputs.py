@@ -74,7 +74,7 @@ def outputs(names=None):
         d = check_bertini(sol).to_json()
         for m in d["modules"]:
             m.pop("seconds")
-        d["modes"] = [module_modes_bertini(m.L, m.l, m.legs).poses.tolist() for m in sol.config.modules]
+        d["modes"] = [module_modes_bertini(m, r).poses.tolist() for m, r in zip(sol.arm.modules, sol.legs)]
         return _dump(d)
 
     makers = {

@@ -1,98 +1,46 @@
 """Every module's assembly modes checked with Bertini 2 (homotopy continuation).
 
 Method
-    1. Write the module's three leg equations as polynomials (paper Eqs. 6-7, the squared leg
-       lengths expanded from Eq. 5 with the geometry of :mod:`shrm.conventions`) in five
-       unknowns x = (z, cb, sb, cl, sl): z = Z/L, cb, sb = cos, sin beta and cl, sl = cos,
-       sin lambda, with cb**2 + sb**2 = 1 and cl**2 + sl**2 = 1 (:func:`leg_polynomials`).
-       Legs 1 and 3 enter as their half sum (degree 2) and half difference (degree 3), so the
-       total degree is 2 * 3 * 2 * 2 * 2 = 48.  Every coefficient is exact: the config's
-       doubles as rationals, sqrt(3) as Bertini's own square root.
+    1. Take the module's forward kinematics as polynomials from its type
+       (:meth:`shrm.modules.base.ModuleType.polynomial_system`: variables, equations as text
+       with exact coefficients, the map from a solution to a pose); build them as Bertini
+       expressions (:mod:`.polynomial_text`), one affine variable group.
     2. Solve with Bertini's ``ZeroDimSolver`` (adaptive precision, power-series endgame,
-       total-degree start system: 48 paths).  Its records directory is switched off and
-       everything it writes on stdout/stderr is captured (:class:`BertiniModes` ``.log``).
-    3. Keep the finite solutions whose imaginary parts are at most
-       ``shrm.tolerances.BERTINI_IMAG_TOL`` relative to their size; each gives a mode
-       (Z, beta, lambda) = (L z, atan2(sb, cb), atan2(sl, cl)).
-    4. Compare with shrm's modes (:func:`shrm.module_fk_all`, as solved by
-       :func:`shrm.solve_arm`): the counts must be equal and every mode of either set must
-       have one of the other within the pose bound (:func:`compare_modes`).
+       total-degree start system).  Its records directory is switched off and everything it
+       writes on stdout/stderr is captured (:class:`BertiniModes` ``.log``).
+    3. Keep the finite solutions the type calls real (imaginary parts at most
+       ``shrm.tolerances.BERTINI_IMAG_TOL`` relative to their size), each mapped to its pose.
+    4. Compare with shrm's modes (as solved by :func:`shrm.solve_arm`): the counts must be
+       equal and every mode of either set must have one of the other within the pose bound
+       (:func:`compare_modes`).
 
-shrm's FK solver is not used; only the geometry and, in the tests, its closed-form IK.
+shrm's FK solver is not used; only the type's equations and, in the tests, its IK.
 Units: SI and radians (:mod:`shrm.conventions`).
 """
 import contextlib
 import time
 from dataclasses import dataclass
-from fractions import Fraction
 
 import numpy as np
 
-from ..conventions import SQRT3
 from ..numerics.angles import angle_gap
 from ..tolerances import BERTINI_IMAG_TOL
 from ._engines import import_bertini
 from ._quiet import engine_output
+from .polynomial_text import expression
 
 #: Bertini's endgame codes of the paths that diverged (solutions at infinity), not failures
 DIVERGED = ("GoingToInfinity", "SecurityMaxNormReached")
-
-
-def leg_polynomials(x, L, l, legs, coef=float, sqrt3=None):
-    """The five polynomials of a module's forward kinematics (paper Eqs. 6-7, over L**2).
-
-    With z = Z/L, rho = l/L and q_j = r_j/L (pure numbers), the squared legs of
-    :func:`shrm.modules.ups_ps_rps.ik.legs_squared_cs` over L**2 are
-    common +- odd (legs 1, 3) and leg2, where
-
-    - common = 1 + rho**2 + z**2 - rho cb / 2 - 3 rho cl / 2 - z rho sb
-    - odd = sqrt(3) (rho sb sl / 2 - z rho sl cb)
-    - leg2 = 1 + rho**2 + z**2 - 2 rho cb + 2 z rho sb
-
-    Parameters
-    ----------
-    x : sequence of 5 numbers or Bertini variables
-        (z, cb, sb, cl, sl): Z/L, cos beta, sin beta, cos lambda, sin lambda (pure numbers).
-    L, l : float
-        Base and platform circumradii (m).
-    legs : sequence of 3 float
-        Leg lengths (r1, r2, r3) (m).
-    coef : callable
-        Turns an exact rational (a ``fractions.Fraction``) into a coefficient: ``float`` to
-        evaluate numbers, a Bertini coefficient to build expressions.
-    sqrt3 : number or Bertini node, optional
-        sqrt(3) in the arithmetic of x (default: the float).
-
-    Returns
-    -------
-    polys : tuple of 5
-        (common - (q1**2 + q3**2)/2, odd - (q1**2 - q3**2)/2, leg2 - q2**2, cb**2 + sb**2 - 1,
-        cl**2 + sl**2 - 1): all zero at an assembly mode (pure numbers).
-    """
-    z, cb, sb, cl, sl = x
-    if sqrt3 is None:
-        sqrt3 = SQRT3
-    Lq = Fraction(L)
-    rho = Fraction(l) / Lq
-    q1, q2, q3 = (Fraction(r) / Lq for r in legs)
-    half = Fraction(1, 2)
-    base = coef(1 + rho * rho)
-    common = (base + z * z - coef(half * rho) * cb - coef(3 * half * rho) * cl - coef(rho) * z * sb
-              - coef(half * (q1 * q1 + q3 * q3)))
-    odd = sqrt3 * (coef(half * rho) * sb * sl - coef(rho) * z * sl * cb) - coef(half * (q1 * q1 - q3 * q3))
-    leg2 = base + z * z - coef(2 * rho) * cb + coef(2 * rho) * z * sb - coef(q2 * q2)
-    one = coef(Fraction(1))
-    return common, odd, leg2, cb * cb + sb * sb - one, cl * cl + sl * sl - one
 
 
 @dataclass(frozen=True)
 class BertiniModes:
     """The real assembly modes of one module found by Bertini.
 
-    poses : (m, 3)       (Z m, beta rad, lambda rad), sorted by Z
+    poses : (m, dof)     the module type's pose coordinates (m, rad), sorted by the first
     imag : (m,)          their relative imaginary parts (pure number, see BERTINI_IMAG_TOL)
-    paths : int          paths tracked (48, the total degree)
-    finite : int         finite solutions, real or complex (24 for a generic module)
+    paths : int          paths tracked (the system's total degree)
+    finite : int         finite solutions, real or complex
     failed : int         paths that neither converged nor diverged
     seconds : float      wall time of the solve (s)
     log : str            what Bertini wrote on stdout and stderr (captured)
@@ -120,37 +68,39 @@ def _quiet(bertini, log):
             bertini.recording(was)
 
 
-def _leg_system(bertini, L, l, legs):
-    """The Bertini System of :func:`leg_polynomials` in one affine group (z, cb, sb, cl, sl)."""
-    x = [bertini.Variable(name) for name in ("z", "cb", "sb", "cl", "sl")]
+def _system(bertini, names, equations):
+    """The Bertini System of the equations (texts) in one affine group of the variables."""
+    x = {name: bertini.Variable(name) for name in names}
     system = bertini.System()
-    system.add_variable_group(bertini.VariableGroup(x))
-    for f in leg_polynomials(x, L, l, legs, coef=bertini.coefficient, sqrt3=bertini.sqrt(bertini.coefficient(3))):
-        system.add_function(f)
+    system.add_variable_group(bertini.VariableGroup([x[name] for name in names]))
+    for text in equations:
+        system.add_function(expression(text, x, bertini.coefficient, bertini.sqrt))
     return system
 
 
-def _real_modes(X, L, imag_tol):
-    """Real modes (m, 3) sorted by Z and their relative imaginary parts (m,), from the finite
-    solutions X (k, 5) complex (z, cb, sb, cl, sl)."""
-    X = np.asarray(X, dtype=complex).reshape(-1, 5)
-    imag = np.abs(X.imag).max(axis=1) / np.maximum(1.0, np.abs(X).max(axis=1))
-    keep = imag <= imag_tol
-    R = X[keep].real
-    poses = np.column_stack([L * R[:, 0], np.arctan2(R[:, 2], R[:, 1]), np.arctan2(R[:, 4], R[:, 3])])
+def _real_modes(X, to_pose, imag_tol, nvar):
+    """Real modes (m, dof) sorted by the first coordinate and their relative imaginary parts
+    (m,), from the finite solutions X (k, nvar) complex and the type's map to poses."""
+    X = np.asarray(X, dtype=complex).reshape(-1, nvar)
+    imag = np.abs(X.imag).max(axis=1) / np.maximum(1.0, np.abs(X).max(axis=1)) if len(X) else np.zeros(0)
+    mapped = [to_pose(x, imag_tol) for x in X]
+    keep = np.array([real for _, real in mapped], dtype=bool)
+    poses = np.array([p for p, real in mapped if real], dtype=float)
+    if not len(poses):
+        return poses.reshape(0, 0), imag[keep]
     order = np.argsort(poses[:, 0], kind="stable")
     return poses[order], imag[keep][order]
 
 
-def module_modes_bertini(L, l, legs, *, imag_tol=BERTINI_IMAG_TOL, seed=0):
-    """All real assembly modes of one module from Bertini 2 (total-degree homotopy, 48 paths).
+def module_modes_bertini(module, legs, *, imag_tol=BERTINI_IMAG_TOL, seed=0):
+    """All real assembly modes of one module from Bertini 2 (total-degree homotopy).
 
     Parameters
     ----------
-    L, l : float
-        Base and platform circumradii (m).
-    legs : sequence of 3 float
-        Leg lengths (r1, r2, r3) (m).
+    module : ModuleType
+        One module (its :meth:`~shrm.modules.base.ModuleType.polynomial_system`).
+    legs : sequence of dof float
+        Leg lengths (m).
     imag_tol : float
         Largest relative imaginary part of a real solution (pure number,
         ``shrm.tolerances.BERTINI_IMAG_TOL``).
@@ -167,31 +117,37 @@ def module_modes_bertini(L, l, legs, *, imag_tol=BERTINI_IMAG_TOL, seed=0):
         bertini2 is not installed (the ``verify`` extra).
     """
     bertini = import_bertini()
+    names, equations, to_pose = module.polynomial_system([float(r) for r in legs])
     log = []
     t0 = time.perf_counter()
     with _quiet(bertini, log):
         from bertini.nag_algorithm import ZeroDimSolver
 
         bertini.random.set_random_seed(int(seed))
-        solver = ZeroDimSolver(_leg_system(bertini, L, l, legs), num_threads=1)
+        solver = ZeroDimSolver(_system(bertini, names, equations), num_threads=1)
         solver.solve()
         X = [[complex(v) for v in p] for p in solver.finite_solutions()]
         codes = [str(m.endgame_success_code).rsplit(".", 1)[-1] for m in solver.solution_metadata()]
         paths = int(solver.num_paths())
     seconds = time.perf_counter() - t0
-    poses, imag = _real_modes(X, float(L), imag_tol)
+    poses, imag = _real_modes(X, to_pose, imag_tol, len(names))
+    if not len(poses):
+        poses = np.zeros((0, module.dof))
     failed = sum(c != "Success" and c not in DIVERGED for c in codes)
     return BertiniModes(poses=poses, imag=imag, paths=paths, finite=len(X), failed=failed, seconds=seconds,
                         log="".join(log))
 
 
-def compare_modes(modes_a, modes_b):
+def compare_modes(modes_a, modes_b, units=("m", "rad", "rad")):
     """Counts and largest distance between two sets of a module's modes.
 
     Parameters
     ----------
-    modes_a, modes_b : array-like, shape (m, 3) and (k, 3)
-        Modes (Z m, beta rad, lambda rad).
+    modes_a, modes_b : array-like, shape (m, dof) and (k, dof)
+        Modes (the type's pose coordinates).
+    units : sequence of dof str
+        The coordinates' units (:attr:`~shrm.modules.base.ModuleType.pose_units`): "rad"
+        differences are wrapped to [0, pi], others taken as they are.
 
     Returns
     -------
@@ -199,15 +155,19 @@ def compare_modes(modes_a, modes_b):
         m and k.
     distance : float
         The Hausdorff distance (m or rad): the largest, over the modes of either set, of the
-        distance max(|dZ|, |wrapped d beta|, |wrapped d lambda|) to the nearest mode of the
+        distance max over coordinates of |d| (wrapped for angles) to the nearest mode of the
         other set; 0 when both are empty, inf when only one is.
     """
-    a = np.asarray(modes_a, dtype=float).reshape(-1, 3)
-    b = np.asarray(modes_b, dtype=float).reshape(-1, 3)
+    dof = len(units)
+    a = np.asarray(modes_a, dtype=float).reshape(-1, dof)
+    b = np.asarray(modes_b, dtype=float).reshape(-1, dof)
     if len(a) == 0 or len(b) == 0:
         return len(a), len(b), 0.0 if len(a) == len(b) else float("inf")
     d = a[:, None, :] - b[None, :, :]
-    dist = np.maximum(np.abs(d[..., 0]), np.maximum(angle_gap(d[..., 1]), angle_gap(d[..., 2])))
+    gaps = [angle_gap(d[..., c]) if u == "rad" else np.abs(d[..., c]) for c, u in enumerate(units)]
+    dist = gaps[-1]
+    for g in gaps[-2::-1]:
+        dist = np.maximum(g, dist)
     return len(a), len(b), float(max(dist.min(axis=1).max(), dist.min(axis=0).max()))
 
 
@@ -264,7 +224,7 @@ def check_bertini(sol, *, imag_tol=BERTINI_IMAG_TOL, seed=0, progress=None):
     Parameters
     ----------
     sol : ArmSolution
-        From :func:`shrm.solve_arm`; its modules' ``modes`` are shrm's (module_fk_all).
+        From :func:`shrm.solve_arm`; its modules' ``modes`` are shrm's (the types' ``fk_all``).
     imag_tol : float
         Largest relative imaginary part of a real Bertini solution (pure number).
     seed : int
@@ -282,11 +242,12 @@ def check_bertini(sol, *, imag_tol=BERTINI_IMAG_TOL, seed=0, progress=None):
         bertini2 is not installed (the ``verify`` extra).
     """
     bertini = import_bertini()
-    n = sol.config.n
+    modules = sol.arm.modules
+    n = len(modules)
     rows = []
-    for i, (m, ms) in enumerate(zip(sol.config.modules, sol.modules)):
-        bm = module_modes_bertini(m.L, m.l, m.legs, imag_tol=imag_tol, seed=seed)
-        ca, cb, dist = compare_modes(ms.modes, bm.poses)
+    for i, (module, legs, ms) in enumerate(zip(modules, sol.legs, sol.modules)):
+        bm = module_modes_bertini(module, legs, imag_tol=imag_tol, seed=seed)
+        ca, cb, dist = compare_modes(ms.modes, bm.poses, module.pose_units)
         rows.append((ca, cb, dist, bool(ms.count_certain), bm.paths, bm.finite, bm.failed, bm.seconds, bm.log))
         if progress is not None:
             progress(i + 1, n)
