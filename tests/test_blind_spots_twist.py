@@ -84,7 +84,7 @@ def test_frames_are_turned_by_the_twist(solutions, twist):
         rel = np.linalg.inv(P[i - 2]) @ B[i - 1]
         np.testing.assert_allclose(rel[:3, :3], Rz, atol=1e-13)
         np.testing.assert_allclose(rel[:3, 3], 0.0, atol=1e-13)
-    g = independent_arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(twist))
+    g = independent_arm_geometry(sol.arm, sol.poses)
     np.testing.assert_allclose(g.platform2world, P, atol=1e-13)
 
 

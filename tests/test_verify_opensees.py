@@ -72,12 +72,14 @@ def test_geometric_stiffness_is_a_designed_difference(paper):
 
 
 def test_geometry_matches_arm_fk(paper):
-    g = independent_arm_geometry(paper.L, paper.l, paper.poses, np.deg2rad(60.0))
+    g = independent_arm_geometry(paper.arm, paper.poses)
     F = arm_fk(paper.poses)
     np.testing.assert_allclose(g.platform2world, F.platform2world, atol=1e-14)
     np.testing.assert_allclose(g.base2world, F.base2world, atol=1e-14)
-    np.testing.assert_allclose(g.leg_lengths, paper.legs, atol=1e-12)
-    # the same class and fields as the drawing geometry built from arm_fk
+    lengths = np.array([np.linalg.norm(b - a, axis=-1) for a, b in zip(g.base_joints, g.platform_joints)])
+    np.testing.assert_allclose(lengths[:, :3], paper.legs, atol=1e-12)   # the actuated legs
+    np.testing.assert_allclose(lengths[:, 3], paper.poses[:, 0], atol=1e-12)  # the PS leg: |Z|
+    # the same joints as the drawing geometry built from arm_fk
     ref = arm_geometry(paper.L, paper.l, paper.poses, np.deg2rad(60.0))
-    for f in dataclasses.fields(ref):
-        np.testing.assert_allclose(getattr(g, f.name), getattr(ref, f.name), atol=1e-14, err_msg=f.name)
+    np.testing.assert_allclose(np.array(g.base_joints)[:, :3], ref.base_joints, atol=1e-14)
+    np.testing.assert_allclose(np.array(g.platform_joints)[:, :3], ref.platform_joints, atol=1e-14)

@@ -1,22 +1,23 @@
 """Stiffness, deformation and leg forces of an arm checked with an OpenSees frame model.
 
 The finite-element model is built from the joint centres alone (:mod:`shrm.verify.geometry`)
-and the material keys E, S, EI of every module; it shares no statics with shrm.
+and each module type's beams (:meth:`~shrm.modules.base.ModuleType.leg_beams`, from the
+module's material); it shares no statics with shrm.
 
 Model (3-D, 6 dofs per node, SI units, global axes = m_10)
-    Nodes: O_1 and A_1j (fixed: the ground), and per module o_i and B_ij; A_(i+1)j sit on
-    platform i (O_(i+1) = o_i is the same node).
-    Rigid bodies: ``rigidLink beam`` from o_i to B_ij and to A_(i+1)j (platform i and the
-    twisted base of module i+1 are one body).  Handler ``Transformation`` (exact).
+    Nodes: O_1 and the base joints of module 1 (fixed: the ground), and per module o_i and
+    its legs' platform joints; the base joints of module i+1 sit on platform i (O_(i+1) = o_i
+    is the same node).  A joint at the centre of its frame (a PS leg's) is that centre's node.
+    Rigid bodies: ``rigidLink beam`` from o_i to each platform joint and to each base joint of
+    module i+1 (platform i and the twisted base of module i+1 are one body).  Handler
+    ``Transformation`` (exact).
     Legs: one ``elasticBeamColumn`` each (Euler-Bernoulli, linear geometric transformation,
-    E, A = S, Iy = Iz = EI / E), from its base joint node to its platform joint node, the
-    joints being end releases of the element:
-      - UPS legs (A_i1-B_i1, A_i3-B_i3): U and S release both bending moments at both ends;
-      - RPS leg (A_i2-B_i2): the element's local z is X_i (normal to the leg, which lies in
-        the Y_i Z_i plane); the R joint releases the moment about X_i at A_i2, the S joint
-        both bending moments at B_i2 -- out of its plane the leg is a cantilever;
-      - PS leg (O_i-o_i): the P joint at O_i releases the axial force (A = 0), bending is
-        clamped there, the S joint at o_i releases both bending moments.
+    the leg's E, A, Iy = Iz = I), from its base joint node to its platform joint node, the
+    joints (the layout's letters, base first) being end releases of the element:
+      - U or S: both bending moments released at that end;
+      - R: the moment about the beam's local z, which is the R axis, released at that end;
+      - P at an end (a passive PS leg's): bending clamped there, the axial force free (A = 0).
+    The local z of a beam without an axis is any normal to the leg (Iy = Iz).
     Torsion: every leg ends in an S joint, which releases the moment about the leg axis, so no
     leg carries torsion; the legs join body nodes (they have no spin dof of their own), so
     this release is the element's zero torsional stiffness (J = 0).  G and the config's J
@@ -27,9 +28,10 @@ Model (3-D, 6 dofs per node, SI units, global axes = m_10)
 
 Load cases: the six unit wrenches at o_n give the compliance C_FE (columns are the
 displacement [u; theta] of o_n, m_10) and K_FE = C_FE^-1; the config's wrench gives the
-deformation and every leg's axial force (tension positive) and the constraint forces
-(the PS leg's shear force at its tip along X_i and Y_i, the RPS leg's along X_i), each
-the force the platform exerts on the leg, with the signs of :mod:`shrm.conventions`.
+deformation and every actuated leg's axial force (tension positive) and the constraint
+forces (each beam's shear force at its platform joint along the directions of its
+``springs``), each the force the platform exerts on the leg, with the signs of
+:mod:`shrm.conventions`.
 
 OpenSeesPy keeps one global model; every call here starts and ends with ``wipe()``.  What
 OpenSees prints is captured (:mod:`._quiet`): it becomes the check's ``notes``, or the end of
@@ -58,8 +60,8 @@ class OpenseesCheck:
     compliance_error_rel : float              |C_FE - C|_F / |C|_F
     deformation_fe, deformation_shrm : (6,)   [dp (m); dtheta (rad)] of o_n under the load
     deformation_error_rel : float             |difference| / |shrm|
-    leg_forces_fe : (n, 3)                    axial forces of legs 1..3 (N, tension positive)
-    constraint_forces_fe : (n, 3)             [F_p1, F_p2, F_p3] (N)
+    leg_forces_fe : (n, dof)                  axial forces of the actuated legs (N, tension positive)
+    constraint_forces_fe : (n, 6 - dof)       the constraint springs' forces (N), in spring order
     leg_force_error_rel : float               max |dF| / max |F| over all active legs
     constraint_force_error_rel : float        the same for the constraint forces
     n_nodes, n_elements : int
@@ -131,75 +133,101 @@ def _perpendicular(d):
 @dataclass(frozen=True)
 class _FEModel:
     end_node: int
-    legs: np.ndarray       # (n, 3) element tags of the active legs
-    ps: np.ndarray         # (n,) element tags of the PS legs
-    X: np.ndarray          # (n, 3) X_i in m_10
-    Y: np.ndarray          # (n, 3) Y_i in m_10
+    legs: tuple            # per module, the element tags of its actuated legs (leg_names order)
+    springs: tuple         # per module, (element tag, direction (3,) in m_10) of each constraint spring
     n_nodes: int
     n_elements: int
 
 
-def build_model(ops, geom, materials, transformation="Linear"):
+#: end release codes of OpenSees' elasticBeamColumn: I end (base), J end (platform)
+_AT = (1, 2)
+
+
+def _releases(joints):
+    """The "-releasez", "-releasey" codes of a leg with the joint letters ``joints`` (base
+    first): U and S release both bending moments at their end, R the moment about local z."""
+    z = y = 0
+    for end, letter in zip(_AT, (joints[0], joints[-1])):
+        if letter in "US":
+            z, y = z + end, y + end
+        elif letter == "R":
+            z += end
+    return [*(["-releasez", z] if z else []), *(["-releasey", y] if y else [])]
+
+
+class _Counter:
+    """Sequential tags of OpenSees' nodes, elements and transformations."""
+
+    def __init__(self):
+        self.tags = {"node": 0, "ele": 0, "transf": 0}
+
+    def new(self, kind):
+        self.tags[kind] += 1
+        return self.tags[kind]
+
+
+def _joint_nodes(ops, c, centre, points, local, fixed):
+    """A node per joint point (m_10) tied to the body node ``centre`` by a rigid link (fixed
+    to the ground when ``fixed``); a joint at the frame's origin (``local`` all zero, m_i0 or
+    m_i1) is the body node itself."""
+    tags = []
+    for p, q in zip(points, local):
+        if not np.any(q):
+            tags.append(centre)
+            continue
+        t = c.new("node")
+        ops.node(t, *map(float, p))
+        if fixed:
+            ops.fix(t, 1, 1, 1, 1, 1, 1)
+        else:
+            ops.rigidLink("beam", centre, t)
+        tags.append(t)
+    return tags
+
+
+def _leg_element(ops, c, transformation, ends, d, beam, rel, R0):
+    """One leg's elasticBeamColumn (a LegBeam with the end releases ``rel``) between the nodes
+    ``ends`` along d (m_10); R0 is R(m_10 <- m_i0).  Returns its element tag."""
+    t = c.new("transf")
+    vz = _perpendicular(d) if beam.z_axis is None else R0 @ np.asarray(beam.z_axis, float)
+    ops.geomTransf(transformation, t, *map(float, vz))
+    e = c.new("ele")
+    ops.element("elasticBeamColumn", e, *ends, beam.A, beam.E, beam.G, 0.0, beam.I, beam.I, t, *rel)
+    return e
+
+
+def build_model(ops, geom, beams, transformation="Linear"):
     """Create the frame model in OpenSees' global domain (after ``wipe``).
 
-    geom : ArmGeometry; materials : sequence of n dicts with E, S, EI (G is passed to the
-    elements; no leg carries torsion, see the module docstring).
+    geom : ArmJoints; beams : per module, its type's ``leg_beams`` (a LegBeam per layout leg).
     transformation : "Linear" (the model compared with shrm) or "PDelta" (adds the legs'
     geometric stiffness under their axial forces, which the linear spring model omits).
     """
     ops.wipe()
     ops.model("basic", "-ndm", 3, "-ndf", 6)
-    n = geom.n
-    counter = {"node": 0, "ele": 0, "transf": 0}
-
-    def new(kind):
-        counter[kind] += 1
-        return counter[kind]
-
-    def node(p):
-        t = new("node")
-        ops.node(t, *map(float, p))
-        return t
-
-    legs, ps = np.zeros((n, 3), int), np.zeros(n, int)
-    base_master = node(geom.base_centers[0])
+    c = _Counter()
+    base_master = c.new("node")
+    ops.node(base_master, *map(float, geom.base_centers[0]))
     ops.fix(base_master, 1, 1, 1, 1, 1, 1)
-    for k in range(n):
-        mat = materials[k]
-        E, S, I, G = mat["E"], mat["S"], mat["EI"] / mat["E"], mat["G"]
-        X = geom.base2world[k, :3, 0]
-        A_nodes = [node(p) for p in geom.base_joints[k]]
-        for a in A_nodes:
-            if k == 0:
-                ops.fix(a, 1, 1, 1, 1, 1, 1)
-            else:
-                ops.rigidLink("beam", base_master, a)
-        plat = node(geom.platform_centers[k])
-        B_nodes = [node(p) for p in geom.platform_joints[k]]
-        for b in B_nodes:
-            ops.rigidLink("beam", plat, b)
-        for j in range(3):
-            d = geom.platform_joints[k, j] - geom.base_joints[k, j]
-            t = new("transf")
-            if j == 1:
-                # RPS: local z = X_i; R joint releases Mz at A_i2, S releases My and Mz at B_i2
-                ops.geomTransf(transformation, t, *map(float, X))
-                rel = ["-releasez", 3, "-releasey", 2]
-            else:
-                # UPS: U and S release both bending moments at both ends
-                ops.geomTransf(transformation, t, *map(float, _perpendicular(d)))
-                rel = ["-releasez", 3, "-releasey", 3]
-            legs[k, j] = e = new("ele")
-            ops.element("elasticBeamColumn", e, A_nodes[j], B_nodes[j], S, E, G, 0.0, I, I, t, *rel)
-        # PS leg: P joint (A = 0) clamped at O_i, S joint at o_i releases My and Mz
-        t = new("transf")
-        ops.geomTransf(transformation, t, *map(float, X))
-        ps[k] = e = new("ele")
-        ops.element("elasticBeamColumn", e, base_master, plat, 0.0, E, G, 0.0, I, I, t,
-                    "-releasez", 2, "-releasey", 2)
+    legs, springs = [], []
+    for k in range(geom.n):
+        layout, R0 = geom.layouts[k], geom.base2world[k, :3, :3]
+        a_nodes = _joint_nodes(ops, c, base_master, geom.base_joints[k], [g.base for g in layout], k == 0)
+        plat = c.new("node")
+        ops.node(plat, *map(float, geom.platform_centers[k]))
+        b_nodes = _joint_nodes(ops, c, plat, geom.platform_joints[k], [g.platform for g in layout], False)
+        active, cons = [], []
+        for j, (leg, beam) in enumerate(zip(layout, beams[k])):
+            e = _leg_element(ops, c, transformation, (a_nodes[j], b_nodes[j]),
+                             geom.platform_joints[k][j] - geom.base_joints[k][j], beam, _releases(leg.joints), R0)
+            if leg.actuated:
+                active.append(e)
+            cons += [(s, e, R0 @ np.asarray(u, float)) for s, u in beam.springs]
+        legs.append(tuple(active))
+        springs.append(tuple((e, u) for _, e, u in sorted(cons, key=lambda x: x[0])))
         base_master = plat
-    return _FEModel(end_node=base_master, legs=legs, ps=ps, X=geom.base2world[:, :3, 0],
-                    Y=geom.base2world[:, :3, 1], n_nodes=counter["node"], n_elements=counter["ele"])
+    return _FEModel(end_node=base_master, legs=tuple(legs), springs=tuple(springs), n_nodes=c.tags["node"],
+                    n_elements=c.tags["ele"])
 
 
 def _solve(ops, node, wrench, nonlinear=False, tol=OPENSEES_TOL, max_iter=OPENSEES_MAX_ITER):
@@ -263,10 +291,12 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
     cfg, st = sol.config, sol.statics
     _require_finite(("shrm's stiffness K", st.stiffness), ("shrm's compliance C", st.compliance),
                     ("shrm's deformation C W", st.deformation), ("shrm's spring forces", st.forces))
-    geom = independent_arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(cfg.twist_deg))
+    arm = sol.arm
+    geom = independent_arm_geometry(arm, sol.poses)
+    beams = [m.leg_beams(mat) for m, mat in zip(arm.modules, arm.materials)]
     log = []
     try:
-        fe, C, dev, legs, cons = _run_cases(ops, geom, cfg, transformation, progress, log, quiet)
+        fe, C, dev, legs, cons = _run_cases(ops, geom, beams, cfg.wrench, transformation, progress, log, quiet)
     except ShrmError as e:
         raise ShrmError(with_notes(str(e), notes_of(log, "OpenSees"))) from None
     notes = notes_of(log, "OpenSees")
@@ -283,11 +313,12 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
                         + MATERIAL_ADVICE) from None
     _require_finite(("the frame model's stiffness at o_n", K))
     K = 0.5 * (K + K.T)
+    dof = legs.shape[1]
     with np.errstate(all="ignore"):
         errors = dict(stiffness_error_rel=_fro_rel(K, st.stiffness), compliance_error_rel=_fro_rel(C, st.compliance),
                       deformation_error_rel=_norm_rel(dev, st.deformation),
-                      leg_force_error_rel=_max_rel(legs, st.forces[:, :3]),
-                      constraint_force_error_rel=_max_rel(cons, st.forces[:, 3:]))
+                      leg_force_error_rel=_max_rel(legs, st.forces[:, :dof]),
+                      constraint_force_error_rel=_max_rel(cons, st.forces[:, dof:]))
     return OpenseesCheck(
         stiffness_fe=K, stiffness_shrm=np.array(st.stiffness), compliance_fe=C,
         compliance_shrm=np.array(st.compliance), deformation_fe=dev, deformation_shrm=np.array(st.deformation),
@@ -312,10 +343,10 @@ def _require_finite(*named):
                             + MATERIAL_ADVICE)
 
 
-def _run_cases(ops, geom, cfg, transformation, progress, log, quiet):
+def _run_cases(ops, geom, beams, wrench, transformation, progress, log, quiet):
     """Build the model and run the seven load cases (six unit wrenches, then the config's),
     each inside the capture of OpenSees' output (when ``quiet``), progress outside it.
-    Returns (model, C (6, 6), deformation (6,), leg forces (n, 3), constraint forces (n, 3))."""
+    Returns (model, C (6, 6), deformation (6,), leg forces (n, dof), constraint forces (n, 6 - dof))."""
     def capture():
         return engine_output(log) if quiet else contextlib.nullcontext()
 
@@ -323,7 +354,7 @@ def _run_cases(ops, geom, cfg, transformation, progress, log, quiet):
     C = np.zeros((6, 6))
     try:
         with capture():
-            fe = build_model(ops, geom, [mc.material for mc in cfg.modules], transformation)
+            fe = build_model(ops, geom, beams, transformation)
         for c in range(6):
             with capture():
                 C[:, c] = _solve(ops, fe.end_node, np.eye(6)[c], nonlinear)
@@ -331,8 +362,8 @@ def _run_cases(ops, geom, cfg, transformation, progress, log, quiet):
             if progress is not None:
                 progress(c + 1, 7)
         with capture():
-            dev = _solve(ops, fe.end_node, np.array(cfg.wrench, float), nonlinear)
-            legs, cons = _member_forces(ops, fe, geom.n)
+            dev = _solve(ops, fe.end_node, np.array(wrench, float), nonlinear)
+            legs, cons = _member_forces(ops, fe)
         if progress is not None:
             progress(7, 7)
     except getattr(ops, "OpenSeesError", ShrmError) as e:
@@ -343,12 +374,11 @@ def _run_cases(ops, geom, cfg, transformation, progress, log, quiet):
     return fe, C, dev, legs, cons
 
 
-def _member_forces(ops, fe, n):
-    """Axial forces of the active legs (n, 3) and the constraint forces (n, 3) of the solved case."""
+def _member_forces(ops, fe):
+    """Axial forces of the actuated legs (n, dof) and the constraint springs' forces
+    (n, 6 - dof) of the solved case: each beam's shear force at its platform end along the
+    spring's direction."""
     legs = np.array([[ops.basicForce(int(e))[0] for e in row] for row in fe.legs])
-    cons = np.zeros((n, 3))
-    for k in range(n):
-        f_ps = np.array(ops.eleResponse(int(fe.ps[k]), "globalForce")[6:9])
-        f_rps = np.array(ops.eleResponse(int(fe.legs[k, 1]), "globalForce")[6:9])
-        cons[k] = [fe.X[k] @ f_ps, fe.Y[k] @ f_ps, fe.X[k] @ f_rps]
+    cons = np.array([[u @ np.array(ops.eleResponse(int(e), "globalForce")[6:9]) for e, u in row]
+                     for row in fe.springs])
     return legs, cons
