@@ -9,7 +9,9 @@ from conftest import EXAMPLES
 from shrm import load_config, solve_arm
 from shrm.conventions import platform_rotation
 from shrm.verify import arm_mjcf, solution_mjcf
-from shrm.verify.mjcf import platform_quaternion
+from shrm.arm.model import Arm
+from shrm.modules import UpsPsRps
+from shrm.modules.ups_ps_rps.quaternion import platform_quaternion
 from test_verify_arms import random_arms
 
 
@@ -38,7 +40,7 @@ def test_paper_model_sizes_and_joint_order():
 
 
 def test_keyframe_is_the_working_pose_and_closes_every_loop():
-    """The closed-form seed (leg_angles) puts every leg tip on its B_ij: residual ~ 1e-15."""
+    """The closed-form seed (mjcf._base_angles) puts every leg tip on its B_ij: residual ~ 1e-15."""
     cases = [solve_arm(load_config(EXAMPLES / "paper.toml"))] + [solve_arm(c) for c, _ in random_arms()[:12]]
     for sol in cases:
         model = solution_mjcf(sol)
@@ -63,8 +65,9 @@ def test_twist_angle_enters_the_model():
     L, l = np.array([1.0, 0.9]), np.array([0.7, 0.6])
     poses = np.array([[1.0, 0.1, -0.2], [0.9, -0.1, 0.15]])
     legs = np.ones((2, 3))
-    x0 = arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(60.0)).xml
-    x1 = arm_mjcf(L, l, legs, poses, twist_angle=np.deg2rad(45.0)).xml
+    mods = [UpsPsRps(a, b) for a, b in zip(L, l)]
+    x0 = arm_mjcf(Arm(mods, [0.0, np.deg2rad(60.0)]), legs, poses).xml
+    x1 = arm_mjcf(Arm(mods, [0.0, np.deg2rad(45.0)]), legs, poses).xml
     assert x0 != x1 and 'name="m2_base" quat=' in x0
 
 

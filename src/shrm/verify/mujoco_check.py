@@ -305,7 +305,7 @@ def _compare(mujoco, m, d, model, sol):
         pos_err[k] = np.linalg.norm(d.xpos[plat[k]] - P[k, :3, 3])
         rot_err[k] = rotation_angle(d.xmat[plat[k]].reshape(3, 3), P[k, :3, :3])
 
-    rates = np.array([mc.rates for mc in sol.config.modules])
+    rates = np.asarray(sol.rates, float)
     qvel, vres = joint_rates(mujoco, m, d, dict(zip(model.leg_joints, rates.reshape(-1))))
     Jend = _point_jacobian(mujoco, m, d, plat[-1], d.xpos[plat[-1]])
     end_mj = Jend @ qvel
