@@ -10,38 +10,38 @@ from ..tolerances import PLOT_SPAN_FLOOR
 from ._checks import GEOMETRY_ADVICE, STATICS_ADVICE, require_drawable, require_finite
 from ._deps import new_figure
 from .ellipsoid import deflection_ellipsoid, nice_scale
-from ..arm.geometry import arm_geometry
-from .geometry import LEG_TYPES, module_geometry
-from .style import (AXIS_COLORS, BASE_COLOR, ELLIPSOID_COLOR, END_COLOR, LEG_STYLE, LOAD_COLOR,
-                    PLATFORM_COLOR)
+from .geometry import arm_drawing, module_geometry
+from .style import (AXIS_COLORS, BASE_COLOR, ELLIPSOID_COLOR, END_COLOR, LOAD_COLOR, PLATFORM_COLOR,
+                    leg_kinds, leg_style, plate_label, pose_text)
 
 
 def _closed(tri):
-    """Triangle vertices (3, 3) -> closed polyline (4, 3)."""
+    """Polygon vertices (k, 3) -> closed polyline (k + 1, 3)."""
     return np.vstack([tri, tri[:1]])
 
 
 def _draw_geometry(ax, g, *, frames=False, label_frames=True, lw=1.6):
-    """Draw an ArmGeometry with n modules (no batch axes) into a 3D axes."""
+    """Draw an ArmDrawing with n modules (no batch axes) into a 3D axes: per module its base
+    and platform plates (the polygons through its actuated legs' joints), every leg of its
+    layout (actuated legs wider than passive ones) and the actuated legs' joints."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     n = g.n
     for k in range(n):
-        A, B = g.base_joints[k], g.platform_joints[k]
+        act = g.actuated(k)
+        A, B = g.base_joints[k][act], g.platform_joints[k][act]
         for tri, color in ((A, BASE_COLOR), (B, PLATFORM_COLOR)):
             c = _closed(tri)
             ax.plot(c[:, 0], c[:, 1], c[:, 2], color=color, lw=lw)
             ax.add_collection3d(Poly3DCollection([tri], facecolor=color, alpha=0.18, edgecolor="none"))
-        for j, kind in enumerate(LEG_TYPES):
-            st = LEG_STYLE[kind]
-            seg = np.stack([A[j], B[j]])
-            ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], color=st["color"], ls=st["ls"], lw=lw + 0.6)
-        st = LEG_STYLE["PS"]
-        seg = np.stack([g.base_centers[k], g.platform_centers[k]])
-        ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], color=st["color"], ls=st["ls"], lw=lw - 0.4)
+        for j, leg in enumerate(g.layouts[k]):
+            st = leg_style(leg.joints)
+            seg = np.stack([g.base_joints[k][j], g.platform_joints[k][j]])
+            ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], color=st["color"], ls=st["ls"],
+                    lw=lw + 0.6 if leg.actuated else lw - 0.4)
         ax.scatter(*np.vstack([A, B]).T, s=6, color="#333333", depthshade=False)
     if frames:
-        size = 0.3 * float(np.linalg.norm(g.base_joints[0, 0] - g.base_centers[0]))
+        size = 0.3 * float(np.linalg.norm(g.base_joints[0][0] - g.base_centers[0]))
         Ts = list(g.base2world) + [g.platform2world[-1]]
         names = [f"$m_{{{k + 1}0}}$" for k in range(n)] + [f"$m_{{{n}1}}$"]
         for idx, (T, name) in enumerate(zip(Ts, names)):
@@ -53,15 +53,19 @@ def _draw_geometry(ax, g, *, frames=False, label_frames=True, lw=1.6):
                 ax.text(*(o + 0.25 * size * (T[:3, 0] + T[:3, 1])), name, fontsize=7)
 
 
-def _legend_handles(frames=False):
+def _legend_handles(layouts, frames=False):
+    """Legend entries of the leg kinds of ``layouts`` (first appearance first), the plates and
+    the frame axes."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    h = [Line2D([], [], color=LEG_STYLE[k]["color"], ls=LEG_STYLE[k]["ls"], lw=2.2,
-                label=LEG_STYLE[k]["label"]) for k in ("UPS", "RPS", "PS")]
-    h += [Patch(facecolor=BASE_COLOR, alpha=0.5, edgecolor=BASE_COLOR, label="base triangle A_i1 A_i2 A_i3"),
-          Patch(facecolor=PLATFORM_COLOR, alpha=0.5, edgecolor=PLATFORM_COLOR,
-                label="platform triangle B_i1 B_i2 B_i3")]
+    h = []
+    for kind in leg_kinds(layouts):
+        st = leg_style(kind, layouts)
+        h.append(Line2D([], [], color=st["color"], ls=st["ls"], lw=2.2, label=st["label"]))
+    m = sum(g.actuated for g in layouts[0])
+    h += [Patch(facecolor=BASE_COLOR, alpha=0.5, edgecolor=BASE_COLOR, label=plate_label("base", "A", m)),
+          Patch(facecolor=PLATFORM_COLOR, alpha=0.5, edgecolor=PLATFORM_COLOR, label=plate_label("platform", "B", m))]
     if frames:
         h += [Line2D([], [], color=c, lw=1.2, label=f"frame {a} axis") for c, a in zip(AXIS_COLORS, "xyz")]
     return h
@@ -107,7 +111,7 @@ def plot_arm(sol, *, frames=False, ellipsoid=False, figsize=(7.0, 7.5), elev=18.
     from matplotlib.lines import Line2D
 
     cfg = sol.config
-    g = arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(cfg.twist_deg))
+    g = arm_drawing(sol.arm, sol.poses)
     require_drawable("the arm's joint positions", g.points, GEOMETRY_ADVICE, "m")
     if ellipsoid:
         _check_statics(sol)
@@ -121,16 +125,16 @@ def plot_arm(sol, *, frames=False, ellipsoid=False, figsize=(7.0, 7.5), elev=18.
     _draw_geometry(ax, g, frames=frames)
     o_n = g.platform_centers[-1]
     ax.scatter(*o_n, s=30, color=END_COLOR, depthshade=False, zorder=5)
-    handles = _legend_handles(frames)
+    handles = _legend_handles(g.layouts, frames)
     handles.append(Line2D([], [], ls="", marker="o", color=END_COLOR,
-                          label=f"o_{cfg.n} = ({o_n[0]:.3f}, {o_n[1]:.3f}, {o_n[2]:.3f}) m"))
+                          label=f"o_{g.n} = ({o_n[0]:.3f}, {o_n[1]:.3f}, {o_n[2]:.3f}) m"))
     pts = g.points.reshape(-1, 3)
     if ellipsoid:
         pts, zoom_handles = _draw_ellipsoid(ax, zoom, sol, o_n, pts, elev, azim)
         handles += zoom_handles
     _equal_axes(ax, pts)
     ax.view_init(elev=elev, azim=azim)
-    title = cfg.title or f"{cfg.n}-module arm"
+    title = cfg.title or f"{g.n}-module arm"
     ax.set_title(f"{title}\nworking modes, base frame m_10", fontsize=10)
     if ellipsoid:
         fig.legend(handles=handles, loc="lower right", bbox_to_anchor=(0.995, 0.02), fontsize=7,
@@ -197,7 +201,7 @@ def _draw_ellipsoid(ax, zoom, sol, o_n, pts, elev, azim):
     zp = np.vstack([np.stack([xz.ravel(), yz.ravel(), zz.ravel()], -1), dp[None]])
     r = float(np.abs(zp).max())
     _equal_axes(zoom, np.array([[-r, -r, -r], [r, r, r]]), fontsize=8, labels=False, nticks=4)
-    n = cfg.n
+    n = len(sol.arm.modules)
     for setter, name in ((zoom.set_xlabel, "x"), (zoom.set_ylabel, "y"), (zoom.set_zlabel, "z")):
         setter(f"{name} - {name}(o_{n}) (m)", fontsize=8, labelpad=6)
     zoom.set_title(f"at o_{n}, true size: ellipsoid (principal axes dash-dot),\n"
@@ -222,16 +226,16 @@ def plot_modes(sol, module, *, cols=4, cell=(3.0, 3.4), frames=False, elev=18.0,
     -------
     matplotlib.figure.Figure
     """
-    n = sol.config.n
+    n = len(sol.arm.modules)
     if isinstance(module, bool) or int(module) != module or not 1 <= module <= n:
         raise ShrmError(f"--modes: module {module} out of range (the arm has modules 1..{n})")
     ms = sol.modules[module - 1]
-    mc = sol.config.modules[module - 1]
+    mt = sol.arm.modules[module - 1]
     modes = ms.modes
     m = len(modes)
     cols = max(1, min(cols, m))
     rows = -(-m // cols)
-    g = module_geometry(np.full(m, mc.L), np.full(m, mc.l), modes)
+    g = module_geometry(mt, modes)
     require_drawable(f"the joint positions of module {module}'s modes", g.points, GEOMETRY_ADVICE, "m")
     fig = new_figure(figsize=(cell[0] * cols, cell[1] * rows + 0.9))
     pts = g.points.reshape(-1, 3)
@@ -240,13 +244,12 @@ def plot_modes(sol, module, *, cols=4, cell=(3.0, 3.4), frames=False, elev=18.0,
         _draw_geometry(ax, g[k], frames=frames, lw=1.2)
         _equal_axes(ax, pts, fontsize=7, nticks=4)
         ax.view_init(elev=elev, azim=azim)
-        Z, b, lam = modes[k]
         mark = "  (working)" if k == ms.working_index else ""
-        ax.set_title(f"#{k}{mark}\nZ = {Z:.4f} m, β = {np.rad2deg(b):.2f}°, λ = {np.rad2deg(lam):.2f}°",
-                     fontsize=8, color="#b2182b" if mark else "black")
-    fig.suptitle(f"Module {module}: {m} real assembly modes  (L = {mc.L:g} m, l = {mc.l:g} m, "
-                 f"legs = {', '.join(f'{r:g}' for r in mc.legs)} m), each in the module's base frame m_{module}0",
-                 fontsize=10)
-    fig.legend(handles=_legend_handles(frames), loc="lower center", ncol=5, fontsize=7, frameon=False)
+        ax.set_title(f"#{k}{mark}\n{pose_text(mt, modes[k])}", fontsize=8, color="#b2182b" if mark else "black")
+    sizes = ", ".join(f"{key} = {v:g} {unit}" for (key, unit), v in zip(mt.config_keys, mt.to_table().values()))
+    fig.suptitle(f"Module {module}: {m} real assembly modes  ({sizes}, "
+                 f"legs = {', '.join(f'{r:g}' for r in sol.legs[module - 1])} m), each in the module's base frame "
+                 f"m_{module}0", fontsize=10)
+    fig.legend(handles=_legend_handles(g.layouts, frames), loc="lower center", ncol=5, fontsize=7, frameon=False)
     fig.subplots_adjust(left=0.0, right=0.98, bottom=0.06, top=0.88, wspace=0.05, hspace=0.25)
     return fig
