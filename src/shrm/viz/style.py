@@ -55,10 +55,14 @@ def leg_style(kind, layouts=None):
     return st
 
 
+def plate_shape(m):
+    """The word for a plate through m joints: "triangle", "quadrilateral" or "polygon"."""
+    return {3: "triangle", 4: "quadrilateral"}.get(m, "polygon")
+
+
 def plate_label(name, letter, m):
     """Legend label of a plate through m joints, e.g. "base triangle A_i1 A_i2 A_i3"."""
-    shape = {3: "triangle", 4: "quadrilateral"}.get(m, "polygon")
-    return f"{name} {shape} " + " ".join(f"{letter}_i{j}" for j in range(1, m + 1))
+    return f"{name} {plate_shape(m)} " + " ".join(f"{letter}_i{j}" for j in range(1, m + 1))
 
 
 def pose_text(module, pose):

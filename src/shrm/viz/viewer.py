@@ -26,10 +26,9 @@ from ..errors import ShrmError
 from ._checks import GEOMETRY_ADVICE, require_drawable
 from ._deps import require
 from ._output import output_file
-from ..arm.geometry import arm_geometry
-from .geometry import LEG_TYPES
+from .geometry import arm_drawing
 from .path import working_path
-from .style import BASE_COLOR, END_COLOR, LEG_STYLE, PLATFORM_COLOR
+from .style import BASE_COLOR, END_COLOR, GREEK, PLATFORM_COLOR, leg_kinds, leg_style, plate_shape
 
 DIV_ID = "shrm-viewer"
 
@@ -143,54 +142,68 @@ def _polylines(segments):
     return xs, ys, zs
 
 
-def _module_text(k, pose, legs, o):
-    Z, b, lam = pose
-    return (f"<b>module {k + 1}</b><br>Z = {Z:.4f} m<br>β = {b:.4f} rad ({np.rad2deg(b):.2f}°)"
-            f"<br>λ = {lam:.4f} rad ({np.rad2deg(lam):.2f}°)"
-            f"<br>legs r = ({legs[0]:.4f}, {legs[1]:.4f}, {legs[2]:.4f}) m"
-            f"<br>o_{k + 1} = ({o[0]:.4f}, {o[1]:.4f}, {o[2]:.4f}) m")
+def _module_text(k, module, pose, legs, o):
+    parts = [f"<b>module {k + 1}</b>"]
+    for name, unit, v in zip(module.pose_names, module.pose_units, pose):
+        sym = GREEK.get(name, name)
+        parts.append(f"{sym} = {v:.4f} rad ({np.rad2deg(v):.2f}°)" if unit == "rad" else f"{sym} = {v:.4f} {unit}")
+    parts.append(f"legs r = ({', '.join(f'{r:.4f}' for r in legs)}) m")
+    parts.append(f"o_{k + 1} = ({o[0]:.4f}, {o[1]:.4f}, {o[2]:.4f}) m")
+    return "<br>".join(parts)
 
 
-def frame_traces(g, legs, poses):
+def _plate_traces(g):
+    """The base and platform plates (closed polygons through the actuated legs' joints)."""
+    shapes = {plate_shape(len(g.actuated(k))) for k in range(g.n)}
+    shape = shapes.pop() if len(shapes) == 1 else "plate"
+    traces = []
+    for name, joints, color in (("base", g.base_joints, BASE_COLOR), ("platform", g.platform_joints, PLATFORM_COLOR)):
+        polys = [np.concatenate([joints[k][g.actuated(k)], joints[k][g.actuated(k)][:1]]) for k in range(g.n)]
+        x, y, z = _polylines(polys)
+        traces.append(dict(type="scatter3d", mode="lines", name=f"{name} {shape}s", x=x, y=y, z=z,
+                           line=dict(color=color, width=4), hoverinfo="skip"))
+    return traces
+
+
+def _leg_trace(g, kind, legs):
+    """One trace of every leg of joints ``kind`` = (joints, actuated), with hover text."""
+    joints, actuated = kind
+    segs, text = [], []
+    for k in range(g.n):
+        act = g.actuated(k)
+        for j, leg in enumerate(g.layouts[k]):
+            if (leg.joints, leg.actuated) != kind:
+                continue
+            seg = np.stack([g.base_joints[k][j], g.platform_joints[k][j]])
+            segs.append(seg)
+            if actuated:
+                t = f"module {k + 1}, leg {j + 1} ({joints}): r = {legs[k, act.index(j)]:.4f} m"
+            elif not np.any(leg.base) and not np.any(leg.platform):
+                t = f"module {k + 1}, {joints} leg: |O_{k + 1} o_{k + 1}| = {np.linalg.norm(seg[1] - seg[0]):.4f} m"
+            else:
+                t = f"module {k + 1}, leg {j + 1} ({joints}, passive): length {np.linalg.norm(seg[1] - seg[0]):.4f} m"
+            text += [t, t, None]
+    x, y, z = _polylines(segs)
+    st = leg_style(kind, g.layouts)
+    return dict(type="scatter3d", mode="lines", name=st["label"], x=x, y=y, z=z, text=text,
+                hovertemplate="%{text}<extra></extra>",
+                line=dict(color=st["color"], width=7 if actuated else 3, dash=st["dash"]))
+
+
+def frame_traces(g, arm, legs, poses):
     """Plotly Scatter3d trace dicts of one arm state (no batch axes), in a fixed order.
 
-    g : ArmGeometry with n modules; legs (n, 3) m; poses (n, 3).
+    g : ArmDrawing with n modules; arm : its Arm (the types' pose names); legs (n, dof) m;
+    poses (n, dof).
     """
     n = g.n
-    traces = []
-    for name, tri, color in (("base triangles", g.base_joints, BASE_COLOR),
-                             ("platform triangles", g.platform_joints, PLATFORM_COLOR)):
-        x, y, z = _polylines(np.concatenate([tri, tri[:, :1]], axis=1))  # closed triangles
-        traces.append(dict(type="scatter3d", mode="lines", name=name, x=x, y=y, z=z,
-                           line=dict(color=color, width=4), hoverinfo="skip"))
-    for kind in ("UPS", "RPS"):
-        js = [j for j, t in enumerate(LEG_TYPES) if t == kind]
-        segs, text = [], []
-        for k in range(n):
-            for j in js:
-                segs.append(np.stack([g.base_joints[k, j], g.platform_joints[k, j]]))
-                t = f"module {k + 1}, leg {j + 1} ({kind}): r = {legs[k, j]:.4f} m"
-                text += [t, t, None]
-        x, y, z = _polylines(segs)
-        st = LEG_STYLE[kind]
-        traces.append(dict(type="scatter3d", mode="lines", name=st["label"], x=x, y=y, z=z, text=text,
-                           hovertemplate="%{text}<extra></extra>",
-                           line=dict(color=st["color"], width=7, dash=st["dash"])))
-    segs = np.stack([g.base_centers, g.platform_centers], axis=1)
-    plen = np.linalg.norm(g.platform_centers - g.base_centers, axis=-1)
-    text = []
-    for k in range(n):
-        t = f"module {k + 1}, PS leg: |O_{k + 1} o_{k + 1}| = {plen[k]:.4f} m"
-        text += [t, t, None]
-    x, y, z = _polylines(segs)
-    st = LEG_STYLE["PS"]
-    traces.append(dict(type="scatter3d", mode="lines", name=st["label"], x=x, y=y, z=z, text=text,
-                       hovertemplate="%{text}<extra></extra>",
-                       line=dict(color=st["color"], width=3, dash=st["dash"])))
+    traces = _plate_traces(g)
+    kinds = leg_kinds(g.layouts)
+    traces += [_leg_trace(g, kind, legs) for kind in sorted(kinds, key=lambda kd: not kd[1])]
     o = g.platform_centers
     traces.append(dict(type="scatter3d", mode="markers", name="platform centres o_i (hover: pose, legs)",
                        x=o[:, 0].tolist(), y=o[:, 1].tolist(), z=o[:, 2].tolist(),
-                       text=[_module_text(k, poses[k], legs[k], o[k]) for k in range(n)],
+                       text=[_module_text(k, arm.modules[k], poses[k], legs[k], o[k]) for k in range(n)],
                        hovertemplate="%{text}<extra></extra>",
                        marker=dict(size=5, color=PLATFORM_COLOR, line=dict(color="black", width=1))))
     e = o[-1]
@@ -254,15 +267,14 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
     """
     go = require("plotly.graph_objects")
     cfg = sol.config
-    twist_angle = np.deg2rad(cfg.twist_deg)
     names, labels, legs, poses, prefix, suffix, ms = _states(sol, steps, progress, path)
     if path is not None:
         from .path_layer import target_trace
         layers = (target_trace(path),) + tuple(layers)
-    g = arm_geometry(sol.L, sol.l, poses, twist_angle)  # batch over path frames
+    g = arm_drawing(sol.arm, poses)  # batch over path frames
     require_drawable("the arm's joint positions", g.points, GEOMETRY_ADVICE, "m")
     F = len(names)
-    frames = [frame_traces(g[f], legs[f], poses[f]) for f in range(F)]
+    frames = [frame_traces(g[f], sol.arm, legs[f], poses[f]) for f in range(F)]
     pts = g.points.reshape(-1, 3)
     for t in layers:
         pts = np.concatenate([pts, np.column_stack([t["x"], t["y"], t["z"]]).astype(float)])
@@ -279,7 +291,7 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
         aspectmode="manual", aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]), z=float(ratio[2])),
         camera=dict(eye=dict(x=1.05 * zoom, y=-1.3 * zoom, z=0.4 * zoom)),
         domain=dict(x=[0.0, 1.0], y=[0.0, 1.0]))
-    title = cfg.title or f"{cfg.n}-module arm"
+    title = cfg.title or f"{g.n}-module arm"
     layout = dict(title=dict(text=f"{_html.escape(title)}<br><sub>base frame m_10; drag to rotate, "
                                   f"hover for poses and leg lengths</sub>", x=0.02),
                   scene=scene, margin=dict(l=0, r=0, t=70, b=0, autoexpand=True),
