@@ -200,6 +200,29 @@ class ModuleType(abc.ABC):
             p, ok = np.asarray(res.poses, float), ok & np.asarray(res.converged, bool)
         return p, ok
 
+    def follow_grid(self, r0, r1, start, grid, *, where, origin="the start pose", tol=None, advice=None):
+        """Poses (G, m, dof) of m modules (this instance stacked, :meth:`stack`) at the points
+        r0 + s (r1 - r0), s in ``grid`` (G,) increasing in [0, 1], of the straight leg segments
+        r0 -> r1 (m, dof) (m), followed from ``start`` (m, dof), poses at r0.  ``where`` (m,)
+        names the modules, ``origin`` the start, ``advice`` the way out, in messages; ``tol``
+        a leg residual bound (m) or None (the type's default).  A path that meets a
+        singularity raises :class:`shrm.errors.SingularityError`.  This default: :meth:`follow`
+        from grid point to grid point (a type with a continuation of its own overrides it)."""
+        from ..errors import SingularityError
+
+        r0, r1, p = (np.asarray(a, float) for a in (r0, r1, start))
+        out, s_prev = [], 0.0
+        for s in np.asarray(grid, float):
+            if s != s_prev:
+                p, ok = self.follow(r0 + s_prev * (r1 - r0), r0 + s * (r1 - r0), p)
+                if not np.all(ok):
+                    i = int(np.flatnonzero(~np.asarray(ok))[0])
+                    raise SingularityError(f"{where[i]}: the path from {origin} meets a singularity before s = {s:g}"
+                                           + (f"; {advice}" if advice else ""))
+            out.append(np.array(p, float))
+            s_prev = s
+        return np.stack(out)
+
     def sigma_min(self, poses):
         """(...) the regularity of poses (..., dof): the smallest singular value of the leg
         Jacobian made a pure number by the type's scaling (0 where two assembly modes meet)."""

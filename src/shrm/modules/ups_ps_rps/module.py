@@ -145,3 +145,12 @@ class UpsPsRps(ModuleType):
         from .homotopy import polynomial_system
 
         return polynomial_system(self.L, self.l, legs)
+
+    def follow_grid(self, r0, r1, start, grid, *, where, origin="the start pose", tol=None, advice=None,
+                    **options):
+        """The continuation of :mod:`shrm.modules.ups_ps_rps.leg_path` (``options``: its
+        ``max_halvings``)."""
+        from .leg_path import follow_grid
+
+        return follow_grid(self.L, self.l, r0, r1, start, grid, where=where, origin=origin, tol=tol,
+                           advice=advice, **options)
