@@ -18,7 +18,7 @@ import re
 
 import numpy as np
 
-from ik_sets import TWIST_DEG, arm_sizes, pose_errors, working_poses
+from ik_sets import pose_errors, working_poses
 from shrm.verify.mjcf import arm_mjcf
 
 #: the QP solver of every mink step
@@ -57,9 +57,8 @@ class MinkSolver:
 
         self._mink = mink
         n = arm.n
-        L, l = arm_sizes(arm)
         nominal_legs = np.asarray(nominal_legs, dtype=float)
-        m = arm_mjcf(L, l, nominal_legs, working_poses(arm, nominal_legs), np.deg2rad(TWIST_DEG))
+        m = arm_mjcf(arm, nominal_legs, working_poses(arm, nominal_legs))
         self.model = mujoco.MjModel.from_xml_string(free_slides_xml(m.xml, n))
         ids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in m.leg_joints]
         self.slide_adr = self.model.jnt_qposadr[ids]

@@ -137,8 +137,10 @@ def other_solvers():
         exact_modes = _tests_package("oracle.exact_fk").exact_modes
         out.append(("exact oracle of the tests (tests/oracle)", lambda L, l, r: exact_modes(L, l, *r).count, 200, 20))
     if importlib.util.find_spec("bertini") is not None:
+        from shrm.modules import UpsPsRps
         from shrm.verify.bertini_check import module_modes_bertini
-        out.append(("Bertini 2 (bertini2, 48 paths)", lambda L, l, r: len(module_modes_bertini(L, l, r).poses), 10, 2))
+        out.append(("Bertini 2 (bertini2, 48 paths)", lambda L, l, r: len(module_modes_bertini(UpsPsRps(L, l), r).poses),
+                    10, 2))
     return out
 
 

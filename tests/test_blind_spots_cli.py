@@ -9,7 +9,9 @@ import pytest
 import shrm
 from shrm import cli
 from shrm.cliargs import int_range, positive_float
+from shrm.arm.model import Arm
 from shrm.errors import ShrmError
+from shrm.modules import UpsPsRps
 
 
 def test_positive_float_bounds():
@@ -259,17 +261,17 @@ def test_viewer_path_names_the_module_that_misses_its_working_mode():
     other = next(p for p in modes.poses[modes.valid] if np.abs(p - working[0]).max() > 0.1)
     working[1] = other
     with pytest.raises(ShrmError, match=r"^module 2: the path from the home pose ends at"):
-        working_path(L, l, legs, working, steps=5)
+        working_path(Arm([UpsPsRps(a, b) for a, b in zip(L, l)], [0.0, 0.5, -0.5]), legs, working, steps=5)
 
 
 def test_module_geometry_keeps_the_batch_shape():
     """viz.geometry.module_geometry of one pose (3,) has no batch axes; of poses (2, 4, 3),
     batch axes (2, 4); either way one module (n = 1) with its platform centre at the pose's o."""
     from shrm.viz.geometry import module_geometry
-    one = module_geometry(1.0, 0.8, np.array([1.1, 0.1, 0.2]))
+    one = module_geometry(UpsPsRps(1.0, 0.8), np.array([1.1, 0.1, 0.2]))
     assert one.base2world.shape == (1, 4, 4) and one.platform_centers.shape == (1, 3)
     np.testing.assert_array_equal(one.base2world[0], np.eye(4))
     poses = np.tile([1.1, 0.1, 0.2], (2, 4, 1))
-    many = module_geometry(np.ones((2, 4)), np.full((2, 4), 0.8), poses)
+    many = module_geometry(UpsPsRps(1.0, 0.8), poses)
     assert many.base2world.shape == (2, 4, 1, 4, 4) and many.platform_centers.shape == (2, 4, 1, 3)
     np.testing.assert_array_equal(many.platform_centers[1, 3], one.platform_centers)

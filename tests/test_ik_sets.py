@@ -129,8 +129,7 @@ def test_lsq_solves_an_easy_target():
 def test_mink_model_has_free_slides_and_the_closures():
     mujoco = pytest.importorskip("mujoco")  # the verify extra, which the tests install
     arm, nominal = ik_sets.bench_arm(3)
-    m = ik_mink.arm_mjcf(*ik_sets.arm_sizes(arm), nominal, ik_sets.working_poses(arm, nominal),
-                         np.deg2rad(ik_sets.TWIST_DEG))
+    m = ik_mink.arm_mjcf(arm, nominal, ik_sets.working_poses(arm, nominal))
     model = mujoco.MjModel.from_xml_string(ik_mink.free_slides_xml(m.xml, 3))
     assert model.neq == 9 and np.all(model.eq_type == mujoco.mjtEq.mjEQ_CONNECT)
     assert model.nv == 12 * 3

@@ -12,6 +12,8 @@ import pytest
 
 import shrm
 from shrm.cli import main
+from shrm.arm.model import Arm
+from shrm.modules import UpsPsRps
 from shrm.modules.ups_ps_rps.ik import module_ik
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -145,34 +147,42 @@ def test_view_without_slider(tmp_path):
 
 # -- the geometry drawn is the solver's ---------------------------------------------------------
 
-def test_geometry_legs_and_chaining(sol):
-    from shrm.viz import arm_geometry
+def _lengths(g):
+    """|platform joint - base joint| of every leg, (..., n, legs) (m)."""
+    return np.stack([np.linalg.norm(b - a, axis=-1) for a, b in zip(g.base_joints, g.platform_joints)], -2)
 
-    g = arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(sol.config.twist_deg))
-    np.testing.assert_allclose(g.leg_lengths, sol.legs, atol=1e-12)
+
+def test_geometry_legs_and_chaining(sol):
+    from shrm.viz import arm_drawing
+
+    g = arm_drawing(sol.arm, sol.poses)
+    np.testing.assert_allclose(_lengths(g)[:, :3], sol.legs, atol=1e-12)
     # module i+1 stands on module i's platform: O_(i+1) = o_i (Eq. 19)
     np.testing.assert_allclose(g.base_centers[1:], g.platform_centers[:-1], atol=1e-12)
     np.testing.assert_allclose(g.platform_centers, sol.frames.centers, atol=1e-12)
-    # PS leg length |O_i o_i| = Z_i
-    np.testing.assert_allclose(np.linalg.norm(g.platform_centers - g.base_centers, axis=-1),
-                               np.abs(sol.poses[:, 0]), atol=1e-12)
+    # PS leg length |O_i o_i| = Z_i, and it runs from O_i to o_i
+    np.testing.assert_allclose(_lengths(g)[:, 3], np.abs(sol.poses[:, 0]), atol=1e-12)
+    np.testing.assert_allclose(np.array(g.base_joints)[:, 3], g.base_centers, atol=1e-15)
+    np.testing.assert_allclose(np.array(g.platform_joints)[:, 3], g.platform_centers, atol=1e-15)
     # platform joints are l from o_i, base joints L from O_i
-    np.testing.assert_allclose(np.linalg.norm(g.platform_joints - g.platform_centers[:, None], axis=-1),
+    P, A = np.array(g.platform_joints)[:, :3], np.array(g.base_joints)[:, :3]
+    np.testing.assert_allclose(np.linalg.norm(P - g.platform_centers[:, None], axis=-1),
                                np.broadcast_to(sol.l[:, None], (4, 3)), atol=1e-12)
-    np.testing.assert_allclose(np.linalg.norm(g.base_joints - g.base_centers[:, None], axis=-1),
+    np.testing.assert_allclose(np.linalg.norm(A - g.base_centers[:, None], axis=-1),
                                np.broadcast_to(sol.L[:, None], (4, 3)), atol=1e-12)
 
 
 def test_geometry_batch_equals_loop(sol):
-    from shrm.viz import arm_geometry
+    from shrm.viz import arm_drawing
 
     rng = np.random.default_rng(0)
     poses = sol.poses + rng.normal(scale=0.02, size=(5, 4, 3))
-    gb = arm_geometry(sol.L, sol.l, poses)
+    gb = arm_drawing(sol.arm, poses)
     for k in range(5):
-        gk = arm_geometry(sol.L, sol.l, poses[k])
-        for name in gb.__dataclass_fields__:
-            np.testing.assert_allclose(getattr(gb, name)[k], getattr(gk, name), atol=1e-14)
+        gk = arm_drawing(sol.arm, poses[k])
+        np.testing.assert_allclose(gb.platform2world[k], gk.platform2world, atol=1e-14)
+        for a, b in zip(gb.base_joints + gb.platform_joints, gk.base_joints + gk.platform_joints):
+            np.testing.assert_allclose(a[k], b, atol=1e-14)
 
 
 def test_module_geometry_is_module_ik(sol):
@@ -180,8 +190,8 @@ def test_module_geometry_is_module_ik(sol):
 
     ms = sol.modules[0]
     m = len(ms.modes)
-    g = module_geometry(np.full(m, sol.L[0]), np.full(m, sol.l[0]), ms.modes)
-    np.testing.assert_allclose(g.leg_lengths[:, 0], np.broadcast_to(sol.legs[0], (m, 3)), atol=1e-9)
+    g = module_geometry(sol.arm.modules[0], ms.modes)
+    np.testing.assert_allclose(_lengths(g)[:, 0, :3], np.broadcast_to(sol.legs[0], (m, 3)), atol=1e-9)
 
 
 # -- the viewer's leg path runs along the working branch ----------------------------------------
@@ -190,7 +200,7 @@ def test_path_from_home_to_working(sol):
     from shrm.viz import working_path
     from shrm.arm.working_mode import home_pose
 
-    p = working_path(sol.L, sol.l, sol.legs, sol.poses, steps=10)
+    p = working_path(sol.arm, sol.legs, sol.poses, steps=10)
     assert p.poses.shape == (11, 4, 3) and p.legs.shape == (11, 4, 3)
     np.testing.assert_allclose(p.s, np.linspace(0, 1, 11))
     for k in range(4):
@@ -212,7 +222,7 @@ def test_path_backward_from_configured_mode(sol):
     s2 = shrm.solve_arm(cfg.replace(modules=tuple(mods)))
     assert s2.modules[1].how == "index"
     back = np.array([m.how != "continuation" for m in s2.modules])
-    p = working_path(s2.L, s2.l, s2.legs, s2.poses, back, steps=12)
+    p = working_path(s2.arm, s2.legs, s2.poses, back, steps=12)
     np.testing.assert_allclose(p.poses[-1], s2.poses, atol=1e-12)
     np.testing.assert_allclose(module_ik(s2.L, s2.l, p.poses), p.legs, atol=1e-9)
     np.testing.assert_allclose(p.legs[0, 1], np.full(3, np.mean(s2.legs[1])), atol=1e-15)
@@ -225,14 +235,14 @@ def test_path_meeting_a_singularity_names_the_module():
 
     legs = [[1.6599155144732247, 0.5455190114937067, 1.5604476434834353]]
     with pytest.raises(shrm.SingularityError, match=r"module 1: the path from the home pose .*\(steps=0"):
-        working_path([1.0], [0.8], legs, [[1.0, 0.0, 0.0]], steps=4)
+        working_path(Arm([UpsPsRps(1.0, 0.8)], [0.0]), legs, [[1.0, 0.0, 0.0]], steps=4)
 
 
 def test_path_rejects_bad_steps(sol):
     from shrm.viz import working_path
 
     with pytest.raises(shrm.ShrmError, match="steps"):
-        working_path(sol.L, sol.l, sol.legs, sol.poses, steps=0)
+        working_path(sol.arm, sol.legs, sol.poses, steps=0)
 
 
 # -- the ellipsoid is the compliance's ----------------------------------------------------------
@@ -358,7 +368,7 @@ def test_figures_name_the_quantity_that_cannot_be_drawn(sol):
     k = np.array(sol.statics.spring_stiffness)
     k[:, :3] = np.inf  # E S overflowed
     with pytest.raises(ShrmError, match=r"^the spring stiffness: not finite \(12 of 24 entries inf or nan\); "
-                                        r"check \[material\] \(E, S, EI\) and \[load\]"):
+                                        r"check \[material\] and \[load\]"):
         plot_bars(_doctored(sol, spring_stiffness=k))
     with pytest.raises(ShrmError, match="^the spring stiffness: not finite"):
         plot_arm(_doctored(sol, spring_stiffness=k), ellipsoid=True)

@@ -67,7 +67,7 @@ def _view(state):
     from .viz.path import working_path
 
     for _, sol, _ in state["arms"]:
-        working_path(sol.L, sol.l, sol.legs, sol.poses, steps=4)
+        working_path(sol.arm, sol.legs, sol.poses, steps=4)
 
 
 def _targets(sol, s, steps=None):

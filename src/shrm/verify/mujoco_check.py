@@ -139,7 +139,7 @@ def settle(m, d, qpos, *, tol=CLOSURE_TOL_DEFAULT, max_iter=MAX_ITER_DEFAULT):
     while not np.max(np.abs(r)) <= tol:
         if not np.all(np.isfinite(r)):
             raise ShrmError(f"MuJoCo settle: the closure residual is not finite after {it} Gauss-Newton "
-                            "steps; the model overflows (check the modules' L, l and legs)")
+                            "steps; the model overflows (check the modules' sizes and legs)")
         if it >= max_iter:
             raise ShrmError(f"MuJoCo settle: closure residual {np.max(np.abs(r)):.3g} m after "
                             f"{max_iter} Gauss-Newton steps (tol {tol:.3g} m): the arm is near a singular "
@@ -229,7 +229,7 @@ def load_model(mujoco, model):
         what = lines[0].removeprefix("Error:").strip() if lines else "unknown error"
         body = re.search(r"Element name '(m(\d+)_\w+)'", str(e))
         where = f" (body {body.group(1)})" if body else ""
-        module = f"L, l and legs of module {body.group(2)}" if body else "the modules' L, l and legs"
+        module = f"the sizes and legs of module {body.group(2)}" if body else "the modules' sizes and legs"
         raise ShrmError(f"MuJoCo cannot compile the arm's model: {what}{where}; its masses and inertias follow "
                         f"the module sizes: check {module}, or verify with --engine opensees or bertini") from None
 

@@ -330,7 +330,7 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
 #: singular" and still report a successful analysis)
 FAILED = re.compile(r"singular|fail", re.IGNORECASE)
 #: what a non-finite or singular frame model asks for
-MATERIAL_ADVICE = "check [material] E, S and EI (and [load]) of the config"
+MATERIAL_ADVICE = "check [material] (and [load]) of the config"
 
 
 def _require_finite(*named):

@@ -5,7 +5,8 @@ import nothing optional.  The drawing modules import matplotlib or plotly inside
 functions, so ``import shrm`` and ``import shrm.viz`` never load them; a missing package
 raises :class:`~shrm.errors.MissingExtraError` naming the ``plot`` extra.
 
-- :func:`shrm.arm.geometry.arm_geometry` -- joint centres of every module in the base frame m_10
+- :func:`.geometry.arm_drawing` -- every leg's joint centres and the module frames in the base
+  frame m_10, from the module types' legs (:class:`.geometry.ArmDrawing`)
 - :func:`.geometry.module_geometry` -- the same for single modules in their own base frames
 - :func:`.path.working_path` -- module poses along a leg-length path from the home pose
 - :func:`.ellipsoid.deflection_ellipsoid` -- the translational compliance ellipsoid at o_n
@@ -18,9 +19,8 @@ raises :class:`~shrm.errors.MissingExtraError` naming the ``plot`` extra.
 Frames and units: :mod:`shrm.conventions` (SI; axes are labelled in m).
 """
 from .ellipsoid import DeflectionEllipsoid, deflection_ellipsoid
-from ..arm.geometry import ArmGeometry, arm_geometry
-from .geometry import module_geometry
+from .geometry import ArmDrawing, arm_drawing, module_geometry
 from .path import LegPath, working_path
 
-__all__ = ["ArmGeometry", "DeflectionEllipsoid", "LegPath", "arm_geometry", "deflection_ellipsoid",
+__all__ = ["ArmDrawing", "DeflectionEllipsoid", "LegPath", "arm_drawing", "deflection_ellipsoid",
            "module_geometry", "working_path"]

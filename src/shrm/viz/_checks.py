@@ -11,9 +11,9 @@ from ..errors import ShrmError
 from ..tolerances import PLOT_VALUE_MAX
 
 #: what a quantity of the statics that cannot be drawn asks for
-STATICS_ADVICE = "check [material] (E, S, EI) and [load] of the config"
+STATICS_ADVICE = "check [material] and [load] of the config"
 #: what a geometry that cannot be drawn asks for
-GEOMETRY_ADVICE = "check L, l and legs of the config's [[modules]]"
+GEOMETRY_ADVICE = "check the module sizes and legs of the config's [[modules]]"
 
 
 def require_finite(name, value, advice):

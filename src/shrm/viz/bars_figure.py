@@ -1,8 +1,10 @@
 """Bar charts of the statics (matplotlib): the paper's Tables III-IV as a picture.
 
-Per module: active leg forces F_r1..3 and constraint forces F_p1..3 (N, tension positive,
-signs as in :mod:`shrm.conventions`), and the spring deformations dr_1..3 and dd_1..3 (m), from
-:func:`shrm.stiffness.arm_statics` under the config's load at o_n.
+Per module: the actuated legs' forces F_r and the constraint forces F_p (N, tension positive,
+signs as in :mod:`shrm.conventions`), and the spring deformations dr and dd (m), from the arm's
+statics under the config's load at o_n; the springs and their names are the module type's
+(:attr:`~shrm.modules.base.ModuleType.spring_labels`; an arm of several types is labelled by
+its first module's).
 """
 import numpy as np
 
@@ -10,19 +12,22 @@ from ._checks import STATICS_ADVICE, require_drawable, require_finite
 from ._deps import new_figure
 from ..tolerances import PLOT_RANGE_FLOOR
 
-#: panel title, slice of the six spring entries (order of shrm.conventions.SPRING_NAMES), bar
-#: labels, y label, source field
-PANELS = (
-    ("active leg forces (tension +), cf. Table III", slice(0, 3), ("F_r1 (UPS)", "F_r2 (RPS)", "F_r3 (UPS)"),
-     "force (N)", "forces"),
-    ("constraint forces, cf. Table III", slice(3, 6), ("F_p1 (PS, X_i)", "F_p2 (PS, Y_i)", "F_p3 (RPS, X_i)"),
-     "force (N)", "forces"),
-    ("axial leg deformations, cf. Table IV", slice(0, 3), ("dr_1", "dr_2", "dr_3"), "deformation (m)",
-     "deflections"),
-    ("constraint-leg bending deflections, cf. Table IV", slice(3, 6), ("dd_1 (PS, X_i)", "dd_2 (PS, Y_i)",
-     "dd_3 (RPS, X_i)"), "deflection (m)", "deflections"),
-)
-BAR_COLORS = ("#1b9e77", "#d95f02", "#7570b3")
+BAR_COLORS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02")
+
+
+def panels(module):
+    """(title, slice of the six springs, bar labels, y label, source field) of the four panels
+    for a module type: its dof actuated legs, then its 6 - dof constraint springs."""
+    dof, lab = module.dof, module.spring_labels
+    joints = {g.name: g.joints for g in module.legs_layout()}
+    legs = tuple(f"F_{nm} ({joints[nm]})" if nm in joints else f"F_{nm}" for nm in module.leg_names)
+    cons = tuple(f"F_p{c + 1} ({lab[dof + c]})" for c in range(6 - dof))
+    return (("active leg forces (tension +), cf. Table III", slice(0, dof), legs, "force (N)", "forces"),
+            ("constraint forces, cf. Table III", slice(dof, 6), cons, "force (N)", "forces"),
+            ("axial leg deformations, cf. Table IV", slice(0, dof), tuple(f"dr_{j + 1}" for j in range(dof)),
+             "deformation (m)", "deflections"),
+            ("constraint-leg bending deflections, cf. Table IV", slice(dof, 6),
+             tuple(f"dd_{c + 1} ({lab[dof + c]})" for c in range(6 - dof)), "deflection (m)", "deflections"))
 
 
 def plot_bars(sol, *, figsize=None):
@@ -44,11 +49,13 @@ def plot_bars(sol, *, figsize=None):
     fig = new_figure(figsize=figsize)
     axes = fig.subplots(4, 1) if wide else fig.subplots(2, 2)
     x = np.arange(1, n + 1)
-    w = 0.8 / 3
-    for ax, (title, sl, labels, ylabel, field) in zip(axes.ravel(), PANELS):
+    for ax, (title, sl, labels, ylabel, field) in zip(axes.ravel(), panels(sol.arm.modules[0])):
         vals = getattr(st, field)[:, sl]
-        for j in range(3):
-            ax.bar(x + (j - 1) * w, vals[:, j], width=w, color=BAR_COLORS[j], label=labels[j])
+        m = vals.shape[1]
+        w = 0.8 / max(m, 1)
+        for j in range(m):
+            ax.bar(x + (j - (m - 1) / 2) * w, vals[:, j], width=w, color=BAR_COLORS[j % len(BAR_COLORS)],
+                   label=labels[j])
         ax.axhline(0.0, color="black", lw=0.6)
         lo, hi = min(0.0, float(vals.min())), max(0.0, float(vals.max()))
         ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.3 * (hi - lo) + PLOT_RANGE_FLOOR)  # headroom for the legend

@@ -25,9 +25,13 @@ def subsample(k, most=CLOUD_POINTS_MAX):
 
 
 def _geometry(cfg):
-    """What fixes the base frame and the end point of an arm: each module's type, L and l, and
-    the twist between modules (a dict of the parsed config, ``dataclasses.asdict``)."""
-    return ([(m["type"], m["L"], m["l"]) for m in cfg["modules"]], cfg.get("twist_deg"))
+    """What fixes the base frame and the end point of an arm: each module's type and size
+    parameters (its type's ``config_keys``), and the twist between modules (a dict of the
+    parsed config, ``dataclasses.asdict``)."""
+    from ..modules import module_type
+
+    return ([(m["type"], *(m.get(k) for k, _ in module_type(m["type"]).config_keys)) for m in cfg["modules"]],
+            cfg.get("twist_deg"))
 
 
 def check_same_arm(cfg, m):
@@ -37,7 +41,7 @@ def check_same_arm(cfg, m):
     except (KeyError, TypeError, ValueError) as e:
         raise ShrmError(f"{m.path}: the map holds no readable config ({type(e).__name__})") from None
     if swept != _geometry(dataclasses.asdict(cfg)):
-        raise ShrmError(f"{m.path}: the map was swept on another arm (module types, L, l or twist_deg "
+        raise ShrmError(f"{m.path}: the map was swept on another arm (module types, sizes or twist_deg "
                         "differ from the config's); its cloud is not in this arm's frame")
 
 

@@ -31,7 +31,7 @@ def check_path_arm(sol, p, name="the path"):
     off = float(np.abs(legs - p.legs).max())
     if not off <= PATH_FILE_LEG_TOL:
         raise ShrmError(f"{name} was made for another arm: its poses give legs {off:.3g} m from its legs "
-                        "(module sizes L, l of the config differ)")
+                        "(the module sizes of the config differ)")
 
 
 def path_frames(p, most=PATH_FRAMES_MAX):

@@ -1,7 +1,7 @@
 """The offline interactive viewer: one self-contained HTML file (plotly, all JavaScript inlined).
 
 A rotatable 3D model of the arm in m_10 (m) with hover text on every module's platform centre
-o_i (its pose (Z, beta, lambda) and leg lengths) and on every leg, and a slider (with play and
+o_i (its pose, in its type's coordinates, and leg lengths) and on every leg, and a slider (with play and
 pause buttons) over the leg-length path of :func:`shrm.viz.path.working_path`, from the home
 lengths (s = 0) to the config's lengths (s = 1) along the working branch.
 
@@ -215,7 +215,7 @@ def frame_traces(g, arm, legs, poses):
 
 
 def _states(sol, steps, progress, path):
-    """What the slider runs over: (frame names, slider labels, legs (F, n, 3), poses (F, n, 3),
+    """What the slider runs over: (frame names, slider labels, legs (F, n, dof), poses (F, n, dof),
     the slider's current-value prefix and suffix, the play button's frame duration (ms))."""
     if path is not None:
         from .path_layer import check_path_arm, frame_ms, path_frames
@@ -228,7 +228,7 @@ def _states(sol, steps, progress, path):
         raise ShrmError(f"--steps must be a non-negative integer, got {steps!r}")
     if steps:
         backward = np.array([m.how != "continuation" for m in sol.modules])
-        lp = working_path(sol.L, sol.l, sol.legs, sol.poses, backward, steps=int(steps), progress=progress)
+        lp = working_path(sol.arm, sol.legs, sol.poses, backward, steps=int(steps), progress=progress)
         s, legs, poses = lp.s, lp.legs, lp.poses
     else:
         s, legs, poses = np.ones(1), sol.legs[None], sol.poses[None]
