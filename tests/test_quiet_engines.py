@@ -1,5 +1,6 @@
 """The engines keep quiet: what MuJoCo, OpenSees and Bertini print never reaches the terminal
 of ``shrm verify``; it ends up in the report's notes or in the one error line."""
+import copy
 import ctypes
 import dataclasses
 import json
@@ -113,8 +114,10 @@ def test_mujoco_warnings_explain_a_failed_settle(tmp_path, capfd):
 def test_opensees_solver_failure_is_an_error_with_its_words(paper, capfd):
     # no axial and no bending stiffness: the frame is a mechanism, LAPACK cannot factor it,
     # and OpenSees still reports the analysis as successful
-    mods = tuple(dataclasses.replace(m, material=dict(m.material, S=0.0, EI=0.0)) for m in paper.config.modules)
-    bad = dataclasses.replace(paper, config=dataclasses.replace(paper.config, modules=mods))
+    # (the frame model reads the arm's materials; an Arm refuses zeros, so they are put in by hand)
+    arm = copy.copy(paper.arm)
+    object.__setattr__(arm, "materials", tuple(dict(m, S=0.0, EI=0.0) for m in paper.arm.materials))
+    bad = dataclasses.replace(paper, arm=arm)
     with pytest.raises(ShrmError, match="OpenSees: its solver failed") as e:
         check_opensees(bad)
     assert "factorization failed" in str(e.value) and "\n" not in str(e.value)

@@ -84,9 +84,14 @@ def test_polynomial_text_is_the_leg_polynomials():
         got = [_float_eval(t, dict(zip(names, x))) for t in eqs]
         np.testing.assert_allclose(got, leg_polynomials(x, MODULE.L, MODULE.l, legs), atol=1e-15)
         assert np.abs(got).max() < 1e-13
-        pose, real = to_pose(np.array(x, complex), 1e-10)
+        pose, real = to_pose(np.array(x, complex))
         assert real and np.abs(pose - p).max() < 1e-15
-        assert not to_pose(np.array(x, complex) + 1e-6j, 1e-10)[1]
+
+
+def test_polynomial_text_reads_bertini_powers_and_decimals():
+    """``^`` is a power with its usual precedence; a decimal is the double it denotes."""
+    got = expression("3*1.1^2 + z^2 - 2*z*0.5", {"z": Fraction(3)}, Fraction, None)
+    assert got == 3 * Fraction(1.1) ** 2 + 9 - 3
 
 
 @pytest.mark.parametrize("text", ["z / 2", "__import__('os')", "z ** -1", "q(1.5, 2)", "z +", "f(z)", "z.real"])

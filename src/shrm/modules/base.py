@@ -236,13 +236,15 @@ class ModuleType(abc.ABC):
     def polynomial_system(self, legs):
         """The forward kinematics as a polynomial system for a homotopy solver (Bertini), for
         one module's legs (dof,): (variable names, equations as text in them, a function from a
-        solution (complex array (len(variables),)) and a relative imaginary bound (pure number)
-        to the pose (dof,) and a bool "real").
+        solution (complex array (len(variables),)) to the pose (dof,) and a bool "real": False
+        where even a real solution is no real pose of the module).  The caller keeps the
+        solutions whose imaginary parts are small (its own bound) and "real".
 
-        The text of an equation is a Python-syntax expression of the variables, integers,
-        ``+``, ``-``, ``*``, ``**`` (a non-negative integer power), ``q(p, r)`` (the exact
-        rational p/r) and ``sqrt(x)``, evaluated left to right as written (so the solver's
-        expression is the same, operation for operation, every time)."""
+        The text of an equation is an expression of the variables, integers, decimal numbers
+        (the double each denotes, exactly), ``+``, ``-``, ``*``, ``**`` or ``^`` (a
+        non-negative integer power), ``q(p, r)`` (the exact rational p/r) and ``sqrt(x)``,
+        evaluated left to right as written (so the solver's expression is the same, operation
+        for operation, every time): :mod:`shrm.verify.polynomial_text`."""
         raise NotImplementedError(f"{self.type_name}: no polynomial system")
 
     def rotation_quaternion(self, poses):

@@ -8,8 +8,9 @@ Method
     2. Solve with Bertini's ``ZeroDimSolver`` (adaptive precision, power-series endgame,
        total-degree start system).  Its records directory is switched off and everything it
        writes on stdout/stderr is captured (:class:`BertiniModes` ``.log``).
-    3. Keep the finite solutions the type calls real (imaginary parts at most
-       ``shrm.tolerances.BERTINI_IMAG_TOL`` relative to their size), each mapped to its pose.
+    3. Keep the finite solutions whose imaginary parts are at most
+       ``shrm.tolerances.BERTINI_IMAG_TOL`` relative to their size and that the type maps to a
+       real pose, each mapped to its pose.
     4. Compare with shrm's modes (as solved by :func:`shrm.solve_arm`): the counts must be
        equal and every mode of either set must have one of the other within the pose bound
        (:func:`compare_modes`).
@@ -83,9 +84,9 @@ def _real_modes(X, to_pose, imag_tol, nvar):
     (m,), from the finite solutions X (k, nvar) complex and the type's map to poses."""
     X = np.asarray(X, dtype=complex).reshape(-1, nvar)
     imag = np.abs(X.imag).max(axis=1) / np.maximum(1.0, np.abs(X).max(axis=1)) if len(X) else np.zeros(0)
-    mapped = [to_pose(x, imag_tol) for x in X]
-    keep = np.array([real for _, real in mapped], dtype=bool)
-    poses = np.array([p for p, real in mapped if real], dtype=float)
+    mapped = [to_pose(x) for x in X]
+    keep = (imag <= imag_tol) & np.array([bool(real) for _, real in mapped], dtype=bool)
+    poses = np.array([p for (p, _), k in zip(mapped, keep) if k], dtype=float)
     if not len(poses):
         return poses.reshape(0, 0), imag[keep]
     order = np.argsort(poses[:, 0], kind="stable")

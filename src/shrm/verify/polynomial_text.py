@@ -1,8 +1,9 @@
 """A module type's polynomial equations as text, turned into a solver's expressions.
 
-The text (:meth:`shrm.modules.base.ModuleType.polynomial_system`) is a Python-syntax
-expression of variables, integers, ``+``, ``-``, ``*``, ``**`` (a non-negative integer power),
-``q(p, r)`` (the exact rational p/r) and ``sqrt(x)``.  It is read with :mod:`ast` (never
+The text (:meth:`shrm.modules.base.ModuleType.polynomial_system`) is an expression of
+variables, integers, decimal numbers (the double each denotes, as an exact rational), ``+``,
+``-``, ``*``, ``**`` or ``^`` (a non-negative integer power, Bertini's notation), ``q(p, r)``
+(the exact rational p/r) and ``sqrt(x)``, with the usual precedence.  It is read with :mod:`ast` (never
 ``eval``) and built node by node in the order written, so the same text always gives the same
 expression.
 """
@@ -40,6 +41,8 @@ def expression(text, variables, coefficient, sqrt):
             return variables[node.id]
         if isinstance(node, ast.Constant) and type(node.value) is int:
             return coefficient(node.value)
+        if isinstance(node, ast.Constant) and type(node.value) is float:
+            return coefficient(Fraction(node.value))
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and not node.keywords:
             if node.func.id == "q" and len(node.args) == 2:
                 return coefficient(Fraction(_integer(node.args[0], text), _integer(node.args[1], text)))
@@ -48,7 +51,7 @@ def expression(text, variables, coefficient, sqrt):
         raise ShrmError(f"polynomial text: cannot read {ast.unparse(node)!r} in {text!r}")
 
     try:
-        tree = ast.parse(text, mode="eval")
+        tree = ast.parse(text.replace("^", "**"), mode="eval")
     except SyntaxError as e:
         raise ShrmError(f"polynomial text: not an expression ({e.msg}): {text!r}") from None
     return build(tree.body)

@@ -102,12 +102,10 @@ def polynomial_system(L, l, legs):
                           sqrt3=_Text("sqrt(3)"))
     L = float(L)
 
-    def to_pose(x, imag_tol):
-        """(Z, beta, lambda) of a solution x (5,) complex, and True when it is real (its
-        imaginary parts at most imag_tol relative to its size)."""
-        x = np.asarray(x, complex)
-        imag = np.abs(x.imag).max() / max(1.0, np.abs(x).max())
-        r = x.real
-        return np.array([L * r[0], np.arctan2(r[2], r[1]), np.arctan2(r[4], r[3])]), bool(imag <= imag_tol)
+    def to_pose(x):
+        """(Z, beta, lambda) of a solution x (5,) (its real part), and True: every real
+        solution is a real pose."""
+        r = np.asarray(x, complex).real
+        return np.array([L * r[0], np.arctan2(r[2], r[1]), np.arctan2(r[4], r[3])]), True
 
     return VARIABLES, tuple(str(e) for e in eqs), to_pose
