@@ -210,3 +210,20 @@ def test_viewer_draws_the_3rps_legs(arm):
     assert names[:3] == ["base triangles", "platform triangles", "RPS leg (legs 1, 2, 3)"]
     assert len([v for v in fig.data[2].x if v is None]) == 6     # six leg segments
     assert "z = 0.9000 m" in fig.data[3].text[0] and "α = 0.1200 rad" in fig.data[3].text[0]
+
+
+def test_a_type_without_beams_or_polynomials_is_one_clear_error(arm):
+    """The fake type declares no leg_beams and no polynomial_system: the OpenSees and Bertini
+    checks say so in one ShrmError (no traceback of a NotImplementedError)."""
+    from shrm.errors import ShrmError
+    from shrm.verify.bertini_check import module_modes_bertini
+    from shrm.verify.opensees_check import check_opensees
+
+    pytest.importorskip("openseespy")
+    sol = SimpleNamespace(**vars(_sol(arm)), statics=SimpleNamespace(stiffness=np.eye(6), compliance=np.eye(6),
+                                                                     deformation=np.zeros(6), forces=np.zeros((2, 6))))
+    with pytest.raises(ShrmError, match=r"^OpenSees check: fake 3-RPS: no frame model of its legs"):
+        check_opensees(sol)
+    pytest.importorskip("bertini")
+    with pytest.raises(ShrmError, match=r"^Bertini check: fake 3-RPS: no polynomial system"):
+        module_modes_bertini(arm.modules[0], [1.0, 1.0, 1.0])

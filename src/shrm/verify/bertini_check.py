@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ShrmError
 from ..numerics.angles import angle_gap
 from ..tolerances import BERTINI_IMAG_TOL
 from ._engines import import_bertini
@@ -118,7 +119,11 @@ def module_modes_bertini(module, legs, *, imag_tol=BERTINI_IMAG_TOL, seed=0):
         bertini2 is not installed (the ``verify`` extra).
     """
     bertini = import_bertini()
-    names, equations, to_pose = module.polynomial_system([float(r) for r in legs])
+    try:
+        names, equations, to_pose = module.polynomial_system([float(r) for r in legs])
+    except NotImplementedError as e:
+        raise ShrmError(f"Bertini check: {e} (ModuleType.polynomial_system); verify it with --engine mujoco "
+                        "or opensees") from None
     log = []
     t0 = time.perf_counter()
     with _quiet(bertini, log):

@@ -33,6 +33,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..errors import ShrmError
 from ..numerics.quaternion import matrix_quaternion
 
 #: the ball joint's quaternion occupies 4 qpos entries (w, x, y, z)
@@ -196,7 +197,7 @@ def _base_joint_lines(mdl, i, j, leg, d, b):
         R = _z_to(d)
         return [mdl.joint(f'{b}  <joint name="m{i}_a{j}" type="ball"/>', f"m{i}_a{j}", BALL,
                           matrix_quaternion(R))], R
-    raise ValueError(f"MJCF: leg {leg.name}: no model of a base joint {kind!r} in {leg.joints!r}")
+    raise ShrmError(f"MJCF: leg {leg.name}: no model of a base joint {kind!r} in {leg.joints!r} (U, R or S)")
 
 
 def _platform_open(mdl, i, b, parent_R, module, pose, point):
@@ -257,7 +258,10 @@ def _module_lines(mdl, k, module, legs, pose, twist, ind):
     """The bodies of module k (0-based) at indentation ``ind``: (lines, closing lines, the
     indentation inside its platform)."""
     i = k + 1
-    layout = tuple(module.legs_layout())
+    try:
+        layout = tuple(module.legs_layout())
+    except NotImplementedError as e:
+        raise ShrmError(f"MJCF: {e} (ModuleType.legs_layout)") from None
     active = [g for g in layout if g.actuated]
     passive = [g for g in layout if not g.actuated and g.joints[0] == "P"]
     d, _ = leg_directions(module, pose)

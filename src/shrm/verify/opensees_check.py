@@ -293,7 +293,11 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
                     ("shrm's deformation C W", st.deformation), ("shrm's spring forces", st.forces))
     arm = sol.arm
     geom = independent_arm_geometry(arm, sol.poses)
-    beams = [m.leg_beams(mat) for m, mat in zip(arm.modules, arm.materials)]
+    try:
+        beams = [m.leg_beams(mat) for m, mat in zip(arm.modules, arm.materials)]
+    except NotImplementedError as e:
+        raise ShrmError(f"OpenSees check: {e} (ModuleType.leg_beams); verify it with --engine mujoco or "
+                        "bertini") from None
     log = []
     try:
         fe, C, dev, legs, cons = _run_cases(ops, geom, beams, cfg.wrench, transformation, progress, log, quiet)
