@@ -363,3 +363,17 @@ PLOT_SLAB_FRACTION = 0.05
 #: 1.  A positive field whose largest / smallest value exceeds this is coloured and binned on a
 #: log scale (stiffnesses and condition numbers span decades).
 PLOT_LOG_RATIO = 20.0
+
+# --------------------------------------------------------------------------- 3-RPS
+#: Z/L and rad.  Newton on a 3-RPS module's leg equations (:mod:`shrm.modules.rps3.polish`)
+#: stops once its step is below this (rounding level of poses of size ~1).
+RPS3_NEWTON_STEP_TOL = 1e-15
+#: 1.  A root w = tan^2(theta_1/2) of the 3-RPS univariate with |Im w| <= this max(|w|, 1) is
+#: tried as real (rounding moves a double root off the axis); Newton decides.
+RPS3_IMAG_TOL_DEFAULT = 1e-4
+#: 1.  Near-real roots up to this (relative) are tried too, a failure there being no alarm (a
+#: tight cluster of real roots can come out as a complex pair).
+RPS3_LOOSE_IMAG_TOL_DEFAULT = 1e-2
+#: 1.  A root t1 = tan(theta_1/2) within this (relative to max(|t1|, 1)) of the real axis and
+#: within twice this of another root marks a 3-RPS module's mode count as uncertain.
+RPS3_COUNT_MARGIN = 1e-4
