@@ -23,11 +23,17 @@ NODES = np.exp(2j * np.pi * np.arange(N_NODES) / N_NODES)
 
 def side_biquadratic(L, l, rj, rk):
     """G[..., a, b] (m^2): the coefficient of t_j^a t_k^b of (1 + t_j^2)(1 + t_k^2) E_jk."""
-    L, l, rj, rk = (np.asarray(x, float)[..., None, None] for x in (L, l, rj, rk))
+    L, l, rj, rk = (_array(x)[..., None, None] for x in (L, l, rj, rk))
     K = 3 * L * L + rj * rj + rk * rk - 3 * l * l
     o = np.multiply.outer
     return (K * o(_ONE, _ONE) + 3 * L * rj * o(_COS, _ONE) + 3 * L * rk * o(_ONE, _COS)
             + rj * rk * o(_COS, _COS) - 2 * rj * rk * o(_SIN, _SIN))
+
+
+def _array(x):
+    """x as a float array (an object array, e.g. of sympy symbols, stays one)."""
+    a = np.asarray(x)
+    return a if a.dtype == object else a.astype(float)
 
 
 def side_polynomials(L, l, legs):

@@ -1,0 +1,118 @@
+"""Every assembly mode of 3-RPS modules (the numpy engine).
+
+Method (derivation/rps3.md): the univariate p(w) of degree 8 in w = tan^2(theta_1/2)
+(:mod:`.polynomial`), its roots as companion eigenvalues; each (near-)real root w >= 0 gives
+t1 = +/- sqrt(w) (the mirrored pair), theta_2, theta_3 and a starting pose (:mod:`.candidates`),
+polished by Newton on the leg equations (:mod:`.polish`) and reported when its residual is at
+most ``tol``.  Modules are solved in units of the power of two nearest L (exact scaling), so
+every size behaves alike.  Frames and units: :mod:`shrm.conventions`.
+"""
+import numpy as np
+
+from ...argcheck import check_module_input, check_option
+from ...engine import resolve
+from ...errors import ShrmError
+from ...tolerances import (DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN,
+                           RPS3_IMAG_TOL_DEFAULT, RPS3_LOOSE_IMAG_TOL_DEFAULT)
+from .candidates import starting_poses
+from .polish import newton
+from .polynomial import w_coefficients, w_roots
+from .pose import canonical, pose_distance
+from .result import Rps3FKResult
+
+N_SLOTS = 16
+WHERE = "rps3 fk_all"
+
+
+def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_tol=RPS3_LOOSE_IMAG_TOL_DEFAULT,
+           dedupe_tol=DEDUPE_TOL_DEFAULT, max_iter=POLISH_MAX_ITER_DEFAULT, engine=None, out=None, certify=False):
+    """Every real assembly mode of 3-RPS modules L, l (...) m with legs (..., 3) m.
+
+    ``tol`` (m): a mode is reported when its leg residual is at most tol (None: RESIDUAL_TOL_DEFAULT
+    times the power of two nearest L).  ``imag_tol``, ``loose_imag_tol``: which roots w are tried
+    (:mod:`shrm.tolerances`, section 3-RPS).  ``dedupe_tol`` (Z/L and rad): closer modes are one.
+    ``engine`` is checked (:mod:`shrm.engine`); this type runs numpy.  ``out`` must be None.
+    ``certify=True``: every real mode proven (:mod:`.certify`, needs python-flint).
+
+    Returns :class:`~.result.Rps3FKResult`.
+    """
+    L, l, legs = check_module_input(L, l, legs, where=WHERE)
+    tol = None if tol is None else check_option(tol, "tol", WHERE, positive=True)
+    opts = (check_option(imag_tol, "imag_tol", WHERE, minimum=0.0),
+            check_option(loose_imag_tol, "loose_imag_tol", WHERE, minimum=0.0),
+            check_option(dedupe_tol, "dedupe_tol", WHERE, minimum=0.0),
+            check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0))
+    if not isinstance(certify, (bool, np.bool_)):
+        raise ShrmError(f"{WHERE}: certify must be True or False, got {certify!r}")
+    if out is not None:
+        raise ShrmError(f"{WHERE}: out is not supported by the 3-RPS type")
+    resolve(engine)
+    if certify:
+        from .certify import certified_fk_all
+        return certified_fk_all(L, l, legs)
+    shape = L.shape
+    s = 2.0 ** np.round(np.log2(L.reshape(-1)))                       # exact unit change
+    t = RESIDUAL_TOL_DEFAULT if tol is None else tol / s
+    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts)
+    return _result(parts, s, shape)
+
+
+def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose)."""
+    w = w_roots(w_coefficients(L, l, legs))                          # (n, 8)
+    sw = np.sqrt(w.astype(complex))
+    roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
+    rel = np.abs(w.imag) / np.maximum(np.abs(w), 1.0)
+    tryit = np.isfinite(w) & (rel <= loose_imag_tol) & (w.real >= -imag_tol * np.maximum(np.abs(w), 1.0))
+    loose = np.repeat(tryit & (rel > imag_tol), 2, -1)
+    t1 = np.stack([np.sqrt(np.maximum(w.real, 0.0)), -np.sqrt(np.maximum(w.real, 0.0))], -1).reshape(-1, N_SLOTS)
+    tryit = np.repeat(tryit, 2, -1)
+    n = L.shape[0]
+    poses, resid = np.full((n, N_SLOTS, 3), np.nan), np.full((n, N_SLOTS), np.nan)
+    twisted = np.zeros((n, N_SLOTS), bool)
+    i, k = np.nonzero(tryit)
+    if i.size:
+        x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k])
+        x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
+        poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
+    ok = tryit & (resid <= tol)
+    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol)
+    resid = np.where(ok, resid, np.nan)
+    poses = np.where(ok[..., None], poses, np.nan)
+    return roots, poses, ok & ~twisted, resid, ok & twisted, loose
+
+
+def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
+    """``ok`` without the slots whose mode is within dedupe_tol of a better (smaller residual,
+    then earlier) slot's mode of the same family."""
+    d = pose_distance(poses[:, :, None, :], poses[:, None, :, :], L[:, None, None])
+    same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :]) & (d <= dedupe_tol)
+    idx = np.arange(N_SLOTS)
+    r = np.where(np.isnan(resid), np.inf, resid)
+    better = (r[:, None, :] < r[:, :, None]) | ((r[:, None, :] == r[:, :, None]) & (idx[None, :] < idx[:, None]))
+    return ok & ~np.any(same & better, -1)
+
+
+def count_flags(roots, valid, loose, margin=RPS3_COUNT_MARGIN):
+    """(count_certain (n,), near_singular (n, 16)): roots t1 (n, 16) within ``margin``
+    max(|t1|, 1) of the real axis and within twice that of another root, or modes polished from
+    a loose root, make the count uncertain."""
+    scale = np.maximum(np.abs(roots), 1.0)
+    axis = np.abs(roots.imag) <= margin * scale
+    close = np.abs(roots[:, :, None] - roots[:, None, :]) <= 2 * margin * scale[:, :, None]
+    close &= ~np.eye(N_SLOTS, dtype=bool)
+    cluster = (axis & close.any(-1)) | (valid & loose)
+    return ~cluster.any(-1), cluster & valid
+
+
+def _result(parts, s, shape):
+    """The Rps3FKResult of flat unit-scale parts, lengths times s (n,), in the batch ``shape``."""
+    roots, poses, valid, resid, twisted, loose = parts
+    certain, near = count_flags(roots, valid | twisted, loose)
+    sc = np.array([1.0, 0.0, 0.0])
+    up = poses * np.where(sc > 0, s[:, None, None], 1.0)
+    rs = (lambda a, tail=(): a.reshape(shape + tail))
+    return Rps3FKResult(roots=rs(roots, (N_SLOTS,)), poses=rs(np.where(valid[..., None], up, np.nan), (N_SLOTS, 3)),
+                        valid=rs(valid, (N_SLOTS,)), residual=rs(resid * s[:, None], (N_SLOTS,)), engine="numpy",
+                        count_certain=rs(certain), near_singular=rs(near, (N_SLOTS,)), twisted=rs(twisted, (N_SLOTS,)),
+                        twisted_poses=rs(np.where(twisted[..., None], up, np.nan), (N_SLOTS, 3)))
