@@ -2,9 +2,10 @@
 from ..errors import ShrmError
 from .base import ModuleType
 from .ups_ps_rps.module import UpsPsRps
+from .rps3.module import Rps3
 
 #: the module types by their config ``type`` string
-MODULE_TYPES = {UpsPsRps.type_name: UpsPsRps}
+MODULE_TYPES = {UpsPsRps.type_name: UpsPsRps, Rps3.type_name: Rps3}
 
 #: the ``type`` of a module when the config gives none
 DEFAULT_MODULE_TYPE = UpsPsRps.type_name

@@ -1,0 +1,106 @@
+"""The 3-RPS module as a :class:`~shrm.modules.base.ModuleType`: thin calls to this folder's
+functions with the module's sizes L, l."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...argcheck import check_sizes
+from ...conventions import MATERIAL_DEFAULT
+from ...errors import ShrmError
+from ..base import LegLayout, ModuleType
+from . import geometry
+from .jacobian import leg_sigma_min, module_jacobian
+from .pose import pose_distance
+
+
+@dataclass(frozen=True)
+class Rps3(ModuleType):
+    """A 3-RPS module (Lee & Shah 1988; Tsai 1999): three RPS legs, R axes tangent to the base circle.
+
+    Pose (Z [m], beta [rad], lambda [rad]): the platform centre's height and the tilt
+    R = Rx(beta) Ry(lambda) Rz(gamma) of the upright family; gamma, x, y follow
+    (:mod:`.geometry`).  Legs (r1, r2, r3) [m].  The twisted family (the platform turned by pi
+    about z) is reported by :meth:`fk_all` apart (``twisted``), not as poses.
+
+    Parameters
+    ----------
+    L, l : float, or array (k,) for k modules side by side (:meth:`ModuleType.stack`)
+        Base and platform circumradii (m), positive and finite.
+    """
+
+    L: float
+    l: float
+
+    type_name = "3-RPS"
+    dof = 3
+    pose_names = ("Z", "beta", "lambda")
+    pose_units = ("m", "rad", "rad")
+    leg_names = ("r1", "r2", "r3")
+    spring_names = ("r1", "r2", "r3", "c1", "c2", "c3")
+    spring_labels = ("r1", "r2", "r3", "R1-T", "R2-T", "R3-T")
+    material_keys = ("E", "S", "EI")
+    material_default = MATERIAL_DEFAULT
+    max_modes = 16
+    config_keys = (("L", "m"), ("l", "m"))
+
+    def __post_init__(self):
+        L, l = check_sizes(self.L, self.l, self.type_name)
+        if L.ndim > 1 or L.shape != l.shape:
+            raise ShrmError(f"{self.type_name}: L and l must be numbers, or arrays (k,) of one length, "
+                            f"got shapes {L.shape} and {l.shape}")
+        for name, x in (("L", L), ("l", l)):
+            x = float(x) if x.ndim == 0 else x.copy()
+            if not isinstance(x, float):
+                x.flags.writeable = False
+            object.__setattr__(self, name, x)
+
+    @classmethod
+    def from_config(cls, module_config):
+        return cls(L=module_config.L, l=module_config.l)
+
+    def home_pose(self, legs):
+        return geometry.home_pose(self.L, self.l, legs)
+
+    def ik(self, poses):
+        return geometry.ik(self.L, self.l, poses)
+
+    def fk_all(self, legs, **kw):
+        from .fk_all import fk_all
+        return fk_all(self.L, self.l, legs, **kw)
+
+    def fk_track(self, legs, start, **kw):
+        from .track import fk_track
+        return fk_track(self.L, self.l, legs, start, **kw)
+
+    def transform(self, poses):
+        return geometry.transform(self.l, poses)
+
+    def jacobian(self, poses, *, engine=None):
+        return module_jacobian(self.L, self.l, np.asarray(poses, float))
+
+    def spring_stiffness(self, legs, poses, material):
+        from .springs import spring_stiffness
+        return spring_stiffness(legs, *(material[k] for k in self.material_keys))
+
+    @property
+    def size(self):
+        return self.L
+
+    def pose_distance(self, a, b):
+        return pose_distance(a, b, self.L)
+
+    def sigma_min(self, poses):
+        return leg_sigma_min(self.L, self.l, np.asarray(poses, float))
+
+    def legs_layout(self):
+        """Three RPS legs, leg j's R axis w_j = z x u_j at A_j (:mod:`.geometry`)."""
+        L, l = np.asarray(self.L, float), np.asarray(self.l, float)
+        A = np.moveaxis(L[..., None, None] * geometry.U, -2, 0)
+        B = np.moveaxis(l[..., None, None] * geometry.U, -2, 0)
+        return tuple(LegLayout(f"r{j + 1}", "RPS", True, A[j], B[j], geometry.W[j].copy()) for j in range(3))
+
+    def polynomial_system(self, legs):
+        """Variables c1, s1, c2, s2, c3, s3 (cos, sin theta_j); the three sides and c^2 + s^2 = 1;
+        the pose of a solution by :func:`.geometry.pose_from_joints` (twisted modes: not real poses)."""
+        from .system import polynomial_system
+        return polynomial_system(float(self.L), float(self.l), np.asarray(legs, float))
