@@ -8,7 +8,7 @@ Run:  PYTHONPATH=src python derivation/rps3.py
    parameters free).
 2. For random rational modules, P(t1) = Res_t2(G_12, Res_t3(G_23, G_31)) computed exactly has
    degree 16, is even in t1, and its coefficients equal those the code computes in floats
-   (univariate_coefficients) to 1e-9 of the largest.
+   (univariate_coefficients), each to 1e-9 relative.
 3. The quaternion form of the R joints' constraint: R_12 = R_21 <=> q0 q3 = 0.
 """
 import random
@@ -80,9 +80,10 @@ def check_univariate(n=5, seed=1):
                              [sp.Rational(x.numerator, x.denominator) for x in r])
         assert P.degree() == 16
         ex = [float(c) for c in reversed(P.all_coeffs())]
-        assert all(c == 0 for c in ex[1::2]), "P is not even"
+        assert all(c == 0 for c in ex[1::2]), "P is not even"  # the code computes p(w) only
         num = univariate_coefficients(float(Lv), float(lv), np.array([float(x) for x in r]))
-        worst = max(worst, np.max(np.abs(num - ex)) / np.max(np.abs(ex)))
+        ex = np.array(ex)
+        worst = max(worst, np.max(np.abs(num - ex)[::2] / np.abs(ex[::2])))
     assert worst < 1e-9, worst
     print(f"2. univariate: degree 16, even in t1 (degree 8 in w = t1^2) on {n} random modules; the "
           f"code's float coefficients match the exact resultant to {worst:.1e} of the largest")

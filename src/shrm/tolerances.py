@@ -377,3 +377,6 @@ RPS3_LOOSE_IMAG_TOL_DEFAULT = 1e-2
 #: 1.  A root t1 = tan(theta_1/2) within this (relative to max(|t1|, 1)) of the real axis and
 #: within twice this of another root marks a 3-RPS module's mode count as uncertain.
 RPS3_COUNT_MARGIN = 1e-4
+#: 1.  A homotopy solution (c_j, s_j) of the 3-RPS polynomial system with every |Im| at most
+#: this max(1, |value|) is a real one (:mod:`shrm.modules.rps3.system`).
+RPS3_SYSTEM_IMAG_TOL = 1e-8

@@ -9,16 +9,23 @@ With t_j = tan(theta_j / 2) and the factor (1 + t_j^2)(1 + t_k^2) each is a biqu
 G_jk(t_j, t_k) (:func:`side_biquadratic`).  R(t1, t2) = Res_t3(G_23, G_31) has degree 4 in t1
 and t2; P(t1) = Res_t2(G_12, R) has degree 16 and is even (the mirror theta -> -theta), so it
 is a polynomial p(w) of degree 8 in w = t1^2.  Its coefficients are computed here numerically,
-as P at 32 roots of unity (6x6 Sylvester determinants) and an inverse DFT; the sympy script
-checks them against the exact resultant.
+as P on circles of nodes (6x6 Sylvester determinants) and a DFT per circle (:data:`RADII`);
+derivation/rps3.py checks them against the exact resultant.
 """
 import numpy as np
 
+from ...tolerances import SCALE_FLOOR
+
 #: coefficient vectors (t^0, t^1, t^2) of (1 + t^2), (1 + t^2) cos theta, (1 + t^2) sin theta
 _ONE, _COS, _SIN = np.array([1.0, 0.0, 1.0]), np.array([1.0, 0.0, -1.0]), np.array([0.0, 2.0, 0.0])
-#: the univariate's degree in t1 and the number of evaluation nodes (a power of two > 16)
-DEGREE_T, N_NODES = 16, 32
-NODES = np.exp(2j * np.pi * np.arange(N_NODES) / N_NODES)
+#: the univariate's degree in t1 and w = t1^2; P is evaluated at t1 = rho exp(i pi n / 9),
+#: n = 0..8 (w on a circle of radius rho^2), on the circles RADII; each coefficient of p(w)
+#: is taken from the circle where its rounding error M(rho) / rho^(2k) is least (M the largest
+#: |P| there): the coefficients span many decades when roots t1 are large (theta_1 near pi)
+DEGREE_T, DEGREE_W = 16, 8
+RADII = np.array([0.125, 1.0, 8.0, 64.0])
+_N = DEGREE_W + 1
+NODES = (RADII[:, None] * np.exp(1j * np.pi * np.arange(_N) / _N)).reshape(-1)
 
 
 def side_biquadratic(L, l, rj, rk):
@@ -76,17 +83,29 @@ def _sylvester(f, g):
     return S
 
 
-def univariate_coefficients(L, l, legs):
-    """Coefficients (..., 17) (ascending in t1) of P(t1) = Res_t2(G_12, Res_t3(G_23, G_31)) (m^24)."""
+def w_coefficients_unscaled(L, l, legs):
+    """Coefficients (..., 9) (ascending in w) of p(w) = P(t1), w = t1^2, P = Res_t2(G_12,
+    Res_t3(G_23, G_31)) (m^24)."""
     G = side_polynomials(np.asarray(L, float), np.asarray(l, float), np.asarray(legs, float))
-    vals = univariate_at(*G, NODES)
-    c = np.fft.fft(vals, axis=-1) / N_NODES          # c_k = (1/N) sum_n P(w_n) w_n^-k
-    return c[..., :DEGREE_T + 1].real
+    vals = univariate_at(*G, NODES).reshape(G[0].shape[:-2] + (RADII.size, _N))
+    c = np.fft.fft(vals, axis=-1) / _N                                 # a_k rho^(2k), (..., circles, k)
+    k = np.arange(_N)
+    err = np.max(np.abs(vals), -1)[..., None] / RADII[:, None] ** (2 * k)  # (..., circles, k)
+    best = np.argmin(err, -2)[..., None, :]
+    return np.take_along_axis(c.real / RADII[:, None] ** (2 * k), best, -2)[..., 0, :]
+
+
+def univariate_coefficients(L, l, legs):
+    """Coefficients (..., 17) (ascending in t1) of P(t1) (m^24): those of p(w), odd ones 0."""
+    cw = w_coefficients_unscaled(L, l, legs)
+    c = np.zeros(cw.shape[:-1] + (DEGREE_T + 1,))
+    c[..., ::2] = cw
+    return c
 
 
 def w_coefficients(L, l, legs):
-    """Coefficients (..., 9) (ascending) of p(w) with P(t1) = p(t1^2), scaled to max |coefficient| = 1."""
-    c = univariate_coefficients(L, l, legs)[..., ::2]
+    """Coefficients (..., 9) (ascending) of p(w), scaled to max |coefficient| = 1."""
+    c = w_coefficients_unscaled(L, l, legs)
     return c / np.max(np.abs(c), -1, keepdims=True)
 
 
@@ -94,7 +113,7 @@ def w_roots(c):
     """The 8 complex roots (..., 8) of p(w) (..., 9) as companion eigenvalues (inf where the degree drops)."""
     shape = c.shape[:-1]
     lead = c[..., -1]
-    ok = np.abs(lead) > 1e-300
+    ok = np.abs(lead) > SCALE_FLOOR
     M = np.zeros(shape + (8, 8))
     M[..., 1:, :-1] = np.eye(7)
     with np.errstate(divide="ignore", invalid="ignore"):

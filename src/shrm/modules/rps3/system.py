@@ -1,6 +1,7 @@
 """The 3-RPS forward kinematics as a polynomial system for a homotopy solver (Bertini)."""
 import numpy as np
 
+from ...tolerances import RPS3_SYSTEM_IMAG_TOL
 from . import geometry
 
 
@@ -20,7 +21,7 @@ def polynomial_system(L, l, legs):
 
     def to_pose(sol):
         sol = np.asarray(sol, complex)
-        real = bool(np.all(np.abs(sol.imag) <= 1e-8 * np.maximum(1.0, np.abs(sol))))
+        real = bool(np.all(np.abs(sol.imag) <= RPS3_SYSTEM_IMAG_TOL * np.maximum(1.0, np.abs(sol))))
         theta = np.arctan2(sol.real[1::2], sol.real[0::2])
         P = geometry.joints_from_angles(L, np.asarray(legs, float), theta)
         twisted = 3 * L + float(np.sum(legs * np.cos(theta))) < 0
