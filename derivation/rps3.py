@@ -86,7 +86,7 @@ def check_univariate(n=5, seed=1):
         worst = max(worst, np.max(np.abs(num - ex)[::2] / np.abs(ex[::2])))
     assert worst < 1e-9, worst
     print(f"2. univariate: degree 16, even in t1 (degree 8 in w = t1^2) on {n} random modules; the "
-          f"code's float coefficients match the exact resultant to {worst:.1e} of the largest")
+          f"code's float coefficients match the exact resultant's, each to {worst:.1e} relative")
 
 
 def check_quaternion():
