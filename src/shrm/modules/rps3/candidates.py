@@ -26,9 +26,8 @@ def side_value(L, l, rj, rk, tj, tk):
     return a * np.cos(tk) + b * np.sin(tk) + d
 
 
-def starting_poses(L, l, legs, t1):
-    """For real t1 (...) of modules L, l (...) and legs (..., 3): (pose (..., 3), twisted (...)
-    bool), the pose in the chart of l (upright) or of -l (twisted)."""
+def leg_angles_of_root(L, l, legs, t1):
+    """Leg angles theta (..., 3) (rad) of real roots t1 (...) of modules L, l (...), legs (..., 3)."""
     r1, r2, r3 = legs[..., 0], legs[..., 1], legs[..., 2]
     th1 = 2.0 * np.arctan(t1)
     c1, s1 = np.cos(th1), np.sin(th1)
@@ -39,7 +38,28 @@ def starting_poses(L, l, legs, t1):
     best = np.argmin(np.where(np.isfinite(e), e, np.inf), -1)
     t2 = np.take_along_axis(th2, (best // 2)[..., None], -1)[..., 0]
     t3 = np.take_along_axis(th3, (best % 2)[..., None], -1)[..., 0]
-    theta = np.stack([th1, t2, t3], -1)
+    return np.stack([th1, t2, t3], -1)
+
+
+def leg_angle_choices(L, l, legs, t1):
+    """The four leg-angle triples (4, 3) (rad) of one module's real root t1: theta_1 and each
+    pair of the two theta_2 (side E_12) and two theta_3 (side E_31)."""
+    th1 = 2.0 * np.arctan(t1)
+    c1, s1 = np.cos(th1), np.sin(th1)
+    th2 = _circle(*_side(L, l, legs[0], legs[1], c1, s1))
+    th3 = _circle(*_side(L, l, legs[0], legs[2], c1, s1))
+    return np.array([[th1, a, b] for a in th2 for b in th3])
+
+
+def is_twisted(L, legs, theta):
+    """(...) bool: the mode of leg angles theta (..., 3) is of the twisted family (derivation/rps3.md)."""
+    return (3 * L + np.sum(legs * np.cos(theta), -1)) < 0      # sum_j u_j . R u_j l < 0
+
+
+def starting_poses(L, l, legs, t1):
+    """For real t1 (...) of modules L, l (...) and legs (..., 3): (pose (..., 3), twisted (...)
+    bool), the pose in the chart of l (upright) or of -l (twisted)."""
+    theta = leg_angles_of_root(L, l, legs, t1)
     P = joints_from_angles(L, legs, theta)
-    twisted = (3 * L + np.sum(legs * np.cos(theta), -1)) < 0      # sum_j u_j . R u_j l < 0
+    twisted = is_twisted(L, legs, theta)
     return pose_from_joints(P, np.where(twisted, -l, l)), twisted
