@@ -380,3 +380,7 @@ RPS3_COUNT_MARGIN = 1e-4
 #: 1.  A homotopy solution (c_j, s_j) of the 3-RPS polynomial system with every |Im| at most
 #: this max(1, |value|) is a real one (:mod:`shrm.modules.rps3.system`).
 RPS3_SYSTEM_IMAG_TOL = 1e-8
+#: rad.  A proven 3-RPS mode box (leg angles) wider than this is redone at twice the precision
+#: (near a fold 64 bits leave ~1e-10), so that the reported floats are accurate to ~1e-13
+#: (:mod:`shrm.modules.rps3.certify`); at CERTIFY_PREC_MAX the box is kept as it is.
+RPS3_CERTIFY_BOX_RADIUS = 1e-14

@@ -11,12 +11,12 @@ proven disjoint modes above it, or by a proof that none is real.  A module undec
 singular mode, or P of lower degree) is relabelled cyclically (legs (r2, r3, r1): the base is symmetric under a third of a turn, the
 mode the same), so that the univariate is in theta_2 or theta_3; a module where all three
 fail raises a ShrmError.  Precision: CERTIFY_PREC_START bits, doubled until every mode is
-decided, up to CERTIFY_PREC_MAX.
+decided and its box is at most RPS3_CERTIFY_BOX_RADIUS wide, up to CERTIFY_PREC_MAX.
 """
 import numpy as np
 
 from ....errors import ShrmError
-from ....tolerances import CERTIFY_PREC_MAX, CERTIFY_PREC_START
+from ....tolerances import CERTIFY_PREC_MAX, CERTIFY_PREC_START, RPS3_CERTIFY_BOX_RADIUS
 from ..geometry import ik
 from .exact import exact_univariate, flint_module, fmpq
 from .modes import mode_boxes, no_real_mode, pose_balls, twisted_sign
@@ -94,7 +94,8 @@ def _modes_of_roots(L, l, legs, legs_k, k, real):
     while prec <= CERTIFY_PREC_MAX:
         fl.ctx.prec = prec
         boxes = _boxes(L, l, legs_k, qk, real, prec)
-        if boxes is not None:
+        wide = boxes is not None and any(x.rad() > RPS3_CERTIFY_BOX_RADIUS for b in boxes for x in b)
+        if boxes is not None and not (wide and 2 * prec <= CERTIFY_PREC_MAX):
             boxes = [b[-k:] + b[:-k] if k else b for b in boxes]       # back to legs (r1, r2, r3)
             signs = [twisted_sign(q, b) for b in boxes]
             if not any(s.contains(0) for s in signs):

@@ -7,6 +7,8 @@ from .krawczyk import krawczyk, newton
 
 #: Newton steps at each precision before the Krawczyk test
 _NEWTON_STEPS = 8
+#: Krawczyk steps narrowing a proven box
+_REFINE_STEPS = 8
 
 
 def mode_boxes(L, l, legs, q, root, prec):
@@ -25,9 +27,33 @@ def mode_boxes(L, l, legs, q, root, prec):
         box = krawczyk(*q, x, fl.arb(2) ** (-(prec // 2)))
         if box is None or not fl.arb.tan(box[0] / 2).overlaps(root):
             continue
-        if not any(all(a.overlaps(b) for a, b in zip(box, other)) for other in found):
+        box = _refine(q, box)
+        if not any(_same(fl, box, other) for other in found):
             found.append(box)
     return found
+
+
+def _refine(q, box):
+    """The proven box narrowed by repeated Krawczyk steps on itself (each result holds the one
+    solution of the box it came from), _REFINE_STEPS at most."""
+    for _ in range(_REFINE_STEPS):
+        r = max(x.rad() for x in box)
+        nxt = krawczyk(*q, box, r * 1.5 if r > 0 else r)
+        if nxt is None or max(x.rad() for x in nxt) >= r / 2:
+            return box if nxt is None else nxt
+        box = nxt
+    return box
+
+
+def _same(fl, a, b):
+    """Whether boxes a, b of angles may hold the same point modulo 2 pi (else: disjoint)."""
+    two_pi = 2 * fl.arb.pi()
+    for x, y in zip(a, b):
+        d = x - y
+        k = round(float(d.mid()) / (2 * np.pi))
+        if not (d - k * two_pi).contains(0):
+            return False
+    return True
 
 
 def no_real_mode(q, root):
