@@ -160,3 +160,11 @@ def test_polynomial_system_solutions_give_poses(rng):
         assert abs(eval(e.replace("^", "**"), {}, env)) < 1e-12
     pose, real = to_pose(sol)
     assert real and np.allclose(pose, P)
+
+
+def test_two_equal_legs_give_every_mode():
+    # r2 = r3: modes in mirrored pairs (theta_1, theta_2, theta_3), (theta_1, theta_3, theta_2)
+    # share theta_1 (double roots w); the second root of a close pair takes the second-best
+    # (theta_2, theta_3) so that both modes are found (16 here, as the certified path proves)
+    res = fk_all(0.9794921875, 0.7537498474121094, [1.804025650024414, 2.360729217529297, 2.360729217529297])
+    assert res.count == 16 and not res.count_certain

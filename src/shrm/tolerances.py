@@ -384,3 +384,8 @@ RPS3_SYSTEM_IMAG_TOL = 1e-8
 #: (near a fold 64 bits leave ~1e-10), so that the reported floats are accurate to ~1e-13
 #: (:mod:`shrm.modules.rps3.certify`); at CERTIFY_PREC_MAX the box is kept as it is.
 RPS3_CERTIFY_BOX_RADIUS = 1e-14
+#: Z/L and rad.  A 3-RPS mode from the second-best (theta_2, theta_3) pair of a close root
+#: (:mod:`shrm.modules.rps3.fk_all`) counts only this far from every other mode: the modes
+#: that share theta_1 (two equal legs) lie O(1) apart, while near a fold Newton stalls at
+#: points ~1e-6 apart that are one mode.
+RPS3_EXTRA_MODE_SEPARATION = 1e-3

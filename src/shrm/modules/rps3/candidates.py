@@ -26,8 +26,11 @@ def side_value(L, l, rj, rk, tj, tk):
     return a * np.cos(tk) + b * np.sin(tk) + d
 
 
-def leg_angles_of_root(L, l, legs, t1):
-    """Leg angles theta (..., 3) (rad) of real roots t1 (...) of modules L, l (...), legs (..., 3)."""
+def leg_angles_of_root(L, l, legs, t1, rank=0):
+    """Leg angles theta (..., 3) (rad) of real roots t1 (...) of modules L, l (...), legs (..., 3):
+    of the four pairs (theta_2, theta_3), the one closing the side E_23 best, or the ``rank``-th
+    best (int or (...) array; for the second root of a close pair, whose mode may share theta_1
+    with the first's, e.g. when two legs are equal)."""
     r1, r2, r3 = legs[..., 0], legs[..., 1], legs[..., 2]
     th1 = 2.0 * np.arctan(t1)
     c1, s1 = np.cos(th1), np.sin(th1)
@@ -35,7 +38,8 @@ def leg_angles_of_root(L, l, legs, t1):
     th3 = _circle(*_side(L, l, r1, r3, c1, s1))
     e = np.abs(side_value(L[..., None, None], l[..., None, None], r2[..., None, None], r3[..., None, None],
                           th2[..., :, None], th3[..., None, :])).reshape(th2.shape[:-1] + (4,))
-    best = np.argmin(np.where(np.isfinite(e), e, np.inf), -1)
+    order = np.argsort(np.where(np.isfinite(e), e, np.inf), -1)
+    best = np.take_along_axis(order, np.broadcast_to(np.asarray(rank), e.shape[:-1])[..., None], -1)[..., 0]
     t2 = np.take_along_axis(th2, (best // 2)[..., None], -1)[..., 0]
     t3 = np.take_along_axis(th3, (best % 2)[..., None], -1)[..., 0]
     return np.stack([th1, t2, t3], -1)
@@ -56,10 +60,11 @@ def is_twisted(L, legs, theta):
     return (3 * L + np.sum(legs * np.cos(theta), -1)) < 0      # sum_j u_j . R u_j l < 0
 
 
-def starting_poses(L, l, legs, t1):
+def starting_poses(L, l, legs, t1, rank=0):
     """For real t1 (...) of modules L, l (...) and legs (..., 3): (pose (..., 3), twisted (...)
-    bool), the pose in the chart of l (upright) or of -l (twisted)."""
-    theta = leg_angles_of_root(L, l, legs, t1)
+    bool), the pose in the chart of l (upright) or of -l (twisted); ``rank``: as
+    :func:`leg_angles_of_root`."""
+    theta = leg_angles_of_root(L, l, legs, t1, rank)
     P = joints_from_angles(L, legs, theta)
     twisted = is_twisted(L, legs, theta)
     return pose_from_joints(P, np.where(twisted, -l, l)), twisted

@@ -12,7 +12,7 @@ import numpy as np
 from ...argcheck import check_module_input, check_option
 from ...engine import resolve
 from ...errors import ShrmError
-from ...tolerances import (DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN,
+from ...tolerances import (CLOSE_ROOTS, DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION,
                            RPS3_IMAG_TOL_DEFAULT, RPS3_LOOSE_IMAG_TOL_DEFAULT)
 from .candidates import starting_poses
 from .polish import newton
@@ -58,7 +58,12 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
 
 
 def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
-    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose)."""
+    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose).
+
+    Each tried slot polishes the candidate of the pair (theta_2, theta_3) that best closes the
+    third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also the second best, in
+    16 extra slots: two modes may share theta_1 (two equal legs: double roots w).  An extra mode
+    that is no duplicate takes a free slot of its root's cluster (:func:`_place_extras`)."""
     w = w_roots(w_coefficients(L, l, legs))                          # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
@@ -66,30 +71,68 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     tryit = np.isfinite(w) & (rel <= loose_imag_tol) & (w.real >= -imag_tol * np.maximum(np.abs(w), 1.0))
     loose = np.repeat(tryit & (rel > imag_tol), 2, -1)
     t1 = np.stack([np.sqrt(np.maximum(w.real, 0.0)), -np.sqrt(np.maximum(w.real, 0.0))], -1).reshape(-1, N_SLOTS)
+    close = np.repeat(np.repeat(_close_roots(w), 2, -1), 2, -2)     # (n, 16, 16) slots of close roots
     tryit = np.repeat(tryit, 2, -1)
-    n = L.shape[0]
-    poses, resid = np.full((n, N_SLOTS, 3), np.nan), np.full((n, N_SLOTS), np.nan)
-    twisted = np.zeros((n, N_SLOTS), bool)
-    i, k = np.nonzero(tryit)
-    if i.size:
-        x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k])
-        x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
-        poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
-    ok = tryit & (resid <= tol)
+    extra = tryit & close.any(-1)
+    poses, resid, twisted = _polish(L, l, legs, np.concatenate([t1, t1], -1),
+                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter)
+    ok = np.concatenate([tryit, extra], -1) & (resid <= tol)
     ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol)
+    poses, resid, twisted, ok = _place_extras(poses, resid, twisted, ok, close, L)
     resid = np.where(ok, resid, np.nan)
     poses = np.where(ok[..., None], poses, np.nan)
     return roots, poses, ok & ~twisted, resid, ok & twisted, loose
 
 
+def _polish(L, l, legs, t1, tryit, n_first, max_iter):
+    """(poses (n, m, 3), residuals (n, m), twisted (n, m)) of the tried candidates t1 (n, m);
+    slots from n_first on take the second-best pair (theta_2, theta_3)."""
+    n, m = t1.shape
+    poses, resid, twisted = np.full((n, m, 3), np.nan), np.full((n, m), np.nan), np.zeros((n, m), bool)
+    i, k = np.nonzero(tryit)
+    if i.size:
+        x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k], (k >= n_first).astype(int))
+        x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
+        poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
+    return poses, resid, twisted
+
+
+def _close_roots(w):
+    """(n, 8, 8) bool: roots w_i, w_j (i != j) within CLOSE_ROOTS max(|w_i|, 1) of each other."""
+    with np.errstate(invalid="ignore"):
+        close = np.abs(w[:, :, None] - w[:, None, :]) <= CLOSE_ROOTS * np.maximum(np.abs(w), 1.0)[:, :, None]
+    return close & ~np.eye(w.shape[1], dtype=bool)
+
+
+def _place_extras(poses, resid, twisted, ok, close, L):
+    """The 16 slots, each extra mode (slots 16..31, kept by the dedupe) at least
+    RPS3_EXTRA_MODE_SEPARATION from every other mode moved into a free slot of a root close to
+    its own (dropped when there is none: such a module's count is flagged)."""
+    P, r, t, o = poses[:, :N_SLOTS].copy(), resid[:, :N_SLOTS].copy(), twisted[:, :N_SLOTS].copy(), ok[:, :N_SLOTS].copy()
+    for i, k in zip(*np.nonzero(ok[:, N_SLOTS:])):
+        others = ok[i] & (twisted[i] == twisted[i, N_SLOTS + k])
+        others[N_SLOTS + k] = False
+        if np.any(pose_distance(poses[i, others], poses[i, N_SLOTS + k], L[i]) < RPS3_EXTRA_MODE_SEPARATION):
+            continue
+        free = np.flatnonzero((close[i, k] | (np.arange(N_SLOTS) == k)) & ~o[i])
+        if free.size:
+            j = free[0]
+            P[i, j], r[i, j], t[i, j], o[i, j] = poses[i, N_SLOTS + k], resid[i, N_SLOTS + k], twisted[i, N_SLOTS + k], True
+    return P, r, t, o
+
+
 def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
-    """``ok`` without the slots whose mode is within dedupe_tol of a better (smaller residual,
-    then earlier) slot's mode of the same family."""
+    """``ok`` without the slots whose mode is within dedupe_tol of a better slot's mode of the
+    same family: a first slot (< 16) before an extra one, then the smaller residual, then the
+    earlier slot."""
     d = pose_distance(poses[:, :, None, :], poses[:, None, :, :], L[:, None, None])
     same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :]) & (d <= dedupe_tol)
-    idx = np.arange(N_SLOTS)
+    idx = np.arange(ok.shape[1])
+    x = idx >= N_SLOTS
     r = np.where(np.isnan(resid), np.inf, resid)
-    better = (r[:, None, :] < r[:, :, None]) | ((r[:, None, :] == r[:, :, None]) & (idx[None, :] < idx[:, None]))
+    tie = (x[None, :] == x[:, None])
+    better = ((~x[None, :] & x[:, None]) | (tie & (r[:, None, :] < r[:, :, None]))
+              | (tie & (r[:, None, :] == r[:, :, None]) & (idx[None, :] < idx[:, None])))
     return ok & ~np.any(same & better, -1)
 
 
