@@ -18,10 +18,11 @@ def dyadic_modules(rng, n):
     return L, l, legs
 
 
-def test_count_equals_the_exact_count_on_1000_random_modules():
+@pytest.mark.parametrize("engine", ["numpy", "auto"])
+def test_count_equals_the_exact_count_on_1000_random_modules(engine):
     rng = np.random.default_rng(25)
     L, l, legs = dyadic_modules(rng, 1000)
-    res = fk_all(L, l, legs)
+    res = fk_all(L, l, legs, engine=engine)
     exact = np.array([real_mode_count(L[i], l[i], legs[i])[0] for i in range(len(L))])
     assert np.all(exact[res.count_certain] == res.count[res.count_certain])
     assert np.mean(res.count_certain) > 0.98
@@ -66,7 +67,10 @@ def test_count_on_near_singular_modules():
     exact = np.array([real_mode_count(*m)[0] for m in mods])
     certain = res.count_certain
     assert np.all(exact[certain] == res.count[certain])
-    assert np.all(np.abs(exact - res.count) <= 2)
+    # where flagged, the float count may be off: near a fold Newton stalls at points within the
+    # residual bound ~1e-6 apart, kept as separate modes (2^-36 L from the fold: a complex pair
+    # then passes as one or two modes per sign)
+    assert np.all(np.abs(exact - res.count) <= 4)
     # the modes reproduce their legs: to rounding where the count is certain, within the
     # residual bound (1e-10 m times the power of two nearest L) elsewhere (Newton then stops
     # near the fold, 2^-36 L from a root)

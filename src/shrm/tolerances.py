@@ -389,3 +389,14 @@ RPS3_CERTIFY_BOX_RADIUS = 1e-14
 #: that share theta_1 (two equal legs) lie O(1) apart, while near a fold Newton stalls at
 #: points ~1e-6 apart that are one mode.
 RPS3_EXTRA_MODE_SEPARATION = 1e-3
+#: sweeps.  The Aberth iteration of the 3-RPS kernel's 8 roots w gives up after this many and
+#: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels`).
+RPS3_ABERTH_MAX_SWEEPS = 100
+#: 1.  An Aberth correction below this (relative to max(|w|, 1)) for every root ends the iteration.
+RPS3_ABERTH_TOL = 1e-11
+#: rad and Z/L.  Step of the forward differences of the leg lengths in the 3-RPS kernel's final
+#: Newton steps in the pose chart (:mod:`shrm.modules.rps3._kernels`): near the chart's edge
+#: (beta near pi) the pose from the leg angles reproduces the legs only to ~1e-9.
+RPS3_KERNEL_FD_STEP = 1e-7
+#: Newton steps in the pose chart that end the 3-RPS kernel's polish.
+RPS3_KERNEL_POSE_STEPS = 2

@@ -16,7 +16,7 @@ from ...tolerances import (CLOSE_ROOTS, DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFA
                            RPS3_IMAG_TOL_DEFAULT, RPS3_LOOSE_IMAG_TOL_DEFAULT)
 from .candidates import starting_poses
 from .polish import newton
-from .polynomial import w_coefficients, w_roots
+from .polynomial import RADII, w_coefficients, w_roots
 from .pose import canonical, pose_distance
 from .result import Rps3FKResult
 
@@ -31,7 +31,9 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
     ``tol`` (m): a mode is reported when its leg residual is at most tol (None: RESIDUAL_TOL_DEFAULT
     times the power of two nearest L).  ``imag_tol``, ``loose_imag_tol``: which roots w are tried
     (:mod:`shrm.tolerances`, section 3-RPS).  ``dedupe_tol`` (Z/L and rad): closer modes are one.
-    ``engine`` is checked (:mod:`shrm.engine`); this type runs numpy.  ``out`` must be None.
+    ``engine`` (:mod:`shrm.engine`): the numba engine runs the roots and the polish compiled
+    (:mod:`._kernels`), the numpy engine this file's code; the same modes either way.  ``out``
+    must be None.
     ``certify=True``: every real mode proven (:mod:`.certify`, needs python-flint).
 
     Returns :class:`~.result.Rps3FKResult`.
@@ -46,25 +48,32 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
         raise ShrmError(f"{WHERE}: certify must be True or False, got {certify!r}")
     if out is not None:
         raise ShrmError(f"{WHERE}: out is not supported by the 3-RPS type")
-    resolve(engine)
+    eng = resolve(engine)
     if certify:
         from .certify import certified_fk_all
         return certified_fk_all(L, l, legs)
     shape = L.shape
     s = 2.0 ** np.round(np.log2(L.reshape(-1)))                       # exact unit change
     t = RESIDUAL_TOL_DEFAULT if tol is None else tol / s
-    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts)
-    return _result(parts, s, shape)
+    kern = None if eng == "numpy" else _kernels()
+    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts, kern)
+    return _result(parts, s, shape, eng)
 
 
-def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+def _kernels():
+    """The compiled stages (:mod:`._kernels`), imported on first use."""
+    from . import _kernels as k
+    return k
+
+
+def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, kern=None):
     """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose).
 
     Each tried slot polishes the candidate of the pair (theta_2, theta_3) that best closes the
     third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also the second best, in
     16 extra slots: two modes may share theta_1 (two equal legs: double roots w).  An extra mode
     that is no duplicate takes a free slot of its root's cluster (:func:`_place_extras`)."""
-    w = w_roots(w_coefficients(L, l, legs))                          # (n, 8)
+    w = _roots(L, l, legs, kern)                                      # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
     rel = np.abs(w.imag) / np.maximum(np.abs(w), 1.0)
@@ -75,7 +84,7 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     tryit = np.repeat(tryit, 2, -1)
     extra = tryit & close.any(-1)
     poses, resid, twisted = _polish(L, l, legs, np.concatenate([t1, t1], -1),
-                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter)
+                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter, kern)
     ok = np.concatenate([tryit, extra], -1) & (resid <= tol)
     ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol)
     poses, resid, twisted, ok = _place_extras(poses, resid, twisted, ok, close, L)
@@ -84,13 +93,27 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     return roots, poses, ok & ~twisted, resid, ok & twisted, loose
 
 
-def _polish(L, l, legs, t1, tryit, n_first, max_iter):
+def _roots(L, l, legs, kern):
+    """The 8 roots w (n, 8) of flat modules, by the kernel ``kern`` or numpy."""
+    if kern is None:
+        return w_roots(w_coefficients(L, l, legs))
+    out = np.empty((L.shape[0], 8), complex)
+    kern.w_roots(np.ascontiguousarray(L), np.ascontiguousarray(l), np.ascontiguousarray(legs), RADII, out)
+    return out
+
+
+def _polish(L, l, legs, t1, tryit, n_first, max_iter, kern=None):
     """(poses (n, m, 3), residuals (n, m), twisted (n, m)) of the tried candidates t1 (n, m);
     slots from n_first on take the second-best pair (theta_2, theta_3)."""
     n, m = t1.shape
     poses, resid, twisted = np.full((n, m, 3), np.nan), np.full((n, m), np.nan), np.zeros((n, m), bool)
     i, k = np.nonzero(tryit)
-    if i.size:
+    if i.size and kern is not None:
+        x, res, tw = np.empty((i.size, 3)), np.empty(i.size), np.empty(i.size, bool)
+        kern.polish(L[i], l[i], np.ascontiguousarray(legs[i]), t1[i, k], (k >= n_first).astype(np.int64),
+                    int(max_iter), x, res, tw)
+        poses[i, k], resid[i, k], twisted[i, k] = x, res, tw
+    elif i.size:
         x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k], (k >= n_first).astype(int))
         x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
         poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
@@ -148,7 +171,7 @@ def count_flags(roots, valid, loose, margin=RPS3_COUNT_MARGIN):
     return ~cluster.any(-1), cluster & valid
 
 
-def _result(parts, s, shape):
+def _result(parts, s, shape, engine="numpy"):
     """The Rps3FKResult of flat unit-scale parts, lengths times s (n,), in the batch ``shape``."""
     roots, poses, valid, resid, twisted, loose = parts
     certain, near = count_flags(roots, valid | twisted, loose)
@@ -156,6 +179,6 @@ def _result(parts, s, shape):
     up = poses * np.where(sc > 0, s[:, None, None], 1.0)
     rs = (lambda a, tail=(): a.reshape(shape + tail))
     return Rps3FKResult(roots=rs(roots, (N_SLOTS,)), poses=rs(np.where(valid[..., None], up, np.nan), (N_SLOTS, 3)),
-                        valid=rs(valid, (N_SLOTS,)), residual=rs(resid * s[:, None], (N_SLOTS,)), engine="numpy",
+                        valid=rs(valid, (N_SLOTS,)), residual=rs(resid * s[:, None], (N_SLOTS,)), engine=engine,
                         count_certain=rs(certain), near_singular=rs(near, (N_SLOTS,)), twisted=rs(twisted, (N_SLOTS,)),
                         twisted_poses=rs(np.where(twisted[..., None], up, np.nan), (N_SLOTS, 3)))

@@ -99,6 +99,15 @@ class Rps3(ModuleType):
         B = np.moveaxis(l[..., None, None] * geometry.U, -2, 0)
         return tuple(LegLayout(f"r{j + 1}", "RPS", True, A[j], B[j], geometry.W[j].copy()) for j in range(3))
 
+    def kernels(self):
+        """The compiled stages of :func:`.fk_all.fk_all` (:mod:`._kernels`) when numba is
+        installed, else None."""
+        from ...engine import numba_available
+        if not numba_available():
+            return None
+        from . import _kernels
+        return _kernels
+
     def polynomial_system(self, legs):
         """Variables c1, s1, c2, s2, c3, s3 (cos, sin theta_j); the three sides and c^2 + s^2 = 1;
         the pose of a solution by :func:`.geometry.pose_from_joints` (twisted modes: not real poses)."""

@@ -1,0 +1,360 @@
+"""Compiled (numba) stages of the 3-RPS forward kinematics, for the numba engine.
+
+Imported only through :meth:`.module.Rps3.kernels` (numba installed, extra ``fast``).  Compiled
+per process (``cache=True``: numba's file cache would not see a change of the files these
+stages follow).  Two stages, the costly ones of :func:`.fk_all.fk_all`; the dedupe, the extra
+slots and the count flags stay numpy:
+
+- :func:`w_roots` -- p(w)'s coefficients as :func:`.polynomial.w_coefficients` (P at the nodes
+  of the four circles, half of them by conjugation, a DFT per circle, each coefficient from its
+  best circle) and its 8 roots (Aberth-Ehrlich; the companion eigenvalues where it stalls);
+- :func:`polish` -- each tried candidate: the leg angles of :func:`.candidates.leg_angles_of_root`
+  (the ``rank``-th best pair), Newton on the three sides E_jk(theta) = 0 (derivation/rps3.md),
+  the family, the pose (:func:`.geometry.pose_from_joints`), two Newton steps on the leg
+  equations in the pose chart (forward differences) and its leg residual (:func:`.geometry.ik`).  The numpy engine runs Newton on ik(pose) = legs instead: the same
+  modes, to rounding (tests/test_rps3_kernels.py).
+"""
+import math
+
+import numba as nb
+import numpy as np
+
+from ..._numba_cache import guard
+
+guard()
+
+from ...tolerances import (RPS3_ABERTH_MAX_SWEEPS, RPS3_ABERTH_TOL, RPS3_KERNEL_FD_STEP, RPS3_KERNEL_POSE_STEPS,
+                           RPS3_NEWTON_STEP_TOL, SCALE_FLOOR)
+from .geometry import U, W
+from .polynomial import RADII
+
+_NW = 9
+_S3 = math.sqrt(3.0)
+
+
+@nb.njit(cache=True)
+def _sides(L, l, r, G):
+    """G[p] (3, 3): coefficients t_j^a t_k^b of the sides p = (12, 23, 31) (:func:`.polynomial.side_biquadratic`)."""
+    one, cos, sin = (1.0, 0.0, 1.0), (1.0, 0.0, -1.0), (0.0, 2.0, 0.0)
+    for p in range(3):
+        rj, rk = r[p], r[(p + 1) % 3]
+        K = 3 * L * L + rj * rj + rk * rk - 3 * l * l
+        for a in range(3):
+            for b in range(3):
+                G[p, a, b] = (K * one[a] * one[b] + 3 * L * rj * cos[a] * one[b] + 3 * L * rk * one[a] * cos[b]
+                              + rj * rk * cos[a] * cos[b] - 2 * rj * rk * sin[a] * sin[b])
+
+
+@nb.njit(cache=True)
+def _det6(S):
+    """det of a complex 6 x 6 matrix (overwritten), Gaussian elimination with partial pivoting."""
+    d = 1.0 + 0.0j
+    for c in range(6):
+        p = c
+        for i in range(c + 1, 6):
+            if abs(S[i, c]) > abs(S[p, c]):
+                p = i
+        if S[p, c] == 0:
+            return 0.0 + 0.0j
+        if p != c:
+            for k in range(6):
+                S[c, k], S[p, k] = S[p, k], S[c, k]
+            d = -d
+        d *= S[c, c]
+        for i in range(c + 1, 6):
+            f = S[i, c] / S[c, c]
+            for k in range(c, 6):
+                S[i, k] -= f * S[c, k]
+    return d
+
+
+@nb.njit(cache=True)
+def _p_at(G, t, S, f, bb, u, v, x, R):
+    """P(t) = Res_t2(G_12, Res_t3(G_23, G_31)) at complex t (S: 6 x 6 scratch; f, bb, u, v, x
+    (3,) and R (5,) complex scratch)."""
+    f[:] = 0
+    bb[:] = 0
+    tp = (1.0 + 0.0j, t, t * t)
+    for a in range(3):
+        for b in range(3):
+            f[b] += G[0, a, b] * tp[a]
+            bb[a] += G[2, a, b] * tp[b]
+    # a_c(t2) = G_23[:, c]: R = (a2 b0 - a0 b2)^2 - (a2 b1 - a1 b2)(a1 b0 - a0 b1), degree 4 in t2
+    for a in range(3):
+        u[a] = G[1, a, 2] * bb[0] - G[1, a, 0] * bb[2]
+        v[a] = G[1, a, 2] * bb[1] - G[1, a, 1] * bb[2]
+        x[a] = G[1, a, 1] * bb[0] - G[1, a, 0] * bb[1]
+    R[:] = 0
+    for i in range(3):
+        for j in range(3):
+            R[i + j] += u[i] * u[j] - v[i] * x[j]
+    S[:, :] = 0
+    for i in range(4):
+        for k in range(3):
+            S[i, i + k] = f[2 - k]
+    for i in range(2):
+        for k in range(5):
+            S[4 + i, i + k] = R[4 - k]
+    return _det6(S)
+
+
+@nb.njit(cache=True)
+def _coefficients(G, radii, c, sc, half, dft):
+    """p(w)'s coefficients c (9,) (ascending), scaled to max |c| = 1 (:mod:`.polynomial`);
+    sc: scratch (:func:`_scratch`), half (9,) = exp(i pi n / 9), dft (9, 9) = exp(-2 i pi k n / 9)."""
+    S, vals, f, bb, u, v, x, R = sc
+    best = np.full(_NW, np.inf)
+    for rho in radii:
+        big = 0.0
+        for n in range(_NW // 2 + 1):          # real coefficients: p(conj w) = conj p(w)
+            vals[n] = _p_at(G, rho * half[n], S, f, bb, u, v, x, R)
+            if n:
+                vals[_NW - n] = np.conj(vals[n])
+            big = max(big, abs(vals[n]))
+        for k in range(_NW):
+            err = big / rho ** (2 * k)
+            if err < best[k]:
+                acc = 0.0 + 0.0j
+                for n in range(_NW):
+                    acc += vals[n] * dft[k, n]
+                best[k] = err
+                c[k] = (acc / _NW).real / rho ** (2 * k)
+    m = 0.0
+    for k in range(_NW):
+        m = max(m, abs(c[k]))
+    for k in range(_NW):
+        c[k] /= m
+
+
+@nb.njit(cache=True)
+def _scratch():
+    """Scratch arrays of :func:`_p_at` and :func:`_coefficients`."""
+    z3 = np.zeros(3, np.complex128)
+    return (np.zeros((6, 6), np.complex128), np.zeros(_NW, np.complex128), z3.copy(), z3.copy(), z3.copy(),
+            z3.copy(), z3.copy(), np.zeros(5, np.complex128))
+
+
+@nb.njit(cache=True)
+def w_roots(L, l, legs, radii, out):
+    """The 8 roots out (n, 8) complex of p(w) of modules L, l (n,), legs (n, 3) (inf where the degree drops)."""
+    G = np.zeros((3, 3, 3))
+    c = np.zeros(_NW)
+    M = np.zeros((8, 8), np.complex128)
+    sc = _scratch()
+    half = np.exp(1j * np.pi * np.arange(_NW) / _NW)
+    dft = np.exp(-2j * np.pi * np.outer(np.arange(_NW), np.arange(_NW)) / _NW)
+    for i in range(L.shape[0]):
+        _sides(L[i], l[i], legs[i], G)
+        _coefficients(G, radii, c, sc, half, dft)
+        if abs(c[8]) <= SCALE_FLOOR:
+            out[i, :] = np.inf
+            continue
+        if not _aberth(c, out[i]):
+            M[:, :] = 0
+            for k in range(7):
+                M[k + 1, k] = 1.0
+            for k in range(8):
+                M[k, 7] = -c[k] / c[8]
+            out[i, :] = np.linalg.eigvals(M)
+
+
+@nb.njit(cache=True)
+def _start_circles(c, z):
+    """Aberth's starting points: on the circles of the Newton polygon of p (the upper hull of
+    (k, log |c_k|)), as many on each as its edge is long (Bini's choice)."""
+    lg = np.full(9, -np.inf)
+    for k in range(9):
+        if c[k] != 0:
+            lg[k] = math.log(abs(c[k]))
+    k0, m = 0, 0
+    while lg[k0] == -np.inf:
+        z[m] = 0.0
+        m += 1
+        k0 += 1
+    while k0 < 8:
+        best, k1 = -np.inf, k0 + 1
+        for k in range(k0 + 1, 9):
+            slope = (lg[k] - lg[k0]) / (k - k0)
+            if slope >= best:
+                best, k1 = slope, k
+        rad = math.exp(-best)
+        for j in range(k1 - k0):
+            z[m] = rad * np.exp(1j * (2 * np.pi * j / (k1 - k0) + 0.4 + 0.7 * k0))
+            m += 1
+        k0 = k1
+
+
+@nb.njit(cache=True)
+def _aberth(c, z):
+    """The 8 roots z of p (c (9,) ascending) by the Aberth-Ehrlich iteration from a circle of
+    the roots' size; False when it has not converged in RPS3_ABERTH_MAX_SWEEPS sweeps."""
+    _start_circles(c, z)
+    for _ in range(RPS3_ABERTH_MAX_SWEEPS):
+        done = True
+        for k in range(8):
+            pv, dp = c[8] + 0j, 0j
+            for j in range(7, -1, -1):
+                dp = dp * z[k] + pv
+                pv = pv * z[k] + c[j]
+            if pv == 0:
+                continue
+            ratio = pv / dp
+            s = 0j
+            for j in range(8):
+                if j != k:
+                    s += 1.0 / (z[k] - z[j])
+            w = ratio / (1.0 - ratio * s)
+            z[k] -= w
+            if abs(w) > RPS3_ABERTH_TOL * max(abs(z[k]), 1.0):
+                done = False
+        if done:
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _side_line(L, l, rj, rk, cj, sj):
+    """(a, b, d) of E_jk = a cos theta_k + b sin theta_k + d at theta_j."""
+    return 3 * L * rk + rj * rk * cj, -2 * rj * rk * sj, 3 * L * L + rj * rj + rk * rk - 3 * l * l + 3 * L * rj * cj
+
+
+@nb.njit(cache=True)
+def _circle(a, b, d, out):
+    """The two angles with a cos + b sin + d = 0 (clipped), into out (2,)."""
+    phi = math.atan2(b, a)
+    h = math.hypot(a, b)
+    x = -d / h if h > 0 else np.nan
+    half = math.acos(min(1.0, max(-1.0, x))) if x == x else np.nan
+    out[0], out[1] = phi + half, phi - half
+
+
+@nb.njit(cache=True)
+def _start(L, l, r, t1, rank, th):
+    """Leg angles th (3,) of the root t1: the rank-th best pair (theta_2, theta_3) closing E_23."""
+    th[0] = 2.0 * math.atan(t1)
+    c1, s1 = math.cos(th[0]), math.sin(th[0])
+    t2, t3, e = np.zeros(2), np.zeros(2), np.zeros(4)
+    a, b, d = _side_line(L, l, r[0], r[1], c1, s1)
+    _circle(a, b, d, t2)
+    a, b, d = _side_line(L, l, r[0], r[2], c1, s1)
+    _circle(a, b, d, t3)
+    for p in range(2):
+        a, b, d = _side_line(L, l, r[1], r[2], math.cos(t2[p]), math.sin(t2[p]))
+        for q in range(2):
+            v = abs(a * math.cos(t3[q]) + b * math.sin(t3[q]) + d)
+            e[2 * p + q] = v if v == v else np.inf
+    k = np.argsort(e)[rank]
+    th[1], th[2] = t2[k // 2], t3[k % 2]
+
+
+@nb.njit(cache=True)
+def _newton(L, l, r, th, max_iter):
+    """Newton on the three sides E_jk(theta) = 0 from th (3,), in place."""
+    F, J = np.zeros(3), np.zeros((3, 3))
+    for _ in range(max_iter):
+        c, s = np.cos(th), np.sin(th)
+        J[:, :] = 0
+        for p in range(3):
+            j, k = p, (p + 1) % 3
+            K = 3 * L * L + r[j] * r[j] + r[k] * r[k] - 3 * l * l
+            F[p] = (K + 3 * L * r[j] * c[j] + 3 * L * r[k] * c[k] + r[j] * r[k] * c[j] * c[k]
+                    - 2 * r[j] * r[k] * s[j] * s[k])
+            J[p, j] = -3 * L * r[j] * s[j] - r[j] * r[k] * s[j] * c[k] - 2 * r[j] * r[k] * c[j] * s[k]
+            J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
+        det = np.linalg.det(J)
+        if not (det != 0 and det == det):
+            return
+        step = np.linalg.solve(J, F)
+        th -= step
+        if np.max(np.abs(step)) <= RPS3_NEWTON_STEP_TOL:
+            return
+
+
+@nb.njit(cache=True)
+def _pose(L, l, r, th, pose):
+    """The pose (3,) of leg angles th in the chart of the signed radius l (:func:`.geometry.pose_from_joints`)."""
+    P = np.zeros((3, 3))
+    for j in range(3):
+        a = L + r[j] * math.cos(th[j])
+        P[j, 0], P[j, 1], P[j, 2] = a * U[j, 0], a * U[j, 1], r[j] * math.sin(th[j])
+    p = (P[0] + P[1] + P[2]) / 3
+    ex = (P[0] - P[2]) / (_S3 * l)
+    ey = (P[1] - p) / l
+    ez = np.array([ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2], ex[0] * ey[1] - ex[1] * ey[0]])
+    ez /= math.sqrt(ez[0] ** 2 + ez[1] ** 2 + ez[2] ** 2)
+    pose[0], pose[1] = p[2], math.atan2(-ez[1], ez[2])
+    pose[2] = math.atan2(ez[0], math.hypot(ez[1], ez[2]))
+
+
+@nb.njit(cache=True)
+def _pose_newton(L, l, r, pose):
+    """RPS3_KERNEL_POSE_STEPS Newton steps on ik(pose) = r in the pose chart (forward-difference
+    Jacobian, step RPS3_KERNEL_FD_STEP), in place; a step that does not lower the residual is undone."""
+    F, Fh, J, x = np.zeros(3), np.zeros(3), np.zeros((3, 3)), np.zeros(3)
+    for _ in range(RPS3_KERNEL_POSE_STEPS):
+        _ik(L, l, pose, F)
+        F -= r
+        for k in range(3):
+            x[:] = pose
+            h = RPS3_KERNEL_FD_STEP * (L if k == 0 else 1.0)
+            x[k] += h
+            _ik(L, l, x, Fh)
+            J[:, k] = (Fh - r - F) / h
+        det = np.linalg.det(J)
+        if not (det != 0 and det == det):
+            return
+        x[:] = pose - np.linalg.solve(J, F)
+        _ik(L, l, x, Fh)
+        if not np.max(np.abs(Fh - r)) < np.max(np.abs(F)):
+            return
+        pose[:] = x
+
+
+@nb.njit(cache=True)
+def _residual(L, l, r, pose):
+    """max_j |r_j(pose) - r_j| (m) of the pose for the signed radius l."""
+    out = np.zeros(3)
+    _ik(L, l, pose, out)
+    worst = 0.0
+    for j in range(3):
+        worst = max(worst, abs(out[j] - r[j]))
+    return worst
+
+
+@nb.njit(cache=True)
+def _ik(L, l, pose, out):
+    """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`)."""
+    b, lam = pose[1], pose[2]
+    g = -2.0 * math.atan(math.tan(0.5 * b) * math.tan(0.5 * lam))
+    cb, sb, cl, sl, cg, sg = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), math.cos(g), math.sin(g)
+    Rx = np.array([[1.0, 0, 0], [0, cb, -sb], [0, sb, cb]])
+    Ry = np.array([[cl, 0, sl], [0, 1.0, 0], [-sl, 0, cl]])
+    Rz = np.array([[cg, -sg, 0], [sg, cg, 0], [0, 0, 1.0]])
+    R = Rx @ Ry @ Rz
+    RU = U @ R.T
+    x = y = 0.0
+    for j in range(3):
+        cj = W[j, 0] * RU[j, 0] + W[j, 1] * RU[j, 1] + W[j, 2] * RU[j, 2]
+        x += cj * W[j, 0]
+        y += cj * W[j, 1]
+    x, y = -(2.0 / 3.0) * l * x, -(2.0 / 3.0) * l * y
+    for j in range(3):
+        d0, d1, d2 = x + l * RU[j, 0] - L * U[j, 0], y + l * RU[j, 1] - L * U[j, 1], pose[0] + l * RU[j, 2]
+        out[j] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+
+
+@nb.njit(cache=True)
+def polish(L, l, legs, t1, rank, max_iter, poses, resid, twisted):
+    """Candidates k (flat): the mode of root t1[k] of module (L[k], l[k], legs[k]) (second-best
+    pair where rank[k] = 1): poses (m, 3), resid (m,), twisted (m,)."""
+    th = np.zeros(3)
+    for k in range(L.shape[0]):
+        r = legs[k]
+        _start(L[k], l[k], r, t1[k], rank[k], th)
+        _newton(L[k], l[k], r, th, max_iter)
+        tw = 3 * L[k] + r[0] * math.cos(th[0]) + r[1] * math.cos(th[1]) + r[2] * math.cos(th[2]) < 0
+        ls = -l[k] if tw else l[k]
+        _pose(L[k], ls, r, th, poses[k])
+        _pose_newton(L[k], ls, r, poses[k])
+        resid[k] = _residual(L[k], ls, r, poses[k])
+        twisted[k] = tw
