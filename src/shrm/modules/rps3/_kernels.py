@@ -213,6 +213,22 @@ def _aberth(c, z):
 
 
 @nb.njit(cache=True)
+def _solve3(J, F, x):
+    """x = J^-1 F (3 x 3, Cramer's rule); False where det J is 0 or not finite."""
+    a, b, c = J[0], J[1], J[2]
+    c0 = b[1] * c[2] - b[2] * c[1]
+    c1 = b[2] * c[0] - b[0] * c[2]
+    c2 = b[0] * c[1] - b[1] * c[0]
+    det = a[0] * c0 + a[1] * c1 + a[2] * c2
+    if not (det != 0 and abs(det) < np.inf):
+        return False
+    x[0] = (F[0] * c0 + a[1] * (b[2] * F[2] - F[1] * c[2]) + a[2] * (F[1] * c[1] - b[1] * F[2])) / det
+    x[1] = (a[0] * (F[1] * c[2] - b[2] * F[2]) + F[0] * c1 + a[2] * (b[0] * F[2] - F[1] * c[0])) / det
+    x[2] = (a[0] * (b[1] * F[2] - F[1] * c[1]) + a[1] * (F[1] * c[0] - b[0] * F[2]) + F[0] * c2) / det
+    return True
+
+
+@nb.njit(cache=True)
 def _side_line(L, l, rj, rk, cj, sj):
     """(a, b, d) of E_jk = a cos theta_k + b sin theta_k + d at theta_j."""
     return 3 * L * rk + rj * rk * cj, -2 * rj * rk * sj, 3 * L * L + rj * rj + rk * rk - 3 * l * l + 3 * L * rj * cj
@@ -243,14 +259,21 @@ def _start(L, l, r, t1, rank, th):
         for q in range(2):
             v = abs(a * math.cos(t3[q]) + b * math.sin(t3[q]) + d)
             e[2 * p + q] = v if v == v else np.inf
-    k = np.argsort(e)[rank]
+    used = np.zeros(4, np.bool_)
+    k = 0
+    for _ in range(rank + 1):           # the rank-th smallest of e (first of equals first)
+        k = -1
+        for q in range(4):
+            if not used[q] and (k < 0 or e[q] < e[k]):
+                k = q
+        used[k] = True
     th[1], th[2] = t2[k // 2], t3[k % 2]
 
 
 @nb.njit(cache=True)
 def _newton(L, l, r, th, max_iter):
     """Newton on the three sides E_jk(theta) = 0 from th (3,), in place."""
-    F, J = np.zeros(3), np.zeros((3, 3))
+    F, J, step = np.zeros(3), np.zeros((3, 3)), np.zeros(3)
     for _ in range(max_iter):
         c, s = np.cos(th), np.sin(th)
         J[:, :] = 0
@@ -261,10 +284,8 @@ def _newton(L, l, r, th, max_iter):
                     - 2 * r[j] * r[k] * s[j] * s[k])
             J[p, j] = -3 * L * r[j] * s[j] - r[j] * r[k] * s[j] * c[k] - 2 * r[j] * r[k] * c[j] * s[k]
             J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
-        det = np.linalg.det(J)
-        if not (det != 0 and det == det):
+        if not _solve3(J, F, step):
             return
-        step = np.linalg.solve(J, F)
         th -= step
         if np.max(np.abs(step)) <= RPS3_NEWTON_STEP_TOL:
             return
@@ -300,10 +321,9 @@ def _pose_newton(L, l, r, pose):
             x[k] += h
             _ik(L, l, x, Fh)
             J[:, k] = (Fh - r - F) / h
-        det = np.linalg.det(J)
-        if not (det != 0 and det == det):
+        if not _solve3(J, F, Fh):
             return
-        x[:] = pose - np.linalg.solve(J, F)
+        x[:] = pose - Fh
         _ik(L, l, x, Fh)
         if not np.max(np.abs(Fh - r)) < np.max(np.abs(F)):
             return
@@ -323,23 +343,28 @@ def _residual(L, l, r, pose):
 
 @nb.njit(cache=True)
 def _ik(L, l, pose, out):
-    """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`)."""
+    """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
+    scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
     b, lam = pose[1], pose[2]
     g = -2.0 * math.atan(math.tan(0.5 * b) * math.tan(0.5 * lam))
     cb, sb, cl, sl, cg, sg = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), math.cos(g), math.sin(g)
-    Rx = np.array([[1.0, 0, 0], [0, cb, -sb], [0, sb, cb]])
-    Ry = np.array([[cl, 0, sl], [0, 1.0, 0], [-sl, 0, cl]])
-    Rz = np.array([[cg, -sg, 0], [sg, cg, 0], [0, 0, 1.0]])
-    R = Rx @ Ry @ Rz
-    RU = U @ R.T
+    # rows of Rx Ry, then times Rz: R[i] = (m0 cg + m1 sg, -m0 sg + m1 cg, m2)
+    m = ((cl, 0.0, sl), (sb * sl, cb, -sb * cl), (-cb * sl, sb, cb * cl))
+    R = ((m[0][0] * cg + m[0][1] * sg, -m[0][0] * sg + m[0][1] * cg, m[0][2]),
+         (m[1][0] * cg + m[1][1] * sg, -m[1][0] * sg + m[1][1] * cg, m[1][2]),
+         (m[2][0] * cg + m[2][1] * sg, -m[2][0] * sg + m[2][1] * cg, m[2][2]))
     x = y = 0.0
     for j in range(3):
-        cj = W[j, 0] * RU[j, 0] + W[j, 1] * RU[j, 1] + W[j, 2] * RU[j, 2]
+        u0, u1 = U[j, 0], U[j, 1]
+        cj = W[j, 0] * (R[0][0] * u0 + R[0][1] * u1) + W[j, 1] * (R[1][0] * u0 + R[1][1] * u1)
         x += cj * W[j, 0]
         y += cj * W[j, 1]
     x, y = -(2.0 / 3.0) * l * x, -(2.0 / 3.0) * l * y
     for j in range(3):
-        d0, d1, d2 = x + l * RU[j, 0] - L * U[j, 0], y + l * RU[j, 1] - L * U[j, 1], pose[0] + l * RU[j, 2]
+        u0, u1 = U[j, 0], U[j, 1]
+        d0 = x + l * (R[0][0] * u0 + R[0][1] * u1) - L * u0
+        d1 = y + l * (R[1][0] * u0 + R[1][1] * u1) - L * u1
+        d2 = pose[0] + l * (R[2][0] * u0 + R[2][1] * u1)
         out[j] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 

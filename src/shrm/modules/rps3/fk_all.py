@@ -148,8 +148,9 @@ def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
     """``ok`` without the slots whose mode is within dedupe_tol of a better slot's mode of the
     same family: a first slot (< 16) before an extra one, then the smaller residual, then the
     earlier slot."""
-    d = pose_distance(poses[:, :, None, :], poses[:, None, :, :], L[:, None, None])
-    same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :]) & (d <= dedupe_tol)
+    same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :])
+    i, a, b = np.nonzero(same)                                     # the distances of these pairs only
+    same[i, a, b] = pose_distance(poses[i, a], poses[i, b], L[i]) <= dedupe_tol
     idx = np.arange(ok.shape[1])
     x = idx >= N_SLOTS
     r = np.where(np.isnan(resid), np.inf, resid)

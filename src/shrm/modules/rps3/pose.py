@@ -1,14 +1,20 @@
 """Distance between 3-RPS poses and the canonical chart of a pose."""
 import numpy as np
 
-from ...numerics.angles import angle_gap
 
 
 def pose_distance(a, b, L):
     """max(|dZ| / L, |wrapped d beta|, |wrapped d lambda|) (pure number) of poses a, b (..., 3), L (...) m."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    return np.maximum(np.abs(a[..., 0] - b[..., 0]) / L,
-                      np.maximum(angle_gap(a[..., 1] - b[..., 1]), angle_gap(a[..., 2] - b[..., 2])))
+    return np.maximum(np.abs(a[..., 0] - b[..., 0]) / L, np.maximum(_gap(a[..., 1] - b[..., 1]), _gap(a[..., 2] - b[..., 2])))
+
+
+def _gap(d):
+    """|d| wrapped into [0, pi] (rad), as :func:`shrm.numerics.angles.angle_gap` (|d| itself
+    where |d| <= pi), cheaper on big arrays."""
+    d = np.abs(d)
+    g = np.remainder(d, 2 * np.pi)
+    return np.where(d <= np.pi, d, np.minimum(g, 2 * np.pi - g))
 
 
 def canonical(poses):
