@@ -90,3 +90,14 @@ def test_modes_of_random_poses_are_counted_like_the_oracle():
     res = fk_all(L, l, legs)
     exact = np.array([real_mode_count(L[i], l[i], legs[i])[0] for i in range(n)])
     assert np.all(exact[res.count_certain] == res.count[res.count_certain]) and np.all(exact >= 2)
+
+
+@pytest.mark.parametrize("engine", ["numpy", "auto"])
+def test_a_long_leg_keeps_its_close_pair_of_large_roots(engine):
+    # r1 = 2.4 L: roots t1 near 40 (theta_1 near pi), the top coefficients 13 decades under the
+    # bottom ones; from the unit circle of nodes alone the real pair t1 = 40.56, 40.76 came out
+    # as a complex one (4 modes instead of 8, the count not flagged)
+    L, l, legs = 1.0517578125, 0.8863935470581055, [2.521548271179199, 1.2037696838378906, 0.6316709518432617]
+    assert real_mode_count(L, l, legs)[0] == 8
+    res = fk_all(L, l, legs, engine=engine)
+    assert res.count == 8
