@@ -168,3 +168,8 @@ def test_two_equal_legs_give_every_mode():
     # (theta_2, theta_3) so that both modes are found (16 here, as the certified path proves)
     res = fk_all(0.9794921875, 0.7537498474121094, [1.804025650024414, 2.360729217529297, 2.360729217529297])
     assert res.count == 16 and not res.count_certain
+
+
+def test_no_home_pose_is_one_clear_error():
+    with pytest.raises(ShrmError, match="home pose does not exist"):
+        Rps3(1.0, 0.2).home_pose(np.array([0.5, 0.6, 0.7]))

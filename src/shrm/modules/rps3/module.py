@@ -59,7 +59,14 @@ class Rps3(ModuleType):
         return cls(L=module_config.L, l=module_config.l)
 
     def home_pose(self, legs):
-        return geometry.home_pose(self.L, self.l, legs)
+        """The pose at equal legs (their mean r): (sqrt(r^2 - (L - l)^2), 0, 0); a ShrmError
+        where r <= |L - l| (no such pose)."""
+        pose = geometry.home_pose(self.L, self.l, legs)
+        if not np.all(np.isfinite(pose)):
+            r = float(np.max(np.asarray(legs, float).mean(-1)[~np.isfinite(pose[..., 0])]))
+            raise ShrmError(f"{self.type_name}: home pose does not exist: mean leg length {r} m <= |L - l|; "
+                            "choose the assembly mode ('mode' or 'pose_hint')")
+        return pose
 
     def ik(self, poses):
         return geometry.ik(self.L, self.l, poses)
