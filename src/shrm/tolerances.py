@@ -363,3 +363,40 @@ PLOT_SLAB_FRACTION = 0.05
 #: 1.  A positive field whose largest / smallest value exceeds this is coloured and binned on a
 #: log scale (stiffnesses and condition numbers span decades).
 PLOT_LOG_RATIO = 20.0
+
+# --------------------------------------------------------------------------- 3-RPS
+#: Z/L and rad.  Newton on a 3-RPS module's leg equations (:mod:`shrm.modules.rps3.polish`)
+#: stops once its step is below this (rounding level of poses of size ~1).
+RPS3_NEWTON_STEP_TOL = 1e-15
+#: 1.  A root w = tan^2(theta_1/2) of the 3-RPS univariate with |Im w| <= this max(|w|, 1) is
+#: tried as real (rounding moves a double root off the axis); Newton decides.
+RPS3_IMAG_TOL_DEFAULT = 1e-4
+#: 1.  Near-real roots up to this (relative) are tried too, a failure there being no alarm (a
+#: tight cluster of real roots can come out as a complex pair).
+RPS3_LOOSE_IMAG_TOL_DEFAULT = 1e-2
+#: 1.  A root t1 = tan(theta_1/2) within this (relative to max(|t1|, 1)) of the real axis and
+#: within twice this of another root marks a 3-RPS module's mode count as uncertain.
+RPS3_COUNT_MARGIN = 1e-4
+#: 1.  A homotopy solution (c_j, s_j) of the 3-RPS polynomial system with every |Im| at most
+#: this max(1, |value|) is a real one (:mod:`shrm.modules.rps3.system`).
+RPS3_SYSTEM_IMAG_TOL = 1e-8
+#: rad.  A proven 3-RPS mode box (leg angles) wider than this is redone at twice the precision
+#: (near a fold 64 bits leave ~1e-10), so that the reported floats are accurate to ~1e-13
+#: (:mod:`shrm.modules.rps3.certify`); at CERTIFY_PREC_MAX the box is kept as it is.
+RPS3_CERTIFY_BOX_RADIUS = 1e-14
+#: Z/L and rad.  A 3-RPS mode from the second-best (theta_2, theta_3) pair of a close root
+#: (:mod:`shrm.modules.rps3.fk_all`) counts only this far from every other mode: the modes
+#: that share theta_1 (two equal legs) lie O(1) apart, while near a fold Newton stalls at
+#: points ~1e-6 apart that are one mode.
+RPS3_EXTRA_MODE_SEPARATION = 1e-3
+#: sweeps.  The Aberth iteration of the 3-RPS kernel's 8 roots w gives up after this many and
+#: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels`).
+RPS3_ABERTH_MAX_SWEEPS = 100
+#: 1.  An Aberth correction below this (relative to max(|w|, 1)) for every root ends the iteration.
+RPS3_ABERTH_TOL = 1e-11
+#: rad and Z/L.  Step of the forward differences of the leg lengths in the 3-RPS kernel's final
+#: Newton steps in the pose chart (:mod:`shrm.modules.rps3._kernels`): near the chart's edge
+#: (beta near pi) the pose from the leg angles reproduces the legs only to ~1e-9.
+RPS3_KERNEL_FD_STEP = 1e-7
+#: Newton steps in the pose chart that end the 3-RPS kernel's polish.
+RPS3_KERNEL_POSE_STEPS = 2
