@@ -158,6 +158,14 @@ class ModuleType(abc.ABC):
         to it, and a module far from 1 m is solved in its own units
         (:mod:`shrm.modules.ups_ps_rps.scale`)."""
 
+    @property
+    def length_unit(self):
+        """The unit of length (m) the module is solved in: 1.0, or a power of two for a module
+        far from 1 m solved as its scaled copy (float, or (k,) for stacked modules); the
+        reports show a root as real when its imaginary part is small against it.  This
+        default: 1.0 (a type that scales its modules overrides it)."""
+        return 1.0
+
     def follow(self, r0, r1, start, *, engine=None):
         """Poses (..., dof) reached by following the modules from ``start`` (..., dof), a pose
         at legs r0, along the straight leg segments r0 -> r1 (..., dof) (m), and (...) bool:

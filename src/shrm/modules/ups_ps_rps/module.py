@@ -105,6 +105,17 @@ class UpsPsRps(ModuleType):
     def size(self):
         return self.L
 
+    @property
+    def length_unit(self):
+        """2**k m for a module solved at the scale 2**-k (L outside the unit band,
+        :func:`~shrm.modules.ups_ps_rps.scale.size_exponents`), else 1.0."""
+        from .scale import size_exponents
+
+        k = size_exponents(self.L)
+        if k is None:
+            return 1.0 if np.ndim(self.L) == 0 else np.ones(np.shape(self.L))
+        return float(np.ldexp(1.0, int(k))) if np.ndim(k) == 0 else np.ldexp(1.0, k)
+
     def pose_distance(self, a, b):
         return _pose_distance(np.asarray(a, float), np.asarray(b, float), self.L)
 
