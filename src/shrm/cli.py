@@ -80,14 +80,14 @@ def _cmd_warmup(args):
 
 
 def build_parser():
-    p = _Parser(prog="shrm", description="Kinematics and stiffness of n(2-UPS/PS+RPS) arms")
+    p = _Parser(prog="shrm", description="Kinematics and stiffness of arms of stacked parallel modules")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     s = sub.add_parser("solve", help="solve every module and the arm; print tables or --json")
     s.add_argument("config", help="TOML config file")
     s.add_argument("--json", action="store_true", help="print one JSON document")
     s.add_argument("--tol", type=positive_float(), default=None,
                    help=f"leg residual bound for modes (m, finite, > 0; default {RESIDUAL_TOL_DEFAULT:g} m for "
-                        "modules with L in [0.25, 2] m, scaled with the module otherwise)")
+                        "modules of about 1 m, scaled with the module's size otherwise)")
     s.add_argument("--certify", action="store_true",
                    help="the modes are the certified ones: every real assembly mode proven (count, enclosures) and "
                         "the tables, JSON and working modes made of them (python-flint, extra 'certify'; "

@@ -14,18 +14,20 @@ from functools import cached_property
 import numpy as np
 
 from ..argcheck import as_array
-from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
+from ..conventions import TWIST_DEG_DEFAULT
 from ..errors import ShrmError
-from ..modules import ModuleType, module_type
+from ..modules import ModuleType
 from .fk import twist_angles as _alternating_angles
 from .limits import check_legs_in_strokes, check_per_leg, check_strokes, leg_bounds
 
 
-def _material(mat, name):
-    """A module's material: the given entries (positive numbers) over the paper's defaults."""
-    if not isinstance(mat, dict) or not set(mat) <= set(MATERIAL_DEFAULT):
-        raise ShrmError(f"Arm: {name} must be a dict with keys from {sorted(MATERIAL_DEFAULT)}")
-    out = dict(MATERIAL_DEFAULT)
+def _material(mat, name, module):
+    """A module's material: the given entries (positive numbers) over its type's defaults
+    (:attr:`ModuleType.material_default`; keys its material_keys and those defaults' keys)."""
+    allowed = set(module.material_keys) | set(module.material_default)
+    if not isinstance(mat, dict) or not set(mat) <= allowed:
+        raise ShrmError(f"Arm: {name} must be a dict with keys from {sorted(allowed)}")
+    out = dict(module.material_default)
     for key, v in mat.items():
         a = as_array(v, f"{name}[{key!r}]", "Arm", positive=True)
         if a.ndim:
@@ -79,8 +81,9 @@ class Arm:
     twist_angles : array-like, shape (n,)
         Angle (rad) of R(m_(i-1)1 <- m_i0) = Rz(angle) for each module; the first is 0.
     materials : sequence of n dicts, optional
-        Per-module material: E (Pa), S (m^2), EI (N m^2), positive (G, J accepted); default
-        the paper's (:data:`shrm.conventions.MATERIAL_DEFAULT`).
+        Per-module material: entries of the module's type (its ``material_keys``, and the keys
+        of its ``material_default``; SI units), positive, over the type's ``material_default``
+        (the default of every entry not given and of the whole dict).
     strokes : array-like, shape (n, dof, 2), optional
         Stroke limits [r_min, r_max] (m) of leg j of module k, finite, 0 < r_min < r_max;
         None (default): no stroke limits.
@@ -114,7 +117,7 @@ class Arm:
             raise ShrmError("Arm: an arm needs at least one module")
         for k, m in enumerate(mods, start=1):
             if not isinstance(m, ModuleType):
-                raise ShrmError(f"Arm: modules[{k}] must be a ModuleType (e.g. UpsPsRps), got {type(m).__name__}")
+                raise ShrmError(f"Arm: modules[{k}] must be a ModuleType (shrm.modules.MODULE_TYPES), got {type(m).__name__}")
         if len({m.dof for m in mods}) > 1:
             raise ShrmError("Arm: every module must have the same dof (the poses are one array (..., n, dof))")
         ang = as_array(self.twist_angles, "twist_angles", "Arm")
@@ -122,16 +125,16 @@ class Arm:
             raise ShrmError(f"Arm: twist_angles must have shape ({len(mods)},), one per module, got {ang.shape}")
         if ang[0] != 0:
             raise ShrmError("Arm: twist_angles[0] must be 0 (module 1's base frame is the arm's base frame m_10)")
-        mats = (MATERIAL_DEFAULT,) * len(mods) if self.materials is None else tuple(self.materials)
+        mats = tuple(m.material_default for m in mods) if self.materials is None else tuple(self.materials)
         if len(mats) != len(mods):
             raise ShrmError(f"Arm: materials must have one dict per module ({len(mods)}), got {len(mats)}")
-        checked = {}  # id of a given dict -> its checked copy (one dict shared by many modules)
-        for k, mat in enumerate(mats, start=1):
-            if id(mat) not in checked:
-                checked[id(mat)] = _material(mat, f"materials[{k}]")
+        checked = {}  # (id of a given dict, type) -> its checked copy (one dict shared by many modules)
+        for k, (mat, m) in enumerate(zip(mats, mods), start=1):
+            if (id(mat), type(m)) not in checked:
+                checked[id(mat), type(m)] = _material(mat, f"materials[{k}]", m)
         object.__setattr__(self, "modules", mods)
         object.__setattr__(self, "twist_angles", tuple(float(a) for a in ang))
-        object.__setattr__(self, "materials", tuple(checked[id(mat)] for mat in mats))
+        object.__setattr__(self, "materials", tuple(checked[id(mat), type(m)] for mat, m in zip(mats, mods)))
         n, dof = len(mods), mods[0].dof
         strokes = check_strokes(self.strokes, n, dof)
         legs = check_per_leg(self.legs, "legs", "m", n, dof)
@@ -162,16 +165,21 @@ class Arm:
 
     @classmethod
     def from_config(cls, cfg):
-        """The arm of an :class:`~shrm.io.config.ArmConfig`: each module built by the class of
-        its ``type``, alternating twist angles of ``twist_deg``, per-module materials, the
-        config's legs, its working modes (``mode`` / ``pose_hint``), and its strokes and rate limits when every module has them (None when
-        no module has; a config with some is a ShrmError naming the first module without)."""
-        where = [f"modules[{k}].type" for k in range(1, cfg.n + 1)]
-        mods = tuple(module_type(m.type, w).from_config(m) for m, w in zip(cfg.modules, where))
-        return cls.alternating(mods, np.deg2rad(cfg.twist_deg), tuple(m.material for m in cfg.modules),
-                               strokes=_every_module(cfg, "stroke"), rate_limits=_every_module(cfg, "rate_max"),
-                               legs=[m.legs for m in cfg.modules],
-                               working_modes=[m.mode if m.mode is not None else m.pose_hint for m in cfg.modules])
+        """The arm of an :class:`~shrm.io.config.ArmConfig`: its modules (each config's
+        ``module``, built by its type), the twist angles (alternating ones of ``twist_deg``,
+        Eq. 19, where a module gives no ``twist_deg`` of its own), per-module materials, the
+        config's legs, its working modes (``mode`` / ``pose_hint``), and its strokes and rate
+        limits when every module has them (None when no module has; a config with some is a
+        ShrmError naming the first module without)."""
+        mods = tuple(m.module for m in cfg.modules)
+        angles = np.array(_alternating_angles(len(mods), np.deg2rad(cfg.twist_deg)), dtype=float)
+        for k, m in enumerate(cfg.modules):
+            if m.twist_deg is not None:
+                angles[k] = np.deg2rad(m.twist_deg)
+        return cls(mods, angles, tuple(m.material for m in cfg.modules),
+                   strokes=_every_module(cfg, "stroke"), rate_limits=_every_module(cfg, "rate_max"),
+                   legs=[m.legs for m in cfg.modules],
+                   working_modes=[m.mode if m.mode is not None else m.pose_hint for m in cfg.modules])
 
     @cached_property
     def leg_bounds(self):
@@ -198,7 +206,7 @@ class Arm:
             by_type.setdefault(type(m), []).append(k)
         out = []
         for cls, idx in by_type.items():
-            mat = {name: np.array([self.materials[k][name] for k in idx]) for name in MATERIAL_DEFAULT}
+            mat = {name: np.array([self.materials[k][name] for k in idx]) for name in cls.material_default}
             out.append((cls.stack([self.modules[k] for k in idx]), np.array(idx), mat))
         return tuple(out)
 
