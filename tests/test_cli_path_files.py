@@ -40,8 +40,9 @@ def path_csv(sol, tmp_path):
     s = np.linspace(0.0, 1.0, 5)[:, None, None]
     legs = sol.legs * (1.0 + 0.05 * s)
     poses, p = np.empty_like(legs), sol.poses
+    modules = type(sol.arm.modules[0]).stack(sol.arm.modules)  # the arm's modules side by side
     for k in range(len(legs)):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = modules.fk_track(legs[k], p).poses
         poses[k] = p
     return write_path(tmp_path / "p.csv", leg_path(sol.arm, legs, poses))
 
@@ -153,7 +154,7 @@ def test_every_length_of_a_config_is_bounded(edit, key):
     with pytest.raises(ShrmError, match=key + ": a length must be at most"):
         shrm.parse_config(tomllib.loads(text))
     ok = tomllib.loads(PAPER.read_text().replace("L = 1.10", f"L = {LENGTH_MAX_M!r}"))
-    assert shrm.parse_config(ok).modules[0].L == LENGTH_MAX_M
+    assert shrm.parse_config(ok).modules[0].params["L"] == LENGTH_MAX_M
 
 
 def test_negative_numbers_in_exponent_form_are_values(capsys):
