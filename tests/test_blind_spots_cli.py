@@ -29,17 +29,17 @@ def test_int_range_is_inclusive():
 
 
 def test_internal_error_names_the_innermost_shrm_frame(monkeypatch, capsys, tmp_path):
-    """A bug inside shrm (here: module_fk_all made to return None) is one line naming the file
+    """A bug inside shrm (here: the modes' fk_all made to return None) is one line naming the file
     and line of shrm where it was raised, exit 2."""
     import inspect
     import shrm.arm.solve as solve
-    monkeypatch.setattr(solve, "module_fk_all", lambda *a, **k: None)
+    monkeypatch.setattr(solve, "fk_all_modules", lambda *a, **k: [None])
     cfg = tmp_path / "arm.toml"
     cfg.write_text("[[modules]]\nL = 1.0\nl = 0.8\nlegs = [1.1, 1.2, 1.25]\n")
     code = cli.main(["solve", str(cfg)])
     err = capsys.readouterr().err
     src, first = inspect.getsourcelines(solve.solve_modules)
-    line = first + next(i for i, t in enumerate(src) if "count = res.valid.sum(-1)" in t)
+    line = first + next(i for i, t in enumerate(src) if "count = np.array(" in t)
     assert code == 2 and err.count("\n") == 1
     assert err.startswith(f"shrm: error: internal error (AttributeError at solve.py:{line}: "), err
     assert err.rstrip().endswith("please report it with the command and the config file")

@@ -196,7 +196,7 @@ def test_force_and_torque_keys_are_read_as_such():
     assert cfg.force == F and cfg.torque == T and cfg.wrench == F + T
     s = solve_arm(cfg)
     mat = {key: np.array([m.material[key] for m in cfg.modules]) for key in ("E", "S", "EI")}
-    ref = arm_statics(s.L, s.l, s.legs, s.poses, np.array(F + T), np.deg2rad(25.0), **mat)
+    ref = arm_statics(*(np.array([m.params[k] for m in s.config.modules]) for k in ("L", "l")), s.legs, s.poses, np.array(F + T), np.deg2rad(25.0), **mat)
     np.testing.assert_allclose(s.statics.deformation, ref.compliance @ np.array(F + T), rtol=1e-10, atol=1e-15)
     np.testing.assert_allclose(s.statics.forces, ref.forces, rtol=1e-10, atol=1e-10)
     d = solution_to_json(s)

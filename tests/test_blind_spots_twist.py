@@ -38,12 +38,17 @@ def solutions():
     return {t: solve_arm(_config(t)) for t in TWISTS + (60.0,)}
 
 
+def _sizes(sol):
+    """(L, l) (n,) of the solution's 2-UPS/PS+RPS modules (m), from their config entries."""
+    return tuple(np.array([m.params[k] for m in sol.config.modules]) for k in ("L", "l"))
+
+
 def _direct(sol, twist_deg):
     """Frames, velocity and statics of the solution's poses by the arm functions with the twist."""
     tw = np.deg2rad(twist_deg)
     mat = {k: np.array([m.material[k] for m in sol.config.modules]) for k in ("E", "S", "EI")}
-    return (arm_fk(sol.poses, tw), arm_velocity(sol.L, sol.l, sol.poses, sol.rates, tw),
-            arm_statics(sol.L, sol.l, sol.legs, sol.poses, np.array(sol.config.wrench), tw, **mat))
+    return (arm_fk(sol.poses, tw), arm_velocity(*_sizes(sol), sol.poses, sol.rates, tw),
+            arm_statics(*_sizes(sol), sol.legs, sol.poses, np.array(sol.config.wrench), tw, **mat))
 
 
 @pytest.mark.parametrize("twist", TWISTS)
@@ -84,7 +89,7 @@ def test_frames_are_turned_by_the_twist(solutions, twist):
         rel = np.linalg.inv(P[i - 2]) @ B[i - 1]
         np.testing.assert_allclose(rel[:3, :3], Rz, atol=1e-13)
         np.testing.assert_allclose(rel[:3, 3], 0.0, atol=1e-13)
-    g = independent_arm_geometry(sol.L, sol.l, sol.poses, np.deg2rad(twist))
+    g = independent_arm_geometry(*_sizes(sol), sol.poses, np.deg2rad(twist))
     np.testing.assert_allclose(g.platform2world, P, atol=1e-13)
 
 

@@ -230,13 +230,13 @@ def test_from_config_without_limits_gives_the_legs_only():
 
 
 def test_from_config_of_hand_built_modules_with_some_strokes():
-    mods = (ModuleConfig(L=1.0, l=0.8, legs=(1.0, 1.1, 1.2), stroke=((0.5, 1.5),) * 3),
-            ModuleConfig(L=0.9, l=0.7, legs=(0.9, 1.0, 1.1)))
+    mods = (ModuleConfig(module=UpsPsRps(1.0, 0.8), legs=(1.0, 1.1, 1.2), stroke=((0.5, 1.5),) * 3),
+            ModuleConfig(module=UpsPsRps(0.9, 0.7), legs=(0.9, 1.0, 1.1)))
     cfg = parse_config({"modules": [MOD, MOD]}).replace(modules=mods)
     with pytest.raises(ShrmError, match=r"^Arm.from_config: modules\[2\] has no stroke while others have"):
         Arm.from_config(cfg)
     # a hand-built stroke that the legs leave is caught by the Arm
-    bad = cfg.replace(modules=(mods[0], ModuleConfig(L=0.9, l=0.7, legs=(0.9, 1.0, 1.6), stroke=((0.5, 1.5),) * 3)))
+    bad = cfg.replace(modules=(mods[0], ModuleConfig(module=UpsPsRps(0.9, 0.7), legs=(0.9, 1.0, 1.6), stroke=((0.5, 1.5),) * 3)))
     with pytest.raises(ShrmError, match=r"^Arm: legs must lie inside the strokes; module 2 leg r3 = 1.6 m"):
         Arm.from_config(bad)
 

@@ -80,7 +80,8 @@ def test_hint_and_index():
 
 def _module(L, l, legs, **kw):
     from shrm.io.config import ModuleConfig
-    return ModuleConfig(L=L, l=l, legs=tuple(legs), **kw)
+    from shrm.modules import UpsPsRps
+    return ModuleConfig(module=UpsPsRps(L, l), legs=tuple(legs), **kw)
 
 
 FOLD = (1.0, 0.8, [1.6599155144732247, 0.5455190114937067, 1.5604476434834353])  # the path folds (above)

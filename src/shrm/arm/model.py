@@ -21,13 +21,19 @@ from .fk import twist_angles as _alternating_angles
 from .limits import check_legs_in_strokes, check_per_leg, check_strokes, leg_bounds
 
 
+def _material_default(module):
+    """The type's material_default ({} for a type whose springs take no material)."""
+    return getattr(module, "material_default", {})
+
+
 def _material(mat, name, module):
     """A module's material: the given entries (positive numbers) over its type's defaults
     (:attr:`ModuleType.material_default`; keys its material_keys and those defaults' keys)."""
-    allowed = set(module.material_keys) | set(module.material_default)
+    default = _material_default(module)
+    allowed = set(getattr(module, "material_keys", ())) | set(default)
     if not isinstance(mat, dict) or not set(mat) <= allowed:
         raise ShrmError(f"Arm: {name} must be a dict with keys from {sorted(allowed)}")
-    out = dict(module.material_default)
+    out = dict(default)
     for key, v in mat.items():
         a = as_array(v, f"{name}[{key!r}]", "Arm", positive=True)
         if a.ndim:
@@ -125,7 +131,7 @@ class Arm:
             raise ShrmError(f"Arm: twist_angles must have shape ({len(mods)},), one per module, got {ang.shape}")
         if ang[0] != 0:
             raise ShrmError("Arm: twist_angles[0] must be 0 (module 1's base frame is the arm's base frame m_10)")
-        mats = tuple(m.material_default for m in mods) if self.materials is None else tuple(self.materials)
+        mats = tuple(_material_default(m) for m in mods) if self.materials is None else tuple(self.materials)
         if len(mats) != len(mods):
             raise ShrmError(f"Arm: materials must have one dict per module ({len(mods)}), got {len(mats)}")
         checked = {}  # (id of a given dict, type) -> its checked copy (one dict shared by many modules)
@@ -206,7 +212,7 @@ class Arm:
             by_type.setdefault(type(m), []).append(k)
         out = []
         for cls, idx in by_type.items():
-            mat = {name: np.array([self.materials[k][name] for k in idx]) for name in cls.material_default}
+            mat = {name: np.array([self.materials[k][name] for k in idx]) for name in _material_default(cls)}
             out.append((cls.stack([self.modules[k] for k in idx]), np.array(idx), mat))
         return tuple(out)
 

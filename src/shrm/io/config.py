@@ -86,18 +86,18 @@ _MODULE = _MODULE_GENERIC | set(_own_keys(MODULE_TYPES[DEFAULT_MODULE_TYPE]))
 _MATERIAL = set().union(*(_material_names(cls) for cls in MODULE_TYPES.values()))
 
 
-@dataclass(frozen=True, init=False)
+@dataclass(frozen=True)
 class ModuleConfig:
     """One checked ``[[modules]]`` table (SI units), read by its module type.
 
     module : ModuleType             the module (its type's own parameters, e.g. sizes in m)
     legs : (dof,) tuple of float    leg lengths, in the type's leg_names order (m)
-    rates : (dof,) tuple of float   leg rates (m/s); default 0
+    rates : (dof,) tuple of float   leg rates (m/s); None (default): 0
     mode : int or None              index into the sorted real assembly modes
     pose_hint : (dof,) tuple or None  a pose (the type's pose_names and pose_units): the mode
                                     nearest it
-    material : dict                 the type's material entries (SI units); default its
-                                    material_default
+    material : dict                 the type's material entries (SI units); None (default):
+                                    its material_default
     stroke : (dof, 2) tuple or None ((r_min, r_max) of each leg) (m); None: no stroke limits
     rate_max : (dof,) tuple or None |rate| limit of each leg (m/s); None: no rate limits
     twist_deg : float or None       deg, Rz angle of this module on the previous one's platform;
@@ -105,37 +105,29 @@ class ModuleConfig:
 
     Derived: :attr:`type` (the type's name), :attr:`params` (the type's own entries {key:
     float}, :meth:`ModuleType.to_table`) and :attr:`dof`; a type's own key also reads as an
-    attribute (``cfg.modules[0].params[key]`` is the documented form).
-
-    Built by :func:`parse_config`; by hand either with ``module=`` or with ``type=`` (default
-    :data:`shrm.modules.DEFAULT_MODULE_TYPE`) and the type's own keys as keywords, read by its
-    :meth:`~shrm.modules.base.ModuleType.from_table`.
+    attribute (``params[key]`` is the documented form).  Built by :func:`parse_config`, or by
+    hand with a module object (``ModuleConfig(module=..., legs=...)``).
     """
 
     module: ModuleType
     legs: tuple
-    rates: tuple
-    mode: int | None
-    pose_hint: tuple | None
-    material: dict
-    stroke: tuple | None
-    rate_max: tuple | None
-    twist_deg: float | None
+    rates: tuple = None
+    mode: int | None = None
+    pose_hint: tuple | None = None
+    material: dict = None
+    stroke: tuple | None = None
+    rate_max: tuple | None = None
+    twist_deg: float | None = None
 
-    def __init__(self, module=None, legs=(), rates=None, mode=None, pose_hint=None, material=None,
-                 stroke=None, rate_max=None, twist_deg=None, *, type=DEFAULT_MODULE_TYPE, **own):
-        if module is None:
-            cls = module_type(type, "ModuleConfig: type")
-            _unknown(own, set(_own_keys(cls)), f"ModuleConfig ({cls.type_name})")
-            module = cls.from_table(own, "ModuleConfig")
-        elif own or not isinstance(module, ModuleType):
-            raise ShrmError("ModuleConfig: give a ModuleType as module=, or a type and its own keys, not both")
-        values = dict(module=module, legs=tuple(float(x) for x in legs),
-                      rates=(0.0,) * module.dof if rates is None else tuple(rates), mode=mode, pose_hint=pose_hint,
-                      material=dict(module.material_default) if material is None else material, stroke=stroke,
-                      rate_max=rate_max, twist_deg=twist_deg)
-        for k, v in values.items():
-            object.__setattr__(self, k, v)
+    def __post_init__(self):
+        if not isinstance(self.module, ModuleType):
+            raise ShrmError(f"ModuleConfig: module must be a ModuleType (shrm.modules.MODULE_TYPES), "
+                            f"got {_show(self.module)}")
+        object.__setattr__(self, "legs", tuple(float(x) for x in self.legs))
+        if self.rates is None:
+            object.__setattr__(self, "rates", (0.0,) * self.module.dof)
+        if self.material is None:
+            object.__setattr__(self, "material", dict(self.module.material_default))
 
     @property
     def type(self):
