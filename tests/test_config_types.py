@@ -14,7 +14,7 @@ from shrm import parse_config, solve_arm
 from shrm.cli import main
 from shrm.errors import ShrmError
 from shrm.io.report import solution_to_json
-from shrm.io.tables import solution_to_text
+from shrm.io.report import solution_to_text
 
 FAKE = {"type": NAME, "a": 0.5, "legs": [0.75, 0.25, 1.25], "rates": [0.1, 0.0, -0.2], "mode": 1}
 UPS = {"L": 1.0, "l": 0.8, "legs": [1.0, 1.1, 1.2]}
