@@ -20,7 +20,7 @@ from ..errors import ShrmError
 _NOT_A_LIST = (str, bytes, bytearray, memoryview)
 
 #: the largest length of a config (m): 2**1020, 1.1e307, leaves room for the sums and differences
-#: of a module's lengths (the mean of its three legs, the distance of two poses), which overflow
+#: of a module's lengths (the mean of its legs, the distance of two poses), which overflow
 #: past about 6e307 m -- numpy's RuntimeWarnings before a later error, instead of one line
 LENGTH_MAX_M = 2.0 ** 1020
 
