@@ -171,3 +171,16 @@ def test_the_fake_type_is_gone_after_the_test():
     assert NAME not in MODULE_TYPES
     with pytest.raises(ShrmError, match=r"^modules\[1\]\.type: unknown module type 'fake-translate'"):
         parse_config({"modules": [FAKE]})
+
+
+def test_certified_modes_carry_their_transform():
+    pytest.importorskip("flint")
+    from shrm import load_config
+
+    sol = solve_arm(load_config(EXAMPLES / "paper.toml"), certify=True)
+    doc = solution_to_json(sol)
+    for mc, mod in zip(sol.config.modules, doc["modules"]):
+        modes = mod["certified"]["modes"]
+        poses = np.array([[m[k] for k in mc.module.pose_names] for m in modes])
+        np.testing.assert_array_equal([m["transform"] for m in modes], mc.module.transform(poses))
+        assert [m["transform"] for m in modes] == [m["transform"] for m in mod["assembly_modes"]]

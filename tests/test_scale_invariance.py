@@ -82,8 +82,8 @@ def test_solve_of_a_scaled_arm(tmp_path):
     ref = solve_arm(cfg)
     conds = {}
     for s in (1e-6, 1e6, 1e6 * 2.0**30):
-        mods = tuple(dataclasses.replace(m, L=m.L * s, l=m.l * s, legs=tuple(r * s for r in m.legs))
-                     for m in cfg.modules)
+        mods = tuple(dataclasses.replace(m, module=dataclasses.replace(m.module, L=m.module.L * s, l=m.module.l * s),
+                                         legs=tuple(r * s for r in m.legs)) for m in cfg.modules)
         sol = solve_arm(cfg.replace(modules=mods))
         for a, b in zip(ref.modules, sol.modules):
             assert len(a.modes) == len(b.modes) and a.working_index == b.working_index and b.how == "continuation"

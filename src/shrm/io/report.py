@@ -49,13 +49,15 @@ def _transforms(module, poses):
 
 def certified_dict(cert, k, module):
     """The ``certified`` entry of module k (0-based) of a certified result of modules of
-    ``module``'s type (batch shape (n,)): ``count``, ``modes`` [{pose_names..., "radius"}]
+    ``module``'s type (batch shape (n,)): ``count``, ``modes`` [{pose_names..., "radius",
+    "transform"}]
     sorted by the first pose coordinate (radius as the type's certificate states it,
     docs/certification.md), ``precision_bits``."""
     v = cert.valid[k]
     order = np.argsort(cert.poses[k][v][:, 0], kind="stable")
-    modes = [dict(mode_dict(module, p), radius=float(r))
-             for p, r in zip(cert.poses[k][v][order], cert.radius[k][v][order])]
+    poses = cert.poses[k][v][order]
+    modes = [dict(mode_dict(module, p), radius=float(r), transform=t)
+             for p, r, t in zip(poses, cert.radius[k][v][order], _transforms(module, poses))]
     return {"count": int(cert.count[k]), "modes": modes, "precision_bits": int(cert.precision_bits[k])}
 
 
