@@ -108,7 +108,7 @@ def test_an_empty_cloud_occupies_no_voxel():
 def test_a_mean_leg_equal_to_the_radii_difference_has_no_home_pose():
     cfg = load_config(PAPER)
     # L - l = 0.5 m exactly, and the mean of three legs of 0.5 m is 0.5 m exactly
-    cfg = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], L=1.25, l=0.75, legs=(1.0, 1.0, 1.0)),))
+    cfg = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], module=type(cfg.modules[0].module)(1.25, 0.75), legs=(1.0, 1.0, 1.0)),))
     arm = Arm.from_config(cfg)
     legs = np.array([[[0.5, 0.5, 0.5]], [[0.5, 0.5, 0.5 + 3e-16]]])
     s = evaluate(arm, legs, cfg.wrench, engine="numpy")

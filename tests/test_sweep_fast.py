@@ -102,7 +102,7 @@ def test_fast_values_equal_solve_arm(paper):
 def test_samples_across_a_singularity_are_flagged():
     L, l = FOLD_MODULE
     cfg = load_config(EXAMPLES / "paper.toml")
-    cfg = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], L=L, l=l),))
+    cfg = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], module=type(cfg.modules[0].module)(L, l)),))
     arm = Arm.from_config(cfg)
     lo, hi = np.array(FOLD_BOX[0]), np.array(FOLD_BOX[1])
     legs = (lo + np.random.default_rng(3).random((2000, 3)) * (hi - lo))[:, None, :]

@@ -42,7 +42,7 @@ SCRIPT = textwrap.dedent("""
     legs = sample_chunk(s.leg_min, s.leg_max, "uniform", 5, 0, 60, 60)
     paper = evaluate(Arm.from_config(cfg), legs, cfg.wrench, box=(s.leg_min, s.leg_max))
     assert (paper.status == OK).sum() > 0 and np.isfinite(paper.k_trans_min).any()
-    one = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], L=1.0, l=0.8),))
+    one = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], module=type(cfg.modules[0].module)(1.0, 0.8)),))
     lo, hi = np.array([[1.41, 0.62, 1.38]]), np.array([[1.61, 0.82, 1.58]])
     fold = evaluate(Arm.from_config(one), sample_chunk(lo, hi, "uniform", 7, 0, 200, 200), cfg.wrench,
                     box=(lo, hi))
