@@ -83,7 +83,7 @@ def _one_module_batch(n_good=6):
     good = np.array([1.1, 1.2, 1.25]) * rng.uniform(0.9, 1.1, (n_good, 3))
     legs = np.insert(good, 2, fold, axis=0)[:, None, :]  # (n_good + 1, 1, 3), the fold at 2
     cfg = load_config(EXAMPLES / "paper.toml")
-    cfg = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], L=L, l=l, legs=tuple(fold)),))
+    cfg = cfg.replace(modules=(dataclasses.replace(cfg.modules[0], module=type(cfg.modules[0].module)(L, l), legs=tuple(fold)),))
     return Arm.from_config(cfg), legs, cfg
 
 

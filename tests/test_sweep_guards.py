@@ -93,7 +93,7 @@ def test_a_sample_is_taken_from_the_table_only_far_from_the_fold(fold_table):
 
     L, l = FOLD_MODULE
     cfg = load_config(EXAMPLES / "paper.toml")
-    arm = Arm.from_config(cfg.replace(modules=(dataclasses.replace(cfg.modules[0], L=L, l=l),)))
+    arm = Arm.from_config(cfg.replace(modules=(dataclasses.replace(cfg.modules[0], module=type(cfg.modules[0].module)(L, l)),)))
     lo, hi = np.array([FOLD_BOX[0]]), np.array([FOLD_BOX[1]])
     legs = sample_chunk(lo, hi, "uniform", 7, 0, 4000, 4000)
     _, _, sigma, status, from_table = table_modes(arm, legs, np.array([L]), np.array([l]), (lo, hi))
