@@ -184,3 +184,16 @@ def test_certified_modes_carry_their_transform():
         poses = np.array([[m[k] for k in mc.module.pose_names] for m in modes])
         np.testing.assert_array_equal([m["transform"] for m in modes], mc.module.transform(poses))
         assert [m["transform"] for m in modes] == [m["transform"] for m in mod["assembly_modes"]]
+
+
+def test_the_config_as_data_keeps_the_layout_of_the_stores():
+    """ArmConfig.as_dict (a sweep store's config identity, a map's arm check) has the layout
+    dataclasses.asdict gave before module objects: a store swept before still resumes."""
+    from shrm import load_config
+
+    d = load_config(EXAMPLES / "paper_limits.toml").as_dict()
+    assert list(d["modules"][0]) == ["L", "l", "legs", "rates", "mode", "pose_hint", "material", "type", "stroke",
+                                     "rate_max"]
+    assert d["modules"][0]["type"] == "2-UPS/PS+RPS" and d["modules"][3]["L"] == 0.8
+    assert sorted(d) == ["force", "material", "modules", "sweep", "title", "torque", "twist_deg", "type"]
+    assert parse_config({"modules": [UPS, {**UPS, "twist_deg": 5.0}]}).as_dict()["modules"][1]["twist_deg"] == 5.0

@@ -144,6 +144,16 @@ class ModuleConfig:
         """Legs (and pose coordinates) of the module."""
         return self.module.dof
 
+    def as_dict(self):
+        """The module as plain data: the type's own entries (:attr:`params`), legs, rates, mode,
+        pose_hint, material, type, stroke, rate_max, and twist_deg when given (the layout a
+        sweep store keeps as the config's identity, :meth:`ArmConfig.as_dict`)."""
+        out = {**self.params, "legs": self.legs, "rates": self.rates, "mode": self.mode, "pose_hint": self.pose_hint,
+               "material": dict(self.material), "type": self.type, "stroke": self.stroke, "rate_max": self.rate_max}
+        if self.twist_deg is not None:
+            out["twist_deg"] = self.twist_deg
+        return out
+
     def __getattr__(self, name):
         # a type's own key as an attribute (only reached for names that are no field)
         module = self.__dict__.get("module")
@@ -176,6 +186,15 @@ class ArmConfig:
 
     def replace(self, **kw):
         return replace(self, **kw)
+
+    def as_dict(self):
+        """The config as plain data (dicts, tuples, numbers, text), each module as
+        :meth:`ModuleConfig.as_dict`: what a sweep store keeps as the config's identity and a
+        map's arm is checked against (the layout of ``dataclasses.asdict`` before module
+        objects, so stores made before resume)."""
+        return {"modules": [m.as_dict() for m in self.modules], "twist_deg": self.twist_deg,
+                "material": dict(self.material), "force": self.force, "torque": self.torque, "title": self.title,
+                "type": self.type, "sweep": dict(self.sweep)}
 
 
 def _type(v, key):

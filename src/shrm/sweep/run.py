@@ -11,7 +11,6 @@ dask and zarr are imported inside the functions; without them a MissingExtraErro
 ``sweep`` extra.
 """
 import contextlib
-import dataclasses
 import hashlib
 import json
 import logging
@@ -192,7 +191,7 @@ def _canonical(cfg):
     """The config as a store keeps it (part of its identity): the parsed config without its
     [sweep] table, a module's ``stroke`` and ``rate_max`` only where given (so a store made
     before those keys existed resumes)."""
-    out = {k: v for k, v in dataclasses.asdict(cfg).items() if k != "sweep"}
+    out = {k: v for k, v in cfg.as_dict().items() if k != "sweep"}
     out["modules"] = [{k: v for k, v in m.items() if not (k in ("stroke", "rate_max") and v is None)}
                       for m in out["modules"]]
     return out

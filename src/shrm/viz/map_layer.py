@@ -5,7 +5,6 @@ the viewer draws, coloured by a field (:mod:`shrm.sweep.fields`).
 At most :data:`CLOUD_POINTS_MAX` points are drawn: the k OK samples evenly strided (the samples
 round(j (k - 1) / (P - 1)), j = 0 .. P - 1, deterministic), the count stated in the trace name.
 """
-import dataclasses
 import json
 
 import numpy as np
@@ -26,7 +25,7 @@ def subsample(k, most=CLOUD_POINTS_MAX):
 
 def _geometry(cfg):
     """What fixes the base frame and the end point of an arm: each module's type, L and l, and
-    the twist between modules (a dict of the parsed config, ``dataclasses.asdict``)."""
+    the twist between modules (a dict of the parsed config, :meth:`ArmConfig.as_dict`)."""
     return ([(m["type"], m["L"], m["l"]) for m in cfg["modules"]], cfg.get("twist_deg"))
 
 
@@ -36,7 +35,7 @@ def check_same_arm(cfg, m):
         swept = _geometry(json.loads(m.attrs["config"]))
     except (KeyError, TypeError, ValueError) as e:
         raise ShrmError(f"{m.path}: the map holds no readable config ({type(e).__name__})") from None
-    if swept != _geometry(dataclasses.asdict(cfg)):
+    if swept != _geometry(cfg.as_dict()):
         raise ShrmError(f"{m.path}: the map was swept on another arm (module types, L, l or twist_deg "
                         "differ from the config's); its cloud is not in this arm's frame")
 
