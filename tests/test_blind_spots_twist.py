@@ -38,12 +38,17 @@ def solutions():
     return {t: solve_arm(_config(t)) for t in TWISTS + (60.0,)}
 
 
+def _sizes(sol):
+    """(L, l) (n,) of the solution's 2-UPS/PS+RPS modules (m), from their config entries."""
+    return tuple(np.array([m.params[k] for m in sol.config.modules]) for k in ("L", "l"))
+
+
 def _direct(sol, twist_deg):
     """Frames, velocity and statics of the solution's poses by the arm functions with the twist."""
     tw = np.deg2rad(twist_deg)
     mat = {k: np.array([m.material[k] for m in sol.config.modules]) for k in ("E", "S", "EI")}
-    return (arm_fk(sol.poses, tw), arm_velocity(sol.L, sol.l, sol.poses, sol.rates, tw),
-            arm_statics(sol.L, sol.l, sol.legs, sol.poses, np.array(sol.config.wrench), tw, **mat))
+    return (arm_fk(sol.poses, tw), arm_velocity(*_sizes(sol), sol.poses, sol.rates, tw),
+            arm_statics(*_sizes(sol), sol.legs, sol.poses, np.array(sol.config.wrench), tw, **mat))
 
 
 @pytest.mark.parametrize("twist", TWISTS)

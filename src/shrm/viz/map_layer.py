@@ -5,7 +5,6 @@ the viewer draws, coloured by a field (:mod:`shrm.sweep.fields`).
 At most :data:`CLOUD_POINTS_MAX` points are drawn: the k OK samples evenly strided (the samples
 round(j (k - 1) / (P - 1)), j = 0 .. P - 1, deterministic), the count stated in the trace name.
 """
-import dataclasses
 import json
 
 import numpy as np
@@ -27,10 +26,11 @@ def subsample(k, most=CLOUD_POINTS_MAX):
 def _geometry(cfg):
     """What fixes the base frame and the end point of an arm: each module's type and size
     parameters (its type's ``config_keys``), and the twist between modules (a dict of the
-    parsed config, ``dataclasses.asdict``)."""
+    parsed config, :meth:`ArmConfig.as_dict`; a module's own ``twist_deg`` too)."""
     from ..modules import module_type
 
-    return ([(m["type"], *(m.get(k) for k, _ in module_type(m["type"]).config_keys)) for m in cfg["modules"]],
+    return ([(m["type"], *(m.get(k) for k, _ in module_type(m["type"]).config_keys), m.get("twist_deg"))
+             for m in cfg["modules"]],
             cfg.get("twist_deg"))
 
 
@@ -40,7 +40,7 @@ def check_same_arm(cfg, m):
         swept = _geometry(json.loads(m.attrs["config"]))
     except (KeyError, TypeError, ValueError) as e:
         raise ShrmError(f"{m.path}: the map holds no readable config ({type(e).__name__})") from None
-    if swept != _geometry(dataclasses.asdict(cfg)):
+    if swept != _geometry(cfg.as_dict()):
         raise ShrmError(f"{m.path}: the map was swept on another arm (module types, sizes or twist_deg "
                         "differ from the config's); its cloud is not in this arm's frame")
 
