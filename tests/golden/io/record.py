@@ -13,7 +13,9 @@ VARIANTS = {"text": [], "json": ["--json"], "certify": ["--certify"], "json_cert
 
 def cases():
     """(name, config path) of every golden case: the examples, then this folder's configs."""
-    out = [(p.stem, p) for p in sorted((ROOT / "examples").glob("*.toml"))]
+    # the examples of the recording's time (examples added since, of other module types, have
+    # no recorded output: they are tested by their own tests)
+    out = [(name, ROOT / "examples" / f"{name}.toml") for name in ("paper", "paper_limits")]
     return out + [(p.stem, p) for p in sorted((HERE / "configs").glob("*.toml"))]
 
 
