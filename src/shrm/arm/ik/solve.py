@@ -321,7 +321,7 @@ def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
     """(legs, poses, end poses, sigma_min, info) of the targets from start legs and poses, by
     the compiled solver where it serves the arm, else the reference."""
     out = None
-    if eng == "numba" and _compiled_arm(arm)[4] is not None:
+    if eng == "numba" and _arm_constants(arm)[3] and _compiled_arm(arm)[4] is not None:
         out = _solve_compiled(arm, targets, legs, poses, lo, hi, opts)
     if out is None:
         legs, poses, info = solve_reference(arm, tracked(arm, legs, poses, WHERE), targets, legs, lo, hi, opts, eng)
