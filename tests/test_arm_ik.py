@@ -7,7 +7,8 @@ from scipy.spatial.transform import Rotation
 
 import shrm
 from shrm.arm.ik import AT_LIMIT, OK, SINGULAR, UNREACHABLE, arm_ik
-from shrm.arm.ik.formulas import leg_end_column_cs, rotation_vector
+from shrm.arm.ik.formulas import rotation_vector
+from shrm.modules.ups_ps_rps.end_column import leg_end_column_cs
 from shrm.arm.working_mode import continuation
 from shrm.engine import numba_available
 from shrm.errors import ShrmError
@@ -131,15 +132,13 @@ def test_the_leg_columns_are_the_derivative_of_the_end_pose():
 def _trial_setup(n=4, seed=5):
     """The compiled solver's state at the nominal legs of the paper arm: its kernels, the arm's
     sizes, legs, poses, and the kernel's leg Jacobians D (n, 3, 3) and columns C (n, 3, 6)."""
-    from shrm.arm.ik import _kernels as K
+    from shrm.modules.ups_ps_rps._kernels import arm_ik as K
 
     arm, nominal, L, l = _paper(n)
     legs, poses = nominal.copy(), _working_poses(L, l, nominal[None])[0].copy()
     cs, JR, sig, W = np.empty((n, 4)), np.empty((n, 9)), np.empty(n), K._scratch()
     assert K._start(L, l, legs, poses, cs, JR, sig, 1e-12, W) == -1
-    from shrm.arm.ik.solve import _compiled_arm
-
-    ctw, stw = _compiled_arm(arm)[2:4]  # the twists' cos/sin
+    ctw, stw = K.constants(arm)[2:4]  # the twists' cos/sin
     B, P = np.empty((1, n, 4, 4)), np.empty((1, n, 4, 4))
     K.arm_frames(poses.reshape(1, n, 3), ctw, stw, B, P)
     C, D = np.empty((n, 3, 6)), np.empty((n, 3, 3))

@@ -10,6 +10,7 @@ import shrm
 from conftest import random_modules
 from independent_fk import sweep_modes
 from shrm import engine as _engine, module_fk_all, module_fk_track, module_ik
+from shrm.modules.ups_ps_rps._engine import kernels as _ups_kernels
 from shrm.errors import MissingExtraError, ShrmError
 from shrm.numerics.angles import _wrap
 from shrm.modules.ups_ps_rps.polynomial import polynomial_coefficients
@@ -161,21 +162,21 @@ def test_kernel_arm_frames_equal_numpy(rng):
 
 
 def test_engine_switch(monkeypatch):
-    assert _engine.kernels("numpy") is None
-    assert _engine.kernels("auto") is _kernels
+    assert _ups_kernels("numpy") is None
+    assert _ups_kernels("auto") is _kernels
     assert _engine.resolve() == _engine.resolve("auto") == _engine.resolve("numba") == "numba"
     with pytest.raises(ShrmError, match="engine"):
-        _engine.kernels("fortran")
+        _ups_kernels("fortran")
     with pytest.raises(ShrmError, match="engine"):
         module_fk_all(1.0, 0.8, [1.2, 1.2, 1.2], engine="fortran")
     with shrm.use_engine("numpy"):
-        assert _engine.resolve() == "numpy" and _engine.kernels(None) is None
+        assert _engine.resolve() == "numpy" and _ups_kernels(None) is None
         assert _engine.resolve("numba") == "numba"  # an explicit engine wins
         assert shrm.module_fk_all(1.0, 0.8, [1.2, 1.2, 1.2]).engine == "numpy"
     monkeypatch.setattr(_engine, "numba_available", lambda: False)
-    assert _engine.kernels("auto") is None and _engine.resolve() == "numpy"
+    assert _ups_kernels("auto") is None and _engine.resolve() == "numpy"
     with pytest.raises(MissingExtraError, match=r"shrm\[fast\]"):
-        _engine.kernels("numba")
+        _ups_kernels("numba")
     with pytest.raises(MissingExtraError, match=r"shrm\[fast\]"):
         with shrm.use_engine("numba"):
             pass

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import shrm
-from shrm.engine import kernels, numba_available
+from shrm.engine import numba_available
+from shrm.numerics.linalg import kernels
 from shrm.errors import SingularityError
 from shrm.numerics.continuation import continuation
 from shrm.numerics.linalg import _solve

@@ -2,7 +2,7 @@
 
 numba caches a compiled function (``cache=True``) under the file that defines it and checks
 only that file's time stamp: a kernel that inlines or calls a function from another file
-(the leg equations of ``modules/ups_ps_rps/ik.py``, the thresholds of ``tolerances.py``, the
+(a module type's leg equations in ``modules/<type>/``, the thresholds of ``tolerances.py``, the
 stage files of a ``_kernels`` folder) keeps running its old machine code after that other
 file changes.  :func:`guard` closes the hole: it hashes every source file the kernels can
 depend on, and when the hash differs from the one stamped beside the cache, it deletes the

@@ -125,32 +125,6 @@ def batch_shape(where, **shapes):
     return tuple(out)
 
 
-def check_sizes(L, l, where):
-    """Base and platform circumradii L, l (m) as positive finite float arrays."""
-    return as_array(L, "L", where, positive=True), as_array(l, "l", where, positive=True)
-
-
-def check_module_poses(L, l, poses, where, *, arm=False):
-    """Sizes L, l (positive, finite) and finite poses (..., 3), or (..., n, 3) with ``arm``,
-    whose batch shapes broadcast; returns float arrays (L, l, poses), not broadcast."""
-    L, l = check_sizes(L, l, where)
-    poses = as_arm_array(poses, "poses", where, 3) if arm else as_array(poses, "poses", where, tail=(3,))
-    shape = batch_shape(where, L=L.shape, l=l.shape, poses=poses.shape[:-1])
-    from .modules.ups_ps_rps.scale import check_pose_proportions
-    check_pose_proportions(np.broadcast_to(L, shape), np.broadcast_to(l, shape), np.broadcast_to(poses, shape + (3,)),
-                           where, arm=arm)
-    return L, l, poses
-
-
-def check_module_input(L, l, legs, where="module"):
-    """Validate sizes and leg lengths; return float arrays (L, l, legs) broadcast together."""
-    L, l = check_sizes(L, l, where)
-    legs = as_array(legs, "legs", where, tail=(3,), positive=True)
-    shape = batch_shape(where, L=L.shape, l=l.shape, legs=legs.shape[:-1])
-    return (np.broadcast_to(L, shape), np.broadcast_to(l, shape),
-            np.broadcast_to(legs, shape + (3,)))
-
-
 def check_option(value, name, where, *, integer=False, minimum=None, positive=False, finite=True):
     """A scalar keyword option (a tolerance, an iteration cap) as a float or int, checked
     (:func:`as_scalar`): not NaN, finite unless ``finite`` is False (+inf then allowed), > 0

@@ -13,11 +13,10 @@ oracle*.  It runs the same formulas as the kernels -- the leg equations, candida
 tests, Newton step with its regularity test and cap, pose distance, rotation, Jacobian rows
 are single functions both engines run (:mod:`shrm.numerics.primitives`,
 tests/test_shared_arithmetic.py) -- with the same thresholds (:mod:`shrm.tolerances`), and
-with deliberately simpler control flow of its own, documented in
-:mod:`shrm.modules.ups_ps_rps.fk_numpy`: companion-matrix roots instead of the Aberth lanes,
-every tried root polished on its own, Newton stopped only by ``max_iter`` or ``step_tol``, a
-careful path that fires on any two close tried roots.  The kernels' shortcuts (mirrored and
-shared polishes, early Newton stops, the narrower careful trigger) are what it checks.
+with deliberately simpler control flow of its own, documented in each module type's folder
+(``modules/<type>/``, e.g. its numpy forward kinematics).  The kernels' shortcuts are what it
+checks.  A type's kernels are the type's (:meth:`shrm.modules.base.ModuleType.kernels`); this
+module only decides which engine runs.
 
 Both give the same modes, flags and shapes, and agree to rounding
 (tests/test_batch_kernels.py, tests/test_batch_clusters.py).  Every result records the engine that made it (its
@@ -115,12 +114,3 @@ def use_engine(name):
     finally:
         _DEFAULT.reset(token)
 
-
-def kernels(engine):
-    """The kernel module :mod:`shrm.modules.ups_ps_rps._kernels` for ``engine`` (as
-    :func:`resolve` takes it), or None for the numpy path."""
-    if resolve(engine) == "numpy":
-        return None
-    from .modules.ups_ps_rps import _kernels
-
-    return _kernels

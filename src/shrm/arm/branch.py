@@ -4,29 +4,24 @@ A module's working mode at legs r is defined by the arm's config (:attr:`shrm.Ar
 the meaning ``shrm solve`` gives it, :func:`shrm.solve_arm`):
 
 - no ``mode`` and no ``pose_hint`` (None): the continuation from the module's home pose along
-  the straight leg segment to r (:func:`shrm.arm.working_mode.continuation`; undefined where
-  that path meets a singularity or there is no home pose);
+  the straight leg segment to r (:meth:`ModuleType.continuation`; undefined where that path
+  meets a singularity or there is no home pose);
 - ``mode = k`` (an int): the k-th real assembly mode at r, in the sorted order of
   ``assembly_modes`` (undefined where there are k or fewer);
-- ``pose_hint = (Z, beta, lambda)``: the real mode nearest the hint.
+- ``pose_hint`` (dof numbers): the real mode nearest the hint.
 
 :func:`off_working_branch` compares given poses (e.g. :func:`shrm.arm_ik`'s) with those modes:
-a pose within MODE_MATCH_TOL_DEFAULT (Z/L and rad) of its module's working mode is on the
-working branch.  Module types other than 2-UPS/PS+RPS are followed from their home pose by
-equal steps of their own tracking (:func:`shrm.arm.ik.start._working_modes`).
+a pose within MODE_MATCH_TOL_DEFAULT (of :meth:`ModuleType.pose_distance`) of its module's
+working mode is on the working branch; the continued modules' codes are their type's
+(:meth:`ModuleType.working_mode_codes`, which a type may compile).
 """
 import numpy as np
 
 from ..engine import resolve
-from ..errors import ShrmError
-from ..modules.ups_ps_rps.module import UpsPsRps
-from ..modules.ups_ps_rps.scale import size_exponents
-from ..tolerances import (CONTINUATION_MAX_HALVINGS_DEFAULT, CONTINUATION_SING_TOL_DEFAULT,
-                          CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, RESIDUAL_TOL_DEFAULT)
+from ..modules.base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
+from ..tolerances import MODE_MATCH_TOL_DEFAULT
 
-#: codes of :func:`off_working_branch`: the pose is the working mode, another mode, or the
-#: working mode is not defined at those legs (no home pose, a singular path, too few modes)
-ON_BRANCH, OTHER_BRANCH, NO_WORKING_MODE = 0, 1, 2
+__all__ = ["NO_WORKING_MODE", "ON_BRANCH", "OTHER_BRANCH", "chosen_poses", "off_working_branch"]
 
 
 def off_working_branch(arm, legs, poses, check=None, *, engine=None):
@@ -46,64 +41,11 @@ def off_working_branch(arm, legs, poses, check=None, *, engine=None):
         follow = np.array([spec[i] is None for i in idx])
         if follow.any():
             f = idx[follow]
-            out[np.ix_(rows, f)] = _continued(arm, mod, follow, legs[np.ix_(rows, f)], poses[np.ix_(rows, f)], eng)
+            part = mod if follow.all() else type(mod).stack([arm.modules[i] for i in f])
+            out[np.ix_(rows, f)] = part.working_mode_codes(legs[np.ix_(rows, f)], poses[np.ix_(rows, f)], engine=eng)
         for j in np.flatnonzero(~follow):
             i = idx[j]
             out[rows, i] = _chosen(arm.modules[i], spec[i], legs[rows, i], poses[rows, i], eng)
-    return out
-
-
-def _continued(arm, mod, follow, legs, poses, eng):
-    """Codes (R, k) of modules of one type followed from their home pose."""
-    if not isinstance(mod, UpsPsRps):
-        return _stepped_codes(mod, follow, legs, poses)
-    R, k = legs.shape[:2]
-    L = np.broadcast_to(np.asarray(mod.L, float)[follow] if np.ndim(mod.L) else mod.L, (R, k)).reshape(-1)
-    l = np.broadcast_to(np.asarray(mod.l, float)[follow] if np.ndim(mod.l) else mod.l, (R, k)).reshape(-1)
-    r, x = legs.reshape(-1, 3), poses.reshape(-1, 3)
-    if eng == "numba":
-        return _compiled_codes(L, l, r, x).reshape(R, k)
-    from .working_mode import continuation
-
-    p, info = continuation(L, l, r, on_failure="flag", engine=eng)
-    d = UpsPsRps(L=L, l=l).pose_distance(p, x) if L.size else np.zeros(0)
-    codes = np.where(info["failed"], NO_WORKING_MODE, np.where(d <= MODE_MATCH_TOL_DEFAULT, ON_BRANCH, OTHER_BRANCH))
-    return codes.astype(np.int8).reshape(R, k)
-
-
-def _compiled_codes(L, l, r, x):
-    """:func:`~shrm.modules.ups_ps_rps._kernels.continuation.off_working_branch` on modules
-    scaled by powers of two into [0.25, 2] m (as :func:`~shrm.arm.working_mode.continuation`)."""
-    from ..modules.ups_ps_rps._kernels.continuation import off_working_branch as kernel
-
-    k = size_exponents(L)
-    if k is not None:
-        sc = np.ldexp(1.0, -np.asarray(k))
-        L, l, r, x = L * sc, l * sc, r * sc[:, None], x.copy()
-        x[:, 0] *= sc
-    m = L.shape[0]
-    out = np.empty(m, np.int8)
-    kernel(np.ascontiguousarray(L), np.ascontiguousarray(l), np.ascontiguousarray(r), np.ascontiguousarray(x),
-           np.ones(m, bool), CONTINUATION_STEPS_DEFAULT, np.full(m, RESIDUAL_TOL_DEFAULT), CONTINUATION_SING_TOL_DEFAULT,
-           CONTINUATION_MAX_HALVINGS_DEFAULT, MODE_MATCH_TOL_DEFAULT, out)
-    return out
-
-
-def _stepped_codes(mod, follow, legs, poses):
-    """Codes (R, k) of modules of a type without a continuation of its own (equal tracking steps)."""
-    from .ik.start import _one
-
-    out = np.empty(legs.shape[:2], np.int8)
-    single = np.flatnonzero(follow)
-    for t in range(legs.shape[0]):
-        for j, k in enumerate(single):
-            try:
-                p = _one(mod, k, legs[t, j], "module")
-            except ShrmError:
-                out[t, j] = NO_WORKING_MODE
-                continue
-            one = type(mod)(**{f: np.ravel(getattr(mod, f))[k] for f in mod.__dataclass_fields__})
-            out[t, j] = ON_BRANCH if one.pose_distance(p, poses[t, j]) <= MODE_MATCH_TOL_DEFAULT else OTHER_BRANCH
     return out
 
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..argcheck import as_arm_array, as_scalar
 from ..conventions import TWIST_DEG_DEFAULT, rot_z
-from ..engine import kernels, resolve
+from ..engine import resolve
 from ..errors import ShrmError
 from ..modules.ups_ps_rps.transform import module_transforms
 
@@ -178,7 +178,9 @@ def _frames_compiled(poses, ang):
     flat = np.ascontiguousarray(poses).reshape(-1, n, 3)
     B = np.empty(flat.shape[:2] + (4, 4))
     P = np.empty_like(B)
-    kernels("numba").arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
+    from ._kernels import arm_frames
+
+    arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
     shape = poses.shape[:-1] + (4, 4)
     return ArmFrames(base2world=B.reshape(shape), platform2world=P.reshape(shape), engine="numba")
 

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..argcheck import as_arm_array, as_array, batch_shape, check_module_poses
+from ..argcheck import as_arm_array, as_array, batch_shape
+from ..modules.ups_ps_rps.checks import check_module_poses
 from ..conventions import MATERIAL_DEFAULT, TWIST_DEG_DEFAULT
 from ..engine import resolve
 from ..modules.ups_ps_rps.jacobian import _module_jacobian

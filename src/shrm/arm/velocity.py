@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..argcheck import as_arm_array, as_array, as_scalar, batch_shape, check_module_poses, check_option
+from ..argcheck import as_arm_array, as_array, as_scalar, batch_shape, check_option
+from ..modules.ups_ps_rps.checks import check_module_poses
 from ..conventions import TWIST_DEG_DEFAULT, skew
 from ..engine import resolve
 from ..errors import ShrmError, SingularityError

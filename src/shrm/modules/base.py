@@ -16,6 +16,13 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..errors import ShrmError
+
+#: codes of :meth:`ModuleType.working_mode_codes` (and :func:`shrm.arm.branch.off_working_branch`):
+#: the pose is the working mode, another mode, or the working mode is not defined at those legs
+#: (no home pose, a singular path, too few modes)
+ON_BRANCH, OTHER_BRANCH, NO_WORKING_MODE = 0, 1, 2
+
 
 @dataclass(frozen=True)
 class LegLayout:
@@ -172,6 +179,47 @@ class ModuleType(abc.ABC):
             p, ok = np.asarray(res.poses, float), ok & np.asarray(res.converged, bool)
         return p, ok
 
+    def continuation(self, legs, *, where=None, engine=None, on_failure="raise"):
+        """The working modes (..., dof) at legs (..., dof) (m): each module followed from its
+        home pose (:meth:`home_pose`) along the straight leg segment from the home pose's legs
+        to ``legs`` (:meth:`follow`), and failed (...) bool, True where the path did not
+        converge (it meets a singularity: the branch is ambiguous).
+
+        ``where``: the modules' names for messages (a str, or one per entry of the batch in C
+        order).  ``on_failure`` "raise": a ShrmError naming the first failed module; "flag":
+        NaN poses where failed.  A type with a continuation of its own (scaling, its own
+        messages) overrides it."""
+        legs = np.asarray(legs, float)
+        x0 = np.asarray(self.home_pose(legs), float)
+        p, ok = self.follow(np.asarray(self.ik(x0), float), legs, x0, engine=engine)
+        failed = ~np.asarray(ok, bool)
+        if on_failure == "raise" and failed.any():
+            i = int(np.flatnonzero(failed.ravel())[0])
+            name = where if where is None or isinstance(where, str) else list(where)[i]
+            raise ShrmError(f"{name or 'module'}: following the working mode from the home pose to legs "
+                            f"{legs.reshape(-1, legs.shape[-1])[i].tolist()} m fails (a singularity on the way); "
+                            "choose the mode with 'mode' or 'pose_hint'")
+        return np.where(failed[..., None], np.nan, p), failed
+
+    def working_mode_codes(self, legs, poses, *, engine=None):
+        """Codes (...) int8 (:data:`ON_BRANCH`, :data:`OTHER_BRANCH`, :data:`NO_WORKING_MODE`) of
+        poses (..., dof) at legs (..., dof) (m) against the working modes there
+        (:meth:`continuation`, matched within MODE_MATCH_TOL_DEFAULT of :meth:`pose_distance`).
+        This default runs the continuation on the whole batch, and row by row (the first axis)
+        where that raises (a row without a home pose is NO_WORKING_MODE)."""
+        from ..tolerances import MODE_MATCH_TOL_DEFAULT
+
+        legs, poses = np.asarray(legs, float), np.asarray(poses, float)
+        try:
+            p, failed = self.continuation(legs, engine=engine, on_failure="flag")
+        except ShrmError:
+            if legs.ndim < 3:
+                return np.full(legs.shape[:-1], NO_WORKING_MODE, np.int8)
+            return np.stack([self.working_mode_codes(r, x, engine=engine) for r, x in zip(legs, poses)])
+        d = self.pose_distance(p, poses)
+        return np.where(failed, NO_WORKING_MODE, np.where(d <= MODE_MATCH_TOL_DEFAULT, ON_BRANCH,
+                                                          OTHER_BRANCH)).astype(np.int8)
+
     def sigma_min(self, poses):
         """(...) the regularity of poses (..., dof): the smallest singular value of the leg
         Jacobian made a pure number by the type's scaling (0 where two assembly modes meet)."""
@@ -190,7 +238,18 @@ class ModuleType(abc.ABC):
 
     def kernels(self):
         """The type's compiled kernels (a module) for the numba engine, or None: the generic
-        numpy routes then run (:mod:`shrm.engine`)."""
+        numpy routes then run (:mod:`shrm.engine`).  Called only under the numba engine.
+
+        Entries the generic code looks for on it (each optional):
+
+        ``arm_ik``
+            the type's compiled whole-arm IK, which :func:`shrm.arm_ik` uses for an arm whose
+            every module is of this type: ``constants(arm)`` (anything; kept per arm),
+            ``first_bad_target(targets (T, 4, 4), tol)`` (the first target that is not a
+            rigid transform, or -1), ``solve(constants, targets, legs, poses, lo, hi, opts,
+            where)`` and ``fast(constants, targets, legs0, poses0, lo, hi, opts)`` with the
+            outputs of :mod:`shrm.arm.ik.solve`'s routes, or None where they do not serve the
+            call (the numpy reference :mod:`shrm.arm.ik.reference` then solves it)."""
         return None
 
     @abc.abstractmethod

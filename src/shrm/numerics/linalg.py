@@ -2,7 +2,7 @@
 test, and the dispatch of small solves and condition numbers to the compiled kernels."""
 import numpy as np
 
-from ..engine import kernels
+from ..engine import resolve
 from ..tolerances import PINV_RCOND, SCALE_FLOOR, SOLVE3_RCOND
 from .primitives import fmax, logical_not, select
 
@@ -71,6 +71,16 @@ def _solve3(J, f):
     x[bad] = np.einsum("...ij,...j->...i", np.linalg.pinv(J[bad], rcond=PINV_RCOND), f[bad])
     x[~ok & ~bad] = np.nan  # non-finite J (e.g. a NaN start): no step, flagged by the caller
     return x
+
+
+def kernels(engine):
+    """The compiled small solves and condition numbers (:mod:`shrm.numerics._kernels.linalg`)
+    under the numba engine, None under numpy (:func:`shrm.engine.resolve`)."""
+    if resolve(engine) == "numpy":
+        return None
+    from ._kernels import linalg
+
+    return linalg
 
 
 def _solve(A, B, *, engine=None):

@@ -10,33 +10,20 @@ import numpy as np
 from ...argcheck import as_array, check_option
 from ...engine import resolve
 from ...errors import ShrmError
-from ...modules.ups_ps_rps.module import UpsPsRps
-from ...modules.ups_ps_rps.scale import size_exponents
-from ...tolerances import (IK_LEG_STEP_MAX, IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
-                           IK_RESTART_SPAN, IK_RESTARTS, IK_TOL_FLOOR, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT, IK_RESTART_SPAN,
+                           IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, IK_TOL_FLOOR)
 from ..model import Arm
 from .reference import solve_reference
-from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, START_FAILED, UNREACHABLE, ArmIK
+from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, UNREACHABLE, ArmIK
 from .start import known_modes, start_poses_of, tracked
 
 WHERE = "arm_ik"
-_KERNELS = []
 
 
-def _kernels():
-    """The compiled solver (:mod:`._kernels`, extra ``fast``), imported on first use (a
-    function-level import costs microseconds on every call)."""
-    if not _KERNELS:
-        from . import _kernels as k
-
-        _KERNELS.append(k)
-    return _KERNELS[0]
-
-
-def _targets(target, compiled):
+def _targets(target, entry):
     """(targets (T, 4, 4), batch shape, full): a position target (..., 3) gets the identity
     rotation and full False; a pose (..., 4, 4) is checked to be a rigid transform (by the
-    kernel's :func:`~._kernels.first_bad_target` when ``compiled``)."""
+    compiled arm IK's ``first_bad_target`` when there is one, ``entry``: :func:`_entry`)."""
     t = as_array(target, "target", WHERE)
     if t.ndim >= 1 and t.shape[-1] == 3:
         shape = t.shape[:-1]
@@ -47,8 +34,8 @@ def _targets(target, compiled):
     if t.ndim < 2 or t.shape[-2:] != (4, 4):
         raise ShrmError(f"{WHERE}: target must be a position (..., 3) or a pose (..., 4, 4) (m), got shape {t.shape}")
     flat = np.ascontiguousarray(t.reshape(-1, 4, 4))
-    if compiled:
-        bad = _kernels().first_bad_target(flat, IK_ROTATION_CHECK_TOL)
+    if entry is not None:
+        bad = entry.first_bad_target(flat, IK_ROTATION_CHECK_TOL)
     else:
         R = flat[:, :3, :3]
         dev = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
@@ -101,10 +88,32 @@ def _kept(kind, arm, make):
 
 
 def _arm_constants(arm):
-    """(lo, hi (n, dof) m (:func:`_bounds`), unit weights (n,), whether every module is a
-    2-UPS/PS+RPS, the mean module size (m)) of an arm, kept (:func:`_kept`)."""
-    return _kept("constants", arm, lambda a: _bounds(a) + (
-        np.ones(a.n), all(isinstance(m, UpsPsRps) for m in a.modules), _mean_size(a)))
+    """(lo, hi (n, dof) m (:func:`_bounds`), unit weights (n,), the mean module size (m)) of an
+    arm, kept (:func:`_kept`)."""
+    return _kept("constants", arm, lambda a: _bounds(a) + (np.ones(a.n), float(np.mean(a.sizes))))
+
+
+def _entry(arm, eng):
+    """The compiled arm IK that serves the arm under engine ``eng``, or None (the numpy
+    reference then solves it): the ``arm_ik`` of its modules' type's kernels
+    (:meth:`~shrm.modules.base.ModuleType.kernels`) when every module is of that one type and
+    the engine is numba."""
+    if eng != "numba":
+        return None
+    return _kept("entry", arm, _find_entry)[0]
+
+
+def _find_entry(arm):
+    """(the compiled arm IK of the arm's one module type, or None,) (:func:`_entry`)."""
+    if len(arm.groups) != 1:
+        return (None,)
+    kern = arm.modules[0].kernels()
+    return (getattr(kern, "arm_ik", None) if kern is not None else None,)
+
+
+def _compiled_constants(arm, entry):
+    """The compiled arm IK's constants of an arm (its ``constants(arm)``), kept."""
+    return _kept("compiled", arm, entry.constants)
 
 
 def _bounds(arm):
@@ -143,7 +152,7 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     start_poses : array-like, shape (n, dof) or (..., n, dof), optional
         The modules' poses at the start legs (each module's coordinates, m and rad): the
         branches the solution stays on.  Default: the working modes (the continuation from
-        each module's home pose, :func:`shrm.arm.working_mode.continuation`).
+        each module's home pose, :func:`shrm.arm.working_mode.working_modes`).
     weights : array-like, shape (n,), optional
         Weight (1, positive) of each module's leg change in the minimised norm; default 1.
     orientation_weight : float, optional
@@ -172,8 +181,10 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
         motion's branch: what a path from sample to sample needs).  None: "working" when
         ``start_poses`` is not given, else "tracked".
     engine : {None, "auto", "numba", "numpy"}
-        :mod:`shrm.engine`: the compiled solver serves arms of 2-UPS/PS+RPS modules; the numpy
-        reference (:mod:`.reference`) any module type.
+        :mod:`shrm.engine`: under numba the compiled solver of the modules' type serves an arm
+        whose every module is of one type that has one (``kernels().arm_ik``,
+        :meth:`shrm.modules.base.ModuleType.kernels`); the numpy reference
+        (:mod:`.reference`) solves any arm, on the module interface.
 
     Returns
     -------
@@ -183,8 +194,8 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     if not isinstance(arm, Arm):
         raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
     eng = resolve(engine)
-    lo, hi, ones, ups, size = _arm_constants(arm)
-    compiled = eng == "numba" and ups
+    lo, hi, ones, size = _arm_constants(arm)
+    entry = _entry(arm, eng)
     w = ones if weights is None else _weights(arm, weights)
     rho = size if orientation_weight is None else check_option(orientation_weight, "orientation_weight", WHERE,
                                                                positive=True)
@@ -199,12 +210,12 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     if branch not in (None, "working", "tracked"):
         raise ShrmError(f"{WHERE}: branch must be 'working', 'tracked' or None, got {branch!r}")
     working = (start_poses is None) if branch is None else branch == "working"
-    if compiled:
-        fast = _fast(arm, target, start, start_poses, lo, hi, (w, rho, tol_p, tol_o, max_iter, sing_tol), restart,
-                     working)
+    if entry is not None:
+        fast = _fast(arm, entry, target, start, start_poses, lo, hi, (w, rho, tol_p, tol_o, max_iter, sing_tol),
+                     restart, working)
         if fast is not None:
             return fast
-    targets, shape, full = _targets(target, compiled)
+    targets, shape, full = _targets(target, entry)
     legs = _start_legs(arm, start, shape, lo, hi)
     poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
@@ -253,16 +264,14 @@ def _start_array(x, shape, nd):
     return None
 
 
-def _fast(arm, target, start, start_poses, lo, hi, opts, restart, working):
-    """arm_ik in one compiled call (:func:`._kernels.ik_checked`: the input checks, the solve
+def _fast(arm, entry, target, start, start_poses, lo, hi, opts, restart, working):
+    """arm_ik in one compiled call (the compiled arm IK's ``fast``: the input checks, the solve
     and the result's fields) for the usual call of a control loop: targets (..., 4, 4) or (..., 3), start
-    legs and start poses (given, or the working modes of an earlier call) as float64 arrays,
-    an arm of 2-UPS/PS+RPS modules at scale 1 (:func:`_compiled_arm`).  The same kernel and
-    inputs as the checking route, so the same bits.  None where the call needs that route:
-    other input types or shapes, and every input the kernel's checks refuse (the route then
-    says which and why)."""
-    ca = _compiled_arm(arm)
-    if ca[4] != 0 or type(target) is not np.ndarray or target.dtype != np.float64 or target.ndim < 1:
+    legs and start poses (given, or the working modes of an earlier call) as float64 arrays.
+    The same kernel and inputs as the checking route, so the same bits.  None where the call
+    needs that route: other input types or shapes, arms the one-call route does not serve,
+    and every input the kernel's checks refuse (the route then says which and why)."""
+    if type(target) is not np.ndarray or target.dtype != np.float64 or target.ndim < 1:
         return None
     full = target.shape[-2:] == (4, 4)
     if not full and target.shape[-1] != 3:
@@ -286,17 +295,12 @@ def _fast(arm, target, start, start_poses, lo, hi, opts, restart, working):
         targets[..., :3, 3] = target
         targets = targets.reshape(-1, 4, 4)
     T = targets.shape[0]
-    L, l, ctw, stw = ca[:4]
     w, rho, tol_p, tol_o, max_iter, sing_tol = opts
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)  # (as _solve's)
-    legs, poses, end, sig, info = (np.empty((T,) + nd), np.empty((T,) + nd), np.empty((T, 4, 4)), np.empty((T, arm.n)),
-                                   np.empty((T, 6)))
-    status, iters, smod, refused = np.empty(T, np.int8), np.empty(T, int), np.empty(T, int), np.empty(T)
-    at_limit = np.empty((T,) + nd, bool)
-    if _kernels().ik_checked(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_iter, sing_tol,
-                             IK_LEG_STEP_MAX, TRACK_TOL_DEFAULT, IK_ROTATION_CHECK_TOL, legs0, poses0, legs, poses,
-                             end, sig, info, status, iters, smod, refused, at_limit) or (T and status.min() < OK):
+    out = entry.fast(_compiled_constants(arm, entry), targets, legs0, poses0, lo, hi, opts)
+    if out is None:
         return None  # (a refused input, or start poses that do not track: the checking route says which)
+    legs, poses, end, sig, info, status, iters, smod, refused, at_limit = out
     other = np.zeros((T, arm.n), bool)
     if working and T:
         other = _check_branch(arm, (legs, poses, end, sig, info), "numba")
@@ -321,8 +325,9 @@ def _solve(arm, targets, legs, poses, lo, hi, opts, eng):
     """(legs, poses, end poses, sigma_min, info) of the targets from start legs and poses, by
     the compiled solver where it serves the arm, else the reference."""
     out = None
-    if eng == "numba" and _arm_constants(arm)[3] and _compiled_arm(arm)[4] is not None:
-        out = _solve_compiled(arm, targets, legs, poses, lo, hi, opts)
+    entry = _entry(arm, eng)
+    if entry is not None:
+        out = entry.solve(_compiled_constants(arm, entry), targets, legs, poses, lo, hi, opts, WHERE)
     if out is None:
         legs, poses, info = solve_reference(arm, tracked(arm, legs, poses, WHERE), targets, legs, lo, hi, opts, eng)
         from ..fk import arm_fk_modules
@@ -382,57 +387,6 @@ def _restart(arm, targets, out, other, lo, hi, opts, eng, working):
     return out, other, restarted
 
 
-def _solve_compiled(arm, targets, legs, poses, lo, hi, opts):
-    """The compiled solver (:mod:`._kernels`) on arms whose modules share one scale 2**k
-    (:mod:`shrm.modules.ups_ps_rps.scale`); None for other arms (the reference solves them)."""
-    w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
-    L, l, ctw, stw, k, _ = _compiled_arm(arm)
-    sc = np.ldexp(1.0, -k)  # a power of two: exact
-    legs, poses, tg = legs * sc, poses.copy(), targets
-    if k != 0:
-        poses[..., 0] *= sc
-        tg = targets.copy()
-        tg[:, :3, 3] *= sc
-        L, l, lo, hi, rho, tol_p = L * sc, l * sc, lo * sc, hi * sc, rho * sc, tol_p * sc
-    T = targets.shape[0]
-    end, sig, info = np.empty((T, 4, 4)), np.empty((T, arm.n)), np.empty((T, 6))
-    _kernels().ik_batch(L, l, ctw, stw, lo, hi, w, rho, tg, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
-                      TRACK_TOL_DEFAULT, legs, poses, end, sig, info)
-    if T and info[:, 0].min() == START_FAILED:  # (the one negative status)
-        t = int(np.argmax(info[:, 0] == START_FAILED))
-        raise ShrmError(f"{WHERE}: start_poses[{t}] of module {int(info[t, 4]) + 1} is not a pose of its start legs "
-                        "(tracking from it does not converge)")
-    if k != 0:
-        legs /= sc
-        poses[..., 0] /= sc
-        end[:, :3, 3] /= sc
-        info[:, 2] /= sc
-    return legs, poses, end, sig, info
-
-
-def _mean_size(arm):
-    """The arm's mean module size (m), kept with the arm's other constants."""
-    if all(isinstance(m, UpsPsRps) for m in arm.modules):
-        return _compiled_arm(arm)[5]
-    return float(np.mean(arm.sizes))
-
-
-def _compiled_arm(arm):
-    """(L, l, cos, sin of the twist angles (n,), the common scale exponent k or None, the mean
-    size (m)) of an arm of 2-UPS/PS+RPS modules, kept (:func:`_kept`)."""
-    return _kept("compiled", arm, _compiled_constants)
-
-
-def _compiled_constants(arm):
-    """:func:`_compiled_arm`, computed."""
-    L = np.array([float(m.L) for m in arm.modules])
-    l = np.array([float(m.l) for m in arm.modules])
-    k = size_exponents(L)
-    k = np.zeros(1, int) if k is None else np.ravel(k)
-    ang = np.array(arm.twist_angles)
-    return L, l, np.cos(ang), np.sin(ang), int(k[0]) if np.all(k == k[0]) else None, float(np.mean(L))
-
-
 def _result(arm, out, other, restarted, shape, lo, hi, eng, working):
     """ArmIK of batch shape ``shape`` from the solver's legs, poses (T, n, dof), end poses
     (T, 4, 4), sigma_min (T, n) and info (T, 6)."""
@@ -452,11 +406,12 @@ def _result(arm, out, other, restarted, shape, lo, hi, eng, working):
 
 
 def _sigma_min(arm, poses):
-    """sigma_min (T, n) of every module at poses (T, n, dof); NaN for types without one."""
-    from ...modules.ups_ps_rps.singularity import leg_sigma_min
-
+    """sigma_min (T, n) of every module at poses (T, n, dof) (:meth:`ModuleType.sigma_min`);
+    NaN for types without one."""
     out = np.full(poses.shape[:-1], np.nan)
     for mod, idx, _ in arm.groups:
-        if isinstance(mod, UpsPsRps):
-            out[:, idx] = leg_sigma_min(mod.L, mod.l, poses[:, idx])
+        try:
+            out[:, idx] = mod.sigma_min(poses[:, idx])
+        except NotImplementedError:
+            pass
     return out

@@ -4,8 +4,6 @@ import weakref
 import numpy as np
 
 from ...errors import ShrmError
-from ...modules.ups_ps_rps.module import UpsPsRps
-from ...tolerances import CONTINUATION_STEPS_DEFAULT
 
 
 def start_poses_of(arm, legs, start_poses, shape, where):
@@ -78,64 +76,7 @@ def tracked(arm, legs, poses, where):
 
 def _working_modes(arm, legs, where):
     """Working modes (U, n, dof) of the modules at legs (U, n, dof), as :attr:`shrm.Arm.working_modes`
-    defines them (:mod:`shrm.arm.branch`): a module with a mode index or a pose hint gets that
-    mode; the others the continuation from home (:func:`shrm.arm.working_mode.continuation`)
-    for 2-UPS/PS+RPS modules, equal steps of the module's own tracking from its home pose for
-    other types."""
-    from ..working_mode import continuation
+    defines them (:func:`shrm.arm.working_mode.working_modes`)."""
+    from ..working_mode import working_modes
 
-    out = np.empty_like(legs)
-    _chosen_modes(arm, legs, out, where)
-    for mod, idx, _ in arm.groups:
-        keep = np.array([arm.working_modes[i] is None for i in idx])
-        if not keep.all():
-            if not keep.any():
-                continue
-            mod, idx = type(mod).stack([arm.modules[i] for i in idx[keep]]), idx[keep]
-        r = legs[:, idx]
-        names = [f"{where}: module {k + 1}" for k in idx] * r.shape[0]
-        if isinstance(mod, UpsPsRps):
-            out[:, idx] = continuation(np.broadcast_to(mod.L, r.shape[:-1]), np.broadcast_to(mod.l, r.shape[:-1]),
-                                       r, where=names)[0]
-        else:
-            out[:, idx] = _stepped(mod, r, idx, where)
-    return out
-
-
-def _chosen_modes(arm, legs, out, where):
-    """The modules with a mode index or a pose hint: their modes at legs (U, n, dof) into out."""
-    from ..branch import chosen_poses
-
-    for i, how in enumerate(arm.working_modes):
-        if how is None:
-            continue
-        p = chosen_poses(arm.modules[i], how, legs[:, i])
-        if np.isnan(p).any():
-            u = int(np.argwhere(np.isnan(p).any(-1))[0, 0])
-            what = f"mode {how}" if isinstance(how, int) else f"a mode near pose_hint {list(how)}"
-            raise ShrmError(f"{where}: module {i + 1} has no {what} at legs {legs[u, i].tolist()} m "
-                            f"({'too few real modes' if isinstance(how, int) else 'no real mode'})")
-        out[:, i] = p
-
-
-def _stepped(mod, legs, idx, where):
-    """Poses (U, k, dof) of a stacked module at legs (U, k, dof) by CONTINUATION_STEPS_DEFAULT
-    equal steps of its fk_track from its home pose."""
-    x = np.empty_like(legs)
-    for u in range(legs.shape[0]):
-        for k in range(legs.shape[1]):
-            x[u, k] = _one(mod, k, legs[u, k], f"{where}: module {idx[k] + 1}")
-    return x
-
-
-def _one(mod, k, legs, where):
-    """The pose of module k of the stacked ``mod`` at legs (dof,), from its home pose."""
-    single = type(mod)(**{f: np.ravel(getattr(mod, f))[k] for f in mod.__dataclass_fields__})
-    pose = np.asarray(single.home_pose(legs), dtype=float)
-    r0 = np.asarray(single.ik(pose), dtype=float)
-    for s in np.linspace(0.0, 1.0, CONTINUATION_STEPS_DEFAULT + 1)[1:]:
-        r = single.fk_track(r0 + s * (legs - r0), pose)
-        if not bool(np.all(r.converged)):
-            raise ShrmError(f"{where}: tracking from the home pose to the start legs fails at {s:.3g} of the way")
-        pose = np.asarray(r.poses, dtype=float)
-    return pose
+    return working_modes(arm, legs, where)

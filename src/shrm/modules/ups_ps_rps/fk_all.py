@@ -16,8 +16,10 @@ Frames and units: :mod:`shrm.conventions`.
 """
 import numpy as np
 
-from ...argcheck import check_module_input, check_option
-from ...engine import kernels, resolve
+from ...argcheck import check_option
+from .checks import check_module_input
+from ...engine import resolve
+from ._engine import kernels
 from ...errors import NoRealModeError, ShrmError
 from ...tolerances import (COUNT_MARGIN, DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT,
                            LOOSE_REACH_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)

@@ -3,9 +3,10 @@ import math
 
 import numpy as np
 
-from ...argcheck import batch_shape, check_module_poses
+from ...argcheck import batch_shape
+from .checks import check_module_poses
 from ...conventions import SQRT3, platform_rotation_cs
-from ...engine import kernels
+from ._engine import kernels
 from ...numerics.primitives import sqrt
 from .scale import scale_poses, scaled, size_exponents
 

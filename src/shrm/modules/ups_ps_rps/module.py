@@ -4,11 +4,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...argcheck import check_sizes
 from ...conventions import MATERIAL_DEFAULT, SPRING_LABELS, SPRING_NAMES, base_points, platform_points
-from ...arm.working_mode import home_pose
 from ...errors import ShrmError
 from ..base import LegLayout, ModuleType
+from .checks import check_sizes
 from .fk_all import module_fk_all
 from .ik import module_ik
 from .jacobian import module_jacobian
@@ -16,6 +15,7 @@ from .pose import _pose_distance
 from .springs import _spring_stiffness
 from .track import module_fk_track
 from .transform import module_transforms
+from .working_mode import continuation, follow_leg_path, home_pose
 
 
 @dataclass(frozen=True)
@@ -86,10 +86,8 @@ class UpsPsRps(ModuleType):
                                  *(np.asarray(material[k], dtype=float) for k in ("E", "S", "EI")))
 
     def follow(self, r0, r1, start, *, engine=None):
-        """The continuation of :func:`shrm.arm.working_mode.follow_leg_path` (predictor-corrector
+        """The continuation of :func:`.working_mode.follow_leg_path` (predictor-corrector
         with step halving; a path that meets a singularity is not followed: False)."""
-        from ...arm.working_mode import follow_leg_path
-
         r0, r1, x = (np.asarray(a, float) for a in (r0, r1, start))
         shape = np.broadcast_shapes(r0.shape, r1.shape, x.shape)
         m = int(np.prod(shape[:-1], dtype=int))
@@ -100,6 +98,27 @@ class UpsPsRps(ModuleType):
             return np.empty(shape), np.ones(shape[:-1], bool)
         res = follow_leg_path(L, l, flat[2], flat[0], flat[1], engine=engine, on_failure="flag")
         return res.poses.reshape(shape), ~res.failed.reshape(shape[:-1])
+
+    def continuation(self, legs, *, where=None, engine=None, on_failure="raise"):
+        """:func:`.working_mode.continuation` (from the home pose sqrt(r_bar**2 - (L - l)**2),
+        modules outside [0.25, 2] m followed as their copies scaled by a power of two; a path
+        that meets a singularity raises a SingularityError, or is flagged)."""
+        legs = np.asarray(legs, float)
+        L, l = (np.broadcast_to(np.asarray(a, float), legs.shape[:-1]) for a in (self.L, self.l))
+        p, info = continuation(L, l, legs, where=where, engine=engine, on_failure=on_failure)
+        return p, info["failed"] if on_failure == "flag" else np.zeros(np.shape(p)[:-1], bool)
+
+    def working_mode_codes(self, legs, poses, *, engine=None):
+        """:func:`.branch_codes.working_mode_codes` (compiled under numba)."""
+        from .branch_codes import working_mode_codes
+
+        return working_mode_codes(self.L, self.l, legs, poses, engine=engine)
+
+    def kernels(self):
+        """:mod:`._kernels`, with ``arm_ik`` (:mod:`._kernels.arm_ik`: the compiled arm IK)."""
+        from . import _kernels
+
+        return _kernels
 
     @property
     def size(self):

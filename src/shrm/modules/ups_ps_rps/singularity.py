@@ -5,7 +5,7 @@ The leg Jacobian d r / d(Z, beta, lambda) (:func:`.ik.leg_jacobian`) has columns
 number, the same for a module and a copy of it scaled in size.  Its smallest singular value
 sigma_min is 0 where two forward-kinematics branches meet (the mode is ambiguous) and of
 order 1 far from them.  The tracking call (:func:`.track.module_fk_track`), the working-mode
-continuation (:mod:`shrm.arm.working_mode`) and the report (:mod:`shrm.io.report`) use this
+continuation (:mod:`.working_mode`) and the report (:mod:`shrm.io.report`) use this
 one definition; the compiled tracking kernel computes the same quantity
 (``shrm.numerics._kernels.linalg._sigma_min3``).
 """

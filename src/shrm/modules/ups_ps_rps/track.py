@@ -1,8 +1,10 @@
 """Forward kinematics by Newton from a nearby pose (tracking), both engines."""
 import numpy as np
 
-from ...argcheck import as_array, check_module_input, check_option
-from ...engine import kernels, resolve
+from ...argcheck import as_array, check_option
+from .checks import check_module_input
+from ...engine import resolve
+from ._engine import kernels
 from ...errors import ShrmError
 from ...tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
 from .polish import newton_polish

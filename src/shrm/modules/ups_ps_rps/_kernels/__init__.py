@@ -18,6 +18,8 @@ alone would (same operations, same bits).  The stages:
 - :mod:`.fk_all` -- the batch driver (:func:`fk_all`, :func:`fk_all_from_w`);
 - :mod:`.track` -- tracking Newton in lanes (:func:`fk_track`);
 - :mod:`.jacobian` -- module Jacobians (Eq. 26 corrected);
+- :mod:`.arm_ik` -- the whole-arm IK of arms of these modules (what ``kernels().arm_ik``
+  gives the generic :mod:`shrm.arm.ik`);
 - :mod:`.singularity` -- leg Jacobians and the sigma_min and det of the scaled ones
   (:func:`leg_jacobians`, :func:`leg_regularity`).
 
@@ -35,6 +37,7 @@ from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w  # noqa: E402
 from .jacobian import jacobians  # noqa: E402
 from .singularity import leg_jacobians, leg_regularity  # noqa: E402
 from .track import fk_track  # noqa: E402
+from . import arm_ik  # noqa: E402  (the compiled arm IK: ModuleType.kernels)
 
-__all__ = ["OK", "ROOTS_FAILED", "arm_frames", "coefficients", "conds", "count_flags", "fk_all", "fk_all_from_w", "fk_track",
+__all__ = ["OK", "ROOTS_FAILED", "arm_frames", "arm_ik", "coefficients", "conds", "count_flags", "fk_all", "fk_all_from_w", "fk_track",
            "jacobians", "leg_jacobians", "leg_regularity", "solve_small"]

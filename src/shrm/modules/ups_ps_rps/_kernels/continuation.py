@@ -7,7 +7,7 @@ same predictor, corrector, acceptance tests, step doubling and halving, the same
 and compares the pose it reaches with the given one.  It is the check of
 :func:`shrm.arm.branch.off_working_branch` (whole-arm IK results: is the pose the one
 ``shrm solve`` gives at those legs?), not a replacement of the continuation: its 3x3 solves
-are the kernels' own, so its poses agree with :func:`shrm.arm.working_mode.continuation` to
+are the kernels' own, so its poses agree with :func:`shrm.modules.ups_ps_rps.working_mode.continuation` to
 rounding, not bit for bit.  Frames and units: :mod:`shrm.conventions` (L, l, legs in the
 module's units).
 """

@@ -8,7 +8,7 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 import numpy as np
 from numba import njit
 
-from ....tolerances import IK_ACTIVE_SET_PASSES, IK_LIMIT_GAIN, IK_LIMIT_MARGIN
+from .....tolerances import IK_ACTIVE_SET_PASSES, IK_LIMIT_GAIN, IK_LIMIT_MARGIN
 from .normal import _chol_solve, _min_norm_step
 
 

@@ -9,10 +9,10 @@ import math
 import numpy as np
 from numba import njit
 
-from ....modules.ups_ps_rps._kernels.legs import _legs_sq_jacobian, _pose_distance, _residual_cs
-from ....modules.ups_ps_rps._kernels.polish import _newton
-from ....numerics._kernels.linalg import _sigma_min3
-from ....tolerances import STEP_TOL, TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT
+from ..legs import _legs_sq_jacobian, _pose_distance, _residual_cs
+from ..polish import _newton
+from .....numerics._kernels.linalg import _sigma_min3
+from .....tolerances import STEP_TOL, TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT
 
 #: the scratch W of the tracking: a tuple of 1-D arrays (the loops make no views: their
 #: reference counts cost as much as a part of a module's Newton step), Newton's Jacobian (9,),

@@ -7,8 +7,9 @@ import math
 
 from numba import njit
 
-from ....numerics._kernels.bind import compiled
-from ..formulas import leg_end_column_cs, norm3_cs, rotation_vector_cs
+from .....numerics._kernels.bind import compiled
+from .....arm.ik.formulas import norm3_cs, rotation_vector_cs
+from ...end_column import leg_end_column_cs
 
 _rotation_vector = compiled(rotation_vector_cs, inline="always")
 _norm3 = compiled(norm3_cs, inline="always")

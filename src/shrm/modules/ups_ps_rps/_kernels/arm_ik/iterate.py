@@ -6,9 +6,9 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 import numpy as np
 from numba import njit
 
-from ....tolerances import IK_SECONDARY_ERROR
-from ..._kernels import arm_frames
-from ..result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE
+from .....tolerances import IK_SECONDARY_ERROR
+from .....arm._kernels import arm_frames
+from .....arm.ik.result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE
 from .step import _blocking, _bounded_step, _limit_avoidance, _step_cap
 from .task import _columns, _error
 from .track import _JS, _scaled_sigma, _scratch, _start

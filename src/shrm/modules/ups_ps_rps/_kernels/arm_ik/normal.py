@@ -8,7 +8,7 @@ import math
 
 from numba import njit
 
-from ....tolerances import IK_DAMPING
+from .....tolerances import IK_DAMPING
 
 
 @njit(cache=True, error_model="numpy")
