@@ -368,8 +368,8 @@ def test_the_one_call_route_gives_the_checking_routes_bits():
         arm_ik(arm, target, engine="numba", **kw)  # (the first call keeps the working modes of the start)
         lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
         opts = (np.ones(4), 1.0, 1e-10, 1e-9, 100, 1e-6)
-        fast = solve._fast(arm, target, kw.get("start"), kw.get("start_poses"), lo, hi, opts, True,
-                           "start_poses" not in kw)
+        fast = solve._fast(arm, solve._entry(arm, "numba"), target, kw.get("start"), kw.get("start_poses"), lo, hi,
+                           opts, True, "start_poses" not in kw)
         assert fast is not None, (target.shape, list(kw))
         a = arm_ik(arm, target, engine="numba", **kw)
         b = arm_ik(arm, target.tolist(), engine="numba", **{k: v.tolist() for k, v in kw.items()})

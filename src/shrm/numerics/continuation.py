@@ -13,7 +13,7 @@ One step s -> s + ds of a module at its last accepted pose x:
 - corrector: Newton on the legs r(s + ds) from x_p (the caller's ``corrector``);
 - the step is accepted when the corrector's leg residual is at most
   max(tol, CONTINUATION_RESIDUAL_FLOOR) (m), the pose moved less than CONTINUATION_MAX_JUMP
-  (``distance``, Z/L and rad: no branch jump), sigma_min at the new pose is at least
+  (``distance``, a pure number: no branch jump), sigma_min at the new pose is at least
   ``sing_tol`` and det J keeps the sign it has at x0 (no singularity met or crossed);
 - accepted: ds = min(2 ds, 1 / n_steps); rejected: ds = ds / 2.  A rejection after
   ``max_halvings`` rejections in a row, or of a step shorter than CONTINUATION_MIN_STEP, means
@@ -88,7 +88,7 @@ def continuation(start, r0, r1, *, jacobian, corrector, regularity, distance, gr
         Smallest singular value (pure number; NaN counts as singular) and determinant of the
         scaled leg Jacobian, shapes (len(k),).
     distance : callable (k, a, b) -> (len(k),)
-        Pose distance (Z/L and rad) compared with CONTINUATION_MAX_JUMP.
+        Pose distance (a pure number, :meth:`ModuleType.pose_distance`) compared with CONTINUATION_MAX_JUMP.
     grid : array-like, shape (G,), optional
         Increasing path fractions in [0, 1] that every module hits exactly.
     n_steps : int

@@ -58,8 +58,8 @@ class ArmIK:
         With SINGULAR: the module (0-based) that a refused step took below the threshold; -1
         otherwise.
     sigma_min : ndarray, shape (..., n)
-        Each module's sigma_min (pure number, :func:`~shrm.modules.ups_ps_rps.singularity.leg_sigma_min`)
-        at the result.
+        Each module's sigma_min (pure number, :meth:`~shrm.modules.base.ModuleType.sigma_min`; NaN for a
+        type without one) at the result.
     refused_sigma_min : ndarray, shape (...)
         With SINGULAR: the sigma_min the refused step would have given singular_module; NaN
         otherwise.
