@@ -46,4 +46,5 @@ def test_path_on_a_toy_arm(capsys, tmp_path, engine):
         p = read_path(out)
         assert p.ok and p.n_samples == 9
         ends = np.array([_arm_and_end(p.legs[i], p.poses[i])[1] for i in range(9)])
-    np.testing.assert_allclose(ends, p.targets[:, :3, 3], atol=1e-8)
+    assert p.targets.shape == (9, 3)  # (position targets)
+    np.testing.assert_allclose(ends, p.targets, atol=1e-8)
