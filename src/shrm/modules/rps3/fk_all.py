@@ -9,7 +9,8 @@ every size behaves alike.  Frames and units: :mod:`shrm.conventions`.
 """
 import numpy as np
 
-from ...argcheck import check_module_input, check_option
+from ...argcheck import check_option
+from .checks import check_module_input
 from ...engine import resolve
 from ...errors import ShrmError
 from ...tolerances import (CLOSE_ROOTS, DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION,

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...argcheck import check_sizes
+from .checks import check_sizes
 from ...conventions import MATERIAL_DEFAULT
 from ...errors import ShrmError
 from ..base import LegLayout, ModuleType

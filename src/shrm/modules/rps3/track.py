@@ -1,7 +1,8 @@
 """3-RPS forward kinematics by Newton from a nearby pose (tracking)."""
 import numpy as np
 
-from ...argcheck import as_array, check_module_input, check_option
+from ...argcheck import as_array, check_option
+from .checks import check_module_input
 from ...engine import resolve
 from ...errors import ShrmError
 from ...tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
