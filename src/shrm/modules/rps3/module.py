@@ -106,6 +106,12 @@ class Rps3(ModuleType):
         B = np.moveaxis(l[..., None, None] * geometry.U, -2, 0)
         return tuple(LegLayout(f"r{j + 1}", "RPS", True, A[j], B[j], geometry.W[j].copy()) for j in range(3))
 
+    def leg_beams(self, material):
+        """The three legs of :meth:`legs_layout` as beams whose frame model gives
+        :meth:`spring_stiffness` (:mod:`.frame_model`)."""
+        from .frame_model import leg_beams
+        return leg_beams(material)
+
     def kernels(self):
         """The compiled stages of :func:`.fk_all.fk_all` (:mod:`._kernels`) when numba is
         installed, else None."""
