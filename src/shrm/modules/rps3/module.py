@@ -121,8 +121,10 @@ class Rps3(ModuleType):
         from . import _kernels
         return _kernels
 
-    def polynomial_system(self, legs):
+    def polynomial_system(self, legs, family="upright"):
         """Variables c1, s1, c2, s2, c3, s3 (cos, sin theta_j); the three sides and c^2 + s^2 = 1;
-        the pose of a solution by :func:`.geometry.pose_from_joints` (twisted modes: not real poses)."""
+        the pose of a solution by :func:`.geometry.pose_from_joints`.  ``family``: which real
+        solutions are real poses, "upright" (the default: twisted modes are not), "twisted" or
+        "any" (:func:`.system.polynomial_system`)."""
         from .system import polynomial_system
-        return polynomial_system(float(self.L), float(self.l), np.asarray(legs, float))
+        return polynomial_system(float(self.L), float(self.l), np.asarray(legs, float), family)
