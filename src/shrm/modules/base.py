@@ -172,6 +172,52 @@ class ModuleType(abc.ABC):
             p, ok = np.asarray(res.poses, float), ok & np.asarray(res.converged, bool)
         return p, ok
 
+    def home_modes(self, legs, *, engine=None):
+        """The default working modes at legs (..., dof) (m), batched and without raising: the
+        poses followed from the home pose along the straight leg path (the arm's mode of a
+        module without ``mode`` or ``pose_hint``).  Returns poses (..., dof) (NaN where not
+        found), has_home (...) bool (a home pose exists for the legs) and followed (...) bool
+        (the path from it was followed without meeting a singularity).  This default: the
+        :meth:`home_pose` of each module (a ShrmError: no home pose), then :meth:`follow`
+        from its legs (:meth:`ik`)."""
+        from ..errors import ShrmError
+
+        legs = np.asarray(legs, float)
+        flat = legs.reshape(-1, legs.shape[-1])
+        mods = self._each(flat.shape[0])
+        start = np.full(flat.shape, np.nan)
+        for k, (m, r) in enumerate(zip(mods, flat)):
+            try:
+                start[k] = m.home_pose(r)
+            except ShrmError:
+                pass
+        home = np.isfinite(start).all(-1)
+        poses = np.full(flat.shape, np.nan)
+        ok = np.zeros(len(flat), bool)
+        for k in np.flatnonzero(home):
+            p, good = mods[k].follow(mods[k].ik(start[k]), flat[k], start[k], engine=engine)
+            poses[k], ok[k] = np.where(good, p, np.nan), bool(good)
+        shape = legs.shape[:-1]
+        return poses.reshape(legs.shape), home.reshape(shape), ok.reshape(shape)
+
+    def _each(self, count):
+        """``count`` single modules of this instance, in the C order of a batch (..., k) whose last
+        axis is this instance's k modules side by side (k = 1 for a single module)."""
+        params = [np.asarray(getattr(self, f.name), float) for f in fields(self)]
+        k = int(np.prod(np.broadcast_shapes(*(p.shape for p in params)), dtype=int))
+        one = [type(self)(**{f.name: float(np.broadcast_to(p, (k,))[j]) for f, p in zip(fields(self), params)})
+               for j in range(k)]
+        return [one[i % k] for i in range(count)]
+
+    def sweep_route(self):
+        """The type's compiled route of the sweep evaluator (:func:`shrm.sweep.evaluator.evaluate`
+        under the compiled engine with a box), or None (this default): the generic route runs.
+        The route is a function ``(arm, legs, wrench, box, stiffness, cond_max)`` of an arm whose
+        modules are all of this type, checked legs (N, n, dof) (m), wrench (6,) and box
+        (leg_min, leg_max) (n, dof) (m), that returns an :class:`~shrm.sweep.evaluator.ArmSamples`
+        with the generic route's definitions, or None where it does not serve the arm."""
+        return None
+
     def sigma_min(self, poses):
         """(...) the regularity of poses (..., dof): the smallest singular value of the leg
         Jacobian made a pure number by the type's scaling (0 where two assembly modes meet)."""

@@ -101,6 +101,29 @@ class UpsPsRps(ModuleType):
         res = follow_leg_path(L, l, flat[2], flat[0], flat[1], engine=engine, on_failure="flag")
         return res.poses.reshape(shape), ~res.failed.reshape(shape[:-1])
 
+    def home_modes(self, legs, *, engine=None):
+        """The continuation from home of :func:`shrm.arm.working_mode.continuation` (on_failure
+        "flag"), batched; no home pose where the mean leg length is <= |L - l|."""
+        from ...arm.working_mode import continuation
+
+        legs = np.asarray(legs, float)
+        shape = legs.shape[:-1]
+        L, l = (np.broadcast_to(np.asarray(x, float), shape).reshape(-1) for x in (self.L, self.l))
+        flat = legs.reshape(-1, 3)
+        home = flat.mean(-1) > np.abs(L - l)
+        poses, ok = np.full(flat.shape, np.nan), np.zeros(len(flat), bool)
+        if home.any():
+            p, info = continuation(L[home], l[home], flat[home], where="module", engine=engine, on_failure="flag")
+            poses[home], ok[home] = p, ~info["failed"]
+        return poses.reshape(legs.shape), home.reshape(shape), ok.reshape(shape)
+
+    def sweep_route(self):
+        """The compiled sweep of arms of 2-UPS/PS+RPS modules with L in the unit band: tables of
+        working modes over the box and one kernel per sample (:mod:`.sweep`)."""
+        from .sweep import evaluate_compiled
+
+        return evaluate_compiled
+
     @property
     def size(self):
         return self.L
