@@ -1,33 +1,27 @@
-"""Conventions used everywhere in shrm: frames, units, orderings and signs.
+"""Conventions used everywhere in shrm: frames, units, orderings and signs that hold for every
+module type.
 
-This is the one place that states them; every other module refers here.
+This is the one place that states them; every other module refers here.  What a module type
+adds (its joints, pose coordinates, springs, material) is stated in its folder, e.g.
+:mod:`shrm.modules.ups_ps_rps.conventions` for the 2-UPS/PS+RPS module.
 
 Units
     SI throughout: metres, seconds, newtons, pascals, radians.  Degrees appear only in
     human-readable tables (``shrm solve`` without ``--json``) and in the config key
     ``twist_deg``.
 
-Module geometry (Hu et al. 2015, Sec. 2.1-2.2, Eqs. 2a-2b)
-    Module i has a base triangle with circumradius ``L`` and a platform triangle with
-    circumradius ``l``, vertex 2 on +Y in both::
-
-        A_1 = ( sqrt(3) L/2, -L/2, 0),  A_2 = (0, L, 0),  A_3 = (-sqrt(3) L/2, -L/2, 0)
-        B_1 = ( sqrt(3) l/2, -l/2, 0),  B_2 = (0, l, 0),  B_3 = (-sqrt(3) l/2, -l/2, 0)
-
-    A_j in the base frame m_i0 (origin O_i, the base centre), B_j in the platform frame m_i1
-    (origin o_i, the platform centre).  Legs 1 and 3 are UPS, leg 2 is RPS with its R axis
-    along X_i, the passive PS leg runs along Z_i with its S joint at o_i.
-
-Module pose
-    Three coordinates ``pose = (Z, beta, lambda)``: o_i = (0, 0, Z) in m_i0 and the platform
-    rotation ``R = Rx(beta) @ Ry(lambda)`` (paper Eq. 4d, alpha = 0).  Arrays of poses have
-    shape (..., 3) in that order.  Leg lengths ``legs = (r1, r2, r3)``, shape (..., 3), are the
-    distances |B_j - A_j| (Eq. 5).
+Modules
+    Module i has a base frame m_i0 (origin O_i, the base centre) and a platform frame m_i1
+    (origin o_i, the platform centre).  Its pose has ``dof`` coordinates (its type's
+    ``pose_names``, SI units), arrays of poses shape (..., dof); its leg lengths ``legs``
+    (its type's ``leg_names``), shape (..., dof), are the lengths of its actuated legs.
+    The module transform m_i1 -> m_i0 is its type's ``transform(pose)``.
 
 Arm
     Module 1's base frame m_10 is the arm's base frame.  Module i >= 2 is fixed on module
     i-1's platform with the same origin and rotated about z:  R(m_(i-1)1 <- m_i0) =
-    Rz(twist * (-1)**i), twist = 60 deg by default (Eq. 19).  A homogeneous transform
+    Rz(twist * (-1)**i), twist = 60 deg by default (Eq. 19), or any twist angles
+    (:class:`shrm.arm.model.Arm`).  A homogeneous transform
     ``A2B`` (shape (..., 4, 4)) maps coordinates in frame A to frame B.
 
 Twists and wrenches
@@ -39,39 +33,14 @@ Twists and wrenches
     Small displacements (compliance, deformation) use the twist ordering [dp; dtheta].
 
 Leg and constraint forces (statics)
-    Active leg forces are tension-positive.  The three constraint forces of module i act
-    along X_i and Y_i through o_i (PS leg) and along X_i through B_i2 (RPS leg); each is
-    positive when the load pushes the constrained point toward +X_i, +Y_i, +X_i.  The paper's
-    Eq. (32b) uses the opposite sign (reactions on the platform).
+    Active leg forces are tension-positive.  A module's six springs (its type's
+    ``spring_names``: the actuated legs first, then the constraints) are the rows of its
+    Jacobian; the signs of its constraint forces are its type's.
 """
 import numpy as np
 
-SQRT3 = np.sqrt(3.0)
+#: the default twist between consecutive modules (deg, the config key twist_deg)
 TWIST_DEG_DEFAULT = 60.0
-
-#: the paper's material (Sec. 5): Young's modulus, leg cross-section, bending stiffness,
-#: shear modulus and polar moment.  G and J are accepted and passed to the finite-element
-#: check, but they change nothing: every leg ends in an S joint, so no leg carries torsion.
-MATERIAL_DEFAULT = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0, "G": 80e9, "J": 2.512e-7}
-
-#: the six per-module spring/force entries in their order (paper Eq. 34): (name, label in the
-#: tables).  The three active legs r1..r3, then the constraint springs: the PS leg's bending
-#: along X_i and Y_i and the RPS leg's along X_i.
-SPRINGS = (("r1", "r1"), ("r2", "r2"), ("r3", "r3"), ("ps_x", "PS-X"), ("ps_y", "PS-Y"), ("rps_x", "RPS-X"))
-SPRING_NAMES = tuple(name for name, _ in SPRINGS)
-SPRING_LABELS = tuple(label for _, label in SPRINGS)
-
-
-def base_points(L):
-    """Base joint centres A_j in m_i0.  L: shape (...,) in m.  Returns shape (..., 3, 3) (j, xyz)."""
-    L = np.asarray(L, dtype=float)
-    unit = np.array([[SQRT3 / 2, -0.5, 0.0], [0.0, 1.0, 0.0], [-SQRT3 / 2, -0.5, 0.0]])
-    return L[..., None, None] * unit
-
-
-def platform_points(l):
-    """Platform joint centres B_j in m_i1.  l: shape (...,) in m.  Returns shape (..., 3, 3)."""
-    return base_points(l)
 
 
 def rot_x(a):
@@ -98,21 +67,6 @@ def rot_z(a):
     return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
 
 
-def platform_rotation_cs(cb, sb, cl, sl):
-    """The nine entries (row-major) of R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d) from
-    cb, sb = cos, sin beta and cl, sl = cos, sin lambda.  Written once for both engines
-    (:mod:`shrm.numerics.primitives`; the kernels compile it)."""
-    return cl, 0.0, sl, sb * sl, cb, -sb * cl, -cb * sl, sb, cb * cl
-
-
-def platform_rotation(beta, lam):
-    """R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d), shape (..., 3, 3); beta, lam (...,) rad."""
-    beta = np.asarray(beta, dtype=float)
-    lam = np.asarray(lam, dtype=float)
-    R = np.broadcast_arrays(*platform_rotation_cs(np.cos(beta), np.sin(beta), np.cos(lam), np.sin(lam)))
-    return np.stack(R, -1).reshape(R[0].shape + (3, 3))
-
-
 def module_twist_angle(i, twist=np.deg2rad(TWIST_DEG_DEFAULT)):
     """Angle (rad) of R(m_(i-1)1 <- m_i0) = Rz(angle) for module index i >= 2 (1-based, Eq. 19)."""
     return twist * (-1.0) ** i
@@ -124,3 +78,20 @@ def skew(v):
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
     o = np.zeros_like(x)
     return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], -2)
+
+
+#: the names of the 2-UPS/PS+RPS type's conventions that this module held before a module type
+#: became a folder: still importable from here for a deprecation period (their home is
+#: :mod:`shrm.modules.ups_ps_rps.conventions`); use the type's members (spring_names,
+#: spring_labels, material_default, legs_layout, transform) in generic code
+_MOVED = ("SQRT3", "MATERIAL_DEFAULT", "SPRINGS", "SPRING_NAMES", "SPRING_LABELS", "base_points", "platform_points",
+          "platform_rotation_cs", "platform_rotation")
+
+
+def __getattr__(name):
+    """A name of :data:`_MOVED`, from its new home (deprecated here)."""
+    if name in _MOVED:
+        from .modules.ups_ps_rps import conventions
+
+        return getattr(conventions, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

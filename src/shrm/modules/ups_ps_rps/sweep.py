@@ -1,17 +1,22 @@
-"""The compiled route of :func:`~.evaluator.evaluate`: working modes from the tables of
-:mod:`.table` (the continuation from home where the table's rules do not hold), then one
-compiled kernel per sample for the end pose, sigma_min, cond and the end stiffness
-(:mod:`._kernels`).  Same definitions, statuses and NaN rules as the continuation route
-(:mod:`.evaluator`); the values agree with it to rounding (tests/test_sweep_fast.py).
+"""The compiled route of the sweep evaluator (:func:`shrm.sweep.evaluator.evaluate`) for arms of
+2-UPS/PS+RPS modules (:meth:`UpsPsRps.sweep_route <shrm.modules.base.ModuleType.sweep_route>`):
+working modes from the tables of :mod:`.sweep_table` (the continuation from home where the
+table's rules do not hold), then one compiled kernel per sample for the end pose, sigma_min,
+cond and the end stiffness (:mod:`._kernels.sweep`).  Same definitions, statuses and NaN rules
+as the generic route (:mod:`shrm.sweep.evaluator`); the values agree with it to rounding
+(tests/test_sweep_fast.py).
 
-Imported only with the compiled engine (extra ``fast``).  Frames and units: :mod:`.evaluator`.
+Imported only with the compiled engine (extra ``fast``).  Frames and units:
+:mod:`shrm.sweep.evaluator`.
 """
 import numpy as np
 
-from ..modules.ups_ps_rps import _kernels as mod_kern
-from . import _kernels as kern
-from .evaluator import OK, SINGULAR_JACOBIAN, ArmSamples, _first_failure, _module_modes, reference_statics
-from .table import arm_tables
+from ...sweep.evaluator import OK, SINGULAR_JACOBIAN, ArmSamples, first_failure, module_modes, reference_statics
+from . import _kernels as mod_kern
+from ._kernels import sweep as kern
+from .module import UpsPsRps
+from .scale import size_exponents
+from .sweep_table import arm_tables
 
 
 def _stacked(tables):
@@ -56,14 +61,25 @@ def table_modes(arm, legs, L, l, box):
     code = np.full((N, n), OK, dtype=np.int8)
     s, i = np.nonzero(~from_table)
     if s.size:
-        p, code[s, i] = _module_modes(L[i], l[i], legs[s, i], "numba")
+        p, code[s, i] = module_modes(UpsPsRps(L[i], l[i]), legs[s, i], "numba")
         c4, sg = np.empty((len(s), 4)), np.empty(len(s))
         mod_kern.leg_regularity(L[i], l[i], np.ascontiguousarray(p), sg, np.empty(len(s)), c4)
         poses[s, i], cs[s, i], sigma[s, i] = p, c4, sg
-    status = _first_failure(code)
+    status = first_failure(code)
     bad = status != OK
     poses[bad], cs[bad], sigma[bad] = np.nan, np.nan, np.nan
     return poses, cs, sigma, status, from_table
+
+
+def evaluate_compiled(arm, legs, wrench, box, stiffness, cond_max):
+    """The route of :meth:`~shrm.modules.base.ModuleType.sweep_route`: :func:`evaluate_table` of an
+    arm of 2-UPS/PS+RPS modules, or None (the generic route runs) where a module's L is out of
+    the unit band (:mod:`.scale`)."""
+    L = np.array([float(m.L) for m in arm.modules])
+    if size_exponents(L) is not None:
+        return None
+    l = np.array([float(m.l) for m in arm.modules])
+    return evaluate_table(arm, legs, wrench, L, l, box, stiffness, cond_max)
 
 
 def evaluate_table(arm, legs, wrench, L, l, box, stiffness, cond_max):
@@ -93,4 +109,4 @@ def evaluate_table(arm, legs, wrench, L, l, box, stiffness, cond_max):
                       engine="numba", route="table", **out)
 
 
-__all__ = ["evaluate_table", "table_modes"]
+__all__ = ["evaluate_compiled", "evaluate_table", "table_modes"]

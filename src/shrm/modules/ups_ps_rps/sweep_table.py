@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm.working_mode import continuation
-from ..modules.ups_ps_rps.ik import leg_jacobian
-from ..modules.ups_ps_rps.singularity import leg_sigma_min
-from ..tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
+from ...arm.working_mode import continuation
+from ...tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
+from .ik import leg_jacobian
+from .singularity import leg_sigma_min
 
 #: the columns of a node's row in ModeTable.data: its pose (3), then half its slope J^-1 / 2
 #: (3 x 3, row-major: d pose_a / d r_b at [NODE_SLOPE + 3 a + b]), then sigma_min**2 there

@@ -27,7 +27,7 @@ from ...._numba_cache import guard
 
 guard()
 
-from ....arm._kernels import arm_frames  # noqa: E402
+from .frames import arm_frames  # noqa: E402
 from ....numerics._kernels.linalg import conds, solve_small  # noqa: E402
 from .coeffs import coefficients  # noqa: E402
 from .count import count_flags  # noqa: E402

@@ -6,12 +6,12 @@ import math
 
 from numba import njit
 
-from .._numba_cache import guard
+from ...._numba_cache import guard
 
 guard()
 
 from ..conventions import platform_rotation_cs  # noqa: E402
-from ..numerics._kernels.bind import compiled  # noqa: E402
+from ....numerics._kernels.bind import compiled  # noqa: E402
 
 #: the shared rotation entries (conventions.py), compiled
 _platform_rotation = compiled(platform_rotation_cs, inline="always")

@@ -16,19 +16,19 @@ import math
 import numpy as np
 from numba import njit
 
-from .._numba_cache import guard
+from ...._numba_cache import guard
 
 guard()
 
-from ..arm._kernels import _platform_frame, _twisted  # noqa: E402
-from ..modules.ups_ps_rps._kernels.jacobian import _module_jacobian  # noqa: E402
-from ..modules.ups_ps_rps._kernels.legs import _pose_distance  # noqa: E402
-from ..modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
-from ..modules.ups_ps_rps._kernels.singularity import _regularity  # noqa: E402
-from ..numerics._kernels.linalg import EPS, _cond_jacobi, _gesv, _pair_order  # noqa: E402
-from ..tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
+from ....numerics._kernels.linalg import EPS, _cond_jacobi, _gesv, _pair_order  # noqa: E402
+from ....tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
                           SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN)
-from .table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
+from ..sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
+from .frames import _platform_frame, _twisted  # noqa: E402
+from .jacobian import _module_jacobian  # noqa: E402
+from .legs import _pose_distance  # noqa: E402
+from .polish import _newton  # noqa: E402
+from .singularity import _regularity  # noqa: E402
 
 
 @njit(cache=True, inline="always")
