@@ -1,5 +1,5 @@
 """The compiled route of shrm.sweep.evaluate (a ``box`` and the numba engine: tables of working
-modes, shrm.sweep.table, and one kernel per sample, shrm.sweep._kernels) keeps the evaluator's
+modes, shrm.modules.ups_ps_rps.sweep_table, and one kernel per sample, shrm.modules.ups_ps_rps._kernels.sweep) keeps the evaluator's
 definitions: its working modes are the continuation's, its end pose, sigma_min, cond, stiffness
 and deflection today's evaluator's (the continuation route) to 1e-10, samples whose path meets a
 singularity are flagged, and a sample's bits depend on the box and its legs only."""
@@ -18,7 +18,7 @@ from shrm.arm.working_mode import continuation  # noqa: E402
 from shrm.errors import ShrmError  # noqa: E402
 from shrm.modules.ups_ps_rps.pose import pose_distance  # noqa: E402
 from shrm.sweep import OK, SINGULAR_PATH, evaluate, sweep_settings  # noqa: E402
-from shrm.sweep.fast import table_modes  # noqa: E402
+from shrm.modules.ups_ps_rps.sweep import table_modes  # noqa: E402
 from shrm.sweep.sampling import sample_chunk  # noqa: E402
 from shrm.sweep.task import SweepJob, compute_chunk  # noqa: E402
 

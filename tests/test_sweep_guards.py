@@ -65,7 +65,7 @@ def test_the_trust_bound_is_the_documented_one():
 @pytest.fixture(scope="module")
 def fold_table():
     pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
-    from shrm.sweep.table import mode_table
+    from shrm.modules.ups_ps_rps.sweep_table import mode_table
 
     return mode_table(*FOLD_MODULE, *FOLD_BOX)
 
@@ -89,7 +89,7 @@ def test_trusted_cells_stay_away_from_the_fold(fold_table):
 
 
 def test_a_sample_is_taken_from_the_table_only_far_from_the_fold(fold_table):
-    from shrm.sweep.fast import table_modes
+    from shrm.modules.ups_ps_rps.sweep import table_modes
 
     L, l = FOLD_MODULE
     cfg = load_config(EXAMPLES / "paper.toml")

@@ -1,4 +1,4 @@
-"""The sweep's compiled kernels (shrm.sweep._kernels) stay inside their arrays.  numba does not
+"""The sweep's compiled kernels (shrm.modules.ups_ps_rps._kernels.sweep) stay inside their arrays.  numba does not
 check indices unless asked, so a loop one past a work array's end reads and writes other memory
 silently: the results may even stay right, and the harm shows later as a corrupted heap (a loop
 of 12 over the 6 rows of the compliance C was one: tests/test_sweep_fast.py passed its first
@@ -7,7 +7,7 @@ of working modes and the per-sample kernel) with NUMBA_BOUNDSCHECK=1 (every inde
 IndexError otherwise) in a fresh process with its own compile cache, on the paper's arm and on
 a one-module box across a fold (tests/test_sweep_fast.py's FOLD_BOX), so that regular samples,
 singular paths and the statics all run.  And the kernel finishes the statics of regular samples
-itself: the arm functions (shrm.sweep.fast's fallback) get only the samples it refers (a spring
+itself: the arm functions (shrm.modules.ups_ps_rps.sweep's fallback) get only the samples it refers (a spring
 stiffness, C or K not finite or not positive), none of the paper's.  Both were written against
 mutants of _kernels.py that the other sweep tests let through or killed by chance (docs/testing.md,
 "sweep/ (issue 24)")."""
@@ -56,7 +56,7 @@ def test_sweep_kernels_never_index_out_of_bounds(tmp_path):
 
 
 def test_the_kernel_finishes_the_statics_of_regular_samples(monkeypatch):
-    from shrm.sweep import fast
+    from shrm.modules.ups_ps_rps import sweep as fast
 
     referred = []
     real = fast.reference_statics

@@ -163,7 +163,7 @@ MODE_MATCH_TOL_DEFAULT = 1e-6
 #: 1.  Newton iterations of one corrector step.
 CONTINUATION_CORRECTOR_ITER = 12
 
-# --------------------------------------------------------------------------- sweep: the table of working modes (shrm.sweep.table)
+# --------------------------------------------------------------------------- sweep: the table of working modes (shrm.modules.ups_ps_rps.sweep_table)
 #: 1.  Nodes per leg of a module's table of working modes over its sweep box (nodes^3 continuations
 #: from home per distinct module, once per sweep and process: about 1 s per module on one core).
 #: The prediction of a sample's pose from its cell (a cubic-accurate blend of the corners' poses

@@ -172,7 +172,7 @@ def arm_fk_modules(arm, poses, *, engine=None):
 
 
 def _frames_compiled(poses, ang):
-    """ArmFrames by the compiled sequential product (shrm.arm._kernels.arm_frames), O(n), from
+    """ArmFrames by the compiled sequential product (shrm.modules.ups_ps_rps._kernels.frames.arm_frames), O(n), from
     2-UPS/PS+RPS poses (..., n, 3) and twist angles (n,)."""
     n = poses.shape[-2]
     flat = np.ascontiguousarray(poses).reshape(-1, n, 3)

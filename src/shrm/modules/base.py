@@ -52,7 +52,7 @@ class ModuleType(abc.ABC):
     stroke_limits : tuple (min, max) of float, or None
         Leg length limits (m), None where the type does not model them.
     compiled_transform : bool
-        True when the compiled arm frames (:func:`shrm.arm._kernels.arm_frames`, which take
+        True when the compiled arm frames (:func:`shrm.modules.ups_ps_rps._kernels.frames.arm_frames`, which take
         poses) compute :meth:`transform`; arms of such modules then use them under the numba
         engine.  False: the arm multiplies the transforms of :meth:`transform`.
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ShrmError
+from ..modules import module_type
 from .sampling import METHODS
 
 #: the default stroke of a leg: its config length times 1 -/+ this fraction (pure number)
@@ -22,7 +23,8 @@ SEED_DEFAULT = 0
 class SweepSettings:
     """What a sweep samples.
 
-    leg_min, leg_max : (n, 3)   stroke limits of every leg (m), module order, legs r1, r2, r3
+    leg_min, leg_max : (n, dof) stroke limits of every actuated leg (m), module order, legs in
+                                each type's leg_names order
     method : str                one of :data:`~shrm.sweep.sampling.METHODS`
     seed : int                  seed of ``uniform`` and ``sobol`` (>= 0)
     """
@@ -33,18 +35,18 @@ class SweepSettings:
     seed: int
 
 
-def _limits(value, name, n):
-    """A leg limit (m) as given (a number; n entries, each a number or 3 numbers; n x 3)
-    broadcast to (n, 3)."""
+def _limits(value, name, n, dof):
+    """A leg limit (m) as given (a number; n entries, each a number or dof numbers; n x dof)
+    broadcast to (n, dof)."""
     shape_error = ShrmError(f"sweep.{name}: expected one number, {n} (one per module, each a number "
-                            f"or 3 numbers) or an {n} x 3 array (m)")
+                            f"or {dof} numbers) or an {n} x {dof} array (m)")
     try:
         if isinstance(value, (list, tuple)) or np.ndim(value) > 0:
             if len(value) != n:
                 raise shape_error
-            a = np.array([np.broadcast_to(np.asarray(row, dtype=float), (3,)) for row in value])
+            a = np.array([np.broadcast_to(np.asarray(row, dtype=float), (dof,)) for row in value])
         else:
-            a = np.full((n, 3), float(value))
+            a = np.full((n, dof), float(value))
     except (TypeError, ValueError):
         raise shape_error from None
     if not (np.isfinite(a).all() and (a > 0).all()):
@@ -53,26 +55,32 @@ def _limits(value, name, n):
 
 
 def _default_limits(cfg):
-    """(n, 3, 2) default [leg_min, leg_max] (m): each module's stroke, else its config legs
+    """(n, dof, 2) default [leg_min, leg_max] (m): each module's stroke, else its config legs
     times 1 -/+ :data:`STROKE_FRACTION_DEFAULT`."""
     f = STROKE_FRACTION_DEFAULT
     return np.array([m.stroke if m.stroke is not None else [(r * (1 - f), r * (1 + f)) for r in m.legs]
                      for m in cfg.modules], dtype=float)
 
 
-def _check_scale(cfg, lo, hi):
-    """ShrmError unless every leg limit (m) of module i lies within L_i / SIZE_RATIO_MAX ..
-    L_i SIZE_RATIO_MAX (the lengths the module's arithmetic holds in the double range)."""
+def _modules(cfg):
+    """The module objects of the config's modules (each by its type, :mod:`shrm.modules`)."""
+    return [module_type(m.type, f"modules[{k}].type").from_config(m) for k, m in enumerate(cfg.modules, start=1)]
+
+
+def _check_scale(mods, lo, hi):
+    """ShrmError unless every leg limit (m) of module i lies within size_i / SIZE_RATIO_MAX ..
+    size_i SIZE_RATIO_MAX (size: :attr:`~shrm.modules.base.ModuleType.size`, the lengths the
+    module's arithmetic holds in the double range)."""
     from ..tolerances import SIZE_RATIO_MAX
 
-    L = np.array([float(m.L) for m in cfg.modules])[:, None]
+    size = np.array([float(m.size) for m in mods])[:, None]
     for name, a in (("leg_min", lo), ("leg_max", hi)):
-        bad = np.argwhere(~((a >= L / SIZE_RATIO_MAX) & (a <= L * SIZE_RATIO_MAX)))
+        bad = np.argwhere(~((a >= size / SIZE_RATIO_MAX) & (a <= size * SIZE_RATIO_MAX)))
         if bad.size:
             i, j = bad[0]
-            raise ShrmError(f"sweep: {name} {a[i, j]:g} m of module {i + 1} leg r{j + 1} is out of scale: leg "
-                            f"lengths must lie within L / {SIZE_RATIO_MAX:g} .. L x {SIZE_RATIO_MAX:g} "
-                            f"(L = {L[i, 0]:g} m)")
+            raise ShrmError(f"sweep: {name} {a[i, j]:g} m of module {i + 1} leg {mods[i].leg_names[j]} is out of "
+                            f"scale: leg lengths must lie within size / {SIZE_RATIO_MAX:g} .. size x "
+                            f"{SIZE_RATIO_MAX:g} (the module's size {size[i, 0]:g} m)")
 
 
 def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
@@ -82,7 +90,7 @@ def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
     ----------
     cfg : ArmConfig
         The arm; ``cfg.sweep`` its checked [sweep] table (maybe empty).
-    leg_min, leg_max : float or array-like, shape (n,) or (n, 3), optional
+    leg_min, leg_max : float or array-like, shape (n,) or (n, dof), optional
         Sweep limits (m) that replace the config's [sweep] table (default: the config's
         strokes, else each config leg -/+ 20 %).
     method : {None, "uniform", "sobol", "grid"}
@@ -99,13 +107,15 @@ def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
     default = _default_limits(cfg)
     lo = leg_min if leg_min is not None else table.get("leg_min", default[..., 0])
     hi = leg_max if leg_max is not None else table.get("leg_max", default[..., 1])
-    lo, hi = _limits(lo, "leg_min", cfg.n), _limits(hi, "leg_max", cfg.n)
+    mods = _modules(cfg)
+    dof = mods[0].dof
+    lo, hi = _limits(lo, "leg_min", cfg.n, dof), _limits(hi, "leg_max", cfg.n, dof)
     bad = np.argwhere(~(lo < hi))
     if bad.size:
         i, j = bad[0]
-        raise ShrmError(f"sweep: leg_min must be below leg_max; module {i + 1} leg r{j + 1} has "
+        raise ShrmError(f"sweep: leg_min must be below leg_max; module {i + 1} leg {mods[i].leg_names[j]} has "
                         f"{lo[i, j]:g} m >= {hi[i, j]:g} m")
-    _check_scale(cfg, lo, hi)
+    _check_scale(mods, lo, hi)
     method = method if method is not None else table.get("method", METHODS[0])
     if method not in METHODS:
         raise ShrmError(f"sweep.method: unknown method {method!r} (use {', '.join(METHODS)})")

@@ -9,7 +9,7 @@ smallest sigma_min met along the node's path, the sign of det J at the node and 
 d pose / d legs = J^-1 there (J the 3x3 leg Jacobian, m/m and m/rad).
 
 The evaluator (:mod:`.evaluator`) predicts a sample's pose from the 8 nodes of its cell
-(:func:`shrm.sweep._kernels` ``_predict``: the trilinear blend of the corners' poses, each
+(:func:`shrm.modules.ups_ps_rps._kernels.sweep` ``_predict``: the trilinear blend of the corners' poses, each
 moved half its slope's way towards the sample, which is exact to third order in the cell size)
 and runs Newton from there; the result counts as the working mode only in a *trusted* cell --
 the 8 node paths all regular with sigma_min >= SWEEP_TABLE_SIGMA_MIN all the way, the 8 nodes

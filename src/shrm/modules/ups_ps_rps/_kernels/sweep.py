@@ -4,7 +4,7 @@ after the other (no Python loop over samples).
 
 Imported only when numba is installed (extra ``fast``).  The arithmetic is the shared one: the
 leg equations, Newton (``_newton``), sigma_min of the scaled leg Jacobian, the module Jacobian,
-the arm's frames (``shrm.arm._kernels``), the one-sided Jacobi condition number and the 6x6
+the arm's frames (``shrm.modules.ups_ps_rps._kernels.frames``), the one-sided Jacobi condition number and the 6x6
 inverses (``_gesv``: the elimination of numpy's solve under the compiled engine) are the
 compiled functions the other kernels use; what is new here is linear algebra of the statics
 (a Householder QR and the eigenvalues of 3x3 blocks).  The
@@ -60,7 +60,7 @@ def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2):
 
 @njit(cache=True)
 def table_poses(L, l, legs, tix, lo, hi, step, k, D, sign, poses, cs, sigma, ok):
-    """Working modes of N samples of n modules from their tables (rules: shrm.sweep.table).
+    """Working modes of N samples of n modules from their tables (rules: shrm.modules.ups_ps_rps.sweep_table).
 
     L, l (n,) m; legs (N, n, 3) m; tix (n,) the table of each module; lo, hi, step (T, 3) m the
     tables' boxes and spacings; k nodes per leg; D (T, k**3, NODE_WIDTH) and sign (T, (k-1)**3)
@@ -107,7 +107,7 @@ def table_poses(L, l, legs, tix, lo, hi, step, k, D, sign, poses, cs, sigma, ok)
 
 @njit(cache=True)
 def _chain(poses, cs, s, ctw, stw, Rb, o, Re):
-    """The frames of sample s (Eqs. 19-21, shrm.arm._kernels): base rotations Rb (n, 3, 3) =
+    """The frames of sample s (Eqs. 19-21, shrm.modules.ups_ps_rps._kernels.frames): base rotations Rb (n, 3, 3) =
     R(m_10 <- m_i0), platform centres o (n, 3) in m_10 (m), and the end rotation Re (3, 3)."""
     Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
     t0, t1, t2 = 0.0, 0.0, 0.0
