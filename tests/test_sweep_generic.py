@@ -1,0 +1,164 @@
+"""The sweep evaluator takes an arm of any module type through the module interface: a small
+module type of this file (its legs are its pose coordinates plus a constant), alone
+and beside a 2-UPS/PS+RPS module, through the generic (numpy) route under both engines."""
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from shrm.arm.fk import arm_fk_modules
+from shrm.arm.model import Arm
+from shrm.conventions import rot_x, rot_y
+from shrm.arm.statics import arm_statics_modules
+from shrm.errors import ShrmError
+from shrm.modules.base import ModuleType
+from shrm.modules.ups_ps_rps.module import UpsPsRps
+from shrm.sweep.evaluator import NO_HOME, OK, evaluate
+from shrm.sweep.settings import sweep_settings
+
+
+@dataclass(frozen=True)
+class Tilter(ModuleType):
+    """A module whose legs are its pose coordinates plus ``c`` (m): pose (z (m), a, b (rad)),
+    platform origin (0, 0, z) in m_i0, rotation Rx(a) Ry(b); a home pose (0, 0, 0) where the mean
+    leg exceeds c."""
+
+    c: float
+
+    type_name = "tilter (test)"
+    dof = 3
+    pose_names = ("z", "a", "b")
+    pose_units = ("m", "rad", "rad")
+    leg_names = ("p", "q", "s")
+    spring_names = ("p", "q", "s", "vx", "vy", "w")
+    spring_labels = spring_names
+    material_keys = ("E", "S", "EI")
+    material_default = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0}
+    max_modes = 1
+    config_keys = (("c", "m"),)
+
+    @classmethod
+    def from_config(cls, module_config):
+        return cls(c=module_config.c)
+
+    def _c(self):
+        return np.asarray(self.c, float)[..., None]
+
+    def home_pose(self, legs):
+        if not np.mean(legs) > float(self.c):
+            raise ShrmError("tilter: no home pose")
+        return np.zeros(3)
+
+    def ik(self, poses):
+        return np.asarray(poses, float) + self._c()
+
+    def fk_all(self, legs, **kw):
+        raise NotImplementedError
+
+    def fk_track(self, legs, start, **kw):
+        p = np.asarray(legs, float) - self._c()
+        return SimpleNamespace(poses=p, converged=np.ones(p.shape[:-1], bool))
+
+    def transform(self, poses):
+        poses = np.asarray(poses, float)
+        T = np.broadcast_to(np.eye(4), poses.shape[:-1] + (4, 4)).copy()
+        T[..., :3, :3] = rot_x(poses[..., 1]) @ rot_y(poses[..., 2])
+        T[..., 2, 3] = poses[..., 0]
+        return T
+
+    def jacobian(self, poses, *, engine=None):
+        """Rows: z' = v_z, a' = w_x, b' = w_y cos a + w_z sin a; constraints v_x, v_y and
+        -w_y sin a + w_z cos a (the twist [v at o_i; w] in m_i0)."""
+        a = np.asarray(poses, float)[..., 1]
+        J = np.zeros(a.shape + (6, 6))
+        J[..., 0, 2] = J[..., 1, 3] = J[..., 3, 0] = J[..., 4, 1] = 1.0
+        J[..., 2, 4], J[..., 2, 5], J[..., 5, 4], J[..., 5, 5] = np.cos(a), np.sin(a), -np.sin(a), np.cos(a)
+        return J
+
+    def spring_stiffness(self, legs, poses, material):
+        legs = np.asarray(legs, float)
+        ax = np.asarray(material["E"] * material["S"], float)[..., None] / legs
+        rot = np.broadcast_to(np.asarray(material["EI"], float)[..., None], ax.shape)
+        return np.concatenate([ax, rot], -1)
+
+    def sigma_min(self, poses):
+        return np.ones(np.shape(poses)[:-1])
+
+    @property
+    def size(self):
+        return self.c
+
+    def pose_distance(self, a, b):
+        return np.linalg.norm(np.asarray(a, float) - np.asarray(b, float), axis=-1) / self.c
+
+
+ENGINES = ["numpy", "numba"]
+
+
+def _legs(rng, N, n, lo=0.55, hi=0.9):
+    return rng.uniform(lo, hi, (N, n, 3))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_sweep_of_an_arm_of_another_type(engine):
+    """Poses, end pose, status and statics of a tilter arm: its own definitions, every sample."""
+    arm = Arm.alternating((Tilter(0.5), Tilter(0.4), Tilter(0.5)))
+    legs = _legs(np.random.default_rng(1), 30, 3)
+    legs[3, 1] = 0.35                      # mean leg below c: no home pose for module 2
+    w = np.array([1.0, -2.0, 3.0, 0.1, 0.2, 0.3])
+    box = (np.full((3, 3), 0.3), np.full((3, 3), 1.0))
+    out = evaluate(arm, legs, w, engine=engine, box=box)
+    assert out.route == "continuation" and out.status[3] == NO_HOME and np.isnan(out.poses[3]).all()
+    ok = out.status == OK
+    assert ok.sum() == 29
+    want = legs[ok] - np.array([0.5, 0.4, 0.5])[:, None]
+    np.testing.assert_allclose(out.poses[ok], want, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(out.end_position[ok], arm_fk_modules(arm, want).end_position, rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(out.sigma_min[ok], 1.0)
+    st = arm_statics_modules(arm, legs[ok], out.poses[ok], w)
+    np.testing.assert_allclose(out.deformation[ok], st.deformation, rtol=1e-12)
+    np.testing.assert_allclose(out.k_trans_min[ok], np.linalg.eigvalsh(st.stiffness[:, :3, :3])[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(out.k_rot_min[ok], np.linalg.eigvalsh(st.stiffness[:, 3:, 3:])[:, 0], rtol=1e-12)
+    assert np.isfinite(out.cond[ok]).all() and (out.cond[ok] >= 1).all()
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_mixed_arm_takes_the_generic_route(engine):
+    """A 2-UPS/PS+RPS module below a tilter: the generic route, and the 2-UPS module's working
+    modes and sigma_min are those of the same module alone (bit for bit)."""
+    ups = UpsPsRps(1.0, 0.8)
+    arm = Arm.alternating((ups, Tilter(0.5)))
+    rng = np.random.default_rng(2)
+    legs = np.concatenate([rng.uniform(1.0, 1.3, (20, 1, 3)), _legs(rng, 20, 1)], 1)
+    box = (np.full((2, 3), 0.3), np.full((2, 3), 2.0))
+    out = evaluate(arm, legs, engine=engine, box=box)
+    alone = evaluate(Arm.alternating((ups,)), legs[:, :1], engine=engine)
+    assert out.route == "continuation" and (out.status == OK).all()
+    np.testing.assert_array_equal(out.poses[:, 0], alone.poses[:, 0])
+    np.testing.assert_array_equal(out.sigma_min[:, 0], alone.sigma_min[:, 0])
+    np.testing.assert_allclose(out.poses[:, 1], legs[:, 1] - 0.5, rtol=0, atol=1e-15)
+
+
+def test_the_default_home_modes_flag_what_the_type_cannot_follow():
+    """ModuleType.home_modes (the default: home_pose, then follow) on a stacked tilter."""
+    mod = Tilter.stack([Tilter(1.0), Tilter(0.5)])
+    legs = np.array([[[1.1, 1.2, 1.3], [0.1, 0.2, 0.3]], [[0.5, 0.5, 0.5], [0.6, 0.7, 0.8]]])  # (2, k=2, 3)
+    poses, home, ok = mod.home_modes(legs)
+    np.testing.assert_array_equal(home, [[True, False], [False, True]])
+    np.testing.assert_array_equal(ok, home)
+    np.testing.assert_allclose(poses[0, 0], [0.1, 0.2, 0.3], atol=1e-15)
+    assert np.isnan(poses[0, 1]).all() and np.isnan(poses[1, 0]).all()
+
+
+def test_sweep_settings_use_the_modules_dof_and_leg_names(tmp_path):
+    """A config's sweep limits have the shape (n, dof) and name the type's legs."""
+    from shrm.io.config import load_config
+
+    from pathlib import Path
+
+    cfg = load_config(str(Path(__file__).resolve().parents[1] / "examples" / "paper.toml"))
+    s = sweep_settings(cfg, leg_min=0.5, leg_max=2.0)
+    assert s.leg_min.shape == (cfg.n, 3)
+    with pytest.raises(ShrmError, match=r"module 1 leg r1 is out of scale"):
+        sweep_settings(cfg, leg_max=1e300)
