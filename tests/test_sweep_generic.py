@@ -162,3 +162,19 @@ def test_sweep_settings_use_the_modules_dof_and_leg_names(tmp_path):
     assert s.leg_min.shape == (cfg.n, 3)
     with pytest.raises(ShrmError, match=r"module 1 leg r1 is out of scale"):
         sweep_settings(cfg, leg_max=1e300)
+
+
+def test_the_compiled_sweep_springs_are_the_springs_of_the_type():
+    """The spring stiffnesses of the compiled sweep kernel equal those of
+    shrm.modules.ups_ps_rps.springs (to rounding: |Z|^3 is a product there, a power here)."""
+    pytest.importorskip("numba")
+    from shrm.modules.ups_ps_rps._kernels.sweep import spring_stiffness
+    from shrm.modules.ups_ps_rps.springs import _spring_stiffness
+
+    rng = np.random.default_rng(3)
+    legs, Z = rng.uniform(0.3, 3.0, (200, 3)), rng.uniform(-2.0, 2.0, 200)
+    poses = np.stack([Z, rng.uniform(-1, 1, 200), rng.uniform(-1, 1, 200)], -1)
+    E, S, EI = rng.uniform(1e9, 3e11, 200), rng.uniform(1e-4, 1e-2, 200), rng.uniform(1e3, 1e5, 200)
+    want = _spring_stiffness(legs, poses, E, S, EI)
+    got = np.array([spring_stiffness(E[i] * S[i], EI[i], *legs[i], Z[i]) for i in range(200)])
+    np.testing.assert_allclose(got, want, rtol=4 * np.finfo(float).eps, atol=0)

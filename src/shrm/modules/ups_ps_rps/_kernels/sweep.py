@@ -293,6 +293,16 @@ def _module_maps(poses, s, L, l, cond_max, Rb, o, Jm3, Ji3, I6, M6, W6, d6, P6, 
     return singular
 
 
+@njit(cache=True, inline="always")
+def spring_stiffness(ES, EI, r1, r2, r3, Z):
+    """The six spring stiffnesses (N/m) of a module (paper Eq. 34, :func:`..springs.spring_stiffness`,
+    equal to it to rounding: tests/test_sweep_generic.py): E S / r_j, 3 EI / |Z|^3 twice,
+    3 EI / r2^3; ES (N), EI (N m^2), legs (m), Z (m)."""
+    z = abs(Z)
+    u = 3.0 * EI / (z * z * z)
+    return ES / r1, ES / r2, ES / r3, u, u, 3.0 * EI / (r2 * r2 * r2)
+
+
 @njit(cache=True)
 def _statics(G, legs, poses, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     """Compliance C = sum_i G_i K_p,i^-1 G_i^T (6, 6), stiffness K = C^-1 and the deflection C W
@@ -302,12 +312,8 @@ def _statics(G, legs, poses, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     n = G.shape[0]
     C, K = C3[0], K3[0]
     for k in range(n):
-        for j in range(3):
-            kp[k, j] = ES[k] / legs[s, k, j]
-        z = abs(poses[s, k, 0])
-        kp[k, 3] = 3.0 * EI[k] / (z * z * z)
-        kp[k, 4] = kp[k, 3]
-        kp[k, 5] = 3.0 * EI[k] / (legs[s, k, 1] * legs[s, k, 1] * legs[s, k, 1])
+        kp[k, 0], kp[k, 1], kp[k, 2], kp[k, 3], kp[k, 4], kp[k, 5] = spring_stiffness(
+            ES[k], EI[k], legs[s, k, 0], legs[s, k, 1], legs[s, k, 2], poses[s, k, 0])
         for j in range(6):
             if not (kp[k, j] > 0.0 and kp[k, j] < np.inf):
                 return STATICS_REFER, np.nan, np.nan
