@@ -52,9 +52,11 @@ class ModuleType(abc.ABC):
     stroke_limits : tuple (min, max) of float, or None
         Leg length limits (m), None where the type does not model them.
     compiled_transform : bool
-        True when the compiled arm frames (:func:`shrm.modules.ups_ps_rps._kernels.frames.arm_frames`, which take
-        poses) compute :meth:`transform`; arms of such modules then use them under the numba
-        engine.  False: the arm multiplies the transforms of :meth:`transform`.
+        True when the type's :meth:`kernels` have ``arm_frames(poses (A, n, dof), cos, sin of
+        the twist angles (n,), B, P)`` that computes the frames of :meth:`transform` chained
+        (e.g. :func:`shrm.modules.ups_ps_rps._kernels.frames.arm_frames`); arms of modules all
+        of such a type then use it under the numba engine.  False: the arm multiplies the
+        transforms of :meth:`transform`.
 
     Notes
     -----
@@ -208,6 +210,17 @@ class ModuleType(abc.ABC):
         one = [type(self)(**{f.name: float(np.broadcast_to(p, (k,))[j]) for f, p in zip(fields(self), params)})
                for j in range(k)]
         return [one[i % k] for i in range(count)]
+
+    def spring_problem(self, kp, pose):
+        """What is wrong with one module's spring stiffnesses kp (6,) (N/m, :meth:`spring_stiffness`)
+        at its pose (dof,), as one phrase for an error message, or None when all six are
+        positive and finite.  This default names the first bad spring (:attr:`spring_labels`)."""
+        bad = np.flatnonzero(~(np.isfinite(kp) & (kp > 0)))
+        if not bad.size:
+            return None
+        j = int(bad[0])
+        return (f"the stiffness of spring {self.spring_labels[j]} is {kp[j]:.6g} N/m, not a positive finite number "
+                f"at this pose; check the material ({', '.join(self.material_keys)}) and the pose")
 
     def sweep_route(self):
         """The type's compiled route of the sweep evaluator (:func:`shrm.sweep.evaluator.evaluate`

@@ -117,6 +117,18 @@ class UpsPsRps(ModuleType):
             poses[home], ok[home] = p, ~info["failed"]
         return poses.reshape(legs.shape), home.reshape(shape), ok.reshape(shape)
 
+    def spring_problem(self, kp, pose):
+        """:func:`.springs.spring_problem` at the pose's Z."""
+        from .springs import spring_problem
+
+        return spring_problem(kp, pose[0])
+
+    def kernels(self):
+        """The compiled kernels of this folder (:mod:`._kernels`; the numba engine only)."""
+        from . import _kernels
+
+        return _kernels
+
     def sweep_route(self):
         """The compiled sweep of arms of 2-UPS/PS+RPS modules with L in the unit band: tables of
         working modes over the box and one kernel per sample (:mod:`.sweep`)."""

@@ -18,17 +18,8 @@ SIZE_RATIO_MAX times L (:func:`check_proportions`).
 import numpy as np
 
 from ...errors import ShrmError
-from ...tolerances import SIZE_RATIO_MAX, UNIT_BAND_HIGH, UNIT_BAND_LOW
-
-
-def size_exponents(L):
-    """k (int array, shape of L) with L 2**-k in [0.5, 1) for L outside the unit band, 0 inside;
-    None when every L is inside (nothing to scale)."""
-    L = np.asarray(L, dtype=float)
-    out = (L < UNIT_BAND_LOW) | (L > UNIT_BAND_HIGH)
-    if not out.any():
-        return None
-    return np.where(out, np.frexp(L)[1], 0)
+from ...numerics.units import place_text, size_exponents  # noqa: F401 (the type's names of them)
+from ...tolerances import SIZE_RATIO_MAX
 
 
 def scaled(x, k):
@@ -71,20 +62,6 @@ def scale_poses(poses, k):
     kk = np.asarray(k).reshape(np.shape(k) + (1,) * (out.ndim - 1 - np.ndim(k)))
     out[..., 0] = np.ldexp(out[..., 0], kk)
     return out
-
-
-def place_text(idx, *, arm=False):
-    """Where an index tuple points in a batch, for a message: " (row i)" ("" for one module);
-    with ``arm`` (the last axis is an arm's modules) ", module k" (1-based), after " (arm j)"
-    for a batch of arms."""
-    idx = tuple(int(i) for i in idx)
-    if arm:
-        batch = idx[:-1]
-        head = "" if not batch else f" (arm {batch[0] if len(batch) == 1 else batch})"
-        return f"{head}, module {idx[-1] + 1}"
-    if not idx:
-        return ""
-    return f" (row {idx[0] if len(idx) == 1 else idx})"
 
 
 def row_text(shape, flat_index):
