@@ -4,19 +4,18 @@ Frames and units: :mod:`shrm.conventions`.  Module k (0-based position along the
 paper index i = k + 1) has base frame m_i0 and platform frame m_i1; every transform here
 is expressed in the arm's base frame m_10 and broadcasts over leading batch axes.
 
-Two entries, one product: :func:`arm_fk` (poses of 2-UPS/PS+RPS modules and the paper's
-alternating twist) and :func:`arm_fk_modules` (an :class:`~shrm.arm.model.Arm` of any module
-types and twist angles).
+:func:`arm_fk_modules` takes an :class:`~shrm.arm.model.Arm` of any module types and twist
+angles; the 2-UPS/PS+RPS convenience ``arm_fk(poses, twist_angle)`` is
+:func:`shrm.modules.ups_ps_rps.arm.arm_fk` (importable from here for a deprecation period).
 """
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..argcheck import as_arm_array, as_scalar
+from ..argcheck import as_scalar
 from ..conventions import TWIST_DEG_DEFAULT, rot_z
-from ..engine import kernels, resolve
+from ..engine import resolve
 from ..errors import ShrmError
-from ..modules.ups_ps_rps.transform import module_transforms
 
 
 def _prefix_products(T, block=64):
@@ -101,35 +100,6 @@ class ArmFrames:
         return self.platform2world[..., :3, 3]
 
 
-def arm_fk(poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, engine=None):
-    """Forward kinematics of an arm of 2-UPS/PS+RPS modules from their poses (Eqs. 19-21).
-
-    Parameters
-    ----------
-    poses : array-like, shape (..., n, 3)
-        (Z [m], beta [rad], lambda [rad]) of modules 1..n, each in its own base frame; n >= 1.
-        Finite, or NaN for a missing pose (its frames and those after it are NaN).
-    twist_angle : float
-        Angle (rad) between consecutive modules; module i >= 2 is Rz(twist_angle*(-1)**i) from
-        module i-1's platform.  Other twist angles, other module types: :func:`arm_fk_modules`.
-    engine : {None, "auto", "numba", "numpy"}
-        :mod:`shrm.engine` (None: the current default).
-
-    Returns
-    -------
-    ArmFrames
-    """
-    poses = as_arm_array(poses, "poses", "arm_fk", 3, finite=False)
-    if np.isinf(poses).any():
-        raise ShrmError(f"arm_fk: poses must be finite (or NaN: no pose, NaN frames); "
-                        f"row {tuple(int(i) for i in np.argwhere(np.isinf(poses))[0][:-1])} holds an infinity")
-    twist_angle = as_scalar(twist_angle, "twist_angle", "arm_fk")
-    with np.errstate(over="ignore", invalid="ignore"):
-        frames = _arm_fk(poses, twist_angles(poses.shape[-2], twist_angle), resolve(engine))
-    check_frames(frames, poses, "arm_fk")
-    return frames
-
-
 def check_frames(frames, poses, where):
     """A ShrmError unless the frames of arms whose poses (..., n, dof) are finite are finite
     (the sum of the modules' offsets overflows near the double range)."""
@@ -137,13 +107,6 @@ def check_frames(frames, poses, where):
     ok = np.isfinite(frames.platform2world).all((-1, -2, -3))
     if not np.all(ok | ~fin):
         raise ShrmError(f"{where}: the frames overflow: the module offsets (Z) add up beyond the double range")
-
-
-def _arm_fk(poses, ang, eng):
-    """:func:`arm_fk` of checked poses (..., n, 3), twist angles (n,) and a resolved engine."""
-    if eng == "numba":
-        return _frames_compiled(poses, ang)
-    return _frames(module_transforms(poses), ang, eng)
 
 
 def arm_fk_modules(arm, poses, *, engine=None):
@@ -166,24 +129,34 @@ def arm_fk_modules(arm, poses, *, engine=None):
     poses = arm.check_array(poses, "poses", "arm_fk_modules", finite=False)
     ang = np.array(arm.twist_angles)
     eng = resolve(engine)
-    if eng == "numba" and arm.compiled_transform:
-        return _frames_compiled(poses, ang)
-    return _frames(arm.transforms(poses), ang, eng)
+    kern = compiled_frames_kernels(arm) if eng == "numba" else None
+    if kern is not None:
+        return frames_compiled(kern, poses, ang)
+    return chain_frames(arm.transforms(poses), ang, eng)
 
 
-def _frames_compiled(poses, ang):
-    """ArmFrames by the compiled sequential product (shrm.modules.ups_ps_rps._kernels.frames.arm_frames), O(n), from
-    2-UPS/PS+RPS poses (..., n, 3) and twist angles (n,)."""
-    n = poses.shape[-2]
-    flat = np.ascontiguousarray(poses).reshape(-1, n, 3)
+def compiled_frames_kernels(arm):
+    """The kernels (:meth:`~shrm.modules.base.ModuleType.kernels`) whose ``arm_frames`` compute the
+    arm's frames from its poses: those of its modules' type when they are all of one type with
+    ``compiled_transform``, else None."""
+    if not arm.compiled_transform or len(arm.groups) != 1:
+        return None
+    return arm.modules[0].kernels()
+
+
+def frames_compiled(kern, poses, ang):
+    """ArmFrames by a type's compiled sequential product ``kern.arm_frames`` (O(n)), from poses
+    (..., n, dof) and twist angles (n,) (:attr:`~shrm.modules.base.ModuleType.compiled_transform`)."""
+    n, dof = poses.shape[-2:]
+    flat = np.ascontiguousarray(poses).reshape(-1, n, dof)
     B = np.empty(flat.shape[:2] + (4, 4))
     P = np.empty_like(B)
-    kernels("numba").arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
+    kern.arm_frames(flat, np.cos(ang), np.sin(ang), B, P)
     shape = poses.shape[:-1] + (4, 4)
     return ArmFrames(base2world=B.reshape(shape), platform2world=P.reshape(shape), engine="numba")
 
 
-def _frames(M, ang, eng):
+def chain_frames(M, ang, eng):
     """ArmFrames from module transforms M (..., n, 4, 4) (m_i1 -> m_i0) and twist angles (n,)."""
     n = M.shape[-3]
     Tw = np.zeros((n, 4, 4))
@@ -197,3 +170,12 @@ def _frames(M, ang, eng):
     B[..., 0, :, :] = Tw[0]
     B[..., 1:, :, :] = P[..., :-1, :, :] @ Tw[1:]
     return ArmFrames(base2world=B, platform2world=P, engine=eng)
+
+
+def __getattr__(name):
+    """``arm_fk``, the 2-UPS/PS+RPS convenience, from its home (deprecated here)."""
+    if name == "arm_fk":
+        from ..modules.ups_ps_rps import arm
+
+        return arm.arm_fk
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

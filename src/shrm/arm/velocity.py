@@ -1,4 +1,9 @@
-"""Module Jacobians with constraint wrenches (paper Eqs. 23-26) and whole-arm velocity (Eqs. 27-30).
+"""Whole-arm velocity (paper Eqs. 27-30) from module Jacobians with constraint wrenches (Eqs. 23-26:
+:meth:`shrm.modules.base.ModuleType.jacobian`), for arms of any module types.
+
+The 2-UPS/PS+RPS conveniences ``inverse_velocity``, ``forward_velocity`` and ``arm_velocity``
+(taking L, l) are in :mod:`shrm.modules.ups_ps_rps.arm` (importable from here for a deprecation
+period).
 
 Frames, twist ordering and units: :mod:`shrm.conventions`.  Module twists ``[v; omega]`` are
 of the platform relative to its base, v at o_i, in m_i0.  End twists are of the terminal
@@ -8,15 +13,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..argcheck import as_arm_array, as_array, as_scalar, batch_shape, check_module_poses, check_option
-from ..conventions import TWIST_DEG_DEFAULT, skew
+from ..argcheck import as_scalar, batch_shape, check_option
+from ..conventions import skew
 from ..engine import resolve
 from ..errors import ShrmError, SingularityError
-from ..modules.ups_ps_rps.jacobian import _module_jacobian
-from ..modules.ups_ps_rps.scale import size_exponents
 from ..numerics.linalg import _solve, jacobian_condition
+from ..numerics.units import size_exponents
 from ..tolerances import COND_MAX_DEFAULT
-from .fk import _arm_fk, arm_fk_modules, twist_angles
+from .fk import arm_fk_modules
 
 
 def check_cond(J, cond_max, where, engine, *, arm=False, size=None):
@@ -26,7 +30,7 @@ def check_cond(J, cond_max, where, engine, *, arm=False, size=None):
 
     The columns of J have mixed units (1 and m), so its condition number depends on the unit
     of length: a module of size (m, (...) or broadcasting) outside [0.25, 2] m is measured in
-    its own units (:mod:`shrm.modules.ups_ps_rps.scale`: the moment columns times 2**-k),
+    its own units (:func:`shrm.numerics.units.size_exponents`: the moment columns times 2**-k),
     which makes the test the same at any scale; the others as they are."""
     k = None if size is None else size_exponents(size)
     if k is not None:
@@ -54,61 +58,7 @@ def check_arm_options(where, cond_max, twist_angle=_NO_TWIST):
     return cond_max, as_scalar(twist_angle, "twist_angle", where)
 
 
-def inverse_velocity(L, l, poses, twists, *, engine=None):
-    """Leg rates from module twists (Eq. 23), and the twists' violation of the joint constraints.
-
-    Parameters
-    ----------
-    L, l : array-like, shape (...,)       circumradii (m)
-    poses : array-like, shape (..., 3)    (Z [m], beta [rad], lambda [rad])
-    twists : array-like, shape (..., 6)   [v_oi (m/s); omega_i (rad/s)] in m_i0
-    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
-
-    Returns
-    -------
-    rates : ndarray, shape (..., 3)       leg rates (m/s)
-    violation : ndarray, shape (..., 3)   the constraint rows of J_i times the twist (m/s);
-                                          zero for an admissible twist
-    """
-    where = "inverse_velocity"
-    L, l, poses = check_module_poses(L, l, poses, where)
-    twists = as_array(twists, "twists", where, tail=(6,))
-    batch_shape(where, poses=poses.shape[:-1], twists=twists.shape[:-1])
-    q = np.einsum("...ij,...j->...i", _module_jacobian(L, l, poses, engine), twists)
-    return q[..., :3], q[..., 3:]
-
-
-def forward_velocity(L, l, poses, rates, *, cond_max=COND_MAX_DEFAULT, where="module", engine=None):
-    """Module twists from leg rates: J_i [v; omega] = [rates; 0] (Eq. 26).
-
-    Parameters
-    ----------
-    L, l : array-like, shape (...,)       circumradii (m)
-    poses : array-like, shape (..., 3)    (Z [m], beta [rad], lambda [rad])
-    rates : array-like, shape (..., 3)    leg rates (m/s)
-    cond_max : float                      bound on cond(J_i) (1)
-    where : str                           names the module in a SingularityError
-    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
-
-    Returns
-    -------
-    twists : ndarray, shape (..., 6)      [v_oi (m/s); omega_i (rad/s)] in m_i0
-    cond : ndarray, shape (...)           cond(J_i)
-
-    Raises
-    ------
-    SingularityError
-        cond(J_i) > cond_max.
-    """
-    L, l, poses = check_module_poses(L, l, poses, "forward_velocity")
-    cond_max = check_arm_options("forward_velocity", cond_max)
-    rates = as_array(rates, "rates", "forward_velocity", tail=(3,))
-    batch_shape("forward_velocity", poses=poses.shape[:-1], rates=rates.shape[:-1])
-    eng = resolve(engine)
-    return _twists(_module_jacobian(L, l, poses, eng), rates, cond_max, where, eng, size=L)
-
-
-def _twists(J, rates, cond_max, where, eng, arm=False, size=None):
+def module_twists(J, rates, cond_max, where, eng, arm=False, size=None):
     """Module twists (..., 6) and cond (...) from Jacobians J (..., 6, 6) and leg rates (..., dof)
     (``size``: the modules' sizes, m, for :func:`check_cond`)."""
     cond = check_cond(J, cond_max, where, eng, arm=arm, size=size)
@@ -173,41 +123,9 @@ class ArmVelocity:
     engine: str = "numpy"
 
 
-def arm_velocity(L, l, poses, rates, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT), *, cond_max=COND_MAX_DEFAULT,
-                 engine=None):
-    """End velocity of o_n and angular velocity of the terminal platform (Eqs. 27-30), O(n), of an
-    arm of 2-UPS/PS+RPS modules (any arm: :func:`arm_velocity_modules`).
-
-    Parameters
-    ----------
-    L, l : array-like, shape (..., n)        circumradii (m)
-    poses : array-like, shape (..., n, 3)    module poses (Z [m], beta [rad], lambda [rad])
-    rates : array-like, shape (..., n, 3)    leg rates (m/s)
-    twist_angle : float                      angle (rad) between modules (:func:`shrm.arm_fk`)
-    cond_max : float                         bound on cond(J_i) (1)
-    engine : {None, "auto", "numba", "numpy"}  :mod:`shrm.engine`
-
-    Returns
-    -------
-    ArmVelocity
-
-    Raises
-    ------
-    SingularityError
-        Some cond(J_i) > cond_max.
-    """
-    where = "arm_velocity"
-    cond_max, twist_angle = check_arm_options(where, cond_max, twist_angle)
-    L, l, poses = check_module_poses(L, l, poses, where, arm=True)
-    rates = as_arm_array(rates, "rates", where, 3)
-    batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
-    ang = twist_angles(poses.shape[-2], twist_angle)
-    eng = resolve(engine)
-    return _arm_velocity(_module_jacobian(L, l, poses, eng), _arm_fk(poses, ang, eng), rates, cond_max, eng, L)
-
-
 def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine=None):
-    """:func:`arm_velocity` of an :class:`~shrm.arm.model.Arm`, from its modules' Jacobians.
+    """End velocity of o_n and angular velocity of the terminal platform (Eqs. 27-30), O(n), of an
+    :class:`~shrm.arm.model.Arm` of modules of any types, from its modules' Jacobians.
 
     Parameters
     ----------
@@ -220,6 +138,11 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
     Returns
     -------
     ArmVelocity
+
+    Raises
+    ------
+    SingularityError
+        Some cond(J_i) > cond_max.
     """
     where = "arm_velocity_modules"
     cond_max = check_arm_options(where, cond_max)
@@ -227,15 +150,28 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
     rates = arm.check_array(rates, "rates", where)
     batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
     eng = resolve(engine)
-    return _arm_velocity(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), rates, cond_max,
+    return end_velocity(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), rates, cond_max,
                          eng, arm.sizes)
 
 
-def _arm_velocity(J, frames, rates, cond_max, eng, size):
+def end_velocity(J, frames, rates, cond_max, eng, size):
     """ArmVelocity from module Jacobians (..., n, 6, 6), the arm's frames, leg rates and the
     modules' sizes (m)."""
-    tw, cond = _twists(J, rates, cond_max, "arm", eng, arm=True, size=size)
+    tw, cond = module_twists(J, rates, cond_max, "arm", eng, arm=True, size=size)
     with np.errstate(over="ignore", invalid="ignore"):
         end = np.einsum("...nij,...nj->...i", module_to_end(frames), tw)
     _check_twists("arm", end)
     return ArmVelocity(module_twists=tw, end_twist=end, cond=cond, engine=eng)
+
+
+#: the 2-UPS/PS+RPS conveniences that this module held (their home: shrm.modules.ups_ps_rps.arm)
+_MOVED = ("inverse_velocity", "forward_velocity", "arm_velocity")
+
+
+def __getattr__(name):
+    """A name of :data:`_MOVED`, from its home (deprecated here)."""
+    if name in _MOVED:
+        from ..modules.ups_ps_rps import arm
+
+        return getattr(arm, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
