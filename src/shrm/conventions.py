@@ -2,8 +2,8 @@
 module type.
 
 This is the one place that states them; every other module refers here.  What a module type
-adds (its joints, pose coordinates, springs, material) is stated in its folder, e.g.
-:mod:`shrm.modules.ups_ps_rps.conventions` for the 2-UPS/PS+RPS module.
+adds (its joints, pose coordinates, springs, material) is stated in its folder
+(``modules/<type>/conventions.py``).
 
 Units
     SI throughout: metres, seconds, newtons, pascals, radians.  Degrees appear only in
@@ -80,10 +80,10 @@ def skew(v):
     return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], -2)
 
 
-#: the names of the 2-UPS/PS+RPS type's conventions that this module held before a module type
-#: became a folder: still importable from here for a deprecation period (their home is
-#: :mod:`shrm.modules.ups_ps_rps.conventions`); use the type's members (spring_names,
-#: spring_labels, material_default, legs_layout, transform) in generic code
+#: the names of the paper's module type's conventions that this module held before a module type
+#: became a folder: still importable from here for a deprecation period (their home is that
+#: type's conventions.py); use the type's members (spring_names, spring_labels,
+#: material_default, legs_layout, transform) in generic code
 _MOVED = ("SQRT3", "MATERIAL_DEFAULT", "SPRINGS", "SPRING_NAMES", "SPRING_LABELS", "base_points", "platform_points",
           "platform_rotation_cs", "platform_rotation")
 

@@ -5,8 +5,8 @@ paper index i = k + 1) has base frame m_i0 and platform frame m_i1; every transf
 is expressed in the arm's base frame m_10 and broadcasts over leading batch axes.
 
 :func:`arm_fk_modules` takes an :class:`~shrm.arm.model.Arm` of any module types and twist
-angles; the 2-UPS/PS+RPS convenience ``arm_fk(poses, twist_angle)`` is
-:func:`shrm.modules.ups_ps_rps.arm.arm_fk` (importable from here for a deprecation period).
+angles; the convenience ``arm_fk(poses, twist_angle)`` of the paper's module type lives in that
+type's folder (importable from here for a deprecation period).
 """
 from dataclasses import dataclass
 

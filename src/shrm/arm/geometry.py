@@ -4,9 +4,9 @@ One class for every user (drawing, verification models), constructors: the batch
 :func:`arm_geometry_modules` here, for an :class:`~shrm.arm.model.Arm` of modules of any types
 (their :meth:`~shrm.modules.base.ModuleType.legs_layout` and
 :meth:`~shrm.modules.base.ModuleType.transform`, the frames of
-:func:`shrm.arm.fk.arm_fk_modules`); the 2-UPS/PS+RPS convenience ``arm_geometry(L, l, poses,
-twist_angle)`` (:func:`shrm.modules.ups_ps_rps.geometry.arm_geometry`, importable from here for a
-deprecation period); and the independent plain loop of
+:func:`shrm.arm.fk.arm_fk_modules`); the convenience ``arm_geometry(L, l, poses, twist_angle)``
+of the paper's module type (in that type's folder, importable from here for a deprecation
+period); and the independent plain loop of
 :func:`shrm.verify.geometry.independent_arm_geometry`, which shares nothing with arm_fk but the
 conventions (so that the verification engines do not check shrm against itself).
 
@@ -25,8 +25,8 @@ class ArmGeometry:
     """Frames and joint centres of an n-module arm, every point in m_10 (m).
 
     base_joints : (..., n, dof, 3)      the base joint centres of each module's actuated legs
-                                        (its type's ``leg_names`` order; 2-UPS/PS+RPS: A_ij)
-    platform_joints : (..., n, dof, 3)  their platform joint centres (2-UPS/PS+RPS: B_ij)
+                                        (its type's ``leg_names`` order)
+    platform_joints : (..., n, dof, 3)  their platform joint centres
     base_centers : (..., n, 3)          O_i, the origin of m_i0 (equal to o_(i-1) for i >= 2)
     platform_centers : (..., n, 3)      o_i, the origin of m_i1
     base2world, platform2world : (..., n, 4, 4)   m_i0 -> m_10 and m_i1 -> m_10

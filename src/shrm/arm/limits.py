@@ -2,7 +2,7 @@
 lengths (m), checked for :class:`shrm.arm.model.Arm`.
 
 Arrays are indexed (module k, leg j) in module order, bottom to top, and the module's leg
-order (r1, r2, r3 for the 2-UPS/PS+RPS module); a stroke is the closed interval
+order (its type's ``leg_names``); a stroke is the closed interval
 [r_min, r_max] of a leg's length.  Each check returns a read-only float64 copy, or None for
 None, and raises a one-line :class:`~shrm.errors.ShrmError` naming the module and the leg.
 """

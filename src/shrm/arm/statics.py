@@ -2,11 +2,10 @@
 module types.
 
 Model: each module is rigid but for six springs, the rows of its Jacobian: its type's
-:meth:`~shrm.modules.base.ModuleType.spring_stiffness` (2-UPS/PS+RPS, Eq. 34:
-:mod:`shrm.modules.ups_ps_rps.springs`).  G_i = J_Ri J_i**-1 maps module i's spring deflections
+:meth:`~shrm.modules.base.ModuleType.spring_stiffness` (the paper's module: Eq. 34).  G_i = J_Ri J_i**-1 maps module i's spring deflections
 q_i (its type's ``spring_names`` order) to the end displacement [dp; dtheta] (m_10, at o_n).
-The 2-UPS/PS+RPS conveniences ``deflection_maps`` and ``arm_statics`` (taking L, l) are in
-:mod:`shrm.modules.ups_ps_rps.arm` (importable from here for a deprecation period).
+The conveniences ``deflection_maps`` and ``arm_statics`` of the paper's module type (sizes
+instead of an Arm) live in that type's folder (importable from here for a deprecation period).
 
 - Spring forces (tension positive, see :mod:`shrm.conventions`): F_s,i = G_i^T W.  The paper's
   Eq. (32b) has a minus sign: it writes the forces the legs exert on the platform.
@@ -35,7 +34,7 @@ class ArmStatics:
     G : (..., n, 6, 6)            module spring deflections -> end displacement
     spring_stiffness : (..., n, 6) diag K_p,i (N/m)
     forces : (..., n, 6)          spring forces (N), tension positive, in each module type's
-                                  spring_names order (2-UPS/PS+RPS: F_r1..3, F_p1..3)
+                                  spring_names order (the actuated legs first)
     deflections : (..., n, 6)     spring deflections (m) in that order
     compliance : (..., 6, 6)      C (m/N, rad/N, rad/(N m)) at o_n in m_10
     stiffness : (..., 6, 6)       K = C^-1

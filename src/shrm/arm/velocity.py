@@ -1,9 +1,9 @@
 """Whole-arm velocity (paper Eqs. 27-30) from module Jacobians with constraint wrenches (Eqs. 23-26:
 :meth:`shrm.modules.base.ModuleType.jacobian`), for arms of any module types.
 
-The 2-UPS/PS+RPS conveniences ``inverse_velocity``, ``forward_velocity`` and ``arm_velocity``
-(taking L, l) are in :mod:`shrm.modules.ups_ps_rps.arm` (importable from here for a deprecation
-period).
+The conveniences ``inverse_velocity``, ``forward_velocity`` and ``arm_velocity`` of the paper's
+module type (sizes instead of an Arm) live in that type's folder (importable from here for a
+deprecation period).
 
 Frames, twist ordering and units: :mod:`shrm.conventions`.  Module twists ``[v; omega]`` are
 of the platform relative to its base, v at o_i, in m_i0.  End twists are of the terminal

@@ -24,7 +24,7 @@ def add_subcommands(subparsers):
         "sweep", help="evaluate the arm at N sampled leg lengths on Dask into a Zarr store (docs/maps.md)")
     p.add_argument("config", help="TOML config file (its optional [sweep] table: leg_min, leg_max, method, seed)")
     p.add_argument("--samples", "-n", type=positive_int(SAMPLES_MAX), required=True, metavar="N",
-                   help="number of samples (grid: k^(3n))")
+                   help="number of samples (grid: k^(dof n), dof legs per module)")
     p.add_argument("-o", "--output", required=True, metavar="MAP.zarr", help="the store's directory (new unless --resume)")
     p.add_argument("--chunk", type=positive_int(CHUNK_MAX), default=CHUNK_DEFAULT, metavar="M",
                    help=f"samples per chunk and per task (default {CHUNK_DEFAULT}, at most {CHUNK_MAX})")

@@ -13,9 +13,8 @@ Two routes, one definition (docs/maps.md "How it is fast"): the generic route he
 and the interface: every module continued from home, then the arm functions), and, with the
 compiled engine and the sweep's ``box`` (its leg_min, leg_max), the compiled route of the
 module type when all the arm's modules are of one type that has one
-(:meth:`~shrm.modules.base.ModuleType.sweep_route`; for 2-UPS/PS+RPS
-:mod:`shrm.modules.ups_ps_rps.sweep`: tables of working modes over the box and one kernel per
-sample).  A compiled route keeps these definitions, statuses and NaN rules, and a sample's bits
+(:meth:`~shrm.modules.base.ModuleType.sweep_route`, e.g. tables of working modes over the box
+and one compiled kernel per sample).  A compiled route keeps these definitions, statuses and NaN rules, and a sample's bits
 depend on the box and its own legs, not on the other samples of the batch.
 
 Frames and units: the end pose is o_n and R(m_10 <- m_n1) in the arm's base frame m_10 (m);
@@ -70,8 +69,8 @@ class ArmSamples:
     deformation : (N, 6)        C W = [dp (m); dtheta (rad)] in m_10 under the wrench
     engine : str                the engine that made it, "numba" or "numpy"
     route : str                 how the working modes were found: "continuation" (every module
-                                from home) or the name of a type's compiled route (2-UPS/PS+RPS:
-                                "table", its tables of working modes over the box)
+                                from home) or the name of a type's compiled route (e.g.
+                                "table": tables of working modes over the box)
     """
 
     poses: np.ndarray
@@ -205,8 +204,8 @@ def evaluate(arm, legs, wrench=None, *, engine=None, box=None, stiffness=True):
         :mod:`shrm.engine`; one engine makes every part.
     box : pair of array-like, shape (n, dof), optional
         (leg_min, leg_max) (m): the sweep's box, which the compiled route of the modules' type
-        may use (2-UPS/PS+RPS: its tables of working modes, for modules in its unit band; the
-        same box gives the same bits in every batch).  Without it, with the numpy engine, or
+        may use (e.g. for tables of working modes; the same box gives the same bits in every
+        batch).  Without it, with the numpy engine, or
         where the type has no compiled route, the generic route runs.
     stiffness : bool
         False: only the working modes, end pose and sigma_min (cond, stiffness and deformation

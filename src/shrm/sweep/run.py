@@ -26,6 +26,7 @@ import numpy as np
 
 from ..engine import resolve
 from ..errors import MissingExtraError, ShrmError
+from ..modules import module_type
 from .sampling import check_method, n_chunks
 from .settings import sweep_settings
 from .store import check_output, chunks_to_do, clear_done, create_store, status_counts
@@ -289,7 +290,7 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
         Sampling method (default: the config's [sweep] method, else uniform).
     seed : int, optional
         Seed (default: the config's, else 0).
-    leg_min, leg_max : float or array-like, shape (n,) or (n, 3), optional
+    leg_min, leg_max : float or array-like, shape (n,) or (n, dof), optional
         Stroke limits (m) (default: the config's, else the config legs -/+ 20 %).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`, resolved here; every task uses it.
@@ -308,7 +309,7 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
     n_samples, chunk = int(n_samples), int(chunk)
     cfg, text = _config(config)
     settings = sweep_settings(cfg, leg_min=leg_min, leg_max=leg_max, method=method, seed=seed)
-    check_method(settings.method, n_samples, 3 * cfg.n)
+    check_method(settings.method, n_samples, settings.leg_min.size)
     eng = resolve(engine)
     attrs = _attrs(cfg, text, settings, n_samples, chunk, eng)
     resuming, todo, damaged = _plan(out, resume, attrs, n_samples, chunk)
@@ -320,7 +321,7 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
     try:
         with contextlib.nullcontext() if local or not len(todo) else _client(workers, scheduler) as client:
             if not resuming:
-                create_store(out, attrs, cfg.n)
+                create_store(out, attrs, cfg.n, module_type(cfg.modules[0].type))
                 created = True
             clear_done(out, damaged)
             _run_on(client, job, todo, progress or (lambda done, total: None), _token(attrs, job.path))

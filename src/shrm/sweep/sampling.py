@@ -1,19 +1,19 @@
 """Leg samples of a sweep, chunk by chunk: every chunk is reproducible on its own.
 
 A sweep of N samples is cut into chunks of M samples (the last one shorter); chunk c holds the
-samples [c M, min((c + 1) M, N)).  Each method maps a point u of the unit cube [0, 1]^(3n)
-(n modules, 3 legs each, in module order then leg order r1, r2, r3) to leg lengths
+samples [c M, min((c + 1) M, N)).  Each method maps a point u of the unit cube [0, 1]^(dof n)
+(n modules, dof legs each, in module order then each type's leg order) to leg lengths
 ``leg_min + u (leg_max - leg_min)`` (m):
 
 - ``uniform``: u from ``numpy.random.default_rng(SeedSequence([seed, c]))``, one stream per
   chunk, so a chunk does not depend on the chunks before it (the samples of a chunk depend on
   M: a sweep with another chunk size draws other samples);
-- ``sobol``: u the samples [c M, ...) of one scrambled Sobol' sequence in 3n dimensions
+- ``sobol``: u the samples [c M, ...) of one scrambled Sobol' sequence in dof n dimensions
   (:class:`scipy.stats.qmc.Sobol`, scrambled with ``default_rng(seed)``), reached by
   ``fast_forward``: chunk c equals that slice of the one long sequence, whatever M;
-- ``grid``: a regular tensor grid over all 3n legs with k points per leg (endpoints included,
-  k >= 2), so N must be k^(3n); sample j is the point whose leg indices are the 3n base-k
-  digits of j (the last leg of the last module fastest).  With 4 modules the grids have
+- ``grid``: a regular tensor grid over all dof n legs with k points per leg (endpoints included,
+  k >= 2), so N must be k^(dof n); sample j is the point whose leg indices are the dof n base-k
+  digits of j (the last leg of the last module fastest).  With 4 modules of 3 legs the grids have
   2^12 = 4096, 3^12 = 531441, ... samples; a fine grid is for arms of one or two modules.
 """
 import warnings
@@ -137,7 +137,7 @@ def sample_chunk(leg_min, leg_max, method, seed, chunk_index, chunk_size, n_samp
 
     Parameters
     ----------
-    leg_min, leg_max : array-like, shape (n, 3)
+    leg_min, leg_max : array-like, shape (n, dof)
         Stroke limits of every leg of the n modules (m), 0 < leg_min < leg_max.
     method : {"uniform", "sobol", "grid"}
         The sampling method.
@@ -148,17 +148,17 @@ def sample_chunk(leg_min, leg_max, method, seed, chunk_index, chunk_size, n_samp
     chunk_size : int
         M, samples per chunk (> 0).
     n_samples : int
-        N, the samples of the whole sweep (> 0; for ``grid`` k^(3n)).
+        N, the samples of the whole sweep (> 0; for ``grid`` k^(dof n)).
 
     Returns
     -------
-    legs : ndarray, shape (m, n, 3)
+    legs : ndarray, shape (m, n, dof)
         Leg lengths (m) of the samples [c M, c M + m), m = min(M, N - c M); within
         [leg_min, leg_max] (``grid`` reaches both ends, the others the lower one at most).
     """
     lo, hi = np.asarray(leg_min, dtype=float), np.asarray(leg_max, dtype=float)
-    if lo.ndim != 2 or lo.shape[1:] != (3,) or hi.shape != lo.shape:
-        raise ShrmError(f"sweep: leg_min and leg_max must have shape (n, 3), got {lo.shape} and {hi.shape}")
+    if lo.ndim != 2 or hi.shape != lo.shape:
+        raise ShrmError(f"sweep: leg_min and leg_max must have shape (n, dof), got {lo.shape} and {hi.shape}")
     if method not in METHODS:
         raise ShrmError(f"sweep: unknown method {method!r} (use {', '.join(METHODS)})")
     check_method(method, n_samples, lo.size)
@@ -170,5 +170,5 @@ def sample_chunk(leg_min, leg_max, method, seed, chunk_index, chunk_size, n_samp
         u = _unit_sobol(seed, start, stop - start, d)
     else:
         u = _unit_grid(start, stop, d, grid_points_per_leg(n_samples, d))
-    u = u.reshape(stop - start, n, 3)
+    u = u.reshape((stop - start,) + lo.shape)
     return np.minimum(lo + u * (hi - lo), hi)

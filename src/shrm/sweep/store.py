@@ -26,21 +26,23 @@ FORMAT = "shrm-map/1"
 NOT_COMPUTED = -1
 #: the flags of the chunks: 1 once every array of the chunk is written
 DONE = "done"
-#: the arrays of a map: name -> (dtype, trailing shape (for n modules), unit, meaning and frame)
+#: the arrays of a map: name -> (dtype, trailing shape (for n modules of dof legs), unit, meaning
+#: and frame); {legs}, {poses} and {units} stand for the module type's leg_names, pose_names and
+#: pose_units (:func:`field_text`)
 FIELDS = {
-    "legs": ("float64", lambda n: (n, 3), "m", "leg lengths (r1, r2, r3) of every module"),
-    "poses": ("float64", lambda n: (n, 3), "m, rad, rad",
-              "working pose (Z, beta, lambda) of every module, each in its own base frame m_i0"),
-    "status": ("int8", lambda n: (), "code",
+    "legs": ("float64", lambda n, dof: (n, dof), "m", "leg lengths ({legs}) of every module"),
+    "poses": ("float64", lambda n, dof: (n, dof), "{units}",
+              "working pose ({poses}) of every module, each in its own base frame m_i0"),
+    "status": ("int8", lambda n, dof: (), "code",
                ", ".join(f"{k} {v}" for k, v in STATUS_NAMES.items()) + f", {NOT_COMPUTED} not computed"),
-    "end_position": ("float64", lambda n: (3,), "m", "o_n in the arm's base frame m_10"),
-    "end_rotation": ("float64", lambda n: (3, 3), "1", "R(m_10 <- m_n1)"),
-    "sigma_min": ("float64", lambda n: (n,), "1",
+    "end_position": ("float64", lambda n, dof: (3,), "m", "o_n in the arm's base frame m_10"),
+    "end_rotation": ("float64", lambda n, dof: (3, 3), "1", "R(m_10 <- m_n1)"),
+    "sigma_min": ("float64", lambda n, dof: (n,), "1",
                   "smallest singular value of each module's scaled leg Jacobian"),
-    "cond": ("float64", lambda n: (), "1", "2-norm condition number of the 6 x 3n leg-to-end Jacobian"),
-    "k_trans_min": ("float64", lambda n: (), "N/m", "smallest eigenvalue of K[:3, :3], K the end stiffness at o_n in m_10"),
-    "k_rot_min": ("float64", lambda n: (), "N m/rad", "smallest eigenvalue of K[3:, 3:]"),
-    "deformation": ("float64", lambda n: (6,), "m, m, m, rad, rad, rad",
+    "cond": ("float64", lambda n, dof: (), "1", "2-norm condition number of the 6 x {legs_n}n leg-to-end Jacobian"),
+    "k_trans_min": ("float64", lambda n, dof: (), "N/m", "smallest eigenvalue of K[:3, :3], K the end stiffness at o_n in m_10"),
+    "k_rot_min": ("float64", lambda n, dof: (), "N m/rad", "smallest eigenvalue of K[3:, 3:]"),
+    "deformation": ("float64", lambda n, dof: (6,), "m, m, m, rad, rad, rad",
                     "C W = [dp; dtheta] in m_10 under the config's load"),
 }
 #: attributes that say what a store holds: a resumed sweep must agree on every one
@@ -87,7 +89,13 @@ def check_output(path, resume):
     return False
 
 
-def create_store(path, attrs, n_modules):
+def field_text(text, module):
+    """A unit or meaning of :data:`FIELDS` for an arm whose modules are of ``module``'s type."""
+    return text.format(legs=", ".join(module.leg_names), poses=", ".join(module.pose_names),
+                       units=", ".join(module.pose_units), legs_n=module.dof)
+
+
+def create_store(path, attrs, n_modules, module):
     """Make the store of a sweep: every array full of its fill value, no chunk done.
 
     The store is made in a hidden sibling directory and renamed to ``path`` when whole, so an
@@ -102,6 +110,8 @@ def create_store(path, attrs, n_modules):
         The sweep's attributes (JSON values), with at least ``n_samples`` and ``chunk_size``.
     n_modules : int
         n, the arm's modules.
+    module : ModuleType
+        One of its modules (their type's dof, leg and pose names and units describe the arrays).
 
     Returns
     -------
@@ -112,7 +122,7 @@ def create_store(path, attrs, n_modules):
     p = Path(path)
     tmp = p.with_name(f".{p.name}.making-{os.getpid()}")
     try:
-        _make(tmp, attrs, n_modules)
+        _make(tmp, attrs, n_modules, module)
         os.rename(tmp, p)
     except OSError as e:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -122,7 +132,7 @@ def create_store(path, attrs, n_modules):
         raise
 
 
-def _make(path, attrs, n_modules):
+def _make(path, attrs, n_modules, module):
     zarr = _zarr()
     from zarr.codecs import ZstdCodec
 
@@ -130,11 +140,11 @@ def _make(path, attrs, n_modules):
     group = zarr.open_group(str(path), mode="w-", zarr_format=3)
     codec = ZstdCodec(level=0, checksum=True)
     for name, (dtype, tail, unit, meaning) in FIELDS.items():
-        shape = tail(n_modules)
+        shape = tail(n_modules, module.dof)
         fill = NOT_COMPUTED if dtype == "int8" else np.nan
         a = group.create_array(name, shape=(N,) + shape, chunks=(min(M, N),) + shape, dtype=dtype,
                                fill_value=fill, compressors=codec)
-        a.attrs.update({"unit": unit, "meaning": meaning})
+        a.attrs.update({"unit": field_text(unit, module), "meaning": field_text(meaning, module)})
     n_chunks = -(-N // M)
     d = group.create_array(DONE, shape=(n_chunks,), chunks=(1,), dtype="uint8", fill_value=0)
     d.attrs.update({"unit": "flag", "meaning": "1 once every array of chunk c (samples c M ..) is written"})

@@ -44,7 +44,7 @@ def compute_chunk(job, chunk_index):
 
     Returns
     -------
-    legs : ndarray, shape (m, n, 3)
+    legs : ndarray, shape (m, n, dof)
         The chunk's leg lengths (m).
     samples : ArmSamples
         :func:`~.evaluator.evaluate` of them under the config's load, with the sweep's box (the
