@@ -12,6 +12,7 @@ zarr = pytest.importorskip("zarr", reason="zarr (extra 'sweep') not installed")
 from conftest import EXAMPLES  # noqa: E402
 from shrm.cli import main  # noqa: E402
 from shrm.errors import ShrmError  # noqa: E402
+from shrm.modules.ups_ps_rps.module import UpsPsRps  # noqa: E402
 from shrm.sweep import open_map, run_sweep, workspace_volume  # noqa: E402
 from shrm.sweep import run as run_mod  # noqa: E402
 from shrm.sweep.store import create_store  # noqa: E402
@@ -80,7 +81,7 @@ def test_leg_limits_out_of_scale_are_one_line(tmp_path, capsys):
 def test_open_map_is_quick_on_a_store_of_a_million_chunks(tmp_path):
     out = tmp_path / "big.zarr"
     attrs = {"n_samples": 2 ** 20, "chunk_size": 1}
-    create_store(out, attrs, 4)
+    create_store(out, attrs, 4, UpsPsRps)
     g = zarr.open_group(str(out), mode="r+")
     g["done"][5] = 1
     g["done"][7] = 1
