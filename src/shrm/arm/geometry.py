@@ -34,7 +34,7 @@ class ArmGeometry:
         The base and platform joint centres of the modules' passive legs
         (:class:`~shrm.modules.base.LegLayout` with ``actuated`` False, in their layout's order),
         p the most passive legs a module of the arm has, NaN rows for a module with fewer; None
-        where the constructor does not give them (:func:`arm_geometry`, the verification's).
+        where the constructor does not give them (the verification's).
     """
 
     base_joints: np.ndarray

@@ -25,7 +25,7 @@ def arm_geometry(L, l, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT)):
     Returns
     -------
     ArmGeometry
-        A_ij and B_ij of the three legs (no passive legs: the PS leg runs from O_i to o_i).
+        A_ij and B_ij of the three legs; the passive PS leg from O_i to o_i.
     """
     poses = np.asarray(poses, dtype=float)
     L = np.broadcast_to(np.asarray(L, dtype=float), poses.shape[:-1])
@@ -33,6 +33,7 @@ def arm_geometry(L, l, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT)):
     frames = arm_fk(poses, twist_angle)
     A, B, _, _ = module_points(L, l, poses)  # m_i0
     T = frames.base2world
+    O, o = T[..., :3, 3].copy(), frames.centers.copy()
     return ArmGeometry(base_joints=apply_transforms(T, A), platform_joints=apply_transforms(T, B),
-                       base_centers=T[..., :3, 3].copy(), platform_centers=frames.centers.copy(),
-                       base2world=T, platform2world=frames.platform2world)
+                       base_centers=O, platform_centers=o, base2world=T, platform2world=frames.platform2world,
+                       passive_base_joints=O[..., None, :].copy(), passive_platform_joints=o[..., None, :].copy())
