@@ -20,7 +20,7 @@ def arm_geometry(L, l, poses, twist_angle=np.deg2rad(TWIST_DEG_DEFAULT)):
     poses : array-like, shape (..., n, 3)
         (Z [m], beta [rad], lambda [rad]) of every module in its base frame.
     twist_angle : float
-        Angle (rad) between consecutive modules (see :func:`shrm.arm.fk.arm_fk`).
+        Angle (rad) between consecutive modules (see :func:`.arm.arm_fk`).
 
     Returns
     -------
