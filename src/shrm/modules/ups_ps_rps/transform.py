@@ -1,7 +1,7 @@
 """The platform frame of a 2-UPS/PS+RPS module from its pose (paper Eq. 4d, alpha = 0).
 
 Pose (Z, beta, lambda): o_i = (0, 0, Z) in m_i0 and R(m_i0 <- m_i1) = Rx(beta) Ry(lambda)
-(:mod:`shrm.conventions`).  The compiled arm frames (:func:`shrm.arm._kernels.arm_frames`)
+(:mod:`shrm.conventions`).  The compiled arm frames (:func:`shrm.modules.ups_ps_rps._kernels.frames.arm_frames`)
 compute the same transform inline.
 """
 import numpy as np
