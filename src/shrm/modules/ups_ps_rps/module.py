@@ -114,11 +114,40 @@ class UpsPsRps(ModuleType):
 
         return working_mode_codes(self.L, self.l, legs, poses, engine=engine)
 
+    def home_modes(self, legs, *, engine=None):
+        """The continuation from home of :func:`.working_mode.continuation` (on_failure "flag"),
+        batched; no home pose where the mean leg length is <= |L - l|."""
+
+        legs = np.asarray(legs, float)
+        shape = legs.shape[:-1]
+        L, l = (np.broadcast_to(np.asarray(x, float), shape).reshape(-1) for x in (self.L, self.l))
+        flat = legs.reshape(-1, 3)
+        home = flat.mean(-1) > np.abs(L - l)
+        poses, ok = np.full(flat.shape, np.nan), np.zeros(len(flat), bool)
+        if home.any():
+            p, info = continuation(L[home], l[home], flat[home], where="module", engine=engine, on_failure="flag")
+            poses[home], ok[home] = p, ~info["failed"]
+        return poses.reshape(legs.shape), home.reshape(shape), ok.reshape(shape)
+
+    def spring_problem(self, kp, pose):
+        """:func:`.springs.spring_problem` at the pose's Z."""
+        from .springs import spring_problem
+
+        return spring_problem(kp, pose[0])
+
     def kernels(self):
-        """:mod:`._kernels`, with ``arm_ik`` (:mod:`._kernels.arm_ik`: the compiled arm IK)."""
+        """The compiled kernels of this folder (:mod:`._kernels`; the numba engine only), with
+        ``arm_ik`` (:mod:`._kernels.arm_ik`: the compiled arm IK)."""
         from . import _kernels
 
         return _kernels
+
+    def sweep_route(self):
+        """The compiled sweep of arms of 2-UPS/PS+RPS modules with L in the unit band: tables of
+        working modes over the box and one kernel per sample (:mod:`.sweep`)."""
+        from .sweep import evaluate_compiled
+
+        return evaluate_compiled
 
     @property
     def size(self):

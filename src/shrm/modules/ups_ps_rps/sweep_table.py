@@ -9,7 +9,7 @@ smallest sigma_min met along the node's path, the sign of det J at the node and 
 d pose / d legs = J^-1 there (J the 3x3 leg Jacobian, m/m and m/rad).
 
 The evaluator (:mod:`.evaluator`) predicts a sample's pose from the 8 nodes of its cell
-(:func:`shrm.sweep._kernels` ``_predict``: the trilinear blend of the corners' poses, each
+(:func:`shrm.modules.ups_ps_rps._kernels.sweep` ``_predict``: the trilinear blend of the corners' poses, each
 moved half its slope's way towards the sample, which is exact to third order in the cell size)
 and runs Newton from there; the result counts as the working mode only in a *trusted* cell --
 the 8 node paths all regular with sigma_min >= SWEEP_TABLE_SIGMA_MIN all the way, the 8 nodes
@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arm.working_mode import continuation
-from ..modules.ups_ps_rps.ik import leg_jacobian
-from ..modules.ups_ps_rps.singularity import leg_sigma_min
-from ..tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
+from ...arm.working_mode import continuation
+from ...tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
+from .ik import leg_jacobian
+from .singularity import leg_sigma_min
 
 #: the columns of a node's row in ModeTable.data: its pose (3), then half its slope J^-1 / 2
 #: (3 x 3, row-major: d pose_a / d r_b at [NODE_SLOPE + 3 a + b]), then sigma_min**2 there

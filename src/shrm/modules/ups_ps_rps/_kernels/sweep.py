@@ -4,7 +4,7 @@ after the other (no Python loop over samples).
 
 Imported only when numba is installed (extra ``fast``).  The arithmetic is the shared one: the
 leg equations, Newton (``_newton``), sigma_min of the scaled leg Jacobian, the module Jacobian,
-the arm's frames (``shrm.arm._kernels``), the one-sided Jacobi condition number and the 6x6
+the arm's frames (``shrm.modules.ups_ps_rps._kernels.frames``), the one-sided Jacobi condition number and the 6x6
 inverses (``_gesv``: the elimination of numpy's solve under the compiled engine) are the
 compiled functions the other kernels use; what is new here is linear algebra of the statics
 (a Householder QR and the eigenvalues of 3x3 blocks).  The
@@ -16,19 +16,19 @@ import math
 import numpy as np
 from numba import njit
 
-from .._numba_cache import guard
+from ...._numba_cache import guard
 
 guard()
 
-from ..arm._kernels import _platform_frame, _twisted  # noqa: E402
-from ..modules.ups_ps_rps._kernels.jacobian import _module_jacobian  # noqa: E402
-from ..modules.ups_ps_rps._kernels.legs import _pose_distance  # noqa: E402
-from ..modules.ups_ps_rps._kernels.polish import _newton  # noqa: E402
-from ..modules.ups_ps_rps._kernels.singularity import _regularity  # noqa: E402
-from ..numerics._kernels.linalg import EPS, _cond_jacobi, _gesv, _pair_order  # noqa: E402
-from ..tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
+from ....numerics._kernels.linalg import EPS, _cond_jacobi, _gesv, _pair_order  # noqa: E402
+from ....tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
                           SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN)
-from .table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
+from ..sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
+from .frames import _platform_frame, _twisted  # noqa: E402
+from .jacobian import _module_jacobian  # noqa: E402
+from .legs import _pose_distance  # noqa: E402
+from .polish import _newton  # noqa: E402
+from .singularity import _regularity  # noqa: E402
 
 
 @njit(cache=True, inline="always")
@@ -60,7 +60,7 @@ def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2):
 
 @njit(cache=True)
 def table_poses(L, l, legs, tix, lo, hi, step, k, D, sign, poses, cs, sigma, ok):
-    """Working modes of N samples of n modules from their tables (rules: shrm.sweep.table).
+    """Working modes of N samples of n modules from their tables (rules: shrm.modules.ups_ps_rps.sweep_table).
 
     L, l (n,) m; legs (N, n, 3) m; tix (n,) the table of each module; lo, hi, step (T, 3) m the
     tables' boxes and spacings; k nodes per leg; D (T, k**3, NODE_WIDTH) and sign (T, (k-1)**3)
@@ -107,7 +107,7 @@ def table_poses(L, l, legs, tix, lo, hi, step, k, D, sign, poses, cs, sigma, ok)
 
 @njit(cache=True)
 def _chain(poses, cs, s, ctw, stw, Rb, o, Re):
-    """The frames of sample s (Eqs. 19-21, shrm.arm._kernels): base rotations Rb (n, 3, 3) =
+    """The frames of sample s (Eqs. 19-21, shrm.modules.ups_ps_rps._kernels.frames): base rotations Rb (n, 3, 3) =
     R(m_10 <- m_i0), platform centres o (n, 3) in m_10 (m), and the end rotation Re (3, 3)."""
     Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
     t0, t1, t2 = 0.0, 0.0, 0.0
@@ -293,6 +293,16 @@ def _module_maps(poses, s, L, l, cond_max, Rb, o, Jm3, Ji3, I6, M6, W6, d6, P6, 
     return singular
 
 
+@njit(cache=True, inline="always")
+def spring_stiffness(ES, EI, r1, r2, r3, Z):
+    """The six spring stiffnesses (N/m) of a module (paper Eq. 34, :func:`..springs.spring_stiffness`,
+    equal to it to rounding: tests/test_sweep_generic.py): E S / r_j, 3 EI / |Z|^3 twice,
+    3 EI / r2^3; ES (N), EI (N m^2), legs (m), Z (m)."""
+    z = abs(Z)
+    u = 3.0 * EI / (z * z * z)
+    return ES / r1, ES / r2, ES / r3, u, u, 3.0 * EI / (r2 * r2 * r2)
+
+
 @njit(cache=True)
 def _statics(G, legs, poses, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     """Compliance C = sum_i G_i K_p,i^-1 G_i^T (6, 6), stiffness K = C^-1 and the deflection C W
@@ -302,12 +312,8 @@ def _statics(G, legs, poses, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     n = G.shape[0]
     C, K = C3[0], K3[0]
     for k in range(n):
-        for j in range(3):
-            kp[k, j] = ES[k] / legs[s, k, j]
-        z = abs(poses[s, k, 0])
-        kp[k, 3] = 3.0 * EI[k] / (z * z * z)
-        kp[k, 4] = kp[k, 3]
-        kp[k, 5] = 3.0 * EI[k] / (legs[s, k, 1] * legs[s, k, 1] * legs[s, k, 1])
+        kp[k, 0], kp[k, 1], kp[k, 2], kp[k, 3], kp[k, 4], kp[k, 5] = spring_stiffness(
+            ES[k], EI[k], legs[s, k, 0], legs[s, k, 1], legs[s, k, 2], poses[s, k, 0])
         for j in range(6):
             if not (kp[k, j] > 0.0 and kp[k, j] < np.inf):
                 return STATICS_REFER, np.nan, np.nan
