@@ -8,7 +8,7 @@ file changes.  :func:`guard` closes the hole: it hashes every source file the ke
 depend on, and when the hash differs from the one stamped beside the cache, it deletes the
 package's cache files (``*.nbi``, ``*.nbc``) before anything is compiled or loaded, so the
 kernels are compiled afresh from the current sources.  It runs once per process, when the
-first kernel package is imported (each ``_kernels`` package and ``arm/_kernels.py`` call it).
+first kernel package is imported (each ``_kernels`` package calls it).
 
 Compiling every kernel takes about a minute; :func:`watch_compilation` tells a caller when
 numba starts compiling one (numba's ``numba:compile`` event, raised on a cache miss only), so

@@ -8,7 +8,8 @@ Frames and units: :mod:`.conventions`, :mod:`shrm.conventions`.
 """
 import numpy as np
 
-from ...argcheck import as_arm_array, as_array, as_scalar, batch_shape, check_module_poses
+from ...argcheck import as_arm_array, as_array, as_scalar, batch_shape
+from .checks import check_module_poses
 from ...arm.fk import chain_frames, check_frames, frames_compiled, twist_angles
 from ...arm.statics import maps_of, statics_of
 from ...arm.velocity import check_arm_options, end_velocity, module_twists

@@ -29,7 +29,7 @@ from ....._numba_cache import guard
 
 guard()
 
-from .....arm._kernels import arm_frames, arm_frames_cs  # noqa: E402
+from ..frames import arm_frames, arm_frames_cs  # noqa: E402
 from .checked import first_bad_target, ik_checked  # noqa: E402
 from .entry import constants, fast, solve  # noqa: E402
 from .iterate import _solve_one, ik_batch  # noqa: E402

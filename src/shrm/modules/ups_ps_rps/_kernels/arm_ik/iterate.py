@@ -7,7 +7,7 @@ import numpy as np
 from numba import njit
 
 from .....tolerances import IK_SECONDARY_ERROR
-from .....arm._kernels import arm_frames
+from ..frames import arm_frames
 from .....arm.ik.result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE
 from .step import _blocking, _bounded_step, _limit_avoidance, _step_cap
 from .task import _columns, _error

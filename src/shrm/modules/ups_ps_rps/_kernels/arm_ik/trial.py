@@ -13,7 +13,7 @@ from numba import njit
 from ..legs import _legs_sq, _pose_distance
 from .....numerics._kernels.angles import _wrap_in_range
 from .....tolerances import IK_CORRECTOR_FLOOR, IK_CORRECTOR_RATIO, IK_MAX_HALVINGS, TRACK_MAX_STEP_DEFAULT
-from .....arm._kernels import arm_frames_cs
+from ..frames import arm_frames_cs
 from .task import _error
 from .track import _CS, _F, _JR, _JS, _X, _keep, _leg_jacobian, _track
 
