@@ -11,6 +11,7 @@ tests/golden/golden-<platform>.npz hold the outputs, for the same inputs, of the
 on other platforms (record.py --platform).  An engine's outputs pass when they equal those of
 one record in every entry, bit for bit.
 """
+import json
 import pathlib
 import subprocess
 import sys
@@ -100,5 +101,13 @@ def test_cli_outputs_are_golden(records):
         p = subprocess.run([sys.executable, "-m", "shrm", "solve", str(root / "examples" / "paper.toml"), *extra],
                            capture_output=True, text=True, check=True, cwd=root)
         out[key] = p.stdout
-    same = [name for name, rec in records.items() if all(out[k] == str(rec[k]) for k in out)]
+    # the JSON's keys added since these records (every mode's transform: tests/test_golden_io.py)
+    # are taken out; the numbers parse to the same doubles or the text differs
+    from test_golden_io import ADDED_KEYS, _without
+
+    def same_output(rec):
+        return (out["cli_text"] == str(rec["cli_text"])
+                and _without(json.loads(out["cli_json"]), ADDED_KEYS) == json.loads(str(rec["cli_json"])))
+
+    same = [name for name, rec in records.items() if same_output(rec)]
     assert same, f"on {record.platform()}, the CLI's output differs from every golden record"

@@ -9,7 +9,7 @@ import sys
 import pytest
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent / "golden" / "io"))
-import record  # noqa: E402
+import io_record as record  # noqa: E402  (not "record": tests/golden/record.py is that)
 
 from shrm.io.jsontext import dumps  # noqa: E402
 

@@ -1,5 +1,5 @@
 """Record the golden outputs of ``shrm solve`` (tables, --json, --certify, both) that
-tests/test_golden_io.py compares with: ``python tests/golden/io/record.py`` from the repository
+tests/test_golden_io.py compares with: ``python tests/golden/io/io_record.py`` from the repository
 root, with the code to record on PYTHONPATH.  The files were recorded before module types became
 generic (the round "a module type is a folder"); record again only for an intended change."""
 import pathlib
