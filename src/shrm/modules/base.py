@@ -260,6 +260,47 @@ class ModuleType(abc.ABC):
                             "choose the mode with 'mode' or 'pose_hint'")
         return np.where(failed[..., None], np.nan, p), failed
 
+    def continuation_info(self, legs, *, tol=None, where=None, engine=None):
+        """The working modes (k, dof) of k modules side by side (:meth:`stack`) at legs (k, dof)
+        (m) by :meth:`continuation`, and what the path met: a dict of (k,) arrays that
+        ``shrm solve`` reports with each module's working mode (e.g. ``sigma_min``, ``steps``;
+        this default gives none).  A path that meets a singularity raises a
+        :class:`~shrm.errors.SingularityError` whose ``index`` is the first such module;
+        ``tol``: the leg residual bound (m) of a type whose continuation takes one (this
+        default's :meth:`follow` has its own)."""
+        from ..errors import SingularityError
+
+        legs = np.asarray(legs, float)
+        p, failed = self.continuation(legs, where=where, engine=engine, on_failure="flag")
+        failed = np.atleast_1d(np.asarray(failed, bool))
+        if failed.any():
+            i = int(np.flatnonzero(failed)[0])
+            name = where if where is None or isinstance(where, str) else list(where)[i]
+            raise SingularityError(f"{name or 'module'}: following the working mode from the home pose to legs "
+                                   f"{legs.reshape(-1, legs.shape[-1])[i].tolist()} m fails (a singularity on the "
+                                   "way); choose the mode with 'mode' or 'pose_hint'", index=i)
+        return p, {}
+
+    def choose_mode(self, modes, *, how="continuation", pose=None, index=None, where="module"):
+        """(index, mode) of the working mode among ``modes`` (m, dof) (sorted as by
+        :meth:`fk_all`): ``how`` "index": ``modes[index]``; "pose_hint": the mode nearest
+        ``pose`` (:meth:`pose_distance`, ties to the lower index); "continuation": the mode
+        nearest the continued ``pose``, a ShrmError when none is within
+        MODE_MATCH_TOL_DEFAULT.  ``where``: the module's name for messages."""
+        from ..tolerances import MODE_MATCH_TOL_DEFAULT
+
+        if how == "index":
+            if not 0 <= index < len(modes):
+                raise ShrmError(f"{where}: mode index {index} out of range (0..{len(modes) - 1} real modes)")
+            return index, modes[index]
+        pose = np.asarray(pose, float)
+        d = np.asarray(self.pose_distance(modes, pose[None, :]), float)
+        k = int(np.argmin(d))
+        if how == "continuation" and not d[k] <= MODE_MATCH_TOL_DEFAULT:
+            raise ShrmError(f"{where}: continued pose {pose.tolist()} matches no assembly mode "
+                            f"(nearest at distance {d[k]:.3g})")
+        return k, modes[k]
+
     def working_mode_codes(self, legs, poses, *, engine=None):
         """Codes (...) int8 (:data:`ON_BRANCH`, :data:`OTHER_BRANCH`, :data:`NO_WORKING_MODE`) of
         poses (..., dof) at legs (..., dof) (m) against the working modes there

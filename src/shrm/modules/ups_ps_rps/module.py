@@ -108,6 +108,20 @@ class UpsPsRps(ModuleType):
         p, info = continuation(L, l, legs, where=where, engine=engine, on_failure=on_failure)
         return p, info["failed"] if on_failure == "flag" else np.zeros(np.shape(p)[:-1], bool)
 
+    def continuation_info(self, legs, *, tol=None, where=None, engine=None):
+        """:func:`.working_mode.continuation` of modules side by side (k, 3), with the
+        ``sigma_min`` and ``steps`` of each path (k,); a singular path raises its SingularityError."""
+        legs = np.asarray(legs, float)
+        L, l = (np.broadcast_to(np.asarray(a, float), legs.shape[:-1]) for a in (self.L, self.l))
+        return continuation(L, l, legs, tol=tol, where=where, engine=engine)
+
+    def choose_mode(self, modes, *, how="continuation", pose=None, index=None, where="module"):
+        """:func:`.working_mode.choose_mode` (a pose hint's Z in proportion with L; ties in the
+        max-distance go to the nearest in the sum of the three distances)."""
+        from .working_mode import choose_mode
+
+        return choose_mode(modes, self.L, how=how, pose=pose, index=index, where=where)
+
     def working_mode_codes(self, legs, poses, *, engine=None):
         """:func:`.branch_codes.working_mode_codes` (compiled under numba)."""
         from .branch_codes import working_mode_codes
