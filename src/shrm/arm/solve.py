@@ -16,7 +16,6 @@ from .fk import arm_fk_modules
 from .model import Arm
 from .statics import arm_statics_modules
 from .velocity import arm_velocity_modules
-from .working_mode import choose_mode, continuation
 
 
 @dataclass(frozen=True)
@@ -143,10 +142,9 @@ def no_real_mode_error(where, module, legs):
 
 
 def _continuation(module, legs, *, tol, where, engine):
-    """:func:`~shrm.arm.working_mode.continuation` of ``module`` (one module, or stacked ones)
-    from its home pose to legs (..., dof): (poses, info)."""
-    own = (getattr(module, k) for k, _ in module.config_keys)
-    return continuation(*own, legs, tol=tol, where=where, engine=engine)
+    """The working modes of ``module`` (one module, or stacked ones) continued from its home
+    pose to legs (..., dof): (poses, info) (:meth:`ModuleType.continuation_info`)."""
+    return module.continuation_info(legs, tol=tol, where=where, engine=engine)
 
 
 def _has_home(module, legs):
@@ -176,7 +174,7 @@ def _continue_all(configs, follow, first_bad, tol, names, engine):
                 continue
             for j, k in enumerate(cont):
                 poses_of[int(k)] = poses[j]
-                info_of[int(k)] = {"sigma_min": float(info["sigma_min"][j]), "steps": int(info["steps"][j])}
+                info_of[int(k)] = {key: np.asarray(v)[j].item() for key, v in info.items()}
             break
     return poses_of, info_of, stop, error
 
@@ -186,7 +184,7 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
 
     All modes of the modules of one type come from one call of its ``fk_all``, and the working
     modes of the modules without ``mode`` or ``pose_hint`` from one batched continuation per
-    type (:func:`~shrm.arm.working_mode.continuation`); both give each module the bits it gets
+    type (:meth:`ModuleType.continuation_info`); both give each module the bits it gets
     alone.  Errors are those of a module-by-module loop: the first module (in order) that has
     no real mode, a bad ``mode`` index, no home pose, or a path that meets a singularity.
 
@@ -259,7 +257,7 @@ def _working(m, modes, where, cont_pose, cont_info, tol, engine, certify):
     else:
         how, kw, info = "continuation", {"pose": cont_pose}, cont_info
     try:
-        i, _ = choose_mode(modes, m.module.size, how=how, where=where, **kw)
+        i, _ = m.module.choose_mode(modes, how=how, where=where, **kw)
     except ShrmError as e:
         raise _certified_error(e, certify, len(modes), _WHAT[how]) from None
     return i, how, info
