@@ -215,13 +215,16 @@ class ModuleType(abc.ABC):
             p, ok = np.asarray(res.poses, float), ok & np.asarray(res.converged, bool)
         return p, ok
 
-    def follow_grid(self, r0, r1, start, grid, *, where, origin="the start pose", tol=None, advice=None):
+    def follow_grid(self, r0, r1, start, grid, *, where, origin="the start pose", tol=None, advice=None,
+                    max_halvings=None):
         """Poses (G, m, dof) of m modules (this instance stacked, :meth:`stack`) at the points
         r0 + s (r1 - r0), s in ``grid`` (G,) increasing in [0, 1], of the straight leg segments
         r0 -> r1 (m, dof) (m), followed from ``start`` (m, dof), poses at r0.  ``where`` (m,)
         names the modules, ``origin`` the start, ``advice`` the way out, in messages; ``tol``
         a leg residual bound (m) or None (the type's default).  A path that meets a
-        singularity raises :class:`shrm.errors.SingularityError`.  This default: :meth:`follow`
+        singularity raises :class:`shrm.errors.SingularityError`.  ``max_halvings``: the step
+        halvings allowed in a row of a type's own continuation (None: its default; this
+        default's :meth:`follow` has its own step control).  This default: :meth:`follow`
         from grid point to grid point (a type with a continuation of its own overrides it)."""
         from ..errors import SingularityError
 
