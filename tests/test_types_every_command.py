@@ -1,0 +1,141 @@
+"""Every command of the CLI on an arm of each module type: 3-RPS (examples/rps3.toml), a mixed
+arm of 3-RPS and 2-UPS/PS+RPS modules (examples/mixed.toml) and the toy type
+(tests/toytype/data/toy_mixed.toml, registered for the call).  One run per command and config,
+in process (:func:`shrm.cli.main`), each with a check of what it wrote."""
+import contextlib
+import json
+import xml.etree.ElementTree as ET
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from conftest import EXAMPLES, ROOT
+from shrm.arm.solve import solve_arm
+from shrm.cli import main
+from shrm.io.config import load_config
+from shrm.tolerances import MODE_MATCH_TOL_DEFAULT
+from toytype import registered
+
+CONFIGS = {"rps3": EXAMPLES / "rps3.toml", "mixed": EXAMPLES / "mixed.toml",
+           "toy": ROOT / "tests" / "toytype" / "data" / "toy_mixed.toml"}
+#: how far the IK target and the path move the end from the config's end position (m)
+MOVE_M = 0.02
+#: end positions (m) from the frames of the JSON report agree to this (m); the chain multiplies
+#: 4x4 transforms of O(1) m: a few ulps
+CHAIN_TOL_M = 1e-12
+#: legs from the IK reproduce its target to this (m): the IK's position tolerance scale
+IK_TOL_M = 1e-8
+
+
+def _context(name):
+    """The toy types registered for the toy config, nothing otherwise."""
+    return registered() if name == "toy" else contextlib.nullcontext()
+
+
+def _run(name, *args):
+    with _context(name):
+        return main([args[0], str(CONFIGS[name]), *args[1:]])
+
+
+def _solved(name, legs=None):
+    with _context(name):
+        cfg = load_config(CONFIGS[name])
+        if legs is not None:  # the config at other legs
+            cfg = replace(cfg, modules=tuple(replace(m, legs=tuple(map(float, r))) for m, r in zip(cfg.modules, legs)))
+        return cfg, solve_arm(cfg)
+
+
+@pytest.mark.parametrize("name", ["rps3", "mixed"])
+def test_solve_gives_each_module_the_working_mode_its_type_continues_to(name):
+    """The working mode of a module without mode/pose_hint is its type's continuation from the
+    home pose (for 3-RPS: not the 2-UPS/PS+RPS continuation)."""
+    cfg, sol = _solved(name)
+    for mc, ms in zip(cfg.modules, sol.modules):
+        assert ms.how == "continuation"
+        p, failed = mc.module.continuation(np.array(mc.legs))
+        assert not failed
+        assert mc.module.pose_distance(ms.working, p) <= MODE_MATCH_TOL_DEFAULT
+        assert np.max(np.abs(mc.module.ik(ms.working) - np.array(mc.legs))) <= IK_TOL_M
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_solve_tables(name, capsys):
+    assert _run(name, "solve") == 0
+    out = capsys.readouterr().out
+    assert out.count("<- working") == len(_solved(name)[0].modules)
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_solve_json_frames_chain_to_the_end(name, capsys):
+    assert _run(name, "solve", "--json") == 0
+    d = json.loads(capsys.readouterr().out)
+    T = np.eye(4)
+    for k, m in enumerate(d["modules"]):
+        np.testing.assert_allclose(np.array(m["base_frame"]) @ np.array(m["working"]["transform"]),
+                                   m["platform_frame"], atol=CHAIN_TOL_M)
+        T = np.array(m["platform_frame"])
+    np.testing.assert_allclose(T[:3, 3], d["end"]["position"], atol=CHAIN_TOL_M)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["rps3", "mixed"])
+def test_solve_certify_agrees_with_the_float_solve(name, capsys):
+    assert _run(name, "solve", "--certify", "--json") == 0
+    d = json.loads(capsys.readouterr().out)
+    _, sol = _solved(name)
+    for m, ms in zip(d["modules"], sol.modules):
+        assert m["working"]["index"] == ms.working_index
+        assert len(m["assembly_modes"]) == len(ms.modes)
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_ik_legs_reproduce_the_target_through_solve(name, capsys):
+    target = _solved(name)[1].frames.end_position + MOVE_M
+    assert _run(name, "ik", "--target", *map(str, target), "--json") == 0
+    d = json.loads(capsys.readouterr().out)
+    legs = [m["legs"] for m in d["modules"]]
+    _, sol = _solved(name, legs)
+    np.testing.assert_allclose(sol.frames.end_position, target, atol=IK_TOL_M)
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_path_writes_its_samples(name, tmp_path):
+    end = _solved(name)[1].frames.end_position
+    out = tmp_path / "path.csv"
+    assert _run(name, "path", "--line", *map(str, end), "--to", *map(str, end + MOVE_M), "--steps", "3",
+                "-o", str(out)) == 0
+    rows = [r for r in out.read_text().splitlines() if r and not r.startswith("#")]
+    assert len(rows) == 1 + 4  # a header and the samples 0..3
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_plot_export_mjcf_and_view_write_their_files(name, tmp_path):
+    png, xml, html = tmp_path / "arm.png", tmp_path / "arm.xml", tmp_path / "arm.html"
+    assert _run(name, "plot", "-o", str(png)) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert _run(name, "export-mjcf", "-o", str(xml)) == 0
+    assert ET.parse(xml).getroot().tag == "mujoco"
+    assert _run(name, "view", "-o", str(html), "--steps", "2") == 0
+    assert "<html" in html.read_text()[:2000].lower()
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="sweep/ reads the 2-UPS/PS+RPS type's sizes (sweep.evaluate: 'every module must be a "
+                          "2-UPS/PS+RPS module'); passes once sweep/ is generic", strict=False)
+@pytest.mark.parametrize("name", CONFIGS)
+def test_sweep_and_plot_map(name, tmp_path):
+    store, png = tmp_path / "map.zarr", tmp_path / "map.png"
+    assert _run(name, "sweep", "--samples", "8", "-o", str(store), "--workers", "1") == 0
+    assert main(["plot-map", str(store), "-o", str(png)]) == 0
+    assert png.stat().st_size > 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["rps3", "mixed"])
+@pytest.mark.parametrize("engine", ["mujoco", "bertini"])
+def test_verify(name, engine, capsys):
+    if engine == "mujoco":
+        pytest.importorskip("mujoco")
+    assert _run(name, "verify", "--engine", engine, "--json") == 0
+    assert json.loads(capsys.readouterr().out)
