@@ -115,11 +115,11 @@ def test_a_restart_is_shown_in_the_table_and_the_json(limits):
     first = arm_ik(sol.arm, T, sol.legs, start_poses=sol.poses, branch="working", restart=False)
     res = arm_ik(sol.arm, T, sol.legs, start_poses=sol.poses, branch="working")
     assert not first.ok and res.ok and bool(res.restarted)
-    text = ik_text(res, T)
+    text = ik_text(res, T, sol.arm)
     assert ", restarted" in text.splitlines()[1] and "note: " in text and "restart" in text.split("note: ")[1]
-    doc = ik_json(res, T)
+    doc = ik_json(res, T, sol.arm)
     assert doc["restarted"] is True and "restart" in doc["restart_note"]
-    assert ik_json(first, T)["restarted"] is False and ik_json(first, T)["restart_note"] is None
+    assert ik_json(first, T, sol.arm)["restarted"] is False and ik_json(first, T, sol.arm)["restart_note"] is None
 
 
 def test_tracked_is_the_branch_of_the_start_and_working_is_checked(limits):

@@ -95,8 +95,18 @@ def test_ik_legs_reproduce_the_target_through_solve(name, capsys):
     assert _run(name, "ik", "--target", *map(str, target), "--json") == 0
     d = json.loads(capsys.readouterr().out)
     legs = [m["legs"] for m in d["modules"]]
-    _, sol = _solved(name, legs)
+    cfg, sol = _solved(name, legs)
     np.testing.assert_allclose(sol.frames.end_position, target, atol=IK_TOL_M)
+    assert [tuple(m["pose"]) for m in d["modules"]] == [mc.module.pose_names for mc in cfg.modules]
+
+
+def test_ik_table_names_each_type_s_legs_and_pose(capsys):
+    """The toy arm's table heads its toy modules with their names (legs p1.., pose x, y, z in m)
+    and its 2-UPS/PS+RPS module with its own."""
+    target = _solved("toy")[1].frames.end_position + MOVE_M
+    assert _run("toy", "ik", "--target", *map(str, target)) == 0
+    heads = [s for s in capsys.readouterr().out.splitlines() if s.startswith("module ")]
+    assert len(heads) == 2 and "p1 (m)" in heads[0] and "x (m)" in heads[0] and "beta (deg)" in heads[1]
 
 
 @pytest.mark.parametrize("name", CONFIGS)

@@ -90,12 +90,13 @@ def _checked(res):
 
 
 def _pose_hint(res, k):
-    """Module k's pose as a config ``pose_hint`` [Z m, beta rad, lambda rad]."""
+    """Module k's pose as a config ``pose_hint`` (its type's pose coordinates, in their units)."""
     return [float(x) for x in res.poses[k]]
 
 
-def ik_json(res, target):
-    """The JSON document of an ArmIK of one target (legs, poses, end pose, status, errors, branch).
+def ik_json(res, target, arm):
+    """The JSON document of an ArmIK of one target (legs, poses, end pose, status, errors, branch)
+    of ``arm`` (each module's pose under its type's ``pose_names``).
 
     Every module carries ``pose_hint`` (its pose, the config key that makes ``shrm solve`` put
     it in this mode) and ``working_branch`` (False: not its configured working mode at these
@@ -116,14 +117,15 @@ def ik_json(res, target):
             "singular_module": None if int(res.singular_module) < 0 else int(res.singular_module) + 1,
             "end": {"position": res.end_pose[:3, 3].tolist(), "rotation": R.tolist()},
             "modules": [{"index": k + 1, "legs": res.legs[k].tolist(), "at_limit": res.at_limit[k].tolist(),
-                         "pose": dict(zip(("Z", "beta", "lambda"), res.poses[k].tolist())),
+                         "pose": dict(zip(arm.modules[k].pose_names, res.poses[k].tolist())),
                          "pose_hint": _pose_hint(res, k),
                          "working_branch": (not bool(other[k])) if _checked(res) else None,
                          "sigma_min": float(res.sigma_min[k])} for k in range(res.legs.shape[0])]}
 
 
-def ik_text(res, target):
-    """The tables of ``shrm ik`` (text)."""
+def ik_text(res, target, arm):
+    """The tables of ``shrm ik`` (text) of ``arm``: each module's legs and pose under its type's
+    names (a heading wherever the names change from the module below)."""
     from .ik import STATUS_NAMES
 
     kind = "pose" if target.ndim == 2 else "position"
@@ -134,25 +136,42 @@ def ik_text(res, target):
              + (", restarted" if bool(res.restarted) else ""),
              f"position error {float(res.position_error):.3e} m, orientation error "
              f"{float(res.orientation_error):.3e} rad",
-             f"end o_n = ({e[0]:.6f}, {e[1]:.6f}, {e[2]:.6f}) m",
-             "module     r1 (m)     r2 (m)     r3 (m)      Z (m)  beta (deg) lambda (deg)  sigma_min  branch   at limit"]
+             f"end o_n = ({e[0]:.6f}, {e[1]:.6f}, {e[2]:.6f}) m"]
+    heading = None
     for k in range(res.legs.shape[0]):
-        r, (Z, b, lam) = res.legs[k], res.poses[k]
-        lim = ",".join(f"r{j + 1}" for j in np.flatnonzero(res.at_limit[k])) or "-"
-        br = "other" if bool(res.other_branch[k]) else ("working" if _checked(res) else
-                                                        ("tracked" if res.branch == "tracked" else "-"))
-        lines.append(f"{k + 1:6d} {r[0]:10.6f} {r[1]:10.6f} {r[2]:10.6f} {Z:10.6f} {np.rad2deg(b):11.4f} "
-                     f"{np.rad2deg(lam):12.4f} {float(res.sigma_min[k]):10.3e}  {br:8s} {lim}")
+        mod = arm.modules[k]
+        if _heading(mod) != heading:
+            heading = _heading(mod)
+            lines.append(heading)
+        lines.append(_row(res, k, mod))
     note = restart_note(res)
     if note:
         lines.append(f"note: {note}")
     if np.any(res.other_branch):
         mods = [int(k) + 1 for k in np.flatnonzero(res.other_branch)]
         lines.append(f"note: module(s) {', '.join(map(str, mods))} are not in their configured working mode at these "
-                     "legs; with these legs, the pose_hint [Z, beta, lambda] (m, rad) below makes 'shrm solve' give "
-                     "this pose:")
+                     "legs; with these legs, the pose_hint (the module's pose coordinates, in m and rad) below makes "
+                     "'shrm solve' give this pose:")
         lines += [f"  module {k}: pose_hint = {_pose_hint(res, k - 1)}" for k in mods]
     return "\n".join(lines)
+
+
+def _heading(module):
+    """The table heading of modules of ``module``'s type: its legs (m), its pose coordinates
+    (lengths in m, angles in deg)."""
+    pose = [f"{n} ({'m' if u == 'm' else 'deg'})" for n, u in zip(module.pose_names, module.pose_units)]
+    return ("module" + "".join(f" {f'{n} (m)':>10s}" for n in module.leg_names)
+            + "".join(f" {h:>12s}" for h in pose) + "  sigma_min  branch   at limit")
+
+
+def _row(res, k, module):
+    """The table row of module k (0-based) of an ArmIK."""
+    lim = ",".join(module.leg_names[j] for j in np.flatnonzero(res.at_limit[k])) or "-"
+    br = "other" if bool(res.other_branch[k]) else ("working" if _checked(res) else
+                                                    ("tracked" if res.branch == "tracked" else "-"))
+    pose = [f"{x:12.6f}" if u == "m" else f"{np.rad2deg(x):12.4f}" for x, u in zip(res.poses[k], module.pose_units)]
+    return (f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k]) + " " + " ".join(pose)
+            + f" {float(res.sigma_min[k]):10.3e}  {br:8s} {lim}")
 
 
 def _miss(res):
@@ -193,9 +212,9 @@ def cmd_ik(args):
     res = arm_ik(arm, target, legs, start_poses=poses, branch="working", **ik_options(args))
     if args.json:
         from ..io.jsontext import dumps
-        sys.stdout.write(dumps(ik_json(res, target)) + "\n")
+        sys.stdout.write(dumps(ik_json(res, target, arm)) + "\n")
     else:
-        print(ik_text(res, target))
+        print(ik_text(res, target, arm))
     if int(res.status) != OK:
         print(f"shrm: ik: {why_not(res)}", file=sys.stderr)
         return EXIT_NOT_SOLVED
