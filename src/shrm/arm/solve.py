@@ -229,7 +229,7 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
             raise cont_error
         if count[k] == 0:
             raise _certified_error(no_real_mode_error(where, m.module, m.legs), certify, 0, "none is proven")
-        modes, resid = r.modes(j)
+        modes, resid = _modes_of(r, j, m)
         i, how, info = _working(m, modes, where, cont_pose.get(k), cont_info.get(k), tol, engine, certify)
         roots = getattr(r, "roots", None)
         flags = getattr(r, "near_singular", None)
@@ -241,6 +241,18 @@ def solve_modules(configs, tol=None, *, engine=None, progress=None, first_index=
         if progress is not None:
             progress(k + 1, n)
     return out
+
+
+def _modes_of(r, j, m):
+    """(modes (m, dof), leg residuals (m,) (m)) of module j of an fk_all result ``r`` of module
+    config ``m``'s type: the result's own ``modes(j)`` where it has one, else its ``valid``
+    ``poses`` sorted by the first pose coordinate, with max_j |ik(pose)_j - r_j| (m)."""
+    if hasattr(r, "modes"):
+        return r.modes(j)
+    p = np.asarray(r.poses, float)[j][np.asarray(r.valid, bool)[j]]
+    p = p[np.argsort(p[:, 0], kind="stable")]
+    resid = np.max(np.abs(np.asarray(m.module.ik(p), float) - np.asarray(m.legs, float)), axis=-1)
+    return p, resid
 
 
 def _working(m, modes, where, cont_pose, cont_info, tol, engine, certify):
