@@ -120,14 +120,28 @@ def test_path_writes_its_samples(name, tmp_path):
 
 
 @pytest.mark.parametrize("name", CONFIGS)
-def test_plot_export_mjcf_and_view_write_their_files(name, tmp_path):
-    png, xml, html = tmp_path / "arm.png", tmp_path / "arm.xml", tmp_path / "arm.html"
+def test_plot_and_view_write_their_files(name, tmp_path):
+    png, html = tmp_path / "arm.png", tmp_path / "arm.html"
     assert _run(name, "plot", "-o", str(png)) == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert _run(name, "export-mjcf", "-o", str(xml)) == 0
-    assert ET.parse(xml).getroot().tag == "mujoco"
     assert _run(name, "view", "-o", str(html), "--steps", "2") == 0
     assert "<html" in html.read_text()[:2000].lower()
+
+
+@pytest.mark.parametrize("name", ["rps3", "mixed"])
+def test_export_mjcf_has_a_body_per_module(name, tmp_path):
+    xml = tmp_path / "arm.xml"
+    assert _run(name, "export-mjcf", "-o", str(xml)) == 0
+    root = ET.parse(xml).getroot()
+    assert root.tag == "mujoco" and len(root.findall(".//body")) >= len(_solved(name)[0].modules)
+
+
+def test_export_mjcf_of_a_joint_mujoco_has_no_model_for_is_one_line(tmp_path, capsys):
+    """The toy's legs are single P joints, which the MJCF writer does not model (U, R, S bases):
+    exit 2 and one line naming the leg and the joint."""
+    assert _run("toy", "export-mjcf", "-o", str(tmp_path / "arm.xml")) == 2
+    err = [s for s in capsys.readouterr().err.splitlines() if not s.startswith("shrm: compiling")]
+    assert len(err) == 1 and err[0].startswith("shrm: error: ") and "leg p1" in err[0] and "'P'" in err[0]
 
 
 @pytest.mark.slow
