@@ -29,7 +29,8 @@ class ModuleSolution:
     residuals : ndarray (m,)   leg residual of each mode (m)
     working_index : int        index into modes
     how : str                  "continuation" | "pose_hint" | "index"
-    info : dict                how it was chosen (continuation: sigma_min, steps; pose_hint)
+    info : dict                how it was chosen (continuation: what the type's continuation_info
+                               reports, e.g. sigma_min, steps; pose_hint: the hint)
     count_certain : bool       False: the float count may be off (near-singular module)
     near_singular : ndarray (m,) bool, per mode, or None
     """
