@@ -163,3 +163,26 @@ def test_verify(name, engine, capsys):
         pytest.importorskip("mujoco")
     assert _run(name, "verify", "--engine", engine, "--json") == 0
     assert json.loads(capsys.readouterr().out)
+
+
+def test_the_default_continuation_names_the_first_module_whose_path_fails_and_its_index():
+    """ModuleType.continuation_info's default: a SingularityError naming the first failed module
+    of the batch, with its index (solve_modules retries the modules before it)."""
+    from dataclasses import dataclass
+
+    from shrm.errors import SingularityError
+    from toytype import Toy3P
+
+    @dataclass(frozen=True)
+    class Stuck(Toy3P):  # the toy whose second module's path does not converge
+        def follow(self, r0, r1, start, *, engine=None):
+            p, _ = super().follow(r0, r1, start, engine=engine)
+            return p, np.array([True, False, False])
+
+    mod = Stuck.stack([Stuck(L=1.0, l=0.9)] * 3)
+    legs = np.array([[1.2, 1.1, 1.3]] * 3)
+    with pytest.raises(SingularityError, match="^b: following") as e:
+        mod.continuation_info(legs, where=["a", "b", "c"])
+    assert e.value.index == 1
+    p, info = Toy3P.stack([Toy3P(L=1.0, l=0.9)] * 3).continuation_info(legs, where=["a", "b", "c"])
+    assert info == {} and np.allclose(Toy3P(L=1.0, l=0.9).ik(p), legs)
