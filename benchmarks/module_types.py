@@ -90,10 +90,9 @@ def fk_all_time(name, mod, legs, engine, repeat):
 def arm_ik_time(cfg, n_targets, rng):
     """Median seconds per target of shrm.arm_ik on the config's arm, one target per call."""
     import shrm
-    from shrm.arm.working_mode import working_modes
     arm = shrm.Arm.from_config(cfg)
     legs = arm.legs * rng.uniform(0.95, 1.05, (n_targets,) + arm.legs.shape)
-    poses = working_modes(arm, legs, "bench targets")
+    poses = _working_modes(arm, legs)
     T = shrm.arm_fk_modules(arm, poses).platform2world[..., -1, :, :]
     shrm.arm_ik(arm, T[0])  # warm-up (compiles or loads the kernels)
     ts, ok = [], 0
@@ -103,6 +102,16 @@ def arm_ik_time(cfg, n_targets, rng):
         ts.append(time.perf_counter() - t)
         ok += bool(np.all(np.asarray(r.status) == 0))
     return statistics.median(ts), ok
+
+
+def _working_modes(arm, legs):
+    """The working modes (T, n, dof) at legs (T, n, dof); a shrm before the module interface
+    (main of issue 24): the 2-UPS/PS+RPS continuation."""
+    from shrm.arm import working_mode
+    if hasattr(working_mode, "working_modes"):
+        return working_mode.working_modes(arm, legs, "bench targets")
+    L, l = (np.broadcast_to([float(getattr(m, k)) for m in arm.modules], legs.shape[:-1]) for k in ("L", "l"))
+    return working_mode.continuation(L, l, legs)[0]
 
 
 def sweep_rate(cfg, samples, rounds):

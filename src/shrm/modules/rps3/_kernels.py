@@ -102,8 +102,8 @@ def _p_at(G, t, S, f, bb, u, v, x, R):
 def _coefficients(G, radii, c, sc, half, dft):
     """p(w)'s coefficients c (9,) (ascending), scaled to max |c| = 1 (:mod:`.polynomial`);
     sc: scratch (:func:`_scratch`), half (9,) = exp(i pi n / 9), dft (9, 9) = exp(-2 i pi k n / 9)."""
-    S, vals, f, bb, u, v, x, R = sc
-    best = np.full(_NW, np.inf)
+    S, vals, f, bb, u, v, x, R, best = sc
+    best[:] = np.inf
     for rho in radii:
         big = 0.0
         for n in range(_NW // 2 + 1):          # real coefficients: p(conj w) = conj p(w)
@@ -131,7 +131,7 @@ def _scratch():
     """Scratch arrays of :func:`_p_at` and :func:`_coefficients`."""
     z3 = np.zeros(3, np.complex128)
     return (np.zeros((6, 6), np.complex128), np.zeros(_NW, np.complex128), z3.copy(), z3.copy(), z3.copy(),
-            z3.copy(), z3.copy(), np.zeros(5, np.complex128))
+            z3.copy(), z3.copy(), np.zeros(5, np.complex128), np.zeros(_NW))
 
 
 @nb.njit(cache=True)
@@ -245,11 +245,11 @@ def _circle(a, b, d, out):
 
 
 @nb.njit(cache=True)
-def _start(L, l, r, t1, rank, th):
-    """Leg angles th (3,) of the root t1: the rank-th best pair (theta_2, theta_3) closing E_23."""
+def _start(L, l, r, t1, rank, th, t2, t3, e, used):
+    """Leg angles th (3,) of the root t1: the rank-th best pair (theta_2, theta_3) closing E_23
+    (t2, t3 (2,), e (4,), used (4,) bool: scratch)."""
     th[0] = 2.0 * math.atan(t1)
     c1, s1 = math.cos(th[0]), math.sin(th[0])
-    t2, t3, e = np.zeros(2), np.zeros(2), np.zeros(4)
     a, b, d = _side_line(L, l, r[0], r[1], c1, s1)
     _circle(a, b, d, t2)
     a, b, d = _side_line(L, l, r[0], r[2], c1, s1)
@@ -259,7 +259,7 @@ def _start(L, l, r, t1, rank, th):
         for q in range(2):
             v = abs(a * math.cos(t3[q]) + b * math.sin(t3[q]) + d)
             e[2 * p + q] = v if v == v else np.inf
-    used = np.zeros(4, np.bool_)
+    used[:] = False
     k = 0
     for _ in range(rank + 1):           # the rank-th smallest of e (first of equals first)
         k = -1
@@ -271,11 +271,24 @@ def _start(L, l, r, t1, rank, th):
 
 
 @nb.njit(cache=True)
-def _newton(L, l, r, th, max_iter):
-    """Newton on the three sides E_jk(theta) = 0 from th (3,), in place."""
-    F, J, step = np.zeros(3), np.zeros((3, 3)), np.zeros(3)
+def _max_abs(a, b):
+    """max_j |a_j - b_j| of (3,) arrays, NaN when one is NaN (as numpy's max)."""
+    worst = 0.0
+    for j in range(3):
+        v = abs(a[j] - b[j])
+        if v != v:
+            return np.nan
+        worst = max(worst, v)
+    return worst
+
+
+@nb.njit(cache=True)
+def _newton(L, l, r, th, max_iter, F, J, step, c, s):
+    """Newton on the three sides E_jk(theta) = 0 from th (3,), in place (F, step, c, s (3,) and
+    J (3, 3): scratch)."""
     for _ in range(max_iter):
-        c, s = np.cos(th), np.sin(th)
+        for j in range(3):
+            c[j], s[j] = math.cos(th[j]), math.sin(th[j])
         J[:, :] = 0
         for p in range(3):
             j, k = p, (p + 1) % 3
@@ -286,54 +299,71 @@ def _newton(L, l, r, th, max_iter):
             J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
         if not _solve3(J, F, step):
             return
-        th -= step
-        if np.max(np.abs(step)) <= RPS3_NEWTON_STEP_TOL:
+        done = True
+        for j in range(3):
+            th[j] -= step[j]
+            if not abs(step[j]) <= RPS3_NEWTON_STEP_TOL:
+                done = False
+        if done:
             return
 
 
 @nb.njit(cache=True)
 def _pose(L, l, r, th, pose):
     """The pose (3,) of leg angles th in the chart of the signed radius l (:func:`.geometry.pose_from_joints`)."""
-    P = np.zeros((3, 3))
-    for j in range(3):
-        a = L + r[j] * math.cos(th[j])
-        P[j, 0], P[j, 1], P[j, 2] = a * U[j, 0], a * U[j, 1], r[j] * math.sin(th[j])
-    p = (P[0] + P[1] + P[2]) / 3
-    ex = (P[0] - P[2]) / (_S3 * l)
-    ey = (P[1] - p) / l
-    ez = np.array([ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2], ex[0] * ey[1] - ex[1] * ey[0]])
-    ez /= math.sqrt(ez[0] ** 2 + ez[1] ** 2 + ez[2] ** 2)
-    pose[0], pose[1] = p[2], math.atan2(-ez[1], ez[2])
-    pose[2] = math.atan2(ez[0], math.hypot(ez[1], ez[2]))
+    a0, a1, a2 = L + r[0] * math.cos(th[0]), L + r[1] * math.cos(th[1]), L + r[2] * math.cos(th[2])
+    P0 = (a0 * U[0, 0], a0 * U[0, 1], r[0] * math.sin(th[0]))
+    P1 = (a1 * U[1, 0], a1 * U[1, 1], r[1] * math.sin(th[1]))
+    P2 = (a2 * U[2, 0], a2 * U[2, 1], r[2] * math.sin(th[2]))
+    sl = _S3 * l
+    ex0, ex1, ex2 = (P0[0] - P2[0]) / sl, (P0[1] - P2[1]) / sl, (P0[2] - P2[2]) / sl
+    ey0 = (P1[0] - (P0[0] + P1[0] + P2[0]) / 3) / l
+    ey1 = (P1[1] - (P0[1] + P1[1] + P2[1]) / 3) / l
+    pz = (P0[2] + P1[2] + P2[2]) / 3
+    ey2 = (P1[2] - pz) / l
+    ez0, ez1, ez2 = ex1 * ey2 - ex2 * ey1, ex2 * ey0 - ex0 * ey2, ex0 * ey1 - ex1 * ey0
+    n = math.sqrt(ez0 ** 2 + ez1 ** 2 + ez2 ** 2)
+    ez0, ez1, ez2 = ez0 / n, ez1 / n, ez2 / n
+    pose[0], pose[1] = pz, math.atan2(-ez1, ez2)
+    pose[2] = math.atan2(ez0, math.hypot(ez1, ez2))
 
 
 @nb.njit(cache=True)
-def _pose_newton(L, l, r, pose):
+def _pose_newton(L, l, r, pose, F, Fh, J, x):
     """RPS3_KERNEL_POSE_STEPS Newton steps on ik(pose) = r in the pose chart (forward-difference
-    Jacobian, step RPS3_KERNEL_FD_STEP), in place; a step that does not lower the residual is undone."""
-    F, Fh, J, x = np.zeros(3), np.zeros(3), np.zeros((3, 3)), np.zeros(3)
+    Jacobian, step RPS3_KERNEL_FD_STEP), in place; a step that does not lower the residual is
+    undone (F, Fh, x (3,) and J (3, 3): scratch)."""
     for _ in range(RPS3_KERNEL_POSE_STEPS):
         _ik(L, l, pose, F)
-        F -= r
+        for j in range(3):
+            F[j] -= r[j]
         for k in range(3):
-            x[:] = pose
+            x[0], x[1], x[2] = pose[0], pose[1], pose[2]
             h = RPS3_KERNEL_FD_STEP * (L if k == 0 else 1.0)
             x[k] += h
             _ik(L, l, x, Fh)
-            J[:, k] = (Fh - r - F) / h
+            for j in range(3):
+                J[j, k] = (Fh[j] - r[j] - F[j]) / h
         if not _solve3(J, F, Fh):
             return
-        x[:] = pose - Fh
+        for j in range(3):
+            x[j] = pose[j] - Fh[j]
         _ik(L, l, x, Fh)
-        if not np.max(np.abs(Fh - r)) < np.max(np.abs(F)):
+        before = 0.0
+        for j in range(3):
+            v = abs(F[j])
+            if v != v:
+                before = np.nan
+                break
+            before = max(before, v)
+        if not _max_abs(Fh, r) < before:
             return
-        pose[:] = x
+        pose[0], pose[1], pose[2] = x[0], x[1], x[2]
 
 
 @nb.njit(cache=True)
-def _residual(L, l, r, pose):
-    """max_j |r_j(pose) - r_j| (m) of the pose for the signed radius l."""
-    out = np.zeros(3)
+def _residual(L, l, r, pose, out):
+    """max_j |r_j(pose) - r_j| (m) of the pose for the signed radius l (out (3,): scratch)."""
     _ik(L, l, pose, out)
     worst = 0.0
     for j in range(3):
@@ -372,14 +402,15 @@ def _ik(L, l, pose, out):
 def polish(L, l, legs, t1, rank, max_iter, poses, resid, twisted):
     """Candidates k (flat): the mode of root t1[k] of module (L[k], l[k], legs[k]) (second-best
     pair where rank[k] = 1): poses (m, 3), resid (m,), twisted (m,)."""
-    th = np.zeros(3)
+    th, t2, t3, e, used = np.zeros(3), np.zeros(2), np.zeros(2), np.zeros(4), np.zeros(4, np.bool_)
+    F, G, step, c, s, J = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros((3, 3))
     for k in range(L.shape[0]):
         r = legs[k]
-        _start(L[k], l[k], r, t1[k], rank[k], th)
-        _newton(L[k], l[k], r, th, max_iter)
+        _start(L[k], l[k], r, t1[k], rank[k], th, t2, t3, e, used)
+        _newton(L[k], l[k], r, th, max_iter, F, J, step, c, s)
         tw = 3 * L[k] + r[0] * math.cos(th[0]) + r[1] * math.cos(th[1]) + r[2] * math.cos(th[2]) < 0
         ls = -l[k] if tw else l[k]
         _pose(L[k], ls, r, th, poses[k])
-        _pose_newton(L[k], ls, r, poses[k])
-        resid[k] = _residual(L[k], ls, r, poses[k])
+        _pose_newton(L[k], ls, r, poses[k], F, G, J, step)
+        resid[k] = _residual(L[k], ls, r, poses[k], F)
         twisted[k] = tw

@@ -151,14 +151,16 @@ def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
     earlier slot."""
     same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :])
     i, a, b = np.nonzero(same)                                     # the distances of these pairs only
-    same[i, a, b] = pose_distance(poses[i, a], poses[i, b], L[i]) <= dedupe_tol
-    idx = np.arange(ok.shape[1])
-    x = idx >= N_SLOTS
+    near = pose_distance(poses[i, a], poses[i, b], L[i]) <= dedupe_tol
+    i, a, b = i[near], a[near], b[near]
+    xa, xb = a >= N_SLOTS, b >= N_SLOTS                             # "b better than a" on these pairs only
     r = np.where(np.isnan(resid), np.inf, resid)
-    tie = (x[None, :] == x[:, None])
-    better = ((~x[None, :] & x[:, None]) | (tie & (r[:, None, :] < r[:, :, None]))
-              | (tie & (r[:, None, :] == r[:, :, None]) & (idx[None, :] < idx[:, None])))
-    return ok & ~np.any(same & better, -1)
+    ra, rb = r[i, a], r[i, b]
+    tie = xa == xb
+    better = (~xb & xa) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
+    drop = np.zeros_like(ok)
+    drop[i[better], a[better]] = True
+    return ok & ~drop
 
 
 def count_flags(roots, valid, loose, margin=RPS3_COUNT_MARGIN):
