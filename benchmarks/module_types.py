@@ -195,7 +195,22 @@ def table(res):
     return "\n".join(lines)
 
 
-def main(argv=None):
+def section(quick):
+    """The markdown section benchmarks/run.py prints (and writes) after its table: this file's
+    table at its default sizes (``--quick``'s under a smoke run)."""
+    a = _parser().parse_args(["--quick"] if quick else [])
+    _sizes(a)
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    return (f"Module types (`benchmarks/module_types.py`, load average {load} at the start):\n\n"
+            + table(measure(a, a.types)))
+
+
+def _sizes(a):
+    if a.quick:
+        a.batch, a.repeat, a.targets, a.samples, a.rounds = 500, 1, 3, 500, 1
+
+
+def _parser():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--batch", type=int, default=20_000, help="modules in the fk_all batch")
     ap.add_argument("--repeat", type=int, default=5)
@@ -205,9 +220,12 @@ def main(argv=None):
     ap.add_argument("--types", nargs="*", default=[], help="only these type names")
     ap.add_argument("--skip", nargs="*", default=[], choices=["ik", "sweep"])
     ap.add_argument("--quick", action="store_true")
-    a = ap.parse_args(argv)
-    if a.quick:
-        a.batch, a.repeat, a.targets, a.samples, a.rounds = 500, 1, 3, 500, 1
+    return ap
+
+
+def main(argv=None):
+    a = _parser().parse_args(argv)
+    _sizes(a)
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
     print(table(measure(a, a.types)))

@@ -505,6 +505,8 @@ def main(argv=None):
     table.append(f"Peak traced memory (tracemalloc) of one all-modes call on {a.batch} modules: {peak / 2**20:.1f} MiB "
                  f"(outputs: {(res.roots.nbytes + res.poses.nbytes + res.valid.nbytes + res.residual.nbytes) / 2**20:.1f} MiB); "
                  f"process max RSS {maxrss:.0f} MiB.")
+    from module_types import section  # benchmarks/: the per-type rows beside 2-UPS/PS+RPS
+    table += ["", section(a.quick), ""]
     print("\n".join(table))
     if a.write is not None:
         head, tail = split_block(a.write.read_text(), a.write)
