@@ -150,9 +150,10 @@ def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
     same family: a first slot (< 16) before an extra one, then the smaller residual, then the
     earlier slot."""
     same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :])
+    same &= np.triu(np.ones(ok.shape[1:] * 2, bool), 1)[None]     # pairs a < b: the distance is symmetric
     i, a, b = np.nonzero(same)                                     # the distances of these pairs only
     near = pose_distance(poses[i, a], poses[i, b], L[i]) <= dedupe_tol
-    i, a, b = i[near], a[near], b[near]
+    i, a, b = np.concatenate([i[near], i[near]]), np.concatenate([a[near], b[near]]), np.concatenate([b[near], a[near]])
     xa, xb = a >= N_SLOTS, b >= N_SLOTS                             # "b better than a" on these pairs only
     r = np.where(np.isnan(resid), np.inf, resid)
     ra, rb = r[i, a], r[i, b]
