@@ -168,8 +168,9 @@ def measure(a, types):
     return out
 
 
-def table(res):
-    """Markdown rows: value, target and the ratio to the baseline type's row."""
+def table(res, judge=True):
+    """Markdown rows: value, target (judged unless ``judge`` is False: a smoke run) and the ratio
+    to the baseline type's row."""
     base = res.get(BASELINE, {})
     lines = ["| type | row | value | target | × 2-UPS/PS+RPS |", "|---|---|---|---|---|"]
     for name, rows in res.items():
@@ -188,7 +189,7 @@ def table(res):
             cell = f"{v:,.0f}" if rate else fmt(v)
             bound = None if tg is None else {"fk_all compiled": tg[0], "arm_ik 10 modules": tg[1],
                                              "sweep samples/s": tg[2]}.get(row)
-            ok = "" if bound is None else (("≥ " if rate else "≤ ") + (f"{bound:,}" if rate else fmt(bound))
+            ok = "" if bound is None or not judge else (("≥ " if rate else "≤ ") + (f"{bound:,}" if rate else fmt(bound))
                                            + (": yes" if (v >= bound if rate else v <= bound) else ": **no**"))
             ratio = f"{v / b:.3g}" if isinstance(b, float) and name != BASELINE else ""
             lines.append(f"| {name} | {row} | {cell}{note} | {ok} | {ratio} |")
@@ -202,7 +203,7 @@ def section(quick):
     _sizes(a)
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     return (f"Module types (`benchmarks/module_types.py`, load average {load} at the start):\n\n"
-            + table(measure(a, a.types)))
+            + table(measure(a, a.types), judge=not quick))
 
 
 def _sizes(a):
@@ -228,7 +229,7 @@ def main(argv=None):
     _sizes(a)
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
-    print(table(measure(a, a.types)))
+    print(table(measure(a, a.types), judge=not a.quick))
     return 0
 
 
