@@ -145,22 +145,29 @@ def test_export_mjcf_of_a_joint_mujoco_has_no_model_for_is_one_line(tmp_path, ca
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="sweep/ reads the 2-UPS/PS+RPS type's sizes (sweep.evaluate: 'every module must be a "
-                          "2-UPS/PS+RPS module'); passes once sweep/ is generic", strict=False)
 @pytest.mark.parametrize("name", CONFIGS)
-def test_sweep_and_plot_map(name, tmp_path):
+def test_sweep_and_plot_map(name, tmp_path, capsys):
+    """The sweep runs on every config; its map is drawn.  The toy arm (two translating modules under
+    a 2-UPS/PS+RPS) has no leg motion that turns its end about z, so every sample's arm Jacobian
+    is singular (status "singular Jacobian" or "singular path"): plot-map then says in one line
+    that there is nothing to draw."""
     store, png = tmp_path / "map.zarr", tmp_path / "map.png"
     assert _run(name, "sweep", "--samples", "8", "-o", str(store), "--workers", "1") == 0
-    assert main(["plot-map", str(store), "-o", str(png)]) == 0
+    capsys.readouterr()
+    code = main(["plot-map", str(store), "-o", str(png)])
+    if name == "toy":
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 2 and len(err) == 1 and "no sample with status ok" in err[0]
+        return
+    assert code == 0
     assert png.stat().st_size > 0
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["rps3", "mixed"])
-@pytest.mark.parametrize("engine", ["mujoco", "bertini"])
+@pytest.mark.parametrize("engine", ["mujoco", "opensees", "bertini"])
 def test_verify(name, engine, capsys):
-    if engine == "mujoco":
-        pytest.importorskip("mujoco")
+    pytest.importorskip({"mujoco": "mujoco", "opensees": "openseespy", "bertini": "bertini"}[engine])
     assert _run(name, "verify", "--engine", engine, "--json") == 0
     assert json.loads(capsys.readouterr().out)
 
