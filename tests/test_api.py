@@ -256,7 +256,7 @@ def test_module_object_is_a_thin_layer(rng):
     L, l, P = random_modules(rng, 5)
     m = UpsPsRps(float(L[0]), float(l[0]))
     assert isinstance(m, ModuleType) and m.dof == 3 and m.stroke_limits is None
-    assert module_type("2-UPS/PS+RPS") is UpsPsRps and MODULE_TYPES == {"2-UPS/PS+RPS": UpsPsRps}
+    assert module_type("2-UPS/PS+RPS") is UpsPsRps and MODULE_TYPES["2-UPS/PS+RPS"] is UpsPsRps
     legs = m.ik(P[0])
     np.testing.assert_array_equal(legs, shrm.module_ik(L[0], l[0], P[0]))
     np.testing.assert_array_equal(m.fk_all(legs, engine="numpy").poses,
@@ -274,7 +274,7 @@ def test_module_object_is_a_thin_layer(rng):
     np.testing.assert_array_equal(s.L, L[:2])
     np.testing.assert_array_equal(s.ik(P[:2]), shrm.module_ik(L[:2], l[:2], P[:2]))
     with pytest.raises(ShrmError, match="known: '2-UPS/PS\\+RPS'"):
-        module_type("3-RPS")
+        module_type("6-UPS")
 
 
 # --------------------------------------------------------------------------- config type key
@@ -289,8 +289,8 @@ def test_config_type_key():
     mods = [dict(GOOD["modules"][0], type="2-UPS/PS+RPS"), GOOD["modules"][1]]
     assert [m.type for m in shrm.parse_config({"modules": mods}).modules] == ["2-UPS/PS+RPS"] * 2
     assert all(isinstance(m, UpsPsRps) for m in Arm.from_config(cfg).modules)
-    with pytest.raises(ShrmError, match=r"^type: unknown module type '3-RPS' \(known: '2-UPS/PS\+RPS'\)"):
-        shrm.parse_config({**GOOD, "type": "3-RPS"})
+    with pytest.raises(ShrmError, match=r"^type: unknown module type '6-UPS' \(known: '2-UPS/PS\+RPS', '3-RPS'\)"):
+        shrm.parse_config({**GOOD, "type": "6-UPS"})
     mods = [GOOD["modules"][0], dict(GOOD["modules"][1], type="Stewart")]
     with pytest.raises(ShrmError, match=r"^modules\[2\]\.type: unknown module type 'Stewart'"):
         shrm.parse_config({"modules": mods})

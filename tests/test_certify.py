@@ -164,7 +164,7 @@ def test_cli_certify_json_keys(capsys):
         assert set(cert) == {"count", "modes", "precision_bits"}
         assert cert["count"] == len(cert["modes"]) == len(m["assembly_modes"]) == len(q["assembly_modes"])
         for md, cm, fm in zip(cert["modes"], m["assembly_modes"], q["assembly_modes"]):
-            assert set(md) == {"Z", "beta", "lambda", "radius"} and set(cm) == set(fm)
+            assert set(md) == {"Z", "beta", "lambda", "radius", "transform"} and set(cm) == set(fm)
             # the modes are the certified ones (their mids), within 1e-9 of the float path's
             assert all(cm[key] == md[key] for key in ("Z", "beta", "lambda"))
             assert abs(md["Z"] - fm["Z"]) < 1e-9 and 0 <= md["radius"] < 1e-9
