@@ -170,8 +170,8 @@ def test_an_interruption_while_the_store_is_made_leaves_nothing(base, tmp_path, 
 
     made = store._make
 
-    def interrupted(path, attrs, n):
-        made(path, attrs, n)
+    def interrupted(path, *args):
+        made(path, *args)
         raise KeyboardInterrupt  # after every array, before the rename
 
     monkeypatch.setattr(store, "_make", interrupted)
