@@ -23,7 +23,7 @@ import numpy as np
 
 import shrm
 from shrm.arm.ik import STATUS_NAMES
-from shrm.arm.working_mode import continuation
+from shrm.modules.ups_ps_rps.working_mode import continuation
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: m: the reproduction tolerance of the acceptance

@@ -3,7 +3,7 @@
 :func:`bench_arm` builds an arm of n modules cycling through the four of examples/paper.toml
 (Hu et al. 2015, Table I) with the twist 60 deg; :func:`easy_targets` draws legs within
 +/- :data:`LEG_SPREAD` of the nominal legs, follows each module's working pose from its home pose
-(:func:`shrm.arm.working_mode.continuation`) and takes the end pose of m_n1 in m_10 by arm FK
+(:func:`shrm.modules.ups_ps_rps.working_mode.continuation`) and takes the end pose of m_n1 in m_10 by arm FK
 (Eqs. 19-21).  :func:`check_legs` is the one judge of every solver: the legs it is given,
 sent through shrm's exact FK (module poses by :func:`shrm.module_fk_track` from the nominal
 poses, then :func:`shrm.arm_fk_modules`), against the target.
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import shrm
-from shrm.arm.working_mode import continuation
+from shrm.modules.ups_ps_rps.working_mode import continuation
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: the four modules (L, l, nominal legs) the benchmark arms cycle through
@@ -62,7 +62,7 @@ def arm_sizes(arm):
 
 def working_poses(arm, legs):
     """Module working poses (..., n, 3) at legs (..., n, 3) (m): the continuation of each module
-    from its home pose (:func:`shrm.arm.working_mode.continuation`); raises SingularityError where
+    from its home pose (:func:`shrm.modules.ups_ps_rps.working_mode.continuation`); raises SingularityError where
     a path meets a singularity."""
     L, l = arm_sizes(arm)
     legs = np.asarray(legs, dtype=float)

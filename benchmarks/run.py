@@ -300,7 +300,7 @@ def _module_loop_time(cfg, k):
     """Seconds per module of the module-by-module route shrm solve took before it was batched
     (one module_fk_all call and one continuation with the numpy corrector per module, as in
     CHANGELOG's 'shrm solve batched'), over the first k modules of ``cfg``."""
-    from shrm.arm.working_mode import choose_mode, continuation
+    from shrm.modules.ups_ps_rps.working_mode import choose_mode, continuation
     from shrm.modules.ups_ps_rps.fk_all import module_modes_result
 
     t = time.perf_counter()

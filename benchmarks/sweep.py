@@ -76,7 +76,7 @@ def speed(cfg, arm, box, n, rounds):
 
 def check(cfg, arm, box, n):
     """Agreement of the fast route with the continuation (poses, statuses) and today's route."""
-    from shrm.arm.working_mode import continuation
+    from shrm.modules.ups_ps_rps.working_mode import continuation
     from shrm.modules.ups_ps_rps.pose import pose_distance
     from shrm.sweep import OK, evaluate
     from shrm.sweep.fast import table_modes

@@ -9,7 +9,7 @@ finite-difference Jacobian of distances between joint centres built by hand.
 """
 import numpy as np
 
-from shrm.conventions import base_points, platform_points, platform_rotation
+from shrm.modules.ups_ps_rps.conventions import base_points, platform_points, platform_rotation
 
 
 def legs_by_points(L, l, pose):

@@ -247,7 +247,7 @@ def test_arm_checks_its_parts():
         UpsPsRps(-1.0, 0.8)
     arm = Arm.alternating([m, m, m])
     np.testing.assert_array_equal(arm.twist_angles, shrm.arm.fk.twist_angles(3))
-    assert arm.materials[0] == shrm.conventions.MATERIAL_DEFAULT
+    assert arm.materials[0] == shrm.conventions.PAPER_MATERIAL
     with pytest.raises(ShrmError, match=r"poses must have shape \(\.\.\., 3, 3\)"):
         shrm.arm_fk_modules(arm, np.zeros((2, 3)))
 

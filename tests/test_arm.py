@@ -5,7 +5,8 @@ import numpy as np
 
 from conftest import random_modules
 from shrm import arm_fk
-from shrm.conventions import platform_rotation, rot_z
+from shrm.conventions import rot_z
+from shrm.modules.ups_ps_rps.conventions import platform_rotation
 
 
 def naive(poses, twist):

@@ -8,7 +8,8 @@ import pytest
 
 import shrm
 from shrm.arm.fk import arm_fk_modules
-from shrm.arm.geometry import arm_geometry, arm_geometry_modules
+from shrm.arm.geometry import arm_geometry_modules
+from shrm.modules.ups_ps_rps.geometry import arm_geometry
 from shrm.arm.model import Arm
 from shrm.engine import numba_available
 from shrm.io.config import load_config

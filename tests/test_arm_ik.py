@@ -9,7 +9,7 @@ import shrm
 from shrm.arm.ik import AT_LIMIT, OK, SINGULAR, UNREACHABLE, arm_ik
 from shrm.arm.ik.formulas import rotation_vector
 from shrm.modules.ups_ps_rps.end_column import leg_end_column_cs
-from shrm.arm.working_mode import continuation
+from shrm.modules.ups_ps_rps.working_mode import continuation
 from shrm.engine import numba_available
 from shrm.errors import ShrmError
 

@@ -57,7 +57,7 @@ def test_broken_pipe_is_exit_0(monkeypatch):
 
 
 def test_home_pose_needs_mean_leg_above_the_gap():
-    from shrm.arm.working_mode import home_pose
+    from shrm.modules.ups_ps_rps.working_mode import home_pose
     with pytest.raises(ShrmError, match="home pose does not exist"):
         home_pose(1.0, 0.5, [0.5, 0.5, 0.5])  # r_bar = |L - l| exactly: Z would be 0
     pose, _ = home_pose(1.0, 0.5, [0.5, 0.5, 0.5 + 3e-9])
@@ -65,7 +65,7 @@ def test_home_pose_needs_mean_leg_above_the_gap():
 
 
 def test_forward_velocity_checks_batch_shapes():
-    from shrm.arm.velocity import forward_velocity
+    from shrm.modules.ups_ps_rps.arm import forward_velocity
     poses = np.array([[1.0, 0.1, 0.1], [1.1, 0.0, 0.2]])
     # (named by the poses and rates the caller gave, not by arrays made from them)
     with pytest.raises(ShrmError, match=r"forward_velocity: batch shapes do not broadcast: poses \(2,\), rates \(3,\)"):
@@ -252,7 +252,7 @@ def test_deflection_ellipsoids_of_a_batch_equal_each_alone():
 def test_viewer_path_names_the_module_that_misses_its_working_mode():
     """viz.path.working_path: a forward path that does not end at the given working pose is an
     error naming that module (1-based)."""
-    from shrm.arm.working_mode import continuation
+    from shrm.modules.ups_ps_rps.working_mode import continuation
     from shrm.viz.path import working_path
     L, l = np.array([1.0, 1.0, 1.0]), np.array([0.8, 0.8, 0.8])
     legs = np.array([[1.1, 1.2, 1.25]] * 3)

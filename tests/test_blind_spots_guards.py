@@ -15,8 +15,8 @@ from oracle.exact_fk import exact_modes
 from shrm import (Arm, ShrmError, SingularityError, UpsPsRps, arm_statics, arm_statics_modules, arm_velocity,
                   forward_velocity, leg_jacobian, module_fk_all, module_fk_track, module_ik, module_jacobian,
                   parse_config, solve_arm, spring_stiffness)
-from shrm.arm.working_mode import continuation, follow_leg_path, home_pose
-from shrm.conventions import MATERIAL_DEFAULT
+from shrm.modules.ups_ps_rps.working_mode import continuation, follow_leg_path, home_pose
+from shrm.modules.ups_ps_rps.conventions import MATERIAL_DEFAULT
 from shrm.engine import numba_available
 from shrm.modules.ups_ps_rps.pose import pose_distance
 
@@ -283,7 +283,7 @@ def test_continuation_singularity_bound_is_inclusive(engine):
     and the next float above it is a singularity.  sigma_min is the engine's own: the SVD's with
     numpy, the compiled cubic's with numba (at the home pose the two smallest singular values
     are equal by symmetry, and the cubic's double root holds only about half the digits)."""
-    from shrm.arm.working_mode import continuation, home_pose
+    from shrm.modules.ups_ps_rps.working_mode import continuation, home_pose
     from shrm.errors import SingularityError
     from shrm.modules.ups_ps_rps.singularity import leg_sigma_min
     legs = np.array([1.2, 1.2, 1.2])

@@ -253,7 +253,7 @@ def test_cli_json_equals_the_report(tmp_path, sol):
 
 def test_choose_mode_returns_the_index_and_its_mode():
     """choose_mode's (index, mode) pair: the mode is modes[index] for every way of choosing."""
-    from shrm.arm.working_mode import choose_mode
+    from shrm.modules.ups_ps_rps.working_mode import choose_mode
 
     L, l, P = MODULES[1]
     modes, _ = module_fk_all(L, l, module_ik(L, l, P)).modes()

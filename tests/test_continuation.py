@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from shrm import module_ik
-from shrm.arm.working_mode import continuation, follow_leg_path, home_pose
+from shrm.modules.ups_ps_rps.working_mode import continuation, follow_leg_path, home_pose
 from shrm.errors import SingularityError
 from shrm.numerics.continuation import continuation as path_continuation
 from shrm.tolerances import CONTINUATION_MAX_HALVINGS_DEFAULT, CONTINUATION_RESIDUAL_FLOOR

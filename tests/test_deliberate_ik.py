@@ -15,7 +15,7 @@ import pytest
 import shrm
 from shrm.arm.ik import MAX_ITER, OK, SINGULAR, arm_ik
 from shrm.arm.path import arm_path
-from shrm.arm.working_mode import continuation
+from shrm.modules.ups_ps_rps.working_mode import continuation
 from shrm.engine import numba_available
 from shrm.errors import ShrmError
 

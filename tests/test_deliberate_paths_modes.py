@@ -11,7 +11,7 @@ import pytest
 import shrm
 from shrm.arm.ik import OK, arm_ik
 from shrm.arm.path import arm_path, line_poses, pose_matrix
-from shrm.arm.working_mode import choose_mode, continuation
+from shrm.modules.ups_ps_rps.working_mode import choose_mode, continuation
 from shrm.engine import numba_available
 from shrm.errors import ShrmError
 from shrm.modules.ups_ps_rps.fk_all import module_modes

@@ -105,7 +105,7 @@ def test_zero_free_length_names_the_module_and_what_to_do():
 
 
 def test_home_pose_error_says_what_to_do():
-    from shrm.arm.working_mode import continuation
+    from shrm.modules.ups_ps_rps.working_mode import continuation
     with pytest.raises(ShrmError, match=r"module 3: home pose does not exist.*'mode' or 'pose_hint'"):
         continuation(1.0, 0.2, [0.5, 0.5, 0.5], where="module 3")
 
@@ -115,7 +115,7 @@ def test_pose_hint_out_of_proportion_and_ties(tmp_path, capsys):
     code, out, err = _run(capsys, "solve", _config(tmp_path, text))
     _one_error_line(code, out, err, "module 1", "pose_hint", "out of proportion")
     # an exact tie in the max-distance goes to the mode nearer in the other coordinates
-    from shrm.arm.working_mode import choose_mode
+    from shrm.modules.ups_ps_rps.working_mode import choose_mode
     # (all three at max-distance 0.5 from the hint; sums 0.8, 0.6, 0.5)
     modes = np.array([[1.0, 0.5, 0.3], [1.0, 0.5, 0.1], [1.0, -0.5, 0.0]])
     k, _ = choose_mode(modes, 1.0, how="pose_hint", pose=[1.0, 0.0, 0.0])

@@ -46,7 +46,7 @@ def _solve_end(cfg, legs, hints=None):
 def _reachable(sol, N, seed):
     """End poses (N', 4, 4) made by exact FK at legs 0.6..1.4 x nominal within the strokes, at
     their working modes (the continuation; legs where it meets a singularity are left out)."""
-    from shrm.arm.working_mode import continuation
+    from shrm.modules.ups_ps_rps.working_mode import continuation
 
     lo, hi = sol.arm.leg_bounds[..., 0], sol.arm.leg_bounds[..., 1]
     legs = np.clip(sol.legs * np.random.default_rng(seed).uniform(0.6, 1.4, (N,) + sol.legs.shape), lo, hi)

@@ -8,7 +8,8 @@ import pytest
 
 from conftest import fd4
 from independent_fk import legs_by_points
-from shrm.conventions import platform_rotation, rot_z
+from shrm.conventions import rot_z
+from shrm.modules.ups_ps_rps.conventions import platform_rotation
 
 BENCH = pathlib.Path(__file__).resolve().parents[1] / "benchmarks"
 sys.path.insert(0, str(BENCH))

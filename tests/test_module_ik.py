@@ -2,7 +2,7 @@
 import numpy as np
 
 from conftest import random_modules
-from shrm.conventions import base_points, platform_points, platform_rotation
+from shrm.modules.ups_ps_rps.conventions import base_points, platform_points, platform_rotation
 from shrm.modules.ups_ps_rps.ik import leg_jacobian, legs_squared, legs_squared_jacobian, module_ik
 
 

@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("numba")
 from numba import njit  # noqa: E402
 
-from shrm.conventions import platform_rotation_cs  # noqa: E402
+from shrm.modules.ups_ps_rps.conventions import platform_rotation_cs  # noqa: E402
 from shrm.modules.ups_ps_rps import _kernels  # noqa: E402, F401  (runs the cache guard)
 from shrm.modules.ups_ps_rps._kernels import candidates as kc, jacobian as kj, legs as kl  # noqa: E402
 from shrm.modules.ups_ps_rps._kernels import count as kn, modes as km, polish as kp  # noqa: E402

@@ -10,7 +10,7 @@ import pytest
 from conftest import EXAMPLES
 from shrm import load_config, solve_arm
 from shrm.arm.model import Arm
-from shrm.arm.working_mode import continuation
+from shrm.modules.ups_ps_rps.working_mode import continuation
 from shrm.errors import SingularityError
 from shrm.sweep import NO_HOME, OK, SINGULAR_PATH, evaluate
 
@@ -131,7 +131,7 @@ def test_continuation_flag_mode():
 
 
 def test_numerics_continuation_flag_with_grid():
-    from shrm.arm.working_mode import follow_leg_path, home_pose
+    from shrm.modules.ups_ps_rps.working_mode import follow_leg_path, home_pose
     L, l, fold = FOLD
     legs = np.array([[1.1, 1.2, 1.25], fold])
     x0, r0 = home_pose(L, l, legs)

@@ -14,7 +14,7 @@ pytest.importorskip("numba", reason="numba (extra 'fast') not installed")
 from conftest import EXAMPLES  # noqa: E402
 from shrm import load_config, solve_arm  # noqa: E402
 from shrm.arm.model import Arm  # noqa: E402
-from shrm.arm.working_mode import continuation  # noqa: E402
+from shrm.modules.ups_ps_rps.working_mode import continuation  # noqa: E402
 from shrm.errors import ShrmError  # noqa: E402
 from shrm.modules.ups_ps_rps.pose import pose_distance  # noqa: E402
 from shrm.sweep import OK, SINGULAR_PATH, evaluate, sweep_settings  # noqa: E402

@@ -4,7 +4,7 @@ import pytest
 
 from conftest import random_modules, regular_modules
 from shrm import arm_fk, arm_velocity, forward_velocity, inverse_velocity, module_fk_track, module_ik, module_jacobian
-from shrm.conventions import base_points, platform_rotation, platform_points
+from shrm.modules.ups_ps_rps.conventions import base_points, platform_rotation, platform_points
 from shrm.errors import SingularityError
 
 

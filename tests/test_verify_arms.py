@@ -8,7 +8,7 @@ load (|F_k| <= 100 N, |T_k| <= 50 N m) and a per-module material within +-30 % o
 import numpy as np
 
 from shrm import parse_config, solve_arm
-from shrm.conventions import MATERIAL_DEFAULT
+from shrm.modules.ups_ps_rps.conventions import MATERIAL_DEFAULT
 from shrm.modules.ups_ps_rps.ik import module_ik
 
 #: the random arms of the acceptance: 24 arms, n = 1..6 four times each

@@ -15,7 +15,7 @@ import pytest
 
 from conftest import EXAMPLES, ROOT
 from shrm import load_config, module_fk_all, solve_arm
-from shrm.conventions import base_points, platform_points, platform_rotation
+from shrm.modules.ups_ps_rps.conventions import base_points, platform_points, platform_rotation
 from shrm.errors import MissingExtraError
 from shrm.tolerances import POSE_TOL_DEFAULT
 from shrm.verify import verify_arm

@@ -7,7 +7,7 @@ import numpy as np
 
 from conftest import EXAMPLES
 from shrm import load_config, solve_arm
-from shrm.conventions import platform_rotation
+from shrm.modules.ups_ps_rps.conventions import platform_rotation
 from shrm.verify import arm_mjcf, solution_mjcf
 from shrm.arm.model import Arm
 from shrm.modules import UpsPsRps

@@ -10,7 +10,7 @@ import pytest
 
 from conftest import EXAMPLES
 from shrm import arm_fk, arm_statics, load_config, solve_arm
-from shrm.arm.geometry import arm_geometry
+from shrm.modules.ups_ps_rps.geometry import arm_geometry
 from shrm.verify.geometry import independent_arm_geometry
 from shrm.verify.opensees_check import check_opensees
 from test_verify_arms import random_arms

@@ -198,7 +198,7 @@ def test_module_geometry_is_module_ik(sol):
 
 def test_path_from_home_to_working(sol):
     from shrm.viz import working_path
-    from shrm.arm.working_mode import home_pose
+    from shrm.modules.ups_ps_rps.working_mode import home_pose
 
     p = working_path(sol.arm, sol.legs, sol.poses, steps=10)
     assert p.poses.shape == (11, 4, 3) and p.legs.shape == (11, 4, 3)

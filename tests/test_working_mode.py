@@ -6,7 +6,7 @@ from conftest import EXAMPLES
 from shrm import load_config, module_ik, solve_arm
 from shrm.errors import ShrmError, SingularityError
 from shrm.modules.ups_ps_rps.fk_all import module_modes
-from shrm.arm.working_mode import choose_mode, continuation, home_pose
+from shrm.modules.ups_ps_rps.working_mode import choose_mode, continuation, home_pose
 
 
 def test_home_pose_is_a_mode_and_continuation_stays_there():

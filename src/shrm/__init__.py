@@ -24,17 +24,18 @@ __version__ = "0.1.0"
 
 #: the module of each public name (imported on first use)
 _PUBLIC = {
-    ".arm.fk": ("ArmFrames", "arm_fk", "arm_fk_modules"),
+    ".arm.fk": ("ArmFrames", "arm_fk_modules"),
     ".arm.ik": ("ArmIK", "arm_ik"),
     ".arm.model": ("Arm",),
     ".arm.solve": ("ArmSolution", "solve_arm"),
-    ".arm.statics": ("ArmStatics", "arm_statics", "arm_statics_modules", "deflection_maps", "deflection_maps_modules"),
-    ".arm.velocity": ("ArmVelocity", "arm_velocity", "arm_velocity_modules", "forward_velocity", "inverse_velocity",
-                      "module_to_end"),
+    ".arm.statics": ("ArmStatics", "arm_statics_modules", "deflection_maps_modules"),
+    ".arm.velocity": ("ArmVelocity", "arm_velocity_modules", "module_to_end"),
     ".engine": ("use_engine",),
     ".errors": ("MissingExtraError", "NoRealModeError", "ShrmError", "SingularityError"),
     ".io.config": ("ArmConfig", "ModuleConfig", "load_config", "parse_config"),
     ".modules.base": ("ModuleType",),
+    ".modules.ups_ps_rps.arm": ("arm_fk", "arm_statics", "arm_velocity", "deflection_maps", "forward_velocity",
+                                "inverse_velocity"),
     ".modules.ups_ps_rps.fk_all": ("module_fk_all",),
     ".modules.ups_ps_rps.ik": ("leg_jacobian", "module_ik"),
     ".modules.ups_ps_rps.jacobian": ("module_jacobian",),

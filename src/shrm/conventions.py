@@ -80,18 +80,18 @@ def skew(v):
     return np.stack([np.stack([o, -z, y], -1), np.stack([z, o, -x], -1), np.stack([-y, x, o], -1)], -2)
 
 
-#: the names of the paper's module type's conventions that this module held before a module type
-#: became a folder: still importable from here for a deprecation period (their home is that
-#: type's conventions.py); use the type's members (spring_names, spring_labels,
-#: material_default, legs_layout, transform) in generic code
-_MOVED = ("SQRT3", "MATERIAL_DEFAULT", "SPRINGS", "SPRING_NAMES", "SPRING_LABELS", "base_points", "platform_points",
-          "platform_rotation_cs", "platform_rotation")
+#: the steel of Hu et al. 2015 (Sec. 5): Young's modulus E (Pa), leg cross-section S (m^2),
+#: bending stiffness EI (N m^2), shear modulus G (Pa) and polar moment J (m^4).  A material, not a
+#: module type: a type whose legs are of this steel takes it as its ``material_default``.
+PAPER_MATERIAL = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0, "G": 80e9, "J": 2.512e-7}
 
 
-def __getattr__(name):
-    """A name of :data:`_MOVED`, from its new home (deprecated here)."""
-    if name in _MOVED:
-        from .modules.ups_ps_rps import conventions
-
-        return getattr(conventions, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+def triangle_points(R):
+    """The vertices of the equilateral triangle of circumradius R (m) centred at the origin in the
+    xy plane, vertex 2 on +Y (vertex 1 at -30 deg, vertex 3 at 210 deg): R u_j, the convention of
+    the unit vectors u_j of a type whose joints lie on such a triangle.  R: shape (...,).
+    Returns shape (..., 3, 3) (j, xyz)."""
+    R = np.asarray(R, dtype=float)
+    h = np.sqrt(3.0) / 2
+    unit = np.array([[h, -0.5, 0.0], [0.0, 1.0, 0.0], [-h, -0.5, 0.0]])
+    return R[..., None, None] * unit

@@ -16,7 +16,7 @@ import numpy as np
 
 import shrm
 from shrm.arm.path import arm_path
-from shrm.arm.working_mode import continuation, follow_leg_path, home_pose
+from shrm.modules.ups_ps_rps.working_mode import continuation, follow_leg_path, home_pose
 from shrm.errors import ShrmError
 
 HERE = pathlib.Path(__file__).resolve().parent

@@ -6,7 +6,7 @@
 What it records, each under both engines: :func:`shrm.sweep.evaluate` of a small uniform
 sample of examples/paper.toml and examples/paper_limits.toml over their sweep boxes (the
 numpy continuation route, the compiled table route, and the compiled continuation route
-without a box), with stiffness; :func:`shrm.arm.geometry.arm_geometry`, ``arm_fk``,
+without a box), with stiffness; :func:`shrm.modules.ups_ps_rps.geometry.arm_geometry`, ``arm_fk``,
 ``arm_fk_modules``, ``arm_velocity(_modules)``, ``deflection_maps(_modules)`` and
 ``arm_statics(_modules)`` of the paper's arm at its working poses and at perturbed poses.
 The inputs are made from the examples and a fixed seed and stored beside the outputs.  The
@@ -89,9 +89,10 @@ def sweep_outputs(inp, engine):
 def arm_outputs(inp, engine):
     """The arm functions of the paper's arm at the poses of ``inp``."""
     import shrm
-    from shrm.arm.geometry import arm_geometry
+    from shrm.modules.ups_ps_rps.geometry import arm_geometry
     from shrm.arm.model import Arm
-    from shrm.arm.statics import deflection_maps, deflection_maps_modules
+    from shrm.arm.statics import deflection_maps_modules
+    from shrm.modules.ups_ps_rps.arm import deflection_maps
 
     arm = Arm.from_config(_config("paper"))
     P, L, l, rates, w = inp["arm/poses"], inp["arm/L"], inp["arm/l"], inp["arm/rates"], inp["arm/wrench"]

@@ -170,12 +170,3 @@ def chain_frames(M, ang, eng):
     B[..., 0, :, :] = Tw[0]
     B[..., 1:, :, :] = P[..., :-1, :, :] @ Tw[1:]
     return ArmFrames(base2world=B, platform2world=P, engine=eng)
-
-
-def __getattr__(name):
-    """``arm_fk``, the 2-UPS/PS+RPS convenience, from its home (deprecated here)."""
-    if name == "arm_fk":
-        from ..modules.ups_ps_rps import arm
-
-        return arm.arm_fk
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

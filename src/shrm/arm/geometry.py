@@ -126,12 +126,3 @@ def arm_geometry_modules(arm, poses, *, engine=None):
     return ArmGeometry(base_joints=A, platform_joints=B, base_centers=T[..., :3, 3].copy(),
                        platform_centers=frames.centers.copy(), base2world=T, platform2world=frames.platform2world,
                        passive_base_joints=PA, passive_platform_joints=PB)
-
-
-def __getattr__(name):
-    """``arm_geometry``, the 2-UPS/PS+RPS convenience, from its home (deprecated here)."""
-    if name == "arm_geometry":
-        from ..modules.ups_ps_rps.geometry import arm_geometry
-
-        return arm_geometry
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

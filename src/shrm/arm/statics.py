@@ -164,16 +164,3 @@ def statics_of(G, cond, kp, W, eng, problem, where="arm"):
         _check_finite(where, name, x, "the load is too large for double precision; check [load]")
     return ArmStatics(G=G, spring_stiffness=kp, forces=forces, deflections=defl, compliance=C,
                       stiffness=K, deformation=dev, cond=cond, engine=eng)
-
-
-#: the 2-UPS/PS+RPS conveniences that this module held (their home: shrm.modules.ups_ps_rps.arm)
-_MOVED = ("deflection_maps", "arm_statics")
-
-
-def __getattr__(name):
-    """A name of :data:`_MOVED`, from its home (deprecated here)."""
-    if name in _MOVED:
-        from ..modules.ups_ps_rps import arm
-
-        return getattr(arm, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

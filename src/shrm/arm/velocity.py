@@ -162,16 +162,3 @@ def end_velocity(J, frames, rates, cond_max, eng, size):
         end = np.einsum("...nij,...nj->...i", module_to_end(frames), tw)
     _check_twists("arm", end)
     return ArmVelocity(module_twists=tw, end_twist=end, cond=cond, engine=eng)
-
-
-#: the 2-UPS/PS+RPS conveniences that this module held (their home: shrm.modules.ups_ps_rps.arm)
-_MOVED = ("inverse_velocity", "forward_velocity", "arm_velocity")
-
-
-def __getattr__(name):
-    """A name of :data:`_MOVED`, from its home (deprecated here)."""
-    if name in _MOVED:
-        from ..modules.ups_ps_rps import arm
-
-        return getattr(arm, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

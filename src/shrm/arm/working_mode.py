@@ -12,26 +12,10 @@ config's ``mode`` / ``pose_hint``):
 
 :func:`working_modes` gives them for a batch of legs; :mod:`shrm.arm.branch` checks given poses
 against them.
-
-The 2-UPS/PS+RPS continuation's functions (``home_pose``, ``follow_leg_path``,
-``continuation``, ``choose_mode``, ``CHOOSE_MODE_ADVICE``) live in
-:mod:`shrm.modules.ups_ps_rps.working_mode`; the names are still reachable here (looked up
-there on first use) for the callers that import them from this module.
 """
-import importlib
-
 import numpy as np
 
 from ..errors import ShrmError
-
-#: the names this module forwards to the 2-UPS/PS+RPS type's working_mode module (see above)
-_FORWARDED = ("CHOOSE_MODE_ADVICE", "choose_mode", "continuation", "follow_leg_path", "home_pose")
-
-
-def __getattr__(name):
-    if name in _FORWARDED:
-        return getattr(importlib.import_module("shrm.modules.ups_ps_rps.working_mode"), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def working_modes(arm, legs, where, *, engine=None):

@@ -7,7 +7,7 @@ w_j at A_j (the leg turns freely in its plane), the S joint both at B_j, so the 
 force normal to its plane, along w_j at B_j, as a cantilever of length r_j clamped at A_j:
 3 EI / r_j**3, the constraint spring c_j (row 3 + j).  Frames: :mod:`shrm.conventions`.
 """
-from ...conventions import MATERIAL_DEFAULT
+from ...conventions import PAPER_MATERIAL as MATERIAL_DEFAULT
 from ..base import LegBeam
 from . import geometry
 

@@ -2,7 +2,7 @@
 
 Module (:mod:`shrm.conventions` for frames and units).  Base joints A_j = L u_j (m_i0),
 platform joints B_j = l u_j (m_i1), u_j the unit vectors of
-:func:`shrm.conventions.base_points` (vertex 2 on +Y).  Leg j: an R joint at A_j with axis
+:func:`shrm.conventions.triangle_points` (vertex 2 on +Y).  Leg j: an R joint at A_j with axis
 w_j = z x u_j (tangent to the base circle), an actuated P joint of length r_j = |B_j - A_j|
 and an S joint at B_j.  Leg j stays in the plane of u_j and z:
 
@@ -24,10 +24,10 @@ platform radius ``l`` with its sign, so that a twisted mode is a pose of the cha
 """
 import numpy as np
 
-from ...conventions import base_points, rot_x, rot_y, rot_z
+from ...conventions import rot_x, rot_y, rot_z, triangle_points
 
 #: u_j (3, 3): the unit joint directions (rows j), and w_j = z x u_j, the R joints' axes
-U = base_points(1.0)
+U = triangle_points(1.0)
 W = np.cross(np.array([0.0, 0.0, 1.0]), U)
 
 

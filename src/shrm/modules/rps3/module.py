@@ -5,7 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .checks import check_sizes
-from ...conventions import MATERIAL_DEFAULT
+from ...conventions import PAPER_MATERIAL as MATERIAL_DEFAULT
 from ...errors import ShrmError
 from ..base import LegLayout, ModuleType
 from . import geometry

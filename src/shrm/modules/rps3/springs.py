@@ -9,7 +9,7 @@ The model is the paper's RPS leg (Hu et al. 2015, Eq. 34, the RPS row) for all t
   tip force normal to that plane: 3 EI / r_j^3 (N/m), the deflection the Jacobian's
   constraint row j measures (B_j's velocity along w_j).
 
-E (Pa), S (m^2), EI (N m^2): the material (shrm.conventions.MATERIAL_DEFAULT).
+E (Pa), S (m^2), EI (N m^2): the material (shrm.conventions.PAPER_MATERIAL).
 """
 import numpy as np
 

@@ -13,7 +13,7 @@ Written once for both engines (:mod:`shrm.numerics.primitives`): :func:`candidat
 import numpy as np
 
 from ...numerics.primitives import atan2, fmax, fmin, isfinite, select, sqrt
-from ...conventions import SQRT3
+from .conventions import SQRT3
 from .ik import legs_squared_cs
 from .polish import residual_sq_cs
 

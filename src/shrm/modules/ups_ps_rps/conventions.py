@@ -27,12 +27,15 @@ Constraint forces (statics)
 """
 import numpy as np
 
+from ...conventions import PAPER_MATERIAL, triangle_points
+
 SQRT3 = np.sqrt(3.0)
 
-#: the paper's material (Sec. 5): Young's modulus, leg cross-section, bending stiffness,
-#: shear modulus and polar moment.  G and J are accepted and passed to the finite-element
-#: check, but they change nothing: every leg ends in an S joint, so no leg carries torsion.
-MATERIAL_DEFAULT = {"E": 2.11e11, "S": 0.0013, "EI": 26502.0, "G": 80e9, "J": 2.512e-7}
+#: the paper's material (Sec. 5, :data:`shrm.conventions.PAPER_MATERIAL`): Young's modulus, leg
+#: cross-section, bending stiffness, shear modulus and polar moment.  G and J are accepted and
+#: passed to the finite-element check, but they change nothing: every leg ends in an S joint, so
+#: no leg carries torsion.
+MATERIAL_DEFAULT = PAPER_MATERIAL
 
 #: the six per-module spring/force entries in their order (paper Eq. 34): (name, label in the
 #: tables).  The three active legs r1..r3, then the constraint springs: the PS leg's bending
@@ -43,10 +46,9 @@ SPRING_LABELS = tuple(label for _, label in SPRINGS)
 
 
 def base_points(L):
-    """Base joint centres A_j in m_i0.  L: shape (...,) in m.  Returns shape (..., 3, 3) (j, xyz)."""
-    L = np.asarray(L, dtype=float)
-    unit = np.array([[SQRT3 / 2, -0.5, 0.0], [0.0, 1.0, 0.0], [-SQRT3 / 2, -0.5, 0.0]])
-    return L[..., None, None] * unit
+    """Base joint centres A_j in m_i0 (:func:`shrm.conventions.triangle_points`).  L: shape (...,)
+    in m.  Returns shape (..., 3, 3) (j, xyz)."""
+    return triangle_points(L)
 
 
 def platform_points(l):

@@ -8,7 +8,7 @@ X_i, bends out of its plane along X_i (3 EI / r_2**3).  Frames: :mod:`shrm.conve
 """
 import numpy as np
 
-from ...conventions import MATERIAL_DEFAULT
+from .conventions import MATERIAL_DEFAULT
 from ..base import LegBeam
 
 _X = np.array([1.0, 0.0, 0.0])

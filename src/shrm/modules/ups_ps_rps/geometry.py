@@ -4,7 +4,7 @@ convenience ``arm_geometry(L, l, poses, twist_angle)`` (any arm:
 :mod:`shrm.conventions`."""
 import numpy as np
 
-from ...arm.fk import arm_fk
+from .arm import arm_fk
 from ...arm.geometry import ArmGeometry, apply_transforms
 from ...conventions import TWIST_DEG_DEFAULT
 from .ik import module_points

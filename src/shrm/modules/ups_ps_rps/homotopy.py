@@ -11,7 +11,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from ...conventions import SQRT3
+from .conventions import SQRT3
 
 VARIABLES = ("z", "cb", "sb", "cl", "sl")
 

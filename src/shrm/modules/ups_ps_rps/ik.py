@@ -5,7 +5,7 @@ Frames and units: see :mod:`shrm.conventions`.  All functions broadcast over lea
 import numpy as np
 
 from ...argcheck import as_array, batch_shape
-from ...conventions import SQRT3, base_points, platform_points, platform_rotation
+from .conventions import SQRT3, base_points, platform_points, platform_rotation
 from ...errors import ShrmError
 from .checks import check_sizes
 from .scale import check_proportions, row_text, scale_poses, scaled, size_exponents

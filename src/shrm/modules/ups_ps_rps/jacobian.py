@@ -5,7 +5,7 @@ import numpy as np
 
 from ...argcheck import batch_shape
 from .checks import check_module_poses
-from ...conventions import SQRT3, platform_rotation_cs
+from .conventions import SQRT3, platform_rotation_cs
 from ._engine import kernels
 from ...numerics.primitives import sqrt
 from .scale import scale_poses, scaled, size_exponents

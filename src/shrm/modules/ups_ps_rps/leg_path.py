@@ -1,13 +1,13 @@
 """Modules followed along straight leg paths to a grid of points, in their own units.
 
-The continuation of :func:`shrm.arm.working_mode.follow_leg_path` (predictor-corrector with
+The continuation of :func:`.working_mode.follow_leg_path` (predictor-corrector with
 step halving, rules in :mod:`shrm.numerics.continuation`), which lands every module exactly on
 each grid point; modules far from 1 m are followed at the scale 2**-k of
 :mod:`shrm.modules.ups_ps_rps.scale` (exact) and their poses scaled back.
 """
 import numpy as np
 
-from ...arm.working_mode import CHOOSE_MODE_ADVICE, follow_leg_path
+from .working_mode import CHOOSE_MODE_ADVICE, follow_leg_path
 from ...tolerances import CONTINUATION_MAX_HALVINGS_DEFAULT, RESIDUAL_TOL_DEFAULT
 from .scale import scale_poses, scaled, size_exponents, unit_tolerance
 

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...conventions import MATERIAL_DEFAULT, SPRING_LABELS, SPRING_NAMES, base_points, platform_points
+from .conventions import MATERIAL_DEFAULT, SPRING_LABELS, SPRING_NAMES, base_points, platform_points
 from ...errors import ShrmError
 from ..base import LegLayout, ModuleType
 from .checks import check_sizes

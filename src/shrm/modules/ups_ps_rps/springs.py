@@ -2,7 +2,7 @@
 import numpy as np
 
 from ...argcheck import as_array, batch_shape
-from ...conventions import MATERIAL_DEFAULT, SPRING_LABELS
+from .conventions import MATERIAL_DEFAULT, SPRING_LABELS
 from ...errors import ShrmError
 from .scale import row_text
 
@@ -26,7 +26,7 @@ def spring_stiffness(legs, poses, E=MATERIAL_DEFAULT["E"], S=MATERIAL_DEFAULT["S
     Returns
     -------
     ndarray, shape (..., 6)
-        Spring stiffnesses (N/m), in the order of :data:`shrm.conventions.SPRING_NAMES`.
+        Spring stiffnesses (N/m), in the order of :data:`.conventions.SPRING_NAMES`.
     """
     where = "spring_stiffness"
     legs = as_array(legs, "legs", where, tail=(3,), positive=True)

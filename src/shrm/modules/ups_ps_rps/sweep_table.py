@@ -1,6 +1,6 @@
 """Tables of working modes: a module's working mode on a regular grid of its legs over the sweep box.
 
-The working mode of a module (:func:`shrm.arm.working_mode.continuation`: the pose reached from
+The working mode of a module (:func:`.working_mode.continuation`: the pose reached from
 the home pose along the straight leg path) depends on that module's three legs only.  So for
 each distinct module (L, l) and its sweep box [leg_min, leg_max] (m, legs r1, r2, r3) a table
 holds, at the nodes ``leg_min + j * step`` (j = 0 .. k - 1 per leg, k = SWEEP_TABLE_NODES), the
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...arm.working_mode import continuation
+from .working_mode import continuation
 from ...tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN
 from .ik import leg_jacobian
 from .singularity import leg_sigma_min

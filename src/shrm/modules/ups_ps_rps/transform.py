@@ -6,7 +6,7 @@ compute the same transform inline.
 """
 import numpy as np
 
-from ...conventions import platform_rotation
+from .conventions import platform_rotation
 
 
 def module_transforms(poses):

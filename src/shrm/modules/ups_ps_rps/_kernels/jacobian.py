@@ -6,7 +6,7 @@ import math
 
 from numba import njit
 
-from ....conventions import platform_rotation_cs
+from ..conventions import platform_rotation_cs
 from ....numerics._kernels.bind import compiled
 from ..jacobian import LEG_DIRECTIONS, leg_row_cs
 
