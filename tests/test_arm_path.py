@@ -16,7 +16,7 @@ from shrm.arm.ik import OK, arm_ik
 from shrm.arm.path import (arm_path, circle_poses, end_twists, leg_path, line_poses, pose_matrix, rpy_rotation,
                            time_derivative, time_scaling)
 from shrm.arm.path.continuity import branch_continuity
-from shrm.arm.path.io import columns, read_path, write_path
+from shrm.arm.path.io import columns, module_names, read_path, write_path
 from shrm.errors import ShrmError
 from shrm.tolerances import PATH_RATE_TOL
 
@@ -298,7 +298,7 @@ def test_csv_columns_carry_units(sol, tmp_path):
     p = leg_path(sol.arm, *_sweep(sol, 5))
     text = (write_path(tmp_path / "p.csv", p)).read_text()
     head = [ln for ln in text.splitlines() if not ln.startswith("#")][0].split(",")
-    assert head == columns(4, 3, True)
+    assert head == columns(4, 3, True, module_names(sol.arm.modules))
     assert head[:3] == ["sample", "t_s", "status"]
     for c in ("x_m", "m1_r1_m", "m1_r1_rate_mps", "m4_lambda_rad", "m2_Z_m", "target_qw", "orientation_error_rad"):
         assert c in head

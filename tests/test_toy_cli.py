@@ -48,3 +48,22 @@ def test_path_on_a_toy_arm(capsys, tmp_path, engine):
         ends = np.array([_arm_and_end(p.legs[i], p.poses[i])[1] for i in range(9)])
     assert p.targets.shape == (9, 3)  # (position targets)
     np.testing.assert_allclose(ends, p.targets, atol=1e-8)
+
+
+def test_path_csv_names_the_toy_pose_and_legs(capsys, tmp_path):
+    """The path CSV of the toy arm names each module's columns by its type (the toy: legs p1..p3,
+    pose x, y, z in m; the 2-UPS/PS+RPS module: r1..r3, Z, beta, lambda), and reads back."""
+    out = tmp_path / "line.csv"
+    with registered():
+        assert main(["path", str(CONFIG), "--line", "0.3", "0.2", "3.0", "--to", "0.35", "0.1", "2.95", "--steps", "4",
+                     "--position-only", "--engine", "numpy", "-o", str(out)]) == 0
+        capsys.readouterr()
+        head = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")][0].split(",")
+        p = read_path(out)
+        kinds = [type(m).__name__ for m in shrm.Arm.from_config(shrm.load_config(CONFIG)).modules]
+    for i, kind in enumerate(kinds, start=1):
+        want = ([f"m{i}_p1_m", f"m{i}_x_m", f"m{i}_y_m", f"m{i}_z_m"] if kind != "UpsPsRps" else
+                [f"m{i}_r1_m", f"m{i}_Z_m", f"m{i}_beta_rad", f"m{i}_lambda_rad"])
+        assert all(c in head for c in want), (kind, want)
+    assert p.ok and p.n_samples == 5 and [nm for nm, _ in p.names[0][1]] == (
+        ["x", "y", "z"] if kinds[0] != "UpsPsRps" else ["Z", "beta", "lambda"])

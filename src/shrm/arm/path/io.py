@@ -11,6 +11,10 @@ numbers and flags)::
     then for each module i = 1..n: mi_r1_m, mi_r2_m, mi_r3_m, mi_r1_rate_mps, ..., mi_Z_m,
     mi_beta_rad, mi_lambda_rad, mi_branch_ok, mi_r1_at_limit, ...
 
+(the names of a 2-UPS/PS+RPS module: each module's legs and pose coordinates are named by its
+type, :attr:`~shrm.modules.base.ModuleType.leg_names`, ``pose_names`` and ``pose_units``, and read
+back from the header row; a path without them has legs r1.. and poses q1..).
+
 ``status`` is the status name (:data:`shrm.arm.ik.STATUS_NAMES`), ``singular_module`` the
 0-based module or -1, flags are 0/1, rotations are unit quaternions (w, x, y, z) of
 R(m_10 <- m_n1), the target columns hold the targets (quaternion columns only for pose
@@ -29,11 +33,10 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import ShrmError
+from .columns import _col, _header_names, columns, module_names  # noqa: F401 (columns, module_names: API)
 from .path import ArmPath
 
 FORMAT = "shrm path 1"
-#: the 2-UPS/PS+RPS pose coordinates and their units (:mod:`shrm.conventions`)
-POSE_COLUMNS = (("Z", "m"), ("beta", "rad"), ("lambda", "rad"))
 
 
 def _quat(R):
@@ -56,38 +59,6 @@ def _pose(p, q):
     T[..., :3, 3] = p
     T[..., 3, 3] = 1.0
     return T
-
-
-def _pose_names(dof):
-    return POSE_COLUMNS if dof == len(POSE_COLUMNS) else tuple((f"q{j + 1}", "1") for j in range(dof))
-
-
-def columns(n, dof, pose_targets):
-    """The CSV column names of a path of ``n`` modules with ``dof`` legs each (module docstring).
-
-    Parameters
-    ----------
-    n, dof : int
-        Modules and legs per module.
-    pose_targets : bool
-        True: the targets are poses (quaternion columns).
-
-    Returns
-    -------
-    list of str
-    """
-    cols = ["sample", "t_s", "status", "position_error_m", "orientation_error_rad", "iterations", "singular_module",
-            "continuous", "rate_ok", "target_x_m", "target_y_m", "target_z_m"]
-    if pose_targets:
-        cols += ["target_qw", "target_qx", "target_qy", "target_qz"]
-    cols += ["x_m", "y_m", "z_m", "qw", "qx", "qy", "qz"]
-    for i in range(1, n + 1):
-        cols += [f"m{i}_r{j}_m" for j in range(1, dof + 1)]
-        cols += [f"m{i}_r{j}_rate_mps" for j in range(1, dof + 1)]
-        cols += [f"m{i}_{name}_{unit}" if unit != "1" else f"m{i}_{name}" for name, unit in _pose_names(dof)]
-        cols += [f"m{i}_branch_ok"]
-        cols += [f"m{i}_r{j}_at_limit" for j in range(1, dof + 1)]
-    return cols
 
 
 def _meta(p):
@@ -125,7 +96,7 @@ def path_csv(p):
     for key, value in _meta(p).items():
         buf.write(f"# {key}: {json.dumps(value)}\n")
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns(n, dof, pose_t))
+    w.writerow(columns(n, dof, pose_t, p.names))
     for k in range(N):
         row = [k, _num(p.times[k]), STATUS_NAMES[int(p.status[k])], _num(p.position_error[k]),
                _num(p.orientation_error[k]), int(p.iterations[k]), int(p.singular_module[k]), int(cont[k]),
@@ -312,16 +283,17 @@ def _from_csv(text, path):
     if len(rows) < 2:
         raise ShrmError(f"{path}: no samples (a header row and at least one row expected)")
     head, body = rows[0], rows[1:]
-    dof = sum(1 for c in head if c.startswith("m1_r") and c.endswith("_m") and c.count("_") == 2)
-    want = columns(n, dof, meta.get("target") == "pose")
+    names = _header_names(head, n)
+    dof = len(names[0][0]) if names else 0
+    want = columns(n, dof, meta.get("target") == "pose", names)
     if head != want:
         missing = [c for c in want if c not in head]
         raise ShrmError(f"{path}: unexpected columns" + (f" (missing {missing[0]!r})" if missing else
                                                           " (order or extra columns)"))
-    return _csv_path(head, body, n, dof, lim, meta, path, i + 2)
+    return _csv_path(head, body, names, lim, meta, path, i + 2)
 
 
-def _csv_path(head, body, n, dof, lim, meta, path, first_line):
+def _csv_path(head, body, names, lim, meta, path, first_line):
     idx = {c: k for k, c in enumerate(head)}
     for k, r in enumerate(body):
         if len(r) != len(head):
@@ -338,13 +310,12 @@ def _csv_path(head, body, n, dof, lim, meta, path, first_line):
     def block(names):
         return np.stack([col[c] for c in names], -1)
 
-    pnames = _pose_names(dof)
-    legs = np.stack([block([f"m{i}_r{j}_m" for j in range(1, dof + 1)]) for i in range(1, n + 1)], 1)
-    rates = np.stack([block([f"m{i}_r{j}_rate_mps" for j in range(1, dof + 1)]) for i in range(1, n + 1)], 1)
-    poses = np.stack([block([f"m{i}_{nm}_{u}" if u != "1" else f"m{i}_{nm}" for nm, u in pnames])
-                      for i in range(1, n + 1)], 1)
-    branch = np.stack([col[f"m{i}_branch_ok"] for i in range(1, n + 1)], 1) != 0
-    at_limit = np.stack([block([f"m{i}_r{j}_at_limit" for j in range(1, dof + 1)]) for i in range(1, n + 1)], 1) != 0
+    mods = list(enumerate(names, start=1))
+    legs = np.stack([block([f"m{i}_{r}_m" for r in lg]) for i, (lg, _) in mods], 1)
+    rates = np.stack([block([f"m{i}_{r}_rate_mps" for r in lg]) for i, (lg, _) in mods], 1)
+    poses = np.stack([block([_col(i, nm, u) for nm, u in ps]) for i, (_, ps) in mods], 1)
+    branch = np.stack([col[f"m{i}_branch_ok"] for i, _ in mods], 1) != 0
+    at_limit = np.stack([block([f"m{i}_{r}_at_limit" for r in lg]) for i, (lg, _) in mods], 1) != 0
     end = _pose(block(["x_m", "y_m", "z_m"]), block(["qw", "qx", "qy", "qz"]))
     tp = block(["target_x_m", "target_y_m", "target_z_m"])
     targets = _pose(tp, block(["target_qw", "target_qx", "target_qy", "target_qz"])) if meta.get("target") == "pose" \
@@ -353,7 +324,8 @@ def _csv_path(head, body, n, dof, lim, meta, path, first_line):
                    position_error=col["position_error_m"], orientation_error=col["orientation_error_rad"],
                    iterations=col["iterations"].astype(int), at_limit=at_limit,
                    singular_module=col["singular_module"].astype(int), times=col["t_s"], rates=rates,
-                   branch_ok=branch, rate_ok=col["rate_ok"] != 0, rate_limits=lim, engine=str(meta.get("engine")))
+                   branch_ok=branch, rate_ok=col["rate_ok"] != 0, rate_limits=lim, engine=str(meta.get("engine")),
+                   names=names)
 
 
 def _is_number(text):

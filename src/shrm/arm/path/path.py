@@ -28,7 +28,7 @@ class ArmPath:
 
     targets : (N, 3) or (N, 4, 4)      end positions (m) or poses m_n1 -> m_10 asked for
     legs : (N, n, dof)                 leg lengths (m)
-    poses : (N, n, dof)                module poses (Z [m], beta [rad], lambda [rad])
+    poses : (N, n, dof)                module poses (each type's :attr:`~shrm.modules.base.ModuleType.pose_names`)
     end_pose : (N, 4, 4)               m_n1 -> m_10 reached (translation in m)
     status : (N,) int8                 IK status of every sample (:data:`shrm.arm.ik.STATUS_NAMES`)
     position_error : (N,)              distance of o_n from the target (m)
@@ -42,6 +42,8 @@ class ArmPath:
     rate_ok : (N,) bool                no leg outran its limit since sample k - 1 (True without limits)
     rate_limits : (n, dof) m/s or None the limits the times were scaled to
     engine : str                       the engine that made it, "numba" or "numpy"
+    names : tuple or None              per module (leg names, ((pose name, unit), ...)) of its type (the
+                                       CSV column names, :func:`.columns.module_names`); None: r1.., q1..
     """
 
     targets: np.ndarray
@@ -60,6 +62,7 @@ class ArmPath:
     rate_ok: np.ndarray
     rate_limits: np.ndarray = None
     engine: str = "numpy"
+    names: tuple = None
 
     @property
     def n_samples(self):
@@ -217,10 +220,12 @@ def _check_leg_path(arm, legs, poses, where):
 
 def _assemble(arm, targets, field, duration, engine, made_by):
     """The ArmPath of solved samples ``field`` (arrays (N, ...)): times, rates, continuity."""
+    from .columns import module_names
+
     lim = arm.rate_limits
     times = time_scaling(field["legs"], lim, duration)
     rates = time_derivative(times, field["legs"])
     branch_ok, _ = branch_continuity(arm, field["legs"], field["poses"], engine=engine)
     rate_ok = rate_continuity(field["legs"], times, lim)
     return ArmPath(targets=np.asarray(targets, float), times=times, rates=rates, branch_ok=branch_ok, rate_ok=rate_ok,
-                   rate_limits=lim, engine=made_by, **field)
+                   rate_limits=lim, engine=made_by, names=module_names(arm.modules), **field)
