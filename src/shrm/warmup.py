@@ -46,10 +46,19 @@ class WarmupReport:
     steps: tuple
 
 
+def _scaled_module(table, s):
+    """A ``[[modules]]`` table with its legs, rates and its type's own lengths (the
+    :attr:`~shrm.modules.base.ModuleType.config_keys` in m) times ``s``."""
+    from .modules import DEFAULT_MODULE_TYPE, module_type
+
+    kind = module_type(table.get("type", DEFAULT_MODULE_TYPE), "warm-up module type")
+    own = {k: table[k] * s for k, unit in kind.config_keys if unit == "m" and k in table}
+    return dict(table, **own, legs=[r * s for r in table["legs"]], rates=[v * s for v in table["rates"]])
+
+
 def _scaled(config, s):
     """The warm-up config with every length times ``s``."""
-    mods = [dict(m, L=m["L"] * s, l=m["l"] * s, legs=[r * s for r in m["legs"]], rates=[v * s for v in m["rates"]])
-            for m in config["modules"]]
+    mods = [_scaled_module(m, s) for m in config["modules"]]
     return dict(config, stroke=[r * s for r in config["stroke"]], rate_max=config["rate_max"] * s, modules=mods)
 
 
