@@ -43,7 +43,7 @@ def _sweep(sol, N, scale=1.08):
     poses = np.empty_like(legs)
     p = sol.poses
     for k in range(N):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs[k], p).poses
         poses[k] = p
     return legs, poses
 
@@ -174,7 +174,7 @@ def test_a_swept_path_is_continuous_and_within_its_rates(sol, swept):
 def test_a_module_on_another_branch_is_flagged(sol, swept):
     legs, poses = swept
     k, i = 57, 2
-    modes, _ = shrm.module_fk_all(sol.L[i], sol.l[i], legs[k, i]).modes()
+    modes, _ = shrm.module_fk_all(_key(sol, "L")[i], _key(sol, "l")[i], legs[k, i]).modes()
     other = modes[np.argmax(np.abs(modes - poses[k, i]).max(-1))]  # the mode farthest from the path's
     bad = poses.copy()
     bad[k, i] = other
@@ -200,7 +200,7 @@ def test_a_leg_faster_than_its_limit_is_flagged(sol, swept):
 def _track(sol, legs, p):
     out = np.empty_like(legs)
     for k in range(len(legs)):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs[k], p).poses
         out[k] = p
     return out
 
@@ -327,3 +327,8 @@ def test_bad_path_files_are_one_clear_error(tmp_path):
     (tmp_path / "p.json").write_text("[1, 2")
     with pytest.raises(ShrmError, match="not JSON"):
         read_path(tmp_path / "p.json")
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

@@ -42,7 +42,7 @@ def hard(sol):
     N = 200
 
     def working(legs):
-        p, info = continuation(np.broadcast_to(sol.L, (N, 4)), np.broadcast_to(sol.l, (N, 4)), legs,
+        p, info = continuation(np.broadcast_to(_key(sol, "L"), (N, 4)), np.broadcast_to(_key(sol, "l"), (N, 4)), legs,
                                on_failure="flag")
         return p, ~info["failed"].any(-1)
 
@@ -94,7 +94,7 @@ def test_no_step_moves_a_module_farther_than_the_jump_threshold(sol, hard, engin
     rad) from its pose is refused.  So every accepted iteration moves each module at most that far."""
     for prev, r in _steps(sol, hard, engine, 6):
         moved = r.iterations == 1
-        d = _distance(r.poses, prev.poses, sol.L)
+        d = _distance(r.poses, prev.poses, _key(sol, "L"))
         assert moved.any() and d[moved].max() <= JUMP_MAX, np.sort(d[moved].max(-1))[-3:]
 
 
@@ -108,9 +108,9 @@ def test_a_newton_tracked_module_stays_near_its_prediction(sol, hard, engine):
     lo, hi = sol.arm.leg_bounds[..., 0], sol.arm.leg_bounds[..., 1]
     checked = 0
     for prev, r in _steps(sol, hard, engine, 12 if engine == "numba" else 6):
-        pred = prev.poses + np.einsum("tkij,tkj->tki", _pose_rates(sol.L, sol.l, prev.poses), r.legs - prev.legs)
+        pred = prev.poses + np.einsum("tkij,tkj->tki", _pose_rates(_key(sol, "L"), _key(sol, "l"), prev.poses), r.legs - prev.legs)
         held = ((r.legs <= lo) | (r.legs >= hi)).any(-1) & (r.iterations == 1)[:, None]
-        corr, move = _distance(r.poses, pred, sol.L), _distance(pred, prev.poses, sol.L)
+        corr, move = _distance(r.poses, pred, _key(sol, "L")), _distance(pred, prev.poses, _key(sol, "L"))
         # (1e-9 beyond the floor: the finite-difference pose rates)
         over = held & (corr > CORRECTOR_RATIO * move + CORRECTOR_FLOOR + 1e-9)
         assert not over.any(), [(t, k, corr[t, k], move[t, k]) for t, k in np.argwhere(over)]
@@ -127,7 +127,7 @@ def test_both_engines_take_max_iter_steps_at_the_cap(sol, max_iter):
     arrays) and the checking route (lists)."""
     rng = np.random.default_rng(3)
     legs = sol.legs * rng.uniform(1.1, 1.2, (4,) + sol.legs.shape)
-    poses = continuation(np.broadcast_to(sol.L, (4, 4)), np.broadcast_to(sol.l, (4, 4)), legs)[0]
+    poses = continuation(np.broadcast_to(_key(sol, "L"), (4, 4)), np.broadcast_to(_key(sol, "l"), (4, 4)), legs)[0]
     T = shrm.arm_fk_modules(sol.arm, poses).platform2world[:, -1]
     opts = dict(start=sol.legs, start_poses=sol.poses, max_iter=max_iter, restart=False)
     a = arm_ik(sol.arm, T, engine="numpy", **opts)
@@ -149,7 +149,7 @@ def test_start_legs_outside_the_strokes_are_refused_by_every_route(sol, engine, 
     lo, hi = sol.arm.leg_bounds[..., 0], sol.arm.leg_bounds[..., 1]
     start = sol.legs.copy()
     start[k, j] = (hi if out > 0 else lo)[k, j] + out
-    poses = continuation(sol.L, sol.l, start)[0]
+    poses = continuation(_key(sol, "L"), _key(sol, "l"), start)[0]
     T = np.array(sol.frames.platform2world[-1])
     for s, t in ((start, T), (start.tolist(), T.tolist()), (start, T[:3, 3].copy())):
         with pytest.raises(ShrmError, match="outside its stroke") as err:
@@ -209,7 +209,7 @@ def _end_position_columns(sol, h=1e-6):
         ends = []
         for s in (1, -1):
             legs = sol.legs + s * e.reshape(sol.legs.shape)
-            p = shrm.module_fk_track(sol.L, sol.l, legs, sol.poses, engine="numpy").poses
+            p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs, sol.poses, engine="numpy").poses
             ends.append(shrm.arm_fk_modules(sol.arm, p).platform2world[-1, :3, 3])
         C[:, c] = (ends[0] - ends[1]) / (2 * h)
     return C
@@ -233,3 +233,8 @@ def test_a_weighted_solve_takes_the_weighted_minimum_norm_step(sol, engine):
         assert np.abs(got - expect).max() <= 1e-3 * np.abs(expect).max(), (got, expect)
         unweighted = C.T @ np.linalg.solve(C @ C.T, d)
         assert np.abs(unweighted - expect).max() > 0.2 * np.abs(expect).max()  # (the weights matter here)
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

@@ -60,7 +60,7 @@ def test_check_detects_wrong_kinematics(paper):
     wrong = dataclasses.replace(paper, frames=arm_fk(paper.poses, -np.deg2rad(60.0)))
     assert check_mujoco(wrong).pose_error_max > 1e-2
     rates = np.array([m.rates for m in paper.config.modules]) * 1.01
-    vel = arm_velocity(paper.L, paper.l, paper.poses, rates)
+    vel = arm_velocity(_key(paper, "L"), _key(paper, "l"), paper.poses, rates)
     assert check_mujoco(dataclasses.replace(paper, velocity=vel)).twist_error_rel > 1e-3
 
 
@@ -106,3 +106,8 @@ def test_rotation_angle_is_accurate_near_zero():
     for a in (1e-14, 1e-9, 1e-3, 1.0, 3.0):
         R = rot_z(0.3) @ rot_x(0.2)
         assert rotation_angle(R, R @ rot_x(a)) == pytest.approx(a, rel=1e-6)
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

@@ -50,7 +50,7 @@ def test_check_detects_a_wrong_spring(paper):
     """A spring model with the constraint legs twice as stiff in bending is caught."""
     mat = {key: np.array([m.material[key] for m in paper.config.modules]) for key in ("E", "S", "EI")}
     mat["EI"] = 2 * mat["EI"]
-    st = arm_statics(paper.L, paper.l, paper.legs, paper.poses, np.array(paper.config.wrench), **mat)
+    st = arm_statics(_key(paper, "L"), _key(paper, "l"), paper.legs, paper.poses, np.array(paper.config.wrench), **mat)
     c = check_opensees(dataclasses.replace(paper, statics=st))
     assert c.stiffness_error_rel > 1e-2 and c.deformation_error_rel > 1e-2
 
@@ -80,6 +80,11 @@ def test_geometry_matches_arm_fk(paper):
     np.testing.assert_allclose(lengths[:, :3], paper.legs, atol=1e-12)   # the actuated legs
     np.testing.assert_allclose(lengths[:, 3], paper.poses[:, 0], atol=1e-12)  # the PS leg: |Z|
     # the same joints as the drawing geometry built from arm_fk
-    ref = arm_geometry(paper.L, paper.l, paper.poses, np.deg2rad(60.0))
+    ref = arm_geometry(_key(paper, "L"), _key(paper, "l"), paper.poses, np.deg2rad(60.0))
     np.testing.assert_allclose(np.array(g.base_joints)[:, :3], ref.base_joints, atol=1e-14)
     np.testing.assert_allclose(np.array(g.platform_joints)[:, :3], ref.platform_joints, atol=1e-14)
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

@@ -167,9 +167,9 @@ def test_geometry_legs_and_chaining(sol):
     # platform joints are l from o_i, base joints L from O_i
     P, A = np.array(g.platform_joints)[:, :3], np.array(g.base_joints)[:, :3]
     np.testing.assert_allclose(np.linalg.norm(P - g.platform_centers[:, None], axis=-1),
-                               np.broadcast_to(sol.l[:, None], (4, 3)), atol=1e-12)
+                               np.broadcast_to(_key(sol, "l")[:, None], (4, 3)), atol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(A - g.base_centers[:, None], axis=-1),
-                               np.broadcast_to(sol.L[:, None], (4, 3)), atol=1e-12)
+                               np.broadcast_to(_key(sol, "L")[:, None], (4, 3)), atol=1e-12)
 
 
 def test_geometry_batch_equals_loop(sol):
@@ -204,10 +204,10 @@ def test_path_from_home_to_working(sol):
     assert p.poses.shape == (11, 4, 3) and p.legs.shape == (11, 4, 3)
     np.testing.assert_allclose(p.s, np.linspace(0, 1, 11))
     for k in range(4):
-        np.testing.assert_allclose(p.poses[0, k], home_pose(sol.L[k], sol.l[k], sol.legs[k])[0], atol=1e-12)
+        np.testing.assert_allclose(p.poses[0, k], home_pose(_key(sol, "L")[k], _key(sol, "l")[k], sol.legs[k])[0], atol=1e-12)
     np.testing.assert_allclose(p.poses[-1], sol.poses, atol=1e-9)
     np.testing.assert_allclose(p.legs[-1], sol.legs, atol=1e-15)
-    np.testing.assert_allclose(module_ik(sol.L, sol.l, p.poses), p.legs, atol=1e-9)
+    np.testing.assert_allclose(module_ik(_key(sol, "L"), _key(sol, "l"), p.poses), p.legs, atol=1e-9)
     # consecutive frames are close: no branch jump
     assert np.abs(np.diff(p.poses, axis=0)).max() < 0.1
 
@@ -224,7 +224,7 @@ def test_path_backward_from_configured_mode(sol):
     back = np.array([m.how != "continuation" for m in s2.modules])
     p = working_path(s2.arm, s2.legs, s2.poses, back, steps=12)
     np.testing.assert_allclose(p.poses[-1], s2.poses, atol=1e-12)
-    np.testing.assert_allclose(module_ik(s2.L, s2.l, p.poses), p.legs, atol=1e-9)
+    np.testing.assert_allclose(module_ik(_key(s2, "L"), _key(s2, "l"), p.poses), p.legs, atol=1e-9)
     np.testing.assert_allclose(p.legs[0, 1], np.full(3, np.mean(s2.legs[1])), atol=1e-15)
 
 
@@ -405,3 +405,8 @@ def test_failed_write_leaves_no_file(tmp_path, sol):
     with pytest.raises(ShrmError, match="cannot write: it is a directory"):
         write_viewer(sol, tmp_path, steps=0)
     assert _leftovers(tmp_path, set()) == []
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

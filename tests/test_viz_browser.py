@@ -161,7 +161,7 @@ def path_viewer(tmp_path_factory):
     legs = sol.legs * (1.0 - 0.2 * s) + 0.2 * s * sol.legs[:, ::-1]  # every module bends the other way
     poses, p = np.empty_like(legs), sol.poses
     for k in range(PATH_SAMPLES):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs[k], p).poses
         poses[k] = p
     d = tmp_path_factory.mktemp("view-path")
     write_path(d / "path.csv", leg_path(sol.arm, legs, poses))
@@ -186,3 +186,8 @@ def test_the_path_animation_plays_in_the_browser(chromium, path_viewer, tmp_path
         assert counts["UPS"] > 500 and counts["RPS"] > 200, f"3D scene not drawn: {counts}"
     changed = (np.abs(r0 - r1).sum(-1) > 60).mean()
     assert changed > 0.02, f"the path's first frame looks like its last ({changed:.3%} pixels differ)"
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

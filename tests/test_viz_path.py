@@ -25,7 +25,7 @@ def _path(sol, N):
     legs = sol.legs * (1.0 + 0.05 * s)
     poses, p = np.empty_like(legs), sol.poses
     for k in range(N):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs[k], p).poses
         poses[k] = p
     return leg_path(sol.arm, legs, poses, duration=2.0)
 
@@ -72,3 +72,8 @@ def test_view_path_writes_html_and_rejects_bad_paths(sol, tmp_path, capsys):
     assert not (tmp_path / "o.html").exists()
     assert main(["view", str(PAPER), "-o", str(out), "--path", str(tmp_path / "none.csv")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])

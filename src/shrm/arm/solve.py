@@ -56,8 +56,7 @@ class ArmSolution:
     (ArmFrames), velocity (ArmVelocity) and statics (ArmStatics), the :class:`Arm` (its
     ``modules`` and ``twist_angles``), and with certify the certified results (one per type of
     module, in order of first appearance; a single result when the arm has one type).  A type's
-    own parameter also reads as an (n,) array over the modules (``sol.L`` when every module
-    has ``L``), for the one-type helpers; generic code reads ``arm.modules``."""
+    own parameters are those of its modules (``arm.modules[k]``, ``config.modules[k].params``)."""
 
     config: object
     modules: tuple
@@ -82,15 +81,6 @@ class ArmSolution:
     def rates(self):
         """Leg rates (n, dof), m/s, from the config (0 where not given)."""
         return np.array([m.rates for m in self.config.modules])
-
-    def __getattr__(self, name):
-        # a type's own parameter (config_keys) over the modules, (n,), when every module has it
-        # (e.g. sizes for the one-type helpers of shrm/__init__); the generic way is arm.modules
-        cfg = self.__dict__.get("config")
-        mods = () if cfg is None else cfg.modules
-        if mods and all(name in dict(type(m.module).config_keys) for m in mods):
-            return np.array([m.params[name] for m in mods])
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def certified_of(self, k):
         """(certified result, index in it) of module k (0-based), or None without certify."""
