@@ -16,7 +16,7 @@ from shrm.arm.ik import OK, arm_ik
 from shrm.arm.path import (arm_path, circle_poses, end_twists, leg_path, line_poses, pose_matrix, rpy_rotation,
                            time_derivative, time_scaling)
 from shrm.arm.path.continuity import branch_continuity
-from shrm.arm.path.io import columns, read_path, write_path
+from shrm.arm.path.io import columns, module_names, read_path, write_path
 from shrm.errors import ShrmError
 from shrm.tolerances import PATH_RATE_TOL
 
@@ -43,7 +43,7 @@ def _sweep(sol, N, scale=1.08):
     poses = np.empty_like(legs)
     p = sol.poses
     for k in range(N):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs[k], p).poses
         poses[k] = p
     return legs, poses
 
@@ -174,7 +174,7 @@ def test_a_swept_path_is_continuous_and_within_its_rates(sol, swept):
 def test_a_module_on_another_branch_is_flagged(sol, swept):
     legs, poses = swept
     k, i = 57, 2
-    modes, _ = shrm.module_fk_all(sol.L[i], sol.l[i], legs[k, i]).modes()
+    modes, _ = shrm.module_fk_all(_key(sol, "L")[i], _key(sol, "l")[i], legs[k, i]).modes()
     other = modes[np.argmax(np.abs(modes - poses[k, i]).max(-1))]  # the mode farthest from the path's
     bad = poses.copy()
     bad[k, i] = other
@@ -200,7 +200,7 @@ def test_a_leg_faster_than_its_limit_is_flagged(sol, swept):
 def _track(sol, legs, p):
     out = np.empty_like(legs)
     for k in range(len(legs)):
-        p = shrm.module_fk_track(sol.L, sol.l, legs[k], p).poses
+        p = shrm.module_fk_track(_key(sol, "L"), _key(sol, "l"), legs[k], p).poses
         out[k] = p
     return out
 
@@ -298,7 +298,7 @@ def test_csv_columns_carry_units(sol, tmp_path):
     p = leg_path(sol.arm, *_sweep(sol, 5))
     text = (write_path(tmp_path / "p.csv", p)).read_text()
     head = [ln for ln in text.splitlines() if not ln.startswith("#")][0].split(",")
-    assert head == columns(4, 3, True)
+    assert head == columns(4, 3, True, module_names(sol.arm.modules))
     assert head[:3] == ["sample", "t_s", "status"]
     for c in ("x_m", "m1_r1_m", "m1_r1_rate_mps", "m4_lambda_rad", "m2_Z_m", "target_qw", "orientation_error_rad"):
         assert c in head
@@ -327,3 +327,8 @@ def test_bad_path_files_are_one_clear_error(tmp_path):
     (tmp_path / "p.json").write_text("[1, 2")
     with pytest.raises(ShrmError, match="not JSON"):
         read_path(tmp_path / "p.json")
+
+
+def _key(sol, key):
+    """The 2-UPS/PS+RPS parameter ``key`` ("L" or "l", m) of each module of a solved arm, (n,)."""
+    return np.array([m.params[key] for m in sol.config.modules])
