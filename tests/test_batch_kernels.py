@@ -148,7 +148,7 @@ def test_kernel_jacobians_and_cond_equal_numpy(rng):
 
 
 def test_kernel_arm_frames_equal_numpy(rng):
-    from shrm.arm import fk as arm
+    from shrm.modules.ups_ps_rps import arm
 
     _, _, p = random_modules(rng, 2 * 300, 40, 40, (0.5, 1.5))
     p = p.reshape(2, 300, 3)
