@@ -126,3 +126,34 @@ def test_the_smallest_step_counts_are_accepted_and_a_one_sample_path_solves():
     sol = shrm.solve_arm(shrm.load_config(EXAMPLES / "paper.toml"))
     p = arm_path(sol.arm, sol.frames.platform2world[-1][None], sol.legs, start_poses=sol.poses)
     assert p.n_samples == 1 and p.ok and p.engine in ("numba", "numpy")
+
+
+def test_the_compiled_cheap_sigma_bound_never_exceeds_sigma_min():
+    """The compiled IK's leg Jacobian returns |det Js| / |Js|_F**2 where that already shows
+    sigma_min >= sing_tol: the bound must be a lower bound of the exact sigma_min of the scaled
+    leg Jacobian (the numpy definition, shrm.modules.ups_ps_rps.singularity), or a pose near a
+    singularity would pass as regular.  With sing_tol = 0 the kernel returns the bound itself."""
+    pytest.importorskip("numba")
+    from shrm.arm.ik._kernels.track import _leg_jacobian
+    from shrm.modules.ups_ps_rps.ik import module_ik
+    from shrm.modules.ups_ps_rps.singularity import leg_sigma_min
+
+    rng = np.random.default_rng(7)
+    n = 2000  # wide poses: about one in eight has a leg Jacobian whose rows make a wrong bound visible
+    L = rng.uniform(0.5, 2.0, n)
+    l = L * rng.uniform(0.1, 1.5, n)
+    poses = np.stack([L * rng.uniform(0.05, 3.0, n), rng.uniform(-3.0, 3.0, n), rng.uniform(-3.0, 3.0, n)], -1)
+    legs = module_ik(L, l, poses)
+    exact = leg_sigma_min(L, l, poses)
+    Jr, Js = np.empty(9), np.empty(9)
+    worst = 0.0
+    for k in range(n):
+        Z, b, lam = poses[k]
+        cs = np.array([np.cos(b), np.sin(b), np.cos(lam), np.sin(lam)])
+        bound = _leg_jacobian(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], Z, cs, Jr, Js, 0.0)
+        assert 0.0 <= bound
+        worst = max(worst, bound / exact[k])
+        # a sing_tol just above the exact sigma_min must give a value below it (the exact one)
+        got = _leg_jacobian(L[k], l[k], legs[k, 0], legs[k, 1], legs[k, 2], Z, cs, Jr, Js, exact[k] * 1.001)
+        assert got < exact[k] * 1.001, (k, got, exact[k])
+    assert worst <= 1.0 + 1e-9, worst
