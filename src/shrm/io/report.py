@@ -83,7 +83,7 @@ def _module_json(k, mc, ms, smin, sol):
     d = {"index": ms.index, **mc.params, "legs": list(mc.legs), "rates": list(mc.rates),
          "material": dict(mc.material)}
     if ms.roots is not None:
-        d[f"roots_{module.pose_names[0]}"] = [[float(z.real), float(z.imag)] for z in ms.roots]
+        d[f"roots_{module.root_name or module.pose_names[0]}"] = [[float(z.real), float(z.imag)] for z in ms.roots]
     d.update({
         "assembly_modes": [dict(mode_dict(module, p, r), sigma_min=float(sv), near_singular=bool(ns), transform=t)
                            for p, r, sv, ns, t in zip(ms.modes, ms.residuals, smin, near,

@@ -66,7 +66,8 @@ def _roots(mc, ms):
     m = mc.module
     unit = float(m.length_unit)
     roots = [_fmt_root(z, unit) for z in ms.roots]
-    out = [f"  {len(roots)} roots {m.pose_names[0]} ({m.pose_units[0]}) of the forward-kinematics polynomial:"]
+    label = m.root_label or f"{m.pose_names[0]} ({m.pose_units[0]})"
+    out = [f"  {len(roots)} roots {label} of the forward-kinematics polynomial:"]
     for i in range(0, len(roots), 4):
         out.append("    " + "  ".join(f"{r:>22}" for r in roots[i:i + 4]))
     return out

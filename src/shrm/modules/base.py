@@ -122,6 +122,11 @@ class ModuleType(abc.ABC):
     #: the type's own keys of a config's ``[[modules]]`` table (its size parameters) with their
     #: units, e.g. (("L", "m"), ("l", "m")); :meth:`from_table` reads them
     config_keys: ClassVar[tuple]
+    #: what the roots of the type's forward-kinematics univariate (``fk_all(...).roots``) are: a
+    #: name (the JSON's ``roots_<name>``) and a label with its unit (the tables); None (this
+    #: default): the first pose coordinate (``pose_names[0]``, ``pose_units[0]``)
+    root_name: ClassVar[str | None] = None
+    root_label: ClassVar[str | None] = None
 
     @property
     def pose_is_length(self):

@@ -41,6 +41,8 @@ class Rps3(ModuleType):
     material_keys = ("E", "S", "EI")
     material_default = MATERIAL_DEFAULT
     max_modes = 16
+    root_name = "t1"  # the univariate's roots: t1 = tan(theta_1 / 2) of leg 1's angle (a pure number)
+    root_label = "t1 = tan(theta_1 / 2)"
     config_keys = (("L", "m"), ("l", "m"))
 
     def __post_init__(self):
