@@ -52,15 +52,16 @@ def _sigma_floor(arm, nom):
 #: The recordings were made before ``branch`` existed; with it, "tracked" must give their bits
 #: (the "working" rule is checked against shrm solve in tests/test_ik_branch.py).
 TRACKED = {"branch": "tracked"} if "branch" in inspect.signature(shrm.arm_ik).parameters else {}
-#: ArmIK fields added after the recording (tests/test_ik_branch.py checks them)
-NEW_FIELDS = ("other_branch", "branch")
+#: fields added after the recording: ArmIK's (tests/test_ik_branch.py checks them) and ArmPath's
+#: column names (tests/test_golden_pathio.py, tests/test_toy_cli.py)
+NEW_FIELDS = {"ArmIK": ("other_branch", "branch"), "ArmPath": ("names",)}
 
 
 def _fields(obj):
     """Every field of a result (dataclass, tuple, dict) as {name: ndarray}."""
     if dataclasses.is_dataclass(obj):
         obj = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)
-               if not (type(obj).__name__ == "ArmIK" and f.name in NEW_FIELDS)}
+               if f.name not in NEW_FIELDS.get(type(obj).__name__, ())}
     elif isinstance(obj, tuple):
         obj = {str(i): v for i, v in enumerate(obj)}
     out = {}
