@@ -128,6 +128,20 @@ class ModuleType(abc.ABC):
     root_name: ClassVar[str | None] = None
     root_label: ClassVar[str | None] = None
 
+    def _freeze_sizes(self, **sizes):
+        """Store checked size parameters (m) on this frozen instance: all numbers, or arrays (k,) of
+        one length (k modules side by side); a number stays a float, arrays are read-only copies."""
+        shapes = {np.shape(x) for x in sizes.values()}
+        if len(shapes) > 1 or any(len(sh) > 1 for sh in shapes):
+            got = " and ".join(str(np.shape(x)) for x in sizes.values())
+            raise ShrmError(f"{self.type_name}: {' and '.join(sizes)} must be numbers, or arrays (k,) of one "
+                            f"length, got shapes {got}")
+        for name, x in sizes.items():
+            x = float(x) if np.ndim(x) == 0 else np.array(x, float)
+            if not isinstance(x, float):
+                x.flags.writeable = False
+            object.__setattr__(self, name, x)
+
     @property
     def pose_is_length(self):
         """(dof,) bool: True where a pose coordinate is a length (m)."""

@@ -47,18 +47,11 @@ class Rps3(ModuleType):
 
     def __post_init__(self):
         L, l = check_sizes(self.L, self.l, self.type_name)
-        if L.ndim > 1 or L.shape != l.shape:
-            raise ShrmError(f"{self.type_name}: L and l must be numbers, or arrays (k,) of one length, "
-                            f"got shapes {L.shape} and {l.shape}")
-        for name, x in (("L", L), ("l", l)):
-            x = float(x) if x.ndim == 0 else x.copy()
-            if not isinstance(x, float):
-                x.flags.writeable = False
-            object.__setattr__(self, name, x)
+        self._freeze_sizes(L=L, l=l)
 
     @classmethod
     def from_config(cls, module_config):
-        return cls(L=module_config.L, l=module_config.l)
+        return cls(**module_config.params)
 
     def home_pose(self, legs):
         """The pose at equal legs (their mean r): (sqrt(r^2 - (L - l)^2), 0, 0); a ShrmError
