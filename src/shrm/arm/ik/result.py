@@ -40,7 +40,7 @@ class ArmIK:
         Leg lengths (m), within the strokes (:attr:`shrm.Arm.leg_bounds`).
     poses : ndarray, shape (..., n, dof)
         Each module's pose at those legs, on the branch it started on (each module in its base
-        frame m_i0; for 2-UPS/PS+RPS (Z [m], beta [rad], lambda [rad])).
+        frame m_i0; the coordinates the type names in ``pose_names`` and ``pose_units``).
     end_pose : ndarray, shape (..., 4, 4)
         m_n1 -> m_10 at those poses (arm FK): rotation R(m_10 <- m_n1), end point o_n (m).
     position_error : ndarray, shape (...)

@@ -5,7 +5,7 @@ Between samples k - 1 and k (k >= 1):
 - branch: module i stays on its branch when its pose, followed from its pose at sample k - 1
   along the straight leg segment to the legs of sample k (the motion the time scaling
   executes: the legs move linearly between samples) by the module type's continuation
-  (:meth:`~shrm.modules.base.ModuleType.follow`: for example the 2-UPS/PS+RPS type's
+  (:meth:`~shrm.modules.base.ModuleType.follow`: for example a
   predictor-corrector, with step halving, no
   jump beyond CONTINUATION_MAX_JUMP, no singularity met or crossed), ends within
   :data:`shrm.tolerances.PATH_BRANCH_TOL` (Z/L and rad) of the path's pose at sample k.  A

@@ -11,7 +11,7 @@ numbers and flags)::
     then for each module i = 1..n: mi_r1_m, mi_r2_m, mi_r3_m, mi_r1_rate_mps, ..., mi_Z_m,
     mi_beta_rad, mi_lambda_rad, mi_branch_ok, mi_r1_at_limit, ...
 
-(the names of a 2-UPS/PS+RPS module: each module's legs and pose coordinates are named by its
+(the names of the paper's module type: each module's legs and pose coordinates are named by its
 type, :attr:`~shrm.modules.base.ModuleType.leg_names`, ``pose_names`` and ``pose_units``, and read
 back from the header row; a path without them has legs r1.. and poses q1..).
 
