@@ -3,9 +3,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..result import ModesResult, TrackResult
+
 
 @dataclass(frozen=True)
-class Rps3FKResult:
+class Rps3FKResult(ModesResult):
     """All assembly modes of 3-RPS modules (batched), in 16 slots (:data:`Rps3.max_modes`).
 
     Attributes
@@ -44,39 +46,12 @@ class Rps3FKResult:
     twisted: np.ndarray = None
     twisted_poses: np.ndarray = None
 
-    def __iter__(self):
-        return iter((self.roots, self.poses, self.valid, self.residual))
-
     @property
     def count(self):
         """(...) int: the number of real assembly modes, upright and twisted."""
         return self.valid.sum(-1) + self.twisted.sum(-1)
 
-    def modes(self, index=()):
-        """Upright modes of one module, sorted by Z: (poses (m, 3), residuals (m,))."""
-        v, order = self._mode_order(index)
-        return self.poses[index][v][order], self.residual[index][v][order]
 
-    def mode_flags(self, index=()):
-        """near_singular of the upright modes of one module, in the order of :meth:`modes` (m,) bool."""
-        v, order = self._mode_order(index)
-        return np.asarray(self.near_singular[index])[v][order]
-
-    def _mode_order(self, index):
-        v = self.valid[index]
-        return v, np.argsort(self.poses[index][v][:, 0], kind="stable")
-
-
-@dataclass(frozen=True)
-class Rps3TrackResult:
+class Rps3TrackResult(TrackResult):
     """Result of tracking: ``poses`` (..., 3), ``converged`` (...) bool, ``residual`` (...) m,
     ``sigma_min`` (...) (:func:`.jacobian.leg_sigma_min`), ``engine``; unpacks as (poses, converged)."""
-
-    poses: np.ndarray
-    converged: np.ndarray
-    residual: np.ndarray
-    sigma_min: np.ndarray
-    engine: str = "numpy"
-
-    def __iter__(self):
-        return iter((self.poses, self.converged))

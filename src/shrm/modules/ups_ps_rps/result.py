@@ -3,9 +3,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..result import ModesResult, TrackResult
+
 
 @dataclass(frozen=True)
-class ModuleFKResult:
+class ModuleFKResult(ModesResult):
     """All assembly modes of modules (batched).
 
     Attributes
@@ -37,37 +39,9 @@ class ModuleFKResult:
     count_certain: np.ndarray = None
     near_singular: np.ndarray = None
 
-    def __iter__(self):
-        return iter((self.roots, self.poses, self.valid, self.residual))
 
-    def modes(self, index=()):
-        """Real modes of one module, sorted by Z: (poses (m, 3), residuals (m,))."""
-        v, order = self._mode_order(index)
-        return self.poses[index][v][order], self.residual[index][v][order]
-
-    def mode_flags(self, index=()):
-        """near_singular of the real modes of one module, in the order of :meth:`modes` (m,) bool."""
-        v, order = self._mode_order(index)
-        return np.asarray(self.near_singular[index])[v][order]
-
-    def _mode_order(self, index):
-        """(valid slots, order of their modes by Z) of one module."""
-        v = self.valid[index]
-        return v, np.argsort(self.poses[index][v][:, 0], kind="stable")
-
-
-@dataclass(frozen=True)
-class ModuleTrackResult:
+class ModuleTrackResult(TrackResult):
     """Result of :func:`module_fk_track`: ``poses`` (..., 3), ``converged`` (...,) bool,
     ``residual`` (...,) m, ``sigma_min`` (...,) smallest singular value of the 3x3 leg
     Jacobian d r / d(Z, beta, lambda) at the result (dimensionless, lengths over L), and
     ``engine``, the engine that made it (``"numba"`` or ``"numpy"``, not unpacked)."""
-
-    poses: np.ndarray
-    converged: np.ndarray
-    residual: np.ndarray
-    sigma_min: np.ndarray
-    engine: str = "numpy"
-
-    def __iter__(self):
-        return iter((self.poses, self.converged))
