@@ -400,3 +400,23 @@ RPS3_ABERTH_TOL = 1e-11
 RPS3_KERNEL_FD_STEP = 1e-7
 #: Newton steps in the pose chart that end the 3-RPS kernel's polish.
 RPS3_KERNEL_POSE_STEPS = 2
+
+# --------------------------------------------------------------------------- hexapod-certify
+#: 1 (relative to the absolute evaluation).  Bound of the rounding error of every double
+#: evaluation of the 6-UPS Study system, its Jacobian and the products with the approximate
+#: inverse Y, relative to the same program evaluated on absolute values (2^-45 = 256 u; the
+#: programs have depth <= 24, each step within 3 u: 72 u).  Every computed upper bound is
+#: also multiplied by (1 + this) (outward rounding) (:mod:`shrm.modules.hexapod.certify.krawczyk`).
+HEXAPOD_CERTIFY_ROUNDING = 2.0**-45
+#: units of the platform scale (a power of two m).  Added to every computed upper bound, so that
+#: underflow (results below 2^-1022) cannot make a bound too small.
+HEXAPOD_CERTIFY_TINY = 2.0**-960
+#: 1.  Newton steps (complex double, not rigorous) that polish each approximate solution
+#: before its certification; from approximations accurate to 1e-6 three give full precision.
+HEXAPOD_CERTIFY_NEWTON_STEPS = 4
+#: 1 (|Im x| / max(1, |x|), max over the 8 Study coordinates).  An approximate solution this
+#: close to the reals is certified first in a box centred on its real part (proving a real
+#: solution); a heuristic only: a wrong guess fails and the complex box is tried.
+HEXAPOD_CERTIFY_REAL_SEED = 1e-6
+#: 1.  The box radius tried is this times the Newton-step bound |Y F(m)| / (1 - |I - Y J(m)|).
+HEXAPOD_CERTIFY_RADIUS_FACTOR = 2.0

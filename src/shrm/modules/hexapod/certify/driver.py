@@ -1,0 +1,158 @@
+"""certify_solutions: approximate 6-UPS poses in, certified boxes and a proven real count out.
+
+Steps (docs/hexapod-certify.md): the exact data scaled by a power of two; the chart; each
+approximation as Study parameters, polished by Newton (not rigorous); the Krawczyk test
+(:mod:`.krawczyk`), first centred on the real part of near-real ones; the conjugates of the
+non-real boxes; the distinct boxes (:mod:`.boxes`); the count.
+"""
+import numpy as np
+
+from ....tolerances import HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_REAL_SEED
+from .boxes import Boxes, distinct, misses_reals, with_conjugates
+from .evaluate import jacobian, residual
+from .inputs import check_approx, check_platform, power_of_two_scale
+from .krawczyk import certify
+from .result import CertifiedHexapodResult
+from .study import HEXAPOD_GENERIC_SOLUTIONS, StudySystem, choose_chart, pose_to_study, study_to_pose
+
+ENGINES = ("midrad", "flint")
+
+
+def certify_solutions(base, platform, legs, approx, *, engine="midrad",
+                      newton_steps=HEXAPOD_CERTIFY_NEWTON_STEPS, real_seed=HEXAPOD_CERTIFY_REAL_SEED):
+    """Certify approximate forward-kinematics solutions of one 6-UPS platform.
+
+    Parameters
+    ----------
+    base : array-like, shape (6, 3)
+        Base joints a_j (m, frame m_i0).
+    platform : array-like, shape (6, 3)
+        Platform joints b_j (m, frame m_i1).
+    legs : array-like, shape (6,)
+        Leg lengths r_j = |R b_j + p - a_j| (m).
+    approx : (q, p)
+        Approximate poses: q (k, 4) quaternions (w, x, y, z), any nonzero scale, and p (k, 3)
+        translations (m, m_i0), complex or real; or one (k, 7) array [q, p].
+    engine : {"midrad", "flint"}
+        Double midpoint-radius arithmetic (fast) or python-flint balls (the reference).
+    newton_steps, real_seed
+        See HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_REAL_SEED.
+
+    Returns
+    -------
+    CertifiedHexapodResult
+    """
+    if engine not in ENGINES:
+        from ....errors import ShrmError
+        raise ShrmError(f"certify_solutions: engine must be one of {ENGINES}, got {engine!r}")
+    base, platform, legs = check_platform(base, platform, legs)
+    q, p = check_approx(approx)
+    s = power_of_two_scale(base, platform, legs)
+    chart = choose_chart(q)
+    sy = StudySystem(base / s, platform / s, legs / s, chart)
+    with np.errstate(all="ignore"):
+        x = newton(sy, pose_to_study(q, p / s, chart), newton_steps)
+    boxes, ok = _certify_all(sy, x, real_seed, engine)
+    boxes = with_conjugates(boxes)
+    kept, dup, unres = distinct(boxes)
+    return _result(sy, s, boxes, ok, kept, dup, unres, len(q), engine)
+
+
+def newton(sy, x, steps):
+    """``steps`` Newton steps on F from x (k, 8), keeping each point's best iterate (|F| max)."""
+    best, fbest = x.copy(), _fnorm(sy, x)
+    for _ in range(steps):
+        try:
+            d = np.linalg.solve(jacobian(sy, x), residual(sy, x)[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            break
+        x = x - d
+        f = _fnorm(sy, x)
+        better = f < fbest
+        best[better], fbest[better] = x[better], f[better]
+    return best
+
+
+def _fnorm(sy, x):
+    """max |F| per point (inf where not finite)."""
+    f = np.max(np.abs(residual(sy, x)), 1)
+    return np.where(np.isfinite(f), f, np.inf)
+
+
+def _certify_all(sy, x, real_seed, engine):
+    """(Boxes of the certified approximations, ok (k,) bool): a real-centred box for each
+    near-real point, a complex box for the rest and for the real-centred failures (kept when it
+    misses the reals), a real-centred box again for a complex box that meets the reals."""
+    test = certify if engine == "midrad" else _flint_certify
+    k = len(x)
+    finite = np.all(np.isfinite(x), 1)
+    size = np.maximum(1, np.max(np.abs(np.where(finite[:, None], x, 0)), 1))
+    near = finite & (np.max(np.abs(x.imag), 1) <= real_seed * size)
+    st = {"mid": np.zeros((k, 8), complex), "rho": np.full(k, np.nan), "real": np.zeros(k, bool),
+          "a": np.full((k, 8), np.inf), "c": np.full((k, 8), np.inf), "h": np.full((k, 8), np.inf)}
+    ok = np.zeros(k, bool)
+    _stage(sy, test, x.real + 0j, np.flatnonzero(near), True, st, ok)
+    retry = _stage(sy, test, x, np.flatnonzero(finite & ~ok), False, st, ok)
+    _stage(sy, test, x.real + 0j, retry[~near[retry]], True, st, ok)
+    b = Boxes(st["mid"], st["rho"], st["real"], st["a"], st["c"], st["h"], np.arange(k))
+    return b.take(np.flatnonzero(ok)), ok
+
+
+def _stage(sy, test, centres, idx, real, st, ok):
+    """Test the boxes about centres[idx]; store the certified ones (real-centred, or complex and
+    missing the reals) in st and ok; return the indices whose complex box met the reals."""
+    if len(idx) == 0:
+        return idx
+    m = centres[idx]
+    good, r, (a, c, h) = test(sy, m)
+    meets = np.zeros(len(idx), bool)
+    if not real:
+        meets = good & ~misses_reals(m, np.nan_to_num(r))
+        good = good & ~meets
+    for key, val in (("mid", m), ("rho", r), ("a", a), ("c", c), ("h", h)):
+        st[key][idx[good]] = val[good]
+    st["real"][idx[good]] = real
+    ok[idx[good]] = True
+    return idx[meets]
+
+
+def _flint_certify(sy, m):
+    """The reference test (python-flint balls), same return as :func:`.krawczyk.certify`."""
+    from .flint_reference import certify_flint
+    return certify_flint(sy, m)
+
+
+def _result(sy, s, boxes, ok, kept, dup, unres, k, engine):
+    """The CertifiedHexapodResult of the certified boxes."""
+    order = np.flatnonzero(kept)
+    order = order[np.argsort(~boxes.real[order], kind="stable")]
+    row = np.full(len(kept), -1)
+    row[order] = np.arange(len(order))
+    status, solution = np.full(k, "failed", dtype=object), np.full(k, -1)
+    for i, src in enumerate(boxes.source[:len(boxes.source)]):
+        if i >= np.count_nonzero(ok):
+            break                                        # conjugates: no approximation of their own
+        if kept[i]:
+            status[src], solution[src] = ("real" if boxes.real[i] else "nonreal"), row[i]
+        elif dup[i] >= 0:
+            status[src], solution[src] = "duplicate", row[dup[i]]
+        elif unres[i]:
+            status[src] = "unresolved"
+    kb = boxes.take(order)
+    rq, rp = study_to_pose(kb.mid[kb.real].real)
+    res = _leg_residual(sy, rq, rp) * s
+    n = len(order)
+    return CertifiedHexapodResult(
+        count=int(np.count_nonzero(kb.real)), count_certain=bool(n == HEXAPOD_GENERIC_SOLUTIONS), n_certified=n,
+        quaternions=rq, translations=rp * s, residual=res, study=kb.mid, radius=kb.rho, real=kb.real,
+        status=status.astype(str), solution=solution, chart=sy.chart.copy(), scale=float(s), engine=engine)
+
+
+def _leg_residual(sy, q, p):
+    """max_j | |R b_j + p - a_j| - r_j | (count,) in units of the scale."""
+    w, x, y, z = q.T
+    R = np.stack([np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+                  np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+                  np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
+    d = np.einsum("kab,jb->kja", R, sy.platform) + p[:, None, :] - sy.base[None]
+    return np.max(np.abs(np.linalg.norm(d, axis=2) - sy.legs[None]), axis=1) if len(q) else np.zeros(0)
