@@ -68,6 +68,8 @@ def distinct(b):
     n = len(b.rho)
     dis = disjoint(b)
     kept, dup, unres = np.zeros(n, bool), np.full(n, -1), np.zeros(n, bool)
+    if np.all(dis | np.eye(n, dtype=bool)):
+        return ~kept, dup, unres
     for i in range(n):
         clash = [j for j in np.flatnonzero(kept) if not dis[i, j]]
         if not clash:

@@ -59,23 +59,28 @@ def certify_solutions(base, platform, legs, approx, *, engine="midrad",
 
 
 def newton(sy, x, steps):
-    """``steps`` Newton steps on F from x (k, 8), keeping each point's best iterate (|F| max)."""
-    best, fbest = x.copy(), _fnorm(sy, x)
+    """Up to ``steps`` Newton steps on F from x (k, 8), keeping each point's best iterate
+    (max |F|); stops early once no step changes a point by more than rounding."""
+    F = residual(sy, x)
+    best, fbest = x.copy(), _fnorm(F)
     for _ in range(steps):
         try:
-            d = np.linalg.solve(jacobian(sy, x), residual(sy, x)[..., None])[..., 0]
+            d = np.linalg.solve(jacobian(sy, x), F[..., None])[..., 0]
         except np.linalg.LinAlgError:
             break
         x = x - d
-        f = _fnorm(sy, x)
+        F = residual(sy, x)
+        f = _fnorm(F)
         better = f < fbest
         best[better], fbest[better] = x[better], f[better]
+        if not np.any(np.abs(d) > 4 * np.finfo(float).eps * np.maximum(1, np.abs(x))):
+            break
     return best
 
 
-def _fnorm(sy, x):
+def _fnorm(F):
     """max |F| per point (inf where not finite)."""
-    f = np.max(np.abs(residual(sy, x)), 1)
+    f = np.max(np.abs(F), 1)
     return np.where(np.isfinite(f), f, np.inf)
 
 

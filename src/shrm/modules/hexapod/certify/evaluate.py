@@ -15,10 +15,9 @@ def _parts(sy, x, absolute):
     """e, g (k, 4) and u_j = e b_j, v_j = a_j e (k, 6, 4) of points x (k, 8)."""
     x = np.abs(x) if absolute else x
     e, g = x[:, :4], x[:, 4:]
-    Rb, La = (sy.absRb, sy.absLa) if absolute else (sy.Rb, sy.La)
-    u = np.einsum("jab,kb->kja", Rb, e)
-    v = np.einsum("jab,kb->kja", La, e)
-    return e, g, u, v
+    Mu, Mv = sy.ops[absolute][:2]
+    k = x.shape[0]
+    return e, g, (e @ Mu).reshape(k, 6, 4), (e @ Mv).reshape(k, 6, 4)
 
 
 def residual(sy, x, absolute=False):
@@ -29,7 +28,7 @@ def residual(sy, x, absolute=False):
     N = np.sum(e * e, 1)
     gg = np.sum(g * g, 1)
     uv = np.sum(u * v, 2)
-    gw = np.einsum("ka,kja->kj", g, u) + s * np.einsum("ka,kja->kj", g, v)
+    gw = np.matmul(u + s * v, g[:, :, None])[..., 0]
     legs = kap[None, :] * N[:, None] + 4 * gg[:, None] + s * 2 * uv + 4 * gw
     chart = sy.abs_chart if absolute else sy.chart
     study = np.sum(e * g, 1)
@@ -43,15 +42,14 @@ def jacobian(sy, x, absolute=False, linear_only=False):
     e, g, u, v = _parts(sy, x, absolute)
     x = np.abs(x) if absolute else x
     s = 1.0 if absolute else -1.0
-    Rb, La = (sy.absRb, sy.absLa) if absolute else (sy.Rb, sy.La)
+    _, _, MRg, MLg, Rb, La = sy.ops[absolute]
     kap = sy.kappa_abs if absolute else sy.kappa
     k = x.shape[0]
     J = np.zeros((k, 8, 8), x.dtype)
-    RbT_v = np.einsum("jba,kjb->kja", Rb, v)
-    LaT_u = np.einsum("jba,kjb->kja", La, u)
-    RbT_g = np.einsum("jba,kb->kja", Rb, g)
-    LaT_g = np.einsum("jba,kb->kja", La, g)
-    J[:, :6, :4] = 2 * kap[None, :, None] * e[:, None, :] + s * 2 * (RbT_v + LaT_u) + 4 * (RbT_g + s * LaT_g)
+    RbT_v = np.matmul(v[:, :, None, :], Rb[None])[:, :, 0, :]
+    LaT_u = np.matmul(u[:, :, None, :], La[None])[:, :, 0, :]
+    Tg = (g @ MRg + s * (g @ MLg)).reshape(k, 6, 4)
+    J[:, :6, :4] = 2 * kap[None, :, None] * e[:, None, :] + s * 2 * (RbT_v + LaT_u) + 4 * Tg
     J[:, :6, 4:] = 8 * g[:, None, :] + 4 * (u + s * v)
     J[:, 6, :4], J[:, 6, 4:] = g, e
     if not linear_only:

@@ -78,6 +78,13 @@ class StudySystem:
         self.base, self.platform, self.legs, self.chart = base, platform, legs, chart
         self.La, self.Rb = left_matrix(base), right_matrix(platform)          # (6, 4, 4), exact
         self.absLa, self.absRb = np.abs(self.La), np.abs(self.Rb)
+        #: per sign (signed, absolute): (e -> u, e -> v, g -> Rb^T g, g -> La^T g) as (4, 24)
+        #: matrices (u = (e @ M).reshape(k, 6, 4)), and Rb, La (6, 4, 4)
+        self.ops = {}
+        for key, Rb, La in ((False, self.Rb, self.La), (True, self.absRb, self.absLa)):
+            self.ops[key] = (Rb.reshape(24, 4).T.copy(), La.reshape(24, 4).T.copy(),
+                             Rb.transpose(1, 0, 2).reshape(4, 24).copy(), La.transpose(1, 0, 2).reshape(4, 24).copy(),
+                             Rb, La)
         sq = np.sum(base * base, 1) + np.sum(platform * platform, 1)
         self.kappa = sq - legs * legs                                          # rounded; see evaluate
         self.kappa_abs = sq + legs * legs
