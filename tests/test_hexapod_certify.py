@@ -1,0 +1,193 @@
+"""The certified 6-UPS forward kinematics (shrm.modules.hexapod.certify, docs/hexapod-certify.md).
+
+Approximate solutions come from an independent oracle, Bertini 2's total-degree homotopy on a
+system built from strings (tests/hexapod_oracle.py), stored in tests/data/hexapod_certify_cases.npz
+(Dietmaier's 40-real platform, 12 random general platforms, a planar and a semi-regular one);
+one slow test reruns Bertini.  The fast engine ("midrad") is checked against the textbook
+Krawczyk test in python-flint balls (engine "flint").
+"""
+import numpy as np
+import pytest
+
+from hexapod_oracle import DIETMAIER_BASE, DIETMAIER_LEGS, DIETMAIER_PLATFORM, load_cases, legs_of
+from shrm.errors import ShrmError
+from shrm.modules.hexapod.certify import certify_solutions
+
+CASES = load_cases()
+RANDOM = sorted(n for n in CASES if n.startswith("random"))
+#: |Im| below this (pose coordinates, m and 1) makes an oracle solution real: the oracle's
+#: heuristic, set independently of the certifier (Bertini's endpoints are accurate to ~1e-14)
+ORACLE_REAL_TOL = 1e-8
+
+
+def _oracle_real(q, p):
+    return int(np.sum(np.max(np.abs(np.concatenate([q, p], 1).imag), 1) < ORACLE_REAL_TOL))
+
+
+def _case(name):
+    a, b, r, q, p = CASES[name]
+    return a, b, r, (q, p)
+
+
+def test_dietmaier_has_40_real_certified_poses_and_a_certain_count():
+    # Dietmaier (1998): this platform has 40 real forward solutions
+    res = certify_solutions(*_case("dietmaier"))
+    assert (res.count, res.n_certified, res.count_certain) == (40, 40, True)
+    assert res.quaternions.shape == (40, 4) and res.translations.shape == (40, 3)
+    assert np.max(res.residual) < 1e-12
+    np.testing.assert_allclose(legs_of(DIETMAIER_BASE, DIETMAIER_PLATFORM, res.quaternions[7], res.translations[7]),
+                               DIETMAIER_LEGS, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", RANDOM)
+def test_random_platforms_certify_40_distinct_with_the_oracles_real_count(name):
+    a, b, r, (q, p) = _case(name)
+    res = certify_solutions(a, b, r, (q, p))
+    assert res.n_certified == 40 and res.count_certain
+    assert set(res.status) <= {"real", "nonreal"}
+    assert sorted(res.solution) == list(range(40))          # every approximation its own solution
+    assert res.count == _oracle_real(q, p) >= 1              # legs made from a real pose
+    assert np.max(res.residual) < 1e-12
+
+
+def test_the_flint_reference_certifies_the_same_solutions():
+    for name in ("dietmaier", "random2"):
+        fast, ref = certify_solutions(*_case(name)), certify_solutions(*_case(name), engine="flint")
+        assert (ref.count, ref.n_certified, ref.count_certain) == (fast.count, fast.n_certified, fast.count_certain)
+        np.testing.assert_array_equal(ref.real, fast.real)
+        # both boxes hold the same unique solution: they meet
+        gap = np.max(np.abs(ref.study - fast.study), 1)
+        assert np.all(gap <= ref.radius + fast.radius)
+
+
+def test_a_planar_platform_is_certified():
+    # base and platform joints coplanar (generic hexagons): still 40 finite solutions (Bertini)
+    res = certify_solutions(*_case("planar"))
+    assert res.n_certified == 40 and res.count_certain and res.count == _oracle_real(*_case("planar")[3])
+
+
+def test_a_semi_regular_platform_certifies_what_it_gets_and_flags_the_count_uncertain():
+    # 3-fold symmetric hexagons: Bertini finds only 28 finite solutions (the others leave to
+    # infinity for this special geometry); all 28 are certified but 28 < 40 proves nothing
+    a, b, r, (q, p) = _case("semiregular")
+    res = certify_solutions(a, b, r, (q, p))
+    assert len(q) == 28 and res.n_certified == 28 and not res.count_certain
+    assert res.count == _oracle_real(q, p)
+
+
+def test_an_invented_solution_fails_and_changes_nothing():
+    a, b, r, (q, p) = _case("random0")
+    rng = np.random.default_rng(5)
+    fake_q, fake_p = rng.normal(size=(1, 4)) + 0j, rng.normal(size=(1, 3)) + 0j
+    res = certify_solutions(a, b, r, (np.concatenate([q, fake_q]), np.concatenate([p, fake_p])))
+    assert res.status[-1] == "failed" and res.solution[-1] == -1
+    assert (res.n_certified, res.count, res.count_certain) == (40, _oracle_real(q, p), True)
+
+
+def test_a_duplicated_solution_is_not_counted_twice():
+    a, b, r, (q, p) = _case("dietmaier")
+    # the same pose again, slightly off and with the quaternion's other sign and another scale
+    q2 = np.concatenate([q, -3 * q[5:6] * (1 + 1e-9)])
+    p2 = np.concatenate([p, p[5:6] + 1e-9])
+    res = certify_solutions(a, b, r, (q2, p2))
+    assert res.status[-1] == "duplicate" and res.solution[-1] == res.solution[5]
+    assert (res.n_certified, res.count, res.count_certain) == (40, 40, True)
+
+
+def test_a_missing_real_solution_makes_the_count_uncertain():
+    a, b, r, (q, p) = _case("random2")
+    real = np.flatnonzero(np.max(np.abs(np.concatenate([q, p], 1).imag), 1) < ORACLE_REAL_TOL)
+    keep = np.setdiff1d(np.arange(40), real[:1])
+    res = certify_solutions(a, b, r, (q[keep], p[keep]))
+    assert (res.n_certified, res.count, res.count_certain) == (39, _oracle_real(q, p) - 1, False)
+
+
+def test_a_missing_non_real_solution_is_restored_by_its_certified_conjugate():
+    a, b, r, (q, p) = _case("random2")
+    x = np.concatenate([q, p], 1)
+    i = int(np.flatnonzero(np.max(np.abs(x.imag), 1) > ORACLE_REAL_TOL)[0])
+    j = int(np.argmin(np.max(np.abs(x - np.conj(x[i])), 1)))       # its conjugate partner
+    keep = np.setdiff1d(np.arange(40), [i])
+    res = certify_solutions(a, b, r, (q[keep], p[keep]))
+    assert (res.n_certified, res.count_certain) == (40, True)
+    keep = np.setdiff1d(np.arange(40), [i, j])
+    res = certify_solutions(a, b, r, (q[keep], p[keep]))
+    assert (res.n_certified, res.count, res.count_certain) == (38, _oracle_real(q, p), False)
+
+
+def test_rough_approximations_are_polished_and_certified():
+    a, b, r, (q, p) = _case("random3")
+    rng = np.random.default_rng(1)
+    res = certify_solutions(a, b, r, (q + 1e-6 * rng.normal(size=q.shape), p + 1e-6 * rng.normal(size=p.shape)))
+    assert (res.n_certified, res.count) == (40, _oracle_real(q, p))
+
+
+def test_no_newton_leaves_rough_points_uncertified():
+    # the proof does not rest on Newton: without it, points 1e-3 off fail (they are no proof)
+    a, b, r, (q, p) = _case("random3")
+    res = certify_solutions(a, b, r, (q + 1e-3, p), newton_steps=0)
+    assert res.n_certified < 40 and not res.count_certain
+
+
+def test_solutions_of_other_legs_fail():
+    a, b, r, (q, p) = _case("random4")
+    res = certify_solutions(a, b, r * 1.01, (q, p), newton_steps=0)
+    assert res.n_certified == 0 and res.count == 0 and not res.count_certain
+
+
+def test_the_certificate_is_invariant_under_a_power_of_two_scale():
+    a, b, r, (q, p) = _case("random5")
+    base = certify_solutions(a, b, r, (q, p))
+    big = certify_solutions(a * 1024, b * 1024, r * 1024, (q, p * 1024))
+    assert (big.count, big.n_certified, big.scale) == (base.count, base.n_certified, base.scale * 1024)
+    np.testing.assert_array_equal(big.translations, base.translations * 1024)
+
+
+def test_a_pose_at_half_a_turn_gets_a_chart_that_holds_it():
+    # q = (0, 1, 0, 0): w = 0, outside the chart w = 1; the chart chosen must see every pose
+    a, b = DIETMAIER_BASE, DIETMAIER_PLATFORM
+    q, p = np.array([[0.0, 1.0, 0.0, 0.0]]), np.array([[0.1, 0.2, 1.5]])
+    res = certify_solutions(a, b, legs_of(a, b, q[0], p[0]), (q, p))
+    assert res.count == 1 and abs(res.chart @ q[0]) > 0
+    np.testing.assert_allclose(np.abs(res.quaternions[0]), [0, 1, 0, 0], atol=1e-12)
+
+
+def test_the_k7_array_form_equals_the_pair_form():
+    a, b, r, (q, p) = _case("random6")
+    r1, r2 = certify_solutions(a, b, r, (q, p)), certify_solutions(a, b, r, np.concatenate([q, p], 1))
+    np.testing.assert_array_equal(r1.study, r2.study)
+
+
+@pytest.mark.parametrize("args, match", [
+    ((np.zeros((5, 3)), DIETMAIER_PLATFORM, DIETMAIER_LEGS), "base must have shape"),
+    ((DIETMAIER_BASE, DIETMAIER_PLATFORM, -DIETMAIER_LEGS), "legs must be positive"),
+    ((DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS * np.nan), "legs must be finite"),
+])
+def test_bad_platforms_get_one_clear_line(args, match):
+    with pytest.raises(ShrmError, match=match):
+        certify_solutions(*args, (np.ones((1, 4)), np.ones((1, 3))))
+
+
+@pytest.mark.parametrize("approx, match", [
+    ((np.ones((2, 4)), np.ones((3, 3))), "as many rows"),
+    (np.ones((2, 6)), r"shape \(-1, 7\)"),
+    ((np.zeros((1, 4)), np.ones((1, 3))), "nonzero quaternions"),
+])
+def test_bad_approximations_get_one_clear_line(approx, match):
+    with pytest.raises(ShrmError, match=match):
+        certify_solutions(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS, approx)
+
+
+def test_an_unknown_engine_is_refused():
+    with pytest.raises(ShrmError, match="engine must be one of"):
+        certify_solutions(*_case("dietmaier"), engine="arb")
+
+
+@pytest.mark.slow
+def test_a_fresh_bertini_run_is_certified():
+    pytest.importorskip("bertini")
+    from hexapod_oracle import bertini_solve, random_platform
+    a, b, r = random_platform(np.random.default_rng(77))
+    q, p = bertini_solve(a, b, r, seed=3)
+    res = certify_solutions(a, b, r, (q, p))
+    assert res.n_certified == 40 and res.count_certain and res.count == _oracle_real(q, p)
