@@ -414,8 +414,9 @@ HEXAPOD_CERTIFY_TINY = 2.0**-960
 #: 1.  Newton steps (complex double, not rigorous) that polish each approximate solution
 #: before its certification; from approximations accurate to 1e-6 three give full precision.
 HEXAPOD_CERTIFY_NEWTON_STEPS = 4
-#: ulps (of max(1, |x|)).  Those Newton steps stop early once no coordinate moves by more than this.
-HEXAPOD_CERTIFY_NEWTON_STOP_ULPS = 4
+#: 1 (relative to max(1, |x|)).  Those Newton steps stop once no coordinate moves by more than
+#: this: Newton converges quadratically, so the next step would be below the rounding level.
+HEXAPOD_CERTIFY_NEWTON_STOP = 2.0**-40
 #: 1 (|Im x| / max(1, |x|), max over the 8 Study coordinates).  An approximate solution this
 #: close to the reals is certified first in a box centred on its real part (proving a real
 #: solution); a heuristic only: a wrong guess fails and the complex box is tried.

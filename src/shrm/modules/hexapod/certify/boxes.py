@@ -40,17 +40,25 @@ def misses_reals(mid, rho):
 
 
 def with_conjugates(b):
-    """The boxes b followed by the conjugates of the non-real ones (same radius, same bounds)."""
-    nr = np.flatnonzero(~b.real)
-    c = b.take(nr)
+    """The boxes b followed by the conjugates of the non-real ones (same radius, same bounds)
+    that are disjoint from every box of b (a conjugate box that meets one is, but for a
+    degenerate case, that box's solution: dropping it loses nothing proven)."""
+    c = b.take(np.flatnonzero(~b.real))
     c.mid = np.conj(c.mid)
+    new = ~np.any(~_disjoint(c, b), axis=1) if len(b.rho) else np.zeros(0, bool)
+    c = c.take(np.flatnonzero(new))
     return Boxes(*(np.concatenate([getattr(b, f), getattr(c, f)]) for f in ("mid", "rho", "real", "a", "c", "h", "source")))
+
+
+def _disjoint(b1, b2):
+    """(n1, n2) bool: box i of b1 and box j of b2 provably disjoint."""
+    d = np.abs(b1.mid[:, None, :] - b2.mid[None, :, :]) * (1 - MU)
+    return np.any(d > _up(b1.rho[:, None] + b2.rho[None, :])[:, :, None], axis=2)
 
 
 def disjoint(b):
     """(n, n) bool: boxes i, j provably disjoint (the diagonal False)."""
-    d = np.abs(b.mid[:, None, :] - b.mid[None, :, :]) * (1 - MU)
-    return np.any(d > _up(b.rho[:, None] + b.rho[None, :])[:, :, None], axis=2)
+    return _disjoint(b, b)
 
 
 def _same(b, i, j):

@@ -7,7 +7,7 @@ non-real boxes; the distinct boxes (:mod:`.boxes`); the count.
 """
 import numpy as np
 
-from ....tolerances import HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_NEWTON_STOP_ULPS, HEXAPOD_CERTIFY_REAL_SEED
+from ....tolerances import HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_NEWTON_STOP, HEXAPOD_CERTIFY_REAL_SEED
 from .boxes import Boxes, distinct, misses_reals, with_conjugates
 from .evaluate import jacobian, residual
 from .inputs import check_approx, check_platform, power_of_two_scale
@@ -60,7 +60,7 @@ def certify_solutions(base, platform, legs, approx, *, engine="midrad",
 
 def newton(sy, x, steps):
     """Up to ``steps`` Newton steps on F from x (k, 8), keeping each point's best iterate
-    (max |F|); stops early once no step changes a point by more than rounding."""
+    (max |F|); stops early once every step is below HEXAPOD_CERTIFY_NEWTON_STOP."""
     F = residual(sy, x)
     best, fbest = x.copy(), _fnorm(F)
     for _ in range(steps):
@@ -73,7 +73,7 @@ def newton(sy, x, steps):
         f = _fnorm(F)
         better = f < fbest
         best[better], fbest[better] = x[better], f[better]
-        if not np.any(np.abs(d) > HEXAPOD_CERTIFY_NEWTON_STOP_ULPS * np.finfo(float).eps * np.maximum(1, np.abs(x))):
+        if not np.any(np.abs(d) > HEXAPOD_CERTIFY_NEWTON_STOP * np.maximum(1, np.abs(x))):
             break
     return best
 
