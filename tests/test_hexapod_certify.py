@@ -115,6 +115,32 @@ def test_a_missing_non_real_solution_is_restored_by_its_certified_conjugate():
     assert (res.n_certified, res.count, res.count_certain) == (38, _oracle_real(q, p), False)
 
 
+def test_a_real_solution_given_off_the_reals_is_still_certified_real():
+    # an imaginary offset (above HEXAPOD_CERTIFY_REAL_SEED) sends it to the complex box first;
+    # Newton returns to the real solution, whose complex box meets the reals: no proof of
+    # non-reality, so the real-centred box decides (counted once, real)
+    a, b, r, (q, p) = _case("random2")
+    x = np.concatenate([q, p], 1)
+    i = int(np.flatnonzero(np.max(np.abs(x.imag), 1) < ORACLE_REAL_TOL)[0])
+    q2, p2 = q.copy(), p.copy()
+    q2[i] += 1e-4j
+    res = certify_solutions(a, b, r, (q2, p2))
+    assert res.status[i] == "real"
+    assert (res.n_certified, res.count, res.count_certain) == (40, _oracle_real(q, p), True)
+
+
+def test_real_parts_of_complex_solutions_cannot_make_real_ones():
+    # real Newton from real points stays real: whatever it certifies is one of the real poses
+    a, b, r, (q, p) = _case("random2")
+    res = certify_solutions(a, b, r, (q.real + 0j, p.real + 0j))
+    n_real = _oracle_real(q, p)
+    assert res.count <= n_real and not res.count_certain and np.all(res.real)
+    oracle = certify_solutions(a, b, r, (q, p))
+    for qi, pi in zip(res.quaternions, res.translations):       # poses: the charts may differ
+        gap = np.max(np.abs(oracle.quaternions - qi), 1) + np.max(np.abs(oracle.translations - pi), 1)
+        assert np.min(gap) < 1e-9
+
+
 def test_rough_approximations_are_polished_and_certified():
     a, b, r, (q, p) = _case("random3")
     rng = np.random.default_rng(1)

@@ -411,15 +411,26 @@ HEXAPOD_CERTIFY_ROUNDING = 2.0**-45
 #: units of the platform scale (a power of two m).  Added to every computed upper bound, so that
 #: underflow (results below 2^-1022) cannot make a bound too small.
 HEXAPOD_CERTIFY_TINY = 2.0**-960
-#: 1.  Newton steps (complex double, not rigorous) that polish each approximate solution
-#: before its certification; from approximations accurate to 1e-6 three give full precision.
-HEXAPOD_CERTIFY_NEWTON_STEPS = 4
+#: 1.  Newton steps at most (complex double, not rigorous) that polish each approximate solution
+#: before its certification; from approximations accurate to 1e-6 three give full precision,
+#: from rougher ones (1e-2) about six.
+HEXAPOD_CERTIFY_NEWTON_STEPS = 8
 #: 1 (relative to max(1, |x|)).  Those Newton steps stop once no coordinate moves by more than
-#: this: Newton converges quadratically, so the next step would be below the rounding level.
+#: this: Newton converges quadratically, so the next step would be below the rounding level (or
+#: once a step below its square root no longer falls fourfold: the rounding level of an
+#: ill-conditioned solution, e.g. Dietmaier's, ~1e-11).
 HEXAPOD_CERTIFY_NEWTON_STOP = 2.0**-40
 #: 1 (|Im x| / max(1, |x|), max over the 8 Study coordinates).  An approximate solution this
 #: close to the reals is certified first in a box centred on its real part (proving a real
 #: solution); a heuristic only: a wrong guess fails and the complex box is tried.
 HEXAPOD_CERTIFY_REAL_SEED = 1e-6
+#: 1 (units of the Study coordinates: e in 1, g in the platform scale).  A certified box wider
+#: than this is polished again (Newton from its mid) and retested; the tighter box replaces it
+#: when it lies inside it (the same solution), so that the reported floats are accurate.
+HEXAPOD_CERTIFY_TIGHT_RADIUS = 2.0**-30
+#: 1 (a fraction of the box radius).  ... but only when a Newton step from its mid is at least
+#: this part of its radius: a box wide from the rounding bound alone (an ill-conditioned
+#: solution, e.g. Dietmaier's) is not helped by Newton.
+HEXAPOD_CERTIFY_TIGHT_STEP = 1.0 / 16
 #: 1.  The box radius tried is this times the Newton-step bound |Y F(m)| / (1 - |I - Y J(m)|).
 HEXAPOD_CERTIFY_RADIUS_FACTOR = 2.0

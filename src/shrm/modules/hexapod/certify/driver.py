@@ -7,11 +7,12 @@ non-real boxes; the distinct boxes (:mod:`.boxes`); the count.
 """
 import numpy as np
 
-from ....tolerances import HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_NEWTON_STOP, HEXAPOD_CERTIFY_REAL_SEED
+from ....tolerances import (HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_NEWTON_STOP, HEXAPOD_CERTIFY_REAL_SEED,
+                            HEXAPOD_CERTIFY_TIGHT_RADIUS, HEXAPOD_CERTIFY_TIGHT_STEP)
 from .boxes import Boxes, distinct, misses_reals, with_conjugates
 from .evaluate import jacobian, residual
 from .inputs import check_approx, check_platform, power_of_two_scale
-from .krawczyk import certify
+from .krawczyk import MU, _up, certify
 from .result import CertifiedHexapodResult
 from .study import HEXAPOD_GENERIC_SOLUTIONS, StudySystem, choose_chart, pose_to_study, study_to_pose
 
@@ -53,6 +54,7 @@ def certify_solutions(base, platform, legs, approx, *, engine="midrad",
     with np.errstate(all="ignore"):
         x = newton(sy, pose_to_study(q, p / s, chart), newton_steps)
     boxes, ok = _certify_all(sy, x, real_seed, engine)
+    _tighten(sy, boxes, newton_steps, engine)
     boxes = with_conjugates(boxes)
     kept, dup, unres = distinct(boxes)
     return _result(sy, s, boxes, ok, kept, dup, unres, len(q), engine)
@@ -60,9 +62,12 @@ def certify_solutions(base, platform, legs, approx, *, engine="midrad",
 
 def newton(sy, x, steps):
     """Up to ``steps`` Newton steps on F from x (k, 8), keeping each point's best iterate
-    (max |F|); stops early once every step is below HEXAPOD_CERTIFY_NEWTON_STOP."""
+    (max |F|).  A point is done once its step is below HEXAPOD_CERTIFY_NEWTON_STOP, or below its
+    square root without falling fourfold (the rounding level of an ill-conditioned point); all
+    done ends the loop."""
     F = residual(sy, x)
     best, fbest = x.copy(), _fnorm(F)
+    last = np.full(len(x), np.inf)
     for _ in range(steps):
         try:
             d = np.linalg.solve(jacobian(sy, x), F[..., None])[..., 0]
@@ -73,8 +78,11 @@ def newton(sy, x, steps):
         f = _fnorm(F)
         better = f < fbest
         best[better], fbest[better] = x[better], f[better]
-        if not np.any(np.abs(d) > HEXAPOD_CERTIFY_NEWTON_STOP * np.maximum(1, np.abs(x))):
+        size = np.max(np.abs(d) / np.maximum(1, np.abs(x)), 1)
+        stalled = (size >= last / 4) & (size <= np.sqrt(HEXAPOD_CERTIFY_NEWTON_STOP))
+        if np.all((size <= HEXAPOD_CERTIFY_NEWTON_STOP) | stalled):
             break
+        last = size
     return best
 
 
@@ -119,6 +127,31 @@ def _stage(sy, test, centres, idx, real, st, ok):
     st["real"][idx[good]] = real
     ok[idx[good]] = True
     return idx[meets]
+
+
+def _tighten(sy, b, steps, engine):
+    """Boxes wider than HEXAPOD_CERTIFY_TIGHT_RADIUS whose mid Newton still moves (a step of
+    HEXAPOD_CERTIFY_TIGHT_STEP of the radius or more) replaced (in
+    place) by the box about their mid polished by Newton when that one certifies and lies inside the old one (so it holds the
+    same solution); a real box is polished in real arithmetic (it stays real-centred)."""
+    idx = np.flatnonzero(b.rho > HEXAPOD_CERTIFY_TIGHT_RADIUS)
+    if len(idx) == 0:
+        return
+    with np.errstate(all="ignore"):
+        d = np.linalg.solve(jacobian(sy, b.mid[idx]), residual(sy, b.mid[idx])[..., None])[..., 0]
+        idx = idx[np.max(np.abs(d), 1) >= HEXAPOD_CERTIFY_TIGHT_STEP * b.rho[idx]]
+    if len(idx) == 0:
+        return                                   # wide from rounding alone: Newton cannot help
+    m0 = b.mid[idx]
+    with np.errstate(all="ignore"):
+        m = newton(sy, m0, steps)
+    m = np.where(b.real[idx, None], m.real + 0j, m)
+    test = certify if engine == "midrad" else _flint_certify
+    good, r, (a, c, h) = test(sy, m)
+    with np.errstate(invalid="ignore"):
+        inside = good & np.all(np.abs(m - m0) * (1 + MU) + _up(r)[:, None] <= b.rho[idx, None] * (1 - MU), 1)
+    j = idx[inside]
+    b.mid[j], b.rho[j], b.a[j], b.c[j], b.h[j] = m[inside], r[inside], a[inside], c[inside], h[inside]
 
 
 def _flint_certify(sy, m):
