@@ -217,3 +217,28 @@ def test_a_fresh_bertini_run_is_certified():
     q, p = bertini_solve(a, b, r, seed=3)
     res = certify_solutions(a, b, r, (q, p))
     assert res.n_certified == 40 and res.count_certain and res.count == _oracle_real(q, p)
+
+
+def test_the_rounding_bound_holds_against_exact_ball_evaluation():
+    # |fl(F) - F| <= HEXAPOD_CERTIFY_ROUNDING * |F|_abs and the same for J, F and J evaluated
+    # from the exact float data and points in 256-bit balls (flint_reference.system, written apart)
+    flint = pytest.importorskip("flint")
+    from shrm.modules.hexapod.certify.evaluate import jacobian, residual
+    from shrm.modules.hexapod.certify.flint_reference import system
+    from shrm.modules.hexapod.certify.study import StudySystem
+    from shrm.tolerances import HEXAPOD_CERTIFY_ROUNDING as MU
+    a, b, r, _ = _case("random1")
+    sy = StudySystem(a, b, r, np.array([1.0, 1.0, -1.0, 1.0]))
+    x = np.random.default_rng(3).normal(size=(6, 8)) + 1j * np.random.default_rng(4).normal(size=(6, 8))
+    F, Fa, J, Ja = residual(sy, x), residual(sy, x, True), jacobian(sy, x), jacobian(sy, x, True)
+    worst = 0.0
+    with flint.ctx.workprec(256):
+        for k in range(len(x)):
+            Fe, Je = system(flint, sy, [flint.acb(complex(z)) for z in x[k]])
+            for i in range(8):
+                err = abs(complex((Fe[i] - flint.acb(complex(F[k, i]))).mid()))
+                worst = max(worst, err / Fa[k, i])
+                for j in range(8):
+                    e2 = abs(complex((Je[i][j] - flint.acb(complex(J[k, i, j]))).mid()))
+                    worst = max(worst, e2 / Ja[k, i, j] if Ja[k, i, j] else e2)
+    assert 0 < worst <= MU, worst
