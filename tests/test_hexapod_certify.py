@@ -116,15 +116,14 @@ def test_a_missing_non_real_solution_is_restored_by_its_certified_conjugate():
 
 
 def test_a_real_solution_given_off_the_reals_is_still_certified_real():
-    # an imaginary offset (above HEXAPOD_CERTIFY_REAL_SEED) sends it to the complex box first;
-    # Newton returns to the real solution, whose complex box meets the reals: no proof of
-    # non-reality, so the real-centred box decides (counted once, real)
+    # real_seed = 0 sends every point to the complex box first; a real solution's complex box
+    # meets the reals: no proof of non-reality, so the real-centred box decides (once, real)
     a, b, r, (q, p) = _case("random2")
     x = np.concatenate([q, p], 1)
     i = int(np.flatnonzero(np.max(np.abs(x.imag), 1) < ORACLE_REAL_TOL)[0])
     q2, p2 = q.copy(), p.copy()
     q2[i] += 1e-4j
-    res = certify_solutions(a, b, r, (q2, p2))
+    res = certify_solutions(a, b, r, (q2, p2), real_seed=0.0)
     assert res.status[i] == "real"
     assert (res.n_certified, res.count, res.count_certain) == (40, _oracle_real(q, p), True)
 
@@ -139,6 +138,14 @@ def test_real_parts_of_complex_solutions_cannot_make_real_ones():
     for qi, pi in zip(res.quaternions, res.translations):       # poses: the charts may differ
         gap = np.max(np.abs(oracle.quaternions - qi), 1) + np.max(np.abs(oracle.translations - pi), 1)
         assert np.min(gap) < 1e-9
+
+
+def test_a_box_on_the_null_cone_is_not_a_pose():
+    # N = e.e = 0 at e = (1, i, 0, 0): no pose there, whatever the test says of F
+    from shrm.modules.hexapod.certify.krawczyk import norm_nonzero
+    m = np.array([[1, 1j, 0, 0, 0, 0, 0, 0], [1, 0.5, 0, 0, 0, 0, 0, 0]])
+    np.testing.assert_array_equal(norm_nonzero(m, np.array([1e-12, 1e-12])), [False, True])
+    assert not norm_nonzero(m[1:] * 0 + [[1e-7, 0, 0, 0, 0, 0, 0, 0]], np.array([1e-6]))[0]
 
 
 def test_rough_approximations_are_polished_and_certified():
