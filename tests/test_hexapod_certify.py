@@ -191,6 +191,16 @@ def test_the_k7_array_form_equals_the_pair_form():
     np.testing.assert_array_equal(r1.study, r2.study)
 
 
+def test_empty_slots_fail_and_no_approximation_certifies_nothing():
+    a, b, r, (q, p) = _case("random0")
+    q2 = q.copy()
+    q2[3] = np.nan                                  # a solver's empty slot
+    res = certify_solutions(a, b, r, (q2, p))
+    assert res.status[3] == "failed" and res.solution[3] == -1
+    res = certify_solutions(a, b, r, (q[:0], p[:0]))
+    assert (res.count, res.n_certified, res.count_certain, len(res.status)) == (0, 0, False, 0)
+
+
 @pytest.mark.parametrize("args, match", [
     ((np.zeros((5, 3)), DIETMAIER_PLATFORM, DIETMAIER_LEGS), "base must have shape"),
     ((DIETMAIER_BASE, DIETMAIER_PLATFORM, -DIETMAIER_LEGS), "legs must be positive"),

@@ -4,15 +4,15 @@ import numpy as np
 from ....errors import ShrmError
 
 
-def _array(x, name, shape, dtype=float):
-    """x as an array of ``shape`` (-1: any) and dtype, finite, or a ShrmError naming it."""
+def _array(x, name, shape, dtype=float, finite=True):
+    """x as an array of ``shape`` (-1: any) and dtype, finite (when ``finite``), or a ShrmError naming it."""
     try:
         a = np.asarray(x, dtype)
     except (TypeError, ValueError):
         raise ShrmError(f"certify_solutions: {name} must be numeric, shape {shape}") from None
     if a.ndim != len(shape) or any(s not in (-1, t) for s, t in zip(shape, a.shape)):
         raise ShrmError(f"certify_solutions: {name} must have shape {shape}, got {a.shape}")
-    if not np.all(np.isfinite(a)):
+    if finite and not np.all(np.isfinite(a)):
         raise ShrmError(f"certify_solutions: {name} must be finite")
     return a
 
@@ -27,13 +27,15 @@ def check_platform(base, platform, legs):
 
 
 def check_approx(approx):
-    """(q (k, 4), p (k, 3)) complex of ``approx``: a pair (q, p) or a (k, 7) array [q, p]."""
+    """(q (k, 4), p (k, 3)) complex of ``approx``: a pair (q, p) or a (k, 7) array [q, p]; rows
+    with NaN or inf are kept (a solver's empty slots: they fail)."""
     if isinstance(approx, (tuple, list)) and len(approx) == 2:
-        q, p = _array(approx[0], "approx q", (-1, 4), complex), _array(approx[1], "approx p", (-1, 3), complex)
+        q = _array(approx[0], "approx q", (-1, 4), complex, finite=False)
+        p = _array(approx[1], "approx p", (-1, 3), complex, finite=False)
         if len(q) != len(p):
             raise ShrmError(f"certify_solutions: approx q and p must have as many rows, got {len(q)} and {len(p)}")
     else:
-        a = _array(approx, "approx", (-1, 7), complex)
+        a = _array(approx, "approx", (-1, 7), complex, finite=False)
         q, p = a[:, :4], a[:, 4:]
     if np.any(np.linalg.norm(q, axis=1) == 0):
         raise ShrmError("certify_solutions: approx q must be nonzero quaternions")

@@ -63,6 +63,7 @@ def study_to_pose(x):
 
 def choose_chart(q):
     """The chart c (4,) of :data:`CHARTS` maximising min_i |c.q_i| / (|c| |q_i|)."""
+    q = q[np.all(np.isfinite(q), axis=1)]
     qn = q / np.linalg.norm(q, axis=-1, keepdims=True)
     score = np.min(np.abs(qn @ CHARTS.T) / np.linalg.norm(CHARTS, axis=1), axis=0) if len(q) else np.ones(len(CHARTS))
     return CHARTS[int(np.argmax(score))]
