@@ -8,7 +8,7 @@ endpoints are returned as poses (quaternion (k, 4), translation (k, 3), complex)
 :func:`shrm.modules.hexapod.certify.certify_solutions`.
 
 ``python tests/hexapod_oracle.py`` regenerates tests/data/hexapod_certify_cases.npz (about 15 s
-a platform on a loaded two-core machine); the tests read that file and rerun Bertini on one
+a platform on a loaded two-core machine; ``--nearfold`` adds the near-fold case only); the tests read that file and rerun Bertini on one
 platform only (marked slow).
 """
 import pathlib
@@ -118,6 +118,30 @@ def semi_regular_platform():
     return base, platform, legs_of(base, platform, np.array([np.cos(h), np.sin(h), 0, 0]), np.array([0, 0, 1.0]))
 
 
+#: m.  Leg 1 of the case random2 at which two of its real poses merge (a fold): found by
+#: continuation in r_1 from random2's legs (Newton on the tracked poses, the step halved until
+#: below 1e-14 m); the case "nearfold" takes r_1 = NEAR_FOLD_LEG - 1e-8 m (two real poses 1e-4 apart)
+NEAR_FOLD_LEG = 1.8456362312558903
+
+
+def near_fold_platform(cases):
+    """random2 with leg 1 at 1e-8 m from the fold NEAR_FOLD_LEG."""
+    a, b, r = (cases["random2"][i] for i in range(3))
+    r = r.copy()
+    r[0] = NEAR_FOLD_LEG - 1e-8
+    return a, b, r
+
+
+def add_cases(named):
+    """Solve and add the cases {name: (base, platform, legs)} to the stored file."""
+    data = dict(np.load(CASES))
+    for name, (a, b, r) in named.items():
+        q, p = bertini_solve(a, b, r)
+        data.update({f"{name}/base": a, f"{name}/platform": b, f"{name}/legs": r, f"{name}/q": q, f"{name}/p": p})
+        print(name, len(q), flush=True)
+    np.savez_compressed(CASES, **data)
+
+
 def generate(n_random=12, seed=2026):
     """The stored cases: Dietmaier's, n_random random general ones, a planar one, a semi-regular one."""
     rng = np.random.default_rng(seed)
@@ -130,6 +154,7 @@ def generate(n_random=12, seed=2026):
         out.update({f"{name}/base": a, f"{name}/platform": b, f"{name}/legs": r, f"{name}/q": q, f"{name}/p": p})
         print(name, len(q), flush=True)
     np.savez_compressed(CASES, **out)
+    add_cases({"nearfold": near_fold_platform(load_cases())})
 
 
 def load_cases():
@@ -140,4 +165,7 @@ def load_cases():
 
 
 if __name__ == "__main__":
-    generate(*(int(a) for a in sys.argv[1:]))
+    if sys.argv[1:] == ["--nearfold"]:
+        add_cases({"nearfold": near_fold_platform(load_cases())})
+    else:
+        generate(*(int(a) for a in sys.argv[1:]))

@@ -15,6 +15,7 @@ from shrm.modules.hexapod.certify import certify_solutions
 
 CASES = load_cases()
 RANDOM = sorted(n for n in CASES if n.startswith("random"))
+
 #: |Im| below this (pose coordinates, m and 1) makes an oracle solution real: the oracle's
 #: heuristic, set independently of the certifier (Bertini's endpoints are accurate to ~1e-14)
 ORACLE_REAL_TOL = 1e-8
@@ -48,6 +49,17 @@ def test_random_platforms_certify_40_distinct_with_the_oracles_real_count(name):
     assert sorted(res.solution) == list(range(40))          # every approximation its own solution
     assert res.count == _oracle_real(q, p) >= 1              # legs made from a real pose
     assert np.max(res.residual) < 1e-12
+
+
+def test_two_real_poses_near_a_fold_are_certified_apart():
+    # random2 with leg 1 at 1e-8 m from a fold (tests/hexapod_oracle.py, NEAR_FOLD_LEG): two of
+    # its 10 real poses lie ~1e-4 apart (Study coordinates); both are proven, disjoint
+    a, b, r, (q, p) = _case("nearfold")
+    res = certify_solutions(a, b, r, (q, p))
+    assert (res.n_certified, res.count, res.count_certain) == (40, 10, True) and _oracle_real(q, p) == 10
+    real = res.study[res.real]
+    gap = np.abs(real[:, None] - real[None]).max(2) + np.eye(10)
+    assert 1e-5 < gap.min() < 1e-3
 
 
 def test_the_flint_reference_certifies_the_same_solutions():
