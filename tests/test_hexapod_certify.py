@@ -160,6 +160,40 @@ def test_a_box_on_the_null_cone_is_not_a_pose():
     assert not norm_nonzero(m[1:] * 0 + [[1e-7, 0, 0, 0, 0, 0, 0, 0]], np.array([1e-6]))[0]
 
 
+def test_overlapping_boxes_are_one_solution_only_with_a_proof():
+    # boxes 0 and 1 overlap; 2 is apart.  With bounds that pass at every radius (a = c = h = 0)
+    # the box about 1 holding both is certified: a duplicate; with failing bounds: unresolved
+    from shrm.modules.hexapod.certify.boxes import Boxes, distinct
+    mid = np.array([[0.0] * 8, [1e-6] + [0.0] * 7, [1.0] + [0.0] * 7]) + 0j
+    zero, inf = np.zeros((3, 8)), np.full((3, 8), np.inf)
+    for bound, want in ((zero, (-1, 0, -1)), (inf, (-1, -1, -1))):
+        b = Boxes(mid, np.full(3, 1e-6), np.ones(3, bool), bound, bound, bound, np.arange(3))
+        kept, dup, unres = distinct(b)
+        assert list(kept) == [True, False, True] and tuple(dup) == want
+        assert unres[1] == (bound is inf)
+
+
+@pytest.mark.parametrize("name", ["random0", "random2", "random7", "planar"])
+def test_mangled_approximations_never_overcount(name):
+    # drop, duplicate, add random points, shuffle and perturb: the certified counts are lower
+    # bounds of the oracle's, and the oracle's whenever the count is certain; every other trial
+    # keeps all 40 (plus extras): then it must be certain
+    a, b, r, (q, p) = _case(name)
+    n_real, rng = _oracle_real(q, p), np.random.default_rng(11)
+    for trial in range(12):
+        extra = rng.choice(40, size=rng.integers(0, 6))
+        idx = rng.permutation(np.concatenate([np.arange(40), extra])) if trial % 2 else \
+            rng.choice(40, size=rng.integers(20, 45))
+        qq, pp = q[idx] + 10.0 ** rng.uniform(-12, -5) * rng.normal(size=(len(idx), 4)), p[idx]
+        junk = rng.normal(size=(rng.integers(0, 5), 4)) + 1j * rng.normal(size=(1, 4))
+        qq, pp = np.concatenate([qq, junk]), np.concatenate([pp, rng.normal(size=(len(junk), 3)) + 0j])
+        res = certify_solutions(a, b, r, (qq, pp))
+        assert res.n_certified <= 40 and res.count <= n_real and len(res.study) == res.n_certified
+        assert res.count == n_real if res.count_certain else res.n_certified < 40
+        if trial % 2:
+            assert res.count_certain
+
+
 def test_rough_approximations_are_polished_and_certified():
     a, b, r, (q, p) = _case("random3")
     rng = np.random.default_rng(1)

@@ -167,9 +167,8 @@ def _result(sy, s, boxes, ok, kept, dup, unres, k, engine):
     row = np.full(len(kept), -1)
     row[order] = np.arange(len(order))
     status, solution = np.full(k, "failed", dtype=object), np.full(k, -1)
-    for i, src in enumerate(boxes.source[:len(boxes.source)]):
-        if i >= np.count_nonzero(ok):
-            break                                        # conjugates: no approximation of their own
+    for i in range(np.count_nonzero(ok)):               # the conjugates after: no approximation of their own
+        src = boxes.source[i]
         if kept[i]:
             status[src], solution[src] = ("real" if boxes.real[i] else "nonreal"), row[i]
         elif dup[i] >= 0:
