@@ -267,9 +267,18 @@ def test_bad_approximations_get_one_clear_line(approx, match):
         certify_solutions(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS, approx)
 
 
-def test_an_unknown_engine_is_refused():
-    with pytest.raises(ShrmError, match="engine must be one of"):
-        certify_solutions(*_case("dietmaier"), engine="arb")
+@pytest.mark.parametrize("kw, match", [({"engine": "arb"}, "engine must be one of"),
+                                       ({"newton_steps": -1}, "newton_steps must be"),
+                                       ({"newton_steps": 2.5}, "newton_steps must be"),
+                                       ({"real_seed": float("nan")}, "real_seed must be")])
+def test_bad_options_are_refused(kw, match):
+    with pytest.raises(ShrmError, match=match):
+        certify_solutions(*_case("dietmaier"), **kw)
+
+
+def test_unknown_keywords_are_refused():
+    with pytest.raises(TypeError):
+        certify_solutions(*_case("dietmaier"), tol=1e-9)
 
 
 @pytest.mark.slow

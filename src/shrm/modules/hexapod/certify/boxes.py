@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .krawczyk import MU, _up, holds
+from .krawczyk import MU, round_up, holds
 
 
 @dataclass
@@ -36,7 +36,7 @@ class Boxes:
 
 def misses_reals(mid, rho):
     """Whether each box (mid (k, 8), rho (k,)) misses the reals: some |Im m_l| > rho (bool (k,))."""
-    return np.any(np.abs(mid.imag) > _up(rho)[:, None], axis=1)
+    return np.any(np.abs(mid.imag) > round_up(rho)[:, None], axis=1)
 
 
 def with_conjugates(b):
@@ -53,7 +53,7 @@ def with_conjugates(b):
 def _disjoint(b1, b2):
     """(n1, n2) bool: box i of b1 and box j of b2 provably disjoint."""
     d = np.abs(b1.mid[:, None, :] - b2.mid[None, :, :]) * (1 - MU)
-    return np.any(d > _up(b1.rho[:, None] + b2.rho[None, :])[:, :, None], axis=2)
+    return np.any(d > round_up(b1.rho[:, None] + b2.rho[None, :])[:, :, None], axis=2)
 
 
 def disjoint(b):
@@ -64,7 +64,7 @@ def disjoint(b):
 def _same(b, i, j):
     """Whether the box about mid_j of radius max(rho_j, |mid_i - mid_j| + rho_i) passes the test
     (then boxes i and j hold one and the same solution)."""
-    r = max(b.rho[j], float(_up(np.max(np.abs(b.mid[i] - b.mid[j])) + b.rho[i])))
+    r = max(b.rho[j], float(round_up(np.max(np.abs(b.mid[i] - b.mid[j])) + b.rho[i])))
     return bool(holds(b.a[j:j + 1], b.c[j:j + 1], b.h[j:j + 1], np.array([r]))[0])
 
 

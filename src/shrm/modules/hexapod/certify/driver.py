@@ -7,12 +7,13 @@ non-real boxes; the distinct boxes (:mod:`.boxes`); the count.
 """
 import numpy as np
 
+from ....errors import ShrmError
 from ....tolerances import (HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_NEWTON_STOP, HEXAPOD_CERTIFY_REAL_SEED,
                             HEXAPOD_CERTIFY_TIGHT_RADIUS, HEXAPOD_CERTIFY_TIGHT_STEP)
 from .boxes import Boxes, distinct, misses_reals, with_conjugates
 from .evaluate import jacobian, residual
 from .inputs import check_approx, check_platform, power_of_two_scale
-from .krawczyk import MU, _up, certify
+from .krawczyk import MU, round_up, certify
 from .result import CertifiedHexapodResult
 from .study import HEXAPOD_GENERIC_SOLUTIONS, StudySystem, choose_chart, pose_to_study, study_to_pose
 
@@ -36,16 +37,21 @@ def certify_solutions(base, platform, legs, approx, *, engine="midrad",
         translations (m, m_i0), complex or real; or one (k, 7) array [q, p].
     engine : {"midrad", "flint"}
         Double midpoint-radius arithmetic (fast) or python-flint balls (the reference).
-    newton_steps, real_seed
-        See HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_REAL_SEED.
+    newton_steps : int
+        Newton steps at most before the test (HEXAPOD_CERTIFY_NEWTON_STEPS); 0: test as given.
+    real_seed : float
+        |Im x| / max(1, |x|) up to which a point is first tested as real (HEXAPOD_CERTIFY_REAL_SEED).
 
     Returns
     -------
     CertifiedHexapodResult
     """
     if engine not in ENGINES:
-        from ....errors import ShrmError
         raise ShrmError(f"certify_solutions: engine must be one of {ENGINES}, got {engine!r}")
+    if isinstance(newton_steps, bool) or not isinstance(newton_steps, (int, np.integer)) or newton_steps < 0:
+        raise ShrmError(f"certify_solutions: newton_steps must be an integer >= 0, got {newton_steps!r}")
+    if not isinstance(real_seed, (int, float, np.floating)) or not real_seed >= 0:
+        raise ShrmError(f"certify_solutions: real_seed must be a number >= 0, got {real_seed!r}")
     base, platform, legs = check_platform(base, platform, legs)
     q, p = check_approx(approx)
     s = power_of_two_scale(base, platform, legs)
@@ -149,7 +155,7 @@ def _tighten(sy, b, steps, engine):
     test = certify if engine == "midrad" else _flint_certify
     good, r, (a, c, h) = test(sy, m)
     with np.errstate(invalid="ignore"):
-        inside = good & np.all(np.abs(m - m0) * (1 + MU) + _up(r)[:, None] <= b.rho[idx, None] * (1 - MU), 1)
+        inside = good & np.all(np.abs(m - m0) * (1 + MU) + round_up(r)[:, None] <= b.rho[idx, None] * (1 - MU), 1)
     j = idx[inside]
     b.mid[j], b.rho[j], b.a[j], b.c[j], b.h[j] = m[inside], r[inside], a[inside], c[inside], h[inside]
 

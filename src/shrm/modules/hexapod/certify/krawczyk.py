@@ -12,7 +12,7 @@ is below rho in every row, T maps X into X and is a contraction there (its Lipsc
 at most max(c + h rho) < 1), Y is nonsingular (|I - Y J(m)| < 1), so X holds exactly one
 solution of F, and J is nonsingular at it.  a, c, h are computed as upper bounds: each float
 evaluation plus HEXAPOD_CERTIFY_ROUNDING times its absolute evaluation, every result rounded
-outward (``_up``).
+outward (:func:`round_up`).
 """
 import numpy as np
 
@@ -22,7 +22,7 @@ from .evaluate import jacobian, norm_e, residual
 MU = HEXAPOD_CERTIFY_ROUNDING
 
 
-def _up(x):
+def round_up(x):
     """An upper bound of a nonnegative quantity computed as x in round-to-nearest."""
     return x * (1 + MU) + HEXAPOD_CERTIFY_TINY
 
@@ -38,12 +38,12 @@ def bounds(sy, m):
         except np.linalg.LinAlgError:
             Y = np.stack([_inv_or_nan(A) for A in J])
     aY = np.abs(Y)
-    a = _up(np.einsum("kil,kl->ki", aY, _up(np.abs(F) + MU * Fabs)))
+    a = round_up(np.einsum("kil,kl->ki", aY, round_up(np.abs(F) + MU * Fabs)))
     eye = np.eye(8)
     C = np.abs(eye - Y @ J) + MU * (eye + aY @ np.abs(J)) + aY @ (MU * Jabs)
-    c = _up(np.sum(_up(C), 2))
-    H = _up(jacobian(sy, np.ones((1, 8)), absolute=True, linear_only=True)[0])
-    h = _up(np.sum(_up(aY @ H), 2))
+    c = round_up(np.sum(round_up(C), 2))
+    H = round_up(jacobian(sy, np.ones((1, 8)), absolute=True, linear_only=True)[0])
+    h = round_up(np.sum(round_up(aY @ H), 2))
     bad = ~np.all(np.isfinite(Y), axis=(1, 2))
     for z in (a, c, h):
         z[bad] = np.inf
@@ -62,7 +62,7 @@ def holds(a, c, h, rho):
     """Whether a + c rho + h rho^2 < rho in every row (bool (k,)), rho (k,)."""
     r = rho[:, None]
     with np.errstate(all="ignore"):
-        return np.all(_up(a + _up(c * r) + _up(h * r * r)) < r, axis=1) & (rho > 0)
+        return np.all(round_up(a + round_up(c * r) + round_up(h * r * r)) < r, axis=1) & (rho > 0)
 
 
 def radius(a, c, h):
@@ -78,7 +78,7 @@ def norm_nonzero(m, rho):
     error plus the variation sum_l (2 |m_l| rho + rho^2) over the box."""
     N, Nabs = norm_e(m), norm_e(m, absolute=True)
     var = np.sum(2 * np.abs(m[:, :4]) * rho[:, None] + rho[:, None] ** 2, 1)
-    return np.abs(N) * (1 - MU) > _up(MU * Nabs + _up(var))
+    return np.abs(N) * (1 - MU) > round_up(MU * Nabs + round_up(var))
 
 
 def certify(sy, m):
