@@ -99,40 +99,42 @@ def _fnorm(F):
 
 
 def _certify_all(sy, x, real_seed, engine):
-    """(Boxes of the certified approximations, ok (k,) bool): a real-centred box for each
-    near-real point, a complex box for the rest and for the real-centred failures (kept when it
-    misses the reals), a real-centred box again for a complex box that meets the reals."""
+    """(Boxes of the certified approximations, ok (k,) bool).  Each point is tested in one
+    vectorised round after another: first centred on its real part when near-real, else
+    complex; a real-centred failure is retried complex, a complex box that meets the reals
+    (proving neither) is retried real-centred, each kind of centre once per point."""
     test = certify if engine == "midrad" else _flint_certify
     k = len(x)
     finite = np.all(np.isfinite(x), 1)
     size = np.maximum(1, np.max(np.abs(np.where(finite[:, None], x, 0)), 1))
-    near = finite & (np.max(np.abs(x.imag), 1) <= real_seed * size)
-    st = {"mid": np.zeros((k, 8), complex), "rho": np.full(k, np.nan), "real": np.zeros(k, bool),
+    real = finite & (np.max(np.abs(x.imag), 1) <= real_seed * size)      # the kind of centre to test
+    tried = {True: real.copy(), False: finite & ~real}
+    st = {"mid": np.zeros((k, 8), complex), "rho": np.full(k, np.nan),
           "a": np.full((k, 8), np.inf), "c": np.full((k, 8), np.inf), "h": np.full((k, 8), np.inf)}
-    ok = np.zeros(k, bool)
-    _stage(sy, test, x.real + 0j, np.flatnonzero(near), True, st, ok)
-    retry = _stage(sy, test, x, np.flatnonzero(finite & ~ok), False, st, ok)
-    _stage(sy, test, x.real + 0j, retry[~near[retry]], True, st, ok)
-    b = Boxes(st["mid"], st["rho"], st["real"], st["a"], st["c"], st["h"], np.arange(k))
+    ok, pending = np.zeros(k, bool), finite.copy()
+    while np.any(pending):
+        idx = np.flatnonzero(pending)
+        m = np.where(real[idx, None], x[idx].real + 0j, x[idx])
+        good, r, (a, c, h) = test(sy, m)
+        meets = good & ~real[idx] & ~misses_reals(m, np.nan_to_num(r))
+        done = good & ~meets
+        for key, val in (("mid", m), ("rho", r), ("a", a), ("c", c), ("h", h)):
+            st[key][idx[done]] = val[done]
+        ok[idx[done]] = True
+        retry = np.where(meets, True, np.where(done, False, ~real[idx]))     # the other kind of centre
+        again = ~done & _untried(tried, idx, retry)
+        pending[:] = False
+        pending[idx[again]] = True
+        real[idx[again]] = retry[again]
+        for kind in (True, False):
+            tried[kind][idx[again & (retry == kind)]] = True
+    b = Boxes(st["mid"], st["rho"], real & ok, st["a"], st["c"], st["h"], np.arange(k))
     return b.take(np.flatnonzero(ok)), ok
 
 
-def _stage(sy, test, centres, idx, real, st, ok):
-    """Test the boxes about centres[idx]; store the certified ones (real-centred, or complex and
-    missing the reals) in st and ok; return the indices whose complex box met the reals."""
-    if len(idx) == 0:
-        return idx
-    m = centres[idx]
-    good, r, (a, c, h) = test(sy, m)
-    meets = np.zeros(len(idx), bool)
-    if not real:
-        meets = good & ~misses_reals(m, np.nan_to_num(r))
-        good = good & ~meets
-    for key, val in (("mid", m), ("rho", r), ("a", a), ("c", c), ("h", h)):
-        st[key][idx[good]] = val[good]
-    st["real"][idx[good]] = real
-    ok[idx[good]] = True
-    return idx[meets]
+def _untried(tried, idx, kind):
+    """Whether the centre of kind ``kind`` (bool per point: real) is yet untried at idx."""
+    return np.where(kind, ~tried[True][idx], ~tried[False][idx])
 
 
 def _tighten(sy, b, steps, engine):
