@@ -139,9 +139,9 @@ def _untried(tried, idx, kind):
 
 def _tighten(sy, b, steps, engine):
     """Boxes wider than HEXAPOD_CERTIFY_TIGHT_RADIUS whose mid Newton still moves (a step of
-    HEXAPOD_CERTIFY_TIGHT_STEP of the radius or more) replaced (in
-    place) by the box about their mid polished by Newton when that one certifies and lies inside the old one (so it holds the
-    same solution); a real box is polished in real arithmetic (it stays real-centred)."""
+    HEXAPOD_CERTIFY_TIGHT_STEP of the radius or more) replaced, in place, by the box about the
+    mid polished by Newton when that one certifies and lies inside the old one (so it holds the
+    same solution); a real box's mid is polished and kept real (it stays real-centred)."""
     idx = np.flatnonzero(b.rho > HEXAPOD_CERTIFY_TIGHT_RADIUS)
     if len(idx) == 0:
         return
