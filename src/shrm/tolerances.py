@@ -400,3 +400,26 @@ RPS3_ABERTH_TOL = 1e-11
 RPS3_KERNEL_FD_STEP = 1e-7
 #: Newton steps in the pose chart that end the 3-RPS kernel's polish.
 RPS3_KERNEL_POSE_STEPS = 2
+
+# --------------------------------------------------------------------------- 6-UPS hexapod
+#: rad.  Below this rotation angle the hexapod's quaternion of a rotation vector takes
+#: sin(t/2)/t from its series 1/2 - t^2/48 (exact to rounding there: the next term is t^4/3840)
+#: (:mod:`shrm.modules.hexapod.geometry`).
+HEXAPOD_SERIES_ANGLE = 1e-4
+#: 1.  Below this |v| of a unit quaternion (w, v) its rotation vector is 2 v / |w| (the arctan's
+#: series; its error ~|v|^3 is below rounding) (:mod:`shrm.modules.hexapod.geometry`).
+HEXAPOD_SERIES_SIN = 1e-8
+#: 1.  Two base (or two platform) joints of a hexapod closer than this times the joints'
+#: circumradius are one point: a design the type refuses (:mod:`shrm.modules.hexapod.checks`).
+HEXAPOD_JOINT_GAP_REL = 1e-6
+#: 1.  Base (or platform) joints whose centred point set has its second singular value below
+#: this times their circumradius lie on one line: the hexapod is singular at every pose.
+HEXAPOD_COLLINEAR_REL = 1e-6
+#: 1.  A hexapod whose sigma_min (:func:`shrm.modules.hexapod.jacobian.leg_sigma_min`) at its
+#: home pose for the config's legs is below this is a singular design (refused by its config).
+HEXAPOD_DESIGN_SIGMA_MIN = 1e-6
+#: 1.  Newton on a hexapod's six leg equations (:mod:`shrm.modules.hexapod.track`, its kernel)
+#: stops once its step (position / unit of length, rotation in rad) is below this.
+HEXAPOD_NEWTON_STEP_TOL = 1e-15
+#: 1.  ... or once every leg residual is below this times the unit of length (rounding level).
+HEXAPOD_NEWTON_RES_STOP = 1e-14

@@ -1,0 +1,223 @@
+"""Compiled Newton tracking of hexapods: :func:`..newton.newton` step for step, per module, and
+sigma_min of the scaled twist-form Jacobian (:func:`..jacobian.leg_sigma_min`) by one-sided
+Jacobi SVD.
+
+Scratch of one module (allocated once per call, :func:`_scratch`): q (4,) quaternion, p (3,),
+Rb (6, 3) = R b_j, e (6, 3) unit legs, f (6,) residuals, J (6, 6), dx (6,), M (6, 6) the
+elimination's copy, d (6,) squared column norms of the Jacobi sweeps.
+"""
+import math
+
+import numba as nb
+import numpy as np
+
+from ....tolerances import (HEXAPOD_NEWTON_RES_STOP, HEXAPOD_NEWTON_STEP_TOL, HEXAPOD_SERIES_ANGLE,
+                            HEXAPOD_SERIES_SIN, JACOBI_MAX_SWEEPS)
+
+_EPS = 2.220446049250313e-16
+#: the scratch of one module: (name, shape)
+SCRATCH = (("q", (4,)), ("p", (3,)), ("Rb", (6, 3)), ("e", (6, 3)), ("f", (6,)), ("J", (6, 6)),
+           ("dx", (6,)), ("M", (6, 6)), ("d", (6,)))
+
+
+@nb.njit(cache=True, inline="always")
+def _quaternion(rx, ry, rz, q):
+    """q (4,) of the rotation vector (rx, ry, rz) (:func:`..geometry.quaternion`)."""
+    t = math.sqrt(rx * rx + ry * ry + rz * rz)
+    s = 0.5 - t * t / 48.0 if t < HEXAPOD_SERIES_ANGLE else math.sin(0.5 * t) / t
+    q[0], q[1], q[2], q[3] = math.cos(0.5 * t), s * rx, s * ry, s * rz
+
+
+@nb.njit(cache=True)
+def _residual(A, B, r, q, p, Rb, e, f):
+    """f = r(q, p) - r (6,), Rb = R b_j and the unit legs e (6, 3); returns max |f| (m)."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    R00, R01, R02 = 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)
+    R10, R11, R12 = 2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)
+    R20, R21, R22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+    big = 0.0
+    for j in range(6):
+        b0, b1, b2 = B[j, 0], B[j, 1], B[j, 2]
+        Rb[j, 0] = R00 * b0 + R01 * b1 + R02 * b2
+        Rb[j, 1] = R10 * b0 + R11 * b1 + R12 * b2
+        Rb[j, 2] = R20 * b0 + R21 * b1 + R22 * b2
+        s2 = 0.0
+        for a in range(3):
+            e[j, a] = Rb[j, a] + p[a] - A[j, a]
+            s2 += e[j, a] * e[j, a]
+        rj = math.sqrt(s2)
+        for a in range(3):
+            e[j, a] /= rj
+        f[j] = rj - r[j]
+        if not abs(f[j]) <= big:
+            big = abs(f[j]) if math.isfinite(f[j]) else np.inf
+    return big if big < np.inf else np.nan
+
+
+@nb.njit(cache=True, inline="always")
+def _jacobian(Rb, e, J):
+    """J (6, 6): rows [e_j, (R b_j) x e_j] (:mod:`..jacobian`)."""
+    for j in range(6):
+        for a in range(3):
+            J[j, a] = e[j, a]
+        J[j, 3] = Rb[j, 1] * e[j, 2] - Rb[j, 2] * e[j, 1]
+        J[j, 4] = Rb[j, 2] * e[j, 0] - Rb[j, 0] * e[j, 2]
+        J[j, 5] = Rb[j, 0] * e[j, 1] - Rb[j, 1] * e[j, 0]
+
+
+@nb.njit(cache=True)
+def _solve6(J, f, dx, M):
+    """dx = -J^-1 f by Gaussian elimination with partial pivoting (M: J's copy); False when a
+    pivot is exactly zero."""
+    for i in range(6):
+        dx[i] = -f[i]
+        for k in range(6):
+            M[i, k] = J[i, k]
+    for c in range(6):
+        piv, big = c, abs(M[c, c])
+        for i in range(c + 1, 6):
+            if abs(M[i, c]) > big:
+                piv, big = i, abs(M[i, c])
+        if not big > 0.0:
+            return False
+        if piv != c:
+            for k in range(6):
+                M[c, k], M[piv, k] = M[piv, k], M[c, k]
+            dx[c], dx[piv] = dx[piv], dx[c]
+        for i in range(c + 1, 6):
+            g = M[i, c] / M[c, c]
+            for k in range(c + 1, 6):
+                M[i, k] -= g * M[c, k]
+            dx[i] -= g * dx[c]
+    for i in range(5, -1, -1):
+        s = dx[i]
+        for k in range(i + 1, 6):
+            s -= M[i, k] * dx[k]
+        dx[i] = s / M[i, i]
+    return True
+
+
+@nb.njit(cache=True)
+def _turn(dx, q, dq):
+    """q <- q(dw) q, renormalised (dw = dx[3:], rad); dq (4,) scratch."""
+    _quaternion(dx[3], dx[4], dx[5], dq)
+    w = dq[0] * q[0] - dq[1] * q[1] - dq[2] * q[2] - dq[3] * q[3]
+    x = dq[0] * q[1] + q[0] * dq[1] + dq[2] * q[3] - dq[3] * q[2]
+    y = dq[0] * q[2] + q[0] * dq[2] + dq[3] * q[1] - dq[1] * q[3]
+    z = dq[0] * q[3] + q[0] * dq[3] + dq[1] * q[2] - dq[2] * q[1]
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    q[0], q[1], q[2], q[3] = w / n, x / n, y / n, z / n
+
+
+@nb.njit(cache=True)
+def _sigma_min(J, size, M, d):
+    """Smallest singular value of J with columns 3..5 over ``size`` (one-sided Jacobi, M: copy)."""
+    for i in range(6):
+        for k in range(6):
+            M[i, k] = J[i, k] / size if k >= 3 else J[i, k]
+    for _ in range(JACOBI_MAX_SWEEPS):
+        rot = False
+        for k in range(6):
+            s2 = 0.0
+            for i in range(6):
+                s2 += M[i, k] * M[i, k]
+            d[k] = s2
+        for a in range(5):
+            for b in range(a + 1, 6):
+                g = 0.0
+                for i in range(6):
+                    g += M[i, a] * M[i, b]
+                if g * g <= (_EPS * _EPS) * (d[a] * d[b]):
+                    continue
+                rot = True
+                zeta = (d[b] - d[a]) / (2.0 * g)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(6):
+                    u, v = M[i, a], M[i, b]
+                    M[i, a], M[i, b] = c * u - s * v, s * u + c * v
+                d[a] -= t * g
+                d[b] += t * g
+        if not rot:
+            break
+    out = np.inf
+    for k in range(6):
+        s2 = 0.0
+        for i in range(6):
+            s2 += M[i, k] * M[i, k]
+        out = min(out, math.sqrt(s2))
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def _rotation_vector(q, out):
+    """out[3:6] = the rotation vector of q (:func:`..geometry.rotation_vector`)."""
+    n = math.sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    sgn = -1.0 if q[0] < 0 else 1.0
+    if n < HEXAPOD_SERIES_SIN:
+        g = 2.0 / max(abs(q[0]), 1e-300)
+    else:
+        g = 2.0 * math.atan2(n, abs(q[0])) / n
+    for a in range(3):
+        out[3 + a] = sgn * g * q[1 + a]
+
+
+@nb.njit(cache=True)
+def _scratch():
+    """The arrays of :data:`SCRATCH` (and dq (4,) of :func:`_turn`)."""
+    return (np.empty(4), np.empty(3), np.empty((6, 3)), np.empty((6, 3)), np.empty(6), np.empty((6, 6)),
+            np.empty(6), np.empty((6, 6)), np.empty(6), np.empty(4))
+
+
+@nb.njit(cache=True)
+def _newton(A, B, r, x0, unit, max_iter, sc, out):
+    """One module's Newton from x0 (6,) at legs r (6,): the pose into out (6,); returns the steps."""
+    q, p, Rb, e, f, J, dx, M, d, dq = sc
+    _quaternion(x0[3], x0[4], x0[5], q)
+    for a in range(3):
+        p[a] = x0[a]
+    finite = True
+    for a in range(6):
+        finite = finite and math.isfinite(x0[a])
+    steps = 0
+    for _ in range(max_iter if finite else 0):
+        if _residual(A, B, r, q, p, Rb, e, f) <= HEXAPOD_NEWTON_RES_STOP * unit:
+            break
+        _jacobian(Rb, e, J)
+        if not _solve6(J, f, dx, M):
+            dx[:] = np.nan
+        for a in range(3):
+            p[a] += dx[a]
+        _turn(dx, q, dq)
+        steps += 1
+        step = max(max(abs(dx[0]), abs(dx[1]), abs(dx[2])) / unit, max(abs(dx[3]), abs(dx[4]), abs(dx[5])))
+        if not step > HEXAPOD_NEWTON_STEP_TOL:
+            break
+    for a in range(3):
+        out[a] = p[a]
+    _rotation_vector(q, out)
+    return steps
+
+
+@nb.njit(cache=True)
+def track(base, platform, legs, start, unit, size, max_iter, poses, residual, sigma_min, iterations):
+    """Newton from start (N, 6) at legs (N, 6) (m) for N modules, module i of joints
+    base[i % k], platform[i % k] (k, 6, 3) (m), unit[i % k] and size[i % k] (k,) (m): poses
+    (N, 6), residual (N,) (m, max_j |r_j(pose) - r_j|), sigma_min (N,), iterations (N,)."""
+    sc = _scratch()
+    q, p, Rb, e, f, J = sc[0], sc[1], sc[2], sc[3], sc[4], sc[5]
+    M, d = sc[7], sc[8]
+    k = base.shape[0]
+    for i in range(legs.shape[0]):
+        m = i % k
+        A, B, r = base[m], platform[m], legs[i]
+        iterations[i] = _newton(A, B, r, start[i], unit[m], max_iter, sc, poses[i])
+        x = poses[i]
+        _quaternion(x[3], x[4], x[5], q)
+        for a in range(3):
+            p[a] = x[a]
+        big = _residual(A, B, r, q, p, Rb, e, f)
+        residual[i] = big if math.isfinite(big) else np.nan
+        _jacobian(Rb, e, J)
+        sigma_min[i] = _sigma_min(J, size[m], M, d) if math.isfinite(big) else np.nan

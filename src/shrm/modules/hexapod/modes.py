@@ -1,0 +1,58 @@
+"""A hexapod's real assembly modes from the all-solutions solver
+:func:`shrm.modules.hexapod.fk.fk_all` (imported when called), as a
+:class:`.result.HexapodFKResult`.
+
+The solver's contract: ``fk_all(base, platform, legs, **kw)`` for joints (..., 6, 3) (m; base
+in m_i0, platform in m_i1) and legs (..., 6) (m), returning a result with the 40 complex
+solutions' real poses as ``R`` (..., 40, 3, 3) and ``p`` (..., 40, 3) (m) -- or ``quaternions``
+(..., 40, 4) (w first) and ``p`` -- and ``valid`` (..., 40) bool (the real ones), and optionally
+``count_certain`` (...) bool, ``roots`` and ``engine``.  Here each real mode becomes a pose
+(x, y, z, rx, ry, rz) (:mod:`.geometry`) with its leg residual.
+"""
+import numpy as np
+
+from .geometry import ik, rotation_vector
+
+
+def _field(sol, *names):
+    """The first of ``names`` that ``sol`` (an object or a mapping) has, else None."""
+    for n in names:
+        v = sol.get(n) if isinstance(sol, dict) else getattr(sol, n, None)
+        if v is not None:
+            return v
+    return None
+
+
+def matrix_to_quaternion(R):
+    """Unit quaternions (..., 4), w >= 0, of rotations R (..., 3, 3) (scipy's as_quat, w first)."""
+    from scipy.spatial.transform import Rotation
+
+    R = np.asarray(R, float)
+    q = np.full(R.shape[:-2] + (4,), np.nan)
+    ok = np.isfinite(R).all((-1, -2))
+    if ok.any():
+        xyzw = Rotation.from_matrix(R[ok]).as_quat()
+        q[ok] = np.concatenate([xyzw[..., 3:], xyzw[..., :3]], -1)
+    return q
+
+
+def fk_all(module, legs, **kw):
+    """The real modes (:class:`.result.HexapodFKResult`) of ``module`` (a Hexapod) at legs (..., 6) (m)."""
+    from .fk import fk_all as solve
+    from .result import HexapodFKResult
+    from .checks import check_legs
+
+    legs = check_legs(module.base, legs, "hexapod fk_all")
+    sol = solve(module.base, module.platform, legs, **kw)
+    q = _field(sol, "quaternions", "quaternion", "q")
+    q = matrix_to_quaternion(_field(sol, "R", "rotations")) if q is None else np.asarray(q, float)
+    valid = np.asarray(_field(sol, "valid", "real"), bool)
+    poses = np.concatenate([np.asarray(_field(sol, "p", "positions"), float), rotation_vector(q)], -1)
+    poses = np.where(valid[..., None], poses, np.nan)
+    with np.errstate(invalid="ignore"):
+        res = np.abs(ik(module.base[..., None, :, :], module.platform[..., None, :, :], poses)
+                     - np.asarray(legs, float)[..., None, :]).max(-1)
+    certain = _field(sol, "count_certain")
+    certain = np.ones(valid.shape[:-1], bool) if certain is None else np.asarray(certain, bool)
+    return HexapodFKResult(poses=poses, valid=valid, residual=res, engine=str(_field(sol, "engine") or "hexapod.fk"),
+                           count_certain=certain, roots=_field(sol, "roots"))

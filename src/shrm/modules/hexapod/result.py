@@ -1,0 +1,69 @@
+"""Result types of the 6-UPS hexapod's forward kinematics (all modes, tracking)."""
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class HexapodFKResult:
+    """The real assembly modes of hexapods (batched), in 40 slots (:data:`Hexapod.max_modes`).
+
+    Attributes
+    ----------
+    poses : ndarray, shape (..., 40, 6)
+        The real mode (x, y, z, rx, ry, rz) (m, rad; :mod:`.geometry`) of slot k, NaN where none.
+    valid : ndarray, bool, shape (..., 40)
+        The slots holding a real mode.
+    residual : ndarray, shape (..., 40)
+        max_j |r_j(pose) - r_j| (m) of each mode, NaN where none.
+    engine : str
+        What solved it (the solver's own name; not part of the tuple it unpacks as).
+    count_certain : ndarray, bool, shape (...)
+        False where the solver could not rule out a miscount of the real modes (two of them
+        nearly meeting); all True where the solver does not say.
+    roots : ndarray or None
+        The solver's univariate roots where it gives them (complex (..., 40)), else None.
+    """
+
+    poses: np.ndarray
+    valid: np.ndarray
+    residual: np.ndarray
+    engine: str = "hexapod.fk"
+    count_certain: np.ndarray = None
+    roots: np.ndarray = None
+
+    def __iter__(self):
+        return iter((self.roots, self.poses, self.valid, self.residual))
+
+    @property
+    def count(self):
+        """(...) int: the number of real assembly modes."""
+        return self.valid.sum(-1)
+
+    def modes(self, index=()):
+        """Real modes of one module, sorted by z: (poses (m, 6), residuals (m,))."""
+        v = self.valid[index]
+        order = np.argsort(self.poses[index][v][:, 2], kind="stable")
+        return self.poses[index][v][order], self.residual[index][v][order]
+
+    def mode_flags(self, index=()):
+        """Near-singular flags of the modes of one module, in the order of :meth:`modes` (m,)
+        bool: all False (the solver's count_certain speaks for the module as a whole)."""
+        return np.zeros(int(np.asarray(self.valid[index]).sum()), bool)
+
+
+@dataclass(frozen=True)
+class HexapodTrackResult:
+    """Result of tracking: ``poses`` (..., 6), ``converged`` (...) bool, ``residual`` (...) m,
+    ``sigma_min`` (...) (:func:`.jacobian.leg_sigma_min`), ``iterations`` (...) int, ``engine``;
+    unpacks as (poses, converged)."""
+
+    poses: np.ndarray
+    converged: np.ndarray
+    residual: np.ndarray
+    sigma_min: np.ndarray
+    iterations: np.ndarray
+    engine: str = "numpy"
+
+    def __iter__(self):
+        return iter((self.poses, self.converged))

@@ -1,0 +1,79 @@
+"""6-UPS hexapod forward kinematics by Newton from a nearby pose (tracking), numpy or compiled."""
+import numpy as np
+
+from ...argcheck import as_array, check_option
+from ...engine import resolve
+from ...errors import ShrmError
+from ...tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
+from .checks import check_legs
+from .geometry import joint_radius
+from .jacobian import leg_sigma_min
+from .newton import newton
+from .pose import pose_distance
+from .result import HexapodTrackResult
+
+WHERE = "hexapod fk_track"
+
+
+def unit_of_length(size):
+    """The power of two nearest ``size`` (...) (m): the unit of the tolerances."""
+    return 2.0 ** np.round(np.log2(np.asarray(size, float)))
+
+
+def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_DEFAULT,
+             max_step=TRACK_MAX_STEP_DEFAULT, sing_tol=TRACK_SING_TOL_DEFAULT, engine=None):
+    """The pose (..., 6) nearest ``start`` (..., 6) for legs (..., 6) (m) of hexapods of joints
+    base, platform ((6, 3) or (k, 6, 3), m; legs (..., k, 6)), by Newton (:mod:`.newton`).
+
+    ``converged`` is False where the residual exceeds ``tol`` (m; None: TRACK_TOL_DEFAULT times
+    the power of two nearest the module's size), sigma_min (:func:`.jacobian.leg_sigma_min`)
+    is below ``sing_tol``, or the pose is farther than ``max_step`` (:func:`.pose.pose_distance`)
+    from ``start`` (a jump to another branch).  ``engine``: "numba" runs
+    :func:`._kernels.track.track`, "numpy" :func:`.newton.newton` (the same steps).  Returns
+    :class:`~.result.HexapodTrackResult`.
+    """
+    base, platform = np.asarray(base, float), np.asarray(platform, float)
+    legs = check_legs(base, legs, WHERE)
+    tol = None if tol is None else check_option(tol, "tol", WHERE, positive=True)
+    max_step = check_option(max_step, "max_step", WHERE, positive=True, finite=False)
+    sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
+    max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
+    start = as_array(start, "start", WHERE, tail=(6,), finite=False)
+    try:
+        shape = np.broadcast_shapes(legs.shape[:-1], start.shape[:-1], base.shape[:-2])
+    except ValueError:
+        raise ShrmError(f"{WHERE}: start of shape {start.shape} does not broadcast to the batch "
+                        f"{legs.shape[:-1]} of the legs") from None
+    k = 1 if base.ndim == 2 else base.shape[0]
+    size = np.broadcast_to(joint_radius(base), (k,))
+    unit = unit_of_length(size)
+    run = _compiled if resolve(engine) == "numba" else _numpy
+    poses, res, smin, iters = run(base.reshape(k, 6, 3), platform.reshape(k, 6, 3),
+                                  np.broadcast_to(legs, shape + (6,)).reshape(-1, 6),
+                                  np.broadcast_to(start, shape + (6,)).reshape(-1, 6), unit, size, max_iter)
+    poses, res, smin, iters = (a.reshape(shape + a.shape[1:]) for a in (poses, res, smin, iters))
+    t = TRACK_TOL_DEFAULT * np.broadcast_to(unit if k > 1 else unit[0], shape) if tol is None else tol
+    with np.errstate(invalid="ignore"):
+        jump = pose_distance(poses, start, size if k > 1 else size[0]) > max_step
+        conv = (res <= t) & (smin >= sing_tol) & ~jump & np.all(np.isfinite(poses), -1)
+    return HexapodTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin, iterations=iters,
+                              engine=resolve(engine))
+
+
+def _numpy(base, platform, legs, start, unit, size, max_iter):
+    """:func:`.newton.newton` and sigma_min on N modules (module i: entry i % k of the joints)."""
+    m = np.arange(len(legs)) % len(base)
+    poses, res, iters = newton(base[m], platform[m], legs, start, unit[m], max_iter)
+    return poses, res, leg_sigma_min(base[m], platform[m], size[m], poses), iters
+
+
+def _compiled(base, platform, legs, start, unit, size, max_iter):
+    """:func:`._kernels.track.track` on N modules."""
+    from ._kernels.track import track
+
+    n = len(legs)
+    poses, res, smin, iters = np.empty((n, 6)), np.empty(n), np.empty(n), np.empty(n, np.int64)
+    track(np.ascontiguousarray(base), np.ascontiguousarray(platform), np.ascontiguousarray(legs),
+          np.ascontiguousarray(start), np.ascontiguousarray(unit), np.ascontiguousarray(size), max_iter,
+          poses, res, smin, iters)
+    return poses, res, smin, iters
