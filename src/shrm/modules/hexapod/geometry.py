@@ -39,13 +39,14 @@ def quaternion_matrix(q):
 
 def rotation_vector(q):
     """Rotation vectors rho (..., 3) (rad), |rho| <= pi, of unit quaternions q (..., 4) (w first):
-    2 atan2(|v|, |w|) v / |v| with the sign of w (the inverse of :func:`quaternion`)."""
+    2 atan2(|v|, |w|) v / |v| with the sign of w (the inverse of :func:`quaternion`;
+    2 v / |w| where |v| < HEXAPOD_SERIES_SIN, |w| = 1 to rounding there)."""
     q = np.asarray(q, float)
     w, v = q[..., 0], q[..., 1:]
     n = np.linalg.norm(v, axis=-1)
     sgn = np.where(w < 0, -1.0, 1.0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        f = np.where(n < HEXAPOD_SERIES_SIN, 2.0 / np.maximum(np.abs(w), 1e-300), 2.0 * np.arctan2(n, np.abs(w)) / np.where(n == 0, 1.0, n))
+        f = np.where(n < HEXAPOD_SERIES_SIN, 2.0 / np.abs(w), 2.0 * np.arctan2(n, np.abs(w)) / np.where(n == 0, 1.0, n))
     return (sgn * f)[..., None] * v
 
 

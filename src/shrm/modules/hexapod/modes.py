@@ -11,6 +11,8 @@ solutions' real poses as ``R`` (..., 40, 3, 3) and ``p`` (..., 40, 3) (m) -- or 
 """
 import numpy as np
 
+from ...errors import ShrmError
+
 from .geometry import ik, rotation_vector
 
 
@@ -36,13 +38,23 @@ def matrix_to_quaternion(R):
     return q
 
 
+def _solver():
+    """:func:`shrm.modules.hexapod.fk.fk_all`, or a ShrmError saying it is missing."""
+    try:
+        from .fk import fk_all
+    except ImportError as e:
+        raise ShrmError(f"6-UPS: the all-solutions solver shrm.modules.hexapod.fk is missing ({e}); "
+                        "choose the modules' modes with 'pose_hint' or use fk_track") from None
+    return fk_all
+
+
 def fk_all(module, legs, **kw):
     """The real modes (:class:`.result.HexapodFKResult`) of ``module`` (a Hexapod) at legs (..., 6) (m)."""
-    from .fk import fk_all as solve
     from .result import HexapodFKResult
     from .checks import check_legs
 
     legs = check_legs(module.base, legs, "hexapod fk_all")
+    solve = _solver()
     sol = solve(module.base, module.platform, legs, **kw)
     q = _field(sol, "quaternions", "quaternion", "q")
     q = matrix_to_quaternion(_field(sol, "R", "rotations")) if q is None else np.asarray(q, float)

@@ -4,7 +4,7 @@ Jacobi SVD.
 
 Scratch of one module (allocated once per call, :func:`_scratch`): q (4,) quaternion, p (3,),
 Rb (6, 3) = R b_j, e (6, 3) unit legs, f (6,) residuals, J (6, 6), dx (6,), M (6, 6) the
-elimination's copy, d (6,) squared column norms of the Jacobi sweeps.
+elimination's copy, d (6,) squared column norms of the Jacobi sweeps, dq (4,) a step's turn.
 """
 import math
 
@@ -17,7 +17,7 @@ from ....tolerances import (HEXAPOD_NEWTON_RES_STOP, HEXAPOD_NEWTON_STEP_TOL, HE
 _EPS = 2.220446049250313e-16
 #: the scratch of one module: (name, shape)
 SCRATCH = (("q", (4,)), ("p", (3,)), ("Rb", (6, 3)), ("e", (6, 3)), ("f", (6,)), ("J", (6, 6)),
-           ("dx", (6,)), ("M", (6, 6)), ("d", (6,)))
+           ("dx", (6,)), ("M", (6, 6)), ("d", (6,)), ("dq", (4,)))
 
 
 @nb.njit(cache=True, inline="always")
@@ -152,11 +152,11 @@ def _sigma_min(J, size, M, d):
 
 @nb.njit(cache=True, inline="always")
 def _rotation_vector(q, out):
-    """out[3:6] = the rotation vector of q (:func:`..geometry.rotation_vector`)."""
+    """The rotation vector of q into out[3], out[4], out[5] (:func:`..geometry.rotation_vector`)."""
     n = math.sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
     sgn = -1.0 if q[0] < 0 else 1.0
     if n < HEXAPOD_SERIES_SIN:
-        g = 2.0 / max(abs(q[0]), 1e-300)
+        g = 2.0 / abs(q[0])
     else:
         g = 2.0 * math.atan2(n, abs(q[0])) / n
     for a in range(3):
@@ -165,7 +165,7 @@ def _rotation_vector(q, out):
 
 @nb.njit(cache=True)
 def _scratch():
-    """The arrays of :data:`SCRATCH` (and dq (4,) of :func:`_turn`)."""
+    """The arrays of :data:`SCRATCH`, in its order."""
     return (np.empty(4), np.empty(3), np.empty((6, 3)), np.empty((6, 3)), np.empty(6), np.empty((6, 6)),
             np.empty(6), np.empty((6, 6)), np.empty(6), np.empty(4))
 
@@ -206,8 +206,7 @@ def track(base, platform, legs, start, unit, size, max_iter, poses, residual, si
     base[i % k], platform[i % k] (k, 6, 3) (m), unit[i % k] and size[i % k] (k,) (m): poses
     (N, 6), residual (N,) (m, max_j |r_j(pose) - r_j|), sigma_min (N,), iterations (N,)."""
     sc = _scratch()
-    q, p, Rb, e, f, J = sc[0], sc[1], sc[2], sc[3], sc[4], sc[5]
-    M, d = sc[7], sc[8]
+    q, p, Rb, e, f, J, dx, M, d, dq = sc
     k = base.shape[0]
     for i in range(legs.shape[0]):
         m = i % k

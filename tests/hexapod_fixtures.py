@@ -1,0 +1,48 @@
+"""Shared data of the hexapod tests: designs, random poses, and a slow stand-in for the
+all-solutions solver shrm.modules.hexapod.fk (Newton from known poses; tests only)."""
+import types
+
+import numpy as np
+
+from shrm.modules.hexapod.geometry import quaternion, semi_regular
+from shrm.modules.hexapod.module import Hexapod
+
+#: Dietmaier (1998), the general platform with 40 real forward solutions: base joints X_j,
+#: platform joints x_j (m) and legs r_j (m) as published (/work notes, MODULE-NOTES Gough-Stewart)
+DIETMAIER_BASE = np.array([[0, 0, 0], [1.107915, 0, 0], [0.549094, 0.756063, 0], [0.735077, -0.223935, 0.525991],
+                           [0.514188, -0.526063, -0.368418], [0.590473, 0.094733, -0.205018]])
+DIETMAIER_PLATFORM = np.array([[0, 0, 0], [0.542805, 0, 0], [0.956919, -0.528915, 0],
+                               [0.665885, -0.353482, 1.402538], [0.478359, 1.158742, 0.107672],
+                               [-0.137087, -0.235121, 0.353913]])
+
+
+def assembler():
+    """The semi-regular module of examples/hexapods.toml (radii 0.20 / 0.15 m, half angles 12 deg)."""
+    return Hexapod(base=semi_regular(0.20, 12.0), platform=semi_regular(0.15, 12.0, platform=True))
+
+
+def dietmaier():
+    return Hexapod(base=DIETMAIER_BASE, platform=DIETMAIER_PLATFORM)
+
+
+def random_poses(rng, n, height, *, tilt=0.3, shift=0.05):
+    """n poses (n, 6): x, y within +/- shift (m), z = height +/- shift, rotation vectors of norm <= tilt (rad)."""
+    p = rng.uniform(-shift, shift, (n, 3)) + [0.0, 0.0, height]
+    rho = rng.normal(size=(n, 3))
+    rho *= rng.uniform(0, tilt, (n, 1)) / np.linalg.norm(rho, axis=-1, keepdims=True)
+    return np.concatenate([p, rho], -1)
+
+
+def standin_solver(known):
+    """A module standing in for shrm.modules.hexapod.fk: ``fk_all(base, platform, legs)`` returns
+    the poses of ``known`` (m, 6) that Newton reaches at the legs, in slots 0..m-1 of 40, as
+    (p, quaternions, valid) -- the contract of :mod:`shrm.modules.hexapod.modes`."""
+    def fk_all(base, platform, legs, **kw):
+        m = Hexapod(base=base, platform=platform)
+        res = m.fk_track(np.broadcast_to(legs, (len(known), 6)), known, engine="numpy")
+        p, q = np.full((40, 3), np.nan), np.full((40, 4), np.nan)
+        valid = np.zeros(40, bool)
+        n = len(known)
+        p[:n], q[:n], valid[:n] = res.poses[:, :3], quaternion(res.poses[:, 3:]), res.converged
+        return types.SimpleNamespace(p=p, quaternions=q, valid=valid, engine="stand-in")
+    return types.SimpleNamespace(fk_all=fk_all)
