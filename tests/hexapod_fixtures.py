@@ -46,3 +46,28 @@ def standin_solver(known):
         p[:n], q[:n], valid[:n] = res.poses[:, :3], quaternion(res.poses[:, 3:]), res.converged
         return types.SimpleNamespace(p=p, quaternions=q, valid=valid, engine="stand-in")
     return types.SimpleNamespace(fk_all=fk_all)
+
+
+def _mirror(x):
+    """The mirror image (..., 6) of poses x in the base plane z = 0: p -> S p, R -> S R S
+    (S = diag(1, 1, -1)), the other real mode of planar joints at the same legs."""
+    return x * [1, 1, -1, -1, -1, 1]
+
+
+def continued_solver():
+    """A stand-in for shrm.modules.hexapod.fk for planar designs, batched: the mode continued
+    from the home pose (:meth:`ModuleType.continuation`) and its mirror image, in slots 0, 1."""
+    def fk_all(base, platform, legs, **kw):
+        shape = np.broadcast_shapes(np.shape(base)[:-2], np.shape(legs)[:-1])
+        B = np.broadcast_to(base, shape + (6, 3)).reshape(-1, 6, 3)
+        P = np.broadcast_to(platform, shape + (6, 3)).reshape(-1, 6, 3)
+        L = np.broadcast_to(legs, shape + (6,)).reshape(-1, 6)
+        x = np.full((len(L), 40, 6), np.nan)
+        for i in range(len(L)):
+            up, _ = Hexapod(base=B[i], platform=P[i]).continuation(L[i], on_failure="flag")
+            x[i, 0], x[i, 1] = up, _mirror(up)
+        valid = np.isfinite(x).all(-1)
+        return types.SimpleNamespace(p=x[..., :3].reshape(shape + (40, 3)),
+                                     quaternions=quaternion(x[..., 3:]).reshape(shape + (40, 4)),
+                                     valid=valid.reshape(shape + (40,)), engine="stand-in")
+    return types.SimpleNamespace(fk_all=fk_all)

@@ -3,9 +3,10 @@ from ..errors import ShrmError
 from .base import ModuleType
 from .ups_ps_rps.module import UpsPsRps
 from .rps3.module import Rps3
+from .hexapod.module import Hexapod
 
 #: the module types by their config ``type`` string
-MODULE_TYPES = {UpsPsRps.type_name: UpsPsRps, Rps3.type_name: Rps3}
+MODULE_TYPES = {UpsPsRps.type_name: UpsPsRps, Rps3.type_name: Rps3, Hexapod.type_name: Hexapod}
 
 #: the ``type`` of a module when the config gives none
 DEFAULT_MODULE_TYPE = UpsPsRps.type_name
