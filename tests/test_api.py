@@ -274,7 +274,7 @@ def test_module_object_is_a_thin_layer(rng):
     np.testing.assert_array_equal(s.L, L[:2])
     np.testing.assert_array_equal(s.ik(P[:2]), shrm.module_ik(L[:2], l[:2], P[:2]))
     with pytest.raises(ShrmError, match="known: '2-UPS/PS\\+RPS'"):
-        module_type("6-UPS")
+        module_type("4-XYZ")
 
 
 # --------------------------------------------------------------------------- config type key
@@ -289,8 +289,8 @@ def test_config_type_key():
     mods = [dict(GOOD["modules"][0], type="2-UPS/PS+RPS"), GOOD["modules"][1]]
     assert [m.type for m in shrm.parse_config({"modules": mods}).modules] == ["2-UPS/PS+RPS"] * 2
     assert all(isinstance(m, UpsPsRps) for m in Arm.from_config(cfg).modules)
-    with pytest.raises(ShrmError, match=r"^type: unknown module type '6-UPS' \(known: '2-UPS/PS\+RPS', '3-RPS'\)"):
-        shrm.parse_config({**GOOD, "type": "6-UPS"})
+    with pytest.raises(ShrmError, match=r"^type: unknown module type '4-XYZ' \(known: '2-UPS/PS\+RPS', '3-RPS', '6-UPS'\)"):
+        shrm.parse_config({**GOOD, "type": "4-XYZ"})
     mods = [GOOD["modules"][0], dict(GOOD["modules"][1], type="Stewart")]
     with pytest.raises(ShrmError, match=r"^modules\[2\]\.type: unknown module type 'Stewart'"):
         shrm.parse_config({"modules": mods})
