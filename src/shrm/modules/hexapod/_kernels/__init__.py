@@ -4,7 +4,3 @@ installed, extra ``fast``)."""
 from ...._numba_cache import guard
 
 guard()
-
-from .track import track  # noqa: E402
-
-__all__ = ["track"]

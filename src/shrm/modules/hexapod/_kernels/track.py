@@ -109,43 +109,51 @@ def _turn(dx, q, dq):
     q[0], q[1], q[2], q[3] = w / n, x / n, y / n, z / n
 
 
+#: the 15 column pairs of a 6 x 6 Jacobi sweep in 5 rounds of 3 disjoint pairs (the circle
+#: method): consecutive rotations touch other columns, so their dependency chains overlap
+PAIRS = np.array([[0, 5], [1, 4], [2, 3], [0, 4], [5, 3], [1, 2], [0, 3], [4, 2], [5, 1], [0, 2], [3, 1], [4, 5],
+                  [0, 1], [2, 5], [3, 4]])
+
+
 @nb.njit(cache=True)
 def _sigma_min(J, size, M, d):
-    """Smallest singular value of J with columns 3..5 over ``size`` (one-sided Jacobi, M: copy)."""
-    for i in range(6):
+    """Smallest singular value of J with columns 3..5 over ``size`` by one-sided Jacobi (Hestenes)
+    on M (6, 6), the columns as its rows: column pairs (:data:`PAIRS`) rotated until orthogonal to rounding, d (6,) the
+    squared column norms carried through the rotations; then the smallest column norm."""
+    for i in range(6):                 # M[k] = column k of the scaled J (rows: contiguous)
         for k in range(6):
-            M[i, k] = J[i, k] / size if k >= 3 else J[i, k]
+            M[k, i] = J[i, k] / size if k >= 3 else J[i, k]
     for _ in range(JACOBI_MAX_SWEEPS):
         rot = False
         for k in range(6):
             s2 = 0.0
             for i in range(6):
-                s2 += M[i, k] * M[i, k]
+                s2 += M[k, i] * M[k, i]
             d[k] = s2
-        for a in range(5):
-            for b in range(a + 1, 6):
-                g = 0.0
-                for i in range(6):
-                    g += M[i, a] * M[i, b]
-                if g * g <= (_EPS * _EPS) * (d[a] * d[b]):
-                    continue
-                rot = True
-                zeta = (d[b] - d[a]) / (2.0 * g)
-                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(6):
-                    u, v = M[i, a], M[i, b]
-                    M[i, a], M[i, b] = c * u - s * v, s * u + c * v
-                d[a] -= t * g
-                d[b] += t * g
+        for pq in range(15):
+            a, b = PAIRS[pq, 0], PAIRS[pq, 1]
+            g = 0.0
+            for i in range(6):
+                g += M[a, i] * M[b, i]
+            if g * g <= (_EPS * _EPS) * (d[a] * d[b]):
+                continue
+            rot = True
+            zeta = (d[b] - d[a]) / (2.0 * g)
+            t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+            c = 1.0 / math.sqrt(1.0 + t * t)
+            s = c * t
+            for i in range(6):
+                u, v = M[a, i], M[b, i]
+                M[a, i], M[b, i] = c * u - s * v, s * u + c * v
+            d[a] -= t * g
+            d[b] += t * g
         if not rot:
             break
     out = np.inf
     for k in range(6):
         s2 = 0.0
         for i in range(6):
-            s2 += M[i, k] * M[i, k]
+            s2 += M[k, i] * M[k, i]
         out = min(out, math.sqrt(s2))
     return out
 

@@ -1,0 +1,94 @@
+"""6-UPS hexapod tracking (fk_track: Newton on the six leg equations, with sigma_min), per module,
+one thread: the compiled kernel and the numpy engine, beside the 3-RPS and 2-UPS/PS+RPS
+fk_track of the same run (ratios; on a shared machine only ratios of one run compare).
+
+    PYTHONPATH=src .venv/bin/python benchmarks/hexapod_track.py [--batch 20000] [--repeat 7]
+    PYTHONPATH=src .venv/bin/python benchmarks/hexapod_track.py --quick     # smoke test
+
+Modules: the semi-regular hexapod of examples/hexapods.toml (radii 0.20 / 0.15 m, half angles
+12 deg) and Dietmaier's general platform (tests/hexapod_fixtures.py's data), poses within
++/- 3 cm and 0.25 rad of a nominal pose, starts 1 cm / 0.01 rad off (a tracking step).  Time:
+the median of --repeat calls on --batch modules, after a warm-up (numba compiled).  Target of
+the compiled row: 2 µs per module.
+"""
+import os
+
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ[_v] = "1"
+
+import argparse  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+TARGET_S = 2e-6
+DIETMAIER = (np.array([[0, 0, 0], [1.107915, 0, 0], [0.549094, 0.756063, 0], [0.735077, -0.223935, 0.525991],
+                       [0.514188, -0.526063, -0.368418], [0.590473, 0.094733, -0.205018]]),
+             np.array([[0, 0, 0], [0.542805, 0, 0], [0.956919, -0.528915, 0], [0.665885, -0.353482, 1.402538],
+                       [0.478359, 1.158742, 0.107672], [-0.137087, -0.235121, 0.353913]]))
+
+
+def _median_time(fn, repeat):
+    fn()
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return statistics.median(ts)
+
+
+def _hexapod_case(name, n, rng):
+    from shrm.modules.hexapod.geometry import semi_regular
+    from shrm.modules.hexapod.module import Hexapod
+    if name == "semi-regular":
+        m, h = Hexapod(base=semi_regular(0.2, 12.0), platform=semi_regular(0.15, 12.0, platform=True)), 0.27
+    else:
+        m, h = Hexapod(base=DIETMAIER[0], platform=DIETMAIER[1]), 0.8
+    x = np.concatenate([rng.uniform(-0.03, 0.03, (n, 3)) + [0, 0, h], rng.uniform(-0.15, 0.15, (n, 3))], -1)
+    return m, m.ik(x), x + rng.uniform(-0.01, 0.01, x.shape)
+
+
+def _three_leg_case(type_name, n, rng):
+    from shrm.modules import module_type
+    cls = module_type(type_name)
+    x = np.c_[rng.uniform(0.9, 1.1, n), rng.uniform(-0.3, 0.3, (n, 2))]
+    m = cls(L=1.0, l=0.8)
+    return m, m.ik(x), x + rng.uniform(-0.01, 0.01, x.shape)
+
+
+def rows(batch, repeat):
+    from shrm.engine import numba_available
+    rng = np.random.default_rng(0)
+    out = []
+    cases = [("6-UPS semi-regular", _hexapod_case("semi-regular", batch, rng)),
+             ("6-UPS Dietmaier", _hexapod_case("dietmaier", batch, rng)),
+             ("3-RPS", _three_leg_case("3-RPS", batch, rng)), ("2-UPS/PS+RPS", _three_leg_case("2-UPS/PS+RPS", batch, rng))]
+    for name, (m, legs, start) in cases:
+        for engine in (["numba"] if numba_available() else []) + ["numpy"]:
+            res = m.fk_track(legs, start, engine=engine)
+            t = _median_time(lambda: m.fk_track(legs, start, engine=engine), repeat) / batch
+            out.append((name, engine, t, float(np.mean(res.converged)), float(np.mean(getattr(res, "iterations", np.nan)))))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--batch", type=int, default=20000)
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--quick", action="store_true", help="a smoke test: --batch 200 --repeat 1")
+    a = ap.parse_args(argv)
+    batch, repeat = (200, 1) if a.quick else (a.batch, a.repeat)
+    table = rows(batch, repeat)
+    base = {e: t for n, e, t, _, _ in table if n == "2-UPS/PS+RPS"}
+    print(f"fk_track per module, one thread, batch {batch}, median of {repeat} (target compiled 6-UPS: "
+          f"{TARGET_S * 1e6:g} µs)")
+    print(f"{'module':<20} {'engine':<7} {'µs/module':>10} {'x 2-UPS/PS+RPS':>15} {'converged':>10} {'Newton steps':>13}")
+    for name, engine, t, conv, it in table:
+        ratio = t / base[engine] if engine in base else float("nan")
+        print(f"{name:<20} {engine:<7} {t * 1e6:>10.3g} {ratio:>15.3g} {conv:>10.3f} {it:>13.3g}")
+
+
+if __name__ == "__main__":
+    main()
