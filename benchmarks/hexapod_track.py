@@ -9,7 +9,8 @@ Modules: the semi-regular hexapod of examples/hexapods.toml (radii 0.20 / 0.15 m
 12 deg) and Dietmaier's general platform (tests/hexapod_fixtures.py's data), poses within
 +/- 3 cm and 0.25 rad of a nominal pose, starts 1 cm / 0.01 rad off (a tracking step).  Time:
 the median of --repeat calls on --batch modules, after a warm-up (numba compiled).  Target of
-the compiled row: 2 µs per module.
+the compiled row: 2 µs per module.  The 6-UPS rows also run with ``sing_tol=0`` (Newton only:
+no sigma_min, whose 6 x 6 Jacobi SVD is about half the kernel's time).
 """
 import os
 
@@ -30,13 +31,16 @@ DIETMAIER = (np.array([[0, 0, 0], [1.107915, 0, 0], [0.549094, 0.756063, 0], [0.
 
 
 def _median_time(fn, repeat):
+    """Median wall time and median CPU time of this process (s) of ``repeat`` calls of ``fn``
+    after one warm-up: on a loaded machine the CPU time is the truer cost of the call."""
     fn()
-    ts = []
+    ts, cs = [], []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn()
         ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
+        cs.append(time.process_time() - c)
+    return statistics.median(ts), statistics.median(cs)
 
 
 def _hexapod_case(name, n, rng):
@@ -67,9 +71,12 @@ def rows(batch, repeat):
              ("3-RPS", _three_leg_case("3-RPS", batch, rng)), ("2-UPS/PS+RPS", _three_leg_case("2-UPS/PS+RPS", batch, rng))]
     for name, (m, legs, start) in cases:
         for engine in (["numba"] if numba_available() else []) + ["numpy"]:
-            res = m.fk_track(legs, start, engine=engine)
-            t = _median_time(lambda: m.fk_track(legs, start, engine=engine), repeat) / batch
-            out.append((name, engine, t, float(np.mean(res.converged)), float(np.mean(getattr(res, "iterations", np.nan)))))
+            for kw in ({}, {"sing_tol": 0.0}) if name.startswith("6-UPS") else ({},):
+                res = m.fk_track(legs, start, engine=engine, **kw)
+                t, c = (x / batch for x in _median_time(lambda: m.fk_track(legs, start, engine=engine, **kw), repeat))
+                label = engine + (" (no sigma_min)" if kw else "")
+                out.append((name, label, t, c, float(np.mean(res.converged)),
+                            float(np.mean(getattr(res, "iterations", np.nan)))))
     return out
 
 
@@ -81,13 +88,13 @@ def main(argv=None):
     a = ap.parse_args(argv)
     batch, repeat = (200, 1) if a.quick else (a.batch, a.repeat)
     table = rows(batch, repeat)
-    base = {e: t for n, e, t, _, _ in table if n == "2-UPS/PS+RPS"}
+    base = {e: c for n, e, _, c, _, _ in table if n == "2-UPS/PS+RPS"}
     print(f"fk_track per module, one thread, batch {batch}, median of {repeat} (target compiled 6-UPS: "
           f"{TARGET_S * 1e6:g} µs)")
-    print(f"{'module':<20} {'engine':<7} {'µs/module':>10} {'x 2-UPS/PS+RPS':>15} {'converged':>10} {'Newton steps':>13}")
-    for name, engine, t, conv, it in table:
-        ratio = t / base[engine] if engine in base else float("nan")
-        print(f"{name:<20} {engine:<7} {t * 1e6:>10.3g} {ratio:>15.3g} {conv:>10.3f} {it:>13.3g}")
+    print(f"{'module':<20} {'engine':<22} {'µs/module':>10} {'CPU µs':>8} {'x 2-UPS/PS+RPS (CPU)':>21} {'converged':>10} {'Newton steps':>13}")
+    for name, engine, t, c, conv, it in table:
+        ratio = c / base[engine.split()[0]]
+        print(f"{name:<20} {engine:<22} {t * 1e6:>10.3g} {c * 1e6:>8.3g} {ratio:>21.3g} {conv:>10.3f} {it:>13.3g}")
 
 
 if __name__ == "__main__":

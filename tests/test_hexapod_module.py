@@ -239,3 +239,13 @@ def test_a_bad_design_is_one_line_naming_the_type(bad, match):
     with pytest.raises(ShrmError, match="^6-UPS: .*" + match) as e:
         Hexapod(base=bad(geometry.semi_regular(0.2, 12.0)), platform=geometry.semi_regular(0.15, 12.0, platform=True))
     assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_sing_tol_zero_skips_sigma_min_but_not_the_jump_test(engine, rng):
+    m, x = _design("assembler", rng, 10)
+    full = m.fk_track(m.ik(x), x + 0.005, engine=engine)
+    fast = m.fk_track(m.ik(x), x + 0.005, sing_tol=0.0, engine=engine)
+    assert np.isnan(fast.sigma_min).all() and np.array_equal(fast.poses, full.poses) and fast.converged.all()
+    far = m.fk_track(m.ik(x), x + [0, 0, 0.02, 0, 0, 0], sing_tol=0.0, max_step=0.05, engine=engine)
+    assert not far.converged.any()                      # moved 0.02 m / 0.2 m = 0.1 > 0.05

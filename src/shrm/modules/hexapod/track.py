@@ -28,7 +28,8 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     ``converged`` is False where the residual exceeds ``tol`` (m; None: TRACK_TOL_DEFAULT times
     the power of two nearest the module's size), sigma_min (:func:`.jacobian.leg_sigma_min`)
     is below ``sing_tol``, or the pose is farther than ``max_step`` (:func:`.pose.pose_distance`)
-    from ``start`` (a jump to another branch).  ``engine``: "numba" runs
+    from ``start`` (a jump to another branch).  ``sing_tol=0`` skips sigma_min (NaN in the
+    result; the kernel's SVD is about half its time) and the singularity test.  ``engine``: "numba" runs
     :func:`._kernels.track.track`, "numpy" :func:`.newton.newton` (the same steps).  Returns
     :class:`~.result.HexapodTrackResult`.
     """
@@ -48,32 +49,35 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     size = np.broadcast_to(joint_radius(base), (k,))
     unit = unit_of_length(size)
     run = _compiled if resolve(engine) == "numba" else _numpy
-    poses, res, smin, iters = run(base.reshape(k, 6, 3), platform.reshape(k, 6, 3),
+    poses, res, smin, iters, moved = run(base.reshape(k, 6, 3), platform.reshape(k, 6, 3),
                                   np.broadcast_to(legs, shape + (6,)).reshape(-1, 6),
-                                  np.broadcast_to(start, shape + (6,)).reshape(-1, 6), unit, size, max_iter)
-    poses, res, smin, iters = (a.reshape(shape + a.shape[1:]) for a in (poses, res, smin, iters))
+                                  np.broadcast_to(start, shape + (6,)).reshape(-1, 6), unit, size, max_iter,
+                                  sing_tol > 0)
+    poses, res, smin, iters, moved = (a.reshape(shape + a.shape[1:]) for a in (poses, res, smin, iters, moved))
     t = TRACK_TOL_DEFAULT * np.broadcast_to(unit if k > 1 else unit[0], shape) if tol is None else tol
     with np.errstate(invalid="ignore"):
-        jump = pose_distance(poses, start, size if k > 1 else size[0]) > max_step
-        conv = (res <= t) & (smin >= sing_tol) & ~jump & np.all(np.isfinite(poses), -1)
+        jump = moved > max_step
+        conv = (res <= t) & ((smin >= sing_tol) | (sing_tol == 0)) & ~jump & np.all(np.isfinite(poses), -1)
     return HexapodTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin, iterations=iters,
                               engine=resolve(engine))
 
 
-def _numpy(base, platform, legs, start, unit, size, max_iter):
-    """:func:`.newton.newton` and sigma_min on N modules (module i: entry i % k of the joints)."""
+def _numpy(base, platform, legs, start, unit, size, max_iter, with_sigma):
+    """:func:`.newton.newton`, sigma_min (NaN unless ``with_sigma``) and the distance moved from
+    the start on N modules (module i: entry i % k of the joints)."""
     m = np.arange(len(legs)) % len(base)
     poses, res, iters = newton(base[m], platform[m], legs, start, unit[m], max_iter)
-    return poses, res, leg_sigma_min(base[m], platform[m], size[m], poses), iters
+    smin = leg_sigma_min(base[m], platform[m], size[m], poses) if with_sigma else np.full(len(legs), np.nan)
+    return poses, res, smin, iters, pose_distance(poses, start, size[m])
 
 
-def _compiled(base, platform, legs, start, unit, size, max_iter):
-    """:func:`._kernels.track.track` on N modules."""
+def _compiled(base, platform, legs, start, unit, size, max_iter, with_sigma):
+    """:func:`._kernels.track.track` on N modules (the outputs of :func:`_numpy`)."""
     from ._kernels.track import track
 
     n = len(legs)
-    poses, res, smin, iters = np.empty((n, 6)), np.empty(n), np.empty(n), np.empty(n, np.int64)
+    poses, res, smin, iters, moved = np.empty((n, 6)), np.empty(n), np.empty(n), np.empty(n, np.int64), np.empty(n)
     track(np.ascontiguousarray(base), np.ascontiguousarray(platform), np.ascontiguousarray(legs),
           np.ascontiguousarray(start), np.ascontiguousarray(unit), np.ascontiguousarray(size), max_iter,
-          poses, res, smin, iters)
-    return poses, res, smin, iters
+          bool(with_sigma), poses, res, smin, iters, moved)
+    return poses, res, smin, iters, moved

@@ -172,6 +172,21 @@ def _rotation_vector(q, out):
 
 
 @nb.njit(cache=True)
+def _distance(x0, x, q, q0, size):
+    """max(|p - p0| / size, the angle between q0 and q) (:func:`..pose.pose_distance`) of poses
+    x0, x (6,), q the quaternion of x; q0 (4,) scratch."""
+    _quaternion(x0[3], x0[4], x0[5], q0)
+    sgn = -1.0 if q[0] * q0[0] + q[1] * q0[1] + q[2] * q0[2] + q[3] * q0[3] < 0 else 1.0
+    dm, dp, dd = 0.0, 0.0, 0.0
+    for a in range(4):
+        dm += (q[a] - sgn * q0[a]) ** 2
+        dp += (q[a] + sgn * q0[a]) ** 2
+    for a in range(3):
+        dd += (x[a] - x0[a]) ** 2
+    return max(math.sqrt(dd) / size, 4.0 * math.atan2(math.sqrt(dm), math.sqrt(dp)))
+
+
+@nb.njit(cache=True)
 def _scratch():
     """The arrays of :data:`SCRATCH`, in its order."""
     return (np.empty(4), np.empty(3), np.empty((6, 3)), np.empty((6, 3)), np.empty(6), np.empty((6, 6)),
@@ -209,10 +224,13 @@ def _newton(A, B, r, x0, unit, max_iter, sc, out):
 
 
 @nb.njit(cache=True)
-def track(base, platform, legs, start, unit, size, max_iter, poses, residual, sigma_min, iterations):
+def track(base, platform, legs, start, unit, size, max_iter, with_sigma, poses, residual, sigma_min, iterations,
+          moved):
     """Newton from start (N, 6) at legs (N, 6) (m) for N modules, module i of joints
     base[i % k], platform[i % k] (k, 6, 3) (m), unit[i % k] and size[i % k] (k,) (m): poses
-    (N, 6), residual (N,) (m, max_j |r_j(pose) - r_j|), sigma_min (N,), iterations (N,)."""
+    (N, 6), residual (N,) (m, max_j |r_j(pose) - r_j|), sigma_min (N,) (NaN unless
+    ``with_sigma``), iterations (N,) and moved (N,), the distance of the pose from its start
+    (:func:`..pose.pose_distance`)."""
     sc = _scratch()
     q, p, Rb, e, f, J, dx, M, d, dq = sc
     k = base.shape[0]
@@ -224,7 +242,10 @@ def track(base, platform, legs, start, unit, size, max_iter, poses, residual, si
         _quaternion(x[3], x[4], x[5], q)
         for a in range(3):
             p[a] = x[a]
+        moved[i] = _distance(start[i], x, q, dq, size[m])
         big = _residual(A, B, r, q, p, Rb, e, f)
         residual[i] = big if math.isfinite(big) else np.nan
-        _jacobian(Rb, e, J)
-        sigma_min[i] = _sigma_min(J, size[m], M, d) if math.isfinite(big) else np.nan
+        sigma_min[i] = np.nan
+        if with_sigma and math.isfinite(big):
+            _jacobian(Rb, e, J)
+            sigma_min[i] = _sigma_min(J, size[m], M, d)
