@@ -205,6 +205,10 @@ def test_legs_layout_and_beams_describe_six_ups_legs():
     assert [g.name for g in lay] == list(m.leg_names) and all(g.joints == "UPS" and g.actuated for g in lay)
     assert np.array_equal(np.stack([g.base for g in lay]), m.base)
     assert np.array_equal(np.stack([g.platform for g in lay]), m.platform)
+    # a U joint's base-fixed axis is horizontal (the MJCF's second hinge is axis x z)
+    for mod in (m, dietmaier()):
+        t = np.stack([g.axis for g in mod.legs_layout()])
+        assert np.allclose(np.linalg.norm(t, axis=-1), 1.0, atol=1e-15) and np.all(t[:, 2] == 0)
     beams = m.leg_beams({"E": 2e11, "S": 1e-3, "EI": 2e4, "G": 8e10})
     assert len(beams) == 6 and all(b.A == 1e-3 and b.springs == () for b in beams)
 

@@ -114,3 +114,14 @@ def joint_radius(joints):
     """max_j |c_j - mean c| (...) (m) of joints (..., 6, 3): the circumradius about the centroid."""
     c = np.asarray(joints, float)
     return np.linalg.norm(c - c.mean(-2, keepdims=True), axis=-1).max(-1)
+
+
+def u_axes(base):
+    """The U joints' base-fixed axes (..., 6, 3) (unit, m_i0, horizontal): z x (a_j - c) over its
+    norm, c the centroid of the base joints (..., 6, 3) (m); (1, 0, 0) where a_j - c is vertical."""
+    a = np.asarray(base, float)
+    r = (a - a.mean(-2, keepdims=True)) * [1.0, 1.0, 0.0]
+    t = np.stack([-r[..., 1], r[..., 0], np.zeros_like(r[..., 0])], -1)
+    n = np.linalg.norm(t, axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(n > 0, t / np.where(n > 0, n, 1.0), [1.0, 0.0, 0.0])

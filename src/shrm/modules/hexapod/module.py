@@ -157,10 +157,13 @@ class Hexapod(ModuleType):
         return geometry.quaternion(np.asarray(poses, float)[..., 3:])
 
     def legs_layout(self):
-        """Six UPS legs u1..u6 from a_j to b_j; the U joint's base-fixed axis is the base's z."""
-        z = np.array([0.0, 0.0, 1.0])
-        return tuple(LegLayout(self.leg_names[j], "UPS", True, np.moveaxis(self.base, -2, 0)[j].copy(),
-                               np.moveaxis(self.platform, -2, 0)[j].copy(), z.copy()) for j in range(6))
+        """Six UPS legs u1..u6 from a_j to b_j; the U joint's base-fixed axis is horizontal, the
+        tangent z x (a_j - c) / |...| of the base joints' circle about their centroid c (x where
+        a_j is on the vertical through c) (:func:`.geometry.u_axes`)."""
+        A, B = np.moveaxis(self.base, -2, 0), np.moveaxis(self.platform, -2, 0)
+        T = np.moveaxis(geometry.u_axes(self.base), -2, 0)
+        return tuple(LegLayout(self.leg_names[j], "UPS", True, A[j].copy(), B[j].copy(), T[j].copy())
+                     for j in range(6))
 
     def leg_beams(self, material):
         """Six axial beams (E, S; I = EI / E in bending, released by the U and S joints, so only
