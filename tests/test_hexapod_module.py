@@ -189,6 +189,11 @@ def test_continuation_from_home_reaches_the_legs_on_the_upper_mode():
     legs = np.array([0.30, 0.31, 0.32, 0.31, 0.30, 0.29])
     p, failed = m.continuation(legs)
     assert not failed and p[2] > 0 and np.abs(m.ik(p) - legs).max() < 1e-12
+    both = Hexapod.stack([m, dietmaier()])                   # home_modes goes module by module
+    r = np.stack([legs, dietmaier().ik(np.array([0.01, 0.0, 0.8, 0.05, 0.0, 0.02]))])
+    poses, home, followed = both.home_modes(r)
+    assert home.all() and followed.all() and np.abs(poses[0] - p).max() < 1e-14
+    assert np.abs(both.ik(poses) - r).max() < 1e-12
 
 
 def test_sigma_min_is_small_near_a_singular_design():
