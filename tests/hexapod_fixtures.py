@@ -35,8 +35,9 @@ def random_poses(rng, n, height, *, tilt=0.3, shift=0.05):
 
 def standin_solver(known):
     """A module standing in for shrm.modules.hexapod.fk: ``fk_all(base, platform, legs)`` returns
-    the poses of ``known`` (m, 6) that Newton reaches at the legs, in slots 0..m-1 of 40, as
-    (p, quaternions, valid) -- the contract of :mod:`shrm.modules.hexapod.modes`."""
+    the poses of ``known`` (m, 6) that Newton reaches at the legs, in slots 0..m-1 of 40, in the
+    fields of the solver's result (real_position, real_quaternion, is_real, uncertain, info;
+    :mod:`shrm.modules.hexapod.modes`)."""
     def fk_all(base, platform, legs, **kw):
         m = Hexapod(base=base, platform=platform)
         res = m.fk_track(np.broadcast_to(legs, (len(known), 6)), known, engine="numpy")
@@ -44,7 +45,8 @@ def standin_solver(known):
         valid = np.zeros(40, bool)
         n = len(known)
         p[:n], q[:n], valid[:n] = res.poses[:, :3], quaternion(res.poses[:, 3:]), res.converged
-        return types.SimpleNamespace(p=p, quaternions=q, valid=valid, engine="stand-in")
+        return types.SimpleNamespace(real_position=p, real_quaternion=q, is_real=valid, uncertain=np.False_,
+                                     info={"engine": "stand-in"})
     return types.SimpleNamespace(fk_all=fk_all)
 
 
@@ -56,7 +58,8 @@ def _mirror(x):
 
 def continued_solver():
     """A stand-in for shrm.modules.hexapod.fk for planar designs, batched: the mode continued
-    from the home pose (:meth:`ModuleType.continuation`) and its mirror image, in slots 0, 1."""
+    from the home pose (:meth:`ModuleType.continuation`) and its mirror image, in slots 0, 1, in
+    the other field names :mod:`shrm.modules.hexapod.modes` reads (p, quaternions, valid)."""
     def fk_all(base, platform, legs, **kw):
         shape = np.broadcast_shapes(np.shape(base)[:-2], np.shape(legs)[:-1])
         B = np.broadcast_to(base, shape + (6, 3)).reshape(-1, 6, 3)

@@ -225,7 +225,7 @@ def test_fk_all_reports_the_solver_s_real_modes_as_poses(monkeypatch):
     down = up * [1, 1, -1, -1, -1, 1]                            # its mirror image in the base plane
     monkeypatch.setitem(sys.modules, "shrm.modules.hexapod.fk", standin_solver(np.stack([up, down])))
     res = m.fk_all(legs)
-    assert res.poses.shape == (40, 6) and res.count == 2 and res.count_certain
+    assert res.poses.shape == (40, 6) and res.count == 2 and res.count_certain and res.engine == "stand-in"
     assert np.nanmax(res.residual) < 1e-13
     modes, _ = res.modes()
     assert modes[0, 2] < 0 < modes[1, 2]

@@ -3,11 +3,13 @@
 :class:`.result.HexapodFKResult`.
 
 The solver's contract: ``fk_all(base, platform, legs, **kw)`` for joints (..., 6, 3) (m; base
-in m_i0, platform in m_i1) and legs (..., 6) (m), returning a result with the 40 complex
-solutions' real poses as ``R`` (..., 40, 3, 3) and ``p`` (..., 40, 3) (m) -- or ``quaternions``
-(..., 40, 4) (w first) and ``p`` -- and ``valid`` (..., 40) bool (the real ones), and optionally
-``count_certain`` (...) bool, ``roots`` and ``engine``.  Here each real mode becomes a pose
-(x, y, z, rx, ry, rz) (:mod:`.geometry`) with its leg residual.
+in m_i0, platform in m_i1) and legs (..., 6) (m) returns a result (its ``HexapodFkAll``) with
+the polished real poses ``real_quaternion`` (..., 40, 4) (w first) and ``real_position``
+(..., 40, 3) (m, m_i0), ``is_real`` (..., 40) bool, ``uncertain`` (...) bool (the count or a
+solution in doubt) and ``info`` (its ``engine``).  Results that name these ``quaternions`` /
+``R`` (..., 40, 3, 3), ``p``, ``valid`` and ``count_certain`` are read too (the test
+stand-ins).  Here each real mode becomes a pose (x, y, z, rx, ry, rz) (:mod:`.geometry`)
+with its leg residual (m).
 """
 import numpy as np
 
@@ -56,15 +58,17 @@ def fk_all(module, legs, **kw):
     legs = check_legs(module.base, legs, "hexapod fk_all")
     solve = _solver()
     sol = solve(module.base, module.platform, legs, **kw)
-    q = _field(sol, "quaternions", "quaternion", "q")
-    q = matrix_to_quaternion(_field(sol, "R", "rotations")) if q is None else np.asarray(q, float)
-    valid = np.asarray(_field(sol, "valid", "real"), bool)
-    poses = np.concatenate([np.asarray(_field(sol, "p", "positions"), float), rotation_vector(q)], -1)
+    q = _field(sol, "real_quaternion", "quaternions")
+    q = matrix_to_quaternion(_field(sol, "R")) if q is None else np.asarray(q, float)
+    valid = np.asarray(_field(sol, "is_real", "valid"), bool)
+    poses = np.concatenate([np.asarray(_field(sol, "real_position", "p"), float), rotation_vector(q)], -1)
     poses = np.where(valid[..., None], poses, np.nan)
     with np.errstate(invalid="ignore"):
         res = np.abs(ik(module.base[..., None, :, :], module.platform[..., None, :, :], poses)
                      - np.asarray(legs, float)[..., None, :]).max(-1)
-    certain = _field(sol, "count_certain")
+    doubt = _field(sol, "uncertain")
+    certain = _field(sol, "count_certain") if doubt is None else ~np.asarray(doubt, bool)
     certain = np.ones(valid.shape[:-1], bool) if certain is None else np.asarray(certain, bool)
-    return HexapodFKResult(poses=poses, valid=valid, residual=res, engine=str(_field(sol, "engine") or "hexapod.fk"),
-                           count_certain=certain, roots=_field(sol, "roots"))
+    engine = (_field(sol, "info") or {}).get("engine") or _field(sol, "engine") or "hexapod.fk"
+    return HexapodFKResult(poses=poses, valid=valid, residual=res, engine=str(engine), count_certain=certain,
+                           roots=_field(sol, "roots"))
