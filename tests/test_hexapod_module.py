@@ -2,6 +2,7 @@
 the pose-rate map against central differences, the springs against the Hessian of their
 potential, the compiled tracking against numpy, the modes through a stand-in solver."""
 import sys
+import types
 
 import numpy as np
 import pytest
@@ -258,3 +259,24 @@ def test_sing_tol_zero_skips_sigma_min_but_not_the_jump_test(engine, rng):
     assert np.isnan(fast.sigma_min).all() and np.array_equal(fast.poses, full.poses) and fast.converged.all()
     far = m.fk_track(m.ik(x), x + [0, 0, 0.02, 0, 0, 0], sing_tol=0.0, max_step=0.05, engine=engine)
     assert not far.converged.any()                      # moved 0.02 m / 0.2 m = 0.1 > 0.05
+
+
+def test_fk_all_keeps_the_modes_within_tol_and_refuses_certify(monkeypatch):
+    m = assembler()
+    legs = np.array([0.30, 0.31, 0.32, 0.31, 0.30, 0.29])
+    up, _ = m.continuation(legs)
+    off = up + [0, 0, 1e-6, 0, 0, 0]                           # a "mode" 1e-6 m off the legs
+    solver = standin_solver(np.stack([up, off]))
+    monkeypatch.setitem(sys.modules, "shrm.modules.hexapod.fk", types.SimpleNamespace(
+        fk_all=lambda b, p, r, **kw: _no_polish(solver.fk_all(b, p, r), off)))
+    assert m.fk_all(legs).count == 1 and m.fk_all(legs, tol=1e-5).count == 2
+    with pytest.raises(ShrmError, match="^6-UPS: certified modes"):
+        m.fk_all(legs, certify=True)
+    with pytest.raises(ShrmError, match="engine"):
+        m.fk_all(legs, engine="fortran")
+
+
+def _no_polish(sol, pose):
+    """The stand-in's result with slot 1 set to ``pose`` as given (not polished by Newton)."""
+    sol.real_position[1], sol.real_quaternion[1], sol.is_real[1] = pose[:3], geometry.quaternion(pose[3:]), True
+    return sol

@@ -50,25 +50,46 @@ def _solver():
     return fk_all
 
 
-def fk_all(module, legs, **kw):
-    """The real modes (:class:`.result.HexapodFKResult`) of ``module`` (a Hexapod) at legs (..., 6) (m)."""
+def fk_all(module, legs, tol=None, *, engine=None, certify=False, **kw):
+    """The real modes (:class:`.result.HexapodFKResult`) of ``module`` (a Hexapod) at legs (..., 6)
+    (m): the solver's real poses whose leg residual is at most ``tol`` (m; None:
+    RESIDUAL_TOL_DEFAULT times the power of two nearest the module's size).  ``engine`` is
+    checked (the solver picks its own); ``certify=True`` is a ShrmError (the hexapod's
+    certification, :mod:`shrm.modules.hexapod.certify`, is not wired into fk_all yet); other
+    keywords go to the solver."""
+    from ...argcheck import check_option
+    from ...engine import resolve
+    from ...tolerances import RESIDUAL_TOL_DEFAULT
+    from .track import unit_of_length
     from .result import HexapodFKResult
     from .checks import check_legs
 
     legs = check_legs(module.base, legs, "hexapod fk_all")
-    solve = _solver()
-    sol = solve(module.base, module.platform, legs, **kw)
-    q = _field(sol, "real_quaternion", "quaternions")
-    q = matrix_to_quaternion(_field(sol, "R")) if q is None else np.asarray(q, float)
-    valid = np.asarray(_field(sol, "is_real", "valid"), bool)
-    poses = np.concatenate([np.asarray(_field(sol, "real_position", "p"), float), rotation_vector(q)], -1)
-    poses = np.where(valid[..., None], poses, np.nan)
+    resolve(engine)
+    if certify:
+        raise ShrmError("6-UPS: certified modes (certify=True, shrm solve --certify) are not available for this "
+                        "type yet")
+    tol = None if tol is None else check_option(tol, "tol", "hexapod fk_all", positive=True)
+    sol = _solver()(module.base, module.platform, legs, **kw)
+    poses, valid = _real_poses(sol)
     with np.errstate(invalid="ignore"):
         res = np.abs(ik(module.base[..., None, :, :], module.platform[..., None, :, :], poses)
                      - np.asarray(legs, float)[..., None, :]).max(-1)
     doubt = _field(sol, "uncertain")
+    t = RESIDUAL_TOL_DEFAULT * unit_of_length(module.size) if tol is None else tol
+    valid = valid & (np.asarray(t)[..., None] >= res)
+    poses = np.where(valid[..., None], poses, np.nan)
     certain = _field(sol, "count_certain") if doubt is None else ~np.asarray(doubt, bool)
     certain = np.ones(valid.shape[:-1], bool) if certain is None else np.asarray(certain, bool)
-    engine = (_field(sol, "info") or {}).get("engine") or _field(sol, "engine") or "hexapod.fk"
-    return HexapodFKResult(poses=poses, valid=valid, residual=res, engine=str(engine), count_certain=certain,
+    made_by = (_field(sol, "info") or {}).get("engine") or _field(sol, "engine") or "hexapod.fk"
+    return HexapodFKResult(poses=poses, valid=valid, residual=res, engine=str(made_by), count_certain=certain,
                            roots=_field(sol, "roots"))
+
+
+def _real_poses(sol):
+    """The solver's real modes as poses (..., 40, 6) (NaN where none) and their flags (..., 40)."""
+    q = _field(sol, "real_quaternion", "quaternions")
+    q = matrix_to_quaternion(_field(sol, "R")) if q is None else np.asarray(q, float)
+    valid = np.asarray(_field(sol, "is_real", "valid"), bool)
+    poses = np.concatenate([np.asarray(_field(sol, "real_position", "p"), float), rotation_vector(q)], -1)
+    return np.where(valid[..., None], poses, np.nan), valid
