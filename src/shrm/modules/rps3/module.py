@@ -108,13 +108,22 @@ class Rps3(ModuleType):
         return leg_beams(material)
 
     def kernels(self):
-        """The compiled stages of :func:`.fk_all.fk_all` (:mod:`._kernels`) when numba is
-        installed, else None."""
+        """The compiled kernels when numba is installed, else None (:mod:`.compiled`): the
+        stages of :func:`.fk_all.fk_all` (:mod:`._kernels`) and ``arm_ik`` (:mod:`._arm_ik`)."""
         from ...engine import numba_available
         if not numba_available():
             return None
-        from . import _kernels
-        return _kernels
+        from . import compiled
+        return compiled
+
+    def working_mode_codes(self, legs, poses, *, engine=None):
+        """The default's codes (the continuation from the home pose), compiled under numba
+        (:mod:`._arm_ik.branch`; a module without a home pose is NO_WORKING_MODE on its own)."""
+        from ...engine import resolve
+        if resolve(engine) != "numba":
+            return super().working_mode_codes(legs, poses, engine=engine)
+        from ._arm_ik.branch import working_mode_codes
+        return working_mode_codes(self.L, self.l, legs, poses)
 
     def polynomial_system(self, legs, family="upright"):
         """Variables c1, s1, c2, s2, c3, s3 (cos, sin theta_j); the three sides and c^2 + s^2 = 1;

@@ -1,0 +1,76 @@
+"""Whether 3-RPS modules sit in their working modes, compiled (:meth:`Rps3.working_mode_codes`
+under numba): each module followed from its home pose along the straight leg segment to its
+legs as :meth:`shrm.modules.base.ModuleType.continuation` does (CONTINUATION_STEPS_DEFAULT equal
+steps of Newton tracking with the rules of :func:`shrm.modules.rps3.track.fk_track`), and the
+pose it reaches compared with the given one.  Its poses agree with the numpy continuation's to
+rounding, not bit for bit (tests/test_rps3_arm_ik.py).
+
+Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from .....tolerances import (CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, TRACK_MAX_ITER_DEFAULT,
+                             TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT)
+from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
+from ...ups_ps_rps._kernels.legs import _pose_distance
+from .entry import track_tolerances
+from .kin import NK, _module, _newton, _sigma
+
+
+@njit(cache=True, error_model="numpy")
+def _follow_home(L, l, r1, ttol, n_steps, x, K, Js):
+    """The pose x (3,) (out) reached from the home pose of one module (L, l m) at legs r1 (3,)
+    (m) (:meth:`ModuleType.continuation`: the pose (sqrt(r^2 - (L - l)^2), 0, 0) at the mean r of
+    the legs, then n_steps equal steps of fk_track); False where there is no home pose or a step
+    does not converge (residual > ttol m, sigma_min < TRACK_SING_TOL_DEFAULT, a move beyond
+    TRACK_MAX_STEP_DEFAULT)."""
+    rbar = (r1[0] + r1[1] + r1[2]) / 3.0
+    z2 = rbar * rbar - (L - l) ** 2
+    if not z2 >= 0.0:
+        return False
+    x[0], x[1], x[2] = math.sqrt(z2), 0.0, 0.0
+    a0, a1, a2 = _module(L, l, x[0], x[1], x[2], K, 0, True)
+    q0, q1, q2 = a0, a1, a2
+    for j in range(1, n_steps + 1):
+        s = j / n_steps
+        p0, p1, p2 = x[0], x[1], x[2]
+        res, q0, q1, q2 = _newton(L, l, a0 + s * (r1[0] - a0), a1 + s * (r1[1] - a1), a2 + s * (r1[2] - a2), x,
+                                  q0, q1, q2, K, 0, TRACK_MAX_ITER_DEFAULT, 0.0)
+        if not (res <= ttol and _sigma(L, K, 0, Js, TRACK_SING_TOL_DEFAULT) >= TRACK_SING_TOL_DEFAULT
+                and _pose_distance(x[0], x[1], x[2], p0, p1, p2, L) <= TRACK_MAX_STEP_DEFAULT
+                and np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])):
+            return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def codes_kernel(L, l, legs, poses, ttol, n_steps, match_tol, out):
+    """Codes (m,) int8 into out of m modules (L, l, ttol (m,) m; legs, poses (m, 3)):
+    ON_BRANCH where the continuation from home (:func:`_follow_home`) ends within match_tol
+    (:meth:`Rps3.pose_distance`) of the pose, OTHER_BRANCH where it ends elsewhere,
+    NO_WORKING_MODE where it fails."""
+    K, Js, x = np.empty((1, NK)), np.empty(9), np.empty(3)
+    for i in range(L.shape[0]):
+        if not _follow_home(L[i], l[i], legs[i], ttol[i], n_steps, x, K, Js):
+            out[i] = NO_WORKING_MODE
+        elif _pose_distance(x[0], x[1], x[2], poses[i, 0], poses[i, 1], poses[i, 2], L[i]) <= match_tol:
+            out[i] = ON_BRANCH
+        else:
+            out[i] = OTHER_BRANCH
+
+
+def working_mode_codes(L, l, legs, poses):
+    """Codes (...) int8 of poses (..., 3) at legs (..., 3) of modules L, l (broadcasting with
+    (...), m) against their working modes (:meth:`shrm.modules.base.ModuleType.working_mode_codes`;
+    a module without a home pose is NO_WORKING_MODE on its own)."""
+    legs, poses = np.asarray(legs, float), np.asarray(poses, float)
+    shape = legs.shape[:-1]
+    L = np.ascontiguousarray(np.broadcast_to(np.asarray(L, float), shape).reshape(-1))
+    l = np.ascontiguousarray(np.broadcast_to(np.asarray(l, float), shape).reshape(-1))
+    out = np.empty(L.shape[0], np.int8)
+    codes_kernel(L, l, np.ascontiguousarray(legs.reshape(-1, 3)), np.ascontiguousarray(poses.reshape(-1, 3)),
+                 track_tolerances(L), CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, out)
+    return out.reshape(shape)

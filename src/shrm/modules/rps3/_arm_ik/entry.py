@@ -1,0 +1,63 @@
+"""The compiled 3-RPS arm IK as the generic solver (:mod:`shrm.arm.ik.solve`) calls it for an arm
+whose every module is a 3-RPS (``Rps3.kernels().arm_ik``): the arm's constants, the checking
+route's solve and the one-call route (the contract of
+:meth:`shrm.modules.base.ModuleType.kernels`).  Lengths in m throughout (the type has no
+scaling); the tracking tolerance of module k is that of :func:`shrm.modules.rps3.track.fk_track`,
+TRACK_TOL_DEFAULT times the power of two nearest its L."""
+import numpy as np
+
+from .....arm.ik.result import OK, START_FAILED
+from .....errors import ShrmError
+from .....tolerances import IK_LEG_STEP_MAX, IK_ROTATION_CHECK_TOL, TRACK_TOL_DEFAULT
+from ...ups_ps_rps._kernels.arm_ik.checked import first_bad_target
+from .checked import ik_checked
+from .iterate import ik_batch
+
+__all__ = ["constants", "fast", "first_bad_target", "solve", "track_tolerances"]
+
+
+def track_tolerances(L):
+    """The tracking tolerances (k,) (m) of modules of base radii L (k,) m (as fk_track's default)."""
+    L = np.asarray(L, float)
+    return TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(L))
+
+
+def constants(arm):
+    """(L, l (n,) m, cos, sin of the twist angles (n,), the tracking tolerances (n,) m, the mean
+    size (m)) of an arm of 3-RPS modules."""
+    L = np.array([float(m.L) for m in arm.modules])
+    l = np.array([float(m.l) for m in arm.modules])
+    ang = np.array(arm.twist_angles)
+    return L, l, np.cos(ang), np.sin(ang), track_tolerances(L), float(np.mean(L))
+
+
+def solve(ca, targets, legs, poses, lo, hi, opts, where):
+    """(legs, poses, end poses, sigma_min, info) of targets (T, 4, 4) from start legs and poses
+    (T, n, 3) by the compiled solver (``ca``: :func:`constants`)."""
+    w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
+    L, l, ctw, stw, ttol, _ = ca
+    legs, poses = np.array(legs, float), np.array(poses, float)
+    T, n = targets.shape[0], legs.shape[1]
+    end, sig, info = np.empty((T, 4, 4)), np.empty((T, n)), np.empty((T, 6))
+    ik_batch(L, l, ctw, stw, lo, hi, w, rho, np.ascontiguousarray(targets), full, tol_p, tol_o, max_iter, sing_tol,
+             IK_LEG_STEP_MAX, ttol, legs, poses, end, sig, info)
+    if T and info[:, 0].min() == START_FAILED:  # (the one negative status)
+        t = int(np.argmax(info[:, 0] == START_FAILED))
+        raise ShrmError(f"{where}: start_poses[{t}] of module {int(info[t, 4]) + 1} is not a pose of its start legs "
+                        "(tracking from it does not converge)")
+    return legs, poses, end, sig, info
+
+
+def fast(ca, targets, legs0, poses0, lo, hi, opts):
+    """The one-call route (:func:`.checked.ik_checked`): (legs, poses, end, sigma_min, info,
+    status, iterations, singular module, refused sigma_min, at_limit), or None where the call
+    needs the checking route (an input the kernel's checks refuse, start poses that do not track)."""
+    L, l, ctw, stw, ttol, _ = ca
+    w, rho, full, tol_p, tol_o, max_iter, sing_tol = opts
+    T, nd = targets.shape[0], legs0.shape[1:]
+    out = (np.empty((T,) + nd), np.empty((T,) + nd), np.empty((T, 4, 4)), np.empty((T, nd[0])), np.empty((T, 6)),
+           np.empty(T, np.int8), np.empty(T, int), np.empty(T, int), np.empty(T), np.empty((T,) + nd, bool))
+    if ik_checked(L, l, ctw, stw, lo, hi, w, rho, targets, full, tol_p, tol_o, max_iter, sing_tol, IK_LEG_STEP_MAX,
+                  ttol, IK_ROTATION_CHECK_TOL, legs0, poses0, *out) or (T and out[5].min() < OK):
+        return None
+    return out
