@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .....tolerances import (CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, TRACK_MAX_ITER_DEFAULT,
+from ....tolerances import (CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, TRACK_MAX_ITER_DEFAULT,
                              TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT)
 from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
 from ...ups_ps_rps._kernels.legs import _pose_distance

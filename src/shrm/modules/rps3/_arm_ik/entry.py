@@ -6,9 +6,9 @@ scaling); the tracking tolerance of module k is that of :func:`shrm.modules.rps3
 TRACK_TOL_DEFAULT times the power of two nearest its L."""
 import numpy as np
 
-from .....arm.ik.result import OK, START_FAILED
-from .....errors import ShrmError
-from .....tolerances import IK_LEG_STEP_MAX, IK_ROTATION_CHECK_TOL, TRACK_TOL_DEFAULT
+from ....arm.ik.result import OK, START_FAILED
+from ....errors import ShrmError
+from ....tolerances import IK_LEG_STEP_MAX, IK_ROTATION_CHECK_TOL, TRACK_TOL_DEFAULT
 from ...ups_ps_rps._kernels.arm_ik.checked import first_bad_target
 from .checked import ik_checked
 from .iterate import ik_batch

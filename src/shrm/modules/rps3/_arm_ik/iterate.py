@@ -8,8 +8,8 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 import numpy as np
 from numba import njit
 
-from .....arm.ik.result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE
-from .....tolerances import IK_SECONDARY_ERROR
+from ....arm.ik.result import AT_LIMIT, MAX_ITER, OK, SINGULAR, START_FAILED, UNREACHABLE
+from ....tolerances import IK_SECONDARY_ERROR
 from ...ups_ps_rps._kernels.arm_ik.step import _blocking, _bounded_step, _limit_avoidance, _step_cap
 from ...ups_ps_rps._kernels.arm_ik.task import _error
 from .chain import _columns, arm_frames_k

@@ -8,8 +8,8 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 import numpy as np
 from numba import njit
 
-from .....numerics._kernels.linalg import _sigma_min3
-from .....tolerances import (IK_CORRECTOR_FLOOR, IK_CORRECTOR_RATIO, IK_MAX_HALVINGS, TRACK_MAX_ITER_DEFAULT,
+from ....numerics._kernels.linalg import _sigma_min3
+from ....tolerances import (IK_CORRECTOR_FLOOR, IK_CORRECTOR_RATIO, IK_MAX_HALVINGS, TRACK_MAX_ITER_DEFAULT,
                              TRACK_MAX_STEP_DEFAULT)
 from ...ups_ps_rps._kernels.arm_ik.task import _error
 from ...ups_ps_rps._kernels.legs import _pose_distance
