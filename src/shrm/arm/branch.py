@@ -34,9 +34,11 @@ def off_working_branch(arm, legs, poses, check=None, *, engine=None):
     out = np.zeros(legs.shape[:2], np.int8)
     if not check.any():
         return out
-    rows = np.flatnonzero(check)
     eng = resolve(engine)
     spec = arm.working_modes
+    if len(arm.groups) == 1 and check.all() and all(s is None for s in spec):  # (the usual arm: one call)
+        return np.asarray(arm.groups[0][0].working_mode_codes(legs, poses, engine=eng), np.int8)
+    rows = np.flatnonzero(check)
     for mod, idx, _ in arm.groups:
         follow = np.array([spec[i] is None for i in idx])
         if follow.any():

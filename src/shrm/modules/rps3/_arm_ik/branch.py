@@ -13,11 +13,10 @@ import numpy as np
 from numba import njit
 
 from ....tolerances import (CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, TRACK_MAX_ITER_DEFAULT,
-                             TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT)
+                             TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
 from ...ups_ps_rps._kernels.legs import _pose_distance
-from .entry import track_tolerances
-from .kin import NK, _module, _newton, _sigma
+from .kin import NK, _module, _newton, _sigma, _solve_j
 
 
 @njit(cache=True, error_model="numpy")
@@ -26,7 +25,9 @@ def _follow_home(L, l, r1, ttol, n_steps, x, K, Js):
     (m) (:meth:`ModuleType.continuation`: the pose (sqrt(r^2 - (L - l)^2), 0, 0) at the mean r of
     the legs, then n_steps equal steps of fk_track); False where there is no home pose or a step
     does not converge (residual > ttol m, sigma_min < TRACK_SING_TOL_DEFAULT, a move beyond
-    TRACK_MAX_STEP_DEFAULT)."""
+    TRACK_MAX_STEP_DEFAULT).  Each step's Newton starts from the first-order prediction (the
+    leg Jacobian's) and stops once the residual is within ttol (the last step: at rounding), so
+    it costs one or two Newton iterations, not four; the poses are the same to within ttol."""
     rbar = (r1[0] + r1[1] + r1[2]) / 3.0
     z2 = rbar * rbar - (L - l) ** 2
     if not z2 >= 0.0:
@@ -37,8 +38,13 @@ def _follow_home(L, l, r1, ttol, n_steps, x, K, Js):
     for j in range(1, n_steps + 1):
         s = j / n_steps
         p0, p1, p2 = x[0], x[1], x[2]
-        res, q0, q1, q2 = _newton(L, l, a0 + s * (r1[0] - a0), a1 + s * (r1[1] - a1), a2 + s * (r1[2] - a2), x,
-                                  q0, q1, q2, K, 0, TRACK_MAX_ITER_DEFAULT, 0.0)
+        t0, t1, t2 = a0 + s * (r1[0] - a0), a1 + s * (r1[1] - a1), a2 + s * (r1[2] - a2)
+        ok, d0, d1, d2 = _solve_j(K, 0, t0 - q0, t1 - q1, t2 - q2)  # the predictor: the leg Jacobian's
+        if ok:
+            x[0], x[1], x[2] = x[0] + d0, x[1] + d1, x[2] + d2
+            q0, q1, q2 = _module(L, l, x[0], x[1], x[2], K, 0, True)
+        res, q0, q1, q2 = _newton(L, l, t0, t1, t2, x, q0, q1, q2, K, 0, TRACK_MAX_ITER_DEFAULT,
+                                  ttol if j < n_steps else 0.0)
         if not (res <= ttol and _sigma(L, K, 0, Js, TRACK_SING_TOL_DEFAULT) >= TRACK_SING_TOL_DEFAULT
                 and _pose_distance(x[0], x[1], x[2], p0, p1, p2, L) <= TRACK_MAX_STEP_DEFAULT
                 and np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])):
@@ -47,16 +53,20 @@ def _follow_home(L, l, r1, ttol, n_steps, x, K, Js):
 
 
 @njit(cache=True, error_model="numpy")
-def codes_kernel(L, l, legs, poses, ttol, n_steps, match_tol, out):
-    """Codes (m,) int8 into out of m modules (L, l, ttol (m,) m; legs, poses (m, 3)):
-    ON_BRANCH where the continuation from home (:func:`_follow_home`) ends within match_tol
-    (:meth:`Rps3.pose_distance`) of the pose, OTHER_BRANCH where it ends elsewhere,
-    NO_WORKING_MODE where it fails."""
+def codes_kernel(L, l, legs, poses, n_steps, match_tol, out):
+    """Codes (m,) int8 into out of m modules (legs, poses (m, 3); row i of module L[i % k],
+    l[i % k] of L, l (k,) m: a batch (..., k) flattened): ON_BRANCH where the continuation
+    from home (:func:`_follow_home`, the tracking tolerance of fk_track: TRACK_TOL_DEFAULT times
+    the power of two nearest L) ends within match_tol (:meth:`Rps3.pose_distance`) of the pose,
+    OTHER_BRANCH where it ends elsewhere, NO_WORKING_MODE where it fails."""
     K, Js, x = np.empty((1, NK)), np.empty(9), np.empty(3)
-    for i in range(L.shape[0]):
-        if not _follow_home(L[i], l[i], legs[i], ttol[i], n_steps, x, K, Js):
+    k = L.shape[0]
+    for i in range(legs.shape[0]):
+        Li, li = L[i % k], l[i % k]
+        ttol = TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(Li))
+        if not _follow_home(Li, li, legs[i], ttol, n_steps, x, K, Js):
             out[i] = NO_WORKING_MODE
-        elif _pose_distance(x[0], x[1], x[2], poses[i, 0], poses[i, 1], poses[i, 2], L[i]) <= match_tol:
+        elif _pose_distance(x[0], x[1], x[2], poses[i, 0], poses[i, 1], poses[i, 2], Li) <= match_tol:
             out[i] = ON_BRANCH
         else:
             out[i] = OTHER_BRANCH
@@ -68,9 +78,11 @@ def working_mode_codes(L, l, legs, poses):
     a module without a home pose is NO_WORKING_MODE on its own)."""
     legs, poses = np.asarray(legs, float), np.asarray(poses, float)
     shape = legs.shape[:-1]
-    L = np.ascontiguousarray(np.broadcast_to(np.asarray(L, float), shape).reshape(-1))
-    l = np.ascontiguousarray(np.broadcast_to(np.asarray(l, float), shape).reshape(-1))
-    out = np.empty(L.shape[0], np.int8)
-    codes_kernel(L, l, np.ascontiguousarray(legs.reshape(-1, 3)), np.ascontiguousarray(poses.reshape(-1, 3)),
-                 track_tolerances(L), CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, out)
+    L, l = np.asarray(L, float), np.asarray(l, float)
+    if not (L.ndim <= 1 and L.shape == l.shape and shape[len(shape) - L.ndim:] == L.shape and poses.shape == legs.shape):
+        L, l = (np.broadcast_to(a, shape).reshape(-1) for a in (L, l))  # (the general case: one per row)
+    out = np.empty(int(np.prod(shape, dtype=int)), np.int8)
+    codes_kernel(np.ascontiguousarray(L.reshape(-1)), np.ascontiguousarray(l.reshape(-1)),
+                 np.ascontiguousarray(legs.reshape(-1, 3)), np.ascontiguousarray(np.broadcast_to(poses, legs.shape).reshape(-1, 3)),
+                 CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, out)
     return out.reshape(shape)

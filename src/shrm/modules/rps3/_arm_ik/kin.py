@@ -44,7 +44,7 @@ def _module(L, l, Z, b, lam, K, k, jac):
     also T and J.  Returns its legs (r1, r2, r3) (m).  gamma = -2 atan(t), t = tan(beta/2)
     tan(lambda/2), so cos gamma = (1 - t^2) / (1 + t^2), sin gamma = -2 t / (1 + t^2)."""
     cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
-    tb, tl = math.tan(0.5 * b), math.tan(0.5 * lam)
+    tb, tl = _half_tan(cb, sb, b), _half_tan(cl, sl, lam)
     t = tb * tl
     den = 1.0 / (1.0 + t * t)
     cg, sg = (1.0 - t * t) * den, -2.0 * t * den
@@ -70,6 +70,13 @@ def _module(L, l, Z, b, lam, K, k, jac):
         _twist_map(l, K, k, gb, gl, cb, sb)
         _leg_jacobian(L, l, K, k, r0, r1, r2)
     return r0, r1, r2
+
+
+@njit(cache=True, inline="always")
+def _half_tan(c, s, a):
+    """tan(a / 2) from c = cos a, s = sin a: s / (1 + c) where c > -1/2 (no cancellation), else
+    by the tangent itself."""
+    return s / (1.0 + c) if c > -0.5 else math.tan(0.5 * a)
 
 
 @njit(cache=True, inline="always")
@@ -158,18 +165,8 @@ def _newton(L, l, r0, r1, r2, x, q0, q1, q2, K, k, max_iter, res_stop):
         f0, f1, f2 = q0 - r0, q1 - r1, q2 - r2
         if max(abs(f0), abs(f1), abs(f2)) <= res_stop:
             break
-        a, b, c = K[k, _J + 0], K[k, _J + 1], K[k, _J + 2]
-        d, e, f = K[k, _J + 3], K[k, _J + 4], K[k, _J + 5]
-        g, h, i = K[k, _J + 6], K[k, _J + 7], K[k, _J + 8]
-        A0, A1, A2 = e * i - f * h, f * g - d * i, d * h - e * g
-        det = a * A0 + b * A1 + c * A2
-        if not (det != 0.0 and math.isfinite(det)):
-            break
-        idet = 1.0 / det
-        s0 = (A0 * f0 + (c * h - b * i) * f1 + (b * f - c * e) * f2) * idet
-        s1 = (A1 * f0 + (a * i - c * g) * f1 + (c * d - a * f) * f2) * idet
-        s2 = (A2 * f0 + (b * g - a * h) * f1 + (a * e - b * d) * f2) * idet
-        if not (math.isfinite(s0) and math.isfinite(s1) and math.isfinite(s2)):
+        ok, s0, s1, s2 = _solve_j(K, k, f0, f1, f2)
+        if not ok:
             break
         x[0] -= s0
         x[1] -= s1
@@ -178,3 +175,21 @@ def _newton(L, l, r0, r1, r2, x, q0, q1, q2, K, k, max_iter, res_stop):
         if max(abs(s0) / L, abs(s1), abs(s2)) <= RPS3_NEWTON_STEP_TOL:
             break
     return max(abs(q0 - r0), abs(q1 - r1), abs(q2 - r2)), q0, q1, q2
+
+
+@njit(cache=True, inline="always")
+def _solve_j(K, k, f0, f1, f2):
+    """(ok, s) with J s = f (J of K[k], by its adjugate); ok False where J is singular or s is
+    not finite."""
+    a, b, c = K[k, _J + 0], K[k, _J + 1], K[k, _J + 2]
+    d, e, f = K[k, _J + 3], K[k, _J + 4], K[k, _J + 5]
+    g, h, i = K[k, _J + 6], K[k, _J + 7], K[k, _J + 8]
+    A0, A1, A2 = e * i - f * h, f * g - d * i, d * h - e * g
+    det = a * A0 + b * A1 + c * A2
+    if not (det != 0.0 and math.isfinite(det)):
+        return False, 0.0, 0.0, 0.0
+    idet = 1.0 / det
+    s0 = (A0 * f0 + (c * h - b * i) * f1 + (b * f - c * e) * f2) * idet
+    s1 = (A1 * f0 + (a * i - c * g) * f1 + (c * d - a * f) * f2) * idet
+    s2 = (A2 * f0 + (b * g - a * h) * f1 + (a * e - b * d) * f2) * idet
+    return math.isfinite(s0) and math.isfinite(s1) and math.isfinite(s2), s0, s1, s2
