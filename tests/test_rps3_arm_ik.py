@@ -160,22 +160,40 @@ def test_working_branch_ok_and_agrees_with_numpy():
     _agree(fast, ref, arm, 1e-10)
 
 
-def test_statuses_unreachable_and_singular_agree():
-    """A target 50 m away is not reached (UNREACHABLE) and a sing_tol above every module's
-    sigma_min refuses the first step (SINGULAR, naming a module), the same under both engines."""
-    arm = _arm(4)
-    T = _targets(arm, 2, seed=8)
-    far = T.copy()
-    far[:, :3, 3] += 50.0
-    for kw, want in ((dict(target=far), {UNREACHABLE}), (dict(target=T, sing_tol=0.99), {SINGULAR})):
-        a = shrm.arm_ik(arm, kw["target"], sing_tol=kw.get("sing_tol", 1e-6), restart=False, branch="tracked",
-                        engine="numba")
-        b = shrm.arm_ik(arm, kw["target"], sing_tol=kw.get("sing_tol", 1e-6), restart=False, branch="tracked",
-                        engine="numpy")
-        np.testing.assert_array_equal(a.status, b.status)
-        assert set(a.status.tolist()) <= want | {SINGULAR}, a.status
-        assert set(a.status.tolist()) & want
-        np.testing.assert_array_equal(a.singular_module, b.singular_module)
+def _yawed_target(n):
+    """An arm of the first n modules of the example and a target its end cannot take: the end
+    pose at the nominal legs turned 0.5 rad about its own z (a 3-RPS module does not yaw)."""
+    from shrm.arm.working_mode import working_modes
+    from shrm.conventions import rot_z
+
+    arm = _arm(n)
+    p = working_modes(arm, np.asarray(arm.legs)[None], "test")
+    T = shrm.arm_fk_modules(arm, p, engine="numpy").platform2world[0, -1].copy()
+    T[:3, :3] = T[:3, :3] @ rot_z(0.5)
+    return arm, T
+
+
+@pytest.mark.parametrize("case", ["one module", "two modules", "sing_tol"])
+def test_statuses_agree_on_crafted_targets(case):
+    """Crafted targets, the same status under both engines (numpy reference: the same rules):
+    one module cannot turn its end about z (UNREACHABLE: the least-squares minimum), two modules
+    turning it pass a singularity of module 2 (SINGULAR), and a sing_tol above every module's
+    sigma_min refuses the first step (SINGULAR)."""
+    if case == "sing_tol":
+        arm, sing_tol, want = _arm(4), 0.99, SINGULAR
+        T = _targets(arm, 2, seed=8)
+    else:
+        arm, T = _yawed_target(1 if case == "one module" else 2)
+        sing_tol, want = 1e-6, UNREACHABLE if case == "one module" else SINGULAR
+    a, b = (shrm.arm_ik(arm, T, sing_tol=sing_tol, restart=False, branch="tracked", engine=eng)
+            for eng in ("numba", "numpy"))
+    assert np.all(a.status == want) and np.all(b.status == want), (a.status, b.status)
+    np.testing.assert_array_equal(a.singular_module, b.singular_module)
+    # where they stop: a descent that stalls may stop one iteration apart (5 and 6 here)
+    np.testing.assert_allclose(a.position_error, b.position_error, rtol=1e-3)
+    np.testing.assert_allclose(a.orientation_error, b.orientation_error, rtol=1e-3)
+    if want == SINGULAR:
+        assert np.all(a.singular_module >= 0) and np.all(a.refused_sigma_min < sing_tol)
 
 
 def _other_mode(mod, legs, working):
