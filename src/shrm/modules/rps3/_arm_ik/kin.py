@@ -41,34 +41,67 @@ _WX, _WY = (float(W[0, 0]), float(W[1, 0]), float(W[2, 0])), (float(W[0, 1]), fl
 @njit(cache=True, error_model="numpy")
 def _module(L, l, Z, b, lam, K, k, jac):
     """Module k (sizes L, l, m) at pose (Z m, beta, lambda rad): R and o into K[k]; with ``jac``
-    also T and J.  Returns its legs (r1, r2, r3) (m).  gamma = -2 atan(t), t = tan(beta/2)
-    tan(lambda/2), so cos gamma = (1 - t^2) / (1 + t^2), sin gamma = -2 t / (1 + t^2)."""
-    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+    also T and J.  Returns its legs (r1, r2, r3) (m) (:func:`_module_cs`)."""
+    return _module_cs(L, l, Z, b, lam, math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), K, k, jac)
+
+
+@njit(cache=True, error_model="numpy")
+def _module_cs(L, l, Z, b, lam, cb, sb, cl, sl, K, k, jac):
+    """:func:`_module` given the cosines and sines cb, sb, cl, sl of beta and lambda.
+    gamma = -2 atan(t), t = tan(beta/2) tan(lambda/2), so cos gamma = (1 - t^2) / (1 + t^2),
+    sin gamma = -2 t / (1 + t^2).  (Every value in registers, stored into K once: a store into
+    K between loads of it would make each load go through memory.)"""
     tb, tl = _half_tan(cb, sb, b), _half_tan(cl, sl, lam)
     t = tb * tl
     den = 1.0 / (1.0 + t * t)
     cg, sg = (1.0 - t * t) * den, -2.0 * t * den
     # R = Rx(beta) Ry(lambda) Rz(gamma); Rx Ry = [[cl, 0, sl], [sb sl, cb, -sb cl], [-cb sl, sb, cb cl]]
     a10, a20 = sb * sl, -cb * sl
-    K[k, _R + 0], K[k, _R + 1], K[k, _R + 2] = cl * cg, -cl * sg, sl
-    K[k, _R + 3], K[k, _R + 4], K[k, _R + 5] = a10 * cg + cb * sg, -a10 * sg + cb * cg, -sb * cl
-    K[k, _R + 6], K[k, _R + 7], K[k, _R + 8] = a20 * cg + sb * sg, -a20 * sg + sb * cg, cb * cl
-    x = y = 0.0
-    for j in range(3):  # (x, y) = -(2 l / 3) sum_j w_j (w_j . R u_j)
-        ux, uy = _UX[j], _UY[j]
-        c = (_WX[j] * (K[k, _R + 0] * ux + K[k, _R + 1] * uy) + _WY[j] * (K[k, _R + 3] * ux + K[k, _R + 4] * uy))
-        x += c * _WX[j]
-        y += c * _WY[j]
-    f = -(2.0 / 3.0) * l
-    K[k, _O + 0], K[k, _O + 1], K[k, _O + 2] = f * x, f * y, Z
-    r0 = _leg(L, l, K, k, 0)
-    r1 = _leg(L, l, K, k, 1)
-    r2 = _leg(L, l, K, k, 2)
-    if jac:
-        D = 1.0 + t * t
-        gb, gl = -tl * (1.0 + tb * tb) / D, -tb * (1.0 + tl * tl) / D
-        _twist_map(l, K, k, gb, gl, cb, sb)
-        _leg_jacobian(L, l, K, k, r0, r1, r2)
+    R00, R01, R02 = cl * cg, -cl * sg, sl
+    R10, R11, R12 = a10 * cg + cb * sg, -a10 * sg + cb * cg, -sb * cl
+    R20, R21, R22 = a20 * cg + sb * sg, -a20 * sg + sb * cg, cb * cl
+    u00, u01, u02 = _rotated(R00, R01, R10, R11, R20, R21, 0)  # R u_j
+    u10, u11, u12 = _rotated(R00, R01, R10, R11, R20, R21, 1)
+    u20, u21, u22 = _rotated(R00, R01, R10, R11, R20, R21, 2)
+    f = -(2.0 / 3.0) * l  # (x, y) = -(2 l / 3) sum_j w_j (w_j . R u_j)
+    c0, c1, c2 = (_WX[0] * u00 + _WY[0] * u01, _WX[1] * u10 + _WY[1] * u11, _WX[2] * u20 + _WY[2] * u21)
+    x = f * (c0 * _WX[0] + c1 * _WX[1] + c2 * _WX[2])
+    y = f * (c0 * _WY[0] + c1 * _WY[1] + c2 * _WY[2])
+    d00, d01, d02 = x + l * u00 - L * _UX[0], y + l * u01 - L * _UY[0], Z + l * u02  # B_j - A_j
+    d10, d11, d12 = x + l * u10 - L * _UX[1], y + l * u11 - L * _UY[1], Z + l * u12
+    d20, d21, d22 = x + l * u20 - L * _UX[2], y + l * u21 - L * _UY[2], Z + l * u22
+    r0 = math.sqrt(d00 * d00 + d01 * d01 + d02 * d02)
+    r1 = math.sqrt(d10 * d10 + d11 * d11 + d12 * d12)
+    r2 = math.sqrt(d20 * d20 + d21 * d21 + d22 * d22)
+    K[k, _R + 0], K[k, _R + 1], K[k, _R + 2] = R00, R01, R02
+    K[k, _R + 3], K[k, _R + 4], K[k, _R + 5] = R10, R11, R12
+    K[k, _R + 6], K[k, _R + 7], K[k, _R + 8] = R20, R21, R22
+    K[k, _O + 0], K[k, _O + 1], K[k, _O + 2] = x, y, Z
+    if not jac:
+        return r0, r1, r2
+    # the twist map (:func:`..jacobian.twist_map`): omega per unit rate of beta, lambda is
+    # e_x + g_b ez and Rx(beta) e_y + g_l ez (ez = R e_z, g the yaw rates); v = (0, 0, 1) per unit
+    # rate of Z and, per unit rate of an angle, d(x, y) = -(2 l / 3) sum_j w_j (w_j . (omega x R u_j))
+    D = 1.0 + t * t
+    gb, gl = -tl * (1.0 + tb * tb) / D, -tb * (1.0 + tl * tl) / D
+    wb0, wb1, wb2 = 1.0 + gb * R02, gb * R12, gb * R22
+    wl0, wl1, wl2 = gl * R02, cb + gl * R12, sb + gl * R22
+    vb0, vb1 = _centre_rate(f, wb0, wb1, wb2, u00, u01, u02, u10, u11, u12, u20, u21, u22)
+    vl0, vl1 = _centre_rate(f, wl0, wl1, wl2, u00, u01, u02, u10, u11, u12, u20, u21, u22)
+    K[k, _T + 0], K[k, _T + 1], K[k, _T + 2] = 0.0, vb0, vl0
+    K[k, _T + 3], K[k, _T + 4], K[k, _T + 5] = 0.0, vb1, vl1
+    K[k, _T + 6], K[k, _T + 7], K[k, _T + 8] = 1.0, 0.0, 0.0
+    K[k, _T + 9], K[k, _T + 10], K[k, _T + 11] = 0.0, wb0, wl0
+    K[k, _T + 12], K[k, _T + 13], K[k, _T + 14] = 0.0, wb1, wl1
+    K[k, _T + 15], K[k, _T + 16], K[k, _T + 17] = 0.0, wb2, wl2
+    # the leg Jacobian (:func:`..jacobian.leg_jacobian`): J[j, q] = e_j . (v_q + omega_q x l R u_j)
+    i0, i1, i2 = 1.0 / r0, 1.0 / r1, 1.0 / r2
+    _jacobian_row(K, k, 0, d00 * i0, d01 * i0, d02 * i0, l * u00, l * u01, l * u02, vb0, vb1, wb0, wb1, wb2,
+                  vl0, vl1, wl0, wl1, wl2)
+    _jacobian_row(K, k, 1, d10 * i1, d11 * i1, d12 * i1, l * u10, l * u11, l * u12, vb0, vb1, wb0, wb1, wb2,
+                  vl0, vl1, wl0, wl1, wl2)
+    _jacobian_row(K, k, 2, d20 * i2, d21 * i2, d22 * i2, l * u20, l * u21, l * u22, vb0, vb1, wb0, wb1, wb2,
+                  vl0, vl1, wl0, wl1, wl2)
     return r0, r1, r2
 
 
@@ -80,61 +113,28 @@ def _half_tan(c, s, a):
 
 
 @njit(cache=True, inline="always")
-def _ru(K, k, j, i):
-    """Entry i of R u_j."""
-    return K[k, _R + 3 * i] * _UX[j] + K[k, _R + 3 * i + 1] * _UY[j]
+def _rotated(R00, R01, R10, R11, R20, R21, j):
+    """R u_j (u_j has no z entry)."""
+    return R00 * _UX[j] + R01 * _UY[j], R10 * _UX[j] + R11 * _UY[j], R20 * _UX[j] + R21 * _UY[j]
 
 
 @njit(cache=True, inline="always")
-def _leg(L, l, K, k, j):
-    """|B_j - A_j| (m): B_j = o + l R u_j, A_j = L u_j (m_i0)."""
-    d0 = K[k, _O + 0] + l * _ru(K, k, j, 0) - L * _UX[j]
-    d1 = K[k, _O + 1] + l * _ru(K, k, j, 1) - L * _UY[j]
-    d2 = K[k, _O + 2] + l * _ru(K, k, j, 2)
-    return math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+def _centre_rate(f, w0, w1, w2, u00, u01, u02, u10, u11, u12, u20, u21, u22):
+    """d(x, y) = f sum_j w_j (w_j . (omega x R u_j)) of an angular rate omega (f = -2 l / 3)."""
+    c0 = _WX[0] * (w1 * u02 - w2 * u01) + _WY[0] * (w2 * u00 - w0 * u02)
+    c1 = _WX[1] * (w1 * u12 - w2 * u11) + _WY[1] * (w2 * u10 - w0 * u12)
+    c2 = _WX[2] * (w1 * u22 - w2 * u21) + _WY[2] * (w2 * u20 - w0 * u22)
+    return f * (c0 * _WX[0] + c1 * _WX[1] + c2 * _WX[2]), f * (c0 * _WY[0] + c1 * _WY[1] + c2 * _WY[2])
 
 
-@njit(cache=True, error_model="numpy")
-def _twist_map(l, K, k, gb, gl, cb, sb):
-    """T (6 x 3) into K[k] (:func:`..jacobian.twist_map`): omega per unit rate of beta, lambda is
-    e_x + g_b ez and Rx(beta) e_y + g_l ez (ez = Rx Ry e_z, g the yaw rates); v = (0, 0, 1) per
-    unit rate of Z and, per unit rate of the angles, d(x, y) = -(2 l / 3) sum_j w_j (w_j .
-    (omega x R u_j))."""
-    e0, e1, e2 = K[k, _R + 2], K[k, _R + 5], K[k, _R + 8]
-    K[k, _T + 0], K[k, _T + 3], K[k, _T + 6] = 0.0, 0.0, 1.0
-    K[k, _T + 9], K[k, _T + 12], K[k, _T + 15] = 0.0, 0.0, 0.0
-    for q in range(1, 3):
-        if q == 1:
-            w0, w1, w2 = 1.0 + gb * e0, gb * e1, gb * e2
-        else:
-            w0, w1, w2 = gl * e0, cb + gl * e1, sb + gl * e2
-        vx = vy = 0.0
-        for j in range(3):
-            a0, a1, a2 = _ru(K, k, j, 0), _ru(K, k, j, 1), _ru(K, k, j, 2)
-            c = _WX[j] * (w1 * a2 - w2 * a1) + _WY[j] * (w2 * a0 - w0 * a2)
-            vx += c * _WX[j]
-            vy += c * _WY[j]
-        f = -(2.0 / 3.0) * l
-        K[k, _T + q], K[k, _T + 3 + q], K[k, _T + 6 + q] = f * vx, f * vy, 0.0
-        K[k, _T + 9 + q], K[k, _T + 12 + q], K[k, _T + 15 + q] = w0, w1, w2
-
-
-@njit(cache=True, error_model="numpy")
-def _leg_jacobian(L, l, K, k, r0, r1, r2):
-    """J (3 x 3) into K[k]: J[j, q] = e_j . (v_q + omega_q x l R u_j), e_j the unit vector
-    A_j -> B_j, (v_q, omega_q) column q of T (:func:`..jacobian.leg_jacobian`)."""
-    for j in range(3):
-        a0, a1, a2 = l * _ru(K, k, j, 0), l * _ru(K, k, j, 1), l * _ru(K, k, j, 2)
-        ir = 1.0 / (r0 if j == 0 else (r1 if j == 1 else r2))
-        d0 = (K[k, _O + 0] + a0 - L * _UX[j]) * ir
-        d1 = (K[k, _O + 1] + a1 - L * _UY[j]) * ir
-        d2 = (K[k, _O + 2] + a2) * ir
-        for q in range(3):
-            w0, w1, w2 = K[k, _T + 9 + q], K[k, _T + 12 + q], K[k, _T + 15 + q]
-            v0 = K[k, _T + q] + (w1 * a2 - w2 * a1)
-            v1 = K[k, _T + 3 + q] + (w2 * a0 - w0 * a2)
-            v2 = K[k, _T + 6 + q] + (w0 * a1 - w1 * a0)
-            K[k, _J + 3 * j + q] = d0 * v0 + d1 * v1 + d2 * v2
+@njit(cache=True, inline="always")
+def _jacobian_row(K, k, j, e0, e1, e2, a0, a1, a2, vb0, vb1, wb0, wb1, wb2, vl0, vl1, wl0, wl1, wl2):
+    """Row j of J into K[k]: e . (0, 0, 1) and e . (v + omega x a) for the two angles (v's z is 0)."""
+    K[k, _J + 3 * j] = e2
+    K[k, _J + 3 * j + 1] = (e0 * (vb0 + (wb1 * a2 - wb2 * a1)) + e1 * (vb1 + (wb2 * a0 - wb0 * a2))
+                            + e2 * (wb0 * a1 - wb1 * a0))
+    K[k, _J + 3 * j + 2] = (e0 * (vl0 + (wl1 * a2 - wl2 * a1)) + e1 * (vl1 + (wl2 * a0 - wl0 * a2))
+                            + e2 * (wl0 * a1 - wl1 * a0))
 
 
 @njit(cache=True, error_model="numpy")
