@@ -400,3 +400,38 @@ RPS3_ABERTH_TOL = 1e-11
 RPS3_KERNEL_FD_STEP = 1e-7
 #: Newton steps in the pose chart that end the 3-RPS kernel's polish.
 RPS3_KERNEL_POSE_STEPS = 2
+
+# --------------------------------------------------------------------------- hexapod (6-UPS) FK
+# The all-solutions forward kinematics of :mod:`shrm.modules.hexapod.fk` (docs/hexapod-fk.md):
+# a parameter homotopy in Study parameters x = (e, g) in C^8 on a random affine patch c.x = 1.
+#: 1.  A real forward solution is polished until every leg reproduces to this relative to its length.
+HEXAPOD_FK_LEG_RTOL = 1e-12
+#: 1.  Newton's corrector along a homotopy path stops once its step is below this times |x|.
+HEXAPOD_FK_CORRECTOR_TOL = 1e-10
+#: 1.  The corrector's step must fall below this times |x| after its first iteration, or the
+#: step in t is refused (keeps the predictor inside Newton's basin: no path jumping).
+HEXAPOD_FK_CORRECTOR_FIRST = 1e-3
+#: homotopy time.  First step of a path, t in [0, 1].
+HEXAPOD_FK_STEP0 = 0.1
+#: homotopy time.  A path whose step falls below this before t = 1 is ended there (a singular
+#: end point: a multiple solution, or one going to infinity) and flagged.
+HEXAPOD_FK_STEP_MIN = 1e-9
+#: steps.  Cap on the accepted + refused steps of one path.
+HEXAPOD_FK_MAX_STEPS = 4000
+#: Newton iterations at t = 1 after a path arrives (complex, on the patch).
+HEXAPOD_FK_END_ITER = 4
+#: 1.  An end point with |e.e| below this times |x|^2 is a solution at infinity (no rotation).
+HEXAPOD_FK_INFINITY_TOL = 1e-7
+#: 1.  An end point whose Study parameters (scaled to e.e = 1) have |Im| below this times their
+#: size is tried as a real pose (the real polish decides).
+HEXAPOD_FK_REAL_TRY_TOL = 1e-5
+#: 1.  Two end points closer than this (relative, on the normalised Study parameters) are one
+#: solution: two regular paths ending there mean a path jumped, and the platform is retracked.
+HEXAPOD_FK_DISTINCT_TOL = 1e-7
+#: 1.  An end point whose Jacobian has reciprocal condition below this is a singular (multiple)
+#: solution, its realness and multiplicity uncertain.
+HEXAPOD_FK_SINGULAR_RCOND = 1e-10
+#: Newton iterations of the real polish of a forward solution (six leg equations, pose chart).
+HEXAPOD_FK_POLISH_ITER = 8
+#: retracks with another gamma when a path fails or jumps, before the platform is flagged.
+HEXAPOD_FK_RETRIES = 3

@@ -1,0 +1,242 @@
+"""Compiled (numba) parameter homotopy of the 6-UPS forward kinematics (docs/hexapod-fk.md).
+
+The system (derivation/hexapod/README.md, Eq. S1-S3), in Study parameters x = (e, g) in C^8,
+e the (unnormalised) rotation quaternion and g = -p e / 2 the translation part, on the affine
+patch c.x = 1:
+
+- S1, Study's quadric: e.g = 0;
+- S2, leg j: u_j.u_j - r_j^2 e.e = 0 with u_j = N(a_j, b_j) e - 2 g, N(a, b) e = e b - a e
+  (quaternion products, a = base joint in m_i0, b = platform joint in m_i1, both pure);
+- S3, the patch: c.x - 1 = 0.
+
+The dots are bilinear (no conjugation).  A path follows x(t) from the stored generic start
+parameters P0 to the target P1 along P(tau) = P0 + tau (P1 - P0), tau = t / (t + gamma (1 - t))
+(the gamma trick), t from 0 to 1: RK4 predictor, Newton corrector, step halved on a refusal and
+doubled after three acceptances.  Parameters are laid out per leg, P[j] = (a_j, b_j, r_j^2),
+see :data:`P_A`, :data:`P_B`, :data:`P_R2`.
+
+Compiled per process; numba's file cache is guarded by :func:`shrm._numba_cache.guard`.
+"""
+import math
+
+import numba as nb
+import numpy as np
+
+from ...._numba_cache import guard
+
+guard()
+
+from ....tolerances import (HEXAPOD_FK_CORRECTOR_FIRST, HEXAPOD_FK_CORRECTOR_TOL, HEXAPOD_FK_END_ITER,
+                            HEXAPOD_FK_MAX_STEPS, HEXAPOD_FK_STEP0, HEXAPOD_FK_STEP_MIN, SCALE_FLOOR)
+
+#: first column of a_j (base joint, m_i0) in a parameter row
+P_A = 0
+#: first column of b_j (platform joint, m_i1)
+P_B = 3
+#: column of r_j^2 (m^2)
+P_R2 = 6
+#: columns of a parameter row
+P_COLS = 7
+#: unknowns (e0..e3, g0..g3) and equations (S1, six S2, S3)
+NX = 8
+#: path status codes
+REGULAR, AT_INFINITY, SINGULAR, FAILED = 0, 1, 2, 3
+
+#: scratch arrays of one path, (name, shape): declared once, allocated by :func:`workspace`
+WORKSPACE = (("P", (6, P_COLS)), ("H", (NX,)), ("Ht", (NX,)), ("J", (NX, NX)), ("u", (4,)), ("w", (4,)),
+             ("k1", (NX,)), ("k2", (NX,)), ("k3", (NX,)), ("k4", (NX,)), ("xs", (NX,)), ("xp", (NX,)))
+
+
+@nb.njit(cache=True)
+def apply_n(v, P, j, out):
+    """out = N(a_j, b_j) v = v b_j - a_j v (quaternion products, v (4,), a_j, b_j pure, P's row j).
+
+    N = [[0, d^T], [-d, -[s]x]] with d = a - b, s = a + b: skew, so N^T u = -N u."""
+    d0, d1, d2 = P[j, P_A] - P[j, P_B], P[j, P_A + 1] - P[j, P_B + 1], P[j, P_A + 2] - P[j, P_B + 2]
+    s0, s1, s2 = P[j, P_A] + P[j, P_B], P[j, P_A + 1] + P[j, P_B + 1], P[j, P_A + 2] + P[j, P_B + 2]
+    out[0] = d0 * v[1] + d1 * v[2] + d2 * v[3]
+    out[1] = -d0 * v[0] - (s1 * v[3] - s2 * v[2])
+    out[2] = -d1 * v[0] - (s2 * v[1] - s0 * v[3])
+    out[3] = -d2 * v[0] - (s0 * v[2] - s1 * v[1])
+
+
+@nb.njit(cache=True)
+def evaluate(x, P, dP, c, H, J, Ht, u, w):
+    """H = (S1, S2, S3)(x; P), J = dH/dx (8, 8) and Ht = dH/dtau along dP (module docstring)."""
+    ee = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]
+    H[0] = x[0] * x[4] + x[1] * x[5] + x[2] * x[6] + x[3] * x[7]
+    Ht[0] = 0.0
+    for k in range(4):
+        J[0, k] = x[4 + k]
+        J[0, 4 + k] = x[k]
+    for j in range(6):
+        apply_n(x, P, j, u)
+        for k in range(4):
+            u[k] -= 2.0 * x[4 + k]
+        r2 = P[j, P_R2]
+        H[1 + j] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3] - r2 * ee
+        apply_n(u, P, j, w)
+        for k in range(4):
+            J[1 + j, k] = -2.0 * w[k] - 2.0 * r2 * x[k]
+            J[1 + j, 4 + k] = -4.0 * u[k]
+        apply_n(x, dP, j, w)
+        Ht[1 + j] = 2.0 * (u[0] * w[0] + u[1] * w[1] + u[2] * w[2] + u[3] * w[3]) - dP[j, P_R2] * ee
+    s = -1.0 + 0.0j
+    for k in range(NX):
+        s += c[k] * x[k]
+        J[7, k] = c[k]
+    H[7] = s
+    Ht[7] = 0.0
+
+
+@nb.njit(cache=True)
+def solve_inplace(A, b):
+    """b = A^-1 b for a complex (n, n) A (overwritten), partial pivoting; returns the ratio of
+    the smallest to the largest pivot (a cheap reciprocal condition estimate, 0 if singular)."""
+    n = b.shape[0]
+    pmin, pmax = np.inf, 0.0
+    for col in range(n):
+        p = col
+        for i in range(col + 1, n):
+            if abs(A[i, col]) > abs(A[p, col]):
+                p = i
+        piv = abs(A[p, col])
+        pmin, pmax = min(pmin, piv), max(pmax, piv)
+        if piv == 0.0:
+            return 0.0
+        if p != col:
+            for k in range(n):
+                A[col, k], A[p, k] = A[p, k], A[col, k]
+            b[col], b[p] = b[p], b[col]
+        inv = 1.0 / A[col, col]
+        for i in range(col + 1, n):
+            f = A[i, col] * inv
+            if f != 0:
+                for k in range(col + 1, n):
+                    A[i, k] -= f * A[col, k]
+                b[i] -= f * b[col]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for k in range(i + 1, n):
+            s -= A[i, k] * b[k]
+        b[i] = s / A[i, i]
+    return pmin / max(pmax, SCALE_FLOOR)
+
+
+@nb.njit(cache=True)
+def _set_params(P0, dP, t, gamma, P):
+    """P = P0 + tau dP at time t; returns dtau/dt (tau = t / (t + gamma (1 - t)))."""
+    den = t + gamma * (1.0 - t)
+    tau = t / den
+    for j in range(6):
+        for k in range(P_COLS):
+            P[j, k] = P0[j, k] + tau * dP[j, k]
+    return gamma / (den * den)
+
+
+@nb.njit(cache=True)
+def _tangent(x, t, P0, dP, c, gamma, wk, out):
+    """out = dx/dt = -J^-1 dH/dtau dtau/dt at (x, t)."""
+    P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
+    dtau = _set_params(P0, dP, t, gamma, P)
+    evaluate(x, P, dP, c, H, J, Ht, u, w)
+    for k in range(NX):
+        out[k] = -Ht[k] * dtau
+    solve_inplace(J, out)
+
+
+@nb.njit(cache=True)
+def _norm(v):
+    s = 0.0
+    for k in range(v.shape[0]):
+        s += v[k].real * v[k].real + v[k].imag * v[k].imag
+    return math.sqrt(s)
+
+
+@nb.njit(cache=True)
+def newton(x, t, P0, dP, c, gamma, wk, iters, first):
+    """Newton on H(., t) from x (in place), at most ``iters`` steps; True when the step falls
+    below HEXAPOD_FK_CORRECTOR_TOL |x| (and the first one below ``first`` |x|).  wk[1] keeps H."""
+    P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
+    _set_params(P0, dP, t, gamma, P)
+    for it in range(iters):
+        evaluate(x, P, dP, c, H, J, Ht, u, w)
+        for k in range(NX):
+            Ht[k] = -H[k]
+        solve_inplace(J, Ht)
+        for k in range(NX):
+            x[k] += Ht[k]
+        step, size = _norm(Ht), max(_norm(x), SCALE_FLOOR)
+        if it == 0 and step > first * size:
+            return False
+        if step <= HEXAPOD_FK_CORRECTOR_TOL * size:
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _rk4(x, t, h, P0, dP, c, gamma, wk):
+    """wk[11] (xp) = RK4 prediction of x(t + h)."""
+    k1, k2, k3, k4, xs, xp = wk[6], wk[7], wk[8], wk[9], wk[10], wk[11]
+    _tangent(x, t, P0, dP, c, gamma, wk, k1)
+    for k in range(NX):
+        xs[k] = x[k] + 0.5 * h * k1[k]
+    _tangent(xs, t + 0.5 * h, P0, dP, c, gamma, wk, k2)
+    for k in range(NX):
+        xs[k] = x[k] + 0.5 * h * k2[k]
+    _tangent(xs, t + 0.5 * h, P0, dP, c, gamma, wk, k3)
+    for k in range(NX):
+        xs[k] = x[k] + h * k3[k]
+    _tangent(xs, min(t + h, 1.0), P0, dP, c, gamma, wk, k4)
+    for k in range(NX):
+        xp[k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+
+
+@nb.njit(cache=True)
+def track(x, P0, dP, c, gamma, wk):
+    """Follow x (8,) (in place) from t = 0 to 1; returns (t reached, steps taken)."""
+    t, h, good, steps = 0.0, HEXAPOD_FK_STEP0, 0, 0
+    xp = wk[11]
+    while t < 1.0 and steps < HEXAPOD_FK_MAX_STEPS:
+        steps += 1
+        h = min(h, 1.0 - t)
+        _rk4(x, t, h, P0, dP, c, gamma, wk)
+        tn = 1.0 if t + h >= 1.0 else t + h
+        if newton(xp, tn, P0, dP, c, gamma, wk, 3, HEXAPOD_FK_CORRECTOR_FIRST):
+            for k in range(NX):
+                x[k] = xp[k]
+            t, good = tn, good + 1
+            if good >= 3:
+                h, good = 2.0 * h, 0
+        else:
+            h, good = 0.5 * h, 0
+            if h < HEXAPOD_FK_STEP_MIN:
+                break
+    return t, steps
+
+
+@nb.njit(cache=True)
+def end_rcond(x, P1, c, wk):
+    """Reciprocal condition estimate of the Jacobian at x for the target parameters P1."""
+    P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
+    evaluate(x, P1, P1, c, H, J, Ht, u, w)
+    return solve_inplace(J, Ht)
+
+
+@nb.njit(cache=True)
+def track_all(X0, P0, P1, c, gamma, X, tend, steps, rcond, wk):
+    """Track every start point X0[i] (n, 8) to P1: end points X, time reached, steps, rcond."""
+    dP = P1 - P0
+    for i in range(X0.shape[0]):
+        for k in range(NX):
+            X[i, k] = X0[i, k]
+        t, n = track(X[i], P0, dP, c, gamma, wk)
+        if t >= 1.0:
+            newton(X[i], 1.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf)
+        tend[i], steps[i] = t, n
+        rcond[i] = end_rcond(X[i], P1, c, wk)
+
+
+def workspace():
+    """The scratch arrays of :data:`WORKSPACE`, complex128, as a tuple in its order."""
+    return tuple(np.zeros(shape, np.complex128) for _, shape in WORKSPACE)
