@@ -407,19 +407,28 @@ RPS3_KERNEL_POSE_STEPS = 2
 #: 1.  A real forward solution is polished until every leg reproduces to this relative to its length.
 HEXAPOD_FK_LEG_RTOL = 1e-12
 #: 1.  Newton's corrector along a homotopy path stops once its step is below this times |x|.
-HEXAPOD_FK_CORRECTOR_TOL = 1e-10
+HEXAPOD_FK_CORRECTOR_TOL = 1e-6
 #: 1.  The corrector's step must fall below this times |x| after its first iteration, or the
 #: step in t is refused (keeps the predictor inside Newton's basin: no path jumping).
-HEXAPOD_FK_CORRECTOR_FIRST = 1e-3
+HEXAPOD_FK_CORRECTOR_FIRST = 0.1
 #: homotopy time.  First step of a path, t in [0, 1].
 HEXAPOD_FK_STEP0 = 0.1
+#: 1.  Factor on a path's step after a corrector of 1, 2, 3 Newton iterations.
+HEXAPOD_FK_STEP_GROWTH = (3.0, 2.0, 1.25)
 #: homotopy time.  A path whose step falls below this before t = 1 is ended there (a singular
 #: end point: a multiple solution, or one going to infinity) and flagged.
 HEXAPOD_FK_STEP_MIN = 1e-9
 #: steps.  Cap on the accepted + refused steps of one path.
 HEXAPOD_FK_MAX_STEPS = 4000
 #: Newton iterations at t = 1 after a path arrives (complex, on the patch).
-HEXAPOD_FK_END_ITER = 4
+HEXAPOD_FK_END_ITER = 6
+#: homotopy time.  A path that stalls before 1 - this is a failed path (retracked); one that
+#: stalls closer to t = 1 ends at a singular point (at infinity, or a multiple solution).
+HEXAPOD_FK_END_ZONE = 1e-2
+#: 1.  An end point whose normalised Study parameters have |Im| below this times their size
+#: is real beyond doubt (a regular end point converges to rounding); up to
+#: HEXAPOD_FK_REAL_TRY_TOL it is tried and, if real, flagged uncertain (a near-real pair).
+HEXAPOD_FK_REAL_TOL = 1e-9
 #: 1.  An end point with |e.e| below this times |x|^2 is a solution at infinity (no rotation).
 HEXAPOD_FK_INFINITY_TOL = 1e-7
 #: 1.  An end point whose Study parameters (scaled to e.e = 1) have |Im| below this times their

@@ -27,7 +27,9 @@ from ...._numba_cache import guard
 guard()
 
 from ....tolerances import (HEXAPOD_FK_CORRECTOR_FIRST, HEXAPOD_FK_CORRECTOR_TOL, HEXAPOD_FK_END_ITER,
-                            HEXAPOD_FK_MAX_STEPS, HEXAPOD_FK_STEP0, HEXAPOD_FK_STEP_MIN, SCALE_FLOOR)
+                            HEXAPOD_FK_END_ZONE,
+                            HEXAPOD_FK_MAX_STEPS, HEXAPOD_FK_STEP0, HEXAPOD_FK_STEP_GROWTH, HEXAPOD_FK_STEP_MIN,
+                            SCALE_FLOOR)
 
 #: first column of a_j (base joint, m_i0) in a parameter row
 P_A = 0
@@ -124,6 +126,44 @@ def solve_inplace(A, b):
 
 
 @nb.njit(cache=True)
+def _l1(z):
+    return abs(z.real) + abs(z.imag)
+
+
+@nb.njit(cache=True)
+def solve2_inplace(A, b, d):
+    """b = A^-1 b and d = A^-1 d for a complex (n, n) A (overwritten), partial pivoting."""
+    n = b.shape[0]
+    for col in range(n):
+        p = col
+        for i in range(col + 1, n):
+            if _l1(A[i, col]) > _l1(A[p, col]):
+                p = i
+        if A[p, col] == 0:
+            return False
+        if p != col:
+            for k in range(n):
+                A[col, k], A[p, k] = A[p, k], A[col, k]
+            b[col], b[p] = b[p], b[col]
+            d[col], d[p] = d[p], d[col]
+        inv = 1.0 / A[col, col]
+        for i in range(col + 1, n):
+            f = A[i, col] * inv
+            for k in range(col + 1, n):
+                A[i, k] -= f * A[col, k]
+            b[i] -= f * b[col]
+            d[i] -= f * d[col]
+    for i in range(n - 1, -1, -1):
+        s, q = b[i], d[i]
+        for k in range(i + 1, n):
+            s -= A[i, k] * b[k]
+            q -= A[i, k] * d[k]
+        inv = 1.0 / A[i, i]
+        b[i], d[i] = s * inv, q * inv
+    return True
+
+
+@nb.njit(cache=True)
 def _set_params(P0, dP, t, gamma, P):
     """P = P0 + tau dP at time t; returns dtau/dt (tau = t / (t + gamma (1 - t)))."""
     den = t + gamma * (1.0 - t)
@@ -135,17 +175,6 @@ def _set_params(P0, dP, t, gamma, P):
 
 
 @nb.njit(cache=True)
-def _tangent(x, t, P0, dP, c, gamma, wk, out):
-    """out = dx/dt = -J^-1 dH/dtau dtau/dt at (x, t)."""
-    P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
-    dtau = _set_params(P0, dP, t, gamma, P)
-    evaluate(x, P, dP, c, H, J, Ht, u, w)
-    for k in range(NX):
-        out[k] = -Ht[k] * dtau
-    solve_inplace(J, out)
-
-
-@nb.njit(cache=True)
 def _norm(v):
     s = 0.0
     for k in range(v.shape[0]):
@@ -154,62 +183,67 @@ def _norm(v):
 
 
 @nb.njit(cache=True)
-def newton(x, t, P0, dP, c, gamma, wk, iters, first):
-    """Newton on H(., t) from x (in place), at most ``iters`` steps; True when the step falls
-    below HEXAPOD_FK_CORRECTOR_TOL |x| (and the first one below ``first`` |x|).  wk[1] keeps H."""
+def correct(x, t, P0, dP, c, gamma, wk, iters, first, tol, dx):
+    """Newton on H(., t) from x (in place), at most ``iters`` steps, each solving for the Newton
+    step and the tangent dx/dt (into ``dx``) with one LU.  Returns the iterations used once the
+    step falls below ``tol`` |x|, 0 when it does not (or when the first step exceeds
+    ``first`` |x|)."""
     P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
-    _set_params(P0, dP, t, gamma, P)
+    dtau = _set_params(P0, dP, t, gamma, P)
     for it in range(iters):
         evaluate(x, P, dP, c, H, J, Ht, u, w)
         for k in range(NX):
-            Ht[k] = -H[k]
-        solve_inplace(J, Ht)
+            H[k] = -H[k]
+            dx[k] = -Ht[k] * dtau
+        if not solve2_inplace(J, H, dx):
+            return 0
         for k in range(NX):
-            x[k] += Ht[k]
-        step, size = _norm(Ht), max(_norm(x), SCALE_FLOOR)
+            x[k] += H[k]
+        step, size = _norm(H), max(_norm(x), SCALE_FLOOR)
         if it == 0 and step > first * size:
-            return False
-        if step <= HEXAPOD_FK_CORRECTOR_TOL * size:
-            return True
-    return False
+            return 0
+        if step <= tol * size:
+            return it + 1
+    return 0
 
 
 @nb.njit(cache=True)
-def _rk4(x, t, h, P0, dP, c, gamma, wk):
-    """wk[11] (xp) = RK4 prediction of x(t + h)."""
-    k1, k2, k3, k4, xs, xp = wk[6], wk[7], wk[8], wk[9], wk[10], wk[11]
-    _tangent(x, t, P0, dP, c, gamma, wk, k1)
+def _predict(x0, d0, t0, x1, d1, t1, t, out):
+    """out = the cubic Hermite polynomial through (t0, x0, x0'), (t1, x1, x1') at t (extrapolation)."""
+    D = t1 - t0
+    s = (t - t0) / D
+    s2, s3 = s * s, s * s * s
+    h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
     for k in range(NX):
-        xs[k] = x[k] + 0.5 * h * k1[k]
-    _tangent(xs, t + 0.5 * h, P0, dP, c, gamma, wk, k2)
-    for k in range(NX):
-        xs[k] = x[k] + 0.5 * h * k2[k]
-    _tangent(xs, t + 0.5 * h, P0, dP, c, gamma, wk, k3)
-    for k in range(NX):
-        xs[k] = x[k] + h * k3[k]
-    _tangent(xs, min(t + h, 1.0), P0, dP, c, gamma, wk, k4)
-    for k in range(NX):
-        xp[k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+        out[k] = h00 * x0[k] + h10 * D * d0[k] + h01 * x1[k] + h11 * D * d1[k]
 
 
 @nb.njit(cache=True)
 def track(x, P0, dP, c, gamma, wk):
-    """Follow x (8,) (in place) from t = 0 to 1; returns (t reached, steps taken)."""
-    t, h, good, steps = 0.0, HEXAPOD_FK_STEP0, 0, 0
-    xp = wk[11]
+    """Follow x (8,) (in place) from t = 0 to 1; returns (t reached, steps taken).  Predictor:
+    Euler on the first step, then the cubic Hermite extrapolation of the last two points;
+    corrector :func:`correct`; the step grows after a corrector of one or two iterations."""
+    xprev, dprev, dx, dn, xp = wk[6], wk[7], wk[8], wk[9], wk[11]
+    if correct(x, 0.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf, HEXAPOD_FK_CORRECTOR_TOL, dx) == 0:
+        return 0.0, 0
+    t, tprev, h, steps = 0.0, -1.0, HEXAPOD_FK_STEP0, 0
     while t < 1.0 and steps < HEXAPOD_FK_MAX_STEPS:
         steps += 1
         h = min(h, 1.0 - t)
-        _rk4(x, t, h, P0, dP, c, gamma, wk)
         tn = 1.0 if t + h >= 1.0 else t + h
-        if newton(xp, tn, P0, dP, c, gamma, wk, 3, HEXAPOD_FK_CORRECTOR_FIRST):
+        if tprev < 0.0:
             for k in range(NX):
-                x[k] = xp[k]
-            t, good = tn, good + 1
-            if good >= 3:
-                h, good = 2.0 * h, 0
+                xp[k] = x[k] + h * dx[k]
         else:
-            h, good = 0.5 * h, 0
+            _predict(xprev, dprev, tprev, x, dx, t, tn, xp)
+        it = correct(xp, tn, P0, dP, c, gamma, wk, 3, HEXAPOD_FK_CORRECTOR_FIRST, HEXAPOD_FK_CORRECTOR_TOL, dn)
+        if it > 0:
+            for k in range(NX):
+                xprev[k], dprev[k], x[k], dx[k] = x[k], dx[k], xp[k], dn[k]
+            tprev, t = t, tn
+            h *= HEXAPOD_FK_STEP_GROWTH[it - 1]
+        else:
+            h *= 0.5
             if h < HEXAPOD_FK_STEP_MIN:
                 break
     return t, steps
@@ -231,8 +265,8 @@ def track_all(X0, P0, P1, c, gamma, X, tend, steps, rcond, wk):
         for k in range(NX):
             X[i, k] = X0[i, k]
         t, n = track(X[i], P0, dP, c, gamma, wk)
-        if t >= 1.0:
-            newton(X[i], 1.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf)
+        if t >= 1.0 - HEXAPOD_FK_END_ZONE:
+            correct(X[i], 1.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf, 0.0, wk[9])
         tend[i], steps[i] = t, n
         rcond[i] = end_rcond(X[i], P1, c, wk)
 

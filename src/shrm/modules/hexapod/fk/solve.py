@@ -1,0 +1,191 @@
+"""All forward solutions of a 6-UPS (Gough-Stewart) module: :func:`fk_all` (docs/hexapod-fk.md).
+
+Method: a parameter homotopy in Study parameters from a stored generic start system (the 40
+solutions of a random complex platform, derivation/hexapod/make_start_system.py), tracked by
+the compiled kernel :mod:`._kernels` with the gamma trick.  By the parameter continuation
+theorem (Morgan & Sommese 1989) the 40 paths reach every isolated solution of the target; paths
+that end at infinity (e.e -> 0) or on a multiple solution are classified by their end points.
+Completeness: 40 distinct regular end points are all (the generic bound is 40); fewer are flagged
+unless every path ended regularly, at infinity or on a singular point (then the design has fewer).
+"""
+import functools
+import pathlib
+
+import numpy as np
+
+from ....errors import ShrmError
+from ....tolerances import (HEXAPOD_FK_DISTINCT_TOL, HEXAPOD_FK_END_ZONE, HEXAPOD_FK_INFINITY_TOL,
+                            HEXAPOD_FK_LEG_RTOL, HEXAPOD_FK_REAL_TOL, HEXAPOD_FK_REAL_TRY_TOL, HEXAPOD_FK_RETRIES,
+                            HEXAPOD_FK_SINGULAR_RCOND)
+from .polish import polish
+from .result import (AT_INFINITY, FAILED, MISSING, N_SOLUTIONS, REGULAR, SINGULAR, HexapodFkAll)
+from .study import normalised, pose_from_study
+
+_DATA = pathlib.Path(__file__).resolve().parents[1] / "_data" / "fk_start.npz"
+
+#: the gammas of the successive attempts on one platform (unit complex numbers, fixed so that a
+#: result is reproducible); attempt k uses GAMMAS[k]
+GAMMAS = tuple(np.exp(1j * a) for a in (0.7137, 2.2291, -1.3183, 2.9015, -2.4427))
+
+
+@functools.lru_cache(maxsize=1)
+def start_system():
+    """(P0 (6, 7) complex, c (8,) complex, X0 (40, 8) complex) of the stored start system."""
+    with np.load(_DATA) as d:
+        return d["P0"], d["c"], d["X0"]
+
+
+def _check(base, platform, legs):
+    """Broadcast and check the input; returns (base (n, 6, 3), platform (n, 6, 3), legs (n, 6), shape)."""
+    try:
+        base, platform, legs = (np.asarray(v, dtype=float) for v in (base, platform, legs))
+    except (TypeError, ValueError) as exc:
+        raise ShrmError(f"hexapod fk_all: base, platform and legs must be real arrays ({exc})") from None
+    if base.shape[-2:] != (6, 3) or platform.shape[-2:] != (6, 3) or legs.shape[-1:] != (6,):
+        raise ShrmError(f"hexapod fk_all: base and platform must be (..., 6, 3) and legs (..., 6) m, got "
+                        f"{base.shape}, {platform.shape}, {legs.shape}")
+    try:
+        shape = np.broadcast_shapes(base.shape[:-2], platform.shape[:-2], legs.shape[:-1])
+    except ValueError:
+        raise ShrmError(f"hexapod fk_all: leading axes of {base.shape}, {platform.shape}, {legs.shape} "
+                        "do not broadcast") from None
+    if not (np.isfinite(base).all() and np.isfinite(platform).all() and np.isfinite(legs).all()):
+        raise ShrmError("hexapod fk_all: base, platform and legs must be finite")
+    if (legs <= 0).any():
+        raise ShrmError("hexapod fk_all: leg lengths must be positive (m)")
+    n = int(np.prod(shape))
+    b = np.broadcast_to(base, shape + (6, 3)).reshape(n, 6, 3)
+    pl = np.broadcast_to(platform, shape + (6, 3)).reshape(n, 6, 3)
+    return b, pl, np.broadcast_to(legs, shape + (6,)).reshape(n, 6), shape
+
+
+def _target(base, platform, legs):
+    """Centred and scaled target parameters P1 (6, 7) and the map back: (P1, ca, cb, s)."""
+    ca, cb = base.mean(axis=0), platform.mean(axis=0)
+    s = max(np.abs(base - ca).max(), np.abs(platform - cb).max(), legs.max())
+    P1 = np.zeros((6, 7), np.complex128)
+    P1[:, 0:3], P1[:, 3:6], P1[:, 6] = (base - ca) / s, (platform - cb) / s, (legs / s) ** 2
+    return P1, ca, cb, s
+
+
+def _attempt(P1, gamma):
+    """Track the 40 start solutions to P1 with ``gamma``: (X (40, 8), status (40,), rcond (40,), steps)."""
+    from . import _kernels as K
+    P0, c, X0 = start_system()
+    n = X0.shape[0]
+    X, tend, steps, rc = np.zeros_like(X0), np.zeros(n), np.zeros(n, np.int64), np.zeros(n)
+    K.track_all(X0, P0, P1, c, gamma, X, tend, steps, rc, K.workspace())
+    xn, ee = normalised(X)
+    status = np.where(ee < HEXAPOD_FK_INFINITY_TOL, AT_INFINITY,
+                      np.where(rc < HEXAPOD_FK_SINGULAR_RCOND, SINGULAR, REGULAR))
+    status = np.where(tend < 1.0 - HEXAPOD_FK_END_ZONE, FAILED, status)
+    status = np.where((tend < 1.0) & (status == REGULAR), SINGULAR, status)
+    return xn, status.astype(np.int8), rc, int(steps.sum())
+
+
+def _distance(x, y):
+    """Relative distance of normalised Study parameters x (k, 8) and y (m, 8), up to sign (k, m)."""
+    d = np.minimum(np.abs(x[:, None] - y[None]).max(-1), np.abs(x[:, None] + y[None]).max(-1))
+    return d / np.maximum(np.maximum(np.abs(x).max(-1)[:, None], np.abs(y).max(-1)[None]), 1.0)
+
+
+def _merge(kept, xn, status):
+    """Add the regular end points of xn not yet in ``kept`` (list); True if two regular paths of
+    this attempt ended at one point (a path jumped)."""
+    reg = xn[status == REGULAR]
+    d = _distance(reg, reg) + np.eye(len(reg))
+    jumped = bool((d < HEXAPOD_FK_DISTINCT_TOL).any())
+    for x in reg:
+        if not kept or _distance(x[None], np.array(kept)).min() >= HEXAPOD_FK_DISTINCT_TOL:
+            kept.append(x)
+    return jumped
+
+
+def _solve_one(P1, retries):
+    """Solutions of one scaled platform: (x (40, 8), status (40,), complete, attempts, steps)."""
+    kept, steps = [], 0
+    for k in range(retries + 1):
+        xn, status, rc, n = _attempt(P1, GAMMAS[k % len(GAMMAS)])
+        steps += n
+        jumped = _merge(kept, xn, status)
+        if len(kept) >= N_SOLUTIONS or not (jumped or (status == FAILED).any()):
+            break
+    other = [(x, s) for x, s in zip(xn, status) if s != REGULAR]
+    x = np.full((N_SOLUTIONS, 8), np.nan + 0j)
+    st = np.full(N_SOLUTIONS, MISSING, np.int8)
+    rows = [(xk, REGULAR) for xk in kept] + other
+    for i, (xk, sk) in enumerate(rows[:N_SOLUTIONS]):
+        x[i], st[i] = xk, sk
+    complete = len(kept) >= N_SOLUTIONS or not (jumped or (status == FAILED).any())
+    return x, st, complete, k + 1, steps
+
+
+def _real_solutions(base, platform, legs, q, p, xn, status):
+    """Polished real poses of one platform: (is_real (40,), q (40, 4), p (40, 3), error (40,), doubt (40,))."""
+    size = np.maximum(np.nan_to_num(np.abs(xn), nan=0.0).max(-1), 1.0)
+    im = np.nan_to_num(np.abs(xn.imag).max(-1), nan=np.inf) / size
+    finite = (status == REGULAR) | (status == SINGULAR)
+    tried = finite & (im <= HEXAPOD_FK_REAL_TRY_TOL)
+    qr = np.full((N_SOLUTIONS, 4), np.nan)
+    pr = np.full((N_SOLUTIONS, 3), np.nan)
+    err = np.full(N_SOLUTIONS, np.nan)
+    doubt = (finite & (im > HEXAPOD_FK_REAL_TOL) & tried) | (status == SINGULAR)
+    if tried.any():
+        qq, pp, ee = polish(base, platform, legs, q[tried].real, p[tried].real)
+        qr[tried], pr[tried], err[tried] = qq, pp, ee
+    is_real = tried & (err <= HEXAPOD_FK_LEG_RTOL)
+    doubt |= tried & ~is_real & (im <= HEXAPOD_FK_REAL_TOL)
+    idx = np.flatnonzero(is_real)
+    for a, i in enumerate(idx):          # two end points polished to one pose: count it once
+        for j in idx[:a]:
+            if is_real[j] and np.abs(qr[i] - qr[j]).max() + np.abs(pr[i] - pr[j]).max() / legs.max() \
+                    < HEXAPOD_FK_DISTINCT_TOL:
+                is_real[i], doubt[i], doubt[j] = False, True, True
+    return is_real, qr, pr, err, doubt
+
+
+def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES):
+    """All forward solutions of 6-UPS modules (derivation/hexapod/README.md, Eq. S1-S3).
+
+    Parameters
+    ----------
+    base : array-like, shape (..., 6, 3)
+        Base joints a_j, m, frame m_i0.
+    platform : array-like, shape (..., 6, 3)
+        Platform joints b_j, m, frame m_i1.
+    legs : array-like, shape (..., 6)
+        Leg lengths r_j = |R b_j + p - a_j|, m.
+    retries : int
+        Retracks with another gamma when a path fails or jumps (:data:`GAMMAS`).
+
+    Returns
+    -------
+    HexapodFkAll
+        The 40 complex solutions (quaternion, position), the polished real ones and their
+        flags; see :class:`.result.HexapodFkAll`.  Leading axes are those of the broadcast input.
+    """
+    if not isinstance(retries, (int, np.integer)) or retries < 0:
+        raise ShrmError(f"hexapod fk_all: retries must be a non-negative integer, got {retries!r}")
+    base, platform, legs, shape = _check(base, platform, legs)
+    parts = [_platform(base[i], platform[i], legs[i], int(retries)) for i in range(len(legs))]
+    return HexapodFkAll.stack(parts, shape)
+
+
+def _platform(base, platform, legs, retries):
+    """The fields of :class:`HexapodFkAll` for one platform (dict)."""
+    P1, ca, cb, s = _target(base, platform, legs)
+    xn, status, complete, attempts, steps = _solve_one(P1, retries)
+    q, p = pose_from_study(xn)
+    q = np.where((status == AT_INFINITY)[:, None], np.nan, q)
+    p = s * p + ca - np.einsum("nij,j->ni", _rot(q), cb)
+    is_real, qr, pr, err, doubt = _real_solutions(base, platform, legs, q, p, xn, status)
+    order = np.lexsort((np.arange(N_SOLUTIONS), ~is_real))
+    return dict(quaternion=q[order], position=p[order], study=xn[order], status=status[order],
+                is_real=is_real[order], real_quaternion=qr[order], real_position=pr[order],
+                leg_error=err[order], uncertain_solution=doubt[order], complete=complete,
+                attempts=attempts, steps=steps)
+
+
+def _rot(q):
+    from .study import rotation
+    return rotation(np.nan_to_num(q))
