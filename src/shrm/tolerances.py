@@ -407,10 +407,10 @@ RPS3_KERNEL_POSE_STEPS = 2
 #: 1.  A real forward solution is polished until every leg reproduces to this relative to its length.
 HEXAPOD_FK_LEG_RTOL = 1e-12
 #: 1.  Newton's corrector along a homotopy path stops once its step is below this times |x|.
-HEXAPOD_FK_CORRECTOR_TOL = 1e-6
+HEXAPOD_FK_CORRECTOR_TOL = 1e-5
 #: 1.  The corrector's step must fall below this times |x| after its first iteration, or the
 #: step in t is refused (keeps the predictor inside Newton's basin: no path jumping).
-HEXAPOD_FK_CORRECTOR_FIRST = 0.1
+HEXAPOD_FK_CORRECTOR_FIRST = 0.3
 #: homotopy time.  First step of a path, t in [0, 1].
 HEXAPOD_FK_STEP0 = 0.1
 #: 1.  Factor on a path's step after a corrector of 1, 2, 3 Newton iterations.

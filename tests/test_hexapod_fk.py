@@ -1,0 +1,173 @@
+"""All-solutions forward kinematics of the 6-UPS module (shrm.modules.hexapod.fk, docs/hexapod-fk.md)."""
+import importlib.util
+
+import numpy as np
+import pytest
+
+from shrm.errors import ShrmError
+from shrm.modules.hexapod.fk import AT_INFINITY, N_SOLUTIONS, REGULAR, fk_all
+from shrm.modules.hexapod.fk import _kernels as K
+from shrm.modules.hexapod.fk.solve import start_system
+from shrm.modules.hexapod.fk.study import rotation, sign_fixed
+from shrm.tolerances import HEXAPOD_FK_LEG_RTOL
+
+import hexapod_independent_fk as independent
+
+#: Dietmaier (1998), the platform with 40 real forward solutions (as in docs/hexapod-fk.md)
+DIETMAIER_BASE = np.array([(0, 0, 0), (1.107915, 0, 0), (0.549094, 0.756063, 0), (0.735077, -0.223935, 0.525991),
+                           (0.514188, -0.526063, -0.368418), (0.590473, 0.094733, -0.205018)])
+DIETMAIER_PLATFORM = np.array([(0, 0, 0), (0.542805, 0, 0), (0.956919, -0.528915, 0),
+                               (0.665885, -0.353482, 1.402538), (0.478359, 1.158742, 0.107672),
+                               (-0.137087, -0.235121, 0.353913)])
+DIETMAIER_LEGS = np.array([1, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071])
+
+
+def semi_regular(Rb, ab, Rp, ap):
+    """Base joints at radius Rb, angles +-ab about 0, 120, 240 deg; platform joints at Rp, +-ap
+    about 60, 180, 300 deg; leg j joins base joint j to the nearest platform joint."""
+    th = np.deg2rad([0.0, 120.0, 240.0])
+    ang_b = np.array([t + s * ab for t in th for s in (-1, 1)])
+    ang_p = np.array([t + np.pi / 3 + s * ap for t in th for s in (-1, 1)])
+    base = np.stack([Rb * np.cos(ang_b), Rb * np.sin(ang_b), 0 * ang_b], 1)
+    platform = np.stack([Rp * np.cos(ang_p), Rp * np.sin(ang_p), 0 * ang_p], 1)
+    return base, np.roll(platform, 1, axis=0)
+
+
+def random_design(rng, kind):
+    if kind == "general":
+        return rng.uniform(-1, 1, (6, 3)), rng.uniform(-0.7, 0.7, (6, 3))
+    if kind == "planar":
+        return (np.c_[rng.uniform(-1, 1, (6, 2)), np.zeros(6)], np.c_[rng.uniform(-0.7, 0.7, (6, 2)), np.zeros(6)])
+    return semi_regular(1.0, np.deg2rad(rng.uniform(5, 25)), rng.uniform(0.4, 0.8), np.deg2rad(rng.uniform(5, 25)))
+
+
+def random_pose(rng, tilt=1.0):
+    q = np.r_[1.0, tilt * rng.uniform(-0.5, 0.5, 3)]
+    return sign_fixed(q / np.linalg.norm(q)), np.r_[rng.uniform(-0.3, 0.3, 2), rng.uniform(0.7, 1.2)]
+
+
+def legs_of(base, platform, q, p):
+    return np.linalg.norm(platform @ rotation(q).T + p - base, axis=1)
+
+
+def real_poses(res):
+    return res.real_quaternion[res.is_real], res.real_position[res.is_real]
+
+
+def test_dietmaier_platform_has_40_real_solutions():
+    res = fk_all(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS)
+    assert res.n_real == 40 and res.complete and not res.uncertain
+    assert (res.status == REGULAR).all()
+    q, p = real_poses(res)
+    assert np.abs(legs_of_many(q, p) / DIETMAIER_LEGS - 1).max() <= HEXAPOD_FK_LEG_RTOL
+    assert (q[:, 0] > 0).all() and np.allclose(np.linalg.norm(q, axis=1), 1, rtol=0, atol=1e-15)
+
+
+def legs_of_many(q, p):
+    return np.stack([legs_of(DIETMAIER_BASE, DIETMAIER_PLATFORM, qk, pk) for qk, pk in zip(q, p)])
+
+
+@pytest.mark.parametrize("kind", ["general", "planar", "semi-regular"])
+def test_legs_of_a_known_pose_give_that_pose_back(kind):
+    rng = np.random.default_rng({"general": 1, "planar": 2, "semi-regular": 3}[kind])
+    for _ in range(4):
+        base, platform = random_design(rng, kind)
+        q, p = random_pose(rng)
+        res = fk_all(base, platform, legs_of(base, platform, q, p))
+        qr, pr = real_poses(res)
+        assert res.complete and not res.uncertain
+        assert (np.abs(qr - q).max(1) + np.abs(pr - p).max(1)).min() < 1e-9
+        assert np.nanmax(res.leg_error[res.is_real]) <= HEXAPOD_FK_LEG_RTOL
+
+
+def test_planar_solutions_come_in_mirror_pairs_through_the_base_plane():
+    rng = np.random.default_rng(4)
+    base, platform = random_design(rng, "planar")
+    q, p = random_pose(rng)
+    res = fk_all(base, platform, legs_of(base, platform, q, p))
+    qr, pr = real_poses(res)
+    M = np.diag([1.0, 1.0, -1.0])
+    for qk, pk in zip(qr, pr):               # (R, p) -> (M R M, M p): q -> (w, -x, -y, z)
+        qm, pm = sign_fixed(qk * [1, -1, -1, 1]), M @ pk
+        assert (np.abs(qr - qm).max(1) + np.abs(pr - pm).max(1)).min() < 1e-9
+    assert res.n_real % 2 == 0 and res.n_finite == N_SOLUTIONS
+
+
+def test_semi_regular_hexagons_have_28_finite_solutions_and_12_at_infinity():
+    # measured with this solver on every semi-regular design tried (docs/hexapod-fk.md): the
+    # 3-fold symmetry sends 12 of the 40 generic solutions to infinity (e.e -> 0)
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        base, platform = random_design(rng, "semi-regular")
+        q, p = random_pose(rng)
+        res = fk_all(base, platform, legs_of(base, platform, q, p))
+        assert res.complete and res.n_finite == 28 and res.n_at_infinity == 12
+        assert np.isnan(res.quaternion[res.status == AT_INFINITY]).all()
+
+
+def test_random_general_platforms_have_40_distinct_solutions_and_the_independent_real_ones():
+    rng = np.random.default_rng(6)
+    for _ in range(20):
+        base, platform = random_design(rng, "general")
+        legs = rng.uniform(0.8, 1.6, 6)
+        res = fk_all(base, platform, legs)
+        assert res.complete and res.n_finite == N_SOLUTIONS and (res.status == REGULAR).all()
+        qi, pi = independent.real_solutions(base, platform, legs, n_starts=300)
+        qr, pr = real_poses(res)
+        assert len(qi) <= res.n_real
+        for qk, pk in zip(qi, pi):
+            assert (np.abs(qr - qk).max(1) + np.abs(pr - pk).max(1)).min() < 1e-6
+
+
+def test_a_batch_equals_a_loop_of_single_calls():
+    rng = np.random.default_rng(7)
+    designs = [random_design(rng, "general") for _ in range(4)]
+    base = np.stack([d[0] for d in designs]).reshape(2, 2, 6, 3)
+    platform = np.stack([d[1] for d in designs]).reshape(2, 2, 6, 3)
+    legs = rng.uniform(0.8, 1.6, (2, 2, 6))
+    res = fk_all(base, platform, legs)
+    assert res.quaternion.shape == (2, 2, 40, 4) and res.n_real.shape == (2, 2)
+    one = fk_all(base[1, 0], platform[1, 0], legs[1, 0])
+    np.testing.assert_array_equal(res.real_quaternion[1, 0], one.real_quaternion)
+    np.testing.assert_array_equal(res.study[1, 0], one.study)
+
+
+def test_stored_start_system_holds_40_distinct_regular_solutions():
+    P0, c, X0 = start_system()
+    assert X0.shape == (N_SOLUTIONS, 8)
+    wk = K.workspace()
+    for x in X0:
+        K.evaluate(x, P0, P0, c, wk[1], wk[3], wk[2], wk[4], wk[5])
+        assert np.abs(wk[1]).max() < 1e-12
+        assert K.end_rcond(x.copy(), P0, c, K.workspace()) > 1e-6
+    d = np.abs(X0[:, None] - X0[None]).max(-1) + np.eye(N_SOLUTIONS)
+    assert d.min() > 1e-3
+
+
+@pytest.mark.parametrize("args, match", [
+    ((np.zeros((5, 3)), np.zeros((6, 3)), np.ones(6)), "must be"),
+    ((np.zeros((6, 3)), np.zeros((6, 3)), -np.ones(6)), "positive"),
+    ((np.zeros((6, 3)), np.full((6, 3), np.nan), np.ones(6)), "finite"),
+    ((np.zeros((2, 6, 3)), np.zeros((3, 6, 3)), np.ones(6)), "broadcast"),
+])
+def test_bad_input_is_one_clear_error(args, match):
+    with pytest.raises(ShrmError, match=match):
+        fk_all(*args)
+
+
+def test_retries_must_be_a_count():
+    with pytest.raises(ShrmError, match="retries"):
+        fk_all(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS, retries=-1)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(importlib.util.find_spec("bertini") is None, reason="Bertini 2 (PyPI bertini2) not installed")
+def test_real_count_agrees_with_bertini2(tmp_path):
+    import bertini_hexapod
+    rng = np.random.default_rng(8)
+    for k in range(2):
+        base, platform = random_design(rng, "general")
+        legs = rng.uniform(0.8, 1.6, 6)
+        n_finite, n_real = bertini_hexapod.solve(base, platform, legs, seed=k + 1, directory=tmp_path / str(k))
+        res = fk_all(base, platform, legs)
+        assert (n_finite, n_real) == (res.n_finite, res.n_real)
