@@ -171,3 +171,14 @@ def test_real_count_agrees_with_bertini2(tmp_path):
         n_finite, n_real = bertini_hexapod.solve(base, platform, legs, seed=k + 1, directory=tmp_path / str(k))
         res = fk_all(base, platform, legs)
         assert (n_finite, n_real) == (res.n_finite, res.n_real)
+
+
+def test_a_double_solution_is_flagged_and_its_pose_still_found():
+    # the platform turned 90 deg about z over a semi-regular base is a singular configuration
+    # (Fichter 1986): its pose is a double solution, reached by two paths
+    base, platform = semi_regular(1.0, np.deg2rad(10), 0.6, np.deg2rad(15))
+    q, p = np.array([np.cos(np.pi / 4), 0, 0, np.sin(np.pi / 4)]), np.array([0.0, 0.0, 0.9])
+    res = fk_all(base, platform, legs_of(base, platform, q, p))
+    qr, pr = real_poses(res)
+    assert res.uncertain and res.uncertain_solution.any()
+    assert (np.abs(qr - q).max(1) + np.abs(pr - p).max(1)).min() < 1e-6   # a double root: ~sqrt(eps)

@@ -1,6 +1,6 @@
 """Generate the stored start system of the 6-UPS forward kinematics homotopy.
 
-Writes src/shrm/modules/hexapod/_data/fk_start.npz: a random complex platform P0 (6, 7) (rows
+Writes src/shrm/modules/hexapod/_data/fk_start.py (exact doubles as hex strings): a random complex platform P0 (6, 7) (rows
 (a_j, b_j, r_j^2), the layout of shrm.modules.hexapod.fk._kernels), the random complex affine
 patch c (8,) and the 40 solutions X0 (40, 8) of the Study-parameter system S1-S3 (README.md)
 at P0.  Method: monodromy.  A random x0 with e.g = 0 and random complex joints a_j, b_j fix
@@ -18,7 +18,28 @@ import numpy as np
 
 from shrm.modules.hexapod.fk import _kernels as K
 
-OUT = pathlib.Path(__file__).resolve().parents[2] / "src" / "shrm" / "modules" / "hexapod" / "_data" / "fk_start.npz"
+OUT = pathlib.Path(__file__).resolve().parents[2] / "src" / "shrm" / "modules" / "hexapod" / "_data" / "fk_start.py"
+
+HEADER = '''"""The stored start system of the 6-UPS forward kinematics homotopy (generated: do not edit).
+
+Written by derivation/hexapod/make_start_system.py (seed {seed}); read by
+shrm.modules.hexapod.fk.solve.start_system.  Exact doubles as float.hex strings, real and
+imaginary parts interleaved, row-major: P0 (6, 7) (rows (a_j, b_j, r_j^2) of a random complex
+platform), C (8,) (the affine patch c.x = 1), X0 (40, 8) (its 40 solutions x = (e, g)).
+"""
+SEED = {seed}
+'''
+
+
+def _hex_block(name, a):
+    flat = np.stack([a.real.ravel(), a.imag.ravel()], axis=1).ravel()
+    items = ",\n    ".join(", ".join(repr(float(v).hex()) for v in flat[i:i + 4]) for i in range(0, len(flat), 4))
+    return f"SHAPE_{name} = {a.shape!r}\n{name} = (\n    {items},\n)\n"
+
+
+def write(P0, c, X0, seed):
+    text = HEADER.format(seed=seed) + "".join(_hex_block(n, a) for n, a in (("P0", P0), ("C", c), ("X0", X0)))
+    OUT.write_text(text)
 
 
 def cnormal(rng, *shape):
@@ -80,7 +101,7 @@ def main(seed):
     d = min(np.abs(X0[i] - X0[k]).max() for i in range(len(X0)) for k in range(i))
     print(f"{len(X0)} solutions; max residual {res:.1e}; min rcond {rc.min():.1e}; min distance {d:.2e}")
     assert len(X0) == 40
-    np.savez(OUT, P0=P0, c=c, X0=X0, seed=seed)
+    write(P0, c, X0, seed)
     print("wrote", OUT)
 
 

@@ -9,7 +9,6 @@ Completeness: 40 distinct regular end points are all (the generic bound is 40); 
 unless every path ended regularly, at infinity or on a singular point (then the design has fewer).
 """
 import functools
-import pathlib
 
 import numpy as np
 
@@ -21,8 +20,6 @@ from .polish import polish
 from .result import (AT_INFINITY, FAILED, MISSING, N_SOLUTIONS, REGULAR, SINGULAR, HexapodFkAll)
 from .study import normalised, pose_from_study
 
-_DATA = pathlib.Path(__file__).resolve().parents[1] / "_data" / "fk_start.npz"
-
 #: the gammas of the successive attempts on one platform (unit complex numbers, fixed so that a
 #: result is reproducible); attempt k uses GAMMAS[k]
 GAMMAS = tuple(np.exp(1j * a) for a in (0.7137, 2.2291, -1.3183, 2.9015, -2.4427))
@@ -30,9 +27,14 @@ GAMMAS = tuple(np.exp(1j * a) for a in (0.7137, 2.2291, -1.3183, 2.9015, -2.4427
 
 @functools.lru_cache(maxsize=1)
 def start_system():
-    """(P0 (6, 7) complex, c (8,) complex, X0 (40, 8) complex) of the stored start system."""
-    with np.load(_DATA) as d:
-        return d["P0"], d["c"], d["X0"]
+    """(P0 (6, 7) complex, c (8,) complex, X0 (40, 8) complex) of the stored start system
+    (:mod:`.._data.fk_start`, derivation/hexapod/make_start_system.py), shared: do not modify."""
+    from .._data import fk_start as d
+
+    def read(values, shape):
+        v = np.array([float.fromhex(h) for h in values])
+        return (v[0::2] + 1j * v[1::2]).reshape(shape)
+    return read(d.P0, d.SHAPE_P0), read(d.C, d.SHAPE_C), read(d.X0, d.SHAPE_X0)
 
 
 def _check(base, platform, legs):

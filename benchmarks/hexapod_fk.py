@@ -1,0 +1,123 @@
+"""The 6-UPS all-solutions forward kinematics (shrm.modules.hexapod.fk.fk_all): time per platform,
+with Bertini 2 on a few platforms of the same run when it is installed (PyPI ``bertini2``).
+
+    PYTHONPATH=src .venv/bin/python benchmarks/hexapod_fk.py [--platforms 30] [--bertini 3]
+    PYTHONPATH=src .venv/bin/python benchmarks/hexapod_fk.py --quick     # smoke test
+
+One thread.  Rows (median and max over the platforms, after a warm-up call that compiles):
+fk_all on Dietmaier's platform (40 real), on random general, planar and semi-regular designs
+(legs from a random pose); the compiled tracking of the 40 paths alone (kernel), with its steps
+per path and time per step; Bertini 2 (double precision, total-degree homotopy of the e.e = 1
+formulation, 256 paths, tests/bertini_hexapod.py) on the first --bertini general platforms, with
+its finite/real counts beside fk_all's.  Ratios: to the 1 ms target, and Bertini 2 / fk_all.
+The anchor of docs/hexapod-fk.md (Martyushev's elimination template, 18 ms median) is not run here.
+"""
+import os
+
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ[_v] = "1"
+
+import argparse  # noqa: E402
+import importlib.util  # noqa: E402
+import pathlib  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+from test_hexapod_fk import (DIETMAIER_BASE, DIETMAIER_LEGS, DIETMAIER_PLATFORM, legs_of,  # noqa: E402
+                             random_design, random_pose)
+
+from shrm.modules.hexapod.fk import _kernels as K, fk_all  # noqa: E402
+from shrm.modules.hexapod.fk.solve import GAMMAS, _target, start_system  # noqa: E402
+
+TARGET_MS = 1.0
+
+
+def designs(kind, n, seed):
+    rng = np.random.default_rng(seed)
+    if kind == "Dietmaier":
+        return [(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS)] * n
+    out = []
+    for _ in range(n):
+        base, platform = random_design(rng, kind)
+        q, p = random_pose(rng)
+        out.append((base, platform, legs_of(base, platform, q, p)))
+    return out
+
+
+def time_fk_all(cases):
+    t, counts = [], []
+    for base, platform, legs in cases:
+        t0 = time.perf_counter()
+        res = fk_all(base, platform, legs)
+        t.append(time.perf_counter() - t0)
+        counts.append((int(res.n_finite), int(res.n_real)))
+    return np.array(t), counts
+
+
+def time_kernel(cases):
+    """Tracking of the 40 paths alone (first gamma): times (s) and steps per path."""
+    P0, c, X0 = start_system()
+    n = X0.shape[0]
+    X, tend, steps, rc, wk = np.zeros_like(X0), np.zeros(n), np.zeros(n, np.int64), np.zeros(n), K.workspace()
+    t, s = [], []
+    for base, platform, legs in cases:
+        P1 = _target(base, platform, legs)[0]
+        t0 = time.perf_counter()
+        K.track_all(X0, P0, P1, c, GAMMAS[0], X, tend, steps, rc, wk)
+        t.append(time.perf_counter() - t0)
+        s.append(steps.mean())
+    return np.array(t), np.array(s)
+
+
+def time_bertini(cases, seed=1):
+    import bertini_hexapod
+    t, counts = [], []
+    with tempfile.TemporaryDirectory() as d:
+        for k, (base, platform, legs) in enumerate(cases):
+            t0 = time.perf_counter()
+            counts.append(bertini_hexapod.solve(base, platform, legs, seed=seed + k, directory=pathlib.Path(d) / str(k)))
+            t.append(time.perf_counter() - t0)
+    return np.array(t), counts
+
+
+def row(name, t, unit="ms", extra=""):
+    f = 1e3 if unit == "ms" else 1.0
+    med, mx = np.median(t) * f, t.max() * f
+    ratio = f"{np.median(t) * 1e3 / TARGET_MS:8.1f}x" if unit == "ms" else ""
+    print(f"{name:38s} {med:10.2f} {mx:10.2f} {unit:>4s} {ratio:>9s}  {extra}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--platforms", type=int, default=30)
+    ap.add_argument("--bertini", type=int, default=3, help="general platforms also solved by Bertini 2 (0: none)")
+    ap.add_argument("--quick", action="store_true", help="a smoke test: 2 platforms per row, no Bertini 2")
+    ap.add_argument("--seed", type=int, default=0)
+    a = ap.parse_args()
+    n, nb = (2, 0) if a.quick else (a.platforms, a.bertini)
+    fk_all(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS)          # compile
+    print(f"{'row (per platform, one thread)':38s} {'median':>10s} {'max':>10s} {'':4s} {'/ 1 ms':>9s}")
+    general = designs("general", n, a.seed)
+    for kind in ("Dietmaier", "general", "planar", "semi-regular"):
+        cases = general if kind == "general" else designs(kind, n, a.seed + 1)
+        t, counts = time_fk_all(cases)
+        fin = sorted({c[0] for c in counts})
+        row(f"fk_all, {kind}", t, extra=f"finite {fin}, real median {int(np.median([c[1] for c in counts]))}")
+    tk, steps = time_kernel(general)
+    row("tracking kernel alone, general", tk, extra=f"steps/path median {np.median(steps):.0f}, "
+        f"{np.median(tk / (40 * steps)) * 1e6:.1f} us/step")
+    if nb and importlib.util.find_spec("bertini") is None:
+        print("Bertini 2: not installed (pip install bertini2)")
+    elif nb:
+        tb, cb = time_bertini(general[:nb])
+        mine = time_fk_all(general[:nb])
+        row("Bertini 2 (double, 256 paths)", tb, unit="s",
+            extra=f"(finite, real) {cb} vs fk_all {mine[1]}; Bertini / fk_all {np.median(tb) / np.median(mine[0]):.0f}x")
+
+
+if __name__ == "__main__":
+    main()
