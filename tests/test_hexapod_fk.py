@@ -182,3 +182,19 @@ def test_a_double_solution_is_flagged_and_its_pose_still_found():
     qr, pr = real_poses(res)
     assert res.uncertain and res.uncertain_solution.any()
     assert (np.abs(qr - q).max(1) + np.abs(pr - p).max(1)).min() < 1e-6   # a double root: ~sqrt(eps)
+
+
+def test_units_and_frame_origins_do_not_change_the_solutions():
+    # millimetres and joints far from the frames' origins: the same poses, p in the new units
+    rng = np.random.default_rng(9)
+    base, platform = random_design(rng, "general")
+    q, p = random_pose(rng)
+    legs = legs_of(base, platform, q, p)
+    ref = fk_all(base, platform, legs)
+    shift_a, shift_b = np.array([3.0, -2.0, 1.0]), np.array([-1.0, 4.0, 0.5])
+    mm = fk_all(1e3 * (base + shift_a), 1e3 * (platform + shift_b), 1e3 * legs)
+    assert mm.n_real == ref.n_real and mm.n_finite == ref.n_finite
+    qr, pr = real_poses(ref)
+    for qk, pk in zip(*real_poses(mm)):      # p_mm = 1e3 (p + shift_a - R shift_b)
+        p_m = pk / 1e3 - shift_a + rotation(qk) @ shift_b
+        assert (np.abs(qr - qk).max(1) + np.abs(pr - p_m).max(1)).min() < 1e-9
