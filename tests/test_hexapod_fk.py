@@ -198,3 +198,20 @@ def test_units_and_frame_origins_do_not_change_the_solutions():
     for qk, pk in zip(*real_poses(mm)):      # p_mm = 1e3 (p + shift_a - R shift_b)
         p_m = pk / 1e3 - shift_a + rotation(qk) @ shift_b
         assert (np.abs(qr - qk).max(1) + np.abs(pr - p_m).max(1)).min() < 1e-9
+
+
+def test_a_far_finite_solution_is_not_taken_for_one_at_infinity():
+    # a planar design of benchmarks/hexapod_fk_census.py (seed 0) with two regular solutions
+    # ~800 m away (|e.e| / |x|^2 ~ 5e-8 there; at true infinities it is ~1e-20)
+    base = np.c_[[[-0.9905334322913708, -0.7752828575180324], [-0.6068109325530986, 0.9980320012215704],
+                  [-0.9303459019694813, 0.9709909358148592], [-0.5068720154049124, 0.9449950538655048],
+                  [0.2161403010849634, -0.6007130948644954], [0.8759531238198206, 0.12102177785518764]], np.zeros(6)]
+    platform = np.c_[[[-0.27097251145070034, -0.30063157748977787], [-0.4151174768001616, 0.6299679167598822],
+                      [-0.2019074063699452, 0.13888292198037822], [-0.2629200273469737, -0.02615697715949583],
+                      [0.6277730301016071, -0.6478325345937245], [0.30076811507132883, -0.0566261254000775]],
+                     np.zeros(6)]
+    legs = np.array([1.3276531570227617, 1.7058065697483051, 1.7816854922907124, 1.4653369134755845,
+                     0.8606591647215761, 1.3765502836595567])
+    res = fk_all(base, platform, legs)
+    assert res.n_finite == N_SOLUTIONS and res.n_at_infinity == 0 and res.complete
+    assert np.nanmax(np.abs(res.position)) > 300          # m, the platform is ~1 m

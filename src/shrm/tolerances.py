@@ -429,8 +429,10 @@ HEXAPOD_FK_END_ZONE = 1e-2
 #: is real beyond doubt (a regular end point converges to rounding); up to
 #: HEXAPOD_FK_REAL_TRY_TOL it is tried and, if real, flagged uncertain (a near-real pair).
 HEXAPOD_FK_REAL_TOL = 1e-9
-#: 1.  An end point with |e.e| below this times |x|^2 is a solution at infinity (no rotation).
-HEXAPOD_FK_INFINITY_TOL = 1e-7
+#: 1.  An end point with |e.e| below this times |x|^2 is a solution at infinity (no rotation):
+#: paths to infinity end at ~1e-20 (rounding), while regular finite solutions far away (|p| ~ 1e3
+#: platform sizes on planar designs) end at ~1e-8 (benchmarks/hexapod_fk_census.py, measured).
+HEXAPOD_FK_INFINITY_TOL = 1e-12
 #: 1.  An end point whose Study parameters (scaled to e.e = 1) have |Im| below this times their
 #: size is tried as a real pose (the real polish decides).
 HEXAPOD_FK_REAL_TRY_TOL = 1e-5
