@@ -215,3 +215,21 @@ def test_a_far_finite_solution_is_not_taken_for_one_at_infinity():
     res = fk_all(base, platform, legs)
     assert res.n_finite == N_SOLUTIONS and res.n_at_infinity == 0 and res.complete
     assert np.nanmax(np.abs(res.position)) > 300          # m, the platform is ~1 m
+
+
+@pytest.mark.slow
+def test_the_numpy_engine_runs_the_same_kernel_code_uncompiled():
+    # ~10 s: the tracker interpreted; the arithmetic is the compiled kernel's, so the same poses
+    rng = np.random.default_rng(12)
+    base, platform = random_design(rng, "general")
+    legs = legs_of(base, platform, *random_pose(rng))
+    a, b = fk_all(base, platform, legs, engine="numba"), fk_all(base, platform, legs, engine="numpy")
+    assert (a.info["engine"], b.info["engine"]) == ("numba", "numpy")
+    np.testing.assert_array_equal(a.is_real, b.is_real)
+    np.testing.assert_allclose(a.real_quaternion, b.real_quaternion, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.real_position, b.real_position, rtol=0, atol=1e-12)
+
+
+def test_an_unknown_engine_is_one_clear_error():
+    with pytest.raises(ShrmError, match="engine"):
+        fk_all(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS, engine="fortran")

@@ -15,16 +15,24 @@ parameters P0 to the target P1 along P(tau) = P0 + tau (P1 - P0), tau = t / (t +
 doubled after three acceptances.  Parameters are laid out per leg, P[j] = (a_j, b_j, r_j^2),
 see :data:`P_A`, :data:`P_B`, :data:`P_R2`.
 
-Compiled per process; numba's file cache is guarded by :func:`shrm._numba_cache.guard`.
+Compiled per process; numba's file cache is guarded by :func:`shrm._numba_cache.guard`.  The
+numpy engine runs these same functions uncompiled (:func:`.engines.kernels` loads a second copy
+of this file with ``_PURE`` set): the arithmetic is written once.
 """
 import math
 
-import numba as nb
 import numpy as np
 
-from ...._numba_cache import guard
+if globals().get("_PURE", False):
+    def _jit(f):
+        return f
+else:
+    import numba as nb
 
-guard()
+    from ...._numba_cache import guard
+
+    guard()
+    _jit = nb.njit(cache=True)
 
 from ....tolerances import (HEXAPOD_FK_CORRECTOR_FIRST, HEXAPOD_FK_CORRECTOR_TOL, HEXAPOD_FK_END_ITER,
                             HEXAPOD_FK_END_ZONE,
@@ -49,7 +57,7 @@ WORKSPACE = (("P", (6, P_COLS)), ("H", (NX,)), ("Ht", (NX,)), ("J", (NX, NX)), (
              ("k1", (NX,)), ("k2", (NX,)), ("k3", (NX,)), ("k4", (NX,)), ("xs", (NX,)), ("xp", (NX,)))
 
 
-@nb.njit(cache=True)
+@_jit
 def apply_n(v, P, j, out):
     """out = N(a_j, b_j) v = v b_j - a_j v (quaternion products, v (4,), a_j, b_j pure, P's row j).
 
@@ -62,7 +70,7 @@ def apply_n(v, P, j, out):
     out[3] = -d2 * v[0] - (s0 * v[2] - s1 * v[1])
 
 
-@nb.njit(cache=True)
+@_jit
 def evaluate(x, P, dP, c, H, J, Ht, u, w):
     """H = (S1, S2, S3)(x; P), J = dH/dx (8, 8) and Ht = dH/dtau along dP (module docstring)."""
     ee = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]
@@ -91,7 +99,7 @@ def evaluate(x, P, dP, c, H, J, Ht, u, w):
     Ht[7] = 0.0
 
 
-@nb.njit(cache=True)
+@_jit
 def solve_inplace(A, b):
     """b = A^-1 b for a complex (n, n) A (overwritten), partial pivoting; returns the ratio of
     the smallest to the largest pivot (a cheap reciprocal condition estimate, 0 if singular)."""
@@ -125,12 +133,12 @@ def solve_inplace(A, b):
     return pmin / max(pmax, SCALE_FLOOR)
 
 
-@nb.njit(cache=True)
+@_jit
 def _l1(z):
     return abs(z.real) + abs(z.imag)
 
 
-@nb.njit(cache=True)
+@_jit
 def solve2_inplace(A, b, d):
     """b = A^-1 b and d = A^-1 d for a complex (n, n) A (overwritten), partial pivoting."""
     n = b.shape[0]
@@ -163,7 +171,7 @@ def solve2_inplace(A, b, d):
     return True
 
 
-@nb.njit(cache=True)
+@_jit
 def _set_params(P0, dP, t, gamma, P):
     """P = P0 + tau dP at time t; returns dtau/dt (tau = t / (t + gamma (1 - t)))."""
     den = t + gamma * (1.0 - t)
@@ -174,7 +182,7 @@ def _set_params(P0, dP, t, gamma, P):
     return gamma / (den * den)
 
 
-@nb.njit(cache=True)
+@_jit
 def _norm(v):
     s = 0.0
     for k in range(v.shape[0]):
@@ -182,7 +190,7 @@ def _norm(v):
     return math.sqrt(s)
 
 
-@nb.njit(cache=True)
+@_jit
 def correct(x, t, P0, dP, c, gamma, wk, iters, first, tol, dx):
     """Newton on H(., t) from x (in place), at most ``iters`` steps, each solving for the Newton
     step and the tangent dx/dt (into ``dx``) with one LU.  Returns the iterations used once the
@@ -207,7 +215,7 @@ def correct(x, t, P0, dP, c, gamma, wk, iters, first, tol, dx):
     return 0
 
 
-@nb.njit(cache=True)
+@_jit
 def _predict(x0, d0, t0, x1, d1, t1, t, out):
     """out = the cubic Hermite polynomial through (t0, x0, x0'), (t1, x1, x1') at t (extrapolation)."""
     D = t1 - t0
@@ -218,7 +226,7 @@ def _predict(x0, d0, t0, x1, d1, t1, t, out):
         out[k] = h00 * x0[k] + h10 * D * d0[k] + h01 * x1[k] + h11 * D * d1[k]
 
 
-@nb.njit(cache=True)
+@_jit
 def track(x, P0, dP, c, gamma, wk):
     """Follow x (8,) (in place) from t = 0 to 1; returns (t reached, steps taken).  Predictor:
     Euler on the first step, then the cubic Hermite extrapolation of the last two points;
@@ -249,7 +257,7 @@ def track(x, P0, dP, c, gamma, wk):
     return t, steps
 
 
-@nb.njit(cache=True)
+@_jit
 def end_rcond(x, P1, c, wk):
     """Reciprocal condition estimate of the Jacobian at x for the target parameters P1."""
     P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
@@ -257,7 +265,7 @@ def end_rcond(x, P1, c, wk):
     return solve_inplace(J, Ht)
 
 
-@nb.njit(cache=True)
+@_jit
 def track_all(X0, P0, P1, c, gamma, X, tend, steps, rcond, wk):
     """Track every start point X0[i] (n, 8) to P1: end points X, time reached, steps, rcond."""
     dP = P1 - P0

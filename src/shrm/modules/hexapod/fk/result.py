@@ -84,16 +84,16 @@ class HexapodFkAll:
         return self.uncertain_solution.any(axis=-1) | ~self.complete | (self.status == FAILED).any(axis=-1)
 
     @classmethod
-    def stack(cls, parts, shape):
+    def stack(cls, parts, shape, engine="numba"):
         """Stack per-platform dicts (:func:`.solve._platform`) into a result of leading ``shape``."""
         fields = [f.name for f in dataclasses.fields(cls) if f.name != "info"]
         arrays = {k: np.stack([np.asarray(d[k]) for d in parts]) for k in fields}
         arrays = {k: v.reshape(tuple(shape) + v.shape[1:]) for k, v in arrays.items()}
-        return cls(**arrays, info=_info())
+        return cls(**arrays, info=_info(engine))
 
 
-def _info():
-    return dict(method="parameter homotopy, Study parameters, stored generic start system", engine="numba",
+def _info(engine):
+    return dict(method="parameter homotopy, Study parameters, stored generic start system", engine=engine,
                 version=__version__, n_solutions=N_SOLUTIONS,
                 tolerances=dict(HEXAPOD_FK_LEG_RTOL=HEXAPOD_FK_LEG_RTOL, HEXAPOD_FK_REAL_TOL=HEXAPOD_FK_REAL_TOL,
                                 HEXAPOD_FK_REAL_TRY_TOL=HEXAPOD_FK_REAL_TRY_TOL,

@@ -16,6 +16,7 @@ from ....errors import ShrmError
 from ....tolerances import (HEXAPOD_FK_DISTINCT_TOL, HEXAPOD_FK_END_ZONE, HEXAPOD_FK_INFINITY_TOL,
                             HEXAPOD_FK_LEG_RTOL, HEXAPOD_FK_REAL_TOL, HEXAPOD_FK_REAL_TRY_TOL, HEXAPOD_FK_RETRIES,
                             HEXAPOD_FK_SINGULAR_RCOND)
+from .engines import kernels
 from .polish import polish
 from .result import (AT_INFINITY, FAILED, MISSING, N_SOLUTIONS, REGULAR, SINGULAR, HexapodFkAll)
 from .study import normalised, pose_from_study
@@ -70,9 +71,9 @@ def _target(base, platform, legs):
     return P1, ca, cb, s
 
 
-def _attempt(P1, gamma):
-    """Track the 40 start solutions to P1 with ``gamma``: (X (40, 8), status (40,), rcond (40,), steps)."""
-    from . import _kernels as K
+def _attempt(P1, gamma, K):
+    """Track the 40 start solutions to P1 with ``gamma`` by the kernel module K (:mod:`.engines`):
+    (X (40, 8), status (40,), rcond (40,), steps)."""
     P0, c, X0 = start_system()
     n = X0.shape[0]
     X, tend, steps, rc = np.zeros_like(X0), np.zeros(n), np.zeros(n, np.int64), np.zeros(n)
@@ -103,11 +104,11 @@ def _merge(kept, xn, status):
     return jumped
 
 
-def _solve_one(P1, retries):
+def _solve_one(P1, retries, K):
     """Solutions of one scaled platform: (x (40, 8), status (40,), complete, attempts, steps)."""
     kept, steps = [], 0
     for k in range(retries + 1):
-        xn, status, rc, n = _attempt(P1, GAMMAS[k % len(GAMMAS)])
+        xn, status, rc, n = _attempt(P1, GAMMAS[k % len(GAMMAS)], K)
         steps += n
         jumped = _merge(kept, xn, status)
         if len(kept) >= N_SOLUTIONS or not (jumped or (status == FAILED).any()):
@@ -146,7 +147,7 @@ def _real_solutions(base, platform, legs, q, p, xn, status):
     return is_real, qr, pr, err, doubt
 
 
-def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES):
+def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES, engine=None):
     """All forward solutions of 6-UPS modules (derivation/hexapod/README.md, Eq. S1-S3).
 
     Parameters
@@ -159,6 +160,9 @@ def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES):
         Leg lengths r_j = |R b_j + p - a_j|, m.
     retries : int
         Retracks with another gamma when a path fails or jumps (:data:`GAMMAS`).
+    engine : {None, "auto", "numba", "numpy"}
+        The compiled kernel (numba) or the same code uncompiled (:mod:`.engines`); None and
+        "auto" take numba when it is installed (:func:`shrm.engine.resolve`).
 
     Returns
     -------
@@ -168,15 +172,16 @@ def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES):
     """
     if not isinstance(retries, (int, np.integer)) or retries < 0:
         raise ShrmError(f"hexapod fk_all: retries must be a non-negative integer, got {retries!r}")
+    K, name = kernels(engine)
     base, platform, legs, shape = _check(base, platform, legs)
-    parts = [_platform(base[i], platform[i], legs[i], int(retries)) for i in range(len(legs))]
-    return HexapodFkAll.stack(parts, shape)
+    parts = [_platform(base[i], platform[i], legs[i], int(retries), K) for i in range(len(legs))]
+    return HexapodFkAll.stack(parts, shape, engine=name)
 
 
-def _platform(base, platform, legs, retries):
+def _platform(base, platform, legs, retries, K):
     """The fields of :class:`HexapodFkAll` for one platform (dict)."""
     P1, ca, cb, s = _target(base, platform, legs)
-    xn, status, complete, attempts, steps = _solve_one(P1, retries)
+    xn, status, complete, attempts, steps = _solve_one(P1, retries, K)
     q, p = pose_from_study(xn)
     q = np.where((status == AT_INFINITY)[:, None], np.nan, q)
     p = s * p + ca - np.einsum("nij,j->ni", _rot(q), cb)

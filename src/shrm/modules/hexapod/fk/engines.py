@@ -1,0 +1,24 @@
+"""The two engines of the 6-UPS forward kinematics: the kernel file :mod:`._kernels` compiled by
+numba (extra ``fast``), or the same file run as plain Python on numpy arrays (a reference, about
+a thousand times slower: the arithmetic is written once, STYLE habit 8)."""
+import functools
+import importlib.util
+import pathlib
+
+from ....engine import resolve
+
+
+@functools.lru_cache(maxsize=2)
+def kernels(engine=None):
+    """The kernel module of ``engine`` (None, "auto", "numba" or "numpy"; see :func:`shrm.engine.resolve`)
+    and the engine's name: (module, "numba" | "numpy")."""
+    name = resolve(engine)
+    if name == "numba":
+        from . import _kernels
+        return _kernels, name
+    path = pathlib.Path(__file__).with_name("_kernels.py")
+    spec = importlib.util.spec_from_file_location(__package__ + "._kernels_pure", path)
+    module = importlib.util.module_from_spec(spec)
+    module._PURE = True
+    spec.loader.exec_module(module)
+    return module, name
