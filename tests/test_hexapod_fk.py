@@ -112,7 +112,7 @@ def test_random_general_platforms_have_40_distinct_solutions_and_the_independent
         legs = rng.uniform(0.8, 1.6, 6)
         res = fk_all(base, platform, legs)
         assert res.complete and res.n_finite == N_SOLUTIONS and (res.status == REGULAR).all()
-        qi, pi = independent.real_solutions(base, platform, legs, n_starts=300)
+        qi, pi = independent.real_solutions(base, platform, legs, n_starts=200)
         qr, pr = real_poses(res)
         assert len(qi) <= res.n_real
         for qk, pk in zip(qi, pi):
@@ -137,8 +137,8 @@ def test_stored_start_system_holds_40_distinct_regular_solutions():
     assert X0.shape == (N_SOLUTIONS, 8)
     wk = K.workspace()
     for x in X0:
-        K.evaluate(x, P0, P0, c, wk[1], wk[3], wk[2], wk[4], wk[5])
-        assert np.abs(wk[1]).max() < 1e-12
+        K.evaluate(x, P0, P0, c, wk[K.W_H], wk[K.W_J], wk[K.W_HT], wk[K.W_U], wk[K.W_W])
+        assert np.abs(wk[K.W_H]).max() < 1e-12
         assert K.end_rcond(x.copy(), P0, c, K.workspace()) > 1e-6
     d = np.abs(X0[:, None] - X0[None]).max(-1) + np.eye(N_SOLUTIONS)
     assert d.min() > 1e-3

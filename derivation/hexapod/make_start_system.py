@@ -48,8 +48,8 @@ def cnormal(rng, *shape):
 
 def legs_residual(x, P, c):
     wk = K.workspace()
-    K.evaluate(x, P, P, c, wk[1], wk[3], wk[2], wk[4], wk[5])
-    return np.abs(wk[1]).max()
+    K.evaluate(x, P, P, c, wk[K.W_H], wk[K.W_J], wk[K.W_HT], wk[K.W_U], wk[K.W_W])
+    return np.abs(wk[K.W_H]).max()
 
 
 def seed_solution(rng):

@@ -11,9 +11,10 @@ patch c.x = 1:
 
 The dots are bilinear (no conjugation).  A path follows x(t) from the stored generic start
 parameters P0 to the target P1 along P(tau) = P0 + tau (P1 - P0), tau = t / (t + gamma (1 - t))
-(the gamma trick), t from 0 to 1: RK4 predictor, Newton corrector, step halved on a refusal and
-doubled after three acceptances.  Parameters are laid out per leg, P[j] = (a_j, b_j, r_j^2),
-see :data:`P_A`, :data:`P_B`, :data:`P_R2`.
+(the gamma trick), t from 0 to 1: cubic Hermite predictor (:func:`track`), Newton corrector
+(:func:`correct`), step halved on a refusal and grown by HEXAPOD_FK_STEP_GROWTH after one.
+Parameters are laid out per leg, P[j] = (a_j, b_j, r_j^2), see :data:`P_A`, :data:`P_B`,
+:data:`P_R2`; the scratch arrays are declared once in :data:`WORKSPACE`.
 
 Compiled per process; numba's file cache is guarded by :func:`shrm._numba_cache.guard`.  The
 numpy engine runs these same functions uncompiled (:func:`.engines.kernels` loads a second copy
@@ -52,9 +53,13 @@ NX = 8
 #: path status codes
 REGULAR, AT_INFINITY, SINGULAR, FAILED = 0, 1, 2, 3
 
-#: scratch arrays of one path, (name, shape): declared once, allocated by :func:`workspace`
+#: scratch arrays of one path, (name, shape), complex128: declared once, allocated by
+#: :func:`workspace`, indexed by the W_<name> constants derived below
 WORKSPACE = (("P", (6, P_COLS)), ("H", (NX,)), ("Ht", (NX,)), ("J", (NX, NX)), ("u", (4,)), ("w", (4,)),
-             ("k1", (NX,)), ("k2", (NX,)), ("k3", (NX,)), ("k4", (NX,)), ("xs", (NX,)), ("xp", (NX,)))
+             ("xprev", (NX,)), ("dprev", (NX,)), ("dx", (NX,)), ("dn", (NX,)), ("xp", (NX,)))
+_SLOT = {name: i for i, (name, _) in enumerate(WORKSPACE)}
+W_P, W_H, W_HT, W_J, W_U, W_W = _SLOT["P"], _SLOT["H"], _SLOT["Ht"], _SLOT["J"], _SLOT["u"], _SLOT["w"]
+W_XPREV, W_DPREV, W_DX, W_DN, W_XP = _SLOT["xprev"], _SLOT["dprev"], _SLOT["dx"], _SLOT["dn"], _SLOT["xp"]
 
 
 @_jit
@@ -196,7 +201,7 @@ def correct(x, t, P0, dP, c, gamma, wk, iters, first, tol, dx):
     step and the tangent dx/dt (into ``dx``) with one LU.  Returns the iterations used once the
     step falls below ``tol`` |x|, 0 when it does not (or when the first step exceeds
     ``first`` |x|)."""
-    P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
+    P, H, Ht, J, u, w = wk[W_P], wk[W_H], wk[W_HT], wk[W_J], wk[W_U], wk[W_W]
     dtau = _set_params(P0, dP, t, gamma, P)
     for it in range(iters):
         evaluate(x, P, dP, c, H, J, Ht, u, w)
@@ -231,7 +236,7 @@ def track(x, P0, dP, c, gamma, wk):
     """Follow x (8,) (in place) from t = 0 to 1; returns (t reached, steps taken).  Predictor:
     Euler on the first step, then the cubic Hermite extrapolation of the last two points;
     corrector :func:`correct`; the step grows after a corrector of one or two iterations."""
-    xprev, dprev, dx, dn, xp = wk[6], wk[7], wk[8], wk[9], wk[11]
+    xprev, dprev, dx, dn, xp = wk[W_XPREV], wk[W_DPREV], wk[W_DX], wk[W_DN], wk[W_XP]
     if correct(x, 0.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf, HEXAPOD_FK_CORRECTOR_TOL, dx) == 0:
         return 0.0, 0
     t, tprev, h, steps = 0.0, -1.0, HEXAPOD_FK_STEP0, 0
@@ -260,7 +265,7 @@ def track(x, P0, dP, c, gamma, wk):
 @_jit
 def end_rcond(x, P1, c, wk):
     """Reciprocal condition estimate of the Jacobian at x for the target parameters P1."""
-    P, H, Ht, J, u, w = wk[0], wk[1], wk[2], wk[3], wk[4], wk[5]
+    P, H, Ht, J, u, w = wk[W_P], wk[W_H], wk[W_HT], wk[W_J], wk[W_U], wk[W_W]
     evaluate(x, P1, P1, c, H, J, Ht, u, w)
     return solve_inplace(J, Ht)
 
@@ -274,7 +279,7 @@ def track_all(X0, P0, P1, c, gamma, X, tend, steps, rcond, wk):
             X[i, k] = X0[i, k]
         t, n = track(X[i], P0, dP, c, gamma, wk)
         if t >= 1.0 - HEXAPOD_FK_END_ZONE:
-            correct(X[i], 1.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf, 0.0, wk[9])
+            correct(X[i], 1.0, P0, dP, c, gamma, wk, HEXAPOD_FK_END_ITER, np.inf, 0.0, wk[W_DN])
         tend[i], steps[i] = t, n
         rcond[i] = end_rcond(X[i], P1, c, wk)
 
