@@ -108,7 +108,7 @@ def _solve_one(P1, retries, K):
     """Solutions of one scaled platform: (x (40, 8), status (40,), complete, attempts, steps)."""
     kept, steps = [], 0
     for k in range(retries + 1):
-        xn, status, rc, n = _attempt(P1, GAMMAS[k % len(GAMMAS)], K)
+        xn, status, _, n = _attempt(P1, GAMMAS[k % len(GAMMAS)], K)
         steps += n
         jumped = _merge(kept, xn, status)
         if len(kept) >= N_SOLUTIONS or not (jumped or (status == FAILED).any()):
