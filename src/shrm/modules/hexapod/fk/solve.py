@@ -96,11 +96,12 @@ def _merge(kept, xn, status):
     """Add the regular end points of xn not yet in ``kept`` (list); True if two regular paths of
     this attempt ended at one point (a path jumped)."""
     reg = xn[status == REGULAR]
-    d = _distance(reg, reg) + np.eye(len(reg))
-    jumped = bool((d < HEXAPOD_FK_DISTINCT_TOL).any())
-    for x in reg:
-        if not kept or _distance(x[None], np.array(kept)).min() >= HEXAPOD_FK_DISTINCT_TOL:
-            kept.append(x)
+    close = _distance(reg, reg) < HEXAPOD_FK_DISTINCT_TOL
+    jumped = bool(np.triu(close, 1).any())
+    new = ~np.tril(close, -1).any(axis=1)           # not a repeat of an earlier one of this attempt
+    if kept:
+        new &= _distance(reg, np.array(kept)).min(axis=1) >= HEXAPOD_FK_DISTINCT_TOL
+    kept.extend(reg[new])
     return jumped
 
 
