@@ -200,6 +200,15 @@ class ModuleType(abc.ABC):
         [v_oi; omega_i] (m_i0) to leg rates (m/s), the other 6 - dof rows are constraint
         wrenches (zero on admissible twists)."""
 
+    def jacobian_rate(self, poses, twists):
+        """The velocity-product term (d/dt J) t (..., 6) of the Jacobian (:meth:`jacobian`) at
+        poses (..., dof) moving with module twists t (..., 6) ([v_oi; omega_i], m_i0, m/s and
+        rad/s): the module's accelerations solve J t' = [r''; 0] - (d/dt J) t (units of the
+        rows times 1/s^2: m/s^2 for the leg rows).  The dynamics (:mod:`shrm.dynamics`) needs
+        it; a type whose rows are point rows [n, d x n] writes it with
+        :mod:`shrm.modules.rates`.  This default raises NotImplementedError."""
+        raise NotImplementedError(f"{self.type_name}: no jacobian_rate (the dynamics needs it)")
+
     @abc.abstractmethod
     def spring_stiffness(self, legs, poses, material):
         """Stiffness (..., 6) (N/m) of the six springs whose deflections the Jacobian's rows

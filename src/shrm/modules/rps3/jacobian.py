@@ -67,3 +67,15 @@ def leg_sigma_min(L, l, poses):
     if np.any(fin):
         out[fin] = np.linalg.svd(J[fin], compute_uv=False)[..., -1]
     return out
+
+
+def module_jacobian_rate(L, l, poses, twists):
+    """(d/dt J) t (..., 6) of :func:`module_jacobian` at poses (..., 3) moving with module twists
+    t (..., 6) (m_i0; :meth:`shrm.modules.base.ModuleType.jacobian_rate`): the leg rows' and
+    the R joints' forces along the fixed w_j through B_j (:mod:`shrm.modules.rates`)."""
+    from ..rates import fixed_row_rates, leg_row_rates
+
+    p, R = frame(l, poses)
+    arms = np.asarray(l, float)[..., None, None] * np.einsum("...ab,jb->...ja", R, U)
+    legs = p[..., None, :] + arms - np.asarray(L, float)[..., None, None] * U
+    return np.concatenate([leg_row_rates(legs, arms, twists), fixed_row_rates(W, arms, twists)], -1)

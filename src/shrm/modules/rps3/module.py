@@ -9,7 +9,7 @@ from ...conventions import PAPER_MATERIAL as MATERIAL_DEFAULT
 from ...errors import ShrmError
 from ..base import LegLayout, ModuleType
 from . import geometry
-from .jacobian import leg_sigma_min, module_jacobian
+from .jacobian import leg_sigma_min, module_jacobian, module_jacobian_rate
 from .pose import pose_distance
 
 
@@ -79,6 +79,10 @@ class Rps3(ModuleType):
 
     def jacobian(self, poses, *, engine=None):
         return module_jacobian(self.L, self.l, np.asarray(poses, float))
+
+    def jacobian_rate(self, poses, twists):
+        """(d/dt J) t of the point rows of :meth:`jacobian` (:func:`.jacobian.module_jacobian_rate`)."""
+        return module_jacobian_rate(self.L, self.l, poses, twists)
 
     def spring_stiffness(self, legs, poses, material):
         from .springs import spring_stiffness

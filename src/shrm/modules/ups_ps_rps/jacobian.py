@@ -115,3 +115,23 @@ def leg_row_cs(L, l, Z, R00, R01, R10, R11, R20, R21, ux, uy):
     dyv = dyv / nr
     dzv = dzv / nr
     return dxv, dyv, dzv, ey * dzv - ez * dyv, ez * dxv - ex * dzv, ex * dyv - ey * dxv, ex, ey, ez
+
+
+def module_jacobian_rate(L, l, poses, twists):
+    """(d/dt J) t (..., 6) of :func:`module_jacobian` at poses (..., 3) moving with module twists
+    t (..., 6) (m_i0; :meth:`shrm.modules.base.ModuleType.jacobian_rate`): the leg rows'
+    (:func:`shrm.modules.rates.leg_row_rates`), 0 for the PS leg's forces through o_i (fixed X,
+    Y, arm 0) and X . (omega x (omega x e_2)) for the RPS leg's force along X through B_2."""
+    from ..rates import fixed_row_rates, leg_row_rates
+    from .conventions import base_points, platform_points, platform_rotation
+
+    poses = np.asarray(poses, float)
+    R = platform_rotation(poses[..., 1], poses[..., 2])
+    arms = np.einsum("...ab,...jb->...ja", R, platform_points(np.asarray(l, float)))
+    o = np.zeros(arms.shape[:-2] + (1, 3))
+    o[..., 0, 2] = poses[..., 0]
+    legs = o + arms - base_points(np.asarray(L, float))
+    out = np.zeros(np.broadcast_shapes(legs.shape[:-2], np.shape(twists)[:-1]) + (6,))
+    out[..., :3] = leg_row_rates(legs, arms, twists)
+    out[..., 5] = fixed_row_rates(np.array([[1.0, 0.0, 0.0]]), arms[..., 1:2, :], twists)[..., 0]
+    return out

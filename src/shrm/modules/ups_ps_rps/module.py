@@ -10,7 +10,7 @@ from ..base import LegLayout, ModuleType
 from .checks import check_sizes
 from .fk_all import module_fk_all
 from .ik import module_ik
-from .jacobian import module_jacobian
+from .jacobian import module_jacobian, module_jacobian_rate
 from .pose import _pose_distance
 from .springs import _spring_stiffness
 from .track import module_fk_track
@@ -71,6 +71,10 @@ class UpsPsRps(ModuleType):
 
     def jacobian(self, poses, *, engine=None):
         return module_jacobian(self.L, self.l, poses, engine=engine)
+
+    def jacobian_rate(self, poses, twists):
+        """(d/dt J) t of the point rows of :meth:`jacobian` (:func:`.jacobian.module_jacobian_rate`)."""
+        return module_jacobian_rate(self.L, self.l, poses, twists)
 
     def spring_stiffness(self, legs, poses, material):
         # unchecked (inf where Z = 0): the arm's statics names the module (shrm.arm.statics)
