@@ -400,3 +400,9 @@ RPS3_ABERTH_TOL = 1e-11
 RPS3_KERNEL_FD_STEP = 1e-7
 #: Newton steps in the pose chart that end the 3-RPS kernel's polish.
 RPS3_KERNEL_POSE_STEPS = 2
+
+# --- dynamics (shrm.dynamics) ---
+#: 1 (relative to the trace).  An inertia tensor (kg m^2) is symmetric and its principal
+#: moments obey the triangle inequality to this share of their sum: rounding of a tensor
+#: written in decimals, or rotated, leaves ~1e-16; a typing error leaves far more.
+INERTIA_TRIANGLE_TOL = 1e-12

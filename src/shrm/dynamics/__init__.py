@@ -1,0 +1,7 @@
+"""Dynamics of arms of parallel modules: the inertia model (:mod:`.inertia`) and the inverse
+dynamics (:mod:`.inverse`), O(n) through the module interface.  docs/dynamics.md."""
+from .inertia import GRAVITY_DEFAULT, ArmInertia, Body, Leg, ModuleInertia
+from .inverse import PARTS, InverseDynamics, inverse_dynamics
+
+__all__ = ["ArmInertia", "Body", "GRAVITY_DEFAULT", "InverseDynamics", "Leg", "ModuleInertia", "PARTS",
+           "inverse_dynamics"]
