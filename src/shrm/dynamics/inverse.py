@@ -84,7 +84,7 @@ def _group_legs(inertia, motion, mod, idx, g):
     layout = mod.legs_layout()
     sub = lambda x: x[..., idx, :]
     T = np.asarray(mod.transform(sub(motion.poses)), float)
-    cols = dict(Rb=motion.frames.base2world[..., idx, :3, :3], Ob=motion.frames.base2world[..., idx, :3, 3],
+    cols = dict(Rb=motion.frames.base2world[..., idx, :3, :3], Ob=motion.frames.base2world[..., idx, :, :][..., :3, 3],
                 wb=sub(motion.base_omega), ab=sub(motion.base_alpha),
                 point=lambda x, w, q: motion.point(x, w, q, idx))
     per_module = [inertia.legs_of(int(k), len(layout)) for k in idx]
@@ -97,23 +97,23 @@ def _group_legs(inertia, motion, mod, idx, g):
 
 
 def _needed(arm, inertia, motion, load):
-    """(needed wrenches of each module's bodies, known wrenches on each platform from its legs),
-    each (3, ..., n, 6) about the origin of m_10 in :data:`PARTS` order; the load enters as
-    the last platform's need of -W (W moved from o_n to the origin)."""
+    """(needed wrenches of each module's platform bodies, of its legs, known wrenches on each
+    platform from its legs), each (3, ..., n, 6) about the origin of m_10 in :data:`PARTS`
+    order; the load enters as the last platform's need of -W (W moved from o_n to the origin)."""
     g, n = inertia.gravity, arm.n
     shape = (3,) + motion.twists.shape
-    need, plat = np.zeros(shape), np.zeros(shape)
+    need, legs, plat = np.zeros(shape), np.zeros(shape), np.zeros(shape)
     for k in range(n):
         need[1:, ..., k, :] = _body_on_platform(inertia.modules[k].platform, motion, k, g)
     need[1:, ..., n - 1, :] += _body_on_platform(inertia.payload, motion, n - 1, g)
     for mod, idx, _ in arm.groups:
         nd, pf = _group_legs(inertia, motion, mod, idx, g)
-        need[1:, ..., idx, :] += nd
+        legs[1:, ..., idx, :] = nd
         plat[1:, ..., idx, :] = pf
     on = motion.frames.platform2world[..., n - 1, :3, 3]
     need[0, ..., n - 1, :3] = -load[..., :3]
     need[0, ..., n - 1, 3:] = -(load[..., 3:] + np.cross(on, load[..., :3]))
-    return need, plat
+    return need, legs, plat
 
 
 def _checked(arm, legs, leg_rates, leg_accels, inertia, load, poses, where):
@@ -162,9 +162,9 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     where = "inverse_dynamics"
     legs, rates, accels, load, poses = _checked(arm, legs, leg_rates, leg_accels, inertia, load, poses, where)
     motion = arm_motion(arm, poses, rates, accels)
-    need, plat = _needed(arm, inertia, motion, load)
-    total = np.flip(np.cumsum(np.flip(need, -2), -2), -2)
-    rhs = plat - total                                   # = plat - need_i - S_(i+1)
+    need, leg_need, plat = _needed(arm, inertia, motion, load)
+    total = np.flip(np.cumsum(np.flip(need + leg_need, -2), -2), -2)
+    rhs = plat + leg_need - total                        # = plat - N_p,i - S_(i+1)
     o = motion.frames.platform2world[..., :3, 3]
     Rt = np.swapaxes(motion.frames.base2world[..., :3, :3], -1, -2)
     F, M = rhs[..., :3], rhs[..., 3:] - np.cross(o, rhs[..., :3])
