@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import ShrmError
 from ..numerics.quaternion import matrix_quaternion
+from . import mjcf_inertia as _mi
 
 #: the ball joint's quaternion occupies 4 qpos entries (w, x, y, z)
 BALL = "ball"
@@ -171,8 +172,14 @@ def _z_to(d):
 class _Model:
     """What the module bodies add to the model: joints, keyframe values, active slides, equality rows."""
 
-    def __init__(self):
+    def __init__(self, inertia=None):
         self.joints, self.key, self.leg_joints, self.eq = [], [], [], []
+        self.inertia = inertia
+
+    def inertial(self, b, make, *args):
+        """The line of an ``<inertial>`` element (:mod:`.mjcf_inertia`) at indentation b, or none."""
+        line = None if self.inertia is None else make(*args)
+        return [] if line is None else [b + line]
 
     def joint(self, line, name, kind, values):
         self.joints.append((name, kind))
@@ -210,7 +217,8 @@ def _platform_open(mdl, i, b, parent_R, module, pose, point):
     else:
         quat = matrix_quaternion(parent_R.T @ np.asarray(module.transform(pose), float)[:3, :3])
     return [f'{b}<body name="m{i}_platform"{pos}>',
-            mdl.joint(f'{b}  <joint name="m{i}_s" type="ball"{jpos}/>', f"m{i}_s", BALL, quat)]
+            mdl.joint(f'{b}  <joint name="m{i}_s" type="ball"{jpos}/>', f"m{i}_s", BALL, quat),
+            *mdl.inertial(b + "  ", lambda: _mi.platform_line(mdl.inertia, i - 1))]
 
 
 def _actuated_leg(mdl, i, j, leg, r, d, rad, b, spine):
@@ -220,10 +228,12 @@ def _actuated_leg(mdl, i, j, leg, r, d, rad, b, spine):
     lines = [f'{b}<body name="m{i}_leg{j}" pos="{_v(leg.base)}">']
     joint_lines, R = _base_joint_lines(mdl, i, j, leg, d, b)
     lines += joint_lines
+    lines += mdl.inertial(b + "  ", lambda: _mi.cylinder_line(mdl.legs[j - 1]))
     lines.append(f'{b}  {_leg_geoms(r, rad)}')
     lines.append(f'{b}  <body name="m{i}_rod{j}">')
     lines.append(mdl.joint(f'{b}    <joint name="m{i}_p{j}" type="slide" axis="0 0 1"/>', f"m{i}_p{j}", "slide", [r]))
     mdl.leg_joints.append(f"m{i}_p{j}")
+    lines += mdl.inertial(b + "    ", lambda: _mi.piston_line(mdl.legs[j - 1]))
     lines.append(f'{b}    {_rod_geoms(r, rad)}')
     lines.append(f'{b}    <site name="m{i}_tip{j}" size="{_f(1.5 * rad)}"/>')
     if spine is None:
@@ -249,7 +259,9 @@ def _passive_leg(mdl, i, leg, d, zvis, rad, b, module, pose):
              f'{b}<body name="m{i}_{leg.name}"{pos}>',
              mdl.joint(f'{b}  <joint name="m{i}_pz" type="slide" axis="{_axis(u)}"/>', f"m{i}_pz", "slide",
                        [(tip - A) @ u]),
-             f'{b}  <geom type="capsule" fromto="{rod}" size="{_f(rad)}" rgba="0.8 0.5 0.5 1"/>']
+             f'{b}  <geom type="capsule" fromto="{rod}" size="{_f(rad)}" rgba="0.8 0.5 0.5 1"/>',
+             *mdl.inertial(b + "  ", lambda: _mi.piston_line(mdl.legs[mdl.layout.index(leg)], u))]
+    lines[1:1] = mdl.inertial(b, lambda: _mi.cylinder_line(mdl.legs[mdl.layout.index(leg)], u, A))
     lines += _platform_open(mdl, i, b + "  ", None, module, pose, leg.platform)
     return lines, [f'{b}</body>', f'{b}  </body>']
 
@@ -265,6 +277,8 @@ def _module_lines(mdl, k, module, legs, pose, twist, ind):
     active = [g for g in layout if g.actuated]
     passive = [g for g in layout if not g.actuated and g.joints[0] == "P"]
     d, _ = leg_directions(module, pose)
+    mdl.layout = layout
+    mdl.legs = None if mdl.inertia is None else mdl.inertia.legs_of(k, len(layout))
     rad = 0.02 * float(module.size)
     quat = "" if k == 0 else f' quat="{_v([np.cos(twist / 2), 0, 0, np.sin(twist / 2)])}"'
     lines, closing = [f'{ind}<body name="m{i}_base"{quat}>'], [f"{ind}</body>"]
@@ -289,7 +303,7 @@ def _module_lines(mdl, k, module, legs, pose, twist, ind):
     return lines, closing, p
 
 
-def arm_mjcf(arm, legs, poses, title="shrm arm"):
+def arm_mjcf(arm, legs, poses, title="shrm arm", *, inertia=None):
     """Generate the MJCF model of the arm.
 
     Parameters
@@ -297,17 +311,22 @@ def arm_mjcf(arm, legs, poses, title="shrm arm"):
     arm : Arm                            its modules (their legs_layout, transform) and twist angles
     legs : array-like, shape (n, dof)    locked lengths of the actuated legs (m)
     poses : array-like, shape (n, dof)   working poses for the keyframe (the types' coordinates)
+    inertia : ArmInertia, optional       the bodies' masses and inertias and gravity
+                                         (:mod:`.mjcf_inertia`); None: masses from the geoms'
+                                         density, no gravity (a kinematic model)
 
     Returns
     -------
     ArmMjcf
     """
     legs, poses = np.asarray(legs, float), np.asarray(poses, float)
-    mdl = _Model()
+    mdl = _Model(inertia)
+    grav = "0 0 0" if inertia is None else _v(inertia.gravity)
+    geom_mass = "" if inertia is None else ' inertiafromgeom="false"'
     lines = [
         f'<mujoco model={quoteattr(title)}>',
-        '  <compiler angle="radian" autolimits="true"/>',
-        '  <option gravity="0 0 0" jacobian="dense">',
+        f'  <compiler angle="radian" autolimits="true"{geom_mass}/>',
+        f'  <option gravity="{grav}" jacobian="dense">',
         '    <flag contact="disable"/>',
         '  </option>',
         '  <default>',
