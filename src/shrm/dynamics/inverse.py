@@ -19,7 +19,7 @@ import numpy as np
 from ..argcheck import as_array, batch_shape
 from ..errors import ShrmError
 from .inertia import ArmInertia
-from .kinematics import arm_motion
+from .kinematics import arm_motion, cross
 from .legs import leg_forces, leg_relative
 
 #: the parts of :attr:`InverseDynamics.parts`, in order
@@ -58,13 +58,13 @@ def _body_on_platform(body, motion, k, g):
     x = np.einsum("...ab,b->...a", Rp, body.center)
     C = motion.frames.platform2world[..., k, :3, 3] + x
     w, al = motion.omega[..., k, :], motion.alpha[..., k, :]
-    acc = motion.acc[..., k, :] + np.cross(al, x) + np.cross(w, np.cross(w, x))
+    acc = motion.acc[..., k, :] + cross(al, x) + cross(w, cross(w, x))
     Iw = Rp @ body.inertia @ np.swapaxes(Rp, -1, -2)
     Iv = lambda v: np.einsum("...ab,...b->...a", Iw, v)
     Fi = body.mass * acc
     Fg = np.broadcast_to(-body.mass * np.asarray(g), Fi.shape)
-    Mi = Iv(al) + np.cross(w, Iv(w))
-    return np.stack([np.concatenate([Fg, np.cross(C, Fg)], -1), np.concatenate([Fi, Mi + np.cross(C, Fi)], -1)])
+    Mi = Iv(al) + cross(w, Iv(w))
+    return np.stack([np.concatenate([Fg, cross(C, Fg)], -1), np.concatenate([Fi, Mi + cross(C, Fi)], -1)])
 
 
 def _leg_arrays(legs):
@@ -112,7 +112,7 @@ def _needed(arm, inertia, motion, load):
         plat[1:, ..., idx, :] = pf
     on = motion.frames.platform2world[..., n - 1, :3, 3]
     need[0, ..., n - 1, :3] = -load[..., :3]
-    need[0, ..., n - 1, 3:] = -(load[..., 3:] + np.cross(on, load[..., :3]))
+    need[0, ..., n - 1, 3:] = -(load[..., 3:] + cross(on, load[..., :3]))
     return need, legs, plat
 
 
@@ -167,7 +167,7 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     rhs = plat + leg_need - total                        # = plat - N_p,i - S_(i+1)
     o = motion.frames.platform2world[..., :3, 3]
     Rt = np.swapaxes(motion.frames.base2world[..., :3, :3], -1, -2)
-    F, M = rhs[..., :3], rhs[..., 3:] - np.cross(o, rhs[..., :3])
+    F, M = rhs[..., :3], rhs[..., 3:] - cross(o, rhs[..., :3])
     X = np.concatenate([np.einsum("...ab,...b->...a", Rt, F), np.einsum("...ab,...b->...a", Rt, M)], -1)
     with np.errstate(over="ignore", invalid="ignore"):
         parts = np.linalg.solve(np.swapaxes(motion.jacobians, -1, -2), X[..., None])[..., 0]

@@ -19,6 +19,14 @@ import numpy as np
 from ..arm.fk import arm_fk_modules
 
 
+def cross(a, b):
+    """a x b over the last axis (3,), broadcast: np.cross without its axis handling (5x faster
+    on the small arrays of the recursion)."""
+    a1, a2, a3 = a[..., 0], a[..., 1], a[..., 2]
+    b1, b2, b3 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1], -1)
+
+
 @dataclass(frozen=True)
 class ArmMotion:
     """The motion of an arm of n modules at one state (every array batched over (...)).
@@ -52,8 +60,8 @@ class ArmMotion:
         from O_i (m_10) moving relative to m_i0 with velocity w and acceleration q (..., k, 3)
         (m_10 components)."""
         wb, ab = self.base_omega[..., idx, :], self.base_alpha[..., idx, :]
-        v = self.base_vel[..., idx, :] + np.cross(wb, x) + w
-        a = self.base_acc[..., idx, :] + np.cross(ab, x) + np.cross(wb, np.cross(wb, x)) + 2.0 * np.cross(wb, w) + q
+        v = self.base_vel[..., idx, :] + cross(wb, x) + w
+        a = self.base_acc[..., idx, :] + cross(ab, x) + cross(wb, cross(wb, x)) + 2.0 * cross(wb, w) + q
         return v, a
 
 
@@ -85,14 +93,14 @@ def arm_motion(arm, poses, rates, accels):
     v, w, a, al = rot(tw[..., :3]), rot(tw[..., 3:]), rot(ac[..., :3]), rot(ac[..., 3:])
     om = np.cumsum(w, axis=-2)
     wb = _exclusive(om, w)
-    step = al + np.cross(wb, w)
+    step = al + cross(wb, w)
     alp = np.cumsum(step, axis=-2)
     ab = _exclusive(alp, step)
     d = frames.platform2world[..., :3, 3] - frames.base2world[..., :3, 3]
-    step = np.cross(wb, d) + v
+    step = cross(wb, d) + v
     vel = np.cumsum(step, axis=-2)
     vb = _exclusive(vel, step)
-    step = np.cross(ab, d) + np.cross(wb, np.cross(wb, d)) + 2.0 * np.cross(wb, v) + a
+    step = cross(ab, d) + cross(wb, cross(wb, d)) + 2.0 * cross(wb, v) + a
     acc = np.cumsum(step, axis=-2)
     return ArmMotion(poses=poses, frames=frames, jacobians=J, twists=tw, accels=ac, base_omega=wb, base_alpha=ab, base_vel=vb,
                      base_acc=_exclusive(acc, step), omega=om, alpha=alp, vel=vel, acc=acc)

@@ -21,6 +21,8 @@ constraint rows) the module's Jacobian gives.
 """
 import numpy as np
 
+from .kinematics import cross
+
 
 def _dot(a, b):
     return np.einsum("...a,...a->...", a, b)
@@ -33,7 +35,7 @@ def _spin(kind, axis, u, ud, udd):
         return z, z
     t = np.asarray(axis, float)
     c, cd = _dot(t, u), _dot(t, ud)
-    g, gd = _dot(t, np.cross(u, ud)), _dot(t, np.cross(u, udd))
+    g, gd = _dot(t, cross(u, ud)), _dot(t, cross(u, udd))
     q = 1.0 - c * c
     s = c * g / q
     return s, (cd * g + c * gd) / q + 2.0 * c * c * cd * g / (q * q)
@@ -46,8 +48,8 @@ def leg_relative(leg, T, tw, ac):
     d = np.einsum("...ab,...b->...a", T[..., :3, :3], np.asarray(leg.platform, float))
     v, w, a, al = tw[..., :3], tw[..., 3:], ac[..., :3], ac[..., 3:]
     P = T[..., :3, 3] + d
-    vP = v + np.cross(w, d)
-    aP = a + np.cross(al, d) + np.cross(w, np.cross(w, d))
+    vP = v + cross(w, d)
+    aP = a + cross(al, d) + cross(w, cross(w, d))
     s = P - A
     r = np.linalg.norm(s, axis=-1)
     u = s / r[..., None]
@@ -56,8 +58,8 @@ def leg_relative(leg, T, tw, ac):
     rdd = _dot(u, aP) + r * _dot(ud, ud)
     udd = (aP - rdd[..., None] * u - 2.0 * rd[..., None] * ud) / r[..., None]
     sp, spd = _spin(leg.joints[0], leg.axis, u, ud, udd)
-    omega = np.cross(u, ud) + sp[..., None] * u
-    alpha = np.cross(u, udd) + spd[..., None] * u + sp[..., None] * ud
+    omega = cross(u, ud) + sp[..., None] * u
+    alpha = cross(u, udd) + spd[..., None] * u + sp[..., None] * ud
     return dict(A=A, P=P, vP=vP, aP=aP, r=r, u=u, ud=ud, udd=udd, omega=omega, alpha=alpha)
 
 
@@ -68,9 +70,9 @@ def _body_wrench(mass, It, Ia, U, omega, alpha, acc, C, g):
     Iw = lambda x: It[..., None] * x + (Ia - It)[..., None] * _dot(U, x)[..., None] * U
     Fg = -m * np.asarray(g, float)
     Fi = m * acc
-    Mi = Iw(alpha) + np.cross(omega, Iw(omega))
+    Mi = Iw(alpha) + cross(omega, Iw(omega))
     Fg = np.broadcast_to(Fg, Fi.shape)
-    return np.stack([np.concatenate([Fg, np.cross(C, Fg)], -1), np.concatenate([Fi, Mi + np.cross(C, Fi)], -1)])
+    return np.stack([np.concatenate([Fg, cross(C, Fg)], -1), np.concatenate([Fi, Mi + cross(C, Fi)], -1)])
 
 
 def _free_force(kind, axis, Rb, U, M, r):
@@ -78,17 +80,17 @@ def _free_force(kind, axis, Rb, U, M, r):
     joint's free axes fix: (e x U) . f = -e . M / r for every free axis e (m_10)."""
     rr = r[..., None]
     if kind == "S":
-        return np.cross(U, M) / rr
+        return cross(U, M) / rr
     if kind == "P":
         return np.zeros_like(M)
     t = np.einsum("...ab,b->...a", Rb, np.asarray(axis, float))
     if kind == "R":
-        e = np.cross(t, U)
+        e = cross(t, U)
         return -(_dot(t, M)[..., None] / rr) * e
-    tu = np.cross(t, U)
+    tu = cross(t, U)
     n = np.linalg.norm(tu, axis=-1)[..., None]
     b2 = tu / n
-    return -(_dot(t, M)[..., None] / (rr * n)) * b2 - (_dot(b2, M)[..., None] / rr) * np.cross(b2, U)
+    return -(_dot(t, M)[..., None] / (rr * n)) * b2 - (_dot(b2, M)[..., None] / rr) * cross(b2, U)
 
 
 def leg_forces(leg, inert, rel, motion, g):
@@ -102,7 +104,7 @@ def leg_forces(leg, inert, rel, motion, g):
     Aw, Pw = W(rel["A"]), W(rel["P"])
     wL = W(rel["omega"])
     omega = motion["wb"] + wL
-    alpha = motion["ab"] + W(rel["alpha"]) + np.cross(motion["wb"], wL)
+    alpha = motion["ab"] + W(rel["alpha"]) + cross(motion["wb"], wL)
     h1, h2 = inert["cylinder_center"][..., None], inert["piston_center"][..., None]
     x1, x2 = Aw + h1 * U, Pw - h2 * U
     _, a1 = motion["point"](x1, h1 * ud, h1 * udd)
@@ -111,7 +113,7 @@ def leg_forces(leg, inert, rel, motion, g):
     w2 = _body_wrench(inert["piston_mass"], *inert["piston_inertia"], U, omega, alpha, a2, Ob + x2, g)
     need = w1 + w2
     Aabs = Ob + Aw
-    M_A = need[..., 3:] - np.cross(Aabs, need[..., :3])
+    M_A = need[..., 3:] - cross(Aabs, need[..., :3])
     f = _free_force(leg.joints[0], leg.axis, Rb, U, M_A, rel["r"]) - _dot(w2[..., :3], U)[..., None] * U
     Pabs = Ob + Pw
-    return need, np.concatenate([f, np.cross(Pabs, f)], -1)
+    return need, np.concatenate([f, cross(Pabs, f)], -1)
