@@ -25,6 +25,8 @@ ball m{i}_s is that leg's S joint).  Loop closure: ``connect`` equality constrai
 m{i}_tip{j} coincide with m{i}_b{j} (the S joints of the other actuated legs).  Leg lengths:
 ``joint`` equality constraints lock every slide m{i}_p{j} at r_ij (polycoef; the slides have
 qpos0 = 0).  Gravity and contacts are off; the geoms only give the bodies mass and a picture.
+With an inertia model (``arm_mjcf(..., inertia=)``, :class:`shrm.dynamics.ArmInertia`) the
+bodies carry its masses instead (:mod:`.mjcf_inertia`) and gravity is on.
 """
 import os
 import tempfile
