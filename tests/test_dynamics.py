@@ -138,3 +138,14 @@ def test_parts_add_up_and_bad_inertia_is_one_line():
         Body(mass=1.0, inertia=np.diag([1.0, 1.0, 3.0]))
     with pytest.raises(ShrmError, match="mass >= 0"):
         Leg(piston_mass=-1.0)
+
+
+def test_a_type_without_jacobian_rate_is_one_line():
+    from toytype.module import Toy3P
+
+    m = Toy3P(L=1.0, l=0.5)
+    arm = Arm(modules=(m,), twist_angles=(0.0,))
+    pose = np.array([[0.05, -0.02, 0.8]])
+    legs = m.ik(pose)
+    with pytest.raises(ShrmError, match="toy-3P: no jacobian_rate"):
+        inverse_dynamics(arm, legs, 0 * legs, 0 * legs, ArmInertia.massless(1), poses=pose)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..arm.fk import arm_fk_modules
+from ..errors import ShrmError
 
 
 def cross(a, b):
@@ -86,7 +87,10 @@ def arm_motion(arm, poses, rates, accels):
     frames = arm_fk_modules(arm, poses, engine="numpy")
     J = arm.jacobians(poses, engine="numpy")
     tw = _solve6(J, _padded(rates))
-    rate_term = arm.per_module(lambda m, _, p, t: m.jacobian_rate(p, t), poses, tw, tail=(6,))
+    try:
+        rate_term = arm.per_module(lambda m, _, p, t: m.jacobian_rate(p, t), poses, tw, tail=(6,))
+    except NotImplementedError as e:
+        raise ShrmError(f"inverse_dynamics: {e}") from None
     ac = _solve6(J, _padded(accels) - rate_term)
     Rb = frames.base2world[..., :3, :3]
     rot = lambda x: np.einsum("...ab,...b->...a", Rb, x)
