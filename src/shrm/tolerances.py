@@ -503,3 +503,9 @@ HEXAPOD_FK_SINGULAR_RCOND = 1e-10
 HEXAPOD_FK_POLISH_ITER = 8
 #: retracks with another gamma when a path fails or jumps, before the platform is flagged.
 HEXAPOD_FK_RETRIES = 3
+
+# --- dynamics (shrm.dynamics) ---
+#: 1 (relative to the trace).  An inertia tensor (kg m^2) is symmetric and its principal
+#: moments obey the triangle inequality to this share of their sum: rounding of a tensor
+#: written in decimals, or rotated, leaves ~1e-16; a typing error leaves far more.
+INERTIA_TRIANGLE_TOL = 1e-12
