@@ -22,12 +22,9 @@ import statistics  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from shrm.modules.hexapod.designs import DIETMAIER_BASE, DIETMAIER_PLATFORM  # noqa: E402
 
 TARGET_S = 2e-6
-DIETMAIER = (np.array([[0, 0, 0], [1.107915, 0, 0], [0.549094, 0.756063, 0], [0.735077, -0.223935, 0.525991],
-                       [0.514188, -0.526063, -0.368418], [0.590473, 0.094733, -0.205018]]),
-             np.array([[0, 0, 0], [0.542805, 0, 0], [0.956919, -0.528915, 0], [0.665885, -0.353482, 1.402538],
-                       [0.478359, 1.158742, 0.107672], [-0.137087, -0.235121, 0.353913]]))
 
 
 def _median_time(fn, repeat):
@@ -49,7 +46,7 @@ def _hexapod_case(name, n, rng):
     if name == "semi-regular":
         m, h = Hexapod(base=semi_regular(0.2, 12.0), platform=semi_regular(0.15, 12.0, platform=True)), 0.27
     else:
-        m, h = Hexapod(base=DIETMAIER[0], platform=DIETMAIER[1]), 0.8
+        m, h = Hexapod(base=DIETMAIER_BASE, platform=DIETMAIER_PLATFORM), 0.8
     x = np.concatenate([rng.uniform(-0.03, 0.03, (n, 3)) + [0, 0, h], rng.uniform(-0.15, 0.15, (n, 3))], -1)
     return m, m.ik(x), x + rng.uniform(-0.01, 0.01, x.shape)
 

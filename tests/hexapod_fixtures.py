@@ -6,14 +6,8 @@ import numpy as np
 
 from shrm.modules.hexapod.geometry import quaternion, semi_regular
 from shrm.modules.hexapod.module import Hexapod
+from shrm.modules.hexapod.designs import DIETMAIER_BASE, DIETMAIER_PLATFORM
 
-#: Dietmaier (1998), the general platform with 40 real forward solutions: base joints X_j,
-#: platform joints x_j (m) and legs r_j (m) as published (/work notes, MODULE-NOTES Gough-Stewart)
-DIETMAIER_BASE = np.array([[0, 0, 0], [1.107915, 0, 0], [0.549094, 0.756063, 0], [0.735077, -0.223935, 0.525991],
-                           [0.514188, -0.526063, -0.368418], [0.590473, 0.094733, -0.205018]])
-DIETMAIER_PLATFORM = np.array([[0, 0, 0], [0.542805, 0, 0], [0.956919, -0.528915, 0],
-                               [0.665885, -0.353482, 1.402538], [0.478359, 1.158742, 0.107672],
-                               [-0.137087, -0.235121, 0.353913]])
 
 
 def assembler():

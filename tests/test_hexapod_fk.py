@@ -12,14 +12,8 @@ from shrm.modules.hexapod.fk.study import rotation, sign_fixed
 from shrm.tolerances import HEXAPOD_FK_LEG_RTOL
 
 import hexapod_independent_fk as independent
+from shrm.modules.hexapod.designs import DIETMAIER_BASE, DIETMAIER_LEGS, DIETMAIER_PLATFORM
 
-#: Dietmaier (1998), the platform with 40 real forward solutions (as in docs/hexapod-fk.md)
-DIETMAIER_BASE = np.array([(0, 0, 0), (1.107915, 0, 0), (0.549094, 0.756063, 0), (0.735077, -0.223935, 0.525991),
-                           (0.514188, -0.526063, -0.368418), (0.590473, 0.094733, -0.205018)])
-DIETMAIER_PLATFORM = np.array([(0, 0, 0), (0.542805, 0, 0), (0.956919, -0.528915, 0),
-                               (0.665885, -0.353482, 1.402538), (0.478359, 1.158742, 0.107672),
-                               (-0.137087, -0.235121, 0.353913)])
-DIETMAIER_LEGS = np.array([1, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071])
 
 
 def semi_regular(Rb, ab, Rp, ap):

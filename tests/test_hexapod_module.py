@@ -261,7 +261,7 @@ def test_sing_tol_zero_skips_sigma_min_but_not_the_jump_test(engine, rng):
     assert not far.converged.any()                      # moved 0.02 m / 0.2 m = 0.1 > 0.05
 
 
-def test_fk_all_keeps_the_modes_within_tol_and_refuses_certify(monkeypatch):
+def test_fk_all_keeps_the_modes_within_tol(monkeypatch):
     m = assembler()
     legs = np.array([0.30, 0.31, 0.32, 0.31, 0.30, 0.29])
     up, _ = m.continuation(legs)
@@ -270,8 +270,6 @@ def test_fk_all_keeps_the_modes_within_tol_and_refuses_certify(monkeypatch):
     monkeypatch.setitem(sys.modules, "shrm.modules.hexapod.fk", types.SimpleNamespace(
         fk_all=lambda b, p, r, **kw: _no_polish(solver.fk_all(b, p, r), off)))
     assert m.fk_all(legs).count == 1 and m.fk_all(legs, tol=1e-5).count == 2
-    with pytest.raises(ShrmError, match="^6-UPS: certified modes"):
-        m.fk_all(legs, certify=True)
     with pytest.raises(ShrmError, match="engine"):
         m.fk_all(legs, engine="fortran")
 

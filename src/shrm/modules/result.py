@@ -8,14 +8,17 @@ import numpy as np
 class ModesResult:
     """Methods of an all-modes result with fields ``roots``, ``poses`` (..., slots, dof),
     ``valid`` (..., slots) bool, ``residual`` (..., slots) m and ``near_singular``; unpacks as
-    (roots, poses, valid, residual).  The modes of one module are ordered by their first pose
-    coordinate."""
+    (roots, poses, valid, residual).  The modes of one module are ordered by their pose
+    coordinate number ``mode_order_coordinate`` (the first, unless the type's result says)."""
+
+    #: the pose coordinate that orders the modes of one module
+    mode_order_coordinate = 0
 
     def __iter__(self):
         return iter((self.roots, self.poses, self.valid, self.residual))
 
     def modes(self, index=()):
-        """Real modes of one module, sorted by the first pose coordinate: (poses (m, dof), residuals (m,))."""
+        """Real modes of one module, sorted by ``mode_order_coordinate``: (poses (m, dof), residuals (m,))."""
         v, order = self._mode_order(index)
         return self.poses[index][v][order], self.residual[index][v][order]
 
@@ -25,9 +28,9 @@ class ModesResult:
         return np.asarray(self.near_singular[index])[v][order]
 
     def _mode_order(self, index):
-        """(valid slots, order of their modes by the first pose coordinate) of one module."""
+        """(valid slots, order of their modes by ``mode_order_coordinate``) of one module."""
         v = self.valid[index]
-        return v, np.argsort(self.poses[index][v][:, 0], kind="stable")
+        return v, np.argsort(self.poses[index][v][:, self.mode_order_coordinate], kind="stable")
 
 
 @dataclass(frozen=True)

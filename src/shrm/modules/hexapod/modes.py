@@ -54,9 +54,11 @@ def fk_all(module, legs, tol=None, *, engine=None, certify=False, **kw):
     """The real modes (:class:`.result.HexapodFKResult`) of ``module`` (a Hexapod) at legs (..., 6)
     (m): the solver's real poses whose leg residual is at most ``tol`` (m; None:
     RESIDUAL_TOL_DEFAULT times the power of two nearest the module's size).  ``engine`` is
-    checked (the solver picks its own); ``certify=True`` is a ShrmError (the hexapod's
-    certification, :mod:`shrm.modules.hexapod.certify`, is not wired into fk_all yet); other
-    keywords go to the solver."""
+    checked (the solver picks its own); ``certify=True``: the solver's 40 solutions are each
+    proven (:func:`.certify.certify_solutions`: a box holding exactly one solution, boxes
+    disjoint, real or not proven), the modes are the proven real poses and ``count_certain``
+    says whether all 40 were proven (then the count is exact; :class:`.result.HexapodFKResult`,
+    ``engine="certified"``); other keywords go to the solver."""
     from ...argcheck import check_option
     from ...engine import resolve
     from ...tolerances import RESIDUAL_TOL_DEFAULT
@@ -66,11 +68,12 @@ def fk_all(module, legs, tol=None, *, engine=None, certify=False, **kw):
 
     legs = check_legs(module.base, legs, "hexapod fk_all")
     resolve(engine)
-    if certify:
-        raise ShrmError("6-UPS: certified modes (certify=True, shrm solve --certify) are not available for this "
-                        "type yet")
+    if not isinstance(certify, (bool, np.bool_)):
+        raise ShrmError(f"hexapod fk_all: certify must be True or False, got {certify!r}")
     tol = None if tol is None else check_option(tol, "tol", "hexapod fk_all", positive=True)
     sol = _solver()(module.base, module.platform, legs, **kw)
+    if certify:
+        return _certified(module, legs, sol)
     poses, valid = _real_poses(sol)
     with np.errstate(invalid="ignore"):
         res = np.abs(ik(module.base[..., None, :, :], module.platform[..., None, :, :], poses)
@@ -93,3 +96,28 @@ def _real_poses(sol):
     valid = np.asarray(_field(sol, "is_real", "valid"), bool)
     poses = np.concatenate([np.asarray(_field(sol, "real_position", "p"), float), rotation_vector(q)], -1)
     return np.where(valid[..., None], poses, np.nan), valid
+
+
+def _certified(module, legs, sol):
+    """The proven real modes of each module of the batch (a :class:`.result.HexapodFKResult`)."""
+    from .certify import certify_solutions
+    from .result import HexapodFKResult
+
+    base, platform = np.asarray(module.base, float), np.asarray(module.platform, float)
+    legs = np.asarray(legs, float)
+    shape = np.broadcast_shapes(base.shape[:-2], platform.shape[:-2], legs.shape[:-1])
+    base, platform = np.broadcast_to(base, shape + (6, 3)), np.broadcast_to(platform, shape + (6, 3))
+    legs = np.broadcast_to(legs, shape + (6,))
+    q_all = np.broadcast_to(np.asarray(sol.quaternion), shape + (40, 4))
+    p_all = np.broadcast_to(np.asarray(sol.position), shape + (40, 3))
+    poses = np.full(shape + (40, 6), np.nan)
+    residual = np.full(shape + (40,), np.nan)
+    certain = np.zeros(shape, bool)
+    for k in np.ndindex(shape):
+        c = certify_solutions(base[k], platform[k], legs[k], (q_all[k], p_all[k]))
+        n = int(c.count)
+        poses[k + (slice(0, n),)] = np.concatenate([c.translations, rotation_vector(c.quaternions)], -1)
+        residual[k + (slice(0, n),)] = c.residual
+        certain[k] = bool(c.count_certain)
+    valid = np.isfinite(poses[..., 0])
+    return HexapodFKResult(poses=poses, valid=valid, residual=residual, engine="certified", count_certain=certain)

@@ -3,9 +3,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..result import ModesResult
+
 
 @dataclass(frozen=True)
-class HexapodFKResult:
+class HexapodFKResult(ModesResult):
     """The real assembly modes of hexapods (batched), in 40 slots (:data:`Hexapod.max_modes`).
 
     Attributes
@@ -32,19 +34,13 @@ class HexapodFKResult:
     count_certain: np.ndarray = None
     roots: np.ndarray = None
 
-    def __iter__(self):
-        return iter((self.roots, self.poses, self.valid, self.residual))
+    #: the modes of one module are ordered by z
+    mode_order_coordinate = 2
 
     @property
     def count(self):
         """(...) int: the number of real assembly modes."""
         return self.valid.sum(-1)
-
-    def modes(self, index=()):
-        """Real modes of one module, sorted by z: (poses (m, 6), residuals (m,))."""
-        v = self.valid[index]
-        order = np.argsort(self.poses[index][v][:, 2], kind="stable")
-        return self.poses[index][v][order], self.residual[index][v][order]
 
     def mode_flags(self, index=()):
         """Near-singular flags of the modes of one module, in the order of :meth:`modes` (m,)
