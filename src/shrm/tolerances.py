@@ -390,13 +390,25 @@ RPS3_CERTIFY_BOX_RADIUS = 1e-14
 #: points ~1e-6 apart that are one mode.
 RPS3_EXTRA_MODE_SEPARATION = 1e-3
 #: sweeps.  The Aberth iteration of the 3-RPS kernel's 8 roots w gives up after this many and
-#: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels`).
-RPS3_ABERTH_MAX_SWEEPS = 100
-#: 1.  An Aberth correction below this (relative to max(|w|, 1)) for every root ends the iteration.
-RPS3_ABERTH_TOL = 1e-11
+#: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels.roots`).
+RPS3_ABERTH_MAX_SWEEPS = 60
+#: 1 (times sum_j |c_j| |w|^j).  A root w of the 3-RPS univariate is final once |p(w)| is below
+#: this times the rounding bound of its Horner evaluation (16 eps: p(w) is then rounding noise and
+#: a correction would move w at random; a fixed step tolerance stalled there on close roots).
+RPS3_ABERTH_FLOOR = 16 * 2.0**-52
 #: rad and Z/L.  Step of the forward differences of the leg lengths in the 3-RPS kernel's final
 #: Newton steps in the pose chart (:mod:`shrm.modules.rps3._kernels`): near the chart's edge
 #: (beta near pi) the pose from the leg angles reproduces the legs only to ~1e-9.
 RPS3_KERNEL_FD_STEP = 1e-7
-#: Newton steps in the pose chart that end the 3-RPS kernel's polish.
-RPS3_KERNEL_POSE_STEPS = 2
+#: Newton steps in the pose chart, at most, that end the 3-RPS kernel's polish (each only while
+#: the leg residual is above a quarter of RPS3_LEG_FLOOR and falls).
+RPS3_KERNEL_POSE_STEPS = 6
+#: 1 (times the longest leg).  A 3-RPS candidate is a mode only when Newton brings its leg
+#: residual max_j |r_j(pose) - r_j| to at most this (~450 eps; the modes reach a few eps): a
+#: candidate that stalls above it within ``tol`` is the shadow of a complex pair by a fold (two
+#: real modes about to meet), no mode, and it marks the count uncertain.
+RPS3_LEG_FLOOR = 1e-13
+#: rad.  The 3-RPS kernel's Newton on the sides in the leg angles stops after a step below this
+#: that is also below 1e-3 of the step before: it converges quadratically, the error left is
+#: below the rounding level (near a fold it converges linearly and runs on).
+RPS3_THETA_QUADRATIC_STEP = 1e-7

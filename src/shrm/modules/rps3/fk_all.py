@@ -14,10 +14,10 @@ from .checks import check_module_input
 from ...engine import resolve
 from ...errors import ShrmError
 from ...tolerances import (CLOSE_ROOTS, DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION,
-                           RPS3_IMAG_TOL_DEFAULT, RPS3_LOOSE_IMAG_TOL_DEFAULT)
+                           RPS3_IMAG_TOL_DEFAULT, RPS3_LEG_FLOOR, RPS3_LOOSE_IMAG_TOL_DEFAULT)
 from .candidates import starting_poses
 from .polish import newton
-from .polynomial import RADII, w_coefficients, w_roots
+from .polynomial import w_coefficients, w_roots
 from .pose import canonical, pose_distance
 from .result import Rps3FKResult
 
@@ -56,25 +56,36 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
     shape = L.shape
     s = 2.0 ** np.round(np.log2(L.reshape(-1)))                       # exact unit change
     t = RESIDUAL_TOL_DEFAULT if tol is None else tol / s
-    kern = None if eng == "numpy" else _kernels()
-    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts, kern)
+    if eng != "numpy":
+        return _compiled(L.reshape(-1), l.reshape(-1), legs.reshape(-1, 3), s, t, opts, shape, eng)
+    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts)
     return _result(parts, s, shape, eng)
 
 
-def _kernels():
-    """The compiled stages (:mod:`._kernels`), imported on first use."""
-    from . import _kernels as k
-    return k
+def _compiled(L, l, legs, s, tol, opts, shape, engine):
+    """The Rps3FKResult of flat modules by the one compiled kernel (:func:`._kernels.fk.fk_batch`)."""
+    from ._kernels import fk_batch
+    n = L.shape[0]
+    roots = np.empty((n, N_SLOTS), complex)
+    out = (np.empty((n, N_SLOTS, 3)), np.empty((n, N_SLOTS, 3)), np.empty((n, N_SLOTS), bool),
+           np.empty((n, N_SLOTS), bool), np.empty((n, N_SLOTS)), np.empty(n, bool), np.empty((n, N_SLOTS), bool))
+    c = np.ascontiguousarray
+    fk_batch(c(L), c(l), c(legs), c(s), c(np.broadcast_to(tol, (n,)), float),
+             (float(opts[0]), float(opts[1]), float(opts[2]), int(opts[3])), roots, out)
+    up, twp, valid, twisted, resid, certain, near = (a.reshape(shape + a.shape[1:]) for a in out)
+    return Rps3FKResult(roots=roots.reshape(shape + (N_SLOTS,)), poses=up, valid=valid, residual=resid, engine=engine,
+                        count_certain=certain, near_singular=near, twisted=twisted, twisted_poses=twp)
 
 
-def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, kern=None):
-    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose).
+def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose,
+    stalled (n,): a candidate stalled above the leg floor, RPS3_LEG_FLOOR, within tol).
 
     Each tried slot polishes the candidate of the pair (theta_2, theta_3) that best closes the
     third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also the second best, in
     16 extra slots: two modes may share theta_1 (two equal legs: double roots w).  An extra mode
     that is no duplicate takes a free slot of its root's cluster (:func:`_place_extras`)."""
-    w = _roots(L, l, legs, kern)                                      # (n, 8)
+    w = w_roots(w_coefficients(L, l, legs))                           # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
     rel = np.abs(w.imag) / np.maximum(np.abs(w), 1.0)
@@ -85,36 +96,25 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
     tryit = np.repeat(tryit, 2, -1)
     extra = tryit & close.any(-1)
     poses, resid, twisted = _polish(L, l, legs, np.concatenate([t1, t1], -1),
-                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter, kern)
-    ok = np.concatenate([tryit, extra], -1) & (resid <= tol)
+                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter)
+    floor = RPS3_LEG_FLOOR * legs.max(-1, keepdims=True)
+    within = np.concatenate([tryit, extra], -1) & (np.nan_to_num(resid, nan=np.inf) <= np.reshape(tol, (-1, 1)))
+    stalled = np.any(within & ~(resid <= floor), -1)
+    ok = within & (resid <= floor)
     ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol)
     poses, resid, twisted, ok = _place_extras(poses, resid, twisted, ok, close, L)
     resid = np.where(ok, resid, np.nan)
     poses = np.where(ok[..., None], poses, np.nan)
-    return roots, poses, ok & ~twisted, resid, ok & twisted, loose
+    return roots, poses, ok & ~twisted, resid, ok & twisted, loose, stalled
 
 
-def _roots(L, l, legs, kern):
-    """The 8 roots w (n, 8) of flat modules, by the kernel ``kern`` or numpy."""
-    if kern is None:
-        return w_roots(w_coefficients(L, l, legs))
-    out = np.empty((L.shape[0], 8), complex)
-    kern.w_roots(np.ascontiguousarray(L), np.ascontiguousarray(l), np.ascontiguousarray(legs), RADII, out)
-    return out
-
-
-def _polish(L, l, legs, t1, tryit, n_first, max_iter, kern=None):
+def _polish(L, l, legs, t1, tryit, n_first, max_iter):
     """(poses (n, m, 3), residuals (n, m), twisted (n, m)) of the tried candidates t1 (n, m);
     slots from n_first on take the second-best pair (theta_2, theta_3)."""
     n, m = t1.shape
     poses, resid, twisted = np.full((n, m, 3), np.nan), np.full((n, m), np.nan), np.zeros((n, m), bool)
     i, k = np.nonzero(tryit)
-    if i.size and kern is not None:
-        x, res, tw = np.empty((i.size, 3)), np.empty(i.size), np.empty(i.size, bool)
-        kern.polish(L[i], l[i], np.ascontiguousarray(legs[i]), t1[i, k], (k >= n_first).astype(np.int64),
-                    int(max_iter), x, res, tw)
-        poses[i, k], resid[i, k], twisted[i, k] = x, res, tw
-    elif i.size:
+    if i.size:
         x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k], (k >= n_first).astype(int))
         x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
         poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
@@ -178,8 +178,9 @@ def count_flags(roots, valid, loose, margin=RPS3_COUNT_MARGIN):
 
 def _result(parts, s, shape, engine="numpy"):
     """The Rps3FKResult of flat unit-scale parts, lengths times s (n,), in the batch ``shape``."""
-    roots, poses, valid, resid, twisted, loose = parts
+    roots, poses, valid, resid, twisted, loose, stalled = parts
     certain, near = count_flags(roots, valid | twisted, loose)
+    certain &= ~stalled
     sc = np.array([1.0, 0.0, 0.0])
     up = poses * np.where(sc > 0, s[:, None, None], 1.0)
     rs = (lambda a, tail=(): a.reshape(shape + tail))

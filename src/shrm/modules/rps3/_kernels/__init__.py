@@ -1,0 +1,16 @@
+"""Compiled 3-RPS forward kinematics (numba): the whole chain of :func:`..fk_all.fk_all`, from
+the sides' coefficients to the deduplicated, counted modes, in one kernel over the batch
+(:func:`.fk.fk_batch`), and its stages (:func:`w_roots`: the 8 roots w of each module;
+:func:`polish`: modes of given roots t1).  Stages: :mod:`.coefficients`, :mod:`.roots`,
+:mod:`.legs`, :mod:`.modes`, :mod:`.fk`.
+"""
+from ...._numba_cache import guard
+
+guard()
+
+from .coefficients import sides as _sides, w_coefficients  # noqa: E402
+from .fk import fk_batch, w_roots  # noqa: E402
+from .legs import ik as _ik, polish, solve3 as _solve3  # noqa: E402
+from .roots import aberth as _aberth  # noqa: E402
+
+__all__ = ["fk_batch", "polish", "w_coefficients", "w_roots", "_aberth", "_ik", "_sides", "_solve3"]

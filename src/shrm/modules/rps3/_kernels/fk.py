@@ -1,0 +1,77 @@
+"""The compiled 3-RPS all-modes forward kinematics over a batch (:func:`fk_batch`): per module,
+the sides, p(w)'s coefficients (:mod:`.coefficients`), its 8 roots (:mod:`.roots`), the modes of
+the tried roots, the dedupe, the extras and the count flags (:mod:`.modes`), written straight
+into the result's arrays; and :func:`w_roots`, the roots alone."""
+import cmath
+
+import numba as nb
+import numpy as np
+
+from . import coefficients, legs, modes, roots
+from .modes import N_SLOTS
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _coefficients(L, l, r, s, C):
+    """p(w)'s coefficients C (n, 9) (max |c| = 1) of modules L, l (n,), legs r (n, 3) in units of s (n,)."""
+    G, rr = np.zeros((3, 3, 3)), np.zeros(3)
+    sc = coefficients.scratch()
+    for i in range(L.shape[0]):
+        for j in range(3):
+            rr[j] = r[i, j] / s[i]
+        coefficients.sides(L[i] / s[i], l[i] / s[i], rr, G)
+        coefficients.w_coefficients(G, sc, C[i])
+
+
+@nb.njit(cache=True, error_model="numpy")
+def w_roots(L, l, legs_, out):
+    """The 8 roots out (n, 8) complex of p(w) of modules L, l (n,), legs (n, 3) (inf where the degree drops)."""
+    C = np.empty((L.shape[0], 9))
+    _coefficients(L, l, legs_, np.ones(L.shape[0]), C)
+    zr, zi, done, M = np.zeros(8), np.zeros(8), np.zeros(8, np.bool_), np.zeros((8, 8), np.complex128)
+    for i in range(L.shape[0]):
+        roots.w_roots_of(C[i], out[i], zr, zi, done, M)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _write(i, s, sc, t, certain, out):
+    """Module i's slots into out = (up, twisted_poses, valid, twisted, residual, certain, near),
+    lengths times s (m)."""
+    up, twp, valid, twisted, resid, cert, near = out
+    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    for a in range(N_SLOTS):
+        valid[i, a] = ok[a] and not tw[a]
+        twisted[i, a] = ok[a] and tw[a]
+        resid[i, a] = res[a] * s if ok[a] else np.nan
+        for j in range(3):
+            v = P[a, j] * (s if j == 0 else 1.0)
+            up[i, a, j] = v if valid[i, a] else np.nan
+            twp[i, a, j] = v if twisted[i, a] else np.nan
+    cert[i] = modes.count_flags(t, ok, loose, near[i]) and certain
+
+
+@nb.njit(cache=True, error_model="numpy")
+def fk_batch(L, l, r, s, tol, opts, t_roots, out):
+    """Every real mode of modules L, l (n,), legs r (n, 3), in units of s (n,) (a power of two
+    near L: the lengths are divided by it, the results multiplied); tol (n,) the residual bound
+    in those units; opts = (imag_tol, loose_imag_tol, dedupe_tol, max_iter) (:func:`..fk_all.fk_all`).
+    Writes the roots t1 t_roots (n, 16) complex and out = (poses (n, 16, 3), twisted_poses
+    (n, 16, 3), valid, twisted (n, 16) bool, residual (n, 16) m, count_certain (n,) bool,
+    near_singular (n, 16) bool)."""
+    G, rr, c, w = np.zeros((3, 3, 3)), np.zeros(3), np.zeros(9), np.zeros(8, np.complex128)
+    zr, zi, done, M = np.zeros(8), np.zeros(8), np.zeros(8, np.bool_), np.zeros((8, 8), np.complex128)
+    csc, msc, lsc = coefficients.scratch(), modes.scratch(), legs.scratch()
+    for i in range(L.shape[0]):
+        Lu, lu = L[i] / s[i], l[i] / s[i]
+        for j in range(3):
+            rr[j] = r[i, j] / s[i]
+        coefficients.sides(Lu, lu, rr, G)
+        coefficients.w_coefficients(G, csc, c)
+        roots.w_roots_of(c, w, zr, zi, done, M)
+        for k in range(8):
+            q = cmath.sqrt(w[k])
+            t_roots[i, 2 * k], t_roots[i, 2 * k + 1] = q, -q
+        stalled = modes.polish_slots(Lu, lu, rr, w, tol[i], opts, msc, lsc)
+        modes.dedupe(Lu, opts[2], msc)
+        modes.place_extras(Lu, msc)
+        _write(i, s[i], msc, t_roots[i], not stalled, out)

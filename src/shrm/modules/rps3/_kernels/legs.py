@@ -1,0 +1,245 @@
+"""A 3-RPS mode from a real root t1, compiled (:mod:`..candidates`, :mod:`..polish`): theta_2,
+theta_3 from the sides E_12, E_31, Newton on the three sides in (theta_1, theta_2, theta_3)
+(analytic Jacobian) until its step is at the rounding level, the pose of the leg angles, and
+Newton steps in the pose chart on ik(pose) = legs until the leg residual is at the floor
+(RPS3_LEG_FLOOR times the longest leg) or stops falling (near a fold, or the chart's edge)."""
+import math
+
+import numba as nb
+import numpy as np
+
+from ....tolerances import (RPS3_KERNEL_FD_STEP, RPS3_KERNEL_POSE_STEPS, RPS3_LEG_FLOOR, RPS3_NEWTON_STEP_TOL,
+                            RPS3_THETA_QUADRATIC_STEP)
+from ..geometry import U, W
+
+_S3 = math.sqrt(3.0)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def solve3(J, F, x):
+    """x = J^-1 F (3 x 3, Cramer's rule); False where det J is 0 or not finite."""
+    a, b, c = J[0], J[1], J[2]
+    c0 = b[1] * c[2] - b[2] * c[1]
+    c1 = b[2] * c[0] - b[0] * c[2]
+    c2 = b[0] * c[1] - b[1] * c[0]
+    det = a[0] * c0 + a[1] * c1 + a[2] * c2
+    if not (det != 0 and abs(det) < np.inf):
+        return False
+    x[0] = (F[0] * c0 + a[1] * (b[2] * F[2] - F[1] * c[2]) + a[2] * (F[1] * c[1] - b[1] * F[2])) / det
+    x[1] = (a[0] * (F[1] * c[2] - b[2] * F[2]) + F[0] * c1 + a[2] * (b[0] * F[2] - F[1] * c[0])) / det
+    x[2] = (a[0] * (b[1] * F[2] - F[1] * c[1]) + a[1] * (F[1] * c[0] - b[0] * F[2]) + F[0] * c2) / det
+    return True
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _side_line(L, l, rj, rk, cj, sj):
+    """(a, b, d) of E_jk = a cos theta_k + b sin theta_k + d at theta_j."""
+    return 3 * L * rk + rj * rk * cj, -2 * rj * rk * sj, 3 * L * L + rj * rj + rk * rk - 3 * l * l + 3 * L * rj * cj
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _circle(a, b, d, cs):
+    """The two points (cos, sin) of the unit circle with a cos + b sin + d = 0 (clipped: the
+    nearest when the line misses it by rounding), into cs (2, 2): angle phi +/- half, phi the
+    direction of (a, b), cos half = -d / |(a, b)| (angle sums: no trigonometry)."""
+    h = math.sqrt(a * a + b * b)
+    if not h > 0:
+        cs[:, :] = np.nan
+        return
+    x = min(1.0, max(-1.0, -d / h))
+    y = math.sqrt(1.0 - x * x)
+    cp, sp = a / h, b / h
+    cs[0, 0], cs[0, 1] = cp * x - sp * y, sp * x + cp * y
+    cs[1, 0], cs[1, 1] = cp * x + sp * y, sp * x - cp * y
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _start(L, l, r, t1, rank, th, t2, t3, e, used):
+    """Leg angles th (3,) of the root t1: the rank-th best pair (theta_2, theta_3) closing E_23
+    (t2, t3 (2, 2): (cos, sin) of the two theta_2 and theta_3; e (4,), used (4,) bool: scratch)."""
+    th[0] = 2.0 * math.atan(t1)
+    q = 1.0 / (1.0 + t1 * t1)
+    c1, s1 = (1.0 - t1 * t1) * q, 2.0 * t1 * q
+    a, b, d = _side_line(L, l, r[0], r[1], c1, s1)
+    _circle(a, b, d, t2)
+    a, b, d = _side_line(L, l, r[0], r[2], c1, s1)
+    _circle(a, b, d, t3)
+    for p in range(2):
+        a, b, d = _side_line(L, l, r[1], r[2], t2[p, 0], t2[p, 1])
+        for q in range(2):
+            v = abs(a * t3[q, 0] + b * t3[q, 1] + d)
+            e[2 * p + q] = v if v == v else np.inf
+    used[:] = False
+    k = 0
+    for _ in range(rank + 1):           # the rank-th smallest of e (first of equals first)
+        k = -1
+        for q in range(4):
+            if not used[q] and (k < 0 or e[q] < e[k]):
+                k = q
+        used[k] = True
+    th[1] = math.atan2(t2[k // 2, 1], t2[k // 2, 0])
+    th[2] = math.atan2(t3[k % 2, 1], t3[k % 2, 0])
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _max_abs(a, b):
+    """max_j |a_j - b_j| of (3,) arrays, NaN when one is NaN (as numpy's max)."""
+    worst = 0.0
+    for j in range(3):
+        v = abs(a[j] - b[j])
+        if v != v:
+            return np.nan
+        worst = max(worst, v)
+    return worst
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _newton(L, l, r, th, max_iter, F, J, step, c, s):
+    """Newton on the three sides E_jk(theta) = 0 from th (3,), in place (F, step, c, s (3,) and
+    J (3, 3): scratch).  Stops after a step below RPS3_NEWTON_STEP_TOL, or below
+    RPS3_THETA_QUADRATIC_STEP and 1e-3 of the one before (converging quadratically: what is left
+    is below the rounding level), or after max_iter (near a fold, where it converges linearly)."""
+    prev = np.inf
+    for _ in range(max_iter):
+        for j in range(3):
+            c[j], s[j] = math.cos(th[j]), math.sin(th[j])
+        for p in range(3):
+            j, k = p, (p + 1) % 3
+            K = 3 * L * L + r[j] * r[j] + r[k] * r[k] - 3 * l * l
+            F[p] = (K + 3 * L * r[j] * c[j] + 3 * L * r[k] * c[k] + r[j] * r[k] * c[j] * c[k]
+                    - 2 * r[j] * r[k] * s[j] * s[k])
+            J[p, 3 - j - k] = 0.0
+            J[p, j] = -3 * L * r[j] * s[j] - r[j] * r[k] * s[j] * c[k] - 2 * r[j] * r[k] * c[j] * s[k]
+            J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
+        if not solve3(J, F, step):
+            return
+        size = 0.0
+        for j in range(3):
+            th[j] -= step[j]
+            size = max(size, abs(step[j]))
+        if not size > RPS3_NEWTON_STEP_TOL or (size <= RPS3_THETA_QUADRATIC_STEP and size <= 1e-3 * prev):
+            return
+        prev = size
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _pose(L, l, r, th, pose):
+    """The pose (3,) of leg angles th in the chart of the signed radius l (:func:`.geometry.pose_from_joints`)."""
+    a0, a1, a2 = L + r[0] * math.cos(th[0]), L + r[1] * math.cos(th[1]), L + r[2] * math.cos(th[2])
+    P0 = (a0 * U[0, 0], a0 * U[0, 1], r[0] * math.sin(th[0]))
+    P1 = (a1 * U[1, 0], a1 * U[1, 1], r[1] * math.sin(th[1]))
+    P2 = (a2 * U[2, 0], a2 * U[2, 1], r[2] * math.sin(th[2]))
+    sl = _S3 * l
+    ex0, ex1, ex2 = (P0[0] - P2[0]) / sl, (P0[1] - P2[1]) / sl, (P0[2] - P2[2]) / sl
+    ey0 = (P1[0] - (P0[0] + P1[0] + P2[0]) / 3) / l
+    ey1 = (P1[1] - (P0[1] + P1[1] + P2[1]) / 3) / l
+    pz = (P0[2] + P1[2] + P2[2]) / 3
+    ey2 = (P1[2] - pz) / l
+    ez0, ez1, ez2 = ex1 * ey2 - ex2 * ey1, ex2 * ey0 - ex0 * ey2, ex0 * ey1 - ex1 * ey0
+    n = math.sqrt(ez0 ** 2 + ez1 ** 2 + ez2 ** 2)
+    ez0, ez1, ez2 = ez0 / n, ez1 / n, ez2 / n
+    pose[0], pose[1] = pz, math.atan2(-ez1, ez2)
+    pose[2] = math.atan2(ez0, math.hypot(ez1, ez2))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
+    """Up to RPS3_KERNEL_POSE_STEPS Newton steps on ik(pose) = r in the pose chart (forward-
+    difference Jacobian, step RPS3_KERNEL_FD_STEP), in place, while the leg residual (m) is above
+    ``floor``; a step that does not lower it is undone and ends the polish.  Returns the residual
+    max_j |r_j(pose) - r_j| (m) (F, Fh, x (3,) and J (3, 3): scratch)."""
+    ik(L, l, pose, F)
+    res = _max_abs(F, r)
+    for _ in range(RPS3_KERNEL_POSE_STEPS):
+        if not res > floor:
+            break
+        for j in range(3):
+            F[j] -= r[j]
+        for k in range(3):
+            x[0], x[1], x[2] = pose[0], pose[1], pose[2]
+            h = RPS3_KERNEL_FD_STEP * (L if k == 0 else 1.0)
+            x[k] += h
+            ik(L, l, x, Fh)
+            for j in range(3):
+                J[j, k] = (Fh[j] - r[j] - F[j]) / h
+        if not solve3(J, F, Fh):
+            break
+        for j in range(3):
+            x[j] = pose[j] - Fh[j]
+        ik(L, l, x, F)
+        new = _max_abs(F, r)
+        if not new < res:
+            break
+        res = new
+        pose[0], pose[1], pose[2] = x[0], x[1], x[2]
+    return res
+
+
+@nb.njit(cache=True, error_model="numpy")
+def ik(L, l, pose, out):
+    """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
+    scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
+    b, lam = pose[1], pose[2]
+    g = -2.0 * math.atan(math.tan(0.5 * b) * math.tan(0.5 * lam))
+    cb, sb, cl, sl, cg, sg = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), math.cos(g), math.sin(g)
+    # rows of Rx Ry, then times Rz: R[i] = (m0 cg + m1 sg, -m0 sg + m1 cg, m2)
+    m = ((cl, 0.0, sl), (sb * sl, cb, -sb * cl), (-cb * sl, sb, cb * cl))
+    R = ((m[0][0] * cg + m[0][1] * sg, -m[0][0] * sg + m[0][1] * cg, m[0][2]),
+         (m[1][0] * cg + m[1][1] * sg, -m[1][0] * sg + m[1][1] * cg, m[1][2]),
+         (m[2][0] * cg + m[2][1] * sg, -m[2][0] * sg + m[2][1] * cg, m[2][2]))
+    x = y = 0.0
+    for j in range(3):
+        u0, u1 = U[j, 0], U[j, 1]
+        cj = W[j, 0] * (R[0][0] * u0 + R[0][1] * u1) + W[j, 1] * (R[1][0] * u0 + R[1][1] * u1)
+        x += cj * W[j, 0]
+        y += cj * W[j, 1]
+    x, y = -(2.0 / 3.0) * l * x, -(2.0 / 3.0) * l * y
+    for j in range(3):
+        u0, u1 = U[j, 0], U[j, 1]
+        d0 = x + l * (R[0][0] * u0 + R[0][1] * u1) - L * u0
+        d1 = y + l * (R[1][0] * u0 + R[1][1] * u1) - L * u1
+        d2 = pose[0] + l * (R[2][0] * u0 + R[2][1] * u1)
+        out[j] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def canonical(pose):
+    """The pose (3,) in place with lambda in [-pi/2, pi/2] and beta in (-pi, pi] (:func:`..pose.canonical`)."""
+    lam = math.atan2(math.sin(pose[2]), math.cos(pose[2]))
+    beta = pose[1]
+    if abs(lam) > 0.5 * np.pi:
+        lam = math.copysign(np.pi, lam) - lam
+        beta += np.pi
+    pose[1], pose[2] = math.atan2(math.sin(beta), math.cos(beta)), lam
+
+
+@nb.njit(cache=True, error_model="numpy")
+def scratch():
+    """Scratch of :func:`mode_of_root`: th, t2, t3, e, used, F, G, step, c, s, J."""
+    return (np.zeros(3), np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(4), np.zeros(4, np.bool_), np.zeros(3), np.zeros(3),
+            np.zeros(3), np.zeros(3), np.zeros(3), np.zeros((3, 3)))
+
+
+@nb.njit(cache=True, error_model="numpy")
+def mode_of_root(L, l, r, t1, rank, max_iter, sc, pose):
+    """The mode of the real root t1 of module (L, l, legs r (3,)), from the rank-th best pair
+    (theta_2, theta_3): pose (3,) in the chart of l or -l; returns (residual (m), twisted)."""
+    th, t2, t3, e, used, F, G, step, c, s, J = sc
+    _start(L, l, r, t1, rank, th, t2, t3, e, used)
+    _newton(L, l, r, th, max_iter, F, J, step, c, s)
+    tw = 3 * L + r[0] * math.cos(th[0]) + r[1] * math.cos(th[1]) + r[2] * math.cos(th[2]) < 0
+    ls = -l if tw else l
+    _pose(L, ls, r, th, pose)
+    floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
+    res = _pose_newton(L, ls, r, pose, 0.25 * floor, F, G, J, step)
+    canonical(pose)
+    return res, tw
+
+
+@nb.njit(cache=True, error_model="numpy")
+def polish(L, l, legs, t1, rank, max_iter, poses, resid, twisted):
+    """Candidates k (flat): the mode of root t1[k] of module (L[k], l[k], legs[k]) (second-best
+    pair where rank[k] = 1): poses (m, 3), resid (m,) m, twisted (m,)."""
+    sc = scratch()
+    for k in range(L.shape[0]):
+        resid[k], twisted[k] = mode_of_root(L[k], l[k], legs[k], t1[k], rank[k], max_iter, sc, poses[k])

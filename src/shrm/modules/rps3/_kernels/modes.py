@@ -1,0 +1,158 @@
+"""One 3-RPS module's modes from its 8 roots w, compiled, as :func:`..fk_all._solve_unit` and
+:func:`..fk_all.count_flags` do on arrays: which roots are tried, the 16 first slots (t1 = +/-
+sqrt(w), the second the mirror theta -> -theta of the first: pose (-Z, -beta, -lambda)), 16
+extra slots (the second-best pair of a close root), the dedupe, the extras' placement, the
+count flags.  Slots: :data:`N_SLOTS` first, as many extra."""
+import math
+
+import numba as nb
+import numpy as np
+
+from ....tolerances import (CLOSE_ROOTS, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR)
+from .legs import canonical, mode_of_root
+
+N_SLOTS = 16
+
+
+@nb.njit(cache=True, error_model="numpy")
+def scratch():
+    """Per module: tryit, loose (8,) bool; close (8, 8) bool; poses (32, 3); residuals (32,);
+    twisted, tried, ok, drop (32,) bool."""
+    b8 = np.zeros(8, np.bool_)
+    b32 = np.zeros(2 * N_SLOTS, np.bool_)
+    return (b8, b8.copy(), np.zeros((8, 8), np.bool_), np.zeros((2 * N_SLOTS, 3)), np.zeros(2 * N_SLOTS), b32,
+            b32.copy(), b32.copy(), b32.copy())
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close):
+    """tryit, loose (8,): the roots w tried as real (loose: beyond imag_tol); close (8, 8):
+    roots within CLOSE_ROOTS max(|w_a|, 1) of each other (squared moduli: no hypot)."""
+    for a in range(8):
+        m = max(math.sqrt(w[a].real * w[a].real + w[a].imag * w[a].imag), 1.0)
+        rel = abs(w[a].imag) / m
+        fin = math.isfinite(w[a].real) and math.isfinite(w[a].imag)
+        tryit[a] = fin and rel <= loose_imag_tol and w[a].real >= -imag_tol * m
+        loose[a] = tryit[a] and rel > imag_tol
+        lim = CLOSE_ROOTS * m
+        for b in range(8):
+            dr, di = w[a].real - w[b].real, w[a].imag - w[b].imag
+            close[a, b] = a != b and dr * dr + di * di <= lim * lim
+
+
+@nb.njit(cache=True, error_model="numpy")
+def polish_slots(L, l, r, w, tol, opts, sc, lsc):
+    """Poses, residuals, twisted, tried and ok (32 slots) of the module; True when a tried
+    candidate stalled above the leg floor within tol (near a fold: the count is uncertain)."""
+    imag_tol, loose_imag_tol, dedupe_tol, max_iter = opts
+    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close)
+    floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
+    stalled = False
+    for s in range(0, 2 * N_SLOTS, 2):
+        k = (s % N_SLOTS) // 2
+        extra = s >= N_SLOTS
+        go = tryit[k] and (not extra or close[k].any())
+        tried[s] = tried[s + 1] = go
+        ok[s] = ok[s + 1] = False
+        if not go:
+            continue
+        t1 = math.sqrt(max(w[k].real, 0.0))
+        res[s], tw[s] = mode_of_root(L, l, r, t1, 1 if extra else 0, max_iter, lsc, P[s])
+        P[s + 1, 0], P[s + 1, 1], P[s + 1, 2] = -P[s, 0], -P[s, 1], -P[s, 2]
+        canonical(P[s + 1])
+        res[s + 1], tw[s + 1] = res[s], tw[s]
+        ok[s] = ok[s + 1] = res[s] <= tol and res[s] <= floor
+        stalled |= res[s] <= tol and not res[s] <= floor
+    return stalled
+
+
+@nb.njit(cache=True, error_model="numpy")
+def distance(a, b, L):
+    """max(|dZ| / L, wrapped |d beta|, wrapped |d lambda|) of poses a, b (3,) (:func:`..pose.pose_distance`)."""
+    d = abs(a[0] - b[0]) / L
+    for j in (1, 2):
+        g = abs(a[j] - b[j])
+        if g > np.pi:
+            g = g % (2 * np.pi)
+            g = min(g, 2 * np.pi - g)
+        d = max(d, g)
+    return d
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _better(a, b, res):
+    """Slot b's mode is kept over slot a's: a first slot before an extra one, then the smaller
+    residual, then the earlier slot."""
+    xa, xb = a >= N_SLOTS, b >= N_SLOTS
+    if xa != xb:
+        return xa
+    return res[b] < res[a] or (res[b] == res[a] and b < a)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def dedupe(L, dedupe_tol, sc):
+    """ok without the slots whose mode is within dedupe_tol of a better slot's of the same family."""
+    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    drop[:] = False
+    for a in range(2 * N_SLOTS):
+        if not ok[a]:
+            continue
+        for b in range(a + 1, 2 * N_SLOTS):
+            if ok[b] and tw[a] == tw[b] and distance(P[a], P[b], L) <= dedupe_tol:
+                if _better(a, b, res):
+                    drop[a] = True
+                else:
+                    drop[b] = True
+    for a in range(2 * N_SLOTS):
+        ok[a] &= not drop[a]
+
+
+@nb.njit(cache=True, error_model="numpy")
+def place_extras(L, sc):
+    """Each extra mode (slot 16 + k, kept by the dedupe) at least RPS3_EXTRA_MODE_SEPARATION from
+    every other mode of its family into the first free first slot j of a root close to its own
+    (or j = k); ok[:16] and the first slots updated (:func:`..fk_all._place_extras`)."""
+    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    for a in range(N_SLOTS):                       # drop: the first slots' ok before placing
+        drop[a] = ok[a]
+    for k in range(N_SLOTS):
+        e = N_SLOTS + k
+        if not ok[e]:
+            continue
+        near = False
+        for b in range(2 * N_SLOTS):
+            if b != e and ok[b] and tw[b] == tw[e] and distance(P[b], P[e], L) < RPS3_EXTRA_MODE_SEPARATION:
+                near = True
+                break
+        if near:
+            continue
+        for j in range(N_SLOTS):
+            if (close[k // 2, j // 2] or j == k) and not drop[j]:
+                P[j, 0], P[j, 1], P[j, 2] = P[e, 0], P[e, 1], P[e, 2]
+                res[j], tw[j], drop[j] = res[e], tw[e], True
+                break
+    for a in range(N_SLOTS):
+        ok[a] = drop[a]
+
+
+@nb.njit(cache=True, error_model="numpy")
+def count_flags(t, ok, loose, near):
+    """near (16,) bool: the modes whose root t1 (t (16,) complex) is within RPS3_COUNT_MARGIN of
+    the real axis and twice that of another root, or polished from a loose root (loose (8,));
+    returns True when no root is so (the count is certain) (:func:`..fk_all.count_flags`)."""
+    certain = True
+    for a in range(N_SLOTS):
+        sa = max(math.sqrt(t[a].real * t[a].real + t[a].imag * t[a].imag), 1.0)
+        cl = False
+        if abs(t[a].imag) <= RPS3_COUNT_MARGIN * sa:
+            lim = 2 * RPS3_COUNT_MARGIN * sa
+            for b in range(N_SLOTS):
+                dr, di = t[a].real - t[b].real, t[a].imag - t[b].imag
+                if b != a and dr * dr + di * di <= lim * lim:
+                    cl = True
+                    break
+        cl |= ok[a] and loose[a // 2]
+        near[a] = cl and ok[a]
+        certain &= not cl
+    return certain
