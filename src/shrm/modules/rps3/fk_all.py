@@ -101,7 +101,7 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     within = np.concatenate([tryit, extra], -1) & (np.nan_to_num(resid, nan=np.inf) <= np.reshape(tol, (-1, 1)))
     stalled = np.any(within & ~(resid <= floor), -1)
     ok = within & (resid <= floor)
-    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol)
+    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol, np.concatenate([loose, loose], -1))
     poses, resid, twisted, ok = _place_extras(poses, resid, twisted, ok, close, L)
     resid = np.where(ok, resid, np.nan)
     poses = np.where(ok[..., None], poses, np.nan)
@@ -145,10 +145,11 @@ def _place_extras(poses, resid, twisted, ok, close, L):
     return P, r, t, o
 
 
-def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
+def _dedupe(poses, ok, twisted, resid, L, dedupe_tol, loose):
     """``ok`` without the slots whose mode is within dedupe_tol of a better slot's mode of the
-    same family: a first slot (< 16) before an extra one, then the smaller residual, then the
-    earlier slot."""
+    same family: a first slot (< 16) before an extra one, then one of a root tried as real
+    before one of a loose root (``loose`` (n, 32): that mode is then no sign of a real cluster),
+    then the smaller residual, then the earlier slot."""
     same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :])
     same &= np.triu(np.ones(ok.shape[1:] * 2, bool), 1)[None]     # pairs a < b: the distance is symmetric
     i, a, b = np.nonzero(same)                                     # the distances of these pairs only
@@ -157,8 +158,9 @@ def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
     xa, xb = a >= N_SLOTS, b >= N_SLOTS                             # "b better than a" on these pairs only
     r = np.where(np.isnan(resid), np.inf, resid)
     ra, rb = r[i, a], r[i, b]
-    tie = xa == xb
-    better = (~xb & xa) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
+    la, lb = loose[i, a], loose[i, b]
+    tie = (xa == xb) & (la == lb)
+    better = (~xb & xa) | ((xa == xb) & ~lb & la) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
     drop = np.zeros_like(ok)
     drop[i[better], a[better]] = True
     return ok & ~drop

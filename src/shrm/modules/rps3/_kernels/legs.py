@@ -180,8 +180,13 @@ def ik(L, l, pose, out):
     """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
     scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
     b, lam = pose[1], pose[2]
-    g = -2.0 * math.atan(math.tan(0.5 * b) * math.tan(0.5 * lam))
-    cb, sb, cl, sl, cg, sg = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), math.cos(g), math.sin(g)
+    u = math.tan(0.5 * b) * math.tan(0.5 * lam)      # gamma = -2 atan u: cos, sin by half angles
+    v = 1.0 / u if abs(u) > 1.0 else u
+    q = 1.0 / (1.0 + v * v)
+    cg, sg = (1.0 - v * v) * q, -2.0 * v * q
+    if abs(u) > 1.0:
+        cg = -cg
+    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
     # rows of Rx Ry, then times Rz: R[i] = (m0 cg + m1 sg, -m0 sg + m1 cg, m2)
     m = ((cl, 0.0, sl), (sb * sl, cb, -sb * cl), (-cb * sl, sb, cb * cl))
     R = ((m[0][0] * cg + m[0][1] * sg, -m[0][0] * sg + m[0][1] * cg, m[0][2]),
@@ -205,6 +210,8 @@ def ik(L, l, pose, out):
 @nb.njit(cache=True, error_model="numpy")
 def canonical(pose):
     """The pose (3,) in place with lambda in [-pi/2, pi/2] and beta in (-pi, pi] (:func:`..pose.canonical`)."""
+    if abs(pose[2]) <= 0.5 * np.pi and abs(pose[1]) < np.pi:
+        return
     lam = math.atan2(math.sin(pose[2]), math.cos(pose[2]))
     beta = pose[1]
     if abs(lam) > 0.5 * np.pi:

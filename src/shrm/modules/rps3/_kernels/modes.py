@@ -81,12 +81,15 @@ def distance(a, b, L):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _better(a, b, res):
-    """Slot b's mode is kept over slot a's: a first slot before an extra one, then the smaller
-    residual, then the earlier slot."""
+def _better(a, b, res, loose):
+    """Slot b's mode is kept over slot a's: a first slot before an extra one, then one of a root
+    tried as real before one of a loose root, then the smaller residual, then the earlier slot."""
     xa, xb = a >= N_SLOTS, b >= N_SLOTS
     if xa != xb:
         return xa
+    la, lb = loose[(a % N_SLOTS) // 2], loose[(b % N_SLOTS) // 2]
+    if la != lb:
+        return la
     return res[b] < res[a] or (res[b] == res[a] and b < a)
 
 
@@ -100,7 +103,7 @@ def dedupe(L, dedupe_tol, sc):
             continue
         for b in range(a + 1, 2 * N_SLOTS):
             if ok[b] and tw[a] == tw[b] and distance(P[a], P[b], L) <= dedupe_tol:
-                if _better(a, b, res):
+                if _better(a, b, res, loose):
                     drop[a] = True
                 else:
                     drop[b] = True
