@@ -43,3 +43,60 @@ def test_numba_counts_against_the_oracle_near_folds():
 def test_the_type_offers_its_kernels():
     k = Rps3(1.0, 0.5).kernels()
     assert k is not None and hasattr(k, "w_roots") and hasattr(k, "polish")
+
+
+def _unit_modules(n, seed):
+    """Random modules of the benchmark's kind (tilts within +/- 40 deg), in units of L."""
+    from shrm.modules.rps3.geometry import ik
+    rng = np.random.default_rng(seed)
+    L = np.ones(n)
+    l = rng.uniform(0.2, 1.2, n)
+    P = np.stack([rng.uniform(0.3, 2.0, n), *np.deg2rad(rng.uniform(-40, 40, (2, n)))], -1)
+    return L, l, ik(L, l, P)
+
+
+def test_the_kernel_coefficients_equal_the_numpy_ones():
+    # polynomial arithmetic in t1 (the kernel) against P on circles of nodes and a DFT (numpy)
+    from shrm.modules.rps3._kernels import coefficients as kc
+    from shrm.modules.rps3.polynomial import w_coefficients
+    L, l, legs = _unit_modules(300, 8)
+    ref = w_coefficients(L, l, legs)
+    G, sc, c = np.zeros((3, 3, 3)), kc.scratch(), np.zeros(9)
+    for i in range(L.size):
+        kc.sides(L[i], l[i], legs[i], G)
+        kc.w_coefficients(G, sc, c)
+        sign = np.sign(c @ ref[i])
+        assert np.max(np.abs(sign * c - ref[i])) < 1e-11, i
+
+
+def test_aberth_settles_on_every_random_module():
+    # with a fixed step tolerance (1e-11 relative) it stalled at 100 sweeps on ~7 % of modules
+    # (close roots move by rounding noise); frozen at the rounding floor it settles everywhere
+    from shrm.modules.rps3._kernels import coefficients as kc
+    from shrm.modules.rps3._kernels import roots as kr
+    L, l, legs = _unit_modules(3000, 9)
+    G, sc, c = np.zeros((3, 3, 3)), kc.scratch(), np.zeros(9)
+    z, zr, zi, done = np.zeros(8, complex), np.zeros(8), np.zeros(8), np.zeros(8, bool)
+    settled = []
+    for i in range(L.size):
+        kc.sides(L[i], l[i], legs[i], G)
+        kc.w_coefficients(G, sc, c)
+        settled.append(kr.aberth(c, z, zr, zi, done))
+        M = np.zeros((8, 8))
+        M[1:, :-1] = np.eye(7)
+        M[:, -1] = -c[:-1] / c[-1]
+        ev = np.linalg.eigvals(M)
+        # the same roots as the companion eigenvalues, to what a cluster of three real roots
+        # 1e-4 apart allows (eps^(1/3) ~ 6e-6 relative)
+        assert np.max(np.min(np.abs(z[:, None] - ev[None]), 1) / np.maximum(np.abs(ev), 1.0)) < 2e-5, i
+    assert all(settled)
+
+
+def test_a_batch_is_a_loop_of_single_modules_bit_for_bit():
+    L, l, legs = dyadic_modules(np.random.default_rng(6), 40)
+    a = fk_all(L, l, legs, engine="numba")
+    for i in range(0, 40, 7):
+        b = fk_all(L[i], l[i], legs[i], engine="numba")
+        for name in ("roots", "poses", "valid", "residual", "twisted", "twisted_poses", "count_certain", "near_singular"):
+            x, y = np.asarray(getattr(a, name)[i]), np.asarray(getattr(b, name))
+            assert x.tobytes() == y.tobytes(), (i, name)

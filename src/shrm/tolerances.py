@@ -409,6 +409,9 @@ RPS3_KERNEL_POSE_STEPS = 6
 #: real modes about to meet), no mode, and it marks the count uncertain.
 RPS3_LEG_FLOOR = 1e-13
 #: rad.  The 3-RPS kernel's Newton on the sides in the leg angles stops after a step below this
-#: that is also below 1e-3 of the step before: it converges quadratically, the error left is
-#: below the rounding level (near a fold it converges linearly and runs on).
+#: that is also below RPS3_THETA_QUADRATIC_RATIO times the step before: it converges
+#: quadratically, and what is left the pose polish removes (near a fold it converges linearly
+#: and runs on).
 RPS3_THETA_QUADRATIC_STEP = 1e-7
+#: 1.  See RPS3_THETA_QUADRATIC_STEP.
+RPS3_THETA_QUADRATIC_RATIO = 1e-3

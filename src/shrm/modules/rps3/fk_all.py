@@ -4,8 +4,10 @@ Method (derivation/rps3.md): the univariate p(w) of degree 8 in w = tan^2(theta_
 (:mod:`.polynomial`), its roots as companion eigenvalues; each (near-)real root w >= 0 gives
 t1 = +/- sqrt(w) (the mirrored pair), theta_2, theta_3 and a starting pose (:mod:`.candidates`),
 polished by Newton on the leg equations (:mod:`.polish`) and reported when its residual is at
-most ``tol``.  Modules are solved in units of the power of two nearest L (exact scaling), so
-every size behaves alike.  Frames and units: :mod:`shrm.conventions`.
+most ``tol`` and at the leg floor.  The compiled engine (:mod:`._kernels`) does the same chain
+in one kernel over the batch, its coefficients by polynomial arithmetic and its roots by
+Aberth.  Modules are solved in units of the power of two nearest L (exact scaling), so every
+size behaves alike.  Frames and units: :mod:`shrm.conventions`.
 """
 import numpy as np
 
@@ -30,10 +32,12 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
     """Every real assembly mode of 3-RPS modules L, l (...) m with legs (..., 3) m.
 
     ``tol`` (m): a mode is reported when its leg residual is at most tol (None: RESIDUAL_TOL_DEFAULT
-    times the power of two nearest L).  ``imag_tol``, ``loose_imag_tol``: which roots w are tried
+    times the power of two nearest L) and Newton brought it to the leg floor (RPS3_LEG_FLOOR
+    times the longest leg): a candidate that stalls between the two (by a fold, the shadow of a
+    complex pair) is no mode and makes ``count_certain`` False.  ``imag_tol``, ``loose_imag_tol``: which roots w are tried
     (:mod:`shrm.tolerances`, section 3-RPS).  ``dedupe_tol`` (Z/L and rad): closer modes are one.
-    ``engine`` (:mod:`shrm.engine`): the numba engine runs the roots and the polish compiled
-    (:mod:`._kernels`), the numpy engine this file's code; the same modes either way.  ``out``
+    ``engine`` (:mod:`shrm.engine`): the numba engine runs the whole chain in one compiled
+    kernel (:mod:`._kernels`), the numpy engine this file's code; the same modes either way.  ``out``
     must be None.
     ``certify=True``: every real mode proven (:mod:`.certify`, needs python-flint).
 

@@ -9,7 +9,7 @@ import numba as nb
 import numpy as np
 
 from ....tolerances import (RPS3_KERNEL_FD_STEP, RPS3_KERNEL_POSE_STEPS, RPS3_LEG_FLOOR, RPS3_NEWTON_STEP_TOL,
-                            RPS3_THETA_QUADRATIC_STEP)
+                            RPS3_THETA_QUADRATIC_RATIO, RPS3_THETA_QUADRATIC_STEP)
 from ..geometry import U, W
 
 _S3 = math.sqrt(3.0)
@@ -97,7 +97,7 @@ def _max_abs(a, b):
 def _newton(L, l, r, th, max_iter, F, J, step, c, s):
     """Newton on the three sides E_jk(theta) = 0 from th (3,), in place (F, step, c, s (3,) and
     J (3, 3): scratch).  Stops after a step below RPS3_NEWTON_STEP_TOL, or below
-    RPS3_THETA_QUADRATIC_STEP and 1e-3 of the one before (converging quadratically: what is left
+    RPS3_THETA_QUADRATIC_STEP and RPS3_THETA_QUADRATIC_RATIO times the one before (converging quadratically: what is left
     is below the rounding level), or after max_iter (near a fold, where it converges linearly)."""
     prev = np.inf
     for _ in range(max_iter):
@@ -117,7 +117,7 @@ def _newton(L, l, r, th, max_iter, F, J, step, c, s):
         for j in range(3):
             th[j] -= step[j]
             size = max(size, abs(step[j]))
-        if not size > RPS3_NEWTON_STEP_TOL or (size <= RPS3_THETA_QUADRATIC_STEP and size <= 1e-3 * prev):
+        if not size > RPS3_NEWTON_STEP_TOL or (size <= RPS3_THETA_QUADRATIC_STEP and size <= RPS3_THETA_QUADRATIC_RATIO * prev):
             return
         prev = size
 
