@@ -396,6 +396,9 @@ RPS3_ABERTH_MAX_SWEEPS = 60
 #: this times the rounding bound of its Horner evaluation (16 eps: p(w) is then rounding noise and
 #: a correction would move w at random; a fixed step tolerance stalled there on close roots).
 RPS3_ABERTH_FLOOR = 16 * 2.0**-52
+#: 1 (relative to |w|).  An Aberth correction below this also makes the root final: the iteration
+#: converges cubically, so the corrected root is exact to rounding (as ABERTH_FINAL_STEP2's root).
+RPS3_ABERTH_FINAL_STEP = 1e-7
 #: rad and Z/L.  Step of the forward differences of the leg lengths in the 3-RPS kernel's final
 #: Newton steps in the pose chart (:mod:`shrm.modules.rps3._kernels`): near the chart's edge
 #: (beta near pi) the pose from the leg angles reproduces the legs only to ~1e-9.

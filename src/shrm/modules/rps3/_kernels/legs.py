@@ -54,9 +54,10 @@ def _circle(a, b, d, cs):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _start(L, l, r, t1, rank, th, t2, t3, e, used):
-    """Leg angles th (3,) of the root t1: the rank-th best pair (theta_2, theta_3) closing E_23
-    (t2, t3 (2, 2): (cos, sin) of the two theta_2 and theta_3; e (4,), used (4,) bool: scratch)."""
+def _start(L, l, r, t1, rank, th, c, s, t2, t3, e, used):
+    """Leg angles th (3,) of the root t1, their cosines c and sines s (3,): the rank-th best pair
+    (theta_2, theta_3) closing E_23 (t2, t3 (2, 2): (cos, sin) of the two theta_2 and theta_3;
+    e (4,), used (4,) bool: scratch)."""
     th[0] = 2.0 * math.atan(t1)
     q = 1.0 / (1.0 + t1 * t1)
     c1, s1 = (1.0 - t1 * t1) * q, 2.0 * t1 * q
@@ -79,6 +80,7 @@ def _start(L, l, r, t1, rank, th, t2, t3, e, used):
         used[k] = True
     th[1] = math.atan2(t2[k // 2, 1], t2[k // 2, 0])
     th[2] = math.atan2(t3[k % 2, 1], t3[k % 2, 0])
+    c[0], s[0], c[1], s[1], c[2], s[2] = c1, s1, t2[k // 2, 0], t2[k // 2, 1], t3[k % 2, 0], t3[k % 2, 1]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -95,14 +97,15 @@ def _max_abs(a, b):
 
 @nb.njit(cache=True, error_model="numpy")
 def _newton(L, l, r, th, max_iter, F, J, step, c, s):
-    """Newton on the three sides E_jk(theta) = 0 from th (3,), in place (F, step, c, s (3,) and
-    J (3, 3): scratch).  Stops after a step below RPS3_NEWTON_STEP_TOL, or below
-    RPS3_THETA_QUADRATIC_STEP and RPS3_THETA_QUADRATIC_RATIO times the one before (converging quadratically: what is left
-    is below the rounding level), or after max_iter (near a fold, where it converges linearly)."""
+    """Newton on the three sides E_jk(theta) = 0 from th (3,) of cosines c and sines s (3,), all
+    in place (F, step (3,) and J (3, 3): scratch).  Stops after a step below RPS3_NEWTON_STEP_TOL,
+    or below RPS3_THETA_QUADRATIC_STEP and RPS3_THETA_QUADRATIC_RATIO times the one before
+    (converging quadratically), or after max_iter (near a fold, where it converges linearly)."""
     prev = np.inf
-    for _ in range(max_iter):
-        for j in range(3):
-            c[j], s[j] = math.cos(th[j]), math.sin(th[j])
+    for it in range(max_iter):
+        if it:
+            for j in range(3):
+                c[j], s[j] = math.cos(th[j]), math.sin(th[j])
         for p in range(3):
             j, k = p, (p + 1) % 3
             K = 3 * L * L + r[j] * r[j] + r[k] * r[k] - 3 * l * l
@@ -117,18 +120,32 @@ def _newton(L, l, r, th, max_iter, F, J, step, c, s):
         for j in range(3):
             th[j] -= step[j]
             size = max(size, abs(step[j]))
-        if not size > RPS3_NEWTON_STEP_TOL or (size <= RPS3_THETA_QUADRATIC_STEP and size <= RPS3_THETA_QUADRATIC_RATIO * prev):
+        quadratic = size <= RPS3_THETA_QUADRATIC_STEP and size <= RPS3_THETA_QUADRATIC_RATIO * prev
+        if not size > RPS3_NEWTON_STEP_TOL or quadratic:
+            _turn(c, s, step)
             return
         prev = size
+    for j in range(3):
+        c[j], s[j] = math.cos(th[j]), math.sin(th[j])
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _pose(L, l, r, th, pose):
-    """The pose (3,) of leg angles th in the chart of the signed radius l (:func:`.geometry.pose_from_joints`)."""
-    a0, a1, a2 = L + r[0] * math.cos(th[0]), L + r[1] * math.cos(th[1]), L + r[2] * math.cos(th[2])
-    P0 = (a0 * U[0, 0], a0 * U[0, 1], r[0] * math.sin(th[0]))
-    P1 = (a1 * U[1, 0], a1 * U[1, 1], r[1] * math.sin(th[1]))
-    P2 = (a2 * U[2, 0], a2 * U[2, 1], r[2] * math.sin(th[2]))
+def _turn(c, s, d):
+    """cos, sin (3,) of theta - d from those of theta, in place, for |d| <= RPS3_THETA_QUADRATIC_STEP
+    (angle sums with cos d = 1 - d^2/2, sin d = d - d^3/6: exact to ~d^4 / 24, below rounding)."""
+    for j in range(3):
+        cd, sd = 1.0 - 0.5 * d[j] * d[j], d[j] - d[j] * d[j] * d[j] / 6.0
+        c[j], s[j] = c[j] * cd + s[j] * sd, s[j] * cd - c[j] * sd
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _pose(L, l, r, c, s, pose):
+    """The pose (3,) of leg angles of cosines c and sines s (3,) in the chart of the signed radius
+    l (:func:`.geometry.pose_from_joints`)."""
+    a0, a1, a2 = L + r[0] * c[0], L + r[1] * c[1], L + r[2] * c[2]
+    P0 = (a0 * U[0, 0], a0 * U[0, 1], r[0] * s[0])
+    P1 = (a1 * U[1, 0], a1 * U[1, 1], r[1] * s[1])
+    P2 = (a2 * U[2, 0], a2 * U[2, 1], r[2] * s[2])
     sl = _S3 * l
     ex0, ex1, ex2 = (P0[0] - P2[0]) / sl, (P0[1] - P2[1]) / sl, (P0[2] - P2[2]) / sl
     ey0 = (P1[0] - (P0[0] + P1[0] + P2[0]) / 3) / l
@@ -232,11 +249,11 @@ def mode_of_root(L, l, r, t1, rank, max_iter, sc, pose):
     """The mode of the real root t1 of module (L, l, legs r (3,)), from the rank-th best pair
     (theta_2, theta_3): pose (3,) in the chart of l or -l; returns (residual (m), twisted)."""
     th, t2, t3, e, used, F, G, step, c, s, J = sc
-    _start(L, l, r, t1, rank, th, t2, t3, e, used)
+    _start(L, l, r, t1, rank, th, c, s, t2, t3, e, used)
     _newton(L, l, r, th, max_iter, F, J, step, c, s)
-    tw = 3 * L + r[0] * math.cos(th[0]) + r[1] * math.cos(th[1]) + r[2] * math.cos(th[2]) < 0
+    tw = 3 * L + r[0] * c[0] + r[1] * c[1] + r[2] * c[2] < 0
     ls = -l if tw else l
-    _pose(L, ls, r, th, pose)
+    _pose(L, ls, r, c, s, pose)
     floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
     res = _pose_newton(L, ls, r, pose, 0.25 * floor, F, G, J, step)
     canonical(pose)

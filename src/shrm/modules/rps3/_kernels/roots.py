@@ -1,14 +1,24 @@
 """The 8 complex roots w of the 3-RPS univariate p(w) (degree 8), compiled: the Aberth-Ehrlich
 iteration from the circles of p's Newton polygon, each root frozen once |p(w)| is at the
 rounding floor of its evaluation (RPS3_ABERTH_FLOOR times sum_j |c_j| |w|^j: below that a
-correction is noise, which is why a fixed step tolerance stalled on clustered roots); the
+correction is noise, which is why a fixed step tolerance stalled on clustered roots) or once
+its correction is below RPS3_ABERTH_FINAL_STEP |w| (cubic convergence: the corrected root is
+then exact to rounding); the
 companion eigenvalues only when the iteration has not settled in RPS3_ABERTH_MAX_SWEEPS sweeps."""
 import math
 
 import numba as nb
 import numpy as np
 
-from ....tolerances import RPS3_ABERTH_FLOOR, RPS3_ABERTH_MAX_SWEEPS, SCALE_FLOOR
+from ....tolerances import RPS3_ABERTH_FINAL_STEP, RPS3_ABERTH_FLOOR, RPS3_ABERTH_MAX_SWEEPS, SCALE_FLOOR
+
+_FINAL2 = RPS3_ABERTH_FINAL_STEP * RPS3_ABERTH_FINAL_STEP
+
+
+#: the starting points' directions, _UNIT[k0, m, j] = exp(i (2 pi j / m + 0.4 + 0.7 k0)): the
+#: j-th of m points on the circle of the Newton polygon's edge from k0 (turned off the real axis)
+_K0, _M, _J = np.meshgrid(np.arange(8), np.arange(9), np.arange(8), indexing="ij")
+_UNIT = np.exp(1j * (2 * np.pi * _J / np.maximum(_M, 1) + 0.4 + 0.7 * _K0))
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -32,7 +42,7 @@ def start_circles(c, z):
                 best, k1 = slope, k
         rad = math.exp(-best)
         for j in range(k1 - k0):
-            z[m] = rad * np.exp(1j * (2 * np.pi * j / (k1 - k0) + 0.4 + 0.7 * k0))
+            z[m] = rad * _UNIT[k0, k1 - k0, j]
             m += 1
         k0 = k1
 
@@ -89,6 +99,8 @@ def aberth(c, z, zr, zi, done):
             zr[k] -= er
             zi[k] -= ei
             left += 1
+            # converging cubically: a correction this small leaves the root exact to rounding
+            done[k] = er * er + ei * ei <= _FINAL2 * (zr[k] * zr[k] + zi[k] * zi[k])
         if left == 0:
             settled = True
             break
