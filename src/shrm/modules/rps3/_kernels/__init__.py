@@ -10,7 +10,9 @@ guard()
 
 from .coefficients import sides as _sides, w_coefficients  # noqa: E402
 from .fk import fk_batch, w_roots  # noqa: E402
-from .legs import ik as _ik, polish, solve3 as _solve3  # noqa: E402
+from .legs import _max_abs, _side_line, ik as _ik, polish, residual as _residual, solve3 as _solve3  # noqa: E402
 from .roots import aberth as _aberth  # noqa: E402
 
-__all__ = ["fk_batch", "polish", "w_coefficients", "w_roots", "_aberth", "_ik", "_sides", "_solve3"]
+#: the names the single-file version of this package had, for code that imports them from here
+__all__ = ["fk_batch", "polish", "w_coefficients", "w_roots", "_aberth", "_ik", "_max_abs", "_residual", "_side_line",
+           "_sides", "_solve3"]

@@ -193,6 +193,13 @@ def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
 
 
 @nb.njit(cache=True, error_model="numpy")
+def residual(L, l, r, pose, out):
+    """max_j |r_j(pose) - r_j| (m) of the pose for the signed radius l (out (3,): scratch)."""
+    ik(L, l, pose, out)
+    return _max_abs(out, r)
+
+
+@nb.njit(cache=True, error_model="numpy")
 def ik(L, l, pose, out):
     """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
     scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
