@@ -100,3 +100,21 @@ def test_a_batch_is_a_loop_of_single_modules_bit_for_bit():
         for name in ("roots", "poses", "valid", "residual", "twisted", "twisted_poses", "count_certain", "near_singular"):
             x, y = np.asarray(getattr(a, name)[i]), np.asarray(getattr(b, name))
             assert x.tobytes() == y.tobytes(), (i, name)
+
+
+def test_the_lanes_give_the_bits_of_one_module_alone():
+    # w_roots runs the Aberth iteration on SIMD lanes with refills; each lane must do exactly
+    # what roots.aberth does on its module alone (a module that drops its degree: roots inf)
+    from shrm.modules.rps3._kernels import coefficients as kc
+    from shrm.modules.rps3._kernels import roots as kr
+    from shrm.modules.rps3._kernels import w_roots
+    L, l, legs = _unit_modules(500, 10)
+    out = np.empty((L.size, 8), complex)
+    w_roots(L, l, legs, out)
+    G, sc, c = np.zeros((3, 3, 3)), kc.scratch(), np.zeros(9)
+    z, zr, zi, done, M = np.zeros(8, complex), np.zeros(8), np.zeros(8), np.zeros(8, bool), np.zeros((8, 8), complex)
+    for i in range(L.size):
+        kc.sides(L[i], l[i], legs[i], G)
+        kc.w_coefficients(G, sc, c)
+        kr.w_roots_of(c, z, zr, zi, done, M)
+        assert z.tobytes() == out[i].tobytes(), i

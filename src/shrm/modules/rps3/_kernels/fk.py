@@ -1,5 +1,6 @@
 """The compiled 3-RPS all-modes forward kinematics over a batch (:func:`fk_batch`): per module,
-the sides, p(w)'s coefficients (:mod:`.coefficients`), its 8 roots (:mod:`.roots`), the modes of
+the sides, p(w)'s coefficients (:mod:`.coefficients`), its 8 roots (:mod:`.roots` on SIMD lanes:
+:mod:`.lanes`), the modes of
 the tried roots, the dedupe, the extras and the count flags (:mod:`.modes`), written straight
 into the result's arrays; and :func:`w_roots`, the roots alone."""
 import cmath
@@ -7,7 +8,7 @@ import cmath
 import numba as nb
 import numpy as np
 
-from . import coefficients, legs, modes, roots
+from . import coefficients, lanes, legs, modes
 from .modes import N_SLOTS
 
 
@@ -28,9 +29,7 @@ def w_roots(L, l, legs_, out):
     """The 8 roots out (n, 8) complex of p(w) of modules L, l (n,), legs (n, 3) (inf where the degree drops)."""
     C = np.empty((L.shape[0], 9))
     _coefficients(L, l, legs_, np.ones(L.shape[0]), C)
-    zr, zi, done, M = np.zeros(8), np.zeros(8), np.zeros(8, np.bool_), np.zeros((8, 8), np.complex128)
-    for i in range(L.shape[0]):
-        roots.w_roots_of(C[i], out[i], zr, zi, done, M)
+    lanes.lane_roots(C, out)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -58,16 +57,17 @@ def fk_batch(L, l, r, s, tol, opts, t_roots, out):
     Writes the roots t1 t_roots (n, 16) complex and out = (poses (n, 16, 3), twisted_poses
     (n, 16, 3), valid, twisted (n, 16) bool, residual (n, 16) m, count_certain (n,) bool,
     near_singular (n, 16) bool)."""
-    G, rr, c, w = np.zeros((3, 3, 3)), np.zeros(3), np.zeros(9), np.zeros(8, np.complex128)
-    zr, zi, done, M = np.zeros(8), np.zeros(8), np.zeros(8, np.bool_), np.zeros((8, 8), np.complex128)
-    csc, msc, lsc = coefficients.scratch(), modes.scratch(), legs.scratch()
-    for i in range(L.shape[0]):
+    n = L.shape[0]
+    C, W = np.empty((n, 9)), np.empty((n, 8), np.complex128)
+    _coefficients(L, l, r, s, C)
+    lanes.lane_roots(C, W)
+    rr = np.zeros(3)
+    msc, lsc = modes.scratch(), legs.scratch()
+    for i in range(n):
         Lu, lu = L[i] / s[i], l[i] / s[i]
         for j in range(3):
             rr[j] = r[i, j] / s[i]
-        coefficients.sides(Lu, lu, rr, G)
-        coefficients.w_coefficients(G, csc, c)
-        roots.w_roots_of(c, w, zr, zi, done, M)
+        w = W[i]
         for k in range(8):
             q = cmath.sqrt(w[k])
             t_roots[i, 2 * k], t_roots[i, 2 * k + 1] = q, -q
