@@ -4,8 +4,10 @@ Method (derivation/rps3.md): the univariate p(w) of degree 8 in w = tan^2(theta_
 (:mod:`.polynomial`), its roots as companion eigenvalues; each (near-)real root w >= 0 gives
 t1 = +/- sqrt(w) (the mirrored pair), theta_2, theta_3 and a starting pose (:mod:`.candidates`),
 polished by Newton on the leg equations (:mod:`.polish`) and reported when its residual is at
-most ``tol``.  Modules are solved in units of the power of two nearest L (exact scaling), so
-every size behaves alike.  Frames and units: :mod:`shrm.conventions`.
+most ``tol`` and at the leg floor.  The compiled engine (:mod:`._kernels`) does the same chain
+in one kernel over the batch, its coefficients by polynomial arithmetic and its roots by
+Aberth.  Modules are solved in units of the power of two nearest L (exact scaling), so every
+size behaves alike.  Frames and units: :mod:`shrm.conventions`.
 """
 import numpy as np
 
@@ -14,10 +16,10 @@ from .checks import check_module_input
 from ...engine import resolve
 from ...errors import ShrmError
 from ...tolerances import (CLOSE_ROOTS, DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION,
-                           RPS3_IMAG_TOL_DEFAULT, RPS3_LOOSE_IMAG_TOL_DEFAULT)
+                           RPS3_IMAG_TOL_DEFAULT, RPS3_LEG_FLOOR, RPS3_LOOSE_IMAG_TOL_DEFAULT)
 from .candidates import starting_poses
 from .polish import newton
-from .polynomial import RADII, w_coefficients, w_roots
+from .polynomial import w_coefficients, w_roots
 from .pose import canonical, pose_distance
 from .result import Rps3FKResult
 
@@ -30,10 +32,12 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
     """Every real assembly mode of 3-RPS modules L, l (...) m with legs (..., 3) m.
 
     ``tol`` (m): a mode is reported when its leg residual is at most tol (None: RESIDUAL_TOL_DEFAULT
-    times the power of two nearest L).  ``imag_tol``, ``loose_imag_tol``: which roots w are tried
+    times the power of two nearest L) and Newton brought it to the leg floor (RPS3_LEG_FLOOR
+    times the longest leg): a candidate that stalls between the two (by a fold, the shadow of a
+    complex pair) is no mode and makes ``count_certain`` False.  ``imag_tol``, ``loose_imag_tol``: which roots w are tried
     (:mod:`shrm.tolerances`, section 3-RPS).  ``dedupe_tol`` (Z/L and rad): closer modes are one.
-    ``engine`` (:mod:`shrm.engine`): the numba engine runs the roots and the polish compiled
-    (:mod:`._kernels`), the numpy engine this file's code; the same modes either way.  ``out``
+    ``engine`` (:mod:`shrm.engine`): the numba engine runs the whole chain in one compiled
+    kernel (:mod:`._kernels`), the numpy engine this file's code; the same modes either way.  ``out``
     must be None.
     ``certify=True``: every real mode proven (:mod:`.certify`, needs python-flint).
 
@@ -56,25 +60,36 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
     shape = L.shape
     s = 2.0 ** np.round(np.log2(L.reshape(-1)))                       # exact unit change
     t = RESIDUAL_TOL_DEFAULT if tol is None else tol / s
-    kern = None if eng == "numpy" else _kernels()
-    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts, kern)
+    if eng != "numpy":
+        return _compiled(L.reshape(-1), l.reshape(-1), legs.reshape(-1, 3), s, t, opts, shape, eng)
+    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts)
     return _result(parts, s, shape, eng)
 
 
-def _kernels():
-    """The compiled stages (:mod:`._kernels`), imported on first use."""
-    from . import _kernels as k
-    return k
+def _compiled(L, l, legs, s, tol, opts, shape, engine):
+    """The Rps3FKResult of flat modules by the one compiled kernel (:func:`._kernels.fk.fk_batch`)."""
+    from ._kernels import fk_batch
+    n = L.shape[0]
+    roots = np.empty((n, N_SLOTS), complex)
+    out = (np.empty((n, N_SLOTS, 3)), np.empty((n, N_SLOTS, 3)), np.empty((n, N_SLOTS), bool),
+           np.empty((n, N_SLOTS), bool), np.empty((n, N_SLOTS)), np.empty(n, bool), np.empty((n, N_SLOTS), bool))
+    c = np.ascontiguousarray
+    fk_batch(c(L), c(l), c(legs), c(s), c(np.broadcast_to(tol, (n,)), float),
+             (float(opts[0]), float(opts[1]), float(opts[2]), int(opts[3])), roots, out)
+    up, twp, valid, twisted, resid, certain, near = (a.reshape(shape + a.shape[1:]) for a in out)
+    return Rps3FKResult(roots=roots.reshape(shape + (N_SLOTS,)), poses=up, valid=valid, residual=resid, engine=engine,
+                        count_certain=certain, near_singular=near, twisted=twisted, twisted_poses=twp)
 
 
-def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, kern=None):
-    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose).
+def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+    """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose,
+    stalled (n,): a candidate stalled above the leg floor, RPS3_LEG_FLOOR, within tol).
 
     Each tried slot polishes the candidate of the pair (theta_2, theta_3) that best closes the
     third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also the second best, in
     16 extra slots: two modes may share theta_1 (two equal legs: double roots w).  An extra mode
     that is no duplicate takes a free slot of its root's cluster (:func:`_place_extras`)."""
-    w = _roots(L, l, legs, kern)                                      # (n, 8)
+    w = w_roots(w_coefficients(L, l, legs))                           # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
     rel = np.abs(w.imag) / np.maximum(np.abs(w), 1.0)
@@ -85,36 +100,25 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
     tryit = np.repeat(tryit, 2, -1)
     extra = tryit & close.any(-1)
     poses, resid, twisted = _polish(L, l, legs, np.concatenate([t1, t1], -1),
-                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter, kern)
-    ok = np.concatenate([tryit, extra], -1) & (resid <= tol)
-    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol)
+                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter)
+    floor = RPS3_LEG_FLOOR * legs.max(-1, keepdims=True)
+    within = np.concatenate([tryit, extra], -1) & (np.nan_to_num(resid, nan=np.inf) <= np.reshape(tol, (-1, 1)))
+    stalled = np.any(within & ~(resid <= floor), -1)
+    ok = within & (resid <= floor)
+    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol, np.concatenate([loose, loose], -1))
     poses, resid, twisted, ok = _place_extras(poses, resid, twisted, ok, close, L)
     resid = np.where(ok, resid, np.nan)
     poses = np.where(ok[..., None], poses, np.nan)
-    return roots, poses, ok & ~twisted, resid, ok & twisted, loose
+    return roots, poses, ok & ~twisted, resid, ok & twisted, loose, stalled
 
 
-def _roots(L, l, legs, kern):
-    """The 8 roots w (n, 8) of flat modules, by the kernel ``kern`` or numpy."""
-    if kern is None:
-        return w_roots(w_coefficients(L, l, legs))
-    out = np.empty((L.shape[0], 8), complex)
-    kern.w_roots(np.ascontiguousarray(L), np.ascontiguousarray(l), np.ascontiguousarray(legs), RADII, out)
-    return out
-
-
-def _polish(L, l, legs, t1, tryit, n_first, max_iter, kern=None):
+def _polish(L, l, legs, t1, tryit, n_first, max_iter):
     """(poses (n, m, 3), residuals (n, m), twisted (n, m)) of the tried candidates t1 (n, m);
     slots from n_first on take the second-best pair (theta_2, theta_3)."""
     n, m = t1.shape
     poses, resid, twisted = np.full((n, m, 3), np.nan), np.full((n, m), np.nan), np.zeros((n, m), bool)
     i, k = np.nonzero(tryit)
-    if i.size and kern is not None:
-        x, res, tw = np.empty((i.size, 3)), np.empty(i.size), np.empty(i.size, bool)
-        kern.polish(L[i], l[i], np.ascontiguousarray(legs[i]), t1[i, k], (k >= n_first).astype(np.int64),
-                    int(max_iter), x, res, tw)
-        poses[i, k], resid[i, k], twisted[i, k] = x, res, tw
-    elif i.size:
+    if i.size:
         x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k], (k >= n_first).astype(int))
         x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
         poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
@@ -145,10 +149,11 @@ def _place_extras(poses, resid, twisted, ok, close, L):
     return P, r, t, o
 
 
-def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
+def _dedupe(poses, ok, twisted, resid, L, dedupe_tol, loose):
     """``ok`` without the slots whose mode is within dedupe_tol of a better slot's mode of the
-    same family: a first slot (< 16) before an extra one, then the smaller residual, then the
-    earlier slot."""
+    same family: a first slot (< 16) before an extra one, then one of a root tried as real
+    before one of a loose root (``loose`` (n, 32): that mode is then no sign of a real cluster),
+    then the smaller residual, then the earlier slot."""
     same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :])
     same &= np.triu(np.ones(ok.shape[1:] * 2, bool), 1)[None]     # pairs a < b: the distance is symmetric
     i, a, b = np.nonzero(same)                                     # the distances of these pairs only
@@ -157,8 +162,9 @@ def _dedupe(poses, ok, twisted, resid, L, dedupe_tol):
     xa, xb = a >= N_SLOTS, b >= N_SLOTS                             # "b better than a" on these pairs only
     r = np.where(np.isnan(resid), np.inf, resid)
     ra, rb = r[i, a], r[i, b]
-    tie = xa == xb
-    better = (~xb & xa) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
+    la, lb = loose[i, a], loose[i, b]
+    tie = (xa == xb) & (la == lb)
+    better = (~xb & xa) | ((xa == xb) & ~lb & la) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
     drop = np.zeros_like(ok)
     drop[i[better], a[better]] = True
     return ok & ~drop
@@ -178,8 +184,9 @@ def count_flags(roots, valid, loose, margin=RPS3_COUNT_MARGIN):
 
 def _result(parts, s, shape, engine="numpy"):
     """The Rps3FKResult of flat unit-scale parts, lengths times s (n,), in the batch ``shape``."""
-    roots, poses, valid, resid, twisted, loose = parts
+    roots, poses, valid, resid, twisted, loose, stalled = parts
     certain, near = count_flags(roots, valid | twisted, loose)
+    certain &= ~stalled
     sc = np.array([1.0, 0.0, 0.0])
     up = poses * np.where(sc > 0, s[:, None, None], 1.0)
     rs = (lambda a, tail=(): a.reshape(shape + tail))
