@@ -30,6 +30,7 @@ _PUBLIC = {
     ".arm.solve": ("ArmSolution", "solve_arm"),
     ".arm.statics": ("ArmStatics", "arm_statics_modules", "deflection_maps_modules"),
     ".arm.velocity": ("ArmVelocity", "arm_velocity_modules", "module_to_end"),
+    ".dynamics": ("ArmInertia", "InverseDynamics", "inverse_dynamics"),
     ".engine": ("use_engine",),
     ".errors": ("MissingExtraError", "NoRealModeError", "ShrmError", "SingularityError"),
     ".io.config": ("ArmConfig", "ModuleConfig", "load_config", "parse_config"),
