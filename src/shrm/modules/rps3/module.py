@@ -116,6 +116,13 @@ class Rps3(ModuleType):
         from . import _kernels
         return _kernels
 
+    def sweep_route(self):
+        """The compiled sweep of arms of 3-RPS modules in the unit band: tables of working modes
+        over the box and one kernel per sample (:mod:`.sweep`)."""
+        from .sweep import evaluate_compiled
+
+        return evaluate_compiled
+
     def polynomial_system(self, legs, family="upright"):
         """Variables c1, s1, c2, s2, c3, s3 (cos, sin theta_j); the three sides and c^2 + s^2 = 1;
         the pose of a solution by :func:`.geometry.pose_from_joints`.  ``family``: which real
