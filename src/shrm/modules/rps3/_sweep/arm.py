@@ -21,7 +21,7 @@ from .geometry import module_jacobian, module_state
 __all__ = ["STATICS_OK", "STATICS_REFER", "STATICS_SINGULAR", "arm_kinematics", "arm_stiffness"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _chain(L, l, poses, s, ctw, stw, Rb, oc, Jm, Re, R, o, RU, e, r, T):
     """The frames of sample s (:func:`shrm.arm.fk.chain_frames`): base rotations Rb (n, 3, 3) =
     R(m_10 <- m_i0), platform centres oc (n, 3) in m_10 (m), the end rotation Re (3, 3), and the
@@ -51,7 +51,7 @@ def _chain(L, l, poses, s, ctw, stw, Rb, oc, Jm, Re, R, o, RU, e, r, T):
     Re[2, 0], Re[2, 1], Re[2, 2] = Q20, Q21, Q22
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def arm_kinematics(L, l, poses, ok, ctw, stw, end_p, end_R):
     """End position end_p (N, 3) (m, m_10) and rotation end_R (N, 3, 3) of the samples with ok
     (N,) True, from poses (N, n, 3) of modules L, l (n,) (m) and the twists' cos/sin (n,)."""
@@ -64,7 +64,7 @@ def arm_kinematics(L, l, poses, ok, ctw, stw, end_p, end_R):
             end_p[s, 0], end_p[s, 1], end_p[s, 2] = oc[n - 1, 0], oc[n - 1, 1], oc[n - 1, 2]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _module_maps(Jm, Rb, oc, cond_max, Jm3, Ji3, I6, M6, W6, d6, P6, G):
     """The deflection maps G (n, 6, 6) = J_R J^-1 from the module Jacobians Jm (n, 6, 6) and the
     frames (Rb, oc).  Returns 0, 1 where a module Jacobian has cond > cond_max (2-norm, as the
@@ -85,7 +85,7 @@ def _module_maps(Jm, Rb, oc, cond_max, Jm3, Ji3, I6, M6, W6, d6, P6, G):
     return singular
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _statics(G, legs, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     """C = sum_i G_i K_p,i^-1 G_i^T, K = C^-1 and the deflection C W (defo (6,)) of sample s
     (:func:`shrm.arm.statics.statics_of`) with the springs of :func:`..springs.spring_stiffness`
@@ -128,7 +128,7 @@ def _statics(G, legs, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
     return STATICS_OK, _eig3_min(K, 0, B3), _eig3_min(K, 3, B3)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def arm_stiffness(L, l, poses, legs, ok, ctw, stw, ES, EI, wrench, cond_max, end_p, end_R, cond, kt, kr, defo,
                   code):
     """End pose, cond of the 6 x 3n leg-to-end Jacobian, the end stiffness's smallest

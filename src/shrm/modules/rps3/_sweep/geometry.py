@@ -20,7 +20,7 @@ U = np.ascontiguousarray(_U)
 W = np.ascontiguousarray(_W)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def module_state(L, l, Z, b, lam, R, o, RU, e, r, T):
     """The state of a module L, l (m; l signed, :mod:`..geometry`) at a pose: R = R(m_i0 <- m_i1)
     (3, 3), the centre o (3,) (m, m_i0), l R u_j (RU (3, 3), rows j, m), the unit legs e_j (3, 3)
@@ -59,7 +59,7 @@ def module_state(L, l, Z, b, lam, R, o, RU, e, r, T):
             e[j, a] /= r[j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def leg_jacobian(l, T, RU, e, J):
     """d r_j / d(Z, beta, lambda) (J (9,), row-major, m/m and m/rad) from :func:`module_state`:
     e_j . v_k + (l R u_j x e_j) . omega_k over the columns k of the twist map
@@ -90,7 +90,7 @@ def leg_jacobian(l, T, RU, e, J):
                             + (a0 * e1 - a1 * e0) * w2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def module_jacobian(RU, e, Jm):
     """The 6x6 module Jacobian (:func:`..jacobian.module_jacobian`) into Jm (6, 6): rows j
     [e_j, l R u_j x e_j], rows 3 + j [w_j, l R u_j x w_j], from :func:`module_state`."""
@@ -101,7 +101,7 @@ def module_jacobian(RU, e, Jm):
             Jm[row, 3], Jm[row, 4], Jm[row, 5] = a1 * v2 - a2 * v1, a2 * v0 - a0 * v2, a0 * v1 - a1 * v0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def regularity(L, J, S, guess):
     """(sigma_min, det) of the leg Jacobian J (9,) with columns scaled by (1, 1/L, 1/L) (into S
     (9,)) (:func:`..jacobian.leg_sigma_min`; ``guess`` of sigma_min**2 or 0:
@@ -116,7 +116,7 @@ def regularity(L, J, S, guess):
     return _sigma_min3_near(S, guess), det
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def newton(L, l, legs, x, max_iter, R, o, RU, e, r, T, J):
     """Newton on ik(pose) = legs (3,) (m) from x (3,) in place (:func:`..polish.newton`: a
     step J dx = ik(x) - legs by elimination with partial pivoting; stop at a step below
@@ -152,7 +152,7 @@ def newton(L, l, legs, x, max_iter, R, o, RU, e, r, T, J):
     return res if (res < np.inf and abs(x[0]) < np.inf and abs(x[1]) < np.inf and abs(x[2]) < np.inf) else np.nan
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _gap(d):
     """|d| wrapped into [0, pi] (rad), as :func:`..pose._gap`."""
     d = abs(d)
@@ -162,7 +162,7 @@ def _gap(d):
     return min(g, 2.0 * math.pi - g)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pose_distance(a0, a1, a2, b0, b1, b2, L):
     """:func:`..pose.pose_distance` of two poses (pure number)."""
     return max(abs(a0 - b0) / L, max(_gap(a1 - b1), _gap(a2 - b2)))

@@ -17,7 +17,7 @@ from ...ups_ps_rps.sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE
 from .geometry import newton, pose_distance, regularity
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _follow(L, l, legs, steps, max_iter, tol, max_step, sing_tol, x, R, o, RU, e, r, T, J, S, r0, t, start):
     """One module from its home pose along the straight leg path to legs (3,) (m): x (3,) the
     pose reached; returns (code OK / SINGULAR_PATH / NO_HOME, sigma_min at x, the smallest
@@ -46,7 +46,7 @@ def _follow(L, l, legs, steps, max_iter, tol, max_step, sing_tol, x, R, o, RU, e
     return OK, sm, low
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def follow_home(L, l, legs, steps, max_iter, tol, max_step, sing_tol, poses, sigma, path_sigma, code):
     """The working modes of M modules L, l, tol (M,) (m) at legs (M, 3) (m) by the continuation
     from home (``steps`` equal steps of at most ``max_iter`` Newton iterations, each converged
@@ -64,7 +64,7 @@ def follow_home(L, l, legs, steps, max_iter, tol, max_step, sing_tol, poses, sig
             poses[m, a] = x[a] if c == OK else np.nan
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2, x):
     """The pose x (3,) predicted in cell (j0, j1, j2) of a table D (k**3, NODE_WIDTH) at
     fractions t and offsets e = r - (lower corner) (m) (the blend of
@@ -83,7 +83,7 @@ def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2, x):
     return g
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def table_poses(L, l, tol, legs, tix, lo, hi, step, k, D, sign, poses, sigma, ok):
     """Working modes of N samples of n modules from their tables: L, l, tol (n,) m (tol the
     residual bound of :func:`follow_home`); legs (N, n, 3) m; tix (n,) each module's table; lo,
