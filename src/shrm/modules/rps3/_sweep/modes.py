@@ -99,7 +99,9 @@ def table_poses(L, l, tol, legs, tix, lo, hi, step, k, D, sign, poses, sigma, ok
             rr = legs[s, i]
             if not (lo[q, 0] <= rr[0] <= hi[q, 0] and lo[q, 1] <= rr[1] <= hi[q, 1] and lo[q, 2] <= rr[2] <= hi[q, 2]):
                 continue
-            u0, u1, u2 = (rr[0] - lo[q, 0]) / step[q, 0], (rr[1] - lo[q, 1]) / step[q, 1], (rr[2] - lo[q, 2]) / step[q, 2]
+            u0 = (rr[0] - lo[q, 0]) / step[q, 0]
+            u1 = (rr[1] - lo[q, 1]) / step[q, 1]
+            u2 = (rr[2] - lo[q, 2]) / step[q, 2]
             j0, j1, j2 = min(int(u0), k - 2), min(int(u1), k - 2), min(int(u2), k - 2)
             sg = sign[q, (j0 * (k - 1) + j1) * (k - 1) + j2]
             if sg == 0:
