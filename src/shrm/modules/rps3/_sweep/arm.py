@@ -15,7 +15,7 @@ from numba import njit
 from ....numerics._kernels.linalg import _cond_jacobi, _pair_order
 from ...ups_ps_rps._kernels.frames import _twisted
 from ...ups_ps_rps._kernels.sweep import (STATICS_OK, STATICS_REFER, STATICS_SINGULAR, _deflection_map, _eig3_min,
-                                          _frobenius, _inverse, _leg_cond)
+                                          _frobenius, _leg_cond)
 from .geometry import module_jacobian, module_state
 
 __all__ = ["STATICS_OK", "STATICS_REFER", "STATICS_SINGULAR", "arm_kinematics", "arm_stiffness"]
@@ -64,35 +64,75 @@ def arm_kinematics(L, l, poses, ok, ctw, stw, end_p, end_R):
             end_p[s, 0], end_p[s, 1], end_p[s, 2] = oc[n - 1, 0], oc[n - 1, 1], oc[n - 1, 2]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _inverse6(A, X, M):
+    """X = A^-1 of a 6x6 matrix A by Gaussian elimination with partial pivoting on the copy M
+    (the arithmetic of numerics._kernels.linalg._gesv with B = I, on 2-d arrays of a size known
+    when compiled); False when A or X is not finite or a pivot is zero."""
+    for i in range(6):
+        for j in range(6):
+            if not abs(A[i, j]) < np.inf:
+                return False
+            M[i, j] = A[i, j]
+            X[i, j] = 1.0 if i == j else 0.0
+    for c in range(6):
+        p = c
+        big = abs(M[c, c])
+        for i in range(c + 1, 6):
+            if abs(M[i, c]) > big:
+                big = abs(M[i, c])
+                p = i
+        if big == 0.0:
+            return False
+        if p != c:
+            for j in range(6):
+                M[c, j], M[p, j] = M[p, j], M[c, j]
+                X[c, j], X[p, j] = X[p, j], X[c, j]
+        inv = 1.0 / M[c, c]
+        for i in range(c + 1, 6):
+            f = M[i, c] * inv
+            if f != 0.0:
+                for j in range(c + 1, 6):
+                    M[i, j] -= f * M[c, j]
+                for j in range(6):
+                    X[i, j] -= f * X[c, j]
+    for i in range(5, -1, -1):
+        for j in range(6):
+            t = X[i, j]
+            for q in range(i + 1, 6):
+                t -= M[i, q] * X[q, j]
+            X[i, j] = t / M[i, i]
+    for i in range(6):
+        for j in range(6):
+            if not abs(X[i, j]) < np.inf:
+                return False
+    return True
+
+
 @njit(cache=True, error_model="numpy")
-def _module_maps(Jm, Rb, oc, cond_max, Jm3, Ji3, I6, M6, W6, d6, P6, G):
+def _module_maps(Jm, Rb, oc, cond_max, Ji, M6, W6, d6, P6, G):
     """The deflection maps G (n, 6, 6) = J_R J^-1 from the module Jacobians Jm (n, 6, 6) and the
     frames (Rb, oc).  Returns 0, 1 where a module Jacobian has cond > cond_max (2-norm, as the
-    2-UPS/PS+RPS sweep's), or 2 where one cannot be inverted (G is then incomplete)."""
+    2-UPS/PS+RPS sweep's: first bounded by |J|_F |J^-1|_F, then _cond_jacobi), or 2 where one
+    cannot be inverted (G is then incomplete).  Ji, M6 (6, 6): the inverse and scratch."""
     n = Jm.shape[0]
     singular = 0
     for k in range(n):
-        for a in range(6):
-            for b in range(6):
-                Jm3[0, a, b] = Jm[k, a, b]
-        if not _inverse(Jm3, I6, Ji3, M6):
+        if not _inverse6(Jm[k], Ji, M6):
             return 2
-        if not (_frobenius(Jm3[0]) * _frobenius(Ji3[0]) <= cond_max) and \
-                not (_cond_jacobi(Jm3[0], W6, d6, P6) <= cond_max):
+        if not (_frobenius(Jm[k]) * _frobenius(Ji) <= cond_max) and not (_cond_jacobi(Jm[k], W6, d6, P6) <= cond_max):
             singular = 1
-        _deflection_map(Ji3[0], Rb[k], oc[n - 1, 0] - oc[k, 0], oc[n - 1, 1] - oc[k, 1], oc[n - 1, 2] - oc[k, 2],
-                        G[k])
+        _deflection_map(Ji, Rb[k], oc[n - 1, 0] - oc[k, 0], oc[n - 1, 1] - oc[k, 1], oc[n - 1, 2] - oc[k, 2], G[k])
     return singular
 
 
 @njit(cache=True, error_model="numpy")
-def _statics(G, legs, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
+def _statics(G, legs, s, ES, EI, wrench, kp, C, K, M6, B3, defo):
     """C = sum_i G_i K_p,i^-1 G_i^T, K = C^-1 and the deflection C W (defo (6,)) of sample s
     (:func:`shrm.arm.statics.statics_of`) with the springs of :func:`..springs.spring_stiffness`
     (E S / r_j, 3 EI / r_j**3); returns (code, smallest eigenvalue of K[:3, :3] (N/m), of
     K[3:, 3:] (N m/rad))."""
     n = G.shape[0]
-    C, K = C3[0], K3[0]
     for k in range(n):
         for j in range(3):
             r = legs[s, k, j]
@@ -116,7 +156,7 @@ def _statics(G, legs, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo):
                 return STATICS_REFER, np.nan, np.nan
             acc += C[a, b] * wrench[b]
         defo[a] = acc
-    if not _inverse(C3, I6, K3, M6):
+    if not _inverse6(C, K, M6):
         return STATICS_REFER, np.nan, np.nan
     for a in range(6):
         if not (K[a, a] > 0.0 and K[a, a] < np.inf):
@@ -141,8 +181,7 @@ def arm_stiffness(L, l, poses, legs, ok, ctw, stw, ES, EI, wrench, cond_max, end
     Rb, oc, G, kp, Jm = np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 6, 6)), np.empty((n, 6)), \
         np.empty((n, 6, 6))
     R, o, RU, e, r, T = np.empty((3, 3)), np.empty(3), np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(6)
-    Jm3, Ji3, C3, K3 = np.empty((1, 6, 6)), np.empty((1, 6, 6)), np.empty((1, 6, 6)), np.empty((1, 6, 6))
-    I6, M6, W6 = np.eye(6).reshape(1, 6, 6), np.empty((6, 6)), np.empty((6, 6))
+    Ji, C, K, M6, W6 = np.empty((6, 6)), np.empty((6, 6)), np.empty((6, 6)), np.empty((6, 6)), np.empty((6, 6))
     d6, P6 = np.empty(6), _pair_order(6)
     c, m = min(6, 3 * n), max(6, 3 * n)
     A, Rq, Rt, Wc, dc, Pc = np.empty((m, m)), np.empty((c, c)), np.empty((c, c)), np.empty((c, c)), np.empty(c), \
@@ -153,9 +192,9 @@ def arm_stiffness(L, l, poses, legs, ok, ctw, stw, ES, EI, wrench, cond_max, end
             continue
         _chain(L, l, poses, s, ctw, stw, Rb, oc, Jm, end_R[s], R, o, RU, e, r, T)
         end_p[s, 0], end_p[s, 1], end_p[s, 2] = oc[n - 1, 0], oc[n - 1, 1], oc[n - 1, 2]
-        maps = _module_maps(Jm, Rb, oc, cond_max, Jm3, Ji3, I6, M6, W6, d6, P6, G)
+        maps = _module_maps(Jm, Rb, oc, cond_max, Ji, M6, W6, d6, P6, G)
         cond[s] = np.inf if maps == 2 else _leg_cond(G, n, A, Rq, Rt, Wc, dc, Pc)
         if maps != 0 or not (cond[s] <= cond_max):
             code[s] = STATICS_SINGULAR
             continue
-        code[s], kt[s], kr[s] = _statics(G, legs, s, ES, EI, wrench, kp, C3, K3, I6, M6, B3, defo[s])
+        code[s], kt[s], kr[s] = _statics(G, legs, s, ES, EI, wrench, kp, C, K, M6, B3, defo[s])

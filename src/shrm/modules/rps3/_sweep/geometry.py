@@ -20,7 +20,7 @@ U = np.ascontiguousarray(_U)
 W = np.ascontiguousarray(_W)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def module_state(L, l, Z, b, lam, R, o, RU, e, r, T):
     """The state of a module L, l (m; l signed, :mod:`..geometry`) at a pose: R = R(m_i0 <- m_i1)
     (3, 3), the centre o (3,) (m, m_i0), l R u_j (RU (3, 3), rows j, m), the unit legs e_j (3, 3)
@@ -59,7 +59,7 @@ def module_state(L, l, Z, b, lam, R, o, RU, e, r, T):
             e[j, a] /= r[j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def leg_jacobian(l, T, RU, e, J):
     """d r_j / d(Z, beta, lambda) (J (9,), row-major, m/m and m/rad) from :func:`module_state`:
     e_j . v_k + (l R u_j x e_j) . omega_k over the columns k of the twist map
@@ -101,7 +101,7 @@ def module_jacobian(RU, e, Jm):
             Jm[row, 3], Jm[row, 4], Jm[row, 5] = a1 * v2 - a2 * v1, a2 * v0 - a0 * v2, a0 * v1 - a1 * v0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def regularity(L, J, S, guess):
     """(sigma_min, det) of the leg Jacobian J (9,) with columns scaled by (1, 1/L, 1/L) (into S
     (9,)) (:func:`..jacobian.leg_sigma_min`; ``guess`` of sigma_min**2 or 0:
