@@ -116,7 +116,7 @@ def regularity(L, J, S, guess):
     return _sigma_min3_near(S, guess), det
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def newton(L, l, legs, x, max_iter, R, o, RU, e, r, T, J):
     """Newton on ik(pose) = legs (3,) (m) from x (3,) in place (:func:`..polish.newton`: a
     step J dx = ik(x) - legs by elimination with partial pivoting; stop at a step below

@@ -37,7 +37,7 @@ def _follow(L, l, legs, steps, max_iter, tol, max_step, sing_tol, x, R, o, RU, e
             t[a] = r0[a] + f * (legs[a] - r0[a])
             start[a] = x[a]
         res = newton(L, l, t, x, max_iter, R, o, RU, e, r, T, J)
-        sm = regularity(L, J, S, 0.0)[0]
+        sm = regularity(L, J, S, 0.0 if j == 1 else sm * sm)[0]  # the last step's sigma_min**2: a start
         low = min(low, sm)
         jump = pose_distance(x[0], x[1], x[2], start[0], start[1], start[2], L)
         if not (res <= tol and sm >= sing_tol and not jump > max_step and abs(x[0]) < np.inf
