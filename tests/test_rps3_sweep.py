@@ -72,7 +72,7 @@ def test_kernel_geometry_is_the_numpy_geometry():
 def test_compiled_continuation_is_the_generic_one(example):
     """The compiled continuation from home (the tables' nodes and the samples out of trusted cells)
     finds the poses of Rps3.continuation and fails where it fails, over the box of the example's
-    last module (about 6 % of its samples meet a singularity on their path)."""
+    last module (a few per cent of its samples meet a singularity on their path)."""
     _, arm, box = example
     m = arm.modules[3]
     legs = _legs(box, 400, seed=5)[:, 3]
