@@ -12,8 +12,12 @@ import shrm
 from conftest import random_modules
 from oracle.near_singular import near_singular_modules
 from shrm.modules.ups_ps_rps import fk_all as F
-from shrm.tolerances import (DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT, LOOSE_REACH_DEFAULT,
-                             POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)
+from shrm.tolerances import DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT
+from shrm.modules.ups_ps_rps.tolerances import (
+    IMAG_TOL_DEFAULT,
+    LOOSE_IMAG_TOL_DEFAULT,
+    LOOSE_REACH_DEFAULT,
+)
 
 FIELDS = ("roots", "poses", "valid", "residual", "count_certain", "near_singular")
 

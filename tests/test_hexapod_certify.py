@@ -298,7 +298,7 @@ def test_the_rounding_bound_holds_against_exact_ball_evaluation():
     from shrm.modules.hexapod.certify.evaluate import jacobian, residual
     from shrm.modules.hexapod.certify.flint_reference import system
     from shrm.modules.hexapod.certify.study import StudySystem
-    from shrm.tolerances import HEXAPOD_CERTIFY_ROUNDING as MU
+    from shrm.modules.hexapod.tolerances import HEXAPOD_CERTIFY_ROUNDING as MU
     a, b, r, _ = _case("random1")
     sy = StudySystem(a, b, r, np.array([1.0, 1.0, -1.0, 1.0]))
     x = np.random.default_rng(3).normal(size=(6, 8)) + 1j * np.random.default_rng(4).normal(size=(6, 8))

@@ -9,7 +9,7 @@ from shrm.modules.hexapod.fk import AT_INFINITY, N_SOLUTIONS, REGULAR, fk_all
 from shrm.modules.hexapod.fk import _kernels as K
 from shrm.modules.hexapod.fk.solve import start_system
 from shrm.modules.hexapod.fk.study import rotation, sign_fixed
-from shrm.tolerances import HEXAPOD_FK_LEG_RTOL
+from shrm.modules.hexapod.tolerances import HEXAPOD_FK_LEG_RTOL
 
 import hexapod_independent_fk as independent
 from shrm.modules.hexapod.designs import DIETMAIER_BASE, DIETMAIER_LEGS, DIETMAIER_PLATFORM

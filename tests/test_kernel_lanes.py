@@ -19,7 +19,8 @@ import pytest
 
 from conftest import random_modules
 from shrm.engine import numba_available
-from shrm.tolerances import STEP_TOL, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
+from shrm.tolerances import TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT
+from shrm.modules.ups_ps_rps.tolerances import STEP_TOL
 
 pytestmark = pytest.mark.skipif(not numba_available(), reason="numba (extra 'fast') not installed")
 

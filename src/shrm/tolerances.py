@@ -1,15 +1,18 @@
-"""Every threshold of shrm, named once, with its unit and the reason for its value.
+"""Every general threshold of shrm, named once, with its unit and the reason for its value.
+The thresholds of one module type's own algorithms are in its folder, in
+``shrm/modules/<type>/tolerances.py``, with the same conventions.
 
 Both engines import these names (the compiled kernels freeze them as constants when they are
 compiled), so a threshold cannot differ between the numpy and the compiled path.  The ones a
 user may tune are also keyword arguments of the public functions, whose defaults are the
 ``*_DEFAULT`` names here; the others are properties of the algorithms.
 
-Units: "m" is metres; "1" is a pure number; "Z/L and rad" is a pose distance whose Z part is
-divided by the module's base circumradius L (so it is a pure number) and whose angle parts
-are radians (see :func:`shrm.modules.ups_ps_rps.pose.pose_distance`).  Where a rule needs an
-absolute length, the module's size L is floored at LENGTH_FLOOR (a length, m), never
-compared with a pure number.
+Units: "m" is metres; "1" is a pure number; "Z/L and rad" is a pose distance whose length
+part is divided by the module's size L (its :attr:`~shrm.modules.base.ModuleType.size`, so it
+is a pure number) and whose angle parts are radians (the type's
+:meth:`~shrm.modules.base.ModuleType.pose_distance`).  Where a rule needs an absolute length,
+the module's size L is floored at LENGTH_FLOOR (a length, m), never compared with a pure
+number.
 """
 
 # --------------------------------------------------------------------------- lengths
@@ -21,7 +24,7 @@ LENGTH_FLOOR = 1.0
 #: m.  Modules whose base circumradius L lies in [UNIT_BAND_LOW, UNIT_BAND_HIGH] are solved as
 #: given; any other module is solved as its copy scaled by a power of two 2**-k that puts L in
 #: [0.5, 1) m (exact in binary floating point), and its lengths are scaled back
-#: (:mod:`shrm.modules.ups_ps_rps.scale`).  The band is the range the numerical rules were
+#: (the type's :meth:`~shrm.modules.base.ModuleType.length_unit`).  The band is the range the numerical rules were
 #: tuned on (0.3-2 m), so that results do not depend on the unit of length.
 UNIT_BAND_LOW = 0.25
 UNIT_BAND_HIGH = 2.0
@@ -37,80 +40,17 @@ SIZE_RATIO_MAX = 1e6
 #: legs of 1 m, far below any physical tolerance.  The default for modules in the unit band;
 #: a module solved at the scale 2**-k (UNIT_BAND_LOW) gets RESIDUAL_TOL_DEFAULT * 2**k m.
 RESIDUAL_TOL_DEFAULT = 1e-10
-#: 1 (|Im Z| / max(|Z|, L)).  Roots this close to the real axis are tried as real: rounding
-#: moves near-double real roots off the axis by about sqrt(eps).
-IMAG_TOL_DEFAULT = 1e-4
-#: 1 (|Im Z| / max(|Z|, L)).  One root of each conjugate pair up to this is tried too: a tight
-#: cluster of real roots can come out of the root finder as complex pairs (tests/test_batch_clusters.py).
-LOOSE_IMAG_TOL_DEFAULT = 1e-3
-#: 1 (in units of |Im Z|).  The mode polished from such a loose root counts only when its Z lies
-#: within LOOSE_REACH |Im Z| of Re Z: a cluster's real modes lie 0.01-0.7 |Im Z| away, while
-#: Newton from a genuinely complex root goes to another root's mode 0.1-1 max(|Z|, L) away.
-LOOSE_REACH_DEFAULT = 10.0
 #: Z/L and rad.  Candidates closer than this are one mode.
 DEDUPE_TOL_DEFAULT = 1e-7
 #: 1.  Newton iteration cap of the polish.
 POLISH_MAX_ITER_DEFAULT = 30
-#: 1 (times the dedupe distance).  Two slots whose modes are closer than DUPLICATE_FACTOR times
-#: the dedupe distance send the module down the careful path (they may be one mode twice).
-DUPLICATE_FACTOR = 1e3
 #: 1 (|Z_a - Z_b| / L).  Two tried roots closer than this send the module down the careful path
 #: (a multiple root: its candidates may polish to fewer or more modes than roots).
 CLOSE_ROOTS = 1e-3
-#: 1 (|Im Z| / max(|Z|, L)).  The sort of the 24 roots puts those with |Im Z| above this after
-#: the real ones (display order only; which roots are tried is IMAG_TOL's business).
-SORT_IMAG_TOL = 1e-6
-#: m.  Root real parts below this are set to +0 (a canonical sign for pure-imaginary roots).
-ROOT_ZERO_FLUSH = 1e-300
-#: 1 (|Z_a - Z_b| / max(|Z_a|, L), and |Im Z| / max(|Z|, L)).  The count of real modes is
-#: *uncertain* (``count_certain`` False) when a root within COUNT_MARGIN of the real axis has
-#: another root within 2 COUNT_MARGIN (a near-double real root, or a near-real complex pair), or
-#: when a root farther from the axis still polished to a mode.
-#: There the real/complex decision rests on differences below what the float coefficients
-#: resolve (a double root moves by about sqrt(eps cond), and near-singular modules have
-#: near-double roots 1e-9 .. 1e-5 apart, tests/oracle/README.md), so a float solver may count
-#: two modes too many or too few; the modes of such roots are flagged ``near_singular``.
-#: Checked against the exact oracle on 950 modules (tests/test_oracle_agreement.py).
-COUNT_MARGIN = 1e-4
 
 # --------------------------------------------------------------------------- roots of the polynomial (compiled Aberth)
-#: 1.  Sweeps of the Aberth-Ehrlich iteration per module before the companion eigenvalues
-#: take over (about 8 sweeps is typical).
-ABERTH_MAX_SWEEPS = 200
-#: 1.  A root is final when |p(z)| <= ABERTH_RESIDUAL_FACTOR eps sum_i |a_i| |z|**i (it cannot
-#: be improved in double precision) ...
-ABERTH_RESIDUAL_FACTOR = 8.0
-#: 1 (a squared ratio).  ... or when its Aberth correction c satisfies |c|**2 <=
-#: ABERTH_FINAL_STEP2 |z|**2, i.e. |c| <= 1e-7 |z| (the iteration converges cubically near
-#: simple roots, so the corrected value is then exact to rounding).  Given as the square
-#: because the test compares squares, and (1e-7)**2 is not the double 1e-14.
-ABERTH_FINAL_STEP2 = 1e-14
 
 # --------------------------------------------------------------------------- Newton on the leg equations
-#: 1.  Newton stops when |dZ| <= STEP_TOL max(L, LENGTH_FLOOR) and every angle step is at most
-#: STEP_TOL * ANGLE_STEP_FACTOR rad: below that a step changes nothing in double precision.
-STEP_TOL = 1e-15
-#: rad per unit of STEP_TOL (see STEP_TOL).
-ANGLE_STEP_FACTOR = 10.0
-#: 1 (in L) and rad.  A Newton step is scaled down so that |dZ| <= STEP_CAP_Z L and every angle
-#: step is at most STEP_CAP_ANGLE rad: keeps Newton where the leg equations are near quadratic.
-STEP_CAP_Z = 0.5
-STEP_CAP_ANGLE = 0.5
-#: Z/L and rad, and 1.  A step below ROUNDING_FLOOR_STEP that is not smaller than
-#: ROUNDING_FLOOR_RATIO times the one before is rounding noise: Newton stops (not applied).
-ROUNDING_FLOOR_STEP = 1e-11
-ROUNDING_FLOOR_RATIO = 0.25
-#: Z/L and rad, and 1 (times max(L, LENGTH_FLOOR)).  Right after a step below
-#: QUADRATIC_STOP_STEP, Newton stops when the residual is below QUADRATIC_STOP_RESIDUAL
-#: max(L, LENGTH_FLOOR): quadratic convergence puts the next step at the rounding level.
-QUADRATIC_STOP_STEP = 1e-9
-QUADRATIC_STOP_RESIDUAL = 1e-12
-#: 1, Z/L and rad, 1.  The extra tries of the careful path give up after PATIENCE steps in a
-#: row above PATIENCE_MIN_STEP that are not shorter than PATIENCE_SHRINK times the one before
-#: (Newton is not in the basin of a solution; those failures cost most of the careful path).
-PATIENCE = 4
-PATIENCE_MIN_STEP = 1e-8
-PATIENCE_SHRINK = 0.9
 #: rad.  Angle steps below this update (cos, sin) by angle addition with Taylor terms (the
 #: first omitted terms are below 3e-21 there); larger ones call cos and sin.
 SMALL_ANGLE = 1e-2
@@ -148,7 +88,7 @@ CONTINUATION_STEPS_DEFAULT = 64
 CONTINUATION_SING_TOL_DEFAULT = 1e-6
 #: 1.  Step halvings allowed in a row before the path is declared singular.
 CONTINUATION_MAX_HALVINGS_DEFAULT = 20
-#: m (in the module's own units, shrm.modules.ups_ps_rps.scale).  The corrector's residual bound is
+#: m (in the module's own units, scaled by its length unit).  The corrector's residual bound is
 #: max(tol, CONTINUATION_RESIDUAL_FLOOR).
 CONTINUATION_RESIDUAL_FLOOR = 1e-12
 #: Z/L and rad.  A corrector that moved the pose farther than this in one step may have jumped branch.
@@ -163,7 +103,7 @@ MODE_MATCH_TOL_DEFAULT = 1e-6
 #: 1.  Newton iterations of one corrector step.
 CONTINUATION_CORRECTOR_ITER = 12
 
-# --------------------------------------------------------------------------- sweep: the table of working modes (shrm.modules.ups_ps_rps.sweep_table)
+# --------------------------------------------------------------------------- sweep: the tables of working modes
 #: 1.  Nodes per leg of a module's table of working modes over its sweep box (nodes^3 continuations
 #: from home per distinct module, once per sweep and process: about 1 s per module on one core).
 #: The prediction of a sample's pose from its cell (a cubic-accurate blend of the corners' poses
@@ -185,12 +125,6 @@ SWEEP_TABLE_SIGMA_MIN = 0.05
 SWEEP_TABLE_MAX_JUMP = 1e-2
 #: 1.  Newton iteration cap from the prediction (the continuation's corrector budget).
 SWEEP_TABLE_NEWTON_ITER = CONTINUATION_CORRECTOR_ITER
-#: 1 (times machine epsilon).  The cyclic Jacobi iteration for the eigenvalues of a symmetric 3x3
-#: block of the end stiffness skips a rotation whose off-diagonal entry is below this times
-#: sqrt(|a_pp a_qq|) eps (it changes no eigenvalue in double precision), and stops after
-#: SWEEP_EIG3_MAX_SWEEPS sweeps (it converges quadratically in 3-5).
-SWEEP_EIG3_SKIP = 1.0
-SWEEP_EIG3_MAX_SWEEPS = 30
 
 # --------------------------------------------------------------------------- whole-arm inverse kinematics (arm_ik)
 #: m per m of module size.  arm_ik's default position tolerance: the end point within this
@@ -327,13 +261,6 @@ PLOT_VALUE_MAX = 1e100
 
 
 # --------------------------------------------------------------------------- certified modes (certify=True)
-#: 1 (|Im w| / |w|).  A float root of the polynomial in w this close to the real axis is tested
-#: as real first (a box centred on the real axis); a heuristic only: a wrong guess fails the
-#: test and sends the module to flint's rigorous isolation, it never changes what is proven.
-CERTIFY_REAL_SEED = 1e-6
-#: 1 (times the Newton step bound |p(m)/p'(m)|).  Half-width of the Krawczyk box about a float
-#: root: K(X) lies about one step from m, so a few steps leave room for the contraction.
-CERTIFY_BOX_FACTOR = 4.0
 #: bits.  The working precision of the first attempt of every module (ball arithmetic); it is
 #: doubled until everything is decided.
 CERTIFY_PREC_START = 64
@@ -364,165 +291,7 @@ PLOT_SLAB_FRACTION = 0.05
 #: log scale (stiffnesses and condition numbers span decades).
 PLOT_LOG_RATIO = 20.0
 
-# --------------------------------------------------------------------------- 3-RPS
-#: Z/L and rad.  Newton on a 3-RPS module's leg equations (:mod:`shrm.modules.rps3.polish`)
-#: stops once its step is below this (rounding level of poses of size ~1).
-RPS3_NEWTON_STEP_TOL = 1e-15
-#: 1.  A root w = tan^2(theta_1/2) of the 3-RPS univariate with |Im w| <= this max(|w|, 1) is
-#: tried as real (rounding moves a double root off the axis); Newton decides.
-RPS3_IMAG_TOL_DEFAULT = 1e-4
-#: 1.  Near-real roots up to this (relative) are tried too, a failure there being no alarm (a
-#: tight cluster of real roots can come out as a complex pair).
-RPS3_LOOSE_IMAG_TOL_DEFAULT = 1e-2
-#: 1.  A root t1 = tan(theta_1/2) within this (relative to max(|t1|, 1)) of the real axis and
-#: within twice this of another root marks a 3-RPS module's mode count as uncertain.
-RPS3_COUNT_MARGIN = 1e-4
-#: 1.  A homotopy solution (c_j, s_j) of the 3-RPS polynomial system with every |Im| at most
-#: this max(1, |value|) is a real one (:mod:`shrm.modules.rps3.system`).
-RPS3_SYSTEM_IMAG_TOL = 1e-8
-#: rad.  A proven 3-RPS mode box (leg angles) wider than this is redone at twice the precision
-#: (near a fold 64 bits leave ~1e-10), so that the reported floats are accurate to ~1e-13
-#: (:mod:`shrm.modules.rps3.certify`); at CERTIFY_PREC_MAX the box is kept as it is.
-RPS3_CERTIFY_BOX_RADIUS = 1e-14
-#: Z/L and rad.  A 3-RPS mode from the second-best (theta_2, theta_3) pair of a close root
-#: (:mod:`shrm.modules.rps3.fk_all`) counts only this far from every other mode: the modes
-#: that share theta_1 (two equal legs) lie O(1) apart, while near a fold Newton stalls at
-#: points ~1e-6 apart that are one mode.
-RPS3_EXTRA_MODE_SEPARATION = 1e-3
-#: sweeps.  The Aberth iteration of the 3-RPS kernel's 8 roots w gives up after this many and
-#: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels.roots`).
-RPS3_ABERTH_MAX_SWEEPS = 60
-#: 1 (times sum_j |c_j| |w|^j).  A root w of the 3-RPS univariate is final once |p(w)| is below
-#: this times the rounding bound of its Horner evaluation (16 eps: p(w) is then rounding noise and
-#: a correction would move w at random; a fixed step tolerance stalled there on close roots).
-RPS3_ABERTH_FLOOR = 16 * 2.0**-52
-#: 1 (relative to |w|).  An Aberth correction below this also makes the root final: the iteration
-#: converges cubically, so the corrected root is exact to rounding (as ABERTH_FINAL_STEP2's root).
-RPS3_ABERTH_FINAL_STEP = 1e-7
-#: rad and Z/L.  Step of the forward differences of the leg lengths in the 3-RPS kernel's final
-#: Newton steps in the pose chart (:mod:`shrm.modules.rps3._kernels`): near the chart's edge
-#: (beta near pi) the pose from the leg angles reproduces the legs only to ~1e-9.
-RPS3_KERNEL_FD_STEP = 1e-7
-#: Newton steps in the pose chart, at most, that end the 3-RPS kernel's polish (each only while
-#: the leg residual is above a quarter of RPS3_LEG_FLOOR and falls).
-RPS3_KERNEL_POSE_STEPS = 6
-#: 1 (times the longest leg).  A 3-RPS candidate is a mode only when Newton brings its leg
-#: residual max_j |r_j(pose) - r_j| to at most this (~450 eps; the modes reach a few eps): a
-#: candidate that stalls above it within ``tol`` is the shadow of a complex pair by a fold (two
-#: real modes about to meet), no mode, and it marks the count uncertain.
-RPS3_LEG_FLOOR = 1e-13
-#: rad.  The 3-RPS kernel's Newton on the sides in the leg angles stops after a step below this
-#: that is also below RPS3_THETA_QUADRATIC_RATIO times the step before: it converges
-#: quadratically, and what is left the pose polish removes (near a fold it converges linearly
-#: and runs on).
-RPS3_THETA_QUADRATIC_STEP = 1e-7
-#: 1.  See RPS3_THETA_QUADRATIC_STEP.
-RPS3_THETA_QUADRATIC_RATIO = 1e-3
-
-# --------------------------------------------------------------------------- hexapod-certify
-#: 1 (relative to the absolute evaluation).  Bound of the rounding error of every double
-#: evaluation of the 6-UPS Study system, its Jacobian and the products with the approximate
-#: inverse Y, relative to the same program evaluated on absolute values (2^-45 = 256 u; the
-#: programs have depth <= 24, each step within 3 u: 72 u).  Every computed upper bound is
-#: also multiplied by (1 + this) (outward rounding) (:mod:`shrm.modules.hexapod.certify.krawczyk`).
-HEXAPOD_CERTIFY_ROUNDING = 2.0**-45
-#: units of the platform scale (a power of two m).  Added to every computed upper bound, so that
-#: underflow (results below 2^-1022) cannot make a bound too small.
-HEXAPOD_CERTIFY_TINY = 2.0**-960
-#: 1.  Newton steps at most (complex double, not rigorous) that polish each approximate solution
-#: before its certification; from approximations accurate to 1e-6 three give full precision,
-#: from rougher ones (1e-2) about six.
-HEXAPOD_CERTIFY_NEWTON_STEPS = 8
-#: 1 (relative to max(1, |x|)).  Those Newton steps stop once no coordinate moves by more than
-#: this: Newton converges quadratically, so the next step would be below the rounding level (or
-#: once a step below its square root no longer falls fourfold: the rounding level of an
-#: ill-conditioned solution, e.g. Dietmaier's, ~1e-11).
-HEXAPOD_CERTIFY_NEWTON_STOP = 2.0**-40
-#: 1 (|Im x| / max(1, |x|), max over the 8 Study coordinates).  An approximate solution this
-#: close to the reals is certified first in a box centred on its real part (proving a real
-#: solution); a heuristic only: a wrong guess fails and the complex box is tried.
-HEXAPOD_CERTIFY_REAL_SEED = 1e-6
-#: 1 (units of the Study coordinates: e in 1, g in the platform scale).  A certified box wider
-#: than this is polished again (Newton from its mid) and retested; the tighter box replaces it
-#: when it lies inside it (the same solution), so that the reported floats are accurate.
-HEXAPOD_CERTIFY_TIGHT_RADIUS = 2.0**-30
-#: 1 (a fraction of the box radius).  ... but only when a Newton step from its mid is at least
-#: this part of its radius: a box wide from the rounding bound alone (an ill-conditioned
-#: solution, e.g. Dietmaier's) is not helped by Newton.
-HEXAPOD_CERTIFY_TIGHT_STEP = 1.0 / 16
-#: 1.  The box radius tried is this times the Newton-step bound |Y F(m)| / (1 - |I - Y J(m)|).
-HEXAPOD_CERTIFY_RADIUS_FACTOR = 2.0
-
-# --------------------------------------------------------------------------- 6-UPS hexapod
-#: rad.  Below this rotation angle the hexapod's quaternion of a rotation vector takes
-#: sin(t/2)/t from its series 1/2 - t^2/48 (exact to rounding there: the next term is t^4/3840)
-#: (:mod:`shrm.modules.hexapod.geometry`).
-HEXAPOD_SERIES_ANGLE = 1e-4
-#: 1.  Below this |v| of a unit quaternion (w, v) its rotation vector is 2 v / |w| (the arctan's
-#: series; its error ~|v|^3 is below rounding) (:mod:`shrm.modules.hexapod.geometry`).
-HEXAPOD_SERIES_SIN = 1e-8
-#: 1.  Two base (or two platform) joints of a hexapod closer than this times the joints'
-#: circumradius are one point: a design the type refuses (:mod:`shrm.modules.hexapod.checks`).
-HEXAPOD_JOINT_GAP_REL = 1e-6
-#: 1.  Base (or platform) joints whose centred point set has its second singular value below
-#: this times their circumradius lie on one line: the hexapod is singular at every pose.
-HEXAPOD_COLLINEAR_REL = 1e-6
-#: 1.  A hexapod whose sigma_min (:func:`shrm.modules.hexapod.jacobian.leg_sigma_min`) at its
-#: home pose for the config's legs is below this is a singular design (refused by its config).
-HEXAPOD_DESIGN_SIGMA_MIN = 1e-6
-#: 1.  Newton on a hexapod's six leg equations (:mod:`shrm.modules.hexapod.track`, its kernel)
-#: stops once its step (position / unit of length, rotation in rad) is below this.
-HEXAPOD_NEWTON_STEP_TOL = 1e-15
-#: 1.  ... or once every leg residual is below this times the unit of length (rounding level).
-HEXAPOD_NEWTON_RES_STOP = 1e-14
-
-# --------------------------------------------------------------------------- hexapod (6-UPS) FK
-# The all-solutions forward kinematics of :mod:`shrm.modules.hexapod.fk` (docs/hexapod-fk.md):
-# a parameter homotopy in Study parameters x = (e, g) in C^8 on a random affine patch c.x = 1.
-#: 1.  A real forward solution is polished until every leg reproduces to this relative to its length.
-HEXAPOD_FK_LEG_RTOL = 1e-12
-#: 1.  Newton's corrector along a homotopy path stops once its step is below this times |x|.
-HEXAPOD_FK_CORRECTOR_TOL = 1e-5
-#: 1.  The corrector's step must fall below this times |x| after its first iteration, or the
-#: step in t is refused (keeps the predictor inside Newton's basin: no path jumping).
-HEXAPOD_FK_CORRECTOR_FIRST = 0.3
-#: homotopy time.  First step of a path, t in [0, 1].
-HEXAPOD_FK_STEP0 = 0.1
-#: 1.  Factor on a path's step after a corrector of 1, 2, 3 Newton iterations.
-HEXAPOD_FK_STEP_GROWTH = (3.0, 2.0, 1.25)
-#: homotopy time.  A path whose step falls below this before t = 1 is ended there (a singular
-#: end point: a multiple solution, or one going to infinity) and flagged.
-HEXAPOD_FK_STEP_MIN = 1e-9
-#: steps.  Cap on the accepted + refused steps of one path.
-HEXAPOD_FK_MAX_STEPS = 4000
-#: Newton iterations at t = 1 after a path arrives (complex, on the patch).
-HEXAPOD_FK_END_ITER = 6
-#: homotopy time.  A path that stalls before 1 - this is a failed path (retracked); one that
-#: stalls closer to t = 1 ends at a singular point (at infinity, or a multiple solution).
-HEXAPOD_FK_END_ZONE = 1e-2
-#: 1.  An end point whose normalised Study parameters have |Im| below this times their size
-#: is real beyond doubt (a regular end point converges to rounding); up to
-#: HEXAPOD_FK_REAL_TRY_TOL it is tried and, if real, flagged uncertain (a near-real pair).
-HEXAPOD_FK_REAL_TOL = 1e-9
-#: 1.  An end point with |e.e| below this times |x|^2 is a solution at infinity (no rotation):
-#: paths to infinity end at ~1e-20 (rounding), while regular finite solutions far away (|p| ~ 1e3
-#: platform sizes on planar designs) end at ~1e-8 (benchmarks/hexapod_fk_census.py, measured).
-HEXAPOD_FK_INFINITY_TOL = 1e-12
-#: 1.  An end point whose Study parameters (scaled to e.e = 1) have |Im| below this times their
-#: size is tried as a real pose (the real polish decides).
-HEXAPOD_FK_REAL_TRY_TOL = 1e-5
-#: 1.  Two end points closer than this (relative, on the normalised Study parameters) are one
-#: solution: two regular paths ending there mean a path jumped, and the platform is retracked.
-HEXAPOD_FK_DISTINCT_TOL = 1e-7
-#: 1.  An end point whose Jacobian has reciprocal condition below this is a singular (multiple)
-#: solution, its realness and multiplicity uncertain.
-HEXAPOD_FK_SINGULAR_RCOND = 1e-10
-#: Newton iterations of the real polish of a forward solution (six leg equations, pose chart).
-HEXAPOD_FK_POLISH_ITER = 8
-#: retracks with another gamma when a path fails or jumps, before the platform is flagged.
-HEXAPOD_FK_RETRIES = 3
-
-# --- dynamics (shrm.dynamics) ---
+# --------------------------------------------------------------------------- dynamics (shrm.dynamics)
 #: 1 (relative to the trace).  An inertia tensor (kg m^2) is symmetric and its principal
 #: moments obey the triangle inequality to this share of their sum: rounding of a tensor
 #: written in decimals, or rotated, leaves ~1e-16; a typing error leaves far more.

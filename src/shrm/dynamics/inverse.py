@@ -144,15 +144,21 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     Parameters
     ----------
     arm : Arm
-    legs, leg_rates, leg_accels : array-like, shape (..., n, dof)
-        Leg lengths (m), rates (m/s) and accelerations (m/s^2).
+        The arm (its module objects and twists).
+    legs : array-like, shape (..., n, dof)
+        Leg lengths (m).
+    leg_rates : array-like, shape (..., n, dof)
+        Leg rates (m/s).
+    leg_accels : array-like, shape (..., n, dof)
+        Leg accelerations (m/s^2).
     inertia : ArmInertia
-        The bodies' masses and inertias, the payload and gravity (:mod:`.inertia`).
+        The bodies' masses (kg) and inertias (kg m^2), the payload and gravity (m/s^2)
+        (:mod:`.inertia`).
     load : array-like, shape (..., 6), optional
         The end wrench [F (N); T (N m)] at o_n in m_10 (a config's ``[load]``), as in the
         statics; None: no load.
     poses : array-like, shape (..., n, dof), optional
-        The modules' poses at ``legs`` (the types' coordinates); None: each module's working
+        The modules' poses at ``legs`` (the types' coordinates: m and rad); None: each module's working
         mode by its type's continuation from its home pose.
 
     Returns

@@ -4,7 +4,7 @@ import numpy as np
 
 from ...argcheck import as_array, batch_shape
 from ...errors import ShrmError
-from ...tolerances import HEXAPOD_COLLINEAR_REL, HEXAPOD_JOINT_GAP_REL
+from .tolerances import HEXAPOD_COLLINEAR_REL, HEXAPOD_JOINT_GAP_REL
 from .geometry import joint_radius
 
 

@@ -60,7 +60,7 @@ def check_design(module, legs, where):
     turned, whose parallel legs leave the turn about z free).  Legs not six positive lengths:
     the reader's one line (``where.legs``); legs without a home pose: nothing to check."""
     from ...io.configvalues import _lengths
-    from ...tolerances import HEXAPOD_DESIGN_SIGMA_MIN
+    from .tolerances import HEXAPOD_DESIGN_SIGMA_MIN
     from .geometry import home_pose
 
     if legs is None:

@@ -16,7 +16,7 @@ rotations by their angle, so rho and any rho' with the same R are the same pose.
 """
 import numpy as np
 
-from ...tolerances import HEXAPOD_SERIES_ANGLE, HEXAPOD_SERIES_SIN
+from .tolerances import HEXAPOD_SERIES_ANGLE, HEXAPOD_SERIES_SIN
 
 def quaternion(rho):
     """Unit quaternions (..., 4), (w, x, y, z), of rotation vectors rho (..., 3) (rad):

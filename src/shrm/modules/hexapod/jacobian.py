@@ -15,7 +15,7 @@ J_l the left Jacobian of SO(3) (dR R^T = [omega]x):
 import numpy as np
 
 from ...conventions import skew
-from ...tolerances import HEXAPOD_SERIES_ANGLE
+from .tolerances import HEXAPOD_SERIES_ANGLE
 from .geometry import rotation
 
 

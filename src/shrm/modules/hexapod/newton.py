@@ -9,7 +9,7 @@ HEXAPOD_NEWTON_STEP_TOL (dv / unit and dw in rad).
 """
 import numpy as np
 
-from ...tolerances import HEXAPOD_NEWTON_RES_STOP, HEXAPOD_NEWTON_STEP_TOL
+from .tolerances import HEXAPOD_NEWTON_RES_STOP, HEXAPOD_NEWTON_STEP_TOL
 from .geometry import ik, quaternion, quaternion_matrix, rotation_vector
 
 

@@ -15,8 +15,19 @@ from ...argcheck import check_option
 from .checks import check_module_input
 from ...engine import resolve
 from ...errors import ShrmError
-from ...tolerances import (CLOSE_ROOTS, DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION,
-                           RPS3_IMAG_TOL_DEFAULT, RPS3_LEG_FLOOR, RPS3_LOOSE_IMAG_TOL_DEFAULT)
+from ...tolerances import (
+    CLOSE_ROOTS,
+    DEDUPE_TOL_DEFAULT,
+    POLISH_MAX_ITER_DEFAULT,
+    RESIDUAL_TOL_DEFAULT,
+)
+from .tolerances import (
+    RPS3_COUNT_MARGIN,
+    RPS3_EXTRA_MODE_SEPARATION,
+    RPS3_IMAG_TOL_DEFAULT,
+    RPS3_LEG_FLOOR,
+    RPS3_LOOSE_IMAG_TOL_DEFAULT,
+)
 from .candidates import starting_poses
 from .polish import newton
 from .polynomial import w_coefficients, w_roots

@@ -1,7 +1,7 @@
 """Newton's method on the three leg equations ik(pose) = legs, in the pose chart (Z, beta, lambda)."""
 import numpy as np
 
-from ...tolerances import RPS3_LEG_FLOOR, RPS3_NEWTON_STEP_TOL
+from .tolerances import RPS3_LEG_FLOOR, RPS3_NEWTON_STEP_TOL
 from .geometry import ik
 from .jacobian import leg_jacobian
 

@@ -25,7 +25,7 @@ class Rps3FKResult(ModesResult):
         ``"numpy"`` (not part of the tuple it unpacks as).
     count_certain : ndarray, bool, shape (...)
         False where the float count of real modes may be off: roots t1 nearly meeting at the
-        real axis (``shrm.tolerances.RPS3_COUNT_MARGIN``), a near-singular module.
+        real axis (``shrm.modules.rps3.tolerances.RPS3_COUNT_MARGIN``), a near-singular module.
     near_singular : ndarray, bool, shape (..., 16)
         The modes (upright or twisted) whose root is one of such a cluster.
     twisted : ndarray, bool, shape (..., 16)

@@ -2,7 +2,7 @@
 import numpy as np
 
 from ...errors import ShrmError
-from ...tolerances import RPS3_SYSTEM_IMAG_TOL
+from .tolerances import RPS3_SYSTEM_IMAG_TOL
 from . import geometry
 
 #: which real solutions ``to_pose`` calls real: the upright family's (the pose chart of l), the

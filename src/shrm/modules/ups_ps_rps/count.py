@@ -27,7 +27,7 @@ compiled).  Frames and units: :mod:`shrm.conventions`.
 import numpy as np
 
 from ...numerics.primitives import fmax
-from ...tolerances import COUNT_MARGIN
+from .tolerances import COUNT_MARGIN
 
 
 def near_axis_cs(zr, zi, L, margin):

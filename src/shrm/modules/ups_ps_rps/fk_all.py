@@ -21,8 +21,8 @@ from .checks import check_module_input
 from ...engine import resolve
 from ._engine import kernels
 from ...errors import NoRealModeError, ShrmError
-from ...tolerances import (COUNT_MARGIN, DEDUPE_TOL_DEFAULT, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT,
-                           LOOSE_REACH_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT)
+from ...tolerances import DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT
+from .tolerances import COUNT_MARGIN, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT, LOOSE_REACH_DEFAULT
 from .count import count_flags
 from .result import ModuleFKResult
 from .scale import check_proportions, groups, scale_poses, scale_roots, scaled, size_exponents, unit_tolerance
@@ -90,7 +90,7 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
         ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
         ``residual`` (..., 24); unpacks as a tuple in that order.  ``count_certain`` (...)
         is False where the count may be off by rounding (roots nearly meeting at the real
-        axis, ``shrm.tolerances.COUNT_MARGIN``; :mod:`shrm.modules.ups_ps_rps.count`), and
+        axis, ``shrm.modules.ups_ps_rps.tolerances.COUNT_MARGIN``; :mod:`shrm.modules.ups_ps_rps.count`), and
         ``near_singular`` (..., 24) marks the modes of such roots.  With ``out``, a result
         holding those arrays.  ``engine`` says which engine made it.  With ``certify=True`` a
         :class:`~.certify.result.CertifiedFKResult` (``engine="certified"``), which adds

@@ -18,7 +18,8 @@ control flow by design, so that it checks the kernels' shortcuts instead of repe
 """
 import numpy as np
 
-from ...tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR
+from ...tolerances import CLOSE_ROOTS
+from .tolerances import DUPLICATE_FACTOR
 from .candidates import candidate_table
 from .polish import newton_polish
 from .polynomial import N_ROOTS, polynomial_roots, root_flags_cs, start_z_cs

@@ -13,8 +13,8 @@ import numpy as np
 from ...numerics.angles import wrap
 from ...numerics.linalg import _solve3, solve3_cs
 from ...numerics.primitives import fmax, select, sqrt
-from ...tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, POLISH_MAX_ITER_DEFAULT, STEP_CAP_ANGLE, STEP_CAP_Z,
-                           STEP_TOL)
+from ...tolerances import LENGTH_FLOOR, POLISH_MAX_ITER_DEFAULT
+from .tolerances import ANGLE_STEP_FACTOR, STEP_CAP_ANGLE, STEP_CAP_Z, STEP_TOL
 from .ik import legs_squared, legs_squared_cs, legs_squared_jacobian, legs_squared_jacobian_cs
 
 

@@ -6,7 +6,7 @@ as companion-matrix eigenvalues (the numpy engine; the compiled engine uses Aber
 import numpy as np
 
 from ...numerics.primitives import fmax, logical_not, select
-from ...tolerances import ROOT_ZERO_FLUSH, SORT_IMAG_TOL
+from .tolerances import ROOT_ZERO_FLUSH, SORT_IMAG_TOL
 from ._generated.resultant_coeffs import resultant_coefficients_w
 
 #: SORT_IMAG_TOL**2 (the sort compares squares)

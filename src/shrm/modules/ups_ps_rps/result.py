@@ -26,7 +26,7 @@ class ModuleFKResult(ModesResult):
     count_certain : ndarray, bool, shape (...)
         False where the count of real modes may be off because roots nearly meet at the real
         axis (a near-singular module; :mod:`shrm.modules.ups_ps_rps.count`, bound
-        ``shrm.tolerances.COUNT_MARGIN``); None when not computed.  Not unpacked.
+        ``shrm.modules.ups_ps_rps.tolerances.COUNT_MARGIN``); None when not computed.  Not unpacked.
     near_singular : ndarray, bool, shape (..., 24)
         The valid modes whose root is one of such a cluster; None when not computed.  Not unpacked.
     """

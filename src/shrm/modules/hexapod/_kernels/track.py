@@ -11,8 +11,13 @@ import math
 import numba as nb
 import numpy as np
 
-from ....tolerances import (HEXAPOD_NEWTON_RES_STOP, HEXAPOD_NEWTON_STEP_TOL, HEXAPOD_SERIES_ANGLE,
-                            HEXAPOD_SERIES_SIN, JACOBI_MAX_SWEEPS)
+from ....tolerances import JACOBI_MAX_SWEEPS
+from ..tolerances import (
+    HEXAPOD_NEWTON_RES_STOP,
+    HEXAPOD_NEWTON_STEP_TOL,
+    HEXAPOD_SERIES_ANGLE,
+    HEXAPOD_SERIES_SIN,
+)
 
 _EPS = 2.220446049250313e-16
 #: the scratch of one module: (name, shape)

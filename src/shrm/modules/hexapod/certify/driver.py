@@ -8,8 +8,13 @@ non-real boxes; the distinct boxes (:mod:`.boxes`); the count.
 import numpy as np
 
 from ....errors import ShrmError
-from ....tolerances import (HEXAPOD_CERTIFY_NEWTON_STEPS, HEXAPOD_CERTIFY_NEWTON_STOP, HEXAPOD_CERTIFY_REAL_SEED,
-                            HEXAPOD_CERTIFY_TIGHT_RADIUS, HEXAPOD_CERTIFY_TIGHT_STEP)
+from ..tolerances import (
+    HEXAPOD_CERTIFY_NEWTON_STEPS,
+    HEXAPOD_CERTIFY_NEWTON_STOP,
+    HEXAPOD_CERTIFY_REAL_SEED,
+    HEXAPOD_CERTIFY_TIGHT_RADIUS,
+    HEXAPOD_CERTIFY_TIGHT_STEP,
+)
 from .boxes import Boxes, distinct, misses_reals, with_conjugates
 from .evaluate import jacobian, residual
 from .inputs import check_approx, check_platform, power_of_two_scale

@@ -16,7 +16,11 @@ outward (:func:`round_up`).
 """
 import numpy as np
 
-from ....tolerances import HEXAPOD_CERTIFY_RADIUS_FACTOR, HEXAPOD_CERTIFY_ROUNDING, HEXAPOD_CERTIFY_TINY
+from ..tolerances import (
+    HEXAPOD_CERTIFY_RADIUS_FACTOR,
+    HEXAPOD_CERTIFY_ROUNDING,
+    HEXAPOD_CERTIFY_TINY,
+)
 from .evaluate import jacobian, norm_e, residual
 
 MU = HEXAPOD_CERTIFY_ROUNDING

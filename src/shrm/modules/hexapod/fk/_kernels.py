@@ -35,10 +35,17 @@ else:
     guard()
     _jit = nb.njit(cache=True)
 
-from ....tolerances import (HEXAPOD_FK_CORRECTOR_FIRST, HEXAPOD_FK_CORRECTOR_TOL, HEXAPOD_FK_END_ITER,
-                            HEXAPOD_FK_END_ZONE,
-                            HEXAPOD_FK_MAX_STEPS, HEXAPOD_FK_STEP0, HEXAPOD_FK_STEP_GROWTH, HEXAPOD_FK_STEP_MIN,
-                            SCALE_FLOOR)
+from ....tolerances import SCALE_FLOOR
+from ..tolerances import (
+    HEXAPOD_FK_CORRECTOR_FIRST,
+    HEXAPOD_FK_CORRECTOR_TOL,
+    HEXAPOD_FK_END_ITER,
+    HEXAPOD_FK_END_ZONE,
+    HEXAPOD_FK_MAX_STEPS,
+    HEXAPOD_FK_STEP0,
+    HEXAPOD_FK_STEP_GROWTH,
+    HEXAPOD_FK_STEP_MIN,
+)
 
 #: first column of a_j (base joint, m_i0) in a parameter row
 P_A = 0

@@ -6,7 +6,8 @@ Unknowns: the increment (dp, omega) of p (m, m_i0) and of the rotation, R <- exp
 """
 import numpy as np
 
-from ....tolerances import HEXAPOD_FK_LEG_RTOL, HEXAPOD_FK_POLISH_ITER, SCALE_FLOOR
+from ....tolerances import SCALE_FLOOR
+from ..tolerances import HEXAPOD_FK_LEG_RTOL, HEXAPOD_FK_POLISH_ITER
 from .study import qmul, rotation, sign_fixed
 
 

@@ -4,8 +4,14 @@ import dataclasses
 import numpy as np
 
 from .... import __version__
-from ....tolerances import (HEXAPOD_FK_DISTINCT_TOL, HEXAPOD_FK_INFINITY_TOL, HEXAPOD_FK_LEG_RTOL,
-                            HEXAPOD_FK_REAL_TOL, HEXAPOD_FK_REAL_TRY_TOL, HEXAPOD_FK_SINGULAR_RCOND)
+from ..tolerances import (
+    HEXAPOD_FK_DISTINCT_TOL,
+    HEXAPOD_FK_INFINITY_TOL,
+    HEXAPOD_FK_LEG_RTOL,
+    HEXAPOD_FK_REAL_TOL,
+    HEXAPOD_FK_REAL_TRY_TOL,
+    HEXAPOD_FK_SINGULAR_RCOND,
+)
 
 #: the generic number of forward solutions (Raghavan 1993; Ronga & Vust 1995)
 N_SOLUTIONS = 40

@@ -13,9 +13,16 @@ import functools
 import numpy as np
 
 from ....errors import ShrmError
-from ....tolerances import (HEXAPOD_FK_DISTINCT_TOL, HEXAPOD_FK_END_ZONE, HEXAPOD_FK_INFINITY_TOL,
-                            HEXAPOD_FK_LEG_RTOL, HEXAPOD_FK_REAL_TOL, HEXAPOD_FK_REAL_TRY_TOL, HEXAPOD_FK_RETRIES,
-                            HEXAPOD_FK_SINGULAR_RCOND)
+from ..tolerances import (
+    HEXAPOD_FK_DISTINCT_TOL,
+    HEXAPOD_FK_END_ZONE,
+    HEXAPOD_FK_INFINITY_TOL,
+    HEXAPOD_FK_LEG_RTOL,
+    HEXAPOD_FK_REAL_TOL,
+    HEXAPOD_FK_REAL_TRY_TOL,
+    HEXAPOD_FK_RETRIES,
+    HEXAPOD_FK_SINGULAR_RCOND,
+)
 from .engines import kernels
 from .polish import polish
 from .result import (AT_INFINITY, FAILED, MISSING, N_SOLUTIONS, REGULAR, SINGULAR, HexapodFkAll)

@@ -17,7 +17,7 @@ from ....tolerances import (CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, 
 from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
 from ...ups_ps_rps._kernels.legs import _pose_distance
 from ....numerics._kernels.angles import _rotate
-from ....tolerances import RPS3_NEWTON_STEP_TOL
+from ..tolerances import RPS3_NEWTON_STEP_TOL
 from .kin import NK, _module_cs, _sigma, _solve_j
 
 

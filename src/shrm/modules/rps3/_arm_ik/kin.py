@@ -14,7 +14,7 @@ import math
 from numba import njit
 
 from ....numerics._kernels.linalg import _sigma_min3
-from ....tolerances import RPS3_NEWTON_STEP_TOL
+from ..tolerances import RPS3_NEWTON_STEP_TOL
 from ..geometry import U, W
 
 #: the fields of a module's row of the record K: the rotation R (row-major), the centre o (m),

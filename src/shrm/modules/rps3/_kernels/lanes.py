@@ -11,7 +11,8 @@ same final tests), so the roots are the bits of a module alone (tests/test_rps3_
 import numba as nb
 import numpy as np
 
-from ....tolerances import RPS3_ABERTH_FINAL_STEP, RPS3_ABERTH_FLOOR, RPS3_ABERTH_MAX_SWEEPS, SCALE_FLOOR
+from ....tolerances import SCALE_FLOOR
+from ..tolerances import RPS3_ABERTH_FINAL_STEP, RPS3_ABERTH_FLOOR, RPS3_ABERTH_MAX_SWEEPS
 from .roots import companion_roots, start_circles
 
 #: modules side by side (a multiple of the SIMD width)

@@ -8,8 +8,14 @@ import math
 import numba as nb
 import numpy as np
 
-from ....tolerances import (RPS3_KERNEL_FD_STEP, RPS3_KERNEL_POSE_STEPS, RPS3_LEG_FLOOR, RPS3_NEWTON_STEP_TOL,
-                            RPS3_THETA_QUADRATIC_RATIO, RPS3_THETA_QUADRATIC_STEP)
+from ..tolerances import (
+    RPS3_KERNEL_FD_STEP,
+    RPS3_KERNEL_POSE_STEPS,
+    RPS3_LEG_FLOOR,
+    RPS3_NEWTON_STEP_TOL,
+    RPS3_THETA_QUADRATIC_RATIO,
+    RPS3_THETA_QUADRATIC_STEP,
+)
 from ..geometry import U, W
 
 _S3 = math.sqrt(3.0)

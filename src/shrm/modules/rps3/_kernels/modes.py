@@ -8,7 +8,8 @@ import math
 import numba as nb
 import numpy as np
 
-from ....tolerances import (CLOSE_ROOTS, RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR)
+from ....tolerances import CLOSE_ROOTS
+from ..tolerances import RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR
 from .legs import canonical, mode_of_root
 
 N_SLOTS = 16

@@ -10,7 +10,8 @@ import math
 import numba as nb
 import numpy as np
 
-from ....tolerances import RPS3_ABERTH_FINAL_STEP, RPS3_ABERTH_FLOOR, RPS3_ABERTH_MAX_SWEEPS, SCALE_FLOOR
+from ....tolerances import SCALE_FLOOR
+from ..tolerances import RPS3_ABERTH_FINAL_STEP, RPS3_ABERTH_FLOOR, RPS3_ABERTH_MAX_SWEEPS
 
 _FINAL2 = RPS3_ABERTH_FINAL_STEP * RPS3_ABERTH_FINAL_STEP
 

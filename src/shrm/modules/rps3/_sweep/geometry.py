@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from ....numerics._kernels.linalg import _sigma_min3_near, _solve3_regular
-from ....tolerances import RPS3_NEWTON_STEP_TOL
+from ..tolerances import RPS3_NEWTON_STEP_TOL
 from ..geometry import U as _U, W as _W
 
 #: u_j and w_j = z x u_j (rows j) of :mod:`..geometry`, as constants of the kernels

@@ -16,7 +16,8 @@ decided and its box is at most RPS3_CERTIFY_BOX_RADIUS wide, up to CERTIFY_PREC_
 import numpy as np
 
 from ....errors import ShrmError
-from ....tolerances import CERTIFY_PREC_MAX, CERTIFY_PREC_START, RPS3_CERTIFY_BOX_RADIUS
+from ....tolerances import CERTIFY_PREC_MAX, CERTIFY_PREC_START
+from ..tolerances import RPS3_CERTIFY_BOX_RADIUS
 from ..geometry import ik
 from .exact import exact_univariate, flint_module, fmpq
 from .modes import mode_boxes, no_real_mode, pose_balls, twisted_sign

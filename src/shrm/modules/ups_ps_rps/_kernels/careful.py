@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from ....numerics._kernels.angles import _wrap_in_range
-from ....tolerances import PATIENCE, STEP_TOL
+from ..tolerances import PATIENCE, STEP_TOL
 from .candidates import _candidate_residuals, _job_candidates, _start_z
 from .legs import _pose_distance, _residual
 from .polish import _newton

@@ -17,8 +17,14 @@ import numpy as np
 from numba import njit
 
 from ....numerics._kernels.linalg import _solve3
-from ....tolerances import (CONTINUATION_CORRECTOR_ITER, CONTINUATION_END, CONTINUATION_MAX_JUMP,
-                            CONTINUATION_MIN_STEP, CONTINUATION_RESIDUAL_FLOOR, STEP_TOL)
+from ....tolerances import (
+    CONTINUATION_CORRECTOR_ITER,
+    CONTINUATION_END,
+    CONTINUATION_MAX_JUMP,
+    CONTINUATION_MIN_STEP,
+    CONTINUATION_RESIDUAL_FLOOR,
+)
+from ..tolerances import STEP_TOL
 from .legs import _legs_sq, _legs_sq_jacobian, _pose_distance
 from .polish import _newton
 from .singularity import _regularity

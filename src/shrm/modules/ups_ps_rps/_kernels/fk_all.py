@@ -5,7 +5,7 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 import numpy as np
 from numba import njit
 
-from ....tolerances import ABERTH_MAX_SWEEPS
+from ..tolerances import ABERTH_MAX_SWEEPS
 from .._generated.kernel_coeffs import CHUNK
 from .coeffs import _chunk_coeffs
 from .count import count_module

@@ -21,7 +21,8 @@ from numba import njit
 
 from ....numerics._kernels.angles import _wrap_in_range
 from ....numerics._kernels.bind import compiled
-from ....tolerances import CLOSE_ROOTS, DUPLICATE_FACTOR, PATIENCE, STEP_TOL
+from ....tolerances import CLOSE_ROOTS
+from ..tolerances import DUPLICATE_FACTOR, PATIENCE, STEP_TOL
 from ..polynomial import root_flags_cs, root_is_nonreal_cs
 from .candidates import _candidate_residuals, _job_candidates, _start_z
 from .careful import _careful

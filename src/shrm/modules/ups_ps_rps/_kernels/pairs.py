@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ....tolerances import ROOT_ZERO_FLUSH
+from ..tolerances import ROOT_ZERO_FLUSH
 from .workspace import ZI, ZR
 
 

@@ -10,8 +10,16 @@ from numba import njit
 
 from ....numerics._kernels.angles import _rotate, _rotate_small, _wrap_in_range
 from ....numerics._kernels.linalg import _solve3, _solve3_regular
-from ....tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, PATIENCE_MIN_STEP, PATIENCE_SHRINK, QUADRATIC_STOP_RESIDUAL,
-                            QUADRATIC_STOP_STEP, ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE)
+from ....tolerances import LENGTH_FLOOR, SMALL_ANGLE
+from ..tolerances import (
+    ANGLE_STEP_FACTOR,
+    PATIENCE_MIN_STEP,
+    PATIENCE_SHRINK,
+    QUADRATIC_STOP_RESIDUAL,
+    QUADRATIC_STOP_STEP,
+    ROUNDING_FLOOR_RATIO,
+    ROUNDING_FLOOR_STEP,
+)
 from ....numerics._kernels.bind import compiled
 from ..polish import newton_step_cs, step_scale_cs
 from .legs import _legs_sq, _legs_sq_jac, _legs_sq_jacobian, _residual_sq

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ....tolerances import ABERTH_FINAL_STEP2, ABERTH_RESIDUAL_FACTOR
+from ..tolerances import ABERTH_FINAL_STEP2, ABERTH_RESIDUAL_FACTOR
 from .workspace import Layout
 
 EPS = 2.220446049250313e-16

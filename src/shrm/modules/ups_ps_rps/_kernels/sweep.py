@@ -21,8 +21,13 @@ from ...._numba_cache import guard
 guard()
 
 from ....numerics._kernels.linalg import EPS, _cond_jacobi, _gesv, _pair_order  # noqa: E402
-from ....tolerances import (RESIDUAL_TOL_DEFAULT, STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP,  # noqa: E402
-                          SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN)
+from ....tolerances import (
+    RESIDUAL_TOL_DEFAULT,
+    SWEEP_TABLE_MAX_JUMP,
+    SWEEP_TABLE_NEWTON_ITER,
+    SWEEP_TABLE_SIGMA_MIN,
+)
+from ..tolerances import STEP_TOL, SWEEP_EIG3_MAX_SWEEPS, SWEEP_EIG3_SKIP
 from ..sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE  # noqa: E402
 from .frames import _platform_frame, _twisted  # noqa: E402
 from .jacobian import _module_jacobian  # noqa: E402

@@ -9,8 +9,15 @@ from numba import njit
 
 from ....numerics._kernels.angles import _wrap_in_range
 from ....numerics._kernels.linalg import _sigma_min3
-from ....tolerances import (ANGLE_STEP_FACTOR, LENGTH_FLOOR, QUADRATIC_STOP_RESIDUAL, QUADRATIC_STOP_STEP,
-                            ROUNDING_FLOOR_RATIO, ROUNDING_FLOOR_STEP, SMALL_ANGLE, STEP_TOL)
+from ....tolerances import LENGTH_FLOOR, SMALL_ANGLE
+from ..tolerances import (
+    ANGLE_STEP_FACTOR,
+    QUADRATIC_STOP_RESIDUAL,
+    QUADRATIC_STOP_STEP,
+    ROUNDING_FLOOR_RATIO,
+    ROUNDING_FLOOR_STEP,
+    STEP_TOL,
+)
 from .legs import _legs_sq, _legs_sq_jacobian, _pose_distance, _residual_sq
 from .polish import _newton, _newton_step, _step_scale, _trial_step
 

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from ....tolerances import CERTIFY_BOX_FACTOR, CERTIFY_REAL_SEED
+from ..tolerances import CERTIFY_BOX_FACTOR, CERTIFY_REAL_SEED
 from ._flint import flint_module
 
 

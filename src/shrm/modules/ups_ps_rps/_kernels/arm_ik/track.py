@@ -12,7 +12,8 @@ from numba import njit
 from ..legs import _legs_sq_jacobian, _pose_distance, _residual_cs
 from ..polish import _newton
 from .....numerics._kernels.linalg import _sigma_min3
-from .....tolerances import STEP_TOL, TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT
+from .....tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT
+from ...tolerances import STEP_TOL
 
 #: the scratch W of the tracking: a tuple of 1-D arrays (the loops make no views: their
 #: reference counts cost as much as a part of a module's Newton step), Newton's Jacobian (9,),

@@ -1,0 +1,128 @@
+"""Named tolerances of the 6-UPS module type, with their units (the general ones and the
+conventions of units are in :mod:`shrm.tolerances`)."""
+
+#: 1 (relative to the absolute evaluation).  Bound of the rounding error of every double
+#: evaluation of the 6-UPS Study system, its Jacobian and the products with the approximate
+#: inverse Y, relative to the same program evaluated on absolute values (2^-45 = 256 u; the
+#: programs have depth <= 24, each step within 3 u: 72 u).  Every computed upper bound is
+#: also multiplied by (1 + this) (outward rounding) (:mod:`shrm.modules.hexapod.certify.krawczyk`).
+HEXAPOD_CERTIFY_ROUNDING = 2.0**-45
+
+#: units of the platform scale (a power of two m).  Added to every computed upper bound, so that
+#: underflow (results below 2^-1022) cannot make a bound too small.
+HEXAPOD_CERTIFY_TINY = 2.0**-960
+
+#: 1.  Newton steps at most (complex double, not rigorous) that polish each approximate solution
+#: before its certification; from approximations accurate to 1e-6 three give full precision,
+#: from rougher ones (1e-2) about six.
+HEXAPOD_CERTIFY_NEWTON_STEPS = 8
+
+#: 1 (relative to max(1, |x|)).  Those Newton steps stop once no coordinate moves by more than
+#: this: Newton converges quadratically, so the next step would be below the rounding level (or
+#: once a step below its square root no longer falls fourfold: the rounding level of an
+#: ill-conditioned solution, e.g. Dietmaier's, ~1e-11).
+HEXAPOD_CERTIFY_NEWTON_STOP = 2.0**-40
+
+#: 1 (|Im x| / max(1, |x|), max over the 8 Study coordinates).  An approximate solution this
+#: close to the reals is certified first in a box centred on its real part (proving a real
+#: solution); a heuristic only: a wrong guess fails and the complex box is tried.
+HEXAPOD_CERTIFY_REAL_SEED = 1e-6
+
+#: 1 (units of the Study coordinates: e in 1, g in the platform scale).  A certified box wider
+#: than this is polished again (Newton from its mid) and retested; the tighter box replaces it
+#: when it lies inside it (the same solution), so that the reported floats are accurate.
+HEXAPOD_CERTIFY_TIGHT_RADIUS = 2.0**-30
+
+#: 1 (a fraction of the box radius).  ... but only when a Newton step from its mid is at least
+#: this part of its radius: a box wide from the rounding bound alone (an ill-conditioned
+#: solution, e.g. Dietmaier's) is not helped by Newton.
+HEXAPOD_CERTIFY_TIGHT_STEP = 1.0 / 16
+
+#: 1.  The box radius tried is this times the Newton-step bound |Y F(m)| / (1 - |I - Y J(m)|).
+HEXAPOD_CERTIFY_RADIUS_FACTOR = 2.0
+
+#: rad.  Below this rotation angle the hexapod's quaternion of a rotation vector takes
+#: sin(t/2)/t from its series 1/2 - t^2/48 (exact to rounding there: the next term is t^4/3840)
+#: (:mod:`shrm.modules.hexapod.geometry`).
+HEXAPOD_SERIES_ANGLE = 1e-4
+
+#: 1.  Below this |v| of a unit quaternion (w, v) its rotation vector is 2 v / |w| (the arctan's
+#: series; its error ~|v|^3 is below rounding) (:mod:`shrm.modules.hexapod.geometry`).
+HEXAPOD_SERIES_SIN = 1e-8
+
+#: 1.  Two base (or two platform) joints of a hexapod closer than this times the joints'
+#: circumradius are one point: a design the type refuses (:mod:`shrm.modules.hexapod.checks`).
+HEXAPOD_JOINT_GAP_REL = 1e-6
+
+#: 1.  Base (or platform) joints whose centred point set has its second singular value below
+#: this times their circumradius lie on one line: the hexapod is singular at every pose.
+HEXAPOD_COLLINEAR_REL = 1e-6
+
+#: 1.  A hexapod whose sigma_min (:func:`shrm.modules.hexapod.jacobian.leg_sigma_min`) at its
+#: home pose for the config's legs is below this is a singular design (refused by its config).
+HEXAPOD_DESIGN_SIGMA_MIN = 1e-6
+
+#: 1.  Newton on a hexapod's six leg equations (:mod:`shrm.modules.hexapod.track`, its kernel)
+#: stops once its step (position / unit of length, rotation in rad) is below this.
+HEXAPOD_NEWTON_STEP_TOL = 1e-15
+
+#: 1.  ... or once every leg residual is below this times the unit of length (rounding level).
+HEXAPOD_NEWTON_RES_STOP = 1e-14
+
+#: 1.  A real forward solution is polished until every leg reproduces to this relative to its length.
+HEXAPOD_FK_LEG_RTOL = 1e-12
+
+#: 1.  Newton's corrector along a homotopy path stops once its step is below this times |x|.
+HEXAPOD_FK_CORRECTOR_TOL = 1e-5
+
+#: 1.  The corrector's step must fall below this times |x| after its first iteration, or the
+#: step in t is refused (keeps the predictor inside Newton's basin: no path jumping).
+HEXAPOD_FK_CORRECTOR_FIRST = 0.3
+
+#: homotopy time.  First step of a path, t in [0, 1].
+HEXAPOD_FK_STEP0 = 0.1
+
+#: 1.  Factor on a path's step after a corrector of 1, 2, 3 Newton iterations.
+HEXAPOD_FK_STEP_GROWTH = (3.0, 2.0, 1.25)
+
+#: homotopy time.  A path whose step falls below this before t = 1 is ended there (a singular
+#: end point: a multiple solution, or one going to infinity) and flagged.
+HEXAPOD_FK_STEP_MIN = 1e-9
+
+#: steps.  Cap on the accepted + refused steps of one path.
+HEXAPOD_FK_MAX_STEPS = 4000
+
+#: Newton iterations at t = 1 after a path arrives (complex, on the patch).
+HEXAPOD_FK_END_ITER = 6
+
+#: homotopy time.  A path that stalls before 1 - this is a failed path (retracked); one that
+#: stalls closer to t = 1 ends at a singular point (at infinity, or a multiple solution).
+HEXAPOD_FK_END_ZONE = 1e-2
+
+#: 1.  An end point whose normalised Study parameters have |Im| below this times their size
+#: is real beyond doubt (a regular end point converges to rounding); up to
+#: HEXAPOD_FK_REAL_TRY_TOL it is tried and, if real, flagged uncertain (a near-real pair).
+HEXAPOD_FK_REAL_TOL = 1e-9
+
+#: 1.  An end point with |e.e| below this times |x|^2 is a solution at infinity (no rotation):
+#: paths to infinity end at ~1e-20 (rounding), while regular finite solutions far away (|p| ~ 1e3
+#: platform sizes on planar designs) end at ~1e-8 (benchmarks/hexapod_fk_census.py, measured).
+HEXAPOD_FK_INFINITY_TOL = 1e-12
+
+#: 1.  An end point whose Study parameters (scaled to e.e = 1) have |Im| below this times their
+#: size is tried as a real pose (the real polish decides).
+HEXAPOD_FK_REAL_TRY_TOL = 1e-5
+
+#: 1.  Two end points closer than this (relative, on the normalised Study parameters) are one
+#: solution: two regular paths ending there mean a path jumped, and the platform is retracked.
+HEXAPOD_FK_DISTINCT_TOL = 1e-7
+
+#: 1.  An end point whose Jacobian has reciprocal condition below this is a singular (multiple)
+#: solution, its realness and multiplicity uncertain.
+HEXAPOD_FK_SINGULAR_RCOND = 1e-10
+
+#: Newton iterations of the real polish of a forward solution (six leg equations, pose chart).
+HEXAPOD_FK_POLISH_ITER = 8
+
+#: retracks with another gamma when a path fails or jumps, before the platform is flagged.
+HEXAPOD_FK_RETRIES = 3

@@ -1,0 +1,70 @@
+"""Named tolerances of the 3-RPS module type, with their units (the general ones and the
+conventions of units are in :mod:`shrm.tolerances`)."""
+
+#: Z/L and rad.  Newton on a 3-RPS module's leg equations (:mod:`shrm.modules.rps3.polish`)
+#: stops once its step is below this (rounding level of poses of size ~1).
+RPS3_NEWTON_STEP_TOL = 1e-15
+
+#: 1.  A root w = tan^2(theta_1/2) of the 3-RPS univariate with |Im w| <= this max(|w|, 1) is
+#: tried as real (rounding moves a double root off the axis); Newton decides.
+RPS3_IMAG_TOL_DEFAULT = 1e-4
+
+#: 1.  Near-real roots up to this (relative) are tried too, a failure there being no alarm (a
+#: tight cluster of real roots can come out as a complex pair).
+RPS3_LOOSE_IMAG_TOL_DEFAULT = 1e-2
+
+#: 1.  A root t1 = tan(theta_1/2) within this (relative to max(|t1|, 1)) of the real axis and
+#: within twice this of another root marks a 3-RPS module's mode count as uncertain.
+RPS3_COUNT_MARGIN = 1e-4
+
+#: 1.  A homotopy solution (c_j, s_j) of the 3-RPS polynomial system with every |Im| at most
+#: this max(1, |value|) is a real one (:mod:`shrm.modules.rps3.system`).
+RPS3_SYSTEM_IMAG_TOL = 1e-8
+
+#: rad.  A proven 3-RPS mode box (leg angles) wider than this is redone at twice the precision
+#: (near a fold 64 bits leave ~1e-10), so that the reported floats are accurate to ~1e-13
+#: (:mod:`shrm.modules.rps3.certify`); at CERTIFY_PREC_MAX the box is kept as it is.
+RPS3_CERTIFY_BOX_RADIUS = 1e-14
+
+#: Z/L and rad.  A 3-RPS mode from the second-best (theta_2, theta_3) pair of a close root
+#: (:mod:`shrm.modules.rps3.fk_all`) counts only this far from every other mode: the modes
+#: that share theta_1 (two equal legs) lie O(1) apart, while near a fold Newton stalls at
+#: points ~1e-6 apart that are one mode.
+RPS3_EXTRA_MODE_SEPARATION = 1e-3
+
+#: sweeps.  The Aberth iteration of the 3-RPS kernel's 8 roots w gives up after this many and
+#: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels.roots`).
+RPS3_ABERTH_MAX_SWEEPS = 60
+
+#: 1 (times sum_j |c_j| |w|^j).  A root w of the 3-RPS univariate is final once |p(w)| is below
+#: this times the rounding bound of its Horner evaluation (16 eps: p(w) is then rounding noise and
+#: a correction would move w at random; a fixed step tolerance stalled there on close roots).
+RPS3_ABERTH_FLOOR = 16 * 2.0**-52
+
+#: 1 (relative to |w|).  An Aberth correction below this also makes the root final: the iteration
+#: converges cubically, so the corrected root is exact to rounding (as ABERTH_FINAL_STEP2's root).
+RPS3_ABERTH_FINAL_STEP = 1e-7
+
+#: rad and Z/L.  Step of the forward differences of the leg lengths in the 3-RPS kernel's final
+#: Newton steps in the pose chart (:mod:`shrm.modules.rps3._kernels`): near the chart's edge
+#: (beta near pi) the pose from the leg angles reproduces the legs only to ~1e-9.
+RPS3_KERNEL_FD_STEP = 1e-7
+
+#: Newton steps in the pose chart, at most, that end the 3-RPS kernel's polish (each only while
+#: the leg residual is above a quarter of RPS3_LEG_FLOOR and falls).
+RPS3_KERNEL_POSE_STEPS = 6
+
+#: 1 (times the longest leg).  A 3-RPS candidate is a mode only when Newton brings its leg
+#: residual max_j |r_j(pose) - r_j| to at most this (~450 eps; the modes reach a few eps): a
+#: candidate that stalls above it within ``tol`` is the shadow of a complex pair by a fold (two
+#: real modes about to meet), no mode, and it marks the count uncertain.
+RPS3_LEG_FLOOR = 1e-13
+
+#: rad.  The 3-RPS kernel's Newton on the sides in the leg angles stops after a step below this
+#: that is also below RPS3_THETA_QUADRATIC_RATIO times the step before: it converges
+#: quadratically, and what is left the pose polish removes (near a fold it converges linearly
+#: and runs on).
+RPS3_THETA_QUADRATIC_STEP = 1e-7
+
+#: 1.  See RPS3_THETA_QUADRATIC_STEP.
+RPS3_THETA_QUADRATIC_RATIO = 1e-3
