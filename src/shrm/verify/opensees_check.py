@@ -63,7 +63,7 @@ class OpenseesCheck:
     leg_forces_fe : (n, dof)                  axial forces of the actuated legs (N, tension positive)
     constraint_forces_fe : (n, 6 - dof)       the constraint springs' forces (N), in spring order
     leg_force_error_rel : float               max |dF| / max |F| over all active legs
-    constraint_force_error_rel : float        the same for the constraint forces
+    constraint_force_error_rel : float or None   the same for the constraint forces (None: the type has none)
     n_nodes, n_elements : int
     notes : tuple of str                      what OpenSees printed during the check, "OpenSees: ..."
     """
@@ -105,8 +105,11 @@ class OpenseesCheck:
 
 
 def _max_rel(a, b):
-    """max |a - b| / max |b|; max |a - b| when b = 0."""
+    """max |a - b| / max |b|; max |a - b| when b = 0; None when there is nothing to compare (a
+    type without constraint wrenches has no constraint forces: no check)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
+    if b.size == 0:
+        return None
     nb = np.max(np.abs(b))
     d = np.max(np.abs(a - b))
     return float(d / nb) if nb > 0 else float(d)

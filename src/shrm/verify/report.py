@@ -79,6 +79,8 @@ class VerifyReport:
             res = getattr(self, engine)
             if res is None:
                 continue
+            if getattr(res, attr) is None:  # nothing to compare (e.g. no constraint forces)
+                continue
             v, b = float(getattr(res, attr)), float(getattr(self.bounds, bound))
             out.append((engine, attr, v, b, bool(v <= b), label))
         return out
