@@ -169,4 +169,4 @@ def test_every_public_name_is_there_lazily():
             "else:\n    raise SystemExit('no AttributeError')\nprint(len(shrm.__all__))\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), timeout=300)
     assert r.returncode == 0, r.stderr
-    assert int(r.stdout) == 40
+    assert int(r.stdout) == 43
