@@ -7,6 +7,7 @@ import numpy as np
 from .checks import check_sizes
 from ...conventions import PAPER_MATERIAL as MATERIAL_DEFAULT
 from ...errors import ShrmError
+from ...tolerances import RPS3_CONTINUATION_STEPS
 from ..base import LegLayout, ModuleType
 from . import geometry
 from .jacobian import leg_sigma_min, module_jacobian
@@ -73,6 +74,27 @@ class Rps3(ModuleType):
     def fk_track(self, legs, start, **kw):
         from .track import fk_track
         return fk_track(self.L, self.l, legs, start, **kw)
+
+    def follow(self, r0, r1, start, *, engine=None):
+        """The 3-RPS continuation of :mod:`.continuation` (RPS3_CONTINUATION_STEPS equal steps
+        with a second-order predictor and a det-sign guard), compiled under numba
+        (:func:`._arm_ik.branch.follow_kernel`, the same steps)."""
+        from ...engine import resolve
+        from .continuation import follow
+
+        r0, r1, x = (np.asarray(a, float) for a in (r0, r1, start))
+        shape = np.broadcast_shapes(r0.shape, r1.shape, x.shape)
+        m = int(np.prod(shape[:-1], dtype=int))
+        r0, r1, x = (np.ascontiguousarray(np.broadcast_to(a, shape).reshape(m, 3)) for a in (r0, r1, x))
+        L, l = (np.ascontiguousarray(np.broadcast_to(np.asarray(a, float), shape[:-1]).reshape(m))
+                for a in (self.L, self.l))
+        if resolve(engine) == "numba":
+            from ._arm_ik.branch import follow_kernel
+            p, ok = np.empty((m, 3)), np.empty(m, bool)
+            follow_kernel(L, l, r0, r1, x, RPS3_CONTINUATION_STEPS, p, ok)
+        else:
+            p, ok = follow(L, l, r0, r1, x)
+        return p.reshape(shape), ok.reshape(shape[:-1])
 
     def transform(self, poses):
         return geometry.transform(self.l, poses)

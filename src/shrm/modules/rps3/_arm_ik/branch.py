@@ -12,13 +12,13 @@ import math
 import numpy as np
 from numba import njit
 
-from ....tolerances import (CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, TRACK_MAX_ITER_DEFAULT,
+from ....tolerances import (MODE_MATCH_TOL_DEFAULT, RPS3_CONTINUATION_STEPS, TRACK_MAX_ITER_DEFAULT,
                              TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
 from ...ups_ps_rps._kernels.legs import _pose_distance
 from ....numerics._kernels.angles import _rotate
 from ....tolerances import RPS3_NEWTON_STEP_TOL
-from .kin import NK, _module_cs, _sigma, _solve_j
+from .kin import _J, NK, _module_cs, _sigma, _solve_j
 
 
 @njit(cache=True, error_model="numpy")
@@ -47,26 +47,45 @@ def _newton_cs(L, l, r0, r1, r2, x, cs, q0, q1, q2, K, max_iter, res_stop):
 @njit(cache=True, error_model="numpy")
 def _follow_home(L, l, r1, ttol, n_steps, x, cs, K, Js):
     """The pose x (3,) (out) reached from the home pose of one module (L, l m) at legs r1 (3,)
-    (m) (:meth:`ModuleType.continuation`: the pose (sqrt(r^2 - (L - l)^2), 0, 0) at the mean r of
-    the legs, then n_steps equal steps of fk_track); False where there is no home pose or a step
-    does not converge (residual > ttol m, sigma_min < TRACK_SING_TOL_DEFAULT, a move beyond
-    TRACK_MAX_STEP_DEFAULT).  Each step's Newton starts from a second-order prediction (the leg
-    Jacobian's first-order one plus the previous step's correction) and stops once the residual
-    is within ttol (the last step: at rounding, from cosines and sines computed afresh), so it
-    costs about one Newton iteration, not four; the poses are the same to within ttol."""
+    (m): the pose (sqrt(r^2 - (L - l)^2), 0, 0) at the mean r of the legs, then :func:`_follow`
+    from its legs; False where there is no home pose or the path fails."""
     rbar = (r1[0] + r1[1] + r1[2]) / 3.0
     z2 = rbar * rbar - (L - l) ** 2
     if not z2 >= 0.0:
         return False
     x[0], x[1], x[2] = math.sqrt(z2), 0.0, 0.0
-    cs[0], cs[1], cs[2], cs[3] = 1.0, 0.0, 1.0, 0.0
     a0, a1, a2 = _module_cs(L, l, x[0], 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, K, 0, True)
-    q0, q1, q2 = a0, a1, a2
+    return _follow(L, l, a0, a1, a2, r1[0], r1[1], r1[2], ttol, n_steps, x, cs, K, Js)
+
+
+@njit(cache=True, inline="always")
+def _det(K):
+    """det J of K[0]."""
+    a, b, c = K[0, _J + 0], K[0, _J + 1], K[0, _J + 2]
+    d, e, f = K[0, _J + 3], K[0, _J + 4], K[0, _J + 5]
+    g, h, i = K[0, _J + 6], K[0, _J + 7], K[0, _J + 8]
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+
+
+@njit(cache=True, error_model="numpy")
+def _follow(L, l, a0, a1, a2, b0, b1, b2, ttol, n_steps, x, cs, K, Js):
+    """The 3-RPS continuation (:func:`shrm.modules.rps3.continuation.follow`, its numpy form):
+    the pose x (3,) (in: a pose at legs a, out: the pose reached) followed along the straight
+    leg segment a -> b (m) in n_steps equal steps; K[0] (with J) is computed at x on entry.
+    Each step's Newton (:func:`_newton_cs`) starts from a second-order prediction (the leg
+    Jacobian's first-order one plus the previous step's correction) and stops once the residual
+    is within ttol (m; the last step: at rounding, from cosines and sines computed afresh).
+    False where a step fails: residual > ttol, sigma_min < TRACK_SING_TOL_DEFAULT, a move beyond
+    TRACK_MAX_STEP_DEFAULT, a non-finite pose, or det J of another sign than at the start (the
+    step crossed a fold onto the partner branch)."""
+    cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+    q0, q1, q2 = _module_cs(L, l, x[0], x[1], x[2], cs[0], cs[1], cs[2], cs[3], K, 0, True)
+    sign0 = _det(K)
     c0 = c1 = c2 = 0.0  # the last step's second-order term: its pose less its first-order prediction
     for j in range(1, n_steps + 1):
         s, last = j / n_steps, j == n_steps
         p0, p1, p2 = x[0], x[1], x[2]
-        t0, t1, t2 = a0 + s * (r1[0] - a0), a1 + s * (r1[1] - a1), a2 + s * (r1[2] - a2)
+        t0, t1, t2 = a0 + s * (b0 - a0), a1 + s * (b1 - a1), a2 + s * (b2 - a2)
         ok, d0, d1, d2 = _solve_j(K, 0, t0 - q0, t1 - q1, t2 - q2)
         if not ok:
             d0 = d1 = d2 = c0 = c1 = c2 = 0.0
@@ -84,9 +103,24 @@ def _follow_home(L, l, r1, ttol, n_steps, x, cs, K, Js):
         c0, c1, c2 = c0 + (x[0] - e0), c1 + (x[1] - e1), c2 + (x[2] - e2)  # (from the first-order prediction)
         if not (res <= ttol and _sigma(L, K, 0, Js, TRACK_SING_TOL_DEFAULT) >= TRACK_SING_TOL_DEFAULT
                 and _pose_distance(x[0], x[1], x[2], p0, p1, p2, L) <= TRACK_MAX_STEP_DEFAULT
-                and np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2])):
+                and np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2]) and _det(K) * sign0 > 0.0):
             return False
     return True
+
+
+@njit(cache=True, error_model="numpy")
+def follow_kernel(L, l, r0, r1, start, n_steps, poses, ok):
+    """:func:`_follow` of m modules (row i of module L[i], l[i] m) from poses start (m, 3) at
+    legs r0 (m, 3) to legs r1 (m, 3) (m): the poses reached into poses (m, 3), True into ok (m,)
+    where every step passed (the tracking tolerance of fk_track: TRACK_TOL_DEFAULT times the
+    power of two nearest L)."""
+    K, Js, x, cs = np.empty((1, NK)), np.empty(9), np.empty(3), np.empty(4)
+    for i in range(r0.shape[0]):
+        ttol = TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(L[i]))
+        x[0], x[1], x[2] = start[i, 0], start[i, 1], start[i, 2]
+        ok[i] = _follow(L[i], l[i], r0[i, 0], r0[i, 1], r0[i, 2], r1[i, 0], r1[i, 1], r1[i, 2], ttol, n_steps,
+                        x, cs, K, Js)
+        poses[i, 0], poses[i, 1], poses[i, 2] = x[0], x[1], x[2]
 
 
 @njit(cache=True, error_model="numpy")
@@ -121,5 +155,5 @@ def working_mode_codes(L, l, legs, poses):
     out = np.empty(int(np.prod(shape, dtype=int)), np.int8)
     codes_kernel(np.ascontiguousarray(L.reshape(-1)), np.ascontiguousarray(l.reshape(-1)),
                  np.ascontiguousarray(legs.reshape(-1, 3)), np.ascontiguousarray(np.broadcast_to(poses, legs.shape).reshape(-1, 3)),
-                 CONTINUATION_STEPS_DEFAULT, MODE_MATCH_TOL_DEFAULT, out)
+                 RPS3_CONTINUATION_STEPS, MODE_MATCH_TOL_DEFAULT, out)
     return out.reshape(shape)
