@@ -406,3 +406,7 @@ RPS3_KERNEL_POSE_STEPS = 2
 #: follow (benchmarks/rps3_continuation.py: 0 disagreements on 10 000 random and 500
 #: near-fold targets), at a quarter of the former 64 steps' cost.
 RPS3_CONTINUATION_STEPS = 16
+#: 1.  Halvings of a grid interval of the 3-RPS continuation whose one step fails (its 2**k
+#: equal substeps, from the interval's start again): 6 brings the step to the 1024 equal steps
+#: of the reference near a fold, where the pose moves fast.
+RPS3_CONTINUATION_MAX_HALVINGS = 6

@@ -1,9 +1,11 @@
-"""Whether 3-RPS modules sit in their working modes, compiled (:meth:`Rps3.working_mode_codes`
-under numba): each module followed from its home pose along the straight leg segment to its
-legs as :meth:`shrm.modules.base.ModuleType.continuation` does (CONTINUATION_STEPS_DEFAULT equal
-steps of Newton tracking with the rules of :func:`shrm.modules.rps3.track.fk_track`), and the
-pose it reaches compared with the given one.  Its poses agree with the numpy continuation's to
-rounding, not bit for bit (tests/test_rps3_arm_ik.py).
+"""The 3-RPS continuation compiled (:meth:`Rps3.follow` under numba, :func:`follow_kernel`), and
+whether 3-RPS modules sit in their working modes (:meth:`Rps3.working_mode_codes` under numba,
+:func:`codes_kernel`): each module followed from its home pose along the straight leg segment
+to its legs by the steps of :mod:`shrm.modules.rps3.continuation` (RPS3_CONTINUATION_STEPS
+grid intervals, halved where a step fails, with the rules of
+:func:`shrm.modules.rps3.track.fk_track` and a det-sign guard), and the pose it reaches
+compared with the given one.  Its poses agree with the numpy continuation's to rounding, not
+bit for bit (tests/test_rps3_continuation.py).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
@@ -12,8 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ....tolerances import (MODE_MATCH_TOL_DEFAULT, RPS3_CONTINUATION_STEPS, TRACK_MAX_ITER_DEFAULT,
-                             TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+from ....tolerances import (MODE_MATCH_TOL_DEFAULT, RPS3_CONTINUATION_MAX_HALVINGS, RPS3_CONTINUATION_STEPS,
+                             TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
 from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
 from ...ups_ps_rps._kernels.legs import _pose_distance
 from ....numerics._kernels.angles import _rotate
@@ -67,45 +69,89 @@ def _det(K):
     return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
 
 
+#: the state of the continuation between steps, one array of ST: the pose x (Z m, beta, lambda
+#: rad), the cosines and sines of beta and lambda, the legs q of x (m), the previous step's
+#: second-order term c (the pose less its first-order prediction) and that step's length h
+#: (path fraction); a second copy holds the state at the start of a grid interval
+STATE = (("x", 3), ("cs", 4), ("q", 3), ("c", 3), ("h", 1))
+_X, _CS, _Q, _C, _H, ST = 0, 3, 7, 10, 13, 14
+
+
 @njit(cache=True, error_model="numpy")
 def _follow(L, l, a0, a1, a2, b0, b1, b2, ttol, n_steps, x, cs, K, Js):
     """The 3-RPS continuation (:func:`shrm.modules.rps3.continuation.follow`, its numpy form):
     the pose x (3,) (in: a pose at legs a, out: the pose reached) followed along the straight
-    leg segment a -> b (m) in n_steps equal steps; K[0] (with J) is computed at x on entry.
-    Each step's Newton (:func:`_newton_cs`) starts from a second-order prediction (the leg
-    Jacobian's first-order one plus the previous step's correction) and stops once the residual
-    is within ttol (m; the last step: at rounding, from cosines and sines computed afresh).
-    False where a step fails: residual > ttol, sigma_min < TRACK_SING_TOL_DEFAULT, a move beyond
-    TRACK_MAX_STEP_DEFAULT, a non-finite pose, or det J of another sign than at the start (the
-    step crossed a fold onto the partner branch)."""
-    cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
-    q0, q1, q2 = _module_cs(L, l, x[0], x[1], x[2], cs[0], cs[1], cs[2], cs[3], K, 0, True)
+    leg segment a -> b (m) in n_steps equal grid intervals, each one step (:func:`_step`) or,
+    where that fails, 2**k equal substeps for the least k <= RPS3_CONTINUATION_MAX_HALVINGS
+    that pass (from the interval's start again); False where none does."""
+    st, s0 = np.empty(ST), np.empty(ST)
+    st[_X], st[_X + 1], st[_X + 2] = x[0], x[1], x[2]
+    st[_CS], st[_CS + 1], st[_CS + 2], st[_CS + 3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+    _eval(L, l, st, K)
     sign0 = _det(K)
-    c0 = c1 = c2 = 0.0  # the last step's second-order term: its pose less its first-order prediction
-    for j in range(1, n_steps + 1):
-        s, last = j / n_steps, j == n_steps
-        p0, p1, p2 = x[0], x[1], x[2]
-        t0, t1, t2 = a0 + s * (b0 - a0), a1 + s * (b1 - a1), a2 + s * (b2 - a2)
-        ok, d0, d1, d2 = _solve_j(K, 0, t0 - q0, t1 - q1, t2 - q2)
+    st[_C], st[_C + 1], st[_C + 2], st[_H] = 0.0, 0.0, 0.0, 1.0 / n_steps
+    ok = True
+    for j in range(n_steps):
+        s0[:] = st
+        for k in range(RPS3_CONTINUATION_MAX_HALVINGS + 1):
+            if k:
+                st[:] = s0
+                _eval(L, l, st, K)
+            m = 1 << k
+            for i in range(1, m + 1):
+                ok = _step(L, l, a0, a1, a2, b0, b1, b2, (j * m + i) / (n_steps * m), j == n_steps - 1 and i == m,
+                           1.0 / (n_steps * m), ttol, sign0, st, K, Js)
+                if not ok:
+                    break
+            if ok:
+                break
         if not ok:
-            d0 = d1 = d2 = c0 = c1 = c2 = 0.0
-        d0, d1, d2 = d0 + c0, d1 + c1, d2 + c2
-        x[0], x[1], x[2] = x[0] + d0, x[1] + d1, x[2] + d2
-        if last:
-            cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
-        else:
-            cs[0], cs[1] = _rotate(cs[0], cs[1], -d1)
-            cs[2], cs[3] = _rotate(cs[2], cs[3], -d2)
-        e0, e1, e2 = x[0], x[1], x[2]
-        q0, q1, q2 = _module_cs(L, l, x[0], x[1], x[2], cs[0], cs[1], cs[2], cs[3], K, 0, True)
-        res, q0, q1, q2 = _newton_cs(L, l, t0, t1, t2, x, cs, q0, q1, q2, K, TRACK_MAX_ITER_DEFAULT,
-                                     0.0 if last else ttol)
-        c0, c1, c2 = c0 + (x[0] - e0), c1 + (x[1] - e1), c2 + (x[2] - e2)  # (from the first-order prediction)
-        if not (res <= ttol and _sigma(L, K, 0, Js, TRACK_SING_TOL_DEFAULT) >= TRACK_SING_TOL_DEFAULT
-                and _pose_distance(x[0], x[1], x[2], p0, p1, p2, L) <= TRACK_MAX_STEP_DEFAULT
-                and np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2]) and _det(K) * sign0 > 0.0):
-            return False
-    return True
+            break
+    x[0], x[1], x[2] = st[_X], st[_X + 1], st[_X + 2]
+    cs[:] = st[_CS:_CS + 4]
+    return ok
+
+
+@njit(cache=True, error_model="numpy")
+def _eval(L, l, st, K):
+    """The legs of the state's pose into st[_Q:] and its K[0] (with J)."""
+    st[_Q], st[_Q + 1], st[_Q + 2] = _module_cs(L, l, st[_X], st[_X + 1], st[_X + 2], st[_CS], st[_CS + 1],
+                                                st[_CS + 2], st[_CS + 3], K, 0, True)
+
+
+@njit(cache=True, error_model="numpy")
+def _step(L, l, a0, a1, a2, b0, b1, b2, s, last, h, ttol, sign0, st, K, Js):
+    """One step of the continuation to the legs a + s (b - a) (m), of length h (path fraction),
+    from the state st (:data:`STATE`, K[0] at its pose), in place: Newton (:func:`_newton_cs`)
+    from a second-order prediction (the leg Jacobian's first-order one plus the previous step's
+    second-order term, scaled by (h / its h)**2), stopped once the residual is within ttol (m;
+    the last step: at rounding, from cosines and sines computed afresh).  False where it fails:
+    residual > ttol, sigma_min < TRACK_SING_TOL_DEFAULT, a move beyond TRACK_MAX_STEP_DEFAULT,
+    a non-finite pose, or det J of another sign than sign0's (a fold crossed)."""
+    t0, t1, t2 = a0 + s * (b0 - a0), a1 + s * (b1 - a1), a2 + s * (b2 - a2)
+    p0, p1, p2 = st[_X], st[_X + 1], st[_X + 2]
+    g = (h / st[_H]) ** 2
+    ok, d0, d1, d2 = _solve_j(K, 0, t0 - st[_Q], t1 - st[_Q + 1], t2 - st[_Q + 2])
+    c0, c1, c2 = (g * st[_C], g * st[_C + 1], g * st[_C + 2]) if ok else (0.0, 0.0, 0.0)
+    d0, d1, d2 = d0 + c0, d1 + c1, d2 + c2
+    x = st[_X:_X + 3]
+    cs = st[_CS:_CS + 4]
+    x[0], x[1], x[2] = p0 + d0, p1 + d1, p2 + d2
+    if last:
+        cs[0], cs[1], cs[2], cs[3] = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+    else:
+        cs[0], cs[1] = _rotate(cs[0], cs[1], -d1)
+        cs[2], cs[3] = _rotate(cs[2], cs[3], -d2)
+    e0, e1, e2 = x[0], x[1], x[2]
+    q0, q1, q2 = _module_cs(L, l, x[0], x[1], x[2], cs[0], cs[1], cs[2], cs[3], K, 0, True)
+    res, q0, q1, q2 = _newton_cs(L, l, t0, t1, t2, x, cs, q0, q1, q2, K, TRACK_MAX_ITER_DEFAULT,
+                                 0.0 if last else ttol)
+    st[_Q], st[_Q + 1], st[_Q + 2] = q0, q1, q2
+    st[_C], st[_C + 1], st[_C + 2] = c0 + (x[0] - e0), c1 + (x[1] - e1), c2 + (x[2] - e2)
+    st[_H] = h
+    return (res <= ttol and _sigma(L, K, 0, Js, TRACK_SING_TOL_DEFAULT) >= TRACK_SING_TOL_DEFAULT
+            and _pose_distance(x[0], x[1], x[2], p0, p1, p2, L) <= TRACK_MAX_STEP_DEFAULT
+            and np.isfinite(x[0]) and np.isfinite(x[1]) and np.isfinite(x[2]) and _det(K) * sign0 > 0.0)
 
 
 @njit(cache=True, error_model="numpy")
