@@ -37,14 +37,15 @@ def cases():
 @pytest.mark.parametrize("engine", ["numpy", "numba"])
 def test_continuation_never_gives_a_wrong_ok(cases, engine):
     """Where the continuation succeeds, the reference does and reaches the same mode; where the
-    reference succeeds, the continuation does too except on near-fold paths (flagged)."""
+    reference succeeds, the continuation does too (benchmarks/rps3_continuation.py: none
+    flagged of 10 000 random and 500 near-fold targets; here at most 2 near-fold ones)."""
     L, l, legs, ref, ref_ok = cases
     p, failed = Rps3(L, l).continuation(legs, engine=engine, on_failure="flag")
     ok = ~failed
     assert not np.any(ok & ~ref_ok)
     assert np.all(Rps3(L[ok], l[ok]).pose_distance(p[ok], ref[ok]) <= MODE_MATCH_TOL_DEFAULT)
     assert np.all(ok[:200] == ref_ok[:200])  # (random targets: nothing flagged)
-    assert ok[200:].sum() >= 0.75 * ref_ok[200:].sum() > 0
+    assert ref_ok[200:].sum() - ok[200:].sum() <= 2 and ref_ok[200:].sum() > 10
 
 
 def test_check_codes_are_the_continuation(cases):
