@@ -198,8 +198,11 @@ def working_mode_codes(L, l, legs, poses):
     L, l = np.asarray(L, float), np.asarray(l, float)
     if not (L.ndim <= 1 and L.shape == l.shape and shape[len(shape) - L.ndim:] == L.shape and poses.shape == legs.shape):
         L, l = (np.broadcast_to(a, shape).reshape(-1) for a in (L, l))  # (the general case: one per row)
-    out = np.empty(int(np.prod(shape, dtype=int)), np.int8)
+    if poses.shape != legs.shape:
+        poses = np.broadcast_to(poses, legs.shape)
+    n = math.prod(shape)
+    out = np.empty(n, np.int8)
     codes_kernel(np.ascontiguousarray(L.reshape(-1)), np.ascontiguousarray(l.reshape(-1)),
-                 np.ascontiguousarray(legs.reshape(-1, 3)), np.ascontiguousarray(np.broadcast_to(poses, legs.shape).reshape(-1, 3)),
+                 np.ascontiguousarray(legs.reshape(n, 3)), np.ascontiguousarray(poses.reshape(n, 3)),
                  RPS3_CONTINUATION_STEPS, MODE_MATCH_TOL_DEFAULT, out)
     return out.reshape(shape)
