@@ -68,3 +68,15 @@ RPS3_THETA_QUADRATIC_STEP = 1e-7
 
 #: 1.  See RPS3_THETA_QUADRATIC_STEP.
 RPS3_THETA_QUADRATIC_RATIO = 1e-3
+
+#: 1.  Equal steps of the 3-RPS working-mode continuation from the home pose
+#: (:mod:`shrm.modules.rps3.continuation`, compiled in :mod:`shrm.modules.rps3._arm_ik.branch`):
+#: its second-order predictor and the det-sign guard keep it on the branch that 1024 steps
+#: follow (benchmarks/rps3_continuation.py: 0 disagreements on 10 000 random and 500
+#: near-fold targets), at a quarter of the former 64 steps' cost.
+RPS3_CONTINUATION_STEPS = 16
+
+#: 1.  Halvings of a grid interval of the 3-RPS continuation whose one step fails (its 2**k
+#: equal substeps, from the interval's start again): 6 brings the step to the 1024 equal steps
+#: of the reference near a fold, where the pose moves fast.
+RPS3_CONTINUATION_MAX_HALVINGS = 6
