@@ -418,3 +418,7 @@ RPS3_LEG_FLOOR = 1e-13
 RPS3_THETA_QUADRATIC_STEP = 1e-7
 #: 1.  See RPS3_THETA_QUADRATIC_STEP.
 RPS3_THETA_QUADRATIC_RATIO = 1e-3
+#: rad.  A Newton step in the 3-RPS kernel's leg angles of at most this turns their cosines and
+#: sines by angle sums with cos d = 1 - d^2/2, sin d = d - d^3/6 (error d^4/24 ~ 4e-18, below
+#: rounding) instead of going through the angles (atan2, cos, sin).
+RPS3_THETA_TURN_STEP = 1e-4

@@ -19,8 +19,8 @@ LANES = 32
 #: rows of S: the coefficients c_0..c_8, Re and Im of the 8 roots, 1.0 where a root is final
 R_C, R_ZR, R_ZI, R_DONE = 0, 9, 17, 25
 ROWS = 33
-#: rows of the work array T: Re, Im of p and p', the rounding bound, Re, Im of the reciprocal sum, |z_k|
-T_ROWS = 8
+#: rows of the work array T: Re, Im of p and p', the rounding bound, Re, Im of the reciprocal sum
+T_ROWS = 7
 _FLOOR2 = RPS3_ABERTH_FLOOR * RPS3_ABERTH_FLOOR
 _FINAL2 = RPS3_ABERTH_FINAL_STEP * RPS3_ABERTH_FINAL_STEP
 _OPTS = dict(cache=True, error_model="numpy")
@@ -28,23 +28,21 @@ _OPTS = dict(cache=True, error_model="numpy")
 
 @nb.njit(**_OPTS)
 def _horner(k, S, T):
-    """p(z_k), p'(z_k) and sum_j |c_j| |z_k|^j in every lane (:func:`.roots._horner`)."""
+    """p(z_k), p'(z_k) and sum_j |c_j| |z_k|^j in every lane (:func:`.roots._horner`): the loop
+    over the lanes outside, the 8 Horner steps inside (fully unrolled: the lanes' loop vectorises)."""
     B = np.uint64(LANES)
     oz, oi, o8 = np.uint64((R_ZR + k) * LANES), np.uint64((R_ZI + k) * LANES), np.uint64(8 * LANES)
-    for b in range(B):                  # |z_k| once, in its own row: the loops below vectorise
+    for b in range(B):
         xr, xi = S[oz + b], S[oi + b]
-        T[b], T[B + b], T[2 * B + b], T[3 * B + b], T[4 * B + b] = S[o8 + b], 0.0, 0.0, 0.0, abs(S[o8 + b])
-        T[7 * B + b] = np.sqrt(xr * xr + xi * xi)
-    for jj in range(8):
-        oa = np.uint64((7 - jj) * LANES)
-        for b in range(B):
-            xr, xi = S[oz + b], S[oi + b]
-            pr, pi_, dr, di = T[b], T[B + b], T[2 * B + b], T[3 * B + b]
-            T[2 * B + b] = dr * xr - di * xi + pr
-            T[3 * B + b] = dr * xi + di * xr + pi_
-            T[b] = pr * xr - pi_ * xi + S[oa + b]
-            T[B + b] = pr * xi + pi_ * xr
-            T[4 * B + b] = T[4 * B + b] * T[7 * B + b] + abs(S[oa + b])
+        a = np.sqrt(xr * xr + xi * xi)
+        c8 = S[o8 + b]
+        pr, pi_, dr, di, bound = c8, 0.0, 0.0, 0.0, abs(c8)
+        for jj in range(8):
+            ca = S[np.uint64((7 - jj) * LANES) + b]
+            dr, di = dr * xr - di * xi + pr, dr * xi + di * xr + pi_
+            pr, pi_ = pr * xr - pi_ * xi + ca, pr * xi + pi_ * xr
+            bound = bound * a + abs(ca)
+        T[b], T[B + b], T[2 * B + b], T[3 * B + b], T[4 * B + b] = pr, pi_, dr, di, bound
 
 
 @nb.njit(**_OPTS)

@@ -9,7 +9,7 @@ import numba as nb
 import numpy as np
 
 from ....tolerances import (RPS3_KERNEL_FD_STEP, RPS3_KERNEL_POSE_STEPS, RPS3_LEG_FLOOR, RPS3_NEWTON_STEP_TOL,
-                            RPS3_THETA_QUADRATIC_RATIO, RPS3_THETA_QUADRATIC_STEP)
+                            RPS3_THETA_QUADRATIC_RATIO, RPS3_THETA_QUADRATIC_STEP, RPS3_THETA_TURN_STEP)
 from ..geometry import U, W
 
 _S3 = math.sqrt(3.0)
@@ -54,11 +54,10 @@ def _circle(a, b, d, cs):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _start(L, l, r, t1, rank, th, c, s, t2, t3, e, used):
-    """Leg angles th (3,) of the root t1, their cosines c and sines s (3,): the rank-th best pair
-    (theta_2, theta_3) closing E_23 (t2, t3 (2, 2): (cos, sin) of the two theta_2 and theta_3;
-    e (4,), used (4,) bool: scratch)."""
-    th[0] = 2.0 * math.atan(t1)
+def _start(L, l, r, t1, rank, c, s, t2, t3, e, used):
+    """The cosines c and sines s (3,) of the leg angles of the root t1 = tan(theta_1 / 2): the
+    rank-th best pair (theta_2, theta_3) closing E_23 (t2, t3 (2, 2): (cos, sin) of the two
+    theta_2 and theta_3; e (4,), used (4,) bool: scratch)."""
     q = 1.0 / (1.0 + t1 * t1)
     c1, s1 = (1.0 - t1 * t1) * q, 2.0 * t1 * q
     a, b, d = _side_line(L, l, r[0], r[1], c1, s1)
@@ -78,8 +77,6 @@ def _start(L, l, r, t1, rank, th, c, s, t2, t3, e, used):
             if not used[q] and (k < 0 or e[q] < e[k]):
                 k = q
         used[k] = True
-    th[1] = math.atan2(t2[k // 2, 1], t2[k // 2, 0])
-    th[2] = math.atan2(t3[k % 2, 1], t3[k % 2, 0])
     c[0], s[0], c[1], s[1], c[2], s[2] = c1, s1, t2[k // 2, 0], t2[k // 2, 1], t3[k % 2, 0], t3[k % 2, 1]
 
 
@@ -96,42 +93,49 @@ def _max_abs(a, b):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _newton(L, l, r, th, max_iter, F, J, step, c, s):
-    """Newton on the three sides E_jk(theta) = 0 from th (3,) of cosines c and sines s (3,), all
-    in place (F, step (3,) and J (3, 3): scratch).  Stops after a step below RPS3_NEWTON_STEP_TOL,
-    or below RPS3_THETA_QUADRATIC_STEP and RPS3_THETA_QUADRATIC_RATIO times the one before
-    (converging quadratically), or after max_iter (near a fold, where it converges linearly)."""
+def _sides_jacobian(L, l, r, c, s, F, J):
+    """F (3,): the sides E_jk at leg angles of cosines c and sines s (3,); J (3, 3): d F / d theta."""
+    for p in range(3):
+        j, k = p, (p + 1) % 3
+        K = 3 * L * L + r[j] * r[j] + r[k] * r[k] - 3 * l * l
+        F[p] = (K + 3 * L * r[j] * c[j] + 3 * L * r[k] * c[k] + r[j] * r[k] * c[j] * c[k]
+                - 2 * r[j] * r[k] * s[j] * s[k])
+        J[p, 3 - j - k] = 0.0
+        J[p, j] = -3 * L * r[j] * s[j] - r[j] * r[k] * s[j] * c[k] - 2 * r[j] * r[k] * c[j] * s[k]
+        J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _newton(L, l, r, max_iter, F, J, step, c, s):
+    """Newton on the three sides E_jk(theta) = 0 from leg angles of cosines c and sines s (3,),
+    in place (F, step (3,) and J (3, 3): scratch).  A step of at most RPS3_THETA_TURN_STEP turns
+    (c, s) by angle sums (:func:`_turn`), a larger one goes by the angles (atan2, cos, sin).  Stops
+    after a step below RPS3_NEWTON_STEP_TOL, or below RPS3_THETA_QUADRATIC_STEP and
+    RPS3_THETA_QUADRATIC_RATIO times the one before (converging quadratically), or after
+    max_iter (near a fold, where it converges linearly)."""
     prev = np.inf
     for it in range(max_iter):
-        if it:
-            for j in range(3):
-                c[j], s[j] = math.cos(th[j]), math.sin(th[j])
-        for p in range(3):
-            j, k = p, (p + 1) % 3
-            K = 3 * L * L + r[j] * r[j] + r[k] * r[k] - 3 * l * l
-            F[p] = (K + 3 * L * r[j] * c[j] + 3 * L * r[k] * c[k] + r[j] * r[k] * c[j] * c[k]
-                    - 2 * r[j] * r[k] * s[j] * s[k])
-            J[p, 3 - j - k] = 0.0
-            J[p, j] = -3 * L * r[j] * s[j] - r[j] * r[k] * s[j] * c[k] - 2 * r[j] * r[k] * c[j] * s[k]
-            J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
+        _sides_jacobian(L, l, r, c, s, F, J)
         if not solve3(J, F, step):
             return
         size = 0.0
         for j in range(3):
-            th[j] -= step[j]
             size = max(size, abs(step[j]))
+        if size <= RPS3_THETA_TURN_STEP:
+            _turn(c, s, step)
+        elif size == size:
+            for j in range(3):
+                th = math.atan2(s[j], c[j]) - step[j]
+                c[j], s[j] = math.cos(th), math.sin(th)
         quadratic = size <= RPS3_THETA_QUADRATIC_STEP and size <= RPS3_THETA_QUADRATIC_RATIO * prev
         if not size > RPS3_NEWTON_STEP_TOL or quadratic:
-            _turn(c, s, step)
             return
         prev = size
-    for j in range(3):
-        c[j], s[j] = math.cos(th[j]), math.sin(th[j])
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _turn(c, s, d):
-    """cos, sin (3,) of theta - d from those of theta, in place, for |d| <= RPS3_THETA_QUADRATIC_STEP
+    """cos, sin (3,) of theta - d from those of theta, in place, for |d| <= RPS3_THETA_TURN_STEP
     (angle sums with cos d = 1 - d^2/2, sin d = d - d^3/6: exact to ~d^4 / 24, below rounding)."""
     for j in range(3):
         cd, sd = 1.0 - 0.5 * d[j] * d[j], d[j] - d[j] * d[j] * d[j] / 6.0
@@ -246,7 +250,7 @@ def canonical(pose):
 
 @nb.njit(cache=True, error_model="numpy")
 def scratch():
-    """Scratch of :func:`mode_of_root`: th, t2, t3, e, used, F, G, step, c, s, J."""
+    """Scratch of :func:`mode_of_root`: th (spare), t2, t3, e, used, F, G, step, c, s, J."""
     return (np.zeros(3), np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(4), np.zeros(4, np.bool_), np.zeros(3), np.zeros(3),
             np.zeros(3), np.zeros(3), np.zeros(3), np.zeros((3, 3)))
 
@@ -256,8 +260,8 @@ def mode_of_root(L, l, r, t1, rank, max_iter, sc, pose):
     """The mode of the real root t1 of module (L, l, legs r (3,)), from the rank-th best pair
     (theta_2, theta_3): pose (3,) in the chart of l or -l; returns (residual (m), twisted)."""
     th, t2, t3, e, used, F, G, step, c, s, J = sc
-    _start(L, l, r, t1, rank, th, c, s, t2, t3, e, used)
-    _newton(L, l, r, th, max_iter, F, J, step, c, s)
+    _start(L, l, r, t1, rank, c, s, t2, t3, e, used)
+    _newton(L, l, r, max_iter, F, J, step, c, s)
     tw = 3 * L + r[0] * c[0] + r[1] * c[1] + r[2] * c[2] < 0
     ls = -l if tw else l
     _pose(L, ls, r, c, s, pose)
