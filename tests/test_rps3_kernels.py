@@ -118,3 +118,16 @@ def test_the_lanes_give_the_bits_of_one_module_alone():
         kc.w_coefficients(G, sc, c)
         kr.w_roots_of(c, z, zr, zi, done, M)
         assert z.tobytes() == out[i].tobytes(), i
+
+
+def test_the_newton_turn_is_exact_to_rounding_up_to_its_step_bound():
+    # Newton's steps in the leg angles up to RPS3_THETA_TURN_STEP turn (cos, sin) by the
+    # truncated series instead of cos, sin of the new angle: the same to 2 ulp
+    from shrm.modules.rps3._kernels.legs import _turn
+    from shrm.tolerances import RPS3_THETA_TURN_STEP
+    th = np.array([0.3, -2.9, 1.7])
+    for d in (RPS3_THETA_TURN_STEP, -RPS3_THETA_TURN_STEP, 0.37 * RPS3_THETA_TURN_STEP, 1e-9):
+        c, s, step = np.cos(th), np.sin(th), np.full(3, d)
+        _turn(c, s, step)
+        assert np.max(np.abs(c - np.cos(th - d))) <= 4.5e-16, d
+        assert np.max(np.abs(s - np.sin(th - d))) <= 4.5e-16, d
