@@ -37,7 +37,7 @@ def _write(i, s, sc, t, certain, out):
     """Module i's slots into out = (up, twisted_poses, valid, twisted, residual, certain, near),
     lengths times s (m)."""
     up, twp, valid, twisted, resid, cert, near = out
-    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
     for a in range(N_SLOTS):
         valid[i, a] = ok[a] and not tw[a]
         twisted[i, a] = ok[a] and tw[a]

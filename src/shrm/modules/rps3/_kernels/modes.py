@@ -17,11 +17,11 @@ N_SLOTS = 16
 @nb.njit(cache=True, error_model="numpy")
 def scratch():
     """Per module: tryit, loose (8,) bool; close (8, 8) bool; poses (32, 3); residuals (32,);
-    twisted, tried, ok, drop (32,) bool."""
+    twisted, tried, ok, drop (32,) bool; idx (32,) int (the ok slots, :func:`dedupe`)."""
     b8 = np.zeros(8, np.bool_)
     b32 = np.zeros(2 * N_SLOTS, np.bool_)
     return (b8, b8.copy(), np.zeros((8, 8), np.bool_), np.zeros((2 * N_SLOTS, 3)), np.zeros(2 * N_SLOTS), b32,
-            b32.copy(), b32.copy(), b32.copy())
+            b32.copy(), b32.copy(), b32.copy(), np.zeros(2 * N_SLOTS, np.int64))
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -45,7 +45,7 @@ def polish_slots(L, l, r, w, tol, opts, sc, lsc):
     """Poses, residuals, twisted, tried and ok (32 slots) of the module; True when a tried
     candidate stalled above the leg floor within tol (near a fold: the count is uncertain)."""
     imag_tol, loose_imag_tol, dedupe_tol, max_iter = opts
-    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
     _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close)
     floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
     stalled = False
@@ -96,19 +96,24 @@ def _better(a, b, res, loose):
 @nb.njit(cache=True, error_model="numpy")
 def dedupe(L, dedupe_tol, sc):
     """ok without the slots whose mode is within dedupe_tol of a better slot's of the same family."""
-    tryit, loose, close, P, res, tw, tried, ok, drop = sc
-    drop[:] = False
-    for a in range(2 * N_SLOTS):
-        if not ok[a]:
-            continue
-        for b in range(a + 1, 2 * N_SLOTS):
-            if ok[b] and tw[a] == tw[b] and distance(P[a], P[b], L) <= dedupe_tol:
+    tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
+    m = 0
+    for a in range(2 * N_SLOTS):                   # the ok slots, in order: only their pairs
+        drop[a] = False
+        if ok[a]:
+            idx[m] = a
+            m += 1
+    for i in range(m):
+        a = idx[i]
+        for j in range(i + 1, m):
+            b = idx[j]
+            if tw[a] == tw[b] and distance(P[a], P[b], L) <= dedupe_tol:
                 if _better(a, b, res, loose):
                     drop[a] = True
                 else:
                     drop[b] = True
-    for a in range(2 * N_SLOTS):
-        ok[a] &= not drop[a]
+    for i in range(m):
+        ok[idx[i]] = not drop[idx[i]]
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -116,7 +121,7 @@ def place_extras(L, sc):
     """Each extra mode (slot 16 + k, kept by the dedupe) at least RPS3_EXTRA_MODE_SEPARATION from
     every other mode of its family into the first free first slot j of a root close to its own
     (or j = k); ok[:16] and the first slots updated (:func:`..fk_all._place_extras`)."""
-    tryit, loose, close, P, res, tw, tried, ok, drop = sc
+    tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
     for a in range(N_SLOTS):                       # drop: the first slots' ok before placing
         drop[a] = ok[a]
     for k in range(N_SLOTS):
