@@ -160,7 +160,7 @@ def _pose(L, l, r, c, s, pose):
     n = math.sqrt(ez0 ** 2 + ez1 ** 2 + ez2 ** 2)
     ez0, ez1, ez2 = ez0 / n, ez1 / n, ez2 / n
     pose[0], pose[1] = pz, math.atan2(-ez1, ez2)
-    pose[2] = math.atan2(ez0, math.hypot(ez1, ez2))
+    pose[2] = math.atan2(ez0, math.sqrt(ez1 * ez1 + ez2 * ez2))   # |ez| = 1: no overflow
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -204,17 +204,24 @@ def residual(L, l, r, pose, out):
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _tan_half(c, s):
+    """tan(x / 2) of cos x = c, sin x = s: s / (1 + c) where c >= 0, (1 - c) / s otherwise (no
+    cancellation either way: a few ulp, as tan(x / 2))."""
+    return s / (1.0 + c) if c >= 0 else (1.0 - c) / s
+
+
+@nb.njit(cache=True, error_model="numpy")
 def ik(L, l, pose, out):
     """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
     scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
     b, lam = pose[1], pose[2]
-    u = math.tan(0.5 * b) * math.tan(0.5 * lam)      # gamma = -2 atan u: cos, sin by half angles
+    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+    u = _tan_half(cb, sb) * _tan_half(cl, sl)       # gamma = -2 atan u: cos, sin by half angles
     v = 1.0 / u if abs(u) > 1.0 else u
     q = 1.0 / (1.0 + v * v)
     cg, sg = (1.0 - v * v) * q, -2.0 * v * q
     if abs(u) > 1.0:
         cg = -cg
-    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
     # rows of Rx Ry, then times Rz: R[i] = (m0 cg + m1 sg, -m0 sg + m1 cg, m2)
     m = ((cl, 0.0, sl), (sb * sl, cb, -sb * cl), (-cb * sl, sb, cb * cl))
     R = ((m[0][0] * cg + m[0][1] * sg, -m[0][0] * sg + m[0][1] * cg, m[0][2]),
