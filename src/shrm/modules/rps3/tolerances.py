@@ -80,3 +80,8 @@ RPS3_CONTINUATION_STEPS = 16
 #: equal substeps, from the interval's start again): 6 brings the step to the 1024 equal steps
 #: of the reference near a fold, where the pose moves fast.
 RPS3_CONTINUATION_MAX_HALVINGS = 6
+
+#: rad.  A Newton step in the 3-RPS kernel's leg angles of at most this turns their cosines and
+#: sines by angle sums with cos d = 1 - d^2/2, sin d = d - d^3/6 (error d^4/24 ~ 4e-18, below
+#: rounding) instead of going through the angles (atan2, cos, sin).
+RPS3_THETA_TURN_STEP = 1e-4

@@ -29,22 +29,21 @@ _OPTS = dict(cache=True, error_model="numpy")
 
 @nb.njit(**_OPTS)
 def _horner(k, S, T):
-    """p(z_k), p'(z_k) and sum_j |c_j| |z_k|^j in every lane (:func:`.roots._horner`)."""
+    """p(z_k), p'(z_k) and sum_j |c_j| |z_k|^j in every lane (:func:`.roots._horner`): the loop
+    over the lanes outside, the 8 Horner steps inside (fully unrolled: the lanes' loop vectorises)."""
     B = np.uint64(LANES)
     oz, oi, o8 = np.uint64((R_ZR + k) * LANES), np.uint64((R_ZI + k) * LANES), np.uint64(8 * LANES)
     for b in range(B):
-        T[b], T[B + b], T[2 * B + b], T[3 * B + b], T[4 * B + b] = S[o8 + b], 0.0, 0.0, 0.0, abs(S[o8 + b])
-    for jj in range(8):
-        oa = np.uint64((7 - jj) * LANES)
-        for b in range(B):
-            xr, xi = S[oz + b], S[oi + b]
-            pr, pi_, dr, di = T[b], T[B + b], T[2 * B + b], T[3 * B + b]
-            a = np.sqrt(xr * xr + xi * xi)
-            T[2 * B + b] = dr * xr - di * xi + pr
-            T[3 * B + b] = dr * xi + di * xr + pi_
-            T[b] = pr * xr - pi_ * xi + S[oa + b]
-            T[B + b] = pr * xi + pi_ * xr
-            T[4 * B + b] = T[4 * B + b] * a + abs(S[oa + b])
+        xr, xi = S[oz + b], S[oi + b]
+        a = np.sqrt(xr * xr + xi * xi)
+        c8 = S[o8 + b]
+        pr, pi_, dr, di, bound = c8, 0.0, 0.0, 0.0, abs(c8)
+        for jj in range(8):
+            ca = S[np.uint64((7 - jj) * LANES) + b]
+            dr, di = dr * xr - di * xi + pr, dr * xi + di * xr + pi_
+            pr, pi_ = pr * xr - pi_ * xi + ca, pr * xi + pi_ * xr
+            bound = bound * a + abs(ca)
+        T[b], T[B + b], T[2 * B + b], T[3 * B + b], T[4 * B + b] = pr, pi_, dr, di, bound
 
 
 @nb.njit(**_OPTS)
@@ -72,12 +71,12 @@ def _root_k(k, S, T):
         er, ei = 1.0 - (rr * sr - ri * si), -(rr * si + ri * sr)
         q = 1.0 / (er * er + ei * ei)
         cr, ci = (rr * er + ri * ei) * q, (ri * er - rr * ei) * q
-        go = S[od + b] == 0.0 and not small
+        go = (S[od + b] == 0.0) & (not small)         # & and |, not and / or: no branches
         xr, xi = S[oz + b] - cr, S[oi + b] - ci
-        final = go and cr * cr + ci * ci <= _FINAL2 * (xr * xr + xi * xi)
+        final = go & (cr * cr + ci * ci <= _FINAL2 * (xr * xr + xi * xi))
         S[oz + b] = xr if go else S[oz + b]
         S[oi + b] = xi if go else S[oi + b]
-        S[od + b] = 1.0 if (small or final) else S[od + b]
+        S[od + b] = 1.0 if (small | final) else S[od + b]
 
 
 @nb.njit(**_OPTS)
