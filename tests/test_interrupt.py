@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from shrm._entry import EXIT_INTERRUPTED, INTERRUPTED
+from test_api import PUBLIC
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "examples" / "paper.toml"
@@ -169,4 +170,4 @@ def test_every_public_name_is_there_lazily():
             "else:\n    raise SystemExit('no AttributeError')\nprint(len(shrm.__all__))\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), timeout=300)
     assert r.returncode == 0, r.stderr
-    assert int(r.stdout) == 43
+    assert int(r.stdout) == len(PUBLIC)  # the pinned list of public names (tests/test_api.py)
