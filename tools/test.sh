@@ -21,7 +21,7 @@ fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep]"
+.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep,dynamics]"
 # compile every numba kernel once here (about a minute, said on stderr), not in the first tests
 .venv/bin/python -m shrm warmup
 exec .venv/bin/python -m pytest -q "$@"
