@@ -31,6 +31,7 @@ _PUBLIC = {
     ".arm.statics": ("ArmStatics", "arm_statics_modules", "deflection_maps_modules"),
     ".arm.velocity": ("ArmVelocity", "arm_velocity_modules", "module_to_end"),
     ".dynamics": ("ArmInertia", "InverseDynamics", "inverse_dynamics"),
+    ".dynamics.forward": ("ForwardDynamics", "forward_dynamics"),
     ".engine": ("use_engine",),
     ".errors": ("MissingExtraError", "NoRealModeError", "ShrmError", "SingularityError"),
     ".io.config": ("ArmConfig", "ModuleConfig", "load_config", "parse_config"),

@@ -296,3 +296,11 @@ PLOT_LOG_RATIO = 20.0
 #: moments obey the triangle inequality to this share of their sum: rounding of a tensor
 #: written in decimals, or rotated, leaves ~1e-16; a typing error leaves far more.
 INERTIA_TRIANGLE_TOL = 1e-12
+
+# ------------------------------------------------------ forward dynamics (shrm.dynamics.forward)
+#: m.  The Newton tolerance of the legs' FK at every evaluation of the forward dynamics (the
+#: types' fk_track): the poses are the legs' FK to rounding (~1e-15 m at 1 m legs).
+FORWARD_FK_TOL = 1e-13
+#: m.  The largest closure residual max |ik(pose) - legs| the forward dynamics accepts: above
+#: it the FK failed (a singular pose) and the integration stops with one ShrmError line.
+FORWARD_CLOSURE_MAX = 1e-12
