@@ -178,8 +178,10 @@ def forward_dynamics(arm, inertia, legs0, leg_rates0, leg_forces, t_span, *, dt,
     Parameters
     ----------
     arm : Arm
+        The arm (its module objects and twists).
     inertia : ArmInertia
-        The bodies' masses and inertias, the payload and gravity (:mod:`.inertia`).
+        The bodies' masses (kg) and inertias (kg m^2), the payload and gravity (m/s^2)
+        (:mod:`.inertia`).
     legs0, leg_rates0 : array-like, shape (n, dof)
         The initial leg lengths (m) and rates (m/s).
     leg_forces : callable or None
@@ -187,11 +189,12 @@ def forward_dynamics(arm, inertia, legs0, leg_rates0, leg_forces, t_span, *, dt,
         positive, the sign of :func:`.inverse.inverse_dynamics`) at time t (s), legs (m) and
         rates (m/s); None: no leg forces (the legs slide freely).
     t_span : (t0, t1)
-        s; the motion is integrated over ceil((t1 - t0) / dt) equal steps.
+        The start and end times (s); the motion is integrated over ceil((t1 - t0) / dt) equal steps.
     dt : float
         The largest step (s).
     poses0 : array-like, shape (n, dof), optional
-        The modules' poses at legs0 (the working modes); None: by the types' continuation.
+        The modules' poses at legs0 (the working modes; the types' coordinates: m and rad);
+        None: by the types' continuation.
     load : array-like, shape (6,), optional
         A constant end wrench [F (N); T (N m)] at o_n in m_10, as in the inverse dynamics.
 
@@ -201,7 +204,7 @@ def forward_dynamics(arm, inertia, legs0, leg_rates0, leg_forces, t_span, *, dt,
     """
     where = "forward_dynamics"
     r, rd, (t0, t1), pose, load = _checked(arm, inertia, legs0, leg_rates0, t_span, dt, poses0, load, where)
-    steps = int(np.ceil((t1 - t0) / dt - 1e-9))
+    steps = max(1, int(np.ceil((t1 - t0) / dt * (1.0 - 8 * np.finfo(float).eps))))   # 0.3 / 0.1: 3 steps
     h = (t1 - t0) / steps
     f = _Model(arm, inertia, leg_forces, load, pose)
     rows, w = [], 0.0
