@@ -170,29 +170,41 @@ def _project(pin, model, data, loops, q, tol):
                     f"Gauss-Newton steps (tol {tol:.3g} m): the arm is near a singular pose")
 
 
-def pinocchio_inverse_dynamics(arm, legs, poses, rates, accels, inertia, *, load=None, tol=CLOSURE_TOL_DEFAULT):
-    """Pinocchio's leg forces (:class:`PinocchioDynamics`) at legs, poses, leg rates and
-    accelerations (n, dof) (m, the types' coordinates, m/s, m/s^2) of ``arm`` with ``inertia``
-    (:class:`shrm.dynamics.ArmInertia`) and the end ``load`` [F; T] (6,) at o_n in m_10;
-    ``tol`` the closure residual of the projection (m)."""
-    pin = import_pinocchio()
+def _state(pin, arm, legs, poses, rates, inertia, tol):
+    """(model, data, loops, q, v, closure residual) of the tree at legs, poses and leg rates (n, dof)."""
     mj = arm_mjcf(arm, legs, poses, inertia=inertia)
     model, data = _build(pin, mj, inertia.gravity)
     loops = _Loops(pin, model, *_cuts(mj))
     q, closure = _project(pin, model, data, loops, _configuration(pin, model, mj), tol)
     pin.computeJointJacobians(model, data, q)
     pin.framesForwardKinematics(model, data, q)
+    v = np.linalg.solve(loops.rows(data), loops.by_legs(np.asarray(rates, float)))
+    return model, data, loops, q, v, closure
+
+
+def _load_tau(pin, arm, model, data, loops, q, load):
+    """The joint forces (nv,) that balance the end load [F; T] at o_n (m_10): -J(o_n)^T W."""
+    if load is None:
+        return np.zeros(model.nv)
+    pin.computeJointJacobians(model, data, q)
+    pin.framesForwardKinematics(model, data, q)
+    Jo = pin.getFrameJacobian(model, data, model.getFrameId(f"m{arm.n}_o"), loops.ref)
+    return -Jo.T @ np.asarray(load, float)
+
+
+def pinocchio_inverse_dynamics(arm, legs, poses, rates, accels, inertia, *, load=None, tol=CLOSURE_TOL_DEFAULT):
+    """Pinocchio's leg forces (:class:`PinocchioDynamics`) at legs, poses, leg rates and
+    accelerations (n, dof) (m, the types' coordinates, m/s, m/s^2) of ``arm`` with ``inertia``
+    (:class:`shrm.dynamics.ArmInertia`) and the end ``load`` [F; T] (6,) at o_n in m_10;
+    ``tol`` the closure residual of the projection (m)."""
+    pin = import_pinocchio()
+    model, data, loops, q, v, closure = _state(pin, arm, legs, poses, rates, inertia, tol)
     A = loops.rows(data)
-    v = np.linalg.solve(A, loops.by_legs(np.asarray(rates, float)))
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     rhs = loops.by_legs(np.asarray(accels, float))
     rhs[:3 * len(loops.pairs)] = -loops.velocity_products(data)
     a = np.linalg.solve(A, rhs)
-    tau = np.array(pin.rnea(model, data, q, v, a))
-    if load is not None:
-        pin.framesForwardKinematics(model, data, q)
-        Jo = pin.getFrameJacobian(model, data, model.getFrameId(f"m{arm.n}_o"), loops.ref)
-        tau -= Jo.T @ np.asarray(load, float)
+    tau = np.array(pin.rnea(model, data, q, v, a)) + _load_tau(pin, arm, model, data, loops, q, load)
     lam = np.linalg.lstsq(A.T, tau, rcond=None)[0]
     F = np.zeros(np.shape(legs))
     k = 3 * len(loops.pairs)
@@ -200,3 +212,30 @@ def pinocchio_inverse_dynamics(arm, legs, poses, rates, accels, inertia, *, load
         F[i, j] = -lam[k + row]
     return PinocchioDynamics(leg_forces=F, closure_residual=closure,
                              force_residual=float(np.abs(A.T @ lam - tau).max()), nv=int(model.nv))
+
+
+def pinocchio_forward_accelerations(arm, legs, poses, rates, leg_forces, inertia, *, load=None,
+                                    tol=CLOSURE_TOL_DEFAULT):
+    """Pinocchio's leg accelerations (n, dof) (m/s^2) under the leg forces (n, dof) (N, tension
+    positive) at legs, poses and leg rates (n, dof) (m, the types' coordinates, m/s): the tree's
+    mass matrix (``crba``) and bias forces (``nonLinearEffects``, gravity included) with the cut
+    joints as constraints (the legs free), the KKT system
+    [M  C^T; C  0] [a; -mu] = [tau - h; -C' v] solved densely; tau = -F on each leg's slide."""
+    pin = import_pinocchio()
+    model, data, loops, q, v, _ = _state(pin, arm, legs, poses, rates, inertia, tol)
+    k = 3 * len(loops.pairs)
+    C = loops.rows(data)[:k]
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    gamma = loops.velocity_products(data)
+    M = np.array(pin.crba(model, data, q))
+    M = np.triu(M) + np.triu(M, 1).T
+    h = np.array(pin.nonLinearEffects(model, data, q, v))
+    tau = -_load_tau(pin, arm, model, data, loops, q, load)
+    for dof, i, j in loops.locks:
+        tau[dof] -= leg_forces[i][j]
+    K = np.block([[M, C.T], [C, np.zeros((k, k))]])
+    a = np.linalg.solve(K, np.r_[tau - h, -gamma])[:model.nv]
+    out = np.zeros(np.shape(legs))
+    for dof, i, j in loops.locks:
+        out[i, j] = a[dof]
+    return out
