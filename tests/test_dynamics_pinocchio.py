@@ -88,3 +88,24 @@ def test_missing_pinocchio_names_the_extra(monkeypatch):
                         else real(name, *a, **k))
     with pytest.raises(MissingExtraError, match=r"shrm\[dynamics\]"):
         import_pinocchio()
+
+
+#: 1 (relative to the largest leg acceleration).  shrm's forward dynamics (the inverse dynamics'
+#: columns) against Pinocchio's constrained dynamics (crba, nonLinearEffects, the cut joints'
+#: KKT system): rounding, measured 5e-15 (paper) and 8e-15 (mixed).
+PINOCCHIO_FORWARD_REL = 1e-12
+
+
+@pytest.mark.parametrize("name", ["paper.toml", "mixed.toml"])
+def test_pinocchio_forward_accelerations_under_given_leg_forces(name):
+    from shrm.dynamics import forward_dynamics
+    from shrm.verify.pinocchio_dynamics import pinocchio_forward_accelerations
+
+    cfg, arm, legs0 = _arm(name)
+    rng = np.random.default_rng(3)
+    inert = _random_inertia(arm, rng)
+    rd0, F = rng.normal(size=legs0.shape) * 0.3, rng.normal(size=legs0.shape) * 50.0
+    load = np.r_[cfg.force, cfg.torque]
+    res = forward_dynamics(arm, inert, legs0, rd0, lambda t, r, v: F, (0.0, 1e-3), dt=1e-3, load=load)
+    a = pinocchio_forward_accelerations(arm, legs0, res.poses[0], rd0, F, inert, load=load)
+    assert np.abs(a - res.leg_accels[0]).max() <= PINOCCHIO_FORWARD_REL * np.abs(a).max()
