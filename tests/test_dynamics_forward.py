@@ -83,3 +83,17 @@ def test_bad_input_is_one_line(kw, match):
         forward_dynamics(arm, args.pop("inertia"), args.pop("legs0"), args.pop("leg_rates0"), args.pop("leg_forces"),
                          args.pop("t_span"), **args)
     assert "\n" not in str(e.value)
+
+
+def test_a_failed_fk_stops_with_one_line(monkeypatch):
+    """An FK that leaves the loops (here: poses off by 1e-9 in every coordinate) is caught at
+    the evaluation, not integrated on."""
+    cfg, arm, legs0 = _arm("paper.toml")
+    cls = type(arm.modules[0])
+    real = cls.fk_track
+    monkeypatch.setattr(cls, "fk_track", lambda self, legs, start, **kw: type(
+        "R", (), dict(poses=np.asarray(real(self, legs, start, **kw).poses) + 1e-9))())
+    msg = r"forward_dynamics: the legs' FK fails at legs .*\(residual .* m\): the motion reaches a singular pose"
+    with pytest.raises(ShrmError, match=msg) as e:
+        forward_dynamics(arm, documented_inertia(arm), legs0, np.zeros_like(legs0), None, (0.0, 0.01), dt=0.01)
+    assert "\n" not in str(e.value)

@@ -160,7 +160,8 @@ def _checked(arm, inertia, legs0, leg_rates0, t_span, dt, poses0, load, where):
     r = arm.check_array(legs0, "legs0", where, positive=True)
     rd = arm.check_array(leg_rates0, "leg_rates0", where)
     if r.shape != (arm.n, arm.dof) or rd.shape != r.shape:
-        raise ShrmError(f"{where}: legs0 and leg_rates0 must be one state ({arm.n}, {arm.dof}), got {r.shape}, {rd.shape}")
+        raise ShrmError(f"{where}: legs0 and leg_rates0 must be one state ({arm.n}, {arm.dof}), "
+                        f"got {r.shape}, {rd.shape}")
     if not isinstance(inertia, ArmInertia):
         raise ShrmError(f"{where}: inertia must be a shrm.dynamics.ArmInertia, got {type(inertia).__name__}")
     t0, t1 = (float(x) for x in np.asarray(t_span, float).reshape(2))
