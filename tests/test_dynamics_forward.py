@@ -73,6 +73,8 @@ def test_energies_equal_those_of_the_bodies_poses():
     (dict(dt=0.0), r"forward_dynamics: t_span must be .* dt > 0"),
     (dict(inertia="heavy"), r"forward_dynamics: inertia must be a shrm.dynamics.ArmInertia"),
     (dict(legs0=np.ones((2, 4, 3))), r"forward_dynamics: legs0 and leg_rates0 must be one state"),
+    (dict(leg_forces=np.zeros((4, 3))), r"forward_dynamics: leg_forces must be a function"),
+    (dict(load=[1.0, 2.0]), r"forward_dynamics: load must have shape"),
 ])
 def test_bad_input_is_one_line(kw, match):
     cfg, arm, legs0 = _arm("paper.toml")

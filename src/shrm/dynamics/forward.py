@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..arm.fk import arm_fk_modules
+from ..argcheck import as_array
 from ..errors import ShrmError
 from ..tolerances import FORWARD_CLOSURE_MAX, FORWARD_FK_TOL
 from .inertia import ArmInertia
@@ -170,7 +171,10 @@ def _checked(arm, inertia, legs0, leg_rates0, t_span, dt, poses0, load, where):
     if poses0 is None:
         poses0 = arm.per_module(lambda m, _, x: m.continuation(x)[0], r, tail=(arm.dof,))
     poses0 = arm.check_array(poses0, "poses0", where)
-    return r, rd, (t0, t1), poses0, None if load is None else np.asarray(load, float).reshape(6)
+    load = None if load is None else as_array(load, "load", where, tail=(6,))
+    if load is not None and load.shape != (6,):
+        raise ShrmError(f"{where}: load must be one wrench [F; T] of shape (6,), got {load.shape}")
+    return r, rd, (t0, t1), poses0, load
 
 
 def forward_dynamics(arm, inertia, legs0, leg_rates0, leg_forces, t_span, *, dt, poses0=None, load=None):
@@ -204,6 +208,9 @@ def forward_dynamics(arm, inertia, legs0, leg_rates0, leg_forces, t_span, *, dt,
     ForwardDynamics
     """
     where = "forward_dynamics"
+    if leg_forces is not None and not callable(leg_forces):
+        raise ShrmError(f"{where}: leg_forces must be a function (t, legs, leg_rates) -> (n, dof) N, or None; "
+                        f"got {type(leg_forces).__name__}")
     r, rd, (t0, t1), pose, load = _checked(arm, inertia, legs0, leg_rates0, t_span, dt, poses0, load, where)
     steps = max(1, int(np.ceil((t1 - t0) / dt * (1.0 - 8 * np.finfo(float).eps))))   # 0.3 / 0.1: 3 steps
     h = (t1 - t0) / steps
