@@ -93,9 +93,27 @@ def test_a_failed_fk_stops_with_one_line(monkeypatch):
     cfg, arm, legs0 = _arm("paper.toml")
     cls = type(arm.modules[0])
     real = cls.fk_track
-    monkeypatch.setattr(cls, "fk_track", lambda self, legs, start, **kw: type(
-        "R", (), dict(poses=np.asarray(real(self, legs, start, **kw).poses) + 1e-9))())
+    def off(self, legs, start, **kw):      # converged by its own account, but off the loops
+        out = real(self, legs, start, **kw)
+        return type("R", (), dict(poses=np.asarray(out.poses) + 1e-9, converged=out.converged))()
+
+    monkeypatch.setattr(cls, "fk_track", off)
     msg = r"forward_dynamics: the legs' FK fails at legs .*\(residual .* m\): the motion reaches a singular pose"
     with pytest.raises(ShrmError, match=msg) as e:
         forward_dynamics(arm, documented_inertia(arm), legs0, np.zeros_like(legs0), None, (0.0, 0.01), dt=0.01)
     assert "\n" not in str(e.value)
+
+
+def test_a_refused_newton_step_stops_with_one_line(monkeypatch):
+    """fk_track's own refusal (not converged: a singular pose, or a step to another branch)."""
+    cfg, arm, legs0 = _arm("paper.toml")
+    cls = type(arm.modules[0])
+    real = cls.fk_track
+
+    def refused(self, legs, start, **kw):
+        out = real(self, legs, start, **kw)
+        return type("R", (), dict(poses=out.poses, converged=np.zeros(np.shape(out.converged), bool)))()
+
+    monkeypatch.setattr(cls, "fk_track", refused)
+    with pytest.raises(ShrmError, match=r"forward_dynamics: the legs' FK fails at legs"):
+        forward_dynamics(arm, documented_inertia(arm), legs0, np.zeros_like(legs0), None, (0.0, 0.01), dt=0.01)

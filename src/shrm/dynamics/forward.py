@@ -105,13 +105,19 @@ class _Model:
         self.unit = np.concatenate([np.zeros((1, N)), np.eye(N)]).reshape(N + 1, arm.n, arm.dof)
 
     def fk(self, r):
-        """The poses (n, dof) at legs r by the types' fk_track from the last pose, and the residual (m)."""
+        """The poses (n, dof) at legs r by the types' fk_track from the last pose (converged: a
+        step it refuses, e.g. a jump to another branch, stops the run), and the residual (m)."""
         arm = self.arm
-        res = arm.per_module(lambda m, _, x, s: np.asarray(m.fk_track(x, s, tol=FORWARD_FK_TOL).poses, float),
-                             r, self.pose, tail=(arm.dof,))
+
+        def track(m, _, x, s):       # the pose and, in an extra column, 0 where Newton converged
+            out = m.fk_track(x, s, tol=FORWARD_FK_TOL)
+            return np.concatenate([np.asarray(out.poses, float), ~np.asarray(out.converged, bool)[..., None]], -1)
+
+        both = arm.per_module(track, r, self.pose, tail=(arm.dof + 1,))
+        res, failed = both[..., :-1], both[..., -1].any()
         back = arm.per_module(lambda m, _, p: np.asarray(m.ik(p), float), res, tail=(arm.dof,))
         resid = float(np.abs(back - r).max())
-        if not np.all(np.isfinite(res)) or not resid <= FORWARD_CLOSURE_MAX:
+        if failed or not np.all(np.isfinite(res)) or not resid <= FORWARD_CLOSURE_MAX:
             raise ShrmError(f"forward_dynamics: the legs' FK fails at legs {np.round(r, 6).tolist()} m (residual "
                             f"{resid:.3g} m): the motion reaches a singular pose")
         return res, resid
