@@ -49,13 +49,15 @@ def designs(kind, n, seed):
 
 
 def time_fk_all(cases):
-    t, counts = [], []
+    """Wall and CPU times (s) of fk_all on each case, and its (finite, real) counts."""
+    t, c, counts = [], [], []
     for base, platform, legs in cases:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = fk_all(base, platform, legs)
         t.append(time.perf_counter() - t0)
+        c.append(time.process_time() - c0)
         counts.append((int(res.n_finite), int(res.n_real)))
-    return np.array(t), counts
+    return np.array(t), np.array(c), counts
 
 
 def time_kernel(cases):
@@ -63,14 +65,15 @@ def time_kernel(cases):
     P0, c, X0 = start_system()
     n = X0.shape[0]
     X, tend, steps, rc, wk = np.zeros_like(X0), np.zeros(n), np.zeros(n, np.int64), np.zeros(n), K.workspace()
-    t, s = [], []
+    t, cpu, s = [], [], []
     for base, platform, legs in cases:
         P1 = _target(base, platform, legs)[0]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         K.track_all(X0, P0, P1, c, GAMMAS[0], X, tend, steps, rc, wk)
         t.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
         s.append(steps.mean())
-    return np.array(t), np.array(s)
+    return np.array(t), np.array(cpu), np.array(s)
 
 
 def time_bertini(cases, seed=1):
@@ -84,11 +87,14 @@ def time_bertini(cases, seed=1):
     return np.array(t), counts
 
 
-def row(name, t, unit="ms", extra=""):
+def row(name, t, cpu=None, unit="ms", extra=""):
+    """A table row: wall median and max, CPU median and max (this process), ratio of the CPU
+    median (the wall one without CPU times) to the 1 ms target."""
     f = 1e3 if unit == "ms" else 1.0
-    med, mx = np.median(t) * f, t.max() * f
-    ratio = f"{np.median(t) * 1e3 / TARGET_MS:8.1f}x" if unit == "ms" else ""
-    print(f"{name:38s} {med:10.2f} {mx:10.2f} {unit:>4s} {ratio:>9s}  {extra}")
+    ref = t if cpu is None else cpu
+    cm, cx = ("", "") if cpu is None else (f"{np.median(cpu) * f:10.2f}", f"{cpu.max() * f:10.2f}")
+    ratio = f"{np.median(ref) * 1e3 / TARGET_MS:8.1f}x" if unit == "ms" else ""
+    print(f"{name:38s} {np.median(t) * f:10.2f} {t.max() * f:10.2f} {cm:>10s} {cx:>10s} {unit:>4s} {ratio:>9s}  {extra}")
 
 
 def main():
@@ -100,23 +106,25 @@ def main():
     a = ap.parse_args()
     n, nb = (2, 0) if a.quick else (a.platforms, a.bertini)
     fk_all(DIETMAIER_BASE, DIETMAIER_PLATFORM, DIETMAIER_LEGS)          # compile
-    print(f"{'row (per platform, one thread)':38s} {'median':>10s} {'max':>10s} {'':4s} {'/ 1 ms':>9s}")
+    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
+    print(f"{'row (per platform, one thread)':38s} {'wall med':>10s} {'wall max':>10s} {'cpu med':>10s} {'cpu max':>10s} "
+          f"{'':4s} {'/ 1 ms':>9s}")
     general = designs("general", n, a.seed)
     for kind in ("Dietmaier", "general", "planar", "semi-regular"):
         cases = general if kind == "general" else designs(kind, n, a.seed + 1)
-        t, counts = time_fk_all(cases)
+        t, cpu, counts = time_fk_all(cases)
         fin = sorted({c[0] for c in counts})
-        row(f"fk_all, {kind}", t, extra=f"finite {fin}, real median {int(np.median([c[1] for c in counts]))}")
-    tk, steps = time_kernel(general)
-    row("tracking kernel alone, general", tk, extra=f"steps/path median {np.median(steps):.0f}, "
-        f"{np.median(tk / (40 * steps)) * 1e6:.1f} us/step")
+        row(f"fk_all, {kind}", t, cpu, extra=f"finite {fin}, real median {int(np.median([c[1] for c in counts]))}")
+    tk, ck, steps = time_kernel(general)
+    row("tracking kernel alone, general", tk, ck, extra=f"steps/path median {np.median(steps):.0f}, "
+        f"{np.median(ck / (40 * steps)) * 1e6:.1f} us/step (CPU)")
     if nb and importlib.util.find_spec("bertini") is None:
         print("Bertini 2: not installed (pip install bertini2)")
     elif nb:
         tb, cb = time_bertini(general[:nb])
         mine = time_fk_all(general[:nb])
         row("Bertini 2 (double, 256 paths)", tb, unit="s",
-            extra=f"(finite, real) {cb} vs fk_all {mine[1]}; Bertini / fk_all {np.median(tb) / np.median(mine[0]):.0f}x")
+            extra=f"(finite, real) {cb} vs fk_all {mine[2]}; Bertini / fk_all {np.median(tb) / np.median(mine[0]):.0f}x")
 
 
 if __name__ == "__main__":

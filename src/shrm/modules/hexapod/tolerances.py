@@ -82,8 +82,10 @@ HEXAPOD_FK_CORRECTOR_FIRST = 0.3
 #: homotopy time.  First step of a path, t in [0, 1].
 HEXAPOD_FK_STEP0 = 0.1
 
-#: 1.  Factor on a path's step after a corrector of 1, 2, 3 Newton iterations.
-HEXAPOD_FK_STEP_GROWTH = (3.0, 2.0, 1.25)
+#: 1.  Factor on a path's step after a corrector of 1, 2, 3 Newton iterations (the corrector
+#: also stops once |step|^2 / |previous step|, the next step's estimate, is below
+#: HEXAPOD_FK_CORRECTOR_TOL |x|: docs/hexapod-fk.md, the measured variants).
+HEXAPOD_FK_STEP_GROWTH = (3.0, 1.6, 1.0)
 
 #: homotopy time.  A path whose step falls below this before t = 1 is ended there (a singular
 #: end point: a multiple solution, or one going to infinity) and flagged.

@@ -57,16 +57,20 @@ P_R2 = 6
 P_COLS = 7
 #: unknowns (e0..e3, g0..g3) and equations (S1, six S2, S3)
 NX = 8
+QUAD = 0.1
 #: path status codes
 REGULAR, AT_INFINITY, SINGULAR, FAILED = 0, 1, 2, 3
 
 #: scratch arrays of one path, (name, shape), complex128: declared once, allocated by
 #: :func:`workspace`, indexed by the W_<name> constants derived below
 WORKSPACE = (("P", (6, P_COLS)), ("H", (NX,)), ("Ht", (NX,)), ("J", (NX, NX)), ("u", (4,)), ("w", (4,)),
-             ("xprev", (NX,)), ("dprev", (NX,)), ("dx", (NX,)), ("dn", (NX,)), ("xp", (NX,)))
+             ("xprev", (NX,)), ("dprev", (NX,)), ("dx", (NX,)), ("dn", (NX,)), ("xp", (NX,)), ("piv", (NX,)))
+#: the slots of :data:`WORKSPACE` that hold integers (the LU's row swaps); the others are complex128
+INT_SLOTS = ("piv",)
 _SLOT = {name: i for i, (name, _) in enumerate(WORKSPACE)}
 W_P, W_H, W_HT, W_J, W_U, W_W = _SLOT["P"], _SLOT["H"], _SLOT["Ht"], _SLOT["J"], _SLOT["u"], _SLOT["w"]
 W_XPREV, W_DPREV, W_DX, W_DN, W_XP = _SLOT["xprev"], _SLOT["dprev"], _SLOT["dx"], _SLOT["dn"], _SLOT["xp"]
+W_PIV = _SLOT["piv"]
 
 
 @_jit
@@ -83,32 +87,106 @@ def apply_n(v, P, j, out):
 
 
 @_jit
-def evaluate(x, P, dP, c, H, J, Ht, u, w):
-    """H = (S1, S2, S3)(x; P), J = dH/dx (8, 8) and Ht = dH/dtau along dP (module docstring)."""
-    ee = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]
-    H[0] = x[0] * x[4] + x[1] * x[5] + x[2] * x[6] + x[3] * x[7]
-    Ht[0] = 0.0
-    for k in range(4):
-        J[0, k] = x[4 + k]
-        J[0, 4 + k] = x[k]
-    for j in range(6):
-        apply_n(x, P, j, u)
-        for k in range(4):
-            u[k] -= 2.0 * x[4 + k]
-        r2 = P[j, P_R2]
-        H[1 + j] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3] - r2 * ee
-        apply_n(u, P, j, w)
-        for k in range(4):
-            J[1 + j, k] = -2.0 * w[k] - 2.0 * r2 * x[k]
-            J[1 + j, 4 + k] = -4.0 * u[k]
-        apply_n(x, dP, j, w)
-        Ht[1 + j] = 2.0 * (u[0] * w[0] + u[1] * w[1] + u[2] * w[2] + u[3] * w[3]) - dP[j, P_R2] * ee
+def _leg(e0, e1, e2, e3, P, j):
+    """N(a_j, b_j) e (:func:`apply_n`) of the quaternion (e0, e1, e2, e3), as four scalars."""
+    d0, d1, d2 = P[j, P_A] - P[j, P_B], P[j, P_A + 1] - P[j, P_B + 1], P[j, P_A + 2] - P[j, P_B + 2]
+    s0, s1, s2 = P[j, P_A] + P[j, P_B], P[j, P_A + 1] + P[j, P_B + 1], P[j, P_A + 2] + P[j, P_B + 2]
+    return (d0 * e1 + d1 * e2 + d2 * e3, -d0 * e0 - (s1 * e3 - s2 * e2), -d1 * e0 - (s2 * e1 - s0 * e3),
+            -d2 * e0 - (s0 * e2 - s1 * e1))
+
+
+@_jit
+def residual_jacobian(x, P, c, H, J, with_j=True):
+    """H = (S1, S2, S3)(x; P) and, if ``with_j``, J = dH/dx (8, 8) (module docstring), on
+    scalars: the corrector's evaluation (no tangent part, :func:`tangent_rhs`)."""
+    e0, e1, e2, e3, g0, g1, g2, g3 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
+    ee = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3
+    H[0] = e0 * g0 + e1 * g1 + e2 * g2 + e3 * g3
     s = -1.0 + 0.0j
     for k in range(NX):
         s += c[k] * x[k]
-        J[7, k] = c[k]
     H[7] = s
-    Ht[7] = 0.0
+    for j in range(6):
+        n0, n1, n2, n3 = _leg(e0, e1, e2, e3, P, j)
+        u0, u1, u2, u3 = n0 - 2.0 * g0, n1 - 2.0 * g1, n2 - 2.0 * g2, n3 - 2.0 * g3
+        r2 = P[j, P_R2]
+        H[1 + j] = u0 * u0 + u1 * u1 + u2 * u2 + u3 * u3 - r2 * ee
+        if not with_j:
+            continue
+        w0, w1, w2, w3 = _leg(u0, u1, u2, u3, P, j)
+        J[1 + j, 0], J[1 + j, 1] = -2.0 * (w0 + r2 * e0), -2.0 * (w1 + r2 * e1)
+        J[1 + j, 2], J[1 + j, 3] = -2.0 * (w2 + r2 * e2), -2.0 * (w3 + r2 * e3)
+        J[1 + j, 4], J[1 + j, 5], J[1 + j, 6], J[1 + j, 7] = -4.0 * u0, -4.0 * u1, -4.0 * u2, -4.0 * u3
+    if with_j:
+        J[0, 0], J[0, 1], J[0, 2], J[0, 3], J[0, 4], J[0, 5], J[0, 6], J[0, 7] = g0, g1, g2, g3, e0, e1, e2, e3
+        for k in range(NX):
+            J[7, k] = c[k]
+
+
+@_jit
+def tangent_rhs(x, P, dP, Ht):
+    """Ht = dH/dtau (8,) at x along the parameter direction dP (module docstring)."""
+    e0, e1, e2, e3 = x[0], x[1], x[2], x[3]
+    ee = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3
+    Ht[0], Ht[7] = 0.0, 0.0
+    for j in range(6):
+        n0, n1, n2, n3 = _leg(e0, e1, e2, e3, P, j)
+        m0, m1, m2, m3 = _leg(e0, e1, e2, e3, dP, j)
+        u0, u1, u2, u3 = n0 - 2.0 * x[4], n1 - 2.0 * x[5], n2 - 2.0 * x[6], n3 - 2.0 * x[7]
+        Ht[1 + j] = 2.0 * (u0 * m0 + u1 * m1 + u2 * m2 + u3 * m3) - dP[j, P_R2] * ee
+
+
+@_jit
+def evaluate(x, P, dP, c, H, J, Ht, u, w):
+    """H = (S1, S2, S3)(x; P), J = dH/dx (8, 8) and Ht = dH/dtau along dP (module docstring);
+    u, w (4,) are unused (kept for the callers' layout)."""
+    residual_jacobian(x, P, c, H, J)
+    tangent_rhs(x, P, dP, Ht)
+
+
+@_jit
+def lu_factor(A, piv):
+    """A (n, n) complex = its LU factors in place (partial pivoting on |Re| + |Im|), the row
+    swaps in piv (n,) int; False if a pivot is exactly zero."""
+    n = A.shape[0]
+    for col in range(n):
+        p = col
+        best = _l1(A[col, col])
+        for i in range(col + 1, n):
+            v = _l1(A[i, col])
+            if v > best:
+                p, best = i, v
+        piv[col] = p
+        if best == 0.0:
+            return False
+        if p != col:
+            for k in range(n):
+                A[col, k], A[p, k] = A[p, k], A[col, k]
+        inv = 1.0 / A[col, col]
+        for i in range(col + 1, n):
+            f = A[i, col] * inv
+            A[i, col] = f
+            for k in range(col + 1, n):
+                A[i, k] -= f * A[col, k]
+    return True
+
+
+@_jit
+def lu_solve(A, piv, b):
+    """b = A^-1 b (in place) from the factors of :func:`lu_factor`."""
+    n = b.shape[0]
+    for col in range(n):
+        p = piv[col]
+        if p != col:
+            b[col], b[p] = b[p], b[col]
+    for col in range(n):
+        for i in range(col + 1, n):
+            b[i] -= A[i, col] * b[col]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for k in range(i + 1, n):
+            s -= A[i, k] * b[k]
+        b[i] = s / A[i, i]
 
 
 @_jit
@@ -151,39 +229,6 @@ def _l1(z):
 
 
 @_jit
-def solve2_inplace(A, b, d):
-    """b = A^-1 b and d = A^-1 d for a complex (n, n) A (overwritten), partial pivoting."""
-    n = b.shape[0]
-    for col in range(n):
-        p = col
-        for i in range(col + 1, n):
-            if _l1(A[i, col]) > _l1(A[p, col]):
-                p = i
-        if A[p, col] == 0:
-            return False
-        if p != col:
-            for k in range(n):
-                A[col, k], A[p, k] = A[p, k], A[col, k]
-            b[col], b[p] = b[p], b[col]
-            d[col], d[p] = d[p], d[col]
-        inv = 1.0 / A[col, col]
-        for i in range(col + 1, n):
-            f = A[i, col] * inv
-            for k in range(col + 1, n):
-                A[i, k] -= f * A[col, k]
-            b[i] -= f * b[col]
-            d[i] -= f * d[col]
-    for i in range(n - 1, -1, -1):
-        s, q = b[i], d[i]
-        for k in range(i + 1, n):
-            s -= A[i, k] * b[k]
-            q -= A[i, k] * d[k]
-        inv = 1.0 / A[i, i]
-        b[i], d[i] = s * inv, q * inv
-    return True
-
-
-@_jit
 def _set_params(P0, dP, t, gamma, P):
     """P = P0 + tau dP at time t; returns dtau/dt (tau = t / (t + gamma (1 - t)))."""
     den = t + gamma * (1.0 - t)
@@ -204,26 +249,32 @@ def _norm(v):
 
 @_jit
 def correct(x, t, P0, dP, c, gamma, wk, iters, first, tol, dx):
-    """Newton on H(., t) from x (in place), at most ``iters`` steps, each solving for the Newton
-    step and the tangent dx/dt (into ``dx``) with one LU.  Returns the iterations used once the
-    step falls below ``tol`` |x|, 0 when it does not (or when the first step exceeds
-    ``first`` |x|)."""
-    P, H, Ht, J, u, w = wk[W_P], wk[W_H], wk[W_HT], wk[W_J], wk[W_U], wk[W_W]
+    """Newton on H(., t) from x (in place), at most ``iters`` steps.  Returns the iterations
+    used once the step, or from the second on the estimate |step|^2 / |previous step| of the
+    next one (quadratic convergence), falls below ``tol`` |x| (and then the tangent dx/dt into
+    ``dx``, from the last LU); 0 when it does not (or when the first step exceeds ``first`` |x|)."""
+    P, H, J, piv = wk[W_P], wk[W_H], wk[W_J], wk[W_PIV]
     dtau = _set_params(P0, dP, t, gamma, P)
+    prev = np.inf
     for it in range(iters):
-        evaluate(x, P, dP, c, H, J, Ht, u, w)
+        residual_jacobian(x, P, c, H, J, True)
+        if not lu_factor(J, piv):
+            return 0
         for k in range(NX):
             H[k] = -H[k]
-            dx[k] = -Ht[k] * dtau
-        if not solve2_inplace(J, H, dx):
-            return 0
+        lu_solve(J, piv, H)
         for k in range(NX):
             x[k] += H[k]
         step, size = _norm(H), max(_norm(x), SCALE_FLOOR)
         if it == 0 and step > first * size:
             return 0
-        if step <= tol * size:
+        if step <= tol * size or (it > 0 and step * step <= tol * size * prev):
+            tangent_rhs(x, P, dP, dx)
+            for k in range(NX):
+                dx[k] = -dx[k] * dtau
+            lu_solve(J, piv, dx)
             return it + 1
+        prev = step
     return 0
 
 
@@ -292,5 +343,6 @@ def track_all(X0, P0, P1, c, gamma, X, tend, steps, rcond, wk):
 
 
 def workspace():
-    """The scratch arrays of :data:`WORKSPACE`, complex128, as a tuple in its order."""
-    return tuple(np.zeros(shape, np.complex128) for _, shape in WORKSPACE)
+    """The scratch arrays of :data:`WORKSPACE` (complex128; int64 for :data:`INT_SLOTS`), as a
+    tuple in its order."""
+    return tuple(np.zeros(shape, np.int64 if name in INT_SLOTS else np.complex128) for name, shape in WORKSPACE)

@@ -8,16 +8,16 @@ import pathlib
 from ....engine import resolve
 
 
-@functools.lru_cache(maxsize=2)
-def kernels(engine=None):
-    """The kernel module of ``engine`` (None, "auto", "numba" or "numpy"; see :func:`shrm.engine.resolve`)
+@functools.lru_cache(maxsize=4)
+def kernels(engine=None, part="_kernels"):
+    """The kernel module ``part`` (``"_kernels"``, the tracker, or ``"_post"``, the end-point
+    processing) of ``engine`` (None, "auto", "numba" or "numpy"; see :func:`shrm.engine.resolve`)
     and the engine's name: (module, "numba" | "numpy")."""
     name = resolve(engine)
     if name == "numba":
-        from . import _kernels
-        return _kernels, name
-    path = pathlib.Path(__file__).with_name("_kernels.py")
-    spec = importlib.util.spec_from_file_location(__package__ + "._kernels_pure", path)
+        return importlib.import_module(f"{__package__}.{part}"), name
+    path = pathlib.Path(__file__).with_name(f"{part}.py")
+    spec = importlib.util.spec_from_file_location(f"{__package__}.{part}_pure", path)
     module = importlib.util.module_from_spec(spec)
     module._PURE = True
     spec.loader.exec_module(module)

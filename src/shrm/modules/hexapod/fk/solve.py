@@ -13,20 +13,9 @@ import functools
 import numpy as np
 
 from ....errors import ShrmError
-from ..tolerances import (
-    HEXAPOD_FK_DISTINCT_TOL,
-    HEXAPOD_FK_END_ZONE,
-    HEXAPOD_FK_INFINITY_TOL,
-    HEXAPOD_FK_LEG_RTOL,
-    HEXAPOD_FK_REAL_TOL,
-    HEXAPOD_FK_REAL_TRY_TOL,
-    HEXAPOD_FK_RETRIES,
-    HEXAPOD_FK_SINGULAR_RCOND,
-)
+from ..tolerances import HEXAPOD_FK_RETRIES
 from .engines import kernels
-from .polish import polish
-from .result import (AT_INFINITY, FAILED, MISSING, N_SOLUTIONS, REGULAR, SINGULAR, HexapodFkAll)
-from .study import normalised, pose_from_study
+from .result import FAILED, MISSING, N_SOLUTIONS, REGULAR, HexapodFkAll
 
 #: the gammas of the successive attempts on one platform (unit complex numbers, fixed so that a
 #: result is reproducible); attempt k uses GAMMAS[k]
@@ -78,81 +67,37 @@ def _target(base, platform, legs):
     return P1, ca, cb, s
 
 
-def _attempt(P1, gamma, K):
-    """Track the 40 start solutions to P1 with ``gamma`` by the kernel module K (:mod:`.engines`):
-    (X (40, 8), status (40,), rcond (40,), steps)."""
+def _attempt(P1, gamma, K, Q):
+    """Track the 40 start solutions to P1 with ``gamma`` by the kernel modules K, Q
+    (:mod:`.engines`): normalised end points (40, 8) and their status (40,) (:func:`._post.classify`),
+    and the steps."""
     P0, c, X0 = start_system()
     n = X0.shape[0]
     X, tend, steps, rc = np.zeros_like(X0), np.zeros(n), np.zeros(n, np.int64), np.zeros(n)
     K.track_all(X0, P0, P1, c, gamma, X, tend, steps, rc, K.workspace())
-    xn, ee = normalised(X)
-    status = np.where(ee < HEXAPOD_FK_INFINITY_TOL, AT_INFINITY,
-                      np.where(rc < HEXAPOD_FK_SINGULAR_RCOND, SINGULAR, REGULAR))
-    status = np.where(tend < 1.0 - HEXAPOD_FK_END_ZONE, FAILED, status)
-    status = np.where((tend < 1.0) & (status == REGULAR), SINGULAR, status)
-    return xn, status.astype(np.int8), rc, int(steps.sum())
+    xn, status = np.empty_like(X), np.empty(n, np.int8)
+    Q.classify(X, tend, rc, xn, status)
+    return xn, status, int(steps.sum())
 
 
-def _distance(x, y):
-    """Relative distance of normalised Study parameters x (k, 8) and y (m, 8), up to sign (k, m)."""
-    d = np.minimum(np.abs(x[:, None] - y[None]).max(-1), np.abs(x[:, None] + y[None]).max(-1))
-    return d / np.maximum(np.maximum(np.abs(x).max(-1)[:, None], np.abs(y).max(-1)[None]), 1.0)
-
-
-def _merge(kept, xn, status):
-    """Add the regular end points of xn not yet in ``kept`` (list); True if two regular paths of
-    this attempt ended at one point (a path jumped)."""
-    reg = xn[status == REGULAR]
-    close = _distance(reg, reg) < HEXAPOD_FK_DISTINCT_TOL
-    jumped = bool(np.triu(close, 1).any())
-    new = ~np.tril(close, -1).any(axis=1)           # not a repeat of an earlier one of this attempt
-    if kept:
-        new &= _distance(reg, np.array(kept)).min(axis=1) >= HEXAPOD_FK_DISTINCT_TOL
-    kept.extend(reg[new])
-    return jumped
-
-
-def _solve_one(P1, retries, K):
-    """Solutions of one scaled platform: (x (40, 8), status (40,), complete, attempts, steps)."""
-    kept, steps = [], 0
+def _solve_one(P1, retries, K, Q):
+    """Solutions of one scaled platform: (x (40, 8), status (40,), complete, attempts, steps).
+    The distinct regular end points of all attempts (:func:`._post.merge`) come first, then the
+    other end points of the last attempt."""
+    kept, nkept, steps = np.full((N_SOLUTIONS, 8), np.nan + 0j), 0, 0
     for k in range(retries + 1):
-        xn, status, _, n = _attempt(P1, GAMMAS[k % len(GAMMAS)], K)
+        xn, status, n = _attempt(P1, GAMMAS[k % len(GAMMAS)], K, Q)
         steps += n
-        jumped = _merge(kept, xn, status)
-        if len(kept) >= N_SOLUTIONS or not (jumped or (status == FAILED).any()):
+        nkept, jumped = Q.merge(kept, nkept, xn, status)
+        if nkept >= N_SOLUTIONS or not (jumped or (status == FAILED).any()):
             break
-    other = [(x, s) for x, s in zip(xn, status) if s != REGULAR]
-    x = np.full((N_SOLUTIONS, 8), np.nan + 0j)
-    st = np.full(N_SOLUTIONS, MISSING, np.int8)
-    rows = [(xk, REGULAR) for xk in kept] + other
-    for i, (xk, sk) in enumerate(rows[:N_SOLUTIONS]):
-        x[i], st[i] = xk, sk
-    complete = len(kept) >= N_SOLUTIONS or not (jumped or (status == FAILED).any())
+    other = status != REGULAR
+    m = min(int(other.sum()), N_SOLUTIONS - nkept)
+    x, st = kept, np.full(N_SOLUTIONS, MISSING, np.int8)
+    st[:nkept] = REGULAR
+    x[nkept:nkept + m], st[nkept:nkept + m] = xn[other][:m], status[other][:m]
+    complete = nkept >= N_SOLUTIONS or not (jumped or (status == FAILED).any())
     return x, st, complete, k + 1, steps
-
-
-def _real_solutions(base, platform, legs, q, p, xn, status):
-    """Polished real poses of one platform: (is_real (40,), q (40, 4), p (40, 3), error (40,), doubt (40,))."""
-    size = np.maximum(np.nan_to_num(np.abs(xn), nan=0.0).max(-1), 1.0)
-    im = np.nan_to_num(np.abs(xn.imag).max(-1), nan=np.inf) / size
-    finite = (status == REGULAR) | (status == SINGULAR)
-    tried = finite & (im <= HEXAPOD_FK_REAL_TRY_TOL)
-    qr = np.full((N_SOLUTIONS, 4), np.nan)
-    pr = np.full((N_SOLUTIONS, 3), np.nan)
-    err = np.full(N_SOLUTIONS, np.nan)
-    doubt = (finite & (im > HEXAPOD_FK_REAL_TOL) & tried) | (status == SINGULAR)
-    if tried.any():
-        qq, pp, ee = polish(base, platform, legs, q[tried].real, p[tried].real)
-        qr[tried], pr[tried], err[tried] = qq, pp, ee
-    is_real = tried & (err <= HEXAPOD_FK_LEG_RTOL)
-    doubt |= tried & ~is_real & (im <= HEXAPOD_FK_REAL_TOL)
-    idx = np.flatnonzero(is_real)
-    for a, i in enumerate(idx):          # two end points polished to one pose: count it once
-        for j in idx[:a]:
-            if is_real[j] and np.abs(qr[i] - qr[j]).max() + np.abs(pr[i] - pr[j]).max() / legs.max() \
-                    < HEXAPOD_FK_DISTINCT_TOL:
-                is_real[i], doubt[i], doubt[j] = False, True, True
-    return is_real, qr, pr, err, doubt
 
 
 def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES, engine=None):
@@ -180,27 +125,24 @@ def fk_all(base, platform, legs, *, retries=HEXAPOD_FK_RETRIES, engine=None):
     """
     if not isinstance(retries, (int, np.integer)) or retries < 0:
         raise ShrmError(f"hexapod fk_all: retries must be a non-negative integer, got {retries!r}")
-    K, name = kernels(engine)
+    (K, name), (Q, _) = kernels(engine), kernels(engine, "_post")
     base, platform, legs, shape = _check(base, platform, legs)
-    parts = [_platform(base[i], platform[i], legs[i], int(retries), K) for i in range(len(legs))]
+    parts = [_platform(base[i], platform[i], legs[i], int(retries), K, Q) for i in range(len(legs))]
     return HexapodFkAll.stack(parts, shape, engine=name)
 
 
-def _platform(base, platform, legs, retries, K):
+def _platform(base, platform, legs, retries, K, Q):
     """The fields of :class:`HexapodFkAll` for one platform (dict)."""
     P1, ca, cb, s = _target(base, platform, legs)
-    xn, status, complete, attempts, steps = _solve_one(P1, retries, K)
-    q, p = pose_from_study(xn)
-    q = np.where((status == AT_INFINITY)[:, None], np.nan, q)
-    p = s * p + ca - np.einsum("nij,j->ni", _rot(q), cb)
-    is_real, qr, pr, err, doubt = _real_solutions(base, platform, legs, q, p, xn, status)
-    order = np.lexsort((np.arange(N_SOLUTIONS), ~is_real))
+    xn, status, complete, attempts, steps = _solve_one(P1, retries, K, Q)
+    q, p = np.empty((N_SOLUTIONS, 4), np.complex128), np.empty((N_SOLUTIONS, 3), np.complex128)
+    Q.poses(xn, status, s, ca, cb, q, p)
+    is_real, doubt = np.empty(N_SOLUTIONS, np.bool_), np.empty(N_SOLUTIONS, np.bool_)
+    qr, pr, err = np.empty((N_SOLUTIONS, 4)), np.empty((N_SOLUTIONS, 3)), np.empty(N_SOLUTIONS)
+    Q.real_solutions(np.ascontiguousarray(base), np.ascontiguousarray(platform), np.ascontiguousarray(legs),
+                     q, p, xn, status, is_real, qr, pr, err, doubt)
+    order = np.argsort(~is_real, kind="stable")
     return dict(quaternion=q[order], position=p[order], study=xn[order], status=status[order],
                 is_real=is_real[order], real_quaternion=qr[order], real_position=pr[order],
                 leg_error=err[order], uncertain_solution=doubt[order], complete=complete,
                 attempts=attempts, steps=steps)
-
-
-def _rot(q):
-    from .study import rotation
-    return rotation(np.nan_to_num(q))
