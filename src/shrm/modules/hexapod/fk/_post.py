@@ -69,13 +69,33 @@ def classify(X, tend, rcond, xn, status):
 
 
 @_jit
-def distance(x, y):
-    """Relative distance of normalised Study parameters x, y (8,) up to sign (:func:`.solve._distance`)."""
-    dm, dp, sx, sy = 0.0, 0.0, 0.0, 0.0
+def _size(x):
+    """max(max_k |x_k|, 1) of Study parameters x (8,): the scale of :func:`close`."""
+    s = 1.0
     for k in range(8):
-        dm, dp = max(dm, abs(x[k] - y[k])), max(dp, abs(x[k] + y[k]))
-        sx, sy = max(sx, abs(x[k])), max(sy, abs(y[k]))
-    return min(dm, dp) / max(max(sx, sy), 1.0)
+        s = max(s, abs(x[k]))
+    return s
+
+
+@_jit
+def _within(x, y, sign, bound):
+    """max_k |x_k - sign y_k| < bound, rejecting on the cheap bound max(|Re|, |Im|) first."""
+    big = 0.0
+    for k in range(8):
+        z = x[k] - sign * y[k]
+        if max(abs(z.real), abs(z.imag)) >= bound:
+            return False
+        big = max(big, abs(z))
+    return big < bound
+
+
+@_jit
+def close(x, y, sx, sy):
+    """The relative distance of normalised Study parameters x, y (8,), up to sign, is below
+    HEXAPOD_FK_DISTINCT_TOL: min(max|x - y|, max|x + y|) / max(sx, sy) with sx, sy their
+    :func:`_size`."""
+    bound = HEXAPOD_FK_DISTINCT_TOL * max(sx, sy)
+    return _within(x, y, 1.0, bound) or _within(x, y, -1.0, bound)
 
 
 @_jit
@@ -84,16 +104,21 @@ def merge(kept, nkept, xn, status):
     yet in it; returns (new nkept, a path jumped: two regular end points of this attempt at one
     point).  Rows beyond kept's length are dropped (at most 40 distinct solutions)."""
     jumped = False
-    n0 = nkept
-    for i in range(xn.shape[0]):
+    n0, n = nkept, xn.shape[0]
+    sizes, ksizes = np.empty(n), np.empty(n0)
+    for i in range(n):
+        sizes[i] = _size(xn[i])
+    for k in range(n0):
+        ksizes[k] = _size(kept[k])
+    for i in range(n):
         if status[i] != REGULAR:
             continue
         new = True
         for k in range(i):
-            if status[k] == REGULAR and distance(xn[i], xn[k]) < HEXAPOD_FK_DISTINCT_TOL:
+            if status[k] == REGULAR and close(xn[i], xn[k], sizes[i], sizes[k]):
                 jumped, new = True, False
         for k in range(n0):
-            if new and distance(xn[i], kept[k]) < HEXAPOD_FK_DISTINCT_TOL:
+            if new and close(xn[i], kept[k], sizes[i], ksizes[k]):
                 new = False
         if new and nkept < kept.shape[0]:
             kept[nkept] = xn[i]

@@ -93,7 +93,10 @@ class HexapodFkAll:
     def stack(cls, parts, shape, engine="numba"):
         """Stack per-platform dicts (:func:`.solve._platform`) into a result of leading ``shape``."""
         fields = [f.name for f in dataclasses.fields(cls) if f.name != "info"]
-        arrays = {k: np.stack([np.asarray(d[k]) for d in parts]) for k in fields}
+        if len(parts) == 1:
+            arrays = {k: np.asarray(parts[0][k])[None] for k in fields}
+        else:
+            arrays = {k: np.stack([np.asarray(d[k]) for d in parts]) for k in fields}
         arrays = {k: v.reshape(tuple(shape) + v.shape[1:]) for k, v in arrays.items()}
         return cls(**arrays, info=_info(engine))
 
