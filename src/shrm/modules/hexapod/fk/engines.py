@@ -1,6 +1,7 @@
-"""The two engines of the 6-UPS forward kinematics: the kernel file :mod:`._kernels` compiled by
-numba (extra ``fast``), or the same file run as plain Python on numpy arrays (a reference, about
-a thousand times slower: the arithmetic is written once, STYLE habit 8)."""
+"""The two engines of the 6-UPS forward kinematics: the kernel files :mod:`._kernels` (the
+tracker) and :mod:`._post` (the end-point processing) compiled by numba (extra ``fast``), or the
+same files run as plain Python on numpy arrays (a reference, about a thousand times slower: the
+arithmetic is written once, STYLE habit 8)."""
 import functools
 import importlib.util
 import pathlib
