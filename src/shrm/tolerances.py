@@ -304,3 +304,8 @@ FORWARD_FK_TOL = 1e-13
 #: m.  The largest closure residual max |ik(pose) - legs| the forward dynamics accepts: above
 #: it the FK failed (a singular pose) and the integration stops with one ShrmError line.
 FORWARD_CLOSURE_MAX = 1e-12
+
+# ------------------------------------------- timing under force limits (shrm.arm.path.optimal_timing)
+#: 1 (relative to the limit).  A leg force or rate of the fastest timing may exceed its limit by
+#: this share: toppra's LPs (seidel) solve to ~1e-9 relative, its s_dot = sqrt(x) rounds.
+TIMING_LIMIT_TOL = 1e-6
