@@ -43,8 +43,14 @@ class OptimalTiming:
                                     the samples (accelerations with s_ddot[k])
     forces : (N, n, dof) N          leg forces at the samples (tension positive), with s_ddot[k]
     force_limits, rate_limits : (n, dof)  N and m/s (+inf: unlimited)
-    force_ratio, rate_ratio : (N,)  largest |F| / force_max (both sides of every sample) and
-                                    |rate| / rate_max at every sample, measured by :func:`timing_check`
+    force_ratio : (2, N)            largest |F| / force_max at every sample with the acceleration of
+                                    the segment after it (row 0) and before it (row 1), measured
+                                    by :func:`timing_check`
+    rate_ratio : (N,)               largest |rate| / rate_max at every sample
+    s_dot_max : (N,) 1/s            the top of toppra's controllable set at every sample: the
+                                    largest s_dot from which the rest of the path can still be
+                                    timed within the limits (time-optimal: every segment has a
+                                    limit active at its start or end, or s_dot at its end is this)
     """
 
     times: np.ndarray
@@ -59,6 +65,7 @@ class OptimalTiming:
     rate_limits: np.ndarray
     force_ratio: np.ndarray
     rate_ratio: np.ndarray
+    s_dot_max: np.ndarray
 
     @property
     def duration(self):
@@ -199,7 +206,7 @@ def optimal_timing(arm, legs, poses, inertia, force_max, *, rate_max=None, load=
     path = toppra.SplineInterpolator(s, legs.reshape(len(s), -1))
     algo = toppra.algorithm.TOPPRA(_constraints(toppra, a, b, c, q1, F_max, r_max), path, gridpoints=s,
                                    solver_wrapper="seidel")
-    sdd, sd, _ = algo.compute_parameterization(0.0, 0.0)
+    sdd, sd, _, K = algo.compute_parameterization(0.0, 0.0, return_data=True)
     if sd is None:
         raise ShrmError(f"{where}: no timing keeps every leg within its limits (toppra: the path is not controllable)")
     sd = np.sqrt(np.maximum(np.asarray(sd, float) ** 2, 0.0))
@@ -210,11 +217,12 @@ def optimal_timing(arm, legs, poses, inertia, force_max, *, rate_max=None, load=
     accels = q1 * u[:, None, None] + q2 * (sd ** 2)[:, None, None]
     F, f_ratio, r_ratio = timing_check(arm, inertia, poses, s, sd, u, q, q1, q2, F_max, r_max, load)
     return OptimalTiming(times=times, s=s, s_dot=sd, s_ddot=u, legs=legs, rates=rates, accels=accels, forces=F,
-                         force_limits=F_max, rate_limits=r_max, force_ratio=f_ratio, rate_ratio=r_ratio)
+                         force_limits=F_max, rate_limits=r_max, force_ratio=f_ratio, rate_ratio=r_ratio,
+                         s_dot_max=np.sqrt(np.maximum(K[:, 1], 0.0)))
 
 
 def timing_check(arm, inertia, poses, s, sd, u, q, q1, q2, F_max, r_max, load=None):
-    """(forces (N, n, dof) with u[k], largest |F| / F_max (N,) over both sides of each sample,
+    """(forces (N, n, dof) with u[k], largest |F| / F_max (2, N) with u[k] and u[k - 1],
     |rate| / r_max (N,)): one inverse_dynamics call at the timed states (rates q' s_dot,
     accelerations q' u + q'' s_dot^2 with the segment after (u[k]) and before (u[k - 1]))."""
     from ...dynamics import inverse_dynamics
@@ -225,6 +233,6 @@ def timing_check(arm, inertia, poses, s, sd, u, q, q1, q2, F_max, r_max, load=No
     acc = np.stack([q1 * u[:, None, None] + q2 * x, q1 * before[:, None, None] + q2 * x])
     F = inverse_dynamics(arm, np.stack([q] * 2), np.stack([rates] * 2), acc, inertia, load=load,
                          poses=np.stack([poses] * 2)).leg_forces
-    f_ratio = (np.abs(F) / F_max).max((0, -1, -2))
+    f_ratio = (np.abs(F) / F_max).max((-1, -2))
     r_ratio = (np.abs(rates) / r_max).max((-1, -2))
     return F[0], f_ratio, r_ratio
