@@ -89,3 +89,31 @@ def test_legs_that_do_not_move_one_line(paper):
     arm, inert, load, legs, poses = paper
     with pytest.raises(ShrmError, match="do not move"):
         optimal_timing(arm, legs[[0, 0, 0]], poses[[0, 0, 0]], inert, 1e4, rate_max=0.5)
+
+
+def test_cli_force_max_needs_the_configs_inertia(capsys):
+    from shrm.cli import main
+
+    line = ["--line", "0.5", "0.5", "3.5", "--to", "0.55", "0.5", "3.45", "--steps", "4"]
+    assert main(["path", str(ROOT / "examples" / "paper_limits.toml"), *line, "--force-max", "400"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("shrm: error: --force-max needs the config's inertia model") and "\n" not in err
+
+
+def test_cli_force_max_times_the_path(capsys, monkeypatch, tmp_path):
+    """With an inertia model (the config's keys come with the config's dynamics; here the
+    documented model is given in its place) the path is timed under force_max and rate_max."""
+    import shrm.arm.path.cli as path_cli
+    from shrm.cli import main
+
+    cfg_file = ROOT / "examples" / "paper_limits.toml"
+    cfg, arm, _ = _arm("paper_limits.toml")
+    monkeypatch.setattr(path_cli, "config_inertia", lambda c: (documented_inertia(arm), np.r_[cfg.force, cfg.torque]))
+    line = ["--line", "0.5", "0.5", "3.5", "--to", "0.55", "0.5", "3.45", "--steps", "6", "--engine", "numpy"]
+    out = tmp_path / "p.csv"
+    assert main(["path", str(cfg_file), *line, "--force-max", "400", "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "the fastest timing under --force-max and rate_max" in text
+    assert "forces within their limit: yes" in text, text
+    assert main(["path", str(cfg_file), *line, "--force-max", "400", "--duration", "2"]) == 2
+    assert "does not take --duration" in capsys.readouterr().err

@@ -47,6 +47,9 @@ def add_subcommands(subparsers):
     p.add_argument("--duration", type=positive_float(DURATION_MAX_S), default=None, metavar="S",
                    help="total time (s; the fastest timing under the config's rate_max scaled to it; "
                         "default: that fastest timing, else 1 s equally spaced)")
+    p.add_argument("--force-max", type=positive_float(DURATION_MAX_S), default=None, metavar="N",
+                   help="|leg force| limit of every leg (N): the fastest timing under it and rate_max "
+                        "(needs the config's inertia model; docs/dynamics.md)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the path (.csv or .json; an existing file there must be a path file of shrm)")
     add_ik_options(p)
@@ -103,11 +106,13 @@ def timing_text(p, duration=None):
             + ("; faster than rate_max allows" if duration < fastest else ""))
 
 
-def summary(p, shape, duration=None):
-    """The lines ``shrm path`` prints about an ArmPath (``duration``: the --duration given, s)."""
+def summary(p, shape, duration=None, timing=None):
+    """The lines ``shrm path`` prints about an ArmPath (``duration``: the --duration given, s;
+    ``timing``: how it was timed, default :func:`timing_text`)."""
     counts = ", ".join(f"{k} {v}" for k, v in p.status_counts().items())
     cont = p.continuous
-    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s ({timing_text(p, duration)}; "
+    timing = timing_text(p, duration) if timing is None else timing
+    lines = [f"path: {shape}, {p.n_samples} samples over {p.duration:.6g} s ({timing}; "
              f"engine {p.engine})",
              f"status: {counts}",
              f"continuity: {int(cont.sum())} of {p.n_samples} samples continuous "
@@ -143,18 +148,58 @@ def first_problem(p):
     return f"{total}, a leg faster than its rate limit"
 
 
+def config_inertia(config):
+    """(the config's inertia model (shrm.dynamics.ArmInertia), its end load (6,)) for --force-max;
+    a ShrmError when the config gives no inertia model."""
+    from ...errors import ShrmError
+    from ...io.config import load_config
+
+    cfg = load_config(config)
+    inertia = getattr(cfg, "inertia", None)
+    if inertia is None:
+        raise ShrmError(f"--force-max needs the config's inertia model (masses, [payload], gravity); {config} gives none")
+    return inertia, np.r_[cfg.force, cfg.torque]
+
+
+def force_timed(arm, p, inertia, load, force_max):
+    """(the ArmPath p retimed by the fastest timing under force_max (N) and its rate limits, the
+    summary lines of that timing)."""
+    from dataclasses import replace
+
+    from .optimal_timing import optimal_timing
+
+    r = optimal_timing(arm, p.legs, p.poses, inertia, force_max, load=load)
+    k, i, j = np.unravel_index(int(np.argmax(np.abs(r.forces))), r.forces.shape)
+    lines = [f"force timing: the fastest under force_max {force_max:.6g} N"
+             + ("" if p.rate_limits is None else " and rate_max") + f": {r.duration:.6g} s (toppra)",
+             f"largest leg force: {abs(float(r.forces[k, i, j])):.6g} N = {float(r.force_ratio.max()):.6f} of "
+             f"force_max (module {i + 1}, r{j + 1}, sample {k}); forces within their limit: {'yes' if r.ok else 'no'}"]
+    from ...tolerances import TIMING_LIMIT_TOL
+    # the legs follow the timing's spline between the samples: its rates at the samples are checked
+    timed = replace(p, times=r.times, rates=r.rates, rate_ok=r.rate_ratio <= 1 + TIMING_LIMIT_TOL)
+    return timed, lines
+
+
 def cmd_path(args):
     from ...progress import Progress
     from .path import arm_path
 
     _check(args)
+    if args.force_max is not None and args.duration is not None:
+        from ...errors import ShrmError
+        raise ShrmError("--force-max times the path itself: it does not take --duration")
+    inertia = None if args.force_max is None else config_inertia(args.config)
     arm, legs, poses, end = nominal(args.config, args.engine)
     targets = path_targets(args, end)
     bar = Progress("path")
     p = arm_path(arm, targets, legs, start_poses=poses, duration=args.duration, progress=bar, **ik_options(args))
     bar.close()
     shape = "line" if args.line is not None else "circle"
-    print("\n".join(summary(p, shape, args.duration)))
+    lines, timing = [], None
+    if inertia is not None:
+        p, lines = force_timed(arm, p, *inertia, args.force_max)
+        timing = "the fastest timing under --force-max" + ("" if p.rate_limits is None else " and rate_max")
+    print("\n".join(summary(p, shape, args.duration, timing) + lines))
     if args.output is not None:
         from .io import write_path
         write_path(args.output, p)

@@ -12,7 +12,7 @@ accelerations and its velocity terms are quadratic in the rates, so the leg forc
 (:func:`force_coefficients`: one batched :func:`shrm.dynamics.inverse_dynamics` call at the
 samples, with the path's module poses; c holds gravity and the end load).  The time-optimal
 parameterisation under |F_ij| <= force_max_ij and |q'_ij s_dot| <= rate_max_ij is solved by
-TOPP-RA (the ``toppra`` package, extra ``timing``; imported lazily) on the samples as its grid,
+TOPP-RA (the ``toppra`` package, extra ``dynamics``; imported lazily) on the samples as its grid,
 its "interpolation" discretisation: s_ddot is constant on each segment and the force limits
 hold at both ends of every segment.  The path starts and ends at rest (s_dot = 0).
 
@@ -83,7 +83,8 @@ def _toppra():
     try:
         import toppra
     except ImportError:
-        raise ShrmError(f"optimal_timing needs {TOPPRA_REQUIREMENT}: pip install 'shrm[timing]'") from None
+        from ...errors import MissingExtraError
+        raise MissingExtraError(TOPPRA_REQUIREMENT, "dynamics") from None
     return toppra
 
 
@@ -111,7 +112,7 @@ def force_coefficients(arm, inertia, legs, poses, q1, q2, load=None):
     return r[1] - c, r[2] - c, c
 
 
-def _limits(arm, x, name, shape, where):
+def _limits(x, name, shape, where):
     if np.ndim(x) == 0:
         x = np.full(shape, x, float) if x is not None else np.full(shape, np.inf)
     lim = as_array(x, name, where, tail=shape, finite=False, positive=True)
@@ -152,7 +153,7 @@ def _constraints(toppra, a, b, c, q1, F_max, r_max):
     return [_Limits(True)] + ([_Limits(False)] if np.isfinite(x_hi).any() else [])
 
 
-def _check_inputs(arm, legs, poses, inertia, force_max, rate_max, where):
+def _check_inputs(arm, legs, poses, force_max, rate_max, where):
     legs = arm.check_array(legs, "legs", where, positive=True)
     poses = arm.check_array(poses, "poses", where)
     if legs.ndim != 3 or legs.shape != poses.shape or legs.shape[0] < 2:
@@ -160,8 +161,8 @@ def _check_inputs(arm, legs, poses, inertia, force_max, rate_max, where):
                         f"got {legs.shape} and {poses.shape}")
     if force_max is None:
         raise ShrmError(f"{where}: force_max (N, > 0) is needed")
-    F_max = _limits(arm, force_max, "force_max", legs.shape[1:], where)
-    r_max = _limits(arm, arm.rate_limits if rate_max is None else rate_max, "rate_max", legs.shape[1:], where)
+    F_max = _limits(force_max, "force_max", legs.shape[1:], where)
+    r_max = _limits(arm.rate_limits if rate_max is None else rate_max, "rate_max", legs.shape[1:], where)
     return legs, poses, F_max, r_max
 
 
@@ -196,7 +197,7 @@ def optimal_timing(arm, legs, poses, inertia, force_max, *, rate_max=None, load=
     OptimalTiming
     """
     where = "optimal_timing"
-    legs, poses, F_max, r_max = _check_inputs(arm, legs, poses, inertia, force_max, rate_max, where)
+    legs, poses, F_max, r_max = _check_inputs(arm, legs, poses, force_max, rate_max, where)
     toppra = _toppra()
     s, q, q1, q2 = path_spline(legs)
     if not np.abs(q1).max() > 0:
