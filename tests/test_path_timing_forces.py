@@ -1,7 +1,6 @@
 """The fastest timing of a path under leg force and rate limits (shrm.arm.path.optimal_timing;
 docs/dynamics.md, "Timing under force limits"): the force split exact, the limits held and
 active, bad inputs one line."""
-import subprocess
 import sys
 from pathlib import Path
 
@@ -117,3 +116,12 @@ def test_cli_force_max_times_the_path(capsys, monkeypatch, tmp_path):
     assert "forces within their limit: yes" in text, text
     assert main(["path", str(cfg_file), *line, "--force-max", "400", "--duration", "2"]) == 2
     assert "does not take --duration" in capsys.readouterr().err
+
+
+def test_missing_toppra_one_line(paper, monkeypatch):
+    from shrm.errors import MissingExtraError
+
+    arm, inert, load, legs, poses = paper
+    monkeypatch.setitem(sys.modules, "toppra", None)
+    with pytest.raises(MissingExtraError, match=r"toppra>=0.6.10 is not installed; install it with: pip install 'shrm\[dynamics\]'"):
+        optimal_timing(arm, legs, poses, inert, 1e4, rate_max=0.5)
