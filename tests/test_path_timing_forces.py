@@ -76,11 +76,13 @@ def test_fastest_timing_holds_the_limits_and_one_is_active_on_every_sample(paper
     (dict(force_max=1.0), "at rest the leg forces exceed force_max"),
     (dict(force_max=None), "force_max (N, > 0) is needed"),
     (dict(force_max=1e4, rate_max=0.0), "rate_max"),
+    (dict(force_max=1e4, samples=2), "N >= 3 (from rest to rest)"),
 ])
 def test_bad_inputs_one_line(paper, kw, msg):
     arm, inert, load, legs, poses = paper
+    k = kw.pop("samples", len(legs))
     with pytest.raises(ShrmError, match=msg.replace("(", r"\(").replace(")", r"\)")) as e:
-        optimal_timing(arm, legs, poses, inert, load=load, **kw)
+        optimal_timing(arm, legs[:k], poses[:k], inert, load=load, **kw)
     assert "\n" not in str(e.value)
 
 

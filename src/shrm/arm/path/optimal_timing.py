@@ -89,13 +89,13 @@ def _toppra():
 
 
 def path_spline(legs):
-    """(s (N,), q, q', q'' (N, n, dof)) of the cubic spline (not-a-knot) through legs (N, n, dof)
+    """(s (N,), q, q', q'' (N, n, dof)) of the cubic spline (not-a-knot) through legs (N >= 3, n, dof)
     at s_k = k / (N - 1): m, m and m per unit s."""
     from scipy.interpolate import CubicSpline
 
     N = legs.shape[0]
     s = np.linspace(0.0, 1.0, N)
-    sp = CubicSpline(s, legs.reshape(N, -1), bc_type="not-a-knot" if N > 2 else "natural")
+    sp = CubicSpline(s, legs.reshape(N, -1), bc_type="not-a-knot")
     d = lambda k: sp(s, k).reshape(legs.shape)
     return s, legs, d(1), d(2)
 
@@ -156,8 +156,8 @@ def _constraints(toppra, a, b, c, q1, F_max, r_max):
 def _check_inputs(arm, legs, poses, force_max, rate_max, where):
     legs = arm.check_array(legs, "legs", where, positive=True)
     poses = arm.check_array(poses, "poses", where)
-    if legs.ndim != 3 or legs.shape != poses.shape or legs.shape[0] < 2:
-        raise ShrmError(f"{where}: legs and poses must have one shape (N, {arm.n}, {arm.dof}), N >= 2, "
+    if legs.ndim != 3 or legs.shape != poses.shape or legs.shape[0] < 3:
+        raise ShrmError(f"{where}: legs and poses must have one shape (N, {arm.n}, {arm.dof}), N >= 3 (from rest to rest), "
                         f"got {legs.shape} and {poses.shape}")
     if force_max is None:
         raise ShrmError(f"{where}: force_max (N, > 0) is needed")
@@ -182,7 +182,7 @@ def optimal_timing(arm, legs, poses, inertia, force_max, *, rate_max=None, load=
     ----------
     arm : Arm
     legs, poses : array-like, shape (N, n, dof)
-        The path's legs (m) and module poses (m, rad) at its N >= 2 samples (an ArmPath's).
+        The path's legs (m) and module poses (m, rad) at its N >= 3 samples (an ArmPath's).
     inertia : shrm.dynamics.ArmInertia
         The inertia model (kg, kg m^2, gravity m/s^2).
     force_max : float or array-like (n, dof)
@@ -210,9 +210,12 @@ def optimal_timing(arm, legs, poses, inertia, force_max, *, rate_max=None, load=
     sdd, sd, _, K = algo.compute_parameterization(0.0, 0.0, return_data=True)
     if sd is None:
         raise ShrmError(f"{where}: no timing keeps every leg within its limits (toppra: the path is not controllable)")
-    sd = np.sqrt(np.maximum(np.asarray(sd, float) ** 2, 0.0))
-    dt = 2 * np.diff(s) / (sd[:-1] + sd[1:])
-    times = np.concatenate([[0.0], np.cumsum(dt)])
+    sd = np.maximum(np.asarray(sd, float), 0.0)
+    with np.errstate(divide="ignore"):
+        times = np.concatenate([[0.0], np.cumsum(2 * np.diff(s) / (sd[:-1] + sd[1:]))])
+    if not np.isfinite(times).all():
+        k = int(np.flatnonzero(~np.isfinite(times))[0])
+        raise ShrmError(f"{where}: the fastest timing stops at sample {k - 1} (the limits allow no motion there)")
     u = np.append(np.asarray(sdd, float)[: len(s) - 1], sdd[len(s) - 2])
     rates = q1 * sd[:, None, None]
     accels = q1 * u[:, None, None] + q2 * (sd ** 2)[:, None, None]
