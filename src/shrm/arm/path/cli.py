@@ -25,6 +25,8 @@ COORDINATE_MAX_M = 1e150
 RATIO_FIXED_MAX = 1e6
 #: the longest --duration (s), about 31 700 years: the sample times and leg rates stay finite
 DURATION_MAX_S = 1e12
+#: the largest --force-max (N): the force ratios and toppra's bounds stay far inside the double range
+FORCE_MAX_N = 1e12
 
 
 def add_subcommands(subparsers):
@@ -47,7 +49,7 @@ def add_subcommands(subparsers):
     p.add_argument("--duration", type=positive_float(DURATION_MAX_S), default=None, metavar="S",
                    help="total time (s; the fastest timing under the config's rate_max scaled to it; "
                         "default: that fastest timing, else 1 s equally spaced)")
-    p.add_argument("--force-max", type=positive_float(DURATION_MAX_S), default=None, metavar="N",
+    p.add_argument("--force-max", type=positive_float(FORCE_MAX_N), default=None, metavar="N",
                    help="|leg force| limit of every leg (N): the fastest timing under it and rate_max "
                         "(needs the config's inertia model; docs/dynamics.md)")
     p.add_argument("-o", "--output", metavar="FILE",
