@@ -46,7 +46,7 @@ def table_modes(arm, legs, L, l, box):
     for i in range(n):  # module by module: a sample stops at its first failing module (its status)
         s = np.flatnonzero(~from_table[:, i] & (status == OK))
         if s.size:
-            poses[s, i], sigma[s, i], _, code = home_modes(L[i], l[i], legs[s, i])
+            poses[s, i], sigma[s, i], code = home_modes(L[i], l[i], legs[s, i])
             status[s] = code
     bad = status != OK
     poses[bad], sigma[bad] = np.nan, np.nan

@@ -12,8 +12,7 @@ per process (the last TABLES_KEPT).  Units: legs m, poses (Z m, beta rad, lambda
 """
 import numpy as np
 
-from ...tolerances import (CONTINUATION_STEPS_DEFAULT, SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN, TRACK_MAX_ITER_DEFAULT,
-                           TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, TRACK_TOL_DEFAULT)
+from ...tolerances import SWEEP_TABLE_NODES, SWEEP_TABLE_SIGMA_MIN, TRACK_TOL_DEFAULT
 from ..ups_ps_rps.sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE, NODE_WIDTH, TABLES_KEPT, ModeTable, _cell_signs
 from .jacobian import leg_jacobian, leg_sigma_min
 
@@ -25,18 +24,28 @@ def track_tol(L):
 
 
 def home_modes(L, l, legs):
-    """The working modes of M modules L, l (M,) (m) at legs (M, 3) (m) by the compiled
-    continuation from home: poses (M, 3) (NaN where not OK), sigma_min there (M,), the
-    smallest sigma_min along each path (M,) and codes (M,) int8 (OK, SINGULAR_PATH, NO_HOME of
+    """The working modes of M modules L, l (M,) (m) at legs (M, 3) (m) by the type's compiled
+    continuation from home (:func:`._sweep.modes.follow_home`): poses (M, 3) (NaN where not OK),
+    sigma_min there (M,) and codes (M,) int8 (OK, SINGULAR_PATH, NO_HOME of
     :mod:`shrm.sweep.evaluator`)."""
     from ._sweep.modes import follow_home
 
     L, l = (np.ascontiguousarray(np.broadcast_to(np.asarray(a, float), legs.shape[:1])) for a in (L, l))
     M = len(legs)
-    poses, sigma, low, code = np.empty((M, 3)), np.empty(M), np.empty(M), np.empty(M, np.int8)
-    follow_home(L, l, np.ascontiguousarray(legs, dtype=float), CONTINUATION_STEPS_DEFAULT, TRACK_MAX_ITER_DEFAULT,
-                track_tol(L), TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT, poses, sigma, low, code)
-    return poses, sigma, low, code
+    poses, sigma, code = np.empty((M, 3)), np.empty(M), np.empty(M, np.int8)
+    follow_home(L, l, np.ascontiguousarray(legs, dtype=float), poses, sigma, code)
+    return poses, sigma, code
+
+
+def node_modes(L, l, legs):
+    """:func:`home_modes` of M nodes of one module L, l (m) at legs (M, 3) (m), and the smallest
+    sigma_min along each path (M,) (NaN where not OK) (:func:`._sweep.modes.node_modes`)."""
+    from ._sweep.modes import node_modes as kernel
+
+    M = len(legs)
+    poses, sigma, low = np.empty((M, 3)), np.empty(M), np.empty(M)
+    kernel(float(L), float(l), np.ascontiguousarray(legs, dtype=float), poses, sigma, low)
+    return poses, sigma, low
 
 
 def mode_table(L, l, lo, hi, *, nodes=SWEEP_TABLE_NODES, sigma_min=SWEEP_TABLE_SIGMA_MIN):
@@ -47,7 +56,7 @@ def mode_table(L, l, lo, hi, *, nodes=SWEEP_TABLE_NODES, sigma_min=SWEEP_TABLE_S
     k = int(nodes)
     step = (hi - lo) / (k - 1)
     j = np.stack(np.meshgrid(*(np.arange(k),) * 3, indexing="ij"), -1).reshape(-1, 3)
-    poses, _, path, _ = home_modes(float(L), float(l), lo + j * step)
+    poses, _, path = node_modes(L, l, lo + j * step)
     data = np.full((k ** 3, NODE_WIDTH), np.nan)
     data[:, NODE_POSE:NODE_POSE + 3] = poses
     fin = np.isfinite(path)

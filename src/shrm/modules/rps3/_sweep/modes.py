@@ -8,60 +8,102 @@ pose from the table of its box (:mod:`..sweep_table`; the rules of
 :mod:`shrm.modules.ups_ps_rps.sweep_table`) and runs Newton from there.  Poses (Z m, beta rad,
 lambda rad), legs m.
 """
+import math
+
 import numpy as np
 from numba import njit
 
 from ....sweep.evaluator import NO_HOME, OK, SINGULAR_PATH
-from ....tolerances import SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN
+from ....tolerances import SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN, TRACK_TOL_DEFAULT
 from ...ups_ps_rps.sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE
+from .._arm_ik.branch import _C, _CS, _H, _X, ST, _det, _eval, _follow_home, _step
+from .._arm_ik.kin import NK, _module_cs, _sigma
+from ..tolerances import RPS3_CONTINUATION_MAX_HALVINGS, RPS3_CONTINUATION_STEPS
 from .geometry import newton, pose_distance, regularity
 
 
 @njit(cache=True, error_model="numpy")
-def _follow(L, l, legs, steps, max_iter, tol, max_step, sing_tol, x, R, o, RU, e, r, T, J, S, r0, t, start):
-    """One module from its home pose along the straight leg path to legs (3,) (m): x (3,) the
-    pose reached; returns (code OK / SINGULAR_PATH / NO_HOME, sigma_min at x, the smallest
-    sigma_min met along the path)."""
+def _home(L, l, legs, x):
+    """The home pose x (3,) (out) of a module L, l (m) at legs (3,) (m): (sqrt(r^2 - (L - l)^2), 0,
+    0) at their mean r (the rule of :func:`.._arm_ik.branch._follow_home`); False where r^2 <
+    (L - l)^2 (no home pose)."""
     rm = (legs[0] + legs[1] + legs[2]) / 3.0
     q = rm * rm - (L - l) ** 2
     if not q >= 0.0:
-        return NO_HOME, np.nan, np.nan
-    x[0], x[1], x[2] = np.sqrt(q), 0.0, 0.0
-    newton(L, l, legs, x, 0, R, o, RU, e, r, T, J)  # r = ik(home)
-    r0[0], r0[1], r0[2] = r[0], r[1], r[2]
-    low = np.inf
-    sm = np.nan
-    for j in range(1, steps + 1):
-        f = j / steps
-        for a in range(3):
-            t[a] = r0[a] + f * (legs[a] - r0[a])
-            start[a] = x[a]
-        res = newton(L, l, t, x, max_iter, R, o, RU, e, r, T, J)
-        sm = regularity(L, J, S, 0.0 if j == 1 else sm * sm)[0]  # the last step's sigma_min**2: a start
-        low = min(low, sm)
-        jump = pose_distance(x[0], x[1], x[2], start[0], start[1], start[2], L)
-        if not (res <= tol and sm >= sing_tol and not jump > max_step and abs(x[0]) < np.inf
-                and abs(x[1]) < np.inf and abs(x[2]) < np.inf):
-            return SINGULAR_PATH, np.nan, np.nan
-    return OK, sm, low
+        return False
+    x[0], x[1], x[2] = math.sqrt(q), 0.0, 0.0
+    return True
 
 
 @njit(cache=True, error_model="numpy")
-def follow_home(L, l, legs, steps, max_iter, tol, max_step, sing_tol, poses, sigma, path_sigma, code):
-    """The working modes of M modules L, l, tol (M,) (m) at legs (M, 3) (m) by the continuation
-    from home (``steps`` equal steps of at most ``max_iter`` Newton iterations, each converged
-    within ``tol`` (m), sigma_min >= sing_tol and a pose step <= max_step (Z/L and rad)).  Out:
-    poses (M, 3), sigma (M,) sigma_min at them, path_sigma (M,) the smallest along the path
-    (NaN where not OK), code (M,) int8 OK, SINGULAR_PATH or NO_HOME."""
-    R, o, RU, e = np.empty((3, 3)), np.empty(3), np.empty((3, 3)), np.empty((3, 3))
-    r, J, r0, t, start, x = np.empty(3), np.empty(9), np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    T, S = np.empty(6), np.empty(9)
+def follow_home(L, l, legs, poses, sigma, code):
+    """The working modes of M modules L, l (M,) (m) at legs (M, 3) (m) by the type's compiled
+    continuation from home (:func:`.._arm_ik.branch._follow_home`, RPS3_CONTINUATION_STEPS
+    grid intervals).  Out: poses (M, 3), sigma (M,) sigma_min at them (NaN where not OK), code
+    (M,) int8 OK, SINGULAR_PATH or NO_HOME."""
+    K, Js, x, cs = np.empty((1, NK)), np.empty(9), np.empty(3), np.empty(4)
     for m in range(legs.shape[0]):
-        c, sm, low = _follow(L[m], l[m], legs[m], steps, max_iter, tol[m], max_step, sing_tol, x, R, o, RU, e, r,
-                             T, J, S, r0, t, start)
-        code[m], sigma[m], path_sigma[m] = c, sm, low
+        c = NO_HOME
+        if _home(L[m], l[m], legs[m], x):
+            ttol = TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(L[m]))
+            c = OK if _follow_home(L[m], l[m], legs[m], ttol, RPS3_CONTINUATION_STEPS, x, cs, K, Js) \
+                else SINGULAR_PATH
+        code[m] = c
+        sigma[m] = _sigma(L[m], K, 0, Js, np.inf) if c == OK else np.nan
         for a in range(3):
             poses[m, a] = x[a] if c == OK else np.nan
+
+
+@njit(cache=True, error_model="numpy")
+def _follow_low(L, l, r1, ttol, x, K, Js):
+    """:func:`.._arm_ik.branch._follow_home` of one module (L, l m) to legs r1 (3,) (m), x (3,)
+    the pose reached (in: the home pose, :func:`_home`), step by step (its control flow around
+    :func:`.._arm_ik.branch._step`, bit for bit: tests/test_rps3_sweep.py), and the smallest
+    sigma_min at the poses of its passed steps (NaN where the path fails)."""
+    n = RPS3_CONTINUATION_STEPS
+    a0, a1, a2 = _module_cs(L, l, x[0], 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, K, 0, True)
+    st, s0 = np.empty(ST), np.empty(ST)
+    st[_X], st[_X + 1], st[_X + 2] = x[0], 0.0, 0.0
+    st[_CS], st[_CS + 1], st[_CS + 2], st[_CS + 3] = 1.0, 0.0, 1.0, 0.0
+    _eval(L, l, st, K)
+    sign0 = _det(K)
+    st[_C], st[_C + 1], st[_C + 2], st[_H] = 0.0, 0.0, 0.0, 1.0 / n
+    low, ok = np.inf, True
+    for j in range(n):
+        s0[:] = st
+        for k in range(RPS3_CONTINUATION_MAX_HALVINGS + 1):
+            if k:
+                st[:] = s0
+                _eval(L, l, st, K)
+            m, low_k = 1 << k, low
+            for i in range(1, m + 1):
+                ok = _step(L, l, a0, a1, a2, r1[0], r1[1], r1[2], (j * m + i) / (n * m), j == n - 1 and i == m,
+                           1.0 / (n * m), ttol, sign0, st, K, Js)
+                if not ok:
+                    break
+                low_k = min(low_k, _sigma(L, K, 0, Js, np.inf))
+            if ok:
+                low = low_k
+                break
+        if not ok:
+            break
+    x[0], x[1], x[2] = st[_X], st[_X + 1], st[_X + 2]
+    return low if ok else np.nan
+
+
+@njit(cache=True, error_model="numpy")
+def node_modes(L, l, legs, poses, sigma, path_sigma):
+    """The working modes of M nodes of one module L, l (m) at legs (M, 3) (m), as
+    :func:`follow_home` (poses (M, 3), sigma (M,), NaN where not OK), and path_sigma (M,) the
+    smallest sigma_min along each path (:func:`_follow_low`; NaN where not OK)."""
+    K, Js, x = np.empty((1, NK)), np.empty(9), np.empty(3)
+    ttol = TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(L))
+    for m in range(legs.shape[0]):
+        low = _follow_low(L, l, legs[m], ttol, x, K, Js) if _home(L, l, legs[m], x) else np.nan
+        path_sigma[m] = low
+        sigma[m] = _sigma(L, K, 0, Js, np.inf) if low == low else np.nan
+        for a in range(3):
+            poses[m, a] = x[a] if low == low else np.nan
 
 
 @njit(cache=True, inline="always", error_model="numpy")
