@@ -85,3 +85,18 @@ RPS3_CONTINUATION_MAX_HALVINGS = 6
 #: sines by angle sums with cos d = 1 - d^2/2, sin d = d - d^3/6 (error d^4/24 ~ 4e-18, below
 #: rounding) instead of going through the angles (atan2, cos, sin).
 RPS3_THETA_TURN_STEP = 1e-4
+
+#: 1.  The compiled 3-RPS sweep takes cond of the leg-to-end Jacobian from its Gram matrix
+#: (:mod:`shrm.modules.rps3._sweep.cond`) up to this, whose rounding (~6 eps cond**2 relative,
+#: 1.3e-11 at 100) stays 10 times inside the sweep's agreement with the SVD (1e-10); above it,
+#: and near the SINGULAR_JACOBIAN bound, the SVD decides.
+RPS3_SWEEP_GRAM_COND_MAX = 100.0
+
+#: Newton steps, at most, on the Gram matrix's characteristic polynomial for each end of its
+#: spectrum (monotone, quadratic once near; an unsettled one hands the sample to the SVD).
+RPS3_SWEEP_GRAM_NEWTON_MAX = 60
+
+#: 1 (relative).  That Newton ends after a step below this (16 eps: below it the polynomial's
+#: rounding moves the iterate, ~1 ulp a step; the convergence being quadratic, or at worst
+#: linear with ratio 1/2 at a double root, the root is then exact to a few eps).
+RPS3_SWEEP_GRAM_ROOT_STEP = 16 * 2.0**-52

@@ -16,6 +16,7 @@ from ....numerics._kernels.linalg import _cond_jacobi, _pair_order
 from ...ups_ps_rps._kernels.frames import _twisted
 from ...ups_ps_rps._kernels.sweep import (STATICS_OK, STATICS_REFER, STATICS_SINGULAR, _deflection_map, _eig3_min,
                                           _frobenius, _leg_cond)
+from .cond import gram_cond
 from .geometry import module_jacobian, module_state
 
 __all__ = ["STATICS_OK", "STATICS_REFER", "STATICS_SINGULAR", "arm_kinematics", "arm_stiffness"]
@@ -169,6 +170,15 @@ def _statics(G, legs, s, ES, EI, wrench, kp, C, K, M6, B3, defo):
 
 
 @njit(cache=True, error_model="numpy")
+def _cond(G, n, A, Rq, Rt, Wc, dc, Pc, M, d, e, v, p):
+    """cond of the 6 x 3n leg-to-end Jacobian (shrm.sweep.evaluator): from its Gram matrix
+    (:func:`.cond.gram_cond`) up to RPS3_SWEEP_GRAM_COND_MAX, else by the SVD of the compiled
+    2-UPS/PS+RPS sweep (_leg_cond, which also decides SINGULAR_JACOBIAN)."""
+    c = gram_cond(G, n, M, d, e, v, p) if 3 * n >= 6 else np.nan
+    return c if c == c else _leg_cond(G, n, A, Rq, Rt, Wc, dc, Pc)
+
+
+@njit(cache=True, error_model="numpy")
 def arm_stiffness(L, l, poses, legs, ok, ctw, stw, ES, EI, wrench, cond_max, end_p, end_R, cond, kt, kr, defo,
                   code):
     """End pose, cond of the 6 x 3n leg-to-end Jacobian, the end stiffness's smallest
@@ -186,14 +196,14 @@ def arm_stiffness(L, l, poses, legs, ok, ctw, stw, ES, EI, wrench, cond_max, end
     c, m = min(6, 3 * n), max(6, 3 * n)
     A, Rq, Rt, Wc, dc, Pc = np.empty((m, m)), np.empty((c, c)), np.empty((c, c)), np.empty((c, c)), np.empty(c), \
         _pair_order(c)
-    B3 = np.empty((3, 3))
+    B3, Mg, dg, eg, vg, pg = np.empty((3, 3)), np.empty((6, 6)), np.empty(6), np.empty(5), np.empty(6), np.empty(6)
     for s in range(N):
         if not ok[s]:
             continue
         _chain(L, l, poses, s, ctw, stw, Rb, oc, Jm, end_R[s], R, o, RU, e, r, T)
         end_p[s, 0], end_p[s, 1], end_p[s, 2] = oc[n - 1, 0], oc[n - 1, 1], oc[n - 1, 2]
         maps = _module_maps(Jm, Rb, oc, cond_max, Ji, M6, W6, d6, P6, G)
-        cond[s] = np.inf if maps == 2 else _leg_cond(G, n, A, Rq, Rt, Wc, dc, Pc)
+        cond[s] = np.inf if maps == 2 else _cond(G, n, A, Rq, Rt, Wc, dc, Pc, Mg, dg, eg, vg, pg)
         if maps != 0 or not (cond[s] <= cond_max):
             code[s] = STATICS_SINGULAR
             continue
