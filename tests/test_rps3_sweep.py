@@ -76,12 +76,62 @@ def test_compiled_continuation_is_the_generic_one(example):
     _, arm, box = example
     m = arm.modules[3]
     legs = _legs(box, 400, seed=5)[:, 3]
-    poses, sigma, _, code = home_modes(float(m.L), float(m.l), legs)
+    poses, sigma, code = home_modes(float(m.L), float(m.l), legs)
     ref, failed = Rps3(float(m.L), float(m.l)).continuation(legs, on_failure="flag")
     np.testing.assert_array_equal(code != OK, failed)
     assert (code == SINGULAR_PATH).sum() >= 5 and (code[~failed] == OK).all()
     assert pose_distance(poses[~failed], ref[~failed], float(m.L)).max() <= POSE_TOL
     np.testing.assert_allclose(sigma[~failed], m.sigma_min(ref[~failed]), rtol=REL, atol=0)
+
+
+def test_sweep_continuation_is_the_type_s_compiled_one_bit_for_bit(example):
+    """The sweep's continuation from home (samples: home_modes; table nodes: node_modes, which
+    also measure sigma_min along the path) is the type's compiled one (Rps3.follow under numba,
+    branch.follow_kernel) bit for bit, failures included -- not a continuation of its own."""
+    from shrm.modules.rps3.sweep_table import node_modes
+
+    _, arm, box = example
+    m = arm.modules[3]
+    L, l = float(m.L), float(m.l)
+    legs = _legs(box, 300, seed=9)[:, 3]
+    poses, sigma, code = home_modes(L, l, legs)
+    node_poses, node_sigma, low = node_modes(L, l, legs)
+    home = Rps3(L, l).home_pose(legs)
+    ref, ok = Rps3(L, l).follow(Rps3(L, l).ik(home), legs, home, engine="numba")
+    np.testing.assert_array_equal(code == OK, ok)
+    assert (code == SINGULAR_PATH).sum() >= 5
+    np.testing.assert_array_equal(poses[ok], ref[ok])
+    np.testing.assert_array_equal(node_poses, poses)
+    np.testing.assert_array_equal(node_sigma, sigma)
+    assert np.all(low[ok] <= sigma[ok]) and np.isnan(low[~ok]).all()
+
+
+def test_gram_cond_is_the_svd_s_cond(example):
+    """cond of the leg-to-end Jacobian from its Gram matrix (_sweep.cond) equals the SVD's
+    (numpy) within REL on the matrices of a sweep, and hands the matrices above
+    RPS3_SWEEP_GRAM_COND_MAX (and a singular one) to the SVD (NaN)."""
+    from shrm.modules.rps3._sweep.cond import gram_cond
+    from shrm.modules.rps3.tolerances import RPS3_SWEEP_GRAM_COND_MAX
+
+    rng = np.random.default_rng(11)
+    M, d, e, v, p = np.empty((6, 6)), np.empty(6), np.empty(5), np.empty(6), np.empty(6)
+    got, ref = [], []
+    for k in range(300):  # random 6 x 12 matrices, cond from ~5 to ~1e3 (a spread of singular values)
+        U, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+        V, _ = np.linalg.qr(rng.normal(size=(12, 12)))
+        A = U @ np.diag(np.geomspace(1.0, 10.0 ** -rng.uniform(0.7, 3.0), 6)) @ V[:6] * rng.uniform(0.1, 10.0)
+        G = np.zeros((4, 6, 6))
+        G[:, :, :3] = A.reshape(6, 4, 3).transpose(1, 0, 2)
+        got.append(gram_cond(G, 4, M, d, e, v, p))
+        ref.append(np.linalg.cond(A))
+    got, ref = np.array(got), np.array(ref)
+    served = ref <= 0.99 * RPS3_SWEEP_GRAM_COND_MAX
+    np.testing.assert_array_equal(np.isfinite(got), ref <= RPS3_SWEEP_GRAM_COND_MAX)
+    assert served.sum() > 100 and (~served).sum() > 50
+    assert np.all(np.abs(got[served] - ref[served]) <= REL * ref[served])
+    G = np.zeros((4, 6, 6))
+    G[:, :5, :3] = 1.0
+    assert np.isnan(gram_cond(G, 4, M, d, e, v, p))
 
 
 @pytest.fixture(scope="module")
