@@ -21,6 +21,8 @@ pytest.importorskip("numba")
 
 PAPER = str(EXAMPLES / "paper.toml")
 LIMITS = str(EXAMPLES / "paper_limits.toml")
+RPS3 = str(EXAMPLES / "rps3.toml")
+HEXAPODS = str(EXAMPLES / "hexapods.toml")
 
 
 def _run(*argv):
@@ -82,6 +84,9 @@ COMMANDS = [
     ["view", PAPER, "-o", "{tmp}/v.html"],
     ["plot", PAPER, "-o", "{tmp}/a.png"],
     ["sweep", LIMITS, "-n", "50", "-o", "{tmp}/m.zarr", "--workers", "0"],
+    # the other types' kernels (the warm-up's arms of every registered type with a warm-up module)
+    ["sweep", RPS3, "-n", "50", "-o", "{tmp}/r.zarr", "--workers", "0"],
+    ["solve", HEXAPODS],
 ]
 
 
@@ -98,6 +103,23 @@ def test_after_warmup_no_command_compiles(warmed, argv, tmp_path):
     r = _run(*[a.replace("{tmp}", str(tmp_path)) for a in argv])
     assert r.returncode in (0, 1), r.stderr
     assert COMPILE_NOTICE not in r.stderr, f"shrm {argv[0]} compiled after shrm warmup"
+
+
+def test_the_warm_up_has_an_arm_of_every_type_with_a_warm_up_module():
+    """One warm-up arm per registered type that gives a warm-up module (the default type's first),
+    each a valid config of four modules of that type, found through the registry only."""
+    from shrm.io.config import parse_config
+    from shrm.modules import DEFAULT_MODULE_TYPE, MODULE_TYPES
+    from shrm.warmup import WARMUP_SCALES, _scaled, warmup_configs
+
+    configs = warmup_configs()
+    kinds = [k for k, c in MODULE_TYPES.items() if c.warmup_table is not None or k == DEFAULT_MODULE_TYPE]
+    assert [name for name, _ in configs] == [DEFAULT_MODULE_TYPE] + [k for k in kinds if k != DEFAULT_MODULE_TYPE]
+    assert len(configs) == len(MODULE_TYPES) >= 3
+    for name, config in configs:
+        for s in WARMUP_SCALES:
+            cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name}")
+            assert [m.type_name for m in cfg.modules] == [name] * 4
 
 
 def test_warmup_without_numba_says_there_is_nothing_to_compile(monkeypatch, capsys):

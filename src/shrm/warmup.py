@@ -5,9 +5,11 @@ numba compiles a kernel on its first call and keeps the machine code in its on-d
 minute compiling in silence.  :func:`warm_up` runs what the commands run -- the solve of an arm
 (``solve``, ``plot``, ``view``, ``verify``), the viewer's leg path, the inverse kinematics of a
 pose and of a point (``ik``), a timed path of each (``path``) and the fast sweep evaluator
-(``sweep``) -- on a small built-in arm (the paper's example with strokes and rate limits, as
-given and scaled down), so every later command loads its kernels from the cache.  Without numba (no extra ``fast``) there
-is nothing to compile.
+(``sweep``) -- on small built-in arms, as given and scaled down, so every later command loads its
+kernels from the cache: one of the default type (the paper's example with strokes and rate
+limits) and one of four modules of every other registered type that gives a warm-up module
+(:attr:`shrm.modules.base.ModuleType.warmup_table`).  Without numba (no extra ``fast``) there is
+nothing to compile.
 """
 import time
 from dataclasses import dataclass
@@ -21,6 +23,10 @@ WARMUP_CONFIG = {
     "modules": [{"L": L, "l": L - 0.2, "legs": [L, L + 0.2, L + 0.3], "rates": [0.5, 0.5, 0.5]}
                 for L in (1.1, 1.0, 0.9, 0.8)],
 }
+#: the warm-up arm of another type: its warm-up module four times, these limits times its legs' and rates'
+#: extremes (the default arm's proportions)
+WARMUP_STROKE_SPAN = (0.7, 1.2)
+WARMUP_RATE_SPAN = 1.2
 #: the warm-up arm's length scales: as given (L in [0.25, 2] m: the kernels' unit routes) and
 #: scaled (modules far from 1 m are solved in their own units: other kernels and signatures)
 WARMUP_SCALES = (1.0, 2.0 ** -20)
@@ -46,20 +52,40 @@ class WarmupReport:
     steps: tuple
 
 
-def _scaled_module(table, s):
+def _scaled_module(table, s, kind_name=None):
     """A ``[[modules]]`` table with its legs, rates and its type's own lengths (the
-    :attr:`~shrm.modules.base.ModuleType.config_keys` in m) times ``s``."""
+    :attr:`~shrm.modules.base.ModuleType.config_keys` in m: numbers or nested lists of them)
+    times ``s``; ``kind_name`` the config's type where the table names none."""
     from .modules import DEFAULT_MODULE_TYPE, module_type
 
-    kind = module_type(table.get("type", DEFAULT_MODULE_TYPE), "warm-up module type")
-    own = {k: table[k] * s for k, unit in kind.config_keys if unit == "m" and k in table}
+    kind = module_type(table.get("type", kind_name or DEFAULT_MODULE_TYPE), "warm-up module type")
+    own = {k: np.multiply(table[k], s).tolist() for k, unit in kind.config_keys if unit == "m" and k in table}
     return dict(table, **own, legs=[r * s for r in table["legs"]], rates=[v * s for v in table["rates"]])
 
 
 def _scaled(config, s):
     """The warm-up config with every length times ``s``."""
-    mods = [_scaled_module(m, s) for m in config["modules"]]
+    mods = [_scaled_module(m, s, config.get("type")) for m in config["modules"]]
     return dict(config, stroke=[r * s for r in config["stroke"]], rate_max=config["rate_max"] * s, modules=mods)
+
+
+def warmup_configs():
+    """(type name, config) of the warm-up arms: WARMUP_CONFIG (the default type), then for every
+    other registered type with a :attr:`~shrm.modules.base.ModuleType.warmup_table` an arm of
+    four such modules with WARMUP_CONFIG's twist and load and limits around its legs and rates
+    (WARMUP_STROKE_SPAN, WARMUP_RATE_SPAN)."""
+    from .modules import DEFAULT_MODULE_TYPE, MODULE_TYPES
+
+    out = [(DEFAULT_MODULE_TYPE, WARMUP_CONFIG)]
+    for name, kind in MODULE_TYPES.items():
+        table = kind.warmup_table
+        if name == DEFAULT_MODULE_TYPE or table is None:
+            continue
+        lo, hi = min(table["legs"]), max(table["legs"])
+        out.append((name, dict(WARMUP_CONFIG, title=f"warm-up arm of {name}", type=name, modules=[dict(table)] * 4,
+                               stroke=[WARMUP_STROKE_SPAN[0] * lo, WARMUP_STROKE_SPAN[1] * hi],
+                               rate_max=WARMUP_RATE_SPAN * max(table["rates"]))))
+    return tuple(out)
 
 
 def _solve(state):
@@ -67,15 +93,25 @@ def _solve(state):
     from .io.config import parse_config
 
     state["arms"] = []
-    for s in WARMUP_SCALES:
-        cfg = parse_config(_scaled(WARMUP_CONFIG, s), source=f"warm-up arm (lengths x {s:g})")
-        state["arms"].append((cfg, solve_arm(cfg, engine="numba"), s))
+    for name, config in warmup_configs():
+        state["type"] = name
+        for s in WARMUP_SCALES:
+            cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name} (lengths x {s:g})")
+            state["arms"].append((cfg, solve_arm(cfg, engine="numba"), s))
+
+
+def _each_type(state):
+    """The warm-up arms (config, solution, scale), each with its type's name in state["type"]
+    (the progress notes name it)."""
+    for cfg, sol, s in state["arms"]:
+        state["type"] = sol.arm.modules[0].type_name
+        yield cfg, sol, s
 
 
 def _view(state):
     from .viz.path import working_path
 
-    for _, sol, _ in state["arms"]:
+    for _, sol, _ in _each_type(state):
         working_path(sol.arm, sol.legs, sol.poses, steps=4)
 
 
@@ -94,7 +130,7 @@ def _targets(sol, s, steps=None):
 def _ik(state):
     from .arm.ik import arm_ik
 
-    for _, sol, s in state["arms"]:
+    for _, sol, s in _each_type(state):
         pose, point = _targets(sol, s)
         for target in (pose, point, point + WARMUP_FAR_M * s):  # the last unreachable: arm_ik's restart
             # (shrm ik's call: branch "working", whose check runs the compiled continuation from home)
@@ -106,7 +142,7 @@ def _path(state):
     from .arm.path.continuity import branch_continuity
     from .arm.path.path import arm_path
 
-    for _, sol, s in state["arms"]:
+    for _, sol, s in _each_type(state):
         for targets in _targets(sol, s, steps=3):
             p = arm_path(sol.arm, targets, sol.legs, start_poses=sol.poses, engine="numba")
         # poses off the tracked branch: the continuity check's finer steps, over several samples and
@@ -124,7 +160,7 @@ def _sweep(state):
     from .sweep.settings import sweep_settings
 
     n = WARMUP_SWEEP_SAMPLES
-    for cfg, _, _ in state["arms"]:
+    for cfg, _, _ in _each_type(state):
         st = sweep_settings(cfg)
         legs = sample_chunk(st.leg_min, st.leg_max, st.method, st.seed, 0, n, n)
         evaluate(Arm.from_config(cfg), legs, cfg.wrench, engine="numba", box=(st.leg_min, st.leg_max))
@@ -164,7 +200,8 @@ def warm_up(progress=None):
         if starting:
             count[0] += 1
             if progress is not None:
-                progress(done[0], len(STEPS), f"{where[0]}: {name}")
+                kind = state.get("type")
+                progress(done[0], len(STEPS), f"{where[0]}{f' of {kind}' if kind else ''}: {name}")
 
     done = [0]
     with watch_compilation(on_compile):

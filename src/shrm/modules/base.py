@@ -127,6 +127,10 @@ class ModuleType(abc.ABC):
     #: default): the first pose coordinate (``pose_names[0]``, ``pose_units[0]``)
     root_name: ClassVar[str | None] = None
     root_label: ClassVar[str | None] = None
+    #: a ``[[modules]]`` table of one module of the type (its :attr:`config_keys`, ``legs`` and
+    #: ``rates``, SI units) that ``shrm warmup`` (:mod:`shrm.warmup`) stacks four times into an
+    #: arm to compile the type's kernels; None (this default): the warm-up leaves the type out
+    warmup_table: ClassVar[dict | None] = None
 
     def _freeze_sizes(self, **sizes):
         """Store checked size parameters (m) on this frozen instance: all numbers, or arrays (k,) of

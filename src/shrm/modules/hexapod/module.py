@@ -44,6 +44,10 @@ class Hexapod(ModuleType):
     max_modes = 40
     root_name = "z"
     config_keys = (("base", "m"), ("platform", "m"))
+    #: a module of examples/hexapods.toml, its joints written out (the warm-up scales them)
+    warmup_table = {"base": geometry.semi_regular(0.20, 12.0).tolist(),
+                    "platform": geometry.semi_regular(0.15, 12.0, platform=True).tolist(),
+                    "legs": [0.30, 0.31, 0.32, 0.31, 0.30, 0.29], "rates": [0.05] * 6}
 
     def __post_init__(self):
         base = check_joints(self.base, "base", self.type_name)

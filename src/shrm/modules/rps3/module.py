@@ -45,6 +45,7 @@ class Rps3(ModuleType):
     root_name = "t1"  # the univariate's roots: t1 = tan(theta_1 / 2) of leg 1's angle (a pure number)
     root_label = "t1 = tan(theta_1 / 2)"
     config_keys = (("L", "m"), ("l", "m"))
+    warmup_table = {"L": 1.0, "l": 0.8, "legs": [1.0, 1.2, 1.3], "rates": [0.5, 0.5, 0.5]}  # examples/rps3.toml
 
     def __post_init__(self):
         L, l = check_sizes(self.L, self.l, self.type_name)

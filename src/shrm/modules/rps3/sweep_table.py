@@ -3,11 +3,11 @@
 The tables of :mod:`shrm.modules.ups_ps_rps.sweep_table` (the same layout, :class:`ModeTable`,
 and the same rules: a node's working mode is the continuation from home, a cell is trusted
 where its 8 node paths keep sigma_min >= SWEEP_TABLE_SIGMA_MIN, one sign of det J and angles
-within ANGLE_SPREAD_MAX), for this type: the nodes continued from home by the compiled
-continuation (:func:`._sweep.modes.follow_home`, the definition of
-:meth:`~shrm.modules.base.ModuleType.home_modes`), half the slope J^-1 / 2 of the leg Jacobian
-(:func:`.jacobian.leg_jacobian`) and sigma_min**2 of its scaled copy
-(:func:`.jacobian.leg_sigma_min`).  A table depends on (L, l, box, k) only; tables are kept
+within ANGLE_SPREAD_MAX), for this type: the nodes continued from home by the type's compiled
+continuation (:func:`._sweep.modes.node_modes`, the definition of
+:meth:`~shrm.modules.base.ModuleType.home_modes` by :meth:`.module.Rps3.follow`), half the
+slope J^-1 / 2 of the leg Jacobian (:func:`.jacobian.leg_jacobian`) and sigma_min**2 of its
+scaled copy (:func:`.jacobian.leg_sigma_min`).  A table depends on (L, l, box, k) only; tables are kept
 per process (the last TABLES_KEPT).  Units: legs m, poses (Z m, beta rad, lambda rad).
 """
 import numpy as np

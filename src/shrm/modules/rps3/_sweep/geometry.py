@@ -1,9 +1,9 @@
-"""One 3-RPS module, compiled: its frame, legs, Jacobians, Newton on the legs and sigma_min.
+"""One 3-RPS module, compiled: its frame, legs, Jacobians and sigma_min.
 
-The arithmetic of :mod:`..geometry` (the pose chart, the parasitic motion), :mod:`..jacobian`
-(the twist map, the 6x6 module Jacobian, the leg Jacobian d r / d(Z, beta, lambda)) and
-:mod:`..polish` (Newton on ik(pose) = legs), written for one module at a time with scalars and
-small scratch arrays; equal to them to rounding (tests/test_rps3_sweep.py).  Pose (Z m,
+The arithmetic of :mod:`..geometry` (the pose chart, the parasitic motion) and :mod:`..jacobian`
+(the twist map, the 6x6 module Jacobian, the leg Jacobian d r / d(Z, beta, lambda)), written
+for one module at a time with scalars and small scratch arrays (Newton on the legs is the
+type's, :func:`.._arm_ik.branch._newton_cs`); equal to them to rounding (tests/test_rps3_sweep.py).  Pose (Z m,
 beta rad, lambda rad); legs m; frames m_i0 (:mod:`shrm.conventions`).
 """
 import math
@@ -11,8 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ....numerics._kernels.linalg import _sigma_min3_near, _solve3_regular
-from ..tolerances import RPS3_NEWTON_STEP_TOL
+from ....numerics._kernels.linalg import _sigma_min3_near
 from ..geometry import U as _U, W as _W
 
 #: u_j and w_j = z x u_j (rows j) of :mod:`..geometry`, as constants of the kernels
@@ -114,42 +113,6 @@ def regularity(L, J, S, guess):
     det = (S[0] * (S[4] * S[8] - S[5] * S[7]) - S[1] * (S[3] * S[8] - S[5] * S[6])
            + S[2] * (S[3] * S[7] - S[4] * S[6]))
     return _sigma_min3_near(S, guess), det
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def newton(L, l, legs, x, max_iter, R, o, RU, e, r, T, J):
-    """Newton on ik(pose) = legs (3,) (m) from x (3,) in place (:func:`..polish.newton`: a
-    step J dx = ik(x) - legs by elimination with partial pivoting; stop at a step below
-    RPS3_NEWTON_STEP_TOL (Z/L and rad), a singular or non-finite J, or max_iter steps).  Returns
-    the residual max_j |r_j - legs_j| (m), NaN where x is not finite, and leaves the state of
-    :func:`module_state` and J, at x; after a step below RPS3_NEWTON_STEP_TOL, at the pose before
-    that step (it moved x by less than 1e-15 L and 1e-15 rad: the residual there, a few times
-    1e-16 m, and J differ from those at x by rounding, and one evaluation is saved)."""
-    for _ in range(max_iter):
-        if not (abs(x[0]) < np.inf and abs(x[1]) < np.inf and abs(x[2]) < np.inf):
-            break
-        module_state(L, l, x[0], x[1], x[2], R, o, RU, e, r, T)
-        leg_jacobian(l, T, RU, e, J)
-        fin = True
-        for i in range(9):
-            fin = fin and abs(J[i]) < np.inf
-        det = (J[0] * (J[4] * J[8] - J[5] * J[7]) - J[1] * (J[3] * J[8] - J[5] * J[6])
-               + J[2] * (J[3] * J[7] - J[4] * J[6]))
-        if not fin or det == 0.0:
-            break
-        f0, f1, f2 = r[0] - legs[0], r[1] - legs[1], r[2] - legs[2]
-        _, d0, d1, d2 = _solve3_regular(J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8], f0, f1, f2)
-        x[0] -= d0
-        x[1] -= d1
-        x[2] -= d2
-        if not (max(abs(d0) / L, max(abs(d1), abs(d2))) > RPS3_NEWTON_STEP_TOL):
-            res = max(abs(f0), max(abs(f1), abs(f2)))
-            return res if (res < np.inf and abs(x[0]) < np.inf and abs(x[1]) < np.inf and abs(x[2]) < np.inf) \
-                else np.nan
-    module_state(L, l, x[0], x[1], x[2], R, o, RU, e, r, T)
-    leg_jacobian(l, T, RU, e, J)
-    res = max(abs(r[0] - legs[0]), max(abs(r[1] - legs[1]), abs(r[2] - legs[2])))
-    return res if (res < np.inf and abs(x[0]) < np.inf and abs(x[1]) < np.inf and abs(x[2]) < np.inf) else np.nan
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -1,12 +1,13 @@
 """Working modes of 3-RPS modules, compiled: the continuation from home and the tables' poses.
 
-:func:`follow_home` is the generic definition of a module's working mode
-(:meth:`shrm.modules.base.ModuleType.home_modes`: the home pose at the mean leg, then
-:meth:`~shrm.modules.base.ModuleType.follow`'s equal steps of :func:`..track.fk_track` along
-the straight leg path) one module after the other; :func:`table_poses` predicts a module's
-pose from the table of its box (:mod:`..sweep_table`; the rules of
-:mod:`shrm.modules.ups_ps_rps.sweep_table`) and runs Newton from there.  Poses (Z m, beta rad,
-lambda rad), legs m.
+:func:`follow_home` is the type's definition of a module's working mode
+(:meth:`shrm.modules.rps3.module.Rps3.follow` from the home pose at the mean leg, under numba:
+:func:`.._arm_ik.branch._follow_home`, RPS3_CONTINUATION_STEPS grid intervals with halvings, a
+second-order predictor and a det-sign guard), called one module after the other;
+:func:`node_modes` the same for a table's nodes, with the smallest sigma_min along each path;
+:func:`table_poses` predicts a module's pose from the table of its box (:mod:`..sweep_table`;
+the rules of :mod:`shrm.modules.ups_ps_rps.sweep_table`) and runs Newton from there (the
+type's :func:`.._arm_ik.branch._newton_cs`).  Poses (Z m, beta rad, lambda rad), legs m.
 """
 import math
 
@@ -16,10 +17,10 @@ from numba import njit
 from ....sweep.evaluator import NO_HOME, OK, SINGULAR_PATH
 from ....tolerances import SWEEP_TABLE_MAX_JUMP, SWEEP_TABLE_NEWTON_ITER, SWEEP_TABLE_SIGMA_MIN, TRACK_TOL_DEFAULT
 from ...ups_ps_rps.sweep_table import NODE_POSE, NODE_SIGMA2, NODE_SLOPE
-from .._arm_ik.branch import _C, _CS, _H, _X, ST, _det, _eval, _follow_home, _step
-from .._arm_ik.kin import NK, _module_cs, _sigma
+from .._arm_ik.branch import _C, _CS, _H, _X, ST, _det, _eval, _follow_home, _newton_cs, _step
+from .._arm_ik.kin import _J, NK, _module_cs, _sigma
 from ..tolerances import RPS3_CONTINUATION_MAX_HALVINGS, RPS3_CONTINUATION_STEPS
-from .geometry import newton, pose_distance, regularity
+from .geometry import pose_distance, regularity
 
 
 @njit(cache=True, error_model="numpy")
@@ -125,6 +126,27 @@ def _predict(D, k, j0, j1, j2, t0, t1, t2, e0, e1, e2, h0, h1, h2, x):
     return g
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _newton_at(L, l, r, p, x, cs, K):
+    """Newton on the legs of x (3,) (out) = r (3,) (m) from the pose p (3,), to rounding
+    (:func:`.._arm_ik.branch._newton_cs`: the cosines and sines cs (4,) of beta, lambda carried
+    by angle sums, at most SWEEP_TABLE_NEWTON_ITER steps); K[0] (with J) at x.  Returns the
+    residual (m)."""
+    x[0], x[1], x[2] = p[0], p[1], p[2]
+    cs[0], cs[1], cs[2], cs[3] = math.cos(p[1]), math.sin(p[1]), math.cos(p[2]), math.sin(p[2])
+    q0, q1, q2 = _module_cs(L, l, x[0], x[1], x[2], cs[0], cs[1], cs[2], cs[3], K, 0, True)
+    return _newton_cs(L, l, r[0], r[1], r[2], x, cs, q0, q1, q2, K, SWEEP_TABLE_NEWTON_ITER, 0.0)[0]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _regularity(L, K, S, guess):
+    """(sigma_min, det) of K[0]'s leg Jacobian with columns scaled by (1, 1/L, 1/L) (into S (9,))
+    (:func:`.geometry.regularity`)."""
+    for a in range(9):
+        S[a] = K[0, _J + a]
+    return regularity(L, S, S, guess)
+
+
 @njit(cache=True, error_model="numpy")
 def table_poses(L, l, tol, legs, tix, lo, hi, step, k, D, sign, poses, sigma, ok):
     """Working modes of N samples of n modules from their tables: L, l, tol (n,) m (tol the
@@ -132,8 +154,7 @@ def table_poses(L, l, tol, legs, tix, lo, hi, step, k, D, sign, poses, sigma, ok
     hi, step (T, 3) m; k nodes per leg; D (T, k**3, NODE_WIDTH), sign (T, (k-1)**3) int8.  Out:
     poses (N, n, 3), sigma (N, n) sigma_min there, ok (N, n) True where the pose is the working
     mode by the table's rules (elsewhere the caller continues the module from home)."""
-    R, o, RU, e = np.empty((3, 3)), np.empty(3), np.empty((3, 3)), np.empty((3, 3))
-    r, J, x, p, T, S = np.empty(3), np.empty(9), np.empty(3), np.empty(3), np.empty(6), np.empty(9)
+    K, x, p, cs, S = np.empty((1, NK)), np.empty(3), np.empty(3), np.empty(4), np.empty(9)
     for s in range(legs.shape[0]):
         for i in range(legs.shape[1]):
             ok[s, i] = False
@@ -151,9 +172,8 @@ def table_poses(L, l, tol, legs, tix, lo, hi, step, k, D, sign, poses, sigma, ok
             g = _predict(D[q], k, j0, j1, j2, u0 - j0, u1 - j1, u2 - j2, rr[0] - (lo[q, 0] + j0 * step[q, 0]),
                          rr[1] - (lo[q, 1] + j1 * step[q, 1]), rr[2] - (lo[q, 2] + j2 * step[q, 2]),
                          step[q, 0], step[q, 1], step[q, 2], p)
-            x[0], x[1], x[2] = p[0], p[1], p[2]
-            res = newton(L[i], l[i], rr, x, SWEEP_TABLE_NEWTON_ITER, R, o, RU, e, r, T, J)
-            sm, det = regularity(L[i], J, S, g)
+            res = _newton_at(L[i], l[i], rr, p, x, cs, K)
+            sm, det = _regularity(L[i], K, S, g)
             jump = pose_distance(x[0], x[1], x[2], p[0], p[1], p[2], L[i])
             for a in range(3):
                 poses[s, i, a] = x[a]
