@@ -119,7 +119,7 @@ def test_the_warm_up_has_an_arm_of_every_type_with_a_warm_up_module():
     for name, config in configs:
         for s in WARMUP_SCALES:
             cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name}")
-            assert [m.type_name for m in cfg.modules] == [name] * 4
+            assert [m.type for m in cfg.modules] == [name] * 4
 
 
 def test_warmup_without_numba_says_there_is_nothing_to_compile(monkeypatch, capsys):

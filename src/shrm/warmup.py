@@ -27,8 +27,9 @@ WARMUP_CONFIG = {
 #: extremes (the default arm's proportions)
 WARMUP_STROKE_SPAN = (0.7, 1.2)
 WARMUP_RATE_SPAN = 1.2
-#: the warm-up arm's length scales: as given (L in [0.25, 2] m: the kernels' unit routes) and
-#: scaled (modules far from 1 m are solved in their own units: other kernels and signatures)
+#: the default type's warm-up arm's length scales: as given (L in [0.25, 2] m: the kernels' unit
+#: routes) and scaled (modules far from 1 m are solved in their own units: other kernels and
+#: signatures); the other types' arms run as given only (the warm-up stays a few minutes)
 WARMUP_SCALES = (1.0, 2.0 ** -20)
 #: how far the warm-up's IK target and path move the end from its nominal position (m)
 WARMUP_MOVE_M = 0.02
@@ -93,9 +94,9 @@ def _solve(state):
     from .io.config import parse_config
 
     state["arms"] = []
-    for name, config in warmup_configs():
+    for k, (name, config) in enumerate(warmup_configs()):
         state["type"] = name
-        for s in WARMUP_SCALES:
+        for s in WARMUP_SCALES if k == 0 else WARMUP_SCALES[:1]:  # (the other types as given: a short warm-up)
             cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name} (lengths x {s:g})")
             state["arms"].append((cfg, solve_arm(cfg, engine="numba"), s))
 
