@@ -26,7 +26,8 @@ PLUGINS = ("shrm.verify.cli", "shrm.viz.cli", "shrm.sweep.cli", "shrm.arm.ik_cli
 #: an argument that is a negative number, in any float form (argparse's own misses exponents)
 NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 #: the line ``shrm warmup`` prints on stderr before it starts
-WARMUP_NOTICE = "shrm warmup: compiling the kernels once, about a minute (numba keeps them for later runs)"
+WARMUP_NOTICE = ("shrm warmup: compiling the kernels of every module type once, a few minutes (numba keeps them "
+                 "for later runs)")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -93,7 +94,7 @@ def build_parser():
                         "the tables, JSON and working modes made of them (python-flint, extra 'certify'; "
                         "docs/certification.md)")
     s.set_defaults(func=_cmd_solve)
-    w = sub.add_parser("warmup", help="compile every numba kernel once, ahead (about a minute; later runs load them)")
+    w = sub.add_parser("warmup", help="compile every numba kernel once, ahead (a few minutes; later runs load them)")
     w.set_defaults(func=_cmd_warmup)
     for name in PLUGINS:
         try:
