@@ -38,6 +38,7 @@ class InverseDynamics:
     poses : (..., n, dof)             the modules' poses used
     power : (...)                     sum over legs of F_j r_j' (W): -(d/dt)(kinetic + potential
                                       energy) + the load's power (docs/dynamics.md)
+    engine : str                      the route that made them, "numba" (:mod:`.compiled`) or "numpy"
     """
 
     leg_forces: np.ndarray
@@ -45,6 +46,7 @@ class InverseDynamics:
     parts: np.ndarray
     poses: np.ndarray
     power: np.ndarray
+    engine: str = "numpy"
 
     def part(self, name):
         """The leg forces (..., n, dof) of one part: "load", "gravity" or "inertia"."""
@@ -138,7 +140,23 @@ def _checked(arm, legs, leg_rates, leg_accels, inertia, load, poses, where):
     return b(legs), b(rates), b(accels), np.broadcast_to(load, full[:-2] + (6,)), b(poses)
 
 
-def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, poses=None):
+def _engine(arm, engine, where):
+    """"numba" (the compiled route, :mod:`.compiled`) or "numpy" for ``engine``
+    (:func:`shrm.engine.resolve`): "auto" runs numpy for an arm with a type without point rows,
+    "numba" then raises."""
+    from ..engine import resolve
+    from .compiled import supports
+
+    if resolve(engine) == "numpy":
+        return "numpy"
+    if supports(arm):
+        return "numba"
+    if engine == "numba":
+        raise ShrmError(f"{where}: engine 'numba' needs every module type's point_rows; use engine='numpy'")
+    return "numpy"
+
+
+def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, poses=None, engine=None):
     """The leg forces that move an arm along a motion (docs/dynamics.md; the module docstring).
 
     Parameters
@@ -160,6 +178,10 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     poses : array-like, shape (..., n, dof), optional
         The modules' poses at ``legs`` (the types' coordinates: m and rad); None: each module's working
         mode by its type's continuation from its home pose.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`: "numba" the compiled recursion (:mod:`.compiled`; every module type
+        gives :meth:`~shrm.modules.base.ModuleType.point_rows`), "numpy" the reference; None,
+        "auto": numba when installed and every type gives its point rows.
 
     Returns
     -------
@@ -167,6 +189,21 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     """
     where = "inverse_dynamics"
     legs, rates, accels, load, poses = _checked(arm, legs, leg_rates, leg_accels, inertia, load, poses, where)
+    route = _engine(arm, engine, where)
+    if route == "numba":
+        from .compiled import model, parts as compiled_parts
+
+        parts = compiled_parts(arm, model(arm, inertia), poses, rates, accels, load)
+    else:
+        parts = _parts_numpy(arm, inertia, poses, rates, accels, load)
+    y = parts.sum(0)
+    dof = arm.dof
+    return InverseDynamics(leg_forces=y[..., :dof], constraint_forces=y[..., dof:], parts=parts, poses=poses,
+                           power=np.einsum("...nj,...nj->...", y[..., :dof], rates), engine=route)
+
+
+def _parts_numpy(arm, inertia, poses, rates, accels, load):
+    """The parts (3, ..., n, 6) by numpy (the reference route; the module docstring)."""
     motion = arm_motion(arm, poses, rates, accels)
     need, leg_need, plat = _needed(arm, inertia, motion, load)
     total = np.flip(np.cumsum(np.flip(need + leg_need, -2), -2), -2)
@@ -176,8 +213,4 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     F, M = rhs[..., :3], rhs[..., 3:] - cross(o, rhs[..., :3])
     X = np.concatenate([np.einsum("...ab,...b->...a", Rt, F), np.einsum("...ab,...b->...a", Rt, M)], -1)
     with np.errstate(over="ignore", invalid="ignore"):
-        parts = np.linalg.solve(np.swapaxes(motion.jacobians, -1, -2), X[..., None])[..., 0]
-    y = parts.sum(0)
-    dof = arm.dof
-    return InverseDynamics(leg_forces=y[..., :dof], constraint_forces=y[..., dof:], parts=parts, poses=poses,
-                           power=np.einsum("...nj,...nj->...", y[..., :dof], rates))
+        return np.linalg.solve(np.swapaxes(motion.jacobians, -1, -2), X[..., None])[..., 0]

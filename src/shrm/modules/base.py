@@ -209,6 +209,16 @@ class ModuleType(abc.ABC):
         :mod:`shrm.modules.rates`.  This default raises NotImplementedError."""
         raise NotImplementedError(f"{self.type_name}: no jacobian_rate (the dynamics needs it)")
 
+    def point_rows(self, poses):
+        """The Jacobian's six rows (:meth:`jacobian`) as point rows [n, d x n] at poses (..., dof),
+        for the compiled dynamics (:mod:`shrm.dynamics.compiled`): normals n (..., 6, 3) (unit,
+        m_i0), arms d (..., 6, 3) (m, m_i0: the vector o_i -> the row's point, fixed to the
+        platform) and inverse lengths (..., 6) (1/m): 1/r for a leg row (n the unit leg vector
+        from its base point fixed in m_i0, length r), 0 for a row whose n is fixed in m_i0.
+        Rows in the order and signs of :meth:`jacobian`.  This default raises
+        NotImplementedError (the numpy dynamics then serves)."""
+        raise NotImplementedError(f"{self.type_name}: no point_rows (the compiled dynamics needs them)")
+
     @abc.abstractmethod
     def spring_stiffness(self, legs, poses, material):
         """Stiffness (..., 6) (N/m) of the six springs whose deflections the Jacobian's rows

@@ -79,3 +79,16 @@ def module_jacobian_rate(L, l, poses, twists):
     arms = np.asarray(l, float)[..., None, None] * np.einsum("...ab,jb->...ja", R, U)
     legs = p[..., None, :] + arms - np.asarray(L, float)[..., None, None] * U
     return np.concatenate([leg_row_rates(legs, arms, twists), fixed_row_rates(W, arms, twists)], -1)
+
+
+def module_point_rows(L, l, poses):
+    """The rows of :func:`module_jacobian` as point rows at poses (..., 3)
+    (:meth:`shrm.modules.base.ModuleType.point_rows`): the legs along e_j at B_j (1/r_j), the
+    R joints' forces along the fixed w_j through B_j (0)."""
+    p, R = frame(l, poses)
+    arms = np.asarray(l, float)[..., None, None] * np.einsum("...ab,jb->...ja", R, U)
+    legs = p[..., None, :] + arms - np.asarray(L, float)[..., None, None] * U
+    r = np.linalg.norm(legs, axis=-1)
+    w = np.broadcast_to(W, legs.shape)
+    inv = np.concatenate([1.0 / r, np.zeros_like(r)], -1)
+    return np.concatenate([legs / r[..., None], w], -2), np.concatenate([arms, arms], -2), inv

@@ -10,7 +10,7 @@ from ...errors import ShrmError
 from .tolerances import RPS3_CONTINUATION_STEPS
 from ..base import LegLayout, ModuleType
 from . import geometry
-from .jacobian import leg_sigma_min, module_jacobian, module_jacobian_rate
+from .jacobian import leg_sigma_min, module_jacobian, module_jacobian_rate, module_point_rows
 from .pose import pose_distance
 
 
@@ -105,6 +105,10 @@ class Rps3(ModuleType):
     def jacobian_rate(self, poses, twists):
         """(d/dt J) t of the point rows of :meth:`jacobian` (:func:`.jacobian.module_jacobian_rate`)."""
         return module_jacobian_rate(self.L, self.l, poses, twists)
+
+    def point_rows(self, poses):
+        """The rows of :meth:`jacobian` as point rows (:func:`.jacobian.module_point_rows`)."""
+        return module_point_rows(self.L, self.l, poses)
 
     def spring_stiffness(self, legs, poses, material):
         from .springs import spring_stiffness

@@ -135,3 +135,24 @@ def module_jacobian_rate(L, l, poses, twists):
     out[..., :3] = leg_row_rates(legs, arms, twists)
     out[..., 5] = fixed_row_rates(np.array([[1.0, 0.0, 0.0]]), arms[..., 1:2, :], twists)[..., 0]
     return out
+
+
+def module_point_rows(L, l, poses):
+    """The rows of :func:`module_jacobian` as point rows at poses (..., 3)
+    (:meth:`shrm.modules.base.ModuleType.point_rows`): legs 1-3 along delta_j at B_j (1/r_j),
+    the PS leg's X and Y through o_i and the RPS leg's X through B_2 (fixed: 0)."""
+    from .conventions import base_points, platform_points, platform_rotation
+
+    poses = np.asarray(poses, float)
+    R = platform_rotation(poses[..., 1], poses[..., 2])
+    arms = np.einsum("...ab,...jb->...ja", R, platform_points(np.asarray(l, float)))
+    shape = arms.shape[:-2]
+    o = np.zeros(shape + (1, 3))
+    o[..., 0, 2] = poses[..., 0]
+    legs = o + arms - base_points(np.asarray(L, float))
+    r = np.linalg.norm(legs, axis=-1)
+    normals, d, inv = np.zeros(shape + (6, 3)), np.zeros(shape + (6, 3)), np.zeros(shape + (6,))
+    normals[..., :3, :], d[..., :3, :], inv[..., :3] = legs / r[..., None], arms, 1.0 / r
+    normals[..., 3, 0] = normals[..., 4, 1] = normals[..., 5, 0] = 1.0
+    d[..., 5, :] = arms[..., 1, :]
+    return normals, d, inv

@@ -10,7 +10,7 @@ from ..base import LegLayout, ModuleType
 from .checks import check_sizes
 from .fk_all import module_fk_all
 from .ik import module_ik
-from .jacobian import module_jacobian, module_jacobian_rate
+from .jacobian import module_jacobian, module_jacobian_rate, module_point_rows
 from .pose import _pose_distance
 from .springs import _spring_stiffness
 from .track import module_fk_track
@@ -75,6 +75,10 @@ class UpsPsRps(ModuleType):
     def jacobian_rate(self, poses, twists):
         """(d/dt J) t of the point rows of :meth:`jacobian` (:func:`.jacobian.module_jacobian_rate`)."""
         return module_jacobian_rate(self.L, self.l, poses, twists)
+
+    def point_rows(self, poses):
+        """The rows of :meth:`jacobian` as point rows (:func:`.jacobian.module_point_rows`)."""
+        return module_point_rows(self.L, self.l, poses)
 
     def spring_stiffness(self, legs, poses, material):
         # unchecked (inf where Z = 0): the arm's statics names the module (shrm.arm.statics)

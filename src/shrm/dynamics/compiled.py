@@ -1,0 +1,104 @@
+"""The compiled route of :func:`.inverse.inverse_dynamics`: the arrays of the kernel
+(:mod:`._kernels`) packed from the arm, its inertia model and the states, and the kernel run on
+the flattened batch.
+
+What the kernel needs of each module type comes through the module interface: its frames
+(:func:`shrm.arm.fk.arm_fk_modules`), its Jacobian's point rows
+(:meth:`~shrm.modules.base.ModuleType.point_rows`) and its legs' joints
+(:meth:`~shrm.modules.base.ModuleType.legs_layout`).  The numpy route is the reference
+(tests/test_dynamics_compiled.py: the two agree to rounding).
+"""
+from collections import namedtuple
+
+import numpy as np
+
+#: the per-sample arrays (the kernel's module docstring): frames, point rows, leg motion, load
+State = namedtuple("State", "Rb Ob Rp op nrm arm inv rates accels load")
+#: the arm's inertia model and legs' joints: gravity, bodies on platforms, legs
+Model = namedtuple("Model", "g owner mass center inertia kind A p axis legs")
+#: the kernel's scratch space, one sample at a time
+Work = namedtuple("Work", "J JT LU LUT piv pivT tw ac mo prev Rr need legneed plat w1 w2 S x")
+
+
+def supports(arm):
+    """True when every module type of ``arm`` gives its point rows (the compiled route)."""
+    for mod, _, _ in arm.groups:
+        try:
+            mod.point_rows(np.zeros(mod.dof))
+        except NotImplementedError:
+            return False
+    return True
+
+
+def _bodies(arm, inertia):
+    """(owner, mass, centre, inertia) of every body fixed to a platform: each platform, then
+    the payload on the last one (m_i1)."""
+    bodies = [(k, m.platform) for k, m in enumerate(inertia.modules)] + [(arm.n - 1, inertia.payload)]
+    bodies = [(k, b) for k, b in bodies if b.mass > 0 or np.any(b.inertia)]
+    if not bodies:
+        bodies = [(0, inertia.modules[0].platform)]
+    return (np.array([k for k, _ in bodies], np.int64), np.array([b.mass for _, b in bodies], float),
+            np.array([b.center for _, b in bodies], float).reshape(-1, 3),
+            np.array([b.inertia for _, b in bodies], float).reshape(-1, 3, 3))
+
+
+def model(arm, inertia):
+    """The :class:`Model` of ``arm`` with its inertia model (:class:`.inertia.ArmInertia`)."""
+    from ._kernels import JOINT_CODES, LEG_FIELDS
+
+    count = max(len(mod.legs_layout()) for mod, _, _ in arm.groups)
+    kind = np.full((arm.n, count), -1, np.int64)
+    A, p, axis = (np.zeros((arm.n, count, 3)) for _ in range(3))
+    legs = np.zeros((arm.n, count, len(LEG_FIELDS)))
+    for mod, idx, _ in arm.groups:
+        layout = mod.legs_layout()
+        for j, leg in enumerate(layout):
+            kind[idx, j] = JOINT_CODES[leg.joints[0]]
+            A[idx, j] = np.broadcast_to(np.asarray(leg.base, float), (len(idx), 3))
+            p[idx, j] = np.broadcast_to(np.asarray(leg.platform, float), (len(idx), 3))
+            if leg.axis is not None:
+                axis[idx, j] = np.broadcast_to(np.asarray(leg.axis, float), (len(idx), 3))
+        for k in idx:
+            for j, g in enumerate(inertia.legs_of(int(k), len(layout))):
+                legs[k, j] = (g.cylinder_mass, g.cylinder_center, *g.cylinder_inertia,
+                              g.piston_mass, g.piston_center, *g.piston_inertia)
+    return Model(np.array(inertia.gravity, float), *_bodies(arm, inertia), kind, A, p, axis, legs)
+
+
+def _work(n):
+    z = np.zeros
+    return Work(z((6, 6)), z((6, 6)), z((6, 6)), z((n, 6, 6)), z(6, np.int64), z((n, 6), np.int64), z(6), z(6),
+                z((n, 8, 3)), z((4, 3)), z((3, 3)), z((n, 3, 6)), z((n, 3, 6)), z((n, 3, 6)), z((2, 6)), z((2, 6)),
+                z((3, 6)), z(6))
+
+
+def _padded(x, B, n):
+    out = np.zeros((B, n, 6))
+    out[..., :x.shape[-1]] = x.reshape(B, n, -1)
+    return out
+
+
+def parts(arm, md, poses, rates, accels, load):
+    """The parts (3, ..., n, 6) (:attr:`.inverse.InverseDynamics.parts`) by the kernel, for
+    poses, leg rates and accelerations (..., n, dof) and the load (..., 6), broadcast alike."""
+    from ..arm.fk import arm_fk_modules
+    from . import _kernels
+
+    shape, n = poses.shape[:-2], arm.n
+    B = int(np.prod(shape, dtype=int))
+    fr = arm_fk_modules(arm, poses)
+    rows = arm.per_module(lambda m, _, x: np.concatenate(_rows(m, x), -1), poses, tail=(6, 7))
+    rows = np.ascontiguousarray(rows.reshape(B, n, 6, 7))
+    c = lambda x, *t: np.ascontiguousarray(np.reshape(x, (B,) + t))
+    b2w, p2w = fr.base2world, fr.platform2world
+    st = State(c(b2w[..., :3, :3], n, 3, 3), c(b2w[..., :3, 3], n, 3), c(p2w[..., :3, :3], n, 3, 3),
+               c(p2w[..., :3, 3], n, 3), rows[..., :3].copy(), rows[..., 3:6].copy(), rows[..., 6].copy(),
+               _padded(rates, B, n), _padded(accels, B, n), c(load, 6))
+    out = np.empty((B, 3, n, 6))
+    _kernels.inverse_dynamics(st, md, _work(n), out)
+    return np.moveaxis(out, 1, 0).reshape((3,) + shape + (n, 6))
+
+
+def _rows(mod, poses):
+    normals, arms, inv = mod.point_rows(poses)
+    return normals, arms, np.asarray(inv, float)[..., None]
