@@ -22,12 +22,9 @@ Work = namedtuple("Work", "J JT LU LUT piv pivT tw ac mo prev Rr need legneed pl
 
 def supports(arm):
     """True when every module type of ``arm`` gives its point rows (the compiled route)."""
-    for mod, _, _ in arm.groups:
-        try:
-            mod.point_rows(np.zeros(mod.dof))
-        except NotImplementedError:
-            return False
-    return True
+    from ..modules.base import ModuleType
+
+    return all(type(mod).point_rows is not ModuleType.point_rows for mod, _, _ in arm.groups)
 
 
 def _bodies(arm, inertia):
