@@ -32,51 +32,51 @@ _U, _R, _S, _P = 0, 1, 2, 3
 _CM, _CH, _CT, _CA, _PM, _PH, _PT, _PA = range(8)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _mul(s, a):
     return (s * a[0], s * a[1], s * a[2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _vec(x):
     return (x[0], x[1], x[2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _rot(R, x):
     """R x for R (3, 3)."""
     return (R[0, 0] * x[0] + R[0, 1] * x[1] + R[0, 2] * x[2], R[1, 0] * x[0] + R[1, 1] * x[1] + R[1, 2] * x[2],
             R[2, 0] * x[0] + R[2, 1] * x[1] + R[2, 2] * x[2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _rot_t(R, x):
     """R^T x for R (3, 3)."""
     return (R[0, 0] * x[0] + R[1, 0] * x[1] + R[2, 0] * x[2], R[0, 1] * x[0] + R[1, 1] * x[1] + R[2, 1] * x[2],
             R[0, 2] * x[0] + R[1, 2] * x[1] + R[2, 2] * x[2])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _lu(A, piv):
     """A (6, 6) in place to its LU factors with partial pivoting (piv (6,)); False when a pivot
     is exactly zero (a singular Jacobian)."""
@@ -100,7 +100,7 @@ def _lu(A, piv):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _lu_solve(LU, piv, x):
     """x (6,) in place to A^-1 x from :func:`_lu`'s factors."""
     k = LU.shape[0]
@@ -117,18 +117,34 @@ def _lu_solve(LU, piv, x):
         x[r] /= LU[r, r]
 
 
-@njit(cache=True)
-def _jacobian(nrm, arm, J, JT):
-    """The module Jacobian J (6, 6) from its point rows [n, d x n] (m_i0), and its transpose."""
+@njit(cache=True, error_model="numpy")
+def _lu_solve_t(LU, piv, x):
+    """x (6,) in place to A^-T x from :func:`_lu`'s factors (P A = L U: A^T = U^T L^T P)."""
+    k = LU.shape[0]
+    for r in range(k):
+        for j in range(r):
+            x[r] -= LU[j, r] * x[j]
+        x[r] /= LU[r, r]
+    for r in range(k - 1, -1, -1):
+        for j in range(r + 1, k):
+            x[r] -= LU[j, r] * x[j]
+    for c in range(k - 1, -1, -1):
+        p = piv[c]
+        if p != c:
+            x[c], x[p] = x[p], x[c]
+
+
+@njit(cache=True, error_model="numpy")
+def _jacobian(nrm, arm, J):
+    """The module Jacobian J (6, 6) from its point rows [n, d x n] (m_i0)."""
     for k in range(6):
         n, d = _vec(nrm[k]), _vec(arm[k])
         m = _cross(d, n)
         for j in range(3):
             J[k, j], J[k, 3 + j] = n[j], m[j]
-            JT[j, k], JT[3 + j, k] = n[j], m[j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rate_term(nrm, arm, inv, tw, out):
     """out (6,) -= (d/dt J) t of the point rows at the twist tw (6,) (:mod:`shrm.modules.rates`)."""
     v, w = (tw[0], tw[1], tw[2]), (tw[3], tw[4], tw[5])
@@ -139,15 +155,13 @@ def _rate_term(nrm, arm, inv, tw, out):
         out[k] -= (_dot(vP, vP) - vn * vn) * inv[k] + _dot(n, _cross(w, _cross(w, d)))
 
 
-@njit(cache=True)
-def _twists(nrm, arm, inv, rates, accels, J, JT, LU, LUT, piv, pivT, tw, ac):
+@njit(cache=True, error_model="numpy")
+def _twists(nrm, arm, inv, rates, accels, LU, piv, tw, ac):
     """Module twist tw and acceleration ac (6,) (m_i0) from its leg rates and accelerations
-    (padded to 6): J t = [r'; 0], J t' = [r''; 0] - (dJ/dt) t; J and J^T factored for the
-    backward pass.  False where J is singular."""
-    _jacobian(nrm, arm, J, JT)
-    LU[:] = J
-    LUT[:] = JT
-    if not (_lu(LU, piv) and _lu(LUT, pivT)):
+    (padded to 6): J t = [r'; 0], J t' = [r''; 0] - (dJ/dt) t; J's factors LU, piv kept for
+    the backward pass.  False where J is singular."""
+    _jacobian(nrm, arm, LU)
+    if not _lu(LU, piv):
         return False
     tw[:] = rates
     _lu_solve(LU, piv, tw)
@@ -157,7 +171,7 @@ def _twists(nrm, arm, inv, rates, accels, J, JT, LU, LUT, piv, pivT, tw, ac):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _chain(Rb, Ob, op, tw, ac, prev, mo):
     """The absolute motion (m_10) of module i from the previous platform's ``prev`` (4, 3)
     (omega, alpha, velocity and acceleration of its origin = this module's base) into mo (8, 3):
@@ -173,7 +187,7 @@ def _chain(Rb, Ob, op, tw, ac, prev, mo):
             mo[r, j] = rows[r][j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _add_wrench(out, F, C, M):
     """out (6,) += [F; M + C x F] (a wrench moved to the origin of m_10)."""
     CF = _cross(C, F)
@@ -182,7 +196,7 @@ def _add_wrench(out, F, C, M):
         out[3 + j] += M[j] + CF[j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _platform_body(Rp, op, mo, mass, center, inertia, g, need):
     """The needed wrenches (gravity into need[1], inertia into need[2]) of a body fixed to a
     platform (centre, inertia in m_i1) moving with mo (:func:`_chain`)."""
@@ -197,7 +211,7 @@ def _platform_body(Rp, op, mo, mass, center, inertia, g, need):
     _add_wrench(need[2], _mul(mass, acc), C, Mi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _spin(kind, t, u, ud, udd):
     """The leg's spin s and its rate s' about its axis (:func:`.legs._spin`): c g / (1 - c^2)
     for a U base joint (first axis t, m_i0), else 0."""
@@ -209,7 +223,7 @@ def _spin(kind, t, u, ud, udd):
     return c * g / q, (cd * g + c * gd) / q + 2.0 * c * c * cd * g / (q * q)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _leg_relative(A, p, Rr, orr, tw, ac):
     """The leg's motion relative to m_i0 (:func:`.legs.leg_relative`): P, v_P, a_P, r, u, u', u''
     for the module transform (Rr, orr) (m_i1 -> m_i0), twist tw and acceleration ac (6,)."""
@@ -229,7 +243,7 @@ def _leg_relative(A, p, Rr, orr, tw, ac):
     return P, vP, aP, r, u, ud, udd
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _free_force(kind, t, U, M, r):
     """The platform joint's force normal to the leg that the base joint's free axes fix
     (:func:`.legs._free_force`; t the joint's axis in m_10)."""
@@ -245,7 +259,7 @@ def _free_force(kind, t, U, M, r):
     return _sub(_mul(-_dot(t, M) / (r * nn), b2), _mul(_dot(b2, M) / r, _cross(b2, U)))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _point_acc(mo, x, w, q):
     """Absolute acceleration (m_10) of a point at x from O_i moving relative to m_i0 with
     velocity w and acceleration q (m_10 components) (:meth:`.kinematics.ArmMotion.point`)."""
@@ -253,7 +267,7 @@ def _point_acc(mo, x, w, q):
     return _add(_add(_add(accb, _cross(ab, x)), _cross(wb, _cross(wb, x))), _add(_mul(2.0, _cross(wb, w)), q))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _revolution(m, It, Ia, U, omega, alpha, acc, C, g, out):
     """out (2, 6) = the needed wrenches (gravity, inertia) about the origin of a body of
     revolution about U (:func:`.legs._body_wrench`)."""
@@ -264,7 +278,7 @@ def _revolution(m, It, Ia, U, omega, alpha, acc, C, g, out):
     _add_wrench(out[1], _mul(m, acc), C, _add(Ial, _cross(omega, Iom)))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _leg(kind, A, p, axis, li, Rb, Ob, Rr, orr, tw, ac, mo, g, w1, w2, need, plat):
     """One leg of a module (:func:`.legs.leg_forces`): its bodies' needed wrenches into need
     (3, 6) and its platform joint's known wrench into plat (3, 6) (parts 1 and 2: gravity,
@@ -295,7 +309,7 @@ def _leg(kind, A, p, axis, li, Rb, Ob, Rr, orr, tw, ac, mo, g, w1, w2, need, pla
         _add_wrench(plat[q + 1], f, Pabs, (0.0, 0.0, 0.0))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _forward(b, st, md, ws):
     """Forward pass of sample b: every module's twists, motion (ws.mo) and needed wrenches
     (ws.need, ws.legneed, ws.plat); False where a Jacobian is singular."""
@@ -305,8 +319,8 @@ def _forward(b, st, md, ws):
     ws.legneed[:] = 0.0
     ws.plat[:] = 0.0
     for i in range(n):
-        if not _twists(st.nrm[b, i], st.arm[b, i], st.inv[b, i], st.rates[b, i], st.accels[b, i], ws.J, ws.JT,
-                       ws.LU, ws.LUT[i], ws.piv, ws.pivT[i], ws.tw, ws.ac):
+        if not _twists(st.nrm[b, i], st.arm[b, i], st.inv[b, i], st.rates[b, i], st.accels[b, i], ws.LU[i],
+                       ws.piv[i], ws.tw, ws.ac):
             return False
         Rb, Ob, Rp, op = st.Rb[b, i], st.Ob[b, i], st.Rp[b, i], st.op[b, i]
         _chain(Rb, Ob, op, ws.tw, ws.ac, ws.prev, ws.mo[i])
@@ -329,7 +343,7 @@ def _forward(b, st, md, ws):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _backward(b, st, ws, parts):
     """Backward pass of sample b: the suffix sums S_(i+1) and each module's transposed solve
     J_i^T [F_i; lambda_i] = R_i0^T (W_legs,i - N_p,i - S_(i+1)) (about o_i, m_i0) into
@@ -346,17 +360,17 @@ def _backward(b, st, ws, parts):
             F, M = _rot_t(Rb, F), _rot_t(Rb, M)
             for j in range(3):
                 ws.x[j], ws.x[3 + j] = F[j], M[j]
-            _lu_solve(ws.LUT[i], ws.pivT[i], ws.x)
+            _lu_solve_t(ws.LU[i], ws.piv[i], ws.x)
             parts[b, q, i] = ws.x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def tuple_3(plat, legneed, S, k):
     """(plat + legneed - S)[k:k+3] as a tuple (the right-hand side's force or moment)."""
     return (plat[k] + legneed[k] - S[k], plat[k + 1] + legneed[k + 1] - S[k + 1], plat[k + 2] + legneed[k + 2] - S[k + 2])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def inverse_dynamics(st, md, ws, parts):
     """The parts (B, 3, n, 6) of every sample (the module docstring's layouts); NaN for a
     sample with a singular module Jacobian."""

@@ -17,7 +17,7 @@ State = namedtuple("State", "Rb Ob Rp op nrm arm inv rates accels load")
 #: the arm's inertia model and legs' joints: gravity, bodies on platforms, legs
 Model = namedtuple("Model", "g owner mass center inertia kind A p axis legs")
 #: the kernel's scratch space, one sample at a time
-Work = namedtuple("Work", "J JT LU LUT piv pivT tw ac mo prev Rr need legneed plat w1 w2 S x")
+Work = namedtuple("Work", "LU piv tw ac mo prev Rr need legneed plat w1 w2 S x")
 
 
 def supports(arm):
@@ -64,7 +64,7 @@ def model(arm, inertia):
 
 def _work(n):
     z = np.zeros
-    return Work(z((6, 6)), z((6, 6)), z((6, 6)), z((n, 6, 6)), z(6, np.int64), z((n, 6), np.int64), z(6), z(6),
+    return Work(z((n, 6, 6)), z((n, 6), np.int64), z(6), z(6),
                 z((n, 8, 3)), z((4, 3)), z((3, 3)), z((n, 3, 6)), z((n, 3, 6)), z((n, 3, 6)), z((2, 6)), z((2, 6)),
                 z((3, 6)), z(6))
 

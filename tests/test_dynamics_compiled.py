@@ -1,0 +1,57 @@
+"""The compiled inverse dynamics (shrm.dynamics.compiled) against the numpy reference route."""
+import numpy as np
+import pytest
+
+from shrm.arm.model import Arm
+from shrm.dynamics import ArmInertia, inverse_dynamics
+from shrm.errors import ShrmError
+from test_dynamics import _arm, _random_inertia
+
+pytest.importorskip("numba")
+
+#: 1 (relative to the largest force).  The two routes run the same equations in another order
+#: of operations (tuples against numpy's einsum and LAPACK's solve): rounding, measured
+#: 1e-16 .. 3e-16 on the three example arms.
+COMPILED_REL = 1e-12
+
+
+@pytest.mark.parametrize("name", ["paper.toml", "rps3.toml", "mixed.toml"])
+def test_the_compiled_route_equals_the_numpy_reference(name):
+    cfg, arm, legs = _arm(name)
+    rng = np.random.default_rng(3)
+    inert = _random_inertia(arm, rng)
+    poses = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs, tail=(arm.dof,))
+    rd, rdd = rng.uniform(-0.3, 0.3, (2, 2, 3) + legs.shape)
+    W = np.r_[cfg.force, cfg.torque] + rng.normal(size=(2, 3, 6))
+    ref = inverse_dynamics(arm, legs, rd, rdd, inert, load=W, poses=poses, engine="numpy")
+    got = inverse_dynamics(arm, legs, rd, rdd, inert, load=W, poses=poses, engine="numba")
+    assert (ref.engine, got.engine) == ("numpy", "numba")
+    assert got.parts.shape == ref.parts.shape == (3, 2, 3, arm.n, 6)
+    scale = np.abs(ref.parts).max()
+    assert np.abs(got.parts - ref.parts).max() <= COMPILED_REL * scale
+    assert np.abs(got.power - ref.power).max() <= COMPILED_REL * np.abs(ref.power).max()
+
+
+def test_a_batch_equals_a_loop_and_gravity_alone_has_no_inertia_part():
+    cfg, arm, legs = _arm("mixed.toml")
+    rng = np.random.default_rng(4)
+    inert = _random_inertia(arm, rng)
+    poses = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs, tail=(arm.dof,))
+    rd, rdd = rng.uniform(-0.3, 0.3, (2, 3) + legs.shape)
+    batch = inverse_dynamics(arm, legs, rd, rdd, inert, poses=poses, engine="numba")
+    for i in range(3):
+        one = inverse_dynamics(arm, legs, rd[i], rdd[i], inert, poses=poses, engine="numba")
+        assert np.array_equal(one.parts, batch.parts[:, i])
+    rest = inverse_dynamics(arm, legs, 0 * legs, 0 * legs, inert, poses=poses, engine="numba")
+    assert np.array_equal(rest.part("inertia"), np.zeros_like(legs)) and np.abs(rest.part("gravity")).max() > 1.0
+
+
+def test_numba_for_a_type_without_point_rows_is_one_line():
+    from toytype.module import Toy3P
+
+    m = Toy3P(L=1.0, l=0.5)
+    arm = Arm(modules=(m,), twist_angles=(0.0,))
+    pose = np.array([[0.05, -0.02, 0.8]])
+    legs = m.ik(pose)
+    with pytest.raises(ShrmError, match="engine 'numba' needs every module type's point_rows"):
+        inverse_dynamics(arm, legs, 0 * legs, 0 * legs, ArmInertia.massless(1), poses=pose, engine="numba")
