@@ -1,4 +1,4 @@
-"""Inverse dynamics per sample: shrm.dynamics (numpy) for arms of n = 4 and n = 100 modules, and
+"""Inverse dynamics per sample: shrm.dynamics (compiled and numpy) for arms of n = 4 and n = 100 modules, and
 MuJoCo's mj_inverse on the same state of the same model (the exported MJCF with the same
 inertias), in one run, one thread (only ratios of one run compare on a shared machine).
 
@@ -9,13 +9,15 @@ Arms: examples/paper.toml's four modules, and 100 modules (those four repeated, 
 at the nominal legs, random leg rates and accelerations (|.| <= 0.3 m/s, m/s^2), every body
 massive (random inertias).  Rows:
 
-- shrm, one sample per call (median of --repeat calls), and per sample in a batch of --batch
-  samples (the call's time / batch);
+- shrm compiled (engine "numba", :mod:`shrm.dynamics.compiled`) and numpy (the reference), one
+  sample per call (median of --repeat calls), and per sample in a batch of --batch samples (the
+  call's time / batch); the compiled kernel alone (its packed arrays given) per sample;
 - MuJoCo mj_inverse: one call at the settled state with its qvel and qacc (constraints
   disabled: the M qacc + bias part that shrm.verify.mujoco_dynamics uses), and that whole
   helper (settle, constraint rows, mj_jacDot, mj_inverse, the multipliers) per sample.
 
-The issue's targets (compiled, later): n = 4 <= 10 us, n = 100 <= 200 us.
+The last column: each row's time over MuJoCo's mj_inverse of the same arm in the same run.
+The issue's targets (compiled): n = 4 <= 10 us, n = 100 <= 200 us.
 """
 import os
 
@@ -66,10 +68,29 @@ def _rows(n, batch, repeat):
     poses = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs, tail=(3,))
     rd, rdd = rng.uniform(-0.3, 0.3, (2, batch) + legs.shape)
     W = np.r_[cfg.force, cfg.torque]
-    one = _median(lambda: inverse_dynamics(arm, legs, rd[0], rdd[0], inert, load=W, poses=poses), repeat)
-    many = _median(lambda: inverse_dynamics(arm, legs, rd, rdd, inert, load=W, poses=poses), max(1, repeat // 2))
-    rows = [(f"shrm numpy, n = {n}, 1 sample per call", one), (f"shrm numpy, n = {n}, batch {batch}", many / batch)]
+    rows = []
+    for engine in ("numba", "numpy"):
+        call = lambda k: inverse_dynamics(arm, legs, rd[k], rdd[k], inert, load=W, poses=poses, engine=engine)
+        one = _median(lambda: call(0), repeat)
+        many = _median(lambda: call(slice(None)), max(1, repeat // 2))
+        rows += [(f"shrm {engine}, n = {n}, 1 sample per call", one), (f"shrm {engine}, n = {n}, batch {batch}", many / batch)]
+    rows.insert(2, (f"shrm numba kernel alone, n = {n}, batch {batch}", _kernel_alone(arm, inert, poses, rd, rdd, W, repeat) / batch))
     return rows + _mujoco_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat)
+
+
+def _kernel_alone(arm, inert, poses, rd, rdd, W, repeat):
+    """The compiled kernel's time on its packed arrays (no frames, no point rows, no packing)."""
+    from shrm.dynamics import _kernels, compiled
+
+    seen = {}
+    real = _kernels.inverse_dynamics
+    _kernels.inverse_dynamics = lambda *a: seen.setdefault("args", a) and real(*a)
+    try:
+        compiled.parts(arm, compiled.model(arm, inert), np.broadcast_to(poses, rd.shape), rd, rdd,
+                       np.broadcast_to(W, rd.shape[:1] + (6,)))
+    finally:
+        _kernels.inverse_dynamics = real
+    return _median(lambda: real(*seen["args"]), repeat)
 
 
 def _mujoco_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
@@ -101,10 +122,12 @@ def main(argv=None):
     a = ap.parse_args(argv)
     batch, repeat = (8, 2) if a.quick else (a.batch, a.repeat)
     rows = _rows(4, batch, repeat) + _rows(100, batch, repeat)
-    print(f"{'row':<58} {'us / sample':>12}")
+    print(f"{'row':<58} {'us / sample':>12} {'/ mj_inverse':>13}")
     for name, t in rows:
-        print(f"{name:<58} {t * 1e6:>12.1f}" if isinstance(t, float) else f"{name:<58} {t}")
-
+        n = name.split("n = ")[1].split()[0].rstrip(",")
+        ref = next((t2 for k, t2 in rows if k.startswith("MuJoCo mj_inverse") and f"n = {n} " in k), None)
+        ratio = f"{t / ref:>13.3g}" if isinstance(t, float) and isinstance(ref, float) else ""
+        print(f"{name:<58} {t * 1e6:>12.1f} {ratio}" if isinstance(t, float) else f"{name:<58} {t}")
 
 if __name__ == "__main__":
     main()
