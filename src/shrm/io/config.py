@@ -30,6 +30,9 @@ Schema (SI units; README.md "Config file" shows it for the default module type):
     twist_deg = 30.0                  # optional, deg: R(m_(i-1)1 <- m_i0) = Rz(twist_deg) of this
                                       #   module (replaces the alternating rule for it; module 1: 0)
     material = { E = ... }            # optional per-module override of [material]
+    inertia = { ... }                 # optional, this module's bodies (:mod:`.configinertia`)
+    gravity, [payload], [inertia]     # optional, the inertia model (:mod:`.configinertia`,
+                                      #   docs/dynamics.md): read by ``shrm dynamics``
     [sweep]                           # optional, read by ``shrm sweep`` only (docs/maps.md)
     leg_min = 0.9                     # m: one number, one per module, or one per leg per module
     leg_max = 1.5                     # m: the same forms (default: the strokes, else each config
@@ -56,15 +59,19 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 from ..conventions import TWIST_DEG_DEFAULT
+from ..dynamics.inertia import GRAVITY_DEFAULT, ArmInertia, Body, ModuleInertia
 from ..errors import ShrmError
 from ..modules import DEFAULT_MODULE_TYPE, MODULE_TYPES, ModuleType, module_type
+from . import configinertia
 from .configlimits import TopLimits, _check_limits, _limit, _rate_max, _stroke
 from .configvalues import (LENGTH_MAX_M, _index, _is_list, _length, _lengths, _number, _show, _table,  # noqa: F401
                            _unknown, _vector)
 
-_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep", "stroke", "rate_max"}
+_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep", "stroke", "rate_max", "gravity", "payload",
+        "inertia"}
 #: the keys of every [[modules]] table, whatever its type (its own keys: ModuleType.config_keys)
-_MODULE_GENERIC = {"type", "legs", "rates", "mode", "pose_hint", "material", "stroke", "rate_max", "twist_deg"}
+_MODULE_GENERIC = {"type", "legs", "rates", "mode", "pose_hint", "material", "stroke", "rate_max", "twist_deg",
+                   "inertia"}
 _LOAD = {"force", "torque"}
 _SWEEP = {"leg_min", "leg_max", "method", "seed"}
 
@@ -102,6 +109,8 @@ class ModuleConfig:
     rate_max : (dof,) tuple or None |rate| limit of each leg (m/s); None: no rate limits
     twist_deg : float or None       deg, Rz angle of this module on the previous one's platform;
                                     None: the arm's alternating rule
+    inertia : ModuleInertia or None its bodies (:mod:`shrm.dynamics.inertia`); None: massless
+                                    (not part of :meth:`as_dict`, the sweep's identity)
 
     Derived: :attr:`type` (the type's name), :attr:`params` (the type's own entries {key:
     float}, :meth:`ModuleType.to_table`) and :attr:`dof`; a type's own key also reads as an
@@ -118,6 +127,7 @@ class ModuleConfig:
     stroke: tuple | None = None
     rate_max: tuple | None = None
     twist_deg: float | None = None
+    inertia: object = None
 
     def __post_init__(self):
         if not isinstance(self.module, ModuleType):
@@ -175,6 +185,16 @@ class ArmConfig:
     #: the optional [sweep] table, checked (leg limits (m) as a number, one per module or one
     #: per leg per module; method; seed); shrm.sweep.settings resolves it
     sweep: dict = field(default_factory=dict)
+    #: the inertia model's top-level keys (:mod:`.configinertia`): gravity (m/s^2, m_10) and the
+    #: payload (a shrm.dynamics.Body in m_n1, None: massless); not part of :meth:`as_dict`
+    gravity: tuple = GRAVITY_DEFAULT
+    payload: object = None
+
+    def arm_inertia(self):
+        """The :class:`shrm.dynamics.ArmInertia` of the config: the modules' bodies (massless where
+        none is given), the payload and gravity."""
+        return ArmInertia(modules=tuple(m.inertia or ModuleInertia() for m in self.modules),
+                          payload=self.payload or Body(), gravity=self.gravity)
 
     @property
     def n(self):
@@ -212,7 +232,7 @@ def _material(d, base, where, allowed):
     return out
 
 
-def _module(m, w, top_material, arm_type, limits, first):
+def _module(m, w, top_material, arm_type, limits, first, top_inertia=None):
     """The :class:`ModuleConfig` of the ``[[modules]]`` table ``m`` named ``w``, read by its
     type; ``top_material``: the [material] entries given; ``limits``: the top-level
     :class:`~shrm.io.configlimits.TopLimits`; ``first``: True for module 1 (no previous module to twist from)."""
@@ -241,10 +261,16 @@ def _module(m, w, top_material, arm_type, limits, first):
         stroke=_stroke(m["stroke"], f"{w}.stroke", names) if "stroke" in m else stroke,
         rate_max=_rate_max(m["rate_max"], f"{w}.rate_max", names) if "rate_max" in m else rate_max,
         twist_deg=_twist(m, w, first),
+        inertia=_inertia(m, w, module, top_inertia),
     )
     _check_limits(w, cfg, f"{w}.stroke" if "stroke" in m else "the top-level stroke",
                   f"{w}.rate_max" if "rate_max" in m else "the top-level rate_max")
     return cfg
+
+
+def _inertia(m, w, module, top):
+    """The module's ModuleInertia (its ``inertia`` keys over the top-level ones) or None."""
+    return configinertia.merged(m.get("inertia"), top, w, len(module.legs_layout()))
 
 
 def _twist(m, w, first):
@@ -322,6 +348,8 @@ def parse_config(data, source="config"):
     _unknown(load, _LOAD, "load")
     force = _vector(load.get("force", [0.0, 0.0, 0.0]), "load.force")
     torque = _vector(load.get("torque", [0.0, 0.0, 0.0]), "load.torque")
+    top_inertia = configinertia.check_top_inertia(data)
+    gravity, payload = configinertia.gravity(data), configinertia.payload(data)
     limits = TopLimits(data)
     limits.get(tuple(arm_type.leg_names))  # the top-level limits checked before the modules
     if "modules" not in data:
@@ -329,11 +357,13 @@ def parse_config(data, source="config"):
     mods = data["modules"]
     if not _is_list(mods) or not len(mods):
         raise ShrmError(f"modules: expected one or more [[modules]] tables, got {_show(mods)}")
-    out = [_module(m, f"modules[{i}]", given, arm_type.type_name, limits, i == 1) for i, m in enumerate(mods, start=1)]
+    out = [_module(m, f"modules[{i}]", given, arm_type.type_name, limits, i == 1, top_inertia)
+           for i, m in enumerate(mods, start=1)]
     _all_or_none(out, "stroke")
     _all_or_none(out, "rate_max")
     return ArmConfig(modules=tuple(out), twist_deg=twist, material=material, force=force, torque=torque,
-                     title=title, type=arm_type.type_name, sweep=_sweep(data.get("sweep", {}), [m.dof for m in out]))
+                     title=title, type=arm_type.type_name, sweep=_sweep(data.get("sweep", {}), [m.dof for m in out]),
+                     gravity=gravity, payload=payload if payload.mass or payload.inertia.any() else None)
 
 
 def _utf8_text(raw, path):
