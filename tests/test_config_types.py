@@ -59,7 +59,7 @@ def test_a_module_of_another_type_is_read_by_its_type(fake):
 
 
 @pytest.mark.parametrize("change, message", [
-    ({"L": 1.0}, r"^modules\[1\]: unknown key 'L' \(allowed: a, legs, material, mode"),
+    ({"L": 1.0}, r"^modules\[1\]: unknown key 'L' \(allowed: a, inertia, legs, material, mode"),
     ({"a": None}, r"^modules\[1\]: missing key 'a'$"),
     ({"a": -1.0}, r"^modules\[1\]\.a: must be positive, got -1.0$"),
     ({"legs": [0.7, 0.4]}, r"^modules\[1\]\.legs: expected a list of 3 numbers"),
@@ -75,7 +75,7 @@ def test_bad_keys_of_a_type_are_one_line_naming_them(fake, change, message):
 
 
 def test_the_default_type_refuses_the_other_types_keys(fake):
-    with pytest.raises(ShrmError, match=r"^modules\[1\]: unknown key 'a' \(allowed: L, l, legs, "):
+    with pytest.raises(ShrmError, match=r"^modules\[1\]: unknown key 'a' \(allowed: L, inertia, l, legs, "):
         parse_config({"modules": [{**UPS, "a": 0.5}]})
 
 
@@ -83,7 +83,7 @@ def test_solve_cli_of_a_bad_fake_config_is_exit_2_and_one_line(fake, tmp_path, c
     path = _toml(tmp_path / "bad.toml", FAKE_TOML.replace("a = 0.25", "L = 0.25"))
     assert main(["solve", path]) == 2
     err = capsys.readouterr().err
-    assert err.splitlines() == ["shrm: error: modules[2]: unknown key 'L' (allowed: a, legs, material, mode, "
+    assert err.splitlines() == ["shrm: error: modules[2]: unknown key 'L' (allowed: a, inertia, legs, material, mode, "
                                 "pose_hint, rate_max, rates, stroke, twist_deg, type)"]
 
 

@@ -270,6 +270,8 @@ def _module(m, w, top_material, arm_type, limits, first, top_inertia=None):
 
 def _inertia(m, w, module, top):
     """The module's ModuleInertia (its ``inertia`` keys over the top-level ones) or None."""
+    if m.get("inertia") is None and top is None:
+        return None
     return configinertia.merged(m.get("inertia"), top, w, len(module.legs_layout()))
 
 
