@@ -55,11 +55,17 @@ def model(arm, inertia):
             p[idx, j] = np.broadcast_to(np.asarray(leg.platform, float), (len(idx), 3))
             if leg.axis is not None:
                 axis[idx, j] = np.broadcast_to(np.asarray(leg.axis, float), (len(idx), 3))
-        for k in idx:
-            for j, g in enumerate(inertia.legs_of(int(k), len(layout))):
-                legs[k, j] = (g.cylinder_mass, g.cylinder_center, *g.cylinder_inertia,
-                              g.piston_mass, g.piston_center, *g.piston_inertia)
+        per = [inertia.legs_of(int(k), len(layout)) for k in idx]
+        for j in range(len(layout)):
+            legs[idx, j] = _leg_table([g[j] for g in per])
     return Model(np.array(inertia.gravity, float), *_bodies(arm, inertia), kind, A, p, axis, legs)
+
+
+def _leg_table(legs):
+    """The inertia columns (k, LEG_FIELDS) of k legs."""
+    I = np.array([(g.cylinder_inertia, g.piston_inertia) for g in legs], float).reshape(-1, 2, 2)
+    mc = np.array([(g.cylinder_mass, g.cylinder_center, g.piston_mass, g.piston_center) for g in legs], float)
+    return np.stack([mc[:, 0], mc[:, 1], I[:, 0, 0], I[:, 0, 1], mc[:, 2], mc[:, 3], I[:, 1, 0], I[:, 1, 1]], -1)
 
 
 def _work(n):
