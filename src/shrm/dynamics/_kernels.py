@@ -29,6 +29,8 @@ JOINT_CODES = {"U": 0, "R": 1, "S": 2, "P": 3}
 LEG_FIELDS = ("cylinder_mass", "cylinder_center", "cylinder_It", "cylinder_Ia",
               "piston_mass", "piston_center", "piston_It", "piston_Ia")
 _U, _R, _S, _P = 0, 1, 2, 3
+#: the rows of a module Jacobian (a constant: the 6 x 6 loops unroll)
+_SIX = 6
 _CM, _CH, _CT, _CA, _PM, _PH, _PT, _PA = range(8)
 
 
@@ -80,7 +82,7 @@ def _rot_t(R, x):
 def _lu(A, piv):
     """A (6, 6) in place to its LU factors with partial pivoting (piv (6,)); False when a pivot
     is exactly zero (a singular Jacobian)."""
-    k = A.shape[0]
+    k = _SIX
     for c in range(k):
         p = c
         for r in range(c + 1, k):
@@ -103,7 +105,7 @@ def _lu(A, piv):
 @njit(cache=True, error_model="numpy")
 def _lu_solve(LU, piv, x):
     """x (6,) in place to A^-1 x from :func:`_lu`'s factors."""
-    k = LU.shape[0]
+    k = _SIX
     for c in range(k):
         p = piv[c]
         if p != c:
@@ -120,7 +122,7 @@ def _lu_solve(LU, piv, x):
 @njit(cache=True, error_model="numpy")
 def _lu_solve_t(LU, piv, x):
     """x (6,) in place to A^-T x from :func:`_lu`'s factors (P A = L U: A^T = U^T L^T P)."""
-    k = LU.shape[0]
+    k = _SIX
     for r in range(k):
         for j in range(r):
             x[r] -= LU[j, r] * x[j]
