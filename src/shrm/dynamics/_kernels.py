@@ -213,7 +213,7 @@ def _platform_body(Rp, op, mo, mass, center, inertia, g, need):
     _add_wrench(need[2], _mul(mass, acc), C, Mi)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _spin(kind, t, u, ud, udd):
     """The leg's spin s and its rate s' about its axis (:func:`.legs._spin`): c g / (1 - c^2)
     for a U base joint (first axis t, m_i0), else 0."""
@@ -225,7 +225,7 @@ def _spin(kind, t, u, ud, udd):
     return c * g / q, (cd * g + c * gd) / q + 2.0 * c * c * cd * g / (q * q)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _leg_relative(A, p, Rr, orr, tw, ac):
     """The leg's motion relative to m_i0 (:func:`.legs.leg_relative`): P, v_P, a_P, r, u, u', u''
     for the module transform (Rr, orr) (m_i1 -> m_i0), twist tw and acceleration ac (6,)."""
@@ -245,7 +245,7 @@ def _leg_relative(A, p, Rr, orr, tw, ac):
     return P, vP, aP, r, u, ud, udd
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _free_force(kind, t, U, M, r):
     """The platform joint's force normal to the leg that the base joint's free axes fix
     (:func:`.legs._free_force`; t the joint's axis in m_10)."""
@@ -269,7 +269,7 @@ def _point_acc(mo, x, w, q):
     return _add(_add(_add(accb, _cross(ab, x)), _cross(wb, _cross(wb, x))), _add(_mul(2.0, _cross(wb, w)), q))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _revolution(m, It, Ia, U, omega, alpha, acc, C, g, out):
     """out (2, 6) = the needed wrenches (gravity, inertia) about the origin of a body of
     revolution about U (:func:`.legs._body_wrench`)."""
