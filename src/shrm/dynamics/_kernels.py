@@ -136,7 +136,7 @@ def _lu_solve_t(LU, piv, x):
             x[c], x[p] = x[p], x[c]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _jacobian(nrm, arm, J):
     """The module Jacobian J (6, 6) from its point rows [n, d x n] (m_i0)."""
     for k in range(6):
@@ -146,7 +146,7 @@ def _jacobian(nrm, arm, J):
             J[k, j], J[k, 3 + j] = n[j], m[j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _rate_term(nrm, arm, inv, tw, out):
     """out (6,) -= (d/dt J) t of the point rows at the twist tw (6,) (:mod:`shrm.modules.rates`)."""
     v, w = (tw[0], tw[1], tw[2]), (tw[3], tw[4], tw[5])
@@ -173,7 +173,7 @@ def _twists(nrm, arm, inv, rates, accels, LU, piv, tw, ac):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _chain(Rb, Ob, op, tw, ac, prev, mo):
     """The absolute motion (m_10) of module i from the previous platform's ``prev`` (4, 3)
     (omega, alpha, velocity and acceleration of its origin = this module's base) into mo (8, 3):
@@ -189,7 +189,7 @@ def _chain(Rb, Ob, op, tw, ac, prev, mo):
             mo[r, j] = rows[r][j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _add_wrench(out, F, C, M):
     """out (6,) += [F; M + C x F] (a wrench moved to the origin of m_10)."""
     CF = _cross(C, F)
@@ -198,7 +198,7 @@ def _add_wrench(out, F, C, M):
         out[3 + j] += M[j] + CF[j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _platform_body(Rp, op, mo, mass, center, inertia, g, need):
     """The needed wrenches (gravity into need[1], inertia into need[2]) of a body fixed to a
     platform (centre, inertia in m_i1) moving with mo (:func:`_chain`)."""
@@ -280,7 +280,7 @@ def _revolution(m, It, Ia, U, omega, alpha, acc, C, g, out):
     _add_wrench(out[1], _mul(m, acc), C, _add(Ial, _cross(omega, Iom)))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _leg(kind, A, p, axis, li, Rb, Ob, Rr, orr, tw, ac, mo, g, w1, w2, need, plat):
     """One leg of a module (:func:`.legs.leg_forces`): its bodies' needed wrenches into need
     (3, 6) and its platform joint's known wrench into plat (3, 6) (parts 1 and 2: gravity,
