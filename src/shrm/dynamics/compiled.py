@@ -90,13 +90,16 @@ def parts(arm, md, poses, rates, accels, load):
     shape, n = poses.shape[:-2], arm.n
     B = int(np.prod(shape, dtype=int))
     fr = arm_fk_modules(arm, poses)
-    rows = arm.per_module(lambda m, _, x: np.concatenate(_rows(m, x), -1), poses, tail=(6, 7))
-    rows = np.ascontiguousarray(rows.reshape(B, n, 6, 7))
-    c = lambda x, *t: np.ascontiguousarray(np.reshape(x, (B,) + t))
+    c = lambda x, *t: np.ascontiguousarray(np.broadcast_to(x, shape + (n,) + t).reshape((B, n) + t))
+    if len(arm.groups) == 1:  # one type: its rows as they come
+        nrm, arm_, inv = _rows(arm.groups[0][0], poses)
+    else:
+        rows = arm.per_module(lambda m, _, x: np.concatenate(_rows(m, x), -1), poses, tail=(6, 7))
+        nrm, arm_, inv = rows[..., :3], rows[..., 3:6], rows[..., 6:]
     b2w, p2w = fr.base2world, fr.platform2world
-    st = State(c(b2w[..., :3, :3], n, 3, 3), c(b2w[..., :3, 3], n, 3), c(p2w[..., :3, :3], n, 3, 3),
-               c(p2w[..., :3, 3], n, 3), rows[..., :3].copy(), rows[..., 3:6].copy(), rows[..., 6].copy(),
-               _padded(rates, B, n), _padded(accels, B, n), c(load, 6))
+    st = State(c(b2w[..., :3, :3], 3, 3), c(b2w[..., :3, 3], 3), c(p2w[..., :3, :3], 3, 3), c(p2w[..., :3, 3], 3),
+               c(nrm, 6, 3), c(arm_, 6, 3), c(inv[..., 0], 6), _padded(rates, B, n), _padded(accels, B, n),
+               np.ascontiguousarray(np.reshape(load, (B, 6))))
     out = np.empty((B, 3, n, 6))
     _kernels.inverse_dynamics(st, md, _work(n), out)
     return np.moveaxis(out, 1, 0).reshape((3,) + shape + (n, 6))
