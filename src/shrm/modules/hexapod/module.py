@@ -152,6 +152,12 @@ class Hexapod(ModuleType):
     def sigma_min(self, poses):
         return leg_sigma_min(self.base, self.platform, self.size, np.asarray(poses, float))
 
+    def polynomial_system(self, legs):
+        """The forward kinematics in Study parameters for Bertini (:mod:`.system`: 8 equations,
+        total degree 128, 40 finite solutions for a general platform)."""
+        from .system import polynomial_system
+        return polynomial_system(self.base, self.platform, legs)
+
     def rotation_quaternion(self, poses):
         """(w, x, y, z) of the pose's rotation vector, closed form (:func:`.geometry.quaternion`)."""
         return geometry.quaternion(np.asarray(poses, float)[..., 3:])
