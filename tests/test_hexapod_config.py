@@ -58,7 +58,7 @@ def test_to_table_reads_back_to_the_same_module():
     ({"platform": [[0.1, 0, 0]] * 2 + semi_regular(0.15, 12.0, platform=True).tolist()[2:]},
      r"modules\[1\]: platform joints 1 and 2 coincide"),
     ({"base": [[x, 2 * x, 0.0] for x in range(6)]}, r"modules\[1\]: the base joints lie on one line"),
-    ({"platform": semi_regular(0.2, 12.0).tolist()}, r"modules\[1\]: the hexapod is singular at its home pose"),
+    ({"platform": semi_regular(0.2, 12.0).tolist()}, r"modules\[1\]: the hexapod is architecturally singular"),
     ({"legs": [0.3, 0.3, 0.3, -0.3, 0.3, 0.3]}, r"modules\[1\]\.legs"),
     ({"legs": [0.3] * 3}, r"modules\[1\]\.legs"),
 ])

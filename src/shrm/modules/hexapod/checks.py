@@ -4,8 +4,13 @@ import numpy as np
 
 from ...argcheck import as_array, batch_shape
 from ...errors import ShrmError
-from .tolerances import HEXAPOD_COLLINEAR_REL, HEXAPOD_JOINT_GAP_REL
+from .tolerances import HEXAPOD_ARCHITECTURE_SIGMA_MIN, HEXAPOD_COLLINEAR_REL, HEXAPOD_JOINT_GAP_REL
 from .geometry import joint_radius
+
+#: the poses of :func:`check_architecture`, (x, y, z) in units of the module's size and the
+#: rotation vector (rad): fixed, away from any symmetry of the common designs
+PROBE_POSES = np.array([[0.11, -0.07, 1.3, 0.31, -0.17, 0.23], [-0.23, 0.13, 0.9, -0.12, 0.41, -0.37],
+                        [0.05, 0.19, 1.7, 0.53, 0.29, 0.61]])
 
 
 def check_joints(joints, name, where):
@@ -25,6 +30,23 @@ def check_joints(joints, name, where):
     if np.any(s[..., 1] <= HEXAPOD_COLLINEAR_REL * rad):
         raise ShrmError(f"{where}: the {name} joints lie on one line (the hexapod would be singular at every pose)")
     return c
+
+
+def check_architecture(module, where):
+    """A ShrmError naming ``where`` when the hexapod ``module`` (one module) is architecturally
+    singular: its leg Jacobian's sigma_min (scaled, :meth:`Hexapod.sigma_min`) below
+    HEXAPOD_ARCHITECTURE_SIGMA_MIN at every one of the fixed :data:`PROBE_POSES` (the
+    platform over the base, lengths times the module's size).  det J is a polynomial in the
+    pose, so a design singular at three generic poses is singular at all but a thin set of
+    poses; this finds e.g. planar base and platform related by an affine map (equal or scaled
+    hexagons joined joint to joint), a platform that is a translate or scaled copy of the
+    base.  It costs three 6 x 6 singular values."""
+    x = PROBE_POSES * np.r_[np.full(3, float(module.size)), np.ones(3)]
+    s = np.asarray(module.sigma_min(x), float)
+    if not np.any(s >= HEXAPOD_ARCHITECTURE_SIGMA_MIN):
+        raise ShrmError(f"{where}: the hexapod is architecturally singular: its legs' Jacobian is singular at every "
+                        f"pose (sigma_min {float(np.nanmax(s)):.3g} at three test poses; e.g. planar base and "
+                        "platform related by an affine map); change the joints")
 
 
 def check_legs(base, legs, where):

@@ -25,6 +25,8 @@ class JointList(tuple):
     tables print a type's own entries."""
 
     def __format__(self, spec):
+        """Every coordinate formatted with ``spec`` (an empty spec: 6 significant digits)."""
+        spec = spec or ".6g"
         return "[" + ", ".join("(" + ", ".join(format(c, spec) for c in p) + ")" for p in self) + "]"
 
 
@@ -55,14 +57,17 @@ def read_joints(value, key, *, platform):
 
 
 def check_design(module, legs, where):
-    """A ShrmError naming ``where`` when the hexapod ``module`` is singular at its home pose for
+    """A ShrmError naming ``where`` when the hexapod ``module`` is architecturally singular
+    (:func:`.checks.check_architecture`), or singular at its home pose for
     the table's ``legs`` (sigma_min below HEXAPOD_DESIGN_SIGMA_MIN: e.g. equal hexagons not
     turned, whose parallel legs leave the turn about z free).  Legs not six positive lengths:
     the reader's one line (``where.legs``); legs without a home pose: nothing to check."""
     from ...io.configvalues import _lengths
     from .tolerances import HEXAPOD_DESIGN_SIGMA_MIN
     from .geometry import home_pose
+    from .checks import check_architecture
 
+    check_architecture(module, where)
     if legs is None:
         return
     r = np.array(_lengths(legs, f"{where}.legs", 6))

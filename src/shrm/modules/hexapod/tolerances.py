@@ -62,6 +62,12 @@ HEXAPOD_COLLINEAR_REL = 1e-6
 #: home pose for the config's legs is below this is a singular design (refused by its config).
 HEXAPOD_DESIGN_SIGMA_MIN = 1e-6
 
+#: 1.  A hexapod whose sigma_min is below this at every one of the fixed poses of
+#: :func:`shrm.modules.hexapod.checks.check_architecture` is architecturally singular (singular
+#: at every pose: e.g. planar base and platform related by an affine map); a design that is not
+#: has sigma_min of order 0.1 there, a singular one rounding (1e-16).
+HEXAPOD_ARCHITECTURE_SIGMA_MIN = 1e-8
+
 #: 1.  Newton on a hexapod's six leg equations (:mod:`shrm.modules.hexapod.track`, its kernel)
 #: stops once its step (position / unit of length, rotation in rad) is below this.
 HEXAPOD_NEWTON_STEP_TOL = 1e-15
