@@ -7,6 +7,12 @@ this package take an :class:`Arm` (``arm_fk_modules``, ``arm_velocity_modules``,
 ``arm_statics_modules``, ``deflection_maps_modules``) and use only the module interface
 (:class:`shrm.modules.base.ModuleType`).  An arm may also carry its legs' stroke and rate
 limits and nominal lengths (checked in :mod:`shrm.arm.limits`).
+
+Layout of the per-leg arrays (poses, legs, rates: (..., n, D)): D = :attr:`Arm.dof`, the largest
+dof of the arm's modules; module k's entries are the columns [:dof_k] (its type's pose and leg
+order), the columns dof_k..D-1 are padding, NaN (:func:`pad_rows`, :attr:`Arm.leg_mask`).  An arm
+whose modules all have one dof (every 3-leg arm, every arm of hexapods) has no padding: its
+arrays are exactly (..., n, dof) as before.  docs/module-types.md ("Arms mixing dofs").
 """
 from dataclasses import dataclass
 from functools import cached_property
@@ -19,6 +25,19 @@ from ..errors import ShrmError
 from ..modules import ModuleType
 from .fk import twist_angles as _alternating_angles
 from .limits import check_legs_in_strokes, check_per_leg, check_strokes, leg_bounds
+
+
+def pad_rows(rows):
+    """The per-module vectors ``rows`` (n sequences of dof_k numbers) as one float array (n, D),
+    D = max dof_k, NaN beyond each row's length (the padding of an arm mixing dofs); rows of
+    one length are ``np.array(rows, float)`` itself."""
+    rows = [np.asarray(r, dtype=float) for r in rows]
+    if len({r.shape for r in rows}) <= 1:
+        return np.array(rows, dtype=float)
+    out = np.full((len(rows), max(len(r) for r in rows)), np.nan)
+    for k, r in enumerate(rows):
+        out[k, :len(r)] = r
+    return out
 
 
 def _material_default(module):
@@ -83,7 +102,7 @@ class Arm:
     Parameters
     ----------
     modules : sequence of ModuleType, length n >= 1
-        Bottom to top; every module the same ``dof``.
+        Bottom to top, of any types and dofs (the per-leg arrays' layout: the module doc).
     twist_angles : array-like, shape (n,)
         Angle (rad) of R(m_(i-1)1 <- m_i0) = Rz(angle) for each module; the first is 0.
     materials : sequence of n dicts, optional
@@ -124,8 +143,6 @@ class Arm:
         for k, m in enumerate(mods, start=1):
             if not isinstance(m, ModuleType):
                 raise ShrmError(f"Arm: modules[{k}] must be a ModuleType (shrm.modules.MODULE_TYPES), got {type(m).__name__}")
-        if len({m.dof for m in mods}) > 1:
-            raise ShrmError("Arm: every module must have the same dof (the poses are one array (..., n, dof))")
         ang = as_array(self.twist_angles, "twist_angles", "Arm")
         if ang.shape != (len(mods),):
             raise ShrmError(f"Arm: twist_angles must have shape ({len(mods)},), one per module, got {ang.shape}")
@@ -141,9 +158,12 @@ class Arm:
         object.__setattr__(self, "modules", mods)
         object.__setattr__(self, "twist_angles", tuple(float(a) for a in ang))
         object.__setattr__(self, "materials", tuple(checked[id(mat), type(m)] for mat, m in zip(mats, mods)))
-        n, dof = len(mods), mods[0].dof
+        n, dof = len(mods), max(m.dof for m in mods)
+        if len({m.dof for m in mods}) > 1 and (self.strokes is not None or self.rate_limits is not None):
+            raise ShrmError("Arm: strokes and rate limits of an arm mixing modules of different dof are not "
+                            "supported yet; give them on arms whose modules have one dof")
         strokes = check_strokes(self.strokes, n, dof)
-        legs = check_per_leg(self.legs, "legs", "m", n, dof)
+        legs = self._checked_legs(self.legs, n, dof)
         check_legs_in_strokes(legs, strokes)
         object.__setattr__(self, "strokes", strokes)
         object.__setattr__(self, "rate_limits", check_per_leg(self.rate_limits, "rate_limits", "m/s", n, dof))
@@ -198,10 +218,43 @@ class Arm:
         """Number of modules."""
         return len(self.modules)
 
+    def _checked_legs(self, legs, n, dof):
+        """The nominal legs (n, dof) (m) checked (:func:`~shrm.arm.limits.check_per_leg`), their
+        padding NaN; per-module lists of an arm mixing dofs are padded (:func:`pad_rows`)."""
+        mask = np.array([[j < m.dof for j in range(dof)] for m in self.modules])
+        if legs is None or mask.all():
+            return check_per_leg(legs, "legs", "m", n, dof)
+        a = pad_rows(legs) if not isinstance(legs, np.ndarray) else np.asarray(legs, float)
+        if a.shape != (n, dof):
+            raise ShrmError(f"Arm: legs must have shape ({n}, {dof}) (module, leg in m; NaN beyond a module's "
+                            f"dof), got {a.shape}")
+        checked = check_per_leg(np.where(mask, a, 1.0), "legs", "m", n, dof)
+        out = np.where(mask, checked, np.nan)
+        out.flags.writeable = False
+        return out
+
     @property
     def dof(self):
-        """Pose coordinates per module."""
-        return self.modules[0].dof
+        """Columns D of the per-leg arrays (..., n, D): the largest dof of the modules (every
+        module's dof on an arm of one dof; the module doc's layout)."""
+        return max(m.dof for m in self.modules)
+
+    @cached_property
+    def dofs(self):
+        """(n,) tuple of the modules' dof."""
+        return tuple(m.dof for m in self.modules)
+
+    @property
+    def mixed_dof(self):
+        """True when the modules' dofs differ (the per-leg arrays are padded)."""
+        return len(set(self.dofs)) > 1
+
+    @cached_property
+    def leg_mask(self):
+        """(n, D) read-only bool: True on module k's columns [:dof_k], False on the padding."""
+        mask = np.arange(self.dof)[None, :] < np.array(self.dofs)[:, None]
+        mask.flags.writeable = False
+        return mask
 
     @cached_property
     def groups(self):
@@ -216,24 +269,33 @@ class Arm:
             out.append((cls.stack([self.modules[k] for k in idx]), np.array(idx), mat))
         return tuple(out)
 
-    def per_module(self, fn, *arrays, tail):
+    def per_module(self, fn, *arrays, tail, legwise=None, legwise_out=False):
         """Evaluate ``fn(stacked_module, materials, *parts)`` for each group of modules and put the
         results in module order.
 
-        ``arrays`` have shape (..., n, x): each group gets its columns (..., k, x).  ``fn`` returns
-        (..., k) + ``tail``; the result has shape (..., n) + ``tail``.  With one type of module
-        ``fn`` is called once on the whole arrays (no copies).
+        ``arrays`` have shape (..., n, x): each group gets its rows (..., k, x).  On an arm mixing
+        dofs a per-leg array (poses, legs: ``legwise``, a bool per array; None: every array) is
+        cut to the group's first dof columns.  ``fn`` returns (..., k) + ``tail``; the result has
+        shape (..., n) + ``tail``; ``legwise_out``: the result is per-leg (``tail`` ends in
+        :attr:`dof`), a group's part fills its first dof columns and the padding is NaN.  With
+        one type of module ``fn`` is called once on the whole arrays (no copies).
         """
         if len(self.groups) == 1:
             mod, _, mat = self.groups[0]
             return fn(mod, mat, *arrays)
-        out = None
+        legwise = (True,) * len(arrays) if legwise is None else tuple(legwise)
+        out, tail = None, tuple(tail)
         for mod, idx, mat in self.groups:
-            part = fn(mod, mat, *(a[..., idx, :] for a in arrays))
+            cut = self.mixed_dof and mod.dof < self.dof
+            part = fn(mod, mat, *(a[..., idx, :mod.dof] if cut and lw else a[..., idx, :]
+                                  for a, lw in zip(arrays, legwise)))
             if out is None:
                 lead = part.shape[:part.ndim - len(tail) - 1]
-                out = np.empty(lead + (self.n,) + tuple(tail), part.dtype)
-            out[(..., idx) + (slice(None),) * len(tail)] = part
+                out = np.empty(lead + (self.n,) + tail, part.dtype)
+                if legwise_out and self.mixed_dof:
+                    out[...] = np.nan
+            cols = slice(0, mod.dof) if cut and legwise_out else slice(None)
+            out[(..., idx) + (slice(None),) * (len(tail) - 1) + (cols,) * bool(tail)] = part
         return out
 
     @cached_property
@@ -243,8 +305,13 @@ class Arm:
 
     def check_array(self, x, name, where, finite=True, positive=False):
         """``x`` (poses, legs, rates) as a float array of shape (..., n, dof), or a ShrmError
-        naming ``name`` (:func:`shrm.argcheck.as_array`)."""
-        return as_array(x, name, where, tail=(self.n, self.dof), finite=finite, positive=positive)
+        naming ``name`` (:func:`shrm.argcheck.as_array`).  On an arm mixing dofs only the
+        modules' own columns are checked and the padding is made NaN (a copy)."""
+        if not self.mixed_dof:
+            return as_array(x, name, where, tail=(self.n, self.dof), finite=finite, positive=positive)
+        a = as_array(x, name, where, tail=(self.n, self.dof), finite=False)
+        as_array(np.where(self.leg_mask, a, 1.0), name, where, finite=finite, positive=positive)
+        return np.where(self.leg_mask, a, np.nan)
 
     def transforms(self, poses):
         """m_i1 -> m_i0 transforms of every module, (..., n, 4, 4), at poses (..., n, dof)."""

@@ -13,7 +13,7 @@ import numpy as np
 from ..engine import resolve
 from ..errors import NoRealModeError, ShrmError, SingularityError
 from .fk import arm_fk_modules
-from .model import Arm
+from .model import Arm, pad_rows
 from .statics import arm_statics_modules
 from .velocity import arm_velocity_modules
 
@@ -74,13 +74,14 @@ class ArmSolution:
 
     @property
     def legs(self):
-        """Leg lengths (n, dof), m, from the config."""
-        return np.array([m.legs for m in self.config.modules])
+        """Leg lengths (n, dof), m, from the config (NaN padding on an arm mixing dofs:
+        :func:`shrm.arm.model.pad_rows`)."""
+        return pad_rows([m.legs for m in self.config.modules])
 
     @property
     def rates(self):
-        """Leg rates (n, dof), m/s, from the config (0 where not given)."""
-        return np.array([m.rates for m in self.config.modules])
+        """Leg rates (n, dof), m/s, from the config (0 where not given; NaN padding as legs)."""
+        return pad_rows([m.rates for m in self.config.modules])
 
     def certified_of(self, k):
         """(certified result, index in it) of module k (0-based), or None without certify."""
@@ -311,9 +312,9 @@ def solve_arm(cfg, tol=None, progress=None, *, engine=None, certify=False):
     if cert is not None and len(cert) == 1:
         cert = cert[0]
     mods = solve_modules(cfg.modules, tol, engine=eng, progress=progress, certify=bool(certify), fk=cert)
-    poses = np.array([ms.working for ms in mods])
-    legs = np.array([m.legs for m in cfg.modules])
-    rates = np.array([m.rates for m in cfg.modules])
+    poses = pad_rows([ms.working for ms in mods])
+    legs = pad_rows([m.legs for m in cfg.modules])
+    rates = pad_rows([m.rates for m in cfg.modules])
     frames = arm_fk_modules(arm, poses, engine=eng)
     vel = arm_velocity_modules(arm, poses, rates, engine=eng)
     st = arm_statics_modules(arm, legs, poses, np.array(cfg.wrench), engine=eng)

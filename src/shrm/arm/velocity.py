@@ -148,6 +148,8 @@ def arm_velocity_modules(arm, poses, rates, *, cond_max=COND_MAX_DEFAULT, engine
     cond_max = check_arm_options(where, cond_max)
     poses = arm.check_array(poses, "poses", where)
     rates = arm.check_array(rates, "rates", where)
+    if arm.mixed_dof:  # the padding (NaN) rates no leg: the rows beyond a module's dof are constraints
+        rates = np.where(arm.leg_mask, rates, 0.0)
     batch_shape(where, poses=poses.shape[:-1], rates=rates.shape[:-1])
     eng = resolve(engine)
     return end_velocity(arm.jacobians(poses, engine=eng), arm_fk_modules(arm, poses, engine=eng), rates, cond_max,
