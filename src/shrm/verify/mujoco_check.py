@@ -306,7 +306,7 @@ def _compare(mujoco, m, d, model, sol):
         rot_err[k] = rotation_angle(d.xmat[plat[k]].reshape(3, 3), P[k, :3, :3])
 
     rates = np.asarray(sol.rates, float)
-    qvel, vres = joint_rates(mujoco, m, d, dict(zip(model.leg_joints, rates.reshape(-1))))
+    qvel, vres = joint_rates(mujoco, m, d, dict(zip(model.leg_joints, rates[sol.arm.leg_mask])))
     Jend = _point_jacobian(mujoco, m, d, plat[-1], d.xpos[plat[-1]])
     end_mj = Jend @ qvel
     mod_err = 0.0

@@ -95,8 +95,8 @@ class OpenseesCheck:
             "constraint_force_error_rel": self.constraint_force_error_rel,
             "deformation_fe": self.deformation_fe.tolist(),
             "deformation_shrm": self.deformation_shrm.tolist(),
-            "leg_forces_fe": self.leg_forces_fe.tolist(),
-            "constraint_forces_fe": self.constraint_forces_fe.tolist(),
+            "leg_forces_fe": _rows(self.leg_forces_fe),
+            "constraint_forces_fe": _rows(self.constraint_forces_fe),
             "stiffness_fe": self.stiffness_fe.tolist(),
             "n_nodes": self.n_nodes,
             "n_elements": self.n_elements,
@@ -104,10 +104,17 @@ class OpenseesCheck:
         }
 
 
+def _rows(x):
+    """An (n, m) array as nested lists, each row without its NaN padding (an arm mixing dofs)."""
+    return [[v for v in row if v == v] for row in np.asarray(x, float).tolist()]
+
+
 def _max_rel(a, b):
     """max |a - b| / max |b|; max |a - b| when b = 0; None when there is nothing to compare (a
     type without constraint wrenches has no constraint forces: no check)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
+    keep = ~np.isnan(b)  # the padding of an arm mixing dofs (NaN in both)
+    a, b = a[keep], b[keep]
     if b.size == 0:
         return None
     nb = np.max(np.abs(b))
@@ -311,7 +318,8 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
         raise ShrmError(with_notes("OpenSees: its solver failed on the frame model (singular?); " + MATERIAL_ADVICE,
                                    notes))
     _require_finite(("the frame model's compliance at o_n", C), ("the frame model's deformation", dev),
-                    ("the frame model's leg forces", legs), ("the frame model's constraint forces", cons))
+                    ("the frame model's leg forces", _active(legs, arm.dofs)),
+                    ("the frame model's constraint forces", _active(cons, [6 - d for d in arm.dofs])))
     C = 0.5 * (C + C.T)
     try:
         K = np.linalg.inv(C)
@@ -320,12 +328,12 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
                         + MATERIAL_ADVICE) from None
     _require_finite(("the frame model's stiffness at o_n", K))
     K = 0.5 * (K + K.T)
-    dof = legs.shape[1]
+    shrm_legs, shrm_cons = _split_forces(arm, st.forces, legs.shape[1], cons.shape[1])
     with np.errstate(all="ignore"):
         errors = dict(stiffness_error_rel=_fro_rel(K, st.stiffness), compliance_error_rel=_fro_rel(C, st.compliance),
                       deformation_error_rel=_norm_rel(dev, st.deformation),
-                      leg_force_error_rel=_max_rel(legs, st.forces[:, :dof]),
-                      constraint_force_error_rel=_max_rel(cons, st.forces[:, dof:]))
+                      leg_force_error_rel=_max_rel(legs, shrm_legs),
+                      constraint_force_error_rel=_max_rel(cons, shrm_cons))
     return OpenseesCheck(
         stiffness_fe=K, stiffness_shrm=np.array(st.stiffness), compliance_fe=C,
         compliance_shrm=np.array(st.compliance), deformation_fe=dev, deformation_shrm=np.array(st.deformation),
@@ -381,11 +389,30 @@ def _run_cases(ops, geom, beams, wrench, transformation, progress, log, quiet):
     return fe, C, dev, legs, cons
 
 
+def _active(x, counts):
+    """The entries of x (n, m) that are not padding: row k's first counts[k] (a 1-D array)."""
+    x = np.asarray(x, float)
+    return x[np.arange(x.shape[1])[None, :] < np.asarray(counts)[:, None]]
+
+
+def _split_forces(arm, forces, n_legs, n_cons):
+    """shrm's spring forces (n, 6) as leg forces (n, n_legs) and constraint forces (n, n_cons),
+    module k's in its first dof_k and 6 - dof_k columns, NaN beyond (an arm mixing dofs)."""
+    if not arm.mixed_dof:
+        return forces[:, :n_legs], forces[:, n_legs:]
+    legs, cons = np.full((arm.n, n_legs), np.nan), np.full((arm.n, n_cons), np.nan)
+    for k, d in enumerate(arm.dofs):
+        legs[k, :d], cons[k, :6 - d] = forces[k, :d], forces[k, d:]
+    return legs, cons
+
+
 def _member_forces(ops, fe):
     """Axial forces of the actuated legs (n, dof) and the constraint springs' forces
     (n, 6 - dof) of the solved case: each beam's shear force at its platform end along the
     spring's direction."""
-    legs = np.array([[ops.basicForce(int(e))[0] for e in row] for row in fe.legs])
-    cons = np.array([[u @ np.array(ops.eleResponse(int(e), "globalForce")[6:9]) for e, u in row]
+    from ..arm.model import pad_rows
+
+    legs = pad_rows([[ops.basicForce(int(e))[0] for e in row] for row in fe.legs])
+    cons = pad_rows([[u @ np.array(ops.eleResponse(int(e), "globalForce")[6:9]) for e, u in row]
                      for row in fe.springs])
     return legs, cons
