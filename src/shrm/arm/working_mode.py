@@ -22,7 +22,7 @@ def working_modes(arm, legs, where, *, engine=None):
     """Working modes (U, n, dof) of the arm's modules at legs (U, n, dof) (m), each by its rule
     (module docstring); a ShrmError naming ``where`` and the module where one is not defined."""
     legs = np.asarray(legs, float)
-    out = np.empty_like(legs)
+    out = np.full_like(legs, np.nan) if arm.mixed_dof else np.empty_like(legs)  # NaN: the padding
     _chosen_modes(arm, legs, out, where)
     for mod, idx, _ in arm.groups:
         keep = np.array([arm.working_modes[i] is None for i in idx])
@@ -30,9 +30,9 @@ def working_modes(arm, legs, where, *, engine=None):
             if not keep.any():
                 continue
             mod, idx = type(mod).stack([arm.modules[i] for i in idx[keep]]), idx[keep]
-        r = legs[:, idx]
+        r = legs[:, idx, :mod.dof]
         names = [f"{where}: module {k + 1}" for k in idx] * r.shape[0]
-        out[:, idx] = mod.continuation(r, where=names, engine=engine)[0]
+        out[:, idx, :mod.dof] = mod.continuation(r, where=names, engine=engine)[0]
     return out
 
 
@@ -43,10 +43,11 @@ def _chosen_modes(arm, legs, out, where):
     for i, how in enumerate(arm.working_modes):
         if how is None:
             continue
-        p = chosen_poses(arm.modules[i], how, legs[:, i])
+        d = arm.modules[i].dof
+        p = chosen_poses(arm.modules[i], how, legs[:, i, :d])
         if np.isnan(p).any():
             u = int(np.argwhere(np.isnan(p).any(-1))[0, 0])
             what = f"mode {how}" if isinstance(how, int) else f"a mode near pose_hint {list(how)}"
-            raise ShrmError(f"{where}: module {i + 1} has no {what} at legs {legs[u, i].tolist()} m "
+            raise ShrmError(f"{where}: module {i + 1} has no {what} at legs {legs[u, i, :d].tolist()} m "
                             f"({'too few real modes' if isinstance(how, int) else 'no real mode'})")
-        out[:, i] = p
+        out[:, i, :d] = p

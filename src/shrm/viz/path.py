@@ -44,8 +44,9 @@ def _home(arm, legs, idx):
     a module without one is a ShrmError naming it."""
     out = np.zeros((len(arm.modules), arm.dof))
     for k in idx:
+        d = arm.modules[k].dof  # (a module's own columns: the padding of an arm mixing dofs stays 0)
         try:
-            out[k] = arm.modules[k].home_pose(legs[k])
+            out[k, :d] = arm.modules[k].home_pose(legs[k, :d])
         except ShrmError as e:
             raise ShrmError(f"module {k + 1}: {str(e).removeprefix('module: ')}") from None
     return out
@@ -54,15 +55,17 @@ def _home(arm, legs, idx):
 def _follow(arm, idx, r0, r1, start, grid, origin, tol, max_halvings):
     """Poses (G, len(idx), dof) of the modules ``idx`` along r0 -> r1 (n, dof), one call per
     module type (its stacked instance), from ``start`` (n, dof)."""
-    out = np.empty((len(grid), len(idx), arm.dof))
+    out = np.full((len(grid), len(idx), arm.dof), np.nan) if arm.mixed_dof else \
+        np.empty((len(grid), len(idx), arm.dof))
     types = {}
     for pos, k in enumerate(idx):
         types.setdefault(type(arm.modules[k]), []).append(pos)
     for cls, where_pos in types.items():
         ks = idx[where_pos]
         stacked = cls.stack([arm.modules[k] for k in ks])
-        out[:, where_pos] = stacked.follow_grid(
-            r0[ks], r1[ks], start[ks], grid, where=np.array([f"module {k + 1}" for k in ks]), origin=origin,
+        d = cls.dof
+        out[:, where_pos, :d] = stacked.follow_grid(
+            r0[ks, :d], r1[ks, :d], start[ks, :d], grid, where=np.array([f"module {k + 1}" for k in ks]), origin=origin,
             tol=tol, advice=NO_PATH_ADVICE, max_halvings=max_halvings)
     return out
 
@@ -103,12 +106,16 @@ def working_path(arm, legs, working, backward=None, *, steps=40, tol=None,
     steps = int(steps)
     backward = np.zeros(n, bool) if backward is None else np.asarray(backward, bool)
     s = np.linspace(0.0, 1.0, steps + 1)
-    r0 = np.broadcast_to(legs.mean(-1, keepdims=True), legs.shape)
+    if arm.mixed_dof:  # each module's mean over its own legs; NaN on the padding
+        r0 = np.where(arm.leg_mask, np.nanmean(legs, -1, keepdims=True), np.nan)
+    else:
+        r0 = np.broadcast_to(legs.mean(-1, keepdims=True), legs.shape)
     poses = np.empty((steps + 1, n, arm.dof))
     fw, bw = np.flatnonzero(~backward), np.flatnonzero(backward)
     if fw.size:
         poses[:, fw] = _follow(arm, fw, r0, legs, _home(arm, legs, fw), s, "the home pose", tol, max_halvings)
-        d = np.array([arm.modules[k].pose_distance(poses[-1, k], working[k]) for k in fw])
+        d = np.array([arm.modules[k].pose_distance(poses[-1, k, :arm.dofs[k]], working[k, :arm.dofs[k]])
+                      for k in fw])
         if np.any(d > MODE_MATCH_TOL_DEFAULT):
             k = int(fw[np.argmax(d)])
             raise ShrmError(f"module {k + 1}: the path from the home pose ends at "

@@ -12,7 +12,11 @@ def start_poses_of(arm, legs, start_poses, shape, where):
     Given ``start_poses`` ((n, dof) or (..., n, dof), broadcast to the batch ``shape``): those
     (the solvers track each module from them to its start legs first, :func:`tracked`).  Not
     given: the working modes, by the continuation from each module's home pose, computed once
-    per distinct start."""
+    per distinct start.  An arm mixing module dofs: a ShrmError (its IK is not written yet)."""
+    if arm.mixed_dof:
+        raise ShrmError(f"{where}: the arm mixes modules of {' and '.join(str(d) for d in sorted(set(arm.dofs)))} "
+                        "legs; its inverse kinematics (ik, path) is not supported yet (solve, plot, export-mjcf "
+                        "and verify are)")
     if start_poses is not None:
         p = arm.check_array(start_poses, "start_poses", where)
         try:
