@@ -81,12 +81,13 @@ def test_shrm_solve_of_the_example_chooses_the_upper_modes(monkeypatch, capsys):
     assert "F u6 (N)" in out
 
 
-def test_an_arm_mixing_hexapods_with_three_leg_modules_is_one_line(tmp_path, capsys):
-    # the arm holds its poses as one array (..., n, dof): every module one dof (shrm.arm.model.Arm)
+def test_an_arm_mixing_hexapods_with_three_leg_modules_solves(tmp_path, capsys, monkeypatch):
+    # its per-leg arrays are padded to six columns (shrm.arm.model; tests/test_mixed_hexapod_arm.py)
+    monkeypatch.setitem(sys.modules, "shrm.modules.hexapod.fk", continued_solver())
     path = tmp_path / "mixed.toml"
     path.write_text('[[modules]]\ntype = "6-UPS"\nbase = {radius = 0.2, half_angle_deg = 12.0}\n'
                     'platform = {radius = 0.15, half_angle_deg = 12.0}\nlegs = [0.3, 0.31, 0.32, 0.31, 0.3, 0.29]\n'
-                    '[[modules]]\ntype = "3-RPS"\nL = 1.0\nl = 0.8\nlegs = [1.0, 1.1, 1.2]\n')
-    assert main(["solve", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert "every module must have the same dof" in err and err.count("\n") == 1
+                    '[[modules]]\ntype = "3-RPS"\nL = 0.2\nl = 0.15\nlegs = [0.3, 0.31, 0.32]\n')
+    assert main(["solve", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "] m (6-UPS)" in out and "] m (3-RPS)" in out

@@ -79,3 +79,8 @@ def test_ik_and_path_of_a_mixed_arm_are_one_line_saying_so(capsys, args):
     assert main(args) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "mixes modules of 3 and 6 legs" in err
+
+
+def test_a_mixed_arm_equals_its_copy_padding_and_all():
+    cfg = load_config(MIXED)
+    assert Arm.from_config(cfg) == Arm.from_config(cfg)

@@ -174,7 +174,7 @@ class Arm:
         """Equal arms: the same modules, twist angles, materials and leg limits (arrays by value)."""
         if other.__class__ is not self.__class__:
             return NotImplemented
-        same = (lambda a, b: a is b if a is None or b is None else np.array_equal(a, b))
+        same = (lambda a, b: a is b if a is None or b is None else np.array_equal(a, b, equal_nan=True))
         return (self.modules == other.modules and self.twist_angles == other.twist_angles
                 and self.materials == other.materials and self.working_modes == other.working_modes
                 and all(same(getattr(self, k), getattr(other, k)) for k in ("strokes", "rate_limits", "legs")))
