@@ -37,7 +37,8 @@ def _solve(tmp_path, capsys, base=SEMI, platform=PLAT, legs=LEGS):
     cfg.write_text(f'type = "6-UPS"\n{good}\n[[modules]]\nbase = {base}\nplatform = {platform}\nlegs = {legs}\n')
     code = main(["solve", str(cfg)])
     err = capsys.readouterr().err
-    return code, err
+    from shrm._numba_cache import COMPILE_NOTICE  # a first run with an empty cache says it compiles
+    return code, "".join(line for line in err.splitlines(True) if not line.startswith(COMPILE_NOTICE[:30]))
 
 
 @pytest.fixture

@@ -17,6 +17,12 @@ from shrm.io.config import load_config
 MIXED = str(EXAMPLES / "mixed_hexapod.toml")
 
 
+def _without_compile_notice(err):
+    """stderr without numba's one-time compile notice (a first run with an empty cache)."""
+    from shrm._numba_cache import COMPILE_NOTICE
+    return "".join(line for line in err.splitlines(True) if not line.startswith(COMPILE_NOTICE[:30]))
+
+
 @pytest.fixture(autouse=True)
 def solver(monkeypatch):
     monkeypatch.setitem(sys.modules, "shrm.modules.hexapod.fk", continued_solver())
@@ -74,10 +80,11 @@ def test_verify_mujoco_and_opensees_agree(capsys, engine):
 
 
 @pytest.mark.parametrize("args", [["ik", MIXED, "--target", "0", "0", "1.2"],
+                                  ["sweep", MIXED, "--samples", "10", "-o", "unused.zarr"],
                                   ["path", MIXED, "--line", "0", "0", "1.2", "--to", "0", "0.01", "1.2", "--steps", "2"]])
-def test_ik_and_path_of_a_mixed_arm_are_one_line_saying_so(capsys, args):
+def test_ik_path_and_sweep_of_a_mixed_arm_are_one_line_saying_so(capsys, args):
     assert main(args) == 2
-    err = capsys.readouterr().err
+    err = _without_compile_notice(capsys.readouterr().err)
     assert err.count("\n") == 1 and "mixes modules of 3 and 6 legs" in err
 
 

@@ -103,6 +103,10 @@ def sweep_settings(cfg, *, leg_min=None, leg_max=None, method=None, seed=None):
     SweepSettings
         Checked: 0 < leg_min < leg_max, finite, for every leg; a known method.
     """
+    dofs = sorted({m.dof for m in cfg.modules})
+    if len(dofs) > 1:
+        raise ShrmError(f"sweep: the arm mixes modules of {' and '.join(map(str, dofs))} legs; a sweep of such an "
+                        "arm is not supported yet (solve, plot, view, export-mjcf and verify are)")
     table = cfg.sweep
     default = _default_limits(cfg)
     lo = leg_min if leg_min is not None else table.get("leg_min", default[..., 0])
