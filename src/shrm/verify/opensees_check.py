@@ -46,6 +46,7 @@ import numpy as np
 from ..errors import ShrmError
 from ..tolerances import OPENSEES_MAX_ITER, OPENSEES_TOL
 from ._engines import import_opensees
+from .leg_rows import active, rows_json, split_forces
 from ._quiet import engine_output, notes_of, with_notes
 from .geometry import independent_arm_geometry
 
@@ -95,18 +96,13 @@ class OpenseesCheck:
             "constraint_force_error_rel": self.constraint_force_error_rel,
             "deformation_fe": self.deformation_fe.tolist(),
             "deformation_shrm": self.deformation_shrm.tolist(),
-            "leg_forces_fe": _rows(self.leg_forces_fe),
-            "constraint_forces_fe": _rows(self.constraint_forces_fe),
+            "leg_forces_fe": rows_json(self.leg_forces_fe),
+            "constraint_forces_fe": rows_json(self.constraint_forces_fe),
             "stiffness_fe": self.stiffness_fe.tolist(),
             "n_nodes": self.n_nodes,
             "n_elements": self.n_elements,
             "notes": list(self.notes),
         }
-
-
-def _rows(x):
-    """An (n, m) array as nested lists, each row without its NaN padding (an arm mixing dofs)."""
-    return [[v for v in row if v == v] for row in np.asarray(x, float).tolist()]
 
 
 def _max_rel(a, b):
@@ -318,8 +314,8 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
         raise ShrmError(with_notes("OpenSees: its solver failed on the frame model (singular?); " + MATERIAL_ADVICE,
                                    notes))
     _require_finite(("the frame model's compliance at o_n", C), ("the frame model's deformation", dev),
-                    ("the frame model's leg forces", _active(legs, arm.dofs)),
-                    ("the frame model's constraint forces", _active(cons, [6 - d for d in arm.dofs])))
+                    ("the frame model's leg forces", active(legs, arm.dofs)),
+                    ("the frame model's constraint forces", active(cons, [6 - d for d in arm.dofs])))
     C = 0.5 * (C + C.T)
     try:
         K = np.linalg.inv(C)
@@ -328,7 +324,7 @@ def check_opensees(sol, *, transformation="Linear", progress=None, quiet=True):
                         + MATERIAL_ADVICE) from None
     _require_finite(("the frame model's stiffness at o_n", K))
     K = 0.5 * (K + K.T)
-    shrm_legs, shrm_cons = _split_forces(arm, st.forces, legs.shape[1], cons.shape[1])
+    shrm_legs, shrm_cons = split_forces(arm, st.forces, legs.shape[1], cons.shape[1])
     with np.errstate(all="ignore"):
         errors = dict(stiffness_error_rel=_fro_rel(K, st.stiffness), compliance_error_rel=_fro_rel(C, st.compliance),
                       deformation_error_rel=_norm_rel(dev, st.deformation),
@@ -387,23 +383,6 @@ def _run_cases(ops, geom, beams, wrench, transformation, progress, log, quiet):
         with capture():
             ops.wipe()
     return fe, C, dev, legs, cons
-
-
-def _active(x, counts):
-    """The entries of x (n, m) that are not padding: row k's first counts[k] (a 1-D array)."""
-    x = np.asarray(x, float)
-    return x[np.arange(x.shape[1])[None, :] < np.asarray(counts)[:, None]]
-
-
-def _split_forces(arm, forces, n_legs, n_cons):
-    """shrm's spring forces (n, 6) as leg forces (n, n_legs) and constraint forces (n, n_cons),
-    module k's in its first dof_k and 6 - dof_k columns, NaN beyond (an arm mixing dofs)."""
-    if not arm.mixed_dof:
-        return forces[:, :n_legs], forces[:, n_legs:]
-    legs, cons = np.full((arm.n, n_legs), np.nan), np.full((arm.n, n_cons), np.nan)
-    for k, d in enumerate(arm.dofs):
-        legs[k, :d], cons[k, :6 - d] = forces[k, :d], forces[k, d:]
-    return legs, cons
 
 
 def _member_forces(ops, fe):
