@@ -127,3 +127,15 @@ def test_missing_toppra_one_line(paper, monkeypatch):
     monkeypatch.setitem(sys.modules, "toppra", None)
     with pytest.raises(MissingExtraError, match=r"toppra>=0.6.10 is not installed; install it with: pip install 'shrm\[dynamics\]'"):
         optimal_timing(arm, legs, poses, inert, 1e4, rate_max=0.5)
+
+
+def test_cli_reads_the_configs_inertia_model():
+    """--force-max takes the config's own inertia model (examples/paper_dynamics.toml: a 2 kg
+    payload, the modules' plates and legs) and the config's end load."""
+    from shrm.arm.path.cli import config_inertia
+    from shrm.dynamics import ArmInertia
+
+    inertia, load = config_inertia(ROOT / "examples" / "paper_dynamics.toml")
+    assert isinstance(inertia, ArmInertia)
+    assert inertia.payload.mass == 2.0 and len(inertia.modules) == 4
+    assert np.array_equal(load, [-30.0, -30.0, -50.0, 0.0, 0.0, 0.0])

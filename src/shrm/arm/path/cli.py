@@ -157,10 +157,9 @@ def config_inertia(config):
     from ...io.config import load_config
 
     cfg = load_config(config)
-    inertia = getattr(cfg, "inertia", None)
-    if inertia is None:
+    if cfg.payload is None and all(m.inertia is None for m in cfg.modules):
         raise ShrmError(f"--force-max needs the config's inertia model (masses, [payload], gravity); {config} gives none")
-    return inertia, np.r_[cfg.force, cfg.torque]
+    return cfg.arm_inertia(), np.r_[cfg.force, cfg.torque]
 
 
 def force_timed(arm, p, inertia, load, force_max):
