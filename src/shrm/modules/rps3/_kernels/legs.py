@@ -175,8 +175,10 @@ def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
     """Up to RPS3_KERNEL_POSE_STEPS Newton steps on ik(pose) = r in the pose chart (forward-
     difference Jacobian, step RPS3_KERNEL_FD_STEP), in place, while the leg residual (m) is above
     ``floor``; a step that does not lower it is undone and ends the polish.  Returns the residual
-    max_j |r_j(pose) - r_j| (m) (F, Fh, x (3,) and J (3, 3): scratch)."""
-    ik(L, l, pose, F)
+    max_j |r_j(pose) - r_j| (m) (F, Fh, x (3,) and J (3, 3): scratch).  The cosines and sines of
+    an angle the difference does not move are the pose's (:func:`ik_trig`: the same bits)."""
+    cb, sb, cl, sl = math.cos(pose[1]), math.sin(pose[1]), math.cos(pose[2]), math.sin(pose[2])
+    ik_trig(L, l, pose[0], cb, sb, cl, sl, F)
     res = _max_abs(F, r)
     for _ in range(RPS3_KERNEL_POSE_STEPS):
         if not res > floor:
@@ -184,22 +186,29 @@ def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
         for j in range(3):
             F[j] -= r[j]
         for k in range(3):
-            x[0], x[1], x[2] = pose[0], pose[1], pose[2]
             h = RPS3_KERNEL_FD_STEP * (L if k == 0 else 1.0)
-            x[k] += h
-            ik(L, l, x, Fh)
+            if k == 0:
+                ik_trig(L, l, pose[0] + h, cb, sb, cl, sl, Fh)
+            elif k == 1:
+                b = pose[1] + h
+                ik_trig(L, l, pose[0], math.cos(b), math.sin(b), cl, sl, Fh)
+            else:
+                lam = pose[2] + h
+                ik_trig(L, l, pose[0], cb, sb, math.cos(lam), math.sin(lam), Fh)
             for j in range(3):
                 J[j, k] = (Fh[j] - r[j] - F[j]) / h
         if not solve3(J, F, Fh):
             break
         for j in range(3):
             x[j] = pose[j] - Fh[j]
-        ik(L, l, x, F)
+        nb_, nsb, ncl, nsl = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+        ik_trig(L, l, x[0], nb_, nsb, ncl, nsl, F)
         new = _max_abs(F, r)
         if not new < res:
             break
         res = new
         pose[0], pose[1], pose[2] = x[0], x[1], x[2]
+        cb, sb, cl, sl = nb_, nsb, ncl, nsl
     return res
 
 
@@ -220,9 +229,15 @@ def _tan_half(c, s):
 @nb.njit(cache=True, error_model="numpy")
 def ik(L, l, pose, out):
     """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
-    scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
+    scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out (:func:`ik_trig`)."""
     b, lam = pose[1], pose[2]
-    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+    ik_trig(L, l, pose[0], math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), out)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def ik_trig(L, l, Z, cb, sb, cl, sl, out):
+    """:func:`ik` at the pose (Z, beta, lambda) given by Z (m) and cb, sb, cl, sl: the cosines and
+    sines of beta and lambda."""
     u = _tan_half(cb, sb) * _tan_half(cl, sl)       # gamma = -2 atan u: cos, sin by half angles
     v = 1.0 / u if abs(u) > 1.0 else u
     q = 1.0 / (1.0 + v * v)
@@ -245,7 +260,7 @@ def ik(L, l, pose, out):
         u0, u1 = U[j, 0], U[j, 1]
         d0 = x + l * (R[0][0] * u0 + R[0][1] * u1) - L * u0
         d1 = y + l * (R[1][0] * u0 + R[1][1] * u1) - L * u1
-        d2 = pose[0] + l * (R[2][0] * u0 + R[2][1] * u1)
+        d2 = Z + l * (R[2][0] * u0 + R[2][1] * u1)
         out[j] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
