@@ -1,27 +1,23 @@
 """The compiled 3-RPS all-modes forward kinematics over a batch (:func:`fk_batch`): per module,
-the sides, p(w)'s coefficients (:mod:`.coefficients`), its 8 roots (:mod:`.roots` on SIMD lanes:
-:mod:`.lanes`), the modes of
-the tried roots, the dedupe, the extras and the count flags (:mod:`.modes`), written straight
-into the result's arrays; and :func:`w_roots`, the roots alone."""
+the sides, p(w)'s coefficients (:mod:`.coefficients`, on SIMD lanes: :mod:`.coefficient_lanes`),
+its 8 roots (:mod:`.roots` on SIMD lanes: :mod:`.lanes`), the modes of the tried roots, the
+dedupe, the extras and the count flags (:mod:`.modes`), written straight into the result's
+arrays; and :func:`w_roots`, the roots alone."""
 import cmath
 
 import numba as nb
 import numpy as np
 
-from . import coefficients, lanes, legs, modes
+from . import coefficient_lanes, lanes, legs, modes
 from .modes import N_SLOTS
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _coefficients(L, l, r, s, C):
-    """p(w)'s coefficients C (n, 9) (max |c| = 1) of modules L, l (n,), legs r (n, 3) in units of s (n,)."""
-    G, rr = np.zeros((3, 3, 3)), np.zeros(3)
-    sc = coefficients.scratch()
-    for i in range(L.shape[0]):
-        for j in range(3):
-            rr[j] = r[i, j] / s[i]
-        coefficients.sides(L[i] / s[i], l[i] / s[i], rr, G)
-        coefficients.w_coefficients(G, sc, C[i])
+    """p(w)'s coefficients C (n, 9) (max |c| = 1) of modules L, l (n,), legs r (n, 3) in units of
+    s (n,), on SIMD lanes (:func:`.coefficient_lanes.lane_coefficients`: the bits of
+    :func:`.coefficients.w_coefficients`)."""
+    coefficient_lanes.lane_coefficients(L, l, r, s, C)
 
 
 @nb.njit(cache=True, error_model="numpy")

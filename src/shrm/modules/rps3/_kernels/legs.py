@@ -25,16 +25,17 @@ _S3 = math.sqrt(3.0)
 @nb.njit(cache=True, error_model="numpy")
 def solve3(J, F, x):
     """x = J^-1 F (3 x 3, Cramer's rule); False where det J is 0 or not finite."""
-    a, b, c = J[0], J[1], J[2]
-    c0 = b[1] * c[2] - b[2] * c[1]
-    c1 = b[2] * c[0] - b[0] * c[2]
-    c2 = b[0] * c[1] - b[1] * c[0]
-    det = a[0] * c0 + a[1] * c1 + a[2] * c2
+    a0, a1, a2, b0, b1, b2 = J[0, 0], J[0, 1], J[0, 2], J[1, 0], J[1, 1], J[1, 2]   # entries, not row views
+    d0, d1, d2 = J[2, 0], J[2, 1], J[2, 2]
+    c0 = b1 * d2 - b2 * d1
+    c1 = b2 * d0 - b0 * d2
+    c2 = b0 * d1 - b1 * d0
+    det = a0 * c0 + a1 * c1 + a2 * c2
     if not (det != 0 and abs(det) < np.inf):
         return False
-    x[0] = (F[0] * c0 + a[1] * (b[2] * F[2] - F[1] * c[2]) + a[2] * (F[1] * c[1] - b[1] * F[2])) / det
-    x[1] = (a[0] * (F[1] * c[2] - b[2] * F[2]) + F[0] * c1 + a[2] * (b[0] * F[2] - F[1] * c[0])) / det
-    x[2] = (a[0] * (b[1] * F[2] - F[1] * c[1]) + a[1] * (F[1] * c[0] - b[0] * F[2]) + F[0] * c2) / det
+    x[0] = (F[0] * c0 + a1 * (b2 * F[2] - F[1] * d2) + a2 * (F[1] * d1 - b1 * F[2])) / det
+    x[1] = (a0 * (F[1] * d2 - b2 * F[2]) + F[0] * c1 + a2 * (b0 * F[2] - F[1] * d0)) / det
+    x[2] = (a0 * (b1 * F[2] - F[1] * d1) + a1 * (F[1] * d0 - b0 * F[2]) + F[0] * c2) / det
     return True
 
 
@@ -289,6 +290,13 @@ def mode_of_root(L, l, r, t1, rank, max_iter, sc, pose):
     """The mode of the real root t1 of module (L, l, legs r (3,)), from the rank-th best pair
     (theta_2, theta_3): pose (3,) in the chart of l or -l; returns (residual (m), twisted)."""
     th, t2, t3, e, used, F, G, step, c, s, J = sc
+    return mode_of_root_in(L, l, r, t1, rank, max_iter, t2, t3, e, used, F, G, step, c, s, J, pose)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def mode_of_root_in(L, l, r, t1, rank, max_iter, t2, t3, e, used, F, G, step, c, s, J, pose):
+    """:func:`mode_of_root` with the scratch arrays (:func:`scratch`, but th) as arguments (no
+    tuple to unpack per root)."""
     _start(L, l, r, t1, rank, c, s, t2, t3, e, used)
     _newton(L, l, r, max_iter, F, J, step, c, s)
     tw = 3 * L + r[0] * c[0] + r[1] * c[1] + r[2] * c[2] < 0

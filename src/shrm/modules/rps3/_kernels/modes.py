@@ -10,7 +10,7 @@ import numpy as np
 
 from ....tolerances import CLOSE_ROOTS
 from ..tolerances import RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR
-from .legs import canonical, mode_of_root
+from .legs import canonical, mode_of_root_in
 
 N_SLOTS = 16
 
@@ -47,6 +47,7 @@ def polish_slots(L, l, r, w, tol, opts, sc, lsc):
     candidate stalled above the leg floor within tol (near a fold: the count is uncertain)."""
     imag_tol, loose_imag_tol, dedupe_tol, max_iter = opts
     tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
+    th, t2, t3, e, used, F, G, step, c, sn, J = lsc
     _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close)
     floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
     stalled = False
@@ -59,7 +60,8 @@ def polish_slots(L, l, r, w, tol, opts, sc, lsc):
         if not go:
             continue
         t1 = math.sqrt(max(w[k].real, 0.0))
-        res[s], tw[s] = mode_of_root(L, l, r, t1, 1 if extra else 0, max_iter, lsc, P[s])
+        res[s], tw[s] = mode_of_root_in(L, l, r, t1, 1 if extra else 0, max_iter, t2, t3, e, used, F, G, step,
+                                        c, sn, J, P[s])
         P[s + 1, 0], P[s + 1, 1], P[s + 1, 2] = -P[s, 0], -P[s, 1], -P[s, 2]
         canonical(P[s + 1])
         res[s + 1], tw[s + 1] = res[s], tw[s]
@@ -69,16 +71,24 @@ def polish_slots(L, l, r, w, tol, opts, sc, lsc):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def distance(a, b, L):
-    """max(|dZ| / L, wrapped |d beta|, wrapped |d lambda|) of poses a, b (3,) (:func:`..pose.pose_distance`)."""
-    d = abs(a[0] - b[0]) / L
+def distance(P, a, b, L):
+    """max(|dZ| / L, wrapped |d beta|, wrapped |d lambda|) of poses P[a], P[b] (P (m, 3))
+    (:func:`..pose.pose_distance`; rows by index: no array views in the slots' loops)."""
+    d = abs(P[a, 0] - P[b, 0]) / L
     for j in (1, 2):
-        g = abs(a[j] - b[j])
+        g = abs(P[a, j] - P[b, j])
         if g > np.pi:
             g = g % (2 * np.pi)
             g = min(g, 2 * np.pi - g)
         d = max(d, g)
     return d
+
+
+@nb.njit(cache=True, error_model="numpy")
+def within(P, a, b, L, tol):
+    """distance(P, a, b, L) <= tol, without the angles when |dZ| / L alone exceeds tol (the
+    same answer: the distance is the max of the three)."""
+    return not abs(P[a, 0] - P[b, 0]) / L > tol and distance(P, a, b, L) <= tol
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -108,7 +118,7 @@ def dedupe(L, dedupe_tol, sc):
         a = idx[i]
         for j in range(i + 1, m):
             b = idx[j]
-            if tw[a] == tw[b] and distance(P[a], P[b], L) <= dedupe_tol:
+            if tw[a] == tw[b] and within(P, a, b, L, dedupe_tol):
                 if _better(a, b, res, loose):
                     drop[a] = True
                 else:
@@ -131,7 +141,7 @@ def place_extras(L, sc):
             continue
         near = False
         for b in range(2 * N_SLOTS):
-            if b != e and ok[b] and tw[b] == tw[e] and distance(P[b], P[e], L) < RPS3_EXTRA_MODE_SEPARATION:
+            if b != e and ok[b] and tw[b] == tw[e] and distance(P, b, e, L) < RPS3_EXTRA_MODE_SEPARATION:
                 near = True
                 break
         if near:
