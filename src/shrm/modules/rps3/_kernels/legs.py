@@ -25,16 +25,17 @@ _S3 = math.sqrt(3.0)
 @nb.njit(cache=True, error_model="numpy")
 def solve3(J, F, x):
     """x = J^-1 F (3 x 3, Cramer's rule); False where det J is 0 or not finite."""
-    a, b, c = J[0], J[1], J[2]
-    c0 = b[1] * c[2] - b[2] * c[1]
-    c1 = b[2] * c[0] - b[0] * c[2]
-    c2 = b[0] * c[1] - b[1] * c[0]
-    det = a[0] * c0 + a[1] * c1 + a[2] * c2
+    a0, a1, a2, b0, b1, b2 = J[0, 0], J[0, 1], J[0, 2], J[1, 0], J[1, 1], J[1, 2]   # entries, not row views
+    d0, d1, d2 = J[2, 0], J[2, 1], J[2, 2]
+    c0 = b1 * d2 - b2 * d1
+    c1 = b2 * d0 - b0 * d2
+    c2 = b0 * d1 - b1 * d0
+    det = a0 * c0 + a1 * c1 + a2 * c2
     if not (det != 0 and abs(det) < np.inf):
         return False
-    x[0] = (F[0] * c0 + a[1] * (b[2] * F[2] - F[1] * c[2]) + a[2] * (F[1] * c[1] - b[1] * F[2])) / det
-    x[1] = (a[0] * (F[1] * c[2] - b[2] * F[2]) + F[0] * c1 + a[2] * (b[0] * F[2] - F[1] * c[0])) / det
-    x[2] = (a[0] * (b[1] * F[2] - F[1] * c[1]) + a[1] * (F[1] * c[0] - b[0] * F[2]) + F[0] * c2) / det
+    x[0] = (F[0] * c0 + a1 * (b2 * F[2] - F[1] * d2) + a2 * (F[1] * d1 - b1 * F[2])) / det
+    x[1] = (a0 * (F[1] * d2 - b2 * F[2]) + F[0] * c1 + a2 * (b0 * F[2] - F[1] * d0)) / det
+    x[2] = (a0 * (b1 * F[2] - F[1] * d1) + a1 * (F[1] * d0 - b0 * F[2]) + F[0] * c2) / det
     return True
 
 
@@ -175,8 +176,10 @@ def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
     """Up to RPS3_KERNEL_POSE_STEPS Newton steps on ik(pose) = r in the pose chart (forward-
     difference Jacobian, step RPS3_KERNEL_FD_STEP), in place, while the leg residual (m) is above
     ``floor``; a step that does not lower it is undone and ends the polish.  Returns the residual
-    max_j |r_j(pose) - r_j| (m) (F, Fh, x (3,) and J (3, 3): scratch)."""
-    ik(L, l, pose, F)
+    max_j |r_j(pose) - r_j| (m) (F, Fh, x (3,) and J (3, 3): scratch).  The cosines and sines of
+    an angle the difference does not move are the pose's (:func:`ik_trig`: the same bits)."""
+    cb, sb, cl, sl = math.cos(pose[1]), math.sin(pose[1]), math.cos(pose[2]), math.sin(pose[2])
+    ik_trig(L, l, pose[0], cb, sb, cl, sl, F)
     res = _max_abs(F, r)
     for _ in range(RPS3_KERNEL_POSE_STEPS):
         if not res > floor:
@@ -184,22 +187,29 @@ def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
         for j in range(3):
             F[j] -= r[j]
         for k in range(3):
-            x[0], x[1], x[2] = pose[0], pose[1], pose[2]
             h = RPS3_KERNEL_FD_STEP * (L if k == 0 else 1.0)
-            x[k] += h
-            ik(L, l, x, Fh)
+            if k == 0:
+                ik_trig(L, l, pose[0] + h, cb, sb, cl, sl, Fh)
+            elif k == 1:
+                b = pose[1] + h
+                ik_trig(L, l, pose[0], math.cos(b), math.sin(b), cl, sl, Fh)
+            else:
+                lam = pose[2] + h
+                ik_trig(L, l, pose[0], cb, sb, math.cos(lam), math.sin(lam), Fh)
             for j in range(3):
                 J[j, k] = (Fh[j] - r[j] - F[j]) / h
         if not solve3(J, F, Fh):
             break
         for j in range(3):
             x[j] = pose[j] - Fh[j]
-        ik(L, l, x, F)
+        nb_, nsb, ncl, nsl = math.cos(x[1]), math.sin(x[1]), math.cos(x[2]), math.sin(x[2])
+        ik_trig(L, l, x[0], nb_, nsb, ncl, nsl, F)
         new = _max_abs(F, r)
         if not new < res:
             break
         res = new
         pose[0], pose[1], pose[2] = x[0], x[1], x[2]
+        cb, sb, cl, sl = nb_, nsb, ncl, nsl
     return res
 
 
@@ -220,9 +230,15 @@ def _tan_half(c, s):
 @nb.njit(cache=True, error_model="numpy")
 def ik(L, l, pose, out):
     """The leg lengths out (3,) (m) at the pose for the signed radius l (:func:`.geometry.ik`);
-    scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out."""
+    scalar code, R = Rx(beta) Ry(lambda) Rz(gamma) written out (:func:`ik_trig`)."""
     b, lam = pose[1], pose[2]
-    cb, sb, cl, sl = math.cos(b), math.sin(b), math.cos(lam), math.sin(lam)
+    ik_trig(L, l, pose[0], math.cos(b), math.sin(b), math.cos(lam), math.sin(lam), out)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def ik_trig(L, l, Z, cb, sb, cl, sl, out):
+    """:func:`ik` at the pose (Z, beta, lambda) given by Z (m) and cb, sb, cl, sl: the cosines and
+    sines of beta and lambda."""
     u = _tan_half(cb, sb) * _tan_half(cl, sl)       # gamma = -2 atan u: cos, sin by half angles
     v = 1.0 / u if abs(u) > 1.0 else u
     q = 1.0 / (1.0 + v * v)
@@ -245,7 +261,7 @@ def ik(L, l, pose, out):
         u0, u1 = U[j, 0], U[j, 1]
         d0 = x + l * (R[0][0] * u0 + R[0][1] * u1) - L * u0
         d1 = y + l * (R[1][0] * u0 + R[1][1] * u1) - L * u1
-        d2 = pose[0] + l * (R[2][0] * u0 + R[2][1] * u1)
+        d2 = Z + l * (R[2][0] * u0 + R[2][1] * u1)
         out[j] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
@@ -274,6 +290,13 @@ def mode_of_root(L, l, r, t1, rank, max_iter, sc, pose):
     """The mode of the real root t1 of module (L, l, legs r (3,)), from the rank-th best pair
     (theta_2, theta_3): pose (3,) in the chart of l or -l; returns (residual (m), twisted)."""
     th, t2, t3, e, used, F, G, step, c, s, J = sc
+    return mode_of_root_in(L, l, r, t1, rank, max_iter, t2, t3, e, used, F, G, step, c, s, J, pose)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def mode_of_root_in(L, l, r, t1, rank, max_iter, t2, t3, e, used, F, G, step, c, s, J, pose):
+    """:func:`mode_of_root` with the scratch arrays (:func:`scratch`, but th) as arguments (no
+    tuple to unpack per root)."""
     _start(L, l, r, t1, rank, c, s, t2, t3, e, used)
     _newton(L, l, r, max_iter, F, J, step, c, s)
     tw = 3 * L + r[0] * c[0] + r[1] * c[1] + r[2] * c[2] < 0
