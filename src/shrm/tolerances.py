@@ -296,3 +296,33 @@ PLOT_LOG_RATIO = 20.0
 #: moments obey the triangle inequality to this share of their sum: rounding of a tensor
 #: written in decimals, or rotated, leaves ~1e-16; a typing error leaves far more.
 INERTIA_TRIANGLE_TOL = 1e-12
+
+# --------------------------------------------------------------------------- scenes and redundancy
+#: 1.  Golden-section iterations of the distance from a leg's segment to a convex obstacle
+#: (:mod:`shrm.scene.golden`): the bracket shrinks to 0.618**48 ~ 1e-10 of the segment, so the
+#: reported clearance (a lower bound: the bracket times the length is taken off) is within
+#: ~1e-10 m per m of segment of the true one.
+SCENE_GOLDEN_ITER = 48
+#: m.  Pairs whose bounding-sphere distance exceeds the margin by more than this are not
+#: computed exactly (their bound is reported): a step of the redundancy solver moves no body
+#: point by more than REDUNDANCY_STEP_MAX times a module's size, far less than this.
+SCENE_CULL_DISTANCE = 0.5
+#: 1 (times the module's size L).  The largest leg change of one null-space step of
+#: :func:`shrm.arm.redundancy.arm_ik_redundant` (before its line search).
+REDUNDANCY_STEP_MAX = 0.05
+#: 1.  Null-space steps of arm_ik_redundant (default ``max_iter``).
+REDUNDANCY_MAX_ITER_DEFAULT = 40
+#: 1.  Step halvings of arm_ik_redundant's line search.
+REDUNDANCY_HALVINGS = 6
+#: 1 (relative).  arm_ik_redundant stops when a step improves the weighted objective by less
+#: than this share of its value.
+REDUNDANCY_REL_IMPROVEMENT = 1e-6
+#: m.  The clearance constraints of a null-space step are linear: the step asks for this much
+#: above the margin so that the curvature of the true distance does not put the re-projected
+#: pose below it (every accepted pose is still checked against the margin itself).
+REDUNDANCY_CLEARANCE_SLACK = 1e-6
+#: 1.  Golden-section iterations of each level of the nested search over a platform's disc
+#: (:func:`shrm.scene.golden.disc_min`, a disc against a box): brackets of 0.618**24 ~ 1e-5 of
+#: the diameter, so the reported clearance is a lower bound within ~5e-5 m per m of radius (its
+#: slack); other obstacles have closed forms or a 1-D search against discs.
+SCENE_DISC_GOLDEN_ITER = 24

@@ -62,9 +62,12 @@ from .configlimits import TopLimits, _check_limits, _limit, _rate_max, _stroke
 from .configvalues import (LENGTH_MAX_M, _index, _is_list, _length, _lengths, _number, _show, _table,  # noqa: F401
                            _unknown, _vector)
 
-_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep", "stroke", "rate_max"}
+#: the arm's body for clearance (m, >= 0; :mod:`shrm.scene.body`): arm-wide or per module
+_BODY = {"leg_radius", "platform_radius"}
+_TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep", "stroke", "rate_max"} | _BODY
 #: the keys of every [[modules]] table, whatever its type (its own keys: ModuleType.config_keys)
-_MODULE_GENERIC = {"type", "legs", "rates", "mode", "pose_hint", "material", "stroke", "rate_max", "twist_deg"}
+_MODULE_GENERIC = {"type", "legs", "rates", "mode", "pose_hint", "material", "stroke", "rate_max",
+                   "twist_deg"} | _BODY
 _LOAD = {"force", "torque"}
 _SWEEP = {"leg_min", "leg_max", "method", "seed"}
 
@@ -102,6 +105,8 @@ class ModuleConfig:
     rate_max : (dof,) tuple or None |rate| limit of each leg (m/s); None: no rate limits
     twist_deg : float or None       deg, Rz angle of this module on the previous one's platform;
                                     None: the arm's alternating rule
+    leg_radius, platform_radius : float or None   m, >= 0: the capsules around its legs and
+                                    the disc around its platform (:mod:`shrm.scene.body`); None: 0
 
     Derived: :attr:`type` (the type's name), :attr:`params` (the type's own entries {key:
     float}, :meth:`ModuleType.to_table`) and :attr:`dof`; a type's own key also reads as an
@@ -118,6 +123,8 @@ class ModuleConfig:
     stroke: tuple | None = None
     rate_max: tuple | None = None
     twist_deg: float | None = None
+    leg_radius: float | None = None
+    platform_radius: float | None = None
 
     def __post_init__(self):
         if not isinstance(self.module, ModuleType):
@@ -212,7 +219,21 @@ def _material(d, base, where, allowed):
     return out
 
 
-def _module(m, w, top_material, arm_type, limits, first):
+def _radius(v, key):
+    """A body radius (m): a number >= 0."""
+    x = _number(v, key)
+    if x < 0:
+        raise ShrmError(f"{key}: must be >= 0 m, got {x:g}")
+    return x
+
+
+def _body_radii(m, w, top):
+    """A module's leg_radius and platform_radius: its own, else the top-level ones ``top``."""
+    top = top or {}
+    return {k: _radius(m[k], f"{w}.{k}") if k in m else top.get(k) for k in sorted(_BODY)}
+
+
+def _module(m, w, top_material, arm_type, limits, first, top_body=None):
     """The :class:`ModuleConfig` of the ``[[modules]]`` table ``m`` named ``w``, read by its
     type; ``top_material``: the [material] entries given; ``limits``: the top-level
     :class:`~shrm.io.configlimits.TopLimits`; ``first``: True for module 1 (no previous module to twist from)."""
@@ -241,6 +262,7 @@ def _module(m, w, top_material, arm_type, limits, first):
         stroke=_stroke(m["stroke"], f"{w}.stroke", names) if "stroke" in m else stroke,
         rate_max=_rate_max(m["rate_max"], f"{w}.rate_max", names) if "rate_max" in m else rate_max,
         twist_deg=_twist(m, w, first),
+        **_body_radii(m, w, top_body),
     )
     _check_limits(w, cfg, f"{w}.stroke" if "stroke" in m else "the top-level stroke",
                   f"{w}.rate_max" if "rate_max" in m else "the top-level rate_max")
@@ -329,7 +351,9 @@ def parse_config(data, source="config"):
     mods = data["modules"]
     if not _is_list(mods) or not len(mods):
         raise ShrmError(f"modules: expected one or more [[modules]] tables, got {_show(mods)}")
-    out = [_module(m, f"modules[{i}]", given, arm_type.type_name, limits, i == 1) for i, m in enumerate(mods, start=1)]
+    top_body = {k: _radius(data[k], k) for k in _BODY if k in data}
+    out = [_module(m, f"modules[{i}]", given, arm_type.type_name, limits, i == 1, top_body)
+           for i, m in enumerate(mods, start=1)]
     _all_or_none(out, "stroke")
     _all_or_none(out, "rate_max")
     return ArmConfig(modules=tuple(out), twist_deg=twist, material=material, force=force, torque=torque,

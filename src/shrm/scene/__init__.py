@@ -1,0 +1,15 @@
+"""Scenes of obstacles and the arm's clearance from them (docs/redundancy.md).
+
+:class:`Scene` (``margin`` and convex obstacles in m_10: :class:`Sphere`, :class:`Capsule`,
+:class:`Box`, :class:`HalfSpace`), read from TOML by :func:`load_scene` or a mapping by
+:func:`parse_scene`; :class:`ArmBody` covers the arm (capsules around the legs, discs around
+the platforms) and :func:`clearances` gives every pair's signed clearance and its gradient with
+respect to the leg lengths.
+"""
+from .body import ArmBody
+from .clearance import Clearance, clearances
+from .load import Scene, load_scene, parse_scene
+from .shapes import Box, Capsule, HalfSpace, Sphere
+
+__all__ = ["ArmBody", "Box", "Capsule", "Clearance", "HalfSpace", "Scene", "Sphere", "clearances", "load_scene",
+           "parse_scene"]
