@@ -326,3 +326,6 @@ REDUNDANCY_CLEARANCE_SLACK = 1e-6
 #: the diameter, so the reported clearance is a lower bound within ~5e-5 m per m of radius (its
 #: slack); other obstacles have closed forms or a 1-D search against discs.
 SCENE_DISC_GOLDEN_ITER = 24
+#: 1.  arm_ik_redundant's line search weighs objectives of priority level l by this to the power
+#: l (level 0 first): a later level's progress never pays for a visible loss in an earlier one.
+REDUNDANCY_PRIORITY_RATIO = 1e-3

@@ -1,0 +1,127 @@
+"""Secondary objectives of :func:`~shrm.arm.redundancy.solve.arm_ik_redundant`: a value to
+lower and its gradient with respect to the leg lengths (n, dof), each on the module interface.
+
+Each objective's ``measure`` is the number users read (docs/redundancy.md); its ``value`` is
+what the solver lowers (the measure, or minus it where larger is better).
+"""
+import numpy as np
+
+from ...errors import ShrmError
+
+#: m per m of module size: the central-difference step of the pose derivatives below
+_H = 1e-6
+
+
+def pose_rates(arm, poses):
+    """d pose / d legs (n, dof, dof) of every module at poses (n, dof): the inverse of the
+    central difference of its exact IK (:meth:`~shrm.modules.base.ModuleType.ik`)."""
+    n, dof = arm.n, arm.dof
+    out = np.empty((n, dof, dof))
+    for k, m in enumerate(arm.modules):
+        h = _H * np.where(m.pose_is_length, float(m.size), 1.0)
+        step = np.eye(dof) * h
+        p = poses[k]
+        dr = (np.asarray(m.ik(p + step), float) - np.asarray(m.ik(p - step), float)) / (2 * h[:, None])  # (dof, dof)
+        out[k] = np.linalg.inv(dr.T)
+    return out
+
+
+class Objective:
+    """A secondary objective: ``name``, ``measure(arm, legs, poses)`` (float), ``better``
+    ("lower" or "higher"), ``value`` (lowered) and ``gradient`` (n, dof) of the value."""
+
+    name = ""
+    better = "lower"
+
+    def value(self, arm, legs, poses):
+        m = self.measure(arm, legs, poses)
+        return m if self.better == "lower" else -m
+
+
+class StrokeCentring(Objective):
+    """The mean of ((r - c) / h)^2 over every leg: c the middle of its stroke and h its half
+    stroke (an arm without strokes: c its nominal leg, h a fifth of it)."""
+
+    name = "strokes"
+
+    def _centre(self, arm):
+        lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
+        if np.all(np.isfinite(hi)):
+            return 0.5 * (lo + hi), 0.5 * (hi - lo)
+        if arm.legs is None:
+            raise ShrmError("arm_ik_redundant: objective 'strokes' needs strokes or nominal legs (arm.legs)")
+        return np.asarray(arm.legs, float), 0.2 * np.asarray(arm.legs, float)
+
+    def measure(self, arm, legs, poses):
+        c, h = self._centre(arm)
+        return float(np.mean(((legs - c) / h) ** 2))
+
+    def gradient(self, arm, legs, poses):
+        c, h = self._centre(arm)
+        return 2.0 * (legs - c) / h ** 2 / legs.size
+
+
+class ReferenceShape(Objective):
+    """The mean of ((r - r_ref) / L)^2 over every leg: r_ref (n, dof) m (default the arm's
+    nominal legs), L the module's size."""
+
+    name = "shape"
+
+    def __init__(self, reference=None):
+        self.reference = reference
+
+    def _ref(self, arm):
+        ref = arm.legs if self.reference is None else self.reference
+        if ref is None:
+            raise ShrmError("arm_ik_redundant: objective 'shape' needs a reference (or the arm's nominal legs)")
+        return np.asarray(ref, float), arm.sizes[:, None]
+
+    def measure(self, arm, legs, poses):
+        r, L = self._ref(arm)
+        return float(np.mean(((legs - r) / L) ** 2))
+
+    def gradient(self, arm, legs, poses):
+        r, L = self._ref(arm)
+        return 2.0 * (legs - r) / L ** 2 / legs.size
+
+
+class Singularity(Objective):
+    """The smallest sigma_min over the modules (:meth:`~shrm.modules.base.ModuleType.sigma_min`,
+    larger is farther from a singularity); its gradient is that module's."""
+
+    name = "singularity"
+    better = "higher"
+
+    def measure(self, arm, legs, poses):
+        return float(min(float(m.sigma_min(p)) for m, p in zip(arm.modules, poses)))
+
+    def gradient(self, arm, legs, poses):
+        sig = [float(m.sigma_min(p)) for m, p in zip(arm.modules, poses)]
+        k = int(np.argmin(sig))
+        m, p = arm.modules[k], poses[k]
+        h = _H * np.where(m.pose_is_length, float(m.size), 1.0)
+        ds = np.array([(float(m.sigma_min(p + e)) - float(m.sigma_min(p - e))) / (2 * hj)
+                       for e, hj in zip(np.eye(arm.dof) * h, h)])
+        g = np.zeros_like(legs)
+        g[k] = -(ds @ pose_rates(arm, poses)[k])  # (the value is -sigma_min)
+        return g
+
+
+OBJECTIVES = {"strokes": StrokeCentring, "singularity": Singularity, "shape": ReferenceShape}
+
+
+def parse_objectives(objectives, reference=None):
+    """[(Objective, weight, priority)] of ``objectives``: names, (name, weight) or (name, weight,
+    priority) tuples (weight > 0, priority an int >= 0, 0 the highest; default 1.0 and 0)."""
+    out = []
+    for item in objectives:
+        name, weight, prio = (item, 1.0, 0) if isinstance(item, str) else (tuple(item) + (1.0, 0)[len(item) - 1:])[:3]
+        if name not in OBJECTIVES:
+            raise ShrmError(f"arm_ik_redundant: unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
+        if not (np.isfinite(weight) and weight > 0):
+            raise ShrmError(f"arm_ik_redundant: objective {name!r}: weight must be a positive number, got {weight!r}")
+        if not (isinstance(prio, (int, np.integer)) and prio >= 0):
+            raise ShrmError(f"arm_ik_redundant: objective {name!r}: priority must be an integer >= 0, got {prio!r}")
+        obj = ReferenceShape(reference) if name == "shape" else OBJECTIVES[name]()
+        out.append((obj, float(weight), int(prio)))
+    return out

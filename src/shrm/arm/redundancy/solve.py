@@ -1,0 +1,264 @@
+"""The arm's redundancy used: clearance from obstacles and secondary objectives in the task's null
+space, the end pose still exact (docs/redundancy.md).
+
+:func:`arm_ik_redundant` first solves the target with :func:`shrm.arm_ik` (the minimum-norm
+solution on the working branch), then moves in the task's null space: each step is the
+prioritised descent direction of the objectives (:func:`.step.prioritised_direction`), made to
+keep the linearised clearances, the strokes and a trust region by a QP (:func:`.step.qp_step`),
+then re-projected onto the exact solution set by the arm's own Newton (:func:`shrm.arm_ik` from
+the stepped legs, tracked from the current poses, no restarts).  A step is accepted when the
+re-projected pose reaches the target to arm_ik's tolerances, keeps every clearance >= the
+margin (a lower bound of the true one) and lowers the objective; the result is then checked
+against the working branch, stepping back along the accepted poses where it is not.
+"""
+import numpy as np
+
+from ...errors import ShrmError
+from ...tolerances import (IK_ORIENTATION_TOL_DEFAULT, REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_HALVINGS,
+                           REDUNDANCY_MAX_ITER_DEFAULT, REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_REL_IMPROVEMENT,
+                           REDUNDANCY_STEP_MAX)
+from .objectives import parse_objectives
+from .result import NO_CLEARANCE, RedundantIK
+from .step import prioritised_direction, qp_step, task_jacobian
+
+WHERE = "arm_ik_redundant"
+
+
+class _Problem:
+    """The fixed parts of one solve: arm, target, scene, body, objectives, IK options."""
+
+    def __init__(self, arm, target, scene, body, objectives, ik_opts, self_collision):
+        self.arm, self.target, self.scene, self.body = arm, target, scene, body
+        self.objectives, self.ik_opts, self.self_collision = objectives, ik_opts, self_collision
+        self.full = np.ndim(target) == 2
+        self.lo, self.hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
+        self.L = np.broadcast_to(arm.sizes[:, None], self.lo.shape)
+        self.levels = sorted({p for _, _, p in objectives})
+
+    def frames(self, poses):
+        from ..fk import arm_fk_modules
+
+        f = arm_fk_modules(self.arm, poses[None])
+        return type(f)(f.base2world[0], f.platform2world[0])
+
+    def clearance(self, poses, frames, gradients):
+        from ...scene.clearance import clearances
+
+        if self.scene is None:
+            return None
+        return clearances(self.body, self.scene, poses, frames=frames, gradients=gradients,
+                          self_collision=self.self_collision)
+
+    def merit(self, legs, poses):
+        """The weighted objective: level l weighs REDUNDANCY_PRIORITY_RATIO**l."""
+        return sum(REDUNDANCY_PRIORITY_RATIO ** self.levels.index(p) * w * o.value(self.arm, legs, poses)
+                   for o, w, p in self.objectives)
+
+    def measures(self, legs, poses):
+        return {o.name: o.measure(self.arm, legs, poses) for o, _, _ in self.objectives}
+
+    def penalty(self, clear):
+        """Sum of squared shortfalls (m^2) of the clearances below margin + slack, and its gradient."""
+        short = np.maximum(self.scene.margin + REDUNDANCY_CLEARANCE_SLACK - clear.distance, 0.0)
+        return float(np.sum(short ** 2)), -2.0 * np.einsum("p,pnd->nd", short, clear.gradient)
+
+
+def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes",), reference=None, start=None,
+                     max_iter=REDUNDANCY_MAX_ITER_DEFAULT, self_collision=True, tol_position=None,
+                     tol_orientation=IK_ORIENTATION_TOL_DEFAULT, engine=None):
+    """Leg lengths that put the arm's end at ``target``, clear of a scene, best for objectives.
+
+    Parameters
+    ----------
+    arm : Arm
+    target : array-like, shape (3,) or (4, 4)
+        One end point o_n (m) or pose (m_n1 -> m_10), as :func:`shrm.arm_ik`.
+    scene : Scene, optional
+        Obstacles and margin (:mod:`shrm.scene`); None: objectives only.
+    body : ArmBody, optional
+        The arm's covering (:class:`shrm.scene.ArmBody`); default radii 0 (the legs' segments
+        and no discs).
+    objectives : sequence
+        Names ("strokes", "singularity", "shape"), or (name, weight) or (name, weight, priority)
+        tuples (weight > 0; priority an int >= 0, 0 first): :mod:`.objectives`.
+    reference : array-like, shape (n, dof), optional
+        The reference legs (m) of "shape" (default the arm's nominal legs).
+    start : array-like, shape (n, dof), optional
+        Start legs (m) of the first solve (default the nominal legs).
+    max_iter : int
+        Cap on null-space iterations.
+    self_collision : bool
+        Keep the modules at least two apart clear of each other.
+    tol_position, tol_orientation, engine
+        As :func:`shrm.arm_ik` (every pose of the iteration reaches the target to these).
+
+    Returns
+    -------
+    RedundantIK
+    """
+    from ...scene.body import ArmBody
+    from ...scene.load import Scene
+    from ..ik import OK, STATUS_NAMES, arm_ik
+    from ..model import Arm
+
+    if not isinstance(arm, Arm):
+        raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
+    if scene is not None and not isinstance(scene, Scene):
+        raise ShrmError(f"{WHERE}: scene must be a shrm.scene.Scene, got {type(scene).__name__}")
+    target = np.asarray(target, float)
+    if target.shape not in ((3,), (4, 4)):
+        raise ShrmError(f"{WHERE}: target must be one point (3,) or pose (4, 4), got shape {target.shape}")
+    body = ArmBody(arm) if body is None else body
+    if not isinstance(body, ArmBody) or body.arm is not arm and body.arm != arm:
+        raise ShrmError(f"{WHERE}: body must be a shrm.scene.ArmBody of this arm")
+    ik_opts = dict(tol_position=tol_position, tol_orientation=tol_orientation, engine=engine)
+    prob = _Problem(arm, target, scene, body, parse_objectives(objectives, reference), ik_opts, bool(self_collision))
+    ik = arm_ik(arm, target, start, branch="working", **ik_opts)
+    if int(ik.status) != OK:
+        return _result(prob, ik, ik.legs, ik.poses, ik.end_pose, STATUS_NAMES[int(ik.status)], 0,
+                       f"the plain solve did not reach the target ({STATUS_NAMES[int(ik.status)]})")
+    path = _iterate(prob, ik, int(max_iter))
+    legs, poses, end, k = _on_branch(prob, path)
+    clear = prob.clearance(poses, prob.frames(poses), False)
+    if clear is not None and clear.minimum < scene.margin:
+        return _result(prob, ik, legs, poses, end, NO_CLEARANCE, k,
+                       f"no pose that reaches the target keeps the margin {scene.margin:g} m: the clearest found "
+                       f"has {clear.minimum:.4g} m ({clear.worst()})")
+    return _result(prob, ik, legs, poses, end, "ok", k, "")
+
+
+def _iterate(prob, ik, max_iter):
+    """The accepted iterates [(legs, poses, end pose)], from the plain solve's."""
+    legs, poses = np.array(ik.legs, float), np.array(ik.poses, float)
+    path = [(legs, poses, np.array(ik.end_pose))]
+    trust, floor = REDUNDANCY_STEP_MAX, REDUNDANCY_STEP_MAX * 0.5 ** REDUNDANCY_HALVINGS
+    for _ in range(max_iter):
+        step = _try_steps(prob, legs, poses, trust, floor)
+        if step is None:
+            break
+        legs, poses, end, trust, gain = step
+        path.append((legs, poses, end))
+        if gain is not None and gain < REDUNDANCY_REL_IMPROVEMENT:
+            break
+    return path
+
+
+def _direction(prob, legs, poses, frames, clear):
+    """(phase, descent direction (n * dof,), current figure): "clear" lowers the clearance
+    penalty while some clearance is below the margin, "objective" the weighted objective."""
+    C = task_jacobian(prob.arm, poses, frames, prob.full)
+    if clear is not None and clear.minimum < prob.scene.margin:
+        pen, g = prob.penalty(clear)
+        return C, "clear", prioritised_direction(C, [g.ravel()]), pen
+    grads = []
+    for level in prob.levels:
+        grads.append(sum(REDUNDANCY_PRIORITY_RATIO ** prob.levels.index(p) * w * o.gradient(prob.arm, legs, poses)
+                         for o, w, p in prob.objectives if p == level).ravel())
+    return C, "objective", prioritised_direction(C, grads), prob.merit(legs, poses)
+
+
+def _try_steps(prob, legs, poses, trust, floor):
+    """One accepted step (legs, poses, end, next trust, relative gain) or None (no step found
+    down to the trust ``floor``)."""
+    frames = prob.frames(poses)
+    clear = prob.clearance(poses, frames, True)
+    C, phase, d, now = _direction(prob, legs, poses, frames, clear)
+    scale = np.max(np.abs(d.reshape(legs.shape)) / prob.L)
+    if not scale > 0:
+        return None
+    while trust >= floor:
+        dr = _constrained(prob, C, d * (trust / scale), legs, clear, trust)
+        trial = None if dr is None else _reproject(prob, legs + dr.reshape(legs.shape), poses)
+        if trial is not None:
+            new = _judge(prob, phase, trial, now)
+            if new is not None:
+                gain = None if phase == "clear" else (now - new) / max(abs(now), 1e-300)
+                return trial + (min(2 * trust, REDUNDANCY_STEP_MAX), gain)
+        trust *= 0.5
+    return None
+
+
+def _constrained(prob, C, d, legs, clear, trust):
+    """The QP's step (:func:`.step.qp_step`): clearances kept to first order (>= margin + slack,
+    or no worse where below it), strokes and the trust region of 2 ``trust`` L per leg."""
+    lo = np.maximum(prob.lo - legs, -2 * trust * prob.L).ravel()
+    hi = np.minimum(prob.hi - legs, 2 * trust * prob.L).ravel()
+    G, b = np.zeros((0, C.shape[1])), np.zeros(0)
+    if clear is not None:
+        k = np.flatnonzero(clear.exact)
+        need = prob.scene.margin + REDUNDANCY_CLEARANCE_SLACK - clear.distance[k]
+        G, b = clear.gradient[k].reshape(len(k), -1), np.where(need > 0, 0.0, need)
+        if clear.minimum >= prob.scene.margin:
+            b = need
+    return qp_step(C, d, G, b, lo, hi)
+
+
+def _reproject(prob, legs, poses):
+    """(legs, poses, end pose) on the exact solution set from trial legs (clipped to the strokes),
+    tracked from ``poses``; None where the arm's Newton does not reach the target."""
+    from ..ik import OK, arm_ik
+
+    legs = np.clip(legs, prob.lo, prob.hi)
+    try:
+        r = arm_ik(prob.arm, prob.target, legs, start_poses=poses, branch="tracked", restart=False, **prob.ik_opts)
+    except ShrmError:
+        return None
+    if int(r.status) != OK:
+        return None
+    return np.array(r.legs), np.array(r.poses), np.array(r.end_pose)
+
+
+def _judge(prob, phase, trial, now):
+    """The trial's figure when it is accepted (lower than ``now``, every clearance kept in the
+    objective phase), else None."""
+    legs, poses, _ = trial
+    clear = prob.clearance(poses, prob.frames(poses), False)
+    if phase == "clear":
+        new = _penalty_value(prob, clear)
+        return new if new < now else None
+    if clear is not None and clear.minimum < prob.scene.margin:
+        return None
+    new = prob.merit(legs, poses)
+    return new if new < now else None
+
+
+def _penalty_value(prob, clear):
+    short = np.maximum(prob.scene.margin + REDUNDANCY_CLEARANCE_SLACK - clear.distance, 0.0)
+    return float(np.sum(short ** 2))
+
+
+def _on_branch(prob, path):
+    """The last accepted iterate whose every module is on its working branch
+    (:func:`shrm.arm.branch.off_working_branch`), and its index (the plain solve's is)."""
+    from ..branch import off_working_branch
+
+    for k in range(len(path) - 1, 0, -1):
+        legs, poses, end = path[k]
+        if not np.any(off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"])):
+            return legs, poses, end, k
+    return path[0] + (0,)
+
+
+def _errors(target, end):
+    """(position error m, orientation error rad) of an end pose from the target."""
+    from scipy.spatial.transform import Rotation
+
+    if target.shape == (3,):
+        return float(np.linalg.norm(end[:3, 3] - target)), 0.0
+    ang = Rotation.from_matrix(target[:3, :3] @ end[:3, :3].T).magnitude()
+    return float(np.linalg.norm(end[:3, 3] - target[:3, 3])), float(ang)
+
+
+def _result(prob, ik, legs, poses, end, status, iterations, message):
+    legs, poses = np.asarray(legs, float), np.asarray(poses, float)
+    ik_frames = prob.frames(np.asarray(ik.poses, float))
+    c0 = prob.clearance(np.asarray(ik.poses, float), ik_frames, False)
+    c1 = prob.clearance(poses, prob.frames(poses), False)
+    pe, oe = _errors(prob.target, np.asarray(end))
+    return RedundantIK(legs=legs, poses=poses, end_pose=np.asarray(end), status=status, ik=ik,
+                       clearance=np.inf if c1 is None else c1.minimum,
+                       clearance_before=np.inf if c0 is None else c0.minimum,
+                       worst_pair="" if c1 is None else c1.worst(),
+                       before=prob.measures(np.asarray(ik.legs, float), np.asarray(ik.poses, float)),
+                       after=prob.measures(legs, poses), iterations=iterations, position_error=pe,
+                       orientation_error=oe, message=message)
