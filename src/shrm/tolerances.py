@@ -322,10 +322,10 @@ REDUNDANCY_REL_IMPROVEMENT = 1e-6
 #: pose below it (every accepted pose is still checked against the margin itself).
 REDUNDANCY_CLEARANCE_SLACK = 1e-6
 #: 1.  Golden-section iterations of each level of the nested search over a platform's disc
-#: (:func:`shrm.scene.golden.disc_min`, a disc against a box): brackets of 0.618**24 ~ 1e-5 of
-#: the diameter, so the reported clearance is a lower bound within ~5e-5 m per m of radius (its
-#: slack); other obstacles have closed forms or a 1-D search against discs.
-SCENE_DISC_GOLDEN_ITER = 24
+#: (:func:`shrm.scene.golden.disc_min`, a disc against a box): brackets of 0.618**18 ~ 1.7e-4 of
+#: the diameter, so the reported clearance is a lower bound within ~1.4e-3 m per m of radius (its
+#: slack, taken off: conservative); other obstacles have closed forms or a 1-D search.
+SCENE_DISC_GOLDEN_ITER = 18
 #: 1.  arm_ik_redundant's line search weighs objectives of priority level l by this to the power
 #: l (level 0 first): a later level's progress never pays for a visible loss in an earlier one.
 REDUNDANCY_PRIORITY_RATIO = 1e-3

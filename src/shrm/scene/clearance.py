@@ -16,7 +16,7 @@ import numpy as np
 from ..tolerances import SCENE_CULL_DISTANCE
 from .body import module_twists, point_jacobian
 from .golden import disc_min, segment_min
-from .shapes import Capsule, HalfSpace, Sphere, closest_on_segment, disc_distance
+from .shapes import HalfSpace, closest_on_segment, disc_distance
 
 
 @dataclass(frozen=True)
@@ -120,24 +120,28 @@ def clearances(body, scene, poses, *, self_collision=True, frames=None, gradient
     ns = len(S["r"])
     centres, radii = _spheres(S, D)
     cull = scene.margin + SCENE_CULL_DISTANCE
-    parts = [_obstacle_pairs(S, D, o, centres, radii, cull, twists, frames) for o in scene.obstacles]
+    kinds = {}
+    for j, o in enumerate(scene.obstacles):
+        kinds.setdefault(o.kind, []).append(j)
+    parts = [_obstacle_pairs(S, D, [scene.obstacles[j] for j in js], js, centres, radii, cull, twists, frames)
+             for js in kinds.values()]
     if self_collision:
         parts.append(_self_pairs(S, D, centres, radii, cull, twists, frames))
     n, dof = arm.n, arm.dof
     dist = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0)
     grad = np.concatenate([p[1] for p in parts]) if parts and gradients else np.zeros((dist.size, n, dof))
     exact = np.concatenate([p[2] for p in parts]) if parts else np.zeros(0, bool)
-    pairs = [(i, j, k) for k, p in enumerate(parts) for i, j in zip(*p[3])]
-    return Clearance(dist, grad, exact, _Labels(body, ns, len(scene.obstacles), pairs))
+    pairs = [(i, j, k < len(kinds)) for k, p in enumerate(parts) for i, j in zip(*p[3])]
+    return Clearance(dist, grad, exact, _Labels(body, pairs))
 
 
 class _Labels(tuple):
     """The pairs' labels, built on first use."""
 
-    def __new__(cls, body, ns, n_obst, pairs):
+    def __new__(cls, body, pairs):
         segs, discs = _labels(body)
         names = segs + discs
-        out = [f"{names[i]} / obstacle {k + 1}" if k < n_obst else f"{names[i]} / {names[j]}" for i, j, k in pairs]
+        out = [f"{names[i]} / obstacle {j + 1}" if obst else f"{names[i]} / {names[j]}" for i, j, obst in pairs]
         return super().__new__(cls, out)
 
 
@@ -150,42 +154,58 @@ def _exact(dist, grad, exact, idx, res, jac, n_of, r, twists):
         grad[idx] = np.einsum("pi,pind->pnd", n_of(x), jac(x))
 
 
-def _obstacle_pairs(S, D, o, centres, radii, cull, twists, frames):
-    """(distance, gradient, exact, (primitive index, -1)) of every primitive against obstacle o."""
-    ns, P = len(S["r"]), len(radii)
-    sph = o.bounding_sphere()
-    dist = np.full(P, -np.inf)  # (a half-space: every pair computed)
-    if sph is not None:
-        dist = np.linalg.norm(centres - sph[0], axis=-1) - radii - sph[1]
-    near = ~(dist > cull)
-    grad = np.zeros((P,) + (twists[0].shape[0], twists[0].shape[2]) if twists is not None else (P, 0, 0))
-    exact = np.zeros(P, bool)
-    fn = (lambda x: o.signed_distance(x)[0])
-    normal = (lambda x: o.signed_distance(x)[1])
-    si = np.flatnonzero(near[:ns])
-    di = np.flatnonzero(near[ns:])
-    if isinstance(o, HalfSpace):
-        rs = _halfspace_segs(S, si, o), _halfspace_discs(D, di, o)
+def _obstacle_pairs(S, D, obstacles, idx, centres, radii, cull, twists, frames):
+    """(distance, gradient, exact, (primitive index, obstacle index)) of every primitive against
+    the obstacles ``obstacles`` (one kind, numbered ``idx`` in the scene), all pairs at once."""
+    from .shapes import row_distance, stacked
+
+    ns, P, K = len(S["r"]), len(radii), len(obstacles)
+    prim, obst = np.repeat(np.arange(P), K), np.tile(np.arange(K), P)
+    if isinstance(obstacles[0], HalfSpace):
+        dist = np.full(P * K, -np.inf)  # (a half-space: every pair computed)
     else:
-        rs = _min_segs(S, si, fn), _disc_vs(o, D, di, fn)
-    _exact(dist, grad, exact, si, rs[0], lambda x: _seg_jac(S, si, x, twists, frames), normal, S["r"][si], twists)
-    _exact(dist, grad, exact, ns + di, rs[1], lambda x: _disc_jac(D, di, x, twists, frames), normal, 0.0, twists)
-    return dist, grad, exact, (np.arange(P), np.full(P, -1))
+        sph = [o.bounding_sphere() for o in obstacles]
+        oc, orad = np.array([c for c, _ in sph]), np.array([r for _, r in sph])
+        dist = np.linalg.norm(centres[prim] - oc[obst], axis=-1) - radii[prim] - orad[obst]
+    shape = (P * K, twists[0].shape[0], twists[0].shape[2]) if twists is not None else (P * K, 0, 0)
+    grad, exact = np.zeros(shape), np.zeros(P * K, bool)
+    near = ~(dist > cull)
+    seg, disc = np.flatnonzero(near & (prim < ns)), np.flatnonzero(near & (prim >= ns))
+    if isinstance(obstacles[0], HalfSpace):
+        for k, h in enumerate(obstacles):
+            s_k, d_k = seg[obst[seg] == k], disc[obst[disc] == k]
+            nrm = lambda x, h=h: np.broadcast_to(h.normal, x.shape)  # noqa: E731
+            _exact(dist, grad, exact, s_k, _halfspace_segs(S, prim[s_k], h),
+                   lambda x, s_k=s_k: _seg_jac(S, prim[s_k], x, twists, frames), nrm, S["r"][prim[s_k]], twists)
+            _exact(dist, grad, exact, d_k, _halfspace_discs(D, prim[d_k] - ns, h),
+                   lambda x, d_k=d_k: _disc_jac(D, prim[d_k] - ns, x, twists, frames), nrm, 0.0, twists)
+        return dist, grad, exact, (prim, np.asarray(idx)[obst])
+    kind, prm = stacked(obstacles)
+    for rows, is_seg in ((seg, True), (disc, False)):
+        if not len(rows):
+            continue
+        p, rp = prim[rows] - (0 if is_seg else ns), {k: v[obst[rows]] for k, v in prm.items()}
+        fn = lambda x, rp=rp: row_distance(kind, rp, x)  # noqa: E731
+        nrm = lambda x, rp=rp: row_distance(kind, rp, x, normal=True)[1]  # noqa: E731
+        if is_seg:
+            res, jac, r = _min_segs(S, p, fn), (lambda x, p=p: _seg_jac(S, p, x, twists, frames)), S["r"][p]
+        else:
+            res, jac, r = _disc_vs(kind, rp, D, p, fn), (lambda x, p=p: _disc_jac(D, p, x, twists, frames)), 0.0
+        _exact(dist, grad, exact, rows, res, jac, nrm, r, twists)
+    return dist, grad, exact, (prim, np.asarray(idx)[obst])
 
 
-def _disc_vs(o, D, idx, fn):
-    """(witness on the disc, value, slack) of discs idx against obstacle o: a sphere's closed
-    form (the disc point nearest its centre), a capsule's search along its axis (the distance
-    from a disc is convex in the point), else the nested search over the disc."""
+def _disc_vs(kind, rp, D, idx, fn):
+    """(witness on the disc, value, slack) of discs idx against obstacle rows rp: a sphere's
+    closed form (the disc point nearest its centre), a capsule's search along its axis (the
+    distance from a disc is convex in the point), else the nested search over the disc."""
     c, z, R = D["c"][idx], D["z"][idx], D["R"][idx]
-    if isinstance(o, Sphere):
-        d, x = disc_distance(np.broadcast_to(o.center, c.shape), c, z, R)
-        return x, d - o.radius, np.zeros(len(idx))
-    if isinstance(o, Capsule):
-        k = len(idx)
-        y, f, slack = segment_min(lambda p: disc_distance(p, c, z, R)[0], np.broadcast_to(o.a, (k, 3)),
-                                  np.broadcast_to(o.b, (k, 3)))
-        return disc_distance(y, c, z, R)[1], f - o.radius, slack
+    if kind == "sphere":
+        d, x = disc_distance(rp["c"], c, z, R)
+        return x, d - rp["r"], np.zeros(len(idx))
+    if kind == "capsule":
+        y, f, slack = segment_min(lambda p: disc_distance(p, c, z, R)[0], rp["a"], rp["b"])
+        return disc_distance(y, c, z, R)[1], f - rp["r"], slack
     return _min_discs(D, idx, fn)
 
 

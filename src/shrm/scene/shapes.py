@@ -123,3 +123,38 @@ def mesh(file):
     """A triangle mesh obstacle: not yet (a ShrmError)."""
     raise ShrmError(f"scene: mesh obstacles ({file!r}) are not supported yet; give spheres, capsules, boxes or "
                     "half-spaces")
+
+
+def stacked(obstacles):
+    """Obstacles of one kind (a list) as per-row parameter arrays, for :func:`row_distance`."""
+    kind = obstacles[0].kind
+    if kind == "sphere":
+        return kind, dict(c=np.array([o.center for o in obstacles]), r=np.array([o.radius for o in obstacles]))
+    if kind == "capsule":
+        return kind, dict(a=np.array([o.a for o in obstacles]), b=np.array([o.b for o in obstacles]),
+                          r=np.array([o.radius for o in obstacles]))
+    return kind, dict(c=np.array([o.center for o in obstacles]), R=np.array([o.rotation for o in obstacles]),
+                      h=0.5 * np.array([o.size for o in obstacles]))
+
+
+def row_distance(kind, prm, x, normal=False):
+    """Signed distances (P,) of points x (P, 3) from the obstacles of rows of ``prm`` (each
+    array's rows matched to x's; :func:`stacked`), and with ``normal`` the unit outward normals."""
+    if kind == "sphere":
+        w = x - prm["c"]
+        d = np.sqrt(np.einsum("pi,pi->p", w, w))
+        return (d - prm["r"], w / np.maximum(d, 1e-300)[:, None]) if normal else d - prm["r"]
+    if kind == "capsule":
+        a, b = prm["a"], prm["b"]
+        w = x - (a + closest_on_segment(x, a, b)[:, None] * (b - a))
+        d = np.sqrt(np.einsum("pi,pi->p", w, w))
+        return (d - prm["r"], w / np.maximum(d, 1e-300)[:, None]) if normal else d - prm["r"]
+    y = np.einsum("pi,pij->pj", x - prm["c"], prm["R"])
+    q = np.abs(y) - prm["h"]
+    out = np.maximum(q, 0.0)
+    d = np.sqrt(np.einsum("pi,pi->p", out, out)) + np.minimum(q.max(-1), 0.0)
+    if not normal:
+        return d
+    n = np.stack([Box(c, 2 * h, R).signed_distance(xi)[1] for c, h, R, xi in zip(prm["c"], prm["h"], prm["R"], x)]) \
+        if len(x) else np.zeros((0, 3))
+    return d, n
