@@ -47,6 +47,10 @@ def add_subcommands(subparsers):
     p.add_argument("--rpy", type=finite_float, nargs=3, metavar=("R", "P", "Y"),
                    help="end rotation Rz(yaw) Ry(pitch) Rx(roll) in m_10 (degrees; default: position only)")
     p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.add_argument("--scene", metavar="TOML", default=None,
+                   help="obstacles and margin (docs/redundancy.md): the solution keeps the clearance")
+    p.add_argument("--objective", action="append", default=None, metavar="NAME[:WEIGHT[:PRIORITY]]",
+                   help="secondary objective in the task's null space (strokes, singularity, shape); repeatable")
     add_ik_options(p)
     p.set_defaults(func=cmd_ik)
 
@@ -207,6 +211,9 @@ def why_not(res):
 def cmd_ik(args):
     from .ik import OK, arm_ik
 
+    if args.scene is not None or args.objective:
+        from .redundancy.cli import cmd_ik_redundant
+        return cmd_ik_redundant(args, _target(args), nominal, ik_options(args))
     target = _target(args)
     arm, legs, poses, _ = nominal(args.config, args.engine)
     res = arm_ik(arm, target, legs, start_poses=poses, branch="working", **ik_options(args))

@@ -1,0 +1,86 @@
+"""``shrm ik CONFIG --target ... [--scene scene.toml] [--objective NAME[:WEIGHT[:PRIORITY]]]``:
+:func:`~shrm.arm.redundancy.solve.arm_ik_redundant` from the command line (docs/redundancy.md).
+
+Exit codes: 0 solved with the clearance; 1 not solved (the target unreachable, or no pose with
+the clearance: the clearest pose found is printed); 2 bad input, one line on stderr.
+"""
+import sys
+
+import numpy as np
+
+from ...errors import ShrmError
+
+
+def parse_objective(text):
+    """(name, weight, priority) of ``NAME[:WEIGHT[:PRIORITY]]``, or a ShrmError."""
+    parts = text.split(":")
+    if len(parts) > 3 or not parts[0]:
+        raise ShrmError(f"--objective: expected NAME[:WEIGHT[:PRIORITY]], got {text!r}")
+    try:
+        weight = float(parts[1]) if len(parts) > 1 else 1.0
+        prio = int(parts[2]) if len(parts) > 2 else 0
+    except ValueError:
+        raise ShrmError(f"--objective: expected NAME[:WEIGHT[:PRIORITY]] (a number, an integer), got {text!r}") from None
+    return parts[0], weight, prio
+
+
+def frames_json(arm, poses):
+    """Every module's base_frame and platform_frame (4x4 lists, m_i0 -> m_10 and m_i1 -> m_10, m)."""
+    from ..fk import arm_fk_modules
+
+    f = arm_fk_modules(arm, np.asarray(poses, float)[None])
+    return [{"base_frame": f.base2world[0, k].tolist(), "platform_frame": f.platform2world[0, k].tolist()}
+            for k in range(arm.n)]
+
+
+def redundant_json(res, target, arm):
+    """The JSON document of a RedundantIK (``shrm ik --json`` with --scene or --objective)."""
+    from ..ik_cli import ik_json
+
+    doc = ik_json(res.ik, target, arm)
+    doc.update(status=res.status, ok=res.ok, message=res.message, iterations_null_space=res.iterations,
+               position_error=res.position_error, orientation_error=res.orientation_error,
+               end={"position": res.end_pose[:3, 3].tolist(), "rotation": res.end_pose[:3, :3].tolist()},
+               clearance=None if not np.isfinite(res.clearance) else res.clearance,
+               clearance_before=None if not np.isfinite(res.clearance_before) else res.clearance_before,
+               worst_pair=res.worst_pair, objectives_before=res.before, objectives_after=res.after)
+    for k, (m, fr) in enumerate(zip(doc["modules"], frames_json(arm, res.poses))):
+        m.update(legs=res.legs[k].tolist(), pose=dict(zip(arm.modules[k].pose_names, res.poses[k].tolist())),
+                 pose_hint=[float(x) for x in res.poses[k]], **fr)
+    return doc
+
+
+def redundant_text(res, arm):
+    lines = [f"status: {res.status}" + (f" ({res.message})" if res.message else ""),
+             f"position error {res.position_error:.3e} m, orientation error {res.orientation_error:.3e} rad",
+             f"clearance {res.clearance:.6g} m (plain solve {res.clearance_before:.6g} m)"
+             + (f", least at {res.worst_pair}" if res.worst_pair else ""),
+             f"null-space steps: {res.iterations}"]
+    lines += [f"objective {k}: {res.before[k]:.6g} -> {res.after[k]:.6g}" for k in res.before]
+    lines.append("module " + " ".join(f"{n:>10s}" for n in arm.modules[0].leg_names))
+    lines += [f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k]) for k in range(arm.n)]
+    return "\n".join(lines)
+
+
+def cmd_ik_redundant(args, target, nominal, ik_opts):
+    from ...io.config import load_config
+    from ...scene import ArmBody, load_scene
+    from .solve import arm_ik_redundant
+
+    objectives = [parse_objective(t) for t in (args.objective or [])]
+    scene = load_scene(args.scene) if args.scene is not None else None
+    arm, legs, _, _ = nominal(args.config, args.engine)
+    body = ArmBody.from_config(load_config(args.config), arm)
+    opts = dict(ik_opts)
+    if opts.pop("max_iter", None) is not None:
+        opts["max_iter"] = args.max_iter  # (--max-iter caps the null-space steps here)
+    res = arm_ik_redundant(arm, target, scene=scene, body=body, objectives=objectives, start=legs, **opts)
+    if args.json:
+        from ...io.jsontext import dumps
+        sys.stdout.write(dumps(redundant_json(res, target, arm)) + "\n")
+    else:
+        print(redundant_text(res, arm))
+    if not res.ok:
+        print(f"shrm: ik: {res.message}", file=sys.stderr)
+        return 1
+    return 0
