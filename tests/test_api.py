@@ -346,8 +346,9 @@ def test_bad_input_is_a_clear_error(call, match):
 PUBLIC = [
     "Arm", "ArmConfig", "ArmFrames", "ArmIK", "ArmInertia", "ArmSolution", "ArmStatics", "ArmVelocity",
     "InverseDynamics", "MissingExtraError", "ModuleConfig",
-    "ModuleFKResult", "ModuleTrackResult", "ModuleType", "NoRealModeError", "ShrmError", "SingularityError",
-    "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_ik", "arm_statics", "arm_statics_modules", "arm_velocity",
+    "ModuleFKResult", "ModuleTrackResult", "ModuleType", "NoRealModeError", "RedundantIK", "ShrmError",
+    "SingularityError", "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_ik", "arm_ik_redundant", "arm_statics",
+    "arm_statics_modules", "arm_velocity",
     "arm_velocity_modules", "deflection_maps", "deflection_maps_modules", "forward_velocity", "inverse_dynamics",
     "inverse_velocity",
     "leg_jacobian", "load_config", "module_fk_all", "module_fk_track", "module_ik", "module_jacobian",

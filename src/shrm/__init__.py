@@ -4,7 +4,8 @@ Core API (numpy and scipy only; numba, the ``fast`` extra, adds compiled kernels
 units in :mod:`shrm.conventions`):
 
 - :func:`module_ik`, :func:`module_fk_all`, :func:`module_fk_track` -- one module
-- :func:`arm_fk` -- the whole arm's frames; :func:`arm_ik` -- leg lengths for an end pose (docs/ik.md)
+- :func:`arm_fk` -- the whole arm's frames; :func:`arm_ik` -- leg lengths for an end pose (docs/ik.md);
+  :func:`arm_ik_redundant` -- the same, clear of obstacles and best for secondary objectives (docs/redundancy.md)
 - :func:`module_jacobian`, :func:`arm_velocity` -- velocities
 - :func:`arm_statics` -- forces, deflections, compliance and stiffness
 - :class:`Arm` of module objects (:class:`UpsPsRps`, any :class:`ModuleType`) and twist angles:
@@ -27,6 +28,7 @@ _PUBLIC = {
     ".arm.fk": ("ArmFrames", "arm_fk_modules"),
     ".arm.ik": ("ArmIK", "arm_ik"),
     ".arm.model": ("Arm",),
+    ".arm.redundancy": ("RedundantIK", "arm_ik_redundant"),
     ".arm.solve": ("ArmSolution", "solve_arm"),
     ".arm.statics": ("ArmStatics", "arm_statics_modules", "deflection_maps_modules"),
     ".arm.velocity": ("ArmVelocity", "arm_velocity_modules", "module_to_end"),

@@ -329,3 +329,12 @@ SCENE_DISC_GOLDEN_ITER = 18
 #: 1.  arm_ik_redundant's line search weighs objectives of priority level l by this to the power
 #: l (level 0 first): a later level's progress never pays for a visible loss in an earlier one.
 REDUNDANCY_PRIORITY_RATIO = 1e-3
+#: m.  The floor of a norm divided by in the scene's distances and normals (a zero vector stays
+#: zero): no length a scene holds is this small.
+SCENE_NORM_FLOOR = 1e-300
+#: m per m of module size (rad for angles).  The central-difference step of the objectives' pose
+#: derivatives (:mod:`shrm.arm.redundancy.objectives`): their error ~1e-12 relative.
+REDUNDANCY_FD_STEP = 1e-6
+#: 1.  SLSQP's ftol of the null-space QP (:func:`shrm.arm.redundancy.step.qp_step`): the step is
+#: a distance of m^2 ~ 1e-4; this is rounding.
+REDUNDANCY_QP_FTOL = 1e-14

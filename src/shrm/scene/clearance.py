@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..tolerances import SCENE_CULL_DISTANCE
+from ..tolerances import SCENE_NORM_FLOOR
 from .body import module_twists, point_jacobian
 from .golden import disc_min, segment_min
 from .shapes import HalfSpace, closest_on_segment, disc_distance
@@ -270,7 +271,7 @@ def _self_exact(kind, rows, at, S, D, dist, grad, exact, twists, frames):
     if twists is None:
         return
     y = near(x)
-    nrm = (x - y) / np.maximum(np.linalg.norm(x - y, axis=-1), 1e-300)[:, None]
+    nrm = (x - y) / np.maximum(np.linalg.norm(x - y, axis=-1), SCENE_NORM_FLOOR)[:, None]
     jx = _disc_jac(D, i, x, twists, frames) if kind == "dd" else _seg_jac(S, i, x, twists, frames)
     jy = _seg_jac(S, j, y, twists, frames) if kind == "ss" else _disc_jac(D, j, y, twists, frames)
     grad[at] = np.einsum("pi,pind->pnd", nrm, jx - jy)

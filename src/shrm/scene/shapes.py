@@ -11,9 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ShrmError
+from ..tolerances import SCENE_NORM_FLOOR
 
 
-def _unit(v, eps=1e-300):
+def _unit(v, eps=SCENE_NORM_FLOOR):
     """v (..., 3) over its norm, and the norm (...,) (a zero vector: itself, 0)."""
     d = np.linalg.norm(v, axis=-1)
     return v / np.maximum(d, eps)[..., None], d
@@ -114,7 +115,7 @@ def disc_distance(x, center, normal, radius):
     h = np.einsum("...i,...i", w, normal)
     wp = w - h[..., None] * normal
     rho = np.linalg.norm(wp, axis=-1)
-    s = np.where(rho > radius, radius / np.maximum(rho, 1e-300), 1.0)
+    s = np.where(rho > radius, radius / np.maximum(rho, SCENE_NORM_FLOOR), 1.0)
     near = center + s[..., None] * wp
     return np.linalg.norm(x - near, axis=-1), near
 
@@ -143,12 +144,12 @@ def row_distance(kind, prm, x, normal=False):
     if kind == "sphere":
         w = x - prm["c"]
         d = np.sqrt(np.einsum("pi,pi->p", w, w))
-        return (d - prm["r"], w / np.maximum(d, 1e-300)[:, None]) if normal else d - prm["r"]
+        return (d - prm["r"], w / np.maximum(d, SCENE_NORM_FLOOR)[:, None]) if normal else d - prm["r"]
     if kind == "capsule":
         a, b = prm["a"], prm["b"]
         w = x - (a + closest_on_segment(x, a, b)[:, None] * (b - a))
         d = np.sqrt(np.einsum("pi,pi->p", w, w))
-        return (d - prm["r"], w / np.maximum(d, 1e-300)[:, None]) if normal else d - prm["r"]
+        return (d - prm["r"], w / np.maximum(d, SCENE_NORM_FLOOR)[:, None]) if normal else d - prm["r"]
     y = np.einsum("pi,pij->pj", x - prm["c"], prm["R"])
     q = np.abs(y) - prm["h"]
     out = np.maximum(q, 0.0)

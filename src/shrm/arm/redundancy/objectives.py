@@ -7,9 +7,10 @@ what the solver lowers (the measure, or minus it where larger is better).
 import numpy as np
 
 from ...errors import ShrmError
+from ...tolerances import REDUNDANCY_FD_STEP
 
 #: m per m of module size: the central-difference step of the pose derivatives below
-_H = 1e-6
+_H = REDUNDANCY_FD_STEP
 
 
 def pose_rates(arm, poses):

@@ -16,7 +16,7 @@ import numpy as np
 from ...errors import ShrmError
 from ...tolerances import (IK_ORIENTATION_TOL_DEFAULT, REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_HALVINGS,
                            REDUNDANCY_MAX_ITER_DEFAULT, REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_REL_IMPROVEMENT,
-                           REDUNDANCY_STEP_MAX)
+                           REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
 from .objectives import parse_objectives
 from .result import NO_CLEARANCE, RedundantIK
 from .step import prioritised_direction, qp_step, task_jacobian
@@ -71,16 +71,17 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
     Parameters
     ----------
     arm : Arm
+        :class:`shrm.Arm`; its strokes bound the legs.
     target : array-like, shape (3,) or (4, 4)
-        One end point o_n (m) or pose (m_n1 -> m_10), as :func:`shrm.arm_ik`.
+        One end point o_n (m) or pose (m_n1 -> m_10, m), as :func:`shrm.arm_ik`.
     scene : Scene, optional
-        Obstacles and margin (:mod:`shrm.scene`); None: objectives only.
+        Obstacles and margin (m, m_10; :mod:`shrm.scene`); None: objectives only.
     body : ArmBody, optional
-        The arm's covering (:class:`shrm.scene.ArmBody`); default radii 0 (the legs' segments
-        and no discs).
+        The arm's covering (radii in m; :class:`shrm.scene.ArmBody`); default radii 0 (the
+        legs' segments, no discs).
     objectives : sequence
-        Names ("strokes", "singularity", "shape"), or (name, weight) or (name, weight, priority)
-        tuples (weight > 0; priority an int >= 0, 0 first): :mod:`.objectives`.
+        Names ("strokes", "singularity", "shape"), or (name, weight (1), priority (int, 0
+        first)) tuples (:mod:`.objectives`); empty: clearance only.
     reference : array-like, shape (n, dof), optional
         The reference legs (m) of "shape" (default the arm's nominal legs).
     start : array-like, shape (n, dof), optional
@@ -89,8 +90,12 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
         Cap on null-space iterations.
     self_collision : bool
         Keep the modules at least two apart clear of each other.
-    tol_position, tol_orientation, engine
-        As :func:`shrm.arm_ik` (every pose of the iteration reaches the target to these).
+    tol_position : float, optional
+        m, as :func:`shrm.arm_ik` (every pose of the iteration reaches the target to it).
+    tol_orientation : float
+        rad, as :func:`shrm.arm_ik`.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`, of every arm_ik call.
 
     Returns
     -------
@@ -172,7 +177,7 @@ def _try_steps(prob, legs, poses, trust, floor):
         if trial is not None:
             new = _judge(prob, phase, trial, now)
             if new is not None:
-                gain = None if phase == "clear" else (now - new) / max(abs(now), 1e-300)
+                gain = None if phase == "clear" else (now - new) / max(abs(now), SCENE_NORM_FLOOR)
                 return trial + (min(2 * trust, REDUNDANCY_STEP_MAX), gain)
         trust *= 0.5
     return None

@@ -7,6 +7,8 @@ from scipy.optimize import minimize
 
 from ...scene.body import module_twists, point_jacobian
 
+from ...tolerances import REDUNDANCY_QP_FTOL
+
 
 def task_jacobian(arm, poses, frames, full):
     """C (6 or 3, n * dof): the end's twist (v of o_n, omega; m_10) per unit leg rate."""
@@ -49,7 +51,7 @@ def qp_step(C, d, G, b, lo, hi):
     if all(np.all(c["fun"](z0) >= 0) for c in cons):
         return N @ z0
     res = minimize(lambda z: 0.5 * np.sum((z - z0) ** 2), np.zeros_like(z0), jac=lambda z: z - z0,
-                   constraints=cons, method="SLSQP", options={"maxiter": 100, "ftol": 1e-14})
+                   constraints=cons, method="SLSQP", options={"maxiter": 100, "ftol": REDUNDANCY_QP_FTOL})
     if not res.success:
         return None
     return N @ res.x
