@@ -1,0 +1,102 @@
+"""arm_ik_redundant against the plain arm_ik: each objective's measure before and after on N
+targets, and the time per solve of an arm of n modules in a scene of 10 obstacles.
+
+    NUMBA_NUM_THREADS=1 python benchmarks/ik_redundancy.py [--targets 1000] [--n 4 10] [--quick]
+
+Targets: exact FK of the working modes of legs drawn uniformly within nominal -/+ 15 % (seed 0),
+full pose; strokes nominal -/+ 20 % (benchmarks/ik_accuracy.py's arm).  "improved": the measure
+is better after than before (lower for strokes and shape, higher for singularity).
+"""
+import argparse
+import os
+import time
+
+import numpy as np
+
+import shrm
+from shrm.arm.redundancy import arm_ik_redundant
+from shrm.arm.working_mode import working_modes
+from shrm.scene import ArmBody, Box, HalfSpace, Scene, Sphere
+
+STROKE, SPREAD = 0.2, 0.15
+
+
+def bench_arm(n):
+    cfg = shrm.load_config("examples/paper.toml")
+    mods = [cfg.modules[k % 4] for k in range(n)]
+    nom = np.array([m.legs for m in mods])
+    return shrm.Arm.alternating([shrm.UpsPsRps(m.L, m.l) for m in mods],
+                                strokes=np.stack([nom * (1 - STROKE), nom * (1 + STROKE)], -1), legs=nom)
+
+
+def targets(arm, N, seed=0):
+    rng = np.random.default_rng(seed)
+    legs = np.asarray(arm.legs)[None] * rng.uniform(1 - SPREAD, 1 + SPREAD, (N,) + arm.legs.shape)
+    return shrm.arm_fk_modules(arm, working_modes(arm, legs, "benchmark")).platform2world[:, -1]
+
+
+def cell(arm):
+    """10 obstacles around the arm's nominal body: 5 spheres, 4 boxes, the floor."""
+    top = shrm.arm_fk_modules(arm, working_modes(arm, np.asarray(arm.legs)[None], "b")[0]).platform2world[:, :3, 3]
+    out = [HalfSpace(np.array([0, 0, -0.1]), np.array([0, 0, 1.0]))]
+    for k in range(9):
+        c = top[(k * (arm.n - 1)) // 8] + 1.6 * np.array([np.cos(2.1 * k), np.sin(2.1 * k), 0.0])
+        out.append(Sphere(c, 0.2) if k % 2 else Box(c, np.array([0.3, 0.3, 0.4]), np.eye(3)))
+    return Scene(tuple(out), 0.02)
+
+
+def improvements(N, quick):
+    arm = bench_arm(4)
+    T = targets(arm, N)
+    print(f"| objective | targets | improved | measure before (median) | after (median) |")
+    print("|---|---|---|---|---|")
+    for obj in ("strokes", "singularity", "shape"):
+        before, after, better, ok = [], [], 0, 0
+        for t in T:
+            r = arm_ik_redundant(arm, t, objectives=[obj], max_iter=5 if quick else 40)
+            if not r.ok:
+                continue
+            ok += 1
+            b, a = r.before[obj], r.after[obj]
+            before.append(b), after.append(a)
+            better += (a > b) if obj == "singularity" else (a < b)
+        print(f"| {obj} | {ok} | {100 * better / max(ok, 1):.1f} % | {np.median(before):.4g} | {np.median(after):.4g} |")
+
+
+def speed(ns, N, quick):
+    print("\n| n | obstacles | solves | status ok | median ms / solve | plain arm_ik median ms |")
+    print("|---|---|---|---|---|---|")
+    for n in ns:
+        arm = bench_arm(n)
+        body = ArmBody(arm, 0.03, 0.3)
+        scene = cell(arm)
+        T = targets(arm, N, seed=1)
+        arm_ik_redundant(arm, T[0], scene=scene, body=body, max_iter=2)  # (warm-up: compiled paths)
+        times, plain, ok = [], [], 0
+        for t in T:
+            t0 = time.perf_counter()
+            r = arm_ik_redundant(arm, t, scene=scene, body=body, objectives=["strokes"], max_iter=3 if quick else 10)
+            times.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            shrm.arm_ik(arm, t)
+            plain.append(time.perf_counter() - t0)
+            ok += r.ok
+        print(f"| {n} | {len(scene.obstacles)} | {N} | {ok} | {1e3 * np.median(times):.1f} | "
+              f"{1e3 * np.median(plain):.2f} |")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--targets", type=int, default=1000)
+    p.add_argument("--speed-targets", type=int, default=20)
+    p.add_argument("--n", type=int, nargs="+", default=[4, 10])
+    p.add_argument("--quick", action="store_true", help="smoke run: few targets, few iterations")
+    a = p.parse_args()
+    N = 5 if a.quick else a.targets
+    print(f"load average {os.getloadavg()[0]:.2f}, NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '-')}")
+    improvements(N, a.quick)
+    speed(a.n, 3 if a.quick else a.speed_targets, a.quick)
+
+
+if __name__ == "__main__":
+    main()
