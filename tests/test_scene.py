@@ -183,13 +183,13 @@ def fd_gradient(arm, body, scene, legs, poses, h=1e-6):
     return out
 
 
-@pytest.mark.parametrize("config", ["paper_limits.toml", "rps3.toml"])
-def test_gradients_match_finite_differences(config):
+@pytest.mark.parametrize("config, obstacles", [("paper_limits.toml", (0, 2, 3)), ("rps3.toml", (0, 1, 2))])
+def test_gradients_match_finite_differences(config, obstacles):
     cfg = shrm.load_config(EXAMPLES / config)
     sol = shrm.solve_arm(cfg)
     arm = sol.arm
     body = ArmBody(arm, 0.03, 0.4)
-    scene = Scene(MIXED.obstacles[:3], 0.02)
+    scene = Scene(tuple(MIXED.obstacles[k] for k in obstacles), 0.02)
     c = clearances(body, scene, sol.poses)
     fd = fd_gradient(arm, body, scene, np.array(sol.legs), np.array(sol.poses))
     ex = c.exact & (np.abs(c.gradient).sum((1, 2)) > 0)
