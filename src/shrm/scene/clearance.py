@@ -137,7 +137,7 @@ def clearances(body, scene, poses, *, self_collision=True, frames=None, gradient
 
 
 class _Labels(tuple):
-    """The pairs' labels, built on first use."""
+X
 
     def __new__(cls, body, pairs):
         segs, discs = _labels(body)
