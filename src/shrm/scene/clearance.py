@@ -137,7 +137,7 @@ def clearances(body, scene, poses, *, self_collision=True, frames=None, gradient
 
 
 class _Labels(tuple):
-X
+    """The pairs' labels (a tuple of str), from (primitive, obstacle or primitive, is-obstacle) triples."""
 
     def __new__(cls, body, pairs):
         segs, discs = _labels(body)
