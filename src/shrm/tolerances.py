@@ -309,3 +309,45 @@ FORWARD_CLOSURE_MAX = 1e-12
 #: 1 (relative to the limit).  A leg force or rate of the fastest timing may exceed its limit by
 #: this share: toppra's LPs (seidel) solve to ~1e-9 relative, its s_dot = sqrt(x) rounds.
 TIMING_LIMIT_TOL = 1e-6
+
+# --------------------------------------------------------------------------- scenes and redundancy
+#: 1.  Golden-section iterations of the distance from a leg's segment to a convex obstacle
+#: (:mod:`shrm.scene.golden`): the bracket shrinks to 0.618**48 ~ 1e-10 of the segment, so the
+#: reported clearance (a lower bound: the bracket times the length is taken off) is within
+#: ~1e-10 m per m of segment of the true one.
+SCENE_GOLDEN_ITER = 48
+#: m.  Pairs whose bounding-sphere distance exceeds the margin by more than this are not
+#: computed exactly (their bound is reported): a step of the redundancy solver moves no body
+#: point by more than REDUNDANCY_STEP_MAX times a module's size, far less than this.
+SCENE_CULL_DISTANCE = 0.5
+#: 1 (times the module's size L).  The largest leg change of one null-space step of
+#: :func:`shrm.arm.redundancy.arm_ik_redundant` (before its line search).
+REDUNDANCY_STEP_MAX = 0.05
+#: 1.  Null-space steps of arm_ik_redundant (default ``max_iter``).
+REDUNDANCY_MAX_ITER_DEFAULT = 40
+#: 1.  Step halvings of arm_ik_redundant's line search.
+REDUNDANCY_HALVINGS = 6
+#: 1 (relative).  arm_ik_redundant stops when a step improves the weighted objective by less
+#: than this share of its value.
+REDUNDANCY_REL_IMPROVEMENT = 1e-6
+#: m.  The clearance constraints of a null-space step are linear: the step asks for this much
+#: above the margin so that the curvature of the true distance does not put the re-projected
+#: pose below it (every accepted pose is still checked against the margin itself).
+REDUNDANCY_CLEARANCE_SLACK = 1e-6
+#: 1.  Golden-section iterations of each level of the nested search over a platform's disc
+#: (:func:`shrm.scene.golden.disc_min`, a disc against a box): brackets of 0.618**18 ~ 1.7e-4 of
+#: the diameter, so the reported clearance is a lower bound within ~1.4e-3 m per m of radius (its
+#: slack, taken off: conservative); other obstacles have closed forms or a 1-D search.
+SCENE_DISC_GOLDEN_ITER = 18
+#: 1.  arm_ik_redundant's line search weighs objectives of priority level l by this to the power
+#: l (level 0 first): a later level's progress never pays for a visible loss in an earlier one.
+REDUNDANCY_PRIORITY_RATIO = 1e-3
+#: m.  The floor of a norm divided by in the scene's distances and normals (a zero vector stays
+#: zero): no length a scene holds is this small.
+SCENE_NORM_FLOOR = 1e-300
+#: m per m of module size (rad for angles).  The central-difference step of the objectives' pose
+#: derivatives (:mod:`shrm.arm.redundancy.objectives`): their error ~1e-12 relative.
+REDUNDANCY_FD_STEP = 1e-6
+#: 1.  SLSQP's ftol of the null-space QP (:func:`shrm.arm.redundancy.step.qp_step`): the step is
+#: a distance of m^2 ~ 1e-4; this is rounding.
+REDUNDANCY_QP_FTOL = 1e-14

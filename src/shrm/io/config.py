@@ -67,11 +67,13 @@ from .configlimits import TopLimits, _check_limits, _limit, _rate_max, _stroke
 from .configvalues import (LENGTH_MAX_M, _index, _is_list, _length, _lengths, _number, _show, _table,  # noqa: F401
                            _unknown, _vector)
 
+#: the arm's body for clearance (m, >= 0; :mod:`shrm.scene.body`): arm-wide or per module
+_BODY = {"leg_radius", "platform_radius"}
 _TOP = {"title", "type", "twist_deg", "material", "load", "modules", "sweep", "stroke", "rate_max", "gravity", "payload",
-        "inertia"}
+        "inertia"} | _BODY
 #: the keys of every [[modules]] table, whatever its type (its own keys: ModuleType.config_keys)
 _MODULE_GENERIC = {"type", "legs", "rates", "mode", "pose_hint", "material", "stroke", "rate_max", "twist_deg",
-                   "inertia"}
+                   "inertia"} | _BODY
 _LOAD = {"force", "torque"}
 _SWEEP = {"leg_min", "leg_max", "method", "seed"}
 
@@ -111,6 +113,8 @@ class ModuleConfig:
                                     None: the arm's alternating rule
     inertia : ModuleInertia or None its bodies (:mod:`shrm.dynamics.inertia`); None: massless
                                     (not part of :meth:`as_dict`, the sweep's identity)
+    leg_radius, platform_radius : float or None   m, >= 0: the capsules around its legs and
+                                    the disc around its platform (:mod:`shrm.scene.body`); None: 0
 
     Derived: :attr:`type` (the type's name), :attr:`params` (the type's own entries {key:
     float}, :meth:`ModuleType.to_table`) and :attr:`dof`; a type's own key also reads as an
@@ -128,6 +132,8 @@ class ModuleConfig:
     rate_max: tuple | None = None
     twist_deg: float | None = None
     inertia: object = None
+    leg_radius: float | None = None
+    platform_radius: float | None = None
 
     def __post_init__(self):
         if not isinstance(self.module, ModuleType):
@@ -232,7 +238,21 @@ def _material(d, base, where, allowed):
     return out
 
 
-def _module(m, w, top_material, arm_type, limits, first, top_inertia=None):
+def _radius(v, key):
+    """A body radius (m): a number >= 0."""
+    x = _number(v, key)
+    if x < 0:
+        raise ShrmError(f"{key}: must be >= 0 m, got {x:g}")
+    return x
+
+
+def _body_radii(m, w, top):
+    """A module's leg_radius and platform_radius: its own, else the top-level ones ``top``."""
+    top = top or {}
+    return {k: _radius(m[k], f"{w}.{k}") if k in m else top.get(k) for k in sorted(_BODY)}
+
+
+def _module(m, w, top_material, arm_type, limits, first, top_inertia=None, top_body=None):
     """The :class:`ModuleConfig` of the ``[[modules]]`` table ``m`` named ``w``, read by its
     type; ``top_material``: the [material] entries given; ``limits``: the top-level
     :class:`~shrm.io.configlimits.TopLimits`; ``first``: True for module 1 (no previous module to twist from)."""
@@ -262,6 +282,7 @@ def _module(m, w, top_material, arm_type, limits, first, top_inertia=None):
         rate_max=_rate_max(m["rate_max"], f"{w}.rate_max", names) if "rate_max" in m else rate_max,
         twist_deg=_twist(m, w, first),
         inertia=_inertia(m, w, module, top_inertia),
+        **_body_radii(m, w, top_body),
     )
     _check_limits(w, cfg, f"{w}.stroke" if "stroke" in m else "the top-level stroke",
                   f"{w}.rate_max" if "rate_max" in m else "the top-level rate_max")
@@ -359,7 +380,8 @@ def parse_config(data, source="config"):
     mods = data["modules"]
     if not _is_list(mods) or not len(mods):
         raise ShrmError(f"modules: expected one or more [[modules]] tables, got {_show(mods)}")
-    out = [_module(m, f"modules[{i}]", given, arm_type.type_name, limits, i == 1, top_inertia)
+    top_body = {k: _radius(data[k], k) for k in _BODY if k in data}
+    out = [_module(m, f"modules[{i}]", given, arm_type.type_name, limits, i == 1, top_inertia, top_body)
            for i, m in enumerate(mods, start=1)]
     _all_or_none(out, "stroke")
     _all_or_none(out, "rate_max")
