@@ -3,16 +3,15 @@
 The method, the redundancy criterion and the statuses: docs/ik.md.  Frames and units:
 :mod:`shrm.conventions` (targets are the top platform frame m_n1 in the arm's base frame m_10).
 """
-import weakref
-
 import numpy as np
 
-from ...argcheck import as_array, check_option
+from ...argcheck import as_array
 from ...engine import resolve
 from ...errors import ShrmError
-from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT, IK_RESTART_SPAN,
-                           IK_RESTARTS, IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT, IK_TOL_FLOOR)
+from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_RESTART_SPAN, IK_RESTARTS,
+                           IK_ROTATION_CHECK_TOL, IK_SING_TOL_DEFAULT)
 from ..model import Arm
+from .options import _compiled_constants, _entry, branch_route, checked_options
 from .reference import solve_reference
 from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, UNREACHABLE, ArmIK
 from .start import known_modes, start_poses_of, tracked
@@ -66,73 +65,6 @@ def _start_legs(arm, start, shape, lo, hi):
         raise ShrmError(f"{WHERE}: start leg r{k[-1] + 1} of module {k[-2] + 1} = {s[tuple(k)]:.6g} m lies outside "
                         f"its stroke [{lo[k[-2], k[-1]]:.6g}, {hi[k[-2], k[-1]]:.6g}] m")
     return np.ascontiguousarray(s.reshape(-1, arm.n, arm.dof), dtype=float)
-
-
-#: per-arm values kept for the arms of the last calls: {(kind, id(arm)): (weakref to the arm, value)}
-_KEPT = {}
-_KEPT_ARMS = 32
-
-
-def _kept(kind, arm, make):
-    """make(arm), computed once per arm (frozen) and kind and then kept: a solve in a control
-    loop pays for it once.  The callers only read the values."""
-    key = (kind, id(arm))
-    hit = _KEPT.get(key)
-    if hit is not None and hit[0]() is arm:
-        return hit[1]
-    val = make(arm)
-    if len(_KEPT) >= _KEPT_ARMS:
-        _KEPT.clear()
-    _KEPT[key] = (weakref.ref(arm), val)
-    return val
-
-
-def _arm_constants(arm):
-    """(lo, hi (n, dof) m (:func:`_bounds`), unit weights (n,), the mean module size (m)) of an
-    arm, kept (:func:`_kept`)."""
-    return _kept("constants", arm, lambda a: _bounds(a) + (np.ones(a.n), float(np.mean(a.sizes))))
-
-
-def _entry(arm, eng):
-    """The compiled arm IK that serves the arm under engine ``eng``, or None (the numpy
-    reference then solves it): the ``arm_ik`` of its modules' type's kernels
-    (:meth:`~shrm.modules.base.ModuleType.kernels`) when every module is of that one type and
-    the engine is numba."""
-    if eng != "numba":
-        return None
-    return _kept("entry", arm, _find_entry)[0]
-
-
-def _find_entry(arm):
-    """(the compiled arm IK of the arm's one module type, or None,) (:func:`_entry`)."""
-    if len(arm.groups) != 1:
-        return (None,)
-    kern = arm.modules[0].kernels()
-    return (getattr(kern, "arm_ik", None) if kern is not None else None,)
-
-
-def _compiled_constants(arm, entry):
-    """The compiled arm IK's constants of an arm (its ``constants(arm)``), kept."""
-    return _kept("compiled", arm, entry.constants)
-
-
-def _bounds(arm):
-    """Stroke limits lo, hi (n, dof) (m): the arm's strokes, or (0, inf)."""
-    b = getattr(arm, "leg_bounds", None)
-    if b is None:
-        return np.zeros((arm.n, arm.dof)), np.full((arm.n, arm.dof), np.inf)
-    b = np.asarray(b, dtype=float)
-    return np.ascontiguousarray(b[..., 0]), np.ascontiguousarray(b[..., 1])
-
-
-def _weights(arm, weights):
-    """Per-module weights (n,) of the leg change (1, positive; default 1)."""
-    if weights is None:
-        return np.ones(arm.n)
-    w = as_array(weights, "weights", WHERE, positive=True)
-    if w.shape != (arm.n,):
-        raise ShrmError(f"{WHERE}: weights must have shape ({arm.n},), one per module, got {w.shape}")
-    return np.ascontiguousarray(w)
 
 
 def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientation_weight=None, tol_position=None,
@@ -194,30 +126,22 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     if not isinstance(arm, Arm):
         raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
     eng = resolve(engine)
-    lo, hi, ones, size = _arm_constants(arm)
     entry = _entry(arm, eng)
-    w = ones if weights is None else _weights(arm, weights)
-    rho = size if orientation_weight is None else check_option(orientation_weight, "orientation_weight", WHERE,
-                                                               positive=True)
-    tol_p = IK_POSITION_TOL_DEFAULT * size if tol_position is None else check_option(
-        tol_position, "tol_position", WHERE, positive=True)
-    tol_o = check_option(tol_orientation, "tol_orientation", WHERE, positive=True)
-    _check_tolerances(arm, tol_p, tol_o, size)
-    max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
-    sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
+    lo, hi, checked = checked_options(arm, weights, orientation_weight, tol_position, tol_orientation, max_iter,
+                                      sing_tol)
     if not isinstance(restart, (bool, np.bool_)):
         raise ShrmError(f"{WHERE}: restart must be True or False, got {restart!r}")
     if branch not in (None, "working", "tracked"):
         raise ShrmError(f"{WHERE}: branch must be 'working', 'tracked' or None, got {branch!r}")
     working = (start_poses is None) if branch is None else branch == "working"
     if entry is not None:
-        fast = _fast(arm, entry, target, start, start_poses, lo, hi, (w, rho, tol_p, tol_o, max_iter, sing_tol),
-                     restart, working)
+        fast = _fast(arm, entry, target, start, start_poses, lo, hi, checked, restart, working)
         if fast is not None:
             return fast
     targets, shape, full = _targets(target, entry)
     legs = _start_legs(arm, start, shape, lo, hi)
     poses = start_poses_of(arm, legs, start_poses, shape, WHERE)
+    w, rho, tol_p, tol_o, max_iter, sing_tol = checked
     opts = (w, rho, full, tol_p, tol_o, max_iter, sing_tol)
     out = _solve(arm, targets, legs, poses, lo, hi, opts, eng)
     other = _check_branch(arm, out, eng) if working else np.zeros(legs.shape[:2], bool)
@@ -227,24 +151,19 @@ def arm_ik(arm, target, start=None, *, start_poses=None, weights=None, orientati
     return _result(arm, out, other, restarted, shape, lo, hi, eng, working)
 
 
-def _check_tolerances(arm, tol_p, tol_o, size):
-    """A ShrmError for tolerances below the rounding of the end pose (IK_TOL_FLOOR)."""
-    floor_p, floor_o = IK_TOL_FLOOR * arm.n * size, IK_TOL_FLOOR * arm.n
-    if tol_p < floor_p:
-        raise ShrmError(f"{WHERE}: tol_position = {tol_p:.3g} m is below the rounding of this arm's end position "
-                        f"({floor_p:.3g} m for {arm.n} modules of mean size {size:.3g} m); give at least that")
-    if tol_o < floor_o:
-        raise ShrmError(f"{WHERE}: tol_orientation = {tol_o:.3g} rad is below the rounding of this arm's end rotation "
-                        f"({floor_o:.3g} rad for {arm.n} modules); give at least that")
-
-
 def _check_branch(arm, out, eng):
     """The reached targets (status OK) of a solver output whose modules are not in their
     working modes (:func:`shrm.arm.branch.off_working_branch`) set to OTHER_BRANCH, in place;
-    returns those modules, (T, n) bool."""
+    returns those modules, (T, n) bool.  In one compiled call where the arm's compiled IK has
+    the check (:func:`.options.branch_route`: the kernel of the type's ``working_mode_codes``,
+    so the same codes)."""
+    legs, poses, info = out[0], out[1], out[4]
+    route = branch_route(arm, eng)
+    if route is not None:
+        return route[0](route[1], np.ascontiguousarray(legs, dtype=float), np.ascontiguousarray(poses, dtype=float),
+                        info)
     from ..branch import off_working_branch
 
-    legs, poses, info = out[0], out[1], out[4]
     reached = info[:, 0] == OK
     other = off_working_branch(arm, legs, poses, reached, engine=eng) != 0
     info[reached & other.any(-1), 0] = OTHER_BRANCH

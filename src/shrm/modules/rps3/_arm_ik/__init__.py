@@ -13,7 +13,8 @@ the task error, the target check); the module's own kinematics are this folder's
 - :mod:`.trial` -- tracking, the start check, the trial step and the line search;
 - :mod:`.iterate` -- the iteration on one target and the batch (:func:`ik_batch`);
 - :mod:`.checked` -- the one-call entry (:func:`ik_checked`);
-- :mod:`.entry` -- what the generic arm IK calls (:func:`constants`, :func:`solve`, :func:`fast`);
+- :mod:`.entry` -- what the generic arm IK calls (:func:`constants`, :func:`solve`, :func:`fast`,
+  :func:`check_branch`);
 - :mod:`.branch` -- the working-mode codes (the continuation from home).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
@@ -22,7 +23,7 @@ from ...._numba_cache import guard
 
 guard()
 
-from .entry import constants, fast, first_bad_target, solve  # noqa: E402
+from .entry import check_branch, constants, fast, first_bad_target, solve  # noqa: E402
 from .iterate import ik_batch  # noqa: E402
 
-__all__ = ["constants", "fast", "first_bad_target", "ik_batch", "solve"]
+__all__ = ["check_branch", "constants", "fast", "first_bad_target", "ik_batch", "solve"]

@@ -185,14 +185,36 @@ def codes_kernel(L, l, legs, poses, n_steps, match_tol, out):
     K, Js, x, cs = np.empty((1, NK)), np.empty(9), np.empty(3), np.empty(4)
     k = L.shape[0]
     for i in range(legs.shape[0]):
-        Li, li = L[i % k], l[i % k]
-        ttol = TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(Li))
-        if not _follow_home(Li, li, legs[i], ttol, n_steps, x, cs, K, Js):
-            out[i] = NO_WORKING_MODE
-        elif _pose_distance(x[0], x[1], x[2], poses[i, 0], poses[i, 1], poses[i, 2], Li) <= match_tol:
-            out[i] = ON_BRANCH
-        else:
-            out[i] = OTHER_BRANCH
+        out[i] = _code(L[i % k], l[i % k], legs[i], poses[i], n_steps, match_tol, x, cs, K, Js)
+
+
+@njit(cache=True, error_model="numpy")
+def _code(L, l, legs, pose, n_steps, match_tol, x, cs, K, Js):
+    """The code of one module (L, l m) at legs (3,) (m) and pose (3,) (:func:`codes_kernel`)."""
+    ttol = TRACK_TOL_DEFAULT * 2.0 ** np.round(np.log2(L))
+    if not _follow_home(L, l, legs, ttol, n_steps, x, cs, K, Js):
+        return NO_WORKING_MODE
+    if _pose_distance(x[0], x[1], x[2], pose[0], pose[1], pose[2], L) <= match_tol:
+        return ON_BRANCH
+    return OTHER_BRANCH
+
+
+@njit(cache=True, error_model="numpy")
+def check_kernel(L, l, legs, poses, info, reached, off, n_steps, match_tol, other):
+    """arm_ik's working-branch check of T solutions (legs, poses (T, n, 3) of modules L, l (n,)
+    m; info (T, 6), its status in column 0) in place: the modules of every target whose status
+    is ``reached`` whose code (:func:`_code`) is not ON_BRANCH into other (T, n) bool (the other
+    targets' rows all False), and status ``off`` into info where any is."""
+    K, Js, x, cs = np.empty((1, NK)), np.empty(9), np.empty(3), np.empty(4)
+    for t in range(legs.shape[0]):
+        check = info[t, 0] == reached
+        any_off = False
+        for k in range(legs.shape[1]):
+            other[t, k] = check and _code(L[k], l[k], legs[t, k], poses[t, k], n_steps, match_tol, x, cs, K,
+                                          Js) != ON_BRANCH
+            any_off = any_off or other[t, k]
+        if any_off:
+            info[t, 0] = off
 
 
 def working_mode_codes(L, l, legs, poses):

@@ -1,19 +1,21 @@
 """The compiled 3-RPS arm IK as the generic solver (:mod:`shrm.arm.ik.solve`) calls it for an arm
 whose every module is a 3-RPS (``Rps3.kernels().arm_ik``): the arm's constants, the checking
-route's solve and the one-call route (the contract of
+route's solve, the one-call route and the working-mode codes (the contract of
 :meth:`shrm.modules.base.ModuleType.kernels`).  Lengths in m throughout (the type has no
 scaling); the tracking tolerance of module k is that of :func:`shrm.modules.rps3.track.fk_track`,
 TRACK_TOL_DEFAULT times the power of two nearest its L."""
 import numpy as np
 
-from ....arm.ik.result import OK, START_FAILED
+from ....arm.ik.result import OK, OTHER_BRANCH, START_FAILED
 from ....errors import ShrmError
-from ....tolerances import IK_LEG_STEP_MAX, IK_ROTATION_CHECK_TOL, TRACK_TOL_DEFAULT
+from ....tolerances import IK_LEG_STEP_MAX, IK_ROTATION_CHECK_TOL, MODE_MATCH_TOL_DEFAULT, TRACK_TOL_DEFAULT
 from ...ups_ps_rps._kernels.arm_ik.checked import first_bad_target
+from ..tolerances import RPS3_CONTINUATION_STEPS
+from .branch import check_kernel
 from .checked import ik_checked
 from .iterate import ik_batch
 
-__all__ = ["constants", "fast", "first_bad_target", "solve", "track_tolerances"]
+__all__ = ["check_branch", "constants", "fast", "first_bad_target", "solve", "track_tolerances"]
 
 
 def track_tolerances(L):
@@ -61,3 +63,16 @@ def fast(ca, targets, legs0, poses0, lo, hi, opts):
                   ttol, IK_ROTATION_CHECK_TOL, legs0, poses0, *out) or (T and out[5].min() < OK):
         return None
     return out
+
+
+def check_branch(ca, legs, poses, info):
+    """arm_ik's working-branch check (solve.py, _check_branch) of solutions legs, poses (T, n, 3)
+    (m, C-contiguous float64) with their info (T, 6) (``ca``: :func:`constants`), in one
+    compiled call: every module of a target of status OK against its working mode by the
+    continuation from home, the code of :meth:`Rps3.working_mode_codes` under numba (the same
+    kernel, :func:`.branch.check_kernel`).  Returns the modules (T, n) bool whose code is not
+    ON_BRANCH; the targets with any get status OTHER_BRANCH in info, in place."""
+    other = np.empty(legs.shape[:2], bool)
+    check_kernel(ca[0], ca[1], legs, poses, info, OK, OTHER_BRANCH, RPS3_CONTINUATION_STEPS, MODE_MATCH_TOL_DEFAULT,
+                 other)
+    return other
