@@ -247,3 +247,63 @@ def test_working_mode_codes_match_the_default():
             assert np.all(fast != ON_BRANCH)
     short = np.full((1, 4, 3), 0.05)  # mean leg <= |L - l|: no home pose
     assert np.all(mod.working_mode_codes(short, work[:1], engine="numba") == NO_WORKING_MODE)
+
+
+def _check_case():
+    """Solutions of an arm of 4 modules (legs, poses (5, 4, 3), info (5, 6)): rows in their
+    working modes, row 1 with module 2 on another mode, row 2 not reached (UNREACHABLE, with
+    module 1 on another mode), row 3 with module 4 without a home pose (legs too short)."""
+    from shrm.arm.working_mode import working_modes
+
+    arm = _arm(4)
+    rng = np.random.default_rng(12)
+    legs = np.asarray(arm.legs)[None] * rng.uniform(0.95, 1.05, (5, 4, 3))
+    poses = working_modes(arm, legs, "test").copy()
+    poses[1, 1] = _other_mode(arm.modules[1], legs[1, 1], poses[1, 1])
+    poses[2, 0] = _other_mode(arm.modules[0], legs[2, 0], poses[2, 0])
+    legs[3, 3] = 0.05
+    info = np.zeros((5, 6))
+    info[2, 0] = UNREACHABLE
+    return arm, legs, poses, info
+
+
+def test_the_compiled_branch_check_is_off_working_branchs():
+    """Rps3.kernels().arm_ik.check_branch (arm_ik's working-branch check in one compiled call;
+    before, arm_ik called shrm.arm.branch.off_working_branch, ~20 us of numpy per call around the
+    same kernel) gives the modules off_working_branch finds and marks their reached targets
+    OTHER_BRANCH; a target not reached is not checked."""
+    from shrm.arm.branch import off_working_branch
+
+    arm, legs, poses, info = _check_case()
+    entry = arm.modules[0].kernels().arm_ik
+    got = info.copy()
+    other = entry.check_branch(entry.constants(arm), legs, poses, got)
+    want = off_working_branch(arm, legs, poses, info[:, 0] == OK, engine="numba") != 0
+    np.testing.assert_array_equal(other, want)
+    assert other[1].tolist() == [False, True, False, False] and other[3].tolist() == [False, False, False, True]
+    assert not other[[0, 2, 4]].any()
+    np.testing.assert_array_equal(got[:, 0], [OK, OTHER_BRANCH, UNREACHABLE, OTHER_BRANCH, OK])
+
+
+def test_arm_ik_checks_the_branch_without_off_working_branch(monkeypatch):
+    """Under numba arm_ik checks a 3-RPS arm's working branch by the compiled check alone (the
+    numpy route, off_working_branch, is not called: it raises here), and still flags a target
+    reached on another branch (the start poses' module 2 on another mode) OTHER_BRANCH."""
+    import shrm.arm.branch
+    from shrm.arm.working_mode import working_modes
+
+    def refuse(*a, **k):
+        raise AssertionError("off_working_branch called")
+
+    monkeypatch.setattr(shrm.arm.branch, "off_working_branch", refuse)
+    arm = _arm(4)
+    T = _targets(arm, 2, seed=13)
+    assert np.all(shrm.arm_ik(arm, T, engine="numba").status == OK)
+    assert shrm.arm_ik(arm, T[0], engine="numba").status == OK  # (the one-call route)
+    legs = np.asarray(arm.legs)
+    start = working_modes(arm, legs[None], "test")[0].copy()
+    start[1] = _other_mode(arm.modules[1], legs[1], start[1])
+    T = shrm.arm_fk_modules(arm, start, engine="numpy").platform2world[-1].copy()
+    T[:3, 3] += 1e-3
+    r = shrm.arm_ik(arm, T, start_poses=start, branch="working", restart=False, engine="numba")
+    assert r.status == OTHER_BRANCH and r.other_branch.tolist() == [False, True, False, False]

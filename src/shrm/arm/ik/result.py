@@ -1,4 +1,5 @@
 """The result of whole-arm inverse kinematics (:func:`shrm.arm_ik`) and its status codes."""
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,7 +98,32 @@ class ArmIK:
         """(...) bool: the targets reached (status OK)."""
         return self.status == OK
 
+    def __getattr__(self, name):
+        """A field of a result made by :func:`lazy_result`, reshaped to the batch shape on first
+        access (then kept)."""
+        pending = self.__dict__.get("_pending")
+        if pending is None or name not in pending:
+            raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+        flat, tail = pending[name]
+        return self.__dict__.setdefault(name, flat.reshape(self.__dict__["_shape"] + tail))
+
     def status_names(self):
         """The status of every target as its name, an array of str of shape (...)."""
         names = np.array([STATUS_NAMES[k] for k in sorted(STATUS_NAMES)])
         return names[self.status]
+
+
+def lazy_result(shape, fields, engine, branch):
+    """An :class:`ArmIK` of batch shape ``shape`` whose array fields are the arrays of
+    ``fields`` ({name: (array (T, ...), the field's shape after the batch's)}), reshaped on
+    first access: a caller that reads a few fields does not pay for the others."""
+    out = object.__new__(ArmIK)
+    out.__dict__.update(_shape=shape, _pending=fields, engine=engine, branch=branch)
+    for name in _DEFAULTED.intersection(fields):  # (a class attribute: __getattr__ would not see it)
+        flat, tail = fields[name]
+        out.__dict__[name] = flat.reshape(shape + tail)
+    return out
+
+
+#: the fields with a default (class attributes of ArmIK)
+_DEFAULTED = frozenset(f.name for f in dataclasses.fields(ArmIK) if f.default is not dataclasses.MISSING)

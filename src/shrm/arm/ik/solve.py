@@ -13,7 +13,7 @@ from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_R
 from ..model import Arm
 from .options import _compiled_constants, _entry, branch_route, checked_options
 from .reference import solve_reference
-from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, UNREACHABLE, ArmIK
+from .result import AT_LIMIT, MAX_ITER, OK, OTHER_BRANCH, SINGULAR, UNREACHABLE, ArmIK, lazy_result
 from .start import known_modes, start_poses_of, tracked
 
 WHERE = "arm_ik"
@@ -228,12 +228,12 @@ def _fast(arm, entry, target, start, start_poses, lo, hi, opts, restart, working
         out, other, restarted = _restart(arm, targets, (legs, poses, end, sig, info), other, lo, hi, opts, "numba",
                                          working)
         return _result(arm, out, other, restarted, shape, lo, hi, "numba", working)
-    return ArmIK(legs=legs.reshape(shape + nd), poses=poses.reshape(shape + nd), end_pose=end.reshape(shape + (4, 4)),
-                 position_error=info[:, 2].reshape(shape), orientation_error=info[:, 3].reshape(shape),
-                 iterations=iters.reshape(shape), status=status.reshape(shape), at_limit=at_limit.reshape(shape + nd),
-                 singular_module=smod.reshape(shape), sigma_min=sig.reshape(shape + (arm.n,)),
-                 refused_sigma_min=refused.reshape(shape), restarted=np.zeros(shape, bool), engine="numba",
-                 other_branch=other.reshape(shape + (arm.n,)), branch="working" if working else "tracked")
+    return lazy_result(shape, dict(legs=(legs, nd), poses=(poses, nd), end_pose=(end, (4, 4)),
+                                   position_error=(info[:, 2], ()), orientation_error=(info[:, 3], ()),
+                                   iterations=(iters, ()), status=(status, ()), at_limit=(at_limit, nd),
+                                   singular_module=(smod, ()), sigma_min=(sig, nd[:1]), refused_sigma_min=(refused, ()),
+                                   restarted=(np.zeros(T, bool), ()), other_branch=(other, nd[:1])),
+                       "numba", "working" if working else "tracked")
 
 
 #: the statuses after which arm_ik tries again from the restart legs
