@@ -307,3 +307,45 @@ def test_arm_ik_checks_the_branch_without_off_working_branch(monkeypatch):
     T[:3, 3] += 1e-3
     r = shrm.arm_ik(arm, T, start_poses=start, branch="working", restart=False, engine="numba")
     assert r.status == OTHER_BRANCH and r.other_branch.tolist() == [False, True, False, False]
+
+
+def test_the_options_defaults_kept_per_arm_are_the_defaults_given():
+    """The options' defaults, checked once per arm and kept (arm/ik/options.py), give the bits
+    of the same values given; options given after a kept call are still checked."""
+    from shrm.errors import ShrmError
+    from shrm.tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
+                                 IK_SING_TOL_DEFAULT)
+
+    arm = _arm(4)
+    T = _targets(arm, 2, seed=14)
+    size = float(np.mean(arm.sizes))
+    a = shrm.arm_ik(arm, T, engine="numba")
+    b = shrm.arm_ik(arm, T, engine="numba", weights=np.ones(4), orientation_weight=size,
+                    tol_position=IK_POSITION_TOL_DEFAULT * size, tol_orientation=IK_ORIENTATION_TOL_DEFAULT * 1.0,
+                    max_iter=int(IK_MAX_ITER_DEFAULT), sing_tol=IK_SING_TOL_DEFAULT * 1.0)
+    assert np.array_equal(a.legs, b.legs) and np.array_equal(a.poses, b.poses) and np.all(a.status == OK)
+    with pytest.raises(ShrmError, match="max_iter"):
+        shrm.arm_ik(arm, T, max_iter=-1, engine="numba")
+    with pytest.raises(ShrmError, match="below the rounding"):
+        shrm.arm_ik(arm, T, tol_position=1e-300, engine="numba")
+
+
+def test_a_lazy_result_is_an_armik_like_any():
+    """The one-call route's result (reshaped on first access, result.lazy_result): fields of the
+    batch shape, frozen, pickles, equal fields after a copy, AttributeError for other names."""
+    import copy
+    import dataclasses
+    import pickle
+
+    arm = _arm(4)
+    r = shrm.arm_ik(arm, _targets(arm, 1, seed=15)[0], engine="numba")
+    assert r.legs.shape == (4, 3) and r.other_branch.shape == (4,) and r.status.shape == () and r.ok
+    for c in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
+        for f in dataclasses.fields(r):
+            x, y = np.asarray(getattr(c, f.name)), np.asarray(getattr(r, f.name))
+            assert x.dtype == y.dtype and np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), f.name
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.legs = None
+    with pytest.raises(AttributeError):
+        r.no_such_field
+    assert "legs=array" in repr(r)

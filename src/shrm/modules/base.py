@@ -462,7 +462,9 @@ class ModuleType(abc.ABC):
             rigid transform, or -1), ``solve(constants, targets, legs, poses, lo, hi, opts,
             where)`` and ``fast(constants, targets, legs0, poses0, lo, hi, opts)`` with the
             outputs of :mod:`shrm.arm.ik.solve`'s routes, or None where they do not serve the
-            call (the numpy reference :mod:`shrm.arm.ik.reference` then solves it)."""
+            call (the numpy reference :mod:`shrm.arm.ik.reference` then solves it); optionally
+            ``check_branch(constants, legs, poses, info)``, the working-branch check of an arm
+            whose modules all follow from home, in place (the codes of :meth:`working_mode_codes`)."""
         return None
 
     @abc.abstractmethod
