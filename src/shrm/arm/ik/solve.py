@@ -200,8 +200,7 @@ def _fast(arm, entry, target, start, start_poses, lo, hi, opts, restart, working
     if legs0 is None:
         return None
     if start_poses is None:
-        p0 = known_modes(arm, legs0[0]) if legs0.shape[0] == 1 else None
-        poses0 = None if p0 is None else np.array(p0).reshape((1,) + nd)  # (a writeable copy: one kernel type)
+        poses0 = known_modes(arm, legs0[0]) if legs0.shape[0] == 1 else None
     else:
         poses0 = _start_array(start_poses, shape, nd)
     if poses0 is None:
@@ -220,11 +219,12 @@ def _fast(arm, entry, target, start, start_poses, lo, hi, opts, restart, working
     if out is None:
         return None  # (a refused input, or start poses that do not track: the checking route says which)
     legs, poses, end, sig, info, status, iters, smod, refused, at_limit = out
-    other = np.zeros((T, arm.n), bool)
     if working and T:
         other = _check_branch(arm, (legs, poses, end, sig, info), "numba")
         status[:] = info[:, 0]
-    if restart and T and status.max() > OK:
+    else:
+        other = np.zeros((T, arm.n), bool)
+    if restart and T and (status[0] if T == 1 else status.max()) > OK:
         out, other, restarted = _restart(arm, targets, (legs, poses, end, sig, info), other, lo, hi, opts, "numba",
                                          working)
         return _result(arm, out, other, restarted, shape, lo, hi, "numba", working)

@@ -32,7 +32,8 @@ def start_poses_of(arm, legs, start_poses, shape, where):
     return np.ascontiguousarray(poses[np.ravel(inv)])
 
 
-#: working modes of the last starts: {(id(arm), legs bytes): (weakref to the arm, poses (n, dof))}
+#: working modes of the last starts: {(id(arm), legs bytes): (weakref to the arm, poses (n, dof), their
+#: writeable copy (1, n, dof))}
 _MODES = {}
 _MODES_KEPT = 32
 
@@ -48,15 +49,16 @@ def _cached_modes(arm, legs, where):
     poses.flags.writeable = False
     if len(_MODES) >= _MODES_KEPT:
         _MODES.clear()
-    _MODES[key] = (weakref.ref(arm), poses)
+    _MODES[key] = (weakref.ref(arm), poses, np.array(poses)[None])
     return poses
 
 
 def known_modes(arm, legs):
-    """The working modes (n, dof) at one start legs (n, dof) when :func:`_cached_modes` already
-    holds them (computed and checked by an earlier call), else None."""
+    """The working modes (1, n, dof) at one start legs (n, dof) when :func:`_cached_modes`
+    already holds them (computed and checked by an earlier call), else None: a writeable copy
+    (the compiled routes take one array type) kept with them, which the callers only read."""
     hit = _MODES.get((id(arm), legs.tobytes()))
-    return hit[1] if hit is not None and hit[0]() is arm else None
+    return hit[2] if hit is not None and hit[0]() is arm else None
 
 
 def tracked(arm, legs, poses, where):
