@@ -7,8 +7,8 @@ import numpy as np
 
 from ...argcheck import as_array, check_option
 from ...errors import ShrmError
-from ...tolerances import IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT, IK_SING_TOL_DEFAULT, \
-    IK_TOL_FLOOR
+from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT,
+                           IK_SING_TOL_DEFAULT, IK_TOL_FLOOR)
 
 WHERE = "arm_ik"
 
