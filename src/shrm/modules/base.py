@@ -436,8 +436,9 @@ class ModuleType(abc.ABC):
 
     def polynomial_system(self, legs):
         """The forward kinematics as a polynomial system for a homotopy solver (Bertini), for
-        one module's legs (dof,): (variable names, equations as text in them, a function from a
-        solution (complex array (len(variables),)) to the pose (dof,) and a bool "real": False
+        one module's legs (dof,): a triple (variable names, equations as text in them, a function
+        from a solution (complex array (len(variables),)) to a pair: the pose (dof,) and a bool
+        "real": False
         where even a real solution is no real pose of the module).  The caller keeps the
         solutions whose imaginary parts are small (its own bound) and "real".
 
