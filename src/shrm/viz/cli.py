@@ -21,9 +21,11 @@ IMAGE_SUFFIXES = (".png", ".pdf", ".svg")
 
 def add_subcommands(subparsers):
     p = subparsers.add_parser(
-        "plot", help="static figure: the arm in 3D, the modes of one module, or bar charts of the statics")
-    p.add_argument("config", help="TOML config file")
-    p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .pdf or .svg)")
+        "plot", help="static figure: the arm in 3D, the modes of one module, or bar charts of the statics; "
+                     "of a forces file (shrm dynamics -o forces.csv): leg forces and power against time")
+    p.add_argument("config", help="TOML config file, or a forces file forces.csv (shrm dynamics -o)")
+    p.add_argument("-o", "--output", required=True, metavar="FILE",
+                   help="image file (.png, .pdf or .svg); of a forces file: an HTML file (.html)")
     p.add_argument("--kind", choices=("arm", "bars"), default="arm",
                    help="arm: 3D picture (default); bars: leg and constraint forces and deformations")
     p.add_argument("--modes", type=int, metavar="MODULE",
@@ -47,6 +49,8 @@ def add_subcommands(subparsers):
                         f"0: no slider; at most {STEPS_MAX})")
     v.add_argument("--path", metavar="PATH.csv",
                    help="animate this path of the arm (shrm path -o, .csv or .json) instead of the leg path")
+    v.add_argument("--forces", metavar="FORCES.csv",
+                   help="colour the legs by their force (shrm dynamics --path PATH.csv -o, of the --path animated)")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
     v.add_argument("--map", metavar="MAP.zarr",
@@ -147,6 +151,9 @@ def _check_parent(path):
 
 
 def cmd_plot(args):
+    if Path(args.config).suffix.lower() == ".csv":
+        from .forces_cli import plot_forces
+        return plot_forces(args)
     _image_suffix(args.output)
     if args.kind == "bars" and (args.modes is not None or args.ellipsoid or args.frames):
         raise ShrmError("--kind bars takes none of --modes, --ellipsoid, --frames")
@@ -196,6 +203,8 @@ def cmd_view(args):
         raise ShrmError("--field colours the --map cloud; give --map MAP.zarr")
     if args.path is not None and args.steps is not None:
         raise ShrmError("--steps sets the leg path from the home lengths; --path animates a path instead: give one")
+    if args.forces is not None and args.path is None:
+        raise ShrmError("--forces colours the legs along a path: give --path PATH.csv, the path of shrm dynamics")
     arm_path = None
     if args.path is not None:
         from ..arm.path.io import read_path
@@ -210,10 +219,14 @@ def cmd_view(args):
         check_same_arm(load_config(args.config), m)
         layers = (map_trace(f),)
     sol = _solve(args, "view")
+    forces = None
+    if args.forces is not None:
+        from .forces_cli import view_forces
+        forces = view_forces(sol, arm_path, args.forces)
     from .viewer import write_viewer
     bar = Progress("leg path")
     write_viewer(sol, args.output, steps=40 if args.steps is None else args.steps, progress=bar, layers=layers,
-                 arm_path=arm_path)
+                 arm_path=arm_path, forces=forces)
     bar.close()
     if args.screenshot:
         from .browser import screenshot

@@ -165,10 +165,12 @@ def _plate_traces(g):
     return traces
 
 
-def _leg_trace(g, kind, legs):
-    """One trace of every leg of joints ``kind`` = (joints, actuated), with hover text."""
+def _leg_trace(g, kind, legs, forces=None, coloring=None):
+    """One trace of every leg of joints ``kind`` = (joints, actuated), with hover text; with
+    ``forces`` (n, dof) N the actuated legs are coloured by force (``coloring``:
+    :func:`.forces_figure.force_coloring`, with the colour bar if it has one)."""
     joints, actuated = kind
-    segs, text = [], []
+    segs, text, vals = [], [], []
     for k in range(g.n):
         act = g.actuated(k)
         for j, leg in enumerate(g.layouts[k]):
@@ -178,6 +180,10 @@ def _leg_trace(g, kind, legs):
             segs.append(seg)
             if actuated:
                 t = f"module {k + 1}, leg {j + 1} ({joints}): r = {legs[k, act.index(j)]:.4f} m"
+                if forces is not None:
+                    f = float(forces[k, act.index(j)])
+                    t += f", force {f:.6g} N"
+                    vals += [f, f, f]
             elif not np.any(leg.base) and not np.any(leg.platform):
                 t = f"module {k + 1}, {joints} leg: |O_{k + 1} o_{k + 1}| = {np.linalg.norm(seg[1] - seg[0]):.4f} m"
             else:
@@ -185,21 +191,26 @@ def _leg_trace(g, kind, legs):
             text += [t, t, None]
     x, y, z = _polylines(segs)
     st = leg_style(kind, g.layouts)
+    line = dict(color=st["color"], width=7 if actuated else 3, dash=st["dash"])
+    if vals:
+        line.update(coloring, color=vals, showscale="colorbar" in coloring)
     return dict(type="scatter3d", mode="lines", name=st["label"], x=x, y=y, z=z, text=text,
-                hovertemplate="%{text}<extra></extra>",
-                line=dict(color=st["color"], width=7 if actuated else 3, dash=st["dash"]))
+                hovertemplate="%{text}<extra></extra>", line=line)
 
 
-def frame_traces(g, arm, legs, poses):
+def frame_traces(g, arm, legs, poses, forces=None, coloring=None):
     """Plotly Scatter3d trace dicts of one arm state (no batch axes), in a fixed order.
 
     g : ArmDrawing with n modules; arm : its Arm (the types' pose names); legs (n, dof) m;
-    poses (n, dof).
+    poses (n, dof); forces (n, dof) N or None: the actuated legs coloured by force with
+    ``coloring`` (the first actuated trace carries the colour bar).
     """
     n = g.n
     traces = _plate_traces(g)
-    kinds = leg_kinds(g.layouts)
-    traces += [_leg_trace(g, kind, legs) for kind in sorted(kinds, key=lambda kd: not kd[1])]
+    kinds = sorted(leg_kinds(g.layouts), key=lambda kd: not kd[1])
+    for c, kind in enumerate(kinds):
+        col = coloring if c == 0 or coloring is None else {k: v for k, v in coloring.items() if k != "colorbar"}
+        traces.append(_leg_trace(g, kind, legs, forces, col))
     o = g.platform_centers
     traces.append(dict(type="scatter3d", mode="markers", name="platform centres o_i (hover: pose, legs)",
                        x=o[:, 0].tolist(), y=o[:, 1].tolist(), z=o[:, 2].tolist(),
@@ -253,7 +264,7 @@ def _animation(names, labels, prefix, suffix, ms):
     return sliders, menus
 
 
-def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
+def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None, forces=None):
     """The viewer as a plotly Figure for an :class:`~shrm.solve.ArmSolution`.
 
     steps : int      leg-path intervals (steps + 1 slider positions); 0 draws the working state
@@ -264,6 +275,9 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
     path : ArmPath   instead of the leg path: the slider and play button run over its samples
                      (at most :data:`.path_layer.PATH_FRAMES_MAX`), its targets drawn as a curve
                      (:mod:`.path_layer`); ``steps`` is then unused
+    forces : array   with ``path``: the leg forces (N_samples, n, dof) N at its samples
+                     (:func:`.forces_layer.path_forces`): each frame's actuated legs coloured
+                     by force, one diverging scale over the whole path, with a colour bar
     """
     go = require("plotly.graph_objects")
     cfg = sol.config
@@ -274,7 +288,16 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None):
     g = arm_drawing(sol.arm, poses)  # batch over path frames
     require_drawable("the arm's joint positions", g.points, GEOMETRY_ADVICE, "m")
     F = len(names)
-    frames = [frame_traces(g[f], sol.arm, legs[f], poses[f]) for f in range(F)]
+    fk, coloring = [None] * F, None
+    if forces is not None:
+        if path is None:
+            raise ShrmError("leg colours by force need the path the forces were computed along (--path)")
+        from .forces_figure import force_coloring
+        from .forces_layer import colour_bar
+        from .path_layer import path_frames
+        fk = np.asarray(forces, float)[path_frames(path)]
+        coloring = dict(force_coloring(fk), colorbar=colour_bar())
+    frames = [frame_traces(g[f], sol.arm, legs[f], poses[f], fk[f], coloring) for f in range(F)]
     pts = g.points.reshape(-1, 3)
     for t in layers:
         pts = np.concatenate([pts, np.column_stack([t["x"], t["y"], t["z"]]).astype(float)])
@@ -323,11 +346,12 @@ def viewer_html(fig):
     return text
 
 
-def write_viewer(sol, path, *, steps=40, progress=None, layers=(), arm_path=None):
+def write_viewer(sol, path, *, steps=40, progress=None, layers=(), arm_path=None, forces=None):
     """Write the viewer of ``sol`` (with ``layers``, and the animation of ``arm_path``, an
-    ArmPath: :func:`viewer_figure`'s ``path``) to ``path`` (HTML), whole or not at all.
+    ArmPath: :func:`viewer_figure`'s ``path``, its legs coloured by ``forces``) to ``path``
+    (HTML), whole or not at all.
     Returns the number of slider positions."""
-    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers, path=arm_path)
+    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers, path=arm_path, forces=forces)
     text = viewer_html(fig)
     with output_file(path) as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
