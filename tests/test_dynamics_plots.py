@@ -94,7 +94,7 @@ def test_the_viewer_colours_each_leg_by_its_force(files):
         lo, hi = act[0].line.cmin, act[0].line.cmax
     assert lo == -hi == -np.abs(forces).max()
     # the colours are monotone in force: blue (compression) -> red (tension)
-    # (a signed darkness: white at 0 N, darker blue the more compression, darker red the more tension)
+    # (a signed darkness: grey at 0 N, darker blue the more compression, darker red the more tension)
     scale = [list(c) for c in act[0].line.colorscale]
     f = np.r_[lo, np.sort(forces.ravel()), 0.0, hi]
     rgb = np.array([_rgb(scale, (v - lo) / (hi - lo)) for v in np.sort(f)])

@@ -6,7 +6,7 @@
 - :func:`forces_figure` is the plotly figure of ``shrm plot forces.csv -o forces.html``: one
   trace per leg (force against time) on the upper panel, the power on the lower one;
 - :func:`force_coloring` is the diverging colour scale of ``shrm view --forces`` (blue
-  compression, red tension, white 0, symmetric about 0).
+  compression, red tension, grey 0, symmetric about 0).
 """
 import csv
 import re
@@ -19,8 +19,11 @@ from ._deps import require
 
 #: a leg force column of the forces CSV: module (1-based), leg name
 FORCE_COLUMN = re.compile(r"^m(\d+)_(.+)_force_N$")
-#: the diverging colour scale of the leg forces (plotly's RdBu reversed: low blue, high red)
-FORCE_COLORSCALE = "RdBu_r"
+#: the forces plot's dash of a module's 1st, 2nd, ... leg (each module one colour)
+LEG_DASHES = ("solid", "dash", "dot", "dashdot", "longdash", "longdashdot")
+#: the diverging colour scale of the leg forces: dark blue (compression) through grey (0 N: a
+#: white centre would vanish on the scene's background) to dark red (tension), darker the larger |F|
+FORCE_COLORSCALE = ((0.0, "#053061"), (0.25, "#4393c3"), (0.5, "#a8a8a8"), (0.75, "#d6604d"), (1.0, "#67001f"))
 
 
 @dataclass(frozen=True)
@@ -87,8 +90,11 @@ def forces_figure(table, title=None):
     go = require("plotly.graph_objects")
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, row_heights=[0.68, 0.32], vertical_spacing=0.06)
     t = table.times.tolist()
+    palette = require("plotly.colors").qualitative.Dark24
     for j, (i, r) in enumerate(table.legs):
+        dash = LEG_DASHES[[r2 for i2, r2 in table.legs if i2 == i].index(r) % len(LEG_DASHES)]
         fig.add_trace(go.Scatter(x=t, y=table.forces[:, j].tolist(), mode="lines", name=f"m{i} {r}",
+                                 line=dict(color=palette[(i - 1) % len(palette)], dash=dash),
                                  legendgroup=f"m{i}", hovertemplate=f"m{i} {r}: %{{y:.6g}} N at t = %{{x:.4g}} s"
                                                                     "<extra></extra>"), row=1, col=1)
     fig.add_trace(go.Scatter(x=t, y=table.power.tolist(), mode="lines", name="power", line=dict(color="black"),
@@ -119,4 +125,4 @@ def force_coloring(forces):
     """The shared colour settings of legs coloured by ``forces`` (any shape, N): the diverging
     scale symmetric about 0 (cmin = -cmax, cmax the largest |force|, at least 1 N)."""
     top = max(float(np.abs(forces).max()), 1.0)
-    return dict(colorscale=FORCE_COLORSCALE, cmin=-top, cmax=top, cmid=0.0)
+    return dict(colorscale=[list(c) for c in FORCE_COLORSCALE], cmin=-top, cmax=top, cmid=0.0)

@@ -34,5 +34,5 @@ def path_forces(sol, path, table, name="the forces file"):
 
 def colour_bar():
     """The colour bar of the legs' forces: left of the scene (the legend stands right of it)."""
-    return dict(title=dict(text="leg force (N)<br>tension +", side="right"), x=0.0, xanchor="left",
+    return dict(title=dict(text="leg force (N)<br>tension +", side="top"), x=0.0, xanchor="left",
                 len=0.55, y=0.55, thickness=14)
