@@ -90,16 +90,20 @@ def test_the_viewer_colours_each_leg_by_its_force(files):
         vals = np.concatenate([np.asarray(t.line.color, float)[::3] for t in act])
         # the actuated legs in the drawing's order (module by module, each module's UPS legs then its RPS)
         assert sorted(vals.tolist()) == sorted(forces[k].ravel().tolist())
+        # and each leg's colour is the force its hover text shows
+        shown = [float(x.split("force ")[1].split(" N")[0]) for t in act for x in t.text[::3]]
+        assert np.allclose(shown, vals, rtol=1e-5)
         assert act[0].line.showscale and not any(t.line.showscale for t in act[1:])
         lo, hi = act[0].line.cmin, act[0].line.cmax
     assert lo == -hi == -np.abs(forces).max()
     # the colours are monotone in force: blue (compression) -> red (tension)
-    # (a signed darkness: grey at 0 N, darker blue the more compression, darker red the more tension)
+    # (a signed darkness: grey at 0 N, darker blue the more compression, darker red the more tension;
+    # plotly rounds each channel to an integer: 3 of slack)
     scale = [list(c) for c in act[0].line.colorscale]
     f = np.r_[lo, np.sort(forces.ravel()), 0.0, hi]
     rgb = np.array([_rgb(scale, (v - lo) / (hi - lo)) for v in np.sort(f)])
     signed = np.sign(rgb[:, 0] - rgb[:, 2]) * (765.0 - rgb.sum(1))
-    assert np.all(np.diff(signed) >= 0) and signed[0] < -500 and signed[-1] > 500
+    assert np.all(np.diff(signed) >= -3) and signed[0] < -500 and signed[-1] > 500
 
 
 def test_shrm_view_forces_and_bad_forces_files_are_one_line(files, tmp_path, capsys):
