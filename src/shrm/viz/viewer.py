@@ -292,6 +292,8 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None, forces=
     if forces is not None:
         if path is None:
             raise ShrmError("leg colours by force need the path the forces were computed along (--path)")
+        if np.shape(forces) != path.legs.shape:
+            raise ShrmError(f"leg forces of shape {np.shape(forces)}, the path's legs {path.legs.shape}")
         from .forces_figure import force_coloring
         from .forces_layer import colour_bar
         from .path_layer import path_frames
