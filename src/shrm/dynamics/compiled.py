@@ -43,12 +43,12 @@ def model(arm, inertia):
     """The :class:`Model` of ``arm`` with its inertia model (:class:`.inertia.ArmInertia`)."""
     from ._kernels import JOINT_CODES, LEG_FIELDS
 
-    count = max(len(mod.legs_layout()) for mod, _, _ in arm.groups)
+    layouts = [mod.legs_layout() for mod, _, _ in arm.groups]
+    count = max(len(layout) for layout in layouts)
     kind = np.full((arm.n, count), -1, np.int64)
     A, p, axis = (np.zeros((arm.n, count, 3)) for _ in range(3))
     legs = np.zeros((arm.n, count, len(LEG_FIELDS)))
-    for mod, idx, _ in arm.groups:
-        layout = mod.legs_layout()
+    for (mod, idx, _), layout in zip(arm.groups, layouts):
         for j, leg in enumerate(layout):
             kind[idx, j] = JOINT_CODES[leg.joints[0]]
             A[idx, j] = np.broadcast_to(np.asarray(leg.base, float), (len(idx), 3))
@@ -91,20 +91,28 @@ def parts(arm, md, poses, rates, accels, load):
     B = int(np.prod(shape, dtype=int))
     fr = arm_fk_modules(arm, poses)
     c = lambda x, *t: np.ascontiguousarray(np.broadcast_to(x, shape + (n,) + t).reshape((B, n) + t))
-    if len(arm.groups) == 1:  # one type: its rows as they come
-        nrm, arm_, inv = _rows(arm.groups[0][0], poses)
-    else:
-        rows = arm.per_module(lambda m, _, x: np.concatenate(_rows(m, x), -1), poses, tail=(6, 7))
-        nrm, arm_, inv = rows[..., :3], rows[..., 3:6], rows[..., 6:]
+    nrm, arm_, inv = _point_rows(arm, np.reshape(poses, (B, n, -1)), B)
     b2w, p2w = fr.base2world, fr.platform2world
     st = State(c(b2w[..., :3, :3], 3, 3), c(b2w[..., :3, 3], 3), c(p2w[..., :3, :3], 3, 3), c(p2w[..., :3, 3], 3),
-               c(nrm, 6, 3), c(arm_, 6, 3), c(inv[..., 0], 6), _padded(rates, B, n), _padded(accels, B, n),
+               nrm, arm_, inv, _padded(rates, B, n), _padded(accels, B, n),
                np.ascontiguousarray(np.reshape(load, (B, 6))))
     out = np.empty((B, 3, n, 6))
     _kernels.inverse_dynamics(st, md, _work(n), out)
     return np.moveaxis(out, 1, 0).reshape((3,) + shape + (n, 6))
 
 
-def _rows(mod, poses):
-    normals, arms, inv = mod.point_rows(poses)
-    return normals, arms, np.asarray(inv, float)[..., None]
+def _point_rows(arm, poses, B):
+    """The point rows (B, n, 6, 3), (B, n, 6, 3), (B, n, 6) of the modules at poses (B, n, dof):
+    by each type's compiled ``kernels().point_rows`` where it has one, else by its numpy
+    :meth:`~shrm.modules.base.ModuleType.point_rows`."""
+    n = arm.n
+    nrm, arm_, inv = np.empty((B, n, 6, 3)), np.empty((B, n, 6, 3)), np.empty((B, n, 6))
+    for mod, idx, _ in arm.groups:
+        x = poses[..., idx, :mod.dof]
+        fn = getattr(mod.kernels(), "point_rows", None)
+        if fn is not None:
+            fn(mod, x, idx, nrm, arm_, inv)
+            continue
+        a, b, r = mod.point_rows(x)
+        nrm[:, idx], arm_[:, idx], inv[:, idx] = a, b, r
+    return nrm, arm_, inv
