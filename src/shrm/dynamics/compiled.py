@@ -39,8 +39,22 @@ def _bodies(arm, inertia):
             np.array([b.inertia for _, b in bodies], float).reshape(-1, 3, 3))
 
 
+#: the last (arm, inertia, Model): both are frozen (read-only arrays), so a repeated call reuses it
+_LAST = [None]
+
+
 def model(arm, inertia):
-    """The :class:`Model` of ``arm`` with its inertia model (:class:`.inertia.ArmInertia`)."""
+    """The :class:`Model` of ``arm`` with its inertia model (:class:`.inertia.ArmInertia`); the
+    one of the previous call when it had the same two objects."""
+    last = _LAST[0]
+    if last is not None and last[0] is arm and last[1] is inertia:
+        return last[2]
+    md = _model(arm, inertia)
+    _LAST[0] = (arm, inertia, md)
+    return md
+
+
+def _model(arm, inertia):
     from ._kernels import JOINT_CODES, LEG_FIELDS
 
     layouts = [mod.legs_layout() for mod, _, _ in arm.groups]
@@ -108,7 +122,7 @@ def _point_rows(arm, poses, B):
     n = arm.n
     nrm, arm_, inv = np.empty((B, n, 6, 3)), np.empty((B, n, 6, 3)), np.empty((B, n, 6))
     for mod, idx, _ in arm.groups:
-        x = poses[..., idx, :mod.dof]
+        x = poses if len(arm.groups) == 1 else poses[..., idx, :mod.dof]
         fn = getattr(mod.kernels(), "point_rows", None)
         if fn is not None:
             fn(mod, x, idx, nrm, arm_, inv)
