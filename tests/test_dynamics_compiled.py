@@ -55,3 +55,29 @@ def test_numba_for_a_type_without_point_rows_is_one_line():
     legs = m.ik(pose)
     with pytest.raises(ShrmError, match="engine 'numba' needs every module type's point_rows"):
         inverse_dynamics(arm, legs, 0 * legs, 0 * legs, ArmInertia.massless(1), poses=pose, engine="numba")
+
+
+def test_a_second_inertia_on_the_same_arm_is_not_the_first_ones_model():
+    cfg, arm, legs = _arm("paper.toml")
+    rng = np.random.default_rng(5)
+    first, second = _random_inertia(arm, rng), _random_inertia(arm, rng)
+    poses = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs, tail=(arm.dof,))
+    rd = rng.uniform(-0.3, 0.3, legs.shape)
+    inverse_dynamics(arm, legs, rd, rd, first, poses=poses, engine="numba")
+    got = inverse_dynamics(arm, legs, rd, rd, second, poses=poses, engine="numba")
+    ref = inverse_dynamics(arm, legs, rd, rd, second, poses=poses, engine="numpy")
+    assert np.abs(got.parts - ref.parts).max() <= COMPILED_REL * np.abs(ref.parts).max()
+
+
+@pytest.mark.parametrize("name", ["paper.toml", "rps3.toml"])
+def test_a_types_compiled_point_rows_equal_its_numpy_ones(name):
+    _, arm, legs = _arm(name)
+    mod, idx, _ = arm.groups[0]
+    fn = getattr(mod.kernels(), "point_rows", None)
+    if fn is None:
+        pytest.skip(f"{mod.type_name}: no compiled point rows (the numpy ones serve)")
+    poses = mod.continuation(legs[idx])[0][None] + np.random.default_rng(6).normal(0, 0.01, (5,) + legs.shape)
+    got = np.full((5, arm.n, 6, 3), np.nan), np.full((5, arm.n, 6, 3), np.nan), np.full((5, arm.n, 6), np.nan)
+    fn(mod, poses, idx, *got)
+    for g, r in zip(got, mod.point_rows(poses)):
+        assert np.abs(g - np.broadcast_to(r, g.shape)).max() <= COMPILED_REL
