@@ -3,8 +3,9 @@
 the flattened batch.
 
 What the kernel needs of each module type comes through the module interface: its frames
-(:func:`shrm.arm.fk.arm_fk_modules`), its Jacobian's point rows
-(:meth:`~shrm.modules.base.ModuleType.point_rows`) and its legs' joints
+(:func:`shrm.arm.fk.arm_fk_modules`), its Jacobian's point rows (its compiled
+``kernels().point_rows`` written into the kernel's arrays where it has one, else
+:meth:`~shrm.modules.base.ModuleType.point_rows`) and its legs' joints
 (:meth:`~shrm.modules.base.ModuleType.legs_layout`).  The numpy route is the reference
 (tests/test_dynamics_compiled.py: the two agree to rounding).
 """

@@ -479,7 +479,13 @@ class ModuleType(abc.ABC):
             outputs of :mod:`shrm.arm.ik.solve`'s routes, or None where they do not serve the
             call (the numpy reference :mod:`shrm.arm.ik.reference` then solves it); optionally
             ``check_branch(constants, legs, poses, info)``, the working-branch check of an arm
-            whose modules all follow from home, in place (the codes of :meth:`working_mode_codes`)."""
+            whose modules all follow from home, in place (the codes of :meth:`working_mode_codes`).
+
+        ``point_rows``
+            ``point_rows(module, poses (B, k, dof), at (k,), normals, arms, inv)``: the
+            :meth:`point_rows` of the stacked ``module`` (k modules) written into the rows ``at``
+            of normals, arms (B, n, 6, 3) and inv (B, n, 6), which the compiled inverse dynamics
+            (:mod:`shrm.dynamics.compiled`) uses instead of the numpy :meth:`point_rows`."""
         return None
 
     @abc.abstractmethod
