@@ -70,6 +70,23 @@ def _end_power(arm, pose_at, t, h, W):
     return W[:3] @ dT[:3, 3] + W[3:] @ om
 
 
+def _random_ten_module_arm():
+    """(arm, inertia, (r, rd, rdd, pose_at)): a random arm of 10 modules of both types with
+    random twists, a random inertia model and a polynomial leg path with accelerations (seed 21)."""
+    from shrm.arm.model import Arm
+    from shrm.modules import module_type
+
+    rng = np.random.default_rng(21)
+    mods = []
+    for k in range(10):
+        L = rng.uniform(0.6, 1.2)
+        mods.append(module_type("2-UPS/PS+RPS" if k % 3 else "3-RPS")(L=L, l=L * rng.uniform(0.6, 0.85)))
+    arm = Arm(modules=tuple(mods), twist_angles=(0.0,) + tuple(rng.uniform(-1, 1, 9)))
+    legs0 = np.array([[m.L * 1.2, m.L * 1.3, m.L * 1.25] for m in mods])
+    inert = _random_inertia(arm, rng)
+    return arm, inert, _trajectory(arm, legs0, rng, scale=0.2)
+
+
 @pytest.mark.parametrize("name", ["paper.toml", "rps3.toml", "mixed.toml"])
 def test_power_balance_along_a_polynomial_leg_path(name):
     cfg, arm, legs0 = _arm(name)

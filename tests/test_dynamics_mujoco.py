@@ -7,10 +7,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from shrm.arm.model import Arm
 from shrm.dynamics import inverse_dynamics
 from shrm.modules import module_type
-from test_dynamics import _arm, _random_inertia, _trajectory
+from test_dynamics import _arm, _random_inertia, _random_ten_module_arm, _trajectory
 
 #: 1 (relative to the largest leg force).  MuJoCo's leg forces against shrm's: both exact
 #: rigid-body dynamics with closed loops (MuJoCo's loops settled to its closure residual
@@ -53,15 +52,7 @@ def test_mujoco_leg_forces_inertia_alone():
 
 def test_mujoco_random_ten_module_arm():
     """A random arm of 10 modules of both types, random twists, along a path with accelerations."""
-    rng = np.random.default_rng(21)
-    mods = []
-    for k in range(10):
-        L = rng.uniform(0.6, 1.2)
-        mods.append(module_type("2-UPS/PS+RPS" if k % 3 else "3-RPS")(L=L, l=L * rng.uniform(0.6, 0.85)))
-    arm = Arm(modules=tuple(mods), twist_angles=(0.0,) + tuple(rng.uniform(-1, 1, 9)))
-    legs0 = np.array([[m.L * 1.2, m.L * 1.3, m.L * 1.25] for m in mods])
-    inert = _random_inertia(arm, rng)
-    r, rd, rdd, pose_at = _trajectory(arm, legs0, rng, scale=0.2)
+    arm, inert, (r, rd, rdd, pose_at) = _random_ten_module_arm()
     _compare(arm, r(0.25), pose_at(0.25), rd(0.25), rdd(0.25), inert, load=np.array([5.0, -3, -20, 1, 0, 2]))
 
 

@@ -5,10 +5,8 @@ same states (shrm.verify.pinocchio_dynamics; docs/dynamics.md, Pinocchio)."""
 import numpy as np
 import pytest
 
-from shrm.arm.model import Arm
 from shrm.dynamics import ArmInertia, Body, Leg, ModuleInertia, inverse_dynamics
-from shrm.modules import module_type
-from test_dynamics import _arm, _random_inertia, _trajectory
+from test_dynamics import _arm, _random_inertia, _random_ten_module_arm, _trajectory
 
 pytest.importorskip("pinocchio")
 
@@ -62,15 +60,7 @@ def test_pinocchio_other_types_random_inertia(name):
 
 def test_pinocchio_random_ten_module_arm_along_a_path():
     """A random arm of 10 modules of both types, random twists, at two states of a path with accelerations."""
-    rng = np.random.default_rng(21)
-    mods = []
-    for k in range(10):
-        L = rng.uniform(0.6, 1.2)
-        mods.append(module_type("2-UPS/PS+RPS" if k % 3 else "3-RPS")(L=L, l=L * rng.uniform(0.6, 0.85)))
-    arm = Arm(modules=tuple(mods), twist_angles=(0.0,) + tuple(rng.uniform(-1, 1, 9)))
-    legs0 = np.array([[m.L * 1.2, m.L * 1.3, m.L * 1.25] for m in mods])
-    inert = _random_inertia(arm, rng)
-    r, rd, rdd, pose_at = _trajectory(arm, legs0, rng, scale=0.2)
+    arm, inert, (r, rd, rdd, pose_at) = _random_ten_module_arm()
     for t in (0.0, 0.3):
         _, pn = _compare(arm, r(t), pose_at(t), rd(t), rdd(t), inert, load=np.array([5.0, -3, -20, 1, 0, 2]))
         assert pn.closure_residual <= 1e-13
