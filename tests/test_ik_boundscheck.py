@@ -1,8 +1,9 @@
 """The compiled whole-arm IK stays inside its arrays: arm_ik (the one-call route and the
 checking route, pose and point targets, targets beyond the strokes so that the active set holds
 legs, restarts), its working-branch check (the compiled continuation from home) and arm_path,
-run with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process with
-its own compile cache.  tests/test_kernels_boundscheck.py does the same for the module kernels."""
+run with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process
+whose compile cache holds checked code only (tests/boundscheck.py).
+tests/test_kernels_boundscheck.py does the same for the module kernels."""
 import textwrap
 
 import pytest

@@ -1,8 +1,8 @@
 """The compiled kernels stay inside their arrays: numba does not check indices unless asked,
 so an index past a work array's end would write into memory silently.  This runs the kernels
-with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process with
-its own compile cache, on random modules, on modules that take the careful path (root
-clusters, r1 = r3, no real mode), and through tracking, Jacobians and whole-arm frames."""
+with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process
+whose compile cache holds checked code only (tests/boundscheck.py), on random modules, on
+modules that take the careful path (root clusters, r1 = r3, no real mode), and through tracking, Jacobians and whole-arm frames."""
 import textwrap
 
 import pytest

@@ -92,9 +92,9 @@ COMMANDS = [
 
 @pytest.fixture(scope="module")
 def warmed():
-    r = _run("warmup")
+    r = _run("warmup", "--all-types")
     assert r.returncode == 0, r.stderr
-    assert "the kernels of solve, view, ik, path, sweep are ready" in r.stdout
+    assert "the kernels of solve, view, ik, path, sweep, dynamics for " in r.stdout
     return r
 
 
@@ -112,7 +112,7 @@ def test_the_warm_up_has_an_arm_of_every_type_with_a_warm_up_module():
     from shrm.modules import DEFAULT_MODULE_TYPE, MODULE_TYPES
     from shrm.warmup import WARMUP_SCALES, _scaled, warmup_configs
 
-    configs = warmup_configs()
+    configs = warmup_configs("all")
     kinds = [k for k, c in MODULE_TYPES.items() if c.warmup_table is not None or k == DEFAULT_MODULE_TYPE]
     assert [name for name, _ in configs] == [DEFAULT_MODULE_TYPE] + [k for k in kinds if k != DEFAULT_MODULE_TYPE]
     assert len(configs) == len(MODULE_TYPES) >= 3
@@ -120,6 +120,43 @@ def test_the_warm_up_has_an_arm_of_every_type_with_a_warm_up_module():
         for s in WARMUP_SCALES:
             cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name}")
             assert [m.type for m in cfg.modules] == [name] * 4
+
+
+def test_the_default_warm_up_is_the_default_type_only_and_a_config_asks_for_its_types(tmp_path):
+    """A new user's ``shrm warmup`` compiles the paper's type's kernels only; a config's types or
+    every type on request; an unknown type or both requests are one line, exit 2."""
+    from shrm.modules import DEFAULT_MODULE_TYPE, MODULE_TYPES
+    from shrm.warmup import warmup_configs, warmup_types
+
+    assert warmup_types() == (DEFAULT_MODULE_TYPE,)
+    assert [k for k, _ in warmup_configs()] == [DEFAULT_MODULE_TYPE]
+    other = next(k for k, c in MODULE_TYPES.items() if k != DEFAULT_MODULE_TYPE and c.warmup_table is not None)
+    assert warmup_types([other]) == (other,)
+    assert warmup_types([other, DEFAULT_MODULE_TYPE]) == (DEFAULT_MODULE_TYPE, other)
+    assert len(warmup_types("all")) == len(MODULE_TYPES)
+    r = _run("warmup", RPS3, "--all-types")
+    assert r.returncode == 2 and "not both" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    bad = tmp_path / "bad.toml"
+    bad.write_text((EXAMPLES / "rps3.toml").read_text().replace('type = "3-RPS"', 'type = "no-such-type"'))
+    r = _run("warmup", str(bad))
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_after_warmup_shrm_dynamics_compiles_nothing(warmed, tmp_path):
+    """``shrm dynamics`` on a path file of legs (the poses by the continuation) after the warm-up."""
+    import numpy as np
+
+    from shrm.io.config import load_config
+
+    cfg = load_config(EXAMPLES / "paper_dynamics.toml")
+    t = np.linspace(0.0, 1.0, 5)
+    legs = np.array([m.legs for m in cfg.modules]) + 0.01 * np.sin(t)[:, None, None]
+    head = ["t_s"] + [f"m{i}_r{j}_m" for i in range(1, cfg.n + 1) for j in range(1, 4)]
+    rows = [",".join(head)] + [",".join(repr(float(x)) for x in [tk, *lk.ravel()]) for tk, lk in zip(t, legs)]
+    (tmp_path / "p.csv").write_text("\n".join(rows) + "\n")
+    r = _run("dynamics", str(EXAMPLES / "paper_dynamics.toml"), "--path", str(tmp_path / "p.csv"))
+    assert r.returncode == 0, r.stderr
+    assert COMPILE_NOTICE not in r.stderr, "shrm dynamics compiled after shrm warmup"
 
 
 def test_warmup_without_numba_says_there_is_nothing_to_compile(monkeypatch, capsys):

@@ -23,5 +23,5 @@ fi
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 .venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep,dynamics]"
 # compile every numba kernel once here (about a minute, said on stderr), not in the first tests
-.venv/bin/python -m shrm warmup
+.venv/bin/python -m shrm warmup --all-types
 exec .venv/bin/python -m pytest -q "$@"

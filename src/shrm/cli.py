@@ -27,7 +27,7 @@ PLUGINS = ("shrm.verify.cli", "shrm.viz.cli", "shrm.sweep.cli", "shrm.arm.ik_cli
 #: an argument that is a negative number, in any float form (argparse's own misses exponents)
 NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 #: the line ``shrm warmup`` prints on stderr before it starts
-WARMUP_NOTICE = ("shrm warmup: compiling the kernels of every module type once, a few minutes (numba keeps them "
+WARMUP_NOTICE = ("shrm warmup: compiling the kernels of {types} once, a few minutes (numba keeps them "
                  "for later runs)")
 
 
@@ -65,19 +65,29 @@ def _cmd_solve(args):
 def _cmd_warmup(args):
     from .engine import numba_available
     from .progress import Progress
-    from .warmup import warm_up
+    from .warmup import warm_up, warmup_types
 
     if not numba_available():
         print("shrm warmup: numba is not installed (extra 'fast'): the numpy engine has nothing to compile")
         return 0
-    print(WARMUP_NOTICE, file=sys.stderr, flush=True)
+    types = "all" if args.all_types else None
+    if args.config is not None:
+        from .errors import ShrmError
+        from .io.config import load_config
+
+        if args.all_types:
+            raise ShrmError("shrm warmup: give a CONFIG or --all-types, not both")
+        types = sorted({m.type for m in load_config(args.config).modules})
+    types = warmup_types(types)
+    print(WARMUP_NOTICE.format(types=", ".join(types)), file=sys.stderr, flush=True)
     bar = Progress("compiling")
     try:
-        report = warm_up(progress=bar)
+        report = warm_up(progress=bar, types=types)
     finally:
         bar.close()
     done = (f"{report.compiled} kernels compiled" if report.compiled else "every kernel was in numba's cache")
-    print(f"shrm warmup: the kernels of {', '.join(report.steps)} are ready ({done}, {report.seconds:.1f} s)")
+    print(f"shrm warmup: the kernels of {', '.join(report.steps)} for {', '.join(report.types)} are ready ({done}, "
+          f"{report.seconds:.1f} s)")
     return 0
 
 
@@ -95,7 +105,10 @@ def build_parser():
                         "the tables, JSON and working modes made of them (python-flint, extra 'certify'; "
                         "docs/certification.md)")
     s.set_defaults(func=_cmd_solve)
-    w = sub.add_parser("warmup", help="compile every numba kernel once, ahead (a few minutes; later runs load them)")
+    w = sub.add_parser("warmup", help="compile the numba kernels of the commands once, ahead (a few minutes; later "
+                                      "runs load them): the default (the paper's) module type's, or CONFIG's types'")
+    w.add_argument("config", nargs="?", default=None, help="TOML config file: compile the kernels of its module types")
+    w.add_argument("--all-types", action="store_true", help="compile the kernels of every registered module type")
     w.set_defaults(func=_cmd_warmup)
     for name in PLUGINS:
         try:

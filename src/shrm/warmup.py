@@ -5,11 +5,14 @@ numba compiles a kernel on its first call and keeps the machine code in its on-d
 minute compiling in silence.  :func:`warm_up` runs what the commands run -- the solve of an arm
 (``solve``, ``plot``, ``view``, ``verify``), the viewer's leg path, the inverse kinematics of a
 pose and of a point (``ik``), a timed path of each (``path``) and the fast sweep evaluator
-(``sweep``) -- on small built-in arms, as given and scaled down, so every later command loads its
-kernels from the cache: one of the default type (the paper's example with strokes and rate
-limits) and one of four modules of every other registered type that gives a warm-up module
-(:attr:`shrm.modules.base.ModuleType.warmup_table`).  Without numba (no extra ``fast``) there is
-nothing to compile.
+(``sweep``) and the inverse dynamics along a path (``dynamics``) -- on small built-in arms, as
+given and scaled down, so every later command loads its kernels from the cache.  By default the
+arm of the default type only (the paper's example with strokes and rate limits: a new user's
+first command waits for no other type's kernels); on request (``types``) also, or instead, an arm
+of four modules of another registered type that gives a warm-up module
+(:attr:`shrm.modules.base.ModuleType.warmup_table`): ``"all"`` every such type.  A command that
+meets a kernel not compiled yet compiles it then, saying so first (:mod:`shrm._numba_cache`).
+Without numba (no extra ``fast``) there is nothing to compile.
 """
 import time
 from dataclasses import dataclass
@@ -37,6 +40,8 @@ WARMUP_MOVE_M = 0.02
 WARMUP_FAR_M = 100.0
 #: samples of the warm-up's sweep
 WARMUP_SWEEP_SAMPLES = 8
+#: samples of the warm-up's dynamics path
+WARMUP_DYNAMICS_SAMPLES = 4
 
 
 @dataclass(frozen=True)
@@ -46,11 +51,13 @@ class WarmupReport:
     compiled : int        kernels (signatures) compiled now; 0 when the cache held them all
     seconds : float       wall time (s)
     steps : tuple of str  the commands' workloads run, in order
+    types : tuple of str  the module types whose arms they ran on
     """
 
     compiled: int
     seconds: float
     steps: tuple
+    types: tuple = ()
 
 
 def _scaled_module(table, s, kind_name=None):
@@ -70,18 +77,39 @@ def _scaled(config, s):
     return dict(config, stroke=[r * s for r in config["stroke"]], rate_max=config["rate_max"] * s, modules=mods)
 
 
-def warmup_configs():
-    """(type name, config) of the warm-up arms: WARMUP_CONFIG (the default type), then for every
-    other registered type with a :attr:`~shrm.modules.base.ModuleType.warmup_table` an arm of
-    four such modules with WARMUP_CONFIG's twist and load and limits around its legs and rates
-    (WARMUP_STROKE_SPAN, WARMUP_RATE_SPAN)."""
+def warmup_types(types=None):
+    """The registered type names ``types`` asks for, the default type first: None the default
+    type alone, ``"all"`` every type with a warm-up module (and the default), else an iterable of
+    names (each checked by :func:`shrm.modules.module_type`)."""
+    from .modules import DEFAULT_MODULE_TYPE, MODULE_TYPES, module_type
+
+    if types is None:
+        return (DEFAULT_MODULE_TYPE,)
+    if isinstance(types, str) and types == "all":
+        wanted = [k for k, c in MODULE_TYPES.items() if k == DEFAULT_MODULE_TYPE or c.warmup_table is not None]
+    else:
+        wanted = [module_type(t, "warm-up module type").type_name for t in ([types] if isinstance(types, str)
+                                                                             else types)]
+    return tuple(k for k in MODULE_TYPES if k in wanted)
+
+
+def warmup_configs(types=None):
+    """(type name, config) of the warm-up arms of :func:`warmup_types` ``(types)``: WARMUP_CONFIG
+    for the default type; for every other type with a
+    :attr:`~shrm.modules.base.ModuleType.warmup_table` an arm of four such modules with
+    WARMUP_CONFIG's twist and load and limits around its legs and rates (WARMUP_STROKE_SPAN,
+    WARMUP_RATE_SPAN)."""
+    from .errors import ShrmError
     from .modules import DEFAULT_MODULE_TYPE, MODULE_TYPES
 
-    out = [(DEFAULT_MODULE_TYPE, WARMUP_CONFIG)]
-    for name, kind in MODULE_TYPES.items():
-        table = kind.warmup_table
-        if name == DEFAULT_MODULE_TYPE or table is None:
+    out = []
+    for name in warmup_types(types):
+        if name == DEFAULT_MODULE_TYPE:
+            out.append((name, WARMUP_CONFIG))
             continue
+        table = MODULE_TYPES[name].warmup_table
+        if table is None:
+            raise ShrmError(f"warm-up: the module type {name!r} gives no warm-up module")
         lo, hi = min(table["legs"]), max(table["legs"])
         out.append((name, dict(WARMUP_CONFIG, title=f"warm-up arm of {name}", type=name, modules=[dict(table)] * 4,
                                stroke=[WARMUP_STROKE_SPAN[0] * lo, WARMUP_STROKE_SPAN[1] * hi],
@@ -93,10 +121,13 @@ def _solve(state):
     from .arm.solve import solve_arm
     from .io.config import parse_config
 
+    from .modules import DEFAULT_MODULE_TYPE
+
     state["arms"] = []
-    for k, (name, config) in enumerate(warmup_configs()):
+    for name, config in warmup_configs(state.get("types")):
         state["type"] = name
-        for s in WARMUP_SCALES if k == 0 else WARMUP_SCALES[:1]:  # (the other types as given: a short warm-up)
+        # (the other types as given: a short warm-up)
+        for s in WARMUP_SCALES if name == DEFAULT_MODULE_TYPE else WARMUP_SCALES[:1]:
             cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name} (lengths x {s:g})")
             state["arms"].append((cfg, solve_arm(cfg, engine="numba"), s))
 
@@ -167,18 +198,37 @@ def _sweep(state):
         evaluate(Arm.from_config(cfg), legs, cfg.wrench, engine="numba", box=(st.leg_min, st.leg_max))
 
 
+def _dynamics(state):
+    """``shrm dynamics`` as it runs on a path file: the working modes of the samples by the
+    type's continuation, the legs' rates and accelerations of the spline, the inverse dynamics."""
+    from .dynamics import inverse_dynamics
+    from .dynamics.pathcsv import leg_motion
+
+    for cfg, sol, s in _each_type(state):
+        arm = sol.arm
+        t = np.linspace(0.0, 1.0, WARMUP_DYNAMICS_SAMPLES)
+        legs = sol.legs + np.multiply.outer(t, np.full(sol.legs.shape, WARMUP_MOVE_M * s))
+        poses = arm.per_module(lambda m, _, r: m.continuation(r)[0], legs, tail=(arm.dof,))
+        rates, accels = leg_motion(t, legs)
+        inverse_dynamics(arm, legs, rates, accels, cfg.arm_inertia(), load=np.r_[cfg.force, cfg.torque], poses=poses)
+
+
 #: (name, workload) in the order run; each takes the state the earlier ones filled
-STEPS = (("solve", _solve), ("view", _view), ("ik", _ik), ("path", _path), ("sweep", _sweep))
+STEPS = (("solve", _solve), ("view", _view), ("ik", _ik), ("path", _path), ("sweep", _sweep),
+         ("dynamics", _dynamics))
 
 
-def warm_up(progress=None):
-    """Compile (or load from numba's cache) every kernel the commands use.
+def warm_up(progress=None, types=None):
+    """Compile (or load from numba's cache) every kernel the commands use on arms of ``types``.
 
     Parameters
     ----------
     progress : callable(done, total, note), optional
         Called before and after each step and at each kernel numba starts compiling (``note``:
         the step and the kernel).
+    types : None, "all" or iterable of str
+        The module types whose kernels to compile (:func:`warmup_types`): None the default
+        type's only (the paper's), "all" every registered type with a warm-up module.
 
     Returns
     -------
@@ -195,7 +245,7 @@ def warm_up(progress=None):
     from ._numba_cache import watch_compilation
 
     t0 = time.monotonic()
-    state, count, where = {}, [0], [""]
+    state, count, where = {"types": warmup_types(types)}, [0], [""]
 
     def on_compile(name, starting):
         if starting:
@@ -214,4 +264,5 @@ def warm_up(progress=None):
             done[0] += 1
         if progress is not None:
             progress(done[0], len(STEPS), "done")
-    return WarmupReport(compiled=count[0], seconds=time.monotonic() - t0, steps=tuple(n for n, _ in STEPS))
+    return WarmupReport(compiled=count[0], seconds=time.monotonic() - t0, steps=tuple(n for n, _ in STEPS),
+                        types=state["types"])
