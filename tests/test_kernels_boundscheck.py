@@ -2,7 +2,8 @@
 so an index past a work array's end would write into memory silently.  This runs the kernels
 with NUMBA_BOUNDSCHECK=1 (every index checked, IndexError otherwise) in a fresh process
 whose compile cache holds checked code only (tests/boundscheck.py), on random modules, on
-modules that take the careful path (root clusters, r1 = r3, no real mode), and through tracking, Jacobians and whole-arm frames."""
+modules that take the careful path (root clusters, r1 = r3, no real mode), and through
+tracking, Jacobians and whole-arm frames."""
 import textwrap
 
 import pytest
