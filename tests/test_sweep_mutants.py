@@ -6,8 +6,8 @@ tests, then the process aborted).  This runs the compiled route of shrm.sweep.ev
 of working modes and the per-sample kernel) with NUMBA_BOUNDSCHECK=1 (every index checked,
 IndexError otherwise) in a fresh process whose compile cache holds checked code only
 (tests/boundscheck.py), on the paper's arm and on a one-module box across a fold
-(tests/test_sweep_fast.py's FOLD_BOX), so that regular samples, singular paths and the statics all run.  And the kernel finishes the statics of regular samples
-itself: the arm functions (shrm.modules.ups_ps_rps.sweep's fallback) get only the samples it refers (a spring
+(tests/test_sweep_fast.py's FOLD_BOX), so that regular samples, singular paths and the
+statics all run.  And the kernel finishes the statics of regular samples itself: the arm functions (shrm.modules.ups_ps_rps.sweep's fallback) get only the samples it refers (a spring
 stiffness, C or K not finite or not positive), none of the paper's.  Both were written against
 mutants of _kernels.py that the other sweep tests let through or killed by chance (docs/testing.md,
 "sweep/ (issue 24)")."""
