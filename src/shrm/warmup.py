@@ -200,12 +200,16 @@ def _sweep(state):
 
 def _dynamics(state):
     """``shrm dynamics`` as it runs on a path file: the working modes of the samples by the
-    type's continuation, the legs' rates and accelerations of the spline, the inverse dynamics."""
+    type's continuation, the legs' rates and accelerations of the spline, the inverse dynamics
+    (of the arms whose types give the dynamics its :meth:`~shrm.modules.base.ModuleType.jacobian_rate`)."""
     from .dynamics import inverse_dynamics
     from .dynamics.pathcsv import leg_motion
+    from .modules.base import ModuleType
 
     for cfg, sol, s in _each_type(state):
         arm = sol.arm
+        if any(type(m).jacobian_rate is ModuleType.jacobian_rate for m in arm.modules):
+            continue
         t = np.linspace(0.0, 1.0, WARMUP_DYNAMICS_SAMPLES)
         legs = sol.legs + np.multiply.outer(t, np.full(sol.legs.shape, WARMUP_MOVE_M * s))
         poses = arm.per_module(lambda m, _, r: m.continuation(r)[0], legs, tail=(arm.dof,))
