@@ -184,7 +184,8 @@ class Hexapod(ModuleType):
         return tuple(LegBeam(E, S, EI / E, G) for _ in range(6))
 
     def kernels(self):
-        """The compiled tracking (:mod:`._kernels`) when numba is installed, else None."""
+        """The compiled kernels (:mod:`._kernels`: the tracking, and ``arm_ik``, the compiled arm IK
+        :mod:`._arm_ik`) when numba is installed, else None."""
         from ...engine import numba_available
         if not numba_available():
             return None
