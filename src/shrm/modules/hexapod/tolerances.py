@@ -134,3 +134,24 @@ HEXAPOD_FK_POLISH_ITER = 8
 
 #: retracks with another gamma when a path fails or jumps, before the platform is flagged.
 HEXAPOD_FK_RETRIES = 3
+
+# --- the compiled sigma_min (modules/hexapod/_kernels/track.py) and arm IK (modules/hexapod/_arm_ik) ---
+
+#: 1.  The compiled sigma_min takes the smallest eigenvalue of the Gram matrix Js^T Js (Householder
+#: tridiagonal, Laguerre from below) where trace(Js^T Js) / sigma_min**2 is at most this, the
+#: one-sided Jacobi SVD above: the Gram route's rounding is ~6 eps trace / sigma_min (absolute),
+#: <= 1e-14 here (tests/test_hexapod_module.py: 1e-13 from numpy's SVD).
+HEXAPOD_GRAM_RATIO_MAX = 1e3
+
+#: Laguerre steps of the Gram route before it gives up (to the SVD): from 0 a near-double
+#: smallest eigenvalue (the semi-regular design) takes about 7 (cubic once inside the pair).
+HEXAPOD_LAGUERRE_MAX_STEPS = 24
+
+#: 1.  The Laguerre iteration stops once the pivots' signs bracket the eigenvalue in [x, x (1 +
+#: this)] (sigma_min to half of it: ~5e-14 relative, above the Gram route's rounding of
+#: ~6 eps trace / lambda).
+HEXAPOD_LAGUERRE_STEP_TOL = 1e-13
+
+#: 1.  ... probed once a plain Laguerre step is below this relative to x (cubic convergence: the
+#: next point is then within ~this**3 of the eigenvalue).
+HEXAPOD_LAGUERRE_PROBE = 1e-5
