@@ -10,7 +10,8 @@ Modules: the semi-regular hexapod of examples/hexapods.toml (radii 0.20 / 0.15 m
 +/- 3 cm and 0.25 rad of a nominal pose, starts 1 cm / 0.01 rad off (a tracking step).  Time:
 the median of --repeat calls on --batch modules, after a warm-up (numba compiled).  Target of
 the compiled row: 2 µs per module.  The 6-UPS rows also run with ``sing_tol=0`` (Newton only:
-no sigma_min, whose 6 x 6 Jacobi SVD is about half the kernel's time).
+no sigma_min; the kernel's sigma_min is the Gram route where trace / sigma_min**2 <= 1e3, the
+semi-regular design, and the 6 x 6 Jacobi SVD above, Dietmaier's platform).
 """
 import os
 

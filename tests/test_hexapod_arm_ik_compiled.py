@@ -108,3 +108,31 @@ def test_start_poses_that_do_not_track_are_refused_as_by_numpy(arm, rng):
     for e in ("numba", "numpy"):
         with pytest.raises(ShrmError, match="start_poses.*module 2"):
             arm_ik(arm, T[0], start_poses=bad, engine=e)
+
+
+@needs_numba
+def test_the_gram_sigma_min_equals_numpys_svd_even_at_a_double_smallest_singular_value(rng):
+    from hexapod_fixtures import random_poses
+    from shrm.modules.hexapod._kernels.track import _gram_sigma_min, _sigma_min
+    from shrm.modules.hexapod.jacobian import leg_sigma_min, module_jacobian
+
+    m = _module()
+    x = np.concatenate([[[0.0, 0.0, 0.27, 0.0, 0.0, 0.0]], random_poses(rng, 5, 0.27, tilt=0.15, shift=0.03)])
+    J = module_jacobian(m.base, m.platform, x)  # (the home pose x[0]: sigma_min is double there, by symmetry)
+    M, d = np.empty((6, 6)), np.empty(6)
+    gram = np.array([_gram_sigma_min(np.ascontiguousarray(j), m.size, M, d) for j in J])
+    assert (gram > 0).all()  # (the Gram route serves the example's design: trace / sigma_min**2 ~ 20)
+    assert np.abs(gram - leg_sigma_min(m.base, m.platform, m.size, x)).max() < 1e-13
+    bad = np.array(J[1])
+    bad[:, 5] = bad[:, 4] * (1 + 1e-9)  # nearly singular: the Gram route declines, the SVD answers
+    assert _gram_sigma_min(bad, m.size, M, d) == -1.0
+    Js = bad.copy()
+    Js[:, 3:] /= m.size
+    assert abs(_sigma_min(bad, m.size, M, d) - np.linalg.svd(Js, compute_uv=False)[-1]) < 1e-15
+
+
+def _module():
+    from shrm.modules.hexapod.geometry import semi_regular
+    from shrm.modules.hexapod.module import Hexapod
+
+    return Hexapod(base=semi_regular(0.20, 12.0), platform=semi_regular(0.15, 12.0, platform=True))
