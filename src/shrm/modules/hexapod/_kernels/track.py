@@ -55,8 +55,9 @@ def _residual(A, B, r, q, p, Rb, e, f):
             e[j, a] = Rb[j, a] + p[a] - A[j, a]
             s2 += e[j, a] * e[j, a]
         rj = math.sqrt(s2)
+        ir = 1.0 / rj
         for a in range(3):
-            e[j, a] /= rj
+            e[j, a] *= ir
         f[j] = rj - r[j]
         if not abs(f[j]) <= big:
             big = abs(f[j]) if math.isfinite(f[j]) else np.inf
@@ -93,8 +94,9 @@ def _solve6(J, f, dx, M):
             for k in range(6):
                 M[c, k], M[piv, k] = M[piv, k], M[c, k]
             dx[c], dx[piv] = dx[piv], dx[c]
+        ip = 1.0 / M[c, c]
         for i in range(c + 1, 6):
-            g = M[i, c] / M[c, c]
+            g = M[i, c] * ip
             for k in range(c + 1, 6):
                 M[i, k] -= g * M[c, k]
             dx[i] -= g * dx[c]
