@@ -14,11 +14,18 @@ from collections import namedtuple
 import numpy as np
 
 #: the per-sample arrays (the kernel's module docstring): frames, point rows, leg motion, load
-State = namedtuple("State", "Rb Ob Rp op nrm arm inv rates accels load")
+State = namedtuple("State", "B2W P2W nrm arm inv rates accels load")
 #: the arm's inertia model and legs' joints: gravity, bodies on platforms, legs
 Model = namedtuple("Model", "g owner mass center inertia kind A p axis legs")
-#: the kernel's scratch space, one sample at a time
-Work = namedtuple("Work", "LU piv tw ac mo prev Rr need legneed plat w1 w2 S x")
+#: the kernel's scratch space, one sample at a time: each module's Jacobian factors (LU, piv,
+#: dinv), the twist and acceleration being formed (tw, ac), what each module and everything on
+#: it needs (tot) and its legs' part of its balance (own) (3 parts x 6), the suffix sum S and
+#: the right-hand sides x (3 x 6)
+Work = namedtuple("Work", "LU piv dinv tw ac tot own S x")
+#: the samples of one pass of frames, point rows and kernel hold about this many modules
+#: (their arrays ~1.5 MB, reused pass after pass: a whole batch's fresh arrays cost more in
+#: page faults than the kernel itself at n = 100; benchmarks/dynamics.py)
+CHUNK_MODULES = 2048
 
 
 def supports(arm):
@@ -29,7 +36,8 @@ def supports(arm):
 
 
 def _bodies(arm, inertia):
-    """(owner, mass, centre, inertia) of every body fixed to a platform: each platform, then
+    """(owner, mass, centre, inertia) of every body fixed to a platform, sorted by owner (the
+    kernel visits them with their platforms): each platform, then
     the payload on the last one (m_i1)."""
     bodies = [(k, m.platform) for k, m in enumerate(inertia.modules)] + [(arm.n - 1, inertia.payload)]
     bodies = [(k, b) for k, b in bodies if b.mass > 0 or np.any(b.inertia)]
@@ -85,49 +93,46 @@ def _leg_table(legs):
 
 def _work(n):
     z = np.zeros
-    return Work(z((n, 6, 6)), z((n, 6), np.int64), z(6), z(6),
-                z((n, 8, 3)), z((4, 3)), z((3, 3)), z((n, 3, 6)), z((n, 3, 6)), z((n, 3, 6)), z((2, 6)), z((2, 6)),
-                z((3, 6)), z(6))
-
-
-def _padded(x, B, n):
-    out = np.zeros((B, n, 6))
-    out[..., :x.shape[-1]] = x.reshape(B, n, -1)
-    return out
+    return Work(z((n, 6, 6)), z((n, 6), np.int64), z((n, 6)), z(6), z(6), z((n, 3, 6)), z((n, 3, 6)), z((3, 6)),
+                z((3, 6)))
 
 
 def parts(arm, md, poses, rates, accels, load):
     """The parts (3, ..., n, 6) (:attr:`.inverse.InverseDynamics.parts`) by the kernel, for
-    poses, leg rates and accelerations (..., n, dof) and the load (..., 6), broadcast alike."""
+    poses, leg rates and accelerations (..., n, dof) and the load (..., 6), broadcast alike;
+    the batch in chunks of about :data:`CHUNK_MODULES` modules."""
     from ..arm.fk import arm_fk_modules
     from . import _kernels
 
     shape, n = poses.shape[:-2], arm.n
     B = int(np.prod(shape, dtype=int))
-    fr = arm_fk_modules(arm, poses)
-    c = lambda x, *t: np.ascontiguousarray(np.broadcast_to(x, shape + (n,) + t).reshape((B, n) + t))
-    nrm, arm_, inv = _point_rows(arm, np.reshape(poses, (B, n, -1)), B)
-    b2w, p2w = fr.base2world, fr.platform2world
-    st = State(c(b2w[..., :3, :3], 3, 3), c(b2w[..., :3, 3], 3), c(p2w[..., :3, :3], 3, 3), c(p2w[..., :3, 3], 3),
-               nrm, arm_, inv, _padded(rates, B, n), _padded(accels, B, n),
-               np.ascontiguousarray(np.reshape(load, (B, 6))))
-    out = np.empty((B, 3, n, 6))
-    _kernels.inverse_dynamics(st, md, _work(n), out)
-    return np.moveaxis(out, 1, 0).reshape((3,) + shape + (n, 6))
+    flat = lambda x: np.reshape(x, (B,) + x.shape[len(shape):])
+    poses, rates, accels, load = flat(poses), flat(rates), flat(accels), flat(load)
+    out = np.empty((3, B, n, 6))
+    C = min(B, max(1, CHUNK_MODULES // n))
+    rows = (np.empty((C, n, 6, 3)), np.empty((C, n, 6, 3)), np.empty((C, n, 6)))
+    fns = [getattr(mod.kernels(), "point_rows", None) for mod, _, _ in arm.groups]
+    ws = _work(n)
+    c = np.ascontiguousarray
+    for s in range(0, B, C):
+        e = min(B, s + C)
+        fr = arm_fk_modules(arm, poses[s:e])
+        nrm, arm_, inv = (r[:e - s] for r in rows)
+        _point_rows(arm, fns, poses[s:e], nrm, arm_, inv)
+        st = State(c(fr.base2world), c(fr.platform2world), nrm, arm_, inv, c(rates[s:e]), c(accels[s:e]),
+                   c(load[s:e]))
+        _kernels.inverse_dynamics(st, md, ws, out, s)
+    return out.reshape((3,) + shape + (n, 6))
 
 
-def _point_rows(arm, poses, B):
-    """The point rows (B, n, 6, 3), (B, n, 6, 3), (B, n, 6) of the modules at poses (B, n, dof):
-    by each type's compiled ``kernels().point_rows`` where it has one, else by its numpy
-    :meth:`~shrm.modules.base.ModuleType.point_rows`."""
-    n = arm.n
-    nrm, arm_, inv = np.empty((B, n, 6, 3)), np.empty((B, n, 6, 3)), np.empty((B, n, 6))
-    for mod, idx, _ in arm.groups:
+def _point_rows(arm, fns, poses, nrm, arm_, inv):
+    """The point rows nrm, arm_ (c, n, 6, 3), inv (c, n, 6) of the modules at poses (c, n, dof)
+    written in place: by each type's compiled ``kernels().point_rows`` (``fns``, per group) where
+    it has one, else by its numpy :meth:`~shrm.modules.base.ModuleType.point_rows`."""
+    for (mod, idx, _), fn in zip(arm.groups, fns):
         x = poses if len(arm.groups) == 1 else poses[..., idx, :mod.dof]
-        fn = getattr(mod.kernels(), "point_rows", None)
         if fn is not None:
             fn(mod, x, idx, nrm, arm_, inv)
             continue
         a, b, r = mod.point_rows(x)
         nrm[:, idx], arm_[:, idx], inv[:, idx] = a, b, r
-    return nrm, arm_, inv
