@@ -69,13 +69,16 @@ def test_a_second_inertia_on_the_same_arm_is_not_the_first_ones_model():
     assert np.abs(got.parts - ref.parts).max() <= COMPILED_REL * np.abs(ref.parts).max()
 
 
-@pytest.mark.parametrize("name", ["paper.toml", "rps3.toml"])
-def test_a_types_compiled_point_rows_equal_its_numpy_ones(name):
-    _, arm, legs = _arm(name)
+#: an example arm of every module type that gives compiled point rows (``kernels().point_rows``)
+COMPILED_ROWS_EXAMPLES = {"2-UPS/PS+RPS": "paper.toml", "3-RPS": "rps3.toml"}
+
+
+@pytest.mark.parametrize("type_name", sorted(COMPILED_ROWS_EXAMPLES))
+def test_a_types_compiled_point_rows_equal_its_numpy_ones(type_name):
+    _, arm, legs = _arm(COMPILED_ROWS_EXAMPLES[type_name])
     mod, idx, _ = arm.groups[0]
-    fn = getattr(mod.kernels(), "point_rows", None)
-    if fn is None:
-        pytest.skip(f"{mod.type_name}: no compiled point rows (the numpy ones serve)")
+    assert mod.type_name == type_name
+    fn = mod.kernels().point_rows
     poses = mod.continuation(legs[idx])[0][None] + np.random.default_rng(6).normal(0, 0.01, (5,) + legs.shape)
     got = np.full((5, arm.n, 6, 3), np.nan), np.full((5, arm.n, 6, 3), np.nan), np.full((5, arm.n, 6), np.nan)
     fn(mod, poses, idx, *got)
