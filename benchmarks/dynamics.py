@@ -1,6 +1,7 @@
 """Inverse dynamics per sample: shrm.dynamics (compiled and numpy) for arms of n = 4 and n = 100 modules, and
-MuJoCo's mj_inverse on the same state of the same model (the exported MJCF with the same
-inertias), in one run, one thread (only ratios of one run compare on a shared machine).
+MuJoCo's mj_inverse and Pinocchio's rnea on the same state of the same model (the exported MJCF
+with the same inertias), in one run, one thread (only ratios of one run compare on a shared
+machine).
 
     PYTHONPATH=src .venv/bin/python benchmarks/dynamics.py [--batch 256] [--repeat 7]
     PYTHONPATH=src .venv/bin/python benchmarks/dynamics.py --quick     # smoke test
@@ -14,9 +15,14 @@ massive (random inertias).  Rows:
   call's time / batch); the compiled kernel alone (its packed arrays given) per sample;
 - MuJoCo mj_inverse: one call at the settled state with its qvel and qacc (constraints
   disabled: the M qacc + bias part that shrm.verify.mujoco_dynamics uses), and that whole
-  helper (settle, constraint rows, mj_jacDot, mj_inverse, the multipliers) per sample.
+  helper (settle, constraint rows, mj_jacDot, mj_inverse, the multipliers) per sample;
+- Pinocchio rnea: one call on the spanning tree at the state of shrm.verify.pinocchio_dynamics
+  (its tau = M a + C v + g, the loops' constraints apart), and that whole helper (the model
+  from the MJCF, the projection onto the loops, v and a, rnea, the multipliers) per sample.
 
-The last column: each row's time over MuJoCo's mj_inverse of the same arm in the same run.
+Columns: the median over --repeat calls per sample, the best of them (a shared machine's
+load only adds), and the median over MuJoCo's mj_inverse and over Pinocchio's rnea of the
+same arm in the same run.
 The issue's targets (compiled): n = 4 <= 10 us, n = 100 <= 200 us.
 """
 import os
@@ -36,14 +42,21 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 
-def _median(fn, repeat):
-    fn()
+def _median(fn, repeat, warm=True):
+    """(median, best) of ``repeat`` timed calls of fn (s), after one untimed call (``warm``)."""
+    if warm:
+        fn()
     out = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         fn()
         out.append(time.perf_counter() - t0)
-    return statistics.median(out)
+    return statistics.median(out), min(out)
+
+
+def _per(t, k):
+    """A (median, best) time per one of k."""
+    return (t[0] / k, t[1] / k)
 
 
 def _arm(n):
@@ -72,25 +85,31 @@ def _rows(n, batch, repeat):
     for engine in ("numba", "numpy"):
         call = lambda k: inverse_dynamics(arm, legs, rd[k], rdd[k], inert, load=W, poses=poses, engine=engine)
         one = _median(lambda: call(0), repeat)
-        many = _median(lambda: call(slice(None)), max(1, repeat // 2))
-        rows += [(f"shrm {engine}, n = {n}, 1 sample per call", one), (f"shrm {engine}, n = {n}, batch {batch}", many / batch)]
-    rows.insert(2, (f"shrm numba kernel alone, n = {n}, batch {batch}", _kernel_alone(arm, inert, poses, rd, rdd, W, repeat) / batch))
-    return rows + _mujoco_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat)
+        many = _median(lambda: call(slice(None)), repeat if engine == "numba" else max(1, repeat // 2))
+        rows += [(f"shrm {engine}, n = {n}, 1 sample per call", one), (f"shrm {engine}, n = {n}, batch {batch}", _per(many, batch))]
+    rows.insert(2, (f"shrm numba kernel alone, n = {n}, batch {batch}", _per(_kernel_alone(arm, inert, poses, rd, rdd, W, repeat), batch)))
+    return (rows + _mujoco_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat)
+            + _pinocchio_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat))
 
 
 def _kernel_alone(arm, inert, poses, rd, rdd, W, repeat):
     """The compiled kernel's time on its packed arrays (no frames, no point rows, no packing)."""
     from shrm.dynamics import _kernels, compiled
 
-    seen = {}
+    seen = []
     real = _kernels.inverse_dynamics
-    _kernels.inverse_dynamics = lambda *a: seen.setdefault("args", a) and real(*a)
+    _kernels.inverse_dynamics = lambda *a: seen.append(a) or real(*a)
     try:
         compiled.parts(arm, compiled.model(arm, inert), np.broadcast_to(poses, rd.shape), rd, rdd,
                        np.broadcast_to(W, rd.shape[:1] + (6,)))
     finally:
         _kernels.inverse_dynamics = real
-    return _median(lambda: real(*seen["args"]), repeat)
+    return _median(lambda: [real(*a) for a in seen], repeat)
+
+
+def _helper_repeat(n, repeat):
+    """The engines' whole helpers take seconds at n = 100: one call there, no warm-up."""
+    return max(1, repeat // 3) if n < 10 else 1
 
 
 def _mujoco_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
@@ -102,16 +121,41 @@ def _mujoco_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
     from shrm.verify.mujoco_check import load_model
     from shrm.verify.mujoco_dynamics import mujoco_inverse_dynamics
 
-    helper = _median(lambda: mujoco_inverse_dynamics(arm, legs, poses, rd, rdd, inert, load=W), max(1, repeat // 3))
+    helper = _median(lambda: mujoco_inverse_dynamics(arm, legs, poses, rd, rdd, inert, load=W), _helper_repeat(n, repeat),
+                     warm=n < 10)
     m = load_model(mujoco, arm_mjcf(arm, legs, poses, inertia=inert))
     d = mujoco.MjData(m)
     d.qpos[:] = m.key_qpos[0]
     d.qvel[:] = np.random.default_rng(2).normal(size=m.nv)
     d.qacc[:] = np.random.default_rng(3).normal(size=m.nv)
     m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    inv = _median(lambda: [mujoco.mj_inverse(m, d) for _ in range(100)], repeat) / 100
+    inv = _per(_median(lambda: [mujoco.mj_inverse(m, d) for _ in range(100)], repeat), 100)
     return [(f"MuJoCo mj_inverse, n = {n} (nv = {m.nv})", inv),
             (f"MuJoCo constrained inverse dynamics (helper), n = {n}", helper)]
+
+
+def _pinocchio_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return [(f"Pinocchio, n = {n}", "pinocchio not installed (pip install pin)")]
+    from shrm.tolerances import CLOSURE_TOL_DEFAULT
+    from shrm.verify.pinocchio_dynamics import _state, pinocchio_inverse_dynamics
+
+    helper = _median(lambda: pinocchio_inverse_dynamics(arm, legs, poses, rd, rdd, inert, load=W),
+                     _helper_repeat(n, repeat), warm=n < 10)
+    model, data, _, q, v, _ = _state(pin, arm, legs, poses, rd, inert, CLOSURE_TOL_DEFAULT)
+    a = np.random.default_rng(3).normal(size=model.nv)
+    rnea = _per(_median(lambda: [pin.rnea(model, data, q, v, a) for _ in range(100)], repeat), 100)
+    return [(f"Pinocchio rnea, n = {n} (nv = {model.nv})", rnea),
+            (f"Pinocchio constrained inverse dynamics (helper), n = {n}", helper)]
+
+
+def _ratio(rows, name, t, prefix):
+    """t's median over the median of the row ``prefix`` of the same n, as text."""
+    n = name.split("n = ")[1].split()[0].rstrip(",")
+    ref = next((t2 for k, t2 in rows if k.startswith(prefix) and f"n = {n} " in k), None)
+    return f"{t[0] / ref[0]:>10.3g}" if isinstance(ref, tuple) else f"{'':>10}"
 
 
 def main(argv=None):
@@ -121,13 +165,17 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="a smoke test: small batch, few repeats")
     a = ap.parse_args(argv)
     batch, repeat = (8, 2) if a.quick else (a.batch, a.repeat)
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (before)")
     rows = _rows(4, batch, repeat) + _rows(100, batch, repeat)
-    print(f"{'row':<58} {'us / sample':>12} {'/ mj_inverse':>13}")
+    print(f"{'row':<58} {'us / sample':>12} {'best':>10} {'/ mj_inv':>10} {'/ rnea':>10}")
     for name, t in rows:
-        n = name.split("n = ")[1].split()[0].rstrip(",")
-        ref = next((t2 for k, t2 in rows if k.startswith("MuJoCo mj_inverse") and f"n = {n} " in k), None)
-        ratio = f"{t / ref:>13.3g}" if isinstance(t, float) and isinstance(ref, float) else ""
-        print(f"{name:<58} {t * 1e6:>12.1f} {ratio}" if isinstance(t, float) else f"{name:<58} {t}")
+        if not isinstance(t, tuple):
+            print(f"{name:<58} {t}")
+            continue
+        print(f"{name:<58} {t[0] * 1e6:>12.1f} {t[1] * 1e6:>10.1f} {_ratio(rows, name, t, 'MuJoCo mj_inverse')} "
+              f"{_ratio(rows, name, t, 'Pinocchio rnea')}")
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (after)")
+
 
 if __name__ == "__main__":
     main()
