@@ -84,3 +84,26 @@ def test_a_types_compiled_point_rows_equal_its_numpy_ones(type_name):
     fn(mod, poses, idx, *got)
     for g, r in zip(got, mod.point_rows(poses)):
         assert np.abs(g - np.broadcast_to(r, g.shape)).max() <= COMPILED_REL
+
+
+def test_an_empty_batch_gives_empty_forces_on_both_routes():
+    cfg, arm, legs = _arm("paper.toml")
+    empty = np.zeros((0,) + legs.shape) + legs
+    inert = _random_inertia(arm, np.random.default_rng(7))
+    for engine in ("numpy", "numba"):
+        res = inverse_dynamics(arm, empty, 0 * empty, 0 * empty, inert, engine=engine)
+        assert res.parts.shape == (3, 0, arm.n, 6) and res.leg_forces.shape == (0, arm.n, arm.dof)
+
+
+def test_a_batch_in_several_chunks_equals_one_chunk_bit_for_bit(monkeypatch):
+    from shrm.dynamics import compiled
+
+    cfg, arm, legs = _arm("mixed.toml")
+    rng = np.random.default_rng(8)
+    inert = _random_inertia(arm, rng)
+    poses = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs, tail=(arm.dof,))
+    rd, rdd = rng.uniform(-0.3, 0.3, (2, 7) + legs.shape)
+    one = inverse_dynamics(arm, legs, rd, rdd, inert, poses=poses, engine="numba")
+    monkeypatch.setattr(compiled, "CHUNK_MODULES", 3 * arm.n)       # chunks of 3, 3 and 1 samples
+    many = inverse_dynamics(arm, legs, rd, rdd, inert, poses=poses, engine="numba")
+    assert np.array_equal(one.parts, many.parts)

@@ -109,7 +109,7 @@ def parts(arm, md, poses, rates, accels, load):
     flat = lambda x: np.reshape(x, (B,) + x.shape[len(shape):])
     poses, rates, accels, load = flat(poses), flat(rates), flat(accels), flat(load)
     out = np.empty((3, B, n, 6))
-    C = min(B, max(1, CHUNK_MODULES // n))
+    C = max(1, min(B, CHUNK_MODULES // n))
     rows = (np.empty((C, n, 6, 3)), np.empty((C, n, 6, 3)), np.empty((C, n, 6)))
     fns = [getattr(mod.kernels(), "point_rows", None) for mod, _, _ in arm.groups]
     ws = _work(n)
