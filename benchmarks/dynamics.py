@@ -18,7 +18,8 @@ massive (random inertias).  Rows:
   helper (settle, constraint rows, mj_jacDot, mj_inverse, the multipliers) per sample;
 - Pinocchio rnea: one call on the spanning tree at the state of shrm.verify.pinocchio_dynamics
   (its tau = M a + C v + g, the loops' constraints apart), and that whole helper (the model
-  from the MJCF, the projection onto the loops, v and a, rnea, the multipliers) per sample.
+  from the MJCF, the projection onto the loops, v and a, rnea, the multipliers) per sample;
+  n = 4 only (PINOCCHIO_N_MAX).
 
 Columns: the median over --repeat calls per sample, the best of them (a shared machine's
 load only adds), and the median over MuJoCo's mj_inverse and over Pinocchio's rnea of the
@@ -88,8 +89,10 @@ def _rows(n, batch, repeat):
         many = _median(lambda: call(slice(None)), repeat if engine == "numba" else max(1, repeat // 2))
         rows += [(f"shrm {engine}, n = {n}, 1 sample per call", one), (f"shrm {engine}, n = {n}, batch {batch}", _per(many, batch))]
     rows.insert(2, (f"shrm numba kernel alone, n = {n}, batch {batch}", _per(_kernel_alone(arm, inert, poses, rd, rdd, W, repeat), batch)))
-    return (rows + _mujoco_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat)
-            + _pinocchio_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat))
+    print(f"n = {n}: shrm rows done", file=sys.stderr, flush=True)
+    rows += _mujoco_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat)
+    print(f"n = {n}: MuJoCo rows done", file=sys.stderr, flush=True)
+    return rows + _pinocchio_rows(arm, legs, poses, rd[0], rdd[0], inert, W, n, repeat)
 
 
 def _kernel_alone(arm, inert, poses, rd, rdd, W, repeat):
@@ -105,6 +108,11 @@ def _kernel_alone(arm, inert, poses, rd, rdd, W, repeat):
     finally:
         _kernels.inverse_dynamics = real
     return _median(lambda: [real(*a) for a in seen], repeat)
+
+
+#: the largest arm Pinocchio is run on here (its model of the n = 100 MJCF, or the projection
+#: onto its loops, took more than 20 GB and was killed on the 23 GB machine)
+PINOCCHIO_N_MAX = 10
 
 
 def _helper_repeat(n, repeat):
@@ -135,6 +143,8 @@ def _mujoco_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
 
 
 def _pinocchio_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
+    if n > PINOCCHIO_N_MAX:
+        return [(f"Pinocchio, n = {n}", "not run (PINOCCHIO_N_MAX: > 20 GB at n = 100)")]
     try:
         import pinocchio as pin
     except ImportError:
