@@ -10,8 +10,8 @@ from test_dynamics import _arm, _random_inertia
 pytest.importorskip("numba")
 
 #: 1 (relative to the largest force).  The two routes run the same equations in another order
-#: of operations (tuples against numpy's einsum and LAPACK's solve): rounding, measured
-#: 1e-16 .. 3e-16 on the three example arms.
+#: of operations (tuples and fused multiply-adds against numpy's einsum and LAPACK's solve):
+#: rounding, measured 2e-16 .. 4e-16 on the three example arms.
 COMPILED_REL = 1e-12
 
 
