@@ -10,8 +10,8 @@ from test_dynamics import _arm, _random_inertia
 pytest.importorskip("numba")
 
 #: 1 (relative to the largest force).  The two routes run the same equations in another order
-#: of operations (tuples against numpy's einsum and LAPACK's solve): rounding, measured
-#: 1e-16 .. 3e-16 on the three example arms.
+#: of operations (tuples and fused multiply-adds against numpy's einsum and LAPACK's solve):
+#: rounding, measured 2e-16 .. 4e-16 on the three example arms.
 COMPILED_REL = 1e-12
 
 
@@ -69,15 +69,41 @@ def test_a_second_inertia_on_the_same_arm_is_not_the_first_ones_model():
     assert np.abs(got.parts - ref.parts).max() <= COMPILED_REL * np.abs(ref.parts).max()
 
 
-@pytest.mark.parametrize("name", ["paper.toml", "rps3.toml"])
-def test_a_types_compiled_point_rows_equal_its_numpy_ones(name):
-    _, arm, legs = _arm(name)
+#: an example arm of every module type that gives compiled point rows (``kernels().point_rows``)
+COMPILED_ROWS_EXAMPLES = {"2-UPS/PS+RPS": "paper.toml", "3-RPS": "rps3.toml"}
+
+
+@pytest.mark.parametrize("type_name", sorted(COMPILED_ROWS_EXAMPLES))
+def test_a_types_compiled_point_rows_equal_its_numpy_ones(type_name):
+    _, arm, legs = _arm(COMPILED_ROWS_EXAMPLES[type_name])
     mod, idx, _ = arm.groups[0]
-    fn = getattr(mod.kernels(), "point_rows", None)
-    if fn is None:
-        pytest.skip(f"{mod.type_name}: no compiled point rows (the numpy ones serve)")
+    assert mod.type_name == type_name
+    fn = mod.kernels().point_rows
     poses = mod.continuation(legs[idx])[0][None] + np.random.default_rng(6).normal(0, 0.01, (5,) + legs.shape)
     got = np.full((5, arm.n, 6, 3), np.nan), np.full((5, arm.n, 6, 3), np.nan), np.full((5, arm.n, 6), np.nan)
     fn(mod, poses, idx, *got)
     for g, r in zip(got, mod.point_rows(poses)):
         assert np.abs(g - np.broadcast_to(r, g.shape)).max() <= COMPILED_REL
+
+
+def test_an_empty_batch_gives_empty_forces_on_both_routes():
+    cfg, arm, legs = _arm("paper.toml")
+    empty = np.zeros((0,) + legs.shape) + legs
+    inert = _random_inertia(arm, np.random.default_rng(7))
+    for engine in ("numpy", "numba"):
+        res = inverse_dynamics(arm, empty, 0 * empty, 0 * empty, inert, engine=engine)
+        assert res.parts.shape == (3, 0, arm.n, 6) and res.leg_forces.shape == (0, arm.n, arm.dof)
+
+
+def test_a_batch_in_several_chunks_equals_one_chunk_bit_for_bit(monkeypatch):
+    from shrm.dynamics import compiled
+
+    cfg, arm, legs = _arm("mixed.toml")
+    rng = np.random.default_rng(8)
+    inert = _random_inertia(arm, rng)
+    poses = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs, tail=(arm.dof,))
+    rd, rdd = rng.uniform(-0.3, 0.3, (2, 7) + legs.shape)
+    one = inverse_dynamics(arm, legs, rd, rdd, inert, poses=poses, engine="numba")
+    monkeypatch.setattr(compiled, "CHUNK_MODULES", 3 * arm.n)       # chunks of 3, 3 and 1 samples
+    many = inverse_dynamics(arm, legs, rd, rdd, inert, poses=poses, engine="numba")
+    assert np.array_equal(one.parts, many.parts)
