@@ -51,6 +51,9 @@ def add_subcommands(subparsers):
                    help="animate this path of the arm (shrm path -o, .csv or .json) instead of the leg path")
     v.add_argument("--forces", metavar="FORCES.csv",
                    help="colour the legs by their force (shrm dynamics --path PATH.csv -o, of the --path animated)")
+    v.add_argument("--scene", metavar="SCENE.toml",
+                   help="draw this scene's obstacles and colour the legs by their clearance (the config's "
+                        "leg_radius, platform_radius; docs/redundancy.md)")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
     v.add_argument("--map", metavar="MAP.zarr",
@@ -209,6 +212,10 @@ def cmd_view(args):
     if args.path is not None:
         from ..arm.path.io import read_path
         arm_path = read_path(args.path)
+    scene = None
+    if args.scene is not None:
+        from ..scene import load_scene
+        scene = load_scene(args.scene)
     from ._deps import require
     require("plotly")
     layers = ()
@@ -223,10 +230,15 @@ def cmd_view(args):
     if args.forces is not None:
         from .forces_cli import view_forces
         forces = view_forces(sol, arm_path, args.forces)
+    frame_layer = None
+    if scene is not None:
+        from ..scene import ArmBody
+        from .scene_layer import scene_layer
+        frame_layer = scene_layer(ArmBody.from_config(sol.config, sol.arm), scene)
     from .viewer import write_viewer
     bar = Progress("leg path")
     write_viewer(sol, args.output, steps=40 if args.steps is None else args.steps, progress=bar, layers=layers,
-                 arm_path=arm_path, forces=forces)
+                 arm_path=arm_path, forces=forces, frame_layer=frame_layer)
     bar.close()
     if args.screenshot:
         from .browser import screenshot

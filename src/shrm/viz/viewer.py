@@ -264,7 +264,7 @@ def _animation(names, labels, prefix, suffix, ms):
     return sliders, menus
 
 
-def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None, forces=None):
+def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None, forces=None, frame_layer=None):
     """The viewer as a plotly Figure for an :class:`~shrm.solve.ArmSolution`.
 
     steps : int      leg-path intervals (steps + 1 slider positions); 0 draws the working state
@@ -278,6 +278,9 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None, forces=
     forces : array   with ``path``: the leg forces (N_samples, n, dof) N at its samples
                      (:func:`.forces_layer.path_forces`): each frame's actuated legs coloured
                      by force, one diverging scale over the whole path, with a colour bar
+    frame_layer      a function of the frames' poses (F, n, dof) and names (F,) giving (F lists
+                     of trace dicts added to each frame, more fixed layers), e.g. a scene's
+                     (:func:`.scene_layer.scene_layer`)
     """
     go = require("plotly.graph_objects")
     cfg = sol.config
@@ -300,6 +303,10 @@ def viewer_figure(sol, *, steps=40, progress=None, layers=(), path=None, forces=
         fk = np.asarray(forces, float)[path_frames(path)]
         coloring = dict(force_coloring(fk), colorbar=colour_bar())
     frames = [frame_traces(g[f], sol.arm, legs[f], poses[f], fk[f], coloring) for f in range(F)]
+    if frame_layer is not None:
+        extra, fixed = frame_layer(poses, names)
+        frames = [fr + list(ex) for fr, ex in zip(frames, extra)]
+        layers = tuple(layers) + tuple(fixed)
     pts = g.points.reshape(-1, 3)
     for t in layers:
         pts = np.concatenate([pts, np.column_stack([t["x"], t["y"], t["z"]]).astype(float)])
@@ -348,12 +355,14 @@ def viewer_html(fig):
     return text
 
 
-def write_viewer(sol, path, *, steps=40, progress=None, layers=(), arm_path=None, forces=None):
+def write_viewer(sol, path, *, steps=40, progress=None, layers=(), arm_path=None, forces=None, frame_layer=None):
     """Write the viewer of ``sol`` (with ``layers``, and the animation of ``arm_path``, an
-    ArmPath: :func:`viewer_figure`'s ``path``, its legs coloured by ``forces``) to ``path``
+    ArmPath: :func:`viewer_figure`'s ``path``, its legs coloured by ``forces``; ``frame_layer``: its
+    per-frame traces) to ``path``
     (HTML), whole or not at all.
     Returns the number of slider positions."""
-    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers, path=arm_path, forces=forces)
+    fig = viewer_figure(sol, steps=steps, progress=progress, layers=layers, path=arm_path, forces=forces,
+                        frame_layer=frame_layer)
     text = viewer_html(fig)
     with output_file(path) as tmp:
         with open(tmp, "w", encoding="utf-8") as f:
