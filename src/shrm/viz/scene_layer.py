@@ -212,8 +212,11 @@ def clearance_coloring(values, margin):
             last = p
     if scale[-1][0] < 1.0:
         scale.append([1.0, stops[-1][1]])
+    ticks = [(margin, f"margin {margin:g}"), (hi, f"{hi:.3g}")]
+    if fm > 0.12:  # (a tick at the bottom would overwrite the margin's)
+        ticks.insert(0, (lo, f"{lo:.3g}"))
     bar = dict(title=dict(text="leg clearance (m)", side="top"), x=0.0, xanchor="left", y=0.12, len=0.22,
-               thickness=14, tickvals=[lo, margin, hi], ticktext=[f"{lo:.3g}", f"margin {margin:g}", f"{hi:.3g}"])
+               thickness=14, tickvals=[t for t, _ in ticks], ticktext=[t for _, t in ticks])
     return dict(cmin=lo, cmax=hi, colorscale=scale, colorbar=bar)
 
 
@@ -260,7 +263,7 @@ def tip_trace(ends, clears, labels, coloring):
             for lb, e, m, c in zip(labels, ends, mins, clears)]
     col = [m if np.isfinite(m) else coloring["cmax"] for m in mins]
     mk = {k: v for k, v in coloring.items() if k != "colorbar"}
-    return dict(type="scatter3d", mode="lines+markers", name=f"end point o_n followed ({len(ends)} frames)",
+    return dict(type="scatter3d", mode="lines+markers", name=f"curve of o_n followed ({len(ends)} frames)",
                 x=ends[:, 0].tolist(), y=ends[:, 1].tolist(), z=ends[:, 2].tolist(), text=text,
                 hovertemplate="%{text}<extra></extra>", line=dict(color="#444444", width=3),
                 marker=dict(mk, size=3, color=col))
