@@ -46,6 +46,19 @@ def test_one_mesh_per_obstacle(drawn):
     assert len(_trace(fig.data, "leg capsules")) == 1 and len(_trace(fig.data, "closest pair")) == 1
 
 
+def test_meshes_lie_on_the_obstacles():
+    from shrm.scene import Box, Capsule, HalfSpace, Scene, Sphere
+    from shrm.viz.scene_layer import obstacle_traces
+
+    R = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    obs = (Sphere(np.array([1.0, 0, 2]), 0.3), Capsule(np.array([0, 0, 1.0]), np.array([0.5, 0.5, 2]), 0.2),
+           Box(np.array([0, 1.0, 0]), np.array([0.2, 0.4, 0.6]), R),
+           HalfSpace(np.array([0, 0, -0.1]), np.array([0.0, 0.6, 0.8])))
+    for o, t in zip(obs, obstacle_traces(Scene(obs), (np.zeros(3), np.ones(3)))):
+        v = np.column_stack([t["x"], t["y"], t["z"]])
+        assert np.abs(o.signed_distance(v)[0]).max() < 1e-12, o.kind
+
+
 def test_leg_colours_are_the_scene_clearances(drawn):
     sol, body, scene, fig = drawn
     c = clearances(body, scene, sol.poses, self_collision=False, gradients=False)

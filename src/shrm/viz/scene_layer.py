@@ -54,7 +54,7 @@ def _round_mesh(center, radius, half=0.0, axis=(0.0, 0.0, 1.0)):
     """Vertices (V, 3) and faces (T, 3) of a sphere (``half`` 0) or a capsule of half length
     ``half`` along unit ``axis`` about ``center`` (m_10, m)."""
     nl, lon = SPHERE_FACETS
-    lat = np.linspace(1e-3, np.pi - 1e-3, nl)
+    lat = np.linspace(0.0, np.pi, nl)
     top = lat <= np.pi / 2
     if half > 0:  # the equator twice: the cylinder between the two halves
         lat = np.concatenate([lat[top], [np.pi / 2, np.pi / 2], lat[~top]])
@@ -84,7 +84,7 @@ def _patch_mesh(h, around):
     lo, hi = (np.asarray(a, float) for a in around)
     c = 0.5 * (lo + hi)
     c = c - ((c - h.point) @ h.normal) * h.normal
-    s = HALFSPACE_PATCH * max(float(np.linalg.norm(hi - lo)), 1e-3)
+    s = HALFSPACE_PATCH * float(np.linalg.norm(hi - lo))
     e1 = np.cross(h.normal, [1.0, 0.0, 0.0] if abs(h.normal[0]) < 0.9 else [0.0, 1.0, 0.0])
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(h.normal, e1)
@@ -202,7 +202,8 @@ def clearance_coloring(values, margin):
     v = np.asarray(values, float)
     v = v[np.isfinite(v)]
     lo = min(0.0, float(v.min())) if v.size else 0.0
-    hi = max(min(float(v.max()) if v.size else CLEARANCE_SCALE_TOP, CLEARANCE_SCALE_TOP), margin, lo) + 1e-3
+    hi = max(min(float(v.max()) if v.size else CLEARANCE_SCALE_TOP, CLEARANCE_SCALE_TOP), margin)
+    hi = hi if hi > lo else lo + CLEARANCE_SCALE_TOP  # (all clearances 0, no margin)
     fm = float(np.clip((margin - lo) / (hi - lo), 0.0, 1.0))
     stops = [(0.0, "#67001f"), (fm, "#f46d43"), (fm + 0.25 * (1.0 - fm), "#fee08b"), (1.0, "#1a9850")]
     scale, last = [], -1.0
