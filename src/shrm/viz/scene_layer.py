@@ -246,7 +246,7 @@ def clearance_traces(body, frames, bc, coloring, label=""):
         text += [t, t, None]
     line = dict(coloring, color=col, width=12, showscale=True)
     legs = dict(type="scatter3d", mode="lines", name="leg capsules by clearance", x=x, y=y, z=z, text=text,
-                hovertemplate="%{text}<extra></extra>", opacity=0.55, line=line)
+                hovertemplate="%{text}<extra></extra>", opacity=0.85, line=line)
     p = bc.pair
     t = f"closest pair {label}: {bc.worst}, clearance {_fmt(bc.minimum)}"
     pair = dict(type="scatter3d", mode="lines+markers", name="closest pair (body, obstacle)",
