@@ -103,3 +103,25 @@ def test_bad_scene_is_one_line(config, tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "missing key 'radius'" in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_plot_draws_the_scene(drawn, config, tmp_path, capsys):
+    from shrm.viz.arm_figure import plot_arm
+    from shrm.viz.scene_layer import draw_scene_mpl
+
+    sol, body, scene, _ = drawn
+    fig = plot_arm(sol)
+    ax = fig.axes[0]
+    before = len(ax.collections)
+    bc = draw_scene_mpl(ax, body, scene, sol.poses)
+    assert len(ax.collections) - before == len(scene.obstacles)
+    assert bc.minimum == clearances(body, scene, sol.poses, self_collision=False, gradients=False).minimum
+    lo, hi = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()]).T
+    assert np.all(lo <= [-1.8, -1.7, -0.1]) and np.all(hi >= [1.75, 1.85, 4.05])  # cell.toml's boxes and spheres
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("margin = -1\n")
+    assert main(["plot", str(config), "--scene", str(bad), "-o", str(tmp_path / "p.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "margin must be >= 0" in err

@@ -37,6 +37,8 @@ def add_subcommands(subparsers):
                    help=f"resolution of raster images (default 100, at most {DPI_MAX:g})")
     p.add_argument("--tol", type=positive_float(), default=None,
                    help="leg residual bound for modes (m, finite, > 0)")
+    p.add_argument("--scene", metavar="SCENE.toml",
+                   help="draw this scene's obstacles and the closest pair (the arm picture only)")
     p.set_defaults(func=cmd_plot)
 
     add_plot_map(subparsers)
@@ -162,7 +164,13 @@ def cmd_plot(args):
         raise ShrmError("--kind bars takes none of --modes, --ellipsoid, --frames")
     if args.modes is not None and args.ellipsoid:
         raise ShrmError("--ellipsoid belongs to the arm picture, not to --modes")
+    if args.scene is not None and (args.kind == "bars" or args.modes is not None):
+        raise ShrmError("--scene belongs to the arm picture, not to --kind bars or --modes")
     _check_parent(args.output)
+    scene = None
+    if args.scene is not None:
+        from ..scene import load_scene
+        scene = load_scene(args.scene)
     # import the plotting package before solving: a missing extra is reported at once
     from ._deps import require
     require("matplotlib")
@@ -176,6 +184,10 @@ def cmd_plot(args):
     else:
         from .arm_figure import plot_arm
         fig = plot_arm(sol, frames=args.frames, ellipsoid=args.ellipsoid)
+        if scene is not None:
+            from ..scene import ArmBody
+            from .scene_layer import draw_scene_mpl
+            draw_scene_mpl(fig.axes[0], ArmBody.from_config(sol.config, sol.arm), scene, sol.poses)
     save_figure(fig, args.output, dpi=args.dpi)
     return 0
 

@@ -290,3 +290,30 @@ def scene_layer(body, scene):
             fixed.append(tip_trace(fr.platform2world[:, -1, :3, 3], clears, names, coloring))
         return per, fixed
     return layer
+
+
+def draw_scene_mpl(ax, body, scene, poses):
+    """Draw ``scene`` on the matplotlib 3D axes ``ax`` of :func:`.arm_figure.plot_arm` (``shrm plot
+    --scene``): every obstacle as a translucent wireframe mesh, the closest (body, obstacle)
+    pair at poses (n, dof) as a red line, the least clearance written in the corner; the axes
+    widened (one scale) to hold the obstacles.  Returns the :class:`BodyClearance`."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from ..arm.fk import arm_fk_modules
+    from .arm_figure import _equal_axes
+
+    frames = _one_pose(arm_fk_modules(body.arm, np.asarray(poses, float)[None]), 0)
+    bc = body_clearance(body, scene, poses, frames)
+    arm = np.concatenate(body.segments(frames)[:2])
+    pts = [arm]
+    for o in scene.obstacles:
+        v, f = obstacle_mesh(o, (arm.min(0), arm.max(0)))
+        ax.add_collection3d(Poly3DCollection(v[f], facecolor=OBSTACLE_COLOR, edgecolor="#555555",
+                                             linewidths=0.2, alpha=0.12 if o.kind == "halfspace" else 0.25))
+        pts.append(v)
+    if np.isfinite(bc.pair).all():
+        ax.plot(*bc.pair.T, color=PAIR_COLOR, lw=2.0)
+    ax.text2D(0.99, 0.01, f"least clearance {_fmt(bc.minimum)}: {bc.worst} (margin {scene.margin:g} m)",
+              transform=ax.transAxes, ha="right", fontsize=7, color=PAIR_COLOR)
+    _equal_axes(ax, np.concatenate(pts))
+    return bc
