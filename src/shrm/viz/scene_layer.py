@@ -248,7 +248,7 @@ def clearance_traces(body, frames, bc, coloring, label=""):
     legs = dict(type="scatter3d", mode="lines", name="leg capsules by clearance", x=x, y=y, z=z, text=text,
                 hovertemplate="%{text}<extra></extra>", opacity=0.85, line=line)
     p = bc.pair
-    t = f"closest pair {label}: {bc.worst}, clearance {_fmt(bc.minimum)}"
+    t = f"closest pair {label}: {bc.worst}, clearance {_fmt(bc.minimum)}" if bc.worst else "no obstacles"
     pair = dict(type="scatter3d", mode="lines+markers", name="closest pair (body, obstacle)",
                 x=p[:, 0].tolist(), y=p[:, 1].tolist(), z=p[:, 2].tolist(), text=[t, t],
                 hovertemplate="%{text}<extra></extra>", line=dict(color=PAIR_COLOR, width=5),
