@@ -17,7 +17,8 @@ SCENE = EXAMPLES / "scenes" / "cell.toml"
 @pytest.fixture(scope="module")
 def config(tmp_path_factory):
     """examples/paper_limits.toml with leg capsules of radius 0.03 m."""
-    text = (EXAMPLES / "paper_limits.toml").read_text().replace("rate_max = 0.5\n", "rate_max = 0.5\nleg_radius = 0.03\n", 1)
+    text = (EXAMPLES / "paper_limits.toml").read_text()
+    text = text.replace("rate_max = 0.5\n", "rate_max = 0.5\nleg_radius = 0.03\n", 1)
     assert "leg_radius" in text
     path = tmp_path_factory.mktemp("scene") / "arm.toml"
     path.write_text(text)
