@@ -44,10 +44,13 @@ def off_working_branch(arm, legs, poses, check=None, *, engine=None):
         if follow.any():
             f = idx[follow]
             part = mod if follow.all() else type(mod).stack([arm.modules[i] for i in f])
-            out[np.ix_(rows, f)] = part.working_mode_codes(legs[np.ix_(rows, f)], poses[np.ix_(rows, f)], engine=eng)
+            d = mod.dof  # (a module's own columns: an arm mixing dofs pads the rest)
+            out[np.ix_(rows, f)] = part.working_mode_codes(legs[np.ix_(rows, f)][..., :d],
+                                                           poses[np.ix_(rows, f)][..., :d], engine=eng)
         for j in np.flatnonzero(~follow):
             i = idx[j]
-            out[rows, i] = _chosen(arm.modules[i], spec[i], legs[rows, i], poses[rows, i], eng)
+            d = arm.modules[i].dof
+            out[rows, i] = _chosen(arm.modules[i], spec[i], legs[rows, i, :d], poses[rows, i, :d], eng)
     return out
 
 

@@ -61,6 +61,8 @@ def _columns(arm, poses, frames, rho, eng):
     M = np.linalg.solve(J, rhs)  # leg rates -> module twists (m_i0, v at o_i)
     C = np.swapaxes(module_to_end(frames) @ M, -1, -2)
     C[..., 3:] *= rho
+    if arm.mixed_dof:  # a module's columns beyond its dof are no legs: no motion (the padding never moves)
+        C[..., ~arm.leg_mask, :] = 0.0
     return C
 
 
@@ -148,22 +150,23 @@ def _track(arm, legs, poses, old_legs, lo, hi, sing_tol, eng):
     IK_CORRECTOR_RATIO times the predicted move plus IK_CORRECTOR_FLOOR.  Returns new legs and poses, tracked (T,)
     (all modules), the first module that did not (T,) int (-1) and its sigma_min (T,) (inf for
     a refused correction)."""
-    new = np.empty_like(poses)
+    new = np.full_like(poses, np.nan) if arm.mixed_dof else np.empty_like(poses)  # NaN: the padding
     legs = legs.copy()
     bad = np.zeros(legs.shape[:-1], bool)
     sig = np.full(legs.shape[:-1], np.nan)
     for mod, idx, _ in arm.groups:
-        p = poses[:, idx]
+        d = mod.dof  # (a module's own columns; the rest is padding)
+        p = poses[:, idx, :d]
         rates = _pose_rates(mod, p)
-        step = legs[:, idx]
-        pred = p + np.einsum("tkij,tkj->tki", rates, step - old_legs[:, idx])
+        step = legs[:, idx, :d]
+        pred = p + np.einsum("tkij,tkj->tki", rates, step - old_legs[:, idx, :d])
         own = np.asarray(mod.ik(pred))
-        free = np.all((step != lo[idx]) & (step != hi[idx]), -1)  # no leg held at a limit
-        inside = free & np.all((own >= lo[idx]) & (own <= hi[idx]), -1)
-        legs[:, idx] = np.where(inside[..., None], own, step)
-        r = mod.fk_track(legs[:, idx], pred, max_step=np.inf, sing_tol=sing_tol, engine=eng)
+        free = np.all((step != lo[idx, :d]) & (step != hi[idx, :d]), -1)  # no leg held at a limit
+        inside = free & np.all((own >= lo[idx, :d]) & (own <= hi[idx, :d]), -1)
+        legs[:, idx, :d] = np.where(inside[..., None], own, step)
+        r = mod.fk_track(legs[:, idx, :d], pred, max_step=np.inf, sing_tol=sing_tol, engine=eng)
         q = np.asarray(r.poses)
-        new[:, idx] = q
+        new[:, idx, :d] = q
         far = mod.pose_distance(q, p) > TRACK_MAX_STEP_DEFAULT
         # the correction: Newton's from the prediction, or where the pose step was taken the one it
         # would make towards the step's legs, to first order

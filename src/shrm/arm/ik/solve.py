@@ -264,7 +264,7 @@ def _restart_points(arm, lo, hi):
     from scipy.stats import qmc
 
     middle = True
-    if not np.all(np.isfinite(hi)):
+    if not np.all(np.isfinite(hi[arm.leg_mask])):  # (an arm mixing dofs: its padding is NaN)
         legs = getattr(arm, "legs", None)
         if legs is None:
             return []
@@ -330,7 +330,7 @@ def _sigma_min(arm, poses):
     out = np.full(poses.shape[:-1], np.nan)
     for mod, idx, _ in arm.groups:
         try:
-            out[:, idx] = mod.sigma_min(poses[:, idx])
+            out[:, idx] = mod.sigma_min(poses[:, idx, :mod.dof])
         except NotImplementedError:
             pass
     return out

@@ -12,11 +12,8 @@ def start_poses_of(arm, legs, start_poses, shape, where):
     Given ``start_poses`` ((n, dof) or (..., n, dof), broadcast to the batch ``shape``): those
     (the solvers track each module from them to its start legs first, :func:`tracked`).  Not
     given: the working modes, by the continuation from each module's home pose, computed once
-    per distinct start.  An arm mixing module dofs: a ShrmError (its IK is not written yet)."""
-    if arm.mixed_dof:
-        raise ShrmError(f"{where}: the arm mixes modules of {' and '.join(str(d) for d in sorted(set(arm.dofs)))} "
-                        "legs; its inverse kinematics (ik, path) is not supported yet (solve, plot, export-mjcf "
-                        "and verify are)")
+    per distinct start.  On an arm mixing dofs the padding (NaN, :attr:`shrm.Arm.leg_mask`) is
+    NaN in the poses and never compared."""
     if start_poses is not None:
         p = arm.check_array(start_poses, "start_poses", where)
         try:
@@ -29,10 +26,14 @@ def start_poses_of(arm, legs, start_poses, shape, where):
         return np.ascontiguousarray(p, dtype=float)
     if legs.shape[0] == 0:  # an empty batch of targets
         return np.empty(legs.shape)
-    if legs.shape[0] == 1 or not np.any(legs != legs[:1]):  # one start for all (the usual case)
+    real = legs if not arm.mixed_dof else np.where(arm.leg_mask, legs, 0.0)  # (NaN != NaN: the padding as 0)
+    if legs.shape[0] == 1 or not np.any(real != real[:1]):  # one start for all (the usual case)
         return np.ascontiguousarray(np.broadcast_to(_cached_modes(arm, legs[0], where), legs.shape))
-    uniq, inv = np.unique(legs.reshape(legs.shape[0], -1), axis=0, return_inverse=True)
-    poses = _working_modes(arm, uniq.reshape(-1, arm.n, arm.dof), where)
+    uniq, inv = np.unique(real.reshape(legs.shape[0], -1), axis=0, return_inverse=True)
+    uniq = uniq.reshape(-1, arm.n, arm.dof)
+    if arm.mixed_dof:
+        uniq = np.where(arm.leg_mask, uniq, np.nan)
+    poses = _working_modes(arm, uniq, where)
     return np.ascontiguousarray(poses[np.ravel(inv)])
 
 
@@ -68,15 +69,16 @@ def known_modes(arm, legs):
 def tracked(arm, legs, poses, where):
     """Each module tracked from ``poses`` to ``legs`` (T, n, dof); a ShrmError naming the first
     module where that does not converge."""
-    out = np.empty_like(legs)
+    out = np.full_like(legs, np.nan) if arm.mixed_dof else np.empty_like(legs)  # NaN: the padding
     for mod, idx, _ in arm.groups:
-        r = mod.fk_track(legs[:, idx], poses[:, idx])
+        d = mod.dof
+        r = mod.fk_track(legs[:, idx, :d], poses[:, idx, :d])
         bad = ~np.asarray(r.converged)
         if bad.any():
             t, k = np.argwhere(bad)[0]
             raise ShrmError(f"{where}: start_poses[{t}] of module {idx[k] + 1} is not a pose of its start legs "
                             "(tracking from it does not converge)")
-        out[:, idx] = r.poses
+        out[:, idx, :d] = r.poses
     return out
 
 
