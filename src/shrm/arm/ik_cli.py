@@ -93,9 +93,9 @@ def _checked(res):
     return res.branch == "working" and int(res.status) in (OK, OTHER_BRANCH)
 
 
-def _pose_hint(res, k):
+def _pose_hint(res, k, arm):
     """Module k's pose as a config ``pose_hint`` (its type's pose coordinates, in their units)."""
-    return [float(x) for x in res.poses[k]]
+    return [float(x) for x in res.poses[k, :arm.modules[k].dof]]
 
 
 def ik_json(res, target, arm):
@@ -105,7 +105,8 @@ def ik_json(res, target, arm):
     Every module carries ``pose_hint`` (its pose, the config key that makes ``shrm solve`` put
     it in this mode) and ``working_branch`` (False: not its configured working mode at these
     legs; None where not checked: a target not reached, or branch "tracked");
-    ``other_branch_modules`` lists the False ones (1-based)."""
+    ``other_branch_modules`` lists the False ones (1-based).  On an arm mixing dofs a module
+    lists its own legs and pose only (no padding)."""
     from .ik import OK, STATUS_NAMES
 
     R = res.end_pose[:3, :3]
@@ -120,11 +121,12 @@ def ik_json(res, target, arm):
             "iterations": int(res.iterations), "engine": res.engine,
             "singular_module": None if int(res.singular_module) < 0 else int(res.singular_module) + 1,
             "end": {"position": res.end_pose[:3, 3].tolist(), "rotation": R.tolist()},
-            "modules": [{"index": k + 1, "legs": res.legs[k].tolist(), "at_limit": res.at_limit[k].tolist(),
-                         "pose": dict(zip(arm.modules[k].pose_names, res.poses[k].tolist())),
-                         "pose_hint": _pose_hint(res, k),
+            "modules": [{"index": k + 1, "legs": res.legs[k, :d].tolist(), "at_limit": res.at_limit[k, :d].tolist(),
+                         "pose": dict(zip(arm.modules[k].pose_names, res.poses[k, :d].tolist())),
+                         "pose_hint": _pose_hint(res, k, arm),
                          "working_branch": (not bool(other[k])) if _checked(res) else None,
-                         "sigma_min": float(res.sigma_min[k])} for k in range(res.legs.shape[0])]}
+                         "sigma_min": float(res.sigma_min[k])}
+                        for k, d in enumerate(arm.dofs)]}
 
 
 def ik_text(res, target, arm):
@@ -156,7 +158,7 @@ def ik_text(res, target, arm):
         lines.append(f"note: module(s) {', '.join(map(str, mods))} are not in their configured working mode at these "
                      "legs; with these legs, the pose_hint (the module's pose coordinates, in m and rad) below makes "
                      "'shrm solve' give this pose:")
-        lines += [f"  module {k}: pose_hint = {_pose_hint(res, k - 1)}" for k in mods]
+        lines += [f"  module {k}: pose_hint = {_pose_hint(res, k - 1, arm)}" for k in mods]
     return "\n".join(lines)
 
 
@@ -169,12 +171,13 @@ def _heading(module):
 
 
 def _row(res, k, module):
-    """The table row of module k (0-based) of an ArmIK."""
-    lim = ",".join(module.leg_names[j] for j in np.flatnonzero(res.at_limit[k])) or "-"
+    """The table row of module k (0-based) of an ArmIK: its own legs and pose (no padding)."""
+    d = module.dof
+    lim = ",".join(module.leg_names[j] for j in np.flatnonzero(res.at_limit[k, :d])) or "-"
     br = "other" if bool(res.other_branch[k]) else ("working" if _checked(res) else
                                                     ("tracked" if res.branch == "tracked" else "-"))
     pose = [f"{x:12.6f}" if u == "m" else f"{np.rad2deg(x):12.4f}" for x, u in zip(res.poses[k], module.pose_units)]
-    return (f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k]) + " " + " ".join(pose)
+    return (f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k, :d]) + " " + " ".join(pose)
             + f" {float(res.sigma_min[k]):10.3e}  {br:8s} {lim}")
 
 
