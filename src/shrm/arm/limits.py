@@ -5,6 +5,10 @@ Arrays are indexed (module k, leg j) in module order, bottom to top, and the mod
 order (its type's ``leg_names``); a stroke is the closed interval
 [r_min, r_max] of a leg's length.  Each check returns a read-only float64 copy, or None for
 None, and raises a one-line :class:`~shrm.errors.ShrmError` naming the module and the leg.
+
+On an arm mixing dofs (``mask``: :attr:`shrm.Arm.leg_mask`, (n, D) bool) the arrays are padded
+(n, D[, 2]) (:mod:`shrm.arm.model`'s layout): a per-module list of rows of each module's own
+length is padded, only the modules' own entries are checked, and the padding is NaN.
 """
 import numpy as np
 
@@ -25,11 +29,38 @@ def _first(bad):
     return int(k) + 1, int(j) + 1
 
 
-def _checked(x, name, shape, what, where):
-    """``x`` as a float array of exactly ``shape``, every entry finite."""
+def _padded(x, mask, tail):
+    """Per-module rows ``x`` (module k: mask[k].sum() entries, each of shape ``tail``) as one float
+    array (n, D) + tail, NaN beyond a module's own entries; an array as it is."""
+    if isinstance(x, np.ndarray) or len(x) != mask.shape[0]:
+        return x
+    rows = [np.asarray(r, dtype=float) for r in x]
+    if any(r.shape != (int(m.sum()),) + tail for r, m in zip(rows, mask)):
+        return x  # (a malformed input: _checked names its shape)
+    out = np.full(mask.shape + tail, np.nan)
+    for k, r in enumerate(rows):
+        out[k, :len(r)] = r
+    return out
+
+
+def _checked(x, name, shape, what, where, mask=None):
+    """``x`` as a float array of exactly ``shape``, every entry finite (``mask``: the modules'
+    own entries, the rest made NaN)."""
+    if mask is not None:
+        x = _padded(x, mask, shape[2:])
     a = as_array(x, name, where, finite=False)
     if a.shape != shape:
-        raise ShrmError(f"{where}: {name} must have shape {shape} ({what}), got {a.shape}")
+        pad = "" if mask is None else "; NaN beyond a module's dof"
+        raise ShrmError(f"{where}: {name} must have shape {shape} ({what}{pad}), got {a.shape}")
+    if mask is not None:
+        pad = ~mask.reshape(mask.shape + (1,) * (a.ndim - 2))
+        a = np.where(pad, np.nan, a)
+        ok = np.where(pad, 1.0, a)  # (checked: the modules' own entries)
+        bad = ~np.isfinite(ok)
+        if bad.any():
+            k, j = _first(bad.reshape(shape[0], shape[1], -1).any(-1))
+            raise ShrmError(f"{where}: {name} must be finite; module {k} leg r{j} has {a[k - 1, j - 1].tolist()}")
+        return a
     bad = ~np.isfinite(a)
     if bad.any():
         k, j = _first(bad.reshape(shape[0], shape[1], -1).any(-1))
@@ -37,7 +68,7 @@ def _checked(x, name, shape, what, where):
     return a
 
 
-def check_strokes(strokes, n, dof, where="Arm"):
+def check_strokes(strokes, n, dof, where="Arm", mask=None):
     """Stroke limits of every leg.
 
     Parameters
@@ -48,6 +79,8 @@ def check_strokes(strokes, n, dof, where="Arm"):
         Modules and legs per module.
     where : str
         The caller, for messages.
+    mask : ndarray, shape (n, dof), bool, optional
+        An arm mixing dofs: the modules' own legs (the module doc).
 
     Returns
     -------
@@ -55,8 +88,9 @@ def check_strokes(strokes, n, dof, where="Arm"):
     """
     if strokes is None:
         return None
-    a = _checked(strokes, "strokes", (n, dof, 2), "module, leg, [r_min, r_max] in m", where)
-    for bad, rule in ((~(a[..., 0] > 0), "r_min > 0"), (~(a[..., 0] < a[..., 1]), "r_min < r_max")):
+    a = _checked(strokes, "strokes", (n, dof, 2), "module, leg, [r_min, r_max] in m", where, mask)
+    own = np.ones((n, dof), bool) if mask is None else mask
+    for bad, rule in ((own & ~(a[..., 0] > 0), "r_min > 0"), (own & ~(a[..., 0] < a[..., 1]), "r_min < r_max")):
         if bad.any():
             k, j = _first(bad)
             raise ShrmError(f"{where}: strokes must have {rule}; module {k} leg r{j} has "
@@ -64,7 +98,7 @@ def check_strokes(strokes, n, dof, where="Arm"):
     return _frozen(a)
 
 
-def check_per_leg(x, name, unit, n, dof, where="Arm"):
+def check_per_leg(x, name, unit, n, dof, where="Arm", mask=None):
     """One positive finite number per leg: rate limits (m/s) or leg lengths (m).
 
     Parameters
@@ -77,6 +111,8 @@ def check_per_leg(x, name, unit, n, dof, where="Arm"):
         Modules and legs per module.
     where : str
         The caller, for messages.
+    mask : ndarray, shape (n, dof), bool, optional
+        An arm mixing dofs: the modules' own legs (the module doc).
 
     Returns
     -------
@@ -84,8 +120,8 @@ def check_per_leg(x, name, unit, n, dof, where="Arm"):
     """
     if x is None:
         return None
-    a = _checked(x, name, (n, dof), f"module, leg in {unit}", where)
-    bad = ~(a > 0)
+    a = _checked(x, name, (n, dof), f"module, leg in {unit}", where, mask)
+    bad = ~(a > 0) if mask is None else mask & ~(a > 0)
     if bad.any():
         k, j = _first(bad)
         raise ShrmError(f"{where}: {name} must be positive; module {k} leg r{j} has {a[k - 1, j - 1]} {unit}")
@@ -110,7 +146,7 @@ def check_legs_in_strokes(legs, strokes, where="Arm"):
     """
     if legs is None or strokes is None:
         return
-    bad = ~((strokes[..., 0] <= legs) & (legs <= strokes[..., 1]))
+    bad = ~((strokes[..., 0] <= legs) & (legs <= strokes[..., 1])) & ~np.isnan(legs)  # (NaN: the padding)
     if bad.any():
         k, j = _first(bad)
         lo, hi = strokes[k - 1, j - 1]

@@ -111,9 +111,11 @@ class Arm:
         (the default of every entry not given and of the whole dict).
     strokes : array-like, shape (n, dof, 2), optional
         Stroke limits [r_min, r_max] (m) of leg j of module k, finite, 0 < r_min < r_max;
-        None (default): no stroke limits.
+        None (default): no stroke limits.  On an arm mixing dofs padded as the legs (NaN beyond
+        a module's dof), or one sequence per module of its own legs' [r_min, r_max].
     rate_limits : array-like, shape (n, dof), optional
-        Limits of |leg rate| (m/s), finite, positive; None (default): no rate limits.
+        Limits of |leg rate| (m/s), finite, positive; None (default): no rate limits (padded
+        as ``strokes`` on an arm mixing dofs).
     legs : array-like, shape (n, dof), optional
         The nominal leg lengths (m), finite, positive, inside the strokes (the bounds
         included) when both are given; None (default): not given.
@@ -159,14 +161,14 @@ class Arm:
         object.__setattr__(self, "twist_angles", tuple(float(a) for a in ang))
         object.__setattr__(self, "materials", tuple(checked[id(mat), type(m)] for mat, m in zip(mats, mods)))
         n, dof = len(mods), max(m.dof for m in mods)
-        if len({m.dof for m in mods}) > 1 and (self.strokes is not None or self.rate_limits is not None):
-            raise ShrmError("Arm: strokes and rate limits of an arm mixing modules of different dof are not "
-                            "supported yet; give them on arms whose modules have one dof")
-        strokes = check_strokes(self.strokes, n, dof)
+        pad = (np.arange(dof)[None, :] < np.array([m.dof for m in mods])[:, None]) if len({m.dof for m in mods}) > 1 \
+            else None  # (an arm mixing dofs: its limits are padded as its legs, shrm.arm.limits)
+        strokes = check_strokes(self.strokes, n, dof, mask=pad)
         legs = self._checked_legs(self.legs, n, dof)
         check_legs_in_strokes(legs, strokes)
         object.__setattr__(self, "strokes", strokes)
-        object.__setattr__(self, "rate_limits", check_per_leg(self.rate_limits, "rate_limits", "m/s", n, dof))
+        object.__setattr__(self, "rate_limits", check_per_leg(self.rate_limits, "rate_limits", "m/s", n, dof,
+                                                              mask=pad))
         object.__setattr__(self, "legs", legs)
         object.__setattr__(self, "working_modes", _working_modes(self.working_modes, n, dof))
 
