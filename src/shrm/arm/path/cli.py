@@ -101,11 +101,19 @@ def timing_text(p, duration=None):
         return "the fastest timing under rate_max"
     from .timing import time_scaling
 
-    fastest = float(time_scaling(p.legs, p.rate_limits)[-1])
+    fastest = float(time_scaling(*_own(p.legs, p.rate_limits))[-1])
     if not fastest > 0:
         return "--duration, equally spaced (the legs do not move)"
     return (f"--duration: the fastest timing under rate_max, {fastest:.6g} s, scaled by {duration / fastest:.4g}"
             + ("; faster than rate_max allows" if duration < fastest else ""))
+
+
+def _own(legs, rate_limits):
+    """(legs, rate limits) with the padding of an arm mixing dofs (NaN) as a leg that does not
+    move (0 m) and has no limit (inf m/s); unchanged without padding."""
+    if not np.isnan(legs).any():
+        return legs, rate_limits
+    return np.nan_to_num(legs, nan=0.0), np.where(np.isnan(rate_limits), np.inf, rate_limits)
 
 
 def summary(p, shape, duration=None, timing=None):
@@ -120,14 +128,14 @@ def summary(p, shape, duration=None, timing=None):
              f"continuity: {int(cont.sum())} of {p.n_samples} samples continuous "
              f"(branch changes {int((~p.branch_ok).sum())}, rate violations {int((~p.rate_ok).sum())})"]
     if p.rate_limits is not None:
-        ratio = np.abs(p.rates) / p.rate_limits
+        ratio = np.nan_to_num(np.abs(p.rates) / p.rate_limits, nan=-1.0)  # (NaN: the padding of an arm mixing dofs)
         k, i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
         r = float(ratio[k, i, j])
         share = f"{r:.6f}" if r < RATIO_FIXED_MAX else f"{r:.6g}"  # never hundreds of digits
         lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s = {share} of its "
                      f"limit {float(p.rate_limits[i, j]):.6g} m/s (module {i + 1}, r{j + 1}, sample {k})")
     else:
-        k, i, j = np.unravel_index(int(np.argmax(np.abs(p.rates))), p.rates.shape)
+        k, i, j = np.unravel_index(int(np.argmax(np.nan_to_num(np.abs(p.rates), nan=-1.0))), p.rates.shape)
         lines.append(f"largest leg rate: {abs(float(p.rates[k, i, j])):.6g} m/s (module {i + 1}, r{j + 1}, sample {k}; no rate_max)")
     lines.append(f"largest errors: position {float(np.nanmax(p.position_error)):.3e} m, "
                  f"orientation {float(np.nanmax(p.orientation_error)):.3e} rad")

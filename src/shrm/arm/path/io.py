@@ -24,6 +24,12 @@ back bit for bit; end poses and targets go through their quaternions (to ~1e-16)
 JSON: one object holding the same metadata and the arrays under the names of the ArmPath's
 fields with units (``t_s``, ``legs_m``, ``rates_mps``, ``end_pose`` as 4x4 matrices, ...);
 NaN is written as null.
+
+An arm mixing dofs (:mod:`shrm.arm.model`'s padded layout (N, n, D)): the CSV has the columns
+of every module's own legs and pose coordinates only (a 3-leg module's ``mi_r1_m`` ..
+``mi_r3_m`` beside a hexapod's ``mj_u1_m`` .. ``mj_u6_m``), read back into the padded arrays
+(NaN, at_limit False beyond a module's dof); the JSON keeps the padded arrays (null there) and
+says each module's dof under ``dofs`` (a key only such a path has, in both files' metadata).
 """
 import csv
 import io
@@ -64,9 +70,21 @@ def _pose(p, q):
 def _meta(p):
     from ... import __version__
 
-    return {"format": FORMAT, "shrm_version": __version__, "engine": p.engine, "n": int(p.legs.shape[1]),
+    meta = {"format": FORMAT, "shrm_version": __version__, "engine": p.engine, "n": int(p.legs.shape[1]),
             "target": "pose" if p.targets.ndim == 3 else "position",
-            "rate_limits_mps": None if p.rate_limits is None else np.asarray(p.rate_limits).tolist()}
+            "rate_limits_mps": None if p.rate_limits is None else _nulls(p.rate_limits)}
+    dofs = _dofs(p)
+    if dofs is not None:  # (an arm mixing dofs)
+        meta["dofs"] = dofs
+    return meta
+
+
+def _dofs(p):
+    """Each module's dof (a list) of a path whose modules' dofs differ (by its ``names``), else None."""
+    if p.names is None:
+        return None
+    dofs = [len(legs) for legs, _ in p.names]
+    return dofs if len(set(dofs)) > 1 else None
 
 
 def _num(x):
@@ -97,6 +115,7 @@ def path_csv(p):
         buf.write(f"# {key}: {json.dumps(value)}\n")
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns(n, dof, pose_t, p.names))
+    own = _dofs(p) or [dof] * n
     for k in range(N):
         row = [k, _num(p.times[k]), STATUS_NAMES[int(p.status[k])], _num(p.position_error[k]),
                _num(p.orientation_error[k]), int(p.iterations[k]), int(p.singular_module[k]), int(cont[k]),
@@ -104,9 +123,9 @@ def path_csv(p):
         if pose_t:
             row += [_num(v) for v in tq[k]]
         row += [_num(v) for v in p.end_pose[k, :3, 3]] + [_num(v) for v in eq[k]]
-        for i in range(n):
-            row += [_num(v) for v in p.legs[k, i]] + [_num(v) for v in p.rates[k, i]]
-            row += [_num(v) for v in p.poses[k, i]] + [int(p.branch_ok[k, i])] + [int(v) for v in p.at_limit[k, i]]
+        for i, d in enumerate(own):  # (a module's own legs and pose: no padding)
+            row += [_num(v) for v in p.legs[k, i, :d]] + [_num(v) for v in p.rates[k, i, :d]]
+            row += [_num(v) for v in p.poses[k, i, :d]] + [int(p.branch_ok[k, i])] + [int(v) for v in p.at_limit[k, i, :d]]
         w.writerow(row)
     return buf.getvalue()
 
@@ -224,16 +243,22 @@ def read_path(path):
         raise ShrmError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError) as e:
         raise ShrmError(f"{path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
-    return check_values(_from_csv(text, path) if kind == "csv" else _from_json(text, path), path)
+    p, dofs = _from_csv(text, path) if kind == "csv" else _from_json(text, path)
+    return check_values(p, path, dofs)
 
 
-def check_values(p, path):
+def check_values(p, path, dofs=None):
     """``p`` read from ``path``, or a ShrmError naming the first sample whose time, target, legs,
-    poses or end pose is not finite, or whose time is before the previous sample's."""
+    poses or end pose is not finite, or whose time is before the previous sample's; ``dofs``
+    (n,): a path of an arm mixing dofs, whose legs and poses are checked on each module's own
+    columns (NaN beyond: the padding)."""
     t = np.asarray(p.times, float)
+    own = None if dofs is None else np.arange(p.legs.shape[-1])[None, :] < np.asarray(dofs)[:, None]
     for name, a in (("a time t_s", t), ("a target", p.targets), ("a leg length", p.legs), ("a pose", p.poses),
                     ("an end pose", p.end_pose)):
         a = np.asarray(a, float)
+        if own is not None and name in ("a leg length", "a pose"):
+            a = np.where(own, a, 0.0)
         bad = ~np.isfinite(a.reshape(a.shape[0], -1)).all(-1)
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
@@ -262,7 +287,11 @@ def _check_meta(meta, path):
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ShrmError(f"{path}: n must be a positive integer, got {n!r}")
     lim = meta.get("rate_limits_mps")
-    return n, None if lim is None else np.array(lim, float)
+    dofs = meta.get("dofs")
+    if dofs is not None and not (isinstance(dofs, list) and len(dofs) == n
+                                 and all(isinstance(d, int) and not isinstance(d, bool) and d >= 1 for d in dofs)):
+        raise ShrmError(f"{path}: dofs must list {n} positive integers (each module's dof), got {dofs!r}")
+    return n, None if lim is None else np.array(lim, float), dofs  # (null, the padding: NaN)
 
 
 def _from_csv(text, path):
@@ -278,7 +307,7 @@ def _from_csv(text, path):
             raise ShrmError(f"{path}:{i + 1}: the header line is not '# key: JSON value'") from None
     else:
         i = len(lines)
-    n, lim = _check_meta(meta, path)
+    n, lim, _ = _check_meta(meta, path)
     rows = list(csv.reader(lines[i:]))
     if len(rows) < 2:
         raise ShrmError(f"{path}: no samples (a header row and at least one row expected)")
@@ -311,11 +340,12 @@ def _csv_path(head, body, names, lim, meta, path, first_line):
         return np.stack([col[c] for c in names], -1)
 
     mods = list(enumerate(names, start=1))
-    legs = np.stack([block([f"m{i}_{r}_m" for r in lg]) for i, (lg, _) in mods], 1)
-    rates = np.stack([block([f"m{i}_{r}_rate_mps" for r in lg]) for i, (lg, _) in mods], 1)
-    poses = np.stack([block([_col(i, nm, u) for nm, u in ps]) for i, (_, ps) in mods], 1)
+    D = max(len(lg) for lg, _ in names)  # (an arm mixing dofs: each module's columns padded to D, NaN)
+    legs = _stack([block([f"m{i}_{r}_m" for r in lg]) for i, (lg, _) in mods], D)
+    rates = _stack([block([f"m{i}_{r}_rate_mps" for r in lg]) for i, (lg, _) in mods], D)
+    poses = _stack([block([_col(i, nm, u) for nm, u in ps]) for i, (_, ps) in mods], D)
     branch = np.stack([col[f"m{i}_branch_ok"] for i, _ in mods], 1) != 0
-    at_limit = np.stack([block([f"m{i}_{r}_at_limit" for r in lg]) for i, (lg, _) in mods], 1) != 0
+    at_limit = _stack([block([f"m{i}_{r}_at_limit" for r in lg]) for i, (lg, _) in mods], D, 0.0) != 0
     end = _pose(block(["x_m", "y_m", "z_m"]), block(["qw", "qx", "qy", "qz"]))
     tp = block(["target_x_m", "target_y_m", "target_z_m"])
     targets = _pose(tp, block(["target_qw", "target_qx", "target_qy", "target_qz"])) if meta.get("target") == "pose" \
@@ -325,7 +355,17 @@ def _csv_path(head, body, names, lim, meta, path, first_line):
                    iterations=col["iterations"].astype(int), at_limit=at_limit,
                    singular_module=col["singular_module"].astype(int), times=col["t_s"], rates=rates,
                    branch_ok=branch, rate_ok=col["rate_ok"] != 0, rate_limits=lim, engine=str(meta.get("engine")),
-                   names=names)
+                   names=names), (None if len({len(lg) for lg, _ in names}) == 1 else [len(lg) for lg, _ in names])
+
+
+def _stack(blocks, D, pad=np.nan):
+    """Per-module blocks (N, d_i) as one array (N, n, D), ``pad`` beyond a module's d_i."""
+    if all(b.shape[-1] == D for b in blocks):
+        return np.stack(blocks, 1)
+    out = np.full((blocks[0].shape[0], len(blocks), D), pad)
+    for i, b in enumerate(blocks):
+        out[:, i, :b.shape[-1]] = b
+    return out
 
 
 def _is_number(text):
@@ -343,7 +383,7 @@ def _from_json(text, path):
         raise ShrmError(f"{path}: not JSON ({e})") from None
     if not isinstance(doc, dict):
         raise ShrmError(f"{path}: not a path file of shrm (a JSON object expected)")
-    n, lim = _check_meta(doc, path)
+    n, lim, dofs = _check_meta(doc, path)
 
     def arr(key, dtype=float):
         if key not in doc:
@@ -369,4 +409,6 @@ def _from_json(text, path):
             raise ShrmError(f"{path}: {name} must have the shape {legs.shape} of legs_m")
     if p.times.shape != (N,) or p.status.shape != (N,) or p.end_pose.shape != (N, 4, 4):
         raise ShrmError(f"{path}: t_s, status and end_pose must hold one entry per sample ({N})")
-    return p
+    if dofs is not None and max(dofs) != legs.shape[-1]:
+        raise ShrmError(f"{path}: dofs {dofs} do not fit legs_m of {legs.shape[-1]} columns")
+    return p, dofs

@@ -90,7 +90,8 @@ class ArmPath:
         """(N,) the largest |leg rate| / rate limit at every sample (1; NaN without limits)."""
         if self.rate_limits is None:
             return np.full(self.n_samples, np.nan)
-        return (np.abs(self.rates) / self.rate_limits).max((-1, -2))
+        ratio = np.abs(self.rates) / self.rate_limits
+        return ratio.max((-1, -2)) if not np.isnan(self.rate_limits).any() else np.nanmax(ratio, (-1, -2))
 
     def status_counts(self):
         """{status name: number of samples} of the statuses met."""
@@ -210,22 +211,34 @@ def _check_leg_path(arm, legs, poses, where):
         raise ShrmError(f"{where}: legs[{k}] r{j + 1} of module {i + 1} = {legs[k, i, j]:.6g} m lies outside its "
                         f"stroke [{lo[i, j]:.6g}, {hi[i, j]:.6g}] m")
     with np.errstate(all="ignore"):
-        r = arm.per_module(lambda m, _, p: np.asarray(m.ik(p), float), poses, tail=(arm.dof,))
-        bad = ~(np.abs(r - legs).max(-1) <= PATH_POSE_RESIDUAL_TOL * arm.sizes)
+        r = arm.per_module(lambda m, _, p: np.asarray(m.ik(p), float), poses, tail=(arm.dof,), legwise_out=True)
+        dev = np.abs(r - legs)
+        if arm.mixed_dof:  # (the padding: no leg)
+            dev = np.where(arm.leg_mask, dev, 0.0)
+        bad = ~(dev.max(-1) <= PATH_POSE_RESIDUAL_TOL * arm.sizes)
     if bad.any():
         k, i = np.argwhere(bad)[0]
+        d = arm.dofs[i]
         raise ShrmError(f"{where}: poses[{k}] of module {i + 1} is not a pose of its legs: its legs would be "
-                        f"{np.round(r[k, i], 9).tolist()} m, legs[{k}] gives {legs[k, i].tolist()} m")
+                        f"{np.round(r[k, i, :d], 9).tolist()} m, legs[{k}] gives {legs[k, i, :d].tolist()} m")
 
 
 def _assemble(arm, targets, field, duration, engine, made_by):
-    """The ArmPath of solved samples ``field`` (arrays (N, ...)): times, rates, continuity."""
+    """The ArmPath of solved samples ``field`` (arrays (N, ...)): times, rates, continuity.  On an
+    arm mixing dofs the timing and the rate check see the modules' own legs only (the padding as
+    a leg that never moves, without limit); its rates are NaN there."""
     from .columns import module_names
 
     lim = arm.rate_limits
-    times = time_scaling(field["legs"], lim, duration)
-    rates = time_derivative(times, field["legs"])
+    legs, lim_of = field["legs"], lim
+    if arm.mixed_dof:
+        legs = np.where(arm.leg_mask, legs, 0.0)
+        lim_of = None if lim is None else np.where(arm.leg_mask, lim, np.inf)
+    times = time_scaling(legs, lim_of, duration)
+    rates = time_derivative(times, legs)
+    if arm.mixed_dof:
+        rates = np.where(arm.leg_mask, rates, np.nan)
     branch_ok, _ = branch_continuity(arm, field["legs"], field["poses"], engine=engine)
-    rate_ok = rate_continuity(field["legs"], times, lim)
+    rate_ok = rate_continuity(legs, times, lim_of)
     return ArmPath(targets=np.asarray(targets, float), times=times, rates=rates, branch_ok=branch_ok, rate_ok=rate_ok,
                    rate_limits=lim, engine=made_by, names=module_names(arm.modules), **field)
