@@ -133,10 +133,12 @@ def _working_modes(arm, legs, eng):
     poses : (N, n, dof)  NaN for every module of a sample with a failing module
     status : (N,) int8   OK, SINGULAR_PATH or NO_HOME (the first failing module's reason)
     """
-    poses, code = np.empty(legs.shape), np.empty(legs.shape[:2], np.int8)
+    poses = np.full(legs.shape, np.nan) if arm.mixed_dof else np.empty(legs.shape)  # NaN: the padding
+    code = np.empty(legs.shape[:2], np.int8)
     for mod, idx, _ in arm.groups:
-        part = legs if len(arm.groups) == 1 else legs[:, idx]
-        poses[:, idx], code[:, idx] = module_modes(mod, part, eng)
+        d = mod.dof  # (a module's own columns)
+        part = legs if len(arm.groups) == 1 else legs[:, idx, :d]
+        poses[:, idx, :d], code[:, idx] = module_modes(mod, part, eng)
     status = first_failure(code)
     poses[status != OK] = np.nan
     return poses, status
@@ -150,14 +152,17 @@ def _leg_cond(G, dof):
     Parameters
     ----------
     G : (k, n, 6, 6)     module spring deflections -> end displacement
-    dof : int            actuated legs per module
+    dof : int or (n,)    actuated legs per module (a tuple: each module's, an arm mixing dofs)
 
     Returns
     -------
     cond : (k,)          s_max / s_min of the (k, 6, dof n) stack (inf where s_min = 0)
     """
     k, n = G.shape[:2]
-    J = np.moveaxis(G[..., :dof], 1, 2).reshape(k, 6, dof * n)
+    if isinstance(dof, tuple):
+        J = np.concatenate([G[:, i, :, :d] for i, d in enumerate(dof)], -1)
+    else:
+        J = np.moveaxis(G[..., :dof], 1, 2).reshape(k, 6, dof * n)
     fin = np.isfinite(J).all((-1, -2))
     cond = np.full(k, np.inf)
     if fin.any():
@@ -176,9 +181,10 @@ def _check_box(arm, box, where="sweep.evaluate"):
     except (TypeError, ValueError):
         raise ShrmError(f"{where}: box must be a pair (leg_min, leg_max) of arrays ({arm.n}, {arm.dof}) (m)") from None
     shape = (arm.n, arm.dof)
-    if lo.shape != shape or hi.shape != shape or not (np.isfinite(lo).all() and np.isfinite(hi).all()):
+    own = arm.leg_mask  # (an arm mixing dofs: NaN beyond a module's dof)
+    if lo.shape != shape or hi.shape != shape or not (np.isfinite(lo[own]).all() and np.isfinite(hi[own]).all()):
         raise ShrmError(f"{where}: box must be a pair (leg_min, leg_max) of finite arrays ({arm.n}, {arm.dof}) (m)")
-    if not ((lo > 0) & (lo < hi)).all():
+    if not ((lo[own] > 0) & (lo[own] < hi[own])).all():
         raise ShrmError(f"{where}: the box needs 0 < leg_min < leg_max for every leg (m)")
     return lo, hi
 
@@ -255,7 +261,7 @@ def reference_statics(arm, legs, poses, wrench, ok, status, out, eng):
     into ``status`` (N,) and the arrays of ``out`` (cond, k_trans_min, k_rot_min, deformation),
     in place; a ShrmError where the statics of a sample cannot be computed (its message)."""
     G, module_cond = deflection_maps_modules(arm, poses[ok], cond_max=np.inf, engine=eng)
-    out["cond"][ok] = _leg_cond(G, arm.dof)
+    out["cond"][ok] = _leg_cond(G, arm.dofs if arm.mixed_dof else arm.dof)
     singular = ~(module_cond <= COND_MAX_DEFAULT).all(-1) | ~(out["cond"][ok] <= COND_MAX_DEFAULT)
     status[ok[singular]] = SINGULAR_JACOBIAN
     good = ok[~singular]

@@ -206,12 +206,17 @@ def _attrs(cfg, text, settings, n_samples, chunk, engine):
     return {
         "config": json.dumps(canonical, sort_keys=True), "config_text": text,
         "n_samples": n_samples, "chunk_size": chunk, "method": settings.method, "seed": settings.seed,
-        "leg_min": settings.leg_min.tolist(), "leg_max": settings.leg_max.tolist(), "engine": engine,
+        "leg_min": _json_legs(settings.leg_min), "leg_max": _json_legs(settings.leg_max), "engine": engine,
         "n_modules": cfg.n, "wrench": list(cfg.wrench), "shrm_version": __version__,
         "working_mode": _working_mode_route(engine),
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         "units": {"leg_min": "m", "leg_max": "m", "wrench": "N, N, N, N m, N m, N m (at o_n in m_10)"},
     }
+
+
+def _json_legs(a):
+    """Leg limits (n, dof) (m) as JSON lists, null for NaN (the padding of an arm mixing dofs)."""
+    return [[None if np.isnan(v) else v for v in row] for row in a.tolist()]
 
 
 def _working_mode_route(engine):
@@ -308,7 +313,7 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
     n_samples, chunk = int(n_samples), int(chunk)
     cfg, text = _config(config)
     settings = sweep_settings(cfg, leg_min=leg_min, leg_max=leg_max, method=method, seed=seed)
-    check_method(settings.method, n_samples, settings.leg_min.size)
+    check_method(settings.method, n_samples, int((~np.isnan(settings.leg_min)).sum()))  # (its real legs)
     eng = resolve(engine)
     attrs = _attrs(cfg, text, settings, n_samples, chunk, eng)
     resuming, todo, damaged = _plan(out, resume, attrs, n_samples, chunk)
@@ -320,7 +325,7 @@ def run_sweep(config, n_samples, out, *, chunk=CHUNK_DEFAULT, workers=None, sche
     try:
         with contextlib.nullcontext() if local or not len(todo) else _client(workers, scheduler) as client:
             if not resuming:
-                create_store(out, attrs, cfg.n, module_type(cfg.modules[0].type))
+                create_store(out, attrs, cfg.n, [module_type(m.type) for m in cfg.modules])
                 created = True
             clear_done(out, damaged)
             _run_on(client, job, todo, progress or (lambda done, total: None), _token(attrs, job.path))

@@ -138,7 +138,9 @@ def sample_chunk(leg_min, leg_max, method, seed, chunk_index, chunk_size, n_samp
     Parameters
     ----------
     leg_min, leg_max : array-like, shape (n, dof)
-        Stroke limits of every leg of the n modules (m), 0 < leg_min < leg_max.
+        Stroke limits of every leg of the n modules (m), 0 < leg_min < leg_max; NaN beyond a
+        module's dof on an arm mixing dofs (no leg: the samples are NaN there, and the unit cube
+        has one dimension per real leg).
     method : {"uniform", "sobol", "grid"}
         The sampling method.
     seed : int
@@ -161,14 +163,19 @@ def sample_chunk(leg_min, leg_max, method, seed, chunk_index, chunk_size, n_samp
         raise ShrmError(f"sweep: leg_min and leg_max must have shape (n, dof), got {lo.shape} and {hi.shape}")
     if method not in METHODS:
         raise ShrmError(f"sweep: unknown method {method!r} (use {', '.join(METHODS)})")
-    check_method(method, n_samples, lo.size)
+    own = ~np.isnan(lo)  # (an arm mixing dofs: NaN limits beyond a module's dof, no leg there)
+    d = int(own.sum())
+    check_method(method, n_samples, d)
     start, stop = chunk_bounds(chunk_index, chunk_size, n_samples)
-    n, d = lo.shape[0], lo.size
     if method == "uniform":
         u = _unit_uniform(seed, chunk_index, stop - start, d)
     elif method == "sobol":
         u = _unit_sobol(seed, start, stop - start, d)
     else:
         u = _unit_grid(start, stop, d, grid_points_per_leg(n_samples, d))
+    if d != lo.size:
+        legs = np.full((stop - start,) + lo.shape, np.nan)
+        legs[:, own] = np.minimum(lo[own] + u * (hi[own] - lo[own]), hi[own])
+        return legs
     u = u.reshape((stop - start,) + lo.shape)
     return np.minimum(lo + u * (hi - lo), hi)

@@ -90,9 +90,23 @@ def check_output(path, resume):
 
 
 def field_text(text, module):
-    """A unit or meaning of :data:`FIELDS` for an arm whose modules are of ``module``'s type."""
-    return text.format(legs=", ".join(module.leg_names), poses=", ".join(module.pose_names),
-                       units=", ".join(module.pose_units), legs_n=module.dof)
+    """A unit or meaning of :data:`FIELDS` for an arm whose modules are of ``module``'s type, or
+    of the types of ``module``, a sequence of module types (an arm of several types: each type's
+    names after its name, and NaN beyond a module's dof where their dofs differ)."""
+    if not isinstance(module, (list, tuple)):
+        return text.format(legs=", ".join(module.leg_names), poses=", ".join(module.pose_names),
+                           units=", ".join(module.pose_units), legs_n=module.dof)
+    types = list(dict.fromkeys(module))
+    if len(types) == 1:
+        return field_text(text, types[0])
+    pad = "; NaN beyond a module's dof" if len({t.dof for t in types}) > 1 else ""
+
+    def each(names):
+        return "; ".join(f"{t.type_name}: {', '.join(names(t))}" for t in types) + pad
+
+    text = text.replace("{legs_n}n", str(sum(t.dof for t in module)))  # (the arm's legs, all modules)
+    return text.format(legs=each(lambda t: t.leg_names[:t.dof]), poses=each(lambda t: t.pose_names),
+                       units=each(lambda t: t.pose_units))
 
 
 def create_store(path, attrs, n_modules, module):
@@ -110,8 +124,9 @@ def create_store(path, attrs, n_modules, module):
         The sweep's attributes (JSON values), with at least ``n_samples`` and ``chunk_size``.
     n_modules : int
         n, the arm's modules.
-    module : ModuleType
-        One of its modules (their type's dof, leg and pose names and units describe the arrays).
+    module : ModuleType or sequence of ModuleType
+        One of its modules (their type's dof, leg and pose names and units describe the arrays),
+        or the type of every module (arrays (..., n, D), D the largest dof).
 
     Returns
     -------
@@ -140,7 +155,7 @@ def _make(path, attrs, n_modules, module):
     group = zarr.open_group(str(path), mode="w-", zarr_format=3)
     codec = ZstdCodec(level=0, checksum=True)
     for name, (dtype, tail, unit, meaning) in FIELDS.items():
-        shape = tail(n_modules, module.dof)
+        shape = tail(n_modules, max(m.dof for m in module) if isinstance(module, (list, tuple)) else module.dof)
         fill = NOT_COMPUTED if dtype == "int8" else np.nan
         a = group.create_array(name, shape=(N,) + shape, chunks=(min(M, N),) + shape, dtype=dtype,
                                fill_value=fill, compressors=codec)
