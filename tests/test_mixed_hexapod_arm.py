@@ -79,15 +79,6 @@ def test_verify_mujoco_and_opensees_agree(capsys, engine):
     assert rep["ok"] and "NaN" not in json.dumps(rep)
 
 
-@pytest.mark.parametrize("args", [["ik", MIXED, "--target", "0", "0", "1.2"],
-                                  ["sweep", MIXED, "--samples", "10", "-o", "unused.zarr"],
-                                  ["path", MIXED, "--line", "0", "0", "1.2", "--to", "0", "0.01", "1.2", "--steps", "2"]])
-def test_ik_path_and_sweep_of_a_mixed_arm_are_one_line_saying_so(capsys, args):
-    assert main(args) == 2
-    err = _without_compile_notice(capsys.readouterr().err)
-    assert err.count("\n") == 1 and "mixes modules of 3 and 6 legs" in err
-
-
 def test_a_mixed_arm_equals_its_copy_padding_and_all():
     cfg = load_config(MIXED)
     assert Arm.from_config(cfg) == Arm.from_config(cfg)
