@@ -52,8 +52,7 @@ def _padding_kept(arm, a):
     return np.isnan(a[..., ~arm.leg_mask]).all() and np.isfinite(a[..., arm.leg_mask]).all()
 
 
-@pytest.mark.parametrize("engine", ["numpy", None])
-def test_arm_ik_round_trip_of_a_known_pose(engine):
+def test_arm_ik_round_trip_of_a_known_pose(engine=None):  # (the reference: no compiled solver serves two types)
     arm = Arm.from_config(load_config(MIXED))
     known = arm.legs + SHIFT
     poses = working_modes(arm, known[None], "test")[0]
@@ -109,7 +108,7 @@ def test_a_path_of_a_few_samples_and_its_csv(tmp_path):
     start = working_modes(arm, arm.legs[None], "test")[0]
     end = arm_fk_modules(arm, start[None]).platform2world[0, -1]
     targets = np.array([end[:3, 3] + [0.004 * k, -0.003 * k, 0.0] for k in range(3)])
-    p = arm_path(arm, targets, engine="numpy")
+    p = arm_path(arm, targets)
     assert p.ok and _padding_kept(arm, p.legs) and _padding_kept(arm, p.rates)
     assert p.duration > 0 and np.nanmax(p.rate_ratio) == pytest.approx(1.0)
     write_path(tmp_path / "p.csv", p)
@@ -123,7 +122,7 @@ def test_a_path_of_a_few_samples_and_its_csv(tmp_path):
     assert np.array_equal(read_path(tmp_path / "p.json").poses, p.poses, equal_nan=True)
 
 
-def test_a_sweep_of_a_few_samples_into_zarr(tmp_path, capsys):
+def test_a_sweep_of_a_few_samples_into_zarr(tmp_path):
     import zarr
 
     from shrm.sweep import run_sweep
@@ -136,7 +135,11 @@ def test_a_sweep_of_a_few_samples_into_zarr(tmp_path, capsys):
     assert legs.shape == (4, 4, 6) and np.isnan(legs[:, :2, 3:]).all() and np.isfinite(legs[:, 2:]).all()
     assert np.isnan(poses[:, :2, 3:]).all() and np.isfinite(g["cond"][:]).all()
     assert g.attrs["leg_min"][0][3] is None and "NaN beyond a module's dof" in g["legs"].attrs["meaning"]
-    assert main(["plot-map", str(out), "-o", str(tmp_path / "m.png"), "--field", "sigma_min"]) == 0
+    from shrm.sweep.fields import map_field
+    from shrm.sweep.map import open_map
+
+    f = map_field(open_map(out), "sigma_min")  # (what shrm plot-map draws: no NaN of the padding reaches it)
+    assert len(f.values) == 4 and np.isfinite(f.values).all()
 
 
 def test_a_sweep_grid_counts_the_real_legs():
@@ -145,9 +148,12 @@ def test_a_sweep_grid_counts_the_real_legs():
 
     s = sweep_settings(load_config(MIXED))
     assert s.leg_min.shape == (4, 6) and np.isnan(s.leg_min[:2, 3:]).all()
-    legs = sample_chunk(s.leg_min, s.leg_max, "grid", 0, 0, 2 ** 18, 2 ** 18)  # 2 points on each of 18 legs
-    assert legs.shape == (2 ** 18, 4, 6) and np.isnan(legs[:, :2, 3:]).all()
+    last = 2 ** 18 // 4 - 1  # (2 points on each of the 18 legs, in chunks of 4: the last chunk)
+    legs = sample_chunk(s.leg_min, s.leg_max, "grid", 0, last, 4, 2 ** 18)
+    assert legs.shape == (4, 4, 6) and np.isnan(legs[:, :2, 3:]).all()
     assert np.array_equal(legs[-1][~np.isnan(legs[-1])], s.leg_max[~np.isnan(s.leg_max)])
+    with pytest.raises(ShrmError, match="grid"):
+        sample_chunk(s.leg_min, s.leg_max, "grid", 0, 0, 4, 2 ** 24)  # (k^24: the padding counted)
 
 
 def test_shrm_ik_and_path_rows_exit_0(tmp_path, capsys):
