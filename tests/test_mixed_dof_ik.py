@@ -70,6 +70,9 @@ def test_arm_ik_round_trip_of_a_known_pose(engine=None):  # (the reference: no c
     back = arm_ik(arm, target, known, engine=engine)
     assert int(back.status) == OK and int(back.iterations) == 0
     assert np.array_equal(back.legs, known, equal_nan=True) and not back.other_branch.any()
+    # whatever the padding of the start holds, it is no leg: the same solve
+    junk = arm_ik(arm, target, np.where(arm.leg_mask, arm.legs, 7.0), engine=engine)
+    assert np.array_equal(junk.legs, r.legs, equal_nan=True) and int(junk.iterations) == int(r.iterations)
 
 
 def test_arm_ik_batch_stays_in_per_module_strokes(tmp_path):
