@@ -1,6 +1,8 @@
 """The CSV column names of an :class:`~.path.ArmPath` (:mod:`.io`): every module's legs and pose
 coordinates named by its type (:attr:`~shrm.modules.base.ModuleType.leg_names`, ``pose_names``,
-``pose_units``), and those names read back from a header row."""
+``pose_units``), and those names read back from a header row; on an arm mixing dofs the
+columns of each module's own legs (:func:`_dofs`, :func:`_stack`)."""
+import numpy as np
 
 #: the unit suffixes a pose column name may end in (else the coordinate is a pure number)
 _UNITS = ("m", "rad", "s", "mps", "deg")
@@ -66,3 +68,21 @@ def _header_names(head, n):
                       and c[len(pre):].count("_") else (c[len(pre):], "1") for c in head[at[-1] + 1:end])
         out.append((legs, poses))
     return tuple(out)
+
+
+def _dofs(p):
+    """Each module's dof (a list) of a path whose modules' dofs differ (by its ``names``), else None."""
+    if p.names is None:
+        return None
+    dofs = [len(legs) for legs, _ in p.names]
+    return dofs if len(set(dofs)) > 1 else None
+
+
+def _stack(blocks, D, pad=np.nan):
+    """Per-module blocks (N, d_i) as one array (N, n, D), ``pad`` beyond a module's d_i."""
+    if all(b.shape[-1] == D for b in blocks):
+        return np.stack(blocks, 1)
+    out = np.full((blocks[0].shape[0], len(blocks), D), pad)
+    for i, b in enumerate(blocks):
+        out[:, i, :b.shape[-1]] = b
+    return out

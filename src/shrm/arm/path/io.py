@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import ShrmError
-from .columns import _col, _header_names, columns, module_names  # noqa: F401 (columns, module_names: API)
+from .columns import _col, _dofs, _header_names, _stack, columns, module_names  # noqa: F401 (columns, module_names: API)
 from .path import ArmPath
 
 FORMAT = "shrm path 1"
@@ -77,14 +77,6 @@ def _meta(p):
     if dofs is not None:  # (an arm mixing dofs)
         meta["dofs"] = dofs
     return meta
-
-
-def _dofs(p):
-    """Each module's dof (a list) of a path whose modules' dofs differ (by its ``names``), else None."""
-    if p.names is None:
-        return None
-    dofs = [len(legs) for legs, _ in p.names]
-    return dofs if len(set(dofs)) > 1 else None
 
 
 def _num(x):
@@ -356,16 +348,6 @@ def _csv_path(head, body, names, lim, meta, path, first_line):
                    singular_module=col["singular_module"].astype(int), times=col["t_s"], rates=rates,
                    branch_ok=branch, rate_ok=col["rate_ok"] != 0, rate_limits=lim, engine=str(meta.get("engine")),
                    names=names), (None if len({len(lg) for lg, _ in names}) == 1 else [len(lg) for lg, _ in names])
-
-
-def _stack(blocks, D, pad=np.nan):
-    """Per-module blocks (N, d_i) as one array (N, n, D), ``pad`` beyond a module's d_i."""
-    if all(b.shape[-1] == D for b in blocks):
-        return np.stack(blocks, 1)
-    out = np.full((blocks[0].shape[0], len(blocks), D), pad)
-    for i, b in enumerate(blocks):
-        out[:, i, :b.shape[-1]] = b
-    return out
 
 
 def _is_number(text):
