@@ -30,10 +30,14 @@ PARTS = ("load", "gravity", "inertia")
 class InverseDynamics:
     """The forces of an arm along a motion (every array batched over (...)).
 
-    leg_forces : (..., n, dof)        the actuated legs' forces (N), tension positive
-    constraint_forces : (..., n, 6-dof)  each module's constraint forces (N, N m; its type's
-                                      ``spring_names[dof:]``, the statics' signs)
-    parts : (3, ..., n, 6)            the same six per module from the load, gravity and
+    leg_forces : (..., n, D)          the actuated legs' forces (N), tension positive (D the
+                                      arm's :attr:`~shrm.arm.model.Arm.dof`; NaN beyond a
+                                      module's dof on an arm mixing dofs)
+    constraint_forces : (..., n, 6-d)  each module's constraint forces (N, N m; its type's
+                                      ``spring_names[dof:]``, the statics' signs; d the
+                                      smallest dof, NaN beyond a module's 6 - dof)
+    parts : (3, ..., n, 6)            the six forces of each module's Jacobian rows (its legs',
+                                      then its constraint rows') from the load, gravity and
                                       inertia alone (:data:`PARTS`); they add up to the total
     poses : (..., n, dof)             the modules' poses used
     power : (...)                     sum over legs of F_j r_j' (W): -(d/dt)(kinetic + potential
@@ -49,8 +53,11 @@ class InverseDynamics:
     engine: str = "numpy"
 
     def part(self, name):
-        """The leg forces (..., n, dof) of one part: "load", "gravity" or "inertia"."""
-        return self.parts[PARTS.index(name)][..., :self.leg_forces.shape[-1]]
+        """The leg forces (..., n, dof) of one part: "load", "gravity" or "inertia" (NaN where
+        :attr:`leg_forces` is: the padding of an arm mixing dofs)."""
+        p = self.parts[PARTS.index(name)][..., :self.leg_forces.shape[-1]]
+        pad = np.isnan(self.leg_forces)
+        return np.where(pad, np.nan, p) if pad.any() else p
 
 
 def _body_on_platform(body, motion, k, g):
@@ -135,9 +142,30 @@ def _checked(arm, legs, leg_rates, leg_accels, inertia, load, poses, where):
         shapes["poses"] = poses.shape[:-1]
     full = batch_shape(where, **shapes) + (arm.dof,)
     if poses is None:
-        poses = arm.per_module(lambda m, _, r: m.continuation(r)[0], legs, tail=(arm.dof,))
+        poses = arm.per_module(lambda m, _, r: m.continuation(r)[0], legs, tail=(arm.dof,), legwise_out=True)
     b = lambda x: np.broadcast_to(x, full)
     return b(legs), b(rates), b(accels), np.broadcast_to(load, full[:-2] + (6,)), b(poses)
+
+
+def _unpadded(arm, x):
+    """A per-leg array (..., n, D) with its padding (an arm mixing dofs) made 0: the rows
+    [r'; 0] of a module with fewer legs than D (its constraint rows)."""
+    return np.where(arm.leg_mask, x, 0.0) if arm.mixed_dof else x
+
+
+def split_rows(arm, y):
+    """(leg forces (..., n, D), constraint forces (..., n, 6 - min dof)) of the six forces per
+    module y (..., n, 6) in its Jacobian's row order: module k's first dof_k are its legs', the
+    rest its constraint rows'; NaN where a module has fewer (an arm mixing dofs)."""
+    if not arm.mixed_dof:
+        return y[..., :arm.dof], y[..., arm.dof:]
+    dofs = np.array(arm.dofs)
+    cols = np.arange(6)
+    legs = np.where(cols[:arm.dof] < dofs[:, None], y[..., :arm.dof], np.nan)
+    width = 6 - int(dofs.min())
+    src = np.minimum(dofs[:, None] + cols[:width], 5)
+    cons = np.take_along_axis(y, np.broadcast_to(src, y.shape[:-1] + (width,)), -1)
+    return legs, np.where(cols[:width] < 6 - dofs[:, None], cons, np.nan)
 
 
 def _engine(arm, engine, where):
@@ -190,16 +218,16 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     where = "inverse_dynamics"
     legs, rates, accels, load, poses = _checked(arm, legs, leg_rates, leg_accels, inertia, load, poses, where)
     route = _engine(arm, engine, where)
+    rd, rdd = _unpadded(arm, rates), _unpadded(arm, accels)
     if route == "numba":
         from .compiled import model, parts as compiled_parts
 
-        parts = compiled_parts(arm, model(arm, inertia), poses, rates, accels, load)
+        parts = compiled_parts(arm, model(arm, inertia), poses, rd, rdd, load)
     else:
-        parts = _parts_numpy(arm, inertia, poses, rates, accels, load)
-    y = parts.sum(0)
-    dof = arm.dof
-    return InverseDynamics(leg_forces=y[..., :dof], constraint_forces=y[..., dof:], parts=parts, poses=poses,
-                           power=np.einsum("...nj,...nj->...", y[..., :dof], rates), engine=route)
+        parts = _parts_numpy(arm, inertia, poses, rd, rdd, load)
+    F, lam = split_rows(arm, parts.sum(0))
+    return InverseDynamics(leg_forces=F, constraint_forces=lam, parts=parts, poses=poses,
+                           power=np.einsum("...nj,...nj->...", _unpadded(arm, F), rd), engine=route)
 
 
 def _parts_numpy(arm, inertia, poses, rates, accels, load):

@@ -83,12 +83,15 @@ def _exclusive(inc, step):
 
 def arm_motion(arm, poses, rates, accels):
     """:class:`ArmMotion` of ``arm`` at poses, leg rates and leg accelerations (..., n, dof)
-    (the types' coordinates; m/s; m/s^2)."""
+    (the types' coordinates; m/s; m/s^2; on an arm mixing dofs the padding of rates and
+    accelerations is read as 0, the rows [r'; 0] of a module's constraint rows)."""
     frames = arm_fk_modules(arm, poses, engine="numpy")
     J = arm.jacobians(poses, engine="numpy")
+    rates, accels = (np.where(arm.leg_mask, x, 0.0) if arm.mixed_dof else x for x in (rates, accels))
     tw = _solve6(J, _padded(rates))
     try:
-        rate_term = arm.per_module(lambda m, _, p, t: m.jacobian_rate(p, t), poses, tw, tail=(6,))
+        rate_term = arm.per_module(lambda m, _, p, t: m.jacobian_rate(p, t), poses, tw, tail=(6,),
+                                   legwise=(True, False))
     except NotImplementedError as e:
         raise ShrmError(f"inverse_dynamics: {e}") from None
     ac = _solve6(J, _padded(accels) - rate_term)

@@ -83,7 +83,7 @@ def _free_force(kind, axis, Rb, U, M, r):
         return cross(U, M) / rr
     if kind == "P":
         return np.zeros_like(M)
-    t = np.einsum("...ab,b->...a", Rb, np.asarray(axis, float))
+    t = np.einsum("...ab,...b->...a", Rb, np.asarray(axis, float))      # axis (3,) or (k, 3)
     if kind == "R":
         e = cross(t, U)
         return -(_dot(t, M)[..., None] / rr) * e

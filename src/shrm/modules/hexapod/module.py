@@ -136,6 +136,16 @@ class Hexapod(ModuleType):
         """Rows: the six legs [e_j^T, ((R b_j) x e_j)^T] on the twist [v_oi; omega] (m_i0)."""
         return module_jacobian(self.base, self.platform, np.asarray(poses, float))
 
+    def jacobian_rate(self, poses, twists):
+        """(d/dt J) t of the six leg rows (:func:`.rates.module_jacobian_rate`)."""
+        from .rates import module_jacobian_rate
+        return module_jacobian_rate(self.base, self.platform, poses, twists)
+
+    def point_rows(self, poses):
+        """The six leg rows as point rows (:func:`.rates.module_point_rows`)."""
+        from .rates import module_point_rows
+        return module_point_rows(self.base, self.platform, poses)
+
     def spring_stiffness(self, legs, poses, material):
         from .springs import spring_stiffness
         return spring_stiffness(legs, *(material[k] for k in self.material_keys))
