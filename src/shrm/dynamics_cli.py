@@ -47,7 +47,7 @@ def _solve(args):
     rates, accels = leg_motion(t, legs)
     res = inverse_dynamics(arm, legs, rates, accels, cfg.arm_inertia(), load=np.r_[cfg.force, cfg.torque],
                            poses=poses, engine=args.engine)
-    bad = ~np.isfinite(res.leg_forces).all(axis=(-1, -2))
+    bad = ~(np.isfinite(res.leg_forces) | ~arm.leg_mask).all(axis=(-1, -2))      # the padding is NaN
     if bad.any():
         raise ShrmError(f"{args.path}: sample {int(np.flatnonzero(bad)[0]) + 1}: a module is singular there "
                         "(no finite leg forces)")
@@ -61,7 +61,7 @@ def _poses(arm, cfg, legs):
     from .errors import ShrmError
 
     try:
-        return arm.per_module(lambda m, _, r: m.continuation(r)[0], legs, tail=(arm.dof,))
+        return arm.per_module(lambda m, _, r: m.continuation(r)[0], legs, tail=(arm.dof,), legwise_out=True)
     except ShrmError as e:
         raise ShrmError(f"{e}; give the modules' poses as columns of the path file") from None
 

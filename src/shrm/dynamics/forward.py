@@ -101,33 +101,34 @@ class _Model:
     def __init__(self, arm, inertia, leg_forces, load, pose):
         self.arm, self.inertia, self.forces, self.load = arm, inertia, leg_forces, load
         self.pose = pose
-        N = arm.n * arm.dof
-        self.unit = np.concatenate([np.zeros((1, N)), np.eye(N)]).reshape(N + 1, arm.n, arm.dof)
+        self.mask = np.asarray(arm.leg_mask)              # the legs (n, D); False on the padding
+        N = int(self.mask.sum())
+        self.unit = np.zeros((N + 1, arm.n, arm.dof))
+        self.unit[1:, self.mask] = np.eye(N)
 
     def fk(self, r):
-        """The poses (n, dof) at legs r by the types' fk_track from the last pose (converged: a
+        """The poses (n, D) at legs r by the types' fk_track from the last pose (converged: a
         step it refuses, e.g. a jump to another branch, stops the run), and the residual (m)."""
         arm = self.arm
-
-        def track(m, _, x, s):       # the pose and, in an extra column, 0 where Newton converged
-            out = m.fk_track(x, s, tol=FORWARD_FK_TOL)
-            return np.concatenate([np.asarray(out.poses, float), ~np.asarray(out.converged, bool)[..., None]], -1)
-
-        both = arm.per_module(track, r, self.pose, tail=(arm.dof + 1,))
-        res, failed = both[..., :-1], both[..., -1].any()
-        back = arm.per_module(lambda m, _, p: np.asarray(m.ik(p), float), res, tail=(arm.dof,))
-        resid = float(np.abs(back - r).max())
-        if failed or not np.all(np.isfinite(res)) or not resid <= FORWARD_CLOSURE_MAX:
+        res, failed = np.full(r.shape, np.nan), False
+        for mod, idx, _ in arm.groups:
+            out = mod.fk_track(r[idx, :mod.dof], self.pose[idx, :mod.dof], tol=FORWARD_FK_TOL)
+            res[idx, :mod.dof] = np.asarray(out.poses, float)
+            failed = failed or not np.all(out.converged)
+        back = arm.per_module(lambda m, _, p: np.asarray(m.ik(p), float), res, tail=(arm.dof,), legwise_out=True)
+        resid = float(np.abs(back - r)[self.mask].max())
+        if failed or not np.all(np.isfinite(res[self.mask])) or not resid <= FORWARD_CLOSURE_MAX:
             raise ShrmError(f"forward_dynamics: the legs' FK fails at legs {np.round(r, 6).tolist()} m (residual "
                             f"{resid:.3g} m): the motion reaches a singular pose")
         return res, resid
 
     def applied(self, t, r, rd):
+        """The applied forces (n, D) at t, legs r, rates rd (N; 0 on the padding)."""
         F = np.zeros_like(r) if self.forces is None else np.asarray(self.forces(t, r.copy(), rd.copy()), float)
-        if F.shape != r.shape or not np.all(np.isfinite(F)):
+        if F.shape != r.shape or not np.all(np.isfinite(F[self.mask])):
             raise ShrmError(f"forward_dynamics: leg_forces(t, legs, leg_rates) must return finite (n, dof) = "
-                            f"{r.shape} forces (N), got {F.shape} at t = {t:g} s")
-        return F
+                            f"{r.shape} forces (N) (any value beyond a module's dof), got {F.shape} at t = {t:g} s")
+        return np.where(self.mask, F, 0.0)
 
     def __call__(self, t, r, rd, *, keep=False):
         """(r'', dw/dt, the sample's record or None) at time t (s), legs r, rates rd (n, dof)."""
@@ -137,17 +138,19 @@ class _Model:
         K = len(self.unit)
         res = inverse_dynamics(self.arm, r, rd, self.unit, self.inertia, load=self.load,
                                poses=np.broadcast_to(pose, (K,) + pose.shape))
-        F0 = res.leg_forces[0].ravel()
-        A = (res.leg_forces[1:].reshape(K - 1, -1) - F0).T          # column k: e_k's forces
+        m = self.mask
+        F0 = res.leg_forces[0][m]
+        A = (res.leg_forces[1:][:, m] - F0).T                       # column k: e_k's forces
         F = self.applied(t, r, rd)
-        rdd = np.linalg.solve(A, F.ravel() - F0).reshape(r.shape)
-        load_power = float(np.sum(res.part("load")[0] * rd))
-        dw = -float(np.sum(F * rd)) + load_power
+        rdd = np.where(m, 0.0, np.nan)
+        rdd[m] = np.linalg.solve(A, F[m] - F0)
+        v = rd[m]
+        load_power = float(np.sum(res.part("load")[0][m] * v))
+        dw = -float(np.sum(F[m] * v)) + load_power
         if not keep:
             return rdd, dw, None
-        v = rd.ravel()
-        rec = dict(pose=pose, rdd=rdd, F=F, T=-0.5 * v @ A @ v, V=float(potential_energy(self.arm, pose, self.inertia)),
-                   P=float(np.sum(F * rd)), resid=resid)
+        rec = dict(pose=pose, rdd=rdd, F=np.where(m, F, np.nan), T=-0.5 * v @ A @ v,
+                   V=float(potential_energy(self.arm, pose, self.inertia)), P=float(np.sum(F[m] * v)), resid=resid)
         return rdd, dw, rec
 
 
@@ -175,7 +178,7 @@ def _checked(arm, inertia, legs0, leg_rates0, t_span, dt, poses0, load, where):
     if not (np.isfinite(t0) and np.isfinite(t1) and t1 > t0 and np.isfinite(dt) and dt > 0):
         raise ShrmError(f"{where}: t_span must be (t0, t1) with t1 > t0 (s) and dt > 0 (s), got {t_span!r}, {dt!r}")
     if poses0 is None:
-        poses0 = arm.per_module(lambda m, _, x: m.continuation(x)[0], r, tail=(arm.dof,))
+        poses0 = arm.per_module(lambda m, _, x: m.continuation(x)[0], r, tail=(arm.dof,), legwise_out=True)
     poses0 = arm.check_array(poses0, "poses0", where)
     load = None if load is None else as_array(load, "load", where, tail=(6,))
     if load is not None and load.shape != (6,):

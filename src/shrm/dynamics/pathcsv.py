@@ -54,8 +54,9 @@ def _column(head, body, name, path):
 
 
 def read_leg_path(path, modules):
-    """(times (N,) s, legs (N, n, dof) m, poses (N, n, dof) or None) of a path CSV file for
-    ``modules`` (the arm's module objects; the module docstring's columns)."""
+    """(times (N,) s, legs (N, n, D) m, poses (N, n, D) or None) of a path CSV file for
+    ``modules`` (the arm's module objects; the module docstring's columns); D the largest dof,
+    NaN beyond a module's own (an arm mixing dofs)."""
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()
@@ -69,15 +70,29 @@ def read_leg_path(path, modules):
     t = _column(head, body, "t_s", path)
     if not np.all(np.diff(t) > 0):
         raise ShrmError(f"{path}: the times t_s must increase strictly")
-    legs = np.stack([_column(head, body, c, path) for c in need[1:]], -1).reshape(len(t), len(modules), -1)
-    if not (legs > 0).all():
+    legs = _per_leg(np.stack([_column(head, body, c, path) for c in need[1:]], -1), modules)
+    if not (legs[:, _mask(modules)] > 0).all():
         raise ShrmError(f"{path}: every leg length must be positive (m)")
     pose = [_pose_col(i, p, u) for i, m in enumerate(modules, 1) for p, u in zip(m.pose_names, m.pose_units)]
     given = [c in head for c in pose]
     if any(given) and not all(given):
         raise ShrmError(f"{path}: pose columns for some modules but not {pose[given.index(False)]!r}: all or none")
-    poses = np.stack([_column(head, body, c, path) for c in pose], -1).reshape(legs.shape) if all(given) else None
+    poses = _per_leg(np.stack([_column(head, body, c, path) for c in pose], -1), modules) if all(given) else None
     return t, legs, poses
+
+
+def _mask(modules):
+    """(n, D) bool: True on module k's first dof_k columns (D the largest dof)."""
+    return np.arange(max(m.dof for m in modules))[None, :] < np.array([m.dof for m in modules])[:, None]
+
+
+def _per_leg(flat, modules):
+    """The columns (N, sum dof_k) of the modules in order as a per-leg array (N, n, D), NaN
+    beyond each module's dof (the layout of an arm mixing dofs, :mod:`shrm.arm.model`)."""
+    mask = _mask(modules)
+    out = np.full((len(flat),) + mask.shape, np.nan)
+    out[:, mask] = flat
+    return out
 
 
 def leg_motion(times, legs):
@@ -111,19 +126,31 @@ def forces_csv(modules, times, legs, rates, accels, res):
     g, q, ld = res.part("gravity"), res.part("inertia"), res.part("load")
     for k in range(len(times)):
         row = [k, repr(float(times[k])), repr(float(res.power[k]))]
-        for i in range(len(modules)):
-            for j in range(legs.shape[-1]):
+        for i, m in enumerate(modules):
+            for j in range(m.dof):
                 row += [repr(float(x[k, i, j])) for x in (legs, rates, accels, res.leg_forces, g, q, ld)]
-            row += [repr(float(x)) for x in res.constraint_forces[k, i]]
+            row += [repr(float(x)) for x in res.constraint_forces[k, i, :6 - m.dof]]
         w.writerow(row)
     return buf.getvalue()
 
 
 def forces_json(modules, times, legs, rates, accels, res):
-    """The forces along a path as plain data (the JSON of ``shrm dynamics --json``)."""
+    """The forces along a path as plain data (the JSON of ``shrm dynamics --json``): per sample
+    and module a list of its own legs' values (dof_k of them: an arm mixing dofs gives lists of
+    the modules' own lengths, no padding) and of its constraint forces (6 - dof_k)."""
+    per_leg = lambda x: _ragged(x, modules, lambda m: m.dof)
     return {"times_s": times, "leg_names": [list(m.leg_names[:m.dof]) for m in modules],
-            "legs_m": legs, "leg_rates_mps": rates, "leg_accels_mps2": accels, "leg_forces_N": res.leg_forces,
-            "gravity_N": res.part("gravity"), "inertia_N": res.part("inertia"), "load_N": res.part("load"),
+            "legs_m": per_leg(legs), "leg_rates_mps": per_leg(rates), "leg_accels_mps2": per_leg(accels),
+            "leg_forces_N": per_leg(res.leg_forces), "gravity_N": per_leg(res.part("gravity")),
+            "inertia_N": per_leg(res.part("inertia")), "load_N": per_leg(res.part("load")),
             "constraint_names": [list(m.spring_names[m.dof:]) for m in modules],
-            "constraint_forces": res.constraint_forces, "power_W": res.power, "engine": res.engine,
-            "sign": "tension positive"}
+            "constraint_forces": _ragged(res.constraint_forces, modules, lambda m: 6 - m.dof),
+            "power_W": res.power, "engine": res.engine, "sign": "tension positive"}
+
+
+def _ragged(x, modules, width):
+    """Nested lists [sample][module][:width(module)] of an array (N, n, D)."""
+    ws = [width(m) for m in modules]
+    if len(set(ws)) == 1 and np.shape(x)[-1] == ws[0]:
+        return np.asarray(x, float).tolist()
+    return [[r[:w] for r, w in zip(row, ws)] for row in np.asarray(x, float).tolist()]
