@@ -96,12 +96,17 @@ def _per_leg(flat, modules):
 
 
 def leg_motion(times, legs):
-    """Leg rates (m/s) and accelerations (m/s^2) (N, n, dof) of the cubic spline through the
-    samples (the module docstring)."""
+    """Leg rates (m/s) and accelerations (m/s^2) (N, n, D) of the cubic spline through the
+    samples (the module docstring); NaN where the legs are NaN in every sample (the padding of
+    an arm mixing dofs)."""
     from scipy.interpolate import CubicSpline
 
-    s = CubicSpline(times, legs, axis=0, bc_type="not-a-knot" if len(times) > 2 else "natural")
-    return s(times, 1), s(times, 2)
+    legs = np.asarray(legs, float)
+    own = np.isfinite(legs).all(0)
+    s = CubicSpline(times, legs[:, own], axis=0, bc_type="not-a-knot" if len(times) > 2 else "natural")
+    rates, accels = np.full(legs.shape, np.nan), np.full(legs.shape, np.nan)
+    rates[:, own], accels[:, own] = s(times, 1), s(times, 2)
+    return rates, accels
 
 
 def force_columns(modules):

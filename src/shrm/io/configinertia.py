@@ -14,7 +14,8 @@ Schema (SI units; a mass not given is zero, and so is its inertia)::
     legs = { cylinder_mass = 1.2, cylinder_center = 0.3, cylinder_inertia = [0.02, 0.002],
              piston_mass = 0.6, piston_center = 0.25, piston_inertia = [0.01, 0.001] }
                                       # one table for every leg of the module's legs_layout, or a
-                                      #   list of one table per leg (its order); kg, m along the
+                                      #   list of one table per leg (its order; as many as
+                                      #   the type has legs); kg, m along the
                                       #   leg (the cylinder's from the base joint, the piston's
                                       #   from the platform joint), (I_t, I_a) kg m^2
     [[modules]]
@@ -111,7 +112,10 @@ def merged(own, top, where, count):
     if own is None and top is None:
         return None
     if own is None:
-        return module_inertia(top, "inertia", count)
+        try:
+            return module_inertia(top, "inertia", count)
+        except ShrmError as e:          # a list of legs that fits another type's modules
+            raise ShrmError(f"{e} for {where}; give that module its own {where}.inertia.legs") from None
     _unknown(_table(own, f"{where}.inertia"), _MODULE, f"{where}.inertia")
     names = {k: (f"{where}.inertia" if k in own else "inertia") for k in _MODULE}
     d = {**(top or {}), **own}
