@@ -100,7 +100,7 @@ def mujoco_inverse_dynamics(arm, legs, poses, rates, accels, inertia, *, load=No
         mujoco.mj_jac(m, d, jp, jr, d.xpos[top], top)
         tau -= jp.T @ load[:3] + jr.T @ load[3:]
     lam = np.linalg.lstsq(A.T, tau, rcond=None)[0]
-    F = np.zeros(np.shape(legs))
+    F = np.where(arm.leg_mask, 0.0, np.nan)                # NaN: the padding of a mixed arm
     for row, (i, j) in locks.items():
         F[i, j] = -lam[row]
     return MujocoDynamics(leg_forces=F, closure_residual=closure, force_residual=float(np.abs(A.T @ lam - tau).max()),

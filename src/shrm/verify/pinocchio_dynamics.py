@@ -206,7 +206,7 @@ def pinocchio_inverse_dynamics(arm, legs, poses, rates, accels, inertia, *, load
     a = np.linalg.solve(A, rhs)
     tau = np.array(pin.rnea(model, data, q, v, a)) + _load_tau(pin, arm, model, data, loops, q, load)
     lam = np.linalg.lstsq(A.T, tau, rcond=None)[0]
-    F = np.zeros(np.shape(legs))
+    F = np.where(arm.leg_mask, 0.0, np.nan)                # NaN: the padding of a mixed arm
     k = 3 * len(loops.pairs)
     for row, (_, i, j) in enumerate(loops.locks):
         F[i, j] = -lam[k + row]
@@ -235,7 +235,7 @@ def pinocchio_forward_accelerations(arm, legs, poses, rates, leg_forces, inertia
         tau[dof] -= leg_forces[i][j]
     K = np.block([[M, C.T], [C, np.zeros((k, k))]])
     a = np.linalg.solve(K, np.r_[tau - h, -gamma])[:model.nv]
-    out = np.zeros(np.shape(legs))
+    out = np.where(arm.leg_mask, 0.0, np.nan)
     for dof, i, j in loops.locks:
         out[i, j] = a[dof]
     return out
