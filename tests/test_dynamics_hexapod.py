@@ -15,15 +15,15 @@ from test_dynamics import _end_power, _random_inertia
 
 #: 1 (relative to the largest |(d/dt J) t|).  The hexapod's Jacobian rate against central
 #: differences of J along a motion (step 1e-5 s): truncation h^2 and rounding eps/h, measured
-#: 3e-11.
+#: 8e-11.
 RATE_REL = 1e-8
 #: 1 (relative to sum |F_j r_j'| over the parts).  Power balance, as tests/test_dynamics.py's
-#: POWER_REL but the bound 1e-9 of docs/dynamics.md: measured 2e-11 .. 2e-10 on these two arms.
+#: POWER_REL but the bound 1e-9 of docs/dynamics.md: measured 2e-12 .. 1.8e-10 on these two arms.
 POWER_REL = 1e-9
 #: 1 (relative).  At rest against the statics: the same forces by another product of the same
-#: Jacobians: rounding, measured 1e-15.
+#: Jacobians: rounding, measured 4e-16.
 STATICS_REL = 1e-12
-#: 1 (relative).  The compiled route against the numpy one: rounding, measured 1e-15.
+#: 1 (relative).  The compiled route against the numpy one: rounding, measured 6e-16.
 ROUTES_REL = 1e-12
 
 
