@@ -197,7 +197,8 @@ def forward_dynamics(arm, inertia, legs0, leg_rates0, leg_forces, t_span, *, dt,
         The bodies' masses (kg) and inertias (kg m^2), the payload and gravity (m/s^2)
         (:mod:`.inertia`).
     legs0, leg_rates0 : array-like, shape (n, dof)
-        The initial leg lengths (m) and rates (m/s).
+        The initial leg lengths (m) and rates (m/s); on an arm mixing dofs (n, D), the padding
+        beyond a module's dof ignored (NaN in the result's per-leg arrays).
     leg_forces : callable or None
         ``leg_forces(t, legs, leg_rates)`` -> (n, dof): the applied leg forces (N, tension
         positive, the sign of :func:`.inverse.inverse_dynamics`) at time t (s), legs (m) and
