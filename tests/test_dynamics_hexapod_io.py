@@ -60,16 +60,25 @@ def test_a_hexapods_six_legs_in_the_config():
 
 
 def _path_file(tmp_path, arm, legs0):
-    """t_s and each module's own legs (3 or 6 columns), legs0 + 0.01 sin(3 t) (m)."""
+    """t_s, each module's own legs (3 or 6 columns), legs0 + 0.01 sin(3 t) (m), and its pose
+    (the FK tracked from the working mode at legs0, sample by sample)."""
     t = np.linspace(0.0, 0.5, 6)
     legs = legs0 + 0.01 * np.sin(3 * t)[:, None, None]
-    cols = [(i, j, r) for i, m in enumerate(arm.modules) for j, r in enumerate(m.leg_names)]
-    head = ["t_s"] + [f"m{i + 1}_{r}_m" for i, _, r in cols]
-    rows = [",".join(head)] + [",".join(repr(float(x)) for x in [tk] + [lk[i, j] for i, j, _ in cols])
-                               for tk, lk in zip(t, legs)]
+    pose = arm.per_module(lambda m, _, x: m.continuation(x)[0], legs0, tail=(arm.dof,), legwise_out=True)
+    poses = []
+    for lk in legs:
+        pose = arm.per_module(lambda m, _, x, s: m.fk_track(x, s, tol=1e-15).poses, lk, pose, tail=(arm.dof,),
+                              legwise_out=True)
+        poses.append(pose)
+    cols = [(i, j, f"m{i + 1}_{r}_m") for i, m in enumerate(arm.modules) for j, r in enumerate(m.leg_names)]
+    pcols = [(i, j, f"m{i + 1}_{q}_{u}") for i, m in enumerate(arm.modules)
+             for j, (q, u) in enumerate(zip(m.pose_names, m.pose_units))]
+    head = ["t_s"] + [c for _, _, c in cols + pcols]
+    rows = [",".join(head)] + [",".join(repr(float(x)) for x in [tk] + [lk[i, j] for i, j, _ in cols]
+                                        + [pk[i, j] for i, j, _ in pcols]) for tk, lk, pk in zip(t, legs, poses)]
     p = tmp_path / "path.csv"
     p.write_text("\n".join(rows) + "\n")
-    return p, t, legs
+    return p, t, legs, np.array(poses)
 
 
 def test_shrm_dynamics_of_a_mixed_arm(tmp_path, capsys):
@@ -78,12 +87,12 @@ def test_shrm_dynamics_of_a_mixed_arm(tmp_path, capsys):
     cfgp = _config(tmp_path)
     cfg = load_config(cfgp)
     arm = Arm.from_config(cfg)
-    p, t, legs = _path_file(tmp_path, arm, np.array(arm.legs))
+    p, t, legs, poses = _path_file(tmp_path, arm, np.array(arm.legs))
     out = tmp_path / "forces.csv"
     assert main(["dynamics", str(cfgp), "--path", str(p), "-o", str(out), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     rd, rdd = leg_motion(t, legs)
-    ref = inverse_dynamics(arm, legs, rd, rdd, cfg.arm_inertia(), load=np.r_[cfg.force, cfg.torque])
+    ref = inverse_dynamics(arm, legs, rd, rdd, cfg.arm_inertia(), load=np.r_[cfg.force, cfg.torque], poses=poses)
     assert [len(x) for x in doc["leg_forces_N"][0]] == [3, 3, 6, 6]
     assert [len(x) for x in doc["constraint_forces"][0]] == [3, 3, 0, 0]
     assert doc["leg_forces_N"][4][0] == ref.leg_forces[4, 0, :3].tolist()

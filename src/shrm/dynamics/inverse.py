@@ -194,7 +194,7 @@ def inverse_dynamics(arm, legs, leg_rates, leg_accels, inertia, *, load=None, po
     legs : array-like, shape (..., n, dof)
         Leg lengths (m).  On an arm mixing dofs every per-leg array is (..., n, D), D the
         largest dof, its padding beyond a module's dof ignored (:attr:`~shrm.arm.model.Arm.leg_mask`;
-        docs/dynamics.md, "Hexapod arms and arms mixing dofs").
+        docs/dynamics.md, "Arms of six-leg modules and arms mixing dofs").
     leg_rates : array-like, shape (..., n, dof)
         Leg rates (m/s).
     leg_accels : array-like, shape (..., n, dof)
