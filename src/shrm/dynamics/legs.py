@@ -83,7 +83,8 @@ def _free_force(kind, axis, Rb, U, M, r):
         return cross(U, M) / rr
     if kind == "P":
         return np.zeros_like(M)
-    t = np.einsum("...ab,...b->...a", Rb, np.asarray(axis, float))      # axis (3,) or (k, 3)
+    axis = np.asarray(axis, float)                  # (3,), or (k, 3) of k modules side by side
+    t = np.einsum("...ab,b->...a" if axis.ndim == 1 else "...ab,...b->...a", Rb, axis)
     if kind == "R":
         e = cross(t, U)
         return -(_dot(t, M)[..., None] / rr) * e
