@@ -103,6 +103,10 @@ class _Model:
         self.pose = pose
         self.mask = np.asarray(arm.leg_mask)              # the legs (n, D); False on the padding
         N = int(self.mask.sum())
+        #: the real legs' entries (..., N) of per-leg arrays (..., n, D); a reshape where there is
+        #: no padding (the arithmetic of an arm of one dof as it always was, bit for bit)
+        self.own = ((lambda x: x.reshape(x.shape[:-2] + (-1,))) if self.mask.all()
+                    else (lambda x: x[..., self.mask]))
         self.unit = np.zeros((N + 1, arm.n, arm.dof))
         self.unit[1:, self.mask] = np.eye(N)
 
@@ -138,19 +142,19 @@ class _Model:
         K = len(self.unit)
         res = inverse_dynamics(self.arm, r, rd, self.unit, self.inertia, load=self.load,
                                poses=np.broadcast_to(pose, (K,) + pose.shape))
-        m = self.mask
-        F0 = res.leg_forces[0][m]
-        A = (res.leg_forces[1:][:, m] - F0).T                       # column k: e_k's forces
+        m, own = self.mask, self.own
+        F0 = own(res.leg_forces[0])
+        A = (own(res.leg_forces[1:]) - F0).T                        # column k: e_k's forces
         F = self.applied(t, r, rd)
         rdd = np.where(m, 0.0, np.nan)
-        rdd[m] = np.linalg.solve(A, F[m] - F0)
-        v = rd[m]
-        load_power = float(np.sum(res.part("load")[0][m] * v))
-        dw = -float(np.sum(F[m] * v)) + load_power
+        rdd[m] = np.linalg.solve(A, own(F) - F0)
+        v = own(rd)
+        load_power = float(np.sum(own(res.part("load")[0]) * v))
+        dw = -float(np.sum(own(F) * v)) + load_power
         if not keep:
             return rdd, dw, None
         rec = dict(pose=pose, rdd=rdd, F=np.where(m, F, np.nan), T=-0.5 * v @ A @ v,
-                   V=float(potential_energy(self.arm, pose, self.inertia)), P=float(np.sum(F[m] * v)), resid=resid)
+                   V=float(potential_energy(self.arm, pose, self.inertia)), P=float(np.sum(own(F) * v)), resid=resid)
         return rdd, dw, rec
 
 
