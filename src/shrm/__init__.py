@@ -6,6 +6,7 @@ units in :mod:`shrm.conventions`):
 - :func:`module_ik`, :func:`module_fk_all`, :func:`module_fk_track` -- one module
 - :func:`arm_fk` -- the whole arm's frames; :func:`arm_ik` -- leg lengths for an end pose (docs/ik.md);
   :func:`arm_ik_redundant` -- the same, clear of obstacles and best for secondary objectives (docs/redundancy.md)
+  and :func:`follow_the_leader` -- an insertion along a curve, the body following the tip
 - :func:`module_jacobian`, :func:`arm_velocity` -- velocities
 - :func:`arm_statics` -- forces, deflections, compliance and stiffness
 - :class:`Arm` of module objects (:class:`UpsPsRps`, any :class:`ModuleType`) and twist angles:
@@ -26,6 +27,7 @@ __version__ = "0.1.0"
 #: the module of each public name (imported on first use)
 _PUBLIC = {
     ".arm.fk": ("ArmFrames", "arm_fk_modules"),
+    ".arm.follow": ("FollowResult", "LeaderCurve", "follow_the_leader"),
     ".arm.ik": ("ArmIK", "arm_ik"),
     ".arm.model": ("Arm",),
     ".arm.redundancy": ("RedundantIK", "arm_ik_redundant"),

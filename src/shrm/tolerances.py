@@ -351,3 +351,34 @@ REDUNDANCY_FD_STEP = 1e-6
 #: 1.  SLSQP's ftol of the null-space QP (:func:`shrm.arm.redundancy.step.qp_step`): the step is
 #: a distance of m^2 ~ 1e-4; this is rounding.
 REDUNDANCY_QP_FTOL = 1e-14
+
+# ---------------------------------------------------------------- follow-the-leader (shrm.arm.follow)
+#: m per m of module size.  Default bound of the distance of every platform centre o_i from the
+#: leader curve (:func:`shrm.arm.follow.follow_the_leader`): a step whose fit leaves a centre
+#: farther is reported (status "deviation", with its step and module).
+FOLLOW_POSITION_TOL_DEFAULT = 1e-3
+#: rad.  Default bound of the angle between a platform's z axis and the curve's tangent at its
+#: station.  A module whose centre moves along its base's z axis (the paper's type) points along
+#: the chord to the next centre, half the chord's turn off the tangent: 0.15 rad allows a bend of
+#: about 0.3 rad per module.
+FOLLOW_ANGLE_TOL_DEFAULT = 0.15
+#: 1 (per rad, against 1 per module size of the positions).  Weight of the tangent residual
+#: (z_i x t) in the follow-the-leader fit: small, so the centres sit on the curve and the
+#: frames turn with it as far as the module allows.
+FOLLOW_TANGENT_WEIGHT = 0.01
+#: 1 (per module size).  Weight of a leg's excess over its stroke (less FOLLOW_STROKE_INSET) in the
+#: fit: a stiff one-sided penalty; the result's legs are checked against the strokes themselves.
+FOLLOW_STROKE_WEIGHT = 1e3
+#: m per m of module size.  The fit keeps the legs this far inside their strokes.
+FOLLOW_STROKE_INSET = 1e-6
+#: m per m of module size (rad for angles).  Forward-difference step of the fit's Jacobian
+#: (error ~1e-7 relative: the Gauss-Newton steps still converge to FOLLOW_STEP_TOL).
+FOLLOW_FD_STEP = 1e-7
+#: m per m of module size (rad for angles).  The fit stops when its Gauss-Newton step is below
+#: this in every pose coordinate (the deviations are measured at the pose reached, not predicted).
+FOLLOW_STEP_TOL = 1e-7
+#: 1.  Gauss-Newton iterations of one follow-the-leader step (default ``max_iter``).
+FOLLOW_MAX_ITER_DEFAULT = 30
+#: m.  A tip path whose first point is nearer the base origin o_0 than this starts there; else
+#: the curve is the straight segment from o_0 to it, then the path.
+FOLLOW_BASE_GAP = 1e-9

@@ -1,0 +1,114 @@
+"""One step of follow-the-leader: the arm's pose coordinates fitted so that every platform
+centre o_i sits at its station on the leader curve and its z axis along the curve's tangent
+(docs/redundancy.md, "Follow-the-leader").
+
+Unknowns: the pose coordinates q (n, dof) of every module (each type's own, m and rad).  The
+residual, in pure numbers: (o_i(q) - x_i) / L_i (3 per module: x_i the station, L_i the module's
+size), FOLLOW_TANGENT_WEIGHT (z_i(q) x t_i) (3 per module: t_i the tangent) and
+FOLLOW_STROKE_WEIGHT times each leg's excess over its stroke (inset by FOLLOW_STROKE_INSET L_i)
+over L_i.  Gauss-Newton (damped, backtracking) from a warm start; the Jacobian by forward
+differences of the frames of all the perturbed poses in one batch, computed by the type's
+compiled chained frames where it has them (:func:`shrm.arm.fk.compiled_frames_kernels`), else
+by :func:`shrm.arm.fk.arm_fk_modules`.  Leg lengths are the distances between the joint centres
+of :meth:`~shrm.modules.base.ModuleType.legs_layout` (the actuated legs), read off the same
+frames, so each iteration is one batched frame computation.
+"""
+import numpy as np
+
+from ...tolerances import FOLLOW_FD_STEP, FOLLOW_STEP_TOL, FOLLOW_STROKE_INSET, FOLLOW_STROKE_WEIGHT, \
+    FOLLOW_TANGENT_WEIGHT
+
+#: relative Levenberg damping of the normal equations (rounding, not regularisation)
+_DAMP = 1e-12
+
+
+class ChainFit:
+    """The fixed parts of the fit for one arm: free coordinates, units, actuated legs' joint
+    centres (m_i0 and m_i1), strokes, the frame routine and its scratch."""
+
+    def __init__(self, arm, engine=None):
+        from ...engine import resolve
+        from ..fk import compiled_frames_kernels
+
+        self.arm, n, dof = arm, arm.n, arm.dof
+        self.size = np.asarray(arm.sizes, float)
+        self.free = np.flatnonzero(arm.leg_mask.ravel())
+        unit = np.array([[self.size[k] if (j < m.dof and m.pose_units[j] == "m") else 1.0 for j in range(dof)]
+                         for k, m in enumerate(arm.modules)])
+        self.h = FOLLOW_FD_STEP * unit.ravel()[self.free]
+        self.unit = unit.ravel()[self.free]
+        self.b, self.p = np.zeros((n, dof, 3)), np.zeros((n, dof, 3))
+        for k, m in enumerate(arm.modules):
+            for j, leg in enumerate(m.legs_layout()[:m.dof]):
+                self.b[k, j], self.p[k, j] = leg.base, leg.platform
+        self.bT, self.pT = np.swapaxes(self.b, 1, 2).copy(), np.swapaxes(self.p, 1, 2).copy()
+        L = self.size[:, None]
+        self.lo = arm.leg_bounds[..., 0] + FOLLOW_STROKE_INSET * L
+        self.hi = arm.leg_bounds[..., 1] - FOLLOW_STROKE_INSET * L
+        self.mask = arm.leg_mask
+        self.kern = compiled_frames_kernels(arm) if resolve(engine) == "numba" else None
+        self.engine = engine
+        ang = np.asarray(arm.twist_angles, float)
+        self.cs = (np.cos(ang), np.sin(ang))
+        A = len(self.free) + 1
+        self.scratch = (np.empty((A, n, 4, 4)), np.empty((A, n, 4, 4)))
+
+    def frames(self, Q):
+        """Base and platform frames (A, n, 4, 4) (m_i0, m_i1 -> m_10) of poses Q (A, n, dof)."""
+        if self.kern is not None:
+            B, P = (s[:len(Q)] for s in self.scratch)
+            self.kern.arm_frames(np.ascontiguousarray(Q), self.cs[0], self.cs[1], B, P)
+            return B, P
+        from ..fk import arm_fk_modules
+
+        f = arm_fk_modules(self.arm, Q, engine=self.engine)
+        return f.base2world, f.platform2world
+
+    def legs(self, B, P):
+        """Actuated leg lengths (A, n, dof) (m; 0 on padding) from frames (A, n, 4, 4)."""
+        a = B[..., :3, :3] @ self.bT + B[..., :3, 3:]        # (A, n, 3, dof) joint centres in m_10
+        c = P[..., :3, :3] @ self.pT + P[..., :3, 3:]
+        d = c - a
+        return np.sqrt(np.sum(d * d, axis=-2))
+
+    def residual(self, B, P, x, t):
+        """Residuals (A, M) (module docstring) of frames (A, n, 4, 4) against stations x and unit
+        tangents t (n, 3) (m_10), and the legs (A, n, dof) (m)."""
+        legs = self.legs(B, P)
+        pos = (P[..., :3, 3] - x) / self.size[:, None]
+        z = P[..., :3, 2]
+        ang = FOLLOW_TANGENT_WEIGHT * (z[..., [1, 2, 0]] * t[:, [2, 0, 1]] - z[..., [2, 0, 1]] * t[:, [1, 2, 0]])
+        over = np.maximum(legs - self.hi, 0.0) + np.minimum(legs - self.lo, 0.0)
+        st = np.where(self.mask, FOLLOW_STROKE_WEIGHT * over / self.size[:, None], 0.0)
+        A = len(P)
+        return np.concatenate([pos.reshape(A, -1), ang.reshape(A, -1), st.reshape(A, -1)], axis=1), legs
+
+    def solve(self, q, x, t, max_iter):
+        """Fitted poses (n, dof) from the start q, with their frames B, P (n, 4, 4), legs (n, dof)
+        (m), the iterations and whether the step fell below FOLLOW_STEP_TOL."""
+        m, shape = len(self.free), q.shape
+        q = np.array(q, float)
+        prev, best = None, np.inf
+        for it in range(1, max_iter + 1):
+            Q = np.repeat(q.reshape(1, -1), m + 1, axis=0)
+            Q[np.arange(1, m + 1), self.free] += self.h
+            B, P = self.frames(Q.reshape((m + 1,) + shape))
+            R, legs = self.residual(B, P, x, t)
+            cost = float(R[0] @ R[0])
+            if prev is not None and not cost <= best:      # backtrack: half the last step
+                q, dq = prev, 0.5 * dq
+                if np.max(np.abs(dq) / self.unit) < FOLLOW_STEP_TOL:
+                    break
+                q = q.copy()
+                q.reshape(-1)[self.free] += dq
+                continue
+            best, out = cost, (q.copy(), B[0].copy(), P[0].copy(), legs[0].copy())
+            J = (R[1:] - R[0]) / self.h[:, None]              # (m, M)
+            H = J @ J.T
+            H[np.diag_indices(m)] *= 1.0 + _DAMP
+            dq = -np.linalg.solve(H, J @ R[0])
+            if np.max(np.abs(dq) / self.unit) < FOLLOW_STEP_TOL:
+                return out + (it, True)
+            prev = q.copy()
+            q.reshape(-1)[self.free] += dq
+        return out + (it, False)

@@ -1,0 +1,161 @@
+"""Follow-the-leader insertion of a fixed-base arm along a curve (docs/redundancy.md).
+
+The arm's base is fixed (m_10, as everywhere in shrm), so the arm is inserted by lengthening:
+at step k the tip is at arc length s_k along the leader curve (a polyline from the base origin,
+:class:`.curve.LeaderCurve`) and module i's centre o_i at the station w_i s_k, w_i the share of
+the start shape's centre chain up to o_i.  Every centre therefore stays on the curve the tip
+traced (the body follows the tip), and the modules lengthen together, which spreads the
+insertion over all the strokes.  Each step fits the pose coordinates (:class:`.fit.ChainFit`)
+from the previous step's (extrapolated), so the modules stay on the branch they were on; the
+legs are the type's IK (:meth:`~shrm.modules.base.ModuleType.ik`) of the fitted poses.
+
+Checks, in order, each naming the first step and module where it fails: the fit converged; every
+centre within ``tol_position`` of the curve and every frame within ``tol_angle`` of its tangent;
+every leg inside its stroke; every module on its working branch
+(:func:`shrm.arm.branch.off_working_branch`); with a scene, every clearance >= its margin.
+"""
+import numpy as np
+
+from ...errors import ShrmError
+from ...tolerances import FOLLOW_ANGLE_TOL_DEFAULT, FOLLOW_MAX_ITER_DEFAULT, FOLLOW_POSITION_TOL_DEFAULT
+from .checks import checked
+from .curve import LeaderCurve
+from .fit import ChainFit
+from .result import FollowResult
+
+WHERE = "follow_the_leader"
+#: default number of steps of the insertion
+STEPS_DEFAULT = 50
+
+
+def _start(arm, start, engine):
+    """Start legs (n, dof) (m) and their working poses."""
+    from ..working_mode import working_modes
+
+    legs = arm.legs if start is None else start
+    if legs is None:
+        raise ShrmError(f"{WHERE}: the arm has no nominal legs; give start legs (n, dof) in m")
+    legs = arm.check_array(legs, "start", WHERE, positive=True)
+    return legs, working_modes(arm, legs[None], WHERE, engine=engine)[0]
+
+
+def _stations(arm, poses0):
+    """Each centre's share (n,) of the start shape's centre chain (o_0 = 0, o_1, ..., o_n)."""
+    from ..fk import arm_fk_modules
+
+    o = np.vstack([np.zeros(3), arm_fk_modules(arm, poses0[None]).centers[0]])
+    d = np.linalg.norm(np.diff(o, axis=0), axis=-1)
+    return np.cumsum(d) / d.sum(), float(d.sum())
+
+
+def _insertion(curve, insertion, steps, chain_length, prepended):
+    if insertion is None:
+        s0 = curve.s[1] if prepended else min(chain_length, curve.length)
+        return np.linspace(s0, curve.length, int(steps))
+    s = np.asarray(insertion, float).ravel()
+    if not s.size or not np.all(np.isfinite(s)) or np.any(s <= 0) or np.any(s > curve.length * (1 + 1e-12)):
+        raise ShrmError(f"{WHERE}: insertion must be arc lengths in (0, {curve.length:.6g}] m (the curve's length)")
+    return s
+
+
+def follow_the_leader(arm, path, insertion=None, *, steps=STEPS_DEFAULT, start=None, scene=None, body=None,
+                      tol_position=None, tol_angle=FOLLOW_ANGLE_TOL_DEFAULT, max_iter=FOLLOW_MAX_ITER_DEFAULT,
+                      self_collision=True, engine=None):
+    """Insert the arm along the tip's path, the body following the tip (module docstring).
+
+    Parameters
+    ----------
+    arm : Arm
+        :class:`shrm.Arm`, with strokes or not.
+    path : array-like, shape (N, 3) or LeaderCurve
+        The tip's path (m, m_10); the curve runs from the base origin through it.
+    insertion : array-like, shape (K,), optional
+        The tip's arc length along the curve at each step (m).  Default: ``steps`` even steps
+        from the path's first point (or, for a path from the base origin, from the start
+        shape's length) to the curve's end.
+    steps : int
+        Steps of the default insertion.
+    start : array-like, shape (n, dof), optional
+        Start legs (m): their working poses start the first fit and set the stations (default
+        the arm's nominal legs).
+    scene, body : Scene, ArmBody, optional
+        Obstacles (:mod:`shrm.scene`) and the arm's covering: every step keeps the margin.
+    tol_position : float, optional
+        m, the bound of every centre's distance from the curve (default
+        FOLLOW_POSITION_TOL_DEFAULT times the mean module size).
+    tol_angle : float
+        rad, the bound of every frame's angle from the curve's tangent.
+    max_iter : int
+        Gauss-Newton iterations per step (the first step gets three times as many).
+    self_collision : bool
+        With a scene, keep modules at least two apart clear of each other too.
+    engine : {None, "auto", "numba", "numpy"}
+        :mod:`shrm.engine`.
+
+    Returns
+    -------
+    FollowResult
+    """
+    from ..model import Arm
+
+    if not isinstance(arm, Arm):
+        raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
+    curve = path if isinstance(path, LeaderCurve) else LeaderCurve.from_tip_path(path, WHERE)
+    prepended = not isinstance(path, LeaderCurve) and np.linalg.norm(np.asarray(path, float)[0]) > 0
+    legs0, poses0 = _start(arm, start, engine)
+    w, chain = _stations(arm, poses0)
+    s = _insertion(curve, insertion, steps, chain, prepended)
+    tol_p = FOLLOW_POSITION_TOL_DEFAULT * float(np.mean(arm.sizes)) if tol_position is None else float(tol_position)
+    fit = ChainFit(arm, engine)
+    rows, fail = _run(fit, curve, w, s, poses0, float(tol_p), float(tol_angle), int(max_iter))
+    return checked(arm, curve, w, s, rows, fail, tol_p, tol_angle, scene, body, self_collision, engine)
+
+
+def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
+    """The fitted steps [(poses, legs, centres, z axes, deviation, angle, iterations)] and the first
+    failure (status, step, module, message) or None."""
+    rows, hist = [], [np.array(q, float)]
+    for k, sk in enumerate(s):
+        x, t = curve.at(sk * w)
+        guess = hist[-1] if len(hist) < 2 or k < 2 else _extrapolate(hist, s, k)
+        q, B, P, legs, it, conv = fit.solve(guess, x, t, max_iter * (3 if k == 0 else 1))
+        dev = curve.distance(P[:, :3, 3])
+        ang = np.arccos(np.clip(np.einsum("ni,ni->n", P[:, :3, 2], t), -1.0, 1.0))
+        if not conv:
+            return rows, ("not_converged", k, -1, f"step {k} (insertion {sk:.6g} m): the fit did not converge in "
+                                                  f"{it} iterations")
+        bad = _over(dev, tol_p, ang, tol_a)
+        if bad is not None:
+            i, what = bad
+            return rows, ("deviation", k, i, f"step {k} (insertion {sk:.6g} m): module {i + 1} is {what}")
+        j = _out_of_stroke(fit, legs)
+        if j is not None:
+            return rows, ("stroke", k, j, f"step {k} (insertion {sk:.6g} m): a leg of module {j + 1} would leave "
+                                          "its stroke")
+        rows.append((q, legs, P[:, :3, 3].copy(), dev, ang, it))
+        hist = (hist + [q])[-2:]
+    return rows, None
+
+
+def _extrapolate(hist, s, k):
+    """A linear extrapolation of the last two steps' poses to insertion s[k]."""
+    a, b = hist
+    ds = s[k - 1] - s[k - 2]
+    return b + (b - a) * ((s[k] - s[k - 1]) / ds if ds != 0 else 0.0)
+
+
+def _over(dev, tol_p, ang, tol_a):
+    """(module, phrase) of the first centre or frame beyond its tolerance, or None."""
+    i = np.flatnonzero((dev > tol_p) | (ang > tol_a))
+    if not i.size:
+        return None
+    i = int(i[0])
+    if dev[i] > tol_p:
+        return i, f"{dev[i]:.4g} m off the curve (tolerance {tol_p:.4g} m)"
+    return i, f"turned {ang[i]:.4g} rad from the curve's tangent (tolerance {tol_a:.4g} rad)"
+
+
+def _out_of_stroke(fit, legs):
+    lo, hi = fit.arm.leg_bounds[..., 0], fit.arm.leg_bounds[..., 1]
+    bad = np.flatnonzero(np.any(fit.mask & ((legs < lo) | (legs > hi)), axis=-1))
+    return int(bad[0]) if bad.size else None
