@@ -1,4 +1,4 @@
-"""Command-line interface: ``shrm solve|verify|export-mjcf|plot|view|sweep|ik|path|dynamics CONFIG``, ``shrm warmup``.
+"""Command-line interface: ``shrm solve|verify|export-mjcf|plot|view|sweep|ik|path|follow|dynamics CONFIG``, ``shrm warmup``.
 
 Errors print one line on stderr and exit with code 2 (no traceback); so does an exception that
 is a bug of shrm rather than of the input (``internal error``, with its type and place).
@@ -21,7 +21,7 @@ from .tolerances import RESIDUAL_TOL_DEFAULT
 #: modules that add sub-commands; each has ``add_subcommands(subparsers)`` and imports its
 #: heavy dependencies lazily, inside the handlers
 PLUGINS = ("shrm.verify.cli", "shrm.viz.cli", "shrm.sweep.cli", "shrm.arm.ik_cli", "shrm.arm.path.cli",
-           "shrm.dynamics_cli")
+           "shrm.dynamics_cli", "shrm.arm.follow.cli")
 
 
 #: an argument that is a negative number, in any float form (argparse's own misses exponents)

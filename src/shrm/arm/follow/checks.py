@@ -43,7 +43,8 @@ def checked(arm, curve, w, s, rows, fail, tol_p, tol_a, scene, body, self_collis
                         centres=np.array([r[2] for r in rows]).reshape(-1, n, 3)[cut],
                         deviation=np.array([r[3] for r in rows]).reshape(-1, n)[cut],
                         angle=np.array([r[4] for r in rows]).reshape(-1, n)[cut], clearance=clear[cut],
-                        iterations=np.array([r[5] for r in rows], int)[cut], status=status, step=int(step),
+                        iterations=np.array([r[5] for r in rows], int)[cut],
+                        tip_error=np.array([r[6] for r in rows], float)[cut], status=status, step=int(step),
                         module=int(module), message=message, tol_position=float(tol_p), tol_angle=float(tol_a),
                         stations=w, curve=curve)
 

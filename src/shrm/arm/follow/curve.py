@@ -68,10 +68,20 @@ class LeaderCurve:
         x = (1 - u) * self.points[k] + u * self.points[k + 1]
         return x, _unit((1 - u) * self.tangents[k] + u * self.tangents[k + 1])
 
-    def distance(self, x):
-        """Distance (...,) (m) of points x (..., 3) (m_10) from the polyline (exact: the least over
-        its segments)."""
+    def distance(self, x, near=None, window=None):
+        """Distance (...,) (m) of points x (..., 3) (m_10) from the polyline: the least over its
+        segments (exact); with arc lengths ``near`` (...,) (m) and ``window`` (int), over the
+        segments within ``window`` of the one at ``near`` (an upper bound of the exact one,
+        cheaper on long curves)."""
         x = np.asarray(x, float)
+        if near is not None and window is not None and len(self.s) > 2 * window + 2:
+            k, _ = self._locate(near)
+            idx = np.clip(k[..., None] + np.arange(-window, window + 1), 0, len(self.s) - 2)
+            a, b = self.points[idx], self.points[idx + 1]
+            ab = b - a
+            w = x[..., None, :] - a
+            t = np.clip(np.sum(w * ab, -1) / np.sum(ab * ab, -1), 0.0, 1.0)
+            return np.min(np.linalg.norm(w - t[..., None] * ab, axis=-1), axis=-1)
         a, b = self.points[:-1], self.points[1:]
         ab = b - a
         w = x[..., None, :] - a

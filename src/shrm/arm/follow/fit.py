@@ -43,15 +43,16 @@ class ChainFit:
                 self.b[k, j], self.p[k, j] = leg.base, leg.platform
         self.bT, self.pT = np.swapaxes(self.b, 1, 2).copy(), np.swapaxes(self.p, 1, 2).copy()
         L = self.size[:, None]
-        self.lo = arm.leg_bounds[..., 0] + FOLLOW_STROKE_INSET * L
-        self.hi = arm.leg_bounds[..., 1] - FOLLOW_STROKE_INSET * L
-        self.mask = arm.leg_mask
+        self.lo = np.ascontiguousarray(arm.leg_bounds[..., 0] + FOLLOW_STROKE_INSET * L)
+        self.hi = np.ascontiguousarray(arm.leg_bounds[..., 1] - FOLLOW_STROKE_INSET * L)
+        self.mask = np.ascontiguousarray(arm.leg_mask)
         self.kern = compiled_frames_kernels(arm) if resolve(engine) == "numba" else None
         self.engine = engine
         ang = np.asarray(arm.twist_angles, float)
         self.cs = (np.cos(ang), np.sin(ang))
         A = len(self.free) + 1
         self.scratch = (np.empty((A, n, 4, 4)), np.empty((A, n, 4, 4)))
+        self.R = np.empty((A, 6 * n + n * dof))
 
     def frames(self, Q):
         """Base and platform frames (A, n, 4, 4) (m_i0, m_i1 -> m_10) of poses Q (A, n, dof)."""
@@ -83,30 +84,47 @@ class ChainFit:
         A = len(P)
         return np.concatenate([pos.reshape(A, -1), ang.reshape(A, -1), st.reshape(A, -1)], axis=1), legs
 
-    def solve(self, q, x, t, max_iter):
-        """Fitted poses (n, dof) from the start q, with their frames B, P (n, 4, 4), legs (n, dof)
-        (m), the iterations and whether the step fell below FOLLOW_STEP_TOL."""
-        m, shape = len(self.free), q.shape
-        q = np.array(q, float)
-        prev, best = None, np.inf
-        for it in range(1, max_iter + 1):
-            Q = np.repeat(q.reshape(1, -1), m + 1, axis=0)
-            Q[np.arange(1, m + 1), self.free] += self.h
-            B, P = self.frames(Q.reshape((m + 1,) + shape))
-            R, legs = self.residual(B, P, x, t)
-            cost = float(R[0] @ R[0])
-            if prev is not None and not cost <= best:      # backtrack: half the last step
-                q, dq = prev, 0.5 * dq
-                if np.max(np.abs(dq) / self.unit) < FOLLOW_STEP_TOL:
-                    break
-                q = q.copy()
-                q.reshape(-1)[self.free] += dq
-                continue
-            best, out = cost, (q.copy(), B[0].copy(), P[0].copy(), legs[0].copy())
+    def evaluate(self, q, x, t):
+        """At poses q (n, dof): the cost, the Gauss-Newton step (m,) (a function: computed on
+        demand), the platform frames P (n, 4, 4) and the legs (n, dof) (m)."""
+        m = len(self.free)
+        Q = np.repeat(q.reshape(1, -1), m + 1, axis=0)
+        Q[np.arange(1, m + 1), self.free] += self.h
+        B, P = self.frames(Q.reshape((m + 1,) + q.shape))
+        if self.kern is not None:
+            from ._kernel import gn_rows
+
+            legs = np.empty(q.shape)
+            cost, dq = gn_rows(B, P, self.bT, self.pT, self.lo, self.hi, self.size, self.mask, x, t,
+                               FOLLOW_TANGENT_WEIGHT, FOLLOW_STROKE_WEIGHT, self.h, self.R, legs)
+            return float(cost), (lambda: dq), P[0].copy(), legs
+        R, legs = self.residual(B, P, x, t)
+
+        def step():
             J = (R[1:] - R[0]) / self.h[:, None]              # (m, M)
             H = J @ J.T
             H[np.diag_indices(m)] *= 1.0 + _DAMP
-            dq = -np.linalg.solve(H, J @ R[0])
+            return -np.linalg.solve(H, J @ R[0])
+        return float(R[0] @ R[0]), step, P[0].copy(), legs[0].copy()
+
+    def solve(self, q, x, t, max_iter):
+        """Fitted poses (n, dof) from the start q, with their platform frames P (n, 4, 4), legs
+        (n, dof) (m), the iterations and whether the step fell below FOLLOW_STEP_TOL: damped
+        Gauss-Newton, a step that raises the cost halved from the last accepted pose."""
+        q = np.array(q, float)
+        x, t = np.ascontiguousarray(x, float), np.ascontiguousarray(t, float)
+        prev, best, dq = None, np.inf, None
+        for it in range(1, max_iter + 1):
+            cost, step, P, legs = self.evaluate(q, x, t)
+            if prev is not None and not cost <= best:      # backtrack: half the last step
+                dq = 0.5 * dq
+                if np.max(np.abs(dq) / self.unit) < FOLLOW_STEP_TOL:
+                    break
+                q = prev.copy()
+                q.reshape(-1)[self.free] += dq
+                continue
+            best, out = cost, (q.copy(), P, legs)
+            dq = step()
             if np.max(np.abs(dq) / self.unit) < FOLLOW_STEP_TOL:
                 return out + (it, True)
             prev = q.copy()

@@ -9,8 +9,9 @@ insertion over all the strokes.  Each step fits the pose coordinates (:class:`.f
 from the previous step's (extrapolated), so the modules stay on the branch they were on; the
 legs are the type's IK (:meth:`~shrm.modules.base.ModuleType.ik`) of the fitted poses.
 
-Checks, in order, each naming the first step and module where it fails: the fit converged; every
-centre within ``tol_position`` of the curve and every frame within ``tol_angle`` of its tangent;
+Checks, in order, each naming the first step and module where it fails (a fit that stops at its
+iteration cap is judged by the same checks, at the pose it reached): the tip within
+``tol_position`` of its station (else the insertion is out of reach); every centre within ``tol_position`` of the curve and every frame within ``tol_angle`` of its tangent;
 every leg inside its stroke; every module on its working branch
 (:func:`shrm.arm.branch.off_working_branch`); with a scene, every clearance >= its margin.
 """
@@ -26,6 +27,9 @@ from .result import FollowResult
 WHERE = "follow_the_leader"
 #: default number of steps of the insertion
 STEPS_DEFAULT = 50
+#: segments either side of a station searched for its centre's distance from the curve (an upper
+#: bound of the exact distance: conservative against the tolerance)
+DISTANCE_WINDOW = 8
 
 
 def _start(arm, start, engine):
@@ -118,12 +122,13 @@ def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
     for k, sk in enumerate(s):
         x, t = curve.at(sk * w)
         guess = hist[-1] if len(hist) < 2 or k < 2 else _extrapolate(hist, s, k)
-        q, B, P, legs, it, conv = fit.solve(guess, x, t, max_iter * (3 if k == 0 else 1))
-        dev = curve.distance(P[:, :3, 3])
+        q, P, legs, it, _ = fit.solve(guess, x, t, max_iter * (3 if k == 0 else 1))
+        dev = curve.distance(P[:, :3, 3], sk * w, DISTANCE_WINDOW)
         ang = np.arccos(np.clip(np.einsum("ni,ni->n", P[:, :3, 2], t), -1.0, 1.0))
-        if not conv:
-            return rows, ("not_converged", k, -1, f"step {k} (insertion {sk:.6g} m): the fit did not converge in "
-                                                  f"{it} iterations")
+        tip = float(np.linalg.norm(P[-1, :3, 3] - x[-1]))
+        if tip > tol_p:
+            return rows, ("deviation", k, len(w) - 1, f"step {k} (insertion {sk:.6g} m): the tip is {tip:.4g} m from "
+                                                      f"its station (tolerance {tol_p:.4g} m): out of reach")
         bad = _over(dev, tol_p, ang, tol_a)
         if bad is not None:
             i, what = bad
@@ -132,7 +137,7 @@ def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
         if j is not None:
             return rows, ("stroke", k, j, f"step {k} (insertion {sk:.6g} m): a leg of module {j + 1} would leave "
                                           "its stroke")
-        rows.append((q, legs, P[:, :3, 3].copy(), dev, ang, it))
+        rows.append((q, legs, P[:, :3, 3].copy(), dev, ang, it, tip))
         hist = (hist + [q])[-2:]
     return rows, None
 

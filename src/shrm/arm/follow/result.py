@@ -4,9 +4,9 @@ from dataclasses import dataclass
 import numpy as np
 
 #: statuses: every step followed; a centre or a frame off the curve beyond the tolerance; a leg
-#: out of its stroke; a module off its working branch; the fit did not converge; the body within
-#: the scene's margin of an obstacle or of itself
-STATUSES = ("ok", "deviation", "stroke", "off_branch", "not_converged", "no_clearance")
+#: out of its stroke; a module off its working branch; the body within the scene's margin of an
+#: obstacle or of itself
+STATUSES = ("ok", "deviation", "stroke", "off_branch", "no_clearance")
 
 
 @dataclass(frozen=True)
@@ -24,6 +24,7 @@ class FollowResult:
                                  at its station
     clearance : (K,)             m, the least clearance (a lower bound) of the body; +inf without a scene
     iterations : (K,) int        Gauss-Newton iterations of each step
+    tip_error : (K,)             m, the tip's distance from its station c(s_k)
     status : str                 one of :data:`STATUSES`
     step, module : int           the first failing step (0-based, of the requested insertion) and
                                  module (0-based), -1 when "ok" (module -1 too where no module is named)
@@ -42,6 +43,7 @@ class FollowResult:
     angle: np.ndarray
     clearance: np.ndarray
     iterations: np.ndarray
+    tip_error: np.ndarray
     status: str
     step: int
     module: int
