@@ -44,11 +44,11 @@ def add_subcommands(subparsers):
     p = subparsers.add_parser("follow", help="follow-the-leader insertion along a tip path (docs/redundancy.md)")
     p.add_argument("config", help="TOML config file (its legs start the insertion)")
     p.add_argument("--path", required=True, metavar="CSV", help="the tip's path: columns x, y, z in m_10 (m)")
-    p.add_argument("--steps", type=positive_int, default=None, help="steps of the insertion (default 50)")
+    p.add_argument("--steps", type=positive_int(), default=None, help="steps of the insertion (default 50)")
     p.add_argument("--scene", metavar="TOML", default=None, help="obstacles and margin: every step keeps them")
-    p.add_argument("--tol-position", type=positive_float, default=None, metavar="M",
+    p.add_argument("--tol-position", type=positive_float(), default=None, metavar="M",
                    help="bound of every platform centre's distance from the curve (m)")
-    p.add_argument("--tol-angle", type=positive_float, default=None, metavar="RAD",
+    p.add_argument("--tol-angle", type=positive_float(), default=None, metavar="RAD",
                    help="bound of every frame's angle from the curve's tangent (rad)")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("-o", "--output", default=None, metavar="JSON", help="write the JSON document to this file")

@@ -11,8 +11,9 @@ legs are the type's IK (:meth:`~shrm.modules.base.ModuleType.ik`) of the fitted 
 
 Checks, in order, each naming the first step and module where it fails (a fit that stops at its
 iteration cap is judged by the same checks, at the pose it reached): the tip within
-``tol_position`` of its station (else the insertion is out of reach); every centre within ``tol_position`` of the curve and every frame within ``tol_angle`` of its tangent;
-every leg inside its stroke; every module on its working branch
+``tol_position`` of its station (else the insertion is out of reach); every centre within
+``tol_position`` of the curve and every frame within ``tol_angle`` of its tangent; every leg
+inside its stroke; every module on its working branch
 (:func:`shrm.arm.branch.off_working_branch`); with a scene, every clearance >= its margin.
 """
 import numpy as np
@@ -127,7 +128,7 @@ def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
         ang = np.arccos(np.clip(np.einsum("ni,ni->n", P[:, :3, 2], t), -1.0, 1.0))
         tip = float(np.linalg.norm(P[-1, :3, 3] - x[-1]))
         if tip > tol_p:
-            return rows, ("deviation", k, len(w) - 1, f"step {k} (insertion {sk:.6g} m): the tip is {tip:.4g} m from "
+            return rows, ("deviation", k, len(w) - 1, f"step {k} (insertion {sk:.6g} m): the tip (module {len(w)}) is {tip:.4g} m from "
                                                       f"its station (tolerance {tol_p:.4g} m): out of reach")
         bad = _over(dev, tol_p, ang, tol_a)
         if bad is not None:
