@@ -53,10 +53,9 @@ def _stations(arm, poses0):
     return np.cumsum(d) / d.sum(), float(d.sum())
 
 
-def _insertion(curve, insertion, steps, chain_length, prepended):
+def _insertion(curve, insertion, steps, chain_length):
     if insertion is None:
-        s0 = curve.s[1] if prepended else min(chain_length, curve.length)
-        return np.linspace(s0, curve.length, int(steps))
+        return np.linspace(min(chain_length, curve.length), curve.length, int(steps))
     s = np.asarray(insertion, float).ravel()
     if not s.size or not np.all(np.isfinite(s)) or np.any(s <= 0) or np.any(s > curve.length * (1 + 1e-12)):
         raise ShrmError(f"{WHERE}: insertion must be arc lengths in (0, {curve.length:.6g}] m (the curve's length)")
@@ -76,8 +75,8 @@ def follow_the_leader(arm, path, insertion=None, *, steps=STEPS_DEFAULT, start=N
         The tip's path (m, m_10); the curve runs from the base origin through it.
     insertion : array-like, shape (K,), optional
         The tip's arc length along the curve at each step (m).  Default: ``steps`` even steps
-        from the path's first point (or, for a path from the base origin, from the start
-        shape's length) to the curve's end.
+        from the length of the start shape's centre chain (the tip where the arm stands) to the
+        curve's end.
     steps : int
         Steps of the default insertion.
     start : array-like, shape (n, dof), optional
@@ -106,10 +105,9 @@ def follow_the_leader(arm, path, insertion=None, *, steps=STEPS_DEFAULT, start=N
     if not isinstance(arm, Arm):
         raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
     curve = path if isinstance(path, LeaderCurve) else LeaderCurve.from_tip_path(path, WHERE)
-    prepended = not isinstance(path, LeaderCurve) and np.linalg.norm(np.asarray(path, float)[0]) > 0
     legs0, poses0 = _start(arm, start, engine)
     w, chain = _stations(arm, poses0)
-    s = _insertion(curve, insertion, steps, chain, prepended)
+    s = _insertion(curve, insertion, steps, chain)
     tol_p = FOLLOW_POSITION_TOL_DEFAULT * float(np.mean(arm.sizes)) if tol_position is None else float(tol_position)
     fit = ChainFit(arm, engine)
     rows, fail = _run(fit, curve, w, s, poses0, float(tol_p), float(tol_angle), int(max_iter))
