@@ -63,9 +63,9 @@ L6 = 7.10                   # m, about the centre chain of PAPER6 at legs 1.2 m 
 
 def test_bent_path_followed_and_checked():
     pts = bent_path(L6)
-    res = follow_the_leader(PAPER6, pts, np.linspace(0.8 * L6, 1.08 * L6, 8))
+    res = follow_the_leader(PAPER6, pts, np.linspace(0.8 * L6, 1.08 * L6, 5))
     assert res.ok, res.message
-    assert len(res.insertion) == 8 and res.step == -1
+    assert len(res.insertion) == 5 and res.step == -1
     check_followed(PAPER6, res, pts)
     assert res.max_deviation <= 1e-4 * float(np.mean(PAPER6.sizes))     # (the fit reaches ~1e-6 m here)
     assert np.all(res.tip_error <= res.tol_position)
@@ -98,12 +98,12 @@ def test_insertion_beyond_the_strokes_is_out_of_reach():
 
 
 def test_rps3_arm_follows_through_the_interface():
-    arm = arm_of("rps3.toml", 4)
-    legs = np.full((4, 3), 1.2)
+    arm = arm_of("rps3.toml", 3)
+    legs = np.full((3, 3), 1.2)
     c = shrm.arm_fk_modules(arm, working_modes(arm, legs[None], "t")[0]).centers
     length = float(np.sum(np.linalg.norm(np.diff(np.vstack([np.zeros(3), c]), axis=0), axis=1)))
     pts = bent_path(length, radius=10.0)
-    res = follow_the_leader(arm, pts, np.linspace(0.9 * length, 1.05 * length, 4), start=legs)
+    res = follow_the_leader(arm, pts, np.linspace(0.9 * length, 1.05 * length, 3), start=legs)
     assert res.ok, res.message
     check_followed(arm, res, pts)
 

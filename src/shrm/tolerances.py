@@ -382,3 +382,13 @@ FOLLOW_MAX_ITER_DEFAULT = 30
 #: m.  A tip path whose first point is nearer the base origin o_0 than this starts there; else
 #: the curve is the straight segment from o_0 to it, then the path.
 FOLLOW_BASE_GAP = 1e-9
+#: 1 (relative).  Levenberg damping of the fit's normal equations: the diagonal times 1 + this
+#: (rounding insurance, not a regularisation).
+FOLLOW_DAMPING = 1e-12
+#: m per m of module size.  The legs the fit reads off the joint centres of ``legs_layout()`` and
+#: the type's IK of the fitted poses agree to this (rounding); more means the type's legs are not
+#: its joint-centre distances, and follow-the-leader refuses it.
+FOLLOW_LEG_AGREEMENT = 1e-9
+#: 1 (relative).  An insertion arc length may pass the curve's length by this share (rounding of a
+#: caller's own sum).
+FOLLOW_INSERTION_ROUNDING = 1e-12

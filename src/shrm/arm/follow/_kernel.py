@@ -36,7 +36,7 @@ def _residual(B, P, a, bT, pT, lo, hi, size, mask, x, t, wt, ws, r, legs):
 
 
 @njit(cache=True)
-def _gn_step(R, h, m):
+def _gn_step(R, h, m, damp):
     """The Gauss-Newton step (m,) of residual rows R (m + 1, M) (forward differences)."""
     M = R.shape[1]
     J = np.empty((m, M))
@@ -45,12 +45,12 @@ def _gn_step(R, h, m):
             J[j, i] = (R[j + 1, i] - R[0, i]) / h[j]
     H = J @ J.T
     for j in range(m):
-        H[j, j] *= 1.0 + 1e-12
+        H[j, j] *= 1.0 + damp
     return -np.linalg.solve(H, J @ R[0])
 
 
 @njit(cache=True)
-def gn_rows(B, P, bT, pT, lo, hi, size, mask, x, t, wt, ws, h, R, legs0):
+def gn_rows(B, P, bT, pT, lo, hi, size, mask, x, t, wt, ws, h, damp, R, legs0):
     """The cost (sum of squares) of frame set 0, its legs into legs0 (n, dof) (m), and the
     Gauss-Newton step (m,) from the residual rows R (m + 1, M) of all the sets, filled here."""
     legs = np.empty_like(legs0)
@@ -59,4 +59,4 @@ def gn_rows(B, P, bT, pT, lo, hi, size, mask, x, t, wt, ws, h, R, legs0):
         _residual(B, P, a, bT, pT, lo, hi, size, mask, x, t, wt, ws, R[a], legs)
         if a == 0:
             legs0[:] = legs
-    return np.sum(R[0] * R[0]), _gn_step(R, h, m)
+    return np.sum(R[0] * R[0]), _gn_step(R, h, m, damp)

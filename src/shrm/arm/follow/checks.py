@@ -2,11 +2,9 @@
 the working branch, and with a scene the clearance (:mod:`.follow`)."""
 import numpy as np
 
+from ...tolerances import FOLLOW_LEG_AGREEMENT
 from .result import FollowResult
 
-#: m per m of module size: the legs read off the joint centres agree with the type's IK this well
-#: (rounding); a larger gap would mean a type whose legs are not its joint-centre distances
-LEG_AGREEMENT = 1e-9
 
 
 def type_legs(arm, poses):
@@ -25,7 +23,7 @@ def checked(arm, curve, w, s, rows, fail, tol_p, tol_a, scene, body, self_collis
     legs = type_legs(arm, poses) if K else np.zeros((0, n, dof))
     fitted = np.array([r[1] for r in rows]).reshape(K, n, dof)
     gap = np.abs(np.where(arm.leg_mask, legs - fitted, 0.0)) / arm.sizes[:, None]
-    if K and not np.all(gap <= LEG_AGREEMENT):
+    if K and not np.all(gap <= FOLLOW_LEG_AGREEMENT):
         raise ShrmError("follow_the_leader: this module type's legs are not the distances of its joint centres "
                         "(legs_layout); follow-the-leader does not serve it")
     clear = np.full(K, np.inf)

@@ -56,8 +56,8 @@ class LeaderCurve:
         return float(self.s[-1])
 
     def _locate(self, sigma):
-        sigma = np.clip(np.asarray(sigma, float), 0.0, self.length)
-        k = np.clip(np.searchsorted(self.s, sigma, side="right") - 1, 0, len(self.s) - 2)
+        sigma = np.minimum(np.maximum(np.asarray(sigma, float), 0.0), self.length)   # (np.clip: slow on small arrays)
+        k = np.minimum(np.maximum(np.searchsorted(self.s, sigma, side="right") - 1, 0), len(self.s) - 2)
         u = (sigma - self.s[k]) / (self.s[k + 1] - self.s[k])
         return k, u[..., None]
 
@@ -76,11 +76,11 @@ class LeaderCurve:
         x = np.asarray(x, float)
         if near is not None and window is not None and len(self.s) > 2 * window + 2:
             k, _ = self._locate(near)
-            idx = np.clip(k[..., None] + np.arange(-window, window + 1), 0, len(self.s) - 2)
+            idx = np.minimum(np.maximum(k[..., None] + np.arange(-window, window + 1), 0), len(self.s) - 2)
             a, b = self.points[idx], self.points[idx + 1]
             ab = b - a
             w = x[..., None, :] - a
-            t = np.clip(np.sum(w * ab, -1) / np.sum(ab * ab, -1), 0.0, 1.0)
+            t = np.minimum(np.maximum(np.sum(w * ab, -1) / np.sum(ab * ab, -1), 0.0), 1.0)
             return np.min(np.linalg.norm(w - t[..., None] * ab, axis=-1), axis=-1)
         a, b = self.points[:-1], self.points[1:]
         ab = b - a

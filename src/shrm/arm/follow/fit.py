@@ -15,12 +15,8 @@ frames, so each iteration is one batched frame computation.
 """
 import numpy as np
 
-from ...tolerances import FOLLOW_FD_STEP, FOLLOW_STEP_TOL, FOLLOW_STROKE_INSET, FOLLOW_STROKE_WEIGHT, \
+from ...tolerances import FOLLOW_DAMPING, FOLLOW_FD_STEP, FOLLOW_STEP_TOL, FOLLOW_STROKE_INSET, FOLLOW_STROKE_WEIGHT, \
     FOLLOW_TANGENT_WEIGHT
-
-#: relative Levenberg damping of the normal equations (rounding, not regularisation)
-_DAMP = 1e-12
-
 
 class ChainFit:
     """The fixed parts of the fit for one arm: free coordinates, units, actuated legs' joint
@@ -96,14 +92,14 @@ class ChainFit:
 
             legs = np.empty(q.shape)
             cost, dq = gn_rows(B, P, self.bT, self.pT, self.lo, self.hi, self.size, self.mask, x, t,
-                               FOLLOW_TANGENT_WEIGHT, FOLLOW_STROKE_WEIGHT, self.h, self.R, legs)
+                               FOLLOW_TANGENT_WEIGHT, FOLLOW_STROKE_WEIGHT, self.h, FOLLOW_DAMPING, self.R, legs)
             return float(cost), (lambda: dq), P[0].copy(), legs
         R, legs = self.residual(B, P, x, t)
 
         def step():
             J = (R[1:] - R[0]) / self.h[:, None]              # (m, M)
             H = J @ J.T
-            H[np.diag_indices(m)] *= 1.0 + _DAMP
+            H[np.diag_indices(m)] *= 1.0 + FOLLOW_DAMPING
             return -np.linalg.solve(H, J @ R[0])
         return float(R[0] @ R[0]), step, P[0].copy(), legs[0].copy()
 

@@ -19,7 +19,8 @@ inside its stroke; every module on its working branch
 import numpy as np
 
 from ...errors import ShrmError
-from ...tolerances import FOLLOW_ANGLE_TOL_DEFAULT, FOLLOW_MAX_ITER_DEFAULT, FOLLOW_POSITION_TOL_DEFAULT
+from ...tolerances import (FOLLOW_ANGLE_TOL_DEFAULT, FOLLOW_INSERTION_ROUNDING, FOLLOW_MAX_ITER_DEFAULT,
+                           FOLLOW_POSITION_TOL_DEFAULT)
 from .checks import checked
 from .curve import LeaderCurve
 from .fit import ChainFit
@@ -57,7 +58,7 @@ def _insertion(curve, insertion, steps, chain_length):
     if insertion is None:
         return np.linspace(min(chain_length, curve.length), curve.length, int(steps))
     s = np.asarray(insertion, float).ravel()
-    if not s.size or not np.all(np.isfinite(s)) or np.any(s <= 0) or np.any(s > curve.length * (1 + 1e-12)):
+    if not s.size or not np.all(np.isfinite(s)) or np.any(s <= 0) or np.any(s > curve.length * (1 + FOLLOW_INSERTION_ROUNDING)):
         raise ShrmError(f"{WHERE}: insertion must be arc lengths in (0, {curve.length:.6g}] m (the curve's length)")
     return s
 
