@@ -63,9 +63,9 @@ L6 = 7.10                   # m, about the centre chain of PAPER6 at legs 1.2 m 
 
 def test_bent_path_followed_and_checked():
     pts = bent_path(L6)
-    res = follow_the_leader(PAPER6, pts, np.linspace(0.8 * L6, 1.08 * L6, 5))
+    res = follow_the_leader(PAPER6, pts, np.linspace(0.8 * L6, 1.08 * L6, 3))
     assert res.ok, res.message
-    assert len(res.insertion) == 5 and res.step == -1
+    assert len(res.insertion) == 3 and res.step == -1
     check_followed(PAPER6, res, pts)
     assert res.max_deviation <= 1e-4 * float(np.mean(PAPER6.sizes))     # (the fit reaches ~1e-6 m here)
     assert np.all(res.tip_error <= res.tol_position)

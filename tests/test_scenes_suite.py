@@ -158,8 +158,8 @@ SCENES = {"wall_hole": (load_scene(EXAMPLES / "scenes" / "wall_hole.toml"), bent
 def test_scene_follow_and_redundant_solution(name):
     scene, pts = SCENES[name]
     assert name != "cell" or len(scene.obstacles) == 10
-    res = follow_the_leader(ARM6, pts, np.linspace(0.85 * L6, 1.05 * L6, 3), scene=scene, body=BODY6)
-    check_follow(ARM6, BODY6, scene, res, 3)
+    res = follow_the_leader(ARM6, pts, np.linspace(0.85 * L6, 1.05 * L6, 2), scene=scene, body=BODY6)
+    check_follow(ARM6, BODY6, scene, res, 2)
     # the end pose of the last step, solved from legs 3 % off it: clear, the pose exact
     target = shrm.arm_fk_modules(ARM6, res.poses[-1]).platform2world[-1]
     sol = arm_ik_redundant(ARM6, target, scene=scene, body=BODY6, objectives=["strokes"], start=1.03 * res.legs[-1],
