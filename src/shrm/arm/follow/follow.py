@@ -116,30 +116,47 @@ def follow_the_leader(arm, path, insertion=None, *, steps=STEPS_DEFAULT, start=N
 
 
 def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
-    """The fitted steps [(poses, legs, centres, z axes, deviation, angle, iterations)] and the first
-    failure (status, step, module, message) or None."""
-    rows, hist = [], [np.array(q, float)]
-    for k, sk in enumerate(s):
-        x, t = curve.at(sk * w)
+    """The fitted steps [(poses, legs, centres, deviation, angle, iterations, tip error)] and the
+    first failure (status, step, module, message) or None.  The stations are looked up for all
+    steps at once and the deviations measured after the fits (the loop stops at a tip out of
+    reach, whose successors would start from it)."""
+    X, T = curve.at(np.asarray(s)[:, None] * w)                     # (K, n, 3) stations and tangents
+    fits, hist = [], [np.array(q, float)]
+    for k in range(len(s)):
         guess = hist[-1] if len(hist) < 2 or k < 2 else _extrapolate(hist, s, k)
-        q, P, legs, it, _ = fit.solve(guess, x, t, max_iter * (3 if k == 0 else 1))
-        dev = curve.distance(P[:, :3, 3], sk * w, DISTANCE_WINDOW)
-        ang = np.arccos(np.clip(np.einsum("ni,ni->n", P[:, :3, 2], t), -1.0, 1.0))
-        tip = float(np.linalg.norm(P[-1, :3, 3] - x[-1]))
-        if tip > tol_p:
-            return rows, ("deviation", k, len(w) - 1, f"step {k} (insertion {sk:.6g} m): the tip (module {len(w)}) is {tip:.4g} m from "
-                                                      f"its station (tolerance {tol_p:.4g} m): out of reach")
-        bad = _over(dev, tol_p, ang, tol_a)
-        if bad is not None:
-            i, what = bad
-            return rows, ("deviation", k, i, f"step {k} (insertion {sk:.6g} m): module {i + 1} is {what}")
-        j = _out_of_stroke(fit, legs)
-        if j is not None:
-            return rows, ("stroke", k, j, f"step {k} (insertion {sk:.6g} m): a leg of module {j + 1} would leave "
-                                          "its stroke")
-        rows.append((q, legs, P[:, :3, 3].copy(), dev, ang, it, tip))
+        q, P, legs, it, _ = fit.solve(guess, X[k], T[k], max_iter * (3 if k == 0 else 1))
+        fits.append((q, legs, P[:, :3, 3].copy(), P[:, :3, 2].copy(), it))
+        d = P[-1, :3, 3] - X[k, -1]
+        if not float(d @ d) <= tol_p * tol_p:
+            break
         hist = (hist + [q])[-2:]
+    K = len(fits)
+    C, Z = np.array([f[2] for f in fits]), np.array([f[3] for f in fits])
+    dev = curve.distance(C, np.asarray(s[:K])[:, None] * w, DISTANCE_WINDOW)
+    ang = np.arccos(np.minimum(np.maximum(np.einsum("kni,kni->kn", Z, T[:K]), -1.0), 1.0))
+    tip = np.linalg.norm(C[:, -1] - X[:K, -1], axis=-1)
+    rows = [(f[0], f[1], f[2], dev[k], ang[k], f[4], tip[k]) for k, f in enumerate(fits)]
+    for k in range(K):
+        fail = _step_failure(fit, k, s[k], rows[k], tol_p, tol_a)
+        if fail is not None:
+            return rows[:k], fail
     return rows, None
+
+
+def _step_failure(fit, k, sk, row, tol_p, tol_a):
+    """(status, step, module, message) of step k's first failed check, or None."""
+    _, legs, _, dev, ang, _, tip = row
+    n = len(dev)
+    if tip > tol_p:
+        return ("deviation", k, n - 1, f"step {k} (insertion {sk:.6g} m): the tip (module {n}) is {tip:.4g} m from "
+                                       f"its station (tolerance {tol_p:.4g} m): out of reach")
+    bad = _over(dev, tol_p, ang, tol_a)
+    if bad is not None:
+        return ("deviation", k, bad[0], f"step {k} (insertion {sk:.6g} m): module {bad[0] + 1} is {bad[1]}")
+    j = _out_of_stroke(fit, legs)
+    if j is not None:
+        return ("stroke", k, j, f"step {k} (insertion {sk:.6g} m): a leg of module {j + 1} would leave its stroke")
+    return None
 
 
 def _extrapolate(hist, s, k):
