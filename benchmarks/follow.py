@@ -10,7 +10,8 @@ per-step loop (the Gauss-Newton fit, the deviations and the checks of each step)
 "whole call" adds the start (the working poses of the start legs), the type's IK of every step's
 legs and the working-branch check of all steps; "plain arm_ik" is one
 ``shrm.arm_ik(arm, end pose, 1.01 x the nominal legs, branch="working")`` of a step's end pose.
-Medians over the repeats; ratios within this run.
+Medians over the repeats; ratios within this run.  The CPU columns are time.process_time: on a
+shared, loaded machine the wall time also counts the time other processes hold the cores.
 """
 import argparse
 import os
@@ -38,13 +39,15 @@ def bent(length, radius=8.0):
     return np.vstack([[[0, 0, z] for z in np.linspace(0.1, 0.6 * length, 10)[:-1]], arc])
 
 
-def median_time(fn, repeats):
+def median_time(fn, repeats, clock=time.perf_counter):
+    """Median seconds of fn() over repeats (after one warm-up call) by ``clock``: wall time, or
+    time.process_time, the CPU time of this process (what a loaded machine's other work leaves out)."""
     fn()
     out = []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = clock()
         fn()
-        out.append(time.perf_counter() - t)
+        out.append(clock() - t)
     return float(np.median(out))
 
 
@@ -57,13 +60,15 @@ def rows(n, steps, repeats, engine):
     curve, fit = LeaderCurve.from_tip_path(pts), ChainFit(arm, engine)
     tol = 1e-3 * float(np.mean(arm.sizes))
     t_fit = median_time(lambda: _run(fit, curve, w, s, poses0, tol, 0.15, 30), repeats) / steps
+    cpu_fit = median_time(lambda: _run(fit, curve, w, s, poses0, tol, 0.15, 30), repeats, time.process_time) / steps
     t_all = median_time(lambda: shrm.follow_the_leader(arm, pts, s, engine=engine), repeats) / steps
     res = shrm.follow_the_leader(arm, pts, s, engine=engine)
     target = shrm.arm_fk_modules(arm, res.poses[steps // 2]).platform2world[-1]
-    t_ik = median_time(lambda: shrm.arm_ik(arm, target, 1.01 * np.asarray(arm.legs), branch="working",
-                                           engine=engine), repeats)
+    ik = lambda: shrm.arm_ik(arm, target, 1.01 * np.asarray(arm.legs), branch="working", engine=engine)  # noqa: E731
+    t_ik, cpu_ik = median_time(ik, repeats), median_time(ik, repeats, time.process_time)
     return dict(n=n, engine=engine, status=res.status, dev=res.max_deviation, ang=res.max_angle,
-                iters=float(np.mean(res.iterations)), fit=t_fit, all=t_all, ik=t_ik)
+                iters=float(np.mean(res.iterations)), fit=t_fit, all=t_all, ik=t_ik, cpu_fit=cpu_fit,
+                cpu_ik=cpu_ik)
 
 
 def main():
@@ -79,13 +84,14 @@ def main():
     print(f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '(unset)')}, load average "
           f"{os.getloadavg()[0]:.2f}, {a.steps} steps, median of {a.repeats}")
     print("| n | engine | status | max deviation (m) | max angle (rad) | GN iterations / step | fit step (ms) | "
-          "whole call / step (ms) | plain arm_ik (ms) | fit step / arm_ik |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "whole call / step (ms) | plain arm_ik (ms) | fit step / arm_ik | fit step CPU (ms) | arm_ik CPU (ms) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for n in a.n:
         for eng in a.engines:
             r = rows(n, a.steps, a.repeats, eng)
             print(f"| {r['n']} | {r['engine']} | {r['status']} | {r['dev']:.2e} | {r['ang']:.4f} | {r['iters']:.2f} | "
-                  f"{1e3 * r['fit']:.3f} | {1e3 * r['all']:.3f} | {1e3 * r['ik']:.3f} | {r['fit'] / r['ik']:.4f} |")
+                  f"{1e3 * r['fit']:.3f} | {1e3 * r['all']:.3f} | {1e3 * r['ik']:.3f} | {r['fit'] / r['ik']:.4f} | "
+                  f"{1e3 * r['cpu_fit']:.3f} | {1e3 * r['cpu_ik']:.3f} |")
 
 
 if __name__ == "__main__":
