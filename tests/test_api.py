@@ -349,7 +349,7 @@ PUBLIC = [
     "ModuleTrackResult", "ModuleType", "NoRealModeError", "RedundantIK", "ShrmError", "SingularityError",
     "UpsPsRps", "arm_fk", "arm_fk_modules", "arm_ik", "arm_ik_redundant", "arm_statics",
     "arm_statics_modules", "arm_velocity", "arm_velocity_modules", "deflection_maps",
-    "deflection_maps_modules", "forward_dynamics", "forward_velocity", "inverse_dynamics", "inverse_velocity",
+    "deflection_maps_modules", "follow_the_leader", "forward_dynamics", "forward_velocity", "inverse_dynamics", "inverse_velocity",
     "leg_jacobian", "load_config", "module_fk_all", "module_fk_track", "module_ik", "module_jacobian",
     "module_to_end", "open_map", "parse_config", "polynomial_roots", "solve_arm", "spring_stiffness",
     "use_engine",

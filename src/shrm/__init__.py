@@ -27,7 +27,7 @@ __version__ = "0.1.0"
 #: the module of each public name (imported on first use)
 _PUBLIC = {
     ".arm.fk": ("ArmFrames", "arm_fk_modules"),
-    ".arm.follow": ("FollowResult", "LeaderCurve", "follow_the_leader"),
+    ".arm.follow": ("follow_the_leader",),
     ".arm.ik": ("ArmIK", "arm_ik"),
     ".arm.model": ("Arm",),
     ".arm.redundancy": ("RedundantIK", "arm_ik_redundant"),

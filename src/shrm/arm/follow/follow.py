@@ -79,21 +79,23 @@ def follow_the_leader(arm, path, insertion=None, *, steps=STEPS_DEFAULT, start=N
         from the length of the start shape's centre chain (the tip where the arm stands) to the
         curve's end.
     steps : int
-        Steps of the default insertion.
+        Steps of the default insertion (int).
     start : array-like, shape (n, dof), optional
         Start legs (m): their working poses start the first fit and set the stations (default
         the arm's nominal legs).
-    scene, body : Scene, ArmBody, optional
-        Obstacles (:mod:`shrm.scene`) and the arm's covering: every step keeps the margin.
+    scene : Scene, optional
+        Obstacles and margin (m, m_10; :mod:`shrm.scene`): every step keeps the margin.
+    body : ArmBody, optional
+        The arm's covering (radii in m; :class:`shrm.scene.ArmBody`); default radii 0.
     tol_position : float, optional
         m, the bound of every centre's distance from the curve (default
         FOLLOW_POSITION_TOL_DEFAULT times the mean module size).
     tol_angle : float
         rad, the bound of every frame's angle from the curve's tangent.
     max_iter : int
-        Gauss-Newton iterations per step (the first step gets three times as many).
+        Gauss-Newton iterations per step (int; the first step gets three times as many).
     self_collision : bool
-        With a scene, keep modules at least two apart clear of each other too.
+        With a scene, keep modules at least two apart clear of each other too (bool).
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`.
 
