@@ -131,3 +131,24 @@ def test_the_newton_turn_is_exact_to_rounding_up_to_its_step_bound():
         _turn(c, s, step)
         assert np.max(np.abs(c - np.cos(th - d))) <= 4.5e-16, d
         assert np.max(np.abs(s - np.sin(th - d))) <= 4.5e-16, d
+
+
+def test_the_polish_lanes_give_the_bits_of_the_scalar_polish():
+    # lane_modes runs the common path (one Newton step, no pose step) on SIMD lanes and redoes
+    # the rest by the scalar mode_of_root: every candidate must come out as the scalar polish's
+    from shrm.modules.rps3._kernels import polish, w_roots
+    from shrm.modules.rps3._kernels.polish_lanes import V_ROWS, X_ROWS, lane_modes
+    L, l, legs = _unit_modules(400, 12)
+    l[::5] *= -1.0                                  # the twisted chart's signed radius too
+    w = np.empty((L.size, 8), complex)
+    w_roots(L, l, legs, w)
+    i, k = np.nonzero(np.isfinite(w) & (np.abs(w.imag) <= 1e-2 * np.maximum(np.abs(w), 1.0)))
+    rank = np.arange(i.size) % 2
+    t1 = np.sqrt(np.maximum(w[i, k].real, 0.0))
+    X = np.stack([L[i], l[i], *legs[i].T, t1, rank.astype(float)])
+    assert X.shape[0] == X_ROWS
+    P, res, tw = np.empty((i.size, 3)), np.empty(i.size), np.empty(i.size, bool)
+    lane_modes(X, i.size, np.empty((V_ROWS, i.size)), P, res, tw, 30)
+    Q, rq, tq = np.empty((i.size, 3)), np.empty(i.size), np.empty(i.size, bool)
+    polish(L[i], l[i], legs[i], t1, rank, 30, Q, rq, tq)
+    assert P.tobytes() == Q.tobytes() and res.tobytes() == rq.tobytes() and np.array_equal(tw, tq)

@@ -8,8 +8,11 @@ import cmath
 import numba as nb
 import numpy as np
 
-from . import coefficient_lanes, lanes, legs, modes
+from . import coefficient_lanes, lanes, modes, polish_lanes
 from .modes import N_SLOTS
+
+#: modules whose candidates are polished together (:func:`fk_batch`)
+BLOCK = 64
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -46,28 +49,58 @@ def _write(i, s, sc, t, certain, out):
 
 
 @nb.njit(cache=True, error_model="numpy")
+def _unit(L, l, r, s, i, rr):
+    """Module i's L, l in units of s[i], and its legs into rr (3,)."""
+    for j in range(3):
+        rr[j] = r[i, j] / s[i]
+    return L[i] / s[i], l[i] / s[i]
+
+
+@nb.njit(cache=True, error_model="numpy")
 def fk_batch(L, l, r, s, tol, opts, t_roots, out):
     """Every real mode of modules L, l (n,), legs r (n, 3), in units of s (n,) (a power of two
     near L: the lengths are divided by it, the results multiplied); tol (n,) the residual bound
     in those units; opts = (imag_tol, loose_imag_tol, dedupe_tol, max_iter) (:func:`..fk_all.fk_all`).
     Writes the roots t1 t_roots (n, 16) complex and out = (poses (n, 16, 3), twisted_poses
     (n, 16, 3), valid, twisted (n, 16) bool, residual (n, 16) m, count_certain (n,) bool,
-    near_singular (n, 16) bool)."""
+    near_singular (n, 16) bool).  BLOCK modules at a time: their candidates polished together
+    (:func:`.polish_lanes.lane_modes`)."""
     n = L.shape[0]
     C, W = np.empty((n, 9)), np.empty((n, 8), np.complex128)
     _coefficients(L, l, r, s, C)
     lanes.lane_roots(C, W)
-    rr = np.zeros(3)
-    msc, lsc = modes.scratch(), legs.scratch()
     for i in range(n):
-        Lu, lu = L[i] / s[i], l[i] / s[i]
-        for j in range(3):
-            rr[j] = r[i, j] / s[i]
-        w = W[i]
         for k in range(8):
-            q = cmath.sqrt(w[k])
+            q = cmath.sqrt(W[i, k])
             t_roots[i, 2 * k], t_roots[i, 2 * k + 1] = q, -q
-        stalled = modes.polish_slots(Lu, lu, rr, w, tol[i], opts, msc, lsc)
-        modes.dedupe(Lu, opts[2], msc)
-        modes.place_extras(Lu, msc)
-        _write(i, s[i], msc, t_roots[i], not stalled, out)
+    rr, msc = np.zeros(3), modes.scratch()
+    mc = N_SLOTS * BLOCK                            # candidates of a block, at most
+    X, V = np.empty((polish_lanes.X_ROWS, mc)), np.empty((polish_lanes.V_ROWS, mc))
+    Pc, rc, twc, slot = np.empty((mc, 3)), np.empty(mc), np.empty(mc, np.bool_), np.empty(mc, np.int64)
+    first = np.zeros(BLOCK + 1, np.int64)
+    tryit, loose, close = np.zeros((BLOCK, 8), np.bool_), np.zeros((BLOCK, 8), np.bool_), np.zeros((BLOCK, 8, 8), np.bool_)
+    for g in range(0, n, BLOCK):
+        nb_ = min(BLOCK, n - g)
+        for j in range(nb_):
+            Lu, lu = _unit(L, l, r, s, g + j, rr)
+            first[j + 1] = modes.list_candidates(Lu, lu, rr, W[g + j], opts, tryit[j], loose[j], close[j], X, slot,
+                                                 first[j])
+        polish_lanes.lane_modes(X, first[nb_], V, Pc, rc, twc, opts[3])
+        for j in range(nb_):
+            _module_modes(L, l, r, s, tol, opts, g + j, j, (tryit, loose, close, Pc, rc, twc, slot, first), rr, msc,
+                          t_roots, out)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _module_modes(L, l, r, s, tol, opts, i, j, blk, rr, msc, t_roots, out):
+    """Module i (row j of its block blk: tried roots, candidates' modes, slots, bounds) into out."""
+    tryit, loose, close, Pc, rc, twc, slot, first = blk
+    for a in range(8):
+        msc[0][a], msc[1][a] = tryit[j, a], loose[j, a]
+        for b in range(8):
+            msc[2][a, b] = close[j, a, b]
+    Lu, lu = _unit(L, l, r, s, i, rr)
+    stalled = modes.fill_slots(rr, tol[i], Pc, rc, twc, slot, first[j], first[j + 1], msc)
+    modes.dedupe(Lu, opts[2], msc)
+    modes.place_extras(Lu, msc)
+    _write(i, s[i], msc, t_roots[i], not stalled, out)

@@ -25,18 +25,25 @@ _S3 = math.sqrt(3.0)
 @nb.njit(cache=True, error_model="numpy")
 def solve3(J, F, x):
     """x = J^-1 F (3 x 3, Cramer's rule); False where det J is 0 or not finite."""
-    a0, a1, a2, b0, b1, b2 = J[0, 0], J[0, 1], J[0, 2], J[1, 0], J[1, 1], J[1, 2]   # entries, not row views
-    d0, d1, d2 = J[2, 0], J[2, 1], J[2, 2]
+    ok, x[0], x[1], x[2] = _solve3s(J[0, 0], J[0, 1], J[0, 2], J[1, 0], J[1, 1], J[1, 2], J[2, 0], J[2, 1], J[2, 2],
+                                    F[0], F[1], F[2])
+    return ok
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _solve3s(a0, a1, a2, b0, b1, b2, d0, d1, d2, F0, F1, F2):
+    """(ok, x0, x1, x2): x = J^-1 F of the rows (a, b, d) of J by Cramer's rule (scalars; ok
+    False, x NaN where det J is 0 or not finite)."""
     c0 = b1 * d2 - b2 * d1
     c1 = b2 * d0 - b0 * d2
     c2 = b0 * d1 - b1 * d0
     det = a0 * c0 + a1 * c1 + a2 * c2
-    if not (det != 0 and abs(det) < np.inf):
-        return False
-    x[0] = (F[0] * c0 + a1 * (b2 * F[2] - F[1] * d2) + a2 * (F[1] * d1 - b1 * F[2])) / det
-    x[1] = (a0 * (F[1] * d2 - b2 * F[2]) + F[0] * c1 + a2 * (b0 * F[2] - F[1] * d0)) / det
-    x[2] = (a0 * (b1 * F[2] - F[1] * d1) + a1 * (F[1] * d0 - b0 * F[2]) + F[0] * c2) / det
-    return True
+    ok = (det != 0) & (abs(det) < np.inf)
+    det = det if ok else np.nan
+    x0 = (F0 * c0 + a1 * (b2 * F2 - F1 * d2) + a2 * (F1 * d1 - b1 * F2)) / det
+    x1 = (a0 * (F1 * d2 - b2 * F2) + F0 * c1 + a2 * (b0 * F2 - F1 * d0)) / det
+    x2 = (a0 * (b1 * F2 - F1 * d1) + a1 * (F1 * d0 - b0 * F2) + F0 * c2) / det
+    return ok, x0, x1, x2
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -50,15 +57,19 @@ def _circle(a, b, d, cs):
     """The two points (cos, sin) of the unit circle with a cos + b sin + d = 0 (clipped: the
     nearest when the line misses it by rounding), into cs (2, 2): angle phi +/- half, phi the
     direction of (a, b), cos half = -d / |(a, b)| (angle sums: no trigonometry)."""
+    cs[0, 0], cs[0, 1], cs[1, 0], cs[1, 1] = _circle_pts(a, b, d)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _circle_pts(a, b, d):
+    """:func:`_circle`'s points as (cos_0, sin_0, cos_1, sin_1) (NaN where |(a, b)| is not > 0)."""
     h = math.sqrt(a * a + b * b)
-    if not h > 0:
-        cs[:, :] = np.nan
-        return
     x = min(1.0, max(-1.0, -d / h))
     y = math.sqrt(1.0 - x * x)
     cp, sp = a / h, b / h
-    cs[0, 0], cs[0, 1] = cp * x - sp * y, sp * x + cp * y
-    cs[1, 0], cs[1, 1] = cp * x + sp * y, sp * x - cp * y
+    if not h > 0:
+        return np.nan, np.nan, np.nan, np.nan
+    return cp * x - sp * y, sp * x + cp * y, cp * x + sp * y, sp * x - cp * y
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -105,19 +116,26 @@ def _sides_jacobian(L, l, r, c, s, F, J):
     """F (3,): the sides E_jk at leg angles of cosines c and sines s (3,); J (3, 3): d F / d theta."""
     for p in range(3):
         j, k = p, (p + 1) % 3
-        K = 3 * L * L + r[j] * r[j] + r[k] * r[k] - 3 * l * l
-        F[p] = (K + 3 * L * r[j] * c[j] + 3 * L * r[k] * c[k] + r[j] * r[k] * c[j] * c[k]
-                - 2 * r[j] * r[k] * s[j] * s[k])
         J[p, 3 - j - k] = 0.0
-        J[p, j] = -3 * L * r[j] * s[j] - r[j] * r[k] * s[j] * c[k] - 2 * r[j] * r[k] * c[j] * s[k]
-        J[p, k] = -3 * L * r[k] * s[k] - r[j] * r[k] * c[j] * s[k] - 2 * r[j] * r[k] * s[j] * c[k]
+        F[p], J[p, j], J[p, k] = _side(L, l, r[j], r[k], c[j], s[j], c[k], s[k])
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _side(L, l, rj, rk, cj, sj, ck, sk):
+    """(E_jk, d E_jk / d theta_j, d E_jk / d theta_k) at leg angles of cosines cj, ck and sines sj, sk."""
+    K = 3 * L * L + rj * rj + rk * rk - 3 * l * l
+    F = K + 3 * L * rj * cj + 3 * L * rk * ck + rj * rk * cj * ck - 2 * rj * rk * sj * sk
+    dj = -3 * L * rj * sj - rj * rk * sj * ck - 2 * rj * rk * cj * sk
+    dk = -3 * L * rk * sk - rj * rk * cj * sk - 2 * rj * rk * sj * ck
+    return F, dj, dk
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _newton(L, l, r, max_iter, F, J, step, c, s):
     """Newton on the three sides E_jk(theta) = 0 from leg angles of cosines c and sines s (3,),
     in place (F, step (3,) and J (3, 3): scratch).  A step of at most RPS3_THETA_TURN_STEP turns
-    (c, s) by angle sums (:func:`_turn`), a larger one goes by the angles (atan2, cos, sin).  Stops
+    (c, s) by angle sums with its truncated series (:func:`_turn`), a larger one by angle sums with
+    cos, sin of the step (no atan2).  Stops
     after a step below RPS3_NEWTON_STEP_TOL, or below RPS3_THETA_QUADRATIC_STEP and
     RPS3_THETA_QUADRATIC_RATIO times the one before (converging quadratically), or after
     max_iter (near a fold, where it converges linearly)."""
@@ -133,8 +151,8 @@ def _newton(L, l, r, max_iter, F, J, step, c, s):
             _turn(c, s, step)
         elif size == size:
             for j in range(3):
-                th = math.atan2(s[j], c[j]) - step[j]
-                c[j], s[j] = math.cos(th), math.sin(th)
+                cd, sd = math.cos(step[j]), math.sin(step[j])
+                c[j], s[j] = c[j] * cd + s[j] * sd, s[j] * cd - c[j] * sd
         quadratic = size <= RPS3_THETA_QUADRATIC_STEP and size <= RPS3_THETA_QUADRATIC_RATIO * prev
         if not size > RPS3_NEWTON_STEP_TOL or quadratic:
             return
@@ -146,18 +164,36 @@ def _turn(c, s, d):
     """cos, sin (3,) of theta - d from those of theta, in place, for |d| <= RPS3_THETA_TURN_STEP
     (angle sums with cos d = 1 - d^2/2, sin d = d - d^3/6: exact to ~d^4 / 24, below rounding)."""
     for j in range(3):
-        cd, sd = 1.0 - 0.5 * d[j] * d[j], d[j] - d[j] * d[j] * d[j] / 6.0
-        c[j], s[j] = c[j] * cd + s[j] * sd, s[j] * cd - c[j] * sd
+        c[j], s[j] = _turn1(c[j], s[j], d[j])
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _turn1(c, s, d):
+    """:func:`_turn` of one angle: (cos, sin) of theta - d from c, s of theta."""
+    cd, sd = 1.0 - 0.5 * d * d, d - d * d * d / 6.0
+    return c * cd + s * sd, s * cd - c * sd
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _pose(L, l, r, c, s, pose):
     """The pose (3,) of leg angles of cosines c and sines s (3,) in the chart of the signed radius
-    l (:func:`.geometry.pose_from_joints`)."""
-    a0, a1, a2 = L + r[0] * c[0], L + r[1] * c[1], L + r[2] * c[2]
-    P0 = (a0 * U[0, 0], a0 * U[0, 1], r[0] * s[0])
-    P1 = (a1 * U[1, 0], a1 * U[1, 1], r[1] * s[1])
-    P2 = (a2 * U[2, 0], a2 * U[2, 1], r[2] * s[2])
+    l (:func:`.geometry.pose_from_joints`); returns cos beta, sin beta, cos lambda, sin lambda
+    from the platform's normal, as the angles are (no trigonometry: within an ulp or two of
+    cos, sin of the stored angles)."""
+    pz, ez0, ez1, ez2, h = _pose_parts(L, l, r[0], r[1], r[2], c[0], c[1], c[2], s[0], s[1], s[2])
+    pose[0], pose[1], pose[2] = pz, math.atan2(-ez1, ez2), math.atan2(ez0, h)
+    if not h > 0:
+        return math.cos(pose[1]), math.sin(pose[1]), math.cos(pose[2]), math.sin(pose[2])
+    return ez2 / h, -ez1 / h, h, ez0
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _pose_parts(L, l, r0, r1, r2, c0, c1, c2, s0, s1, s2):
+    """(Z, ez (3), |(ez_1, ez_2)|) of the pose of :func:`_pose` (scalars; ez the platform's unit normal)."""
+    a0, a1, a2 = L + r0 * c0, L + r1 * c1, L + r2 * c2
+    P0 = (a0 * U[0, 0], a0 * U[0, 1], r0 * s0)
+    P1 = (a1 * U[1, 0], a1 * U[1, 1], r1 * s1)
+    P2 = (a2 * U[2, 0], a2 * U[2, 1], r2 * s2)
     sl = _S3 * l
     ex0, ex1, ex2 = (P0[0] - P2[0]) / sl, (P0[1] - P2[1]) / sl, (P0[2] - P2[2]) / sl
     ey0 = (P1[0] - (P0[0] + P1[0] + P2[0]) / 3) / l
@@ -167,18 +203,17 @@ def _pose(L, l, r, c, s, pose):
     ez0, ez1, ez2 = ex1 * ey2 - ex2 * ey1, ex2 * ey0 - ex0 * ey2, ex0 * ey1 - ex1 * ey0
     n = math.sqrt(ez0 ** 2 + ez1 ** 2 + ez2 ** 2)
     ez0, ez1, ez2 = ez0 / n, ez1 / n, ez2 / n
-    pose[0], pose[1] = pz, math.atan2(-ez1, ez2)
-    pose[2] = math.atan2(ez0, math.sqrt(ez1 * ez1 + ez2 * ez2))   # |ez| = 1: no overflow
+    return pz, ez0, ez1, ez2, math.sqrt(ez1 * ez1 + ez2 * ez2)     # |ez| = 1: no overflow
 
 
 @nb.njit(cache=True, error_model="numpy")
-def _pose_newton(L, l, r, pose, floor, F, Fh, J, x):
+def _pose_newton(L, l, r, pose, trig, floor, F, Fh, J, x):
     """Up to RPS3_KERNEL_POSE_STEPS Newton steps on ik(pose) = r in the pose chart (forward-
     difference Jacobian, step RPS3_KERNEL_FD_STEP), in place, while the leg residual (m) is above
     ``floor``; a step that does not lower it is undone and ends the polish.  Returns the residual
     max_j |r_j(pose) - r_j| (m) (F, Fh, x (3,) and J (3, 3): scratch).  The cosines and sines of
     an angle the difference does not move are the pose's (:func:`ik_trig`: the same bits)."""
-    cb, sb, cl, sl = math.cos(pose[1]), math.sin(pose[1]), math.cos(pose[2]), math.sin(pose[2])
+    cb, sb, cl, sl = trig
     ik_trig(L, l, pose[0], cb, sb, cl, sl, F)
     res = _max_abs(F, r)
     for _ in range(RPS3_KERNEL_POSE_STEPS):
@@ -239,6 +274,12 @@ def ik(L, l, pose, out):
 def ik_trig(L, l, Z, cb, sb, cl, sl, out):
     """:func:`ik` at the pose (Z, beta, lambda) given by Z (m) and cb, sb, cl, sl: the cosines and
     sines of beta and lambda."""
+    out[0], out[1], out[2] = _ik3(L, l, Z, cb, sb, cl, sl)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _ik3(L, l, Z, cb, sb, cl, sl):
+    """:func:`ik_trig`'s three leg lengths (m) as a tuple."""
     u = _tan_half(cb, sb) * _tan_half(cl, sl)       # gamma = -2 atan u: cos, sin by half angles
     v = 1.0 / u if abs(u) > 1.0 else u
     q = 1.0 / (1.0 + v * v)
@@ -257,12 +298,17 @@ def ik_trig(L, l, Z, cb, sb, cl, sl, out):
         x += cj * W[j, 0]
         y += cj * W[j, 1]
     x, y = -(2.0 / 3.0) * l * x, -(2.0 / 3.0) * l * y
-    for j in range(3):
-        u0, u1 = U[j, 0], U[j, 1]
-        d0 = x + l * (R[0][0] * u0 + R[0][1] * u1) - L * u0
-        d1 = y + l * (R[1][0] * u0 + R[1][1] * u1) - L * u1
-        d2 = Z + l * (R[2][0] * u0 + R[2][1] * u1)
-        out[j] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    return _leg(x, y, Z, l, L, R, 0), _leg(x, y, Z, l, L, R, 1), _leg(x, y, Z, l, L, R, 2)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _leg(x, y, Z, l, L, R, j):
+    """Leg j's length (m) of the platform at centre (x, y, Z) turned by R (rows of tuples)."""
+    u0, u1 = U[j, 0], U[j, 1]
+    d0 = x + l * (R[0][0] * u0 + R[0][1] * u1) - L * u0
+    d1 = y + l * (R[1][0] * u0 + R[1][1] * u1) - L * u1
+    d2 = Z + l * (R[2][0] * u0 + R[2][1] * u1)
+    return math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -301,9 +347,9 @@ def mode_of_root_in(L, l, r, t1, rank, max_iter, t2, t3, e, used, F, G, step, c,
     _newton(L, l, r, max_iter, F, J, step, c, s)
     tw = 3 * L + r[0] * c[0] + r[1] * c[1] + r[2] * c[2] < 0
     ls = -l if tw else l
-    _pose(L, ls, r, c, s, pose)
+    trig = _pose(L, ls, r, c, s, pose)
     floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
-    res = _pose_newton(L, ls, r, pose, 0.25 * floor, F, G, J, step)
+    res = _pose_newton(L, ls, r, pose, trig, 0.25 * floor, F, G, J, step)
     canonical(pose)
     return res, tw
 

@@ -2,7 +2,9 @@
 :func:`..fk_all.count_flags` do on arrays: which roots are tried, the 16 first slots (t1 = +/-
 sqrt(w), the second the mirror theta -> -theta of the first: pose (-Z, -beta, -lambda)), 16
 extra slots (the second-best pair of a close root), the dedupe, the extras' placement, the
-count flags.  Slots: :data:`N_SLOTS` first, as many extra."""
+count flags.  Slots: :data:`N_SLOTS` first, as many extra.  The tried roots are listed as
+candidates (:func:`list_candidates`), polished many at once (:mod:`.polish_lanes`) and put back
+into the slots (:func:`fill_slots`)."""
 import math
 
 import numba as nb
@@ -10,7 +12,7 @@ import numpy as np
 
 from ....tolerances import CLOSE_ROOTS
 from ..tolerances import RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR
-from .legs import canonical, mode_of_root_in
+from .legs import canonical
 
 N_SLOTS = 16
 
@@ -42,26 +44,41 @@ def _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close):
 
 
 @nb.njit(cache=True, error_model="numpy")
-def polish_slots(L, l, r, w, tol, opts, sc, lsc):
-    """Poses, residuals, twisted, tried and ok (32 slots) of the module; True when a tried
-    candidate stalled above the leg floor within tol (near a fold: the count is uncertain)."""
-    imag_tol, loose_imag_tol, dedupe_tol, max_iter = opts
-    tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
-    th, t2, t3, e, used, F, G, step, c, sn, J = lsc
-    _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close)
-    floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
-    stalled = False
+def list_candidates(L, l, r, w, opts, tryit, loose, close, X, slot, m):
+    """The tried roots of module (L, l, legs r (3,)) with roots w (8,) (tryit, loose (8,), close
+    (8, 8): :func:`_tried_roots`) appended as candidates m, m + 1, ... to X (rows
+    :data:`.polish_lanes.X_ROWS`) with their first slot in slot: each tried root k once (slot 2 k;
+    its mirror the slot after) and, when it has a close root, again from the second-best pair
+    (slot 16 + 2 k).  Returns the new m."""
+    _tried_roots(w, opts[0], opts[1], tryit, loose, close)
     for s in range(0, 2 * N_SLOTS, 2):
         k = (s % N_SLOTS) // 2
         extra = s >= N_SLOTS
-        go = tryit[k] and (not extra or close[k].any())
-        tried[s] = tried[s + 1] = go
-        ok[s] = ok[s + 1] = False
-        if not go:
+        if not (tryit[k] and (not extra or close[k].any())):
             continue
-        t1 = math.sqrt(max(w[k].real, 0.0))
-        res[s], tw[s] = mode_of_root_in(L, l, r, t1, 1 if extra else 0, max_iter, t2, t3, e, used, F, G, step,
-                                        c, sn, J, P[s])
+        X[0, m], X[1, m], X[2, m], X[3, m], X[4, m] = L, l, r[0], r[1], r[2]
+        X[5, m], X[6, m] = math.sqrt(max(w[k].real, 0.0)), 1.0 if extra else 0.0
+        slot[m] = s
+        m += 1
+    return m
+
+
+@nb.njit(cache=True, error_model="numpy")
+def fill_slots(r, tol, Pc, rc, twc, slot, c0, c1, sc):
+    """Poses, residuals, twisted, tried and ok (32 slots) of the module from its candidates
+    c0..c1-1 (poses Pc, residuals rc, twisted twc, first slots slot: :func:`list_candidates`);
+    True when a tried candidate stalled above the leg floor within tol (near a fold: the count
+    is uncertain)."""
+    tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
+    floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
+    for a in range(2 * N_SLOTS):
+        tried[a] = ok[a] = False
+    stalled = False
+    for c in range(c0, c1):
+        s = slot[c]
+        tried[s] = tried[s + 1] = True
+        P[s, 0], P[s, 1], P[s, 2] = Pc[c, 0], Pc[c, 1], Pc[c, 2]
+        res[s], tw[s] = rc[c], twc[c]
         P[s + 1, 0], P[s + 1, 1], P[s + 1, 2] = -P[s, 0], -P[s, 1], -P[s, 2]
         canonical(P[s + 1])
         res[s + 1], tw[s + 1] = res[s], tw[s]
