@@ -187,7 +187,7 @@ def _pose(L, l, r, c, s, pose):
     return ez2 / h, -ez1 / h, h, ez0
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _pose_parts(L, l, r0, r1, r2, c0, c1, c2, s0, s1, s2):
     """(Z, ez (3), |(ez_1, ez_2)|) of the pose of :func:`_pose` (scalars; ez the platform's unit normal)."""
     a0, a1, a2 = L + r0 * c0, L + r1 * c1, L + r2 * c2
@@ -201,7 +201,7 @@ def _pose_parts(L, l, r0, r1, r2, c0, c1, c2, s0, s1, s2):
     pz = (P0[2] + P1[2] + P2[2]) / 3
     ey2 = (P1[2] - pz) / l
     ez0, ez1, ez2 = ex1 * ey2 - ex2 * ey1, ex2 * ey0 - ex0 * ey2, ex0 * ey1 - ex1 * ey0
-    n = math.sqrt(ez0 ** 2 + ez1 ** 2 + ez2 ** 2)
+    n = math.sqrt(ez0 * ez0 + ez1 * ez1 + ez2 * ez2)
     ez0, ez1, ez2 = ez0 / n, ez1 / n, ez2 / n
     return pz, ez0, ez1, ez2, math.sqrt(ez1 * ez1 + ez2 * ez2)     # |ez| = 1: no overflow
 
@@ -277,7 +277,7 @@ def ik_trig(L, l, Z, cb, sb, cl, sl, out):
     out[0], out[1], out[2] = _ik3(L, l, Z, cb, sb, cl, sl)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _ik3(L, l, Z, cb, sb, cl, sl):
     """:func:`ik_trig`'s three leg lengths (m) as a tuple."""
     u = _tan_half(cb, sb) * _tan_half(cl, sl)       # gamma = -2 atan u: cos, sin by half angles
@@ -291,14 +291,18 @@ def _ik3(L, l, Z, cb, sb, cl, sl):
     R = ((m[0][0] * cg + m[0][1] * sg, -m[0][0] * sg + m[0][1] * cg, m[0][2]),
          (m[1][0] * cg + m[1][1] * sg, -m[1][0] * sg + m[1][1] * cg, m[1][2]),
          (m[2][0] * cg + m[2][1] * sg, -m[2][0] * sg + m[2][1] * cg, m[2][2]))
-    x = y = 0.0
-    for j in range(3):
-        u0, u1 = U[j, 0], U[j, 1]
-        cj = W[j, 0] * (R[0][0] * u0 + R[0][1] * u1) + W[j, 1] * (R[1][0] * u0 + R[1][1] * u1)
-        x += cj * W[j, 0]
-        y += cj * W[j, 1]
+    c0, c1, c2 = _cw(R, 0), _cw(R, 1), _cw(R, 2)                  # unrolled: the lanes' loop vectorises
+    x = ((0.0 + c0 * W[0, 0]) + c1 * W[1, 0]) + c2 * W[2, 0]
+    y = ((0.0 + c0 * W[0, 1]) + c1 * W[1, 1]) + c2 * W[2, 1]
     x, y = -(2.0 / 3.0) * l * x, -(2.0 / 3.0) * l * y
     return _leg(x, y, Z, l, L, R, 0), _leg(x, y, Z, l, L, R, 1), _leg(x, y, Z, l, L, R, 2)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _cw(R, j):
+    """w_j . (R u_j)'s horizontal part: W[j] . (R[0] . u_j, R[1] . u_j) (R rows of tuples)."""
+    u0, u1 = U[j, 0], U[j, 1]
+    return W[j, 0] * (R[0][0] * u0 + R[0][1] * u1) + W[j, 1] * (R[1][0] * u0 + R[1][1] * u1)
 
 
 @nb.njit(cache=True, error_model="numpy")

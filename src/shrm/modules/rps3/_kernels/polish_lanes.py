@@ -22,9 +22,10 @@ from .legs import (_circle_pts, _ik3, _pose_parts, _side, _side_line, _solve3s, 
 #: rows of the candidates' input array X (:func:`lane_modes`): L, l, the 3 legs, t1, rank
 X_ROWS = 7
 #: rows of the work array V: cos, sin of the 3 leg angles, then Z, ez0, ez1, ez2, |(ez1, ez2)|,
-#: the residual, the twisted flag and the fast flag (1.0: the lane's result stands)
-_C, _S, _Z, _E, _H, _RES, _TW, _FAST = 0, 3, 6, 7, 10, 11, 12, 13
-V_ROWS = 14
+#: the residual, the twisted flag and the fast flags of the leg angles and of the pose (both
+#: 1.0: the lane's result stands; two rows, each written once: the pose's loop vectorises)
+_C, _S, _Z, _E, _H, _RES, _TW, _FAST, _KEEP = 0, 3, 6, 7, 10, 11, 12, 13, 14
+V_ROWS = 15
 _OPTS = dict(cache=True, error_model="numpy")
 
 
@@ -108,7 +109,7 @@ def _pose_lanes(X, V, m):
         floor = RPS3_LEG_FLOOR * max(r0, max(r1, r2))
         V[_Z, b], V[_E, b], V[_E + 1, b], V[_E + 2, b], V[_H, b] = pz, ez0, ez1, ez2, h
         V[_RES, b], V[_TW, b] = res, 1.0 if tw else 0.0
-        V[_FAST, b] = V[_FAST, b] if (h > 0) & (not res > 0.25 * floor) else 0.0
+        V[_KEEP, b] = 1.0 if (h > 0.0) & ((res <= 0.25 * floor) | (res != res)) else 0.0   # not res > floor / 4
 
 
 @nb.njit(**_OPTS)
@@ -122,7 +123,7 @@ def lane_modes(X, m, V, P, res, tw, max_iter):
     t2, t3, e, used, F, G, step, c, s, J = scratch()[1:]
     r = np.zeros(3)
     for b in range(m):
-        if V[_FAST, b] == 1.0 and max_iter >= 1:
+        if V[_FAST, b] == 1.0 and V[_KEEP, b] == 1.0 and max_iter >= 1:
             P[b, 0], P[b, 1] = V[_Z, b], math.atan2(-V[_E + 1, b], V[_E + 2, b])
             P[b, 2] = math.atan2(V[_E, b], V[_H, b])
             canonical(P[b])
