@@ -1,8 +1,8 @@
 """Compiled 3-RPS forward kinematics (numba): the whole chain of :func:`..fk_all.fk_all`, from
 the sides' coefficients to the deduplicated, counted modes, in one kernel over the batch
 (:func:`.fk.fk_batch`), and its stages (:func:`w_roots`: the 8 roots w of each module;
-:func:`polish`: modes of given roots t1).  Stages: :mod:`.coefficients`, :mod:`.roots`,
-:mod:`.legs`, :mod:`.modes`, :mod:`.fk`.
+:func:`polish`: modes of given roots t1, one at a time).  Stages: :mod:`.coefficients`, :mod:`.roots`,
+:mod:`.legs`, :mod:`.polish_lanes` (the batch's polish, many candidates at once), :mod:`.modes`, :mod:`.fk`.
 """
 from ...._numba_cache import guard
 

@@ -1,6 +1,7 @@
 """The compiled 3-RPS all-modes forward kinematics over a batch (:func:`fk_batch`): per module,
 the sides, p(w)'s coefficients (:mod:`.coefficients`, on SIMD lanes: :mod:`.coefficient_lanes`),
-its 8 roots (:mod:`.roots` on SIMD lanes: :mod:`.lanes`), the modes of the tried roots, the
+its 8 roots (:mod:`.roots` on SIMD lanes: :mod:`.lanes`), the modes of the tried roots (a block
+of modules' candidates at once, on SIMD lanes: :mod:`.polish_lanes`), the
 dedupe, the extras and the count flags (:mod:`.modes`), written straight into the result's
 arrays; and :func:`w_roots`, the roots alone."""
 import cmath
