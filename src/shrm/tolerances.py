@@ -351,3 +351,30 @@ REDUNDANCY_FD_STEP = 1e-6
 #: 1.  SLSQP's ftol of the null-space QP (:func:`shrm.arm.redundancy.step.qp_step`): the step is
 #: a distance of m^2 ~ 1e-4; this is rounding.
 REDUNDANCY_QP_FTOL = 1e-14
+#: 1 (times the mean module size, m).  The fast route (:mod:`shrm.arm.redundancy.fast`) puts a
+#: pair's clearance into its QP (a velocity damper, Faverjon & Tournassoud 1987) once it is
+#: below the margin plus this distance; farther pairs cannot reach the margin in one step.
+REDUNDANCY_INFLUENCE = 0.2
+#: 1.  The damper's gain: a pair at clearance d may approach the margin by this share of
+#: d - margin per step (1 would trust the linearisation fully; below 1 leaves room for its
+#: curvature).
+REDUNDANCY_DAMPER_GAIN = 0.5
+#: 1.  Hildreth sweeps of the fast route's QP at most, and the stop: the largest multiplier change
+#: times its row's norm (m, or rad in scaled coordinates) below REDUNDANCY_QP_SWEEP_TOL.
+REDUNDANCY_QP_SWEEPS = 300
+REDUNDANCY_QP_SWEEP_TOL = 1e-13
+#: 1.  Newton steps of the fast route's re-projection onto the task at most (each quadratic:
+#: from a null-space step's ~1e-4 m drift, 3 reach rounding).
+REDUNDANCY_NEWTON_MAX = 8
+#: 1 (relative to arm_ik's tolerances).  The re-projection stops once the end is this share of
+#: the tolerances from the target (so the result is well inside them).
+REDUNDANCY_NEWTON_SHARE = 1e-3
+#: 1.  Golden-section iterations of the compiled distances (:mod:`shrm.arm.redundancy._kernels`):
+#: along a segment 0.618**64 ~ 4e-14 of its length; over a disc, per level 0.618**30 ~ 5e-7 of
+#: its diameter (a lower bound within ~9e-6 m per m of radius).
+SCENE_FAST_GOLDEN_ITER = 64
+SCENE_FAST_DISC_GOLDEN_ITER = 30
+#: 1.  A module's pose is refused by the fast route when the determinant of its scaled leg
+#: Jacobian d r / d pose changes sign from the plain solution's or its magnitude falls below
+#: this share of it (the path then nears a singularity, where the branch could change).
+REDUNDANCY_DET_SHARE = 1e-3

@@ -65,7 +65,7 @@ class _Problem:
 
 def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes",), reference=None, start=None,
                      max_iter=REDUNDANCY_MAX_ITER_DEFAULT, self_collision=True, tol_position=None,
-                     tol_orientation=IK_ORIENTATION_TOL_DEFAULT, engine=None):
+                     tol_orientation=IK_ORIENTATION_TOL_DEFAULT, engine=None, method=None):
     """Leg lengths that put the arm's end at ``target``, clear of a scene, best for objectives.
 
     Parameters
@@ -96,6 +96,11 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
         rad, as :func:`shrm.arm_ik`.
     engine : {None, "auto", "numba", "numpy"}
         :mod:`shrm.engine`, of every arm_ik call.
+    method : {None, "fast", "reference"}
+        "fast": the compiled null-space iteration in the poses' coordinates (:mod:`.fast`;
+        objectives "strokes" and "shape", the numba engine); "reference": SLSQP steps each
+        re-projected by :func:`shrm.arm_ik` (every objective, either engine).  None: "fast"
+        where it serves, else "reference".
 
     Returns
     -------
@@ -122,6 +127,8 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
     if int(ik.status) != OK:
         return _result(prob, ik, ik.legs, ik.poses, ik.end_pose, STATUS_NAMES[int(ik.status)], 0,
                        f"the plain solve did not reach the target ({STATUS_NAMES[int(ik.status)]})")
+    if _method(prob, method) == "fast":
+        return _solve_fast(prob, ik, int(max_iter))
     path = _iterate(prob, ik, int(max_iter))
     legs, poses, end, k = _on_branch(prob, path)
     clear = prob.clearance(poses, prob.frames(poses), False)
@@ -130,6 +137,49 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
                        f"no pose that reaches the target keeps the margin {scene.margin:g} m: the clearest found "
                        f"has {clear.minimum:.4g} m ({clear.worst()})")
     return _result(prob, ik, legs, poses, end, "ok", k, "")
+
+
+def _method(prob, method):
+    """The route that solves ``prob``: "fast" or "reference" (:func:`arm_ik_redundant`'s ``method``)."""
+    from ...engine import resolve
+    from .fast import FAST_OBJECTIVES, serves
+
+    if method not in (None, "fast", "reference"):
+        raise ShrmError(f"{WHERE}: method must be None, 'fast' or 'reference', got {method!r}")
+    if method == "reference":
+        return method
+    fits = serves(prob) and resolve(prob.ik_opts["engine"]) == "numba"
+    if method == "fast" and not fits:
+        raise ShrmError(f"{WHERE}: method 'fast' needs the numba engine and objectives among "
+                        f"{', '.join(FAST_OBJECTIVES)}; use method='reference'")
+    return "fast" if fits else "reference"
+
+
+def _solve_fast(prob, ik, max_iter):
+    """The RedundantIK of the fast route (:mod:`.fast`) from the plain solve ``ik``."""
+    from ...tolerances import IK_MAX_ITER_DEFAULT, IK_SING_TOL_DEFAULT
+    from ..ik.options import checked_options
+    from . import fast
+
+    opts = checked_options(prob.arm, None, None, prob.ik_opts["tol_position"], prob.ik_opts["tol_orientation"],
+                           IK_MAX_ITER_DEFAULT, IK_SING_TOL_DEFAULT)[2]
+    run = fast._Run(prob, opts[2], opts[3])
+    path = fast.iterate(run, np.asarray(ik.poses, float), max_iter)
+    k = _on_branch(prob, [(s.r, s.q, None) for s in path])[3]
+    st = path[k]
+    legs, poses = (st.r, st.q) if k else (np.asarray(ik.legs, float), np.asarray(ik.poses, float))
+    end = fast.end_pose(run, st) if k else np.asarray(ik.end_pose)
+    c1, pair = fast.worst(run, st)
+    status, msg = "ok", ""
+    if prob.scene is not None and c1 < prob.scene.margin:
+        status, msg = NO_CLEARANCE, (f"no pose that reaches the target keeps the margin {prob.scene.margin:g} m: the "
+                                     f"clearest found has {c1:.4g} m ({pair})")
+    pe, oe = _errors(prob.target, end)
+    return RedundantIK(legs=legs, poses=poses, end_pose=end, status=status, ik=ik,
+                       clearance=c1, clearance_before=fast.worst(run, path[0])[0], worst_pair=pair,
+                       before=prob.measures(np.asarray(ik.legs, float), np.asarray(ik.poses, float)),
+                       after=prob.measures(legs, poses), iterations=k, position_error=pe, orientation_error=oe,
+                       message=msg)
 
 
 def _iterate(prob, ik, max_iter):

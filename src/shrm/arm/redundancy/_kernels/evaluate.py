@@ -1,0 +1,57 @@
+"""One compiled evaluation of the fast route at poses q: twists, legs, task, body, clearances
+and the gradient rows of the pairs within the influence distance (:mod:`.kinematics`,
+:mod:`.pairs`).
+
+``lay`` (the arm, body and scene, fixed for a solve) and ``scr`` (the outputs, overwritten) are
+tuples whose entries are named by :data:`LAYOUT` and :data:`SCRATCH` (shapes there).
+"""
+from numba import njit
+
+from .kinematics import body, legs, task, twists
+from .pairs import gradient_rows, pair_clearances
+
+#: the entries of ``lay``: actuated legs' joint centres LA (m_k0), LB (m_k1) (n, dof, 3);
+#: segments' module smod (S,), ends SAl (m_k0), SBl (m_k1) (S, 3), radii srad (S,); discs'
+#: module dmod (Dn,), radii drad (Dn,); pairs (Np, 3) (:func:`.pairs.pair_clearances`);
+#: obstacle rows obst (K, ROW)
+LAYOUT = ("LA", "LB", "smod", "SAl", "SBl", "srad", "dmod", "drad", "pairs", "obst")
+#: the entries of ``scr``: V, W (n, dof, 3); dR (n, dof, 9), dp (n, dof, 3); r (n, dof), Jr (n,
+#: dof, dof); e (6,), C (6, N); SA, SB (S, 3), D (Dn, ROW), o (n, 3); dist (Np,), exact (Np,)
+#: bool, wit (Np, WIT); active (Np,) int, G (Np, N)
+SCRATCH = ("V", "W", "dR", "dp", "r", "Jr", "e", "C", "SA", "SB", "D", "o", "dist", "exact", "wit", "active", "G")
+
+
+@njit(cache=True)
+def perturbed(q, h, Qb):
+    """Qb (1 + 2 dof, n, dof): q, then q + h_j e_j and q - h_j e_j (coordinate j of every module)."""
+    dof = q.shape[1]
+    for a in range(Qb.shape[0]):
+        Qb[a] = q
+    for j in range(dof):
+        for k in range(q.shape[0]):
+            Qb[1 + j, k, j] += h[k, j]
+            Qb[1 + dof + j, k, j] -= h[k, j]
+
+
+@njit(cache=True)
+def evaluate(Bb, Fb, h, target, full, lay, scr, want_pairs, influence, cull, iters_seg, iters_disc):
+    """Fill ``scr`` at the poses whose frames are Bb[0], Fb[0] (the rest: the moved poses of
+    :func:`perturbed`); with ``want_pairs`` the clearances and the gradient rows of the exact
+    pairs below ``influence`` (m); returns how many rows (``active[:count]``, ``G[:count]``)."""
+    LA, LB, smod, SAl, SBl, srad, dmod, drad, pairs, obst = lay
+    V, W, dR, dp, r, Jr, e, C, SA, SB, D, o, dist, exact, wit, active, G = scr
+    dof = V.shape[1]
+    twists(Bb[0], Fb[0], Bb[1:1 + dof], Fb[1:1 + dof], Bb[1 + dof:], Fb[1 + dof:], h, V, W, dR, dp)
+    legs(Bb[0], Fb[0], LA, LB, dR, dp, r, Jr)
+    task(Fb[0], target, full, V, W, e, C)
+    if not want_pairs:
+        return 0
+    body(Bb[0], Fb[0], smod, SAl, SBl, dmod, drad, SA, SB, D, o)
+    pair_clearances(pairs, obst, smod.shape[0], SA, SB, srad, D, cull, iters_seg, iters_disc, dist, exact, wit)
+    count = 0
+    for p in range(dist.shape[0]):
+        if exact[p] and dist[p] < influence:
+            active[count] = p
+            count += 1
+    gradient_rows(pairs, active[:count], smod.shape[0], SB, smod, dmod, wit, V, W, o, G[:count])
+    return count

@@ -1,0 +1,106 @@
+"""Compiled steps of the fast route in the poses' scaled coordinates x = dq / scale (lengths over
+the module's size, angles in rad).
+
+:func:`min_norm_step` is the Newton step onto the task (the least ||x|| with C dq = e).
+:func:`null_space_qp` is the step of the null-space iteration: the x nearest a wanted xd with
+C dq = e (equality, solved in a null-space basis from the SVD of C diag(scale)), the
+linearised clearances Gc dq >= bc, the strokes lo <= r + Jr dq <= hi (rows only for legs
+within reach of a limit) and |x_i| <= box; the inequalities by Hildreth's dual coordinate
+ascent (the dual of a least-distance problem is a bound-constrained quadratic; each sweep
+maximises it over one multiplier at a time: Hildreth 1957, Luenberger & Ye, Linear and
+Nonlinear Programming, 14.6).
+"""
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def min_norm_step(C, e, rows, scale, dq):
+    """dq (N,) = scale * Cs^T (Cs Cs^T)^-1 e with Cs = C[:rows] diag(scale); False when Cs Cs^T
+    is singular."""
+    N = C.shape[1]
+    Cs = C[:rows] * scale
+    A = Cs @ Cs.T
+    if not np.all(np.isfinite(A)) or np.linalg.det(A) == 0.0:
+        return False
+    y = np.linalg.solve(A, e[:rows].copy())
+    x = Cs.T @ y
+    for i in range(N):
+        dq[i] = scale[i] * x[i]
+    return True
+
+
+@njit(cache=True)
+def _rows(Gc, bc, Jr, r, lo, hi, reach, box, scale):
+    """The inequality rows A x >= b in scaled coordinates (clearances, near strokes, box)."""
+    n, dof = r.shape
+    N = n * dof
+    near = 0
+    for k in range(n):
+        for i in range(dof):
+            near += (r[k, i] - lo[k, i] < reach[k]) + (hi[k, i] - r[k, i] < reach[k])
+    M = Gc.shape[0] + near + 2 * N
+    A, b = np.zeros((M, N)), np.zeros(M)
+    for q in range(Gc.shape[0]):
+        A[q] = Gc[q] * scale
+        b[q] = bc[q]
+    m = Gc.shape[0]
+    for k in range(n):
+        for i in range(dof):
+            for sign, need, use in ((1.0, lo[k, i] - r[k, i], r[k, i] - lo[k, i] < reach[k]),
+                                    (-1.0, r[k, i] - hi[k, i], hi[k, i] - r[k, i] < reach[k])):
+                if use:
+                    for j in range(dof):
+                        A[m, k * dof + j] = sign * Jr[k, i, j] * scale[k * dof + j]
+                    b[m] = need
+                    m += 1
+    for i in range(N):
+        A[m, i], b[m] = 1.0, -box
+        A[m + 1, i], b[m + 1] = -1.0, -box
+        m += 2
+    return A, b
+
+
+@njit(cache=True)
+def null_space_qp(C, e, rows, scale, xd, Gc, bc, Jr, r, lo, hi, reach, box, sweeps, tol, dq):
+    """dq (N,) of the QP of the module docstring; returns the largest violation left (in the
+    scaled rows' units: m or rad) and the sweeps used.  ``rows``: 6 (pose) or 3 (point) task rows."""
+    N = C.shape[1]
+    Cs = C[:rows] * scale
+    U, s, Vt = np.linalg.svd(Cs)
+    rank = 0
+    for i in range(s.shape[0]):
+        rank += s[i] > s[0] * 1e-12
+    x0 = np.zeros(N)
+    for i in range(rank):
+        x0 += Vt[i] * (U[:, i] @ e[:rows]) / s[i]
+    Nb = Vt[rank:]                                   # (N - rank, N): the null space's basis
+    z = Nb @ (xd - x0)
+    A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, box, scale)
+    Az = A @ Nb.T
+    bz = b - A @ x0
+    lam = np.zeros(A.shape[0])
+    aa = np.zeros(A.shape[0])
+    for i in range(A.shape[0]):
+        aa[i] = Az[i] @ Az[i]
+    used = 0
+    for used in range(1, sweeps + 1):
+        change = 0.0
+        for i in range(A.shape[0]):
+            if aa[i] <= 1e-300:
+                continue
+            new = max(0.0, lam[i] + (bz[i] - Az[i] @ z) / aa[i])
+            d = new - lam[i]
+            if d != 0.0:
+                z += d * Az[i]
+                lam[i] = new
+                change = max(change, abs(d) * np.sqrt(aa[i]))
+        if change <= tol:
+            break
+    worst = 0.0
+    for i in range(A.shape[0]):
+        worst = max(worst, bz[i] - Az[i] @ z)
+    x = x0 + Nb.T @ z
+    for i in range(N):
+        dq[i] = scale[i] * x[i]
+    return worst, used

@@ -1,0 +1,262 @@
+"""The fast route of :func:`~shrm.arm.redundancy.solve.arm_ik_redundant` (``method="fast"``,
+docs/redundancy.md "Method: the fast route"): the null-space iteration in the poses' coordinates,
+compiled (:mod:`._kernels`).
+
+The variables are the modules' poses q (n, dof); every module's legs follow from its pose in
+closed form (the distance between each actuated leg's joint centres), so the task (the end pose,
+from the type's frames), the legs, the body and every clearance are explicit functions of q with
+derivatives by central differences of the frames.  A step is one small QP (:func:`._kernels.qp.
+null_space_qp`): the step nearest the objectives' descent direction that keeps the task to first
+order, the clearances as velocity dampers (a pair below margin + influence may close at most
+REDUNDANCY_DAMPER_GAIN of its distance to margin + slack), the strokes and a trust box; then
+Newton onto the task (minimum-norm steps, to a share of arm_ik's tolerances).  A trial is
+accepted as in the reference route (:mod:`.solve`): every clearance (a lower bound) >= margin
+and a lower objective, or a lower shortfall while some clearance is below the margin; legs
+within the strokes; no module's leg Jacobian determinant changes sign or falls near zero.
+"""
+import numpy as np
+
+from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, REDUNDANCY_DET_SHARE, REDUNDANCY_FD_STEP,
+                           REDUNDANCY_HALVINGS, REDUNDANCY_INFLUENCE, REDUNDANCY_NEWTON_MAX, REDUNDANCY_NEWTON_SHARE,
+                           REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_QP_SWEEP_TOL, REDUNDANCY_QP_SWEEPS,
+                           REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_CULL_DISTANCE,
+                           SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER)
+from .layout import body_layout, obstacle_rows, pair_label, pair_list
+
+#: the objectives the fast route computes (the others: the reference route)
+FAST_OBJECTIVES = ("strokes", "shape")
+
+
+def serves(prob):
+    """True when the fast route can solve ``prob`` (its objectives are all of FAST_OBJECTIVES)."""
+    return all(o.name in FAST_OBJECTIVES for o, _, _ in prob.objectives)
+
+
+class _State:
+    """The evaluation at one q: legs r, Jr, error e, C, and (with pairs) clearances and the rows."""
+
+    def __init__(self, q, run, pairs):
+        self.q = q
+        count = run.evaluate(q, pairs)
+        s = run.scr
+        self.r, self.Jr, self.e, self.C = s["r"].copy(), s["Jr"].copy(), s["e"].copy(), s["C"].copy()
+        if pairs:
+            self.dist = s["dist"].copy()
+            self.G, self.act = s["G"][:count].copy(), s["active"][:count].copy()
+            self.dmin = float(self.dist.min()) if self.dist.size else np.inf
+
+    def errors(self):
+        return float(np.linalg.norm(self.e[:3])), float(np.linalg.norm(self.e[3:]))
+
+
+class _Run:
+    """The fixed arrays of one solve and the compiled calls on them."""
+
+    def __init__(self, prob, tol_p, tol_o):
+        from ..fk import compiled_frames_kernels
+        from . import _kernels as K
+
+        arm = prob.arm
+        self.K, self.prob, self.tol_p, self.tol_o = K, prob, tol_p, tol_o
+        self.kern = compiled_frames_kernels(arm)
+        self.ang = np.array(arm.twist_angles, float)
+        self.ctw, self.stw = np.cos(self.ang), np.sin(self.ang)
+        n, dof = arm.n, arm.dof
+        self.scale = np.concatenate([np.where(m.pose_is_length, float(m.size), 1.0) for m in arm.modules])
+        self.h = np.ascontiguousarray((REDUNDANCY_FD_STEP * self.scale).reshape(n, dof))
+        self.lay = body_layout(prob.body)
+        K_obst = obstacle_rows(prob.scene) if prob.scene is not None else np.zeros((0, K.ROW))
+        self.pairs = pair_list(self.lay, len(K_obst), prob.self_collision) if prob.scene is not None else \
+            np.zeros((0, 3), np.int64)
+        self.margin = prob.scene.margin if prob.scene is not None else -np.inf
+        size = float(np.mean(arm.sizes))
+        self.influence = self.margin + REDUNDANCY_INFLUENCE * size
+        self.cull = self.margin + SCENE_CULL_DISTANCE
+        self.reach = 4.0 * REDUNDANCY_STEP_MAX * np.asarray(arm.sizes, float)
+        self.target = np.eye(4) if not prob.full else np.ascontiguousarray(prob.target, float)
+        if not prob.full:
+            self.target[:3, 3] = prob.target
+        self.rows = 6 if prob.full else 3
+        self._arrays(n, dof, K_obst)
+
+    def _arrays(self, n, dof, obst):
+        K, L = self.K, self.lay
+        A, Np, N = 1 + 2 * dof, len(self.pairs), n * dof
+        S, Dn = len(L["smod"]), len(L["dmod"])
+        self.Qb, self.Bb, self.Fb = np.zeros((A, n, dof)), np.zeros((A, n, 4, 4)), np.zeros((A, n, 4, 4))
+        shapes = dict(V=(n, dof, 3), W=(n, dof, 3), dR=(n, dof, 9), dp=(n, dof, 3), r=(n, dof), Jr=(n, dof, dof),
+                      e=(6,), C=(6, N), SA=(S, 3), SB=(S, 3), D=(Dn, K.ROW), o=(n, 3), dist=(Np,), wit=(Np, K.WIT),
+                      G=(Np, N))
+        self.scr = {k: np.zeros(v) for k, v in shapes.items()}
+        self.scr["exact"], self.scr["active"] = np.zeros(Np, np.bool_), np.zeros(Np, np.int64)
+        self.scr_t = tuple(self.scr[k] for k in K.SCRATCH)
+        self.lay_t = tuple(L[k] for k in K.LAYOUT[:-2]) + (self.pairs, np.ascontiguousarray(obst, float))
+
+    def frames(self):
+        if self.kern is not None:
+            self.kern.arm_frames(self.Qb, self.ctw, self.stw, self.Bb, self.Fb)
+            return
+        from ..fk import arm_fk_modules
+
+        f = arm_fk_modules(self.prob.arm, self.Qb, engine="numpy")
+        self.Bb[...], self.Fb[...] = f.base2world, f.platform2world
+
+    def evaluate(self, q, pairs):
+        self.K.perturbed(q, self.h, self.Qb)
+        self.frames()
+        return self.K.evaluate(self.Bb, self.Fb, self.h, self.target, self.prob.full, self.lay_t, self.scr_t,
+                               bool(pairs) and len(self.pairs) > 0, self.influence, self.cull,
+                               SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER)
+
+    def state(self, q, pairs=True):
+        st = _State(q, self, pairs and len(self.pairs) > 0)
+        if not (pairs and len(self.pairs) > 0):
+            st.dist, st.G, st.act, st.dmin = np.zeros(0), np.zeros((0, q.size)), np.zeros(0, np.int64), np.inf
+        return st
+
+
+def _dets(st, run):
+    """Each module's determinant of its scaled leg Jacobian (n,)."""
+    n, dof = st.r.shape
+    return np.linalg.det(st.Jr * run.scale.reshape(n, dof)[:, None, :])
+
+
+def _merit(prob, legs):
+    """The weighted objective (as :meth:`.solve._Problem.merit`) and its leg gradient (n, dof)
+    per priority level (a list, level order)."""
+    arm, value, grads = prob.arm, 0.0, []
+    for lv in prob.levels:
+        wl = REDUNDANCY_PRIORITY_RATIO ** prob.levels.index(lv)
+        g = np.zeros(legs.shape)
+        for o, w, p in prob.objectives:
+            if p == lv:
+                value += wl * w * o.value(arm, legs, None)
+                g += wl * w * o.gradient(arm, legs, None)
+        grads.append(g)
+    return value, grads
+
+
+def _penalty(run, st):
+    short = np.maximum(run.margin + REDUNDANCY_CLEARANCE_SLACK - st.dist, 0.0)
+    return float(np.sum(short ** 2))
+
+
+def _direction(run, st, phase):
+    """The wanted step xd (N,) in scaled coordinates: the objectives' descent (levels
+    prioritised as :func:`.step.prioritised_direction`), none in the clearing phase."""
+    N = st.q.size
+    if phase == "clear":
+        return np.zeros(N)
+    _, grads = _merit(run.prob, st.r)
+    gq = [np.einsum("kij,ki->kj", st.Jr, g).ravel() * run.scale for g in grads]
+    if len(gq) == 1:
+        return -gq[0]
+    from .step import prioritised_direction
+
+    return prioritised_direction(st.C[:run.rows] * run.scale, gq)
+
+
+def _qp(run, st, xd, trust):
+    """The QP's step dq (n, dof) (module docstring)."""
+    n, dof = st.r.shape
+    big = np.max(np.abs(xd))
+    xd = xd * (trust / big) if big > 0 else xd
+    rows = st.act
+    need = run.margin + REDUNDANCY_CLEARANCE_SLACK - st.dist[rows]
+    bc = np.where(need > 0, need, REDUNDANCY_DAMPER_GAIN * need)
+    lo, hi = run.prob.lo, run.prob.hi
+    dq = np.zeros(n * dof)
+    run.K.null_space_qp(st.C, st.e, run.rows, run.scale, xd, st.G, bc, st.Jr, st.r, lo, hi, run.reach,
+                        2.0 * trust, REDUNDANCY_QP_SWEEPS, REDUNDANCY_QP_SWEEP_TOL, dq)
+    return dq.reshape(n, dof)
+
+
+def _project(run, q):
+    """The state on the task from poses q (Newton, minimum-norm steps) or None."""
+    best = None
+    for _ in range(REDUNDANCY_NEWTON_MAX):
+        st = run.state(q, pairs=False)
+        pe, oe = st.errors()
+        if not (np.isfinite(pe) and np.isfinite(oe)):
+            return None
+        if pe <= REDUNDANCY_NEWTON_SHARE * run.tol_p and oe <= REDUNDANCY_NEWTON_SHARE * run.tol_o:
+            return run.state(q)
+        if best is not None and pe + oe >= best:
+            break
+        best = pe + oe
+        dq = np.zeros(q.size)
+        if not run.K.min_norm_step(st.C, st.e, run.rows, run.scale, dq):
+            return None
+        q = q + dq.reshape(q.shape)
+    st = run.state(q)
+    pe, oe = st.errors()
+    return st if pe <= run.tol_p and oe <= run.tol_o else None
+
+
+def _judge(run, st, trial, phase, now, det0):
+    """The trial's figure when it is accepted (module docstring), else None."""
+    prob = run.prob
+    if np.any(trial.r < prob.lo) or np.any(trial.r > prob.hi):
+        return None
+    d = _dets(trial, run)
+    if np.any(np.sign(d) != np.sign(det0)) or np.any(np.abs(d) < REDUNDANCY_DET_SHARE * np.abs(det0)):
+        return None
+    if phase == "clear":
+        new = _penalty(run, trial)
+    elif trial.dmin < run.margin:
+        return None
+    else:
+        new = _merit(prob, trial.r)[0]
+    return new if new < now else None
+
+
+def _step(run, st, phase, now, trust, det0):
+    """(accepted state, its figure, the trust it was found at) or None, halving the trust."""
+    xd = _direction(run, st, phase)
+    if phase == "objective" and not np.any(xd):
+        return None
+    floor = REDUNDANCY_STEP_MAX * 0.5 ** REDUNDANCY_HALVINGS
+    while trust >= floor:
+        trial = _project(run, st.q + _qp(run, st, xd, trust))
+        new = None if trial is None else _judge(run, st, trial, phase, now, det0)
+        if new is not None:
+            return trial, new, trust
+        trust *= 0.5
+    return None
+
+
+def iterate(run, q0, max_iter):
+    """The accepted states [_State], from the plain solve's poses q0."""
+    prob = run.prob
+    st = run.state(np.ascontiguousarray(q0, float))
+    det0 = _dets(st, run)
+    path, trust = [st], REDUNDANCY_STEP_MAX
+    for _ in range(max_iter):
+        phase = "clear" if st.dmin < run.margin else "objective"
+        if phase == "objective" and not prob.objectives:
+            break
+        now = _penalty(run, st) if phase == "clear" else _merit(prob, st.r)[0]
+        found = _step(run, st, phase, now, trust, det0)
+        if found is None:
+            break
+        st, new, trust = found
+        path.append(st)
+        trust = min(2.0 * trust, REDUNDANCY_STEP_MAX)
+        if phase == "objective" and (now - new) / max(abs(now), 1e-300) < REDUNDANCY_REL_IMPROVEMENT:
+            break
+    return path
+
+
+def end_pose(run, st):
+    """The end pose (4, 4) (m_n1 -> m_10) of a state."""
+    run.K.perturbed(st.q, run.h, run.Qb)
+    run.frames()
+    return run.Fb[0, -1].copy()
+
+
+def worst(run, st):
+    """(least clearance (m, a lower bound; +inf without pairs), its pair's label)."""
+    if not st.dist.size:
+        return np.inf, ""
+    p = int(np.argmin(st.dist))
+    return float(st.dist[p]), pair_label(run.lay, run.pairs, p)
