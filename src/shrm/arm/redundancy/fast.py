@@ -19,7 +19,7 @@ import numpy as np
 from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, REDUNDANCY_DET_SHARE, REDUNDANCY_FD_STEP,
                            REDUNDANCY_HALVINGS, REDUNDANCY_INFLUENCE, REDUNDANCY_NEWTON_MAX, REDUNDANCY_NEWTON_SHARE,
                            REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_QP_SWEEP_TOL, REDUNDANCY_QP_SWEEPS,
-                           REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_CULL_DISTANCE,
+                           REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX,
                            SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER)
 from .layout import body_layout, obstacle_rows, pair_label, pair_list
 
@@ -62,21 +62,23 @@ class _Run:
         self.ang = np.array(arm.twist_angles, float)
         self.ctw, self.stw = np.cos(self.ang), np.sin(self.ang)
         n, dof = arm.n, arm.dof
-        self.scale = np.concatenate([np.where(m.pose_is_length, float(m.size), 1.0) for m in arm.modules])
-        self.h = np.ascontiguousarray((REDUNDANCY_FD_STEP * self.scale).reshape(n, dof))
         self.lay = body_layout(prob.body)
+        self.scale = self.lay["scale"]
+        self.h = np.ascontiguousarray((REDUNDANCY_FD_STEP * self.scale).reshape(n, dof))
         K_obst = obstacle_rows(prob.scene) if prob.scene is not None else np.zeros((0, K.ROW))
         self.pairs = pair_list(self.lay, len(K_obst), prob.self_collision) if prob.scene is not None else \
             np.zeros((0, 3), np.int64)
         self.margin = prob.scene.margin if prob.scene is not None else -np.inf
         size = float(np.mean(arm.sizes))
         self.influence = self.margin + REDUNDANCY_INFLUENCE * size
-        self.cull = self.margin + SCENE_CULL_DISTANCE
+        self.cull = self.influence
         self.reach = 4.0 * REDUNDANCY_STEP_MAX * np.asarray(arm.sizes, float)
         self.target = np.eye(4) if not prob.full else np.ascontiguousarray(prob.target, float)
         if not prob.full:
             self.target[:3, 3] = prob.target
         self.rows = 6 if prob.full else 3
+        self.quad = quadratic(prob)
+        self.lo, self.hi = np.ascontiguousarray(prob.lo), np.ascontiguousarray(prob.hi)
         self._arrays(n, dof, K_obst)
 
     def _arrays(self, n, dof, obst):
@@ -121,52 +123,54 @@ def _dets(st, run):
     return np.linalg.det(st.Jr * run.scale.reshape(n, dof)[:, None, :])
 
 
-def _merit(prob, legs):
-    """The weighted objective (as :meth:`.solve._Problem.merit`) and its leg gradient (n, dof)
-    per priority level (a list, level order)."""
-    arm, value, grads = prob.arm, 0.0, []
-    for lv in prob.levels:
-        wl = REDUNDANCY_PRIORITY_RATIO ** prob.levels.index(lv)
-        g = np.zeros(legs.shape)
-        for o, w, p in prob.objectives:
-            if p == lv:
-                value += wl * w * o.value(arm, legs, None)
-                g += wl * w * o.gradient(arm, legs, None)
-        grads.append(g)
-    return value, grads
+def quadratic(prob):
+    """The objectives as one quadratic of the legs: [(a (n, dof) m^-2, c (n, dof) m)] with value
+    sum a (r - c)^2: "strokes" and "shape" (:mod:`.objectives`), each weighed by its weight and
+    REDUNDANCY_PRIORITY_RATIO ** level (as :meth:`.solve._Problem.merit`)."""
+    out = []
+    for o, w, p in prob.objectives:
+        c, h = o._centre(prob.arm) if o.name == "strokes" else o._ref(prob.arm)
+        c, h = np.broadcast_arrays(np.asarray(c, float), np.asarray(h, float))
+        wl = REDUNDANCY_PRIORITY_RATIO ** prob.levels.index(p)
+        out.append((wl * w / (h ** 2 * c.size), c))
+    return out
+
+
+def _merit(run, legs):
+    """The weighted objective (:func:`quadratic`) at legs (n, dof)."""
+    return float(sum(np.sum(a * (legs - c) ** 2) for a, c in run.quad))
+
+
+def _metric(run, st):
+    """(S, Tm (N, N), gradient in x (N,)): the Gauss-Newton metric of the objective in the scaled
+    coordinates x, H = Jr_s^T diag(2 a) Jr_s = L L^T per module, Tm = L^-T, S = diag(scale) Tm."""
+    n, dof = st.r.shape
+    if not run.quad:
+        return np.diag(run.scale), np.eye(n * dof), np.zeros(n * dof)
+    a2 = sum(2.0 * a for a, _ in run.quad)
+    gr = sum(2.0 * a * (st.r - c) for a, c in run.quad)
+    S, Tm, g = np.empty((n * dof, n * dof)), np.empty((n * dof, n * dof)), np.empty(n * dof)
+    run.K.gauss_newton_metric(st.Jr, run.scale, a2, gr, S, Tm, g)
+    return S, Tm, g
 
 
 def _penalty(run, st):
+    """The sum of squared shortfalls (m^2) of the clearances below margin + slack."""
     short = np.maximum(run.margin + REDUNDANCY_CLEARANCE_SLACK - st.dist, 0.0)
     return float(np.sum(short ** 2))
 
 
-def _direction(run, st, phase):
-    """The wanted step xd (N,) in scaled coordinates: the objectives' descent (levels
-    prioritised as :func:`.step.prioritised_direction`), none in the clearing phase."""
-    N = st.q.size
-    if phase == "clear":
-        return np.zeros(N)
-    _, grads = _merit(run.prob, st.r)
-    gq = [np.einsum("kij,ki->kj", st.Jr, g).ravel() * run.scale for g in grads]
-    if len(gq) == 1:
-        return -gq[0]
-    from .step import prioritised_direction
-
-    return prioritised_direction(st.C[:run.rows] * run.scale, gq)
-
-
-def _qp(run, st, xd, trust):
-    """The QP's step dq (n, dof) (module docstring)."""
+def _qp(run, st, phase, trust):
+    """The QP's step dq (n, dof) (module docstring): towards the Gauss-Newton step of the
+    objective (none while clearing), in its metric."""
     n, dof = st.r.shape
-    big = np.max(np.abs(xd))
-    xd = xd * (trust / big) if big > 0 else xd
+    S, Tm, g = _metric(run, st)
+    yd = -(Tm.T @ g) if phase == "objective" else np.zeros(n * dof)
     rows = st.act
     need = run.margin + REDUNDANCY_CLEARANCE_SLACK - st.dist[rows]
     bc = np.where(need > 0, need, REDUNDANCY_DAMPER_GAIN * need)
-    lo, hi = run.prob.lo, run.prob.hi
     dq = np.zeros(n * dof)
-    run.K.null_space_qp(st.C, st.e, run.rows, run.scale, xd, st.G, bc, st.Jr, st.r, lo, hi, run.reach,
+    run.K.null_space_qp(st.C, st.e, run.rows, S, Tm, yd, st.G, bc, st.Jr, st.r, run.lo, run.hi, run.reach,
                         2.0 * trust, REDUNDANCY_QP_SWEEPS, REDUNDANCY_QP_SWEEP_TOL, dq)
     return dq.reshape(n, dof)
 
@@ -206,18 +210,15 @@ def _judge(run, st, trial, phase, now, det0):
     elif trial.dmin < run.margin:
         return None
     else:
-        new = _merit(prob, trial.r)[0]
+        new = _merit(run, trial.r)
     return new if new < now else None
 
 
 def _step(run, st, phase, now, trust, det0):
     """(accepted state, its figure, the trust it was found at) or None, halving the trust."""
-    xd = _direction(run, st, phase)
-    if phase == "objective" and not np.any(xd):
-        return None
     floor = REDUNDANCY_STEP_MAX * 0.5 ** REDUNDANCY_HALVINGS
     while trust >= floor:
-        trial = _project(run, st.q + _qp(run, st, xd, trust))
+        trial = _project(run, st.q + _qp(run, st, phase, trust))
         new = None if trial is None else _judge(run, st, trial, phase, now, det0)
         if new is not None:
             return trial, new, trust
@@ -235,7 +236,7 @@ def iterate(run, q0, max_iter):
         phase = "clear" if st.dmin < run.margin else "objective"
         if phase == "objective" and not prob.objectives:
             break
-        now = _penalty(run, st) if phase == "clear" else _merit(prob, st.r)[0]
+        now = _penalty(run, st) if phase == "clear" else _merit(run, st.r)
         found = _step(run, st, phase, now, trust, det0)
         if found is None:
             break

@@ -45,7 +45,8 @@ def body_layout(body):
     """The arm's legs and body as arrays, kept on the ArmBody: a dict of LA, LB (n, dof, 3)
     (each module's actuated legs in the order of ``leg_names``: base joint centre in m_k0,
     platform joint centre in m_k1), smod (S,), SAl, SBl (S, 3), srad (S,) (every leg), dmod,
-    drad (Dn,) (discs), names (S + Dn,) of the primitives."""
+    drad (Dn,) (discs), names (S + Dn,) of the primitives, scale (n dof,) of the pose coordinates
+    (the module's size for a length, 1 for an angle), and the pairs of :func:`pair_list` kept."""
     kept = body.__dict__.get("_fast_layout")
     if kept is not None:
         return kept
@@ -64,7 +65,9 @@ def body_layout(body):
     names += [f"module {k + 1} platform" for k in dmod]
     out = dict(LA=LA, LB=LB, smod=np.asarray(owner, np.int64), SAl=np.ascontiguousarray(A, float),
                SBl=np.ascontiguousarray(B, float), srad=np.asarray(body.leg_radius[owner], float),
-               dmod=dmod.astype(np.int64), drad=np.asarray(body.platform_radius[dmod], float), names=names)
+               dmod=dmod.astype(np.int64), drad=np.asarray(body.platform_radius[dmod], float), names=names,
+               scale=np.concatenate([np.where(m.pose_is_length, float(m.size), 1.0) for m in arm.modules]),
+               kept_pairs={})
     object.__setattr__(body, "_fast_layout", out)
     return out
 
@@ -72,7 +75,15 @@ def body_layout(body):
 def pair_list(lay, K, self_collision):
     """(Np, 3) int64 pairs (primitive i, obstacle k or primitive j, is obstacle): every
     primitive against every obstacle, then (``self_collision``) the primitives of modules at
-    least two apart (as :func:`shrm.scene.clearance._self_index`)."""
+    least two apart (as :func:`shrm.scene.clearance._self_index`); kept on the layout."""
+    kept = lay["kept_pairs"].get((K, bool(self_collision)))
+    if kept is not None:
+        return kept
+    lay["kept_pairs"][(K, bool(self_collision))] = out = _pairs(lay, K, self_collision)
+    return out
+
+
+def _pairs(lay, K, self_collision):
     S, Dn = len(lay["smod"]), len(lay["dmod"])
     P = S + Dn
     obst = np.stack([np.repeat(np.arange(P), K), np.tile(np.arange(K), P), np.ones(P * K, np.int64)], -1)

@@ -295,13 +295,13 @@ def _on_branch(prob, path):
 
 
 def _errors(target, end):
-    """(position error m, orientation error rad) of an end pose from the target."""
-    from scipy.spatial.transform import Rotation
-
+    """(position error m, orientation error rad) of an end pose from the target: the angle of
+    R_target R_end^T."""
     if target.shape == (3,):
         return float(np.linalg.norm(end[:3, 3] - target)), 0.0
-    ang = Rotation.from_matrix(target[:3, :3] @ end[:3, :3].T).magnitude()
-    return float(np.linalg.norm(end[:3, 3] - target[:3, 3])), float(ang)
+    E = target[:3, :3] @ end[:3, :3].T
+    s = 0.5 * np.linalg.norm([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
+    return float(np.linalg.norm(end[:3, 3] - target[:3, 3])), float(np.arctan2(s, 0.5 * (np.trace(E) - 1.0)))
 
 
 def _result(prob, ik, legs, poses, end, status, iterations, message):

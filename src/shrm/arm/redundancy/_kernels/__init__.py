@@ -21,8 +21,8 @@ guard()
 
 from .evaluate import LAYOUT, SCRATCH, evaluate, perturbed  # noqa: E402
 from .pairs import WIT  # noqa: E402
-from .qp import min_norm_step, null_space_qp  # noqa: E402
+from .qp import gauss_newton_metric, min_norm_step, null_space_qp  # noqa: E402
 from .shapes import BC, BOUND, BOX, CAPSULE, E1, HALFSPACE, KIND, P, Q, RAD, ROT, ROW, SPHERE  # noqa: E402
 
 __all__ = ["BC", "BOUND", "BOX", "CAPSULE", "E1", "HALFSPACE", "KIND", "LAYOUT", "P", "Q", "RAD", "ROT", "ROW", "SCRATCH",
-           "SPHERE", "WIT", "evaluate", "min_norm_step", "null_space_qp", "perturbed"]
+           "SPHERE", "WIT", "evaluate", "gauss_newton_metric", "min_norm_step", "null_space_qp", "perturbed"]

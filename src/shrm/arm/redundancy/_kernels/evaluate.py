@@ -47,7 +47,8 @@ def evaluate(Bb, Fb, h, target, full, lay, scr, want_pairs, influence, cull, ite
     if not want_pairs:
         return 0
     body(Bb[0], Fb[0], smod, SAl, SBl, dmod, drad, SA, SB, D, o)
-    pair_clearances(pairs, obst, smod.shape[0], SA, SB, srad, D, cull, iters_seg, iters_disc, dist, exact, wit)
+    pair_clearances(pairs, obst, smod.shape[0], SA, SB, srad, D, cull, influence, iters_seg, iters_disc, dist, exact,
+                    wit)
     count = 0
     for p in range(dist.shape[0]):
         if exact[p] and dist[p] < influence:

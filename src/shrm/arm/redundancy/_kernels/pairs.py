@@ -20,6 +20,9 @@ from .shapes import (BC, BOUND, BOX, CAPSULE, HALFSPACE, P, Q, RAD, _box, _unit,
 #: segment (-1: a disc), t of y on its segment (-1: a disc, -2: an obstacle)
 WX, WY, WN, TX, TY = 0, 3, 6, 9, 10
 WIT = 11
+#: 1.  Golden-section iterations per level of a first, coarse nested search (a lower bound within
+#: ~0.03 m per m of radius), refined where that bound is not clear of the influence distance
+COARSE = 10
 
 
 @njit(cache=True, inline="always")
@@ -122,10 +125,12 @@ def _bound(i, S, SA, SB, srad, D):
 
 
 @njit(cache=True)
-def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, iters_seg, iters_disc, dist, exact, wit):
+def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg, iters_disc, dist, exact, wit):
     """Clearances dist (Np,) (m, lower bounds) of ``pairs`` (Np, 3): (primitive i, j, is
     obstacle) with j an obstacle row of ``obst`` (K, ROW) or a primitive; witnesses into ``wit``
-    (Np, WIT) where ``exact``; farther than ``cull`` (m) by bounding spheres: that bound."""
+    (Np, WIT) where ``exact``; farther than ``cull`` (m) by bounding spheres: that bound.  The
+    nested searches (a disc against a box or a disc) run COARSE iterations first and again with
+    ``iters_disc`` where that lower bound is below ``fine_below`` (m)."""
     for p in range(pairs.shape[0]):
         i, j, is_obst = pairs[p, 0], pairs[p, 1], pairs[p, 2]
         ci, ri = _bound(i, S, SA, SB, srad, D)
@@ -138,13 +143,19 @@ def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, iters_seg, iters_disc
             dist[p], exact[p] = gap, False
             continue
         exact[p] = True
-        if not is_obst:
-            dist[p] = _self(i, j, S, SA, SB, srad, D, iters_disc, wit, p)
-        elif i < S:
+        if i < S and is_obst:
             a, b = (SA[i, 0], SA[i, 1], SA[i, 2]), (SB[i, 0], SB[i, 1], SB[i, 2])
             dist[p] = _seg_obstacle(obst[j], a, b, srad[i], iters_seg, wit, p)
-        else:
-            dist[p] = _disc_obstacle(obst[j], D[i - S], iters_disc if obst[j, 0] == BOX else iters_seg, wit, p)
+            continue
+        nested = (i >= S and (not is_obst and j >= S or is_obst and obst[j, 0] == BOX))
+        for rep in range(2):
+            it = iters_seg if not nested else (COARSE if rep == 0 else iters_disc)
+            if is_obst:
+                dist[p] = _disc_obstacle(obst[j], D[i - S], it, wit, p)
+            else:
+                dist[p] = _self(i, j, S, SA, SB, srad, D, it, wit, p)
+            if not nested or dist[p] > fine_below:
+                break
 
 
 @njit(cache=True, inline="always")

@@ -31,18 +31,19 @@ def min_norm_step(C, e, rows, scale, dq):
 
 
 @njit(cache=True)
-def _rows(Gc, bc, Jr, r, lo, hi, reach, box, scale):
-    """The inequality rows A x >= b in scaled coordinates (clearances, near strokes, box)."""
+def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
+    """The inequality rows A y >= b in the metric's coordinates y (dq = S y): the clearances and
+    the strokes within ``reach`` (m) of a limit."""
     n, dof = r.shape
     N = n * dof
     near = 0
     for k in range(n):
         for i in range(dof):
             near += (r[k, i] - lo[k, i] < reach[k]) + (hi[k, i] - r[k, i] < reach[k])
-    M = Gc.shape[0] + near + 2 * N
+    M = Gc.shape[0] + near
     A, b = np.zeros((M, N)), np.zeros(M)
     for q in range(Gc.shape[0]):
-        A[q] = Gc[q] * scale
+        A[q] = Gc[q] @ S
         b[q] = bc[q]
     m = Gc.shape[0]
     for k in range(n):
@@ -51,22 +52,20 @@ def _rows(Gc, bc, Jr, r, lo, hi, reach, box, scale):
                                     (-1.0, r[k, i] - hi[k, i], hi[k, i] - r[k, i] < reach[k])):
                 if use:
                     for j in range(dof):
-                        A[m, k * dof + j] = sign * Jr[k, i, j] * scale[k * dof + j]
+                        A[m] += sign * Jr[k, i, j] * S[k * dof + j]
                     b[m] = need
                     m += 1
-    for i in range(N):
-        A[m, i], b[m] = 1.0, -box
-        A[m + 1, i], b[m + 1] = -1.0, -box
-        m += 2
     return A, b
 
 
 @njit(cache=True)
-def null_space_qp(C, e, rows, scale, xd, Gc, bc, Jr, r, lo, hi, reach, box, sweeps, tol, dq):
-    """dq (N,) of the QP of the module docstring; returns the largest violation left (in the
-    scaled rows' units: m or rad) and the sweeps used.  ``rows``: 6 (pose) or 3 (point) task rows."""
+def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, sweeps, tol, dq):
+    """dq (N,) = S y of the QP of the module docstring in a metric's coordinates y: the least
+    ||y - yd|| (S = diag(scale) Tm (N, N), x = Tm y the scaled coordinates), its null-space
+    part scaled down to |x_i| <= box where it is larger; returns the largest violation left and
+    the sweeps used.  ``rows``: 6 (pose) or 3 (point) task rows."""
     N = C.shape[1]
-    Cs = C[:rows] * scale
+    Cs = C[:rows] @ S
     U, s, Vt = np.linalg.svd(Cs)
     rank = 0
     for i in range(s.shape[0]):
@@ -74,10 +73,10 @@ def null_space_qp(C, e, rows, scale, xd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     x0 = np.zeros(N)
     for i in range(rank):
         x0 += Vt[i] * (U[:, i] @ e[:rows]) / s[i]
-    Nb = Vt[rank:]                                   # (N - rank, N): the null space's basis
-    z = Nb @ (xd - x0)
-    A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, box, scale)
-    Az = A @ Nb.T
+    Nb = np.ascontiguousarray(Vt[rank:])             # (N - rank, N): the null space's basis
+    z = Nb @ (yd - x0)
+    A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, S)
+    Az = A @ np.ascontiguousarray(Nb.T)
     bz = b - A @ x0
     lam = np.zeros(A.shape[0])
     aa = np.zeros(A.shape[0])
@@ -100,7 +99,30 @@ def null_space_qp(C, e, rows, scale, xd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     worst = 0.0
     for i in range(A.shape[0]):
         worst = max(worst, bz[i] - Az[i] @ z)
-    x = x0 + Nb.T @ z
-    for i in range(N):
-        dq[i] = scale[i] * x[i]
+    Nz = np.ascontiguousarray(Nb.T) @ z
+    big = np.max(np.abs(Tm @ Nz))
+    if big > box:   # (the feasible set is convex and holds z = 0 where no row asks for more)
+        Nz *= box / big
+    dq[:] = S @ (x0 + Nz)
     return worst, used
+
+
+@njit(cache=True)
+def gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g):
+    """The Gauss-Newton metric of sum a (r - c)^2 in the scaled coordinates x (dq = scale x):
+    per module H = Js^T diag(a2) Js (Js = Jr diag(scale)) = L L^T, Tm = L^-T block-diagonal,
+    S = diag(scale) Tm (N, N), and the gradient g (N,) = Js^T gr (gr = 2 a (r - c), (n, dof))."""
+    n, dof = gr.shape
+    Tm[:] = 0.0
+    for k in range(n):
+        Js = np.empty((dof, dof))
+        for i in range(dof):
+            for j in range(dof):
+                Js[i, j] = Jr[k, i, j] * scale[k * dof + j]
+        H = Js.T @ (a2[k][:, None] * Js)
+        H += 1e-12 * np.trace(H) / dof * np.eye(dof)
+        T = np.linalg.inv(np.linalg.cholesky(H)).T
+        Tm[k * dof:(k + 1) * dof, k * dof:(k + 1) * dof] = T
+        g[k * dof:(k + 1) * dof] = Js.T @ gr[k]
+    for i in range(n * dof):
+        S[i] = scale[i] * Tm[i]
