@@ -1,7 +1,9 @@
-"""arm_ik_redundant against the plain arm_ik: each objective's measure before and after on N
-targets, and the time per solve of an arm of n modules in a scene of 10 obstacles.
+"""arm_ik_redundant in a scene of 10 obstacles: the time per solve and the success rate of the
+fast route (method="fast") and of the reference route (SLSQP steps, method="reference") of an
+arm of n modules, in the same run, with the plain arm_ik's time (the objectives' table:
+benchmarks/ik_objectives.py).
 
-    NUMBA_NUM_THREADS=1 python benchmarks/ik_redundancy.py [--targets 1000] [--n 4 10] [--quick]
+    NUMBA_NUM_THREADS=1 python benchmarks/ik_redundancy.py [--speed-targets 20] [--n 4 10] [--quick]
 
 Targets: exact FK of the working modes of legs drawn uniformly within nominal -/+ 15 % (seed 0),
 full pose; strokes nominal -/+ 20 % (benchmarks/ik_accuracy.py's arm).  "improved": the measure
@@ -45,57 +47,51 @@ def cell(arm):
     return Scene(tuple(out), 0.02)
 
 
-def improvements(N, quick):
-    arm = bench_arm(4)
-    T = targets(arm, N)
-    print(f"| objective | targets | improved | measure before (median) | after (median) |")
-    print("|---|---|---|---|---|")
-    for obj in ("strokes", "singularity", "shape"):
-        before, after, better, ok = [], [], 0, 0
-        for t in T:
-            r = arm_ik_redundant(arm, t, objectives=[obj], max_iter=5 if quick else 40)
-            if not r.ok:
-                continue
-            ok += 1
-            b, a = r.before[obj], r.after[obj]
-            before.append(b), after.append(a)
-            better += (a > b) if obj == "singularity" else (a < b)
-        print(f"| {obj} | {ok} | {100 * better / max(ok, 1):.1f} % | {np.median(before):.4g} | {np.median(after):.4g} |")
+def _row(arm, T, scene, body, method, max_iter):
+    """(median ms per solve, ok count) of one route on the targets T."""
+    arm_ik_redundant(arm, T[0], scene=scene, body=body, objectives=["strokes"], max_iter=2, method=method)  # (warm-up)
+    times, ok = [], 0
+    for t in T:
+        t0 = time.perf_counter()
+        r = arm_ik_redundant(arm, t, scene=scene, body=body, objectives=["strokes"], max_iter=max_iter, method=method)
+        times.append(time.perf_counter() - t0)
+        ok += r.ok
+    return 1e3 * np.median(times), ok
 
 
-def speed(ns, N, quick):
-    print("\n| n | obstacles | solves | status ok | median ms / solve | plain arm_ik median ms |")
-    print("|---|---|---|---|---|---|")
+def speed(ns, N, ref_N, quick):
+    print("| n | obstacles | route | solves | status ok | median ms / solve (strokes, max_iter 10) | ratio to fast |"
+          " plain arm_ik median ms |")
+    print("|---|---|---|---|---|---|---|---|")
     for n in ns:
         arm = bench_arm(n)
         body = ArmBody(arm, 0.03, 0.3)
         scene = cell(arm)
         T = targets(arm, N, seed=1)
-        arm_ik_redundant(arm, T[0], scene=scene, body=body, max_iter=2)  # (warm-up: compiled paths)
-        times, plain, ok = [], [], 0
+        shrm.arm_ik(arm, T[0])
+        plain = []
         for t in T:
-            t0 = time.perf_counter()
-            r = arm_ik_redundant(arm, t, scene=scene, body=body, objectives=["strokes"], max_iter=3 if quick else 10)
-            times.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             shrm.arm_ik(arm, t)
             plain.append(time.perf_counter() - t0)
-            ok += r.ok
-        print(f"| {n} | {len(scene.obstacles)} | {N} | {ok} | {1e3 * np.median(times):.1f} | "
-              f"{1e3 * np.median(plain):.2f} |")
+        it = 3 if quick else 10
+        fast_ms, fast_ok = _row(arm, T, scene, body, "fast", it)
+        ref_ms, ref_ok = _row(arm, T[:ref_N], scene, body, "reference", it)
+        for name, ms, ok, cnt in (("fast", fast_ms, fast_ok, N), ("reference", ref_ms, ref_ok, min(ref_N, N))):
+            print(f"| {n} | {len(scene.obstacles)} | {name} | {cnt} | {ok} ({100 * ok / cnt:.0f} %) | {ms:.2f} | "
+                  f"{ms / fast_ms:.1f} | {1e3 * np.median(plain):.2f} |")
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--targets", type=int, default=1000)
     p.add_argument("--speed-targets", type=int, default=20)
+    p.add_argument("--reference-targets", type=int, default=8, help="targets of the (slow) reference rows")
     p.add_argument("--n", type=int, nargs="+", default=[4, 10])
     p.add_argument("--quick", action="store_true", help="smoke run: few targets, few iterations")
     a = p.parse_args()
-    N = 5 if a.quick else a.targets
-    print(f"load average {os.getloadavg()[0]:.2f}, NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '-')}")
-    improvements(N, a.quick)
-    speed(a.n, 3 if a.quick else a.speed_targets, a.quick)
+    print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {os.getloadavg()[0]:.2f}, "
+          f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '-')}")
+    speed(a.n, 3 if a.quick else a.speed_targets, 2 if a.quick else a.reference_targets, a.quick)
 
 
 if __name__ == "__main__":

@@ -378,3 +378,7 @@ SCENE_FAST_DISC_GOLDEN_ITER = 30
 #: Jacobian d r / d pose changes sign from the plain solution's or its magnitude falls below
 #: this share of it (the path then nears a singularity, where the branch could change).
 REDUNDANCY_DET_SHARE = 1e-3
+#: 1 (relative).  The fast route's QP counts a singular value of the task Jacobian below this
+#: share of the largest as zero (its null space), and adds this share of the mean diagonal to
+#: each module's Gauss-Newton block (positive definite at rounding).
+REDUNDANCY_RANK_TOL = 1e-12

@@ -20,7 +20,7 @@ from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, R
                            REDUNDANCY_HALVINGS, REDUNDANCY_INFLUENCE, REDUNDANCY_NEWTON_MAX, REDUNDANCY_NEWTON_SHARE,
                            REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_QP_SWEEP_TOL, REDUNDANCY_QP_SWEEPS,
                            REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX,
-                           SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER)
+                           SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER, SCENE_NORM_FLOOR)
 from .layout import body_layout, obstacle_rows, pair_label, pair_list
 
 #: the objectives the fast route computes (the others: the reference route)
@@ -243,7 +243,7 @@ def iterate(run, q0, max_iter):
         st, new, trust = found
         path.append(st)
         trust = min(2.0 * trust, REDUNDANCY_STEP_MAX)
-        if phase == "objective" and (now - new) / max(abs(now), 1e-300) < REDUNDANCY_REL_IMPROVEMENT:
+        if phase == "objective" and (now - new) / max(abs(now), SCENE_NORM_FLOOR) < REDUNDANCY_REL_IMPROVEMENT:
             break
     return path
 

@@ -18,6 +18,8 @@ import math
 
 from numba import njit
 
+from ....tolerances import SCENE_NORM_FLOOR
+
 from .shapes import DISC, E1, E2, KIND, P, Q, RAD
 
 
@@ -99,7 +101,7 @@ def task(F, target, full, V, W, e, C):
         s = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
         c = 0.5 * (E[0] + E[4] + E[8] - 1.0)
         ang = math.atan2(s, c)
-        f = ang / s if s > 1e-300 else 1.0
+        f = ang / s if s > SCENE_NORM_FLOOR else 1.0
         for a in range(3):
             e[3 + a] = f * v[a]
     for m in range(n):

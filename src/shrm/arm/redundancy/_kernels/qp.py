@@ -13,6 +13,8 @@ Nonlinear Programming, 14.6).
 import numpy as np
 from numba import njit
 
+from ....tolerances import REDUNDANCY_RANK_TOL, SCENE_NORM_FLOOR
+
 
 @njit(cache=True)
 def min_norm_step(C, e, rows, scale, dq):
@@ -69,7 +71,7 @@ def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     U, s, Vt = np.linalg.svd(Cs)
     rank = 0
     for i in range(s.shape[0]):
-        rank += s[i] > s[0] * 1e-12
+        rank += s[i] > s[0] * REDUNDANCY_RANK_TOL
     x0 = np.zeros(N)
     for i in range(rank):
         x0 += Vt[i] * (U[:, i] @ e[:rows]) / s[i]
@@ -86,7 +88,7 @@ def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     for used in range(1, sweeps + 1):
         change = 0.0
         for i in range(A.shape[0]):
-            if aa[i] <= 1e-300:
+            if aa[i] <= SCENE_NORM_FLOOR:
                 continue
             new = max(0.0, lam[i] + (bz[i] - Az[i] @ z) / aa[i])
             d = new - lam[i]
@@ -120,7 +122,7 @@ def gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g):
             for j in range(dof):
                 Js[i, j] = Jr[k, i, j] * scale[k * dof + j]
         H = Js.T @ (a2[k][:, None] * Js)
-        H += 1e-12 * np.trace(H) / dof * np.eye(dof)
+        H += REDUNDANCY_RANK_TOL * np.trace(H) / dof * np.eye(dof)
         T = np.linalg.inv(np.linalg.cholesky(H)).T
         Tm[k * dof:(k + 1) * dof, k * dof:(k + 1) * dof] = T
         g[k * dof:(k + 1) * dof] = Js.T @ gr[k]

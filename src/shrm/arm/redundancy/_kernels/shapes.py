@@ -14,6 +14,8 @@ import math
 
 from numba import njit
 
+from ....tolerances import SCENE_NORM_FLOOR
+
 #: the packed row of a shape: kind, P (3), Q (3), RAD, ROT (9), E1 (3), E2 (3), BOUND (the
 #: bounding-sphere radius about BC, inf for a half-space), BC (3)
 KIND, P, Q, RAD, ROT, E1, E2, BOUND, BC = 0, 1, 4, 7, 8, 17, 20, 23, 24
@@ -21,7 +23,7 @@ ROW = 27
 SPHERE, CAPSULE, BOX, HALFSPACE, DISC = 0, 1, 2, 3, 4
 
 _G = (math.sqrt(5.0) - 1.0) / 2.0
-_FLOOR = 1e-300
+_FLOOR = SCENE_NORM_FLOOR
 
 
 @njit(cache=True, inline="always")
