@@ -124,3 +124,28 @@ def test_fast_3rps_numpy_frames():
         check_fast(arm, res, t, body, scene)
     else:
         assert res.status == NO_CLEARANCE
+
+
+def test_fast_clearance_gradients_match_central_differences():
+    # the gradient rows (twists composed from the frames' differences) against central
+    # differences of the compiled clearances themselves, for the pairs within the influence
+    # distance of a pose in the mixed scene (every obstacle kind, discs and legs)
+    from shrm.arm.redundancy import fast
+    from shrm.arm.redundancy.objectives import parse_objectives
+    from shrm.arm.redundancy.solve import _Problem
+
+    arm, body = arm_of("paper_limits.toml", leg_radius=0.03, platform_radius=0.3)
+    t = targets(arm, 1, seed=7)[0]
+    prob = _Problem(arm, t, MIXED, body, parse_objectives(["strokes"]), dict(tol_position=None, tol_orientation=1e-9,
+                                                                             engine=None), True)
+    run = fast._Run(prob, 1e-10, 1e-9)
+    q = np.asarray(shrm.arm_ik(arm, t, branch="working").poses, float)
+    st = run.state(q)
+    assert len(st.act) >= 3
+    eps = 1e-6
+    for c in range(q.size):
+        e = np.zeros(q.size)
+        e[c] = eps * run.scale[c]
+        up, dn = run.state(q + e.reshape(q.shape)), run.state(q - e.reshape(q.shape))
+        fd = (up.dist[st.act] - dn.dist[st.act]) / (2 * eps * run.scale[c])
+        assert np.allclose(st.G[:, c], fd, atol=1e-5), (c, st.G[:, c], fd)
