@@ -2,12 +2,13 @@
 the module's size, angles in rad).
 
 :func:`min_norm_step` is the Newton step onto the task (the least ||x|| with C dq = e).
-:func:`null_space_qp` is the step of the null-space iteration: the x nearest a wanted xd with
-C dq = e (equality, solved in a null-space basis from the SVD of C diag(scale)), the
-linearised clearances Gc dq >= bc, the strokes lo <= r + Jr dq <= hi (rows only for legs
-within reach of a limit) and |x_i| <= box; the inequalities by Hildreth's dual coordinate
-ascent (the dual of a least-distance problem is a bound-constrained quadratic; each sweep
-maximises it over one multiplier at a time: Hildreth 1957, Luenberger & Ye, Linear and
+:func:`null_space_qp` is the step of the null-space iteration in a metric's coordinates y
+(dq = S y, x = Tm y; :func:`gauss_newton_metric`): the y nearest a wanted yd with C dq = e
+(equality, solved in a null-space basis from the SVD of C S), the linearised clearances
+Gc dq >= bc and the strokes lo <= r + Jr dq <= hi (rows only for legs within reach of a limit),
+its null-space part then scaled into the box |x_i| <= box; the inequalities by Hildreth's dual
+coordinate ascent (the dual of a least-distance problem is a bound-constrained quadratic; each
+sweep maximises it over one multiplier at a time: Hildreth 1957, Luenberger & Ye, Linear and
 Nonlinear Programming, 14.6).
 """
 import numpy as np
