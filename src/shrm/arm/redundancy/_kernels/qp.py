@@ -1,0 +1,131 @@
+"""Compiled steps of the fast route in the poses' scaled coordinates x = dq / scale (lengths over
+the module's size, angles in rad).
+
+:func:`min_norm_step` is the Newton step onto the task (the least ||x|| with C dq = e).
+:func:`null_space_qp` is the step of the null-space iteration in a metric's coordinates y
+(dq = S y, x = Tm y; :func:`gauss_newton_metric`): the y nearest a wanted yd with C dq = e
+(equality, solved in a null-space basis from the SVD of C S), the linearised clearances
+Gc dq >= bc and the strokes lo <= r + Jr dq <= hi (rows only for legs within reach of a limit),
+its null-space part then scaled into the box |x_i| <= box; the inequalities by Hildreth's dual
+coordinate ascent (the dual of a least-distance problem is a bound-constrained quadratic; each
+sweep maximises it over one multiplier at a time: Hildreth 1957, Luenberger & Ye, Linear and
+Nonlinear Programming, 14.6).
+"""
+import numpy as np
+from numba import njit
+
+from ....tolerances import REDUNDANCY_RANK_TOL, SCENE_NORM_FLOOR
+
+
+@njit(cache=True)
+def min_norm_step(C, e, rows, scale, dq):
+    """dq (N,) = scale * Cs^T (Cs Cs^T)^-1 e with Cs = C[:rows] diag(scale); False when Cs Cs^T
+    is singular."""
+    N = C.shape[1]
+    Cs = C[:rows] * scale
+    A = Cs @ Cs.T
+    if not np.all(np.isfinite(A)) or np.linalg.det(A) == 0.0:
+        return False
+    y = np.linalg.solve(A, e[:rows].copy())
+    x = Cs.T @ y
+    for i in range(N):
+        dq[i] = scale[i] * x[i]
+    return True
+
+
+@njit(cache=True)
+def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
+    """The inequality rows A y >= b in the metric's coordinates y (dq = S y): the clearances and
+    the strokes within ``reach`` (m) of a limit."""
+    n, dof = r.shape
+    N = n * dof
+    near = 0
+    for k in range(n):
+        for i in range(dof):
+            near += (r[k, i] - lo[k, i] < reach[k]) + (hi[k, i] - r[k, i] < reach[k])
+    M = Gc.shape[0] + near
+    A, b = np.zeros((M, N)), np.zeros(M)
+    for q in range(Gc.shape[0]):
+        A[q] = Gc[q] @ S
+        b[q] = bc[q]
+    m = Gc.shape[0]
+    for k in range(n):
+        for i in range(dof):
+            for sign, need, use in ((1.0, lo[k, i] - r[k, i], r[k, i] - lo[k, i] < reach[k]),
+                                    (-1.0, r[k, i] - hi[k, i], hi[k, i] - r[k, i] < reach[k])):
+                if use:
+                    for j in range(dof):
+                        A[m] += sign * Jr[k, i, j] * S[k * dof + j]
+                    b[m] = need
+                    m += 1
+    return A, b
+
+
+@njit(cache=True)
+def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, sweeps, tol, dq):
+    """dq (N,) = S y of the QP of the module docstring in a metric's coordinates y: the least
+    ||y - yd|| (S = diag(scale) Tm (N, N), x = Tm y the scaled coordinates), its null-space
+    part scaled down to |x_i| <= box where it is larger; returns the largest violation left and
+    the sweeps used.  ``rows``: 6 (pose) or 3 (point) task rows."""
+    N = C.shape[1]
+    Cs = C[:rows] @ S
+    U, s, Vt = np.linalg.svd(Cs)
+    rank = 0
+    for i in range(s.shape[0]):
+        rank += s[i] > s[0] * REDUNDANCY_RANK_TOL
+    x0 = np.zeros(N)
+    for i in range(rank):
+        x0 += Vt[i] * (U[:, i] @ e[:rows]) / s[i]
+    Nb = np.ascontiguousarray(Vt[rank:])             # (N - rank, N): the null space's basis
+    z = Nb @ (yd - x0)
+    A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, S)
+    Az = A @ np.ascontiguousarray(Nb.T)
+    bz = b - A @ x0
+    lam = np.zeros(A.shape[0])
+    aa = np.zeros(A.shape[0])
+    for i in range(A.shape[0]):
+        aa[i] = Az[i] @ Az[i]
+    used = 0
+    for used in range(1, sweeps + 1):
+        change = 0.0
+        for i in range(A.shape[0]):
+            if aa[i] <= SCENE_NORM_FLOOR:
+                continue
+            new = max(0.0, lam[i] + (bz[i] - Az[i] @ z) / aa[i])
+            d = new - lam[i]
+            if d != 0.0:
+                z += d * Az[i]
+                lam[i] = new
+                change = max(change, abs(d) * np.sqrt(aa[i]))
+        if change <= tol:
+            break
+    worst = 0.0
+    for i in range(A.shape[0]):
+        worst = max(worst, bz[i] - Az[i] @ z)
+    Nz = np.ascontiguousarray(Nb.T) @ z
+    big = np.max(np.abs(Tm @ Nz))
+    if big > box:   # (the feasible set is convex and holds z = 0 where no row asks for more)
+        Nz *= box / big
+    dq[:] = S @ (x0 + Nz)
+    return worst, used
+
+
+@njit(cache=True)
+def gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g):
+    """The Gauss-Newton metric of sum a (r - c)^2 in the scaled coordinates x (dq = scale x):
+    per module H = Js^T diag(a2) Js (Js = Jr diag(scale)) = L L^T, Tm = L^-T block-diagonal,
+    S = diag(scale) Tm (N, N), and the gradient g (N,) = Js^T gr (gr = 2 a (r - c), (n, dof))."""
+    n, dof = gr.shape
+    Tm[:] = 0.0
+    for k in range(n):
+        Js = np.empty((dof, dof))
+        for i in range(dof):
+            for j in range(dof):
+                Js[i, j] = Jr[k, i, j] * scale[k * dof + j]
+        H = Js.T @ (a2[k][:, None] * Js)
+        H += REDUNDANCY_RANK_TOL * np.trace(H) / dof * np.eye(dof)
+        T = np.linalg.inv(np.linalg.cholesky(H)).T
+        Tm[k * dof:(k + 1) * dof, k * dof:(k + 1) * dof] = T
+        g[k * dof:(k + 1) * dof] = Js.T @ gr[k]
+    for i in range(n * dof):
+        S[i] = scale[i] * Tm[i]
