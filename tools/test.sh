@@ -24,4 +24,6 @@ fi
 .venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep,dynamics]"
 # compile every numba kernel once here (about a minute, said on stderr), not in the first tests
 .venv/bin/python -m shrm warmup --all-types
-exec .venv/bin/python -m pytest -q "$@"
+# two worker processes (the CI machine's two cores), each test file on one worker (its module
+# fixtures built once); the tests that start services (Dask) pick free ports themselves
+exec .venv/bin/python -m pytest -q -n 2 --dist loadfile "$@"
