@@ -15,8 +15,8 @@ from conftest import ROOT
 #: 1 (relative to sum |F_j r_j'| over the parts).  Power balance: sum F r' against
 #: -(d/dt)(T + V) + W . v_end, the energies by two nested 4th-order central differences of FK
 #: poses (step 1e-3 s): their truncation and rounding limit the agreement; measured 2e-11 ..
-#: 1e-10 on the three example arms (docs/dynamics.md).
-POWER_REL = 1e-8
+#: 1e-10 on the three example arms (docs/dynamics.md); the bound is the one the dynamics promises.
+POWER_REL = 1e-9
 #: 1 (relative).  At rest against the statics: the same forces by another product of the same
 #: Jacobians: rounding, measured 1e-15.
 STATICS_REL = 1e-12
