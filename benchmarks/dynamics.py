@@ -19,7 +19,12 @@ massive (random inertias).  Rows:
 - Pinocchio rnea: one call on the spanning tree at the state of shrm.verify.pinocchio_dynamics
   (its tau = M a + C v + g, the loops' constraints apart), and that whole helper (the model
   from the MJCF, the projection onto the loops, v and a, rnea, the multipliers) per sample;
-  n = 4 only (PINOCCHIO_N_MAX).
+  n <= PINOCCHIO_N_MAX only (the parser's model); a check line: the API-built tree
+  (shrm.verify.pinocchio_tree) against the parser's, rnea at the same (q, v, a);
+- beyond PINOCCHIO_N_MAX (n = 100): rnea of the tree built by shrm.verify.pinocchio_tree, by
+  segments (SegmentedRnea: one pin.Data of nv = 1200 would hold nv^3 tensors, ~100 GB) at the
+  keyframe's q and random v, a: the segments' rnea calls alone and the whole segmented call,
+  with the build's time and resident memory.
 
 Columns: the median over --repeat calls per sample, the best of them (a shared machine's
 load only adds), and the median over MuJoCo's mj_inverse and over Pinocchio's rnea of the
@@ -110,9 +115,13 @@ def _kernel_alone(arm, inert, poses, rd, rdd, W, repeat):
     return _median(lambda: [real(*a) for a in seen], repeat)
 
 
-#: the largest arm Pinocchio is run on here (its model of the n = 100 MJCF, or the projection
-#: onto its loops, took more than 20 GB and was killed on the 23 GB machine)
+#: the largest arm Pinocchio's MJCF parser and one pin.Data are used on here: both grow steeply
+#: (the parser alone 0.36 s and 0.44 GB at n = 20, out of memory under 8 GB at n = 100; a Data
+#: holds nv^3 tensors of second-order derivatives, 4 GB at nv = 400); beyond it the tree is
+#: built by shrm.verify.pinocchio_tree and its rnea run by segments (SegmentedRnea)
 PINOCCHIO_N_MAX = 10
+#: modules per segment of the segmented rnea (20 models of nv <= 66 at n = 100)
+PINOCCHIO_SEGMENT = 5
 
 
 def _helper_repeat(n, repeat):
@@ -143,12 +152,12 @@ def _mujoco_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
 
 
 def _pinocchio_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
-    if n > PINOCCHIO_N_MAX:
-        return [(f"Pinocchio, n = {n}", "not run (PINOCCHIO_N_MAX: > 20 GB at n = 100)")]
     try:
         import pinocchio as pin
     except ImportError:
         return [(f"Pinocchio, n = {n}", "pinocchio not installed (pip install pin)")]
+    if n > PINOCCHIO_N_MAX:
+        return _pinocchio_segmented_rows(pin, arm, legs, poses, inert, n, repeat)
     from shrm.tolerances import CLOSURE_TOL_DEFAULT
     from shrm.verify.pinocchio_dynamics import _state, pinocchio_inverse_dynamics
 
@@ -157,8 +166,57 @@ def _pinocchio_rows(arm, legs, poses, rd, rdd, inert, W, n, repeat):
     model, data, _, q, v, _ = _state(pin, arm, legs, poses, rd, inert, CLOSURE_TOL_DEFAULT)
     a = np.random.default_rng(3).normal(size=model.nv)
     rnea = _per(_median(lambda: [pin.rnea(model, data, q, v, a) for _ in range(100)], repeat), 100)
-    return [(f"Pinocchio rnea, n = {n} (nv = {model.nv})", rnea),
-            (f"Pinocchio constrained inverse dynamics (helper), n = {n}", helper)]
+    return [(f"Pinocchio rnea, n = {n} (nv = {model.nv}), MJCF parser's tree", rnea),
+            (f"Pinocchio constrained inverse dynamics (helper), n = {n}", helper),
+            (f"Pinocchio check, n = {n}", _tree_check(pin, arm, legs, poses, inert, model, q, v, a))]
+
+
+def _tree_check(pin, arm, legs, poses, inert, model, q, v, a):
+    """The API-built tree (and its rnea by one-module segments) against the parser's, as text."""
+    from shrm.verify.mjcf import arm_mjcf
+    from shrm.verify.pinocchio_tree import SegmentedRnea, build_tree
+
+    xml = arm_mjcf(arm, legs, poses, inertia=inert).xml
+    tree = build_tree(pin, xml)
+    if list(tree.names) != list(model.names) or tree.nq != model.nq:
+        return "API-built tree: joints differ from the parser's"
+    ref = np.array(pin.rnea(model, model.createData(), q, v, a))
+    rel = lambda t: np.abs(t - ref).max() / np.abs(ref).max()
+    seg = SegmentedRnea(pin, xml, [f"m{k}_base" for k in range(2, arm.n + 1)])
+    return (f"rnea max rel. diff. to the parser's tree: API-built {rel(pin.rnea(tree, tree.createData(), q, v, a)):.2g}, "
+            f"by 1-module segments {rel(seg.rnea(q, v, a)):.2g} (nq {tree.nq}, nv {tree.nv})")
+
+
+def _rss():
+    """The process's resident memory (bytes)."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def _pinocchio_segmented_rows(pin, arm, legs, poses, inert, n, repeat):
+    """rnea of the API-built tree (shrm.verify.pinocchio_tree) by segments of PINOCCHIO_SEGMENT
+    modules at the keyframe's q and random v, a: the segments' rnea calls alone, and the whole
+    call (+ each cut's forward kinematics)."""
+    from shrm.verify.mjcf import arm_mjcf
+    from shrm.verify.pinocchio_dynamics import _configuration
+    from shrm.verify.pinocchio_tree import SegmentedRnea, build_tree
+
+    mj = arm_mjcf(arm, legs, poses, inertia=inert)
+    m0, t0 = _rss(), time.perf_counter()
+    seg = SegmentedRnea(pin, mj.xml, [f"m{k}_base" for k in range(1 + PINOCCHIO_SEGMENT, n + 1, PINOCCHIO_SEGMENT)])
+    build, mem = time.perf_counter() - t0, (_rss() - m0) / 1e6
+    q = _configuration(pin, build_tree(pin, mj.xml), mj)
+    v, a = np.random.default_rng(3).normal(size=(2, seg.nv))
+    parts = list(zip(seg.segs, seg._local(q, v, a)))
+    rnea = _median(lambda: [pin.rnea(s["m"], s["d"], *x, s["fext"]) for s, x in parts], repeat)
+    whole = _median(lambda: seg.rnea(q, v, a), repeat)
+    k = len(seg.segs)
+    return [(f"Pinocchio rnea, n = {n} (nv = {seg.nv}), API-built tree, {k} segments' calls", rnea),
+            (f"Pinocchio segmented rnea (+ cuts' kinematics), n = {n}", whole),
+            (f"Pinocchio build, n = {n}", f"API builder, {k} segments of {PINOCCHIO_SEGMENT} modules: {build:.2f} s, "
+                                          f"{mem:.0f} MB resident"),
+            (f"Pinocchio constrained inverse dynamics (helper), n = {n}",
+             f"not run (it needs the MJCF parser's model and one Data: n <= {PINOCCHIO_N_MAX})")]
 
 
 def _ratio(rows, name, t, prefix):
@@ -172,17 +230,18 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--n", type=int, nargs="+", default=[4, 100], help="the arms' numbers of modules (default 4 100)")
     ap.add_argument("--quick", action="store_true", help="a smoke test: small batch, few repeats")
     a = ap.parse_args(argv)
     batch, repeat = (8, 2) if a.quick else (a.batch, a.repeat)
     print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (before)")
-    rows = _rows(4, batch, repeat) + _rows(100, batch, repeat)
-    print(f"{'row':<58} {'us / sample':>12} {'best':>10} {'/ mj_inv':>10} {'/ rnea':>10}")
+    rows = [r for n in a.n for r in _rows(n, batch, repeat)]
+    print(f"{'row':<72} {'us / sample':>12} {'best':>10} {'/ mj_inv':>10} {'/ rnea':>10}")
     for name, t in rows:
         if not isinstance(t, tuple):
-            print(f"{name:<58} {t}")
+            print(f"{name:<72} {t}")
             continue
-        print(f"{name:<58} {t[0] * 1e6:>12.1f} {t[1] * 1e6:>10.1f} {_ratio(rows, name, t, 'MuJoCo mj_inverse')} "
+        print(f"{name:<72} {t[0] * 1e6:>12.1f} {t[1] * 1e6:>10.1f} {_ratio(rows, name, t, 'MuJoCo mj_inverse')} "
               f"{_ratio(rows, name, t, 'Pinocchio rnea')}")
     print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} (after)")
 
