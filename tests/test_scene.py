@@ -158,6 +158,18 @@ def test_clearance_matches_independent(paper):
     assert got < 0  # (this scene cuts the arm: a real check of the sign)
 
 
+def test_the_pairs_indices_name_the_pairs_the_labels_name(paper):
+    """Clearance.first / second / with_obstacle: each pair's body primitive (the segments in
+    order, then the platform discs) and obstacle or other primitive, as its label says."""
+    _, sol, body = paper
+    c = clearances(body, MIXED, sol.poses, self_collision=True)
+    segs = [f"module {i + 1} leg {leg.name}" for i, m in enumerate(sol.arm.modules) for leg in m.legs_layout()]
+    names = segs + [f"module {i + 1} platform" for i in range(sol.arm.n)]
+    assert c.with_obstacle.any() and c.distance.size == c.first.size == c.second.size
+    for lab, i, j, ob in zip(c.labels, c.first, c.second, c.with_obstacle):
+        assert lab == (f"{names[i]} / obstacle {j + 1}" if ob else f"{names[i]} / {names[j]}")
+
+
 def test_self_clearance_folded_arm():
     # a 3-RPS arm folded back on itself: the top module's platform disc comes near the first module
     cfg = shrm.load_config(EXAMPLES / "rps3.toml")

@@ -28,12 +28,19 @@ class Clearance:
     gradient : (P, n, dof)    m/m, d distance / d legs (0 where not ``exact``)
     exact : (P,) bool         computed (else the bounding-sphere bound)
     labels : tuple of P str   e.g. "module 2 leg r1 / obstacle 3"
+    first : (P,) int          each pair's body primitive: the body's segments
+                              (:meth:`~shrm.scene.body.ArmBody.segments` order), then its discs
+    second : (P,) int         the obstacle's index in the scene (0-based), or the other primitive
+    with_obstacle : (P,) bool the pair is (primitive, obstacle), else (primitive, primitive)
     """
 
     distance: np.ndarray
     gradient: np.ndarray
     exact: np.ndarray
     labels: tuple
+    first: np.ndarray
+    second: np.ndarray
+    with_obstacle: np.ndarray
 
     @property
     def minimum(self):
@@ -133,7 +140,8 @@ def clearances(body, scene, poses, *, self_collision=True, frames=None, gradient
     grad = np.concatenate([p[1] for p in parts]) if parts and gradients else np.zeros((dist.size, n, dof))
     exact = np.concatenate([p[2] for p in parts]) if parts else np.zeros(0, bool)
     pairs = [(i, j, k < len(kinds)) for k, p in enumerate(parts) for i, j in zip(*p[3])]
-    return Clearance(dist, grad, exact, _Labels(body, pairs))
+    first, second, obst = (np.array([p[k] for p in pairs], t).reshape(-1) for k, t in enumerate((int, int, bool)))
+    return Clearance(dist, grad, exact, _Labels(body, pairs), first, second, obst)
 
 
 class _Labels(tuple):

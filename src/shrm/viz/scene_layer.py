@@ -155,40 +155,38 @@ def body_clearance(body, scene, poses, frames=None):
     from ..scene import clearances
 
     c = clearances(body, scene, poses, self_collision=False, frames=frames, gradients=False)
-    names = leg_names(body.arm)
-    at = {nm: s for s, nm in enumerate(names)}
-    legs, exact = np.full(len(names), np.inf), np.ones(len(names), bool)
-    for d, ex, lab in zip(c.distance, c.exact, c.labels):
-        s = at.get(lab.split(" / ")[0])
-        if s is not None and d < legs[s]:
+    ns = len(leg_names(body.arm))
+    legs, exact = np.full(ns, np.inf), np.ones(ns, bool)
+    for d, ex, s in zip(c.distance[c.first < ns], c.exact[c.first < ns], c.first[c.first < ns]):
+        if d < legs[s]:
             legs[s], exact[s] = d, ex
     pair = np.full((2, 3), np.nan)
     if c.distance.size:
         if frames is None:
             from ..arm.fk import arm_fk_modules
             frames = _one_pose(arm_fk_modules(body.arm, np.asarray(poses, float)[None]), 0)
-        pair = _witness(body, scene, frames, c.worst(), names)
+        k = int(np.argmin(c.distance))
+        pair = _witness(body, scene, frames, int(c.first[k]), int(c.second[k]), ns)
     return BodyClearance(legs, exact, c.minimum, c.worst(), pair)
 
 
-def _witness(body, scene, frames, label, names):
-    """The closest points (2, 3) (body surface, obstacle surface) of the pair ``label``, by the
-    scene module's golden sections over the body primitive."""
+def _witness(body, scene, frames, s, j, ns):
+    """The closest points (2, 3) (body surface, obstacle surface) of the pair of body primitive
+    ``s`` (a segment below ``ns``, else disc s - ns) and obstacle ``j``, by the scene module's
+    golden sections over the primitive."""
     from ..scene.golden import disc_min, segment_min
 
-    prim, j = label.rsplit(" / obstacle ", 1)
-    o = scene.obstacles[int(j) - 1]
+    o = scene.obstacles[j]
 
     def fn(x):
         return o.signed_distance(x)[0]
-    if prim in names:
-        s = names.index(prim)
+    if s < ns:
         a, b, r, _ = body.segments(frames)
         x, f, _ = segment_min(fn, a[s:s + 1], b[s:s + 1])
         r = float(r[s])
-    else:  # "module k platform"
-        c, _, e1, e2, R, bd = body.discs(frames)
-        d = list(bd).index(int(prim.split()[1]))
+    else:  # a platform's disc
+        c, _, e1, e2, R, _ = body.discs(frames)
+        d = s - ns
         x, f, _ = disc_min(fn, c[d:d + 1], e1[d:d + 1], e2[d:d + 1], R[d:d + 1])
         r = 0.0
     n = o.signed_distance(x)[1][0]
