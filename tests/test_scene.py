@@ -107,7 +107,7 @@ def test_api_scene_equals_file():
     ({"obstacles": [{"shape": "sphere", "center": [0, 0, 0], "radius": -1}]}, "obstacles[1].radius"),
     ({"obstacles": [{"shape": "box", "center": [0, 0, 0], "size": [1, 0, 1]}]}, "obstacles[1].size"),
     ({"obstacles": [{"shape": "halfspace", "point": [0, 0, 0], "normal": [0, 0, 0]}]}, "zero vector"),
-    ({"obstacles": [{"shape": "mesh", "file": "part.stl"}]}, "not supported yet"),
+    ({"obstacles": [{"shape": "mesh", "file": "part.stl"}]}, "no such mesh file"),
 ])
 def test_bad_scene_one_line(data, words):
     with pytest.raises(ShrmError) as e:

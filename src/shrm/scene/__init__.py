@@ -1,7 +1,7 @@
 """Scenes of obstacles and the arm's clearance from them (docs/redundancy.md).
 
 :class:`Scene` (``margin`` and convex obstacles in m_10: :class:`Sphere`, :class:`Capsule`,
-:class:`Box`, :class:`HalfSpace`), read from TOML by :func:`load_scene` or a mapping by
+:class:`Box`, :class:`HalfSpace`; triangle meshes, :class:`Mesh`), read from TOML by :func:`load_scene` or a mapping by
 :func:`parse_scene`; :class:`ArmBody` covers the arm (capsules around the legs, discs around
 the platforms) and :func:`clearances` gives every pair's signed clearance and its gradient with
 respect to the leg lengths.
@@ -9,7 +9,8 @@ respect to the leg lengths.
 from .body import ArmBody
 from .clearance import Clearance, clearances
 from .load import Scene, load_scene, parse_scene
+from .mesh import Mesh, load_mesh
 from .shapes import Box, Capsule, HalfSpace, Sphere
 
-__all__ = ["ArmBody", "Box", "Capsule", "Clearance", "HalfSpace", "Scene", "Sphere", "clearances", "load_scene",
-           "parse_scene"]
+__all__ = ["ArmBody", "Box", "Capsule", "Clearance", "HalfSpace", "Mesh", "Scene", "Sphere", "clearances", "load_mesh",
+           "load_scene", "parse_scene"]

@@ -131,8 +131,8 @@ def clearances(body, scene, poses, *, self_collision=True, frames=None, gradient
     kinds = {}
     for j, o in enumerate(scene.obstacles):
         kinds.setdefault(o.kind, []).append(j)
-    parts = [_obstacle_pairs(S, D, [scene.obstacles[j] for j in js], js, centres, radii, cull, twists, frames)
-             for js in kinds.values()]
+    parts = [(_mesh_pairs if kind == "mesh" else _obstacle_pairs)(
+        S, D, [scene.obstacles[j] for j in js], js, centres, radii, cull, twists, frames) for kind, js in kinds.items()]
     if self_collision:
         parts.append(_self_pairs(S, D, centres, radii, cull, twists, frames))
     n, dof = arm.n, arm.dof
@@ -201,6 +201,29 @@ def _obstacle_pairs(S, D, obstacles, idx, centres, radii, cull, twists, frames):
         else:
             res, jac, r = _disc_vs(kind, rp, D, p, fn), (lambda x, p=p: _disc_jac(D, p, x, twists, frames)), 0.0
         _exact(dist, grad, exact, rows, res, jac, nrm, r, twists)
+    return dist, grad, exact, (prim, np.asarray(idx)[obst])
+
+
+def _mesh_pairs(S, D, meshes, idx, centres, radii, cull, twists, frames):
+    """As :func:`_obstacle_pairs` for triangle meshes (:mod:`.mesh`): per mesh, all segments and
+    all discs at once (a culled pair gets its lower bound, less the capsule's radius)."""
+    from .mesh import discs_vs_mesh, segments_vs_mesh
+
+    ns, P, K = len(S["r"]), len(radii), len(meshes)
+    prim, obst = np.repeat(np.arange(P), K), np.tile(np.arange(K), P)
+    shape = (P * K, twists[0].shape[0], twists[0].shape[2]) if twists is not None else (P * K, 0, 0)
+    dist, grad, exact = np.zeros(P * K), np.zeros(shape), np.zeros(P * K, bool)
+    for k, m in enumerate(meshes):
+        rows = np.flatnonzero(obst == k)          # rows[p]: primitive p against mesh k
+        for at, res, jac, r in (
+                (rows[:ns], segments_vs_mesh(m, S["a"], S["b"], cull), _seg_jac, S["r"]),
+                (rows[ns:], discs_vs_mesh(m, D["c"], D["z"], D["e1"], D["e2"], D["R"], cull), _disc_jac, 0.0)):
+            x, f, slack, n, ex = res
+            dist[at], exact[at] = f - slack - r, ex
+            if twists is not None and ex.any():
+                on = np.flatnonzero(ex)
+                grad[at[on]] = np.einsum("pi,pind->pnd", n[on], jac(S if jac is _seg_jac else D, on, x[on],
+                                                                     twists, frames))
     return dist, grad, exact, (prim, np.asarray(idx)[obst])
 
 

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ShrmError
 from ..tolerances import SCENE_NORM_FLOOR
 
 
@@ -118,12 +117,6 @@ def disc_distance(x, center, normal, radius):
     s = np.where(rho > radius, radius / np.maximum(rho, SCENE_NORM_FLOOR), 1.0)
     near = center + s[..., None] * wp
     return np.linalg.norm(x - near, axis=-1), near
-
-
-def mesh(file):
-    """A triangle mesh obstacle: not yet (a ShrmError)."""
-    raise ShrmError(f"scene: mesh obstacles ({file!r}) are not supported yet; give spheres, capsules, boxes or "
-                    "half-spaces")
 
 
 def stacked(obstacles):

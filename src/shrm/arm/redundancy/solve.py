@@ -146,8 +146,8 @@ def _method(prob, method):
 
     if method not in (None, "fast", "reference"):
         raise ShrmError(f"{WHERE}: method must be None, 'fast' or 'reference', got {method!r}")
-    if method == "reference":
-        return method
+    if method == "reference" or (prob.scene is not None and prob.scene.reference_only(method, WHERE)):
+        return "reference"
     fits = serves(prob) and resolve(prob.ik_opts["engine"]) == "numba"
     if method == "fast" and not fits:
         raise ShrmError(f"{WHERE}: method 'fast' needs the numba engine and objectives among "
