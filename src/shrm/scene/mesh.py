@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import ShrmError
 from ..tolerances import SCENE_NORM_FLOOR
 from .mesh_distance import disc_triangle, point_triangle, segment_triangle, winding_inside
+from .shapes import closest_on_segment, disc_distance
 
 #: the file types :func:`load_mesh` reads (trimesh's loaders)
 MESH_SUFFIXES = (".stl", ".obj", ".ply")
@@ -125,29 +126,25 @@ def load_mesh(file, base=None, scale=1.0, rotation=None, translation=(0.0, 0.0, 
     return Mesh(scale * v @ R.T + np.asarray(translation, float), f, f"{where}.file {path}")
 
 
-def _candidates(mesh, centre, radius, cull, inside):
-    """The (primitive, triangle) rows to compute, from the primitives' bounding spheres (centres
-    (P, 3), radii (P,), each sphere's centre a point of its primitive): (rows p, rows t), the
-    least lower bound (P,) and which primitives are computed (P,) bool.  A triangle is kept when
-    its distance from the centre, less the radius, is at most the least centre distance (of the
-    triangles the bounding spheres keep: those within the nearest first vertex)."""
+def _candidates(mesh, centre, radius, cull, inside, dist):
+    """The (primitive, triangle) rows to compute: (rows p, rows t), the least lower bound (P,) and
+    which primitives are computed (P,) bool.  ``centre`` (P, 3), ``radius`` (P,): the
+    primitives' bounding spheres, each centre a point of its primitive; ``dist(points (Q, P, 3))``
+    -> (Q, P) the distances of points from the primitives.  A primitive whose sphere is farther
+    than ``cull`` from the mesh's is not computed; else a triangle is kept when the distance of
+    its bounding sphere from the primitive (a lower bound) is at most the least distance of a
+    triangle's first vertex (an upper bound of the minimum)."""
     mc, mr = mesh.bounding_sphere()
     least = np.linalg.norm(centre - mc, axis=-1) - radius - mr        # the whole mesh's bound first
     near = np.flatnonzero((least <= cull) | inside)
     tc, tr = mesh._spheres
-    lb = np.linalg.norm(centre[near, None] - tc[None], axis=-1) - radius[near, None] - tr[None]
-    ub = np.linalg.norm(centre[near, None] - mesh._tri[None, :, 0], axis=-1).min(1)
+    lb = dist(np.broadcast_to(tc[:, None], (len(tc), len(near), 3)), near).T - tr[None]     # (near, T)
+    ub = dist(np.broadcast_to(mesh._tri[:, None, 0], (len(tc), len(near), 3)), near).min(0)
     if len(near):
-        least[near] = lb.min(1)
+        least[near] = np.maximum(least[near], lb.min(1))
     need = (least <= cull) | inside
     p, t = np.nonzero((lb <= ub[:, None]) & need[near, None])
-    p = near[p]
-    T = mesh._tri[t]           # then the centre's own distance from each triangle: both bounds
-    d = np.linalg.norm(centre[p] - point_triangle(centre[p], T[:, 0], T[:, 1], T[:, 2]), axis=-1)
-    ub = np.full(len(centre), np.inf)
-    np.minimum.at(ub, p, d)
-    keep = d - radius[p] <= ub[p]
-    return p[keep], t[keep], least, need
+    return near[p], t, least, need
 
 
 def _least(p, value, P):
@@ -190,8 +187,12 @@ def segments_vs_mesh(mesh, a, b, cull):
     if not P:
         return _empty()
     centre, radius = 0.5 * (a + b), 0.5 * np.linalg.norm(b - a, axis=-1)
-    inside = _inside(mesh, a, centre, radius)
-    p, t, lb, need = _candidates(mesh, centre, radius, cull, inside)
+    inside = _inside(mesh, a)
+
+    def dist(x, rows):
+        a_, b_ = a[rows], b[rows]
+        return np.linalg.norm(x - (a_ + closest_on_segment(x, a_, b_)[..., None] * (b_ - a_)), axis=-1)
+    p, t, lb, need = _candidates(mesh, centre, radius, cull, inside, dist)
     T = mesh._tri[t]
     x, y, d, hit = segment_triangle(a[p], b[p], T[:, 0], T[:, 1], T[:, 2])
     best = _least(p, d, P)
@@ -211,8 +212,9 @@ def discs_vs_mesh(mesh, c, z, e1, e2, R, cull):
     P = len(c)
     if not P:
         return _empty()
-    inside = _inside(mesh, c, c, R)
-    p, t, lb, need = _candidates(mesh, c, R, cull, inside)
+    inside = _inside(mesh, c)
+    p, t, lb, need = _candidates(mesh, c, R, cull, inside,
+                                 lambda x, rows: disc_distance(x, c[rows], z[rows], R[rows])[0])
     T = mesh._tri[t]
     x, y, f, slack = disc_triangle(c[p], z[p], e1[p], e2[p], R[p], T[:, 0], T[:, 1], T[:, 2])
     best = _least(p, f - slack, P)
@@ -230,14 +232,14 @@ def _empty():
     return np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 3)), np.zeros(0, bool)
 
 
-def _inside(mesh, points, centre, radius):
+def _inside(mesh, points):
     """(P,) bool: points (one per primitive) inside the closed mesh (False for an open one, and
-    for primitives whose bounding sphere misses the mesh's)."""
+    outside the mesh's bounding box)."""
     out = np.zeros(len(points), bool)
     if not mesh.closed:
         return out
-    mc, mr = mesh.bounding_sphere()
-    near = np.flatnonzero(np.linalg.norm(centre - mc, axis=-1) <= mr + radius)
+    lo, hi = mesh.vertices.min(0), mesh.vertices.max(0)
+    near = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=-1))
     if len(near):
         out[near] = winding_inside(points[near], mesh._tri)
     return out
