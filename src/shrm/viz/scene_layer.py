@@ -3,7 +3,8 @@
 Drawn in the arm's base frame m_10 (m):
 
 - every obstacle of the :class:`~shrm.scene.Scene` as one translucent plotly mesh3d trace
-  (a sphere, a capsule, a box; a half-space as a square patch of its plane around the arm);
+  (a sphere, a capsule, a box, a triangle mesh's own triangles; a half-space as a square patch
+  of its plane around the arm);
 - each frame's legs (the body's capsules, :class:`~shrm.scene.ArmBody`) coloured by their
   clearance to the obstacles: per leg the least clearance of its capsule over the obstacles
   (m, :func:`shrm.scene.clearances` with no self pairs), one colour scale over all frames with
@@ -104,6 +105,8 @@ def obstacle_mesh(o, around):
         return _box_mesh(o)
     if o.kind == "halfspace":
         return _patch_mesh(o, around)
+    if o.kind == "mesh":
+        return np.asarray(o.vertices, float), np.asarray(o.faces, int)
     raise ShrmError(f"viewer: cannot draw an obstacle of kind {o.kind!r}")
 
 
@@ -177,6 +180,8 @@ def _witness(body, scene, frames, s, j, ns):
     from ..scene.golden import disc_min, segment_min
 
     o = scene.obstacles[j]
+    if o.kind == "mesh":
+        return _mesh_witness(body, o, frames, s, ns)
 
     def fn(x):
         return o.signed_distance(x)[0]
@@ -191,6 +196,22 @@ def _witness(body, scene, frames, s, j, ns):
         r = 0.0
     n = o.signed_distance(x)[1][0]
     return np.stack([x[0] - r * n, x[0] - float(f[0]) * n])
+
+
+def _mesh_witness(body, mesh, frames, s, ns):
+    """As :func:`_witness` for a triangle mesh: the mesh's own closest points (:mod:`shrm.scene.mesh`)."""
+    from ..scene.mesh import discs_vs_mesh, segments_vs_mesh
+
+    if s < ns:
+        a, b, r, _ = body.segments(frames)
+        x, f, _, n, _ = segments_vs_mesh(mesh, a[s:s + 1], b[s:s + 1], np.inf)
+        r = float(r[s])
+    else:
+        c, z, e1, e2, R, _ = body.discs(frames)
+        d = slice(s - ns, s - ns + 1)
+        x, f, _, n, _ = discs_vs_mesh(mesh, c[d], z[d], e1[d], e2[d], R[d], np.inf)
+        r = 0.0
+    return np.stack([x[0] - r * n[0], x[0] - float(f[0]) * n[0]])
 
 
 def clearance_coloring(values, margin):
