@@ -59,10 +59,12 @@ def test_disc_triangle_equals_a_minimisation():
         e1 /= np.linalg.norm(e1)
         e2, R = np.cross(z, e1), rng.uniform(0.2, 1.0)
         x, y, d, slack = disc_triangle(*(v[None] for v in (c, z, e1, e2)), np.array([R]), A[None], B[None], C[None])
-        cons = [{"type": "ineq", "fun": lambda s: 1 - s[2] - s[3]}, {"type": "ineq", "fun": lambda s: R * R - s[0] ** 2 - s[1] ** 2}]
+        cons = [{"type": "ineq", "fun": lambda s: 1 - s[2] - s[3]},
+                {"type": "ineq", "fun": lambda s: R * R - s[0] ** 2 - s[1] ** 2}]
+        starts = ([0, 0, 0.3, 0.3], [0.5 * R, 0, 0, 1], [0, -0.5 * R, 1, 0])
         ref = qp_distance(lambda s: (c + s[0] * e1 + s[1] * e2, A + s[2] * (B - A) + s[3] * (C - A)),
-                          [-R, -R, 0, 0], [R, R, 1, 1], cons, ([0, 0, 0.3, 0.3], [0.5 * R, 0, 0, 1], [0, -0.5 * R, 1, 0]))
-        assert d[0] - slack[0] <= ref + 1e-9 and d[0] >= ref - 1e-7 and slack[0] < 1e-8
+                          [-R, -R, 0, 0], [R, R, 1, 1], cons, starts)
+        assert d[0] - slack[0] <= ref + 1e-8 and d[0] >= ref - 1e-7 and slack[0] < 1e-8  # (SLSQP's tol)
 
 
 def plate_inside(x):
@@ -88,8 +90,8 @@ def test_plate_mesh_equals_the_boxes():
     x, f, slack, n, exact = discs_vs_mesh(PLATE, c, z, e1, e2, np.full(6, 0.4), np.inf)
     for k in range(6):
         ref = min(disc_clearance(o, c[k], e1[k], e2[k], 0.4) for o in BOX_SCENE.obstacles)
-        if ref > 1e-6:
-            assert f[k] - slack[k] <= ref + 1e-9 and f[k] >= ref - 1e-6
+        if ref > 1e-6:   # (SLSQP's point may leave the disc by ~1e-9: its value is not an upper bound)
+            assert f[k] - slack[k] <= ref + 1e-8 and f[k] >= ref - 1e-6
         else:
             assert f[k] - slack[k] <= 1e-9
 
@@ -97,12 +99,12 @@ def test_plate_mesh_equals_the_boxes():
 def test_gradient_matches_finite_differences():
     arm, _ = arm_of("paper_limits.toml")
     body = ArmBody(arm, 0.03, 0.4)
-    sol = shrm.solve_arm(shrm.parse_config({**__import__("tomllib").load(open(EXAMPLES / "paper_limits.toml", "rb"))}))
+    sol = shrm.solve_arm(shrm.load_config(EXAMPLES / "paper_limits.toml"))
     legs, poses = np.array(sol.legs), np.array(sol.poses)
     top = shrm.arm_fk_modules(arm, poses[None]).platform2world[0, 2, :3, 3]   # beside the third module
-    scene = parse_scene({"margin": 0.02, "obstacles": [{"shape": "mesh", "file": "meshes/plate_hole.obj", "scale": 0.2,
-                                                         "rpy_deg": [60, 10, 0], "translation": list(top + [0.6, 0.1, 0])}]},
-                        "test", SCENES)
+    plate = {"shape": "mesh", "file": "meshes/plate_hole.obj", "scale": 0.2, "rpy_deg": [60, 10, 0],
+             "translation": list(top + [0.6, 0.1, 0])}
+    scene = parse_scene({"margin": 0.02, "obstacles": [plate]}, "test", SCENES)
     c = clearances(body, scene, poses)
     ex = c.exact & (c.distance > 0) & (np.abs(c.gradient).sum((1, 2)) > 0)
     assert ex.sum() > 5

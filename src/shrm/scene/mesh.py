@@ -116,8 +116,8 @@ def load_mesh(file, base=None, scale=1.0, rotation=None, translation=(0.0, 0.0, 
         m = trimesh.load(str(path), force="mesh", process=False)
         v, f = np.asarray(m.vertices, float), np.asarray(m.faces, int)
     except Exception as e:  # trimesh's loaders raise many kinds on a bad file
-        raise ShrmError(f"{where}.file: cannot read mesh {path}: {str(e).splitlines()[0] if str(e) else type(e).__name__}") \
-            from None
+        why = str(e).splitlines()[0] if str(e).strip() else type(e).__name__
+        raise ShrmError(f"{where}.file: cannot read mesh {path}: {why}") from None
     if not len(f):
         raise ShrmError(f"{where}.file: {path}: the mesh has no triangles")
     if not np.all(np.isfinite(v)):
