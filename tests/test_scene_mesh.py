@@ -96,6 +96,15 @@ def test_plate_mesh_equals_the_boxes():
             assert f[k] - slack[k] <= 1e-9
 
 
+def test_inside_a_closed_mesh_only():
+    a, b = np.array([[2.5, 0.0, 2.8]]), np.array([[2.6, 0.5, 2.79]])   # in the plate's material
+    f_closed = segments_vs_mesh(PLATE, a, b, np.inf)[1]
+    open_plate = Mesh(PLATE.vertices, PLATE.faces[1:])                  # one triangle off: no inside
+    f_open = segments_vs_mesh(open_plate, a, b, np.inf)[1]
+    assert PLATE.closed and not open_plate.closed
+    assert abs(f_closed[0] + 0.04) < 1e-12 and abs(f_open[0] - 0.04) < 1e-12   # b is 0.04 m below the top
+
+
 def test_gradient_matches_finite_differences():
     arm, _ = arm_of("paper_limits.toml")
     body = ArmBody(arm, 0.03, 0.4)

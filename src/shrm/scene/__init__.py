@@ -1,6 +1,6 @@
 """Scenes of obstacles and the arm's clearance from them (docs/redundancy.md).
 
-:class:`Scene` (``margin`` and convex obstacles in m_10: :class:`Sphere`, :class:`Capsule`,
+:class:`Scene` (``margin`` and obstacles in m_10: convex :class:`Sphere`, :class:`Capsule`,
 :class:`Box`, :class:`HalfSpace`; triangle meshes, :class:`Mesh`), read from TOML by :func:`load_scene` or a mapping by
 :func:`parse_scene`; :class:`ArmBody` covers the arm (capsules around the legs, discs around
 the platforms) and :func:`clearances` gives every pair's signed clearance and its gradient with

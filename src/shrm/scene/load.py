@@ -42,7 +42,8 @@ _TOP = {"margin", "obstacles"}
 
 @dataclass(frozen=True)
 class Scene:
-    """Obstacles (tuple of :mod:`shrm.scene.shapes` objects, m_10) and ``margin`` (m, >= 0)."""
+    """Obstacles (tuple of :mod:`shrm.scene.shapes` objects and :class:`~shrm.scene.mesh.Mesh`, m_10) and
+    ``margin`` (m, >= 0)."""
 
     obstacles: tuple = ()
     margin: float = 0.0
