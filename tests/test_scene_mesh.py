@@ -105,6 +105,15 @@ def test_inside_a_closed_mesh_only():
     assert abs(f_closed[0] + 0.04) < 1e-12 and abs(f_open[0] - 0.04) < 1e-12   # b is 0.04 m below the top
 
 
+def test_crossing_normal_points_the_way_out():
+    a = np.array([[2.5, 0.0, 2.8], [2.5, 0.0, 2.7]])
+    b = np.array([[2.5, 0.0, 2.9], [2.5, 0.0, 2.86]])
+    x, f, slack, n, exact = segments_vs_mesh(PLATE, a, b, np.inf)
+    assert np.all(f == 0) and exact.all()
+    # one end in the material: out through the top (+z); through the plate, b 0.01 m above: back down
+    assert np.allclose(n, [[0, 0, 1], [0, 0, -1]])
+
+
 def test_gradient_matches_finite_differences():
     arm, _ = arm_of("paper_limits.toml")
     body = ArmBody(arm, 0.03, 0.4)

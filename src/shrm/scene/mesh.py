@@ -12,8 +12,9 @@ points and normals, for :func:`shrm.scene.clearances`:
   against a triangle is :func:`.mesh_distance.disc_triangle` (golden sections along the
   triangle's edges, a lower bound within their slack, and closed forms on the disc's rim);
 - penetration: a primitive crossing the surface has distance 0 (so its clearance is minus its
-  radius: <= 0, not a depth), its normal the crossed triangle's, turned towards the primitive's
-  shorter side; a primitive wholly inside a closed mesh (every edge shared by two faces in
+  radius: <= 0, not a depth), its normal the crossed triangle's, turned towards its outside
+  side where just one side is inside, else away from its shorter side; a primitive wholly
+  inside a closed mesh (every edge shared by two faces in
   opposite directions; the winding number of one of its points) has minus its distance from the
   surface (the least depth of its points, not the greatest).  An open mesh has no inside.
 """
@@ -157,24 +158,29 @@ def _least(p, value, P):
     return best
 
 
-def _crossing_normal(T, x, ends):
-    """The unit normals (R, 3) of triangles T (R, 3, 3) turned towards the shorter side of the
-    primitive through x: ``ends`` (R, 2, 3) two of its points on either side."""
+def _crossing_normal(T, x, sides, sides_in):
+    """The unit normals (R, 3) of triangles T (R, 3, 3) crossed at x (R, 3) by primitives with two
+    points ``sides`` (R, 2, 3) on either side, ``sides_in`` (R, 2) bool whether each is inside
+    the mesh: turned towards the side that is outside when just one is (the step pulls the
+    primitive out), else away from the shorter side (the step pulls that side back through)."""
     nt = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])
     nt /= np.maximum(np.linalg.norm(nt, axis=-1), SCENE_NORM_FLOOR)[:, None]
-    h = np.einsum("rki,ri->rk", ends - x[:, None], nt)
+    h = np.einsum("rki,ri->rk", sides - x[:, None], nt)
     short = np.where(np.abs(h[:, 0]) <= np.abs(h[:, 1]), h[:, 0], h[:, 1])
-    return np.where((short >= 0)[:, None], nt, -nt)
+    out = np.where(sides_in[:, 0], h[:, 1], h[:, 0])
+    up = np.where(sides_in[:, 0] != sides_in[:, 1], out >= 0, short < 0)
+    return np.where(up[:, None], nt, -nt)
 
 
 def _finish(x, y, f, slack, crossing, inside, lb, need, sides, tri):
     """Per primitive: witness x (P, 3), signed value (P,), slack (P,), unit normal (P, 3), exact;
-    ``sides`` (P, 2, 3) two points of each primitive, ``tri`` (P, 3, 3) its nearest triangle."""
+    ``inside`` (P, 3) bool: its reference point, then its two ``sides`` (P, 2, 3) inside the
+    mesh; ``tri`` (P, 3, 3) its nearest triangle."""
     u = (x - y) / np.maximum(np.linalg.norm(x - y, axis=-1), SCENE_NORM_FLOOR)[:, None]
-    s = np.where(inside & ~crossing, -1.0, 1.0)
+    s = np.where(inside[:, 0] & ~crossing, -1.0, 1.0)
     n = s[:, None] * u
     if crossing.any():
-        n[crossing] = _crossing_normal(tri[crossing], x[crossing], sides[crossing])
+        n[crossing] = _crossing_normal(tri[crossing], x[crossing], sides[crossing], inside[crossing, 1:])
     value = np.where(need, np.where(crossing, 0.0, s * f), lb)
     return x, value, np.where(need & (s > 0), slack, 0.0), n, need
 
@@ -187,12 +193,12 @@ def segments_vs_mesh(mesh, a, b, cull):
     if not P:
         return _empty()
     centre, radius = 0.5 * (a + b), 0.5 * np.linalg.norm(b - a, axis=-1)
-    inside = _inside(mesh, a)
+    inside = _inside(mesh, np.stack([a, a, b], 1))
 
     def dist(x, rows):
         a_, b_ = a[rows], b[rows]
         return np.linalg.norm(x - (a_ + closest_on_segment(x, a_, b_)[..., None] * (b_ - a_)), axis=-1)
-    p, t, lb, need = _candidates(mesh, centre, radius, cull, inside, dist)
+    p, t, lb, need = _candidates(mesh, centre, radius, cull, inside[:, 0], dist)
     T = mesh._tri[t]
     x, y, d, hit = segment_triangle(a[p], b[p], T[:, 0], T[:, 1], T[:, 2])
     best = _least(p, d, P)
@@ -212,8 +218,9 @@ def discs_vs_mesh(mesh, c, z, e1, e2, R, cull):
     P = len(c)
     if not P:
         return _empty()
-    inside = _inside(mesh, c)
-    p, t, lb, need = _candidates(mesh, c, R, cull, inside,
+    sides = np.stack([c + R[:, None] * z, c - R[:, None] * z], 1)
+    inside = _inside(mesh, np.concatenate([c[:, None], sides], 1))
+    p, t, lb, need = _candidates(mesh, c, R, cull, inside[:, 0],
                                  lambda x, rows: disc_distance(x, c[rows], z[rows], R[rows])[0])
     T = mesh._tri[t]
     x, y, f, slack = disc_triangle(c[p], z[p], e1[p], e2[p], R[p], T[:, 0], T[:, 1], T[:, 2])
@@ -224,7 +231,6 @@ def discs_vs_mesh(mesh, c, z, e1, e2, R, cull):
     crossing = ok & (f_ - s_ <= 0)
     tri = np.zeros((P, 3, 3))
     tri[ok] = T[best[ok]]
-    sides = np.stack([c + R[:, None] * z, c - R[:, None] * z], 1)
     return _finish(x_, y_, f_, s_, crossing, inside, lb, need & ok, sides, tri)
 
 
@@ -233,13 +239,15 @@ def _empty():
 
 
 def _inside(mesh, points):
-    """(P,) bool: points (one per primitive) inside the closed mesh (False for an open one, and
-    outside the mesh's bounding box)."""
+    """(P, 3) bool: points (P, 3, 3) (three per primitive) inside the closed mesh (False for an
+    open one, and outside the mesh's bounding box)."""
+    shape = points.shape[:-1]
+    points = points.reshape(-1, 3)
     out = np.zeros(len(points), bool)
     if not mesh.closed:
-        return out
+        return out.reshape(shape)
     lo, hi = mesh.vertices.min(0), mesh.vertices.max(0)
     near = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=-1))
     if len(near):
         out[near] = winding_inside(points[near], mesh._tri)
-    return out
+    return out.reshape(shape)
