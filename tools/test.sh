@@ -21,7 +21,7 @@ fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep,dynamics]"
+.venv/bin/python -m pip install -q -e ".[test,verify,plot,fast,certify,sweep,dynamics,scene]"
 # compile every numba kernel once here (about a minute, said on stderr), not in the first tests
 .venv/bin/python -m shrm warmup --all-types
 # two worker processes (the CI machine's two cores), each test file on one worker (its module
