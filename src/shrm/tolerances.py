@@ -210,6 +210,10 @@ PATH_DURATION_DEFAULT = 1.0
 #: and the file holds both to 17 digits, while a path of an arm of other sizes L, l is off by
 #: millimetres or more.
 PATH_FILE_LEG_TOL = 1e-6
+#: 1.  Bisections of one interval of a path with a scene at most (:func:`shrm.arm.path.scene_path`):
+#: an interval whose clearance is not certified after them (2**6 = 64 sub-intervals) is reported
+#: "not_certified" (docs/redundancy.md, "Paths with a scene").
+PATH_SUBDIVISION_DEPTH = 6
 
 # --------------------------------------------------------------------------- reporting
 #: 1 (lengths over L).  The tables mark modes whose sigma_min is below this as near-singular.
