@@ -1,11 +1,12 @@
-"""Sub-command ``shrm path CONFIG (--line X Y Z --to X Y Z | --circle CX CY CZ --radius R) --steps N``
-(plugin of :mod:`shrm.cli`).
+"""Sub-command ``shrm path CONFIG (--line X Y Z --to X Y Z | --circle CX CY CZ --radius R |
+--waypoint X Y Z ...) --steps N [--scene scene.toml] [--follow-the-leader]`` (plugin of :mod:`shrm.cli`).
 
 A straight line or a full circle of the end point o_n in the base frame m_10 (m), in ``--steps``
 equal intervals (steps + 1 samples), solved sample by sample by :func:`.path.arm_path` from the
 config's legs and working modes.  The end rotation is held at the arm's nominal one (at the
 config's legs) unless ``--position-only``.  Prints a summary (statuses, duration, largest leg
 rate against its limit, continuity); ``-o path.csv|path.json`` writes the path (:mod:`.io`).
+``--waypoint``, ``--scene`` and ``--follow-the-leader``: :mod:`.scene_cli`.
 
 Exit codes: 0 every sample solved and the path continuous; 1 not (the summary and the file are
 still written; one line on stderr names the first bad sample); 2 bad input, one line on stderr.
@@ -38,6 +39,8 @@ def add_subcommands(subparsers):
                        help="a straight line from this end position (m, m_10) to --to")
     shape.add_argument("--circle", type=coord, nargs=3, metavar=("CX", "CY", "CZ"),
                        help="a full circle about this centre (m, m_10) of --radius, in the plane of --normal")
+    from .scene_cli import add_scene_options
+    add_scene_options(p, shape, coord)
     p.add_argument("--to", type=coord, nargs=3, metavar=("X", "Y", "Z"), help="the line's end (m, m_10)")
     p.add_argument("--radius", type=positive_float(COORDINATE_MAX_M), metavar="R", help="the circle's radius (m)")
     p.add_argument("--normal", type=finite_float, nargs=3, metavar=("NX", "NY", "NZ"), default=None,
@@ -60,8 +63,13 @@ def add_subcommands(subparsers):
 
 def _check(args):
     from ...errors import ShrmError
+    from .scene_cli import check_scene_options
 
-    if args.line is not None:
+    check_scene_options(args)
+    if args.waypoint is not None:
+        if args.to is not None or args.radius is not None or args.normal is not None:
+            raise ShrmError("--to, --radius and --normal belong to --line and --circle, not to --waypoint")
+    elif args.line is not None:
         if args.to is None:
             raise ShrmError("--line needs --to X Y Z (the line's end)")
         if args.radius is not None or args.normal is not None:
@@ -83,6 +91,9 @@ def path_targets(args, end_pose):
     of ``end_pose`` (4, 4), the arm's nominal end pose."""
     from .targets import circle_poses, line_poses, pose_matrix
 
+    if args.waypoint is not None:
+        from .scene_cli import path_curve
+        return path_curve(args, end_pose).samples(args.steps)
     R = None if args.position_only else end_pose[:3, :3]
     if args.line is not None:
         a, b = np.array(args.line, float), np.array(args.to, float)
@@ -199,11 +210,13 @@ def cmd_path(args):
         raise ShrmError("--force-max times the path itself: it does not take --duration")
     inertia = None if args.force_max is None else config_inertia(args.config)
     arm, legs, poses, end = nominal(args.config, args.engine)
+    shape = "line" if args.line is not None else "circle" if args.circle is not None else "spline"
+    if args.scene is not None or args.follow_the_leader:
+        return _scene_path(args, arm, legs, end, inertia, shape)
     targets = path_targets(args, end)
     bar = Progress("path")
     p = arm_path(arm, targets, legs, start_poses=poses, duration=args.duration, progress=bar, **ik_options(args))
     bar.close()
-    shape = "line" if args.line is not None else "circle"
     lines, timing = [], None
     if inertia is not None:
         p, lines = force_timed(arm, p, *inertia, args.force_max)
@@ -218,3 +231,21 @@ def cmd_path(args):
         print(f"shrm: path: {problem}", file=sys.stderr)
         return EXIT_NOT_SOLVED
     return 0
+
+
+def _scene_path(args, arm, legs, end, inertia, shape):
+    """``shrm path`` with --scene or --follow-the-leader (:mod:`.scene_cli`)."""
+    from dataclasses import replace
+
+    from .scene_cli import report, run_scene_path
+
+    sp = run_scene_path(args, arm, legs, end, inertia)
+    if sp.path is None:  # (follow-the-leader followed no step)
+        print(f"shrm: path: follow-the-leader followed no step: {sp.follow.message}", file=sys.stderr)
+        return EXIT_NOT_SOLVED
+    lines, timing = [], None
+    if inertia is not None:
+        p, lines = force_timed(arm, sp.path, *inertia, args.force_max)
+        sp, timing = replace(sp, path=p), "the fastest timing under --force-max"
+    how = "follow-the-leader" if sp.method == "follow-the-leader" else "arm_ik_redundant"
+    return report(args, arm, sp, summary(sp.path, f"{shape} by {how}", args.duration, timing) + lines)

@@ -43,6 +43,9 @@ from .columns import _col, _dofs, _header_names, _stack, columns, module_names  
 from .path import ArmPath
 
 FORMAT = "shrm path 1"
+#: the columns a path with a scene adds after the path's own (:mod:`.scene_io`)
+SCENE_COLUMNS = ("u", "given", "clearance_m", "sample_status", "interval_lower_bound_m", "interval_status",
+                 "deviation_m")
 
 
 def _quat(R):
@@ -307,7 +310,7 @@ def _from_csv(text, path):
     names = _header_names(head, n)
     dof = len(names[0][0]) if names else 0
     want = columns(n, dof, meta.get("target") == "pose", names)
-    if head != want:
+    if head != want and head != want + list(SCENE_COLUMNS):  # (a path with a scene: its columns after, not read)
         missing = [c for c in want if c not in head]
         raise ShrmError(f"{path}: unexpected columns" + (f" (missing {missing[0]!r})" if missing else
                                                           " (order or extra columns)"))
@@ -320,7 +323,7 @@ def _csv_path(head, body, names, lim, meta, path, first_line):
         if len(r) != len(head):
             raise ShrmError(f"{path}:{first_line + k}: a row of {len(r)} fields ({len(head)} columns expected)")
     status = _status_codes([r[idx["status"]] for r in body], path)
-    num_cols = [c for c in head if c != "status"]
+    num_cols = [c for c in head if c != "status" and c not in SCENE_COLUMNS]
     try:
         a = np.array([[float(r[idx[c]]) for c in num_cols] for r in body])
     except ValueError:
