@@ -8,13 +8,13 @@
 - :mod:`.io` -- CSV and JSON files of an ArmPath
 - :mod:`.curves` -- :class:`LineCurve`, :class:`CircleCurve`, :class:`SplineCurve` (through waypoints),
   :class:`PolylineCurve`: the end frame anywhere along a curve
-- :mod:`.scene_path` -- :func:`scene_path`: samples by arm_ik_redundant, clear of a scene at and between
-  them (:mod:`shrm.scene.motion`); :mod:`.follow_path` -- :func:`follow_path`: by follow-the-leader
+- :mod:`.clear_path` -- :func:`scene_path`: samples by arm_ik_redundant, clear of a scene at and between
+  them (:mod:`shrm.scene.motion`); :mod:`.follow_along` -- :func:`follow_path`: by follow-the-leader
 """
 from .curves import CircleCurve, LineCurve, PolylineCurve, SplineCurve
-from .follow_path import follow_path
+from .follow_along import follow_path
 from .path import ArmPath, arm_path, leg_path
-from .scene_path import ScenePath, scene_path
+from .clear_path import ScenePath, scene_path
 from .targets import circle_poses, line_poses, pose_matrix, rpy_rotation
 from .timing import end_twists, time_derivative, time_scaling
 

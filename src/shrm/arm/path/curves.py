@@ -3,7 +3,7 @@
 A curve maps a parameter u in [0, 1] to a target (:mod:`.targets`): an end position (3,) (m),
 or an end pose (4, 4) (m_n1 -> m_10) when the curve carries a rotation.  ``at(u)`` of (K,)
 parameters gives (K, 3) or (K, 4, 4); ``samples(steps)`` is ``at`` of steps + 1 equal steps of u
-(both ends included).  Sub-intervals of a path (:mod:`.scene_path`) are solved at ``at`` of
+(both ends included).  Sub-intervals of a path (:mod:`.clear_path`) are solved at ``at`` of
 their mid-parameters, so every curve is defined between its samples too:
 
 - :class:`LineCurve`: o(u) = a + u (b - a); the rotation slerped from the start's to the end's

@@ -116,8 +116,8 @@ def run_scene_path(args, arm, legs, end, inertia):
     from ...io.config import load_config
     from ...scene import ArmBody, load_scene
     from ..redundancy.cli import parse_objective
-    from .follow_path import follow_path
-    from .scene_path import scene_path
+    from .follow_along import follow_path
+    from .clear_path import scene_path
 
     scene = load_scene(args.scene) if args.scene is not None else None
     body = ArmBody.from_config(load_config(args.config), arm)

@@ -36,7 +36,7 @@ class ScenePath:
     interval_pair : tuple of N - 1 str the pair at it
     interval_status : tuple of N - 1 str  one of :data:`INTERVAL_STATUSES`
     method : str                       "redundant" (:func:`scene_path`) or "follow-the-leader"
-    follow : FollowResult or None      the insertion (:mod:`.follow_path`)
+    follow : FollowResult or None      the insertion (:mod:`.follow_along`)
     deviation : (N,) or None           m, the largest centre distance from the curve per sample (follow)
     """
 
@@ -71,7 +71,7 @@ class _Sample:
 
     def __init__(self, u, target, res, clear, frames, margin):
         self.u, self.target, self.res, self.clear, self.frames = u, target, res, clear, frames
-        self.legs, self.poses = np.asarray(res.legs, float), np.asarray(res.poses, float)
+        self.legs, self.poses = np.array(res.legs, float), np.array(res.poses, float)  # (copies: kept)
         reached = res.status in ("ok", "no_clearance")
         self.status = res.status if not reached else ("ok" if res.ok and clear.minimum >= margin else "no_clearance")
         self.solved = reached
@@ -122,7 +122,7 @@ def refine(solve, body, a, b, margin, max_depth, depth=0):
             + refine(solve, body, mid, b, margin, max_depth, depth + 1))
 
 
-def scene_path(arm, curve, steps, scene, *, body=None, objectives=("strokes",), start=None, max_iter=None,
+def scene_path(arm, curve, steps, scene, *, body=None, objectives=(), start=None, max_iter=None,
                self_collision=True, max_depth=PATH_SUBDIVISION_DEPTH, duration=None, tol_position=None,
                tol_orientation=None, engine=None, method=None, progress=None):
     """Solve a curve's samples clear of a scene and certify the motion between them (module docstring).
@@ -139,7 +139,12 @@ def scene_path(arm, curve, steps, scene, *, body=None, objectives=("strokes",), 
         Obstacles and margin (m, m_10).
     body : ArmBody, optional
         The arm's covering (radii in m); default radii 0.
-    objectives, max_iter, self_collision, tol_position, tol_orientation, engine, method :
+    objectives : sequence
+        Of every sample (:func:`shrm.arm_ik_redundant`'s); default none: each sample is the plain
+        solve from the previous one, moved in the null space only as far as the clearance needs
+        (an objective optimised per sample may move the arm far between near targets: the
+        interval check then reports the jump).
+    max_iter, self_collision, tol_position, tol_orientation, engine, method :
         Passed to every :func:`shrm.arm_ik_redundant` call (None: its defaults).
     start : array-like, shape (n, dof), optional
         Legs (m) the first sample starts from (default the arm's nominal legs).

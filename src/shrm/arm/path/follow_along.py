@@ -63,7 +63,7 @@ def follow_path(arm, curve, steps, *, scene=None, body=None, start=None, self_co
     """
     from ..follow import follow_the_leader
     from .path import leg_path
-    from .scene_path import ScenePath
+    from .clear_path import ScenePath
 
     u = np.linspace(0.0, 1.0, int(steps) + 1)
     t = curve.at(u)
@@ -91,7 +91,7 @@ def _scene_checks(arm, scene, body, poses, self_collision):
     from ...scene import ArmBody
     from ...scene.clearance import clearances
     from ...scene.motion import interval_bound, primitive_motion
-    from .scene_path import sample_frames
+    from .clear_path import sample_frames
 
     K = len(poses)
     if scene is None:
