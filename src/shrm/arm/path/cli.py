@@ -239,7 +239,7 @@ def _scene_path(args, arm, legs, end, inertia, shape):
 
     from .scene_cli import report, run_scene_path
 
-    sp = run_scene_path(args, arm, legs, end, inertia)
+    sp = run_scene_path(args, arm, legs, end)
     if sp.path is None:  # (follow-the-leader followed no step)
         print(f"shrm: path: follow-the-leader followed no step: {sp.follow.message}", file=sys.stderr)
         return EXIT_NOT_SOLVED

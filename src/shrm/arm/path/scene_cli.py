@@ -111,7 +111,7 @@ def scene_problem(sp):
     return None
 
 
-def run_scene_path(args, arm, legs, end, inertia):
+def run_scene_path(args, arm, legs, end):
     """The ScenePath of ``shrm path`` with --scene or --follow-the-leader, and its summary lines."""
     from ...io.config import load_config
     from ...scene import ArmBody, load_scene
