@@ -157,9 +157,12 @@ def test_cli_follow_the_leader_with_scene(tmp_path, capsys):
     assert max(doc["follow"]["deviation_m"]) <= doc["follow"]["tol_position_m"]
     arm = shrm.Arm.from_config(shrm.load_config(cfg))
     body, scene = ArmBody.from_config(shrm.load_config(cfg), arm), load_scene(WALL)
-    for q, c in zip(doc["poses"], doc["clearance_m"]):
-        assert (clearance_here(body, scene, np.array(q)) >= scene.margin - MARGIN_SLACK) or c < scene.margin
-    assert code == (0 if doc["ok"] else 1)
+    q = np.array(doc["poses"])
+    assert code == 0 and doc["ok"] and len(doc["clearance_m"]) == 4                 # the straight arm: clear
+    assert [i["status"] for i in doc["intervals"]] == ["certified"] * 3
+    for k in range(4):
+        assert clearance_here(body, scene, q[k]) >= scene.margin - MARGIN_SLACK
+        assert k == 3 or clearance_here(body, scene, 0.5 * (q[k] + q[k + 1])) >= scene.margin - MARGIN_SLACK
     assert "follow-the-leader:" in capsys.readouterr().out
 
 
