@@ -78,7 +78,7 @@ class CircleCurve(_Curve):
     def at(self, u):
         u = _u(u)
         e1, e2 = circle_axes(self.normal, "CircleCurve")
-        t = 2.0 * np.pi * u
+        t = np.where(u == 1.0, 0.0, 2.0 * np.pi * u)  # (the loop closes exactly, as circle_poses)
         p = np.asarray(self.center, float) + float(self.radius) * (np.cos(t)[:, None] * e1 + np.sin(t)[:, None] * e2)
         return self._frame(p, u)
 
