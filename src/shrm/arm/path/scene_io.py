@@ -1,4 +1,4 @@
-"""Files of a :class:`~.scene_path.ScenePath` (``shrm path --scene ... -o path.csv|path.json``).
+"""Files of a :class:`~.clear_path.ScenePath` (``shrm path --scene ... -o path.csv|path.json``).
 
 CSV: the path's file (:mod:`.io`) with the columns :data:`.io.SCENE_COLUMNS` after its own:
 ``u`` (the curve parameter), ``given`` (1: a requested sample, 0: added by a bisection),
