@@ -65,8 +65,16 @@ DISC_HALF_HEIGHT = 1e-6
 CLEARANCE_CHECK_TOL = 1e-9
 #: m, rad: the loose tolerances
 LOOSE = (1e-6, 1e-4)
+#: daqp's options: its primal feasibility tolerance (default 1e-6, which lets the slides pass
+#: their ranges by up to ~1e-6 m) down to rounding of the legs
+QP_OPTIONS = dict(primal_tol=1e-12)
 #: mink steps per solve at most
 MAX_ITER = 200
+#: the mink rows: (name, leg step cap per step (times L_i, None: none), detection distance
+#: (margin + this times the mean module size))
+VARIANTS = (("mink, full steps", None, REDUNDANCY_INFLUENCE),
+            (f"mink, leg steps <= {REDUNDANCY_STEP_MAX} L", REDUNDANCY_STEP_MAX, REDUNDANCY_INFLUENCE),
+            (f"mink, leg steps <= {REDUNDANCY_STEP_MAX} L, detection margin + 1 L", REDUNDANCY_STEP_MAX, 1.0))
 _RGBA = 'rgba="0.2 0.7 0.3 0.3"'
 
 
@@ -191,7 +199,8 @@ class MinkScene:
     """mink on the arm in a scene (module docstring): ``solve(target)`` -> (legs (n, 3) m, steps,
     status: "converged", "max_iter" or "qp_infeasible")."""
 
-    def __init__(self, arm, body, scene, *, position_tol, orientation_tol, max_iter=MAX_ITER, step_cap=None):
+    def __init__(self, arm, body, scene, *, position_tol, orientation_tol, max_iter=MAX_ITER, step_cap=None,
+                 detection=None):
         import mink
         import mujoco
 
@@ -212,7 +221,7 @@ class MinkScene:
         self.collision = _pairs_limit_class()(
             m, self.pairs, gain=REDUNDANCY_DAMPER_GAIN,
             minimum_distance_from_collisions=scene.margin + REDUNDANCY_CLEARANCE_SLACK,
-            collision_detection_distance=scene.margin + REDUNDANCY_INFLUENCE * size)
+            collision_detection_distance=scene.margin + REDUNDANCY_INFLUENCE * size if detection is None else detection)
         self.limits = [mink.ConfigurationLimit(m), self.collision]
         if step_cap is not None:  # |d r_ij| <= step_cap L_i per step (dt = 1): mink's VelocityLimit
             self.limits.append(mink.VelocityLimit(m, {f"m{i}_p{j}": step_cap * float(arm.sizes[i - 1])
@@ -240,7 +249,7 @@ class MinkScene:
                 break
             try:
                 v = mink.solve_ik(conf, [self.task], 1.0, QP_SOLVER, damping=DAMPING, limits=self.limits,
-                                  constraints=[self.closures])
+                                  constraints=[self.closures], **QP_OPTIONS)
             except mink.NoSolutionFound:
                 status = "qp_infeasible"
                 break
@@ -249,32 +258,39 @@ class MinkScene:
         return conf.data.qpos[self.slide_adr].reshape(self.n, 3).copy(), it, status
 
 
-def check(arm, body, scene, target, legs, closure_residual, tols):
-    """Success of legs (n, 3) (m) at the tolerances ``tols`` = (m, rad) and the measures:
-    (ok, dict of position and orientation error, closure residual, least clearance, reason)."""
+def measures(arm, body, scene, target, legs):
+    """shrm's check of legs (n, 3) (m): the legs' largest excess over the strokes (m), and at
+    shrm's FK of the legs on the working modes the end's position (m) and orientation (rad)
+    errors, the least clearance (m) and whether the two capsules of every leg cover it."""
     from shrm.errors import ShrmError
     from shrm.verify.mjcf import leg_directions
 
     lo, hi = np.asarray(arm.leg_bounds)[..., 0], np.asarray(arm.leg_bounds)[..., 1]
-    out = dict(dp=np.inf, dr=np.inf, closure=closure_residual, clearance=-np.inf, cover_ok=False)
-    slack = max(CLEARANCE_CHECK_TOL, tols[0])
-    beyond = float(np.max(np.maximum(lo - legs, legs - hi)))
-    if beyond > slack:
-        return False, dict(out, reason=f"strokes ({beyond:.1g} m beyond)")
+    out = dict(beyond=float(np.max(np.maximum(lo - legs, legs - hi))), dp=np.inf, dr=np.inf, clearance=-np.inf,
+               cover_ok=False)
     try:
         poses = working_modes(arm, legs[None], "mink result")[0]
     except ShrmError:
-        return False, dict(out, reason="no working mode")
+        return out
     dp, dr = pose_errors(arm_fk_modules(arm, poses[None]).platform2world[0, -1], target)
     out.update(dp=float(dp), dr=float(dr), clearance=clearances(body, scene, poses, gradients=False).minimum)
     nominal = [leg_directions(m, p)[1] for m, p in zip(arm.modules, working_poses(arm, np.asarray(arm.legs)))]
     now = [leg_directions(m, p)[1] for m, p in zip(arm.modules, poses)]
     out["cover_ok"] = all(np.all((r >= COVER * r0) & (r <= 2 * COVER * r0)) for r, r0 in zip(now, nominal))
-    for bad, reason in ((dp > tols[0] or dr > tols[1], "end pose"), (closure_residual > tols[0], "closures"),
-                        (out["clearance"] < scene.margin - CLEARANCE_CHECK_TOL, "clearance")):
+    return out
+
+
+def check(m, closure_residual, margin, tols):
+    """The first failure (a reason, "" for none) of :func:`measures` ``m`` and the closures'
+    residual (m) at the tolerances ``tols`` = (m, rad); strokes within max(tols[0], 1e-9 m)."""
+    for bad, reason in ((m["beyond"] > max(CLEARANCE_CHECK_TOL, tols[0]), "strokes"),
+                        (not np.isfinite(m["dp"]), "no working mode"),
+                        (m["dp"] > tols[0] or m["dr"] > tols[1], "end pose"),
+                        (closure_residual > tols[0], "closures"),
+                        (m["clearance"] < margin - CLEARANCE_CHECK_TOL, "clearance")):
         if bad:
-            return False, dict(out, reason=reason)
-    return True, dict(out, reason="")
+            return reason
+    return ""
 
 
 def run_shrm(arm, body, scene, T, max_iter, tols):
@@ -286,8 +302,8 @@ def run_shrm(arm, body, scene, T, max_iter, tols):
         t0 = time.perf_counter()
         r = arm_ik_redundant(arm, t, **kw)
         times.append(time.perf_counter() - t0)
-        for c, tol in enumerate(tols):
-            ok[k, c] = r.ok and check(arm, body, scene, t, np.asarray(r.legs), 0.0, tol)[0]
+        m = measures(arm, body, scene, t, np.asarray(r.legs))
+        ok[k] = [r.ok and not check(m, 0.0, scene.margin, tol) for tol in tols]
     return np.array(times), ok, []
 
 
@@ -301,10 +317,10 @@ def run_mink(solver, arm, body, scene, T, tols):
         legs, steps, status = solver.solve(t)
         times.append(time.perf_counter() - t0)
         closure = solver.errors(t)[2]
-        for c, tol in enumerate(tols):
-            ok[k, c], m = check(arm, body, scene, t, legs, closure, tol)
-            if c == 0:
-                info.append((steps, status, m))
+        m = dict(measures(arm, body, scene, t, legs), closure=closure)
+        reasons = [check(m, closure, scene.margin, tol) for tol in tols]
+        ok[k] = [not r for r in reasons]
+        info.append((steps, status, dict(m, reason=reasons[0])))
     return np.array(times), ok, info
 
 
@@ -322,7 +338,8 @@ def _notes(name, solver, info, margin):
     return [f"{name}: {len(solver.pairs)} geom pairs; steps median {np.median([i[0] for i in info]):.0f}, max "
             f"{max(i[0] for i in info)}; statuses: {counts([i[1] for i in info])}; strict failures: "
             f"{counts([x['reason'] for x in m if x['reason']])}",
-            f"{name}: worst over targets: end position error {max(x['dp'] for x in m):.2g} m, orientation "
+            f"{name}: worst over targets: legs beyond the strokes by {max(x['beyond'] for x in m):.2g} m, end "
+            f"position error {max(x['dp'] for x in m):.2g} m, orientation "
             f"{max(x['dr'] for x in m):.2g} rad, closure residual {max(x['closure'] for x in m):.2g} m, least "
             f"clearance {min(x['clearance'] for x in m):.4g} m (margin {margin} m); the two capsules cover "
             f"every leg in {sum(x['cover_ok'] for x in m)} / {len(m)}"]
@@ -339,9 +356,10 @@ def rows(n, N, max_iter, shrm_iter):
     base = np.median(ts)
     table = [(f"shrm fast (strokes, max_iter {shrm_iter})", ts, oks)]
     notes = []
-    for name, cap in (("mink, full steps", None), (f"mink, leg steps <= {REDUNDANCY_STEP_MAX} L", REDUNDANCY_STEP_MAX)):
+    size = float(np.mean(arm.sizes))
+    for name, cap, det in VARIANTS:
         solver = MinkScene(arm, body, scene, position_tol=tols[0][0], orientation_tol=tols[0][1],
-                           max_iter=max_iter, step_cap=cap)
+                           max_iter=max_iter, step_cap=cap, detection=scene.margin + det * size)
         tm, okm, info = run_mink(solver, arm, body, scene, T, tols)
         table.append((f"{name} (max {max_iter})", tm, okm))
         notes += _notes(f"n = {n}, {name}", solver, info, scene.margin)
