@@ -38,7 +38,10 @@ pairs included, lower bounds) at that FK >= margin - CLEARANCE_CHECK_TOL.  "loos
 with 1e-6 m and 1e-4 rad.
 """
 import argparse
+import contextlib
+import importlib.util
 import os
+import pathlib
 import re
 import time
 
@@ -370,6 +373,9 @@ def rows(n, N, max_iter, shrm_iter):
 
 def section(quick=False, ns=(10,), N=20, max_iter=MAX_ITER, shrm_iter=10):
     """The whole section as markdown text (the table and the notes), with the load average."""
+    missing = [m for m in ("mink", "daqp", "mujoco") if importlib.util.find_spec(m) is None]
+    if missing:
+        return f"mink on the same scene: not run ({', '.join(missing)} not installed: pip install -e '.[bench]')"
     if quick:
         ns, N, max_iter, shrm_iter = (4,), 2, 30, 3
     head = [f"mink on the same scene ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
@@ -379,7 +385,8 @@ def section(quick=False, ns=(10,), N=20, max_iter=MAX_ITER, shrm_iter=10):
             "median ms / solve | max ms | ratio to shrm fast (median) |", "|---|---|---|---|---|---|---|---|"]
     notes = []
     for n in ns:
-        r, nt = rows(n, N, max_iter, shrm_iter)
+        with contextlib.chdir(pathlib.Path(__file__).resolve().parents[1]):  # (bench_arm reads examples/)
+            r, nt = rows(n, N, max_iter, shrm_iter)
         head += r
         notes += nt
     return "\n".join(head + [""] + notes + [f"(load average at the end {os.getloadavg()[0]:.2f})"])
@@ -387,8 +394,8 @@ def section(quick=False, ns=(10,), N=20, max_iter=MAX_ITER, shrm_iter=10):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--targets", type=int, default=20)
-    p.add_argument("--n", type=int, nargs="+", default=[10])
+    p.add_argument("--targets", type=int, default=50)
+    p.add_argument("--n", type=int, nargs="+", default=[4, 10])
     p.add_argument("--max-iter", type=int, default=MAX_ITER, help="mink steps per solve at most")
     p.add_argument("--quick", action="store_true", help="smoke run (n = 4, 2 targets, 30 steps), < 30 s")
     a = p.parse_args()

@@ -507,6 +507,7 @@ def main(argv=None):
                  f"process max RSS {maxrss:.0f} MiB.")
     from module_types import section  # benchmarks/: the per-type rows beside 2-UPS/PS+RPS
     table += ["", section(a.quick), ""]
+    table += [importlib.import_module("ik_redundancy_mink").section(a.quick), ""]  # mink on the redundancy scene
     print("\n".join(table))
     if a.write is not None:
         head, tail = split_block(a.write.read_text(), a.write)
