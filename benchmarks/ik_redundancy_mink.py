@@ -17,18 +17,20 @@ export-mjcf``) of the arm at its nominal legs, edited here (not in the exporter)
   DISC_HALF_HEIGHT about o_i;
 - the scene's obstacles as world geoms: sphere, box, capsule, and a half-space as a plane.
 
-Limits: ``mink.CollisionAvoidanceLimit`` (Faverjon-Tournassoud velocity damper on
+Limits: ``mink.CollisionAvoidanceLimit`` (the Faverjon-Tournassoud velocity damper on
 mj_geomDistance) over every (body geom, obstacle) pair and every pair of body geoms of modules
 at least two apart -- the pairs of shrm's clearance -- given explicitly (:class:`PairsLimit`:
 mink's own pair filter drops the geoms of bodies welded to the world's children, e.g. module 1's
 legs against every obstacle); minimum distance the scene's margin + REDUNDANCY_CLEARANCE_SLACK,
-detection distance margin + REDUNDANCY_INFLUENCE times the mean module size, gain
-REDUNDANCY_DAMPER_GAIN (the damper of shrm's fast route).  ``mink.ConfigurationLimit`` keeps the
-strokes.  Loop closures are **hard**: the 3n ``connect`` equalities go to ``solve_ik``'s
-``constraints=``, the QP's equality rows J dq = -e (mink >= 1.3), not a weighted cost.  Task:
-``mink.FrameTask`` on m{n}_platform, the full pose; steps as benchmarks/ik_mink.py (dt 1, daqp,
-damping 1e-12) from the keyframe (the nominal legs), until the end pose and the closures are
-within the tolerances or MAX_ITER steps (an infeasible QP ends the solve: a failure).
+gain REDUNDANCY_DAMPER_GAIN (the damper of shrm's fast route), detection distance margin + a
+multiple of the mean module size (VARIANTS).  ``mink.ConfigurationLimit`` keeps the strokes,
+and in two of the rows ``mink.VelocityLimit`` caps each slide's step at REDUNDANCY_STEP_MAX L_i
+(shrm's trust region).  Loop closures are **hard**: the 3n ``connect`` equalities go to
+``solve_ik``'s ``constraints=``, the QP's equality rows J dq = -e (mink >= 1.3), not a weighted
+cost.  Task: ``mink.FrameTask`` on m{n}_platform, the full pose; steps as benchmarks/ik_mink.py
+(dt 1, daqp with primal_tol QP_OPTIONS, damping 1e-12) from the keyframe (the nominal legs),
+until the end pose and the closures are within the tolerances or MAX_ITER steps (an infeasible
+QP ends the solve: a failure).
 
 Success of a mink solve, checked independently of MuJoCo: the legs (slides) within the
 strokes; the end pose of shrm's FK of those legs on the working modes within shrm's tolerances
@@ -66,6 +68,9 @@ COVER = 0.65
 DISC_HALF_HEIGHT = 1e-6
 #: m, the clearance check: every clearance >= margin - this
 CLEARANCE_CHECK_TOL = 1e-9
+#: golden-section iterations per level of the check's disc searches (shrm's default,
+#: SCENE_DISC_GOLDEN_ITER = 18, is conservative by up to 1.4e-3 m per m of radius: 4e-4 m here)
+CHECK_DISC_ITER = 48
 #: m, rad: the loose tolerances
 LOOSE = (1e-6, 1e-4)
 #: daqp's options: its primal feasibility tolerance (default 1e-6, which lets the slides pass
@@ -261,6 +266,22 @@ class MinkScene:
         return conf.data.qpos[self.slide_adr].reshape(self.n, 3).copy(), it, status
 
 
+@contextlib.contextmanager
+def _fine_discs():
+    """shrm.scene.clearances with CHECK_DISC_ITER-level disc searches (a lower bound within
+    ~1e-10 m per m of radius) while inside."""
+    import functools
+
+    from shrm.scene import clearance
+    from shrm.scene.golden import disc_min
+
+    clearance.disc_min = functools.partial(disc_min, iters=CHECK_DISC_ITER)
+    try:
+        yield
+    finally:
+        clearance.disc_min = disc_min
+
+
 def measures(arm, body, scene, target, legs):
     """shrm's check of legs (n, 3) (m): the legs' largest excess over the strokes (m), and at
     shrm's FK of the legs on the working modes the end's position (m) and orientation (rad)
@@ -276,7 +297,8 @@ def measures(arm, body, scene, target, legs):
     except ShrmError:
         return out
     dp, dr = pose_errors(arm_fk_modules(arm, poses[None]).platform2world[0, -1], target)
-    out.update(dp=float(dp), dr=float(dr), clearance=clearances(body, scene, poses, gradients=False).minimum)
+    with _fine_discs():
+        out.update(dp=float(dp), dr=float(dr), clearance=clearances(body, scene, poses, gradients=False).minimum)
     nominal = [leg_directions(m, p)[1] for m, p in zip(arm.modules, working_poses(arm, np.asarray(arm.legs)))]
     now = [leg_directions(m, p)[1] for m, p in zip(arm.modules, poses)]
     out["cover_ok"] = all(np.all((r >= COVER * r0) & (r <= 2 * COVER * r0)) for r, r0 in zip(now, nominal))
@@ -307,7 +329,7 @@ def run_shrm(arm, body, scene, T, max_iter, tols):
         times.append(time.perf_counter() - t0)
         m = measures(arm, body, scene, t, np.asarray(r.legs))
         ok[k] = [r.ok and not check(m, 0.0, scene.margin, tol) for tol in tols]
-    return np.array(times), ok, []
+    return np.array(times), ok
 
 
 def run_mink(solver, arm, body, scene, T, tols):
@@ -355,7 +377,7 @@ def rows(n, N, max_iter, shrm_iter):
     scene = cell(arm)
     T = targets(arm, N, seed=1)
     tols = ((IK_POSITION_TOL_DEFAULT * float(np.mean(arm.sizes)), IK_ORIENTATION_TOL_DEFAULT), LOOSE)
-    ts, oks, _ = run_shrm(arm, body, scene, T, shrm_iter, tols)
+    ts, oks = run_shrm(arm, body, scene, T, shrm_iter, tols)
     base = np.median(ts)
     table = [(f"shrm fast (strokes, max_iter {shrm_iter})", ts, oks)]
     notes = []
