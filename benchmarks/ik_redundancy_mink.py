@@ -388,6 +388,8 @@ def rows(n, N, max_iter, shrm_iter):
         tm, okm, info = run_mink(solver, arm, body, scene, T, tols)
         table.append((f"{name} (max {max_iter})", tm, okm))
         notes += _notes(f"n = {n}, {name}", solver, info, scene.margin)
+        notes.append(f"n = {n}, {name}: strict success where shrm fast has none: {int((okm[:, 0] & ~oks[:, 0]).sum())}"
+                     f"; none where shrm fast has one: {int((~okm[:, 0] & oks[:, 0]).sum())}")
     out = [f"| {n} | {len(scene.obstacles)} | {name} | {_rate(ok[:, 0])} | {_rate(ok[:, 1])} | "
            f"{1e3 * np.median(t):.2f} | {1e3 * t.max():.2f} | {np.median(t) / base:.1f} |" for name, t, ok in table]
     return out, notes
