@@ -1,46 +1,35 @@
 """mink with its collision-avoidance limit on the scene of benchmarks/ik_redundancy.py, beside
 shrm's fast route (arm_ik_redundant, method="fast") in the same run, on the same targets.
 
-    NUMBA_NUM_THREADS=1 python benchmarks/ik_redundancy_mink.py [--targets 20] [--n 10] [--quick]
+    NUMBA_NUM_THREADS=1 python benchmarks/ik_redundancy_mink.py [--targets 50] [--n 4 10] [--quick]
 
-The model is shrm's MJCF (:func:`shrm.verify.mjcf.arm_mjcf`, the generator behind ``shrm
-export-mjcf``) of the arm at its nominal legs, edited here (not in the exporter):
+Model and method (docs/redundancy.md, "mink on the same scene"): shrm's MJCF
+(:func:`shrm.verify.mjcf.arm_mjcf`, behind ``shrm export-mjcf``) at the nominal legs, edited
+here: the leg locks dropped (benchmarks/ik_mink.py), the strokes as the slides' ranges, each
+leg of :class:`shrm.scene.ArmBody` as two capsules along it (one on its base-side body, one on
+its sliding body, each COVER times the nominal leg: exactly the leg's capsule for legs within
+[COVER, 2 COVER] times nominal, checked: ``cover_ok``), each platform a cylinder of half-height
+DISC_HALF_HEIGHT, the obstacles as world geoms (a half-space as a plane).
+``mink.CollisionAvoidanceLimit`` over shrm's pairs (body-obstacle, and body-body of modules >= 2
+apart), given as they are (:func:`_pairs_limit_class`: mink's own filter would drop module 1's
+legs against the world), minimum distance margin + REDUNDANCY_CLEARANCE_SLACK, gain
+REDUNDANCY_DAMPER_GAIN, detection distance per VARIANTS; ``mink.ConfigurationLimit`` (strokes);
+in two rows ``mink.VelocityLimit`` (each slide's step <= REDUNDANCY_STEP_MAX L_i).  Loop
+closures **hard**: the 3n ``connect`` equalities as ``solve_ik``'s ``constraints=`` (the QP's
+equality rows J dq = -e), not a cost.  ``mink.FrameTask`` on m{n}_platform (full pose), dt 1,
+daqp (QP_OPTIONS), damping 1e-12, from the nominal legs, until the end pose and the closures
+are within the tolerances or MAX_ITER steps (an infeasible QP ends the solve: a failure).
 
-- the 3n leg locks are dropped (benchmarks/ik_mink.py), so the slides m{i}_p{j} are the IK's
-  variables, and each slide gets its stroke as its joint range (mink's ConfigurationLimit);
-- the arm's body of the scene (:class:`shrm.scene.ArmBody`, leg radius 0.03 m, platform radius
-  0.3 m) as collision geoms: each leg's segment (base joint centre to platform joint centre,
-  actuated and passive) as two capsules of the leg radius along the leg, one fixed to the leg's
-  base-side body and one to its sliding body, each COVER times the nominal leg long; their union
-  is exactly the leg's capsule for leg lengths in [COVER, 2 COVER] times nominal (checked at
-  the end: ``cover_ok``); each platform as a cylinder of the platform radius and half-height
-  DISC_HALF_HEIGHT about o_i;
-- the scene's obstacles as world geoms: sphere, box, capsule, and a half-space as a plane.
-
-Limits: ``mink.CollisionAvoidanceLimit`` (the Faverjon-Tournassoud velocity damper on
-mj_geomDistance) over every (body geom, obstacle) pair and every pair of body geoms of modules
-at least two apart -- the pairs of shrm's clearance -- given explicitly (:class:`PairsLimit`:
-mink's own pair filter drops the geoms of bodies welded to the world's children, e.g. module 1's
-legs against every obstacle); minimum distance the scene's margin + REDUNDANCY_CLEARANCE_SLACK,
-gain REDUNDANCY_DAMPER_GAIN (the damper of shrm's fast route), detection distance margin + a
-multiple of the mean module size (VARIANTS).  ``mink.ConfigurationLimit`` keeps the strokes,
-and in two of the rows ``mink.VelocityLimit`` caps each slide's step at REDUNDANCY_STEP_MAX L_i
-(shrm's trust region).  Loop closures are **hard**: the 3n ``connect`` equalities go to
-``solve_ik``'s ``constraints=``, the QP's equality rows J dq = -e (mink >= 1.3), not a weighted
-cost.  Task: ``mink.FrameTask`` on m{n}_platform, the full pose; steps as benchmarks/ik_mink.py
-(dt 1, daqp with primal_tol QP_OPTIONS, damping 1e-12) from the keyframe (the nominal legs),
-until the end pose and the closures are within the tolerances or MAX_ITER steps (an infeasible
-QP ends the solve: a failure).
-
-Success of a mink solve, checked independently of MuJoCo: the legs (slides) within the
-strokes; the end pose of shrm's FK of those legs on the working modes within shrm's tolerances
-(1e-10 m per m of mean module size, 1e-9 rad); the closures' residual in MuJoCo within the
-position tolerance; every clearance of shrm's scene check (:func:`shrm.scene.clearances`, self
-pairs included, lower bounds) at that FK >= margin - CLEARANCE_CHECK_TOL.  "loose": the same
-with 1e-6 m and 1e-4 rad.
+Success (:func:`check`, the same for shrm's rows), independent of MuJoCo: the legs within the
+strokes; shrm's FK of the legs on the working modes at the target within shrm's tolerances
+(1e-10 m per m of mean module size, 1e-9 rad; "loose": 1e-6 m, 1e-4 rad); the closures'
+residual in MuJoCo within the position tolerance; every clearance of :func:`shrm.scene.clearances`
+(self pairs included, lower bounds, disc searches refined: CHECK_DISC_ITER) at that FK
+>= margin - CLEARANCE_CHECK_TOL.
 """
 import argparse
 import contextlib
+import functools
 import importlib.util
 import os
 import pathlib
@@ -55,10 +44,13 @@ from ik_sets import pose_errors, working_poses
 from shrm.arm.fk import arm_fk_modules
 from shrm.arm.redundancy import arm_ik_redundant
 from shrm.arm.working_mode import working_modes
-from shrm.scene import ArmBody, clearances
+from shrm.errors import ShrmError
+from shrm.numerics.quaternion import matrix_quaternion
+from shrm.scene import ArmBody, clearance, clearances
+from shrm.scene.golden import disc_min
 from shrm.tolerances import (IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT, REDUNDANCY_CLEARANCE_SLACK,
                              REDUNDANCY_DAMPER_GAIN, REDUNDANCY_INFLUENCE, REDUNDANCY_STEP_MAX)
-from shrm.verify.mjcf import arm_mjcf
+from shrm.verify.mjcf import arm_mjcf, leg_directions
 
 #: the body of benchmarks/ik_redundancy.py (m)
 LEG_RADIUS, PLATFORM_RADIUS = 0.03, 0.3
@@ -91,7 +83,8 @@ def _f(v):
 
 
 def _capsule(name, a, b, r):
-    return f'<geom name="{name}" type="capsule" fromto="{_f(a)} {_f(b)}" size="{r!r}" contype="1" conaffinity="1" {_RGBA}/>'
+    return (f'<geom name="{name}" type="capsule" fromto="{_f(a)} {_f(b)}" size="{r!r}" contype="1" '
+            f'conaffinity="1" {_RGBA}/>')
 
 
 def _quat_z_to(d):
@@ -113,7 +106,6 @@ def obstacle_geom(k, o):
     if o.kind == "capsule":
         return f'<geom {common} type="capsule" fromto="{_f(o.a)} {_f(o.b)}" size="{float(o.radius)!r}"/>'
     if o.kind == "box":
-        from shrm.numerics.quaternion import matrix_quaternion
         return (f'<geom {common} type="box" pos="{_f(o.center)}" size="{_f(0.5 * np.asarray(o.size))}" '
                 f'quat="{_f(matrix_quaternion(np.asarray(o.rotation, float)))}"/>')
     if o.kind == "halfspace":
@@ -132,8 +124,6 @@ def _insert_after(xml, body, line):
 
 def _leg_geoms(xml, i, module, nominal_legs, pose, radius):
     """The two capsules of every leg of module i (1-based) at nominal legs; returns xml, names."""
-    from shrm.verify.mjcf import leg_directions
-
     _, length = leg_directions(module, pose)
     names, j = [], 0
     for g, L0 in zip(module.legs_layout(), length):
@@ -270,11 +260,6 @@ class MinkScene:
 def _fine_discs():
     """shrm.scene.clearances with CHECK_DISC_ITER-level disc searches (a lower bound within
     ~1e-10 m per m of radius) while inside."""
-    import functools
-
-    from shrm.scene import clearance
-    from shrm.scene.golden import disc_min
-
     clearance.disc_min = functools.partial(disc_min, iters=CHECK_DISC_ITER)
     try:
         yield
@@ -286,9 +271,6 @@ def measures(arm, body, scene, target, legs):
     """shrm's check of legs (n, 3) (m): the legs' largest excess over the strokes (m), and at
     shrm's FK of the legs on the working modes the end's position (m) and orientation (rad)
     errors, the least clearance (m) and whether the two capsules of every leg cover it."""
-    from shrm.errors import ShrmError
-    from shrm.verify.mjcf import leg_directions
-
     lo, hi = np.asarray(arm.leg_bounds)[..., 0], np.asarray(arm.leg_bounds)[..., 1]
     out = dict(beyond=float(np.max(np.maximum(lo - legs, legs - hi))), dp=np.inf, dr=np.inf, clearance=-np.inf,
                cover_ok=False)
@@ -318,32 +300,28 @@ def check(m, closure_residual, margin, tols):
     return ""
 
 
-def run_shrm(arm, body, scene, T, max_iter, tols):
-    """shrm's fast route on the targets T: times (s), successes (strict, loose) by :func:`check`."""
-    kw = dict(scene=scene, body=body, objectives=["strokes"], max_iter=max_iter, method="fast")
-    arm_ik_redundant(arm, T[0], **dict(kw, max_iter=2))  # (warm-up)
-    times, ok = [], np.zeros((len(T), 2), bool)
-    for k, t in enumerate(T):
-        t0 = time.perf_counter()
-        r = arm_ik_redundant(arm, t, **kw)
-        times.append(time.perf_counter() - t0)
-        m = measures(arm, body, scene, t, np.asarray(r.legs))
-        ok[k] = [r.ok and not check(m, 0.0, scene.margin, tol) for tol in tols]
-    return np.array(times), ok
+def shrm_solver(arm, body, scene, max_iter):
+    """shrm's fast route as ``solve(target)`` -> (legs (n, 3) m, steps, status) (closures exact)."""
+    def solve(t):
+        r = arm_ik_redundant(arm, t, scene=scene, body=body, objectives=["strokes"], max_iter=max_iter, method="fast")
+        return np.asarray(r.legs), r.iterations, r.status
+
+    return solve
 
 
-def run_mink(solver, arm, body, scene, T, tols):
-    """mink on the targets T: times (s), successes (strict, loose), and per target
-    (steps, status, the strict check's measures)."""
-    solver.solve(T[0])  # (warm-up: MuJoCo's and daqp's first calls)
+def run(solve, closure, arm, body, scene, T, tols):
+    """``solve`` on the targets T after one warm-up: times (s), successes (T, 2) (strict,
+    loose), per target (steps, status, measures with the strict failure's reason); ``closure``
+    (target) is the closures' residual (m) after a solve."""
+    solve(T[0])
     times, ok, info = [], np.zeros((len(T), 2), bool), []
     for k, t in enumerate(T):
         t0 = time.perf_counter()
-        legs, steps, status = solver.solve(t)
+        legs, steps, status = solve(t)
         times.append(time.perf_counter() - t0)
-        closure = solver.errors(t)[2]
-        m = dict(measures(arm, body, scene, t, legs), closure=closure)
-        reasons = [check(m, closure, scene.margin, tol) for tol in tols]
+        m = dict(measures(arm, body, scene, t, legs), closure=closure(t))
+        reasons = [check(m, m["closure"], scene.margin, tol) or ("" if status in ("ok", "converged") else status)
+                   for tol in tols]
         ok[k] = [not r for r in reasons]
         info.append((steps, status, dict(m, reason=reasons[0])))
     return np.array(times), ok, info
@@ -353,14 +331,15 @@ def _rate(ok):
     return f"{int(ok.sum())} / {len(ok)} ({100 * ok.mean():.0f} %)"
 
 
-def _notes(name, solver, info, margin):
-    """Two lines on a mink row: steps, statuses, failures, worst measures."""
-    def counts(xs):
-        u, c = np.unique(xs, return_counts=True)
-        return ", ".join(f"{a} {b}" for a, b in zip(u, c)) or "none"
+def _counts(xs):
+    u, c = np.unique(xs, return_counts=True)
+    return ", ".join(f"{a} {b}" for a, b in zip(u, c)) or "none"
 
-    m = [i[2] for i in info]
-    return [f"{name}: {len(solver.pairs)} geom pairs; steps median {np.median([i[0] for i in info]):.0f}, max "
+
+def _notes(name, info, margin):
+    """Two lines on a row: steps, statuses, failures, worst measures."""
+    m, counts = [i[2] for i in info], _counts
+    return [f"{name}: steps median {np.median([i[0] for i in info]):.0f}, max "
             f"{max(i[0] for i in info)}; statuses: {counts([i[1] for i in info])}; strict failures: "
             f"{counts([x['reason'] for x in m if x['reason']])}",
             f"{name}: worst over targets: legs beyond the strokes by {max(x['beyond'] for x in m):.2g} m, end "
@@ -377,17 +356,17 @@ def rows(n, N, max_iter, shrm_iter):
     scene = cell(arm)
     T = targets(arm, N, seed=1)
     tols = ((IK_POSITION_TOL_DEFAULT * float(np.mean(arm.sizes)), IK_ORIENTATION_TOL_DEFAULT), LOOSE)
-    ts, oks = run_shrm(arm, body, scene, T, shrm_iter, tols)
+    ts, oks, info = run(shrm_solver(arm, body, scene, shrm_iter), lambda t: 0.0, arm, body, scene, T, tols)
     base = np.median(ts)
     table = [(f"shrm fast (strokes, max_iter {shrm_iter})", ts, oks)]
-    notes = []
+    notes = _notes(f"n = {n}, shrm fast", info, scene.margin)
     size = float(np.mean(arm.sizes))
     for name, cap, det in VARIANTS:
-        solver = MinkScene(arm, body, scene, position_tol=tols[0][0], orientation_tol=tols[0][1],
-                           max_iter=max_iter, step_cap=cap, detection=scene.margin + det * size)
-        tm, okm, info = run_mink(solver, arm, body, scene, T, tols)
+        s = MinkScene(arm, body, scene, position_tol=tols[0][0], orientation_tol=tols[0][1], max_iter=max_iter,
+                      step_cap=cap, detection=scene.margin + det * size)
+        tm, okm, info = run(s.solve, lambda t: s.errors(t)[2], arm, body, scene, T, tols)
         table.append((f"{name} (max {max_iter})", tm, okm))
-        notes += _notes(f"n = {n}, {name}", solver, info, scene.margin)
+        notes += _notes(f"n = {n}, {name} ({len(s.pairs)} geom pairs)", info, scene.margin)
         notes.append(f"n = {n}, {name}: strict success where shrm fast has none: {int((okm[:, 0] & ~oks[:, 0]).sum())}"
                      f"; none where shrm fast has one: {int((~okm[:, 0] & oks[:, 0]).sum())}")
     out = [f"| {n} | {len(scene.obstacles)} | {name} | {_rate(ok[:, 0])} | {_rate(ok[:, 1])} | "
