@@ -46,7 +46,8 @@ from shrm.arm.redundancy import arm_ik_redundant
 from shrm.arm.working_mode import working_modes
 from shrm.errors import ShrmError
 from shrm.numerics.quaternion import matrix_quaternion
-from shrm.scene import ArmBody, clearance, clearances
+import shrm.scene.clearance as clearance_module
+from shrm.scene import ArmBody, clearances
 from shrm.scene.golden import disc_min
 from shrm.tolerances import (IK_ORIENTATION_TOL_DEFAULT, IK_POSITION_TOL_DEFAULT, REDUNDANCY_CLEARANCE_SLACK,
                              REDUNDANCY_DAMPER_GAIN, REDUNDANCY_INFLUENCE, REDUNDANCY_STEP_MAX)
@@ -260,11 +261,11 @@ class MinkScene:
 def _fine_discs():
     """shrm.scene.clearances with CHECK_DISC_ITER-level disc searches (a lower bound within
     ~1e-10 m per m of radius) while inside."""
-    clearance.disc_min = functools.partial(disc_min, iters=CHECK_DISC_ITER)
+    clearance_module.disc_min = functools.partial(disc_min, iters=CHECK_DISC_ITER)
     try:
         yield
     finally:
-        clearance.disc_min = disc_min
+        clearance_module.disc_min = disc_min
 
 
 def measures(arm, body, scene, target, legs):
