@@ -50,6 +50,28 @@ class ChainFit:
         self.scratch = (np.empty((A, n, 4, 4)), np.empty((A, n, 4, 4)))
         self.R = np.empty((A, 6 * n + n * dof))
 
+    def records(self):
+        """The compiled step loop's FIT and SCRATCH records (:mod:`._steps`)."""
+        fit = (self.free.astype(np.int64), self.h, self.unit, self.bT, self.pT, self.lo, self.hi, self.size,
+               self.mask, self.cs[0], self.cs[1])
+        B, P = self.scratch
+        n, dof = self.arm.n, self.arm.dof
+        return tuple(np.ascontiguousarray(a) for a in fit), (np.empty((len(B), n, dof)), B, P, self.R,
+                                                             np.empty((n, dof)))
+
+    def steps(self, q0, X, T, s, tol_p, max_iter):
+        """The compiled route of :func:`.follow._run`'s loop (:func:`._steps.follow_steps`): poses,
+        platform frames (K', n, 4, 4), legs (m) and iterations of the steps fitted (K' <= K)."""
+        from ._steps import run_steps
+
+        K, (n, dof) = len(s), q0.shape
+        Q, P, L, it = np.empty((K, n, dof)), np.empty((K, n, 4, 4)), np.empty((K, n, dof)), np.zeros(K, np.int64)
+        par = (FOLLOW_TANGENT_WEIGHT, FOLLOW_STROKE_WEIGHT, FOLLOW_DAMPING, FOLLOW_STEP_TOL)
+        fit, scr = self.records()
+        done = run_steps(self.kern.arm_frames, np.array(q0, float), np.ascontiguousarray(X), np.ascontiguousarray(T),
+                         np.ascontiguousarray(s, float), fit, scr, par, int(max_iter), float(tol_p), Q, P, L, it)
+        return Q[:done], P[:done], L[:done], it[:done]
+
     def frames(self, Q):
         """Base and platform frames (A, n, 4, 4) (m_i0, m_i1 -> m_10) of poses Q (A, n, dof)."""
         if self.kern is not None:

@@ -120,29 +120,40 @@ def follow_the_leader(arm, path, insertion=None, *, steps=STEPS_DEFAULT, start=N
 def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
     """The fitted steps [(poses, legs, centres, deviation, angle, iterations, tip error)] and the
     first failure (status, step, module, message) or None.  The stations are looked up for all
-    steps at once and the deviations measured after the fits (the loop stops at a tip out of
-    reach, whose successors would start from it)."""
+    steps at once, the steps fitted in one compiled call where the type has compiled frames
+    (:meth:`.fit.ChainFit.steps`; else :func:`_fit_steps`), and the deviations measured after the
+    fits (the loop stops at a tip out of reach, whose successors would start from it)."""
     X, T = curve.at(np.asarray(s)[:, None] * w)                     # (K, n, 3) stations and tangents
-    fits, hist = [], [np.array(q, float)]
-    for k in range(len(s)):
-        guess = hist[-1] if len(hist) < 2 or k < 2 else _extrapolate(hist, s, k)
-        q, P, legs, it, _ = fit.solve(guess, X[k], T[k], max_iter * (3 if k == 0 else 1))
-        fits.append((q, legs, P[:, :3, 3].copy(), P[:, :3, 2].copy(), it))
-        d = P[-1, :3, 3] - X[k, -1]
-        if not float(d @ d) <= tol_p * tol_p:
-            break
-        hist = (hist + [q])[-2:]
-    K = len(fits)
-    C, Z = np.array([f[2] for f in fits]), np.array([f[3] for f in fits])
+    if fit.kern is not None:
+        Qs, P, legs, its = fit.steps(q, X, T, s, tol_p, max_iter)
+    else:
+        Qs, P, legs, its = _fit_steps(fit, X, T, s, q, tol_p, max_iter)
+    K = len(Qs)
+    C, Z = P[:, :, :3, 3], P[:, :, :3, 2]
     dev = curve.distance(C, np.asarray(s[:K])[:, None] * w, DISTANCE_WINDOW)
     ang = np.arccos(np.minimum(np.maximum(np.einsum("kni,kni->kn", Z, T[:K]), -1.0), 1.0))
     tip = np.linalg.norm(C[:, -1] - X[:K, -1], axis=-1)
-    rows = [(f[0], f[1], f[2], dev[k], ang[k], f[4], tip[k]) for k, f in enumerate(fits)]
+    rows = [(Qs[k], legs[k], C[k].copy(), dev[k], ang[k], int(its[k]), tip[k]) for k in range(K)]
     for k in range(K):
         fail = _step_failure(fit, k, s[k], rows[k], tol_p, tol_a)
         if fail is not None:
             return rows[:k], fail
     return rows, None
+
+
+def _fit_steps(fit, X, T, s, q, tol_p, max_iter):
+    """The numpy route of the step loop (:func:`._steps.follow_steps`): poses (K', n, dof),
+    platform frames (K', n, 4, 4), legs (K', n, dof) (m) and iterations (K',) of the steps fitted."""
+    fits, hist = [], [np.array(q, float)]
+    for k in range(len(s)):
+        guess = hist[-1] if len(hist) < 2 or k < 2 else _extrapolate(hist, s, k)
+        q, P, legs, it, _ = fit.solve(guess, X[k], T[k], max_iter * (3 if k == 0 else 1))
+        fits.append((q, P, legs, it))
+        d = P[-1, :3, 3] - X[k, -1]
+        if not float(d @ d) <= tol_p * tol_p:
+            break
+        hist = (hist + [q])[-2:]
+    return tuple(np.array([f[i] for f in fits]) for i in range(4))
 
 
 def _step_failure(fit, k, sk, row, tol_p, tol_a):
