@@ -120,14 +120,24 @@ def frames_type():
 _compiled = {}
 
 
+def _key(a):
+    """A cheap stand-in for numba.typeof(a) of the arguments :class:`.fit.ChainFit` builds."""
+    if isinstance(a, tuple):
+        return tuple(_key(b) for b in a)
+    if isinstance(a, np.ndarray):
+        return a.dtype.str, a.ndim, a.flags.c_contiguous, a.flags.writeable
+    return type(a)
+
+
 def run_steps(frames, *args):
     """:func:`follow_steps` (frames, *args), compiled for these argument types with ``frames`` a
     first-class function (the machine code does not depend on which type's arm_frames it calls,
-    so numba's disk cache serves every process)."""
-    from numba import typeof
-
-    sig = (frames_type(),) + tuple(typeof(a) for a in args)
-    kernel = _compiled.get(sig)
+    so numba's disk cache serves every process); the compiled kernel is kept per argument types."""
+    key = _key(args)
+    kernel = _compiled.get(key)
     if kernel is None:
-        kernel = _compiled[sig] = njit(sig, cache=True)(follow_steps.py_func)
+        from numba import typeof
+
+        sig = (frames_type(),) + tuple(typeof(a) for a in args)
+        kernel = _compiled[key] = njit(sig, cache=True)(follow_steps.py_func)
     return kernel(frames, *args)

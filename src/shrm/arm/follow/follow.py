@@ -134,10 +134,12 @@ def _run(fit, curve, w, s, q, tol_p, tol_a, max_iter):
     ang = np.arccos(np.minimum(np.maximum(np.einsum("kni,kni->kn", Z, T[:K]), -1.0), 1.0))
     tip = np.linalg.norm(C[:, -1] - X[:K, -1], axis=-1)
     rows = [(Qs[k], legs[k], C[k].copy(), dev[k], ang[k], int(its[k]), tip[k]) for k in range(K)]
-    for k in range(K):
-        fail = _step_failure(fit, k, s[k], rows[k], tol_p, tol_a)
-        if fail is not None:
-            return rows[:k], fail
+    lo, hi = fit.arm.leg_bounds[..., 0], fit.arm.leg_bounds[..., 1]
+    bad = np.flatnonzero((tip > tol_p) | np.any((dev > tol_p) | (ang > tol_a), axis=-1)
+                         | np.any(fit.mask & ((legs < lo) | (legs > hi)), axis=(-2, -1)))
+    if bad.size:                                     # (the checks of every step at once; the message of the first)
+        k = int(bad[0])
+        return rows[:k], _step_failure(fit, k, s[k], rows[k], tol_p, tol_a)
     return rows, None
 
 
