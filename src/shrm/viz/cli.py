@@ -56,6 +56,9 @@ def add_subcommands(subparsers):
     v.add_argument("--scene", metavar="SCENE.toml",
                    help="draw this scene's obstacles and colour the legs by their clearance (the config's "
                         "leg_radius, platform_radius; docs/redundancy.md)")
+    v.add_argument("--follow", metavar="RESULT.json",
+                   help="draw a follow-the-leader result (shrm follow -o): the leader curve, the tip's trace "
+                        "and the platform centres of its last step")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
     v.add_argument("--map", metavar="MAP.zarr",
@@ -237,7 +240,15 @@ def cmd_view(args):
         m, f = _map_field(args.map, args.field or FIELD_DEFAULT)
         check_same_arm(load_config(args.config), m)
         layers = (map_trace(f),)
+    follow = None
+    if args.follow is not None:
+        from .follow_layer import read_follow
+        follow = read_follow(args.follow)
     sol = _solve(args, "view")
+    if follow is not None:
+        from .follow_layer import check_follow_arm, follow_traces
+        check_follow_arm(sol, follow[1], args.follow)
+        layers = layers + tuple(follow_traces(*follow))
     forces = None
     if args.forces is not None:
         from .forces_cli import view_forces
