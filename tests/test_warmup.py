@@ -94,7 +94,7 @@ COMMANDS = [
 def warmed():
     r = _run("warmup", "--all-types")
     assert r.returncode == 0, r.stderr
-    assert "the kernels of solve, view, ik, path, sweep, dynamics for " in r.stdout
+    assert "the kernels of solve, view, ik, path, sweep, dynamics, follow for " in r.stdout
     return r
 
 

@@ -5,7 +5,9 @@ numba compiles a kernel on its first call and keeps the machine code in its on-d
 minute compiling in silence.  :func:`warm_up` runs what the commands run -- the solve of an arm
 (``solve``, ``plot``, ``view``, ``verify``), the viewer's leg path, the inverse kinematics of a
 pose and of a point (``ik``), a timed path of each (``path``) and the fast sweep evaluator
-(``sweep``) and the inverse dynamics along a path (``dynamics``) -- on small built-in arms, as
+(``sweep``), the inverse dynamics along a path (``dynamics``), the redundancy resolution in a
+scene (``ik --scene``, in the ik step) and a follow-the-leader insertion (``follow``) -- on small
+built-in arms, as
 given and scaled down, so every later command loads its kernels from the cache.  By default the
 arm of the default type only (the paper's example with strokes and rate limits: a new user's
 first command waits for no other type's kernels); on request (``types``) also, or instead, an arm
@@ -42,6 +44,11 @@ WARMUP_FAR_M = 100.0
 WARMUP_SWEEP_SAMPLES = 8
 #: samples of the warm-up's dynamics path
 WARMUP_DYNAMICS_SAMPLES = 4
+#: the warm-up's tiny scene (``shrm ik --scene``, ``shrm follow --scene``): one sphere of this
+#: radius, this far beside the arm's end, and this margin (m, times the arm's length scale)
+WARMUP_SCENE_RADIUS_M, WARMUP_SCENE_OFFSET_M, WARMUP_SCENE_MARGIN_M = 0.05, 0.3, 0.01
+#: steps of the warm-up's follow-the-leader insertion (three: the compiled loop's extrapolated starts)
+WARMUP_FOLLOW_STEPS = 3
 
 
 @dataclass(frozen=True)
@@ -168,6 +175,33 @@ def _ik(state):
             # (shrm ik's call: branch "working", whose check runs the compiled continuation from home)
             arm_ik(sol.arm, target, sol.legs, start_poses=sol.poses, branch="working", engine="numba")
         arm_ik(sol.arm, pose, engine="numba")  # (the default start poses: the one-call route with the check)
+    _ik_scene(state)
+
+
+def _tiny_scene(sol, s):
+    """One sphere beside the end of ``sol`` (lengths times ``s``): WARMUP_SCENE_*."""
+    from .scene import parse_scene
+
+    end = sol.frames.platform2world[-1][:3, 3]
+    sphere = dict(shape="sphere", center=(end + [WARMUP_SCENE_OFFSET_M * s, 0.0, 0.0]).tolist(),
+                  radius=WARMUP_SCENE_RADIUS_M * s)
+    return parse_scene(dict(margin=WARMUP_SCENE_MARGIN_M * s, obstacles=[sphere]), source="warm-up scene")
+
+
+def _ik_scene(state):
+    """``shrm ik --scene`` (with and without objectives, to a point and to a pose): the public
+    :func:`shrm.arm.redundancy.arm_ik_redundant`, on the arms as given."""
+    from .arm.redundancy import arm_ik_redundant
+    from .scene import ArmBody
+
+    for cfg, sol, s in _each_type(state):
+        if s != 1.0:
+            continue
+        scene, body = _tiny_scene(sol, s), ArmBody.from_config(cfg, sol.arm)
+        pose, point = _targets(sol, s)
+        for target, objectives in ((point, ()), (pose, ("strokes", "shape"))):
+            arm_ik_redundant(sol.arm, target, scene=scene, body=body, objectives=objectives, start=sol.legs,
+                             engine="numba")
 
 
 def _path(state):
@@ -217,9 +251,24 @@ def _dynamics(state):
         inverse_dynamics(arm, legs, rates, accels, cfg.arm_inertia(), load=np.r_[cfg.force, cfg.torque], poses=poses)
 
 
+def _follow(state):
+    """``shrm follow --scene``: :func:`shrm.follow_the_leader` along the start shape's centres and
+    on past the end, with the tiny scene, on the arms as given."""
+    from .arm.follow import follow_the_leader
+    from .scene import ArmBody
+
+    for cfg, sol, s in _each_type(state):
+        if s != 1.0:
+            continue
+        end = sol.frames.platform2world[-1]
+        pts = np.vstack([sol.frames.platform2world[:, :3, 3], end[:3, 3] + WARMUP_MOVE_M * s * end[:3, 2]])
+        follow_the_leader(sol.arm, pts, steps=WARMUP_FOLLOW_STEPS, start=sol.legs, scene=_tiny_scene(sol, s),
+                          body=ArmBody.from_config(cfg, sol.arm), engine="numba")
+
+
 #: (name, workload) in the order run; each takes the state the earlier ones filled
 STEPS = (("solve", _solve), ("view", _view), ("ik", _ik), ("path", _path), ("sweep", _sweep),
-         ("dynamics", _dynamics))
+         ("dynamics", _dynamics), ("follow", _follow))
 
 
 def warm_up(progress=None, types=None):
