@@ -7,8 +7,11 @@ Arm: n 2-UPS/PS+RPS modules (examples/paper_limits.toml's four cycled, legs 1.2 
 [0.6, 1.8] m).  Curve: up the z axis for 0.6 of the start chain's length L, then an arc of radius
 8 m; the tip inserted from 0.8 L to 1.09 L in ``--steps`` steps.  Rows: "fit step" is the
 per-step loop (the Gauss-Newton fit, the deviations and the checks of each step) over the steps;
-"whole call" adds the start (the working poses of the start legs), the type's IK of every step's
-legs and the working-branch check of all steps; "plain arm_ik" is one
+"its compiled loop alone" is the one compiled call of the fits (numba route), "the step-by-step
+loop instead" the same fits by a Python loop over the steps and the Gauss-Newton iterations with
+one compiled call per iteration (the route before the loop was compiled, kept as the numpy
+route's loop); "whole call" adds the start (the working poses of the start legs), the type's IK
+of every step's legs and the working-branch check of all steps; "plain arm_ik" is one
 ``shrm.arm_ik(arm, end pose, 1.01 x the nominal legs, branch="working")`` of a step's end pose.
 Each call is timed by wall clock and by CPU time (time.process_time) in the same repeat; the
 table gives the median and the largest over the repeats of both, and the medians' ratios to
@@ -27,7 +30,7 @@ import numpy as np
 import shrm
 from shrm.arm.follow.curve import LeaderCurve
 from shrm.arm.follow.fit import ChainFit
-from shrm.arm.follow.follow import _run, _stations
+from shrm.arm.follow.follow import _fit_steps, _run, _stations
 from shrm.arm.working_mode import working_modes
 
 
@@ -72,6 +75,10 @@ def rows(n, steps, repeats, engine):
     out = dict(n=n, engine=engine, status=res.status, dev=res.max_deviation, tol=res.tol_position,
                ang=res.max_angle, iters=float(np.mean(res.iterations)))
     out["fit"] = [t / steps for t in times(lambda: _run(fit, curve, w, s, poses0, tol, 0.15, 30), repeats)]
+    if fit.kern is not None:                 # the same fits, one compiled call per Gauss-Newton iteration
+        X, T = curve.at(s[:, None] * w)
+        out["py"] = [t / steps for t in times(lambda: _fit_steps(fit, X, T, s, poses0, tol, 30), repeats)]
+        out["loop"] = [t / steps for t in times(lambda: fit.steps(poses0, X, T, s, tol, 30), repeats)]
     out["all"] = [t / steps for t in times(lambda: shrm.follow_the_leader(arm, pts, s, engine=engine), repeats)]
     out["ik"] = times(lambda: shrm.arm_ik(arm, target, 1.01 * np.asarray(arm.legs), branch="working",
                                           engine=engine), repeats)
@@ -86,7 +93,11 @@ def table(r):
     lines = [head, "| call | wall median (ms) | wall max (ms) | CPU median (ms) | CPU max (ms) | "
              "wall / arm_ik wall | CPU / arm_ik CPU |", "|---|---|---|---|---|---|---|"]
     ik_w, ik_c = (float(np.median(v)) for v in r["ik"])
-    for name, key in (("fit step (per step)", "fit"), ("whole call (per step)", "all"), ("plain arm_ik", "ik")):
+    for name, key in (("fit step (per step)", "fit"), ("  its compiled loop alone", "loop"),
+                      ("  the step-by-step loop instead", "py"), ("whole call (per step)", "all"),
+                      ("plain arm_ik", "ik")):
+        if key not in r:
+            continue
         wall, cpu = r[key]
         lines.append(f"| {name} | {1e3 * np.median(wall):.3f} | {1e3 * wall.max():.3f} | {1e3 * np.median(cpu):.3f} | "
                      f"{1e3 * cpu.max():.3f} | {np.median(wall) / ik_w:.3f} | {np.median(cpu) / ik_c:.3f} |")
