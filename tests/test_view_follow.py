@@ -82,3 +82,21 @@ def test_cli_view_follow_bad_files(followed, tmp_path, capsys):
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and phrase in err, err
     assert not html.exists()
+
+
+def test_plot_draws_the_curve_and_the_centres_of_the_result(followed, tmp_path, capsys, monkeypatch):
+    pytest.importorskip("matplotlib")
+    import shrm.viz.cli as viz_cli
+
+    sol, out, doc = followed
+    drawn = []
+    monkeypatch.setattr(viz_cli, "save_figure", lambda fig, path, dpi: drawn.append(fig))   # (the figure, unsaved)
+    assert main(["plot", str(CONFIG), "-o", str(tmp_path / "a.png"), "--follow", str(out)]) == 0
+    ax = drawn[0].axes[0]
+    lines = {ln.get_label().split(" (")[0]: np.column_stack(ln.get_data_3d()) for ln in ax.lines}
+    assert np.array_equal(lines["leader curve"], np.array(doc["curve"]))
+    assert np.array_equal(lines["tip o_n traced"], np.array([s["centres"][-1] for s in doc["steps"]]))
+    dots = [c for c in ax.collections if c.get_label().startswith("followed platform centres")]
+    assert len(dots) == 1 and np.array_equal(np.column_stack(dots[0]._offsets3d), np.array(doc["steps"][-1]["centres"]))
+    assert main(["plot", str(CONFIG), "-o", str(tmp_path / "a.png"), "--kind", "bars", "--follow", str(out)]) == 2
+    assert "--follow belongs to the arm picture" in capsys.readouterr().err

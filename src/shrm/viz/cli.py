@@ -39,6 +39,9 @@ def add_subcommands(subparsers):
                    help="leg residual bound for modes (m, finite, > 0)")
     p.add_argument("--scene", metavar="SCENE.toml",
                    help="draw this scene's obstacles and the closest pair (the arm picture only)")
+    p.add_argument("--follow", metavar="RESULT.json",
+                   help="draw a follow-the-leader result (shrm follow -o): the leader curve, the tip's trace and "
+                        "the platform centres of its last step (the arm picture only)")
     p.set_defaults(func=cmd_plot)
 
     add_plot_map(subparsers)
@@ -169,7 +172,13 @@ def cmd_plot(args):
         raise ShrmError("--ellipsoid belongs to the arm picture, not to --modes")
     if args.scene is not None and (args.kind == "bars" or args.modes is not None):
         raise ShrmError("--scene belongs to the arm picture, not to --kind bars or --modes")
+    if args.follow is not None and (args.kind == "bars" or args.modes is not None):
+        raise ShrmError("--follow belongs to the arm picture, not to --kind bars or --modes")
     _check_parent(args.output)
+    follow = None
+    if args.follow is not None:
+        from .follow_layer import read_follow
+        follow = read_follow(args.follow)
     scene = None
     if args.scene is not None:
         from ..scene import load_scene
@@ -191,6 +200,10 @@ def cmd_plot(args):
             from ..scene import ArmBody
             from .scene_layer import draw_scene_mpl
             draw_scene_mpl(fig.axes[0], ArmBody.from_config(sol.config, sol.arm), scene, sol.poses)
+        if follow is not None:
+            from .follow_layer import check_follow_arm, draw_follow_mpl
+            check_follow_arm(sol, follow[1], args.follow)
+            draw_follow_mpl(fig.axes[0], *follow)
     save_figure(fig, args.output, dpi=args.dpi)
     return 0
 

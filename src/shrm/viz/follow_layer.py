@@ -63,3 +63,18 @@ def follow_traces(curve, centres, status="ok", max_deviation=0.0, tol=0.0):
         out.append(_trace(centres[-1], f"followed platform centres o_i (step {len(centres) - 1})", "markers",
                           marker=dict(size=4, color=PLATFORM_COLOR, symbol="diamond")))
     return out
+
+
+def draw_follow_mpl(ax, curve, centres, status="ok", max_deviation=0.0, tol=0.0):
+    """The follow result on a matplotlib 3D axes (``shrm plot --follow``): the same three layers
+    as :func:`follow_traces` (m, m_10), labelled for the legend."""
+    c = np.asarray(curve, float)
+    ax.plot(c[:, 0], c[:, 1], c[:, 2], color=END_COLOR, lw=2.0,
+            label=f"leader curve ({status}; max deviation {max_deviation:.1e} m, tolerance {tol:.1e} m)")
+    if len(centres):
+        t = centres[:, -1]
+        ax.plot(t[:, 0], t[:, 1], t[:, 2], color=END_COLOR, lw=1.0, ls=":", marker=".", ms=2,
+                label=f"tip o_n traced ({len(centres)} steps)")
+        o = centres[-1]
+        ax.scatter(o[:, 0], o[:, 1], o[:, 2], color=PLATFORM_COLOR, marker="D", s=12,
+                   label=f"followed platform centres o_i (step {len(centres) - 1})")
