@@ -39,6 +39,9 @@ def add_subcommands(subparsers):
                    help="leg residual bound for modes (m, finite, > 0)")
     p.add_argument("--scene", metavar="SCENE.toml",
                    help="draw this scene's obstacles and the closest pair (the arm picture only)")
+    p.add_argument("--follow", metavar="RESULT.json",
+                   help="draw a follow-the-leader result (shrm follow -o): the leader curve, the tip's trace and "
+                        "the platform centres of its last step (the arm picture only)")
     p.set_defaults(func=cmd_plot)
 
     add_plot_map(subparsers)
@@ -56,6 +59,9 @@ def add_subcommands(subparsers):
     v.add_argument("--scene", metavar="SCENE.toml",
                    help="draw this scene's obstacles and colour the legs by their clearance (the config's "
                         "leg_radius, platform_radius; docs/redundancy.md)")
+    v.add_argument("--follow", metavar="RESULT.json",
+                   help="draw a follow-the-leader result (shrm follow -o): the leader curve, the tip's trace "
+                        "and the platform centres of its last step")
     v.add_argument("--screenshot", metavar="PNG",
                    help="also save a PNG of the page drawn by headless Chromium (needs chromium)")
     v.add_argument("--map", metavar="MAP.zarr",
@@ -166,7 +172,13 @@ def cmd_plot(args):
         raise ShrmError("--ellipsoid belongs to the arm picture, not to --modes")
     if args.scene is not None and (args.kind == "bars" or args.modes is not None):
         raise ShrmError("--scene belongs to the arm picture, not to --kind bars or --modes")
+    if args.follow is not None and (args.kind == "bars" or args.modes is not None):
+        raise ShrmError("--follow belongs to the arm picture, not to --kind bars or --modes")
     _check_parent(args.output)
+    follow = None
+    if args.follow is not None:
+        from .follow_layer import read_follow
+        follow = read_follow(args.follow)
     scene = None
     if args.scene is not None:
         from ..scene import load_scene
@@ -188,6 +200,10 @@ def cmd_plot(args):
             from ..scene import ArmBody
             from .scene_layer import draw_scene_mpl
             draw_scene_mpl(fig.axes[0], ArmBody.from_config(sol.config, sol.arm), scene, sol.poses)
+        if follow is not None:
+            from .follow_layer import check_follow_arm, draw_follow_mpl
+            check_follow_arm(sol, follow[1], args.follow)
+            draw_follow_mpl(fig.axes[0], *follow)
     save_figure(fig, args.output, dpi=args.dpi)
     return 0
 
@@ -237,7 +253,15 @@ def cmd_view(args):
         m, f = _map_field(args.map, args.field or FIELD_DEFAULT)
         check_same_arm(load_config(args.config), m)
         layers = (map_trace(f),)
+    follow = None
+    if args.follow is not None:
+        from .follow_layer import read_follow
+        follow = read_follow(args.follow)
     sol = _solve(args, "view")
+    if follow is not None:
+        from .follow_layer import check_follow_arm, follow_traces
+        check_follow_arm(sol, follow[1], args.follow)
+        layers = layers + tuple(follow_traces(*follow))
     forces = None
     if args.forces is not None:
         from .forces_cli import view_forces
