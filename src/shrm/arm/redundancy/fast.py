@@ -14,6 +14,8 @@ accepted as in the reference route (:mod:`.solve`): every clearance (a lower bou
 and a lower objective, or a lower shortfall while some clearance is below the margin; legs
 within the strokes; no module's leg Jacobian determinant changes sign or falls near zero.
 """
+import functools
+
 import numpy as np
 
 from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, REDUNDANCY_DET_SHARE, REDUNDANCY_FD_STEP,
@@ -226,8 +228,12 @@ def _step(run, st, phase, now, trust, det0):
     return None
 
 
-def iterate(run, q0, max_iter):
-    """The accepted states [_State], from the plain solve's poses q0."""
+def iterate(run, q0, max_iter, compiled=None):
+    """The accepted states [_State or _Kept], from the plain solve's poses q0: in one compiled
+    call (:func:`._kernels.loop.iterate`) where the type's frames are compiled (``compiled``
+    None or True), else (or ``compiled`` False) step by step below."""
+    if run.kern is not None and compiled is not False:
+        return _iterate_compiled(run, np.ascontiguousarray(q0, float), int(max_iter))
     prob = run.prob
     st = run.state(np.ascontiguousarray(q0, float))
     det0 = _dets(st, run)
@@ -248,8 +254,56 @@ def iterate(run, q0, max_iter):
     return path
 
 
+class _Kept:
+    """An accepted state of the compiled loop: poses q, legs r (n, dof), clearances dist (Np,),
+    end pose (4, 4)."""
+
+    def __init__(self, q, r, dist, end):
+        self.q, self.r, self.dist, self.end = q, r, dist, end
+
+
+@functools.lru_cache(maxsize=None)
+def _frames_function(arm_frames):
+    """The numba cfunc (:data:`._kernels.loop.FRAMES_SIGNATURE`) around a type's compiled
+    ``arm_frames``, compiled once per type (numba keeps it: its cache key holds the callee)."""
+    from numba import carray, cfunc
+
+    from ._kernels.loop import FRAMES_SIGNATURE
+
+    def frames(q, c, s, b, f, A, n, dof):
+        arm_frames(carray(q, (A, n, dof)), carray(c, (n,)), carray(s, (n,)), carray(b, (A, n, 4, 4)),
+                   carray(f, (A, n, 4, 4)))
+
+    return cfunc(FRAMES_SIGNATURE, cache=True)(frames)
+
+
+def _iterate_compiled(run, q0, max_iter):
+    """:func:`iterate` in one call of :func:`._kernels.loop.iterate`."""
+    from ._kernels import loop, trial
+
+    n, dof = run.prob.arm.n, run.prob.arm.dof
+    N, Np = n * dof, len(run.pairs)
+    qa = np.array([np.broadcast_to(a, (n, dof)) for a, _ in run.quad]).reshape(-1, n, dof)
+    qc = np.array([np.broadcast_to(c, (n, dof)) for _, c in run.quad]).reshape(-1, n, dof)
+    arrays = dict(Qb=run.Qb, ctw=run.ctw, stw=run.stw, Bb=run.Bb, Fb=run.Fb, h=run.h, target=run.target,
+                  scale=run.scale, lo=run.lo, hi=run.hi, reach=run.reach, qa=qa, qc=qc, S=np.zeros((N, N)),
+                  Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N))
+    prm = np.zeros(trial.PRM)
+    prm[[trial.ROWS, trial.FULL, trial.PAIRS]] = run.rows, float(run.prob.full), float(Np > 0)
+    prm[[trial.TOL_P, trial.TOL_O, trial.MARGIN, trial.INFLUENCE, trial.CULL]] = (run.tol_p, run.tol_o, run.margin,
+                                                                                  run.influence, run.cull)
+    other = tuple(np.zeros_like(a) for a in run.scr_t)
+    Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
+    Dp, Ep = np.zeros((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))
+    count = loop.iterate(_frames_function(run.kern.arm_frames), q0, tuple(arrays[k] for k in trial.RUN), run.lay_t,
+                         run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
+    return [_Kept(Qp[k], Rp[k], Dp[k], Ep[k]) for k in range(count)]
+
+
 def end_pose(run, st):
     """The end pose (4, 4) (m_n1 -> m_10) of a state."""
+    if isinstance(st, _Kept):
+        return st.end.copy()
     run.K.perturbed(st.q, run.h, run.Qb)
     run.frames()
     return run.Fb[0, -1].copy()

@@ -1,0 +1,90 @@
+"""The fast route's whole null-space iteration in one compiled call (:func:`iterate`), the twin
+of :func:`shrm.arm.redundancy.fast.iterate` (the same steps, tests and halvings; module
+docstring there) for a type whose frames are compiled: ``frames`` is a first-class function
+(a numba ``cfunc`` of :data:`FRAMES_SIGNATURE` around the type's ``arm_frames``), so this
+kernel is compiled once and cached for every type.
+
+A trial's cheap tests (strokes, determinants, a lower objective) run before its clearances
+are computed; the order of the tests does not change which trial is accepted.
+"""
+import numpy as np
+from numba import njit, types
+
+from ....tolerances import REDUNDANCY_HALVINGS, REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR
+from .trial import MARGIN, PAIRS, dets, dmin, legs_kept, merit, penalty, project, qp_step, rescan, state
+
+_F8P = types.CPointer(types.float64)
+#: the frames' function: (poses (A, n, dof), cos, sin of the twist angles (n,), base2world,
+#: platform2world (A, n, 4, 4), A, n, dof), the arrays by their data pointers (C order)
+FRAMES_SIGNATURE = types.void(_F8P, _F8P, _F8P, _F8P, _F8P, types.int64, types.int64, types.int64)
+
+
+@njit(cache=True)
+def _record(k, q, scr, run, pairs, Qp, Rp, Dp, Ep):
+    """Path entry k: poses, legs, clearances and end pose (m_n1 -> m_10) of the state in ``scr``
+    (the frames in ``run`` are its own)."""
+    n = q.shape[0]
+    Qp[k], Rp[k] = q, scr[4]
+    if pairs:
+        Dp[k] = scr[12]
+    Ep[k] = run[4][0, n - 1]
+
+
+@njit(cache=True)
+def _trial(frames, qt, run, lay, tri, prm, clear, now, det0, d):
+    """(accepted, figure, rows) of the trial from poses qt (re-projected in place into ``tri``)."""
+    code = project(frames, qt, run, lay, tri, prm)
+    if code == 0 or not legs_kept(run, tri, det0, d):
+        return False, 0.0, 0
+    pairs = prm[PAIRS] > 0
+    new = 0.0
+    if not clear:
+        new = merit(run, tri[4])
+        if not new < now:
+            return False, new, 0
+    count = rescan(run, lay, tri, prm)
+    if clear:
+        new = penalty(tri[12], prm[MARGIN], pairs)
+    elif dmin(tri[12], pairs) < prm[MARGIN]:
+        return False, new, count
+    return new < now, new, count
+
+
+@njit(cache=True)
+def iterate(frames, q0, run, lay, cur, tri, prm, max_iter, Qp, Rp, Dp, Ep):
+    """The accepted states from the plain solve's poses q0 (n, dof) into Qp, Rp (max_iter + 1,
+    n, dof), Dp (max_iter + 1, Np), Ep (max_iter + 1, 4, 4) (:func:`_record`); returns their
+    count (the plain solve's first).  ``cur``, ``tri``: two :data:`.evaluate.SCRATCH` tuples."""
+    pairs = prm[PAIRS] > 0
+    q = q0.copy()
+    count = state(frames, q, run, lay, cur, prm, True)
+    n = q.shape[0]
+    det0, d = np.empty(n), np.empty(n)
+    dets(cur[5], run[7], det0)
+    _record(0, q, cur, run, pairs, Qp, Rp, Dp, Ep)
+    floor = REDUNDANCY_STEP_MAX * 0.5 ** REDUNDANCY_HALVINGS
+    trust, k, dq = REDUNDANCY_STEP_MAX, 1, run[17]
+    for _ in range(max_iter):
+        clear = dmin(cur[12], pairs) < prm[MARGIN]
+        if not clear and run[11].shape[0] == 0:
+            break
+        now = penalty(cur[12], prm[MARGIN], pairs) if clear else merit(run, cur[4])
+        found = False
+        while trust >= floor:
+            qp_step(run, cur, count, prm, clear, trust)
+            qt = q + dq.reshape(q.shape)
+            ok, new, tcount = _trial(frames, qt, run, lay, tri, prm, clear, now, det0, d)
+            if ok:
+                found = True
+                break
+            trust *= 0.5
+        if not found:
+            break
+        cur, tri = tri, cur
+        q, count = qt, tcount
+        _record(k, q, cur, run, pairs, Qp, Rp, Dp, Ep)
+        k += 1
+        trust = min(2.0 * trust, REDUNDANCY_STEP_MAX)
+        if not clear and (now - new) / max(abs(now), SCENE_NORM_FLOOR) < REDUNDANCY_REL_IMPROVEMENT:
+            break
+    return k
