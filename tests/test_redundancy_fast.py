@@ -149,3 +149,46 @@ def test_fast_clearance_gradients_match_central_differences():
         up, dn = run.state(q + e.reshape(q.shape)), run.state(q - e.reshape(q.shape))
         fd = (up.dist[st.act] - dn.dist[st.act]) / (2 * eps * run.scale[c])
         assert np.allclose(st.G[:, c], fd, atol=1e-5), (c, st.G[:, c], fd)
+
+
+def test_fast_compiled_loop_is_the_step_by_step_loop():
+    # the whole iteration in one compiled call (type with compiled frames) takes the same
+    # steps as the loop of Python calls: the same accepted poses, bit for bit, in the cell
+    # scene where the margin binds
+    from shrm.arm.redundancy import fast
+    from shrm.arm.redundancy.objectives import parse_objectives
+    from shrm.arm.redundancy.solve import _Problem
+
+    arm, body = arm_of("paper_limits.toml", leg_radius=0.03, platform_radius=0.3)
+    scene = load_scene(SCENES / "cell.toml")
+    for t in targets(arm, 2, seed=2):
+        prob = _Problem(arm, t, scene, body, parse_objectives(["strokes"]), dict(tol_position=None,
+                                                                                 tol_orientation=1e-9, engine=None), True)
+        run = fast._Run(prob, 1e-10, 1e-9)
+        q = np.asarray(shrm.arm_ik(arm, t, branch="working").poses, float)
+        one, steps = fast.iterate(run, q, 6, compiled=True), fast.iterate(run, q, 6, compiled=False)
+        assert len(one) == len(steps) >= 2
+        for a, b in zip(one, steps):
+            assert np.array_equal(a.q, b.q) and np.array_equal(a.r, b.r) and np.array_equal(a.dist, b.dist)
+        assert np.array_equal(fast.end_pose(run, one[-1]), fast.end_pose(run, steps[-1]))
+
+
+def test_fast_qp_factors():
+    # the QP's task split (Householder QR of Cs^T) gives the least-norm solution and an
+    # orthonormal null-space basis (as numpy's pinv and the SVD's), also where Cs is rank
+    # deficient (the SVD branch); the metric's Cholesky inverse is numpy's
+    from shrm.arm.redundancy._kernels.qp import _cholesky_inverse, _task_split
+
+    rng = np.random.default_rng(0)
+    for Cs in (rng.normal(size=(6, 15)), np.vstack([rng.normal(size=(5, 15)), np.zeros((1, 15))])):
+        e = rng.normal(size=6)
+        x0, Nb = _task_split(Cs, e)
+        rank = np.linalg.matrix_rank(Cs)
+        assert Nb.shape == (15 - rank, 15)
+        assert np.allclose(Nb @ Nb.T, np.eye(15 - rank), atol=1e-12) and np.allclose(Cs @ Nb.T, 0, atol=1e-12)
+        assert np.allclose(x0, np.linalg.pinv(Cs) @ e, atol=1e-12)
+    A = rng.normal(size=(4, 4))
+    H = A @ A.T + np.eye(4)
+    Li = np.empty((4, 4))
+    _cholesky_inverse(H.copy(), Li)
+    assert np.allclose(Li, np.linalg.inv(np.linalg.cholesky(H)), atol=1e-12)

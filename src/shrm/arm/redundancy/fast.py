@@ -13,6 +13,10 @@ Newton onto the task (minimum-norm steps, to a share of arm_ik's tolerances).  A
 accepted as in the reference route (:mod:`.solve`): every clearance (a lower bound) >= margin
 and a lower objective, or a lower shortfall while some clearance is below the margin; legs
 within the strokes; no module's leg Jacobian determinant changes sign or falls near zero.
+
+Where the type's frames are compiled, the whole iteration runs in one compiled call
+(:func:`._kernels.loop.iterate`, the same steps and tests as :func:`iterate`'s loop below, which
+serves the other types).
 """
 import functools
 

@@ -11,7 +11,9 @@
   Jacobian and error, the actuated legs and their Jacobians;
 - :mod:`.qp` -- the null-space least-distance QP (Hildreth's dual coordinate ascent) and the
   minimum-norm Newton step;
-- :mod:`.evaluate` -- all of the above at one pose in one call.
+- :mod:`.evaluate` -- all of the above at one pose in one call;
+- :mod:`.trial`, :mod:`.loop` -- the whole null-space iteration in one call, the type's frames
+  through a first-class function (a numba ``cfunc``).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """

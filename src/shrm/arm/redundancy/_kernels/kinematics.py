@@ -25,15 +25,26 @@ from .shapes import DISC, E1, E2, KIND, P, Q, RAD
 
 @njit(cache=True, inline="always")
 def _local(B, F, k):
-    """M_k = B_k^-1 F_k: rotation (3, 3 as 9-tuple row-major) and origin (3-tuple), m_k0."""
-    R = [0.0] * 9
-    for i in range(3):
-        for j in range(3):
-            R[3 * i + j] = B[k, 0, i] * F[k, 0, j] + B[k, 1, i] * F[k, 1, j] + B[k, 2, i] * F[k, 2, j]
+    """M_k = B_k^-1 F_k: rotation (3, 3 as a 9-tuple row-major) and origin (3-tuple), m_k0."""
+    R = (B[k, 0, 0] * F[k, 0, 0] + B[k, 1, 0] * F[k, 1, 0] + B[k, 2, 0] * F[k, 2, 0],
+         B[k, 0, 0] * F[k, 0, 1] + B[k, 1, 0] * F[k, 1, 1] + B[k, 2, 0] * F[k, 2, 1],
+         B[k, 0, 0] * F[k, 0, 2] + B[k, 1, 0] * F[k, 1, 2] + B[k, 2, 0] * F[k, 2, 2],
+         B[k, 0, 1] * F[k, 0, 0] + B[k, 1, 1] * F[k, 1, 0] + B[k, 2, 1] * F[k, 2, 0],
+         B[k, 0, 1] * F[k, 0, 1] + B[k, 1, 1] * F[k, 1, 1] + B[k, 2, 1] * F[k, 2, 1],
+         B[k, 0, 1] * F[k, 0, 2] + B[k, 1, 1] * F[k, 1, 2] + B[k, 2, 1] * F[k, 2, 2],
+         B[k, 0, 2] * F[k, 0, 0] + B[k, 1, 2] * F[k, 1, 0] + B[k, 2, 2] * F[k, 2, 0],
+         B[k, 0, 2] * F[k, 0, 1] + B[k, 1, 2] * F[k, 1, 1] + B[k, 2, 2] * F[k, 2, 1],
+         B[k, 0, 2] * F[k, 0, 2] + B[k, 1, 2] * F[k, 1, 2] + B[k, 2, 2] * F[k, 2, 2])
     d0, d1, d2 = F[k, 0, 3] - B[k, 0, 3], F[k, 1, 3] - B[k, 1, 3], F[k, 2, 3] - B[k, 2, 3]
     p = (B[k, 0, 0] * d0 + B[k, 1, 0] * d1 + B[k, 2, 0] * d2, B[k, 0, 1] * d0 + B[k, 1, 1] * d1 + B[k, 2, 1] * d2,
          B[k, 0, 2] * d0 + B[k, 1, 2] * d1 + B[k, 2, 2] * d2)
     return R, p
+
+
+@njit(cache=True, inline="always")
+def _skew_part(dR, k, j, R0, a, b):
+    """(dR R0^T)[a, b] of coordinate j of module k."""
+    return dR[k, j, 3 * a] * R0[3 * b] + dR[k, j, 3 * a + 1] * R0[3 * b + 1] + dR[k, j, 3 * a + 2] * R0[3 * b + 2]
 
 
 @njit(cache=True)
@@ -50,12 +61,9 @@ def twists(B, F, Bp, Fp, Bm, Fm, h, V, W, dR, dp):
             for i in range(3):
                 dp[k, j, i] = (pp[i] - pm[i]) / (2.0 * h[k, j])
             # omega^ = dR R^T (m_k0): omega = (S21, S02, S10)
-            S = [0.0] * 9
-            for a in range(3):
-                for b in range(3):
-                    S[3 * a + b] = dR[k, j, 3 * a] * R0[3 * b] + dR[k, j, 3 * a + 1] * R0[3 * b + 1] + \
-                        dR[k, j, 3 * a + 2] * R0[3 * b + 2]
-            w = (0.5 * (S[7] - S[5]), 0.5 * (S[2] - S[6]), 0.5 * (S[3] - S[1]))
+            w = (0.5 * (_skew_part(dR, k, j, R0, 2, 1) - _skew_part(dR, k, j, R0, 1, 2)),
+                 0.5 * (_skew_part(dR, k, j, R0, 0, 2) - _skew_part(dR, k, j, R0, 2, 0)),
+                 0.5 * (_skew_part(dR, k, j, R0, 1, 0) - _skew_part(dR, k, j, R0, 0, 1)))
             for a in range(3):
                 W[k, j, a] = B[k, a, 0] * w[0] + B[k, a, 1] * w[1] + B[k, a, 2] * w[2]
                 V[k, j, a] = B[k, a, 0] * dp[k, j, 0] + B[k, a, 1] * dp[k, j, 1] + B[k, a, 2] * dp[k, j, 2]
@@ -69,9 +77,9 @@ def legs(B, F, LA, LB, dR, dp, r, Jr):
     for k in range(n):
         R, p = _local(B, F, k)
         for i in range(dof):
-            u = [0.0] * 3
-            for a in range(3):
-                u[a] = R[3 * a] * LB[k, i, 0] + R[3 * a + 1] * LB[k, i, 1] + R[3 * a + 2] * LB[k, i, 2] + p[a] - LA[k, i, a]
+            u = (R[0] * LB[k, i, 0] + R[1] * LB[k, i, 1] + R[2] * LB[k, i, 2] + p[0] - LA[k, i, 0],
+                 R[3] * LB[k, i, 0] + R[4] * LB[k, i, 1] + R[5] * LB[k, i, 2] + p[1] - LA[k, i, 1],
+                 R[6] * LB[k, i, 0] + R[7] * LB[k, i, 1] + R[8] * LB[k, i, 2] + p[2] - LA[k, i, 2])
             r[k, i] = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
             if dR.shape[0] == 0:
                 continue
@@ -81,6 +89,12 @@ def legs(B, F, LA, LB, dR, dp, r, Jr):
                     s += u[a] * (dR[k, j, 3 * a] * LB[k, i, 0] + dR[k, j, 3 * a + 1] * LB[k, i, 1]
                                  + dR[k, j, 3 * a + 2] * LB[k, i, 2] + dp[k, j, a])
                 Jr[k, i, j] = s / r[k, i]
+
+
+@njit(cache=True, inline="always")
+def _rt(target, F, k, i, j):
+    """(R_target R_k^T)[i, j]."""
+    return target[i, 0] * F[k, j, 0] + target[i, 1] * F[k, j, 1] + target[i, 2] * F[k, j, 2]
 
 
 @njit(cache=True)
@@ -93,13 +107,11 @@ def task(F, target, full, V, W, e, C):
         e[a] = target[a, 3] - on[a]
         e[3 + a] = 0.0
     if full:
-        E = [0.0] * 9  # R_target R_n^T
-        for i in range(3):
-            for j in range(3):
-                E[3 * i + j] = target[i, 0] * F[n - 1, j, 0] + target[i, 1] * F[n - 1, j, 1] + target[i, 2] * F[n - 1, j, 2]
-        v = (0.5 * (E[7] - E[5]), 0.5 * (E[2] - E[6]), 0.5 * (E[3] - E[1]))
+        v = (0.5 * (_rt(target, F, n - 1, 2, 1) - _rt(target, F, n - 1, 1, 2)),   # of E = R_target R_n^T
+             0.5 * (_rt(target, F, n - 1, 0, 2) - _rt(target, F, n - 1, 2, 0)),
+             0.5 * (_rt(target, F, n - 1, 1, 0) - _rt(target, F, n - 1, 0, 1)))
         s = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-        c = 0.5 * (E[0] + E[4] + E[8] - 1.0)
+        c = 0.5 * (_rt(target, F, n - 1, 0, 0) + _rt(target, F, n - 1, 1, 1) + _rt(target, F, n - 1, 2, 2) - 1.0)
         ang = math.atan2(s, c)
         f = ang / s if s > SCENE_NORM_FLOOR else 1.0
         for a in range(3):

@@ -11,6 +11,7 @@ False) and no gradient.
 """
 import math
 
+import numpy as np
 from numba import njit
 
 from .shapes import (BC, BOUND, BOX, CAPSULE, HALFSPACE, P, Q, RAD, _box, _unit, disc_golden, disc_near, lerp,
@@ -131,14 +132,17 @@ def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg
     (Np, WIT) where ``exact``; farther than ``cull`` (m) by bounding spheres: that bound.  The
     nested searches (a disc against a box or a disc) run COARSE iterations first and again with
     ``iters_disc`` where that lower bound is below ``fine_below`` (m)."""
+    sph = np.empty((S + D.shape[0], 4))   # each primitive's bounding sphere: centre, radius
+    for i in range(sph.shape[0]):
+        c, rad = _bound(i, S, SA, SB, srad, D)
+        sph[i, 0], sph[i, 1], sph[i, 2], sph[i, 3] = c[0], c[1], c[2], rad
     for p in range(pairs.shape[0]):
         i, j, is_obst = pairs[p, 0], pairs[p, 1], pairs[p, 2]
-        ci, ri = _bound(i, S, SA, SB, srad, D)
         if is_obst:
             cj, rj = (obst[j, BC], obst[j, BC + 1], obst[j, BC + 2]), obst[j, BOUND]
         else:
-            cj, rj = _bound(j, S, SA, SB, srad, D)
-        gap = math.sqrt((ci[0] - cj[0]) ** 2 + (ci[1] - cj[1]) ** 2 + (ci[2] - cj[2]) ** 2) - ri - rj
+            cj, rj = (sph[j, 0], sph[j, 1], sph[j, 2]), sph[j, 3]
+        gap = math.sqrt((sph[i, 0] - cj[0]) ** 2 + (sph[i, 1] - cj[1]) ** 2 + (sph[i, 2] - cj[2]) ** 2) - sph[i, 3] - rj
         if gap > cull:
             dist[p], exact[p] = gap, False
             continue
