@@ -123,7 +123,7 @@ def _task_split(Cs, e):
             for m in range(i):
                 t -= R[m, i] * y[m]
             y[i] = t / R[i, i]
-        return Q[:, :rows] @ y, np.ascontiguousarray(Q[:, rows:].T)
+        return np.ascontiguousarray(Q[:, :rows]) @ y, np.ascontiguousarray(Q[:, rows:].T)
     U, s, Vt = np.linalg.svd(Cs)
     rank = 0
     for i in range(s.shape[0]):
