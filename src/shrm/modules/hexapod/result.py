@@ -1,5 +1,6 @@
 """Result types of the 6-UPS hexapod's forward kinematics (all modes, tracking)."""
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -51,15 +52,23 @@ class HexapodFKResult(ModesResult):
 @dataclass(frozen=True)
 class HexapodTrackResult:
     """Result of tracking: ``poses`` (..., 6), ``converged`` (...) bool, ``residual`` (...) m,
-    ``sigma_min`` (...) (:func:`.jacobian.leg_sigma_min`), ``iterations`` (...) int, ``engine``;
-    unpacks as (poses, converged)."""
+    ``sigma_min`` (...) (:func:`.jacobian.leg_sigma_min`; NaN where tracking skipped it),
+    ``iterations`` (...) int, ``engine``; unpacks as (poses, converged).  ``sigma_source``: the
+    sigma_min array, or a function of no arguments that computes it (the compiled engine's: its
+    flag does not need the value), called when ``sigma_min`` is first read."""
 
     poses: np.ndarray
     converged: np.ndarray
     residual: np.ndarray
-    sigma_min: np.ndarray
     iterations: np.ndarray
     engine: str = "numpy"
+    sigma_source: object = field(default=None, repr=False, compare=False)
+
+    @cached_property
+    def sigma_min(self):
+        """(...) the smallest singular value of the scaled leg Jacobian at ``poses`` (pure number)."""
+        s = self.sigma_source
+        return s() if callable(s) else np.asarray(s, float)
 
     def __iter__(self):
         return iter((self.poses, self.converged))

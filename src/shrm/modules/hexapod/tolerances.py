@@ -143,6 +143,18 @@ HEXAPOD_FK_RETRIES = 3
 #: <= 1e-14 here (tests/test_hexapod_module.py: 1e-13 from numpy's SVD).
 HEXAPOD_GRAM_RATIO_MAX = 1e3
 
+#: 1 (times eps trace G).  The near-singularity flag of the compiled tracking
+#: (:func:`shrm.modules.hexapod._kernels.sigma._above`) calls sigma_min surely above sing_tol
+#: where the Cholesky factorisation of G - (sing_tol**2 + this eps trace G) I succeeds, G = Js^T Js.
+#: The shift exceeds the rounding of forming G (|dG| <= gamma_6 |Js|^T |Js|, 2-norm <= gamma_6
+#: trace G, and ~3 eps for the column scaling) plus that of the factorisation (Higham, Thm 10.3:
+#: |dH| <= gamma_7 |L||L^T|, 2-norm <= gamma_7 trace H): ~16 eps trace G in all.  With 256,
+#: lambda_min(G) >= sing_tol**2 + 240 eps trace G, so sigma_min - sing_tol >= 120 eps trace G /
+#: sigma_min >= 120 eps |Js|_2: more than the rounding of an SVD (~eps |Js|_2), whose flag is then
+#: the same.  Elsewhere (sigma_min within ~sqrt(256 eps trace G) ~ 4e-7 of sing_tol, or below)
+#: the kernel's sigma_min decides (docs/hexapod-fk.md, "The near-singularity flag").
+HEXAPOD_SIGMA_SHIFT_EPS = 256.0
+
 #: Laguerre steps of the Gram route before it gives up (to the SVD): from 0 a near-double
 #: smallest eigenvalue (the semi-regular design) takes about 7 (cubic once inside the pair).
 HEXAPOD_LAGUERRE_MAX_STEPS = 24

@@ -29,9 +29,13 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     the power of two nearest the module's size), sigma_min (:func:`.jacobian.leg_sigma_min`)
     is below ``sing_tol``, or the pose is farther than ``max_step`` (:func:`.pose.pose_distance`)
     from ``start`` (a jump to another branch).  ``sing_tol=0`` skips sigma_min (NaN in the
-    result; the kernel's SVD is about half its time) and the singularity test.  ``engine``: "numba" runs
-    :func:`._kernels.track.track`, "numpy" :func:`.newton.newton` (the same steps).  Returns
-    :class:`~.result.HexapodTrackResult`.
+    result) and the singularity test.  ``engine``: "numpy" runs :func:`.newton.newton` and
+    numpy's SVD; "numba" :func:`._kernels.track.track`, the same steps, whose flag
+    (sigma_min < sing_tol) is that of the SVD without computing sigma_min except near or below
+    sing_tol (:func:`._kernels.sigma._above`: one Cholesky factorisation of the shifted Gram
+    matrix, about a tenth of the tracking's time, where the SVD was half of it): its result's
+    ``sigma_min`` is computed when first read (:func:`._kernels.track.sigma_at`, about as long
+    again as the tracking on Dietmaier's design).  Returns :class:`~.result.HexapodTrackResult`.
     """
     base, platform = np.asarray(base, float), np.asarray(platform, float)
     legs = check_legs(base, legs, WHERE)
@@ -48,36 +52,45 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     k = 1 if base.ndim == 2 else base.shape[0]
     size = np.broadcast_to(joint_radius(base), (k,))
     unit = unit_of_length(size)
-    run = _compiled if resolve(engine) == "numba" else _numpy
-    poses, res, smin, iters, moved = run(base.reshape(k, 6, 3), platform.reshape(k, 6, 3),
-                                  np.broadcast_to(legs, shape + (6,)).reshape(-1, 6),
-                                  np.broadcast_to(start, shape + (6,)).reshape(-1, 6), unit, size, max_iter,
-                                  sing_tol > 0)
-    poses, res, smin, iters, moved = (a.reshape(shape + a.shape[1:]) for a in (poses, res, smin, iters, moved))
+    args = (base.reshape(k, 6, 3), platform.reshape(k, 6, 3), np.broadcast_to(legs, shape + (6,)).reshape(-1, 6),
+            np.broadcast_to(start, shape + (6,)).reshape(-1, 6), unit, size, max_iter, sing_tol)
+    poses, res, smin, iters, moved, singular = (_compiled if resolve(engine) == "numba" else _numpy)(*args)
+    poses, res, iters, moved, singular = (a.reshape(shape + a.shape[1:]) for a in (poses, res, iters, moved, singular))
     t = TRACK_TOL_DEFAULT * np.broadcast_to(unit if k > 1 else unit[0], shape) if tol is None else tol
     with np.errstate(invalid="ignore"):
         jump = moved > max_step
-        conv = (res <= t) & ((smin >= sing_tol) | (sing_tol == 0)) & ~jump & np.all(np.isfinite(poses), -1)
-    return HexapodTrackResult(poses=poses, converged=conv, residual=res, sigma_min=smin, iterations=iters,
+        conv = (res <= t) & ~singular & ~jump & np.all(np.isfinite(poses), -1)
+    sigma = smin.reshape(shape) if isinstance(smin, np.ndarray) else (lambda: smin().reshape(shape))
+    return HexapodTrackResult(poses=poses, converged=conv, residual=res, sigma_source=sigma, iterations=iters,
                               engine=resolve(engine))
 
 
-def _numpy(base, platform, legs, start, unit, size, max_iter, with_sigma):
-    """:func:`.newton.newton`, sigma_min (NaN unless ``with_sigma``) and the distance moved from
-    the start on N modules (module i: entry i % k of the joints)."""
+def _numpy(base, platform, legs, start, unit, size, max_iter, sing_tol):
+    """:func:`.newton.newton`, sigma_min (NaN where ``sing_tol`` is 0), the distance moved from
+    the start and the flag sigma_min < sing_tol on N modules (module i: entry i % k of the joints)."""
     m = np.arange(len(legs)) % len(base)
     poses, res, iters = newton(base[m], platform[m], legs, start, unit[m], max_iter)
-    smin = leg_sigma_min(base[m], platform[m], size[m], poses) if with_sigma else np.full(len(legs), np.nan)
-    return poses, res, smin, iters, pose_distance(poses, start, size[m])
+    smin = leg_sigma_min(base[m], platform[m], size[m], poses) if sing_tol > 0 else np.full(len(legs), np.nan)
+    with np.errstate(invalid="ignore"):
+        singular = (sing_tol > 0) & ~(smin >= sing_tol)
+    return poses, res, smin, iters, pose_distance(poses, start, size[m]), singular
 
 
-def _compiled(base, platform, legs, start, unit, size, max_iter, with_sigma):
-    """:func:`._kernels.track.track` on N modules (the outputs of :func:`_numpy`)."""
-    from ._kernels.track import track
+def _compiled(base, platform, legs, start, unit, size, max_iter, sing_tol):
+    """:func:`._kernels.track.track` on N modules (the outputs of :func:`_numpy`, but sigma_min
+    as a function that computes it, :func:`._kernels.track.sigma_at`, where ``sing_tol`` > 0)."""
+    from ._kernels.track import sigma_at, track
 
     n = len(legs)
     poses, res, smin, iters, moved = np.empty((n, 6)), np.empty(n), np.empty(n), np.empty(n, np.int64), np.empty(n)
-    track(np.ascontiguousarray(base), np.ascontiguousarray(platform), np.ascontiguousarray(legs),
-          np.ascontiguousarray(start), np.ascontiguousarray(unit), np.ascontiguousarray(size), max_iter,
-          bool(with_sigma), poses, res, smin, iters, moved)
-    return poses, res, smin, iters, moved
+    singular = np.empty(n, bool)
+    base, platform = np.ascontiguousarray(base), np.ascontiguousarray(platform)
+    track(base, platform, np.ascontiguousarray(legs), np.ascontiguousarray(start), np.ascontiguousarray(unit),
+          np.ascontiguousarray(size), max_iter, float(sing_tol), poses, res, smin, iters, moved, singular)
+    if not sing_tol > 0:
+        return poses, res, smin, iters, moved, singular
+
+    def sigma():
+        sigma_at(base, platform, np.ascontiguousarray(size), poses, smin)
+        return smin
+    return poses, res, sigma, iters, moved, singular
