@@ -1,5 +1,6 @@
 """The 6-UPS all-solutions forward kinematics (shrm.modules.hexapod.fk.fk_all): time per platform,
-with Bertini 2 on a few platforms of the same run when it is installed (PyPI ``bertini2``).
+beside the other all-solutions solvers installable from PyPI (extra ``bench``) on a few platforms
+of the same run: Bertini 2 (``bertini2``) and pycontinuum.
 
     PYTHONPATH=src .venv/bin/python benchmarks/hexapod_fk.py [--platforms 30] [--bertini 3]
     PYTHONPATH=src .venv/bin/python benchmarks/hexapod_fk.py --quick     # smoke test
@@ -7,9 +8,12 @@ with Bertini 2 on a few platforms of the same run when it is installed (PyPI ``b
 One thread.  Rows (median and max over the platforms, after a warm-up call that compiles):
 fk_all on Dietmaier's platform (40 real), on random general, planar and semi-regular designs
 (legs from a random pose); the compiled tracking of the 40 paths alone (kernel), with its steps
-per path and time per step; Bertini 2 (double precision, total-degree homotopy of the e.e = 1
-formulation, 256 paths, tests/bertini_hexapod.py) on the first --bertini general platforms, with
-its finite/real counts beside fk_all's.  Ratios: to the 1 ms target, and Bertini 2 / fk_all.
+per path and time per step.  Then, on the first --bertini general platforms: fk_all again, shrm's
+certified counts (fk_all's solutions through shrm.modules.hexapod.certify), and per solver
+(--solvers) its time (median and max, s) and (finite, real) counts, with whether it found all 40
+and every certified real pose: Bertini 2 (double precision, total-degree homotopy of the e.e = 1
+formulation, 256 paths, tests/bertini_hexapod.py) and pycontinuum (pure Python, its total-degree
+homotopy of the same system, its defaults).  Ratios: to the 1 ms target, and solver / fk_all.
 The anchor of docs/hexapod-fk.md (Martyushev's elimination template, 18 ms median) is not run here.
 """
 import os
@@ -87,6 +91,68 @@ def time_bertini(cases, seed=1):
     return np.array(t), counts
 
 
+def pycontinuum_system(base, platform, legs):
+    """The system of tests/bertini_hexapod.py (e.e = 1, e.g = 0, six legs; total degree 256) in
+    pycontinuum's polynomials, and its variables (e, g)."""
+    import bertini_hexapod
+    import pycontinuum as pc
+    e, g = pc.polyvar(*[f"e{k}" for k in range(4)]), pc.polyvar(*[f"g{k}" for k in range(4)])
+    F = [sum(e[k] * e[k] for k in range(4)) - 1, sum(e[k] * g[k] for k in range(4))]
+    for j in range(6):
+        a, b = [0.0] + [float(v) for v in base[j]], [0.0] + [float(v) for v in platform[j]]
+        eb, ae = bertini_hexapod._qmul(e, b), bertini_hexapod._qmul(a, e)
+        u = [eb[k] - ae[k] - 2 * g[k] for k in range(4)]
+        F.append(sum(u[k] * u[k] for k in range(4)) - float(legs[j]) ** 2)
+    return pc.PolynomialSystem(F), list(e) + list(g)
+
+
+def distinct_counts(X, real_tol=1e-8, same_tol=1e-6):
+    """(distinct finite poses, real ones) of Study solutions X (k, 8) complex, +-(e, g) one pose
+    (tests/bertini_hexapod.py's rule)."""
+    X = np.asarray(X, complex).reshape(-1, 8)
+    X = X[np.isfinite(X).all(1)] * np.where(X[np.isfinite(X).all(1), 0].real < 0, -1, 1)[:, None]
+    keep = []
+    for i, x in enumerate(X):
+        if all(np.abs(x - X[j]).max() > same_tol for j in keep):
+            keep.append(i)
+    X = X[keep]
+    return len(X), int((np.abs(X.imag).max(1) < real_tol * np.maximum(np.abs(X).max(1), 1)).sum())
+
+
+def time_pycontinuum(cases):
+    """Wall and CPU times (s) of pycontinuum.solve (total degree, its defaults) per case and its
+    (finite, real) counts."""
+    import pycontinuum as pc
+    t, c, counts = [], [], []
+    for base, platform, legs in cases:
+        S, v = pycontinuum_system(base, platform, legs)
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = pc.solve(S, variables=v)
+        t.append(time.perf_counter() - t0)
+        c.append(time.process_time() - c0)
+        counts.append(distinct_counts([[complex(sol.values[x]) for x in v] for sol in res.solutions]))
+    return np.array(t), np.array(c), counts
+
+
+def certified_counts(cases):
+    """shrm's certified (real, all certified, count_certain) per case: fk_all's finite solutions
+    certified by Krawczyk (shrm.modules.hexapod.certify)."""
+    from shrm.modules.hexapod.certify import certify_solutions
+    out = []
+    for base, platform, legs in cases:
+        res = fk_all(base, platform, legs)
+        ok = np.isfinite(res.quaternion).all(-1) & np.isfinite(res.position).all(-1)
+        cert = certify_solutions(base, platform, legs, (res.quaternion[ok], res.position[ok]))
+        out.append((int(cert.count), int(cert.n_certified), bool(cert.count_certain)))
+    return out
+
+
+def found_all(counts, certified):
+    """'k of n platforms': all 40 finite solutions and every certified real pose found."""
+    hit = sum(f == 40 and r == c[0] for (f, r), c in zip(counts, certified))
+    return f"all 40 and every real pose on {hit} of {len(counts)}"
+
+
 def row(name, t, cpu=None, unit="ms", extra=""):
     """A table row: wall median and max, CPU median and max (this process), ratio of the CPU
     median (the wall one without CPU times) to the 1 ms target."""
@@ -97,11 +163,34 @@ def row(name, t, cpu=None, unit="ms", extra=""):
     print(f"{name:38s} {np.median(t) * f:10.2f} {t.max() * f:10.2f} {cm:>10s} {cx:>10s} {unit:>4s} {ratio:>9s}  {extra}")
 
 
+def other_solvers(cases, which):
+    """The rows of the other all-solutions solvers on ``cases`` (the same platforms), beside
+    fk_all's time on them in this run and shrm's certified counts."""
+    mine = time_fk_all(cases)
+    cert = certified_counts(cases)
+    print(f"on {len(cases)} general platforms: fk_all {np.median(mine[0]) * 1e3:.2f} ms wall median, "
+          f"(finite, real) {mine[2]}; certified (real, certified, all 40 certified) {cert}")
+    if "bertini" in which and importlib.util.find_spec("bertini") is None:
+        print("Bertini 2: not installed (pip install bertini2, extra 'bench')")
+    elif "bertini" in which:
+        tb, cb = time_bertini(cases)
+        row("Bertini 2 (double, 256 paths)", tb, unit="s", extra=f"(finite, real) {cb}; {found_all(cb, cert)}; "
+            f"Bertini / fk_all {np.median(tb) / np.median(mine[0]):.0f}x (wall)")
+    if "pycontinuum" in which and importlib.util.find_spec("pycontinuum") is None:
+        print("pycontinuum: not installed (pip install pycontinuum, extra 'bench')")
+    elif "pycontinuum" in which:
+        tp, cp, counts = time_pycontinuum(cases)
+        row("pycontinuum (total degree, 256 paths)", tp, cp, unit="s", extra=f"(finite, real) {counts}; "
+            f"{found_all(counts, cert)}; pycontinuum / fk_all {np.median(cp) / np.median(mine[1]):.0f}x (CPU)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--platforms", type=int, default=30)
-    ap.add_argument("--bertini", type=int, default=3, help="general platforms also solved by Bertini 2 (0: none)")
-    ap.add_argument("--quick", action="store_true", help="a smoke test: 2 platforms per row, no Bertini 2")
+    ap.add_argument("--bertini", type=int, default=3,
+                    help="general platforms also solved by the other all-solutions solvers (0: none)")
+    ap.add_argument("--solvers", default="bertini,pycontinuum", help="which of them (comma-separated)")
+    ap.add_argument("--quick", action="store_true", help="a smoke test: 2 platforms per row, no other solver")
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args()
     n, nb = (2, 0) if a.quick else (a.platforms, a.bertini)
@@ -118,13 +207,8 @@ def main():
     tk, ck, steps = time_kernel(general)
     row("tracking kernel alone, general", tk, ck, extra=f"steps/path median {np.median(steps):.0f}, "
         f"{np.median(ck / (40 * steps)) * 1e6:.1f} us/step (CPU)")
-    if nb and importlib.util.find_spec("bertini") is None:
-        print("Bertini 2: not installed (pip install bertini2)")
-    elif nb:
-        tb, cb = time_bertini(general[:nb])
-        mine = time_fk_all(general[:nb])
-        row("Bertini 2 (double, 256 paths)", tb, unit="s",
-            extra=f"(finite, real) {cb} vs fk_all {mine[2]}; Bertini / fk_all {np.median(tb) / np.median(mine[0]):.0f}x")
+    if nb:
+        other_solvers(general[:nb], a.solvers)
 
 
 if __name__ == "__main__":

@@ -9,9 +9,11 @@ Modules: the semi-regular hexapod of examples/hexapods.toml (radii 0.20 / 0.15 m
 12 deg) and Dietmaier's general platform (tests/hexapod_fixtures.py's data), poses within
 +/- 3 cm and 0.25 rad of a nominal pose, starts 1 cm / 0.01 rad off (a tracking step).  Time:
 the median of --repeat calls on --batch modules, after a warm-up (numba compiled).  Target of
-the compiled row: 2 µs per module.  The 6-UPS rows also run with ``sing_tol=0`` (Newton only:
-no sigma_min; the kernel's sigma_min is the Gram route where trace / sigma_min**2 <= 1e3, the
-semi-regular design, and the 6 x 6 Jacobi SVD above, Dietmaier's platform).
+the compiled row: 2 µs per module, with the near-singularity flag (sigma_min < sing_tol, the
+default 1e-8: one Cholesky factorisation of the shifted Gram matrix, the SVD only near or below
+it).  The 6-UPS rows also run with ``sing_tol=0`` (Newton only: no flag) and, compiled, with
+``sigma_min`` read (the value, computed when read: the Gram route where trace / sigma_min**2 <=
+1e3, the semi-regular design, and the 6 x 6 Jacobi SVD above, Dietmaier's platform).
 """
 import os
 
@@ -60,6 +62,21 @@ def _three_leg_case(type_name, n, rng):
     return m, m.ik(x), x + rng.uniform(-0.01, 0.01, x.shape)
 
 
+def _variants(name, engine):
+    """(fk_track keywords, row label) of a module's rows (``read``: sigma_min read too)."""
+    if not name.startswith("6-UPS"):
+        return [({}, engine)]
+    out = [({}, engine + " (flag)"), ({"sing_tol": 0.0}, engine + " (no flag)")]
+    return out + ([({"read": True}, engine + " (sigma_min read)")] if engine == "numba" else [])
+
+
+def _call(m, legs, start, engine, kw):
+    kw = dict(kw)
+    read = kw.pop("read", False)
+    res = m.fk_track(legs, start, engine=engine, **kw)
+    return res.sigma_min if read else res
+
+
 def rows(batch, repeat):
     from shrm.engine import numba_available
     rng = np.random.default_rng(0)
@@ -69,10 +86,9 @@ def rows(batch, repeat):
              ("3-RPS", _three_leg_case("3-RPS", batch, rng)), ("2-UPS/PS+RPS", _three_leg_case("2-UPS/PS+RPS", batch, rng))]
     for name, (m, legs, start) in cases:
         for engine in (["numba"] if numba_available() else []) + ["numpy"]:
-            for kw in ({}, {"sing_tol": 0.0}) if name.startswith("6-UPS") else ({},):
-                res = m.fk_track(legs, start, engine=engine, **kw)
-                t, c = (x / batch for x in _median_time(lambda: m.fk_track(legs, start, engine=engine, **kw), repeat))
-                label = engine + (" (no sigma_min)" if kw else "")
+            for kw, label in _variants(name, engine):
+                res = m.fk_track(legs, start, engine=engine, **{k: v for k, v in kw.items() if k != "read"})
+                t, c = (x / batch for x in _median_time(lambda: _call(m, legs, start, engine, kw), repeat))
                 out.append((name, label, t, c, float(np.mean(res.converged)),
                             float(np.mean(getattr(res, "iterations", np.nan)))))
     return out
@@ -87,12 +103,13 @@ def main(argv=None):
     batch, repeat = (200, 1) if a.quick else (a.batch, a.repeat)
     table = rows(batch, repeat)
     base = {e: c for n, e, _, c, _, _ in table if n == "2-UPS/PS+RPS"}
-    print(f"fk_track per module, one thread, batch {batch}, median of {repeat} (target compiled 6-UPS: "
-          f"{TARGET_S * 1e6:g} µs)")
-    print(f"{'module':<20} {'engine':<22} {'µs/module':>10} {'CPU µs':>8} {'x 2-UPS/PS+RPS (CPU)':>21} {'converged':>10} {'Newton steps':>13}")
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"fk_track per module, one thread, batch {batch}, median of {repeat} (target compiled 6-UPS with the "
+          f"flag: {TARGET_S * 1e6:g} µs); load average {load}")
+    print(f"{'module':<20} {'engine':<26} {'µs/module':>10} {'CPU µs':>8} {'x 2-UPS/PS+RPS (CPU)':>21} {'converged':>10} {'Newton steps':>13}")
     for name, engine, t, c, conv, it in table:
         ratio = c / base[engine.split()[0]]
-        print(f"{name:<20} {engine:<22} {t * 1e6:>10.3g} {c * 1e6:>8.3g} {ratio:>21.3g} {conv:>10.3f} {it:>13.3g}")
+        print(f"{name:<20} {engine:<26} {t * 1e6:>10.3g} {c * 1e6:>8.3g} {ratio:>21.3g} {conv:>10.3f} {it:>13.3g}")
 
 
 if __name__ == "__main__":
