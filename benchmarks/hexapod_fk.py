@@ -119,18 +119,34 @@ def distinct_counts(X, real_tol=1e-8, same_tol=1e-6):
     return len(X), int((np.abs(X.imag).max(1) < real_tol * np.maximum(np.abs(X).max(1), 1)).sum())
 
 
-def time_pycontinuum(cases):
-    """Wall and CPU times (s) of pycontinuum.solve (total degree, its defaults) per case and its
-    (finite, real) counts."""
+def _pycontinuum_solve(base, platform, legs, out):
+    """In a child process: pycontinuum.solve's (wall s, CPU s, (finite, real)) into the queue."""
     import pycontinuum as pc
+    S, v = pycontinuum_system(base, platform, legs)
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = pc.solve(S, variables=v)
+    t, c = time.perf_counter() - t0, time.process_time() - c0
+    out.put((t, c, distinct_counts([[complex(sol.values[x]) for x in v] for sol in res.solutions])))
+
+
+def time_pycontinuum(cases, limit):
+    """Wall and CPU times (s) of pycontinuum.solve (total degree, its defaults) per case and its
+    (finite, real) counts; a case still running after ``limit`` s of wall time is stopped
+    (times NaN, counts None)."""
+    import multiprocessing as mp
     t, c, counts = [], [], []
     for base, platform, legs in cases:
-        S, v = pycontinuum_system(base, platform, legs)
-        t0, c0 = time.perf_counter(), time.process_time()
-        res = pc.solve(S, variables=v)
-        t.append(time.perf_counter() - t0)
-        c.append(time.process_time() - c0)
-        counts.append(distinct_counts([[complex(sol.values[x]) for x in v] for sol in res.solutions]))
+        q = mp.Queue()
+        child = mp.Process(target=_pycontinuum_solve, args=(base, platform, legs, q))
+        child.start()
+        child.join(limit)
+        if child.is_alive():
+            child.terminate()
+            child.join()
+            t.append(np.nan), c.append(np.nan), counts.append(None)
+            continue
+        ti, ci, n = q.get()
+        t.append(ti), c.append(ci), counts.append(n)
     return np.array(t), np.array(c), counts
 
 
@@ -149,7 +165,7 @@ def certified_counts(cases):
 
 def found_all(counts, certified):
     """'k of n platforms': all 40 finite solutions and every certified real pose found."""
-    hit = sum(f == 40 and r == c[0] for (f, r), c in zip(counts, certified))
+    hit = sum(n is not None and n[0] == 40 and n[1] == c[0] for n, c in zip(counts, certified))
     return f"all 40 and every real pose on {hit} of {len(counts)}"
 
 
@@ -163,7 +179,7 @@ def row(name, t, cpu=None, unit="ms", extra=""):
     print(f"{name:38s} {np.median(t) * f:10.2f} {t.max() * f:10.2f} {cm:>10s} {cx:>10s} {unit:>4s} {ratio:>9s}  {extra}")
 
 
-def other_solvers(cases, which):
+def other_solvers(cases, which, limit):
     """The rows of the other all-solutions solvers on ``cases`` (the same platforms), beside
     fk_all's time on them in this run and shrm's certified counts."""
     mine = time_fk_all(cases)
@@ -179,9 +195,14 @@ def other_solvers(cases, which):
     if "pycontinuum" in which and importlib.util.find_spec("pycontinuum") is None:
         print("pycontinuum: not installed (pip install pycontinuum, extra 'bench')")
     elif "pycontinuum" in which:
-        tp, cp, counts = time_pycontinuum(cases)
-        row("pycontinuum (total degree, 256 paths)", tp, cp, unit="s", extra=f"(finite, real) {counts}; "
-            f"{found_all(counts, cert)}; pycontinuum / fk_all {np.median(cp) / np.median(mine[1]):.0f}x (CPU)")
+        tp, cp, counts = time_pycontinuum(cases, limit)
+        if np.isnan(tp).all():
+            print(f"pycontinuum (total degree, 256 paths): none of {len(cases)} platforms within {limit:g} s each")
+            return
+        done = np.isfinite(tp)
+        row("pycontinuum (total degree, 256 paths)", tp[done], cp[done], unit="s", extra=f"(finite, real) {counts} "
+            f"(None: stopped after {limit:g} s); {found_all(counts, cert)}; "
+            f"pycontinuum / fk_all {np.nanmedian(cp) / np.median(mine[1]):.0f}x (CPU)")
 
 
 def main():
@@ -190,6 +211,7 @@ def main():
     ap.add_argument("--bertini", type=int, default=3,
                     help="general platforms also solved by the other all-solutions solvers (0: none)")
     ap.add_argument("--solvers", default="bertini,pycontinuum", help="which of them (comma-separated)")
+    ap.add_argument("--limit", type=float, default=600.0, help="s of wall time per platform for pycontinuum")
     ap.add_argument("--quick", action="store_true", help="a smoke test: 2 platforms per row, no other solver")
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args()
@@ -208,7 +230,7 @@ def main():
     row("tracking kernel alone, general", tk, ck, extra=f"steps/path median {np.median(steps):.0f}, "
         f"{np.median(ck / (40 * steps)) * 1e6:.1f} us/step (CPU)")
     if nb:
-        other_solvers(general[:nb], a.solvers)
+        other_solvers(general[:nb], a.solvers, a.limit)
 
 
 if __name__ == "__main__":
