@@ -81,14 +81,17 @@ def time_kernel(cases):
 
 
 def time_bertini(cases, seed=1):
+    """Wall and CPU times (s) of Bertini 2's solve (in this process) per case and its (finite,
+    real) counts."""
     import bertini_hexapod
-    t, counts = [], []
+    t, c, counts = [], [], []
     with tempfile.TemporaryDirectory() as d:
         for k, (base, platform, legs) in enumerate(cases):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             counts.append(bertini_hexapod.solve(base, platform, legs, seed=seed + k, directory=pathlib.Path(d) / str(k)))
             t.append(time.perf_counter() - t0)
-    return np.array(t), counts
+            c.append(time.process_time() - c0)
+    return np.array(t), np.array(c), counts
 
 
 def pycontinuum_system(base, platform, legs):
@@ -184,14 +187,15 @@ def other_solvers(cases, which, limit):
     fk_all's time on them in this run and shrm's certified counts."""
     mine = time_fk_all(cases)
     cert = certified_counts(cases)
-    print(f"on {len(cases)} general platforms: fk_all {np.median(mine[0]) * 1e3:.2f} ms wall median, "
+    print(f"on {len(cases)} general platforms: fk_all {np.median(mine[0]) * 1e3:.2f} ms wall, "
+          f"{np.median(mine[1]) * 1e3:.2f} ms CPU median, "
           f"(finite, real) {mine[2]}; certified (real, certified, all 40 certified) {cert}")
     if "bertini" in which and importlib.util.find_spec("bertini") is None:
         print("Bertini 2: not installed (pip install bertini2, extra 'bench')")
     elif "bertini" in which:
-        tb, cb = time_bertini(cases)
-        row("Bertini 2 (double, 256 paths)", tb, unit="s", extra=f"(finite, real) {cb}; {found_all(cb, cert)}; "
-            f"Bertini / fk_all {np.median(tb) / np.median(mine[0]):.0f}x (wall)")
+        tb, ctb, cb = time_bertini(cases)
+        row("Bertini 2 (double, 256 paths)", tb, ctb, unit="s", extra=f"(finite, real) {cb}; {found_all(cb, cert)}; "
+            f"Bertini / fk_all {np.median(ctb) / np.median(mine[1]):.0f}x (CPU), {np.median(tb) / np.median(mine[0]):.0f}x (wall)")
     if "pycontinuum" in which and importlib.util.find_spec("pycontinuum") is None:
         print("pycontinuum: not installed (pip install pycontinuum, extra 'bench')")
     elif "pycontinuum" in which:
