@@ -152,7 +152,7 @@ HEXAPOD_GRAM_RATIO_MAX = 1e3
 #: lambda_min(G) >= sing_tol**2 + 240 eps trace G, so sigma_min - sing_tol >= 120 eps trace G /
 #: sigma_min >= 120 eps |Js|_2: more than the rounding of an SVD (~eps |Js|_2), whose flag is then
 #: the same.  Elsewhere (sigma_min within ~sqrt(256 eps trace G) ~ 4e-7 of sing_tol, or below)
-#: the kernel's sigma_min decides (docs/hexapod-fk.md, "The near-singularity flag").
+#: the kernel's sigma_min decides (docs/hexapod-fk.md, "Tracking and the near-singularity flag").
 HEXAPOD_SIGMA_SHIFT_EPS = 256.0
 
 #: Laguerre steps of the Gram route before it gives up (to the SVD): from 0 a near-double

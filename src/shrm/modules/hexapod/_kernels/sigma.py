@@ -5,7 +5,7 @@ size: :func:`..jacobian.leg_sigma_min`) and the near-singularity flag of the tra
   tridiagonal, Laguerre from below) where it is well conditioned, else the one-sided Jacobi SVD
   (:func:`_jacobi_sigma_min`);
 - :func:`_above`: whether sigma_min is surely above a threshold, by one Cholesky factorisation
-  of the shifted Gram matrix (the flag's bound: docs/hexapod-fk.md, "The near-singularity flag").
+  of the shifted Gram matrix (the flag's bound: docs/hexapod-fk.md, "Tracking and the near-singularity flag").
 """
 import math
 
