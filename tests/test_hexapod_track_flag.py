@@ -2,6 +2,8 @@
 sigma_min where it can be: shrm.modules.hexapod._kernels.sigma._above) is that of numpy's SVD,
 on poses whose sigma_min spans 1e-1 .. 1e-9, with thresholds just below and just above each;
 and the sigma_min it computes when read is numpy's."""
+import pickle
+
 import numpy as np
 import pytest
 
@@ -71,5 +73,7 @@ def test_sigma_min_read_from_the_compiled_result_is_numpys(rng):
     x = np.stack([random_poses(rng, 4, h, tilt=0.2, shift=0.02) for h in (0.27, 0.8, 0.3)], 1)  # (4, 3, 6)
     res = m.fk_track(m.ik(x), x + 1e-3, engine="numba")
     ref = leg_sigma_min(m.base, m.platform, m.size, res.poses)
+    again = pickle.loads(pickle.dumps(res))                      # before the first read: it computes
+    assert np.array_equal(again.sigma_min, res.sigma_min) and np.array_equal(again.poses, res.poses)
     assert res.sigma_min.shape == (4, 3) and np.abs(res.sigma_min - ref).max() < 1e-13
     assert np.isnan(m.fk_track(m.ik(x), x, sing_tol=0.0, engine="numba").sigma_min).all()

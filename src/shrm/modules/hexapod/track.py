@@ -60,7 +60,7 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     with np.errstate(invalid="ignore"):
         jump = moved > max_step
         conv = (res <= t) & ~singular & ~jump & np.all(np.isfinite(poses), -1)
-    sigma = smin.reshape(shape) if isinstance(smin, np.ndarray) else (lambda: smin().reshape(shape))
+    sigma = smin.reshape(shape) if isinstance(smin, np.ndarray) else smin.reshaped(shape)
     return HexapodTrackResult(poses=poses, converged=conv, residual=res, sigma_source=sigma, iterations=iters,
                               engine=resolve(engine))
 
@@ -79,7 +79,7 @@ def _numpy(base, platform, legs, start, unit, size, max_iter, sing_tol):
 def _compiled(base, platform, legs, start, unit, size, max_iter, sing_tol):
     """:func:`._kernels.track.track` on N modules (the outputs of :func:`_numpy`, but sigma_min
     as a function that computes it, :func:`._kernels.track.sigma_at`, where ``sing_tol`` > 0)."""
-    from ._kernels.track import sigma_at, track
+    from ._kernels.track import track
 
     n = len(legs)
     poses, res, smin, iters, moved = np.empty((n, 6)), np.empty(n), np.empty(n), np.empty(n, np.int64), np.empty(n)
@@ -89,8 +89,22 @@ def _compiled(base, platform, legs, start, unit, size, max_iter, sing_tol):
           np.ascontiguousarray(size), max_iter, float(sing_tol), poses, res, smin, iters, moved, singular)
     if not sing_tol > 0:
         return poses, res, smin, iters, moved, singular
+    return poses, res, SigmaAt(base, platform, np.ascontiguousarray(size), poses, smin), iters, moved, singular
 
-    def sigma():
-        sigma_at(base, platform, np.ascontiguousarray(size), poses, smin)
-        return smin
-    return poses, res, sigma, iters, moved, singular
+
+class SigmaAt:
+    """sigma_min (N,) at the compiled tracking's poses, computed when called
+    (:func:`._kernels.track.sigma_at`; the entries the kernel computed are kept), then reshaped
+    to ``shape``; a plain object, so that a result holding it pickles."""
+
+    def __init__(self, base, platform, size, poses, smin, shape=None):
+        self.args, self.shape = (base, platform, size, poses, smin), shape
+
+    def reshaped(self, shape):
+        return SigmaAt(*self.args, shape=shape)
+
+    def __call__(self):
+        from ._kernels.track import sigma_at
+        sigma_at(*self.args)
+        smin = self.args[-1]
+        return smin if self.shape is None else smin.reshape(self.shape)
