@@ -33,9 +33,10 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     numpy's SVD; "numba" :func:`._kernels.track.track`, the same steps, whose flag
     (sigma_min < sing_tol) is that of the SVD without computing sigma_min except near or below
     sing_tol (:func:`._kernels.sigma._above`: one Cholesky factorisation of the shifted Gram
-    matrix, about a tenth of the tracking's time, where the SVD was half of it): its result's
-    ``sigma_min`` is computed when first read (:func:`._kernels.track.sigma_at`, about as long
-    again as the tracking on Dietmaier's design).  Returns :class:`~.result.HexapodTrackResult`.
+    matrix, ~0.2 µs of the tracking's ~1.7 µs per module, where sigma_min itself took 0.5 µs,
+    2.5 µs on Dietmaier's design: docs/hexapod-fk.md): its result's ``sigma_min`` is computed
+    when first read (:func:`._kernels.track.sigma_at`).  Returns
+    :class:`~.result.HexapodTrackResult`.
     """
     base, platform = np.asarray(base, float), np.asarray(platform, float)
     legs = check_legs(base, legs, WHERE)
