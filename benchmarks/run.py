@@ -341,6 +341,17 @@ def cli_solve_rows(quick, judge):
     return rows
 
 
+
+def hexapod_fk_section(quick):
+    """The lines of benchmarks/hexapod_fk.py (fk_all of the 6-UPS type per design, Bertini 2 and
+    pycontinuum on the same general platforms, in this run), as a fenced block; ``quick``: its
+    smoke run (no other solver)."""
+    args = ["--quick"] if quick else ["--platforms", "30", "--bertini", "3", "--limit", "300"]
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "hexapod_fk.py"), *args], capture_output=True,
+                         text=True, cwd=ROOT)
+    text = out.stdout.strip() if out.returncode == 0 else f"hexapod_fk.py failed (exit {out.returncode}): {out.stderr[-400:]}"
+    return ["6-UPS hexapod, all 40 forward solutions (benchmarks/hexapod_fk.py):", "", "```", text, "```", ""]
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes (smoke test of the script)")
@@ -508,6 +519,7 @@ def main(argv=None):
     from module_types import section  # benchmarks/: the per-type rows beside 2-UPS/PS+RPS
     table += ["", section(a.quick), ""]
     table += [importlib.import_module("ik_redundancy_mink").section(a.quick), ""]  # mink on the redundancy scene
+    table += hexapod_fk_section(a.quick)  # the hexapod's all-solutions rows, Bertini and pycontinuum beside them
     print("\n".join(table))
     if a.write is not None:
         head, tail = split_block(a.write.read_text(), a.write)
