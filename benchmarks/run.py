@@ -341,7 +341,6 @@ def cli_solve_rows(quick, judge):
     return rows
 
 
-
 def hexapod_fk_section(quick):
     """The lines of benchmarks/hexapod_fk.py (fk_all of the 6-UPS type per design, Bertini 2 and
     pycontinuum on the same general platforms, in this run), as a fenced block; ``quick``: its
