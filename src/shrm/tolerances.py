@@ -382,6 +382,10 @@ REDUNDANCY_DET_SHARE = 1e-3
 #: share of the largest as zero (its null space), and adds this share of the mean diagonal to
 #: each module's Gauss-Newton block (positive definite at rounding).
 REDUNDANCY_RANK_TOL = 1e-12
+#: 1.  The weight of the shortfalls below the margin in the QP of the closest-clear-pose search
+#: (:mod:`shrm.arm.redundancy.closest`) while some clearance is below it, against the end error
+#: (both per module size): clearing comes first, the end stays as near the target as it allows.
+REDUNDANCY_CLOSEST_CLEAR_WEIGHT = 1e3
 
 # ---------------------------------------------------------------- follow-the-leader (shrm.arm.follow)
 #: m per m of module size.  Default bound of the distance of every platform centre o_i from the

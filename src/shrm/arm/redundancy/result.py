@@ -4,8 +4,13 @@ from dataclasses import dataclass
 import numpy as np
 
 #: statuses besides those of :data:`shrm.arm.ik.STATUS_NAMES` (which pass through when the
-#: first solve does not reach the target)
+#: first solve does not reach the target; docs/redundancy.md, "Statuses"):
+#: the target is reached, but no pose found that reaches it keeps the margin, and no clear pose
+#: was found either (the result is the clearest pose found that reaches the target)
 NO_CLEARANCE = "no_clearance"
+#: the target cannot be reached with the clearance: no pose found that reaches it keeps the
+#: margin; the result is the closest clear pose (:mod:`.closest`), its end error reported
+BLOCKED = "blocked"
 
 
 @dataclass(frozen=True)
@@ -14,9 +19,18 @@ class RedundantIK:
 
     legs, poses : (n, dof)         m and each type's pose coordinates (m, rad)
     end_pose : (4, 4)              m_n1 -> m_10
-    status : str                   "ok"; "no_clearance" (the target is reached, but no pose found
-                                   keeps the margin: the legs are the clearest pose found); else
-                                   the first solve's status ("unreachable", ...)
+    status : str                   "ok": the target reached, every clearance >= the margin;
+                                   "blocked": no pose found that reaches the target keeps the
+                                   margin; the result is the closest clear pose (every clearance
+                                   >= the margin, strokes held, working branch, the end nearest
+                                   the target: :mod:`.closest`), its end error below;
+                                   "no_clearance": as "blocked", but no clear pose was found
+                                   either: the result is the clearest pose found that reaches
+                                   the target; else the plain solve's status ("unreachable",
+                                   "at_limit", "singular", "max_iter", "other_branch": the target
+                                   not reached even without the scene), the result arm_ik's
+                                   closest pose, or with a scene where that is not clear the
+                                   closest clear pose (``clearance`` says which)
     ik : ArmIK                     the plain minimum-norm solve (:func:`shrm.arm_ik`) it started from
     clearance : float              m, the least clearance (a lower bound) of the result; +inf
                                    without a scene
@@ -27,6 +41,8 @@ class RedundantIK:
     iterations : int               accepted null-space steps
     position_error, orientation_error : float   m, rad, of the result's end from the target
     message : str                  one line on what happened
+    closest_steps : int            accepted steps of the closest-clear-pose search (0: none ran)
+    closest_start_error : tuple    (m, rad) the end error of that search's first clear pose, or None
     """
 
     legs: np.ndarray
@@ -43,6 +59,8 @@ class RedundantIK:
     position_error: float
     orientation_error: float
     message: str = ""
+    closest_steps: int = 0
+    closest_start_error: tuple = None
 
     @property
     def ok(self):

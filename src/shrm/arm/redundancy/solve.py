@@ -18,7 +18,7 @@ from ...tolerances import (IK_ORIENTATION_TOL_DEFAULT, REDUNDANCY_CLEARANCE_SLAC
                            REDUNDANCY_MAX_ITER_DEFAULT, REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_REL_IMPROVEMENT,
                            REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
 from .objectives import parse_objectives
-from .result import NO_CLEARANCE, RedundantIK
+from .result import BLOCKED, NO_CLEARANCE, RedundantIK
 from .step import prioritised_direction, qp_step, task_jacobian
 
 WHERE = "arm_ik_redundant"
@@ -125,18 +125,53 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
     prob = _Problem(arm, target, scene, body, parse_objectives(objectives, reference), ik_opts, bool(self_collision))
     ik = arm_ik(arm, target, start, branch="working", **ik_opts)
     if int(ik.status) != OK:
-        return _result(prob, ik, ik.legs, ik.poses, ik.end_pose, STATUS_NAMES[int(ik.status)], 0,
-                       f"the plain solve did not reach the target ({STATUS_NAMES[int(ik.status)]})")
-    if _method(prob, method) == "fast":
-        return _solve_fast(prob, ik, int(max_iter))
-    path = _iterate(prob, ik, int(max_iter))
+        res = _result(prob, ik, ik.legs, ik.poses, ik.end_pose, STATUS_NAMES[int(ik.status)], 0,
+                      f"the plain solve did not reach the target ({STATUS_NAMES[int(ik.status)]})")
+    elif _method(prob, method) == "fast":
+        res = _solve_fast(prob, ik, int(max_iter))
+    else:
+        res = _solve_reference(prob, ik, int(max_iter))
+    return _with_closest(prob, res, start, int(max_iter))
+
+
+def _solve_reference(prob, ik, max_iter):
+    """The RedundantIK of the reference route from the plain solve ``ik``."""
+    path = _iterate(prob, ik, max_iter)
     legs, poses, end, k = _on_branch(prob, path)
     clear = prob.clearance(poses, prob.frames(poses), False)
-    if clear is not None and clear.minimum < scene.margin:
+    if clear is not None and clear.minimum < prob.scene.margin:
         return _result(prob, ik, legs, poses, end, NO_CLEARANCE, k,
-                       f"no pose that reaches the target keeps the margin {scene.margin:g} m: the clearest found "
+                       f"no pose that reaches the target keeps the margin {prob.scene.margin:g} m: the clearest found "
                        f"has {clear.minimum:.4g} m ({clear.worst()})")
     return _result(prob, ik, legs, poses, end, "ok", k, "")
+
+
+def _with_closest(prob, res, start, max_iter):
+    """``res``, or where its pose is not clear (status NO_CLEARANCE, or a plain solve that did not
+    reach the target), the closest clear pose (:mod:`.closest`) in its place: status BLOCKED for
+    NO_CLEARANCE, the plain status kept otherwise; ``res`` with the message amended where none
+    is found."""
+    from dataclasses import replace
+
+    from .closest import closest_clear, start_poses
+
+    if prob.scene is None or res.clearance >= prob.scene.margin:
+        return res
+    found = closest_clear(prob, [res.poses, start_poses(prob, start)], max_iter)
+    if found is None:
+        return replace(res, message=f"{res.message}; no pose found keeps the margin {prob.scene.margin:g} m")
+    pe, oe = _errors(prob.target, found.end_pose)
+    miss = f"{pe:.4g} m" + (f" and {oe:.4g} rad" if prob.full else "")
+    if res.status == NO_CLEARANCE:
+        status, why = BLOCKED, (f"the target cannot be reached with the margin {prob.scene.margin:g} m (the clearest "
+                                f"pose found that reaches it has {res.clearance:.4g} m at {res.worst_pair})")
+    else:
+        status, why = res.status, res.message
+    return replace(res, legs=found.legs, poses=found.poses, end_pose=found.end_pose, status=status,
+                   clearance=found.clearance, worst_pair=found.worst_pair,
+                   after=prob.measures(found.legs, found.poses), position_error=pe, orientation_error=oe,
+                   closest_steps=found.steps, closest_start_error=found.start_error,
+                   message=f"{why}: the closest clear pose is {miss} from it (clearance {found.clearance:.4g} m)")
 
 
 def _method(prob, method):
