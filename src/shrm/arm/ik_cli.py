@@ -105,8 +105,10 @@ def ik_json(res, target, arm):
     Every module carries ``pose_hint`` (its pose, the config key that makes ``shrm solve`` put
     it in this mode) and ``working_branch`` (False: not its configured working mode at these
     legs; None where not checked: a target not reached, or branch "tracked");
-    ``other_branch_modules`` lists the False ones (1-based).  On an arm mixing dofs a module
-    lists its own legs and pose only (no padding)."""
+    ``other_branch_modules`` lists the False ones (1-based); ``base_frame`` and
+    ``platform_frame`` are its frames (4x4, m_i0 -> m_10 and m_i1 -> m_10, m), as ``shrm solve
+    --json`` gives them.  On an arm mixing dofs a module lists its own legs and pose only (no
+    padding)."""
     from .ik import OK, STATUS_NAMES
 
     R = res.end_pose[:3, :3]
@@ -125,8 +127,20 @@ def ik_json(res, target, arm):
                          "pose": dict(zip(arm.modules[k].pose_names, res.poses[k, :d].tolist())),
                          "pose_hint": _pose_hint(res, k, arm),
                          "working_branch": (not bool(other[k])) if _checked(res) else None,
-                         "sigma_min": float(res.sigma_min[k])}
-                        for k, d in enumerate(arm.dofs)]}
+                         "sigma_min": float(res.sigma_min[k]), **fr}
+                        for (k, d), fr in zip(enumerate(arm.dofs), _frames(arm, res.poses))]}
+
+
+def _frames(arm, poses):
+    """Every module's base_frame and platform_frame at poses (n, dof) (4x4 lists, m_i0 -> m_10 and
+    m_i1 -> m_10, m; None where the poses have no frames)."""
+    from ..errors import ShrmError
+    from .redundancy.cli import frames_json
+
+    try:
+        return frames_json(arm, poses)
+    except (ShrmError, ValueError, FloatingPointError):
+        return [{"base_frame": None, "platform_frame": None}] * arm.n
 
 
 def ik_text(res, target, arm):

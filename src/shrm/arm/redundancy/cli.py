@@ -1,8 +1,11 @@
 """``shrm ik CONFIG --target ... [--scene scene.toml] [--objective NAME[:WEIGHT[:PRIORITY]]]``:
 :func:`~shrm.arm.redundancy.solve.arm_ik_redundant` from the command line (docs/redundancy.md).
 
-Exit codes: 0 solved with the clearance; 1 not solved (the target unreachable, or no pose with
-the clearance: the clearest pose found is printed); 2 bad input, one line on stderr.
+Exit codes: 0 solved with the clearance (status "ok"); 1 not solved, the result printed all the
+same and one line on stderr says why: "blocked" (the target cannot be reached with the
+clearance: the closest clear pose is printed), "no_clearance" (no clear pose found: the
+clearest pose that reaches the target), or the plain solve's status ("unreachable", ...);
+2 bad input, one line on stderr.
 """
 import sys
 
@@ -34,7 +37,8 @@ def frames_json(arm, poses):
 
 
 def redundant_json(res, target, arm):
-    """The JSON document of a RedundantIK (``shrm ik --json`` with --scene or --objective)."""
+    """The JSON document of a RedundantIK (``shrm ik --json`` with --scene or --objective): the
+    result's pose (for "blocked" the closest clear pose) with every module's frames."""
     from ..ik_cli import ik_json
 
     doc = ik_json(res.ik, target, arm)
@@ -43,7 +47,9 @@ def redundant_json(res, target, arm):
                end={"position": res.end_pose[:3, 3].tolist(), "rotation": res.end_pose[:3, :3].tolist()},
                clearance=None if not np.isfinite(res.clearance) else res.clearance,
                clearance_before=None if not np.isfinite(res.clearance_before) else res.clearance_before,
-               worst_pair=res.worst_pair, objectives_before=res.before, objectives_after=res.after)
+               worst_pair=res.worst_pair, objectives_before=res.before, objectives_after=res.after,
+               closest_steps=res.closest_steps, closest_start_error=None if res.closest_start_error is None else
+               dict(zip(("position", "orientation"), res.closest_start_error)))
     for k, (m, fr) in enumerate(zip(doc["modules"], frames_json(arm, res.poses))):
         m.update(legs=res.legs[k].tolist(), pose=dict(zip(arm.modules[k].pose_names, res.poses[k].tolist())),
                  pose_hint=[float(x) for x in res.poses[k]], **fr)
@@ -55,7 +61,8 @@ def redundant_text(res, arm):
              f"position error {res.position_error:.3e} m, orientation error {res.orientation_error:.3e} rad",
              f"clearance {res.clearance:.6g} m (plain solve {res.clearance_before:.6g} m)"
              + (f", least at {res.worst_pair}" if res.worst_pair else ""),
-             f"null-space steps: {res.iterations}"]
+             f"null-space steps: {res.iterations}" + (f", closest-clear-pose steps: {res.closest_steps}"
+                                                       if res.closest_start_error is not None else "")]
     lines += [f"objective {k}: {res.before[k]:.6g} -> {res.after[k]:.6g}" for k in res.before]
     lines.append("module " + " ".join(f"{n:>10s}" for n in arm.modules[0].leg_names))
     lines += [f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k]) for k in range(arm.n)]

@@ -162,16 +162,16 @@ def _with_closest(prob, res, start, max_iter):
         return replace(res, message=f"{res.message}; no pose found keeps the margin {prob.scene.margin:g} m")
     pe, oe = _errors(prob.target, found.end_pose)
     miss = f"{pe:.4g} m" + (f" and {oe:.4g} rad" if prob.full else "")
+    note = f"the closest clear pose is {miss} from it (clearance {found.clearance:.4g} m)"
     if res.status == NO_CLEARANCE:
-        status, why = BLOCKED, (f"the target cannot be reached with the margin {prob.scene.margin:g} m (the clearest "
-                                f"pose found that reaches it has {res.clearance:.4g} m at {res.worst_pair})")
+        status, msg = BLOCKED, (f"the target cannot be reached with the margin {prob.scene.margin:g} m; {note}; the "
+                                f"clearest pose found that reaches it has {res.clearance:.4g} m, at {res.worst_pair}")
     else:
-        status, why = res.status, res.message
+        status, msg = res.status, f"{res.message}; {note}"
     return replace(res, legs=found.legs, poses=found.poses, end_pose=found.end_pose, status=status,
                    clearance=found.clearance, worst_pair=found.worst_pair,
                    after=prob.measures(found.legs, found.poses), position_error=pe, orientation_error=oe,
-                   closest_steps=found.steps, closest_start_error=found.start_error,
-                   message=f"{why}: the closest clear pose is {miss} from it (clearance {found.clearance:.4g} m)")
+                   closest_steps=found.steps, closest_start_error=found.start_error, message=msg)
 
 
 def _method(prob, method):
@@ -277,7 +277,7 @@ def _constrained(prob, C, d, legs, clear, trust):
     if clear is not None:
         k = np.flatnonzero(clear.exact)
         need = prob.scene.margin + REDUNDANCY_CLEARANCE_SLACK - clear.distance[k]
-        G, b = clear.gradient[k].reshape(len(k), -1), np.where(need > 0, 0.0, need)
+        G, b = clear.gradient[k].reshape(len(k), C.shape[1]), np.where(need > 0, 0.0, need)
         if clear.minimum >= prob.scene.margin:
             b = need
     return qp_step(C, d, G, b, lo, hi)
