@@ -386,6 +386,10 @@ REDUNDANCY_RANK_TOL = 1e-12
 #: (:mod:`shrm.arm.redundancy.closest`) while some clearance is below it, against the end error
 #: (both per module size): clearing comes first, the end stays as near the target as it allows.
 REDUNDANCY_CLOSEST_CLEAR_WEIGHT = 1e3
+#: m per m of module size.  A pose tracked to legs clipped to their strokes gives back legs (its
+#: type's IK) within rounding of them: the closest-clear-pose search accepts legs this far
+#: outside a stroke and reports them clipped.
+REDUNDANCY_CLOSEST_STROKE_ROUND = 1e-12
 
 # ---------------------------------------------------------------- follow-the-leader (shrm.arm.follow)
 #: m per m of module size.  Default bound of the distance of every platform centre o_i from the

@@ -14,12 +14,16 @@ clearance (:func:`shrm.scene.clearances`, a lower bound) >= the margin, the legs
 strokes, and every module on its working branch.  Each step is one small QP in the scaled
 coordinates y = dq / scale (scale: the module's size for a length, 1 for an angle): the
 Gauss-Newton step of f, the linearised clearances >= margin + REDUNDANCY_CLEARANCE_SLACK, the
-linearised strokes, a trust box |y| <= 2 trust; while some clearance is below the margin
-("clearing") those pairs' shortfalls enter the QP's objective weighed by
-REDUNDANCY_CLOSEST_CLEAR_WEIGHT instead.  A trial is accepted when its legs are within the
-strokes, no module's leg-Jacobian determinant changes sign or falls below REDUNDANCY_DET_SHARE of
-the start's, and it lowers the figure: the sum of squared shortfalls while clearing, else f with
-every clearance >= the margin.  Otherwise the trust is halved, up to REDUNDANCY_HALVINGS times.
+linearised strokes, a trust box |y| <= 2 trust (a module whose legs the step takes out of their
+strokes is tracked to its legs clipped to them); while some clearance is below the margin
+("clearing") those pairs' shortfalls enter the QP's objective, weighed by
+REDUNDANCY_CLOSEST_CLEAR_WEIGHT, instead.  A trial is accepted when its legs are within the
+strokes (to REDUNDANCY_CLOSEST_STROKE_ROUND; the result's legs are clipped), no module's
+leg-Jacobian determinant changes sign or falls below REDUNDANCY_DET_SHARE of the start's, and it
+lowers the figure: the sum of squared shortfalls while clearing, else f with every clearance >=
+the margin.  Otherwise the trust is halved, up to REDUNDANCY_HALVINGS times.  It stops when no
+step is found, after ``max_iter`` steps, or when a step gains less than
+REDUNDANCY_REL_IMPROVEMENT of f: a local minimum, not a certified global one.
 The result is the last accepted clear pose on the working branch
 (:func:`shrm.arm.branch.off_working_branch`); the search starts from the route's pose (the
 clearest pose found that reaches the target, or arm_ik's closest), else from the start legs'
@@ -31,9 +35,9 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ...errors import ShrmError
-from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_CLOSEST_CLEAR_WEIGHT, REDUNDANCY_DET_SHARE,
-                           REDUNDANCY_FD_STEP, REDUNDANCY_HALVINGS, REDUNDANCY_QP_FTOL, REDUNDANCY_REL_IMPROVEMENT,
-                           REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
+from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_CLOSEST_CLEAR_WEIGHT, REDUNDANCY_CLOSEST_STROKE_ROUND,
+                           REDUNDANCY_DET_SHARE, REDUNDANCY_FD_STEP, REDUNDANCY_HALVINGS, REDUNDANCY_QP_FTOL,
+                           REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
 
 
 @dataclass(frozen=True)
@@ -82,6 +86,7 @@ class _Context:
         self.scales = [np.where(m.pose_is_length, float(m.size), 1.0) for m in arm.modules]
         self.s = np.concatenate(self.scales)
         self.L = float(np.mean(arm.sizes))
+        self.size = np.concatenate([np.full(d, float(m.size)) for m, d in zip(arm.modules, self.dofs)])
         self.margin = prob.scene.margin
 
     def legs(self, q):
@@ -151,9 +156,11 @@ def _qp(ctx, st, trust):
     A, e, W = st.Je, st.e, REDUNDANCY_CLOSEST_CLEAR_WEIGHT
     r, lo, hi = st.r[ctx.mask], prob.lo[ctx.mask], prob.hi[ctx.mask]
 
+    f0 = max(0.5 * (e @ e) + 0.5 * W * (nv @ nv), SCENE_NORM_FLOOR)     # (the QP's figure at y = 0: scaled to 1)
+
     def fun(y):
         a, b = A @ y + e, Gv @ y - nv
-        return 0.5 * (a @ a) + 0.5 * W * (b @ b), A.T @ a + W * (Gv.T @ b)
+        return (0.5 * (a @ a) + 0.5 * W * (b @ b)) / f0, (A.T @ a + W * (Gv.T @ b)) / f0
 
     cons = [{"type": "ineq", "fun": lambda y: Jq @ y - (lo - r), "jac": lambda y: Jq},
             {"type": "ineq", "fun": lambda y: (hi - r) - Jq @ y, "jac": lambda y: -Jq}]
@@ -161,24 +168,43 @@ def _qp(ctx, st, trust):
         cons.append({"type": "ineq", "fun": lambda y: Gc @ y - nc, "jac": lambda y: Gc})
     res = minimize(fun, np.zeros(N), jac=True, bounds=[(-2 * trust, 2 * trust)] * N, constraints=cons,
                    method="SLSQP", options={"maxiter": 100, "ftol": REDUNDANCY_QP_FTOL})
-    if not np.all(np.isfinite(res.x)) or not (res.success or res.status == 9):
+    y = np.clip(res.x, -2 * trust, 2 * trust)
+    # any step that lowers the QP's figure serves, SLSQP's exit aside: the trial is judged on the
+    # true clearances, strokes and figure (:func:`_accept`)
+    if not (np.all(np.isfinite(y)) and fun(y)[0] < 1.0):
         return None
     dq = np.zeros(st.q.shape)
-    dq[ctx.mask] = res.x * ctx.s
+    dq[ctx.mask] = y * ctx.s
     return dq
 
 
 def _accept(ctx, st, trial, det0):
     """The trial's figure when it is accepted over ``st`` (module docstring), else None."""
     prob = ctx.prob
-    r = trial.r[ctx.mask]
-    if np.any(r < prob.lo[ctx.mask]) or np.any(r > prob.hi[ctx.mask]):
+    r, tol = trial.r[ctx.mask], REDUNDANCY_CLOSEST_STROKE_ROUND * ctx.size
+    if np.any(r < prob.lo[ctx.mask] - tol) or np.any(r > prob.hi[ctx.mask] + tol):
         return None
     if np.any(np.sign(trial.dets) != np.sign(det0)) or np.any(np.abs(trial.dets) < REDUNDANCY_DET_SHARE * np.abs(det0)):
         return None
     if st.dmin < ctx.margin:
         return ctx.shortfall(trial) if ctx.shortfall(trial) < ctx.shortfall(st) else None
     return trial.f if trial.dmin >= ctx.margin and trial.f < st.f else None
+
+
+def _within_strokes(ctx, q):
+    """Poses q, each module whose legs leave their strokes (the linearised strokes' curvature)
+    tracked (:meth:`~shrm.modules.base.ModuleType.fk_track`) to its legs clipped to them."""
+    q = np.array(q, float)
+    lo, hi = ctx.prob.lo, ctx.prob.hi
+    for k, (m, d) in enumerate(zip(ctx.arm.modules, ctx.dofs)):
+        r = np.asarray(m.ik(q[k, :d]), float)
+        c = np.clip(r, lo[k, :d], hi[k, :d])
+        if np.any(c != r):
+            res = m.fk_track(c, q[k, :d])
+            if not bool(np.all(res.converged)):
+                raise ShrmError("closest: a module does not track to its clipped legs")
+            q[k, :d] = np.asarray(res.poses, float)
+    return q
 
 
 def _step(ctx, st, trust, det0):
@@ -188,7 +214,7 @@ def _step(ctx, st, trust, det0):
         dq = _qp(ctx, st, trust)
         if dq is not None:
             try:
-                trial = _State(ctx, st.q + dq, False)
+                trial = _State(ctx, _within_strokes(ctx, st.q + dq), False)
             except (ShrmError, ValueError, FloatingPointError):
                 trial = None
             new = None if trial is None else _accept(ctx, st, trial, det0)
@@ -227,7 +253,8 @@ def _best(ctx, path):
         s = path[k]
         if not np.any(off_working_branch(ctx.arm, s.r[None], s.q[None], engine=ctx.prob.ik_opts["engine"])):
             first = path[clear[0]]
-            return Closest(legs=s.r, poses=s.q, end_pose=s.end, clearance=s.dmin, worst_pair=s.clear.worst(),
+            legs = np.where(ctx.mask, np.clip(s.r, ctx.prob.lo, ctx.prob.hi), np.nan)   # (rounding: _accept)
+            return Closest(legs=legs, poses=s.q, end_pose=s.end, clearance=s.dmin, worst_pair=s.clear.worst(),
                            steps=k, start_error=_errors(ctx.prob.target, first.end))
     return None
 
