@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import shrm
-from shrm.arm.redundancy import NO_CLEARANCE, arm_ik_redundant
+from shrm.arm.redundancy import BLOCKED, NO_CLEARANCE, arm_ik_redundant
 from shrm.arm.working_mode import working_modes
 from shrm.cli import main
 from shrm.scene import ArmBody, Scene, Sphere, load_scene
@@ -112,7 +112,9 @@ def test_scenes_every_solution_clear(scene_file):
         if res.ok:
             check_solution(arm, res, t, body, scene)
         else:
-            assert res.status == NO_CLEARANCE and res.clearance < scene.margin and "margin" in res.message
+            # blocked: the closest clear pose (tests/test_redundancy_closest.py); no_clearance: none found
+            assert res.status in (NO_CLEARANCE, BLOCKED) and "margin" in res.message
+            assert (res.clearance >= scene.margin) == (res.status == BLOCKED)
     assert "ok" in statuses
 
 
@@ -124,7 +126,7 @@ def test_3rps_in_the_cell():
     if res.ok:
         check_solution(arm, res, t, body, scene)
     else:
-        assert res.status == NO_CLEARANCE
+        assert res.status in (NO_CLEARANCE, BLOCKED)
 
 
 def test_cli_json_frames(capsys, tmp_path):

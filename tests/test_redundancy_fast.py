@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import shrm
-from shrm.arm.redundancy import NO_CLEARANCE, arm_ik_redundant
+from shrm.arm.redundancy import BLOCKED, NO_CLEARANCE, arm_ik_redundant
 from shrm.errors import ShrmError
 from shrm.scene import Box, Capsule, HalfSpace, Scene, Sphere, load_scene
 
@@ -66,7 +66,9 @@ def test_fast_scenes_every_solution_checked(scene_file):
             check_fast(arm, res, t, body, scene)
             assert res.after["strokes"] <= res.before["strokes"]
         else:
-            assert res.status == NO_CLEARANCE and res.clearance < scene.margin
+            # blocked: the closest clear pose (tests/test_redundancy_closest.py); no_clearance: none found
+            assert res.status in (NO_CLEARANCE, BLOCKED)
+            assert (res.clearance >= scene.margin) == (res.status == BLOCKED)
     assert "ok" in statuses
 
 
@@ -87,7 +89,7 @@ def test_fast_mixed_shapes_and_clearing():
             oks += 1
             check_fast(arm, res, t, body, MIXED)
         else:
-            assert res.status in (NO_CLEARANCE, "unreachable", "at_limit"), res.status
+            assert res.status in (NO_CLEARANCE, BLOCKED, "unreachable", "at_limit"), res.status
     assert oks >= 2
 
 
@@ -123,7 +125,7 @@ def test_fast_3rps_numpy_frames():
     if res.ok:
         check_fast(arm, res, t, body, scene)
     else:
-        assert res.status == NO_CLEARANCE
+        assert res.status in (NO_CLEARANCE, BLOCKED)
 
 
 def test_fast_clearance_gradients_match_central_differences():
