@@ -111,3 +111,11 @@ def test_cli_plain_json_has_the_frames(capsys):
     assert np.allclose(top[:3, 3], [1.0, 0.2, 4.0], atol=1e-9)
     base2, top1 = np.array(doc["modules"][1]["base_frame"]), np.array(doc["modules"][0]["platform_frame"])
     assert np.allclose(base2[:3, 3], top1[:3, 3]) and np.allclose(base2[:3, 2], top1[:3, 2])   # o_1, z_1 shared
+
+
+def test_reference_route_with_no_pair_near_the_body():
+    # every pair culled (no exact pair): the reference route's QP once failed on the empty rows
+    scene = Scene((Sphere(np.array([5.0, 5.0, 0.0]), 0.5),), 0.02)
+    res = arm_ik_redundant(ARM, TARGET, scene=scene, body=BODY, objectives=["strokes"], max_iter=3, method="reference")
+    assert res.ok and res.clearance >= scene.margin
+    check_pose(ARM, res.legs, res.poses)
