@@ -5,9 +5,12 @@ and after on N targets, and the share of targets where it is better after.
 
 The arm and targets of benchmarks/ik_redundancy.py (4 paper modules cycled, strokes nominal
 -/+ 20 %; exact FK of the working modes of legs within nominal -/+ 15 %, seed 0, full pose), no
-scene.  "strokes" and "shape" by the fast route, "singularity" by the reference route (the fast
-route does not compute it).  "improved": better after than before (lower for strokes and shape,
-higher for singularity); a target the plain solve misses counts as not solved.
+scene.  "strokes" and "shape" by the fast route, "singularity" and the statics objectives by the
+reference route (the fast route does not compute them): "stiffness" along the direction of the
+load force of examples/paper.toml, "deflection" and "leg_force" under that load
+(:func:`shrm.arm.redundancy.objectives_statics.from_config`).  "improved": better after than
+before (lower, higher for singularity and stiffness); a target the plain solve misses counts as
+not solved.
 """
 import argparse
 import os
@@ -15,10 +18,19 @@ import time
 
 import numpy as np
 
+import shrm
 from ik_redundancy import bench_arm, targets
 from shrm.arm.redundancy import arm_ik_redundant
+from shrm.arm.redundancy.objectives_statics import STATICS_OBJECTIVES, from_config
 
-ROUTES = {"strokes": "fast", "singularity": "reference", "shape": "fast"}
+ROUTES = {"strokes": "fast", "singularity": "reference", "shape": "fast", "stiffness": "reference",
+          "deflection": "reference", "leg_force": "reference"}
+HIGHER = ("singularity", "stiffness")
+
+
+def objective(name):
+    """The objective of ``name``: a statics one from examples/paper.toml's [load], else the name."""
+    return from_config(name, shrm.load_config("examples/paper.toml")) if name in STATICS_OBJECTIVES else name
 
 
 def table(N, quick, which):
@@ -28,17 +40,18 @@ def table(N, quick, which):
           " ms / solve (median) |")
     print("|---|---|---|---|---|---|---|---|")
     for obj in which:
+        spec = objective(obj)
         before, after, better, ok, times = [], [], 0, 0, []
         for t in T:
             t0 = time.perf_counter()
-            r = arm_ik_redundant(arm, t, objectives=[obj], max_iter=5 if quick else 40, method=ROUTES[obj])
+            r = arm_ik_redundant(arm, t, objectives=[spec], max_iter=5 if quick else 40, method=ROUTES[obj])
             times.append(time.perf_counter() - t0)
             if not r.ok:
                 continue
             ok += 1
             b, a = r.before[obj], r.after[obj]
             before.append(b), after.append(a)
-            better += (a > b) if obj == "singularity" else (a < b)
+            better += (a > b) if obj in HIGHER else (a < b)
         print(f"| {obj} | {ROUTES[obj]} | {N} | {ok} | {100 * better / N:.1f} % | {np.median(before):.4g} | "
               f"{np.median(after):.4g} | {1e3 * np.median(times):.2f} |", flush=True)
 

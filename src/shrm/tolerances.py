@@ -382,6 +382,10 @@ REDUNDANCY_DET_SHARE = 1e-3
 #: share of the largest as zero (its null space), and adds this share of the mean diagonal to
 #: each module's Gauss-Newton block (positive definite at rounding).
 REDUNDANCY_RANK_TOL = 1e-12
+#: 1.  The exponent of the p-norm the objective "leg_force" lowers (a smooth stand-in for the
+#: largest |leg force|, :mod:`shrm.arm.redundancy.objectives_statics`): between the max and
+#: count**(1/p) times it (12 legs: 1.17), the second largest leg weighs (f2/f1)**(p-1) of the first.
+REDUNDANCY_LEG_FORCE_PNORM = 16.0
 
 # ---------------------------------------------------------------- follow-the-leader (shrm.arm.follow)
 #: m per m of module size.  Default bound of the distance of every platform centre o_i from the

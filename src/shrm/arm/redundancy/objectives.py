@@ -108,21 +108,41 @@ class Singularity(Objective):
         return g
 
 
-OBJECTIVES = {"strokes": StrokeCentring, "singularity": Singularity, "shape": ReferenceShape}
+# the objectives of the arm's statics build on Objective above (so imported here)
+from .objectives_statics import EndDeflection, EndStiffness, LegForce  # noqa: E402
+
+OBJECTIVES = {"strokes": StrokeCentring, "singularity": Singularity, "shape": ReferenceShape,
+              "stiffness": EndStiffness, "deflection": EndDeflection, "leg_force": LegForce}
+
+
+def _statics_by_name(name):
+    """The ShrmError of a statics objective given by name alone (it needs a direction or a load)."""
+    what = "a direction, EndStiffness(direction)" if name == "stiffness" else \
+        f"a load, {OBJECTIVES[name].__name__}(wrench)"
+    raise ShrmError(f"arm_ik_redundant: objective {name!r} needs {what} of shrm.arm.redundancy.objectives_statics "
+                    f"(m_10; from a config: objectives_statics.from_config({name!r}, cfg))")
 
 
 def parse_objectives(objectives, reference=None):
-    """[(Objective, weight, priority)] of ``objectives``: names, (name, weight) or (name, weight,
-    priority) tuples (weight > 0, priority an int >= 0, 0 the highest; default 1.0 and 0)."""
+    """[(Objective, weight, priority)] of ``objectives``: names, Objective instances, or (name or
+    Objective, weight, priority) tuples (weight > 0, priority an int >= 0, 0 the highest;
+    default 1.0 and 0)."""
     out = []
     for item in objectives:
-        name, weight, prio = (item, 1.0, 0) if isinstance(item, str) else (tuple(item) + (1.0, 0)[len(item) - 1:])[:3]
-        if name not in OBJECTIVES:
+        single = isinstance(item, (str, Objective))
+        name, weight, prio = (item, 1.0, 0) if single else (tuple(item) + (1.0, 0)[len(item) - 1:])[:3]
+        label = name.name if isinstance(name, Objective) else name
+        if not isinstance(name, Objective) and name not in OBJECTIVES:
             raise ShrmError(f"arm_ik_redundant: unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
         if not (np.isfinite(weight) and weight > 0):
-            raise ShrmError(f"arm_ik_redundant: objective {name!r}: weight must be a positive number, got {weight!r}")
+            raise ShrmError(f"arm_ik_redundant: objective {label!r}: weight must be a positive number, got {weight!r}")
         if not (isinstance(prio, (int, np.integer)) and prio >= 0):
-            raise ShrmError(f"arm_ik_redundant: objective {name!r}: priority must be an integer >= 0, got {prio!r}")
-        obj = ReferenceShape(reference) if name == "shape" else OBJECTIVES[name]()
+            raise ShrmError(f"arm_ik_redundant: objective {label!r}: priority must be an integer >= 0, got {prio!r}")
+        if isinstance(name, Objective):
+            obj = name
+        elif name in ("stiffness", "deflection", "leg_force"):
+            _statics_by_name(name)
+        else:
+            obj = ReferenceShape(reference) if name == "shape" else OBJECTIVES[name]()
         out.append((obj, float(weight), int(prio)))
     return out
