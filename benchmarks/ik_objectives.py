@@ -14,6 +14,7 @@ not solved.
 """
 import argparse
 import os
+import sys
 import time
 
 import numpy as np
@@ -52,6 +53,8 @@ def table(N, quick, which):
             b, a = r.before[obj], r.after[obj]
             before.append(b), after.append(a)
             better += (a > b) if obj in HIGHER else (a < b)
+            if len(times) % 100 == 0:  # (progress on stderr: a long run under load can be read early)
+                print(f"{obj}: {len(times)} targets, {ok} solved, {better} improved", file=sys.stderr, flush=True)
         print(f"| {obj} | {ROUTES[obj]} | {N} | {ok} | {100 * better / N:.1f} % | {np.median(before):.4g} | "
               f"{np.median(after):.4g} | {1e3 * np.median(times):.2f} |", flush=True)
 

@@ -11,8 +11,13 @@ import numpy as np
 from ...errors import ShrmError
 
 
-def parse_objective(text):
-    """(name, weight, priority) of ``NAME[:WEIGHT[:PRIORITY]]``, or a ShrmError."""
+def parse_objective(text, cfg=None):
+    """(name or Objective, weight, priority) of ``NAME[=X,Y,Z][:WEIGHT[:PRIORITY]]``, or a
+    ShrmError.  The statics objectives (:mod:`.objectives_statics`) are built from the config
+    ``cfg`` (an ArmConfig): "deflection" and "leg_force" under its [load]; "stiffness" along
+    ``=X,Y,Z`` (or six numbers, m_10), default the direction of the load's force."""
+    from .objectives_statics import STATICS_OBJECTIVES, from_config
+
     parts = text.split(":")
     if len(parts) > 3 or not parts[0]:
         raise ShrmError(f"--objective: expected NAME[:WEIGHT[:PRIORITY]], got {text!r}")
@@ -21,7 +26,20 @@ def parse_objective(text):
         prio = int(parts[2]) if len(parts) > 2 else 0
     except ValueError:
         raise ShrmError(f"--objective: expected NAME[:WEIGHT[:PRIORITY]] (a number, an integer), got {text!r}") from None
-    return parts[0], weight, prio
+    name, _, arg = parts[0].partition("=")
+    if name not in STATICS_OBJECTIVES:
+        return parts[0], weight, prio
+    try:
+        direction = [float(x) for x in arg.split(",")] if arg else None
+    except ValueError:
+        direction = []
+    if direction is not None and (name != "stiffness" or len(direction) not in (3, 6)
+                                  or not np.all(np.isfinite(direction)) or not np.any(direction)):
+        raise ShrmError(f"--objective: expected stiffness=X,Y,Z or six numbers (a nonzero direction in m_10; the "
+                        f"other objectives take none), got {text!r}")
+    if cfg is None:
+        raise ShrmError(f"--objective {name}: needs the arm's config (its [load])")
+    return from_config(name, cfg, direction), weight, prio
 
 
 def frames_json(arm, poses):
@@ -67,10 +85,11 @@ def cmd_ik_redundant(args, target, nominal, ik_opts):
     from ...scene import ArmBody, load_scene
     from .solve import arm_ik_redundant
 
-    objectives = [parse_objective(t) for t in (args.objective or [])]
+    cfg = load_config(args.config)
+    objectives = [parse_objective(t, cfg) for t in (args.objective or [])]
     scene = load_scene(args.scene) if args.scene is not None else None
     arm, legs, _, _ = nominal(args.config, args.engine)
-    body = ArmBody.from_config(load_config(args.config), arm)
+    body = ArmBody.from_config(cfg, arm)
     opts = dict(ik_opts)
     if opts.pop("max_iter", None) is not None:
         opts["max_iter"] = args.max_iter  # (--max-iter caps the null-space steps here)

@@ -27,8 +27,7 @@ def _wrench(wrench, name):
         raise ShrmError(f"arm_ik_redundant: objective {name!r}: the load must be a finite wrench [F; T] (6,) "
                         f"at o_n in m_10 (N, N m), got {wrench!r}")
     if not np.any(w):
-        raise ShrmError(f"arm_ik_redundant: objective {name!r} needs a load: the config has no {LOAD_KEYS} "
-                        "(or it is zero)")
+        raise ShrmError(f"arm_ik_redundant: objective {name!r}: the load is zero (nothing to lower)")
     return w
 
 
@@ -141,19 +140,22 @@ class LegForce(_Statics):
 
 def from_config(name, cfg, direction=None):
     """The statics objective ``name`` ("stiffness", "deflection", "leg_force") of an
-    :class:`~shrm.io.config.ArmConfig`: the load objectives take its ``[load]``; "stiffness"
-    takes ``direction`` (3,) or (6,) in m_10, default the direction of the load's force."""
-    if name == "stiffness":
-        if direction is None:
-            force = np.asarray(cfg.force, float)
-            if not np.any(force):
-                raise ShrmError("objective 'stiffness' needs a direction: give stiffness=x,y,z (m_10) or a "
-                                "[load] force = [fx, fy, fz] in the config")
-            direction = force
+    :class:`~shrm.io.config.ArmConfig`: the load objectives take its ``[load]`` (a ShrmError
+    naming the missing key when it has none, or a zero one); "stiffness" takes ``direction``
+    (3,) or (6,) in m_10, default the direction of the load's force."""
+    if name not in STATICS_OBJECTIVES:
+        raise ShrmError(f"objectives_statics.from_config: unknown objective {name!r} "
+                        f"(known: {', '.join(STATICS_OBJECTIVES)})")
+    if name == "stiffness" and direction is not None:
         return EndStiffness(direction)
     if direction is not None:
         raise ShrmError(f"objective {name!r} takes no direction (it reads the config's [load])")
-    return STATICS_OBJECTIVES[name](cfg.wrench)
+    if name == "stiffness" and not np.any(cfg.force):
+        raise ShrmError("objective 'stiffness' needs a direction: the config has no [load] force = [fx, fy, fz] "
+                        "(N, m_10) to take it from; give stiffness=X,Y,Z")
+    if not np.any(cfg.wrench):
+        raise ShrmError(f"objective {name!r} needs the config's load: missing key {LOAD_KEYS} (or it is zero)")
+    return EndStiffness(cfg.force) if name == "stiffness" else STATICS_OBJECTIVES[name](cfg.wrench)
 
 
 STATICS_OBJECTIVES = {"stiffness": EndStiffness, "deflection": EndDeflection, "leg_force": LegForce}
