@@ -55,9 +55,9 @@ def test_gradient_matches_finite_differences(name):
     for obj in objectives(cfg):
         g, fd = obj.gradient(arm, legs, poses), legs_fd(obj, arm, legs, poses)
         assert np.linalg.norm(g - fd) <= 1e-5 * np.linalg.norm(fd), obj.name
-        if obj.name != "leg_force":  # (its value is the p-norm, its measure the max)
+        if obj.name != "leg_force":  # (it lowers the p-norm, its measure is the max)
             assert obj.value(arm, legs, poses) == pytest.approx(
-                obj.measure(arm, legs, poses) * (-1 if obj.better == "higher" else 1), rel=1e-15)
+                np.log(obj.measure(arm, legs, poses)) * (-1 if obj.better == "higher" else 1), rel=1e-15)
 
 
 def test_leg_force_measure_is_the_largest_leg_force():
@@ -68,7 +68,7 @@ def test_leg_force_measure_is_the_largest_leg_force():
     top = np.abs(st.forces[:, :3]).max()   # the paper's module: its three actuated legs first
     obj = LegForce(cfg.wrench)
     assert obj.measure(arm, legs, poses) == top
-    assert top <= obj.value(arm, legs, poses) <= (3 * arm.n) ** (1 / 16) * top
+    assert top <= np.exp(obj.value(arm, legs, poses)) <= (3 * arm.n) ** (1 / 16) * top
     defl = EndDeflection(cfg.wrench).measure(arm, legs, poses)
     assert defl == pytest.approx(np.linalg.norm((st.compliance @ np.asarray(cfg.wrench))[:3]), rel=1e-12)
 
@@ -87,6 +87,17 @@ def test_one_solve_improves_each_measure(k):
     end = shrm.arm_fk_modules(arm, working_modes(arm, np.asarray(res.legs)[None], "test")[0]).platform2world[-1]
     assert np.linalg.norm(end[:3, 3] - target[:3, 3]) <= 1e-9
     assert np.linalg.norm(end[:3, :3] - target[:3, :3]) <= 1e-9
+
+
+def test_priority_holds_across_units():
+    """leg_force first, stiffness (N/m, 1e5 times larger numbers) second: the first must not get
+    worse (with the figures themselves lowered, the stiffness outweighed the priority ratio)."""
+    cfg, arm = setup()
+    first, second = from_config("leg_force", cfg), EndStiffness([0.0, 0.0, 1.0])
+    res = arm_ik_redundant(arm, np.array([1.0, 0.2, 4.0]), objectives=[(first, 1.0, 0), (second, 1.0, 1)],
+                           max_iter=12)
+    assert res.ok, res.message
+    assert res.after["leg_force"] < res.before["leg_force"]
 
 
 def test_by_name_needs_a_load_or_direction():

@@ -33,7 +33,12 @@ def _wrench(wrench, name):
 
 class _Statics(Objective):
     """An objective of the arm's statics under ``self.wrench`` (6,): a subclass gives
-    ``of(statics, arm)`` (B,), the measure of each of a batch, and may give ``value_of``."""
+    ``of(statics, arm)`` (B,), the measure of each of a batch, and may give ``figure`` (B,), what
+    is lowered in the measure's unit (default the measure, or minus it where higher is better).
+
+    The value lowered is log(figure) (-log(figure) where higher is better): its changes are
+    relative ones, free of the unit (N/m, m, N), so that weights and priority levels mix these
+    objectives with the others (whose values are pure numbers of order 1)."""
 
     wrench = np.zeros(6)
 
@@ -45,9 +50,12 @@ class _Statics(Objective):
             legs = arm.per_module(lambda m, _, p: m.ik(p), poses, tail=(arm.dof,), legwise_out=True)
         return arm_statics_modules(arm, legs, poses, self.wrench)
 
+    def figure(self, st, arm):
+        return self.of(st, arm)
+
     def value_of(self, st, arm):
-        m = self.of(st, arm)
-        return m if self.better == "lower" else -m
+        v = np.log(self.figure(st, arm))
+        return v if self.better == "lower" else -v
 
     def measure(self, arm, legs, poses):
         return float(self.of(self.statics(arm, np.asarray(poses, float)[None], np.asarray(legs, float)[None]), arm)[0])
@@ -114,7 +122,7 @@ class EndDeflection(_Statics):
 class LegForce(_Statics):
     """The largest |axial force| (N) over every actuated leg (each module's first dof springs,
     :class:`~shrm.arm.statics.ArmStatics` ``forces``) under the load W (6,), [F (N); T (N m)]
-    at o_n in m_10.  Its ``value`` (lowered) is the smooth p-norm of those forces, p =
+    at o_n in m_10.  What is lowered is the smooth p-norm of those forces (its log), p =
     REDUNDANCY_LEG_FORCE_PNORM (between the max and count**(1/p) times it); the measure is the
     max itself."""
 
@@ -131,7 +139,7 @@ class LegForce(_Statics):
     def of(self, st, arm):
         return self._legs(st, arm).max(-1)
 
-    def value_of(self, st, arm):
+    def figure(self, st, arm):
         f = self._legs(st, arm)
         top = f.max(-1, keepdims=True)
         p = REDUNDANCY_LEG_FORCE_PNORM
