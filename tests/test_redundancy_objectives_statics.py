@@ -94,8 +94,7 @@ def test_priority_holds_across_units():
     worse (with the figures themselves lowered, the stiffness outweighed the priority ratio)."""
     cfg, arm = setup()
     first, second = from_config("leg_force", cfg), EndStiffness([0.0, 0.0, 1.0])
-    res = arm_ik_redundant(arm, np.array([1.0, 0.2, 4.0]), objectives=[(first, 1.0, 0), (second, 1.0, 1)],
-                           max_iter=12)
+    res = arm_ik_redundant(arm, np.array([1.0, 0.2, 4.0]), objectives=[(first, 1.0, 0), (second, 1.0, 1)])
     assert res.ok, res.message
     assert res.after["leg_force"] < res.before["leg_force"]
 
