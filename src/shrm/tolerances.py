@@ -395,6 +395,11 @@ REDUNDANCY_CLOSEST_CLEAR_WEIGHT = 1e3
 #: outside a stroke and reports them clipped.
 REDUNDANCY_CLOSEST_STROKE_ROUND = 1e-12
 
+#: 1.  The exponent of the p-norm the objective "leg_force" lowers (a smooth stand-in for the
+#: largest |leg force|, :mod:`shrm.arm.redundancy.objectives_statics`): between the max and
+#: count**(1/p) times it (12 legs: 1.17), the second largest leg weighs (f2/f1)**(p-1) of the first.
+REDUNDANCY_LEG_FORCE_PNORM = 16.0
+
 # ---------------------------------------------------------------- follow-the-leader (shrm.arm.follow)
 #: m per m of module size.  Default bound of the distance of every platform centre o_i from the
 #: leader curve (:func:`shrm.arm.follow.follow_the_leader`): a step whose fit leaves a centre
