@@ -123,12 +123,12 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
         raise ShrmError(f"{WHERE}: body must be a shrm.scene.ArmBody of this arm")
     ik_opts = dict(tol_position=tol_position, tol_orientation=tol_orientation, engine=engine)
     prob = _Problem(arm, target, scene, body, parse_objectives(objectives, reference), ik_opts, bool(self_collision))
+    if _method(prob, method) == "fast":
+        return _solve_fast(prob, start, int(max_iter))
     ik = arm_ik(arm, target, start, branch="working", **ik_opts)
     if int(ik.status) != OK:
         return _result(prob, ik, ik.legs, ik.poses, ik.end_pose, STATUS_NAMES[int(ik.status)], 0,
                        f"the plain solve did not reach the target ({STATUS_NAMES[int(ik.status)]})")
-    if _method(prob, method) == "fast":
-        return _solve_fast(prob, ik, int(max_iter))
     path = _iterate(prob, ik, int(max_iter))
     legs, poses, end, k = _on_branch(prob, path)
     clear = prob.clearance(poses, prob.frames(poses), False)
@@ -155,17 +155,25 @@ def _method(prob, method):
     return "fast" if fits else "reference"
 
 
-def _solve_fast(prob, ik, max_iter):
-    """The RedundantIK of the fast route (:mod:`.fast`) from the plain solve ``ik``."""
+def _solve_fast(prob, start, max_iter):
+    """The RedundantIK of the fast route (:mod:`.fast`) from start legs ``start`` (as
+    :func:`arm_ik_redundant`'s): the plain solve and the working-branch checks of
+    :func:`.fast_branch.checked_path` (the result always checked, the start only where needed)."""
     from ...tolerances import IK_MAX_ITER_DEFAULT, IK_SING_TOL_DEFAULT
+    from ..ik import STATUS_NAMES
     from ..ik.options import checked_options
     from . import fast
+    from .fast_branch import checked_path
 
     opts = checked_options(prob.arm, None, None, prob.ik_opts["tol_position"], prob.ik_opts["tol_orientation"],
                            IK_MAX_ITER_DEFAULT, IK_SING_TOL_DEFAULT)[2]
     run = fast._Run(prob, opts[2], opts[3])
-    path = fast.iterate(run, np.asarray(ik.poses, float), max_iter)
-    k = _on_branch(prob, [(s.r, s.q, None) for s in path])[3]
+    ik, path, k = checked_path(prob, start, lambda q0: fast.iterate(run, q0, max_iter),
+                               lambda states: _on_branch(prob, [(s.r, s.q, None) for s in states])[3])
+    if path is None:
+        name = STATUS_NAMES[int(ik.status)]
+        return _result(prob, ik, ik.legs, ik.poses, ik.end_pose, name, 0,
+                       f"the plain solve did not reach the target ({name})")
     st = path[k]
     legs, poses = (st.r, st.q) if k else (np.asarray(ik.legs, float), np.asarray(ik.poses, float))
     end = fast.end_pose(run, st) if k else np.asarray(ik.end_pose)
