@@ -62,3 +62,25 @@ def test_a_result_that_is_the_start_is_checked(case, monkeypatch):
     _spy(monkeypatch, lambda legs: True)  # (every pose off the branch: no start, no result)
     res = arm_ik_redundant(arm, target, objectives=["strokes"], max_iter=6, method="fast")
     assert not res.ok and res.status == "other_branch"
+
+
+def _leg_det(module, pose, h=1e-6):
+    """det d r / d pose of a module's IK at one pose, by central differences."""
+    cols = [(np.asarray(module.ik(pose + e), float) - np.asarray(module.ik(pose - e), float)) / (2 * h)
+            for e in h * np.eye(len(pose))]
+    return np.linalg.det(np.array(cols).T)
+
+
+def test_the_determinant_sign_does_not_single_out_the_working_mode(case):
+    # why the result is always checked: at these legs another real assembly mode has the working
+    # mode's determinant sign, so the fast loop's determinant test could not tell them apart
+    arm = case[0]
+    module = arm.modules[0]
+    legs = np.asarray(arm.legs, float)[0]
+    res = module.fk_all(legs[None])
+    modes = np.asarray(res.poses)[0][np.asarray(res.valid)[0]]
+    codes = module.working_mode_codes(np.repeat(legs[None], len(modes), 0), modes)
+    signs = np.sign([_leg_det(module, p) for p in modes])
+    on = np.flatnonzero(codes == branch.ON_BRANCH)
+    assert len(on) == 1
+    assert np.any((codes != branch.ON_BRANCH) & (signs == signs[on[0]]))
