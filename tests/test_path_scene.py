@@ -83,7 +83,10 @@ def test_collision_between_clear_samples_is_flagged():
     q = sp.path.poses
     assert clearance_here(BODY, scene, q[0]) >= scene.margin and clearance_here(BODY, scene, q[-1]) >= scene.margin
     assert clearance_here(BODY, scene, 0.5 * (q[0] + q[-1])) < 0                    # the motion does hit it
-    assert not sp.ok and "not_certified" in sp.interval_status
+    # flagged: not certified at the depth, or (the midpoint's target inside the ball) its sample
+    # blocked, i.e. not reachable with the margin: "not_solved"
+    assert not sp.ok and set(sp.interval_status) & {"not_certified", "not_solved"}
+    assert "certified" not in sp.interval_status
     assert np.all(sp.interval_bound[np.array(sp.interval_status) != "certified"] < scene.margin)
 
 

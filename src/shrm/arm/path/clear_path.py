@@ -31,7 +31,9 @@ class ScenePath:
     margin : float                     m, the scene's margin
     clearance : (N,)                   m, the least clearance (a lower bound) at each sample
     worst_pair : tuple of N str        the pair at it
-    sample_status : tuple of N str     "ok", "no_clearance" or the IK status that reached no solution
+    sample_status : tuple of N str     "ok", "no_clearance", "blocked" (the target not reachable
+                                       with the margin: the sample holds the closest clear pose) or
+                                       the IK status that reached no solution
     interval_bound : (N - 1,)          m, the certified lower bound of the clearance over each interval
     interval_pair : tuple of N - 1 str the pair at it
     interval_status : tuple of N - 1 str  one of :data:`INTERVAL_STATUSES`

@@ -18,7 +18,6 @@ Where the type's frames are compiled, the whole iteration runs in one compiled c
 (:func:`._kernels.loop.iterate`, the same steps and tests as :func:`iterate`'s loop below, which
 serves the other types).
 """
-import functools
 
 import numpy as np
 
@@ -266,21 +265,6 @@ class _Kept:
         self.q, self.r, self.dist, self.end = q, r, dist, end
 
 
-@functools.lru_cache(maxsize=None)
-def _frames_function(arm_frames):
-    """The numba cfunc (:data:`._kernels.loop.FRAMES_SIGNATURE`) around a type's compiled
-    ``arm_frames``, compiled once per type (numba keeps it: its cache key holds the callee)."""
-    from numba import carray, cfunc
-
-    from ._kernels.loop import FRAMES_SIGNATURE
-
-    def frames(q, c, s, b, f, A, n, dof):
-        arm_frames(carray(q, (A, n, dof)), carray(c, (n,)), carray(s, (n,)), carray(b, (A, n, 4, 4)),
-                   carray(f, (A, n, 4, 4)))
-
-    return cfunc(FRAMES_SIGNATURE, cache=True)(frames)
-
-
 def _iterate_compiled(run, q0, max_iter):
     """:func:`iterate` in one call of :func:`._kernels.loop.iterate`."""
     from ._kernels import loop, trial
@@ -299,8 +283,8 @@ def _iterate_compiled(run, q0, max_iter):
     other = tuple(np.zeros_like(a) for a in run.scr_t)
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
     Dp, Ep = np.zeros((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))
-    count = loop.iterate(_frames_function(run.kern.arm_frames), q0, tuple(arrays[k] for k in trial.RUN), run.lay_t,
-                         run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
+    args = (q0, tuple(arrays[k] for k in trial.RUN), run.lay_t, run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
+    count = loop.compiled_iterate(args)(run.kern.arm_frames, *args)
     return [_Kept(Qp[k], Rp[k], Dp[k], Ep[k]) for k in range(count)]
 
 

@@ -1,8 +1,9 @@
 """The fast route's whole null-space iteration in one compiled call (:func:`iterate`), the twin
 of :func:`shrm.arm.redundancy.fast.iterate` (the same steps, tests and halvings; module
-docstring there) for a type whose frames are compiled: ``frames`` is a first-class function
-(a numba ``cfunc`` of :data:`FRAMES_SIGNATURE` around the type's ``arm_frames``), so this
-kernel is compiled once and cached for every type.
+docstring there) for a type whose frames are compiled: ``frames`` is the type's ``arm_frames``
+as a first-class function of the fixed signature :func:`frames_type` (:func:`compiled_iterate`),
+so this kernel is compiled once and cached for every type (a closure or a dispatcher argument
+would put a per-process identity into numba's cache key and compile it in every process).
 
 A trial's cheap tests (strokes, determinants, a lower objective) run before its clearances
 are computed; the order of the tests does not change which trial is accepted.
@@ -13,10 +14,30 @@ from numba import njit, types
 from ....tolerances import REDUNDANCY_HALVINGS, REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR
 from .trial import MARGIN, PAIRS, dets, dmin, legs_kept, merit, penalty, project, qp_step, rescan, state
 
-_F8P = types.CPointer(types.float64)
-#: the frames' function: (poses (A, n, dof), cos, sin of the twist angles (n,), base2world,
-#: platform2world (A, n, 4, 4), A, n, dof), the arrays by their data pointers (C order)
-FRAMES_SIGNATURE = types.void(_F8P, _F8P, _F8P, _F8P, _F8P, types.int64, types.int64, types.int64)
+#: ndim of each argument of the frames' function arm_frames(poses (A, n, dof), cos, sin of the
+#: twist angles (n,), base2world, platform2world (A, n, 4, 4)), all float64, C-contiguous
+FRAMES_SIGNATURE = (3, 1, 1, 4, 4)
+
+
+def frames_type():
+    """The numba type of ``arm_frames`` as a first-class function (:data:`FRAMES_SIGNATURE`)."""
+    return types.FunctionType(types.none(*(types.Array(types.float64, d, "C") for d in FRAMES_SIGNATURE)))
+
+
+_compiled = {}
+
+
+def compiled_iterate(args):
+    """:func:`iterate` compiled for the types of ``args`` (its arguments after ``frames``) with
+    ``frames`` a first-class function; kept per argument types (numba's disk cache serves every
+    process: the machine code does not depend on which type's arm_frames it calls)."""
+    from numba import typeof
+
+    key = tuple(typeof(a) for a in args)
+    kernel = _compiled.get(key)
+    if kernel is None:
+        kernel = _compiled[key] = njit((frames_type(),) + key, cache=True)(iterate.py_func)
+    return kernel
 
 
 @njit(cache=True)

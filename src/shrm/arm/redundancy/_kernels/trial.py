@@ -35,7 +35,7 @@ def state(frames, q, run, lay, scr, prm, pairs):
     the count of rows."""
     Qb, ctw, stw, Bb, Fb, h, target = run[0], run[1], run[2], run[3], run[4], run[5], run[6]
     perturbed(q, h, Qb)
-    frames(Qb.ctypes, ctw.ctypes, stw.ctypes, Bb.ctypes, Fb.ctypes, Qb.shape[0], Qb.shape[1], Qb.shape[2])
+    frames(Qb, ctw, stw, Bb, Fb)
     return evaluate(Bb, Fb, h, target, prm[FULL] > 0, lay, scr, pairs and prm[PAIRS] > 0, prm[INFLUENCE], prm[CULL],
                     SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER)
 
