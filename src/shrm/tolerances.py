@@ -334,6 +334,11 @@ REDUNDANCY_HALVINGS = 6
 #: 1 (relative).  arm_ik_redundant stops when a step improves the weighted objective by less
 #: than this share of its value.
 REDUNDANCY_REL_IMPROVEMENT = 1e-6
+#: 1 (relative).  The fast route (``method="fast"``) stops when a step improves the weighted
+#: objective by less than this share of its value.  Its Gauss-Newton steps converge linearly
+#: (the objectives keep a residual at their optimum): past this share the remaining steps change
+#: the objective by ~1e-5 relative (measured: docs/redundancy.md "Speed"), at ~0.1 ms each.
+REDUNDANCY_FAST_REL_IMPROVEMENT = 1e-4
 #: m.  The clearance constraints of a null-space step are linear: the step asks for this much
 #: above the margin so that the curvature of the true distance does not put the re-projected
 #: pose below it (every accepted pose is still checked against the margin itself).

@@ -3,8 +3,8 @@ step's Gauss-Newton fit (:meth:`.fit.ChainFit.solve`, the same arithmetic), its 
 (:func:`.follow._extrapolate`) and the tip's reach check, in one call.
 
 The type's compiled ``arm_frames`` (:func:`shrm.arm.fk.compiled_frames_kernels`) is passed in as
-a first-class function of the fixed signature FRAMES_SIGNATURE, so this kernel is compiled (and
-cached) once, whatever type computes the frames.
+a first-class function of a fixed signature (:mod:`shrm.numerics._kernels.first_class`), so this
+kernel is compiled (and cached) once, whatever type computes the frames.
 
 Declared records (built by :class:`.fit.ChainFit`):
 
@@ -23,8 +23,6 @@ from ._kernel import gn_rows
 
 FIT = ("free", "h", "unit", "bT", "pT", "lo", "hi", "size", "mask", "ctw", "stw")
 SCRATCH = ("Qb", "Bb", "Pb", "R", "legs")
-#: (ndim of each argument of arm_frames(poses, cos, sin, B, P), all float64, C-contiguous)
-FRAMES_SIGNATURE = (3, 1, 1, 4, 4)
 
 
 @njit(cache=True)
@@ -110,34 +108,14 @@ def follow_steps(frames, q0, X, T, s, fit, scr, par, max_iter, tol_p, Q_out, P_o
     return K
 
 
-def frames_type():
-    """The numba type of ``arm_frames`` as a first-class function (FRAMES_SIGNATURE)."""
-    from numba import types
-
-    return types.FunctionType(types.none(*(types.Array(types.float64, d, "C") for d in FRAMES_SIGNATURE)))
-
-
 _compiled = {}
 
 
-def _key(a):
-    """A cheap stand-in for numba.typeof(a) of the arguments :class:`.fit.ChainFit` builds."""
-    if isinstance(a, tuple):
-        return tuple(_key(b) for b in a)
-    if isinstance(a, np.ndarray):
-        return a.dtype.str, a.ndim, a.flags.c_contiguous, a.flags.writeable
-    return type(a)
-
-
 def run_steps(frames, *args):
-    """:func:`follow_steps` (frames, *args), compiled for these argument types with ``frames`` a
-    first-class function (the machine code does not depend on which type's arm_frames it calls,
-    so numba's disk cache serves every process); the compiled kernel is kept per argument types."""
-    key = _key(args)
-    kernel = _compiled.get(key)
-    if kernel is None:
-        from numba import typeof
+    """:func:`follow_steps` (frames, *args), compiled for these argument types with ``frames`` (a
+    type's arm_frames dispatcher) passed as a first-class function
+    (:mod:`shrm.numerics._kernels.first_class`: the machine code does not depend on which type's
+    arm_frames it calls, so numba's disk cache serves every process)."""
+    from ...numerics._kernels.first_class import call_with_frames
 
-        sig = (frames_type(),) + tuple(typeof(a) for a in args)
-        kernel = _compiled[key] = njit(sig, cache=True)(follow_steps.py_func)
-    return kernel(frames, *args)
+    return call_with_frames(follow_steps.py_func, _compiled, frames, args)

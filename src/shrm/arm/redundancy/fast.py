@@ -24,7 +24,7 @@ import numpy as np
 from ...tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, REDUNDANCY_DET_SHARE, REDUNDANCY_FD_STEP,
                            REDUNDANCY_HALVINGS, REDUNDANCY_INFLUENCE, REDUNDANCY_NEWTON_MAX, REDUNDANCY_NEWTON_SHARE,
                            REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_QP_SWEEP_TOL, REDUNDANCY_QP_SWEEPS,
-                           REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX,
+                           REDUNDANCY_FAST_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX,
                            SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER, SCENE_NORM_FLOOR)
 from .layout import body_layout, obstacle_rows, pair_label, pair_list
 
@@ -58,35 +58,20 @@ class _Run:
     """The fixed arrays of one solve and the compiled calls on them."""
 
     def __init__(self, prob, tol_p, tol_o):
-        from ..fk import compiled_frames_kernels
         from . import _kernels as K
 
         arm = prob.arm
         self.K, self.prob, self.tol_p, self.tol_o = K, prob, tol_p, tol_o
-        self.kern = compiled_frames_kernels(arm)
-        self.ang = np.array(arm.twist_angles, float)
-        self.ctw, self.stw = np.cos(self.ang), np.sin(self.ang)
-        n, dof = arm.n, arm.dof
         self.lay = body_layout(prob.body)
-        self.scale = self.lay["scale"]
-        self.h = np.ascontiguousarray((REDUNDANCY_FD_STEP * self.scale).reshape(n, dof))
-        K_obst = obstacle_rows(prob.scene) if prob.scene is not None else np.zeros((0, K.ROW))
-        self.pairs = pair_list(self.lay, len(K_obst), prob.self_collision) if prob.scene is not None else \
-            np.zeros((0, 3), np.int64)
-        self.margin = prob.scene.margin if prob.scene is not None else -np.inf
-        size = float(np.mean(arm.sizes))
-        self.influence = self.margin + REDUNDANCY_INFLUENCE * size
-        self.cull = self.influence
-        self.reach = 4.0 * REDUNDANCY_STEP_MAX * np.asarray(arm.sizes, float)
+        self.__dict__.update(_fixed(prob, self.lay, K))
         self.target = np.eye(4) if not prob.full else np.ascontiguousarray(prob.target, float)
         if not prob.full:
             self.target[:3, 3] = prob.target
         self.rows = 6 if prob.full else 3
         self.quad = quadratic(prob)
-        self.lo, self.hi = np.ascontiguousarray(prob.lo), np.ascontiguousarray(prob.hi)
-        self._arrays(n, dof, K_obst)
+        self._arrays(arm.n, arm.dof)
 
-    def _arrays(self, n, dof, obst):
+    def _arrays(self, n, dof):
         K, L = self.K, self.lay
         A, Np, N = 1 + 2 * dof, len(self.pairs), n * dof
         S, Dn = len(L["smod"]), len(L["dmod"])
@@ -97,7 +82,6 @@ class _Run:
         self.scr = {k: np.zeros(v) for k, v in shapes.items()}
         self.scr["exact"], self.scr["active"] = np.zeros(Np, np.bool_), np.zeros(Np, np.int64)
         self.scr_t = tuple(self.scr[k] for k in K.SCRATCH)
-        self.lay_t = tuple(L[k] for k in K.LAYOUT[:-2]) + (self.pairs, np.ascontiguousarray(obst, float))
 
     def frames(self):
         if self.kern is not None:
@@ -122,6 +106,38 @@ class _Run:
         return st
 
 
+def _fixed(prob, lay, K):
+    """The read-only arrays of a solve that depend on the arm, body, scene and self_collision
+    only (not on the target or the objectives), kept on the body's layout for that scene: the
+    type's kernels, cos/sin of the twist angles, difference steps h (n, dof), pairs and obstacle
+    rows, margin, influence and cull distances (m), reach (n,) m, strokes lo, hi (n, dof) m and
+    the layout tuple of the kernels (inputs only: no kernel writes into them)."""
+    kept = lay["kept_fixed"]
+    key = (id(prob.scene), bool(prob.self_collision))
+    got = kept.get(key)
+    if got is not None and got[0] is prob.scene:
+        return got[1]
+    from ..fk import compiled_frames_kernels
+
+    arm = prob.arm
+    n, dof = arm.n, arm.dof
+    ang = np.array(arm.twist_angles, float)
+    out = dict(kern=compiled_frames_kernels(arm), ang=ang, ctw=np.cos(ang), stw=np.sin(ang), scale=lay["scale"],
+               h=np.ascontiguousarray((REDUNDANCY_FD_STEP * lay["scale"]).reshape(n, dof)))
+    K_obst = obstacle_rows(prob.scene) if prob.scene is not None else np.zeros((0, K.ROW))
+    out["pairs"] = pair_list(lay, len(K_obst), prob.self_collision) if prob.scene is not None else \
+        np.zeros((0, 3), np.int64)
+    out["margin"] = prob.scene.margin if prob.scene is not None else -np.inf
+    out["influence"] = out["cull"] = out["margin"] + REDUNDANCY_INFLUENCE * float(np.mean(arm.sizes))
+    out["reach"] = 4.0 * REDUNDANCY_STEP_MAX * np.asarray(arm.sizes, float)
+    out["lo"], out["hi"] = np.ascontiguousarray(prob.lo), np.ascontiguousarray(prob.hi)
+    out["lay_t"] = tuple(lay[k] for k in K.LAYOUT[:-2]) + (out["pairs"], np.ascontiguousarray(K_obst, float))
+    if len(kept) >= 8:
+        kept.clear()
+    kept[key] = (prob.scene, out)
+    return out
+
+
 def _dets(st, run):
     """Each module's determinant of its scaled leg Jacobian (n,)."""
     n, dof = st.r.shape
@@ -135,7 +151,9 @@ def quadratic(prob):
     out = []
     for o, w, p in prob.objectives:
         c, h = o._centre(prob.arm) if o.name == "strokes" else o._ref(prob.arm)
-        c, h = np.broadcast_arrays(np.asarray(c, float), np.asarray(h, float))
+        c, h = np.asarray(c, float), np.asarray(h, float)
+        if c.shape != h.shape:
+            c, h = np.broadcast_arrays(c, h)
         wl = REDUNDANCY_PRIORITY_RATIO ** prob.levels.index(p)
         out.append((wl * w / (h ** 2 * c.size), c))
     return out
@@ -252,7 +270,7 @@ def iterate(run, q0, max_iter, compiled=None):
         st, new, trust = found
         path.append(st)
         trust = min(2.0 * trust, REDUNDANCY_STEP_MAX)
-        if phase == "objective" and (now - new) / max(abs(now), SCENE_NORM_FLOOR) < REDUNDANCY_REL_IMPROVEMENT:
+        if phase == "objective" and (now - new) / max(abs(now), SCENE_NORM_FLOOR) < REDUNDANCY_FAST_REL_IMPROVEMENT:
             break
     return path
 
@@ -275,7 +293,7 @@ def _iterate_compiled(run, q0, max_iter):
     qc = np.array([np.broadcast_to(c, (n, dof)) for _, c in run.quad]).reshape(-1, n, dof)
     arrays = dict(Qb=run.Qb, ctw=run.ctw, stw=run.stw, Bb=run.Bb, Fb=run.Fb, h=run.h, target=run.target,
                   scale=run.scale, lo=run.lo, hi=run.hi, reach=run.reach, qa=qa, qc=qc, S=np.zeros((N, N)),
-                  Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N))
+                  Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N), x0=np.zeros(N), nz=np.zeros(N))
     prm = np.zeros(trial.PRM)
     prm[[trial.ROWS, trial.FULL, trial.PAIRS]] = run.rows, float(run.prob.full), float(Np > 0)
     prm[[trial.TOL_P, trial.TOL_O, trial.MARGIN, trial.INFLUENCE, trial.CULL]] = (run.tol_p, run.tol_o, run.margin,
@@ -284,7 +302,7 @@ def _iterate_compiled(run, q0, max_iter):
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
     Dp, Ep = np.zeros((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))
     args = (q0, tuple(arrays[k] for k in trial.RUN), run.lay_t, run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
-    count = loop.compiled_iterate(args)(run.kern.arm_frames, *args)
+    count = loop.run_iterate(run.kern.arm_frames, args)
     return [_Kept(Qp[k], Rp[k], Dp[k], Ep[k]) for k in range(count)]
 
 
@@ -303,3 +321,8 @@ def worst(run, st):
         return np.inf, ""
     p = int(np.argmin(st.dist))
     return float(st.dist[p]), pair_label(run.lay, run.pairs, p)
+
+
+def least(st):
+    """The least clearance of a state (m, a lower bound; +inf without pairs)."""
+    return float(st.dist.min()) if st.dist.size else np.inf

@@ -67,7 +67,7 @@ def body_layout(body):
                SBl=np.ascontiguousarray(B, float), srad=np.asarray(body.leg_radius[owner], float),
                dmod=dmod.astype(np.int64), drad=np.asarray(body.platform_radius[dmod], float), names=names,
                scale=np.concatenate([np.where(m.pose_is_length, float(m.size), 1.0) for m in arm.modules]),
-               kept_pairs={})
+               kept_pairs={}, kept_fixed={})
     object.__setattr__(body, "_fast_layout", out)
     return out
 

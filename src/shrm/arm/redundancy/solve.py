@@ -219,7 +219,7 @@ def _solve_fast(prob, start, max_iter):
                                      f"clearest found has {c1:.4g} m ({pair})")
     pe, oe = _errors(prob.target, end)
     return RedundantIK(legs=legs, poses=poses, end_pose=end, status=status, ik=ik,
-                       clearance=c1, clearance_before=fast.worst(run, path[0])[0], worst_pair=pair,
+                       clearance=c1, clearance_before=fast.least(path[0]), worst_pair=pair,
                        before=prob.measures(np.asarray(ik.legs, float), np.asarray(ik.poses, float)),
                        after=prob.measures(legs, poses), iterations=k, position_error=pe, orientation_error=oe,
                        message=msg)

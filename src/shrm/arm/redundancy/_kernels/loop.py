@@ -1,7 +1,8 @@
 """The fast route's whole null-space iteration in one compiled call (:func:`iterate`), the twin
 of :func:`shrm.arm.redundancy.fast.iterate` (the same steps, tests and halvings; module
 docstring there) for a type whose frames are compiled: ``frames`` is the type's ``arm_frames``
-as a first-class function of the fixed signature :func:`frames_type` (:func:`compiled_iterate`),
+as a first-class function of a fixed signature (:func:`run_iterate`,
+:mod:`shrm.numerics._kernels.first_class`),
 so this kernel is compiled once and cached for every type (a closure or a dispatcher argument
 would put a per-process identity into numba's cache key and compile it in every process).
 
@@ -9,35 +10,22 @@ A trial's cheap tests (strokes, determinants, a lower objective) run before its 
 are computed; the order of the tests does not change which trial is accepted.
 """
 import numpy as np
-from numba import njit, types
+from numba import njit
 
-from ....tolerances import REDUNDANCY_HALVINGS, REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR
-from .trial import MARGIN, PAIRS, dets, dmin, legs_kept, merit, penalty, project, qp_step, rescan, state
-
-#: ndim of each argument of the frames' function arm_frames(poses (A, n, dof), cos, sin of the
-#: twist angles (n,), base2world, platform2world (A, n, 4, 4)), all float64, C-contiguous
-FRAMES_SIGNATURE = (3, 1, 1, 4, 4)
-
-
-def frames_type():
-    """The numba type of ``arm_frames`` as a first-class function (:data:`FRAMES_SIGNATURE`)."""
-    return types.FunctionType(types.none(*(types.Array(types.float64, d, "C") for d in FRAMES_SIGNATURE)))
-
+from ....tolerances import REDUNDANCY_HALVINGS, REDUNDANCY_FAST_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR
+from .trial import MARGIN, PAIRS, dets, dmin, legs_kept, merit, penalty, project, qp_direction, qp_scale, rescan, state
 
 _compiled = {}
 
 
-def compiled_iterate(args):
-    """:func:`iterate` compiled for the types of ``args`` (its arguments after ``frames``) with
-    ``frames`` a first-class function; kept per argument types (numba's disk cache serves every
-    process: the machine code does not depend on which type's arm_frames it calls)."""
-    from numba import typeof
+def run_iterate(frames, args):
+    """:func:`iterate` (``frames``: the type's arm_frames dispatcher, passed as a first-class
+    function: :mod:`shrm.numerics._kernels.first_class`) on ``args`` (its other arguments),
+    compiled for their types; numba's disk cache serves every process, the machine code not
+    depending on which type's arm_frames it calls."""
+    from ....numerics._kernels.first_class import call_with_frames
 
-    key = tuple(typeof(a) for a in args)
-    kernel = _compiled.get(key)
-    if kernel is None:
-        kernel = _compiled[key] = njit((frames_type(),) + key, cache=True)(iterate.py_func)
-    return kernel
+    return call_with_frames(iterate.py_func, _compiled, frames, args)
 
 
 @njit(cache=True)
@@ -91,8 +79,9 @@ def iterate(frames, q0, run, lay, cur, tri, prm, max_iter, Qp, Rp, Dp, Ep):
             break
         now = penalty(cur[12], prm[MARGIN], pairs) if clear else merit(run, cur[4])
         found = False
+        big = qp_direction(run, cur, count, prm, clear) if trust >= floor else 0.0
         while trust >= floor:
-            qp_step(run, cur, count, prm, clear, trust)
+            qp_scale(run, big, trust)
             qt = q + dq.reshape(q.shape)
             ok, new, tcount = _trial(frames, qt, run, lay, tri, prm, clear, now, det0, d)
             if ok:
@@ -106,6 +95,6 @@ def iterate(frames, q0, run, lay, cur, tri, prm, max_iter, Qp, Rp, Dp, Ep):
         _record(k, q, cur, run, pairs, Qp, Rp, Dp, Ep)
         k += 1
         trust = min(2.0 * trust, REDUNDANCY_STEP_MAX)
-        if not clear and (now - new) / max(abs(now), SCENE_NORM_FLOOR) < REDUNDANCY_REL_IMPROVEMENT:
+        if not clear and (now - new) / max(abs(now), SCENE_NORM_FLOOR) < REDUNDANCY_FAST_REL_IMPROVEMENT:
             break
     return k

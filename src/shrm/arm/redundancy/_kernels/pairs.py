@@ -6,8 +6,8 @@ k the module, capsule radius) and discs (packed :mod:`.shapes` rows, on body k +
 the arm's base; a point of body b moves with the pose coordinates of modules m < b, at
 V[m, j] + W[m, j] x (x - o_m) per unit rate of coordinate j (:mod:`.kinematics`).  A pair's
 gradient is n^T (dx/dq - dy/dq) at its witnesses (the envelope theorem), n the unit normal from
-y to x.  Pairs whose bounding spheres are farther apart than ``cull`` get that bound (``exact``
-False) and no gradient.
+y to x.  Pairs whose bounding spheres, or a disc's plane (:func:`_plane_gap`), put them farther
+apart than ``cull`` get that bound (``exact`` False) and no gradient.
 """
 import math
 
@@ -125,6 +125,37 @@ def _bound(i, S, SA, SB, srad, D):
     return (D[i - S, P], D[i - S, P + 1], D[i - S, P + 2]), D[i - S, RAD]
 
 
+@njit(cache=True, inline="always")
+def _plane_gap(i, j, is_obst, S, SA, SB, srad, D, cj, rj):
+    """A lower bound (m) of the clearance of pair (i, j) from a disc's plane, -inf where none:
+    a disc i against an obstacle's bounding sphere (centre cj, radius rj), a segment i against
+    a disc j with both ends on one side of its plane, and two discs (disc b lies within
+    R_b sqrt(1 - (n_a . n_b)^2) of its centre along n_a).  A disc's points are no nearer to
+    anything than its plane is, so the bound holds; it culls pairs the bounding spheres of
+    flat discs cannot."""
+    if is_obst:
+        if i < S or not rj < np.inf:
+            return -np.inf
+        d = D[i - S]
+        return abs(d[Q] * (cj[0] - d[P]) + d[Q + 1] * (cj[1] - d[P + 1]) + d[Q + 2] * (cj[2] - d[P + 2])) - rj
+    if j < S:
+        return -np.inf
+    e = D[j - S]
+    if i < S:
+        da = e[Q] * (SA[i, 0] - e[P]) + e[Q + 1] * (SA[i, 1] - e[P + 1]) + e[Q + 2] * (SA[i, 2] - e[P + 2])
+        db = e[Q] * (SB[i, 0] - e[P]) + e[Q + 1] * (SB[i, 1] - e[P + 1]) + e[Q + 2] * (SB[i, 2] - e[P + 2])
+        if not da * db > 0:
+            return -np.inf
+        return min(abs(da), abs(db)) - srad[i]
+    d = D[i - S]
+    c = d[Q] * e[Q] + d[Q + 1] * e[Q + 1] + d[Q + 2] * e[Q + 2]
+    tilt = math.sqrt(max(1.0 - c * c, 0.0))
+    w0, w1, w2 = e[P] - d[P], e[P + 1] - d[P + 1], e[P + 2] - d[P + 2]
+    ga = abs(d[Q] * w0 + d[Q + 1] * w1 + d[Q + 2] * w2) - e[RAD] * tilt
+    gb = abs(e[Q] * w0 + e[Q + 1] * w1 + e[Q + 2] * w2) - d[RAD] * tilt
+    return max(ga, gb)
+
+
 @njit(cache=True)
 def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg, iters_disc, dist, exact, wit):
     """Clearances dist (Np,) (m, lower bounds) of ``pairs`` (Np, 3): (primitive i, j, is
@@ -143,6 +174,8 @@ def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg
         else:
             cj, rj = (sph[j, 0], sph[j, 1], sph[j, 2]), sph[j, 3]
         gap = math.sqrt((sph[i, 0] - cj[0]) ** 2 + (sph[i, 1] - cj[1]) ** 2 + (sph[i, 2] - cj[2]) ** 2) - sph[i, 3] - rj
+        if not gap > cull:
+            gap = max(gap, _plane_gap(i, j, is_obst, S, SA, SB, srad, D, cj, rj))
         if gap > cull:
             dist[p], exact[p] = gap, False
             continue

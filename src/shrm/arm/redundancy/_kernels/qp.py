@@ -139,7 +139,20 @@ def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     """dq (N,) = S y of the QP of the module docstring in a metric's coordinates y: the least
     ||y - yd|| (S = diag(scale) Tm (N, N), x = Tm y the scaled coordinates), its null-space
     part scaled down to |x_i| <= box where it is larger; returns the largest violation left and
-    the sweeps used.  ``rows``: 6 (pose) or 3 (point) task rows."""
+    the sweeps used.  ``rows``: 6 (pose) or 3 (point) task rows.  (:func:`null_space_direction`
+    then :func:`scaled_step`: the box enters only the last.)"""
+    N = C.shape[1]
+    x0, Nz = np.empty(N), np.empty(N)
+    big, worst, used = null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sweeps, tol, x0, Nz)
+    scaled_step(S, x0, Nz, big, box, dq)
+    return worst, used
+
+
+@njit(cache=True)
+def null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sweeps, tol, x0_out, nz_out):
+    """The QP of :func:`null_space_qp` before its box: the task part x0 and the null-space part
+    Nz (N,) of y into x0_out, nz_out; returns (max |Tm Nz|, the largest violation left, the
+    sweeps used)."""
     x0, Nb = _task_split(C[:rows] @ S, e[:rows])
     z = Nb @ (yd - x0)
     A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, S)
@@ -167,11 +180,19 @@ def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     for i in range(A.shape[0]):
         worst = max(worst, bz[i] - Az[i] @ z)
     Nz = np.ascontiguousarray(Nb.T) @ z
-    big = np.max(np.abs(Tm @ Nz))
-    if big > box:   # (the feasible set is convex and holds z = 0 where no row asks for more)
-        Nz *= box / big
-    dq[:] = S @ (x0 + Nz)
-    return worst, used
+    x0_out[:] = x0
+    nz_out[:] = Nz
+    return np.max(np.abs(Tm @ Nz)), worst, used
+
+
+@njit(cache=True)
+def scaled_step(S, x0, Nz, big, box, dq):
+    """dq (N,) = S (x0 + Nz), Nz scaled by box / big where big (max |Tm Nz|) > box (the
+    feasible set is convex and holds Nz = 0 where no row asks for more)."""
+    if big > box:
+        dq[:] = S @ (x0 + Nz * (box / big))
+    else:
+        dq[:] = S @ (x0 + Nz)
 
 
 @njit(cache=True)

@@ -15,14 +15,14 @@ from ....tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, 
                             REDUNDANCY_NEWTON_MAX, REDUNDANCY_NEWTON_SHARE, REDUNDANCY_QP_SWEEP_TOL,
                             REDUNDANCY_QP_SWEEPS, SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER)
 from .evaluate import evaluate, perturbed
-from .qp import gauss_newton_metric, min_norm_step, null_space_qp
+from .qp import gauss_newton_metric, min_norm_step, null_space_direction, scaled_step
 
 #: the entries of ``run``: Qb (1 + 2 dof, n, dof), ctw, stw (n,), Bb, Fb (1 + 2 dof, n, 4, 4)
 #: (the frames' batch); h (n, dof) the difference steps; target (4, 4); scale (N,); lo, hi (n,
 #: dof) m the strokes; reach (n,) m; qa (nq, n, dof) m^-2, qc (nq, n, dof) m the objectives'
-#: quadratic (:func:`shrm.arm.redundancy.fast.quadratic`); S, Tm (N, N), g, yd, dq (N,) scratch
+#: quadratic (:func:`shrm.arm.redundancy.fast.quadratic`); S, Tm (N, N), g, yd, dq, x0, nz (N,) scratch
 RUN = ("Qb", "ctw", "stw", "Bb", "Fb", "h", "target", "scale", "lo", "hi", "reach", "qa", "qc", "S", "Tm", "g", "yd",
-       "dq")
+       "dq", "x0", "nz")
 #: the entries of ``prm``: the task's rows (6 or 3), full (1.0 or 0.0), pairs to check (1.0 or
 #: 0.0), tol_p (m), tol_o (rad), margin, influence, cull (m)
 ROWS, FULL, PAIRS, TOL_P, TOL_O, MARGIN, INFLUENCE, CULL = 0, 1, 2, 3, 4, 5, 6, 7
@@ -95,10 +95,12 @@ def dmin(dist, pairs):
 
 
 @njit(cache=True)
-def qp_step(run, scr, count, prm, clear, trust):
-    """The QP's step into run's dq (N,) (:func:`shrm.arm.redundancy.fast._qp`)."""
+def qp_direction(run, scr, count, prm, clear):
+    """The QP of :func:`shrm.arm.redundancy.fast._qp` at the state ``scr`` before its trust box
+    (:func:`.qp.null_space_direction`, into run's S, x0, nz); returns its max |Tm Nz|.  The
+    trust only scales the result (:func:`qp_scale`), so a line search solves it once."""
     scale, lo, hi, reach, qa, qc = run[7], run[8], run[9], run[10], run[11], run[12]
-    S, Tm, g, yd, dq = run[13], run[14], run[15], run[16], run[17]
+    S, Tm, g, yd, x0, nz = run[13], run[14], run[15], run[16], run[18], run[19]
     r, Jr, e, C, dist, active, G = scr[4], scr[5], scr[6], scr[7], scr[12], scr[15], scr[16]
     n, dof = r.shape
     N = n * dof
@@ -121,8 +123,15 @@ def qp_step(run, scr, count, prm, clear, trust):
     for i in range(count):
         need = prm[MARGIN] + REDUNDANCY_CLEARANCE_SLACK - dist[active[i]]
         bc[i] = need if need > 0 else REDUNDANCY_DAMPER_GAIN * need
-    null_space_qp(C, e, int(prm[ROWS]), S, Tm, yd, G[:count], bc, Jr, r, lo, hi, reach, 2.0 * trust,
-                  REDUNDANCY_QP_SWEEPS, REDUNDANCY_QP_SWEEP_TOL, dq)
+    return null_space_direction(C, e, int(prm[ROWS]), S, Tm, yd, G[:count], bc, Jr, r, lo, hi, reach,
+                                REDUNDANCY_QP_SWEEPS, REDUNDANCY_QP_SWEEP_TOL, x0, nz)[0]
+
+
+@njit(cache=True)
+def qp_scale(run, big, trust):
+    """The QP's step at trust ``trust`` into run's dq (N,), from :func:`qp_direction`'s result
+    (the same bits as solving the QP with that trust)."""
+    scaled_step(run[13], run[18], run[19], big, 2.0 * trust, run[17])
 
 
 @njit(cache=True)

@@ -1,0 +1,106 @@
+"""A type's compiled ``arm_frames`` passed to a kernel as a first-class function, and kernels
+compiled once for it (the fast redundancy loop :mod:`shrm.arm.redundancy._kernels.loop`, the
+follow-the-leader loop :mod:`shrm.arm.follow._steps`).
+
+A kernel that takes the frames' function as an argument of the fixed numba type
+:func:`frames_type` is compiled once and cached on disk for every type: its machine code calls
+the function through an address, whatever type's function it is.  (A closure, or a dispatcher
+typed as itself, would put a per-process identity into numba's cache key and compile the
+kernel again in every process.)
+
+The function is passed as a :class:`FramesHandle`, an object of numba's wrapper-address
+protocol (numba's documentation, "First-class function types"): numba reads its type from
+``_numba_type_`` and its address from ``__wrapper_address__()`` (a few µs per call), where a
+dispatcher passed as the argument is converted to the function type at every call (~50-130 µs
+measured here, more than the rest of a small kernel's call).
+
+Imported only when numba is installed (extra ``fast``).
+"""
+import numpy as np
+from numba import njit, types, typeof
+
+#: ndim of each argument of arm_frames(poses (A, n, dof), cos, sin of the twist angles (n,),
+#: base2world, platform2world (A, n, 4, 4)), all float64, C-contiguous; returns nothing
+FRAMES_SIGNATURE = (3, 1, 1, 4, 4)
+
+
+def frames_signature():
+    """The numba signature of ``arm_frames`` (:data:`FRAMES_SIGNATURE`)."""
+    return types.none(*(types.Array(types.float64, d, "C") for d in FRAMES_SIGNATURE))
+
+
+def frames_type():
+    """The numba type of ``arm_frames`` as a first-class function."""
+    return types.FunctionType(frames_signature())
+
+
+class FramesHandle:
+    """A compiled ``arm_frames`` dispatcher as a first-class function of :func:`frames_type`
+    (the wrapper-address protocol); it keeps the dispatcher, whose machine code it points to."""
+
+    def __init__(self, dispatcher):
+        from numba.experimental.function_type import _get_wrapper_address
+
+        self.dispatcher = dispatcher
+        self._sig = frames_signature()
+        self._numba_type_ = types.FunctionType(self._sig)
+        self._address = _get_wrapper_address(dispatcher, self._sig)
+
+    def __wrapper_address__(self):
+        return self._address
+
+    def signature(self):
+        return self._sig
+
+    def __call__(self, *args):
+        return self.dispatcher(*args)
+
+
+_handles = {}
+
+
+def frames_handle(dispatcher):
+    """The :class:`FramesHandle` of a type's ``arm_frames`` (one per dispatcher, kept)."""
+    h = _handles.get(id(dispatcher))
+    if h is None or h.dispatcher is not dispatcher:
+        h = _handles[id(dispatcher)] = FramesHandle(dispatcher)
+    return h
+
+
+def type_key(a):
+    """A cheap stand-in for ``numba.typeof(a)`` of arrays, scalars and (nested) tuples of them:
+    equal keys give equal numba types."""
+    if isinstance(a, tuple):
+        return tuple(type_key(b) for b in a)
+    if isinstance(a, np.ndarray):
+        return a.dtype.str, a.ndim, a.flags.c_contiguous, a.flags.f_contiguous, a.flags.writeable
+    return type(a)
+
+
+def compiled_with_frames(py_func, cache, args):
+    """``py_func`` (a kernel whose first argument is the frames' function) compiled for the
+    types of ``args`` (its other arguments) with the first a :func:`frames_type`; kept in
+    ``cache`` (a dict) per :func:`type_key` of ``args``, and in numba's disk cache."""
+    key = type_key(args)
+    kernel = cache.get(key)
+    if kernel is None:
+        sig = (frames_type(),) + tuple(typeof(a) for a in args)
+        kernel = cache[key] = njit(sig, cache=True)(py_func)
+    return kernel
+
+
+def call_with_frames(py_func, cache, dispatcher, args):
+    """``py_func(frames_handle(dispatcher), *args)`` compiled (:func:`compiled_with_frames`).
+    The kernel of the last call is tried first, without working out the argument types (numba
+    refuses arguments that do not match its one signature before it runs anything: then the
+    kernel for these types is looked up or compiled)."""
+    handle = frames_handle(dispatcher)
+    last = cache.get(None)
+    if last is not None:
+        try:
+            return last(handle, *args)
+        except TypeError as exc:
+            if "No matching definition" not in str(exc):
+                raise
+    kernel = cache[None] = compiled_with_frames(py_func, cache, args)
+    return kernel(handle, *args)
