@@ -21,8 +21,9 @@ from .shapes import (BC, BOUND, BOX, CAPSULE, HALFSPACE, P, Q, RAD, _box, _unit,
 #: segment (-1: a disc), t of y on its segment (-1: a disc, -2: an obstacle)
 WX, WY, WN, TX, TY = 0, 3, 6, 9, 10
 WIT = 11
-#: 1.  Golden-section iterations per level of a first, coarse nested search (a lower bound within
-#: ~0.03 m per m of radius), refined where that bound is not clear of the influence distance
+#: 1.  Golden-section iterations (per level, nested) of a first, coarse search (a lower bound within
+#: ~0.01 m per m of length, ~0.03 m per m of a disc's radius), refined where that bound is not
+#: clear of the influence distance
 COARSE = 10
 
 
@@ -160,9 +161,11 @@ def _plane_gap(i, j, is_obst, S, SA, SB, srad, D, cj, rj):
 def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg, iters_disc, dist, exact, wit):
     """Clearances dist (Np,) (m, lower bounds) of ``pairs`` (Np, 3): (primitive i, j, is
     obstacle) with j an obstacle row of ``obst`` (K, ROW) or a primitive; witnesses into ``wit``
-    (Np, WIT) where ``exact``; farther than ``cull`` (m) by bounding spheres: that bound.  The
-    nested searches (a disc against a box or a disc) run COARSE iterations first and again with
-    ``iters_disc`` where that lower bound is below ``fine_below`` (m)."""
+    (Np, WIT) where ``exact``; farther than ``cull`` (m) by bounding spheres or a disc's plane:
+    that bound.  The golden-section searches (a segment against a box or a disc, a disc against
+    a box, a capsule or a disc) run COARSE iterations first and again with ``iters_seg`` (or
+    ``iters_disc``, nested) where that lower bound is below ``fine_below`` (m): a pair farther
+    than that keeps its coarse lower bound (it gives no row, and no test compares it)."""
     sph = np.empty((S + D.shape[0], 4))   # each primitive's bounding sphere: centre, radius
     for i in range(sph.shape[0]):
         c, rad = _bound(i, S, SA, SB, srad, D)
@@ -180,18 +183,19 @@ def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg
             dist[p], exact[p] = gap, False
             continue
         exact[p] = True
-        if i < S and is_obst:
-            a, b = (SA[i, 0], SA[i, 1], SA[i, 2]), (SB[i, 0], SB[i, 1], SB[i, 2])
-            dist[p] = _seg_obstacle(obst[j], a, b, srad[i], iters_seg, wit, p)
-            continue
         nested = (i >= S and (not is_obst and j >= S or is_obst and obst[j, 0] == BOX))
+        searched = nested or (is_obst and obst[j, 0] == BOX) or (not is_obst and j >= S) or \
+            (is_obst and i >= S and obst[j, 0] == CAPSULE)
         for rep in range(2):
-            it = iters_seg if not nested else (COARSE if rep == 0 else iters_disc)
-            if is_obst:
+            it = COARSE if searched and rep == 0 else (iters_disc if nested else iters_seg)
+            if i < S and is_obst:
+                a, b = (SA[i, 0], SA[i, 1], SA[i, 2]), (SB[i, 0], SB[i, 1], SB[i, 2])
+                dist[p] = _seg_obstacle(obst[j], a, b, srad[i], it, wit, p)
+            elif is_obst:
                 dist[p] = _disc_obstacle(obst[j], D[i - S], it, wit, p)
             else:
                 dist[p] = _self(i, j, S, SA, SB, srad, D, it, wit, p)
-            if not nested or dist[p] > fine_below:
+            if not searched or dist[p] > fine_below:
                 break
 
 
