@@ -336,8 +336,9 @@ REDUNDANCY_HALVINGS = 6
 REDUNDANCY_REL_IMPROVEMENT = 1e-6
 #: 1 (relative).  The fast route (``method="fast"``) stops when a step improves the weighted
 #: objective by less than this share of its value.  Its Gauss-Newton steps converge linearly
-#: (the objectives keep a residual at their optimum): past this share the remaining steps change
-#: the objective by ~1e-5 relative (measured: docs/redundancy.md "Speed"), at ~0.1 ms each.
+#: (the objectives keep a residual at their optimum): the objective then ends within a median
+#: 1.4e-6 (n = 4) and 2.3e-5 (n = 10) relative of where 1e-6 ends it, 7.4e-4 at most, in 3 and
+#: 6 steps instead of 5 and 10 (150 targets each: docs/redundancy.md "Speed").
 REDUNDANCY_FAST_REL_IMPROVEMENT = 1e-4
 #: m.  The clearance constraints of a null-space step are linear: the step asks for this much
 #: above the margin so that the curvature of the true distance does not put the re-projected
@@ -379,9 +380,10 @@ REDUNDANCY_NEWTON_MAX = 8
 #: the tolerances from the target (so the result is well inside them).
 REDUNDANCY_NEWTON_SHARE = 1e-3
 #: 1.  Golden-section iterations of the compiled distances (:mod:`shrm.arm.redundancy._kernels`):
-#: along a segment 0.618**64 ~ 4e-14 of its length; over a disc, per level 0.618**30 ~ 5e-7 of
-#: its diameter (a lower bound within ~9e-6 m per m of radius).
-SCENE_FAST_GOLDEN_ITER = 64
+#: along a segment 0.618**40 ~ 4e-9 of its length (a lower bound within ~1.3e-9 m on a 0.3 m
+#: leg); over a disc, per level 0.618**30 ~ 5e-7 of its diameter (a lower bound within ~9e-6 m
+#: per m of radius).  Lower bounds: a coarser one only asks for more clearance.
+SCENE_FAST_GOLDEN_ITER = 40
 SCENE_FAST_DISC_GOLDEN_ITER = 30
 #: 1.  A module's pose is refused by the fast route when the determinant of its scaled leg
 #: Jacobian d r / d pose changes sign from the plain solution's or its magnitude falls below

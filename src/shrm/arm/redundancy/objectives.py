@@ -46,12 +46,21 @@ class StrokeCentring(Objective):
     name = "strokes"
 
     def _centre(self, arm):
+        """(c, h) (n, dof) m, kept on the (frozen) arm."""
+        kept = arm.__dict__.get("_stroke_centre")
+        if kept is not None:
+            return kept
         lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
         if np.all(np.isfinite(hi)):
-            return 0.5 * (lo + hi), 0.5 * (hi - lo)
-        if arm.legs is None:
+            out = 0.5 * (lo + hi), 0.5 * (hi - lo)
+        elif arm.legs is None:
             raise ShrmError("arm_ik_redundant: objective 'strokes' needs strokes or nominal legs (arm.legs)")
-        return np.asarray(arm.legs, float), 0.2 * np.asarray(arm.legs, float)
+        else:
+            out = np.asarray(arm.legs, float), 0.2 * np.asarray(arm.legs, float)
+        for a in out:
+            a.flags.writeable = False
+        object.__setattr__(arm, "_stroke_centre", out)
+        return out
 
     def measure(self, arm, legs, poses):
         c, h = self._centre(arm)
