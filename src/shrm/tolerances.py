@@ -68,11 +68,11 @@ SCALE_FLOOR = 1e-300
 #: after SIGMA_MIN_MAX_ITER steps or a step below SIGMA_MIN_STEP_TOL times the iterate.
 SIGMA_MIN_MAX_ITER = 200
 SIGMA_MIN_STEP_TOL = 1e-16
-#: 1 (relative).  The continuation's regularity test passes without the exact sigma_min when
-#: the certified lower bound |det| / sqrt(m) (the climb's start, see
-#: shrm.modules.ups_ps_rps._kernels.singularity._sigma_min_above) is at least the tolerance times
-#: 1 + SIGMA_MIN_BOUND_MARGIN: a margin against rounding far above it (a few 1e-16), far below
-#: the bound's slack on the steps of a path (sigma_min ~0.1 against a tolerance of 1e-6).
+#: 1 (relative).  A compiled continuation's regularity test passes without the exact sigma_min
+#: when the certified lower bound |det| / sqrt(m) (where the sigma_min cubic's climb starts;
+#: a kernel's _sigma_min_above) is at least the tolerance times 1 + SIGMA_MIN_BOUND_MARGIN: a
+#: margin far above rounding (a few 1e-16), far below the bound's slack on the steps of a path
+#: (sigma_min ~0.1 against a tolerance of 1e-6).
 SIGMA_MIN_BOUND_MARGIN = 1e-8
 #: 1.  Sweeps of the one-sided Jacobi SVD (condition numbers); it converges in about 6-10.
 JACOBI_MAX_SWEEPS = 60
