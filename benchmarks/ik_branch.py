@@ -11,7 +11,10 @@ the config and solved by ``shrm.solve_arm`` (all modes by the degree-24 polynomi
 modes by the continuation): its end point must be within 1e-8 m of the IK's.  For
 ``other_branch`` results the modules' poses are given as pose hints instead (what
 ``shrm ik`` prints).  Run for ``branch="working"`` (the default) and ``branch="tracked"`` (the
-rule before: ok on the branch tracked from the start).  Prints one markdown table.
+rule before: ok on the branch tracked from the start).  Prints one markdown table, and the
+time of the working-branch check itself (``shrm.arm.branch.off_working_branch`` on one ok
+result at a time: every module's continuation from home, at least CONTINUATION_STEPS_DEFAULT
+steps; median of ``--repeats`` passes over the results; run with NUMBA_NUM_THREADS=1).
 """
 import argparse
 import dataclasses
@@ -22,8 +25,10 @@ import time
 import numpy as np
 
 import shrm
+from shrm.arm.branch import off_working_branch
 from shrm.arm.ik import STATUS_NAMES
 from shrm.modules.ups_ps_rps.working_mode import continuation
+from shrm.tolerances import CONTINUATION_STEPS_DEFAULT
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: m: the reproduction tolerance of the acceptance
@@ -75,10 +80,26 @@ def run(cfg, sol, T, branch):
     return counts, bad, worst, dt / len(T)
 
 
+def check_time(arm, T, repeats):
+    """(µs per off_working_branch call on one target's result, number of results timed)."""
+    res = shrm.arm_ik(arm, T)
+    ok = np.flatnonzero(res.status_names() == "ok")
+    legs, poses = np.asarray(res.legs)[ok], np.asarray(res.poses)[ok]
+    off_working_branch(arm, legs[:1], poses[:1])  # (compiled)
+    passes = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for t in range(len(ok)):
+            off_working_branch(arm, legs[t:t + 1], poses[t:t + 1])
+        passes.append((time.perf_counter() - t0) / max(len(ok), 1))
+    return 1e6 * float(np.median(passes)), len(ok)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--targets", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=24)
+    ap.add_argument("--repeats", type=int, default=7, help="passes of the check's timing (median)")
     a = ap.parse_args()
     cfg = shrm.load_config(ROOT / "examples" / "paper_limits.toml")
     sol = shrm.solve_arm(cfg)
@@ -91,6 +112,11 @@ def main():
         counts, bad, worst, dt = run(cfg, sol, T, branch)
         text = ", ".join(f"{k} {v}" for k, v in counts.items())
         print(f"| {branch} | {text} | {bad} | {worst:.3g} | {dt * 1e6:.0f} µs |")
+    us, m = check_time(sol.arm, T, a.repeats)
+    n = sol.arm.n
+    print(f"\nworking-branch check (off_working_branch) of {m} ok results, {n} modules each: {us:.1f} µs per call,"
+          f" {us / n:.2f} µs per module, {us / n / CONTINUATION_STEPS_DEFAULT:.3f} µs per continuation step"
+          f" (at most; {CONTINUATION_STEPS_DEFAULT} steps or more per module)")
 
 
 if __name__ == "__main__":
