@@ -42,8 +42,9 @@ ON_BRANCH, OTHER_BRANCH, NO_WORKING_MODE = 0, 1, 2
 
 
 #: the corrector, :func:`.polish._newton` compiled from its own source inline into the step (the
-#: same operations, with the same error model; a call less per step)
-_newton = njit(inline="always")(_newton_call.py_func)
+#: same operations, with the same error model; a call less per step; never compiled on its own,
+#: so its cache entry, named after polish.py's function, stays that function's)
+_newton = njit(cache=True, inline="always")(_newton_call.py_func)
 
 
 @njit(cache=True, inline="always")
