@@ -17,7 +17,7 @@ from the same cos/sin), the regularity test is decided by the certified bound of
 :func:`.singularity._sigma_min_above` (sigma_min itself only where the bound does not decide),
 and the corrector (:func:`.polish._newton`) is compiled inline from its own source: the same
 operations as a step that evaluates everything afresh, so the same poses and codes, bit for bit
-(tests/test_continuation_bound.py; about 1.7 times faster).
+(tests/test_continuation_bound.py; about 1.6 times faster).
 """
 import math
 
