@@ -15,7 +15,7 @@ from numba import njit
 
 from ....tolerances import TRACK_MAX_ITER_DEFAULT, TRACK_MAX_STEP_DEFAULT, TRACK_SING_TOL_DEFAULT
 from ...base import NO_WORKING_MODE, ON_BRANCH, OTHER_BRANCH
-from .._kernels.track import _jacobian, _quaternion, _residual, _rotation_vector, _sigma_min, _solve6, _turn
+from .._kernels.track import _jacobian, _quaternion, _residual, _rotation_vector, _sigma_min, _solve_in_place, _turn
 from ..tolerances import HEXAPOD_NEWTON_RES_STOP, HEXAPOD_NEWTON_STEP_TOL
 from .kin import NK, _det_bound, _dist, _finite6, _module
 from .trial import module_scratch
@@ -50,8 +50,8 @@ def _step(A, Bp, r, x, size, unit, res_stop, sc, Jm):
     for _ in range(TRACK_MAX_ITER_DEFAULT):
         if not res > res_stop:
             break
-        _jacobian(Rb, e, J)
-        if not _solve6(J, f, dx, M):
+        _jacobian(Rb, e, M)
+        if not _solve_in_place(M, f, dx):
             dx[:] = np.nan
         p[0], p[1], p[2] = p[0] + dx[0], p[1] + dx[1], p[2] + dx[2]
         _turn(dx, q, dq)

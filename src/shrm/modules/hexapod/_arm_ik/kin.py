@@ -14,7 +14,7 @@ import math
 
 from numba import njit
 
-from .._kernels.track import _distance, _quaternion, _sigma_min
+from .._kernels.track import _distance_q, _quaternion, _sigma_min
 from ..tolerances import HEXAPOD_SERIES_ANGLE
 
 #: the fields of a module's row of the record K: the quaternion q (w, x, y, z) of the pose's
@@ -114,7 +114,8 @@ def _dist(a, b, size, qa, qb):
     """:func:`..pose.pose_distance` of poses a, b (6,) (m, rad) of a module of ``size`` (m); qa,
     qb (4,) scratch."""
     _quaternion(b[3], b[4], b[5], qb)
-    return _distance(a, b, qb, qa, size)
+    _quaternion(a[3], a[4], a[5], qa)
+    return _distance_q(a, b, qb, qa, size)
 
 
 @njit(cache=True, error_model="numpy")

@@ -38,12 +38,10 @@ def _sigma_min(J, size, M, d):
     return s if s >= 0.0 else _jacobi_sigma_min(J, size, M, d)
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _gram_sigma_min(J, size, M, d):
-    """sqrt of the smallest eigenvalue of G = Js^T Js (Js: J with columns 3..5 over ``size``):
-    G into M, Householder-reduced to a tridiagonal (diagonal d, off-diagonal M[:5, 5]), then
-    :func:`_laguerre_lowest`.  -1 where trace G / lambda_min exceeds HEXAPOD_GRAM_RATIO_MAX (the
-    squared conditioning would show in the result) or Laguerre does not settle."""
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _gram(J, size, G, both):
+    """G = Js^T Js (Js: J (6, 6) with columns 3..5 over ``size``, m) into the lower triangle of
+    G (6, 6), and into the upper one too where ``both``; returns trace G."""
     tr = 0.0
     for a in range(6):
         sa = 1.0 / size if a >= 3 else 1.0
@@ -52,8 +50,20 @@ def _gram_sigma_min(J, size, M, d):
             g = 0.0
             for i in range(6):
                 g += J[i, a] * J[i, b]
-            M[a, b] = M[b, a] = g * (sa * sb)
-        tr += M[a, a]
+            G[a, b] = g * (sa * sb)
+            if both:
+                G[b, a] = G[a, b]
+        tr += G[a, a]
+    return tr
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _gram_sigma_min(J, size, M, d):
+    """sqrt of the smallest eigenvalue of G = Js^T Js (Js: J with columns 3..5 over ``size``):
+    G into M, Householder-reduced to a tridiagonal (diagonal d, off-diagonal M[:5, 5]), then
+    :func:`_laguerre_lowest`.  -1 where trace G / lambda_min exceeds HEXAPOD_GRAM_RATIO_MAX (the
+    squared conditioning would show in the result) or Laguerre does not settle (G: :func:`_gram`)."""
+    tr = _gram(J, size, M, True)
     _tridiagonal(M, d)
     low = d[0]
     for a in range(1, 6):
@@ -201,21 +211,12 @@ def _jacobi_sigma_min(J, size, M, d):
 @nb.njit(cache=True, error_model="numpy")
 def _above(J, size, tau, G):
     """True where sigma_min of J (6, 6) with columns 3..5 over ``size`` is surely above ``tau``
-    (>= 0): the Cholesky factorisation of G - mu I, G = Js^T Js (into G (6, 6), lower triangle
-    overwritten by the factor) and mu = tau**2 + HEXAPOD_SIGMA_SHIFT_EPS eps trace G, runs with
-    positive pivots.  The shift exceeds the rounding of G and of the factorisation (each within
+    (>= 0): the Cholesky factorisation of G - mu I, G = Js^T Js (:func:`_gram`, into G (6, 6),
+    its lower triangle overwritten by the factor) and mu = tau**2 + HEXAPOD_SIGMA_SHIFT_EPS eps
+    trace G, runs with positive pivots.  The shift exceeds the rounding of G and of the factorisation (each within
     ~(6 + 7) 6 eps max_a G_aa in the 2-norm), so then lambda_min(G) > tau**2 exactly, and by
     more than an SVD's rounding.  False: not shown (sigma_min near or below ``tau``)."""
-    tr = 0.0
-    for a in range(6):
-        sa = 1.0 / size if a >= 3 else 1.0
-        for b in range(a + 1):
-            sb = 1.0 / size if b >= 3 else 1.0
-            g = 0.0
-            for i in range(6):
-                g += J[i, a] * J[i, b]
-            G[a, b] = g * (sa * sb)
-        tr += G[a, a]
+    tr = _gram(J, size, G, False)
     mu = tau * tau + HEXAPOD_SIGMA_SHIFT_EPS * _EPS * tr
     for k in range(6):
         s = G[k, k] - mu

@@ -5,8 +5,8 @@ the near-singularity flag of :mod:`.sigma` (sigma_min of the scaled twist-form J
 
 Scratch of one module (allocated once per call, :func:`_scratch`): q (4,) quaternion, p (3,),
 Rb (6, 3) = R b_j, e (6, 3) unit legs, f (6,) residuals, J (6, 6), dx (6,), M (6, 6) the
-elimination's copy, d (6,) squared column norms of the Jacobi sweeps, dq (4,) a step's turn;
-:func:`track` also keeps :data:`TRACK_SCRATCH`.
+Jacobian that the elimination overwrites, d (6,) squared column norms of the Jacobi sweeps, dq
+(4,) a step's turn; :func:`track` also keeps :data:`TRACK_SCRATCH`.
 """
 import math
 
@@ -74,14 +74,12 @@ def _jacobian(Rb, e, J):
         J[j, 5] = Rb[j, 0] * e[j, 1] - Rb[j, 1] * e[j, 0]
 
 
-@nb.njit(cache=True)
-def _solve6(J, f, dx, M):
-    """dx = -J^-1 f by Gaussian elimination with partial pivoting (M: J's copy); False when a
-    pivot is exactly zero."""
+@nb.njit(cache=True, error_model="numpy")
+def _solve_in_place(M, f, dx):
+    """dx = -M^-1 f by Gaussian elimination with partial pivoting, M (6, 6) overwritten by its
+    factors; False when a pivot is exactly zero."""
     for i in range(6):
         dx[i] = -f[i]
-        for k in range(6):
-            M[i, k] = J[i, k]
     for c in range(6):
         piv, big = c, abs(M[c, c])
         for i in range(c + 1, 6):
@@ -90,7 +88,7 @@ def _solve6(J, f, dx, M):
         if not big > 0.0:
             return False
         if piv != c:
-            for k in range(6):
+            for k in range(c, 6):
                 M[c, k], M[piv, k] = M[piv, k], M[c, k]
             dx[c], dx[piv] = dx[piv], dx[c]
         ip = 1.0 / M[c, c]
@@ -119,7 +117,6 @@ def _turn(dx, q, dq):
     q[0], q[1], q[2], q[3] = w / n, x / n, y / n, z / n
 
 
-
 @nb.njit(cache=True, inline="always")
 def _rotation_vector(q, out):
     """The rotation vector of q into out[3], out[4], out[5] (:func:`..geometry.rotation_vector`)."""
@@ -133,11 +130,10 @@ def _rotation_vector(q, out):
         out[3 + a] = sgn * g * q[1 + a]
 
 
-@nb.njit(cache=True)
-def _distance(x0, x, q, q0, size):
+@nb.njit(cache=True, error_model="numpy")
+def _distance_q(x0, x, q, q0, size):
     """max(|p - p0| / size, the angle between q0 and q) (:func:`..pose.pose_distance`) of poses
-    x0, x (6,), q the quaternion of x; q0 (4,) scratch."""
-    _quaternion(x0[3], x0[4], x0[5], q0)
+    x0, x (6,), q0, q (4,) their quaternions."""
     sgn = -1.0 if q[0] * q0[0] + q[1] * q0[1] + q[2] * q0[2] + q[3] * q0[3] < 0 else 1.0
     dm, dp, dd = 0.0, 0.0, 0.0
     for a in range(4):
@@ -169,8 +165,8 @@ def _newton(A, B, r, x0, unit, max_iter, sc, out):
     for _ in range(max_iter if finite else 0):
         if _residual(A, B, r, q, p, Rb, e, f) <= HEXAPOD_NEWTON_RES_STOP * unit:
             break
-        _jacobian(Rb, e, J)
-        if not _solve6(J, f, dx, M):
+        _jacobian(Rb, e, M)
+        if not _solve_in_place(M, f, dx):
             dx[:] = np.nan
         for a in range(3):
             p[a] += dx[a]
@@ -183,19 +179,6 @@ def _newton(A, B, r, x0, unit, max_iter, sc, out):
         out[a] = p[a]
     _rotation_vector(q, out)
     return steps
-
-
-@nb.njit(cache=True, error_model="numpy")
-def _distance_q(x0, x, q, q0, size):
-    """:func:`_distance` with q0 (4,) the quaternion of x0 given."""
-    sgn = -1.0 if q[0] * q0[0] + q[1] * q0[1] + q[2] * q0[2] + q[3] * q0[3] < 0 else 1.0
-    dm, dp, dd = 0.0, 0.0, 0.0
-    for a in range(4):
-        dm += (q[a] - sgn * q0[a]) ** 2
-        dp += (q[a] + sgn * q0[a]) ** 2
-    for a in range(3):
-        dd += (x[a] - x0[a]) ** 2
-    return max(math.sqrt(dd) / size, 4.0 * math.atan2(math.sqrt(dm), math.sqrt(dp)))
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -222,37 +205,6 @@ def _residual_jacobian(A, B, r, q, p, f, M):
         if not abs(f[j]) <= big:
             big = abs(f[j]) if math.isfinite(f[j]) else np.inf
     return big if big < np.inf else np.nan
-
-
-@nb.njit(cache=True, error_model="numpy")
-def _solve_in_place(M, f, dx):
-    """dx = -M^-1 f by Gaussian elimination with partial pivoting, M (6, 6) overwritten by its
-    factors; False when a pivot is exactly zero (:func:`_solve6` without the copy)."""
-    for i in range(6):
-        dx[i] = -f[i]
-    for c in range(6):
-        piv, big = c, abs(M[c, c])
-        for i in range(c + 1, 6):
-            if abs(M[i, c]) > big:
-                piv, big = i, abs(M[i, c])
-        if not big > 0.0:
-            return False
-        if piv != c:
-            for k in range(c, 6):
-                M[c, k], M[piv, k] = M[piv, k], M[c, k]
-            dx[c], dx[piv] = dx[piv], dx[c]
-        ip = 1.0 / M[c, c]
-        for i in range(c + 1, 6):
-            g = M[i, c] * ip
-            for k in range(c + 1, 6):
-                M[i, k] -= g * M[c, k]
-            dx[i] -= g * dx[c]
-    for i in range(5, -1, -1):
-        s = dx[i]
-        for k in range(i + 1, 6):
-            s -= M[i, k] * dx[k]
-        dx[i] = s / M[i, i]
-    return True
 
 
 @nb.njit(cache=True, error_model="numpy")
