@@ -128,10 +128,9 @@ def test_fast_3rps_numpy_frames():
         assert res.status in (NO_CLEARANCE, BLOCKED)
 
 
-def test_fast_clearance_gradients_match_central_differences():
-    # the gradient rows (twists composed from the frames' differences) against central
-    # differences of the compiled clearances themselves, for the pairs within the influence
-    # distance of a pose in the mixed scene (every obstacle kind, discs and legs)
+def mixed_run():
+    """(fast._Run, plain poses q (n, dof)) of one target of the paper arm (leg radius 0.03 m,
+    platform radius 0.3 m) in the mixed scene (every obstacle kind, discs and legs)."""
     from shrm.arm.redundancy import fast
     from shrm.arm.redundancy.objectives import parse_objectives
     from shrm.arm.redundancy.solve import _Problem
@@ -140,8 +139,14 @@ def test_fast_clearance_gradients_match_central_differences():
     t = targets(arm, 1, seed=7)[0]
     prob = _Problem(arm, t, MIXED, body, parse_objectives(["strokes"]), dict(tol_position=None, tol_orientation=1e-9,
                                                                              engine=None), True)
-    run = fast._Run(prob, 1e-10, 1e-9)
-    q = np.asarray(shrm.arm_ik(arm, t, branch="working").poses, float)
+    return fast._Run(prob, 1e-10, 1e-9), np.asarray(shrm.arm_ik(arm, t, branch="working").poses, float)
+
+
+def test_fast_clearance_gradients_match_central_differences():
+    # the gradient rows (twists composed from the frames' differences) against central
+    # differences of the compiled clearances themselves, for the pairs within the influence
+    # distance of a pose in the mixed scene (every obstacle kind, discs and legs)
+    run, q = mixed_run()
     st = run.state(q)
     assert len(st.act) >= 3
     eps = 1e-6

@@ -4,12 +4,10 @@ distances) and tight where it should be; the coarse first search changes no clea
 influence distance (the ones the iteration uses) and keeps the others lower bounds."""
 import numpy as np
 
-import shrm
 from shrm.arm.redundancy._kernels import shapes as SH
 from shrm.arm.redundancy._kernels.pairs import _plane_gap, pair_clearances
 
-from test_redundancy import arm_of, targets
-from test_redundancy_fast import MIXED
+from test_redundancy_fast import mixed_run
 
 
 def _frame(rng):
@@ -88,17 +86,10 @@ def test_plane_gap_is_tight_for_stacked_and_tilted_discs():
 
 
 def test_coarse_first_search_changes_no_near_clearance():
-    from shrm.arm.redundancy import fast
-    from shrm.arm.redundancy.objectives import parse_objectives
-    from shrm.arm.redundancy.solve import _Problem
     from shrm.tolerances import SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER
 
-    arm, body = arm_of("paper_limits.toml", leg_radius=0.03, platform_radius=0.3)
-    t = targets(arm, 1, seed=7)[0]
-    prob = _Problem(arm, t, MIXED, body, parse_objectives(["strokes"]), dict(tol_position=None, tol_orientation=1e-9,
-                                                                             engine=None), True)
-    run = fast._Run(prob, 1e-10, 1e-9)
-    st = run.state(np.asarray(shrm.arm_ik(arm, t, branch="working").poses, float))
+    run, q = mixed_run()
+    st = run.state(q)
     pairs, obst, srad = run.lay_t[8], run.lay_t[9], run.lay_t[5]
     S, scr = len(run.lay_t[2]), run.scr
     Np = len(pairs)

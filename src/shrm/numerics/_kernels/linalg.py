@@ -43,6 +43,19 @@ def _solve3(J, f, dx):
 
 
 @njit(cache=True, inline="always")
+def _invariants3(J):
+    """(det J, t = |J|_F**2, m = the sum of the squared 2x2 minors of J) of a 3x3 matrix (9
+    entries, row-major): the coefficients of det(lambda I - J^T J) (:func:`_sigma_min3_near`)."""
+    a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    t = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
+    m = ((a * e - b * d) ** 2 + (a * f - c * d) ** 2 + (b * f - c * e) ** 2
+         + (a * h - b * g) ** 2 + (a * i - c * g) ** 2 + (b * i - c * h) ** 2
+         + (d * h - e * g) ** 2 + (d * i - f * g) ** 2 + (e * i - f * h) ** 2)
+    return det, t, m
+
+
+@njit(cache=True, inline="always")
 def _sigma_min3_near(J, guess):
     """Smallest singular value of a 3x3 matrix (9 entries, row-major), Newton started near a
     guess of sigma_min**2 (pure number; 0 or NaN: no guess).
@@ -58,12 +71,7 @@ def _sigma_min3_near(J, guess):
     steps (9 on average from d2 / m for the leg Jacobians of a sweep of the paper arm, 4.5 from
     guesses 0.1 % off), not the root beyond the cubic's rounding (tests/test_singularity.py).  All three invariants come from J itself, so a small sigma_min keeps its absolute
     accuracy eps |J| (no squaring of the condition number)."""
-    a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
-    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-    t = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
-    m = ((a * e - b * d) ** 2 + (a * f - c * d) ** 2 + (b * f - c * e) ** 2
-         + (a * h - b * g) ** 2 + (a * i - c * g) ** 2 + (b * i - c * h) ** 2
-         + (d * h - e * g) ** 2 + (d * i - f * g) ** 2 + (e * i - f * h) ** 2)
+    det, t, m = _invariants3(J)
     if not (np.isfinite(det) and np.isfinite(t) and np.isfinite(m)):
         return np.nan
     d2 = det * det

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ....numerics._kernels.linalg import _sigma_min3_near
+from ....numerics._kernels.linalg import _invariants3, _sigma_min3_near
 from ....tolerances import SIGMA_MIN_BOUND_MARGIN
 from .legs import _legs_sq, _legs_sq_jacobian
 
@@ -77,12 +77,7 @@ def _sigma_min_above(J, tol):
     m = s1**2 s2**2 + s1**2 s3**2 + s2**2 s3**2 >= s1**2 s2**2 and |det| = s1 s2 s3.  The
     margin covers any rounding of the comparison.  Not finite invariants, det = 0 or m <= 0:
     False (_sigma_min3_near's own cases)."""
-    a, b, c, d, e, f, g, h, i = J[0], J[1], J[2], J[3], J[4], J[5], J[6], J[7], J[8]
-    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-    t = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + i * i
-    m = ((a * e - b * d) ** 2 + (a * f - c * d) ** 2 + (b * f - c * e) ** 2
-         + (a * h - b * g) ** 2 + (a * i - c * g) ** 2 + (b * i - c * h) ** 2
-         + (d * h - e * g) ** 2 + (d * i - f * g) ** 2 + (e * i - f * h) ** 2)
+    det, t, m = _invariants3(J)
     d2 = det * det
     if not (np.isfinite(det) and np.isfinite(t) and np.isfinite(m)) or d2 == 0.0 or not m > 0.0:
         return False
