@@ -13,7 +13,7 @@
   minimum-norm Newton step;
 - :mod:`.evaluate` -- all of the above at one pose in one call;
 - :mod:`.trial`, :mod:`.loop` -- the whole null-space iteration in one call, the type's frames
-  through a first-class function (a numba ``cfunc``).
+  through a first-class function (:mod:`shrm.numerics._kernels.first_class`).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
