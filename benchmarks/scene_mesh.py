@@ -17,9 +17,10 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_
     os.environ[_v] = "1"
 
 import argparse  # noqa: E402
-import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+
+from run import timed  # noqa: E402  ((median, min) s)
 
 
 def torus(major=1.0, minor=0.3, nu=40, nv=12):
@@ -32,16 +33,6 @@ def torus(major=1.0, minor=0.3, nu=40, nv=12):
     a, b, c, d = i * nv + j, ((i + 1) % nu) * nv + j, ((i + 1) % nu) * nv + (j + 1) % nv, i * nv + (j + 1) % nv
     F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
     return V, F
-
-
-def timed(fn, repeats):
-    fn()
-    t = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        t.append(time.perf_counter() - t0)
-    return 1e3 * float(np.median(t)), 1e3 * float(np.min(t))
 
 
 def coal_route(V, F, a, b, r):
@@ -110,7 +101,7 @@ def main():
           f"{os.getloadavg()[0]:.1f}; max |shrm - coal| {diff}\n")
     print("| route | ms per call (median) | (min) |\n|---|---|---|")
     for name, med, mn in rows:
-        print(f"| {name} | {med:.3f} | ({mn:.3f}) |")
+        print(f"| {name} | {1e3 * med:.3f} | ({1e3 * mn:.3f}) |")  # (ms)
 
 
 if __name__ == "__main__":
