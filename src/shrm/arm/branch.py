@@ -30,13 +30,16 @@ def off_working_branch(arm, legs, poses, check=None, *, engine=None):
     docstring); ``check`` (T,) bool: the rows to check (the others get ON_BRANCH; default all)."""
     legs, poses = np.asarray(legs, float), np.asarray(poses, float)
     T = legs.shape[0]
+    spec = arm.working_modes
+    usual = len(arm.groups) == 1 and all(s is None for s in spec)  # (the usual arm: one call)
+    if check is None and T and usual:
+        return np.asarray(arm.groups[0][0].working_mode_codes(legs, poses, engine=resolve(engine)), np.int8)
     check = np.ones(T, bool) if check is None else np.asarray(check, bool)
     out = np.zeros(legs.shape[:2], np.int8)
     if not check.any():
         return out
     eng = resolve(engine)
-    spec = arm.working_modes
-    if len(arm.groups) == 1 and check.all() and all(s is None for s in spec):  # (the usual arm: one call)
+    if usual and check.all():
         return np.asarray(arm.groups[0][0].working_mode_codes(legs, poses, engine=eng), np.int8)
     rows = np.flatnonzero(check)
     for mod, idx, _ in arm.groups:

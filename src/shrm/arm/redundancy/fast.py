@@ -289,8 +289,9 @@ def _iterate_compiled(run, q0, max_iter):
 
     n, dof = run.prob.arm.n, run.prob.arm.dof
     N, Np = n * dof, len(run.pairs)
-    qa = np.array([np.broadcast_to(a, (n, dof)) for a, _ in run.quad]).reshape(-1, n, dof)
-    qc = np.array([np.broadcast_to(c, (n, dof)) for _, c in run.quad]).reshape(-1, n, dof)
+    qa, qc = np.empty((len(run.quad), n, dof)), np.empty((len(run.quad), n, dof))
+    for i, (a, c) in enumerate(run.quad):
+        qa[i], qc[i] = a, c
     arrays = dict(Qb=run.Qb, ctw=run.ctw, stw=run.stw, Bb=run.Bb, Fb=run.Fb, h=run.h, target=run.target,
                   scale=run.scale, lo=run.lo, hi=run.hi, reach=run.reach, qa=qa, qc=qc, S=np.zeros((N, N)),
                   Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N), x0=np.zeros(N), nz=np.zeros(N))
@@ -298,7 +299,7 @@ def _iterate_compiled(run, q0, max_iter):
     prm[[trial.ROWS, trial.FULL, trial.PAIRS]] = run.rows, float(run.prob.full), float(Np > 0)
     prm[[trial.TOL_P, trial.TOL_O, trial.MARGIN, trial.INFLUENCE, trial.CULL]] = (run.tol_p, run.tol_o, run.margin,
                                                                                   run.influence, run.cull)
-    other = tuple(np.zeros_like(a) for a in run.scr_t)
+    other = tuple(np.zeros(a.shape, a.dtype) for a in run.scr_t)
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
     Dp, Ep = np.zeros((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))
     args = (q0, tuple(arrays[k] for k in trial.RUN), run.lay_t, run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)

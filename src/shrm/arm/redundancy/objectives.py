@@ -64,7 +64,7 @@ class StrokeCentring(Objective):
 
     def measure(self, arm, legs, poses):
         c, h = self._centre(arm)
-        return float(np.mean(((legs - c) / h) ** 2))
+        return _mean(((legs - c) / h) ** 2)
 
     def gradient(self, arm, legs, poses):
         c, h = self._centre(arm)
@@ -88,7 +88,7 @@ class ReferenceShape(Objective):
 
     def measure(self, arm, legs, poses):
         r, L = self._ref(arm)
-        return float(np.mean(((legs - r) / L) ** 2))
+        return _mean(((legs - r) / L) ** 2)
 
     def gradient(self, arm, legs, poses):
         r, L = self._ref(arm)
@@ -155,3 +155,8 @@ def parse_objectives(objectives, reference=None):
             obj = ReferenceShape(reference) if name == "shape" else OBJECTIVES[name]()
         out.append((obj, float(weight), int(prio)))
     return out
+
+
+def _mean(x):
+    """np.mean of an array (its operations: the sum, then one division), as a float."""
+    return float(x.sum()) / x.size

@@ -11,6 +11,9 @@ re-projected pose reaches the target to arm_ik's tolerances, keeps every clearan
 margin (a lower bound of the true one) and lowers the objective; the result is then checked
 against the working branch, stepping back along the accepted poses where it is not.
 """
+import math
+from functools import cached_property
+
 import numpy as np
 
 from ...errors import ShrmError
@@ -32,8 +35,12 @@ class _Problem:
         self.objectives, self.ik_opts, self.self_collision = objectives, ik_opts, self_collision
         self.full = np.ndim(target) == 2
         self.lo, self.hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
-        self.L = np.broadcast_to(arm.sizes[:, None], self.lo.shape)
         self.levels = sorted({p for _, _, p in objectives})
+
+    @cached_property
+    def L(self):
+        """The modules' sizes (n, dof) m, per leg."""
+        return np.broadcast_to(self.arm.sizes[:, None], self.lo.shape)
 
     def frames(self, poses):
         from ..fk import arm_fk_modules
@@ -340,11 +347,14 @@ def _on_branch(prob, path):
 def _errors(target, end):
     """(position error m, orientation error rad) of an end pose from the target: the angle of
     R_target R_end^T."""
+    d = end[:3, 3] - (target if target.shape == (3,) else target[:3, 3])
+    pe = math.sqrt(d.dot(d))  # (np.linalg.norm's operations, without its checks)
     if target.shape == (3,):
-        return float(np.linalg.norm(end[:3, 3] - target)), 0.0
-    E = target[:3, :3] @ end[:3, :3].T
-    s = 0.5 * np.linalg.norm([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
-    return float(np.linalg.norm(end[:3, 3] - target[:3, 3])), float(np.arctan2(s, 0.5 * (np.trace(E) - 1.0)))
+        return pe, 0.0
+    E = (target[:3, :3] @ end[:3, :3].T).tolist()
+    w = np.array([E[2][1] - E[1][2], E[0][2] - E[2][0], E[1][0] - E[0][1]])
+    s = 0.5 * math.sqrt(w.dot(w))
+    return pe, math.atan2(s, 0.5 * ((E[0][0] + E[1][1] + E[2][2]) - 1.0))
 
 
 def _result(prob, ik, legs, poses, end, status, iterations, message):

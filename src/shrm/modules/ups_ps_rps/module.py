@@ -126,7 +126,7 @@ class UpsPsRps(ModuleType):
         """:func:`.branch_codes.working_mode_codes` (compiled under numba)."""
         from .branch_codes import working_mode_codes
 
-        return working_mode_codes(self.L, self.l, legs, poses, engine=engine)
+        return working_mode_codes(self.L, self.l, legs, poses, engine=engine, kept=self.__dict__)
 
     def home_modes(self, legs, *, engine=None):
         """The continuation from home of :func:`.working_mode.continuation` (on_failure "flag"),
