@@ -296,9 +296,9 @@ def _iterate_compiled(run, q0, max_iter):
                   scale=run.scale, lo=run.lo, hi=run.hi, reach=run.reach, qa=qa, qc=qc, S=np.zeros((N, N)),
                   Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N), x0=np.zeros(N), nz=np.zeros(N))
     prm = np.zeros(trial.PRM)
-    prm[[trial.ROWS, trial.FULL, trial.PAIRS]] = run.rows, float(run.prob.full), float(Np > 0)
-    prm[[trial.TOL_P, trial.TOL_O, trial.MARGIN, trial.INFLUENCE, trial.CULL]] = (run.tol_p, run.tol_o, run.margin,
-                                                                                  run.influence, run.cull)
+    prm[trial.ROWS], prm[trial.FULL], prm[trial.PAIRS] = run.rows, float(run.prob.full), float(Np > 0)
+    prm[trial.TOL_P], prm[trial.TOL_O], prm[trial.MARGIN] = run.tol_p, run.tol_o, run.margin
+    prm[trial.INFLUENCE], prm[trial.CULL] = run.influence, run.cull
     other = tuple(np.zeros(a.shape, a.dtype) for a in run.scr_t)
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
     Dp, Ep = np.zeros((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))

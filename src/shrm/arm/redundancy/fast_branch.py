@@ -20,7 +20,7 @@ def on_branch(prob, legs, poses):
     """True when every module of (legs, poses) (n, dof) is on its working branch."""
     from ..branch import off_working_branch
 
-    return not np.any(off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"]))
+    return not off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"]).any()
 
 
 def checked_path(prob, start, iterate, on_branch_index):

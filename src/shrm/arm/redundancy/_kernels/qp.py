@@ -38,8 +38,9 @@ def min_norm_step(C, e, rows, scale, dq):
 
 @njit(cache=True)
 def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
-    """The inequality rows A y >= b in the metric's coordinates y (dq = S y): the clearances and
-    the strokes within ``reach`` (m) of a limit."""
+    """The inequality rows A y >= b in the metric's coordinates y (dq = S y, S (N, N)
+    block-diagonal, one dof x dof block per module: :func:`gauss_newton_metric`'s): the
+    clearances and the strokes within ``reach`` (m) of a limit."""
     n, dof = r.shape
     N = n * dof
     near = 0
@@ -48,8 +49,14 @@ def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
             near += (r[k, i] - lo[k, i] < reach[k]) + (hi[k, i] - r[k, i] < reach[k])
     M = Gc.shape[0] + near
     A, b = np.zeros((M, N)), np.zeros(M)
-    for q in range(Gc.shape[0]):
-        A[q] = Gc[q] @ S
+    for q in range(Gc.shape[0]):  # (Gc[q] @ S, S block-diagonal: its modules' dof x dof blocks)
+        for k in range(n):
+            o = k * dof
+            for j in range(dof):
+                t = 0.0
+                for i in range(dof):
+                    t += Gc[q, o + i] * S[o + i, o + j]
+                A[q, o + j] = t
         b[q] = bc[q]
     m = Gc.shape[0]
     for k in range(n):
@@ -161,28 +168,38 @@ def null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sw
     lam = np.zeros(A.shape[0])
     aa = np.zeros(A.shape[0])
     for i in range(A.shape[0]):
-        aa[i] = Az[i] @ Az[i]
+        aa[i] = _dot(Az, i, Az[i])
     used = 0
     for used in range(1, sweeps + 1):
         change = 0.0
         for i in range(A.shape[0]):
             if aa[i] <= SCENE_NORM_FLOOR:
                 continue
-            new = max(0.0, lam[i] + (bz[i] - Az[i] @ z) / aa[i])
+            new = max(0.0, lam[i] + (bz[i] - _dot(Az, i, z)) / aa[i])
             d = new - lam[i]
             if d != 0.0:
-                z += d * Az[i]
+                for j in range(z.shape[0]):
+                    z[j] += d * Az[i, j]
                 lam[i] = new
                 change = max(change, abs(d) * np.sqrt(aa[i]))
         if change <= tol:
             break
     worst = 0.0
     for i in range(A.shape[0]):
-        worst = max(worst, bz[i] - Az[i] @ z)
+        worst = max(worst, bz[i] - _dot(Az, i, z))
     Nz = np.ascontiguousarray(Nb.T) @ z
     x0_out[:] = x0
     nz_out[:] = Nz
     return np.max(np.abs(Tm @ Nz)), worst, used
+
+
+@njit(cache=True, inline="always")
+def _dot(A, i, z):
+    """Row i of A (m, k) times z (k,): a loop (a BLAS call per row costs more than the row)."""
+    t = 0.0
+    for j in range(z.shape[0]):
+        t += A[i, j] * z[j]
+    return t
 
 
 @njit(cache=True)
