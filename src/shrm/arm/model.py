@@ -235,7 +235,7 @@ class Arm:
         out.flags.writeable = False
         return out
 
-    @property
+    @cached_property
     def dof(self):
         """Columns D of the per-leg arrays (..., n, D): the largest dof of the modules (every
         module's dof on an arm of one dof; the module doc's layout)."""

@@ -54,6 +54,12 @@ class _State:
         return float(np.linalg.norm(self.e[:3])), float(np.linalg.norm(self.e[3:]))
 
 
+#: the scratch arrays whose entries an evaluation writes before it reads them (a pair's witness
+#: and gradient row: only for the pairs it finds exact, and below the influence distance), left
+#: unzeroed: (Np, WIT) and (Np, N), the largest, for Np in the thousands
+_WRITTEN_FIRST = ("wit", "G")
+
+
 class _Run:
     """The fixed arrays of one solve and the compiled calls on them."""
 
@@ -79,7 +85,7 @@ class _Run:
         shapes = dict(V=(n, dof, 3), W=(n, dof, 3), dR=(n, dof, 9), dp=(n, dof, 3), r=(n, dof), Jr=(n, dof, dof),
                       e=(6,), C=(6, N), SA=(S, 3), SB=(S, 3), D=(Dn, K.ROW), o=(n, 3), dist=(Np,), wit=(Np, K.WIT),
                       G=(Np, N))
-        self.scr = {k: np.zeros(v) for k, v in shapes.items()}
+        self.scr = {k: (np.empty if k in _WRITTEN_FIRST else np.zeros)(v) for k, v in shapes.items()}
         self.scr["exact"], self.scr["active"] = np.zeros(Np, np.bool_), np.zeros(Np, np.int64)
         self.scr_t = tuple(self.scr[k] for k in K.SCRATCH)
 
@@ -299,9 +305,10 @@ def _iterate_compiled(run, q0, max_iter):
     prm[trial.ROWS], prm[trial.FULL], prm[trial.PAIRS] = run.rows, float(run.prob.full), float(Np > 0)
     prm[trial.TOL_P], prm[trial.TOL_O], prm[trial.MARGIN] = run.tol_p, run.tol_o, run.margin
     prm[trial.INFLUENCE], prm[trial.CULL] = run.influence, run.cull
-    other = tuple(np.zeros(a.shape, a.dtype) for a in run.scr_t)
+    other = tuple((np.empty if k in _WRITTEN_FIRST else np.zeros)(a.shape, a.dtype)
+                  for k, a in zip(run.K.SCRATCH, run.scr_t))
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
-    Dp, Ep = np.zeros((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))
+    Dp, Ep = np.empty((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))  # (Dp: the rows kept are written)
     args = (q0, tuple(arrays[k] for k in trial.RUN), run.lay_t, run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
     count = loop.run_iterate(run.kern.arm_frames, args)
     return [_Kept(Qp[k], Rp[k], Dp[k], Ep[k]) for k in range(count)]
@@ -320,10 +327,10 @@ def worst(run, st):
     """(least clearance (m, a lower bound; +inf without pairs), its pair's label)."""
     if not st.dist.size:
         return np.inf, ""
-    p = int(np.argmin(st.dist))
+    p = int(st.dist.argmin())
     return float(st.dist[p]), pair_label(run.lay, run.pairs, p)
 
 
 def least(st):
     """The least clearance of a state (m, a lower bound; +inf without pairs)."""
-    return float(st.dist.min()) if st.dist.size else np.inf
+    return float(np.minimum.reduce(st.dist)) if st.dist.size else np.inf

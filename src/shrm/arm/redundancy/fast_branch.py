@@ -13,13 +13,12 @@ would be the start itself or the last iterate is off the working branch.
 """
 import numpy as np
 
+from ..branch import off_working_branch
 from ..ik import OK, arm_ik
 
 
 def on_branch(prob, legs, poses):
     """True when every module of (legs, poses) (n, dof) is on its working branch."""
-    from ..branch import off_working_branch
-
     return not off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"]).any()
 
 

@@ -12,14 +12,27 @@ margin (a lower bound of the true one) and lowers the objective; the result is t
 against the working branch, stepping back along the accepted poses where it is not.
 """
 import math
+from dataclasses import replace
 from functools import cached_property
 
 import numpy as np
 
+from ...engine import resolve
 from ...errors import ShrmError
-from ...tolerances import (IK_ORIENTATION_TOL_DEFAULT, REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_HALVINGS,
-                           REDUNDANCY_MAX_ITER_DEFAULT, REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_REL_IMPROVEMENT,
-                           REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
+from ...scene.body import ArmBody
+from ...scene.load import Scene
+from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_SING_TOL_DEFAULT,
+                           REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_HALVINGS, REDUNDANCY_MAX_ITER_DEFAULT,
+                           REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
+from ..branch import off_working_branch
+from ..fk import arm_fk_modules
+from ..ik import OK, STATUS_NAMES, arm_ik
+from ..ik.options import checked_options
+from ..model import Arm
+from . import fast
+from .closest import closest_clear, start_poses
+from .fast import FAST_OBJECTIVES, serves
+from .fast_branch import checked_path
 from .objectives import parse_objectives
 from .result import BLOCKED, NO_CLEARANCE, RedundantIK
 from .step import prioritised_direction, qp_step, task_jacobian
@@ -43,8 +56,6 @@ class _Problem:
         return np.broadcast_to(self.arm.sizes[:, None], self.lo.shape)
 
     def frames(self, poses):
-        from ..fk import arm_fk_modules
-
         f = arm_fk_modules(self.arm, poses[None])
         return type(f)(f.base2world[0], f.platform2world[0])
 
@@ -113,11 +124,6 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
     -------
     RedundantIK
     """
-    from ...scene.body import ArmBody
-    from ...scene.load import Scene
-    from ..ik import OK, STATUS_NAMES, arm_ik
-    from ..model import Arm
-
     if not isinstance(arm, Arm):
         raise ShrmError(f"{WHERE}: arm must be an Arm, got {type(arm).__name__}")
     if scene is not None and not isinstance(scene, Scene):
@@ -158,10 +164,6 @@ def _with_closest(prob, res, start, max_iter):
     reach the target), the closest clear pose (:mod:`.closest`) in its place: status BLOCKED for
     NO_CLEARANCE, the plain status kept otherwise; ``res`` with the message amended where none
     is found."""
-    from dataclasses import replace
-
-    from .closest import closest_clear, start_poses
-
     if prob.scene is None or res.clearance >= prob.scene.margin:
         return res
     found = closest_clear(prob, [res.poses, start_poses(prob, start)], max_iter)
@@ -183,9 +185,6 @@ def _with_closest(prob, res, start, max_iter):
 
 def _method(prob, method):
     """The route that solves ``prob``: "fast" or "reference" (:func:`arm_ik_redundant`'s ``method``)."""
-    from ...engine import resolve
-    from .fast import FAST_OBJECTIVES, serves
-
     if method not in (None, "fast", "reference"):
         raise ShrmError(f"{WHERE}: method must be None, 'fast' or 'reference', got {method!r}")
     if method == "reference" or (prob.scene is not None and prob.scene.reference_only(method, WHERE)):
@@ -201,12 +200,6 @@ def _solve_fast(prob, start, max_iter):
     """The RedundantIK of the fast route (:mod:`.fast`) from start legs ``start`` (as
     :func:`arm_ik_redundant`'s): the plain solve and the working-branch checks of
     :func:`.fast_branch.checked_path` (the result always checked, the start only where needed)."""
-    from ...tolerances import IK_MAX_ITER_DEFAULT, IK_SING_TOL_DEFAULT
-    from ..ik import STATUS_NAMES
-    from ..ik.options import checked_options
-    from . import fast
-    from .fast_branch import checked_path
-
     opts = checked_options(prob.arm, None, None, prob.ik_opts["tol_position"], prob.ik_opts["tol_orientation"],
                            IK_MAX_ITER_DEFAULT, IK_SING_TOL_DEFAULT)[2]
     run = fast._Run(prob, opts[2], opts[3])
@@ -301,8 +294,6 @@ def _constrained(prob, C, d, legs, clear, trust):
 def _reproject(prob, legs, poses):
     """(legs, poses, end pose) on the exact solution set from trial legs (clipped to the strokes),
     tracked from ``poses``; None where the arm's Newton does not reach the target."""
-    from ..ik import OK, arm_ik
-
     legs = np.clip(legs, prob.lo, prob.hi)
     try:
         r = arm_ik(prob.arm, prob.target, legs, start_poses=poses, branch="tracked", restart=False, **prob.ik_opts)
@@ -335,8 +326,6 @@ def _penalty_value(prob, clear):
 def _on_branch(prob, path):
     """The last accepted iterate whose every module is on its working branch
     (:func:`shrm.arm.branch.off_working_branch`), and its index (the plain solve's is)."""
-    from ..branch import off_working_branch
-
     for k in range(len(path) - 1, 0, -1):
         legs, poses, end = path[k]
         if not np.any(off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"])):

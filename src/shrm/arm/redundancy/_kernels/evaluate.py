@@ -37,15 +37,27 @@ def perturbed(q, h, Qb):
 def evaluate(Bb, Fb, h, target, full, lay, scr, want_pairs, influence, cull, iters_seg, iters_disc):
     """Fill ``scr`` at the poses whose frames are Bb[0], Fb[0] (the rest: the moved poses of
     :func:`perturbed`); with ``want_pairs`` the clearances and the gradient rows of the exact
-    pairs below ``influence`` (m); returns how many rows (``active[:count]``, ``G[:count]``)."""
-    LA, LB, smod, SAl, SBl, srad, dmod, drad, pairs, obst = lay
-    V, W, dR, dp, r, Jr, e, C, SA, SB, D, o, dist, exact, wit, active, G = scr
+    pairs below ``influence`` (m) (:func:`clearances`); returns how many rows (``active[:count]``,
+    ``G[:count]``)."""
+    LA, LB = lay[0], lay[1]
+    V, W, dR, dp, r, Jr, e, C = scr[0], scr[1], scr[2], scr[3], scr[4], scr[5], scr[6], scr[7]
     dof = V.shape[1]
     twists(Bb[0], Fb[0], Bb[1:1 + dof], Fb[1:1 + dof], Bb[1 + dof:], Fb[1 + dof:], h, V, W, dR, dp)
     legs(Bb[0], Fb[0], LA, LB, dR, dp, r, Jr)
     task(Fb[0], target, full, V, W, e, C)
     if not want_pairs:
         return 0
+    return clearances(Bb, Fb, lay, scr, influence, cull, iters_seg, iters_disc)
+
+
+@njit(cache=True)
+def clearances(Bb, Fb, lay, scr, influence, cull, iters_seg, iters_disc):
+    """The part of :func:`evaluate` with ``want_pairs`` after the kinematics: the body, the
+    clearances and the gradient rows, at the frames Bb[0], Fb[0] whose twists (V, W) ``scr``
+    already holds (an evaluation without pairs at the same frames, e.g. the last Newton step's);
+    returns the count of rows."""
+    LA, LB, smod, SAl, SBl, srad, dmod, drad, pairs, obst = lay
+    V, W, dR, dp, r, Jr, e, C, SA, SB, D, o, dist, exact, wit, active, G = scr
     body(Bb[0], Fb[0], smod, SAl, SBl, dmod, drad, SA, SB, D, o)
     pair_clearances(pairs, obst, smod.shape[0], SA, SB, srad, D, cull, influence, iters_seg, iters_disc, dist, exact,
                     wit)

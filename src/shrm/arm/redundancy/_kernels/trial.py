@@ -14,7 +14,7 @@ from numba import njit
 from ....tolerances import (REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_DAMPER_GAIN, REDUNDANCY_DET_SHARE,
                             REDUNDANCY_NEWTON_MAX, REDUNDANCY_NEWTON_SHARE, REDUNDANCY_QP_SWEEP_TOL,
                             REDUNDANCY_QP_SWEEPS, SCENE_FAST_DISC_GOLDEN_ITER, SCENE_FAST_GOLDEN_ITER)
-from .evaluate import evaluate, perturbed
+from .evaluate import clearances, evaluate, perturbed
 from .qp import gauss_newton_metric, min_norm_step, null_space_direction, scaled_step
 
 #: the entries of ``run``: Qb (1 + 2 dof, n, dof), ctw, stw (n,), Bb, Fb (1 + 2 dof, n, 4, 4)
@@ -42,10 +42,12 @@ def state(frames, q, run, lay, scr, prm, pairs):
 
 @njit(cache=True)
 def rescan(run, lay, scr, prm):
-    """The clearances and rows at the frames already in ``run`` (:func:`state` at the same q)."""
-    Bb, Fb, h, target = run[3], run[4], run[5], run[6]
-    return evaluate(Bb, Fb, h, target, prm[FULL] > 0, lay, scr, prm[PAIRS] > 0, prm[INFLUENCE], prm[CULL],
-                    SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER)
+    """The clearances and rows at the frames already in ``run``, whose kinematics ``scr`` holds
+    (:func:`state` at the same q; :func:`project` leaves that state)."""
+    if not prm[PAIRS] > 0:
+        return 0
+    return clearances(run[3], run[4], lay, scr, prm[INFLUENCE], prm[CULL], SCENE_FAST_GOLDEN_ITER,
+                      SCENE_FAST_DISC_GOLDEN_ITER)
 
 
 @njit(cache=True)
