@@ -13,13 +13,13 @@ would be the start itself or the last iterate is off the working branch.
 """
 import numpy as np
 
-from ..branch import off_working_branch
+from .. import branch
 from ..ik import OK, arm_ik
 
 
 def on_branch(prob, legs, poses):
     """True when every module of (legs, poses) (n, dof) is on its working branch."""
-    return not off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"]).any()
+    return not branch.off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"]).any()
 
 
 def checked_path(prob, start, iterate, on_branch_index):

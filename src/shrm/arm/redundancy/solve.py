@@ -24,7 +24,7 @@ from ...scene.load import Scene
 from ...tolerances import (IK_MAX_ITER_DEFAULT, IK_ORIENTATION_TOL_DEFAULT, IK_SING_TOL_DEFAULT,
                            REDUNDANCY_CLEARANCE_SLACK, REDUNDANCY_HALVINGS, REDUNDANCY_MAX_ITER_DEFAULT,
                            REDUNDANCY_PRIORITY_RATIO, REDUNDANCY_REL_IMPROVEMENT, REDUNDANCY_STEP_MAX, SCENE_NORM_FLOOR)
-from ..branch import off_working_branch
+from .. import branch
 from ..fk import arm_fk_modules
 from ..ik import OK, STATUS_NAMES, arm_ik
 from ..ik.options import checked_options
@@ -328,7 +328,7 @@ def _on_branch(prob, path):
     (:func:`shrm.arm.branch.off_working_branch`), and its index (the plain solve's is)."""
     for k in range(len(path) - 1, 0, -1):
         legs, poses, end = path[k]
-        if not np.any(off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"])):
+        if not np.any(branch.off_working_branch(prob.arm, legs[None], poses[None], engine=prob.ik_opts["engine"])):
             return legs, poses, end, k
     return path[0] + (0,)
 
