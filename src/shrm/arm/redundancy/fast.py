@@ -60,6 +60,12 @@ class _State:
 _WRITTEN_FIRST = ("wit", "G")
 
 
+def _scratch(name, shape, dtype=float):
+    """A new scratch array of :data:`._kernels.SCRATCH` entry ``name``: zeroed, or left as it
+    comes where the evaluation writes it first (:data:`_WRITTEN_FIRST`)."""
+    return np.empty(shape, dtype) if name in _WRITTEN_FIRST else np.zeros(shape, dtype)
+
+
 class _Run:
     """The fixed arrays of one solve and the compiled calls on them."""
 
@@ -85,8 +91,8 @@ class _Run:
         shapes = dict(V=(n, dof, 3), W=(n, dof, 3), dR=(n, dof, 9), dp=(n, dof, 3), r=(n, dof), Jr=(n, dof, dof),
                       e=(6,), C=(6, N), SA=(S, 3), SB=(S, 3), D=(Dn, K.ROW), o=(n, 3), dist=(Np,), wit=(Np, K.WIT),
                       G=(Np, N))
-        self.scr = {k: (np.empty if k in _WRITTEN_FIRST else np.zeros)(v) for k, v in shapes.items()}
-        self.scr["exact"], self.scr["active"] = np.zeros(Np, np.bool_), np.zeros(Np, np.int64)
+        self.scr = {k: _scratch(k, v) for k, v in shapes.items()}
+        self.scr["exact"], self.scr["active"] = _scratch("exact", Np, np.bool_), _scratch("active", Np, np.int64)
         self.scr_t = tuple(self.scr[k] for k in K.SCRATCH)
 
     def frames(self):
@@ -305,8 +311,7 @@ def _iterate_compiled(run, q0, max_iter):
     prm[trial.ROWS], prm[trial.FULL], prm[trial.PAIRS] = run.rows, float(run.prob.full), float(Np > 0)
     prm[trial.TOL_P], prm[trial.TOL_O], prm[trial.MARGIN] = run.tol_p, run.tol_o, run.margin
     prm[trial.INFLUENCE], prm[trial.CULL] = run.influence, run.cull
-    other = tuple((np.empty if k in _WRITTEN_FIRST else np.zeros)(a.shape, a.dtype)
-                  for k, a in zip(run.K.SCRATCH, run.scr_t))
+    other = tuple(_scratch(k, a.shape, a.dtype) for k, a in zip(run.K.SCRATCH, run.scr_t))
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
     Dp, Ep = np.empty((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))  # (Dp: the rows kept are written)
     args = (q0, tuple(arrays[k] for k in trial.RUN), run.lay_t, run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
