@@ -83,18 +83,18 @@ def test_kept_branch_constants_give_the_codes_afresh(size):
 
     mod = shrm.UpsPsRps.stack([shrm.UpsPsRps(size * (1.0 + 0.1 * k), size * 0.6) for k in range(3)])
     rng = np.random.default_rng(1)
-    for shape in ((1, 3), (4, 3)):
+    kept = {}  # (one module's: each batch shape its own constants)
+    for shape in ((1, 3), (4, 3), (1, 3)):
         legs = size * rng.uniform(1.1, 1.3, shape + (3,))
         poses, info = continuation(np.broadcast_to(mod.L, shape).ravel(), np.broadcast_to(mod.l, shape).ravel(),
                                    legs.reshape(-1, 3), on_failure="flag", engine="numpy")
         assert not info["failed"].any()
         poses = poses.reshape(legs.shape)
         poses[0, 0, 1] += 0.3  # (one module off its working mode)
-        kept = {}
         got = branch_codes.working_mode_codes(mod.L, mod.l, legs, poses, engine="numba", kept=kept)
         again = branch_codes.working_mode_codes(mod.L, mod.l, legs, poses, engine="numba", kept=kept)
         fresh = branch_codes.working_mode_codes(mod.L, mod.l, legs, poses, engine="numba")
         numpy = branch_codes.working_mode_codes(mod.L, mod.l, legs, poses, engine="numpy")
         assert np.array_equal(got, fresh) and np.array_equal(again, fresh) and np.array_equal(fresh, numpy)
         assert fresh[0, 0] == branch_codes.OTHER_BRANCH and (fresh.ravel()[1:] == branch_codes.ON_BRANCH).all()
-        assert list(kept) == [("_codes_constants", shape)]
+    assert list(kept) == [("_codes_constants", (1, 3)), ("_codes_constants", (4, 3))]
