@@ -97,4 +97,4 @@ def test_kept_branch_constants_give_the_codes_afresh(size):
         numpy = branch_codes.working_mode_codes(mod.L, mod.l, legs, poses, engine="numpy")
         assert np.array_equal(got, fresh) and np.array_equal(again, fresh) and np.array_equal(fresh, numpy)
         assert fresh[0, 0] == branch_codes.OTHER_BRANCH and (fresh.ravel()[1:] == branch_codes.ON_BRANCH).all()
-    assert list(kept) == [("_codes_constants", (1, 3)), ("_codes_constants", (4, 3))]
+    assert list(kept) == ["_codes_constants"] and list(kept["_codes_constants"]) == [(1, 3), (4, 3)]

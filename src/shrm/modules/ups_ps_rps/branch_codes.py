@@ -34,9 +34,10 @@ def working_mode_codes(L, l, legs, poses, engine=None, kept=None):
 def _constants(L, l, shape, kept):
     """(L, l (m,) scaled, the scales (m,) or None, check (m,) all True, tol (m,)) of
     :func:`_compiled_codes` for modules L, l broadcast to ``shape``, scaled by powers of two into
-    [0.25, 2] m (as :func:`.working_mode.continuation`); kept in ``kept`` when given."""
-    key = ("_codes_constants", shape)
-    got = None if kept is None else kept.get(key)
+    [0.25, 2] m (as :func:`.working_mode.continuation`); kept in ``kept["_codes_constants"]``
+    (by shape) when given."""
+    mine = None if kept is None else kept.setdefault("_codes_constants", {})  # {shape: constants}
+    got = None if mine is None else mine.get(shape)
     if got is not None:
         return got
     L = np.broadcast_to(np.asarray(L, float), shape).reshape(-1)
@@ -48,11 +49,10 @@ def _constants(L, l, shape, kept):
         L, l = L * sc, l * sc
     m = L.shape[0]
     out = (np.ascontiguousarray(L), np.ascontiguousarray(l), sc, np.ones(m, bool), np.full(m, RESIDUAL_TOL_DEFAULT))
-    if kept is not None:  # (writeable: the kernel's signature; it only reads them)
-        if len(kept) >= 16:  # (a few shapes: an arm's (1, n), a batch's)
-            for k_ in [k_ for k_ in kept if isinstance(k_, tuple) and k_[:1] == ("_codes_constants",)]:
-                del kept[k_]
-        kept[key] = out
+    if mine is not None:  # (writeable: the kernel's signature; it only reads them)
+        if len(mine) >= 16:  # (a few shapes: an arm's (1, n), a batch's)
+            mine.clear()
+        mine[shape] = out
     return out
 
 
