@@ -181,18 +181,27 @@ def test_fast_compiled_loop_is_the_step_by_step_loop():
 
 
 def test_fast_qp_factors():
-    # the QP's task split (Householder QR of Cs^T) gives the least-norm solution and an
-    # orthonormal null-space basis (as numpy's pinv and the SVD's), also where Cs is rank
-    # deficient (the SVD branch); the metric's Cholesky inverse is numpy's
-    from shrm.arm.redundancy._kernels.qp import _cholesky_inverse, _task_split
+    # the QP's task split (Householder QR of Cs^T, the basis applied, not formed; the SVD where
+    # Cs is rank deficient) gives the least-norm solution (numpy's pinv) and an orthonormal
+    # null-space basis (built here column by column from _to_null, checked against _from_null
+    # and Cs); the metric's Cholesky inverse is numpy's
+    from shrm.arm.redundancy._kernels.qp import _cholesky_inverse, _from_null, _task_split, _to_null, null_dimension
 
     rng = np.random.default_rng(0)
-    for Cs in (rng.normal(size=(6, 15)), np.vstack([rng.normal(size=(5, 15)), np.zeros((1, 15))])):
-        e = rng.normal(size=6)
-        x0, Nb = _task_split(Cs, e)
+    for Cs, full in ((rng.normal(size=(6, 15)), True), (np.vstack([rng.normal(size=(5, 15)), np.zeros((1, 15))]), False),
+                     (rng.normal(size=(3, 15)), True)):
+        e = rng.normal(size=Cs.shape[0])
+        split = _task_split(Cs, e)
+        x0, k = split[0], null_dimension(split)
         rank = np.linalg.matrix_rank(Cs)
-        assert Nb.shape == (15 - rank, 15)
-        assert np.allclose(Nb @ Nb.T, np.eye(15 - rank), atol=1e-12) and np.allclose(Cs @ Nb.T, 0, atol=1e-12)
+        assert split[1] == full and k == 15 - rank
+        Nb, w = np.empty((k, 15)), np.empty(15)
+        for c in range(15):
+            _to_null(split, np.eye(15)[c], w, Nb[:, c])
+        assert np.allclose(Nb @ Nb.T, np.eye(k), atol=1e-12) and np.allclose(Cs @ Nb.T, 0, atol=1e-12)
+        z, back = rng.normal(size=k), np.empty(15)
+        _from_null(split, z, back)
+        assert np.allclose(back, Nb.T @ z, atol=1e-12)
         assert np.allclose(x0, np.linalg.pinv(Cs) @ e, atol=1e-12)
     A = rng.normal(size=(4, 4))
     H = A @ A.T + np.eye(4)

@@ -1,7 +1,8 @@
 """Parts of the fast route that its speed rests on, each checked on its own: the scratch it leaves
 unzeroed is written before it is read (garbage in it changes no bit of a result), the QP's rows
-of a block-diagonal metric equal the dense product (numpy's), and the branch check's constants
-kept on a module give the codes computed afresh."""
+and products of a block-diagonal metric equal the dense ones (numpy's), the Newton step's own
+Cholesky solve is numpy's least-norm solution, and the branch check's constants kept on a module
+give the codes computed afresh."""
 import numpy as np
 import pytest
 
@@ -74,6 +75,53 @@ def test_qp_rows_of_a_block_diagonal_metric_are_the_dense_product():
     A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, S)
     assert A.shape == (M + 1, N) and b[-1] == lo[1, 2] - r[1, 2]
     assert np.allclose(A[-1], Jr[1, 2] @ S[dof:2 * dof], rtol=0, atol=1e-14 * np.abs(S).max() * dof)
+
+
+def test_min_norm_step_is_the_least_norm_solution():
+    # the Newton step onto the task (its own Cholesky solve of the normal matrix): numpy's
+    # pinv solution in the scaled coordinates, for pose (6) and point (3) rows; False for a
+    # rank-deficient task (a zero row) and for a non-finite one
+    from shrm.arm.redundancy._kernels.qp import min_norm_step
+
+    rng = np.random.default_rng(5)
+    N = 12
+    C, e, scale = rng.normal(size=(6, N)), rng.normal(size=6), rng.uniform(0.05, 2.0, N)
+    for rows in (6, 3):
+        dq = np.empty(N)
+        assert min_norm_step(C, e, rows, scale, dq)
+        want = scale * (np.linalg.pinv(C[:rows] * scale) @ e[:rows])
+        assert np.allclose(dq, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+        assert np.allclose(C[:rows] @ dq, e[:rows], atol=1e-12)
+    bad = C.copy()
+    bad[4] = 0.0
+    assert not min_norm_step(bad, e, 6, scale, np.empty(N))
+    bad = C.copy()
+    bad[1, 3] = np.nan
+    assert not min_norm_step(bad, e, 6, scale, np.empty(N))
+
+
+def test_qp_products_of_a_block_diagonal_metric_are_the_dense_ones():
+    # the metric's descent step yd = -Tm^T g, the step S (x0 + f Nz) and max |Tm Nz|, each
+    # block by block: numpy's dense products, to rounding
+    from shrm.arm.redundancy._kernels.qp import _block_max, gauss_newton_metric, scaled_step
+
+    rng = np.random.default_rng(6)
+    n, dof = 4, 3
+    N = n * dof
+    Jr, scale = rng.normal(size=(n, dof, dof)), rng.uniform(0.5, 2.0, N)
+    a2, gr = rng.uniform(0.5, 2.0, (n, dof)), rng.normal(size=(n, dof))
+    S, Tm, g, yd = np.empty((N, N)), np.empty((N, N)), np.empty(N), np.empty(N)
+    gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g, yd)
+    assert np.allclose(yd, -(Tm.T @ g), rtol=0, atol=1e-13 * np.abs(Tm).max() * np.abs(g).max())
+    assert np.array_equal(S, scale[:, None] * Tm)
+    x0, Nz = rng.normal(size=N), rng.normal(size=N)
+    big = np.abs(Tm @ Nz).max()
+    assert np.isclose(_block_max(Tm, dof, Nz), big, rtol=1e-14)
+    for box in (10 * big, 0.5 * big):  # (inside the box: Nz whole; outside: scaled to it)
+        dq = np.empty(N)
+        scaled_step(S, dof, x0, Nz, big, box, dq)
+        want = S @ (x0 + Nz * min(1.0, box / big))
+        assert np.allclose(dq, want, rtol=0, atol=1e-13 * np.abs(S).max() * np.abs(x0 + Nz).max())
 
 
 @pytest.mark.parametrize("size", [1.0, 0.05])  # (inside the unit band; far below it: scaled)

@@ -177,16 +177,17 @@ def _merit(run, legs):
 
 
 def _metric(run, st):
-    """(S, Tm (N, N), gradient in x (N,)): the Gauss-Newton metric of the objective in the scaled
-    coordinates x, H = Jr_s^T diag(2 a) Jr_s = L L^T per module, Tm = L^-T, S = diag(scale) Tm."""
+    """(S, Tm (N, N), the Gauss-Newton step yd (N,) in the metric's coordinates): the
+    Gauss-Newton metric of the objective in the scaled coordinates x, H = Jr_s^T diag(2 a) Jr_s
+    = L L^T per module, Tm = L^-T, S = diag(scale) Tm, yd = -Tm^T (its gradient in x)."""
     n, dof = st.r.shape
     if not run.quad:
         return np.diag(run.scale), np.eye(n * dof), np.zeros(n * dof)
     a2 = sum(2.0 * a for a, _ in run.quad)
     gr = sum(2.0 * a * (st.r - c) for a, c in run.quad)
-    S, Tm, g = np.empty((n * dof, n * dof)), np.empty((n * dof, n * dof)), np.empty(n * dof)
-    run.K.gauss_newton_metric(st.Jr, run.scale, a2, gr, S, Tm, g)
-    return S, Tm, g
+    S, Tm, g, yd = np.empty((n * dof, n * dof)), np.empty((n * dof, n * dof)), np.empty(n * dof), np.empty(n * dof)
+    run.K.gauss_newton_metric(st.Jr, run.scale, a2, gr, S, Tm, g, yd)
+    return S, Tm, yd
 
 
 def _penalty(run, st):
@@ -199,8 +200,9 @@ def _qp(run, st, phase, trust):
     """The QP's step dq (n, dof) (module docstring): towards the Gauss-Newton step of the
     objective (none while clearing), in its metric."""
     n, dof = st.r.shape
-    S, Tm, g = _metric(run, st)
-    yd = -(Tm.T @ g) if phase == "objective" else np.zeros(n * dof)
+    S, Tm, yd = _metric(run, st)
+    if phase != "objective":
+        yd = np.zeros(n * dof)
     rows = st.act
     need = run.margin + REDUNDANCY_CLEARANCE_SLACK - st.dist[rows]
     bc = np.where(need > 0, need, REDUNDANCY_DAMPER_GAIN * need)

@@ -22,17 +22,43 @@ from ....tolerances import REDUNDANCY_RANK_TOL, SCENE_NORM_FLOOR
 
 @njit(cache=True)
 def min_norm_step(C, e, rows, scale, dq):
-    """dq (N,) = scale * Cs^T (Cs Cs^T)^-1 e with Cs = C[:rows] diag(scale); False when Cs Cs^T
-    is singular."""
+    """dq (N,) = scale * Cs^T (Cs Cs^T)^-1 e with Cs = C[:rows] diag(scale) (the normal matrix by
+    its Cholesky factor); False when Cs Cs^T is not finite or not positive definite (a pivot
+    <= 0: singular, or so near it that rounding decides)."""
     N = C.shape[1]
-    Cs = C[:rows] * scale
-    A = Cs @ Cs.T
-    if not np.all(np.isfinite(A)) or np.linalg.det(A) == 0.0:
-        return False
-    y = np.linalg.solve(A, e[:rows].copy())
-    x = Cs.T @ y
-    for i in range(N):
-        dq[i] = scale[i] * x[i]
+    A, y = np.empty((rows, rows)), np.empty(rows)
+    for i in range(rows):
+        for j in range(i + 1):
+            t = 0.0
+            for c in range(N):
+                t += (C[i, c] * scale[c]) * (C[j, c] * scale[c])
+            A[i, j] = t
+    for j in range(rows):  # (A = L L^T, L into A's lower triangle)
+        for i in range(j, rows):
+            t = A[i, j]
+            for m in range(j):
+                t -= A[i, m] * A[j, m]
+            if i == j:
+                if not t > 0.0 or not t < np.inf:
+                    return False
+                A[j, j] = math.sqrt(t)
+            else:
+                A[i, j] = t / A[j, j]
+    for i in range(rows):  # (L w = e, then L^T y = w)
+        t = e[i]
+        for m in range(i):
+            t -= A[i, m] * y[m]
+        y[i] = t / A[i, i]
+    for i in range(rows - 1, -1, -1):
+        t = y[i]
+        for m in range(i + 1, rows):
+            t -= A[m, i] * y[m]
+        y[i] = t / A[i, i]
+    for c in range(N):
+        t = 0.0
+        for i in range(rows):
+            t += (C[i, c] * scale[c]) * y[i]
+        dq[c] = scale[c] * t
     return True
 
 
@@ -60,85 +86,145 @@ def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
         b[q] = bc[q]
     m = Gc.shape[0]
     for k in range(n):
+        o = k * dof
         for i in range(dof):
             for sign, need, use in ((1.0, lo[k, i] - r[k, i], r[k, i] - lo[k, i] < reach[k]),
                                     (-1.0, r[k, i] - hi[k, i], hi[k, i] - r[k, i] < reach[k])):
-                if use:
+                if use:  # (sign Jr[k, i] @ S's rows of module k: its block only)
                     for j in range(dof):
-                        A[m] += sign * Jr[k, i, j] * S[k * dof + j]
+                        f = sign * Jr[k, i, j]
+                        for c in range(dof):
+                            A[m, o + c] += f * S[o + j, o + c]
                     b[m] = need
                     m += 1
     return A, b
 
 
 @njit(cache=True)
-def _householder(A, Q):
-    """Q (N, N) orthogonal and R (upper triangular, into A's top m rows, in place) with A (N, m)
-    = Q R, by Householder reflections (Golub & Van Loan, Matrix Computations, 5.2.2)."""
-    N, m = A.shape
-    Q[:] = 0.0
+def _reflect(Cs, R, V, vn):
+    """The Householder QR of Cs^T (Cs (m, N), m <= N; Golub & Van Loan, Matrix Computations,
+    5.2.1): R (N, m) in place upper triangular in its top m rows, reflector j's vector in V[j:,
+    j] and its squared norm in vn[j] (0: no reflection, the column below j was zero), so that
+    Cs^T = H_0 ... H_{m-1} R with H_j = I - 2 v_j v_j^T / vn[j]."""
+    m, N = Cs.shape
     for i in range(N):
-        Q[i, i] = 1.0
-    v = np.zeros(N)
+        for j in range(m):
+            R[i, j] = Cs[j, i]
     for j in range(m):
         nrm = 0.0
         for i in range(j, N):
-            nrm += A[i, j] * A[i, j]
+            nrm += R[i, j] * R[i, j]
         nrm = math.sqrt(nrm)
+        vn[j] = 0.0
         if nrm == 0.0:
             continue
-        alpha = -nrm if A[j, j] >= 0 else nrm
-        vn = 0.0
+        alpha = -nrm if R[j, j] >= 0 else nrm
+        t = 0.0
         for i in range(j, N):
-            v[i] = A[i, j] - alpha if i == j else A[i, j]
-            vn += v[i] * v[i]
+            V[i, j] = R[i, j] - alpha if i == j else R[i, j]
+            t += V[i, j] * V[i, j]
+        vn[j] = t
         for c in range(j, m):
             t = 0.0
             for i in range(j, N):
-                t += v[i] * A[i, c]
-            f = 2.0 * t / vn
+                t += V[i, j] * R[i, c]
+            f = 2.0 * t / vn[j]
             for i in range(j, N):
-                A[i, c] -= f * v[i]
-        for r in range(N):
-            t = 0.0
-            for i in range(j, N):
-                t += Q[r, i] * v[i]
-            f = 2.0 * t / vn
-            for i in range(j, N):
-                Q[r, i] -= f * v[i]
+                R[i, c] -= f * V[i, j]
+
+
+@njit(cache=True, inline="always")
+def _apply(V, vn, w, transposed):
+    """w (N,) <- Q^T w (``transposed``) or Q w, Q = H_0 ... H_{m-1} (:func:`_reflect`)."""
+    N, m = V.shape
+    for s in range(m):
+        j = s if transposed else m - 1 - s
+        if vn[j] == 0.0:
+            continue
+        t = 0.0
+        for i in range(j, N):
+            t += V[i, j] * w[i]
+        f = 2.0 * t / vn[j]
+        for i in range(j, N):
+            w[i] -= f * V[i, j]
 
 
 @njit(cache=True)
 def _task_split(Cs, e):
-    """(x0 (N,), Nb (N - rank, N)) of the task Cs x = e (Cs (rows, N)): the least-norm
-    solution and an orthonormal basis of the null space, from the QR factors of Cs^T (Cs^T =
-    Q R, so Cs = R^T Q1^T: x0 = Q1 R^-T e, Nb = Q2^T); where R is rank deficient (a diagonal
-    entry below REDUNDANCY_RANK_TOL of the largest), from the SVD of Cs."""
+    """The task Cs x = e (Cs (rows, N)): (x0 (N,), full, V (N, rows), vn (rows,), Nb (k, N)),
+    x0 the least-norm solution, the null space's orthonormal basis either implicit (``full``:
+    the last N - rows columns of Q of the Householder QR Cs^T = Q R, :func:`_reflect`, so Cs =
+    R^T Q1^T and x0 = Q1 R^-T e; :func:`_to_null`, :func:`_from_null` apply it) or, where R is
+    rank deficient (a diagonal entry below REDUNDANCY_RANK_TOL of the largest), the rows Nb of
+    the SVD's V^T beyond the rank."""
     rows, N = Cs.shape
-    R, Q = np.ascontiguousarray(Cs.T), np.empty((N, N))
-    _householder(R, Q)
+    R, V, vn = np.empty((N, rows)), np.zeros((N, rows)), np.empty(rows)
+    _reflect(Cs, R, V, vn)
     big = 0.0
     for i in range(rows):
         big = max(big, abs(R[i, i]))
     full = big > 0
     for i in range(rows):
         full = full and abs(R[i, i]) > big * REDUNDANCY_RANK_TOL
+    x0 = np.zeros(N)
     if full:
-        y = np.empty(rows)
-        for i in range(rows):
+        for i in range(rows):  # (R^T y = e, y into x0's top; then x0 = Q [y; 0])
             t = e[i]
             for m in range(i):
-                t -= R[m, i] * y[m]
-            y[i] = t / R[i, i]
-        return np.ascontiguousarray(Q[:, :rows]) @ y, np.ascontiguousarray(Q[:, rows:].T)
+                t -= R[m, i] * x0[m]
+            x0[i] = t / R[i, i]
+        _apply(V, vn, x0, False)
+        return x0, True, V, vn, np.zeros((0, N))
     U, s, Vt = np.linalg.svd(Cs)
     rank = 0
     for i in range(s.shape[0]):
         rank += s[i] > s[0] * REDUNDANCY_RANK_TOL
-    x0 = np.zeros(N)
     for i in range(rank):
         x0 += Vt[i] * (U[:, i] @ e) / s[i]
-    return x0, np.ascontiguousarray(Vt[rank:])
+    return x0, False, V, vn, np.ascontiguousarray(Vt[rank:])
+
+
+@njit(cache=True)
+def _to_null(split, u, w, out):
+    """out (k,) = Nb u: the null-space coordinates of u (N,) (:func:`_task_split`'s ``split``;
+    w (N,) scratch)."""
+    full, V, vn, Nb = split[1], split[2], split[3], split[4]
+    if full:
+        w[:] = u
+        _apply(V, vn, w, True)
+        rows = V.shape[1]
+        for i in range(out.shape[0]):
+            out[i] = w[rows + i]
+        return
+    for i in range(out.shape[0]):
+        t = 0.0
+        for c in range(u.shape[0]):
+            t += Nb[i, c] * u[c]
+        out[i] = t
+
+
+@njit(cache=True)
+def _from_null(split, z, out):
+    """out (N,) = Nb^T z (:func:`_to_null`'s transpose)."""
+    full, V, vn, Nb = split[1], split[2], split[3], split[4]
+    if full:
+        rows = V.shape[1]
+        for i in range(rows):
+            out[i] = 0.0
+        for i in range(z.shape[0]):
+            out[rows + i] = z[i]
+        _apply(V, vn, out, False)
+        return
+    out[:] = 0.0
+    for i in range(z.shape[0]):
+        for c in range(out.shape[0]):
+            out[c] += Nb[i, c] * z[i]
+
+
+@njit(cache=True)
+def null_dimension(split):
+    """k: the dimension of the task's null space (:func:`_task_split`)."""
+    return split[2].shape[0] - split[2].shape[1] if split[1] else split[4].shape[0]
 
 
 @njit(cache=True)
@@ -151,7 +237,7 @@ def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, swee
     N = C.shape[1]
     x0, Nz = np.empty(N), np.empty(N)
     big, worst, used = null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sweeps, tol, x0, Nz)
-    scaled_step(S, x0, Nz, big, box, dq)
+    scaled_step(S, r.shape[1], x0, Nz, big, box, dq)
     return worst, used
 
 
@@ -159,20 +245,43 @@ def null_space_qp(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, box, swee
 def null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sweeps, tol, x0_out, nz_out):
     """The QP of :func:`null_space_qp` before its box: the task part x0 and the null-space part
     Nz (N,) of y into x0_out, nz_out; returns (max |Tm Nz|, the largest violation left, the
-    sweeps used)."""
-    x0, Nb = _task_split(C[:rows] @ S, e[:rows])
-    z = Nb @ (yd - x0)
+    sweeps used).  S and Tm are block-diagonal (one dof x dof block per module), and the
+    null-space basis is applied, not formed (:func:`_task_split`)."""
+    n, dof = r.shape
+    N = n * dof
+    Cs = np.empty((rows, N))  # (C[:rows] @ S, block by block)
+    for q in range(rows):
+        for k in range(n):
+            o = k * dof
+            for j in range(dof):
+                t = 0.0
+                for i in range(dof):
+                    t += C[q, o + i] * S[o + i, o + j]
+                Cs[q, o + j] = t
+    split = _task_split(Cs, e[:rows])
+    x0 = split[0]
+    kdim = null_dimension(split)
+    w, u, z = np.empty(N), np.empty(N), np.empty(kdim)
+    for c in range(N):
+        u[c] = yd[c] - x0[c]
+    _to_null(split, u, w, z)
     A, b = _rows(Gc, bc, Jr, r, lo, hi, reach, S)
-    Az = A @ np.ascontiguousarray(Nb.T)
-    bz = b - A @ x0
-    lam = np.zeros(A.shape[0])
-    aa = np.zeros(A.shape[0])
-    for i in range(A.shape[0]):
+    M = A.shape[0]
+    Az, bz = np.empty((M, kdim)), np.empty(M)
+    for i in range(M):
+        _to_null(split, A[i], w, Az[i])
+        t = 0.0
+        for c in range(N):
+            t += A[i, c] * x0[c]
+        bz[i] = b[i] - t
+    lam = np.zeros(M)
+    aa = np.zeros(M)
+    for i in range(M):
         aa[i] = _dot(Az, i, Az[i])
     used = 0
     for used in range(1, sweeps + 1):
         change = 0.0
-        for i in range(A.shape[0]):
+        for i in range(M):
             if aa[i] <= SCENE_NORM_FLOOR:
                 continue
             new = max(0.0, lam[i] + (bz[i] - _dot(Az, i, z)) / aa[i])
@@ -185,12 +294,11 @@ def null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sw
         if change <= tol:
             break
     worst = 0.0
-    for i in range(A.shape[0]):
+    for i in range(M):
         worst = max(worst, bz[i] - _dot(Az, i, z))
-    Nz = np.ascontiguousarray(Nb.T) @ z
+    _from_null(split, z, nz_out)
     x0_out[:] = x0
-    nz_out[:] = Nz
-    return np.max(np.abs(Tm @ Nz)), worst, used
+    return _block_max(Tm, dof, nz_out), worst, used
 
 
 @njit(cache=True, inline="always")
@@ -203,20 +311,38 @@ def _dot(A, i, z):
 
 
 @njit(cache=True)
-def scaled_step(S, x0, Nz, big, box, dq):
-    """dq (N,) = S (x0 + Nz), Nz scaled by box / big where big (max |Tm Nz|) > box (the
-    feasible set is convex and holds Nz = 0 where no row asks for more)."""
-    if big > box:
-        dq[:] = S @ (x0 + Nz * (box / big))
-    else:
-        dq[:] = S @ (x0 + Nz)
+def _block_max(Tm, dof, v):
+    """max |Tm v| for Tm (N, N) block-diagonal (dof x dof blocks)."""
+    big = 0.0
+    for o in range(0, v.shape[0], dof):
+        for i in range(dof):
+            t = 0.0
+            for j in range(dof):
+                t += Tm[o + i, o + j] * v[o + j]
+            big = max(big, abs(t))
+    return big
 
 
 @njit(cache=True)
-def gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g):
+def scaled_step(S, dof, x0, Nz, big, box, dq):
+    """dq (N,) = S (x0 + Nz), Nz scaled by box / big where big (max |Tm Nz|) > box (the
+    feasible set is convex and holds Nz = 0 where no row asks for more); S block-diagonal
+    (dof x dof blocks)."""
+    f = box / big if big > box else 1.0
+    for o in range(0, dq.shape[0], dof):
+        for i in range(dof):
+            t = 0.0
+            for j in range(dof):
+                t += S[o + i, o + j] * (x0[o + j] + (Nz[o + j] * f if big > box else Nz[o + j]))
+            dq[o + i] = t
+
+
+@njit(cache=True)
+def gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g, yd):
     """The Gauss-Newton metric of sum a (r - c)^2 in the scaled coordinates x (dq = scale x):
     per module H = Js^T diag(a2) Js (Js = Jr diag(scale)) = L L^T, Tm = L^-T block-diagonal,
-    S = diag(scale) Tm (N, N), and the gradient g (N,) = Js^T gr (gr = 2 a (r - c), (n, dof))."""
+    S = diag(scale) Tm (N, N), the gradient g (N,) = Js^T gr (gr = 2 a (r - c), (n, dof)) and
+    the Gauss-Newton step in the metric's coordinates yd (N,) = -Tm^T g."""
     n, dof = gr.shape
     Tm[:] = 0.0
     Js, H, Li = np.empty((dof, dof)), np.empty((dof, dof)), np.empty((dof, dof))
@@ -243,6 +369,13 @@ def gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g):
             g[k * dof + i] = t
     for i in range(n * dof):
         S[i] = scale[i] * Tm[i]
+    for k in range(n):
+        o = k * dof
+        for i in range(dof):
+            t = 0.0
+            for j in range(dof):
+                t += Tm[o + j, o + i] * g[o + j]
+            yd[o + i] = -t
 
 
 @njit(cache=True)

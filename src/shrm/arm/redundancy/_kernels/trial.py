@@ -112,15 +112,15 @@ def qp_direction(run, scr, count, prm, clear):
         for i in range(N):
             S[i, i], Tm[i, i], g[i] = scale[i], 1.0, 0.0
     else:
-        a2, gr = np.zeros((n, dof)), np.zeros((n, dof))
+        a2, gr = np.zeros((n, dof)), np.zeros((n, dof))  # (the sums of fast._metric, in its order)
         for o in range(qa.shape[0]):
-            a2 += 2.0 * qa[o]
-        for o in range(qa.shape[0]):
-            gr += 2.0 * qa[o] * (r - qc[o])
-        gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g)
-    yd[:] = 0.0
-    if not clear:
-        yd[:] = -(Tm.T @ g)
+            for k in range(n):
+                for i in range(dof):
+                    a2[k, i] += 2.0 * qa[o, k, i]
+                    gr[k, i] += 2.0 * qa[o, k, i] * (r[k, i] - qc[o, k, i])
+        gauss_newton_metric(Jr, scale, a2, gr, S, Tm, g, yd)
+    if clear or qa.shape[0] == 0:
+        yd[:] = 0.0
     bc = np.empty(count)
     for i in range(count):
         need = prm[MARGIN] + REDUNDANCY_CLEARANCE_SLACK - dist[active[i]]
@@ -133,7 +133,7 @@ def qp_direction(run, scr, count, prm, clear):
 def qp_scale(run, big, trust):
     """The QP's step at trust ``trust`` into run's dq (N,), from :func:`qp_direction`'s result
     (the same bits as solving the QP with that trust)."""
-    scaled_step(run[13], run[18], run[19], big, 2.0 * trust, run[17])
+    scaled_step(run[13], run[0].shape[2], run[18], run[19], big, 2.0 * trust, run[17])
 
 
 @njit(cache=True)
