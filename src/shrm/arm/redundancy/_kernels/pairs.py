@@ -166,19 +166,27 @@ def pair_clearances(pairs, obst, S, SA, SB, srad, D, cull, fine_below, iters_seg
     a box, a capsule or a disc) run COARSE iterations first and again with ``iters_seg`` (or
     ``iters_disc``, nested) where that lower bound is below ``fine_below`` (m): a pair farther
     than that keeps its coarse lower bound (it gives no row, and no test compares it)."""
-    sph = np.empty((S + D.shape[0], 4))   # each primitive's bounding sphere: centre, radius
-    for i in range(sph.shape[0]):
+    P, K = S + D.shape[0], obst.shape[0]
+    sph = np.empty((P + K, 4))  # the bounding spheres (centre, radius): the primitives', then the obstacles'
+    for i in range(P):
         c, rad = _bound(i, S, SA, SB, srad, D)
         sph[i, 0], sph[i, 1], sph[i, 2], sph[i, 3] = c[0], c[1], c[2], rad
+    for j in range(K):
+        sph[P + j, 0], sph[P + j, 1], sph[P + j, 2], sph[P + j, 3] = obst[j, BC], obst[j, BC + 1], obst[j, BC + 2], \
+            obst[j, BOUND]
+    for p in range(pairs.shape[0]):  # (first every pair's sphere gap, in a loop without branches)
+        i, j = pairs[p, 0], pairs[p, 1] + P * pairs[p, 2]
+        gap = math.sqrt((sph[i, 0] - sph[j, 0]) ** 2 + (sph[i, 1] - sph[j, 1]) ** 2 + (sph[i, 2] - sph[j, 2]) ** 2) - \
+            sph[i, 3] - sph[j, 3]
+        dist[p] = gap
+        exact[p] = not gap > cull
     for p in range(pairs.shape[0]):
+        if not exact[p]:
+            continue
         i, j, is_obst = pairs[p, 0], pairs[p, 1], pairs[p, 2]
-        if is_obst:
-            cj, rj = (obst[j, BC], obst[j, BC + 1], obst[j, BC + 2]), obst[j, BOUND]
-        else:
-            cj, rj = (sph[j, 0], sph[j, 1], sph[j, 2]), sph[j, 3]
-        gap = math.sqrt((sph[i, 0] - cj[0]) ** 2 + (sph[i, 1] - cj[1]) ** 2 + (sph[i, 2] - cj[2]) ** 2) - sph[i, 3] - rj
-        if not gap > cull:
-            gap = max(gap, _plane_gap(i, j, is_obst, S, SA, SB, srad, D, cj, rj))
+        jj = j + P if is_obst else j
+        cj, rj = (sph[jj, 0], sph[jj, 1], sph[jj, 2]), sph[jj, 3]
+        gap = max(dist[p], _plane_gap(i, j, is_obst, S, SA, SB, srad, D, cj, rj))
         if gap > cull:
             dist[p], exact[p] = gap, False
             continue
