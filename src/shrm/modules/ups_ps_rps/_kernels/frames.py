@@ -4,6 +4,7 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 """
 import math
 
+import numpy as np
 from numba import njit
 
 from ...._numba_cache import guard
@@ -58,20 +59,34 @@ def _chain_step(B, P, a, k, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22, t0, t1,
     return t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22
 
 
+@njit(cache=True, inline="always")
+def _same(x, y):
+    """x and y are the same number, the sign of a zero included (sin(-0.0) is -0.0)."""
+    return x == y and (x != 0.0 or math.copysign(1.0, x) == math.copysign(1.0, y))
+
+
 @njit(cache=True)
 def arm_frames(poses, ctw, stw, B, P):
     """arm.arm_fk for A arms of n modules: poses (A, n, 3), twist rotations Rz(angle_k) as
     cos/sin (n,) -> base2world B and platform2world P (A, n, 4, 4), by the sequential
-    product P_k = P_(k-1) Rz(angle_k) M_k (Eqs. 19-21)."""
+    product P_k = P_(k-1) Rz(angle_k) M_k (Eqs. 19-21).  A module's cos/sin are those of the arm
+    before where its angle is the same (the batches of difference steps move one coordinate at
+    a time: the same numbers, not computed again)."""
+    n = poses.shape[1]
+    tr = np.full((6, n), np.nan)  # each module's last beta, cos, sin, lambda, cos, sin (NaN: none)
     for a in range(poses.shape[0]):
         # running platform frame: rotation Q (3x3) and origin t
         t0, t1, t2 = 0.0, 0.0, 0.0
         Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
-        for k in range(poses.shape[1]):
+        for k in range(n):
             b, lam = poses[a, k, 1], poses[a, k, 2]
+            if not _same(b, tr[0, k]):
+                tr[0, k], tr[1, k], tr[2, k] = b, math.cos(b), math.sin(b)
+            if not _same(lam, tr[3, k]):
+                tr[3, k], tr[4, k], tr[5, k] = lam, math.cos(lam), math.sin(lam)
             t0, t1, t2, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22 = _chain_step(
                 B, P, a, k, Q00, Q01, Q02, Q10, Q11, Q12, Q20, Q21, Q22, t0, t1, t2, ctw[k], stw[k], poses[a, k, 0],
-                math.cos(b), math.sin(b), math.cos(lam), math.sin(lam))
+                tr[1, k], tr[2, k], tr[4, k], tr[5, k])
 
 
 @njit(cache=True)
