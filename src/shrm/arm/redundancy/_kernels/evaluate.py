@@ -17,7 +17,8 @@ from .pairs import gradient_rows, pair_clearances
 LAYOUT = ("LA", "LB", "smod", "SAl", "SBl", "srad", "dmod", "drad", "pairs", "obst")
 #: the entries of ``scr``: V, W (n, dof, 3); dR (n, dof, 9), dp (n, dof, 3); r (n, dof), Jr (n,
 #: dof, dof); e (6,), C (6, N); SA, SB (S, 3), D (Dn, ROW), o (n, 3); dist (Np,), exact (Np,)
-#: bool, wit (Np, WIT); active (Np,) int, G (Np, N)
+#: bool, wit (Np, WIT); active (Np,) int, G (Np, N) (wit and G may come unzeroed: an evaluation
+#: writes a pair's rows before it reads them; shrm.arm.redundancy.fast._WRITTEN_FIRST)
 SCRATCH = ("V", "W", "dR", "dp", "r", "Jr", "e", "C", "SA", "SB", "D", "o", "dist", "exact", "wit", "active", "G")
 
 

@@ -4,8 +4,9 @@ the module's size, angles in rad).
 :func:`min_norm_step` is the Newton step onto the task (the least ||x|| with C dq = e).
 :func:`null_space_qp` is the step of the null-space iteration in a metric's coordinates y
 (dq = S y, x = Tm y; :func:`gauss_newton_metric`): the y nearest a wanted yd with C dq = e
-(equality, solved in a null-space basis from the QR factors of (C S)^T, or its SVD where that is
-rank deficient), the linearised clearances
+(equality, solved in a null-space basis from the Householder QR of (C S)^T, the basis applied by
+its reflectors and never formed, or from the SVD where that is rank deficient), the linearised
+clearances
 Gc dq >= bc and the strokes lo <= r + Jr dq <= hi (rows only for legs within reach of a limit),
 its null-space part then scaled into the box |x_i| <= box; the inequalities by Hildreth's dual
 coordinate ascent (the dual of a least-distance problem is a bound-constrained quadratic; each
