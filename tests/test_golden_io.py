@@ -1,7 +1,10 @@
 """``shrm solve`` gives the outputs recorded before module types became generic (tests/golden/io,
 recorded by its record.py from the code of that time): the tables bit for bit, the JSON bit for
 bit once the keys added since are taken out (every mode's ``transform``, docs in
-:mod:`shrm.io.report`), the errors' one line and exit code the same."""
+:mod:`shrm.io.report`), the errors' one line and exit code the same.  On a CPU whose bits differ
+(tests/golden/record.py's ``platform``), an output passes when it equals that platform's
+recording (tests/golden/io/<platform>/, io_record.py --platform: the outputs that differ, of
+the code recorded, on that platform)."""
 import json
 import pathlib
 import sys
@@ -11,20 +14,7 @@ import pytest
 sys.path.insert(0, str(pathlib.Path(__file__).parent / "golden" / "io"))
 import io_record as record  # noqa: E402  (not "record": tests/golden/record.py is that)
 
-from shrm.io.jsontext import dumps  # noqa: E402
-
-#: the JSON keys added since the recording (every mode's m_i1 -> m_i0, shrm.io.report)
-ADDED_KEYS = {"transform"}
 CASES = [(name, path, variant) for name, path in record.cases() for variant in record.VARIANTS]
-
-
-def _without(x, keys):
-    """``x`` (parsed JSON) without the dict entries named in ``keys``, at any depth."""
-    if isinstance(x, dict):
-        return {k: _without(v, keys) for k, v in x.items() if k not in keys}
-    if isinstance(x, list):
-        return [_without(v, keys) for v in x]
-    return x
 
 
 def _split(text):
@@ -43,11 +33,10 @@ def test_solve_output_is_the_recorded_one(name, path, variant, capsys):
     rc = main(["solve", *record.VARIANTS[variant], str(path)])
     cap = capsys.readouterr()
     err = "".join(line for line in cap.err.splitlines(True) if "compiling the kernels" not in line)
-    code, golden_err, golden_out = _split((record.HERE / f"{name}.{variant}.out").read_text())
-    assert (f"exit {rc}", err) == (code, golden_err)
+    got = record.normalised_json(cap.out) if "json" in variant and rc == 0 else cap.out
+    recorded = [p for p in (record.HERE / f"{name}.{variant}.out", record.platform_dir() / f"{name}.{variant}.out")
+                if p.exists()]
+    assert any((f"exit {rc}", err, got) == _split(p.read_text()) for p in recorded), (
+        f"{name}.{variant}: not the recorded output ({', '.join(p.parent.name + '/' + p.name for p in recorded)})")
     if "json" in variant and rc == 0:
-        doc = json.loads(cap.out)
-        assert dumps(_without(doc, ADDED_KEYS)) + "\n" == golden_out
-        assert all("transform" in m for mod in doc["modules"] for m in mod["assembly_modes"])
-    else:
-        assert cap.out == golden_out
+        assert all("transform" in m for mod in json.loads(cap.out)["modules"] for m in mod["assembly_modes"])

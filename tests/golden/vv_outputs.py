@@ -7,6 +7,11 @@ MuJoCo and Bertini checks (their JSON without wall times), the data of every lin
 text of the arm and assembly-mode figures, and the plotly JSON of the viewer (working state
 only, and an 8-step leg path).  Recorded from the code before viz/ and verify/ were made
 type-generic (issue 25); regenerate only in a commit of its own that says why the bits changed.
+
+The bits depend on the CPU as well as the code (numpy's SIMD loops: tests/golden/record.py's
+``platform``): ``vv_outputs.py --platform`` writes, into vv-<platform>/ beside vv/, this
+machine's outputs that differ from vv/'s, made by the code on PYTHONPATH (not src/: the
+recording's code, its commit in the commit message), and the test accepts either.
 """
 import json
 import pathlib
@@ -91,7 +96,23 @@ def outputs(names=None):
     return {k: f() for k, f in makers.items() if names is None or k in names}
 
 
+def platform_target():
+    """This machine's folder of the outputs that differ from vv/'s: vv-<platform>."""
+    import record
+
+    return HERE / f"vv-{record.platform()}"
+
+
 if __name__ == "__main__":
+    if "--platform" in sys.argv[1:]:
+        sys.path.insert(0, str(HERE))
+        where = platform_target()
+        for name, text in outputs().items():
+            if (TARGET / name).read_text(encoding="utf-8") != text:
+                where.mkdir(exist_ok=True)
+                (where / name).write_text(text, encoding="utf-8")
+                print(where.name, name, len(text))
+        sys.exit(0)
     sys.path.insert(0, str(ROOT / "src"))
     TARGET.mkdir(exist_ok=True)
     for name, text in outputs().items():

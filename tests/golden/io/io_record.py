@@ -1,7 +1,12 @@
 """Record the golden outputs of ``shrm solve`` (tables, --json, --certify, both) that
 tests/test_golden_io.py compares with: ``python tests/golden/io/io_record.py`` from the repository
 root, with the code to record on PYTHONPATH.  The files were recorded before module types became
-generic (the round "a module type is a folder"); record again only for an intended change."""
+generic (the round "a module type is a folder"); record again only for an intended change.
+
+The bits of the certified radii depend on the CPU as well as the code (numpy's SIMD loops:
+tests/golden/record.py's ``platform``): ``io_record.py --platform`` writes, into
+``<platform>/`` here, this machine's outputs that differ from the recorded ones, made by the
+code on PYTHONPATH (the recording's code: its commit in the commit message)."""
 import pathlib
 import subprocess
 import sys
@@ -26,13 +31,51 @@ def run(path, flags):
     return p.returncode, p.stdout, err
 
 
-def main():
+#: the JSON keys added since the recording (every mode's m_i1 -> m_i0, shrm.io.report)
+ADDED_KEYS = {"transform"}
+
+
+def without(x, keys):
+    """``x`` (parsed JSON) without the dict entries named in ``keys``, at any depth."""
+    if isinstance(x, dict):
+        return {k: without(v, keys) for k, v in x.items() if k not in keys}
+    if isinstance(x, list):
+        return [without(v, keys) for v in x]
+    return x
+
+
+def normalised_json(text):
+    """``shrm solve --json`` output as tests/test_golden_io.py compares it: without ADDED_KEYS,
+    written by shrm's own JSON writer."""
+    import json
+
+    from shrm.io.jsontext import dumps
+
+    return dumps(without(json.loads(text), ADDED_KEYS)) + "\n"
+
+
+def platform_dir():
+    """This machine's folder of outputs: <platform> (tests/golden/record.py's ``platform``)."""
+    sys.path.insert(0, str(HERE.parent))
+    import record
+
+    return HERE / record.platform()
+
+
+def main(platform=False):
+    where = platform_dir() if platform else HERE
     for name, path in cases():
         for variant, flags in VARIANTS.items():
             rc, out, err = run(path, flags)
-            (HERE / f"{name}.{variant}.out").write_text(f"exit {rc}\n{err}---\n{out}")
-            print(name, variant, rc, flush=True)
+            if platform and "json" in variant and rc == 0:  # (as the test compares it: without the keys added since)
+                out = normalised_json(out)
+            text = f"exit {rc}\n{err}---\n{out}"
+            if platform and (HERE / f"{name}.{variant}.out").read_text() == text:
+                continue  # (a platform keeps only the outputs that differ)
+            where.mkdir(exist_ok=True)
+            (where / f"{name}.{variant}.out").write_text(text)
+            print(where.name, name, variant, rc, flush=True)
 
 
 if __name__ == "__main__":
-    main()
+    main(platform="--platform" in sys.argv[1:])
