@@ -101,9 +101,10 @@ def test_cli_outputs_are_golden(records):
         p = subprocess.run([sys.executable, "-m", "shrm", "solve", str(root / "examples" / "paper.toml"), *extra],
                            capture_output=True, text=True, check=True, cwd=root)
         out[key] = p.stdout
-    # the JSON's keys added since these records (every mode's transform: tests/test_golden_io.py)
+    # the JSON's keys added since these records (every mode's transform: tests/golden/io/io_record.py)
     # are taken out; the numbers parse to the same doubles or the text differs
-    from test_golden_io import ADDED_KEYS, _without
+    sys.path.insert(0, str(HERE / "golden" / "io"))
+    from io_record import ADDED_KEYS, without as _without
 
     def same_output(rec):
         return (out["cli_text"] == str(rec["cli_text"])

@@ -3,9 +3,9 @@
 tests/golden/vv/ holds them as recorded from the code before viz/ and verify/ were made
 type-generic (tests/golden/vv_outputs.py): the MJCF text, the OpenSees, MuJoCo and Bertini
 checks, the arm and mode figures' plotted data and the viewer's plotly JSON.  Each must come
-out equal, character for character (floats written by repr: equal bits), to vv/'s or, on a CPU
-whose bits differ, to that platform's recording of the same code (vv-<platform>/, where there
-is one: tests/golden/vv_outputs.py --platform).
+out equal, character for character (floats written by repr: equal bits), to vv/'s or, as the bits
+depend on the CPU, to one platform's recording of the same code (vv-<platform>/:
+tests/golden/vv_outputs.py --platform), as tests/test_golden.py does.
 """
 import importlib.util
 import sys
@@ -30,9 +30,9 @@ def _needs(name):
 def test_output_equals_the_recording(name):
     _needs(name)
     got = vv_outputs.outputs([name])[name]
-    recorded = [p for p in (vv_outputs.TARGET / name, vv_outputs.platform_target() / name) if p.exists()]
+    recorded = [p for p in (vv_outputs.TARGET / name, *vv_outputs.HERE.glob(f"vv-*/{name}")) if p.exists()]
     assert any(got == p.read_text(encoding="utf-8") for p in recorded), \
-        f"{name}: not the recorded output ({', '.join(p.parent.name + '/' + p.name for p in recorded)})"
+        f"{name} on {vv_outputs.platform_target().name}: not the recorded output ({', '.join(p.parent.name + '/' + p.name for p in recorded)})"
 
 
 def test_every_output_is_recorded():
