@@ -63,6 +63,19 @@ def min_norm_step(C, e, rows, scale, dq):
     return True
 
 
+@njit(cache=True, inline="always")
+def _row_by_blocks(G, q, S, dof, out):
+    """out[q] = G[q] @ S for S (N, N) block-diagonal, one dof x dof block per module (the
+    metric's S: :func:`gauss_newton_metric`), block by block."""
+    for k in range(S.shape[0] // dof):
+        o = k * dof
+        for j in range(dof):
+            t = 0.0
+            for i in range(dof):
+                t += G[q, o + i] * S[o + i, o + j]
+            out[q, o + j] = t
+
+
 @njit(cache=True)
 def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
     """The inequality rows A y >= b in the metric's coordinates y (dq = S y, S (N, N)
@@ -76,14 +89,8 @@ def _rows(Gc, bc, Jr, r, lo, hi, reach, S):
             near += (r[k, i] - lo[k, i] < reach[k]) + (hi[k, i] - r[k, i] < reach[k])
     M = Gc.shape[0] + near
     A, b = np.zeros((M, N)), np.zeros(M)
-    for q in range(Gc.shape[0]):  # (Gc[q] @ S, S block-diagonal: its modules' dof x dof blocks)
-        for k in range(n):
-            o = k * dof
-            for j in range(dof):
-                t = 0.0
-                for i in range(dof):
-                    t += Gc[q, o + i] * S[o + i, o + j]
-                A[q, o + j] = t
+    for q in range(Gc.shape[0]):
+        _row_by_blocks(Gc, q, S, dof, A)
         b[q] = bc[q]
     m = Gc.shape[0]
     for k in range(n):
@@ -250,15 +257,9 @@ def null_space_direction(C, e, rows, S, Tm, yd, Gc, bc, Jr, r, lo, hi, reach, sw
     null-space basis is applied, not formed (:func:`_task_split`)."""
     n, dof = r.shape
     N = n * dof
-    Cs = np.empty((rows, N))  # (C[:rows] @ S, block by block)
+    Cs = np.empty((rows, N))  # (C[:rows] @ S)
     for q in range(rows):
-        for k in range(n):
-            o = k * dof
-            for j in range(dof):
-                t = 0.0
-                for i in range(dof):
-                    t += C[q, o + i] * S[o + i, o + j]
-                Cs[q, o + j] = t
+        _row_by_blocks(C, q, S, dof, Cs)
     split = _task_split(Cs, e[:rows])
     x0 = split[0]
     kdim = null_dimension(split)
