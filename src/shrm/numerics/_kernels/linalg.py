@@ -1,5 +1,6 @@
 """Compiled small linear algebra: 3x3 solves with the regularity test, sigma_min of a 3x3
-matrix, 2-norm condition numbers by one-sided Jacobi SVD, small solves with partial pivoting.
+matrix, 2-norm condition numbers by one-sided Jacobi SVD, small solves with partial pivoting, the
+solve of a Cholesky factor (the normal equations of the arm IK steps and the redundancy QP).
 
 Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:`shrm.conventions`.
 """
@@ -251,3 +252,19 @@ def solve_small(A, B, X):
         if not _gesv(A, B, X, m, M):
             return False
     return True
+
+
+@njit(cache=True, error_model="numpy")
+def cholesky_solve(A, m, rhs, y):
+    """y (m,) = (G G^T)^-1 rhs for the Cholesky factor G in A's lower triangle (m x m; the rest
+    of A is not read): G w = rhs, then G^T y = w (y may not alias rhs)."""
+    for a in range(m):
+        s = rhs[a]
+        for q in range(a):
+            s -= A[a, q] * y[q]
+        y[a] = s / A[a, a]
+    for a in range(m - 1, -1, -1):
+        s = y[a]
+        for q in range(a + 1, m):
+            s -= A[q, a] * y[q]
+        y[a] = s / A[a, a]

@@ -18,6 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ....numerics._kernels.linalg import cholesky_solve
 from ....tolerances import REDUNDANCY_RANK_TOL, SCENE_NORM_FLOOR
 
 
@@ -45,16 +46,7 @@ def min_norm_step(C, e, rows, scale, dq):
                 A[j, j] = math.sqrt(t)
             else:
                 A[i, j] = t / A[j, j]
-    for i in range(rows):  # (L w = e, then L^T y = w)
-        t = e[i]
-        for m in range(i):
-            t -= A[i, m] * y[m]
-        y[i] = t / A[i, i]
-    for i in range(rows - 1, -1, -1):
-        t = y[i]
-        for m in range(i + 1, rows):
-            t -= A[m, i] * y[m]
-        y[i] = t / A[i, i]
+    cholesky_solve(A, rows, e, y)
     for c in range(N):
         t = 0.0
         for i in range(rows):
@@ -335,7 +327,7 @@ def scaled_step(S, dof, x0, Nz, big, box, dq):
         for i in range(dof):
             t = 0.0
             for j in range(dof):
-                t += S[o + i, o + j] * (x0[o + j] + (Nz[o + j] * f if big > box else Nz[o + j]))
+                t += S[o + i, o + j] * (x0[o + j] + Nz[o + j] * f)  # (f = 1.0: Nz exactly)
             dq[o + i] = t
 
 

@@ -13,8 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ....numerics._kernels.linalg import cholesky_solve
 from ....tolerances import IK_ACTIVE_SET_PASSES, IK_DAMPING, IK_LIMIT_GAIN, IK_LIMIT_MARGIN
-from ...ups_ps_rps._kernels.arm_ik.normal import _chol_solve
 
 
 @njit(cache=True, error_model="numpy")
@@ -58,7 +58,7 @@ def _min_norm_step(C, w, free, e, m, A, y, dr):
     normal matrix is singular."""
     if not _factor(C, w, free, m, A):
         return False
-    _chol_solve(A, m, e, y)
+    cholesky_solve(A, m, e, y)
     for k in range(C.shape[0]):
         iw = 1.0 / w[k]
         for j in range(C.shape[1]):
@@ -116,7 +116,7 @@ def _limit_avoidance(C, w, free, m, A, lo, hi, legs, z, s, u, dr):
             for j in range(dof):
                 t += C[k, j, a] * z[k, j]
         s[a] = t
-    _chol_solve(A, m, s, u)
+    cholesky_solve(A, m, s, u)
     for k in range(n):
         iw = 1.0 / w[k]
         for j in range(dof):

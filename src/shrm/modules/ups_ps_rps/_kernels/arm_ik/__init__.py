@@ -33,7 +33,7 @@ from ..frames import arm_frames, arm_frames_cs  # noqa: E402
 from .checked import first_bad_target, ik_checked  # noqa: E402
 from .entry import constants, fast, solve  # noqa: E402
 from .iterate import _solve_one, ik_batch  # noqa: E402
-from .normal import _chol_solve, _factor, _gram, _min_norm_step  # noqa: E402
+from .normal import _factor, _gram, _min_norm_step  # noqa: E402
 from .step import _blocking, _bounded_step, _limit_avoidance, _step_cap  # noqa: E402
 from .task import _columns, _error, _rt  # noqa: E402
 from .track import _CS, _DX, _F, _J, _JR, _JS, _X, _keep, _leg_jacobian, _scaled_sigma, _scratch, _start, _track  # noqa: E402

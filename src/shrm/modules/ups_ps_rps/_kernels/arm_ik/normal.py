@@ -8,6 +8,7 @@ import math
 
 from numba import njit
 
+from .....numerics._kernels.linalg import cholesky_solve
 from .....tolerances import IK_DAMPING
 
 
@@ -78,28 +79,13 @@ def _factor(C, w, free, m, A):
 
 
 @njit(cache=True, error_model="numpy")
-def _chol_solve(A, m, rhs, y):
-    """y = (G G^T)^-1 rhs for the factor G in A's lower triangle (m x m)."""
-    for a in range(m):
-        s = rhs[a]
-        for q in range(a):
-            s -= A[a, q] * y[q]
-        y[a] = s / A[a, a]
-    for a in range(m - 1, -1, -1):
-        s = y[a]
-        for q in range(a + 1, m):
-            s -= A[q, a] * y[q]
-        y[a] = s / A[a, a]
-
-
-@njit(cache=True, error_model="numpy")
 def _min_norm_step(C, w, free, e, m, A, y, dr):
     """dr (n, 3) minimising sum_k w_k |dr_k|**2 subject to C dr = e (m rows of C used) over the
     free legs (0 elsewhere): dr = W^-1 C^T y with (C W^-1 C^T + mu I) y = e.  Returns False
     when the normal matrix is singular."""
     if not _factor(C, w, free, m, A):
         return False
-    _chol_solve(A, m, e, y)
+    cholesky_solve(A, m, e, y)
     y0, y1, y2 = y[0], y[1], y[2]  # (in registers: dr might alias y)
     y3, y4, y5 = (y[3], y[4], y[5]) if m == 6 else (0.0, 0.0, 0.0)
     for k in range(C.shape[0]):

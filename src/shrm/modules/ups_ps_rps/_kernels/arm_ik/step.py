@@ -8,8 +8,9 @@ Imported only when numba is installed (extra ``fast``).  Frames and units: :mod:
 import numpy as np
 from numba import njit
 
+from .....numerics._kernels.linalg import cholesky_solve
 from .....tolerances import IK_ACTIVE_SET_PASSES, IK_LIMIT_GAIN, IK_LIMIT_MARGIN
-from .normal import _chol_solve, _min_norm_step
+from .normal import _min_norm_step
 
 
 @njit(cache=True, error_model="numpy")
@@ -39,7 +40,7 @@ def _limit_avoidance(C, w, free, m, A, lo, hi, legs, z, s, u, dr):
             for j in range(3):
                 t += C[k, j, a] * z[k, j]
         s[a] = t
-    _chol_solve(A, m, s, u)
+    cholesky_solve(A, m, s, u)
     for k in range(n):
         iw = 1.0 / w[k]
         for j in range(3):
