@@ -40,9 +40,10 @@ def check_solution(arm, res, target, body=None, scene=None):
     """The independent checks of an "ok" result."""
     legs = np.asarray(res.legs)
     lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
-    assert np.all(legs >= lo) and np.all(legs <= hi)
+    real = ~np.isnan(lo)                                        # (an arm mixing dofs pads with NaN)
+    assert np.all(np.isfinite(legs[real])) and np.all(legs[real] >= lo[real]) and np.all(legs[real] <= hi[real])
     modes = working_modes(arm, legs[None], "test")[0]           # the working branch at its legs
-    assert np.allclose(modes, res.poses, atol=1e-8)
+    assert np.allclose(modes, res.poses, atol=1e-8, equal_nan=True)
     end = shrm.arm_fk_modules(arm, modes).platform2world[-1]
     size = float(np.mean(arm.sizes))
     assert np.linalg.norm(end[:3, 3] - target[:3, 3]) <= 1e-10 * size + 1e-12
@@ -141,6 +142,51 @@ def test_cli_json_frames(capsys, tmp_path):
     top = np.array(doc["modules"][-1]["platform_frame"])
     assert np.allclose(top[:3, 3], [1.0, 0.2, 4.0], atol=1e-9)
     assert all(np.array(m["base_frame"]).shape == (4, 4) for m in doc["modules"])
+
+
+@pytest.mark.parametrize("objective", ["strokes", "singularity", "deflection"])
+def test_mixed_dofs_objective_improves(objective):
+    # 3-RPS modules under 6-UPS ones (the arm pads the 3-leg rows with NaN): the objective's
+    # measure over the real legs only, the padding held still (it had been NaN, or a traceback
+    # for "singularity", and no step was taken), every solution checked independently
+    from shrm.arm.redundancy.objectives_statics import from_config
+
+    data = tomllib.load(open(EXAMPLES / "mixed_hexapod.toml", "rb"))
+    cfg = shrm.parse_config({**data, "stroke": [0.2, 0.45], "leg_radius": 0.01, "platform_radius": 0.1})
+    arm = shrm.Arm.from_config(cfg)
+    scene = Scene([Sphere((0.5, 0.4, 0.8), 0.1)], margin=0.01)
+    body = ArmBody.from_config(cfg, arm)
+    obj = objective if objective != "deflection" else from_config(objective, cfg, None)
+    for t in targets(arm, 2, seed=3, span=0.05):
+        res = arm_ik_redundant(arm, t, scene=scene, body=body, objectives=[obj], max_iter=4)
+        assert res.ok, res.message
+        check_solution(arm, res, t, body, scene)
+        assert res.iterations >= 1 and np.isnan(res.legs[:2, 3:]).all()
+        b, a = res.before[objective], res.after[objective]
+        assert np.isfinite(b) and ((a > b) if objective == "singularity" else (a < b))
+
+
+def test_cli_mixed_dofs_json_and_text(capsys, tmp_path):
+    # 3-RPS modules (3 legs) under 6-UPS ones (6): every module's legs and pose with its own
+    # count in the JSON (the padding is not output: it had failed as a NaN), a header per type
+    cfg = tmp_path / "arm.toml"
+    cfg.write_text("leg_radius = 0.01\nplatform_radius = 0.1\n" + (EXAMPLES / "mixed_hexapod.toml").read_text())
+    scene = tmp_path / "scene.toml"
+    scene.write_text('margin = 0.01\n[[obstacles]]\nshape = "sphere"\ncenter = [0.5, 0.4, 0.8]\nradius = 0.1\n')
+    args = ["ik", str(cfg), "--target", "0.11", "-0.02", "1.17", "--scene", str(scene), "--objective", "strokes",
+            "--max-iter", "3"]
+    code = main(args + ["--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["status"] == "ok" and doc["clearance"] >= 0.01
+    assert [len(m["legs"]) for m in doc["modules"]] == [3, 3, 6, 6]
+    assert [len(m["pose"]) for m in doc["modules"]] == [3, 3, 6, 6]
+    top = np.array(doc["modules"][-1]["platform_frame"])
+    assert np.allclose(top[:3, 3], [0.11, -0.02, 1.17], atol=1e-9)
+    assert main(args) == 0
+    text = capsys.readouterr().out.splitlines()
+    heads = [line.split() for line in text if line.startswith("module")]
+    assert heads == [["module", "r1", "r2", "r3"], ["module", "u1", "u2", "u3", "u4", "u5", "u6"]]
+    assert "nan" not in " ".join(text)
 
 
 def test_bad_objective_exit_2(capsys):

@@ -116,6 +116,21 @@ def test_fast_refuses_what_it_cannot_serve():
     assert res.ok
 
 
+def test_fast_refuses_an_arm_mixing_pose_dofs():
+    # 3-RPS modules (3 pose coordinates) under 6-UPS ones (6): the fast route's arrays hold one
+    # dof, so method "fast" says so in one line and the default takes the reference route (it
+    # raised a numpy reshape error before)
+    arm, body = arm_of("mixed_hexapod.toml", stroke=[0.2, 0.45], leg_radius=0.03, platform_radius=0.2)
+    assert sorted({m.dof for m in arm.modules}) == [3, 6]
+    scene = load_scene(SCENES / "cell.toml")
+    t = targets(arm, 1, seed=3, span=0.05)[0]
+    with pytest.raises(ShrmError, match="one number of pose coordinates"):
+        arm_ik_redundant(arm, t, scene=scene, body=body, objectives=["strokes"], method="fast")
+    res = arm_ik_redundant(arm, t, scene=scene, body=body, objectives=["strokes"], max_iter=2)
+    assert res.ok
+    check_solution(arm, res, t, body, scene)
+
+
 def test_fast_3rps_numpy_frames():
     # a type without compiled frames: the fast route takes the arm's numpy frames
     arm, body = arm_of("rps3.toml", leg_radius=0.03)

@@ -83,11 +83,12 @@ class ArmBody:
 def module_twists(arm, poses, frames):
     """Each module's twist per unit leg rate in m_10: linear velocity of o_i, V (n, 3, dof), and
     angular velocity, W (n, 3, dof), from the module Jacobian's rows ([r'; 0] = J t, t =
-    [v_oi; omega_i] in m_i0, :meth:`~shrm.modules.base.ModuleType.jacobian`)."""
+    [v_oi; omega_i] in m_i0, :meth:`~shrm.modules.base.ModuleType.jacobian`); zero in the
+    padding of an arm mixing dofs (:attr:`shrm.Arm.leg_mask`: a module of 3 legs has no 4th)."""
     n, dof = arm.n, arm.dof
     J = np.asarray(arm.jacobians(poses), float)
     rhs = np.zeros((n, 6, dof))
-    rhs[:, np.arange(dof), np.arange(dof)] = 1.0
+    rhs[:, np.arange(dof), np.arange(dof)] = arm.leg_mask
     t = np.linalg.solve(J, rhs)                        # (n, 6, dof) in m_i0
     Rb = frames.base2world[:, :3, :3]
     return np.einsum("nij,njd->nid", Rb, t[:, :3]), np.einsum("nij,njd->nid", Rb, t[:, 3:])

@@ -69,8 +69,9 @@ def redundant_json(res, target, arm):
                closest_steps=res.closest_steps, closest_start_error=None if res.closest_start_error is None else
                dict(zip(("position", "orientation"), res.closest_start_error)))
     for k, (m, fr) in enumerate(zip(doc["modules"], frames_json(arm, res.poses))):
-        m.update(legs=res.legs[k].tolist(), pose=dict(zip(arm.modules[k].pose_names, res.poses[k].tolist())),
-                 pose_hint=[float(x) for x in res.poses[k]], **fr)
+        d = arm.modules[k].dof  # (an arm mixing dofs pads the rest of a row with NaN)
+        m.update(legs=res.legs[k, :d].tolist(), pose=dict(zip(arm.modules[k].pose_names, res.poses[k, :d].tolist())),
+                 pose_hint=[float(x) for x in res.poses[k, :d]], **fr)
     return doc
 
 
@@ -82,8 +83,12 @@ def redundant_text(res, arm):
              f"null-space steps: {res.iterations}" + (f", closest-clear-pose steps: {res.closest_steps}"
                                                        if res.closest_start_error is not None else "")]
     lines += [f"objective {k}: {res.before[k]:.6g} -> {res.after[k]:.6g}" for k in res.before]
-    lines.append("module " + " ".join(f"{n:>10s}" for n in arm.modules[0].leg_names))
-    lines += [f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k]) for k in range(arm.n)]
+    names = None
+    for k, mod in enumerate(arm.modules):
+        if mod.leg_names != names:  # (a header for each run of modules of one type)
+            names = mod.leg_names
+            lines.append("module " + " ".join(f"{n:>10s}" for n in names))
+        lines.append(f"{k + 1:6d} " + " ".join(f"{r:10.6f}" for r in res.legs[k, :mod.dof]))
     return "\n".join(lines)
 
 

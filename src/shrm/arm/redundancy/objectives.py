@@ -15,15 +15,17 @@ _H = REDUNDANCY_FD_STEP
 
 def pose_rates(arm, poses):
     """d pose / d legs (n, dof, dof) of every module at poses (n, dof): the inverse of the
-    central difference of its exact IK (:meth:`~shrm.modules.base.ModuleType.ik`)."""
+    central difference of its exact IK (:meth:`~shrm.modules.base.ModuleType.ik`); a module of
+    fewer coordinates than the arm's dof (an arm mixing dofs) fills its own block, zeros the rest."""
     n, dof = arm.n, arm.dof
-    out = np.empty((n, dof, dof))
+    out = np.zeros((n, dof, dof))
     for k, m in enumerate(arm.modules):
+        d = m.dof
         h = _H * np.where(m.pose_is_length, float(m.size), 1.0)
-        step = np.eye(dof) * h
-        p = poses[k]
-        dr = (np.asarray(m.ik(p + step), float) - np.asarray(m.ik(p - step), float)) / (2 * h[:, None])  # (dof, dof)
-        out[k] = np.linalg.inv(dr.T)
+        step = np.eye(d) * h
+        p = poses[k, :d]
+        dr = (np.asarray(m.ik(p + step), float) - np.asarray(m.ik(p - step), float)) / (2 * h[:, None])  # (d, d)
+        out[k, :d, :d] = np.linalg.inv(dr.T)
     return out
 
 
@@ -51,7 +53,7 @@ class StrokeCentring(Objective):
         if kept is not None:
             return kept
         lo, hi = arm.leg_bounds[..., 0], arm.leg_bounds[..., 1]
-        if np.all(np.isfinite(hi)):
+        if np.all(np.isfinite(hi[arm.leg_mask])):  # (an arm mixing dofs pads with NaN)
             out = 0.5 * (lo + hi), 0.5 * (hi - lo)
         elif arm.legs is None:
             raise ShrmError("arm_ik_redundant: objective 'strokes' needs strokes or nominal legs (arm.legs)")
@@ -64,11 +66,11 @@ class StrokeCentring(Objective):
 
     def measure(self, arm, legs, poses):
         c, h = self._centre(arm)
-        return _mean(((legs - c) / h) ** 2)
+        return _mean_legs(arm, ((legs - c) / h) ** 2)
 
     def gradient(self, arm, legs, poses):
         c, h = self._centre(arm)
-        return 2.0 * (legs - c) / h ** 2 / legs.size
+        return _legs_only(arm, 2.0 * (legs - c) / h ** 2 / _count(arm, legs))
 
 
 class ReferenceShape(Objective):
@@ -88,11 +90,11 @@ class ReferenceShape(Objective):
 
     def measure(self, arm, legs, poses):
         r, L = self._ref(arm)
-        return _mean(((legs - r) / L) ** 2)
+        return _mean_legs(arm, ((legs - r) / L) ** 2)
 
     def gradient(self, arm, legs, poses):
         r, L = self._ref(arm)
-        return 2.0 * (legs - r) / L ** 2 / legs.size
+        return _legs_only(arm, 2.0 * (legs - r) / L ** 2 / _count(arm, legs))
 
 
 class Singularity(Objective):
@@ -103,17 +105,18 @@ class Singularity(Objective):
     better = "higher"
 
     def measure(self, arm, legs, poses):
-        return float(min(float(m.sigma_min(p)) for m, p in zip(arm.modules, poses)))
+        return float(min(float(m.sigma_min(p[:m.dof])) for m, p in zip(arm.modules, poses)))
 
     def gradient(self, arm, legs, poses):
-        sig = [float(m.sigma_min(p)) for m, p in zip(arm.modules, poses)]
+        sig = [float(m.sigma_min(p[:m.dof])) for m, p in zip(arm.modules, poses)]
         k = int(np.argmin(sig))
-        m, p = arm.modules[k], poses[k]
+        m = arm.modules[k]
+        d, p = m.dof, poses[k, :m.dof]
         h = _H * np.where(m.pose_is_length, float(m.size), 1.0)
         ds = np.array([(float(m.sigma_min(p + e)) - float(m.sigma_min(p - e))) / (2 * hj)
-                       for e, hj in zip(np.eye(arm.dof) * h, h)])
+                       for e, hj in zip(np.eye(d) * h, h)])
         g = np.zeros_like(legs)
-        g[k] = -(ds @ pose_rates(arm, poses)[k])  # (the value is -sigma_min)
+        g[k, :d] = -(ds @ pose_rates(arm, poses)[k, :d, :d])  # (the value is -sigma_min)
         return g
 
 
@@ -160,3 +163,19 @@ def parse_objectives(objectives, reference=None):
 def _mean(x):
     """np.mean of an array (its operations: the sum, then one division), as a float."""
     return float(x.sum()) / x.size
+
+
+def _mean_legs(arm, x):
+    """:func:`_mean` of x (n, dof) over the arm's legs (an arm mixing dofs pads the rest of a
+    row: :attr:`shrm.Arm.leg_mask`; the same operations where it pads none)."""
+    return _mean(x) if arm.leg_mask.all() else _mean(x[arm.leg_mask])
+
+
+def _count(arm, legs):
+    """How many legs the arm has (legs.size where no row is padded)."""
+    return legs.size if arm.leg_mask.all() else int(arm.leg_mask.sum())
+
+
+def _legs_only(arm, g):
+    """g (n, dof) with its padded entries 0 (an arm mixing dofs)."""
+    return g if arm.leg_mask.all() else np.where(arm.leg_mask, g, 0.0)

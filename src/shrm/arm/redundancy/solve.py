@@ -116,7 +116,8 @@ def arm_ik_redundant(arm, target, *, scene=None, body=None, objectives=("strokes
         :mod:`shrm.engine`, of every arm_ik call.
     method : {None, "fast", "reference"}
         "fast": the compiled null-space iteration in the poses' coordinates (:mod:`.fast`;
-        objectives "strokes" and "shape", the numba engine); "reference": SLSQP steps each
+        objectives "strokes" and "shape", the numba engine, modules of one number of pose
+        coordinates); "reference": SLSQP steps each
         re-projected by :func:`shrm.arm_ik` (every objective, either engine).  None: "fast"
         where it serves, else "reference".
 
@@ -191,8 +192,9 @@ def _method(prob, method):
         return "reference"
     fits = serves(prob) and resolve(prob.ik_opts["engine"]) == "numba"
     if method == "fast" and not fits:
-        raise ShrmError(f"{WHERE}: method 'fast' needs the numba engine and objectives among "
-                        f"{', '.join(FAST_OBJECTIVES)}; use method='reference'")
+        raise ShrmError(f"{WHERE}: method 'fast' needs the numba engine, objectives among "
+                        f"{', '.join(FAST_OBJECTIVES)} and modules of one number of pose coordinates; "
+                        f"use method='reference'")
     return "fast" if fits else "reference"
 
 
@@ -279,8 +281,9 @@ def _try_steps(prob, legs, poses, trust, floor):
 def _constrained(prob, C, d, legs, clear, trust):
     """The QP's step (:func:`.step.qp_step`): clearances kept to first order (>= margin + slack,
     or no worse where below it), strokes and the trust region of 2 ``trust`` L per leg."""
-    lo = np.maximum(prob.lo - legs, -2 * trust * prob.L).ravel()
-    hi = np.minimum(prob.hi - legs, 2 * trust * prob.L).ravel()
+    pad = ~prob.arm.leg_mask  # (an arm mixing dofs: its padding does not move)
+    lo = np.where(pad, 0.0, np.maximum(prob.lo - legs, -2 * trust * prob.L)).ravel()
+    hi = np.where(pad, 0.0, np.minimum(prob.hi - legs, 2 * trust * prob.L)).ravel()
     G, b = np.zeros((0, C.shape[1])), np.zeros(0)
     if clear is not None:
         k = np.flatnonzero(clear.exact)
