@@ -146,3 +146,48 @@ def test_kept_branch_constants_give_the_codes_afresh(size):
         assert np.array_equal(got, fresh) and np.array_equal(again, fresh) and np.array_equal(fresh, numpy)
         assert fresh[0, 0] == branch_codes.OTHER_BRANCH and (fresh.ravel()[1:] == branch_codes.ON_BRANCH).all()
     assert list(kept) == ["_codes_constants"] and list(kept["_codes_constants"]) == [(1, 3), (4, 3)]
+
+
+def test_local_rates_of_2ups_are_central_differences_of_the_transform():
+    # the type's d M / d pose (kernels().local_rates) against central differences of its own
+    # numpy transform (conventions: pose (Z, beta, lambda), M = [Rx(beta) Ry(lambda), (0, 0, Z)])
+    from shrm.modules.ups_ps_rps._kernels import local_rates
+
+    arm, _ = arm_of("paper_limits.toml")
+    mod = arm.modules[0]
+    rng = np.random.default_rng(4)
+    poses = np.column_stack([rng.uniform(0.8, 1.4, 20), rng.uniform(-1.2, 1.2, 20), rng.uniform(-1.2, 1.2, 20)])
+    dR, dp = np.full((20, 3, 9), np.nan), np.full((20, 3, 3), np.nan)
+    local_rates(poses, dR, dp)
+    h = 1e-6
+    for j in range(3):
+        e = np.zeros(3)
+        e[j] = h
+        fd = (np.asarray(mod.transform(poses + e)) - np.asarray(mod.transform(poses - e))) / (2 * h)
+        assert np.allclose(dR[:, j], fd[:, :3, :3].reshape(20, 9), atol=1e-8, rtol=0)
+        assert np.allclose(dp[:, j], fd[:, :3, 3], atol=1e-8, rtol=0)
+
+
+def test_fast_twists_from_local_rates_are_the_central_differences():
+    # at the same poses, the evaluation from the type's rates and from central differences of
+    # the frames (the route of types without rates) give the same twists, leg Jacobians, task
+    # Jacobian and clearance rows to the differences' accuracy; legs and errors bit for bit
+    arm, body = arm_of("paper_limits.toml", leg_radius=0.03, platform_radius=0.3)
+    scene = load_scene(SCENES / "cell.toml")
+    t = targets(arm, 1, seed=2)[0]
+    run = _runs(arm, body, scene, t)
+    assert run.rates is not None
+    q = np.asarray(shrm.arm_ik(arm, t, branch="working").poses, float)
+    got = {}
+    for rates in (run.rates, None):
+        run.rates = rates
+        count = run.evaluate(q, True)
+        got[rates is None] = {k: run.scr[k].copy() for k in ("V", "W", "Jr", "C", "r", "e", "dist")}
+        got[rates is None]["G"] = run.scr["G"][:count].copy()
+    a, b = got[False], got[True]
+    assert np.count_nonzero(np.abs(a["G"]).max(axis=1) > 0.5) >= 2  # (rows of pairs that move)
+    for k in ("r", "e", "dist"):
+        assert np.array_equal(a[k], b[k]), k
+    for k in ("V", "W", "Jr", "C", "G"):
+        assert np.allclose(a[k], b[k], atol=1e-7, rtol=0), (k, np.abs(a[k] - b[k]).max())
+        assert not np.array_equal(a[k], b[k]), k  # (two computations, not one)

@@ -481,6 +481,14 @@ class ModuleType(abc.ABC):
             ``check_branch(constants, legs, poses, info)``, the working-branch check of an arm
             whose modules all follow from home, in place (the codes of :meth:`working_mode_codes`).
 
+        ``local_rates``
+            ``local_rates(poses (n, dof), dR (n, dof, 9), dp (n, dof, 3))``: d M / d pose_j of
+            each module's :meth:`transform` M (m_i1 -> m_i0) at its pose, in place: the
+            rotation's derivative (row-major, per unit coordinate) and the origin's (m per unit
+            coordinate), in m_i0; all arrays float64, C-contiguous.  The fast redundancy route
+            (:mod:`shrm.arm.redundancy.fast`) takes its twists from it, else from central
+            differences of ``arm_frames``.
+
         ``point_rows``
             ``point_rows(module, poses (B, k, dof), at (k,), normals, arms, inv)``: the
             :meth:`point_rows` of the stacked ``module`` (k modules) written into the rows ``at``

@@ -5,7 +5,8 @@ compiled (:mod:`._kernels`).
 The variables are the modules' poses q (n, dof); every module's legs follow from its pose in
 closed form (the distance between each actuated leg's joint centres), so the task (the end pose,
 from the type's frames), the legs, the body and every clearance are explicit functions of q with
-derivatives by central differences of the frames.  A step is one small QP (:func:`._kernels.qp.
+derivatives from each module's transform's rates: the type's own (``kernels().local_rates``,
+where it has them) or central differences of the frames.  A step is one small QP (:func:`._kernels.qp.
 null_space_qp`): the step nearest the objectives' descent direction that keeps the task to first
 order, the clearances as velocity dampers (a pair below margin + influence may close at most
 REDUNDANCY_DAMPER_GAIN of its distance to margin + slack), the strokes and a trust box; then
@@ -108,11 +109,17 @@ class _Run:
         self.Bb[...], self.Fb[...] = f.base2world, f.platform2world
 
     def evaluate(self, q, pairs):
-        self.K.perturbed(q, self.h, self.Qb)
-        self.frames()
+        analytic = self.rates is not None
+        if analytic:  # (the frames at q, the twists from the type's rates)
+            self.Qb[0] = q
+            self.kern.arm_frames(self.Qb[:1], self.ctw, self.stw, self.Bb[:1], self.Fb[:1])
+            self.rates(np.ascontiguousarray(q, float), self.scr["dR"], self.scr["dp"])
+        else:
+            self.K.perturbed(q, self.h, self.Qb)
+            self.frames()
         return self.K.evaluate(self.Bb, self.Fb, self.h, self.target, self.prob.full, self.lay_t, self.scr_t,
                                bool(pairs) and len(self.pairs) > 0, self.influence, self.cull,
-                               SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER)
+                               SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER, analytic)
 
     def state(self, q, pairs=True):
         st = _State(q, self, pairs and len(self.pairs) > 0)
@@ -124,7 +131,8 @@ class _Run:
 def _fixed(prob, lay, K):
     """The read-only arrays of a solve that depend on the arm, body, scene and self_collision
     only (not on the target or the objectives), kept on the body's layout for that scene: the
-    type's kernels, cos/sin of the twist angles, difference steps h (n, dof), pairs and obstacle
+    type's kernels and module rates (``local_rates`` or None), cos/sin of the twist angles,
+    difference steps h (n, dof), pairs and obstacle
     rows, margin, influence and cull distances (m), reach (n,) m, strokes lo, hi (n, dof) m and
     the layout tuple of the kernels (inputs only: no kernel writes into them)."""
     kept = lay["kept_fixed"]
@@ -137,8 +145,9 @@ def _fixed(prob, lay, K):
     arm = prob.arm
     n, dof = arm.n, arm.dof
     ang = np.array(arm.twist_angles, float)
-    out = dict(kern=compiled_frames_kernels(arm), ang=ang, ctw=np.cos(ang), stw=np.sin(ang), scale=lay["scale"],
-               h=np.ascontiguousarray((REDUNDANCY_FD_STEP * lay["scale"]).reshape(n, dof)))
+    kern = compiled_frames_kernels(arm)
+    out = dict(kern=kern, rates=getattr(kern, "local_rates", None), ang=ang, ctw=np.cos(ang), stw=np.sin(ang),
+               scale=lay["scale"], h=np.ascontiguousarray((REDUNDANCY_FD_STEP * lay["scale"]).reshape(n, dof)))
     K_obst = obstacle_rows(prob.scene) if prob.scene is not None else np.zeros((0, K.ROW))
     out["pairs"] = pair_list(lay, len(K_obst), prob.self_collision) if prob.scene is not None else \
         np.zeros((0, 3), np.int64)
@@ -311,16 +320,19 @@ def _iterate_compiled(run, q0, max_iter):
         qa[i], qc[i] = a, c
     arrays = dict(Qb=run.Qb, ctw=run.ctw, stw=run.stw, Bb=run.Bb, Fb=run.Fb, h=run.h, target=run.target,
                   scale=run.scale, lo=run.lo, hi=run.hi, reach=run.reach, qa=qa, qc=qc, S=np.zeros((N, N)),
-                  Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N), x0=np.zeros(N), nz=np.zeros(N))
+                  Tm=np.zeros((N, N)), g=np.zeros(N), yd=np.zeros(N), dq=np.zeros(N), x0=np.zeros(N), nz=np.zeros(N),
+                  Q1=run.Qb[:1], B1=run.Bb[:1], F1=run.Fb[:1])
     prm = np.zeros(trial.PRM)
     prm[trial.ROWS], prm[trial.FULL], prm[trial.PAIRS] = run.rows, float(run.prob.full), float(Np > 0)
     prm[trial.TOL_P], prm[trial.TOL_O], prm[trial.MARGIN] = run.tol_p, run.tol_o, run.margin
     prm[trial.INFLUENCE], prm[trial.CULL] = run.influence, run.cull
+    prm[trial.ANALYTIC] = float(run.rates is not None)
     other = tuple(_scratch(k, a.shape, a.dtype) for k, a in zip(run.K.SCRATCH, run.scr_t))
     Qp, Rp = np.zeros((max_iter + 1, n, dof)), np.zeros((max_iter + 1, n, dof))
     Dp, Ep = np.empty((max_iter + 1, Np)), np.zeros((max_iter + 1, 4, 4))  # (Dp: the rows kept are written)
     args = (q0, tuple(arrays[k] for k in trial.RUN), run.lay_t, run.scr_t, other, prm, max_iter, Qp, Rp, Dp, Ep)
-    count = loop.run_iterate(run.kern.arm_frames, args)
+    rates = run.rates if run.rates is not None else run.K.no_local_rates
+    count = loop.run_iterate(run.kern.arm_frames, rates, args)
     return [_Kept(Qp[k], Rp[k], Dp[k], Ep[k]) for k in range(count)]
 
 

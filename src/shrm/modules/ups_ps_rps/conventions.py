@@ -63,6 +63,14 @@ def platform_rotation_cs(cb, sb, cl, sl):
     return cl, 0.0, sl, sb * sl, cb, -sb * cl, -cb * sl, sb, cb * cl
 
 
+def platform_rotation_rates_cs(cb, sb, cl, sl):
+    """The derivatives d R / d beta and d R / d lambda of :func:`platform_rotation_cs` (nine
+    entries each, row-major, per rad): eighteen values.  Written once for both engines (the
+    fast redundancy route's twists: :mod:`._kernels.rates`)."""
+    return (0.0, 0.0, 0.0, cb * sl, -sb, -cb * cl, sb * sl, cb, -sb * cl,
+            -sl, 0.0, cl, sb * cl, 0.0, sb * sl, -cb * cl, 0.0, -cb * sl)
+
+
 def platform_rotation(beta, lam):
     """R(m_i0 <- m_i1) = Rx(beta) Ry(lambda) (paper Eq. 4d), shape (..., 3, 3); beta, lam (...,) rad."""
     beta = np.asarray(beta, dtype=float)

@@ -7,7 +7,7 @@ tuples whose entries are named by :data:`LAYOUT` and :data:`SCRATCH` (shapes the
 """
 from numba import njit
 
-from .kinematics import body, legs, task, twists
+from .kinematics import body, differences, legs, task, twists_of
 from .pairs import gradient_rows, pair_clearances
 
 #: the entries of ``lay``: actuated legs' joint centres LA (m_k0), LB (m_k1) (n, dof, 3);
@@ -15,10 +15,11 @@ from .pairs import gradient_rows, pair_clearances
 #: module dmod (Dn,), radii drad (Dn,); pairs (Np, 3) (:func:`.pairs.pair_clearances`);
 #: obstacle rows obst (K, ROW)
 LAYOUT = ("LA", "LB", "smod", "SAl", "SBl", "srad", "dmod", "drad", "pairs", "obst")
-#: the entries of ``scr``: V, W (n, dof, 3); dR (n, dof, 9), dp (n, dof, 3); r (n, dof), Jr (n,
-#: dof, dof); e (6,), C (6, N); SA, SB (S, 3), D (Dn, ROW), o (n, 3); dist (Np,), exact (Np,)
-#: bool, wit (Np, WIT); active (Np,) int, G (Np, N) (wit and G may come unzeroed: an evaluation
-#: writes a pair's rows before it reads them; shrm.arm.redundancy.fast._WRITTEN_FIRST)
+#: the entries of ``scr``: V, W (n, dof, 3); dR (n, dof, 9), dp (n, dof, 3) (d M_k / d q_kj,
+#: m_k0); r (n, dof), Jr (n, dof, dof); e (6,), C (6, N); SA, SB (S, 3), D (Dn, ROW), o (n, 3);
+#: dist (Np,), exact (Np,) bool, wit (Np, WIT); active (Np,) int, G (Np, N) (wit and G may
+#: come unzeroed: an evaluation writes a pair's rows before it reads them;
+#: shrm.arm.redundancy.fast._WRITTEN_FIRST)
 SCRATCH = ("V", "W", "dR", "dp", "r", "Jr", "e", "C", "SA", "SB", "D", "o", "dist", "exact", "wit", "active", "G")
 
 
@@ -35,15 +36,18 @@ def perturbed(q, h, Qb):
 
 
 @njit(cache=True)
-def evaluate(Bb, Fb, h, target, full, lay, scr, want_pairs, influence, cull, iters_seg, iters_disc):
-    """Fill ``scr`` at the poses whose frames are Bb[0], Fb[0] (the rest: the moved poses of
-    :func:`perturbed`); with ``want_pairs`` the clearances and the gradient rows of the exact
-    pairs below ``influence`` (m) (:func:`clearances`); returns how many rows (``active[:count]``,
-    ``G[:count]``)."""
+def evaluate(Bb, Fb, h, target, full, lay, scr, want_pairs, influence, cull, iters_seg, iters_disc, analytic):
+    """Fill ``scr`` at the poses whose frames are Bb[0], Fb[0]: with ``analytic``, from the
+    module rates dR, dp that ``scr`` already holds (the type's ``local_rates``), else from the
+    moved poses' frames Bb[1:], Fb[1:] (:func:`perturbed`; central differences); with
+    ``want_pairs`` the clearances and the gradient rows of the exact pairs below ``influence``
+    (m) (:func:`clearances`); returns how many rows (``active[:count]``, ``G[:count]``)."""
     LA, LB = lay[0], lay[1]
     V, W, dR, dp, r, Jr, e, C = scr[0], scr[1], scr[2], scr[3], scr[4], scr[5], scr[6], scr[7]
     dof = V.shape[1]
-    twists(Bb[0], Fb[0], Bb[1:1 + dof], Fb[1:1 + dof], Bb[1 + dof:], Fb[1 + dof:], h, V, W, dR, dp)
+    if not analytic:
+        differences(Bb[0], Fb[0], Bb[1:1 + dof], Fb[1:1 + dof], Bb[1 + dof:], Fb[1 + dof:], h, dR, dp)
+    twists_of(Bb[0], Fb[0], dR, dp, V, W)
     legs(Bb[0], Fb[0], LA, LB, dR, dp, r, Jr)
     task(Fb[0], target, full, V, W, e, C)
     if not want_pairs:

@@ -6,8 +6,10 @@ q (n, dof), and at q + h_j e_j and q - h_j e_j for each coordinate j (Bp, Fp, Bm
 M_k = B_k^-1 F_k depends on its own pose only).  From them:
 
 - twists: per unit rate of coordinate j of module k, the velocity V[k, j] of o_k and the angular
-  velocity W[k, j] (m_10) with the modules below held, the central difference
-  dM = (M_k(+) - M_k(-)) / (2 h_j): W = R_Bk vex(dR R^T), V = R_Bk dp;
+  velocity W[k, j] (m_10) with the modules below held, from dM = d M_k / d q_kj (rotation dR,
+  origin dp, m_k0): W = R_Bk vex(dR R^T), V = R_Bk dp, where dM is the type's own
+  (``kernels().local_rates``, :func:`twists_of`) or the central difference
+  (M_k(+) - M_k(-)) / (2 h_j) of the frames (:func:`differences`);
 - the actuated legs r (n, dof) = |M_k b_i - a_i| (the distance between the leg's joint centres,
   a_i in m_k0, b_i in m_k1) and their Jacobian Jr (n, dof, dof) = u_i^T (dR b_i + dp);
 - the task: the end's error e (6,) = (p_target - o_n, rotation vector of R_target R_n^T), m_10,
@@ -48,11 +50,11 @@ def _skew_part(dR, k, j, R0, a, b):
 
 
 @njit(cache=True)
-def twists(B, F, Bp, Fp, Bm, Fm, h, V, W, dR, dp):
-    """V, W (n, dof, 3) (module docstring); dR (n, dof, 9), dp (n, dof, 3): dM of each, m_k0."""
-    n, dof = V.shape[0], V.shape[1]
+def differences(B, F, Bp, Fp, Bm, Fm, h, dR, dp):
+    """dR (n, dof, 9), dp (n, dof, 3): dM of each coordinate by central differences of the
+    frames (module docstring), m_k0."""
+    n, dof = dR.shape[0], dR.shape[1]
     for k in range(n):
-        R0, _ = _local(B, F, k)
         for j in range(dof):
             Rp, pp = _local(Bp[j], Fp[j], k)
             Rm, pm = _local(Bm[j], Fm[j], k)
@@ -60,6 +62,15 @@ def twists(B, F, Bp, Fp, Bm, Fm, h, V, W, dR, dp):
                 dR[k, j, i] = (Rp[i] - Rm[i]) / (2.0 * h[k, j])
             for i in range(3):
                 dp[k, j, i] = (pp[i] - pm[i]) / (2.0 * h[k, j])
+
+
+@njit(cache=True)
+def twists_of(B, F, dR, dp, V, W):
+    """V, W (n, dof, 3) (module docstring) from dR (n, dof, 9), dp (n, dof, 3), m_k0."""
+    n, dof = V.shape[0], V.shape[1]
+    for k in range(n):
+        R0, _ = _local(B, F, k)
+        for j in range(dof):
             # omega^ = dR R^T (m_k0): omega = (S21, S02, S10)
             w = (0.5 * (_skew_part(dR, k, j, R0, 2, 1) - _skew_part(dR, k, j, R0, 1, 2)),
                  0.5 * (_skew_part(dR, k, j, R0, 0, 2) - _skew_part(dR, k, j, R0, 2, 0)),
@@ -67,6 +78,12 @@ def twists(B, F, Bp, Fp, Bm, Fm, h, V, W, dR, dp):
             for a in range(3):
                 W[k, j, a] = B[k, a, 0] * w[0] + B[k, a, 1] * w[1] + B[k, a, 2] * w[2]
                 V[k, j, a] = B[k, a, 0] * dp[k, j, 0] + B[k, a, 1] * dp[k, j, 1] + B[k, a, 2] * dp[k, j, 2]
+
+
+@njit(cache=True)
+def no_local_rates(poses, dR, dp):
+    """The ``local_rates`` passed for a type that has none (never called: the twists are then
+    :func:`differences`)."""
 
 
 @njit(cache=True)

@@ -1,10 +1,10 @@
 """The fast route's whole null-space iteration in one compiled call (:func:`iterate`), the twin
 of :func:`shrm.arm.redundancy.fast.iterate` (the same steps, tests and halvings; module
-docstring there) for a type whose frames are compiled: ``frames`` is the type's ``arm_frames``
-as a first-class function of a fixed signature (:func:`run_iterate`,
-:mod:`shrm.numerics._kernels.first_class`),
-so this kernel is compiled once and cached for every type (a closure or a dispatcher argument
-would put a per-process identity into numba's cache key and compile it in every process).
+docstring there) for a type whose frames are compiled: ``frames`` and ``rates`` are the type's
+``arm_frames`` and ``local_rates`` as first-class functions of fixed signatures
+(:func:`run_iterate`, :mod:`shrm.numerics._kernels.first_class`), so this kernel is compiled
+once and cached for every type (a closure or a dispatcher argument would put a per-process
+identity into numba's cache key and compile it in every process).
 
 A trial's cheap tests (strokes, determinants, a lower objective) run before its clearances
 are computed; the order of the tests does not change which trial is accepted.
@@ -18,14 +18,16 @@ from .trial import MARGIN, PAIRS, dets, dmin, legs_kept, merit, penalty, project
 _compiled = {}
 
 
-def run_iterate(frames, args):
-    """:func:`iterate` (``frames``: the type's arm_frames dispatcher, passed as a first-class
-    function: :mod:`shrm.numerics._kernels.first_class`) on ``args`` (its other arguments),
-    compiled for their types; numba's disk cache serves every process, the machine code not
-    depending on which type's arm_frames it calls."""
-    from ....numerics._kernels.first_class import call_with_frames
+def run_iterate(frames, rates, args):
+    """:func:`iterate` (``frames``, ``rates``: the type's arm_frames and local_rates
+    dispatchers, or :func:`.kinematics.no_local_rates`, passed as first-class functions:
+    :mod:`shrm.numerics._kernels.first_class`) on ``args`` (its other arguments), compiled for
+    their types; numba's disk cache serves every process, the machine code not depending on
+    which type's functions it calls."""
+    from ....numerics._kernels.first_class import FRAMES_SIGNATURE, RATES_SIGNATURE, call_with_functions
 
-    return call_with_frames(iterate.py_func, _compiled, frames, args)
+    return call_with_functions(iterate.py_func, _compiled, ((frames, FRAMES_SIGNATURE), (rates, RATES_SIGNATURE)),
+                               args)
 
 
 @njit(cache=True)
@@ -40,9 +42,9 @@ def _record(k, q, scr, run, pairs, Qp, Rp, Dp, Ep):
 
 
 @njit(cache=True)
-def _trial(frames, qt, run, lay, tri, prm, clear, now, det0, d):
+def _trial(frames, rates, qt, run, lay, tri, prm, clear, now, det0, d):
     """(accepted, figure, rows) of the trial from poses qt (re-projected in place into ``tri``)."""
-    code = project(frames, qt, run, lay, tri, prm)
+    code = project(frames, rates, qt, run, lay, tri, prm)
     if code == 0 or not legs_kept(run, tri, det0, d):
         return False, 0.0, 0
     pairs = prm[PAIRS] > 0
@@ -60,13 +62,13 @@ def _trial(frames, qt, run, lay, tri, prm, clear, now, det0, d):
 
 
 @njit(cache=True)
-def iterate(frames, q0, run, lay, cur, tri, prm, max_iter, Qp, Rp, Dp, Ep):
+def iterate(frames, rates, q0, run, lay, cur, tri, prm, max_iter, Qp, Rp, Dp, Ep):
     """The accepted states from the plain solve's poses q0 (n, dof) into Qp, Rp (max_iter + 1,
     n, dof), Dp (max_iter + 1, Np), Ep (max_iter + 1, 4, 4) (:func:`_record`); returns their
     count (the plain solve's first).  ``cur``, ``tri``: two :data:`.evaluate.SCRATCH` tuples."""
     pairs = prm[PAIRS] > 0
     q = q0.copy()
-    count = state(frames, q, run, lay, cur, prm, True)
+    count = state(frames, rates, q, run, lay, cur, prm, True)
     n = q.shape[0]
     det0, d = np.empty(n), np.empty(n)
     dets(cur[5], run[7], det0)
@@ -83,7 +85,7 @@ def iterate(frames, q0, run, lay, cur, tri, prm, max_iter, Qp, Rp, Dp, Ep):
         while trust >= floor:
             qp_scale(run, big, trust)
             qt = q + dq.reshape(q.shape)
-            ok, new, tcount = _trial(frames, qt, run, lay, tri, prm, clear, now, det0, d)
+            ok, new, tcount = _trial(frames, rates, qt, run, lay, tri, prm, clear, now, det0, d)
             if ok:
                 found = True
                 break

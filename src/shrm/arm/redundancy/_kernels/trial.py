@@ -20,24 +20,33 @@ from .qp import gauss_newton_metric, min_norm_step, null_space_direction, scaled
 #: the entries of ``run``: Qb (1 + 2 dof, n, dof), ctw, stw (n,), Bb, Fb (1 + 2 dof, n, 4, 4)
 #: (the frames' batch); h (n, dof) the difference steps; target (4, 4); scale (N,); lo, hi (n,
 #: dof) m the strokes; reach (n,) m; qa (nq, n, dof) m^-2, qc (nq, n, dof) m the objectives'
-#: quadratic (:func:`shrm.arm.redundancy.fast.quadratic`); S, Tm (N, N), g, yd, dq, x0, nz (N,) scratch
+#: quadratic (:func:`shrm.arm.redundancy.fast.quadratic`); S, Tm (N, N), g, yd, dq, x0, nz (N,)
+#: scratch; Q1, B1, F1: the first pose and frames of Qb, Bb, Fb (views: the batch of one pose)
 RUN = ("Qb", "ctw", "stw", "Bb", "Fb", "h", "target", "scale", "lo", "hi", "reach", "qa", "qc", "S", "Tm", "g", "yd",
-       "dq", "x0", "nz")
+       "dq", "x0", "nz", "Q1", "B1", "F1")
 #: the entries of ``prm``: the task's rows (6 or 3), full (1.0 or 0.0), pairs to check (1.0 or
-#: 0.0), tol_p (m), tol_o (rad), margin, influence, cull (m)
-ROWS, FULL, PAIRS, TOL_P, TOL_O, MARGIN, INFLUENCE, CULL = 0, 1, 2, 3, 4, 5, 6, 7
-PRM = 8
+#: 0.0), tol_p (m), tol_o (rad), margin, influence, cull (m), the type's module rates (1.0: its
+#: ``local_rates``; 0.0: central differences of the frames)
+ROWS, FULL, PAIRS, TOL_P, TOL_O, MARGIN, INFLUENCE, CULL, ANALYTIC = 0, 1, 2, 3, 4, 5, 6, 7, 8
+PRM = 9
 
 
 @njit(cache=True)
-def state(frames, q, run, lay, scr, prm, pairs):
+def state(frames, rates, q, run, lay, scr, prm, pairs):
     """Fill ``scr`` at poses q (n, dof) (with ``pairs``: the clearances and rows too); returns
-    the count of rows."""
+    the count of rows.  ``rates``: the type's local_rates (prm[ANALYTIC]), else the frames of
+    the moved poses give the twists."""
     Qb, ctw, stw, Bb, Fb, h, target = run[0], run[1], run[2], run[3], run[4], run[5], run[6]
-    perturbed(q, h, Qb)
-    frames(Qb, ctw, stw, Bb, Fb)
+    analytic = prm[ANALYTIC] > 0
+    if analytic:
+        Qb[0] = q
+        frames(run[20], ctw, stw, run[21], run[22])
+        rates(q, scr[2], scr[3])
+    else:
+        perturbed(q, h, Qb)
+        frames(Qb, ctw, stw, Bb, Fb)
     return evaluate(Bb, Fb, h, target, prm[FULL] > 0, lay, scr, pairs and prm[PAIRS] > 0, prm[INFLUENCE], prm[CULL],
-                    SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER)
+                    SCENE_FAST_GOLDEN_ITER, SCENE_FAST_DISC_GOLDEN_ITER, analytic)
 
 
 @njit(cache=True)
@@ -137,7 +146,7 @@ def qp_scale(run, big, trust):
 
 
 @njit(cache=True)
-def project(frames, q, run, lay, scr, prm):
+def project(frames, rates, q, run, lay, scr, prm):
     """Newton onto the task from poses q (n, dof) (in place), minimum-norm steps
     (:func:`shrm.arm.redundancy.fast._project`); ``scr`` then holds the state without its
     clearances.  Returns 1 (reached, to the Newton share), 2 (reached, to the tolerances) or 0."""
@@ -146,7 +155,7 @@ def project(frames, q, run, lay, scr, prm):
     best = np.inf
     first = True
     for _ in range(REDUNDANCY_NEWTON_MAX):
-        state(frames, q, run, lay, scr, prm, False)
+        state(frames, rates, q, run, lay, scr, prm, False)
         pe, oe = errors(scr[6])
         if not (np.isfinite(pe) and np.isfinite(oe)):
             return 0
@@ -159,7 +168,7 @@ def project(frames, q, run, lay, scr, prm):
             return 0
         q += dq.reshape(q.shape)
     else:
-        state(frames, q, run, lay, scr, prm, False)
+        state(frames, rates, q, run, lay, scr, prm, False)
     pe, oe = errors(scr[6])
     return 2 if pe <= tp and oe <= to else 0
 

@@ -22,6 +22,8 @@ alone would (same operations, same bits).  The stages:
   gives the generic :mod:`shrm.arm.ik`);
 - :mod:`.point_rows` -- the Jacobian's point rows (what ``kernels().point_rows`` gives
   :mod:`shrm.dynamics.compiled`);
+- :mod:`.rates` -- each module's transform's rates per pose coordinate (what
+  ``kernels().local_rates`` gives the fast redundancy route);
 - :mod:`.singularity` -- leg Jacobians and the sigma_min and det of the scaled ones
   (:func:`leg_jacobians`, :func:`leg_regularity`).
 
@@ -41,6 +43,7 @@ from .singularity import leg_jacobians, leg_regularity  # noqa: E402
 from .track import fk_track  # noqa: E402
 from . import arm_ik  # noqa: E402  (the compiled arm IK: ModuleType.kernels)
 from .point_rows import point_rows  # noqa: E402  (the compiled inverse dynamics' point rows)
+from .rates import local_rates  # noqa: E402  (the fast redundancy route's module rates)
 
 __all__ = ["OK", "ROOTS_FAILED", "arm_frames", "arm_ik", "coefficients", "conds", "count_flags", "fk_all", "fk_all_from_w", "fk_track",
-           "jacobians", "leg_jacobians", "leg_regularity", "point_rows", "solve_small"]
+           "jacobians", "leg_jacobians", "leg_regularity", "local_rates", "point_rows", "solve_small"]
