@@ -313,14 +313,19 @@ def shrm_solver(arm, body, scene, max_iter):
 def run(solve, closure, arm, body, scene, T, tols):
     """``solve`` on the targets T after one warm-up: times (s), successes (T, 2) (strict,
     loose), per target (steps, status, measures with the strict failure's reason); ``closure``
-    (target) is the closures' residual (m) after a solve."""
+    (target) is the closures' residual (m) after a solve.  The solves run back to back and the
+    checks after them all: a check between two solves (FK, every clearance with refined disc
+    searches) leaves the caches cold for the next, which made shrm's 1 ms solves ~1.5 times
+    slower (mink's, 10-20 ms, less)."""
     solve(T[0])
-    times, ok, info = [], np.zeros((len(T), 2), bool), []
-    for k, t in enumerate(T):
+    times, ok, info, solved = [], np.zeros((len(T), 2), bool), [], []
+    for t in T:
         t0 = time.perf_counter()
         legs, steps, status = solve(t)
         times.append(time.perf_counter() - t0)
-        m = dict(measures(arm, body, scene, t, legs), closure=closure(t))
+        solved.append((legs, steps, status, closure(t)))  # (the residual now: the solver's state is this solve's)
+    for k, (t, (legs, steps, status, residual)) in enumerate(zip(T, solved)):
+        m = dict(measures(arm, body, scene, t, legs), closure=residual)
         reasons = [check(m, m["closure"], scene.margin, tol) or ("" if status in ("ok", "converged") else status)
                    for tol in tols]
         ok[k] = [not r for r in reasons]
