@@ -55,6 +55,26 @@ def test_target_inside_an_obstacle_gives_the_closest_clear_pose(method):
     assert pe >= 0.25 + 0.02                                          # o_n itself clears the sphere and margin
 
 
+def test_clearing_falls_back_to_the_shortfalls_alone(monkeypatch):
+    # while clearing, the QP's figure holds the end error and the shortfalls: the two can balance
+    # inside the margin, where its step lowers no shortfall (0.0197 m of 0.02 m for the CLI test's
+    # target below, on one CPU: the search ended without a clear pose). Here that QP never gives a
+    # step; the search must still end clear, by the QP of the shortfalls alone
+    import shrm.arm.redundancy.closest as closest
+
+    real, asked = closest._qp, []
+
+    def balanced(ctx, st, trust, clear_only=False):
+        asked.append(clear_only)
+        return real(ctx, st, trust, clear_only) if clear_only else None
+
+    monkeypatch.setattr(closest, "_qp", balanced)
+    res = arm_ik_redundant(ARM, TARGET, scene=INSIDE, body=BODY, objectives=["strokes"], max_iter=20, method="fast")
+    assert False in asked and True in asked
+    pe, _ = check_closest(ARM, BODY, INSIDE, res, TARGET)
+    assert pe >= 0.25 + 0.02
+
+
 def test_target_behind_a_wall_gives_the_closest_clear_pose():
     res = arm_ik_redundant(ARM, TARGET, scene=WALL, body=BODY, objectives=["strokes"], max_iter=20)
     check_closest(ARM, BODY, WALL, res, TARGET)

@@ -17,7 +17,8 @@ Gauss-Newton step of f, the linearised clearances >= margin + REDUNDANCY_CLEARAN
 linearised strokes, a trust box |y| <= 2 trust (a module whose legs the step takes out of their
 strokes is tracked to its legs clipped to them); while some clearance is below the margin
 ("clearing") those pairs' shortfalls enter the QP's objective, weighed by
-REDUNDANCY_CLOSEST_CLEAR_WEIGHT, instead.  A trial is accepted when its legs are within the
+REDUNDANCY_CLOSEST_CLEAR_WEIGHT, instead (where that finds no step, the same QP without the end
+error in its figure: the two can balance just inside the margin).  A trial is accepted when its legs are within the
 strokes (to REDUNDANCY_CLOSEST_STROKE_ROUND; the result's legs are clipped), no module's
 leg-Jacobian determinant changes sign or falls below REDUNDANCY_DET_SHARE of the start's, and it
 lowers the figure: the sum of squared shortfalls while clearing, else f with every clearance >=
@@ -143,8 +144,9 @@ def _block(J):
     return block_diag(*J)
 
 
-def _qp(ctx, st, trust):
-    """The step dq (n, dof) of the QP (module docstring), or None when SLSQP fails."""
+def _qp(ctx, st, trust, clear_only=False):
+    """The step dq (n, dof) of the QP (module docstring), or None when SLSQP fails; with
+    ``clear_only`` (clearing) the end error left out of its figure."""
     prob, N = ctx.prob, ctx.s.size
     Jq = _block(st.Jr) * ctx.s[None, :]                          # d legs / d y (N, N), m
     cl = st.clear
@@ -154,6 +156,8 @@ def _qp(ctx, st, trust):
     viol = cl.distance[k] < ctx.margin
     Gv, nv, Gc, nc = G[viol], need[viol], G[~viol], need[~viol]
     A, e, W = st.Je, st.e, REDUNDANCY_CLOSEST_CLEAR_WEIGHT
+    if clear_only:
+        A, e = np.zeros((0, N)), np.zeros(0)
     r, lo, hi = st.r[ctx.mask], prob.lo[ctx.mask], prob.hi[ctx.mask]
 
     f0 = max(0.5 * (e @ e) + 0.5 * W * (nv @ nv), SCENE_NORM_FLOOR)     # (the QP's figure at y = 0: scaled to 1)
@@ -208,10 +212,22 @@ def _within_strokes(ctx, q):
 
 
 def _step(ctx, st, trust, det0):
-    """(accepted state, the trust it was found at, relative gain or None while clearing) or None."""
+    """(accepted state, the trust it was found at, relative gain or None while clearing) or None:
+    the QP of the module docstring, halving the trust; while clearing, where it finds no step,
+    the same with the end error left out of the QP's figure (the end error's pull and the
+    shortfalls' push can balance just inside the margin, and a search stalled there ended
+    without a clear pose: docs/redundancy.md "Statuses")."""
+    found = _halving(ctx, st, trust, det0, False)
+    if found is None and st.dmin < ctx.margin:
+        found = _halving(ctx, st, trust, det0, True)
+    return found
+
+
+def _halving(ctx, st, trust, det0, clear_only):
+    """:func:`_step`'s search with one QP figure (``clear_only``: :func:`_qp`)."""
     floor = REDUNDANCY_STEP_MAX * 0.5 ** REDUNDANCY_HALVINGS
     while trust >= floor:
-        dq = _qp(ctx, st, trust)
+        dq = _qp(ctx, st, trust, clear_only)
         if dq is not None:
             try:
                 trial = _State(ctx, _within_strokes(ctx, st.q + dq), False)

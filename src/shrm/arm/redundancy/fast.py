@@ -35,8 +35,8 @@ FAST_OBJECTIVES = ("strokes", "shape")
 
 def serves(prob):
     """True when the fast route can solve ``prob``: its objectives are all of FAST_OBJECTIVES
-    and the arm's modules have one number of pose coordinates (an arm mixing them, e.g.
-    3-RPS and 6-UPS modules, pads its poses, which the fast route's arrays do not hold)."""
+    and the arm's modules have one number of pose coordinates (an arm mixing 3- and 6-dof
+    modules pads its poses, which the fast route's arrays do not hold)."""
     return all(o.name in FAST_OBJECTIVES for o, _, _ in prob.objectives) and \
         len({m.dof for m in prob.arm.modules}) == 1
 
