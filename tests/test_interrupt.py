@@ -129,6 +129,26 @@ def test_ctrl_c_while_computing_is_one_line_and_exit_130(argv, tmp_path):
     _assert_interrupted(proc)
 
 
+def test_ctrl_c_lost_in_a_ctypes_callback_still_stops_the_command():
+    """Ctrl-C that lands in a ctypes callback (numba's LLVM object cache is told of each module
+    it compiles that way) cannot propagate there: Python reported "Exception ignored on calling
+    ctypes callback function" and the command went on (a sweep compiling its kernel ran on for
+    minutes).  The entry sends it again, so it stops the command, with the one line."""
+    code = ("import ctypes, time\nimport shrm.arm.path.cli as p\n"
+            "def lost(args):\n"
+            "    def cb():\n        raise KeyboardInterrupt\n"
+            "    ctypes.CFUNCTYPE(None)(cb)()\n"
+            "    t = time.monotonic()\n"
+            "    while time.monotonic() - t < 30:\n        sum(range(1000))\n"
+            "    return 0\n"
+            "p.cmd_path = lost\n"
+            f"from shrm._entry import main\nraise SystemExit(main({['path', str(LIMITS), '--line', '0', '0', '3.5', '--to', '0.1', '0', '3.5', '--steps', '3']!r}))\n")
+    t0 = time.monotonic()
+    proc = _start([sys.executable, "-c", code])
+    _assert_interrupted(proc)
+    assert time.monotonic() - t0 < 25  # (stopped by the interrupt, not by the end of the 30 s loop)
+
+
 def test_ctrl_c_while_view_waits_for_chromium_stops_chromium_too(tmp_path):
     from shrm.viz import browser
 
