@@ -32,7 +32,6 @@ def _unraisable(hook):
         if isinstance(unraisable.exc_value, KeyboardInterrupt):
             import os
             import threading
-
             import time
 
             def again():  # (from another thread, after REDELIVER_S: raised here, it would be lost again)

@@ -3,8 +3,8 @@ passed to a kernel as first-class functions, and kernels compiled once for them 
 redundancy loop :mod:`shrm.arm.redundancy._kernels.loop`, the follow-the-leader loop
 :mod:`shrm.arm.follow._steps`).
 
-A kernel that takes the frames' function as an argument of the fixed numba type
-:func:`frames_type` is compiled once and cached on disk for every type: its machine code calls
+A kernel that takes such a function as an argument of a fixed numba function type
+(:func:`signature_of`) is compiled once and cached on disk for every type: its machine code calls
 the function through an address, whatever type's function it is.  (A closure, or a dispatcher
 typed as itself, would put a per-process identity into numba's cache key and compile the
 kernel again in every process.)
@@ -32,16 +32,6 @@ def signature_of(ndims):
     """The numba signature of a function of C-contiguous float64 arrays of these ndims that
     returns nothing."""
     return types.none(*(types.Array(types.float64, d, "C") for d in ndims))
-
-
-def frames_signature():
-    """The numba signature of ``arm_frames`` (:data:`FRAMES_SIGNATURE`)."""
-    return signature_of(FRAMES_SIGNATURE)
-
-
-def frames_type():
-    """The numba type of ``arm_frames`` as a first-class function."""
-    return types.FunctionType(frames_signature())
 
 
 class FunctionHandle:
@@ -79,11 +69,6 @@ def function_handle(dispatcher, ndims=FRAMES_SIGNATURE):
     return h
 
 
-def frames_handle(dispatcher):
-    """The handle of a type's ``arm_frames`` (:func:`function_handle`)."""
-    return function_handle(dispatcher, FRAMES_SIGNATURE)
-
-
 def type_key(a):
     """A cheap stand-in for ``numba.typeof(a)`` of arrays, scalars and (nested) tuples of them:
     equal keys give equal numba types."""
@@ -106,11 +91,6 @@ def compiled_with_functions(py_func, cache, ndims, args):
     return kernel
 
 
-def compiled_with_frames(py_func, cache, args):
-    """:func:`compiled_with_functions` with one function, the frames' (:func:`frames_type`)."""
-    return compiled_with_functions(py_func, cache, (FRAMES_SIGNATURE,), args)
-
-
 def call_with_functions(py_func, cache, functions, args):
     """``py_func(*handles, *args)`` compiled (:func:`compiled_with_functions`), ``functions`` a
     tuple of (dispatcher, ndims).  The kernel of the last call is tried first, without working
@@ -129,5 +109,5 @@ def call_with_functions(py_func, cache, functions, args):
 
 
 def call_with_frames(py_func, cache, dispatcher, args):
-    """``py_func(frames_handle(dispatcher), *args)`` compiled (:func:`call_with_functions`)."""
+    """``py_func(handle of the frames' dispatcher, *args)`` compiled (:func:`call_with_functions`)."""
     return call_with_functions(py_func, cache, ((dispatcher, FRAMES_SIGNATURE),), args)
