@@ -100,3 +100,44 @@ def test_the_compiled_sweep_springs_are_the_springs_of_the_type():
     want = _spring_stiffness(legs, poses, E, S, EI)
     got = np.array([spring_stiffness(E[i] * S[i], EI[i], *legs[i], Z[i]) for i in range(200)])
     np.testing.assert_allclose(got, want, rtol=4 * np.finfo(float).eps, atol=0)
+
+
+def _one_follow_per_entry(mod, legs, engine):
+    """The reference of ModuleType.home_modes: each entry alone (home_pose, ik, follow of one module)."""
+    flat = legs.reshape(-1, legs.shape[-1])
+    mods = mod._each(flat.shape[0])
+    poses, home, ok = np.full(flat.shape, np.nan), np.zeros(len(flat), bool), np.zeros(len(flat), bool)
+    for k, (m, r) in enumerate(zip(mods, flat)):
+        try:
+            start = m.home_pose(r)
+        except ShrmError:
+            continue
+        home[k] = True
+        p, good = m.follow(m.ik(start), r, start, engine=engine)
+        poses[k], ok[k] = np.where(good, p, np.nan), bool(good)
+    return poses.reshape(legs.shape), home.reshape(legs.shape[:-1]), ok.reshape(legs.shape[:-1])
+
+
+@pytest.mark.parametrize("config", ["hexapods", "rps3"])
+@pytest.mark.parametrize("engine", ENGINES)
+def test_the_default_home_modes_follow_all_entries_at_once_bit_for_bit(config, engine):
+    """ModuleType.home_modes follows every entry with a home pose in one call of the type's follow
+    (the modules side by side); its poses and flags are those of one follow per entry, bit for bit,
+    on legs spread +/-40 % about a real config's (some paths meet a singularity) and rows too short
+    for a home pose."""
+    if engine == "numba":
+        pytest.importorskip("numba")
+    from pathlib import Path
+
+    from shrm.io.config import load_config
+
+    arm = Arm.from_config(load_config(str(Path(__file__).resolve().parents[1] / "examples" / f"{config}.toml")))
+    (mod, idx, _), = arm.groups
+    N = 40 if engine == "numba" else 6
+    legs = np.asarray(arm.legs)[None] * np.random.default_rng(3).uniform(0.6, 1.4, (N,) + arm.legs.shape)
+    legs[1, 2] *= 0.02  # (no home pose)
+    got, want = mod.home_modes(legs, engine=engine), _one_follow_per_entry(mod, legs, engine)
+    for g, w in zip(got, want):
+        np.testing.assert_array_equal(g, w)
+    assert not want[1][1, 2] and want[1].sum() == want[1].size - 1
+    assert 0 < want[2].sum() < want[1].sum()  # (both outcomes of the path occur)

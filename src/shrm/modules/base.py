@@ -373,8 +373,11 @@ class ModuleType(abc.ABC):
         module without ``mode`` or ``pose_hint``).  Returns poses (..., dof) (NaN where not
         found), has_home (...) bool (a home pose exists for the legs) and followed (...) bool
         (the path from it was followed without meeting a singularity).  This default: the
-        :meth:`home_pose` of each module (a ShrmError: no home pose), then :meth:`follow`
-        from its legs (:meth:`ik`)."""
+        :meth:`home_pose` of each module (a ShrmError: no home pose) and its legs (:meth:`ik`),
+        then one :meth:`follow` of all the entries with a home pose side by side (:meth:`stack`:
+        a type's follow treats each entry on its own, so the poses are those of one follow per
+        entry, bit for bit; tested), not one call per entry (which cost a type whose follow
+        steps through :meth:`fk_track` ~4 ms a module in Python overhead)."""
         from ..errors import ShrmError
 
         legs = np.asarray(legs, float)
@@ -389,9 +392,13 @@ class ModuleType(abc.ABC):
         home = np.isfinite(start).all(-1)
         poses = np.full(flat.shape, np.nan)
         ok = np.zeros(len(flat), bool)
-        for k in np.flatnonzero(home):
-            p, good = mods[k].follow(mods[k].ik(start[k]), flat[k], start[k], engine=engine)
-            poses[k], ok[k] = np.where(good, p, np.nan), bool(good)
+        idx = np.flatnonzero(home)
+        if idx.size:
+            r0 = np.stack([np.asarray(mods[k].ik(start[k]), float) for k in idx])
+            part = type(self).stack([mods[k] for k in idx])
+            p, good = part.follow(r0, flat[idx], start[idx], engine=engine)
+            good = np.asarray(good, bool).reshape(idx.size)
+            poses[idx], ok[idx] = np.where(good[:, None], np.asarray(p, float).reshape(idx.size, -1), np.nan), good
         shape = legs.shape[:-1]
         return poses.reshape(legs.shape), home.reshape(shape), ok.reshape(shape)
 
