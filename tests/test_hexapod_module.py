@@ -278,3 +278,24 @@ def _no_polish(sol, pose):
     """The stand-in's result with slot 1 set to ``pose`` as given (not polished by Newton)."""
     sol.real_position[1], sol.real_quaternion[1], sol.is_real[1] = pose[:3], geometry.quaternion(pose[3:]), True
     return sol
+
+
+@needs_numba
+def test_the_compiled_follow_takes_the_default_continuation_s_steps_bit_for_bit():
+    """Hexapod.follow under numba (one compiled call) against ModuleType.follow (64 calls of
+    fk_track): the same poses and flags, bit for bit, on a stack of two designs (legs +/-40 % about
+    the nominal ones, so that some paths meet a singularity or a jump) and with a start broadcast
+    over the batch; the numpy engine is the default itself."""
+    stack = Hexapod.stack([assembler(), dietmaier()])
+    rng = np.random.default_rng(11)
+    x0 = np.array([[0.0, 0.0, 0.27, 0.0, 0.0, 0.0], [0.0, 0.0, 0.8, 0.0, 0.0, 0.0]])
+    r0 = np.asarray(stack.ik(x0), float)
+    r1 = r0[None] * rng.uniform(0.6, 1.4, (60, 2, 6))
+    got = stack.follow(r0, r1, x0, engine="numba")
+    want = ModuleType.follow(stack, r0, r1, x0, engine="numba")
+    assert got[0].shape == want[0].shape == (60, 2, 6) and got[1].shape == (60, 2)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_array_equal(got[1], want[1])
+    assert 0 < want[1].sum() < want[1].size  # (both outcomes occur)
+    with pytest.raises(ShrmError, match="legs must be positive"):
+        stack.follow(r0, -r1, x0, engine="numba")

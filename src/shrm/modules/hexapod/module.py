@@ -129,6 +129,18 @@ class Hexapod(ModuleType):
         from .track import fk_track
         return fk_track(self.base, self.platform, legs, start, **kw)
 
+    def follow(self, r0, r1, start, *, engine=None):
+        """The default continuation (:meth:`ModuleType.follow`: CONTINUATION_STEPS_DEFAULT equal
+        steps of :meth:`fk_track` with its defaults); under numba its step loop in one compiled
+        call (:func:`._kernels.follow.follow`, the same poses and flags bit for bit)."""
+        from ...engine import resolve
+
+        if resolve(engine) != "numba":
+            return super().follow(r0, r1, start, engine=engine)
+        from .track import follow_compiled
+
+        return follow_compiled(self.base, self.platform, r0, r1, start)
+
     def transform(self, poses):
         return geometry.transform(poses)
 

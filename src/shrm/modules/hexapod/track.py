@@ -109,3 +109,33 @@ class SigmaAt:
         sigma_at(*self.args)
         smin = self.args[-1]
         return smin if self.shape is None else smin.reshape(self.shape)
+
+
+def follow_compiled(base, platform, r0, r1, start):
+    """:meth:`shrm.modules.base.ModuleType.follow` of hexapods of joints base, platform ((6, 3)
+    or (k, 6, 3), m) in one call of :func:`._kernels.follow.follow`: CONTINUATION_STEPS_DEFAULT
+    steps along r0 -> r1 (..., 6) (m) from ``start`` (..., 6), each :func:`fk_track` with its
+    defaults, the same operations (the legs of every step are checked by checking r0 and r1: a
+    step's legs lie between them).  Returns poses (..., 6) and (...) bool, every step converged."""
+    from ...tolerances import CONTINUATION_STEPS_DEFAULT
+    from ._kernels.follow import follow
+
+    base, platform = np.asarray(base, float), np.asarray(platform, float)
+    r0, r1 = check_legs(base, r0, WHERE), check_legs(base, r1, WHERE)
+    start = as_array(start, "start", WHERE, tail=(6,), finite=False)
+    try:
+        shape = np.broadcast_shapes(r0.shape[:-1], r1.shape[:-1], start.shape[:-1], base.shape[:-2])
+    except ValueError:
+        raise ShrmError(f"{WHERE}: start of shape {start.shape} does not broadcast to the batch "
+                        f"{np.broadcast_shapes(r0.shape[:-1], r1.shape[:-1])} of the legs") from None
+    k = 1 if base.ndim == 2 else base.shape[0]
+    size = np.broadcast_to(joint_radius(base), (k,))
+    unit = unit_of_length(size)
+    flat = [np.ascontiguousarray(np.broadcast_to(a, shape + (6,)).reshape(-1, 6)) for a in (r0, r1, start)]
+    n = flat[0].shape[0]
+    poses, ok = np.empty((n, 6)), np.empty(n, bool)
+    follow(np.ascontiguousarray(base.reshape(k, 6, 3)), np.ascontiguousarray(platform.reshape(k, 6, 3)), *flat,
+           np.ascontiguousarray(unit), np.ascontiguousarray(size), np.ascontiguousarray(TRACK_TOL_DEFAULT * unit),
+           CONTINUATION_STEPS_DEFAULT, TRACK_MAX_ITER_DEFAULT, float(TRACK_MAX_STEP_DEFAULT),
+           float(TRACK_SING_TOL_DEFAULT), poses, ok)
+    return poses.reshape(shape + (6,)), ok.reshape(shape)
