@@ -49,3 +49,46 @@ def test_a_batch_is_each_module_alone():
 def test_certify_must_be_a_bool():
     with pytest.raises(ShrmError, match="certify must be True or False"):
         dietmaier().fk_all(DIETMAIER_LEGS, certify="yes")
+
+
+def _dietmaier_config(tmp_path):
+    """A one-module arm of Dietmaier's platform (its joints and legs as published), mode 0."""
+    from shrm.modules.hexapod.designs import DIETMAIER_BASE, DIETMAIER_PLATFORM
+
+    rows = lambda a: "[" + ", ".join("[" + ", ".join(repr(float(x)) for x in r) + "]" for r in a) + "]"
+    path = tmp_path / "dietmaier.toml"
+    path.write_text('title = "Dietmaier"\ntype = "6-UPS"\n\n[[modules]]\n'
+                    f"base = {rows(DIETMAIER_BASE)}\nplatform = {rows(DIETMAIER_PLATFORM)}\n"
+                    f"legs = {[float(x) for x in DIETMAIER_LEGS]}\nmode = 0\n")
+    return path
+
+
+def test_shrm_solve_certify_on_hexapod_arms_text_and_json(tmp_path, capsys):
+    """``shrm solve --certify`` on hexapod arms (it raised an AttributeError: the tables and the
+    JSON read the certificate's radius and precision): Dietmaier's platform, 40 proven real modes,
+    the count exact; the semi-regular hexapods of examples/hexapods.toml, their real modes proven
+    but the count only a lower bound (28 of 40 solutions), and the text says so."""
+    import json
+    from pathlib import Path
+
+    from shrm.cli import main
+
+    assert main(["solve", str(_dietmaier_config(tmp_path)), "--json", "--certify"]) == 0
+    m = json.loads(capsys.readouterr().out)["modules"][0]
+    assert m["count_certain"] is True and m["certified"]["count"] == len(m["certified"]["modes"]) == 40
+    assert m["certified"]["precision_bits"] == 53
+    assert all(0 < c["radius"] < 1e-6 for c in m["certified"]["modes"])
+    assert main(["solve", str(_dietmaier_config(tmp_path)), "--certify"]) == 0
+    text = capsys.readouterr().out
+    assert "40 real assembly modes, certified (each proven; the count is exact)" in text
+    hexapods = Path(__file__).resolve().parents[1] / "examples" / "hexapods.toml"
+    assert main(["solve", str(hexapods), "--certify", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert main(["solve", str(hexapods), "--json"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    for m, f in zip(doc["modules"], plain["modules"]):
+        assert m["count_certain"] is False and m["certified"]["count"] == len(f["assembly_modes"]) == 8
+    assert main(["solve", str(hexapods), "--certify"]) == 0
+    text = capsys.readouterr().out
+    assert text.count("certified (each proven; the count is a proven lower bound") == 4
+    assert "the count is exact" not in text

@@ -82,8 +82,11 @@ def _modes(mc, ms, smin, certified):
         if sv < NEAR_SINGULAR_SIGMA:
             mark = (mark + " (near-singular)").strip()
         rows.append((j, *cells(p), f"{r:.1e}", f"{sv:.3g}", mark))
-    if certified is not None:
+    if certified is not None and ms.count_certain:
         out = [f"  {len(ms.modes)} real assembly modes, certified (each proven; the count is exact):"]
+    elif certified is not None:
+        out = [f"  {len(ms.modes)} real assembly modes, certified (each proven; the count is a proven lower bound: "
+               "not every solution of the module's system was proven, e.g. solutions at infinity):"]
     elif ms.count_certain:
         out = [f"  {len(ms.modes)} real assembly modes:"]
     else:

@@ -101,7 +101,7 @@ def _real_poses(sol):
 def _certified(module, legs, sol):
     """The proven real modes of each module of the batch (a :class:`.result.HexapodFKResult`)."""
     from .certify import certify_solutions
-    from .result import HexapodFKResult
+    from .result import CertifiedHexapodFKResult
 
     base, platform = np.asarray(module.base, float), np.asarray(module.platform, float)
     legs = np.asarray(legs, float)
@@ -111,13 +111,21 @@ def _certified(module, legs, sol):
     q_all = np.broadcast_to(np.asarray(sol.quaternion), shape + (40, 4))
     p_all = np.broadcast_to(np.asarray(sol.position), shape + (40, 3))
     poses = np.full(shape + (40, 6), np.nan)
-    residual = np.full(shape + (40,), np.nan)
+    residual, radius = np.full(shape + (40,), np.nan), np.full(shape + (40,), np.nan)
     certain = np.zeros(shape, bool)
     for k in np.ndindex(shape):
         c = certify_solutions(base[k], platform[k], legs[k], (q_all[k], p_all[k]))
         n = int(c.count)
         poses[k + (slice(0, n),)] = np.concatenate([c.translations, rotation_vector(c.quaternions)], -1)
         residual[k + (slice(0, n),)] = c.residual
+        radius[k + (slice(0, n),)] = c.radius[:n]  # (the certified boxes, the real ones first)
         certain[k] = bool(c.count_certain)
     valid = np.isfinite(poses[..., 0])
-    return HexapodFKResult(poses=poses, valid=valid, residual=residual, engine="certified", count_certain=certain)
+    return CertifiedHexapodFKResult(poses=poses, valid=valid, residual=residual, engine="certified",
+                                    count_certain=certain, radius=radius,
+                                    precision_bits=np.full(shape, CERTIFY_PRECISION_BITS))
+
+
+#: the working precision of :func:`.certify.certify_solutions`' default engine (double
+#: midpoint-radius arithmetic), bits
+CERTIFY_PRECISION_BITS = 53

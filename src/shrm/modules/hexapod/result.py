@@ -50,6 +50,28 @@ class HexapodFKResult(ModesResult):
 
 
 @dataclass(frozen=True)
+class CertifiedHexapodFKResult(HexapodFKResult):
+    """The proven real assembly modes of hexapods (``fk_all(..., certify=True)``,
+    docs/hexapod-certify.md), in the slots of :class:`HexapodFKResult`: each mode's box holds
+    exactly one solution and is proven real; ``count_certain`` True where all 40 solutions were
+    proven (then ``count`` is the number of real modes, else a proven lower bound).
+
+    Attributes (besides :class:`HexapodFKResult`'s)
+    ----------
+    radius : ndarray, shape (..., 40)
+        The radius of each mode's box, as the certificate states it: the polydisc about the
+        mode's Study parameters (e, g) (e in the chart c.e = 1, a pure number; g in units of the
+        power of two the lengths were divided by, m), every coordinate within it; NaN where no mode.
+    precision_bits : ndarray, int, shape (...)
+        The working precision of the proof: 53 (double midpoint-radius arithmetic).
+    """
+
+    radius: np.ndarray = None
+    precision_bits: np.ndarray = None
+    engine: str = "certified"
+
+
+@dataclass(frozen=True)
 class HexapodTrackResult:
     """Result of tracking: ``poses`` (..., 6), ``converged`` (...) bool, ``residual`` (...) m,
     ``sigma_min`` (...) (:func:`.jacobian.leg_sigma_min`; NaN where tracking skipped it),
