@@ -144,3 +144,38 @@ def test_cli_follow(tmp_path, capsys):
     assert main(["follow", str(cfg), "--path", str(csv)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "columns x, y, z" in err
+
+
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_hexapod_arm_follows_a_straight_insertion(engine):
+    """The four-hexapod arm of examples/hexapods.toml inserted along the z axis up to 1.4 m: on
+    that line its modules stand parallel, where the fit has a coordinate the residual does not see
+    (the top platform's turn about its own z axis), which made the normal equations singular
+    (`shrm follow`: "internal error (LinAlgError ...: Singular matrix)"); FOLLOW_NULL_FLOOR gives
+    it no step.  Every step checked independently."""
+    if engine == "numba":
+        pytest.importorskip("numba")
+    arm = shrm.Arm.from_config(shrm.load_config(str(EXAMPLES / "hexapods.toml")))
+    pts = np.array([[0.0, 0.0, 1.3], [0.0, 0.0, 1.4]])
+    res = follow_the_leader(arm, pts, steps=3, engine=engine)
+    assert res.ok, res.message
+    assert len(res.legs) == 3
+    check_followed(arm, res, pts)
+
+
+def test_steps_are_bounded(tmp_path, capsys):
+    """steps beyond STEPS_MAX (10**6) are one clear line (the CLI: exit 2), not a MemoryError for
+    10**11 steps or an hour of fits."""
+    from shrm.arm.follow.follow import STEPS_MAX
+
+    for bad in (0, STEPS_MAX + 1, 2.5, True):
+        with pytest.raises(ShrmError, match="steps must be an integer between 1 and 1000000") as e:
+            follow_the_leader(PAPER6, bent_path(L6), steps=bad)
+        assert "\n" not in str(e.value)
+    csv = tmp_path / "tip.csv"
+    csv.write_text("x,y,z\n0,0,3.5\n0.05,0,3.7\n")
+    with pytest.raises(SystemExit) as e:  # (argparse's exit)
+        main(["follow", str(EXAMPLES / "paper_limits.toml"), "--path", str(csv), "--steps", "100000000000"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "at most 1000000" in err

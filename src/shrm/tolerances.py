@@ -446,6 +446,11 @@ FOLLOW_BASE_GAP = 1e-9
 #: 1 (relative).  Levenberg damping of the fit's normal equations: the diagonal times 1 + this
 #: (rounding insurance, not a regularisation).
 FOLLOW_DAMPING = 1e-12
+#: 1 (relative).  The fit's normal equations' diagonal (after FOLLOW_DAMPING) is raised to at
+#: least this times its largest entry: a coordinate that the residual does not see (a 6-UPS
+#: platform's turn about its own z axis at a pose parallel to its base, where nothing of the fit
+#: moves) then takes no step, where it made the equations singular.
+FOLLOW_NULL_FLOOR = 1e-12
 #: m per m of module size.  The legs the fit reads off the joint centres of ``legs_layout()`` and
 #: the type's IK of the fitted poses agree to this (rounding); more means the type's legs are not
 #: its joint-centre distances, and follow-the-leader refuses it.

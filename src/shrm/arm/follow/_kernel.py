@@ -10,6 +10,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ...tolerances import FOLLOW_NULL_FLOOR
+
 
 @njit(cache=True)
 def _residual(B, P, a, bT, pT, lo, hi, size, mask, x, t, wt, ws, r, legs):
@@ -44,8 +46,12 @@ def _gn_step(R, h, m, damp):
         for i in range(M):
             J[j, i] = (R[j + 1, i] - R[0, i]) / h[j]
     H = J @ J.T
+    top = 0.0
     for j in range(m):
         H[j, j] *= 1.0 + damp
+        top = max(top, H[j, j])
+    for j in range(m):  # (FOLLOW_NULL_FLOOR, as fit.ChainFit.evaluate's step)
+        H[j, j] = max(H[j, j], FOLLOW_NULL_FLOOR * top) if top > 0.0 else 1.0
     return -np.linalg.solve(H, J @ R[0])
 
 

@@ -40,11 +40,13 @@ def read_tip_path(path):
 def add_subcommands(subparsers):
     from ...cliargs import positive_float, positive_int
     from ...engine import ENGINES
+    from .follow import STEPS_MAX
 
     p = subparsers.add_parser("follow", help="follow-the-leader insertion along a tip path (docs/redundancy.md)")
     p.add_argument("config", help="TOML config file (its legs start the insertion)")
     p.add_argument("--path", required=True, metavar="CSV", help="the tip's path: columns x, y, z in m_10 (m)")
-    p.add_argument("--steps", type=positive_int(), default=None, help="steps of the insertion (default 50)")
+    p.add_argument("--steps", type=positive_int(STEPS_MAX), default=None,
+                   help=f"steps of the insertion (default 50, at most {STEPS_MAX})")
     p.add_argument("--scene", metavar="TOML", default=None, help="obstacles and margin: every step keeps them")
     p.add_argument("--tol-position", type=positive_float(), default=None, metavar="M",
                    help="bound of every platform centre's distance from the curve (m)")
@@ -76,7 +78,7 @@ def follow_text(res):
              "  step  insertion_m  max_deviation_m  max_angle_rad  clearance_m"]
     for k in range(len(res.insertion)):
         lines.append(f"{k:6d} {res.insertion[k]:12.6f} {res.deviation[k].max():16.3e} {res.angle[k].max():14.6f} "
-                     f"{res.clearance[k]:12.6g}")
+                     + (f"{res.clearance[k]:12.6g}" if np.isfinite(res.clearance[k]) else f"{'-':>12}"))
     return "\n".join(lines)
 
 

@@ -15,8 +15,8 @@ frames, so each iteration is one batched frame computation.
 """
 import numpy as np
 
-from ...tolerances import FOLLOW_DAMPING, FOLLOW_FD_STEP, FOLLOW_STEP_TOL, FOLLOW_STROKE_INSET, FOLLOW_STROKE_WEIGHT, \
-    FOLLOW_TANGENT_WEIGHT
+from ...tolerances import FOLLOW_DAMPING, FOLLOW_FD_STEP, FOLLOW_NULL_FLOOR, FOLLOW_STEP_TOL, FOLLOW_STROKE_INSET, \
+    FOLLOW_STROKE_WEIGHT, FOLLOW_TANGENT_WEIGHT
 
 class ChainFit:
     """The fixed parts of the fit for one arm: free coordinates, units, actuated legs' joint
@@ -121,7 +121,8 @@ class ChainFit:
         def step():
             J = (R[1:] - R[0]) / self.h[:, None]              # (m, M)
             H = J @ J.T
-            H[np.diag_indices(m)] *= 1.0 + FOLLOW_DAMPING
+            d = H[np.diag_indices(m)] * (1.0 + FOLLOW_DAMPING)
+            H[np.diag_indices(m)] = np.maximum(d, FOLLOW_NULL_FLOOR * d.max()) if d.max() > 0 else 1.0
             return -np.linalg.solve(H, J @ R[0])
         return float(R[0] @ R[0]), step, P[0].copy(), legs[0].copy()
 

@@ -29,6 +29,8 @@ from .result import FollowResult
 WHERE = "follow_the_leader"
 #: default number of steps of the insertion
 STEPS_DEFAULT = 50
+#: the most steps of one insertion (a step is one fit, ~0.1-1 ms: 10**6 steps take minutes)
+STEPS_MAX = 10**6
 #: segments either side of a station searched for its centre's distance from the curve (an upper
 #: bound of the exact distance: conservative against the tolerance)
 DISTANCE_WINDOW = 8
@@ -56,8 +58,12 @@ def _stations(arm, poses0):
 
 def _insertion(curve, insertion, steps, chain_length):
     if insertion is None:
+        if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or not 1 <= steps <= STEPS_MAX:
+            raise ShrmError(f"{WHERE}: steps must be an integer between 1 and {STEPS_MAX}, got {steps!r}")
         return np.linspace(min(chain_length, curve.length), curve.length, int(steps))
     s = np.asarray(insertion, float).ravel()
+    if s.size > STEPS_MAX:
+        raise ShrmError(f"{WHERE}: insertion has {s.size} steps; at most {STEPS_MAX}")
     if not s.size or not np.all(np.isfinite(s)) or np.any(s <= 0) or np.any(s > curve.length * (1 + FOLLOW_INSERTION_ROUNDING)):
         raise ShrmError(f"{WHERE}: insertion must be arc lengths in (0, {curve.length:.6g}] m (the curve's length)")
     return s

@@ -13,8 +13,10 @@ from ...conventions import rot_x, rot_y, rot_z
 from ...errors import ShrmError
 from ...tolerances import IK_ROTATION_CHECK_TOL
 
-#: the most intervals of one path (a path of 10**7 samples of a 100-module arm is 24 GB of legs)
-STEPS_MAX = 10**7
+#: the most intervals of one path: a path keeps ~10 kB a sample of a four-module arm while it is
+#: solved (10**5 samples: ~1 GB and ~30 s, 10**6: ~8 GB, measured 2026-12-25), more with more
+#: modules; 10**7 did not fit in this machine's 24 GiB
+STEPS_MAX = 10**6
 
 
 def rpy_rotation(rpy):
@@ -108,7 +110,7 @@ def line_poses(start, end, steps):
         the position moves on the line and the rotation turns at a constant rate about one axis
         (slerp: R(s) = R0 exp(s log(R0^T R1)), the shorter way).
     steps : int
-        Intervals: N = steps + 1 samples, ``start`` and ``end`` included (1 <= steps <= 10**7).
+        Intervals: N = steps + 1 samples, ``start`` and ``end`` included (1 <= steps <= STEPS_MAX).
 
     Returns
     -------
@@ -200,7 +202,7 @@ def circle_poses(center, radius, normal, steps, rotation=None):
     normal : array-like, shape (..., 3)
         The normal of its plane in m_10 (any length > 0, pure number).
     steps : int
-        Intervals: N = steps + 1 samples (3 <= steps <= 10**7).
+        Intervals: N = steps + 1 samples (3 <= steps <= STEPS_MAX).
     rotation : array-like, shape (..., 3, 3), optional
         R(m_10 <- m_n1) held along the circle: the samples are poses.  None: positions only.
 
