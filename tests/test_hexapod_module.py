@@ -299,3 +299,34 @@ def test_the_compiled_follow_takes_the_default_continuation_s_steps_bit_for_bit(
     assert 0 < want[1].sum() < want[1].size  # (both outcomes occur)
     with pytest.raises(ShrmError, match="legs must be positive"):
         stack.follow(r0, -r1, x0, engine="numba")
+
+
+@pytest.mark.parametrize("change, match", [
+    ({1: ("base = {radius = 0.20, half_angle_deg = 12.0}", "base = {radius = 1e300, half_angle_deg = 12.0}")},
+     r"modules\[2\]: base joint coordinates must be at most 2.04e\+90 m"),
+    ({3: ("legs = [0.29, 0.30, 0.30, 0.31, 0.32, 0.31]", "legs = [0.29, 0.30, 0.30, 1e300, 0.32, 0.31]")},
+     r"modules\[4\]\.legs: .* out of proportion: every leg must lie within 1e-06 \.\. 1e\+06 times it"),
+    ({0: ("legs = [0.30, 0.31, 0.32, 0.31, 0.30, 0.29]", "legs = [0.30, 0.31, 0.32, 0.31, 0.30, 1e-9]")},
+     r"modules\[1\]\.legs: .* out of proportion"),
+])
+def test_hexapods_out_of_scale_are_one_line_without_overflow_warnings(tmp_path, change, match):
+    """Joints or legs far out of the type's range (squared lengths overflow past ~1e154 m) are
+    refused by the config reader in one line, with no numpy overflow warning on the way (a base
+    of radius 1e300 m was reported as "base joints 1 and 1 coincide")."""
+    import warnings
+    from pathlib import Path
+
+    import shrm
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "hexapods.toml").read_text()
+    parts = text.split("[[modules]]")
+    for k, (old, new) in change.items():
+        assert old in parts[k + 1]
+        parts[k + 1] = parts[k + 1].replace(old, new)
+    path = tmp_path / "arm.toml"
+    path.write_text("[[modules]]".join(parts))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ShrmError, match=match) as e:
+            shrm.load_config(str(path))
+    assert "\n" not in str(e.value)

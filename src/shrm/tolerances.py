@@ -447,7 +447,7 @@ FOLLOW_BASE_GAP = 1e-9
 #: (rounding insurance, not a regularisation).
 FOLLOW_DAMPING = 1e-12
 #: 1 (relative).  The fit's normal equations' diagonal (after FOLLOW_DAMPING) is raised to at
-#: least this times its largest entry: a coordinate that the residual does not see (a 6-UPS
+#: least this times its largest entry: a coordinate that the residual does not see (a six-leg
 #: platform's turn about its own z axis at a pose parallel to its base, where nothing of the fit
 #: moves) then takes no step, where it made the equations singular.
 FOLLOW_NULL_FLOOR = 1e-12

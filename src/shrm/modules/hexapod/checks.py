@@ -4,7 +4,7 @@ import numpy as np
 
 from ...argcheck import as_array, batch_shape
 from ...errors import ShrmError
-from .tolerances import HEXAPOD_ARCHITECTURE_SIGMA_MIN, HEXAPOD_COLLINEAR_REL, HEXAPOD_JOINT_GAP_REL
+from .tolerances import HEXAPOD_ARCHITECTURE_SIGMA_MIN, HEXAPOD_COLLINEAR_REL, HEXAPOD_JOINT_GAP_REL, HEXAPOD_LENGTH_MAX
 from .geometry import joint_radius
 
 #: the poses of :func:`check_architecture`, (x, y, z) in units of the module's size and the
@@ -20,6 +20,9 @@ def check_joints(joints, name, where):
     c = as_array(joints, name, where, tail=(6, 3))
     if c.ndim > 3:
         raise ShrmError(f"{where}: {name} must have shape (6, 3), or (k, 6, 3) for k modules, got {c.shape}")
+    if c.size and not np.abs(c).max() <= HEXAPOD_LENGTH_MAX:
+        raise ShrmError(f"{where}: {name} joint coordinates must be at most {HEXAPOD_LENGTH_MAX:.3g} m in size, "
+                        f"got {np.abs(c).max():.6g} m")
     rad = joint_radius(c)
     gap = np.linalg.norm(c[..., :, None, :] - c[..., None, :, :], axis=-1) + np.diag(np.full(6, np.inf))
     if not np.all(rad > 0) or np.any(gap.min((-1, -2)) <= HEXAPOD_JOINT_GAP_REL * rad):

@@ -63,14 +63,21 @@ def check_design(module, legs, where):
     turned, whose parallel legs leave the turn about z free).  Legs not six positive lengths:
     the reader's one line (``where.legs``); legs without a home pose: nothing to check."""
     from ...io.configvalues import _lengths
-    from .tolerances import HEXAPOD_DESIGN_SIGMA_MIN
+    from ...tolerances import SIZE_RATIO_MAX
+    from . import geometry
+    from .tolerances import HEXAPOD_DESIGN_SIGMA_MIN, HEXAPOD_LENGTH_MAX
     from .geometry import home_pose
     from .checks import check_architecture
 
     check_architecture(module, where)
+    size = max(float(module.size), float(geometry.joint_radius(module.platform)))
     if legs is None:
         return
     r = np.array(_lengths(legs, f"{where}.legs", 6))
+    if not (r.min() >= size / SIZE_RATIO_MAX and r.max() <= min(SIZE_RATIO_MAX * size, HEXAPOD_LENGTH_MAX)):
+        raise ShrmError(f"{where}.legs: {[float(x) for x in r]} m against joints of circumradius {size:.6g} m are out "
+                        f"of proportion: every leg must lie within {1 / SIZE_RATIO_MAX:g} .. {SIZE_RATIO_MAX:g} times "
+                        "it")
     x0 = home_pose(module.base, module.platform, r)
     if np.all(np.isfinite(x0)):
         s = float(module.sigma_min(x0))

@@ -57,6 +57,10 @@ HEXAPOD_JOINT_GAP_REL = 1e-6
 #: 1.  Base (or platform) joints whose centred point set has its second singular value below
 #: this times their circumradius lie on one line: the hexapod is singular at every pose.
 HEXAPOD_COLLINEAR_REL = 1e-6
+#: m.  The largest joint coordinate of a hexapod, and the largest leg (with the proportions of
+#: SIZE_RATIO_MAX): the type computes squared lengths in double precision, which overflow near
+#: 1e154 m; 2**300 m (~2e90) leaves room for every product of its equations.
+HEXAPOD_LENGTH_MAX = 2.0 ** 300
 
 #: 1.  A hexapod whose sigma_min (:func:`shrm.modules.hexapod.jacobian.leg_sigma_min`) at its
 #: home pose for the config's legs is below this is a singular design (refused by its config).
