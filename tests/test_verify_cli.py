@@ -103,3 +103,24 @@ def test_verify_arm_interface():
         verify_arm("paper.toml")
     rep = verify_arm(cfg, pose_tol=1e-30)
     assert not rep.ok and rep.to_json()["ok"] is False
+
+
+def test_verify_a_load_near_the_double_range(tmp_path):
+    """A load of 1e300 N (the reader takes it; the deformations are ~1e295 m): the relative
+    errors are those of the scaled vectors, as for any load (they were inf / inf = NaN and the
+    check FAILED); and a figure that does overflow is one line and exit 2 under --json, never the
+    NaN / Infinity tokens that strict JSON parsers reject."""
+    text = (EXAMPLES / "paper.toml").read_text()
+    assert "force = [-30.0, -30.0, -50.0]" in text
+    cfg = tmp_path / "huge.toml"
+    cfg.write_text(text.replace("force = [-30.0, -30.0, -50.0]", "force = [1e300, -30.0, -50.0]"))
+    r = run("verify", str(cfg), "--json", "--engine", "opensees")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["ok"] is True and 0 < doc["opensees"]["deformation_error_rel"] < 1e-8
+    stiff = tmp_path / "stiff.toml"
+    assert "EI = " in text
+    stiff.write_text("\n".join("EI = 1e300" if line.startswith("EI = ") else line for line in text.splitlines()))
+    r = run("verify", str(stiff), "--json", "--engine", "opensees")
+    assert r.returncode == 2 and r.stdout == ""  # (EI 1e300: the FE stiffness overflows)
+    assert r.stderr.count("\n") == 1 and "opensees.stiffness_error_rel is inf, not a finite number" in r.stderr

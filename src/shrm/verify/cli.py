@@ -4,7 +4,6 @@ Engines are imported inside the handlers only.  ``verify`` exits 0 when every di
 is within its bound and 1 otherwise; errors (bad config, missing engine) exit 2 through
 :func:`shrm.cli.main`.
 """
-import json
 import sys
 
 from ..cliargs import positive_float
@@ -26,8 +25,9 @@ def _cmd_verify(args):
                      perturbation=args.perturbation, seed=args.seed, progress=bar)
     bar.close()
     if args.json:
-        json.dump(rep.to_json(), sys.stdout, indent=1)
-        sys.stdout.write("\n")
+        from ..io.jsontext import dumps
+
+        sys.stdout.write(dumps(rep.to_json()) + "\n")  # (strict: a figure that overflowed is one line, exit 2)
     else:
         print(rep.to_text())
     return 0 if rep.ok else 1

@@ -118,15 +118,26 @@ def _max_rel(a, b):
     return float(d / nb) if nb > 0 else float(d)
 
 
+def _norm_ratio(d, b):
+    """|d| / |b| (2-norm, or Frobenius) of arrays scaled by their largest entry first, so that
+    values near the double range (a load of 1e300 N) give the ratio, not inf / inf = NaN."""
+    s = max(float(np.max(np.abs(d), initial=0.0)), float(np.max(np.abs(b), initial=0.0)))
+    if not 0 < s < np.inf:
+        return float(np.linalg.norm(d) / np.linalg.norm(b))
+    return float(np.linalg.norm(d / s) / np.linalg.norm(b / s))
+
+
 def _norm_rel(a, b):
     """|a - b| / |b| (2-norm); |a - b| when b = 0."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    nb = np.linalg.norm(b)
-    return float(np.linalg.norm(a - b) / nb) if nb > 0 else float(np.linalg.norm(a - b))
+    if not np.any(b):
+        return float(np.linalg.norm(a - b))
+    return _norm_ratio(a - b, b)
 
 
 def _fro_rel(a, b):
-    return float(np.linalg.norm(a - b) / np.linalg.norm(b))
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return _norm_ratio(a - b, b)
 
 
 def _perpendicular(d):
