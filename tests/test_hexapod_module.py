@@ -330,3 +330,23 @@ def test_hexapods_out_of_scale_are_one_line_without_overflow_warnings(tmp_path, 
         with pytest.raises(ShrmError, match=match) as e:
             shrm.load_config(str(path))
     assert "\n" not in str(e.value)
+
+
+def test_a_pose_hint_too_far_to_measure_is_one_line(tmp_path):
+    """A pose hint whose distance from every mode overflows (z = 1e300 m) picked mode 0 with a numpy
+    overflow warning; it is one line naming the module."""
+    import warnings
+    from pathlib import Path
+
+    import shrm
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "hexapods.toml").read_text()
+    old = "legs = [0.30, 0.31, 0.32, 0.31, 0.30, 0.29]"
+    assert text.count(old) == 1
+    path = tmp_path / "arm.toml"
+    path.write_text(text.replace(old, old + "\npose_hint = [0.0, 0.0, 1e300, 0.0, 0.0, 0.0]"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ShrmError, match=r"module 1: pose_hint .* too far from every assembly mode") as e:
+            shrm.solve_arm(shrm.load_config(str(path)))
+    assert "\n" not in str(e.value)

@@ -341,8 +341,12 @@ class ModuleType(abc.ABC):
                 raise ShrmError(f"{where}: mode index {index} out of range (0..{len(modes) - 1} real modes)")
             return index, modes[index]
         pose = np.asarray(pose, float)
-        d = np.asarray(self.pose_distance(modes, pose[None, :]), float)
+        with np.errstate(over="ignore", invalid="ignore"):
+            d = np.asarray(self.pose_distance(modes, pose[None, :]), float)
         k = int(np.argmin(d))
+        if how == "pose_hint" and not np.isfinite(d[k]):
+            raise ShrmError(f"{where}: pose_hint {pose.tolist()} lies too far from every assembly mode to measure "
+                            "(its distance overflows); give a pose near the wanted mode")
         if how == "continuation" and not d[k] <= MODE_MATCH_TOL_DEFAULT:
             raise ShrmError(f"{where}: continued pose {pose.tolist()} matches no assembly mode "
                             f"(nearest at distance {d[k]:.3g})")
