@@ -27,6 +27,7 @@ from .tolerances import (
     RPS3_IMAG_TOL_DEFAULT,
     RPS3_LEG_FLOOR,
     RPS3_LOOSE_IMAG_TOL_DEFAULT,
+    RPS3_TRIPLE_ROOT_SPREAD,
 )
 from .candidates import starting_poses
 from .polish import newton
@@ -35,6 +36,10 @@ from .pose import canonical, pose_distance
 from .result import Rps3FKResult
 
 N_SLOTS = 16
+#: the pairs (theta_2, theta_3) of a root t1: two theta_2 (side E_12) times two theta_3 (side
+#: E_31); a close root tries them all, in that many groups of N_SLOTS candidate slots (rank 0 the
+#: pair that best closes E_23, the first slots; ranks 1.. the extra slots)
+N_PAIRS = 4
 WHERE = "rps3 fk_all"
 
 
@@ -97,9 +102,10 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     stalled (n,): a candidate stalled above the leg floor, RPS3_LEG_FLOOR, within tol).
 
     Each tried slot polishes the candidate of the pair (theta_2, theta_3) that best closes the
-    third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also the second best, in
-    16 extra slots: two modes may share theta_1 (two equal legs: double roots w).  An extra mode
-    that is no duplicate takes a free slot of its root's cluster (:func:`_place_extras`)."""
+    third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also every other pair
+    (ranks 1 .. N_PAIRS - 1, 16 extra slots each): modes may share theta_1 (two equal legs: double
+    roots w; three: triple roots, each with three modes).  An extra mode that is no duplicate
+    takes a free slot of its root's cluster (:func:`_place_extras`)."""
     w = w_roots(w_coefficients(L, l, legs))                           # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
@@ -110,13 +116,13 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     close = np.repeat(np.repeat(_close_roots(w), 2, -1), 2, -2)     # (n, 16, 16) slots of close roots
     tryit = np.repeat(tryit, 2, -1)
     extra = tryit & close.any(-1)
-    poses, resid, twisted = _polish(L, l, legs, np.concatenate([t1, t1], -1),
-                                    np.concatenate([tryit, extra], -1), N_SLOTS, max_iter)
+    tried = np.concatenate([tryit] + [extra] * (N_PAIRS - 1), -1)
+    poses, resid, twisted = _polish(L, l, legs, np.tile(t1, N_PAIRS), tried, N_SLOTS, max_iter)
     floor = RPS3_LEG_FLOOR * legs.max(-1, keepdims=True)
-    within = np.concatenate([tryit, extra], -1) & (np.nan_to_num(resid, nan=np.inf) <= np.reshape(tol, (-1, 1)))
+    within = tried & (np.nan_to_num(resid, nan=np.inf) <= np.reshape(tol, (-1, 1)))
     stalled = np.any(within & ~(resid <= floor), -1)
     ok = within & (resid <= floor)
-    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol, np.concatenate([loose, loose], -1))
+    ok = _dedupe(poses, ok, twisted, resid, L, dedupe_tol, np.tile(loose, N_PAIRS))
     poses, resid, twisted, ok = _place_extras(poses, resid, twisted, ok, close, L)
     resid = np.where(ok, resid, np.nan)
     poses = np.where(ok[..., None], poses, np.nan)
@@ -125,57 +131,69 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
 
 def _polish(L, l, legs, t1, tryit, n_first, max_iter):
     """(poses (n, m, 3), residuals (n, m), twisted (n, m)) of the tried candidates t1 (n, m);
-    slots from n_first on take the second-best pair (theta_2, theta_3)."""
+    slot k takes the (k // n_first)-th best pair (theta_2, theta_3)."""
     n, m = t1.shape
     poses, resid, twisted = np.full((n, m, 3), np.nan), np.full((n, m), np.nan), np.zeros((n, m), bool)
     i, k = np.nonzero(tryit)
     if i.size:
-        x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k], (k >= n_first).astype(int))
+        x0, tw = starting_poses(L[i], l[i], legs[i], t1[i, k], k // n_first)
         x, res = newton(L[i], np.where(tw, -l[i], l[i]), legs[i], x0, max_iter)
         poses[i, k], resid[i, k], twisted[i, k] = canonical(x), res, tw
     return poses, resid, twisted
 
 
 def _close_roots(w):
-    """(n, 8, 8) bool: roots w_i, w_j (i != j) within CLOSE_ROOTS max(|w_i|, 1) of each other."""
+    """(n, 8, 8) bool: roots w_i, w_j (i != j) within CLOSE_ROOTS max(|w_i|, 1) of each other, or
+    within RPS3_TRIPLE_ROOT_SPREAD max(|w_i|, 1) when w_i has two or more roots that near (a
+    cluster of three: a triple root's spread is the cube root of rounding)."""
+    other = ~np.eye(w.shape[1], dtype=bool)
     with np.errstate(invalid="ignore"):
-        close = np.abs(w[:, :, None] - w[:, None, :]) <= CLOSE_ROOTS * np.maximum(np.abs(w), 1.0)[:, :, None]
-    return close & ~np.eye(w.shape[1], dtype=bool)
+        d, m = np.abs(w[:, :, None] - w[:, None, :]), np.maximum(np.abs(w), 1.0)[:, :, None]
+        close = d <= CLOSE_ROOTS * m
+        near = (d <= RPS3_TRIPLE_ROOT_SPREAD * m) & other
+    return other & (close | (near & (near.sum(-1, keepdims=True) >= 2)))
 
 
 def _place_extras(poses, resid, twisted, ok, close, L):
-    """The 16 slots, each extra mode (slots 16..31, kept by the dedupe) at least
-    RPS3_EXTRA_MODE_SEPARATION from every other mode moved into a free slot of a root close to
-    its own (dropped when there is none: such a module's count is flagged)."""
+    """The 16 slots, each extra mode (slot e = 16 q + k, rank q >= 1, kept by the dedupe) at
+    least RPS3_EXTRA_MODE_SEPARATION from every other mode of rank at most q moved into a free
+    slot of a root close to slot k's, else into slot k's mirror slot k ^ 1 (of the same root w;
+    dropped when neither is free: such a module's count is flagged); the extras in the order of
+    their slots."""
     P, r, t, o = poses[:, :N_SLOTS].copy(), resid[:, :N_SLOTS].copy(), twisted[:, :N_SLOTS].copy(), ok[:, :N_SLOTS].copy()
-    for i, k in zip(*np.nonzero(ok[:, N_SLOTS:])):
-        others = ok[i] & (twisted[i] == twisted[i, N_SLOTS + k])
-        others[N_SLOTS + k] = False
-        if np.any(pose_distance(poses[i, others], poses[i, N_SLOTS + k], L[i]) < RPS3_EXTRA_MODE_SEPARATION):
+    group = np.arange(ok.shape[1]) // N_SLOTS
+    for i, x in zip(*np.nonzero(ok[:, N_SLOTS:])):
+        e, k = N_SLOTS + x, x % N_SLOTS
+        others = ok[i] & (twisted[i] == twisted[i, e]) & (group <= group[e])
+        others[e] = False
+        if np.any(pose_distance(poses[i, others], poses[i, e], L[i]) < RPS3_EXTRA_MODE_SEPARATION):
             continue
         free = np.flatnonzero((close[i, k] | (np.arange(N_SLOTS) == k)) & ~o[i])
+        if not free.size and not o[i, k ^ 1]:                  # the mirror slot of the same root w
+            free = np.array([k ^ 1])
         if free.size:
             j = free[0]
-            P[i, j], r[i, j], t[i, j], o[i, j] = poses[i, N_SLOTS + k], resid[i, N_SLOTS + k], twisted[i, N_SLOTS + k], True
+            P[i, j], r[i, j], t[i, j], o[i, j] = poses[i, e], resid[i, e], twisted[i, e], True
     return P, r, t, o
 
 
 def _dedupe(poses, ok, twisted, resid, L, dedupe_tol, loose):
     """``ok`` without the slots whose mode is within dedupe_tol of a better slot's mode of the
-    same family: a first slot (< 16) before an extra one, then one of a root tried as real
-    before one of a loose root (``loose`` (n, 32): that mode is then no sign of a real cluster),
-    then the smaller residual, then the earlier slot."""
+    same family: a first slot (< 16) before an extra one, an extra one of a lower rank (slot //
+    16) before one of a higher, then one of a root tried as real before one of a loose root
+    (``loose`` (n, 16 N_PAIRS): that mode is then no sign of a real cluster), then the smaller
+    residual, then the earlier slot."""
     same = ok[:, :, None] & ok[:, None, :] & (twisted[:, :, None] == twisted[:, None, :])
     same &= np.triu(np.ones(ok.shape[1:] * 2, bool), 1)[None]     # pairs a < b: the distance is symmetric
     i, a, b = np.nonzero(same)                                     # the distances of these pairs only
     near = pose_distance(poses[i, a], poses[i, b], L[i]) <= dedupe_tol
     i, a, b = np.concatenate([i[near], i[near]]), np.concatenate([a[near], b[near]]), np.concatenate([b[near], a[near]])
-    xa, xb = a >= N_SLOTS, b >= N_SLOTS                             # "b better than a" on these pairs only
+    ga, gb = a // N_SLOTS, b // N_SLOTS                             # "b better than a" on these pairs only
     r = np.where(np.isnan(resid), np.inf, resid)
     ra, rb = r[i, a], r[i, b]
     la, lb = loose[i, a], loose[i, b]
-    tie = (xa == xb) & (la == lb)
-    better = (~xb & xa) | ((xa == xb) & ~lb & la) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
+    tie = (ga == gb) & (la == lb)
+    better = (gb < ga) | ((ga == gb) & ~lb & la) | (tie & (rb < ra)) | (tie & (rb == ra) & (b < a))
     drop = np.zeros_like(ok)
     drop[i[better], a[better]] = True
     return ok & ~drop

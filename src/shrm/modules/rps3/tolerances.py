@@ -32,6 +32,16 @@ RPS3_CERTIFY_BOX_RADIUS = 1e-14
 #: points ~1e-6 apart that are one mode.
 RPS3_EXTRA_MODE_SEPARATION = 1e-3
 
+#: 1.  Three or more roots w of the 3-RPS univariate within this max(|w|, 1) of each other are
+#: one cluster, as two within CLOSE_ROOTS are (:mod:`shrm.modules.rps3.fk_all`): each of its
+#: roots tries every pair (theta_2, theta_3) and an extra mode takes a free slot of the cluster.
+#: Three equal legs give triple roots, each with three modes sharing theta_1, and a triple root
+#: comes out spread by ~(cond eps)^(1/3): up to 3e-3 (equal legs, L 0.3..5 m, l/L 0.3..1.7, r up
+#: to 3 max(L, l)), ~1e-2 from the compiled engine's Aberth at l/L >= 1.7; a simple root caught
+#: in a cluster costs candidates only.  At 5e-2 the stalled candidates of such extra tries began
+#: to flag counts of random modules uncertain (1 of 8000), at 2e-2 none.
+RPS3_TRIPLE_ROOT_SPREAD = 2e-2
+
 #: sweeps.  The Aberth iteration of the 3-RPS kernel's 8 roots w gives up after this many and
 #: the companion eigenvalues are taken instead (:mod:`shrm.modules.rps3._kernels.roots`).
 RPS3_ABERTH_MAX_SWEEPS = 60

@@ -10,7 +10,7 @@ import numba as nb
 import numpy as np
 
 from . import coefficient_lanes, lanes, modes, polish_lanes
-from .modes import N_SLOTS
+from .modes import N_ALL, N_SLOTS
 
 #: modules whose candidates are polished together (:func:`fk_batch`)
 BLOCK = 64
@@ -75,7 +75,7 @@ def fk_batch(L, l, r, s, tol, opts, t_roots, out):
             q = cmath.sqrt(W[i, k])
             t_roots[i, 2 * k], t_roots[i, 2 * k + 1] = q, -q
     rr, msc = np.zeros(3), modes.scratch()
-    mc = N_SLOTS * BLOCK                            # candidates of a block, at most
+    mc = N_ALL // 2 * BLOCK                         # candidates of a block, at most (one per slot pair)
     X, V = np.empty((polish_lanes.X_ROWS, mc)), np.empty((polish_lanes.V_ROWS, mc))
     Pc, rc, twc, slot = np.empty((mc, 3)), np.empty(mc), np.empty(mc, np.bool_), np.empty(mc, np.int64)
     first = np.zeros(BLOCK + 1, np.int64)

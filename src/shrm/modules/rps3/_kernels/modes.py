@@ -1,8 +1,9 @@
 """One 3-RPS module's modes from its 8 roots w, compiled, as :func:`..fk_all._solve_unit` and
 :func:`..fk_all.count_flags` do on arrays: which roots are tried, the 16 first slots (t1 = +/-
-sqrt(w), the second the mirror theta -> -theta of the first: pose (-Z, -beta, -lambda)), 16
-extra slots (the second-best pair of a close root), the dedupe, the extras' placement, the
-count flags.  Slots: :data:`N_SLOTS` first, as many extra.  The tried roots are listed as
+sqrt(w), the second the mirror theta -> -theta of the first: pose (-Z, -beta, -lambda)), the
+extra slots (the other pairs (theta_2, theta_3) of a close root), the dedupe, the extras'
+placement, the count flags.  Slots: :data:`N_SLOTS` first, then N_SLOTS for each rank q = 1 ..
+N_PAIRS - 1 (the q-th best pair, slots 16 q ..), :data:`N_ALL` in all.  The tried roots are listed as
 candidates (:func:`list_candidates`), polished many at once (:mod:`.polish_lanes`) and put back
 into the slots (:func:`fill_slots`)."""
 import math
@@ -11,36 +12,47 @@ import numba as nb
 import numpy as np
 
 from ....tolerances import CLOSE_ROOTS
-from ..tolerances import RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR
+from ..tolerances import RPS3_COUNT_MARGIN, RPS3_EXTRA_MODE_SEPARATION, RPS3_LEG_FLOOR, RPS3_TRIPLE_ROOT_SPREAD
+from ..fk_all import N_PAIRS, N_SLOTS
 from .legs import canonical
 
-N_SLOTS = 16
+#: candidate slots of a module: N_SLOTS first ones, then N_SLOTS per rank 1 .. N_PAIRS - 1
+N_ALL = N_PAIRS * N_SLOTS
 
 
 @nb.njit(cache=True, error_model="numpy")
 def scratch():
-    """Per module: tryit, loose (8,) bool; close (8, 8) bool; poses (32, 3); residuals (32,);
-    twisted, tried, ok, drop (32,) bool; idx (32,) int (the ok slots, :func:`dedupe`)."""
+    """Per module: tryit, loose (8,) bool; close (8, 8) bool; poses (N_ALL, 3); residuals
+    (N_ALL,); twisted, tried, ok, drop (N_ALL,) bool; idx (N_ALL,) int (the ok slots, :func:`dedupe`)."""
     b8 = np.zeros(8, np.bool_)
-    b32 = np.zeros(2 * N_SLOTS, np.bool_)
-    return (b8, b8.copy(), np.zeros((8, 8), np.bool_), np.zeros((2 * N_SLOTS, 3)), np.zeros(2 * N_SLOTS), b32,
-            b32.copy(), b32.copy(), b32.copy(), np.zeros(2 * N_SLOTS, np.int64))
+    ba = np.zeros(N_ALL, np.bool_)
+    return (b8, b8.copy(), np.zeros((8, 8), np.bool_), np.zeros((N_ALL, 3)), np.zeros(N_ALL), ba,
+            ba.copy(), ba.copy(), ba.copy(), np.zeros(N_ALL, np.int64))
 
 
 @nb.njit(cache=True, error_model="numpy")
 def _tried_roots(w, imag_tol, loose_imag_tol, tryit, loose, close):
     """tryit, loose (8,): the roots w tried as real (loose: beyond imag_tol); close (8, 8):
-    roots within CLOSE_ROOTS max(|w_a|, 1) of each other (squared moduli: no hypot)."""
+    roots within CLOSE_ROOTS max(|w_a|, 1) of each other, or within RPS3_TRIPLE_ROOT_SPREAD
+    max(|w_a|, 1) when w_a has two or more roots that near (squared moduli: no hypot;
+    :func:`..fk_all._close_roots`)."""
     for a in range(8):
         m = max(math.sqrt(w[a].real * w[a].real + w[a].imag * w[a].imag), 1.0)
         rel = abs(w[a].imag) / m
         fin = math.isfinite(w[a].real) and math.isfinite(w[a].imag)
         tryit[a] = fin and rel <= loose_imag_tol and w[a].real >= -imag_tol * m
         loose[a] = tryit[a] and rel > imag_tol
-        lim = CLOSE_ROOTS * m
+        lim, wide = CLOSE_ROOTS * m, RPS3_TRIPLE_ROOT_SPREAD * m
+        n_near = 0
         for b in range(8):
             dr, di = w[a].real - w[b].real, w[a].imag - w[b].imag
-            close[a, b] = a != b and dr * dr + di * di <= lim * lim
+            d2 = dr * dr + di * di
+            close[a, b] = a != b and d2 <= lim * lim
+            n_near += a != b and d2 <= wide * wide
+        if n_near >= 2:
+            for b in range(8):
+                dr, di = w[a].real - w[b].real, w[a].imag - w[b].imag
+                close[a, b] |= a != b and dr * dr + di * di <= wide * wide
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -48,16 +60,16 @@ def list_candidates(L, l, r, w, opts, tryit, loose, close, X, slot, m):
     """The tried roots of module (L, l, legs r (3,)) with roots w (8,) (tryit, loose (8,), close
     (8, 8): :func:`_tried_roots`) appended as candidates m, m + 1, ... to X (rows
     :data:`.polish_lanes.X_ROWS`) with their first slot in slot: each tried root k once (slot 2 k;
-    its mirror the slot after) and, when it has a close root, again from the second-best pair
-    (slot 16 + 2 k).  Returns the new m."""
+    its mirror the slot after) and, when it has a close root, again from each other pair
+    (theta_2, theta_3), the rank-q best in slot 16 q + 2 k.  Returns the new m."""
     _tried_roots(w, opts[0], opts[1], tryit, loose, close)
-    for s in range(0, 2 * N_SLOTS, 2):
+    for s in range(0, N_ALL, 2):
         k = (s % N_SLOTS) // 2
-        extra = s >= N_SLOTS
-        if not (tryit[k] and (not extra or close[k].any())):
+        rank = s // N_SLOTS
+        if not (tryit[k] and (rank == 0 or close[k].any())):
             continue
         X[0, m], X[1, m], X[2, m], X[3, m], X[4, m] = L, l, r[0], r[1], r[2]
-        X[5, m], X[6, m] = math.sqrt(max(w[k].real, 0.0)), 1.0 if extra else 0.0
+        X[5, m], X[6, m] = math.sqrt(max(w[k].real, 0.0)), float(rank)
         slot[m] = s
         m += 1
     return m
@@ -65,13 +77,13 @@ def list_candidates(L, l, r, w, opts, tryit, loose, close, X, slot, m):
 
 @nb.njit(cache=True, error_model="numpy")
 def fill_slots(r, tol, Pc, rc, twc, slot, c0, c1, sc):
-    """Poses, residuals, twisted, tried and ok (32 slots) of the module from its candidates
+    """Poses, residuals, twisted, tried and ok (N_ALL slots) of the module from its candidates
     c0..c1-1 (poses Pc, residuals rc, twisted twc, first slots slot: :func:`list_candidates`);
     True when a tried candidate stalled above the leg floor within tol (near a fold: the count
     is uncertain)."""
     tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
     floor = RPS3_LEG_FLOOR * max(r[0], max(r[1], r[2]))
-    for a in range(2 * N_SLOTS):
+    for a in range(N_ALL):
         tried[a] = ok[a] = False
     stalled = False
     for c in range(c0, c1):
@@ -110,11 +122,12 @@ def within(P, a, b, L, tol):
 
 @nb.njit(cache=True, error_model="numpy")
 def _better(a, b, res, loose):
-    """Slot b's mode is kept over slot a's: a first slot before an extra one, then one of a root
-    tried as real before one of a loose root, then the smaller residual, then the earlier slot."""
-    xa, xb = a >= N_SLOTS, b >= N_SLOTS
-    if xa != xb:
-        return xa
+    """Slot b's mode is kept over slot a's: a first slot before an extra one, an extra one of a
+    lower rank before one of a higher, then one of a root tried as real before one of a loose
+    root, then the smaller residual, then the earlier slot."""
+    ga, gb = a // N_SLOTS, b // N_SLOTS
+    if ga != gb:
+        return gb < ga
     la, lb = loose[(a % N_SLOTS) // 2], loose[(b % N_SLOTS) // 2]
     if la != lb:
         return la
@@ -126,7 +139,7 @@ def dedupe(L, dedupe_tol, sc):
     """ok without the slots whose mode is within dedupe_tol of a better slot's of the same family."""
     tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
     m = 0
-    for a in range(2 * N_SLOTS):                   # the ok slots, in order: only their pairs
+    for a in range(N_ALL):                         # the ok slots, in order: only their pairs
         drop[a] = False
         if ok[a]:
             idx[m] = a
@@ -146,28 +159,35 @@ def dedupe(L, dedupe_tol, sc):
 
 @nb.njit(cache=True, error_model="numpy")
 def place_extras(L, sc):
-    """Each extra mode (slot 16 + k, kept by the dedupe) at least RPS3_EXTRA_MODE_SEPARATION from
-    every other mode of its family into the first free first slot j of a root close to its own
-    (or j = k); ok[:16] and the first slots updated (:func:`..fk_all._place_extras`)."""
+    """Each extra mode (slot e = 16 q + k, rank q >= 1, kept by the dedupe) at least
+    RPS3_EXTRA_MODE_SEPARATION from every other mode of its family of rank at most q into the
+    first free first slot j of a root close to slot k's (or j = k), else into k ^ 1 (the mirror
+    slot of the same root w) when free, in the order of the slots; ok[:16] and the first slots
+    updated (:func:`..fk_all._place_extras`)."""
     tryit, loose, close, P, res, tw, tried, ok, drop, idx = sc
     for a in range(N_SLOTS):                       # drop: the first slots' ok before placing
         drop[a] = ok[a]
-    for k in range(N_SLOTS):
-        e = N_SLOTS + k
+    for e in range(N_SLOTS, N_ALL):
+        k = e % N_SLOTS
         if not ok[e]:
             continue
         near = False
-        for b in range(2 * N_SLOTS):
+        for b in range(N_SLOTS * (e // N_SLOTS + 1)):
             if b != e and ok[b] and tw[b] == tw[e] and distance(P, b, e, L) < RPS3_EXTRA_MODE_SEPARATION:
                 near = True
                 break
         if near:
             continue
+        f = -1
         for j in range(N_SLOTS):
             if (close[k // 2, j // 2] or j == k) and not drop[j]:
-                P[j, 0], P[j, 1], P[j, 2] = P[e, 0], P[e, 1], P[e, 2]
-                res[j], tw[j], drop[j] = res[e], tw[e], True
+                f = j
                 break
+        if f < 0 and not drop[k ^ 1]:              # the mirror slot of the same root w
+            f = k ^ 1
+        if f >= 0:
+            P[f, 0], P[f, 1], P[f, 2] = P[e, 0], P[e, 1], P[e, 2]
+            res[f], tw[f], drop[f] = res[e], tw[e], True
     for a in range(N_SLOTS):
         ok[a] = drop[a]
 
