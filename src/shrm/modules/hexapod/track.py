@@ -45,14 +45,7 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     sing_tol = check_option(sing_tol, "sing_tol", WHERE, minimum=0.0)
     max_iter = check_option(max_iter, "max_iter", WHERE, integer=True, minimum=0)
     start = as_array(start, "start", WHERE, tail=(6,), finite=False)
-    try:
-        shape = np.broadcast_shapes(legs.shape[:-1], start.shape[:-1], base.shape[:-2])
-    except ValueError:
-        raise ShrmError(f"{WHERE}: start of shape {start.shape} does not broadcast to the batch "
-                        f"{legs.shape[:-1]} of the legs") from None
-    k = 1 if base.ndim == 2 else base.shape[0]
-    size = np.broadcast_to(joint_radius(base), (k,))
-    unit = unit_of_length(size)
+    shape, k, size, unit = _batch(base, start, legs)
     args = (base.reshape(k, 6, 3), platform.reshape(k, 6, 3), np.broadcast_to(legs, shape + (6,)).reshape(-1, 6),
             np.broadcast_to(start, shape + (6,)).reshape(-1, 6), unit, size, max_iter, sing_tol)
     poses, res, smin, iters, moved, singular = (_compiled if resolve(engine) == "numba" else _numpy)(*args)
@@ -64,6 +57,20 @@ def fk_track(base, platform, legs, start, *, tol=None, max_iter=TRACK_MAX_ITER_D
     sigma = smin.reshape(shape) if isinstance(smin, np.ndarray) else smin.reshaped(shape)
     return HexapodTrackResult(poses=poses, converged=conv, residual=res, sigma_source=sigma, iterations=iters,
                               engine=resolve(engine))
+
+
+def _batch(base, start, *legs):
+    """(batch shape, k, size (k,), unit (k,)) of hexapods of joints ``base`` ((6, 3) or (k, 6, 3),
+    m) at ``legs`` (..., 6) from ``start`` (..., 6): their broadcast shape (a ShrmError where
+    they do not broadcast), the joints' circumradius and :func:`unit_of_length` of it."""
+    try:
+        shape = np.broadcast_shapes(*(r.shape[:-1] for r in legs), start.shape[:-1], base.shape[:-2])
+    except ValueError:
+        raise ShrmError(f"{WHERE}: start of shape {start.shape} does not broadcast to the batch "
+                        f"{legs[0].shape[:-1]} of the legs") from None
+    k = 1 if base.ndim == 2 else base.shape[0]
+    size = np.broadcast_to(joint_radius(base), (k,))
+    return shape, k, size, unit_of_length(size)
 
 
 def _numpy(base, platform, legs, start, unit, size, max_iter, sing_tol):
@@ -123,14 +130,7 @@ def follow_compiled(base, platform, r0, r1, start):
     base, platform = np.asarray(base, float), np.asarray(platform, float)
     r0, r1 = check_legs(base, r0, WHERE), check_legs(base, r1, WHERE)
     start = as_array(start, "start", WHERE, tail=(6,), finite=False)
-    try:
-        shape = np.broadcast_shapes(r0.shape[:-1], r1.shape[:-1], start.shape[:-1], base.shape[:-2])
-    except ValueError:
-        raise ShrmError(f"{WHERE}: start of shape {start.shape} does not broadcast to the batch "
-                        f"{np.broadcast_shapes(r0.shape[:-1], r1.shape[:-1])} of the legs") from None
-    k = 1 if base.ndim == 2 else base.shape[0]
-    size = np.broadcast_to(joint_radius(base), (k,))
-    unit = unit_of_length(size)
+    shape, k, size, unit = _batch(base, start, r0, r1)
     flat = [np.ascontiguousarray(np.broadcast_to(a, shape + (6,)).reshape(-1, 6)) for a in (r0, r1, start)]
     n = flat[0].shape[0]
     poses, ok = np.empty((n, 6)), np.empty(n, bool)
