@@ -3,8 +3,10 @@
 Method (docs/derivation.md, derivation/resultant.py): eliminate lambda and beta from the leg
 equations (paper Eqs. 7a-7c, corrected) to a univariate polynomial of degree 24 in Z, even
 in Z (degree 12 in w = Z**2).  Its 24 complex roots are found as eigenvalues of the companion
-matrix in w; for each (near-)real root, beta follows from Eq. (7b) (a line meeting the unit
-circle in (cos beta, sin beta)) and lambda from cos(lambda) = Q(Z) - cos(beta) and Eq. (7a);
+matrix in w (for legs longer than about 4 L, of the same polynomial in w and in a shifted
+variable, each for the roots where it is well conditioned: :mod:`.polynomial`); for each
+(near-)real root, beta follows from Eq. (7b) (a line meeting the unit circle in (cos beta,
+sin beta)) and lambda from cos(lambda) = Q(Z) - cos(beta) and Eq. (7a);
 every candidate is then polished by Newton's method on the three raw leg equations (Eq. 5),
 and reported only when its residual max_j |r_j(pose) - r_j| is at most ``tol`` (m).
 
@@ -22,12 +24,15 @@ from ...engine import resolve
 from ._engine import kernels
 from ...errors import NoRealModeError, ShrmError
 from ...tolerances import DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT
-from .tolerances import COUNT_MARGIN, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT, LOOSE_REACH_DEFAULT
+from .tolerances import (COUNT_MARGIN, DEDUPE_ROUNDING_FACTOR, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT,
+                         LOOSE_REACH_DEFAULT, RESIDUAL_ROUNDING_ULPS)
 from .count import count_flags
 from .result import ModuleFKResult
-from .scale import check_proportions, groups, scale_poses, scale_roots, scaled, size_exponents, unit_tolerance
+from .scale import check_proportions, row_text, scale_poses, scale_roots, scaled, size_exponents, unit_tolerance
+from .scale import groups  # noqa: F401  (tests/test_certify_fk_all_split.py reads it here)
 from .fk_numpy import _module_fk_all_numpy
-from .polynomial import N_ROOTS, _companion_roots_w, polynomial_coefficients
+from .polynomial import (N_ROOTS, _companion_roots_w, combine_roots, long_legs, polynomial_coefficients,
+                         polynomial_roots_w, shifted_coefficients)
 
 
 def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
@@ -47,6 +52,9 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
         None (default): ``shrm.tolerances.RESIDUAL_TOL_DEFAULT`` (1e-10 m) for modules with L
         in [0.25, 2] m, and that bound scaled with the module (by the power of two 2**k near
         L, :mod:`shrm.modules.ups_ps_rps.scale`) for others: the same modes at any scale.
+        Legs so long that their rounding level reaches that bound (from about 7e3 m in the
+        module's units) raise the default to RESIDUAL_ROUNDING_ULPS eps r (r the longest leg,
+        :func:`rounding_floors`), and a given ``tol`` below it is a ShrmError.
     imag_tol : float
         Roots with |Im Z| <= imag_tol * max(|Z|, L) are tried as real (near-double roots are
         perturbed off the real axis by rounding); Newton then decides.  One root of each
@@ -62,7 +70,9 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
         (docs/performance.md).
     dedupe_tol : float
         Candidates closer than this (Z/L and rad) are one mode; no two reported modes are
-        closer (:mod:`shrm.modules.ups_ps_rps.count`).
+        closer (:mod:`shrm.modules.ups_ps_rps.count`).  Raised to DEDUPE_ROUNDING_FACTOR eps
+        (r/L)**2 where that is larger (legs from about 5e3 L on: the rounding level of the
+        angles there, :func:`rounding_floors`).
     max_iter : int
         Newton iteration cap.
     engine : {None, "auto", "numba", "numpy"}
@@ -107,9 +117,9 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
         out = _check_out(out, L.shape)
     eng = resolve(engine)
     k = size_exponents(L)
-    if k is None:  # every module in the unit band: solved as given
+    if k is None and not _needs_floors(L, legs):  # every module in the unit band, legs not long: solved as given
         return _fk_all_unit(eng, L, l, legs, RESIDUAL_TOL_DEFAULT if tol is None else tol, tuple(options), out)
-    return _fk_all_scaled(eng, L, l, legs, tol, tuple(options), k, out)
+    return _fk_all_scaled(eng, L, l, legs, tol, tuple(options), np.zeros(L.shape, int) if k is None else k, out)
 
 
 def _check_certify(certify):
@@ -121,17 +131,79 @@ def _check_certify(certify):
 
 def _fk_all_scaled(eng, L, l, legs, tol, options, k, out):
     """module_fk_all of checked modules some of which lie outside the unit band (k from
-    :func:`.scale.size_exponents`): solved in units of 2**k (module docstring of .scale), one
-    call of :func:`_fk_all_unit` per distinct tolerance, the answers scaled back."""
+    :func:`.scale.size_exponents`) or have long legs (:func:`rounding_floors`): solved in units
+    of 2**k (module docstring of .scale), one call of :func:`_fk_all_unit` per distinct pair
+    of tolerances (leg residual, dedupe distance), the answers scaled back."""
     shape, n = L.shape, L.size
     k = k.reshape(n)
     Lu, lu = scaled(L.reshape(n), -k), scaled(l.reshape(n), -k)
     legsu = scaled(legs.reshape(n, 3), -k)
+    tol_u = unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)
+    res_floor, angle_floor = rounding_floors(Lu, legsu)
+    if tol is None:
+        tol_u = np.maximum(tol_u, res_floor)
+    else:
+        _check_tol_floor(tol, tol_u, res_floor, legs.reshape(n, 3), shape)
+    imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter = options
+    ded = np.maximum(dedupe_tol, angle_floor)
     parts = _empty_parts(n)
-    for t, rows in groups(unit_tolerance(tol, RESIDUAL_TOL_DEFAULT, k)):
-        r = _fk_all_unit(eng, Lu[rows], lu[rows], legsu[rows], t, options, None)
+    pairs, inv = np.unique(np.stack([tol_u, ded], -1), axis=0, return_inverse=True)
+    for j, (t, d) in enumerate(pairs):
+        rows = np.flatnonzero(inv.reshape(-1) == j)
+        r = _fk_all_unit(eng, Lu[rows], lu[rows], legsu[rows], float(t),
+                         (imag_tol, loose_imag_tol, loose_reach, float(d), max_iter), None)
         _scale_back_into(parts, rows, r, k[rows])
     return _scaled_result(parts, shape, eng, out)
+
+
+def rounding_floors(L, legs):
+    """The rounding level of modules L (n,), legs (n, 3), in the module's units (L in the unit
+    band): (residual floor (n,) m, dedupe floor (n,) Z/L and rad), each a power of two, 0
+    where it is below RESIDUAL_TOL_DEFAULT (resp. DEDUPE_TOL_DEFAULT) and so changes nothing.
+
+    A leg r is a double: the squared legs the residual is computed from round at eps r**2, so
+    a polished mode's residual is about eps r (at most 3.5 eps r measured) and reaches
+    RESIDUAL_TOL_DEFAULT from r ~ 1e5 m on; and where an angle moves the legs by only ~ L l / r
+    per radian (beta near +/- pi/2), the legs' rounding leaves it uncertain by ~ eps (r/L)**2 rad
+    (copies of one mode up to 1.4 eps (r/L)**2 apart measured).  Floors: RESIDUAL_ROUNDING_ULPS
+    eps r and DEDUPE_ROUNDING_FACTOR eps (r/L)**2 (r the longest leg), rounded up to a power
+    of two (few distinct values, so few calls of the engines)."""
+    r = legs.max(-1)
+    eps = np.finfo(float).eps
+    res = _pow2_ceil(RESIDUAL_ROUNDING_ULPS * eps * r)
+    ang = _pow2_ceil(DEDUPE_ROUNDING_FACTOR * eps * (r / L) ** 2)
+    return np.where(res > RESIDUAL_TOL_DEFAULT, res, 0.0), np.where(ang > DEDUPE_TOL_DEFAULT, ang, 0.0)
+
+
+def _pow2_ceil(x):
+    """The smallest power of two >= x > 0 (elementwise)."""
+    m, e = np.frexp(x)
+    return np.ldexp(1.0, np.where(m == 0.5, e - 1, e))
+
+
+def _needs_floors(L, legs):
+    """Whether any module (all in the unit band) may have legs long enough for
+    :func:`rounding_floors` to matter (a bound from the longest leg and the largest leg / L:
+    the power-of-two rounding at most doubles a floor)."""
+    if legs.size == 0:
+        return False
+    eps = np.finfo(float).eps
+    r = float(legs.max())
+    rho = float((legs.max(-1) / L).max())
+    return (2.0 * RESIDUAL_ROUNDING_ULPS * eps * r > RESIDUAL_TOL_DEFAULT or
+            2.0 * DEDUPE_ROUNDING_FACTOR * eps * rho * rho > DEDUPE_TOL_DEFAULT)
+
+
+def _check_tol_floor(tol, tol_u, floor, legs, shape):
+    """A ShrmError naming the first module whose given ``tol`` (m; tol_u in its units) is below
+    its residual floor (:func:`rounding_floors`): no mode could be reported there."""
+    bad = (floor > 0) & (tol_u < floor)
+    if not bad.any():
+        return
+    i = int(np.flatnonzero(bad)[0])
+    f = float(floor[i] * tol / tol_u[i])
+    raise ShrmError(f"module_fk_all{row_text(shape, i)}: tol = {tol:g} m is below the rounding level of legs of "
+                    f"{float(legs[i].max()):g} m ({RESIDUAL_ROUNDING_ULPS:g} eps r): give tol >= {f:.3g} m, or None")
 
 
 def _empty_parts(n):
@@ -242,22 +314,55 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose
     status = np.empty(n, np.int64)
     certain = np.empty(n, bool)
     near = np.empty((n, N_ROOTS), bool)
-    kern.fk_all(Lf, lf, legsf, float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach),
-                float(dedupe_tol), int(max_iter), COUNT_MARGIN, roots, poses, valid, residual, certain, near, status)
+    opts = (float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach), float(dedupe_tol), int(max_iter),
+            COUNT_MARGIN)
+    long = long_legs(Lf, legsf)
+    if not long.any():
+        kern.fk_all(Lf, lf, legsf, *opts, roots, poses, valid, residual, certain, near, status)
+    else:  # long legs: their roots from two polynomials (polynomial.py), the others in the lanes as usual
+        short = np.flatnonzero(~long)
+        if short.size:
+            sub = (roots[short], poses[short], valid[short], residual[short], certain[short], near[short],
+                   status[short])
+            kern.fk_all(Lf[short], lf[short], legsf[short], *opts, *sub)
+            roots[short], poses[short], valid[short], residual[short], certain[short], near[short], status[short] = sub
+        _from_w(kern, np.flatnonzero(long), _long_roots_w(kern, Lf[long], lf[long], legsf[long]), Lf, lf, legsf,
+                opts, roots, poses, valid, residual, certain, near)
+        status[long] = kern.OK
     bad = np.flatnonzero(status != kern.OK)
     if bad.size:  # Aberth did not converge: roots in w from the companion eigenvalues
-        c = polynomial_coefficients(Lf[bad], lf[bad], legsf[bad])
-        W = _companion_roots_w(c)
-        sub = (roots[bad], poses[bad], valid[bad], residual[bad], certain[bad], near[bad])
-        kern.fk_all_from_w(Lf[bad], lf[bad], legsf[bad], W, float(tol), float(imag_tol), float(loose_imag_tol),
-                           float(loose_reach), float(dedupe_tol), int(max_iter), COUNT_MARGIN, *sub)
-        roots[bad], poses[bad], valid[bad], residual[bad], certain[bad], near[bad] = sub
+        _from_w(kern, bad, polynomial_roots_w(Lf[bad], lf[bad], legsf[bad]), Lf, lf, legsf, opts, roots, poses, valid,
+                residual, certain, near)
     flags = certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
     if out is not None:
         return (out, *flags)
     return (ModuleFKResult(roots=roots.reshape(shape + (N_ROOTS,)), poses=poses.reshape(shape + (N_ROOTS, 3)),
                            valid=valid.reshape(shape + (N_ROOTS,)), residual=residual.reshape(shape + (N_ROOTS,))),
             *flags)
+
+
+def _from_w(kern, rows, W, L, l, legs, opts, roots, poses, valid, residual, certain, near):
+    """kern.fk_all_from_w of the flat ``rows`` with their roots in w ``W`` (len(rows), 12), into
+    the flat outputs."""
+    sub = (roots[rows], poses[rows], valid[rows], residual[rows], certain[rows], near[rows])
+    kern.fk_all_from_w(L[rows], l[rows], legs[rows], np.ascontiguousarray(W, dtype=complex), *opts, *sub)
+    roots[rows], poses[rows], valid[rows], residual[rows], certain[rows], near[rows] = sub
+
+
+def _long_roots_w(kern, L, l, legs):
+    """polynomial_roots_w of modules with long legs (n,), compiled engine: the roots of both
+    polynomials from the lane Aberth iteration (kern.poly_roots; companion eigenvalues where
+    it does not converge), combined as polynomial.combine_roots does."""
+    n = L.shape[0]
+    a, c = shifted_coefficients(L, l, legs)
+    A = np.ascontiguousarray(np.concatenate([polynomial_coefficients(L, l, legs), a]))
+    W = np.empty((2 * n, 12), complex)
+    status = np.empty(2 * n, np.int64)
+    kern.poly_roots(A, W, status)
+    bad = status != kern.OK
+    if bad.any():
+        W[bad] = _companion_roots_w(A[bad])
+    return combine_roots(W[:n], W[n:] + c[:, None], c)
 
 
 def module_modes(L, l, legs, tol=None, *, where="module", **kwargs):

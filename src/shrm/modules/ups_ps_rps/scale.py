@@ -13,7 +13,10 @@ module's own units (RESIDUAL_TOL_DEFAULT 2**k m).  Modules in the band have k = 
 as given, at no cost.
 
 The module's proportions must stay in range: l and the legs within SIZE_RATIO_MAX**-1 ..
-SIZE_RATIO_MAX times L (:func:`check_proportions`).
+SIZE_RATIO_MAX times L (:func:`check_proportions`).  Every such module is solved: legs long
+compared with L (up to SIZE_RATIO_MAX L) take their roots from the FK polynomial in a shifted
+variable (:mod:`.polynomial`), and the residual and dedupe tolerances of module_fk_all are
+raised to the legs' rounding level where that exceeds them (:func:`.fk_all.rounding_floors`).
 """
 import numpy as np
 

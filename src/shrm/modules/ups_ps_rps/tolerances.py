@@ -101,3 +101,25 @@ CERTIFY_REAL_SEED = 1e-6
 #: 1 (times the Newton step bound |p(m)/p'(m)|).  Half-width of the Krawczyk box about a float
 #: root: K(X) lies about one step from m, so a few steps leave room for the contraction.
 CERTIFY_BOX_FACTOR = 4.0
+
+#: 1 (the mean squared leg (r1**2 + r2**2 + r3**2) / 3 in units of L**2).  Modules above it take
+#: the roots near w = (Z/L)**2 ~ p from the FK polynomial in the shifted variable u = w - p + 1 +
+#: (l/L)**2 (polynomial.py): in w those roots crowd into a cluster that rounding spreads over
+#: about 1 % of Z, and modes are lost from legs of about 6-8 L on (tests/test_ups_long_legs.py).
+#: 16 (rms leg 4 L): above every module with legs up to 2.5 m at L >= 0.625 m, whose roots are
+#: as before, to the bit.
+SHIFT_MIN_MEAN_LEG2 = 16.0
+
+#: 1 (times eps times the longest leg r).  A leg is a double, and the squared legs the residual
+#: is computed from round at eps r**2: a polished mode's residual is about eps r (at most
+#: 3.5 eps r measured on legs of 10-1e6 L).  module_fk_all's default ``tol`` is raised to this
+#: times eps r (rounded up to a power of two) where that exceeds RESIDUAL_TOL_DEFAULT (legs
+#: from about 7e3 m in the module's units on), and a given ``tol`` below it is refused there.
+RESIDUAL_ROUNDING_ULPS = 64.0
+
+#: 1 (times eps (r/L)**2, r the longest leg).  Where an angle moves the legs by only ~ L l / r
+#: per radian (beta near +/- pi/2 on long legs), the rounding of the legs leaves it uncertain
+#: by ~ eps (r/L)**2 rad: Newton stops at points that far apart for one mode (up to 1.4 eps
+#: (r/L)**2 measured).  module_fk_all's ``dedupe_tol`` is raised to this times eps (r/L)**2
+#: (rounded up to a power of two) where that exceeds it (legs from about 5e3 L on).
+DEDUPE_ROUNDING_FACTOR = 16.0

@@ -15,7 +15,8 @@ alone would (same operations, same bits).  The stages:
 - :mod:`.modes` -- everything of one module after its roots (jobs, polish, mirrors, triggers);
 - :mod:`.careful` -- the careful path for degenerate data;
 - :mod:`.count` -- duplicates dropped, count_certain and near_singular (:mod:`..count`);
-- :mod:`.fk_all` -- the batch driver (:func:`fk_all`, :func:`fk_all_from_w`);
+- :mod:`.fk_all` -- the batch driver (:func:`fk_all`, :func:`fk_all_from_w`; :func:`poly_roots`, the
+  lane roots of given polynomials, for modules with long legs);
 - :mod:`.track` -- tracking Newton in lanes (:func:`fk_track`);
 - :mod:`.jacobian` -- module Jacobians (Eq. 26 corrected);
 - :mod:`.arm_ik` -- the whole-arm IK of arms of these modules (what ``kernels().arm_ik``
@@ -37,7 +38,7 @@ from .frames import arm_frames  # noqa: E402
 from ....numerics._kernels.linalg import conds, solve_small  # noqa: E402
 from .coeffs import coefficients  # noqa: E402
 from .count import count_flags  # noqa: E402
-from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w  # noqa: E402
+from .fk_all import OK, ROOTS_FAILED, fk_all, fk_all_from_w, poly_roots  # noqa: E402
 from .jacobian import jacobians  # noqa: E402
 from .singularity import leg_jacobians, leg_regularity  # noqa: E402
 from .track import fk_track  # noqa: E402
@@ -46,4 +47,5 @@ from .point_rows import point_rows  # noqa: E402  (the compiled inverse dynamics
 from .rates import local_rates  # noqa: E402  (the fast redundancy route's module rates)
 
 __all__ = ["OK", "ROOTS_FAILED", "arm_frames", "arm_ik", "coefficients", "conds", "count_flags", "fk_all", "fk_all_from_w", "fk_track",
+           "poly_roots",
            "jacobians", "leg_jacobians", "leg_regularity", "local_rates", "point_rows", "solve_small"]

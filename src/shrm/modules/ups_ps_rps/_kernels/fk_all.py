@@ -111,6 +111,69 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
 
 
 @njit(cache=True)
+def poly_roots(A, W, status):
+    """The 12 roots of each of N polynomials of degree 12 (ascending coefficients A (N, 13))
+    by the lane Aberth iteration of fk_all (the same starts, sweeps and finality tests), made
+    exactly conjugate-symmetric (_conjugate_pairs) as there: into W (N, 12) complex, status
+    (N,) OK, or ROOTS_FAILED (W's row then not set).  For the two polynomials of a module with
+    long legs (polynomial.polynomial_roots_w), whose roots fk_all_from_w then takes."""
+    n = A.shape[0]
+    B = min(n, LANES)
+    if B == 0:
+        return
+    S = np.zeros(ROWS * LANES)
+    T = np.empty(T_ROWS * LANES)
+    C = np.empty(B, np.complex128)
+    lane_mod = np.empty(B, np.int64)
+    sweeps = np.zeros(B, np.int64)
+    a = np.empty(13)
+    wr = np.empty(12)
+    wi = np.empty(12)
+    lg = np.empty(13)
+    hull = np.empty(13, np.int64)
+    paired = np.empty(12, np.bool_)
+    for b in range(B):
+        lane_mod[b] = EMPTY
+    nxt = 0
+    active = B
+    while True:
+        for b in range(B):
+            m = lane_mod[b]
+            if m == IDLE:
+                continue
+            if m != EMPTY:
+                sweeps[b] += 1
+                fin = lane_finished(S, b)
+                if not fin and sweeps[b] < MAX_SWEEPS:
+                    continue
+                if fin and S[R_FAIL * LANES + b] == 0.0:
+                    for i in range(12):
+                        wr[i] = S[(R_ZR + i) * LANES + b]
+                        wi[i] = S[(R_ZI + i) * LANES + b]
+                    _conjugate_pairs(wr, wi, paired)
+                    for i in range(12):
+                        W[m, i] = complex(wr[i], wi[i])
+                    status[m] = OK
+                else:
+                    status[m] = ROOTS_FAILED
+            if nxt < n:
+                for i in range(13):
+                    a[i] = A[nxt, i]
+                lane_load(S, b, a, lg, hull, wr, wi)
+                lane_mod[b] = nxt
+                sweeps[b] = 0
+                nxt += 1
+            else:
+                lane_mod[b] = IDLE
+                for k in range(12):
+                    S[(R_DONE + k) * LANES + b] = 1.0
+                active -= 1
+        if active == 0:
+            break
+        lane_sweep(S, T, C, B)
+
+
+@njit(cache=True)
 def fk_all_from_w(L, l, legs, W, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter, margin, roots, poses,
                   valid, resid, certain, near):
     """As fk_all, with the roots in w given (W (N, 12) complex), for the modules whose Aberth
