@@ -119,18 +119,22 @@ def _max_rel(a, b):
 
 
 def _norm_ratio(d, b):
-    """|d| / |b| (2-norm, or Frobenius) of arrays scaled by their largest entry first, so that
-    values near the double range (a load of 1e300 N) give the ratio, not inf / inf = NaN."""
+    """|d| / |b| (2-norm, or Frobenius); where a norm overflows or underflows (values near the
+    edges of the double range: a load of 1e300 N gave inf / inf = NaN), of the arrays scaled by
+    their largest entry first (the plain ratio elsewhere, so ordinary figures keep their bits)."""
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        nd, nb = np.linalg.norm(d), np.linalg.norm(b)
+        r = float(nd / nb)
     s = max(float(np.max(np.abs(d), initial=0.0)), float(np.max(np.abs(b), initial=0.0)))
-    if not 0 < s < np.inf:
-        return float(np.linalg.norm(d) / np.linalg.norm(b))
+    if np.isfinite(r) and nb > 0 and (nd > 0 or s == 0) or not 0 < s < np.inf:
+        return r
     return float(np.linalg.norm(d / s) / np.linalg.norm(b / s))
 
 
 def _norm_rel(a, b):
     """|a - b| / |b| (2-norm); |a - b| when b = 0."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    if not np.any(b):
+    if not np.linalg.norm(b) > 0 and not np.any(b):
         return float(np.linalg.norm(a - b))
     return _norm_ratio(a - b, b)
 
