@@ -29,13 +29,19 @@ def test_the_status_codes_are_the_documented_numbers():
 @pytest.mark.parametrize("axis", [0, 1, 2])
 def test_a_far_error_along_a_negative_axis_is_finite(axis):
     """norm3_cs scales by the largest magnitude, of either sign."""
+    import warnings
+
     from shrm.arm.ik.formulas import norm3_cs
 
-    for sign in (1.0, -1.0):
-        v = np.array([3.0, -4.0, 12.0])
-        v[axis] = sign * 1e200
-        got = float(norm3_cs(*v))
-        assert np.isfinite(got) and abs(got / 1e200 - 1) < 1e-12, (axis, sign, got)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # (no overflow warning on the way)
+        for sign in (1.0, -1.0):
+            v = np.array([3.0, -4.0, 12.0])
+            v[axis] = sign * 1e200
+            got = float(norm3_cs(*v))
+            assert np.isfinite(got) and abs(got / 1e200 - 1) < 1e-12, (axis, sign, got)
+    with np.errstate(invalid="ignore"):  # (an infinite entry: NaN, not a finite norm)
+        assert np.isnan(norm3_cs(np.inf, 1.0, 2.0)) and np.isnan(norm3_cs(1.0, -np.inf, 2.0))
     assert float(norm3_cs(3.0, -4.0, 12.0)) == 13.0
 
 

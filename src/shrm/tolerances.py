@@ -64,6 +64,11 @@ PINV_RCOND = 1e-12
 #: same unit as max|J_ij|**3.  Floor of the scale in the regularity test (keeps a zero matrix
 #: from passing it).
 SCALE_FLOOR = 1e-300
+#: the entries' unit (m, or rad).  Below this largest magnitude the squares of a 3-vector's
+#: entries and their sum are finite (3e300 at most), so its norm is the plain sqrt of the sum;
+#: from it on, the norm is taken of the vector scaled by its largest entry (no overflow, so no
+#: RuntimeWarning from numpy).
+NORM3_SQUARE_MAX = 1e150
 #: 1 and 1 (relative).  sigma_min of a 3x3 matrix: Newton on its characteristic cubic stops
 #: after SIGMA_MIN_MAX_ITER steps or a step below SIGMA_MIN_STEP_TOL times the iterate.
 SIGMA_MIN_MAX_ITER = 200

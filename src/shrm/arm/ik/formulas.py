@@ -8,18 +8,21 @@ twists are [v; omega] with v at the end point o_n, both in the arm's base frame 
 import numpy as np
 
 from ...numerics.primitives import atan2, fmax, logical_not, select, sqrt
-from ...tolerances import SCALE_FLOOR
+from ...tolerances import NORM3_SQUARE_MAX, SCALE_FLOOR
 
 
 def norm3_cs(x, y, z):
-    """|(x, y, z)| without overflow: sqrt(x**2 + y**2 + z**2) where that sum is finite (its
-    bits), else the largest magnitude m times |(x, y, z) / m| (finite wherever the vector is,
-    e.g. a position error of 1e200 m)."""
-    s = x * x + y * y + z * z
+    """|(x, y, z)| without overflow: sqrt(x**2 + y**2 + z**2) where the largest magnitude m is
+    below NORM3_SQUARE_MAX (its bits), else m times |(x, y, z) / m| (finite wherever the vector
+    is, e.g. a position error of 1e200 m; NaN where an entry is infinite or NaN).  No square
+    overflows on either branch, so numpy raises no overflow warning."""
     m = fmax(fmax(fmax(x, -x), fmax(y, -y)), fmax(z, -z))
+    small = m < NORM3_SQUARE_MAX
+    xs, ys, zs = select(small, x, 0.0), select(small, y, 0.0), select(small, z, 0.0)
+    s = xs * xs + ys * ys + zs * zs
     mm = select(m > 0.0, m, 1.0)
     a, b, c = x / mm, y / mm, z / mm
-    return select(s < np.inf, sqrt(s), mm * sqrt(a * a + b * b + c * c))
+    return select(small, sqrt(s), mm * sqrt(a * a + b * b + c * c))
 
 
 def rotation_vector_cs(R00, R01, R02, R10, R11, R12, R20, R21, R22):
