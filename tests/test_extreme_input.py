@@ -83,7 +83,7 @@ def test_huge_material_gives_an_error_not_a_negative_stiffness(tmp_path, capsys)
 def test_huge_load_is_an_error_or_finite(tmp_path, capsys):
     text = PAPER.replace("force = [-30.0, -30.0, -50.0]", "force = [1e308, -1e308, 1e308]")
     code, out, err = _run(capsys, "solve", _config(tmp_path, text), "--json")
-    _one_error_line(code, out, err, "load")
+    _one_error_line(code, out, err, "load", "the spring forces are not finite (they overflow)")
 
 
 def test_huge_rates_print_readably(tmp_path, capsys):

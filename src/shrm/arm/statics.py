@@ -120,9 +120,12 @@ def arm_statics_modules(arm, legs, poses, wrench, *, cond_max=COND_MAX_DEFAULT, 
 
 
 def _check_finite(where, name, x, advice):
-    """A ShrmError "where: the <name> is not finite (...); <advice>" unless x is finite."""
+    """A ShrmError "where: the <name> is (are) not finite (...); <advice>" unless x is finite
+    (``name`` ending in "s": a plural)."""
     if not np.isfinite(x).all():
-        raise ShrmError(f"{where}: the {name} is not finite (it overflows); {advice}")
+        verb = "are" if name.endswith("s") else "is"
+        raise ShrmError(f"{where}: the {name} {verb} not finite (they overflow); {advice}" if verb == "are" else
+                        f"{where}: the {name} is not finite (it overflows); {advice}")
 
 
 def statics_of(G, cond, kp, W, eng, problem, where="arm"):
