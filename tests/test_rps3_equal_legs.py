@@ -66,7 +66,16 @@ def _same_as_certified(res, cert, L, i=()):
 def test_equal_legs_give_all_eight_modes_with_the_upright_one(engine):
     L, l, r = 1.1, 0.9, 1.2
     res = fk_all(L, l, [r, r, r], engine=_engine(engine))
+    # 8 upright modes and no twisted one: the certified modes of this module (python-flint,
+    # certify=True, no code shared with the engines), where flint is installed
     assert res.count == 8 and not res.twisted.any()
+    try:
+        import flint  # noqa: F401
+    except ImportError:
+        pass
+    else:
+        cert = fk_all(L, l, [r, r, r], certify=True)
+        assert cert.count == 8 and not np.asarray(cert.twisted).any()
     home = np.array([np.sqrt(r * r - (L - l) ** 2), 0.0, 0.0])
     for pose in (home, -home):
         assert np.min(pose_distance(res.poses[res.valid], pose, L)) < 1e-12

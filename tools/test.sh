@@ -25,5 +25,6 @@ fi
 # compile every numba kernel once here (about a minute, said on stderr), not in the first tests
 .venv/bin/python -m shrm warmup --all-types
 # two worker processes (the CI machine's two cores), each test file on one worker (its module
-# fixtures built once); the tests that start services (Dask) pick free ports themselves
-exec .venv/bin/python -m pytest -q -n 2 --dist loadfile "$@"
+# fixtures built once); the tests that start services (Dask) pick free ports themselves; -rs names
+# every skipped test and its reason in the summary
+exec .venv/bin/python -m pytest -q -rs -n 2 --dist loadfile "$@"
