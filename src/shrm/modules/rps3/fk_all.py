@@ -30,6 +30,7 @@ from .tolerances import (
     RPS3_TRIPLE_ROOT_SPREAD,
 )
 from .candidates import starting_poses
+from .geometry import joints_from_angles, leg_angles, pose_from_joints
 from .polish import newton
 from .polynomial import w_coefficients, w_roots
 from .pose import canonical, pose_distance
@@ -74,12 +75,82 @@ def fk_all(L, l, legs, tol=None, *, imag_tol=RPS3_IMAG_TOL_DEFAULT, loose_imag_t
         from .certify import certified_fk_all
         return certified_fk_all(L, l, legs)
     shape = L.shape
-    s = 2.0 ** np.round(np.log2(L.reshape(-1)))                       # exact unit change
-    t = RESIDUAL_TOL_DEFAULT if tol is None else tol / s
-    if eng != "numpy":
-        return _compiled(L.reshape(-1), l.reshape(-1), legs.reshape(-1, 3), s, t, opts, shape, eng)
-    parts = _solve_unit(L.reshape(-1) / s, l.reshape(-1) / s, legs.reshape(-1, 3) / s[:, None], t, *opts)
-    return _result(parts, s, shape, eng)
+    L, l, legs = L.reshape(-1), l.reshape(-1), legs.reshape(-1, 3)
+    s = 2.0 ** np.round(np.log2(L))                                   # exact unit change
+    t = np.broadcast_to(RESIDUAL_TOL_DEFAULT if tol is None else tol / s, s.shape)
+    res = _solve(L, l, legs, s, t, opts, eng)
+    drop = ~np.isfinite(res.roots).any(-1)                            # the univariate lost its degree
+    if drop.any():
+        res = _degree_drops(res, drop, L, l, legs, s, t, opts, eng)
+    rs = (lambda a: a.reshape(shape + a.shape[1:]))
+    return Rps3FKResult(roots=rs(res.roots), poses=rs(res.poses), valid=rs(res.valid), residual=rs(res.residual),
+                        engine=eng, count_certain=rs(res.count_certain), near_singular=rs(res.near_singular),
+                        twisted=rs(res.twisted), twisted_poses=rs(res.twisted_poses))
+
+
+def _solve(L, l, legs, s, t, opts, eng, deflate=False):
+    """The flat Rps3FKResult (n,) of flat modules by the engine (``deflate``: numpy's roots of the
+    univariate of lower degree, :func:`_solve_unit`)."""
+    if eng != "numpy" and not deflate:
+        return _compiled(L, l, legs, s, t, opts, L.shape, eng)
+    parts = _solve_unit(L / s, l / s, legs / s[:, None], t, *opts, deflate=deflate)
+    return _result(parts, s, L.shape, eng)
+
+
+def _degree_drops(res, drop, L, l, legs, s, t, opts, eng):
+    """res with the modules ``drop`` (n,) bool solved again: their univariate p(w) in t1 lost its
+    degree (its leading coefficient at most SCALE_FLOOR: a mode, real or complex, at theta_1 =
+    pi, e.g. two legs equal to L + l, where the legs 1 and 2 lie flat in the base plane; the roots
+    came out all inf, no mode).  Each is solved relabelled cyclically, legs (r2, r3, r1) then (r3,
+    r1, r2) (the base is symmetric under a third of a turn), so that the univariate is in theta_2
+    or theta_3, and its modes are taken back to the module's own labels (:func:`_unrolled`;
+    ``roots`` are then those of that leg's half-angle).  A module whose univariate loses its
+    degree in every leg (e.g. three legs equal to L + l, whose twisted mode lies flat in the base
+    plane, a singular one) gets the modes of the finite roots of its univariate of lower degree
+    (the numpy route), its count flagged uncertain."""
+    out = {k: np.array(getattr(res, k)) for k in _FIELDS}
+    rest = np.flatnonzero(drop)
+    for k in (1, 2):
+        sub = _solve(L[rest], l[rest], np.roll(legs[rest], -k, -1), s[rest], t[rest], opts, eng)
+        got = np.isfinite(sub.roots).any(-1)
+        sub = _unrolled(sub, got, k, L[rest], l[rest], legs[rest], s[rest], t[rest], opts[3])
+        for f in _FIELDS:
+            out[f][rest[got]] = getattr(sub, f)[got]
+        rest = rest[~got]
+        if not rest.size:
+            break
+    if rest.size:
+        sub = _solve(L[rest], l[rest], legs[rest], s[rest], t[rest], opts, eng, deflate=True)
+        for f in _FIELDS:
+            out[f][rest] = getattr(sub, f)
+        out["count_certain"][rest] = False
+    return Rps3FKResult(engine=eng, **out)
+
+
+_FIELDS = ("roots", "poses", "valid", "residual", "count_certain", "near_singular", "twisted", "twisted_poses")
+
+
+def _unrolled(sub, rows, k, L, l, legs, s, t, max_iter):
+    """The modes of ``sub`` (modules with legs rolled by -k: leg j of sub is leg j + k) in the rows
+    ``rows`` taken to the module's labels: leg angles rolled back, the pose from the joints,
+    Newton on the module's own legs (at unit scale); a mode Newton does not bring to the leg
+    floor within t is dropped."""
+    out = {f: np.array(getattr(sub, f)) for f in _FIELDS}
+    for fam, key, sign in (("valid", "poses", 1.0), ("twisted", "twisted_poses", -1.0)):
+        i, a = np.nonzero(out[fam] & rows[:, None])
+        if not i.size:
+            continue
+        Lu, lu, ru = L[i] / s[i], sign * l[i] / s[i], legs[i] / s[i, None]
+        p = out[key][i, a] * np.array([1.0, 0.0, 0.0]) / s[i, None] + out[key][i, a] * np.array([0.0, 1.0, 1.0])
+        theta = np.roll(leg_angles(Lu, lu, p), k, -1)
+        x, r = newton(Lu, lu, ru, pose_from_joints(joints_from_angles(Lu, ru, theta), lu), max_iter)
+        ok = (r <= t[i]) & (r <= RPS3_LEG_FLOOR * ru.max(-1))
+        x = canonical(x)
+        x[:, 0] *= s[i]
+        out[key][i, a] = np.where(ok[:, None], x, np.nan)
+        out["residual"][i, a] = np.where(ok, r * s[i], np.nan)
+        out[fam][i, a] = ok
+    return Rps3FKResult(engine=sub.engine, **out)
 
 
 def _compiled(L, l, legs, s, tol, opts, shape, engine):
@@ -97,7 +168,7 @@ def _compiled(L, l, legs, s, tol, opts, shape, engine):
                         count_certain=certain, near_singular=near, twisted=twisted, twisted_poses=twp)
 
 
-def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter):
+def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, deflate=False):
     """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose,
     stalled (n,): a candidate stalled above the leg floor, RPS3_LEG_FLOOR, within tol).
 
@@ -106,7 +177,7 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter)
     (ranks 1 .. N_PAIRS - 1, 16 extra slots each): modes may share theta_1 (two equal legs: double
     roots w; three: triple roots, each with three modes).  An extra mode that is no duplicate
     takes a free slot of its root's cluster (:func:`_place_extras`)."""
-    w = w_roots(w_coefficients(L, l, legs))                           # (n, 8)
+    w = w_roots(w_coefficients(L, l, legs), deflate=deflate)          # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
     rel = np.abs(w.imag) / np.maximum(np.abs(w), 1.0)

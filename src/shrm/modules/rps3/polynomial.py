@@ -109,8 +109,12 @@ def w_coefficients(L, l, legs):
     return c / np.max(np.abs(c), -1, keepdims=True)
 
 
-def w_roots(c):
-    """The 8 complex roots (..., 8) of p(w) (..., 9) as companion eigenvalues (inf where the degree drops)."""
+def w_roots(c, deflate=False):
+    """The 8 complex roots (..., 8) of p(w) (..., 9) as companion eigenvalues (inf where the degree
+    drops: the leading coefficient at most SCALE_FLOOR; with ``deflate``, the roots of the
+    polynomial without its leading coefficients at most SCALE_FLOOR, inf for the others)."""
+    if deflate:
+        return np.stack([_deflated_roots(row) for row in c.reshape(-1, 9)]).reshape(c.shape[:-1] + (8,))
     shape = c.shape[:-1]
     lead = c[..., -1]
     ok = np.abs(lead) > SCALE_FLOOR
@@ -120,3 +124,13 @@ def w_roots(c):
         M[..., :, -1] = -c[..., :-1] / np.where(ok, lead, 1.0)[..., None]
     roots = np.linalg.eigvals(M)
     return np.where(ok[..., None], roots, np.inf)
+
+
+def _deflated_roots(c):
+    """The roots (8,) of one p(w) (c (9,)) of the degree its coefficients above SCALE_FLOOR give, inf padded."""
+    big = np.flatnonzero(np.abs(c) > SCALE_FLOOR)
+    d = int(big[-1]) if big.size else 0
+    z = np.full(8, np.inf + 0j)
+    if d:
+        z[:d] = np.roots(c[:d + 1][::-1])
+    return z
