@@ -2,11 +2,12 @@
 
 In w = (Z/L)**2 the roots of such a module crowd near w = mean r**2 / L**2, a cluster that the
 float coefficients in w spread over ~1 % of Z: before the shifted polynomial
-(shrm.modules.ups_ps_rps.polynomial, _generated/derive_shifted.py) modes were lost from legs
+(shrm.modules.ups_ps_rps.polynomial, derivation/derive_shifted.py) modes were lost from legs
 of ~6-8 L on and ``shrm solve`` refused legs of 3000 m on a 1.1 m module; and for legs beyond
 ~1e4 L the default residual and dedupe tolerances were below the legs' rounding level (modes
 refused, one mode reported twice).  The certified path (python-flint) is the reference here.
 """
+import importlib.util
 import json
 import math
 
@@ -22,7 +23,7 @@ from shrm.modules.ups_ps_rps.polynomial import (_companion_roots_w, long_legs, p
                                                 polynomial_roots_w, shifted_coefficients)
 from shrm.modules.ups_ps_rps.tolerances import SHIFT_MIN_MEAN_LEG2
 
-from conftest import EXAMPLES
+from conftest import EXAMPLES, ROOT
 
 ENGINES = ["numpy", "numba"]
 L0, l0 = 1.1, 0.9
@@ -143,7 +144,10 @@ def test_shifted_polynomial_is_the_w_polynomial():
 
 def test_generated_shifted_coefficients_in_sync():
     pytest.importorskip("flint")
-    from shrm.modules.ups_ps_rps._generated import derive_shifted
+    spec = importlib.util.spec_from_file_location("derive_shifted", ROOT / "derivation" / "derive_shifted.py")
+    derive_shifted = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(derive_shifted)
+    assert derive_shifted.TARGET == ROOT / "src/shrm/modules/ups_ps_rps/_generated/shifted_coeffs.py"
     assert derive_shifted.TARGET.read_text() == derive_shifted.source()
 
 

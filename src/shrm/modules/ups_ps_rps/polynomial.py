@@ -6,7 +6,7 @@ as companion-matrix eigenvalues (the numpy engine; the compiled engine uses Aber
 
 Long legs (mean squared leg p = S/3 above SHIFT_MIN_MEAN_LEG2 L**2): eight of the twelve roots
 in w then crowd near w = p, a cluster the coefficients in w cannot resolve in double precision
-(:mod:`._generated.derive_shifted`).  Those modules take their roots from two polynomials
+(derivation/derive_shifted.py).  Those modules take their roots from two polynomials
 (:func:`combine_roots`, both engines): the roots with Re w < c/2 from the coefficients in w,
 those with Re w >= c/2 from the same polynomial in u = w - c, c = p - 1 - l**2 (coefficients
 :func:`shifted_coefficients`), each where it is well conditioned; numpy takes the roots of both
@@ -55,7 +55,7 @@ def shifted_coefficients(L, l, legs):
     polynomial of :func:`polynomial_coefficients`, shifted) and the shift c = p - 1 - (l/L)**2
     (...,) (p: :func:`mean_leg2`).  The data p, e = R2 - p and D = (R3 - R1)**2 come from sums and
     differences of the legs, so that they carry relative errors of a few eps even when the legs
-    are nearly equal and long (:mod:`._generated.derive_shifted`)."""
+    are nearly equal and long (derivation/derive_shifted.py)."""
     L, l, legs = (np.asarray(x, dtype=float) for x in (L, l, legs))
     r1, r2, r3 = legs[..., 0], legs[..., 1], legs[..., 2]
     L2 = L * L

@@ -20,20 +20,26 @@ derivation/resultant.py) with R2 = p + e, S = 3 p, d = D and w = u + p - 1 - l**
 exactly in integer arithmetic (python-flint), written as sums of monomials (powers by
 repeated products; terms of equal (p, e, D) monomial share one polynomial in l).
 ``tests/test_ups_long_legs.py`` checks the file is in sync.  A build script, run by hand (it
-needs python-flint); nothing in shrm imports it.
+needs python-flint); it lives beside derivation/resultant.py and kernel_coeffs.py, outside the
+runtime package: nothing in shrm imports it.  (The generated file's header still names the
+command it was first written by, ``python -m shrm.modules.ups_ps_rps._generated.derive_shifted``:
+kept so that the file is unchanged.)
 
-Run:  PYTHONPATH=src python -m shrm.modules.ups_ps_rps._generated.derive_shifted
+Run:  PYTHONPATH=src python derivation/derive_shifted.py
+      (rewrites src/shrm/modules/ups_ps_rps/_generated/shifted_coeffs.py)
 """
 import pathlib
 
-TARGET = pathlib.Path(__file__).resolve().parent / "shifted_coeffs.py"
+TARGET = (pathlib.Path(__file__).resolve().parents[1] / "src" / "shrm" / "modules" / "ups_ps_rps" / "_generated"
+          / "shifted_coeffs.py")
 
 
 def shifted_terms():
     """{k: {(i, j, m, n): integer}}: coefficient k (of u**k) as sum of integer * l**i p**j e**m D**n."""
     import flint
 
-    from ..certify.exact import _arithmetic_source
+    from shrm.modules.ups_ps_rps.certify.exact import _arithmetic_source
+
     ns = {}
     exec(compile(_arithmetic_source(), "<resultant_coeffs arithmetic>", "exec"), ns)
     ctx = flint.fmpz_mpoly_ctx.get(("u", "l", "p", "e", "D"), "lex")
