@@ -159,6 +159,52 @@ def test_after_warmup_shrm_dynamics_compiles_nothing(warmed, tmp_path):
     assert COMPILE_NOTICE not in r.stderr, "shrm dynamics compiled after shrm warmup"
 
 
+def _long_legged_paper(tmp_path, r):
+    """examples/paper.toml with module 1's legs all ``r`` (m; the module: L = 1.1 m)."""
+    src = (EXAMPLES / "paper.toml").read_text()
+    assert src.count("legs = [1.10, 1.30, 1.40]") == 1
+    cfg = tmp_path / "long.toml"
+    cfg.write_text(src.replace("legs = [1.10, 1.30, 1.40]", f"legs = [{r}, {r}, {r}]"))
+    return str(cfg)
+
+
+@pytest.mark.parametrize("r", ["3000.0", "1e6"])
+def test_after_warmup_a_long_legged_solve_compiles_nothing(warmed, tmp_path, r):
+    """Legs long compared with the module (rms leg > 4 L) take kernels ordinary legs do not (the
+    lane roots of two polynomials, kernels().poly_roots; past ~1e4 L the tolerances' rounding
+    floors too): the warm-up solves such modules as well (warmup_extra_tables).  Before, the
+    first long-legged ``shrm solve`` after ``shrm warmup`` compiled poly_roots."""
+    res = _run("solve", _long_legged_paper(tmp_path, r))
+    assert res.returncode == 0, res.stderr
+    assert COMPILE_NOTICE not in res.stderr, f"a solve with legs of {r} m compiled after shrm warmup"
+
+
+def test_the_warm_up_solves_long_legs_of_the_default_type():
+    """The default type's extra warm-up modules are valid, solvable one-module arms with long legs
+    (both routes: as given, and with the rounding floors), warmed with the default type."""
+    import numpy as np
+
+    from shrm.arm.solve import solve_arm
+    from shrm.io.config import parse_config
+    from shrm.modules import DEFAULT_MODULE_TYPE
+    from shrm.modules.ups_ps_rps.fk_all import _needs_floors
+    from shrm.modules.ups_ps_rps.polynomial import long_legs
+    from shrm.warmup import warmup_extra_configs
+
+    configs = warmup_extra_configs()
+    assert [name for name, _ in configs] == [DEFAULT_MODULE_TYPE] * 2
+    floors = []
+    for name, config in configs:
+        cfg = parse_config(config, source=config["title"])
+        assert [m.type for m in cfg.modules] == [name]
+        assert solve_arm(cfg, engine="numpy").poses.shape == (1, 3)  # (solvable: real modes)
+        (table,) = config["modules"]
+        L, legs = np.array([table["L"]]), np.array([table["legs"]])
+        assert long_legs(L, legs).all()
+        floors.append(bool(_needs_floors(L, legs)))
+    assert floors == [False, True]
+
+
 def test_warmup_without_numba_says_there_is_nothing_to_compile(monkeypatch, capsys):
     import shrm.engine
 

@@ -12,7 +12,9 @@ given and scaled down, so every later command loads its kernels from the cache. 
 arm of the default type only (the paper's example with strokes and rate limits: a new user's
 first command waits for no other type's kernels); on request (``types``) also, or instead, an arm
 of four modules of another registered type that gives a warm-up module
-(:attr:`shrm.modules.base.ModuleType.warmup_table`): ``"all"`` every such type.  A command that
+(:attr:`shrm.modules.base.ModuleType.warmup_table`): ``"all"`` every such type.  The solve step
+also solves each type's :attr:`~shrm.modules.base.ModuleType.warmup_extra_tables` (modules whose
+solve takes other kernels, e.g. long legs), each as an arm of one module.  A command that
 meets a kernel not compiled yet compiles it then, saying so first (:mod:`shrm._numba_cache`).
 Without numba (no extra ``fast``) there is nothing to compile.
 """
@@ -124,6 +126,18 @@ def warmup_configs(types=None):
     return tuple(out)
 
 
+def warmup_extra_configs(types=None):
+    """(type name, config) of an arm of one module for every
+    :attr:`~shrm.modules.base.ModuleType.warmup_extra_tables` entry of the :func:`warmup_types`
+    ``(types)``: WARMUP_CONFIG's twist and load, no limits (the modules' legs are their own).
+    The warm-up solves them (its solve step only)."""
+    from .modules import MODULE_TYPES
+
+    base = {k: v for k, v in WARMUP_CONFIG.items() if k not in ("stroke", "rate_max")}
+    return tuple((name, dict(base, title=f"warm-up module {k + 1} of {name}", type=name, modules=[dict(table)]))
+                 for name in warmup_types(types) for k, table in enumerate(MODULE_TYPES[name].warmup_extra_tables))
+
+
 def _solve(state):
     from .arm.solve import solve_arm
     from .io.config import parse_config
@@ -137,6 +151,9 @@ def _solve(state):
         for s in WARMUP_SCALES if name == DEFAULT_MODULE_TYPE else WARMUP_SCALES[:1]:
             cfg = parse_config(_scaled(config, s), source=f"warm-up arm of {name} (lengths x {s:g})")
             state["arms"].append((cfg, solve_arm(cfg, engine="numba"), s))
+    for name, config in warmup_extra_configs(state.get("types")):  # (solved only: not in state["arms"])
+        state["type"] = name
+        solve_arm(parse_config(config, source=config["title"]), engine="numba")
 
 
 def _each_type(state):

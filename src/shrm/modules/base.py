@@ -131,6 +131,10 @@ class ModuleType(abc.ABC):
     #: ``rates``, SI units) that ``shrm warmup`` (:mod:`shrm.warmup`) stacks four times into an
     #: arm to compile the type's kernels; None (this default): the warm-up leaves the type out
     warmup_table: ClassVar[dict | None] = None
+    #: further ``[[modules]]`` tables (as :attr:`warmup_table`) of single modules whose solve takes
+    #: kernels the warm-up arms' modules do not (the 2-UPS/PS+RPS type's long legs); ``shrm
+    #: warmup``'s solve step solves each as an arm of one module (:func:`shrm.warmup.warmup_extra_configs`)
+    warmup_extra_tables: ClassVar[tuple] = ()
 
     def _freeze_sizes(self, **sizes):
         """Store checked size parameters (m) on this frozen instance: all numbers, or arrays (k,) of

@@ -45,6 +45,12 @@ class UpsPsRps(ModuleType):
     material_default = MATERIAL_DEFAULT
     max_modes = 24
     config_keys = (("L", "m"), ("l", "m"))
+    #: the warm-up's long legs (rms leg > 4 L, polynomial.long_legs): the lane roots of two
+    #: polynomials (kernels().poly_roots, fk_all_from_w), ~2700 L as given and ~9e5 L (the
+    #: tolerances' rounding floors: fk_all._fk_all_scaled; equal legs, which the working mode's
+    #: continuation from the home pose follows straight up); ordinary legs take neither
+    warmup_extra_tables = ({"L": 1.1, "l": 0.9, "legs": [3000.0, 3000.2, 3000.3], "rates": [0.5] * 3},
+                           {"L": 1.1, "l": 0.9, "legs": [1e6, 1e6, 1e6], "rates": [0.5] * 3})
 
     def __post_init__(self):
         L, l = check_sizes(self.L, self.l, self.type_name)
