@@ -168,3 +168,49 @@ def test_cli_solves_long_legs(tmp_path, capsys, legs):
     assert len(P) == 8
     r = np.sqrt(legs_squared(m["L"], m["l"], P))
     assert np.abs(r - np.array(legs)).max() <= 4 * np.finfo(float).eps * max(legs)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_long_legs_flag_no_regular_mode_near_singular(engine):
+    """Measured in Z every root of long legs crowds within ~1/(2 (r/L)**2) of |Z| ~ r, inside
+    COUNT_MARGIN: before the fix every mode of a module from ~100 L on was ``near_singular``
+    (3418 of 3888 modes of 500 random modules, 5-8.7e5 L), though the scaled leg Jacobian's
+    sigma_min of those modes is as for ordinary modules (median 0.3).  Their roots of the u
+    polynomial are now tested in u: no mode with sigma_min > 1e-2 is flagged, and a module
+    whose count is certain has the certified count."""
+    from shrm.modules.ups_ps_rps.singularity import leg_sigma_min
+
+    rng = np.random.default_rng(41)
+    parts = [_ik_modules(rng, rho, 8) for rho in (100.0, 3e3, 1e5, 8e5)]
+    L, l, poses, legs = (np.concatenate([p[i] for p in parts]) for i in range(4))
+    res = module_fk_all(L, l, legs, engine=engine)
+    i, k = np.nonzero(res.valid)
+    s = leg_sigma_min(L[i], l[i], res.poses[i, k])
+    assert (s > 1e-2).sum() > 100
+    assert not res.near_singular[i, k][s > 1e-2].any()
+    if importlib.util.find_spec("flint"):
+        cert = module_fk_all(L, l, legs, certify=True)
+        sure = res.count_certain
+        np.testing.assert_array_equal(res.valid.sum(-1)[sure], cert.count[sure])
+
+
+def test_long_leg_clusters_are_measured_in_u():
+    """count.long_leg_cluster_roots on made-up roots of a module with c = 1e8 (legs ~1e4 L):
+    two real roots 1e-6 apart in u are a cluster (both flagged, the count uncertain), two 0.1
+    apart are not, nor is a root with its mirror -Z; the roots of the w polynomial (Re w < c/2)
+    keep the test of cluster_roots."""
+    from shrm.modules.ups_ps_rps.count import cluster_roots, long_leg_cluster_roots
+
+    c = 1e8
+    def z(u):
+        return np.sqrt(complex(c + u))
+
+    base = [z(0.3), -z(0.3), z(-0.6), -z(-0.6), 1.5j, -1.5j]
+    for du, want in ((1e-6, True), (0.1, False)):
+        roots = np.array(base + [z(0.3 + du), -z(0.3 + du)] + [0.2 + 7.0j * (q + 1) for q in range(16)])
+        valid = np.zeros(24, bool)
+        valid[[0, 1, 2, 3]] = True
+        cl = long_leg_cluster_roots(roots[None], valid[None], np.array([1.0]), np.array([c]))[0]
+        assert cl[0] == want and cl[6] == want and cl[1] == want and cl[7] == want, du
+        assert not cl[2] and not cl[3]
+        np.testing.assert_array_equal(cl[4:6], cluster_roots(roots[None], valid[None], np.array([1.0]))[0, 4:6])

@@ -20,6 +20,10 @@ checks it on the near-singular modules).  Copies of a mode further apart than th
 singularity Newton can stall at several points ~1e-6 apart) are not merged, since two genuine
 modes can be as close (the oracle finds real pairs 3e-8 apart); their count is flagged instead.
 
+Modules with long legs (rms leg > 4 L) have the roots of their polynomial in u tested in u
+instead (:func:`long_leg_cluster_roots`, both engines, after them; docs/derivation.md, "Long
+legs").
+
 The tests are written once (:func:`near_axis_cs`, :func:`close_radius2_cs`,
 :func:`roots_close_cs`); the loops are the engine's (numpy here, :mod:`._kernels.count`
 compiled).  Frames and units: :mod:`shrm.conventions`.
@@ -27,7 +31,7 @@ compiled).  Frames and units: :mod:`shrm.conventions`.
 import numpy as np
 
 from ...numerics.primitives import fmax
-from .tolerances import COUNT_MARGIN
+from .tolerances import COUNT_MARGIN, LONG_COUNT_ROUNDING_ULPS
 
 
 def near_axis_cs(zr, zi, L, margin):
@@ -66,3 +70,32 @@ def count_flags(L, roots, valid, margin=COUNT_MARGIN):
     (count_certain (n,) bool, near_singular (n, 24) bool)."""
     cl = cluster_roots(roots, valid, L, margin)
     return ~cl.any(-1), cl & valid
+
+
+def long_leg_cluster_roots(roots, valid, L, c, margin=COUNT_MARGIN):
+    """Cluster roots (n, 24) of modules with long legs (polynomial.long_legs): roots (n, 24)
+    complex (m), modes ``valid`` (n, 24), L (n,) m, c (n,) the shift of
+    polynomial.shifted_coefficients (units of L**2).
+
+    Their roots with Re w >= c/2 (w = (Z/L)**2) come from the polynomial in u = w - c
+    (polynomial.combine_roots), where they lie at separate scales and are resolved as an
+    ordinary module's roots are in w; measured in Z they all crowd within ~1/(2 (r/L)**2) of
+    |Z| ~ r, inside COUNT_MARGIN, and every mode would be flagged.  So these roots are tested in
+    u as an ordinary module's are in Z (w = z**2 doubles the relative margins): near the axis
+    when |Im u| <= 2 margin max(|u|, 1), and a cluster with a root of the same sign of Re Z
+    within max(4 margin max(|u|, 1), LONG_COUNT_ROUNDING_ULPS eps c) (the rounding of u
+    recomputed from Z); the other roots (those of the polynomial in w) as in
+    :func:`cluster_roots`."""
+    c = np.asarray(c, dtype=float)[:, None]
+    z = roots / np.asarray(L, dtype=float)[:, None]
+    w = z * z
+    u = w - c
+    upper = w.real >= 0.5 * c
+    au2 = np.maximum(u.real * u.real + u.imag * u.imag, 1.0)
+    axis = u.imag * u.imag <= 4.0 * margin * margin * au2
+    rad = np.maximum(4.0 * margin * np.sqrt(au2), LONG_COUNT_ROUNDING_ULPS * np.finfo(float).eps * c)
+    close = np.abs(u[:, :, None] - u[:, None, :]) <= rad[:, :, None]
+    close &= (z.real[:, :, None] * z.real[:, None, :] > 0) & upper[:, None, :]
+    close &= ~np.eye(roots.shape[-1], dtype=bool)
+    in_u = (axis & close.any(-1)) | (valid & ~axis)
+    return np.where(upper, in_u, cluster_roots(roots, valid, L, margin))

@@ -26,7 +26,7 @@ from ...errors import NoRealModeError, ShrmError
 from ...tolerances import DEDUPE_TOL_DEFAULT, POLISH_MAX_ITER_DEFAULT, RESIDUAL_TOL_DEFAULT
 from .tolerances import (COUNT_MARGIN, DEDUPE_ROUNDING_FACTOR, IMAG_TOL_DEFAULT, LOOSE_IMAG_TOL_DEFAULT,
                          LOOSE_REACH_DEFAULT, RESIDUAL_ROUNDING_ULPS)
-from .count import count_flags
+from .count import count_flags, long_leg_cluster_roots
 from .result import ModuleFKResult
 from .scale import check_proportions, row_text, scale_poses, scale_roots, scaled, size_exponents, unit_tolerance
 from .scale import groups  # noqa: F401  (tests/test_certify_fk_all_split.py reads it here)
@@ -100,7 +100,9 @@ def module_fk_all(L, l, legs, tol=None, *, imag_tol=IMAG_TOL_DEFAULT,
         ``roots`` (..., 24) complex, ``poses`` (..., 24, 3), ``valid`` (..., 24),
         ``residual`` (..., 24); unpacks as a tuple in that order.  ``count_certain`` (...)
         is False where the count may be off by rounding (roots nearly meeting at the real
-        axis, ``shrm.modules.ups_ps_rps.tolerances.COUNT_MARGIN``; :mod:`shrm.modules.ups_ps_rps.count`), and
+        axis, ``shrm.modules.ups_ps_rps.tolerances.COUNT_MARGIN``; :mod:`shrm.modules.ups_ps_rps.count`; for
+        long legs the roots of the shifted polynomial measured in its variable u,
+        :func:`~shrm.modules.ups_ps_rps.count.long_leg_cluster_roots`), and
         ``near_singular`` (..., 24) marks the modes of such roots.  With ``out``, a result
         holding those arrays.  ``engine`` says which engine made it.  With ``certify=True`` a
         :class:`~.certify.result.CertifiedFKResult` (``engine="certified"``), which adds
@@ -241,14 +243,31 @@ def _fk_all_unit(eng, L, l, legs, tol, options, out):
     if kern is not None:
         res, certain, near = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
                                                    dedupe_tol, max_iter, out)
-        return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
-    res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
-    if out is not None:
-        for a, b in zip(out, res):
-            a[...] = b
-        res = out
-    certain, near = _count_flags(L, res.roots, res.valid)
+    else:
+        res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
+        if out is not None:
+            for a, b in zip(out, res):
+                a[...] = b
+            res = out
+        certain, near = _count_flags(L, res.roots, res.valid)
+    certain, near = _long_leg_flags(L, l, legs, res.roots, res.valid, certain, near)
     return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
+
+
+def _long_leg_flags(L, l, legs, roots, valid, certain, near):
+    """(count_certain, near_singular) with the rows of long legs (polynomial.long_legs) made
+    anew by :func:`.count.long_leg_cluster_roots` (either engine); the others unchanged."""
+    shape = np.shape(L)
+    Lf, legsf = np.reshape(L, -1), np.reshape(legs, (-1, 3))
+    rows = np.flatnonzero(long_legs(Lf, legsf))
+    if rows.size == 0:
+        return certain, near
+    c = shifted_coefficients(Lf[rows], np.reshape(l, -1)[rows], legsf[rows])[1]
+    v = np.reshape(valid, (-1, N_ROOTS))[rows]
+    cl = long_leg_cluster_roots(np.reshape(roots, (-1, N_ROOTS))[rows], v, Lf[rows], c)
+    certain, near = np.array(certain).reshape(-1), np.array(near).reshape(-1, N_ROOTS)
+    certain[rows], near[rows] = ~cl.any(-1), cl & v
+    return certain.reshape(shape), near.reshape(shape + (N_ROOTS,))
 
 
 def _count_flags(L, roots, valid):

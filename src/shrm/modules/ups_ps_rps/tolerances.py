@@ -123,3 +123,10 @@ RESIDUAL_ROUNDING_ULPS = 64.0
 #: (r/L)**2 measured).  module_fk_all's ``dedupe_tol`` is raised to this times eps (r/L)**2
 #: (rounded up to a power of two) where that exceeds it (legs from about 5e3 L on).
 DEDUPE_ROUNDING_FACTOR = 16.0
+
+#: 1 (times eps c, c = p - 1 - (l/L)**2 the shift of the long legs' polynomial in u = (Z/L)**2 - c,
+#: in units of L**2).  The count flags of a module with long legs test its roots of the u
+#: polynomial in u (count.long_leg_cluster_roots), recomputed from the reported roots Z, whose
+#: (Z/L)**2 ~ c rounds at a few eps c: two roots of u closer than this times eps c count as a
+#: cluster whatever COUNT_MARGIN says (it binds from legs of ~3e5 L on).
+LONG_COUNT_ROUNDING_ULPS = 16.0
