@@ -214,3 +214,38 @@ def test_long_leg_clusters_are_measured_in_u():
         assert cl[0] == want and cl[6] == want and cl[1] == want and cl[7] == want, du
         assert not cl[2] and not cl[3]
         np.testing.assert_array_equal(cl[4:6], cluster_roots(roots[None], valid[None], np.array([1.0]))[0, 4:6])
+
+
+@pytest.mark.parametrize("legs", [[1e6, 1e6 + 0.2, 1e6 + 0.3], [3e5, 3e5 + 0.5, 3e5 - 0.25]])
+def test_working_mode_of_unequal_long_legs(tmp_path, capsys, legs):
+    """The working mode's continuation from home to unequal legs of ~1e6 m: a leg of 1e6 m rounds
+    at 1.2e-10 m, above the default residual bound 1e-10 m, so no corrector step was accepted and
+    ``shrm solve`` said the path "meets a singularity" with a smallest singular value of 1. Now
+    the bound is raised to the legs' rounding level: exit 0, and both engines' working-mode
+    checks put the solved pose on the working branch."""
+    from shrm.modules.base import ON_BRANCH
+    from shrm.modules.ups_ps_rps.module import UpsPsRps
+
+    src = (EXAMPLES / "paper.toml").read_text()
+    cfg = tmp_path / "long.toml"
+    cfg.write_text(src.replace("legs = [1.10, 1.30, 1.40]", f"legs = [{legs[0]!r}, {legs[1]!r}, {legs[2]!r}]"))
+    code = cli.main(["solve", str(cfg), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    w = json.loads(out)["modules"][0]["working"]
+    pose = np.array([[w["Z"], w["beta"], w["lambda"]]])
+    assert np.abs(np.sqrt(legs_squared(L0, l0, pose))[0] - legs).max() <= 4 * np.finfo(float).eps * max(legs)
+    mod = UpsPsRps(L0, l0)
+    for engine in ENGINES:
+        assert mod.working_mode_codes(np.array([legs]), pose, engine=engine).tolist() == [ON_BRANCH], engine
+
+
+def test_residual_bound_of_ordinary_legs_is_the_tolerance_to_the_bit():
+    from shrm.modules.ups_ps_rps.working_mode import leg_residual_bound
+    from shrm.tolerances import RESIDUAL_TOL_DEFAULT
+
+    rng = np.random.default_rng(3)
+    r0, r1 = rng.uniform(0.01, 7e3, (2, 2000, 3))
+    got = leg_residual_bound(RESIDUAL_TOL_DEFAULT, r0, r1)
+    assert np.array_equal(got, np.full(2000, RESIDUAL_TOL_DEFAULT))
+    assert leg_residual_bound(RESIDUAL_TOL_DEFAULT, [[1e6] * 3], [[1e6] * 3])[0] > RESIDUAL_TOL_DEFAULT

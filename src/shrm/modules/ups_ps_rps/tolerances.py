@@ -115,6 +115,8 @@ SHIFT_MIN_MEAN_LEG2 = 16.0
 #: 3.5 eps r measured on legs of 10-1e6 L).  module_fk_all's default ``tol`` is raised to this
 #: times eps r (rounded up to a power of two) where that exceeds RESIDUAL_TOL_DEFAULT (legs
 #: from about 7e3 m in the module's units on), and a given ``tol`` below it is refused there.
+#: The continuation's leg residual bound (working_mode.leg_residual_bound: the working mode,
+#: its compiled check, follow) is raised to this times eps r, not rounded, where larger.
 RESIDUAL_ROUNDING_ULPS = 64.0
 
 #: 1 (times eps (r/L)**2, r the longest leg).  Where an angle moves the legs by only ~ L l / r

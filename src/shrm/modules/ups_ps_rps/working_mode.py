@@ -23,6 +23,7 @@ from .ik import leg_jacobian
 from .polish import newton_polish
 from .pose import _pose_distance
 from .scale import scale_poses, scaled, size_exponents, unit_tolerance
+from .tolerances import RESIDUAL_ROUNDING_ULPS
 from .singularity import leg_sigma_min
 
 #: what the continuation's error asks for when the path from the home pose meets a singularity
@@ -65,6 +66,17 @@ def home_pose(L, l, legs, where="module", unit=None):
     return pose, np.broadcast_to(rbar[..., None], pose.shape).copy()
 
 
+def leg_residual_bound(tol, r0, r1):
+    """The continuation's leg residual bound (m,) (m) of modules moving from legs r0 to r1 (m, 3):
+    ``tol``, raised to the legs' rounding level RESIDUAL_ROUNDING_ULPS eps r (r the longest leg of
+    either end) where that is larger (legs from about 7e3 m on in the module's units: a leg of
+    1e6 m rounds at 1.2e-10 m, so no corrector met 1e-10 m and the path "met a singularity").
+    Below that level ``tol`` itself, to the bit; the compiled check
+    (:func:`._kernels.continuation.home_continuation`) takes the same bound."""
+    r = np.maximum(np.asarray(r0, float).max(-1), np.asarray(r1, float).max(-1))
+    return np.maximum(np.asarray(tol, float), RESIDUAL_ROUNDING_ULPS * np.finfo(float).eps * r)
+
+
 def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEPS_DEFAULT,
                     tol=RESIDUAL_TOL_DEFAULT, sing_tol=CONTINUATION_SING_TOL_DEFAULT,
                     max_halvings=CONTINUATION_MAX_HALVINGS_DEFAULT, where=None, origin="the home pose",
@@ -99,6 +111,7 @@ def follow_leg_path(L, l, start, r0, r1, *, grid=None, n_steps=CONTINUATION_STEP
         With ``failed`` (m,) bool when on_failure="flag".
     """
     L, l = np.asarray(L, dtype=float), np.asarray(l, dtype=float)
+    tol = leg_residual_bound(tol, r0, r1)
     kern = kernels(resolve(engine))
     if kern is None:
         def corrector(k, legs, x):

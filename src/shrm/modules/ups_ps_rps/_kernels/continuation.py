@@ -32,10 +32,13 @@ from ....tolerances import (
     CONTINUATION_MIN_STEP,
     CONTINUATION_RESIDUAL_FLOOR,
 )
-from ..tolerances import STEP_TOL
+from ..tolerances import RESIDUAL_ROUNDING_ULPS, STEP_TOL
 from .legs import _pose_distance
 from .polish import _newton as _newton_call
 from .singularity import _leg_jacobians, _sigma_min_above
+
+#: the double's machine epsilon (the legs' rounding level: RESIDUAL_ROUNDING_ULPS)
+EPS = float(np.finfo(np.float64).eps)
 
 #: codes of off_working_branch
 ON_BRANCH, OTHER_BRANCH, NO_WORKING_MODE = 0, 1, 2
@@ -93,7 +96,9 @@ def home_continuation(L, l, legs, n_steps, tol, sing_tol, max_halvings, x):
     x[0], x[1], x[2] = math.sqrt(rbar * rbar - (L - l) ** 2), 0.0, 0.0
     det0 = _leg_jacobians(L, l, x, Jx, Js)
     sign0 = np.sign(det0) if abs(det0) < np.inf and not math.isnan(_sigma_min3_near(Js, 0.0)) else np.nan
-    res_bound = max(tol, CONTINUATION_RESIDUAL_FLOOR)
+    # (the legs' rounding level, as working_mode.leg_residual_bound: r0's legs r_bar <= the longest)
+    rmax = max(legs[0], max(legs[1], legs[2]))
+    res_bound = max(max(tol, RESIDUAL_ROUNDING_ULPS * EPS * rmax), CONTINUATION_RESIDUAL_FLOOR)
     s, ds, halvings = 0.0, 1.0 / n_steps, 0
     while True:
         hit = ds >= 1.0 - s - CONTINUATION_END
