@@ -24,6 +24,7 @@ from ...tolerances import (
 from .tolerances import (
     RPS3_COUNT_MARGIN,
     RPS3_EXTRA_MODE_SEPARATION,
+    RPS3_FAR_ROOT,
     RPS3_IMAG_TOL_DEFAULT,
     RPS3_LEG_FLOOR,
     RPS3_LOOSE_IMAG_TOL_DEFAULT,
@@ -93,8 +94,31 @@ def _solve(L, l, legs, s, t, opts, eng, deflate=False):
     univariate of lower degree, :func:`_solve_unit`)."""
     if eng != "numpy" and not deflate:
         return _compiled(L, l, legs, s, t, opts, L.shape, eng)
-    parts = _solve_unit(L / s, l / s, legs / s[:, None], t, *opts, deflate=deflate)
+    u = (L / s, l / s, legs / s[:, None])
+    parts = _solve_unit(*u, t, *opts, deflate=deflate)
+    if not deflate:
+        parts = _far_roots(parts, u, t, opts)
     return _result(parts, s, L.shape, eng)
+
+
+def _far_roots(parts, u, t, opts):
+    """The parts of :func:`_solve_unit` with the modules whose univariate has a root with Re w
+    above RPS3_FAR_ROOT (theta_1 near pi) solved again from the coefficients of the wide circles
+    (:data:`.polynomial.RADII_WIDE`; those from RADII can be off by tens of per cent there, and
+    the real roots of two modes a complex pair): that solve's parts where it has more modes (each
+    verified by its leg residual, as every mode), else the module's as they were."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        w = parts[0][:, ::2] ** 2                                       # the roots w (slots 2i: +sqrt(w_i))
+        far = np.flatnonzero((np.isfinite(w) & (w.real > RPS3_FAR_ROOT)).any(-1))
+    if not far.size:
+        return parts
+    sub = _solve_unit(*(a[far] for a in u), t[far], *opts, wide=True)
+    more = (sub[2] | sub[4]).sum(-1) > (parts[2][far] | parts[4][far]).sum(-1)
+    rows = far[more]
+    out = tuple(np.array(p) for p in parts)
+    for o, p in zip(out, sub):
+        o[rows] = p[more]
+    return out
 
 
 def _degree_drops(res, drop, L, l, legs, s, t, opts, eng):
@@ -168,7 +192,7 @@ def _compiled(L, l, legs, s, tol, opts, shape, engine):
                         count_certain=certain, near_singular=near, twisted=twisted, twisted_poses=twp)
 
 
-def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, deflate=False):
+def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter, deflate=False, wide=False):
     """The modes of flat modules near unit size: (roots, poses, valid, residual, twisted, loose,
     stalled (n,): a candidate stalled above the leg floor, RPS3_LEG_FLOOR, within tol).
 
@@ -176,8 +200,9 @@ def _solve_unit(L, l, legs, tol, imag_tol, loose_imag_tol, dedupe_tol, max_iter,
     third side; a slot whose root w has a close neighbour (CLOSE_ROOTS) also every other pair
     (ranks 1 .. N_PAIRS - 1, 16 extra slots each): modes may share theta_1 (two equal legs: double
     roots w; three: triple roots, each with three modes).  An extra mode that is no duplicate
-    takes a free slot of its root's cluster (:func:`_place_extras`)."""
-    w = w_roots(w_coefficients(L, l, legs), deflate=deflate)          # (n, 8)
+    takes a free slot of its root's cluster (:func:`_place_extras`).  ``wide``: p(w)'s
+    coefficients from the wide circles (:func:`_far_roots`)."""
+    w = w_roots(w_coefficients(L, l, legs, wide), deflate=deflate)    # (n, 8)
     sw = np.sqrt(w.astype(complex))
     roots = np.stack([sw, -sw], -1).reshape(-1, N_SLOTS)
     rel = np.abs(w.imag) / np.maximum(np.abs(w), 1.0)

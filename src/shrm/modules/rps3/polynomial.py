@@ -26,6 +26,12 @@ DEGREE_T, DEGREE_W = 16, 8
 RADII = np.array([0.125, 1.0, 8.0, 64.0])
 _N = DEGREE_W + 1
 NODES = (RADII[:, None] * np.exp(1j * np.pi * np.arange(_N) / _N)).reshape(-1)
+#: the circles of ``wide=True`` (:func:`w_coefficients`): RADII and six more, up to rho = 8^8 (|w|
+#: up to 2.8e14), for univariates with roots beyond RADII's (RPS3_FAR_ROOT, :mod:`.fk_all`): there
+#: the top coefficients from rho = 64 are off by up to ~20 % (legs [2 + 2^-20, 2, 1] m, L = l =
+#: 1 m: c8 22 %, c7 1e-6, against the compiled engine's polynomial arithmetic), from these 6e-15
+RADII_WIDE = 8.0 ** np.arange(-1, 9)
+NODES_WIDE = (RADII_WIDE[:, None] * np.exp(1j * np.pi * np.arange(_N) / _N)).reshape(-1)
 
 
 def side_biquadratic(L, l, rj, rk):
@@ -83,16 +89,28 @@ def _sylvester(f, g):
     return S
 
 
-def w_coefficients_unscaled(L, l, legs):
+def w_coefficients_unscaled(L, l, legs, wide=False):
     """Coefficients (..., 9) (ascending in w) of p(w) = P(t1), w = t1^2, P = Res_t2(G_12,
-    Res_t3(G_23, G_31)) (m^24)."""
+    Res_t3(G_23, G_31)) (m^24); ``wide``: from the circles RADII_WIDE (a circle whose values
+    overflow is never the best)."""
     G = side_polynomials(np.asarray(L, float), np.asarray(l, float), np.asarray(legs, float))
-    vals = univariate_at(*G, NODES).reshape(G[0].shape[:-2] + (RADII.size, _N))
+    if not wide:
+        return _from_circles(G, RADII, NODES)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _from_circles(G, RADII_WIDE, NODES_WIDE, finite=True)
+
+
+def _from_circles(G, radii, nodes, finite=False):
+    """p(w)'s coefficients (..., 9) of the sides G from P on the circles ``radii`` (``nodes``),
+    each from the circle where its rounding error is least (``finite``: non-finite errors last)."""
+    vals = univariate_at(*G, nodes).reshape(G[0].shape[:-2] + (radii.size, _N))
     c = np.fft.fft(vals, axis=-1) / _N                                 # a_k rho^(2k), (..., circles, k)
     k = np.arange(_N)
-    err = np.max(np.abs(vals), -1)[..., None] / RADII[:, None] ** (2 * k)  # (..., circles, k)
+    err = np.max(np.abs(vals), -1)[..., None] / radii[:, None] ** (2 * k)  # (..., circles, k)
+    if finite:
+        err = np.where(np.isfinite(err), err, np.inf)
     best = np.argmin(err, -2)[..., None, :]
-    return np.take_along_axis(c.real / RADII[:, None] ** (2 * k), best, -2)[..., 0, :]
+    return np.take_along_axis(c.real / radii[:, None] ** (2 * k), best, -2)[..., 0, :]
 
 
 def univariate_coefficients(L, l, legs):
@@ -103,9 +121,10 @@ def univariate_coefficients(L, l, legs):
     return c
 
 
-def w_coefficients(L, l, legs):
-    """Coefficients (..., 9) (ascending) of p(w), scaled to max |coefficient| = 1."""
-    c = w_coefficients_unscaled(L, l, legs)
+def w_coefficients(L, l, legs, wide=False):
+    """Coefficients (..., 9) (ascending) of p(w), scaled to max |coefficient| = 1 (``wide``: as
+    :func:`w_coefficients_unscaled`)."""
+    c = w_coefficients_unscaled(L, l, legs, wide)
     return c / np.max(np.abs(c), -1, keepdims=True)
 
 

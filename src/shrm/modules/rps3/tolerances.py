@@ -24,6 +24,15 @@ RPS3_LOOSE_IMAG_TOL_DEFAULT = 1e-2
 #: within twice this of another root marks a 3-RPS module's mode count as uncertain.
 RPS3_COUNT_MARGIN = 1e-4
 
+#: 1 (w = tan^2(theta_1/2)).  A 3-RPS module whose univariate p(w) has a root with Re w above
+#: this (theta_1 within 2 atan(1/64) = 1.8 deg of pi) is solved again from coefficients taken on
+#: wider circles (:data:`.polynomial.RADII_WIDE`), its modes those of the solve with more modes
+#: (:mod:`shrm.modules.rps3.fk_all`): 4096 = 64^2 is the largest circle of RADII in w, beyond
+#: which the top coefficients' rounding, M(rho)/rho^(2k), is no longer bounded by the roots'
+#: size (two legs 2^-20 m above L + l = 2 m: c8 off by 22 %, the two modes' real roots w ~ 8.4e6
+#: a complex pair, 0 modes of the certified 4).  127 of 8000 random modules have such a root.
+RPS3_FAR_ROOT = 4096.0
+
 #: 1.  A homotopy solution (c_j, s_j) of the 3-RPS polynomial system with every |Im| at most
 #: this max(1, |value|) is a real one (:mod:`shrm.modules.rps3.system`).
 RPS3_SYSTEM_IMAG_TOL = 1e-8
