@@ -80,6 +80,7 @@ def test_sizes_out_of_range_give_one_error_and_no_warning(engine, L, l, legs):
     # before: l = 1e300 printed a numpy overflow RuntimeWarning, then a LinAlgError
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(ShrmError, match="3-RPS module L = .* out of range") as e:
+        with pytest.raises(ShrmError, match=r"^rps3 fk_all: (L = .* every length must be at most 2.04e\+90 m|"
+                                            r"(l|legs) = .* against L = .* is out of proportion)") as e:
             fk_all(L, l, legs, engine=_engine(engine))
     assert "\n" not in str(e.value)

@@ -29,3 +29,8 @@ def place_text(idx, *, arm=False):
     if not idx:
         return ""
     return f" (row {idx[0] if len(idx) == 1 else idx})"
+
+
+def row_text(shape, flat_index):
+    """:func:`place_text` of a flat index into a batch of ``shape``."""
+    return place_text(np.unravel_index(flat_index, shape)) if shape != () else ""

@@ -1,8 +1,9 @@
 """Named tolerances of the 3-RPS module type, with their units (the general ones and the
 conventions of units are in :mod:`shrm.tolerances`)."""
 
-#: m.  The largest L, l or leg of a 3-RPS module (checked before any arithmetic,
-#: :func:`shrm.modules.rps3.checks.check_proportions`): the poses' residuals are computed in
+#: m.  The largest L, l or leg of a 3-RPS module (checked before any arithmetic by
+#: :func:`shrm.modules.rps3.checks.check_module_input`, with the other types' proportions check,
+#: :func:`shrm.modules.proportions.check_proportions`): the poses' residuals are computed in
 #: metres from squared lengths, which overflow near 1e154 m; 2**300 m (~2e90) leaves room, as
 #: HEXAPOD_LENGTH_MAX does for the hexapod (l = 1e300 m gave a numpy overflow RuntimeWarning
 #: and then a LinAlgError).

@@ -21,7 +21,8 @@ raised to the legs' rounding level where that exceeds them (:func:`.fk_all.round
 import numpy as np
 
 from ...errors import ShrmError
-from ...numerics.units import place_text, size_exponents  # noqa: F401 (the type's names of them)
+from ...numerics.units import place_text, row_text, size_exponents  # noqa: F401 (the type's names of them)
+from ..proportions import check_proportions  # noqa: F401 (the type's name of it)
 from ...tolerances import SIZE_RATIO_MAX
 
 
@@ -65,39 +66,6 @@ def scale_poses(poses, k):
     kk = np.asarray(k).reshape(np.shape(k) + (1,) * (out.ndim - 1 - np.ndim(k)))
     out[..., 0] = np.ldexp(out[..., 0], kk)
     return out
-
-
-def row_text(shape, flat_index):
-    """:func:`place_text` of a flat index into a batch of ``shape``."""
-    return place_text(np.unravel_index(flat_index, shape)) if shape != () else ""
-
-
-def check_proportions(L, l, legs, where):
-    """A ShrmError naming the first row whose l or legs are not within SIZE_RATIO_MAX**-1 ..
-    SIZE_RATIO_MAX times L (L (...,), l (...,), legs (..., 3), broadcast together)."""
-    if L.size == 0:
-        return
-    lo = 1.0 / SIZE_RATIO_MAX
-    # (a batch whose extremes are in proportion is: four reductions instead of a row test)
-    Lmin, Lmax = L.min(), L.max()
-    small, large = min(l.min(), legs.min()), max(l.max(), legs.max())
-    with np.errstate(over="ignore"):
-        if small >= Lmax * lo and large <= Lmin * SIZE_RATIO_MAX:
-            return
-    with np.errstate(over="ignore", under="ignore", divide="ignore"):
-        rl = l / L
-        rr = legs / L[..., None]
-    bad_l = ~((rl >= lo) & (rl <= SIZE_RATIO_MAX))
-    bad_r = ~((rr >= lo) & (rr <= SIZE_RATIO_MAX)).all(-1)
-    bad = bad_l | bad_r
-    if not bad.any():
-        return
-    i = int(np.flatnonzero(bad.ravel())[0])
-    row = row_text(L.shape, i)
-    Li, li, ri = L.ravel()[i], l.ravel()[i], legs.reshape(-1, 3)[i]
-    what = f"l = {li:.6g} m" if bad_l.ravel()[i] else f"legs = [{', '.join(f'{r:.6g}' for r in ri)}] m"
-    raise ShrmError(f"{where}{row}: {what} against L = {Li:.6g} m is out of proportion: l and every leg "
-                    f"must lie within {lo:g} .. {SIZE_RATIO_MAX:g} times L")
 
 
 def check_pose_proportions(L, l, poses, where, *, arm=False):
