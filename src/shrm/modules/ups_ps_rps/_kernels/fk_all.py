@@ -49,7 +49,9 @@ ST_AT_POLL, ST_AT_REFILL, ST_AT_LOAD = 0, 1, 2
 @njit(cache=True)
 def _lanes_start(n, B):
     """The lane state of a run of :func:`_lanes_next` over n modules on B = min(n, LANES) lanes:
-    (S, T, C, lane_mod, sweeps, st), every lane EMPTY."""
+    (S, T, C, lane_mod, sweeps, st), every lane EMPTY, and its caller's arrays (a (13,) the
+    coefficients of the module to load, lg (13,) and hull (13,) scratch, wr, wi (12,) the roots
+    handed back)."""
     S = np.zeros(ROWS * LANES)
     T = np.empty(T_ROWS * LANES)
     C = np.empty(B, np.complex128)
@@ -57,7 +59,8 @@ def _lanes_start(n, B):
     sweeps = np.zeros(B, np.int64)
     st = np.zeros(ST_SIZE, np.int64)
     st[ST_ACTIVE] = B
-    return S, T, C, lane_mod, sweeps, st
+    return S, T, C, lane_mod, sweeps, st, np.empty(13), np.empty(13), np.empty(13, np.int64), np.empty(12), \
+        np.empty(12)
 
 
 @njit(cache=True)
@@ -132,12 +135,7 @@ def fk_all(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, m
     n = L.shape[0]
     if n == 0:
         return
-    S, T, C, lane_mod, sweeps, st = _lanes_start(n, min(n, LANES))
-    a = np.empty(13)
-    wr = np.empty(12)
-    wi = np.empty(12)
-    lg = np.empty(13)
-    hull = np.empty(13, np.int64)
+    S, T, C, lane_mod, sweeps, st, a, lg, hull, wr, wi = _lanes_start(n, min(n, LANES))
     wk = np.empty(MODE_FLOATS)
     wki = np.empty(MODE_INTS, np.int64)
     wkb = np.empty(MODE_BOOLS, np.bool_)
@@ -179,12 +177,7 @@ def poly_roots(A, W, status):
     n = A.shape[0]
     if n == 0:
         return
-    S, T, C, lane_mod, sweeps, st = _lanes_start(n, min(n, LANES))
-    a = np.empty(13)
-    wr = np.empty(12)
-    wi = np.empty(12)
-    lg = np.empty(13)
-    hull = np.empty(13, np.int64)
+    S, T, C, lane_mod, sweeps, st, a, lg, hull, wr, wi = _lanes_start(n, min(n, LANES))
     paired = np.empty(12, np.bool_)
     while True:
         event, m = _lanes_next(n, S, T, C, lane_mod, sweeps, st, a, lg, hull, wr, wi, paired)
