@@ -240,9 +240,10 @@ def _fk_all_unit(eng, L, l, legs, tol, options, out):
     keywords after it), by the engine ``eng``."""
     imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter = options
     kern = kernels(eng)
+    long = long_legs(np.reshape(L, -1), np.reshape(legs, (-1, 3)))  # (flat: the rows of long legs)
     if kern is not None:
         res, certain, near = _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach,
-                                                   dedupe_tol, max_iter, out)
+                                                   dedupe_tol, max_iter, out, long)
     else:
         res = _module_fk_all_numpy(L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter)
         if out is not None:
@@ -250,16 +251,16 @@ def _fk_all_unit(eng, L, l, legs, tol, options, out):
                 a[...] = b
             res = out
         certain, near = _count_flags(L, res.roots, res.valid)
-    certain, near = _long_leg_flags(L, l, legs, res.roots, res.valid, certain, near)
+    certain, near = _long_leg_flags(L, l, legs, res.roots, res.valid, certain, near, long)
     return ModuleFKResult(*res, engine=eng, count_certain=certain, near_singular=near)
 
 
-def _long_leg_flags(L, l, legs, roots, valid, certain, near):
-    """(count_certain, near_singular) with the rows of long legs (polynomial.long_legs) made
-    anew by :func:`.count.long_leg_cluster_roots` (either engine); the others unchanged."""
+def _long_leg_flags(L, l, legs, roots, valid, certain, near, long):
+    """(count_certain, near_singular) with the rows of long legs (``long``, flat: polynomial.long_legs)
+    made anew by :func:`.count.long_leg_cluster_roots` (either engine); the others unchanged."""
     shape = np.shape(L)
     Lf, legsf = np.reshape(L, -1), np.reshape(legs, (-1, 3))
-    rows = np.flatnonzero(long_legs(Lf, legsf))
+    rows = np.flatnonzero(long)
     if rows.size == 0:
         return certain, near
     c = shifted_coefficients(Lf[rows], np.reshape(l, -1)[rows], legsf[rows])[1]
@@ -314,7 +315,9 @@ def _check_out(out, shape):
 
 
 def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose_reach, dedupe_tol, max_iter,
-                          out=None):
+                          out=None, long=None):
+    """The compiled fk_all of modules L, l (...,), legs (..., 3) (m): (result arrays, count_certain,
+    near_singular); ``long``: the flat rows of long legs (polynomial.long_legs; None: computed)."""
     shape = L.shape
     Lf = np.ascontiguousarray(L, dtype=float).reshape(-1)
     lf = np.ascontiguousarray(l, dtype=float).reshape(-1)
@@ -335,7 +338,7 @@ def _module_fk_all_kernel(kern, L, l, legs, tol, imag_tol, loose_imag_tol, loose
     near = np.empty((n, N_ROOTS), bool)
     opts = (float(tol), float(imag_tol), float(loose_imag_tol), float(loose_reach), float(dedupe_tol), int(max_iter),
             COUNT_MARGIN)
-    long = long_legs(Lf, legsf)
+    long = long_legs(Lf, legsf) if long is None else long
     if not long.any():
         kern.fk_all(Lf, lf, legsf, *opts, roots, poses, valid, residual, certain, near, status)
     else:  # long legs: their roots from two polynomials (polynomial.py), the others in the lanes as usual
