@@ -165,7 +165,8 @@ def _unrolled(sub, rows, k, L, l, legs, s, t, max_iter):
         if not i.size:
             continue
         Lu, lu, ru = L[i] / s[i], sign * l[i] / s[i], legs[i] / s[i, None]
-        p = out[key][i, a] * np.array([1.0, 0.0, 0.0]) / s[i, None] + out[key][i, a] * np.array([0.0, 1.0, 1.0])
+        p = out[key][i, a]                                          # (a copy: advanced indexing)
+        p[:, 0] /= s[i]
         theta = np.roll(leg_angles(Lu, lu, p), k, -1)
         x, r = newton(Lu, lu, ru, pose_from_joints(joints_from_angles(Lu, ru, theta), lu), max_iter)
         ok = (r <= t[i]) & (r <= RPS3_LEG_FLOOR * ru.max(-1))
