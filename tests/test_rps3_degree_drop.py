@@ -71,6 +71,12 @@ def test_three_legs_at_L_plus_l_give_the_upright_modes_flagged(engine):
     home = np.sqrt(1.5 ** 2 - 0.25)
     assert np.min(np.abs(res.poses[0][res.valid[0]] - [home, 0.0, 0.0]).max(-1)) < 1e-12
     _reproduce(res, L, l, legs)
+    # the source of 8: certify cannot decide at this singular point, but just below and just above
+    # it (legs 1.5 -/+ 2^-30 m) it proves 8 upright modes (and 0, resp. 8, twisted ones)
+    pytest.importorskip("flint")
+    for d in (-2.0 ** -30, 2.0 ** -30):
+        cert = fk_all(L, l, legs + d, certify=True)
+        assert int(cert.count[0]) - int(np.asarray(cert.twisted)[0].sum()) == 8, d
 
 
 @pytest.mark.parametrize("engine", ENGINES)
